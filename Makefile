@@ -1,0 +1,28 @@
+# Thin wrapper: the README's two commands, and the benchmarks.
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+
+.PHONY: demo test bench deps docs clean
+
+deps:
+	./scripts/install-deps
+
+demo: deps
+	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+	cmake --build build -j $(JOBS)
+	./scripts/demo build
+
+test: deps
+	cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Debug -DBURROW_SANITIZE=ON
+	cmake --build build-test -j $(JOBS)
+	cd build-test && ctest --output-on-failure -j $(JOBS)
+
+bench: deps
+	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS_RELEASE="-O3 -DNDEBUG"
+	cmake --build build-bench -j $(JOBS)
+	./benchmarks/run build-bench
+
+docs: demo
+	./build/cosim/burrow help keys --markdown > docs/scenario.md
+
+clean:
+	rm -rf build build-test build-bench
