@@ -1,0 +1,12 @@
+# cosim: scenario files, the coupling loop, outputs, comparisons, sweeps and
+# the burrow command. The only module that sees every other one.
+add_library(burrow_cosim STATIC
+  keys.c
+  scenario.c
+  cli.c)
+target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(burrow_cosim PUBLIC burrow_core PkgConfig::INIH PkgConfig::CJSON
+                      PkgConfig::PLPLOT OpenMP::OpenMP_C m)
+
+add_executable(burrow main.c)
+target_link_libraries(burrow PRIVATE burrow_cosim burrow_flags)

@@ -1,0 +1,230 @@
+/* cosim/cli.c — argument parsing and command dispatch for `burrow` */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands_internal.h"
+
+int bw_cli_exit_code(bw_status st) {
+  switch (st) {
+  case BW_OK: return 0;
+  case BW_EINPUT:
+  case BW_EMESH: return 2;
+  case BW_EIO: return 3;
+  default: return 1;
+  }
+}
+
+int bw_cli_load_spec(const bw_cli_opts *o, bw_spec *s) {
+  char err[2048];
+  bw_status st = BW_OK;
+  bw_spec_default(s);
+  if (o->scenario) st = bw_scenario_load(o->scenario, s, err, sizeof err);
+  for (int i = 0; st == BW_OK && i < o->nset; ++i) st = bw_scenario_set(s, o->set[i], err, sizeof err);
+  if (st == BW_OK && o->model) {
+    int key = bw_key_find("sim", "model");
+    st = bw_spec_set_key(s, key, o->model, NULL, 0, err, sizeof err);
+    if (st != BW_OK) {
+      const bw_key *k = &bw_keys(&(int){0})[key];
+      snprintf(err, sizeof err, "--model %s: expected one of %s", o->model, k->choices);
+    }
+  }
+  if (st == BW_OK) st = bw_spec_validate(s, err, sizeof err);
+  if (st != BW_OK) {
+    fprintf(stderr, "burrow: %s\n", err);
+    return bw_cli_exit_code(st);
+  }
+  return 0;
+}
+
+int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len) {
+  char name[256], err[1200];
+  if (o->out) {
+    snprintf(dir, len, "%s", o->out);
+  } else {
+    bw_spec_name(s, name, sizeof name);
+    snprintf(dir, len, "out/%s", name);
+  }
+  size_t l = strlen(dir);
+  while (l > 1 && dir[l - 1] == '/') dir[--l] = '\0';
+  bw_status st = bw_mkdirs(dir, err, sizeof err);
+  if (st != BW_OK) {
+    fprintf(stderr, "burrow: %s\n", err);
+    return bw_cli_exit_code(st);
+  }
+  return 0;
+}
+
+const char *bw_cli_named(const bw_cli_opts *o, const char *name) {
+  for (int i = 0; i < o->nnamed; ++i)
+    if (strcmp(o->named_key[i], name) == 0) return o->named_val[i];
+  return NULL;
+}
+
+/* index of word w in a space-separated list, or -1 */
+static int word_index(const char *list, const char *w) {
+  int idx = 0;
+  size_t wl = strlen(w);
+  for (const char *p = list; p && *p;) {
+    while (*p == ' ') ++p;
+    const char *e = strchr(p, ' ');
+    size_t l = e ? (size_t)(e - p) : strlen(p);
+    if (l == 0) break;
+    if (l == wl && strncmp(p, w, l) == 0) return idx;
+    ++idx;
+    p += l;
+  }
+  return -1;
+}
+
+int bw_cli_switch(const bw_cli_command *cmd, const bw_cli_opts *o, const char *name) {
+  int i = word_index(cmd->switches, name);
+  return i >= 0 && o->flags[i];
+}
+
+/* ---- commands ---- */
+
+static int cmd_help(const bw_cli_command *cmd, const bw_cli_opts *o);
+
+static const bw_cli_command commands[] = {
+    {"help", "help [keys [--markdown]]: this text, or every scenario key",
+     "usage: burrow help [keys [--markdown]]\n"
+     "  burrow help          list the commands\n"
+     "  burrow help keys     every scenario key: section, type, unit, default, range, doc\n"
+     "  --markdown           print the key table as markdown (docs/scenario.md)\n",
+     "", "markdown", 1, 0, cmd_help},
+};
+
+static const int ncommands = (int)(sizeof commands / sizeof commands[0]);
+
+static void print_help(FILE *fp) {
+  fprintf(fp,
+          "burrow %s — a steerable burrowing robot in granular media: 3D co-simulation on ODE\n"
+          "and the paper's reduced models.\n\n"
+          "usage: burrow COMMAND [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
+          "       burrow COMMAND --help\n\ncommands:\n",
+          BW_VERSION);
+  for (int i = 0; i < ncommands; ++i) fprintf(fp, "  %-9s %s\n", commands[i].name, commands[i].summary);
+  fprintf(fp,
+          "\noptions:\n  --help     this text\n  --version  print the version\n\n"
+          "Exit codes: 0 ok, 1 run failed (e.g. diverged), 2 bad input, 3 I/O error.\n");
+}
+
+static int cmd_help(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  if (o->scenario && strcmp(o->scenario, "keys") == 0) {
+    bw_keys_print(stdout, bw_cli_switch(cmd, o, "markdown"));
+    return 0;
+  }
+  if (o->scenario) {
+    for (int i = 0; i < ncommands; ++i)
+      if (strcmp(commands[i].name, o->scenario) == 0) {
+        fputs(commands[i].usage, stdout);
+        return 0;
+      }
+    fprintf(stderr, "burrow: help %s: unknown topic: expected keys or a command name\n", o->scenario);
+    return 2;
+  }
+  print_help(stdout);
+  return 0;
+}
+
+static void on_signal(int sig) {
+  bw_outfile_cleanup_all();
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+int bw_cli_main(int argc, char **argv) {
+  if (argc < 2) {
+    print_help(stderr);
+    return 2;
+  }
+  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+    print_help(stdout);
+    return 0;
+  }
+  if (strcmp(argv[1], "--version") == 0) {
+    printf("burrow %s\n", BW_VERSION);
+    return 0;
+  }
+  const bw_cli_command *cmd = NULL;
+  for (int i = 0; i < ncommands; ++i)
+    if (strcmp(commands[i].name, argv[1]) == 0) cmd = &commands[i];
+  if (!cmd) {
+    fprintf(stderr, "burrow: %s: unknown command (see burrow --help)\n", argv[1]);
+    return 2;
+  }
+  bw_cli_opts o;
+  memset(&o, 0, sizeof o);
+  for (int i = 2; i < argc; ++i) {
+    const char *a = argv[i];
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      fputs(cmd->usage, stdout);
+      return 0;
+    }
+    if (strncmp(a, "--", 2) != 0) {
+      if (o.scenario || !cmd->takes_scenario) {
+        fprintf(stderr, "burrow %s: unexpected argument '%s' (see burrow %s --help)\n", cmd->name,
+                a, cmd->name);
+        return 2;
+      }
+      o.scenario = a;
+      continue;
+    }
+    const char *name = a + 2;
+    int sw = word_index(cmd->switches, name);
+    if (sw >= 0) {
+      o.flags[sw] = 1;
+      continue;
+    }
+    int bit = strcmp(name, "set") == 0        ? BW_OPT_SET
+              : strcmp(name, "out") == 0      ? BW_OPT_OUT
+              : strcmp(name, "model") == 0    ? BW_OPT_MODEL
+              : strcmp(name, "progress") == 0 ? BW_OPT_PROGRESS
+              : strcmp(name, "quiet") == 0    ? BW_OPT_PROGRESS
+              : strcmp(name, "profile") == 0  ? BW_OPT_PROFILE
+                                              : 0;
+    int is_named = word_index(cmd->named, name) >= 0;
+    if (!(bit & cmd->shared) && !is_named) {
+      fprintf(stderr, "burrow %s: unknown option '%s' (see burrow %s --help)\n", cmd->name, a,
+              cmd->name);
+      return 2;
+    }
+    if (bit == BW_OPT_PROGRESS || bit == BW_OPT_PROFILE) {
+      if (strcmp(name, "progress") == 0) o.progress = 1;
+      if (strcmp(name, "quiet") == 0) o.quiet = 1;
+      if (strcmp(name, "profile") == 0) o.profile = 1;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      fprintf(stderr, "burrow %s: option '%s' needs a value\n", cmd->name, a);
+      return 2;
+    }
+    const char *v = argv[++i];
+    if (strcmp(name, "set") == 0) {
+      if (o.nset == BW_CLI_MAX_SET) {
+        fprintf(stderr, "burrow %s: more than %d --set options\n", cmd->name, BW_CLI_MAX_SET);
+        return 2;
+      }
+      o.set[o.nset++] = v;
+    } else if (strcmp(name, "out") == 0) {
+      o.out = v;
+    } else if (strcmp(name, "model") == 0) {
+      o.model = v;
+    } else if (o.nnamed < 16) {
+      o.named_key[o.nnamed] = name;
+      o.named_val[o.nnamed++] = v;
+    }
+  }
+  if (cmd->takes_scenario == 2 && !o.scenario) {
+    fprintf(stderr, "burrow %s: missing SCENARIO.ini (see burrow %s --help)\n", cmd->name, cmd->name);
+    return 2;
+  }
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  return cmd->run(cmd, &o);
+}

@@ -1,0 +1,99 @@
+/* cosim/keys.c — the one table of scenario keys.
+ *
+ * Defaults are the paper's Table II with the mass assignment of DESIGN.md
+ * (m1 = 0.164 kg is the shell, as the paper's symbols and text say; Table II's
+ * descriptions swap them). Ranges: lo > hi means unbounded. */
+#include <math.h>
+#include <stddef.h>
+
+#include "scenario.h"
+
+#define R(lo, hi, lo_open, hi_open) lo, hi, lo_open, hi_open
+#define NONE 1.0, 0.0, 0, 0 /* no range */
+#define POS 0.0, INFINITY, 1, 0 /* > 0 */
+#define NONNEG 0.0, INFINITY, 0, 0 /* >= 0 */
+#define UNIT_OPEN 0.0, 1.0, 1, 0 /* (0, 1] */
+
+#define FIELD(sec, field) offsetof(bw_spec, sec.field), sizeof(((bw_spec *)0)->sec.field)
+#define K(sec, field, type, unit, def, range, choices, doc) \
+  {#sec, #field, type, unit, def, range, choices, doc, FIELD(sec, field)}
+
+static const bw_key keys[] = {
+    K(scenario, name, BW_KEY_STRING, "", "", NONE, NULL,
+      "scenario name used for the default output folder (default: the file's base name)"),
+    K(scenario, description, BW_KEY_STRING, "", "", NONE, NULL, "free text, copied to summaries"),
+
+    K(sim, model, BW_KEY_ENUM, "", "reduced", NONE, "reduced",
+      "model `burrow run` uses: reduced = thrust model + kinematics (quasi-static decoupling)"),
+    K(sim, duration_s, BW_KEY_REAL, "s", "60", POS, NULL, "simulated time of a run"),
+    K(sim, dt_s, BW_KEY_REAL, "s", "1e-4", POS, NULL, "fixed time step of the 3D simulation"),
+    K(sim, cycles, BW_KEY_INT, "", "200", R(1.0, 1e8, 0, 0), NULL,
+      "actuator cycles the thrust model runs (burrow thrust, sweeps)"),
+    K(sim, skip_cycles, BW_KEY_INT, "", "50", NONNEG, NULL,
+      "first cycles left out of mean velocities (the undamped model's transient)"),
+    K(sim, sample_hz, BW_KEY_REAL, "Hz", "1000", POS, NULL, "output sample rate"),
+    K(sim, threads, BW_KEY_INT, "", "0", R(0.0, 1024.0, 0, 0), NULL,
+      "worker threads of sweeps (0 = all cores); results do not depend on it"),
+
+    K(robot, radius_m, BW_KEY_REAL, "m", "0.016", POS, NULL,
+      "shell radius (the paper does not give it; 32 mm diameter assumed)"),
+    K(robot, length_m, BW_KEY_REAL, "m", "0.2", POS, NULL, "shell length including the tip"),
+    K(robot, constraint_length_m, BW_KEY_REAL, "m", "0.2", POS, NULL,
+      "L, distance between the two no-slip constraints of the bicycle model (Table II)"),
+    K(robot, shell_mass_kg, BW_KEY_REAL, "kg", "0.164", POS, NULL,
+      "m1, shell including the steering tip (Table II's m1)"),
+    K(robot, inner_mass_kg, BW_KEY_REAL, "kg", "0.3", POS, NULL,
+      "m2, inner thrusting mass (Table II's m2)"),
+    K(robot, inner_friction, BW_KEY_REAL, "", "0.05", NONNEG, NULL,
+      "mu1, Coulomb friction of the inner mass on the shell"),
+    K(robot, spring_n_m, BW_KEY_REAL, "N/m", "244", POS, NULL, "k1, spring between shell and inner mass"),
+    K(robot, impact_spring_n_m, BW_KEY_REAL, "N/m", "2500", NONNEG, NULL,
+      "k2, stiff impact spring engaged at the stop"),
+    K(robot, impact_gap_m, BW_KEY_REAL, "m", "0", NONNEG, NULL, "x_c, free travel before the stop engages"),
+    K(robot, stop_side, BW_KEY_ENUM, "", "rear", NONE, "rear|front",
+      "rear: stop engages when s1 - s2 > x_c (the paper as written); front: when s2 - s1 > x_c"),
+    K(robot, depth_m, BW_KEY_REAL, "m", "0.045", POS, NULL, "depth of the robot's axis below the free surface"),
+
+    K(actuator, freq_hz, BW_KEY_REAL, "Hz", "10", POS, NULL, "square-wave frequency f of eta(t)"),
+    K(actuator, fmax_n, BW_KEY_REAL, "N", "2", NONNEG, NULL, "F_max of eq. (7)"),
+    K(actuator, duty, BW_KEY_REAL, "", "0.5", UNIT_OPEN, NULL, "on fraction of the square wave (on at t = 0)"),
+    K(actuator, solenoid_coeff_n_m, BW_KEY_REAL, "N/m", "200", NONNEG, NULL,
+      "alpha_s of eq. (7): F = eta (F_max - alpha_s x)"),
+    K(actuator, saturate, BW_KEY_BOOL, "", "true", NONE, NULL,
+      "limit the solenoid force to [0, F_max] (false: the paper's unbounded linear law)"),
+
+    K(medium, law, BW_KEY_ENUM, "", "paper", NONE, "paper|rft",
+      "stress law: paper = gamma rho g d with Coulomb friction; rft = resistive force theory"),
+    K(medium, density_kg_m3, BW_KEY_REAL, "kg/m^3", "1510", POS, NULL, "rho, bulk density of the medium"),
+    K(medium, gamma, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "gamma of sigma(d) = gamma rho g d"),
+    K(medium, friction, BW_KEY_REAL, "", "0.2", NONNEG, NULL, "mu2, friction of the shell on the medium"),
+    K(medium, gravity_m_s2, BW_KEY_REAL, "m/s^2", "9.81", NONNEG, NULL, "g"),
+
+    K(steering, phi0_deg, BW_KEY_REAL, "deg", "22", R(0.0, 90.0, 0, 1), NULL,
+      "phi0, steering angle of the kinematic models; R = L / tan(phi0)"),
+    K(steering, roll_deg, BW_KEY_REAL, "deg", "0", NONE, NULL,
+      "constant tip roll angle psi: 0 turns toward body +y, 180 toward -y, +-90 pitch"),
+    K(steering, schedule, BW_KEY_STRING, "s:deg", "", NONE, NULL,
+      "roll schedule \"t:psi, t:psi, ...\" (psi held until the next time; overrides roll_deg)"),
+    K(steering, spin_deg_s, BW_KEY_REAL, "deg/s", "0", NONE, NULL,
+      "constant spin rate of the tip (0 = no spin)"),
+    K(steering, spin_period_s, BW_KEY_REAL, "s", "0", NONNEG, NULL,
+      "duty-cycled spinning: period (0 = off)"),
+    K(steering, spin_duty, BW_KEY_REAL, "", "0", R(0.0, 1.0, 0, 0), NULL,
+      "duty-cycled spinning: fraction of each period spent spinning"),
+
+    K(reduced, drag_fwd_n, BW_KEY_REAL, "N", "", NONNEG, NULL,
+      "f_fwd, medium resistance to forward shell motion (unset: from the medium law at robot.depth_m)"),
+    K(reduced, drag_back_n, BW_KEY_REAL, "N", "", NONNEG, NULL,
+      "f_back, medium resistance to backward shell motion (unset: from the medium law)"),
+
+    K(output, plots, BW_KEY_BOOL, "", "true", NONE, NULL, "write PNG plots"),
+};
+
+_Static_assert(sizeof keys / sizeof keys[0] <= sizeof((bw_spec *)0)->set,
+               "bw_spec.set and .origin must hold every key");
+
+const bw_key *bw_keys(int *n) {
+  *n = (int)(sizeof keys / sizeof keys[0]);
+  return keys;
+}

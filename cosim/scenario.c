@@ -1,0 +1,522 @@
+/* cosim/scenario.c — loading, overriding and validating scenario files.
+ *
+ * INI parsing is libinih's; this file wraps its fgets-like reader to count
+ * lines (Debian builds inih without line numbers in the handler), to reject
+ * binary data and over-long lines instead of silently splitting them, and
+ * to tell continuation lines (which append to string keys) from duplicated
+ * keys. */
+#define _POSIX_C_SOURCE 200809L
+#include "scenario.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define FIELD_PTR(s, k) ((char *)(s) + (k)->offset)
+
+static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, int line,
+                         char *err, size_t errlen);
+
+void bw_spec_default(bw_spec *s) {
+  int n;
+  const bw_key *k = bw_keys(&n);
+  memset(s, 0, sizeof *s);
+  for (int i = 0; i < n; ++i) {
+    char err[64];
+    if (k[i].def[0] == '\0' && k[i].type == BW_KEY_REAL) {
+      *(double *)FIELD_PTR(s, &k[i]) = NAN; /* unset: derived at compile time */
+      continue;
+    }
+    set_key(s, i, k[i].def, 0, 0, err, sizeof err);
+    s->set[i] = 0;
+    s->origin[i].file = 0;
+  }
+}
+
+int bw_key_find(const char *section, const char *name) {
+  int n;
+  const bw_key *k = bw_keys(&n);
+  for (int i = 0; i < n; ++i)
+    if (strcmp(k[i].section, section) == 0 && strcmp(k[i].name, name) == 0) return i;
+  return -1;
+}
+
+/* Levenshtein distance, capped strings */
+static int edit_distance(const char *a, const char *b) {
+  int la = (int)strlen(a), lb = (int)strlen(b);
+  if (la > 63) la = 63;
+  if (lb > 63) lb = 63;
+  int d[64][64];
+  for (int i = 0; i <= la; ++i) d[i][0] = i;
+  for (int j = 0; j <= lb; ++j) d[0][j] = j;
+  for (int i = 1; i <= la; ++i)
+    for (int j = 1; j <= lb; ++j) {
+      int c = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+      if (d[i - 1][j] + 1 < c) c = d[i - 1][j] + 1;
+      if (d[i][j - 1] + 1 < c) c = d[i][j - 1] + 1;
+      d[i][j] = c;
+    }
+  return d[la][lb];
+}
+
+const char *bw_key_suggest(const char *section, const char *name) {
+  static _Thread_local char best[160];
+  char want[160];
+  snprintf(want, sizeof want, "%s.%s", section, name);
+  int n, bestd = 1 << 30;
+  const bw_key *k = bw_keys(&n);
+  for (int i = 0; i < n; ++i) {
+    char full[160];
+    snprintf(full, sizeof full, "%s.%s", k[i].section, k[i].name);
+    /* a right name in the wrong section is the likeliest slip */
+    int d = edit_distance(want, full) - (strcmp(k[i].name, name) == 0 ? 8 : 0);
+    if (d < bestd) {
+      bestd = d;
+      snprintf(best, sizeof best, "%s", full);
+    }
+  }
+  return best;
+}
+
+static const char *origin_file(const bw_spec *s, int key) {
+  int f = s->origin[key].file;
+  return f > 0 ? s->files[f - 1] : NULL;
+}
+
+static void where(char *buf, size_t len, const char *file, int line) {
+  if (file && line > 0)
+    snprintf(buf, len, "%s:%d", file, line);
+  else if (file)
+    snprintf(buf, len, "%s", file);
+  else
+    snprintf(buf, len, "--set");
+}
+
+static int is_blank(const char *v) {
+  while (*v && isspace((unsigned char)*v)) ++v;
+  return *v == '\0';
+}
+
+static const char *range_text(const bw_key *k, char *buf, size_t len) {
+  int has_lo = !(k->lo > k->hi) && isfinite(k->lo);
+  int has_hi = !(k->lo > k->hi) && isfinite(k->hi);
+  if (has_lo && has_hi)
+    snprintf(buf, len, "in %s%g, %g%s", k->lo_open ? "(" : "[", k->lo, k->hi, k->hi_open ? ")" : "]");
+  else if (has_lo)
+    snprintf(buf, len, "%s %g", k->lo_open ? ">" : ">=", k->lo);
+  else if (has_hi)
+    snprintf(buf, len, "%s %g", k->hi_open ? "<" : "<=", k->hi);
+  else
+    buf[0] = '\0';
+  return buf;
+}
+
+static int in_range(const bw_key *k, double v) {
+  if (k->lo > k->hi) return 1;
+  if (k->lo_open ? !(v > k->lo) : !(v >= k->lo)) return 0;
+  if (k->hi_open ? !(v < k->hi) : !(v <= k->hi)) return 0;
+  return 1;
+}
+
+static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, int line,
+                         char *err, size_t errlen) {
+  const char *file = file_idx > 0 ? s->files[file_idx - 1] : NULL;
+  int n;
+  const bw_key *k = &bw_keys(&n)[key];
+  char at[1200], rng[96];
+  where(at, sizeof at, file, line);
+  void *p = FIELD_PTR(s, k);
+  char *end = NULL;
+  switch (k->type) {
+  case BW_KEY_REAL: {
+    if (is_blank(value))
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected a real number%s%s", at,
+                       k->section, k->name, value, *range_text(k, rng, sizeof rng) ? " " : "", rng);
+    errno = 0;
+    double v = strtod(value, &end);
+    while (end && isspace((unsigned char)*end)) ++end;
+    if (end == value || *end != '\0' || errno == ERANGE)
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected a real number (%s)", at,
+                       k->section, k->name, value, k->unit[0] ? k->unit : "dimensionless");
+    if (!isfinite(v))
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: must be a finite number", at,
+                       k->section, k->name, value);
+    if (!in_range(k, v))
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: must be %s", at, k->section,
+                       k->name, value, range_text(k, rng, sizeof rng));
+    *(double *)p = v;
+    break;
+  }
+  case BW_KEY_INT: {
+    errno = 0;
+    long v = strtol(value, &end, 10);
+    while (end && isspace((unsigned char)*end)) ++end;
+    if (is_blank(value) || end == value || *end != '\0' || errno == ERANGE)
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected an integer", at,
+                       k->section, k->name, value);
+    if (!in_range(k, (double)v))
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: must be %s", at, k->section,
+                       k->name, value, range_text(k, rng, sizeof rng));
+    *(int *)p = (int)v;
+    break;
+  }
+  case BW_KEY_BOOL: {
+    static const char *yes[] = {"true", "yes", "on", "1"}, *no[] = {"false", "no", "off", "0"};
+    int v = -1;
+    for (int i = 0; i < 4; ++i) {
+      if (strcmp(value, yes[i]) == 0) v = 1;
+      if (strcmp(value, no[i]) == 0) v = 0;
+    }
+    if (v < 0)
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected true or false", at,
+                       k->section, k->name, value);
+    *(int *)p = v;
+    break;
+  }
+  case BW_KEY_ENUM: {
+    int idx = 0, found = -1;
+    const char *c = k->choices;
+    size_t vl = strlen(value);
+    while (*c) {
+      const char *bar = strchr(c, '|');
+      size_t cl = bar ? (size_t)(bar - c) : strlen(c);
+      if (cl == vl && strncmp(c, value, cl) == 0) found = idx;
+      ++idx;
+      c += cl + (bar ? 1 : 0);
+    }
+    if (found < 0)
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected one of %s", at,
+                       k->section, k->name, value, k->choices);
+    *(int *)p = found;
+    break;
+  }
+  case BW_KEY_STRING:
+    if (strlen(value) >= k->size)
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s: value is %zu bytes, longer than %zu",
+                       at, k->section, k->name, strlen(value), k->size - 1);
+    snprintf((char *)p, k->size, "%s", value);
+    break;
+  }
+  s->set[key] = 1;
+  s->origin[key].file = file_idx;
+  s->origin[key].line = line;
+  return BW_OK;
+}
+
+bw_status bw_spec_set_key(bw_spec *s, int key, const char *value, const char *file, int line,
+                          char *err, size_t errlen) {
+  int idx = -1;
+  if (file) {
+    for (int i = 0; i < s->nfiles; ++i)
+      if (strcmp(s->files[i], file) == 0) idx = i + 1;
+    if (idx < 0) {
+      if (s->nfiles == (int)(sizeof s->files / sizeof s->files[0]))
+        return bw_errorf(BW_EINPUT, err, errlen, "%s: too many scenario files layered", file);
+      snprintf(s->files[s->nfiles], sizeof s->files[0], "%s", file);
+      idx = ++s->nfiles;
+    }
+  }
+  return set_key(s, key, value, idx, line, err, errlen);
+}
+
+/* ---- the loader ---- */
+
+typedef struct {
+  FILE *fp;
+  const char *path;
+  int file_idx;       /* index of path in the spec's file list */
+  int line;           /* line number of the line last handed to inih */
+  int continuation;   /* that line starts with blanks (a continuation line) */
+  int bad;            /* reader stopped: message in err */
+  int nkeys;          /* keys seen */
+  int first_line[128]; /* line where each key was first set in this file */
+  int last_key;       /* key of the previous name = value line, or -1 */
+  bw_spec *spec;
+  bw_status st;
+  char *err;
+  size_t errlen;
+} loader;
+
+/* fgets-like reader for ini_parse_stream: one whole line per call */
+static char *read_line(char *str, int num, void *stream) {
+  loader *L = stream;
+  if (L->bad) return NULL;
+  int len = 0, c;
+  while ((c = fgetc(L->fp)) != EOF) {
+    if (c == '\0' || (c < 0x20 && c != '\n' && c != '\r' && c != '\t')) {
+      L->bad = 1;
+      L->st = bw_errorf(BW_EINPUT, L->err, L->errlen,
+                        "%s:%d: binary data (byte 0x%02x): expected a text INI file", L->path,
+                        L->line + 1, c);
+      return NULL;
+    }
+    if (len < num - 3) str[len] = (char)c;
+    ++len;
+    if (c == '\n') break;
+  }
+  if (c == EOF && len == 0) return NULL;
+  ++L->line;
+  if (len > num - 3) {
+    L->bad = 1;
+    L->st = bw_errorf(BW_EINPUT, L->err, L->errlen,
+                      "%s:%d: line is %d bytes long: expected at most %d (continue a long "
+                      "string value on indented lines)",
+                      L->path, L->line, len, num - 3);
+    return NULL;
+  }
+  str[len] = '\0';
+  L->continuation = (str[0] == ' ' || str[0] == '\t');
+  return str;
+}
+
+static int on_key(void *user, const char *section, const char *name, const char *value) {
+  loader *L = user;
+  char full[300];
+  if (L->st != BW_OK) return 0;
+  ++L->nkeys;
+  int key = bw_key_find(section, name);
+  if (key < 0) {
+    int n, known_section = 0;
+    const bw_key *k = bw_keys(&n);
+    for (int i = 0; i < n; ++i) known_section |= strcmp(k[i].section, section) == 0;
+    snprintf(full, sizeof full, "%s%s%s", section, section[0] ? "." : "", name);
+    if (section[0] == '\0')
+      L->st = bw_errorf(BW_EINPUT, L->err, L->errlen,
+                        "%s:%d: %s = %s: key outside any [section] (did you mean %s?)", L->path,
+                        L->line, name, value, bw_key_suggest(section, name));
+    else if (!known_section)
+      L->st = bw_errorf(BW_EINPUT, L->err, L->errlen,
+                        "%s:%d: %s = %s: unknown section [%s] (did you mean %s?)", L->path,
+                        L->line, full, value, section, bw_key_suggest(section, name));
+    else
+      L->st = bw_errorf(BW_EINPUT, L->err, L->errlen,
+                        "%s:%d: %s = %s: unknown key (did you mean %s?)", L->path, L->line, full,
+                        value, bw_key_suggest(section, name));
+    return 0;
+  }
+  const bw_key *k = &bw_keys(&(int){0})[key];
+  if (L->continuation && key == L->last_key) {
+    /* an indented line continues the previous key's value (strings only) */
+    if (k->type != BW_KEY_STRING) {
+      L->st = bw_errorf(BW_EINPUT, L->err, L->errlen,
+                        "%s:%d: %s.%s = %s: continuation line for a key that is not a string",
+                        L->path, L->line, section, name, value);
+      return 0;
+    }
+    char joined[2 * BW_STR_MAX];
+    snprintf(joined, sizeof joined, "%s %s", (char *)FIELD_PTR(L->spec, k), value);
+    L->st = set_key(L->spec, key, joined, L->file_idx, L->first_line[key], L->err, L->errlen);
+    return L->st == BW_OK;
+  }
+  if (L->first_line[key]) {
+    L->st = bw_errorf(BW_EINPUT, L->err, L->errlen,
+                      "%s:%d: %s.%s = %s: duplicated key (first set at line %d)", L->path,
+                      L->line, section, name, value, L->first_line[key]);
+    return 0;
+  }
+  L->first_line[key] = L->line;
+  L->last_key = key;
+  L->st = set_key(L->spec, key, value, L->file_idx, L->line, L->err, L->errlen);
+  return L->st == BW_OK;
+}
+
+bw_status bw_scenario_load(const char *path, bw_spec *s, char *err, size_t errlen) {
+  loader L;
+  memset(&L, 0, sizeof L);
+  L.fp = fopen(path, "rb");
+  if (!L.fp)
+    return bw_errorf(errno == ENOENT ? BW_EINPUT : BW_EIO, err, errlen, "%s: cannot open: %s",
+                     path, strerror(errno));
+  /* the spec owns a copy of the path, so origins survive copying the spec */
+  if (s->nfiles == (int)(sizeof s->files / sizeof s->files[0])) {
+    fclose(L.fp);
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: too many scenario files layered", path);
+  }
+  snprintf(s->files[s->nfiles], sizeof s->files[0], "%s", path);
+  L.file_idx = ++s->nfiles;
+  snprintf(s->path, sizeof s->path, "%s", path);
+  L.path = s->files[L.file_idx - 1];
+  L.spec = s;
+  L.err = err;
+  L.errlen = errlen;
+  L.last_key = -1;
+  L.st = BW_OK;
+  int rc = ini_parse_stream(read_line, &L, on_key, &L);
+  int ioerr = ferror(L.fp);
+  fclose(L.fp);
+  if (L.st != BW_OK) return L.st;
+  if (ioerr) return bw_errorf(BW_EIO, err, errlen, "%s: read error", path);
+  if (rc > 0)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "%s:%d: syntax error: expected [section], key = value, or a ; comment", path,
+                     rc);
+  if (rc < 0) return bw_errorf(BW_EIO, err, errlen, "%s: cannot read", path);
+  if (L.nkeys == 0)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "%s: empty scenario: expected at least one [section] with key = value", path);
+  return BW_OK;
+}
+
+bw_status bw_scenario_set(bw_spec *s, const char *assignment, char *err, size_t errlen) {
+  const char *eq = strchr(assignment, '=');
+  if (!eq)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "--set %s: expected section.key=value (no '=' found)", assignment);
+  char lhs[200], value[BW_STR_MAX];
+  size_t ll = (size_t)(eq - assignment);
+  if (ll >= sizeof lhs) ll = sizeof lhs - 1;
+  memcpy(lhs, assignment, ll);
+  lhs[ll] = '\0';
+  while (ll > 0 && isspace((unsigned char)lhs[ll - 1])) lhs[--ll] = '\0';
+  const char *v = eq + 1;
+  while (isspace((unsigned char)*v)) ++v;
+  snprintf(value, sizeof value, "%s", v);
+  char *dot = strchr(lhs, '.');
+  if (!dot)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "--set %s: expected section.key=value (no section in '%s')", assignment, lhs);
+  *dot = '\0';
+  int key = bw_key_find(lhs, dot + 1);
+  if (key < 0)
+    return bw_errorf(BW_EINPUT, err, errlen, "--set: %s.%s = %s: unknown key (did you mean %s?)",
+                     lhs, dot + 1, value, bw_key_suggest(lhs, dot + 1));
+  return bw_spec_set_key(s, key, value, NULL, 0, err, errlen);
+}
+
+static bw_status key_error(const bw_spec *s, const char *section, const char *name, char *err,
+                           size_t errlen, const char *reason) {
+  int key = bw_key_find(section, name);
+  char at[1200], val[BW_STR_MAX];
+  where(at, sizeof at, origin_file(s, key), s->origin[key].line);
+  if (!s->set[key]) snprintf(at, sizeof at, "(default)");
+  bw_spec_format_key(s, key, val, sizeof val);
+  return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: %s", at, section, name, val, reason);
+}
+
+bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen) {
+  if (s->sim.skip_cycles >= s->sim.cycles)
+    return key_error(s, "sim", "skip_cycles", err, errlen, "must be less than sim.cycles");
+  if (s->robot.depth_m < s->robot.radius_m)
+    return key_error(s, "robot", "depth_m", err, errlen,
+                     "must be at least robot.radius_m (the robot must be buried)");
+  if (s->sim.dt_s >= s->sim.duration_s)
+    return key_error(s, "sim", "dt_s", err, errlen, "must be less than sim.duration_s");
+  return BW_OK;
+}
+
+void bw_spec_format_key(const bw_spec *s, int key, char *buf, size_t len) {
+  int n;
+  const bw_key *k = &bw_keys(&n)[key];
+  const void *p = (const char *)s + k->offset;
+  switch (k->type) {
+  case BW_KEY_REAL: {
+    double v = *(const double *)p;
+    if (isnan(v))
+      snprintf(buf, len, "%s", "");
+    else
+      snprintf(buf, len, "%.17g", v);
+    break;
+  }
+  case BW_KEY_INT:
+    snprintf(buf, len, "%d", *(const int *)p);
+    break;
+  case BW_KEY_BOOL:
+    snprintf(buf, len, "%s", *(const int *)p ? "true" : "false");
+    break;
+  case BW_KEY_ENUM: {
+    int idx = *(const int *)p;
+    const char *c = k->choices;
+    for (int i = 0; i < idx && c; ++i) {
+      c = strchr(c, '|');
+      if (c) ++c;
+    }
+    const char *bar = c ? strchr(c, '|') : NULL;
+    snprintf(buf, len, "%.*s", c ? (int)(bar ? (size_t)(bar - c) : strlen(c)) : 0, c ? c : "");
+    break;
+  }
+  case BW_KEY_STRING:
+    snprintf(buf, len, "%s", (const char *)p);
+    break;
+  }
+}
+
+void bw_spec_name(const bw_spec *s, char *buf, size_t len) {
+  if (s->scenario.name[0]) {
+    snprintf(buf, len, "%s", s->scenario.name);
+    return;
+  }
+  if (!s->path[0]) {
+    snprintf(buf, len, "default");
+    return;
+  }
+  const char *b = strrchr(s->path, '/');
+  b = b ? b + 1 : s->path;
+  const char *dot = strrchr(b, '.');
+  snprintf(buf, len, "%.*s", dot && dot != b ? (int)(dot - b) : (int)strlen(b), b);
+}
+
+static const char *type_name(bw_key_type t) {
+  switch (t) {
+  case BW_KEY_REAL: return "real";
+  case BW_KEY_INT: return "integer";
+  case BW_KEY_BOOL: return "bool";
+  case BW_KEY_ENUM: return "choice";
+  case BW_KEY_STRING: return "string";
+  }
+  return "?";
+}
+
+void bw_keys_print(FILE *fp, int markdown) {
+  int n;
+  const bw_key *k = bw_keys(&n);
+  const char *sec = "";
+  if (markdown) {
+    fputs("# Scenario keys\n\n"
+          "Generated by `burrow help keys --markdown` from the key table in `cosim/keys.c`;\n"
+          "do not edit by hand. Scenario files are INI; every key can also be set with\n"
+          "`--set section.key=value`. A long string value continues on indented lines.\n"
+          "An empty default means the value is derived (see the key's text).\n",
+          fp);
+  }
+  for (int i = 0; i < n; ++i) {
+    char rng[96];
+    range_text(&k[i], rng, sizeof rng);
+    if (k[i].type == BW_KEY_ENUM) snprintf(rng, sizeof rng, "%s", k[i].choices);
+    if (strcmp(sec, k[i].section) != 0) {
+      sec = k[i].section;
+      if (markdown)
+        fprintf(fp, "\n## [%s]\n\n| key | type | unit | default | allowed | description |\n"
+                    "|---|---|---|---|---|---|\n", sec);
+      else
+        fprintf(fp, "%s[%s]\n", i ? "\n" : "", sec);
+    }
+    if (markdown)
+      fprintf(fp, "| `%s.%s` | %s | %s | %s | %s | %s |\n", k[i].section, k[i].name,
+              type_name(k[i].type), k[i].unit, k[i].def[0] ? k[i].def : (k[i].type == BW_KEY_STRING ? "(none)" : "(derived)"), rng,
+              k[i].doc);
+    else
+      fprintf(fp, "  %-22s %-7s %-7s default %-10s %-14s %s\n", k[i].name, type_name(k[i].type),
+              k[i].unit, k[i].def[0] ? k[i].def : (k[i].type == BW_KEY_STRING ? "(none)" : "(derived)"), rng, k[i].doc);
+  }
+}
+
+void bw_spec_write_ini(const bw_spec *s, FILE *fp) {
+  int n;
+  const bw_key *k = bw_keys(&n);
+  const char *sec = "";
+  for (int i = 0; i < n; ++i) {
+    char val[BW_STR_MAX];
+    if (strcmp(sec, k[i].section) != 0) {
+      sec = k[i].section;
+      fprintf(fp, "%s[%s]\n", i ? "\n" : "", sec);
+    }
+    bw_spec_format_key(s, i, val, sizeof val);
+    if (val[0] == '\0')
+      fprintf(fp, "; %s = (derived)\n", k[i].name);
+    else
+      fprintf(fp, "%s = %s\n", k[i].name, val);
+  }
+}

@@ -1,0 +1,159 @@
+/* cosim/scenario.h — scenario files: one key table, the resolved spec.
+ *
+ * Every key a scenario may set is listed once in keys.c (section, name, type,
+ * unit, default, range, doc). The loader, the validation, `burrow help keys`
+ * and docs/scenario.md all come from that table. Values are SI inside; angles
+ * in degrees exist only as keys ending in _deg. */
+#ifndef BW_SCENARIO_H
+#define BW_SCENARIO_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define BW_STR_MAX 1024 /* longest string value (schedules, paths), bytes */
+
+typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
+typedef enum { BW_LAW_PAPER = 0, BW_LAW_RFT = 1 } bw_law_key;
+typedef enum { BW_MODEL_REDUCED = 0 } bw_model_key;
+
+/* the resolved scenario: every key's value, SI units */
+typedef struct {
+  struct {
+    char name[128];        /* scenario name ("" = the file's base name) */
+    char description[256]; /* free text */
+  } scenario;
+  struct {
+    int model;          /* bw_model_key */
+    double duration_s;  /* simulated time, s */
+    double dt_s;        /* time step of the 3D simulation, s */
+    int cycles;         /* actuator cycles of the thrust model */
+    int skip_cycles;    /* first cycles left out of mean velocities */
+    double sample_hz;   /* output sample rate, Hz */
+    int threads;        /* worker threads for sweeps (0 = all cores) */
+  } sim;
+  struct {
+    double radius_m;            /* shell radius, m */
+    double length_m;            /* shell length incl. tip, m */
+    double constraint_length_m; /* L between the two no-slip constraints, m */
+    double shell_mass_kg;       /* m1: shell incl. steering tip, kg */
+    double inner_mass_kg;       /* m2: inner thrusting mass, kg */
+    double inner_friction;      /* mu1: inner vs shell, - */
+    double spring_n_m;          /* k1, N/m */
+    double impact_spring_n_m;   /* k2, N/m */
+    double impact_gap_m;        /* x_c, m */
+    int stop_side;              /* bw_stop_side_key */
+    double depth_m;             /* depth of the axis below the surface, m */
+  } robot;
+  struct {
+    double freq_hz;            /* square-wave frequency, Hz */
+    double fmax_n;             /* F_max of eq. (7), N */
+    double duty;               /* on fraction of the square wave, - */
+    double solenoid_coeff_n_m; /* alpha_s of eq. (7), N/m */
+    int saturate;              /* limit F to [0, F_max] */
+  } actuator;
+  struct {
+    int law;              /* bw_law_key */
+    double density_kg_m3; /* rho */
+    double gamma;         /* drag coefficient of sigma = gamma rho g d, - */
+    double friction;      /* mu2: shell vs medium, - */
+    double gravity_m_s2;  /* g */
+  } medium;
+  struct {
+    double phi0_deg;             /* steering angle of the kinematic models, deg */
+    double roll_deg;             /* constant tip roll angle psi, deg */
+    char schedule[BW_STR_MAX];   /* "t:psi_deg, ..." roll schedule (overrides roll_deg) */
+    double spin_deg_s;           /* constant spin rate of the tip, deg/s */
+    double spin_period_s;        /* duty-cycled spinning period (0 = off), s */
+    double spin_duty;            /* fraction of each period spent spinning, - */
+  } steering;
+  struct {
+    double drag_fwd_n;  /* f_fwd; NaN = from the medium */
+    double drag_back_n; /* f_back; NaN = from the medium */
+  } reduced;
+  struct {
+    int plots; /* write PNG plots */
+  } output;
+
+  /* where each key got its value: file and line, or "--set" (line 0),
+   * or "" for the default */
+  struct {
+    int file; /* 0 = default, -1 = --set, k > 0 = files[k - 1] */
+    int line;
+  } origin[128];
+  unsigned char set[128];   /* key was given explicitly */
+  char files[4][512];       /* scenario files loaded, in order (base first) */
+  int nfiles;
+  char path[BW_STR_MAX];    /* the scenario file loaded last ("" = none) */
+} bw_spec;
+
+typedef enum {
+  BW_KEY_REAL,   /* double */
+  BW_KEY_INT,    /* int */
+  BW_KEY_BOOL,   /* int 0/1 */
+  BW_KEY_ENUM,   /* int index into choices */
+  BW_KEY_STRING  /* char[size] */
+} bw_key_type;
+
+/* one scenario key */
+typedef struct {
+  const char *section;
+  const char *name;
+  bw_key_type type;
+  const char *unit;    /* "" for dimensionless or not numeric */
+  const char *def;     /* default as written in a file ("" = unset / derived) */
+  double lo, hi;       /* allowed range (REAL, INT) */
+  int lo_open, hi_open; /* 1 = bound excluded; ranges with lo > hi are unbounded */
+  const char *choices; /* ENUM: "a|b|c" */
+  const char *doc;     /* one line */
+  size_t offset;       /* into bw_spec */
+  size_t size;         /* STRING: buffer size */
+} bw_key;
+
+/* the key table; *n receives the number of keys */
+const bw_key *bw_keys(int *n);
+
+/* index of "section.name" in the key table, or -1 */
+int bw_key_find(const char *section, const char *name);
+
+/* closest known "section.key" to a misspelt one (never NULL) */
+const char *bw_key_suggest(const char *section, const char *name);
+
+/* fill every key with its default */
+void bw_spec_default(bw_spec *s);
+
+/* load an INI scenario over the current values of s. Errors name
+ * file:line: section.key = value: reason. BW_EINPUT or BW_EIO. */
+bw_status bw_scenario_load(const char *path, bw_spec *s, char *err, size_t errlen);
+
+/* apply one "section.key=value" override (--set) */
+bw_status bw_scenario_set(bw_spec *s, const char *assignment, char *err, size_t errlen);
+
+/* set one key from text; file/line go into the error and the origin */
+bw_status bw_spec_set_key(bw_spec *s, int key, const char *value, const char *file,
+                          int line, char *err, size_t errlen);
+
+/* checks that involve several keys (skip_cycles < cycles, ...) */
+bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen);
+
+/* a key's current value as text, as it would be written in a file */
+void bw_spec_format_key(const bw_spec *s, int key, char *buf, size_t len);
+
+/* the scenario's name: scenario.name, else the file's base name, else "default" */
+void bw_spec_name(const bw_spec *s, char *buf, size_t len);
+
+/* print the key table: plain text, or markdown for docs/scenario.md */
+void bw_keys_print(FILE *fp, int markdown);
+
+/* write the resolved scenario as an INI file (every key) */
+void bw_spec_write_ini(const bw_spec *s, FILE *fp);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
