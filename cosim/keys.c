@@ -67,7 +67,7 @@ static const bw_key keys[] = {
     K(medium, density_kg_m3, BW_KEY_REAL, "kg/m^3", "1510", POS, NULL, "rho, bulk density of the medium"),
     K(medium, gamma, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "gamma of sigma(d) = gamma rho g d"),
     K(medium, friction, BW_KEY_REAL, "", "0.2", NONNEG, NULL, "mu2, friction of the shell on the medium"),
-    K(medium, gravity_m_s2, BW_KEY_REAL, "m/s^2", "9.81", NONNEG, NULL, "g"),
+    K(medium, gravity_m_s2, BW_KEY_REAL, "m/s^2", "9.81", NONNEG, NULL, "gravitational acceleration g"),
 
     K(steering, phi0_deg, BW_KEY_REAL, "deg", "22", R(0.0, 90.0, 0, 1), NULL,
       "phi0, steering angle of the kinematic models; R = L / tan(phi0)"),

@@ -1,0 +1,239 @@
+/* tests/test_scenario.c — scenario loading: defaults, values, every kind of
+ * bad input with its file:line: section.key = value: reason message */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "scenario.h"
+
+static char path[256];
+
+static void write_text(const char *text, size_t len) {
+  snprintf(path, sizeof path, "test_scenario_%ld.ini", (long)getpid());
+  FILE *fp = fopen(path, "wb");
+  assert_non_null(fp);
+  fwrite(text, 1, len, fp);
+  fclose(fp);
+}
+
+/* load text as a scenario; returns the status, err receives the message */
+static bw_status load(const char *text, bw_spec *s, char *err, size_t errlen) {
+  write_text(text, strlen(text));
+  bw_spec_default(s);
+  bw_status st = bw_scenario_load(path, s, err, errlen);
+  unlink(path);
+  return st;
+}
+
+/* the message names file:line, the key, the value and contains why */
+static void expect_error(const char *text, int line, const char *key, const char *why) {
+  bw_spec s;
+  char err[2048], at[300];
+  assert_int_equal(load(text, &s, err, sizeof err), BW_EINPUT);
+  snprintf(at, sizeof at, "%s:%d: ", path, line);
+  if (line > 0 && strncmp(err, at, strlen(at)) != 0) fail_msg("expected '%s' in '%s'", at, err);
+  if (key && !strstr(err, key)) fail_msg("expected '%s' in '%s'", key, err);
+  if (why && !strstr(err, why)) fail_msg("expected '%s' in '%s'", why, err);
+  assert_null(strchr(err, '\n'));
+}
+
+static void test_defaults_are_table_ii(void **state) {
+  (void)state;
+  bw_spec s;
+  bw_spec_default(&s);
+  assert_true(s.robot.shell_mass_kg == 0.164);
+  assert_true(s.robot.inner_mass_kg == 0.3);
+  assert_true(s.robot.spring_n_m == 244.0);
+  assert_true(s.robot.impact_spring_n_m == 2500.0);
+  assert_true(s.robot.inner_friction == 0.05);
+  assert_true(s.medium.friction == 0.2);
+  assert_true(s.medium.density_kg_m3 == 1510.0);
+  assert_true(s.medium.gamma == 0.5);
+  assert_true(s.actuator.solenoid_coeff_n_m == 200.0);
+  assert_true(s.steering.phi0_deg == 22.0);
+  assert_true(s.robot.constraint_length_m == 0.2);
+  assert_int_equal(s.robot.stop_side, BW_STOP_REAR);
+  assert_int_equal(s.actuator.saturate, 1);
+  assert_true(isnan(s.reduced.drag_fwd_n));
+  char err[256];
+  assert_int_equal(bw_spec_validate(&s, err, sizeof err), BW_OK);
+}
+
+static void test_every_default_parses(void **state) {
+  (void)state;
+  int n;
+  const bw_key *k = bw_keys(&n);
+  assert_true(n > 30);
+  for (int i = 0; i < n; ++i) {
+    bw_spec s;
+    char err[512];
+    bw_spec_default(&s);
+    if (k[i].def[0]) assert_int_equal(bw_spec_set_key(&s, i, k[i].def, "t.ini", 1, err, sizeof err), BW_OK);
+    assert_int_equal(bw_key_find(k[i].section, k[i].name), i);
+    assert_non_null(k[i].doc);
+    assert_true(strlen(k[i].doc) > 5);
+  }
+}
+
+static void test_values_and_units(void **state) {
+  (void)state;
+  bw_spec s;
+  char err[512];
+  assert_int_equal(load("; comment\n[actuator]\nfreq_hz = 5.56\nsaturate = false\n"
+                        "[robot]\nstop_side = front\n[steering]\nschedule = 0:0,\n   30:180\n",
+                        &s, err, sizeof err),
+                   BW_OK);
+  assert_true(s.actuator.freq_hz == 5.56);
+  assert_int_equal(s.actuator.saturate, 0);
+  assert_int_equal(s.robot.stop_side, BW_STOP_FRONT);
+  assert_string_equal(s.steering.schedule, "0:0, 30:180");
+  int key = bw_key_find("actuator", "freq_hz");
+  assert_int_equal(s.origin[key].line, 3);
+  assert_int_equal(s.set[key], 1);
+  assert_int_equal(s.set[bw_key_find("actuator", "fmax_n")], 0);
+  /* --set overrides a file value */
+  assert_int_equal(bw_scenario_set(&s, "actuator.freq_hz=7", err, sizeof err), BW_OK);
+  assert_true(s.actuator.freq_hz == 7.0);
+  assert_int_equal(s.origin[key].file, -1);
+}
+
+static void test_bad_values(void **state) {
+  (void)state;
+  expect_error("[robot]\nradius_m = -0.01\n", 2, "robot.radius_m = -0.01", "must be > 0");
+  expect_error("[robot]\nshell_mass_kg = -1\n", 2, "robot.shell_mass_kg = -1", "must be > 0");
+  expect_error("[robot]\ninner_mass_kg = 0\n", 2, "robot.inner_mass_kg = 0", "must be > 0");
+  expect_error("[actuator]\nfreq_hz = fast\n", 2, "actuator.freq_hz = fast", "expected a real number");
+  expect_error("[actuator]\nfreq_hz = 10 Hz\n", 2, "actuator.freq_hz = 10 Hz", "expected a real number");
+  expect_error("[actuator]\nfreq_hz = nan\n", 2, "actuator.freq_hz = nan", "finite");
+  expect_error("[actuator]\nfmax_n = inf\n", 2, "actuator.fmax_n = inf", "finite");
+  expect_error("[actuator]\nfmax_n = 1e999\n", 2, "actuator.fmax_n = 1e999", "expected a real number");
+  expect_error("[actuator]\nduty = 1.5\n", 2, "actuator.duty = 1.5", "must be in (0, 1]");
+  expect_error("[actuator]\nsaturate = maybe\n", 2, "actuator.saturate = maybe", "expected true or false");
+  expect_error("[sim]\ncycles = 2.5\n", 2, "sim.cycles = 2.5", "expected an integer");
+  expect_error("[robot]\nstop_side = middle\n", 2, "robot.stop_side = middle", "expected one of rear|front");
+  expect_error("[actuator]\nfreq_hz =\n", 2, "actuator.freq_hz", "expected a real number");
+}
+
+static void test_unknown_keys_suggest(void **state) {
+  (void)state;
+  expect_error("[robot]\nradius = 0.02\n", 2, "robot.radius = 0.02", "did you mean robot.radius_m?");
+  expect_error("[robto]\nradius_m = 0.02\n", 2, "unknown section [robto]", "did you mean robot.radius_m?");
+  expect_error("[actuator]\nradius_m = 0.02\n", 2, "actuator.radius_m", "did you mean robot.radius_m?");
+  expect_error("freq_hz = 3\n", 1, "freq_hz = 3", "outside any [section]");
+}
+
+static void test_file_level_errors(void **state) {
+  (void)state;
+  bw_spec s;
+  char err[2048];
+  /* missing file */
+  bw_spec_default(&s);
+  assert_int_equal(bw_scenario_load("no-such-file.ini", &s, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "no-such-file.ini: cannot open"));
+  /* empty file */
+  expect_error("", 0, NULL, "empty scenario");
+  expect_error("; only a comment\n\n", 0, NULL, "empty scenario");
+  /* duplicated key */
+  expect_error("[actuator]\nfreq_hz = 5\nfmax_n = 2\nfreq_hz = 6\n", 4, "actuator.freq_hz = 6",
+               "duplicated key (first set at line 2)");
+  /* syntax error */
+  expect_error("[actuator]\nthis line has no equals sign\n", 2, NULL, "syntax error");
+  /* binary data */
+  static const char bin[] = "[sim]\ncycles = 3\n\x7f\x45\x4c\x46\x02\x01\x00\x00junk";
+  write_text(bin, sizeof bin - 1);
+  bw_spec_default(&s);
+  assert_int_equal(bw_scenario_load(path, &s, err, sizeof err), BW_EINPUT);
+  unlink(path);
+  assert_non_null(strstr(err, ":3: binary data"));
+  /* a 1 MB line is reported once, not split into fragments */
+  size_t n = 1 << 20;
+  char *big = malloc(n + 32);
+  assert_non_null(big);
+  strcpy(big, "[steering]\nschedule = ");
+  size_t l = strlen(big);
+  memset(big + l, '1', n);
+  big[l + n] = '\n';
+  big[l + n + 1] = '\0';
+  char want[64];
+  snprintf(want, sizeof want, "line is %zu bytes long", strlen(big) - strlen("[steering]\n"));
+  write_text(big, strlen(big));
+  free(big);
+  bw_spec_default(&s);
+  assert_int_equal(bw_scenario_load(path, &s, err, sizeof err), BW_EINPUT);
+  unlink(path);
+  if (!strstr(err, want) || !strstr(err, ":2: ")) fail_msg("expected '%s' at line 2 in '%s'", want, err);
+  /* continuation of a numeric key is an error */
+  expect_error("[actuator]\nfreq_hz = 5\n  6\n", 3, "actuator.freq_hz", "not a string");
+}
+
+static void test_set_errors(void **state) {
+  (void)state;
+  bw_spec s;
+  char err[512];
+  bw_spec_default(&s);
+  assert_int_equal(bw_scenario_set(&s, "actuator.freq_hz", err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "--set actuator.freq_hz: expected section.key=value"));
+  assert_int_equal(bw_scenario_set(&s, "freq_hz=3", err, sizeof err), BW_EINPUT);
+  assert_int_equal(bw_scenario_set(&s, "actuator.freq=3", err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "did you mean actuator.freq_hz?"));
+  assert_int_equal(bw_scenario_set(&s, "actuator.freq_hz=-3", err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "--set: actuator.freq_hz = -3: must be > 0"));
+}
+
+static void test_cross_key_validation(void **state) {
+  (void)state;
+  bw_spec s;
+  char err[512];
+  assert_int_equal(load("[sim]\ncycles = 10\nskip_cycles = 10\n", &s, err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_validate(&s, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, ":3: sim.skip_cycles = 10: must be less than sim.cycles"));
+}
+
+static void test_name_and_roundtrip(void **state) {
+  (void)state;
+  bw_spec s, t;
+  char err[512], name[64];
+  assert_int_equal(load("[actuator]\nfreq_hz = 5.56\n[steering]\nschedule = 0:0, 30:180\n", &s, err,
+                        sizeof err),
+                   BW_OK);
+  bw_spec_name(&s, name, sizeof name);
+  char want[64];
+  snprintf(want, sizeof want, "test_scenario_%ld", (long)getpid());
+  assert_string_equal(name, want);
+  /* the resolved INI loads back to the same values */
+  snprintf(path, sizeof path, "test_scenario_rt_%ld.ini", (long)getpid());
+  FILE *fp = fopen(path, "w");
+  bw_spec_write_ini(&s, fp);
+  fclose(fp);
+  bw_spec_default(&t);
+  assert_int_equal(bw_scenario_load(path, &t, err, sizeof err), BW_OK);
+  unlink(path);
+  int n;
+  bw_keys(&n);
+  for (int i = 0; i < n; ++i) {
+    char a[BW_STR_MAX], b[BW_STR_MAX];
+    bw_spec_format_key(&s, i, a, sizeof a);
+    bw_spec_format_key(&t, i, b, sizeof b);
+    assert_string_equal(a, b);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_defaults_are_table_ii), cmocka_unit_test(test_every_default_parses),
+      cmocka_unit_test(test_values_and_units),      cmocka_unit_test(test_bad_values),
+      cmocka_unit_test(test_unknown_keys_suggest),  cmocka_unit_test(test_file_level_errors),
+      cmocka_unit_test(test_set_errors),            cmocka_unit_test(test_cross_key_validation),
+      cmocka_unit_test(test_name_and_roundtrip),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
