@@ -18,7 +18,9 @@ endif()
 
 # warnings for every target of this project (C only: the OctoMap shim keeps
 # the library's own headers quiet with SYSTEM includes)
-set(BW_WARN -Wall -Wextra -Wpedantic $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>)
+# snprintf truncation is intended wherever it is used (messages, labels)
+set(BW_WARN -Wall -Wextra -Wpedantic -Wno-format-truncation
+    $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>)
 if(DEFINED ENV{CI})
   list(APPEND BW_WARN -Werror)
 endif()

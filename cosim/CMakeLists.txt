@@ -3,7 +3,10 @@
 add_library(burrow_cosim STATIC
   keys.c
   scenario.c
-  cli.c)
+  cli.c
+  output.c
+  fit.c
+  sweep.c)
 target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_cosim PUBLIC burrow_core PkgConfig::INIH PkgConfig::CJSON
                       PkgConfig::PLPLOT OpenMP::OpenMP_C m)

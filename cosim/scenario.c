@@ -235,6 +235,9 @@ typedef struct {
   int first_line[128]; /* line where each key was first set in this file */
   int last_key;       /* key of the previous name = value line, or -1 */
   bw_spec *spec;
+  const char *extra;          /* extra section name, or NULL */
+  bw_section_handler handler; /* its handler */
+  void *user;
   bw_status st;
   char *err;
   size_t errlen;
@@ -277,6 +280,10 @@ static int on_key(void *user, const char *section, const char *name, const char 
   char full[300];
   if (L->st != BW_OK) return 0;
   ++L->nkeys;
+  if (L->extra && strcmp(section, L->extra) == 0) {
+    L->st = L->handler(L->user, name, value, L->path, L->line, L->err, L->errlen);
+    return L->st == BW_OK;
+  }
   int key = bw_key_find(section, name);
   if (key < 0) {
     int n, known_section = 0;
@@ -324,6 +331,11 @@ static int on_key(void *user, const char *section, const char *name, const char 
 }
 
 bw_status bw_scenario_load(const char *path, bw_spec *s, char *err, size_t errlen) {
+  return bw_scenario_load_ex(path, s, NULL, NULL, NULL, err, errlen);
+}
+
+bw_status bw_scenario_load_ex(const char *path, bw_spec *s, const char *extra,
+                              bw_section_handler handler, void *user, char *err, size_t errlen) {
   loader L;
   memset(&L, 0, sizeof L);
   L.fp = fopen(path, "rb");
@@ -343,6 +355,9 @@ bw_status bw_scenario_load(const char *path, bw_spec *s, char *err, size_t errle
   L.err = err;
   L.errlen = errlen;
   L.last_key = -1;
+  L.extra = extra;
+  L.handler = handler;
+  L.user = user;
   L.st = BW_OK;
   int rc = ini_parse_stream(read_line, &L, on_key, &L);
   int ioerr = ferror(L.fp);

@@ -131,6 +131,15 @@ void bw_spec_default(bw_spec *s);
  * file:line: section.key = value: reason. BW_EINPUT or BW_EIO. */
 bw_status bw_scenario_load(const char *path, bw_spec *s, char *err, size_t errlen);
 
+/* handler for the keys of one extra section (e.g. [sweep]): returns BW_OK or
+ * an error with a message; file and line locate the key */
+typedef bw_status (*bw_section_handler)(void *user, const char *name, const char *value,
+                                        const char *file, int line, char *err, size_t errlen);
+
+/* bw_scenario_load, with the keys of section `extra` sent to handler */
+bw_status bw_scenario_load_ex(const char *path, bw_spec *s, const char *extra,
+                              bw_section_handler handler, void *user, char *err, size_t errlen);
+
 /* apply one "section.key=value" override (--set) */
 bw_status bw_scenario_set(bw_spec *s, const char *assignment, char *err, size_t errlen);
 
