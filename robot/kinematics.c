@@ -1,0 +1,431 @@
+/* robot/kinematics.c — closed-form propagation of the bicycle (eq. 3) and the
+ * needle model (Webster et al. 2006) under piecewise-constant inputs. */
+#include "kinematics.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static const double deg = M_PI / 180.0;
+
+/* ---- schedule checks shared by both models ---- */
+
+static bw_status check_schedule(const bw_kin_point *s, int n, int need_one, const char *what,
+                                char *err, size_t errlen) {
+  if (n < 0 || (n > 0 && !s))
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: %d points but no array", what, n);
+  if (need_one && n == 0)
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: needs at least one point", what);
+  for (int i = 0; i < n; ++i) {
+    if (!isfinite(s[i].t_s) || !isfinite(s[i].value))
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: point %d is not finite", what, i);
+    if (i > 0 && !(s[i].t_s > s[i - 1].t_s))
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "%s: times must increase strictly (point %d at %g s after %g s)", what,
+                       i, s[i].t_s, s[i - 1].t_s);
+  }
+  return BW_OK;
+}
+
+static bw_status check_samples(const double *t, int nt, const void *out, char *err,
+                               size_t errlen) {
+  if (nt < 0 || (nt > 0 && (!t || !out)))
+    return bw_errorf(BW_EINPUT, err, errlen, "samples: %d times but no array", nt);
+  for (int i = 0; i < nt; ++i) {
+    if (!isfinite(t[i]) || t[i] < 0)
+      return bw_errorf(BW_EINPUT, err, errlen, "sample time %d = %g s: must be finite and >= 0",
+                       i, t[i]);
+    if (i > 0 && t[i] < t[i - 1])
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "sample times must not decrease (%d: %g s after %g s)", i, t[i],
+                       t[i - 1]);
+  }
+  return BW_OK;
+}
+
+/* index of the schedule point in force at t (the first one before it) */
+static int sched_index(const bw_kin_point *s, int n, double t) {
+  int j = 0;
+  while (j + 1 < n && s[j + 1].t_s <= t) ++j;
+  return j;
+}
+
+/* sin(h)/h without cancellation near 0 */
+static double sinc(double h) {
+  if (fabs(h) < 1e-4) return 1.0 - h * h / 6.0;
+  return sin(h) / h;
+}
+
+/* ---- bicycle ---- */
+
+bw_bicycle_def bw_bicycle_default(void) {
+  bw_bicycle_def d;
+  d.wheelbase_m = 0.2;
+  d.steer_rad = 22.0 * deg;
+  d.speed_m_s = 1e-3;
+  d.x0_m = 0.0;
+  d.y0_m = 0.0;
+  d.theta0_rad = 0.0;
+  return d;
+}
+
+double bw_bicycle_radius(const bw_bicycle_def *def) {
+  if (def->steer_rad == 0.0) return INFINITY;
+  return def->wheelbase_m / tan(def->steer_rad);
+}
+
+int bw_bicycle_sign_from_roll(double psi_rad) {
+  double c = cos(psi_rad);
+  if (fabs(c) < 1e-9) return 0;
+  return c > 0 ? 1 : -1;
+}
+
+static bw_status check_bicycle(const bw_bicycle_def *d, char *err, size_t errlen) {
+  if (!d) return bw_errorf(BW_EINPUT, err, errlen, "bicycle: no def");
+  if (!(d->wheelbase_m > 0) || !isfinite(d->wheelbase_m))
+    return bw_errorf(BW_EINPUT, err, errlen, "bicycle: wheelbase_m = %g: must be > 0",
+                     d->wheelbase_m);
+  if (!(d->steer_rad >= 0 && d->steer_rad < 0.5 * M_PI))
+    return bw_errorf(BW_EINPUT, err, errlen, "bicycle: steer_rad = %g: must be in [0, pi/2)",
+                     d->steer_rad);
+  if (!isfinite(d->speed_m_s) || !isfinite(d->x0_m) || !isfinite(d->y0_m) ||
+      !isfinite(d->theta0_rad))
+    return bw_errorf(BW_EINPUT, err, errlen, "bicycle: speed and start pose must be finite");
+  return BW_OK;
+}
+
+/* exact arc of curvature k over arc length ds (eq. 3 with constant phi) */
+static void bicycle_arc(double k, double ds, double *x, double *y, double *th) {
+  double half = 0.5 * k * ds;
+  double chord = ds * sinc(half);
+  *x += chord * cos(*th + half);
+  *y += chord * sin(*th + half);
+  *th += 2.0 * half;
+}
+
+bw_status bw_bicycle_sample(const bw_bicycle_def *def, const bw_kin_point *sched, int nsched,
+                            const double *t_s, int nt, bw_bicycle_pose *out, char *err,
+                            size_t errlen) {
+  bw_status st = check_bicycle(def, err, errlen);
+  if (st == BW_OK) st = check_schedule(sched, nsched, 1, "bicycle schedule", err, errlen);
+  if (st == BW_OK) st = check_samples(t_s, nt, out, err, errlen);
+  if (st != BW_OK) return st;
+  for (int i = 0; i < nsched; ++i)
+    if (sched[i].value == 0.0)
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "bicycle schedule: point %d has steering 0; binary steering is +-phi0",
+                       i);
+
+  const double k0 = tan(def->steer_rad) / def->wheelbase_m; /* 1/m */
+  double x = def->x0_m, y = def->y0_m, th = def->theta0_rad, tc = 0.0;
+  int j = sched_index(sched, nsched, 0.0);
+  for (int i = 0; i < nt; ++i) {
+    while (tc < t_s[i]) {
+      double tb = t_s[i];
+      if (j + 1 < nsched && sched[j + 1].t_s < tb) tb = sched[j + 1].t_s;
+      double k = sched[j].value > 0 ? k0 : -k0;
+      bicycle_arc(k, def->speed_m_s * (tb - tc), &x, &y, &th);
+      tc = tb;
+      while (j + 1 < nsched && sched[j + 1].t_s <= tc) ++j;
+    }
+    out[i].t_s = t_s[i];
+    out[i].x_m = x;
+    out[i].y_m = y;
+    out[i].theta_rad = th;
+    out[i].sign = sched[j].value > 0 ? 1 : -1;
+  }
+  return BW_OK;
+}
+
+bw_status bw_bicycle_schedule_from_distances(const double *dist_m, const double *value, int n,
+                                             double speed_m_s, bw_kin_point *out, char *err,
+                                             size_t errlen) {
+  if (n < 1 || !dist_m || !value || !out)
+    return bw_errorf(BW_EINPUT, err, errlen, "distance schedule: needs at least one segment");
+  if (!(speed_m_s != 0.0) || !isfinite(speed_m_s))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "distance schedule: speed %g m/s: must be finite and != 0", speed_m_s);
+  double t = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (!(dist_m[i] > 0) || !isfinite(dist_m[i]))
+      return bw_errorf(BW_EINPUT, err, errlen, "distance schedule: segment %d length %g m: "
+                       "must be > 0", i, dist_m[i]);
+    out[i].t_s = t;
+    out[i].value = value[i];
+    t += dist_m[i] / fabs(speed_m_s);
+  }
+  return BW_OK;
+}
+
+/* ---- needle ---- */
+
+bw_needle_def bw_needle_default(void) {
+  bw_needle_def d;
+  d.curvature_per_m = tan(22.0 * deg) / 0.2;
+  d.speed_m_s = 1e-3;
+  d.mode = BW_NEEDLE_ROLL_HOLD;
+  d.spin_rate_rad_s = 0.0;
+  d.duty_period_s = 1.0;
+  d.duty = 0.5;
+  d.duty_turns = 1;
+  for (int i = 0; i < 3; ++i) d.pos0_m[i] = 0.0;
+  d.quat0[0] = 1.0;
+  d.quat0[1] = d.quat0[2] = d.quat0[3] = 0.0;
+  return d;
+}
+
+static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) {
+  if (!d) return bw_errorf(BW_EINPUT, err, errlen, "needle: no def");
+  if (!isfinite(d->curvature_per_m) || d->curvature_per_m < 0)
+    return bw_errorf(BW_EINPUT, err, errlen, "needle: curvature_per_m = %g: must be >= 0",
+                     d->curvature_per_m);
+  if (!isfinite(d->speed_m_s))
+    return bw_errorf(BW_EINPUT, err, errlen, "needle: speed_m_s must be finite");
+  if (d->mode != BW_NEEDLE_ROLL_HOLD && d->mode != BW_NEEDLE_ROLL_SPIN &&
+      d->mode != BW_NEEDLE_ROLL_DUTY)
+    return bw_errorf(BW_EINPUT, err, errlen, "needle: unknown roll mode %d", (int)d->mode);
+  if (d->mode == BW_NEEDLE_ROLL_SPIN && !isfinite(d->spin_rate_rad_s))
+    return bw_errorf(BW_EINPUT, err, errlen, "needle: spin_rate_rad_s must be finite");
+  if (d->mode == BW_NEEDLE_ROLL_DUTY) {
+    if (!(d->duty_period_s > 0) || !isfinite(d->duty_period_s))
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_period_s = %g: must be > 0",
+                       d->duty_period_s);
+    if (!(d->duty >= 0 && d->duty <= 1))
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty = %g: must be in [0, 1]",
+                       d->duty);
+    if (d->duty_turns < 1)
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_turns = %d: must be >= 1",
+                       d->duty_turns);
+  }
+  double qn = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    if (!isfinite(d->quat0[i]))
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: quat0 must be finite");
+    qn += d->quat0[i] * d->quat0[i];
+  }
+  if (fabs(sqrt(qn) - 1.0) > 1e-6)
+    return bw_errorf(BW_EINPUT, err, errlen, "needle: quat0 has norm %g: must be a unit "
+                     "quaternion", sqrt(qn));
+  for (int i = 0; i < 3; ++i)
+    if (!isfinite(d->pos0_m[i]))
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: pos0_m must be finite");
+  return BW_OK;
+}
+
+/* the spin part of psi(t) for the SPIN and DUTY modes, rad */
+static double spin_part(const bw_needle_def *d, double t) {
+  if (d->mode == BW_NEEDLE_ROLL_SPIN) return d->spin_rate_rad_s * t;
+  if (d->mode != BW_NEEDLE_ROLL_DUTY || d->duty == 0.0) return 0.0;
+  double T = d->duty_period_s, k = floor(t / T), ph = (t - k * T) / (d->duty * T);
+  return 2.0 * M_PI * d->duty_turns * (k + fmin(ph, 1.0));
+}
+
+double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                         double t_s) {
+  double base = nroll > 0 && roll ? roll[sched_index(roll, nroll, t_s)].value : 0.0;
+  return base + spin_part(def, t_s);
+}
+
+void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
+                       double p[3]) {
+  double W[9] = {0, -w[2] * dt, w[1] * dt, w[2] * dt, 0, -w[0] * dt, -w[1] * dt, w[0] * dt, 0};
+  double W2[9];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      double s = 0.0;
+      for (int k = 0; k < 3; ++k) s += W[3 * r + k] * W[3 * k + c];
+      W2[3 * r + c] = s;
+    }
+  double a2 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * dt * dt, a = sqrt(a2);
+  double A, B, C; /* sin a / a, (1 - cos a)/a^2, (a - sin a)/a^3 */
+  if (a < 1e-3) {
+    A = 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0);
+    B = 0.5 - a2 / 24.0 * (1.0 - a2 / 30.0);
+    C = 1.0 / 6.0 - a2 / 120.0 * (1.0 - a2 / 42.0);
+  } else {
+    A = sin(a) / a;
+    /* 2 sin^2(a/2) avoids the cancellation in 1 - cos a */
+    double sh = sin(0.5 * a);
+    B = 2.0 * sh * sh / a2;
+    C = (a - sin(a)) / (a2 * a);
+  }
+  double vd[3] = {v[0] * dt, v[1] * dt, v[2] * dt};
+  for (int r = 0; r < 3; ++r) {
+    double s = vd[r];
+    for (int c = 0; c < 3; ++c) {
+      R[3 * r + c] = (r == c ? 1.0 : 0.0) + A * W[3 * r + c] + B * W2[3 * r + c];
+      s += (B * W[3 * r + c] + C * W2[3 * r + c]) * vd[c];
+    }
+    p[r] = s;
+  }
+}
+
+static void mat_mul(const double *A, const double *B, double *C) {
+  double T[9];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      T[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
+  for (int i = 0; i < 9; ++i) C[i] = T[i];
+}
+
+/* C = A Rx(ang) */
+static void mul_rx(const double *A, double ang, double *C) {
+  double c = cos(ang), s = sin(ang);
+  double Rx[9] = {1, 0, 0, 0, c, -s, 0, s, c};
+  mat_mul(A, Rx, C);
+}
+
+/* Gram-Schmidt on the columns: many composed segments must stay a rotation */
+static void orthonormalise(double *R) {
+  double x[3] = {R[0], R[3], R[6]}, y[3] = {R[1], R[4], R[7]};
+  double n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  for (int i = 0; i < 3; ++i) x[i] /= n;
+  double d = x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+  for (int i = 0; i < 3; ++i) y[i] -= d * x[i];
+  n = sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+  for (int i = 0; i < 3; ++i) y[i] /= n;
+  double z[3] = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+  for (int i = 0; i < 3; ++i) {
+    R[3 * i] = x[i];
+    R[3 * i + 1] = y[i];
+    R[3 * i + 2] = z[i];
+  }
+}
+
+static void quat_to_mat(const double q[4], double R[9]) {
+  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+  R[0] = 1 - 2 * (y * y + z * z);
+  R[1] = 2 * (x * y - w * z);
+  R[2] = 2 * (x * z + w * y);
+  R[3] = 2 * (x * y + w * z);
+  R[4] = 1 - 2 * (x * x + z * z);
+  R[5] = 2 * (y * z - w * x);
+  R[6] = 2 * (x * z - w * y);
+  R[7] = 2 * (y * z + w * x);
+  R[8] = 1 - 2 * (x * x + y * y);
+}
+
+/* Shepperd's method: branch on the largest of w, x, y, z for accuracy */
+static void mat_to_quat(const double R[9], double q[4]) {
+  double tr = R[0] + R[4] + R[8];
+  if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
+    double s = 2.0 * sqrt(1.0 + tr);
+    q[0] = 0.25 * s;
+    q[1] = (R[7] - R[5]) / s;
+    q[2] = (R[2] - R[6]) / s;
+    q[3] = (R[3] - R[1]) / s;
+  } else if (R[0] >= R[4] && R[0] >= R[8]) {
+    double s = 2.0 * sqrt(1.0 + R[0] - R[4] - R[8]);
+    q[0] = (R[7] - R[5]) / s;
+    q[1] = 0.25 * s;
+    q[2] = (R[1] + R[3]) / s;
+    q[3] = (R[2] + R[6]) / s;
+  } else if (R[4] >= R[8]) {
+    double s = 2.0 * sqrt(1.0 + R[4] - R[0] - R[8]);
+    q[0] = (R[2] - R[6]) / s;
+    q[1] = (R[1] + R[3]) / s;
+    q[2] = 0.25 * s;
+    q[3] = (R[5] + R[7]) / s;
+  } else {
+    double s = 2.0 * sqrt(1.0 + R[8] - R[0] - R[4]);
+    q[0] = (R[3] - R[1]) / s;
+    q[1] = (R[2] + R[6]) / s;
+    q[2] = (R[5] + R[7]) / s;
+    q[3] = 0.25 * s;
+  }
+  if (q[0] < 0)
+    for (int i = 0; i < 4; ++i) q[i] = -q[i];
+}
+
+static void fill_pose(const double R[9], const double p[3], double t, double psi,
+                      bw_needle_pose *o) {
+  o->t_s = t;
+  for (int i = 0; i < 3; ++i) o->pos_m[i] = p[i];
+  mat_to_quat(R, o->quat);
+  /* R = Rz(yaw) Ry(-pitch) Rx(roll): the axis R e_x = (cp cy, cp sy, sp) */
+  o->pitch_rad = asin(fmax(-1.0, fmin(1.0, R[6])));
+  o->yaw_rad = atan2(R[3], R[0]);
+  o->roll_rad = atan2(R[7], R[8]);
+  o->psi_rad = psi;
+}
+
+/* one constant-input segment: body pose (R, p) with roll psi0 and roll rate
+ * psidot over dt; returns the new body pose (R, p) */
+static void needle_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
+                           double R[9], double p[3]) {
+  double u = d->speed_m_s;
+  double v[3] = {u, 0.0, 0.0}, w[3] = {psidot, 0.0, d->curvature_per_m * u};
+  double dR[9], dp[3], Rt[9];
+  bw_needle_se3_exp(v, w, dt, dR, dp);
+  mul_rx(R, psi0, Rt); /* tip frame */
+  for (int r = 0; r < 3; ++r) p[r] += Rt[3 * r] * dp[0] + Rt[3 * r + 1] * dp[1] + Rt[3 * r + 2] * dp[2];
+  mat_mul(Rt, dR, Rt);
+  mul_rx(Rt, -(psi0 + psidot * dt), R);
+  orthonormalise(R);
+}
+
+bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                           const double *t_s, int nt, bw_needle_pose *out, char *err,
+                           size_t errlen) {
+  bw_status st = check_needle(def, err, errlen);
+  if (st == BW_OK) st = check_schedule(roll, nroll, 0, "roll schedule", err, errlen);
+  if (st == BW_OK) st = check_samples(t_s, nt, out, err, errlen);
+  if (st != BW_OK) return st;
+
+  double R[9], p[3];
+  quat_to_mat(def->quat0, R);
+  for (int i = 0; i < 3; ++i) p[i] = def->pos0_m[i];
+
+  /* duty phase kept as a counter so phase edges are never re-derived by floor() */
+  const int duty = def->mode == BW_NEEDLE_ROLL_DUTY && def->duty > 0.0;
+  const double T = def->duty_period_s, turn = 2.0 * M_PI * def->duty_turns;
+  const double spin_fast = duty ? turn / (def->duty * T) : 0.0;
+  long k = 0;              /* current duty period */
+  int spinning = duty;     /* in the spin phase of period k */
+  double edge = duty ? (def->duty < 1.0 ? def->duty * T : INFINITY) : INFINITY;
+  double spin_acc = 0.0;   /* DUTY: spin part of psi at tc, rad */
+
+  double tc = 0.0;
+  int j = nroll > 0 ? sched_index(roll, nroll, 0.0) : 0;
+  for (int i = 0; i < nt; ++i) {
+    while (tc < t_s[i]) {
+      double tb = t_s[i];
+      if (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s < tb) tb = roll[j + 1].t_s;
+      if (edge < tb) tb = edge;
+      double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate;
+      if (def->mode == BW_NEEDLE_ROLL_SPIN) {
+        psi0 = base + def->spin_rate_rad_s * tc;
+        rate = def->spin_rate_rad_s;
+      } else if (duty) {
+        psi0 = base + spin_acc;
+        rate = spinning ? spin_fast : 0.0;
+      } else {
+        psi0 = base;
+        rate = 0.0;
+      }
+      needle_segment(def, psi0, rate, tb - tc, R, p);
+      spin_acc += rate * (tb - tc);
+      tc = tb;
+      while (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s <= tc) ++j;
+      if (tc >= edge) {
+        /* snap the spin part to whole turns at each phase edge */
+        if (spinning) {
+          spin_acc = turn * (double)(k + 1);
+          spinning = 0;
+          edge = (double)(k + 1) * T;
+        } else {
+          ++k;
+          spin_acc = turn * (double)k;
+          spinning = 1;
+          edge = ((double)k + def->duty) * T;
+        }
+      }
+    }
+    fill_pose(R, p, t_s[i], bw_needle_roll_at(def, roll, nroll, t_s[i]), &out[i]);
+  }
+  return BW_OK;
+}

@@ -1,0 +1,138 @@
+/* robot/kinematics.h — the reduced kinematic models (paper §III-A, ref. [14]):
+ * the 2D bicycle of eq. (3) and the 3D needle model of Webster et al. (2006) on
+ * SE(3). Both take piecewise-constant inputs and propagate in closed form (exact
+ * arcs and screw motions), so a sampled pose carries no integration error.
+ *
+ * Schedules are plain arrays of (time, value) points: the value of point i holds
+ * on [t_i, t_{i+1}); before the first point the first value holds, after the
+ * last the last. Times in s, angles in rad (degrees exist only at the edge:
+ * "steering.schedule = 0:0, 30:180" becomes {{0, 0}, {30, M_PI}}). */
+#ifndef BW_ROBOT_KINEMATICS_H
+#define BW_ROBOT_KINEMATICS_H
+
+#include "core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* one point of a piecewise-constant schedule */
+typedef struct {
+  double t_s;   /* time from which value holds, s */
+  double value; /* held value: steering sign (bicycle) or roll angle psi, rad (needle) */
+} bw_kin_point;
+
+/* ---- 2D bicycle, eq. (3): xdot = v cos th, ydot = v sin th, thdot = v tan(phi)/L ---- */
+
+typedef struct {
+  double wheelbase_m; /* L, distance between the two no-slip points, m (default 0.2, Table II) */
+  double steer_rad;   /* phi0, steering angle magnitude, rad, in [0, pi/2) (default 22 deg) */
+  double speed_m_s;   /* forward speed v of the rear point, m/s, any sign (default 1e-3) */
+  double x0_m, y0_m;  /* start of the rear point, m (default 0, 0) */
+  double theta0_rad;  /* start heading from +x toward +y, rad (default 0) */
+} bw_bicycle_def;
+
+typedef struct {
+  double t_s;       /* sample time, s */
+  double x_m, y_m;  /* rear point, m */
+  double theta_rad; /* heading, rad (continuous, not wrapped) */
+  int sign;         /* steering sign in force at t_s: +1 turns toward +y (left), -1 right */
+} bw_bicycle_pose;
+
+/* defaults above: Table II's L = 0.2 m and phi0 = 22 deg, R = L/tan(phi0) = 0.495 m */
+bw_bicycle_def bw_bicycle_default(void);
+
+/* turning radius of the rear point, m: R = L / tan(phi0) (fig. 3); +inf for phi0 = 0 */
+double bw_bicycle_radius(const bw_bicycle_def *def);
+
+/* Sample the bicycle path at times t_s[0..nt-1] (nondecreasing, >= 0, s) under the
+ * binary steering schedule sched[0..nsched-1] (times strictly increasing; value > 0
+ * steers +phi0, value < 0 steers -phi0, 0 is rejected: the paper's steering has no
+ * straight). Each segment is an exact circular arc. out has nt entries.
+ * Returns BW_OK, or BW_EINPUT with a message in err (may be NULL). */
+bw_status bw_bicycle_sample(const bw_bicycle_def *def, const bw_kin_point *sched, int nsched,
+                            const double *t_s, int nt, bw_bicycle_pose *out, char *err,
+                            size_t errlen);
+
+/* Turn per-segment distances into a time schedule for bw_bicycle_sample: segment i
+ * covers dist_m[i] (> 0, m) of rear-point travel with sign value[i], at speed
+ * speed_m_s (!= 0). out[i].t_s = sum_{j<i} dist_m[j] / |speed|. out has n entries. */
+bw_status bw_bicycle_schedule_from_distances(const double *dist_m, const double *value, int n,
+                                             double speed_m_s, bw_kin_point *out, char *err,
+                                             size_t errlen);
+
+/* The bicycle's steering sign for a bevel roll angle psi (rad): +1 if cos(psi) > 0
+ * (psi near 0 turns toward +y), -1 if cos(psi) < 0, 0 when |cos(psi)| < 1e-9 (a
+ * roll of +-90 deg pitches and has no planar counterpart). */
+int bw_bicycle_sign_from_roll(double psi_rad);
+
+/* ---- 3D needle model (Webster et al. 2006) ----
+ * Body (shell) frame: +x the robot axis e (rear -> tip), the bevel plane at roll
+ * psi = 0 containing +y. The tip bends the path with curvature kappa toward the
+ * body direction cos(psi) y + sin(psi) z: psi = 0 turns toward +y, 180 deg toward
+ * -y, +90 deg toward +z (with a level start and z up this pitches UP), -90 deg
+ * pitches down. The tip frame is the body frame rolled by psi about x; in it the
+ * body twist is constant on each input segment,
+ *   v = (u1, 0, 0),  w = (psidot, 0, kappa u1),
+ * so each segment is the SE(3) exponential of that twist (a circle for psidot = 0,
+ * a helix otherwise), evaluated in closed form. The body frame does not roll with
+ * the tip: R_body = R_tip Rx(-psi). */
+
+typedef enum {
+  BW_NEEDLE_ROLL_HOLD = 0, /* psi(t) = the roll schedule, held between points */
+  BW_NEEDLE_ROLL_SPIN,     /* psi(t) = schedule + spin_rate * t */
+  BW_NEEDLE_ROLL_DUTY      /* duty-cycled spinning on top of the schedule (below) */
+} bw_needle_roll_mode;
+
+typedef struct {
+  double curvature_per_m; /* kappa = tan(phi0)/L, 1/m (default tan(22 deg)/0.2 = 2.0203) */
+  double speed_m_s;       /* u1, forward speed along +x body, m/s, any sign (default 1e-3) */
+  bw_needle_roll_mode mode; /* how psi(t) is made (default BW_NEEDLE_ROLL_HOLD) */
+  double spin_rate_rad_s; /* BW_NEEDLE_ROLL_SPIN: constant roll rate, rad/s (default 0) */
+  double duty_period_s;   /* BW_NEEDLE_ROLL_DUTY: period T, s (default 1) */
+  double duty;            /* BW_NEEDLE_ROLL_DUTY: spinning fraction d in [0, 1] (default 0.5);
+                             each period spins for d T first, then holds (1 - d) T, so the
+                             effective curvature is (1 - d) kappa toward the held angle */
+  int duty_turns;         /* BW_NEEDLE_ROLL_DUTY: full turns per spin phase, >= 1 (default 1);
+                             the spin rate is 2 pi turns / (d T) */
+  double pos0_m[3];       /* start position of the body origin, world, m (default 0) */
+  double quat0[4];        /* start orientation body -> world, (w, x, y, z) (default identity) */
+} bw_needle_def;
+
+typedef struct {
+  double t_s;       /* sample time, s */
+  double pos_m[3];  /* body origin, world, m */
+  double quat[4];   /* body -> world rotation (w, x, y, z), w >= 0 */
+  double roll_rad;  /* R = Rz(yaw) Ry(-pitch) Rx(roll): roll about the body axis, rad */
+  double pitch_rad; /* elevation of the body axis above the horizontal (z up), rad */
+  double yaw_rad;   /* heading of the axis from +x toward +y, rad, (-pi, pi] */
+  double psi_rad;   /* tip roll angle in force at t_s, rad (spin included, not wrapped) */
+} bw_needle_pose;
+
+/* defaults above (Table II: L = 0.2 m, phi0 = 22 deg) */
+bw_needle_def bw_needle_default(void);
+
+/* the tip roll angle psi(t), rad, for the given def and roll schedule (may be
+ * NULL with nroll = 0: psi = 0 plus spin) */
+double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                         double t_s);
+
+/* Sample the needle path at times t_s[0..nt-1] (nondecreasing, >= 0, s) under the
+ * roll schedule roll[0..nroll-1] (angles in rad, times strictly increasing; roll
+ * may be NULL with nroll = 0, meaning psi = 0). Segments are split at schedule
+ * points, duty-phase edges and sample times; each is one closed-form screw motion.
+ * out has nt entries. Returns BW_OK, or BW_EINPUT with a message in err (may be NULL). */
+bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                           const double *t_s, int nt, bw_needle_pose *out, char *err,
+                           size_t errlen);
+
+/* The SE(3) exponential of a body twist (v, m/s; w, rad/s) over dt (s), in closed
+ * form (Rodrigues for the rotation, V = I + (1-cos a)/a^2 W + (a-sin a)/a^3 W^2
+ * for the translation, series for small a). R is row-major 3x3, p in m. */
+void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
+                       double p[3]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,8 @@
+/* robot/robot.h — the robot module's doorway: geometry and surface mesh, mass
+ * properties, and the reduced models that need no engine. */
+#ifndef BW_ROBOT_H
+#define BW_ROBOT_H
+
+#include "kinematics.h"
+
+#endif

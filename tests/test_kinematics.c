@@ -1,0 +1,336 @@
+/* tests/test_kinematics.c — bicycle (eq. 3) and 3D needle model: exact arcs,
+ * closed circles, helices against Frenet geometry, duty-cycled curvature, and
+ * the two models agreeing in the plane. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "robot.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static void quat_mat(const double q[4], double R[9]) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  R[0] = 1 - 2 * (y * y + z * z);
+  R[1] = 2 * (x * y - w * z);
+  R[2] = 2 * (x * z + w * y);
+  R[3] = 2 * (x * y + w * z);
+  R[4] = 1 - 2 * (x * x + z * z);
+  R[5] = 2 * (y * z - w * x);
+  R[6] = 2 * (x * z - w * y);
+  R[7] = 2 * (y * z + w * x);
+  R[8] = 1 - 2 * (x * x + y * y);
+}
+
+/* every sample of every constant-sign segment lies on the circle of radius
+ * L/tan(phi0) about the centre found from the segment's start pose */
+static void test_bicycle_arc_radius(void **state) {
+  (void)state;
+  bw_bicycle_def d = bw_bicycle_default();
+  double R = bw_bicycle_radius(&d);
+  assert_true(fabs(R - 0.495) < 1e-3); /* fig. 3: 0.495 m for Table II */
+  bw_kin_point sched[3] = {{0.0, 1.0}, {100.0, -1.0}, {250.0, 1.0}};
+  enum { N = 401 };
+  double t[N];
+  bw_bicycle_pose P[N];
+  for (int i = 0; i < N; ++i) t[i] = i;
+  char err[256];
+  assert_int_equal(bw_bicycle_sample(&d, sched, 3, t, N, P, err, sizeof err), BW_OK);
+  int seg_start[3] = {0, 100, 250}, seg_end[3] = {100, 250, 400};
+  double worst = 0.0;
+  for (int s = 0; s < 3; ++s) {
+    const bw_bicycle_pose *a = &P[seg_start[s]];
+    double sg = sched[s].value > 0 ? 1.0 : -1.0;
+    double cx = a->x_m - sg * R * sin(a->theta_rad), cy = a->y_m + sg * R * cos(a->theta_rad);
+    for (int i = seg_start[s]; i <= seg_end[s]; ++i) {
+      double r = hypot(P[i].x_m - cx, P[i].y_m - cy);
+      worst = fmax(worst, fabs(r - R));
+      /* heading turns at v/R */
+      double dth = P[i].theta_rad - a->theta_rad;
+      assert_true(fabs(dth - sg * d.speed_m_s * (t[i] - t[seg_start[s]]) / R) < 1e-12);
+    }
+  }
+  assert_true(worst < 1e-12);
+  assert_int_equal(P[150].sign, -1);
+  assert_int_equal(P[300].sign, 1);
+}
+
+/* an independent method: RK4 on eq. (3) converges to the closed form at order 4 */
+static void rk4_bicycle(double v, double k, double T, int n, double *x, double *y, double *th) {
+  double h = T / n;
+  for (int i = 0; i < n; ++i) {
+    double t0 = *th;
+    double k1x = v * cos(t0), k1y = v * sin(t0);
+    double t2 = t0 + 0.5 * h * v * k;
+    double k2x = v * cos(t2), k2y = v * sin(t2);
+    double t4 = t0 + h * v * k;
+    double k4x = v * cos(t4), k4y = v * sin(t4);
+    /* th is linear in time, so k3 = k2 */
+    *x += h / 6.0 * (k1x + 4.0 * k2x + k4x);
+    *y += h / 6.0 * (k1y + 4.0 * k2y + k4y);
+    *th = t4;
+  }
+}
+
+static void test_bicycle_vs_rk4(void **state) {
+  (void)state;
+  bw_bicycle_def d = bw_bicycle_default();
+  d.speed_m_s = 0.01;
+  d.theta0_rad = 0.4;
+  bw_kin_point sched[2] = {{0.0, -1.0}, {40.0, 1.0}};
+  double t = 100.0;
+  bw_bicycle_pose P;
+  assert_int_equal(bw_bicycle_sample(&d, sched, 2, &t, 1, &P, NULL, 0), BW_OK);
+  double k = tan(d.steer_rad) / d.wheelbase_m, e[3];
+  for (int lvl = 0; lvl < 3; ++lvl) {
+    int n = 10 << lvl;
+    double x = 0, y = 0, th = d.theta0_rad;
+    rk4_bicycle(d.speed_m_s, -k, 40.0, n, &x, &y, &th);
+    rk4_bicycle(d.speed_m_s, k, 60.0, n, &x, &y, &th);
+    e[lvl] = hypot(x - P.x_m, y - P.y_m);
+  }
+  double order1 = log2(e[0] / e[1]), order2 = log2(e[1] / e[2]);
+  assert_true(e[2] < 1e-6);
+  assert_true(order1 > 3.7 && order1 < 4.3);
+  assert_true(order2 > 3.7 && order2 < 4.3);
+}
+
+static void test_bicycle_distance_schedule(void **state) {
+  (void)state;
+  double dist[2] = {0.1, 0.3}, val[2] = {1.0, -1.0};
+  bw_kin_point s[2];
+  assert_int_equal(bw_bicycle_schedule_from_distances(dist, val, 2, 2e-3, s, NULL, 0), BW_OK);
+  assert_true(s[0].t_s == 0.0 && fabs(s[1].t_s - 50.0) < 1e-12);
+  assert_int_equal(bw_bicycle_sign_from_roll(0.0), 1);
+  assert_int_equal(bw_bicycle_sign_from_roll(M_PI), -1);
+  assert_int_equal(bw_bicycle_sign_from_roll(0.5 * M_PI), 0);
+  dist[1] = 0.0;
+  assert_int_equal(bw_bicycle_schedule_from_distances(dist, val, 2, 2e-3, s, NULL, 0),
+                   BW_EINPUT);
+}
+
+static void test_bad_input(void **state) {
+  (void)state;
+  char err[256];
+  bw_bicycle_def d = bw_bicycle_default();
+  double t[2] = {0.0, 1.0};
+  bw_bicycle_pose P[2];
+  bw_kin_point bad[2] = {{5.0, 1.0}, {5.0, -1.0}};
+  assert_int_equal(bw_bicycle_sample(&d, bad, 2, t, 2, P, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "increase"));
+  bw_kin_point zero[1] = {{0.0, 0.0}};
+  assert_int_equal(bw_bicycle_sample(&d, zero, 1, t, 2, P, err, sizeof err), BW_EINPUT);
+  double tr[2] = {1.0, 0.5};
+  assert_int_equal(bw_bicycle_sample(&d, bad, 1, tr, 2, P, err, sizeof err), BW_EINPUT);
+  d.wheelbase_m = -1;
+  assert_int_equal(bw_bicycle_sample(&d, bad, 1, t, 2, P, err, sizeof err), BW_EINPUT);
+
+  bw_needle_def n = bw_needle_default();
+  bw_needle_pose Q[2];
+  n.mode = BW_NEEDLE_ROLL_DUTY;
+  n.duty = 1.5;
+  assert_int_equal(bw_needle_sample(&n, NULL, 0, t, 2, Q, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "duty"));
+  n = bw_needle_default();
+  n.quat0[0] = 2.0;
+  assert_int_equal(bw_needle_sample(&n, NULL, 0, t, 2, Q, err, sizeof err), BW_EINPUT);
+}
+
+/* exp(xi a) exp(xi b) = exp(xi (a + b)), on both the series and the closed branch */
+static void test_se3_subgroup(void **state) {
+  (void)state;
+  double v[3] = {1e-3, 2e-4, -3e-4}, w[3] = {0.3, -0.2, 0.5};
+  const double dts[2] = {1e-4, 0.7};
+  for (int c = 0; c < 2; ++c) {
+    double R1[9], p1[3], R2[9], p2[3];
+    bw_needle_se3_exp(v, w, dts[c], R1, p1);
+    bw_needle_se3_exp(v, w, 2.0 * dts[c], R2, p2);
+    /* (R1, p1)(R1, p1) = (R1 R1, R1 p1 + p1) */
+    for (int r = 0; r < 3; ++r) {
+      double pr = p1[r];
+      for (int k = 0; k < 3; ++k) pr += R1[3 * r + k] * p1[k];
+      assert_true(fabs(pr - p2[r]) < 1e-17 + 1e-13 * fabs(p2[r]));
+      for (int cc = 0; cc < 3; ++cc) {
+        double s = 0;
+        for (int k = 0; k < 3; ++k) s += R1[3 * r + k] * R1[3 * k + cc];
+        assert_true(fabs(s - R2[3 * r + cc]) < 1e-14);
+      }
+    }
+  }
+  /* the branches meet: a just below and just above the series threshold */
+  double R3[9], p3[3], R4[9], p4[3];
+  double nw = sqrt(0.38);
+  bw_needle_se3_exp(v, w, 0.999e-3 / nw, R3, p3);
+  bw_needle_se3_exp(v, w, 1.001e-3 / nw, R4, p4);
+  double dt = 0.002e-3 / nw;
+  for (int r = 0; r < 3; ++r)
+    assert_true(fabs((p4[r] - p3[r]) / dt - v[r]) < 1e-6);
+}
+
+/* constant roll: after 2 pi R of travel the pose returns to the start */
+static void test_needle_circle_closes(void **state) {
+  (void)state;
+  bw_needle_def d = bw_needle_default();
+  double h = 0.5 * 0.7; /* an arbitrary start orientation: 0.7 rad about (1,2,2)/3 */
+  d.quat0[0] = cos(h);
+  d.quat0[1] = sin(h) / 3.0;
+  d.quat0[2] = 2.0 * sin(h) / 3.0;
+  d.quat0[3] = 2.0 * sin(h) / 3.0;
+  d.pos0_m[0] = 0.1;
+  d.pos0_m[2] = -0.045;
+  bw_kin_point roll[1] = {{0.0, 0.3}};
+  double R = 1.0 / d.curvature_per_m, Tc = 2.0 * M_PI * R / d.speed_m_s;
+  enum { N = 1001 };
+  double *t = malloc(N * sizeof *t);
+  bw_needle_pose *P = malloc(N * sizeof *P);
+  for (int i = 0; i < N; ++i) t[i] = Tc * i / (N - 1);
+  assert_int_equal(bw_needle_sample(&d, roll, 1, t, N, P, NULL, 0), BW_OK);
+  for (int k = 0; k < 3; ++k) assert_true(fabs(P[N - 1].pos_m[k] - d.pos0_m[k]) < 1e-12);
+  double A[9], B[9];
+  quat_mat(d.quat0, A);
+  quat_mat(P[N - 1].quat, B);
+  for (int k = 0; k < 9; ++k) assert_true(fabs(A[k] - B[k]) < 1e-12);
+  /* the centre is at R along the bending direction R0 (0, cos psi, sin psi) */
+  double c[3];
+  for (int k = 0; k < 3; ++k)
+    c[k] = d.pos0_m[k] + R * (A[3 * k + 1] * cos(0.3) + A[3 * k + 2] * sin(0.3));
+  for (int i = 0; i < N; ++i) {
+    double r = sqrt(pow(P[i].pos_m[0] - c[0], 2) + pow(P[i].pos_m[1] - c[1], 2) +
+                    pow(P[i].pos_m[2] - c[2], 2));
+    assert_true(fabs(r - R) < 1e-12);
+  }
+  free(t);
+  free(P);
+}
+
+/* constant spin: a helix with the radius and pitch of a curve of curvature
+ * kappa and torsion tau = spin/u (Frenet): a = kappa/(kappa^2+tau^2),
+ * b = tau/(kappa^2+tau^2), axis along tau T + kappa B through p0 + a N */
+static void test_needle_spin_helix(void **state) {
+  (void)state;
+  bw_needle_def d = bw_needle_default();
+  d.mode = BW_NEEDLE_ROLL_SPIN;
+  d.speed_m_s = 2e-3;
+  d.spin_rate_rad_s = 0.01;
+  double kap = d.curvature_per_m, tau = d.spin_rate_rad_s / d.speed_m_s;
+  double den = kap * kap + tau * tau, a = kap / den, b = tau / den;
+  double ax[3] = {tau / sqrt(den), 0.0, kap / sqrt(den)}; /* T = x, N = y, B = z */
+  double c0[3] = {0.0, a, 0.0};
+  enum { N = 500 };
+  double t[N];
+  bw_needle_pose P[N];
+  for (int i = 0; i < N; ++i) t[i] = 7.3 * i;
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, N, P, NULL, 0), BW_OK);
+  double worst_r = 0, worst_z = 0;
+  for (int i = 0; i < N; ++i) {
+    double q[3], s = 0;
+    for (int k = 0; k < 3; ++k) q[k] = P[i].pos_m[k] - c0[k];
+    for (int k = 0; k < 3; ++k) s += q[k] * ax[k];
+    double r2 = 0;
+    for (int k = 0; k < 3; ++k) r2 += pow(q[k] - s * ax[k], 2);
+    worst_r = fmax(worst_r, fabs(sqrt(r2) - a));
+    /* axial advance per arc length: b / sqrt(a^2 + b^2) */
+    worst_z = fmax(worst_z, fabs(s - b / sqrt(a * a + b * b) * d.speed_m_s * t[i]));
+    assert_true(fabs(P[i].psi_rad - d.spin_rate_rad_s * t[i]) < 1e-12);
+  }
+  assert_true(worst_r < 1e-12);
+  assert_true(worst_z < 1e-12);
+  /* the path really winds: several turns in this run */
+  assert_true(sqrt(den) * d.speed_m_s * t[N - 1] > 4.0 * M_PI);
+}
+
+/* duty-cycled spinning: effective curvature (1 - d) kappa toward the held angle */
+static void test_needle_duty_curvature(void **state) {
+  (void)state;
+  const double duties[4] = {0.0, 0.25, 0.5, 0.8};
+  enum { NP = 301 };
+  double t[NP];
+  bw_needle_pose P[NP];
+  for (int c = 0; c < 4; ++c) {
+    bw_needle_def d = bw_needle_default();
+    d.mode = BW_NEEDLE_ROLL_DUTY;
+    d.duty = duties[c];
+    d.duty_period_s = 1.0;
+    for (int i = 0; i < NP; ++i) t[i] = i * d.duty_period_s; /* whole periods */
+    assert_int_equal(bw_needle_sample(&d, NULL, 0, t, NP, P, NULL, 0), BW_OK);
+    double s = d.speed_m_s * t[NP - 1];
+    double keff = (P[NP - 1].yaw_rad - P[0].yaw_rad) / s;
+    double kexp = (1.0 - d.duty) * d.curvature_per_m;
+    assert_true(fabs(keff / kexp - 1.0) < 0.02);
+    /* and the circle through three whole-period positions has radius 1/keff */
+    const double *A = P[0].pos_m, *B = P[NP / 2].pos_m, *C = P[NP - 1].pos_m;
+    double ab = hypot(B[0] - A[0], B[1] - A[1]), bc = hypot(C[0] - B[0], C[1] - B[1]);
+    double ca = hypot(A[0] - C[0], A[1] - C[1]);
+    double area2 = fabs((B[0] - A[0]) * (C[1] - A[1]) - (B[1] - A[1]) * (C[0] - A[0]));
+    double Rc = ab * bc * ca / (2.0 * area2);
+    assert_true(fabs(1.0 / (Rc * kexp) - 1.0) < 0.02);
+    /* held at psi = 0 the path stays near the plane */
+    assert_true(fabs(P[NP - 1].pos_m[2]) < 0.02 * s);
+    /* the roll angle after whole periods is a whole number of turns */
+    assert_true(fabs(remainder(P[NP - 1].psi_rad, 2.0 * M_PI)) < 1e-9);
+  }
+}
+
+/* the bicycle and the needle with psi in {0, 180 deg} trace the same plane path */
+static void test_bicycle_needle_agree(void **state) {
+  (void)state;
+  bw_bicycle_def b = bw_bicycle_default();
+  bw_needle_def n = bw_needle_default();
+  n.curvature_per_m = tan(b.steer_rad) / b.wheelbase_m;
+  bw_kin_point sb[3] = {{0.0, 1.0}, {100.0, -1.0}, {250.0, 1.0}};
+  bw_kin_point sn[3] = {{0.0, 0.0}, {100.0, M_PI}, {250.0, 0.0}};
+  enum { N = 97 };
+  double t[N];
+  bw_bicycle_pose P[N];
+  bw_needle_pose Q[N];
+  for (int i = 0; i < N; ++i) t[i] = 4.17 * i;
+  assert_int_equal(bw_bicycle_sample(&b, sb, 3, t, N, P, NULL, 0), BW_OK);
+  assert_int_equal(bw_needle_sample(&n, sn, 3, t, N, Q, NULL, 0), BW_OK);
+  for (int i = 0; i < N; ++i) {
+    assert_true(fabs(P[i].x_m - Q[i].pos_m[0]) < 1e-12);
+    assert_true(fabs(P[i].y_m - Q[i].pos_m[1]) < 1e-12);
+    assert_true(fabs(Q[i].pos_m[2]) < 1e-12);
+    double dth = remainder(P[i].theta_rad - Q[i].yaw_rad, 2.0 * M_PI);
+    assert_true(fabs(dth) < 1e-12);
+    assert_true(fabs(Q[i].pitch_rad) < 1e-12);
+  }
+}
+
+/* psi = +-90 deg: the path stays in the vertical x-z plane; +90 pitches up */
+static void test_needle_pitch_plane(void **state) {
+  (void)state;
+  bw_needle_def n = bw_needle_default();
+  enum { N = 50 };
+  double t[N];
+  bw_needle_pose Q[N];
+  for (int i = 0; i < N; ++i) t[i] = 10.0 * (i + 1);
+  for (int sgn = -1; sgn <= 1; sgn += 2) {
+    bw_kin_point s[1] = {{0.0, sgn * 0.5 * M_PI}};
+    assert_int_equal(bw_needle_sample(&n, s, 1, t, N, Q, NULL, 0), BW_OK);
+    for (int i = 0; i < N; ++i) {
+      assert_true(fabs(Q[i].pos_m[1]) < 1e-14);
+      assert_true(sgn * Q[i].pos_m[2] > 0);
+      assert_true(sgn * Q[i].pitch_rad > 0);
+      assert_true(fabs(Q[i].pitch_rad - sgn * n.curvature_per_m * n.speed_m_s * t[i]) < 1e-12);
+    }
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_bicycle_arc_radius),   cmocka_unit_test(test_bicycle_vs_rk4),
+      cmocka_unit_test(test_bicycle_distance_schedule), cmocka_unit_test(test_bad_input),
+      cmocka_unit_test(test_se3_subgroup),         cmocka_unit_test(test_needle_circle_closes),
+      cmocka_unit_test(test_needle_spin_helix),    cmocka_unit_test(test_needle_duty_curvature),
+      cmocka_unit_test(test_bicycle_needle_agree), cmocka_unit_test(test_needle_pitch_plane),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
