@@ -1,5 +1,6 @@
 # robot: geometry, mass properties, reduced models
 add_library(burrow_robot STATIC
+  geometry.c
   kinematics.c)
 target_include_directories(burrow_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_robot PUBLIC burrow_core burrow_flags m)

@@ -3,6 +3,7 @@
 #ifndef BW_ROBOT_H
 #define BW_ROBOT_H
 
+#include "geometry.h"
 #include "kinematics.h"
 
 #endif

@@ -14,3 +14,4 @@ endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
 bw_add_test(test_kinematics SOURCES test_kinematics.c LIBS burrow_robot)
+bw_add_test(test_geometry SOURCES test_geometry.c LIBS burrow_robot)
