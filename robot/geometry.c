@@ -17,6 +17,9 @@ bw_robot_geometry_def bw_robot_geometry_default(void) {
   d.bevel_angle_rad = 30.0 * M_PI / 180.0;
   d.tip_collar_m = 0.01;
   d.mesh_edge_m = 0.002;
+  d.fin_length_m = 0.0;
+  d.fin_width_m = 0.0;
+  d.fin_thickness_m = 0.002;
   return d;
 }
 
@@ -56,6 +59,16 @@ bw_status bw_robot_geometry_check(const bw_robot_geometry_def *d, char *err, siz
                      "robot geometry: tip (collar %g m + bevel %g m) is not shorter than "
                      "length_m = %g",
                      d->tip_collar_m, dm.bevel_len_m, d->length_m);
+  if (!(d->fin_length_m >= 0) || !isfinite(d->fin_length_m))
+    return bw_errorf(BW_EINPUT, err, errlen, "robot geometry: fin_length_m = %g: must be >= 0",
+                     d->fin_length_m);
+  if (!(d->fin_width_m >= 0) || !isfinite(d->fin_width_m))
+    return bw_errorf(BW_EINPUT, err, errlen, "robot geometry: fin_width_m = %g: must be >= 0",
+                     d->fin_width_m);
+  if (d->fin_length_m > 0 && (!(d->fin_thickness_m > 0) || !isfinite(d->fin_thickness_m)))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "robot geometry: fin_thickness_m = %g: must be > 0 with a fin",
+                     d->fin_thickness_m);
   if (d->mesh_edge_m > d->radius_m)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "robot geometry: mesh_edge_m = %g: must be <= radius_m = %g",
@@ -70,6 +83,11 @@ void bw_robot_geometry_analytic(const bw_robot_geometry_def *d, bw_robot_part pa
   if (part == BW_ROBOT_PART_SHELL) {
     V = M_PI * R * R * dm.shell_len_m;
     A = 2.0 * M_PI * R * dm.shell_len_m + 2.0 * M_PI * R * R;
+  } else if (part == BW_ROBOT_PART_FIN) {
+    double l = d->fin_length_m, w = d->fin_width_m > 0 ? d->fin_width_m : 2.0 * R,
+           t = d->fin_thickness_m;
+    V = l > 0 ? l * w * t : 0.0;
+    A = l > 0 ? 2.0 * (l * w + l * t + w * t) : 0.0;
   } else {
     double c = d->tip_collar_m, Lb = dm.bevel_len_m;
     V = M_PI * R * R * (c + 0.5 * Lb);
@@ -273,6 +291,58 @@ static bw_status build_part(bw_robot_surface *s, double R, double h, double xa, 
   return b.fail ? BW_ENOMEM : BW_OK;
 }
 
+/* The fin: a box meshed on the lattice [0, nl] x [0, nw] x [0, nt] of its
+ * (slope, width, thickness) axes, vertices shared through a lattice index so
+ * the six faces close up. origin is the sharp point. */
+static bw_status build_fin(bw_robot_surface *s, const double origin[3], const double es[3],
+                           const double ew[3], const double en[3], double l, double w,
+                           double t, double h) {
+  memset(s, 0, sizeof *s);
+  builder b = {s, 0, 0, 0};
+  int n[3] = {(int)ceil(l / h - 1e-9), (int)ceil(w / h - 1e-9), (int)ceil(t / h - 1e-9)};
+  for (int k = 0; k < 3; ++k)
+    if (n[k] < 1) n[k] = 1;
+  size_t nl = (size_t)(n[0] + 1) * (n[1] + 1) * (n[2] + 1);
+  int *idx = malloc(nl * sizeof *idx);
+  if (!idx) return BW_ENOMEM;
+  for (size_t i = 0; i < nl; ++i) idx[i] = -1;
+  const double ext[3] = {l, w, t}, lo[3] = {0.0, -0.5 * w, -t};
+  const double *ax[3] = {es, ew, en};
+#define LAT(i, j, k) idx[((size_t)(i) * (n[1] + 1) + (j)) * (n[2] + 1) + (k)]
+  /* each face: fixed axis f at side sd (0 low, 1 high), the two others span it */
+  for (int f = 0; f < 3; ++f)
+    for (int sd = 0; sd < 2; ++sd) {
+      int a1 = (f + 1) % 3, a2 = (f + 2) % 3;
+      double hint[3];
+      for (int k = 0; k < 3; ++k) hint[k] = (sd ? 1.0 : -1.0) * ax[f][k];
+      int c[3];
+      c[f] = sd ? n[f] : 0;
+      for (int u = 0; u < n[a1]; ++u)
+        for (int v = 0; v < n[a2]; ++v) {
+          int q[4];
+          const int du[4] = {0, 1, 1, 0}, dv[4] = {0, 0, 1, 1};
+          for (int r = 0; r < 4; ++r) {
+            c[a1] = u + du[r];
+            c[a2] = v + dv[r];
+            int *slot = &LAT(c[0], c[1], c[2]);
+            if (*slot < 0) {
+              double loc[3], p[3];
+              for (int k = 0; k < 3; ++k) loc[k] = lo[k] + ext[k] * c[k] / n[k];
+              for (int k = 0; k < 3; ++k)
+                p[k] = origin[k] + loc[0] * es[k] + loc[1] * ew[k] + loc[2] * en[k];
+              *slot = add_vert(&b, p[0], p[1], p[2]);
+            }
+            q[r] = *slot;
+          }
+          add_tri(&b, q[0], q[1], q[2], hint);
+          add_tri(&b, q[0], q[2], q[3], hint);
+        }
+    }
+#undef LAT
+  free(idx);
+  return b.fail ? BW_ENOMEM : BW_OK;
+}
+
 void bw_robot_mesh_free(bw_robot_mesh *mesh) {
   if (!mesh) return;
   for (int p = 0; p < BW_ROBOT_PART_COUNT; ++p) {
@@ -301,6 +371,14 @@ bw_status bw_robot_mesh_build(const bw_robot_geometry_def *def, bw_robot_mesh *m
     double stretch = dm.bevel_len_m > 0 ? 1.0 / sin(a) : 1.0;
     st = build_part(&mesh->part[BW_ROBOT_PART_TIP], R, h, dm.shell_len_m, def->tip_collar_m,
                     dm.bevel_len_m, stretch, &bevel);
+  }
+  if (st == BW_OK && def->fin_length_m > 0) {
+    /* slope direction (heel -> sharp point), width along z, face normal */
+    const double es[3] = {cos(a), sin(a), 0.0}, ew[3] = {0.0, 0.0, 1.0},
+                 en[3] = {sin(a), -cos(a), 0.0}, tip[3] = {def->length_m, R, 0.0};
+    double w = def->fin_width_m > 0 ? def->fin_width_m : 2.0 * R;
+    st = build_fin(&mesh->part[BW_ROBOT_PART_FIN], tip, es, ew, en, def->fin_length_m, w,
+                   def->fin_thickness_m, h);
   }
   if (st != BW_OK) {
     bw_robot_mesh_free(mesh);
@@ -473,23 +551,29 @@ bw_status bw_robot_mass_properties(const bw_robot_mesh *mesh, double shell_mass_
   if (!(shell_mass_kg > 0) || !isfinite(shell_mass_kg))
     return bw_errorf(BW_EINPUT, err, errlen, "mass properties: shell mass %g kg: must be > 0",
                      shell_mass_kg);
-  double w[2];
-  for (int p = 0; p < 2; ++p) {
+  double w[BW_ROBOT_PART_COUNT], wsum = 0.0;
+  for (int p = 0; p < BW_ROBOT_PART_COUNT; ++p) {
+    w[p] = 0.0;
+    if (mesh->part[p].ntri == 0 && p == BW_ROBOT_PART_FIN) continue;
     double V, A;
     bw_robot_surface_measure(&mesh->part[p], &V, &A);
     w[p] = model == BW_ROBOT_MASS_SOLID ? V : A;
     if (!(w[p] > 0))
       return bw_errorf(BW_EMESH, err, errlen, "mass properties: part %d has %s %g", p,
                        model == BW_ROBOT_MASS_SOLID ? "volume" : "area", w[p]);
+    wsum += w[p];
   }
-  bw_robot_mass mp[2];
-  for (int p = 0; p < 2; ++p) {
-    bw_status st = bw_robot_surface_mass(&mesh->part[p], shell_mass_kg * w[p] / (w[0] + w[1]),
-                                         model, &mp[p], err, errlen);
+  bw_robot_mass mp[BW_ROBOT_PART_COUNT];
+  for (int p = 0; p < BW_ROBOT_PART_COUNT; ++p) {
+    if (w[p] == 0.0) continue;
+    bw_status st = bw_robot_surface_mass(&mesh->part[p], shell_mass_kg * w[p] / wsum, model,
+                                         &mp[p], err, errlen);
     if (st != BW_OK) return st;
   }
-  if (shell_part) *shell_part = mp[0];
-  if (tip_part) *tip_part = mp[1];
-  if (shell_body) bw_robot_mass_combine(&mp[0], &mp[1], shell_body);
+  bw_robot_mass rot = mp[BW_ROBOT_PART_TIP];
+  if (w[BW_ROBOT_PART_FIN] > 0) bw_robot_mass_combine(&rot, &mp[BW_ROBOT_PART_FIN], &rot);
+  if (shell_part) *shell_part = mp[BW_ROBOT_PART_SHELL];
+  if (tip_part) *tip_part = rot;
+  if (shell_body) bw_robot_mass_combine(&mp[BW_ROBOT_PART_SHELL], &rot, shell_body);
   return BW_OK;
 }

@@ -35,6 +35,17 @@ typedef struct {
                              heel of the bevel, m, > 0 (default 0.01) */
   double mesh_edge_m;     /* target edge length, m (default 0.002: volume within
                              0.25 % and area within 0.1 % of the analytic shape) */
+  /* the "extended contact area" (the paper's fig. 8): a flat plate continuing the
+   * bevel face forward beyond the sharp point, rigid with the tip. Its front face
+   * lies in the bevel plane; it spans fin_length_m along the face's slope from the
+   * sharp point, fin_width_m across (centred, along z at psi = 0) and
+   * fin_thickness_m behind the face. It is its own closed part
+   * (BW_ROBOT_PART_FIN) that touches the tip only at the sharp point: no volume
+   * is shared, so no facet of either part lies inside the other. length_m does
+   * not include it. */
+  double fin_length_m;    /* m, 0 = no fin (default 0) */
+  double fin_width_m;     /* m, 0 = the shell diameter 2 R (default 0) */
+  double fin_thickness_m; /* m, > 0 when the fin is on (default 0.002) */
 } bw_robot_geometry_def;
 
 /* the defaults above */
@@ -68,6 +79,7 @@ typedef struct {
 typedef enum {
   BW_ROBOT_PART_SHELL = 0, /* fixed body: rear face, cylinder, front face at shell_len */
   BW_ROBOT_PART_TIP = 1,   /* rotating tip: rear face at shell_len, collar, bevel face */
+  BW_ROBOT_PART_FIN = 2,   /* the tip's plate extension; empty (0 vertices) when off */
   BW_ROBOT_PART_COUNT
 } bw_robot_part;
 
@@ -75,7 +87,7 @@ typedef struct {
   bw_robot_surface part[BW_ROBOT_PART_COUNT]; /* indexed by bw_robot_part */
 } bw_robot_mesh;
 
-/* Mesh both parts at def->mesh_edge_m: no edge much longer than the target
+/* Mesh the parts at def->mesh_edge_m: no edge much longer than the target
  * (the bevel face and rim use a finer spacing so their 3D edges stay near it),
  * every edge shared by exactly two triangles with opposite orientation.
  * mesh is overwritten; free with bw_robot_mesh_free. BW_EINPUT on a bad def,
@@ -90,6 +102,7 @@ void bw_robot_mesh_free(bw_robot_mesh *mesh);
  * (either output may be NULL):
  *   shell: V = pi R^2 Ls,                       A = 2 pi R Ls + 2 pi R^2
  *   tip:   V = pi R^2 (c + Lb / 2),             A = pi R^2 + 2 pi R c + pi R Lb + pi R^2 / sin a
+ *   fin:   V = l w t,                           A = 2 (l w + l t + w t)   (0 when off)
  * with Ls the shell length, c the collar, Lb = 2 R / tan a. */
 void bw_robot_geometry_analytic(const bw_robot_geometry_def *def, bw_robot_part part,
                                 double *volume_m3, double *area_m2);
@@ -129,11 +142,12 @@ void bw_robot_mass_combine(const bw_robot_mass *a, const bw_robot_mass *b, bw_ro
 void bw_robot_mass_cylinder(double mass_kg, double radius_m, double length_m,
                             double centre_x_m, bw_robot_mass *out);
 
-/* Mass properties of the robot's bodies: the shell body s1 (shell part + tip,
- * total shell_mass_kg, uniform over both parts under model), and each part on
- * its own with its share of that mass (by volume for SOLID, by area for SHELL).
- * Any output may be NULL. The inner mass is a separate body: use
- * bw_robot_mass_cylinder with its own dimensions. */
+/* Mass properties of the robot's bodies: the shell body s1 (all parts, total
+ * shell_mass_kg spread uniformly over them under model), the fixed shell part
+ * and the rotating tip (tip + fin when present), each with its share of that
+ * mass (by volume for SOLID, by area for SHELL). Any output may be NULL. The
+ * inner mass is a separate body: use bw_robot_mass_cylinder with its own
+ * dimensions. */
 bw_status bw_robot_mass_properties(const bw_robot_mesh *mesh, double shell_mass_kg,
                                    bw_robot_mass_model model, bw_robot_mass *shell_body,
                                    bw_robot_mass *shell_part, bw_robot_mass *tip_part,

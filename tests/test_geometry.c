@@ -100,7 +100,8 @@ static void test_mesh_closed_outward(void **state) {
     bw_robot_mesh m;
     char err[256];
     assert_int_equal(bw_robot_mesh_build(&d, &m, err, sizeof err), BW_OK);
-    for (int p = 0; p < BW_ROBOT_PART_COUNT; ++p) {
+    assert_int_equal(m.part[BW_ROBOT_PART_FIN].nvert, 0); /* off by default */
+    for (int p = 0; p < BW_ROBOT_PART_FIN; ++p) {
       double emax = check_closed(&m.part[p], d.mesh_edge_m);
       /* the longest edges are the diagonals of the side's h x h quads */
       assert_true(emax < 1.42 * d.mesh_edge_m);
@@ -307,6 +308,77 @@ static void test_mass_tip_and_combine(void **state) {
   bw_robot_mesh_free(&m);
 }
 
+/* the fin: a closed box continuing the bevel face past the sharp point, its
+ * front face in the bevel plane, sharing no volume with the tip */
+static void test_fin(void **state) {
+  (void)state;
+  bw_robot_geometry_def d = bw_robot_geometry_default();
+  d.fin_length_m = 0.025;
+  d.fin_thickness_m = 0.0015;
+  bw_robot_mesh m;
+  char err[256];
+  assert_int_equal(bw_robot_mesh_build(&d, &m, err, sizeof err), BW_OK);
+  const bw_robot_surface *fin = &m.part[BW_ROBOT_PART_FIN], *tip = &m.part[BW_ROBOT_PART_TIP];
+  assert_true(fin->ntri > 0);
+  assert_true(check_closed(fin, d.mesh_edge_m) < 1.42 * d.mesh_edge_m);
+  check_outward(fin);
+  double V, A, Va, Aa;
+  bw_robot_surface_measure(fin, &V, &A);
+  bw_robot_geometry_analytic(&d, BW_ROBOT_PART_FIN, &Va, &Aa);
+  assert_true(rel_diff(V, Va) < 1e-12 && rel_diff(A, Aa) < 1e-12);
+  assert_true(rel_diff(Va, 0.025 * 0.032 * 0.0015) < 1e-12);
+  double a = d.bevel_angle_rad, R = d.radius_m;
+  const double es[3] = {cos(a), sin(a), 0.0}, en[3] = {sin(a), -cos(a), 0.0};
+  const double sharp[3] = {d.length_m, R, 0.0};
+  for (int v = 0; v < tip->nvert; ++v) {
+    double q = 0;
+    for (int k = 0; k < 3; ++k) q += (tip->vert[3 * v + k] - sharp[k]) * es[k];
+    assert_true(q <= 1e-15);
+  }
+  double front = 0.0;
+  for (int v = 0; v < fin->nvert; ++v) {
+    double q = 0, off = 0;
+    for (int k = 0; k < 3; ++k) {
+      q += (fin->vert[3 * v + k] - sharp[k]) * es[k];
+      off += (fin->vert[3 * v + k] - sharp[k]) * en[k];
+    }
+    assert_true(q >= -1e-15 && off <= 1e-15);
+  }
+  for (int t = 0; t < fin->ntri; ++t) {
+    double n[3], c[3], off = 0;
+    tri_normal(fin, t, n, c);
+    for (int k = 0; k < 3; ++k) off += (c[k] - sharp[k]) * en[k];
+    if (fabs(off) > 1e-15) continue;
+    double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int k = 0; k < 3; ++k) assert_true(fabs(n[k] / nn - en[k]) < 1e-9);
+    front += 0.5 * nn;
+  }
+  assert_true(rel_diff(front, 0.025 * 2.0 * R) < 1e-12); /* the added contact area */
+
+  /* a box's inertia is exact: along the slope axis m (w^2 + t^2) / 12 */
+  bw_robot_mass mf;
+  assert_int_equal(bw_robot_surface_mass(fin, 0.01, BW_ROBOT_MASS_SOLID, &mf, NULL, 0), BW_OK);
+  double Ies = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) Ies += es[r] * mf.inertia[3 * r + k] * es[k];
+  double w = 2.0 * R, th = d.fin_thickness_m;
+  assert_true(rel_diff(Ies, 0.01 * (w * w + th * th) / 12.0) < 1e-10);
+  /* the rotating body carries the fin's share of the shell mass */
+  bw_robot_mass body, sp, tp;
+  assert_int_equal(
+      bw_robot_mass_properties(&m, 0.164, BW_ROBOT_MASS_SOLID, &body, &sp, &tp, NULL, 0), BW_OK);
+  double Vs, Vt;
+  bw_robot_surface_measure(&m.part[BW_ROBOT_PART_SHELL], &Vs, NULL);
+  bw_robot_surface_measure(tip, &Vt, NULL);
+  assert_true(rel_diff(tp.mass_kg, 0.164 * (Vt + V) / (Vs + Vt + V)) < 1e-12);
+  assert_true(rel_diff(body.mass_kg, 0.164) < 1e-14);
+  bw_robot_mesh_free(&m);
+
+  d.fin_thickness_m = 0.0;
+  assert_int_equal(bw_robot_mesh_build(&d, &m, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "fin_thickness_m"));
+}
+
 static void test_bad_geometry(void **state) {
   (void)state;
   char err[256];
@@ -334,6 +406,7 @@ int main(void) {
       cmocka_unit_test(test_mesh_volume_area_convergence),
       cmocka_unit_test(test_mass_cylinder),
       cmocka_unit_test(test_mass_tip_and_combine),
+      cmocka_unit_test(test_fin),
       cmocka_unit_test(test_bad_geometry),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
