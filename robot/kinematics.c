@@ -362,7 +362,8 @@ static void needle_segment(const bw_needle_def *d, double psi0, double psidot, d
   double dR[9], dp[3], Rt[9];
   bw_needle_se3_exp(v, w, dt, dR, dp);
   mul_rx(R, psi0, Rt); /* tip frame */
-  for (int r = 0; r < 3; ++r) p[r] += Rt[3 * r] * dp[0] + Rt[3 * r + 1] * dp[1] + Rt[3 * r + 2] * dp[2];
+  for (int r = 0; r < 3; ++r)
+    p[r] += Rt[3 * r] * dp[0] + Rt[3 * r + 1] * dp[1] + Rt[3 * r + 2] * dp[2];
   mat_mul(Rt, dR, Rt);
   mul_rx(Rt, -(psi0 + psidot * dt), R);
   orthonormalise(R);
@@ -396,6 +397,7 @@ bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, i
       double tb = t_s[i];
       if (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s < tb) tb = roll[j + 1].t_s;
       if (edge < tb) tb = edge;
+      if (tb < tc) tb = tc; /* an edge lost to rounding: never step back */
       double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate;
       if (def->mode == BW_NEEDLE_ROLL_SPIN) {
         psi0 = base + def->spin_rate_rad_s * tc;

@@ -279,6 +279,36 @@ static void test_needle_duty_curvature(void **state) {
   }
 }
 
+/* splitting a segment at extra sample times changes nothing (the one-parameter
+ * subgroup property, through the whole duty/schedule machinery) */
+static void test_needle_sampling_invariance(void **state) {
+  (void)state;
+  bw_needle_def d = bw_needle_default();
+  d.mode = BW_NEEDLE_ROLL_DUTY;
+  d.duty = 0.3;
+  d.duty_period_s = 2.5;
+  d.speed_m_s = 3e-3;
+  bw_kin_point roll[3] = {{0.0, 0.2}, {17.3, -1.1}, {40.0, 2.5}};
+  enum { NF = 2001 };
+  double *t = malloc(NF * sizeof *t);
+  bw_needle_pose *P = malloc(NF * sizeof *P);
+  for (int i = 0; i < NF; ++i) t[i] = 0.031 * i;
+  assert_int_equal(bw_needle_sample(&d, roll, 3, t, NF, P, NULL, 0), BW_OK);
+  double tend = t[NF - 1];
+  bw_needle_pose Q;
+  assert_int_equal(bw_needle_sample(&d, roll, 3, &tend, 1, &Q, NULL, 0), BW_OK);
+  for (int k = 0; k < 3; ++k) assert_true(fabs(P[NF - 1].pos_m[k] - Q.pos_m[k]) < 1e-13);
+  for (int k = 0; k < 4; ++k) assert_true(fabs(P[NF - 1].quat[k] - Q.quat[k]) < 1e-12);
+  /* psi: linear during the spin phase, held after it */
+  double T = d.duty_period_s, sp = 2.0 * M_PI / (d.duty * T);
+  double mid = 0.5 * d.duty * T;
+  assert_true(fabs(bw_needle_roll_at(&d, roll, 3, mid) - (0.2 + sp * mid)) < 1e-12);
+  assert_true(fabs(bw_needle_roll_at(&d, roll, 3, 0.9 * T) - (0.2 + 2.0 * M_PI)) < 1e-12);
+  assert_true(fabs(bw_needle_roll_at(&d, roll, 3, 20.0) - (-1.1 + 8.0 * 2.0 * M_PI)) < 1e-12);
+  free(t);
+  free(P);
+}
+
 /* the bicycle and the needle with psi in {0, 180 deg} trace the same plane path */
 static void test_bicycle_needle_agree(void **state) {
   (void)state;
@@ -330,6 +360,7 @@ int main(void) {
       cmocka_unit_test(test_bicycle_distance_schedule), cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_se3_subgroup),         cmocka_unit_test(test_needle_circle_closes),
       cmocka_unit_test(test_needle_spin_helix),    cmocka_unit_test(test_needle_duty_curvature),
+      cmocka_unit_test(test_needle_sampling_invariance),
       cmocka_unit_test(test_bicycle_needle_agree), cmocka_unit_test(test_needle_pitch_plane),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
