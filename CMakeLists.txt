@@ -80,7 +80,7 @@ endif()
 # ---- modules: dependencies point one way (DESIGN.md) ----
 #   core  <- media, engine  <- robot  <- cosim
 add_subdirectory(core)
-# add_subdirectory(media)   # enabled by the medium work
+add_subdirectory(media)
 # add_subdirectory(engine)  # enabled by the engine work
 # add_subdirectory(robot)   # enabled by the robot work
 # add_subdirectory(cosim)   # enabled by the command-line work

@@ -13,3 +13,4 @@ function(bw_add_test name)
 endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
+bw_add_test(test_media SOURCES test_media.c LIBS burrow_media)
