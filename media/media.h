@@ -55,7 +55,7 @@ typedef struct {
  *   ζ = μ2 γρg · 2πR(L + R) / (α_x(π/2, 0) · 1e6 N/m³ · πR²)
  * because only the front cap (a vertical plate moving horizontally: β = π/2,
  * γ = 0) leads, and both sides are linear in d. α_x(π/2, 0) = 0.370 N/cm³.
- * = 0.10812... (test_media_rft checks a meshed cylinder against the drag). */
+ * = 0.108096 (test_media_rft checks a meshed cylinder against the drag). */
 #define BW_RFT_ZETA_PAPER                                                     \
   (0.2 * 0.5 * 1510.0 * 9.81 * 2.0 * (0.2 + 0.016) / (0.370e6 * 0.016))
 

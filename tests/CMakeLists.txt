@@ -14,3 +14,4 @@ endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
 bw_add_test(test_media SOURCES test_media.c LIBS burrow_media)
+bw_add_test(test_media_rft SOURCES test_media_rft.c LIBS burrow_media)
