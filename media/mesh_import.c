@@ -15,6 +15,7 @@ typedef struct {
   int *t; /* nt x 3 */
   int nt, capt;
   int bad_face; /* a face that is not a triangle (points, lines) */
+  int nan_vert; /* first vertex with a non-finite coordinate, or -1 */
 } gather;
 
 static int grow(void **p, int *cap, int need, size_t elem) {
@@ -44,6 +45,8 @@ static int gather_node(const struct aiScene *sc, const struct aiNode *node,
       g->v[3 * g->nv] = scale * p.x;
       g->v[3 * g->nv + 1] = scale * p.y;
       g->v[3 * g->nv + 2] = scale * p.z;
+      if (g->nan_vert < 0 && !(isfinite(p.x) && isfinite(p.y) && isfinite(p.z)))
+        g->nan_vert = g->nv;
       ++g->nv;
     }
     if (!grow((void **)&g->t, &g->capt, g->nt + (int)mesh->mNumFaces, 3 * sizeof(int)))
@@ -117,20 +120,26 @@ bw_status bw_mesh_load(const char *path, double scale, bw_mesh *out, char *err,
   FILE *fp = fopen(path, "rb");
   if (!fp) return bw_errorf(BW_EIO, err, errlen, "mesh %s: cannot open file", path);
   fclose(fp);
-  /* DropNormals so JoinIdenticalVertices welds by position: STL facets carry
-   * their own normals and would otherwise keep every corner separate */
-  const struct aiScene *sc =
-      aiImportFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                             aiProcess_DropNormals);
+  /* vertices are welded here by exact position (weld): Assimp's
+   * JoinIdenticalVertices would do it too but silently merges a NaN vertex into
+   * a neighbour, hiding a broken file; DropNormals because STL facets carry
+   * their own normals, which the check recomputes from the winding */
+  const struct aiScene *sc = aiImportFile(path, aiProcess_Triangulate | aiProcess_DropNormals);
   if (!sc || !sc->mRootNode)
     return bw_errorf(BW_EMESH, err, errlen, "mesh %s: cannot be read as STL/OBJ: %s", path,
                      aiGetErrorString());
   gather g;
   memset(&g, 0, sizeof g);
+  g.nan_vert = -1;
   struct aiMatrix4x4 I;
   aiIdentityMatrix4(&I);
   bw_status st = BW_OK;
-  if (!gather_node(sc, sc->mRootNode, I, scale, &g) || (g.nv > 0 && !weld(&g)))
+  if (!gather_node(sc, sc->mRootNode, I, scale, &g))
+    st = bw_errorf(BW_ENOMEM, err, errlen, "mesh %s: out of memory", path);
+  else if (g.nan_vert >= 0) /* before welding: NaN positions do not compare */
+    st = bw_errorf(BW_EMESH, err, errlen, "%s: mesh: vertex %d has a non-finite coordinate",
+                   path, g.nan_vert);
+  else if (g.nv > 0 && !weld(&g))
     st = bw_errorf(BW_ENOMEM, err, errlen, "mesh %s: out of memory", path);
   aiReleaseImport(sc);
   if (!st && g.bad_face)
