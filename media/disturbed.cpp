@@ -5,10 +5,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iostream>
+#include <mutex>
 #include <new>
 #include <sstream>
 #include <string>
 
+// OctoMap's header templates print progress on stderr unless this is set
+#define OCTOMAP_NODEBUGOUT
 #include <octomap/OcTree.h>
 
 #include "media.h"
@@ -342,7 +346,18 @@ bw_status bw_disturbed_read(const char *path, bw_disturbed **out, char *err, siz
   std::fclose(fp);
   bw_disturbed *m = new (std::nothrow) bw_disturbed(0.1);
   if (!m) return bw_errorf(BW_ENOMEM, err, errlen, "disturbed map: out of memory");
-  if (!m->tree.readBinary(std::string(path))) {
+  bool ok;
+  {
+    // the library announces what it reads on std::cerr; burrow's own messages
+    // go through C stdio, so muting the C++ stream hides only OctoMap's chatter
+    static std::mutex mu;
+    std::lock_guard<std::mutex> lock(mu);
+    std::streambuf *old = std::cerr.rdbuf(nullptr);
+    ok = m->tree.readBinary(std::string(path));
+    std::cerr.rdbuf(old);
+    std::cerr.clear();
+  }
+  if (!ok) {
     delete m;
     return bw_errorf(BW_EIO, err, errlen, "%s: not an OctoMap binary (.bt) file", path);
   }
