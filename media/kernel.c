@@ -1,9 +1,8 @@
 /* media/kernel.c — facets to world, depth to stress, stress law to per-facet
  * force, forces to the resultant wrench and the stick/slip bounds.
  *
- * The fast path takes blocks of BW_B facets that are certainly buried inside one
- * layer (centroid depth >= the facet's centroid-vertex radius, no layer top within
- * that radius); it is branch-free so it vectorises, and sums into BW_B lanes
+ * The fast path takes blocks of BW_B facets whose three vertices are buried
+ * inside one layer; it is branch-free so it vectorises, and sums into BW_B lanes
  * merged in a fixed order, so the result is deterministic. The rest (facets near
  * the surface or a layer top) are clipped to each layer's slab and integrated
  * exactly: the stress is linear in depth within a slab and a facet is planar, so
@@ -169,6 +168,8 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
   double dep[BW_B];
   /* the world's vertical in the body frame: the depth gradient along a facet */
   const double r6 = R[6], r7 = R[7], r8 = R[8];
+  const double *vo[9];
+  for (int q = 0; q < 9; ++q) vo[q] = mesh->voff + (size_t)q * (size_t)mesh->nfacet_pad;
   unsigned char *slow = work->slow;
   for (int i0 = 0; i0 < mesh->nfacet_pad; i0 += BW_B) {
     for (int k = 0; k < BW_B; ++k) {
@@ -181,7 +182,12 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
       blk.nx[k] = R[0] * nx + R[1] * ny + R[2] * nz;
       blk.ny[k] = R[3] * nx + R[4] * ny + R[5] * nz;
       blk.nz[k] = R[6] * nx + R[7] * ny + R[8] * nz;
-      double d = surf - cz, rad = mesh->radius[i];
+      /* vertex heights above the centroid, world: the facet's exact depth range */
+      double z0 = r6 * vo[0][i] + r7 * vo[1][i] + r8 * vo[2][i];
+      double z1 = r6 * vo[3][i] + r7 * vo[4][i] + r8 * vo[5][i];
+      double z2 = r6 * vo[6][i] + r7 * vo[7][i] + r8 * vo[8][i];
+      double d = surf - cz;
+      double dtop = d - fmax(fmax(z0, z1), z2), dbot = d - fmin(fmin(z0, z1), z2);
       /* branch-free depth clamp and layer sums */
       double dc = fmax(d, 0.0);
       double s = m->k0 * dc, mu = m->mu0, kk = m->k0;
@@ -190,10 +196,10 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
         s += m->dk[j] * fmax(dc - m->top[j], 0.0);
         mu += dc > m->top[j] ? m->dmu[j] : 0.0;
         kk += dc > m->top[j] ? m->dk[j] : 0.0;
-        straddle |= (d - rad < m->top[j]) & (d + rad > m->top[j]);
+        straddle |= (dtop < m->top[j]) & (dbot > m->top[j]);
       }
-      int simple = (d >= rad) & !straddle;
-      slow[i] = (unsigned char)(!simple & (d + rad > 0.0));
+      int simple = (dtop >= 0.0) & !straddle;
+      slow[i] = (unsigned char)(!simple & (dbot > 0.0));
       blk.s[k] = s;
       blk.mu[k] = mu;
       blk.a[k] = simple ? mesh->area[i] : 0.0;
@@ -202,11 +208,11 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
       py[k] = cy;
       pz[k] = cz;
       /* centre of pressure of a stress linear in depth: centroid +
-       * Σ_k (S_k - S̄)(x_k - x̄) / (12 S̄), with S_k - S̄ = -kk (z_k - z̄) and
-       * Σ_k (z_k - z̄)(x_k - x̄) = R C R^T ẑ (C the vertex second moments) */
-      double ux = mesh->sxx[i] * r6 + mesh->sxy[i] * r7 + mesh->sxz[i] * r8;
-      double uy = mesh->sxy[i] * r6 + mesh->syy[i] * r7 + mesh->syz[i] * r8;
-      double uz = mesh->sxz[i] * r6 + mesh->syz[i] * r7 + mesh->szz[i] * r8;
+       * Σ_k (S_k - S̄)(x_k - x̄) / (12 S̄), with S_k - S̄ = -kk (z_k - z̄):
+       * in the body frame u = Σ_k z_k δ_k, then rotated */
+      double ux = z0 * vo[0][i] + z1 * vo[3][i] + z2 * vo[6][i];
+      double uy = z0 * vo[1][i] + z1 * vo[4][i] + z2 * vo[7][i];
+      double uz = z0 * vo[2][i] + z1 * vo[5][i] + z2 * vo[8][i];
       double sh = -kk / (12.0 * fmax(s, 1e-200));
       rx[k] = ox + sh * (R[0] * ux + R[1] * uy + R[2] * uz);
       ry[k] = oy + sh * (R[3] * ux + R[4] * uy + R[5] * uz);

@@ -149,10 +149,10 @@ typedef struct {
   double *cx, *cy, *cz; /* facet centroids, body frame, m   (nfacet_pad)   */
   double *nx, *ny, *nz; /* unit outward normals, body frame (nfacet_pad)   */
   double *area;     /* facet areas, m^2                     (nfacet_pad)   */
-  double *radius;   /* largest centroid-vertex distance, m  (nfacet_pad)   */
-  /* Σ_k δ_k δ_kᵀ over the three vertices, δ_k = vertex - centroid (body frame,
-   * m^2, nfacet_pad each): places the centre of pressure of a linear stress */
-  double *sxx, *sxy, *sxz, *syy, *syz, *szz;
+  /* vertex k of facet i minus its centroid, coordinate j, body frame, m:
+   * voff[(3k + j) * nfacet_pad + i] (9 x nfacet_pad). Gives each facet's exact
+   * depth range and the centre of pressure of a stress linear in depth. */
+  double *voff;
   double area_m2;   /* total surface area, m^2                             */
   double volume_m3; /* enclosed (signed) volume, m^3; meaningful if closed */
   double centre_m[3]; /* centre of volume, body frame, m (closed meshes)   */

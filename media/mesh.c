@@ -33,7 +33,7 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
   int npad = (ntri + BW_MESH_BLOCK - 1) / BW_MESH_BLOCK * BW_MESH_BLOCK;
   out->vert = malloc(sizeof(double) * 3 * (size_t)nvert);
   out->tri = malloc(sizeof(int) * 3 * (size_t)ntri);
-  out->cx = calloc(14 * (size_t)npad, sizeof(double));
+  out->cx = calloc(16 * (size_t)npad, sizeof(double));
   if (!out->vert || !out->tri || !out->cx) {
     bw_mesh_free(out);
     return bw_errorf(BW_ENOMEM, err, errlen, "mesh: out of memory for %d triangles", ntri);
@@ -49,13 +49,7 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
   out->ny = out->nx + npad;
   out->nz = out->ny + npad;
   out->area = out->nz + npad;
-  out->radius = out->area + npad;
-  out->sxx = out->radius + npad;
-  out->sxy = out->sxx + npad;
-  out->sxz = out->sxy + npad;
-  out->syy = out->sxz + npad;
-  out->syz = out->syy + npad;
-  out->szz = out->syz + npad;
+  out->voff = out->area + npad;
   double vol = 0, cv[3] = {0, 0, 0}, atot = 0;
   for (int t = 0; t < ntri; ++t) {
     const double *a = vert + 3 * tri[3 * t], *b = vert + 3 * tri[3 * t + 1],
@@ -89,25 +83,9 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
     out->ny[t] = n[1] / len;
     out->nz[t] = n[2] / len;
     out->area[t] = 0.5 * len;
-    double r2 = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
     const double *p[3] = {a, b, c};
-    for (int q = 0; q < 3; ++q) {
-      double dx = p[q][0] - cen[0], dy = p[q][1] - cen[1], dz = p[q][2] - cen[2];
-      r2 = fmax(r2, dx * dx + dy * dy + dz * dz);
-      sxx += dx * dx;
-      sxy += dx * dy;
-      sxz += dx * dz;
-      syy += dy * dy;
-      syz += dy * dz;
-      szz += dz * dz;
-    }
-    out->sxx[t] = sxx;
-    out->sxy[t] = sxy;
-    out->sxz[t] = sxz;
-    out->syy[t] = syy;
-    out->syz[t] = syz;
-    out->szz[t] = szz;
-    out->radius[t] = sqrt(r2);
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j) out->voff[(size_t)(3 * k + j) * (size_t)npad + (size_t)t] = p[k][j] - cen[j];
     atot += 0.5 * len;
     /* signed tetrahedron (origin, a, b, c): volume and centroid */
     double tv = (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +

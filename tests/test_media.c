@@ -332,6 +332,42 @@ static void test_layers_exact(void **state) {
   body_free(&b);
 }
 
+/* two independent integrations agree: a layer top with the same properties
+ * as the layer above changes nothing physically, but sends every facet it
+ * cuts through exact slab clipping instead of the vectorised centroid path */
+static void check_split_agrees(bw_medium_law law) {
+  bw_medium_def d = bw_medium_default();
+  d.law = law;
+  bw_medium m0 = medium_of(d);
+  d.nlayer = 1;
+  d.layer[0] = (bw_medium_layer){0.1, d.density_kg_m3, d.gamma, d.friction, d.rft_zeta};
+  bw_medium m1 = medium_of(d);
+  body b = body_make(shape_blob(0.03, 3, 0.2, 3));
+  double pos[3] = {0.01, 0.02, -0.1};
+  bw_pose p;
+  bw_pose_from_rpy(&p, pos, 0.2, 0.4, 0.6);
+  bw_twist tw = {{0.02, 0.01, -0.03}, {0, 0, 0}};
+  double ref[3] = {0, 0, -0.09};
+  bw_medium_result r0 = eval(&m0, &b, &p, &tw, ref, NULL);
+  bw_medium_result r1 = eval(&m1, &b, &p, &tw, ref, NULL);
+  assert_int_equal(r0.nclipped, 0);
+  assert_true(r1.nclipped > 50);
+  double fs = norm3(r0.force_n), ms = norm3(r0.moment_nm);
+  for (int k = 0; k < 3; ++k) {
+    assert_true(fabs(r1.force_n[k] - r0.force_n[k]) < 1e-12 * fs);
+    assert_true(fabs(r1.moment_nm[k] - r0.moment_nm[k]) < 1e-12 * ms);
+  }
+  assert_true(fabs(r1.friction_bound_n - r0.friction_bound_n) <= 1e-12 * r0.friction_bound_n);
+  assert_true(fabs(r1.buried_volume_m3 - r0.buried_volume_m3) < 1e-12 * r0.buried_volume_m3);
+  body_free(&b);
+}
+
+static void test_clipped_and_fast_paths_agree(void **state) {
+  (void)state;
+  check_split_agrees(BW_LAW_PAPER);
+  check_split_agrees(BW_LAW_RFT);
+}
+
 static void test_def_validation(void **state) {
   (void)state;
   char err[256];
@@ -403,6 +439,7 @@ int main(void) {
       cmocka_unit_test(test_invariance_rft),
       cmocka_unit_test(test_friction_at_rest_and_sliding),
       cmocka_unit_test(test_layers_exact),
+      cmocka_unit_test(test_clipped_and_fast_paths_agree),
       cmocka_unit_test(test_def_validation),
       cmocka_unit_test(test_pose_constructors),
   };
