@@ -20,3 +20,7 @@ add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:burro
 set_tests_properties(cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
 bw_add_test(test_kinematics SOURCES test_kinematics.c LIBS burrow_robot)
 bw_add_test(test_geometry SOURCES test_geometry.c LIBS burrow_robot)
+bw_add_test(test_media SOURCES test_media.c LIBS burrow_media)
+bw_add_test(test_media_rft SOURCES test_media_rft.c LIBS burrow_media)
+bw_add_test(test_media_mesh SOURCES test_media_mesh.c LIBS burrow_media)
+bw_add_test(test_media_disturbed SOURCES test_media_disturbed.c LIBS burrow_media)
