@@ -81,7 +81,7 @@ endif()
 #   core  <- media, engine  <- robot  <- cosim
 add_subdirectory(core)
 # add_subdirectory(media)   # enabled by the medium work
-# add_subdirectory(engine)  # enabled by the engine work
+add_subdirectory(engine)
 # add_subdirectory(robot)   # enabled by the robot work
 # add_subdirectory(cosim)   # enabled by the command-line work
 

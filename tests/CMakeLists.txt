@@ -13,3 +13,6 @@ function(bw_add_test name)
 endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
+bw_add_test(test_engine SOURCES test_engine.c LIBS burrow_engine)
+bw_add_test(test_engine_collide SOURCES test_engine_collide.c LIBS burrow_engine)
+bw_add_test(test_engine_threads SOURCES test_engine_threads.c LIBS burrow_engine OpenMP::OpenMP_C)
