@@ -660,7 +660,7 @@ bw_status bw_engine_slider_create(bw_engine *e, bw_engine_body b1, bw_engine_bod
   double u[3];
   if (!out || !unit_axis(axis, u))
     return bw_errorf(BW_EINPUT, err, errlen, "slider: axis must be finite and non-zero");
-  joint_rec *r;
+  joint_rec *r = NULL;
   bw_status st = new_joint(e, J_SLIDER, b1, b2, &r, err, errlen);
   if (st != BW_OK) return st;
   dJointSetSliderAxis(r->id, u[0], u[1], u[2]);
@@ -700,7 +700,7 @@ bw_status bw_engine_hinge_create(bw_engine *e, bw_engine_body b1, bw_engine_body
   double u[3];
   if (!out || !anchor_m || !finite3(anchor_m) || !unit_axis(axis, u))
     return bw_errorf(BW_EINPUT, err, errlen, "hinge: anchor and axis must be finite, axis non-zero");
-  joint_rec *r;
+  joint_rec *r = NULL;
   bw_status st = new_joint(e, J_HINGE, b1, b2, &r, err, errlen);
   if (st != BW_OK) return st;
   dJointSetHingeAnchor(r->id, anchor_m[0], anchor_m[1], anchor_m[2]);
@@ -754,7 +754,7 @@ bw_status bw_engine_hinge_axis(const bw_engine *e, bw_engine_joint j, double axi
 bw_status bw_engine_fixed_create(bw_engine *e, bw_engine_body b1, bw_engine_body b2,
                                  bw_engine_joint *out, char *err, size_t errlen) {
   if (!out) return bw_errorf(BW_EINPUT, err, errlen, "fixed joint: NULL out");
-  joint_rec *r;
+  joint_rec *r = NULL;
   bw_status st = new_joint(e, J_FIXED, b1, b2, &r, err, errlen);
   if (st != BW_OK) return st;
   dJointSetFixed(r->id);
