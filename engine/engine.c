@@ -1264,6 +1264,11 @@ bw_status bw_engine_restore(bw_engine *e, const double *buf, size_t n, char *err
   const double *p = buf + 8;
   for (const double *s = buf + 4; s < buf + need; ++s)
     if (!isfinite(*s)) return bw_errorf(BW_EINPUT, err, errlen, "restore: non-finite value");
+  /* check everything before changing anything */
+  const double *sk = buf + 8 + (size_t)e->nbodies * BODY_DOUBLES + (size_t)e->njoints * JOINT_DOUBLES;
+  for (int i = 0; i < e->nsticks; ++i, sk += STICK_DOUBLES)
+    if (!(sk[1] >= 0 && sk[1] <= 3 && sk[2] >= 0 && sk[2] <= 3))
+      return bw_errorf(BW_EINPUT, err, errlen, "restore: bad stick axis count");
   e->time_s = buf[4];
   e->nstep = buf[5];
   e->seed = (unsigned long)buf[6];
@@ -1291,8 +1296,6 @@ bw_status bw_engine_restore(bw_engine *e, const double *buf, size_t n, char *err
     s->enabled = p[0] != 0;
     s->bd.nlin = (int)p[1];
     s->bd.nang = (int)p[2];
-    if (s->bd.nlin < 0 || s->bd.nlin > 3 || s->bd.nang < 0 || s->bd.nang > 3)
-      return bw_errorf(BW_EINPUT, err, errlen, "restore: bad stick axis count");
     const double *q = p + 3;
     for (int a = 0; a < 3; ++a)
       for (int k = 0; k < 3; ++k) s->bd.lin_axis[a][k] = *q++;

@@ -146,7 +146,8 @@ bw_status bw_engine_body_set_velocity(bw_engine *e, bw_engine_body b, const doub
 bw_status bw_engine_body_point_velocity(const bw_engine *e, bw_engine_body b,
                                         const double point_m[3], double out_m_s[3]);
 /* add a force (world, N) at a world point (m) for the next step only;
- * point may be NULL for the COM */
+ * point may be NULL for the COM. Non-finite values are not refused here:
+ * the step's divergence check reports them with the body's name */
 bw_status bw_engine_body_add_force(bw_engine *e, bw_engine_body b, const double force_n[3],
                                    const double point_m[3]);
 /* add a torque (world, N m) for the next step only */

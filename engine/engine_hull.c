@@ -136,9 +136,8 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
   pt2 *p2 = malloc(sizeof *p2 * (size_t)n);
   unsigned *polys = malloc(sizeof(unsigned) * (size_t)(np * (n + 1)));
   int *tris = malloc(sizeof(int) * 3 * (size_t)np * (size_t)n);
-  char *used = calloc((size_t)n, 1);
-  if (!face || !p2 || !polys || !tris || !used) {
-    free(face), free(p2), free(polys), free(tris), free(used), free(planes);
+  if (!face || !p2 || !polys || !tris) {
+    free(face), free(p2), free(polys), free(tris), free(planes);
     return bw_errorf(BW_ENOMEM, err, errlen, "out of memory building a hull");
   }
   int npoly = 0, ntri = 0;
@@ -164,10 +163,7 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
     int k = hull2d(p2, m, eps * scale, face);
     if (k < 3) continue;
     polys[npoly++] = (unsigned)k;
-    for (int i = 0; i < k; ++i) {
-      polys[npoly++] = (unsigned)face[i];
-      used[face[i]] = 1;
-    }
+    for (int i = 0; i < k; ++i) polys[npoly++] = (unsigned)face[i];
     for (int i = 1; i + 1 < k; ++i) {
       tris[3 * ntri] = face[0];
       tris[3 * ntri + 1] = face[i];
@@ -177,8 +173,6 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
   }
   free(face);
   free(p2);
-  (void)used;
-  free(used);
 
   /* ODE's planes are in the shape frame: undo the centring */
   for (int p = 0; p < np; ++p) planes[4 * p + 3] += dot3(planes + 4 * p, c);

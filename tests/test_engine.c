@@ -442,6 +442,18 @@ static void test_divergence(void **state) {
   assert_true(strstr(msg, "'inner'") || strstr(msg, "'shell'"));
   bw_engine_destroy(e);
 
+  /* a 10 kN kick on 1 kg in one 1 ms step: 50 J of kinetic energy at once */
+  d = bw_engine_default();
+  d.dt_s = 1e-3;
+  d.max_speed_m_s = 1e6;
+  e = bw_engine_create(&d, err, sizeof err);
+  bw_engine_body kb = add_body(e, "kicked", 1.0, NULL);
+  bw_engine_body_add_force(e, kb, (double[3]){1e4, 0, 0}, NULL);
+  assert_int_equal(bw_engine_step(e, msg, sizeof msg), BW_EDIVERGED);
+  assert_non_null(strstr(msg, "kinetic energy"));
+  assert_non_null(strstr(msg, "'kicked'"));
+  bw_engine_destroy(e);
+
   /* NaN forces are caught at once, naming the body */
   e = world_nog(1e-3);
   bw_engine_body b = add_body(e, "probe", 1.0, NULL);

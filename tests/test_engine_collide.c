@@ -353,6 +353,32 @@ static void test_container(void **state) {
   }
 }
 
+/* a body rammed into a box with an absurd force (1e5 N on 0.16 kg) sinks
+ * into it: the step reports the penetration, the time and the body */
+static void test_penetration_runaway(void **state) {
+  (void)state;
+  bw_engine_def d = bw_engine_default();
+  d.gravity_m_s2[2] = 0;
+  d.max_speed_m_s = 1e6; /* let the penetration check be the one to fire */
+  d.max_energy_gain_j = 1e9;
+  char err[256];
+  bw_engine *e = bw_engine_create(&d, err, sizeof err);
+  assert_non_null(e);
+  bw_engine_body b = capsule_body(e, (double[3]){0.139, 0, 0}, BW_ENGINE_SHAPE_CAPSULE);
+  add_box(e, "wall", (double[3]){0.3, 0, 0}, (double[3]){0.2, 0.2, 0.2}, 0.5);
+  bw_status st = BW_OK;
+  int i;
+  for (i = 0; i < 2000 && st == BW_OK; ++i) {
+    bw_engine_body_add_force(e, b, (double[3]){1e5, 0, 0}, NULL);
+    st = bw_engine_step(e, err, sizeof err);
+  }
+  assert_int_equal(st, BW_EDIVERGED);
+  assert_non_null(strstr(err, "penetration"));
+  assert_non_null(strstr(err, "'shell'"));
+  assert_non_null(strstr(err, "t = "));
+  bw_engine_destroy(e);
+}
+
 /* obstacles describe themselves for drawing */
 static void test_obstacle_describe(void **state) {
   (void)state;
@@ -379,7 +405,7 @@ int main(void) {
       cmocka_unit_test(test_drop_capsule),    cmocka_unit_test(test_drop_cylinder),
       cmocka_unit_test(test_driven_into_box), cmocka_unit_test(test_friction),
       cmocka_unit_test(test_hull_obstacle),   cmocka_unit_test(test_container),
-      cmocka_unit_test(test_obstacle_describe),
+      cmocka_unit_test(test_obstacle_describe), cmocka_unit_test(test_penetration_runaway),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
