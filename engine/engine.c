@@ -7,6 +7,7 @@
 #include <math.h>
 #include <ode/ode.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -21,12 +22,23 @@
  * shuffling uses ODE's process-global random generator. */
 static pthread_mutex_t ode_lock = PTHREAD_MUTEX_INITIALIZER;
 static int ode_refs;
-static _Thread_local int thread_ready;
+static int ode_inits;             /* how many times ODE was opened (under the lock) */
+static atomic_int ode_generation; /* ode_inits while ODE is open, 0 when closed */
+static _Thread_local int thread_generation;
+
+/* has this thread been prepared since ODE was last opened */
+static int thread_ready(void) {
+  int g = atomic_load(&ode_generation);
+  return g != 0 && thread_generation == g;
+}
 
 bw_status bw_engine_init(char *err, size_t errlen) {
   pthread_mutex_lock(&ode_lock);
   int ok = 1;
-  if (ode_refs == 0) ok = dInitODE2(0);
+  if (ode_refs == 0) {
+    ok = dInitODE2(0);
+    if (ok) atomic_store(&ode_generation, ++ode_inits);
+  }
   if (ok) ++ode_refs;
   pthread_mutex_unlock(&ode_lock);
   if (!ok) return bw_errorf(BW_EINTERNAL, err, errlen, "ODE initialisation failed");
@@ -34,24 +46,24 @@ bw_status bw_engine_init(char *err, size_t errlen) {
 }
 
 bw_status bw_engine_thread_init(char *err, size_t errlen) {
-  if (thread_ready) return BW_OK;
-  pthread_mutex_lock(&ode_lock);
-  int refs = ode_refs;
-  pthread_mutex_unlock(&ode_lock);
-  if (refs == 0)
+  if (thread_ready()) return BW_OK;
+  int g = atomic_load(&ode_generation);
+  if (g == 0)
     return bw_errorf(BW_EINPUT, err, errlen, "bw_engine_thread_init before bw_engine_init");
   if (!dAllocateODEDataForThread(dAllocateMaskAll))
     return bw_errorf(BW_ENOMEM, err, errlen, "ODE thread data could not be allocated");
-  thread_ready = 1;
+  thread_generation = g;
   return BW_OK;
 }
 
 void bw_engine_shutdown(void) {
   pthread_mutex_lock(&ode_lock);
-  if (ode_refs > 0 && --ode_refs == 0) dCloseODE();
+  if (ode_refs > 0 && --ode_refs == 0) {
+    /* dCloseODE releases every thread's data: all threads must prepare again */
+    atomic_store(&ode_generation, 0);
+    dCloseODE();
+  }
   pthread_mutex_unlock(&ode_lock);
-  /* dCloseODE released every thread's data */
-  thread_ready = 0;
 }
 
 /* ---- records ---- */
@@ -295,7 +307,7 @@ bw_engine *bw_engine_create(const bw_engine_def *def, char *err, size_t errlen) 
     bw_errorf(BW_EINPUT, err, errlen, "engine def is NULL");
     return NULL;
   }
-  if (!thread_ready) {
+  if (!thread_ready()) {
     bw_errorf(BW_EINPUT, err, errlen,
               "engine used in a thread without bw_engine_init/bw_engine_thread_init");
     return NULL;
@@ -1108,7 +1120,7 @@ static bw_status diverged(const bw_engine *e, int body, char *err, size_t errlen
 
 bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen) {
   if (!e) return bw_errorf(BW_EINPUT, err, errlen, "step: NULL world");
-  if (!thread_ready)
+  if (!thread_ready())
     return bw_errorf(BW_EINPUT, err, errlen,
                      "engine stepped in a thread without bw_engine_thread_init");
   double ke0 = bw_engine_kinetic_energy(e);

@@ -129,6 +129,68 @@ static void test_stick_asymmetric(void **state) {
   assert_true(s.vel_m_s[0] < -1.0);
 }
 
+/* angular rows: a torque about z within [-fwd, +back] = [-0.3, +0.1] N m
+ * holds the body; beyond, it spins up with (torque - bound)/Izz */
+static void test_stick_angular(void **state) {
+  (void)state;
+  const double tq[4] = {0.299, 0.301, -0.099, -0.101}, dt = 1e-3;
+  for (int k = 0; k < 4; ++k) {
+    bw_engine *e = world_nog(dt);
+    bw_engine_body b = add_body(e, "shell", 0.164, NULL);
+    bw_engine_stick s;
+    char err[256];
+    assert_int_equal(bw_engine_stick_create(e, b, &s, err, sizeof err), BW_OK);
+    bw_engine_stick_bounds bd;
+    memset(&bd, 0, sizeof bd);
+    bd.nang = 1;
+    bd.ang_axis[0][2] = 1;
+    bd.ang_fwd_nm[0] = 0.3;
+    bd.ang_back_nm[0] = 0.1;
+    assert_int_equal(bw_engine_stick_set(e, s, &bd, err, sizeof err), BW_OK);
+    for (int i = 0; i < 1000; ++i) {
+      bw_engine_body_add_torque(e, b, (double[3]){0, 0, tq[k]});
+      assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
+    }
+    bw_engine_body_state st;
+    bw_engine_body_get(e, b, &st);
+    bw_engine_mass m;
+    bw_engine_body_mass(e, b, &m);
+    double t_hold[3];
+    bw_engine_stick_force(e, s, NULL, t_hold);
+    if (k % 2 == 0) {
+      /* the angular row goes through the inverse inertia, so it cancels to
+       * rounding (seen: one step at ~7e-13 rad/s), not bit for bit as the
+       * linear rows do: the turn over 1 s stays below 1e-15 rad */
+      assert_true(fabs(st.omega_rad_s[2]) < 1e-12);
+      assert_true(fabs(2 * st.quat[3]) < 1e-15);
+      assert_near(t_hold[2], -tq[k], 1e-12);
+    } else {
+      double bound = tq[k] > 0 ? 0.3 : -0.1;
+      assert_near(st.omega_rad_s[2] * m.inertia[2], (tq[k] - bound) * 1000 * dt, 1e-12);
+      assert_near(t_hold[2], -bound, 1e-12);
+    }
+    bw_engine_destroy(e);
+  }
+}
+
+/* ODE opened and closed by reference count; a closed engine refuses worlds */
+static void test_init_refcount(void **state) {
+  (void)state;
+  char err[256];
+  assert_int_equal(bw_engine_init(err, sizeof err), BW_OK); /* 2 references */
+  bw_engine_shutdown();                                    /* 1: still open */
+  bw_engine *e = world_nog(1e-3);
+  bw_engine_destroy(e);
+  bw_engine_shutdown(); /* 0: closed */
+  bw_engine_def d = bw_engine_default();
+  assert_null(bw_engine_create(&d, err, sizeof err));
+  assert_non_null(strstr(err, "bw_engine_init"));
+  assert_int_equal(bw_engine_thread_init(err, sizeof err), BW_EINPUT);
+  assert_int_equal(bw_engine_init(err, sizeof err), BW_OK); /* reopened for the others */
+  e = world_nog(1e-3);
+  bw_engine_destroy(e);
+}
+
 /* disabling the stick rows lets the body accelerate freely; re-enabling holds it */
 static void test_stick_enable(void **state) {
   (void)state;
@@ -533,7 +595,8 @@ int main(void) {
       cmocka_unit_test(test_hinge_motor_holds), cmocka_unit_test(test_hinge_reaction),
       cmocka_unit_test(test_body_com_offset),   cmocka_unit_test(test_save_restore_bytes),
       cmocka_unit_test(test_divergence),        cmocka_unit_test(test_bad_input),
-      cmocka_unit_test(test_quickstep_seeded),
+      cmocka_unit_test(test_quickstep_seeded),  cmocka_unit_test(test_stick_angular),
+      cmocka_unit_test(test_init_refcount),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -174,6 +174,35 @@ static void test_driven_into_box(void **state) {
   }
 }
 
+/* driven at 45 deg into a frictionless face (no gravity): the normal motion
+ * stops at the face, the tangential one goes on with a = F sin45 / m */
+static void test_deflect_frictionless(void **state) {
+  (void)state;
+  const double dt = 1e-4, m = 0.164, F = 1.0, face = 0.2, c = sqrt(0.5);
+  char err[256];
+  bw_engine *e = world(0, dt, 0);
+  bw_engine_body b = capsule_body(e, (double[3]){0.1, 0, 0}, BW_ENGINE_SHAPE_CAPSULE);
+  /* long enough in y that it does not slide off the end within 1 s (2.2 m) */
+  add_box(e, "wall", (double[3]){face + 0.5, 0, 0}, (double[3]){1, 10, 2}, 0.0);
+  int n = 10000, touched = -1;
+  for (int i = 0; i < n; ++i) {
+    bw_engine_body_add_force(e, b, (double[3]){F * c, F * c, 0}, NULL);
+    assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
+    if (touched < 0 && bw_engine_contact_count(e) > 0) touched = i;
+  }
+  assert_true(touched > 0);
+  bw_engine_body_state s;
+  bw_engine_body_get(e, b, &s);
+  /* tangential: free constant acceleration, unaffected by the contact */
+  assert_near(s.vel_m_s[1], F * c / m * n * dt, 1e-9);
+  assert_near(s.com_m[1], F * c / m * dt * dt * n * (n + 1.0) / 2, 1e-9);
+  /* normal: resting against the face */
+  assert_true(fabs(s.vel_m_s[0]) < 1e-3);
+  double tip = s.com_m[0] + 0.06;
+  assert_true(tip > face && tip < face + 1e-3);
+  bw_engine_destroy(e);
+}
+
 /* Coulomb friction on a box resting on a box: below mu m g it holds (no more
  * than 1 um of creep in 0.5 s), above it slides with a = (F - mu m g)/m */
 static void test_friction(void **state) {
@@ -404,6 +433,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_drop_capsule),    cmocka_unit_test(test_drop_cylinder),
       cmocka_unit_test(test_driven_into_box), cmocka_unit_test(test_friction),
+      cmocka_unit_test(test_deflect_frictionless),
       cmocka_unit_test(test_hull_obstacle),   cmocka_unit_test(test_container),
       cmocka_unit_test(test_obstacle_describe), cmocka_unit_test(test_penetration_runaway),
   };
