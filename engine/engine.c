@@ -201,7 +201,7 @@ bw_engine_def bw_engine_default(void) {
 bw_engine_body_def bw_engine_body_default(void) {
   bw_engine_body_def d;
   memset(&d, 0, sizeof d);
-  bw_engine_mass_sphere(1.0, sqrt(1.0), &d.mass); /* 1 kg, I = 0.4 kg m^2 */
+  bw_engine_mass_sphere(1.0, 1.0, &d.mass); /* 1 kg, I = 0.4 kg m^2 */
   d.quat[0] = 1;
   d.gravity = 1;
   return d;

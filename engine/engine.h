@@ -43,13 +43,17 @@ typedef struct { int id; } bw_engine_body;
 typedef struct { int id; } bw_engine_joint;
 typedef struct { int id; } bw_engine_stick;
 typedef struct { int id; } bw_engine_obstacle;
+/* the static world, as body2 of a joint */
+#define BW_ENGINE_WORLD ((bw_engine_body){-1})
 
 typedef enum {
   BW_ENGINE_WORLDSTEP = 0, /* dWorldStep: direct LCP, deterministic (default) */
   BW_ENGINE_QUICKSTEP = 1  /* iterative; needs quickstep_iters and a seed */
 } bw_engine_stepper;
 
-/* the container: an open-top box of inward-facing walls (floor + 4 sides) */
+/* the container: an open-top box of inward-facing walls (floor + 4 sides),
+ * each an ODE half-space (infinite plane): exact contacts, no tunnelling,
+ * but a body outside the box counts as inside a wall */
 typedef struct {
   int enabled;          /* 0 (default): no walls */
   double size_m[3];     /* inner size x, y, z; default 0.5 x 0.3 x 0.8 (the paper's box) */
@@ -111,7 +115,7 @@ void bw_engine_mass_sphere(double mass_kg, double radius_m, bw_engine_mass *out)
 /* ---- bodies ---- */
 typedef struct {
   const char *name;     /* copied (up to 47 chars); named in divergence messages */
-  bw_engine_mass mass;  /* default 1 kg unit sphere-like: I = 0.4 diag, COM at origin */
+  bw_engine_mass mass;  /* default: 1 kg solid sphere of radius 1 m (I = 0.4 kg m^2), COM at origin */
   double pos_m[3];      /* body-frame origin, world; default 0 */
   double quat[4];       /* orientation (w,x,y,z); default identity */
   double vel_m_s[3];    /* COM velocity, world; default 0 */
@@ -184,7 +188,7 @@ bw_engine_shape_def bw_engine_shape_default(bw_engine_shape_type type);
 bw_status bw_engine_body_add_shape(bw_engine *e, bw_engine_body b, const bw_engine_shape_def *s,
                                    char *err, size_t errlen);
 
-/* ---- joints (between two bodies; body2 may be given as {-1} for the world) ---- */
+/* ---- joints (between two bodies; body2 may be BW_ENGINE_WORLD) ---- */
 
 /* slider: body2 moves relative to body1 along axis (world, at creation; then
  * fixed in body1); position 0 at creation */
@@ -238,7 +242,8 @@ bw_status bw_engine_joint_feedback(const bw_engine *e, bw_engine_joint j, bw_eng
  * hold the body with a force in [-fwd, +back] (it resists motion along +a
  * with up to `fwd` and along -a with up to `back`): the LCP solves it as a
  * velocity row v.a = 0 with symmetric bound (fwd+back)/2 and CFM = 0, plus a
- * constant force (back-fwd)/2 along a. Stuck bodies stay exactly still;
+ * constant force (back-fwd)/2 along a. Along linear axes a stuck body stays
+ * exactly still (angular rows cancel to rounding, ~1e-16 rad per step);
  * sliding bodies feel exactly the bound. */
 typedef struct {
   int nlin;                 /* linear axes, 0..3 */
@@ -278,8 +283,10 @@ bw_status bw_engine_obstacle_create(bw_engine *e, const bw_engine_obstacle_def *
 int bw_engine_obstacle_count(const bw_engine *e);
 
 /* an obstacle described for drawing: type, name, pose, size; for HULL the
- * hull's vertices and triangles (outward, counter-clockwise) are copied into
- * the caller's arrays if given (may be NULL), with their counts */
+ * given points (obstacle frame, nvert x 3; interior points included) and the
+ * hull's triangles into them (ntri x 3, counter-clockwise seen from outside)
+ * are copied into verts_m / tris when those are non-NULL and hold at least
+ * vert_cap >= nvert points / tri_cap >= ntri triangles */
 typedef struct {
   bw_engine_shape_type type;
   char name[48];

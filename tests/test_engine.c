@@ -314,8 +314,7 @@ static void hinge_hold(double disturbance_nm, int steps, double *err_out, double
   bd.pos_m[0] = 0.115;
   assert_int_equal(bw_engine_body_create(e, &bd, &tip, err, sizeof err), BW_OK);
   bw_engine_joint fix, h;
-  const bw_engine_body world = {-1};
-  assert_int_equal(bw_engine_fixed_create(e, shell, world, &fix, err, sizeof err), BW_OK);
+  assert_int_equal(bw_engine_fixed_create(e, shell, BW_ENGINE_WORLD, &fix, err, sizeof err), BW_OK);
   const double ax[3] = {1, 0, 0}, anchor[3] = {0.1, 0, 0};
   assert_int_equal(bw_engine_hinge_create(e, tip, shell, anchor, ax, &h, err, sizeof err), BW_OK);
   const double target = 1.0, max_rate = 3.0, kp = 40, tmax = 0.1;
