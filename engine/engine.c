@@ -1071,6 +1071,75 @@ static void collide_geom(bw_engine *e, const geom_rec *gb, dGeomID g, int kind, 
   }
 }
 
+/* world pose of a geom: position and row-major 3x3 rotation */
+static void geom_pose(dGeomID g, double c[3], double R[9]) {
+  const dReal *p = dGeomGetPosition(g), *r = dGeomGetRotation(g);
+  for (int i = 0; i < 3; ++i) {
+    c[i] = p[i];
+    for (int k = 0; k < 3; ++k) R[3 * i + k] = r[4 * i + k];
+  }
+}
+
+/* A hull body against a box or hull obstacle: libccd's MPR gives a single
+ * contact per pair, so a hull resting on a face hops between its corners
+ * and creeps. Each hull vertex inside the obstacle adds a contact on the
+ * obstacle face it is least deep behind (the vertex-face manifold). */
+static void hull_vertex_contacts(bw_engine *e, const geom_rec *gb, const obstacle_rec *ob, int oid,
+                                 int first) {
+  if (gb->type != BW_ENGINE_SHAPE_HULL) return;
+  int box = ob->shape.type == BW_ENGINE_SHAPE_BOX;
+  if (!box && ob->shape.type != BW_ENGINE_SHAPE_HULL) return;
+  double cb[3], Rb[9], co[3], Ro[9];
+  geom_pose(gb->g, cb, Rb);
+  geom_pose(ob->geom.g, co, Ro);
+  const bw_hull *hb = &gb->hull, *ho = &ob->geom.hull;
+  for (int v = 0; v < hb->npts && e->ncontacts < e->def.max_contacts; ++v) {
+    const double *q = hb->pts + 3 * v;
+    double pw[3], d[3], pl[3];
+    for (int i = 0; i < 3; ++i) pw[i] = cb[i] + Rb[3 * i] * q[0] + Rb[3 * i + 1] * q[1] + Rb[3 * i + 2] * q[2];
+    for (int i = 0; i < 3; ++i) d[i] = pw[i] - co[i];
+    for (int i = 0; i < 3; ++i) pl[i] = Ro[i] * d[0] + Ro[3 + i] * d[1] + Ro[6 + i] * d[2];
+    double depth = INFINITY, nl[3] = {0, 0, 0};
+    if (box) {
+      for (int i = 0; i < 3; ++i) {
+        double h = 0.5 * ob->shape.sides_m[i], dd = h - fabs(pl[i]);
+        if (dd < depth) {
+          depth = dd;
+          nl[0] = nl[1] = nl[2] = 0;
+          nl[i] = pl[i] >= 0 ? 1 : -1;
+        }
+      }
+    } else {
+      for (int f = 0; f < ho->nplanes; ++f) {
+        const double *pn = ho->planes + 4 * f;
+        double dd = pn[3] - (pn[0] * pl[0] + pn[1] * pl[1] + pn[2] * pl[2]);
+        if (dd < depth) {
+          depth = dd;
+          nl[0] = pn[0], nl[1] = pn[1], nl[2] = pn[2];
+        }
+      }
+    }
+    if (!(depth > 0)) continue; /* outside (or on) the obstacle */
+    dContactGeom cg;
+    memset(&cg, 0, sizeof cg);
+    for (int i = 0; i < 3; ++i) {
+      cg.normal[i] = Ro[3 * i] * nl[0] + Ro[3 * i + 1] * nl[1] + Ro[3 * i + 2] * nl[2];
+      cg.pos[i] = pw[i] + 0.5 * depth * cg.normal[i];
+    }
+    cg.depth = depth;
+    cg.g1 = gb->g;
+    cg.g2 = ob->geom.g;
+    int dup = 0;
+    for (int m = first; m < e->ncontacts && !dup; ++m) {
+      const double *c = e->contacts[m].c.pos_m;
+      double d2 = (c[0] - cg.pos[0]) * (c[0] - cg.pos[0]) + (c[1] - cg.pos[1]) * (c[1] - cg.pos[1]) +
+                  (c[2] - cg.pos[2]) * (c[2] - cg.pos[2]);
+      dup = d2 < 1e-12; /* MPR sometimes reports the vertex itself */
+    }
+    if (!dup) add_contact(e, gb, &cg, oid, ob->mu);
+  }
+}
+
 /* ODE's capsule-box and capsule-convex colliders give one contact per pair,
  * so a capsule lying on a face rocks from end to end. Its two end spheres
  * give the two end contacts; the capsule itself adds contacts along its
@@ -1103,8 +1172,11 @@ static void collide_all(bw_engine *e) {
   for (int i = 0; i < e->ngeoms; ++i) {
     const geom_rec *gb = e->geoms[i];
     for (int o = 0; o < e->nobstacles; ++o)
-      if (aabb_overlap(gb->g, e->obstacles[o]->geom.g))
+      if (aabb_overlap(gb->g, e->obstacles[o]->geom.g)) {
+        int first = e->ncontacts;
         collide_shape(e, gb, e->obstacles[o]->geom.g, o, e->obstacles[o]->mu);
+        hull_vertex_contacts(e, gb, e->obstacles[o], o, first);
+      }
     for (int w = 0; w < N_WALLS; ++w)
       if (e->walls[w]) collide_shape(e, gb, e->walls[w], -1 - w, e->def.container.mu);
   }

@@ -315,6 +315,54 @@ static void test_hull_obstacle(void **state) {
   bw_engine_destroy(e);
 }
 
+/* a hull-shaped plank (0.2 x 0.04 x 0.04 m) dropped flat onto a box: it comes
+ * to rest on several contacts carrying its weight, and then stays put (no
+ * hopping between corners, no creep or yaw) */
+static void test_hull_body_on_box(void **state) {
+  (void)state;
+  const double g = 9.81, m = 0.2, a = 0.02;
+  char err[256];
+  bw_engine *e = world(g, 1e-4, 0);
+  double pts[24];
+  for (int i = 0; i < 8; ++i) {
+    pts[3 * i] = (i & 1) ? 0.1 : -0.1;
+    pts[3 * i + 1] = (i & 2) ? a : -a;
+    pts[3 * i + 2] = (i & 4) ? a : -a;
+  }
+  bw_engine_body_def d = bw_engine_body_default();
+  d.name = "plank";
+  bw_engine_mass_box(m, (double[3]){0.2, 2 * a, 2 * a}, &d.mass);
+  d.pos_m[2] = 0.03;
+  bw_engine_body b;
+  assert_int_equal(bw_engine_body_create(e, &d, &b, err, sizeof err), BW_OK);
+  bw_engine_shape_def s = bw_engine_shape_default(BW_ENGINE_SHAPE_HULL);
+  s.points_m = pts;
+  s.npoints = 8;
+  assert_int_equal(bw_engine_body_add_shape(e, b, &s, err, sizeof err), BW_OK);
+  add_box(e, "table", (double[3]){0, 0, -0.05}, (double[3]){0.4, 0.4, 0.1}, 0.5);
+  bw_engine_body_state s0, s1;
+  double worst = 0;
+  for (int i = 0; i < 10000; ++i) {
+    assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
+    worst = fmax(worst, max_depth(e));
+    if (i == 4999) bw_engine_body_get(e, b, &s0);
+  }
+  bw_engine_body_get(e, b, &s1);
+  assert_true(worst < 1e-3);
+  assert_near(s1.com_m[2], a, 1e-4);
+  for (int k = 0; k < 3; ++k) assert_near(s1.com_m[k], s0.com_m[k], 1e-9);
+  for (int k = 0; k < 4; ++k) assert_near(s1.quat[k], s0.quat[k], 1e-9);
+  assert_true(bw_engine_contact_count(e) >= 4);
+  double fz = 0;
+  for (int i = 0; i < bw_engine_contact_count(e); ++i) {
+    bw_engine_contact c;
+    bw_engine_contact_get(e, i, &c);
+    fz += c.force_n[2];
+  }
+  assert_near(fz / (m * g), 1.0, 1e-3);
+  bw_engine_destroy(e);
+}
+
 /* the container: a hull-shaped body (a cube) dropped in it lands on the floor
  * 0.8 m below the top (convex-plane contacts); a ball pushed sideways stops
  * at the +x wall. With the walls off it falls through. */
@@ -433,7 +481,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_drop_capsule),    cmocka_unit_test(test_drop_cylinder),
       cmocka_unit_test(test_driven_into_box), cmocka_unit_test(test_friction),
-      cmocka_unit_test(test_deflect_frictionless),
+      cmocka_unit_test(test_deflect_frictionless), cmocka_unit_test(test_hull_body_on_box),
       cmocka_unit_test(test_hull_obstacle),   cmocka_unit_test(test_container),
       cmocka_unit_test(test_obstacle_describe), cmocka_unit_test(test_penetration_runaway),
   };
