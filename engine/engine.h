@@ -162,7 +162,16 @@ bw_status bw_engine_body_mass(const bw_engine *e, bw_engine_body b, bw_engine_ma
 const char *bw_engine_body_name(const bw_engine *e, bw_engine_body b);
 int bw_engine_body_count(const bw_engine *e);
 
-/* ---- collision shapes on bodies (they collide with obstacles and walls only) ---- */
+/* ---- collision shapes on bodies (they collide with obstacles and walls only) ----
+ * Contacts are ODE contact joints (friction pyramid mu * normal force, a
+ * spring-damper normal from contact_stiffness/damping), regenerated every
+ * step in creation order. Where ODE's colliders give one contact per pair
+ * the engine adds the missing ones: a capsule also collides its two end
+ * spheres; a hull body on a box or hull obstacle adds a contact per vertex
+ * inside it. Round shapes' contact points are put back on the line through
+ * their centre or axis (libccd's MPR places them tens of um off). A cylinder
+ * or capsule on a hull obstacle, or a hull body on a sphere, still gets one
+ * contact from libccd per pair. */
 typedef enum {
   BW_ENGINE_SHAPE_SPHERE = 0,  /* radius_m */
   BW_ENGINE_SHAPE_BOX = 1,     /* sides_m (full lengths) */
