@@ -170,8 +170,8 @@ int bw_engine_body_count(const bw_engine *e);
  * spheres; a hull body on a box or hull obstacle adds a contact per vertex
  * inside it. Round shapes' contact points are put back on the line through
  * their centre or axis (libccd's MPR places them tens of um off). A cylinder
- * or capsule on a hull obstacle, or a hull body on a sphere, still gets one
- * contact from libccd per pair. */
+ * lying on a hull obstacle still gets a single libccd contact and may rock:
+ * prefer a capsule or hull for such shells. */
 typedef enum {
   BW_ENGINE_SHAPE_SPHERE = 0,  /* radius_m */
   BW_ENGINE_SHAPE_BOX = 1,     /* sides_m (full lengths) */
