@@ -83,7 +83,7 @@ endif()
 #   core  <- media, engine  <- robot  <- cosim
 add_subdirectory(core)
 add_subdirectory(media)
-# add_subdirectory(engine)  # enabled by the engine work
+add_subdirectory(engine)
 add_subdirectory(robot)
 add_subdirectory(cosim)
 
