@@ -92,10 +92,31 @@ static void test_threads_quickstep(void **state) {
   threads_vs_serial(BW_ENGINE_QUICKSTEP);
 }
 
+/* bw_engine_init / shutdown pairs from OpenMP workers are safe, and each
+ * worker's worlds still match the serial bytes */
+static void test_init_from_workers(void **state) {
+  (void)state;
+  enum { CAP = 512 };
+  static double serial[CAP], par[NWORLD][CAP];
+  size_t n, np[NWORLD];
+  assert_int_equal(run_world(1, BW_ENGINE_WORLDSTEP, serial, CAP, &n), 0);
+  int bad = 0;
+#pragma omp parallel for num_threads(2) schedule(static, 1) reduction(| : bad)
+  for (int w = 0; w < NWORLD; ++w) {
+    char err[256];
+    bad |= bw_engine_init(err, sizeof err) != BW_OK;
+    bad |= run_world(1, BW_ENGINE_WORLDSTEP, par[w], CAP, &np[w]);
+    bw_engine_shutdown();
+  }
+  assert_int_equal(bad, 0);
+  for (int w = 0; w < NWORLD; ++w) assert_memory_equal(serial, par[w], n * sizeof(double));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_threads_worldstep),
       cmocka_unit_test(test_threads_quickstep),
+      cmocka_unit_test(test_init_from_workers),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
