@@ -82,7 +82,7 @@ endif()
 add_subdirectory(core)
 # add_subdirectory(media)   # enabled by the medium work
 # add_subdirectory(engine)  # enabled by the engine work
-# add_subdirectory(robot)   # enabled by the robot work
+add_subdirectory(robot)   # enabled by the robot work
 # add_subdirectory(cosim)   # enabled by the command-line work
 
 if(PROJECT_IS_TOP_LEVEL)

@@ -1,0 +1,198 @@
+/* robot/thrust.h — the reduced hybrid stick-slip thrust model (paper §III-B, D).
+ *
+ * Two bodies on the body axis e (rear -> tip, forward = +e): shell s1 (mass m1)
+ * and inner mass s2 (m2), x = s1 - s2.
+ *   m1 s1'' = -(k1 + J k2) x + F - Fi + Fm      m2 s2'' = +(k1 + J k2) x - F + Fi
+ * J = [x > x_c] (stop at the rear, the paper as written) or [-x > x_c] (front);
+ * F = eta(t) (F_max - alpha_s x), eq. (7), optionally clamped to [0, F_max];
+ * Fi: Coulomb friction mu1 m2 g of the inner mass on the relative velocity;
+ * Fm: the medium holds the shell with any force in [-f_fwd, +f_back] and
+ * resists sliding with -f_fwd (forward) or +f_back (backward).
+ * Four states (shell first): Stick-Stick, Slip-Stick, Stick-Slip, Slip-Slip.
+ *
+ * bw_thrust_run() integrates it exactly (closed form between events);
+ * bw_thrust_run_cvode() is an independent CVODE cross-check. */
+#ifndef BW_THRUST_H
+#define BW_THRUST_H
+
+#include <stddef.h>
+
+#include "core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+  BW_THRUST_STOP_REAR = 0,  /* J = [x > x_c]: the paper's s2 - s1 < 0 as written */
+  BW_THRUST_STOP_FRONT = 1  /* J = [-x > x_c] */
+} bw_thrust_stop_side;
+
+/* the four states of Table I (shell first) */
+typedef enum {
+  BW_THRUST_STICK_STICK = 0,
+  BW_THRUST_SLIP_STICK = 1,
+  BW_THRUST_STICK_SLIP = 2,
+  BW_THRUST_SLIP_SLIP = 3
+} bw_thrust_state;
+
+/* what ended a segment */
+typedef enum {
+  BW_THRUST_EV_ETA = 0,     /* square-wave edge (eta switches on or off) */
+  BW_THRUST_EV_STOP,        /* J switch: x crosses the stop position */
+  BW_THRUST_EV_SATURATION,  /* F enters or leaves its clamp (x = 0 or F_max/alpha_s) */
+  BW_THRUST_EV_SHELL_ZERO,  /* shell velocity reaches zero */
+  BW_THRUST_EV_REL_ZERO,    /* relative velocity v1 - v2 reaches zero */
+  BW_THRUST_EV_BOUND        /* force holding the stuck shell reaches -f_fwd or +f_back */
+} bw_thrust_event_kind;
+
+/* model parameters; defaults (bw_thrust_default) are Table II of the paper with
+ * m1 = shell, m2 = inner (the paper's symbols and text) */
+typedef struct {
+  double shell_mass_kg;       /* m1, 0.164 */
+  double inner_mass_kg;       /* m2, 0.3 */
+  double inner_friction;      /* mu1, inner vs shell, 0.05 */
+  double spring_n_m;          /* k1, 244 */
+  double impact_spring_n_m;   /* k2, 2500 */
+  double impact_gap_m;        /* x_c, >= 0, 0 */
+  bw_thrust_stop_side stop_side; /* rear */
+  double freq_hz;             /* square-wave frequency f, 10 */
+  double fmax_n;              /* F_max, 2 */
+  double duty;                /* on fraction of each period, (0,1), 0.5 */
+  double solenoid_coeff_n_m;  /* alpha_s in eq. (7), >= 0, 200 */
+  int saturate;               /* 1: F limited to [0, F_max]; 0: linear law */
+  double drag_fwd_n;          /* f_fwd, bw_thrust_cylinder_drag of the defaults (~1.33) */
+  double drag_back_n;         /* f_back, same */
+  double gravity_m_s2;        /* g, 9.81 */
+  double diverge_x_m;         /* divergence bound on |x|, 0.1 (half the 0.2 m body,
+                                 ~12 F_max/k1); beyond it the run is diverged */
+} bw_thrust_def;
+
+/* Table II defaults (see the field comments) */
+bw_thrust_def bw_thrust_default(void);
+
+/* axial Coulomb resistance of a fully buried horizontal cylinder with flat ends
+ * under sigma = gamma rho g d: mu gamma rho g d (2 pi R L + 2 pi R^2), N.
+ * mu: friction coefficient, gamma: -, rho_kg_m3, g (m/s^2), depth_m of the axis,
+ * radius_m, length_m. */
+double bw_thrust_cylinder_drag(double mu, double gamma, double rho_kg_m3, double g,
+                               double depth_m, double radius_m, double length_m);
+
+/* BW_OK, or BW_EINPUT with a message naming the bad field. err may be NULL. */
+bw_status bw_thrust_validate(const bw_thrust_def *d, char *err, size_t errlen);
+
+/* one sample on the sample grid t = i / sample_hz */
+typedef struct {
+  double t;            /* s */
+  double s1, s2;       /* shell and inner positions along e, m */
+  double v1, v2;       /* velocities, m/s */
+  double force;        /* solenoid force F on the shell, N */
+  bw_thrust_state state;
+} bw_thrust_sample;
+
+typedef struct {
+  double t;                    /* s */
+  bw_thrust_event_kind kind;
+  bw_thrust_state before, after;
+} bw_thrust_event;
+
+/* what to run and where to put the results; bw_thrust_run_default() gives
+ * 20 cycles, no skip, no samples, no events stored, rtol 1e-10 */
+typedef struct {
+  int cycles;                  /* square-wave periods to simulate, > 0 */
+  int skip_cycles;             /* first cycles left out of the mean velocity, [0, cycles) */
+  double sample_hz;            /* sample rate, Hz (per unit tau in dimensionless runs); 0 = none */
+  bw_thrust_sample *samples;   /* caller's array or NULL */
+  size_t sample_cap;           /* its capacity; samples beyond it are counted, not stored */
+  bw_thrust_event *events;     /* caller's array or NULL */
+  size_t event_cap;            /* its capacity */
+  double rtol;                 /* CVODE relative tolerance (cross-check only) */
+} bw_thrust_run_opts;
+
+bw_thrust_run_opts bw_thrust_run_default(void);
+
+/* energy bookkeeping over the run, J: solenoid_work = shell_dissipation +
+ * inner_dissipation + kinetic_change + spring_change */
+typedef struct {
+  double solenoid_work_j;
+  double shell_dissipation_j;  /* medium friction on the sliding shell */
+  double inner_dissipation_j;  /* inner vs shell friction */
+  double kinetic_change_j;
+  double spring_change_j;      /* k1 and k2 springs */
+} bw_thrust_energy;
+
+typedef struct {
+  double mean_velocity_m_s;    /* shell, over cycles [skip_cycles, cycles) */
+  double net_displacement_m;   /* shell position at the end (starts at 0) */
+  double state_fraction[4];    /* time fractions over [skip_cycles, cycles), by bw_thrust_state */
+  size_t events;               /* events in the run (all, also those not stored) */
+  size_t samples;              /* samples on the grid (all, also those not stored) */
+  int diverged;                /* 1 when the run stopped on divergence */
+  double diverge_time_s;       /* when it stopped (or NaN) */
+  double t_end_s;              /* time reached */
+  double s1, s2, v1, v2;       /* final state, m, m/s */
+  bw_thrust_state state;       /* final state */
+  bw_thrust_energy energy;     /* exact integrator only; zero from CVODE */
+} bw_thrust_summary;
+
+/* exact event-driven integration from rest (x = 0, t = 0, eta on) for
+ * o->cycles cycles. Stores samples/events into the caller's arrays (may be
+ * NULL); allocates nothing. Returns BW_OK; BW_EDIVERGED (summary filled,
+ * diverged = 1) when |x| exceeds d->diverge_x_m or a value is not finite;
+ * BW_EINPUT for bad input; BW_ESOLVER when no or several stick/slip modes
+ * are consistent at an event. out must not be NULL; err may be NULL. */
+bw_status bw_thrust_run(const bw_thrust_def *d, const bw_thrust_run_opts *o,
+                        bw_thrust_summary *out, char *err, size_t errlen);
+
+/* the same model integrated by CVODE (Adams, rtol o->rtol) with root functions
+ * for the same events; same outputs except the energy terms. Allocates the
+ * solver (once per run). */
+bw_status bw_thrust_run_cvode(const bw_thrust_def *d, const bw_thrust_run_opts *o,
+                              bw_thrust_summary *out, char *err, size_t errlen);
+
+/* ---- corrected dimensionless form ----
+ * chi = s k1 / F_max, tau = t omega_n, omega_n = sqrt(k1 / m1):
+ *   chi1'' = -(1 + J kappa) chi + eta(Omega tau / 2 pi) phi(chi) - beta sgn + alpha
+ *   mu chi2'' = (1 + J kappa) chi - eta phi(chi) + beta sgn
+ * phi(chi) = 1 - a_s chi (clamped to [0, 1] when saturated). */
+typedef struct {
+  double mu;           /* m2 / m1 */
+  double kappa;        /* k2 / k1 */
+  double alpha_fwd;    /* f_fwd / F_max */
+  double alpha_back;   /* f_back / F_max */
+  double beta;         /* mu1 m2 g / F_max (inner friction) */
+  double a_s;          /* alpha_s / k1 */
+  double omega;        /* Omega = 2 pi f / omega_n */
+  double duty;         /* D */
+  double gap;          /* chi_c = x_c k1 / F_max */
+  double diverge_chi;  /* diverge_x_m k1 / F_max */
+  bw_thrust_stop_side stop_side;
+  int saturate;
+} bw_thrust_nondim;
+
+/* the dimensional scales that the groups drop */
+typedef struct {
+  double shell_mass_kg, spring_n_m, fmax_n, gravity_m_s2;
+} bw_thrust_scales;
+
+/* def -> groups and scales (BW_EINPUT on an invalid def) */
+bw_status bw_thrust_to_nondim(const bw_thrust_def *d, bw_thrust_nondim *nd,
+                              bw_thrust_scales *sc, char *err, size_t errlen);
+/* groups and scales -> def (BW_EINPUT on bad groups) */
+bw_status bw_thrust_from_nondim(const bw_thrust_nondim *nd, const bw_thrust_scales *sc,
+                                bw_thrust_def *d, char *err, size_t errlen);
+
+/* exact run in dimensionless variables: times in tau, positions in chi,
+ * velocities in dchi/dtau, o->sample_hz in samples per unit tau; energies in
+ * units of F_max^2 / k1. */
+bw_status bw_thrust_run_nondim(const bw_thrust_nondim *nd, const bw_thrust_run_opts *o,
+                               bw_thrust_summary *out, char *err, size_t errlen);
+
+/* names for output: "stick_stick" ..., "eta" ... (never NULL) */
+const char *bw_thrust_state_name(bw_thrust_state s);
+const char *bw_thrust_event_name(bw_thrust_event_kind k);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,37 @@
+/* robot/thrust_internal.h — the compiled thrust model shared by the exact
+ * integrator and the CVODE cross-check (parameters only, no logic). */
+#ifndef BW_THRUST_INTERNAL_H
+#define BW_THRUST_INTERNAL_H
+
+#include "thrust.h"
+
+/* immutable parameters of one run, in whatever consistent units the caller
+ * chose (SI, or the dimensionless groups with m1 = k1 = F_max = 1) */
+typedef struct {
+  double m1, m2;       /* shell, inner mass */
+  double k1, k2;       /* spring, impact spring */
+  double as;           /* solenoid coefficient alpha_s */
+  double fmax;         /* F_max */
+  double fi;           /* inner friction force mu1 m2 g */
+  double ffwd, fback;  /* medium bounds */
+  double xc;           /* stop gap */
+  int front;           /* stop on the front side */
+  int saturate;
+  double period;       /* square-wave period */
+  double ton;          /* on-time per period (duty * period) */
+  double xdiv;         /* divergence bound on |x| */
+} bw_thrust_model;
+
+/* validated def -> model (SI) */
+bw_status bw_thrust_model_from_def(const bw_thrust_def *d, bw_thrust_model *m, char *err,
+                                   size_t errlen);
+/* run options check shared by both integrators */
+bw_status bw_thrust_check_opts(const bw_thrust_run_opts *o, char *err, size_t errlen);
+
+/* the two integrators on a compiled model */
+bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts *o,
+                              bw_thrust_summary *out, char *err, size_t errlen);
+bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_run_opts *o,
+                                    bw_thrust_summary *out, char *err, size_t errlen);
+
+#endif
