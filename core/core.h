@@ -13,6 +13,10 @@ extern "C" {
 
 #define BW_VERSION "0.1.0"
 
+/* pi and degrees (M_PI is not C11) */
+#define BW_PI 3.14159265358979323846
+#define BW_DEG (BW_PI / 180.0) /* rad per degree */
+
 /* one list defines each status code and its text (SUNDIALS-style X-macro) */
 #define BW_STATUS_LIST(X)                                            \
   X(BW_OK, "ok")                                                     \

@@ -6,9 +6,13 @@ add_library(burrow_cosim STATIC
   cli.c
   output.c
   fit.c
-  sweep.c)
+  sweep.c
+  sweep_models.c
+  models.c
+  run.c
+  commands.c)
 target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(burrow_cosim PUBLIC burrow_core PkgConfig::INIH PkgConfig::CJSON
+target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_core PkgConfig::INIH PkgConfig::CJSON
                       PkgConfig::PLPLOT OpenMP::OpenMP_C m)
 
 add_executable(burrow main.c)

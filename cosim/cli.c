@@ -97,6 +97,43 @@ static const bw_cli_command commands[] = {
      "  burrow help keys     every scenario key: section, type, unit, default, range, doc\n"
      "  --markdown           print the key table as markdown (docs/scenario.md)\n",
      "", "markdown", 1, 0, cmd_help},
+    {"run", "run SCENARIO.ini: a whole run (the reduced pipeline: thrust model -> kinematics)",
+     "usage: burrow run SCENARIO.ini [--model reduced] [--set section.key=value]... [--out DIR]\n"
+     "  Runs the scenario for sim.duration_s and writes trajectory.csv, summary.json and\n"
+     "  plots (path_top.png, path_side.png, axial.png, inner.png) to DIR (default\n"
+     "  out/<scenario name>/).\n"
+     "  --model reduced   the thrust model's mean velocity drives the kinematic model\n"
+     "                    (the paper's quasi-static decoupling); default: sim.model\n"
+     "  --quiet           no summary on stdout\n",
+     "", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL, bw_cmd_run},
+    {"thrust", "thrust [SCENARIO.ini]: the hybrid stick-slip thrust model alone (figs. 5-7)",
+     "usage: burrow thrust [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
+     "  Integrates the reduced thrust model exactly (event by event) for sim.cycles\n"
+     "  cycles from rest and writes thrust.csv (samples at sim.sample_hz), events.csv,\n"
+     "  summary.json (mean velocity over cycles [sim.skip_cycles, sim.cycles), state\n"
+     "  fractions, energy balance, divergence) and thrust.png (chi1, chi2 over time).\n"
+     "  Exit code 1 when the model diverges (files are still written).\n",
+     "", "", 1, BW_OPT_SCENARIO, bw_cmd_thrust},
+    {"path", "path [SCENARIO.ini]: the kinematic model alone (bicycle or 3D needle, fig. 3)",
+     "usage: burrow path [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
+     "  Propagates the kinematic model (reduced.kinematics = needle | bicycle) in closed\n"
+     "  form under the steering inputs (steering.*) at reduced.speed_m_s (unset: the\n"
+     "  thrust model's mean velocity) and writes path.csv, path_top.png, path_side.png.\n",
+     "", "", 1, BW_OPT_SCENARIO, bw_cmd_path},
+    {"sweep", "sweep SWEEP.ini: a grid over any scenario keys, in parallel, resumable",
+     "usage: burrow sweep SWEEP.ini [--threads N] [--set section.key=value]... [--out DIR]\n"
+     "  SWEEP.ini has a [sweep] section:\n"
+     "    model   = thrust | reduced\n"
+     "    base    = FILE              (optional base scenario, relative to SWEEP.ini)\n"
+     "    axis.1  = section.key: start:stop:count[:log]\n"
+     "    axis.2  = ...               (optional)\n"
+     "    metrics = name, name        (optional; default all of the model's)\n"
+     "  and any scenario sections, which override the base. Writes sweep.csv (grid\n"
+     "  order, the same bytes for any thread count), sweep.json and sweep.png (line\n"
+     "  plot, or a contour map with the zero contour, stuck and diverged points).\n"
+     "  An interrupted sweep resumes from DIR/sweep.record.\n"
+     "  --threads N   worker threads (default sim.threads; 0 = all cores)\n",
+     "threads", "", 2, BW_OPT_SCENARIO, bw_cmd_sweep},
 };
 
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);

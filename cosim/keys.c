@@ -82,6 +82,10 @@ static const bw_key keys[] = {
     K(steering, spin_duty, BW_KEY_REAL, "", "0", R(0.0, 1.0, 0, 0), NULL,
       "duty-cycled spinning: fraction of each period spent spinning"),
 
+    K(reduced, speed_m_s, BW_KEY_REAL, "m/s", "", NONE, NULL,
+      "forward speed of the kinematic models (unset: the thrust model's mean velocity)"),
+    K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle",
+      "kinematic model: needle = 3D on SE(3) (Webster et al.), bicycle = 2D eq. (3), binary +-phi0"),
     K(reduced, drag_fwd_n, BW_KEY_REAL, "N", "", NONNEG, NULL,
       "f_fwd, medium resistance to forward shell motion (unset: from the medium law at robot.depth_m)"),
     K(reduced, drag_back_n, BW_KEY_REAL, "N", "", NONNEG, NULL,

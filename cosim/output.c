@@ -153,7 +153,7 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
       pllsty(1);
       plwidth(1.0);
     }
-    if (s[i].label && nl < 16) {
+    if (s[i].label && ns > 1 && nl < 16) {
       opt[nl] = s[i].style == 1 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
       lcol[nl] = s[i].color;
       lsty[nl] = s[i].style == 2 ? 2 : 1;

@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <ini.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -401,10 +402,15 @@ bw_status bw_scenario_set(bw_spec *s, const char *assignment, char *err, size_t 
   return bw_spec_set_key(s, key, value, NULL, 0, err, errlen);
 }
 
-static bw_status key_error(const bw_spec *s, const char *section, const char *name, char *err,
-                           size_t errlen, const char *reason) {
+bw_status bw_spec_key_error(const bw_spec *s, const char *section, const char *name, char *err,
+                            size_t errlen, const char *fmt, ...) {
   int key = bw_key_find(section, name);
-  char at[1200], val[BW_STR_MAX];
+  char at[1200], val[BW_STR_MAX], reason[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(reason, sizeof reason, fmt, ap);
+  va_end(ap);
+  if (key < 0) return bw_errorf(BW_EINTERNAL, err, errlen, "%s.%s: no such key", section, name);
   where(at, sizeof at, origin_file(s, key), s->origin[key].line);
   if (!s->set[key]) snprintf(at, sizeof at, "(default)");
   bw_spec_format_key(s, key, val, sizeof val);
@@ -413,12 +419,12 @@ static bw_status key_error(const bw_spec *s, const char *section, const char *na
 
 bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen) {
   if (s->sim.skip_cycles >= s->sim.cycles)
-    return key_error(s, "sim", "skip_cycles", err, errlen, "must be less than sim.cycles");
+    return bw_spec_key_error(s, "sim", "skip_cycles", err, errlen, "must be less than sim.cycles");
   if (s->robot.depth_m < s->robot.radius_m)
-    return key_error(s, "robot", "depth_m", err, errlen,
+    return bw_spec_key_error(s, "robot", "depth_m", err, errlen,
                      "must be at least robot.radius_m (the robot must be buried)");
   if (s->sim.dt_s >= s->sim.duration_s)
-    return key_error(s, "sim", "dt_s", err, errlen, "must be less than sim.duration_s");
+    return bw_spec_key_error(s, "sim", "dt_s", err, errlen, "must be less than sim.duration_s");
   return BW_OK;
 }
 

@@ -19,8 +19,8 @@ extern "C" {
 #define BW_STR_MAX 1024 /* longest string value (schedules, paths), bytes */
 
 typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
-typedef enum { BW_LAW_PAPER = 0, BW_LAW_RFT = 1 } bw_law_key;
 typedef enum { BW_MODEL_REDUCED = 0 } bw_model_key;
+typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1 } bw_kinematics_key;
 
 /* the resolved scenario: every key's value, SI units */
 typedef struct {
@@ -58,7 +58,7 @@ typedef struct {
     int saturate;              /* limit F to [0, F_max] */
   } actuator;
   struct {
-    int law;              /* bw_law_key */
+    int law;              /* index into medium.law's choices (= bw_medium_law) */
     double density_kg_m3; /* rho */
     double gamma;         /* drag coefficient of sigma = gamma rho g d, - */
     double friction;      /* mu2: shell vs medium, - */
@@ -73,6 +73,8 @@ typedef struct {
     double spin_duty;            /* fraction of each period spent spinning, - */
   } steering;
   struct {
+    double speed_m_s;   /* kinematic models' forward speed; NaN = thrust model */
+    int kinematics;     /* bw_kinematics_key */
     double drag_fwd_n;  /* f_fwd; NaN = from the medium */
     double drag_back_n; /* f_back; NaN = from the medium */
   } reduced;
@@ -146,6 +148,15 @@ bw_status bw_scenario_set(bw_spec *s, const char *assignment, char *err, size_t 
 /* set one key from text; file/line go into the error and the origin */
 bw_status bw_spec_set_key(bw_spec *s, int key, const char *value, const char *file,
                           int line, char *err, size_t errlen);
+
+/* an error about a key, located where the key got its value:
+ * "file:line: section.key = value: <reason>" */
+bw_status bw_spec_key_error(const bw_spec *s, const char *section, const char *name, char *err,
+                            size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
 
 /* checks that involve several keys (skip_cycles < cycles, ...) */
 bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen);

@@ -1,2 +1,76 @@
 # Command-line tests of the model commands (sourced by tests/cli.sh, which
 # defines expect, ok, bad, $burrow, $src and runs in a scratch folder).
+
+# ---- bad input: exit 2, one line naming file:line: section.key = value: reason ----
+printf '[robot]\nradius_m = -0.01\n' > neg.ini
+expect 2 "^burrow: neg.ini:2: robot.radius_m = -0.01: must be > 0$" -- thrust neg.ini --out o
+printf '[robot]\nshell_mass_kg = -0.1\n' > negmass.ini
+expect 2 "negmass.ini:2: robot.shell_mass_kg = -0.1: must be > 0" -- thrust negmass.ini --out o
+printf '[actuator]\nfreq = 3\n' > unk.ini
+expect 2 "unk.ini:2: actuator.freq = 3: unknown key \(did you mean actuator.freq_hz\?\)" -- thrust unk.ini --out o
+printf '[actuatr]\nfreq_hz = 3\n' > sec.ini
+expect 2 "sec.ini:2: .*unknown section \[actuatr\]" -- thrust sec.ini --out o
+printf '[actuator]\nfreq_hz = three\n' > type.ini
+expect 2 "type.ini:2: actuator.freq_hz = three: expected a real number" -- thrust type.ini --out o
+printf '[actuator]\nfreq_hz = nan\n' > nan.ini
+expect 2 "nan.ini:2: actuator.freq_hz = nan: must be a finite number" -- thrust nan.ini --out o
+printf '[actuator]\nduty = 2\n' > range.ini
+expect 2 "range.ini:2: actuator.duty = 2: must be in \(0, 1\]" -- thrust range.ini --out o
+expect 2 "missing.ini: cannot open" -- thrust missing.ini --out o
+: > empty.ini
+expect 2 "empty.ini: empty scenario" -- thrust empty.ini --out o
+head -c 3000 /dev/urandom | tr -d '\n' > bin.ini; printf '\001\000' >> bin.ini
+expect 2 "bin.ini:1: (binary data|line is)" -- thrust bin.ini --out o
+{ printf '[steering]\nschedule = '; head -c 1048576 /dev/zero | tr '\0' '1'; printf '\n'; } > long.ini
+expect 2 "long.ini:2: line is 1048588 bytes long" -- thrust long.ini --out o
+printf '[actuator]\nfreq_hz = 5\nfreq_hz = 6\n' > dup.ini
+expect 2 "dup.ini:3: actuator.freq_hz = 6: duplicated key \(first set at line 2\)" -- thrust dup.ini --out o
+expect 2 "--set actuator.freq_hz: expected section.key=value" -- thrust --set actuator.freq_hz --out o
+expect 2 "--set: actuator.fmax_n = -1: must be >= 0" -- thrust --set actuator.fmax_n=-1 --out o
+expect 2 "unknown option '--frob'" -- thrust --frob
+expect 2 "missing SCENARIO.ini" -- run
+printf '[steering]\nschedule = 0:0, 10\n' > sched.ini
+expect 2 "sched.ini:2: steering.schedule = 0:0, 10: expected" -- run sched.ini --out o
+if [ -e o/thrust.csv ] || [ -e o/summary.json ]; then bad "bad input left output files"; else ok; fi
+
+# ---- the commands work and write what they say ----
+expect 0 "mean velocity" -- thrust --set sim.cycles=20 --set sim.skip_cycles=5 --out th
+for f in thrust.csv events.csv summary.json thrust.png; do
+  if [ -s "th/$f" ]; then ok; else bad "thrust did not write $f"; fi
+done
+if grep -q '"mean_velocity_m_s"' th/summary.json && grep -q '"state_fraction"' th/summary.json &&
+   grep -q '"diverged": false' th/summary.json; then ok; else bad "thrust summary.json keys"; fi
+if ls th/*.tmp.* > /dev/null 2>&1; then bad "temporary files left in th/"; else ok; fi
+
+expect 0 "bicycle model" -- path "$src/scenarios/fig3_bicycle.ini" --out pa
+if [ -s pa/path.csv ] && [ -s pa/path_top.png ]; then ok; else bad "path outputs"; fi
+
+expect 0 "reduced model" -- run "$src/scenarios/s_curve.ini" --model reduced --set sim.duration_s=4 --out ru
+for f in trajectory.csv summary.json path_top.png path_side.png axial.png inner.png; do
+  if [ -s "ru/$f" ]; then ok; else bad "run did not write $f"; fi
+done
+if head -1 ru/trajectory.csv | grep -q '^t_s,x_m,y_m,z_m,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,s_rel_m,v_axial_m_s,state,f_solenoid_n,psi_deg$'; then ok; else bad "trajectory.csv header"; fi
+for k in model scenario duration_s net_displacement_m mean_axial_speed_m_s path_length_m segments \
+         final_position_m final_rpy_deg depth_change_m disturbed_volume_m3 wall_time_s realtime_factor \
+         steps resolved_scenario; do
+  if grep -q "\"$k\"" ru/summary.json; then ok; else bad "summary.json lacks $k"; fi
+done
+expect 2 "--model cosim: expected one of" -- run "$src/scenarios/s_curve.ini" --model cosim --out o
+
+# ---- sweeps: bad files, determinism over thread counts ----
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freqq: 1:2:3\n' > sw_unk.ini
+expect 2 "sw_unk.ini:3: sweep.axis.1 = actuator.freqq: 1:2:3: unknown key \(did you mean actuator.freq_hz\?\)" -- sweep sw_unk.ini --out o
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 1:2:0\n' > sw_zero.ini
+expect 2 "sw_zero.ini:3: sweep.axis.1 = .*count must be >= 1" -- sweep sw_zero.ini --out o
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 5:2:4\n' > sw_rev.ini
+expect 2 "sw_rev.ini:3: sweep.axis.1 = .*reversed or empty range" -- sweep sw_rev.ini --out o
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.duty: 0.5:1.5:3\n' > sw_range.ini
+expect 2 "sw_range.ini:3: actuator.duty = 1: must be in|sw_range.ini:3: actuator.duty = 1.5" -- sweep sw_range.ini --out o
+printf '[sweep]\nmodel = frob\naxis.1 = actuator.freq_hz: 1:2:3\n' > sw_model.ini
+expect 2 "sw_model.ini:2: sweep.model = frob: expected one of" -- sweep sw_model.ini --out o
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 2:14:7\naxis.2 = actuator.fmax_n: 0.5:3:5\n[sim]\ncycles = 40\nskip_cycles = 10\n[actuator]\nsaturate = false\n' > sw.ini
+expect 0 "35 points" -- sweep sw.ini --threads 1 --out s1
+expect 0 "35 points" -- sweep sw.ini --threads 2 --out s2
+if cmp -s s1/sweep.csv s2/sweep.csv; then ok; else bad "sweep.csv differs between 1 and 2 threads"; fi
+if [ "$(wc -l < s1/sweep.csv)" -eq 36 ] && [ -s s1/sweep.png ]; then ok; else bad "sweep outputs"; fi
+if [ -e s1/sweep.record ]; then bad "sweep record left after a complete sweep"; else ok; fi

@@ -1,0 +1,422 @@
+/* cosim/commands.c — the model commands of `burrow`: thrust, path, run, sweep */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands_internal.h"
+#include "models.h"
+#include "output.h"
+#include "sweep.h"
+
+
+static int fail(bw_status st, const char *err) {
+  fprintf(stderr, "burrow: %s\n", err);
+  return bw_cli_exit_code(st);
+}
+
+/* ---- burrow thrust ---- */
+
+static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_thrust_def *d,
+                                    const char *drag_source, const bw_thrust_run_opts *o,
+                                    const bw_thrust_summary *r, char *err, size_t errlen) {
+  char path[1200];
+  size_t ns = r->samples < o->sample_cap ? r->samples : o->sample_cap;
+  size_t ne = r->events < o->event_cap ? r->events : o->event_cap;
+  bw_outfile f;
+  bw_path_join(path, sizeof path, dir, "thrust.csv");
+  bw_status st = bw_outfile_open(&f, path, err, errlen);
+  if (st != BW_OK) return st;
+  fputs("t_s,s1_m,s2_m,v1_m_s,v2_m_s,x_m,f_solenoid_n,state\n", f.fp);
+  for (size_t i = 0; i < ns; ++i) {
+    const bw_thrust_sample *p = &o->samples[i];
+    fprintf(f.fp, "%.9g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%s\n", p->t, p->s1, p->s2, p->v1, p->v2,
+            p->s1 - p->s2, p->force, bw_thrust_state_name(p->state));
+  }
+  if ((st = bw_outfile_commit(&f, err, errlen)) != BW_OK) return st;
+  bw_path_join(path, sizeof path, dir, "events.csv");
+  if ((st = bw_outfile_open(&f, path, err, errlen)) != BW_OK) return st;
+  fputs("t_s,kind,state_before,state_after\n", f.fp);
+  for (size_t i = 0; i < ne; ++i)
+    fprintf(f.fp, "%.15g,%s,%s,%s\n", o->events[i].t, bw_thrust_event_name(o->events[i].kind),
+            bw_thrust_state_name(o->events[i].before), bw_thrust_state_name(o->events[i].after));
+  if ((st = bw_outfile_commit(&f, err, errlen)) != BW_OK) return st;
+
+  cJSON *root = cJSON_CreateObject();
+  char name[256];
+  bw_spec_name(s, name, sizeof name);
+  cJSON_AddStringToObject(root, "model", "thrust");
+  cJSON_AddStringToObject(root, "scenario", name);
+  bw_json_num(root, "mean_velocity_m_s", r->diverged ? NAN : r->mean_velocity_m_s);
+  bw_json_num(root, "net_displacement_m", r->net_displacement_m);
+  cJSON *sf = cJSON_AddObjectToObject(root, "state_fraction");
+  for (int k = 0; k < 4; ++k) bw_json_num(sf, bw_thrust_state_name((bw_thrust_state)k), r->state_fraction[k]);
+  cJSON_AddNumberToObject(root, "events", (double)r->events);
+  cJSON_AddBoolToObject(root, "diverged", r->diverged);
+  bw_json_num(root, "diverge_time_s", r->diverge_time_s);
+  cJSON_AddNumberToObject(root, "cycles", o->cycles);
+  cJSON_AddNumberToObject(root, "skip_cycles", o->skip_cycles);
+  bw_json_num(root, "t_end_s", r->t_end_s);
+  cJSON_AddStringToObject(root, "stop_side", d->stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear");
+  bw_json_num(root, "drag_fwd_n", d->drag_fwd_n);
+  bw_json_num(root, "drag_back_n", d->drag_back_n);
+  cJSON_AddStringToObject(root, "drag_source", drag_source);
+  cJSON *en = cJSON_AddObjectToObject(root, "energy_j");
+  bw_json_num(en, "solenoid_work", r->energy.solenoid_work_j);
+  bw_json_num(en, "shell_dissipation", r->energy.shell_dissipation_j);
+  bw_json_num(en, "inner_dissipation", r->energy.inner_dissipation_j);
+  bw_json_num(en, "kinetic_change", r->energy.kinetic_change_j);
+  bw_json_num(en, "spring_change", r->energy.spring_change_j);
+  bw_thrust_nondim nd;
+  bw_thrust_scales sc;
+  if (bw_thrust_to_nondim(d, &nd, &sc, NULL, 0) == BW_OK) {
+    cJSON *g = cJSON_AddObjectToObject(root, "dimensionless");
+    bw_json_num(g, "mu_m2_over_m1", nd.mu);
+    bw_json_num(g, "kappa_k2_over_k1", nd.kappa);
+    bw_json_num(g, "alpha_fwd", nd.alpha_fwd);
+    bw_json_num(g, "alpha_back", nd.alpha_back);
+    bw_json_num(g, "beta_inner_friction", nd.beta);
+    bw_json_num(g, "a_s_alpha_over_k1", nd.a_s);
+    bw_json_num(g, "Omega", nd.omega);
+    bw_json_num(g, "duty", nd.duty);
+    bw_json_num(g, "chi_gap", nd.gap);
+  }
+  cJSON_AddItemToObject(root, "resolved_scenario", bw_spec_to_json(s));
+  bw_path_join(path, sizeof path, dir, "summary.json");
+  st = bw_json_write(root, path, err, errlen);
+  cJSON_Delete(root);
+  if (st != BW_OK || !s->output.plots || ns < 2) return st;
+
+  /* fig. 5: chi1 = s1 k1 / F_max and chi2 over time */
+  double *buf = malloc(sizeof(double) * 3 * ns);
+  if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  double *t = buf, *c1 = buf + ns, *c2 = buf + 2 * ns, scale = d->spring_n_m / d->fmax_n;
+  for (size_t i = 0; i < ns; ++i) {
+    t[i] = o->samples[i].t;
+    c1[i] = o->samples[i].s1 * scale;
+    c2[i] = o->samples[i].s2 * scale;
+  }
+  char title[300];
+  snprintf(title, sizeof title, "%s: f = %g Hz, F#dmax#u = %g N, stop %s, v = %.3g mm/s", name,
+           d->freq_hz, d->fmax_n, d->stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear",
+           1e3 * r->mean_velocity_m_s);
+  bw_series ser[2] = {{t, c1, (int)ns, "#gx#d1#u shell", 9, 0}, {t, c2, (int)ns, "#gx#d2#u inner mass", 1, 0}};
+  bw_plot_def pd = {title, "t (s)", "#gx = s k#d1#u / F#dmax#u", 0, 0, 0};
+  bw_path_join(path, sizeof path, dir, "thrust.png");
+  st = bw_plot_lines(path, &pd, ser, 2, err, errlen);
+  free(buf);
+  return st;
+}
+
+int bw_cmd_thrust(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  (void)cmd;
+  bw_spec s;
+  int rc = bw_cli_load_spec(o, &s);
+  if (rc) return rc;
+  char err[2048], dir[1024];
+  bw_thrust_def d;
+  const char *src;
+  bw_status st = bw_spec_thrust_def(&s, &d, &src, err, sizeof err);
+  if (st != BW_OK) return fail(st, err);
+  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
+  bw_thrust_run_opts ro = bw_thrust_run_default();
+  ro.cycles = s.sim.cycles;
+  ro.skip_cycles = s.sim.skip_cycles;
+  ro.sample_hz = s.sim.sample_hz;
+  bw_thrust_summary r;
+  /* a first pass counts the events, so both arrays are allocated once */
+  st = bw_thrust_run(&d, &ro, &r, err, sizeof err);
+  if (st != BW_OK && st != BW_EDIVERGED) return fail(st, err);
+  ro.sample_cap = r.samples;
+  ro.event_cap = r.events;
+  ro.samples = malloc(sizeof *ro.samples * (r.samples ? r.samples : 1));
+  ro.events = malloc(sizeof *ro.events * (r.events ? r.events : 1));
+  if (!ro.samples || !ro.events) {
+    free(ro.samples), free(ro.events);
+    return fail(BW_ENOMEM, "out of memory for the samples");
+  }
+  bw_status run = bw_thrust_run(&d, &ro, &r, err, sizeof err);
+  char runerr[2048];
+  snprintf(runerr, sizeof runerr, "%s", err);
+  st = write_thrust_files(dir, &s, &d, src, &ro, &r, err, sizeof err);
+  free(ro.samples), free(ro.events);
+  if (st != BW_OK) return fail(st, err);
+  if (!o->quiet) {
+    printf("thrust model: f = %g Hz, F_max = %g N, stop %s, f_fwd = %.4g N, f_back = %.4g N\n",
+           d.freq_hz, d.fmax_n, d.stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear",
+           d.drag_fwd_n, d.drag_back_n);
+    if (r.diverged)
+      printf("  DIVERGED at t = %.4g s\n", r.diverge_time_s);
+    else
+      printf("  mean velocity %.6g mm/s over cycles [%d, %d), net displacement %.6g mm, %zu events\n",
+             1e3 * r.mean_velocity_m_s, ro.skip_cycles, ro.cycles, 1e3 * r.net_displacement_m, r.events);
+    printf("  state fractions: stick-stick %.3f, slip-stick %.3f, stick-slip %.3f, slip-slip %.3f\n",
+           r.state_fraction[0], r.state_fraction[1], r.state_fraction[2], r.state_fraction[3]);
+    printf("results: %s/{thrust.csv, events.csv, summary.json%s}\n", dir, s.output.plots ? ", thrust.png" : "");
+  }
+  if (run == BW_EDIVERGED) return fail(run, runerr);
+  return 0;
+}
+
+/* ---- burrow path ---- */
+
+int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  (void)cmd;
+  bw_spec s;
+  int rc = bw_cli_load_spec(o, &s);
+  if (rc) return rc;
+  char err[2048], dir[1024], path[1200];
+  double speed = s.reduced.speed_m_s;
+  const char *speed_src = "reduced.speed_m_s";
+  if (isnan(speed)) {
+    bw_thrust_def d;
+    bw_status st = bw_spec_thrust_def(&s, &d, NULL, err, sizeof err);
+    if (st != BW_OK) return fail(st, err);
+    bw_thrust_run_opts ro = bw_thrust_run_default();
+    ro.cycles = s.sim.cycles;
+    ro.skip_cycles = s.sim.skip_cycles;
+    bw_thrust_summary r;
+    st = bw_thrust_run(&d, &ro, &r, err, sizeof err);
+    if (st != BW_OK) return fail(st, err);
+    speed = r.mean_velocity_m_s;
+    speed_src = "thrust model";
+  }
+  bw_kin_point roll[256];
+  int nroll;
+  bw_status st = bw_spec_roll_schedule(&s, roll, 256, &nroll, err, sizeof err);
+  if (st != BW_OK) return fail(st, err);
+  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
+  int n = (int)floor(s.sim.duration_s * s.sim.sample_hz + 1e-9) + 1;
+  bw_traj t;
+  if ((st = bw_traj_alloc(&t, n, err, sizeof err)) != BW_OK) return fail(st, err);
+  double *times = malloc(sizeof(double) * (size_t)n);
+  for (int i = 0; i < n; ++i) times[i] = t.t[i] = i / s.sim.sample_hz;
+  t.n = n;
+  double radius;
+  if (s.reduced.kinematics == BW_KIN_BICYCLE) {
+    bw_bicycle_def b = bw_bicycle_default();
+    b.wheelbase_m = s.robot.constraint_length_m;
+    b.steer_rad = s.steering.phi0_deg * BW_DEG;
+    b.speed_m_s = speed;
+    radius = bw_bicycle_radius(&b);
+    bw_kin_point sign[256];
+    for (int i = 0; i < nroll; ++i) {
+      sign[i].t_s = roll[i].t_s;
+      sign[i].value = bw_bicycle_sign_from_roll(roll[i].value);
+      if (sign[i].value == 0) {
+        free(times), bw_traj_free(&t);
+        return fail(bw_spec_key_error(&s, "steering", "schedule", err, sizeof err,
+                                      "the bicycle model steers only +-phi0: roll angles of +-90 "
+                                      "deg have no planar counterpart"),
+                    err);
+      }
+    }
+    bw_bicycle_pose *bp = malloc(sizeof *bp * (size_t)n);
+    st = bw_bicycle_sample(&b, sign, nroll, times, n, bp, err, sizeof err);
+    for (int i = 0; st == BW_OK && i < n; ++i) {
+      t.pos[3 * i] = bp[i].x_m;
+      t.pos[3 * i + 1] = bp[i].y_m;
+      t.pos[3 * i + 2] = -s.robot.depth_m;
+      t.quat[4 * i] = cos(0.5 * bp[i].theta_rad);
+      t.quat[4 * i + 3] = sin(0.5 * bp[i].theta_rad);
+      t.rpy[3 * i + 2] = atan2(sin(bp[i].theta_rad), cos(bp[i].theta_rad));
+      t.psi[i] = bp[i].sign > 0 ? 0 : BW_PI;
+    }
+    free(bp);
+  } else {
+    bw_needle_def nd;
+    st = bw_spec_needle_def(&s, speed, &nd, err, sizeof err);
+    radius = 1.0 / nd.curvature_per_m;
+    bw_needle_pose *np = malloc(sizeof *np * (size_t)n);
+    if (st == BW_OK) st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, sizeof err);
+    for (int i = 0; st == BW_OK && i < n; ++i) {
+      memcpy(&t.pos[3 * i], np[i].pos_m, sizeof np[i].pos_m);
+      memcpy(&t.quat[4 * i], np[i].quat, sizeof np[i].quat);
+      t.rpy[3 * i] = np[i].roll_rad;
+      t.rpy[3 * i + 1] = np[i].pitch_rad;
+      t.rpy[3 * i + 2] = np[i].yaw_rad;
+      t.psi[i] = np[i].psi_rad;
+    }
+    free(np);
+  }
+  free(times);
+  if (st != BW_OK) {
+    bw_traj_free(&t);
+    return fail(st, err);
+  }
+  for (int i = 0; i < n; ++i) t.v_axial[i] = speed;
+  bw_outfile f;
+  bw_path_join(path, sizeof path, dir, "path.csv");
+  if ((st = bw_outfile_open(&f, path, err, sizeof err)) == BW_OK) {
+    fputs("t_s,x_m,y_m,z_m,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,psi_deg\n", f.fp);
+    for (int i = 0; i < n; ++i)
+      fprintf(f.fp, "%.9g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%.9g,%.9g,%.9g,%.9g\n", t.t[i],
+              t.pos[3 * i], t.pos[3 * i + 1], t.pos[3 * i + 2], t.quat[4 * i], t.quat[4 * i + 1],
+              t.quat[4 * i + 2], t.quat[4 * i + 3], t.rpy[3 * i] / BW_DEG, t.rpy[3 * i + 1] / BW_DEG,
+              t.rpy[3 * i + 2] / BW_DEG, t.psi[i] / BW_DEG);
+    st = bw_outfile_commit(&f, err, sizeof err);
+  }
+  bw_run_summary sum;
+  memset(&sum, 0, sizeof sum);
+  if (st == BW_OK) st = bw_run_fit_segments(&s, &t, &sum, err, sizeof err);
+  if (st == BW_OK && s.output.plots) {
+    char title[300], name[200];
+    bw_spec_name(&s, name, sizeof name);
+    double *x = malloc(sizeof(double) * 3 * (size_t)n), *y = x + n, *z = y + n;
+    for (int i = 0; i < n; ++i) {
+      x[i] = t.pos[3 * i];
+      y[i] = t.pos[3 * i + 1];
+      z[i] = t.pos[3 * i + 2];
+    }
+    snprintf(title, sizeof title, "%s: %s model, R = L/tan#gf#d0#u = %.3f m, v = %.3g mm/s", name,
+             s.reduced.kinematics == BW_KIN_BICYCLE ? "bicycle" : "needle", radius, 1e3 * speed);
+    bw_series sr = {x, y, n, NULL, 9, 0};
+    bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0};
+    bw_path_join(path, sizeof path, dir, "path_top.png");
+    st = bw_plot_lines(path, &d, &sr, 1, err, sizeof err);
+    if (st == BW_OK) {
+      sr.y = z;
+      d.ylabel = "z (m)";
+      d.equal_aspect = 0;
+      bw_path_join(path, sizeof path, dir, "path_side.png");
+      st = bw_plot_lines(path, &d, &sr, 1, err, sizeof err);
+    }
+    free(x);
+  }
+  bw_traj_free(&t);
+  if (st != BW_OK) return fail(st, err);
+  if (!o->quiet) {
+    printf("%s model: speed %.6g mm/s (%s), R = L/tan(phi0) = %.6g m\n",
+           s.reduced.kinematics == BW_KIN_BICYCLE ? "bicycle" : "needle", 1e3 * speed, speed_src, radius);
+    for (int i = 0; i < sum.nseg; ++i)
+      printf("  segment %d: t = [%.3g, %.3g] s, psi = %g deg, fitted R = %.6g m\n", i + 1,
+             sum.seg[i].t0_s, sum.seg[i].t1_s, sum.seg[i].psi_deg, sum.seg[i].radius_m);
+    printf("results: %s/{path.csv%s}\n", dir, s.output.plots ? ", path_top.png, path_side.png" : "");
+  }
+  return 0;
+}
+
+/* ---- burrow run ---- */
+
+static void print_run_summary(const char *dir, const bw_spec *s, const bw_run_summary *sum) {
+  char name[256];
+  bw_spec_name(s, name, sizeof name);
+  printf("%s (%s model): %.3g s simulated in %.3g s wall\n", name, sum->model, sum->duration_s,
+         sum->wall_time_s);
+  printf("  net displacement %.6g mm, mean axial speed %.6g mm/s, path length %.6g mm\n",
+         1e3 * sum->net_displacement_m, 1e3 * sum->mean_axial_speed_m_s, 1e3 * sum->path_length_m);
+  printf("  final position (%.4g, %.4g, %.4g) m, rpy (%.3g, %.3g, %.3g) deg\n",
+         sum->final_position_m[0], sum->final_position_m[1], sum->final_position_m[2],
+         sum->final_rpy_deg[0], sum->final_rpy_deg[1], sum->final_rpy_deg[2]);
+  for (int i = 0; i < sum->nseg; ++i)
+    printf("  segment %d: t = [%.3g, %.3g] s, psi = %g deg, R = %.4g m, effective phi0 = %.3g deg, "
+           "fit rms %.2g mm\n",
+           i + 1, sum->seg[i].t0_s, sum->seg[i].t1_s, sum->seg[i].psi_deg, sum->seg[i].radius_m,
+           sum->seg[i].phi0_deg, 1e3 * sum->seg[i].rms_m);
+  printf("results: %s/{trajectory.csv, summary.json%s}\n", dir,
+         s->output.plots ? ", path_top.png, path_side.png, axial.png, inner.png" : "");
+}
+
+int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  (void)cmd;
+  bw_spec s;
+  int rc = bw_cli_load_spec(o, &s);
+  if (rc) return rc;
+  char err[2048], dir[1024], werr[2048];
+  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
+  bw_traj t;
+  bw_run_summary sum;
+  memset(&t, 0, sizeof t);
+  bw_status st = bw_reduced_run(&s, &t, &sum, err, sizeof err);
+  if (st != BW_OK && st != BW_EDIVERGED) {
+    bw_traj_free(&t);
+    return fail(st, err);
+  }
+  /* a diverged run still writes what it has */
+  bw_status wst = bw_run_write(dir, &s, &t, &sum, NULL, werr, sizeof werr);
+  bw_traj_free(&t);
+  if (wst != BW_OK) return fail(wst, werr);
+  if (!o->quiet) print_run_summary(dir, &s, &sum);
+  if (st != BW_OK) return fail(st, err);
+  return 0;
+}
+
+/* ---- burrow sweep ---- */
+
+int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  (void)cmd;
+  char err[2048], dir[1024], path[1200];
+  bw_sweep *sw = malloc(sizeof *sw);
+  if (!sw) return fail(BW_ENOMEM, "out of memory");
+  bw_status st = bw_sweep_load(o->scenario, sw, err, sizeof err);
+  for (int i = 0; st == BW_OK && i < o->nset; ++i) st = bw_scenario_set(&sw->spec, o->set[i], err, sizeof err);
+  if (st == BW_OK && o->nset) {
+    bw_spec t;
+    for (int p = 0; st == BW_OK && p < sw->npoints; ++p) st = bw_sweep_point(sw, p, &t, err, sizeof err);
+  }
+  if (st != BW_OK) {
+    free(sw);
+    return fail(st, err);
+  }
+  int threads = sw->spec.sim.threads;
+  const char *tv = bw_cli_named(o, "threads");
+  if (tv) {
+    char *end;
+    long v = strtol(tv, &end, 10);
+    if (*end || v < 0 || v > 1024) {
+      free(sw);
+      fprintf(stderr, "burrow sweep: --threads %s: expected an integer in [0, 1024]\n", tv);
+      return 2;
+    }
+    threads = (int)v;
+  }
+  int rc = bw_cli_out_dir(o, &sw->spec, dir, sizeof dir);
+  if (rc) {
+    free(sw);
+    return rc;
+  }
+  bw_sweep_result *res = calloc((size_t)sw->npoints, sizeof *res);
+  char rec[1200];
+  bw_path_join(rec, sizeof rec, dir, "sweep.record");
+  int resumed = 0;
+  double w0 = bw_wall_time();
+  st = bw_sweep_run(sw, threads, rec, o->progress, res, &resumed, err, sizeof err);
+  double wall = bw_wall_time() - w0;
+  if (st == BW_OK) {
+    bw_path_join(path, sizeof path, dir, "sweep.csv");
+    st = bw_sweep_write_csv(sw, res, path, err, sizeof err);
+  }
+  if (st == BW_OK && sw->spec.output.plots && sw->npoints > 1) {
+    bw_path_join(path, sizeof path, dir, "sweep.png");
+    st = bw_sweep_plot(sw, res, path, err, sizeof err);
+  }
+  int count[4] = {0, 0, 0, 0};
+  for (int p = 0; p < sw->npoints; ++p) count[res[p].status & 3]++;
+  if (st == BW_OK) {
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "model", sw->model->name);
+    cJSON_AddNumberToObject(root, "points", sw->npoints);
+    cJSON_AddNumberToObject(root, "ok", count[0]);
+    cJSON_AddNumberToObject(root, "stuck", count[1]);
+    cJSON_AddNumberToObject(root, "diverged", count[2]);
+    cJSON_AddNumberToObject(root, "failed", count[3]);
+    cJSON_AddNumberToObject(root, "resumed", resumed);
+    bw_json_num(root, "wall_time_s", wall);
+    cJSON_AddItemToObject(root, "base_scenario", bw_spec_to_json(&sw->spec));
+    bw_path_join(path, sizeof path, dir, "sweep.json");
+    st = bw_json_write(root, path, err, sizeof err);
+    cJSON_Delete(root);
+  }
+  if (st == BW_OK) remove(rec); /* complete: nothing to resume */
+  if (st == BW_OK && !o->quiet) {
+    printf("sweep: %d points of model %s (%d ok, %d stuck, %d diverged, %d failed; %d resumed) in %.3g s\n",
+           sw->npoints, sw->model->name, count[0], count[1], count[2], count[3], resumed, wall);
+    printf("results: %s/{sweep.csv, sweep.json%s}\n", dir,
+           sw->spec.output.plots && sw->npoints > 1 ? ", sweep.png" : "");
+  }
+  free(res);
+  free(sw);
+  if (st != BW_OK) return fail(st, err);
+  return count[3] ? 1 : 0;
+}

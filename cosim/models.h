@@ -1,0 +1,38 @@
+/* cosim/models.h — from a resolved scenario to each model's def struct, and
+ * the reduced pipeline (thrust model -> kinematics) as a run */
+#ifndef BW_MODELS_H
+#define BW_MODELS_H
+
+#include "robot.h"
+#include "run.h"
+#include "scenario.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* the thrust model's parameters; f_fwd/f_back from reduced.* or the medium.
+ * *drag_source receives "scenario" or the medium law used (may be NULL) */
+bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
+                             char *err, size_t errlen);
+
+/* parse steering.schedule ("t:psi_deg, ...") into points (rad); with an empty
+ * schedule one point {0, roll_deg}. *n receives the count (<= cap). */
+bw_status bw_spec_roll_schedule(const bw_spec *s, bw_kin_point *pts, int cap, int *n, char *err,
+                                size_t errlen);
+
+/* the needle model of a scenario at forward speed speed_m_s; starts at
+ * (0, 0, -depth) heading +x */
+bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *d, char *err,
+                             size_t errlen);
+
+/* the reduced pipeline: the thrust model over the run's duration gives the
+ * mean axial speed (cycles from sim.skip_cycles on), the needle model turns it
+ * into a path under the steering inputs; samples at sim.sample_hz. */
+bw_status bw_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *sum, char *err,
+                         size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,273 @@
+/* cosim/run.c — trajectories, summaries, segment fits and run outputs */
+#define _POSIX_C_SOURCE 200809L
+#include "run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fit.h"
+#include "models.h"
+#include "output.h"
+
+
+bw_status bw_traj_alloc(bw_traj *t, int cap, char *err, size_t errlen) {
+  memset(t, 0, sizeof *t);
+  size_t c = (size_t)(cap > 0 ? cap : 1);
+  t->t = calloc(c, sizeof(double));
+  t->pos = calloc(3 * c, sizeof(double));
+  t->quat = calloc(4 * c, sizeof(double));
+  t->rpy = calloc(3 * c, sizeof(double));
+  t->s_rel = calloc(c, sizeof(double));
+  t->v_axial = calloc(c, sizeof(double));
+  t->f_solenoid = calloc(c, sizeof(double));
+  t->psi = calloc(c, sizeof(double));
+  t->state = calloc(c, sizeof(int));
+  t->cap = (int)c;
+  if (!t->t || !t->pos || !t->quat || !t->rpy || !t->s_rel || !t->v_axial || !t->f_solenoid ||
+      !t->psi || !t->state) {
+    bw_traj_free(t);
+    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for %d samples", cap);
+  }
+  return BW_OK;
+}
+
+void bw_traj_free(bw_traj *t) {
+  free(t->t);
+  free(t->pos);
+  free(t->quat);
+  free(t->rpy);
+  free(t->s_rel);
+  free(t->v_axial);
+  free(t->f_solenoid);
+  free(t->psi);
+  free(t->state);
+  memset(t, 0, sizeof *t);
+}
+
+void bw_run_finish_summary(const bw_traj *t, bw_run_summary *sum) {
+  double len = 0;
+  for (int i = 1; i < t->n; ++i) {
+    double d[3] = {t->pos[3 * i] - t->pos[3 * i - 3], t->pos[3 * i + 1] - t->pos[3 * i - 2],
+                   t->pos[3 * i + 2] - t->pos[3 * i - 1]};
+    len += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  }
+  sum->path_length_m = len;
+  if (t->n == 0) return;
+  int e = t->n - 1;
+  double c[3];
+  for (int k = 0; k < 3; ++k) {
+    sum->final_position_m[k] = t->pos[3 * e + k];
+    sum->final_rpy_deg[k] = t->rpy[3 * e + k] / BW_DEG;
+    c[k] = t->pos[3 * e + k] - t->pos[k];
+  }
+  sum->chord_m = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  sum->depth_change_m = -(t->pos[3 * e + 2] - t->pos[2]);
+}
+
+bw_status bw_run_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum,
+                              char *err, size_t errlen) {
+  bw_kin_point roll[256];
+  int nroll;
+  bw_status st = bw_spec_roll_schedule(s, roll, 256, &nroll, err, errlen);
+  if (st != BW_OK) return st;
+  int spinning = s->steering.spin_deg_s != 0 || s->steering.spin_period_s > 0;
+  sum->nseg = 0;
+  if (t->n < 1) return BW_OK;
+  double tend = t->t[t->n - 1];
+  /* boundaries: 0, the schedule's times inside the run, the end */
+  double b[258];
+  double psi[258];
+  int nb = 0;
+  b[nb] = 0;
+  psi[nb++] = roll[0].value;
+  for (int i = 0; i < nroll && !spinning; ++i) {
+    if (roll[i].t_s <= 0) {
+      psi[0] = roll[i].value;
+      continue;
+    }
+    if (roll[i].t_s >= tend) break;
+    b[nb] = roll[i].t_s;
+    psi[nb++] = roll[i].value;
+  }
+  b[nb] = tend;
+  double *pts = malloc(sizeof(double) * 3 * (size_t)t->n);
+  if (!pts) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  for (int k = 0; k < nb && sum->nseg < BW_MAX_SEGMENTS; ++k) {
+    int m = 0;
+    for (int i = 0; i < t->n; ++i)
+      if (t->t[i] >= b[k] && t->t[i] <= b[k + 1]) {
+        memcpy(&pts[3 * m], &t->pos[3 * i], 3 * sizeof(double));
+        ++m;
+      }
+    if (m < 5) continue;
+    bw_segment *g = &sum->seg[sum->nseg++];
+    memset(g, 0, sizeof *g);
+    g->t0_s = b[k];
+    g->t1_s = b[k + 1];
+    g->psi_deg = spinning ? NAN : psi[k] / BW_DEG;
+    g->npoints = m;
+    bw_circle_fit f;
+    char msg[256];
+    if (bw_fit_circle(pts, m, &f, msg, sizeof msg) != BW_OK) {
+      g->radius_m = NAN;
+      g->phi0_deg = NAN;
+      g->rms_m = NAN;
+      continue;
+    }
+    g->radius_m = f.radius_m;
+    g->phi0_deg = isfinite(f.radius_m) ? atan(s->robot.constraint_length_m / f.radius_m) / BW_DEG : 0;
+    g->rms_m = f.rms_m;
+  }
+  free(pts);
+  return BW_OK;
+}
+
+static bw_status write_trajectory(const char *path, const bw_traj *t, char *err, size_t errlen) {
+  bw_outfile f;
+  bw_status st = bw_outfile_open(&f, path, err, errlen);
+  if (st != BW_OK) return st;
+  fputs("t_s,x_m,y_m,z_m,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,s_rel_m,v_axial_m_s,state,"
+        "f_solenoid_n,psi_deg\n",
+        f.fp);
+  for (int i = 0; i < t->n; ++i) {
+    const double *p = &t->pos[3 * i], *q = &t->quat[4 * i], *r = &t->rpy[3 * i];
+    fprintf(f.fp, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g\n",
+            t->t[i], p[0], p[1], p[2], q[0], q[1], q[2], q[3], r[0] / BW_DEG, r[1] / BW_DEG, r[2] / BW_DEG,
+            t->s_rel[i], t->v_axial[i], t->state[i], t->f_solenoid[i], t->psi[i] / BW_DEG);
+  }
+  return bw_outfile_commit(&f, err, errlen);
+}
+
+static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
+  char name[256];
+  bw_spec_name(s, name, sizeof name);
+  cJSON *root = cJSON_CreateObject();
+  cJSON_AddStringToObject(root, "model", sum->model);
+  cJSON_AddStringToObject(root, "scenario", name);
+  bw_json_num(root, "duration_s", sum->duration_s);
+  bw_json_num(root, "net_displacement_m", sum->net_displacement_m);
+  bw_json_num(root, "mean_axial_speed_m_s", sum->mean_axial_speed_m_s);
+  bw_json_num(root, "path_length_m", sum->path_length_m);
+  bw_json_num(root, "chord_m", sum->chord_m);
+  cJSON *segs = cJSON_AddArrayToObject(root, "segments");
+  for (int i = 0; i < sum->nseg; ++i) {
+    const bw_segment *g = &sum->seg[i];
+    cJSON *o = cJSON_CreateObject();
+    bw_json_num(o, "start_s", g->t0_s);
+    bw_json_num(o, "end_s", g->t1_s);
+    bw_json_num(o, "psi_deg", g->psi_deg);
+    bw_json_num(o, "radius_m", g->radius_m);
+    bw_json_num(o, "effective_phi0_deg", g->phi0_deg);
+    bw_json_num(o, "fit_rms_m", g->rms_m);
+    cJSON_AddNumberToObject(o, "samples", g->npoints);
+    cJSON_AddItemToArray(segs, o);
+  }
+  cJSON *fp = cJSON_AddArrayToObject(root, "final_position_m");
+  cJSON *fr = cJSON_AddArrayToObject(root, "final_rpy_deg");
+  for (int k = 0; k < 3; ++k) {
+    cJSON_AddItemToArray(fp, cJSON_CreateNumber(sum->final_position_m[k]));
+    cJSON_AddItemToArray(fr, cJSON_CreateNumber(sum->final_rpy_deg[k]));
+  }
+  bw_json_num(root, "depth_change_m", sum->depth_change_m);
+  bw_json_num(root, "disturbed_volume_m3", sum->disturbed_volume_m3);
+  bw_json_num(root, "wall_time_s", sum->wall_time_s);
+  bw_json_num(root, "realtime_factor", sum->realtime_factor);
+  cJSON_AddNumberToObject(root, "steps", (double)sum->steps);
+  cJSON_AddBoolToObject(root, "diverged", sum->diverged);
+  if (sum->diverged) cJSON_AddStringToObject(root, "diverged_message", sum->diverged_msg);
+  if (strcmp(sum->model, "reduced") == 0) {
+    cJSON *r = cJSON_AddObjectToObject(root, "reduced");
+    bw_json_num(r, "thrust_mean_velocity_m_s", sum->thrust_mean_velocity_m_s);
+    bw_json_num(r, "drag_fwd_n", sum->drag_fwd_n);
+    bw_json_num(r, "drag_back_n", sum->drag_back_n);
+    cJSON_AddStringToObject(r, "drag_source", sum->drag_source ? sum->drag_source : "");
+    cJSON_AddStringToObject(r, "stop_side", s->robot.stop_side == BW_STOP_FRONT ? "front" : "rear");
+  }
+  cJSON_AddItemToObject(root, "resolved_scenario", bw_spec_to_json(s));
+  return root;
+}
+
+static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t,
+                             const bw_traj *ov, char *err, size_t errlen) {
+  char path[1200];
+  int n = t->n, m = ov ? ov->n : 0;
+  double *buf = malloc(sizeof(double) * (size_t)(4 * n + 4 * m + 8));
+  if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  double *x = buf, *y = x + n, *z = y + n, *w = z + n, *ox = w + n, *oy = ox + m, *oz = oy + m;
+  for (int i = 0; i < n; ++i) {
+    x[i] = t->pos[3 * i];
+    y[i] = t->pos[3 * i + 1];
+    z[i] = t->pos[3 * i + 2];
+  }
+  for (int i = 0; i < m; ++i) {
+    ox[i] = ov->pos[3 * i];
+    oy[i] = ov->pos[3 * i + 1];
+    oz[i] = ov->pos[3 * i + 2];
+  }
+  char title[300], name[200];
+  bw_spec_name(s, name, sizeof name);
+  bw_series sr[2] = {{x, y, n, ov ? "3D co-simulation" : "path", 9, 0},
+                     {ox, oy, m, "reduced model", 1, 2}};
+  snprintf(title, sizeof title, "%s: path seen from above", name);
+  bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0};
+  bw_path_join(path, sizeof path, dir, "path_top.png");
+  bw_status st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
+  if (st == BW_OK) {
+    sr[0].y = z;
+    sr[1].y = oz;
+    snprintf(title, sizeof title, "%s: path seen from the side (surface at z = 0)", name);
+    d.title = title;
+    d.ylabel = "z (m)";
+    d.equal_aspect = 0;
+    bw_path_join(path, sizeof path, dir, "path_side.png");
+    st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
+  }
+  if (st == BW_OK) {
+    /* axial displacement: the integral of the shell's axial velocity */
+    w[0] = 0;
+    for (int i = 1; i < n; ++i) w[i] = w[i - 1] + 0.5 * (t->v_axial[i] + t->v_axial[i - 1]) * (t->t[i] - t->t[i - 1]);
+    for (int i = 0; i < n; ++i) w[i] *= 1e3;
+    bw_series sa = {t->t, w, n, NULL, 9, 0};
+    snprintf(title, sizeof title, "%s: axial displacement of the shell", name);
+    bw_plot_def da = {title, "t (s)", "displacement along the axis (mm)", 0, 0, 0};
+    bw_path_join(path, sizeof path, dir, "axial.png");
+    st = bw_plot_lines(path, &da, &sa, 1, err, errlen);
+  }
+  if (st == BW_OK && n > 1) {
+    /* the inner mass over the last three cycles */
+    double tend = t->t[n - 1], t0 = tend - 3.0 / s->actuator.freq_hz;
+    int i0 = 0;
+    while (i0 < n - 1 && t->t[i0] < t0) ++i0;
+    int k = n - i0;
+    for (int i = 0; i < k; ++i) {
+      x[i] = t->t[i0 + i];
+      y[i] = 1e3 * t->s_rel[i0 + i];
+      z[i] = 1e3 * (w[i0 + i] - w[i0]) / 1e3;
+    }
+    bw_series si[2] = {{x, y, k, "inner mass relative to shell (mm)", 1, 0},
+                       {x, z, k, "shell axial displacement (mm)", 9, 0}};
+    snprintf(title, sizeof title, "%s: inner-mass motion, last 3 cycles", name);
+    bw_plot_def di = {title, "t (s)", "mm", 0, 0, 0};
+    bw_path_join(path, sizeof path, dir, "inner.png");
+    st = bw_plot_lines(path, &di, si, 2, err, errlen);
+  }
+  free(buf);
+  return st;
+}
+
+bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
+                       const bw_run_summary *sum, const bw_traj *overlay, char *err,
+                       size_t errlen) {
+  char path[1200];
+  bw_path_join(path, sizeof path, dir, "trajectory.csv");
+  bw_status st = write_trajectory(path, t, err, errlen);
+  if (st != BW_OK) return st;
+  cJSON *root = summary_json(s, sum);
+  bw_path_join(path, sizeof path, dir, "summary.json");
+  st = bw_json_write(root, path, err, errlen);
+  cJSON_Delete(root);
+  if (st != BW_OK) return st;
+  if (s->output.plots && t->n > 1) st = write_plots(dir, s, t, overlay, err, errlen);
+  return st;
+}

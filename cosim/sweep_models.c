@@ -1,0 +1,71 @@
+/* cosim/sweep_models.c — the models a sweep can run, one row each */
+#include <math.h>
+#include <string.h>
+
+#include "models.h"
+#include "sweep.h"
+
+/* thrust model alone: metrics over cycles [sim.skip_cycles, sim.cycles) */
+static bw_status eval_thrust(const bw_spec *s, bw_sweep_result *res, char *err, size_t errlen) {
+  bw_thrust_def d;
+  bw_status st = bw_spec_thrust_def(s, &d, NULL, err, errlen);
+  if (st != BW_OK) return st;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = s->sim.cycles;
+  o.skip_cycles = s->sim.skip_cycles;
+  bw_thrust_summary r;
+  st = bw_thrust_run(&d, &o, &r, err, errlen);
+  if (st == BW_EDIVERGED) {
+    res->status = BW_POINT_DIVERGED;
+    return BW_OK;
+  }
+  if (st != BW_OK) return st;
+  res->metric[0] = r.mean_velocity_m_s;
+  res->metric[1] = r.net_displacement_m;
+  for (int k = 0; k < 4; ++k) res->metric[2 + k] = r.state_fraction[k];
+  res->metric[6] = (double)r.events;
+  /* stuck: the shell never slid, so it never moved */
+  res->status = r.net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+  return BW_OK;
+}
+
+/* reduced pipeline: thrust -> kinematics, without output files */
+static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err, size_t errlen) {
+  bw_traj t;
+  bw_run_summary sum;
+  memset(&t, 0, sizeof t);
+  bw_status st = bw_reduced_run(s, &t, &sum, err, errlen);
+  bw_traj_free(&t);
+  if (st == BW_EDIVERGED) {
+    res->status = BW_POINT_DIVERGED;
+    return BW_OK;
+  }
+  if (st != BW_OK) return st;
+  res->metric[0] = sum.mean_axial_speed_m_s;
+  res->metric[1] = sum.net_displacement_m;
+  res->metric[2] = sum.path_length_m;
+  for (int k = 0; k < 3; ++k) res->metric[3 + k] = sum.final_position_m[k];
+  res->metric[6] = sum.final_rpy_deg[2];
+  res->metric[7] = sum.depth_change_m;
+  res->metric[8] = sum.nseg > 0 ? sum.seg[0].radius_m : NAN;
+  res->status = sum.net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+  return BW_OK;
+}
+
+static const bw_sweep_model models[] = {
+    {"thrust",
+     7,
+     {"mean_velocity_m_s", "net_displacement_m", "stick_stick", "slip_stick", "stick_slip",
+      "slip_slip", "events"},
+     eval_thrust},
+    {"reduced",
+     9,
+     {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m",
+      "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m"},
+     eval_reduced},
+};
+
+const bw_sweep_model *bw_sweep_models(int *n) {
+  *n = (int)(sizeof models / sizeof models[0]);
+  return models;
+}
