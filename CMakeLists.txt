@@ -82,8 +82,8 @@ endif()
 # ---- modules: dependencies point one way (DESIGN.md) ----
 #   core  <- media, engine  <- robot  <- cosim
 add_subdirectory(core)
-# add_subdirectory(media)   # enabled by the medium work
-# add_subdirectory(engine)  # enabled by the engine work
+add_subdirectory(media)
+add_subdirectory(engine)
 add_subdirectory(robot)
 add_subdirectory(cosim)
 
