@@ -10,9 +10,10 @@ add_library(burrow_cosim STATIC
   sweep_models.c
   models.c
   run.c
-  commands.c)
+  commands.c
+  vtk.c)
 target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_core PkgConfig::INIH PkgConfig::CJSON
+target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core PkgConfig::INIH PkgConfig::CJSON
                       PkgConfig::PLPLOT OpenMP::OpenMP_C m)
 
 add_executable(burrow main.c)

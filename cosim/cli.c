@@ -134,6 +134,21 @@ static const bw_cli_command commands[] = {
      "  An interrupted sweep resumes from DIR/sweep.record.\n"
      "  --threads N   worker threads (default sim.threads; 0 = all cores)\n",
      "threads", "", 2, BW_OPT_SCENARIO, bw_cmd_sweep},
+    {"force", "force [SCENARIO.ini] [--mesh FILE]: resistive force and moment on any shape (JSON)",
+     "usage: burrow force [SCENARIO.ini] [--mesh FILE] [--position X,Y,Z] [--rpy-deg R,P,Y]\n"
+     "                    [--velocity VX,VY,VZ] [--omega WX,WY,WZ] [--set medium.key=value]...\n"
+     "                    [--facets FILE.csv] [--vtp FILE.vtp]\n"
+     "  The medium's resistance (medium.law) on a closed surface mesh: an STL/OBJ file\n"
+     "  (--mesh, units scaled by robot.mesh_scale) or the scenario's robot. The body\n"
+     "  frame is placed at --position (m, default (0, 0, -robot.depth_m)) with\n"
+     "  R = Rz(yaw) Ry(pitch) Rx(roll) (--rpy-deg), moving with --velocity (m/s, of the\n"
+     "  body origin) and --omega (rad/s), world frame, z up. Prints a JSON object:\n"
+     "  force_n, moment_nm (about the body origin), pressure_force_n, buried_area_m2,\n"
+     "  buried_volume_m3, friction_bound_n, axial_fwd_n, axial_back_n. At rest friction\n"
+     "  is set-valued: the pressure resultant is reported and the bounds beside it.\n"
+     "  --facets FILE.csv   per-facet forces (world frame, N)\n"
+     "  --vtp FILE.vtp      the surface with per-facet traction for ParaView\n",
+     "mesh position rpy-deg velocity omega facets vtp", "", 1, BW_OPT_SET, bw_cmd_force},
 };
 
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);

@@ -9,6 +9,7 @@
 #include "models.h"
 #include "output.h"
 #include "sweep.h"
+#include "vtk.h"
 
 
 static int fail(bw_status st, const char *err) {
@@ -419,4 +420,124 @@ int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o) {
   free(sw);
   if (st != BW_OK) return fail(st, err);
   return count[3] ? 1 : 0;
+}
+
+/* ---- burrow force ---- */
+
+/* "X,Y,Z" -> v; 0 or exit code 2 with a message */
+static int parse_vec3(const char *opt, const char *text, double v[3]) {
+  const char *p = text;
+  for (int k = 0; k < 3; ++k) {
+    char *end;
+    v[k] = strtod(p, &end);
+    if (end == p || !isfinite(v[k])) goto bad;
+    p = end;
+    while (*p == ' ') ++p;
+    if (k < 2) {
+      if (*p != ',') goto bad;
+      ++p;
+    }
+  }
+  if (*p == '\0') return 0;
+bad:
+  fprintf(stderr, "burrow force: --%s %s: expected three finite numbers X,Y,Z\n", opt, text);
+  return 2;
+}
+
+int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  (void)cmd;
+  bw_spec s;
+  int rc = bw_cli_load_spec(o, &s);
+  if (rc) return rc;
+  char err[2048];
+  double pos[3] = {0, 0, s.medium.surface_z_m - s.robot.depth_m}, rpy[3] = {0, 0, 0},
+         vel[3] = {0, 0, 0}, omega[3] = {0, 0, 0};
+  const char *v;
+  if ((v = bw_cli_named(o, "position")) && (rc = parse_vec3("position", v, pos))) return rc;
+  if ((v = bw_cli_named(o, "rpy-deg")) && (rc = parse_vec3("rpy-deg", v, rpy))) return rc;
+  if ((v = bw_cli_named(o, "velocity")) && (rc = parse_vec3("velocity", v, vel))) return rc;
+  if ((v = bw_cli_named(o, "omega")) && (rc = parse_vec3("omega", v, omega))) return rc;
+  bw_medium med;
+  bw_status st = bw_spec_medium(&s, &med, err, sizeof err);
+  if (st != BW_OK) return fail(st, err);
+  bw_mesh mesh;
+  const char *mesh_path = bw_cli_named(o, "mesh");
+  if (mesh_path) {
+    st = bw_mesh_load(mesh_path, s.robot.mesh_scale, &mesh, err, sizeof err);
+  } else {
+    st = bw_spec_robot_mesh(&s, &mesh, err, sizeof err);
+  }
+  if (st != BW_OK) return fail(st, err);
+  bw_medium_work work;
+  if ((st = bw_medium_work_init(&work, &mesh, err, sizeof err)) != BW_OK) {
+    bw_mesh_free(&mesh);
+    return fail(st, err);
+  }
+  bw_pose pose;
+  bw_pose_from_rpy(&pose, pos, rpy[0] * BW_DEG, rpy[1] * BW_DEG, rpy[2] * BW_DEG);
+  bw_twist tw;
+  memcpy(tw.v_m_s, vel, sizeof vel);
+  memcpy(tw.w_rad_s, omega, sizeof omega);
+  double *ff = malloc(sizeof(double) * 3 * (size_t)mesh.nfacet);
+  bw_medium_result r;
+  st = ff ? bw_medium_eval(&med, &mesh, &work, &pose, &tw, pos, NULL, BW_EVAL_AXIAL, ff, &r, err, sizeof err)
+          : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+  const char *csv = bw_cli_named(o, "facets"), *vtp = bw_cli_named(o, "vtp");
+  if (st == BW_OK && csv) {
+    bw_outfile f;
+    if ((st = bw_outfile_open(&f, csv, err, sizeof err)) == BW_OK) {
+      fputs("facet,cx_m,cy_m,cz_m,area_m2,fx_n,fy_n,fz_n\n", f.fp);
+      for (int i = 0; i < mesh.nfacet; ++i) {
+        const double c[3] = {mesh.cx[i], mesh.cy[i], mesh.cz[i]};
+        double w[3];
+        for (int k = 0; k < 3; ++k)
+          w[k] = pose.pos_m[k] + pose.rot[3 * k] * c[0] + pose.rot[3 * k + 1] * c[1] + pose.rot[3 * k + 2] * c[2];
+        fprintf(f.fp, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", i, w[0], w[1], w[2], mesh.area[i],
+                ff[3 * i], ff[3 * i + 1], ff[3 * i + 2]);
+      }
+      st = bw_outfile_commit(&f, err, sizeof err);
+    }
+  }
+  if (st == BW_OK && vtp) {
+    bw_vtp_piece piece = {&mesh, pose, ff};
+    st = bw_vtp_write(vtp, &piece, 1, NULL, 0, err, sizeof err);
+  }
+  if (st == BW_OK) {
+    cJSON *root = cJSON_CreateObject();
+    char law[32];
+    bw_spec_format_key(&s, bw_key_find("medium", "law"), law, sizeof law);
+    cJSON_AddStringToObject(root, "law", law);
+    cJSON_AddStringToObject(root, "mesh", mesh_path ? mesh_path : s.robot.mesh[0] ? s.robot.mesh : "parametric robot");
+    cJSON_AddNumberToObject(root, "facets", mesh.nfacet);
+#define VEC(name, a)                                                   \
+  do {                                                                 \
+    cJSON *arr = cJSON_AddArrayToObject(root, name);                   \
+    for (int k = 0; k < 3; ++k) cJSON_AddItemToArray(arr, cJSON_CreateNumber((a)[k])); \
+  } while (0)
+    VEC("force_n", r.force_n);
+    VEC("moment_nm", r.moment_nm);
+    VEC("pressure_force_n", r.pressure_force_n);
+    VEC("pressure_moment_nm", r.pressure_moment_nm);
+#undef VEC
+    bw_json_num(root, "buried_area_m2", r.buried_area_m2);
+    bw_json_num(root, "buried_volume_m3", r.buried_volume_m3);
+    bw_json_num(root, "friction_bound_n", r.friction_bound_n);
+    bw_json_num(root, "axial_fwd_n", r.axial_fwd_n);
+    bw_json_num(root, "axial_back_n", r.axial_back_n);
+    cJSON_AddStringToObject(root, "moment_about", "body origin");
+    int rest = vel[0] == 0 && vel[1] == 0 && vel[2] == 0 && omega[0] == 0 && omega[1] == 0 && omega[2] == 0;
+    if (rest)
+      cJSON_AddStringToObject(root, "note",
+                              "at rest friction is set-valued: force_n is the pressure resultant; "
+                              "friction_bound_n and axial_*_n are the bounds, not added");
+    char *text = cJSON_Print(root);
+    printf("%s\n", text);
+    cJSON_free(text);
+    cJSON_Delete(root);
+  }
+  free(ff);
+  bw_medium_work_free(&work);
+  bw_mesh_free(&mesh);
+  if (st != BW_OK) return fail(st, err);
+  return 0;
 }

@@ -41,6 +41,146 @@ bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **dr
   return bw_thrust_validate(d, err, errlen);
 }
 
+bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errlen) {
+  bw_medium_def d = bw_medium_default();
+  /* medium.law's choices are listed in bw_medium_law order */
+  char law[32];
+  bw_spec_format_key(s, bw_key_find("medium", "law"), law, sizeof law);
+  bw_status st = bw_medium_law_parse(law, &d.law, err, errlen);
+  if (st != BW_OK) return st;
+  d.gravity_m_s2 = s->medium.gravity_m_s2;
+  d.surface_z_m = s->medium.surface_z_m;
+  d.density_kg_m3 = s->medium.density_kg_m3;
+  d.gamma = s->medium.gamma;
+  d.friction = s->medium.friction;
+  if (!isnan(s->medium.rft_zeta)) d.rft_zeta = s->medium.rft_zeta;
+  d.rft_weights = s->medium.rft_weights ? BW_RFT_FITTED : BW_RFT_SUPERPOSE;
+  d.rft_smooth_rad = s->medium.rft_smooth_deg * BW_DEG;
+  d.disturbed_factor = s->medium.disturbed_factor;
+  /* layers: "top_depth:density:gamma:friction:zeta, ..." */
+  const char *p = s->medium.layers;
+  while (*p) {
+    while (isspace((unsigned char)*p) || *p == ',') ++p;
+    if (!*p) break;
+    if (d.nlayer == BW_MEDIUM_MAX_LAYERS)
+      return bw_spec_key_error(s, "medium", "layers", err, errlen, "at most %d layers",
+                               BW_MEDIUM_MAX_LAYERS);
+    double v[5];
+    for (int k = 0; k < 5; ++k) {
+      char *end;
+      v[k] = strtod(p, &end);
+      if (end == p || !isfinite(v[k]))
+        return bw_spec_key_error(s, "medium", "layers", err, errlen,
+                                 "layer %d: expected top_depth:density:gamma:friction:zeta",
+                                 d.nlayer + 1);
+      p = end;
+      while (isspace((unsigned char)*p)) ++p;
+      if (k < 4) {
+        if (*p != ':')
+          return bw_spec_key_error(s, "medium", "layers", err, errlen,
+                                   "layer %d: expected 5 numbers separated by ':'", d.nlayer + 1);
+        ++p;
+      }
+    }
+    bw_medium_layer *L = &d.layer[d.nlayer++];
+    L->top_depth_m = v[0];
+    L->density_kg_m3 = v[1];
+    L->gamma = v[2];
+    L->friction = v[3];
+    L->rft_zeta = v[4];
+  }
+  char msg[1024];
+  st = bw_medium_init(m, &d, msg, sizeof msg);
+  if (st != BW_OK)
+    return bw_spec_key_error(s, "medium", d.nlayer ? "layers" : "law", err, errlen, "%s", msg);
+  return BW_OK;
+}
+
+bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err, size_t errlen) {
+  *g = bw_robot_geometry_default();
+  g->radius_m = s->robot.radius_m;
+  g->length_m = s->robot.length_m;
+  g->bevel_angle_rad = s->robot.bevel_deg * BW_DEG;
+  g->tip_collar_m = s->robot.tip_collar_m;
+  g->mesh_edge_m = s->robot.mesh_edge_m;
+  g->fin_length_m = s->robot.fin_length_m;
+  g->fin_width_m = s->robot.fin_width_m;
+  g->fin_thickness_m = s->robot.fin_thickness_m;
+  char msg[1024];
+  if (bw_robot_geometry_check(g, msg, sizeof msg) != BW_OK)
+    return bw_spec_key_error(s, "robot", "length_m", err, errlen, "robot geometry: %s", msg);
+  return BW_OK;
+}
+
+bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
+                             size_t errlen) {
+  int nv = 0, nt = 0;
+  for (int i = 0; i < nparts; ++i) {
+    nv += parts[i].nvert;
+    nt += parts[i].ntri;
+  }
+  double *v = malloc(sizeof(double) * 3 * (size_t)(nv ? nv : 1));
+  int *t = malloc(sizeof(int) * 3 * (size_t)(nt ? nt : 1));
+  if (!v || !t) {
+    free(v), free(t);
+    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the mesh");
+  }
+  int ov = 0, ot = 0;
+  for (int i = 0; i < nparts; ++i) {
+    if (parts[i].nvert == 0) continue; /* an absent part (no fin) */
+    memcpy(v + 3 * ov, parts[i].vert, sizeof(double) * 3 * (size_t)parts[i].nvert);
+    for (int k = 0; k < 3 * parts[i].ntri; ++k) t[3 * ot + k] = parts[i].tri[k] + ov;
+    ov += parts[i].nvert;
+    ot += parts[i].ntri;
+  }
+  bw_status st = bw_mesh_from_triangles(v, nv, t, nt, out, err, errlen);
+  free(v), free(t);
+  return st;
+}
+
+/* append mesh b to mesh a (both body frame) */
+static bw_status mesh_join(bw_mesh *a, const bw_mesh *b, char *err, size_t errlen) {
+  bw_robot_surface parts[2] = {{a->nvert, a->vert, a->nfacet, a->tri},
+                               {b->nvert, b->vert, b->nfacet, b->tri}};
+  bw_mesh out;
+  bw_status st = bw_surface_to_mesh(parts, 2, &out, err, errlen);
+  if (st != BW_OK) return st;
+  bw_mesh_free(a);
+  *a = out;
+  return BW_OK;
+}
+
+bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
+  char msg[1200];
+  if (s->robot.mesh[0]) {
+    bw_status st = bw_mesh_load(s->robot.mesh, s->robot.mesh_scale, out, msg, sizeof msg);
+    if (st != BW_OK) return bw_spec_key_error(s, "robot", "mesh", err, errlen, "%s", msg), st;
+    if (s->robot.tip_mesh[0]) {
+      bw_mesh tip;
+      st = bw_mesh_load(s->robot.tip_mesh, s->robot.mesh_scale, &tip, msg, sizeof msg);
+      if (st != BW_OK) {
+        bw_mesh_free(out);
+        return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "%s", msg), st;
+      }
+      st = mesh_join(out, &tip, err, errlen);
+      bw_mesh_free(&tip);
+      if (st != BW_OK) bw_mesh_free(out);
+      return st;
+    }
+    return BW_OK;
+  }
+  if (s->robot.tip_mesh[0])
+    return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "needs robot.mesh for the shell");
+  bw_robot_geometry_def g;
+  bw_status st = bw_spec_geometry(s, &g, err, errlen);
+  if (st != BW_OK) return st;
+  bw_robot_mesh rm;
+  if ((st = bw_robot_mesh_build(&g, &rm, err, errlen)) != BW_OK) return st;
+  st = bw_surface_to_mesh(rm.part, BW_ROBOT_PART_COUNT, out, err, errlen);
+  bw_robot_mesh_free(&rm);
+  return st;
+}
+
 bw_status bw_spec_roll_schedule(const bw_spec *s, bw_kin_point *pts, int cap, int *n, char *err,
                                 size_t errlen) {
   *n = 0;

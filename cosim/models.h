@@ -3,6 +3,7 @@
 #ifndef BW_MODELS_H
 #define BW_MODELS_H
 
+#include "media.h"
 #include "robot.h"
 #include "run.h"
 #include "scenario.h"
@@ -15,6 +16,20 @@ extern "C" {
  * *drag_source receives "scenario" or the medium law used (may be NULL) */
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
                              char *err, size_t errlen);
+
+/* the medium of a scenario (medium.*, layers parsed from medium.layers) */
+bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errlen);
+
+/* the parametric robot's geometry (robot.*) */
+bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err, size_t errlen);
+
+/* a mesh as the medium sees it: an indexed triangle surface -> bw_mesh */
+bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
+                             size_t errlen);
+
+/* the whole robot surface (shell, tip at psi = 0, fin) as one mesh in the body
+ * frame: robot.mesh (+ robot.tip_mesh) when set, else the parametric robot */
+bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen);
 
 /* parse steering.schedule ("t:psi_deg, ...") into points (rad); with an empty
  * schedule one point {0, roll_deg}. *n receives the count (<= cap). */

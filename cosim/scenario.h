@@ -49,6 +49,15 @@ typedef struct {
     double impact_gap_m;        /* x_c, m */
     int stop_side;              /* bw_stop_side_key */
     double depth_m;             /* depth of the axis below the surface, m */
+    double bevel_deg;           /* bevel angle to the axis, deg */
+    double tip_collar_m;        /* tip cylinder behind the bevel, m */
+    double fin_length_m;        /* extended contact area, m (0 = none) */
+    double fin_width_m;         /* m (0 = 2 R) */
+    double fin_thickness_m;     /* m */
+    double mesh_edge_m;         /* target mesh edge, m */
+    char mesh[512];             /* shell mesh file ("" = parametric) */
+    char tip_mesh[512];         /* tip mesh file */
+    double mesh_scale;          /* m per file unit */
   } robot;
   struct {
     double freq_hz;            /* square-wave frequency, Hz */
@@ -62,6 +71,12 @@ typedef struct {
     double density_kg_m3; /* rho */
     double gamma;         /* drag coefficient of sigma = gamma rho g d, - */
     double friction;      /* mu2: shell vs medium, - */
+    double surface_z_m;   /* free surface height, m */
+    double rft_zeta;      /* RFT scale; NaN = calibrated default */
+    int rft_weights;      /* 0 superpose, 1 fitted */
+    double rft_smooth_deg; /* leading-rule smoothing, deg */
+    double disturbed_factor; /* stress scale in disturbed soil */
+    char layers[BW_STR_MAX]; /* "top:rho:gamma:mu:zeta, ..." */
     double gravity_m_s2;  /* g */
   } medium;
   struct {
