@@ -39,7 +39,7 @@ for f in thrust.csv events.csv summary.json thrust.png; do
   if [ -s "th/$f" ]; then ok; else bad "thrust did not write $f"; fi
 done
 if grep -q '"mean_velocity_m_s"' th/summary.json && grep -q '"state_fraction"' th/summary.json &&
-   grep -q '"diverged": false' th/summary.json; then ok; else bad "thrust summary.json keys"; fi
+   grep -qE '"diverged":[[:space:]]*false' th/summary.json; then ok; else bad "thrust summary.json keys"; fi
 if ls th/*.tmp.* > /dev/null 2>&1; then bad "temporary files left in th/"; else ok; fi
 
 expect 0 "bicycle model" -- path "$src/scenarios/fig3_bicycle.ini" --out pa
