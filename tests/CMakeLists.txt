@@ -14,6 +14,7 @@ endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
 bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_cosim)
+bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_cosim)
 
 # command-line tests over the burrow binary
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,222 @@
+/* tests/test_cosim.c — circle fits, sweep grids, resumable sweeps,
+ * schedule parsing, the reduced pipeline against the kinematic closed form */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "fit.h"
+#include "models.h"
+#include "sweep.h"
+
+static void test_fit_exact_arc(void **state) {
+  (void)state;
+  /* an arc of radius 0.37 m in a tilted plane */
+  double p[3 * 50], c[3] = {0.1, -0.2, 0.3}, u[3] = {1, 0, 0}, v[3] = {0, cos(0.4), sin(0.4)};
+  for (int i = 0; i < 50; ++i) {
+    double a = 0.9 * i / 49.0;
+    for (int k = 0; k < 3; ++k) p[3 * i + k] = c[k] + 0.37 * (cos(a) * u[k] + sin(a) * v[k]);
+  }
+  bw_circle_fit f;
+  assert_int_equal(bw_fit_circle(p, 50, &f, NULL, 0), BW_OK);
+  assert_true(fabs(f.radius_m - 0.37) < 1e-10);
+  for (int k = 0; k < 3; ++k) assert_true(fabs(f.center_m[k] - c[k]) < 1e-9);
+  assert_true(f.rms_m < 1e-10);
+  /* normal is perpendicular to the plane */
+  double n = u[0] * f.normal[0] + u[1] * f.normal[1] + u[2] * f.normal[2];
+  assert_true(fabs(n) < 1e-9);
+}
+
+static void test_fit_noise_and_line(void **state) {
+  (void)state;
+  double p[3 * 200];
+  unsigned s = 12345;
+  for (int i = 0; i < 200; ++i) {
+    double a = 2.0 * i / 199.0;
+    s = s * 1103515245u + 12345u;
+    double e = 1e-4 * (((s >> 8) & 0xffff) / 65535.0 - 0.5);
+    p[3 * i] = (0.25 + e) * cos(a);
+    p[3 * i + 1] = (0.25 + e) * sin(a);
+    p[3 * i + 2] = 0;
+  }
+  bw_circle_fit f;
+  assert_int_equal(bw_fit_circle(p, 200, &f, NULL, 0), BW_OK);
+  assert_true(fabs(f.radius_m - 0.25) < 2e-5);
+  assert_true(f.rms_m < 5e-5 && f.rms_m > 1e-6);
+  for (int i = 0; i < 200; ++i) {
+    p[3 * i] = 0.01 * i;
+    p[3 * i + 1] = 0.02 * i;
+    p[3 * i + 2] = -0.005 * i;
+  }
+  assert_int_equal(bw_fit_circle(p, 200, &f, NULL, 0), BW_OK);
+  assert_true(isinf(f.radius_m));
+  assert_int_equal(bw_fit_circle(p, 2, &f, NULL, 0), BW_EINPUT);
+}
+
+static void test_eigen(void **state) {
+  (void)state;
+  double A[9] = {4, 1, 0.5, 1, 3, 0.2, 0.5, 0.2, 1}, w[3], V[9];
+  bw_sym3_eigen(A, w, V);
+  assert_true(w[0] <= w[1] && w[1] <= w[2]);
+  for (int j = 0; j < 3; ++j) /* A v = w v */
+    for (int r = 0; r < 3; ++r) {
+      double av = A[3 * r] * V[j] + A[3 * r + 1] * V[3 + j] + A[3 * r + 2] * V[6 + j];
+      assert_true(fabs(av - w[j] * V[3 * r + j]) < 1e-12);
+    }
+}
+
+static char path[256];
+
+static void write_file(const char *name, const char *text) {
+  snprintf(path, sizeof path, "%s_%ld.ini", name, (long)getpid());
+  FILE *fp = fopen(path, "w");
+  assert_non_null(fp);
+  fputs(text, fp);
+  fclose(fp);
+}
+
+static void test_sweep_grid(void **state) {
+  (void)state;
+  write_file("sweep_grid",
+             "[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 1:100:3:log\n"
+             "axis.2 = sim.cycles: 10:20:3\n[sim]\nskip_cycles = 2\n");
+  bw_sweep *sw = malloc(sizeof *sw);
+  char err[1024];
+  assert_int_equal(bw_sweep_load(path, sw, err, sizeof err), BW_OK);
+  unlink(path);
+  assert_int_equal(sw->npoints, 9);
+  assert_true(fabs(bw_sweep_axis_value(&sw->axis[0], 1) - 10.0) < 1e-12);
+  assert_true(bw_sweep_axis_value(&sw->axis[0], 2) == 100.0);
+  assert_true(bw_sweep_axis_value(&sw->axis[1], 1) == 15.0);
+  int idx[BW_SWEEP_MAX_AXES];
+  bw_sweep_unravel(sw, 5, idx); /* last axis fastest */
+  assert_int_equal(idx[0], 1);
+  assert_int_equal(idx[1], 2);
+  bw_spec p;
+  assert_int_equal(bw_sweep_point(sw, 5, &p, err, sizeof err), BW_OK);
+  assert_true(fabs(p.actuator.freq_hz - 10.0) < 1e-12);
+  assert_int_equal(p.sim.cycles, 20);
+  assert_int_equal(p.sim.skip_cycles, 2);
+  free(sw);
+}
+
+static void test_sweep_resume(void **state) {
+  (void)state;
+  write_file("sweep_resume", "[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 3:15:9\n"
+                             "[sim]\ncycles = 30\nskip_cycles = 10\n");
+  bw_sweep *sw = malloc(sizeof *sw);
+  char err[1024], rec[300];
+  assert_int_equal(bw_sweep_load(path, sw, err, sizeof err), BW_OK);
+  unlink(path);
+  snprintf(rec, sizeof rec, "sweep_resume_%ld.record", (long)getpid());
+  unlink(rec);
+  bw_sweep_result full[9], again[9];
+  int resumed = -1;
+  assert_int_equal(bw_sweep_run(sw, 1, rec, 0, full, &resumed, err, sizeof err), BW_OK);
+  assert_int_equal(resumed, 0);
+  /* keep the header and the first four records, as if interrupted */
+  FILE *fp = fopen(rec, "r");
+  char lines[6][4096];
+  int n = 0;
+  while (n < 5 && fgets(lines[n], sizeof lines[n], fp)) ++n;
+  fclose(fp);
+  fp = fopen(rec, "w");
+  for (int i = 0; i < n; ++i) fputs(lines[i], fp);
+  fputs("7 0 0.1", fp); /* a half-written last line is ignored */
+  fclose(fp);
+  memset(again, 0, sizeof again);
+  assert_int_equal(bw_sweep_run(sw, 2, rec, 0, again, &resumed, err, sizeof err), BW_OK);
+  assert_int_equal(resumed, 4);
+  for (int p = 0; p < 9; ++p) {
+    assert_int_equal(full[p].status, again[p].status);
+    for (int m = 0; m < sw->model->nmetric; ++m)
+      assert_memory_equal(&full[p].metric[m], &again[p].metric[m], sizeof(double));
+  }
+  /* a record of another sweep is not resumed */
+  sw->axis[0].stop = 16;
+  assert_int_equal(bw_sweep_run(sw, 1, rec, 0, again, &resumed, err, sizeof err), BW_OK);
+  assert_int_equal(resumed, 0);
+  unlink(rec);
+  free(sw);
+}
+
+static void test_schedule(void **state) {
+  (void)state;
+  bw_spec s;
+  char err[512];
+  bw_kin_point pts[8];
+  int n;
+  bw_spec_default(&s);
+  assert_int_equal(bw_scenario_set(&s, "steering.schedule=0:0, 12.5:180,20:-90", err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_roll_schedule(&s, pts, 8, &n, err, sizeof err), BW_OK);
+  assert_int_equal(n, 3);
+  assert_true(pts[1].t_s == 12.5 && fabs(pts[1].value - BW_PI) < 1e-15);
+  assert_true(fabs(pts[2].value + BW_PI / 2) < 1e-15);
+  assert_int_equal(bw_scenario_set(&s, "steering.schedule=0:0, 10:5, 5:1", err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_roll_schedule(&s, pts, 8, &n, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "times must increase"));
+  assert_int_equal(bw_scenario_set(&s, "steering.schedule=", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "steering.roll_deg=90", err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_roll_schedule(&s, pts, 8, &n, err, sizeof err), BW_OK);
+  assert_int_equal(n, 1);
+  assert_true(fabs(pts[0].value - BW_PI / 2) < 1e-15);
+}
+
+/* the reduced pipeline: path length = |mean velocity| x time, arcs of L/tan phi0 */
+static void test_reduced_pipeline(void **state) {
+  (void)state;
+  bw_spec s;
+  char err[1024];
+  bw_spec_default(&s);
+  assert_int_equal(bw_scenario_set(&s, "robot.stop_side=front", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "actuator.freq_hz=5", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "sim.duration_s=20", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "sim.sample_hz=20", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "sim.skip_cycles=20", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "steering.schedule=0:0, 10:180", err, sizeof err), BW_OK);
+  bw_traj t;
+  bw_run_summary sum;
+  assert_int_equal(bw_reduced_run(&s, &t, &sum, err, sizeof err), BW_OK);
+  assert_int_equal(t.n, 401);
+  /* the same mean velocity from the thrust model alone over the same cycles */
+  bw_thrust_def d;
+  assert_int_equal(bw_spec_thrust_def(&s, &d, NULL, err, sizeof err), BW_OK);
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 100;
+  o.skip_cycles = 20;
+  bw_thrust_summary r;
+  assert_int_equal(bw_thrust_run(&d, &o, &r, err, sizeof err), BW_OK);
+  assert_true(r.mean_velocity_m_s > 0); /* front stop: forward */
+  assert_true(fabs(sum.mean_axial_speed_m_s - r.mean_velocity_m_s) <= 1e-15 * fabs(r.mean_velocity_m_s) + 1e-300);
+  /* the sampled polyline's length falls short of the arc by (ds/R)^2/24 ~ 1e-7 */
+  assert_true(fabs(sum.path_length_m - 20 * r.mean_velocity_m_s) < 1e-6 * sum.path_length_m);
+  assert_true(fabs(sum.net_displacement_m - 20 * r.mean_velocity_m_s) < 1e-12 * sum.path_length_m);
+  assert_int_equal(sum.nseg, 2);
+  double R = s.robot.constraint_length_m / tan(s.steering.phi0_deg * BW_DEG);
+  for (int i = 0; i < 2; ++i) {
+    assert_true(fabs(sum.seg[i].radius_m - R) < 1e-8 * R);
+    assert_true(fabs(sum.seg[i].phi0_deg - 22.0) < 1e-6);
+  }
+  /* the bevel turns toward +y first, then back: the heading rises then falls */
+  assert_true(t.rpy[3 * 200 + 2] > 0);
+  assert_true(fabs(t.rpy[3 * 400 + 2]) < 1e-9);
+  bw_traj_free(&t);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_fit_exact_arc), cmocka_unit_test(test_fit_noise_and_line),
+      cmocka_unit_test(test_eigen),         cmocka_unit_test(test_sweep_grid),
+      cmocka_unit_test(test_sweep_resume),  cmocka_unit_test(test_schedule),
+      cmocka_unit_test(test_reduced_pipeline),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
