@@ -120,8 +120,36 @@ static const bw_key keys[] = {
       "f_back, medium resistance to backward shell motion (unset: from the medium law)"),
 
     K(output, plots, BW_KEY_BOOL, "", "true", NONE, NULL, "write PNG plots"),
+
+    K(container, enabled, BW_KEY_BOOL, "", "false", NONE, NULL,
+      "the container's walls (open top at the surface, centred on x = y = 0) in the 3D simulation"),
+    K(container, size_m, BW_KEY_VEC3, "m", "0.5, 0.3, 0.8", POS, NULL,
+      "inner size x, y, z of the container (the paper's box)"),
+    K(container, friction, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "friction coefficient of the walls"),
 };
 
+#define OFIELD(field) offsetof(bw_obstacle_spec, field), sizeof(((bw_obstacle_spec *)0)->field)
+#define OK_(field, type, unit, def, range, choices, doc) \
+  {"obstacle.NAME", #field, type, unit, def, range, choices, doc, OFIELD(field)}
+
+/* [obstacle.NAME]: any number of sections (up to BW_MAX_OBSTACLES), one each */
+static const bw_key obstacle_keys[] = {
+    OK_(type, BW_KEY_ENUM, "", "box", NONE, "box|sphere|hull", "shape of the static obstacle"),
+    OK_(center_m, BW_KEY_VEC3, "m", "0.1, 0, -0.045", NONE, NULL, "centre (hull: origin of its points), world"),
+    OK_(rpy_deg, BW_KEY_VEC3, "deg", "0, 0, 0", NONE, NULL, "orientation roll, pitch, yaw"),
+    OK_(size_m, BW_KEY_VEC3, "m", "0.05, 0.05, 0.05", POS, NULL, "box: full side lengths"),
+    OK_(radius_m, BW_KEY_REAL, "m", "0.025", POS, NULL, "sphere: radius"),
+    OK_(points_m, BW_KEY_STRING, "m", "", NONE, NULL, "hull: \"x,y,z; x,y,z; ...\" (at least 4 points)"),
+    OK_(friction, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "contact friction coefficient"),
+};
+
+const bw_key *bw_obstacle_keys(int *n) {
+  *n = (int)(sizeof obstacle_keys / sizeof obstacle_keys[0]);
+  return obstacle_keys;
+}
+
+_Static_assert(sizeof obstacle_keys / sizeof obstacle_keys[0] <= sizeof((bw_obstacle_spec *)0)->key_line / sizeof(int),
+               "bw_obstacle_spec.key_line must hold every obstacle key");
 _Static_assert(sizeof keys / sizeof keys[0] <= sizeof((bw_spec *)0)->set,
                "bw_spec.set and .origin must hold every key");
 

@@ -181,6 +181,79 @@ bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t e
   return st;
 }
 
+void bw_spec_container(const bw_spec *s, bw_engine_container_def *c) {
+  *c = bw_engine_default().container;
+  c->enabled = s->container.enabled;
+  memcpy(c->size_m, s->container.size_m, sizeof c->size_m);
+  c->top_m[0] = 0;
+  c->top_m[1] = 0;
+  c->top_m[2] = s->medium.surface_z_m;
+  c->mu = s->container.friction;
+}
+
+/* "x,y,z; x,y,z; ..." -> points; returns the count or -1 */
+static int parse_points(const char *text, double *pts, int cap) {
+  int n = 0;
+  const char *p = text;
+  while (*p) {
+    while (isspace((unsigned char)*p) || *p == ';') ++p;
+    if (!*p) break;
+    if (n == cap) return -1;
+    for (int k = 0; k < 3; ++k) {
+      char *end;
+      pts[3 * n + k] = strtod(p, &end);
+      if (end == p || !isfinite(pts[3 * n + k])) return -1;
+      p = end;
+      while (isspace((unsigned char)*p)) ++p;
+      if (k < 2) {
+        if (*p != ',') return -1;
+        ++p;
+      }
+    }
+    while (isspace((unsigned char)*p)) ++p;
+    if (*p && *p != ';') return -1;
+    ++n;
+  }
+  return n;
+}
+
+bw_status bw_spec_add_obstacles(const bw_spec *s, bw_engine *e, char *err, size_t errlen) {
+  static const bw_engine_shape_type types[] = {BW_ENGINE_SHAPE_BOX, BW_ENGINE_SHAPE_SPHERE,
+                                               BW_ENGINE_SHAPE_HULL};
+  for (int i = 0; i < s->nobstacle; ++i) {
+    const bw_obstacle_spec *o = &s->obstacle[i];
+    const char *file = o->file > 0 ? s->files[o->file - 1] : "--set";
+    bw_engine_obstacle_def d = bw_engine_obstacle_default(types[o->type]);
+    d.name = o->name;
+    d.mu = o->friction;
+    memcpy(d.shape.pos_m, o->center_m, sizeof d.shape.pos_m);
+    /* R = Rz(yaw) Ry(pitch) Rx(roll) as a quaternion */
+    double r = 0.5 * o->rpy_deg[0] * BW_DEG, p = 0.5 * o->rpy_deg[1] * BW_DEG,
+           y = 0.5 * o->rpy_deg[2] * BW_DEG;
+    d.shape.quat[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
+    d.shape.quat[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
+    d.shape.quat[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
+    d.shape.quat[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
+    memcpy(d.shape.sides_m, o->size_m, sizeof d.shape.sides_m);
+    d.shape.radius_m = o->radius_m;
+    double pts[3 * 256];
+    if (o->type == BW_OBST_HULL) {
+      int n = parse_points(o->points_m, pts, 256);
+      if (n < 4)
+        return bw_errorf(BW_EINPUT, err, errlen,
+                         "%s:%d: obstacle.%s.points_m = %s: expected at least 4 points \"x,y,z; x,y,z; ...\" "
+                         "(at most 256)", file, o->line, o->name, o->points_m);
+      d.shape.points_m = pts;
+      d.shape.npoints = n;
+    }
+    bw_engine_obstacle h;
+    char msg[1024];
+    if (bw_engine_obstacle_create(e, &d, &h, msg, sizeof msg) != BW_OK)
+      return bw_errorf(BW_EINPUT, err, errlen, "%s:%d: [obstacle.%s]: %s", file, o->line, o->name, msg);
+  }
+  return BW_OK;
+}
+
 bw_status bw_spec_roll_schedule(const bw_spec *s, bw_kin_point *pts, int cap, int *n, char *err,
                                 size_t errlen) {
   *n = 0;

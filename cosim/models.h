@@ -3,6 +3,7 @@
 #ifndef BW_MODELS_H
 #define BW_MODELS_H
 
+#include "engine.h"
 #include "media.h"
 #include "robot.h"
 #include "run.h"
@@ -30,6 +31,14 @@ bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh 
 /* the whole robot surface (shell, tip at psi = 0, fin) as one mesh in the body
  * frame: robot.mesh (+ robot.tip_mesh) when set, else the parametric robot */
 bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen);
+
+/* the container walls of a scenario (container.*; the open top at the free
+ * surface, centred on x = y = 0) */
+void bw_spec_container(const bw_spec *s, bw_engine_container_def *c);
+
+/* create the scenario's [obstacle.NAME] sections as static obstacles in e;
+ * errors name the obstacle's section and line */
+bw_status bw_spec_add_obstacles(const bw_spec *s, bw_engine *e, char *err, size_t errlen);
 
 /* parse steering.schedule ("t:psi_deg, ...") into points (rad); with an empty
  * schedule one point {0, roll_deg}. *n receives the count (<= cap). */

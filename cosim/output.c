@@ -52,11 +52,27 @@ cJSON *bw_spec_to_json(const bw_spec *s) {
     case BW_KEY_REAL: bw_json_num(sec, k[i].name, *(const double *)p); break;
     case BW_KEY_INT: cJSON_AddNumberToObject(sec, k[i].name, *(const int *)p); break;
     case BW_KEY_BOOL: cJSON_AddBoolToObject(sec, k[i].name, *(const int *)p); break;
+    case BW_KEY_VEC3: {
+      cJSON *a = cJSON_AddArrayToObject(sec, k[i].name);
+      for (int c = 0; c < 3; ++c) cJSON_AddItemToArray(a, cJSON_CreateNumber(((const double *)p)[c]));
+      break;
+    }
     case BW_KEY_ENUM:
     case BW_KEY_STRING:
       bw_spec_format_key(s, i, buf, sizeof buf);
       cJSON_AddStringToObject(sec, k[i].name, buf);
       break;
+    }
+  }
+  /* obstacles: name -> {key: text} */
+  cJSON *obs = cJSON_AddObjectToObject(root, "obstacle");
+  k = bw_obstacle_keys(&n);
+  for (int j = 0; j < s->nobstacle; ++j) {
+    cJSON *o = cJSON_AddObjectToObject(obs, s->obstacle[j].name);
+    for (int i = 0; i < n; ++i) {
+      char buf[BW_STR_MAX];
+      bw_format_value(&k[i], (const char *)&s->obstacle[j] + k[i].offset, buf, sizeof buf);
+      cJSON_AddStringToObject(o, k[i].name, buf);
     }
   }
   return root;

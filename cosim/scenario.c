@@ -122,31 +122,51 @@ static int in_range(const bw_key *k, double v) {
   return 1;
 }
 
-static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, int line,
-                         char *err, size_t errlen) {
-  const char *file = file_idx > 0 ? s->files[file_idx - 1] : NULL;
-  int n;
-  const bw_key *k = &bw_keys(&n)[key];
-  char at[1200], rng[96];
-  where(at, sizeof at, file, line);
-  void *p = FIELD_PTR(s, k);
+/* parse value as key k into p; `section` names the section in messages */
+static bw_status parse_value(const bw_key *k, const char *section, void *p, const char *value,
+                             const char *at, char *err, size_t errlen) {
+  char rng[96];
   char *end = NULL;
   switch (k->type) {
+  case BW_KEY_VEC3: {
+    double v[3];
+    const char *q = value;
+    for (int i = 0; i < 3; ++i) {
+      errno = 0;
+      v[i] = strtod(q, &end);
+      if (end == q || errno == ERANGE || !isfinite(v[i]))
+        return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected three finite numbers x, y, z (%s)",
+                         at, section, k->name, value, k->unit[0] ? k->unit : "dimensionless");
+      q = end;
+      while (isspace((unsigned char)*q)) ++q;
+      if (i < 2 && *q++ != ',')
+        return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected three numbers x, y, z",
+                         at, section, k->name, value);
+      if (!in_range(k, v[i]))
+        return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: each must be %s", at, section,
+                         k->name, value, range_text(k, rng, sizeof rng));
+    }
+    if (*q)
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected three numbers x, y, z",
+                       at, section, k->name, value);
+    memcpy(p, v, sizeof v);
+    break;
+  }
   case BW_KEY_REAL: {
     if (is_blank(value))
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected a real number%s%s", at,
-                       k->section, k->name, value, *range_text(k, rng, sizeof rng) ? " " : "", rng);
+                       section, k->name, value, *range_text(k, rng, sizeof rng) ? " " : "", rng);
     errno = 0;
     double v = strtod(value, &end);
     while (end && isspace((unsigned char)*end)) ++end;
     if (end == value || *end != '\0' || errno == ERANGE)
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected a real number (%s)", at,
-                       k->section, k->name, value, k->unit[0] ? k->unit : "dimensionless");
+                       section, k->name, value, k->unit[0] ? k->unit : "dimensionless");
     if (!isfinite(v))
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: must be a finite number", at,
-                       k->section, k->name, value);
+                       section, k->name, value);
     if (!in_range(k, v))
-      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: must be %s", at, k->section,
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: must be %s", at, section,
                        k->name, value, range_text(k, rng, sizeof rng));
     *(double *)p = v;
     break;
@@ -157,9 +177,9 @@ static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, i
     while (end && isspace((unsigned char)*end)) ++end;
     if (is_blank(value) || end == value || *end != '\0' || errno == ERANGE)
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected an integer", at,
-                       k->section, k->name, value);
+                       section, k->name, value);
     if (!in_range(k, (double)v))
-      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: must be %s", at, k->section,
+      return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: must be %s", at, section,
                        k->name, value, range_text(k, rng, sizeof rng));
     *(int *)p = (int)v;
     break;
@@ -173,7 +193,7 @@ static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, i
     }
     if (v < 0)
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected true or false", at,
-                       k->section, k->name, value);
+                       section, k->name, value);
     *(int *)p = v;
     break;
   }
@@ -190,17 +210,29 @@ static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, i
     }
     if (found < 0)
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected one of %s", at,
-                       k->section, k->name, value, k->choices);
+                       section, k->name, value, k->choices);
     *(int *)p = found;
     break;
   }
   case BW_KEY_STRING:
     if (strlen(value) >= k->size)
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s: value is %zu bytes, longer than %zu",
-                       at, k->section, k->name, strlen(value), k->size - 1);
+                       at, section, k->name, strlen(value), k->size - 1);
     snprintf((char *)p, k->size, "%s", value);
     break;
   }
+  return BW_OK;
+}
+
+static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, int line,
+                         char *err, size_t errlen) {
+  const char *file = file_idx > 0 ? s->files[file_idx - 1] : NULL;
+  int n;
+  const bw_key *k = &bw_keys(&n)[key];
+  char at[1200];
+  where(at, sizeof at, file, line);
+  bw_status st = parse_value(k, k->section, FIELD_PTR(s, k), value, at, err, errlen);
+  if (st != BW_OK) return st;
   s->set[key] = 1;
   s->origin[key].file = file_idx;
   s->origin[key].line = line;
@@ -276,6 +308,70 @@ static char *read_line(char *str, int num, void *stream) {
   return str;
 }
 
+/* the obstacle called name (created on first use), or NULL when full */
+static bw_obstacle_spec *obstacle_named(bw_spec *s, const char *name, int file_idx, int line) {
+  for (int i = 0; i < s->nobstacle; ++i)
+    if (strcmp(s->obstacle[i].name, name) == 0) return &s->obstacle[i];
+  if (s->nobstacle == BW_MAX_OBSTACLES) return NULL;
+  bw_obstacle_spec *o = &s->obstacle[s->nobstacle++];
+  memset(o, 0, sizeof *o);
+  snprintf(o->name, sizeof o->name, "%s", name);
+  o->line = line;
+  o->file = file_idx;
+  int n;
+  const bw_key *k = bw_obstacle_keys(&n);
+  char err[256];
+  for (int i = 0; i < n; ++i) parse_value(&k[i], "obstacle", (char *)o + k[i].offset, k[i].def, "", err, sizeof err);
+  return o;
+}
+
+/* a key of an [obstacle.NAME] section (also from --set obstacle.NAME.key=v) */
+static bw_status set_obstacle_key(bw_spec *s, const char *section, const char *name,
+                                  const char *value, int file_idx, int line, const char *at,
+                                  int dup_check, char *err, size_t errlen) {
+  const char *oname = section + 9;
+  size_t len = strlen(oname);
+  int ok_name = len > 0 && len < sizeof s->obstacle[0].name;
+  for (size_t i = 0; ok_name && i < len; ++i)
+    ok_name = isalnum((unsigned char)oname[i]) || oname[i] == '_' || oname[i] == '-';
+  if (!ok_name)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "%s: [%s]: expected [obstacle.NAME] with NAME of letters, digits, _ or - "
+                     "(at most 47)", at, section);
+  int n, key = -1;
+  const bw_key *k = bw_obstacle_keys(&n);
+  for (int i = 0; i < n; ++i)
+    if (strcmp(k[i].name, name) == 0) key = i;
+  if (key < 0) {
+    const char *best = k[0].name;
+    int bestd = 1 << 30;
+    for (int i = 0; i < n; ++i) {
+      int d = edit_distance(name, k[i].name);
+      if (d < bestd) bestd = d, best = k[i].name;
+    }
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: unknown obstacle key (did you mean %s.%s?)",
+                     at, section, name, value, section, best);
+  }
+  bw_obstacle_spec *o = obstacle_named(s, oname, file_idx, line);
+  if (!o)
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: [%s]: more than %d obstacles", at, section,
+                     BW_MAX_OBSTACLES);
+  if (dup_check && o->key_line[key] && o->file == file_idx)
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: duplicated key (first set at line %d)",
+                     at, section, name, value, o->key_line[key]);
+  bw_status st = parse_value(&k[key], section, (char *)o + k[key].offset, value, at, err, errlen);
+  if (st == BW_OK) o->key_line[key] = line > 0 ? line : -1;
+  return st;
+}
+
+static int on_obstacle_key(loader *L, const char *section, const char *name, const char *value) {
+  char at[1200];
+  where(at, sizeof at, L->path, L->line);
+  L->st = set_obstacle_key(L->spec, section, name, value, L->file_idx, L->line, at, 1, L->err,
+                           L->errlen);
+  return L->st == BW_OK;
+}
+
 static int on_key(void *user, const char *section, const char *name, const char *value) {
   loader *L = user;
   char full[300];
@@ -285,6 +381,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
     L->st = L->handler(L->user, name, value, L->path, L->line, L->err, L->errlen);
     return L->st == BW_OK;
   }
+  if (strncmp(section, "obstacle.", 9) == 0) return on_obstacle_key(L, section, name, value);
   int key = bw_key_find(section, name);
   if (key < 0) {
     int n, known_section = 0;
@@ -394,6 +491,13 @@ bw_status bw_scenario_set(bw_spec *s, const char *assignment, char *err, size_t 
   if (!dot)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "--set %s: expected section.key=value (no section in '%s')", assignment, lhs);
+  if (strncmp(lhs, "obstacle.", 9) == 0) {
+    char *last = strrchr(lhs, '.');
+    if (last == lhs + 8)
+      return bw_errorf(BW_EINPUT, err, errlen, "--set %s: expected obstacle.NAME.key=value", assignment);
+    *last = '\0';
+    return set_obstacle_key(s, lhs, last + 1, value, 0, 0, "--set", 0, err, errlen);
+  }
   *dot = '\0';
   int key = bw_key_find(lhs, dot + 1);
   if (key < 0)
@@ -431,7 +535,10 @@ bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen) {
 void bw_spec_format_key(const bw_spec *s, int key, char *buf, size_t len) {
   int n;
   const bw_key *k = &bw_keys(&n)[key];
-  const void *p = (const char *)s + k->offset;
+  bw_format_value(k, (const char *)s + k->offset, buf, len);
+}
+
+void bw_format_value(const bw_key *k, const void *p, char *buf, size_t len) {
   switch (k->type) {
   case BW_KEY_REAL: {
     double v = *(const double *)p;
@@ -461,6 +568,11 @@ void bw_spec_format_key(const bw_spec *s, int key, char *buf, size_t len) {
   case BW_KEY_STRING:
     snprintf(buf, len, "%s", (const char *)p);
     break;
+  case BW_KEY_VEC3: {
+    const double *v = p;
+    snprintf(buf, len, "%.17g, %.17g, %.17g", v[0], v[1], v[2]);
+    break;
+  }
   }
 }
 
@@ -486,8 +598,22 @@ static const char *type_name(bw_key_type t) {
   case BW_KEY_BOOL: return "bool";
   case BW_KEY_ENUM: return "choice";
   case BW_KEY_STRING: return "string";
+  case BW_KEY_VEC3: return "x,y,z";
   }
   return "?";
+}
+
+static void print_key(FILE *fp, int markdown, const bw_key *k) {
+  char rng[96];
+  range_text(k, rng, sizeof rng);
+  if (k->type == BW_KEY_ENUM) snprintf(rng, sizeof rng, "%s", k->choices);
+  const char *def = k->def[0] ? k->def : (k->type == BW_KEY_STRING ? "(none)" : "(derived)");
+  if (markdown)
+    fprintf(fp, "| `%s.%s` | %s | %s | %s | %s | %s |\n", k->section, k->name, type_name(k->type),
+            k->unit, def, rng, k->doc);
+  else
+    fprintf(fp, "  %-22s %-7s %-7s default %-10s %-14s %s\n", k->name, type_name(k->type), k->unit,
+            def, rng, k->doc);
 }
 
 void bw_keys_print(FILE *fp, int markdown) {
@@ -503,9 +629,6 @@ void bw_keys_print(FILE *fp, int markdown) {
           fp);
   }
   for (int i = 0; i < n; ++i) {
-    char rng[96];
-    range_text(&k[i], rng, sizeof rng);
-    if (k[i].type == BW_KEY_ENUM) snprintf(rng, sizeof rng, "%s", k[i].choices);
     if (strcmp(sec, k[i].section) != 0) {
       sec = k[i].section;
       if (markdown)
@@ -514,14 +637,17 @@ void bw_keys_print(FILE *fp, int markdown) {
       else
         fprintf(fp, "%s[%s]\n", i ? "\n" : "", sec);
     }
-    if (markdown)
-      fprintf(fp, "| `%s.%s` | %s | %s | %s | %s | %s |\n", k[i].section, k[i].name,
-              type_name(k[i].type), k[i].unit, k[i].def[0] ? k[i].def : (k[i].type == BW_KEY_STRING ? "(none)" : "(derived)"), rng,
-              k[i].doc);
-    else
-      fprintf(fp, "  %-22s %-7s %-7s default %-10s %-14s %s\n", k[i].name, type_name(k[i].type),
-              k[i].unit, k[i].def[0] ? k[i].def : (k[i].type == BW_KEY_STRING ? "(none)" : "(derived)"), rng, k[i].doc);
+    print_key(fp, markdown, &k[i]);
   }
+  k = bw_obstacle_keys(&n);
+  if (markdown)
+    fprintf(fp, "\n## [obstacle.NAME]\n\nAny number of sections (up to %d), one per static convex "
+                "obstacle; NAME is letters, digits, _ or -.\n\n"
+                "| key | type | unit | default | allowed | description |\n|---|---|---|---|---|---|\n",
+            BW_MAX_OBSTACLES);
+  else
+    fprintf(fp, "\n[obstacle.NAME]   (one section per static obstacle, up to %d)\n", BW_MAX_OBSTACLES);
+  for (int i = 0; i < n; ++i) print_key(fp, markdown, &k[i]);
 }
 
 void bw_spec_write_ini(const bw_spec *s, FILE *fp) {
@@ -539,5 +665,14 @@ void bw_spec_write_ini(const bw_spec *s, FILE *fp) {
       fprintf(fp, "; %s = (derived)\n", k[i].name);
     else
       fprintf(fp, "%s = %s\n", k[i].name, val);
+  }
+  k = bw_obstacle_keys(&n);
+  for (int j = 0; j < s->nobstacle; ++j) {
+    fprintf(fp, "\n[obstacle.%s]\n", s->obstacle[j].name);
+    for (int i = 0; i < n; ++i) {
+      char val[BW_STR_MAX];
+      bw_format_value(&k[i], (const char *)&s->obstacle[j] + k[i].offset, val, sizeof val);
+      if (val[0]) fprintf(fp, "%s = %s\n", k[i].name, val);
+    }
   }
 }

@@ -22,6 +22,25 @@ typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
 typedef enum { BW_MODEL_REDUCED = 0 } bw_model_key;
 typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1 } bw_kinematics_key;
 
+#define BW_MAX_OBSTACLES 16
+
+typedef enum { BW_OBST_BOX = 0, BW_OBST_SPHERE = 1, BW_OBST_HULL = 2 } bw_obstacle_type;
+
+/* one [obstacle.NAME] section: a static convex obstacle */
+typedef struct {
+  char name[48];           /* NAME of the section */
+  int type;                /* bw_obstacle_type */
+  double center_m[3];      /* position of its centre (hull: of its frame), world, m */
+  double rpy_deg[3];       /* orientation R = Rz(yaw) Ry(pitch) Rx(roll), deg */
+  double size_m[3];        /* box: full side lengths, m */
+  double radius_m;         /* sphere: radius, m */
+  char points_m[BW_STR_MAX]; /* hull: "x,y,z; x,y,z; ..." in its frame, m */
+  double friction;         /* contact friction coefficient */
+  int key_line[8];         /* line where each obstacle key was set (0 = default) */
+  int line;                /* line of the section's first key */
+  int file;                /* index + 1 into bw_spec.files (0 = --set) */
+} bw_obstacle_spec;
+
 /* the resolved scenario: every key's value, SI units */
 typedef struct {
   struct {
@@ -96,6 +115,13 @@ typedef struct {
   struct {
     int plots; /* write PNG plots */
   } output;
+  struct {
+    int enabled;       /* container walls on */
+    double size_m[3];  /* inner size, m */
+    double friction;   /* wall friction */
+  } container;
+  int nobstacle;
+  bw_obstacle_spec obstacle[BW_MAX_OBSTACLES];
 
   /* where each key got its value: file and line, or "--set" (line 0),
    * or "" for the default */
@@ -114,7 +140,8 @@ typedef enum {
   BW_KEY_INT,    /* int */
   BW_KEY_BOOL,   /* int 0/1 */
   BW_KEY_ENUM,   /* int index into choices */
-  BW_KEY_STRING  /* char[size] */
+  BW_KEY_STRING, /* char[size] */
+  BW_KEY_VEC3    /* double[3], written "x, y, z" */
 } bw_key_type;
 
 /* one scenario key */
@@ -134,6 +161,9 @@ typedef struct {
 
 /* the key table; *n receives the number of keys */
 const bw_key *bw_keys(int *n);
+
+/* the keys of an [obstacle.NAME] section (offsets into bw_obstacle_spec) */
+const bw_key *bw_obstacle_keys(int *n);
 
 /* index of "section.name" in the key table, or -1 */
 int bw_key_find(const char *section, const char *name);
@@ -178,6 +208,9 @@ bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen);
 
 /* a key's current value as text, as it would be written in a file */
 void bw_spec_format_key(const bw_spec *s, int key, char *buf, size_t len);
+
+/* a value of key k stored at p, as text */
+void bw_format_value(const bw_key *k, const void *p, char *buf, size_t len);
 
 /* the scenario's name: scenario.name, else the file's base name, else "default" */
 void bw_spec_name(const bw_spec *s, char *buf, size_t len);

@@ -211,12 +211,41 @@ static void test_reduced_pipeline(void **state) {
   bw_traj_free(&t);
 }
 
+/* scenario obstacles become engine obstacles; a bad hull names its section */
+static void test_obstacles_in_engine(void **state) {
+  (void)state;
+  bw_spec s;
+  char err[1024];
+  bw_spec_default(&s);
+  assert_int_equal(bw_scenario_set(&s, "obstacle.rock.type=sphere", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "obstacle.slab.rpy_deg=0, 0, 45", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "obstacle.gem.type=hull", err, sizeof err), BW_OK);
+  assert_int_equal(bw_scenario_set(&s, "obstacle.gem.points_m=0,0,0; 0.1,0,0; 0,0.1,0; 0,0,0.1", err, sizeof err), BW_OK);
+  assert_int_equal(bw_engine_init(err, sizeof err), BW_OK);
+  bw_engine_def d = bw_engine_default();
+  bw_engine *e = bw_engine_create(&d, err, sizeof err);
+  assert_non_null(e);
+  assert_int_equal(bw_spec_add_obstacles(&s, e, err, sizeof err), BW_OK);
+  assert_int_equal(bw_engine_obstacle_count(e), 3);
+  bw_engine_obstacle_info info;
+  assert_int_equal(bw_engine_obstacle_describe(e, (bw_engine_obstacle){1}, &info, NULL, 0, NULL, 0), BW_OK);
+  /* yaw 45 deg about z: q = (cos 22.5, 0, 0, sin 22.5) */
+  assert_true(fabs(info.quat[0] - cos(BW_PI / 8)) < 1e-12 && fabs(info.quat[3] - sin(BW_PI / 8)) < 1e-12);
+  bw_engine_destroy(e);
+  assert_int_equal(bw_scenario_set(&s, "obstacle.gem.points_m=0,0,0; 1,0,0", err, sizeof err), BW_OK);
+  e = bw_engine_create(&d, err, sizeof err);
+  assert_int_equal(bw_spec_add_obstacles(&s, e, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "obstacle.gem.points_m"));
+  bw_engine_destroy(e);
+  bw_engine_shutdown();
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_fit_exact_arc), cmocka_unit_test(test_fit_noise_and_line),
       cmocka_unit_test(test_eigen),         cmocka_unit_test(test_sweep_grid),
       cmocka_unit_test(test_sweep_resume),  cmocka_unit_test(test_schedule),
-      cmocka_unit_test(test_reduced_pipeline),
+      cmocka_unit_test(test_reduced_pipeline), cmocka_unit_test(test_obstacles_in_engine),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -227,13 +227,45 @@ static void test_name_and_roundtrip(void **state) {
   }
 }
 
+static void test_obstacles(void **state) {
+  (void)state;
+  bw_spec s;
+  char err[1024];
+  assert_int_equal(load("[obstacle.rock]\ntype = sphere\ncenter_m = 0.2, 0, -0.05\nradius_m = 0.02\n"
+                        "[obstacle.wall]\nsize_m = 0.01, 0.2, 0.2\n[container]\nenabled = true\n",
+                        &s, err, sizeof err),
+                   BW_OK);
+  assert_int_equal(s.nobstacle, 2);
+  assert_string_equal(s.obstacle[0].name, "rock");
+  assert_int_equal(s.obstacle[0].type, BW_OBST_SPHERE);
+  assert_true(s.obstacle[0].center_m[0] == 0.2 && s.obstacle[0].center_m[2] == -0.05);
+  assert_true(s.obstacle[0].radius_m == 0.02);
+  assert_int_equal(s.obstacle[1].type, BW_OBST_BOX); /* the default type */
+  assert_true(s.obstacle[1].size_m[1] == 0.2);
+  assert_int_equal(s.container.enabled, 1);
+  assert_true(s.container.size_m[2] == 0.8);
+  assert_int_equal(bw_scenario_set(&s, "obstacle.rock.radius_m=0.03", err, sizeof err), BW_OK);
+  assert_true(s.obstacle[0].radius_m == 0.03);
+  assert_int_equal(bw_scenario_set(&s, "obstacle.new.type=hull", err, sizeof err), BW_OK);
+  assert_int_equal(s.nobstacle, 3);
+  expect_error("[obstacle.rock]\nradius = 3\n", 2, "obstacle.rock.radius = 3",
+               "did you mean obstacle.rock.radius_m?");
+  expect_error("[obstacle.rock]\ncenter_m = 1, 2\n", 2, "obstacle.rock.center_m = 1, 2",
+               "expected three numbers");
+  expect_error("[obstacle.rock]\nsize_m = 1, -2, 3\n", 2, "obstacle.rock.size_m", "each must be > 0");
+  expect_error("[obstacle.]\ntype = box\n", 2, "[obstacle.]", "expected [obstacle.NAME]");
+  expect_error("[obstacle.a]\ntype = cone\n", 2, "obstacle.a.type = cone", "expected one of box|sphere|hull");
+  expect_error("[obstacle.a]\ntype = box\ntype = box\n", 3, "obstacle.a.type", "duplicated key");
+  expect_error("[container]\nsize_m = 0.5, 0.3\n", 2, "container.size_m", "expected three");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_defaults_are_table_ii), cmocka_unit_test(test_every_default_parses),
       cmocka_unit_test(test_values_and_units),      cmocka_unit_test(test_bad_values),
       cmocka_unit_test(test_unknown_keys_suggest),  cmocka_unit_test(test_file_level_errors),
       cmocka_unit_test(test_set_errors),            cmocka_unit_test(test_cross_key_validation),
-      cmocka_unit_test(test_name_and_roundtrip),
+      cmocka_unit_test(test_name_and_roundtrip),    cmocka_unit_test(test_obstacles),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
