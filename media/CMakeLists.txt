@@ -14,5 +14,9 @@ add_library(burrow_media STATIC
   kernel.c
   $<TARGET_OBJECTS:burrow_media_octomap>)
 target_include_directories(burrow_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# the kernel's compare-and-select loops only vectorise when the compiler may
+# assume no floating-point traps; values are unchanged (IEEE results, no
+# reassociation), so results stay bit-reproducible
+target_compile_options(burrow_media PRIVATE $<$<COMPILE_LANGUAGE:C>:-fno-trapping-math>)
 target_link_libraries(burrow_media PUBLIC burrow_core m PRIVATE burrow_flags PkgConfig::ASSIMP octomap)
 set_target_properties(burrow_media PROPERTIES LINKER_LANGUAGE CXX)

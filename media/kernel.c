@@ -74,8 +74,8 @@ static void slow_facet(const eval_ctx *c, const double p[3][3], const double n[3
                        double sums[S_COUNT], double f_out[3]) {
   const bw_medium *m = c->m;
   const double surf = m->def.surface_z_m;
-  double zmin = fmin(fmin(p[0][2], p[1][2]), p[2][2]);
-  double zmax = fmax(fmax(p[0][2], p[1][2]), p[2][2]);
+  double zmin = bw_mind(bw_mind(p[0][2], p[1][2]), p[2][2]);
+  double zmax = bw_maxd(bw_maxd(p[0][2], p[1][2]), p[2][2]);
   f_out[0] = f_out[1] = f_out[2] = 0.0;
   for (int j = 0; j <= m->nbound; ++j) {
     double dlo = j == 0 ? 0.0 : m->top[j - 1];
@@ -157,96 +157,136 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
                      const bw_pose *pose, double *ff, double sums[S_COUNT]) {
   const bw_medium *m = c->m;
   const double *R = pose->rot, *P = pose->pos_m;
-  const double surf = m->def.surface_z_m;
-  const double *v = c->v, *w = c->w, *ref = c->ref;
+  /* pose, twist and mesh arrays copied into locals: no store in the loops
+   * (the byte flags may alias anything) can then change them, so they stay in
+   * registers and the loops vectorise */
+  const double R0 = R[0], R1 = R[1], R2 = R[2], R3 = R[3], R4 = R[4], R5 = R[5];
+  const double r6 = R[6], r7 = R[7], r8 = R[8], P0 = P[0], P1 = P[1], P2 = P[2];
+  const double v0 = c->v[0], v1 = c->v[1], v2 = c->v[2];
+  const double w0 = c->w[0], w1 = c->w[1], w2 = c->w[2];
+  const double f0 = c->ref[0], f1 = c->ref[1], f2 = c->ref[2];
+  const double surf = m->def.surface_z_m, k0 = m->k0, mu0 = m->mu0;
   const int nb = m->nbound;
-  double acc[S_COUNT][BW_B];
+  const double *restrict mcx = mesh->cx, *restrict mcy = mesh->cy, *restrict mcz = mesh->cz;
+  const double *restrict mnx = mesh->nx, *restrict mny = mesh->ny, *restrict mnz = mesh->nz;
+  const double *restrict mar = mesh->area;
+  const double *restrict vo[9];
+  for (int q = 0; q < 9; ++q) vo[q] = mesh->voff + (size_t)q * (size_t)mesh->nfacet_pad;
+  /* BW_MESH_BLOCK lanes per sum: lane l adds facets l, l + 8, ... in order */
+  double acc[S_COUNT][BW_MESH_BLOCK];
   memset(acc, 0, sizeof acc);
   bw_facet_block blk;
   double px[BW_B], py[BW_B], pz[BW_B];  /* centroid, world */
   double rx[BW_B], ry[BW_B], rz[BW_B];  /* centre of pressure - ref, world */
-  double dep[BW_B];
-  /* the world's vertical in the body frame: the depth gradient along a facet */
-  const double r6 = R[6], r7 = R[7], r8 = R[8];
-  const double *vo[9];
-  for (int q = 0; q < 9; ++q) vo[q] = mesh->voff + (size_t)q * (size_t)mesh->nfacet_pad;
-  unsigned char *slow = work->slow;
+  double ux[BW_B], uy[BW_B], uz[BW_B];  /* Σ_k z_k δ_k rotated to the world */
+  double dep[BW_B], dtop[BW_B], dbot[BW_B], kk[BW_B];
+  double strad[BW_B]; /* 1 if a layer top cuts the facet */
+  double term[S_COUNT][BW_B]; /* per-facet summands not already in blk */
+  unsigned char *restrict slow = work->slow;
   for (int i0 = 0; i0 < mesh->nfacet_pad; i0 += BW_B) {
-    for (int k = 0; k < BW_B; ++k) {
-      int i = i0 + k;
-      double bx = mesh->cx[i], by = mesh->cy[i], bz = mesh->cz[i];
-      double cx = R[0] * bx + R[1] * by + R[2] * bz + P[0];
-      double cy = R[3] * bx + R[4] * by + R[5] * bz + P[1];
-      double cz = R[6] * bx + R[7] * by + R[8] * bz + P[2];
-      double nx = mesh->nx[i], ny = mesh->ny[i], nz = mesh->nz[i];
-      blk.nx[k] = R[0] * nx + R[1] * ny + R[2] * nz;
-      blk.ny[k] = R[3] * nx + R[4] * ny + R[5] * nz;
-      blk.nz[k] = R[6] * nx + R[7] * ny + R[8] * nz;
-      /* vertex heights above the centroid, world: the facet's exact depth range */
-      double z0 = r6 * vo[0][i] + r7 * vo[1][i] + r8 * vo[2][i];
-      double z1 = r6 * vo[3][i] + r7 * vo[4][i] + r8 * vo[5][i];
-      double z2 = r6 * vo[6][i] + r7 * vo[7][i] + r8 * vo[8][i];
-      double d = surf - cz;
-      double dtop = d - fmax(fmax(z0, z1), z2), dbot = d - fmin(fmin(z0, z1), z2);
-      /* branch-free depth clamp and layer sums */
-      double dc = fmax(d, 0.0);
-      double s = m->k0 * dc, mu = m->mu0, kk = m->k0;
-      int straddle = 0;
-      for (int j = 0; j < nb; ++j) {
-        s += m->dk[j] * fmax(dc - m->top[j], 0.0);
-        mu += dc > m->top[j] ? m->dmu[j] : 0.0;
-        kk += dc > m->top[j] ? m->dk[j] : 0.0;
-        straddle |= (dtop < m->top[j]) & (dbot > m->top[j]);
+    /* n is a multiple of BW_MESH_BLOCK: the mesh arrays are padded */
+    const int n = mesh->nfacet_pad - i0 < BW_B ? mesh->nfacet_pad - i0 : BW_B;
+    /* short loops with few live constants each, so every one vectorises */
+    const double *restrict bx = mcx + i0, *restrict by = mcy + i0, *restrict bz = mcz + i0;
+    for (int k = 0; k < n; ++k) {
+      px[k] = R0 * bx[k] + R1 * by[k] + R2 * bz[k] + P0;
+      py[k] = R3 * bx[k] + R4 * by[k] + R5 * bz[k] + P1;
+      pz[k] = r6 * bx[k] + r7 * by[k] + r8 * bz[k] + P2;
+    }
+    const double *restrict nx = mnx + i0, *restrict ny = mny + i0, *restrict nz = mnz + i0;
+    for (int k = 0; k < n; ++k) {
+      blk.nx[k] = R0 * nx[k] + R1 * ny[k] + R2 * nz[k];
+      blk.ny[k] = R3 * nx[k] + R4 * ny[k] + R5 * nz[k];
+      blk.nz[k] = r6 * nx[k] + r7 * ny[k] + r8 * nz[k];
+    }
+    for (int k = 0; k < n; ++k) {
+      rx[k] = px[k] - f0;
+      ry[k] = py[k] - f1;
+      rz[k] = pz[k] - f2;
+      blk.vx[k] = v0 + w1 * rz[k] - w2 * ry[k];
+      blk.vy[k] = v1 + w2 * rx[k] - w0 * rz[k];
+      blk.vz[k] = v2 + w0 * ry[k] - w1 * rx[k];
+      /* branch-free depth clamp */
+      dep[k] = surf - pz[k];
+      blk.s[k] = k0 * bw_maxd(dep[k], 0.0);
+      blk.mu[k] = mu0;
+      kk[k] = k0;
+      strad[k] = 0.0;
+    }
+    /* vertex heights above the centroid, world: the facet's exact depth range;
+     * and the centre of pressure of a stress linear in depth: centroid +
+     * Σ_k (S_k - S̄)(x_k - x̄) / (12 S̄), with S_k - S̄ = -kk (z_k - z̄), i.e.
+     * u = Σ_k z_k δ_k in the body frame, rotated */
+    const double *restrict a0 = vo[0] + i0, *restrict a1 = vo[1] + i0, *restrict a2 = vo[2] + i0;
+    const double *restrict b0 = vo[3] + i0, *restrict b1 = vo[4] + i0, *restrict b2 = vo[5] + i0;
+    const double *restrict c0 = vo[6] + i0, *restrict c1 = vo[7] + i0, *restrict c2 = vo[8] + i0;
+    for (int k = 0; k < n; ++k) {
+      double z0 = r6 * a0[k] + r7 * a1[k] + r8 * a2[k];
+      double z1 = r6 * b0[k] + r7 * b1[k] + r8 * b2[k];
+      double z2 = r6 * c0[k] + r7 * c1[k] + r8 * c2[k];
+      dtop[k] = dep[k] - bw_maxd(bw_maxd(z0, z1), z2);
+      dbot[k] = dep[k] - bw_mind(bw_mind(z0, z1), z2);
+      ux[k] = z0 * a0[k] + z1 * b0[k] + z2 * c0[k];
+      uy[k] = z0 * a1[k] + z1 * b1[k] + z2 * c1[k];
+      uz[k] = z0 * a2[k] + z1 * b2[k] + z2 * c2[k];
+    }
+    for (int k = 0; k < n; ++k) {
+      double bux = ux[k], buy = uy[k], buz = uz[k];
+      ux[k] = R0 * bux + R1 * buy + R2 * buz;
+      uy[k] = R3 * bux + R4 * buy + R5 * buz;
+      uz[k] = r6 * bux + r7 * buy + r8 * buz;
+    }
+    /* layers: S(d) = k0 d + Σ_j dk_j max(d - top_j, 0), μ and dS/dd step */
+    for (int j = 0; j < nb; ++j) {
+      const double tj = m->top[j], dkj = m->dk[j], dmj = m->dmu[j];
+      for (int k = 0; k < n; ++k) {
+        double dc = bw_maxd(dep[k], 0.0);
+        blk.s[k] += dkj * bw_maxd(dc - tj, 0.0);
+        blk.mu[k] += dc > tj ? dmj : 0.0;
+        kk[k] += dc > tj ? dkj : 0.0;
+        strad[k] = (dtop[k] < tj) & (dbot[k] > tj) ? 1.0 : strad[k];
       }
-      int simple = (dtop >= 0.0) & !straddle;
-      slow[i] = (unsigned char)(!simple & (dbot > 0.0));
-      blk.s[k] = s;
-      blk.mu[k] = mu;
-      blk.a[k] = simple ? mesh->area[i] : 0.0;
-      double ox = cx - ref[0], oy = cy - ref[1], oz = cz - ref[2];
-      px[k] = cx;
-      py[k] = cy;
-      pz[k] = cz;
-      /* centre of pressure of a stress linear in depth: centroid +
-       * Σ_k (S_k - S̄)(x_k - x̄) / (12 S̄), with S_k - S̄ = -kk (z_k - z̄):
-       * in the body frame u = Σ_k z_k δ_k, then rotated */
-      double ux = z0 * vo[0][i] + z1 * vo[3][i] + z2 * vo[6][i];
-      double uy = z0 * vo[1][i] + z1 * vo[4][i] + z2 * vo[7][i];
-      double uz = z0 * vo[2][i] + z1 * vo[5][i] + z2 * vo[8][i];
-      double sh = -kk / (12.0 * fmax(s, 1e-200));
-      rx[k] = ox + sh * (R[0] * ux + R[1] * uy + R[2] * uz);
-      ry[k] = oy + sh * (R[3] * ux + R[4] * uy + R[5] * uz);
-      rz[k] = oz + sh * (R[6] * ux + R[7] * uy + R[8] * uz);
-      dep[k] = d;
-      blk.vx[k] = v[0] + w[1] * oz - w[2] * oy;
-      blk.vy[k] = v[1] + w[2] * ox - w[0] * oz;
-      blk.vz[k] = v[2] + w[0] * oy - w[1] * ox;
+    }
+    for (int k = 0; k < n; ++k) {
+      int simple = (dtop[k] >= 0.0) & (strad[k] == 0.0);
+      slow[i0 + k] = (unsigned char)((simple ^ 1) & (dbot[k] > 0.0));
+    }
+    for (int k = 0; k < n; ++k) {
+      double simple = dtop[k] >= 0.0 ? 1.0 : 0.0;
+      simple *= 1.0 - strad[k];
+      blk.a[k] = mar[i0 + k] * simple;
+      double sh = -kk[k] / (12.0 * bw_maxd(blk.s[k], 1e-200));
+      rx[k] += sh * ux[k];
+      ry[k] += sh * uy[k];
+      rz[k] += sh * uz[k];
     }
     if (c->dist)
-      for (int k = 0; k < BW_B; ++k)
+      for (int k = 0; k < n; ++k)
         if (blk.a[k] > 0) {
           double pt[3] = {px[k], py[k], pz[k]};
           if (bw_disturbed_query(c->dist, pt)) blk.a[k] *= m->def.disturbed_factor;
         }
-    m->law->block(m, &blk, BW_B);
-    for (int k = 0; k < BW_B; ++k) {
+    m->law->block(m, &blk, n);
+    for (int k = 0; k < n; ++k) {
       double fx = blk.fx[k], fy = blk.fy[k], fz = blk.fz[k];
       double qx = blk.qx[k], qy = blk.qy[k], qz = blk.qz[k];
-      acc[S_FX][k] += fx;
-      acc[S_FY][k] += fy;
-      acc[S_FZ][k] += fz;
-      acc[S_MX][k] += ry[k] * fz - rz[k] * fy;
-      acc[S_MY][k] += rz[k] * fx - rx[k] * fz;
-      acc[S_MZ][k] += rx[k] * fy - ry[k] * fx;
-      acc[S_QX][k] += qx;
-      acc[S_QY][k] += qy;
-      acc[S_QZ][k] += qz;
-      acc[S_QMX][k] += ry[k] * qz - rz[k] * qy;
-      acc[S_QMY][k] += rz[k] * qx - rx[k] * qz;
-      acc[S_QMZ][k] += rx[k] * qy - ry[k] * qx;
-      acc[S_AREA][k] += blk.a[k];
-      acc[S_VOL][k] += -dep[k] * blk.nz[k] * blk.a[k];
-      acc[S_BOUND][k] += blk.bound[k];
+      term[S_MX][k] = ry[k] * fz - rz[k] * fy;
+      term[S_MY][k] = rz[k] * fx - rx[k] * fz;
+      term[S_MZ][k] = rx[k] * fy - ry[k] * fx;
+      term[S_QMX][k] = ry[k] * qz - rz[k] * qy;
+      term[S_QMY][k] = rz[k] * qx - rx[k] * qz;
+      term[S_QMZ][k] = rx[k] * qy - ry[k] * qx;
+      term[S_VOL][k] = -dep[k] * blk.nz[k] * blk.a[k];
+    }
+    /* lane sums: lane l adds facets l, l + 8, ... in index order */
+    const double *src[S_COUNT] = {blk.fx, blk.fy, blk.fz, term[S_MX], term[S_MY], term[S_MZ],
+                                  blk.qx, blk.qy, blk.qz, term[S_QMX], term[S_QMY], term[S_QMZ],
+                                  blk.a, term[S_VOL], blk.bound};
+    for (int q = 0; q < S_COUNT; ++q) {
+      const double *restrict t = src[q];
+      double *restrict ac = acc[q];
+      for (int k0 = 0; k0 < n; k0 += BW_MESH_BLOCK)
+        for (int l = 0; l < BW_MESH_BLOCK; ++l) ac[l] += t[k0 + l];
     }
     if (ff) {
       int kend = mesh->nfacet - i0 < BW_B ? mesh->nfacet - i0 : BW_B;
@@ -260,7 +300,7 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
   /* lanes merged in a fixed order */
   for (int s = 0; s < S_COUNT; ++s) {
     double t = 0;
-    for (int k = 0; k < BW_B; ++k) t += acc[s][k];
+    for (int k = 0; k < BW_MESH_BLOCK; ++k) t += acc[s][k];
     sums[s] = t;
   }
   int nclip = 0;

@@ -60,13 +60,13 @@ static inline double f23_fit(double x) {
     double nx = b->nx[k], ny = b->ny[k], nz = b->nz[k];                             \
     double vx = b->vx[k], vy = b->vy[k], vz = b->vz[k];                             \
     double sp = sqrt(vx * vx + vy * vy + vz * vz);                                  \
-    double iv = 1.0 / fmax(sp, 1e-300);                                             \
+    double iv = 1.0 / bw_maxd(sp, 1e-300);                                             \
     vx *= iv;                                                                       \
     vy *= iv;                                                                       \
     vz *= iv;                                                                       \
     /* leading weight: 0 for n·v̂ <= 1e-9 (tangent facets are not leading),       \
      * ramps to 1 over the smoothing angle */                                       \
-    double lead = fmin(fmax((nx * vx + ny * vy + nz * vz - 1e-9) * sinv, 0.0), 1.0); \
+    double lead = bw_mind(bw_maxd((nx * vx + ny * vy + nz * vz - 1e-9) * sinv, 0.0), 1.0); \
     double hx = nx, hy = ny;                                                        \
     int nvert = hx * hx + hy * hy < 1e-24;                                          \
     hx = nvert ? vx : hx;                                                           \
@@ -84,7 +84,7 @@ static inline double f23_fit(double x) {
     e2y *= sg;                                                                      \
     vh *= sg;                                                                       \
     double v23 = sqrt(vh * vh + vz * vz);                                           \
-    double i23 = 1.0 / fmax(v23, 1e-300);                                           \
+    double i23 = 1.0 / bw_maxd(v23, 1e-300);                                           \
     double cg = vh * i23, sgm = -vz * i23; /* cos γ, sin γ (γ > 0 down) */         \
     double nh = nx * e2x + ny * e2y;                                                \
     double c2b = nz * nz - nh * nh, s2b = -2.0 * nz * nh;                           \

@@ -4,9 +4,16 @@
 
 #include "media.h"
 
-#define BW_B BW_MESH_BLOCK
+/* facets per chunk handed through the kernel's loops and to a law: long
+ * enough for the loop vectoriser, short enough to stay in L1/L2 */
+#define BW_B 256
 
-/* a block of facets (or clipped facet parts) handed to a law, world frame */
+/* max / min as a compare-and-select: libm's fmax/fmin are calls (their NaN
+ * rules keep gcc from inlining them) and would stop the loops vectorising */
+static inline double bw_maxd(double a, double b) { return a > b ? a : b; }
+static inline double bw_mind(double a, double b) { return a < b ? a : b; }
+
+/* a chunk of facets (or clipped facet parts) handed to a law, world frame */
 typedef struct {
   double nx[BW_B], ny[BW_B], nz[BW_B]; /* unit outward normal                   */
   double vx[BW_B], vy[BW_B], vz[BW_B]; /* velocity at the centroid, m/s         */

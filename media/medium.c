@@ -127,14 +127,14 @@ bw_status bw_medium_init(bw_medium *m, const bw_medium_def *def, char *err, size
     muprev = L->friction;
   }
   double s = sin(def->rft_smooth_rad);
-  m->smooth_inv = 1.0 / fmax(s, 1e-280);
+  m->smooth_inv = 1.0 / bw_maxd(s, 1e-280);
   return BW_OK;
 }
 
 double bw_medium_stress_scale(const bw_medium *m, double depth_m) {
-  double d = fmax(depth_m, 0.0);
+  double d = bw_maxd(depth_m, 0.0);
   double s = m->k0 * d;
-  for (int j = 0; j < m->nbound; ++j) s += m->dk[j] * fmax(d - m->top[j], 0.0);
+  for (int j = 0; j < m->nbound; ++j) s += m->dk[j] * bw_maxd(d - m->top[j], 0.0);
   return s;
 }
 

@@ -1,0 +1,190 @@
+/* benchmarks/bench_media.c — cost of the medium kernel per facet (one thread,
+ * 500 to 32,000 facets, both laws, fully and partly buried) and of the
+ * disturbed-soil map per co-simulation step at the default 2 mm resolution.
+ * Usage: bench_media [--quick] [--json FILE] */
+#include "bench.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "media.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* the robot's shell: a flat-ended cylinder of radius r along x, 0..len, with
+ * nseg sides: 4 nseg triangles */
+static int shell_mesh(int nseg, double r, double len, bw_mesh *m) {
+  int nv = 2 + 2 * nseg, nt = 4 * nseg;
+  double *v = malloc(sizeof(double) * 3 * (size_t)nv);
+  int *t = malloc(sizeof(int) * 3 * (size_t)nt);
+  if (!v || !t) return 1;
+  v[0] = 0, v[1] = 0, v[2] = 0, v[3] = len, v[4] = 0, v[5] = 0;
+  for (int i = 0; i < nseg; ++i) {
+    double th = 2 * M_PI * i / nseg;
+    double *a = v + 3 * (2 + 2 * i);
+    a[0] = 0, a[1] = r * cos(th), a[2] = r * sin(th);
+    a[3] = len, a[4] = a[1], a[5] = a[2];
+  }
+  int k = 0;
+  for (int i = 0; i < nseg; ++i) {
+    int j = (i + 1) % nseg, a = 2 + 2 * i, b = 3 + 2 * i, c = 2 + 2 * j, d = 3 + 2 * j;
+    int tri[4][3] = {{a, c, d}, {a, d, b}, {0, c, a}, {1, b, d}};
+    for (int q = 0; q < 4; ++q, ++k)
+      for (int z = 0; z < 3; ++z) t[3 * k + z] = tri[q][z];
+  }
+  char err[256];
+  bw_status st = bw_mesh_from_triangles(v, nv, t, nt, m, err, sizeof err);
+  free(v);
+  free(t);
+  if (st) fprintf(stderr, "%s\n", err);
+  return st != BW_OK;
+}
+
+/* seconds per call: the minimum over repeats of the mean of a timed batch */
+static double time_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *w,
+                        const bw_pose *p, const bw_twist *tw, unsigned flags, int repeats,
+                        double batch_s, bw_disturbed *dist) {
+  bw_medium_result r;
+  char err[256];
+  double ref[3] = {p->pos_m[0], p->pos_m[1], p->pos_m[2]}, best = HUGE_VAL;
+  int n = 1;
+  for (;;) { /* calibrate the batch to about batch_s */
+    double t0 = bw_bench_now();
+    for (int i = 0; i < n; ++i) bw_medium_eval(m, mesh, w, p, tw, ref, dist, flags, NULL, &r, err, sizeof err);
+    double dt = bw_bench_now() - t0;
+    if (dt > 0.2 * batch_s || n > (1 << 24)) {
+      n = (int)fmax(1.0, n * batch_s / fmax(dt, 1e-9));
+      break;
+    }
+    n *= 4;
+  }
+  for (int rep = 0; rep < repeats; ++rep) {
+    double t0 = bw_bench_now();
+    for (int i = 0; i < n; ++i) bw_medium_eval(m, mesh, w, p, tw, ref, dist, flags, NULL, &r, err, sizeof err);
+    best = fmin(best, (bw_bench_now() - t0) / n);
+  }
+  return best;
+}
+
+int main(int argc, char **argv) {
+  bw_bench b;
+  bw_bench_open(&b, argc, argv);
+  int quick = bw_bench_quick(argc, argv);
+  int repeats = quick ? 2 : 7;
+  double batch = quick ? 0.02 : 0.1;
+  const double R = 0.016, L = 0.2;
+  const int nfacets[4] = {500, 2000, 8000, 32000};
+  char err[256], name[64], note[160];
+  printf("%-28s %-34s %14s\n", "case", "metric", "value");
+  for (int law = 0; law < 2; ++law) {
+    bw_medium_def d = bw_medium_default();
+    d.law = law ? BW_LAW_RFT : BW_LAW_PAPER;
+    bw_medium m;
+    if (bw_medium_init(&m, &d, err, sizeof err)) return fprintf(stderr, "%s\n", err), 1;
+    for (int in = 0; in < 4; ++in) {
+      bw_mesh mesh;
+      bw_medium_work w;
+      if (shell_mesh(nfacets[in] / 4, R, L, &mesh)) return 1;
+      if (bw_medium_work_init(&w, &mesh, err, sizeof err)) return 1;
+      for (int part = 0; part < 2; ++part) {
+        /* axis at 45 mm (fully buried) or 5 mm (top third of the shell above the
+         * surface, so many facets are clipped) */
+        double pos[3] = {0, 0, part ? -0.005 : -0.045};
+        bw_pose p;
+        bw_pose_from_rpy(&p, pos, 0.1, 0.05, 0.3);
+        bw_twist tw = {{0.01 * p.rot[0] + 0.001, 0.01 * p.rot[3], 0.01 * p.rot[6] - 0.0005},
+                       {0.0, 0.01, 0.02}};
+        double t = time_eval(&m, &mesh, &w, &p, &tw, 0, repeats, batch, NULL);
+        snprintf(name, sizeof name, "kernel_%s_%s_%d", law ? "rft" : "paper",
+                 part ? "partial" : "buried", mesh.nfacet);
+        bw_medium_result r;
+        double ref[3] = {pos[0], pos[1], pos[2]};
+        bw_medium_eval(&m, &mesh, &w, &p, &tw, ref, NULL, 0, NULL, &r, err, sizeof err);
+        snprintf(note, sizeof note, "%d facets, %d clipped, %.2f us/call", mesh.nfacet,
+                 r.nclipped, t * 1e6);
+        bw_bench_record(&b, name, "time per facet", t * 1e9 / mesh.nfacet, "ns", repeats, note);
+        if (law == 1 && part == 0) {
+          double ta = time_eval(&m, &mesh, &w, &p, &tw, BW_EVAL_AXIAL, repeats, batch, NULL);
+          snprintf(name, sizeof name, "kernel_rft_axial_%d", mesh.nfacet);
+          snprintf(note, sizeof note, "with BW_EVAL_AXIAL (3 evaluations), ratio %.2f to plain",
+                   ta / t);
+          bw_bench_record(&b, name, "time per facet", ta * 1e9 / mesh.nfacet, "ns", repeats, note);
+        }
+      }
+      bw_medium_work_free(&w);
+      bw_mesh_free(&mesh);
+    }
+  }
+
+  /* the disturbed-soil map at 2 mm: a 32 mm x 0.2 m shell advancing 10 mm/s,
+   * steps of 1 ms (10 µm); it marks every ~200 steps */
+  bw_disturbed *map;
+  if (bw_disturbed_create(0.002, &map, err, sizeof err)) return fprintf(stderr, "%s\n", err), 1;
+  bw_disturbed_body body = {R, L, NULL};
+  bw_pose p;
+  double pos[3] = {0, 0, -0.045};
+  bw_pose_from_rpy(&p, pos, 0, 0, 0.2);
+  double t0 = bw_bench_now();
+  long nm = 0;
+  bw_disturbed_track(map, &body, &p, &nm, err, sizeof err);
+  double tfirst = bw_bench_now() - t0;
+  snprintf(note, sizeof note, "whole shell at 2 mm, %ld voxels", nm);
+  bw_bench_record(&b, "disturbed_first_mark", "time", tfirst * 1e3, "ms", 1, note);
+  int nsteps = quick ? 2000 : 20000, nevents = 0;
+  long nvox = 0;
+  double heading = 0.2;
+  t0 = bw_bench_now();
+  for (int i = 1; i <= nsteps; ++i) {
+    heading += 1e-5; /* a slow turn, radius 1 m */
+    pos[0] += 1e-5 * cos(heading);
+    pos[1] += 1e-5 * sin(heading);
+    bw_pose_from_rpy(&p, pos, 0, 0, heading);
+    bw_disturbed_track(map, &body, &p, &nm, err, sizeof err);
+    nevents += nm > 0;
+    nvox += nm;
+  }
+  double tstep = (bw_bench_now() - t0) / nsteps;
+  snprintf(note, sizeof note, "%d steps of 10 um, %d marking events, %ld new voxels", nsteps,
+           nevents, nvox);
+  bw_bench_record(&b, "disturbed_track_per_step", "time per step", tstep * 1e6, "us", 1, note);
+  bw_bench_record(&b, "disturbed_track_per_event", "time per marking", tstep * nsteps / fmax(nevents, 1) * 1e3,
+                  "ms", nevents, "sweep of one voxel of motion");
+  /* cached point queries along the shell */
+  int nq = quick ? 100000 : 1000000, hits = 0;
+  t0 = bw_bench_now();
+  for (int i = 0; i < nq; ++i) {
+    double q[3] = {pos[0] - 0.1 + 0.2 * (i % 1000) / 1000.0, pos[1] + 0.01 * ((i / 1000) % 3 - 1),
+                   pos[2]};
+    hits += bw_disturbed_query(map, q);
+  }
+  double tq = (bw_bench_now() - t0) / nq;
+  snprintf(note, sizeof note, "%d queries, %d in disturbed soil", nq, hits);
+  bw_bench_record(&b, "disturbed_query", "time per query", tq * 1e9, "ns", 1, note);
+  /* the kernel with disturbed_factor != 1 on a 2000-facet shell */
+  {
+    bw_medium_def d = bw_medium_default();
+    bw_medium m1, m2;
+    bw_medium_init(&m1, &d, err, sizeof err);
+    d.disturbed_factor = 0.5;
+    bw_medium_init(&m2, &d, err, sizeof err);
+    bw_mesh mesh;
+    bw_medium_work w;
+    if (shell_mesh(500, R, L, &mesh) || bw_medium_work_init(&w, &mesh, err, sizeof err)) return 1;
+    bw_twist tw = {{0.01, 0, 0}, {0, 0, 0}};
+    double ta = time_eval(&m1, &mesh, &w, &p, &tw, 0, repeats, batch, map);
+    double tb = time_eval(&m2, &mesh, &w, &p, &tw, 0, repeats, batch, map);
+    snprintf(note, sizeof note, "factor 0.5 vs 1 (no queries): ratio %.1f", tb / ta);
+    bw_bench_record(&b, "kernel_paper_disturbed_2000", "time per facet", tb * 1e9 / mesh.nfacet,
+                    "ns", repeats, note);
+    bw_medium_work_free(&w);
+    bw_mesh_free(&mesh);
+  }
+  double v = bw_disturbed_volume(map);
+  snprintf(note, sizeof note, "after %.0f mm of travel", 1e-2 * nsteps);
+  bw_bench_record(&b, "disturbed_volume", "volume", v * 1e6, "cm^3", 1, note);
+  bw_disturbed_free(map);
+  bw_bench_close(&b);
+  return 0;
+}
