@@ -42,6 +42,14 @@ static int shell_mesh(int nseg, double r, double len, bw_mesh *m) {
   return st != BW_OK;
 }
 
+/* this thread's CPU time, s: the machine is shared, and wall time would count
+ * the time another process held the core */
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* seconds per call: the minimum over repeats of the mean of a timed batch */
 static double time_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *w,
                         const bw_pose *p, const bw_twist *tw, unsigned flags, int repeats,
@@ -51,9 +59,9 @@ static double time_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work 
   double ref[3] = {p->pos_m[0], p->pos_m[1], p->pos_m[2]}, best = HUGE_VAL;
   int n = 1;
   for (;;) { /* calibrate the batch to about batch_s */
-    double t0 = bw_bench_now();
+    double t0 = cpu_now();
     for (int i = 0; i < n; ++i) bw_medium_eval(m, mesh, w, p, tw, ref, dist, flags, NULL, &r, err, sizeof err);
-    double dt = bw_bench_now() - t0;
+    double dt = cpu_now() - t0;
     if (dt > 0.2 * batch_s || n > (1 << 24)) {
       n = (int)fmax(1.0, n * batch_s / fmax(dt, 1e-9));
       break;
@@ -61,9 +69,9 @@ static double time_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work 
     n *= 4;
   }
   for (int rep = 0; rep < repeats; ++rep) {
-    double t0 = bw_bench_now();
+    double t0 = cpu_now();
     for (int i = 0; i < n; ++i) bw_medium_eval(m, mesh, w, p, tw, ref, dist, flags, NULL, &r, err, sizeof err);
-    best = fmin(best, (bw_bench_now() - t0) / n);
+    best = fmin(best, (cpu_now() - t0) / n);
   }
   return best;
 }

@@ -16,13 +16,31 @@
 enum { S_FX, S_FY, S_FZ, S_MX, S_MY, S_MZ, S_QX, S_QY, S_QZ, S_QMX, S_QMY, S_QMZ,
        S_AREA, S_VOL, S_BOUND, S_COUNT };
 
+/* per-thread chunk buffers: kept in the workspace, not on the stack */
+struct bw_kernel_scratch {
+  bw_facet_block blk;  /* the fast path's chunk */
+  bw_facet_block one;  /* one clipped polygon at a time */
+  double px[BW_B], py[BW_B], pz[BW_B]; /* centroid, world */
+  double rx[BW_B], ry[BW_B], rz[BW_B]; /* centre of pressure - ref, world */
+  double ux[BW_B], uy[BW_B], uz[BW_B]; /* Σ_k z_k δ_k rotated to the world */
+  double dep[BW_B], dtop[BW_B], dbot[BW_B], kk[BW_B];
+  double strad[BW_B];         /* 1 if a layer top cuts the facet */
+  double term[S_COUNT][BW_B]; /* per-facet summands not already in blk */
+};
+
 bw_status bw_medium_work_init(bw_medium_work *w, const bw_mesh *mesh, char *err,
                               size_t errlen) {
   memset(w, 0, sizeof *w);
   w->slow = calloc((size_t)mesh->nfacet_pad + 1, 1);
-  if (!w->slow)
+  w->scratch = calloc(1, sizeof *w->scratch);
+  if (!w->slow || !w->scratch) {
+    free(w->slow);
+    free(w->scratch);
+    w->slow = NULL;
+    w->scratch = NULL;
     return bw_errorf(BW_ENOMEM, err, errlen, "medium: out of memory for %d facets",
                      mesh->nfacet_pad);
+  }
   w->cap = mesh->nfacet_pad;
   return BW_OK;
 }
@@ -30,6 +48,7 @@ bw_status bw_medium_work_init(bw_medium_work *w, const bw_mesh *mesh, char *err,
 void bw_medium_work_free(bw_medium_work *w) {
   if (!w) return;
   free(w->slow);
+  free(w->scratch);
   memset(w, 0, sizeof *w);
 }
 
@@ -70,7 +89,7 @@ typedef struct {
 } eval_ctx;
 
 /* exact integral over the buried parts of one facet (world vertices p) */
-static void slow_facet(const eval_ctx *c, const double p[3][3], const double n[3],
+static void slow_facet(const eval_ctx *c, bw_facet_block *one, const double p[3][3], const double n[3],
                        double sums[S_COUNT], double f_out[3]) {
   const bw_medium *m = c->m;
   const double surf = m->def.surface_z_m;
@@ -121,7 +140,8 @@ static void slow_facet(const eval_ctx *c, const double p[3][3], const double n[3
     for (int q = 0; q < 3; ++q) l[q] = (sint > 0 ? sx[q] / sint : cen[q]) - c->ref[q];
     double d = surf - cen[2];
     double r[3] = {cen[0] - c->ref[0], cen[1] - c->ref[1], cen[2] - c->ref[2]};
-    bw_facet_block blk;
+    bw_facet_block *bk = one;
+#define blk (*bk)
     blk.nx[0] = n[0];
     blk.ny[0] = n[1];
     blk.nz[0] = n[2];
@@ -150,6 +170,7 @@ static void slow_facet(const eval_ctx *c, const double p[3][3], const double n[3
     sums[S_VOL] += -d * n[2] * area;
     sums[S_BOUND] += blk.bound[0];
     for (int k = 0; k < 3; ++k) f_out[k] += f[k];
+#undef blk
   }
 }
 
@@ -175,13 +196,15 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
   /* BW_MESH_BLOCK lanes per sum: lane l adds facets l, l + 8, ... in order */
   double acc[S_COUNT][BW_MESH_BLOCK];
   memset(acc, 0, sizeof acc);
-  bw_facet_block blk;
-  double px[BW_B], py[BW_B], pz[BW_B];  /* centroid, world */
-  double rx[BW_B], ry[BW_B], rz[BW_B];  /* centre of pressure - ref, world */
-  double ux[BW_B], uy[BW_B], uz[BW_B];  /* Σ_k z_k δ_k rotated to the world */
-  double dep[BW_B], dtop[BW_B], dbot[BW_B], kk[BW_B];
-  double strad[BW_B]; /* 1 if a layer top cuts the facet */
-  double term[S_COUNT][BW_B]; /* per-facet summands not already in blk */
+  struct bw_kernel_scratch *restrict sc = work->scratch;
+  bw_facet_block *restrict bp = &sc->blk;
+#define blk (*bp)
+  double *restrict px = sc->px, *restrict py = sc->py, *restrict pz = sc->pz;
+  double *restrict rx = sc->rx, *restrict ry = sc->ry, *restrict rz = sc->rz;
+  double *restrict ux = sc->ux, *restrict uy = sc->uy, *restrict uz = sc->uz;
+  double *restrict dep = sc->dep, *restrict dtop = sc->dtop, *restrict dbot = sc->dbot;
+  double *restrict kk = sc->kk, *restrict strad = sc->strad;
+  double (*restrict term)[BW_B] = sc->term;
   unsigned char *restrict slow = work->slow;
   for (int i0 = 0; i0 < mesh->nfacet_pad; i0 += BW_B) {
     /* n is a multiple of BW_MESH_BLOCK: the mesh arrays are padded */
@@ -316,11 +339,12 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
     for (int r = 0; r < 3; ++r)
       n[r] = R[3 * r] * mesh->nx[i] + R[3 * r + 1] * mesh->ny[i] + R[3 * r + 2] * mesh->nz[i];
     double f[3];
-    slow_facet(c, (const double(*)[3])p, n, sums, f);
+    slow_facet(c, &sc->one, (const double(*)[3])p, n, sums, f);
     if (ff)
       for (int r = 0; r < 3; ++r) ff[3 * i + r] = f[r];
   }
   return nclip;
+#undef blk
 }
 
 static int all_finite(const double *x, int n) {

@@ -231,10 +231,13 @@ bw_status bw_disturbed_read(const char *path, bw_disturbed **out, char *err,
 
 /* ---- the kernel ----------------------------------------------------------------- */
 
+struct bw_kernel_scratch;
+
 /* scratch memory for one mesh, made once (not per call); one per thread */
 typedef struct {
   int cap;              /* facets it can serve (nfacet_pad)      */
   unsigned char *slow;  /* facet needs exact clipping (cap)      */
+  struct bw_kernel_scratch *scratch; /* the kernel's chunk buffers (~100 kB) */
 } bw_medium_work;
 
 /* allocate scratch for mesh; BW_ENOMEM */
