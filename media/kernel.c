@@ -1,12 +1,14 @@
 /* media/kernel.c — facets to world, depth to stress, stress law to per-facet
  * force, forces to the resultant wrench and the stick/slip bounds.
  *
- * The fast path takes blocks of BW_B facets whose three vertices are buried
- * inside one layer; it is branch-free so it vectorises, and sums into BW_B lanes
- * merged in a fixed order, so the result is deterministic. The rest (facets near
+ * The fast path takes chunks of BW_B facets whose three vertices are buried
+ * inside one layer, through short branch-free loops that vectorise, and sums
+ * into BW_MESH_BLOCK lanes merged in a fixed order: the result is deterministic
+ * and independent of the chunk size. The rest (facets near
  * the surface or a layer top) are clipped to each layer's slab and integrated
  * exactly: the stress is linear in depth within a slab and a facet is planar, so
- * the integral is the stress at the polygon's centroid times its area. */
+ * the force is the stress at the polygon's centroid times its area and its
+ * moment is taken about the centre of pressure (exact second moments). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -140,20 +142,18 @@ static void slow_facet(const eval_ctx *c, bw_facet_block *one, const double p[3]
     for (int q = 0; q < 3; ++q) l[q] = (sint > 0 ? sx[q] / sint : cen[q]) - c->ref[q];
     double d = surf - cen[2];
     double r[3] = {cen[0] - c->ref[0], cen[1] - c->ref[1], cen[2] - c->ref[2]};
-    bw_facet_block *bk = one;
-#define blk (*bk)
-    blk.nx[0] = n[0];
-    blk.ny[0] = n[1];
-    blk.nz[0] = n[2];
-    blk.vx[0] = c->v[0] + c->w[1] * r[2] - c->w[2] * r[1];
-    blk.vy[0] = c->v[1] + c->w[2] * r[0] - c->w[0] * r[2];
-    blk.vz[0] = c->v[2] + c->w[0] * r[1] - c->w[1] * r[0];
-    blk.s[0] = bw_medium_stress_scale(m, d);
-    blk.mu[0] = slab_mu(m, j);
-    blk.a[0] = area;
-    if (c->dist && bw_disturbed_query(c->dist, cen)) blk.a[0] *= m->def.disturbed_factor;
-    m->law->block(m, &blk, 1);
-    double f[3] = {blk.fx[0], blk.fy[0], blk.fz[0]}, q[3] = {blk.qx[0], blk.qy[0], blk.qz[0]};
+    one->nx[0] = n[0];
+    one->ny[0] = n[1];
+    one->nz[0] = n[2];
+    one->vx[0] = c->v[0] + c->w[1] * r[2] - c->w[2] * r[1];
+    one->vy[0] = c->v[1] + c->w[2] * r[0] - c->w[0] * r[2];
+    one->vz[0] = c->v[2] + c->w[0] * r[1] - c->w[1] * r[0];
+    one->s[0] = bw_medium_stress_scale(m, d);
+    one->mu[0] = slab_mu(m, j);
+    one->a[0] = area;
+    if (c->dist && bw_disturbed_query(c->dist, cen)) one->a[0] *= m->def.disturbed_factor;
+    m->law->block(m, one, 1);
+    double f[3] = {one->fx[0], one->fy[0], one->fz[0]}, q[3] = {one->qx[0], one->qy[0], one->qz[0]};
     sums[S_FX] += f[0];
     sums[S_FY] += f[1];
     sums[S_FZ] += f[2];
@@ -168,9 +168,8 @@ static void slow_facet(const eval_ctx *c, bw_facet_block *one, const double p[3]
     sums[S_QMZ] += l[0] * q[1] - l[1] * q[0];
     sums[S_AREA] += area;
     sums[S_VOL] += -d * n[2] * area;
-    sums[S_BOUND] += blk.bound[0];
+    sums[S_BOUND] += one->bound[0];
     for (int k = 0; k < 3; ++k) f_out[k] += f[k];
-#undef blk
   }
 }
 
@@ -198,7 +197,6 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
   memset(acc, 0, sizeof acc);
   struct bw_kernel_scratch *restrict sc = work->scratch;
   bw_facet_block *restrict bp = &sc->blk;
-#define blk (*bp)
   double *restrict px = sc->px, *restrict py = sc->py, *restrict pz = sc->pz;
   double *restrict rx = sc->rx, *restrict ry = sc->ry, *restrict rz = sc->rz;
   double *restrict ux = sc->ux, *restrict uy = sc->uy, *restrict uz = sc->uz;
@@ -218,21 +216,21 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
     }
     const double *restrict nx = mnx + i0, *restrict ny = mny + i0, *restrict nz = mnz + i0;
     for (int k = 0; k < n; ++k) {
-      blk.nx[k] = R0 * nx[k] + R1 * ny[k] + R2 * nz[k];
-      blk.ny[k] = R3 * nx[k] + R4 * ny[k] + R5 * nz[k];
-      blk.nz[k] = r6 * nx[k] + r7 * ny[k] + r8 * nz[k];
+      bp->nx[k] = R0 * nx[k] + R1 * ny[k] + R2 * nz[k];
+      bp->ny[k] = R3 * nx[k] + R4 * ny[k] + R5 * nz[k];
+      bp->nz[k] = r6 * nx[k] + r7 * ny[k] + r8 * nz[k];
     }
     for (int k = 0; k < n; ++k) {
       rx[k] = px[k] - f0;
       ry[k] = py[k] - f1;
       rz[k] = pz[k] - f2;
-      blk.vx[k] = v0 + w1 * rz[k] - w2 * ry[k];
-      blk.vy[k] = v1 + w2 * rx[k] - w0 * rz[k];
-      blk.vz[k] = v2 + w0 * ry[k] - w1 * rx[k];
+      bp->vx[k] = v0 + w1 * rz[k] - w2 * ry[k];
+      bp->vy[k] = v1 + w2 * rx[k] - w0 * rz[k];
+      bp->vz[k] = v2 + w0 * ry[k] - w1 * rx[k];
       /* branch-free depth clamp */
       dep[k] = surf - pz[k];
-      blk.s[k] = k0 * bw_maxd(dep[k], 0.0);
-      blk.mu[k] = mu0;
+      bp->s[k] = k0 * bw_maxd(dep[k], 0.0);
+      bp->mu[k] = mu0;
       kk[k] = k0;
       strad[k] = 0.0;
     }
@@ -264,8 +262,8 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
       const double tj = m->top[j], dkj = m->dk[j], dmj = m->dmu[j];
       for (int k = 0; k < n; ++k) {
         double dc = bw_maxd(dep[k], 0.0);
-        blk.s[k] += dkj * bw_maxd(dc - tj, 0.0);
-        blk.mu[k] += dc > tj ? dmj : 0.0;
+        bp->s[k] += dkj * bw_maxd(dc - tj, 0.0);
+        bp->mu[k] += dc > tj ? dmj : 0.0;
         kk[k] += dc > tj ? dkj : 0.0;
         strad[k] = (dtop[k] < tj) & (dbot[k] > tj) ? 1.0 : strad[k];
       }
@@ -277,34 +275,34 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
     for (int k = 0; k < n; ++k) {
       double simple = dtop[k] >= 0.0 ? 1.0 : 0.0;
       simple *= 1.0 - strad[k];
-      blk.a[k] = mar[i0 + k] * simple;
-      double sh = -kk[k] / (12.0 * bw_maxd(blk.s[k], 1e-200));
+      bp->a[k] = mar[i0 + k] * simple;
+      double sh = -kk[k] / (12.0 * bw_maxd(bp->s[k], 1e-200));
       rx[k] += sh * ux[k];
       ry[k] += sh * uy[k];
       rz[k] += sh * uz[k];
     }
     if (c->dist)
       for (int k = 0; k < n; ++k)
-        if (blk.a[k] > 0) {
+        if (bp->a[k] > 0) {
           double pt[3] = {px[k], py[k], pz[k]};
-          if (bw_disturbed_query(c->dist, pt)) blk.a[k] *= m->def.disturbed_factor;
+          if (bw_disturbed_query(c->dist, pt)) bp->a[k] *= m->def.disturbed_factor;
         }
-    m->law->block(m, &blk, n);
+    m->law->block(m, bp, n);
     for (int k = 0; k < n; ++k) {
-      double fx = blk.fx[k], fy = blk.fy[k], fz = blk.fz[k];
-      double qx = blk.qx[k], qy = blk.qy[k], qz = blk.qz[k];
+      double fx = bp->fx[k], fy = bp->fy[k], fz = bp->fz[k];
+      double qx = bp->qx[k], qy = bp->qy[k], qz = bp->qz[k];
       term[S_MX][k] = ry[k] * fz - rz[k] * fy;
       term[S_MY][k] = rz[k] * fx - rx[k] * fz;
       term[S_MZ][k] = rx[k] * fy - ry[k] * fx;
       term[S_QMX][k] = ry[k] * qz - rz[k] * qy;
       term[S_QMY][k] = rz[k] * qx - rx[k] * qz;
       term[S_QMZ][k] = rx[k] * qy - ry[k] * qx;
-      term[S_VOL][k] = -dep[k] * blk.nz[k] * blk.a[k];
+      term[S_VOL][k] = -dep[k] * bp->nz[k] * bp->a[k];
     }
     /* lane sums: lane l adds facets l, l + 8, ... in index order */
-    const double *src[S_COUNT] = {blk.fx, blk.fy, blk.fz, term[S_MX], term[S_MY], term[S_MZ],
-                                  blk.qx, blk.qy, blk.qz, term[S_QMX], term[S_QMY], term[S_QMZ],
-                                  blk.a, term[S_VOL], blk.bound};
+    const double *src[S_COUNT] = {bp->fx, bp->fy, bp->fz, term[S_MX], term[S_MY], term[S_MZ],
+                                  bp->qx, bp->qy, bp->qz, term[S_QMX], term[S_QMY], term[S_QMZ],
+                                  bp->a, term[S_VOL], bp->bound};
     for (int q = 0; q < S_COUNT; ++q) {
       const double *restrict t = src[q];
       double *restrict ac = acc[q];
@@ -314,9 +312,9 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
     if (ff) {
       int kend = mesh->nfacet - i0 < BW_B ? mesh->nfacet - i0 : BW_B;
       for (int k = 0; k < kend; ++k) {
-        ff[3 * (i0 + k)] = blk.fx[k];
-        ff[3 * (i0 + k) + 1] = blk.fy[k];
-        ff[3 * (i0 + k) + 2] = blk.fz[k];
+        ff[3 * (i0 + k)] = bp->fx[k];
+        ff[3 * (i0 + k) + 1] = bp->fy[k];
+        ff[3 * (i0 + k) + 2] = bp->fz[k];
       }
     }
   }
@@ -344,7 +342,6 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
       for (int r = 0; r < 3; ++r) ff[3 * i + r] = f[r];
   }
   return nclip;
-#undef blk
 }
 
 static int all_finite(const double *x, int n) {
