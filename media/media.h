@@ -40,7 +40,9 @@ typedef enum {
 
 /* a layer below the top one: it starts at top_depth_m and reaches down to the
  * next layer's top (or forever). The top layer (surface down to the first
- * layer) uses the fields of bw_medium_def itself. */
+ * layer) uses the fields of bw_medium_def itself. Stress is the overburden
+ * integral, continuous in depth: S(d) = ∫0^d k(z) dz with k = γρg (paper) or
+ * ζ·1e6 N/m^3 (rft) of the layer at z; μ is the layer's own (a step). */
 typedef struct {
   double top_depth_m;   /* depth of this layer's top, m (> previous top)  */
   double density_kg_m3; /* bulk density ρ, kg/m^3                          */
@@ -272,7 +274,8 @@ typedef struct {
   int nclipped;               /* facets integrated by exact clipping               */
 } bw_medium_result;
 
-/* The resistive wrench on a body: mesh (body frame) placed at pose, moving with
+/* The resistive wrench on a body (thread-safe: one work per thread; m and mesh
+ * are read only): mesh (body frame) placed at pose, moving with
  * twist (v of the point ref_m and ω, world frame), moments about ref_m (world, m).
  * Buried facets are integrated exactly by clipping at the free surface and at
  * layer tops (a linear law over a planar polygon: stress at its centroid times

@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <pthread.h>
 #include <stdio.h>
 
 #include "test_media_shapes.h"
@@ -368,6 +369,59 @@ static void test_clipped_and_fast_paths_agree(void **state) {
   check_split_agrees(BW_LAW_RFT);
 }
 
+/* same inputs, same bytes: two threads with their own workspaces reproduce a
+ * serial evaluation bit for bit (no hidden shared state in the kernel) */
+typedef struct {
+  const bw_medium *m;
+  const bw_mesh *mesh;
+  bw_pose pose;
+  bw_twist tw;
+  bw_medium_result r[20];
+  int ok;
+} det_job;
+
+static void *det_run(void *arg) {
+  det_job *j = arg;
+  bw_medium_work w;
+  char err[128];
+  j->ok = bw_medium_work_init(&w, j->mesh, err, sizeof err) == BW_OK;
+  for (int i = 0; i < 20 && j->ok; ++i) {
+    bw_pose p = j->pose;
+    p.pos_m[2] += 0.001 * i; /* rises through the surface */
+    j->ok = bw_medium_eval(j->m, j->mesh, &w, &p, &j->tw, j->pose.pos_m, NULL, BW_EVAL_AXIAL,
+                           NULL, &j->r[i], err, sizeof err) == BW_OK;
+  }
+  bw_medium_work_free(&w);
+  return NULL;
+}
+
+static void test_deterministic_across_threads(void **state) {
+  (void)state;
+  for (int law = 0; law < 2; ++law) {
+    bw_medium_def d = bw_medium_default();
+    d.law = law ? BW_LAW_RFT : BW_LAW_PAPER;
+    bw_medium m = medium_of(d);
+    body b = body_make(shape_blob(0.03, 3, 0.2, 21));
+    double pos[3] = {0, 0, -0.02};
+    det_job serial;
+    memset(&serial, 0, sizeof serial);
+    serial.m = &m;
+    serial.mesh = &b.mesh;
+    bw_twist tw = {{0.01, 0.02, -0.01}, {0.2, 0.1, 0.3}};
+    serial.tw = tw;
+    bw_pose_from_rpy(&serial.pose, pos, 0.3, 0.2, 0.1);
+    det_job par[2] = {serial, serial};
+    det_run(&serial);
+    pthread_t th[2];
+    for (int t = 0; t < 2; ++t) assert_int_equal(pthread_create(&th[t], NULL, det_run, &par[t]), 0);
+    for (int t = 0; t < 2; ++t) pthread_join(th[t], NULL);
+    assert_true(serial.ok && par[0].ok && par[1].ok);
+    for (int t = 0; t < 2; ++t)
+      assert_memory_equal(serial.r, par[t].r, sizeof serial.r);
+    body_free(&b);
+  }
+}
+
 static void test_def_validation(void **state) {
   (void)state;
   char err[256];
@@ -440,6 +494,7 @@ int main(void) {
       cmocka_unit_test(test_friction_at_rest_and_sliding),
       cmocka_unit_test(test_layers_exact),
       cmocka_unit_test(test_clipped_and_fast_paths_agree),
+      cmocka_unit_test(test_deterministic_across_threads),
       cmocka_unit_test(test_def_validation),
       cmocka_unit_test(test_pose_constructors),
   };
