@@ -1,12 +1,14 @@
 /* media/kernel.c — facets to world, depth to stress, stress law to per-facet
  * force, forces to the resultant wrench and the stick/slip bounds.
  *
- * The fast path takes blocks of BW_B facets whose three vertices are buried
- * inside one layer; it is branch-free so it vectorises, and sums into BW_B lanes
- * merged in a fixed order, so the result is deterministic. The rest (facets near
+ * The fast path takes chunks of BW_B facets whose three vertices are buried
+ * inside one layer, through short branch-free loops that vectorise, and sums
+ * into BW_MESH_BLOCK lanes merged in a fixed order: the result is deterministic
+ * and independent of the chunk size. The rest (facets near
  * the surface or a layer top) are clipped to each layer's slab and integrated
  * exactly: the stress is linear in depth within a slab and a facet is planar, so
- * the integral is the stress at the polygon's centroid times its area. */
+ * the force is the stress at the polygon's centroid times its area and its
+ * moment is taken about the centre of pressure (exact second moments). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,13 +18,31 @@
 enum { S_FX, S_FY, S_FZ, S_MX, S_MY, S_MZ, S_QX, S_QY, S_QZ, S_QMX, S_QMY, S_QMZ,
        S_AREA, S_VOL, S_BOUND, S_COUNT };
 
+/* per-thread chunk buffers: kept in the workspace, not on the stack */
+struct bw_kernel_scratch {
+  bw_facet_block blk;  /* the fast path's chunk */
+  bw_facet_block one;  /* one clipped polygon at a time */
+  double px[BW_B], py[BW_B], pz[BW_B]; /* centroid, world */
+  double rx[BW_B], ry[BW_B], rz[BW_B]; /* centre of pressure - ref, world */
+  double ux[BW_B], uy[BW_B], uz[BW_B]; /* Σ_k z_k δ_k rotated to the world */
+  double dep[BW_B], dtop[BW_B], dbot[BW_B], kk[BW_B];
+  double strad[BW_B];         /* 1 if a layer top cuts the facet */
+  double term[S_COUNT][BW_B]; /* per-facet summands not already in blk */
+};
+
 bw_status bw_medium_work_init(bw_medium_work *w, const bw_mesh *mesh, char *err,
                               size_t errlen) {
   memset(w, 0, sizeof *w);
   w->slow = calloc((size_t)mesh->nfacet_pad + 1, 1);
-  if (!w->slow)
+  w->scratch = calloc(1, sizeof *w->scratch);
+  if (!w->slow || !w->scratch) {
+    free(w->slow);
+    free(w->scratch);
+    w->slow = NULL;
+    w->scratch = NULL;
     return bw_errorf(BW_ENOMEM, err, errlen, "medium: out of memory for %d facets",
                      mesh->nfacet_pad);
+  }
   w->cap = mesh->nfacet_pad;
   return BW_OK;
 }
@@ -30,6 +50,7 @@ bw_status bw_medium_work_init(bw_medium_work *w, const bw_mesh *mesh, char *err,
 void bw_medium_work_free(bw_medium_work *w) {
   if (!w) return;
   free(w->slow);
+  free(w->scratch);
   memset(w, 0, sizeof *w);
 }
 
@@ -70,12 +91,12 @@ typedef struct {
 } eval_ctx;
 
 /* exact integral over the buried parts of one facet (world vertices p) */
-static void slow_facet(const eval_ctx *c, const double p[3][3], const double n[3],
+static void slow_facet(const eval_ctx *c, bw_facet_block *one, const double p[3][3], const double n[3],
                        double sums[S_COUNT], double f_out[3]) {
   const bw_medium *m = c->m;
   const double surf = m->def.surface_z_m;
-  double zmin = fmin(fmin(p[0][2], p[1][2]), p[2][2]);
-  double zmax = fmax(fmax(p[0][2], p[1][2]), p[2][2]);
+  double zmin = bw_mind(bw_mind(p[0][2], p[1][2]), p[2][2]);
+  double zmax = bw_maxd(bw_maxd(p[0][2], p[1][2]), p[2][2]);
   f_out[0] = f_out[1] = f_out[2] = 0.0;
   for (int j = 0; j <= m->nbound; ++j) {
     double dlo = j == 0 ? 0.0 : m->top[j - 1];
@@ -121,19 +142,18 @@ static void slow_facet(const eval_ctx *c, const double p[3][3], const double n[3
     for (int q = 0; q < 3; ++q) l[q] = (sint > 0 ? sx[q] / sint : cen[q]) - c->ref[q];
     double d = surf - cen[2];
     double r[3] = {cen[0] - c->ref[0], cen[1] - c->ref[1], cen[2] - c->ref[2]};
-    bw_facet_block blk;
-    blk.nx[0] = n[0];
-    blk.ny[0] = n[1];
-    blk.nz[0] = n[2];
-    blk.vx[0] = c->v[0] + c->w[1] * r[2] - c->w[2] * r[1];
-    blk.vy[0] = c->v[1] + c->w[2] * r[0] - c->w[0] * r[2];
-    blk.vz[0] = c->v[2] + c->w[0] * r[1] - c->w[1] * r[0];
-    blk.s[0] = bw_medium_stress_scale(m, d);
-    blk.mu[0] = slab_mu(m, j);
-    blk.a[0] = area;
-    if (c->dist && bw_disturbed_query(c->dist, cen)) blk.a[0] *= m->def.disturbed_factor;
-    m->law->block(m, &blk, 1);
-    double f[3] = {blk.fx[0], blk.fy[0], blk.fz[0]}, q[3] = {blk.qx[0], blk.qy[0], blk.qz[0]};
+    one->nx[0] = n[0];
+    one->ny[0] = n[1];
+    one->nz[0] = n[2];
+    one->vx[0] = c->v[0] + c->w[1] * r[2] - c->w[2] * r[1];
+    one->vy[0] = c->v[1] + c->w[2] * r[0] - c->w[0] * r[2];
+    one->vz[0] = c->v[2] + c->w[0] * r[1] - c->w[1] * r[0];
+    one->s[0] = bw_medium_stress_scale(m, d);
+    one->mu[0] = slab_mu(m, j);
+    one->a[0] = area;
+    if (c->dist && bw_disturbed_query(c->dist, cen)) one->a[0] *= m->def.disturbed_factor;
+    m->law->block(m, one, 1);
+    double f[3] = {one->fx[0], one->fy[0], one->fz[0]}, q[3] = {one->qx[0], one->qy[0], one->qz[0]};
     sums[S_FX] += f[0];
     sums[S_FY] += f[1];
     sums[S_FZ] += f[2];
@@ -148,7 +168,7 @@ static void slow_facet(const eval_ctx *c, const double p[3][3], const double n[3
     sums[S_QMZ] += l[0] * q[1] - l[1] * q[0];
     sums[S_AREA] += area;
     sums[S_VOL] += -d * n[2] * area;
-    sums[S_BOUND] += blk.bound[0];
+    sums[S_BOUND] += one->bound[0];
     for (int k = 0; k < 3; ++k) f_out[k] += f[k];
   }
 }
@@ -157,110 +177,151 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
                      const bw_pose *pose, double *ff, double sums[S_COUNT]) {
   const bw_medium *m = c->m;
   const double *R = pose->rot, *P = pose->pos_m;
-  const double surf = m->def.surface_z_m;
-  const double *v = c->v, *w = c->w, *ref = c->ref;
+  /* pose, twist and mesh arrays copied into locals: no store in the loops
+   * (the byte flags may alias anything) can then change them, so they stay in
+   * registers and the loops vectorise */
+  const double R0 = R[0], R1 = R[1], R2 = R[2], R3 = R[3], R4 = R[4], R5 = R[5];
+  const double r6 = R[6], r7 = R[7], r8 = R[8], P0 = P[0], P1 = P[1], P2 = P[2];
+  const double v0 = c->v[0], v1 = c->v[1], v2 = c->v[2];
+  const double w0 = c->w[0], w1 = c->w[1], w2 = c->w[2];
+  const double f0 = c->ref[0], f1 = c->ref[1], f2 = c->ref[2];
+  const double surf = m->def.surface_z_m, k0 = m->k0, mu0 = m->mu0;
   const int nb = m->nbound;
-  double acc[S_COUNT][BW_B];
-  memset(acc, 0, sizeof acc);
-  bw_facet_block blk;
-  double px[BW_B], py[BW_B], pz[BW_B];  /* centroid, world */
-  double rx[BW_B], ry[BW_B], rz[BW_B];  /* centre of pressure - ref, world */
-  double dep[BW_B];
-  /* the world's vertical in the body frame: the depth gradient along a facet */
-  const double r6 = R[6], r7 = R[7], r8 = R[8];
-  const double *vo[9];
+  const double *restrict mcx = mesh->cx, *restrict mcy = mesh->cy, *restrict mcz = mesh->cz;
+  const double *restrict mnx = mesh->nx, *restrict mny = mesh->ny, *restrict mnz = mesh->nz;
+  const double *restrict mar = mesh->area;
+  const double *restrict vo[9];
   for (int q = 0; q < 9; ++q) vo[q] = mesh->voff + (size_t)q * (size_t)mesh->nfacet_pad;
-  unsigned char *slow = work->slow;
+  /* BW_MESH_BLOCK lanes per sum: lane l adds facets l, l + 8, ... in order */
+  double acc[S_COUNT][BW_MESH_BLOCK];
+  memset(acc, 0, sizeof acc);
+  struct bw_kernel_scratch *restrict sc = work->scratch;
+  bw_facet_block *restrict bp = &sc->blk;
+  double *restrict px = sc->px, *restrict py = sc->py, *restrict pz = sc->pz;
+  double *restrict rx = sc->rx, *restrict ry = sc->ry, *restrict rz = sc->rz;
+  double *restrict ux = sc->ux, *restrict uy = sc->uy, *restrict uz = sc->uz;
+  double *restrict dep = sc->dep, *restrict dtop = sc->dtop, *restrict dbot = sc->dbot;
+  double *restrict kk = sc->kk, *restrict strad = sc->strad;
+  double (*restrict term)[BW_B] = sc->term;
+  unsigned char *restrict slow = work->slow;
   for (int i0 = 0; i0 < mesh->nfacet_pad; i0 += BW_B) {
-    for (int k = 0; k < BW_B; ++k) {
-      int i = i0 + k;
-      double bx = mesh->cx[i], by = mesh->cy[i], bz = mesh->cz[i];
-      double cx = R[0] * bx + R[1] * by + R[2] * bz + P[0];
-      double cy = R[3] * bx + R[4] * by + R[5] * bz + P[1];
-      double cz = R[6] * bx + R[7] * by + R[8] * bz + P[2];
-      double nx = mesh->nx[i], ny = mesh->ny[i], nz = mesh->nz[i];
-      blk.nx[k] = R[0] * nx + R[1] * ny + R[2] * nz;
-      blk.ny[k] = R[3] * nx + R[4] * ny + R[5] * nz;
-      blk.nz[k] = R[6] * nx + R[7] * ny + R[8] * nz;
-      /* vertex heights above the centroid, world: the facet's exact depth range */
-      double z0 = r6 * vo[0][i] + r7 * vo[1][i] + r8 * vo[2][i];
-      double z1 = r6 * vo[3][i] + r7 * vo[4][i] + r8 * vo[5][i];
-      double z2 = r6 * vo[6][i] + r7 * vo[7][i] + r8 * vo[8][i];
-      double d = surf - cz;
-      double dtop = d - fmax(fmax(z0, z1), z2), dbot = d - fmin(fmin(z0, z1), z2);
-      /* branch-free depth clamp and layer sums */
-      double dc = fmax(d, 0.0);
-      double s = m->k0 * dc, mu = m->mu0, kk = m->k0;
-      int straddle = 0;
-      for (int j = 0; j < nb; ++j) {
-        s += m->dk[j] * fmax(dc - m->top[j], 0.0);
-        mu += dc > m->top[j] ? m->dmu[j] : 0.0;
-        kk += dc > m->top[j] ? m->dk[j] : 0.0;
-        straddle |= (dtop < m->top[j]) & (dbot > m->top[j]);
+    /* n is a multiple of BW_MESH_BLOCK: the mesh arrays are padded */
+    const int n = mesh->nfacet_pad - i0 < BW_B ? mesh->nfacet_pad - i0 : BW_B;
+    /* short loops with few live constants each, so every one vectorises */
+    const double *restrict bx = mcx + i0, *restrict by = mcy + i0, *restrict bz = mcz + i0;
+    for (int k = 0; k < n; ++k) {
+      px[k] = R0 * bx[k] + R1 * by[k] + R2 * bz[k] + P0;
+      py[k] = R3 * bx[k] + R4 * by[k] + R5 * bz[k] + P1;
+      pz[k] = r6 * bx[k] + r7 * by[k] + r8 * bz[k] + P2;
+    }
+    const double *restrict nx = mnx + i0, *restrict ny = mny + i0, *restrict nz = mnz + i0;
+    for (int k = 0; k < n; ++k) {
+      bp->nx[k] = R0 * nx[k] + R1 * ny[k] + R2 * nz[k];
+      bp->ny[k] = R3 * nx[k] + R4 * ny[k] + R5 * nz[k];
+      bp->nz[k] = r6 * nx[k] + r7 * ny[k] + r8 * nz[k];
+    }
+    for (int k = 0; k < n; ++k) {
+      rx[k] = px[k] - f0;
+      ry[k] = py[k] - f1;
+      rz[k] = pz[k] - f2;
+      bp->vx[k] = v0 + w1 * rz[k] - w2 * ry[k];
+      bp->vy[k] = v1 + w2 * rx[k] - w0 * rz[k];
+      bp->vz[k] = v2 + w0 * ry[k] - w1 * rx[k];
+      /* branch-free depth clamp */
+      dep[k] = surf - pz[k];
+      bp->s[k] = k0 * bw_maxd(dep[k], 0.0);
+      bp->mu[k] = mu0;
+      kk[k] = k0;
+      strad[k] = 0.0;
+    }
+    /* vertex heights above the centroid, world: the facet's exact depth range;
+     * and the centre of pressure of a stress linear in depth: centroid +
+     * Σ_k (S_k - S̄)(x_k - x̄) / (12 S̄), with S_k - S̄ = -kk (z_k - z̄), i.e.
+     * u = Σ_k z_k δ_k in the body frame, rotated */
+    const double *restrict a0 = vo[0] + i0, *restrict a1 = vo[1] + i0, *restrict a2 = vo[2] + i0;
+    const double *restrict b0 = vo[3] + i0, *restrict b1 = vo[4] + i0, *restrict b2 = vo[5] + i0;
+    const double *restrict c0 = vo[6] + i0, *restrict c1 = vo[7] + i0, *restrict c2 = vo[8] + i0;
+    for (int k = 0; k < n; ++k) {
+      double z0 = r6 * a0[k] + r7 * a1[k] + r8 * a2[k];
+      double z1 = r6 * b0[k] + r7 * b1[k] + r8 * b2[k];
+      double z2 = r6 * c0[k] + r7 * c1[k] + r8 * c2[k];
+      dtop[k] = dep[k] - bw_maxd(bw_maxd(z0, z1), z2);
+      dbot[k] = dep[k] - bw_mind(bw_mind(z0, z1), z2);
+      ux[k] = z0 * a0[k] + z1 * b0[k] + z2 * c0[k];
+      uy[k] = z0 * a1[k] + z1 * b1[k] + z2 * c1[k];
+      uz[k] = z0 * a2[k] + z1 * b2[k] + z2 * c2[k];
+    }
+    for (int k = 0; k < n; ++k) {
+      double bux = ux[k], buy = uy[k], buz = uz[k];
+      ux[k] = R0 * bux + R1 * buy + R2 * buz;
+      uy[k] = R3 * bux + R4 * buy + R5 * buz;
+      uz[k] = r6 * bux + r7 * buy + r8 * buz;
+    }
+    /* layers: S(d) = k0 d + Σ_j dk_j max(d - top_j, 0), μ and dS/dd step */
+    for (int j = 0; j < nb; ++j) {
+      const double tj = m->top[j], dkj = m->dk[j], dmj = m->dmu[j];
+      for (int k = 0; k < n; ++k) {
+        double dc = bw_maxd(dep[k], 0.0);
+        bp->s[k] += dkj * bw_maxd(dc - tj, 0.0);
+        bp->mu[k] += dc > tj ? dmj : 0.0;
+        kk[k] += dc > tj ? dkj : 0.0;
+        strad[k] = (dtop[k] < tj) & (dbot[k] > tj) ? 1.0 : strad[k];
       }
-      int simple = (dtop >= 0.0) & !straddle;
-      slow[i] = (unsigned char)(!simple & (dbot > 0.0));
-      blk.s[k] = s;
-      blk.mu[k] = mu;
-      blk.a[k] = simple ? mesh->area[i] : 0.0;
-      double ox = cx - ref[0], oy = cy - ref[1], oz = cz - ref[2];
-      px[k] = cx;
-      py[k] = cy;
-      pz[k] = cz;
-      /* centre of pressure of a stress linear in depth: centroid +
-       * Σ_k (S_k - S̄)(x_k - x̄) / (12 S̄), with S_k - S̄ = -kk (z_k - z̄):
-       * in the body frame u = Σ_k z_k δ_k, then rotated */
-      double ux = z0 * vo[0][i] + z1 * vo[3][i] + z2 * vo[6][i];
-      double uy = z0 * vo[1][i] + z1 * vo[4][i] + z2 * vo[7][i];
-      double uz = z0 * vo[2][i] + z1 * vo[5][i] + z2 * vo[8][i];
-      double sh = -kk / (12.0 * fmax(s, 1e-200));
-      rx[k] = ox + sh * (R[0] * ux + R[1] * uy + R[2] * uz);
-      ry[k] = oy + sh * (R[3] * ux + R[4] * uy + R[5] * uz);
-      rz[k] = oz + sh * (R[6] * ux + R[7] * uy + R[8] * uz);
-      dep[k] = d;
-      blk.vx[k] = v[0] + w[1] * oz - w[2] * oy;
-      blk.vy[k] = v[1] + w[2] * ox - w[0] * oz;
-      blk.vz[k] = v[2] + w[0] * oy - w[1] * ox;
+    }
+    for (int k = 0; k < n; ++k) {
+      int simple = (dtop[k] >= 0.0) & (strad[k] == 0.0);
+      slow[i0 + k] = (unsigned char)((simple ^ 1) & (dbot[k] > 0.0));
+    }
+    for (int k = 0; k < n; ++k) {
+      double simple = dtop[k] >= 0.0 ? 1.0 : 0.0;
+      simple *= 1.0 - strad[k];
+      bp->a[k] = mar[i0 + k] * simple;
+      double sh = -kk[k] / (12.0 * bw_maxd(bp->s[k], 1e-200));
+      rx[k] += sh * ux[k];
+      ry[k] += sh * uy[k];
+      rz[k] += sh * uz[k];
     }
     if (c->dist)
-      for (int k = 0; k < BW_B; ++k)
-        if (blk.a[k] > 0) {
+      for (int k = 0; k < n; ++k)
+        if (bp->a[k] > 0) {
           double pt[3] = {px[k], py[k], pz[k]};
-          if (bw_disturbed_query(c->dist, pt)) blk.a[k] *= m->def.disturbed_factor;
+          if (bw_disturbed_query(c->dist, pt)) bp->a[k] *= m->def.disturbed_factor;
         }
-    m->law->block(m, &blk, BW_B);
-    for (int k = 0; k < BW_B; ++k) {
-      double fx = blk.fx[k], fy = blk.fy[k], fz = blk.fz[k];
-      double qx = blk.qx[k], qy = blk.qy[k], qz = blk.qz[k];
-      acc[S_FX][k] += fx;
-      acc[S_FY][k] += fy;
-      acc[S_FZ][k] += fz;
-      acc[S_MX][k] += ry[k] * fz - rz[k] * fy;
-      acc[S_MY][k] += rz[k] * fx - rx[k] * fz;
-      acc[S_MZ][k] += rx[k] * fy - ry[k] * fx;
-      acc[S_QX][k] += qx;
-      acc[S_QY][k] += qy;
-      acc[S_QZ][k] += qz;
-      acc[S_QMX][k] += ry[k] * qz - rz[k] * qy;
-      acc[S_QMY][k] += rz[k] * qx - rx[k] * qz;
-      acc[S_QMZ][k] += rx[k] * qy - ry[k] * qx;
-      acc[S_AREA][k] += blk.a[k];
-      acc[S_VOL][k] += -dep[k] * blk.nz[k] * blk.a[k];
-      acc[S_BOUND][k] += blk.bound[k];
+    m->law->block(m, bp, n);
+    for (int k = 0; k < n; ++k) {
+      double fx = bp->fx[k], fy = bp->fy[k], fz = bp->fz[k];
+      double qx = bp->qx[k], qy = bp->qy[k], qz = bp->qz[k];
+      term[S_MX][k] = ry[k] * fz - rz[k] * fy;
+      term[S_MY][k] = rz[k] * fx - rx[k] * fz;
+      term[S_MZ][k] = rx[k] * fy - ry[k] * fx;
+      term[S_QMX][k] = ry[k] * qz - rz[k] * qy;
+      term[S_QMY][k] = rz[k] * qx - rx[k] * qz;
+      term[S_QMZ][k] = rx[k] * qy - ry[k] * qx;
+      term[S_VOL][k] = -dep[k] * bp->nz[k] * bp->a[k];
+    }
+    /* lane sums: lane l adds facets l, l + 8, ... in index order */
+    const double *src[S_COUNT] = {bp->fx, bp->fy, bp->fz, term[S_MX], term[S_MY], term[S_MZ],
+                                  bp->qx, bp->qy, bp->qz, term[S_QMX], term[S_QMY], term[S_QMZ],
+                                  bp->a, term[S_VOL], bp->bound};
+    for (int q = 0; q < S_COUNT; ++q) {
+      const double *restrict t = src[q];
+      double *restrict ac = acc[q];
+      for (int k0 = 0; k0 < n; k0 += BW_MESH_BLOCK)
+        for (int l = 0; l < BW_MESH_BLOCK; ++l) ac[l] += t[k0 + l];
     }
     if (ff) {
       int kend = mesh->nfacet - i0 < BW_B ? mesh->nfacet - i0 : BW_B;
       for (int k = 0; k < kend; ++k) {
-        ff[3 * (i0 + k)] = blk.fx[k];
-        ff[3 * (i0 + k) + 1] = blk.fy[k];
-        ff[3 * (i0 + k) + 2] = blk.fz[k];
+        ff[3 * (i0 + k)] = bp->fx[k];
+        ff[3 * (i0 + k) + 1] = bp->fy[k];
+        ff[3 * (i0 + k) + 2] = bp->fz[k];
       }
     }
   }
   /* lanes merged in a fixed order */
   for (int s = 0; s < S_COUNT; ++s) {
     double t = 0;
-    for (int k = 0; k < BW_B; ++k) t += acc[s][k];
+    for (int k = 0; k < BW_MESH_BLOCK; ++k) t += acc[s][k];
     sums[s] = t;
   }
   int nclip = 0;
@@ -276,7 +337,7 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
     for (int r = 0; r < 3; ++r)
       n[r] = R[3 * r] * mesh->nx[i] + R[3 * r + 1] * mesh->ny[i] + R[3 * r + 2] * mesh->nz[i];
     double f[3];
-    slow_facet(c, (const double(*)[3])p, n, sums, f);
+    slow_facet(c, &sc->one, (const double(*)[3])p, n, sums, f);
     if (ff)
       for (int r = 0; r < 3; ++r) ff[3 * i + r] = f[r];
   }
