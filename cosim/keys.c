@@ -75,6 +75,12 @@ static const bw_key keys[] = {
     K(actuator, duty, BW_KEY_REAL, "", "0.5", UNIT_OPEN, NULL, "on fraction of the square wave (on at t = 0)"),
     K(actuator, solenoid_coeff_n_m, BW_KEY_REAL, "N/m", "200", NONNEG, NULL,
       "alpha_s of eq. (7): F = eta (F_max - alpha_s x)"),
+    K(actuator, volts, BW_KEY_REAL, "V", "0", NONNEG, NULL,
+      "solenoid supply voltage; > 0 sets F_max = volts x newtons_per_volt (0 = use fmax_n)"),
+    K(actuator, newtons_per_volt, BW_KEY_REAL, "N/V", "0.2", NONNEG, NULL,
+      "F_max per volt (the paper gives no map; 0.2 makes its 10 V the 2 N of fig. 5)"),
+    K(actuator, tip_rate_deg_s, BW_KEY_REAL, "deg/s", "360", POS, NULL,
+      "rate limit of the tip motor's roll (the paper does not give its motor's speed)"),
     K(actuator, saturate, BW_KEY_BOOL, "", "true", NONE, NULL,
       "limit the solenoid force to [0, F_max] (false: the paper's unbounded linear law)"),
 

@@ -10,6 +10,10 @@
 #include "output.h"
 
 
+double bw_spec_fmax(const bw_spec *s) {
+  return s->actuator.volts > 0 ? s->actuator.volts * s->actuator.newtons_per_volt : s->actuator.fmax_n;
+}
+
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
                              char *err, size_t errlen) {
   *d = bw_thrust_default();
@@ -21,7 +25,7 @@ bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **dr
   d->impact_gap_m = s->robot.impact_gap_m;
   d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_THRUST_STOP_FRONT : BW_THRUST_STOP_REAR;
   d->freq_hz = s->actuator.freq_hz;
-  d->fmax_n = s->actuator.fmax_n;
+  d->fmax_n = bw_spec_fmax(s);
   d->duty = s->actuator.duty;
   d->solenoid_coeff_n_m = s->actuator.solenoid_coeff_n_m;
   d->saturate = s->actuator.saturate;

@@ -13,6 +13,10 @@
 extern "C" {
 #endif
 
+/* the solenoid's F_max: actuator.volts x newtons_per_volt when volts > 0,
+ * else actuator.fmax_n */
+double bw_spec_fmax(const bw_spec *s);
+
 /* the thrust model's parameters; f_fwd/f_back from reduced.* or the medium.
  * *drag_source receives "scenario" or the medium law used (may be NULL) */
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,

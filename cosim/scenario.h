@@ -83,6 +83,9 @@ typedef struct {
     double fmax_n;             /* F_max of eq. (7), N */
     double duty;               /* on fraction of the square wave, - */
     double solenoid_coeff_n_m; /* alpha_s of eq. (7), N/m */
+    double volts;              /* supply voltage, V (0 = use fmax_n) */
+    double newtons_per_volt;   /* F_max per volt, N/V */
+    double tip_rate_deg_s;     /* tip motor rate limit, deg/s */
     int saturate;              /* limit F to [0, F_max] */
   } actuator;
   struct {
