@@ -235,15 +235,17 @@ static region region_at(const bw_thrust_model *m, int eta, double x, int d) {
     else if (above(x, m->fmax / m->as, d))
       r.sat = SAT_LOWER;
   }
+  /* springs: -k1 x - J k2 (x - b), b = +-x_c the contact point of the stop */
   const double K = m->k1 + (r.J ? m->k2 : 0.0);
+  const double cs = r.J ? m->k2 * (m->front ? -m->xc : m->xc) : 0.0;
   if (!eta) {
-    r.c = 0.0;
+    r.c = cs;
     r.ke = K;
   } else if (r.sat == SAT_LIN) {
-    r.c = m->fmax;
+    r.c = cs + m->fmax;
     r.ke = K + m->as;
   } else {
-    r.c = r.sat == SAT_UPPER ? m->fmax : 0.0;
+    r.c = cs + (r.sat == SAT_UPPER ? m->fmax : 0.0);
     r.ke = K;
   }
   return r;
@@ -254,11 +256,11 @@ static double solenoid_force(const bw_thrust_model *m, int eta, const region *r,
   return r->sat == SAT_LIN ? m->fmax - m->as * x : (r->sat == SAT_UPPER ? m->fmax : 0.0);
 }
 
-/* U(x) = int_0^x (k1 + J(xi) k2) xi dxi */
+/* U(x) = k1 x^2 / 2 + J k2 (x - b)^2 / 2 */
 static double spring_energy(const bw_thrust_model *m, double x) {
+  const double b = m->front ? -m->xc : m->xc;
   double u = 0.5 * m->k1 * x * x;
-  int J = m->front ? (x < -m->xc) : (x > m->xc);
-  if (J) u += 0.5 * m->k2 * (x * x - m->xc * m->xc);
+  if (m->front ? (x < b) : (x > b)) u += 0.5 * m->k2 * (x - b) * (x - b);
   return u;
 }
 
@@ -351,7 +353,8 @@ typedef struct {
 } segment;
 
 static void segment_init(const bw_thrust_model *m, segment *g, mode md, int eta,
-                         const region *r, double s1, double s2, double v1, double v2) {
+                         const region *r, double s1, double s2, double x, double v1,
+                         double v2) {
   const double M = m->m1 + m->m2;
   g->md = md;
   g->eta = eta;
@@ -360,7 +363,7 @@ static void segment_init(const bw_thrust_model *m, segment *g, mode md, int eta,
   g->s2 = s2;
   g->v1 = v1;
   g->v2 = v2;
-  g->x0 = s1 - s2;
+  g->x0 = x; /* kept apart from s1 - s2 so that a snapped x is exact */
   g->w = g->xe = g->A = g->B = g->S0 = g->V0 = g->aV = 0.0;
   const double fsl = md.shell > 0 ? m->ffwd : m->fback;
   if (md.inner == 0) {
@@ -390,6 +393,13 @@ static void segment_init(const bw_thrust_model *m, segment *g, mode md, int eta,
 static void segment_eval(const bw_thrust_model *m, const segment *g, double tau, double *s1,
                          double *s2, double *v1, double *v2) {
   const double M = m->m1 + m->m2;
+  if (tau == 0.0 || (g->md.inner == 0 && g->md.shell == 0)) {
+    *s1 = g->s1;
+    *s2 = g->s2;
+    *v1 = g->v1;
+    *v2 = g->v2;
+    return;
+  }
   if (g->md.inner == 0) {
     if (g->md.shell == 0) {
       *s1 = g->s1;
@@ -579,6 +589,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   const size_t nsamp = hz > 0.0 ? (size_t)floor(t_end * hz * (1.0 + 1e-12)) + 1 : 0;
 
   double t = 0.0, s1 = 0.0, s2 = 0.0, v1 = 0.0, v2 = 0.0;
+  double xr = 0.0; /* x = s1 - s2, exact after a snap to a breakpoint */
   int eta = 1;
   long edge = 1; /* index of the next square-wave edge: odd = off, even = on */
   double s1_skip = 0.0;
@@ -587,21 +598,22 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   bw_thrust_energy en = {0, 0, 0, 0, 0};
   int pin = 0;
   int same_t = 0;
+  long since_edge = 0;
   double t_last_ev = -1.0;
 
   region r = region_at(m, eta, 0.0, 0);
-  mode md;
+  mode md = {0, 0};
   st = select_mode(m, &r, t, 0.0, 0.0, 0.0, 0, &md, err, errlen);
   if (st != BW_OK) return st;
 
   for (;;) {
-    const double x = s1 - s2, y = v1 - v2;
+    const double x = xr, y = v1 - v2;
     /* the side of a breakpoint we sit on: where the relative motion goes */
     int d = sgn(y);
     if (d == 0 && md.inner != 0) d = md.inner;
     r = region_at(m, eta, x, d);
     segment g;
-    segment_init(m, &g, md, eta, &r, s1, s2, v1, v2);
+    segment_init(m, &g, md, eta, &r, s1, s2, xr, v1, v2);
 
     const double t_edge = (double)(edge / 2) * T + ((edge & 1) ? m->ton : 0.0);
     const double t_stop = t_edge < t_end ? t_edge : t_end;
@@ -653,8 +665,10 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
       n1 = s1;
       u1 = 0.0;
     }
+    double nx = n1 - n2;
     if (md.inner == 0) { /* nor does the inner mass relative to it */
       n2 = n1 - x;
+      nx = x;
       u2 = u1;
     }
     pin = 0;
@@ -665,15 +679,17 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
       u1 = 0.0;
       if (md.inner == 0) u2 = 0.0;
     } else if (kind == BW_THRUST_EV_STOP || kind == BW_THRUST_EV_SATURATION) {
+      nx = level;
       n2 = n1 - level;
     } else if (kind == BW_THRUST_EV_BOUND) {
+      nx = level;
       n2 = n1 - level;
       pin = evpin;
     }
 
     /* energy over the segment, closed form (eq. (7) work, Coulomb dissipation) */
     {
-      const double xa = x, xb = n1 - n2;
+      const double xa = x, xb = nx;
       if (eta) {
         if (r.sat == SAT_LIN)
           en.solenoid_work_j += m->fmax * (xb - xa) - 0.5 * m->as * (xb * xb - xa * xa);
@@ -690,15 +706,16 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
     t = t1;
     s1 = n1;
     s2 = n2;
+    xr = nx;
     v1 = u1;
     v2 = u2;
 
-    if (not_finite4(s1, s2, v1, v2) || fabs(s1 - s2) > m->xdiv) {
+    if (not_finite4(s1, s2, v1, v2) || !isfinite(xr) || fabs(xr) > m->xdiv) {
       out->diverged = 1;
       out->diverge_time_s = t;
       st = bw_errorf(BW_EDIVERGED, err, errlen,
                      "thrust: diverged at t = %.9g s: |x| = %g exceeds the bound %g", t,
-                     fabs(s1 - s2), m->xdiv);
+                     fabs(xr), m->xdiv);
       break;
     }
     if (kind < 0) {
@@ -711,7 +728,14 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
         s1_skip = s1;
       }
     }
-    /* a run of events at one instant means the mode logic cannot progress */
+    /* events piling up within one half-period (chatter) or at one instant
+       mean the mode logic cannot progress */
+    since_edge = kind == BW_THRUST_EV_ETA ? 0 : since_edge + 1;
+    if (since_edge > 100000) {
+      st = bw_errorf(BW_ESOLVER, err, errlen,
+                     "thrust: more than 100000 events in one half-period at t = %.17g s", t);
+      break;
+    }
     if (t == t_last_ev) {
       if (++same_t > 32) {
         st = bw_errorf(BW_ESOLVER, err, errlen, "thrust: events do not advance at t = %.17g s",
@@ -723,7 +747,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
       t_last_ev = t;
     }
     {
-      const double xn = s1 - s2, yn = v1 - v2;
+      const double xn = xr, yn = v1 - v2;
       region rs = region_at(m, eta, xn, sgn(yn));
       mode nm = {0, 0};
       st = select_mode(m, &rs, t, xn, v1, yn, pin, &nm, err, errlen);
@@ -749,7 +773,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
         sp->s2 = s2;
         sp->v1 = v1;
         sp->v2 = v2;
-        sp->force = solenoid_force(m, eta, &r, s1 - s2);
+        sp->force = solenoid_force(m, eta, &r, xr);
         sp->state = mode_state(md);
       }
     }
@@ -766,7 +790,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   out->mean_velocity_m_s = st == BW_OK ? (s1 - s1_skip) / span : NAN;
   for (int i = 0; i < 4; ++i) out->state_fraction[i] = frac[i] / span;
   en.kinetic_change_j = 0.5 * m->m1 * v1 * v1 + 0.5 * m->m2 * v2 * v2;
-  en.spring_change_j = spring_energy(m, s1 - s2);
+  en.spring_change_j = spring_energy(m, xr);
   out->energy = en;
   return st;
 }

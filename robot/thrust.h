@@ -2,8 +2,11 @@
  *
  * Two bodies on the body axis e (rear -> tip, forward = +e): shell s1 (mass m1)
  * and inner mass s2 (m2), x = s1 - s2.
- *   m1 s1'' = -(k1 + J k2) x + F - Fi + Fm      m2 s2'' = +(k1 + J k2) x - F + Fi
- * J = [x > x_c] (stop at the rear, the paper as written) or [-x > x_c] (front);
+ *   m1 s1'' = -k1 x - J k2 (x - b) + F - Fi + Fm    m2 s2'' = -(same spring and F) + Fi
+ * J = [x > x_c], b = x_c (stop at the rear, the paper as written) or
+ * J = [-x > x_c], b = -x_c (front). With x_c = 0 this is -(k1 + J k2) x; with a
+ * gap the impact spring acts from contact on (the literal -(k1 + J k2) x would
+ * make the force jump by k2 x_c at the stop and chatter there without end);
  * F = eta(t) (F_max - alpha_s x), eq. (7), optionally clamped to [0, F_max];
  * Fi: Coulomb friction mu1 m2 g of the inner mass on the relative velocity;
  * Fm: the medium holds the shell with any force in [-f_fwd, +f_back] and
@@ -54,7 +57,7 @@ typedef struct {
   double inner_friction;      /* mu1, inner vs shell, 0.05 */
   double spring_n_m;          /* k1, 244 */
   double impact_spring_n_m;   /* k2, 2500 */
-  double impact_gap_m;        /* x_c, >= 0, 0 */
+  double impact_gap_m;        /* x_c, >= 0, 0: free travel before the stop engages */
   bw_thrust_stop_side stop_side; /* rear */
   double freq_hz;             /* square-wave frequency f, 10 */
   double fmax_n;              /* F_max, 2 */

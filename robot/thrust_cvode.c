@@ -29,7 +29,8 @@ static int cv_sign(double v) { return (v > 0.0) - (v < 0.0); }
 /* spring + solenoid force on the shell at x in the piece's region */
 static double cv_internal(const cv_piece *p, double x) {
   const bw_thrust_model *m = p->m;
-  double f = -(m->k1 + (p->J ? m->k2 : 0.0)) * x;
+  double f = -m->k1 * x;
+  if (p->J) f -= m->k2 * (m->front ? x + m->xc : x - m->xc);
   if (p->eta) f += p->clamp == 0 ? m->fmax - m->as * x : (p->clamp == 1 ? m->fmax : 0.0);
   return f;
 }
@@ -155,6 +156,15 @@ static bw_status cv_choose(cv_piece *p, double t, double x, double v1, double re
   return BW_OK;
 }
 
+/* put x = y0 - y1 on the breakpoint b, or the nearest double past it in the
+ * direction of motion, so that the region is the one being entered */
+static void cv_snap(double *y, double b) {
+  const int dir = cv_sign(y[2] - y[3]);
+  y[1] = y[0] - b;
+  for (int i = 0; i < 8 && dir != 0 && (dir > 0 ? y[0] - y[1] < b : y[0] - y[1] > b); ++i)
+    y[1] = nextafter(y[1], dir > 0 ? -INFINITY : INFINITY);
+}
+
 static bw_thrust_state cv_state(const cv_piece *p) {
   return (bw_thrust_state)((p->sh != 0) | ((p->in != 0) << 1));
 }
@@ -169,7 +179,11 @@ static void cv_sample(const bw_thrust_run_opts *o, size_t i, double t, const dou
   sp->s2 = y[1];
   sp->v1 = y[2];
   sp->v2 = y[3];
-  sp->force = cv_internal(p, x) + (p->m->k1 + (p->J ? p->m->k2 : 0.0)) * x;
+  const bw_thrust_model *m = p->m;
+  sp->force = !p->eta ? 0.0
+              : p->clamp == 0 ? m->fmax - m->as * x
+              : p->clamp == 1 ? m->fmax
+                              : 0.0;
   sp->state = cv_state(p);
 }
 
@@ -219,6 +233,7 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
   long edge = 1;
   double t = 0.0, s1_skip = 0.0, frac[4] = {0, 0, 0, 0}, t_piece = 0.0;
   int measuring = o->skip_cycles == 0;
+  long since_edge = 0;
 
   cv_region(&p, 0.0, 0);
   st = cv_choose(&p, 0.0, 0.0, 0.0, 0.0, 0, err, errlen);
@@ -270,12 +285,12 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
           break;
         case R_STOP:
           kind = BW_THRUST_EV_STOP;
-          y[1] = y[0] - (m->front ? -m->xc : m->xc);
+          cv_snap(y, m->front ? -m->xc : m->xc);
           break;
         case R_SAT0:
         case R_SAT1:
           kind = BW_THRUST_EV_SATURATION;
-          y[1] = y[0] - (which == R_SAT0 ? 0.0 : m->fmax / m->as);
+          cv_snap(y, which == R_SAT0 ? 0.0 : m->fmax / m->as);
           break;
         case R_FWD:
         case R_BACK:
@@ -304,6 +319,12 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
       out->diverged = 1;
       out->diverge_time_s = t;
       st = bw_errorf(BW_EDIVERGED, err, errlen, "thrust (cvode): diverged at t = %.9g s", t);
+      break;
+    }
+    since_edge = kind == BW_THRUST_EV_ETA ? 0 : since_edge + 1;
+    if (since_edge > 100000) {
+      st = bw_errorf(BW_ESOLVER, err, errlen,
+                     "thrust (cvode): more than 100000 events in one half-period at t = %g", t);
       break;
     }
     const double x = y[0] - y[1], rel = y[2] - y[3];

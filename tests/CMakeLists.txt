@@ -13,3 +13,4 @@ function(bw_add_test name)
 endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
+bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)

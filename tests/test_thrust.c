@@ -1,0 +1,358 @@
+/* tests/test_thrust.c — the reduced hybrid stick-slip thrust model: analytic
+ * segments, exact stick, energy balance, exact vs CVODE, dimensional vs
+ * dimensionless, sample grid, divergence. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "robot.h"
+
+static const double PI = 3.14159265358979323846;
+
+/* small deterministic generator for parameter sets */
+static double uniform(uint64_t *s, double a, double b) {
+  *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+  return a + (b - a) * (double)(*s >> 11) / 9007199254740992.0;
+}
+
+static void test_defaults_and_validation(void **state) {
+  (void)state;
+  bw_thrust_def d = bw_thrust_default();
+  assert_true(d.shell_mass_kg == 0.164 && d.inner_mass_kg == 0.3);
+  assert_true(d.spring_n_m == 244.0 && d.impact_spring_n_m == 2500.0);
+  assert_true(d.solenoid_coeff_n_m == 200.0 && d.fmax_n == 2.0 && d.freq_hz == 10.0);
+  assert_int_equal(d.stop_side, BW_THRUST_STOP_REAR);
+  assert_int_equal(d.saturate, 1);
+  /* mu gamma rho g d (2 pi R L + 2 pi R^2) for R = 16 mm, L = 0.2 m, d = 45 mm */
+  const double f = 0.2 * 0.5 * 1510.0 * 9.81 * 0.045 * (2 * PI * 0.016 * 0.2 + 2 * PI * 0.016 * 0.016);
+  assert_true(fabs(d.drag_fwd_n - f) <= 1e-14 * f && d.drag_back_n == d.drag_fwd_n);
+  assert_true(d.drag_fwd_n > 1.0 && d.drag_fwd_n < 2.0);
+  char err[256];
+  assert_int_equal(bw_thrust_validate(&d, err, sizeof err), BW_OK);
+  d.inner_mass_kg = -0.3;
+  assert_int_equal(bw_thrust_validate(&d, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "inner_mass_kg"));
+  d = bw_thrust_default();
+  d.duty = 1.0;
+  assert_int_equal(bw_thrust_validate(&d, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "duty"));
+  d = bw_thrust_default();
+  d.drag_back_n = NAN;
+  assert_int_equal(bw_thrust_validate(&d, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "drag_back_n"));
+  d = bw_thrust_default();
+  d.stop_side = (bw_thrust_stop_side)7;
+  assert_int_equal(bw_thrust_validate(&d, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "stop_side"));
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.skip_cycles = o.cycles;
+  bw_thrust_summary s;
+  d = bw_thrust_default();
+  assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "skip_cycles"));
+}
+
+/* shell held by the medium from the start: the inner mass slides from x = 0
+ * with J = 1 (rear stop, gap 0): x = xe (1 - cos w t), w^2 = (k1 + k2 + as)/m2,
+ * xe = (F_max - mu1 m2 g) / (k1 + k2 + as); the relative velocity is zero
+ * again at t = pi / w */
+static void test_first_segment_analytic(void **state) {
+  (void)state;
+  bw_thrust_def d = bw_thrust_default();
+  d.fmax_n = 0.5;
+  d.freq_hz = 2.0; /* the on-phase (0.25 s) is longer than the half oscillation */
+  bw_thrust_event ev[8];
+  bw_thrust_sample smp[64];
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 1;
+  o.events = ev;
+  o.event_cap = 8;
+  o.sample_hz = 1000.0;
+  o.samples = smp;
+  o.sample_cap = 64;
+  bw_thrust_summary s;
+  char err[256];
+  assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
+  const double ke = d.spring_n_m + d.impact_spring_n_m + d.solenoid_coeff_n_m;
+  const double w = sqrt(ke / d.inner_mass_kg);
+  const double xe = (d.fmax_n - d.inner_friction * d.inner_mass_kg * d.gravity_m_s2) / ke;
+  assert_true(s.events >= 1);
+  assert_int_equal(ev[0].kind, BW_THRUST_EV_REL_ZERO);
+  assert_int_equal(ev[0].before, BW_THRUST_STICK_SLIP);
+  assert_true(fabs(ev[0].t - PI / w) <= 1e-14 * (PI / w));
+  for (int i = 0; i < 60 && smp[i].t < ev[0].t; ++i) {
+    const double x = smp[i].s1 - smp[i].s2;
+    assert_true(smp[i].t == (double)i / 1000.0);
+    assert_true(fabs(x - xe * (1.0 - cos(w * smp[i].t))) <= 1e-15);
+    assert_true(smp[i].s1 == 0.0);
+    assert_true(fabs(smp[i].force - (d.fmax_n - d.solenoid_coeff_n_m * x)) <= 1e-14);
+  }
+}
+
+/* below the breakaway load the shell never moves: exactly 0.0 */
+static void test_stick_exact(void **state) {
+  (void)state;
+  static bw_thrust_sample smp[30001];
+  for (int side = 0; side < 2; ++side) {
+    bw_thrust_def d = bw_thrust_default();
+    d.stop_side = (bw_thrust_stop_side)side;
+    d.fmax_n = 0.3; /* |G| + mu1 m2 g stays below f_fwd = f_back ~ 1.45 N */
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 30;
+    o.sample_hz = 1000.0;
+    o.samples = smp;
+    o.sample_cap = 30001;
+    bw_thrust_summary s;
+    char err[256];
+    assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
+    assert_int_equal(s.samples, 3001);
+    double s2max = 0.0;
+    for (size_t i = 0; i < s.samples; ++i) {
+      assert_true(smp[i].s1 == 0.0 && smp[i].v1 == 0.0);
+      s2max = fmax(s2max, fabs(smp[i].s2));
+    }
+    assert_true(s2max > 1e-4); /* the inner mass does move */
+    assert_true(s.net_displacement_m == 0.0 && s.mean_velocity_m_s == 0.0);
+    assert_true(s.state_fraction[BW_THRUST_SLIP_STICK] == 0.0 &&
+                s.state_fraction[BW_THRUST_SLIP_SLIP] == 0.0);
+    assert_true(s.energy.shell_dissipation_j == 0.0);
+    /* and at the paper's 2 N it does move */
+    d.fmax_n = 2.0;
+    o.samples = NULL;
+    assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
+    assert_true(fabs(s.net_displacement_m) > 1e-4);
+  }
+}
+
+/* solenoid work = dissipation + change of kinetic and spring energy */
+static void test_energy_balance(void **state) {
+  (void)state;
+  double seen[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 8; ++k) {
+    bw_thrust_def d = bw_thrust_default();
+    switch (k) {
+      case 0: break;
+      case 1: d.stop_side = BW_THRUST_STOP_FRONT; d.shell_mass_kg = 0.3; d.inner_mass_kg = 0.164; break;
+      case 2: d.inner_friction = 0.4; break;                                   /* stick-stick */
+      case 3: d.inner_friction = 0.6; d.fmax_n = 5.0; d.drag_fwd_n = 0.3; d.drag_back_n = 0.2; break;
+      case 4: d.impact_gap_m = 0.002; d.drag_back_n = 0.6; break;              /* stop with a gap */
+      case 5: d.saturate = 0; d.freq_hz = 5.0; break;                          /* linear law */
+      case 6: d.freq_hz = 1.5; d.fmax_n = 4.0; d.duty = 0.3; break;
+      case 7: d.stop_side = BW_THRUST_STOP_FRONT; d.impact_gap_m = 0.001; d.freq_hz = 17.0; break;
+    }
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 40;
+    bw_thrust_summary s;
+    char err[256];
+    assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
+    const bw_thrust_energy e = s.energy;
+    const double rhs = e.shell_dissipation_j + e.inner_dissipation_j + e.kinetic_change_j +
+                       e.spring_change_j;
+    const double scale = fabs(e.solenoid_work_j) + e.shell_dissipation_j + e.inner_dissipation_j;
+    assert_true(e.shell_dissipation_j >= 0.0 && e.inner_dissipation_j >= 0.0);
+    assert_true(scale > 0.0);
+    assert_true(fabs(e.solenoid_work_j - rhs) <= 1e-9 * scale);
+    for (int i = 0; i < 4; ++i) seen[i] += s.state_fraction[i];
+  }
+  for (int i = 0; i < 4; ++i) assert_true(seen[i] > 1e-3); /* every state took part */
+}
+
+/* exact vs CVODE (rtol 1e-10): net displacement after 20 cycles */
+static void test_exact_vs_cvode(void **state) {
+  (void)state;
+  uint64_t seed = 12345;
+  int n = 0, fwd = 0, rev = 0, stuck = 0, sides[2] = {0, 0};
+  double worst = 0.0;
+  for (int k = 0; k < 56; ++k) {
+    bw_thrust_def d = bw_thrust_default();
+    d.stop_side = (bw_thrust_stop_side)(k & 1);
+    d.freq_hz = uniform(&seed, 1.0, 20.0);
+    d.fmax_n = uniform(&seed, 0.2, 5.0);
+    d.shell_mass_kg = uniform(&seed, 0.1, 0.4);
+    d.inner_mass_kg = uniform(&seed, 0.1, 0.4);
+    d.inner_friction = uniform(&seed, 0.02, 0.2);
+    d.drag_fwd_n = uniform(&seed, 0.5, 2.0);
+    d.drag_back_n = uniform(&seed, 0.5, 2.0);
+    d.duty = uniform(&seed, 0.3, 0.7);
+    d.impact_gap_m = (k % 3 == 0) ? uniform(&seed, 0.0, 0.002) : 0.0;
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 20;
+    o.rtol = 1e-10;
+    bw_thrust_summary a, b;
+    char err[256];
+    assert_int_equal(bw_thrust_run(&d, &o, &a, err, sizeof err), BW_OK);
+    assert_int_equal(bw_thrust_run_cvode(&d, &o, &b, err, sizeof err), BW_OK);
+    const double na = a.net_displacement_m, nb = b.net_displacement_m;
+    const double rel = fabs(na - nb) / fmax(fmax(fabs(na), fabs(nb)), 1e-300);
+    if (na == 0.0 && nb == 0.0) {
+      ++stuck;
+    } else {
+      assert_true(rel <= 1e-6);
+      worst = fmax(worst, rel);
+      if (na > 0.0) ++fwd; else ++rev;
+    }
+    ++sides[k & 1];
+    ++n;
+  }
+  print_message("exact vs CVODE: %d sets (%d forward, %d reversed, %d stuck), worst rel %.3g\n",
+                n, fwd, rev, stuck, worst);
+  assert_true(n >= 50 && fwd >= 3 && rev >= 3 && stuck >= 3 && sides[0] > 0 && sides[1] > 0);
+}
+
+/* dimensional vs dimensionless runs: two evaluations in different units */
+static void test_nondim(void **state) {
+  (void)state;
+  static bw_thrust_sample sa[2100], sb[2100];
+  uint64_t seed = 99;
+  for (int k = 0; k < 12; ++k) {
+    bw_thrust_def d = bw_thrust_default();
+    if (k > 0) {
+      d.stop_side = (bw_thrust_stop_side)(k & 1);
+      d.freq_hz = uniform(&seed, 2.0, 18.0);
+      d.fmax_n = uniform(&seed, 0.5, 5.0);
+      d.inner_friction = uniform(&seed, 0.02, 0.2);
+      d.drag_back_n = uniform(&seed, 0.5, 2.0);
+      d.impact_gap_m = (k % 3 == 0) ? 0.001 : 0.0;
+      d.saturate = k % 4 != 1;
+    }
+    bw_thrust_nondim nd;
+    bw_thrust_scales sc;
+    char err[256];
+    assert_int_equal(bw_thrust_to_nondim(&d, &nd, &sc, err, sizeof err), BW_OK);
+    /* the groups of the corrected form */
+    assert_true(fabs(nd.kappa - d.impact_spring_n_m / d.spring_n_m) <= 1e-15 * nd.kappa);
+    assert_true(fabs(nd.mu - d.inner_mass_kg / d.shell_mass_kg) <= 1e-15 * nd.mu);
+    bw_thrust_def back;
+    assert_int_equal(bw_thrust_from_nondim(&nd, &sc, &back, err, sizeof err), BW_OK);
+    assert_true(fabs(back.freq_hz - d.freq_hz) <= 1e-14 * d.freq_hz);
+    assert_true(fabs(back.inner_friction - d.inner_friction) <= 1e-14 * d.inner_friction);
+    assert_true(fabs(back.drag_back_n - d.drag_back_n) <= 1e-14 * d.drag_back_n);
+    assert_true(fabs(back.impact_gap_m - d.impact_gap_m) <= 1e-14 * 0.001);
+
+    const double wn = sqrt(d.spring_n_m / d.shell_mass_kg), X = d.fmax_n / d.spring_n_m;
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 10;
+    o.sample_hz = 200.0;
+    o.samples = sa;
+    o.sample_cap = 2100;
+    bw_thrust_summary a, b;
+    bw_status st = bw_thrust_run(&d, &o, &a, err, sizeof err);
+    assert_true(st == BW_OK || st == BW_EDIVERGED);
+    o.sample_hz = 200.0 / wn; /* the same grid in tau */
+    o.samples = sb;
+    bw_status st2 = bw_thrust_run_nondim(&nd, &o, &b, err, sizeof err);
+    assert_int_equal(st, st2);
+    if (st != BW_OK) continue;
+    assert_int_equal(a.events, b.events);
+    assert_int_equal(a.samples, b.samples);
+    const double net = b.net_displacement_m * X;
+    assert_true(fabs(net - a.net_displacement_m) <= 1e-12 * fmax(fabs(net), 1e-300) ||
+                (net == 0.0 && a.net_displacement_m == 0.0));
+    double smax = 0.0, vmax = 0.0;
+    for (size_t i = 0; i < a.samples; ++i) {
+      smax = fmax(smax, fmax(fabs(sa[i].s1), fabs(sa[i].s2)));
+      vmax = fmax(vmax, fmax(fabs(sa[i].v1), fabs(sa[i].v2)));
+    }
+    for (size_t i = 0; i < a.samples; ++i) {
+      /* on a square-wave edge F and the state jump: either side is right */
+      const double ph = sa[i].t * d.freq_hz, frac = ph - floor(ph);
+      const int on_edge = fabs(frac) < 1e-9 || fabs(frac - 1.0) < 1e-9 ||
+                          fabs(frac - d.duty) < 1e-9;
+      if (!on_edge) {
+        assert_int_equal(sa[i].state, sb[i].state);
+        assert_true(fabs(sb[i].force * d.fmax_n - sa[i].force) <= 1e-12 * d.fmax_n);
+      }
+      assert_true(fabs(sb[i].t / wn - sa[i].t) <= 1e-12 * fmax(sa[i].t, 1e-3));
+      assert_true(fabs(sb[i].s1 * X - sa[i].s1) <= 1e-12 * smax);
+      assert_true(fabs(sb[i].s2 * X - sa[i].s2) <= 1e-12 * smax);
+      assert_true(fabs(sb[i].v1 * X * wn - sa[i].v1) <= 1e-12 * vmax);
+    }
+    const double E = d.fmax_n * X;
+    assert_true(fabs(b.energy.solenoid_work_j * E - a.energy.solenoid_work_j) <=
+                1e-12 * a.energy.solenoid_work_j);
+    assert_true(fabs(b.mean_velocity_m_s * X * wn - a.mean_velocity_m_s) <=
+                1e-12 * fmax(fabs(a.mean_velocity_m_s), 1e-300) ||
+                a.mean_velocity_m_s == 0.0);
+  }
+}
+
+/* samples lie on the grid and are the closed form: a sample at 5 T of a
+ * 10-cycle run is bit-identical to the end state of a 5-cycle run */
+static void test_sample_grid(void **state) {
+  (void)state;
+  static bw_thrust_sample smp[2001];
+  bw_thrust_def d = bw_thrust_default();
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 10;
+  o.sample_hz = 2000.0;
+  o.samples = smp;
+  o.sample_cap = 2001;
+  bw_thrust_summary a, b;
+  char err[256];
+  assert_int_equal(bw_thrust_run(&d, &o, &a, err, sizeof err), BW_OK);
+  assert_int_equal(a.samples, 2001);
+  for (size_t i = 0; i < a.samples; ++i) assert_true(smp[i].t == (double)i / 2000.0);
+  assert_true(smp[2000].s1 == a.s1 && smp[2000].v2 == a.v2);
+  o.cycles = 5;
+  o.samples = NULL;
+  assert_int_equal(bw_thrust_run(&d, &o, &b, err, sizeof err), BW_OK);
+  assert_true(smp[1000].s1 == b.s1 && smp[1000].s2 == b.s2 && smp[1000].v1 == b.v1 &&
+              smp[1000].v2 == b.v2);
+  /* a summary-only run and a run storing everything give identical numbers */
+  o.cycles = 10;
+  assert_int_equal(bw_thrust_run(&d, &o, &b, err, sizeof err), BW_OK);
+  assert_true(a.s1 == b.s1 && a.events == b.events && a.mean_velocity_m_s == b.mean_velocity_m_s);
+  /* mean velocity is the displacement over the measured cycles */
+  o.skip_cycles = 5;
+  assert_int_equal(bw_thrust_run(&d, &o, &b, err, sizeof err), BW_OK);
+  assert_true(fabs(b.mean_velocity_m_s - (smp[2000].s1 - smp[1000].s1) / 0.5) <= 1e-15);
+  double sum = 0.0;
+  for (int i = 0; i < 4; ++i) sum += b.state_fraction[i];
+  assert_true(fabs(sum - 1.0) <= 1e-12);
+}
+
+/* the linear law (7) grows without bound near 13 Hz (with Table II's labels
+ * taken literally: shell 0.3 kg, inner 0.164 kg, rear stop): marked diverged by
+ * both integrators, never a velocity; saturated, the same point is bounded */
+static void test_divergence(void **state) {
+  (void)state;
+  bw_thrust_def d = bw_thrust_default();
+  d.shell_mass_kg = 0.3;
+  d.inner_mass_kg = 0.164;
+  d.saturate = 0;
+  d.freq_hz = 13.5;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 500;
+  bw_thrust_summary s;
+  char err[256];
+  assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_EDIVERGED);
+  assert_int_equal(s.diverged, 1);
+  assert_true(isnan(s.mean_velocity_m_s));
+  assert_true(s.diverge_time_s > 0.0 && s.diverge_time_s < 500.0 / 13.5);
+  assert_int_equal(bw_thrust_run_cvode(&d, &o, &s, err, sizeof err), BW_EDIVERGED);
+  assert_int_equal(s.diverged, 1);
+  d.saturate = 1;
+  assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
+  assert_int_equal(s.diverged, 0);
+  assert_true(isfinite(s.mean_velocity_m_s));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_defaults_and_validation),
+      cmocka_unit_test(test_first_segment_analytic),
+      cmocka_unit_test(test_stick_exact),
+      cmocka_unit_test(test_energy_balance),
+      cmocka_unit_test(test_exact_vs_cvode),
+      cmocka_unit_test(test_nondim),
+      cmocka_unit_test(test_sample_grid),
+      cmocka_unit_test(test_divergence),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
