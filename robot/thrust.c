@@ -445,22 +445,20 @@ typedef struct {
 static double ev_g(const evfun *f, double t) {
   return f->p0 + f->p1 * t + f->C * cos(f->w * t) + f->D * sin(f->w * t);
 }
-static double ev_dg(const evfun *f, double t) {
-  return f->p1 + f->w * (f->D * cos(f->w * t) - f->C * sin(f->w * t));
-}
 
 /* root of f in (a, b]: f has sign sa at a and not at b (monotone between);
  * safeguarded Newton */
 static double ev_refine(const evfun *f, double a, double b, int sa) {
   double lo = a, hi = b, t = 0.5 * (a + b);
   for (int it = 0; it < 200; ++it) {
-    const double gt = ev_g(f, t);
+    const double c = cos(f->w * t), s = sin(f->w * t);
+    const double gt = f->p0 + f->p1 * t + f->C * c + f->D * s;
     if (gt == 0.0) return t;
     if (sgn(gt) == sa)
       lo = t;
     else
       hi = t;
-    const double dg = ev_dg(f, t);
+    const double dg = f->p1 + f->w * (f->D * c - f->C * s);
     double tn = dg != 0.0 ? t - gt / dg : 0.5 * (lo + hi);
     if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
     if (fabs(tn - t) <= 4.0 * DBL_EPSILON * hi) return tn;
@@ -470,13 +468,52 @@ static double ev_refine(const evfun *f, double a, double b, int sa) {
   return hi;
 }
 
+/* first root in (0, T] of an event function without the linear term,
+ * g = p0 + R cos(w t - phi): the crossings are known in closed form,
+ * w t = phi +- acos(-p0 / R) + 2 pi k; one Newton step polishes the root.
+ * A root at t = 0 (g0 == 0 after a snap) and its round-off twin within
+ * 1e-9 / w are not events again; a tangency (|p0| = R) is not a crossing. */
+static int ev_first_root_sin(const evfun *f, double T, double *root) {
+  const double R = hypot(f->C, f->D);
+  if (!(R > 0.0)) return 0;
+  const double q = -f->p0 / R;
+  if (!(q > -1.0 && q < 1.0)) return 0;
+  const double twopi = 6.283185307179586;
+  const double th = acos(q), phi = atan2(f->D, f->C);
+  const double umin = f->g0 == 0.0 ? 1e-9 : 0.0; /* in units of w t */
+  double best = INFINITY;
+  for (int b = 0; b < 2; ++b) {
+    const double base = phi + (b ? -th : th);
+    double u = base + twopi * ceil((umin - base) / twopi);
+    if (u <= umin) u += twopi;
+    if (u < best) best = u;
+  }
+  double t = best / f->w;
+  const double c = cos(f->w * t), sn = sin(f->w * t);
+  const double g = f->p0 + f->C * c + f->D * sn;
+  const double dg = f->w * (f->D * c - f->C * sn);
+  if (dg != 0.0) {
+    const double tn = t - g / dg;
+    if (fabs(tn - t) <= 1e-6 / f->w && tn > 0.0) t = tn;
+  }
+  if (t > T) return 0;
+  *root = t;
+  return 1;
+}
+
 /* first root of f in (0, T]; the interval is cut at the analytic critical
  * points of f (zeros of f'), so f is monotone on each piece and the first
  * sign change is the first root. Critical points closer to 0 than 1e-9 / w
  * are merged into the first piece: a root there would be an event within
  * 1e-9 of an oscillation period of the previous one. */
 static int ev_first_root(const evfun *f, double T, double *root) {
+  if (f->p1 == 0.0) return ev_first_root_sin(f, T, root);
   int sa = f->g0 != 0.0 ? sgn(f->g0) : f->s0;
+  {
+    /* |C cos + D sin| <= R: no root while the linear part keeps its sign by more */
+    const double Rb = hypot(f->C, f->D);
+    if (sa != 0 && sa * f->p0 > Rb && sa * (f->p0 + f->p1 * T) > Rb) return 0;
+  }
   double a = 0.0;
   const double R = hypot(f->C, f->D);
   const double Rw = R * f->w;
