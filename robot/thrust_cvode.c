@@ -245,7 +245,9 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
     const double t_stop = t_edge < t_end ? t_edge : t_end;
     CVodeSetStopTime(mem, t_stop);
     const double tsamp = isamp < nsamp ? (double)isamp / hz : INFINITY;
-    if (tsamp <= t) { /* a grid point at the current time (after any event there) */
+    /* a grid point at the current time (after any event there), or closer to
+       it than CVODE can step: the state moves by ~|v| 1e-12 T in between */
+    if (tsamp <= t + 1e-12 * T) {
       cv_sample(o, isamp++, tsamp, y, &p);
       continue;
     }

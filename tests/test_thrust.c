@@ -343,6 +343,76 @@ static void test_divergence(void **state) {
   assert_true(isfinite(s.mean_velocity_m_s));
 }
 
+/* asymmetric stick bounds: a medium that holds any forward push lets the
+ * shell move only backward, and the other way round */
+static void test_asymmetric_bounds(void **state) {
+  (void)state;
+  static bw_thrust_sample smp[4001];
+  for (int dir = -1; dir <= 1; dir += 2) {
+    bw_thrust_def d = bw_thrust_default();
+    d.stop_side = BW_THRUST_STOP_FRONT;
+    d.fmax_n = 3.0;
+    if (dir < 0) {
+      d.drag_fwd_n = 100.0;
+      d.drag_back_n = 0.3;
+    } else {
+      d.drag_fwd_n = 0.3;
+      d.drag_back_n = 100.0;
+    }
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 20;
+    o.sample_hz = 2000.0;
+    o.samples = smp;
+    o.sample_cap = 4001;
+    bw_thrust_summary s;
+    char err[256];
+    assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
+    double prev = 0.0;
+    for (size_t i = 0; i < s.samples; ++i) {
+      assert_true(dir * smp[i].v1 >= 0.0);
+      assert_true(dir * (smp[i].s1 - prev) >= 0.0); /* ratchet: never back */
+      prev = smp[i].s1;
+    }
+    assert_true(dir * s.net_displacement_m > 1e-3);
+  }
+}
+
+/* CVODE's samples on the same grid agree with the closed form */
+static void test_cvode_samples(void **state) {
+  (void)state;
+  static bw_thrust_sample a[1001], c[1001];
+  for (int k = 0; k < 3; ++k) {
+    bw_thrust_def d = bw_thrust_default();
+    if (k == 1) {
+      d.stop_side = BW_THRUST_STOP_FRONT;
+      d.shell_mass_kg = 0.3;
+      d.inner_mass_kg = 0.164;
+    }
+    if (k == 2) {
+      d.saturate = 0;
+      d.freq_hz = 6.0;
+    }
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 5;
+    o.sample_hz = 1000.0 * d.freq_hz / 10.0;
+    o.samples = a;
+    o.sample_cap = 1001;
+    bw_thrust_summary sa, sc;
+    char err[256];
+    assert_int_equal(bw_thrust_run(&d, &o, &sa, err, sizeof err), BW_OK);
+    o.samples = c;
+    assert_int_equal(bw_thrust_run_cvode(&d, &o, &sc, err, sizeof err), BW_OK);
+    assert_int_equal(sa.samples, sc.samples);
+    assert_int_equal(sa.events, sc.events);
+    const double X = d.fmax_n / d.spring_n_m;
+    for (size_t i = 0; i < sa.samples; ++i) {
+      assert_true(a[i].t == c[i].t);
+      assert_true(fabs(a[i].s1 - c[i].s1) <= 1e-7 * X);
+      assert_true(fabs(a[i].s2 - c[i].s2) <= 1e-7 * X);
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_defaults_and_validation),
@@ -353,6 +423,8 @@ int main(void) {
       cmocka_unit_test(test_nondim),
       cmocka_unit_test(test_sample_grid),
       cmocka_unit_test(test_divergence),
+      cmocka_unit_test(test_asymmetric_bounds),
+      cmocka_unit_test(test_cvode_samples),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
