@@ -74,3 +74,17 @@ expect 0 "35 points" -- sweep sw.ini --threads 2 --out s2
 if cmp -s s1/sweep.csv s2/sweep.csv; then ok; else bad "sweep.csv differs between 1 and 2 threads"; fi
 if [ "$(wc -l < s1/sweep.csv)" -eq 36 ] && [ -s s1/sweep.png ]; then ok; else bad "sweep outputs"; fi
 if [ -e s1/sweep.record ]; then bad "sweep record left after a complete sweep"; else ok; fi
+
+# ---- golden outputs of whole scenarios ----
+while read -r name v d ev; do
+  case "$name" in "#"*|"") continue ;; esac
+  "$burrow" thrust "$src/scenarios/$name.ini" --quiet --set output.plots=false --out "g_$name" > /dev/null 2>&1
+  got=$(tr -d ' \t\n' < "g_$name/summary.json" |
+        sed -E 's/.*"mean_velocity_m_s":([^,]*),"net_displacement_m":([^,]*),.*"events":([0-9]+),.*/\1 \2 \3/')
+  if echo "$got $v $d $ev" | awk '{ rv = ($1 - $4) / $4; rd = ($2 - $5) / $5;
+        if (rv < 0) rv = -rv; if (rd < 0) rd = -rd; exit !(rv < 1e-9 && rd < 1e-9 && $3 == $6) }'; then
+    ok
+  else
+    bad "golden $name: got '$got', expected '$v $d $ev'"
+  fi
+done < "$src/tests/golden/thrust.txt"
