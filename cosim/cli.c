@@ -15,6 +15,7 @@ int bw_cli_exit_code(bw_status st) {
   case BW_EINPUT:
   case BW_EMESH: return 2;
   case BW_EIO: return 3;
+  case BW_EINTERRUPTED: return 130;
   default: return 1;
   }
 }
@@ -97,15 +98,34 @@ static const bw_cli_command commands[] = {
      "  burrow help keys     every scenario key: section, type, unit, default, range, doc\n"
      "  --markdown           print the key table as markdown (docs/scenario.md)\n",
      "", "markdown", 1, 0, cmd_help},
-    {"run", "run SCENARIO.ini: a whole run (the reduced pipeline: thrust model -> kinematics)",
-     "usage: burrow run SCENARIO.ini [--model reduced] [--set section.key=value]... [--out DIR]\n"
-     "  Runs the scenario for sim.duration_s and writes trajectory.csv, summary.json and\n"
-     "  plots (path_top.png, path_side.png, axial.png, inner.png) to DIR (default\n"
-     "  out/<scenario name>/).\n"
+    {"run", "run SCENARIO.ini: the 3D co-simulation (or --model reduced)",
+     "usage: burrow run SCENARIO.ini [--model cosim|reduced] [--set section.key=value]...\n"
+     "                  [--out DIR] [--progress] [--profile] [--quiet]\n"
+     "  Runs the scenario for sim.duration_s and writes to DIR (default\n"
+     "  out/<scenario name>/): trajectory.csv, summary.json, path_top.png,\n"
+     "  path_side.png, axial.png, inner.png; the 3D run also disturbed.bt (octovis),\n"
+     "  robot.pvd with robot_NNNNNN.vtp snapshots and obstacles.vtp (ParaView), and\n"
+     "  draws the reduced model's path beside its own.\n"
+     "  --model cosim     the robot on ODE in the granular medium (default: sim.model)\n"
      "  --model reduced   the thrust model's mean velocity drives the kinematic model\n"
-     "                    (the paper's quasi-static decoupling); default: sim.model\n"
-     "  --quiet           no summary on stdout\n",
-     "", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL, bw_cmd_run},
+     "                    (the paper's quasi-static decoupling)\n"
+     "  --progress        progress bar even when stderr is not a terminal (it shows\n"
+     "                    on a terminal for runs longer than 2 s)\n"
+     "  --profile         time per step in medium, engine, disturbed map and output\n"
+     "  --quiet           no summary on stdout\n"
+     "  Ctrl-C stops the run and writes what it has (exit code 130); a second\n"
+     "  Ctrl-C ends it at once, leaving no half-written file.\n",
+     "", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
+    {"compare", "compare SCENARIO.ini: 3D co-simulation and reduced model side by side",
+     "usage: burrow compare SCENARIO.ini [--fit-phi0] [--set section.key=value]... [--out DIR]\n"
+     "  Runs the co-simulation and the reduced pipeline on the same scenario and\n"
+     "  writes compare.json (per metric: cosim, reduced, relative difference),\n"
+     "  compare_top.png and compare_side.png (both paths), and each run's own files\n"
+     "  in DIR/cosim and DIR/reduced.\n"
+     "  --fit-phi0   give the reduced model the steering angle fitted to the 3D path\n"
+     "               (mean effective phi0 of its segments) instead of steering.phi0_deg;\n"
+     "               compare.json says which was used\n",
+     "", "fit-phi0", 2, BW_OPT_SCENARIO, bw_cmd_compare},
     {"thrust", "thrust [SCENARIO.ini]: the hybrid stick-slip thrust model alone (figs. 5-7)",
      "usage: burrow thrust [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
      "  Integrates the reduced thrust model exactly (event by event) for sim.cycles\n"
@@ -184,7 +204,14 @@ static int cmd_help(const bw_cli_command *cmd, const bw_cli_opts *o) {
   return 0;
 }
 
+volatile sig_atomic_t bw_cli_stop = 0;
+volatile sig_atomic_t bw_cli_graceful = 0;
+
 static void on_signal(int sig) {
+  if (bw_cli_graceful && !bw_cli_stop) {
+    bw_cli_stop = 1;
+    return;
+  }
   bw_outfile_cleanup_all();
   signal(sig, SIG_DFL);
   raise(sig);

@@ -3,6 +3,8 @@
 #ifndef BW_CLI_H
 #define BW_CLI_H
 
+#include <signal.h>
+
 #include "scenario.h"
 
 #ifdef __cplusplus
@@ -65,6 +67,11 @@ const char *bw_cli_named(const bw_cli_opts *o, const char *name);
 
 /* was the command-specific switch --name given */
 int bw_cli_switch(const bw_cli_command *cmd, const bw_cli_opts *o, const char *name);
+
+/* set by the first SIGINT/SIGTERM while bw_cli_graceful is on: long runs
+ * check it, stop, and write what they have; a second signal ends the process */
+extern volatile sig_atomic_t bw_cli_stop;
+extern volatile sig_atomic_t bw_cli_graceful;
 
 /* exit code for a status: 2 for bad input, 3 for I/O, 1 otherwise */
 int bw_cli_exit_code(bw_status st);

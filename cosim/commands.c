@@ -10,6 +10,7 @@
 #include "output.h"
 #include "sweep.h"
 #include "vtk.h"
+#include "cosim_out.h"
 
 
 static int fail(bw_status st, const char *err) {
@@ -315,8 +316,18 @@ static void print_run_summary(const char *dir, const bw_spec *s, const bw_run_su
            "fit rms %.2g mm\n",
            i + 1, sum->seg[i].t0_s, sum->seg[i].t1_s, sum->seg[i].psi_deg, sum->seg[i].radius_m,
            sum->seg[i].phi0_deg, 1e3 * sum->seg[i].rms_m);
-  printf("results: %s/{trajectory.csv, summary.json%s}\n", dir,
-         s->output.plots ? ", path_top.png, path_side.png, axial.png, inner.png" : "");
+  printf("results: %s/{trajectory.csv, summary.json%s%s}\n", dir,
+         s->output.plots ? ", path_top.png, path_side.png, axial.png, inner.png" : "",
+         strcmp(sum->model, "cosim") == 0 ? ", disturbed.bt, robot.pvd, obstacles.vtp" : "");
+}
+
+/* run the scenario's model (cosim or reduced); traj and sum always set */
+static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts *o, bw_traj *t,
+                           bw_run_summary *sum, char *err, size_t errlen) {
+  memset(t, 0, sizeof *t);
+  if (s->sim.model == BW_MODEL_COSIM)
+    return bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t, sum, err, errlen);
+  return bw_reduced_run(s, t, sum, err, errlen);
 }
 
 int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
@@ -326,17 +337,25 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (rc) return rc;
   char err[2048], dir[1024], werr[2048];
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
-  bw_traj t;
-  bw_run_summary sum;
-  memset(&t, 0, sizeof t);
-  bw_status st = bw_reduced_run(&s, &t, &sum, err, sizeof err);
-  if (st != BW_OK && st != BW_EDIVERGED) {
+  bw_cli_graceful = 1; /* the first Ctrl-C stops the run and keeps what it has */
+  bw_traj t, ov;
+  bw_run_summary sum, osum;
+  bw_status st = run_model(&s, dir, o, &t, &sum, err, sizeof err);
+  if (st != BW_OK && st != BW_EDIVERGED && st != BW_EINTERRUPTED) {
     bw_traj_free(&t);
     return fail(st, err);
   }
-  /* a diverged run still writes what it has */
-  bw_status wst = bw_run_write(dir, &s, &t, &sum, NULL, werr, sizeof werr);
+  /* the reduced model's path beside the 3D one */
+  const bw_traj *overlay = NULL;
+  memset(&ov, 0, sizeof ov);
+  if (s.sim.model == BW_MODEL_COSIM && st == BW_OK) {
+    char oerr[1024];
+    if (bw_reduced_run(&s, &ov, &osum, oerr, sizeof oerr) == BW_OK) overlay = &ov;
+  }
+  /* a diverged or interrupted run still writes what it has */
+  bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
   bw_traj_free(&t);
+  bw_traj_free(&ov);
   if (wst != BW_OK) return fail(wst, werr);
   if (!o->quiet) print_run_summary(dir, &s, &sum);
   if (st != BW_OK) return fail(st, err);
@@ -538,6 +557,101 @@ int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
   free(ff);
   bw_medium_work_free(&work);
   bw_mesh_free(&mesh);
+  if (st != BW_OK) return fail(st, err);
+  return 0;
+}
+
+/* ---- burrow compare ---- */
+
+static void compare_metric(cJSON *root, const char *name, double a, double b) {
+  cJSON *o = cJSON_AddObjectToObject(root, name);
+  bw_json_num(o, "cosim", a);
+  bw_json_num(o, "reduced", b);
+  double scale = fmax(fabs(a), fabs(b));
+  bw_json_num(o, "relative_difference", scale > 0 ? (a - b) / scale : 0.0);
+}
+
+int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  bw_spec s;
+  int rc = bw_cli_load_spec(o, &s);
+  if (rc) return rc;
+  char err[2048], dir[1024], sub[1100], path[1200];
+  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
+  bw_cli_graceful = 1;
+  bw_spec sc = s, sr = s;
+  sc.sim.model = BW_MODEL_COSIM;
+  sr.sim.model = BW_MODEL_REDUCED;
+  bw_traj tc, tr;
+  bw_run_summary rc_, rr;
+  bw_path_join(sub, sizeof sub, dir, "cosim");
+  bw_status st = bw_mkdirs(sub, err, sizeof err);
+  if (st == BW_OK) st = run_model(&sc, sub, o, &tc, &rc_, err, sizeof err);
+  if (st != BW_OK) {
+    bw_traj_free(&tc);
+    return fail(st, err);
+  }
+  if ((st = bw_run_write(sub, &sc, &tc, &rc_, NULL, err, sizeof err)) != BW_OK) {
+    bw_traj_free(&tc);
+    return fail(st, err);
+  }
+  /* the reduced model's steering angle: the scenario's, or fitted to the 3D path */
+  int fit = bw_cli_switch(cmd, o, "fit-phi0");
+  double phi0 = s.steering.phi0_deg;
+  if (fit) {
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < rc_.nseg; ++i)
+      if (isfinite(rc_.seg[i].phi0_deg)) sum += rc_.seg[i].phi0_deg, ++n;
+    if (n == 0) {
+      bw_traj_free(&tc);
+      return fail(BW_EINPUT, "compare --fit-phi0: the 3D path has no fitted segment");
+    }
+    phi0 = sum / n;
+    sr.steering.phi0_deg = phi0;
+  }
+  bw_path_join(sub, sizeof sub, dir, "reduced");
+  st = bw_mkdirs(sub, err, sizeof err);
+  if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, err, sizeof err);
+  if (st == BW_OK) st = bw_run_write(sub, &sr, &tr, &rr, NULL, err, sizeof err);
+  if (st != BW_OK) {
+    bw_traj_free(&tc), bw_traj_free(&tr);
+    return fail(st, err);
+  }
+  cJSON *root = cJSON_CreateObject();
+  char name[256];
+  bw_spec_name(&s, name, sizeof name);
+  cJSON_AddStringToObject(root, "scenario", name);
+  cJSON_AddStringToObject(root, "reduced_phi0_source", fit ? "fitted to the cosim path (--fit-phi0)" : "scenario (steering.phi0_deg)");
+  bw_json_num(root, "reduced_phi0_deg", phi0);
+  cJSON *m = cJSON_AddObjectToObject(root, "metrics");
+  compare_metric(m, "net_displacement_m", rc_.net_displacement_m, rr.net_displacement_m);
+  compare_metric(m, "mean_axial_speed_m_s", rc_.mean_axial_speed_m_s, rr.mean_axial_speed_m_s);
+  compare_metric(m, "path_length_m", rc_.path_length_m, rr.path_length_m);
+  compare_metric(m, "final_x_m", rc_.final_position_m[0], rr.final_position_m[0]);
+  compare_metric(m, "final_y_m", rc_.final_position_m[1], rr.final_position_m[1]);
+  compare_metric(m, "final_z_m", rc_.final_position_m[2], rr.final_position_m[2]);
+  compare_metric(m, "final_yaw_deg", rc_.final_rpy_deg[2], rr.final_rpy_deg[2]);
+  compare_metric(m, "depth_change_m", rc_.depth_change_m, rr.depth_change_m);
+  int nseg = rc_.nseg < rr.nseg ? rc_.nseg : rr.nseg;
+  for (int i = 0; i < nseg; ++i) {
+    char key[64];
+    snprintf(key, sizeof key, "segment_%d_radius_m", i + 1);
+    compare_metric(m, key, rc_.seg[i].radius_m, rr.seg[i].radius_m);
+  }
+  bw_path_join(path, sizeof path, dir, "compare.json");
+  st = bw_json_write(root, path, err, sizeof err);
+  cJSON_Delete(root);
+  if (st == BW_OK && s.output.plots) st = bw_run_plot_paths(dir, "compare", &s, &tc, &tr, err, sizeof err);
+  if (st == BW_OK && !o->quiet) {
+    printf("%s: cosim vs reduced (reduced phi0 = %.4g deg, %s)\n", name, phi0, fit ? "fitted" : "scenario");
+    printf("  net displacement %.6g vs %.6g mm; mean axial speed %.6g vs %.6g mm/s\n",
+           1e3 * rc_.net_displacement_m, 1e3 * rr.net_displacement_m, 1e3 * rc_.mean_axial_speed_m_s,
+           1e3 * rr.mean_axial_speed_m_s);
+    for (int i = 0; i < nseg; ++i)
+      printf("  segment %d radius %.4g vs %.4g m\n", i + 1, rc_.seg[i].radius_m, rr.seg[i].radius_m);
+    printf("results: %s/{compare.json, compare_top.png, compare_side.png, cosim/, reduced/}\n", dir);
+  }
+  bw_traj_free(&tc), bw_traj_free(&tr);
   if (st != BW_OK) return fail(st, err);
   return 0;
 }

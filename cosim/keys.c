@@ -23,8 +23,8 @@ static const bw_key keys[] = {
       "scenario name used for the default output folder (default: the file's base name)"),
     K(scenario, description, BW_KEY_STRING, "", "", NONE, NULL, "free text, copied to summaries"),
 
-    K(sim, model, BW_KEY_ENUM, "", "reduced", NONE, "reduced",
-      "model `burrow run` uses: reduced = thrust model + kinematics (quasi-static decoupling)"),
+    K(sim, model, BW_KEY_ENUM, "", "cosim", NONE, "reduced|cosim",
+      "model `burrow run` uses: cosim = the 3D co-simulation; reduced = thrust model + kinematics"),
     K(sim, duration_s, BW_KEY_REAL, "s", "60", POS, NULL, "simulated time of a run"),
     K(sim, dt_s, BW_KEY_REAL, "s", "1e-4", POS, NULL, "fixed time step of the 3D simulation"),
     K(sim, cycles, BW_KEY_INT, "", "200", R(1.0, 1e8, 0, 0), NULL,

@@ -188,13 +188,13 @@ static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
   return root;
 }
 
-static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t,
-                             const bw_traj *ov, char *err, size_t errlen) {
-  char path[1200];
+bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
+                           const bw_traj *ov, char *err, size_t errlen) {
+  char path[1200], file[256];
   int n = t->n, m = ov ? ov->n : 0;
-  double *buf = malloc(sizeof(double) * (size_t)(4 * n + 4 * m + 8));
+  double *buf = malloc(sizeof(double) * (size_t)(3 * n + 3 * m + 8));
   if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
-  double *x = buf, *y = x + n, *z = y + n, *w = z + n, *ox = w + n, *oy = ox + m, *oz = oy + m;
+  double *x = buf, *y = x + n, *z = y + n, *ox = z + n, *oy = ox + m, *oz = oy + m;
   for (int i = 0; i < n; ++i) {
     x[i] = t->pos[3 * i];
     y[i] = t->pos[3 * i + 1];
@@ -211,18 +211,34 @@ static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t
                      {ox, oy, m, "reduced model", 1, 2}};
   snprintf(title, sizeof title, "%s: path seen from above", name);
   bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0};
-  bw_path_join(path, sizeof path, dir, "path_top.png");
+  snprintf(file, sizeof file, "%s_top.png", stem);
+  bw_path_join(path, sizeof path, dir, file);
   bw_status st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
   if (st == BW_OK) {
     sr[0].y = z;
     sr[1].y = oz;
-    snprintf(title, sizeof title, "%s: path seen from the side (surface at z = 0)", name);
+    snprintf(title, sizeof title, "%s: path seen from the side (surface at z = %g m)", name,
+             s->medium.surface_z_m);
     d.title = title;
     d.ylabel = "z (m)";
     d.equal_aspect = 0;
-    bw_path_join(path, sizeof path, dir, "path_side.png");
+    snprintf(file, sizeof file, "%s_side.png", stem);
+    bw_path_join(path, sizeof path, dir, file);
     st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
   }
+  free(buf);
+  return st;
+}
+
+static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t,
+                             const bw_traj *ov, char *err, size_t errlen) {
+  char path[1200], title[300], name[200];
+  int n = t->n;
+  bw_spec_name(s, name, sizeof name);
+  bw_status st = bw_run_plot_paths(dir, "path", s, t, ov, err, errlen);
+  double *buf = malloc(sizeof(double) * (size_t)(4 * n + 8));
+  if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  double *x = buf, *y = x + n, *z = y + n, *w = z + n;
   if (st == BW_OK) {
     /* axial displacement: the integral of the shell's axial velocity */
     w[0] = 0;

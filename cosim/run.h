@@ -72,6 +72,11 @@ bw_status bw_run_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary
 /* path length, chord, final pose, depth change from the trajectory */
 void bw_run_finish_summary(const bw_traj *t, bw_run_summary *sum);
 
+/* plots of the path from above and from the side: DIR/<stem>_top.png and
+ * DIR/<stem>_side.png, with overlay (may be NULL) drawn beside it */
+bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
+                           const bw_traj *overlay, char *err, size_t errlen);
+
 /* write trajectory.csv, summary.json and the plots into dir; overlay (may be
  * NULL) is a second trajectory drawn beside the first (e.g. the reduced path) */
 bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,

@@ -19,7 +19,7 @@ extern "C" {
 #define BW_STR_MAX 1024 /* longest string value (schedules, paths), bytes */
 
 typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
-typedef enum { BW_MODEL_REDUCED = 0 } bw_model_key;
+typedef enum { BW_MODEL_REDUCED = 0, BW_MODEL_COSIM = 1 } bw_model_key;
 typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1 } bw_kinematics_key;
 
 #define BW_MAX_OBSTACLES 16

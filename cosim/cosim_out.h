@@ -1,0 +1,20 @@
+/* cosim/cosim_out.h — running the 3D co-simulation for the command line */
+#ifndef BW_COSIM_OUT_H
+#define BW_COSIM_OUT_H
+
+#include <signal.h>
+
+#include "coupling.h"
+#include "run.h"
+#include "scenario.h"
+
+/* Run the co-simulation of s with a progress line (terminal or forced), VTP
+ * snapshots (robot_NNNNNN.vtp + robot.pvd), obstacles.vtp and disturbed.bt in
+ * dir; profile prints the time per step by phase on stderr. traj and sum are
+ * filled (free traj with bw_traj_free, also after an error); on BW_EDIVERGED
+ * and BW_EINTERRUPTED they hold what was computed and the files are written. */
+bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, int profile,
+                               volatile sig_atomic_t *stop, bw_traj *traj, bw_run_summary *sum,
+                               char *err, size_t errlen);
+
+#endif
