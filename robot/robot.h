@@ -8,5 +8,7 @@
 #include "geometry.h"
 #include "kinematics.h"
 #include "thrust.h"
+#include "actuator.h"
+#include "assembly.h"
 
 #endif

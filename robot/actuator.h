@@ -1,0 +1,114 @@
+/* robot/actuator.h — the robot's actuators and controllers, shared by the
+ * reduced models and the robot built in the engine:
+ *   - the solenoid of eq. (7), F = eta(t) (F_max - alpha_s x), with its square
+ *     wave eta(t), optional saturation to [0, F_max] and an optional voltage
+ *     interface giving F_max;
+ *   - the tip roll target psi(t): a schedule of (time, angle) points, held,
+ *     plus constant spin or duty-cycled spinning. psi(t) is evaluated by
+ *     bw_needle_roll_at (kinematics.h), so the needle model and the 3D robot
+ *     share one definition of the roll;
+ *   - the tip motor: a DC-motor position controller with a rate limit.
+ * SI units; angles in rad (degrees only where a name says _deg). */
+#ifndef BW_ROBOT_ACTUATOR_H
+#define BW_ROBOT_ACTUATOR_H
+
+#include <stddef.h>
+
+#include "core.h"
+#include "kinematics.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- solenoid, eq. (7) ---- */
+
+#define BW_SOLENOID_TABLE_MAX 16 /* points of a volts -> F_max table */
+
+typedef struct {
+  double fmax_n;           /* F_max, N (default 2, the paper's fig. 5); used when volts = 0 */
+  double coeff_n_m;        /* alpha_s of eq. (7), N/m, >= 0 (default 200, Table II) */
+  double freq_hz;          /* square-wave frequency f, Hz, > 0 (default 10) */
+  double duty;             /* on fraction of each period, (0, 1) (default 0.5); on at t = 0 */
+  int saturate;            /* 1 (default): F limited to [0, F_max]; 0: the linear law */
+  /* voltage interface (the paper ran 8.5 / 10 / 11.5 V but gives no force map):
+   * with volts > 0, F_max = volts * newtons_per_volt if table_n == 0, else F_max is
+   * interpolated linearly in the table (held constant outside it) */
+  double volts;            /* supply voltage, V, >= 0 (default 0: use fmax_n) */
+  double newtons_per_volt; /* N/V, >= 0 (default 0.2: 10 V gives the paper's 2 N) */
+  int table_n;             /* points in the table, 0 or 2..BW_SOLENOID_TABLE_MAX (default 0) */
+  double table_volts[BW_SOLENOID_TABLE_MAX];  /* strictly increasing, V */
+  double table_fmax_n[BW_SOLENOID_TABLE_MAX]; /* F_max at those voltages, N, >= 0 */
+} bw_solenoid_def;
+
+/* the defaults above */
+bw_solenoid_def bw_solenoid_default(void);
+
+/* BW_OK, or BW_EINPUT naming the bad field; err may be NULL */
+bw_status bw_solenoid_check(const bw_solenoid_def *d, char *err, size_t errlen);
+
+/* the effective F_max, N: fmax_n, or from volts through the map or table */
+double bw_solenoid_fmax(const bw_solenoid_def *d);
+
+/* the square wave eta(t) in {0, 1}: 1 on [k T, (k + D) T), T = 1/f, t in s */
+int bw_solenoid_eta(const bw_solenoid_def *d, double t_s);
+
+/* eq. (7): the force on the shell (+e; the inner mass feels its opposite), N,
+ * at time t_s (s) and relative position x_m = s1 - s2 (m): eta (F_max - alpha_s x),
+ * clamped to [0, F_max] when saturate is on */
+double bw_solenoid_force(const bw_solenoid_def *d, double t_s, double x_m);
+
+/* ---- tip roll target psi(t) ---- */
+
+#define BW_ROLL_SCHEDULE_MAX 64 /* points of steering.schedule */
+
+typedef struct {
+  int nsched;              /* schedule points, 0..BW_ROLL_SCHEDULE_MAX (default 0: psi = 0) */
+  bw_kin_point sched[BW_ROLL_SCHEDULE_MAX]; /* (t_s, psi rad), times strictly increasing,
+                                               each value held until the next */
+  bw_needle_roll_mode mode; /* HOLD (default), SPIN (constant rate) or DUTY */
+  double spin_rate_rad_s;   /* SPIN: roll rate, rad/s (default 0) */
+  double duty_period_s;     /* DUTY: period T, s, > 0 (default 1) */
+  double duty;              /* DUTY: spinning fraction in [0, 1] (default 0.5) */
+  int duty_turns;           /* DUTY: full turns per spin phase, >= 1 (default 1) */
+} bw_roll_def;
+
+bw_roll_def bw_roll_default(void);
+
+/* BW_OK, or BW_EINPUT naming the bad field */
+bw_status bw_roll_check(const bw_roll_def *d, char *err, size_t errlen);
+
+/* the roll target psi(t), rad, not wrapped (spin accumulates): the held
+ * schedule value plus the spin part, through bw_needle_roll_at */
+double bw_roll_at(const bw_roll_def *d, double t_s);
+
+/* the same roll as the needle model's inputs: copies mode, spin and duty
+ * fields into *needle (its other fields are left as they are) */
+void bw_roll_to_needle(const bw_roll_def *d, bw_needle_def *needle);
+
+/* ---- tip motor: DC-motor position control of psi ----
+ * The commanded roll rate is w = clamp(dpsi_target/dt + gain (psi_target - psi),
+ * +-rate_limit): a proportional position loop with the target's rate fed
+ * forward, limited by the motor's no-load speed. The engine's hinge motor then
+ * drives the hinge rate to w with at most max_torque (the stall torque); the
+ * torque reacts on the shell through the hinge. */
+typedef struct {
+  double rate_limit_deg_s; /* actuator.tip_rate_deg_s, deg/s, > 0 (default 360; the
+                              paper does not give its motor's speed) */
+  double gain_per_s;       /* position gain, 1/s, > 0 (default 50) */
+  double max_torque_nm;    /* stall torque, N m, > 0 (default 0.05) */
+} bw_tipmotor_def;
+
+bw_tipmotor_def bw_tipmotor_default(void);
+
+bw_status bw_tipmotor_check(const bw_tipmotor_def *d, char *err, size_t errlen);
+
+/* the commanded roll rate, rad/s: psi and psi_target in rad, target_rate in
+ * rad/s (the feed-forward, may be 0) */
+double bw_tipmotor_rate(const bw_tipmotor_def *d, double psi_rad, double psi_target_rad,
+                        double target_rate_rad_s);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,589 @@
+/* robot/assembly.c — the robot's three bodies in the engine, its internal
+ * forces, the inner friction as a bounded impulse, the tip motor loop and the
+ * 1-D check mode (docs/robot.md) */
+#include "assembly.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define HULL_DIRS 128    /* support directions sampled for a part's collision hull */
+#define ROBOT_DOUBLES 12 /* the robot's own saved state (below) */
+
+struct bw_robot {
+  bw_robot_def def;
+  bw_engine *e;
+  bw_engine_body body[BW_ROBOT_NBODY];
+  bw_engine_joint slider; /* shell (body1) - inner (body2): position = x = s1 - s2 */
+  bw_engine_joint hinge;  /* tip (body1) - shell (body2): angle = psi */
+  bw_engine_joint rail;   /* check_1d: shell on a slider to the world */
+  bw_engine_stick stick;  /* shell against the medium */
+  bw_mesh mesh[BW_ROBOT_NBODY]; /* shell and tip (+ fin) meshes, body frames */
+  double pos0_m[3], axis0[3];   /* initial shell origin and axis e0, world */
+  double fc_n;            /* inner friction bound mu1 m2 g, N */
+  /* changing state (saved with the engine's) */
+  double psi_rad;         /* unwrapped hinge angle */
+  double hinge_last_rad;  /* last raw hinge angle, (-pi, pi] */
+  double psi_target_rad;
+  double solenoid_n;
+  int eta, impact;
+  double friction_n;      /* friction on the shell in the last step */
+  int inner_stuck;
+  /* scratch for the step's roll-backs (allocated at build, not per step) */
+  double *buf;
+  size_t nbuf;
+};
+
+bw_robot_def bw_robot_default(void) {
+  bw_robot_def d;
+  memset(&d, 0, sizeof d);
+  d.geometry = bw_robot_geometry_default();
+  d.mesh_path = NULL;
+  d.tip_mesh_path = NULL;
+  d.mesh_scale_m_per_unit = 1.0;
+  d.mass_model = BW_ROBOT_MASS_SHELL;
+  d.shell_mass_kg = 0.164;
+  d.inner_mass_kg = 0.3;
+  d.inner_friction = 0.05;
+  d.spring_n_m = 244.0;
+  d.impact_spring_n_m = 2500.0;
+  d.impact_gap_m = 0.0;
+  d.stop_side = BW_ROBOT_STOP_REAR;
+  d.gravity_m_s2 = 9.81;
+  d.inner_radius_m = 0.012;
+  d.inner_length_m = 0.05;
+  d.inner_centre_x_m = 0.0;
+  d.solenoid = bw_solenoid_default();
+  d.roll = bw_roll_default();
+  d.tip_motor = bw_tipmotor_default();
+  d.pos_m[0] = 0.0;
+  d.pos_m[1] = 0.0;
+  d.pos_m[2] = -0.045;
+  d.quat[0] = 1.0;
+  d.quat[1] = d.quat[2] = d.quat[3] = 0.0;
+  d.collide = 1;
+  d.check_1d = 0;
+  /* mu2 gamma rho g d (2 pi R L + 2 pi R^2), Table II, R = 0.016, L = 0.2, d = 0.045 */
+  {
+    const double R = 0.016, L = 0.2;
+    double f = 0.2 * 0.5 * 1510.0 * 9.81 * 0.045 * (2.0 * M_PI * R * L + 2.0 * M_PI * R * R);
+    d.check_fwd_n = f;
+    d.check_back_n = f;
+  }
+  return d;
+}
+
+static int finite_pos(double v) { return isfinite(v) && v > 0.0; }
+static int finite_nonneg(double v) { return isfinite(v) && v >= 0.0; }
+
+bw_status bw_robot_check(const bw_robot_def *d, char *err, size_t errlen) {
+  if (!d) return bw_errorf(BW_EINPUT, err, errlen, "robot: no def");
+  bw_status st = bw_robot_geometry_check(&d->geometry, err, errlen);
+  if (st != BW_OK) return st;
+  if (d->mesh_path && !d->tip_mesh_path)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "robot: mesh = %s needs tip_mesh (the rotating part)", d->mesh_path);
+  if (!d->mesh_path && d->tip_mesh_path)
+    return bw_errorf(BW_EINPUT, err, errlen, "robot: tip_mesh = %s needs mesh (the shell)",
+                     d->tip_mesh_path);
+  if (!finite_pos(d->mesh_scale_m_per_unit))
+    return bw_errorf(BW_EINPUT, err, errlen, "robot: mesh_scale_m_per_unit = %g: must be > 0",
+                     d->mesh_scale_m_per_unit);
+  if (d->mass_model != BW_ROBOT_MASS_SOLID && d->mass_model != BW_ROBOT_MASS_SHELL)
+    return bw_errorf(BW_EINPUT, err, errlen, "robot: unknown mass_model %d", (int)d->mass_model);
+  const struct {
+    const char *name;
+    double v;
+    int pos;
+  } f[] = {{"shell_mass_kg", d->shell_mass_kg, 1},   {"inner_mass_kg", d->inner_mass_kg, 1},
+           {"inner_friction", d->inner_friction, 0}, {"spring_n_m", d->spring_n_m, 0},
+           {"impact_spring_n_m", d->impact_spring_n_m, 0},
+           {"impact_gap_m", d->impact_gap_m, 0},     {"gravity_m_s2", d->gravity_m_s2, 0},
+           {"inner_radius_m", d->inner_radius_m, 1}, {"inner_length_m", d->inner_length_m, 1},
+           {"check_fwd_n", d->check_fwd_n, 0},       {"check_back_n", d->check_back_n, 0}};
+  for (size_t i = 0; i < sizeof f / sizeof f[0]; ++i)
+    if (f[i].pos ? !finite_pos(f[i].v) : !finite_nonneg(f[i].v))
+      return bw_errorf(BW_EINPUT, err, errlen, "robot: %s = %g: must be %s", f[i].name, f[i].v,
+                       f[i].pos ? "> 0" : ">= 0");
+  if (!isfinite(d->inner_centre_x_m))
+    return bw_errorf(BW_EINPUT, err, errlen, "robot: inner_centre_x_m is not finite");
+  if (d->stop_side != BW_ROBOT_STOP_REAR && d->stop_side != BW_ROBOT_STOP_FRONT)
+    return bw_errorf(BW_EINPUT, err, errlen, "robot: unknown stop_side %d", (int)d->stop_side);
+  if (!d->mesh_path && !(d->inner_radius_m < d->geometry.radius_m))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "robot: inner_radius_m = %g: must be below the shell radius %g",
+                     d->inner_radius_m, d->geometry.radius_m);
+  double qn = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    if (!isfinite(d->quat[i])) return bw_errorf(BW_EINPUT, err, errlen, "robot: quat not finite");
+    qn += d->quat[i] * d->quat[i];
+  }
+  if (!(qn > 1e-12)) return bw_errorf(BW_EINPUT, err, errlen, "robot: quat is zero");
+  for (int i = 0; i < 3; ++i)
+    if (!isfinite(d->pos_m[i]))
+      return bw_errorf(BW_EINPUT, err, errlen, "robot: pos_m is not finite");
+  if ((st = bw_solenoid_check(&d->solenoid, err, errlen)) != BW_OK) return st;
+  if ((st = bw_roll_check(&d->roll, err, errlen)) != BW_OK) return st;
+  return bw_tipmotor_check(&d->tip_motor, err, errlen);
+}
+
+/* ---- small vector helpers ---- */
+static void quat_rot(const double q[4], double R[9]) {
+  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
+  R[0] = 1 - 2 * (y * y + z * z);
+  R[1] = 2 * (x * y - w * z);
+  R[2] = 2 * (x * z + w * y);
+  R[3] = 2 * (x * y + w * z);
+  R[4] = 1 - 2 * (x * x + z * z);
+  R[5] = 2 * (y * z - w * x);
+  R[6] = 2 * (x * z - w * y);
+  R[7] = 2 * (y * z + w * x);
+  R[8] = 1 - 2 * (x * x + y * y);
+}
+
+static double dot3(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void to_engine_mass(const bw_robot_mass *m, bw_engine_mass *o) {
+  o->mass_kg = m->mass_kg;
+  for (int i = 0; i < 3; ++i) o->com_m[i] = m->com_m[i];
+  o->inertia[0] = m->inertia[0];
+  o->inertia[1] = m->inertia[4];
+  o->inertia[2] = m->inertia[8];
+  o->inertia[3] = m->inertia[1];
+  o->inertia[4] = m->inertia[2];
+  o->inertia[5] = m->inertia[5];
+}
+
+/* a convex collision hull for a part: the mesh vertices that are extreme in
+ * HULL_DIRS directions spread over the sphere (a Fibonacci lattice); the
+ * engine's hull takes at most 256 points, a mesh at 2 mm has thousands */
+static bw_status add_hull(bw_engine *e, bw_engine_body b, const bw_mesh *m, char *err,
+                          size_t errlen) {
+  int idx[HULL_DIRS], n = 0;
+  const double ga = M_PI * (3.0 - sqrt(5.0));
+  for (int k = 0; k < HULL_DIRS; ++k) {
+    double z = 1.0 - (2.0 * k + 1.0) / HULL_DIRS, r = sqrt(1.0 - z * z);
+    double d[3] = {r * cos(ga * k), r * sin(ga * k), z};
+    int best = 0;
+    double bv = -INFINITY;
+    for (int i = 0; i < m->nvert; ++i) {
+      double v = dot3(d, &m->vert[3 * i]);
+      if (v > bv) bv = v, best = i;
+    }
+    int seen = 0;
+    for (int j = 0; j < n; ++j) seen |= idx[j] == best;
+    if (!seen) idx[n++] = best;
+  }
+  double pts[HULL_DIRS * 3];
+  for (int j = 0; j < n; ++j)
+    for (int c = 0; c < 3; ++c) pts[3 * j + c] = m->vert[3 * idx[j] + c];
+  bw_engine_shape_def s = bw_engine_shape_default(BW_ENGINE_SHAPE_HULL);
+  s.points_m = pts;
+  s.npoints = n;
+  return bw_engine_body_add_shape(e, b, &s, err, errlen);
+}
+
+/* robot-surface view of a medium mesh (shares its arrays) */
+static bw_robot_surface surface_of(const bw_mesh *m) {
+  bw_robot_surface s = {m->nvert, m->vert, m->nfacet, m->tri};
+  return s;
+}
+
+/* the parametric meshes: shell, and tip + fin merged into one mesh */
+static bw_status parametric_meshes(const bw_robot_def *d, bw_mesh *shell, bw_mesh *tip,
+                                   char *err, size_t errlen) {
+  bw_robot_mesh rm;
+  bw_status st = bw_robot_mesh_build(&d->geometry, &rm, err, errlen);
+  if (st != BW_OK) return st;
+  const bw_robot_surface *s = &rm.part[BW_ROBOT_PART_SHELL];
+  st = bw_mesh_from_triangles(s->vert, s->nvert, s->tri, s->ntri, shell, err, errlen);
+  if (st == BW_OK) {
+    const bw_robot_surface *t = &rm.part[BW_ROBOT_PART_TIP], *f = &rm.part[BW_ROBOT_PART_FIN];
+    int nv = t->nvert + f->nvert, nt = t->ntri + f->ntri;
+    double *v = malloc(sizeof(double) * 3 * (size_t)nv);
+    int *tr = malloc(sizeof(int) * 3 * (size_t)nt);
+    if (!v || !tr) {
+      st = bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory for the tip mesh");
+    } else {
+      memcpy(v, t->vert, sizeof(double) * 3 * (size_t)t->nvert);
+      if (f->nvert) memcpy(v + 3 * t->nvert, f->vert, sizeof(double) * 3 * (size_t)f->nvert);
+      memcpy(tr, t->tri, sizeof(int) * 3 * (size_t)t->ntri);
+      for (int i = 0; i < 3 * f->ntri; ++i) tr[3 * t->ntri + i] = f->tri[i] + t->nvert;
+      st = bw_mesh_from_triangles(v, nv, tr, nt, tip, err, errlen);
+    }
+    free(v);
+    free(tr);
+  }
+  bw_robot_mesh_free(&rm);
+  return st;
+}
+
+void bw_robot_free(bw_robot *r) {
+  if (!r) return;
+  for (int i = 0; i < BW_ROBOT_NBODY; ++i) bw_mesh_free(&r->mesh[i]);
+  free(r->buf);
+  free(r);
+}
+
+bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, char *err,
+                         size_t errlen) {
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "robot: no output");
+  *out = NULL;
+  if (!e) return bw_errorf(BW_EINPUT, err, errlen, "robot: no engine");
+  bw_status st = bw_robot_check(def, err, errlen);
+  if (st != BW_OK) return st;
+  bw_robot *r = calloc(1, sizeof *r);
+  if (!r) return bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory");
+  r->def = *def;
+  r->def.mesh_path = r->def.tip_mesh_path = NULL; /* not kept: the caller's strings */
+  r->e = e;
+
+  /* meshes */
+  if (def->mesh_path) {
+    st = bw_mesh_load(def->mesh_path, def->mesh_scale_m_per_unit, &r->mesh[BW_ROBOT_SHELL], err,
+                      errlen);
+    if (st == BW_OK)
+      st = bw_mesh_load(def->tip_mesh_path, def->mesh_scale_m_per_unit, &r->mesh[BW_ROBOT_TIP],
+                        err, errlen);
+  } else {
+    st = parametric_meshes(def, &r->mesh[BW_ROBOT_SHELL], &r->mesh[BW_ROBOT_TIP], err, errlen);
+  }
+  if (st != BW_OK) goto fail;
+
+  /* mass properties: shell_mass_kg over the shell and tip parts (fin included) */
+  bw_robot_mass shell_m, tip_m;
+  {
+    bw_robot_mesh rm;
+    memset(&rm, 0, sizeof rm);
+    rm.part[BW_ROBOT_PART_SHELL] = surface_of(&r->mesh[BW_ROBOT_SHELL]);
+    rm.part[BW_ROBOT_PART_TIP] = surface_of(&r->mesh[BW_ROBOT_TIP]);
+    st = bw_robot_mass_properties(&rm, def->shell_mass_kg, def->mass_model, NULL, &shell_m,
+                                  &tip_m, err, errlen);
+    if (st != BW_OK) goto fail;
+  }
+
+  /* the inner mass sits in the middle of the fixed shell part unless placed */
+  double cx = def->inner_centre_x_m;
+  if (cx == 0.0) {
+    double lo = INFINITY, hi = -INFINITY;
+    const bw_mesh *m = &r->mesh[BW_ROBOT_SHELL];
+    for (int i = 0; i < m->nvert; ++i) {
+      lo = fmin(lo, m->vert[3 * i]);
+      hi = fmax(hi, m->vert[3 * i]);
+    }
+    cx = 0.5 * (lo + hi);
+  }
+
+  double R[9];
+  quat_rot(def->quat, R);
+  for (int i = 0; i < 3; ++i) {
+    r->pos0_m[i] = def->pos_m[i];
+    r->axis0[i] = R[3 * i];
+  }
+
+  const char *names[BW_ROBOT_NBODY] = {"shell", "inner mass", "tip"};
+  for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
+    bw_engine_body_def bd = bw_engine_body_default();
+    bd.name = names[b];
+    if (b == BW_ROBOT_INNER) {
+      bw_engine_mass_cylinder(def->inner_mass_kg, def->inner_radius_m, def->inner_length_m, 0,
+                              &bd.mass);
+      for (int i = 0; i < 3; ++i) bd.pos_m[i] = def->pos_m[i] + cx * r->axis0[i];
+    } else {
+      to_engine_mass(b == BW_ROBOT_SHELL ? &shell_m : &tip_m, &bd.mass);
+      for (int i = 0; i < 3; ++i) bd.pos_m[i] = def->pos_m[i];
+    }
+    for (int i = 0; i < 4; ++i) bd.quat[i] = def->quat[i];
+    st = bw_engine_body_create(e, &bd, &r->body[b], err, errlen);
+    if (st != BW_OK) goto fail;
+  }
+
+  st = bw_engine_slider_create(e, r->body[BW_ROBOT_SHELL], r->body[BW_ROBOT_INNER], r->axis0,
+                               &r->slider, err, errlen);
+  if (st != BW_OK) goto fail;
+  st = bw_engine_hinge_create(e, r->body[BW_ROBOT_TIP], r->body[BW_ROBOT_SHELL], def->pos_m,
+                              r->axis0, &r->hinge, err, errlen);
+  if (st != BW_OK) goto fail;
+  st = bw_engine_stick_create(e, r->body[BW_ROBOT_SHELL], &r->stick, err, errlen);
+  if (st != BW_OK) goto fail;
+
+  if (def->collide && !def->check_1d) {
+    st = add_hull(e, r->body[BW_ROBOT_SHELL], &r->mesh[BW_ROBOT_SHELL], err, errlen);
+    if (st == BW_OK) st = add_hull(e, r->body[BW_ROBOT_TIP], &r->mesh[BW_ROBOT_TIP], err, errlen);
+    if (st != BW_OK) goto fail;
+  }
+
+  if (def->check_1d) {
+    /* confined to the axis: the shell rides a rail to the world; the medium is
+     * the stick row along e0 with the reduced model's bounds */
+    st = bw_engine_slider_create(e, r->body[BW_ROBOT_SHELL], BW_ENGINE_WORLD, r->axis0, &r->rail,
+                                 err, errlen);
+    if (st != BW_OK) goto fail;
+    bw_engine_stick_bounds sb;
+    memset(&sb, 0, sizeof sb);
+    sb.nlin = 1;
+    for (int i = 0; i < 3; ++i) sb.lin_axis[0][i] = r->axis0[i];
+    sb.lin_fwd_n[0] = def->check_fwd_n;
+    sb.lin_back_n[0] = def->check_back_n;
+    st = bw_engine_stick_set(e, r->stick, &sb, err, errlen);
+    if (st != BW_OK) goto fail;
+  } else {
+    r->rail.id = -1;
+  }
+
+  r->fc_n = def->inner_friction * def->inner_mass_kg * def->gravity_m_s2;
+  r->inner_stuck = 1;
+  r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e));
+  r->nbuf = bw_engine_state_size(e);
+  r->buf = malloc(sizeof(double) * r->nbuf);
+  if (!r->buf) {
+    st = bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory");
+    goto fail;
+  }
+  *out = r;
+  return BW_OK;
+fail:
+  bw_robot_free(r);
+  return st;
+}
+
+bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
+  if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  const bw_robot_def *d = &r->def;
+  double t = bw_engine_time(r->e), dt = bw_engine_dt(r->e);
+  double x, xdot;
+  bw_engine_slider_position(r->e, r->slider, &x, &xdot);
+  /* springs -(k1 + J k2) x on the shell, J as the reduced model (thrust.h) */
+  r->impact = d->stop_side == BW_ROBOT_STOP_REAR ? x > d->impact_gap_m : -x > d->impact_gap_m;
+  double k = d->spring_n_m + (r->impact ? d->impact_spring_n_m : 0.0);
+  r->eta = bw_solenoid_eta(&d->solenoid, t);
+  r->solenoid_n = bw_solenoid_force(&d->solenoid, t, x);
+  bw_status st = bw_engine_slider_add_force(r->e, r->slider, -k * x + r->solenoid_n);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "robot: slider force refused");
+  /* tip motor: position loop with the target's rate fed forward */
+  double tgt = bw_roll_at(&d->roll, t), tgt1 = bw_roll_at(&d->roll, t + dt);
+  r->psi_target_rad = tgt;
+  double w = bw_tipmotor_rate(&d->tip_motor, r->psi_rad, tgt, (tgt1 - tgt) / dt);
+  st = bw_engine_hinge_motor(r->e, r->hinge, w, d->tip_motor.max_torque_nm);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "robot: hinge motor refused");
+  return BW_OK;
+}
+
+static double sgn(double v) { return (v > 0.0) - (v < 0.0); }
+
+static double rel_rate(const bw_robot *r) {
+  double xdot;
+  bw_engine_slider_position(r->e, r->slider, NULL, &xdot);
+  return xdot;
+}
+
+/* one engine step with an extra friction force f on the shell (its opposite
+ * on the inner mass) along the slider; returns the new xdot in *xdot */
+static bw_status trial(bw_robot *r, double f, double *xdot, char *err, size_t errlen) {
+  if (f != 0.0) bw_engine_slider_add_force(r->e, r->slider, f);
+  bw_status st = bw_engine_step(r->e, err, errlen);
+  *xdot = rel_rate(r);
+  return st;
+}
+
+static bw_status rewind_state(bw_robot *r, char *err, size_t errlen) {
+  return bw_engine_restore(r->e, r->buf, r->nbuf, err, errlen);
+}
+
+static void after_step(bw_robot *r, double f, int stuck) {
+  r->friction_n = f;
+  r->inner_stuck = stuck;
+  double a;
+  bw_engine_hinge_angle(r->e, r->hinge, &a, NULL);
+  double da = a - r->hinge_last_rad;
+  /* unwrap: the tip turns far less than pi in one step */
+  da -= 2.0 * M_PI * floor(da / (2.0 * M_PI) + 0.5);
+  r->psi_rad += da;
+  r->hinge_last_rad = a;
+}
+
+bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen) {
+  if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  const double fc = r->fc_n;
+  double v0 = rel_rate(r), a, a1;
+  bw_status st;
+  if (fc == 0.0) {
+    if ((st = trial(r, 0.0, &a, err, errlen)) != BW_OK) return st;
+    after_step(r, 0.0, a == 0.0);
+    return BW_OK;
+  }
+  if ((st = bw_engine_save(r->e, r->buf, r->nbuf, err, errlen)) != BW_OK) return st;
+  if (!r->inner_stuck && v0 != 0.0) {
+    /* sliding: the kinetic force, kept unless xdot reaches zero in the step */
+    double f = -fc * sgn(v0);
+    if ((st = trial(r, f, &a, err, errlen)) != BW_OK) return st;
+    if (sgn(a) == sgn(v0)) {
+      after_step(r, f, 0);
+      return BW_OK;
+    }
+    if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
+  }
+  /* stick or slip: xdot after the step is affine in the friction force, so a
+   * free trial and a trial at the bound give the force that makes xdot = 0 */
+  if ((st = trial(r, 0.0, &a, err, errlen)) != BW_OK) return st;
+  if (a == 0.0) {
+    after_step(r, 0.0, 1);
+    return BW_OK;
+  }
+  if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
+  double fp = -fc * sgn(a);
+  if ((st = trial(r, fp, &a1, err, errlen)) != BW_OK) return st;
+  if (a1 == 0.0 || sgn(a1) != sgn(a)) {
+    if (a1 != 0.0) {
+      double f = fp * a / (a - a1); /* the root of the line through (0, a) and (fp, a1) */
+      if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
+      if ((st = trial(r, f, &a1, err, errlen)) != BW_OK) return st;
+      after_step(r, f, 1);
+    } else {
+      after_step(r, fp, 1);
+    }
+    return BW_OK;
+  }
+  /* the bound cannot stop it within the step: slides against the bound */
+  after_step(r, fp, 0);
+  return BW_OK;
+}
+
+bw_status bw_robot_advance(bw_robot *r, long nsteps, char *err, size_t errlen) {
+  for (long i = 0; i < nsteps; ++i) {
+    bw_status st = bw_robot_pre_step(r, err, errlen);
+    if (st == BW_OK) st = bw_robot_step(r, err, errlen);
+    if (st != BW_OK) return st;
+  }
+  return BW_OK;
+}
+
+bw_engine *bw_robot_engine(bw_robot *r) { return r ? r->e : NULL; }
+
+bw_engine_body bw_robot_engine_body(const bw_robot *r, bw_robot_body b) {
+  if (!r || (int)b < 0 || b >= BW_ROBOT_NBODY) return (bw_engine_body){-2};
+  return r->body[b];
+}
+
+const bw_mesh *bw_robot_body_mesh(const bw_robot *r, bw_robot_body b) {
+  if (!r || (b != BW_ROBOT_SHELL && b != BW_ROBOT_TIP)) return NULL;
+  return &r->mesh[b];
+}
+
+bw_status bw_robot_body_pose(const bw_robot *r, bw_robot_body b, bw_pose *pose,
+                             bw_twist *twist) {
+  if (!r || (int)b < 0 || b >= BW_ROBOT_NBODY) return BW_EINPUT;
+  bw_engine_body_state s;
+  bw_status st = bw_engine_body_get(r->e, r->body[b], &s);
+  if (st != BW_OK) return st;
+  if (pose) {
+    for (int i = 0; i < 3; ++i) pose->pos_m[i] = s.pos_m[i];
+    for (int i = 0; i < 9; ++i) pose->rot[i] = s.rot[i];
+  }
+  if (twist) {
+    st = bw_engine_body_point_velocity(r->e, r->body[b], s.pos_m, twist->v_m_s);
+    for (int i = 0; i < 3; ++i) twist->w_rad_s[i] = s.omega_rad_s[i];
+  }
+  return st;
+}
+
+bw_status bw_robot_add_wrench(bw_robot *r, bw_robot_body b, const double force_n[3],
+                              const double moment_nm[3], const double ref_m[3]) {
+  if (!r || (int)b < 0 || b >= BW_ROBOT_NBODY || !force_n || !ref_m) return BW_EINPUT;
+  bw_status st = bw_engine_body_add_force(r->e, r->body[b], force_n, ref_m);
+  if (st == BW_OK && moment_nm) st = bw_engine_body_add_torque(r->e, r->body[b], moment_nm);
+  return st;
+}
+
+bw_status bw_robot_set_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
+                             size_t errlen) {
+  if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  return bw_engine_stick_set(r->e, r->stick, bd, err, errlen);
+}
+
+bw_status bw_robot_stick_enable(bw_robot *r, int on) {
+  if (!r) return BW_EINPUT;
+  return bw_engine_stick_enable(r->e, r->stick, on);
+}
+
+bw_engine_stick bw_robot_stick(const bw_robot *r) {
+  return r ? r->stick : (bw_engine_stick){-1};
+}
+
+bw_status bw_robot_get_status(const bw_robot *r, bw_robot_status *o) {
+  if (!r || !o) return BW_EINPUT;
+  memset(o, 0, sizeof *o);
+  o->t_s = bw_engine_time(r->e);
+  bw_engine_body_state s;
+  bw_status st = bw_engine_body_get(r->e, r->body[BW_ROBOT_SHELL], &s);
+  if (st != BW_OK) return st;
+  for (int i = 0; i < 3; ++i) o->axis[i] = s.rot[3 * i];
+  double d[3] = {s.pos_m[0] - r->pos0_m[0], s.pos_m[1] - r->pos0_m[1],
+                 s.pos_m[2] - r->pos0_m[2]};
+  o->s1_m = dot3(d, r->axis0);
+  double v[3];
+  bw_engine_body_point_velocity(r->e, r->body[BW_ROBOT_SHELL], s.pos_m, v);
+  o->v1_m_s = dot3(v, o->axis);
+  bw_engine_slider_position(r->e, r->slider, &o->x_m, &o->xdot_m_s);
+  o->solenoid_n = r->solenoid_n;
+  o->eta = r->eta;
+  o->impact = r->impact;
+  o->inner_friction_n = r->friction_n;
+  o->psi_rad = r->psi_rad;
+  o->psi_target_rad = r->psi_target_rad;
+  o->shell_stuck = fabs(o->v1_m_s) <= 1e-12;
+  o->inner_stuck = r->inner_stuck;
+  o->code = (bw_robot_state_code)((o->shell_stuck ? 0 : 1) + (o->inner_stuck ? 0 : 2));
+  return BW_OK;
+}
+
+size_t bw_robot_state_size(const bw_robot *r) {
+  return r ? ROBOT_DOUBLES + bw_engine_state_size(r->e) : 0;
+}
+
+bw_status bw_robot_save(const bw_robot *r, double *buf, size_t n, char *err, size_t errlen) {
+  if (!r || !buf) return bw_errorf(BW_EINPUT, err, errlen, "robot save: NULL argument");
+  if (n < bw_robot_state_size(r))
+    return bw_errorf(BW_EINPUT, err, errlen, "robot save: buffer of %zu doubles, %zu needed", n,
+                     bw_robot_state_size(r));
+  double *o = buf;
+  *o++ = 5.0e6; /* tags a robot state */
+  *o++ = r->psi_rad;
+  *o++ = r->hinge_last_rad;
+  *o++ = r->psi_target_rad;
+  *o++ = r->solenoid_n;
+  *o++ = r->eta;
+  *o++ = r->impact;
+  *o++ = r->friction_n;
+  *o++ = r->inner_stuck;
+  *o++ = 0.0;
+  *o++ = 0.0;
+  *o++ = 0.0;
+  return bw_engine_save(r->e, o, n - ROBOT_DOUBLES, err, errlen);
+}
+
+bw_status bw_robot_restore(bw_robot *r, const double *buf, size_t n, char *err,
+                           size_t errlen) {
+  if (!r || !buf) return bw_errorf(BW_EINPUT, err, errlen, "robot restore: NULL argument");
+  if (n < bw_robot_state_size(r) || buf[0] != 5.0e6)
+    return bw_errorf(BW_EINPUT, err, errlen, "robot restore: not a state of this robot");
+  bw_status st = bw_engine_restore(r->e, buf + ROBOT_DOUBLES, n - ROBOT_DOUBLES, err, errlen);
+  if (st != BW_OK) return st;
+  const double *p = buf + 1;
+  r->psi_rad = *p++;
+  r->hinge_last_rad = *p++;
+  r->psi_target_rad = *p++;
+  r->solenoid_n = *p++;
+  r->eta = (int)*p++;
+  r->impact = (int)*p++;
+  r->friction_n = *p++;
+  r->inner_stuck = (int)*p++;
+  return BW_OK;
+}
