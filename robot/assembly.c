@@ -181,10 +181,15 @@ static bw_status add_hull(bw_engine *e, bw_engine_body b, const bw_mesh *m, char
     for (int j = 0; j < n; ++j) seen |= idx[j] == best;
     if (!seen) idx[n++] = best;
   }
-  double pts[HULL_DIRS * 3];
+  /* ODE's convex shapes want their frame origin inside the hull: put it at
+   * the points' mean (the body origin is on the rear face, outside the tip) */
+  double pts[HULL_DIRS * 3], c0[3] = {0, 0, 0};
   for (int j = 0; j < n; ++j)
-    for (int c = 0; c < 3; ++c) pts[3 * j + c] = m->vert[3 * idx[j] + c];
+    for (int c = 0; c < 3; ++c) c0[c] += m->vert[3 * idx[j] + c] / n;
+  for (int j = 0; j < n; ++j)
+    for (int c = 0; c < 3; ++c) pts[3 * j + c] = m->vert[3 * idx[j] + c] - c0[c];
   bw_engine_shape_def s = bw_engine_shape_default(BW_ENGINE_SHAPE_HULL);
+  for (int c = 0; c < 3; ++c) s.pos_m[c] = c0[c];
   s.points_m = pts;
   s.npoints = n;
   return bw_engine_body_add_shape(e, b, &s, err, errlen);
