@@ -128,6 +128,51 @@ static void test_roll_shared_with_needle(void **state) {
   assert_true(fabs(bw_tipmotor_rate(&m, 0.0, -3.0, 0.0) + 2.0 * M_PI) < 1e-15);
 }
 
+/* the inner mass's Coulomb friction: a load 0.1 % below mu1 m2 g leaves it
+ * stuck to the shell (to rounding, not "small"); 0.1 % above, it slides with
+ * exactly the kinetic force (x_n = a dt^2 n (n + 1) / 2 of semi-implicit Euler) */
+static double inner_push(double load_frac, double *xdot) {
+  bw_engine *e = world(1e-4, 0);
+  bw_robot_def d = bw_robot_default();
+  d.solenoid.fmax_n = 0.0;
+  d.spring_n_m = d.impact_spring_n_m = 0.0;
+  bw_robot *r = build(e, &d);
+  hold_shell(r);
+  char err[256];
+  const double fc = d.inner_friction * d.inner_mass_kg * d.gravity_m_s2;
+  for (int i = 0; i < 10000; ++i) {
+    assert_int_equal(bw_robot_pre_step(r, err, sizeof err), BW_OK);
+    bw_engine_body_state bs;
+    bw_engine_body_get(e, bw_robot_engine_body(r, BW_ROBOT_INNER), &bs);
+    /* backward on the inner mass: x = s1 - s2 grows */
+    double F[3] = {-load_frac * fc, 0.0, 0.0};
+    assert_int_equal(bw_robot_add_wrench(r, BW_ROBOT_INNER, F, NULL, bs.com_m), BW_OK);
+    assert_int_equal(bw_robot_step(r, err, sizeof err), BW_OK);
+  }
+  bw_robot_status s;
+  bw_robot_get_status(r, &s);
+  assert_true(s.s1_m == 0.0);
+  *xdot = s.xdot_m_s;
+  bw_robot_free(r);
+  bw_engine_destroy(e);
+  return s.x_m;
+}
+
+static void test_inner_friction_exact(void **state) {
+  (void)state;
+  double v, x = inner_push(0.999, &v);
+  print_message("inner stick at 0.999 bound: x = %.3g m, xdot = %.3g m/s after 1 s\n", x, v);
+  assert_true(fabs(x) < 1e-15 && fabs(v) < 1e-15);
+  x = inner_push(1.001, &v);
+  bw_robot_def d = bw_robot_default();
+  double fc = d.inner_friction * d.inner_mass_kg * d.gravity_m_s2;
+  double a = 0.001 * fc / d.inner_mass_kg, n = 10000, dt = 1e-4;
+  double expect = 0.5 * a * dt * dt * n * (n + 1);
+  print_message("inner slip at 1.001 bound: x = %.9e m, expected %.9e m\n", x, expect);
+  assert_true(fabs(x - expect) < 1e-9 * expect);
+  assert_true(fabs(v - a * n * dt) < 1e-9 * a * n * dt);
+}
+
 /* relative roll of the tip about the shell axis from the two bodies' poses */
 static double roll_from_poses(const bw_robot *r) {
   bw_pose s, t;
@@ -580,6 +625,7 @@ int main(void) {
       cmocka_unit_test(test_solenoid),
       cmocka_unit_test(test_roll_shared_with_needle),
       cmocka_unit_test(test_bad_defs),
+      cmocka_unit_test(test_inner_friction_exact),
       cmocka_unit_test(test_tip_follows_schedule),
       cmocka_unit_test(test_tip_spin),
       cmocka_unit_test(test_tip_reaction_torque),
