@@ -536,7 +536,10 @@ static void write_stl_box(FILE *f, const double lo[3], const double hi[3], int d
 
 static void test_mesh_files(void **state) {
   (void)state;
-  char dir[] = "/tmp/bw_robot_meshXXXXXX";
+  /* a fresh directory in the build tree (the test's working directory otherwise) */
+  const char *base = getenv("BW_BINARY_DIR");
+  char dir[200];
+  snprintf(dir, sizeof dir, "%s/bw_robot_meshXXXXXX", base ? base : ".");
   assert_non_null(mkdtemp(dir));
   char shell[256], tip[256], bad[256];
   snprintf(shell, sizeof shell, "%s/shell.stl", dir);
