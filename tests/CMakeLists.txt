@@ -29,3 +29,4 @@ bw_add_test(test_engine_collide SOURCES test_engine_collide.c LIBS burrow_engine
 bw_add_test(test_engine_threads SOURCES test_engine_threads.c LIBS burrow_engine OpenMP::OpenMP_C)
 bw_add_test(test_robot_check1d SOURCES test_robot_check1d.c LIBS burrow_robot)
 bw_add_test(test_robot SOURCES test_robot.c LIBS burrow_robot OpenMP::OpenMP_C)
+bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
