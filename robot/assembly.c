@@ -365,12 +365,15 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
   double t = bw_engine_time(r->e), dt = bw_engine_dt(r->e);
   double x, xdot;
   bw_engine_slider_position(r->e, r->slider, &x, &xdot);
-  /* springs -(k1 + J k2) x on the shell, J as the reduced model (thrust.h) */
-  r->impact = d->stop_side == BW_ROBOT_STOP_REAR ? x > d->impact_gap_m : -x > d->impact_gap_m;
-  double k = d->spring_n_m + (r->impact ? d->impact_spring_n_m : 0.0);
+  /* springs -k1 x - J k2 (x - b) on the shell, J and the stop's contact point
+   * b = +-x_c as the reduced model (thrust.h) */
+  const int rear = d->stop_side == BW_ROBOT_STOP_REAR;
+  const double b = rear ? d->impact_gap_m : -d->impact_gap_m;
+  r->impact = rear ? x > d->impact_gap_m : -x > d->impact_gap_m;
+  double fs = -d->spring_n_m * x - (r->impact ? d->impact_spring_n_m * (x - b) : 0.0);
   r->eta = bw_solenoid_eta(&d->solenoid, t);
   r->solenoid_n = bw_solenoid_force(&d->solenoid, t, x);
-  bw_status st = bw_engine_slider_add_force(r->e, r->slider, -k * x + r->solenoid_n);
+  bw_status st = bw_engine_slider_add_force(r->e, r->slider, fs + r->solenoid_n);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "robot: slider force refused");
   /* tip motor: position loop with the target's rate fed forward */
   double tgt = bw_roll_at(&d->roll, t), tgt1 = bw_roll_at(&d->roll, t + dt);

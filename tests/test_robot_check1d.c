@@ -113,11 +113,11 @@ static const case_def cases[] = {
     {1, 1.4475, 0.8, 8.0, 2.0, 1, 0.0},       /* reversed, -29.8 mm */
     {1, 4.0, 4.0, 10.0, 2.0, 1, 0.0},         /* stuck: 0 */
     {1, 0.5, 0.5, 10.0, 1.5, 0, 0.0},         /* linear law (7) */
-    {1, 0.5, 0.5, 10.0, 2.0, 1, 0.004},       /* impact gap 4 mm */
+    {1, 0.5, 0.5, 10.0, 2.0, 1, 0.001},       /* impact gap 1 mm */
     {0, 0.5, 0.5, 10.0, 1.5, 0, 0.0},         /* linear law, stop at the rear */
 };
 
-/* dt = 2e-5 s (5000 steps per 10 Hz cycle) gives agreement within 0.35 % in
+/* dt = 2e-5 s (5000 steps per 10 Hz cycle) gives agreement within 0.4 % in
  * every case (measured); 1e-4 s is not enough (up to 1.3 %) */
 static void test_check1d_matches_reduced(void **state) {
   (void)state;
