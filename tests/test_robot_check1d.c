@@ -64,8 +64,9 @@ static void defs_of(const case_def *c, bw_robot_def *rd, bw_thrust_def *td) {
   td->gravity_m_s2 = rd->gravity_m_s2;
 }
 
-/* net shell displacement after `cycles` cycles of the 3D robot at step dt */
-static double run_3d(const bw_robot_def *rd, double dt, int cycles) {
+/* net shell displacement after `cycles` cycles of the 3D robot at step dt;
+ * frac (may be NULL) receives the time fractions of the four states */
+static double run_3d_states(const bw_robot_def *rd, double dt, int cycles, double frac[4]) {
   char err[256];
   bw_engine_def ed = bw_engine_default();
   ed.dt_s = dt;
@@ -74,9 +75,18 @@ static double run_3d(const bw_robot_def *rd, double dt, int cycles) {
   bw_robot *r = NULL;
   assert_int_equal(bw_robot_build(e, rd, &r, err, sizeof err), BW_OK);
   long n = lround(cycles / rd->solenoid.freq_hz / dt);
-  bw_status st = bw_robot_advance(r, n, err, sizeof err);
+  long count[4] = {0, 0, 0, 0};
+  bw_status st = BW_OK;
+  for (long i = 0; i < n && st == BW_OK; ++i) {
+    st = bw_robot_advance(r, 1, err, sizeof err);
+    bw_robot_status s;
+    bw_robot_get_status(r, &s);
+    count[s.code]++;
+  }
   if (st != BW_OK) print_error("%s\n", err);
   assert_int_equal(st, BW_OK);
+  if (frac)
+    for (int k = 0; k < 4; ++k) frac[k] = (double)count[k] / (double)n;
   bw_robot_status s;
   assert_int_equal(bw_robot_get_status(r, &s), BW_OK);
   /* confined to the axis: the rail holds the shell on its initial line */
@@ -88,13 +98,24 @@ static double run_3d(const bw_robot_def *rd, double dt, int cycles) {
   return s.s1_m;
 }
 
-static double run_reduced(const bw_thrust_def *td, int cycles) {
+static double run_3d(const bw_robot_def *rd, double dt, int cycles) {
+  return run_3d_states(rd, dt, cycles, NULL);
+}
+
+static double run_reduced_states(const bw_thrust_def *td, int cycles, double frac[4]) {
   char err[256];
   bw_thrust_run_opts o = bw_thrust_run_default();
   o.cycles = cycles;
+  o.skip_cycles = 0;
   bw_thrust_summary sm;
   assert_int_equal(bw_thrust_run(td, &o, &sm, err, sizeof err), BW_OK);
+  if (frac)
+    for (int k = 0; k < 4; ++k) frac[k] = sm.state_fraction[k];
   return sm.net_displacement_m;
+}
+
+static double run_reduced(const bw_thrust_def *td, int cycles) {
+  return run_reduced_states(td, cycles, NULL);
 }
 
 /* >= 10 sets: both stop sides; forward, reversed and stuck; asymmetric bounds
@@ -127,9 +148,14 @@ static void test_check1d_matches_reduced(void **state) {
     bw_robot_def rd;
     bw_thrust_def td;
     defs_of(&cases[k], &rd, &td);
-    double red = run_reduced(&td, 20), s3 = run_3d(&rd, dt, 20);
-    print_message("case %zu (side %d): reduced %+.6e m, 3D %+.6e m\n", k, cases[k].side, red,
-                  s3);
+    double fr[4], f3[4];
+    double red = run_reduced_states(&td, 20, fr), s3 = run_3d_states(&rd, dt, 20, f3);
+    print_message("case %zu (side %d): reduced %+.6e m, 3D %+.6e m; states (SS SlS SSl SlSl) "
+                  "%.3f %.3f %.3f %.3f vs %.3f %.3f %.3f %.3f\n",
+                  k, cases[k].side, red, s3, fr[0], fr[1], fr[2], fr[3], f3[0], f3[1], f3[2],
+                  f3[3]);
+    /* the four-state code of the status agrees with Table I's states in time */
+    for (int q = 0; q < 4; ++q) assert_true(fabs(fr[q] - f3[q]) < 0.01);
     sides[cases[k].side]++;
     if (red == 0.0) {
       /* stuck: exact stick rows keep the shell at exactly 0 */
