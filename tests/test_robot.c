@@ -507,6 +507,44 @@ static void test_two_threads_same_bytes(void **state) {
   free(par);
 }
 
+/* save, run, restore, run again: the same bytes (robot and engine state) */
+static void test_save_restore(void **state) {
+  (void)state;
+  bw_engine *e = world(1e-4, 1);
+  bw_robot_def d = bw_robot_default();
+  d.roll.mode = BW_NEEDLE_ROLL_SPIN;
+  d.roll.spin_rate_rad_s = 4.0;
+  bw_robot *r = build(e, &d);
+  char err[256];
+  bw_engine_stick_bounds b;
+  memset(&b, 0, sizeof b);
+  b.nlin = 1;
+  b.lin_axis[0][0] = 1.0;
+  b.lin_fwd_n[0] = 1.2;
+  b.lin_back_n[0] = 0.7;
+  assert_int_equal(bw_robot_set_stick(r, &b, err, sizeof err), BW_OK);
+  size_t n = bw_robot_state_size(r);
+  double *s0 = malloc(n * sizeof(double)), *s1 = malloc(n * sizeof(double)),
+         *s2 = malloc(n * sizeof(double));
+  assert_int_equal(bw_robot_advance(r, 700, err, sizeof err), BW_OK);
+  assert_int_equal(bw_robot_save(r, s0, n, err, sizeof err), BW_OK);
+  assert_int_equal(bw_robot_advance(r, 700, err, sizeof err), BW_OK);
+  assert_int_equal(bw_robot_save(r, s1, n, err, sizeof err), BW_OK);
+  assert_int_equal(bw_robot_restore(r, s0, n, err, sizeof err), BW_OK);
+  assert_int_equal(bw_robot_advance(r, 700, err, sizeof err), BW_OK);
+  assert_int_equal(bw_robot_save(r, s2, n, err, sizeof err), BW_OK);
+  assert_memory_equal(s1, s2, n * sizeof(double));
+  assert_true(memcmp(s0, s1, n * sizeof(double)) != 0);
+  /* a foreign buffer is refused */
+  s0[0] = 1.0;
+  assert_int_equal(bw_robot_restore(r, s0, n, err, sizeof err), BW_EINPUT);
+  free(s0);
+  free(s1);
+  free(s2);
+  bw_robot_free(r);
+  bw_engine_destroy(e);
+}
+
 /* ---- meshes from files ---- */
 
 static void write_stl_box(FILE *f, const double lo[3], const double hi[3], int drop_last) {
@@ -635,6 +673,7 @@ int main(void) {
       cmocka_unit_test(test_obstacle_stops_robot),
       cmocka_unit_test(test_divergence),
       cmocka_unit_test(test_two_threads_same_bytes),
+      cmocka_unit_test(test_save_restore),
       cmocka_unit_test(test_mesh_files),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
