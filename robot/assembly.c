@@ -57,6 +57,7 @@ bw_robot_def bw_robot_default(void) {
   d.inner_radius_m = 0.012;
   d.inner_length_m = 0.05;
   d.inner_centre_x_m = 0.0;
+  d.diverge_x_m = 0.1;
   d.solenoid = bw_solenoid_default();
   d.roll = bw_roll_default();
   d.tip_motor = bw_tipmotor_default();
@@ -104,6 +105,7 @@ bw_status bw_robot_check(const bw_robot_def *d, char *err, size_t errlen) {
            {"impact_spring_n_m", d->impact_spring_n_m, 0},
            {"impact_gap_m", d->impact_gap_m, 0},     {"gravity_m_s2", d->gravity_m_s2, 0},
            {"inner_radius_m", d->inner_radius_m, 1}, {"inner_length_m", d->inner_length_m, 1},
+           {"diverge_x_m", d->diverge_x_m, 1},
            {"check_fwd_n", d->check_fwd_n, 0},       {"check_back_n", d->check_back_n, 0}};
   for (size_t i = 0; i < sizeof f / sizeof f[0]; ++i)
     if (f[i].pos ? !finite_pos(f[i].v) : !finite_nonneg(f[i].v))
@@ -417,8 +419,23 @@ static void after_step(bw_robot *r, double f, int stuck) {
   r->hinge_last_rad = a;
 }
 
+static bw_status step_friction(bw_robot *r, char *err, size_t errlen);
+
 bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen) {
   if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  bw_status st = step_friction(r, err, errlen);
+  if (st != BW_OK) return st;
+  double x;
+  bw_engine_slider_position(r->e, r->slider, &x, NULL);
+  if (!(fabs(x) <= r->def.diverge_x_m))
+    return bw_errorf(BW_EDIVERGED, err, errlen,
+                     "diverged at t = %.9g s: body 'inner mass': |x| = %g m exceeds "
+                     "diverge_x_m = %g m",
+                     bw_engine_time(r->e), fabs(x), r->def.diverge_x_m);
+  return BW_OK;
+}
+
+static bw_status step_friction(bw_robot *r, char *err, size_t errlen) {
   const double fc = r->fc_n;
   double v0 = rel_rate(r), a, a1;
   bw_status st;

@@ -85,6 +85,9 @@ typedef struct {
   double inner_length_m;      /* m, > 0 (default 0.05) */
   double inner_centre_x_m;    /* its centre on the axis as built (x = 0), body frame, m;
                                  0 (default) = the middle of the fixed shell part */
+  double diverge_x_m;         /* |x| beyond this ends the run with BW_EDIVERGED naming the
+                                 inner mass, m, > 0 (default 0.1, half the body, as the
+                                 reduced model's diverge_x_m) */
   /* actuators and controllers */
   bw_solenoid_def solenoid;   /* bw_solenoid_default() */
   bw_roll_def roll;           /* bw_roll_default(): psi = 0 */
@@ -133,7 +136,8 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen);
  * otherwise (and while it sticks) the step is redone from a saved state: the
  * step's xdot is affine in the friction force f, so two trial steps give the f
  * that makes xdot = 0; if |f| <= mu1 m2 g it sticks, else it slides with the
- * bound. BW_EDIVERGED from the engine names the time and the body. */
+ * bound. BW_EDIVERGED from the engine names the time and the body; also when
+ * |x| exceeds def.diverge_x_m (the inner mass has left its travel). */
 bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen);
 
 /* pre_step + step, n times (no medium; check mode or free-space runs) */

@@ -458,6 +458,32 @@ static void test_divergence(void **state) {
   bw_engine_destroy(e);
 }
 
+/* the inner mass pushed out of its travel (no springs, constant force, no
+ * friction): BW_EDIVERGED naming it once |x| > diverge_x_m */
+static void test_inner_runaway(void **state) {
+  (void)state;
+  bw_engine *e = world(1e-4, 1);
+  bw_robot_def d = bw_robot_default();
+  d.check_1d = 1;
+  d.check_fwd_n = d.check_back_n = 100.0;
+  d.spring_n_m = d.impact_spring_n_m = 0.0;
+  d.solenoid.coeff_n_m = 0.0;
+  d.solenoid.duty = 0.99;
+  d.solenoid.freq_hz = 1.0;
+  d.inner_friction = 0.0;
+  bw_robot *r = build(e, &d);
+  char err[256] = "";
+  bw_status st = bw_robot_advance(r, 5000, err, sizeof err);
+  print_message("%s\n", err);
+  assert_int_equal(st, BW_EDIVERGED);
+  assert_non_null(strstr(err, "'inner mass'"));
+  /* x = F t^2 / (2 m2) reaches 0.1 m at t = sqrt(0.2 m2 / F) = 0.173 s */
+  double t = bw_engine_time(e), tx = sqrt(0.2 * d.inner_mass_kg / 2.0);
+  assert_true(fabs(t - tx) < 2e-4); /* within two steps */
+  bw_robot_free(r);
+  bw_engine_destroy(e);
+}
+
 /* ---- threads ---- */
 
 /* a full 3D robot (not the check mode) with solenoid, a duty-cycled spinning
@@ -672,6 +698,7 @@ int main(void) {
       cmocka_unit_test(test_tip_reaction_torque),
       cmocka_unit_test(test_obstacle_stops_robot),
       cmocka_unit_test(test_divergence),
+      cmocka_unit_test(test_inner_runaway),
       cmocka_unit_test(test_two_threads_same_bytes),
       cmocka_unit_test(test_save_restore),
       cmocka_unit_test(test_mesh_files),
