@@ -13,9 +13,9 @@
  * opposites on the inner mass, with x = s1 - s2 the shell minus the inner
  * position along e (0 as built), J = [x > x_c], b = x_c (stop at the rear) or
  * J = [-x > x_c], b = -x_c (front): the impact spring acts from contact, exactly
- * as the reduced thrust model (thrust.h); with x_c = 0 it is -(k1 + J k2) x. The inner mass's Coulomb
- * friction mu1 m2 g on the relative velocity is solved per step as a bounded
- * impulse (stick exact to rounding; see bw_robot_step). The tip motor is the
+ * as the reduced thrust model (thrust.h); with x_c = 0 it is -(k1 + J k2) x.
+ * The inner mass's Coulomb friction mu1 m2 g on the relative velocity is solved
+ * per step as a bounded impulse (stick exact to rounding; see bw_robot_step). The tip motor is the
  * engine's hinge motor driven by the DC-motor position loop (actuator.h); its
  * torque reacts on the shell.
  *
