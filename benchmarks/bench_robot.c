@@ -57,7 +57,8 @@ static double time_3d(int stick, int plain, long nstep) {
   double t0 = bw_bench_now();
   for (long i = 0; i < nstep; ++i) {
     bw_status st = bw_robot_pre_step(r, err, sizeof err);
-    if (st == BW_OK) st = plain ? bw_engine_step(e, err, sizeof err) : bw_robot_step(r, err, sizeof err);
+    if (st == BW_OK)
+      st = plain ? bw_engine_step(e, err, sizeof err) : bw_robot_step(r, err, sizeof err);
     if (st != BW_OK) {
       fprintf(stderr, "bench_robot: %s\n", err);
       exit(1);

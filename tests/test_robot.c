@@ -285,7 +285,8 @@ static void angular_momentum(bw_engine *e, double L[3]) {
     for (int i = 0; i < 3; ++i)
       wb[i] = s.rot[i] * s.omega_rad_s[0] + s.rot[3 + i] * s.omega_rad_s[1] +
               s.rot[6 + i] * s.omega_rad_s[2];
-    for (int i = 0; i < 3; ++i) Iwb[i] = I[3 * i] * wb[0] + I[3 * i + 1] * wb[1] + I[3 * i + 2] * wb[2];
+    for (int i = 0; i < 3; ++i)
+      Iwb[i] = I[3 * i] * wb[0] + I[3 * i + 1] * wb[1] + I[3 * i + 2] * wb[2];
     const double *c = s.com_m, *v = s.vel_m_s;
     for (int i = 0; i < 3; ++i)
       L[i] += s.rot[3 * i] * Iwb[0] + s.rot[3 * i + 1] * Iwb[1] + s.rot[3 * i + 2] * Iwb[2];
@@ -586,7 +587,8 @@ static void write_stl_box(FILE *f, const double lo[3], const double hi[3], int d
   fprintf(f, "solid box\n");
   int n = 0;
   for (int q = 0; q < 6; ++q) {
-    int t[2][3] = {{quads[q][0], quads[q][1], quads[q][2]}, {quads[q][0], quads[q][2], quads[q][3]}};
+    int t[2][3] = {{quads[q][0], quads[q][1], quads[q][2]},
+                   {quads[q][0], quads[q][2], quads[q][3]}};
     for (int k = 0; k < 2; ++k) {
       if (drop_last && ++n == 12) continue;
       fprintf(f, " facet normal 0 0 0\n  outer loop\n");
