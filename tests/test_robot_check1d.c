@@ -1,7 +1,8 @@
 /* tests/test_robot_check1d.c — the 3D robot in 1-D check mode (engine, three
  * bodies, stick rows, inner friction as a bounded impulse) against the exact
  * event-driven reduced thrust model (robot/thrust.h): same parameters, both stop
- * sides, forward, reversed and stuck cases; and first-order convergence in dt. */
+ * sides (one per program, BW_CHECK1D_SIDE), forward, reversed and stuck cases
+ * (14 sets in all); and first-order convergence in dt. */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -13,6 +14,12 @@
 #include <stdio.h>
 
 #include "robot.h"
+
+/* the program runs one stop side's cases (built twice: 0 rear, 1 front) so
+ * that each stays well under 20 s with the sanitizers */
+#ifndef BW_CHECK1D_SIDE
+#define BW_CHECK1D_SIDE 0
+#endif
 
 static int setup(void **state) {
   (void)state;
@@ -145,6 +152,7 @@ static void test_check1d_matches_reduced(void **state) {
   const double dt = 2e-5;
   int nmoving = 0, nstuck = 0, nfwd = 0, nback = 0, sides[2] = {0, 0};
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+    if (cases[k].side != BW_CHECK1D_SIDE) continue;
     bw_robot_def rd;
     bw_thrust_def td;
     defs_of(&cases[k], &rd, &td);
@@ -168,16 +176,18 @@ static void test_check1d_matches_reduced(void **state) {
       nback += red < 0;
     }
   }
-  assert_true(nmoving + nstuck >= 10 && nstuck >= 2 && nfwd >= 3 && nback >= 3);
-  assert_true(sides[0] >= 5 && sides[1] >= 5);
+  /* this side's share of the >= 10 sets: forward, reversed and stuck */
+  assert_true(nmoving + nstuck >= 7 && nstuck >= 1 && nfwd >= 1 && nback >= 1);
+  assert_true(sides[BW_CHECK1D_SIDE] >= 7);
 }
 
 /* the time-stepping error shrinks with dt, about first order */
 static void test_check1d_converges(void **state) {
   (void)state;
-  const int conv[] = {0, 7};
+  const int conv[] = {0, 7}; /* one case per stop side */
   const double dts[] = {1e-4, 5e-5, 2.5e-5};
-  for (int c = 0; c < 2; ++c) {
+  {
+    const int c = BW_CHECK1D_SIDE;
     bw_robot_def rd;
     bw_thrust_def td;
     defs_of(&cases[conv[c]], &rd, &td);
