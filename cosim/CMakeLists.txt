@@ -12,7 +12,8 @@ add_library(burrow_cosim STATIC
   run.c
   commands.c
   vtk.c
-  cosim_out.c)
+  cosim_out.c
+  validate.c)
 target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core PkgConfig::INIH PkgConfig::CJSON
                       PkgConfig::PLPLOT OpenMP::OpenMP_C m)

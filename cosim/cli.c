@@ -126,6 +126,16 @@ static const bw_cli_command commands[] = {
      "               (mean effective phi0 of its segments) instead of steering.phi0_deg;\n"
      "               compare.json says which was used\n",
      "", "fit-phi0", 2, BW_OPT_SCENARIO, bw_cmd_compare},
+    {"validate", "validate [--out DIR]: every paper experiment, paper vs burrow (validation.md)",
+     "usage: burrow validate [--scenarios DIR] [--set section.key=value]... [--out DIR]\n"
+     "  Runs the paper's experiments (scenarios/depth_*.ini: fig. 8 radius vs depth;\n"
+     "  voltage_556.ini: fig. 10 direction vs voltage; s_curve.ini: fig. 11; the\n"
+     "  thrust model's fig. 5 and fig. 7 claims) with the co-simulation and the\n"
+     "  reduced model, in parallel, and writes DIR/validation.md (default\n"
+     "  out/validate/) with a table per experiment: paper value, cosim, reduced,\n"
+     "  agreement; each run's files in its own sub-folder. --set applies to every run.\n"
+     "  --scenarios DIR   where the scenario files are (default scenarios)\n",
+     "scenarios", "", 0, BW_OPT_SCENARIO, bw_cmd_validate},
     {"thrust", "thrust [SCENARIO.ini]: the hybrid stick-slip thrust model alone (figs. 5-7)",
      "usage: burrow thrust [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
      "  Integrates the reduced thrust model exactly (event by event) for sim.cycles\n"
@@ -143,7 +153,7 @@ static const bw_cli_command commands[] = {
     {"sweep", "sweep SWEEP.ini: a grid over any scenario keys, in parallel, resumable",
      "usage: burrow sweep SWEEP.ini [--threads N] [--set section.key=value]... [--out DIR]\n"
      "  SWEEP.ini has a [sweep] section:\n"
-     "    model   = thrust | reduced\n"
+     "    model   = thrust | reduced | cosim\n"
      "    base    = FILE              (optional base scenario, relative to SWEEP.ini)\n"
      "    axis.1  = section.key: start:stop:count[:log]\n"
      "    axis.2  = ...               (optional)\n"

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "coupling.h"
 #include "models.h"
 #include "sweep.h"
 
@@ -52,6 +53,33 @@ static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err,
   return BW_OK;
 }
 
+/* the 3D co-simulation, without output files */
+static bw_status eval_cosim(const bw_spec *s, bw_sweep_result *res, char *err, size_t errlen) {
+  bw_cosim *c = NULL;
+  bw_traj t;
+  bw_run_summary sum;
+  memset(&t, 0, sizeof t);
+  bw_status st = bw_cosim_create(s, &c, err, errlen);
+  if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, NULL, err, errlen);
+  bw_cosim_free(c);
+  bw_traj_free(&t);
+  if (st == BW_EDIVERGED) {
+    res->status = BW_POINT_DIVERGED;
+    return BW_OK;
+  }
+  if (st != BW_OK) return st;
+  res->metric[0] = sum.mean_axial_speed_m_s;
+  res->metric[1] = sum.net_displacement_m;
+  res->metric[2] = sum.path_length_m;
+  for (int k = 0; k < 3; ++k) res->metric[3 + k] = sum.final_position_m[k];
+  res->metric[6] = sum.final_rpy_deg[2];
+  res->metric[7] = sum.depth_change_m;
+  res->metric[8] = sum.nseg > 0 ? sum.seg[0].radius_m : NAN;
+  res->metric[9] = sum.disturbed_volume_m3;
+  res->status = sum.net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+  return BW_OK;
+}
+
 static const bw_sweep_model models[] = {
     {"thrust",
      7,
@@ -63,6 +91,11 @@ static const bw_sweep_model models[] = {
      {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m",
       "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m"},
      eval_reduced},
+    {"cosim",
+     10,
+     {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m",
+      "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m", "disturbed_volume_m3"},
+     eval_cosim},
 };
 
 const bw_sweep_model *bw_sweep_models(int *n) {
