@@ -11,7 +11,8 @@ add_library(burrow_cosim STATIC
   models.c
   run.c
   commands.c
-  vtk.c)
+  vtk.c
+  coupling.c)
 target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core PkgConfig::INIH PkgConfig::CJSON
                       PkgConfig::PLPLOT OpenMP::OpenMP_C m)

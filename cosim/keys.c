@@ -120,6 +120,25 @@ static const bw_key keys[] = {
       "f_back, medium resistance to backward shell motion (unset: from the medium law)"),
 
     K(output, plots, BW_KEY_BOOL, "", "true", NONE, NULL, "write PNG plots"),
+
+    /* the co-simulation (cosim/coupling.c; defaults from the convergence study
+     * in docs/cosim.md) */
+    K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.005", POS, NULL,
+      "target edge of the robot mesh the medium sees in the 3D run (at most robot.radius_m)"),
+    K(cosim, disturbed_res_m, BW_KEY_REAL, "m", "0.002", POS, NULL,
+      "voxel edge of the disturbed-soil map (disturbed.bt)"),
+    K(cosim, medium_every, BW_KEY_INT, "", "1", R(1.0, 1e6, 0, 0), NULL,
+      "time steps between evaluations of the medium (axial bounds, drive wrench) at the current pose"),
+    K(cosim, bounds_every, BW_KEY_INT, "", "100", R(1.0, 1e6, 0, 0), NULL,
+      "time steps between refreshes of the shell's lateral and angular stick bounds (rft)"),
+    K(cosim, hold_n, BW_KEY_REAL, "N", "100", NONNEG, NULL,
+      "paper law: bound of the lateral stick rows (the law has no lateral bearing capacity)"),
+    K(cosim, hold_nm, BW_KEY_REAL, "N m", "10", NONNEG, NULL,
+      "paper law: bound of the angular stick rows"),
+    K(cosim, check_1d, BW_KEY_BOOL, "", "false", NONE, NULL,
+      "1-D check mode: the robot rides a rail along its axis against the reduced model's drag"),
+    K(cosim, snapshot_every, BW_KEY_INT, "", "10", R(0.0, 1e9, 0, 0), NULL,
+      "samples between robot-surface snapshots (robot.pvd; 0 = none)"),
 };
 
 _Static_assert(sizeof keys / sizeof keys[0] <= sizeof((bw_spec *)0)->set,

@@ -107,6 +107,18 @@ typedef struct {
   char files[4][512];       /* scenario files loaded, in order (base first) */
   int nfiles;
   char path[BW_STR_MAX];    /* the scenario file loaded last ("" = none) */
+
+  /* the co-simulation's own settings (cosim/coupling.h, docs/cosim.md) */
+  struct {
+    double mesh_edge_m;      /* target edge of the robot mesh the medium sees, m */
+    double disturbed_res_m;  /* voxel edge of the disturbed-soil map, m */
+    int medium_every;        /* steps between refreshes of the axial bounds and drive wrench */
+    int bounds_every;        /* steps between refreshes of the lateral/angular stick bounds */
+    double hold_n;           /* paper law: lateral holding force bound, N */
+    double hold_nm;          /* paper law: angular holding moment bound, N m */
+    int check_1d;            /* run the 1-D check mode (robot confined to its axis) */
+    int snapshot_every;      /* samples between surface snapshots (0 = none) */
+  } cosim;
 } bw_spec;
 
 typedef enum {

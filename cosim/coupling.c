@@ -1,0 +1,566 @@
+/* cosim/coupling.c — the co-simulation loop (coupling.h, docs/cosim.md) */
+#define _POSIX_C_SOURCE 200809L
+#include "coupling.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "models.h"
+
+enum { PART_SHELL = 0, PART_TIP = 1, NPART = 2 };
+
+struct bw_cosim {
+  bw_spec spec;
+  bw_medium medium;
+  bw_engine *e;
+  bw_robot *r;
+  bw_disturbed *map;
+  bw_disturbed_body sweep;       /* the robot as a cylinder for the map */
+  bw_mesh mesh[NPART];           /* medium-facing meshes, body frames (interface removed) */
+  bw_medium_work work[NPART];
+  double *facet_force[NPART];    /* snapshot scratch, N (nfacet x 3) */
+  double ref_x_m;                /* reference point on the axis (body frame x), m */
+  int rft;                       /* 1: rate-independent law with axial probes */
+  int check_1d;
+  /* lateral (e2, e3) and angular (e, e2, e3) stick bounds, refreshed every
+   * cosim.bounds_every steps */
+  double lat_fwd_n[2], lat_back_n[2];
+  double ang_fwd_nm[3], ang_back_nm[3];
+  /* axial bounds and drive wrenches, refreshed every cosim.medium_every steps:
+   * drive_*[part][d], d = 0 moving forward, 1 backward, 2 at rest */
+  double ax_fwd_n, ax_back_n;
+  double drive_f[NPART][3][3], drive_m[NPART][3][3];
+  long step;
+  int ran;
+  int engine_inited;
+  bw_cosim_profile prof;
+};
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double dot3(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* world point body_x along the body's +x axis from its origin */
+static void axis_point(const bw_pose *p, double x, double out[3]) {
+  for (int i = 0; i < 3; ++i) out[i] = p->pos_m[i] + x * p->rot[3 * i];
+}
+
+/* the twist of a body about the world point ref (v of ref, omega) */
+static void twist_at(const bw_pose *p, const bw_twist *tw, const double ref[3], bw_twist *out) {
+  double d[3] = {ref[0] - p->pos_m[0], ref[1] - p->pos_m[1], ref[2] - p->pos_m[2]};
+  const double *w = tw->w_rad_s;
+  out->v_m_s[0] = tw->v_m_s[0] + w[1] * d[2] - w[2] * d[1];
+  out->v_m_s[1] = tw->v_m_s[1] + w[2] * d[0] - w[0] * d[2];
+  out->v_m_s[2] = tw->v_m_s[2] + w[0] * d[1] - w[1] * d[0];
+  for (int i = 0; i < 3; ++i) out->w_rad_s[i] = w[i];
+}
+
+/* A body's mesh as the medium sees it: without the facets of the flat plane
+ * where shell and tip touch (x = plane_x, normal along +-x). They are inside
+ * the robot: their pressures cancel between the two bodies, but their
+ * friction bound would count 2 pi R^2 of surface that touches no sand. */
+static bw_status facing_mesh(const bw_mesh *m, double plane_x, double nsign, bw_mesh *out,
+                             char *err, size_t errlen) {
+  int *tri = malloc(sizeof(int) * 3 * (size_t)m->nfacet);
+  if (!tri) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory for the mesh");
+  int nt = 0;
+  for (int i = 0; i < m->nfacet; ++i) {
+    int inner = fabs(m->cx[i] - plane_x) < 1e-9 && nsign * m->nx[i] > 0.999999;
+    if (inner) continue;
+    for (int k = 0; k < 3; ++k) tri[3 * nt + k] = m->tri[3 * i + k];
+    ++nt;
+  }
+  bw_status st = bw_mesh_from_triangles(m->vert, m->nvert, tri, nt, out, err, errlen);
+  free(tri);
+  return st;
+}
+
+static double mesh_x_extreme(const bw_mesh *m, int max) {
+  double v = max ? -INFINITY : INFINITY;
+  for (int i = 0; i < m->nvert; ++i) v = max ? fmax(v, m->vert[3 * i]) : fmin(v, m->vert[3 * i]);
+  return v;
+}
+
+void bw_cosim_free(bw_cosim *c) {
+  if (!c) return;
+  bw_robot_free(c->r);
+  bw_engine_destroy(c->e);
+  bw_disturbed_free(c->map);
+  for (int p = 0; p < NPART; ++p) {
+    bw_medium_work_free(&c->work[p]);
+    bw_mesh_free(&c->mesh[p]);
+    free(c->facet_force[p]);
+  }
+  if (c->engine_inited) bw_engine_shutdown();
+  free(c);
+}
+
+/* the robot def of a scenario: every relevant bw_spec field */
+static bw_status robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t errlen) {
+  *d = bw_robot_default();
+  bw_status st = bw_spec_geometry(s, &d->geometry, err, errlen);
+  if (st != BW_OK) return st;
+  d->geometry.mesh_edge_m = s->cosim.mesh_edge_m;
+  char msg[512];
+  if (bw_robot_geometry_check(&d->geometry, msg, sizeof msg) != BW_OK)
+    return bw_spec_key_error(s, "cosim", "mesh_edge_m", err, errlen, "%s", msg);
+  if (s->robot.mesh[0]) {
+    d->mesh_path = s->robot.mesh;
+    d->tip_mesh_path = s->robot.tip_mesh[0] ? s->robot.tip_mesh : NULL;
+  } else if (s->robot.tip_mesh[0]) {
+    d->tip_mesh_path = s->robot.tip_mesh;
+  }
+  d->mesh_scale_m_per_unit = s->robot.mesh_scale;
+  d->shell_mass_kg = s->robot.shell_mass_kg;
+  d->inner_mass_kg = s->robot.inner_mass_kg;
+  d->inner_friction = s->robot.inner_friction;
+  d->spring_n_m = s->robot.spring_n_m;
+  d->impact_spring_n_m = s->robot.impact_spring_n_m;
+  d->impact_gap_m = s->robot.impact_gap_m;
+  d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_ROBOT_STOP_FRONT : BW_ROBOT_STOP_REAR;
+  d->gravity_m_s2 = s->medium.gravity_m_s2;
+  d->solenoid.fmax_n = s->actuator.fmax_n;
+  d->solenoid.coeff_n_m = s->actuator.solenoid_coeff_n_m;
+  d->solenoid.freq_hz = s->actuator.freq_hz;
+  d->solenoid.duty = s->actuator.duty;
+  d->solenoid.saturate = s->actuator.saturate;
+  /* the roll: schedule, then spin or duty-cycled spinning (as bw_spec_needle_def) */
+  int n = 0;
+  st = bw_spec_roll_schedule(s, d->roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen);
+  if (st != BW_OK) return st;
+  d->roll.nsched = n;
+  if (s->steering.spin_period_s > 0 && s->steering.spin_deg_s != 0)
+    return bw_spec_key_error(s, "steering", "spin_period_s", err, errlen,
+                             "duty-cycled spinning and steering.spin_deg_s exclude each other");
+  if (s->steering.spin_period_s > 0) {
+    d->roll.mode = BW_NEEDLE_ROLL_DUTY;
+    d->roll.duty_period_s = s->steering.spin_period_s;
+    d->roll.duty = s->steering.spin_duty;
+  } else if (s->steering.spin_deg_s != 0) {
+    d->roll.mode = BW_NEEDLE_ROLL_SPIN;
+    d->roll.spin_rate_rad_s = s->steering.spin_deg_s * BW_DEG;
+  }
+  /* the axis robot.depth_m below the surface, along +x */
+  d->pos_m[0] = 0.0;
+  d->pos_m[1] = 0.0;
+  d->pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
+  d->check_1d = s->cosim.check_1d;
+  if (d->check_1d) {
+    bw_thrust_def td;
+    st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
+    if (st != BW_OK) return st;
+    d->check_fwd_n = td.drag_fwd_n;
+    d->check_back_n = td.drag_back_n;
+  }
+  return BW_OK;
+}
+
+bw_status bw_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  *out = NULL;
+  if (!s) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
+  bw_status st = bw_spec_validate(s, err, errlen);
+  if (st != BW_OK) return st;
+  bw_cosim *c = calloc(1, sizeof *c);
+  if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  c->spec = *s;
+  c->check_1d = s->cosim.check_1d;
+  if ((st = bw_spec_medium(s, &c->medium, err, errlen)) != BW_OK) goto fail;
+  c->rft = c->medium.def.law == BW_LAW_RFT;
+  if ((st = bw_engine_init(err, errlen)) != BW_OK) goto fail;
+  c->engine_inited = 1;
+
+  bw_engine_def ed = bw_engine_default();
+  ed.dt_s = s->sim.dt_s;
+  ed.gravity_m_s2[0] = ed.gravity_m_s2[1] = 0.0;
+  ed.gravity_m_s2[2] = -s->medium.gravity_m_s2;
+  char msg[512] = "";
+  c->e = bw_engine_create(&ed, msg, sizeof msg);
+  if (!c->e) {
+    st = bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
+    goto fail;
+  }
+  bw_robot_def rd;
+  if ((st = robot_def(s, &rd, err, errlen)) != BW_OK) goto fail;
+  if ((st = bw_robot_build(c->e, &rd, &c->r, err, errlen)) != BW_OK) goto fail;
+
+  /* the meshes the medium sees: shell and tip without their common face */
+  {
+    const bw_mesh *ms = bw_robot_body_mesh(c->r, BW_ROBOT_SHELL);
+    const bw_mesh *mt = bw_robot_body_mesh(c->r, BW_ROBOT_TIP);
+    double xs = mesh_x_extreme(ms, 1), xt = mesh_x_extreme(mt, 0);
+    double plane = fabs(xs - xt) < 1e-9 ? xs : NAN;
+    st = facing_mesh(ms, plane, +1.0, &c->mesh[PART_SHELL], err, errlen);
+    if (st == BW_OK) st = facing_mesh(mt, plane, -1.0, &c->mesh[PART_TIP], err, errlen);
+    if (st != BW_OK) goto fail;
+    c->ref_x_m = 0.5 * mesh_x_extreme(mt, 1);
+    c->sweep.radius_m = s->robot.radius_m;
+    c->sweep.length_m = mesh_x_extreme(mt, 1);
+    c->sweep.mesh = NULL;
+  }
+  for (int p = 0; p < NPART; ++p) {
+    if ((st = bw_medium_work_init(&c->work[p], &c->mesh[p], err, errlen)) != BW_OK) goto fail;
+    c->facet_force[p] = malloc(sizeof(double) * 3 * (size_t)c->mesh[p].nfacet_pad);
+    if (!c->facet_force[p]) {
+      st = bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+      goto fail;
+    }
+  }
+  st = bw_disturbed_create(s->cosim.disturbed_res_m, &c->map, msg, sizeof msg);
+  if (st != BW_OK) {
+    st = bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
+    goto fail;
+  }
+  *out = c;
+  return BW_OK;
+fail:
+  bw_cosim_free(c);
+  return st;
+}
+
+bw_disturbed *bw_cosim_disturbed(bw_cosim *c) { return c ? c->map : NULL; }
+bw_robot *bw_cosim_robot(bw_cosim *c) { return c ? c->r : NULL; }
+int bw_cosim_facet_count(const bw_cosim *c) {
+  return c ? c->mesh[PART_SHELL].nfacet + c->mesh[PART_TIP].nfacet : 0;
+}
+
+void bw_cosim_get_profile(const bw_cosim *c, bw_cosim_profile *out) {
+  if (!out) return;
+  if (!c) {
+    memset(out, 0, sizeof *out);
+    return;
+  }
+  *out = c->prof;
+}
+
+/* the world state of shell and tip: poses, twists about ref */
+typedef struct {
+  bw_pose pose[NPART];
+  bw_twist tw[NPART]; /* about ref */
+  double ref[3];
+  double e[3][3];     /* shell axes e1 = e, e2, e3, world */
+} frame;
+
+static bw_status get_frame(const bw_cosim *c, frame *f) {
+  const bw_robot_body body[NPART] = {BW_ROBOT_SHELL, BW_ROBOT_TIP};
+  bw_twist tw;
+  for (int p = 0; p < NPART; ++p) {
+    bw_status st = bw_robot_body_pose(c->r, body[p], &f->pose[p], &tw);
+    if (st != BW_OK) return st;
+    if (p == PART_SHELL) axis_point(&f->pose[p], c->ref_x_m, f->ref);
+    twist_at(&f->pose[p], &tw, f->ref, &f->tw[p]);
+  }
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 3; ++i) f->e[k][i] = f->pose[PART_SHELL].rot[3 * i + k];
+  return BW_OK;
+}
+
+/* the medium's resistance of the whole robot to a unit twist (v of ref,
+ * omega): force and moment about ref, N and N m */
+static bw_status probe(bw_cosim *c, const frame *f, const double v[3], const double w[3],
+                       double force[3], double moment[3], char *err, size_t errlen) {
+  bw_twist tw;
+  for (int i = 0; i < 3; ++i) {
+    tw.v_m_s[i] = v[i];
+    tw.w_rad_s[i] = w[i];
+    force[i] = moment[i] = 0.0;
+  }
+  for (int p = 0; p < NPART; ++p) {
+    bw_medium_result r;
+    bw_status st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], &tw, f->ref,
+                                  c->map, 0, NULL, &r, err, errlen);
+    if (st != BW_OK) return st;
+    for (int i = 0; i < 3; ++i) {
+      force[i] += r.force_n[i];
+      moment[i] += r.moment_nm[i];
+    }
+  }
+  return BW_OK;
+}
+
+/* lateral and angular holding bounds: rft, the resistance to unit motion along
+ * and about the shell axes (rate-independent, so unit speed gives the bound);
+ * paper, whose law bears no lateral load, cosim.hold_n / hold_nm */
+static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t errlen) {
+  if (!c->rft) {
+    for (int k = 0; k < 2; ++k) c->lat_fwd_n[k] = c->lat_back_n[k] = c->spec.cosim.hold_n;
+    for (int k = 0; k < 3; ++k) c->ang_fwd_nm[k] = c->ang_back_nm[k] = c->spec.cosim.hold_nm;
+    return BW_OK;
+  }
+  const double zero[3] = {0, 0, 0};
+  double F[3], M[3], u[3];
+  for (int k = 0; k < 3; ++k) {
+    const double *a = f->e[k];
+    for (int sg = 0; sg < 2; ++sg) {
+      double s = sg == 0 ? 1.0 : -1.0;
+      for (int i = 0; i < 3; ++i) u[i] = s * a[i];
+      bw_status st;
+      if (k > 0) {
+        st = probe(c, f, u, zero, F, M, err, errlen);
+        if (st != BW_OK) return st;
+        double b = fmax(-s * dot3(F, a), 0.0);
+        if (sg == 0) c->lat_fwd_n[k - 1] = b;
+        else c->lat_back_n[k - 1] = b;
+      }
+      st = probe(c, f, zero, u, F, M, err, errlen);
+      if (st != BW_OK) return st;
+      double b = fmax(-s * dot3(M, a), 0.0);
+      if (sg == 0) c->ang_fwd_nm[k] = b;
+      else c->ang_back_nm[k] = b;
+    }
+  }
+  return BW_OK;
+}
+
+/* the medium's response at the current pose for either direction of axial
+ * motion: the axial resistances (the axial row's bounds) and the drive wrench
+ * on each body (u > 0: [0], u < 0: [1]; at rest rft gives none, paper its
+ * pressure). Rate-independent laws depend on the pose and the direction of
+ * motion only, and the pose changes by micrometres per step, so this is
+ * refreshed every cosim.medium_every steps (convergence: docs/cosim.md). */
+static bw_status refresh_medium(bw_cosim *c, const frame *f, char *err, size_t errlen) {
+  const double *e = f->e[0];
+  c->ax_fwd_n = c->ax_back_n = 0.0;
+  for (int p = 0; p < NPART; ++p) {
+    bw_medium_result r;
+    bw_status st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], NULL, f->ref,
+                                  c->map, c->rft ? BW_EVAL_AXIAL : 0u, NULL, &r, err, errlen);
+    if (st != BW_OK) return st;
+    c->ax_fwd_n += r.axial_fwd_n;
+    c->ax_back_n += r.axial_back_n;
+    for (int d = 0; d < 3; ++d) {
+      /* rft: the wrench of the axial motion itself (the bevel's lateral force
+       * and moments); paper: the pressure resultant (at rest, a ~zero
+       * twist gives no friction: the rows carry all of it) */
+      const double *fo = c->rft ? (d == 0 ? r.axial_fwd_force_n
+                                          : d == 1 ? r.axial_back_force_n : NULL)
+                                : r.pressure_force_n;
+      const double *mo = c->rft ? (d == 0 ? r.axial_fwd_moment_nm
+                                          : d == 1 ? r.axial_back_moment_nm : NULL)
+                                : r.pressure_moment_nm;
+      for (int i = 0; i < 3; ++i) {
+        c->drive_f[p][d][i] = fo ? fo[i] : 0.0;
+        c->drive_m[p][d][i] = mo ? mo[i] : 0.0;
+      }
+      /* the axial part of a moving drive is the axial row's (stick bound =
+       * kinetic resistance) */
+      if (c->rft && d < 2) {
+        double fa = dot3(c->drive_f[p][d], e);
+        for (int i = 0; i < 3; ++i) c->drive_f[p][d][i] -= fa * e[i];
+      }
+    }
+  }
+  return BW_OK;
+}
+
+/* steps 2 and 3 of the loop: medium wrenches and bounds onto the robot */
+static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t errlen) {
+  double t0 = now_s();
+  frame f;
+  bw_status st = get_frame(c, &f);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
+  if (c->step % c->spec.cosim.bounds_every == 0)
+    if ((st = refresh_bounds(c, &f, err, errlen)) != BW_OK) return st;
+  if (c->step % c->spec.cosim.medium_every == 0)
+    if ((st = refresh_medium(c, &f, err, errlen)) != BW_OK) return st;
+  /* the shell's axial velocity at the start of the step picks the drive */
+  double u = dot3(f.tw[PART_SHELL].v_m_s, f.e[0]);
+  int d = u > 0.0 ? 0 : u < 0.0 ? 1 : 2;
+  double t1 = now_s();
+  *t_medium += t1 - t0;
+  bw_engine_stick_bounds bd;
+  memset(&bd, 0, sizeof bd);
+  bd.nlin = 3;
+  bd.nang = 3;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 3; ++i) bd.lin_axis[k][i] = bd.ang_axis[k][i] = f.e[k][i];
+  bd.lin_fwd_n[0] = c->ax_fwd_n;
+  bd.lin_back_n[0] = c->ax_back_n;
+  for (int k = 0; k < 2; ++k) {
+    bd.lin_fwd_n[k + 1] = c->lat_fwd_n[k];
+    bd.lin_back_n[k + 1] = c->lat_back_n[k];
+  }
+  for (int k = 0; k < 3; ++k) {
+    bd.ang_fwd_nm[k] = c->ang_fwd_nm[k];
+    bd.ang_back_nm[k] = c->ang_back_nm[k];
+  }
+  if ((st = bw_robot_set_stick(c->r, &bd, err, errlen)) != BW_OK) return st;
+  const bw_robot_body body[NPART] = {BW_ROBOT_SHELL, BW_ROBOT_TIP};
+  for (int p = 0; p < NPART; ++p)
+    if ((st = bw_robot_add_wrench(c->r, body[p], c->drive_f[p][d], c->drive_m[p][d], f.ref)) !=
+        BW_OK)
+      return bw_errorf(st, err, errlen, "cosim: medium wrench refused");
+  return BW_OK;
+}
+
+/* rpy with R = Rz(yaw) Ry(-pitch) Rx(roll): pitch is the axis's elevation */
+static void rpy_of(const double R[9], double rpy[3]) {
+  rpy[0] = atan2(R[7], R[8]);
+  rpy[1] = atan2(R[6], hypot(R[0], R[3]));
+  rpy[2] = atan2(R[3], R[0]);
+}
+
+static bw_status record(bw_cosim *c, bw_traj *traj, char *err, size_t errlen) {
+  if (traj->n >= traj->cap) return BW_OK;
+  bw_engine_body_state bs;
+  bw_robot_status rs;
+  bw_status st = bw_engine_body_get(c->e, bw_robot_engine_body(c->r, BW_ROBOT_SHELL), &bs);
+  if (st == BW_OK) st = bw_robot_get_status(c->r, &rs);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
+  int i = traj->n;
+  traj->t[i] = rs.t_s;
+  for (int k = 0; k < 3; ++k) traj->pos[3 * i + k] = bs.pos_m[k];
+  for (int k = 0; k < 4; ++k) traj->quat[4 * i + k] = bs.quat[k];
+  rpy_of(bs.rot, &traj->rpy[3 * i]);
+  traj->s_rel[i] = -rs.x_m;
+  traj->v_axial[i] = rs.v1_m_s;
+  traj->f_solenoid[i] = rs.solenoid_n;
+  traj->psi[i] = rs.psi_rad;
+  traj->state[i] = (int)rs.code;
+  traj->n = i + 1;
+  return BW_OK;
+}
+
+static bw_status snapshot(bw_cosim *c, const bw_cosim_hooks *h, int sample, char *err,
+                          size_t errlen) {
+  frame f;
+  bw_status st = get_frame(c, &f);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
+  bw_cosim_snapshot s;
+  s.t_s = bw_engine_time(c->e);
+  s.sample = sample;
+  s.npart = NPART;
+  const char *names[NPART] = {"shell", "tip"};
+  for (int p = 0; p < NPART; ++p) {
+    bw_medium_result r;
+    st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f.pose[p], &f.tw[p], f.ref, c->map,
+                        0, c->facet_force[p], &r, err, errlen);
+    if (st != BW_OK) return st;
+    s.part[p].name = names[p];
+    s.part[p].mesh = &c->mesh[p];
+    s.part[p].pose = f.pose[p];
+    s.part[p].facet_force_n = c->facet_force[p];
+  }
+  return h->snapshot(h->user, &s);
+}
+
+static bw_status track(bw_cosim *c, char *err, size_t errlen) {
+  bw_pose p;
+  bw_status st = bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p, NULL);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the shell's pose");
+  return bw_disturbed_track(c->map, &c->sweep, &p, NULL, err, errlen);
+}
+
+static void finish(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, double net, double wall0) {
+  sum->steps = c->step;
+  sum->duration_s = c->spec.sim.duration_s;
+  sum->net_displacement_m = net;
+  double t = bw_engine_time(c->e);
+  sum->mean_axial_speed_m_s = t > 0 ? net / t : 0.0;
+  bw_run_finish_summary(traj, sum);
+  sum->disturbed_volume_m3 = bw_disturbed_volume(c->map);
+  char msg[256];
+  bw_run_fit_segments(&c->spec, traj, sum, msg, sizeof msg);
+  sum->wall_time_s = now_s() - wall0;
+  sum->realtime_factor = sum->wall_time_s > 0 ? t / sum->wall_time_s : INFINITY;
+}
+
+bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
+                       const bw_cosim_hooks *hooks, char *err, size_t errlen) {
+  if (!c || !traj || !sum) return bw_errorf(BW_EINPUT, err, errlen, "cosim run: NULL argument");
+  memset(traj, 0, sizeof *traj);
+  memset(sum, 0, sizeof *sum);
+  sum->model = "cosim";
+  sum->drag_source = c->check_1d ? "1-D check mode: reduced model's drag" : "medium kernel";
+  sum->thrust_mean_velocity_m_s = NAN;
+  sum->drag_fwd_n = sum->drag_back_n = NAN;
+  if (c->ran) return bw_errorf(BW_EINPUT, err, errlen, "cosim run: this co-simulation already ran");
+  c->ran = 1;
+  const bw_cosim_hooks none = {0};
+  const bw_cosim_hooks *h = hooks ? hooks : &none;
+  const bw_spec *s = &c->spec;
+  double dt = s->sim.dt_s, hz = s->sim.sample_hz;
+  long nsteps = lround(s->sim.duration_s / dt);
+  int nsamp = (int)floor(s->sim.duration_s * hz + 1e-9) + 1;
+  bw_status st = bw_traj_alloc(traj, nsamp, err, errlen);
+  if (st != BW_OK) return st;
+  double wall0 = now_s(), net = 0.0;
+  long every = nsteps / 100 > 0 ? nsteps / 100 : 1;
+
+  double t0 = now_s();
+  if (!c->check_1d && (st = track(c, err, errlen)) != BW_OK) return st;
+  double t1 = now_s();
+  c->prof.disturbed_s += t1 - t0;
+  int next = 0; /* next sample index */
+  for (long k = 0;; ++k) {
+    /* 5. samples at sim.sample_hz (sample i at step round(i / (hz dt))) */
+    t0 = now_s();
+    while (next < nsamp && (double)k * dt >= next / hz - 0.5 * dt) {
+      if ((st = record(c, traj, err, errlen)) != BW_OK) goto out;
+      if (h->sample && (st = h->sample(h->user, traj, traj->n - 1)) != BW_OK) goto out;
+      if (h->snapshot && h->snapshot_every > 0 && next % h->snapshot_every == 0)
+        if ((st = snapshot(c, h, next, err, errlen)) != BW_OK) goto out;
+      ++next;
+    }
+    if (h->progress && (k % every == 0 || k == nsteps)) h->progress(h->user, k * dt, nsteps * dt);
+    t1 = now_s();
+    c->prof.output_s += t1 - t0;
+    if (k == nsteps) break;
+    if (h->stop && *h->stop) {
+      st = bw_errorf(BW_EINTERRUPTED, err, errlen, "interrupted at t = %.6g s", k * dt);
+      goto out;
+    }
+    /* 1. actuators */
+    t0 = now_s();
+    if ((st = bw_robot_pre_step(c->r, err, errlen)) != BW_OK) goto out;
+    double tm = 0.0;
+    /* 2.-3. medium wrench and bounds (the 1-D check's rows were set at build) */
+    if (!c->check_1d && (st = apply_medium(c, &tm, err, errlen)) != BW_OK) goto out;
+    /* 3. the engine step with stick/slip */
+    st = bw_robot_step(c->r, err, errlen);
+    c->step = k + 1;
+    t1 = now_s();
+    c->prof.medium_s += tm;
+    c->prof.engine_s += t1 - t0 - tm;
+    if (st != BW_OK) goto out;
+    bw_robot_status rs;
+    bw_robot_get_status(c->r, &rs);
+    net += rs.v1_m_s * dt;
+    /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
+    if (!c->check_1d) {
+      if ((st = track(c, err, errlen)) != BW_OK) goto out;
+      c->prof.disturbed_s += now_s() - t1;
+    }
+  }
+out:
+  c->prof.steps = c->step;
+  c->prof.total_s += now_s() - wall0;
+  if (st == BW_EDIVERGED) {
+    sum->diverged = 1;
+    snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err ? err : "diverged");
+  }
+  finish(c, traj, sum, net, wall0);
+  return st;
+}
+
+bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
+                                size_t errlen) {
+  if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
+  if (c->step == 0 && !c->check_1d) {
+    frame f;
+    bw_status st = get_frame(c, &f);
+    if (st == BW_OK) st = refresh_medium(c, &f, err, errlen);
+    if (st != BW_OK) return st;
+  }
+  if (fwd_n) *fwd_n = c->ax_fwd_n;
+  if (back_n) *back_n = c->ax_back_n;
+  return BW_OK;
+}
