@@ -3,6 +3,7 @@
 #include "coupling.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -10,6 +11,16 @@
 #include "models.h"
 
 enum { PART_SHELL = 0, PART_TIP = 1, NPART = 2 };
+#define QS_JAC_EVERY 16 /* medium refreshes between Jacobians of the steering balance */
+/* the steering solve: unknowns sideslip (v.e2 / |u|, 1) and curvature
+ * (w.e3 / |u|, 1/m); their bounds, largest steps and difference steps */
+#define QS_SLIP_MAX 0.5
+#define QS_CURV_MAX_1_M 50.0 /* a 2 cm radius: far beyond any bevel */
+#define QS_SLIP_STEP 0.02
+#define QS_CURV_STEP_1_M 0.5
+#define QS_H_SLIP 1e-3
+#define QS_H_CURV 1e-2
+#define QS_BACKTRACK 3
 
 struct bw_cosim {
   bw_spec spec;
@@ -32,6 +43,16 @@ struct bw_cosim {
    * drive_*[part][d], d = 0 moving forward, 1 backward, 2 at rest */
   double ax_fwd_n, ax_back_n;
   double drive_f[NPART][3][3], drive_m[NPART][3][3];
+  /* quasi-static steering (rft): the shell's sideslip and turn rate per unit
+   * axial speed in its e1-e2 plane, r = (v.e2, w.e3) / |u|, at which the
+   * medium's lateral force and yaw moment balance, for forward [0] and
+   * backward [1] motion; J its Jacobian (refreshed every QS_JAC_EVERY solves) */
+  int qs;
+  double qs_r[2][2];
+  double qs_J[2][4];
+  int qs_age[2];
+  double mass_kg[BW_ROBOT_NBODY];
+  double gravity[3];
   long step;
   int ran;
   int engine_inited;
@@ -192,6 +213,13 @@ bw_status bw_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t er
   if ((st = robot_def(s, &rd, err, errlen)) != BW_OK) goto fail;
   if ((st = bw_robot_build(c->e, &rd, &c->r, err, errlen)) != BW_OK) goto fail;
 
+  for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
+    bw_engine_mass bm;
+    bw_engine_body_mass(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bm);
+    c->mass_kg[b] = bm.mass_kg;
+  }
+  for (int i = 0; i < 3; ++i) c->gravity[i] = ed.gravity_m_s2[i];
+  c->qs = c->rft && !c->check_1d;
   /* the meshes the medium sees: shell and tip without their common face */
   {
     const bw_mesh *ms = bw_robot_body_mesh(c->r, BW_ROBOT_SHELL);
@@ -320,6 +348,127 @@ static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t e
   return BW_OK;
 }
 
+/* the steering balance's residual for axial direction sg (+-1) at ratios r:
+ * the lateral force along e2 and the yaw moment about e3 (about ref) of the
+ * medium's response to the unit twist (sg e + r0 e2, r1 e3) plus gravity on
+ * the three bodies (DESIGN.md: the twist at which wrench + thrust balance) */
+static bw_status qs_residual(bw_cosim *c, const frame *f, double sg, const double r[2],
+                             double G[2], char *err, size_t errlen) {
+  double v[3], w[3], F[3], M[3];
+  for (int i = 0; i < 3; ++i) {
+    v[i] = sg * f->e[0][i] + r[0] * f->e[1][i];
+    w[i] = r[1] * f->e[2][i];
+  }
+  bw_status st = probe(c, f, v, w, F, M, err, errlen);
+  if (st != BW_OK) return st;
+  for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
+    bw_engine_body_state bs;
+    bw_engine_body_get(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bs);
+    double fg[3], d[3];
+    for (int i = 0; i < 3; ++i) {
+      fg[i] = c->mass_kg[b] * c->gravity[i];
+      d[i] = bs.com_m[i] - f->ref[i];
+      F[i] += fg[i];
+    }
+    M[0] += d[1] * fg[2] - d[2] * fg[1];
+    M[1] += d[2] * fg[0] - d[0] * fg[2];
+    M[2] += d[0] * fg[1] - d[1] * fg[0];
+  }
+  G[0] = dot3(F, f->e[1]);
+  G[1] = dot3(M, f->e[2]);
+  return BW_OK;
+}
+
+static double qs_merit(const double G[2]) {
+  /* lateral force in N, yaw moment in units of N times the robot's length */
+  double m = G[1] / 0.2;
+  return G[0] * G[0] + m * m;
+}
+
+/* Damped Newton steps on the steering balance for direction index d,
+ * warm-started from the last solution (the pose moves little between
+ * refreshes). The leading-facet rule makes the balance piecewise smooth, so
+ * the Jacobian is a finite difference over a finite step (QS_H) and a step is
+ * kept only if it lowers |G| (halved up to QS_BACKTRACK times). */
+static bw_status qs_solve(bw_cosim *c, const frame *f, int d, int iters, char *err,
+                          size_t errlen) {
+  const double sg = d == 0 ? 1.0 : -1.0;
+  const double h[2] = {QS_H_SLIP, QS_H_CURV}, rmax[2] = {QS_SLIP_MAX, QS_CURV_MAX_1_M};
+  const double smax[2] = {QS_SLIP_STEP, QS_CURV_STEP_1_M};
+  double *r = c->qs_r[d], *J = c->qs_J[d];
+  double G[2];
+  bw_status st = qs_residual(c, f, sg, r, G, err, errlen);
+  if (st != BW_OK) return st;
+  for (int it = 0; it < iters; ++it) {
+    if (c->qs_age[d] % QS_JAC_EVERY == 0) {
+      for (int j = 0; j < 2; ++j) {
+        double rp[2] = {r[0], r[1]}, Gp[2];
+        rp[j] += h[j];
+        if ((st = qs_residual(c, f, sg, rp, Gp, err, errlen)) != BW_OK) return st;
+        for (int i = 0; i < 2; ++i) J[2 * i + j] = (Gp[i] - G[i]) / h[j];
+      }
+    }
+    c->qs_age[d]++;
+    double det = J[0] * J[3] - J[1] * J[2];
+    if (!(fabs(det) > 1e-300)) {
+      c->qs_age[d] = 0;
+      return BW_OK;
+    }
+    double dr[2] = {(J[3] * G[0] - J[1] * G[1]) / det, (J[0] * G[1] - J[2] * G[0]) / det};
+    double sc = 1.0;
+    for (int j = 0; j < 2; ++j)
+      if (fabs(dr[j]) * sc > smax[j]) sc = smax[j] / fabs(dr[j]);
+    double m0 = qs_merit(G);
+    int kept = 0;
+    for (int bt = 0; bt <= QS_BACKTRACK && !kept; ++bt, sc *= 0.5) {
+      double rn[2], Gn[2];
+      for (int j = 0; j < 2; ++j) rn[j] = fmax(-rmax[j], fmin(rmax[j], r[j] - sc * dr[j]));
+      if ((st = qs_residual(c, f, sg, rn, Gn, err, errlen)) != BW_OK) return st;
+      if (qs_merit(Gn) < m0) {
+        r[0] = rn[0], r[1] = rn[1], G[0] = Gn[0], G[1] = Gn[1];
+        kept = 1;
+      }
+    }
+    /* no descent along this Jacobian: take a fresh one next time */
+    if (!kept) c->qs_age[d] = 0;
+    if (!kept || qs_merit(G) < 1e-20) break;
+  }
+  return BW_OK;
+}
+
+/* after a step in which the shell slides: the sideslip along e2 and the turn
+ * rate about e3 of the whole robot set to their quasi-static values r |u| (a
+ * rigid velocity increment of all three bodies, so joints stay satisfied) */
+static bw_status qs_project(bw_cosim *c, char *err, size_t errlen) {
+  frame f;
+  bw_status st = get_frame(c, &f);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
+  const bw_twist *t = &f.tw[PART_SHELL];
+  double u = dot3(t->v_m_s, f.e[0]);
+  if (u == 0.0) return BW_OK;
+  const double *r = c->qs_r[u > 0 ? 0 : 1];
+  double au = fabs(u), dv[3], dw[3];
+  double cv = r[0] * au - dot3(t->v_m_s, f.e[1]), cw = r[1] * au - dot3(t->w_rad_s, f.e[2]);
+  for (int i = 0; i < 3; ++i) {
+    dv[i] = cv * f.e[1][i];
+    dw[i] = cw * f.e[2][i];
+  }
+  for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
+    bw_engine_body eb = bw_robot_engine_body(c->r, (bw_robot_body)b);
+    bw_engine_body_state bs;
+    if ((st = bw_engine_body_get(c->e, eb, &bs)) != BW_OK) return st;
+    double d[3] = {bs.com_m[0] - f.ref[0], bs.com_m[1] - f.ref[1], bs.com_m[2] - f.ref[2]};
+    double v[3] = {bs.vel_m_s[0] + dv[0] + dw[1] * d[2] - dw[2] * d[1],
+                   bs.vel_m_s[1] + dv[1] + dw[2] * d[0] - dw[0] * d[2],
+                   bs.vel_m_s[2] + dv[2] + dw[0] * d[1] - dw[1] * d[0]};
+    double w[3] = {bs.omega_rad_s[0] + dw[0], bs.omega_rad_s[1] + dw[1],
+                   bs.omega_rad_s[2] + dw[2]};
+    if ((st = bw_engine_body_set_velocity(c->e, eb, v, w)) != BW_OK)
+      return bw_errorf(st, err, errlen, "cosim: cannot set the robot's velocity");
+  }
+  return BW_OK;
+}
+
 /* the medium's response at the current pose for either direction of axial
  * motion: the axial resistances (the axial row's bounds) and the drive wrench
  * on each body (u > 0: [0], u < 0: [1]; at rest rft gives none, paper its
@@ -329,34 +478,48 @@ static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t e
 static bw_status refresh_medium(bw_cosim *c, const frame *f, char *err, size_t errlen) {
   const double *e = f->e[0];
   c->ax_fwd_n = c->ax_back_n = 0.0;
+  if (c->rft) {
+    /* rft: the wrench of unit axial motion each way (rate-independent, so
+     * unit speed gives it): its axial part is the row's bound (stick bound =
+     * kinetic resistance), the rest (the bevel's lateral force and moments)
+     * the drive; at rest (d = 2) it gives none */
+    const double zero[3] = {0, 0, 0};
+    for (int d = 0; d < 2; ++d) {
+      double sg = d == 0 ? 1.0 : -1.0, v[3] = {sg * e[0], sg * e[1], sg * e[2]};
+      bw_twist tw;
+      for (int i = 0; i < 3; ++i) tw.v_m_s[i] = v[i], tw.w_rad_s[i] = zero[i];
+      for (int p = 0; p < NPART; ++p) {
+        bw_medium_result r;
+        bw_status st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], &tw,
+                                      f->ref, c->map, 0, NULL, &r, err, errlen);
+        if (st != BW_OK) return st;
+        double fa = dot3(r.force_n, e);
+        if (d == 0) c->ax_fwd_n += fmax(-fa, 0.0);
+        else c->ax_back_n += fmax(fa, 0.0);
+        for (int i = 0; i < 3; ++i) {
+          c->drive_f[p][d][i] = r.force_n[i] - fa * e[i];
+          c->drive_m[p][d][i] = r.moment_nm[i];
+          c->drive_f[p][2][i] = c->drive_m[p][2][i] = 0.0;
+        }
+      }
+    }
+    return BW_OK;
+  }
+  /* paper: the axial bound is Σ μσA over the buried surface (the reduced
+   * model's f1 with its end caps), the drive the pressure resultant; at rest
+   * or sliding the rows carry all of the friction */
   for (int p = 0; p < NPART; ++p) {
     bw_medium_result r;
     bw_status st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], NULL, f->ref,
-                                  c->map, c->rft ? BW_EVAL_AXIAL : 0u, NULL, &r, err, errlen);
+                                  c->map, 0, NULL, &r, err, errlen);
     if (st != BW_OK) return st;
     c->ax_fwd_n += r.axial_fwd_n;
     c->ax_back_n += r.axial_back_n;
-    for (int d = 0; d < 3; ++d) {
-      /* rft: the wrench of the axial motion itself (the bevel's lateral force
-       * and moments); paper: the pressure resultant (at rest, a ~zero
-       * twist gives no friction: the rows carry all of it) */
-      const double *fo = c->rft ? (d == 0 ? r.axial_fwd_force_n
-                                          : d == 1 ? r.axial_back_force_n : NULL)
-                                : r.pressure_force_n;
-      const double *mo = c->rft ? (d == 0 ? r.axial_fwd_moment_nm
-                                          : d == 1 ? r.axial_back_moment_nm : NULL)
-                                : r.pressure_moment_nm;
+    for (int d = 0; d < 3; ++d)
       for (int i = 0; i < 3; ++i) {
-        c->drive_f[p][d][i] = fo ? fo[i] : 0.0;
-        c->drive_m[p][d][i] = mo ? mo[i] : 0.0;
+        c->drive_f[p][d][i] = r.pressure_force_n[i];
+        c->drive_m[p][d][i] = r.pressure_moment_nm[i];
       }
-      /* the axial part of a moving drive is the axial row's (stick bound =
-       * kinetic resistance) */
-      if (c->rft && d < 2) {
-        double fa = dot3(c->drive_f[p][d], e);
-        for (int i = 0; i < 3; ++i) c->drive_f[p][d][i] -= fa * e[i];
-      }
-    }
   }
   return BW_OK;
 }
@@ -374,25 +537,54 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   /* the shell's axial velocity at the start of the step picks the drive */
   double u = dot3(f.tw[PART_SHELL].v_m_s, f.e[0]);
   int d = u > 0.0 ? 0 : u < 0.0 ? 1 : 2;
+  /* rft while sliding: lateral motion and turning follow the steering balance
+   * (qs_project after the step), the rows hold only the axis and the roll */
+  int steer = c->qs && d < 2;
+  if (steer && (c->step % c->spec.cosim.medium_every == 0 || c->qs_age[d] == 0))
+    if ((st = qs_solve(c, &f, d, c->qs_age[d] == 0 ? 40 : 1, err, errlen)) != BW_OK) return st;
   double t1 = now_s();
   *t_medium += t1 - t0;
   bw_engine_stick_bounds bd;
   memset(&bd, 0, sizeof bd);
-  bd.nlin = 3;
-  bd.nang = 3;
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 3; ++i) bd.lin_axis[k][i] = bd.ang_axis[k][i] = f.e[k][i];
-  bd.lin_fwd_n[0] = c->ax_fwd_n;
-  bd.lin_back_n[0] = c->ax_back_n;
-  for (int k = 0; k < 2; ++k) {
-    bd.lin_fwd_n[k + 1] = c->lat_fwd_n[k];
-    bd.lin_back_n[k + 1] = c->lat_back_n[k];
-  }
-  for (int k = 0; k < 3; ++k) {
-    bd.ang_fwd_nm[k] = c->ang_fwd_nm[k];
-    bd.ang_back_nm[k] = c->ang_back_nm[k];
+  /* rows: the axis (the medium's axial resistance), then the held directions;
+   * while steering the sideslip e2 and the yaw e3 are left to the balance */
+  const int lin_k[3] = {0, 2, 1}, ang_k[3] = {0, 1, 2};
+  bd.nlin = steer ? 2 : 3;
+  bd.nang = steer ? 2 : 3;
+  for (int j = 0; j < 3; ++j) {
+    int kl = lin_k[j], ka = ang_k[j];
+    for (int i = 0; i < 3; ++i) {
+      bd.lin_axis[j][i] = f.e[kl][i];
+      bd.ang_axis[j][i] = f.e[ka][i];
+    }
+    bd.lin_fwd_n[j] = kl == 0 ? c->ax_fwd_n : c->lat_fwd_n[kl - 1];
+    bd.lin_back_n[j] = kl == 0 ? c->ax_back_n : c->lat_back_n[kl - 1];
+    bd.ang_fwd_nm[j] = c->ang_fwd_nm[ka];
+    bd.ang_back_nm[j] = c->ang_back_nm[ka];
   }
   if ((st = bw_robot_set_stick(c->r, &bd, err, errlen)) != BW_OK) return st;
+  if (steer) {
+    /* the balance holds the sideslip force and the yaw moment (of the
+     * medium and of gravity): the engine gets the rest of the drive, which
+     * the held rows take, and gravity without its e2 part */
+    const double *e2 = f.e[1], *e3 = f.e[2];
+    for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
+      double g2 = dot3(c->gravity, e2), fc[3], mr[3] = {0, 0, 0};
+      for (int i = 0; i < 3; ++i) fc[i] = -c->mass_kg[b] * g2 * e2[i];
+      if (b != BW_ROBOT_INNER) {
+        int p = b == BW_ROBOT_SHELL ? PART_SHELL : PART_TIP;
+        const double *fo = c->drive_f[p][d], *m = c->drive_m[p][d];
+        double f2 = dot3(fo, e2), m3 = dot3(m, e3);
+        for (int i = 0; i < 3; ++i) {
+          fc[i] += fo[i] - f2 * e2[i];
+          mr[i] = m[i] - m3 * e3[i];
+        }
+      }
+      if ((st = bw_robot_add_wrench(c->r, (bw_robot_body)b, fc, mr, f.ref)) != BW_OK)
+        return bw_errorf(st, err, errlen, "cosim: medium wrench refused");
+    }
+    return BW_OK;
+  }
   const bw_robot_body body[NPART] = {BW_ROBOT_SHELL, BW_ROBOT_TIP};
   for (int p = 0; p < NPART; ++p)
     if ((st = bw_robot_add_wrench(c->r, body[p], c->drive_f[p][d], c->drive_m[p][d], f.ref)) !=
@@ -531,6 +723,7 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     c->prof.medium_s += tm;
     c->prof.engine_s += t1 - t0 - tm;
     if (st != BW_OK) goto out;
+    if (c->qs && (st = qs_project(c, err, errlen)) != BW_OK) goto out;
     bw_robot_status rs;
     bw_robot_get_status(c->r, &rs);
     net += rs.v1_m_s * dt;
