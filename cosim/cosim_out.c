@@ -96,8 +96,8 @@ static bw_status write_obstacles(const char *dir, bw_engine *e, char *err, size_
       nv = 8;
       nt = 12;
     } else if (info.type == BW_ENGINE_SHAPE_SPHERE) {
-      /* a UV sphere: 12 x 24 */
-      int nlat = 12, nlon = 24;
+      /* a UV sphere: 10 x 20 (182 vertices, 360 triangles) */
+      int nlat = 10, nlon = 20;
       v[0] = 0, v[1] = 0, v[2] = info.radius_m;
       nv = 1;
       for (int a = 1; a < nlat; ++a)

@@ -132,6 +132,24 @@ static const bw_key keys[] = {
     K(container, size_m, BW_KEY_VEC3, "m", "0.5, 0.3, 0.8", POS, NULL,
       "inner size x, y, z of the container (the paper's box)"),
     K(container, friction, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "friction coefficient of the walls"),
+    /* the co-simulation (cosim/coupling.c; defaults from the convergence study
+     * in docs/cosim.md) */
+    K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.005", POS, NULL,
+      "target edge of the robot mesh the medium sees in the 3D run (at most robot.radius_m)"),
+    K(cosim, disturbed_res_m, BW_KEY_REAL, "m", "0.002", POS, NULL,
+      "voxel edge of the disturbed-soil map (disturbed.bt)"),
+    K(cosim, medium_every, BW_KEY_INT, "", "1", R(1.0, 1e6, 0, 0), NULL,
+      "time steps between evaluations of the medium (axial bounds, drive wrench) at the current pose"),
+    K(cosim, bounds_every, BW_KEY_INT, "", "100", R(1.0, 1e6, 0, 0), NULL,
+      "time steps between refreshes of the shell's lateral and angular stick bounds (rft)"),
+    K(cosim, hold_n, BW_KEY_REAL, "N", "100", NONNEG, NULL,
+      "paper law: bound of the lateral stick rows (the law has no lateral bearing capacity)"),
+    K(cosim, hold_nm, BW_KEY_REAL, "N m", "10", NONNEG, NULL,
+      "paper law: bound of the angular stick rows"),
+    K(cosim, check_1d, BW_KEY_BOOL, "", "false", NONE, NULL,
+      "1-D check mode: the robot rides a rail along its axis against the reduced model's drag"),
+    K(cosim, snapshot_every, BW_KEY_INT, "", "10", R(0.0, 1e9, 0, 0), NULL,
+      "samples between robot-surface snapshots (robot.pvd; 0 = none)"),
 };
 
 #define OFIELD(field) offsetof(bw_obstacle_spec, field), sizeof(((bw_obstacle_spec *)0)->field)

@@ -11,6 +11,7 @@
 #include "commands_internal.h"
 #include "cosim_out.h"
 #include "models.h"
+#include "sweep.h"
 #include "output.h"
 
 /* one run of a case: a scenario file, overrides, a model */
@@ -19,7 +20,10 @@ typedef struct {
   const char *set[4];    /* overrides (NULL-terminated) */
   int model;             /* bw_model_key */
   const char *dir;       /* output sub-folder */
-  /* results */
+} vcase;
+
+typedef struct {
+  const vcase *c;
   bw_spec spec;
   bw_traj traj;
   bw_run_summary sum;
@@ -27,7 +31,7 @@ typedef struct {
   char err[1024];
 } vrun;
 
-static vrun runs[] = {
+static const vcase cases[] = {
     {"depth_30.ini", {NULL}, BW_MODEL_COSIM, "depth_30"},
     {"depth_45.ini", {NULL}, BW_MODEL_COSIM, "depth_45"},
     {"depth_65.ini", {NULL}, BW_MODEL_COSIM, "depth_65"},
@@ -44,11 +48,13 @@ static vrun runs[] = {
     {"fig7_forward.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig7_forward_reduced"},
     {"fig7_reversed.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig7_reversed_reduced"},
 };
-enum { NRUN = (int)(sizeof runs / sizeof runs[0]) };
+enum { NRUN = (int)(sizeof cases / sizeof cases[0]) };
+
+static vrun *runs; /* NRUN results, allocated by bw_cmd_validate */
 
 static vrun *find(const char *dir) {
   for (int i = 0; i < NRUN; ++i)
-    if (strcmp(runs[i].dir, dir) == 0) return &runs[i];
+    if (strcmp(runs[i].c->dir, dir) == 0) return &runs[i];
   return NULL;
 }
 
@@ -56,10 +62,10 @@ static vrun *find(const char *dir) {
 static bw_status load_case(const char *folder, vrun *r, const char *const *extra, int nextra,
                            char *err, size_t errlen) {
   char path[1200];
-  snprintf(path, sizeof path, "%s/%s", folder, r->file);
+  snprintf(path, sizeof path, "%s/%s", folder, r->c->file);
   bw_spec_default(&r->spec);
   bw_status st;
-  if (strstr(r->file, "voltage_")) {
+  if (strstr(r->c->file, "voltage_")) {
     bw_sweep *sw = malloc(sizeof *sw);
     if (!sw) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
     st = bw_sweep_load(path, sw, err, errlen);
@@ -68,9 +74,9 @@ static bw_status load_case(const char *folder, vrun *r, const char *const *extra
   } else {
     st = bw_scenario_load(path, &r->spec, err, errlen);
   }
-  for (int k = 0; st == BW_OK && r->set[k]; ++k) st = bw_scenario_set(&r->spec, r->set[k], err, errlen);
+  for (int k = 0; st == BW_OK && r->c->set[k]; ++k) st = bw_scenario_set(&r->spec, r->c->set[k], err, errlen);
   for (int k = 0; st == BW_OK && k < nextra; ++k) st = bw_scenario_set(&r->spec, extra[k], err, errlen);
-  r->spec.sim.model = r->model;
+  r->spec.sim.model = r->c->model;
   if (st == BW_OK) st = bw_spec_validate(&r->spec, err, errlen);
   return st;
 }
@@ -100,10 +106,16 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   snprintf(dir, sizeof dir, "%s", o->out ? o->out : "out/validate");
   bw_status st = bw_mkdirs(dir, err, sizeof err);
   if (st != BW_OK) return fprintf(stderr, "burrow: %s\n", err), bw_cli_exit_code(st);
+  runs = calloc(NRUN, sizeof *runs);
+  if (!runs) return fprintf(stderr, "burrow: out of memory\n"), 1;
   /* load every case first: bad input stops before any run */
   for (int i = 0; i < NRUN; ++i) {
+    runs[i].c = &cases[i];
     st = load_case(folder, &runs[i], o->set, o->nset, err, sizeof err);
-    if (st != BW_OK) return fprintf(stderr, "burrow: %s\n", err), bw_cli_exit_code(st);
+    if (st != BW_OK) {
+      free(runs);
+      return fprintf(stderr, "burrow: %s\n", err), bw_cli_exit_code(st);
+    }
   }
   double w0 = bw_wall_time();
   int done = 0;
@@ -113,7 +125,7 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   for (int i = 0; i < NRUN; ++i) {
     vrun *r = &runs[i];
     memset(&r->traj, 0, sizeof r->traj);
-    if (r->model == BW_MODEL_COSIM) {
+    if (r->c->model == BW_MODEL_COSIM) {
       bw_cosim *c = NULL;
       r->st = bw_cosim_create(&r->spec, &c, r->err, sizeof r->err);
       if (r->st == BW_OK) r->st = bw_cosim_run(c, &r->traj, &r->sum, NULL, r->err, sizeof r->err);
@@ -134,20 +146,23 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   for (int i = 0; i < NRUN; ++i) {
     vrun *r = &runs[i];
     char sub[1100];
-    bw_path_join(sub, sizeof sub, dir, r->dir);
+    bw_path_join(sub, sizeof sub, dir, r->c->dir);
     if (bw_mkdirs(sub, err, sizeof err) == BW_OK && r->traj.n > 0)
       bw_run_write(sub, &r->spec, &r->traj, &r->sum, NULL, err, sizeof err);
     if (r->st != BW_OK) {
       ++failed;
-      fprintf(stderr, "burrow validate: %s (%s): %s\n", r->dir, r->file, r->err);
+      fprintf(stderr, "burrow validate: %s (%s): %s\n", r->c->dir, r->c->file, r->err);
     }
   }
   /* the report */
   char path[1200];
   bw_path_join(path, sizeof path, dir, "validation.md");
   bw_outfile f;
-  if ((st = bw_outfile_open(&f, path, err, sizeof err)) != BW_OK)
+  if ((st = bw_outfile_open(&f, path, err, sizeof err)) != BW_OK) {
+    for (int i = 0; i < NRUN; ++i) bw_traj_free(&runs[i].traj);
+    free(runs);
     return fprintf(stderr, "burrow: %s\n", err), bw_cli_exit_code(st);
+  }
   FILE *fp = f.fp;
   fprintf(fp, "# Validation: the paper's experiments, paper vs burrow\n\n"
               "Made by `burrow validate` (burrow %s) from the scenario files in `%s/`, %d runs "
@@ -208,6 +223,7 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (failed) fprintf(fp, "\n%d run(s) failed; their messages went to stderr.\n", failed);
   st = bw_outfile_commit(&f, err, sizeof err);
   for (int i = 0; i < NRUN; ++i) bw_traj_free(&runs[i].traj);
+  free(runs);
   if (st != BW_OK) return fprintf(stderr, "burrow: %s\n", err), bw_cli_exit_code(st);
   if (!o->quiet) printf("validation: %d runs in %.3g s; report: %s\n", NRUN, wall, path);
   return failed ? 1 : 0;
