@@ -50,7 +50,8 @@ struct bw_cosim {
   int qs;
   double qs_r[2][2];
   double qs_J[2][4];
-  int qs_age[2];
+  int qs_age[2];     /* solves since the last Jacobian */
+  int qs_solved[2];  /* a first (cold, up to 40 iterations) solve was done */
   double mass_kg[BW_ROBOT_NBODY];
   double gravity[3];
   long step;
@@ -412,7 +413,7 @@ static bw_status qs_solve(bw_cosim *c, const frame *f, int d, int iters, char *e
     double det = J[0] * J[3] - J[1] * J[2];
     if (!(fabs(det) > 1e-300)) {
       c->qs_age[d] = 0;
-      return BW_OK;
+      break;
     }
     double dr[2] = {(J[3] * G[0] - J[1] * G[1]) / det, (J[0] * G[1] - J[2] * G[0]) / det};
     double sc = 1.0;
@@ -433,6 +434,7 @@ static bw_status qs_solve(bw_cosim *c, const frame *f, int d, int iters, char *e
     if (!kept) c->qs_age[d] = 0;
     if (!kept || qs_merit(G) < 1e-20) break;
   }
+  c->qs_solved[d] = 1;
   return BW_OK;
 }
 
@@ -540,8 +542,8 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   /* rft while sliding: lateral motion and turning follow the steering balance
    * (qs_project after the step), the rows hold only the axis and the roll */
   int steer = c->qs && d < 2;
-  if (steer && (c->step % c->spec.cosim.medium_every == 0 || c->qs_age[d] == 0))
-    if ((st = qs_solve(c, &f, d, c->qs_age[d] == 0 ? 40 : 1, err, errlen)) != BW_OK) return st;
+  if (steer && (c->step % c->spec.cosim.medium_every == 0 || !c->qs_solved[d]))
+    if ((st = qs_solve(c, &f, d, c->qs_solved[d] ? 1 : 40, err, errlen)) != BW_OK) return st;
   double t1 = now_s();
   *t_medium += t1 - t0;
   bw_engine_stick_bounds bd;
@@ -684,6 +686,12 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
   int nsamp = (int)floor(s->sim.duration_s * hz + 1e-9) + 1;
   bw_status st = bw_traj_alloc(traj, nsamp, err, errlen);
   if (st != BW_OK) return st;
+  /* the axial resistance at the initial pose, for comparisons with the
+   * reduced model's drag */
+  if (!c->check_1d) {
+    st = bw_cosim_axial_bounds(c, &sum->drag_fwd_n, &sum->drag_back_n, err, errlen);
+    if (st != BW_OK) return st;
+  }
   double wall0 = now_s(), net = 0.0;
   long every = nsteps / 100 > 0 ? nsteps / 100 : 1;
 

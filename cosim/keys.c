@@ -26,7 +26,8 @@ static const bw_key keys[] = {
     K(sim, model, BW_KEY_ENUM, "", "reduced", NONE, "reduced",
       "model `burrow run` uses: reduced = thrust model + kinematics (quasi-static decoupling)"),
     K(sim, duration_s, BW_KEY_REAL, "s", "60", POS, NULL, "simulated time of a run"),
-    K(sim, dt_s, BW_KEY_REAL, "s", "1e-4", POS, NULL, "fixed time step of the 3D simulation"),
+    K(sim, dt_s, BW_KEY_REAL, "s", "5e-4", POS, NULL,
+      "fixed time step of the 3D simulation (convergence study: docs/cosim.md)"),
     K(sim, cycles, BW_KEY_INT, "", "200", R(1.0, 1e8, 0, 0), NULL,
       "actuator cycles the thrust model runs (burrow thrust, sweeps)"),
     K(sim, skip_cycles, BW_KEY_INT, "", "50", NONNEG, NULL,
@@ -123,13 +124,13 @@ static const bw_key keys[] = {
 
     /* the co-simulation (cosim/coupling.c; defaults from the convergence study
      * in docs/cosim.md) */
-    K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.005", POS, NULL,
+    K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.008", POS, NULL,
       "target edge of the robot mesh the medium sees in the 3D run (at most robot.radius_m)"),
     K(cosim, disturbed_res_m, BW_KEY_REAL, "m", "0.002", POS, NULL,
       "voxel edge of the disturbed-soil map (disturbed.bt)"),
-    K(cosim, medium_every, BW_KEY_INT, "", "1", R(1.0, 1e6, 0, 0), NULL,
+    K(cosim, medium_every, BW_KEY_INT, "", "40", R(1.0, 1e6, 0, 0), NULL,
       "time steps between evaluations of the medium (axial bounds, drive wrench) at the current pose"),
-    K(cosim, bounds_every, BW_KEY_INT, "", "100", R(1.0, 1e6, 0, 0), NULL,
+    K(cosim, bounds_every, BW_KEY_INT, "", "400", R(1.0, 1e6, 0, 0), NULL,
       "time steps between refreshes of the shell's lateral and angular stick bounds (rft)"),
     K(cosim, hold_n, BW_KEY_REAL, "N", "100", NONNEG, NULL,
       "paper law: bound of the lateral stick rows (the law has no lateral bearing capacity)"),

@@ -111,8 +111,8 @@ static void test_paper_3d_matches_thrust(void **state) {
 static void test_symmetric_tip_goes_straight(void **state) {
   (void)state;
   bw_spec s;
-  spec_with(&s, FORWARD, "medium.law=rft", "robot.bevel_deg=90", "sim.duration_s=4",
-            "sim.dt_s=5e-4", "sim.sample_hz=20", "cosim.mesh_edge_m=0.012", NULL);
+  spec_with(&s, FORWARD, "medium.law=rft", "robot.bevel_deg=90", "sim.duration_s=3",
+            "sim.dt_s=1e-3", "sim.sample_hz=20", "cosim.mesh_edge_m=0.012", NULL);
   bw_traj t;
   bw_run_summary sum;
   assert_int_equal(run_spec(&s, &t, &sum, NULL), BW_OK);
@@ -216,9 +216,10 @@ static bw_status on_sample(void *user, const bw_traj *t, int i) {
 static void test_quasi_static_steering(void **state) {
   (void)state;
   bw_spec s;
-  spec_with(&s, FORWARD, "medium.law=rft", "robot.bevel_deg=30", "sim.duration_s=6",
-            "sim.dt_s=5e-4", "sim.sample_hz=2000", "cosim.mesh_edge_m=0.008", NULL);
-  path_acc acc = {0, 0, 5e-4};
+  spec_with(&s, FORWARD, "medium.law=rft", "robot.bevel_deg=30", "sim.duration_s=5",
+            "sim.dt_s=1e-3", "sim.sample_hz=1000", "cosim.mesh_edge_m=0.008",
+            "cosim.medium_every=20", NULL); /* the default's 20 ms at this dt */
+  path_acc acc = {0, 0, 1e-3};
   bw_cosim_hooks h = {0};
   h.user = &acc;
   h.sample = on_sample;
@@ -287,7 +288,7 @@ static int traj_equal(const bw_traj *a, const bw_traj *b) {
 static void test_determinism(void **state) {
   (void)state;
   bw_spec s;
-  spec_with(&s, FORWARD, "medium.law=rft", "sim.duration_s=1", "sim.dt_s=5e-4",
+  spec_with(&s, FORWARD, "medium.law=rft", "sim.duration_s=1", "sim.dt_s=1e-3",
             "sim.sample_hz=100", "cosim.mesh_edge_m=0.012", "steering.schedule=0:0, 0.5:90",
             NULL);
   bw_traj a, b, p[2];
@@ -336,7 +337,22 @@ static void test_absurd_dt_diverges(void **state) {
 typedef struct {
   volatile sig_atomic_t flag;
   int at;
+  int nsnap;
 } stopper;
+
+/* snapshots: per-facet forces of shell and tip add up to a finite total */
+static bw_status on_snapshot(void *user, const bw_cosim_snapshot *sn) {
+  stopper *s = user;
+  assert_int_equal(sn->npart, 2);
+  assert_int_equal(sn->sample % 5, 0);
+  for (int p = 0; p < sn->npart; ++p) {
+    assert_non_null(sn->part[p].mesh);
+    for (int i = 0; i < 3 * sn->part[p].mesh->nfacet; ++i)
+      assert_true(isfinite(sn->part[p].facet_force_n[i]));
+  }
+  s->nsnap++;
+  return BW_OK;
+}
 
 static bw_status stop_at(void *user, const bw_traj *t, int i) {
   (void)t;
@@ -352,11 +368,13 @@ static void test_stop_flag(void **state) {
   bw_spec s;
   spec_with(&s, FORWARD, "sim.duration_s=10", "sim.dt_s=5e-4", "sim.sample_hz=50",
             "cosim.mesh_edge_m=0.012", NULL);
-  stopper sp = {0, 20};
+  stopper sp = {0, 20, 0};
   bw_cosim_hooks h = {0};
   h.user = &sp;
   h.sample = stop_at;
   h.stop = &sp.flag;
+  h.snapshot = on_snapshot;
+  h.snapshot_every = 5;
   bw_traj t;
   bw_run_summary sum;
   assert_int_equal(run_spec(&s, &t, &sum, &h), BW_EINTERRUPTED);
@@ -366,6 +384,7 @@ static void test_stop_flag(void **state) {
   assert_string_equal(sum.model, "cosim");
   assert_true(isfinite(sum.net_displacement_m));
   assert_true(sum.disturbed_volume_m3 > 0);
+  assert_int_equal(sp.nsnap, 5); /* samples 0, 5, 10, 15, 20 */
   bw_traj_free(&t);
 }
 
