@@ -174,11 +174,13 @@ static bw_status robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t 
   d->pos_m[0] = 0.0;
   d->pos_m[1] = 0.0;
   d->pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
+  /* the reduced model's travel bound and, in check mode, its drag */
+  bw_thrust_def td;
+  st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
+  if (st != BW_OK) return st;
+  d->diverge_x_m = td.diverge_x_m;
   d->check_1d = s->cosim.check_1d;
   if (d->check_1d) {
-    bw_thrust_def td;
-    st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
-    if (st != BW_OK) return st;
     d->check_fwd_n = td.drag_fwd_n;
     d->check_back_n = td.drag_back_n;
   }

@@ -57,6 +57,7 @@ bw_robot_def bw_robot_default(void) {
   d.inner_radius_m = 0.012;
   d.inner_length_m = 0.05;
   d.inner_centre_x_m = 0.0;
+  d.diverge_x_m = 0.1;
   d.solenoid = bw_solenoid_default();
   d.roll = bw_roll_default();
   d.tip_motor = bw_tipmotor_default();
@@ -104,6 +105,7 @@ bw_status bw_robot_check(const bw_robot_def *d, char *err, size_t errlen) {
            {"impact_spring_n_m", d->impact_spring_n_m, 0},
            {"impact_gap_m", d->impact_gap_m, 0},     {"gravity_m_s2", d->gravity_m_s2, 0},
            {"inner_radius_m", d->inner_radius_m, 1}, {"inner_length_m", d->inner_length_m, 1},
+           {"diverge_x_m", d->diverge_x_m, 1},
            {"check_fwd_n", d->check_fwd_n, 0},       {"check_back_n", d->check_back_n, 0}};
   for (size_t i = 0; i < sizeof f / sizeof f[0]; ++i)
     if (f[i].pos ? !finite_pos(f[i].v) : !finite_nonneg(f[i].v))
@@ -181,10 +183,15 @@ static bw_status add_hull(bw_engine *e, bw_engine_body b, const bw_mesh *m, char
     for (int j = 0; j < n; ++j) seen |= idx[j] == best;
     if (!seen) idx[n++] = best;
   }
-  double pts[HULL_DIRS * 3];
+  /* ODE's convex shapes want their frame origin inside the hull: put it at
+   * the points' mean (the body origin is on the rear face, outside the tip) */
+  double pts[HULL_DIRS * 3], c0[3] = {0, 0, 0};
   for (int j = 0; j < n; ++j)
-    for (int c = 0; c < 3; ++c) pts[3 * j + c] = m->vert[3 * idx[j] + c];
+    for (int c = 0; c < 3; ++c) c0[c] += m->vert[3 * idx[j] + c] / n;
+  for (int j = 0; j < n; ++j)
+    for (int c = 0; c < 3; ++c) pts[3 * j + c] = m->vert[3 * idx[j] + c] - c0[c];
   bw_engine_shape_def s = bw_engine_shape_default(BW_ENGINE_SHAPE_HULL);
+  for (int c = 0; c < 3; ++c) s.pos_m[c] = c0[c];
   s.points_m = pts;
   s.npoints = n;
   return bw_engine_body_add_shape(e, b, &s, err, errlen);
@@ -360,12 +367,15 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
   double t = bw_engine_time(r->e), dt = bw_engine_dt(r->e);
   double x, xdot;
   bw_engine_slider_position(r->e, r->slider, &x, &xdot);
-  /* springs -(k1 + J k2) x on the shell, J as the reduced model (thrust.h) */
-  r->impact = d->stop_side == BW_ROBOT_STOP_REAR ? x > d->impact_gap_m : -x > d->impact_gap_m;
-  double k = d->spring_n_m + (r->impact ? d->impact_spring_n_m : 0.0);
+  /* springs -k1 x - J k2 (x - b) on the shell, J and the stop's contact point
+   * b = +-x_c as the reduced model (thrust.h) */
+  const int rear = d->stop_side == BW_ROBOT_STOP_REAR;
+  const double b = rear ? d->impact_gap_m : -d->impact_gap_m;
+  r->impact = rear ? x > d->impact_gap_m : -x > d->impact_gap_m;
+  double fs = -d->spring_n_m * x - (r->impact ? d->impact_spring_n_m * (x - b) : 0.0);
   r->eta = bw_solenoid_eta(&d->solenoid, t);
   r->solenoid_n = bw_solenoid_force(&d->solenoid, t, x);
-  bw_status st = bw_engine_slider_add_force(r->e, r->slider, -k * x + r->solenoid_n);
+  bw_status st = bw_engine_slider_add_force(r->e, r->slider, fs + r->solenoid_n);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "robot: slider force refused");
   /* tip motor: position loop with the target's rate fed forward */
   double tgt = bw_roll_at(&d->roll, t), tgt1 = bw_roll_at(&d->roll, t + dt);
@@ -409,8 +419,23 @@ static void after_step(bw_robot *r, double f, int stuck) {
   r->hinge_last_rad = a;
 }
 
+static bw_status step_friction(bw_robot *r, char *err, size_t errlen);
+
 bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen) {
   if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  bw_status st = step_friction(r, err, errlen);
+  if (st != BW_OK) return st;
+  double x;
+  bw_engine_slider_position(r->e, r->slider, &x, NULL);
+  if (!(fabs(x) <= r->def.diverge_x_m))
+    return bw_errorf(BW_EDIVERGED, err, errlen,
+                     "diverged at t = %.9g s: body 'inner mass': |x| = %g m exceeds "
+                     "diverge_x_m = %g m",
+                     bw_engine_time(r->e), fabs(x), r->def.diverge_x_m);
+  return BW_OK;
+}
+
+static bw_status step_friction(bw_robot *r, char *err, size_t errlen) {
   const double fc = r->fc_n;
   double v0 = rel_rate(r), a, a1;
   bw_status st;

@@ -9,12 +9,13 @@
  *          the shell origin (body frame: the shell frame rolled by psi about +x,
  *          so the tip mesh in geometry coordinates is the tip's body-frame mesh).
  * Internal forces act along the CURRENT slider axis every step: the springs
- * -(k1 + J k2) x and the solenoid F of eq. (7) on the shell, their opposites on
- * the inner mass, with x = s1 - s2 the shell minus the inner position along e
- * (0 as built) and J = [x > x_c] (stop at the rear) or [-x > x_c] (front),
- * exactly as the reduced thrust model (thrust.h). The inner mass's Coulomb
- * friction mu1 m2 g on the relative velocity is solved per step as a bounded
- * impulse (stick exact to rounding; see bw_robot_step). The tip motor is the
+ * -k1 x - J k2 (x - b) and the solenoid F of eq. (7) on the shell, their
+ * opposites on the inner mass, with x = s1 - s2 the shell minus the inner
+ * position along e (0 as built), J = [x > x_c], b = x_c (stop at the rear) or
+ * J = [-x > x_c], b = -x_c (front): the impact spring acts from contact, exactly
+ * as the reduced thrust model (thrust.h); with x_c = 0 it is -(k1 + J k2) x.
+ * The inner mass's Coulomb friction mu1 m2 g on the relative velocity is solved
+ * per step as a bounded impulse (stick exact to rounding; see bw_robot_step). The tip motor is the
  * engine's hinge motor driven by the DC-motor position loop (actuator.h); its
  * torque reacts on the shell.
  *
@@ -84,6 +85,9 @@ typedef struct {
   double inner_length_m;      /* m, > 0 (default 0.05) */
   double inner_centre_x_m;    /* its centre on the axis as built (x = 0), body frame, m;
                                  0 (default) = the middle of the fixed shell part */
+  double diverge_x_m;         /* |x| beyond this ends the run with BW_EDIVERGED naming the
+                                 inner mass, m, > 0 (default 0.1, half the body, as the
+                                 reduced model's diverge_x_m) */
   /* actuators and controllers */
   bw_solenoid_def solenoid;   /* bw_solenoid_default() */
   bw_roll_def roll;           /* bw_roll_default(): psi = 0 */
@@ -132,7 +136,8 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen);
  * otherwise (and while it sticks) the step is redone from a saved state: the
  * step's xdot is affine in the friction force f, so two trial steps give the f
  * that makes xdot = 0; if |f| <= mu1 m2 g it sticks, else it slides with the
- * bound. BW_EDIVERGED from the engine names the time and the body. */
+ * bound. BW_EDIVERGED from the engine names the time and the body; also when
+ * |x| exceeds def.diverge_x_m (the inner mass has left its travel). */
 bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen);
 
 /* pre_step + step, n times (no medium; check mode or free-space runs) */
