@@ -52,67 +52,98 @@ static inline double f23_fit(double x) {
   return 1.993927 * (atanh(1.611468 * x - 0.973746) + atanh(0.973746)) / 5.810836;
 }
 
-/* the per-facet geometry written once, inlined into both weight variants; the
- * angles enter only through cos/sin of 2β and γ, so no atan2 is needed:
- * β = atan2(n_z, n·e2) + π/2 gives cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2) */
-#define RFT_LOOP(F1, F23)                                                           \
-  for (int k = 0; k < n; ++k) {                                                     \
-    double nx = b->nx[k], ny = b->ny[k], nz = b->nz[k];                             \
-    double vx = b->vx[k], vy = b->vy[k], vz = b->vz[k];                             \
-    double sp = sqrt(vx * vx + vy * vy + vz * vz);                                  \
-    double iv = 1.0 / bw_maxd(sp, 1e-300);                                             \
-    vx *= iv;                                                                       \
-    vy *= iv;                                                                       \
-    vz *= iv;                                                                       \
-    /* leading weight: 0 for n·v̂ <= 1e-9 (tangent facets are not leading),       \
-     * ramps to 1 over the smoothing angle */                                       \
-    double lead = bw_mind(bw_maxd((nx * vx + ny * vy + nz * vz - 1e-9) * sinv, 0.0), 1.0); \
-    double hx = nx, hy = ny;                                                        \
-    int nvert = hx * hx + hy * hy < 1e-24;                                          \
-    hx = nvert ? vx : hx;                                                           \
-    hy = nvert ? vy : hy;                                                           \
-    int vvert = hx * hx + hy * hy < 1e-24;                                          \
-    hx = vvert ? 1.0 : hx;                                                          \
-    hy = vvert ? 0.0 : hy;                                                          \
-    double ih = 1.0 / sqrt(hx * hx + hy * hy);                                      \
-    double e2x = hx * ih, e2y = hy * ih;                                            \
-    double e1x = e2y, e1y = -e2x; /* e1 = e2 × z */                               \
-    double v1 = vx * e1x + vy * e1y;                                                \
-    double vh = vx * e2x + vy * e2y;                                                \
-    double sg = copysign(1.0, vh); /* mirror so v23 runs along +e2 */               \
-    e2x *= sg;                                                                      \
-    e2y *= sg;                                                                      \
-    vh *= sg;                                                                       \
-    double v23 = sqrt(vh * vh + vz * vz);                                           \
-    double i23 = 1.0 / bw_maxd(v23, 1e-300);                                           \
-    double cg = vh * i23, sgm = -vz * i23; /* cos γ, sin γ (γ > 0 down) */         \
-    double nh = nx * e2x + ny * e2y;                                                \
-    double c2b = nz * nz - nh * nh, s2b = -2.0 * nz * nh;                           \
-    double az = A00 + A10 * c2b + B11 * (s2b * cg + c2b * sgm) + B01 * sgm +        \
-                BM11 * (c2b * sgm - s2b * cg);                                      \
-    double ax = C11 * (c2b * cg - s2b * sgm) + C01 * cg +                           \
-                CM11 * (c2b * cg + s2b * sgm) + D10 * s2b;                          \
-    double w1 = F1(fabs(v1)), w23 = F23(v23);                                       \
-    double c = b->s[k] * b->a[k] * lead;                                            \
-    double ty = -w1 * ALPHA_Y * copysign(1.0, v1);                                  \
-    b->fx[k] = c * (ty * e1x - w23 * ax * e2x);                                     \
-    b->fy[k] = c * (ty * e1y - w23 * ax * e2y);                                     \
-    b->fz[k] = c * (w23 * az);                                                      \
-    b->qx[k] = 0.0;                                                                 \
-    b->qy[k] = 0.0;                                                                 \
-    b->qz[k] = 0.0;                                                                 \
-    b->bound[k] = 0.0;                                                              \
-  }
+/* One facet, body frame: the world's vertical is g, horizontal vectors are
+ * those orthogonal to it. The angles enter only through cos/sin of 2β and γ,
+ * so no atan2 is needed: β = atan2(n_z, n·e2) + π/2 gives
+ * cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2). F1, F23 are the weights. */
+static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], double F1(double),
+                            double F23(double)) {
+  const double sinv = fr->sinv;
+  const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2];
+  double nx = o->nx, ny = o->ny, nz = o->nz;
+  double vx = o->vx, vy = o->vy, vz = o->vz;
+  double sp = sqrt(vx * vx + vy * vy + vz * vz);
+  double iv = 1.0 / bw_maxd(sp, 1e-300);
+  vx *= iv;
+  vy *= iv;
+  vz *= iv;
+  /* leading weight: 0 for n·v̂ <= 1e-9 (tangent facets are not leading),
+   * ramps to 1 over the smoothing angle */
+  double lead = bw_mind(bw_maxd((nx * vx + ny * vy + nz * vz - 1e-9) * sinv, 0.0), 1.0);
+  double nzw = g0 * nx + g1 * ny + g2 * nz, vzw = g0 * vx + g1 * vy + g2 * vz;
+  /* e2: the horizontal part of n, else of v̂, else world x */
+  double hx = nx - nzw * g0, hy = ny - nzw * g1, hz = nz - nzw * g2;
+  int nvert = hx * hx + hy * hy + hz * hz < 1e-24;
+  hx = nvert ? vx - vzw * g0 : hx;
+  hy = nvert ? vy - vzw * g1 : hy;
+  hz = nvert ? vz - vzw * g2 : hz;
+  int vvert = hx * hx + hy * hy + hz * hz < 1e-24;
+  hx = vvert ? fr->ex[0] : hx;
+  hy = vvert ? fr->ex[1] : hy;
+  hz = vvert ? fr->ex[2] : hz;
+  double ih = 1.0 / sqrt(hx * hx + hy * hy + hz * hz);
+  double e2x = hx * ih, e2y = hy * ih, e2z = hz * ih;
+  /* e1 = e2 × z */
+  double e1x = e2y * g2 - e2z * g1, e1y = e2z * g0 - e2x * g2, e1z = e2x * g1 - e2y * g0;
+  double v1 = vx * e1x + vy * e1y + vz * e1z;
+  double vh = vx * e2x + vy * e2y + vz * e2z;
+  double sg = copysign(1.0, vh); /* mirror so v23 runs along +e2 */
+  e2x *= sg;
+  e2y *= sg;
+  e2z *= sg;
+  vh *= sg;
+  double v23 = sqrt(vh * vh + vzw * vzw);
+  double i23 = 1.0 / bw_maxd(v23, 1e-300);
+  double cg = vh * i23, sgm = -vzw * i23; /* cos γ, sin γ (γ > 0 down) */
+  double nh = nx * e2x + ny * e2y + nz * e2z;
+  double c2b = nzw * nzw - nh * nh, s2b = -2.0 * nzw * nh;
+  double az = A00 + A10 * c2b + B11 * (s2b * cg + c2b * sgm) + B01 * sgm +
+              BM11 * (c2b * sgm - s2b * cg);
+  double ax = C11 * (c2b * cg - s2b * sgm) + C01 * cg + CM11 * (c2b * cg + s2b * sgm) + D10 * s2b;
+  double w1 = F1(fabs(v1)), w23 = F23(v23);
+  double c = o->p * lead;
+  double ty = -w1 * ALPHA_Y * copysign(1.0, v1);
+  double a2 = -w23 * ax, a3 = w23 * az;
+  f[0] = c * (ty * e1x + a2 * e2x + a3 * g0);
+  f[1] = c * (ty * e1y + a2 * e2y + a3 * g1);
+  f[2] = c * (ty * e1z + a2 * e2z + a3 * g2);
+}
 
 static inline double lin(double x) { return x; }
 
-static void rft_block(const bw_medium *m, bw_facet_block *b, int n) {
-  const double sinv = m->smooth_inv;
-  if (m->def.rft_weights == BW_RFT_FITTED) {
-    RFT_LOOP(f1_fit, f23_fit)
+static inline void rft_facet_lin(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
+                                 double *bound) {
+  (void)q;
+  (void)bound;
+  rft_rule(fr, o, f, lin, lin);
+}
+
+static inline void rft_facet_fit(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
+                                 double *bound) {
+  (void)q;
+  (void)bound;
+  rft_rule(fr, o, f, f1_fit, f23_fit);
+}
+
+static void rft_fast(const bw_kframe *fr, const bw_mesh *mesh, const double *fac, int i0, int n,
+                     bw_kterms *restrict T) {
+  /* the fitted weights call tanh / atanh and stay scalar */
+  if (fr->m->def.rft_weights == BW_RFT_FITTED) {
+    BW_KERNEL_LOOP(rft_facet_fit, 0, fr->nb)
+  } else if (fr->nb == 0) {
+    BW_KERNEL_LOOP(rft_facet_lin, 0, 0)
   } else {
-    RFT_LOOP(lin, lin)
+    BW_KERNEL_LOOP(rft_facet_lin, 0, fr->nb)
   }
 }
 
-const bw_law bw_law_rft = {"rft", rft_gradient, rft_block};
+static void rft_one(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
+                    double *bound) {
+  q[0] = q[1] = q[2] = 0.0;
+  *bound = 0.0;
+  if (fr->m->def.rft_weights == BW_RFT_FITTED) rft_rule(fr, o, f, f1_fit, f23_fit);
+  else
+    rft_rule(fr, o, f, lin, lin);
+}
+
+const bw_law bw_law_rft = {"rft", rft_gradient, 0, rft_fast, rft_one};

@@ -155,6 +155,13 @@ typedef struct {
    * voff[(3k + j) * nfacet_pad + i] (9 x nfacet_pad). Gives each facet's exact
    * depth range and the centre of pressure of a stress linear in depth. */
   double *voff;
+  /* per-facet constants of the kernel's fast path (nfacet_pad each):
+   * ext = max_k |δ_k| per coordinate (1 + 1e-9), the half-extents of a box
+   * about the centroid holding the facet, m; and the vertex-offset second
+   * moments M = Σ_k δ_k δ_kᵀ (symmetric: xx, yy, zz, xy, xz, yz), m^2, which
+   * give the centre of pressure of a stress linear in depth */
+  double *extx, *exty, *extz;
+  double *sxx, *syy, *szz, *sxy, *sxz, *syz;
   double area_m2;   /* total surface area, m^2                             */
   double volume_m3; /* enclosed (signed) volume, m^3; meaningful if closed */
   double centre_m[3]; /* centre of volume, body frame, m (closed meshes)   */
@@ -238,8 +245,8 @@ struct bw_kernel_scratch;
 /* scratch memory for one mesh, made once (not per call); one per thread */
 typedef struct {
   int cap;              /* facets it can serve (nfacet_pad)      */
-  unsigned char *slow;  /* facet needs exact clipping (cap)      */
-  struct bw_kernel_scratch *scratch; /* the kernel's chunk buffers (~100 kB) */
+  struct bw_kernel_scratch *scratch; /* the kernel's chunk buffers (~40 kB +
+                                        16 bytes per facet) */
 } bw_medium_work;
 
 /* allocate scratch for mesh; BW_ENOMEM */

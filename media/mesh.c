@@ -33,7 +33,7 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
   int npad = (ntri + BW_MESH_BLOCK - 1) / BW_MESH_BLOCK * BW_MESH_BLOCK;
   out->vert = malloc(sizeof(double) * 3 * (size_t)nvert);
   out->tri = malloc(sizeof(int) * 3 * (size_t)ntri);
-  out->cx = calloc(16 * (size_t)npad, sizeof(double));
+  out->cx = calloc(25 * (size_t)npad, sizeof(double));
   if (!out->vert || !out->tri || !out->cx) {
     bw_mesh_free(out);
     return bw_errorf(BW_ENOMEM, err, errlen, "mesh: out of memory for %d triangles", ntri);
@@ -50,6 +50,15 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
   out->nz = out->ny + npad;
   out->area = out->nz + npad;
   out->voff = out->area + npad;
+  out->extx = out->voff + 9 * (size_t)npad;
+  out->exty = out->extx + npad;
+  out->extz = out->exty + npad;
+  out->sxx = out->extz + npad;
+  out->syy = out->sxx + npad;
+  out->szz = out->syy + npad;
+  out->sxy = out->szz + npad;
+  out->sxz = out->sxy + npad;
+  out->syz = out->sxz + npad;
   double vol = 0, cv[3] = {0, 0, 0}, atot = 0;
   for (int t = 0; t < ntri; ++t) {
     const double *a = vert + 3 * tri[3 * t], *b = vert + 3 * tri[3 * t + 1],
@@ -86,6 +95,29 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
     const double *p[3] = {a, b, c};
     for (int k = 0; k < 3; ++k)
       for (int j = 0; j < 3; ++j) out->voff[(size_t)(3 * k + j) * (size_t)npad + (size_t)t] = p[k][j] - cen[j];
+    double ext[3] = {0, 0, 0}, s6[6] = {0, 0, 0, 0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+      double dx = p[k][0] - cen[0], dy = p[k][1] - cen[1], dz = p[k][2] - cen[2];
+      ext[0] = fmax(ext[0], fabs(dx));
+      ext[1] = fmax(ext[1], fabs(dy));
+      ext[2] = fmax(ext[2], fabs(dz));
+      s6[0] += dx * dx;
+      s6[1] += dy * dy;
+      s6[2] += dz * dz;
+      s6[3] += dx * dy;
+      s6[4] += dx * dz;
+      s6[5] += dy * dz;
+    }
+    /* the margin covers the rounding of depths computed from the centroid */
+    out->extx[t] = ext[0] * (1.0 + 1e-9);
+    out->exty[t] = ext[1] * (1.0 + 1e-9);
+    out->extz[t] = ext[2] * (1.0 + 1e-9);
+    out->sxx[t] = s6[0];
+    out->syy[t] = s6[1];
+    out->szz[t] = s6[2];
+    out->sxy[t] = s6[3];
+    out->sxz[t] = s6[4];
+    out->syz[t] = s6[5];
     atot += 0.5 * len;
     /* signed tetrahedron (origin, a, b, c): volume and centroid */
     double tv = (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
