@@ -150,17 +150,23 @@ static void slow_facet(const eval_ctx *c, const bw_kframe *fr, const bw_mesh *me
     int last = j == m->nbound;
     double zbot = last ? -INFINITY : surf - m->top[j];
     if (zmax <= zbot) continue;
-    kpt a[8], b[8];
+    kpt a[8], bb[8];
+    const kpt *b = (const kpt *)a;
     int np = clip_h((const kpt *)p, 3, a, ztop, 1.0);
-    if (!last && np >= 3) np = clip_h((const kpt *)a, np, b, zbot, -1.0);
-    else
-      memcpy(b, a, sizeof a);
+    if (!last && np >= 3) {
+      np = clip_h((const kpt *)a, np, bb, zbot, -1.0);
+      b = (const kpt *)bb;
+    }
     if (np < 3) continue;
     /* area, centroid and centre of pressure of the convex polygon by a fan from
      * its first point; per triangle ∫ S x dA = A/12 (9 S̄ x̄ + Σ_k S_k x_k) as S is
      * linear inside one slab */
     double area = 0, cen[4] = {0, 0, 0, 0}, sint = 0, sx[3] = {0, 0, 0}, sv[8];
-    for (int k = 0; k < np; ++k) sv[k] = bw_medium_stress_scale(m, surf - b[k][3]);
+    /* S(d) at the polygon's points: no layers, the clamp is enough */
+    if (m->nbound == 0)
+      for (int k = 0; k < np; ++k) sv[k] = m->k0 * bw_maxd(surf - b[k][3], 0.0);
+    else
+      for (int k = 0; k < np; ++k) sv[k] = bw_medium_stress_scale(m, surf - b[k][3]);
     for (int k = 1; k + 1 < np; ++k) {
       double u[3], v[3];
       for (int q = 0; q < 3; ++q) {
@@ -243,6 +249,25 @@ static void sums_to_world(const bw_pose *pose, double s[S_COUNT]) {
   }
 }
 
+/* add a chunk's summands 0 .. nsum-1 to the lanes: lane l takes facets l,
+ * l + 8, ... in index order; returns how many facets are to be re-checked
+ * (a lane sum of 0 / 1 flags: exact) */
+BW_KERNEL_CLONES static double chunk_sums(const bw_kterms *restrict T, int n, int nsum,
+                                          double (*restrict acc)[BW_MESH_BLOCK]) {
+  for (int q = 0; q < nsum; ++q) {
+    const double *restrict t = T->t[q];
+    double *restrict ac = acc[q];
+    for (int k0 = 0; k0 < n; k0 += BW_MESH_BLOCK)
+      for (int l = 0; l < BW_MESH_BLOCK; ++l) ac[l] += t[k0 + l];
+  }
+  const double *restrict cf = T->t[S_CAND];
+  double lane[BW_MESH_BLOCK] = {0}, nc = 0;
+  for (int k0 = 0; k0 < n; k0 += BW_MESH_BLOCK)
+    for (int l = 0; l < BW_MESH_BLOCK; ++l) lane[l] += cf[k0 + l];
+  for (int l = 0; l < BW_MESH_BLOCK; ++l) nc += lane[l];
+  return nc;
+}
+
 static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *work,
                      const bw_pose *pose, double *ff, double sums[S_COUNT]) {
   const bw_medium *m = c->m;
@@ -275,18 +300,9 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
     /* n is a multiple of BW_MESH_BLOCK: the mesh arrays are padded */
     const int n = mesh->nfacet_pad - i0 < BW_B ? mesh->nfacet_pad - i0 : BW_B;
     m->law->fast(&fr, mesh, fac, i0, n, T);
-    for (int q = 0; q < nsum; ++q) {
-      const double *restrict t = T->t[q];
-      double *restrict ac = acc[q];
-      for (int k0 = 0; k0 < n; k0 += BW_MESH_BLOCK)
-        for (int l = 0; l < BW_MESH_BLOCK; ++l) ac[l] += t[k0 + l];
-    }
-    int kend = mesh->nfacet - i0 < BW_B ? mesh->nfacet - i0 : BW_B;
-    /* the facets to re-check, counted first: usually none */
-    int nc = 0;
+    const int kend = mesh->nfacet - i0 < BW_B ? mesh->nfacet - i0 : BW_B;
     const double *restrict cf = T->t[S_CAND];
-    for (int k = 0; k < kend; ++k) nc += cf[k] != 0.0;
-    if (nc)
+    if (chunk_sums(T, n, nsum, acc) > 0)
       for (int k = 0; k < kend; ++k)
         if (cf[k] != 0.0) sc->cand[ncand++] = i0 + k;
     if (ff)

@@ -35,7 +35,7 @@ static inline void paper_facet(const bw_kframe *fr, const bw_kgeo *o, double f[3
   *bound = b;
 }
 
-static void paper_fast(const bw_kframe *fr, const bw_mesh *mesh, const double *fac, int i0, int n,
+BW_KERNEL_CLONES static void paper_fast(const bw_kframe *fr, const bw_mesh *mesh, const double *fac, int i0, int n,
                        bw_kterms *restrict T) {
   if (fr->nb == 0) {
     BW_KERNEL_LOOP(paper_facet, 1, 0)

@@ -52,61 +52,61 @@ static inline double f23_fit(double x) {
   return 1.993927 * (atanh(1.611468 * x - 0.973746) + atanh(0.973746)) / 5.810836;
 }
 
-/* One facet, body frame: the world's vertical is g, horizontal vectors are
- * those orthogonal to it. The angles enter only through cos/sin of 2β and γ,
- * so no atan2 is needed: β = atan2(n_z, n·e2) + π/2 gives
- * cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2). F1, F23 are the weights. */
+/* One facet, body frame: the world's vertical is g; F1, F23 are the weights.
+ * The published rule normalises v, e2 and v23; here the unit vectors are
+ * never formed. With h the horizontal direction of e2 (unnormalised, |h| = H),
+ * X = h × g (so e1 = X / H), S = |v|, b = v·h, z = v·g, y = v·X:
+ *   v̂·e1 = y / (S H), v̂·e2 = b / (S H), v23 = W / (S H), W = sqrt(b² + z² H²),
+ *   cos γ = |b| / W, sin γ = -z H / W, n·e2 = sgn(b) (n·h) / H,
+ * so three square roots and one division (1/(SH) and 1/W from 1/(SH·W)) do.
+ * The angles enter only through cos/sin of 2β and γ, so no atan2 is needed:
+ * β = atan2(n_z, n·e2) + π/2 gives cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2). */
 static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], double F1(double),
                             double F23(double)) {
   const double sinv = fr->sinv;
   const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2];
-  double nx = o->nx, ny = o->ny, nz = o->nz;
-  double vx = o->vx, vy = o->vy, vz = o->vz;
-  double sp = sqrt(vx * vx + vy * vy + vz * vz);
-  double iv = 1.0 / bw_maxd(sp, 1e-300);
-  vx *= iv;
-  vy *= iv;
-  vz *= iv;
-  /* leading weight: 0 for n·v̂ <= 1e-9 (tangent facets are not leading),
-   * ramps to 1 over the smoothing angle */
-  double lead = bw_mind(bw_maxd((nx * vx + ny * vy + nz * vz - 1e-9) * sinv, 0.0), 1.0);
-  double nzw = g0 * nx + g1 * ny + g2 * nz, vzw = g0 * vx + g1 * vy + g2 * vz;
-  /* e2: the horizontal part of n, else of v̂, else world x */
+  const double nx = o->nx, ny = o->ny, nz = o->nz;
+  const double vx = o->vx, vy = o->vy, vz = o->vz;
+  double nzw = g0 * nx + g1 * ny + g2 * nz, z = g0 * vx + g1 * vy + g2 * vz;
+  double s2 = vx * vx + vy * vy + vz * vz;
+  /* h: the horizontal part of n; of v if n is vertical; world x if both are
+   * (the thresholds of the unit vectors: 1e-24 on |h|², for v relative to |v|²) */
   double hx = nx - nzw * g0, hy = ny - nzw * g1, hz = nz - nzw * g2;
-  int nvert = hx * hx + hy * hy + hz * hz < 1e-24;
-  hx = nvert ? vx - vzw * g0 : hx;
-  hy = nvert ? vy - vzw * g1 : hy;
-  hz = nvert ? vz - vzw * g2 : hz;
-  int vvert = hx * hx + hy * hy + hz * hz < 1e-24;
-  hx = vvert ? fr->ex[0] : hx;
-  hy = vvert ? fr->ex[1] : hy;
-  hz = vvert ? fr->ex[2] : hz;
-  double ih = 1.0 / sqrt(hx * hx + hy * hy + hz * hz);
-  double e2x = hx * ih, e2y = hy * ih, e2z = hz * ih;
-  /* e1 = e2 × z */
-  double e1x = e2y * g2 - e2z * g1, e1y = e2z * g0 - e2x * g2, e1z = e2x * g1 - e2y * g0;
-  double v1 = vx * e1x + vy * e1y + vz * e1z;
-  double vh = vx * e2x + vy * e2y + vz * e2z;
-  double sg = copysign(1.0, vh); /* mirror so v23 runs along +e2 */
-  e2x *= sg;
-  e2y *= sg;
-  e2z *= sg;
-  vh *= sg;
-  double v23 = sqrt(vh * vh + vzw * vzw);
-  double i23 = 1.0 / bw_maxd(v23, 1e-300);
-  double cg = vh * i23, sgm = -vzw * i23; /* cos γ, sin γ (γ > 0 down) */
-  double nh = nx * e2x + ny * e2y + nz * e2z;
-  double c2b = nzw * nzw - nh * nh, s2b = -2.0 * nzw * nh;
+  double ux = vx - z * g0, uy = vy - z * g1, uz = vz - z * g2;
+  double h2 = hx * hx + hy * hy + hz * hz, u2 = ux * ux + uy * uy + uz * uz;
+  int nvert = h2 < 1e-24;
+  int vvert = nvert & (u2 < 1e-24 * s2);
+  hx = vvert ? fr->ex[0] : nvert ? ux : hx;
+  hy = vvert ? fr->ex[1] : nvert ? uy : hy;
+  hz = vvert ? fr->ex[2] : nvert ? uz : hz;
+  h2 = vvert ? 1.0 : nvert ? u2 : h2;
+  double Xx = hy * g2 - hz * g1, Xy = hz * g0 - hx * g2, Xz = hx * g1 - hy * g0;
+  double y = vx * Xx + vy * Xy + vz * Xz, b = vx * hx + vy * hy + vz * hz;
+  double nh = nx * hx + ny * hy + nz * hz;
+  double H = sqrt(h2), SH = bw_maxd(sqrt(s2) * H, 1e-150);
+  double W = bw_maxd(sqrt(b * b + z * z * h2), 1e-150);
+  double inv = 1.0 / (SH * W), iSH = W * inv, iW = SH * inv;
+  /* leading weight: 0 for n·v̂ <= 1e-9 (tangent facets are not leading),
+   * ramps to 1 over the smoothing angle; 1/S = H / (S H) */
+  double vn = (nx * vx + ny * vy + nz * vz) * H * iSH;
+  double lead = bw_mind(bw_maxd((vn - 1e-9) * sinv, 0.0), 1.0);
+  double v1 = y * iSH, v23 = W * iSH;
+  double sg = copysign(1.0, b); /* mirror so v23 runs along +e2 */
+  double cg = fabs(b) * iW, sgm = -z * H * iW; /* cos γ, sin γ (γ > 0 down) */
+  double ne2 = sg * nh * (iSH * sqrt(s2)); /* n·e2, 1/H = S / (S H) */
+  double c2b = nzw * nzw - ne2 * ne2, s2b = -2.0 * nzw * ne2;
   double az = A00 + A10 * c2b + B11 * (s2b * cg + c2b * sgm) + B01 * sgm +
               BM11 * (c2b * sgm - s2b * cg);
   double ax = C11 * (c2b * cg - s2b * sgm) + C01 * cg + CM11 * (c2b * cg + s2b * sgm) + D10 * s2b;
   double w1 = F1(fabs(v1)), w23 = F23(v23);
   double c = o->p * lead;
-  double ty = -w1 * ALPHA_Y * copysign(1.0, v1);
-  double a2 = -w23 * ax, a3 = w23 * az;
-  f[0] = c * (ty * e1x + a2 * e2x + a3 * g0);
-  f[1] = c * (ty * e1y + a2 * e2y + a3 * g1);
-  f[2] = c * (ty * e1z + a2 * e2z + a3 * g2);
+  /* F = c (-w1 α_y sgn(v1) e1 - w23 α_x e2 + w23 α_z z), e1 = X/H, e2 = sg h/H */
+  double iH = iSH * sqrt(s2);
+  double k1 = -c * w1 * ALPHA_Y * copysign(1.0, v1) * iH, k2 = -c * w23 * ax * sg * iH,
+         k3 = c * w23 * az;
+  f[0] = k1 * Xx + k2 * hx + k3 * g0;
+  f[1] = k1 * Xy + k2 * hy + k3 * g1;
+  f[2] = k1 * Xz + k2 * hz + k3 * g2;
 }
 
 static inline double lin(double x) { return x; }
@@ -125,7 +125,7 @@ static inline void rft_facet_fit(const bw_kframe *fr, const bw_kgeo *o, double f
   rft_rule(fr, o, f, f1_fit, f23_fit);
 }
 
-static void rft_fast(const bw_kframe *fr, const bw_mesh *mesh, const double *fac, int i0, int n,
+BW_KERNEL_CLONES static void rft_fast(const bw_kframe *fr, const bw_mesh *mesh, const double *fac, int i0, int n,
                      bw_kterms *restrict T) {
   /* the fitted weights call tanh / atanh and stay scalar */
   if (fr->m->def.rft_weights == BW_RFT_FITTED) {

@@ -20,6 +20,19 @@
 static inline double bw_maxd(double a, double b) { return a > b ? a : b; }
 static inline double bw_mind(double a, double b) { return a < b ? a : b; }
 
+/* The fast loops are also compiled for AVX2 and AVX-512 and the best one for
+ * the running CPU is picked when the library is loaded (GCC's function
+ * multiversioning): the default build stays runnable on any x86-64, with
+ * the SSE2 loop as the fallback. Every clone does the same IEEE operations in
+ * the same order per facet (no contraction into FMA under -std=c11, no
+ * reassociation), so results are bit-identical whichever one runs. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__ELF__) && \
+    !defined(BW_NO_CLONES)
+#define BW_KERNEL_CLONES __attribute__((target_clones("default", "avx2", "avx512f")))
+#else
+#define BW_KERNEL_CLONES
+#endif
+
 /* one evaluation's constants, body frame (see the header comment) */
 typedef struct {
   const bw_medium *m;
