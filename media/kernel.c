@@ -78,7 +78,7 @@ typedef double kpt[4];
 static int clip_h(const kpt *in, int n, kpt *out, double hc, double sgn) {
   int m = 0;
   for (int i = 0; i < n; ++i) {
-    const double *P = in[i], *Q = in[(i + 1) % n];
+    const double *P = in[i], *Q = in[i + 1 < n ? i + 1 : 0];
     int pin = sgn * (P[3] - hc) <= 0, qin = sgn * (Q[3] - hc) <= 0;
     if (pin) {
       memcpy(out[m], P, sizeof(kpt));
@@ -175,18 +175,22 @@ static void slow_facet(const eval_ctx *c, const bw_kframe *fr, const bw_mesh *me
       }
       double ak = 0.5 * ((u[1] * v[2] - u[2] * v[1]) * n[0] + (u[2] * v[0] - u[0] * v[2]) * n[1] +
                          (u[0] * v[1] - u[1] * v[0]) * n[2]);
-      double sm = (sv[0] + sv[k] + sv[k + 1]) / 3.0;
+      /* multiplications by 1/3 and 1/12: divisions would dominate this loop */
+      const double third = 1.0 / 3.0, a12 = ak * (1.0 / 12.0);
+      double sm = (sv[0] + sv[k] + sv[k + 1]) * third;
       area += ak;
       sint += ak * sm;
-      for (int q = 0; q < 4; ++q) cen[q] += ak * (b[0][q] + b[k][q] + b[k + 1][q]) / 3.0;
-      for (int q = 0; q < 3; ++q) {
-        double xm = (b[0][q] + b[k][q] + b[k + 1][q]) / 3.0;
-        sx[q] += ak / 12.0 * (9.0 * sm * xm + sv[0] * b[0][q] + sv[k] * b[k][q] +
-                              sv[k + 1] * b[k + 1][q]);
+      for (int q = 0; q < 4; ++q) {
+        double xm = (b[0][q] + b[k][q] + b[k + 1][q]) * third;
+        cen[q] += ak * xm;
+        if (q < 3)
+          sx[q] += a12 * (9.0 * sm * xm + sv[0] * b[0][q] + sv[k] * b[k][q] +
+                          sv[k + 1] * b[k + 1][q]);
       }
     }
     if (!(area > 0)) continue;
-    for (int q = 0; q < 4; ++q) cen[q] /= area;
+    const double iarea = 1.0 / area;
+    for (int q = 0; q < 4; ++q) cen[q] *= iarea;
     bw_kgeo o;
     /* lever arm of the facet's force: its centre of pressure (the centroid when
      * the stress vanishes, then so does the force) */
