@@ -194,9 +194,10 @@ static void slow_facet(const eval_ctx *c, const bw_kframe *fr, const bw_mesh *me
     bw_kgeo o;
     /* lever arm of the facet's force: its centre of pressure (the centroid when
      * the stress vanishes, then so does the force) */
-    o.lx = (sint > 0 ? sx[0] / sint : cen[0]) - fr->rho[0];
-    o.ly = (sint > 0 ? sx[1] / sint : cen[1]) - fr->rho[1];
-    o.lz = (sint > 0 ? sx[2] / sint : cen[2]) - fr->rho[2];
+    const double isint = sint > 0 ? 1.0 / sint : 0.0;
+    o.lx = (sint > 0 ? sx[0] * isint : cen[0]) - fr->rho[0];
+    o.ly = (sint > 0 ? sx[1] * isint : cen[1]) - fr->rho[1];
+    o.lz = (sint > 0 ? sx[2] * isint : cen[2]) - fr->rho[2];
     double d = surf - cen[3];
     double r[3] = {cen[0] - fr->rho[0], cen[1] - fr->rho[1], cen[2] - fr->rho[2]};
     o.nx = n[0];

@@ -245,8 +245,8 @@ struct bw_kernel_scratch;
 /* scratch memory for one mesh, made once (not per call); one per thread */
 typedef struct {
   int cap;              /* facets it can serve (nfacet_pad)      */
-  struct bw_kernel_scratch *scratch; /* the kernel's chunk buffers (~40 kB +
-                                        16 bytes per facet) */
+  struct bw_kernel_scratch *scratch; /* the kernel's chunk buffers (32 kB +
+                                        20 bytes per facet) */
 } bw_medium_work;
 
 /* allocate scratch for mesh; BW_ENOMEM */
