@@ -22,6 +22,7 @@
 /* per-thread buffers: kept in the workspace, not on the stack */
 struct bw_kernel_scratch {
   bw_kterms T;  /* the fast path's per-facet terms, one chunk */
+  bw_kgeo_block G; /* geometries of re-checked facets, one chunk */
   double *fac;  /* stress factor per facet in disturbed soil (cap)   */
   double *ones; /* 1 per facet: the factor outside disturbed soil (cap) */
   int *cand;    /* facets to re-check exactly (cap)                   */
@@ -254,6 +255,94 @@ static void sums_to_world(const bw_pose *pose, double s[S_COUNT]) {
   }
 }
 
+/* No layers: the exact geometry of re-checked facets cand[0 .. n-1] into G,
+ * branch-free. A triangle cut by the surface has one vertex L alone on its
+ * side; the corner at L, (P_L, Q_j, Q_l) with Q on the surface, is the buried
+ * part when L is the only buried vertex, and the triangle minus it when L is
+ * the only one above. On either triangle the stress k0 d is linear (negative
+ * on the corner when L is above: subtracting it removes exactly that part),
+ * so area, centroid, ∫ S dA and ∫ S x dA follow from the vertex values
+ * (∫ S x dA = A/12 (9 S̄ x̄ + Σ S_k x_k)); the corner's S vanishes at Q_j, Q_l.
+ * A facet found fully buried gets the whole triangle (the fast rule's
+ * integrals), one above the surface nothing. Returns the clipped count. */
+BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_mesh *mesh,
+                                             const int *restrict cand, int n,
+                                             bw_kgeo_block *restrict G) {
+  const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2], k0 = fr->k0;
+  const double *restrict cx = mesh->cx, *restrict cy = mesh->cy, *restrict cz = mesh->cz;
+  const double *restrict mnx = mesh->nx, *restrict mny = mesh->ny, *restrict mnz = mesh->nz;
+  const double *restrict mar = mesh->area, *restrict vo = mesh->voff;
+  const size_t np = (size_t)mesh->nfacet_pad;
+  int nclip = 0;
+  for (int k = 0; k < n; ++k) {
+    const size_t i = (size_t)cand[k];
+    const double rx = cx[i] - fr->rho[0], ry = cy[i] - fr->rho[1], rz = cz[i] - fr->rho[2];
+    const double dc = fr->dref - (g0 * rx + g1 * ry + g2 * rz), A = mar[i];
+    double X[3], Y[3], Z[3], d[3]; /* vertices relative to ρ, and their depths */
+    for (int v = 0; v < 3; ++v) {
+      const double *dv = vo + 3 * (size_t)v * np + i;
+      X[v] = rx + dv[0];
+      Y[v] = ry + dv[np];
+      Z[v] = rz + dv[2 * np];
+      d[v] = dc - (g0 * dv[0] + g1 * dv[np] + g2 * dv[2 * np]);
+    }
+    const int b0 = d[0] > 0.0, b1 = d[1] > 0.0, b2 = d[2] > 0.0, nbur = b0 + b1 + b2;
+    const double mn = bw_mind(bw_mind(d[0], d[1]), d[2]), mx = bw_maxd(bw_maxd(d[0], d[1]), d[2]);
+    nclip += (mn < 0.0) & (mx > 0.0);
+    /* L and the two others in the facet's cyclic order */
+    const int l0 = (b0 != b1) & (b0 != b2), l1 = (b1 != b0) & (b1 != b2);
+    const double xL = l0 ? X[0] : l1 ? X[1] : X[2], xj = l0 ? X[1] : l1 ? X[2] : X[0],
+                 xl = l0 ? X[2] : l1 ? X[0] : X[1];
+    const double yL = l0 ? Y[0] : l1 ? Y[1] : Y[2], yj = l0 ? Y[1] : l1 ? Y[2] : Y[0],
+                 yl = l0 ? Y[2] : l1 ? Y[0] : Y[1];
+    const double zL = l0 ? Z[0] : l1 ? Z[1] : Z[2], zj = l0 ? Z[1] : l1 ? Z[2] : Z[0],
+                 zl = l0 ? Z[2] : l1 ? Z[0] : Z[1];
+    const double dL = l0 ? d[0] : l1 ? d[1] : d[2], dj = l0 ? d[1] : l1 ? d[2] : d[0],
+                 dl = l0 ? d[2] : l1 ? d[0] : d[1];
+    /* weights of the whole triangle and of the corner */
+    const double wt = nbur >= 2 ? 1.0 : 0.0;
+    const double wc = nbur == 1 ? 1.0 : nbur == 2 ? -1.0 : 0.0;
+    /* L is alone on its side, so d_L - d_j != 0 whenever the corner counts */
+    const double tj = dL / (wc != 0.0 ? dL - dj : 1.0), tl = dL / (wc != 0.0 ? dL - dl : 1.0);
+    const double qjx = xL + tj * (xj - xL), qjy = yL + tj * (yj - yL), qjz = zL + tj * (zj - zL);
+    const double qlx = xL + tl * (xl - xL), qly = yL + tl * (yl - yL), qlz = zL + tl * (zl - zL);
+    const double third = 1.0 / 3.0;
+    const double Ac = A * tj * tl * wc, SL = k0 * dL;
+    const double ccx = (xL + qjx + qlx) * third, ccy = (yL + qjy + qly) * third,
+                 ccz = (zL + qjz + qlz) * third;
+    const double sbar = k0 * (d[0] + d[1] + d[2]) * third, At = A * wt;
+    const double area = At + Ac;
+    const double i0 = At * sbar + Ac * SL * third;
+    const double a12 = At * (1.0 / 12.0), c12 = Ac * SL * (1.0 / 12.0);
+    const double ix = a12 * (9.0 * sbar * rx + k0 * (d[0] * X[0] + d[1] * X[1] + d[2] * X[2])) +
+                      c12 * (3.0 * ccx + xL);
+    const double iy = a12 * (9.0 * sbar * ry + k0 * (d[0] * Y[0] + d[1] * Y[1] + d[2] * Y[2])) +
+                      c12 * (3.0 * ccy + yL);
+    const double iz = a12 * (9.0 * sbar * rz + k0 * (d[0] * Z[0] + d[1] * Z[1] + d[2] * Z[2])) +
+                      c12 * (3.0 * ccz + zL);
+    const double ia = 1.0 / bw_maxd(area, 1e-300);
+    const double ex = (At * rx + Ac * ccx) * ia, ey = (At * ry + Ac * ccy) * ia,
+                 ez = (At * rz + Ac * ccz) * ia;
+    const double dcen = (At * dc + Ac * dL * third) * ia;
+    const double ii = i0 > 0.0 ? 1.0 / i0 : 0.0;
+    const double nx = mnx[i], ny = mny[i], nz = mnz[i];
+    G->nx[k] = nx;
+    G->ny[k] = ny;
+    G->nz[k] = nz;
+    G->vx[k] = fr->v[0] + fr->w[1] * ez - fr->w[2] * ey;
+    G->vy[k] = fr->v[1] + fr->w[2] * ex - fr->w[0] * ez;
+    G->vz[k] = fr->v[2] + fr->w[0] * ey - fr->w[1] * ex;
+    G->p[k] = i0 > 0.0 ? i0 : 0.0;
+    G->mu[k] = fr->mu0;
+    G->lx[k] = i0 > 0.0 ? ix * ii : ex;
+    G->ly[k] = i0 > 0.0 ? iy * ii : ey;
+    G->lz[k] = i0 > 0.0 ? iz * ii : ez;
+    G->area[k] = area;
+    G->vol[k] = -dcen * (g0 * nx + g1 * ny + g2 * nz) * area;
+  }
+  return nclip;
+}
+
 /* add a chunk's summands 0 .. nsum-1 to the lanes: lane l takes facets l,
  * l + 8, ... in index order; returns how many facets are to be re-checked
  * (a lane sum of 0 / 1 flags: exact) */
@@ -327,6 +416,20 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
    * vertex offsets decides between the fast rule and clipping */
   int nclip = 0;
   const size_t np = (size_t)mesh->nfacet_pad;
+  if (m->nbound == 0 && !c->dist) {
+    /* no layers and no disturbed soil: in chunks, branch-free */
+    for (int c0 = 0; c0 < ncand; c0 += BW_B) {
+      const int n = ncand - c0 < BW_B ? ncand - c0 : BW_B;
+      nclip += surface_geometry(&fr, mesh, sc->cand + c0, n, &sc->G);
+      m->law->block(&fr, &sc->G, n, T);
+      for (int k = 0; k < n; ++k) {
+        for (int q = 0; q < nsum; ++q) sums[q] += T->t[q][k];
+        if (ff)
+          for (int r = 0; r < 3; ++r) ff[3 * sc->cand[c0 + k] + r] = T->t[S_FX + r][k];
+      }
+    }
+    ncand = 0;
+  }
   for (int ic = 0; ic < ncand; ++ic) {
     const int i = sc->cand[ic];
     double zmax = -INFINITY, zmin = INFINITY;

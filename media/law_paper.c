@@ -44,9 +44,14 @@ BW_KERNEL_CLONES static void paper_fast(const bw_kframe *fr, const bw_mesh *mesh
   }
 }
 
+BW_KERNEL_CLONES static void paper_block(const bw_kframe *fr, const bw_kgeo_block *G, int n,
+                                          bw_kterms *restrict T) {
+  BW_KERNEL_BLOCK(paper_facet, 1)
+}
+
 static void paper_one(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
                       double *bound) {
   paper_facet(fr, o, f, q, bound);
 }
 
-const bw_law bw_law_paper = {"paper", paper_gradient, 1, paper_fast, paper_one};
+const bw_law bw_law_paper = {"paper", paper_gradient, 1, paper_fast, paper_block, paper_one};

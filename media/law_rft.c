@@ -137,6 +137,15 @@ BW_KERNEL_CLONES static void rft_fast(const bw_kframe *fr, const bw_mesh *mesh, 
   }
 }
 
+BW_KERNEL_CLONES static void rft_block(const bw_kframe *fr, const bw_kgeo_block *G, int n,
+                                        bw_kterms *restrict T) {
+  if (fr->m->def.rft_weights == BW_RFT_FITTED) {
+    BW_KERNEL_BLOCK(rft_facet_fit, 0)
+  } else {
+    BW_KERNEL_BLOCK(rft_facet_lin, 0)
+  }
+}
+
 static void rft_one(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
                     double *bound) {
   q[0] = q[1] = q[2] = 0.0;
@@ -146,4 +155,4 @@ static void rft_one(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q
     rft_rule(fr, o, f, lin, lin);
 }
 
-const bw_law bw_law_rft = {"rft", rft_gradient, 0, rft_fast, rft_one};
+const bw_law bw_law_rft = {"rft", rft_gradient, 0, rft_fast, rft_block, rft_one};

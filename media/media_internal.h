@@ -186,6 +186,28 @@ static inline void bw_kstore(bw_kterms *restrict T, int k, const bw_kgeo *o, con
     }                                                                                     \
   }
 
+/* the geometry of up to BW_B facets or clipped facet parts, structure of
+ * arrays (the fields of bw_kgeo) */
+typedef struct {
+  double nx[BW_B], ny[BW_B], nz[BW_B], vx[BW_B], vy[BW_B], vz[BW_B];
+  double p[BW_B], mu[BW_B], lx[BW_B], ly[BW_B], lz[BW_B], area[BW_B], vol[BW_B];
+} bw_kgeo_block;
+
+/* A law's rule over geometries 0 .. n-1 of G into T (as BW_KERNEL_LOOP) */
+#define BW_KERNEL_BLOCK(FACET, FRIC)                                                      \
+  {                                                                                       \
+  const bw_kframe F_ = *fr; /* a local copy: no store can change it */                   \
+  _Pragma("GCC ivdep") /* T and G are separate parts of the workspace */                 \
+  for (int k = 0; k < n; ++k) {                                                           \
+    const bw_kgeo o_ = {G->nx[k], G->ny[k], G->nz[k], G->vx[k], G->vy[k], G->vz[k],       \
+                        G->p[k],  G->mu[k], G->lx[k], G->ly[k], G->lz[k], G->area[k],     \
+                        G->vol[k], 0.0};                                                  \
+    double f_[3], q_[3] = {0.0, 0.0, 0.0}, b_ = 0.0;                                      \
+    FACET(&F_, &o_, f_, q_, &b_);                                                         \
+    bw_kstore(T, k, &o_, f_, q_, b_, (FRIC));                                             \
+  }                                                                                       \
+  }
+
 /* one stress law: a row of the law table (media.h's BW_MEDIUM_LAWS) */
 typedef struct bw_law {
   const char *name;
@@ -196,6 +218,8 @@ typedef struct bw_law {
   /* the fast loop over facets i0 .. i0+n-1 (n <= BW_B) of a mesh into T */
   void (*fast)(const bw_kframe *fr, const bw_mesh *mesh, const double *fac, int i0, int n,
                bw_kterms *restrict T);
+  /* the same rule over n <= BW_B given geometries */
+  void (*block)(const bw_kframe *fr, const bw_kgeo_block *G, int n, bw_kterms *restrict T);
   /* one facet or clipped polygon given its geometry (same rule as fast) */
   void (*one)(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3], double *bound);
 } bw_law;
