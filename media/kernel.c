@@ -7,12 +7,15 @@
  * facet is rotated) and sums the per-facet terms into BW_MESH_BLOCK lanes
  * merged in a fixed order: the result is deterministic and independent of the
  * chunk size. A facet whose bounding box might reach the surface or a layer
- * top is left out of the fast sums and re-checked exactly afterwards, in index
- * order: if its vertices are all inside one layer it is integrated by the
- * same rule, otherwise it is clipped to each layer's slab and integrated
- * exactly: the stress is linear in depth within a slab and a facet is planar,
- * so the force is the stress at the polygon's centroid times its area and its
- * moment is taken about the centre of pressure (exact second moments). */
+ * top is left out of the fast sums and handled afterwards, in index order,
+ * from its exact vertex depths. Without layers or disturbed soil a second
+ * branch-free loop integrates the buried part of each such triangle in closed
+ * form (surface_geometry). Otherwise a facet inside one layer gets the same
+ * rule, one crossing the surface or a layer top is clipped to each layer's
+ * slab. Either way the integration is exact: the stress is linear in depth
+ * within a slab and a facet is planar, so the force is the stress at the
+ * buried part's centroid times its area and its moment is taken about the
+ * centre of pressure (exact second moments). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
