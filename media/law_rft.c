@@ -52,67 +52,107 @@ static inline double f23_fit(double x) {
   return 1.993927 * (atanh(1.611468 * x - 0.973746) + atanh(0.973746)) / 5.810836;
 }
 
-/* the per-facet geometry written once, inlined into both weight variants; the
- * angles enter only through cos/sin of 2β and γ, so no atan2 is needed:
- * β = atan2(n_z, n·e2) + π/2 gives cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2) */
-#define RFT_LOOP(F1, F23)                                                           \
-  for (int k = 0; k < n; ++k) {                                                     \
-    double nx = b->nx[k], ny = b->ny[k], nz = b->nz[k];                             \
-    double vx = b->vx[k], vy = b->vy[k], vz = b->vz[k];                             \
-    double sp = sqrt(vx * vx + vy * vy + vz * vz);                                  \
-    double iv = 1.0 / bw_maxd(sp, 1e-300);                                             \
-    vx *= iv;                                                                       \
-    vy *= iv;                                                                       \
-    vz *= iv;                                                                       \
-    /* leading weight: 0 for n·v̂ <= 1e-9 (tangent facets are not leading),       \
-     * ramps to 1 over the smoothing angle */                                       \
-    double lead = bw_mind(bw_maxd((nx * vx + ny * vy + nz * vz - 1e-9) * sinv, 0.0), 1.0); \
-    double hx = nx, hy = ny;                                                        \
-    int nvert = hx * hx + hy * hy < 1e-24;                                          \
-    hx = nvert ? vx : hx;                                                           \
-    hy = nvert ? vy : hy;                                                           \
-    int vvert = hx * hx + hy * hy < 1e-24;                                          \
-    hx = vvert ? 1.0 : hx;                                                          \
-    hy = vvert ? 0.0 : hy;                                                          \
-    double ih = 1.0 / sqrt(hx * hx + hy * hy);                                      \
-    double e2x = hx * ih, e2y = hy * ih;                                            \
-    double e1x = e2y, e1y = -e2x; /* e1 = e2 × z */                               \
-    double v1 = vx * e1x + vy * e1y;                                                \
-    double vh = vx * e2x + vy * e2y;                                                \
-    double sg = copysign(1.0, vh); /* mirror so v23 runs along +e2 */               \
-    e2x *= sg;                                                                      \
-    e2y *= sg;                                                                      \
-    vh *= sg;                                                                       \
-    double v23 = sqrt(vh * vh + vz * vz);                                           \
-    double i23 = 1.0 / bw_maxd(v23, 1e-300);                                           \
-    double cg = vh * i23, sgm = -vz * i23; /* cos γ, sin γ (γ > 0 down) */         \
-    double nh = nx * e2x + ny * e2y;                                                \
-    double c2b = nz * nz - nh * nh, s2b = -2.0 * nz * nh;                           \
-    double az = A00 + A10 * c2b + B11 * (s2b * cg + c2b * sgm) + B01 * sgm +        \
-                BM11 * (c2b * sgm - s2b * cg);                                      \
-    double ax = C11 * (c2b * cg - s2b * sgm) + C01 * cg +                           \
-                CM11 * (c2b * cg + s2b * sgm) + D10 * s2b;                          \
-    double w1 = F1(fabs(v1)), w23 = F23(v23);                                       \
-    double c = b->s[k] * b->a[k] * lead;                                            \
-    double ty = -w1 * ALPHA_Y * copysign(1.0, v1);                                  \
-    b->fx[k] = c * (ty * e1x - w23 * ax * e2x);                                     \
-    b->fy[k] = c * (ty * e1y - w23 * ax * e2y);                                     \
-    b->fz[k] = c * (w23 * az);                                                      \
-    b->qx[k] = 0.0;                                                                 \
-    b->qy[k] = 0.0;                                                                 \
-    b->qz[k] = 0.0;                                                                 \
-    b->bound[k] = 0.0;                                                              \
-  }
+/* One facet, body frame: the world's vertical is g; F1, F23 are the weights.
+ * The published rule normalises v, e2 and v23; here the unit vectors are
+ * never formed. With h the horizontal direction of e2 (unnormalised, |h| = H),
+ * X = h × g (so e1 = X / H), S = |v|, b = v·h, z = v·g, y = v·X:
+ *   v̂·e1 = y / (S H), v̂·e2 = b / (S H), v23 = W / (S H), W = sqrt(b² + z² H²),
+ *   cos γ = |b| / W, sin γ = -z H / W, n·e2 = sgn(b) (n·h) / H,
+ * so three square roots and one division (1/(SH) and 1/W from 1/(SH·W)) do.
+ * The angles enter only through cos/sin of 2β and γ, so no atan2 is needed:
+ * β = atan2(n_z, n·e2) + π/2 gives cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2). */
+static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], double F1(double),
+                            double F23(double)) {
+  const double sinv = fr->sinv;
+  const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2];
+  const double nx = o->nx, ny = o->ny, nz = o->nz;
+  const double vx = o->vx, vy = o->vy, vz = o->vz;
+  double nzw = g0 * nx + g1 * ny + g2 * nz, z = g0 * vx + g1 * vy + g2 * vz;
+  double s2 = vx * vx + vy * vy + vz * vz;
+  /* h: the horizontal part of n; of v if n is vertical; world x if both are
+   * (the thresholds of the unit vectors: 1e-24 on |h|², for v relative to |v|²) */
+  double hx = nx - nzw * g0, hy = ny - nzw * g1, hz = nz - nzw * g2;
+  double ux = vx - z * g0, uy = vy - z * g1, uz = vz - z * g2;
+  double h2 = hx * hx + hy * hy + hz * hz, u2 = ux * ux + uy * uy + uz * uz;
+  int nvert = h2 < 1e-24;
+  int vvert = nvert & (u2 < 1e-24 * s2);
+  hx = vvert ? fr->ex[0] : nvert ? ux : hx;
+  hy = vvert ? fr->ex[1] : nvert ? uy : hy;
+  hz = vvert ? fr->ex[2] : nvert ? uz : hz;
+  h2 = vvert ? 1.0 : nvert ? u2 : h2;
+  double Xx = hy * g2 - hz * g1, Xy = hz * g0 - hx * g2, Xz = hx * g1 - hy * g0;
+  double y = vx * Xx + vy * Xy + vz * Xz, b = vx * hx + vy * hy + vz * hz;
+  double nh = nx * hx + ny * hy + nz * hz;
+  double H = sqrt(h2), SH = bw_maxd(sqrt(s2) * H, 1e-150);
+  double W = bw_maxd(sqrt(b * b + z * z * h2), 1e-150);
+  double inv = 1.0 / (SH * W), iSH = W * inv, iW = SH * inv;
+  /* leading weight: 0 for n·v̂ <= 1e-9 (tangent facets are not leading),
+   * ramps to 1 over the smoothing angle; 1/S = H / (S H) */
+  double vn = (nx * vx + ny * vy + nz * vz) * H * iSH;
+  double lead = bw_mind(bw_maxd((vn - 1e-9) * sinv, 0.0), 1.0);
+  double v1 = y * iSH, v23 = W * iSH;
+  double sg = copysign(1.0, b); /* mirror so v23 runs along +e2 */
+  double cg = fabs(b) * iW, sgm = -z * H * iW; /* cos γ, sin γ (γ > 0 down) */
+  double ne2 = sg * nh * (iSH * sqrt(s2)); /* n·e2, 1/H = S / (S H) */
+  double c2b = nzw * nzw - ne2 * ne2, s2b = -2.0 * nzw * ne2;
+  double az = A00 + A10 * c2b + B11 * (s2b * cg + c2b * sgm) + B01 * sgm +
+              BM11 * (c2b * sgm - s2b * cg);
+  double ax = C11 * (c2b * cg - s2b * sgm) + C01 * cg + CM11 * (c2b * cg + s2b * sgm) + D10 * s2b;
+  double w1 = F1(fabs(v1)), w23 = F23(v23);
+  double c = o->p * lead;
+  /* F = c (-w1 α_y sgn(v1) e1 - w23 α_x e2 + w23 α_z z), e1 = X/H, e2 = sg h/H */
+  double iH = iSH * sqrt(s2);
+  double k1 = -c * w1 * ALPHA_Y * copysign(1.0, v1) * iH, k2 = -c * w23 * ax * sg * iH,
+         k3 = c * w23 * az;
+  f[0] = k1 * Xx + k2 * hx + k3 * g0;
+  f[1] = k1 * Xy + k2 * hy + k3 * g1;
+  f[2] = k1 * Xz + k2 * hz + k3 * g2;
+}
 
 static inline double lin(double x) { return x; }
 
-static void rft_block(const bw_medium *m, bw_facet_block *b, int n) {
-  const double sinv = m->smooth_inv;
-  if (m->def.rft_weights == BW_RFT_FITTED) {
-    RFT_LOOP(f1_fit, f23_fit)
+static inline void rft_facet_lin(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
+                                 double *bound) {
+  (void)q;
+  (void)bound;
+  rft_rule(fr, o, f, lin, lin);
+}
+
+static inline void rft_facet_fit(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
+                                 double *bound) {
+  (void)q;
+  (void)bound;
+  rft_rule(fr, o, f, f1_fit, f23_fit);
+}
+
+BW_KERNEL_CLONES static void rft_fast(const bw_kframe *fr, const bw_mesh *mesh, const double *fac, int i0, int n,
+                     bw_kterms *restrict T) {
+  /* the fitted weights call tanh / atanh and stay scalar */
+  if (fr->m->def.rft_weights == BW_RFT_FITTED) {
+    BW_KERNEL_LOOP(rft_facet_fit, 0, fr->nb)
+  } else if (fr->nb == 0) {
+    BW_KERNEL_LOOP(rft_facet_lin, 0, 0)
   } else {
-    RFT_LOOP(lin, lin)
+    BW_KERNEL_LOOP(rft_facet_lin, 0, fr->nb)
   }
 }
 
-const bw_law bw_law_rft = {"rft", rft_gradient, rft_block};
+BW_KERNEL_CLONES static void rft_block(const bw_kframe *fr, const bw_kgeo_block *G, int n,
+                                        bw_kterms *restrict T) {
+  if (fr->m->def.rft_weights == BW_RFT_FITTED) {
+    BW_KERNEL_BLOCK(rft_facet_fit, 0)
+  } else {
+    BW_KERNEL_BLOCK(rft_facet_lin, 0)
+  }
+}
+
+static void rft_one(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
+                    double *bound) {
+  q[0] = q[1] = q[2] = 0.0;
+  *bound = 0.0;
+  if (fr->m->def.rft_weights == BW_RFT_FITTED) rft_rule(fr, o, f, f1_fit, f23_fit);
+  else
+    rft_rule(fr, o, f, lin, lin);
+}
+
+const bw_law bw_law_rft = {"rft", rft_gradient, 0, rft_fast, rft_block, rft_one};
