@@ -122,8 +122,15 @@ static void pad(double *lo, double *hi) {
     *lo = 0;
     *hi = 1;
   }
-  double span = *hi - *lo;
-  if (span <= 1e-300) span = fabs(*hi) > 0 ? fabs(*hi) * 0.1 : 1.0;
+  double span = *hi - *lo, mag = fmax(fabs(*lo), fabs(*hi));
+  /* a range at the rounding level of the values (a flat line) gets a visible one:
+   * PLplot would otherwise try to label it with ticks 1e-18 apart */
+  if (span <= 1e-9 * mag || span <= 1e-300) {
+    double mid = 0.5 * (*lo + *hi);
+    span = mag > 0 ? 0.1 * mag : 1.0;
+    *lo = mid - 0.5 * span;
+    *hi = mid + 0.5 * span;
+  }
   *lo -= 0.04 * span;
   *hi += 0.04 * span;
 }

@@ -19,6 +19,9 @@
 
 namespace {
 
+// std::cerr is process-wide: one lock for every muted OctoMap call
+std::mutex cerr_mutex;
+
 const int kCacheSize = 4096; // direct-mapped query cache entries (power of two)
 
 struct CacheEntry {
@@ -331,9 +334,17 @@ bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *er
   if (!map || !path) return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: no map or path");
   settle(map);
   std::ostringstream os;
-  // writeBinaryConst: writeBinary would prune and so change the live map
-  if (!map->tree.writeBinaryConst(os))
-    return bw_errorf(BW_EIO, err, errlen, "%s: OctoMap could not encode the map", path);
+  bool ok;
+  {
+    // writeBinaryConst: writeBinary would prune and so change the live map; the
+    // library's own build announces the write on std::cerr: muted, as in read
+    std::lock_guard<std::mutex> lock(cerr_mutex);
+    std::streambuf *old = std::cerr.rdbuf(nullptr);
+    ok = map->tree.writeBinaryConst(os);
+    std::cerr.rdbuf(old);
+    std::cerr.clear();
+  }
+  if (!ok) return bw_errorf(BW_EIO, err, errlen, "%s: OctoMap could not encode the map", path);
   const std::string s = os.str();
   return bw_write_file(path, s.data(), s.size(), err, errlen);
 }
@@ -350,8 +361,7 @@ bw_status bw_disturbed_read(const char *path, bw_disturbed **out, char *err, siz
   {
     // the library announces what it reads on std::cerr; burrow's own messages
     // go through C stdio, so muting the C++ stream hides only OctoMap's chatter
-    static std::mutex mu;
-    std::lock_guard<std::mutex> lock(mu);
+    std::lock_guard<std::mutex> lock(cerr_mutex);
     std::streambuf *old = std::cerr.rdbuf(nullptr);
     ok = m->tree.readBinary(std::string(path));
     std::cerr.rdbuf(old);

@@ -55,7 +55,31 @@ for k in model scenario duration_s net_displacement_m mean_axial_speed_m_s path_
          steps resolved_scenario; do
   if grep -q "\"$k\"" ru/summary.json; then ok; else bad "summary.json lacks $k"; fi
 done
-expect 2 "--model cosim: expected one of" -- run "$src/scenarios/s_curve.ini" --model cosim --out o
+expect 2 "--model frob: expected one of reduced\|cosim" -- run "$src/scenarios/s_curve.ini" --model frob --out o
+
+# ---- the 3D co-simulation: files for ParaView and octovis ----
+expect 0 "cosim model" -- run "$src/scenarios/s_curve.ini" --set sim.duration_s=2 --out co
+for f in trajectory.csv summary.json disturbed.bt robot.pvd robot_000000.vtp path_top.png; do
+  if [ -s "co/$f" ]; then ok; else bad "cosim run did not write $f"; fi
+done
+if grep -q '"model":[[:space:]]*"cosim"' co/summary.json && head -c 16 co/disturbed.bt | grep -q "Octomap"; then ok; else bad "cosim summary or .bt header"; fi
+if grep -q '<VTKFile type="Collection"' co/robot.pvd && grep -q '<VTKFile type="PolyData"' co/robot_000000.vtp; then ok; else bad "VTK files"; fi
+# the same scenario twice gives the same bytes
+"$burrow" run "$src/scenarios/s_curve.ini" --set sim.duration_s=2 --out co2 --quiet > /dev/null 2>&1
+if cmp -s co/trajectory.csv co2/trajectory.csv; then ok; else bad "cosim trajectory.csv differs between two runs"; fi
+# Ctrl-C: the run stops, keeps what it has, leaves nothing half-written
+"$burrow" run "$src/scenarios/s_curve.ini" --set sim.duration_s=100000 --out intr --quiet > /dev/null 2> intr.err &
+pid=$!
+for i in $(seq 1 100); do [ -s intr/robot_000000.vtp ] && break; sleep 0.1; done
+sleep 0.5
+kill -INT $pid
+wait $pid
+rc=$?
+if [ $rc -eq 130 ]; then ok; else bad "interrupted run exited $rc, expected 130: $(cat intr.err)"; fi
+if [ -s intr/trajectory.csv ] && [ -s intr/summary.json ] && [ -s intr/robot.pvd ]; then ok; else bad "interrupted run lost its files"; fi
+if ls intr/*.tmp.* > /dev/null 2>&1; then bad "interrupted run left temporary files"; else ok; fi
+n=$(awk -F, 'NR > 1 && NF != 16' intr/trajectory.csv | wc -l)
+if [ "$n" -eq 0 ] && [ "$(wc -l < intr/trajectory.csv)" -gt 2 ]; then ok; else bad "interrupted trajectory.csv has broken rows"; fi
 
 # ---- sweeps: bad files, determinism over thread counts ----
 printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freqq: 1:2:3\n' > sw_unk.ini
