@@ -149,7 +149,8 @@ static bw_status robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t 
   d->impact_gap_m = s->robot.impact_gap_m;
   d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_ROBOT_STOP_FRONT : BW_ROBOT_STOP_REAR;
   d->gravity_m_s2 = s->medium.gravity_m_s2;
-  d->solenoid.fmax_n = s->actuator.fmax_n;
+  d->solenoid.fmax_n = bw_spec_fmax(s); /* actuator.volts x newtons_per_volt, or fmax_n */
+  d->tip_motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
   d->solenoid.coeff_n_m = s->actuator.solenoid_coeff_n_m;
   d->solenoid.freq_hz = s->actuator.freq_hz;
   d->solenoid.duty = s->actuator.duty;
@@ -206,12 +207,15 @@ bw_status bw_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t er
   ed.dt_s = s->sim.dt_s;
   ed.gravity_m_s2[0] = ed.gravity_m_s2[1] = 0.0;
   ed.gravity_m_s2[2] = -s->medium.gravity_m_s2;
+  bw_spec_container(s, &ed.container);
   char msg[512] = "";
   c->e = bw_engine_create(&ed, msg, sizeof msg);
   if (!c->e) {
     st = bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
     goto fail;
   }
+  /* the scenario's [obstacle.NAME] sections */
+  if ((st = bw_spec_add_obstacles(s, c->e, err, errlen)) != BW_OK) goto fail;
   bw_robot_def rd;
   if ((st = robot_def(s, &rd, err, errlen)) != BW_OK) goto fail;
   if ((st = bw_robot_build(c->e, &rd, &c->r, err, errlen)) != BW_OK) goto fail;
