@@ -334,16 +334,16 @@ bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *er
   if (!map || !path) return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: no map or path");
   settle(map);
   std::ostringstream os;
-  bool ok;
-  {
-    // writeBinaryConst: writeBinary would prune and so change the live map; the
-    // library's own build announces the write on std::cerr: muted, as in read
-    std::lock_guard<std::mutex> lock(cerr_mutex);
-    std::streambuf *old = std::cerr.rdbuf(nullptr);
-    ok = map->tree.writeBinaryConst(os);
-    std::cerr.rdbuf(old);
-    std::cerr.clear();
-  }
+  // the header of AbstractOccupancyOcTree::writeBinaryConst, then the data: the
+  // library's own writer also announces itself on stderr. Const: writeBinary
+  // would prune and so change the live map.
+  os << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the "
+        "first line as it is!)\n#\n";
+  os << "id " << map->tree.getTreeType() << "\n";
+  os << "size " << map->tree.size() << "\n";
+  os << "res " << map->tree.getResolution() << "\n";
+  os << "data\n";
+  bool ok = static_cast<bool>(map->tree.writeBinaryData(os));
   if (!ok) return bw_errorf(BW_EIO, err, errlen, "%s: OctoMap could not encode the map", path);
   const std::string s = os.str();
   return bw_write_file(path, s.data(), s.size(), err, errlen);
