@@ -144,6 +144,20 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
   }
   pad(&xlo, &xhi);
   pad(&ylo, &yhi);
+  if (d->equal_aspect) {
+    /* a nearly straight path: widen the short side so the page keeps a usable
+     * height (PLplot refuses viewports thinner than its margins) */
+    double sx = xhi - xlo, sy = yhi - ylo, lo_ratio = 0.2;
+    if (sy < lo_ratio * sx) {
+      double mid = 0.5 * (ylo + yhi);
+      ylo = mid - 0.5 * lo_ratio * sx;
+      yhi = mid + 0.5 * lo_ratio * sx;
+    } else if (sx < lo_ratio * sy) {
+      double mid = 0.5 * (xlo + xhi);
+      xlo = mid - 0.5 * lo_ratio * sy;
+      xhi = mid + 0.5 * lo_ratio * sy;
+    }
+  }
   char tmp[1200];
   tmp_name(tmp, sizeof tmp, path);
   page_begin(tmp, d);
