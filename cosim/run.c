@@ -176,6 +176,8 @@ static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
   cJSON_AddNumberToObject(root, "steps", (double)sum->steps);
   cJSON_AddBoolToObject(root, "diverged", sum->diverged);
   if (sum->diverged) cJSON_AddStringToObject(root, "diverged_message", sum->diverged_msg);
+  bw_json_num(root, "axial_resistance_fwd_n", sum->drag_fwd_n);
+  bw_json_num(root, "axial_resistance_back_n", sum->drag_back_n);
   if (strcmp(sum->model, "reduced") == 0) {
     cJSON *r = cJSON_AddObjectToObject(root, "reduced");
     bw_json_num(r, "thrust_mean_velocity_m_s", sum->thrust_mean_velocity_m_s);
