@@ -112,3 +112,26 @@ while read -r name v d ev; do
     bad "golden $name: got '$got', expected '$v $d $ev'"
   fi
 done < "$src/tests/golden/thrust.txt"
+
+# ---- the 1-D check mode through burrow compare agrees with the reduced model ----
+expect 0 "cosim vs reduced" -- compare "$src/scenarios/check_1d.ini" --out cmp
+rel=$(tr -d ' \t\n' < cmp/compare.json | sed -E 's/.*"net_displacement_m":\{[^}]*"relative_difference":([^,}]*).*/\1/')
+if awk -v r="$rel" 'BEGIN { exit !(r < 0.01 && r > -0.01) }'; then ok; else bad "1-D check compare: relative difference $rel"; fi
+if [ -s cmp/compare_top.png ] && [ -s cmp/cosim/trajectory.csv ] && [ -s cmp/reduced/trajectory.csv ]; then ok; else bad "compare outputs"; fi
+
+# ---- the S-curve: one flip of the heading rate, two arcs fitted within 1 mm, radii within 10 % ----
+expect 0 "cosim model" -- run "$src/scenarios/s_curve.ini" --set cosim.snapshot_every=0 --set output.plots=false --out sc
+# the heading rate over 1 s windows (50 samples), the time scale of the arcs
+flips=$(awk -F, 'NR > 1 && (NR - 2) % 50 == 0 { if (NR > 2) { r = $11 - prev; s = r > 0 ? 1 : (r < 0 ? -1 : 0);
+                 if (s != 0 && last != 0 && s != last) n++; if (s != 0) last = s } prev = $11 } END { print n + 0 }' sc/trajectory.csv)
+if [ "$flips" -eq 1 ]; then ok; else bad "s_curve: heading rate changed sign $flips times, expected 1"; fi
+seg=$(tr -d ' \t\n' < sc/summary.json | grep -oE '"radius_m":[^,]*,"effective_phi0_deg":[^,]*,"fit_rms_m":[^,]*' |
+      sed -E 's/"radius_m":([^,]*),"effective_phi0_deg":[^,]*,"fit_rms_m":(.*)/\1 \2/' | tr '\n' ' ')
+if echo "$seg" | awk '{ if (NF != 4) exit 1; d = ($1 - $3) / ($1 > $3 ? $1 : $3); if (d < 0) d = -d;
+                        exit !(d < 0.1 && $2 < 1e-3 && $4 < 1e-3) }'; then ok; else bad "s_curve arcs (R1 rms1 R2 rms2): $seg"; fi
+
+# ---- a co-simulation sweep: the same bytes for 1 and 2 threads ----
+printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:2\n[sim]\nduration_s = 0.6\n[cosim]\nsnapshot_every = 0\n' "$src/scenarios/s_curve.ini" > swc.ini
+expect 0 "2 points" -- sweep swc.ini --threads 1 --out c1
+expect 0 "2 points" -- sweep swc.ini --threads 2 --out c2
+if cmp -s c1/sweep.csv c2/sweep.csv; then ok; else bad "cosim sweep.csv differs between 1 and 2 threads"; fi
