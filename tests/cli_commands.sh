@@ -135,3 +135,101 @@ printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:2\n[sim
 expect 0 "2 points" -- sweep swc.ini --threads 1 --out c1
 expect 0 "2 points" -- sweep swc.ini --threads 2 --out c2
 if cmp -s c1/sweep.csv c2/sweep.csv; then ok; else bad "cosim sweep.csv differs between 1 and 2 threads"; fi
+
+# ---- burrow force: a buried closed body under the paper law feels gamma rho g V upward ----
+cat > cube.stl <<'STL'
+solid cube
+facet normal 0 0 -1
+ outer loop
+  vertex 0 0 0
+  vertex 0 1 0
+  vertex 1 1 0
+ endloop
+endfacet
+facet normal 0 0 -1
+ outer loop
+  vertex 0 0 0
+  vertex 1 1 0
+  vertex 1 0 0
+ endloop
+endfacet
+facet normal 0 0 1
+ outer loop
+  vertex 0 0 1
+  vertex 1 0 1
+  vertex 1 1 1
+ endloop
+endfacet
+facet normal 0 0 1
+ outer loop
+  vertex 0 0 1
+  vertex 1 1 1
+  vertex 0 1 1
+ endloop
+endfacet
+facet normal 0 -1 0
+ outer loop
+  vertex 0 0 0
+  vertex 1 0 0
+  vertex 1 0 1
+ endloop
+endfacet
+facet normal 0 -1 0
+ outer loop
+  vertex 0 0 0
+  vertex 1 0 1
+  vertex 0 0 1
+ endloop
+endfacet
+facet normal 0 1 0
+ outer loop
+  vertex 0 1 0
+  vertex 0 1 1
+  vertex 1 1 1
+ endloop
+endfacet
+facet normal 0 1 0
+ outer loop
+  vertex 0 1 0
+  vertex 1 1 1
+  vertex 1 1 0
+ endloop
+endfacet
+facet normal -1 0 0
+ outer loop
+  vertex 0 0 0
+  vertex 0 0 1
+  vertex 0 1 1
+ endloop
+endfacet
+facet normal -1 0 0
+ outer loop
+  vertex 0 0 0
+  vertex 0 1 1
+  vertex 0 1 0
+ endloop
+endfacet
+facet normal 1 0 0
+ outer loop
+  vertex 1 0 0
+  vertex 1 1 0
+  vertex 1 1 1
+ endloop
+endfacet
+facet normal 1 0 0
+ outer loop
+  vertex 1 0 0
+  vertex 1 1 1
+  vertex 1 0 1
+ endloop
+endfacet
+endsolid cube
+STL
+# a 20 mm cube (file in mm), its top 30 mm deep: F_z = gamma rho g V = 0.5 * 1510 * 9.81 * 8e-6
+expect 0 "force_n" -- force --mesh cube.stl --set robot.mesh_scale=0.02 --position 0,0,-0.05 --facets f.csv --vtp f.vtp
+fz=$(tr -d ' \t\n' < out.txt | sed -E 's/.*"force_n":\[([^],]*),([^],]*),([^]]*)\].*/\3/')
+if awk -v f="$fz" 'BEGIN { e = 0.5 * 1510 * 9.81 * 8e-6; d = (f - e) / e; if (d < 0) d = -d; exit !(d < 1e-9) }'; then ok; else bad "force on a buried cube: F_z = $fz"; fi
+if [ "$(wc -l < f.csv)" -eq 13 ] && grep -q "<Polys>" f.vtp; then ok; else bad "force --facets / --vtp"; fi
+head -n 40 cube.stl > open.stl; echo "endsolid cube" >> open.stl
+expect 2 "open.stl" -- force --mesh open.stl
+expect 2 "--velocity 1,2: expected three finite numbers" -- force --velocity 1,2
