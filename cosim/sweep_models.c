@@ -30,6 +30,19 @@ static bw_status eval_thrust(const bw_spec *s, bw_sweep_result *res, char *err, 
   return BW_OK;
 }
 
+/* the metrics of a whole run (reduced or cosim), in the models' metric order */
+static void run_metrics(const bw_run_summary *sum, bw_sweep_result *res) {
+  res->metric[0] = sum->mean_axial_speed_m_s;
+  res->metric[1] = sum->net_displacement_m;
+  res->metric[2] = sum->path_length_m;
+  for (int k = 0; k < 3; ++k) res->metric[3 + k] = sum->final_position_m[k];
+  res->metric[6] = sum->final_rpy_deg[2];
+  res->metric[7] = sum->depth_change_m;
+  res->metric[8] = sum->nseg > 0 ? sum->seg[0].radius_m : NAN;
+  res->metric[9] = sum->disturbed_volume_m3;
+  res->status = sum->net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+}
+
 /* reduced pipeline: thrust -> kinematics, without output files */
 static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err, size_t errlen) {
   bw_traj t;
@@ -42,14 +55,7 @@ static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err,
     return BW_OK;
   }
   if (st != BW_OK) return st;
-  res->metric[0] = sum.mean_axial_speed_m_s;
-  res->metric[1] = sum.net_displacement_m;
-  res->metric[2] = sum.path_length_m;
-  for (int k = 0; k < 3; ++k) res->metric[3 + k] = sum.final_position_m[k];
-  res->metric[6] = sum.final_rpy_deg[2];
-  res->metric[7] = sum.depth_change_m;
-  res->metric[8] = sum.nseg > 0 ? sum.seg[0].radius_m : NAN;
-  res->status = sum.net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+  run_metrics(&sum, res);
   return BW_OK;
 }
 
@@ -68,17 +74,14 @@ static bw_status eval_cosim(const bw_spec *s, bw_sweep_result *res, char *err, s
     return BW_OK;
   }
   if (st != BW_OK) return st;
-  res->metric[0] = sum.mean_axial_speed_m_s;
-  res->metric[1] = sum.net_displacement_m;
-  res->metric[2] = sum.path_length_m;
-  for (int k = 0; k < 3; ++k) res->metric[3 + k] = sum.final_position_m[k];
-  res->metric[6] = sum.final_rpy_deg[2];
-  res->metric[7] = sum.depth_change_m;
-  res->metric[8] = sum.nseg > 0 ? sum.seg[0].radius_m : NAN;
-  res->metric[9] = sum.disturbed_volume_m3;
-  res->status = sum.net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+  run_metrics(&sum, res);
   return BW_OK;
 }
+
+/* the metric names of run_metrics */
+#define RUN_METRICS                                                                        \
+  {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m", \
+   "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m", "disturbed_volume_m3"}
 
 static const bw_sweep_model models[] = {
     {"thrust",
@@ -87,14 +90,12 @@ static const bw_sweep_model models[] = {
       "slip_slip", "events"},
      eval_thrust},
     {"reduced",
-     9,
-     {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m",
-      "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m"},
+     10,
+     RUN_METRICS,
      eval_reduced},
     {"cosim",
      10,
-     {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m",
-      "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m", "disturbed_volume_m3"},
+     RUN_METRICS,
      eval_cosim},
 };
 
