@@ -63,6 +63,8 @@ static void track(const char *tmp, int on) {
   }
 }
 
+void bw_outfile_track(const char *tmp, int on) { track(tmp, on); }
+
 void bw_outfile_cleanup_all(void) {
   for (int i = 0; i < BW_MAX_OPEN_OUT; ++i)
     if (open_used[i]) unlink(open_tmp[i]);

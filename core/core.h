@@ -67,6 +67,9 @@ bw_status bw_write_file(const char *path, const void *data, size_t len, char *er
                         size_t errlen);
 /* create a directory and its parents (like mkdir -p) */
 bw_status bw_mkdirs(const char *path, char *err, size_t errlen);
+/* register (on = 1) or forget (on = 0) a temporary file that another library
+ * writes (e.g. a plot), so an interrupted run removes it too */
+void bw_outfile_track(const char *tmp, int on);
 /* remove every temporary output file still open (safe in a signal handler) */
 void bw_outfile_cleanup_all(void);
 

@@ -45,6 +45,10 @@ int bw_cli_load_spec(const bw_cli_opts *o, bw_spec *s) {
 int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len) {
   char name[256], err[1200];
   if (o->out) {
+    if (strlen(o->out) + 32 >= len) {
+      fprintf(stderr, "burrow: --out %.40s...: path too long (at most %zu bytes)\n", o->out, len - 32);
+      return 2;
+    }
     snprintf(dir, len, "%s", o->out);
   } else {
     bw_spec_name(s, name, sizeof name);

@@ -193,6 +193,10 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_traj t;
   if ((st = bw_traj_alloc(&t, n, err, sizeof err)) != BW_OK) return fail(st, err);
   double *times = malloc(sizeof(double) * (size_t)n);
+  if (!times) {
+    bw_traj_free(&t);
+    return fail(BW_ENOMEM, "out of memory for the samples");
+  }
   for (int i = 0; i < n; ++i) times[i] = t.t[i] = i / s.sim.sample_hz;
   t.n = n;
   double radius;
@@ -215,7 +219,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
       }
     }
     bw_bicycle_pose *bp = malloc(sizeof *bp * (size_t)n);
-    st = bw_bicycle_sample(&b, sign, nroll, times, n, bp, err, sizeof err);
+    st = !bp ? bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory for the samples") : bw_bicycle_sample(&b, sign, nroll, times, n, bp, err, sizeof err);
     for (int i = 0; st == BW_OK && i < n; ++i) {
       t.pos[3 * i] = bp[i].x_m;
       t.pos[3 * i + 1] = bp[i].y_m;
@@ -231,6 +235,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     st = bw_spec_needle_def(&s, speed, &nd, err, sizeof err);
     radius = 1.0 / nd.curvature_per_m;
     bw_needle_pose *np = malloc(sizeof *np * (size_t)n);
+    if (st == BW_OK && !np) st = bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory for the samples");
     if (st == BW_OK) st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, sizeof err);
     for (int i = 0; st == BW_OK && i < n; ++i) {
       memcpy(&t.pos[3 * i], np[i].pos_m, sizeof np[i].pos_m);
@@ -265,7 +270,12 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (st == BW_OK && s.output.plots) {
     char title[300], name[200];
     bw_spec_name(&s, name, sizeof name);
-    double *x = malloc(sizeof(double) * 3 * (size_t)n), *y = x + n, *z = y + n;
+    double *x = malloc(sizeof(double) * 3 * (size_t)n);
+    if (!x) {
+      bw_traj_free(&t);
+      return fail(BW_ENOMEM, "out of memory for the plot");
+    }
+    double *y = x + n, *z = y + n;
     for (int i = 0; i < n; ++i) {
       x[i] = t.pos[3 * i];
       y[i] = t.pos[3 * i + 1];
@@ -397,6 +407,10 @@ int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return rc;
   }
   bw_sweep_result *res = calloc((size_t)sw->npoints, sizeof *res);
+  if (!res) {
+    free(sw);
+    return fail(BW_ENOMEM, "out of memory for the sweep's results");
+  }
   char rec[1200];
   bw_path_join(rec, sizeof rec, dir, "sweep.record");
   int resumed = 0;
@@ -407,7 +421,7 @@ int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_path_join(path, sizeof path, dir, "sweep.csv");
     st = bw_sweep_write_csv(sw, res, path, err, sizeof err);
   }
-  if (st == BW_OK && sw->spec.output.plots && sw->npoints > 1) {
+  if (st == BW_OK && sw->spec.output.plots && bw_sweep_plottable(sw)) {
     bw_path_join(path, sizeof path, dir, "sweep.png");
     st = bw_sweep_plot(sw, res, path, err, sizeof err);
   }
@@ -433,7 +447,7 @@ int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o) {
     printf("sweep: %d points of model %s (%d ok, %d stuck, %d diverged, %d failed; %d resumed) in %.3g s\n",
            sw->npoints, sw->model->name, count[0], count[1], count[2], count[3], resumed, wall);
     printf("results: %s/{sweep.csv, sweep.json%s}\n", dir,
-           sw->spec.output.plots && sw->npoints > 1 ? ", sweep.png" : "");
+           sw->spec.output.plots && bw_sweep_plottable(sw) ? ", sweep.png" : "");
   }
   free(res);
   free(sw);
@@ -581,7 +595,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_spec sc = s, sr = s;
   sc.sim.model = BW_MODEL_COSIM;
   sr.sim.model = BW_MODEL_REDUCED;
-  bw_traj tc, tr;
+  bw_traj tc = {0}, tr = {0};
   bw_run_summary rc_, rr;
   bw_path_join(sub, sizeof sub, dir, "cosim");
   bw_status st = bw_mkdirs(sub, err, sizeof err);

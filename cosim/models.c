@@ -111,8 +111,18 @@ bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err
   g->fin_width_m = s->robot.fin_width_m;
   g->fin_thickness_m = s->robot.fin_thickness_m;
   char msg[1024];
-  if (bw_robot_geometry_check(g, msg, sizeof msg) != BW_OK)
-    return bw_spec_key_error(s, "robot", "length_m", err, errlen, "robot geometry: %s", msg);
+  if (bw_robot_geometry_check(g, msg, sizeof msg) != BW_OK) {
+    /* blame the geometry key the scenario set last (the check names the field) */
+    static const char *keys[] = {"radius_m", "length_m", "bevel_deg", "tip_collar_m", "mesh_edge_m",
+                                 "fin_length_m", "fin_width_m", "fin_thickness_m"};
+    const char *blame = "length_m";
+    int best = -1;
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
+      int k = bw_key_find("robot", keys[i]);
+      if (s->set[k] && s->origin[k].line > best) best = s->origin[k].line, blame = keys[i];
+    }
+    return bw_spec_key_error(s, "robot", blame, err, errlen, "%s", msg);
+  }
   return BW_OK;
 }
 
@@ -227,6 +237,7 @@ bw_status bw_spec_add_obstacles(const bw_spec *s, bw_engine *e, char *err, size_
   for (int i = 0; i < s->nobstacle; ++i) {
     const bw_obstacle_spec *o = &s->obstacle[i];
     const char *file = o->file > 0 ? s->files[o->file - 1] : "--set";
+    int pline = o->key_line[5] > 0 ? o->key_line[5] : o->line; /* points_m's own line */
     bw_engine_obstacle_def d = bw_engine_obstacle_default(types[o->type]);
     d.name = o->name;
     d.mu = o->friction;
@@ -246,7 +257,7 @@ bw_status bw_spec_add_obstacles(const bw_spec *s, bw_engine *e, char *err, size_
       if (n < 4)
         return bw_errorf(BW_EINPUT, err, errlen,
                          "%s:%d: obstacle.%s.points_m = %s: expected at least 4 points \"x,y,z; x,y,z; ...\" "
-                         "(at most 256)", file, o->line, o->name, o->points_m);
+                         "(at most 256)", file, pline, o->name, o->points_m);
       d.shape.points_m = pts;
       d.shape.npoints = n;
     }

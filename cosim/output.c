@@ -83,6 +83,7 @@ cJSON *bw_spec_to_json(const bw_spec *s) {
 /* start a PNG page on a white background with black text */
 static void page_begin(const char *tmp, const bw_plot_def *d) {
   int w = d->width_px > 0 ? d->width_px : 900, h = d->height_px > 0 ? d->height_px : 650;
+  bw_outfile_track(tmp, 1);
   plsdev("pngcairo");
   plsfnam(tmp);
   plspage(0, 0, w, h, 0, 0);
@@ -97,6 +98,7 @@ static void page_begin(const char *tmp, const bw_plot_def *d) {
 /* PLplot writes the file itself: render to a temporary, then rename */
 static bw_status page_end(const char *tmp, const char *path, char *err, size_t errlen) {
   plend();
+  bw_outfile_track(tmp, 0);
   if (access(tmp, F_OK) != 0) return bw_errorf(BW_EIO, err, errlen, "%s: plot not written", path);
   if (rename(tmp, path) != 0) {
     unlink(tmp);

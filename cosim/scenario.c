@@ -11,6 +11,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <ini.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -175,7 +176,8 @@ static bw_status parse_value(const bw_key *k, const char *section, void *p, cons
     errno = 0;
     long v = strtol(value, &end, 10);
     while (end && isspace((unsigned char)*end)) ++end;
-    if (is_blank(value) || end == value || *end != '\0' || errno == ERANGE)
+    if (is_blank(value) || end == value || *end != '\0' || errno == ERANGE || v > INT_MAX ||
+        v < INT_MIN)
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected an integer", at,
                        section, k->name, value);
     if (!in_range(k, (double)v))
@@ -267,6 +269,7 @@ typedef struct {
   int nkeys;          /* keys seen */
   int first_line[128]; /* line where each key was first set in this file */
   int last_key;       /* key of the previous name = value line, or -1 */
+  int fail_line;      /* line where the handler first failed (0 = none) */
   bw_spec *spec;
   const char *extra;          /* extra section name, or NULL */
   bw_section_handler handler; /* its handler */
@@ -372,10 +375,18 @@ static int on_obstacle_key(loader *L, const char *section, const char *name, con
   return L->st == BW_OK;
 }
 
+static int on_key_checked(loader *L, const char *section, const char *name, const char *value);
+
 static int on_key(void *user, const char *section, const char *name, const char *value) {
   loader *L = user;
-  char full[300];
   if (L->st != BW_OK) return 0;
+  int ok = on_key_checked(L, section, name, value);
+  if (!ok && !L->fail_line) L->fail_line = L->line;
+  return ok;
+}
+
+static int on_key_checked(loader *L, const char *section, const char *name, const char *value) {
+  char full[300];
   ++L->nkeys;
   if (L->extra && strcmp(section, L->extra) == 0) {
     L->st = L->handler(L->user, name, value, L->path, L->line, L->err, L->errlen);
@@ -458,6 +469,8 @@ bw_status bw_scenario_load_ex(const char *path, bw_spec *s, const char *extra,
   L.user = user;
   L.st = BW_OK;
   int rc = ini_parse_stream(read_line, &L, on_key, &L);
+  /* inih goes on after a syntax error: an earlier syntax error comes first */
+  if (rc > 0 && L.st != BW_OK && !L.bad && L.fail_line > 0 && rc < L.fail_line) L.st = BW_OK;
   int ioerr = ferror(L.fp);
   fclose(L.fp);
   if (L.st != BW_OK) return L.st;
@@ -527,6 +540,15 @@ bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen) {
   if (s->robot.depth_m < s->robot.radius_m)
     return bw_spec_key_error(s, "robot", "depth_m", err, errlen,
                      "must be at least robot.radius_m (the robot must be buried)");
+  /* samples are stored: keep their count an int with room to spare */
+  if (s->sim.duration_s * s->sim.sample_hz > 1e8)
+    return bw_spec_key_error(s, "sim", "sample_hz", err, errlen,
+                             "sim.duration_s x sim.sample_hz = %g samples: at most 1e8",
+                             s->sim.duration_s * s->sim.sample_hz);
+  if (s->sim.duration_s / s->sim.dt_s > 2e9)
+    return bw_spec_key_error(s, "sim", "dt_s", err, errlen,
+                             "sim.duration_s / sim.dt_s = %g steps: at most 2e9",
+                             s->sim.duration_s / s->sim.dt_s);
   if (s->sim.dt_s >= s->sim.duration_s)
     return bw_spec_key_error(s, "sim", "dt_s", err, errlen, "must be less than sim.duration_s");
   return BW_OK;

@@ -167,8 +167,10 @@ bw_status bw_sweep_load(const char *path, bw_sweep *sw, char *err, size_t errlen
       snprintf(base, sizeof base, "%s", sw->base);
     else
       snprintf(base, sizeof base, "%.*s/%s", (int)(slash - path), path, sw->base);
-    st = bw_scenario_load(base, &sw->spec, err, errlen);
-    if (st != BW_OK) return st;
+    char msg[1200];
+    st = bw_scenario_load(base, &sw->spec, msg, sizeof msg);
+    if (st != BW_OK)
+      return bw_errorf(st, err, errlen, "%s:%d: sweep.base = %s: %s", path, K.base_line, sw->base, msg);
   }
   st = bw_scenario_load_ex(path, &sw->spec, "sweep", ignore_key, NULL, err, errlen);
   if (st != BW_OK) return st;
@@ -193,9 +195,12 @@ bw_status bw_sweep_load(const char *path, bw_sweep *sw, char *err, size_t errlen
     return bw_errorf(BW_EINPUT, err, errlen,
                      "%s: [sweep] needs axis.1 = section.key: start:stop:count", path);
   long np = 1;
-  for (int a = 0; a < sw->naxis; ++a) np *= sw->axis[a].count;
-  if (np > 10000000)
-    return bw_errorf(BW_EINPUT, err, errlen, "%s: %ld points: at most 10000000", path, np);
+  for (int a = 0; a < sw->naxis; ++a) {
+    np *= sw->axis[a].count; /* each count <= 1e6: the product stays below 1e13 */
+    if (np > 10000000)
+      return bw_errorf(BW_EINPUT, err, errlen, "%s:%d: sweep.axis.%d: more than 10000000 points",
+                       path, sw->axis[a].line, a + 1);
+  }
   sw->npoints = (int)np;
   /* metrics */
   if (!K.metrics_line) {
@@ -297,6 +302,16 @@ static unsigned long long sweep_hash(const bw_sweep *sw) {
     MIX(buf);
     MIX("\n");
   }
+  int no;
+  const bw_key *ok = bw_obstacle_keys(&no);
+  for (int j = 0; j < sw->spec.nobstacle; ++j) {
+    MIX(sw->spec.obstacle[j].name);
+    for (int i = 0; i < no; ++i) {
+      bw_format_value(&ok[i], (const char *)&sw->spec.obstacle[j] + ok[i].offset, buf, sizeof buf);
+      MIX(buf);
+      MIX("\n");
+    }
+  }
   for (int a = 0; a < sw->naxis; ++a) {
     snprintf(buf, sizeof buf, "%d %.17g %.17g %d %d\n", sw->axis[a].key, sw->axis[a].start,
              sw->axis[a].stop, sw->axis[a].count, sw->axis[a].log);
@@ -371,8 +386,6 @@ bw_status bw_sweep_run(const bw_sweep *sw, int nthreads, const char *record_path
   bw_progress prog;
   bw_progress_begin(&prog, sw->npoints, "points", progress);
   int ndone = resumed;
-  bw_status first = BW_OK;
-  char first_err[1024] = "";
   if (nthreads <= 0) nthreads = omp_get_num_procs();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
   for (int p = 0; p < sw->npoints; ++p) {
@@ -389,10 +402,8 @@ bw_status bw_sweep_run(const bw_sweep *sw, int nthreads, const char *record_path
     results[p] = r;
 #pragma omp critical(bw_sweep_record)
     {
-      if (st != BW_OK && first == BW_OK) {
-        first = st;
-        snprintf(first_err, sizeof first_err, "sweep point %d: %s", p, msg);
-      }
+      /* a point that fails is recorded as failed; the sweep goes on */
+      if (st != BW_OK) fprintf(stderr, "burrow sweep: point %d failed: %s\n", p, msg);
       if (rec) {
         fprintf(rec, "%d %d", p, r.status);
         for (int m = 0; m < sw->model->nmetric; ++m) fprintf(rec, " %.17g", r.metric[m]);
@@ -406,7 +417,6 @@ bw_status bw_sweep_run(const bw_sweep *sw, int nthreads, const char *record_path
   bw_progress_end(&prog);
   if (rec) fclose(rec);
   free(done);
-  if (first != BW_OK) return bw_errorf(first, err, errlen, "%s", first_err);
   return BW_OK;
 }
 
@@ -448,6 +458,11 @@ bw_status bw_sweep_write_csv(const bw_sweep *sw, const bw_sweep_result *results,
   return bw_outfile_commit(&f, err, errlen);
 }
 
+int bw_sweep_plottable(const bw_sweep *sw) {
+  if (sw->naxis == 1) return sw->axis[0].count >= 2;
+  return sw->axis[0].count >= 2 && sw->axis[1].count >= 2;
+}
+
 bw_status bw_sweep_plot(const bw_sweep *sw, const bw_sweep_result *results, const char *path,
                         char *err, size_t errlen) {
   const bw_key *k = bw_keys(&(int){0});
@@ -466,6 +481,10 @@ bw_status bw_sweep_plot(const bw_sweep *sw, const bw_sweep_result *results, cons
   if (sw->naxis == 1) {
     double *y = malloc(sizeof(double) * (size_t)nx), *dx = malloc(sizeof(double) * (size_t)nx),
            *dy = malloc(sizeof(double) * (size_t)nx);
+    if (!y || !dx || !dy) {
+      free(y), free(dx), free(dy), free(x);
+      return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+    }
     int nd = 0;
     for (int i = 0; i < nx; ++i) {
       y[i] = results[i].metric[sw->sel[0]];
@@ -485,6 +504,10 @@ bw_status bw_sweep_plot(const bw_sweep *sw, const bw_sweep_result *results, cons
     for (int a = 2; a < sw->naxis; ++a) stride *= sw->axis[a].count;
     double *y = malloc(sizeof(double) * (size_t)ny), *z = malloc(sizeof(double) * (size_t)(nx * ny));
     unsigned char *mark = malloc((size_t)(nx * ny));
+    if (!y || !z || !mark) {
+      free(y), free(z), free(mark), free(x);
+      return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+    }
     for (int j = 0; j < ny; ++j) y[j] = bw_sweep_axis_value(&sw->axis[1], j);
     for (int i = 0; i < nx; ++i)
       for (int j = 0; j < ny; ++j) {

@@ -85,6 +85,9 @@ bw_status bw_sweep_run(const bw_sweep *sw, int nthreads, const char *record_path
 bw_status bw_sweep_write_csv(const bw_sweep *sw, const bw_sweep_result *results,
                              const char *path, char *err, size_t errlen);
 
+/* can the sweep be drawn: 1 axis of >= 2 points, or a first two axes of >= 2 each */
+int bw_sweep_plottable(const bw_sweep *sw);
+
 /* plot: 1-D line of the first selected metric, 2-D contour map of it */
 bw_status bw_sweep_plot(const bw_sweep *sw, const bw_sweep_result *results, const char *path,
                         char *err, size_t errlen);

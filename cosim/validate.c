@@ -78,12 +78,17 @@ static bw_status load_case(const char *folder, vrun *r, const char *const *extra
   for (int k = 0; st == BW_OK && k < nextra; ++k) st = bw_scenario_set(&r->spec, extra[k], err, errlen);
   r->spec.sim.model = r->c->model;
   if (st == BW_OK) st = bw_spec_validate(&r->spec, err, errlen);
+  bw_thrust_def td;
+  if (st == BW_OK) st = bw_spec_thrust_def(&r->spec, &td, NULL, err, errlen);
   return st;
 }
 
 static double seg_radius(const vrun *r, int i) {
   return r && r->st == BW_OK && r->sum.nseg > i ? r->sum.seg[i].radius_m : NAN;
 }
+
+/* a run's mean axial speed, NaN when it failed */
+static double speed_of(const vrun *r) { return r->st == BW_OK ? r->sum.mean_axial_speed_m_s : NAN; }
 
 static const char *sign_word(double v, double tol) {
   return !isfinite(v) ? "failed" : v > tol ? "forward" : v < -tol ? "reversed" : "no net motion";
@@ -147,8 +152,12 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
     vrun *r = &runs[i];
     char sub[1100];
     bw_path_join(sub, sizeof sub, dir, r->c->dir);
-    if (bw_mkdirs(sub, err, sizeof err) == BW_OK && r->traj.n > 0)
-      bw_run_write(sub, &r->spec, &r->traj, &r->sum, NULL, err, sizeof err);
+    bw_status wst = bw_mkdirs(sub, err, sizeof err);
+    if (wst == BW_OK && r->traj.n > 0) wst = bw_run_write(sub, &r->spec, &r->traj, &r->sum, NULL, err, sizeof err);
+    if (wst != BW_OK) {
+      ++failed;
+      fprintf(stderr, "burrow validate: %s: %s\n", r->c->dir, err);
+    }
     if (r->st != BW_OK) {
       ++failed;
       fprintf(stderr, "burrow validate: %s (%s): %s\n", r->c->dir, r->c->file, r->err);
@@ -193,8 +202,7 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
     char rd[64];
     snprintf(rd, sizeof rd, "%s_reduced", vdir[i]);
     const vrun *c = find(vdir[i]), *r = find(rd);
-    double vc = c->st == BW_OK ? c->sum.mean_axial_speed_m_s : NAN;
-    double vr = r->st == BW_OK ? r->sum.mean_axial_speed_m_s : NAN;
+    double vc = speed_of(c), vr = speed_of(r);
     const char *wc = sign_word(vc, 2e-4), *wr = sign_word(vr, 2e-4);
     fprintf(fp, "| %.1f V | %s | %s (%.3g mm/s) | %s (%.3g mm/s) | %s |\n", volts[i], vpaper[i], wc,
             1e3 * vc, wr, 1e3 * vr,
@@ -207,18 +215,20 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   const vrun *sc = find("s_curve"), *sr = find("s_curve_reduced");
   fprintf(fp, "| first arc radius | %.0f mm | %.0f mm |\n", 1e3 * seg_radius(sc, 0), 1e3 * seg_radius(sr, 0));
   fprintf(fp, "| second arc radius | %.0f mm | %.0f mm |\n", 1e3 * seg_radius(sc, 1), 1e3 * seg_radius(sr, 1));
-  fprintf(fp, "| path length | %.0f mm | %.0f mm |\n", 1e3 * sc->sum.path_length_m, 1e3 * sr->sum.path_length_m);
-  fprintf(fp, "| final yaw | %.1f deg | %.1f deg |\n\n", sc->sum.final_rpy_deg[2], sr->sum.final_rpy_deg[2]);
+  fprintf(fp, "| path length | %.0f mm | %.0f mm |\n", sc->st == BW_OK ? 1e3 * sc->sum.path_length_m : NAN,
+          sr->st == BW_OK ? 1e3 * sr->sum.path_length_m : NAN);
+  fprintf(fp, "| final yaw | %.1f deg | %.1f deg |\n\n", sc->st == BW_OK ? sc->sum.final_rpy_deg[2] : NAN,
+          sr->st == BW_OK ? sr->sum.final_rpy_deg[2] : NAN);
   fprintf(fp, "The paper shows the S shape only (no radii); an S needs the heading rate to flip "
               "sign once, which both models do when the two arcs turn opposite ways.\n\n");
   fprintf(fp, "## Simulation claims (reduced thrust model)\n\n| case | paper | reduced |\n|---|---|---|\n");
   const vrun *f5 = find("fig5_reduced"), *f7f = find("fig7_forward_reduced"), *f7r = find("fig7_reversed_reduced");
   fprintf(fp, "| fig. 5: 10 Hz, 2 N | net forward motion | %s (%.3g mm/s) |\n",
-          sign_word(f5->sum.mean_axial_speed_m_s, 0), 1e3 * f5->sum.mean_axial_speed_m_s);
+          sign_word(speed_of(f5), 0), 1e3 * speed_of(f5));
   fprintf(fp, "| fig. 7: 10.5 Hz, 3 N | forward region | %s (%.3g mm/s) |\n",
-          sign_word(f7f->sum.mean_axial_speed_m_s, 0), 1e3 * f7f->sum.mean_axial_speed_m_s);
+          sign_word(speed_of(f7f), 0), 1e3 * speed_of(f7f));
   fprintf(fp, "| fig. 7: 10.5 Hz, 2 N | reversed region | %s (%.3g mm/s) |\n\n",
-          sign_word(f7r->sum.mean_axial_speed_m_s, 0), 1e3 * f7r->sum.mean_axial_speed_m_s);
+          sign_word(speed_of(f7r), 0), 1e3 * speed_of(f7r));
   fprintf(fp, "See docs/reduced-models.md for both mass assignments and both stop sides.\n");
   if (failed) fprintf(fp, "\n%d run(s) failed; their messages went to stderr.\n", failed);
   st = bw_outfile_commit(&f, err, sizeof err);

@@ -233,3 +233,17 @@ if [ "$(wc -l < f.csv)" -eq 13 ] && grep -q "<Polys>" f.vtp; then ok; else bad "
 head -n 40 cube.stl > open.stl; echo "endsolid cube" >> open.stl
 expect 2 "open.stl" -- force --mesh open.stl
 expect 2 "--velocity 1,2: expected three finite numbers" -- force --velocity 1,2
+
+# ---- limits and failed points ----
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 1:2:1000000\naxis.2 = actuator.fmax_n: 1:2:1000000\n' > sw_big.ini
+expect 2 "sw_big.ini:4: sweep.axis.2: more than 10000000 points" -- sweep sw_big.ini --out o
+expect 2 "--set: sim.sample_hz = 1000000000000: .*at most 1e8" -- path --set sim.sample_hz=1e12 --set reduced.speed_m_s=0.001 --out o
+expect 2 "sim.skip_cycles = 3000000000: expected an integer" -- thrust --set sim.skip_cycles=3000000000 --out o
+printf 'junk line\n[sim]\ncycles = x\n' > syn.ini
+expect 2 "syn.ini:1: syntax error" -- thrust syn.ini --out o
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.duty: 0.5:1:3\n[sim]\ncycles = 20\nskip_cycles = 5\n' > sw_fail.ini
+"$burrow" sweep sw_fail.ini --out sf > /dev/null 2> sf.err
+rc=$?
+if [ $rc -eq 1 ] && grep -q ",failed" sf/sweep.csv && [ "$(grep -c ',ok\|,stuck' sf/sweep.csv)" -eq 2 ]; then ok; else bad "sweep with a failing point: rc $rc, $(cat sf.err)"; fi
+printf '[sweep]\nmodel = thrust\nbase = nothere.ini\naxis.1 = actuator.freq_hz: 1:2:2\n' > sw_base.ini
+expect 2 "sw_base.ini:3: sweep.base = nothere.ini: .*cannot open" -- sweep sw_base.ini --out o
