@@ -308,9 +308,17 @@ int bw_cli_main(int argc, char **argv) {
       o.out = v;
     } else if (strcmp(name, "model") == 0) {
       o.model = v;
-    } else if (o.nnamed < 16) {
-      o.named_key[o.nnamed] = name;
-      o.named_val[o.nnamed++] = v;
+    } else {
+      /* a repeated option: the last one wins, as with --out */
+      int k = 0;
+      while (k < o.nnamed && strcmp(o.named_key[k], name) != 0) ++k;
+      if (k == 16) {
+        fprintf(stderr, "burrow %s: more than 16 distinct options\n", cmd->name);
+        return 2;
+      }
+      o.named_key[k] = name;
+      o.named_val[k] = v;
+      if (k == o.nnamed) ++o.nnamed;
     }
   }
   if (cmd->takes_scenario == 2 && !o.scenario) {

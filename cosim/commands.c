@@ -497,6 +497,7 @@ int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
   const char *mesh_path = bw_cli_named(o, "mesh");
   if (mesh_path) {
     st = bw_mesh_load(mesh_path, s.robot.mesh_scale, &mesh, err, sizeof err);
+    if (st == BW_EIO) st = BW_EINPUT; /* a missing or unreadable --mesh is bad input */
   } else {
     st = bw_spec_robot_mesh(&s, &mesh, err, sizeof err);
   }

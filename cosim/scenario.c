@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <ini.h>
 #include <limits.h>
+#include <sys/stat.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -270,6 +271,10 @@ typedef struct {
   int first_line[128]; /* line where each key was first set in this file */
   int last_key;       /* key of the previous name = value line, or -1 */
   int fail_line;      /* line where the handler first failed (0 = none) */
+  /* the last key of an extra or obstacle section, for continuation lines */
+  char xsec[160], xname[160];
+  int xline;
+  char xval[BW_STR_MAX];
   bw_spec *spec;
   const char *extra;          /* extra section name, or NULL */
   bw_section_handler handler; /* its handler */
@@ -359,7 +364,7 @@ static bw_status set_obstacle_key(bw_spec *s, const char *section, const char *n
   if (!o)
     return bw_errorf(BW_EINPUT, err, errlen, "%s: [%s]: more than %d obstacles", at, section,
                      BW_MAX_OBSTACLES);
-  if (dup_check && o->key_line[key] && o->file == file_idx)
+  if (dup_check && o->key_line[key] && o->key_line[key] != line && o->file == file_idx)
     return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: duplicated key (first set at line %d)",
                      at, section, name, value, o->key_line[key]);
   bw_status st = parse_value(&k[key], section, (char *)o + k[key].offset, value, at, err, errlen);
@@ -367,10 +372,11 @@ static bw_status set_obstacle_key(bw_spec *s, const char *section, const char *n
   return st;
 }
 
-static int on_obstacle_key(loader *L, const char *section, const char *name, const char *value) {
+static int on_obstacle_key(loader *L, const char *section, const char *name, const char *value,
+                           int line) {
   char at[1200];
   where(at, sizeof at, L->path, L->line);
-  L->st = set_obstacle_key(L->spec, section, name, value, L->file_idx, L->line, at, 1, L->err,
+  L->st = set_obstacle_key(L->spec, section, name, value, L->file_idx, line, at, 1, L->err,
                            L->errlen);
   return L->st == BW_OK;
 }
@@ -388,11 +394,33 @@ static int on_key(void *user, const char *section, const char *name, const char 
 static int on_key_checked(loader *L, const char *section, const char *name, const char *value) {
   char full[300];
   ++L->nkeys;
-  if (L->extra && strcmp(section, L->extra) == 0) {
-    L->st = L->handler(L->user, name, value, L->path, L->line, L->err, L->errlen);
-    return L->st == BW_OK;
+  int extra = L->extra && strcmp(section, L->extra) == 0;
+  if (extra || strncmp(section, "obstacle.", 9) == 0) {
+    /* an indented line continues the previous key: hand over the joined value,
+     * located at the key's first line (handlers take that as no duplicate) */
+    char joined[2 * BW_STR_MAX];
+    int line = L->line;
+    if (L->continuation && L->xline && strcmp(section, L->xsec) == 0 && strcmp(name, L->xname) == 0) {
+      snprintf(joined, sizeof joined, "%s %s", L->xval, value);
+      line = L->xline;
+    } else {
+      snprintf(joined, sizeof joined, "%s", value);
+      snprintf(L->xsec, sizeof L->xsec, "%s", section);
+      snprintf(L->xname, sizeof L->xname, "%s", name);
+      L->xline = L->line;
+    }
+    if (strlen(joined) >= sizeof L->xval) {
+      L->st = bw_errorf(BW_EINPUT, L->err, L->errlen, "%s:%d: %s.%s: value longer than %zu bytes",
+                        L->path, L->line, section, name, sizeof L->xval - 1);
+      return 0;
+    }
+    snprintf(L->xval, sizeof L->xval, "%s", joined);
+    if (extra) {
+      L->st = L->handler(L->user, name, joined, L->path, line, L->err, L->errlen);
+      return L->st == BW_OK;
+    }
+    return on_obstacle_key(L, section, name, joined, line);
   }
-  if (strncmp(section, "obstacle.", 9) == 0) return on_obstacle_key(L, section, name, value);
   int key = bw_key_find(section, name);
   if (key < 0) {
     int n, known_section = 0;
@@ -447,10 +475,13 @@ bw_status bw_scenario_load_ex(const char *path, bw_spec *s, const char *extra,
                               bw_section_handler handler, void *user, char *err, size_t errlen) {
   loader L;
   memset(&L, 0, sizeof L);
+  struct stat sb;
+  if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: is a directory: expected a scenario file", path);
   L.fp = fopen(path, "rb");
   if (!L.fp)
-    return bw_errorf(errno == ENOENT ? BW_EINPUT : BW_EIO, err, errlen, "%s: cannot open: %s",
-                     path, strerror(errno));
+    return bw_errorf(errno == ENOENT || errno == EACCES ? BW_EINPUT : BW_EIO, err, errlen,
+                     "%s: cannot open: %s", path, strerror(errno));
   /* the spec owns a copy of the path, so origins survive copying the spec */
   if (s->nfiles == (int)(sizeof s->files / sizeof s->files[0])) {
     fclose(L.fp);

@@ -43,7 +43,7 @@ static bw_status on_sweep_key(void *user, const char *name, const char *value, c
     if (*end || a < 1 || a > BW_SWEEP_MAX_AXES)
       return bw_errorf(BW_EINPUT, err, errlen, "%s:%d: sweep.%s: expected axis.1 to axis.%d", file,
                        line, name, BW_SWEEP_MAX_AXES);
-    if (K->axis_line[a - 1])
+    if (K->axis_line[a - 1] && K->axis_line[a - 1] != line) /* same line: a continuation */
       return bw_errorf(BW_EINPUT, err, errlen, "%s:%d: sweep.%s: duplicated axis (first at line %d)",
                        file, line, name, K->axis_line[a - 1]);
     snprintf(K->axis_text[a - 1], sizeof K->axis_text[0], "%s", value);

@@ -247,3 +247,11 @@ rc=$?
 if [ $rc -eq 1 ] && grep -q ",failed" sf/sweep.csv && [ "$(grep -c ',ok\|,stuck' sf/sweep.csv)" -eq 2 ]; then ok; else bad "sweep with a failing point: rc $rc, $(cat sf.err)"; fi
 printf '[sweep]\nmodel = thrust\nbase = nothere.ini\naxis.1 = actuator.freq_hz: 1:2:2\n' > sw_base.ini
 expect 2 "sw_base.ini:3: sweep.base = nothere.ini: .*cannot open" -- sweep sw_base.ini --out o
+
+# ---- long values of [sweep] and [obstacle.NAME] keys continue on indented lines ----
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz:\n   1:2:2\nmetrics = mean_velocity_m_s,\n  events\n[sim]\ncycles = 10\nskip_cycles = 2\n[obstacle.g]\ntype = hull\npoints_m = 0,0,0; 0.1,0,0;\n  0,0.1,0; 0,0,0.1\n' > cont.ini
+expect 0 "2 points" -- sweep cont.ini --out ct
+if [ "$(head -1 ct/sweep.csv)" = "index,actuator.freq_hz,status,mean_velocity_m_s,events" ] &&
+   tr -d '\n' < ct/sweep.json | grep -q '"points_m":[[:space:]]*"0,0,0; 0.1,0,0; 0,0.1,0; 0,0,0.1"'; then ok; else bad "continuation lines in [sweep] / [obstacle]"; fi
+expect 2 "--mesh.*cannot open|/nope.stl" -- force --mesh /nope.stl
+expect 2 "is a directory" -- thrust . --out o
