@@ -134,19 +134,6 @@ bw_status bw_robot_check(const bw_robot_def *d, char *err, size_t errlen) {
 }
 
 /* ---- small vector helpers ---- */
-static void quat_rot(const double q[4], double R[9]) {
-  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-  R[0] = 1 - 2 * (y * y + z * z);
-  R[1] = 2 * (x * y - w * z);
-  R[2] = 2 * (x * z + w * y);
-  R[3] = 2 * (x * y + w * z);
-  R[4] = 1 - 2 * (x * x + z * z);
-  R[5] = 2 * (y * z - w * x);
-  R[6] = 2 * (x * z - w * y);
-  R[7] = 2 * (y * z + w * x);
-  R[8] = 1 - 2 * (x * x + y * y);
-}
 
 static double dot3(const double a[3], const double b[3]) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -288,11 +275,13 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
     cx = 0.5 * (lo + hi);
   }
 
-  double R[9];
-  quat_rot(def->quat, R);
+  /* the initial axis: the first column of the initial rotation (the quaternion
+   * is checked by bw_robot_check) */
+  bw_pose p0;
+  bw_pose_from_quat(&p0, def->pos_m, def->quat, NULL, 0);
   for (int i = 0; i < 3; ++i) {
     r->pos0_m[i] = def->pos_m[i];
-    r->axis0[i] = R[3 * i];
+    r->axis0[i] = p0.rot[3 * i];
   }
 
   const char *names[BW_ROBOT_NBODY] = {"shell", "inner mass", "tip"};
