@@ -2,6 +2,7 @@
  * forces, the inner friction as a bounded impulse, the tip motor loop and the
  * 1-D check mode (docs/robot.md) */
 #include "assembly.h"
+#include "thrust.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -46,18 +47,20 @@ bw_robot_def bw_robot_default(void) {
   d.tip_mesh_path = NULL;
   d.mesh_scale_m_per_unit = 1.0;
   d.mass_model = BW_ROBOT_MASS_SHELL;
-  d.shell_mass_kg = 0.164;
-  d.inner_mass_kg = 0.3;
-  d.inner_friction = 0.05;
-  d.spring_n_m = 244.0;
-  d.impact_spring_n_m = 2500.0;
-  d.impact_gap_m = 0.0;
-  d.stop_side = BW_ROBOT_STOP_REAR;
-  d.gravity_m_s2 = 9.81;
+  /* Table II: the reduced thrust model's defaults are the one source */
+  const bw_thrust_def t = bw_thrust_default();
+  d.shell_mass_kg = t.shell_mass_kg;
+  d.inner_mass_kg = t.inner_mass_kg;
+  d.inner_friction = t.inner_friction;
+  d.spring_n_m = t.spring_n_m;
+  d.impact_spring_n_m = t.impact_spring_n_m;
+  d.impact_gap_m = t.impact_gap_m;
+  d.stop_side = t.stop_side == BW_THRUST_STOP_FRONT ? BW_ROBOT_STOP_FRONT : BW_ROBOT_STOP_REAR;
+  d.gravity_m_s2 = t.gravity_m_s2;
   d.inner_radius_m = 0.012;
   d.inner_length_m = 0.05;
   d.inner_centre_x_m = 0.0;
-  d.diverge_x_m = 0.1;
+  d.diverge_x_m = t.diverge_x_m;
   d.solenoid = bw_solenoid_default();
   d.roll = bw_roll_default();
   d.tip_motor = bw_tipmotor_default();
@@ -68,13 +71,9 @@ bw_robot_def bw_robot_default(void) {
   d.quat[1] = d.quat[2] = d.quat[3] = 0.0;
   d.collide = 1;
   d.check_1d = 0;
-  /* mu2 gamma rho g d (2 pi R L + 2 pi R^2), Table II, R = 0.016, L = 0.2, d = 0.045 */
-  {
-    const double R = 0.016, L = 0.2;
-    double f = 0.2 * 0.5 * 1510.0 * 9.81 * 0.045 * (2.0 * M_PI * R * L + 2.0 * M_PI * R * R);
-    d.check_fwd_n = f;
-    d.check_back_n = f;
-  }
+  /* the reduced model's cylinder drag at Table II and 45 mm depth */
+  d.check_fwd_n = t.drag_fwd_n;
+  d.check_back_n = t.drag_back_n;
   return d;
 }
 
