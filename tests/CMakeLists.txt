@@ -35,3 +35,4 @@ bw_add_test(test_robot_check1d_front SOURCES test_robot_check1d.c LIBS burrow_ro
 target_compile_definitions(test_robot_check1d_front PRIVATE BW_CHECK1D_SIDE=1)
 bw_add_test(test_robot SOURCES test_robot.c LIBS burrow_robot OpenMP::OpenMP_C)
 bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
+bw_add_test(test_steer SOURCES test_steer.c LIBS burrow_cosim PkgConfig::GSL)

@@ -1,0 +1,186 @@
+/* cosim/steer.c — the quasi-static steering balance (steer.h) */
+#include "steer.h"
+
+#include <math.h>
+#include <string.h>
+
+#include <gsl/gsl_linalg.h>
+
+/* per unknown (s2, s3, k2, k3): bounds, largest Newton steps and difference
+ * steps; sideslip is dimensionless, turn rates in rad/m */
+static const double R_MAX[4] = {0.5, 0.5, 50.0, 50.0}; /* 50 1/m: a 2 cm radius */
+static const double STEP_MAX[4] = {0.02, 0.02, 0.5, 0.5};
+static const double H_DIFF[4] = {1e-3, 1e-3, 1e-2, 1e-2};
+#define BACKTRACK 3
+static const double COLD_START[4] = {1e-3, 1e-3, 0.1, 0.1};
+
+/* unknown j of the solve -> index into r (planar: s2, k3) */
+static int slot(const bw_steer_problem *p, int j) { return p->n == 2 ? (j == 0 ? 0 : 3) : j; }
+
+bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                            const double r[BW_STEER_MAXN], double G[BW_STEER_MAXN], char *err,
+                            size_t errlen) {
+  double v[3], w[3], F[3], M[3];
+  const double *e1 = p->e[0], *e2 = p->e[1], *e3 = p->e[2];
+  int planar = p->n == 2;
+  double s3 = planar ? 0.0 : r[1], k2 = planar ? 0.0 : r[2];
+  for (int i = 0; i < 3; ++i) {
+    v[i] = p->sg * e1[i] + r[0] * e2[i] + s3 * e3[i];
+    w[i] = k2 * e2[i] + r[3] * e3[i];
+  }
+  bw_status st = probe(user, v, w, F, M, err, errlen);
+  if (st != BW_OK) return st;
+  for (int i = 0; i < 3; ++i) {
+    F[i] += p->ext_f_n[i];
+    M[i] += p->ext_m_nm[i];
+  }
+  double L = p->length_m;
+  double f2 = F[0] * e2[0] + F[1] * e2[1] + F[2] * e2[2];
+  double f3 = F[0] * e3[0] + F[1] * e3[1] + F[2] * e3[2];
+  double m2 = (M[0] * e2[0] + M[1] * e2[1] + M[2] * e2[2]) / L;
+  double m3 = (M[0] * e3[0] + M[1] * e3[1] + M[2] * e3[2]) / L;
+  if (planar) {
+    G[0] = f2;
+    G[1] = m3;
+  } else {
+    G[0] = f2;
+    G[1] = f3;
+    G[2] = m2;
+    G[3] = m3;
+  }
+  return BW_OK;
+}
+
+static double merit(int n, const double *G) {
+  double m = 0.0;
+  for (int i = 0; i < n; ++i) m += G[i] * G[i];
+  return m;
+}
+
+/* solve J dr = G (n x n); 0 if J is singular */
+static int lu_solve(int n, const double *J, const double *G, double *dr) {
+  double a[16], b[4], x[4];
+  size_t perm_data[4];
+  memcpy(a, J, sizeof(double) * (size_t)(n * n));
+  memcpy(b, G, sizeof(double) * (size_t)n);
+  gsl_matrix_view A = gsl_matrix_view_array(a, (size_t)n, (size_t)n);
+  gsl_vector_view B = gsl_vector_view_array(b, (size_t)n);
+  gsl_vector_view X = gsl_vector_view_array(x, (size_t)n);
+  gsl_permutation P = {(size_t)n, perm_data};
+  int sgn;
+  gsl_error_handler_t *old = gsl_set_error_handler_off();
+  int bad = gsl_linalg_LU_decomp(&A.matrix, &P, &sgn) != 0;
+  if (!bad) {
+    double det = gsl_linalg_LU_det(&A.matrix, sgn);
+    bad = !(fabs(det) > 1e-300) || gsl_linalg_LU_solve(&A.matrix, &P, &B.vector, &X.vector) != 0;
+  }
+  gsl_set_error_handler(old);
+  if (bad) return 0;
+  for (int i = 0; i < n; ++i)
+    if (!isfinite(x[i])) return 0;
+  memcpy(dr, x, sizeof(double) * (size_t)n);
+  return 1;
+}
+
+/* one damped Gauss-Newton (Levenberg-Marquardt) step direction:
+ * (JᵀJ + lam diag(JᵀJ)) dr = JᵀG; 0 if singular */
+static int lm_direction(int n, const double *J, const double *G, double lam, double *dr) {
+  double A[16], b[4];
+  for (int i = 0; i < n; ++i) {
+    b[i] = 0.0;
+    for (int k = 0; k < n; ++k) b[i] += J[n * k + i] * G[k];
+    for (int j = 0; j < n; ++j) {
+      double a = 0.0;
+      for (int k = 0; k < n; ++k) a += J[n * k + i] * J[n * k + j];
+      A[n * i + j] = a;
+    }
+  }
+  for (int i = 0; i < n; ++i) A[n * i + i] *= 1.0 + lam;
+  return lu_solve(n, A, b, dr);
+}
+
+static bw_status jacobian(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                          bw_steer_state *s, const double *G, char *err, size_t errlen) {
+  const int n = p->n;
+  for (int j = 0; j < n; ++j) {
+    double rp[4] = {s->r[0], s->r[1], s->r[2], s->r[3]}, Gp[4];
+    int q = slot(p, j);
+    rp[q] += H_DIFF[q];
+    bw_status st = bw_steer_residual(p, probe, user, rp, Gp, err, errlen);
+    if (st != BW_OK) return st;
+    s->evals++;
+    for (int i = 0; i < n; ++i) s->J[n * i + j] = (Gp[i] - G[i]) / H_DIFF[q];
+  }
+  s->age = 0;
+  return BW_OK;
+}
+
+bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                         bw_steer_state *s, int iters, char *err, size_t errlen) {
+  if (p->n != 2 && p->n != 4)
+    return bw_errorf(BW_EINPUT, err, errlen, "steering balance: %d unknowns (2 or 4)", p->n);
+  if (!(p->length_m > 0))
+    return bw_errorf(BW_EINPUT, err, errlen, "steering balance: robot length %g m", p->length_m);
+  const int n = p->n;
+  if (n == 2) s->r[1] = s->r[2] = 0.0;
+  /* pure axial motion (r = 0) is the law's corner: an infinitesimal sideslip
+   * switches half the shaft to leading, so a difference Jacobian there spans
+   * the jump. A cold start begins beside it (every start in the quadrants
+   * around it reaches the same root in tests/test_steer.c). */
+  if (!s->solved && s->r[0] == 0.0 && s->r[1] == 0.0 && s->r[2] == 0.0 && s->r[3] == 0.0) {
+    s->r[0] = COLD_START[0];
+    s->r[3] = COLD_START[3];
+    if (n == 4) s->r[1] = COLD_START[1], s->r[2] = COLD_START[2];
+  }
+  double G[4];
+  bw_status st = bw_steer_residual(p, probe, user, s->r, G, err, errlen);
+  if (st != BW_OK) return st;
+  s->evals++;
+  if (!s->solved) s->age = 0; /* a cold start takes a fresh Jacobian */
+  for (int it = 0; it < iters && merit(n, G) > 1e-20; ++it) {
+    int fresh = 0;
+    if (s->age % BW_STEER_JAC_EVERY == 0) {
+      if ((st = jacobian(p, probe, user, s, G, err, errlen)) != BW_OK) return st;
+      fresh = 1;
+    }
+    s->age++;
+    double m0 = merit(n, G);
+    int kept = 0;
+    /* the Newton step first, then more and more damped ones */
+    for (int tr = 0; tr <= BACKTRACK && !kept; ++tr) {
+      double dr[4], lam = tr == 0 ? 0.0 : pow(10.0, 2 * tr - 3);
+      if (!lm_direction(n, s->J, G, lam, dr)) continue;
+      double sc = 1.0;
+      for (int j = 0; j < n; ++j) {
+        int q = slot(p, j);
+        if (fabs(dr[j]) * sc > STEP_MAX[q]) sc = STEP_MAX[q] / fabs(dr[j]);
+      }
+      double rn[4] = {s->r[0], s->r[1], s->r[2], s->r[3]}, Gn[4];
+      for (int j = 0; j < n; ++j) {
+        int q = slot(p, j);
+        rn[q] = fmax(-R_MAX[q], fmin(R_MAX[q], s->r[q] - sc * dr[j]));
+      }
+      if ((st = bw_steer_residual(p, probe, user, rn, Gn, err, errlen)) != BW_OK) return st;
+      s->evals++;
+      if (merit(n, Gn) < m0) {
+        memcpy(s->r, rn, sizeof rn);
+        memcpy(G, Gn, sizeof Gn);
+        kept = 1;
+      }
+    }
+    if (!kept) {
+      /* no descent: with a stale Jacobian take a fresh one, else stop here */
+      s->age = 0;
+      if (fresh) break;
+    }
+  }
+  s->merit = merit(n, G);
+  s->solved = 1;
+  return BW_OK;
+}
+
+void bw_steer_turn_vector(const bw_steer_problem *p, const double r[BW_STEER_MAXN],
+                          double k[3]) {
+  double k2 = p->n == 2 ? 0.0 : r[2];
+  for (int i = 0; i < 3; ++i) k[i] = k2 * p->e[1][i] + r[3] * p->e[2][i];
+}
