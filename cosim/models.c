@@ -152,36 +152,39 @@ bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh 
   return st;
 }
 
-/* append mesh b to mesh a (both body frame) */
-static bw_status mesh_join(bw_mesh *a, const bw_mesh *b, char *err, size_t errlen) {
-  bw_robot_surface parts[2] = {{a->nvert, a->vert, a->nfacet, a->tri},
-                               {b->nvert, b->vert, b->nfacet, b->tri}};
-  bw_mesh out;
-  bw_status st = bw_surface_to_mesh(parts, 2, &out, err, errlen);
+/* shell and tip as the medium sees them (without the faces where they touch,
+ * bw_robot_facing_meshes), joined into one mesh; frees shell and tip */
+static bw_status join_facing(bw_mesh *shell, bw_mesh *tip, bw_mesh *out, char *err,
+                             size_t errlen) {
+  bw_mesh fs, ft;
+  bw_status st = bw_robot_facing_meshes(shell, tip, &fs, &ft, err, errlen);
+  bw_mesh_free(shell);
+  bw_mesh_free(tip);
   if (st != BW_OK) return st;
-  bw_mesh_free(a);
-  *a = out;
-  return BW_OK;
+  bw_robot_surface parts[2] = {{fs.nvert, fs.vert, fs.nfacet, fs.tri},
+                               {ft.nvert, ft.vert, ft.nfacet, ft.tri}};
+  st = bw_surface_to_mesh(parts, 2, out, err, errlen);
+  if (st == BW_OK) bw_mesh_set_precision(out, fmax(fs.vert_rel_eps, ft.vert_rel_eps));
+  bw_mesh_free(&fs);
+  bw_mesh_free(&ft);
+  return st;
 }
 
 bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
   char msg[1200];
+  bw_mesh shell, tip;
   if (s->robot.mesh[0]) {
     bw_status st = bw_mesh_load(s->robot.mesh, s->robot.mesh_scale, out, msg, sizeof msg);
     if (st != BW_OK) return bw_spec_key_error(s, "robot", "mesh", err, errlen, "%s", msg), st;
-    if (s->robot.tip_mesh[0]) {
-      bw_mesh tip;
-      st = bw_mesh_load(s->robot.tip_mesh, s->robot.mesh_scale, &tip, msg, sizeof msg);
-      if (st != BW_OK) {
-        bw_mesh_free(out);
-        return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "%s", msg), st;
-      }
-      st = mesh_join(out, &tip, err, errlen);
-      bw_mesh_free(&tip);
-      if (st != BW_OK) bw_mesh_free(out);
-      return st;
+    if (!s->robot.tip_mesh[0]) return BW_OK;
+    shell = *out;
+    memset(out, 0, sizeof *out);
+    st = bw_mesh_load(s->robot.tip_mesh, s->robot.mesh_scale, &tip, msg, sizeof msg);
+    if (st != BW_OK) {
+      bw_mesh_free(&shell);
+      return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "%s", msg), st;
     }
-    return BW_OK;
+    return join_facing(&shell, &tip, out, err, errlen);
   }
   if (s->robot.tip_mesh[0])
     return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "needs robot.mesh for the shell");
@@ -190,9 +193,14 @@ bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t e
   if (st != BW_OK) return st;
   bw_robot_mesh rm;
   if ((st = bw_robot_mesh_build(&g, &rm, err, errlen)) != BW_OK) return st;
-  st = bw_surface_to_mesh(rm.part, BW_ROBOT_PART_COUNT, out, err, errlen);
+  st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_SHELL], 1, &shell, err, errlen);
+  if (st == BW_OK) {
+    st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_TIP], 2, &tip, err, errlen); /* tip + fin */
+    if (st != BW_OK) bw_mesh_free(&shell);
+  }
   bw_robot_mesh_free(&rm);
-  return st;
+  if (st != BW_OK) return st;
+  return join_facing(&shell, &tip, out, err, errlen);
 }
 
 void bw_spec_container(const bw_spec *s, bw_engine_container_def *c) {

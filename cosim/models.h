@@ -32,8 +32,10 @@ bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err
 bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
                              size_t errlen);
 
-/* the whole robot surface (shell, tip at psi = 0, fin) as one mesh in the body
- * frame: robot.mesh (+ robot.tip_mesh) when set, else the parametric robot */
+/* the whole robot surface the medium sees (shell, tip at psi = 0, fin; without
+ * the faces where shell and tip touch, bw_robot_facing_meshes) as one mesh in
+ * the body frame: robot.mesh (+ robot.tip_mesh) when set, else the parametric
+ * robot */
 bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen);
 
 /* the container walls of a scenario (container.*; the open top at the free

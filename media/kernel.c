@@ -210,6 +210,11 @@ static void slow_facet(const eval_ctx *c, const bw_kframe *fr, const bw_mesh *me
     o.vx = fr->v[0] + fr->w[1] * r[2] - fr->w[2] * r[1];
     o.vy = fr->v[1] + fr->w[2] * r[0] - fr->w[0] * r[2];
     o.vz = fr->v[2] + fr->w[0] * r[1] - fr->w[1] * r[0];
+    {
+      const double a0 = mesh->t0x[i] * o.vx + mesh->t0y[i] * o.vy + mesh->t0z[i] * o.vz;
+      const double a1 = mesh->t1x[i] * o.vx + mesh->t1y[i] * o.vy + mesh->t1z[i] * o.vz;
+      o.tol = fabs(a0) + fabs(a1) + fabs(a0 + a1);
+    }
     double la = area;
     if (c->dist) {
       double cw[3];
@@ -335,6 +340,11 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_mesh 
     G->vx[k] = fr->v[0] + fr->w[1] * ez - fr->w[2] * ey;
     G->vy[k] = fr->v[1] + fr->w[2] * ex - fr->w[0] * ez;
     G->vz[k] = fr->v[2] + fr->w[0] * ey - fr->w[1] * ex;
+    {
+      const double a0 = mesh->t0x[i] * G->vx[k] + mesh->t0y[i] * G->vy[k] + mesh->t0z[i] * G->vz[k];
+      const double a1 = mesh->t1x[i] * G->vx[k] + mesh->t1y[i] * G->vy[k] + mesh->t1z[i] * G->vz[k];
+      G->tol[k] = fabs(a0) + fabs(a1) + fabs(a0 + a1);
+    }
     G->p[k] = i0 > 0.0 ? i0 : 0.0;
     G->mu[k] = fr->mu0;
     G->lx[k] = i0 > 0.0 ? ix * ii : ex;

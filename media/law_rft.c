@@ -86,10 +86,12 @@ static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], 
   double H = sqrt(h2), SH = bw_maxd(sqrt(s2) * H, 1e-150);
   double W = bw_maxd(sqrt(b * b + z * z * h2), 1e-150);
   double inv = 1.0 / (SH * W), iSH = W * inv, iW = SH * inv;
-  /* leading weight: 0 for n·v̂ <= 1e-9 (tangent facets are not leading),
-   * ramps to 1 over the smoothing angle; 1/S = H / (S H) */
-  double vn = (nx * vx + ny * vy + nz * vz) * H * iSH;
-  double lead = bw_mind(bw_maxd((vn - 1e-9) * sinv, 0.0), 1.0);
+  /* leading weight: 0 for n·v̂ <= BW_LEAD_TOL_MIN plus the rounding bound
+   * of n·v̂ (tangent facets are not leading, whatever the rounding of their
+   * normal: bw_mesh.t0x ...), ramps to 1 over the smoothing angle;
+   * 1/S = H / (S H) */
+  double vn = (nx * vx + ny * vy + nz * vz - o->tol) * H * iSH;
+  double lead = bw_mind(bw_maxd((vn - BW_LEAD_TOL_MIN) * sinv, 0.0), 1.0);
   double v1 = y * iSH, v23 = W * iSH;
   double sg = copysign(1.0, b); /* mirror so v23 runs along +e2 */
   double cg = fabs(b) * iW, sgm = -z * H * iW; /* cos γ, sin γ (γ > 0 down) */

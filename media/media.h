@@ -162,6 +162,18 @@ typedef struct {
    * give the centre of pressure of a stress linear in depth */
   double *extx, *exty, *extz;
   double *sxx, *syy, *szz, *sxy, *sxz, *syz;
+  /* the leading test's tolerance (nfacet_pad each): rft counts a facet as
+   * leading only if n·v̂ > Σ_k |t_k·v̂| + BW_LEAD_TOL_MIN, the bound on the
+   * error of n·v̂ from the rounding of the vertices: moving vertex k by δ
+   * off the plane tilts n by δ ∇λ_k (λ_k its barycentric coordinate), so
+   * t_k = √3 δ ∇λ_k with δ = vert_rel_eps · max |vertex coordinate| of the
+   * facet (t_2 = -(t_0 + t_1) is not stored). A facet tangent to the motion
+   * in exact arithmetic is never leading by accident of rounding, and the
+   * tolerance is directional: along a long facet it is δ over its length
+   * (docs/medium.md) */
+  double *t0x, *t0y, *t0z, *t1x, *t1y, *t1z;
+  double vert_rel_eps; /* relative precision of the vertices: 2^-52 for meshes
+                          built in double, 2^-24 for imported (float) files */
   double area_m2;   /* total surface area, m^2                             */
   double volume_m3; /* enclosed (signed) volume, m^3; meaningful if closed */
   double centre_m[3]; /* centre of volume, body frame, m (closed meshes)   */
@@ -174,6 +186,13 @@ typedef struct {
  * out is zeroed first; free it with bw_mesh_free. */
 bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, int ntri,
                                  bw_mesh *out, char *err, size_t errlen);
+
+/* the smallest leading tolerance (the exact-arithmetic threshold), 1 */
+#define BW_LEAD_TOL_MIN 1e-9
+
+/* set the vertices' relative precision (> 0) and recompute the leading
+ * tolerance vectors t_k from it (bw_mesh_from_triangles sets 2^-52) */
+void bw_mesh_set_precision(bw_mesh *m, double vert_rel_eps);
 
 /* watertightness and orientation: every edge shared by exactly two facets that
  * traverse it in opposite directions, and a positive enclosed volume (outward

@@ -59,12 +59,14 @@ typedef struct {
   const double *restrict extx, *restrict exty, *restrict extz;
   const double *restrict sxx, *restrict syy, *restrict szz;
   const double *restrict sxy, *restrict sxz, *restrict syz;
+  const double *restrict t0x, *restrict t0y, *restrict t0z;
+  const double *restrict t1x, *restrict t1y, *restrict t1z;
 } bw_kmesh;
 
 static inline bw_kmesh bw_kmesh_of(const bw_mesh *mesh, const double *fac) {
   bw_kmesh k = {mesh->cx, mesh->cy, mesh->cz, mesh->nx, mesh->ny, mesh->nz, mesh->area,
                 fac, mesh->extx, mesh->exty, mesh->extz, mesh->sxx, mesh->syy, mesh->szz, mesh->sxy, mesh->sxz,
-                mesh->syz};
+                mesh->syz, mesh->t0x, mesh->t0y, mesh->t0z, mesh->t1x, mesh->t1y, mesh->t1z};
   return k;
 }
 
@@ -89,6 +91,8 @@ typedef struct {
   double area;       /* loaded area, m^2 (0 off the fast path)               */
   double vol;        /* -d n_z A: this facet's share of the buried volume    */
   double cand;       /* 1 if the facet may need clipping (checked exactly later) */
+  double tol;        /* the leading test's rounding bound on n·v, m/s:
+                        Σ_k |t_k·v| (bw_mesh.t0x ...)                        */
 } bw_kgeo;
 
 /* Fast-path geometry of facet i; nb: layer tops to account for (0 or
@@ -130,6 +134,11 @@ static inline void bw_kgeom(const bw_kframe *fr, const bw_kmesh *mesh, int i, in
   o->vx = fr->v[0] + fr->w[1] * rz - fr->w[2] * ry;
   o->vy = fr->v[1] + fr->w[2] * rx - fr->w[0] * rz;
   o->vz = fr->v[2] + fr->w[0] * ry - fr->w[1] * rx;
+  {
+    double a0 = mesh->t0x[i] * o->vx + mesh->t0y[i] * o->vy + mesh->t0z[i] * o->vz;
+    double a1 = mesh->t1x[i] * o->vx + mesh->t1y[i] * o->vy + mesh->t1z[i] * o->vz;
+    o->tol = fabs(a0) + fabs(a1) + fabs(a0 + a1);
+  }
   double ux = mesh->sxx[i] * g0 + mesh->sxy[i] * g1 + mesh->sxz[i] * g2;
   double uy = mesh->sxy[i] * g0 + mesh->syy[i] * g1 + mesh->syz[i] * g2;
   double uz = mesh->sxz[i] * g0 + mesh->syz[i] * g1 + mesh->szz[i] * g2;
@@ -191,6 +200,7 @@ static inline void bw_kstore(bw_kterms *restrict T, int k, const bw_kgeo *o, con
 typedef struct {
   double nx[BW_B], ny[BW_B], nz[BW_B], vx[BW_B], vy[BW_B], vz[BW_B];
   double p[BW_B], mu[BW_B], lx[BW_B], ly[BW_B], lz[BW_B], area[BW_B], vol[BW_B];
+  double tol[BW_B];
 } bw_kgeo_block;
 
 /* A law's rule over geometries 0 .. n-1 of G into T (as BW_KERNEL_LOOP) */
@@ -201,7 +211,7 @@ typedef struct {
   for (int k = 0; k < n; ++k) {                                                           \
     const bw_kgeo o_ = {G->nx[k], G->ny[k], G->nz[k], G->vx[k], G->vy[k], G->vz[k],       \
                         G->p[k],  G->mu[k], G->lx[k], G->ly[k], G->lz[k], G->area[k],     \
-                        G->vol[k], 0.0};                                                  \
+                        G->vol[k], 0.0,     G->tol[k]};                                   \
     double f_[3], q_[3] = {0.0, 0.0, 0.0}, b_ = 0.0;                                      \
     FACET(&F_, &o_, f_, q_, &b_);                                                         \
     bw_kstore(T, k, &o_, f_, q_, b_, (FRIC));                                             \

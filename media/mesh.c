@@ -33,7 +33,7 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
   int npad = (ntri + BW_MESH_BLOCK - 1) / BW_MESH_BLOCK * BW_MESH_BLOCK;
   out->vert = malloc(sizeof(double) * 3 * (size_t)nvert);
   out->tri = malloc(sizeof(int) * 3 * (size_t)ntri);
-  out->cx = calloc(25 * (size_t)npad, sizeof(double));
+  out->cx = calloc(31 * (size_t)npad, sizeof(double));
   if (!out->vert || !out->tri || !out->cx) {
     bw_mesh_free(out);
     return bw_errorf(BW_ENOMEM, err, errlen, "mesh: out of memory for %d triangles", ntri);
@@ -59,6 +59,12 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
   out->sxy = out->szz + npad;
   out->sxz = out->sxy + npad;
   out->syz = out->sxz + npad;
+  out->t0x = out->syz + npad;
+  out->t0y = out->t0x + npad;
+  out->t0z = out->t0y + npad;
+  out->t1x = out->t0z + npad;
+  out->t1y = out->t1x + npad;
+  out->t1z = out->t1y + npad;
   double vol = 0, cv[3] = {0, 0, 0}, atot = 0;
   for (int t = 0; t < ntri; ++t) {
     const double *a = vert + 3 * tri[3 * t], *b = vert + 3 * tri[3 * t + 1],
@@ -128,7 +134,32 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
   out->area_m2 = atot;
   out->volume_m3 = vol;
   for (int j = 0; j < 3; ++j) out->centre_m[j] = vol != 0 ? cv[j] / vol : 0.0;
+  bw_mesh_set_precision(out, 0x1p-52);
   return BW_OK;
+}
+
+void bw_mesh_set_precision(bw_mesh *m, double rel) {
+  m->vert_rel_eps = rel;
+  for (int t = 0; t < m->nfacet; ++t) {
+    const double *p[3] = {m->vert + 3 * m->tri[3 * t], m->vert + 3 * m->tri[3 * t + 1],
+                          m->vert + 3 * m->tri[3 * t + 2]};
+    double big = 0.0;
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j) big = fmax(big, fabs(p[k][j]));
+    /* ∇λ_k = n × (p_{k+2} - p_{k+1}) / (2 A): toward vertex k, length 1 / h_k */
+    const double n[3] = {m->nx[t], m->ny[t], m->nz[t]};
+    const double s = sqrt(3.0) * rel * big / (2.0 * m->area[t]);
+    double g[2][3];
+    for (int k = 0; k < 2; ++k) {
+      const double *a = p[(k + 1) % 3], *b = p[(k + 2) % 3];
+      double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+      g[k][0] = s * (n[1] * d[2] - n[2] * d[1]);
+      g[k][1] = s * (n[2] * d[0] - n[0] * d[2]);
+      g[k][2] = s * (n[0] * d[1] - n[1] * d[0]);
+    }
+    m->t0x[t] = g[0][0], m->t0y[t] = g[0][1], m->t0z[t] = g[0][2];
+    m->t1x[t] = g[1][0], m->t1y[t] = g[1][1], m->t1z[t] = g[1][2];
+  }
 }
 
 /* directed edge (a -> b) of a facet */

@@ -149,6 +149,9 @@ bw_status bw_mesh_load(const char *path, double scale, bw_mesh *out, char *err,
   if (!st) {
     char sub[384];
     st = bw_mesh_from_triangles(g.v, g.nv, g.t, g.nt, out, sub, sizeof sub);
+    /* Assimp hands over the vertices in its ai_real (float unless built
+     * with double precision): their rounding sets the leading tolerance */
+    if (!st) bw_mesh_set_precision(out, sizeof(ai_real) == sizeof(float) ? 0x1p-24 : 0x1p-53);
     if (!st) st = bw_mesh_check_closed(out, sub, sizeof sub);
     if (st) {
       bw_mesh_free(out);

@@ -183,6 +183,43 @@ static bw_status add_hull(bw_engine *e, bw_engine_body b, const bw_mesh *m, char
   return bw_engine_body_add_shape(e, b, &s, err, errlen);
 }
 
+static double mesh_x_extreme(const bw_mesh *m, int max) {
+  double v = max ? -INFINITY : INFINITY;
+  for (int i = 0; i < m->nvert; ++i) v = max ? fmax(v, m->vert[3 * i]) : fmin(v, m->vert[3 * i]);
+  return v;
+}
+
+/* m without its facets in the plane x = plane_x facing nsign x */
+static bw_status drop_plane(const bw_mesh *m, double plane_x, double tol, double nsign,
+                            bw_mesh *out, char *err, size_t errlen) {
+  int *tri = malloc(sizeof(int) * 3 * (size_t)m->nfacet);
+  if (!tri) return bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory for the mesh");
+  int nt = 0;
+  for (int i = 0; i < m->nfacet; ++i) {
+    int inner = fabs(m->cx[i] - plane_x) <= tol && nsign * m->nx[i] > 0.999999;
+    if (inner) continue;
+    for (int k = 0; k < 3; ++k) tri[3 * nt + k] = m->tri[3 * i + k];
+    ++nt;
+  }
+  bw_status st = bw_mesh_from_triangles(m->vert, m->nvert, tri, nt, out, err, errlen);
+  if (st == BW_OK) bw_mesh_set_precision(out, m->vert_rel_eps);
+  free(tri);
+  return st;
+}
+
+bw_status bw_robot_facing_meshes(const bw_mesh *shell, const bw_mesh *tip, bw_mesh *shell_out,
+                                 bw_mesh *tip_out, char *err, size_t errlen) {
+  double xs = mesh_x_extreme(shell, 1), xt = mesh_x_extreme(tip, 0);
+  double rel = fmax(shell->vert_rel_eps, tip->vert_rel_eps);
+  double tol = 1e-9 + 8.0 * rel * fmax(fabs(xs), fabs(xt));
+  double plane = fabs(xs - xt) <= tol ? 0.5 * (xs + xt) : NAN;
+  bw_status st = drop_plane(shell, plane, tol, +1.0, shell_out, err, errlen);
+  if (st != BW_OK) return st;
+  st = drop_plane(tip, plane, tol, -1.0, tip_out, err, errlen);
+  if (st != BW_OK) bw_mesh_free(shell_out);
+  return st;
+}
+
 /* robot-surface view of a medium mesh (shares its arrays) */
 static bw_robot_surface surface_of(const bw_mesh *m) {
   bw_robot_surface s = {m->nvert, m->vert, m->nfacet, m->tri};

@@ -143,6 +143,16 @@ bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen);
 /* pre_step + step, n times (no medium; check mode or free-space runs) */
 bw_status bw_robot_advance(bw_robot *r, long nsteps, char *err, size_t errlen);
 
+/* The surfaces the medium sees: shell and tip without the facets of the plane
+ * where they touch (x = the shell's largest x = the tip's smallest x, within
+ * the vertices' rounding; shell facets there facing +x, tip facets -x). Those
+ * faces touch no sand: their pressures cancel between the two bodies, but
+ * their friction bound and RFT resistance would count 2 pi R^2 of surface that
+ * is inside the robot. If the two parts do not meet in such a plane the
+ * meshes are copied as they are. The vertices' precision is kept. */
+bw_status bw_robot_facing_meshes(const bw_mesh *shell, const bw_mesh *tip, bw_mesh *shell_out,
+                                 bw_mesh *tip_out, char *err, size_t errlen);
+
 /* ---- what the co-simulation needs ---- */
 
 /* the engine and the bodies */

@@ -233,6 +233,14 @@ if [ "$(wc -l < f.csv)" -eq 13 ] && grep -q "<Polys>" f.vtp; then ok; else bad "
 head -n 40 cube.stl > open.stl; echo "endsolid cube" >> open.stl
 expect 2 "open.stl" -- force --mesh open.stl
 expect 2 "--velocity 1,2: expected three finite numbers" -- force --velocity 1,2
+# the parametric robot as the medium sees it: no faces where shell and tip
+# touch, so its buried area is the outer surface in closed form (30 deg bevel:
+# 2 pi R (L - b) + pi R b + pi R^2 + pi R^2 / sin a, b = 2R / tan a), not 2 pi R^2 more
+expect 0 "parametric robot" -- force --set robot.bevel_deg=30 --set robot.depth_m=0.1
+ar=$(tr -d ' \t\n' < out.txt | sed -E 's/.*"buried_area_m2":([^,}]*).*/\1/')
+if awk -v a="$ar" 'BEGIN { R = 0.016; L = 0.2; pi = atan2(0, -1); t = pi / 6; b = 2 * R * cos(t) / sin(t);
+    e = 2 * pi * R * (L - b) + pi * R * b + pi * R * R + pi * R * R / sin(t);
+    d = (a - e) / e; if (d < 0) d = -d; exit !(d < 0.005) }'; then ok; else bad "force on the parametric robot: buried area $ar"; fi
 
 # ---- limits and failed points ----
 printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 1:2:1000000\naxis.2 = actuator.fmax_n: 1:2:1000000\n' > sw_big.ini

@@ -188,6 +188,74 @@ static void test_import_stl(void **state) {
   shape_free(&s);
 }
 
+/* The leading test must not flip on the rounding of an STL's float32
+ * vertices: a bevelled cylinder placed off-axis in its file (rotated and
+ * moved, so its axial coordinates do not round alike), pushed along its axis
+ * under rft, feels the same force from the STL as from the same shape in
+ * double, to 1e-6 relative; also with a 1e-3 sideslip (half the shaft leads) */
+static void test_float32_leading(void **state) {
+  (void)state;
+  char err[512], path[128];
+  shape s = shape_cylinder(0.016, 0.2, 48, 0.5);
+  const double yaw = 30 * M_PI / 180, pitch = 11.5 * M_PI / 180, off[3] = {0.3, -0.1, -0.2};
+  const double cy = cos(yaw), sy = sin(yaw), cp = cos(pitch), sp = sin(pitch);
+  for (int i = 0; i < s.nv; ++i) {
+    double *v = s.v + 3 * i, x = v[0], y = v[1], z = v[2];
+    double x1 = cp * x - sp * z, z1 = sp * x + cp * z;
+    v[0] = cy * x1 - sy * y + off[0];
+    v[1] = sy * x1 + cy * y + off[1];
+    v[2] = z1 + off[2];
+  }
+  const double e[3] = {cy * cp, sy * cp, sp}, side[3] = {-sy, cy, 0};
+  snprintf(path, sizeof path, "test_media_mesh_%ld_f32.stl", (long)getpid());
+  write_stl_binary(path, &s);
+  bw_mesh m32, m64 = shape_mesh(&s);
+  assert_int_equal(bw_mesh_load(path, 1.0, &m32, err, sizeof err), BW_OK);
+  unlink(path);
+  assert_int_equal(m32.nfacet, m64.nfacet);
+  /* the rounding is there: shaft facets tangent to the axis in double have
+   * |n.e| far above the exact-arithmetic threshold in float32 */
+  double worst = 0;
+  for (int i = 0; i < m32.nfacet; ++i) {
+    double n64 = m64.nx[i] * e[0] + m64.ny[i] * e[1] + m64.nz[i] * e[2];
+    double n32 = m32.nx[i] * e[0] + m32.ny[i] * e[1] + m32.nz[i] * e[2];
+    if (fabs(n64) < 1e-12) worst = fmax(worst, fabs(n32));
+  }
+  print_message("float32 shaft facets: max |n.e| = %.3g\n", worst);
+  assert_true(worst > 10 * BW_LEAD_TOL_MIN);
+  bw_medium_def d = bw_medium_default();
+  d.law = BW_LAW_RFT;
+  d.surface_z_m = 0.0;
+  bw_medium med;
+  assert_int_equal(bw_medium_init(&med, &d, err, sizeof err), BW_OK);
+  bw_medium_work w32, w64;
+  assert_int_equal(bw_medium_work_init(&w32, &m32, err, sizeof err), BW_OK);
+  assert_int_equal(bw_medium_work_init(&w64, &m64, err, sizeof err), BW_OK);
+  bw_pose pose;
+  const double zero[3] = {0, 0, 0};
+  bw_pose_from_rpy(&pose, zero, 0, 0, 0);
+  for (int c = 0; c < 2; ++c) {
+    bw_twist tw = {{0, 0, 0}, {0, 0, 0}};
+    for (int k = 0; k < 3; ++k) tw.v_m_s[k] = e[k] + (c ? 1e-3 * side[k] : 0.0);
+    bw_medium_result r32, r64;
+    assert_int_equal(bw_medium_eval(&med, &m32, &w32, &pose, &tw, off, NULL, 0, NULL, &r32, err,
+                                    sizeof err), BW_OK);
+    assert_int_equal(bw_medium_eval(&med, &m64, &w64, &pose, &tw, off, NULL, 0, NULL, &r64, err,
+                                    sizeof err), BW_OK);
+    double df = 0, f = norm3(r64.force_n);
+    for (int k = 0; k < 3; ++k) df += pow(r32.force_n[k] - r64.force_n[k], 2);
+    double fa = r64.force_n[0] * e[0] + r64.force_n[1] * e[1] + r64.force_n[2] * e[2];
+    print_message("%s: axial force %.6f N (double), |F32 - F64| / |F64| = %.2e\n",
+                  c ? "sideslip 1e-3" : "pure axial", fa, sqrt(df) / f);
+    assert_true(sqrt(df) < 1e-6 * f);
+  }
+  bw_medium_work_free(&w32);
+  bw_medium_work_free(&w64);
+  bw_mesh_free(&m32);
+  bw_mesh_free(&m64);
+  shape_free(&s);
+}
+
 static void test_import_obj(void **state) {
   (void)state;
   char err[512], path[128];
@@ -246,6 +314,7 @@ int main(void) {
       cmocka_unit_test(test_bad_meshes),
       cmocka_unit_test(test_import_stl),
       cmocka_unit_test(test_import_obj),
+      cmocka_unit_test(test_float32_leading),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
