@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -369,17 +370,72 @@ static void needle_segment(const bw_needle_def *d, double psi0, double psidot, d
   orthonormalise(R);
 }
 
+bw_needle_bounds bw_needle_bounds_default(void) {
+  bw_needle_bounds b;
+  memset(&b, 0, sizeof b);
+  b.length_m = 0.2;
+  b.surface = 1;
+  b.surface_z_m = 0.0;
+  b.container = 0;
+  return b;
+}
+
+/* the first end of the axis (rear, front) outside the bounds: 0 inside, else
+ * the exit reason with the point in p */
+static bw_needle_exit outside(const bw_needle_bounds *b, const double R[9], const double pos[3],
+                              double p[3]) {
+  if (!b) return BW_NEEDLE_INSIDE;
+  for (int e = 0; e < 2; ++e) {
+    double q[3];
+    for (int i = 0; i < 3; ++i) q[i] = pos[i] + (e ? b->length_m * R[3 * i] : 0.0);
+    int left = 0;
+    if (b->container)
+      for (int i = 0; i < 3; ++i) left |= q[i] < b->box_min_m[i] || q[i] > b->box_max_m[i];
+    bw_needle_exit x = b->surface && q[2] > b->surface_z_m ? BW_NEEDLE_BREACHED
+                       : left                               ? BW_NEEDLE_LEFT_BOX
+                                                            : BW_NEEDLE_INSIDE;
+    if (x != BW_NEEDLE_INSIDE) {
+      memcpy(p, q, sizeof q);
+      return x;
+    }
+  }
+  return BW_NEEDLE_INSIDE;
+}
+
 bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
                            const double *t_s, int nt, bw_needle_pose *out, char *err,
                            size_t errlen) {
+  return bw_needle_sample_bounded(def, NULL, roll, nroll, t_s, nt, out, NULL, err, errlen);
+}
+
+bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bounds *bounds,
+                                   const bw_kin_point *roll, int nroll, const double *t_s, int nt,
+                                   bw_needle_pose *out, bw_needle_stop *stop, char *err,
+                                   size_t errlen) {
   bw_status st = check_needle(def, err, errlen);
   if (st == BW_OK) st = check_schedule(roll, nroll, 0, "roll schedule", err, errlen);
   if (st == BW_OK) st = check_samples(t_s, nt, out, err, errlen);
   if (st != BW_OK) return st;
 
+  if (bounds && !(bounds->length_m >= 0 && isfinite(bounds->length_m) &&
+                  isfinite(bounds->surface_z_m)))
+    return bw_errorf(BW_EINPUT, err, errlen, "needle bounds: length %g m, surface %g m",
+                     bounds->length_m, bounds->surface_z_m);
   double R[9], p[3];
   quat_to_mat(def->quat0, R);
   for (int i = 0; i < 3; ++i) p[i] = def->pos0_m[i];
+  bw_needle_stop sp;
+  memset(&sp, 0, sizeof sp);
+  sp.exit = BW_NEEDLE_INSIDE;
+  sp.nvalid = nt;
+  sp.t_s = nt > 0 ? t_s[nt - 1] : 0.0;
+  if (outside(bounds, R, p, sp.pos_m) != BW_NEEDLE_INSIDE)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "needle: the start pose is outside (point (%g, %g, %g) m above the surface "
+                     "or out of the container)",
+                     sp.pos_m[0], sp.pos_m[1], sp.pos_m[2]);
+  int stopped = 0;
+  double stop_R[9], stop_p[3], stop_psi = 0.0;
 
   /* duty phase kept as a counter so phase edges are never re-derived by floor() */
   const int duty = def->mode == BW_NEEDLE_ROLL_DUTY && def->duty > 0.0;
@@ -393,6 +449,10 @@ bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, i
   double tc = 0.0;
   int j = nroll > 0 ? sched_index(roll, nroll, 0.0) : 0;
   for (int i = 0; i < nt; ++i) {
+    if (stopped) {
+      fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
+      continue;
+    }
     while (tc < t_s[i]) {
       double tb = t_s[i];
       if (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s < tb) tb = roll[j + 1].t_s;
@@ -409,7 +469,35 @@ bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, i
         psi0 = base;
         rate = 0.0;
       }
+      double R0[9], p0[3];
+      memcpy(R0, R, sizeof R0);
+      memcpy(p0, p, sizeof p0);
       needle_segment(def, psi0, rate, tb - tc, R, p);
+      double q[3];
+      bw_needle_exit x = outside(bounds, R, p, q);
+      if (x != BW_NEEDLE_INSIDE) {
+        /* cut the segment at the crossing: bisection on its duration */
+        double lo = 0.0, hi = tb - tc;
+        for (int it = 0; it < 200 && hi - lo > 1e-12; ++it) {
+          double mid = 0.5 * (lo + hi), Rm[9], pm[3], qm[3];
+          memcpy(Rm, R0, sizeof Rm);
+          memcpy(pm, p0, sizeof pm);
+          needle_segment(def, psi0, rate, mid, Rm, pm);
+          if (outside(bounds, Rm, pm, qm) != BW_NEEDLE_INSIDE) hi = mid;
+          else lo = mid;
+        }
+        memcpy(stop_R, R0, sizeof stop_R);
+        memcpy(stop_p, p0, sizeof stop_p);
+        needle_segment(def, psi0, rate, hi, stop_R, stop_p);
+        x = outside(bounds, stop_R, stop_p, q);
+        stop_psi = psi0 + rate * hi;
+        sp.exit = x;
+        sp.t_s = tc + hi;
+        sp.nvalid = i;
+        memcpy(sp.pos_m, q, sizeof q);
+        stopped = 1;
+        break;
+      }
       spin_acc += rate * (tb - tc);
       tc = tb;
       while (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s <= tc) ++j;
@@ -427,7 +515,12 @@ bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, i
         }
       }
     }
+    if (stopped) {
+      fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
+      continue;
+    }
     fill_pose(R, p, t_s[i], bw_needle_roll_at(def, roll, nroll, t_s[i]), &out[i]);
   }
+  if (stop) *stop = sp;
   return BW_OK;
 }

@@ -126,6 +126,42 @@ bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, i
                            const double *t_s, int nt, bw_needle_pose *out, char *err,
                            size_t errlen);
 
+/* Where the needle may go: the robot's axis from the body origin to
+ * length_m ahead of it along +x body must stay below the free surface and
+ * inside the container box. A path that crosses either stops there. */
+typedef struct {
+  double length_m;     /* the axis segment checked, m, >= 0 (default 0.2) */
+  int surface;         /* 1: check the free surface (default 1) */
+  double surface_z_m;  /* its height, world z, m (default 0) */
+  int container;       /* 1: check the box (default 0) */
+  double box_min_m[3], box_max_m[3]; /* the box, world, m */
+} bw_needle_bounds;
+
+typedef enum {
+  BW_NEEDLE_INSIDE = 0,   /* the path stayed inside to the last sample */
+  BW_NEEDLE_BREACHED = 1, /* a point of the axis rose above the free surface */
+  BW_NEEDLE_LEFT_BOX = 2  /* a point of the axis left the container */
+} bw_needle_exit;
+
+typedef struct {
+  bw_needle_exit exit; /* why the path stopped */
+  double t_s;          /* when (to 1e-12 s of the crossing), s; the end time if INSIDE */
+  int nvalid;          /* samples before the stop; the rest hold the pose at the stop */
+  double pos_m[3];     /* the point of the axis that crossed, world, m */
+} bw_needle_stop;
+
+bw_needle_bounds bw_needle_bounds_default(void);
+
+/* bw_needle_sample within bounds (may be NULL: no bounds): a segment whose end
+ * is outside is cut at the crossing (bisection on the closed-form segment;
+ * the axis is a straight segment, so an end point crosses first), the samples
+ * from then on get the pose at the crossing, and *stop (may be NULL) says why
+ * and when. The start pose must be inside (else BW_EINPUT). */
+bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bounds *bounds,
+                                   const bw_kin_point *roll, int nroll, const double *t_s, int nt,
+                                   bw_needle_pose *out, bw_needle_stop *stop, char *err,
+                                   size_t errlen);
+
 /* The SE(3) exponential of a body twist (v, m/s; w, rad/s) over dt (s), in closed
  * form (Rodrigues for the rotation, V = I + (1-cos a)/a^2 W + (a-sin a)/a^3 W^2
  * for the translation, series for small a). R is row-major 3x3, p in m. */

@@ -354,8 +354,63 @@ static void test_needle_pitch_plane(void **state) {
   }
 }
 
+/* The needle stops where its axis leaves the sand: rolled to +90 deg it turns
+ * up on a circle of radius 1/kappa in the x-z plane; the front of the axis
+ * (length L ahead) reaches the surface when
+ *   -d + (1 - cos th) / kappa + L sin th = 0,  th = kappa u t,
+ * solved here by bisection. A straight needle in a box leaves it when its
+ * front reaches the wall. */
+static void test_needle_bounds(void **state) {
+  (void)state;
+  char err[256];
+  bw_needle_def d = bw_needle_default();
+  d.speed_m_s = 0.01;
+  d.pos0_m[2] = -0.045;
+  bw_kin_point roll = {0.0, M_PI / 2};
+  bw_needle_bounds b = bw_needle_bounds_default();
+  enum { N = 201 };
+  double t[N];
+  bw_needle_pose P[N];
+  for (int i = 0; i < N; ++i) t[i] = 0.1 * i;
+  bw_needle_stop sp;
+  assert_int_equal(bw_needle_sample_bounded(&d, &b, &roll, 1, t, N, P, &sp, err, sizeof err),
+                   BW_OK);
+  double k = d.curvature_per_m, lo = 0.0, hi = M_PI / 2;
+  for (int it = 0; it < 200; ++it) {
+    double th = 0.5 * (lo + hi);
+    if (-0.045 + (1 - cos(th)) / k + 0.2 * sin(th) > 0) hi = th;
+    else lo = th;
+  }
+  double te = lo / (k * d.speed_m_s);
+  print_message("breach at t = %.12g s, expected %.12g s, front z = %.3g m\n", sp.t_s, te,
+                sp.pos_m[2]);
+  assert_int_equal(sp.exit, BW_NEEDLE_BREACHED);
+  assert_true(fabs(sp.t_s - te) < 1e-9);
+  assert_true(fabs(sp.pos_m[2]) < 1e-9);
+  assert_int_equal(sp.nvalid, (int)floor(te / 0.1) + 1);
+  /* the samples after the stop hold the pose at the crossing */
+  assert_true(P[N - 1].pos_m[2] == P[sp.nvalid].pos_m[2]);
+  assert_true(P[sp.nvalid - 1].pos_m[2] < P[sp.nvalid].pos_m[2]);
+  /* without bounds the same path climbs out */
+  assert_int_equal(bw_needle_sample(&d, &roll, 1, t, N, P, err, sizeof err), BW_OK);
+  assert_true(P[N - 1].pos_m[2] + 0.2 * sin(P[N - 1].pitch_rad) > 0.0);
+  /* straight in a box: the front reaches x = 0.3 at s = 0.1 */
+  d.curvature_per_m = 0.0;
+  b.container = 1;
+  for (int i = 0; i < 3; ++i) b.box_min_m[i] = -0.3, b.box_max_m[i] = 0.3;
+  assert_int_equal(bw_needle_sample_bounded(&d, &b, NULL, 0, t, N, P, &sp, err, sizeof err),
+                   BW_OK);
+  assert_int_equal(sp.exit, BW_NEEDLE_LEFT_BOX);
+  assert_true(fabs(sp.t_s - 10.0) < 1e-9);
+  /* a start outside is bad input */
+  d.pos0_m[2] = 0.01;
+  assert_int_equal(bw_needle_sample_bounded(&d, &b, NULL, 0, t, N, P, &sp, err, sizeof err),
+                   BW_EINPUT);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_needle_bounds),
       cmocka_unit_test(test_bicycle_arc_radius),   cmocka_unit_test(test_bicycle_vs_rk4),
       cmocka_unit_test(test_bicycle_distance_schedule), cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_se3_subgroup),         cmocka_unit_test(test_needle_circle_closes),
