@@ -10,7 +10,9 @@
 #include <omp.h>
 #include <stdlib.h>
 
-#include "coupling.h"
+#include "cosim.h"
+#include "scenario.h"
+#include "spec_defs.h"
 #include "engine.h"
 
 #ifndef BW_SOURCE_DIR
@@ -36,7 +38,7 @@ static int load(bw_spec *s, const char *law, double duration_s) {
 static double run(const bw_spec *s, bw_cosim_profile *prof, bw_run_summary *sum, int *facets) {
   bw_cosim *c = NULL;
   char e2[512];
-  if (bw_cosim_create(s, &c, e2, sizeof e2) != BW_OK) {
+  if (bw_spec_cosim_create(s, &c, e2, sizeof e2) != BW_OK) {
     fprintf(stderr, "bench_cosim: %s\n", e2);
     return -1;
   }

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 const char *bw_status_text(bw_status st) {
@@ -137,4 +138,10 @@ bw_status bw_mkdirs(const char *path, char *err, size_t errlen) {
     return bw_errorf(BW_EIO, err, errlen, "%s: cannot create directory: %s", buf,
                      strerror(errno));
   return BW_OK;
+}
+
+double bw_wall_time(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }

@@ -1,23 +1,16 @@
-# cosim: scenario files, the coupling loop, outputs, comparisons, sweeps and
-# the burrow command. The only module that sees every other one.
+# cosim: the co-simulation library (doorway include/cosim.h): the coupling
+# loop (cosim.c), trajectories and summaries (traj.c), the reduced pipeline
+# (reduced.c) and the fits (fit.c). Built from def structs; it links no
+# scenario, JSON or plotting library.
 add_library(burrow_cosim STATIC
-  keys.c
-  scenario.c
-  cli.c
-  output.c
-  fit.c
-  sweep.c
-  sweep_models.c
-  models.c
-  run.c
-  commands.c
-  vtk.c
-  cosim_out.c
-  validate.c
-  coupling.c)
-target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core PkgConfig::INIH PkgConfig::CJSON
-                      PkgConfig::PLPLOT OpenMP::OpenMP_C m)
+  cosim.c
+  traj.c
+  reduced.c
+  fit.c)
+target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core
+                      PRIVATE burrow_flags m)
 
-add_executable(burrow main.c)
-target_link_libraries(burrow PRIVATE burrow_cosim burrow_flags)
+# the application around it: scenario files, the command line, outputs
+add_subdirectory(app)

@@ -8,6 +8,6 @@ add_library(burrow_robot STATIC
   thrust_cvode.c
   actuator.c
   assembly.c)
-target_include_directories(burrow_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(burrow_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(burrow_robot PUBLIC burrow_core burrow_engine burrow_media burrow_flags m
   PRIVATE bw_sundials)

@@ -13,8 +13,15 @@ function(bw_add_test name)
 endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
-bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_cosim)
-bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_cosim)
+# tests of the application and of library internals name the private
+# headers they need explicitly
+set(BW_APP_DIR ${PROJECT_SOURCE_DIR}/cosim/app)
+bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_app)
+target_include_directories(test_scenario PRIVATE ${BW_APP_DIR})
+bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_app)
+target_include_directories(test_cosim PRIVATE ${BW_APP_DIR} ${PROJECT_SOURCE_DIR}/cosim)
+# the loop from a def built in C: the library alone, no scenario file
+bw_add_test(test_cosim_def SOURCES test_cosim_def.c LIBS burrow_cosim)
 
 # command-line tests over the burrow binary
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
@@ -28,7 +35,8 @@ bw_add_test(test_media_disturbed SOURCES test_media_disturbed.c LIBS burrow_medi
 bw_add_test(test_engine SOURCES test_engine.c LIBS burrow_engine)
 bw_add_test(test_engine_collide SOURCES test_engine_collide.c LIBS burrow_engine)
 bw_add_test(test_engine_threads SOURCES test_engine_threads.c LIBS burrow_engine OpenMP::OpenMP_C)
-bw_add_test(test_coupling SOURCES test_coupling.c LIBS burrow_cosim)
+bw_add_test(test_coupling SOURCES test_coupling.c LIBS burrow_app OpenMP::OpenMP_C)
+target_include_directories(test_coupling PRIVATE ${BW_APP_DIR})
 bw_add_test(test_robot_check1d_rear SOURCES test_robot_check1d.c LIBS burrow_robot)
 target_compile_definitions(test_robot_check1d_rear PRIVATE BW_CHECK1D_SIDE=0)
 bw_add_test(test_robot_check1d_front SOURCES test_robot_check1d.c LIBS burrow_robot)

@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 #include "fit.h"
-#include "models.h"
+#include "spec_defs.h"
 #include "sweep.h"
 
 static void test_fit_exact_arc(void **state) {
@@ -184,7 +184,7 @@ static void test_reduced_pipeline(void **state) {
   assert_int_equal(bw_scenario_set(&s, "steering.schedule=0:0, 10:180", err, sizeof err), BW_OK);
   bw_traj t;
   bw_run_summary sum;
-  assert_int_equal(bw_reduced_run(&s, &t, &sum, err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_reduced_run(&s, &t, &sum, err, sizeof err), BW_OK);
   assert_int_equal(t.n, 401);
   /* the same mean velocity from the thrust model alone over the same cycles */
   bw_thrust_def d;

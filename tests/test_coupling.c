@@ -15,9 +15,9 @@
 
 #include <cmocka.h>
 
-#include "coupling.h"
+#include "cosim.h"
 #include "engine.h"
-#include "models.h"
+#include "spec_defs.h"
 
 static char err[2048];
 
@@ -37,7 +37,7 @@ static void spec_with(bw_spec *s, ...) {
 static bw_status run_spec(const bw_spec *s, bw_traj *t, bw_run_summary *sum,
                           const bw_cosim_hooks *h) {
   bw_cosim *c = NULL;
-  bw_status st = bw_cosim_create(s, &c, err, sizeof err);
+  bw_status st = bw_spec_cosim_create(s, &c, err, sizeof err);
   if (st != BW_OK) fail_msg("create: %s", err);
   st = bw_cosim_run(c, t, sum, h, err, sizeof err);
   bw_cosim_free(c);
@@ -84,7 +84,7 @@ static void test_paper_3d_matches_thrust(void **state) {
   spec_with(&s, FORWARD, "sim.duration_s=4", "sim.dt_s=5e-4", "sim.sample_hz=50",
             "robot.bevel_deg=90", "cosim.mesh_edge_m=0.012", NULL);
   bw_cosim *c;
-  assert_int_equal(bw_cosim_create(&s, &c, err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_cosim_create(&s, &c, err, sizeof err), BW_OK);
   double fwd, back;
   assert_int_equal(bw_cosim_axial_bounds(c, &fwd, &back, err, sizeof err), BW_OK);
   /* Σ μσA over the buried robot: within the mesh's area error of the closed form */
@@ -304,7 +304,7 @@ static void test_determinism(void **state) {
     char e2[256];
     bw_engine_thread_init(e2, sizeof e2);
     bw_cosim *c = NULL;
-    st[k] = bw_cosim_create(&s, &c, e2, sizeof e2);
+    st[k] = bw_spec_cosim_create(&s, &c, e2, sizeof e2);
     if (st[k] == BW_OK) st[k] = bw_cosim_run(c, &p[k], &sp[k], NULL, e2, sizeof e2);
     bw_cosim_free(c);
   }

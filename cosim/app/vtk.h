@@ -1,4 +1,4 @@
-/* cosim/vtk.h — VTK XML files for ParaView: surfaces with per-facet data
+/* cosim/app/vtk.h — VTK XML files for ParaView: surfaces with per-facet data
  * (.vtp), polylines (paths) and time series collections (.pvd) */
 #ifndef BW_VTK_H
 #define BW_VTK_H

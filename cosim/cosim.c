@@ -1,14 +1,10 @@
-/* cosim/coupling.c — the co-simulation loop (coupling.h, docs/cosim.md) */
-#define _POSIX_C_SOURCE 200809L
-#include "coupling.h"
+/* cosim/cosim.c — the co-simulation loop (cosim.h, docs/cosim.md) */
+#include "cosim.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-#include "models.h"
 
 enum { PART_SHELL = 0, PART_TIP = 1, NPART = 2 };
 #define QS_JAC_EVERY 16 /* medium refreshes between Jacobians of the steering balance */
@@ -23,7 +19,7 @@ enum { PART_SHELL = 0, PART_TIP = 1, NPART = 2 };
 #define QS_BACKTRACK 3
 
 struct bw_cosim {
-  bw_spec spec;
+  bw_cosim_def def; /* as given to create (obstacle = NULL: they are in the engine) */
   bw_medium medium;
   bw_engine *e;
   bw_robot *r;
@@ -59,12 +55,6 @@ struct bw_cosim {
   int engine_inited;
   bw_cosim_profile prof;
 };
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static double dot3(const double a[3], const double b[3]) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -125,107 +115,100 @@ void bw_cosim_free(bw_cosim *c) {
   free(c);
 }
 
-/* the robot def of a scenario: every relevant bw_spec field */
-static bw_status robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t errlen) {
-  *d = bw_robot_default();
-  bw_status st = bw_spec_geometry(s, &d->geometry, err, errlen);
-  if (st != BW_OK) return st;
-  d->geometry.mesh_edge_m = s->cosim.mesh_edge_m;
-  char msg[512];
-  if (bw_robot_geometry_check(&d->geometry, msg, sizeof msg) != BW_OK)
-    return bw_spec_key_error(s, "cosim", "mesh_edge_m", err, errlen, "%s", msg);
-  if (s->robot.mesh[0]) {
-    d->mesh_path = s->robot.mesh;
-    d->tip_mesh_path = s->robot.tip_mesh[0] ? s->robot.tip_mesh : NULL;
-  } else if (s->robot.tip_mesh[0]) {
-    d->tip_mesh_path = s->robot.tip_mesh;
-  }
-  d->mesh_scale_m_per_unit = s->robot.mesh_scale;
-  d->shell_mass_kg = s->robot.shell_mass_kg;
-  d->inner_mass_kg = s->robot.inner_mass_kg;
-  d->inner_friction = s->robot.inner_friction;
-  d->spring_n_m = s->robot.spring_n_m;
-  d->impact_spring_n_m = s->robot.impact_spring_n_m;
-  d->impact_gap_m = s->robot.impact_gap_m;
-  d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_ROBOT_STOP_FRONT : BW_ROBOT_STOP_REAR;
-  d->gravity_m_s2 = s->medium.gravity_m_s2;
-  d->solenoid.fmax_n = bw_spec_fmax(s); /* actuator.volts x newtons_per_volt, or fmax_n */
-  d->tip_motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
-  d->solenoid.coeff_n_m = s->actuator.solenoid_coeff_n_m;
-  d->solenoid.freq_hz = s->actuator.freq_hz;
-  d->solenoid.duty = s->actuator.duty;
-  d->solenoid.saturate = s->actuator.saturate;
-  /* the roll: schedule, then spin or duty-cycled spinning (as bw_spec_needle_def) */
-  int n = 0;
-  st = bw_spec_roll_schedule(s, d->roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen);
-  if (st != BW_OK) return st;
-  d->roll.nsched = n;
-  if (s->steering.spin_period_s > 0 && s->steering.spin_deg_s != 0)
-    return bw_spec_key_error(s, "steering", "spin_period_s", err, errlen,
-                             "duty-cycled spinning and steering.spin_deg_s exclude each other");
-  if (s->steering.spin_period_s > 0) {
-    d->roll.mode = BW_NEEDLE_ROLL_DUTY;
-    d->roll.duty_period_s = s->steering.spin_period_s;
-    d->roll.duty = s->steering.spin_duty;
-  } else if (s->steering.spin_deg_s != 0) {
-    d->roll.mode = BW_NEEDLE_ROLL_SPIN;
-    d->roll.spin_rate_rad_s = s->steering.spin_deg_s * BW_DEG;
-  }
-  /* the axis robot.depth_m below the surface, along +x */
-  d->pos_m[0] = 0.0;
-  d->pos_m[1] = 0.0;
-  d->pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
-  /* the reduced model's travel bound and, in check mode, its drag */
-  bw_thrust_def td;
-  st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
-  if (st != BW_OK) return st;
-  d->diverge_x_m = td.diverge_x_m;
-  d->check_1d = s->cosim.check_1d;
-  if (d->check_1d) {
-    d->check_fwd_n = td.drag_fwd_n;
-    d->check_back_n = td.drag_back_n;
-  }
+bw_cosim_def bw_cosim_default(void) {
+  bw_cosim_def d;
+  memset(&d, 0, sizeof d);
+  d.engine = bw_engine_default();
+  d.engine.dt_s = 5e-4;
+  d.robot = bw_robot_default();
+  d.medium = bw_medium_default();
+  d.nobstacle = 0;
+  d.obstacle = NULL;
+  d.duration_s = 60.0;
+  d.sample_hz = 1000.0;
+  d.medium_every = 40;
+  d.bounds_every = 400;
+  d.hold_n = 100.0;
+  d.hold_nm = 10.0;
+  d.disturbed_res_m = 0.002;
+  d.constraint_length_m = 0.2;
+  return d;
+}
+
+static bw_status refuse(bw_cosim_def_part *part, bw_cosim_def_part which, bw_status st) {
+  if (part) *part = which;
+  return st;
+}
+
+/* the loop settings (the parts check their own) */
+static bw_status check_loop(const bw_cosim_def *d, char *err, size_t errlen) {
+  if (!(d->duration_s > 0) || !isfinite(d->duration_s))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: duration_s = %g: must be > 0", d->duration_s);
+  if (!(d->sample_hz > 0) || !isfinite(d->sample_hz))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: sample_hz = %g: must be > 0", d->sample_hz);
+  if (d->medium_every < 1 || d->bounds_every < 1)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "cosim: medium_every = %d, bounds_every = %d: must be >= 1", d->medium_every,
+                     d->bounds_every);
+  if (!(d->hold_n >= 0) || !(d->hold_nm >= 0))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: hold_n = %g, hold_nm = %g: must be >= 0",
+                     d->hold_n, d->hold_nm);
+  if (!(d->constraint_length_m > 0))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: constraint_length_m = %g: must be > 0",
+                     d->constraint_length_m);
+  if (d->nobstacle < 0 || (d->nobstacle > 0 && !d->obstacle))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: %d obstacles without their defs",
+                     d->nobstacle);
   return BW_OK;
 }
 
-bw_status bw_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
+bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_part *part,
+                          int *index, char *err, size_t errlen) {
+  if (part) *part = BW_COSIM_DEF_NONE;
+  if (index) *index = -1;
   if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
   *out = NULL;
-  if (!s) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
-  bw_status st = bw_spec_validate(s, err, errlen);
-  if (st != BW_OK) return st;
+  if (!d) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no def");
+  bw_status st = check_loop(d, err, errlen);
+  if (st != BW_OK) return refuse(part, BW_COSIM_DEF_LOOP, st);
   bw_cosim *c = calloc(1, sizeof *c);
   if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
-  c->spec = *s;
-  c->check_1d = s->cosim.check_1d;
-  if ((st = bw_spec_medium(s, &c->medium, err, errlen)) != BW_OK) goto fail;
+  c->def = *d;
+  c->def.nobstacle = 0;
+  c->def.obstacle = NULL;
+  c->check_1d = d->robot.check_1d;
+  if ((st = bw_medium_init(&c->medium, &d->medium, err, errlen)) != BW_OK) {
+    refuse(part, BW_COSIM_DEF_MEDIUM, st);
+    goto fail;
+  }
   c->rft = c->medium.def.law == BW_LAW_RFT;
   if ((st = bw_engine_init(err, errlen)) != BW_OK) goto fail;
   c->engine_inited = 1;
 
-  bw_engine_def ed = bw_engine_default();
-  ed.dt_s = s->sim.dt_s;
-  ed.gravity_m_s2[0] = ed.gravity_m_s2[1] = 0.0;
-  ed.gravity_m_s2[2] = -s->medium.gravity_m_s2;
-  bw_spec_container(s, &ed.container);
-  char msg[512] = "";
-  c->e = bw_engine_create(&ed, msg, sizeof msg);
+  c->e = bw_engine_create(&d->engine, err, errlen);
   if (!c->e) {
-    st = bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
+    st = refuse(part, BW_COSIM_DEF_ENGINE, BW_EINPUT);
     goto fail;
   }
-  /* the scenario's [obstacle.NAME] sections */
-  if ((st = bw_spec_add_obstacles(s, c->e, err, errlen)) != BW_OK) goto fail;
-  bw_robot_def rd;
-  if ((st = robot_def(s, &rd, err, errlen)) != BW_OK) goto fail;
-  if ((st = bw_robot_build(c->e, &rd, &c->r, err, errlen)) != BW_OK) goto fail;
+  for (int i = 0; i < d->nobstacle; ++i) {
+    bw_engine_obstacle h;
+    if ((st = bw_engine_obstacle_create(c->e, &d->obstacle[i], &h, err, errlen)) != BW_OK) {
+      refuse(part, BW_COSIM_DEF_OBSTACLE, st);
+      if (index) *index = i;
+      goto fail;
+    }
+  }
+  if ((st = bw_robot_build(c->e, &d->robot, &c->r, err, errlen)) != BW_OK) {
+    refuse(part, BW_COSIM_DEF_ROBOT, st);
+    goto fail;
+  }
 
   for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
     bw_engine_mass bm;
     bw_engine_body_mass(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bm);
     c->mass_kg[b] = bm.mass_kg;
   }
-  for (int i = 0; i < 3; ++i) c->gravity[i] = ed.gravity_m_s2[i];
+  for (int i = 0; i < 3; ++i) c->gravity[i] = d->engine.gravity_m_s2[i];
   c->qs = c->rft && !c->check_1d;
   /* the meshes the medium sees: shell and tip without their common face */
   {
@@ -237,7 +220,7 @@ bw_status bw_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t er
     if (st == BW_OK) st = facing_mesh(mt, plane, -1.0, &c->mesh[PART_TIP], err, errlen);
     if (st != BW_OK) goto fail;
     c->ref_x_m = 0.5 * mesh_x_extreme(mt, 1);
-    c->sweep.radius_m = s->robot.radius_m;
+    c->sweep.radius_m = d->robot.geometry.radius_m;
     c->sweep.length_m = mesh_x_extreme(mt, 1);
     c->sweep.mesh = NULL;
   }
@@ -249,9 +232,9 @@ bw_status bw_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t er
       goto fail;
     }
   }
-  st = bw_disturbed_create(s->cosim.disturbed_res_m, &c->map, msg, sizeof msg);
+  st = bw_disturbed_create(d->disturbed_res_m, &c->map, err, errlen);
   if (st != BW_OK) {
-    st = bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
+    refuse(part, BW_COSIM_DEF_DISTURBED, st);
     goto fail;
   }
   *out = c;
@@ -326,8 +309,8 @@ static bw_status probe(bw_cosim *c, const frame *f, const double v[3], const dou
  * paper, whose law bears no lateral load, cosim.hold_n / hold_nm */
 static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t errlen) {
   if (!c->rft) {
-    for (int k = 0; k < 2; ++k) c->lat_fwd_n[k] = c->lat_back_n[k] = c->spec.cosim.hold_n;
-    for (int k = 0; k < 3; ++k) c->ang_fwd_nm[k] = c->ang_back_nm[k] = c->spec.cosim.hold_nm;
+    for (int k = 0; k < 2; ++k) c->lat_fwd_n[k] = c->lat_back_n[k] = c->def.hold_n;
+    for (int k = 0; k < 3; ++k) c->ang_fwd_nm[k] = c->ang_back_nm[k] = c->def.hold_nm;
     return BW_OK;
   }
   const double zero[3] = {0, 0, 0};
@@ -534,13 +517,13 @@ static bw_status refresh_medium(bw_cosim *c, const frame *f, char *err, size_t e
 
 /* steps 2 and 3 of the loop: medium wrenches and bounds onto the robot */
 static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t errlen) {
-  double t0 = now_s();
+  double t0 = bw_wall_time();
   frame f;
   bw_status st = get_frame(c, &f);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
-  if (c->step % c->spec.cosim.bounds_every == 0)
+  if (c->step % c->def.bounds_every == 0)
     if ((st = refresh_bounds(c, &f, err, errlen)) != BW_OK) return st;
-  if (c->step % c->spec.cosim.medium_every == 0)
+  if (c->step % c->def.medium_every == 0)
     if ((st = refresh_medium(c, &f, err, errlen)) != BW_OK) return st;
   /* the shell's axial velocity at the start of the step picks the drive */
   double u = dot3(f.tw[PART_SHELL].v_m_s, f.e[0]);
@@ -548,9 +531,9 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   /* rft while sliding: lateral motion and turning follow the steering balance
    * (qs_project after the step), the rows hold only the axis and the roll */
   int steer = c->qs && d < 2;
-  if (steer && (c->step % c->spec.cosim.medium_every == 0 || !c->qs_solved[d]))
+  if (steer && (c->step % c->def.medium_every == 0 || !c->qs_solved[d]))
     if ((st = qs_solve(c, &f, d, c->qs_solved[d] ? 1 : 40, err, errlen)) != BW_OK) return st;
-  double t1 = now_s();
+  double t1 = bw_wall_time();
   *t_medium += t1 - t0;
   bw_engine_stick_bounds bd;
   memset(&bd, 0, sizeof bd);
@@ -661,15 +644,17 @@ static bw_status track(bw_cosim *c, char *err, size_t errlen) {
 
 static void finish(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, double net, double wall0) {
   sum->steps = c->step;
-  sum->duration_s = c->spec.sim.duration_s;
+  sum->duration_s = c->def.duration_s;
   sum->net_displacement_m = net;
   double t = bw_engine_time(c->e);
   sum->mean_axial_speed_m_s = t > 0 ? net / t : 0.0;
   bw_run_finish_summary(traj, sum);
   sum->disturbed_volume_m3 = bw_disturbed_volume(c->map);
   char msg[256];
-  bw_run_fit_segments(&c->spec, traj, sum, msg, sizeof msg);
-  sum->wall_time_s = now_s() - wall0;
+  const bw_roll_def *roll = &c->def.robot.roll;
+  bw_run_fit_segments(roll->sched, roll->nsched, roll->mode != BW_NEEDLE_ROLL_HOLD,
+                      c->def.constraint_length_m, traj, sum, msg, sizeof msg);
+  sum->wall_time_s = bw_wall_time() - wall0;
   sum->realtime_factor = sum->wall_time_s > 0 ? t / sum->wall_time_s : INFINITY;
 }
 
@@ -686,10 +671,10 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
   c->ran = 1;
   const bw_cosim_hooks none = {0};
   const bw_cosim_hooks *h = hooks ? hooks : &none;
-  const bw_spec *s = &c->spec;
-  double dt = s->sim.dt_s, hz = s->sim.sample_hz;
-  long nsteps = lround(s->sim.duration_s / dt);
-  int nsamp = (int)floor(s->sim.duration_s * hz + 1e-9) + 1;
+  const bw_cosim_def *s = &c->def;
+  double dt = s->engine.dt_s, hz = s->sample_hz;
+  long nsteps = lround(s->duration_s / dt);
+  int nsamp = (int)floor(s->duration_s * hz + 1e-9) + 1;
   bw_status st = bw_traj_alloc(traj, nsamp, err, errlen);
   if (st != BW_OK) return st;
   /* the axial resistance at the initial pose, for comparisons with the
@@ -698,17 +683,17 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     st = bw_cosim_axial_bounds(c, &sum->drag_fwd_n, &sum->drag_back_n, err, errlen);
     if (st != BW_OK) return st;
   }
-  double wall0 = now_s(), net = 0.0;
+  double wall0 = bw_wall_time(), net = 0.0;
   long every = nsteps / 100 > 0 ? nsteps / 100 : 1;
 
-  double t0 = now_s();
+  double t0 = bw_wall_time();
   if (!c->check_1d && (st = track(c, err, errlen)) != BW_OK) return st;
-  double t1 = now_s();
+  double t1 = bw_wall_time();
   c->prof.disturbed_s += t1 - t0;
   int next = 0; /* next sample index */
   for (long k = 0;; ++k) {
     /* 5. samples at sim.sample_hz (sample i at step round(i / (hz dt))) */
-    t0 = now_s();
+    t0 = bw_wall_time();
     while (next < nsamp && (double)k * dt >= next / hz - 0.5 * dt) {
       if ((st = record(c, traj, err, errlen)) != BW_OK) goto out;
       if (h->sample && (st = h->sample(h->user, traj, traj->n - 1)) != BW_OK) goto out;
@@ -717,7 +702,7 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
       ++next;
     }
     if (h->progress && (k % every == 0 || k == nsteps)) h->progress(h->user, k * dt, nsteps * dt);
-    t1 = now_s();
+    t1 = bw_wall_time();
     c->prof.output_s += t1 - t0;
     if (k == nsteps) break;
     if (h->stop && *h->stop) {
@@ -725,7 +710,7 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
       goto out;
     }
     /* 1. actuators */
-    t0 = now_s();
+    t0 = bw_wall_time();
     if ((st = bw_robot_pre_step(c->r, err, errlen)) != BW_OK) goto out;
     double tm = 0.0;
     /* 2.-3. medium wrench and bounds (the 1-D check's rows were set at build) */
@@ -733,7 +718,7 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     /* 3. the engine step with stick/slip */
     st = bw_robot_step(c->r, err, errlen);
     c->step = k + 1;
-    t1 = now_s();
+    t1 = bw_wall_time();
     c->prof.medium_s += tm;
     c->prof.engine_s += t1 - t0 - tm;
     if (st != BW_OK) goto out;
@@ -744,12 +729,12 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
     if (!c->check_1d) {
       if ((st = track(c, err, errlen)) != BW_OK) goto out;
-      c->prof.disturbed_s += now_s() - t1;
+      c->prof.disturbed_s += bw_wall_time() - t1;
     }
   }
 out:
   c->prof.steps = c->step;
-  c->prof.total_s += now_s() - wall0;
+  c->prof.total_s += bw_wall_time() - wall0;
   if (st == BW_EDIVERGED) {
     sum->diverged = 1;
     snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err ? err : "diverged");

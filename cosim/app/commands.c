@@ -1,4 +1,4 @@
-/* cosim/commands.c — the model commands of `burrow`: thrust, path, run, sweep */
+/* cosim/app/commands.c — the model commands of `burrow`: thrust, path, run, sweep */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -6,11 +6,12 @@
 #include <string.h>
 
 #include "commands_internal.h"
-#include "models.h"
+#include "run_files.h"
+#include "spec_defs.h"
 #include "output.h"
 #include "sweep.h"
 #include "vtk.h"
-#include "cosim_out.h"
+#include "cosim_cmd.h"
 
 
 static int fail(bw_status st, const char *err) {
@@ -266,7 +267,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   bw_run_summary sum;
   memset(&sum, 0, sizeof sum);
-  if (st == BW_OK) st = bw_run_fit_segments(&s, &t, &sum, err, sizeof err);
+  if (st == BW_OK) st = bw_spec_fit_segments(&s, &t, &sum, err, sizeof err);
   if (st == BW_OK && s.output.plots) {
     char title[300], name[200];
     bw_spec_name(&s, name, sizeof name);
@@ -337,7 +338,7 @@ static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts 
   memset(t, 0, sizeof *t);
   if (s->sim.model == BW_MODEL_COSIM)
     return bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t, sum, err, errlen);
-  return bw_reduced_run(s, t, sum, err, errlen);
+  return bw_spec_reduced_run(s, t, sum, err, errlen);
 }
 
 int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
@@ -360,7 +361,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   memset(&ov, 0, sizeof ov);
   if (s.sim.model == BW_MODEL_COSIM && st == BW_OK) {
     char oerr[1024];
-    if (bw_reduced_run(&s, &ov, &osum, oerr, sizeof oerr) == BW_OK) overlay = &ov;
+    if (bw_spec_reduced_run(&s, &ov, &osum, oerr, sizeof oerr) == BW_OK) overlay = &ov;
   }
   /* a diverged or interrupted run still writes what it has */
   bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);

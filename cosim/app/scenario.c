@@ -1,4 +1,4 @@
-/* cosim/scenario.c — loading, overriding and validating scenario files.
+/* cosim/app/scenario.c — loading, overriding and validating scenario files.
  *
  * INI parsing is libinih's; this file wraps its fgets-like reader to count
  * lines (Debian builds inih without line numbers in the handler), to reject

@@ -1,4 +1,4 @@
-/* cosim/sweep.h — parameter sweeps: a grid of independent points.
+/* cosim/app/sweep.h — parameter sweeps: a grid of independent points.
  *
  * A point is identified by its grid index and fully described by its resolved
  * scenario; its result depends on nothing else. The executor maps indices to

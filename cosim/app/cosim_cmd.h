@@ -1,11 +1,11 @@
-/* cosim/cosim_out.h — running the 3D co-simulation for the command line */
-#ifndef BW_COSIM_OUT_H
-#define BW_COSIM_OUT_H
+/* cosim/app/cosim_cmd.h — running the 3D co-simulation for the command line */
+#ifndef BW_COSIM_CMD_H
+#define BW_COSIM_CMD_H
 
 #include <signal.h>
 
-#include "coupling.h"
-#include "run.h"
+#include "cosim.h"
+#include "run_files.h"
 #include "scenario.h"
 
 /* Run the co-simulation of s with a progress line (terminal or forced), VTP

@@ -1,4 +1,4 @@
-/* cosim/sweep.c — sweep files, the point executor, resumable records, CSV, plots */
+/* cosim/app/sweep.c — sweep files, the point executor, resumable records, CSV, plots */
 #define _POSIX_C_SOURCE 200809L
 #include "sweep.h"
 

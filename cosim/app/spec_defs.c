@@ -1,13 +1,12 @@
-/* cosim/models.c — scenario -> model defs, and the reduced pipeline */
+/* cosim/app/spec_defs.c — the one scenario -> defs translation (spec_defs.h) */
 #define _POSIX_C_SOURCE 200809L
-#include "models.h"
+#include "spec_defs.h"
 
 #include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "output.h"
 
 
 double bw_spec_fmax(const bw_spec *s) {
@@ -231,40 +230,57 @@ static int parse_points(const char *text, double *pts, int cap) {
   return n;
 }
 
-bw_status bw_spec_add_obstacles(const bw_spec *s, bw_engine *e, char *err, size_t errlen) {
+/* obstacle i of s as an engine def (hull points into pts, 3 x 256) */
+static bw_status obstacle_def(const bw_spec *s, int i, bw_engine_obstacle_def *d, double *pts,
+                              char *err, size_t errlen) {
   static const bw_engine_shape_type types[] = {BW_ENGINE_SHAPE_BOX, BW_ENGINE_SHAPE_SPHERE,
                                                BW_ENGINE_SHAPE_HULL};
+  const bw_obstacle_spec *o = &s->obstacle[i];
+  const char *file = o->file > 0 ? s->files[o->file - 1] : "--set";
+  int pline = o->key_line[5] > 0 ? o->key_line[5] : o->line; /* points_m's own line */
+  *d = bw_engine_obstacle_default(types[o->type]);
+  d->name = o->name;
+  d->mu = o->friction;
+  memcpy(d->shape.pos_m, o->center_m, sizeof d->shape.pos_m);
+  /* R = Rz(yaw) Ry(pitch) Rx(roll) as a quaternion */
+  double r = 0.5 * o->rpy_deg[0] * BW_DEG, p = 0.5 * o->rpy_deg[1] * BW_DEG,
+         y = 0.5 * o->rpy_deg[2] * BW_DEG;
+  d->shape.quat[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
+  d->shape.quat[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
+  d->shape.quat[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
+  d->shape.quat[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
+  memcpy(d->shape.sides_m, o->size_m, sizeof d->shape.sides_m);
+  d->shape.radius_m = o->radius_m;
+  if (o->type == BW_OBST_HULL) {
+    int n = parse_points(o->points_m, pts, 256);
+    if (n < 4)
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "%s:%d: obstacle.%s.points_m = %s: expected at least 4 points \"x,y,z; x,y,z; ...\" "
+                       "(at most 256)", file, pline, o->name, o->points_m);
+    d->shape.points_m = pts;
+    d->shape.npoints = n;
+  }
+  return BW_OK;
+}
+
+/* the engine refused obstacle i of s with msg */
+static bw_status obstacle_error(const bw_spec *s, int i, const char *msg, char *err,
+                                size_t errlen) {
+  const bw_obstacle_spec *o = &s->obstacle[i];
+  const char *file = o->file > 0 ? s->files[o->file - 1] : "--set";
+  return bw_errorf(BW_EINPUT, err, errlen, "%s:%d: [obstacle.%s]: %s", file, o->line, o->name, msg);
+}
+
+bw_status bw_spec_add_obstacles(const bw_spec *s, bw_engine *e, char *err, size_t errlen) {
   for (int i = 0; i < s->nobstacle; ++i) {
-    const bw_obstacle_spec *o = &s->obstacle[i];
-    const char *file = o->file > 0 ? s->files[o->file - 1] : "--set";
-    int pline = o->key_line[5] > 0 ? o->key_line[5] : o->line; /* points_m's own line */
-    bw_engine_obstacle_def d = bw_engine_obstacle_default(types[o->type]);
-    d.name = o->name;
-    d.mu = o->friction;
-    memcpy(d.shape.pos_m, o->center_m, sizeof d.shape.pos_m);
-    /* R = Rz(yaw) Ry(pitch) Rx(roll) as a quaternion */
-    double r = 0.5 * o->rpy_deg[0] * BW_DEG, p = 0.5 * o->rpy_deg[1] * BW_DEG,
-           y = 0.5 * o->rpy_deg[2] * BW_DEG;
-    d.shape.quat[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
-    d.shape.quat[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
-    d.shape.quat[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
-    d.shape.quat[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
-    memcpy(d.shape.sides_m, o->size_m, sizeof d.shape.sides_m);
-    d.shape.radius_m = o->radius_m;
+    bw_engine_obstacle_def d;
     double pts[3 * 256];
-    if (o->type == BW_OBST_HULL) {
-      int n = parse_points(o->points_m, pts, 256);
-      if (n < 4)
-        return bw_errorf(BW_EINPUT, err, errlen,
-                         "%s:%d: obstacle.%s.points_m = %s: expected at least 4 points \"x,y,z; x,y,z; ...\" "
-                         "(at most 256)", file, pline, o->name, o->points_m);
-      d.shape.points_m = pts;
-      d.shape.npoints = n;
-    }
+    bw_status st = obstacle_def(s, i, &d, pts, err, errlen);
+    if (st != BW_OK) return st;
     bw_engine_obstacle h;
     char msg[1024];
     if (bw_engine_obstacle_create(e, &d, &h, msg, sizeof msg) != BW_OK)
-      return bw_errorf(BW_EINPUT, err, errlen, "%s:%d: [obstacle.%s]: %s", file, o->line, o->name, msg);
+      return obstacle_error(s, i, msg, err, errlen);
   }
   return BW_OK;
 }
@@ -318,6 +334,22 @@ bw_status bw_spec_roll_schedule(const bw_spec *s, bw_kin_point *pts, int cap, in
   return BW_OK;
 }
 
+/* steering.spin_deg_s / spin_period_s / spin_duty as the roll's mode */
+static bw_status spec_roll_mode(const bw_spec *s, bw_roll_def *roll, char *err, size_t errlen) {
+  if (s->steering.spin_period_s > 0 && s->steering.spin_deg_s != 0)
+    return bw_spec_key_error(s, "steering", "spin_period_s", err, errlen,
+                             "duty-cycled spinning and steering.spin_deg_s exclude each other");
+  if (s->steering.spin_period_s > 0) {
+    roll->mode = BW_NEEDLE_ROLL_DUTY;
+    roll->duty_period_s = s->steering.spin_period_s;
+    roll->duty = s->steering.spin_duty;
+  } else if (s->steering.spin_deg_s != 0) {
+    roll->mode = BW_NEEDLE_ROLL_SPIN;
+    roll->spin_rate_rad_s = s->steering.spin_deg_s * BW_DEG;
+  }
+  return BW_OK;
+}
+
 bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *d, char *err,
                              size_t errlen) {
   *d = bw_needle_default();
@@ -326,103 +358,163 @@ bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *
   d->pos0_m[0] = 0;
   d->pos0_m[1] = 0;
   d->pos0_m[2] = -s->robot.depth_m;
-  if (s->steering.spin_period_s > 0 && s->steering.spin_deg_s != 0)
-    return bw_spec_key_error(s, "steering", "spin_period_s", err, errlen,
-                             "duty-cycled spinning and steering.spin_deg_s exclude each other");
-  if (s->steering.spin_period_s > 0) {
-    d->mode = BW_NEEDLE_ROLL_DUTY;
-    d->duty_period_s = s->steering.spin_period_s;
-    d->duty = s->steering.spin_duty;
-  } else if (s->steering.spin_deg_s != 0) {
-    d->mode = BW_NEEDLE_ROLL_SPIN;
-    d->spin_rate_rad_s = s->steering.spin_deg_s * BW_DEG;
+  bw_roll_def roll = bw_roll_default();
+  bw_status st = spec_roll_mode(s, &roll, err, errlen);
+  if (st != BW_OK) return st;
+  bw_roll_to_needle(&roll, d);
+  return BW_OK;
+}
+
+bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t errlen) {
+  *d = bw_robot_default();
+  bw_status st = bw_spec_geometry(s, &d->geometry, err, errlen);
+  if (st != BW_OK) return st;
+  d->geometry.mesh_edge_m = s->cosim.mesh_edge_m;
+  char msg[512];
+  if (bw_robot_geometry_check(&d->geometry, msg, sizeof msg) != BW_OK)
+    return bw_spec_key_error(s, "cosim", "mesh_edge_m", err, errlen, "%s", msg);
+  if (s->robot.mesh[0]) {
+    d->mesh_path = s->robot.mesh;
+    d->tip_mesh_path = s->robot.tip_mesh[0] ? s->robot.tip_mesh : NULL;
+  } else if (s->robot.tip_mesh[0]) {
+    d->tip_mesh_path = s->robot.tip_mesh;
+  }
+  d->mesh_scale_m_per_unit = s->robot.mesh_scale;
+  d->shell_mass_kg = s->robot.shell_mass_kg;
+  d->inner_mass_kg = s->robot.inner_mass_kg;
+  d->inner_friction = s->robot.inner_friction;
+  d->spring_n_m = s->robot.spring_n_m;
+  d->impact_spring_n_m = s->robot.impact_spring_n_m;
+  d->impact_gap_m = s->robot.impact_gap_m;
+  d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_ROBOT_STOP_FRONT : BW_ROBOT_STOP_REAR;
+  d->gravity_m_s2 = s->medium.gravity_m_s2;
+  d->solenoid.fmax_n = bw_spec_fmax(s); /* actuator.volts x newtons_per_volt, or fmax_n */
+  d->tip_motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
+  d->solenoid.coeff_n_m = s->actuator.solenoid_coeff_n_m;
+  d->solenoid.freq_hz = s->actuator.freq_hz;
+  d->solenoid.duty = s->actuator.duty;
+  d->solenoid.saturate = s->actuator.saturate;
+  /* the roll: schedule, then spin or duty-cycled spinning (as the needle model's) */
+  int n = 0;
+  st = bw_spec_roll_schedule(s, d->roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen);
+  if (st != BW_OK) return st;
+  d->roll.nsched = n;
+  if ((st = spec_roll_mode(s, &d->roll, err, errlen)) != BW_OK) return st;
+  /* the axis robot.depth_m below the surface, along +x */
+  d->pos_m[0] = 0.0;
+  d->pos_m[1] = 0.0;
+  d->pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
+  /* the reduced model's travel bound and, in check mode, its drag */
+  bw_thrust_def td;
+  st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
+  if (st != BW_OK) return st;
+  d->diverge_x_m = td.diverge_x_m;
+  d->check_1d = s->cosim.check_1d;
+  if (d->check_1d) {
+    d->check_fwd_n = td.drag_fwd_n;
+    d->check_back_n = td.drag_back_n;
   }
   return BW_OK;
 }
 
-bw_status bw_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *sum, char *err,
-                         size_t errlen) {
-  double wall0 = bw_wall_time();
+bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_t errlen) {
+  bw_status st = bw_spec_validate(s, err, errlen);
+  if (st != BW_OK) return st;
+  bw_cosim_def *d = &x->def;
+  *d = bw_cosim_default();
+  bw_medium m;
+  if ((st = bw_spec_medium(s, &m, err, errlen)) != BW_OK) return st;
+  d->medium = m.def;
+  d->engine = bw_engine_default();
+  d->engine.dt_s = s->sim.dt_s;
+  d->engine.gravity_m_s2[0] = d->engine.gravity_m_s2[1] = 0.0;
+  d->engine.gravity_m_s2[2] = -s->medium.gravity_m_s2;
+  bw_spec_container(s, &d->engine.container);
+  for (int i = 0; i < s->nobstacle; ++i)
+    if ((st = obstacle_def(s, i, &x->obstacle[i], x->points_m[i], err, errlen)) != BW_OK) return st;
+  d->nobstacle = s->nobstacle;
+  d->obstacle = x->obstacle;
+  if ((st = bw_spec_robot_def(s, &d->robot, err, errlen)) != BW_OK) return st;
+  d->duration_s = s->sim.duration_s;
+  d->sample_hz = s->sim.sample_hz;
+  d->medium_every = s->cosim.medium_every;
+  d->bounds_every = s->cosim.bounds_every;
+  d->hold_n = s->cosim.hold_n;
+  d->hold_nm = s->cosim.hold_nm;
+  d->disturbed_res_m = s->cosim.disturbed_res_m;
+  d->constraint_length_m = s->robot.constraint_length_m;
+  return BW_OK;
+}
+
+bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
+  if (out) *out = NULL;
+  if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
+  bw_spec_cosim *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  bw_status st = bw_spec_cosim_def(s, x, err, errlen);
+  if (st == BW_OK) {
+    bw_cosim_def_part part;
+    int index;
+    char msg[1024] = "";
+    st = bw_cosim_create(&x->def, out, &part, &index, msg, sizeof msg);
+    if (st != BW_OK) {
+      switch (part) {
+      case BW_COSIM_DEF_ENGINE:
+        st = bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
+        break;
+      case BW_COSIM_DEF_OBSTACLE:
+        st = obstacle_error(s, index, msg, err, errlen);
+        break;
+      case BW_COSIM_DEF_DISTURBED:
+        st = bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
+        break;
+      default:
+        bw_errorf(st, err, errlen, "%s", msg);
+      }
+    }
+  }
+  free(x);
+  return st;
+}
+
+bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen) {
+  bw_reduced_def *d = &x->def;
+  *d = bw_reduced_default();
+  bw_status st = bw_spec_thrust_def(s, &d->thrust, &d->drag_source, err, errlen);
+  if (st != BW_OK) return st;
+  st = bw_spec_roll_schedule(s, x->roll, BW_RUN_ROLL_MAX, &d->nroll, err, errlen);
+  if (st != BW_OK) return st;
+  d->roll = x->roll;
+  if ((st = bw_spec_needle_def(s, 0.0, &d->needle, err, errlen)) != BW_OK) return st;
+  d->duration_s = s->sim.duration_s;
+  d->sample_hz = s->sim.sample_hz;
+  d->skip_cycles = s->sim.skip_cycles;
+  d->radius_m = s->robot.radius_m;
+  d->length_m = s->robot.length_m;
+  d->constraint_length_m = s->robot.constraint_length_m;
+  return BW_OK;
+}
+
+bw_status bw_spec_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *sum, char *err,
+                              size_t errlen) {
+  memset(traj, 0, sizeof *traj);
   memset(sum, 0, sizeof *sum);
   sum->model = "reduced";
-  sum->duration_s = s->sim.duration_s;
-  bw_thrust_def td;
-  bw_status st = bw_spec_thrust_def(s, &td, &sum->drag_source, err, errlen);
-  if (st != BW_OK) return st;
-  sum->drag_fwd_n = td.drag_fwd_n;
-  sum->drag_back_n = td.drag_back_n;
-  bw_kin_point roll[256];
+  bw_spec_reduced *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  bw_status st = bw_spec_reduced_def(s, x, err, errlen);
+  if (st == BW_OK) st = bw_reduced_run(&x->def, traj, sum, err, errlen);
+  free(x);
+  return st;
+}
+
+bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
+                               size_t errlen) {
+  bw_kin_point roll[BW_RUN_ROLL_MAX];
   int nroll;
-  st = bw_spec_roll_schedule(s, roll, 256, &nroll, err, errlen);
+  bw_status st = bw_spec_roll_schedule(s, roll, BW_RUN_ROLL_MAX, &nroll, err, errlen);
   if (st != BW_OK) return st;
-
-  /* thrust model over whole cycles covering the duration */
-  int ncyc = (int)ceil(s->sim.duration_s * td.freq_hz - 1e-9);
-  if (ncyc < 1) ncyc = 1;
-  int n = (int)floor(s->sim.duration_s * s->sim.sample_hz + 1e-9) + 1;
-  st = bw_traj_alloc(traj, n, err, errlen);
-  if (st != BW_OK) return st;
-  bw_thrust_sample *ts = malloc(sizeof *ts * (size_t)n);
-  double *times = malloc(sizeof *times * (size_t)n);
-  bw_needle_pose *np = malloc(sizeof *np * (size_t)n);
-  if (!ts || !times || !np) {
-    free(ts), free(times), free(np);
-    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for %d samples", n);
-  }
-  bw_thrust_run_opts o = bw_thrust_run_default();
-  o.cycles = ncyc;
-  o.skip_cycles = s->sim.skip_cycles < ncyc ? s->sim.skip_cycles : ncyc - 1;
-  o.sample_hz = s->sim.sample_hz;
-  o.samples = ts;
-  o.sample_cap = (size_t)n;
-  bw_thrust_summary th;
-  st = bw_thrust_run(&td, &o, &th, err, errlen);
-  sum->steps = (long)th.events;
-  if (st == BW_EDIVERGED) {
-    sum->diverged = 1;
-    snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err);
-  } else if (st != BW_OK) {
-    free(ts), free(times), free(np);
-    return st;
-  }
-  double v = sum->diverged ? 0.0 : th.mean_velocity_m_s;
-  sum->thrust_mean_velocity_m_s = sum->diverged ? NAN : v;
-  int nvalid = (int)(th.samples < (size_t)n ? th.samples : (size_t)n);
-  if (sum->diverged) n = nvalid;
-
-  bw_needle_def nd;
-  st = bw_spec_needle_def(s, v, &nd, err, errlen);
-  for (int i = 0; i < n; ++i) times[i] = i / s->sim.sample_hz;
-  if (st == BW_OK) st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, errlen);
-  if (st != BW_OK) {
-    free(ts), free(times), free(np);
-    return st;
-  }
-  for (int i = 0; i < n; ++i) {
-    traj->t[i] = times[i];
-    memcpy(&traj->pos[3 * i], np[i].pos_m, sizeof np[i].pos_m);
-    memcpy(&traj->quat[4 * i], np[i].quat, sizeof np[i].quat);
-    traj->rpy[3 * i] = np[i].roll_rad;
-    traj->rpy[3 * i + 1] = np[i].pitch_rad;
-    traj->rpy[3 * i + 2] = np[i].yaw_rad;
-    traj->psi[i] = np[i].psi_rad;
-    traj->s_rel[i] = ts[i].s2 - ts[i].s1;
-    traj->v_axial[i] = ts[i].v1;
-    traj->f_solenoid[i] = ts[i].force;
-    traj->state[i] = (int)ts[i].state;
-  }
-  traj->n = n;
-  free(ts), free(times), free(np);
-  sum->net_displacement_m = v * (n > 0 ? traj->t[n - 1] : 0);
-  sum->mean_axial_speed_m_s = v;
-  bw_run_finish_summary(traj, sum);
-  /* the reduced model's swept soil: the shell's cross-section along the path */
-  sum->disturbed_volume_m3 = BW_PI * s->robot.radius_m * s->robot.radius_m *
-                             (sum->path_length_m + s->robot.length_m);
-  st = bw_run_fit_segments(s, traj, sum, err, errlen);
-  sum->wall_time_s = bw_wall_time() - wall0;
-  sum->realtime_factor = sum->wall_time_s > 0 ? s->sim.duration_s / sum->wall_time_s : INFINITY;
-  if (st != BW_OK) return st;
-  if (sum->diverged) return bw_errorf(BW_EDIVERGED, err, errlen, "%s", sum->diverged_msg);
-  return BW_OK;
+  int spinning = s->steering.spin_deg_s != 0 || s->steering.spin_period_s > 0;
+  return bw_run_fit_segments(roll, nroll, spinning, s->robot.constraint_length_m, t, sum, err,
+                             errlen);
 }

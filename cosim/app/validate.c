@@ -1,4 +1,4 @@
-/* cosim/validate.c — burrow validate: every paper experiment, paper vs burrow.
+/* cosim/app/validate.c — burrow validate: every paper experiment, paper vs burrow.
  * A sweep over the paper's cases: the runs are independent and run in
  * parallel; files and the report are written afterwards in case order. */
 #define _POSIX_C_SOURCE 200809L
@@ -9,8 +9,9 @@
 #include <string.h>
 
 #include "commands_internal.h"
-#include "cosim_out.h"
-#include "models.h"
+#include "cosim_cmd.h"
+#include "run_files.h"
+#include "spec_defs.h"
 #include "sweep.h"
 #include "output.h"
 
@@ -132,11 +133,11 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
     memset(&r->traj, 0, sizeof r->traj);
     if (r->c->model == BW_MODEL_COSIM) {
       bw_cosim *c = NULL;
-      r->st = bw_cosim_create(&r->spec, &c, r->err, sizeof r->err);
+      r->st = bw_spec_cosim_create(&r->spec, &c, r->err, sizeof r->err);
       if (r->st == BW_OK) r->st = bw_cosim_run(c, &r->traj, &r->sum, NULL, r->err, sizeof r->err);
       bw_cosim_free(c);
     } else {
-      r->st = bw_reduced_run(&r->spec, &r->traj, &r->sum, r->err, sizeof r->err);
+      r->st = bw_spec_reduced_run(&r->spec, &r->traj, &r->sum, r->err, sizeof r->err);
     }
 #pragma omp critical(bw_validate_progress)
     {

@@ -1,4 +1,4 @@
-/* cosim/cli.c — argument parsing and command dispatch for `burrow` */
+/* cosim/app/cli.c — argument parsing and command dispatch for `burrow` */
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 

@@ -1,11 +1,11 @@
-/* cosim/run.h — what a run (reduced or 3D) produces: a sampled trajectory and
- * a summary, written the same way whichever model made them so the two can
- * be compared line by line */
-#ifndef BW_RUN_H
-#define BW_RUN_H
+/* cosim/include/traj.h — what a run (reduced or 3D) produces: a sampled
+ * trajectory and a summary, the same whichever model made them so the two
+ * can be compared line by line (part of the doorway cosim.h) */
+#ifndef BW_TRAJ_H
+#define BW_TRAJ_H
 
 #include "core.h"
-#include "scenario.h"
+#include "kinematics.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -64,24 +64,19 @@ typedef struct {
   double drag_fwd_n, drag_back_n;
 } bw_run_summary;
 
-/* split [0, duration] at the roll schedule's times and fit a circle to each
- * segment's samples (segments with fewer than 5 samples are skipped) */
-bw_status bw_run_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum,
+/* the most roll schedule points the segment fits take */
+#define BW_RUN_ROLL_MAX 256
+
+/* split [0, duration] at the roll schedule's times (roll: nroll points, 0 ..
+ * BW_RUN_ROLL_MAX, none = psi 0; spinning: one segment, psi NaN) and fit a circle to each
+ * segment's samples (segments with fewer than 5 samples are skipped); the
+ * effective steering angle is atan(constraint_length_m / R) */
+bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
+                              double constraint_length_m, const bw_traj *t, bw_run_summary *sum,
                               char *err, size_t errlen);
 
 /* path length, chord, final pose, depth change from the trajectory */
 void bw_run_finish_summary(const bw_traj *t, bw_run_summary *sum);
-
-/* plots of the path from above and from the side: DIR/<stem>_top.png and
- * DIR/<stem>_side.png, with overlay (may be NULL) drawn beside it */
-bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
-                           const bw_traj *overlay, char *err, size_t errlen);
-
-/* write trajectory.csv, summary.json and the plots into dir; overlay (may be
- * NULL) is a second trajectory drawn beside the first (e.g. the reduced path) */
-bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
-                       const bw_run_summary *sum, const bw_traj *overlay, char *err,
-                       size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,4 @@
-/* cosim/scenario.h — scenario files: one key table, the resolved spec.
+/* cosim/app/scenario.h — scenario files: one key table, the resolved spec.
  *
  * Every key a scenario may set is listed once in keys.c (section, name, type,
  * unit, default, range, doc). The loader, the validation, `burrow help keys`

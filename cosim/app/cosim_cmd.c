@@ -1,14 +1,14 @@
-/* cosim/cosim_out.c — the 3D run as a command: progress, snapshots for
+/* cosim/app/cosim_cmd.c — the 3D run as a command: progress, snapshots for
  * ParaView, the disturbed-soil map, the profile, and graceful interruption */
 #define _POSIX_C_SOURCE 200809L
-#include "cosim_out.h"
+#include "cosim_cmd.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "models.h"
+#include "spec_defs.h"
 #include "output.h"
 #include "vtk.h"
 
@@ -148,7 +148,7 @@ bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, 
   bw_cosim *c = NULL;
   memset(traj, 0, sizeof *traj);
   memset(sum, 0, sizeof *sum);
-  bw_status st = bw_cosim_create(s, &c, err, errlen);
+  bw_status st = bw_spec_cosim_create(s, &c, err, errlen);
   if (st != BW_OK) return st;
   if ((st = write_obstacles(dir, bw_robot_engine(bw_cosim_robot(c)), err, errlen)) != BW_OK) {
     bw_cosim_free(c);

@@ -1,4 +1,4 @@
-/* cosim/output.h — result files: CSV with a units header, JSON, PNG plots,
+/* cosim/app/output.h — result files: CSV with a units header, JSON, PNG plots,
  * progress on a terminal. Every file is written under a temporary name and
  * renamed when complete. */
 #ifndef BW_OUTPUT_H
@@ -63,8 +63,6 @@ typedef struct {
   const char *unit;  /* "s" or "points" */
 } bw_progress;
 
-/* wall clock, s (monotonic) */
-double bw_wall_time(void);
 /* enabled when stderr is a terminal or force; shows nothing for the first 2 s */
 void bw_progress_begin(bw_progress *p, double total, const char *unit, int force);
 void bw_progress_update(bw_progress *p, double done);

@@ -1,4 +1,4 @@
-/* cosim/keys.c — the one table of scenario keys.
+/* cosim/app/keys.c — the one table of scenario keys.
  *
  * Defaults are the paper's Table II with the mass assignment of DESIGN.md
  * (m1 = 0.164 kg is the shell, as the paper's symbols and text say; Table II's

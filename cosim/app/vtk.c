@@ -1,4 +1,4 @@
-/* cosim/vtk.c — VTK XML PolyData (ASCII) and PVD collections */
+/* cosim/app/vtk.c — VTK XML PolyData (ASCII) and PVD collections */
 #include "vtk.h"
 
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* cosim/main.c — the burrow executable */
+/* cosim/app/main.c — the burrow executable */
 #include "cli.h"
 
 #if defined(__SANITIZE_ADDRESS__)

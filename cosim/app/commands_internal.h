@@ -1,4 +1,4 @@
-/* cosim/commands_internal.h — the commands' entry points (private to cosim/) */
+/* cosim/app/commands_internal.h — the commands' entry points (private to cosim/app/) */
 #ifndef BW_COMMANDS_INTERNAL_H
 #define BW_COMMANDS_INTERNAL_H
 

@@ -1,4 +1,4 @@
-/* cosim/output.c — JSON, plots and progress */
+/* cosim/app/output.c — JSON, plots and progress */
 #define _POSIX_C_SOURCE 200809L
 #include "output.h"
 
@@ -283,12 +283,6 @@ bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, i
 }
 
 /* ---- progress ---- */
-
-double bw_wall_time(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void bw_progress_begin(bw_progress *p, double total, const char *unit, int force) {
   memset(p, 0, sizeof *p);

@@ -1,12 +1,11 @@
-/* cosim/models.h — from a resolved scenario to each model's def struct, and
- * the reduced pipeline (thrust model -> kinematics) as a run */
-#ifndef BW_MODELS_H
-#define BW_MODELS_H
+/* cosim/app/spec_defs.h — the one translation from a resolved scenario to the
+ * libraries' def structs. It owns the mapping of a bad value back to its
+ * file:line and key (bw_spec_key_error); the libraries below never see a
+ * scenario. */
+#ifndef BW_SPEC_DEFS_H
+#define BW_SPEC_DEFS_H
 
-#include "engine.h"
-#include "media.h"
-#include "robot.h"
-#include "run.h"
+#include "cosim.h"
 #include "scenario.h"
 
 #ifdef __cplusplus
@@ -54,11 +53,44 @@ bw_status bw_spec_roll_schedule(const bw_spec *s, bw_kin_point *pts, int cap, in
 bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *d, char *err,
                              size_t errlen);
 
-/* the reduced pipeline: the thrust model over the run's duration gives the
- * mean axial speed (cycles from sim.skip_cycles on), the needle model turns it
- * into a path under the steering inputs; samples at sim.sample_hz. */
-bw_status bw_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *sum, char *err,
-                         size_t errlen);
+/* the robot of a scenario's 3D run (robot.*, actuator.*, steering.*, the
+ * initial pose robot.depth_m below the surface along +x, cosim.mesh_edge_m,
+ * cosim.check_1d with the reduced model's drag); mesh paths point into s */
+bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t errlen);
+
+/* a scenario's co-simulation def and the storage its pointers point into
+ * (obstacle defs, hull points; mesh paths point into the bw_spec, which must
+ * outlive it). Not to be copied: def.obstacle points into the struct. */
+typedef struct {
+  bw_cosim_def def;
+  bw_engine_obstacle_def obstacle[BW_MAX_OBSTACLES];
+  double points_m[BW_MAX_OBSTACLES][3 * 256];
+} bw_spec_cosim;
+
+/* the translation: bw_spec_validate, then every def of the 3D run */
+bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_t errlen);
+
+/* translate s and create the co-simulation; a def part the library refuses is
+ * reported against the scenario key that set it */
+bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
+
+/* a scenario's reduced pipeline def and its roll schedule's storage (not to be
+ * copied: def.roll points into the struct) */
+typedef struct {
+  bw_reduced_def def;
+  bw_kin_point roll[BW_RUN_ROLL_MAX];
+} bw_spec_reduced;
+
+bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen);
+
+/* the reduced pipeline of a scenario (bw_reduced_run on bw_spec_reduced_def) */
+bw_status bw_spec_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *sum, char *err,
+                              size_t errlen);
+
+/* bw_run_fit_segments with the scenario's roll schedule, spin and
+ * robot.constraint_length_m */
+bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
+                               size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -73,6 +73,9 @@ void bw_outfile_track(const char *tmp, int on);
 /* remove every temporary output file still open (safe in a signal handler) */
 void bw_outfile_cleanup_all(void);
 
+/* wall clock, s (monotonic): for timings, never for results */
+double bw_wall_time(void);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,4 +1,4 @@
-/* cosim/cli.h — the `burrow` command line: command table and shared options.
+/* cosim/app/cli.h — the `burrow` command line: command table and shared options.
  * Each command is one row; only commands that work are listed. */
 #ifndef BW_CLI_H
 #define BW_CLI_H

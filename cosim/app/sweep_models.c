@@ -1,9 +1,9 @@
-/* cosim/sweep_models.c — the models a sweep can run, one row each */
+/* cosim/app/sweep_models.c — the models a sweep can run, one row each */
 #include <math.h>
 #include <string.h>
 
-#include "coupling.h"
-#include "models.h"
+#include "cosim.h"
+#include "spec_defs.h"
 #include "sweep.h"
 
 /* thrust model alone: metrics over cycles [sim.skip_cycles, sim.cycles) */
@@ -48,7 +48,7 @@ static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err,
   bw_traj t;
   bw_run_summary sum;
   memset(&t, 0, sizeof t);
-  bw_status st = bw_reduced_run(s, &t, &sum, err, errlen);
+  bw_status st = bw_spec_reduced_run(s, &t, &sum, err, errlen);
   bw_traj_free(&t);
   if (st == BW_EDIVERGED) {
     res->status = BW_POINT_DIVERGED;
@@ -65,7 +65,7 @@ static bw_status eval_cosim(const bw_spec *s, bw_sweep_result *res, char *err, s
   bw_traj t;
   bw_run_summary sum;
   memset(&t, 0, sizeof t);
-  bw_status st = bw_cosim_create(s, &c, err, errlen);
+  bw_status st = bw_spec_cosim_create(s, &c, err, errlen);
   if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, NULL, err, errlen);
   bw_cosim_free(c);
   bw_traj_free(&t);

@@ -1,0 +1,26 @@
+# cosim/app: the application around the co-simulation library — scenario keys
+# and files, the one scenario -> defs translation, the command line and its
+# commands, output files, plots, VTK, sweeps and validation — and the burrow
+# executable. Its headers are private: tests that need them add this folder.
+add_library(burrow_app STATIC
+  keys.c
+  scenario.c
+  spec_defs.c
+  cli.c
+  output.c
+  run_files.c
+  sweep.c
+  sweep_models.c
+  commands.c
+  vtk.c
+  cosim_cmd.c
+  validate.c)
+target_include_directories(burrow_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(burrow_app PUBLIC burrow_cosim PkgConfig::INIH PkgConfig::CJSON
+                      PRIVATE PkgConfig::PLPLOT OpenMP::OpenMP_C burrow_flags m)
+
+add_executable(burrow main.c)
+target_include_directories(burrow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(burrow PRIVATE burrow_app burrow_flags)
+# where the scripts and docs find it: build/cosim/burrow
+set_target_properties(burrow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/cosim)

@@ -1,0 +1,120 @@
+/* cosim/traj.c — trajectories, summaries and segment fits (traj.h) */
+#include "traj.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fit.h"
+
+
+bw_status bw_traj_alloc(bw_traj *t, int cap, char *err, size_t errlen) {
+  memset(t, 0, sizeof *t);
+  size_t c = (size_t)(cap > 0 ? cap : 1);
+  t->t = calloc(c, sizeof(double));
+  t->pos = calloc(3 * c, sizeof(double));
+  t->quat = calloc(4 * c, sizeof(double));
+  t->rpy = calloc(3 * c, sizeof(double));
+  t->s_rel = calloc(c, sizeof(double));
+  t->v_axial = calloc(c, sizeof(double));
+  t->f_solenoid = calloc(c, sizeof(double));
+  t->psi = calloc(c, sizeof(double));
+  t->state = calloc(c, sizeof(int));
+  t->cap = (int)c;
+  if (!t->t || !t->pos || !t->quat || !t->rpy || !t->s_rel || !t->v_axial || !t->f_solenoid ||
+      !t->psi || !t->state) {
+    bw_traj_free(t);
+    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for %d samples", cap);
+  }
+  return BW_OK;
+}
+
+void bw_traj_free(bw_traj *t) {
+  free(t->t);
+  free(t->pos);
+  free(t->quat);
+  free(t->rpy);
+  free(t->s_rel);
+  free(t->v_axial);
+  free(t->f_solenoid);
+  free(t->psi);
+  free(t->state);
+  memset(t, 0, sizeof *t);
+}
+
+void bw_run_finish_summary(const bw_traj *t, bw_run_summary *sum) {
+  double len = 0;
+  for (int i = 1; i < t->n; ++i) {
+    double d[3] = {t->pos[3 * i] - t->pos[3 * i - 3], t->pos[3 * i + 1] - t->pos[3 * i - 2],
+                   t->pos[3 * i + 2] - t->pos[3 * i - 1]};
+    len += sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  }
+  sum->path_length_m = len;
+  if (t->n == 0) return;
+  int e = t->n - 1;
+  double c[3];
+  for (int k = 0; k < 3; ++k) {
+    sum->final_position_m[k] = t->pos[3 * e + k];
+    sum->final_rpy_deg[k] = t->rpy[3 * e + k] / BW_DEG;
+    c[k] = t->pos[3 * e + k] - t->pos[k];
+  }
+  sum->chord_m = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  sum->depth_change_m = -(t->pos[3 * e + 2] - t->pos[2]);
+}
+
+bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
+                              double constraint_length_m, const bw_traj *t, bw_run_summary *sum,
+                              char *err, size_t errlen) {
+  sum->nseg = 0;
+  if (t->n < 1) return BW_OK;
+  if (nroll < 0 || nroll > BW_RUN_ROLL_MAX || (nroll > 0 && !roll))
+    return bw_errorf(BW_EINPUT, err, errlen, "segment fits: %d roll points (expected 0..%d)", nroll,
+                     BW_RUN_ROLL_MAX);
+  double tend = t->t[t->n - 1];
+  /* boundaries: 0, the schedule's times inside the run, the end */
+  double b[BW_RUN_ROLL_MAX + 2];
+  double psi[BW_RUN_ROLL_MAX + 2];
+  int nb = 0;
+  b[nb] = 0;
+  psi[nb++] = nroll > 0 ? roll[0].value : 0.0; /* no schedule: psi = 0 */
+  for (int i = 0; i < nroll && !spinning; ++i) {
+    if (roll[i].t_s <= 0) {
+      psi[0] = roll[i].value;
+      continue;
+    }
+    if (roll[i].t_s >= tend) break;
+    b[nb] = roll[i].t_s;
+    psi[nb++] = roll[i].value;
+  }
+  b[nb] = tend;
+  double *pts = malloc(sizeof(double) * 3 * (size_t)t->n);
+  if (!pts) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  for (int k = 0; k < nb && sum->nseg < BW_MAX_SEGMENTS; ++k) {
+    int m = 0;
+    for (int i = 0; i < t->n; ++i)
+      if (t->t[i] >= b[k] && t->t[i] <= b[k + 1]) {
+        memcpy(&pts[3 * m], &t->pos[3 * i], 3 * sizeof(double));
+        ++m;
+      }
+    if (m < 5) continue;
+    bw_segment *g = &sum->seg[sum->nseg++];
+    memset(g, 0, sizeof *g);
+    g->t0_s = b[k];
+    g->t1_s = b[k + 1];
+    g->psi_deg = spinning ? NAN : psi[k] / BW_DEG;
+    g->npoints = m;
+    bw_circle_fit f;
+    char msg[256];
+    if (bw_fit_circle(pts, m, &f, msg, sizeof msg) != BW_OK) {
+      g->radius_m = NAN;
+      g->phi0_deg = NAN;
+      g->rms_m = NAN;
+      continue;
+    }
+    g->radius_m = f.radius_m;
+    g->phi0_deg = isfinite(f.radius_m) ? atan(constraint_length_m / f.radius_m) / BW_DEG : 0;
+    g->rms_m = f.rms_m;
+  }
+  free(pts);
+  return BW_OK;
+}

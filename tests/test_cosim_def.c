@@ -1,0 +1,149 @@
+/* tests/test_cosim_def.c — the co-simulation loop built from a bw_cosim_def in
+ * C, without any scenario file: the 1-D check against the exact thrust model,
+ * a medium run's sampling and bit-reproducibility, and the def parts a
+ * refused create names. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cosim.h"
+
+static char err[1024];
+
+/* the loop's 1-D check mode against the exact hybrid thrust model with the
+ * same Table II parameters and drag: two independent methods (event-driven
+ * exact solution vs the engine's LCP at dt) agree on the shell's progress */
+static void test_check_1d_matches_thrust_model(void **state) {
+  (void)state;
+  bw_thrust_def td = bw_thrust_default();
+  /* the experiments' robot: 11.5 V at 0.2 N/V, the impact stop in front, 5 Hz
+   * (it moves forward only with the front stop, docs/reduced-models.md) */
+  td.fmax_n = 2.3;
+  td.stop_side = BW_THRUST_STOP_FRONT;
+  td.freq_hz = 5.0;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 10;
+  o.skip_cycles = 0;
+  bw_thrust_summary ts;
+  assert_int_equal(bw_thrust_run(&td, &o, &ts, err, sizeof err), BW_OK);
+
+  bw_cosim_def d = bw_cosim_default();
+  d.duration_s = o.cycles / td.freq_hz;
+  d.sample_hz = 100.0;
+  d.robot.solenoid.fmax_n = td.fmax_n;
+  d.robot.solenoid.freq_hz = td.freq_hz;
+  d.robot.stop_side = BW_ROBOT_STOP_FRONT;
+  d.robot.check_1d = 1;
+  d.robot.check_fwd_n = td.drag_fwd_n;
+  d.robot.check_back_n = td.drag_back_n;
+  bw_cosim *c = NULL;
+  bw_cosim_def_part part;
+  assert_int_equal(bw_cosim_create(&d, &c, &part, NULL, err, sizeof err), BW_OK);
+  bw_traj t;
+  bw_run_summary sum;
+  assert_int_equal(bw_cosim_run(c, &t, &sum, NULL, err, sizeof err), BW_OK);
+  assert_int_equal(t.n, (int)lround(d.duration_s * d.sample_hz) + 1);
+  assert_int_equal(sum.steps, lround(d.duration_s / d.engine.dt_s));
+  /* the rail: no lateral motion */
+  for (int i = 0; i < t.n; ++i) assert_true(fabs(t.pos[3 * i + 1]) < 1e-9);
+  double rel = fabs(sum.net_displacement_m - ts.net_displacement_m) / ts.net_displacement_m;
+  print_message("1-D check: cosim %.6g m, exact %.6g m, relative error %.3g\n",
+                sum.net_displacement_m, ts.net_displacement_m, rel);
+  assert_true(ts.net_displacement_m > 0.01); /* it burrows: > 1 cm in 2 s */
+  assert_true(rel < 0.01);
+  bw_traj_free(&t);
+  bw_cosim_free(c);
+}
+
+/* a short medium run from the defaults (paper law, the parametric robot 45 mm
+ * deep): samples on the def's grid, progress along the axis, and the same
+ * bytes from two co-simulations built from one def */
+static void test_medium_run_reproducible(void **state) {
+  (void)state;
+  bw_cosim_def d = bw_cosim_default();
+  d.duration_s = 0.3;
+  d.sample_hz = 100.0;
+  d.medium.law = BW_LAW_RFT;
+  d.robot.solenoid.fmax_n = 2.3;
+  d.robot.solenoid.freq_hz = 5.0;
+  d.robot.stop_side = BW_ROBOT_STOP_FRONT;
+  bw_traj t[2];
+  bw_run_summary sum[2];
+  for (int k = 0; k < 2; ++k) {
+    bw_cosim *c = NULL;
+    assert_int_equal(bw_cosim_create(&d, &c, NULL, NULL, err, sizeof err), BW_OK);
+    assert_true(bw_cosim_facet_count(c) > 0);
+    assert_int_equal(bw_cosim_run(c, &t[k], &sum[k], NULL, err, sizeof err), BW_OK);
+    /* a second run of the same co-simulation is refused */
+    bw_traj t2;
+    bw_run_summary s2;
+    assert_int_equal(bw_cosim_run(c, &t2, &s2, NULL, err, sizeof err), BW_EINPUT);
+    bw_traj_free(&t2);
+    bw_cosim_free(c);
+  }
+  assert_int_equal(t[0].n, 31);
+  assert_true(fabs(t[0].t[30] - 0.3) < 1e-12);
+  assert_string_equal(sum[0].model, "cosim");
+  print_message("medium run: net %.6g m\n", sum[0].net_displacement_m);
+  assert_true(sum[0].net_displacement_m > 1e-3); /* about 15 mm/s */
+  assert_int_equal(t[1].n, t[0].n);
+  assert_memory_equal(t[0].pos, t[1].pos, sizeof(double) * 3 * (size_t)t[0].n);
+  assert_memory_equal(t[0].quat, t[1].quat, sizeof(double) * 4 * (size_t)t[0].n);
+  assert_true(sum[0].net_displacement_m == sum[1].net_displacement_m);
+  for (int k = 0; k < 2; ++k) bw_traj_free(&t[k]);
+}
+
+/* a refused def names its part (and the obstacle) */
+static void test_refused_parts(void **state) {
+  (void)state;
+  bw_cosim *c = NULL;
+  bw_cosim_def_part part;
+  int index;
+  bw_cosim_def d = bw_cosim_default();
+  d.duration_s = 0.0;
+  assert_int_equal(bw_cosim_create(&d, &c, &part, &index, err, sizeof err), BW_EINPUT);
+  assert_int_equal(part, BW_COSIM_DEF_LOOP);
+  assert_null(c);
+
+  d = bw_cosim_default();
+  d.medium.friction = -1.0;
+  assert_int_equal(bw_cosim_create(&d, &c, &part, &index, err, sizeof err), BW_EINPUT);
+  assert_int_equal(part, BW_COSIM_DEF_MEDIUM);
+
+  d = bw_cosim_default();
+  d.engine.dt_s = -1.0;
+  assert_int_equal(bw_cosim_create(&d, &c, &part, &index, err, sizeof err), BW_EINPUT);
+  assert_int_equal(part, BW_COSIM_DEF_ENGINE);
+
+  d = bw_cosim_default();
+  bw_engine_obstacle_def ob[2] = {bw_engine_obstacle_default(BW_ENGINE_SHAPE_SPHERE),
+                                  bw_engine_obstacle_default(BW_ENGINE_SHAPE_SPHERE)};
+  ob[0].shape.pos_m[0] = 0.5;
+  ob[0].shape.radius_m = 0.02;
+  ob[1].shape.radius_m = -1.0;
+  d.nobstacle = 2;
+  d.obstacle = ob;
+  assert_int_equal(bw_cosim_create(&d, &c, &part, &index, err, sizeof err), BW_EINPUT);
+  assert_int_equal(part, BW_COSIM_DEF_OBSTACLE);
+  assert_int_equal(index, 1);
+
+  d = bw_cosim_default();
+  d.disturbed_res_m = 0.0;
+  assert_int_not_equal(bw_cosim_create(&d, &c, &part, &index, err, sizeof err), BW_OK);
+  assert_int_equal(part, BW_COSIM_DEF_DISTURBED);
+  assert_null(c);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_check_1d_matches_thrust_model),
+      cmocka_unit_test(test_medium_run_reproducible),
+      cmocka_unit_test(test_refused_parts),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
