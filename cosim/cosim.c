@@ -1,23 +1,14 @@
 /* cosim/cosim.c — the co-simulation loop (cosim.h, docs/cosim.md) */
 #include "cosim.h"
 
+#include "steer.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 enum { PART_SHELL = 0, PART_TIP = 1, NPART = 2 };
-#define QS_JAC_EVERY 16 /* medium refreshes between Jacobians of the steering balance */
-/* the steering solve: unknowns sideslip (v.e2 / |u|, 1) and curvature
- * (w.e3 / |u|, 1/m); their bounds, largest steps and difference steps */
-#define QS_SLIP_MAX 0.5
-#define QS_CURV_MAX_1_M 50.0 /* a 2 cm radius: far beyond any bevel */
-#define QS_SLIP_STEP 0.02
-#define QS_CURV_STEP_1_M 0.5
-#define QS_H_SLIP 1e-3
-#define QS_H_CURV 1e-2
-#define QS_BACKTRACK 3
-
 struct bw_cosim {
   bw_cosim_def def; /* as given to create (obstacle = NULL: they are in the engine) */
   bw_medium medium;
@@ -39,15 +30,23 @@ struct bw_cosim {
    * drive_*[part][d], d = 0 moving forward, 1 backward, 2 at rest */
   double ax_fwd_n, ax_back_n;
   double drive_f[NPART][3][3], drive_m[NPART][3][3];
-  /* quasi-static steering (rft): the shell's sideslip and turn rate per unit
-   * axial speed in its e1-e2 plane, r = (v.e2, w.e3) / |u|, at which the
-   * medium's lateral force and yaw moment balance, for forward [0] and
-   * backward [1] motion; J its Jacobian (refreshed every QS_JAC_EVERY solves) */
-  int qs;
-  double qs_r[2][2];
-  double qs_J[2][4];
-  int qs_age[2];     /* solves since the last Jacobian */
-  int qs_solved[2];  /* a first (cold, up to 40 iterations) solve was done */
+  /* quasi-static steering (rft, docs/cosim.md): the shell's lateral motion
+   * per unit axial speed, r = (s2, s3, k2, k3), at which the medium's lateral
+   * wrench and the weight mode's part of gravity balance, for forward [0] and
+   * backward [1] motion (steer.h) */
+  int steer;
+  int qs_n;                   /* 2 (held: s2, k3) or 4 */
+  bw_steer_state qs[2];
+  double ax_twist_n[2];       /* the law's axial resistance at the solved twist, N */
+  double length_m;            /* the robot's length (rear face to the tip's front), m */
+  /* the tip's roll against the medium: its own stick row about the axis with
+   * the tip's roll resistance; the shell's roll bound is its own plus its
+   * static friction (refresh_bounds) */
+  double tip_roll_nm[2];      /* tip's resistance to rolling +e / -e, N m */
+  bw_medium paper;            /* the paper law on the same bed: the shell's static friction */
+  /* time means of the axial resistance while the shell slides (summary) */
+  double ax_pure_sum, ax_twist_sum;
+  long ax_count;
   double mass_kg[BW_ROBOT_NBODY];
   double gravity[3];
   long step;
@@ -75,26 +74,6 @@ static void twist_at(const bw_pose *p, const bw_twist *tw, const double ref[3], 
   for (int i = 0; i < 3; ++i) out->w_rad_s[i] = w[i];
 }
 
-/* A body's mesh as the medium sees it: without the facets of the flat plane
- * where shell and tip touch (x = plane_x, normal along +-x). They are inside
- * the robot: their pressures cancel between the two bodies, but their
- * friction bound would count 2 pi R^2 of surface that touches no sand. */
-static bw_status facing_mesh(const bw_mesh *m, double plane_x, double nsign, bw_mesh *out,
-                             char *err, size_t errlen) {
-  int *tri = malloc(sizeof(int) * 3 * (size_t)m->nfacet);
-  if (!tri) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory for the mesh");
-  int nt = 0;
-  for (int i = 0; i < m->nfacet; ++i) {
-    int inner = fabs(m->cx[i] - plane_x) < 1e-9 && nsign * m->nx[i] > 0.999999;
-    if (inner) continue;
-    for (int k = 0; k < 3; ++k) tri[3 * nt + k] = m->tri[3 * i + k];
-    ++nt;
-  }
-  bw_status st = bw_mesh_from_triangles(m->vert, m->nvert, tri, nt, out, err, errlen);
-  free(tri);
-  return st;
-}
-
 static double mesh_x_extreme(const bw_mesh *m, int max) {
   double v = max ? -INFINITY : INFINITY;
   for (int i = 0; i < m->nvert; ++i) v = max ? fmax(v, m->vert[3 * i]) : fmin(v, m->vert[3 * i]);
@@ -115,6 +94,35 @@ void bw_cosim_free(bw_cosim *c) {
   free(c);
 }
 
+const char *bw_cosim_weight_name(bw_cosim_weight w) {
+  return w == BW_COSIM_WEIGHT_HELD      ? "held"
+         : w == BW_COSIM_WEIGHT_BEARING ? "bearing"
+         : w == BW_COSIM_WEIGHT_BALANCE ? "balance"
+                                        : "?";
+}
+
+bw_status bw_cosim_weight_parse(const char *name, bw_cosim_weight *out) {
+  for (int w = 0; w < 3; ++w)
+    if (name && strcmp(name, bw_cosim_weight_name((bw_cosim_weight)w)) == 0) {
+      *out = (bw_cosim_weight)w;
+      return BW_OK;
+    }
+  return BW_EINPUT;
+}
+
+const char *bw_cosim_axial_name(bw_cosim_axial a) {
+  return a == BW_COSIM_AXIAL_PURE ? "axial" : a == BW_COSIM_AXIAL_TWIST ? "twist" : "?";
+}
+
+bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out) {
+  for (int a = 0; a < 2; ++a)
+    if (name && strcmp(name, bw_cosim_axial_name((bw_cosim_axial)a)) == 0) {
+      *out = (bw_cosim_axial)a;
+      return BW_OK;
+    }
+  return BW_EINPUT;
+}
+
 bw_cosim_def bw_cosim_default(void) {
   bw_cosim_def d;
   memset(&d, 0, sizeof d);
@@ -132,6 +140,8 @@ bw_cosim_def bw_cosim_default(void) {
   d.hold_nm = 10.0;
   d.disturbed_res_m = 0.002;
   d.constraint_length_m = 0.2;
+  d.weight = BW_COSIM_WEIGHT_BEARING;
+  d.axial_resistance = BW_COSIM_AXIAL_PURE;
   return d;
 }
 
@@ -209,17 +219,33 @@ bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_pa
     c->mass_kg[b] = bm.mass_kg;
   }
   for (int i = 0; i < 3; ++i) c->gravity[i] = d->engine.gravity_m_s2[i];
-  c->qs = c->rft && !c->check_1d;
+  c->steer = c->rft && !c->check_1d;
+  c->qs_n = d->weight == BW_COSIM_WEIGHT_HELD ? 2 : 4;
+  if (d->weight != BW_COSIM_WEIGHT_HELD && d->weight != BW_COSIM_WEIGHT_BEARING &&
+      d->weight != BW_COSIM_WEIGHT_BALANCE) {
+    st = refuse(part, BW_COSIM_DEF_LOOP,
+                bw_errorf(BW_EINPUT, err, errlen, "cosim: weight mode %d", (int)d->weight));
+    goto fail;
+  }
+  if (d->axial_resistance != BW_COSIM_AXIAL_PURE && d->axial_resistance != BW_COSIM_AXIAL_TWIST) {
+    st = refuse(part, BW_COSIM_DEF_LOOP,
+                bw_errorf(BW_EINPUT, err, errlen, "cosim: axial resistance mode %d",
+                          (int)d->axial_resistance));
+    goto fail;
+  }
+  if (c->steer) {
+    bw_medium_def pd = d->medium;
+    pd.law = BW_LAW_PAPER;
+    if ((st = bw_medium_init(&c->paper, &pd, err, errlen)) != BW_OK) goto fail;
+  }
   /* the meshes the medium sees: shell and tip without their common face */
   {
     const bw_mesh *ms = bw_robot_body_mesh(c->r, BW_ROBOT_SHELL);
     const bw_mesh *mt = bw_robot_body_mesh(c->r, BW_ROBOT_TIP);
-    double xs = mesh_x_extreme(ms, 1), xt = mesh_x_extreme(mt, 0);
-    double plane = fabs(xs - xt) < 1e-9 ? xs : NAN;
-    st = facing_mesh(ms, plane, +1.0, &c->mesh[PART_SHELL], err, errlen);
-    if (st == BW_OK) st = facing_mesh(mt, plane, -1.0, &c->mesh[PART_TIP], err, errlen);
+    st = bw_robot_facing_meshes(ms, mt, &c->mesh[PART_SHELL], &c->mesh[PART_TIP], err, errlen);
     if (st != BW_OK) goto fail;
     c->ref_x_m = 0.5 * mesh_x_extreme(mt, 1);
+    c->length_m = mesh_x_extreme(mt, 1) - mesh_x_extreme(ms, 0);
     c->sweep.radius_m = d->robot.geometry.radius_m;
     c->sweep.length_m = mesh_x_extreme(mt, 1);
     c->sweep.mesh = NULL;
@@ -304,6 +330,46 @@ static bw_status probe(bw_cosim *c, const frame *f, const double v[3], const dou
   return BW_OK;
 }
 
+/* The roll about the axis (rft). The tip rolls on its hinge against the
+ * medium: its own row about e with the tip's resistance to rolling (unit
+ * rate, each way). The shell's roll is resisted by the medium only through
+ * its own facets, and under rft a round shaft rolling meets no leading facet
+ * (its motion is tangent): what holds it is its static friction, the Coulomb
+ * bound mu sigma A of the bed's lithostatic stress on the shell (the paper
+ * law's friction bound) at lever arm R, plus whatever rft gives (a non-round
+ * shell). So the motor's reaction turns the shell only past that bound, and
+ * nothing can spin the robot up. */
+static bw_status roll_bounds(bw_cosim *c, const frame *f, char *err, size_t errlen) {
+  const double *e = f->e[0];
+  const double zero[3] = {0, 0, 0};
+  for (int sg = 0; sg < 2; ++sg) {
+    double s = sg == 0 ? 1.0 : -1.0;
+    bw_twist tw;
+    for (int i = 0; i < 3; ++i) tw.v_m_s[i] = zero[i], tw.w_rad_s[i] = s * e[i];
+    bw_medium_result rs, rt;
+    bw_status st = bw_medium_eval(&c->medium, &c->mesh[PART_SHELL], &c->work[PART_SHELL],
+                                  &f->pose[PART_SHELL], &tw, f->ref, c->map, 0, NULL, &rs, err,
+                                  errlen);
+    if (st == BW_OK)
+      st = bw_medium_eval(&c->medium, &c->mesh[PART_TIP], &c->work[PART_TIP], &f->pose[PART_TIP],
+                          &tw, f->ref, c->map, 0, NULL, &rt, err, errlen);
+    if (st != BW_OK) return st;
+    double shell = fmax(-s * dot3(rs.moment_nm, e), 0.0);
+    if (sg == 0) c->ang_fwd_nm[0] = shell;
+    else c->ang_back_nm[0] = shell;
+    c->tip_roll_nm[sg] = fmax(-s * dot3(rt.moment_nm, e), 0.0);
+  }
+  bw_medium_result rp;
+  bw_status st = bw_medium_eval(&c->paper, &c->mesh[PART_SHELL], &c->work[PART_SHELL],
+                                &f->pose[PART_SHELL], NULL, f->ref, c->map, 0, NULL, &rp, err,
+                                errlen);
+  if (st != BW_OK) return st;
+  double fric = rp.friction_bound_n * c->def.robot.geometry.radius_m;
+  c->ang_fwd_nm[0] += fric;
+  c->ang_back_nm[0] += fric;
+  return BW_OK;
+}
+
 /* lateral and angular holding bounds: rft, the resistance to unit motion along
  * and about the shell axes (rate-independent, so unit speed gives the bound);
  * paper, whose law bears no lateral load, cosim.hold_n / hold_nm */
@@ -328,6 +394,7 @@ static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t e
         if (sg == 0) c->lat_fwd_n[k - 1] = b;
         else c->lat_back_n[k - 1] = b;
       }
+      if (k == 0 && c->steer) continue; /* the roll: below */
       st = probe(c, f, zero, u, F, M, err, errlen);
       if (st != BW_OK) return st;
       double b = fmax(-s * dot3(M, a), 0.0);
@@ -335,25 +402,29 @@ static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t e
       else c->ang_back_nm[k] = b;
     }
   }
+  if (c->steer) return roll_bounds(c, f, err, errlen);
   return BW_OK;
 }
 
-/* the steering balance's residual for axial direction sg (+-1) at ratios r:
- * the lateral force along e2 and the yaw moment about e3 (about ref) of the
- * medium's response to the unit twist (sg e + r0 e2, r1 e3) plus gravity on
- * the three bodies (DESIGN.md: the twist at which wrench + thrust balance) */
-static bw_status qs_residual(bw_cosim *c, const frame *f, double sg, const double r[2],
-                             double G[2], char *err, size_t errlen) {
-  double v[3], w[3], F[3], M[3];
-  for (int i = 0; i < 3; ++i) {
-    v[i] = sg * f->e[0][i] + r[0] * f->e[1][i];
-    w[i] = r[1] * f->e[2][i];
-  }
-  bw_status st = probe(c, f, v, w, F, M, err, errlen);
-  if (st != BW_OK) return st;
+/* the steering solve's probe: the medium on shell + tip at the current poses */
+typedef struct {
+  bw_cosim *c;
+  const frame *f;
+} qs_user;
+
+static bw_status qs_probe(void *user, const double v[3], const double w[3], double F[3],
+                          double M[3], char *err, size_t errlen) {
+  qs_user *u = user;
+  return probe(u->c, u->f, v, w, F, M, err, errlen);
+}
+
+/* gravity on the three bodies: force and moment about ref */
+static bw_status gravity_wrench(bw_cosim *c, const frame *f, double F[3], double M[3]) {
+  for (int i = 0; i < 3; ++i) F[i] = M[i] = 0.0;
   for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
     bw_engine_body_state bs;
-    bw_engine_body_get(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bs);
+    bw_status st = bw_engine_body_get(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bs);
+    if (st != BW_OK) return st;
     double fg[3], d[3];
     for (int i = 0; i < 3; ++i) {
       fg[i] = c->mass_kg[b] * c->gravity[i];
@@ -364,72 +435,76 @@ static bw_status qs_residual(bw_cosim *c, const frame *f, double sg, const doubl
     M[1] += d[2] * fg[0] - d[0] * fg[2];
     M[2] += d[0] * fg[1] - d[1] * fg[0];
   }
-  G[0] = dot3(F, f->e[1]);
-  G[1] = dot3(M, f->e[2]);
   return BW_OK;
 }
 
-static double qs_merit(const double G[2]) {
-  /* lateral force in N, yaw moment in units of N times the robot's length */
-  double m = G[1] / 0.2;
-  return G[0] * G[0] + m * m;
+/* the part of a gravity component W (along or about a shell axis) the bed
+ * does not carry: it bears up to bound_neg against W < 0 (motion along -axis)
+ * and up to bound_pos against W > 0 */
+static double uncarried(double W, double bound_pos, double bound_neg) {
+  return W < 0 ? fmin(0.0, W + bound_neg) : fmax(0.0, W - bound_pos);
 }
 
-/* Damped Newton steps on the steering balance for direction index d,
- * warm-started from the last solution (the pose moves little between
- * refreshes). The leading-facet rule makes the balance piecewise smooth, so
- * the Jacobian is a finite difference over a finite step (QS_H) and a step is
- * kept only if it lowers |G| (halved up to QS_BACKTRACK times). */
-static bw_status qs_solve(bw_cosim *c, const frame *f, int d, int iters, char *err,
-                          size_t errlen) {
-  const double sg = d == 0 ? 1.0 : -1.0;
-  const double h[2] = {QS_H_SLIP, QS_H_CURV}, rmax[2] = {QS_SLIP_MAX, QS_CURV_MAX_1_M};
-  const double smax[2] = {QS_SLIP_STEP, QS_CURV_STEP_1_M};
-  double *r = c->qs_r[d], *J = c->qs_J[d];
-  double G[2];
-  bw_status st = qs_residual(c, f, sg, r, G, err, errlen);
+/* The steering problem at the current pose for direction d: the balance's
+ * unknowns and the part of gravity it holds, per weight mode (docs/cosim.md):
+ *   held     planar (s2, k3); gravity's e2 force and e3 moment in the balance
+ *            (zero for a level robot), heave and pitch held by the rows;
+ *   bearing  all four; the bed carries gravity's lateral force and moments up
+ *            to its holding bounds, only the excess enters the balance;
+ *   balance  all four; the whole weight enters the balance. */
+static bw_status qs_problem(bw_cosim *c, const frame *f, int d, bw_steer_problem *p) {
+  memset(p, 0, sizeof *p);
+  p->n = c->qs_n;
+  p->sg = d == 0 ? 1.0 : -1.0;
+  memcpy(p->e, f->e, sizeof p->e);
+  p->length_m = c->length_m;
+  double F[3], M[3];
+  bw_status st = gravity_wrench(c, f, F, M);
   if (st != BW_OK) return st;
-  for (int it = 0; it < iters; ++it) {
-    if (c->qs_age[d] % QS_JAC_EVERY == 0) {
-      for (int j = 0; j < 2; ++j) {
-        double rp[2] = {r[0], r[1]}, Gp[2];
-        rp[j] += h[j];
-        if ((st = qs_residual(c, f, sg, rp, Gp, err, errlen)) != BW_OK) return st;
-        for (int i = 0; i < 2; ++i) J[2 * i + j] = (Gp[i] - G[i]) / h[j];
-      }
+  if (c->def.weight == BW_COSIM_WEIGHT_BEARING) {
+    /* components along e2, e3 (force) and about e2, e3 (moment) */
+    double W[4] = {dot3(F, f->e[1]), dot3(F, f->e[2]), dot3(M, f->e[1]), dot3(M, f->e[2])};
+    double X[4] = {uncarried(W[0], c->lat_fwd_n[0], c->lat_back_n[0]),
+                   uncarried(W[1], c->lat_fwd_n[1], c->lat_back_n[1]),
+                   uncarried(W[2], c->ang_fwd_nm[1], c->ang_back_nm[1]),
+                   uncarried(W[3], c->ang_fwd_nm[2], c->ang_back_nm[2])};
+    for (int i = 0; i < 3; ++i) {
+      p->ext_f_n[i] = X[0] * f->e[1][i] + X[1] * f->e[2][i];
+      p->ext_m_nm[i] = X[2] * f->e[1][i] + X[3] * f->e[2][i];
     }
-    c->qs_age[d]++;
-    double det = J[0] * J[3] - J[1] * J[2];
-    if (!(fabs(det) > 1e-300)) {
-      c->qs_age[d] = 0;
-      break;
-    }
-    double dr[2] = {(J[3] * G[0] - J[1] * G[1]) / det, (J[0] * G[1] - J[2] * G[0]) / det};
-    double sc = 1.0;
-    for (int j = 0; j < 2; ++j)
-      if (fabs(dr[j]) * sc > smax[j]) sc = smax[j] / fabs(dr[j]);
-    double m0 = qs_merit(G);
-    int kept = 0;
-    for (int bt = 0; bt <= QS_BACKTRACK && !kept; ++bt, sc *= 0.5) {
-      double rn[2], Gn[2];
-      for (int j = 0; j < 2; ++j) rn[j] = fmax(-rmax[j], fmin(rmax[j], r[j] - sc * dr[j]));
-      if ((st = qs_residual(c, f, sg, rn, Gn, err, errlen)) != BW_OK) return st;
-      if (qs_merit(Gn) < m0) {
-        r[0] = rn[0], r[1] = rn[1], G[0] = Gn[0], G[1] = Gn[1];
-        kept = 1;
-      }
-    }
-    /* no descent along this Jacobian: take a fresh one next time */
-    if (!kept) c->qs_age[d] = 0;
-    if (!kept || qs_merit(G) < 1e-20) break;
+  } else {
+    memcpy(p->ext_f_n, F, sizeof F);
+    memcpy(p->ext_m_nm, M, sizeof M);
   }
-  c->qs_solved[d] = 1;
   return BW_OK;
 }
 
-/* after a step in which the shell slides: the sideslip along e2 and the turn
- * rate about e3 of the whole robot set to their quasi-static values r |u| (a
- * rigid velocity increment of all three bodies, so joints stay satisfied) */
+/* the steering solve for direction d (warm-started; a cold first solve takes
+ * up to 40 Newton steps), then the law's axial resistance at the solution */
+static bw_status qs_solve(bw_cosim *c, const frame *f, int d, char *err, size_t errlen) {
+  bw_steer_problem p;
+  bw_status st = qs_problem(c, f, d, &p);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's bodies");
+  qs_user u = {c, f};
+  st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? 1 : 40, err, errlen);
+  if (st != BW_OK) return st;
+  const double *r = c->qs[d].r;
+  double v[3], w[3], F[3], M[3];
+  double s3 = p.n == 4 ? r[1] : 0.0, k2 = p.n == 4 ? r[2] : 0.0;
+  for (int i = 0; i < 3; ++i) {
+    v[i] = p.sg * f->e[0][i] + r[0] * f->e[1][i] + s3 * f->e[2][i];
+    w[i] = k2 * f->e[1][i] + r[3] * f->e[2][i];
+  }
+  if ((st = probe(c, f, v, w, F, M, err, errlen)) != BW_OK) return st;
+  c->ax_twist_n[d] = fmax(-p.sg * dot3(F, f->e[0]), 0.0);
+  return BW_OK;
+}
+
+/* after a step in which the shell slides: the lateral motion of the whole
+ * robot set to its quasi-static value r |u| (sideslip along e2 and turn rate
+ * about e3; with four unknowns also sideslip along e3 and turn rate about e2)
+ * by a rigid velocity increment of all three bodies, so joints stay
+ * satisfied */
 static bw_status qs_project(bw_cosim *c, char *err, size_t errlen) {
   frame f;
   bw_status st = get_frame(c, &f);
@@ -437,12 +512,16 @@ static bw_status qs_project(bw_cosim *c, char *err, size_t errlen) {
   const bw_twist *t = &f.tw[PART_SHELL];
   double u = dot3(t->v_m_s, f.e[0]);
   if (u == 0.0) return BW_OK;
-  const double *r = c->qs_r[u > 0 ? 0 : 1];
+  const double *r = c->qs[u > 0 ? 0 : 1].r;
+  const int four = c->qs_n == 4;
   double au = fabs(u), dv[3], dw[3];
-  double cv = r[0] * au - dot3(t->v_m_s, f.e[1]), cw = r[1] * au - dot3(t->w_rad_s, f.e[2]);
+  double c2 = r[0] * au - dot3(t->v_m_s, f.e[1]);
+  double c3 = four ? r[1] * au - dot3(t->v_m_s, f.e[2]) : 0.0;
+  double w2 = four ? r[2] * au - dot3(t->w_rad_s, f.e[1]) : 0.0;
+  double w3 = r[3] * au - dot3(t->w_rad_s, f.e[2]);
   for (int i = 0; i < 3; ++i) {
-    dv[i] = cv * f.e[1][i];
-    dw[i] = cw * f.e[2][i];
+    dv[i] = c2 * f.e[1][i] + c3 * f.e[2][i];
+    dw[i] = w2 * f.e[1][i] + w3 * f.e[2][i];
   }
   for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
     bw_engine_body eb = bw_robot_engine_body(c->r, (bw_robot_body)b);
@@ -529,19 +608,21 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   double u = dot3(f.tw[PART_SHELL].v_m_s, f.e[0]);
   int d = u > 0.0 ? 0 : u < 0.0 ? 1 : 2;
   /* rft while sliding: lateral motion and turning follow the steering balance
-   * (qs_project after the step), the rows hold only the axis and the roll */
-  int steer = c->qs && d < 2;
-  if (steer && (c->step % c->def.medium_every == 0 || !c->qs_solved[d]))
-    if ((st = qs_solve(c, &f, d, c->qs_solved[d] ? 1 : 40, err, errlen)) != BW_OK) return st;
+   * (qs_project after the step); the rows hold the axis, the roll and, in the
+   * held mode, heave and pitch */
+  int steer = c->steer && d < 2;
+  if (steer && (c->step % c->def.medium_every == 0 || !c->qs[d].solved))
+    if ((st = qs_solve(c, &f, d, err, errlen)) != BW_OK) return st;
   double t1 = bw_wall_time();
   *t_medium += t1 - t0;
   bw_engine_stick_bounds bd;
   memset(&bd, 0, sizeof bd);
   /* rows: the axis (the medium's axial resistance), then the held directions;
-   * while steering the sideslip e2 and the yaw e3 are left to the balance */
+   * while steering the directions of the balance are left to it */
   const int lin_k[3] = {0, 2, 1}, ang_k[3] = {0, 1, 2};
-  bd.nlin = steer ? 2 : 3;
-  bd.nang = steer ? 2 : 3;
+  const int four = steer && c->qs_n == 4;
+  bd.nlin = four ? 1 : steer ? 2 : 3;
+  bd.nang = four ? 1 : steer ? 2 : 3;
   for (int j = 0; j < 3; ++j) {
     int kl = lin_k[j], ka = ang_k[j];
     for (int i = 0; i < 3; ++i) {
@@ -553,22 +634,58 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
     bd.ang_fwd_nm[j] = c->ang_fwd_nm[ka];
     bd.ang_back_nm[j] = c->ang_back_nm[ka];
   }
-  if ((st = bw_robot_set_stick(c->r, &bd, err, errlen)) != BW_OK) return st;
   if (steer) {
-    /* the balance holds the sideslip force and the yaw moment (of the
-     * medium and of gravity): the engine gets the rest of the drive, which
-     * the held rows take, and gravity without its e2 part */
+    /* the axial resistance while sliding: pure axial, or the law's at the
+     * solved twist (cosim.axial_resistance); both go into the summary */
+    double pure = d == 0 ? c->ax_fwd_n : c->ax_back_n;
+    c->ax_pure_sum += pure;
+    c->ax_twist_sum += c->ax_twist_n[d];
+    c->ax_count++;
+    if (c->def.axial_resistance == BW_COSIM_AXIAL_TWIST) {
+      if (d == 0) bd.lin_fwd_n[0] = c->ax_twist_n[0];
+      else bd.lin_back_n[0] = c->ax_twist_n[1];
+    }
+  }
+  if ((st = bw_robot_set_stick(c->r, &bd, err, errlen)) != BW_OK) return st;
+  if (c->steer) {
+    /* the tip's roll against the medium */
+    bw_engine_stick_bounds tb;
+    memset(&tb, 0, sizeof tb);
+    tb.nang = 1;
+    for (int i = 0; i < 3; ++i) tb.ang_axis[0][i] = f.e[0][i];
+    tb.ang_fwd_nm[0] = c->tip_roll_nm[0];
+    tb.ang_back_nm[0] = c->tip_roll_nm[1];
+    if ((st = bw_robot_set_tip_stick(c->r, &tb, err, errlen)) != BW_OK) return st;
+  }
+  if (steer) {
+    /* the balance holds the medium's wrench in its directions and the weight
+     * mode's part of gravity; the engine gets the rest of the drive, which
+     * the held rows take, and gravity without its lateral part in the
+     * balance's directions (applied at each body's centre of mass) */
     const double *e2 = f.e[1], *e3 = f.e[2];
     for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
-      double g2 = dot3(c->gravity, e2), fc[3], mr[3] = {0, 0, 0};
-      for (int i = 0; i < 3; ++i) fc[i] = -c->mass_kg[b] * g2 * e2[i];
+      bw_engine_body_state bs;
+      if ((st = bw_engine_body_get(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bs)) !=
+          BW_OK)
+        return bw_errorf(st, err, errlen, "cosim: cannot read the robot's bodies");
+      double g2 = dot3(c->gravity, e2), g3 = four ? dot3(c->gravity, e3) : 0.0;
+      double fg[3], fc[3], mr[3], dcom[3];
+      for (int i = 0; i < 3; ++i) {
+        fg[i] = -c->mass_kg[b] * (g2 * e2[i] + g3 * e3[i]);
+        dcom[i] = bs.com_m[i] - f.ref[i];
+      }
+      mr[0] = dcom[1] * fg[2] - dcom[2] * fg[1];
+      mr[1] = dcom[2] * fg[0] - dcom[0] * fg[2];
+      mr[2] = dcom[0] * fg[1] - dcom[1] * fg[0];
+      for (int i = 0; i < 3; ++i) fc[i] = fg[i];
       if (b != BW_ROBOT_INNER) {
         int p = b == BW_ROBOT_SHELL ? PART_SHELL : PART_TIP;
         const double *fo = c->drive_f[p][d], *m = c->drive_m[p][d];
-        double f2 = dot3(fo, e2), m3 = dot3(m, e3);
+        double f2 = dot3(fo, e2), f3 = four ? dot3(fo, e3) : 0.0;
+        double m2 = four ? dot3(m, e2) : 0.0, m3 = dot3(m, e3);
         for (int i = 0; i < 3; ++i) {
-          fc[i] += fo[i] - f2 * e2[i];
-          mr[i] = m[i] - m3 * e3[i];
+          fc[i] += fo[i] - f2 * e2[i] - f3 * e3[i];
+          mr[i] += m[i] - m2 * e2[i] - m3 * e3[i];
         }
       }
       if ((st = bw_robot_add_wrench(c->r, (bw_robot_body)b, fc, mr, f.ref)) != BW_OK)
@@ -642,7 +759,23 @@ static bw_status track(bw_cosim *c, char *err, size_t errlen) {
   return bw_disturbed_track(c->map, &c->sweep, &p, NULL, err, errlen);
 }
 
+/* a point of the robot's axis (rear face centre, tip) above the free surface */
+static int breached(const bw_cosim *c, double where[3]) {
+  bw_pose p;
+  if (bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p, NULL) != BW_OK) return 0;
+  double x0 = mesh_x_extreme(&c->mesh[PART_SHELL], 0), x1 = mesh_x_extreme(&c->mesh[PART_TIP], 1);
+  for (int k = 0; k < 2; ++k) {
+    axis_point(&p, k ? x1 : x0, where);
+    if (where[2] > c->medium.def.surface_z_m) return 1;
+  }
+  return 0;
+}
+
 static void finish(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, double net, double wall0) {
+  if (c->ax_count > 0) {
+    sum->axial_pure_mean_n = c->ax_pure_sum / (double)c->ax_count;
+    sum->axial_twist_mean_n = c->ax_twist_sum / (double)c->ax_count;
+  }
   sum->steps = c->step;
   sum->duration_s = c->def.duration_s;
   sum->net_displacement_m = net;
@@ -667,6 +800,9 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
   sum->drag_source = c->check_1d ? "1-D check mode: reduced model's drag" : "medium kernel";
   sum->thrust_mean_velocity_m_s = NAN;
   sum->drag_fwd_n = sum->drag_back_n = NAN;
+  sum->weight_mode = c->steer ? bw_cosim_weight_name(c->def.weight) : NULL;
+  sum->axial_mode = c->steer ? bw_cosim_axial_name(c->def.axial_resistance) : NULL;
+  sum->axial_pure_mean_n = sum->axial_twist_mean_n = NAN;
   if (c->ran) return bw_errorf(BW_EINPUT, err, errlen, "cosim run: this co-simulation already ran");
   c->ran = 1;
   const bw_cosim_hooks none = {0};
@@ -722,10 +858,23 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     c->prof.medium_s += tm;
     c->prof.engine_s += t1 - t0 - tm;
     if (st != BW_OK) goto out;
-    if (c->qs && (st = qs_project(c, err, errlen)) != BW_OK) goto out;
+    if (c->steer && (st = qs_project(c, err, errlen)) != BW_OK) goto out;
     bw_robot_status rs;
     bw_robot_get_status(c->r, &rs);
     net += rs.v1_m_s * dt;
+    /* a robot that leaves the sand stops there (the medium no longer holds it) */
+    if (!c->check_1d) {
+      double where[3];
+      if (breached(c, where)) {
+        double tb = bw_engine_time(c->e);
+        snprintf(sum->stop_msg, sizeof sum->stop_msg,
+                 "breached the surface at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)", tb,
+                 where[0], where[1], where[2]);
+        sum->stopped = 1;
+        if ((st = record(c, traj, err, errlen)) != BW_OK) goto out;
+        break;
+      }
+    }
     /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
     if (!c->check_1d) {
       if ((st = track(c, err, errlen)) != BW_OK) goto out;

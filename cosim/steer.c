@@ -13,6 +13,9 @@ static const double STEP_MAX[4] = {0.02, 0.02, 0.5, 0.5};
 static const double H_DIFF[4] = {1e-3, 1e-3, 1e-2, 1e-2};
 #define BACKTRACK 3
 static const double COLD_START[4] = {1e-3, 1e-3, 0.1, 0.1};
+/* the one-sided limits at the corner: far above the leading test's rounding
+ * bound (about 1e-7 for float meshes), far below any steering sideslip */
+#define CORNER_EPS 1e-6
 
 /* unknown j of the solve -> index into r (planar: s2, k3) */
 static int slot(const bw_steer_problem *p, int j) { return p->n == 2 ? (j == 0 ? 0 : 3) : j; }
@@ -115,6 +118,30 @@ static bw_status jacobian(const bw_steer_problem *p, bw_steer_probe_fn probe, vo
   return BW_OK;
 }
 
+/* is r = 0 a solution of the generalized equation (above)? G gets G(0) */
+static bw_status corner_solves(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                               bw_steer_state *s, double G[4], int *yes, char *err,
+                               size_t errlen) {
+  const int n = p->n;
+  const double zero[4] = {0, 0, 0, 0};
+  bw_status st = bw_steer_residual(p, probe, user, zero, G, err, errlen);
+  if (st != BW_OK) return st;
+  s->evals++;
+  double lo[4], hi[4];
+  for (int i = 0; i < n; ++i) lo[i] = hi[i] = G[i];
+  for (int j = 0; j < n; ++j)
+    for (int sg = -1; sg <= 1; sg += 2) {
+      double r[4] = {0, 0, 0, 0}, Gj[4];
+      r[slot(p, j)] = sg * CORNER_EPS;
+      if ((st = bw_steer_residual(p, probe, user, r, Gj, err, errlen)) != BW_OK) return st;
+      s->evals++;
+      for (int i = 0; i < n; ++i) lo[i] = fmin(lo[i], Gj[i]), hi[i] = fmax(hi[i], Gj[i]);
+    }
+  *yes = 1;
+  for (int i = 0; i < n; ++i) *yes &= lo[i] <= 0.0 && hi[i] >= 0.0;
+  return BW_OK;
+}
+
 bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
                          bw_steer_state *s, int iters, char *err, size_t errlen) {
   if (p->n != 2 && p->n != 4)
@@ -123,17 +150,35 @@ bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, voi
     return bw_errorf(BW_EINPUT, err, errlen, "steering balance: robot length %g m", p->length_m);
   const int n = p->n;
   if (n == 2) s->r[1] = s->r[2] = 0.0;
-  /* pure axial motion (r = 0) is the law's corner: an infinitesimal sideslip
-   * switches half the shaft to leading, so a difference Jacobian there spans
-   * the jump. A cold start begins beside it (every start in the quadrants
-   * around it reaches the same root in tests/test_steer.c). */
-  if (!s->solved && s->r[0] == 0.0 && s->r[1] == 0.0 && s->r[2] == 0.0 && s->r[3] == 0.0) {
-    s->r[0] = COLD_START[0];
-    s->r[3] = COLD_START[3];
-    if (n == 4) s->r[1] = COLD_START[1], s->r[2] = COLD_START[2];
-  }
   double G[4];
-  bw_status st = bw_steer_residual(p, probe, user, s->r, G, err, errlen);
+  bw_status st;
+  /* Pure axial motion (r = 0) is the law's corner: an infinitesimal sideslip
+   * switches half the shaft to leading, and the axial force and the moments
+   * jump. It is a solution of the balance as a generalized equation when 0
+   * lies, in every component, between the residual's one-sided limits there
+   * (the values at r = 0 and at +-CORNER_EPS along each unknown): a
+   * symmetric nose goes straight. Tested on a cold start and while the
+   * solution sits there; otherwise the iteration starts beside the corner
+   * (a difference Jacobian across it would span the jump; every start in the
+   * quadrants around it reaches the same root in tests/test_steer.c). */
+  int at0 = s->r[0] == 0.0 && s->r[1] == 0.0 && s->r[2] == 0.0 && s->r[3] == 0.0;
+  if (!s->solved || at0) {
+    int corner = 0;
+    if ((st = corner_solves(p, probe, user, s, G, &corner, err, errlen)) != BW_OK) return st;
+    if (corner) {
+      memset(s->r, 0, sizeof s->r);
+      s->merit = merit(n, G);
+      s->solved = 1;
+      return BW_OK;
+    }
+    if (at0) {
+      s->r[0] = COLD_START[0];
+      s->r[3] = COLD_START[3];
+      if (n == 4) s->r[1] = COLD_START[1], s->r[2] = COLD_START[2];
+      s->solved = 0;
+    }
+  }
+  st = bw_steer_residual(p, probe, user, s->r, G, err, errlen);
   if (st != BW_OK) return st;
   s->evals++;
   if (!s->solved) s->age = 0; /* a cold start takes a fresh Jacobian */

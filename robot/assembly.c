@@ -23,6 +23,7 @@ struct bw_robot {
   bw_engine_joint hinge;  /* tip (body1) - shell (body2): angle = psi */
   bw_engine_joint rail;   /* check_1d: shell on a slider to the world */
   bw_engine_stick stick;  /* shell against the medium */
+  bw_engine_stick tip_stick; /* tip against the medium (its roll; off until set) */
   bw_mesh mesh[BW_ROBOT_NBODY]; /* shell and tip (+ fin) meshes, body frames */
   double pos0_m[3], axis0[3];   /* initial shell origin and axis e0, world */
   double fc_n;            /* inner friction bound mu1 m2 g, N */
@@ -344,6 +345,8 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
                               r->axis0, &r->hinge, err, errlen);
   if (st != BW_OK) goto fail;
   st = bw_engine_stick_create(e, r->body[BW_ROBOT_SHELL], &r->stick, err, errlen);
+  if (st == BW_OK)
+    st = bw_engine_stick_create(e, r->body[BW_ROBOT_TIP], &r->tip_stick, err, errlen);
   if (st != BW_OK) goto fail;
 
   if (def->collide && !def->check_1d) {
@@ -556,6 +559,12 @@ bw_status bw_robot_set_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char
                              size_t errlen) {
   if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
   return bw_engine_stick_set(r->e, r->stick, bd, err, errlen);
+}
+
+bw_status bw_robot_set_tip_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
+                                 size_t errlen) {
+  if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  return bw_engine_stick_set(r->e, r->tip_stick, bd, err, errlen);
 }
 
 bw_status bw_robot_stick_enable(bw_robot *r, int on) {

@@ -111,7 +111,7 @@ static void test_paper_3d_matches_thrust(void **state) {
 static void test_symmetric_tip_goes_straight(void **state) {
   (void)state;
   bw_spec s;
-  spec_with(&s, FORWARD, "medium.law=rft", "robot.bevel_deg=90", "sim.duration_s=3",
+  spec_with(&s, FORWARD, "medium.law=rft", "cosim.weight=held", "robot.bevel_deg=90", "sim.duration_s=3",
             "sim.dt_s=1e-3", "sim.sample_hz=20", "cosim.mesh_edge_m=0.012", NULL);
   bw_traj t;
   bw_run_summary sum;
@@ -216,7 +216,7 @@ static bw_status on_sample(void *user, const bw_traj *t, int i) {
 static void test_quasi_static_steering(void **state) {
   (void)state;
   bw_spec s;
-  spec_with(&s, FORWARD, "medium.law=rft", "robot.bevel_deg=30", "sim.duration_s=5",
+  spec_with(&s, FORWARD, "medium.law=rft", "cosim.weight=held", "robot.bevel_deg=30", "sim.duration_s=5",
             "sim.dt_s=1e-3", "sim.sample_hz=1000", "cosim.mesh_edge_m=0.008",
             "cosim.medium_every=20", NULL); /* the default's 20 ms at this dt */
   path_acc acc = {0, 0, 1e-3};

@@ -327,6 +327,11 @@ static void print_run_summary(const char *dir, const bw_spec *s, const bw_run_su
            "fit rms %.2g mm\n",
            i + 1, sum->seg[i].t0_s, sum->seg[i].t1_s, sum->seg[i].psi_deg, sum->seg[i].radius_m,
            sum->seg[i].phi0_deg, 1e3 * sum->seg[i].rms_m);
+  if (sum->weight_mode)
+    printf("  weight %s, axial resistance %s: time means while sliding %.4g N pure axial, %.4g N "
+           "at the steering twist\n",
+           sum->weight_mode, sum->axial_mode, sum->axial_pure_mean_n, sum->axial_twist_mean_n);
+  if (sum->stopped) printf("  stopped: %s\n", sum->stop_msg);
   printf("results: %s/{trajectory.csv, summary.json%s%s}\n", dir,
          s->output.plots ? ", path_top.png, path_side.png, axial.png, inner.png" : "",
          strcmp(sum->model, "cosim") == 0 ? ", disturbed.bt, robot.pvd, obstacles.vtp" : "");

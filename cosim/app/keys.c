@@ -54,6 +54,11 @@ static const bw_key keys[] = {
     K(robot, stop_side, BW_KEY_ENUM, "", "rear", NONE, "rear|front",
       "rear: stop engages when s1 - s2 > x_c (the paper as written); front: when s2 - s1 > x_c"),
     K(robot, depth_m, BW_KEY_REAL, "m", "0.045", POS, NULL, "depth of the robot's axis below the free surface"),
+    K(robot, start_position_m, BW_KEY_VEC3, "m", "0, 0, -0.045", NONE, NULL,
+      "start of the shell's rear-face centre, world (unset: (0, 0, surface - depth); with the "
+      "container on, x at its rear wall + 10 mm so the robot has room ahead)"),
+    K(robot, start_rpy_deg, BW_KEY_VEC3, "deg", "0, 0, 0", NONE, NULL,
+      "start roll, pitch (nose up > 0) and yaw (from +x toward +y) of the robot"),
     K(robot, bevel_deg, BW_KEY_REAL, "deg", "30", R(0.0, 90.0, 1, 0), NULL,
       "angle between the bevel face and the axis (90 = flat front, no bevel)"),
     K(robot, tip_collar_m, BW_KEY_REAL, "m", "0.01", POS, NULL,
@@ -82,6 +87,8 @@ static const bw_key keys[] = {
       "F_max per volt (the paper gives no map; 0.2 makes its 10 V the 2 N of fig. 5)"),
     K(actuator, tip_rate_deg_s, BW_KEY_REAL, "deg/s", "360", POS, NULL,
       "rate limit of the tip motor's roll (the paper does not give its motor's speed)"),
+    K(actuator, tip_torque_nm, BW_KEY_REAL, "N m", "0.05", POS, NULL,
+      "torque limit (stall torque) of the tip motor against the medium's roll torque on the tip"),
     K(actuator, saturate, BW_KEY_BOOL, "", "true", NONE, NULL,
       "limit the solenoid force to [0, F_max] (false: the paper's unbounded linear law)"),
 
@@ -107,7 +114,8 @@ static const bw_key keys[] = {
     K(steering, phi0_deg, BW_KEY_REAL, "deg", "22", R(0.0, 90.0, 0, 1), NULL,
       "phi0, steering angle of the kinematic models; R = L / tan(phi0)"),
     K(steering, roll_deg, BW_KEY_REAL, "deg", "0", NONE, NULL,
-      "constant tip roll angle psi: 0 turns toward body +y, 180 toward -y, +-90 pitch"),
+      "constant tip roll angle psi: the bevel turns the robot toward cos(psi) e2 + sin(psi) e3 "
+      "(0: body +y, 90: up for a level robot, 180: -y, -90: down); see docs/cosim.md"),
     K(steering, schedule, BW_KEY_STRING, "s:deg", "", NONE, NULL,
       "roll schedule \"t:psi, t:psi, ...\" (psi held until the next time; overrides roll_deg)"),
     K(steering, spin_deg_s, BW_KEY_REAL, "deg/s", "0", NONE, NULL,
@@ -151,6 +159,13 @@ static const bw_key keys[] = {
       "1-D check mode: the robot rides a rail along its axis against the reduced model's drag"),
     K(cosim, snapshot_every, BW_KEY_INT, "", "10", R(0.0, 1e9, 0, 0), NULL,
       "samples between robot-surface snapshots (robot.pvd; 0 = none)"),
+    K(cosim, weight, BW_KEY_ENUM, "", "bearing", NONE, "held|bearing|balance",
+      "how the weight is carried while sliding under rft: held = heave and pitch held (planar "
+      "steering), bearing = the bed carries it statically, balance = it enters the steering "
+      "balance (docs/cosim.md)"),
+    K(cosim, axial_resistance, BW_KEY_ENUM, "", "axial", NONE, "axial|twist",
+      "the axial row's resistance while sliding under rft: the pure-axial one, or the law's at "
+      "the solved steering twist"),
 };
 
 #define OFIELD(field) offsetof(bw_obstacle_spec, field), sizeof(((bw_obstacle_spec *)0)->field)

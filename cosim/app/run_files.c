@@ -62,8 +62,18 @@ static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
   cJSON_AddNumberToObject(root, "steps", (double)sum->steps);
   cJSON_AddBoolToObject(root, "diverged", sum->diverged);
   if (sum->diverged) cJSON_AddStringToObject(root, "diverged_message", sum->diverged_msg);
+  cJSON_AddBoolToObject(root, "stopped", sum->stopped);
+  if (sum->stopped) cJSON_AddStringToObject(root, "stop_message", sum->stop_msg);
   bw_json_num(root, "axial_resistance_fwd_n", sum->drag_fwd_n);
   bw_json_num(root, "axial_resistance_back_n", sum->drag_back_n);
+  if (sum->weight_mode) {
+    cJSON *w = cJSON_AddObjectToObject(root, "steering");
+    cJSON_AddStringToObject(w, "weight", sum->weight_mode);
+    cJSON_AddStringToObject(w, "axial_resistance", sum->axial_mode ? sum->axial_mode : "");
+    /* time means over the steps in which the shell slid */
+    bw_json_num(w, "axial_resistance_pure_mean_n", sum->axial_pure_mean_n);
+    bw_json_num(w, "axial_resistance_twist_mean_n", sum->axial_twist_mean_n);
+  }
   if (strcmp(sum->model, "reduced") == 0) {
     cJSON *r = cJSON_AddObjectToObject(root, "reduced");
     bw_json_num(r, "thrust_mean_velocity_m_s", sum->thrust_mean_velocity_m_s);

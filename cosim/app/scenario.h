@@ -68,6 +68,9 @@ typedef struct {
     double impact_gap_m;        /* x_c, m */
     int stop_side;              /* bw_stop_side_key */
     double depth_m;             /* depth of the axis below the surface, m */
+    double start_position_m[3]; /* start of the shell's rear-face centre, world, m (unset:
+                                   (0, 0, surface - depth), or room in the container) */
+    double start_rpy_deg[3];    /* start roll, pitch (nose up > 0), yaw, deg */
     double bevel_deg;           /* bevel angle to the axis, deg */
     double tip_collar_m;        /* tip cylinder behind the bevel, m */
     double fin_length_m;        /* extended contact area, m (0 = none) */
@@ -86,6 +89,7 @@ typedef struct {
     double volts;              /* supply voltage, V (0 = use fmax_n) */
     double newtons_per_volt;   /* F_max per volt, N/V */
     double tip_rate_deg_s;     /* tip motor rate limit, deg/s */
+    double tip_torque_nm;      /* tip motor torque limit (stall torque), N m */
     int saturate;              /* limit F to [0, F_max] */
   } actuator;
   struct {
@@ -147,6 +151,8 @@ typedef struct {
     double hold_nm;          /* paper law: angular holding moment bound, N m */
     int check_1d;            /* run the 1-D check mode (robot confined to its axis) */
     int snapshot_every;      /* samples between surface snapshots (0 = none) */
+    int weight;              /* index into held|bearing|balance (= bw_cosim_weight) */
+    int axial_resistance;    /* index into axial|twist (= bw_cosim_axial) */
   } cosim;
 } bw_spec;
 

@@ -398,6 +398,7 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
   d->gravity_m_s2 = s->medium.gravity_m_s2;
   d->solenoid.fmax_n = bw_spec_fmax(s); /* actuator.volts x newtons_per_volt, or fmax_n */
   d->tip_motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
+  d->tip_motor.max_torque_nm = s->actuator.tip_torque_nm;
   d->solenoid.coeff_n_m = s->actuator.solenoid_coeff_n_m;
   d->solenoid.freq_hz = s->actuator.freq_hz;
   d->solenoid.duty = s->actuator.duty;
@@ -408,10 +409,10 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
   if (st != BW_OK) return st;
   d->roll.nsched = n;
   if ((st = spec_roll_mode(s, &d->roll, err, errlen)) != BW_OK) return st;
-  /* the axis robot.depth_m below the surface, along +x */
-  d->pos_m[0] = 0.0;
-  d->pos_m[1] = 0.0;
-  d->pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
+  /* the start pose: robot.start_position_m, else the axis robot.depth_m below
+   * the surface at the origin, or, with the container on, with its rear face
+   * 10 mm from the container's rear wall (room ahead); robot.start_rpy_deg */
+  bw_spec_start_pose(s, d->pos_m, d->quat);
   /* the reduced model's travel bound and, in check mode, its drag */
   bw_thrust_def td;
   st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
@@ -423,6 +424,25 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
     d->check_back_n = td.drag_back_n;
   }
   return BW_OK;
+}
+
+void bw_spec_start_pose(const bw_spec *s, double pos_m[3], double quat[4]) {
+  int kp = bw_key_find("robot", "start_position_m");
+  if (s->set[kp]) {
+    for (int i = 0; i < 3; ++i) pos_m[i] = s->robot.start_position_m[i];
+  } else {
+    pos_m[0] = s->container.enabled ? -0.5 * s->container.size_m[0] + 0.01 : 0.0;
+    pos_m[1] = 0.0;
+    pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
+  }
+  const double *a = s->robot.start_rpy_deg;
+  /* R = Rz(yaw) Ry(-pitch) Rx(roll): pitch > 0 lifts the nose (+x toward +z) */
+  double hr = 0.5 * a[0] * BW_DEG, hp = -0.5 * a[1] * BW_DEG, hy = 0.5 * a[2] * BW_DEG;
+  double cr = cos(hr), sr = sin(hr), cp = cos(hp), sp = sin(hp), cy = cos(hy), sy = sin(hy);
+  quat[0] = cy * cp * cr + sy * sp * sr;
+  quat[1] = cy * cp * sr - sy * sp * cr;
+  quat[2] = cy * sp * cr + sy * cp * sr;
+  quat[3] = sy * cp * cr - cy * sp * sr;
 }
 
 bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_t errlen) {
@@ -451,6 +471,8 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   d->hold_nm = s->cosim.hold_nm;
   d->disturbed_res_m = s->cosim.disturbed_res_m;
   d->constraint_length_m = s->robot.constraint_length_m;
+  d->weight = (bw_cosim_weight)s->cosim.weight;
+  d->axial_resistance = (bw_cosim_axial)s->cosim.axial_resistance;
   return BW_OK;
 }
 

@@ -31,6 +31,12 @@ bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err
 bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
                              size_t errlen);
 
+/* the robot's start pose: robot.start_position_m (unset: the axis robot.depth_m
+ * below the surface at x = y = 0, or with the container on at 10 mm from its
+ * rear wall) and robot.start_rpy_deg (pitch > 0 nose up) as a (w, x, y, z)
+ * quaternion */
+void bw_spec_start_pose(const bw_spec *s, double pos_m[3], double quat[4]);
+
 /* the whole robot surface the medium sees (shell, tip at psi = 0, fin; without
  * the faces where shell and tip touch, bw_robot_facing_meshes) as one mesh in
  * the body frame: robot.mesh (+ robot.tip_mesh) when set, else the parametric

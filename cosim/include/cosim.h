@@ -36,6 +36,30 @@ extern "C" {
 
 typedef struct bw_cosim bw_cosim;
 
+/* how the robot's weight is carried while it slides under rft (granular RFT
+ * has no static part; docs/cosim.md §Weight and depth) */
+typedef enum {
+  BW_COSIM_WEIGHT_HELD = 0,    /* heave and pitch held by the bed's rows up to their
+                                  bounds; the balance is planar (sideslip, yaw) */
+  BW_COSIM_WEIGHT_BEARING = 1, /* the bed carries the weight statically up to its
+                                  holding bounds; the motion's forces move the robot
+                                  in every direction (four unknowns) */
+  BW_COSIM_WEIGHT_BALANCE = 2  /* the weight enters the four-unknown balance */
+} bw_cosim_weight;
+
+/* the axial row's resistance while the shell slides (docs/cosim.md) */
+typedef enum {
+  BW_COSIM_AXIAL_PURE = 0, /* the law's resistance to pure axial motion */
+  BW_COSIM_AXIAL_TWIST = 1 /* the law's axial resistance at the solved steering twist */
+} bw_cosim_axial;
+
+/* names of the modes ("held", ...; "axial", "twist") and their parsers
+ * (BW_EINPUT for an unknown name) */
+const char *bw_cosim_weight_name(bw_cosim_weight w);
+bw_status bw_cosim_weight_parse(const char *name, bw_cosim_weight *out);
+const char *bw_cosim_axial_name(bw_cosim_axial a);
+bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out);
+
 /* Everything a co-simulation is made of (Box2D style: fill bw_cosim_default(),
  * change what differs, pass to bw_cosim_create, which copies what it keeps). */
 typedef struct {
@@ -57,6 +81,8 @@ typedef struct {
   double disturbed_res_m; /* disturbed-soil map voxel, m, > 0 (default 0.002) */
   double constraint_length_m; /* L of R = L / tan(phi0) in the segment fits, m, > 0
                                  (default 0.2) */
+  bw_cosim_weight weight;     /* default BW_COSIM_WEIGHT_BEARING */
+  bw_cosim_axial axial_resistance; /* default BW_COSIM_AXIAL_PURE */
 } bw_cosim_def;
 
 /* the defaults: bw_engine_default with the scenario's default dt_s (5e-4 s),
@@ -135,7 +161,10 @@ void bw_cosim_free(bw_cosim *c);
  * "cosim", net displacement = integral of the shell's axial velocity, path
  * fits, disturbed volume, steps, wall time, realtime factor). hooks may be
  * NULL. BW_EDIVERGED (time and body named) and BW_EINTERRUPTED leave traj and
- * sum valid up to the last sample (sum->diverged set for the former). */
+ * sum valid up to the last sample (sum->diverged set for the former). A robot
+ * whose axis leaves the sand (a point of it above medium.surface_z_m) ends the
+ * run there with BW_OK and sum->stopped set ("breached the surface at t = ...
+ * s"), traj valid up to then. */
 bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
                        const bw_cosim_hooks *hooks, char *err, size_t errlen);
 

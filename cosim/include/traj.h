@@ -56,12 +56,22 @@ typedef struct {
   long steps;                   /* time steps (cosim) or exact segments (reduced) */
   int diverged;
   char diverged_msg[512];
+  int stopped;                  /* the run ended early, validly: the robot left the sand
+                                   or the container (stop_msg says when) */
+  char stop_msg[256];
   int nseg;
   bw_segment seg[BW_MAX_SEGMENTS];
   /* reduced model specifics (NaN when not applicable) */
   double thrust_mean_velocity_m_s;
   const char *drag_source;
   double drag_fwd_n, drag_back_n;
+  /* co-simulation under rft: how the weight was carried, which axial
+   * resistance the axial row used, and the time means over the sliding
+   * steps of the pure-axial resistance and of the law's axial resistance at
+   * the solved steering twist, N (NaN when not applicable) */
+  const char *weight_mode;
+  const char *axial_mode;
+  double axial_pure_mean_n, axial_twist_mean_n;
 } bw_run_summary;
 
 /* the most roll schedule points the segment fits take */

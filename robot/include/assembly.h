@@ -179,6 +179,11 @@ bw_status bw_robot_add_wrench(bw_robot *r, bw_robot_body b, const double force_n
 bw_status bw_robot_set_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
                              size_t errlen);
 bw_status bw_robot_stick_enable(bw_robot *r, int on);
+/* the tip's stick constraint against the medium (world axes; e.g. one angular
+ * row about the axis with the medium's roll resistance of the tip), for the
+ * coming step(s); off until first set */
+bw_status bw_robot_set_tip_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
+                                 size_t errlen);
 /* the engine stick handle of the shell (for bw_engine_stick_force) */
 bw_engine_stick bw_robot_stick(const bw_robot *r);
 
