@@ -16,6 +16,10 @@ static const double COLD_START[4] = {1e-3, 1e-3, 0.1, 0.1};
 /* the one-sided limits at the corner: far above the leading test's rounding
  * bound (about 1e-7 for float meshes), far below any steering sideslip */
 #define CORNER_EPS 1e-6
+static const double COLD_SIGN[4][4] = {{1, 1, 1, 1}, {-1, -1, -1, -1}, {1, -1, 1, -1}, {-1, 1, -1, 1}};
+
+static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                        bw_steer_state *s, int iters, char *err, size_t errlen);
 
 /* unknown j of the solve -> index into r (planar: s2, k3) */
 static int slot(const bw_steer_problem *p, int j) { return p->n == 2 ? (j == 0 ? 0 : 3) : j; }
@@ -171,18 +175,37 @@ bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, voi
       s->solved = 1;
       return BW_OK;
     }
-    if (at0) {
-      s->r[0] = COLD_START[0];
-      s->r[3] = COLD_START[3];
-      if (n == 4) s->r[1] = COLD_START[1], s->r[2] = COLD_START[2];
-      s->solved = 0;
+    if (at0 || !s->solved) {
+      /* beside the corner, one start per quadrant pair: the best of the four */
+      bw_steer_state best;
+      best.merit = INFINITY;
+      for (int q = 0; q < 4; ++q) {
+        bw_steer_state t = *s;
+        for (int j = 0; j < 4; ++j) t.r[j] = COLD_SIGN[q][j] * COLD_START[j];
+        if (n == 2) t.r[1] = t.r[2] = 0.0;
+        t.solved = 1; /* no corner test for the trial */
+        t.age = 0;
+        if ((st = newton(p, probe, user, &t, iters, err, errlen)) != BW_OK) return st;
+        s->evals += t.evals - s->evals;
+        if (t.merit < best.merit) best = t;
+      }
+      best.evals = s->evals;
+      *s = best;
+      return BW_OK;
     }
   }
-  st = bw_steer_residual(p, probe, user, s->r, G, err, errlen);
+  return newton(p, probe, user, s, iters, err, errlen);
+}
+
+static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                        bw_steer_state *s, int iters, char *err, size_t errlen) {
+  const int n = p->n;
+  const double tol = p->tol_n2 > 0 ? p->tol_n2 : 1e-20;
+  double G[4];
+  bw_status st = bw_steer_residual(p, probe, user, s->r, G, err, errlen);
   if (st != BW_OK) return st;
   s->evals++;
-  if (!s->solved) s->age = 0; /* a cold start takes a fresh Jacobian */
-  for (int it = 0; it < iters && merit(n, G) > 1e-20; ++it) {
+  for (int it = 0; it < iters && merit(n, G) > tol; ++it) {
     int fresh = 0;
     if (s->age % BW_STEER_JAC_EVERY == 0) {
       if ((st = jacobian(p, probe, user, s, G, err, errlen)) != BW_OK) return st;

@@ -334,6 +334,16 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
       for (int i = 0; i < 3; ++i) bd.pos_m[i] = def->pos_m[i];
     }
     for (int i = 0; i < 4; ++i) bd.quat[i] = def->quat[i];
+    if (b == BW_ROBOT_TIP) {
+      /* the tip starts at the roll's first angle, psi(0): its frame is the
+       * shell's rolled by psi about the axis (q = q_shell (cos psi/2, sin psi/2, 0, 0)) */
+      double h = 0.5 * bw_roll_at(&def->roll, 0.0), c = cos(h), s = sin(h);
+      const double *q = def->quat;
+      bd.quat[0] = q[0] * c - q[1] * s;
+      bd.quat[1] = q[1] * c + q[0] * s;
+      bd.quat[2] = q[2] * c + q[3] * s;
+      bd.quat[3] = q[3] * c - q[2] * s;
+    }
     st = bw_engine_body_create(e, &bd, &r->body[b], err, errlen);
     if (st != BW_OK) goto fail;
   }
@@ -376,6 +386,7 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
   r->fc_n = def->inner_friction * def->inner_mass_kg * def->gravity_m_s2;
   r->inner_stuck = 1;
   r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e));
+  r->psi_rad = bw_roll_at(&def->roll, 0.0); /* the hinge reads 0 there */
   r->nbuf = bw_engine_state_size(e);
   r->buf = malloc(sizeof(double) * r->nbuf);
   if (!r->buf) {

@@ -1,0 +1,349 @@
+/* tests/test_steer3d.c — the co-simulation steering in 3D (docs/cosim.md):
+ * its turn vector against the quasi-static balance solved independently
+ * (tests/steer_balance.h: GSL's hybrid root finder on the kernel, the robot's
+ * surface built here), per weight mode and bevel roll; duty-cycled spin;
+ * a flat nose under each weight mode; a sub-threshold load. Runs are short
+ * and meshes coarse (ASan). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cosim.h"
+#include "spec_defs.h"
+#include "steer_balance.h"
+
+static char err[2048];
+
+/* a default spec with "section.key=value" overrides, NULL-terminated */
+static void spec_with(bw_spec *s, ...) {
+  bw_spec_default(s);
+  va_list ap;
+  va_start(ap, s);
+  const char *a;
+  while ((a = va_arg(ap, const char *)) != NULL) {
+    bw_status st = bw_scenario_set(s, a, err, sizeof err);
+    if (st != BW_OK) fail_msg("%s: %s", a, err);
+  }
+  va_end(ap);
+}
+
+static void set(bw_spec *s, const char *fmt, ...) {
+  char buf[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  bw_status st = bw_scenario_set(s, buf, err, sizeof err);
+  if (st != BW_OK) fail_msg("%s: %s", buf, err);
+}
+
+/* the distance slid forward and backward from sample i0 on */
+typedef struct {
+  int i0;
+  double dist_fwd, dist_back, dt;
+} path_acc;
+
+static bw_status on_sample(void *user, const bw_traj *t, int i) {
+  path_acc *a = user;
+  double v = t->v_axial[i];
+  if (i > a->i0 && v > 0) a->dist_fwd += v * a->dt;
+  if (i > a->i0 && v < 0) a->dist_back -= v * a->dt;
+  return BW_OK;
+}
+
+static void quat_mat(const double *q, double R[9]) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  R[0] = 1 - 2 * (y * y + z * z), R[1] = 2 * (x * y - w * z), R[2] = 2 * (x * z + w * y);
+  R[3] = 2 * (x * y + w * z), R[4] = 1 - 2 * (x * x + z * z), R[5] = 2 * (y * z - w * x);
+  R[6] = 2 * (x * z - w * y), R[7] = 2 * (y * z + w * x), R[8] = 1 - 2 * (x * x + y * y);
+}
+
+/* rotation vector of R0ᵀ R1 in the frame of R0 (rad) */
+static void rotation_between(const double *q0, const double *q1, double th[3]) {
+  double A[9], B[9], D[9];
+  quat_mat(q0, A);
+  quat_mat(q1, B);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      double s = 0;
+      for (int k = 0; k < 3; ++k) s += A[3 * k + r] * B[3 * k + c];
+      D[3 * r + c] = s;
+    }
+  double ang = acos(fmax(-1.0, fmin(1.0, 0.5 * (D[0] + D[4] + D[8] - 1.0))));
+  double f = ang > 1e-12 ? ang / (2.0 * sin(ang)) : 0.5;
+  th[0] = f * (D[7] - D[5]);
+  th[1] = f * (D[2] - D[6]);
+  th[2] = f * (D[3] - D[1]);
+}
+
+/* the robot's body centres of mass (shell frame, as built) and masses */
+typedef struct {
+  double com[BW_ROBOT_NBODY][3], mass[BW_ROBOT_NBODY];
+} robot_mass;
+
+/* build, read the masses, run */
+static bw_status run_spec(const bw_spec *s, bw_traj *t, bw_run_summary *sum,
+                          const bw_cosim_hooks *h, robot_mass *rm) {
+  bw_cosim *c = NULL;
+  bw_status st = bw_spec_cosim_create(s, &c, err, sizeof err);
+  if (st != BW_OK) fail_msg("create: %s", err);
+  if (rm) {
+    bw_robot *r = bw_cosim_robot(c);
+    bw_engine *e = bw_robot_engine(r);
+    bw_pose p0;
+    assert_int_equal(bw_robot_body_pose(r, BW_ROBOT_SHELL, &p0, NULL), BW_OK);
+    for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
+      bw_engine_body_state bs;
+      bw_engine_mass bm;
+      bw_engine_body eb = bw_robot_engine_body(r, (bw_robot_body)b);
+      assert_int_equal(bw_engine_body_get(e, eb, &bs), BW_OK);
+      bw_engine_body_mass(e, eb, &bm);
+      rm->mass[b] = bm.mass_kg;
+      for (int i = 0; i < 3; ++i) rm->com[b][i] = bs.com_m[i] - p0.pos_m[i];
+    }
+  }
+  st = bw_cosim_run(c, t, sum, h, err, sizeof err);
+  bw_cosim_free(c);
+  return st;
+}
+
+/* the independent balance at the pose of sample i of t (tip rolled to psi),
+ * for direction sg: the turn vector (k2, k3) in that pose's shell frame */
+typedef struct {
+  bw_medium_def med;
+  bw_robot_geometry_def geo;
+  bw_cosim_weight weight;
+  robot_mass rm;
+  double gravity;
+} indep;
+
+/* k: the root of least residual; k3lo, k3hi: the range of k3 over every
+ * root found from the starts (a symmetric balance can have more than one) */
+static void indep_turn(const indep *in, const bw_traj *t, int i, double psi, double sg,
+                       double k[2], double *res, double *k3lo, double *k3hi) {
+  sb_problem b;
+  memset(&b, 0, sizeof b);
+  assert_int_equal(bw_medium_init(&b.med, &in->med, err, sizeof err), BW_OK);
+  assert_true(sb_part_mesh(&in->geo, 0, 0.0, &b.shell, err, sizeof err));
+  assert_true(sb_part_mesh(&in->geo, 1, psi, &b.tip, err, sizeof err));
+  assert_int_equal(bw_medium_work_init(&b.ws, &b.shell, err, sizeof err), BW_OK);
+  assert_int_equal(bw_medium_work_init(&b.wt, &b.tip, err, sizeof err), BW_OK);
+  assert_int_equal(bw_pose_from_quat(&b.pose, &t->pos[3 * i], &t->quat[4 * i], err, sizeof err),
+                   BW_OK);
+  const double *R = b.pose.rot;
+  double L = in->geo.length_m;
+  for (int j = 0; j < 3; ++j) b.ref[j] = b.pose.pos_m[j] + 0.5 * L * R[3 * j];
+  b.sg = sg;
+  b.length_m = L;
+  b.n = 4;
+  if (in->weight == BW_COSIM_WEIGHT_BALANCE) {
+    /* the whole weight, each body at its centre of mass */
+    for (int q = 0; q < BW_ROBOT_NBODY; ++q) {
+      double c[3], fg[3] = {0, 0, -in->rm.mass[q] * in->gravity}, o[3];
+      memcpy(o, in->rm.com[q], sizeof o);
+      if (q == BW_ROBOT_TIP) { /* the tip's centre of mass rolls with it */
+        double y = o[1], z = o[2];
+        o[1] = cos(psi) * y - sin(psi) * z;
+        o[2] = sin(psi) * y + cos(psi) * z;
+      }
+      for (int j = 0; j < 3; ++j)
+        c[j] = b.pose.pos_m[j] + R[3 * j] * o[0] + R[3 * j + 1] * o[1] + R[3 * j + 2] * o[2] -
+               b.ref[j];
+      b.ext_f[2] += fg[2];
+      b.ext_m[0] += c[1] * fg[2];
+      b.ext_m[1] += -c[0] * fg[2];
+    }
+  } else {
+    /* bearing: the bed must carry the weight statically (its resistance to
+     * sinking, unit motion down along e3, above the weight): nothing of it
+     * enters the balance */
+    double r0[4] = {0, 0, 0, 0}, G[4];
+    double W = 0;
+    for (int q = 0; q < BW_ROBOT_NBODY; ++q) W += in->rm.mass[q] * in->gravity;
+    sb_problem down = b;
+    down.sg = 0.0;
+    down.n = 4;
+    /* v = -e3 (sg 0: no axial part) */
+    r0[1] = -1.0;
+    sb_residual(&down, r0, G);
+    assert_true(G[1] > W);
+  }
+  double r[4] = {0, 0, 0, 0};
+  *res = 1e9;
+  const double starts[6][4] = {{1e-3, 1e-3, 0.1, 0.1}, {-1e-3, -1e-3, -0.1, -0.1},
+                               {1e-3, -1e-3, 0.1, -0.1}, {-1e-3, 1e-3, -0.1, 0.1},
+                               {1e-3, -1e-3, -0.5, 0.5}, {-1e-3, -1e-3, -0.5, -0.5}};
+  *k3lo = INFINITY, *k3hi = -INFINITY;
+  for (int q = 0; q < 6; ++q) {
+    double x[4];
+    memcpy(x, starts[q], sizeof x);
+    double m = sb_solve(&b, x);
+    if (m < *res) *res = m, memcpy(r, x, sizeof r);
+    if (m < 0.01) *k3lo = fmin(*k3lo, x[3]), *k3hi = fmax(*k3hi, x[3]);
+  }
+  k[0] = r[2];
+  k[1] = r[3];
+  if (getenv("BW_DEBUG_QS")) fprintf(stderr, "indep sg %g r = (%.5f %.5f %.5f %.5f) res %.3g\n", sg, r[0], r[1], r[2], r[3], *res);
+  bw_medium_work_free(&b.ws);
+  bw_medium_work_free(&b.wt);
+  bw_mesh_free(&b.shell);
+  bw_mesh_free(&b.tip);
+}
+
+static double angle_deg(const double a[2], const double b[2]) {
+  return fabs(atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1])) / BW_DEG;
+}
+
+/* the spec of the turn runs: plain 30 deg bevel, no fin, the s_curve
+ * actuator moving forward, the tip rolled to psi before the measurement */
+#define TURN_T0 0.3 /* s: the tip has reached psi (rate limit 3600 deg/s) */
+static void turn_spec(bw_spec *s, bw_cosim_weight w, double psi_deg, double depth, double zeta) {
+  spec_with(s, "actuator.freq_hz=5", "actuator.fmax_n=2", "robot.stop_side=front",
+            "medium.law=rft", "robot.bevel_deg=30", "sim.duration_s=2.6", "sim.dt_s=1e-3",
+            "sim.sample_hz=1000", "cosim.mesh_edge_m=0.008", "cosim.medium_every=20",
+            "actuator.tip_rate_deg_s=3600", "actuator.tip_torque_nm=10", NULL);
+  set(s, "cosim.weight=%s", bw_cosim_weight_name(w));
+  set(s, "steering.roll_deg=%.17g", psi_deg);
+  set(s, "robot.depth_m=%.17g", depth);
+  set(s, "medium.rft_zeta=%.17g", zeta);
+}
+
+/* the co-simulation's turn from TURN_T0 to the end against
+ * k_fwd d_fwd + k_back d_back of the independent balance at the pose of
+ * TURN_T0: magnitude within 5 %, direction (in the plane normal to the axis)
+ * within 3 deg */
+static void check_turn(bw_cosim_weight w, double psi_deg, double depth, double zeta,
+                       double out_k[2]) {
+  bw_spec s;
+  turn_spec(&s, w, psi_deg, depth, zeta);
+  path_acc acc = {(int)lround(TURN_T0 * 1000), 0, 0, 1e-3};
+  bw_cosim_hooks h = {0};
+  h.user = &acc;
+  h.sample = on_sample;
+  bw_traj t;
+  bw_run_summary sum;
+  indep in;
+  assert_int_equal(run_spec(&s, &t, &sum, &h, &in.rm), BW_OK);
+  assert_false(sum.stopped);
+  int i0 = acc.i0, i1 = t.n - 1;
+  /* the tip is at psi */
+  assert_true(fabs(t.psi[i0] - psi_deg * BW_DEG) < 0.01);
+  double th[3];
+  rotation_between(&t.quat[4 * i0], &t.quat[4 * i1], th);
+  double obs[2] = {th[1], th[2]};
+  bw_spec_cosim d;
+  assert_int_equal(bw_spec_cosim_def(&s, &d, err, sizeof err), BW_OK);
+  in.med = d.def.medium;
+  in.geo = d.def.robot.geometry;
+  in.weight = w;
+  in.gravity = s.medium.gravity_m_s2;
+  /* the prediction along the path: NSUB pieces, the balance at each piece's
+   * middle pose times the distance slid each way in the piece, rotated into
+   * the frame of the first sample */
+  enum { NSUB = 3 };
+  double pred[2] = {0, 0}, kf[2] = {0, 0}, kb[2], rf = 0, rb = 0, ylo = 0, yhi = 0;
+  double R0[9];
+  quat_mat(&t.quat[4 * i0], R0);
+  for (int j = 0; j < NSUB; ++j) {
+    int a = i0 + (i1 - i0) * j / NSUB, b = i0 + (i1 - i0) * (j + 1) / NSUB, m = (a + b) / 2;
+    double df = 0, db = 0;
+    for (int i = a + 1; i <= b; ++i) {
+      if (t.v_axial[i] > 0) df += t.v_axial[i] * 1e-3;
+      if (t.v_axial[i] < 0) db -= t.v_axial[i] * 1e-3;
+    }
+    double f2[2], b2[2], r1, r2, flo, fhi, blo, bhi;
+    indep_turn(&in, &t, m, psi_deg * BW_DEG, 1.0, f2, &r1, &flo, &fhi);
+    indep_turn(&in, &t, m, psi_deg * BW_DEG, -1.0, b2, &r2, &blo, &bhi);
+    ylo += flo * df + blo * db;
+    yhi += fhi * df + bhi * db;
+    rf = fmax(rf, r1), rb = fmax(rb, r2);
+    if (j == 0) kf[0] = f2[0], kf[1] = f2[1], kb[0] = b2[0], kb[1] = b2[1];
+    /* (0, k2, k3) in the middle pose's frame -> world -> the first frame */
+    double Rm[9], kw[3];
+    quat_mat(&t.quat[4 * m], Rm);
+    double kl[3] = {0, f2[0] * df + b2[0] * db, f2[1] * df + b2[1] * db};
+    for (int r = 0; r < 3; ++r) kw[r] = Rm[3 * r] * kl[0] + Rm[3 * r + 1] * kl[1] + Rm[3 * r + 2] * kl[2];
+    pred[0] += R0[1] * kw[0] + R0[4] * kw[1] + R0[7] * kw[2];
+    pred[1] += R0[2] * kw[0] + R0[5] * kw[1] + R0[8] * kw[2];
+  }
+  double mo = hypot(obs[0], obs[1]), mp = hypot(pred[0], pred[1]);
+  print_message("%-7s psi %4.0f depth %.3f: k_fwd (%.4f, %.4f) k_back (%.4f, %.4f) 1/m, slid "
+                "%.4f / %.4f m; turn (%.5f, %.5f) rad vs (%.5f, %.5f): %+.2f %%, %.2f deg\n",
+                bw_cosim_weight_name(w), psi_deg, depth, kf[0], kf[1], kb[0], kb[1], acc.dist_fwd,
+                acc.dist_back, obs[0], obs[1], pred[0], pred[1], 100 * (mo / mp - 1),
+                angle_deg(obs, pred));
+  print_message("   roll of the shell %.3f -> %.3f deg, turn about e1 %.5f rad, psi %.3f deg\n",
+                t.rpy[3 * i0] / BW_DEG, t.rpy[3 * i1] / BW_DEG, th[0], t.psi[i1] / BW_DEG);
+  assert_true(rf < 0.01 && rb < 0.01);
+  assert_true(acc.dist_fwd > 0.015); /* a real displacement */
+  assert_true(fabs(mo / mp - 1.0) < 0.05);
+  if (yhi - ylo > 0.05 * mp) {
+    /* more than one root (a bevel facing down with the weight in the
+     * balance: the symmetric root and a pair that turn left or right): the
+     * co-simulation follows one of them, so its turn about e3 lies in their
+     * range, and about e2 it is the balance's */
+    print_message("   several roots: turn about e3 in [%.5f, %.5f] rad\n", ylo, yhi);
+    assert_true(obs[1] >= ylo - 0.05 * mp && obs[1] <= yhi + 0.05 * mp);
+    assert_true(fabs(obs[0] / pred[0] - 1.0) < 0.05);
+  } else {
+    assert_true(angle_deg(obs, pred) < 3.0);
+  }
+  if (out_k) out_k[0] = kf[0], out_k[1] = kf[1];
+  bw_traj_free(&t);
+}
+
+static const double PSIS[] = {0, 45, 90, 180, -90};
+
+static double k_bearing[5][2];
+static int have_bearing;
+
+static void test_turn_bearing(void **state) {
+  (void)state;
+  double(*k)[2] = k_bearing;
+  for (int q = 0; q < 5; ++q) check_turn(BW_COSIM_WEIGHT_BEARING, PSIS[q], 0.045, BW_RFT_ZETA_PAPER, k[q]);
+  have_bearing = 1;
+  /* the weight carried statically: every bevel climbs (k2 < 0 lifts the
+   * nose), even one facing down; up and down are not mirror images */
+  for (int q = 0; q < 5; ++q) assert_true(k[q][0] < 0);
+  assert_true(fabs(k[2][0]) > 1.5 * fabs(k[4][0]));
+}
+
+static void test_turn_balance(void **state) {
+  (void)state;
+  double k[5][2];
+  for (int q = 0; q < 5; ++q) check_turn(BW_COSIM_WEIGHT_BALANCE, PSIS[q], 0.045, BW_RFT_ZETA_PAPER, k[q]);
+  /* with the weight in the balance a level bevel (psi 0, 180) climbs far
+   * less than with the weight carried (k2 larger; a bevel facing up climbs
+   * as much: the weight sinks it onto its bevel) */
+  if (have_bearing)
+    for (int q = 0; q < 5; q += 3) assert_true(k[q][0] > 0.5 * k_bearing[q][0]);
+}
+
+/* deep: 0.3 m with zeta scaled by 0.045 / 0.3 (the same stresses at the
+ * axis): the depth gradient across the robot is 7 times smaller, and a bevel
+ * facing up still turns faster than one facing down (the law's own
+ * asymmetry) */
+static void test_turn_deep(void **state) {
+  (void)state;
+  double up[2], down[2];
+  double z = BW_RFT_ZETA_PAPER * 0.045 / 0.3;
+  check_turn(BW_COSIM_WEIGHT_BEARING, 90, 0.3, z, up);
+  check_turn(BW_COSIM_WEIGHT_BEARING, -90, 0.3, z, down);
+  assert_true(fabs(up[0]) > 1.2 * fabs(down[0]));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_turn_bearing),
+      cmocka_unit_test(test_turn_balance),
+      cmocka_unit_test(test_turn_deep),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
