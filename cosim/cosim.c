@@ -488,6 +488,7 @@ static bw_status qs_solve(bw_cosim *c, const frame *f, int d, char *err, size_t 
   qs_user u = {c, f};
   /* warm: Newton steps until |G| < 1e-4 N (usually one), at most 8 */
   p.tol_n2 = 1e-8;
+  p.restart_n2 = 1e-4; /* |G| = 10 mN: a trapped iteration */
   st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? 8 : 40, err, errlen);
   if (st != BW_OK) return st;
   const double *r = c->qs[d].r;
@@ -499,7 +500,6 @@ static bw_status qs_solve(bw_cosim *c, const frame *f, int d, char *err, size_t 
   }
   if ((st = probe(c, f, v, w, F, M, err, errlen)) != BW_OK) return st;
   c->ax_twist_n[d] = fmax(-p.sg * dot3(F, f->e[0]), 0.0);
-  if (getenv("BW_DEBUG_QS")) fprintf(stderr, "qs t=%.4f d=%d r=(%.5f %.5f %.5f %.5f) merit %.3g ext_f=(%.3g %.3g %.3g)\n", bw_engine_time(c->e), d, r[0], r[1], r[2], r[3], c->qs[d].merit, p.ext_f_n[0], p.ext_f_n[1], p.ext_f_n[2]);
   return BW_OK;
 }
 

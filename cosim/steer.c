@@ -122,6 +122,28 @@ static bw_status jacobian(const bw_steer_problem *p, bw_steer_probe_fn probe, vo
   return BW_OK;
 }
 
+/* the cold search: iters Newton steps from each start beside the corner,
+ * the best kept */
+static bw_status cold(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                      bw_steer_state *s, int iters, char *err, size_t errlen) {
+  bw_steer_state best;
+  best.merit = INFINITY;
+  for (int q = 0; q < 8; ++q) {
+    bw_steer_state t = *s;
+    double scale = q < 4 ? 1.0 : 10.0;
+    for (int j = 0; j < 4; ++j) t.r[j] = scale * COLD_SIGN[q % 4][j] * COLD_START[j];
+    if (p->n == 2) t.r[1] = t.r[2] = 0.0;
+    t.age = 0;
+    bw_status st = newton(p, probe, user, &t, iters, err, errlen);
+    if (st != BW_OK) return st;
+    s->evals = t.evals;
+    if (t.merit < best.merit) best = t;
+  }
+  best.evals = s->evals;
+  *s = best;
+  return BW_OK;
+}
+
 /* is r = 0 a solution of the generalized equation (above)? G gets G(0) */
 static bw_status corner_solves(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
                                bw_steer_state *s, double G[4], int *yes, char *err,
@@ -175,26 +197,18 @@ bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, voi
       s->solved = 1;
       return BW_OK;
     }
-    if (at0 || !s->solved) {
-      /* beside the corner, one start per quadrant pair: the best of the four */
-      bw_steer_state best;
-      best.merit = INFINITY;
-      for (int q = 0; q < 4; ++q) {
-        bw_steer_state t = *s;
-        for (int j = 0; j < 4; ++j) t.r[j] = COLD_SIGN[q][j] * COLD_START[j];
-        if (n == 2) t.r[1] = t.r[2] = 0.0;
-        t.solved = 1; /* no corner test for the trial */
-        t.age = 0;
-        if ((st = newton(p, probe, user, &t, iters, err, errlen)) != BW_OK) return st;
-        s->evals += t.evals - s->evals;
-        if (t.merit < best.merit) best = t;
-      }
-      best.evals = s->evals;
-      *s = best;
-      return BW_OK;
-    }
+    if (at0 || !s->solved) return cold(p, probe, user, s, iters, err, errlen);
   }
-  return newton(p, probe, user, s, iters, err, errlen);
+  bw_steer_state warm = *s;
+  if ((st = newton(p, probe, user, &warm, iters, err, errlen)) != BW_OK) return st;
+  if (p->restart_n2 > 0 && warm.merit > p->restart_n2) {
+    s->evals = warm.evals;
+    if ((st = cold(p, probe, user, s, 40, err, errlen)) != BW_OK) return st;
+    if (s->merit <= warm.merit) return BW_OK;
+    warm.evals = s->evals;
+  }
+  *s = warm;
+  return BW_OK;
 }
 
 static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,

@@ -126,6 +126,7 @@ typedef struct {
 
 /* k: the root of least residual; k3lo, k3hi: the range of k3 over every
  * root found from the starts (a symmetric balance can have more than one) */
+static double last_r[4]; /* the best root of the last indep_turn */
 static void indep_turn(const indep *in, const bw_traj *t, int i, double psi, double sg,
                        double k[2], double *res, double *k3lo, double *k3hi) {
   sb_problem b;
@@ -190,7 +191,7 @@ static void indep_turn(const indep *in, const bw_traj *t, int i, double psi, dou
   }
   k[0] = r[2];
   k[1] = r[3];
-  if (getenv("BW_DEBUG_QS")) fprintf(stderr, "indep sg %g r = (%.5f %.5f %.5f %.5f) res %.3g\n", sg, r[0], r[1], r[2], r[3], *res);
+  memcpy(last_r, r, sizeof r);
   bw_medium_work_free(&b.ws);
   bw_medium_work_free(&b.wt);
   bw_mesh_free(&b.shell);
@@ -204,12 +205,16 @@ static double angle_deg(const double a[2], const double b[2]) {
 /* the spec of the turn runs: plain 30 deg bevel, no fin, the s_curve
  * actuator moving forward, the tip rolled to psi before the measurement */
 #define TURN_T0 0.3 /* s: the tip has reached psi (rate limit 3600 deg/s) */
+static double g_bevel_deg = 30;
+static double g_heave[2]; /* the last check_turn: rise of the reference point, observed and
+                             predicted, m */
 static void turn_spec(bw_spec *s, bw_cosim_weight w, double psi_deg, double depth, double zeta) {
   spec_with(s, "actuator.freq_hz=5", "actuator.fmax_n=2", "robot.stop_side=front",
-            "medium.law=rft", "robot.bevel_deg=30", "sim.duration_s=2.6", "sim.dt_s=1e-3",
+            "medium.law=rft", "sim.duration_s=2.6", "sim.dt_s=1e-3",
             "sim.sample_hz=1000", "cosim.mesh_edge_m=0.008", "cosim.medium_every=20",
             "actuator.tip_rate_deg_s=3600", "actuator.tip_torque_nm=10", NULL);
   set(s, "cosim.weight=%s", bw_cosim_weight_name(w));
+  set(s, "robot.bevel_deg=%.17g", g_bevel_deg);
   set(s, "steering.roll_deg=%.17g", psi_deg);
   set(s, "robot.depth_m=%.17g", depth);
   set(s, "medium.rft_zeta=%.17g", zeta);
@@ -248,7 +253,7 @@ static void check_turn(bw_cosim_weight w, double psi_deg, double depth, double z
    * middle pose times the distance slid each way in the piece, rotated into
    * the frame of the first sample */
   enum { NSUB = 3 };
-  double pred[2] = {0, 0}, kf[2] = {0, 0}, kb[2], rf = 0, rb = 0, ylo = 0, yhi = 0;
+  double pred[2] = {0, 0}, kf[2] = {0, 0}, kb[2], rf = 0, rb = 0, ylo = 0, yhi = 0, heave_p = 0;
   double R0[9];
   quat_mat(&t.quat[4 * i0], R0);
   for (int j = 0; j < NSUB; ++j) {
@@ -260,7 +265,9 @@ static void check_turn(bw_cosim_weight w, double psi_deg, double depth, double z
     }
     double f2[2], b2[2], r1, r2, flo, fhi, blo, bhi;
     indep_turn(&in, &t, m, psi_deg * BW_DEG, 1.0, f2, &r1, &flo, &fhi);
+    double sf[2] = {last_r[0], last_r[1]};
     indep_turn(&in, &t, m, psi_deg * BW_DEG, -1.0, b2, &r2, &blo, &bhi);
+    double sb[2] = {last_r[0], last_r[1]};
     ylo += flo * df + blo * db;
     yhi += fhi * df + bhi * db;
     rf = fmax(rf, r1), rb = fmax(rb, r2);
@@ -268,17 +275,26 @@ static void check_turn(bw_cosim_weight w, double psi_deg, double depth, double z
     /* (0, k2, k3) in the middle pose's frame -> world -> the first frame */
     double Rm[9], kw[3];
     quat_mat(&t.quat[4 * m], Rm);
+    /* the reference point moves along sg e1 + s2 e2 + s3 e3 per unit slid */
+    heave_p += df * (Rm[6] + sf[0] * Rm[7] + sf[1] * Rm[8]) +
+               db * (-Rm[6] + sb[0] * Rm[7] + sb[1] * Rm[8]);
     double kl[3] = {0, f2[0] * df + b2[0] * db, f2[1] * df + b2[1] * db};
     for (int r = 0; r < 3; ++r) kw[r] = Rm[3 * r] * kl[0] + Rm[3 * r + 1] * kl[1] + Rm[3 * r + 2] * kl[2];
     pred[0] += R0[1] * kw[0] + R0[4] * kw[1] + R0[7] * kw[2];
     pred[1] += R0[2] * kw[0] + R0[5] * kw[1] + R0[8] * kw[2];
   }
   double mo = hypot(obs[0], obs[1]), mp = hypot(pred[0], pred[1]);
+  double R1[9];
+  quat_mat(&t.quat[4 * i1], R1);
+  g_heave[0] = t.pos[3 * i1 + 2] + 0.1 * R1[6] - (t.pos[3 * i0 + 2] + 0.1 * R0[6]);
+  g_heave[1] = heave_p;
   print_message("%-7s psi %4.0f depth %.3f: k_fwd (%.4f, %.4f) k_back (%.4f, %.4f) 1/m, slid "
                 "%.4f / %.4f m; turn (%.5f, %.5f) rad vs (%.5f, %.5f): %+.2f %%, %.2f deg\n",
                 bw_cosim_weight_name(w), psi_deg, depth, kf[0], kf[1], kb[0], kb[1], acc.dist_fwd,
                 acc.dist_back, obs[0], obs[1], pred[0], pred[1], 100 * (mo / mp - 1),
                 angle_deg(obs, pred));
+  print_message("   rise of the reference point %.4f mm, predicted %.4f mm\n", 1e3 * g_heave[0],
+                1e3 * g_heave[1]);
   print_message("   roll of the shell %.3f -> %.3f deg, turn about e1 %.5f rad, psi %.3f deg\n",
                 t.rpy[3 * i0] / BW_DEG, t.rpy[3 * i1] / BW_DEG, th[0], t.psi[i1] / BW_DEG);
   assert_true(rf < 0.01 && rb < 0.01);
@@ -339,11 +355,74 @@ static void test_turn_deep(void **state) {
   assert_true(fabs(up[0]) > 1.2 * fabs(down[0]));
 }
 
+/* A flat nose (no bevel): symmetric left-right, so it can only pitch and
+ * heave. Held: neither (the rows hold heave and pitch, the balance is
+ * planar and sits at its corner). Bearing: the nose's lift acts alone and
+ * lifts it; balance: the weight too. Depth (the rise of the reference point)
+ * and pitch follow the independent balance within 5 %. */
+static void test_flat_nose(void **state) {
+  (void)state;
+  g_bevel_deg = 90;
+  {
+    bw_spec s;
+    turn_spec(&s, BW_COSIM_WEIGHT_HELD, 0, 0.045, BW_RFT_ZETA_PAPER);
+    bw_traj t;
+    bw_run_summary sum;
+    assert_int_equal(run_spec(&s, &t, &sum, NULL, NULL), BW_OK);
+    assert_true(sum.path_length_m > 0.02);
+    double dz = 0, pitch = 0;
+    for (int i = 0; i < t.n; ++i) {
+      dz = fmax(dz, fabs(t.pos[3 * i + 2] + 0.045));
+      pitch = fmax(pitch, fabs(t.rpy[3 * i + 1]));
+    }
+    print_message("held flat nose: |dz| <= %.3g m, |pitch| <= %.3g rad over %.4f m\n", dz, pitch,
+                  sum.path_length_m);
+    assert_true(dz < 1e-6 && pitch < 1e-6);
+    bw_traj_free(&t);
+  }
+  for (int m = 0; m < 2; ++m) {
+    bw_cosim_weight w = m ? BW_COSIM_WEIGHT_BALANCE : BW_COSIM_WEIGHT_BEARING;
+    double k[2];
+    check_turn(w, 0, 0.045, BW_RFT_ZETA_PAPER, k);
+    assert_true(fabs(g_heave[0] / g_heave[1] - 1.0) < 0.05);
+    if (!m) assert_true(g_heave[0] > 0.001); /* bearing: the nose's lift raises it */
+  }
+  g_bevel_deg = 30;
+}
+
+/* below the breakaway load the robot does not move in any direction, in any
+ * weight mode (the rows hold all six directions while the shell sticks) */
+static void test_sub_threshold(void **state) {
+  (void)state;
+  for (int m = 0; m < 3; ++m) {
+    bw_spec s;
+    turn_spec(&s, (bw_cosim_weight)m, 45, 0.045, BW_RFT_ZETA_PAPER);
+    set(&s, "actuator.fmax_n=0.3");
+    set(&s, "sim.duration_s=1");
+    bw_traj t;
+    bw_run_summary sum;
+    assert_int_equal(run_spec(&s, &t, &sum, NULL, NULL), BW_OK);
+    double dmax = 0, amax = 0;
+    for (int i = 0; i < t.n; ++i) {
+      for (int k = 0; k < 3; ++k) dmax = fmax(dmax, fabs(t.pos[3 * i + k] - t.pos[k]));
+      double th[3];
+      rotation_between(&t.quat[0], &t.quat[4 * i], th);
+      amax = fmax(amax, hypot(hypot(th[0], th[1]), th[2]));
+    }
+    print_message("%s, 0.3 N: max displacement %.3g m, rotation %.3g rad\n",
+                  bw_cosim_weight_name((bw_cosim_weight)m), dmax, amax);
+    assert_true(dmax < 1e-9 && amax < 1e-9);
+    bw_traj_free(&t);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_turn_bearing),
       cmocka_unit_test(test_turn_balance),
       cmocka_unit_test(test_turn_deep),
+      cmocka_unit_test(test_flat_nose),
+      cmocka_unit_test(test_sub_threshold),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

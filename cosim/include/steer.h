@@ -44,6 +44,8 @@ typedef struct {
   double ext_f_n[3];   /* constant force added to the medium's, world, N */
   double ext_m_nm[3];  /* its moment about the reference point, world, N m */
   double tol_n2;       /* stop once |G|^2 is below this, N^2 (0: 1e-20) */
+  double restart_n2;   /* a warm solve ending above this |G|^2 (N^2) is redone from the
+                          cold starts, keeping the better (0: never) */
 } bw_steer_problem;
 
 /* the solver's memory for one direction of motion (zero it to start) */
@@ -65,8 +67,10 @@ bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, 
 /* up to iters damped Newton steps from s->r (a fresh Jacobian every
  * BW_STEER_JAC_EVERY steps or when a step fails to descend); on return s->r
  * holds the best point found and s->merit its |G|^2. A cold start (s->solved
- * 0) first tests the corner r = 0 (below), then runs iters steps from each of
- * four starts beside it, one per quadrant pair, and keeps the best. */
+ * 0) first tests the corner r = 0 (steer.c), then runs iters steps from each
+ * of eight starts beside it (one per quadrant pair, at two distances) and
+ * keeps the best; so does a warm solve ending above restart_n2 (a kink of
+ * the law can trap the iteration). */
 #define BW_STEER_JAC_EVERY 16
 bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
                          bw_steer_state *s, int iters, char *err, size_t errlen);
