@@ -201,7 +201,7 @@ bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, voi
   }
   bw_steer_state warm = *s;
   if ((st = newton(p, probe, user, &warm, iters, err, errlen)) != BW_OK) return st;
-  if (p->restart_n2 > 0 && warm.merit > p->restart_n2) {
+  if (p->restart_n2 > 0 && warm.merit > p->restart_n2 && warm.trapped) {
     s->evals = warm.evals;
     if ((st = cold(p, probe, user, s, 40, err, errlen)) != BW_OK) return st;
     if (s->merit <= warm.merit) return BW_OK;
@@ -219,6 +219,7 @@ static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void
   bw_status st = bw_steer_residual(p, probe, user, s->r, G, err, errlen);
   if (st != BW_OK) return st;
   s->evals++;
+  s->trapped = 0;
   for (int it = 0; it < iters && merit(n, G) > tol; ++it) {
     int fresh = 0;
     if (s->age % BW_STEER_JAC_EVERY == 0) {
@@ -253,7 +254,10 @@ static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void
     if (!kept) {
       /* no descent: with a stale Jacobian take a fresh one, else stop here */
       s->age = 0;
-      if (fresh) break;
+      if (fresh) {
+        s->trapped = 1;
+        break;
+      }
     }
   }
   s->merit = merit(n, G);

@@ -416,6 +416,62 @@ static void test_sub_threshold(void **state) {
   }
 }
 
+/* forward distance slid while the tip spins and while it holds (period T,
+ * spinning the first d T of each) */
+typedef struct {
+  double T, d, spin, hold, dt;
+} duty_acc;
+
+static bw_status on_duty(void *user, const bw_traj *t, int i) {
+  duty_acc *a = user;
+  double v = t->v_axial[i];
+  if (i == 0 || v <= 0) return BW_OK;
+  double ph = fmod(t->t[i], a->T) / a->T;
+  if (ph < a->d) a->spin += v * a->dt;
+  else a->hold += v * a->dt;
+  return BW_OK;
+}
+
+/* Duty-cycled spinning under held: each period T = 4 s the tip turns once
+ * in d T and holds psi0 = 0 for (1 - d) T (a turn spans 5 to 15 actuator
+ * cycles, so the intermittent sliding samples psi evenly). Over whole turns
+ * the bevel's lateral push averages out (held: k3(180 - psi) = -k3(psi)), so
+ * the path turns by kappa times the distance slid while holding: its
+ * curvature is (1 - d') kappa, d' the share of the distance slid while
+ * spinning, within 0.05 kappa (kappa: d = 0). The needle model's (1 - d)
+ * kappa is this with a speed independent of psi; in the co-simulation the
+ * axial resistance depends on where the bevel faces, and the robot slides
+ * slower while spinning (d' < d, printed). */
+static void test_duty_spin_held(void **state) {
+  (void)state;
+  const double duty[4] = {0, 0.25, 0.5, 0.75};
+  double kappa0 = 0;
+  for (int q = 0; q < 4; ++q) {
+    bw_spec s;
+    turn_spec(&s, BW_COSIM_WEIGHT_HELD, 0, 0.045, BW_RFT_ZETA_PAPER);
+    set(&s, "sim.duration_s=8");
+    set(&s, "steering.spin_period_s=4");
+    set(&s, "steering.spin_duty=%.17g", duty[q]);
+    duty_acc acc = {4.0, duty[q], 0, 0, 1e-3};
+    bw_cosim_hooks h = {0};
+    h.user = &acc;
+    h.sample = on_duty;
+    bw_traj t;
+    bw_run_summary sum;
+    assert_int_equal(run_spec(&s, &t, &sum, &h, NULL), BW_OK);
+    double yaw = t.rpy[3 * (t.n - 1) + 2], dist = acc.spin + acc.hold;
+    double kappa = yaw / dist, dprime = acc.spin / dist;
+    if (q == 0) kappa0 = kappa;
+    print_message("held, duty %.2f: yaw %.5f rad over %.4f m forward, %.4f 1/m = %.3f kappa; "
+                  "distance share spinning d' = %.3f, (1 - d') = %.3f; shell roll %.3f deg\n",
+                  duty[q], yaw, dist, kappa, kappa / kappa0, dprime, 1 - dprime,
+                  t.rpy[3 * (t.n - 1)] / BW_DEG);
+    assert_true(kappa0 > 0.5);
+    assert_true(fabs(kappa - (1 - dprime) * kappa0) < 0.05 * kappa0);
+    bw_traj_free(&t);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_turn_bearing),
@@ -423,6 +479,7 @@ int main(void) {
       cmocka_unit_test(test_turn_deep),
       cmocka_unit_test(test_flat_nose),
       cmocka_unit_test(test_sub_threshold),
+      cmocka_unit_test(test_duty_spin_held),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

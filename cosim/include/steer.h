@@ -44,7 +44,7 @@ typedef struct {
   double ext_f_n[3];   /* constant force added to the medium's, world, N */
   double ext_m_nm[3];  /* its moment about the reference point, world, N m */
   double tol_n2;       /* stop once |G|^2 is below this, N^2 (0: 1e-20) */
-  double restart_n2;   /* a warm solve ending above this |G|^2 (N^2) is redone from the
+  double restart_n2;   /* a warm solve trapped above this |G|^2 (N^2) is redone from the
                           cold starts, keeping the better (0: never) */
 } bw_steer_problem;
 
@@ -55,6 +55,7 @@ typedef struct {
   int age;                   /* Newton steps since the last Jacobian */
   int solved;                /* a first (cold) solve was done */
   double merit;              /* |G|^2 (N^2) at r after the last solve */
+  int trapped;               /* the last iteration stopped: no descent on a fresh Jacobian */
   long evals;                /* probe calls so far */
 } bw_steer_state;
 
@@ -69,8 +70,8 @@ bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, 
  * holds the best point found and s->merit its |G|^2. A cold start (s->solved
  * 0) first tests the corner r = 0 (steer.c), then runs iters steps from each
  * of eight starts beside it (one per quadrant pair, at two distances) and
- * keeps the best; so does a warm solve ending above restart_n2 (a kink of
- * the law can trap the iteration). */
+ * keeps the best; so does a warm solve that stops above restart_n2 with no
+ * descent on a fresh Jacobian (a kink of the law can trap the iteration). */
 #define BW_STEER_JAC_EVERY 16
 bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
                          bw_steer_state *s, int iters, char *err, size_t errlen);
