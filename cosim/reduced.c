@@ -20,6 +20,9 @@ bw_reduced_def bw_reduced_default(void) {
   d.length_m = 0.2;
   d.constraint_length_m = 0.2;
   d.drag_source = "def";
+  d.speed_m_s = NAN;
+  d.bounded = 0;
+  d.bounds = bw_needle_bounds_default();
   return d;
 }
 
@@ -72,18 +75,32 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
     free(ts), free(times), free(np);
     return st;
   }
-  double v = sum->diverged ? 0.0 : th.mean_velocity_m_s;
-  sum->thrust_mean_velocity_m_s = sum->diverged ? NAN : v;
+  double v = sum->diverged ? 0.0 : isnan(d->speed_m_s) ? th.mean_velocity_m_s : d->speed_m_s;
+  sum->thrust_mean_velocity_m_s = sum->diverged ? NAN : th.mean_velocity_m_s;
   int nvalid = (int)(th.samples < (size_t)n ? th.samples : (size_t)n);
   if (sum->diverged) n = nvalid;
 
   bw_needle_def nd = d->needle;
   nd.speed_m_s = v;
   for (int i = 0; i < n; ++i) times[i] = i / d->sample_hz;
-  st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, errlen);
+  bw_needle_stop stop;
+  st = bw_needle_sample_bounded(&nd, d->bounded ? &d->bounds : NULL, roll, nroll, times, n, np,
+                                &stop, err, errlen);
   if (st != BW_OK) {
     free(ts), free(times), free(np);
     return st;
+  }
+  if (d->bounded && stop.exit != BW_NEEDLE_INSIDE) {
+    /* the samples up to the crossing, then one at the crossing itself */
+    sum->stopped = 1;
+    snprintf(sum->stop_msg, sizeof sum->stop_msg, "%s at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)",
+             stop.exit == BW_NEEDLE_BREACHED ? "breached the surface" : "left the container",
+             stop.t_s, stop.pos_m[0], stop.pos_m[1], stop.pos_m[2]);
+    if (stop.nvalid < n) {
+      times[stop.nvalid] = stop.t_s;
+      np[stop.nvalid].t_s = stop.t_s;
+      n = stop.nvalid + 1;
+    }
   }
   for (int i = 0; i < n; ++i) {
     traj->t[i] = times[i];

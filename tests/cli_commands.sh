@@ -242,6 +242,24 @@ if awk -v a="$ar" 'BEGIN { R = 0.016; L = 0.2; pi = atan2(0, -1); t = pi / 6; b 
     e = 2 * pi * R * (L - b) + pi * R * b + pi * R * R + pi * R * R / sin(t);
     d = (a - e) / e; if (d < 0) d = -d; exit !(d < 0.005) }'; then ok; else bad "force on the parametric robot: buried area $ar"; fi
 
+# ---- the reduced model in 3D: bounds, speed, the rft drag; the weight key ----
+printf '[sim]\nduration_s = 60\n' > red.ini
+# rolled to 90 deg the needle turns up on R = 0.495 m: it stops where its front
+# (0.2 m ahead of the rear) reaches the surface, with the time in the summary
+expect 0 "stopped: breached the surface at t = " -- run red.ini --set sim.model=reduced --set steering.roll_deg=90 --set sim.duration_s=60 --set reduced.speed_m_s=0.005 --set output.plots=false --out red90
+if grep -q '"stopped":[[:space:]]*true' red90/summary.json && grep -q '"mean_axial_speed_m_s":[[:space:]]*0.005,' red90/summary.json; then ok; else bad "reduced: no stop or speed in summary.json"; fi
+tb=$(sed -nE 's/.*"stop_message":[[:space:]]*"breached the surface at t = ([0-9.e+-]+) s.*/\1/p' red90/summary.json)
+if awk -v t="$tb" 'BEGIN { k = sin(22 * atan2(0, -1) / 180) / cos(22 * atan2(0, -1) / 180) / 0.2; lo = 0; hi = 1.5;
+    for (i = 0; i < 100; ++i) { m = (lo + hi) / 2; if (-0.045 + (1 - cos(m)) / k + 0.2 * sin(m) > 0) hi = m; else lo = m }
+    e = lo / (k * 0.005); d = t - e; if (d < 0) d = -d; exit !(d < 1e-3) }'; then ok; else bad "reduced breach time $tb"; fi
+# under rft the reduced model's drag is the co-simulation's axial resistance
+expect 0 "" -- run red.ini --set sim.model=reduced --set medium.law=rft --set sim.duration_s=1 --set output.plots=false --out redrft
+expect 0 "" -- run red.ini --set medium.law=rft --set sim.duration_s=0.01 --set output.plots=false --out cosrft
+a=$(sed -nE 's/.*"axial_resistance_fwd_n":[[:space:]]*([^,]*),.*/\1/p' redrft/summary.json)
+b=$(sed -nE 's/.*"axial_resistance_fwd_n":[[:space:]]*([^,]*),.*/\1/p' cosrft/summary.json)
+if [ -n "$a" ] && [ "$a" = "$b" ] && grep -q '"weight":[[:space:]]*"bearing"' cosrft/summary.json; then ok; else bad "rft drag reduced $a vs cosim $b, or no weight mode"; fi
+expect 2 "cosim.weight = heavy: expected one of held\|bearing\|balance" -- run red.ini --set cosim.weight=heavy --out o
+
 # ---- limits and failed points ----
 printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 1:2:1000000\naxis.2 = actuator.fmax_n: 1:2:1000000\n' > sw_big.ini
 expect 2 "sw_big.ini:4: sweep.axis.2: more than 10000000 points" -- sweep sw_big.ini --out o

@@ -87,8 +87,10 @@ static const bw_key keys[] = {
       "F_max per volt (the paper gives no map; 0.2 makes its 10 V the 2 N of fig. 5)"),
     K(actuator, tip_rate_deg_s, BW_KEY_REAL, "deg/s", "360", POS, NULL,
       "rate limit of the tip motor's roll (the paper does not give its motor's speed)"),
-    K(actuator, tip_torque_nm, BW_KEY_REAL, "N m", "0.05", POS, NULL,
-      "torque limit (stall torque) of the tip motor against the medium's roll torque on the tip"),
+    K(actuator, tip_torque_nm, BW_KEY_REAL, "N m", "0.2", POS, NULL,
+      "torque limit (stall torque) of the tip motor against the medium's roll torque on the tip "
+      "(the paper gives no motor; below about 0.055 N m the tip of the paper's scenarios stalls "
+      "under rft, which psi_deg shows)"),
     K(actuator, saturate, BW_KEY_BOOL, "", "true", NONE, NULL,
       "limit the solenoid force to [0, F_max] (false: the paper's unbounded linear law)"),
 

@@ -13,6 +13,39 @@ double bw_spec_fmax(const bw_spec *s) {
   return s->actuator.volts > 0 ? s->actuator.volts * s->actuator.newtons_per_volt : s->actuator.fmax_n;
 }
 
+/* the rft axial resistance of the robot (shell + tip as the medium sees them,
+ * cosim.mesh_edge_m) at its start pose: forward and backward, N */
+static bw_status spec_rft_axial(const bw_spec *s, double *fwd, double *back, char *err,
+                                size_t errlen) {
+  bw_spec m = *s;
+  m.robot.mesh_edge_m = s->cosim.mesh_edge_m;
+  bw_medium med;
+  bw_status st = bw_spec_medium(s, &med, err, errlen);
+  if (st != BW_OK) return st;
+  bw_mesh mesh;
+  if ((st = bw_spec_robot_mesh(&m, &mesh, err, errlen)) != BW_OK) return st;
+  bw_medium_work w;
+  if ((st = bw_medium_work_init(&w, &mesh, err, errlen)) != BW_OK) {
+    bw_mesh_free(&mesh);
+    return st;
+  }
+  double pos[3], q[4];
+  bw_spec_start_pose(s, pos, q);
+  bw_pose pose;
+  st = bw_pose_from_quat(&pose, pos, q, err, errlen);
+  for (int sg = 0; sg < 2 && st == BW_OK; ++sg) {
+    bw_twist tw = {{0, 0, 0}, {0, 0, 0}};
+    for (int i = 0; i < 3; ++i) tw.v_m_s[i] = (sg ? -1.0 : 1.0) * pose.rot[3 * i];
+    bw_medium_result r;
+    st = bw_medium_eval(&med, &mesh, &w, &pose, &tw, pos, NULL, 0, NULL, &r, err, errlen);
+    double fa = r.force_n[0] * pose.rot[0] + r.force_n[1] * pose.rot[3] + r.force_n[2] * pose.rot[6];
+    if (st == BW_OK) *(sg ? back : fwd) = fmax(sg ? fa : -fa, 0.0);
+  }
+  bw_medium_work_free(&w);
+  bw_mesh_free(&mesh);
+  return st;
+}
+
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
                              char *err, size_t errlen) {
   *d = bw_thrust_default();
@@ -34,8 +67,18 @@ bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **dr
                                       s->medium.density_kg_m3, s->medium.gravity_m_s2,
                                       s->robot.depth_m, s->robot.radius_m, s->robot.length_m);
   const char *src = "paper law, buried flat-ended cylinder (closed form)";
+  double fb = f1;
+  if (s->medium.law == BW_LAW_RFT &&
+      (isnan(s->reduced.drag_fwd_n) || isnan(s->reduced.drag_back_n))) {
+    /* under rft: the co-simulation's axial resistance, the law on the robot's
+     * surface (as the medium sees it, at cosim.mesh_edge_m) at its start
+     * pose, moving along its axis each way */
+    bw_status st = spec_rft_axial(s, &f1, &fb, err, errlen);
+    if (st != BW_OK) return st;
+    src = "rft law on the robot's surface at its start pose (as the co-simulation)";
+  }
   d->drag_fwd_n = isnan(s->reduced.drag_fwd_n) ? f1 : s->reduced.drag_fwd_n;
-  d->drag_back_n = isnan(s->reduced.drag_back_n) ? f1 : s->reduced.drag_back_n;
+  d->drag_back_n = isnan(s->reduced.drag_back_n) ? fb : s->reduced.drag_back_n;
   if (!isnan(s->reduced.drag_fwd_n) || !isnan(s->reduced.drag_back_n)) src = "scenario (reduced.drag_*)";
   if (drag_source) *drag_source = src;
   if (d->duty >= 1.0)
@@ -363,9 +406,7 @@ bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *
   *d = bw_needle_default();
   d->curvature_per_m = tan(s->steering.phi0_deg * BW_DEG) / s->robot.constraint_length_m;
   d->speed_m_s = speed_m_s;
-  d->pos0_m[0] = 0;
-  d->pos0_m[1] = 0;
-  d->pos0_m[2] = -s->robot.depth_m;
+  bw_spec_start_pose(s, d->pos0_m, d->quat0);
   bw_roll_def roll = bw_roll_default();
   bw_status st = spec_roll_mode(s, &roll, err, errlen);
   if (st != BW_OK) return st;
@@ -522,6 +563,20 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   d->radius_m = s->robot.radius_m;
   d->length_m = s->robot.length_m;
   d->constraint_length_m = s->robot.constraint_length_m;
+  /* reduced.speed_m_s when set (NaN: the thrust model's mean velocity) */
+  d->speed_m_s = s->reduced.speed_m_s;
+  /* the path stops where the robot's axis leaves the sand or the container */
+  d->bounded = 1;
+  d->bounds = bw_needle_bounds_default();
+  d->bounds.length_m = s->robot.length_m;
+  d->bounds.surface_z_m = s->medium.surface_z_m;
+  d->bounds.container = s->container.enabled;
+  for (int i = 0; i < 2; ++i) {
+    d->bounds.box_min_m[i] = -0.5 * s->container.size_m[i];
+    d->bounds.box_max_m[i] = 0.5 * s->container.size_m[i];
+  }
+  d->bounds.box_min_m[2] = s->medium.surface_z_m - s->container.size_m[2];
+  d->bounds.box_max_m[2] = s->medium.surface_z_m + s->container.size_m[2]; /* open top */
   return BW_OK;
 }
 

@@ -200,13 +200,20 @@ typedef struct {
                                  (default 0.016, 0.2) */
   double constraint_length_m; /* L in the segment fits' phi0 = atan(L / R), m (default 0.2) */
   const char *drag_source;    /* where thrust's drag came from, copied into the summary */
+  double speed_m_s;           /* the needle's speed, m/s; NaN (default) = the thrust model's
+                                 mean velocity */
+  int bounded;                /* 1: stop where the path leaves bounds (default 0) */
+  bw_needle_bounds bounds;    /* the free surface and the container (bw_needle_bounds_default) */
 } bw_reduced_def;
 
 bw_reduced_def bw_reduced_default(void);
 
 /* the thrust model over whole cycles covering the duration gives the mean
- * axial speed (cycles from skip_cycles on), the needle model turns it into a
- * path under the roll inputs; samples at sample_hz. traj is allocated here
+ * axial speed (cycles from skip_cycles on; or d->speed_m_s), the needle model
+ * turns it into a path under the roll inputs; samples at sample_hz. With
+ * d->bounded a path that breaches the free surface or leaves the container
+ * stops there: BW_OK, sum->stopped and stop_msg set, traj up to the crossing
+ * (its last sample at the crossing time). traj is allocated here
  * (free with bw_traj_free). A diverged thrust run gives BW_EDIVERGED with
  * traj and sum valid up to the divergence. */
 bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
