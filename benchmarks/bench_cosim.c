@@ -14,12 +14,34 @@
 #include "scenario.h"
 #include "spec_defs.h"
 #include "engine.h"
+#include "steer.h"
 
 #ifndef BW_SOURCE_DIR
 #define BW_SOURCE_DIR "."
 #endif
 
 static char err[2048];
+
+/* the steering solve's probe: the medium on one mesh at one pose */
+typedef struct {
+  bw_medium med;
+  bw_mesh mesh;
+  bw_medium_work work;
+  bw_pose pose;
+  double ref[3];
+} probe_ctx;
+
+static bw_status probe(void *user, const double v[3], const double w[3], double F[3], double M[3],
+                       char *e, size_t elen) {
+  probe_ctx *p = user;
+  bw_twist tw;
+  for (int i = 0; i < 3; ++i) tw.v_m_s[i] = v[i], tw.w_rad_s[i] = w[i];
+  bw_medium_result r;
+  bw_status st = bw_medium_eval(&p->med, &p->mesh, &p->work, &p->pose, &tw, p->ref, NULL, 0, NULL,
+                                &r, e, elen);
+  for (int i = 0; i < 3; ++i) F[i] = r.force_n[i], M[i] = r.moment_nm[i];
+  return st;
+}
 
 static int load(bw_spec *s, const char *law, double duration_s) {
   bw_spec_default(s);
@@ -89,6 +111,86 @@ int main(int argc, char **argv) {
     bw_bench_record(&b, name, "per step: disturbed map", p.disturbed_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "per step: output", p.output_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "net displacement", sum.net_displacement_m, "m", 1, "");
+  }
+
+  /* 1b. the same under rft with the full 3D balance (the file says held):
+   * bearing and balance; a run that leaves the sand stops there, the
+   * realtime factor is over the time simulated */
+  const char *modes[2] = {"bearing", "balance"};
+  for (int m = 0; m < 2; ++m) {
+    bw_spec s;
+    if (load(&s, "rft", dur)) return 1;
+    char a[64];
+    snprintf(a, sizeof a, "cosim.weight=%s", modes[m]);
+    bw_scenario_set(&s, a, err, sizeof err);
+    bw_cosim_profile p;
+    bw_run_summary sum;
+    int nf = 0;
+    double w = run(&s, &p, &sum, &nf);
+    if (w < 0) return 1;
+    double simulated = (double)p.steps * s.sim.dt_s;
+    char name[64], note[256];
+    snprintf(name, sizeof name, "s_curve_rft_%s", modes[m]);
+    snprintf(note, sizeof note, "%.3g s simulated%s%s", simulated, sum.stopped ? ": " : "",
+             sum.stopped ? sum.stop_msg : "");
+    bw_bench_record(&b, name, "realtime factor", simulated / w, "x", 1, note);
+    bw_bench_record(&b, name, "per step: medium", p.medium_s * 1e6 / (double)p.steps, "us/step", 1,
+                    "");
+  }
+
+  /* 1c. one steering solve (four unknowns, bearing: no gravity in it) on the
+   * s_curve robot's surface at 45 mm: cold (corner test, eight starts) and
+   * warm (the pose moved by 0.1 mm since the last solve, Newton steps to
+   * |G| < 1e-4 N) */
+  {
+    bw_spec s;
+    if (load(&s, "rft", 1.0)) return 1;
+    s.robot.mesh_edge_m = s.cosim.mesh_edge_m;
+    probe_ctx pc;
+    if (bw_spec_medium(&s, &pc.med, err, sizeof err) != BW_OK ||
+        bw_spec_robot_mesh(&s, &pc.mesh, err, sizeof err) != BW_OK ||
+        bw_medium_work_init(&pc.work, &pc.mesh, err, sizeof err) != BW_OK) {
+      fprintf(stderr, "bench_cosim: %s\n", err);
+      return 1;
+    }
+    double pos[3] = {0, 0, -s.robot.depth_m};
+    bw_pose_from_rpy(&pc.pose, pos, 0, 0, 0);
+    bw_steer_problem pb = {0};
+    pb.n = 4;
+    pb.sg = 1.0;
+    for (int k = 0; k < 3; ++k) pb.e[k][k] = 1.0;
+    pb.length_m = s.robot.length_m;
+    pb.tol_n2 = 1e-8;
+    pb.restart_n2 = 1e-4;
+    int reps = quick ? 5 : 20;
+    double cold = INFINITY;
+    long cold_evals = 0;
+    bw_steer_state st;
+    for (int r = 0; r < reps; ++r) {
+      memset(&st, 0, sizeof st);
+      pc.ref[0] = 0.1, pc.ref[1] = 0, pc.ref[2] = pos[2];
+      double t0 = bw_bench_now();
+      if (bw_steer_solve(&pb, probe, &pc, &st, 40, err, sizeof err) != BW_OK) return 1;
+      cold = fmin(cold, bw_bench_now() - t0);
+      cold_evals = st.evals;
+    }
+    int nwarm = quick ? 50 : 400;
+    long e0 = st.evals;
+    double t0 = bw_bench_now();
+    for (int r = 0; r < nwarm; ++r) {
+      pc.pose.pos_m[0] += 1e-4;
+      pc.ref[0] += 1e-4;
+      if (bw_steer_solve(&pb, probe, &pc, &st, 8, err, sizeof err) != BW_OK) return 1;
+    }
+    double warm = (bw_bench_now() - t0) / nwarm;
+    char note[160];
+    snprintf(note, sizeof note, "%d facets, %ld kernel evaluations", pc.mesh.nfacet, cold_evals);
+    bw_bench_record(&b, "steer_solve", "cold", cold * 1e6, "us", reps, note);
+    snprintf(note, sizeof note, "%.3g kernel evaluations per solve",
+             (double)(st.evals - e0) / nwarm);
+    bw_bench_record(&b, "steer_solve", "warm", warm * 1e6, "us", nwarm, note);
+    bw_medium_work_free(&pc.work);
+    bw_mesh_free(&pc.mesh);
   }
 
   /* 2. cost per step vs facet count: rft, the medium evaluated every step

@@ -480,26 +480,19 @@ static bw_status qs_problem(bw_cosim *c, const frame *f, int d, bw_steer_problem
 }
 
 /* the steering solve for direction d (warm-started; a cold first solve takes
- * up to 40 Newton steps), then the law's axial resistance at the solution */
+ * up to 40 Newton steps), and the law's axial resistance at the solution
+ * (from the solve's own last evaluation) */
 static bw_status qs_solve(bw_cosim *c, const frame *f, int d, char *err, size_t errlen) {
   bw_steer_problem p;
   bw_status st = qs_problem(c, f, d, &p);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's bodies");
   qs_user u = {c, f};
   /* warm: Newton steps until |G| < 1e-4 N (usually one), at most 8 */
-  p.tol_n2 = 1e-8;
+  p.tol_n2 = 1e-6;
   p.restart_n2 = 1e-4; /* |G| = 10 mN: a trapped iteration */
   st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? 8 : 40, err, errlen);
   if (st != BW_OK) return st;
-  const double *r = c->qs[d].r;
-  double v[3], w[3], F[3], M[3];
-  double s3 = p.n == 4 ? r[1] : 0.0, k2 = p.n == 4 ? r[2] : 0.0;
-  for (int i = 0; i < 3; ++i) {
-    v[i] = p.sg * f->e[0][i] + r[0] * f->e[1][i] + s3 * f->e[2][i];
-    w[i] = k2 * f->e[1][i] + r[3] * f->e[2][i];
-  }
-  if ((st = probe(c, f, v, w, F, M, err, errlen)) != BW_OK) return st;
-  c->ax_twist_n[d] = fmax(-p.sg * dot3(F, f->e[0]), 0.0);
+  c->ax_twist_n[d] = fmax(-p.sg * c->qs[d].axial_n, 0.0);
   return BW_OK;
 }
 

@@ -24,9 +24,10 @@ static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void
 /* unknown j of the solve -> index into r (planar: s2, k3) */
 static int slot(const bw_steer_problem *p, int j) { return p->n == 2 ? (j == 0 ? 0 : 3) : j; }
 
-bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
-                            const double r[BW_STEER_MAXN], double G[BW_STEER_MAXN], char *err,
-                            size_t errlen) {
+/* the residual, and the medium's force along e1 there (N) */
+static bw_status residual(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                          const double r[BW_STEER_MAXN], double G[BW_STEER_MAXN], double *axial,
+                          char *err, size_t errlen) {
   double v[3], w[3], F[3], M[3];
   const double *e1 = p->e[0], *e2 = p->e[1], *e3 = p->e[2];
   int planar = p->n == 2;
@@ -37,6 +38,7 @@ bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, 
   }
   bw_status st = probe(user, v, w, F, M, err, errlen);
   if (st != BW_OK) return st;
+  if (axial) *axial = F[0] * e1[0] + F[1] * e1[1] + F[2] * e1[2];
   for (int i = 0; i < 3; ++i) {
     F[i] += p->ext_f_n[i];
     M[i] += p->ext_m_nm[i];
@@ -56,6 +58,12 @@ bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, 
     G[3] = m3;
   }
   return BW_OK;
+}
+
+bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                            const double r[BW_STEER_MAXN], double G[BW_STEER_MAXN], char *err,
+                            size_t errlen) {
+  return residual(p, probe, user, r, G, NULL, err, errlen);
 }
 
 static double merit(int n, const double *G) {
@@ -150,7 +158,7 @@ static bw_status corner_solves(const bw_steer_problem *p, bw_steer_probe_fn prob
                                size_t errlen) {
   const int n = p->n;
   const double zero[4] = {0, 0, 0, 0};
-  bw_status st = bw_steer_residual(p, probe, user, zero, G, err, errlen);
+  bw_status st = residual(p, probe, user, zero, G, &s->axial_n, err, errlen);
   if (st != BW_OK) return st;
   s->evals++;
   double lo[4], hi[4];
@@ -216,7 +224,7 @@ static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void
   const int n = p->n;
   const double tol = p->tol_n2 > 0 ? p->tol_n2 : 1e-20;
   double G[4];
-  bw_status st = bw_steer_residual(p, probe, user, s->r, G, err, errlen);
+  bw_status st = residual(p, probe, user, s->r, G, &s->axial_n, err, errlen);
   if (st != BW_OK) return st;
   s->evals++;
   s->trapped = 0;
@@ -243,14 +251,20 @@ static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void
         int q = slot(p, j);
         rn[q] = fmax(-R_MAX[q], fmin(R_MAX[q], s->r[q] - sc * dr[j]));
       }
-      if ((st = bw_steer_residual(p, probe, user, rn, Gn, err, errlen)) != BW_OK) return st;
+      double an;
+      if ((st = residual(p, probe, user, rn, Gn, &an, err, errlen)) != BW_OK) return st;
       s->evals++;
       if (merit(n, Gn) < m0) {
+        s->axial_n = an;
         memcpy(s->r, rn, sizeof rn);
         memcpy(G, Gn, sizeof Gn);
         kept = 1;
       }
     }
+    /* good enough (below restart_n2) and no longer improving much: the law's
+     * kinks leave a floor that more steps do not lower */
+    const double ok = p->restart_n2;
+    if (ok > 0 && merit(n, G) < ok && (!kept || merit(n, G) > 0.5 * m0)) break;
     if (!kept) {
       /* no descent: with a stale Jacobian take a fresh one, else stop here */
       s->age = 0;

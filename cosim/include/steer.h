@@ -45,7 +45,8 @@ typedef struct {
   double ext_m_nm[3];  /* its moment about the reference point, world, N m */
   double tol_n2;       /* stop once |G|^2 is below this, N^2 (0: 1e-20) */
   double restart_n2;   /* a warm solve trapped above this |G|^2 (N^2) is redone from the
-                          cold starts, keeping the better (0: never) */
+                          cold starts, keeping the better; below it, a step that fails or
+                          halves |G|^2 no more ends the solve (0: never) */
 } bw_steer_problem;
 
 /* the solver's memory for one direction of motion (zero it to start) */
@@ -56,6 +57,7 @@ typedef struct {
   int solved;                /* a first (cold) solve was done */
   double merit;              /* |G|^2 (N^2) at r after the last solve */
   int trapped;               /* the last iteration stopped: no descent on a fresh Jacobian */
+  double axial_n;            /* the medium's force along e1 at r (without ext), N */
   long evals;                /* probe calls so far */
 } bw_steer_state;
 
