@@ -888,6 +888,27 @@ out:
   return st;
 }
 
+bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
+                             char *err, size_t errlen) {
+  if (!c || !r) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
+  if (!c->steer)
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: the steering balance needs medium.law = rft");
+  frame f;
+  bw_status st = get_frame(c, &f);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
+  if ((st = refresh_bounds(c, &f, err, errlen)) != BW_OK) return st;
+  int d = backward ? 1 : 0;
+  bw_steer_state keep = c->qs[d];
+  memset(&c->qs[d], 0, sizeof c->qs[d]);
+  st = qs_solve(c, &f, d, err, errlen);
+  if (st == BW_OK) {
+    memcpy(r, c->qs[d].r, 4 * sizeof *r);
+    if (residual_n) *residual_n = sqrt(c->qs[d].merit);
+  }
+  c->qs[d] = keep;
+  return st;
+}
+
 bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
                                 size_t errlen) {
   if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");

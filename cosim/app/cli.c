@@ -183,6 +183,16 @@ static const bw_cli_command commands[] = {
      "  --facets FILE.csv   per-facet forces (world frame, N)\n"
      "  --vtp FILE.vtp      the surface with per-facet traction for ParaView\n",
      "mesh position rpy-deg velocity omega facets vtp", "", 1, BW_OPT_SET, bw_cmd_force},
+    {"steer", "steer [SCENARIO.ini]: the 3D turn vector over the bevel's roll (polar plot)",
+     "usage: burrow steer [SCENARIO.ini] [--step-deg D] [--set section.key=value]... [--out DIR]\n"
+     "  The quasi-static steering balance of the co-simulation (medium.law = rft, the\n"
+     "  scenario's cosim.weight) at the start pose for the bevel rolled to psi = 0, D,\n"
+     "  2D, ... < 360 deg (D default 15), forward and backward: sideslips s2, s3 and turn\n"
+     "  rates k2, k3 per metre slid along the axis. The nose turns toward\n"
+     "  k3 e2 - k2 e3; the needle model's is kappa (cos psi e2 + sin psi e3). Writes\n"
+     "  steer.csv and steer_polar.png (the forward turn vector over psi in the plane\n"
+     "  normal to the axis, e2 right, e3 up, beside the needle model's circle).\n",
+     "step-deg", "", 1, BW_OPT_SET | BW_OPT_OUT | BW_OPT_PROGRESS, bw_cmd_steer},
 };
 
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);

@@ -676,3 +676,101 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (st != BW_OK) return fail(st, err);
   return 0;
 }
+
+/* ---- burrow steer ---- */
+
+int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  (void)cmd;
+  bw_spec s;
+  int rc = bw_cli_load_spec(o, &s);
+  if (rc) return rc;
+  char err[2048], dir[1024], path[1200];
+  double step = 15.0;
+  const char *v = bw_cli_named(o, "step-deg");
+  if (v) {
+    char *end;
+    step = strtod(v, &end);
+    if (end == v || *end || !(step >= 1.0 && step <= 180.0)) {
+      fprintf(stderr, "burrow steer: --step-deg %s: expected a number of degrees in [1, 180]\n", v);
+      return 2;
+    }
+  }
+  if (s.medium.law != BW_LAW_RFT)
+    return fail(bw_spec_key_error(&s, "medium", "law", err, sizeof err,
+                                  "burrow steer needs rft (the paper law does not steer)"),
+                err);
+  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
+  int n = (int)floor(360.0 / step - 1e-9) + 1;
+  double *buf = malloc(sizeof(double) * (size_t)(12 * n + 4 * 181));
+  if (!buf) return fail(BW_ENOMEM, "out of memory");
+  double *psi = buf, *R = psi + n; /* R: n x 10 (r fwd 4, res fwd, r back 4, res back) */
+  double *ty = R + 10 * n, *tz = ty + n, *cy = tz + n, *cz = cy + 181;
+  bw_status st = BW_OK;
+  for (int i = 0; i < n && st == BW_OK; ++i) {
+    psi[i] = i * step;
+    bw_spec si = s;
+    char a[64];
+    snprintf(a, sizeof a, "steering.roll_deg=%.17g", psi[i]);
+    st = bw_scenario_set(&si, a, err, sizeof err);
+    snprintf(a, sizeof a, "steering.schedule=");
+    if (st == BW_OK) st = bw_scenario_set(&si, a, err, sizeof err);
+    bw_cosim *c = NULL;
+    if (st == BW_OK) st = bw_spec_cosim_create(&si, &c, err, sizeof err);
+    for (int d = 0; d < 2 && st == BW_OK; ++d)
+      st = bw_cosim_steer_now(c, d, &R[10 * i + 5 * d], &R[10 * i + 5 * d + 4], err, sizeof err);
+    bw_cosim_free(c);
+    /* the nose turns toward k3 e2 - k2 e3 */
+    ty[i] = R[10 * i + 3];
+    tz[i] = -R[10 * i + 2];
+  }
+  if (st != BW_OK) {
+    free(buf);
+    return fail(st, err);
+  }
+  double kappa = tan(s.steering.phi0_deg * BW_DEG) / s.robot.constraint_length_m;
+  bw_path_join(path, sizeof path, dir, "steer.csv");
+  bw_outfile f;
+  if ((st = bw_outfile_open(&f, path, err, sizeof err)) == BW_OK) {
+    fputs("psi_deg,s2_fwd,s3_fwd,k2_fwd_1_m,k3_fwd_1_m,residual_fwd_n,s2_back,s3_back,"
+          "k2_back_1_m,k3_back_1_m,residual_back_n\n", f.fp);
+    for (int i = 0; i < n; ++i) {
+      fprintf(f.fp, "%.17g", psi[i]);
+      for (int k = 0; k < 10; ++k) fprintf(f.fp, ",%.9g", R[10 * i + k]);
+      fputc('\n', f.fp);
+    }
+    st = bw_outfile_commit(&f, err, sizeof err);
+  }
+  if (st == BW_OK && s.output.plots) {
+    /* close the locus and draw the needle model's circle */
+    double *ly = malloc(sizeof(double) * (size_t)(2 * (n + 1)));
+    if (!ly) st = bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+    else {
+      double *lz = ly + n + 1;
+      for (int i = 0; i <= n; ++i) ly[i] = ty[i % n], lz[i] = tz[i % n];
+      for (int j = 0; j <= 180; ++j) {
+        double a = 2.0 * BW_PI * j / 180.0;
+        cy[j] = kappa * cos(a), cz[j] = kappa * sin(a);
+      }
+      char title[256], name[128];
+      bw_spec_name(&s, name, sizeof name);
+      char wname[32];
+      bw_spec_format_key(&s, bw_key_find("cosim", "weight"), wname, sizeof wname);
+      snprintf(title, sizeof title, "%s: turn vector over psi (%s), step %g deg", name, wname, step);
+      bw_series sr[3] = {{ly, lz, n + 1, "co-simulation balance (forward)", 1, 0},
+                         {ty, tz, n, NULL, 1, 1},
+                         {cy, cz, 181, "needle model: kappa (cos psi, sin psi)", 9, 2}};
+      bw_plot_def pd = {title, "toward e2 (1/m)", "toward e3, up (1/m)", 1, 700, 700};
+      bw_path_join(path, sizeof path, dir, "steer_polar.png");
+      st = bw_plot_lines(path, &pd, sr, 3, err, sizeof err);
+      free(ly);
+    }
+  }
+  if (st == BW_OK && !o->quiet) {
+    printf("psi_deg  k2_fwd  k3_fwd  (1/m; the nose turns toward k3 e2 - k2 e3)\n");
+    for (int i = 0; i < n; ++i)
+      printf("%7.1f %8.4f %8.4f\n", psi[i], R[10 * i + 2], R[10 * i + 3]);
+    printf("results: %s/{steer.csv%s}\n", dir, s.output.plots ? ", steer_polar.png" : "");
+  }
+  free(buf);
+  return st == BW_OK ? 0 : fail(st, err);
+}

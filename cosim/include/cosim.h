@@ -183,6 +183,15 @@ bw_robot *bw_cosim_robot(bw_cosim *c);
 bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
                                 size_t errlen);
 
+/* The steering balance at the current state (before a run: the start pose,
+ * the tip at the roll's first angle), solved cold in the def's weight mode for
+ * forward (backward = 0) or backward motion: r = (s2, s3, k2, k3), sideslip
+ * along e2, e3 and turn rates about e2, e3 per unit axial speed (held: s3 =
+ * k2 = 0), and |G| the balance's residual there (N). rft only (BW_EINPUT
+ * otherwise). The nose turns toward k3 e2 - k2 e3 per metre slid. */
+bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
+                             char *err, size_t errlen);
+
 /* facets of the meshes the medium sees (shell + tip) */
 int bw_cosim_facet_count(const bw_cosim *c);
 
