@@ -25,7 +25,10 @@ if(DEFINED ENV{CI})
   list(APPEND BW_WARN -Werror)
 endif()
 add_library(burrow_flags INTERFACE)
-target_compile_options(burrow_flags INTERFACE ${BW_WARN} -fno-math-errno)
+# -ffp-contract=off: no fused multiply-add contraction, so results are the
+# same bytes on every machine and compiler mode (C_EXTENSIONS OFF implies it
+# for GCC's C, but C++ and -march=native builds would not; say it)
+target_compile_options(burrow_flags INTERFACE ${BW_WARN} -fno-math-errno -ffp-contract=off)
 if(BURROW_NATIVE)
   target_compile_options(burrow_flags INTERFACE -march=native)
 endif()

@@ -9,9 +9,6 @@
 
 #include "media.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 /* the robot's shell: a flat-ended cylinder of radius r along x, 0..len, with
  * nseg sides: 4 nseg triangles */
@@ -22,7 +19,7 @@ static int shell_mesh(int nseg, double r, double len, bw_mesh *m) {
   if (!v || !t) return 1;
   v[0] = 0, v[1] = 0, v[2] = 0, v[3] = len, v[4] = 0, v[5] = 0;
   for (int i = 0; i < nseg; ++i) {
-    double th = 2 * M_PI * i / nseg;
+    double th = 2 * BW_PI * i / nseg;
     double *a = v + 3 * (2 + 2 * i);
     a[0] = 0, a[1] = r * cos(th), a[2] = r * sin(th);
     a[3] = len, a[4] = a[1], a[5] = a[2];

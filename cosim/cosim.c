@@ -56,9 +56,8 @@ struct bw_cosim {
   bw_cosim_profile prof;
 };
 
-static double dot3(const double a[3], const double b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+/* core.h's dot product (the steering solve spells it dot3) */
+#define dot3 bw_dot3
 
 /* world point body_x along the body's +x axis from its origin */
 static void axis_point(const bw_pose *p, double x, double out[3]) {

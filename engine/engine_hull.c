@@ -8,20 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void sub3(const double *a, const double *b, double *o) {
-  o[0] = a[0] - b[0];
-  o[1] = a[1] - b[1];
-  o[2] = a[2] - b[2];
-}
-static void cross3(const double *a, const double *b, double *o) {
-  o[0] = a[1] * b[2] - a[2] * b[1];
-  o[1] = a[2] * b[0] - a[0] * b[2];
-  o[2] = a[0] * b[1] - a[1] * b[0];
-}
-static double dot3(const double *a, const double *b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 void bw_hull_free(bw_hull *h) {
   free(h->pts);
   free(h->planes);
@@ -92,20 +78,20 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
     for (int j = i + 1; j < n; ++j)
       for (int k = j + 1; k < n; ++k) {
         double a[3], b[3], nn[3];
-        sub3(pts + 3 * j, pts + 3 * i, a);
-        sub3(pts + 3 * k, pts + 3 * i, b);
-        cross3(a, b, nn);
-        double len = sqrt(dot3(nn, nn));
+        bw_sub3(pts + 3 * j, pts + 3 * i, a);
+        bw_sub3(pts + 3 * k, pts + 3 * i, b);
+        bw_cross3(a, b, nn);
+        double len = sqrt(bw_dot3(nn, nn));
         if (len <= 1e-12 * scale * scale) continue;
         for (int q = 0; q < 3; ++q) nn[q] /= len;
         double pi[3];
-        sub3(pts + 3 * i, c, pi);
-        double d = dot3(nn, pi);
+        bw_sub3(pts + 3 * i, c, pi);
+        double d = bw_dot3(nn, pi);
         int above = 0, below = 0;
         for (int m = 0; m < n && !(above && below); ++m) {
           double pm[3];
-          sub3(pts + 3 * m, c, pm);
-          double s = dot3(nn, pm) - d;
+          bw_sub3(pts + 3 * m, c, pm);
+          double s = bw_dot3(nn, pm) - d;
           if (s > eps) above = 1;
           if (s < -eps) below = 1;
         }
@@ -116,7 +102,7 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
         }
         int dup = 0;
         for (int p = 0; p < np && !dup; ++p)
-          if (dot3(planes + 4 * p, nn) > 1 - 1e-9 && fabs(planes[4 * p + 3] - d) <= eps) dup = 1;
+          if (bw_dot3(planes + 4 * p, nn) > 1 - 1e-9 && fabs(planes[4 * p + 3] - d) <= eps) dup = 1;
         if (dup) continue;
         if (np == cap) {
           free(planes);
@@ -145,17 +131,17 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
     const double *nn = planes + 4 * p;
     double u[3], v[3], t[3] = {1, 0, 0};
     if (fabs(nn[0]) > 0.6) t[0] = 0, t[1] = 1;
-    cross3(nn, t, u);
-    double lu = sqrt(dot3(u, u));
+    bw_cross3(nn, t, u);
+    double lu = sqrt(bw_dot3(u, u));
     for (int q = 0; q < 3; ++q) u[q] /= lu;
-    cross3(nn, u, v); /* (u, v, n) right-handed: CCW in (u, v) is CCW from outside */
+    bw_cross3(nn, u, v); /* (u, v, n) right-handed: CCW in (u, v) is CCW from outside */
     int m = 0;
     for (int i = 0; i < n; ++i) {
       double pm[3];
-      sub3(pts + 3 * i, c, pm);
-      if (fabs(dot3(nn, pm) - nn[3]) <= eps) {
-        p2[m].x = dot3(u, pm);
-        p2[m].y = dot3(v, pm);
+      bw_sub3(pts + 3 * i, c, pm);
+      if (fabs(bw_dot3(nn, pm) - nn[3]) <= eps) {
+        p2[m].x = bw_dot3(u, pm);
+        p2[m].y = bw_dot3(v, pm);
         p2[m].i = i;
         ++m;
       }
@@ -175,7 +161,7 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
   free(p2);
 
   /* ODE's planes are in the shape frame: undo the centring */
-  for (int p = 0; p < np; ++p) planes[4 * p + 3] += dot3(planes + 4 * p, c);
+  for (int p = 0; p < np; ++p) planes[4 * p + 3] += bw_dot3(planes + 4 * p, c);
   h->pts = malloc(sizeof(double) * 3 * (size_t)n);
   if (!h->pts) {
     free(polys), free(tris), free(planes);

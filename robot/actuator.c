@@ -3,9 +3,6 @@
 
 #include <math.h>
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 bw_solenoid_def bw_solenoid_default(void) {
   bw_solenoid_def d = {0};
@@ -166,7 +163,7 @@ bw_status bw_tipmotor_check(const bw_tipmotor_def *d, char *err, size_t errlen) 
 
 double bw_tipmotor_rate(const bw_tipmotor_def *d, double psi_rad, double psi_target_rad,
                         double target_rate_rad_s) {
-  const double lim = d->rate_limit_deg_s * (M_PI / 180.0);
+  const double lim = d->rate_limit_deg_s * (BW_PI / 180.0);
   double w = target_rate_rad_s + d->gain_per_s * (psi_target_rad - psi_rad);
   return fmin(lim, fmax(-lim, w));
 }

@@ -8,9 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 #define HULL_DIRS 128    /* support directions sampled for a part's collision hull */
 #define ROBOT_DOUBLES 12 /* the robot's own saved state (below) */
@@ -134,10 +131,6 @@ bw_status bw_robot_check(const bw_robot_def *d, char *err, size_t errlen) {
 
 /* ---- small vector helpers ---- */
 
-static double dot3(const double a[3], const double b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 static void to_engine_mass(const bw_robot_mass *m, bw_engine_mass *o) {
   o->mass_kg = m->mass_kg;
   for (int i = 0; i < 3; ++i) o->com_m[i] = m->com_m[i];
@@ -155,14 +148,14 @@ static void to_engine_mass(const bw_robot_mass *m, bw_engine_mass *o) {
 static bw_status add_hull(bw_engine *e, bw_engine_body b, const bw_mesh *m, char *err,
                           size_t errlen) {
   int idx[HULL_DIRS], n = 0;
-  const double ga = M_PI * (3.0 - sqrt(5.0));
+  const double ga = BW_PI * (3.0 - sqrt(5.0));
   for (int k = 0; k < HULL_DIRS; ++k) {
     double z = 1.0 - (2.0 * k + 1.0) / HULL_DIRS, r = sqrt(1.0 - z * z);
     double d[3] = {r * cos(ga * k), r * sin(ga * k), z};
     int best = 0;
     double bv = -INFINITY;
     for (int i = 0; i < m->nvert; ++i) {
-      double v = dot3(d, &m->vert[3 * i]);
+      double v = bw_dot3(d, &m->vert[3 * i]);
       if (v > bv) bv = v, best = i;
     }
     int seen = 0;
@@ -402,7 +395,7 @@ static void after_step(bw_robot *r, double f, int stuck) {
   bw_engine_hinge_angle(r->e, r->hinge, &a, NULL);
   double da = a - r->hinge_last_rad;
   /* unwrap: the tip turns far less than pi in one step */
-  da -= 2.0 * M_PI * floor(da / (2.0 * M_PI) + 0.5);
+  da -= 2.0 * BW_PI * floor(da / (2.0 * BW_PI) + 0.5);
   r->psi_rad += da;
   r->hinge_last_rad = a;
 }
@@ -540,10 +533,10 @@ bw_status bw_robot_get_status(const bw_robot *r, bw_robot_status *o) {
   for (int i = 0; i < 3; ++i) o->axis[i] = s.rot[3 * i];
   double d[3] = {s.pos_m[0] - r->pos0_m[0], s.pos_m[1] - r->pos0_m[1],
                  s.pos_m[2] - r->pos0_m[2]};
-  o->s1_m = dot3(d, r->axis0);
+  o->s1_m = bw_dot3(d, r->axis0);
   double v[3];
   bw_engine_body_point_velocity(r->e, r->body[BW_ROBOT_SHELL], s.pos_m, v);
-  o->v1_m_s = dot3(v, o->axis);
+  o->v1_m_s = bw_dot3(v, o->axis);
   bw_engine_slider_position(r->e, r->slider, &o->x_m, &o->xdot_m_s);
   o->solenoid_n = r->solenoid_n;
   o->eta = r->eta;

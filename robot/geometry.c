@@ -6,15 +6,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 bw_robot_geometry_def bw_robot_geometry_default(void) {
   bw_robot_geometry_def d;
   d.radius_m = 0.016;
   d.length_m = 0.2;
-  d.bevel_angle_rad = 30.0 * M_PI / 180.0;
+  d.bevel_angle_rad = 30.0 * BW_PI / 180.0;
   d.tip_collar_m = 0.01;
   d.mesh_edge_m = 0.002;
   d.fin_length_m = 0.0;
@@ -25,7 +22,7 @@ bw_robot_geometry_def bw_robot_geometry_default(void) {
 
 /* 2 R / tan a, exactly 0 for a flat front (tan(pi/2) is finite in floating point) */
 static double bevel_len(const bw_robot_geometry_def *d) {
-  if (d->bevel_angle_rad >= 0.5 * M_PI) return 0.0;
+  if (d->bevel_angle_rad >= 0.5 * BW_PI) return 0.0;
   return 2.0 * d->radius_m / tan(d->bevel_angle_rad);
 }
 
@@ -49,7 +46,7 @@ bw_status bw_robot_geometry_check(const bw_robot_geometry_def *d, char *err, siz
   POSITIVE(tip_collar_m)
   POSITIVE(mesh_edge_m)
 #undef POSITIVE
-  if (!(d->bevel_angle_rad > 0 && d->bevel_angle_rad <= 0.5 * M_PI))
+  if (!(d->bevel_angle_rad > 0 && d->bevel_angle_rad <= 0.5 * BW_PI))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "robot geometry: bevel_angle_rad = %g: must be in (0, pi/2]",
                      d->bevel_angle_rad);
@@ -81,8 +78,8 @@ void bw_robot_geometry_analytic(const bw_robot_geometry_def *d, bw_robot_part pa
   bw_robot_dims dm = bw_robot_geometry_dims(d);
   double R = d->radius_m, V, A;
   if (part == BW_ROBOT_PART_SHELL) {
-    V = M_PI * R * R * dm.shell_len_m;
-    A = 2.0 * M_PI * R * dm.shell_len_m + 2.0 * M_PI * R * R;
+    V = BW_PI * R * R * dm.shell_len_m;
+    A = 2.0 * BW_PI * R * dm.shell_len_m + 2.0 * BW_PI * R * R;
   } else if (part == BW_ROBOT_PART_FIN) {
     double l = d->fin_length_m, w = d->fin_width_m > 0 ? d->fin_width_m : 2.0 * R,
            t = d->fin_thickness_m;
@@ -90,10 +87,10 @@ void bw_robot_geometry_analytic(const bw_robot_geometry_def *d, bw_robot_part pa
     A = l > 0 ? 2.0 * (l * w + l * t + w * t) : 0.0;
   } else {
     double c = d->tip_collar_m, Lb = dm.bevel_len_m;
-    V = M_PI * R * R * (c + 0.5 * Lb);
+    V = BW_PI * R * R * (c + 0.5 * Lb);
     /* rear disk + collar + the cut side (half of 2 pi R Lb) + the elliptic face */
-    A = M_PI * R * R + 2.0 * M_PI * R * c + M_PI * R * Lb +
-        M_PI * R * R / sin(d->bevel_angle_rad);
+    A = BW_PI * R * R + 2.0 * BW_PI * R * c + BW_PI * R * Lb +
+        BW_PI * R * R / sin(d->bevel_angle_rad);
   }
   if (volume_m3) *volume_m3 = V;
   if (area_m2) *area_m2 = A;
@@ -211,7 +208,7 @@ static void mesh_disk(builder *b, const disk_map *m, const int *boundary, int n,
     if (nin < 3) nin = 3;
     double rho = (double)k / nr;
     for (int i = 0; i < nin; ++i) {
-      double th = 2.0 * M_PI * i / nin;
+      double th = 2.0 * BW_PI * i / nin;
       inner[i] = disk_vert(b, m, rho * cos(th), rho * sin(th));
     }
     stitch(b, inner, nin, outer, nout, m->normal);
@@ -236,7 +233,7 @@ static void mesh_side(builder *b, double R, int n, int m, double xa, double len0
                       int *grid) {
   for (int k = 0; k <= m; ++k)
     for (int i = 0; i < n; ++i) {
-      double th = 2.0 * M_PI * i / n, c = cos(th), s = sin(th);
+      double th = 2.0 * BW_PI * i / n, c = cos(th), s = sin(th);
       double len = len0 + lenb * 0.5 * (c + 1.0);
       grid[k * n + i] = add_vert(b, xa + len * k / m, R * c, R * s);
     }
@@ -245,7 +242,7 @@ static void mesh_side(builder *b, double R, int n, int m, double xa, double len0
       int i1 = (i + 1) % n;
       int a = grid[k * n + i], bb = grid[k * n + i1], c = grid[(k + 1) * n + i1],
           d = grid[(k + 1) * n + i];
-      double th = 2.0 * M_PI * (i + 0.5) / n;
+      double th = 2.0 * BW_PI * (i + 0.5) / n;
       double hint[3] = {0.0, cos(th), sin(th)};
       /* split along the shorter diagonal: better shaped near the sharp point */
       const double *pa = b->s->vert + 3 * a, *pc = b->s->vert + 3 * c;
@@ -268,7 +265,7 @@ static bw_status build_part(bw_robot_surface *s, double R, double h, double xa, 
   memset(s, 0, sizeof *s);
   builder b = {s, 0, 0, 0};
   /* angular count from the longest 3D rim edge: R dtheta stretched on the face */
-  int n = round_up4(2.0 * M_PI * R * face_stretch / h);
+  int n = round_up4(2.0 * BW_PI * R * face_stretch / h);
   int m = (int)ceil((len0 + lenb) / h - 1e-9);
   if (m < 1) m = 1;
   int *grid = malloc((size_t)(m + 1) * n * sizeof *grid);

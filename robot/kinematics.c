@@ -5,11 +5,8 @@
 #include <math.h>
 #include <stddef.h>
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
-static const double deg = M_PI / 180.0;
+static const double deg = BW_PI / 180.0;
 
 /* ---- schedule checks shared by both models ---- */
 
@@ -88,7 +85,7 @@ static bw_status check_bicycle(const bw_bicycle_def *d, char *err, size_t errlen
   if (!(d->wheelbase_m > 0) || !isfinite(d->wheelbase_m))
     return bw_errorf(BW_EINPUT, err, errlen, "bicycle: wheelbase_m = %g: must be > 0",
                      d->wheelbase_m);
-  if (!(d->steer_rad >= 0 && d->steer_rad < 0.5 * M_PI))
+  if (!(d->steer_rad >= 0 && d->steer_rad < 0.5 * BW_PI))
     return bw_errorf(BW_EINPUT, err, errlen, "bicycle: steer_rad = %g: must be in [0, pi/2)",
                      d->steer_rad);
   if (!isfinite(d->speed_m_s) || !isfinite(d->x0_m) || !isfinite(d->y0_m) ||
@@ -220,7 +217,7 @@ static double spin_part(const bw_needle_def *d, double t) {
   if (d->mode == BW_NEEDLE_ROLL_SPIN) return d->spin_rate_rad_s * t;
   if (d->mode != BW_NEEDLE_ROLL_DUTY || d->duty == 0.0) return 0.0;
   double T = d->duty_period_s, k = floor(t / T), ph = (t - k * T) / (d->duty * T);
-  return 2.0 * M_PI * d->duty_turns * (k + fmin(ph, 1.0));
+  return 2.0 * BW_PI * d->duty_turns * (k + fmin(ph, 1.0));
 }
 
 double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
@@ -383,7 +380,7 @@ bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, i
 
   /* duty phase kept as a counter so phase edges are never re-derived by floor() */
   const int duty = def->mode == BW_NEEDLE_ROLL_DUTY && def->duty > 0.0;
-  const double T = def->duty_period_s, turn = 2.0 * M_PI * def->duty_turns;
+  const double T = def->duty_period_s, turn = 2.0 * BW_PI * def->duty_turns;
   const double spin_fast = duty ? turn / (def->duty * T) : 0.0;
   long k = 0;              /* current duty period */
   int spinning = duty;     /* in the spin phase of period k */

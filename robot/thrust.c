@@ -13,9 +13,8 @@
 double bw_thrust_cylinder_drag(double mu, double gamma, double rho_kg_m3, double g,
                                double depth_m, double radius_m, double length_m) {
   /* sigma = gamma rho g d on the mantle 2 pi R L and both flat ends 2 pi R^2 */
-  const double pi = 3.14159265358979323846;
   return mu * gamma * rho_kg_m3 * g * depth_m *
-         (2.0 * pi * radius_m * length_m + 2.0 * pi * radius_m * radius_m);
+         (2.0 * BW_PI * radius_m * length_m + 2.0 * BW_PI * radius_m * radius_m);
 }
 
 bw_thrust_def bw_thrust_default(void) {
@@ -105,7 +104,6 @@ bw_status bw_thrust_to_nondim(const bw_thrust_def *d, bw_thrust_nondim *nd,
   if (!(d->fmax_n > 0.0))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "thrust: fmax_n = %g: must be > 0 for the dimensionless form", d->fmax_n);
-  const double pi = 3.14159265358979323846;
   const double wn = sqrt(d->spring_n_m / d->shell_mass_kg);
   nd->mu = d->inner_mass_kg / d->shell_mass_kg;
   nd->kappa = d->impact_spring_n_m / d->spring_n_m;
@@ -113,7 +111,7 @@ bw_status bw_thrust_to_nondim(const bw_thrust_def *d, bw_thrust_nondim *nd,
   nd->alpha_back = d->drag_back_n / d->fmax_n;
   nd->beta = d->inner_friction * d->inner_mass_kg * d->gravity_m_s2 / d->fmax_n;
   nd->a_s = d->solenoid_coeff_n_m / d->spring_n_m;
-  nd->omega = 2.0 * pi * d->freq_hz / wn;
+  nd->omega = 2.0 * BW_PI * d->freq_hz / wn;
   nd->duty = d->duty;
   nd->gap = d->impact_gap_m * d->spring_n_m / d->fmax_n;
   nd->diverge_chi = d->diverge_x_m * d->spring_n_m / d->fmax_n;
@@ -139,7 +137,6 @@ bw_status bw_thrust_from_nondim(const bw_thrust_nondim *nd, const bw_thrust_scal
   if (bad_pos(nd->mu) || bad_pos(nd->omega))
     return bw_errorf(BW_EINPUT, err, errlen, "thrust: mu = %g, omega = %g: must be > 0",
                      nd->mu, nd->omega);
-  const double pi = 3.14159265358979323846;
   const double m1 = sc->shell_mass_kg, k1 = sc->spring_n_m, F = sc->fmax_n;
   *d = bw_thrust_default();
   d->shell_mass_kg = m1;
@@ -152,7 +149,7 @@ bw_status bw_thrust_from_nondim(const bw_thrust_nondim *nd, const bw_thrust_scal
   d->drag_back_n = nd->alpha_back * F;
   d->gravity_m_s2 = sc->gravity_m_s2;
   d->inner_friction = nd->beta * F / (d->inner_mass_kg * sc->gravity_m_s2);
-  d->freq_hz = nd->omega * sqrt(k1 / m1) / (2.0 * pi);
+  d->freq_hz = nd->omega * sqrt(k1 / m1) / (2.0 * BW_PI);
   d->duty = nd->duty;
   d->impact_gap_m = nd->gap * F / k1;
   d->diverge_x_m = nd->diverge_chi * F / k1;

@@ -14,9 +14,6 @@
 
 #include "robot.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 static int cmp_u64(const void *a, const void *b) {
   uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
@@ -152,9 +149,9 @@ static void test_mesh_convention(void **state) {
     if (fabs(c[0] - dm.heel_x_m - 0.5 * dm.bevel_len_m * (c[1] / d.radius_m + 1.0)) < 1e-12)
       proj += 0.5 * n[0];
   }
-  double ngon = 0.5 * nrim * d.radius_m * d.radius_m * sin(2.0 * M_PI / nrim);
+  double ngon = 0.5 * nrim * d.radius_m * d.radius_m * sin(2.0 * BW_PI / nrim);
   assert_true(fabs(proj / ngon - 1.0) < 1e-12);
-  double ellipse = M_PI * d.radius_m * d.radius_m / sin(a);
+  double ellipse = BW_PI * d.radius_m * d.radius_m / sin(a);
   assert_true(fabs(area_face / ellipse - 1.0) < 0.005);
   /* all shell vertices lie in [0, shell_len] */
   const bw_robot_surface *sh = &m.part[BW_ROBOT_PART_SHELL];
@@ -217,7 +214,7 @@ static void test_mass_cylinder(void **state) {
     for (int v = 0; v < s->nvert; ++v)
       if (s->vert[3 * v] == 0.0 && fabs(hypot(s->vert[3 * v + 1], s->vert[3 * v + 2]) - R) < 1e-15)
         ++n;
-    double be = 2.0 * M_PI / n, Ap = 0.5 * n * R * R * sin(be);
+    double be = 2.0 * BW_PI / n, Ap = 0.5 * n * R * R * sin(be);
     double J = n * pow(R, 4) * sin(be) * (2.0 + cos(be)) / 12.0;
     /* the caps tile their n-gon exactly: no overlapping or missing facets */
     for (int cap = 0; cap < 2; ++cap) {
@@ -250,8 +247,8 @@ static void test_mass_cylinder(void **state) {
 
     /* thin shell: a closed tube of surface density sigma with two end disks */
     assert_int_equal(bw_robot_surface_mass(s, mass, BW_ROBOT_MASS_SHELL, &mp, NULL, 0), BW_OK);
-    double sig = mass / (2.0 * M_PI * R * L + 2.0 * M_PI * R * R);
-    double mt = sig * 2.0 * M_PI * R * L, md = sig * M_PI * R * R;
+    double sig = mass / (2.0 * BW_PI * R * L + 2.0 * BW_PI * R * R);
+    double mt = sig * 2.0 * BW_PI * R * L, md = sig * BW_PI * R * R;
     double Ixx = mt * R * R + 2.0 * md * R * R / 2.0;
     double Iyy = mt * (R * R / 2.0 + L * L / 12.0) + 2.0 * (md * R * R / 4.0 + md * L * L / 4.0);
     assert_true(rel_diff(mp.inertia[0], Ixx) < 0.005);
@@ -275,17 +272,17 @@ static void test_mass_tip_and_combine(void **state) {
   assert_int_equal(
       bw_robot_surface_mass(&m.part[BW_ROBOT_PART_TIP], 0.05, BW_ROBOT_MASS_SOLID, &tip, NULL, 0),
       BW_OK);
-  double V = M_PI * R * R * (c + 0.5 * Lb);
-  double ycom = M_PI * R * R * R * Lb / 8.0 / V;
-  double xint = M_PI * R * R * c * (dm.shell_len_m + 0.5 * c) +
-                dm.heel_x_m * M_PI * R * R * Lb / 2.0 + 5.0 * M_PI * R * R * Lb * Lb / 32.0;
+  double V = BW_PI * R * R * (c + 0.5 * Lb);
+  double ycom = BW_PI * R * R * R * Lb / 8.0 / V;
+  double xint = BW_PI * R * R * c * (dm.shell_len_m + 0.5 * c) +
+                dm.heel_x_m * BW_PI * R * R * Lb / 2.0 + 5.0 * BW_PI * R * R * Lb * Lb / 32.0;
   assert_true(fabs(tip.com_m[0] - xint / V) < 1e-3 * dm.tip_len_m);
   assert_true(fabs(tip.com_m[1] - ycom) < 0.01 * ycom);
   assert_true(fabs(tip.com_m[2]) < 1e-12);
   assert_true(ycom > 0); /* the sharp side (+y) carries the mass */
   bw_robot_mesh_free(&m);
 
-  d.bevel_angle_rad = 0.5 * M_PI; /* flat front: two stacked prisms */
+  d.bevel_angle_rad = 0.5 * BW_PI; /* flat front: two stacked prisms */
   assert_int_equal(bw_robot_mesh_build(&d, &m, NULL, 0), BW_OK);
   dm = bw_robot_geometry_dims(&d);
   assert_true(dm.bevel_len_m == 0.0);
@@ -300,7 +297,7 @@ static void test_mass_tip_and_combine(void **state) {
   for (int v = 0; v < s->nvert; ++v)
     if (s->vert[3 * v] == 0.0 && fabs(hypot(s->vert[3 * v + 1], s->vert[3 * v + 2]) - R) < 1e-15)
       ++n;
-  double be = 2.0 * M_PI / n, Ap = 0.5 * n * R * R * sin(be);
+  double be = 2.0 * BW_PI / n, Ap = 0.5 * n * R * R * sin(be);
   double J = n * pow(R, 4) * sin(be) * (2.0 + cos(be)) / 12.0, L = d.length_m;
   assert_true(rel_diff(body.com_m[0], 0.5 * L) < 1e-12);
   assert_true(rel_diff(body.inertia[0], 0.164 * J / Ap) < 1e-10);

@@ -13,9 +13,6 @@
 
 #include "robot.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 static void quat_mat(const double q[4], double R[9]) {
   double w = q[0], x = q[1], y = q[2], z = q[3];
@@ -110,8 +107,8 @@ static void test_bicycle_distance_schedule(void **state) {
   assert_int_equal(bw_bicycle_schedule_from_distances(dist, val, 2, 2e-3, s, NULL, 0), BW_OK);
   assert_true(s[0].t_s == 0.0 && fabs(s[1].t_s - 50.0) < 1e-12);
   assert_int_equal(bw_bicycle_sign_from_roll(0.0), 1);
-  assert_int_equal(bw_bicycle_sign_from_roll(M_PI), -1);
-  assert_int_equal(bw_bicycle_sign_from_roll(0.5 * M_PI), 0);
+  assert_int_equal(bw_bicycle_sign_from_roll(BW_PI), -1);
+  assert_int_equal(bw_bicycle_sign_from_roll(0.5 * BW_PI), 0);
   dist[1] = 0.0;
   assert_int_equal(bw_bicycle_schedule_from_distances(dist, val, 2, 2e-3, s, NULL, 0),
                    BW_EINPUT);
@@ -187,7 +184,7 @@ static void test_needle_circle_closes(void **state) {
   d.pos0_m[0] = 0.1;
   d.pos0_m[2] = -0.045;
   bw_kin_point roll[1] = {{0.0, 0.3}};
-  double R = 1.0 / d.curvature_per_m, Tc = 2.0 * M_PI * R / d.speed_m_s;
+  double R = 1.0 / d.curvature_per_m, Tc = 2.0 * BW_PI * R / d.speed_m_s;
   enum { N = 1001 };
   double *t = malloc(N * sizeof *t);
   bw_needle_pose *P = malloc(N * sizeof *P);
@@ -244,7 +241,7 @@ static void test_needle_spin_helix(void **state) {
   assert_true(worst_r < 1e-12);
   assert_true(worst_z < 1e-12);
   /* the path really winds: several turns in this run */
-  assert_true(sqrt(den) * d.speed_m_s * t[N - 1] > 4.0 * M_PI);
+  assert_true(sqrt(den) * d.speed_m_s * t[N - 1] > 4.0 * BW_PI);
 }
 
 /* duty-cycled spinning: effective curvature (1 - d) kappa toward the held angle */
@@ -275,7 +272,7 @@ static void test_needle_duty_curvature(void **state) {
     /* held at psi = 0 the path stays near the plane */
     assert_true(fabs(P[NP - 1].pos_m[2]) < 0.02 * s);
     /* the roll angle after whole periods is a whole number of turns */
-    assert_true(fabs(remainder(P[NP - 1].psi_rad, 2.0 * M_PI)) < 1e-9);
+    assert_true(fabs(remainder(P[NP - 1].psi_rad, 2.0 * BW_PI)) < 1e-9);
   }
 }
 
@@ -300,11 +297,11 @@ static void test_needle_sampling_invariance(void **state) {
   for (int k = 0; k < 3; ++k) assert_true(fabs(P[NF - 1].pos_m[k] - Q.pos_m[k]) < 1e-13);
   for (int k = 0; k < 4; ++k) assert_true(fabs(P[NF - 1].quat[k] - Q.quat[k]) < 1e-12);
   /* psi: linear during the spin phase, held after it */
-  double T = d.duty_period_s, sp = 2.0 * M_PI / (d.duty * T);
+  double T = d.duty_period_s, sp = 2.0 * BW_PI / (d.duty * T);
   double mid = 0.5 * d.duty * T;
   assert_true(fabs(bw_needle_roll_at(&d, roll, 3, mid) - (0.2 + sp * mid)) < 1e-12);
-  assert_true(fabs(bw_needle_roll_at(&d, roll, 3, 0.9 * T) - (0.2 + 2.0 * M_PI)) < 1e-12);
-  assert_true(fabs(bw_needle_roll_at(&d, roll, 3, 20.0) - (-1.1 + 8.0 * 2.0 * M_PI)) < 1e-12);
+  assert_true(fabs(bw_needle_roll_at(&d, roll, 3, 0.9 * T) - (0.2 + 2.0 * BW_PI)) < 1e-12);
+  assert_true(fabs(bw_needle_roll_at(&d, roll, 3, 20.0) - (-1.1 + 8.0 * 2.0 * BW_PI)) < 1e-12);
   free(t);
   free(P);
 }
@@ -316,7 +313,7 @@ static void test_bicycle_needle_agree(void **state) {
   bw_needle_def n = bw_needle_default();
   n.curvature_per_m = tan(b.steer_rad) / b.wheelbase_m;
   bw_kin_point sb[3] = {{0.0, 1.0}, {100.0, -1.0}, {250.0, 1.0}};
-  bw_kin_point sn[3] = {{0.0, 0.0}, {100.0, M_PI}, {250.0, 0.0}};
+  bw_kin_point sn[3] = {{0.0, 0.0}, {100.0, BW_PI}, {250.0, 0.0}};
   enum { N = 97 };
   double t[N];
   bw_bicycle_pose P[N];
@@ -328,7 +325,7 @@ static void test_bicycle_needle_agree(void **state) {
     assert_true(fabs(P[i].x_m - Q[i].pos_m[0]) < 1e-12);
     assert_true(fabs(P[i].y_m - Q[i].pos_m[1]) < 1e-12);
     assert_true(fabs(Q[i].pos_m[2]) < 1e-12);
-    double dth = remainder(P[i].theta_rad - Q[i].yaw_rad, 2.0 * M_PI);
+    double dth = remainder(P[i].theta_rad - Q[i].yaw_rad, 2.0 * BW_PI);
     assert_true(fabs(dth) < 1e-12);
     assert_true(fabs(Q[i].pitch_rad) < 1e-12);
   }
@@ -343,7 +340,7 @@ static void test_needle_pitch_plane(void **state) {
   bw_needle_pose Q[N];
   for (int i = 0; i < N; ++i) t[i] = 10.0 * (i + 1);
   for (int sgn = -1; sgn <= 1; sgn += 2) {
-    bw_kin_point s[1] = {{0.0, sgn * 0.5 * M_PI}};
+    bw_kin_point s[1] = {{0.0, sgn * 0.5 * BW_PI}};
     assert_int_equal(bw_needle_sample(&n, s, 1, t, N, Q, NULL, 0), BW_OK);
     for (int i = 0; i < N; ++i) {
       assert_true(fabs(Q[i].pos_m[1]) < 1e-14);

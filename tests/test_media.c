@@ -110,7 +110,7 @@ static void test_buoyancy_needs_closed(void **state) {
 static void test_cylinder_friction_bound_order(void **state) {
   (void)state;
   const double R = 0.016, L = 0.2, d = 0.1;
-  const double exact = MU * GAM * RHO * G * d * (2 * M_PI * R * L + 2 * M_PI * R * R);
+  const double exact = MU * GAM * RHO * G * d * (2 * BW_PI * R * L + 2 * BW_PI * R * R);
   bw_medium m = medium_of(bw_medium_default());
   double errs[6];
   int ns[6] = {8, 16, 32, 64, 128, 256};
@@ -124,7 +124,7 @@ static void test_cylinder_friction_bound_order(void **state) {
     /* the polygon prism's bound is known in closed form too */
     int n = ns[k];
     double poly = MU * GAM * RHO * G * d *
-                  (n * 2 * R * sin(M_PI / n) * L + n * R * R * sin(2 * M_PI / n));
+                  (n * 2 * R * sin(BW_PI / n) * L + n * R * R * sin(2 * BW_PI / n));
     assert_true(fabs(r.friction_bound_n - poly) < 1e-12 * poly);
     assert_true(r.axial_fwd_n == r.friction_bound_n && r.axial_back_n == r.friction_bound_n);
     if (k > 0) {
@@ -279,7 +279,7 @@ static void test_friction_at_rest_and_sliding(void **state) {
   bw_medium_result r0 = eval(&m, &b, &p, NULL, pos, NULL);
   bw_twist tw = {{0.01 * e[0], 0.01 * e[1], 0.01 * e[2]}, {0, 0, 0}};
   bw_medium_result r1 = eval(&m, &b, &p, &tw, pos, NULL);
-  double shaft = MU * GAM * RHO * G * d * n * 2 * R * sin(M_PI / n) * L;
+  double shaft = MU * GAM * RHO * G * d * n * 2 * R * sin(BW_PI / n) * L;
   double fe = (r1.force_n[0] - r1.pressure_force_n[0]) * e[0] +
               (r1.force_n[1] - r1.pressure_force_n[1]) * e[1] +
               (r1.force_n[2] - r1.pressure_force_n[2]) * e[2];

@@ -36,9 +36,9 @@ static void test_straight_sweep_volume(void **state) {
     long n;
     assert_int_equal(bw_disturbed_sweep(map, &body, &a, &b, &n, err, sizeof err), BW_OK);
     double v = bw_disturbed_volume(map), len = L + D, dl = sqrt(3.0) / 2 * h;
-    double vex = M_PI * R * R * len;
-    double lo = M_PI * (R - dl) * (R - dl) * (len - 2 * dl);
-    double hi = M_PI * (R + dl) * (R + dl) * (len + 2 * dl);
+    double vex = BW_PI * R * R * len;
+    double lo = BW_PI * (R - dl) * (R - dl) * (len - 2 * dl);
+    double hi = BW_PI * (R + dl) * (R + dl) * (len + 2 * dl);
     relerr[ir] = fabs(v - vex) / vex;
     printf("  h = %.0f mm: %ld voxels, V = %.4e m^3 vs swept cylinder %.4e (%.2f %%), bound [%.4e, %.4e]\n",
            h * 1e3, n, v, vex, 100 * (v - vex) / vex, lo, hi);

@@ -35,7 +35,7 @@ static void test_box_properties(void **state) {
   shape b = shape_blob(1.0, 4, 0, 1);
   assert_int_equal(from_shape(&b, &m, err, sizeof err), BW_OK);
   assert_int_equal(bw_mesh_check_closed(&m, err, sizeof err), BW_OK);
-  assert_true(fabs(m.volume_m3 - 4.0 / 3.0 * M_PI) < 0.01 * 4.0 / 3.0 * M_PI);
+  assert_true(fabs(m.volume_m3 - 4.0 / 3.0 * BW_PI) < 0.01 * 4.0 / 3.0 * BW_PI);
   for (int k = 0; k < 3; ++k) assert_true(fabs(m.centre_m[k]) < 1e-14);
   bw_mesh_free(&m);
   shape_free(&s);

@@ -42,14 +42,14 @@ static bw_medium_result eval(const bw_medium *m, const bw_mesh *mesh, const bw_p
  * α_x(π/4, π/4) = (0.124 + 0.253 + 0.007)/√2 + 0.088 = 0.359529 */
 static void test_coefficients_by_hand(void **state) {
   (void)state;
-  assert_true(fabs(bw_rft_alpha_z(0, M_PI / 2) - 1.00) < 1e-12);
-  assert_true(fabs(bw_rft_alpha_z(0, -M_PI / 2) + 0.25) < 1e-12);
-  assert_true(fabs(bw_rft_alpha_x(M_PI / 2, 0) - 0.370) < 1e-12);
+  assert_true(fabs(bw_rft_alpha_z(0, BW_PI / 2) - 1.00) < 1e-12);
+  assert_true(fabs(bw_rft_alpha_z(0, -BW_PI / 2) + 0.25) < 1e-12);
+  assert_true(fabs(bw_rft_alpha_x(BW_PI / 2, 0) - 0.370) < 1e-12);
   assert_true(fabs(bw_rft_alpha_x(0, 0) - 0.136) < 1e-12);
-  assert_true(fabs(bw_rft_alpha_z(M_PI / 4, M_PI / 4) - 0.570160) < 1e-6);
-  assert_true(fabs(bw_rft_alpha_x(M_PI / 4, M_PI / 4) - 0.359529) < 1e-6);
+  assert_true(fabs(bw_rft_alpha_z(BW_PI / 4, BW_PI / 4) - 0.570160) < 1e-6);
+  assert_true(fabs(bw_rft_alpha_x(BW_PI / 4, BW_PI / 4) - 0.359529) < 1e-6);
   /* the C-11 term is a cosine: with a sine, α_x(π/2, 0) would be 0.377 */
-  assert_true(fabs(bw_rft_alpha_x(M_PI / 2, 0) - 0.377) > 1e-3);
+  assert_true(fabs(bw_rft_alpha_x(BW_PI / 2, 0) - 0.377) > 1e-3);
 }
 
 /* the published formula written out again, independently of the library */
@@ -94,8 +94,8 @@ static void test_flat_plate_reproduces_alpha(void **state) {
   double worst = 0;
   for (int ib = 0; ib <= 12; ++ib)
     for (int ig = 0; ig <= 12; ++ig) {
-      double beta = -M_PI / 2 + M_PI * ib / 12, gam = -M_PI / 2 + M_PI * ig / 12;
-      double th = beta - M_PI / 2, v[3] = {cos(gam), 0, -sin(gam)};
+      double beta = -BW_PI / 2 + BW_PI * ib / 12, gam = -BW_PI / 2 + BW_PI * ig / 12;
+      double th = beta - BW_PI / 2, v[3] = {cos(gam), 0, -sin(gam)};
       double n[3] = {cos(th), 0, sin(th)};
       double nv = n[0] * v[0] + n[2] * v[2];
       if (fabs(nv) < 1e-6) continue; /* moving in its own plane: not leading */
@@ -274,7 +274,7 @@ static void test_zeta_calibration(void **state) {
     bw_pose p;
     bw_pose_from_rpy(&p, pos, 0, 0, 0);
     bw_medium_result r = eval(&m, &mesh, &p, NULL, pos, BW_EVAL_AXIAL, NULL);
-    double drag = 0.2 * 0.5 * 1510 * 9.81 * depths[i] * (2 * M_PI * R * L + 2 * M_PI * R * R);
+    double drag = 0.2 * 0.5 * 1510 * 9.81 * depths[i] * (2 * BW_PI * R * L + 2 * BW_PI * R * R);
     printf("  d = %.3f m: rft axial %.5f N, paper drag %.5f N\n", depths[i], r.axial_fwd_n, drag);
     /* the 256-gon's cap is 1e-4 smaller than the circle */
     assert_true(fabs(r.axial_fwd_n - drag) < 2e-4 * drag);

@@ -8,9 +8,6 @@
 
 #include "media.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 /* growable vertex / triangle lists */
 typedef struct {
@@ -62,7 +59,7 @@ static inline shape shape_cylinder(double r, double len, int nseg, double bevel)
   shape s = {0};
   int rear = shape_vert(&s, -len / 2, 0, 0), front = shape_vert(&s, len / 2, 0, 0);
   for (int i = 0; i < nseg; ++i) {
-    double th = 2 * M_PI * i / nseg, y = r * cos(th), z = r * sin(th);
+    double th = 2 * BW_PI * i / nseg, y = r * cos(th), z = r * sin(th);
     shape_vert(&s, -len / 2, y, z);
     shape_vert(&s, len / 2 + bevel * z, y, z);
   }

@@ -18,10 +18,7 @@
 
 #include "robot.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-static const double deg = M_PI / 180.0;
+static const double deg = BW_PI / 180.0;
 
 static int setup(void **state) {
   (void)state;
@@ -113,7 +110,7 @@ static void test_roll_shared_with_needle(void **state) {
   bw_roll_def r = bw_roll_default();
   r.nsched = 2;
   r.sched[0] = (bw_kin_point){0.0, 0.0};
-  r.sched[1] = (bw_kin_point){1.0, M_PI};
+  r.sched[1] = (bw_kin_point){1.0, BW_PI};
   r.mode = BW_NEEDLE_ROLL_DUTY;
   r.duty_period_s = 0.4;
   r.duty = 0.25;
@@ -124,8 +121,8 @@ static void test_roll_shared_with_needle(void **state) {
   /* the motor loop: feed-forward plus gain, clamped at the rate limit */
   bw_tipmotor_def m = bw_tipmotor_default();
   assert_true(fabs(bw_tipmotor_rate(&m, 0.0, 0.01, 1.0) - (1.0 + 50.0 * 0.01)) < 1e-15);
-  assert_true(fabs(bw_tipmotor_rate(&m, 0.0, 3.0, 0.0) - 2.0 * M_PI) < 1e-15);
-  assert_true(fabs(bw_tipmotor_rate(&m, 0.0, -3.0, 0.0) + 2.0 * M_PI) < 1e-15);
+  assert_true(fabs(bw_tipmotor_rate(&m, 0.0, 3.0, 0.0) - 2.0 * BW_PI) < 1e-15);
+  assert_true(fabs(bw_tipmotor_rate(&m, 0.0, -3.0, 0.0) + 2.0 * BW_PI) < 1e-15);
 }
 
 /* the inner mass's Coulomb friction: a load 0.1 % below mu1 m2 g leaves it
@@ -223,7 +220,7 @@ static void test_tip_follows_schedule(void **state) {
       ++checked;
       /* the bodies' poses say the same (wrapped) */
       double dp = roll_from_poses(r) - tgt;
-      dp -= 2 * M_PI * floor(dp / (2 * M_PI) + 0.5);
+      dp -= 2 * BW_PI * floor(dp / (2 * BW_PI) + 0.5);
       assert_true(fabs(dp) < 1.0 * deg);
     }
   }
@@ -246,7 +243,7 @@ static void test_tip_spin(void **state) {
   bw_robot_def d = bw_robot_default();
   d.solenoid.fmax_n = 0.0;
   d.roll.mode = BW_NEEDLE_ROLL_SPIN;
-  d.roll.spin_rate_rad_s = 2.0 * M_PI; /* 1 turn/s, at the rate limit */
+  d.roll.spin_rate_rad_s = 2.0 * BW_PI; /* 1 turn/s, at the rate limit */
   d.tip_motor.rate_limit_deg_s = 720.0;
   bw_robot *r = build(e, &d);
   hold_shell(r);
@@ -264,7 +261,7 @@ static void test_tip_spin(void **state) {
   print_message("spin: worst lag %.3g deg, psi %.4f rad at t = %.3f s\n", worst / deg, s.psi_rad,
                 s.t_s);
   assert_true(worst < 1.0 * deg);
-  assert_true(s.psi_rad > 2.0 * M_PI * 1.4); /* unwrapped: 1.5 turns */
+  assert_true(s.psi_rad > 2.0 * BW_PI * 1.4); /* unwrapped: 1.5 turns */
   bw_robot_free(r);
   bw_engine_destroy(e);
 }
@@ -303,7 +300,7 @@ static void test_tip_reaction_torque(void **state) {
   (void)state;
   bw_engine *e = world(1e-4, 0);
   bw_robot_def d = bw_robot_default();
-  d.geometry.bevel_angle_rad = 0.5 * M_PI; /* flat front: the tip is a collar, COM on axis */
+  d.geometry.bevel_angle_rad = 0.5 * BW_PI; /* flat front: the tip is a collar, COM on axis */
   d.solenoid.fmax_n = 0.0;
   d.inner_friction = 0.0;
   d.collide = 0;

@@ -17,6 +17,21 @@ extern "C" {
 #define BW_PI 3.14159265358979323846
 #define BW_DEG (BW_PI / 180.0) /* rad per degree */
 
+/* small vector helpers (3-vectors of doubles) */
+static inline double bw_dot3(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static inline void bw_sub3(const double a[3], const double b[3], double out[3]) {
+  out[0] = a[0] - b[0];
+  out[1] = a[1] - b[1];
+  out[2] = a[2] - b[2];
+}
+static inline void bw_cross3(const double a[3], const double b[3], double out[3]) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
 /* one list defines each status code and its text (SUNDIALS-style X-macro) */
 #define BW_STATUS_LIST(X)                                            \
   X(BW_OK, "ok")                                                     \

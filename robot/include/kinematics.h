@@ -6,7 +6,7 @@
  * Schedules are plain arrays of (time, value) points: the value of point i holds
  * on [t_i, t_{i+1}); before the first point the first value holds, after the
  * last the last. Times in s, angles in rad (degrees exist only at the edge:
- * "steering.schedule = 0:0, 30:180" becomes {{0, 0}, {30, M_PI}}). */
+ * "steering.schedule = 0:0, 30:180" becomes {{0, 0}, {30, BW_PI}}). */
 #ifndef BW_ROBOT_KINEMATICS_H
 #define BW_ROBOT_KINEMATICS_H
 
