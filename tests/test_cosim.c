@@ -240,12 +240,38 @@ static void test_obstacles_in_engine(void **state) {
   bw_engine_shutdown();
 }
 
+/* actuator.volts: through newtons_per_volt, or through volts_table (linear
+ * between points, held outside), into the thrust model and the 3D robot alike */
+static void test_solenoid_voltage(void **state) {
+  (void)state;
+  char err[1024];
+  bw_spec s;
+  bw_spec_default(&s);
+  bw_thrust_def td;
+  bw_robot_def rd;
+  assert_int_equal(bw_scenario_set(&s, "actuator.volts=11.5", err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_thrust_def(&s, &td, NULL, err, sizeof err), BW_OK);
+  assert_true(fabs(td.fmax_n - 11.5 * 0.2) < 1e-15);
+  assert_int_equal(bw_scenario_set(&s, "actuator.volts_table=8:1.5, 12:2.5", err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_thrust_def(&s, &td, NULL, err, sizeof err), BW_OK);
+  assert_true(fabs(td.fmax_n - (1.5 + 3.5 / 4.0)) < 1e-15);
+  assert_int_equal(bw_spec_robot_def(&s, &rd, err, sizeof err), BW_OK);
+  assert_true(bw_solenoid_fmax(&rd.solenoid) == td.fmax_n);
+  assert_int_equal(bw_scenario_set(&s, "actuator.volts=20", err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_thrust_def(&s, &td, NULL, err, sizeof err), BW_OK);
+  assert_true(td.fmax_n == 2.5); /* held above the table */
+  assert_int_equal(bw_scenario_set(&s, "actuator.volts_table=8:1.5, 7:2.5", err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_thrust_def(&s, &td, NULL, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "actuator.volts_table"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_fit_exact_arc), cmocka_unit_test(test_fit_noise_and_line),
       cmocka_unit_test(test_eigen),         cmocka_unit_test(test_sweep_grid),
       cmocka_unit_test(test_sweep_resume),  cmocka_unit_test(test_schedule),
       cmocka_unit_test(test_reduced_pipeline), cmocka_unit_test(test_obstacles_in_engine),
+      cmocka_unit_test(test_solenoid_voltage),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

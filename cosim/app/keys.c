@@ -80,6 +80,9 @@ static const bw_key keys[] = {
       "solenoid supply voltage; > 0 sets F_max = volts x newtons_per_volt (0 = use fmax_n)"),
     K(actuator, newtons_per_volt, BW_KEY_REAL, "N/V", "0.2", NONNEG, NULL,
       "F_max per volt (the paper gives no map; 0.2 makes its 10 V the 2 N of fig. 5)"),
+    K(actuator, volts_table, BW_KEY_STRING, "V:N", "", NONE, NULL,
+      "measured F_max per voltage \"V:N, V:N, ...\" (2 to 16 points, volts increasing), "
+      "interpolated linearly and held outside; replaces newtons_per_volt when set"),
     K(actuator, tip_rate_deg_s, BW_KEY_REAL, "deg/s", "360", POS, NULL,
       "rate limit of the tip motor's roll (the paper does not give its motor's speed)"),
     K(actuator, saturate, BW_KEY_BOOL, "", "true", NONE, NULL,

@@ -85,6 +85,7 @@ typedef struct {
     double solenoid_coeff_n_m; /* alpha_s of eq. (7), N/m */
     double volts;              /* supply voltage, V (0 = use fmax_n) */
     double newtons_per_volt;   /* F_max per volt, N/V */
+    char volts_table[BW_STR_MAX]; /* "V:N, ..." measured F_max per voltage ("" = none) */
     double tip_rate_deg_s;     /* tip motor rate limit, deg/s */
     int saturate;              /* limit F to [0, F_max] */
   } actuator;

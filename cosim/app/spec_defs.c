@@ -9,8 +9,47 @@
 
 
 
-double bw_spec_fmax(const bw_spec *s) {
-  return s->actuator.volts > 0 ? s->actuator.volts * s->actuator.newtons_per_volt : s->actuator.fmax_n;
+bw_status bw_spec_solenoid_def(const bw_spec *s, bw_solenoid_def *d, char *err, size_t errlen) {
+  *d = bw_solenoid_default();
+  d->fmax_n = s->actuator.fmax_n;
+  d->coeff_n_m = s->actuator.solenoid_coeff_n_m;
+  d->freq_hz = s->actuator.freq_hz;
+  d->duty = s->actuator.duty;
+  d->saturate = s->actuator.saturate;
+  d->volts = s->actuator.volts;
+  d->newtons_per_volt = s->actuator.newtons_per_volt;
+  /* volts_table: "V:N, V:N, ..." */
+  const char *p = s->actuator.volts_table;
+  while (*p) {
+    while (isspace((unsigned char)*p) || *p == ',') ++p;
+    if (!*p) break;
+    if (d->table_n == BW_SOLENOID_TABLE_MAX)
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen, "at most %d points",
+                               BW_SOLENOID_TABLE_MAX);
+    char *end;
+    double v = strtod(p, &end);
+    if (end == p || *end != ':')
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "point %d: expected \"volts:newtons\"", d->table_n + 1);
+    p = end + 1;
+    double f = strtod(p, &end);
+    if (end == p)
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "point %d: expected \"volts:newtons\"", d->table_n + 1);
+    p = end;
+    while (isspace((unsigned char)*p)) ++p;
+    if (*p && *p != ',')
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "expected ',' between points (after point %d)", d->table_n + 1);
+    d->table_volts[d->table_n] = v;
+    d->table_fmax_n[d->table_n] = f;
+    ++d->table_n;
+  }
+  char msg[512];
+  if (bw_solenoid_check(d, msg, sizeof msg) != BW_OK)
+    return bw_spec_key_error(s, "actuator", d->table_n ? "volts_table" : "volts", err, errlen, "%s",
+                             msg);
+  return BW_OK;
 }
 
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
@@ -23,8 +62,11 @@ bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **dr
   d->impact_spring_n_m = s->robot.impact_spring_n_m;
   d->impact_gap_m = s->robot.impact_gap_m;
   d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_THRUST_STOP_FRONT : BW_THRUST_STOP_REAR;
+  bw_solenoid_def sol;
+  bw_status st = bw_spec_solenoid_def(s, &sol, err, errlen);
+  if (st != BW_OK) return st;
   d->freq_hz = s->actuator.freq_hz;
-  d->fmax_n = bw_spec_fmax(s);
+  d->fmax_n = bw_solenoid_fmax(&sol); /* the robot's solenoid: volts through its map or table */
   d->duty = s->actuator.duty;
   d->solenoid_coeff_n_m = s->actuator.solenoid_coeff_n_m;
   d->saturate = s->actuator.saturate;
@@ -388,12 +430,8 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
   d->impact_gap_m = s->robot.impact_gap_m;
   d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_ROBOT_STOP_FRONT : BW_ROBOT_STOP_REAR;
   d->gravity_m_s2 = s->medium.gravity_m_s2;
-  d->solenoid.fmax_n = bw_spec_fmax(s); /* actuator.volts x newtons_per_volt, or fmax_n */
+  if ((st = bw_spec_solenoid_def(s, &d->solenoid, err, errlen)) != BW_OK) return st;
   d->tip_motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
-  d->solenoid.coeff_n_m = s->actuator.solenoid_coeff_n_m;
-  d->solenoid.freq_hz = s->actuator.freq_hz;
-  d->solenoid.duty = s->actuator.duty;
-  d->solenoid.saturate = s->actuator.saturate;
   /* the roll: schedule, then spin or duty-cycled spinning (as the needle model's) */
   int n = 0;
   st = bw_spec_roll_schedule(s, d->roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen);

@@ -12,9 +12,10 @@
 extern "C" {
 #endif
 
-/* the solenoid's F_max: actuator.volts x newtons_per_volt when volts > 0,
- * else actuator.fmax_n */
-double bw_spec_fmax(const bw_spec *s);
+/* the solenoid of a scenario (actuator.*: F_max or volts through
+ * newtons_per_volt or volts_table, alpha_s, f, duty, saturation); its
+ * effective F_max is bw_solenoid_fmax */
+bw_status bw_spec_solenoid_def(const bw_spec *s, bw_solenoid_def *d, char *err, size_t errlen);
 
 /* the thrust model's parameters; f_fwd/f_back from reduced.* or the medium.
  * *drag_source receives "scenario" or the medium law used (may be NULL) */
