@@ -67,13 +67,13 @@ bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
                               char *err, size_t errlen) {
   sum->nseg = 0;
   if (t->n < 1) return BW_OK;
-  if (nroll < 0 || nroll > BW_RUN_ROLL_MAX || (nroll > 0 && !roll))
+  if (nroll < 0 || nroll > BW_ROLL_SCHEDULE_MAX || (nroll > 0 && !roll))
     return bw_errorf(BW_EINPUT, err, errlen, "segment fits: %d roll points (expected 0..%d)", nroll,
-                     BW_RUN_ROLL_MAX);
+                     BW_ROLL_SCHEDULE_MAX);
   double tend = t->t[t->n - 1];
   /* boundaries: 0, the schedule's times inside the run, the end */
-  double b[BW_RUN_ROLL_MAX + 2];
-  double psi[BW_RUN_ROLL_MAX + 2];
+  double b[BW_ROLL_SCHEDULE_MAX + 2];
+  double psi[BW_ROLL_SCHEDULE_MAX + 2];
   int nb = 0;
   b[nb] = 0;
   psi[nb++] = nroll > 0 ? roll[0].value : 0.0; /* no schedule: psi = 0 */

@@ -185,9 +185,9 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     speed = r.mean_velocity_m_s;
     speed_src = "thrust model";
   }
-  bw_kin_point roll[256];
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
   int nroll;
-  bw_status st = bw_spec_roll_schedule(&s, roll, 256, &nroll, err, sizeof err);
+  bw_status st = bw_spec_roll_schedule(&s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, sizeof err);
   if (st != BW_OK) return fail(st, err);
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   int n = (int)floor(s.sim.duration_s * s.sim.sample_hz + 1e-9) + 1;
@@ -207,7 +207,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     b.steer_rad = s.steering.phi0_deg * BW_DEG;
     b.speed_m_s = speed;
     radius = bw_bicycle_radius(&b);
-    bw_kin_point sign[256];
+    bw_kin_point sign[BW_ROLL_SCHEDULE_MAX];
     for (int i = 0; i < nroll; ++i) {
       sign[i].t_s = roll[i].t_s;
       sign[i].value = bw_bicycle_sign_from_roll(roll[i].value);

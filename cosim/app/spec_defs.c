@@ -520,7 +520,7 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   *d = bw_reduced_default();
   bw_status st = bw_spec_thrust_def(s, &d->thrust, &d->drag_source, err, errlen);
   if (st != BW_OK) return st;
-  st = bw_spec_roll_schedule(s, x->roll, BW_RUN_ROLL_MAX, &d->nroll, err, errlen);
+  st = bw_spec_roll_schedule(s, x->roll, BW_ROLL_SCHEDULE_MAX, &d->nroll, err, errlen);
   if (st != BW_OK) return st;
   d->roll = x->roll;
   if ((st = bw_spec_needle_def(s, 0.0, &d->needle, err, errlen)) != BW_OK) return st;
@@ -548,9 +548,9 @@ bw_status bw_spec_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *s
 
 bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
                                size_t errlen) {
-  bw_kin_point roll[BW_RUN_ROLL_MAX];
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
   int nroll;
-  bw_status st = bw_spec_roll_schedule(s, roll, BW_RUN_ROLL_MAX, &nroll, err, errlen);
+  bw_status st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen);
   if (st != BW_OK) return st;
   int spinning = s->steering.spin_deg_s != 0 || s->steering.spin_period_s > 0;
   return bw_run_fit_segments(roll, nroll, spinning, s->robot.constraint_length_m, t, sum, err,

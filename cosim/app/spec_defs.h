@@ -79,7 +79,7 @@ bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size
  * copied: def.roll points into the struct) */
 typedef struct {
   bw_reduced_def def;
-  bw_kin_point roll[BW_RUN_ROLL_MAX];
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
 } bw_spec_reduced;
 
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen);

@@ -5,7 +5,7 @@
 #define BW_TRAJ_H
 
 #include "core.h"
-#include "kinematics.h"
+#include "actuator.h" /* BW_ROLL_SCHEDULE_MAX, bw_kin_point */
 
 #ifdef __cplusplus
 extern "C" {
@@ -64,11 +64,8 @@ typedef struct {
   double drag_fwd_n, drag_back_n;
 } bw_run_summary;
 
-/* the most roll schedule points the segment fits take */
-#define BW_RUN_ROLL_MAX 256
-
 /* split [0, duration] at the roll schedule's times (roll: nroll points, 0 ..
- * BW_RUN_ROLL_MAX, none = psi 0; spinning: one segment, psi NaN) and fit a circle to each
+ * BW_ROLL_SCHEDULE_MAX, none = psi 0; spinning: one segment, psi NaN) and fit a circle to each
  * segment's samples (segments with fewer than 5 samples are skipped); the
  * effective steering angle is atan(constraint_length_m / R) */
 bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,

@@ -60,7 +60,7 @@ double bw_solenoid_force(const bw_solenoid_def *d, double t_s, double x_m);
 
 /* ---- tip roll target psi(t) ---- */
 
-#define BW_ROLL_SCHEDULE_MAX 64 /* points of steering.schedule */
+#define BW_ROLL_SCHEDULE_MAX 256 /* points of steering.schedule: the one limit of every model */
 
 typedef struct {
   int nsched;              /* schedule points, 0..BW_ROLL_SCHEDULE_MAX (default 0: psi = 0) */
