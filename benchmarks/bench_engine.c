@@ -11,7 +11,6 @@
 
 #include "engine.h"
 
-#define PI 3.14159265358979323846
 
 typedef struct {
   bw_engine *e;
@@ -71,7 +70,7 @@ static int step(robot3 *r) {
   double f = (fmod(t * 5.0, 1.0) < 0.5 ? 2.0 : 0.0) - 100.0 * x;
   bw_engine_slider_add_force(r->e, r->slider, f);
   bw_engine_hinge_angle(r->e, r->hinge, &ang, NULL);
-  double v = fmax(-5.0, fmin(5.0, 50.0 * remainder(remainder(2.0 * t, 2 * PI) - ang, 2 * PI)));
+  double v = fmax(-5.0, fmin(5.0, 50.0 * remainder(remainder(2.0 * t, 2 * BW_PI) - ang, 2 * BW_PI)));
   bw_engine_hinge_motor(r->e, r->hinge, v, 0.05);
   if (bw_engine_step(r->e, err, sizeof err) != BW_OK) {
     fprintf(stderr, "bench_engine: %s\n", err);

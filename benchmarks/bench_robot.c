@@ -1,9 +1,10 @@
 /* benchmarks/bench_robot.c — the robot built in the engine (robot/assembly.h):
  *   1. step cost of the 3-body robot (shell, inner mass on its slider, tip on
  *      its hinge; solenoid at 10 Hz, tip spinning), us per robot step, with the
- *      inner friction's bounded-impulse solve (bw_robot_step) and with a plain
- *      bw_engine_step, each without and with the shell's stick rows (3 linear +
- *      3 angular, the axial bound low enough that the shell sticks and slips);
+ *      inner friction as the slider's motor row in the LCP (bw_robot_step) and
+ *      without inner friction (mu1 = 0, a plain bw_engine_step), each without
+ *      and with the shell's stick rows (3 linear + 3 angular, the axial bound
+ *      low enough that the shell sticks and slips);
  *   2. 1-D check mode against the reduced model's exact event-driven
  *      integrator: wall time per simulated 10 Hz cycle, and their ratio.
  * All side by side in one run; median of several repeats. */
@@ -15,8 +16,6 @@
 
 #include "robot.h"
 
-#define PI 3.14159265358979323846
-
 static int cmp(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
@@ -27,15 +26,16 @@ static double median(double *v, int n) {
 }
 
 /* seconds for nstep steps of a 3D robot: stick = hold the shell with stick
- * rows; plain = bw_engine_step instead of bw_robot_step (no inner friction) */
+ * rows; plain = no inner friction and bw_engine_step instead of bw_robot_step */
 static double time_3d(int stick, int plain, long nstep) {
   char err[256];
   bw_engine_def ed = bw_engine_default();
   ed.dt_s = 1e-4;
   bw_engine *e = bw_engine_create(&ed, err, sizeof err);
   bw_robot_def d = bw_robot_default();
+  if (plain) d.inner_friction = 0.0; /* no motor row on the slider */
   d.roll.mode = BW_NEEDLE_ROLL_SPIN;
-  d.roll.spin_rate_rad_s = PI;
+  d.roll.spin_rate_rad_s = BW_PI;
   bw_robot *r = NULL;
   if (!e || bw_robot_build(e, &d, &r, err, sizeof err) != BW_OK) {
     fprintf(stderr, "bench_robot: %s\n", err);
@@ -135,8 +135,8 @@ int main(int argc, char **argv) {
     for (int k = 0; k < reps; ++k) v[k] = time_3d(c % 2, c >= 2, nstep) / nstep * 1e6;
     us[c] = median(v, reps);
     bw_bench_record(&b, names[c], "wall time per step", us[c], "us", reps,
-                    c < 2 ? "bw_robot_step: inner friction as a bounded impulse (trial steps)"
-                          : "bw_engine_step only: no inner friction");
+                    c < 2 ? "bw_robot_step: inner friction as the slider's motor row (one LCP)"
+                          : "bw_engine_step, mu1 = 0: no inner friction");
   }
   bw_bench_record(&b, "robot_stick_vs_free", "ratio of step cost", us[1] / us[0], "x", reps,
                   "stick rows 3 lin + 3 ang on the shell");

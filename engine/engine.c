@@ -89,6 +89,7 @@ typedef struct {
   int b1, b2;
   int enabled;
   double motor_vel, motor_fmax;
+  double motor_axis[3]; /* slider: the axis the last step's motor row was built on */
   dJointFeedback fb;
 } joint_rec;
 
@@ -731,8 +732,40 @@ bw_status bw_engine_hinge_angle(const bw_engine *e, bw_engine_joint j, double *a
 }
 
 static void apply_motor(joint_rec *r) {
-  dJointSetHingeParam(r->id, dParamVel, r->motor_vel);
-  dJointSetHingeParam(r->id, dParamFMax, r->motor_fmax);
+  if (r->kind == J_HINGE) {
+    dJointSetHingeParam(r->id, dParamVel, r->motor_vel);
+    dJointSetHingeParam(r->id, dParamFMax, r->motor_fmax);
+  } else if (r->kind == J_SLIDER) {
+    /* a velocity row with CFM = 0, like the stick rows: a held slider stays
+     * exactly held */
+    dJointSetSliderParam(r->id, dParamCFM, 0.0);
+    dJointSetSliderParam(r->id, dParamVel, r->motor_vel);
+    dJointSetSliderParam(r->id, dParamFMax, r->motor_fmax);
+  }
+}
+
+bw_status bw_engine_slider_motor(bw_engine *e, bw_engine_joint j, double vel_m_s,
+                                 double max_force_n) {
+  joint_rec *r = joint_of(e, j);
+  if (!r || r->kind != J_SLIDER || !isfinite(vel_m_s) || !(max_force_n >= 0) ||
+      !isfinite(max_force_n))
+    return BW_EINPUT;
+  r->motor_vel = vel_m_s;
+  r->motor_fmax = max_force_n;
+  apply_motor(r);
+  return BW_OK;
+}
+
+bw_status bw_engine_slider_motor_force(const bw_engine *e, bw_engine_joint j, double *force_n) {
+  joint_rec *r = joint_of(e, j);
+  if (!r || r->kind != J_SLIDER || !force_n) return BW_EINPUT;
+  /* the slider's other rows act across the axis the step started with (and
+   * as torques), so the part of its force on body1 along that axis is the
+   * motor's (the axis after the step is turned by the step's rotation, and
+   * the rows across it carry the inner body's weight) */
+  const double *a = r->motor_axis;
+  *force_n = r->motor_fmax > 0 ? r->fb.f1[0] * a[0] + r->fb.f1[1] * a[1] + r->fb.f1[2] * a[2] : 0.0;
+  return BW_OK;
 }
 
 bw_status bw_engine_hinge_motor(bw_engine *e, bw_engine_joint j, double vel_rad_s,
@@ -1204,6 +1237,14 @@ bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen) {
     if (s->bd.nlin > 0) dBodyAddForce(b, s->cf[0], s->cf[1], s->cf[2]);
     if (s->bd.nang > 0) dBodyAddTorque(b, s->ct[0], s->ct[1], s->ct[2]);
   }
+  /* the sliders' motor rows act along the axis at the start of the step */
+  for (int i = 0; i < e->njoints; ++i) {
+    joint_rec *r = e->joints[i];
+    if (r->kind != J_SLIDER || !(r->motor_fmax > 0)) continue;
+    dVector3 a;
+    dJointGetSliderAxis(r->id, a);
+    for (int k = 0; k < 3; ++k) r->motor_axis[k] = a[k];
+  }
   collide_all(e);
   int ok;
   if (e->def.stepper == BW_ENGINE_QUICKSTEP) {
@@ -1372,7 +1413,7 @@ bw_status bw_engine_restore(bw_engine *e, const double *buf, size_t n, char *err
     bw_engine_joint_enable(e, j, p[0] != 0);
     r->motor_vel = p[1];
     r->motor_fmax = p[2];
-    if (r->kind == J_HINGE) apply_motor(r);
+    apply_motor(r);
     p += JOINT_DOUBLES;
   }
   for (int i = 0; i < e->nsticks; ++i) {

@@ -31,9 +31,6 @@ struct bw_robot {
   int eta, impact;
   double friction_n;      /* friction on the shell in the last step */
   int inner_stuck;
-  /* scratch for the step's roll-backs (allocated at build, not per step) */
-  double *buf;
-  size_t nbuf;
 };
 
 bw_robot_def bw_robot_default(void) {
@@ -214,7 +211,6 @@ static bw_status parametric_meshes(const bw_robot_def *d, bw_mesh *shell, bw_mes
 void bw_robot_free(bw_robot *r) {
   if (!r) return;
   for (int i = 0; i < BW_ROBOT_NBODY; ++i) bw_mesh_free(&r->mesh[i]);
-  free(r->buf);
   free(r);
 }
 
@@ -327,14 +323,12 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
   }
 
   r->fc_n = def->inner_friction * def->inner_mass_kg * def->gravity_m_s2;
-  r->inner_stuck = 1;
-  r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e));
-  r->nbuf = bw_engine_state_size(e);
-  r->buf = malloc(sizeof(double) * r->nbuf);
-  if (!r->buf) {
-    st = bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory");
+  if (r->fc_n > 0.0 && (st = bw_engine_slider_motor(e, r->slider, 0.0, r->fc_n)) != BW_OK) {
+    st = bw_errorf(st, err, errlen, "robot: inner friction bound %g N refused", r->fc_n);
     goto fail;
   }
+  r->inner_stuck = 1;
+  r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e));
   *out = r;
   return BW_OK;
 fail:
@@ -367,25 +361,10 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
   return BW_OK;
 }
 
-static double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
 static double rel_rate(const bw_robot *r) {
   double xdot;
   bw_engine_slider_position(r->e, r->slider, NULL, &xdot);
   return xdot;
-}
-
-/* one engine step with an extra friction force f on the shell (its opposite
- * on the inner mass) along the slider; returns the new xdot in *xdot */
-static bw_status trial(bw_robot *r, double f, double *xdot, char *err, size_t errlen) {
-  if (f != 0.0) bw_engine_slider_add_force(r->e, r->slider, f);
-  bw_status st = bw_engine_step(r->e, err, errlen);
-  *xdot = rel_rate(r);
-  return st;
-}
-
-static bw_status rewind_state(bw_robot *r, char *err, size_t errlen) {
-  return bw_engine_restore(r->e, r->buf, r->nbuf, err, errlen);
 }
 
 static void after_step(bw_robot *r, double f, int stuck) {
@@ -416,49 +395,19 @@ bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen) {
   return BW_OK;
 }
 
+/* one engine step; the inner friction is the slider's motor (vel 0, bound
+ * mu1 m2 g, set at build), solved by the LCP with everything else: it holds
+ * the inner mass while the force needed is below the bound (stuck), else
+ * slides against the bound */
 static bw_status step_friction(bw_robot *r, char *err, size_t errlen) {
-  const double fc = r->fc_n;
-  double v0 = rel_rate(r), a, a1;
-  bw_status st;
-  if (fc == 0.0) {
-    if ((st = trial(r, 0.0, &a, err, errlen)) != BW_OK) return st;
-    after_step(r, 0.0, a == 0.0);
-    return BW_OK;
-  }
-  if ((st = bw_engine_save(r->e, r->buf, r->nbuf, err, errlen)) != BW_OK) return st;
-  if (!r->inner_stuck && v0 != 0.0) {
-    /* sliding: the kinetic force, kept unless xdot reaches zero in the step */
-    double f = -fc * sgn(v0);
-    if ((st = trial(r, f, &a, err, errlen)) != BW_OK) return st;
-    if (sgn(a) == sgn(v0)) {
-      after_step(r, f, 0);
-      return BW_OK;
-    }
-    if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
-  }
-  /* stick or slip: xdot after the step is affine in the friction force, so a
-   * free trial and a trial at the bound give the force that makes xdot = 0 */
-  if ((st = trial(r, 0.0, &a, err, errlen)) != BW_OK) return st;
-  if (a == 0.0) {
-    after_step(r, 0.0, 1);
-    return BW_OK;
-  }
-  if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
-  double fp = -fc * sgn(a);
-  if ((st = trial(r, fp, &a1, err, errlen)) != BW_OK) return st;
-  if (a1 == 0.0 || sgn(a1) != sgn(a)) {
-    if (a1 != 0.0) {
-      double f = fp * a / (a - a1); /* the root of the line through (0, a) and (fp, a1) */
-      if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
-      if ((st = trial(r, f, &a1, err, errlen)) != BW_OK) return st;
-      after_step(r, f, 1);
-    } else {
-      after_step(r, fp, 1);
-    }
-    return BW_OK;
-  }
-  /* the bound cannot stop it within the step: slides against the bound */
-  after_step(r, fp, 0);
+  bw_status st = bw_engine_step(r->e, err, errlen);
+  if (st != BW_OK) return st;
+  double f = 0.0;
+  if (r->fc_n > 0.0) bw_engine_slider_motor_force(r->e, r->slider, &f);
+  /* at the bound the LCP clamps the row's force to exactly +-fc (the feedback's
+   * axial projection rounds it): inside the bound means held */
+  int stuck = r->fc_n > 0.0 ? fabs(f) < r->fc_n * (1.0 - 1e-9) : rel_rate(r) == 0.0;
+  after_step(r, f, stuck);
   return BW_OK;
 }
 

@@ -522,7 +522,7 @@ static int ev_first_root(const evfun *f, double T, double *root) {
   if (osc) {
     /* f' = p1 - R w sin(w t - phi) = 0 */
     th1 = asin(f->p1 / Rw);
-    th2 = 3.14159265358979323846 - th1;
+    th2 = BW_PI - th1;
     phi = atan2(f->D, f->C);
     k = floor((-phi - th1) / twopi) - 1.0;
   }

@@ -261,7 +261,7 @@ static void test_slider_spring_period(void **state) {
   assert_int_equal(bw_engine_slider_create(e, b1, b2, ax, &j, err, sizeof err), BW_OK);
   /* spring rest length 1 cm: the pair starts 1 cm compressed, at rest */
   const double x0 = 0.01;
-  double mu = m1 * m2 / (m1 + m2), T = 2 * FX_PI * sqrt(mu / k);
+  double mu = m1 * m2 / (m1 + m2), T = 2 * BW_PI * sqrt(mu / k);
   double prev = 0, t_cross[3];
   int nc = 0;
   for (int i = 0; i < 20000 && nc < 3; ++i) {

@@ -10,7 +10,6 @@
 
 #include "engine.h"
 
-#define FX_PI 3.14159265358979323846
 
 /* |a - b| <= tol in double precision (cmocka's float assert rounds to float);
  * include after <cmocka.h> */
@@ -98,8 +97,8 @@ static inline void fixture_drive(bw_engine *e, const fixture *fx) {
   bw_engine_slider_add_force(e, fx->slider, f);
   bw_engine_hinge_angle(e, fx->hinge, &ang, &rate);
   /* position control of the roll angle toward a ramp, rate-limited */
-  double target = remainder(fx->roll_rate * t, 2 * FX_PI);
-  double errang = remainder(target - ang, 2 * FX_PI);
+  double target = remainder(fx->roll_rate * t, 2 * BW_PI);
+  double errang = remainder(target - ang, 2 * BW_PI);
   double v = 50.0 * errang;
   if (v > 2 * fx->roll_rate + 1) v = 2 * fx->roll_rate + 1;
   if (v < -(2 * fx->roll_rate + 1)) v = -(2 * fx->roll_rate + 1);

@@ -13,7 +13,6 @@
 
 #include "robot.h"
 
-static const double PI = 3.14159265358979323846;
 
 /* small deterministic generator for parameter sets */
 static double uniform(uint64_t *s, double a, double b) {
@@ -30,7 +29,7 @@ static void test_defaults_and_validation(void **state) {
   assert_int_equal(d.stop_side, BW_THRUST_STOP_REAR);
   assert_int_equal(d.saturate, 1);
   /* mu gamma rho g d (2 pi R L + 2 pi R^2) for R = 16 mm, L = 0.2 m, d = 45 mm */
-  const double f = 0.2 * 0.5 * 1510.0 * 9.81 * 0.045 * (2 * PI * 0.016 * 0.2 + 2 * PI * 0.016 * 0.016);
+  const double f = 0.2 * 0.5 * 1510.0 * 9.81 * 0.045 * (2 * BW_PI * 0.016 * 0.2 + 2 * BW_PI * 0.016 * 0.016);
   assert_true(fabs(d.drag_fwd_n - f) <= 1e-14 * f && d.drag_back_n == d.drag_fwd_n);
   assert_true(d.drag_fwd_n > 1.0 && d.drag_fwd_n < 2.0);
   char err[256];
@@ -85,7 +84,7 @@ static void test_first_segment_analytic(void **state) {
   assert_true(s.events >= 1);
   assert_int_equal(ev[0].kind, BW_THRUST_EV_REL_ZERO);
   assert_int_equal(ev[0].before, BW_THRUST_STICK_SLIP);
-  assert_true(fabs(ev[0].t - PI / w) <= 1e-14 * (PI / w));
+  assert_true(fabs(ev[0].t - BW_PI / w) <= 1e-14 * (BW_PI / w));
   for (int i = 0; i < 60 && smp[i].t < ev[0].t; ++i) {
     const double x = smp[i].s1 - smp[i].s2;
     assert_true(smp[i].t == (double)i / 1000.0);

@@ -213,6 +213,16 @@ bw_status bw_engine_slider_axis(const bw_engine *e, bw_engine_joint j, double ax
 /* add +f along the current axis on body1 and -f on body2 for the next step
  * (internal force: no net force on the pair), N */
 bw_status bw_engine_slider_add_force(bw_engine *e, bw_engine_joint j, double force_n);
+/* motor: drive the slider rate toward vel_m_s with at most |force| <= max_force_n
+ * (0 switches it off); stays until changed. The LCP solves it with the other
+ * constraints in one step (CFM 0): with vel 0 it is Coulomb friction between
+ * the two bodies, holding them exactly while the force it needs is below the
+ * bound and sliding against the bound otherwise */
+bw_status bw_engine_slider_motor(bw_engine *e, bw_engine_joint j, double vel_m_s,
+                                 double max_force_n);
+/* the motor's force on body1 along the axis in the last step, N (its opposite
+ * acts on body2; from the joint feedback) */
+bw_status bw_engine_slider_motor_force(const bw_engine *e, bw_engine_joint j, double *force_n);
 
 /* hinge: about axis (world) through anchor (world, m); angle 0 at creation */
 bw_status bw_engine_hinge_create(bw_engine *e, bw_engine_body body1, bw_engine_body body2,

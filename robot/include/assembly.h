@@ -15,7 +15,7 @@
  * J = [-x > x_c], b = -x_c (front): the impact spring acts from contact, exactly
  * as the reduced thrust model (thrust.h); with x_c = 0 it is -(k1 + J k2) x.
  * The inner mass's Coulomb friction mu1 m2 g on the relative velocity is solved
- * per step as a bounded impulse (stick exact to rounding; see bw_robot_step). The tip motor is the
+ * per step as a bounded impulse, the slider's motor (see bw_robot_step). The tip motor is the
  * engine's hinge motor driven by the DC-motor position loop (actuator.h); its
  * torque reacts on the shell.
  *
@@ -131,13 +131,12 @@ void bw_robot_free(bw_robot *r);
 bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen);
 
 /* One engine step with the inner mass's Coulomb friction as a bounded impulse:
- * while the inner mass slides, one step with the kinetic force -mu1 m2 g sgn(xdot)
- * on the shell (its opposite on the inner mass), kept if xdot keeps its sign;
- * otherwise (and while it sticks) the step is redone from a saved state: the
- * step's xdot is affine in the friction force f, so two trial steps give the f
- * that makes xdot = 0; if |f| <= mu1 m2 g it sticks, else it slides with the
- * bound. BW_EDIVERGED from the engine names the time and the body; also when
- * |x| exceeds def.diverge_x_m (the inner mass has left its travel). */
+ * the slider's motor (bw_engine_slider_motor: rate 0, |force| <= mu1 m2 g)
+ * is solved by the engine's LCP together with the joints and the stick rows,
+ * so the inner mass is held while the force that holds it is below the bound
+ * and slides against the bound otherwise, in one step. BW_EDIVERGED from the
+ * engine names the time and the body; also when |x| exceeds def.diverge_x_m
+ * (the inner mass has left its travel). */
 bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen);
 
 /* pre_step + step, n times (no medium; check mode or free-space runs) */
