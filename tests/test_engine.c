@@ -293,6 +293,88 @@ static void test_slider_spring_period(void **state) {
   bw_engine_destroy(e);
 }
 
+/* the slider's motor at rate 0 is Coulomb friction between the pair: an
+ * internal force 1 % below the bound leaves them exactly held, 1 % above it
+ * gives the relative acceleration (F - bound) / mu exactly, the motor's force
+ * is the holding force resp. the bound; the axis is the given one, unit */
+static void slider_friction(double load, double bound, double *rate, double *motor_f) {
+  const double dt = 1e-4, m1 = 0.164, m2 = 0.3;
+  bw_engine *e = world_nog(dt);
+  const double p2[3] = {0.03, 0.04, 0.0};
+  bw_engine_body b1 = add_body(e, "shell", m1, NULL), b2 = add_body(e, "inner", m2, p2);
+  const double ax[3] = {3.0, 4.0, 0};
+  bw_engine_joint j;
+  char err[256];
+  assert_int_equal(bw_engine_slider_create(e, b1, b2, ax, &j, err, sizeof err), BW_OK);
+  double a[3];
+  assert_int_equal(bw_engine_slider_axis(e, j, a), BW_OK);
+  assert_near(a[0], 0.6, 1e-15);
+  assert_near(a[1], 0.8, 1e-15);
+  assert_int_equal(bw_engine_slider_motor(e, j, 0.0, bound), BW_OK);
+  for (int i = 0; i < 1000; ++i) {
+    bw_engine_slider_add_force(e, j, load);
+    assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
+  }
+  bw_engine_slider_position(e, j, NULL, rate);
+  assert_int_equal(bw_engine_slider_motor_force(e, j, motor_f), BW_OK);
+  assert_int_equal(bw_engine_slider_motor(e, j, 0.0, -1.0), BW_EINPUT);
+  bw_engine_destroy(e);
+}
+
+static void test_slider_motor_friction(void **state) {
+  (void)state;
+  const double bound = 0.14715, mu = 0.164 * 0.3 / (0.164 + 0.3), t = 1000 * 1e-4;
+  double rate, f;
+  slider_friction(0.99 * bound, bound, &rate, &f);
+  assert_true(fabs(rate) < 1e-15);
+  assert_near(f, -0.99 * bound, 1e-12);
+  slider_friction(1.01 * bound, bound, &rate, &f);
+  /* the rate of x = s1 - s2 under F - bound on body1 and its opposite on body2 */
+  assert_near(rate / (0.01 * bound / mu * t), 1.0, 1e-9);
+  assert_near(f, -bound, 1e-12);
+}
+
+/* a torque about the hinge accelerates the child at tau / I about the axis
+ * (the parent fixed to the world); the axis is the hinge's */
+static void test_hinge_torque_and_axis(void **state) {
+  (void)state;
+  bw_engine *e = world_nog(1e-3);
+  const double qy[4] = {sqrt(0.5), 0, sqrt(0.5), 0};
+  bw_engine_body_def bd = bw_engine_body_default();
+  bd.name = "shell";
+  bw_engine_mass_cylinder(0.164, 0.016, 0.2, 2, &bd.mass);
+  memcpy(bd.quat, qy, sizeof qy);
+  bw_engine_body shell, tip;
+  char err[256];
+  assert_int_equal(bw_engine_body_create(e, &bd, &shell, err, sizeof err), BW_OK);
+  bd.name = "tip";
+  bw_engine_mass_cylinder(0.02, 0.016, 0.03, 2, &bd.mass);
+  bd.pos_m[0] = 0.115;
+  assert_int_equal(bw_engine_body_create(e, &bd, &tip, err, sizeof err), BW_OK);
+  assert_string_equal(bw_engine_body_name(e, tip), "tip");
+  assert_string_equal(bw_engine_body_name(e, (bw_engine_body){99}), "");
+  bw_engine_joint fix, h;
+  assert_int_equal(bw_engine_fixed_create(e, shell, BW_ENGINE_WORLD, &fix, err, sizeof err), BW_OK);
+  const double ax[3] = {2, 0, 0}, anchor[3] = {0.1, 0, 0};
+  assert_int_equal(bw_engine_hinge_create(e, tip, shell, anchor, ax, &h, err, sizeof err), BW_OK);
+  double a[3];
+  assert_int_equal(bw_engine_hinge_axis(e, h, a), BW_OK);
+  assert_near(a[0], 1.0, 1e-15);
+  assert_near(a[1], 0.0, 1e-15);
+  const double tau = 1e-4;
+  for (int i = 0; i < 100; ++i) {
+    assert_int_equal(bw_engine_hinge_add_torque(e, h, tau), BW_OK);
+    assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
+  }
+  bw_engine_mass mt;
+  bw_engine_body_mass(e, tip, &mt);
+  double rate;
+  bw_engine_hinge_angle(e, h, NULL, &rate);
+  /* the cylinder's own axis (local z) is the world x axis: I = m r^2 / 2 */
+  assert_near(rate / (tau / mt.inertia[2] * 0.1), 1.0, 1e-9);
+  bw_engine_destroy(e);
+}
+
 /* a rate-limited position controller on the hinge motor reaches and holds an
  * angle against a disturbance below its torque limit; above it, it cannot */
 static void hinge_hold(double disturbance_nm, int steps, double *err_out, double *rate_out,
@@ -595,7 +677,8 @@ int main(void) {
       cmocka_unit_test(test_body_com_offset),   cmocka_unit_test(test_save_restore_bytes),
       cmocka_unit_test(test_divergence),        cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_quickstep_seeded),  cmocka_unit_test(test_stick_angular),
-      cmocka_unit_test(test_init_refcount),
+      cmocka_unit_test(test_init_refcount),     cmocka_unit_test(test_slider_motor_friction),
+      cmocka_unit_test(test_hinge_torque_and_axis),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -170,6 +170,49 @@ static void test_inner_friction_exact(void **state) {
   assert_true(fabs(v - a * n * dt) < 1e-9 * a * n * dt);
 }
 
+/* the shell's stick handle: in 1-D check mode with bounds that hold the
+ * shell, the rows' axial force is the only axial force on the robot from
+ * outside, so each step it equals the change of the robot's axial momentum,
+ * (m_shell + m_tip) dv1 + m2 dv2 with v2 = v1 - xdot */
+static void test_stick_force_momentum(void **state) {
+  (void)state;
+  const double dt = 1e-4;
+  bw_engine *e = world(dt, 1);
+  bw_robot_def d = bw_robot_default();
+  d.check_1d = 1;
+  d.check_fwd_n = d.check_back_n = 50.0;
+  bw_robot *r = build(e, &d);
+  bw_engine_stick s = bw_robot_stick(r);
+  char err[256];
+  double m[BW_ROBOT_NBODY];
+  for (int k = 0; k < BW_ROBOT_NBODY; ++k) {
+    bw_engine_mass bm;
+    bw_engine_body_mass(e, bw_robot_engine_body(r, (bw_robot_body)k), &bm);
+    m[k] = bm.mass_kg;
+  }
+  double worst = 0.0, peak = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    bw_robot_status a, b;
+    bw_robot_get_status(r, &a);
+    assert_int_equal(bw_robot_pre_step(r, err, sizeof err), BW_OK);
+    assert_int_equal(bw_robot_step(r, err, sizeof err), BW_OK);
+    bw_robot_get_status(r, &b);
+    assert_true(fabs(b.v1_m_s) < 1e-12); /* held */
+    double f[3];
+    assert_int_equal(bw_engine_stick_force(e, s, f, NULL), BW_OK);
+    double fa = f[0] * b.axis[0] + f[1] * b.axis[1] + f[2] * b.axis[2];
+    double dv1 = b.v1_m_s - a.v1_m_s, dv2 = dv1 - (b.xdot_m_s - a.xdot_m_s);
+    double dp = (m[BW_ROBOT_SHELL] + m[BW_ROBOT_TIP]) * dv1 + m[BW_ROBOT_INNER] * dv2;
+    worst = fmax(worst, fabs(fa * dt - dp));
+    peak = fmax(peak, fabs(dp));
+  }
+  print_message("stick impulse vs momentum change: worst %.3g N s of peak %.3g N s\n", worst, peak);
+  assert_true(peak > 1e-5);
+  assert_true(worst < 1e-9 * peak);
+  bw_robot_free(r);
+  bw_engine_destroy(e);
+}
+
 /* relative roll of the tip about the shell axis from the two bodies' poses */
 static double roll_from_poses(const bw_robot *r) {
   bw_pose s, t;
@@ -692,6 +735,7 @@ int main(void) {
       cmocka_unit_test(test_roll_shared_with_needle),
       cmocka_unit_test(test_bad_defs),
       cmocka_unit_test(test_inner_friction_exact),
+      cmocka_unit_test(test_stick_force_momentum),
       cmocka_unit_test(test_tip_follows_schedule),
       cmocka_unit_test(test_tip_spin),
       cmocka_unit_test(test_tip_reaction_torque),

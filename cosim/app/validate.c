@@ -21,6 +21,7 @@ typedef struct {
   const char *set[4];    /* overrides (NULL-terminated) */
   int model;             /* bw_model_key */
   const char *dir;       /* output sub-folder */
+  int sweep_base;        /* 1: file is a sweep file; the case runs its base scenario */
 } vcase;
 
 typedef struct {
@@ -33,21 +34,21 @@ typedef struct {
 } vrun;
 
 static const vcase cases[] = {
-    {"depth_30.ini", {NULL}, BW_MODEL_COSIM, "depth_30"},
-    {"depth_45.ini", {NULL}, BW_MODEL_COSIM, "depth_45"},
-    {"depth_65.ini", {NULL}, BW_MODEL_COSIM, "depth_65"},
-    {"depth_45.ini", {NULL}, BW_MODEL_REDUCED, "depth_45_reduced"},
-    {"voltage_556.ini", {"actuator.volts=8.5", NULL}, BW_MODEL_COSIM, "volts_8.5"},
-    {"voltage_556.ini", {"actuator.volts=10", NULL}, BW_MODEL_COSIM, "volts_10"},
-    {"voltage_556.ini", {"actuator.volts=11.5", NULL}, BW_MODEL_COSIM, "volts_11.5"},
-    {"voltage_556.ini", {"actuator.volts=8.5", NULL}, BW_MODEL_REDUCED, "volts_8.5_reduced"},
-    {"voltage_556.ini", {"actuator.volts=10", NULL}, BW_MODEL_REDUCED, "volts_10_reduced"},
-    {"voltage_556.ini", {"actuator.volts=11.5", NULL}, BW_MODEL_REDUCED, "volts_11.5_reduced"},
-    {"s_curve.ini", {NULL}, BW_MODEL_COSIM, "s_curve"},
-    {"s_curve.ini", {NULL}, BW_MODEL_REDUCED, "s_curve_reduced"},
-    {"fig5_thrust.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig5_reduced"},
-    {"fig7_forward.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig7_forward_reduced"},
-    {"fig7_reversed.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig7_reversed_reduced"},
+    {"depth_30.ini", {NULL}, BW_MODEL_COSIM, "depth_30", 0},
+    {"depth_45.ini", {NULL}, BW_MODEL_COSIM, "depth_45", 0},
+    {"depth_65.ini", {NULL}, BW_MODEL_COSIM, "depth_65", 0},
+    {"depth_45.ini", {NULL}, BW_MODEL_REDUCED, "depth_45_reduced", 0},
+    {"voltage_556.ini", {"actuator.volts=8.5", NULL}, BW_MODEL_COSIM, "volts_8.5", 1},
+    {"voltage_556.ini", {"actuator.volts=10", NULL}, BW_MODEL_COSIM, "volts_10", 1},
+    {"voltage_556.ini", {"actuator.volts=11.5", NULL}, BW_MODEL_COSIM, "volts_11.5", 1},
+    {"voltage_556.ini", {"actuator.volts=8.5", NULL}, BW_MODEL_REDUCED, "volts_8.5_reduced", 1},
+    {"voltage_556.ini", {"actuator.volts=10", NULL}, BW_MODEL_REDUCED, "volts_10_reduced", 1},
+    {"voltage_556.ini", {"actuator.volts=11.5", NULL}, BW_MODEL_REDUCED, "volts_11.5_reduced", 1},
+    {"s_curve.ini", {NULL}, BW_MODEL_COSIM, "s_curve", 0},
+    {"s_curve.ini", {NULL}, BW_MODEL_REDUCED, "s_curve_reduced", 0},
+    {"fig5_thrust.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig5_reduced", 0},
+    {"fig7_forward.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig7_forward_reduced", 0},
+    {"fig7_reversed.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig7_reversed_reduced", 0},
 };
 enum { NRUN = (int)(sizeof cases / sizeof cases[0]) };
 
@@ -66,7 +67,7 @@ static bw_status load_case(const char *folder, vrun *r, const char *const *extra
   snprintf(path, sizeof path, "%s/%s", folder, r->c->file);
   bw_spec_default(&r->spec);
   bw_status st;
-  if (strstr(r->c->file, "voltage_")) {
+  if (r->c->sweep_base) {
     bw_sweep *sw = malloc(sizeof *sw);
     if (!sw) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
     st = bw_sweep_load(path, sw, err, errlen);
