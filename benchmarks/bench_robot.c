@@ -90,8 +90,8 @@ static double time_check(double dt, int cycles, double *disp) {
     exit(1);
   }
   double t = bw_bench_now() - t0;
-  bw_robot_status s;
-  bw_robot_get_status(r, &s);
+  bw_robot_snapshot s;
+  bw_robot_get_snapshot(r, &s);
   *disp = s.s1_m;
   bw_robot_free(r);
   bw_engine_destroy(e);

@@ -593,9 +593,9 @@ static void rpy_of(const double R[9], double rpy[3]) {
 static bw_status record(bw_cosim *c, bw_traj *traj, char *err, size_t errlen) {
   if (traj->n >= traj->cap) return BW_OK;
   bw_engine_body_state bs;
-  bw_robot_status rs;
+  bw_robot_snapshot rs;
   bw_status st = bw_engine_body_get(c->e, bw_robot_engine_body(c->r, BW_ROBOT_SHELL), &bs);
-  if (st == BW_OK) st = bw_robot_get_status(c->r, &rs);
+  if (st == BW_OK) st = bw_robot_get_snapshot(c->r, &rs);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
   int i = traj->n;
   traj->t[i] = rs.t_s;
@@ -722,8 +722,8 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     c->prof.engine_s += t1 - t0 - tm;
     if (st != BW_OK) goto out;
     if (c->qs && (st = qs_project(c, err, errlen)) != BW_OK) goto out;
-    bw_robot_status rs;
-    bw_robot_get_status(c->r, &rs);
+    bw_robot_snapshot rs;
+    bw_robot_get_snapshot(c->r, &rs);
     net += rs.v1_m_s * dt;
     /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
     if (!c->check_1d) {

@@ -472,7 +472,7 @@ bw_engine_stick bw_robot_stick(const bw_robot *r) {
   return r ? r->stick : (bw_engine_stick){-1};
 }
 
-bw_status bw_robot_get_status(const bw_robot *r, bw_robot_status *o) {
+bw_status bw_robot_get_snapshot(const bw_robot *r, bw_robot_snapshot *o) {
   if (!r || !o) return BW_EINPUT;
   memset(o, 0, sizeof *o);
   o->t_s = bw_engine_time(r->e);

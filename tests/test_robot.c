@@ -146,8 +146,8 @@ static double inner_push(double load_frac, double *xdot) {
     assert_int_equal(bw_robot_add_wrench(r, BW_ROBOT_INNER, F, NULL, bs.com_m), BW_OK);
     assert_int_equal(bw_robot_step(r, err, sizeof err), BW_OK);
   }
-  bw_robot_status s;
-  bw_robot_get_status(r, &s);
+  bw_robot_snapshot s;
+  bw_robot_get_snapshot(r, &s);
   assert_true(s.s1_m == 0.0);
   *xdot = s.xdot_m_s;
   bw_robot_free(r);
@@ -192,11 +192,11 @@ static void test_stick_force_momentum(void **state) {
   }
   double worst = 0.0, peak = 0.0;
   for (int i = 0; i < 2000; ++i) {
-    bw_robot_status a, b;
-    bw_robot_get_status(r, &a);
+    bw_robot_snapshot a, b;
+    bw_robot_get_snapshot(r, &a);
     assert_int_equal(bw_robot_pre_step(r, err, sizeof err), BW_OK);
     assert_int_equal(bw_robot_step(r, err, sizeof err), BW_OK);
-    bw_robot_get_status(r, &b);
+    bw_robot_get_snapshot(r, &b);
     assert_true(fabs(b.v1_m_s) < 1e-12); /* held */
     double f[3];
     assert_int_equal(bw_engine_stick_force(e, s, f, NULL), BW_OK);
@@ -247,8 +247,8 @@ static void test_tip_follows_schedule(void **state) {
   int checked = 0;
   for (int i = 1; i <= 26000; ++i) {
     assert_int_equal(bw_robot_advance(r, 1, err, sizeof err), BW_OK);
-    bw_robot_status s;
-    bw_robot_get_status(r, &s);
+    bw_robot_snapshot s;
+    bw_robot_get_snapshot(r, &s);
     assert_true(fabs(s.psi_rad - prev) <= lim * 1e-4 * (1.0 + 1e-9));
     prev = s.psi_rad;
     /* settled windows: 0.7 s after each move starts (the longest move, 225 deg,
@@ -272,8 +272,8 @@ static void test_tip_follows_schedule(void **state) {
   assert_true(checked > 1000);
   assert_true(worst < 1.0 * deg);
   /* the shell stayed held: exact linear stick */
-  bw_robot_status s;
-  bw_robot_get_status(r, &s);
+  bw_robot_snapshot s;
+  bw_robot_get_snapshot(r, &s);
   assert_true(s.s1_m == 0.0);
   bw_robot_free(r);
   bw_engine_destroy(e);
@@ -295,12 +295,12 @@ static void test_tip_spin(void **state) {
   double worst = 0.0;
   for (int i = 0; i < 10000; ++i) {
     assert_int_equal(bw_robot_advance(r, 1, err, sizeof err), BW_OK);
-    bw_robot_status s;
-    bw_robot_get_status(r, &s);
+    bw_robot_snapshot s;
+    bw_robot_get_snapshot(r, &s);
     worst = fmax(worst, fabs(s.psi_rad - bw_roll_at(&d.roll, s.t_s)));
   }
-  bw_robot_status s;
-  bw_robot_get_status(r, &s);
+  bw_robot_snapshot s;
+  bw_robot_get_snapshot(r, &s);
   print_message("spin: worst lag %.3g deg, psi %.4f rad at t = %.3f s\n", worst / deg, s.psi_rad,
                 s.t_s);
   assert_true(worst < 1.0 * deg);

@@ -86,16 +86,16 @@ static double run_3d_states(const bw_robot_def *rd, double dt, int cycles, doubl
   bw_status st = BW_OK;
   for (long i = 0; i < n && st == BW_OK; ++i) {
     st = bw_robot_advance(r, 1, err, sizeof err);
-    bw_robot_status s;
-    bw_robot_get_status(r, &s);
+    bw_robot_snapshot s;
+    bw_robot_get_snapshot(r, &s);
     count[s.code]++;
   }
   if (st != BW_OK) print_error("%s\n", err);
   assert_int_equal(st, BW_OK);
   if (frac)
     for (int k = 0; k < 4; ++k) frac[k] = (double)count[k] / (double)n;
-  bw_robot_status s;
-  assert_int_equal(bw_robot_get_status(r, &s), BW_OK);
+  bw_robot_snapshot s;
+  assert_int_equal(bw_robot_get_snapshot(r, &s), BW_OK);
   /* confined to the axis: the rail holds the shell on its initial line */
   bw_pose p;
   assert_int_equal(bw_robot_body_pose(r, BW_ROBOT_SHELL, &p, NULL), BW_OK);

@@ -181,6 +181,8 @@ typedef enum {
   BW_ROBOT_SLIP_SLIP = 3
 } bw_robot_state_code;
 
+/* a kinematic snapshot of the robot (named apart from bw_status, the error
+ * codes): where it is, how it moves, what its actuators did last */
 typedef struct {
   double t_s;             /* engine time, s */
   double axis[3];         /* the shell axis e, world, unit */
@@ -198,9 +200,9 @@ typedef struct {
   int shell_stuck;        /* 1: shell velocity along e is zero (|v1| <= 1e-12 m/s) */
   int inner_stuck;        /* 1: the inner mass stuck to the shell in the last step */
   bw_robot_state_code code;
-} bw_robot_status;
+} bw_robot_snapshot;
 
-bw_status bw_robot_get_status(const bw_robot *r, bw_robot_status *out);
+bw_status bw_robot_get_snapshot(const bw_robot *r, bw_robot_snapshot *out);
 
 /* robot + engine state save/restore (the robot's own state: unwrapped psi,
  * stuck flags, controller memory, plus bw_engine_save) */
