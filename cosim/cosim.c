@@ -583,10 +583,11 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   return BW_OK;
 }
 
-/* rpy with R = Rz(yaw) Ry(-pitch) Rx(roll): pitch is the axis's elevation */
+/* rpy with R = Rz(yaw) Ry(pitch) Rx(roll), burrow's one convention: pitch > 0
+ * tilts the nose down (+ 0.0 turns a -0 into 0) */
 static void rpy_of(const double R[9], double rpy[3]) {
   rpy[0] = atan2(R[7], R[8]);
-  rpy[1] = atan2(R[6], hypot(R[0], R[3]));
+  rpy[1] = atan2(-R[6], hypot(R[0], R[3])) + 0.0;
   rpy[2] = atan2(R[3], R[0]);
 }
 

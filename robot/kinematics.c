@@ -343,8 +343,9 @@ static void fill_pose(const double R[9], const double p[3], double t, double psi
   o->t_s = t;
   for (int i = 0; i < 3; ++i) o->pos_m[i] = p[i];
   mat_to_quat(R, o->quat);
-  /* R = Rz(yaw) Ry(-pitch) Rx(roll): the axis R e_x = (cp cy, cp sy, sp) */
-  o->pitch_rad = asin(fmax(-1.0, fmin(1.0, R[6])));
+  /* R = Rz(yaw) Ry(pitch) Rx(roll): the axis R e_x = (cp cy, cp sy, -sp);
+   * + 0.0 turns a -0 into 0 */
+  o->pitch_rad = asin(fmax(-1.0, fmin(1.0, -R[6]))) + 0.0;
   o->yaw_rad = atan2(R[3], R[0]);
   o->roll_rad = atan2(R[7], R[8]);
   o->psi_rad = psi;

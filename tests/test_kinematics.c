@@ -331,7 +331,8 @@ static void test_bicycle_needle_agree(void **state) {
   }
 }
 
-/* psi = +-90 deg: the path stays in the vertical x-z plane; +90 pitches up */
+/* psi = +-90 deg: the path stays in the vertical x-z plane; +90 pitches up
+ * (standard pitch, nose down positive: pitch < 0) */
 static void test_needle_pitch_plane(void **state) {
   (void)state;
   bw_needle_def n = bw_needle_default();
@@ -345,8 +346,8 @@ static void test_needle_pitch_plane(void **state) {
     for (int i = 0; i < N; ++i) {
       assert_true(fabs(Q[i].pos_m[1]) < 1e-14);
       assert_true(sgn * Q[i].pos_m[2] > 0);
-      assert_true(sgn * Q[i].pitch_rad > 0);
-      assert_true(fabs(Q[i].pitch_rad - sgn * n.curvature_per_m * n.speed_m_s * t[i]) < 1e-12);
+      assert_true(sgn * Q[i].pitch_rad < 0);
+      assert_true(fabs(Q[i].pitch_rad + sgn * n.curvature_per_m * n.speed_m_s * t[i]) < 1e-12);
     }
   }
 }

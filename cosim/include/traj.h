@@ -17,7 +17,8 @@ typedef struct {
   double *t;          /* s                                  (n)     */
   double *pos;        /* shell origin, world, m             (n x 3) */
   double *quat;       /* shell orientation (w, x, y, z)     (n x 4) */
-  double *rpy;        /* roll, pitch, yaw, rad              (n x 3) */
+  double *rpy;        /* roll, pitch, yaw, rad: R = Rz(yaw) Ry(pitch) Rx(roll),
+                         pitch > 0 nose down                (n x 3) */
   double *s_rel;      /* inner mass relative to shell, m    (n)     */
   double *v_axial;    /* shell velocity along its axis, m/s (n)     */
   double *f_solenoid; /* solenoid force on the shell, N     (n)     */

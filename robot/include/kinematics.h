@@ -103,8 +103,10 @@ typedef struct {
   double t_s;       /* sample time, s */
   double pos_m[3];  /* body origin, world, m */
   double quat[4];   /* body -> world rotation (w, x, y, z), w >= 0 */
-  double roll_rad;  /* R = Rz(yaw) Ry(-pitch) Rx(roll): roll about the body axis, rad */
-  double pitch_rad; /* elevation of the body axis above the horizontal (z up), rad */
+  double roll_rad;  /* R = Rz(yaw) Ry(pitch) Rx(roll), as every roll-pitch-yaw in
+                       burrow: roll about the body axis, rad */
+  double pitch_rad; /* standard pitch: > 0 tilts the axis below the horizontal (nose
+                       down, z up), i.e. minus its elevation, rad */
   double yaw_rad;   /* heading of the axis from +x toward +y, rad, (-pi, pi] */
   double psi_rad;   /* tip roll angle in force at t_s, rad (spin included, not wrapped) */
 } bw_needle_pose;
