@@ -51,6 +51,7 @@ struct bw_cosim {
   double mass_kg[BW_ROBOT_NBODY];
   double gravity[3];
   long step;
+  long contacts_dropped; /* the engine's count at the last check */
   int ran;
   int engine_inited;
   bw_cosim_profile prof;
@@ -591,8 +592,13 @@ static void rpy_of(const double R[9], double rpy[3]) {
   rpy[2] = atan2(R[3], R[0]);
 }
 
-static bw_status record(bw_cosim *c, bw_traj *traj, char *err, size_t errlen) {
-  if (traj->n >= traj->cap) return BW_OK;
+static bw_status record(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, char *err,
+                        size_t errlen) {
+  if (traj->n >= traj->cap) {
+    bw_run_warn(sum, BW_WARN_SAMPLES, 1, bw_engine_time(c->e),
+                "t = %.6g s: sample past the trajectory's %d", bw_engine_time(c->e), traj->cap);
+    return BW_OK;
+  }
   bw_engine_body_state bs;
   bw_robot_snapshot rs;
   bw_status st = bw_engine_body_get(c->e, bw_robot_engine_body(c->r, BW_ROBOT_SHELL), &bs);
@@ -695,7 +701,7 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     /* 5. samples at sim.sample_hz (sample i at step round(i / (hz dt))) */
     t0 = bw_wall_time();
     while (next < nsamp && (double)k * dt >= next / hz - 0.5 * dt) {
-      if ((st = record(c, traj, err, errlen)) != BW_OK) goto out;
+      if ((st = record(c, traj, sum, err, errlen)) != BW_OK) goto out;
       if (h->sample && (st = h->sample(h->user, traj, traj->n - 1)) != BW_OK) goto out;
       if (h->snapshot && h->snapshot_every > 0 && next % h->snapshot_every == 0)
         if ((st = snapshot(c, h, next, err, errlen)) != BW_OK) goto out;
@@ -722,6 +728,13 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     c->prof.medium_s += tm;
     c->prof.engine_s += t1 - t0 - tm;
     if (st != BW_OK) goto out;
+    long dropped = bw_engine_contacts_dropped(c->e);
+    if (dropped > c->contacts_dropped) {
+      bw_run_warn(sum, BW_WARN_CONTACTS, dropped - c->contacts_dropped, (k + 1) * dt,
+                  "t = %.6g s: %ld contacts past the engine's max_contacts = %d not stored",
+                  (k + 1) * dt, dropped - c->contacts_dropped, c->def.engine.max_contacts);
+      c->contacts_dropped = dropped;
+    }
     if (c->qs && (st = qs_project(c, err, errlen)) != BW_OK) goto out;
     bw_robot_snapshot rs;
     bw_robot_get_snapshot(c->r, &rs);

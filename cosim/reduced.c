@@ -75,7 +75,10 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   double v = sum->diverged ? 0.0 : th.mean_velocity_m_s;
   sum->thrust_mean_velocity_m_s = sum->diverged ? NAN : v;
   int nvalid = (int)(th.samples < (size_t)n ? th.samples : (size_t)n);
-  if (sum->diverged) n = nvalid;
+  if (!sum->diverged && nvalid < n)
+    bw_run_warn(sum, BW_WARN_SAMPLES, n - nvalid, nvalid / d->sample_hz,
+                "the thrust model gave %d of the %d samples of the duration", nvalid, n);
+  n = nvalid;
 
   bw_needle_def nd = d->needle;
   nd.speed_m_s = v;

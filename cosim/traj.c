@@ -2,6 +2,8 @@
 #include "traj.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -40,6 +42,28 @@ void bw_traj_free(bw_traj *t) {
   free(t->psi);
   free(t->state);
   memset(t, 0, sizeof *t);
+}
+
+const char *bw_warning_name(bw_warning w) {
+  switch (w) {
+  case BW_WARN_CONTACTS: return "contacts_past_max";
+  case BW_WARN_SAMPLES: return "samples_past_cap";
+  case BW_WARN_SEGMENT_FIT: return "segment_fits_failed";
+  default: return "unknown";
+  }
+}
+
+void bw_run_warn(bw_run_summary *sum, bw_warning w, long n, double t_s, const char *fmt, ...) {
+  if (!sum || (int)w < 0 || w >= BW_WARN_COUNT || n <= 0) return;
+  bw_warning_stat *ws = &sum->warning[w];
+  if (ws->count == 0) {
+    ws->first_t_s = t_s;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ws->first, sizeof ws->first, fmt, ap);
+    va_end(ap);
+  }
+  ws->count += n;
 }
 
 void bw_run_finish_summary(const bw_traj *t, bw_run_summary *sum) {
@@ -89,7 +113,7 @@ bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
   b[nb] = tend;
   double *pts = malloc(sizeof(double) * 3 * (size_t)t->n);
   if (!pts) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
-  for (int k = 0; k < nb && sum->nseg < BW_MAX_SEGMENTS; ++k) {
+  for (int k = 0; k < nb; ++k) {
     int m = 0;
     for (int i = 0; i < t->n; ++i)
       if (t->t[i] >= b[k] && t->t[i] <= b[k + 1]) {
@@ -97,6 +121,12 @@ bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
         ++m;
       }
     if (m < 5) continue;
+    if (sum->nseg == BW_MAX_SEGMENTS) {
+      bw_run_warn(sum, BW_WARN_SEGMENT_FIT, 1, NAN,
+                  "segment t = [%g, %g] s not fitted: more than %d segments", b[k], b[k + 1],
+                  BW_MAX_SEGMENTS);
+      continue;
+    }
     bw_segment *g = &sum->seg[sum->nseg++];
     memset(g, 0, sizeof *g);
     g->t0_s = b[k];
@@ -106,6 +136,8 @@ bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
     bw_circle_fit f;
     char msg[256];
     if (bw_fit_circle(pts, m, &f, msg, sizeof msg) != BW_OK) {
+      bw_run_warn(sum, BW_WARN_SEGMENT_FIT, 1, NAN, "segment t = [%g, %g] s: circle fit failed: %s",
+                  b[k], b[k + 1], msg);
       g->radius_m = NAN;
       g->phi0_deg = NAN;
       g->rms_m = NAN;

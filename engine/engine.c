@@ -138,6 +138,7 @@ struct bw_engine {
 
   contact_rec *contacts; /* max_contacts, allocated once */
   int ncontacts;
+  long contacts_dropped; /* contacts past max_contacts since creation */
   dContactGeom *cbuf;    /* max_contacts_per_pair */
 };
 
@@ -1010,6 +1011,8 @@ bw_engine_container_def bw_engine_container(const bw_engine *e) { return e->def.
 
 int bw_engine_contact_count(const bw_engine *e) { return e ? e->ncontacts : 0; }
 
+long bw_engine_contacts_dropped(const bw_engine *e) { return e ? e->contacts_dropped : 0; }
+
 bw_status bw_engine_contact_get(const bw_engine *e, int i, bw_engine_contact *out) {
   if (!e || i < 0 || i >= e->ncontacts || !out) return BW_EINPUT;
   *out = e->contacts[i].c;
@@ -1059,6 +1062,10 @@ static void round_contact(dGeomID g, double radius, int is_capsule, dContactGeom
 
 static void add_contact(bw_engine *e, const geom_rec *gb, const dContactGeom *cg, int oid,
                         double mu) {
+  if (e->ncontacts >= e->def.max_contacts) {
+    e->contacts_dropped++; /* past max_contacts: counted, not stored */
+    return;
+  }
   contact_rec *cr = &e->contacts[e->ncontacts++];
   dContact c;
   memset(&c, 0, sizeof c);
@@ -1085,11 +1092,10 @@ static void add_contact(bw_engine *e, const geom_rec *gb, const dContactGeom *cg
  * to one already made for this pair (from index first) is dropped */
 static void collide_geom(bw_engine *e, const geom_rec *gb, dGeomID g, int kind, dGeomID other,
                          int oid, double mu, int first, double skip_m) {
-  int room = e->def.max_contacts - e->ncontacts;
-  if (room <= 0) return;
-  int cap = e->def.max_contacts_per_pair < room ? e->def.max_contacts_per_pair : room;
-  int n = dCollide(g, other, cap, e->cbuf, sizeof(dContactGeom));
-  for (int k = 0; k < n && e->ncontacts < e->def.max_contacts; ++k) {
+  /* the whole pair's contacts, also when the step's buffer is full: those
+   * past max_contacts are counted by add_contact */
+  int n = dCollide(g, other, e->def.max_contacts_per_pair, e->cbuf, sizeof(dContactGeom));
+  for (int k = 0; k < n; ++k) {
     dContactGeom *cg = &e->cbuf[k];
     if (kind == BW_ENGINE_SHAPE_SPHERE || kind == BW_ENGINE_SHAPE_CAPSULE)
       round_contact(g, gb->radius_m, kind == BW_ENGINE_SHAPE_CAPSULE, cg);
@@ -1126,7 +1132,7 @@ static void hull_vertex_contacts(bw_engine *e, const geom_rec *gb, const obstacl
   geom_pose(gb->g, cb, Rb);
   geom_pose(ob->geom.g, co, Ro);
   const bw_hull *hb = &gb->hull, *ho = &ob->geom.hull;
-  for (int v = 0; v < hb->npts && e->ncontacts < e->def.max_contacts; ++v) {
+  for (int v = 0; v < hb->npts; ++v) {
     const double *q = hb->pts + 3 * v;
     double pw[3], d[3], pl[3];
     for (int i = 0; i < 3; ++i) pw[i] = cb[i] + Rb[3 * i] * q[0] + Rb[3 * i + 1] * q[1] + Rb[3 * i + 2] * q[2];

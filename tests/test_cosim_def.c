@@ -139,11 +139,62 @@ static void test_refused_parts(void **state) {
   assert_null(c);
 }
 
+/* warnings are counted by kind, the first message kept: contacts past the
+ * engine's max_contacts (the tip pressed 0.5 mm into a box, at most 1
+ * contact per step), and segments past BW_MAX_SEGMENTS in the fits */
+static void test_warnings_counted(void **state) {
+  (void)state;
+  bw_cosim_def d = bw_cosim_default();
+  d.duration_s = 0.05;
+  d.sample_hz = 100.0;
+  d.engine.max_contacts = 1;
+  bw_engine_obstacle_def box = bw_engine_obstacle_default(BW_ENGINE_SHAPE_BOX);
+  box.name = "wall";
+  box.shape.pos_m[0] = d.robot.geometry.length_m + 0.02 - 5e-4;
+  box.shape.pos_m[2] = d.robot.pos_m[2];
+  box.shape.sides_m[0] = box.shape.sides_m[1] = box.shape.sides_m[2] = 0.04;
+  d.nobstacle = 1;
+  d.obstacle = &box;
+  bw_cosim *c = NULL;
+  assert_int_equal(bw_cosim_create(&d, &c, NULL, NULL, err, sizeof err), BW_OK);
+  bw_traj t;
+  bw_run_summary sum;
+  assert_int_equal(bw_cosim_run(c, &t, &sum, NULL, err, sizeof err), BW_OK);
+  const bw_warning_stat *w = &sum.warning[BW_WARN_CONTACTS];
+  print_message("contacts past max: %ld, first: %s\n", w->count, w->first);
+  assert_true(w->count > 0);
+  assert_non_null(strstr(w->first, "max_contacts = 1"));
+  assert_true(w->first_t_s > 0 && w->first_t_s <= d.duration_s);
+  assert_int_equal(sum.warning[BW_WARN_SAMPLES].count, 0);
+  assert_string_equal(bw_warning_name(BW_WARN_CONTACTS), "contacts_past_max");
+  bw_traj_free(&t);
+  bw_cosim_free(c);
+
+  /* a straight path cut into 70 segments by a roll schedule: 64 fitted
+   * (straight: radius inf), 6 counted */
+  enum { N = 701, NSEG = 70 };
+  assert_int_equal(bw_traj_alloc(&t, N, err, sizeof err), BW_OK);
+  for (int i = 0; i < N; ++i) {
+    t.t[i] = 0.1 * i;
+    t.pos[3 * i] = 0.001 * i;
+  }
+  t.n = N;
+  bw_kin_point roll[NSEG];
+  for (int k = 0; k < NSEG; ++k) roll[k] = (bw_kin_point){(double)k, 0.0};
+  memset(&sum, 0, sizeof sum);
+  assert_int_equal(bw_run_fit_segments(roll, NSEG, 0, 0.2, &t, &sum, err, sizeof err), BW_OK);
+  assert_int_equal(sum.nseg, BW_MAX_SEGMENTS);
+  assert_true(isinf(sum.seg[0].radius_m));
+  assert_int_equal(sum.warning[BW_WARN_SEGMENT_FIT].count, NSEG - BW_MAX_SEGMENTS);
+  bw_traj_free(&t);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_check_1d_matches_thrust_model),
       cmocka_unit_test(test_medium_run_reproducible),
       cmocka_unit_test(test_refused_parts),
+      cmocka_unit_test(test_warnings_counted),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

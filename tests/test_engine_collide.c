@@ -363,6 +363,53 @@ static void test_hull_body_on_box(void **state) {
   bw_engine_destroy(e);
 }
 
+/* a full contact buffer drops contacts and counts them: the plank resting on
+ * the table has 4 corner contacts (+ its MPR contact); with max_contacts = 2
+ * the step keeps 2 and counts the rest of its candidates */
+static void test_contacts_dropped(void **state) {
+  (void)state;
+  const double a = 0.02;
+  char err[256];
+  for (int full = 0; full < 2; ++full) {
+    bw_engine_def ed = bw_engine_default();
+    ed.dt_s = 1e-4;
+    if (!full) ed.max_contacts = 2;
+    bw_engine *e = bw_engine_create(&ed, err, sizeof err);
+    assert_non_null(e);
+    double pts[24];
+    for (int i = 0; i < 8; ++i) {
+      pts[3 * i] = (i & 1) ? 0.1 : -0.1;
+      pts[3 * i + 1] = (i & 2) ? a : -a;
+      pts[3 * i + 2] = (i & 4) ? a : -a;
+    }
+    bw_engine_body_def d = bw_engine_body_default();
+    d.name = "plank";
+    bw_engine_mass_box(0.2, (double[3]){0.2, 2 * a, 2 * a}, &d.mass);
+    d.pos_m[2] = a - 1e-4; /* resting, slightly inside: in contact from the first step */
+    bw_engine_body b;
+    assert_int_equal(bw_engine_body_create(e, &d, &b, err, sizeof err), BW_OK);
+    bw_engine_shape_def sh = bw_engine_shape_default(BW_ENGINE_SHAPE_HULL);
+    sh.points_m = pts;
+    sh.npoints = 8;
+    assert_int_equal(bw_engine_body_add_shape(e, b, &sh, err, sizeof err), BW_OK);
+    add_box(e, "table", (double[3]){0, 0, -0.05}, (double[3]){0.4, 0.4, 0.1}, 0.5);
+    assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
+    int n = bw_engine_contact_count(e);
+    long dropped = bw_engine_contacts_dropped(e);
+    if (full) {
+      assert_true(n >= 4);
+      assert_true(dropped == 0);
+    } else {
+      assert_int_equal(n, 2);
+      assert_true(dropped >= 2); /* the 4 corners at least: 2 stored, the rest counted */
+      for (int i = 0; i < 100; ++i) assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
+      assert_true(bw_engine_contacts_dropped(e) > dropped); /* it goes on counting */
+      assert_true(bw_engine_contact_count(e) <= 2);
+    }
+    bw_engine_destroy(e);
+  }
+}
+
 /* the container: a hull-shaped body (a cube) dropped in it lands on the floor
  * 0.8 m below the top (convex-plane contacts); a ball pushed sideways stops
  * at the +x wall. With the walls off it falls through. */
@@ -482,6 +529,7 @@ int main(void) {
       cmocka_unit_test(test_drop_capsule),    cmocka_unit_test(test_drop_cylinder),
       cmocka_unit_test(test_driven_into_box), cmocka_unit_test(test_friction),
       cmocka_unit_test(test_deflect_frictionless), cmocka_unit_test(test_hull_body_on_box),
+      cmocka_unit_test(test_contacts_dropped),
       cmocka_unit_test(test_hull_obstacle),   cmocka_unit_test(test_container),
       cmocka_unit_test(test_obstacle_describe), cmocka_unit_test(test_penetration_runaway),
   };

@@ -268,6 +268,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_run_summary sum;
   memset(&sum, 0, sizeof sum);
   if (st == BW_OK) st = bw_spec_fit_segments(&s, &t, &sum, err, sizeof err);
+  if (st == BW_OK) bw_run_print_warnings(NULL, &sum);
   if (st == BW_OK && s.output.plots) {
     char title[300], name[200];
     bw_spec_name(&s, name, sizeof name);
@@ -365,6 +366,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   /* a diverged or interrupted run still writes what it has */
   bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
+  bw_run_print_warnings(NULL, &sum);
   bw_traj_free(&t);
   bw_traj_free(&ov);
   if (wst != BW_OK) return fail(wst, werr);
@@ -606,6 +608,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_traj_free(&tc);
     return fail(st, err);
   }
+  bw_run_print_warnings("3D co-simulation", &rc_);
   if ((st = bw_run_write(sub, &sc, &tc, &rc_, NULL, err, sizeof err)) != BW_OK) {
     bw_traj_free(&tc);
     return fail(st, err);
@@ -628,6 +631,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_path_join(sub, sizeof sub, dir, "reduced");
   st = bw_mkdirs(sub, err, sizeof err);
   if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, err, sizeof err);
+  if (st == BW_OK) bw_run_print_warnings("reduced model", &rr);
   if (st == BW_OK) st = bw_run_write(sub, &sr, &tr, &rr, NULL, err, sizeof err);
   if (st != BW_OK) {
     bw_traj_free(&tc), bw_traj_free(&tr);

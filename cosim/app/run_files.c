@@ -62,6 +62,16 @@ static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
   cJSON_AddNumberToObject(root, "steps", (double)sum->steps);
   cJSON_AddBoolToObject(root, "diverged", sum->diverged);
   if (sum->diverged) cJSON_AddStringToObject(root, "diverged_message", sum->diverged_msg);
+  cJSON *w = cJSON_AddObjectToObject(root, "warnings");
+  for (int k = 0; k < BW_WARN_COUNT; ++k) {
+    const bw_warning_stat *ws = &sum->warning[k];
+    cJSON *o = cJSON_AddObjectToObject(w, bw_warning_name((bw_warning)k));
+    cJSON_AddNumberToObject(o, "count", (double)ws->count);
+    if (ws->count > 0) {
+      bw_json_num(o, "first_time_s", ws->first_t_s);
+      cJSON_AddStringToObject(o, "first", ws->first);
+    }
+  }
   bw_json_num(root, "axial_resistance_fwd_n", sum->drag_fwd_n);
   bw_json_num(root, "axial_resistance_back_n", sum->drag_back_n);
   if (strcmp(sum->model, "reduced") == 0) {
@@ -174,4 +184,14 @@ bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
   if (st != BW_OK) return st;
   if (s->output.plots && t->n > 1) st = write_plots(dir, s, t, overlay, err, errlen);
   return st;
+}
+
+void bw_run_print_warnings(const char *label, const bw_run_summary *sum) {
+  for (int k = 0; k < BW_WARN_COUNT; ++k) {
+    const bw_warning_stat *ws = &sum->warning[k];
+    if (ws->count == 0) continue;
+    fprintf(stderr, "burrow: warning: %s%s%s (%s: %ld in the run, counted in summary.json)\n",
+            label ? label : "", label ? ": " : "", ws->first, bw_warning_name((bw_warning)k),
+            ws->count);
+  }
 }

@@ -20,6 +20,10 @@ bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
                        const bw_run_summary *sum, const bw_traj *overlay, char *err,
                        size_t errlen);
 
+/* the first warning of each kind the run counted, one line each on stderr,
+ * prefixed by label (may be NULL) */
+void bw_run_print_warnings(const char *label, const bw_run_summary *sum);
+
 #ifdef __cplusplus
 }
 #endif

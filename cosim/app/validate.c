@@ -156,6 +156,7 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_path_join(sub, sizeof sub, dir, r->c->dir);
     bw_status wst = bw_mkdirs(sub, err, sizeof err);
     if (wst == BW_OK && r->traj.n > 0) wst = bw_run_write(sub, &r->spec, &r->traj, &r->sum, NULL, err, sizeof err);
+    if (r->traj.n > 0) bw_run_print_warnings(r->c->dir, &r->sum);
     if (wst != BW_OK) {
       ++failed;
       fprintf(stderr, "burrow validate: %s: %s\n", r->c->dir, err);

@@ -41,6 +41,27 @@ typedef struct {
   int npoints;            /* samples used */
 } bw_segment;
 
+/* warnings of a run, counted by kind as MuJoCo counts mjData.warning: the
+ * run goes on; the count and the first message of each kind are kept in the
+ * summary (summary.json "warnings"), and the command line prints the first */
+typedef enum {
+  BW_WARN_CONTACTS = 0, /* contacts the engine found past its max_contacts, not stored */
+  BW_WARN_SAMPLES,      /* samples of the grid the trajectory could not hold or the
+                           model did not give */
+  BW_WARN_SEGMENT_FIT,  /* path segments whose circle fit failed, or past BW_MAX_SEGMENTS */
+  BW_WARN_COUNT
+} bw_warning;
+
+typedef struct {
+  long count;           /* occurrences in the run */
+  double first_t_s;     /* simulated time of the first, s (NaN: after the run) */
+  char first[200];      /* its message */
+} bw_warning_stat;
+
+/* the key of a warning kind in summary.json: "contacts_past_max",
+ * "samples_past_cap", "segment_fits_failed" */
+const char *bw_warning_name(bw_warning w);
+
 typedef struct {
   const char *model;            /* "reduced" or "cosim" */
   double duration_s;
@@ -63,7 +84,16 @@ typedef struct {
   double thrust_mean_velocity_m_s;
   const char *drag_source;
   double drag_fwd_n, drag_back_n;
+  bw_warning_stat warning[BW_WARN_COUNT];
 } bw_run_summary;
+
+/* count n occurrences of warning w at simulated time t_s (NaN if none); the
+ * message (printf format) is kept if it is the first of its kind */
+void bw_run_warn(bw_run_summary *sum, bw_warning w, long n, double t_s, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
 
 /* split [0, duration] at the roll schedule's times (roll: nroll points, 0 ..
  * BW_ROLL_SCHEDULE_MAX, none = psi 0; spinning: one segment, psi NaN) and fit a circle to each

@@ -331,6 +331,9 @@ typedef struct {
                            (floor, -x, +x, -y, +y) */
 } bw_engine_contact;
 int bw_engine_contact_count(const bw_engine *e);
+/* contacts found but not stored since creation because the step's buffer held
+ * max_contacts already (a diagnostic: not part of the saved state) */
+long bw_engine_contacts_dropped(const bw_engine *e);
 bw_status bw_engine_contact_get(const bw_engine *e, int i, bw_engine_contact *out);
 
 /* ---- stepping ---- */
