@@ -121,6 +121,10 @@ if [ -s cmp/compare_top.png ] && [ -s cmp/cosim/trajectory.csv ] && [ -s cmp/red
 
 # ---- the S-curve: one flip of the heading rate, two arcs fitted within 1 mm, radii within 10 % ----
 expect 0 "cosim model" -- run "$src/scenarios/s_curve.ini" --set cosim.snapshot_every=0 --set output.plots=false --out sc
+# the golden hash of the trajectory (Box2D style): the same bytes everywhere
+golden=$(grep -v '^#' "$src/tests/golden/s_curve.sha256")
+got=$(sha256sum sc/trajectory.csv | cut -d' ' -f1)
+if [ "$got" = "$golden" ]; then ok; else bad "s_curve trajectory.csv hash $got, golden $golden (tests/golden/s_curve.sha256)"; fi
 # the heading rate over 1 s windows (50 samples), the time scale of the arcs
 flips=$(awk -F, 'NR > 1 && (NR - 2) % 50 == 0 { if (NR > 2) { r = $11 - prev; s = r > 0 ? 1 : (r < 0 ? -1 : 0);
                  if (s != 0 && last != 0 && s != last) n++; if (s != 0) last = s } prev = $11 } END { print n + 0 }' sc/trajectory.csv)
