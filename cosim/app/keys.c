@@ -77,7 +77,7 @@ static const bw_key keys[] = {
     K(actuator, solenoid_coeff_n_m, BW_KEY_REAL, "N/m", "200", NONNEG, NULL,
       "alpha_s of eq. (7): F = eta (F_max - alpha_s x)"),
     K(actuator, volts, BW_KEY_REAL, "V", "0", NONNEG, NULL,
-      "solenoid supply voltage; > 0 sets F_max = volts x newtons_per_volt (0 = use fmax_n)"),
+      "solenoid supply voltage; > 0 sets F_max = volts x newtons_per_volt, or through volts_table (0 = use fmax_n)"),
     K(actuator, newtons_per_volt, BW_KEY_REAL, "N/V", "0.2", NONNEG, NULL,
       "F_max per volt (the paper gives no map; 0.2 makes its 10 V the 2 N of fig. 5)"),
     K(actuator, volts_table, BW_KEY_STRING, "V:N", "", NONE, NULL,
