@@ -48,6 +48,22 @@ static bw_engine_body add_body(bw_engine *e, const char *name, double m, const d
   return b;
 }
 
+/* a shell cylinder with its axis along world x (local z rotated by qy) and a
+ * short tip cylinder ahead of it on the same axis */
+static void shell_and_tip(bw_engine *e, bw_engine_body *shell, bw_engine_body *tip) {
+  const double qy[4] = {sqrt(0.5), 0, sqrt(0.5), 0};
+  bw_engine_body_def bd = bw_engine_body_default();
+  bd.name = "shell";
+  bw_engine_mass_cylinder(0.164, 0.016, 0.2, 2, &bd.mass);
+  memcpy(bd.quat, qy, sizeof qy);
+  char err[256];
+  assert_int_equal(bw_engine_body_create(e, &bd, shell, err, sizeof err), BW_OK);
+  bd.name = "tip";
+  bw_engine_mass_cylinder(0.02, 0.016, 0.03, 2, &bd.mass);
+  bd.pos_m[0] = 0.115;
+  assert_int_equal(bw_engine_body_create(e, &bd, tip, err, sizeof err), BW_OK);
+}
+
 /* run 1 s under a constant force along axis a with a stick bound [-fwd, +back];
  * returns the final state and the stick force of the last step */
 static void run_stick(double load_n, double fwd, double back, const double a[3],
@@ -244,6 +260,19 @@ static void test_stick_enable(void **state) {
   bw_engine_destroy(e);
 }
 
+/* a 0.164 kg and a 0.3 kg cylinder on a slider along ax, both COMs on the axis
+ * line (an offset pair would also counter-rotate) */
+static bw_engine_joint slider_pair(bw_engine *e, const double ax[3], bw_engine_body *b1,
+                                   bw_engine_body *b2) {
+  const double p2[3] = {0.03, 0.04, 0.0};
+  *b1 = add_body(e, "shell", 0.164, NULL);
+  *b2 = add_body(e, "inner", 0.3, p2);
+  bw_engine_joint j;
+  char err[256];
+  assert_int_equal(bw_engine_slider_create(e, *b1, *b2, ax, &j, err, sizeof err), BW_OK);
+  return j;
+}
+
 /* two bodies on a slider with a spring applied through the API: relative
  * oscillation with the analytic period 2 pi sqrt(mu/k), mu the reduced mass;
  * the pair's momentum stays zero (internal force) */
@@ -251,14 +280,11 @@ static void test_slider_spring_period(void **state) {
   (void)state;
   const double dt = 1e-4, k = 100, m1 = 0.164, m2 = 0.3;
   bw_engine *e = world_nog(dt);
-  /* both COMs on the axis line: an offset pair would also counter-rotate */
-  const double p2[3] = {0.03, 0.04, 0.0};
-  bw_engine_body b1 = add_body(e, "shell", m1, NULL), b2 = add_body(e, "inner", m2, p2);
   /* an oblique axis, so a world-fixed-axis mistake would show */
   const double ax[3] = {0.6, 0.8, 0};
-  bw_engine_joint j;
+  bw_engine_body b1, b2;
+  bw_engine_joint j = slider_pair(e, ax, &b1, &b2);
   char err[256];
-  assert_int_equal(bw_engine_slider_create(e, b1, b2, ax, &j, err, sizeof err), BW_OK);
   /* spring rest length 1 cm: the pair starts 1 cm compressed, at rest */
   const double x0 = 0.01;
   double mu = m1 * m2 / (m1 + m2), T = 2 * BW_PI * sqrt(mu / k);
@@ -298,14 +324,11 @@ static void test_slider_spring_period(void **state) {
  * gives the relative acceleration (F - bound) / mu exactly, the motor's force
  * is the holding force resp. the bound; the axis is the given one, unit */
 static void slider_friction(double load, double bound, double *rate, double *motor_f) {
-  const double dt = 1e-4, m1 = 0.164, m2 = 0.3;
-  bw_engine *e = world_nog(dt);
-  const double p2[3] = {0.03, 0.04, 0.0};
-  bw_engine_body b1 = add_body(e, "shell", m1, NULL), b2 = add_body(e, "inner", m2, p2);
+  bw_engine *e = world_nog(1e-4);
   const double ax[3] = {3.0, 4.0, 0};
-  bw_engine_joint j;
+  bw_engine_body b1, b2;
+  bw_engine_joint j = slider_pair(e, ax, &b1, &b2);
   char err[256];
-  assert_int_equal(bw_engine_slider_create(e, b1, b2, ax, &j, err, sizeof err), BW_OK);
   double a[3];
   assert_int_equal(bw_engine_slider_axis(e, j, a), BW_OK);
   assert_near(a[0], 0.6, 1e-15);
@@ -339,18 +362,9 @@ static void test_slider_motor_friction(void **state) {
 static void test_hinge_torque_and_axis(void **state) {
   (void)state;
   bw_engine *e = world_nog(1e-3);
-  const double qy[4] = {sqrt(0.5), 0, sqrt(0.5), 0};
-  bw_engine_body_def bd = bw_engine_body_default();
-  bd.name = "shell";
-  bw_engine_mass_cylinder(0.164, 0.016, 0.2, 2, &bd.mass);
-  memcpy(bd.quat, qy, sizeof qy);
   bw_engine_body shell, tip;
   char err[256];
-  assert_int_equal(bw_engine_body_create(e, &bd, &shell, err, sizeof err), BW_OK);
-  bd.name = "tip";
-  bw_engine_mass_cylinder(0.02, 0.016, 0.03, 2, &bd.mass);
-  bd.pos_m[0] = 0.115;
-  assert_int_equal(bw_engine_body_create(e, &bd, &tip, err, sizeof err), BW_OK);
+  shell_and_tip(e, &shell, &tip);
   assert_string_equal(bw_engine_body_name(e, tip), "tip");
   assert_string_equal(bw_engine_body_name(e, (bw_engine_body){99}), "");
   bw_engine_joint fix, h;
@@ -384,17 +398,8 @@ static void hinge_hold(double disturbance_nm, int steps, double *err_out, double
   char err[256];
   bw_engine *e = bw_engine_create(&d, err, sizeof err);
   assert_non_null(e);
-  const double qy[4] = {sqrt(0.5), 0, sqrt(0.5), 0};
-  bw_engine_body_def bd = bw_engine_body_default();
-  bd.name = "shell";
-  bw_engine_mass_cylinder(0.164, 0.016, 0.2, 2, &bd.mass);
-  memcpy(bd.quat, qy, sizeof qy);
   bw_engine_body shell, tip;
-  assert_int_equal(bw_engine_body_create(e, &bd, &shell, err, sizeof err), BW_OK);
-  bd.name = "tip";
-  bw_engine_mass_cylinder(0.02, 0.016, 0.03, 2, &bd.mass);
-  bd.pos_m[0] = 0.115;
-  assert_int_equal(bw_engine_body_create(e, &bd, &tip, err, sizeof err), BW_OK);
+  shell_and_tip(e, &shell, &tip);
   bw_engine_joint fix, h;
   assert_int_equal(bw_engine_fixed_create(e, shell, BW_ENGINE_WORLD, &fix, err, sizeof err), BW_OK);
   const double ax[3] = {1, 0, 0}, anchor[3] = {0.1, 0, 0};
@@ -439,18 +444,9 @@ static void test_hinge_motor_holds(void **state) {
 static void test_hinge_reaction(void **state) {
   (void)state;
   bw_engine *e = world_nog(1e-3);
-  const double qy[4] = {sqrt(0.5), 0, sqrt(0.5), 0};
-  bw_engine_body_def bd = bw_engine_body_default();
-  bd.name = "shell";
-  bw_engine_mass_cylinder(0.164, 0.016, 0.2, 2, &bd.mass);
-  memcpy(bd.quat, qy, sizeof qy);
   bw_engine_body shell, tip;
   char err[256];
-  assert_int_equal(bw_engine_body_create(e, &bd, &shell, err, sizeof err), BW_OK);
-  bd.name = "tip";
-  bw_engine_mass_cylinder(0.02, 0.016, 0.03, 2, &bd.mass);
-  bd.pos_m[0] = 0.115;
-  assert_int_equal(bw_engine_body_create(e, &bd, &tip, err, sizeof err), BW_OK);
+  shell_and_tip(e, &shell, &tip);
   bw_engine_joint h;
   const double ax[3] = {1, 0, 0}, anchor[3] = {0.1, 0, 0};
   assert_int_equal(bw_engine_hinge_create(e, tip, shell, anchor, ax, &h, err, sizeof err), BW_OK);

@@ -315,14 +315,9 @@ static void test_hull_obstacle(void **state) {
   bw_engine_destroy(e);
 }
 
-/* a hull-shaped plank (0.2 x 0.04 x 0.04 m) dropped flat onto a box: it comes
- * to rest on several contacts carrying its weight, and then stays put (no
- * hopping between corners, no creep or yaw) */
-static void test_hull_body_on_box(void **state) {
-  (void)state;
-  const double g = 9.81, m = 0.2, a = 0.02;
-  char err[256];
-  bw_engine *e = world(g, 1e-4, 0);
+/* a 20 x 4 x 4 cm hull plank of mass 0.2 kg at height z on a 40 x 40 cm table
+ * whose top is z = 0 */
+static bw_engine_body plank_on_table(bw_engine *e, double a, double z) {
   double pts[24];
   for (int i = 0; i < 8; ++i) {
     pts[3 * i] = (i & 1) ? 0.1 : -0.1;
@@ -331,15 +326,28 @@ static void test_hull_body_on_box(void **state) {
   }
   bw_engine_body_def d = bw_engine_body_default();
   d.name = "plank";
-  bw_engine_mass_box(m, (double[3]){0.2, 2 * a, 2 * a}, &d.mass);
-  d.pos_m[2] = 0.03;
+  bw_engine_mass_box(0.2, (double[3]){0.2, 2 * a, 2 * a}, &d.mass);
+  d.pos_m[2] = z;
   bw_engine_body b;
+  char err[256];
   assert_int_equal(bw_engine_body_create(e, &d, &b, err, sizeof err), BW_OK);
   bw_engine_shape_def s = bw_engine_shape_default(BW_ENGINE_SHAPE_HULL);
   s.points_m = pts;
   s.npoints = 8;
   assert_int_equal(bw_engine_body_add_shape(e, b, &s, err, sizeof err), BW_OK);
   add_box(e, "table", (double[3]){0, 0, -0.05}, (double[3]){0.4, 0.4, 0.1}, 0.5);
+  return b;
+}
+
+/* a hull-shaped plank (0.2 x 0.04 x 0.04 m) dropped flat onto a box: it comes
+ * to rest on several contacts carrying its weight, and then stays put (no
+ * hopping between corners, no creep or yaw) */
+static void test_hull_body_on_box(void **state) {
+  (void)state;
+  const double g = 9.81, m = 0.2, a = 0.02;
+  char err[256];
+  bw_engine *e = world(g, 1e-4, 0);
+  bw_engine_body b = plank_on_table(e, a, 0.03);
   bw_engine_body_state s0, s1;
   double worst = 0;
   for (int i = 0; i < 10000; ++i) {
@@ -376,23 +384,7 @@ static void test_contacts_dropped(void **state) {
     if (!full) ed.max_contacts = 2;
     bw_engine *e = bw_engine_create(&ed, err, sizeof err);
     assert_non_null(e);
-    double pts[24];
-    for (int i = 0; i < 8; ++i) {
-      pts[3 * i] = (i & 1) ? 0.1 : -0.1;
-      pts[3 * i + 1] = (i & 2) ? a : -a;
-      pts[3 * i + 2] = (i & 4) ? a : -a;
-    }
-    bw_engine_body_def d = bw_engine_body_default();
-    d.name = "plank";
-    bw_engine_mass_box(0.2, (double[3]){0.2, 2 * a, 2 * a}, &d.mass);
-    d.pos_m[2] = a - 1e-4; /* resting, slightly inside: in contact from the first step */
-    bw_engine_body b;
-    assert_int_equal(bw_engine_body_create(e, &d, &b, err, sizeof err), BW_OK);
-    bw_engine_shape_def sh = bw_engine_shape_default(BW_ENGINE_SHAPE_HULL);
-    sh.points_m = pts;
-    sh.npoints = 8;
-    assert_int_equal(bw_engine_body_add_shape(e, b, &sh, err, sizeof err), BW_OK);
-    add_box(e, "table", (double[3]){0, 0, -0.05}, (double[3]){0.4, 0.4, 0.1}, 0.5);
+    plank_on_table(e, a, a - 1e-4); /* resting, slightly inside: in contact from the first step */
     assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
     int n = bw_engine_contact_count(e);
     long dropped = bw_engine_contacts_dropped(e);
