@@ -89,6 +89,7 @@ typedef struct {
   int b1, b2;
   int enabled;
   double motor_vel, motor_fmax;
+  double motor_axis[3]; /* slider: the axis the last step's motor row was built on */
   dJointFeedback fb;
 } joint_rec;
 
@@ -137,6 +138,7 @@ struct bw_engine {
 
   contact_rec *contacts; /* max_contacts, allocated once */
   int ncontacts;
+  long contacts_dropped; /* contacts past max_contacts since creation */
   dContactGeom *cbuf;    /* max_contacts_per_pair */
 };
 
@@ -731,8 +733,40 @@ bw_status bw_engine_hinge_angle(const bw_engine *e, bw_engine_joint j, double *a
 }
 
 static void apply_motor(joint_rec *r) {
-  dJointSetHingeParam(r->id, dParamVel, r->motor_vel);
-  dJointSetHingeParam(r->id, dParamFMax, r->motor_fmax);
+  if (r->kind == J_HINGE) {
+    dJointSetHingeParam(r->id, dParamVel, r->motor_vel);
+    dJointSetHingeParam(r->id, dParamFMax, r->motor_fmax);
+  } else if (r->kind == J_SLIDER) {
+    /* a velocity row with CFM = 0, like the stick rows: a held slider stays
+     * exactly held */
+    dJointSetSliderParam(r->id, dParamCFM, 0.0);
+    dJointSetSliderParam(r->id, dParamVel, r->motor_vel);
+    dJointSetSliderParam(r->id, dParamFMax, r->motor_fmax);
+  }
+}
+
+bw_status bw_engine_slider_motor(bw_engine *e, bw_engine_joint j, double vel_m_s,
+                                 double max_force_n) {
+  joint_rec *r = joint_of(e, j);
+  if (!r || r->kind != J_SLIDER || !isfinite(vel_m_s) || !(max_force_n >= 0) ||
+      !isfinite(max_force_n))
+    return BW_EINPUT;
+  r->motor_vel = vel_m_s;
+  r->motor_fmax = max_force_n;
+  apply_motor(r);
+  return BW_OK;
+}
+
+bw_status bw_engine_slider_motor_force(const bw_engine *e, bw_engine_joint j, double *force_n) {
+  joint_rec *r = joint_of(e, j);
+  if (!r || r->kind != J_SLIDER || !force_n) return BW_EINPUT;
+  /* the slider's other rows act across the axis the step started with (and
+   * as torques), so the part of its force on body1 along that axis is the
+   * motor's (the axis after the step is turned by the step's rotation, and
+   * the rows across it carry the inner body's weight) */
+  const double *a = r->motor_axis;
+  *force_n = r->motor_fmax > 0 ? r->fb.f1[0] * a[0] + r->fb.f1[1] * a[1] + r->fb.f1[2] * a[2] : 0.0;
+  return BW_OK;
 }
 
 bw_status bw_engine_hinge_motor(bw_engine *e, bw_engine_joint j, double vel_rad_s,
@@ -977,6 +1011,8 @@ bw_engine_container_def bw_engine_container(const bw_engine *e) { return e->def.
 
 int bw_engine_contact_count(const bw_engine *e) { return e ? e->ncontacts : 0; }
 
+long bw_engine_contacts_dropped(const bw_engine *e) { return e ? e->contacts_dropped : 0; }
+
 bw_status bw_engine_contact_get(const bw_engine *e, int i, bw_engine_contact *out) {
   if (!e || i < 0 || i >= e->ncontacts || !out) return BW_EINPUT;
   *out = e->contacts[i].c;
@@ -1026,6 +1062,10 @@ static void round_contact(dGeomID g, double radius, int is_capsule, dContactGeom
 
 static void add_contact(bw_engine *e, const geom_rec *gb, const dContactGeom *cg, int oid,
                         double mu) {
+  if (e->ncontacts >= e->def.max_contacts) {
+    e->contacts_dropped++; /* past max_contacts: counted, not stored */
+    return;
+  }
   contact_rec *cr = &e->contacts[e->ncontacts++];
   dContact c;
   memset(&c, 0, sizeof c);
@@ -1052,11 +1092,10 @@ static void add_contact(bw_engine *e, const geom_rec *gb, const dContactGeom *cg
  * to one already made for this pair (from index first) is dropped */
 static void collide_geom(bw_engine *e, const geom_rec *gb, dGeomID g, int kind, dGeomID other,
                          int oid, double mu, int first, double skip_m) {
-  int room = e->def.max_contacts - e->ncontacts;
-  if (room <= 0) return;
-  int cap = e->def.max_contacts_per_pair < room ? e->def.max_contacts_per_pair : room;
-  int n = dCollide(g, other, cap, e->cbuf, sizeof(dContactGeom));
-  for (int k = 0; k < n && e->ncontacts < e->def.max_contacts; ++k) {
+  /* the whole pair's contacts, also when the step's buffer is full: those
+   * past max_contacts are counted by add_contact */
+  int n = dCollide(g, other, e->def.max_contacts_per_pair, e->cbuf, sizeof(dContactGeom));
+  for (int k = 0; k < n; ++k) {
     dContactGeom *cg = &e->cbuf[k];
     if (kind == BW_ENGINE_SHAPE_SPHERE || kind == BW_ENGINE_SHAPE_CAPSULE)
       round_contact(g, gb->radius_m, kind == BW_ENGINE_SHAPE_CAPSULE, cg);
@@ -1093,7 +1132,7 @@ static void hull_vertex_contacts(bw_engine *e, const geom_rec *gb, const obstacl
   geom_pose(gb->g, cb, Rb);
   geom_pose(ob->geom.g, co, Ro);
   const bw_hull *hb = &gb->hull, *ho = &ob->geom.hull;
-  for (int v = 0; v < hb->npts && e->ncontacts < e->def.max_contacts; ++v) {
+  for (int v = 0; v < hb->npts; ++v) {
     const double *q = hb->pts + 3 * v;
     double pw[3], d[3], pl[3];
     for (int i = 0; i < 3; ++i) pw[i] = cb[i] + Rb[3 * i] * q[0] + Rb[3 * i + 1] * q[1] + Rb[3 * i + 2] * q[2];
@@ -1203,6 +1242,14 @@ bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen) {
     dBodyID b = e->bodies[s->body]->id;
     if (s->bd.nlin > 0) dBodyAddForce(b, s->cf[0], s->cf[1], s->cf[2]);
     if (s->bd.nang > 0) dBodyAddTorque(b, s->ct[0], s->ct[1], s->ct[2]);
+  }
+  /* the sliders' motor rows act along the axis at the start of the step */
+  for (int i = 0; i < e->njoints; ++i) {
+    joint_rec *r = e->joints[i];
+    if (r->kind != J_SLIDER || !(r->motor_fmax > 0)) continue;
+    dVector3 a;
+    dJointGetSliderAxis(r->id, a);
+    for (int k = 0; k < 3; ++k) r->motor_axis[k] = a[k];
   }
   collide_all(e);
   int ok;
@@ -1372,7 +1419,7 @@ bw_status bw_engine_restore(bw_engine *e, const double *buf, size_t n, char *err
     bw_engine_joint_enable(e, j, p[0] != 0);
     r->motor_vel = p[1];
     r->motor_fmax = p[2];
-    if (r->kind == J_HINGE) apply_motor(r);
+    apply_motor(r);
     p += JOINT_DOUBLES;
   }
   for (int i = 0; i < e->nsticks; ++i) {

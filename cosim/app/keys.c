@@ -58,7 +58,8 @@ static const bw_key keys[] = {
       "start of the shell's rear-face centre, world (unset: (0, 0, surface - depth); with the "
       "container on, x at its rear wall + 10 mm so the robot has room ahead)"),
     K(robot, start_rpy_deg, BW_KEY_VEC3, "deg", "0, 0, 0", NONE, NULL,
-      "start roll, pitch (nose up > 0) and yaw (from +x toward +y) of the robot"),
+      "start roll, pitch and yaw of the robot: R = Rz(yaw) Ry(pitch) Rx(roll), pitch > 0 nose "
+      "down (as --rpy-deg and obstacle.NAME.rpy_deg)"),
     K(robot, bevel_deg, BW_KEY_REAL, "deg", "30", R(0.0, 90.0, 1, 0), NULL,
       "angle between the bevel face and the axis (90 = flat front, no bevel)"),
     K(robot, tip_collar_m, BW_KEY_REAL, "m", "0.01", POS, NULL,
@@ -82,9 +83,12 @@ static const bw_key keys[] = {
     K(actuator, solenoid_coeff_n_m, BW_KEY_REAL, "N/m", "200", NONNEG, NULL,
       "alpha_s of eq. (7): F = eta (F_max - alpha_s x)"),
     K(actuator, volts, BW_KEY_REAL, "V", "0", NONNEG, NULL,
-      "solenoid supply voltage; > 0 sets F_max = volts x newtons_per_volt (0 = use fmax_n)"),
+      "solenoid supply voltage; > 0 sets F_max = volts x newtons_per_volt, or through volts_table (0 = use fmax_n)"),
     K(actuator, newtons_per_volt, BW_KEY_REAL, "N/V", "0.2", NONNEG, NULL,
       "F_max per volt (the paper gives no map; 0.2 makes its 10 V the 2 N of fig. 5)"),
+    K(actuator, volts_table, BW_KEY_STRING, "V:N", "", NONE, NULL,
+      "measured F_max per voltage \"V:N, V:N, ...\" (2 to 16 points, volts increasing), "
+      "interpolated linearly and held outside; replaces newtons_per_volt when set"),
     K(actuator, tip_rate_deg_s, BW_KEY_REAL, "deg/s", "360", POS, NULL,
       "rate limit of the tip motor's roll (the paper does not give its motor's speed)"),
     K(actuator, tip_torque_nm, BW_KEY_REAL, "N m", "0.2", POS, NULL,

@@ -70,7 +70,7 @@ typedef struct {
     double depth_m;             /* depth of the axis below the surface, m */
     double start_position_m[3]; /* start of the shell's rear-face centre, world, m (unset:
                                    (0, 0, surface - depth), or room in the container) */
-    double start_rpy_deg[3];    /* start roll, pitch (nose up > 0), yaw, deg */
+    double start_rpy_deg[3];    /* start roll, pitch (> 0 nose down), yaw, deg */
     double bevel_deg;           /* bevel angle to the axis, deg */
     double tip_collar_m;        /* tip cylinder behind the bevel, m */
     double fin_length_m;        /* extended contact area, m (0 = none) */
@@ -88,6 +88,7 @@ typedef struct {
     double solenoid_coeff_n_m; /* alpha_s of eq. (7), N/m */
     double volts;              /* supply voltage, V (0 = use fmax_n) */
     double newtons_per_volt;   /* F_max per volt, N/V */
+    char volts_table[BW_STR_MAX]; /* "V:N, ..." measured F_max per voltage ("" = none) */
     double tip_rate_deg_s;     /* tip motor rate limit, deg/s */
     double tip_torque_nm;      /* tip motor torque limit (stall torque), N m */
     int saturate;              /* limit F to [0, F_max] */

@@ -9,12 +9,61 @@
 
 
 
-double bw_spec_fmax(const bw_spec *s) {
-  return s->actuator.volts > 0 ? s->actuator.volts * s->actuator.newtons_per_volt : s->actuator.fmax_n;
+bw_status bw_spec_solenoid_def(const bw_spec *s, bw_solenoid_def *d, char *err, size_t errlen) {
+  *d = bw_solenoid_default();
+  d->fmax_n = s->actuator.fmax_n;
+  d->coeff_n_m = s->actuator.solenoid_coeff_n_m;
+  d->freq_hz = s->actuator.freq_hz;
+  d->duty = s->actuator.duty;
+  d->saturate = s->actuator.saturate;
+  d->volts = s->actuator.volts;
+  d->newtons_per_volt = s->actuator.newtons_per_volt;
+  /* volts_table: "V:N, V:N, ..." */
+  const char *p = s->actuator.volts_table;
+  while (*p) {
+    while (isspace((unsigned char)*p) || *p == ',') ++p;
+    if (!*p) break;
+    if (d->table_n == BW_SOLENOID_TABLE_MAX)
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen, "at most %d points",
+                               BW_SOLENOID_TABLE_MAX);
+    char *end;
+    double v = strtod(p, &end);
+    if (end == p || *end != ':')
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "point %d: expected \"volts:newtons\"", d->table_n + 1);
+    p = end + 1;
+    double f = strtod(p, &end);
+    if (end == p)
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "point %d: expected \"volts:newtons\"", d->table_n + 1);
+    p = end;
+    while (isspace((unsigned char)*p)) ++p;
+    if (*p && *p != ',')
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "expected ',' between points (after point %d)", d->table_n + 1);
+    d->table_volts[d->table_n] = v;
+    d->table_fmax_n[d->table_n] = f;
+    ++d->table_n;
+  }
+  char msg[512];
+  if (bw_solenoid_check(d, msg, sizeof msg) != BW_OK)
+    return bw_spec_key_error(s, "actuator", d->table_n ? "volts_table" : "volts", err, errlen, "%s",
+                             msg);
+  return BW_OK;
 }
 
 /* the rft axial resistance of the robot (shell + tip as the medium sees them,
  * cosim.mesh_edge_m) at its start pose: forward and backward, N */
+/* R = Rz(yaw) Ry(pitch) Rx(roll) (rpy in deg) as a (w, x, y, z) quaternion */
+static void rpy_quat(const double rpy_deg[3], double q[4]) {
+  double r = 0.5 * rpy_deg[0] * BW_DEG, p = 0.5 * rpy_deg[1] * BW_DEG,
+         y = 0.5 * rpy_deg[2] * BW_DEG;
+  q[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
+  q[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
+  q[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
+  q[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
+}
+
 static bw_status spec_rft_axial(const bw_spec *s, double *fwd, double *back, char *err,
                                 size_t errlen) {
   bw_spec m = *s;
@@ -56,8 +105,11 @@ bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **dr
   d->impact_spring_n_m = s->robot.impact_spring_n_m;
   d->impact_gap_m = s->robot.impact_gap_m;
   d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_THRUST_STOP_FRONT : BW_THRUST_STOP_REAR;
+  bw_solenoid_def sol;
+  bw_status st = bw_spec_solenoid_def(s, &sol, err, errlen);
+  if (st != BW_OK) return st;
   d->freq_hz = s->actuator.freq_hz;
-  d->fmax_n = bw_spec_fmax(s);
+  d->fmax_n = bw_solenoid_fmax(&sol); /* the robot's solenoid: volts through its map or table */
   d->duty = s->actuator.duty;
   d->solenoid_coeff_n_m = s->actuator.solenoid_coeff_n_m;
   d->saturate = s->actuator.saturate;
@@ -293,13 +345,7 @@ static bw_status obstacle_def(const bw_spec *s, int i, bw_engine_obstacle_def *d
   d->name = o->name;
   d->mu = o->friction;
   memcpy(d->shape.pos_m, o->center_m, sizeof d->shape.pos_m);
-  /* R = Rz(yaw) Ry(pitch) Rx(roll) as a quaternion */
-  double r = 0.5 * o->rpy_deg[0] * BW_DEG, p = 0.5 * o->rpy_deg[1] * BW_DEG,
-         y = 0.5 * o->rpy_deg[2] * BW_DEG;
-  d->shape.quat[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
-  d->shape.quat[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
-  d->shape.quat[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
-  d->shape.quat[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
+  rpy_quat(o->rpy_deg, d->shape.quat);
   memcpy(d->shape.sides_m, o->size_m, sizeof d->shape.sides_m);
   d->shape.radius_m = o->radius_m;
   if (o->type == BW_OBST_HULL) {
@@ -437,13 +483,9 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
   d->impact_gap_m = s->robot.impact_gap_m;
   d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_ROBOT_STOP_FRONT : BW_ROBOT_STOP_REAR;
   d->gravity_m_s2 = s->medium.gravity_m_s2;
-  d->solenoid.fmax_n = bw_spec_fmax(s); /* actuator.volts x newtons_per_volt, or fmax_n */
+  if ((st = bw_spec_solenoid_def(s, &d->solenoid, err, errlen)) != BW_OK) return st;
   d->tip_motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
   d->tip_motor.max_torque_nm = s->actuator.tip_torque_nm;
-  d->solenoid.coeff_n_m = s->actuator.solenoid_coeff_n_m;
-  d->solenoid.freq_hz = s->actuator.freq_hz;
-  d->solenoid.duty = s->actuator.duty;
-  d->solenoid.saturate = s->actuator.saturate;
   /* the roll: schedule, then spin or duty-cycled spinning (as the needle model's) */
   int n = 0;
   st = bw_spec_roll_schedule(s, d->roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen);
@@ -476,14 +518,7 @@ void bw_spec_start_pose(const bw_spec *s, double pos_m[3], double quat[4]) {
     pos_m[1] = 0.0;
     pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
   }
-  const double *a = s->robot.start_rpy_deg;
-  /* R = Rz(yaw) Ry(-pitch) Rx(roll): pitch > 0 lifts the nose (+x toward +z) */
-  double hr = 0.5 * a[0] * BW_DEG, hp = -0.5 * a[1] * BW_DEG, hy = 0.5 * a[2] * BW_DEG;
-  double cr = cos(hr), sr = sin(hr), cp = cos(hp), sp = sin(hp), cy = cos(hy), sy = sin(hy);
-  quat[0] = cy * cp * cr + sy * sp * sr;
-  quat[1] = cy * cp * sr - sy * sp * cr;
-  quat[2] = cy * sp * cr + sy * cp * sr;
-  quat[3] = sy * cp * cr - cy * sp * sr;
+  rpy_quat(s->robot.start_rpy_deg, quat);
 }
 
 bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_t errlen) {
@@ -553,7 +588,7 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   *d = bw_reduced_default();
   bw_status st = bw_spec_thrust_def(s, &d->thrust, &d->drag_source, err, errlen);
   if (st != BW_OK) return st;
-  st = bw_spec_roll_schedule(s, x->roll, BW_RUN_ROLL_MAX, &d->nroll, err, errlen);
+  st = bw_spec_roll_schedule(s, x->roll, BW_ROLL_SCHEDULE_MAX, &d->nroll, err, errlen);
   if (st != BW_OK) return st;
   d->roll = x->roll;
   if ((st = bw_spec_needle_def(s, 0.0, &d->needle, err, errlen)) != BW_OK) return st;
@@ -595,9 +630,9 @@ bw_status bw_spec_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *s
 
 bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
                                size_t errlen) {
-  bw_kin_point roll[BW_RUN_ROLL_MAX];
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
   int nroll;
-  bw_status st = bw_spec_roll_schedule(s, roll, BW_RUN_ROLL_MAX, &nroll, err, errlen);
+  bw_status st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen);
   if (st != BW_OK) return st;
   int spinning = s->steering.spin_deg_s != 0 || s->steering.spin_period_s > 0;
   return bw_run_fit_segments(roll, nroll, spinning, s->robot.constraint_length_m, t, sum, err,

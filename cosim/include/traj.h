@@ -5,7 +5,7 @@
 #define BW_TRAJ_H
 
 #include "core.h"
-#include "kinematics.h"
+#include "actuator.h" /* BW_ROLL_SCHEDULE_MAX, bw_kin_point */
 
 #ifdef __cplusplus
 extern "C" {
@@ -17,7 +17,8 @@ typedef struct {
   double *t;          /* s                                  (n)     */
   double *pos;        /* shell origin, world, m             (n x 3) */
   double *quat;       /* shell orientation (w, x, y, z)     (n x 4) */
-  double *rpy;        /* roll, pitch, yaw, rad              (n x 3) */
+  double *rpy;        /* roll, pitch, yaw, rad: R = Rz(yaw) Ry(pitch) Rx(roll),
+                         pitch > 0 nose down                (n x 3) */
   double *s_rel;      /* inner mass relative to shell, m    (n)     */
   double *v_axial;    /* shell velocity along its axis, m/s (n)     */
   double *f_solenoid; /* solenoid force on the shell, N     (n)     */
@@ -39,6 +40,27 @@ typedef struct {
   double rms_m;           /* RMS residual of the fit */
   int npoints;            /* samples used */
 } bw_segment;
+
+/* warnings of a run, counted by kind as MuJoCo counts mjData.warning: the
+ * run goes on; the count and the first message of each kind are kept in the
+ * summary (summary.json "warnings"), and the command line prints the first */
+typedef enum {
+  BW_WARN_CONTACTS = 0, /* contacts the engine found past its max_contacts, not stored */
+  BW_WARN_SAMPLES,      /* samples of the grid the trajectory could not hold or the
+                           model did not give */
+  BW_WARN_SEGMENT_FIT,  /* path segments whose circle fit failed, or past BW_MAX_SEGMENTS */
+  BW_WARN_COUNT
+} bw_warning;
+
+typedef struct {
+  long count;           /* occurrences in the run */
+  double first_t_s;     /* simulated time of the first, s (NaN: after the run) */
+  char first[200];      /* its message */
+} bw_warning_stat;
+
+/* the key of a warning kind in summary.json: "contacts_past_max",
+ * "samples_past_cap", "segment_fits_failed" */
+const char *bw_warning_name(bw_warning w);
 
 typedef struct {
   const char *model;            /* "reduced" or "cosim" */
@@ -72,13 +94,19 @@ typedef struct {
   const char *weight_mode;
   const char *axial_mode;
   double axial_pure_mean_n, axial_twist_mean_n;
+  bw_warning_stat warning[BW_WARN_COUNT];
 } bw_run_summary;
 
-/* the most roll schedule points the segment fits take */
-#define BW_RUN_ROLL_MAX 256
+/* count n occurrences of warning w at simulated time t_s (NaN if none); the
+ * message (printf format) is kept if it is the first of its kind */
+void bw_run_warn(bw_run_summary *sum, bw_warning w, long n, double t_s, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
 
 /* split [0, duration] at the roll schedule's times (roll: nroll points, 0 ..
- * BW_RUN_ROLL_MAX, none = psi 0; spinning: one segment, psi NaN) and fit a circle to each
+ * BW_ROLL_SCHEDULE_MAX, none = psi 0; spinning: one segment, psi NaN) and fit a circle to each
  * segment's samples (segments with fewer than 5 samples are skipped); the
  * effective steering angle is atan(constraint_length_m / R) */
 bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
