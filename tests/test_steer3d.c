@@ -21,18 +21,7 @@
 
 static char err[2048];
 
-/* a default spec with "section.key=value" overrides, NULL-terminated */
-static void spec_with(bw_spec *s, ...) {
-  bw_spec_default(s);
-  va_list ap;
-  va_start(ap, s);
-  const char *a;
-  while ((a = va_arg(ap, const char *)) != NULL) {
-    bw_status st = bw_scenario_set(s, a, err, sizeof err);
-    if (st != BW_OK) fail_msg("%s: %s", a, err);
-  }
-  va_end(ap);
-}
+#include "test_spec.h"
 
 static void set(bw_spec *s, const char *fmt, ...) {
   char buf[256];
