@@ -29,6 +29,9 @@ bw_status bw_solenoid_check(const bw_solenoid_def *d, char *err, size_t errlen) 
   if (bad_nonneg(d->coeff_n_m))
     return bw_errorf(BW_EINPUT, err, errlen, "solenoid: coeff_n_m = %g: must be >= 0",
                      d->coeff_n_m);
+  if (d->softening != 0 && d->softening != 1)
+    return bw_errorf(BW_EINPUT, err, errlen, "solenoid: softening = %d: must be 0 or 1",
+                     d->softening);
   if (!(isfinite(d->freq_hz) && d->freq_hz > 0.0))
     return bw_errorf(BW_EINPUT, err, errlen, "solenoid: freq_hz = %g: must be > 0", d->freq_hz);
   if (!(isfinite(d->duty) && d->duty > 0.0 && d->duty < 1.0))
@@ -80,7 +83,7 @@ double bw_solenoid_force(const bw_solenoid_def *d, double t_s, double x_m) {
   if (!bw_solenoid_eta(d, t_s)) return 0.0;
   double fm = bw_solenoid_fmax(d);
   /* eq. (7): the force falls off linearly with the gap change x */
-  double f = fm - d->coeff_n_m * x_m;
+  double f = fm + (d->softening ? 1.0 : -1.0) * d->coeff_n_m * x_m;
   if (d->saturate) f = fmin(fm, fmax(0.0, f));
   return f;
 }

@@ -31,6 +31,8 @@ typedef struct {
   double freq_hz;          /* square-wave frequency f, Hz, > 0 (default 10) */
   double duty;             /* on fraction of each period, (0, 1) (default 0.5); on at t = 0 */
   int saturate;            /* 1 (default): F limited to [0, F_max]; 0: the linear law */
+  int softening;           /* 0 (default): eq. (7) as printed, F_max - alpha_s x;
+                              1: F_max + alpha_s x (bw_thrust_eq7_sign) */
   /* voltage interface (the paper ran 8.5 / 10 / 11.5 V but gives no force map):
    * with volts > 0, F_max = volts * newtons_per_volt if table_n == 0, else F_max is
    * interpolated linearly in the table (held constant outside it) */
@@ -54,7 +56,8 @@ double bw_solenoid_fmax(const bw_solenoid_def *d);
 int bw_solenoid_eta(const bw_solenoid_def *d, double t_s);
 
 /* eq. (7): the force on the shell (+e; the inner mass feels its opposite), N,
- * at time t_s (s) and relative position x_m = s1 - s2 (m): eta (F_max - alpha_s x),
+ * at time t_s (s) and relative position x_m = s1 - s2 (m): eta (F_max - alpha_s x)
+ * (softening: eta (F_max + alpha_s x)),
  * clamped to [0, F_max] when saturate is on */
 double bw_solenoid_force(const bw_solenoid_def *d, double t_s, double x_m);
 

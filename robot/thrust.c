@@ -18,11 +18,62 @@ double bw_thrust_cylinder_drag(double mu, double gamma, double rho_kg_m3, double
          (2.0 * pi * radius_m * length_m + 2.0 * pi * radius_m * radius_m);
 }
 
+void bw_thrust_paper_masses(bw_thrust_masses reading, double *shell_kg, double *inner_kg) {
+  /* Table II: m1 = 0.164 kg ("inner body mass"), m2 = 0.3 kg ("outer body mass");
+     the text makes m1 the shell */
+  const double m1 = 0.164, m2 = 0.3;
+  *shell_kg = reading == BW_THRUST_MASSES_TABLE ? m2 : m1;
+  *inner_kg = reading == BW_THRUST_MASSES_TABLE ? m1 : m2;
+}
+
+const char *bw_thrust_stop_side_name(bw_thrust_stop_side s) {
+  return s == BW_THRUST_STOP_HEAVISIDE ? "heaviside" : s == BW_THRUST_STOP_INEQUALITY ? "inequality"
+                                                                                     : "unknown";
+}
+
+const char *bw_thrust_eq7_sign_name(bw_thrust_eq7_sign s) {
+  return s == BW_THRUST_EQ7_SOFTENING ? "softening" : s == BW_THRUST_EQ7_AS_PRINTED ? "as_printed"
+                                                                                   : "unknown";
+}
+
+const char *bw_thrust_table_name(bw_thrust_table t) {
+  return t == BW_THRUST_TABLE_AS_PRINTED ? "as_printed" : t == BW_THRUST_TABLE_CONSISTENT ? "consistent"
+                                                                                         : "unknown";
+}
+
+const char *bw_thrust_masses_name(bw_thrust_masses m) {
+  return m == BW_THRUST_MASSES_TABLE ? "table" : m == BW_THRUST_MASSES_TEXT ? "text" : "unknown";
+}
+
+/* Table I, velocity-zero cells: table_zero[reading][from][shell_zero] is the
+ * state entered when, in state `from`, the relative velocity (index 0) or the
+ * shell velocity (index 1) reaches zero. The other cells of Table I (a contact
+ * breaking loose when its force passes its bound) are the same in both readings
+ * and are realised by the consistency check at every event. As printed, the
+ * Slip-Slip row's Slip-Stick and Stick-Slip cells are swapped. */
+static const bw_thrust_state table_zero[2][4][2] = {
+    {/* consistent */
+     {BW_THRUST_STICK_STICK, BW_THRUST_STICK_STICK},
+     {BW_THRUST_SLIP_STICK, BW_THRUST_STICK_STICK},
+     {BW_THRUST_STICK_STICK, BW_THRUST_STICK_SLIP},
+     {BW_THRUST_SLIP_STICK, BW_THRUST_STICK_SLIP}},
+    {/* as printed */
+     {BW_THRUST_STICK_STICK, BW_THRUST_STICK_STICK},
+     {BW_THRUST_SLIP_STICK, BW_THRUST_STICK_STICK},
+     {BW_THRUST_STICK_STICK, BW_THRUST_STICK_SLIP},
+     {BW_THRUST_STICK_SLIP, BW_THRUST_SLIP_STICK}},
+};
+
+bw_thrust_state bw_thrust_table_target(bw_thrust_table t, bw_thrust_state from, int shell_zero) {
+  const int r = t == BW_THRUST_TABLE_AS_PRINTED ? 1 : 0;
+  if ((int)from < 0 || (int)from > 3) return from;
+  return table_zero[r][from][shell_zero ? 1 : 0];
+}
+
 bw_thrust_def bw_thrust_default(void) {
   bw_thrust_def d;
   memset(&d, 0, sizeof d);
-  d.shell_mass_kg = 0.164;
-  d.inner_mass_kg = 0.3;
+  bw_thrust_paper_masses(BW_THRUST_MASSES_TEXT, &d.shell_mass_kg, &d.inner_mass_kg);
   d.inner_friction = 0.05;
   d.spring_n_m = 244.0;
   d.impact_spring_n_m = 2500.0;
@@ -32,7 +83,9 @@ bw_thrust_def bw_thrust_default(void) {
   d.fmax_n = 2.0;
   d.duty = 0.5;
   d.solenoid_coeff_n_m = 200.0;
+  d.eq7_sign = BW_THRUST_EQ7_AS_PRINTED;
   d.saturate = 1;
+  d.table = BW_THRUST_TABLE_CONSISTENT;
   /* the paper's robot: R = 16 mm, L = 0.2 m, axis 45 mm deep, mu2 = 0.2, gamma = 0.5,
      rho = 1510 kg/m^3 */
   d.drag_fwd_n = bw_thrust_cylinder_drag(0.2, 0.5, 1510.0, 9.81, 0.045, 0.016, 0.2);
@@ -67,9 +120,21 @@ bw_status bw_thrust_validate(const bw_thrust_def *d, char *err, size_t errlen) {
   }
   if (!(isfinite(d->duty) && d->duty > 0.0 && d->duty < 1.0))
     return bw_errorf(BW_EINPUT, err, errlen, "thrust: duty = %g: must be in (0, 1)", d->duty);
-  if (d->stop_side != BW_THRUST_STOP_REAR && d->stop_side != BW_THRUST_STOP_FRONT)
-    return bw_errorf(BW_EINPUT, err, errlen, "thrust: stop_side = %d: must be rear or front",
+  if (d->stop_side != BW_THRUST_STOP_INEQUALITY && d->stop_side != BW_THRUST_STOP_HEAVISIDE)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "thrust: stop_side = %d: must be inequality (rear) or heaviside (front)",
                      (int)d->stop_side);
+  if (d->eq7_sign != BW_THRUST_EQ7_AS_PRINTED && d->eq7_sign != BW_THRUST_EQ7_SOFTENING)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "thrust: eq7_sign = %d: must be as_printed or softening", (int)d->eq7_sign);
+  if (d->eq7_sign == BW_THRUST_EQ7_SOFTENING && !(d->solenoid_coeff_n_m < d->spring_n_m))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "thrust: solenoid_coeff_n_m = %g: the softening reading of eq. (7) needs it "
+                     "below spring_n_m = %g (a positive net stiffness k1 - alpha_s)",
+                     d->solenoid_coeff_n_m, d->spring_n_m);
+  if (d->table != BW_THRUST_TABLE_CONSISTENT && d->table != BW_THRUST_TABLE_AS_PRINTED)
+    return bw_errorf(BW_EINPUT, err, errlen, "thrust: table = %d: must be consistent or as_printed",
+                     (int)d->table);
   if (d->saturate != 0 && d->saturate != 1)
     return bw_errorf(BW_EINPUT, err, errlen, "thrust: saturate = %d: must be 0 or 1",
                      d->saturate);
@@ -85,6 +150,7 @@ bw_status bw_thrust_model_from_def(const bw_thrust_def *d, bw_thrust_model *m, c
   m->k1 = d->spring_n_m;
   m->k2 = d->impact_spring_n_m;
   m->as = d->solenoid_coeff_n_m;
+  m->sg = d->eq7_sign == BW_THRUST_EQ7_SOFTENING ? 1.0 : -1.0;
   m->fmax = d->fmax_n;
   m->fi = d->inner_friction * d->inner_mass_kg * d->gravity_m_s2;
   m->ffwd = d->drag_fwd_n;
@@ -92,6 +158,7 @@ bw_status bw_thrust_model_from_def(const bw_thrust_def *d, bw_thrust_model *m, c
   m->xc = d->impact_gap_m;
   m->front = d->stop_side == BW_THRUST_STOP_FRONT;
   m->saturate = d->saturate;
+  m->table = d->table;
   m->period = 1.0 / d->freq_hz;
   m->ton = d->duty * m->period;
   m->xdiv = d->diverge_x_m;
@@ -118,7 +185,9 @@ bw_status bw_thrust_to_nondim(const bw_thrust_def *d, bw_thrust_nondim *nd,
   nd->gap = d->impact_gap_m * d->spring_n_m / d->fmax_n;
   nd->diverge_chi = d->diverge_x_m * d->spring_n_m / d->fmax_n;
   nd->stop_side = d->stop_side;
+  nd->eq7_sign = d->eq7_sign;
   nd->saturate = d->saturate;
+  nd->table = d->table;
   if (sc) {
     sc->shell_mass_kg = d->shell_mass_kg;
     sc->spring_n_m = d->spring_n_m;
@@ -157,7 +226,9 @@ bw_status bw_thrust_from_nondim(const bw_thrust_nondim *nd, const bw_thrust_scal
   d->impact_gap_m = nd->gap * F / k1;
   d->diverge_x_m = nd->diverge_chi * F / k1;
   d->stop_side = nd->stop_side;
+  d->eq7_sign = nd->eq7_sign;
   d->saturate = nd->saturate;
+  d->table = nd->table;
   return bw_thrust_validate(d, err, errlen);
 }
 
@@ -230,9 +301,11 @@ static region region_at(const bw_thrust_model *m, int eta, double x, int d) {
   r.J = m->front ? below(x, -m->xc, d) : above(x, m->xc, d);
   r.sat = SAT_LIN;
   if (eta && m->saturate && m->as > 0.0) {
-    if (below(x, 0.0, d))
+    /* F = F_max + sg alpha_s x passes F_max at x = 0 and 0 at x0 = -sg F_max / alpha_s */
+    const double x0 = bw_thrust_zero_force_x(m);
+    if (m->sg < 0.0 ? below(x, 0.0, d) : above(x, 0.0, d))
       r.sat = SAT_UPPER;
-    else if (above(x, m->fmax / m->as, d))
+    else if (m->sg < 0.0 ? above(x, x0, d) : below(x, x0, d))
       r.sat = SAT_LOWER;
   }
   /* springs: -k1 x - J k2 (x - b), b = +-x_c the contact point of the stop */
@@ -243,7 +316,7 @@ static region region_at(const bw_thrust_model *m, int eta, double x, int d) {
     r.ke = K;
   } else if (r.sat == SAT_LIN) {
     r.c = cs + m->fmax;
-    r.ke = K + m->as;
+    r.ke = K - m->sg * m->as;
   } else {
     r.c = cs + (r.sat == SAT_UPPER ? m->fmax : 0.0);
     r.ke = K;
@@ -253,7 +326,7 @@ static region region_at(const bw_thrust_model *m, int eta, double x, int d) {
 
 static double solenoid_force(const bw_thrust_model *m, int eta, const region *r, double x) {
   if (!eta) return 0.0;
-  return r->sat == SAT_LIN ? m->fmax - m->as * x : (r->sat == SAT_UPPER ? m->fmax : 0.0);
+  return r->sat == SAT_LIN ? m->fmax + m->sg * m->as * x : (r->sat == SAT_UPPER ? m->fmax : 0.0);
 }
 
 /* U(x) = k1 x^2 / 2 + J k2 (x - b)^2 / 2 */
@@ -576,7 +649,7 @@ static int segment_events(const bw_thrust_model *m, const segment *g, int d, evf
   if (g->eta && m->saturate && m->as > 0.0) {
     lv[nl] = 0.0;
     lk[nl++] = BW_THRUST_EV_SATURATION;
-    lv[nl] = m->fmax / m->as;
+    lv[nl] = bw_thrust_zero_force_x(m);
     lk[nl++] = BW_THRUST_EV_SATURATION;
   }
   for (int i = 0; i < nl; ++i) {
@@ -613,6 +686,15 @@ static int not_finite4(double a, double b, double c, double d) {
   return !(isfinite(a) && isfinite(b) && isfinite(c) && isfinite(d));
 }
 
+/* the contradiction of Table I as printed, when a run reaches it */
+static bw_status table_stuck(double t, char *err, size_t errlen) {
+  return bw_errorf(BW_ESOLVER, err, errlen,
+                   "thrust: Table I as printed has no next state at t = %.17g s: in Slip-Slip "
+                   "the printed cells stop the other contact, it cannot hold, and the cell "
+                   "applies again at once (the impacts accumulate at one instant)",
+                   t);
+}
+
 bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts *o,
                               bw_thrust_summary *out, char *err, size_t errlen) {
   summary_clear(out);
@@ -634,6 +716,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   double frac[4] = {0, 0, 0, 0};
   bw_thrust_energy en = {0, 0, 0, 0, 0};
   int pin = 0;
+  int printed = 0; /* the last event went through a cell that only Table I as printed has */
   int same_t = 0;
   long since_edge = 0;
   double t_last_ev = -1.0;
@@ -715,6 +798,29 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
     } else if (kind == BW_THRUST_EV_SHELL_ZERO) {
       u1 = 0.0;
       if (md.inner == 0) u2 = 0.0;
+    }
+    if (kind == BW_THRUST_EV_REL_ZERO || kind == BW_THRUST_EV_SHELL_ZERO) {
+      /* Table I: the state this velocity zero leads to. Its stuck contacts are
+         made to hold: with the consistent table they already do (the contact
+         whose velocity reached zero); as printed, Slip-Slip names the other
+         contact, which is arrested at once (the shell by the medium, the inner
+         mass by a plastic impact on the shell, momentum kept); the kinetic
+         energy lost is booked as that contact's dissipation. */
+      const bw_thrust_state tg =
+          bw_thrust_table_target(m->table, mode_state(md), kind == BW_THRUST_EV_SHELL_ZERO);
+      printed = tg != bw_thrust_table_target(BW_THRUST_TABLE_CONSISTENT, mode_state(md),
+                                             kind == BW_THRUST_EV_SHELL_ZERO);
+      const double ke0 = 0.5 * m->m1 * u1 * u1 + 0.5 * m->m2 * u2 * u2;
+      if (!(tg & 1) && u1 != 0.0) {
+        u1 = 0.0;
+        en.shell_dissipation_j += ke0 - 0.5 * m->m2 * u2 * u2;
+      }
+      if (!(tg & 2) && u1 != u2) {
+        const double ka = 0.5 * m->m1 * u1 * u1 + 0.5 * m->m2 * u2 * u2;
+        const double V = (tg & 1) ? (m->m1 * u1 + m->m2 * u2) / (m->m1 + m->m2) : 0.0;
+        u1 = u2 = V;
+        en.inner_dissipation_j += ka - 0.5 * (m->m1 + m->m2) * V * V;
+      }
     } else if (kind == BW_THRUST_EV_STOP || kind == BW_THRUST_EV_SATURATION) {
       nx = level;
       n2 = n1 - level;
@@ -729,7 +835,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
       const double xa = x, xb = nx;
       if (eta) {
         if (r.sat == SAT_LIN)
-          en.solenoid_work_j += m->fmax * (xb - xa) - 0.5 * m->as * (xb * xb - xa * xa);
+          en.solenoid_work_j += m->fmax * (xb - xa) + 0.5 * m->sg * m->as * (xb * xb - xa * xa);
         else if (r.sat == SAT_UPPER)
           en.solenoid_work_j += m->fmax * (xb - xa);
       }
@@ -768,6 +874,10 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
     /* events piling up within one half-period (chatter) or at one instant
        mean the mode logic cannot progress */
     since_edge = kind == BW_THRUST_EV_ETA ? 0 : since_edge + 1;
+    if (since_edge > 100000 && printed) {
+      st = table_stuck(t, err, errlen);
+      break;
+    }
     if (since_edge > 100000) {
       st = bw_errorf(BW_ESOLVER, err, errlen,
                      "thrust: more than 100000 events in one half-period at t = %.17g s", t);
@@ -775,8 +885,9 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
     }
     if (t == t_last_ev) {
       if (++same_t > 32) {
-        st = bw_errorf(BW_ESOLVER, err, errlen, "thrust: events do not advance at t = %.17g s",
-                       t);
+        st = printed ? table_stuck(t, err, errlen)
+                     : bw_errorf(BW_ESOLVER, err, errlen,
+                                 "thrust: events do not advance at t = %.17g s", t);
         break;
       }
     } else {
@@ -854,10 +965,14 @@ bw_status bw_thrust_run_nondim(const bw_thrust_nondim *nd, const bw_thrust_run_o
       bad_nonneg(nd->a_s) || bad_nonneg(nd->gap) || bad_pos(nd->diverge_chi) ||
       !(nd->duty > 0.0 && nd->duty < 1.0) ||
       (nd->stop_side != BW_THRUST_STOP_REAR && nd->stop_side != BW_THRUST_STOP_FRONT) ||
+      (nd->eq7_sign != BW_THRUST_EQ7_AS_PRINTED && nd->eq7_sign != BW_THRUST_EQ7_SOFTENING) ||
+      (nd->eq7_sign == BW_THRUST_EQ7_SOFTENING && !(nd->a_s < 1.0)) ||
+      (nd->table != BW_THRUST_TABLE_CONSISTENT && nd->table != BW_THRUST_TABLE_AS_PRINTED) ||
       (nd->saturate != 0 && nd->saturate != 1))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "thrust: dimensionless groups out of range (mu, omega, diverge_chi > 0; "
-                     "kappa, alpha_fwd, alpha_back, beta, a_s, gap >= 0; duty in (0, 1))");
+                     "kappa, alpha_fwd, alpha_back, beta, a_s, gap >= 0 (a_s < 1 softening); "
+                     "duty in (0, 1); known stop side, eq. (7) sign, table)");
   const double twopi = 6.283185307179586;
   bw_thrust_model m;
   m.m1 = 1.0;
@@ -865,6 +980,7 @@ bw_status bw_thrust_run_nondim(const bw_thrust_nondim *nd, const bw_thrust_run_o
   m.k1 = 1.0;
   m.k2 = nd->kappa;
   m.as = nd->a_s;
+  m.sg = nd->eq7_sign == BW_THRUST_EQ7_SOFTENING ? 1.0 : -1.0;
   m.fmax = 1.0;
   m.fi = nd->beta;
   m.ffwd = nd->alpha_fwd;
@@ -872,6 +988,7 @@ bw_status bw_thrust_run_nondim(const bw_thrust_nondim *nd, const bw_thrust_run_o
   m.xc = nd->gap;
   m.front = nd->stop_side == BW_THRUST_STOP_FRONT;
   m.saturate = nd->saturate;
+  m.table = nd->table;
   m.period = twopi / nd->omega;
   m.ton = nd->duty * m.period;
   m.xdiv = nd->diverge_chi;

@@ -3,15 +3,17 @@
  * Two bodies on the body axis e (rear -> tip, forward = +e): shell s1 (mass m1)
  * and inner mass s2 (m2), x = s1 - s2.
  *   m1 s1'' = -k1 x - J k2 (x - b) + F - Fi + Fm    m2 s2'' = -(same spring and F) + Fi
- * J = [x > x_c], b = x_c (stop at the rear, the paper as written) or
- * J = [-x > x_c], b = -x_c (front). With x_c = 0 this is -(k1 + J k2) x; with a
+ * J = [x > x_c], b = x_c (the inequality s2 - s1 < 0, alias rear) or
+ * J = [-x > x_c], b = -x_c (the Heaviside notation J(s2 - s1), alias front). With x_c = 0 this is -(k1 + J k2) x; with a
  * gap the impact spring acts from contact on (the literal -(k1 + J k2) x would
  * make the force jump by k2 x_c at the stop and chatter there without end);
- * F = eta(t) (F_max - alpha_s x), eq. (7), optionally clamped to [0, F_max];
+ * F = eta(t) (F_max - alpha_s x), eq. (7) as printed (or F_max + alpha_s x, the
+ * softening reading), optionally clamped to [0, F_max];
  * Fi: Coulomb friction mu1 m2 g of the inner mass on the relative velocity;
  * Fm: the medium holds the shell with any force in [-f_fwd, +f_back] and
  * resists sliding with -f_fwd (forward) or +f_back (backward).
- * Four states (shell first): Stick-Stick, Slip-Stick, Stick-Slip, Slip-Slip.
+ * Four states (shell first): Stick-Stick, Slip-Stick, Stick-Slip, Slip-Slip;
+ * the transitions of Table I consistent, or its Slip-Slip row as printed.
  *
  * bw_thrust_run() integrates it exactly (closed form between events);
  * bw_thrust_run_cvode() is an independent CVODE cross-check. */
@@ -26,10 +28,39 @@
 extern "C" {
 #endif
 
+/* which reading of §III-B's one sentence "The hybrid spring condition is
+ * s2 - s1 < 0, denoted J(s2 - s1), a Heaviside step function" puts the stop */
 typedef enum {
-  BW_THRUST_STOP_REAR = 0,  /* J = [x > x_c]: the paper's s2 - s1 < 0 as written */
-  BW_THRUST_STOP_FRONT = 1  /* J = [-x > x_c] */
+  BW_THRUST_STOP_INEQUALITY = 0, /* J = 1 while s2 - s1 < 0: J = [x > x_c] (alias rear) */
+  BW_THRUST_STOP_HEAVISIDE = 1,  /* J = H(s2 - s1), 1 while s2 - s1 > 0: J = [-x > x_c]
+                                    (alias front) */
+  BW_THRUST_STOP_REAR = BW_THRUST_STOP_INEQUALITY,
+  BW_THRUST_STOP_FRONT = BW_THRUST_STOP_HEAVISIDE
 } bw_thrust_stop_side;
+
+/* the sign of alpha in eq. (7), F = eta (F_max - alpha (s1 - s2)) */
+typedef enum {
+  BW_THRUST_EQ7_AS_PRINTED = 0, /* F = eta (F_max - alpha_s x): with eq. (4) the
+                                   stiffness k1 + alpha_s along the stroke */
+  BW_THRUST_EQ7_SOFTENING = 1   /* F = eta (F_max + alpha_s x): the force grows as x
+                                   grows, stiffness k1 - alpha_s (needs alpha_s < k1) */
+} bw_thrust_eq7_sign;
+
+/* which transition table (Table I) the exact and CVODE integrators follow */
+typedef enum {
+  BW_THRUST_TABLE_CONSISTENT = 0, /* the contact whose velocity reaches zero sticks
+                                     (if its bound holds) */
+  BW_THRUST_TABLE_AS_PRINTED = 1  /* the Slip-Slip row as printed: shell velocity zero
+                                     -> Slip-Stick, relative velocity zero -> Stick-Slip;
+                                     the named stuck contact is arrested impulsively */
+} bw_thrust_table;
+
+/* which body gets which of Table II's masses (0.164 kg, 0.3 kg) */
+typedef enum {
+  BW_THRUST_MASSES_TEXT = 0, /* the symbols and text: m1 = 0.164 kg is the shell */
+  BW_THRUST_MASSES_TABLE = 1 /* Table II's descriptions: the outer body (shell) 0.3 kg,
+                                the inner body 0.164 kg */
+} bw_thrust_masses;
 
 /* the four states of Table I (shell first) */
 typedef enum {
@@ -58,12 +89,14 @@ typedef struct {
   double spring_n_m;          /* k1, 244 */
   double impact_spring_n_m;   /* k2, 2500 */
   double impact_gap_m;        /* x_c, >= 0, 0: free travel before the stop engages */
-  bw_thrust_stop_side stop_side; /* rear */
+  bw_thrust_stop_side stop_side; /* inequality */
   double freq_hz;             /* square-wave frequency f, 10 */
   double fmax_n;              /* F_max, 2 */
   double duty;                /* on fraction of each period, (0,1), 0.5 */
   double solenoid_coeff_n_m;  /* alpha_s in eq. (7), >= 0, 200 */
+  bw_thrust_eq7_sign eq7_sign; /* as_printed */
   int saturate;               /* 1: F limited to [0, F_max]; 0: linear law */
+  bw_thrust_table table;      /* Table I reading, consistent */
   double drag_fwd_n;          /* f_fwd, bw_thrust_cylinder_drag of the defaults (~1.33) */
   double drag_back_n;         /* f_back, same */
   double gravity_m_s2;        /* g, 9.81 */
@@ -73,6 +106,21 @@ typedef struct {
 
 /* Table II defaults (see the field comments) */
 bw_thrust_def bw_thrust_default(void);
+
+/* Table II's two masses under a reading: shell and inner mass, kg */
+void bw_thrust_paper_masses(bw_thrust_masses reading, double *shell_kg, double *inner_kg);
+
+/* names of the readings ("inequality", "as_printed", "consistent", "text", ...;
+ * never NULL) */
+const char *bw_thrust_stop_side_name(bw_thrust_stop_side s);
+const char *bw_thrust_eq7_sign_name(bw_thrust_eq7_sign s);
+const char *bw_thrust_table_name(bw_thrust_table t);
+const char *bw_thrust_masses_name(bw_thrust_masses m);
+
+/* Table I of a reading: the state a segment in state `from` enters when the
+ * shell velocity (shell_zero = 1) or the relative velocity (shell_zero = 0)
+ * reaches zero */
+bw_thrust_state bw_thrust_table_target(bw_thrust_table t, bw_thrust_state from, int shell_zero);
 
 /* axial Coulomb resistance of a fully buried horizontal cylinder with flat ends
  * under sigma = gamma rho g d: mu gamma rho g d (2 pi R L + 2 pi R^2), N.
@@ -170,7 +218,9 @@ typedef struct {
   double gap;          /* chi_c = x_c k1 / F_max */
   double diverge_chi;  /* diverge_x_m k1 / F_max */
   bw_thrust_stop_side stop_side;
+  bw_thrust_eq7_sign eq7_sign;
   int saturate;
+  bw_thrust_table table;
 } bw_thrust_nondim;
 
 /* the dimensional scales that the groups drop */

@@ -31,7 +31,7 @@ static double cv_internal(const cv_piece *p, double x) {
   const bw_thrust_model *m = p->m;
   double f = -m->k1 * x;
   if (p->J) f -= m->k2 * (m->front ? x + m->xc : x - m->xc);
-  if (p->eta) f += p->clamp == 0 ? m->fmax - m->as * x : (p->clamp == 1 ? m->fmax : 0.0);
+  if (p->eta) f += p->clamp == 0 ? m->fmax + m->sg * m->as * x : (p->clamp == 1 ? m->fmax : 0.0);
   return f;
 }
 
@@ -44,10 +44,12 @@ static void cv_region(cv_piece *p, double x, int dir) {
     p->J = x > m->xc || (x == m->xc && dir > 0);
   p->clamp = 0;
   if (p->eta && m->saturate && m->as > 0.0) {
-    const double xl = m->fmax / m->as;
-    if (x < 0.0 || (x == 0.0 && dir < 0))
+    /* F_max + sg alpha_s x above F_max on the side sg x > 0, below 0 past xl */
+    const double xl = bw_thrust_zero_force_x(m);
+    const int s = m->sg > 0.0 ? 1 : -1;
+    if (s * x > 0.0 || (x == 0.0 && s * dir > 0))
       p->clamp = 1;
-    else if (x > xl || (x == xl && dir > 0))
+    else if (s * x < s * xl || (x == xl && s * dir < 0))
       p->clamp = 2;
   }
 }
@@ -89,7 +91,7 @@ static int cv_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user) {
     g[R_STOP] = m->front ? x + m->xc : x - m->xc;
     if (p->eta && m->saturate && m->as > 0.0) {
       g[R_SAT0] = x;
-      g[R_SAT1] = x - m->fmax / m->as;
+      g[R_SAT1] = x - bw_thrust_zero_force_x(m);
     }
   }
   if (p->sh == 0 && p->in != 0) {
@@ -156,6 +158,17 @@ static bw_status cv_choose(cv_piece *p, double t, double x, double v1, double re
   return BW_OK;
 }
 
+/* Table I at a velocity zero: make the contacts of the state it names hold
+ * (as printed, Slip-Slip names the other contact: the shell is stopped by the
+ * medium, or the inner mass locks to the shell with the pair's momentum) */
+static void cv_table(const bw_thrust_model *m, bw_thrust_state from, int kind, double *y) {
+  const bw_thrust_state to =
+      bw_thrust_table_target(m->table, from, kind == BW_THRUST_EV_SHELL_ZERO);
+  if (to == BW_THRUST_STICK_SLIP || to == BW_THRUST_STICK_STICK) y[2] = 0.0;
+  if (to == BW_THRUST_SLIP_STICK) y[2] = y[3] = (m->m1 * y[2] + m->m2 * y[3]) / (m->m1 + m->m2);
+  if (to == BW_THRUST_STICK_STICK) y[3] = 0.0;
+}
+
 /* put x = y0 - y1 on the breakpoint b, or the nearest double past it in the
  * direction of motion, so that the region is the one being entered */
 static void cv_snap(double *y, double b) {
@@ -181,7 +194,7 @@ static void cv_sample(const bw_thrust_run_opts *o, size_t i, double t, const dou
   sp->v2 = y[3];
   const bw_thrust_model *m = p->m;
   sp->force = !p->eta ? 0.0
-              : p->clamp == 0 ? m->fmax - m->as * x
+              : p->clamp == 0 ? m->fmax + m->sg * m->as * x
               : p->clamp == 1 ? m->fmax
                               : 0.0;
   sp->state = cv_state(p);
@@ -292,7 +305,7 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
         case R_SAT0:
         case R_SAT1:
           kind = BW_THRUST_EV_SATURATION;
-          cv_snap(y, which == R_SAT0 ? 0.0 : m->fmax / m->as);
+          cv_snap(y, which == R_SAT0 ? 0.0 : bw_thrust_zero_force_x(m));
           break;
         case R_FWD:
         case R_BACK:
@@ -307,6 +320,8 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
         default:
           break;
       }
+      if (kind == BW_THRUST_EV_REL_ZERO || kind == BW_THRUST_EV_SHELL_ZERO)
+        cv_table(m, cv_state(&p), kind, y);
     } else {
       if (t_stop >= t_end) break;
       p.eta = !p.eta;
@@ -326,7 +341,8 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
     since_edge = kind == BW_THRUST_EV_ETA ? 0 : since_edge + 1;
     if (since_edge > 100000) {
       st = bw_errorf(BW_ESOLVER, err, errlen,
-                     "thrust (cvode): more than 100000 events in one half-period at t = %g", t);
+                     "thrust (cvode): more than 100000 events in one half-period at t = %g%s", t,
+                     m->table == BW_THRUST_TABLE_AS_PRINTED ? " (Table I as printed)" : "");
       break;
     }
     const double x = y[0] - y[1], rel = y[2] - y[3];

@@ -11,16 +11,24 @@ typedef struct {
   double m1, m2;       /* shell, inner mass */
   double k1, k2;       /* spring, impact spring */
   double as;           /* solenoid coefficient alpha_s */
+  double sg;           /* eq. (7): F = F_max + sg alpha_s x; -1 as printed, +1 softening */
   double fmax;         /* F_max */
   double fi;           /* inner friction force mu1 m2 g */
   double ffwd, fback;  /* medium bounds */
   double xc;           /* stop gap */
   int front;           /* stop on the front side */
   int saturate;
+  bw_thrust_table table; /* Table I reading */
   double period;       /* square-wave period */
   double ton;          /* on-time per period (duty * period) */
   double xdiv;         /* divergence bound on |x| */
 } bw_thrust_model;
+
+/* where the saturated law of eq. (7) leaves its linear part: F = F_max at
+ * x = 0, F = 0 at x = -sg F_max / alpha_s */
+static inline double bw_thrust_zero_force_x(const bw_thrust_model *m) {
+  return -m->sg * m->fmax / m->as;
+}
 
 /* validated def -> model (SI) */
 bw_status bw_thrust_model_from_def(const bw_thrust_def *d, bw_thrust_model *m, char *err,

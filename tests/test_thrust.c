@@ -413,6 +413,259 @@ static void test_cvode_samples(void **state) {
   }
 }
 
+/* ---- the readings of the paper (docs/reduced-models.md) ---- */
+
+static bw_thrust_summary run_def(const bw_thrust_def *d, int cycles, int skip) {
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = cycles;
+  o.skip_cycles = skip;
+  bw_thrust_summary s;
+  char err[256];
+  assert_int_equal(bw_thrust_run(d, &o, &s, err, sizeof err), BW_OK);
+  return s;
+}
+
+static int same_run(const bw_thrust_summary *a, const bw_thrust_summary *b) {
+  return a->net_displacement_m == b->net_displacement_m && a->events == b->events &&
+         a->s2 == b->s2 && a->v1 == b->v1 && a->v2 == b->v2;
+}
+
+/* stop side: the two names are the two readings of one sentence; the
+ * inequality reading is the old rear stop, bit for bit */
+static void test_reading_stop_side(void **state) {
+  (void)state;
+  assert_int_equal(BW_THRUST_STOP_INEQUALITY, BW_THRUST_STOP_REAR);
+  assert_int_equal(BW_THRUST_STOP_HEAVISIDE, BW_THRUST_STOP_FRONT);
+  assert_string_equal(bw_thrust_stop_side_name(BW_THRUST_STOP_REAR), "inequality");
+  assert_string_equal(bw_thrust_stop_side_name(BW_THRUST_STOP_FRONT), "heaviside");
+  /* fig. 5 at 20 mm (f1 = 0.643 N): backward with the inequality, forward with
+     the Heaviside reading */
+  bw_thrust_def d = bw_thrust_default();
+  d.drag_fwd_n = d.drag_back_n = bw_thrust_cylinder_drag(0.2, 0.5, 1510, 9.81, 0.02, 0.016, 0.2);
+  bw_thrust_summary a = run_def(&d, 200, 50);
+  d.stop_side = BW_THRUST_STOP_HEAVISIDE;
+  bw_thrust_summary b = run_def(&d, 200, 50);
+  assert_true(a.mean_velocity_m_s < -1e-3 && b.mean_velocity_m_s > 1e-2);
+  /* with no impact spring the stop side is irrelevant: identical runs */
+  d.impact_spring_n_m = 0.0;
+  a = run_def(&d, 40, 0);
+  d.stop_side = BW_THRUST_STOP_INEQUALITY;
+  b = run_def(&d, 40, 0);
+  assert_true(same_run(&a, &b));
+}
+
+/* inner friction: the paper's simulations neglect f2 (§III-D). It flips the
+ * fig. 5 case at 20 mm (inequality stop): -2.43 mm/s with mu1 = 0.05, forward
+ * with mu1 = 0, where no energy goes into the inner contact */
+static void test_reading_inner_friction(void **state) {
+  (void)state;
+  bw_thrust_def d = bw_thrust_default();
+  d.drag_fwd_n = d.drag_back_n = bw_thrust_cylinder_drag(0.2, 0.5, 1510, 9.81, 0.02, 0.016, 0.2);
+  bw_thrust_summary a = run_def(&d, 200, 50);
+  d.inner_friction = 0.0;
+  bw_thrust_summary b = run_def(&d, 200, 50);
+  print_message("fig. 5 at 20 mm: mu1 = 0.05: %.4g mm/s, mu1 = 0: %.4g mm/s\n",
+                1e3 * a.mean_velocity_m_s, 1e3 * b.mean_velocity_m_s);
+  assert_true(a.mean_velocity_m_s < -2e-3 && b.mean_velocity_m_s > 1e-3);
+  assert_true(a.energy.inner_dissipation_j > 0.0 && b.energy.inner_dissipation_j == 0.0);
+  /* a zero friction and a zero gravity remove the same force: identical runs */
+  bw_thrust_def e = bw_thrust_default();
+  e.drag_fwd_n = d.drag_fwd_n;
+  e.drag_back_n = d.drag_back_n;
+  e.gravity_m_s2 = 0.0;
+  bw_thrust_summary c = run_def(&e, 200, 50);
+  assert_true(same_run(&b, &c));
+}
+
+/* masses: the text's assignment and Table II's descriptions swap the bodies */
+static void test_reading_masses(void **state) {
+  (void)state;
+  double sh, in;
+  bw_thrust_paper_masses(BW_THRUST_MASSES_TEXT, &sh, &in);
+  assert_true(sh == 0.164 && in == 0.3);
+  bw_thrust_paper_masses(BW_THRUST_MASSES_TABLE, &sh, &in);
+  assert_true(sh == 0.3 && in == 0.164);
+  bw_thrust_def d = bw_thrust_default();
+  assert_true(d.shell_mass_kg == 0.164 && d.inner_mass_kg == 0.3);
+  assert_string_equal(bw_thrust_masses_name(BW_THRUST_MASSES_TABLE), "table");
+  /* Heaviside stop at 45 mm: stuck with the text's masses, forward with the table's */
+  d.stop_side = BW_THRUST_STOP_HEAVISIDE;
+  bw_thrust_summary a = run_def(&d, 200, 50);
+  bw_thrust_paper_masses(BW_THRUST_MASSES_TABLE, &d.shell_mass_kg, &d.inner_mass_kg);
+  bw_thrust_summary b = run_def(&d, 200, 50);
+  assert_true(a.mean_velocity_m_s == 0.0 && b.mean_velocity_m_s > 1e-2);
+}
+
+/* eq. (7)'s sign: the first segment in closed form with the linear law (shell
+ * held, inner sliding into the inequality stop): w^2 = (k1 + k2 -+ alpha)/m2;
+ * softening, the force grows with x. With alpha_s = 0 the sign is irrelevant. */
+static void test_reading_eq7_sign(void **state) {
+  (void)state;
+  for (int sign = 0; sign < 2; ++sign) {
+    bw_thrust_def d = bw_thrust_default();
+    d.eq7_sign = (bw_thrust_eq7_sign)sign;
+    d.saturate = 0;
+    d.fmax_n = 0.5;
+    d.freq_hz = 2.0;
+    bw_thrust_event ev[8];
+    bw_thrust_sample smp[64];
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 1;
+    o.events = ev;
+    o.event_cap = 8;
+    o.sample_hz = 1000.0;
+    o.samples = smp;
+    o.sample_cap = 64;
+    bw_thrust_summary s;
+    char err[256];
+    assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
+    const double sg = sign ? 1.0 : -1.0;
+    const double ke = d.spring_n_m + d.impact_spring_n_m - sg * d.solenoid_coeff_n_m;
+    const double w = sqrt(ke / d.inner_mass_kg);
+    const double xe = (d.fmax_n - d.inner_friction * d.inner_mass_kg * d.gravity_m_s2) / ke;
+    assert_int_equal(ev[0].kind, BW_THRUST_EV_REL_ZERO);
+    assert_true(fabs(ev[0].t - PI / w) <= 1e-14 * (PI / w));
+    for (int i = 1; i < 60 && smp[i].t < ev[0].t; ++i) {
+      const double x = smp[i].s1 - smp[i].s2;
+      assert_true(fabs(x - xe * (1.0 - cos(w * smp[i].t))) <= 1e-15);
+      assert_true(fabs(smp[i].force - (d.fmax_n + sg * d.solenoid_coeff_n_m * x)) <= 1e-14);
+      assert_true(sign ? smp[i].force > d.fmax_n : smp[i].force < d.fmax_n);
+    }
+  }
+  /* the fig. 5 case changes; without alpha_s it does not, saturated or not */
+  bw_thrust_def d = bw_thrust_default();
+  bw_thrust_summary a = run_def(&d, 60, 20);
+  d.eq7_sign = BW_THRUST_EQ7_SOFTENING;
+  bw_thrust_summary b = run_def(&d, 60, 20);
+  assert_true(fabs(a.net_displacement_m - b.net_displacement_m) > 1e-4);
+  for (int sat = 0; sat < 2; ++sat) {
+    d = bw_thrust_default();
+    d.solenoid_coeff_n_m = 0.0;
+    d.saturate = sat;
+    a = run_def(&d, 60, 20);
+    d.eq7_sign = BW_THRUST_EQ7_SOFTENING;
+    b = run_def(&d, 60, 20);
+    assert_true(same_run(&a, &b));
+  }
+  /* softening needs a positive net stiffness */
+  char err[256];
+  d = bw_thrust_default();
+  d.eq7_sign = BW_THRUST_EQ7_SOFTENING;
+  d.solenoid_coeff_n_m = 300.0;
+  assert_int_equal(bw_thrust_validate(&d, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "softening"));
+}
+
+/* Table I: as printed, the Slip-Slip row sends a shell velocity zero to
+ * Slip-Stick and a relative velocity zero to Stick-Slip; the named contact is
+ * arrested, and the energy it loses is dissipated. A run without Slip-Slip
+ * segments is the same under both tables. */
+static void test_reading_table(void **state) {
+  (void)state;
+  assert_int_equal(bw_thrust_table_target(BW_THRUST_TABLE_CONSISTENT, BW_THRUST_SLIP_SLIP, 1),
+                   BW_THRUST_STICK_SLIP);
+  assert_int_equal(bw_thrust_table_target(BW_THRUST_TABLE_CONSISTENT, BW_THRUST_SLIP_SLIP, 0),
+                   BW_THRUST_SLIP_STICK);
+  assert_int_equal(bw_thrust_table_target(BW_THRUST_TABLE_AS_PRINTED, BW_THRUST_SLIP_SLIP, 1),
+                   BW_THRUST_SLIP_STICK);
+  assert_int_equal(bw_thrust_table_target(BW_THRUST_TABLE_AS_PRINTED, BW_THRUST_SLIP_SLIP, 0),
+                   BW_THRUST_STICK_SLIP);
+  for (int from = 0; from < 3; ++from)
+    for (int z = 0; z < 2; ++z)
+      assert_int_equal(bw_thrust_table_target(BW_THRUST_TABLE_AS_PRINTED, (bw_thrust_state)from, z),
+                       bw_thrust_table_target(BW_THRUST_TABLE_CONSISTENT, (bw_thrust_state)from, z));
+  /* the fig. 5 case reaches the contradiction: the shell stops in Slip-Slip,
+     the printed cell locks the inner mass to it, the lock cannot hold and the
+     shell stops again at once; both integrators say so */
+  bw_thrust_def d = bw_thrust_default();
+  d.table = BW_THRUST_TABLE_AS_PRINTED;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  bw_thrust_summary p, c;
+  char err[256];
+  assert_int_equal(bw_thrust_run(&d, &o, &p, err, sizeof err), BW_ESOLVER);
+  assert_non_null(strstr(err, "Table I as printed"));
+  assert_int_equal(bw_thrust_run_cvode(&d, &o, &p, err, sizeof err), BW_ESOLVER);
+  assert_non_null(strstr(err, "Table I as printed"));
+  /* at 16 Hz, 3.5 N it runs through: every Slip-Slip segment ending on a
+     velocity zero leaves to the state the printed cell names (or beyond it at
+     once) */
+  static bw_thrust_event ev[4000];
+  d.freq_hz = 16.0;
+  d.fmax_n = 3.5;
+  o.cycles = 20;
+  o.events = ev;
+  o.event_cap = 4000;
+  assert_int_equal(bw_thrust_run(&d, &o, &p, err, sizeof err), BW_OK);
+  assert_true(p.events <= 4000);
+  int arrests = 0;
+  for (size_t i = 0; i < p.events; ++i) {
+    if (ev[i].before != BW_THRUST_SLIP_SLIP) continue;
+    if (ev[i].kind == BW_THRUST_EV_REL_ZERO) {
+      assert_true(ev[i].after == BW_THRUST_STICK_SLIP || ev[i].after == BW_THRUST_SLIP_SLIP);
+      ++arrests;
+    }
+    if (ev[i].kind == BW_THRUST_EV_SHELL_ZERO) {
+      assert_true(ev[i].after == BW_THRUST_SLIP_STICK || ev[i].after == BW_THRUST_SLIP_SLIP);
+      ++arrests;
+    }
+  }
+  assert_true(arrests > 0);
+  o.events = NULL;
+  d.table = BW_THRUST_TABLE_CONSISTENT;
+  assert_int_equal(bw_thrust_run(&d, &o, &c, err, sizeof err), BW_OK);
+  assert_true(fabs(p.net_displacement_m - c.net_displacement_m) > 1e-5);
+  /* the impacts are dissipated: the energy balance holds */
+  const bw_thrust_energy e = p.energy;
+  const double rhs = e.shell_dissipation_j + e.inner_dissipation_j + e.kinetic_change_j +
+                     e.spring_change_j;
+  assert_true(fabs(e.solenoid_work_j - rhs) <= 1e-9 * (e.solenoid_work_j + e.shell_dissipation_j));
+  /* stuck at 0.3 N: never Slip-Slip, the same run under both tables */
+  d.fmax_n = 0.3;
+  c = run_def(&d, 30, 0);
+  d.table = BW_THRUST_TABLE_AS_PRINTED;
+  p = run_def(&d, 30, 0);
+  assert_true(same_run(&p, &c) && p.energy.solenoid_work_j == c.energy.solenoid_work_j);
+}
+
+/* exact vs CVODE on the new readings (softening sign, Table I as printed) */
+static void test_readings_exact_vs_cvode(void **state) {
+  (void)state;
+  uint64_t seed = 777;
+  int moved = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 24; ++k) {
+    bw_thrust_def d = bw_thrust_default();
+    d.stop_side = (bw_thrust_stop_side)(k & 1);
+    d.eq7_sign = (bw_thrust_eq7_sign)((k >> 1) & 1);
+    d.table = (bw_thrust_table)((k >> 2) & 1);
+    d.saturate = k % 3 != 2;
+    d.freq_hz = uniform(&seed, 2.0, 15.0);
+    d.fmax_n = uniform(&seed, 1.0, 4.0);
+    d.inner_friction = uniform(&seed, 0.0, 0.1);
+    d.drag_fwd_n = uniform(&seed, 0.4, 1.6);
+    d.drag_back_n = uniform(&seed, 0.4, 1.6);
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 20;
+    bw_thrust_summary a, b;
+    char err[256];
+    bw_status sa = bw_thrust_run(&d, &o, &a, err, sizeof err);
+    bw_status sb = bw_thrust_run_cvode(&d, &o, &b, err, sizeof err);
+    assert_int_equal(sa, sb);
+    if (sa != BW_OK) continue;
+    const double na = a.net_displacement_m, nb = b.net_displacement_m;
+    if (na == 0.0 && nb == 0.0) continue;
+    /* relative to the larger of the net displacement and the stroke scale
+       F_max / k1: a net displacement that is a small remainder of the stroke
+       (k = 0: 0.3 mm of a 15 mm scale) carries the stroke's absolute error */
+    const double rel = fabs(na - nb) / fmax(fmax(fabs(na), fabs(nb)), d.fmax_n / d.spring_n_m);
+    assert_true(rel <= 1e-6);
+    worst = fmax(worst, rel);
+    ++moved;
+  }
+  print_message("readings, exact vs CVODE: %d moving sets, worst rel %.3g\n", moved, worst);
+  assert_true(moved >= 16);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_defaults_and_validation),
@@ -425,6 +678,12 @@ int main(void) {
       cmocka_unit_test(test_divergence),
       cmocka_unit_test(test_asymmetric_bounds),
       cmocka_unit_test(test_cvode_samples),
+      cmocka_unit_test(test_reading_stop_side),
+      cmocka_unit_test(test_reading_inner_friction),
+      cmocka_unit_test(test_reading_masses),
+      cmocka_unit_test(test_reading_eq7_sign),
+      cmocka_unit_test(test_reading_table),
+      cmocka_unit_test(test_readings_exact_vs_cvode),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
