@@ -690,8 +690,8 @@ static int not_finite4(double a, double b, double c, double d) {
 static bw_status table_stuck(double t, char *err, size_t errlen) {
   return bw_errorf(BW_ESOLVER, err, errlen,
                    "thrust: Table I as printed has no next state at t = %.17g s: in Slip-Slip "
-                   "the printed cells stop the other contact, it cannot hold, and the cell "
-                   "applies again at once (the impacts accumulate at one instant)",
+                   "the printed cell stops the other contact, it cannot hold, and the cell "
+                   "applies again and again (the arrests accumulate)",
                    t);
 }
 
@@ -717,6 +717,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   bw_thrust_energy en = {0, 0, 0, 0, 0};
   int pin = 0;
   int printed = 0; /* the last event went through a cell that only Table I as printed has */
+  int locks = 0;   /* consecutive printed locks that did not hold */
   int same_t = 0;
   long since_edge = 0;
   double t_last_ev = -1.0;
@@ -900,6 +901,15 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
       mode nm = {0, 0};
       st = select_mode(m, &rs, t, xn, v1, yn, pin, &nm, err, errlen);
       if (st != BW_OK) break;
+      /* a printed cell whose stuck contact does not hold (Slip-Slip again):
+         the same velocity is zero again after a time proportional to what the
+         arrest left, and the cell applies again, keeping a fraction of it; a
+         chain of these with no other event in between accumulates (Zeno) */
+      locks = printed && nm.shell != 0 && nm.inner != 0 ? locks + 1 : 0;
+      if (locks > BW_THRUST_PRINTED_LOCKS) {
+        st = table_stuck(t, err, errlen);
+        break;
+      }
       if (out->events < o->event_cap && o->events) {
         bw_thrust_event *e = &o->events[out->events];
         e->t = t;

@@ -247,6 +247,7 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
   double t = 0.0, s1_skip = 0.0, frac[4] = {0, 0, 0, 0}, t_piece = 0.0;
   int measuring = o->skip_cycles == 0;
   long since_edge = 0;
+  int locks = 0;
 
   cv_region(&p, 0.0, 0);
   st = cv_choose(&p, 0.0, 0.0, 0.0, 0.0, 0, err, errlen);
@@ -349,6 +350,20 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
     cv_region(&p, x, cv_sign(rel));
     st = cv_choose(&p, t, x, y[2], rel, dir, err, errlen);
     if (st != BW_OK) break;
+    /* a printed cell (Slip-Slip, a velocity zero) whose stuck contact did not hold */
+    locks = (kind == BW_THRUST_EV_SHELL_ZERO || kind == BW_THRUST_EV_REL_ZERO) &&
+                    before == BW_THRUST_SLIP_SLIP && m->table == BW_THRUST_TABLE_AS_PRINTED &&
+                    p.sh != 0 && p.in != 0
+                ? locks + 1
+                : 0;
+    if (locks > BW_THRUST_PRINTED_LOCKS) {
+      st = bw_errorf(BW_ESOLVER, err, errlen,
+                     "thrust (cvode): Table I as printed has no next state at t = %.17g s: "
+                     "the contact the printed cell stops cannot hold, and the cell applies "
+                     "again and again (the arrests accumulate)",
+                     t);
+      break;
+    }
     int hd = cv_sign(rel);
     if (hd == 0) hd = p.in;
     cv_region(&p, x, hd);

@@ -30,6 +30,11 @@ static inline double bw_thrust_zero_force_x(const bw_thrust_model *m) {
   return -m->sg * m->fmax / m->as;
 }
 
+/* Table I as printed: more consecutive printed arrests that do not hold than
+ * this (each keeps a fraction of the velocity, with no other event in between)
+ * are taken as their accumulation, where the table gives no next state */
+#define BW_THRUST_PRINTED_LOCKS 8
+
 /* validated def -> model (SI) */
 bw_status bw_thrust_model_from_def(const bw_thrust_def *d, bw_thrust_model *m, char *err,
                                    size_t errlen);

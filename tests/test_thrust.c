@@ -586,13 +586,16 @@ static void test_reading_table(void **state) {
   assert_non_null(strstr(err, "Table I as printed"));
   assert_int_equal(bw_thrust_run_cvode(&d, &o, &p, err, sizeof err), BW_ESOLVER);
   assert_non_null(strstr(err, "Table I as printed"));
-  /* at 16 Hz, 3.5 N it runs through: every Slip-Slip segment ending on a
-     velocity zero leaves to the state the printed cell names (or beyond it at
-     once) */
-  static bw_thrust_event ev[4000];
-  d.freq_hz = 16.0;
-  d.fmax_n = 3.5;
-  o.cycles = 20;
+  /* Heaviside stop, Table II's masses, 17 Hz, 2 N: it runs through (40
+     cycles); every Slip-Slip segment ending on a velocity zero leaves to the
+     state the printed cell names (or beyond it at once), and it goes backward
+     where the consistent table goes forward */
+  static bw_thrust_event ev[20000];
+  d.stop_side = BW_THRUST_STOP_HEAVISIDE;
+  bw_thrust_paper_masses(BW_THRUST_MASSES_TABLE, &d.shell_mass_kg, &d.inner_mass_kg);
+  d.freq_hz = 17.0;
+  d.fmax_n = 2.0;
+  o.cycles = 40;
   o.events = ev;
   o.event_cap = 4000;
   assert_int_equal(bw_thrust_run(&d, &o, &p, err, sizeof err), BW_OK);
@@ -611,9 +614,13 @@ static void test_reading_table(void **state) {
   }
   assert_true(arrests > 0);
   o.events = NULL;
+  /* CVODE follows the printed cells too */
+  assert_int_equal(bw_thrust_run_cvode(&d, &o, &c, err, sizeof err), BW_OK);
+  assert_true(fabs(p.net_displacement_m - c.net_displacement_m) <=
+              1e-6 * fmax(fabs(p.net_displacement_m), d.fmax_n / d.spring_n_m));
   d.table = BW_THRUST_TABLE_CONSISTENT;
   assert_int_equal(bw_thrust_run(&d, &o, &c, err, sizeof err), BW_OK);
-  assert_true(fabs(p.net_displacement_m - c.net_displacement_m) > 1e-5);
+  assert_true(p.net_displacement_m < -1e-4 && c.net_displacement_m > 1e-2);
   /* the impacts are dissipated: the energy balance holds */
   const bw_thrust_energy e = p.energy;
   const double rhs = e.shell_dissipation_j + e.inner_dissipation_j + e.kinetic_change_j +
@@ -627,7 +634,9 @@ static void test_reading_table(void **state) {
   assert_true(same_run(&p, &c) && p.energy.solenoid_work_j == c.energy.solenoid_work_j);
 }
 
-/* exact vs CVODE on the new readings (softening sign, Table I as printed) */
+/* exact vs CVODE on the softening sign (Table I as printed: test_reading_table;
+ * most runs reach an accumulation of printed arrests there, which CVODE's root
+ * finder, restarted at each event, does not resolve) */
 static void test_readings_exact_vs_cvode(void **state) {
   (void)state;
   uint64_t seed = 777;
@@ -637,7 +646,6 @@ static void test_readings_exact_vs_cvode(void **state) {
     bw_thrust_def d = bw_thrust_default();
     d.stop_side = (bw_thrust_stop_side)(k & 1);
     d.eq7_sign = (bw_thrust_eq7_sign)((k >> 1) & 1);
-    d.table = (bw_thrust_table)((k >> 2) & 1);
     d.saturate = k % 3 != 2;
     d.freq_hz = uniform(&seed, 2.0, 15.0);
     d.fmax_n = uniform(&seed, 1.0, 4.0);
@@ -663,7 +671,7 @@ static void test_readings_exact_vs_cvode(void **state) {
     ++moved;
   }
   print_message("readings, exact vs CVODE: %d moving sets, worst rel %.3g\n", moved, worst);
-  assert_true(moved >= 16);
+  assert_true(moved >= 18);
 }
 
 int main(void) {
