@@ -14,7 +14,9 @@ add_library(burrow_app STATIC
   commands.c
   vtk.c
   cosim_cmd.c
-  validate.c)
+  validate.c
+  paper.c
+  readings.c)
 target_include_directories(burrow_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_app PUBLIC burrow_cosim PkgConfig::INIH PkgConfig::CJSON
                       PRIVATE PkgConfig::PLPLOT OpenMP::OpenMP_C burrow_flags m)

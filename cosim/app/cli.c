@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "commands_internal.h"
+#include "paper.h"
 
 int bw_cli_exit_code(bw_status st) {
   switch (st) {
@@ -96,11 +97,13 @@ int bw_cli_switch(const bw_cli_command *cmd, const bw_cli_opts *o, const char *n
 static int cmd_help(const bw_cli_command *cmd, const bw_cli_opts *o);
 
 static const bw_cli_command commands[] = {
-    {"help", "help [keys [--markdown]]: this text, or every scenario key",
-     "usage: burrow help [keys [--markdown]]\n"
+    {"help", "help [keys|paper [--markdown]]: this text, every scenario key, the paper's statements",
+     "usage: burrow help [keys|paper [--markdown]]\n"
      "  burrow help          list the commands\n"
      "  burrow help keys     every scenario key: section, type, unit, default, range, doc\n"
-     "  --markdown           print the key table as markdown (docs/scenario.md)\n",
+     "  burrow help paper    what the paper states that burrow's reports cite\n"
+     "  --markdown           print the table as markdown (docs/scenario.md,\n"
+     "                       docs/reduced-models.md)\n",
      "", "markdown", 1, 0, cmd_help},
     {"run", "run SCENARIO.ini: the 3D co-simulation (or --model reduced)",
      "usage: burrow run SCENARIO.ini [--model cosim|reduced] [--set section.key=value]...\n"
@@ -138,8 +141,25 @@ static const bw_cli_command commands[] = {
      "  reduced model, in parallel, and writes DIR/validation.md (default\n"
      "  out/validate/) with a table per experiment: paper value, cosim, reduced,\n"
      "  agreement; each run's files in its own sub-folder. --set applies to every run.\n"
+     "  Also runs the readings factorial of `burrow readings` (readings.csv, and its\n"
+     "  table in validation.md; --depths, --map, --scan, --threads as there).\n"
      "  --scenarios DIR   where the scenario files are (default scenarios)\n",
-     "scenarios", "", 0, BW_OPT_SCENARIO, bw_cmd_validate},
+     "scenarios depths map scan threads", "", 0, BW_OPT_SCENARIO, bw_cmd_validate},
+    {"readings", "readings [SCENARIO.ini]: which readings of the paper reproduce its claims",
+     "usage: burrow readings [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
+     "                       [--depths LO:HI:N] [--map NF:NA] [--scan N] [--threads N]\n"
+     "  The exact thrust model over every combination of the paper's open readings\n"
+     "  (robot.stop_side inequality|heaviside, robot.inner_friction 0.05|0,\n"
+     "  robot.masses text|table, actuator.eq7_sign as_printed|softening) and the\n"
+     "  drag f1 it never fixes (its closed form at axis depths LO..HI m, N of them;\n"
+     "  default 0.01:0.065:12), for each simulation claim: fig. 5 (10 Hz, 2 N:\n"
+     "  forward), figs. 6/7 (a reversal by amplitude at one map frequency; map of NF\n"
+     "  frequencies 2-20 Hz x NA amplitudes 0.5-5 N, default 10:10), fig. 10\n"
+     "  (5.56 Hz: reversed, none, forward for increasing amplitudes; N amplitudes\n"
+     "  0.2-5 N, default 25). Other keys come from the scenario (sim.cycles,\n"
+     "  sim.skip_cycles, actuator.saturate, ...). Writes DIR/readings.csv and\n"
+     "  DIR/readings.md (default out/readings/); the same bytes for any --threads.\n",
+     "depths map scan threads", "", 1, BW_OPT_SCENARIO, bw_cmd_readings},
     {"thrust", "thrust [SCENARIO.ini]: the hybrid stick-slip thrust model alone (figs. 5-7)",
      "usage: burrow thrust [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
      "  Integrates the reduced thrust model exactly (event by event) for sim.cycles\n"
@@ -205,13 +225,17 @@ static int cmd_help(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_keys_print(stdout, bw_cli_switch(cmd, o, "markdown"));
     return 0;
   }
+  if (o->scenario && strcmp(o->scenario, "paper") == 0) {
+    bw_paper_print(stdout, bw_cli_switch(cmd, o, "markdown"));
+    return 0;
+  }
   if (o->scenario) {
     for (int i = 0; i < ncommands; ++i)
       if (strcmp(commands[i].name, o->scenario) == 0) {
         fputs(commands[i].usage, stdout);
         return 0;
       }
-    fprintf(stderr, "burrow: help %s: unknown topic: expected keys or a command name\n", o->scenario);
+    fprintf(stderr, "burrow: help %s: unknown topic: expected keys, paper or a command name\n", o->scenario);
     return 2;
   }
   print_help(stdout);

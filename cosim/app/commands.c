@@ -61,7 +61,7 @@ static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_
   cJSON_AddNumberToObject(root, "cycles", o->cycles);
   cJSON_AddNumberToObject(root, "skip_cycles", o->skip_cycles);
   bw_json_num(root, "t_end_s", r->t_end_s);
-  cJSON_AddStringToObject(root, "stop_side", d->stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear");
+  cJSON_AddStringToObject(root, "stop_side", bw_thrust_stop_side_name(d->stop_side));
   bw_json_num(root, "drag_fwd_n", d->drag_fwd_n);
   bw_json_num(root, "drag_back_n", d->drag_back_n);
   cJSON_AddStringToObject(root, "drag_source", drag_source);
@@ -102,7 +102,7 @@ static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_
   }
   char title[300];
   snprintf(title, sizeof title, "%s: f = %g Hz, F#dmax#u = %g N, stop %s, v = %.3g mm/s", name,
-           d->freq_hz, d->fmax_n, d->stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear",
+           d->freq_hz, d->fmax_n, bw_thrust_stop_side_name(d->stop_side),
            1e3 * r->mean_velocity_m_s);
   bw_series ser[2] = {{t, c1, (int)ns, "#gx#d1#u shell", 9, 0}, {t, c2, (int)ns, "#gx#d2#u inner mass", 1, 0}};
   bw_plot_def pd = {title, "t (s)", "#gx = s k#d1#u / F#dmax#u", 0, 0, 0};
@@ -147,7 +147,7 @@ int bw_cmd_thrust(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (st != BW_OK) return fail(st, err);
   if (!o->quiet) {
     printf("thrust model: f = %g Hz, F_max = %g N, stop %s, f_fwd = %.4g N, f_back = %.4g N\n",
-           d.freq_hz, d.fmax_n, d.stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear",
+           d.freq_hz, d.fmax_n, bw_thrust_stop_side_name(d.stop_side),
            d.drag_fwd_n, d.drag_back_n);
     if (r.diverged)
       printf("  DIVERGED at t = %.4g s\n", r.diverge_time_s);

@@ -10,6 +10,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o);
+int bw_cmd_readings(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o);
 
 #endif

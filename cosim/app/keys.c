@@ -42,17 +42,25 @@ static const bw_key keys[] = {
     K(robot, constraint_length_m, BW_KEY_REAL, "m", "0.2", POS, NULL,
       "L, distance between the two no-slip constraints of the bicycle model (Table II)"),
     K(robot, shell_mass_kg, BW_KEY_REAL, "kg", "0.164", POS, NULL,
-      "m1, shell including the steering tip (Table II's m1)"),
+      "mass of the shell with the steering tip (unset: Table II's value under robot.masses)"),
     K(robot, inner_mass_kg, BW_KEY_REAL, "kg", "0.3", POS, NULL,
-      "m2, inner thrusting mass (Table II's m2)"),
+      "mass of the inner thrusting body (unset: Table II's value under robot.masses)"),
+    K(robot, masses, BW_KEY_ENUM, "", "text", NONE, "text|table",
+      "which body gets which Table II mass: text = its symbols and text (m1 = 0.164 kg is the "
+      "shell); table = its descriptions (m1 \"inner body mass\", m2 = 0.3 kg \"outer body mass\": "
+      "shell 0.3 kg)"),
     K(robot, inner_friction, BW_KEY_REAL, "", "0.05", NONNEG, NULL,
-      "mu1, Coulomb friction of the inner mass on the shell"),
+      "mu1, friction of the inner mass on the shell (Table II: 0.05); the paper's simulations "
+      "neglect it (Sec. III-D: \"the friction f2 can be neglected\"): 0 for them"),
     K(robot, spring_n_m, BW_KEY_REAL, "N/m", "244", POS, NULL, "k1, spring between shell and inner mass"),
     K(robot, impact_spring_n_m, BW_KEY_REAL, "N/m", "2500", NONNEG, NULL,
       "k2, stiff impact spring engaged at the stop"),
     K(robot, impact_gap_m, BW_KEY_REAL, "m", "0", NONNEG, NULL, "x_c, free travel before the stop engages"),
-    K(robot, stop_side, BW_KEY_ENUM, "", "rear", NONE, "rear|front",
-      "rear: stop engages when s1 - s2 > x_c (the paper as written); front: when s2 - s1 > x_c"),
+    K(robot, stop_side, BW_KEY_ENUM, "", "inequality", NONE,
+      "inequality|heaviside|rear=inequality|front=heaviside",
+      "reading of Sec. III-B's \"The hybrid spring condition is s2 - s1 < 0, denoted J(s2 - s1), a "
+      "Heaviside step function\": inequality = the stop engages while s1 - s2 > x_c (alias rear); "
+      "heaviside = while s2 - s1 > x_c (alias front)"),
     K(robot, depth_m, BW_KEY_REAL, "m", "0.045", POS, NULL, "depth of the robot's axis below the free surface"),
     K(robot, bevel_deg, BW_KEY_REAL, "deg", "30", R(0.0, 90.0, 1, 0), NULL,
       "angle between the bevel face and the axis (90 = flat front, no bevel)"),
@@ -84,6 +92,10 @@ static const bw_key keys[] = {
       "rate limit of the tip motor's roll (the paper does not give its motor's speed)"),
     K(actuator, saturate, BW_KEY_BOOL, "", "true", NONE, NULL,
       "limit the solenoid force to [0, F_max] (false: the paper's unbounded linear law)"),
+    K(actuator, eq7_sign, BW_KEY_ENUM, "", "as_printed", NONE, "as_printed|softening",
+      "sign in eq. (7) F = eta (F_max - alpha (s1 - s2)): as_printed (stiffness k1 + alpha_s); "
+      "softening = F_max + alpha_s (s1 - s2), the force growing as the gap closes (k1 - alpha_s; "
+      "needs alpha_s < k1)"),
 
     K(medium, law, BW_KEY_ENUM, "", "paper", NONE, "paper|rft",
       "stress law: paper = gamma rho g d with Coulomb friction; rft = resistive force theory"),
@@ -125,6 +137,10 @@ static const bw_key keys[] = {
       "f_fwd, medium resistance to forward shell motion (unset: from the medium law at robot.depth_m)"),
     K(reduced, drag_back_n, BW_KEY_REAL, "N", "", NONNEG, NULL,
       "f_back, medium resistance to backward shell motion (unset: from the medium law)"),
+    K(reduced, table_i, BW_KEY_ENUM, "", "consistent", NONE, "consistent|as_printed",
+      "Table I of the thrust model: consistent = a contact whose velocity reaches zero sticks if "
+      "it can; as_printed = its Slip-Slip row as printed (shell at rest -> Slip-Stick, relative "
+      "rest -> Stick-Slip; the other contact is arrested; a run stops where arrests accumulate)"),
 
     K(output, plots, BW_KEY_BOOL, "", "true", NONE, NULL, "write PNG plots"),
 

@@ -70,7 +70,7 @@ static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
     bw_json_num(r, "drag_fwd_n", sum->drag_fwd_n);
     bw_json_num(r, "drag_back_n", sum->drag_back_n);
     cJSON_AddStringToObject(r, "drag_source", sum->drag_source ? sum->drag_source : "");
-    cJSON_AddStringToObject(r, "stop_side", s->robot.stop_side == BW_STOP_FRONT ? "front" : "rear");
+    cJSON_AddStringToObject(r, "stop_side", bw_thrust_stop_side_name((bw_thrust_stop_side)s->robot.stop_side));
   }
   cJSON_AddItemToObject(root, "resolved_scenario", bw_spec_to_json(s));
   return root;

@@ -20,6 +20,28 @@
 
 #define FIELD_PTR(s, k) ((char *)(s) + (k)->offset)
 
+int bw_key_choice(const bw_key *k, const char *value) {
+  /* names first (their position is the value), then aliases "old=name" */
+  int idx = 0, found = -1;
+  const char *c = k->choices;
+  size_t vl = strlen(value);
+  while (*c) {
+    const char *bar = strchr(c, '|');
+    size_t cl = bar ? (size_t)(bar - c) : strlen(c);
+    const char *eq = memchr(c, '=', cl);
+    if (!eq) {
+      if (cl == vl && strncmp(c, value, cl) == 0) found = idx;
+      ++idx;
+    } else if ((size_t)(eq - c) == vl && strncmp(c, value, vl) == 0) {
+      char name[64];
+      snprintf(name, sizeof name, "%.*s", (int)(cl - (size_t)(eq - c) - 1), eq + 1);
+      return bw_key_choice(k, name);
+    }
+    c += cl + (bar ? 1 : 0);
+  }
+  return found;
+}
+
 static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, int line,
                          char *err, size_t errlen);
 
@@ -201,16 +223,7 @@ static bw_status parse_value(const bw_key *k, const char *section, void *p, cons
     break;
   }
   case BW_KEY_ENUM: {
-    int idx = 0, found = -1;
-    const char *c = k->choices;
-    size_t vl = strlen(value);
-    while (*c) {
-      const char *bar = strchr(c, '|');
-      size_t cl = bar ? (size_t)(bar - c) : strlen(c);
-      if (cl == vl && strncmp(c, value, cl) == 0) found = idx;
-      ++idx;
-      c += cl + (bar ? 1 : 0);
-    }
+    int found = bw_key_choice(k, value);
     if (found < 0)
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected one of %s", at,
                        section, k->name, value, k->choices);

@@ -18,6 +18,8 @@ extern "C" {
 
 #define BW_STR_MAX 1024 /* longest string value (schedules, paths), bytes */
 
+/* robot.stop_side: inequality (alias rear), heaviside (alias front); the values of
+ * bw_thrust_stop_side */
 typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
 typedef enum { BW_MODEL_REDUCED = 0, BW_MODEL_COSIM = 1 } bw_model_key;
 typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1 } bw_kinematics_key;
@@ -67,6 +69,7 @@ typedef struct {
     double impact_spring_n_m;   /* k2, N/m */
     double impact_gap_m;        /* x_c, m */
     int stop_side;              /* bw_stop_side_key */
+    int masses;                 /* bw_thrust_masses: which body gets which Table II mass */
     double depth_m;             /* depth of the axis below the surface, m */
     double bevel_deg;           /* bevel angle to the axis, deg */
     double tip_collar_m;        /* tip cylinder behind the bevel, m */
@@ -87,6 +90,7 @@ typedef struct {
     double newtons_per_volt;   /* F_max per volt, N/V */
     double tip_rate_deg_s;     /* tip motor rate limit, deg/s */
     int saturate;              /* limit F to [0, F_max] */
+    int eq7_sign;              /* bw_thrust_eq7_sign */
   } actuator;
   struct {
     int law;              /* index into medium.law's choices (= bw_medium_law) */
@@ -114,6 +118,7 @@ typedef struct {
     int kinematics;     /* bw_kinematics_key */
     double drag_fwd_n;  /* f_fwd; NaN = from the medium */
     double drag_back_n; /* f_back; NaN = from the medium */
+    int table_i;        /* bw_thrust_table: Table I consistent or as printed */
   } reduced;
   struct {
     int plots; /* write PNG plots */
@@ -168,11 +173,14 @@ typedef struct {
   const char *def;     /* default as written in a file ("" = unset / derived) */
   double lo, hi;       /* allowed range (REAL, INT) */
   int lo_open, hi_open; /* 1 = bound excluded; ranges with lo > hi are unbounded */
-  const char *choices; /* ENUM: "a|b|c" */
+  const char *choices; /* ENUM: "a|b|c"; aliases after the names: "a|b|old=a" */
   const char *doc;     /* one line */
   size_t offset;       /* into bw_spec */
   size_t size;         /* STRING: buffer size */
 } bw_key;
+
+/* the value of an ENUM key's choice or alias, -1 when it is none of them */
+int bw_key_choice(const bw_key *k, const char *value);
 
 /* the key table; *n receives the number of keys */
 const bw_key *bw_keys(int *n);

@@ -9,6 +9,13 @@
 
 
 
+void bw_spec_masses(const bw_spec *s, double *shell_kg, double *inner_kg) {
+  /* robot.masses picks Table II's values; a key set explicitly wins */
+  bw_thrust_paper_masses((bw_thrust_masses)s->robot.masses, shell_kg, inner_kg);
+  if (s->set[bw_key_find("robot", "shell_mass_kg")]) *shell_kg = s->robot.shell_mass_kg;
+  if (s->set[bw_key_find("robot", "inner_mass_kg")]) *inner_kg = s->robot.inner_mass_kg;
+}
+
 double bw_spec_fmax(const bw_spec *s) {
   return s->actuator.volts > 0 ? s->actuator.volts * s->actuator.newtons_per_volt : s->actuator.fmax_n;
 }
@@ -16,13 +23,14 @@ double bw_spec_fmax(const bw_spec *s) {
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
                              char *err, size_t errlen) {
   *d = bw_thrust_default();
-  d->shell_mass_kg = s->robot.shell_mass_kg;
-  d->inner_mass_kg = s->robot.inner_mass_kg;
+  bw_spec_masses(s, &d->shell_mass_kg, &d->inner_mass_kg);
   d->inner_friction = s->robot.inner_friction;
   d->spring_n_m = s->robot.spring_n_m;
   d->impact_spring_n_m = s->robot.impact_spring_n_m;
   d->impact_gap_m = s->robot.impact_gap_m;
   d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_THRUST_STOP_FRONT : BW_THRUST_STOP_REAR;
+  d->eq7_sign = s->actuator.eq7_sign ? BW_THRUST_EQ7_SOFTENING : BW_THRUST_EQ7_AS_PRINTED;
+  d->table = s->reduced.table_i ? BW_THRUST_TABLE_AS_PRINTED : BW_THRUST_TABLE_CONSISTENT;
   d->freq_hz = s->actuator.freq_hz;
   d->fmax_n = bw_spec_fmax(s);
   d->duty = s->actuator.duty;
@@ -380,8 +388,7 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
     d->tip_mesh_path = s->robot.tip_mesh;
   }
   d->mesh_scale_m_per_unit = s->robot.mesh_scale;
-  d->shell_mass_kg = s->robot.shell_mass_kg;
-  d->inner_mass_kg = s->robot.inner_mass_kg;
+  bw_spec_masses(s, &d->shell_mass_kg, &d->inner_mass_kg);
   d->inner_friction = s->robot.inner_friction;
   d->spring_n_m = s->robot.spring_n_m;
   d->impact_spring_n_m = s->robot.impact_spring_n_m;
@@ -394,6 +401,7 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
   d->solenoid.freq_hz = s->actuator.freq_hz;
   d->solenoid.duty = s->actuator.duty;
   d->solenoid.saturate = s->actuator.saturate;
+  d->solenoid.softening = s->actuator.eq7_sign ? 1 : 0;
   /* the roll: schedule, then spin or duty-cycled spinning (as the needle model's) */
   int n = 0;
   st = bw_spec_roll_schedule(s, d->roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen);

@@ -16,6 +16,10 @@ extern "C" {
  * else actuator.fmax_n */
 double bw_spec_fmax(const bw_spec *s);
 
+/* shell and inner mass, kg: Table II's values under robot.masses, unless
+ * robot.shell_mass_kg / robot.inner_mass_kg are set */
+void bw_spec_masses(const bw_spec *s, double *shell_kg, double *inner_kg);
+
 /* the thrust model's parameters; f_fwd/f_back from reduced.* or the medium.
  * *drag_source receives "scenario" or the medium law used (may be NULL) */
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
