@@ -46,6 +46,7 @@ for c in $("$burrow" --help | awk '/^commands:/{f=1;next} /^$/{f=0} f{print $1}'
 done
 
 . "$src/tests/cli_commands.sh"
+. "$src/tests/cli_readings.sh"
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "scenario.h"
+#include "spec_defs.h"
 
 static char path[256];
 
@@ -119,7 +120,7 @@ static void test_bad_values(void **state) {
   expect_error("[actuator]\nduty = 1.5\n", 2, "actuator.duty = 1.5", "must be in (0, 1]");
   expect_error("[actuator]\nsaturate = maybe\n", 2, "actuator.saturate = maybe", "expected true or false");
   expect_error("[sim]\ncycles = 2.5\n", 2, "sim.cycles = 2.5", "expected an integer");
-  expect_error("[robot]\nstop_side = middle\n", 2, "robot.stop_side = middle", "expected one of rear|front");
+  expect_error("[robot]\nstop_side = middle\n", 2, "robot.stop_side = middle", "expected one of inequality|heaviside|rear=inequality|front=heaviside");
   expect_error("[actuator]\nfreq_hz =\n", 2, "actuator.freq_hz", "expected a real number");
 }
 
@@ -259,6 +260,77 @@ static void test_obstacles(void **state) {
   expect_error("[container]\nsize_m = 0.5, 0.3\n", 2, "container.size_m", "expected three");
 }
 
+static void set_ok(bw_spec *s, const char *a) {
+  char err[1024];
+  if (bw_scenario_set(s, a, err, sizeof err) != BW_OK) fail_msg("%s: %s", a, err);
+}
+
+/* the readings of the paper as keys: each changes what it names and nothing
+ * else; the old stop names are aliases that print as the new ones */
+static void test_reading_keys(void **state) {
+  (void)state;
+  static bw_spec s;
+  char buf[64], err[1024];
+  const int stop = bw_key_find("robot", "stop_side");
+  const char *names[4] = {"rear", "inequality", "front", "heaviside"};
+  for (int i = 0; i < 4; ++i) {
+    bw_spec_default(&s);
+    char a[64];
+    snprintf(a, sizeof a, "robot.stop_side=%s", names[i]);
+    set_ok(&s, a);
+    assert_int_equal(s.robot.stop_side, i / 2);
+    bw_spec_format_key(&s, stop, buf, sizeof buf);
+    assert_string_equal(buf, i < 2 ? "inequality" : "heaviside");
+  }
+  /* defaults: today's readings */
+  bw_spec_default(&s);
+  bw_thrust_def d0, d;
+  assert_int_equal(bw_spec_thrust_def(&s, &d0, NULL, err, sizeof err), BW_OK);
+  assert_int_equal(d0.stop_side, BW_THRUST_STOP_INEQUALITY);
+  assert_int_equal(d0.eq7_sign, BW_THRUST_EQ7_AS_PRINTED);
+  assert_int_equal(d0.table, BW_THRUST_TABLE_CONSISTENT);
+  assert_true(d0.shell_mass_kg == 0.164 && d0.inner_mass_kg == 0.3 && d0.inner_friction == 0.05);
+  /* masses = table swaps the two bodies, and only them */
+  set_ok(&s, "robot.masses=table");
+  assert_int_equal(bw_spec_thrust_def(&s, &d, NULL, err, sizeof err), BW_OK);
+  assert_true(d.shell_mass_kg == 0.3 && d.inner_mass_kg == 0.164);
+  d.shell_mass_kg = d0.shell_mass_kg;
+  d.inner_mass_kg = d0.inner_mass_kg;
+  assert_memory_equal(&d, &d0, sizeof d);
+  /* an explicit mass wins over the reading */
+  set_ok(&s, "robot.shell_mass_kg=0.2");
+  assert_int_equal(bw_spec_thrust_def(&s, &d, NULL, err, sizeof err), BW_OK);
+  assert_true(d.shell_mass_kg == 0.2 && d.inner_mass_kg == 0.164);
+  /* the 3D robot gets the same masses and the same eq. (7) sign */
+  static bw_robot_def rd;
+  assert_int_equal(bw_spec_robot_def(&s, &rd, err, sizeof err), BW_OK);
+  assert_true(rd.shell_mass_kg == 0.2 && rd.inner_mass_kg == 0.164 && rd.solenoid.softening == 0);
+  /* eq. (7) sign and Table I: one field each */
+  bw_spec_default(&s);
+  set_ok(&s, "actuator.eq7_sign=softening");
+  assert_int_equal(bw_spec_thrust_def(&s, &d, NULL, err, sizeof err), BW_OK);
+  assert_int_equal(d.eq7_sign, BW_THRUST_EQ7_SOFTENING);
+  d.eq7_sign = d0.eq7_sign;
+  assert_memory_equal(&d, &d0, sizeof d);
+  assert_int_equal(bw_spec_robot_def(&s, &rd, err, sizeof err), BW_OK);
+  assert_int_equal(rd.solenoid.softening, 1);
+  bw_spec_default(&s);
+  set_ok(&s, "reduced.table_i=as_printed");
+  assert_int_equal(bw_spec_thrust_def(&s, &d, NULL, err, sizeof err), BW_OK);
+  assert_int_equal(d.table, BW_THRUST_TABLE_AS_PRINTED);
+  d.table = d0.table;
+  assert_memory_equal(&d, &d0, sizeof d);
+  /* softening needs alpha_s < k1: bad input naming the reason */
+  bw_spec_default(&s);
+  set_ok(&s, "actuator.eq7_sign=softening");
+  set_ok(&s, "actuator.solenoid_coeff_n_m=300");
+  assert_int_equal(bw_spec_thrust_def(&s, &d, NULL, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "softening"));
+  expect_error("[robot]\nmasses = outer\n", 2, "robot.masses = outer", "expected one of text|table");
+  expect_error("[actuator]\neq7_sign = minus\n", 2, "actuator.eq7_sign = minus",
+               "expected one of as_printed|softening");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_defaults_are_table_ii), cmocka_unit_test(test_every_default_parses),
@@ -266,6 +338,7 @@ int main(void) {
       cmocka_unit_test(test_unknown_keys_suggest),  cmocka_unit_test(test_file_level_errors),
       cmocka_unit_test(test_set_errors),            cmocka_unit_test(test_cross_key_validation),
       cmocka_unit_test(test_name_and_roundtrip),    cmocka_unit_test(test_obstacles),
+      cmocka_unit_test(test_reading_keys),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

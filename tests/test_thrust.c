@@ -532,6 +532,15 @@ static void test_reading_eq7_sign(void **state) {
       assert_true(sign ? smp[i].force > d.fmax_n : smp[i].force < d.fmax_n);
     }
   }
+  /* the 3D robot's solenoid (actuator.h) follows the same law */
+  bw_solenoid_def sd = bw_solenoid_default();
+  sd.saturate = 0;
+  for (int soft = 0; soft < 2; ++soft) {
+    sd.softening = soft;
+    for (double x = -0.004; x <= 0.004; x += 0.001)
+      assert_true(fabs(bw_solenoid_force(&sd, 0.01, x) - (2.0 + (soft ? 200.0 : -200.0) * x)) <=
+                  1e-12);
+  }
   /* the fig. 5 case changes; without alpha_s it does not, saturated or not */
   bw_thrust_def d = bw_thrust_default();
   bw_thrust_summary a = run_def(&d, 60, 20);

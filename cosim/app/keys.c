@@ -147,7 +147,8 @@ static const bw_key keys[] = {
     K(container, enabled, BW_KEY_BOOL, "", "false", NONE, NULL,
       "the container's walls (open top at the surface, centred on x = y = 0) in the 3D simulation"),
     K(container, size_m, BW_KEY_VEC3, "m", "0.5, 0.3, 0.8", POS, NULL,
-      "inner size x, y, z of the container (the paper's box)"),
+      "inner size x, y, z of the container (the paper's 0.5 x 0.3 x 0.8 m box; it names no axes: "
+      "this order is assumed)"),
     K(container, friction, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "friction coefficient of the walls"),
     /* the co-simulation (cosim/coupling.c; defaults from the convergence study
      * in docs/cosim.md) */
