@@ -717,7 +717,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   bw_thrust_energy en = {0, 0, 0, 0, 0};
   int pin = 0;
   int printed = 0; /* the last event went through a cell that only Table I as printed has */
-  int locks = 0;   /* consecutive printed locks that did not hold */
+  int locks = 0;   /* consecutive printed arrests that did not hold */
   int same_t = 0;
   long since_edge = 0;
   double t_last_ev = -1.0;
@@ -793,6 +793,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
       u2 = u1;
     }
     pin = 0;
+    printed = 0;
     if (kind == BW_THRUST_EV_REL_ZERO) {
       const double V = (m->m1 * u1 + m->m2 * u2) / (m->m1 + m->m2);
       u1 = u2 = md.shell == 0 ? 0.0 : V;
