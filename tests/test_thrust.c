@@ -59,12 +59,15 @@ static void test_defaults_and_validation(void **state) {
 }
 
 /* shell held by the medium from the start: the inner mass slides from x = 0
- * with J = 1 (rear stop, gap 0): x = xe (1 - cos w t), w^2 = (k1 + k2 + as)/m2,
- * xe = (F_max - mu1 m2 g) / (k1 + k2 + as); the relative velocity is zero
- * again at t = pi / w */
-static void test_first_segment_analytic(void **state) {
-  (void)state;
+ * with J = 1 (inequality stop, gap 0): x = xe (1 - cos w t),
+ * w^2 = (k1 + k2 -+ as)/m2 (eq. (7) as printed / softening), xe = (F_max -
+ * mu1 m2 g) / (k1 + k2 -+ as); the relative velocity is zero again at t = pi / w.
+ * As printed the default (saturated) law stays in its linear part here; the
+ * softening law would sit on its F_max clamp for x > 0, so it runs linear. */
+static void first_segment_analytic(bw_thrust_eq7_sign sign) {
   bw_thrust_def d = bw_thrust_default();
+  d.eq7_sign = sign;
+  if (sign == BW_THRUST_EQ7_SOFTENING) d.saturate = 0;
   d.fmax_n = 0.5;
   d.freq_hz = 2.0; /* the on-phase (0.25 s) is longer than the half oscillation */
   bw_thrust_event ev[8];
@@ -79,7 +82,8 @@ static void test_first_segment_analytic(void **state) {
   bw_thrust_summary s;
   char err[256];
   assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
-  const double ke = d.spring_n_m + d.impact_spring_n_m + d.solenoid_coeff_n_m;
+  const double sg = sign == BW_THRUST_EQ7_SOFTENING ? 1.0 : -1.0;
+  const double ke = d.spring_n_m + d.impact_spring_n_m - sg * d.solenoid_coeff_n_m;
   const double w = sqrt(ke / d.inner_mass_kg);
   const double xe = (d.fmax_n - d.inner_friction * d.inner_mass_kg * d.gravity_m_s2) / ke;
   assert_true(s.events >= 1);
@@ -91,8 +95,14 @@ static void test_first_segment_analytic(void **state) {
     assert_true(smp[i].t == (double)i / 1000.0);
     assert_true(fabs(x - xe * (1.0 - cos(w * smp[i].t))) <= 1e-15);
     assert_true(smp[i].s1 == 0.0);
-    assert_true(fabs(smp[i].force - (d.fmax_n - d.solenoid_coeff_n_m * x)) <= 1e-14);
+    assert_true(fabs(smp[i].force - (d.fmax_n + sg * d.solenoid_coeff_n_m * x)) <= 1e-14);
+    if (i > 0) assert_true(sg > 0 ? smp[i].force > d.fmax_n : smp[i].force < d.fmax_n);
   }
+}
+
+static void test_first_segment_analytic(void **state) {
+  (void)state;
+  first_segment_analytic(BW_THRUST_EQ7_AS_PRINTED);
 }
 
 /* below the breakaway load the shell never moves: exactly 0.0 */
@@ -496,42 +506,11 @@ static void test_reading_masses(void **state) {
   assert_true(a.mean_velocity_m_s == 0.0 && b.mean_velocity_m_s > 1e-2);
 }
 
-/* eq. (7)'s sign: the first segment in closed form with the linear law (shell
- * held, inner sliding into the inequality stop): w^2 = (k1 + k2 -+ alpha)/m2;
+/* eq. (7)'s sign: the first segment in closed form (first_segment_analytic):
  * softening, the force grows with x. With alpha_s = 0 the sign is irrelevant. */
 static void test_reading_eq7_sign(void **state) {
   (void)state;
-  for (int sign = 0; sign < 2; ++sign) {
-    bw_thrust_def d = bw_thrust_default();
-    d.eq7_sign = (bw_thrust_eq7_sign)sign;
-    d.saturate = 0;
-    d.fmax_n = 0.5;
-    d.freq_hz = 2.0;
-    bw_thrust_event ev[8];
-    bw_thrust_sample smp[64];
-    bw_thrust_run_opts o = bw_thrust_run_default();
-    o.cycles = 1;
-    o.events = ev;
-    o.event_cap = 8;
-    o.sample_hz = 1000.0;
-    o.samples = smp;
-    o.sample_cap = 64;
-    bw_thrust_summary s;
-    char err[256];
-    assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
-    const double sg = sign ? 1.0 : -1.0;
-    const double ke = d.spring_n_m + d.impact_spring_n_m - sg * d.solenoid_coeff_n_m;
-    const double w = sqrt(ke / d.inner_mass_kg);
-    const double xe = (d.fmax_n - d.inner_friction * d.inner_mass_kg * d.gravity_m_s2) / ke;
-    assert_int_equal(ev[0].kind, BW_THRUST_EV_REL_ZERO);
-    assert_true(fabs(ev[0].t - PI / w) <= 1e-14 * (PI / w));
-    for (int i = 1; i < 60 && smp[i].t < ev[0].t; ++i) {
-      const double x = smp[i].s1 - smp[i].s2;
-      assert_true(fabs(x - xe * (1.0 - cos(w * smp[i].t))) <= 1e-15);
-      assert_true(fabs(smp[i].force - (d.fmax_n + sg * d.solenoid_coeff_n_m * x)) <= 1e-14);
-      assert_true(sign ? smp[i].force > d.fmax_n : smp[i].force < d.fmax_n);
-    }
-  }
+  first_segment_analytic(BW_THRUST_EQ7_SOFTENING);
   /* the 3D robot's solenoid (actuator.h) follows the same law */
   bw_solenoid_def sd = bw_solenoid_default();
   sd.saturate = 0;

@@ -48,7 +48,7 @@ extern "C" {
 
 /* which side the impact spring k2 is on (same values as bw_thrust_stop_side) */
 typedef enum {
-  BW_ROBOT_STOP_REAR = 0, /* J = [x > x_c], the paper's s2 - s1 < 0 as written */
+  BW_ROBOT_STOP_REAR = 0, /* J = [x > x_c], the inequality s2 - s1 < 0 (bw_thrust_stop_side) */
   BW_ROBOT_STOP_FRONT = 1 /* J = [-x > x_c] */
 } bw_robot_stop_side;
 
