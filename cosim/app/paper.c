@@ -1,6 +1,7 @@
 /* cosim/app/paper.c — the paper's statements that burrow cites (paper.h).
  * Rows in the paper's order; a statement in quotation marks is the paper's
- * own words, the rest states its content without adding to it. */
+ * own words, the rest states its content without adding to it (what the paper
+ * leaves out or gets wrong belongs in the docs, not here). */
 #include "paper.h"
 
 #include <stdlib.h>
@@ -16,8 +17,8 @@ static const bw_paper_fact facts[] = {
     {"table1", "Table I", "the transitions between Stick-Stick, Slip-Stick, Stick-Slip and "
      "Slip-Slip, Stick-Stick -> Slip-Slip among them; the text: two transitions cannot happen "
      "at the same instant"},
-    {"f1", "Sec. III-C, D", "f1 = mu2 times the integral of sigma over the body, sigma(d) = "
-     "gamma rho g abs(d); the depth and the body area of the simulations are not given"},
+    {"f1", "Sec. III-C, D", "f1 = mu2 times the integral of sigma over the body surface, "
+     "sigma(d) = gamma rho g abs(d)"},
     {"f2", "Sec. III-D", "\"since the inner mass slides on a bearing with low friction, the "
      "friction f2 can be neglected relative to the drag forces of the whole body\""},
     {"m1", "Table II", "m1 = 0.164 kg, \"inner body mass\""},
@@ -33,13 +34,10 @@ static const bw_paper_fact facts[] = {
     {"alpha", "Table II", "alpha = 200 N/m, the solenoid coefficient of eq. (7)"},
     {"fig5", "Fig. 5", "f = 10 Hz, F_max = 2 N: the bodies oscillate with net forward motion"},
     {"fig67", "Figs. 6/7", "a map of mean velocity over frequency and amplitude with forward "
-     "and reversed regions; the motion reverses by changing the amplitude at a fixed frequency "
-     "(which frequency is not stated)"},
-    {"swap", "Sec. IV", "the text and the captions swap figs. 6/7 and figs. 8/9"},
-    {"beads", "Sec. IV", "glass beads of 1-1.5 mm in a container of 0.5 x 0.3 x 0.8 m (the "
-     "axes are not named)"},
+     "and reversed regions; the motion reverses by changing the amplitude at a fixed frequency"},
+    {"beads", "Sec. IV", "glass beads of 1-1.5 mm in a container of 0.5 x 0.3 x 0.8 m"},
     {"phi0_from_R", "Sec. IV", "\"After measuring the radius of curvature, the steering angle "
-     "was calculated using (2)\" (the kinematic equation is (3))"},
+     "was calculated using (2)\""},
     {"r30", "Fig. 8", "radius of curvature 327 mm at 30 mm depth"},
     {"r45", "Fig. 8", "radius of curvature 252 mm at 45 mm depth"},
     {"r65", "Fig. 8", "radius of curvature 254 mm at 65 mm depth"},

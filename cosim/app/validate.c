@@ -407,7 +407,7 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   fprintf(fp, "\nThe paper: %s. The reduced model's radius is depth-independent by construction.\n\n",
           fact("rtrend"));
   fprintf(fp, "### phi0 and L: the paper is inconsistent\n\n"
-              "The paper: %s; %s; %s. The kinematic model gives R = L / tan phi0: Table II's "
+              "The paper: %s (the kinematic equation is (3)); %s; %s. The kinematic model gives R = L / tan phi0: Table II's "
               "phi0 = %g deg with L = %g m is R = %.0f mm, but the measured radii with the same L "
               "give the steering angles below (phi0 = %g deg would need L = %.3f m at 45 mm). The "
               "reduced model's radius is an input, not a prediction: with Table II's phi0 it is "
@@ -481,11 +481,13 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
 
   /* ---- readings ---- */
   fprintf(fp, "## Readings: which readings of the paper reproduce which claims\n\n"
-              "The paper leaves open: %s; %s with %s and %s; %s and %s; %s; %s. burrow makes each a "
-              "key (docs/reduced-models.md) and runs every combination with the exact thrust model "
-              "(Table I consistent, other keys at their defaults or --set). ",
-          fact("stop"), fact("f2"), fact("mu1"), fact("f1"), fact("m1"), fact("masses_text"),
-          fact("eq7"), fact("fig67"));
+              "The paper states: %s; %s, with %s; %s, with %s; %s; %s, but gives neither the depth "
+              "nor the body area of its simulations (which frequency figs. 6/7 reverse at is not "
+              "stated either). burrow makes each reading a key (docs/reduced-models.md) and runs "
+              "every combination with the exact thrust model (Table I consistent, other keys at "
+              "their defaults or --set). ",
+          fact("stop"), fact("f2"), fact("mu1"), fact("masses_text"), fact("m1"), fact("eq7"),
+          fact("f1"));
   if (rows) {
     readings_note(fp, &plan, base);
     bw_readings_table_md(fp, rows, nrows, &plan);
