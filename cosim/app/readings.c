@@ -61,6 +61,8 @@ static bw_status row_def(const bw_spec *base, const bw_reading_row *row, bw_spec
   char a[6][128];
   snprintf(a[0], sizeof a[0], "robot.stop_side=%s", bw_thrust_stop_side_name(row->stop_side));
   snprintf(a[1], sizeof a[1], "robot.inner_friction=%.17g", row->inner_friction);
+  /* (%.17g: the def is the one `burrow thrust --set` gives for readings.csv's numbers,
+     which read back as the same doubles) */
   snprintf(a[2], sizeof a[2], "robot.masses=%s", bw_thrust_masses_name(row->masses));
   snprintf(a[3], sizeof a[3], "actuator.eq7_sign=%s", bw_thrust_eq7_sign_name(row->eq7_sign));
   snprintf(a[4], sizeof a[4], "reduced.drag_fwd_n=%.17g", row->drag_n);
@@ -181,6 +183,15 @@ bw_status bw_readings_run(const bw_spec *base, const bw_readings_plan *p, bw_rea
   return BW_OK;
 }
 
+/* the shortest decimal that reads back as v exactly */
+static const char *exact(char *buf, size_t len, double v) {
+  for (int prec = 15; prec <= 17; ++prec) {
+    snprintf(buf, len, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v) break;
+  }
+  return buf;
+}
+
 bw_status bw_readings_write_csv(const char *path, const bw_reading_row *rows, int n, char *err,
                                 size_t errlen) {
   bw_outfile f;
@@ -190,12 +201,12 @@ bw_status bw_readings_write_csv(const char *path, const bw_reading_row *rows, in
   for (int i = 0; i < n; ++i) {
     const bw_reading_row *r = &rows[i];
     for (int c = 0; c < BW_NCLAIM; ++c) {
-      char val[40] = "";
-      if (!isnan(r->value[c])) snprintf(val, sizeof val, "%.17g", r->value[c]);
-      fprintf(f.fp, "%s,%.17g,%s,%s,%.17g,%s,%s,%s,%s\n", bw_thrust_stop_side_name(r->stop_side),
-              r->inner_friction, bw_thrust_masses_name(r->masses),
-              bw_thrust_eq7_sign_name(r->eq7_sign), r->drag_n, bw_claim_name(c),
-              bw_claim_metric(c), val, r->reproduced[c] ? "yes" : "no");
+      char val[40] = "", fr[40], dn[40];
+      if (!isnan(r->value[c])) exact(val, sizeof val, r->value[c]);
+      fprintf(f.fp, "%s,%s,%s,%s,%s,%s,%s,%s,%s\n", bw_thrust_stop_side_name(r->stop_side),
+              exact(fr, sizeof fr, r->inner_friction), bw_thrust_masses_name(r->masses),
+              bw_thrust_eq7_sign_name(r->eq7_sign), exact(dn, sizeof dn, r->drag_n),
+              bw_claim_name(c), bw_claim_metric(c), val, r->reproduced[c] ? "yes" : "no");
     }
   }
   return bw_outfile_commit(&f, err, errlen);

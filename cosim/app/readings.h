@@ -63,7 +63,8 @@ const char *bw_claim_metric(int claim);
 bw_status bw_readings_run(const bw_spec *base, const bw_readings_plan *p, bw_reading_row **rows,
                           int *nrows, char *err, size_t errlen);
 
-/* readings.csv: stop_side, inner_friction, masses, solenoid, drag_n, claim,
+/* readings.csv (numbers as the shortest decimals that read back exactly):
+ * stop_side, inner_friction, masses, solenoid, drag_n, claim,
  * metric, value, reproduced (SI, m/s; empty value = none) */
 bw_status bw_readings_write_csv(const char *path, const bw_reading_row *rows, int n, char *err,
                                 size_t errlen);
