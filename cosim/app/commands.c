@@ -61,7 +61,13 @@ static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_
   cJSON_AddNumberToObject(root, "cycles", o->cycles);
   cJSON_AddNumberToObject(root, "skip_cycles", o->skip_cycles);
   bw_json_num(root, "t_end_s", r->t_end_s);
+  /* the readings of the paper this run used (docs/reduced-models.md) */
   cJSON_AddStringToObject(root, "stop_side", bw_thrust_stop_side_name(d->stop_side));
+  cJSON_AddStringToObject(root, "eq7_sign", bw_thrust_eq7_sign_name(d->eq7_sign));
+  cJSON_AddStringToObject(root, "table_i", bw_thrust_table_name(d->table));
+  bw_json_num(root, "shell_mass_kg", d->shell_mass_kg);
+  bw_json_num(root, "inner_mass_kg", d->inner_mass_kg);
+  bw_json_num(root, "inner_friction", d->inner_friction);
   bw_json_num(root, "drag_fwd_n", d->drag_fwd_n);
   bw_json_num(root, "drag_back_n", d->drag_back_n);
   cJSON_AddStringToObject(root, "drag_source", drag_source);
