@@ -166,8 +166,10 @@ bw_thrust_run_opts bw_thrust_run_default(void);
  * inner_dissipation + kinetic_change + spring_change */
 typedef struct {
   double solenoid_work_j;
-  double shell_dissipation_j;  /* medium friction on the sliding shell */
-  double inner_dissipation_j;  /* inner vs shell friction */
+  double shell_dissipation_j;  /* medium friction on the sliding shell (and, with Table I
+                                  as printed, the kinetic energy of its arrests) */
+  double inner_dissipation_j;  /* inner vs shell friction (as printed: and the plastic
+                                  locks of the inner mass) */
   double kinetic_change_j;
   double spring_change_j;      /* k1 and k2 springs */
 } bw_thrust_energy;
