@@ -800,6 +800,13 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
     } else if (kind == BW_THRUST_EV_SHELL_ZERO) {
       u1 = 0.0;
       if (md.inner == 0) u2 = 0.0;
+    } else if (kind == BW_THRUST_EV_STOP || kind == BW_THRUST_EV_SATURATION) {
+      nx = level;
+      n2 = n1 - level;
+    } else if (kind == BW_THRUST_EV_BOUND) {
+      nx = level;
+      n2 = n1 - level;
+      pin = evpin;
     }
     if (kind == BW_THRUST_EV_REL_ZERO || kind == BW_THRUST_EV_SHELL_ZERO) {
       /* Table I: the state this velocity zero leads to. Its stuck contacts are
@@ -823,13 +830,6 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
         u1 = u2 = V;
         en.inner_dissipation_j += ka - 0.5 * (m->m1 + m->m2) * V * V;
       }
-    } else if (kind == BW_THRUST_EV_STOP || kind == BW_THRUST_EV_SATURATION) {
-      nx = level;
-      n2 = n1 - level;
-    } else if (kind == BW_THRUST_EV_BOUND) {
-      nx = level;
-      n2 = n1 - level;
-      pin = evpin;
     }
 
     /* energy over the segment, closed form (eq. (7) work, Coulomb dissipation) */
