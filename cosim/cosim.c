@@ -51,14 +51,14 @@ struct bw_cosim {
   double mass_kg[BW_ROBOT_NBODY];
   double gravity[3];
   long step;
+  long contacts_dropped; /* the engine's count at the last check */
   int ran;
   int engine_inited;
   bw_cosim_profile prof;
 };
 
-static double dot3(const double a[3], const double b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+/* core.h's dot product (the steering solve spells it dot3) */
+#define dot3 bw_dot3
 
 /* world point body_x along the body's +x axis from its origin */
 static void axis_point(const bw_pose *p, double x, double out[3]) {
@@ -584,19 +584,25 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   return BW_OK;
 }
 
-/* rpy with R = Rz(yaw) Ry(-pitch) Rx(roll): pitch is the axis's elevation */
+/* rpy with R = Rz(yaw) Ry(pitch) Rx(roll), burrow's one convention: pitch > 0
+ * tilts the nose down (+ 0.0 turns a -0 into 0) */
 static void rpy_of(const double R[9], double rpy[3]) {
   rpy[0] = atan2(R[7], R[8]);
-  rpy[1] = atan2(R[6], hypot(R[0], R[3]));
+  rpy[1] = atan2(-R[6], hypot(R[0], R[3])) + 0.0;
   rpy[2] = atan2(R[3], R[0]);
 }
 
-static bw_status record(bw_cosim *c, bw_traj *traj, char *err, size_t errlen) {
-  if (traj->n >= traj->cap) return BW_OK;
+static bw_status record(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, char *err,
+                        size_t errlen) {
+  if (traj->n >= traj->cap) {
+    bw_run_warn(sum, BW_WARN_SAMPLES, 1, bw_engine_time(c->e),
+                "t = %.6g s: sample past the trajectory's %d", bw_engine_time(c->e), traj->cap);
+    return BW_OK;
+  }
   bw_engine_body_state bs;
-  bw_robot_status rs;
+  bw_robot_snapshot rs;
   bw_status st = bw_engine_body_get(c->e, bw_robot_engine_body(c->r, BW_ROBOT_SHELL), &bs);
-  if (st == BW_OK) st = bw_robot_get_status(c->r, &rs);
+  if (st == BW_OK) st = bw_robot_get_snapshot(c->r, &rs);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
   int i = traj->n;
   traj->t[i] = rs.t_s;
@@ -695,7 +701,7 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     /* 5. samples at sim.sample_hz (sample i at step round(i / (hz dt))) */
     t0 = bw_wall_time();
     while (next < nsamp && (double)k * dt >= next / hz - 0.5 * dt) {
-      if ((st = record(c, traj, err, errlen)) != BW_OK) goto out;
+      if ((st = record(c, traj, sum, err, errlen)) != BW_OK) goto out;
       if (h->sample && (st = h->sample(h->user, traj, traj->n - 1)) != BW_OK) goto out;
       if (h->snapshot && h->snapshot_every > 0 && next % h->snapshot_every == 0)
         if ((st = snapshot(c, h, next, err, errlen)) != BW_OK) goto out;
@@ -722,9 +728,16 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     c->prof.medium_s += tm;
     c->prof.engine_s += t1 - t0 - tm;
     if (st != BW_OK) goto out;
+    long dropped = bw_engine_contacts_dropped(c->e);
+    if (dropped > c->contacts_dropped) {
+      bw_run_warn(sum, BW_WARN_CONTACTS, dropped - c->contacts_dropped, (k + 1) * dt,
+                  "t = %.6g s: %ld contacts past the engine's max_contacts = %d not stored",
+                  (k + 1) * dt, dropped - c->contacts_dropped, c->def.engine.max_contacts);
+      c->contacts_dropped = dropped;
+    }
     if (c->qs && (st = qs_project(c, err, errlen)) != BW_OK) goto out;
-    bw_robot_status rs;
-    bw_robot_get_status(c->r, &rs);
+    bw_robot_snapshot rs;
+    bw_robot_get_snapshot(c->r, &rs);
     net += rs.v1_m_s * dt;
     /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
     if (!c->check_1d) {
