@@ -461,6 +461,57 @@ static void test_duty_spin_held(void **state) {
   }
 }
 
+/* A robot that climbs out stops there with a status: bearing, bevel facing
+ * up, 20 mm deep (the axis 4 mm below the shell's top): the run ends early
+ * with BW_OK, stopped, the message naming the time, the last sample at it
+ * and a point of the axis at the surface (within a step's travel) */
+static void test_breach_stops(void **state) {
+  (void)state;
+  bw_spec s;
+  turn_spec(&s, BW_COSIM_WEIGHT_BEARING, 90, 0.02, BW_RFT_ZETA_PAPER);
+  set(&s, "sim.duration_s=20");
+  set(&s, "sim.sample_hz=100");
+  bw_traj t;
+  bw_run_summary sum;
+  assert_int_equal(run_spec(&s, &t, &sum, NULL, NULL), BW_OK);
+  print_message("breach: %s; %d samples, last at t = %.4f s\n", sum.stop_msg, t.n, t.t[t.n - 1]);
+  assert_true(sum.stopped);
+  assert_non_null(strstr(sum.stop_msg, "breached the surface at t = "));
+  assert_true(t.t[t.n - 1] < 20.0);
+  double tb = atof(strstr(sum.stop_msg, "t = ") + 4);
+  assert_true(fabs(tb - t.t[t.n - 1]) < 1e-6);
+  /* the front of the axis (0.2 m ahead of the rear face centre) reached z = 0 */
+  double R[9];
+  quat_mat(&t.quat[4 * (t.n - 1)], R);
+  const double *p = &t.pos[3 * (t.n - 1)];
+  double zf = p[2] + 0.2 * R[6], zr = p[2];
+  assert_true(fmax(zf, zr) > 0.0 && fmax(zf, zr) < 1e-4);
+  bw_traj_free(&t);
+}
+
+/* robot.start_position_m and start_rpy_deg place the shell: the first sample
+ * is the given pose (yaw 30 deg, pitch -10 deg: nose up) */
+static void test_start_pose(void **state) {
+  (void)state;
+  bw_spec s;
+  turn_spec(&s, BW_COSIM_WEIGHT_HELD, 0, 0.045, BW_RFT_ZETA_PAPER);
+  set(&s, "sim.duration_s=0.01");
+  set(&s, "robot.start_position_m=0.1, -0.05, -0.08");
+  set(&s, "robot.start_rpy_deg=0, -10, 30");
+  bw_traj t;
+  bw_run_summary sum;
+  assert_int_equal(run_spec(&s, &t, &sum, NULL, NULL), BW_OK);
+  const double want[3] = {0.1, -0.05, -0.08};
+  for (int k = 0; k < 3; ++k) assert_true(fabs(t.pos[k] - want[k]) < 1e-12);
+  double R[9];
+  quat_mat(&t.quat[0], R);
+  /* the axis R e_x = (cos p cos y, cos p sin y, -sin p) with pitch p = -10 deg */
+  double p = -10 * BW_DEG, y = 30 * BW_DEG;
+  assert_true(fabs(R[0] - cos(p) * cos(y)) < 1e-12 && fabs(R[3] - cos(p) * sin(y)) < 1e-12 &&
+              fabs(R[6] + sin(p)) < 1e-12);
+  bw_traj_free(&t);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_turn_bearing),
@@ -469,6 +520,8 @@ int main(void) {
       cmocka_unit_test(test_flat_nose),
       cmocka_unit_test(test_sub_threshold),
       cmocka_unit_test(test_duty_spin_held),
+      cmocka_unit_test(test_breach_stops),
+      cmocka_unit_test(test_start_pose),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
