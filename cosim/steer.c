@@ -131,7 +131,7 @@ static bw_status jacobian(const bw_steer_problem *p, bw_steer_probe_fn probe, vo
 }
 
 /* the cold search: iters Newton steps from each start beside the corner,
- * the best kept */
+ * the best kept; a start that converges (below tol_n2, when set) ends it */
 static bw_status cold(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
                       bw_steer_state *s, int iters, char *err, size_t errlen) {
   bw_steer_state best;
@@ -146,6 +146,7 @@ static bw_status cold(const bw_steer_problem *p, bw_steer_probe_fn probe, void *
     if (st != BW_OK) return st;
     s->evals = t.evals;
     if (t.merit < best.merit) best = t;
+    if (p->tol_n2 > 0 && best.merit <= p->tol_n2) break; /* converged: the rest need not run */
   }
   best.evals = s->evals;
   *s = best;

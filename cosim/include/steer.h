@@ -71,8 +71,8 @@ bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, 
  * BW_STEER_JAC_EVERY steps or when a step fails to descend); on return s->r
  * holds the best point found and s->merit its |G|^2. A cold start (s->solved
  * 0) first tests the corner r = 0 (steer.c), then runs iters steps from each
- * of eight starts beside it (one per quadrant pair, at two distances) and
- * keeps the best; so does a warm solve that stops above restart_n2 with no
+ * of eight starts beside it (one per quadrant pair, at two distances, until
+ * one converges below tol_n2) and keeps the best; so does a warm solve that stops above restart_n2 with no
  * descent on a fresh Jacobian (a kink of the law can trap the iteration). */
 #define BW_STEER_JAC_EVERY 16
 bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
