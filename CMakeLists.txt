@@ -4,7 +4,9 @@ project(burrow VERSION 0.1.0 LANGUAGES C CXX)
 # ---- options ----
 option(BURROW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BURROW_NATIVE "Optimise for this machine (-march=native)" OFF)
-option(BURROW_MPI "Cluster sweeps over MPI ranks (OpenMPI)" OFF)
+# cluster sweeps over MPI ranks: on by default when an MPI library is found
+find_package(MPI COMPONENTS C QUIET)
+option(BURROW_MPI "Cluster sweeps over MPI ranks (OpenMPI)" ${MPI_C_FOUND})
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -72,12 +74,11 @@ endif()
 add_library(bw_sundials INTERFACE)
 target_include_directories(bw_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE})
 target_link_libraries(bw_sundials INTERFACE ${SUNDIALS_CVODE} ${SUNDIALS_NVEC})
-if(BURROW_MPI)
-  find_package(MPI COMPONENTS C)
-  if(NOT MPI_C_FOUND)
-    message(FATAL_ERROR "MPI not found: install the Debian packages libopenmpi-dev openmpi-bin")
-  endif()
+if(BURROW_MPI AND NOT MPI_C_FOUND)
+  message(FATAL_ERROR "MPI not found: install the Debian packages libopenmpi-dev openmpi-bin (scripts/install-deps), or configure with -DBURROW_MPI=OFF")
 endif()
+find_program(BW_MPIEXEC NAMES mpirun mpiexec)
+message(STATUS "burrow: MPI sweeps ${BURROW_MPI}")
 
 # ---- modules: dependencies point one way (DESIGN.md) ----
 #   core  <- media, engine  <- robot  <- cosim

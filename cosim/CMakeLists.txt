@@ -8,6 +8,9 @@ add_library(burrow_cosim STATIC
   fit.c
   sweep.c
   sweep_models.c
+  app/sweep_record.c
+  app/sweep_mpi.c
+  app/sweep_cmd.c
   models.c
   run.c
   commands.c
@@ -15,9 +18,13 @@ add_library(burrow_cosim STATIC
   cosim_out.c
   validate.c
   coupling.c)
-target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core PkgConfig::INIH PkgConfig::CJSON
                       PkgConfig::PLPLOT OpenMP::OpenMP_C m)
 
 add_executable(burrow main.c)
 target_link_libraries(burrow PRIVATE burrow_cosim burrow_flags)
+if(BURROW_MPI)
+  target_link_libraries(burrow_cosim PRIVATE MPI::MPI_C)
+  target_compile_definitions(burrow_cosim PRIVATE BW_HAVE_MPI)
+endif()

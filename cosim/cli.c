@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "commands_internal.h"
+#include "sweep.h"
 
 int bw_cli_exit_code(bw_status st) {
   switch (st) {
@@ -86,6 +87,16 @@ static int word_index(const char *list, const char *w) {
   return -1;
 }
 
+int bw_cli_named_list(const bw_cli_opts *o, const char *name, const char *const **vals) {
+  for (int i = 0; i < o->nnamed; ++i)
+    if (strcmp(o->named_key[i], name) == 0) {
+      *vals = o->named_list[i];
+      return o->named_count[i];
+    }
+  *vals = NULL;
+  return 0;
+}
+
 int bw_cli_switch(const bw_cli_command *cmd, const bw_cli_opts *o, const char *name) {
   int i = word_index(cmd->switches, name);
   return i >= 0 && o->flags[i];
@@ -156,6 +167,9 @@ static const bw_cli_command commands[] = {
      "", "", 1, BW_OPT_SCENARIO, bw_cmd_path},
     {"sweep", "sweep SWEEP.ini: a grid over any scenario keys, in parallel, resumable",
      "usage: burrow sweep SWEEP.ini [--threads N] [--set section.key=value]... [--out DIR]\n"
+     "       burrow sweep SWEEP.ini --shard K/N [--out DIR]\n"
+     "       burrow sweep SWEEP.ini --merge DIR... [--out DIR]\n"
+     "       mpirun -np RANKS burrow sweep SWEEP.ini [--out DIR]\n"
      "  SWEEP.ini has a [sweep] section:\n"
      "    model   = thrust | reduced | cosim\n"
      "    base    = FILE              (optional base scenario, relative to SWEEP.ini)\n"
@@ -163,11 +177,22 @@ static const bw_cli_command commands[] = {
      "    axis.2  = ...               (optional)\n"
      "    metrics = name, name        (optional; default all of the model's)\n"
      "  and any scenario sections, which override the base. Writes sweep.csv (grid\n"
-     "  order, the same bytes for any thread count), sweep.json and sweep.png (line\n"
-     "  plot, or a contour map with the zero contour, stuck and diverged points).\n"
-     "  An interrupted sweep resumes from DIR/sweep.record.\n"
-     "  --threads N   worker threads (default sim.threads; 0 = all cores)\n",
-     "threads", "", 2, BW_OPT_SCENARIO, bw_cmd_sweep},
+     "  order, the same bytes for any thread count, rank count or sharding),\n"
+     "  sweep.json and sweep.png (line plot, or a contour map with the zero contour,\n"
+     "  stuck and diverged points).\n"
+     "  DIR/sweep.record holds every finished point: a killed sweep, rerun, computes\n"
+     "  only the missing ones (a changed sweep file refuses to resume). A failed point\n"
+     "  is recorded as failed and not run again; the record is kept while any point\n"
+     "  failed (delete it to retry them) and removed when all succeeded.\n"
+     "  --threads N     worker threads per process (default sim.threads; 0 = all cores)\n"
+     "  --shard K/N     run only the points p with p % N == K (0 <= K < N) and write\n"
+     "                  DIR/sweep-shard-K-of-N.record (resumable); for job arrays\n"
+     "  --merge DIR...  merge the shard records found in the DIRs into DIR's\n"
+     "                  outputs (the same bytes as one run); a missing or incomplete\n"
+     "                  shard is named\n"
+     "  Under mpirun or srun (when MPI is built in: burrow --version) rank 0 hands\n"
+     "  out points to every rank's threads and writes every output. See docs/cluster.md.\n",
+     "threads shard merge...", "", 2, BW_OPT_SCENARIO, bw_cmd_sweep},
     {"force", "force [SCENARIO.ini] [--mesh FILE]: resistive force and moment on any shape (JSON)",
      "usage: burrow force [SCENARIO.ini] [--mesh FILE] [--position X,Y,Z] [--rpy-deg R,P,Y]\n"
      "                    [--velocity VX,VY,VZ] [--omega WX,WY,WZ] [--set medium.key=value]...\n"
@@ -241,7 +266,12 @@ int bw_cli_main(int argc, char **argv) {
     return 0;
   }
   if (strcmp(argv[1], "--version") == 0) {
+    const char *mpi = bw_sweep_mpi_library();
     printf("burrow %s\n", BW_VERSION);
+    if (mpi)
+      printf("MPI: built in (%s): mpirun -np N burrow sweep SWEEP.ini\n", mpi);
+    else
+      printf("MPI: not built in (burrow sweep runs in one process; --shard K/N still splits a sweep)\n");
     return 0;
   }
   const bw_cli_command *cmd = NULL;
@@ -281,7 +311,10 @@ int bw_cli_main(int argc, char **argv) {
               : strcmp(name, "quiet") == 0    ? BW_OPT_PROGRESS
               : strcmp(name, "profile") == 0  ? BW_OPT_PROFILE
                                               : 0;
-    int is_named = word_index(cmd->named, name) >= 0;
+    char listed[80];
+    snprintf(listed, sizeof listed, "%s...", name);
+    int is_list = word_index(cmd->named, listed) >= 0;
+    int is_named = is_list || word_index(cmd->named, name) >= 0;
     if (!(bit & cmd->shared) && !is_named) {
       fprintf(stderr, "burrow %s: unknown option '%s' (see burrow %s --help)\n", cmd->name, a,
               cmd->name);
@@ -293,11 +326,14 @@ int bw_cli_main(int argc, char **argv) {
       if (strcmp(name, "profile") == 0) o.profile = 1;
       continue;
     }
-    if (i + 1 >= argc) {
+    if (i + 1 >= argc || (is_list && strncmp(argv[i + 1], "--", 2) == 0)) {
       fprintf(stderr, "burrow %s: option '%s' needs a value\n", cmd->name, a);
       return 2;
     }
     const char *v = argv[++i];
+    int nlist = 1;
+    if (is_list)
+      while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) ++i, ++nlist;
     if (strcmp(name, "set") == 0) {
       if (o.nset == BW_CLI_MAX_SET) {
         fprintf(stderr, "burrow %s: more than %d --set options\n", cmd->name, BW_CLI_MAX_SET);
@@ -318,6 +354,8 @@ int bw_cli_main(int argc, char **argv) {
       }
       o.named_key[k] = name;
       o.named_val[k] = v;
+      o.named_list[k] = (const char *const *)&argv[i + 1 - nlist];
+      o.named_count[k] = nlist;
       if (k == o.nnamed) ++o.nnamed;
     }
   }

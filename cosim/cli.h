@@ -26,6 +26,8 @@ typedef struct {
   /* command-specific named values: --name VALUE */
   const char *named_key[16];
   const char *named_val[16];
+  const char *const *named_list[16]; /* list options (NAME... in the table): every value */
+  int named_count[16];               /* how many */
   int nnamed;
   int flags[16];                     /* command-specific --flag switches, by index */
 } bw_cli_opts;
@@ -44,7 +46,8 @@ typedef struct bw_cli_command {
   const char *name;
   const char *summary;   /* one line for `burrow --help` */
   const char *usage;     /* full `burrow NAME --help` text */
-  const char *named;     /* accepted --name VALUE options, space separated ("" = none) */
+  const char *named;     /* accepted --name VALUE options, space separated ("" = none);
+                          * NAME... takes every following argument up to the next option */
   const char *switches;  /* accepted --flag options, space separated */
   int takes_scenario;    /* positional argument: 0 = none, 1 = optional, 2 = required */
   int shared;            /* BW_OPT_* mask */
@@ -64,6 +67,9 @@ int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len
 
 /* value of a command-specific --name option, or NULL */
 const char *bw_cli_named(const bw_cli_opts *o, const char *name);
+
+/* the values of a list option --name V1 V2 ...: their count (0 if not given) */
+int bw_cli_named_list(const bw_cli_opts *o, const char *name, const char *const **vals);
 
 /* was the command-specific switch --name given */
 int bw_cli_switch(const bw_cli_command *cmd, const bw_cli_opts *o, const char *name);

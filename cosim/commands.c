@@ -1,4 +1,4 @@
-/* cosim/commands.c — the model commands of `burrow`: thrust, path, run, sweep */
+/* cosim/commands.c — the model commands of `burrow`: thrust, path, run, force */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -8,7 +8,6 @@
 #include "commands_internal.h"
 #include "models.h"
 #include "output.h"
-#include "sweep.h"
 #include "vtk.h"
 #include "cosim_out.h"
 
@@ -370,89 +369,6 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (!o->quiet) print_run_summary(dir, &s, &sum);
   if (st != BW_OK) return fail(st, err);
   return 0;
-}
-
-/* ---- burrow sweep ---- */
-
-int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o) {
-  (void)cmd;
-  char err[2048], dir[1024], path[1200];
-  bw_sweep *sw = malloc(sizeof *sw);
-  if (!sw) return fail(BW_ENOMEM, "out of memory");
-  bw_status st = bw_sweep_load(o->scenario, sw, err, sizeof err);
-  for (int i = 0; st == BW_OK && i < o->nset; ++i) st = bw_scenario_set(&sw->spec, o->set[i], err, sizeof err);
-  if (st == BW_OK && o->nset) {
-    bw_spec t;
-    for (int p = 0; st == BW_OK && p < sw->npoints; ++p) st = bw_sweep_point(sw, p, &t, err, sizeof err);
-  }
-  if (st != BW_OK) {
-    free(sw);
-    return fail(st, err);
-  }
-  int threads = sw->spec.sim.threads;
-  const char *tv = bw_cli_named(o, "threads");
-  if (tv) {
-    char *end;
-    long v = strtol(tv, &end, 10);
-    if (*end || v < 0 || v > 1024) {
-      free(sw);
-      fprintf(stderr, "burrow sweep: --threads %s: expected an integer in [0, 1024]\n", tv);
-      return 2;
-    }
-    threads = (int)v;
-  }
-  int rc = bw_cli_out_dir(o, &sw->spec, dir, sizeof dir);
-  if (rc) {
-    free(sw);
-    return rc;
-  }
-  bw_sweep_result *res = calloc((size_t)sw->npoints, sizeof *res);
-  if (!res) {
-    free(sw);
-    return fail(BW_ENOMEM, "out of memory for the sweep's results");
-  }
-  char rec[1200];
-  bw_path_join(rec, sizeof rec, dir, "sweep.record");
-  int resumed = 0;
-  double w0 = bw_wall_time();
-  st = bw_sweep_run(sw, threads, rec, o->progress, res, &resumed, err, sizeof err);
-  double wall = bw_wall_time() - w0;
-  if (st == BW_OK) {
-    bw_path_join(path, sizeof path, dir, "sweep.csv");
-    st = bw_sweep_write_csv(sw, res, path, err, sizeof err);
-  }
-  if (st == BW_OK && sw->spec.output.plots && bw_sweep_plottable(sw)) {
-    bw_path_join(path, sizeof path, dir, "sweep.png");
-    st = bw_sweep_plot(sw, res, path, err, sizeof err);
-  }
-  int count[4] = {0, 0, 0, 0};
-  for (int p = 0; p < sw->npoints; ++p) count[res[p].status & 3]++;
-  if (st == BW_OK) {
-    cJSON *root = cJSON_CreateObject();
-    cJSON_AddStringToObject(root, "model", sw->model->name);
-    cJSON_AddNumberToObject(root, "points", sw->npoints);
-    cJSON_AddNumberToObject(root, "ok", count[0]);
-    cJSON_AddNumberToObject(root, "stuck", count[1]);
-    cJSON_AddNumberToObject(root, "diverged", count[2]);
-    cJSON_AddNumberToObject(root, "failed", count[3]);
-    cJSON_AddNumberToObject(root, "resumed", resumed);
-    bw_json_num(root, "wall_time_s", wall);
-    cJSON_AddItemToObject(root, "base_scenario", bw_spec_to_json(&sw->spec));
-    bw_path_join(path, sizeof path, dir, "sweep.json");
-    st = bw_json_write(root, path, err, sizeof err);
-    cJSON_Delete(root);
-  }
-  if (st == BW_OK) remove(rec); /* complete: nothing to resume */
-  if (st == BW_OK && !o->quiet) {
-    printf("sweep: %d points of model %s (%d ok, %d stuck, %d diverged, %d failed; %d resumed) in %.3g s\n",
-           sw->npoints, sw->model->name, count[0], count[1], count[2], count[3], resumed, wall);
-    printf("results: %s/{sweep.csv, sweep.json%s}\n", dir,
-           sw->spec.output.plots && bw_sweep_plottable(sw) ? ", sweep.png" : "");
-  }
-  free(res);
-  free(sw);
-  if (st != BW_OK) return fail(st, err);
-  return count[3] ? 1 : 0;
 }
 
 /* ---- burrow force ---- */

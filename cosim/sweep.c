@@ -3,7 +3,6 @@
 #include "sweep.h"
 
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -11,6 +10,7 @@
 #include <string.h>
 
 #include "output.h"
+#include "sweep_internal.h"
 
 /* ---- the sweep file ---- */
 
@@ -283,141 +283,109 @@ bw_status bw_sweep_point(const bw_sweep *sw, int p, bw_spec *out, char *err, siz
   return BW_OK;
 }
 
-/* ---- execution and the resume record ---- */
+/* ---- execution ---- */
 
-/* FNV-1a over the sweep's full description: a record only resumes the same sweep */
-static unsigned long long sweep_hash(const bw_sweep *sw) {
-  unsigned long long h = 1469598103934665603ULL;
-  char buf[BW_STR_MAX];
-  int n;
-  bw_keys(&n);
-#define MIX(str)                                             \
-  for (const char *c = (str); *c; ++c) {                     \
-    h ^= (unsigned char)*c;                                  \
-    h *= 1099511628211ULL;                                   \
-  }
-  MIX(sw->model->name);
-  for (int i = 0; i < n; ++i) {
-    bw_spec_format_key(&sw->spec, i, buf, sizeof buf);
-    MIX(buf);
-    MIX("\n");
-  }
-  int no;
-  const bw_key *ok = bw_obstacle_keys(&no);
-  for (int j = 0; j < sw->spec.nobstacle; ++j) {
-    MIX(sw->spec.obstacle[j].name);
-    for (int i = 0; i < no; ++i) {
-      bw_format_value(&ok[i], (const char *)&sw->spec.obstacle[j] + ok[i].offset, buf, sizeof buf);
-      MIX(buf);
-      MIX("\n");
-    }
-  }
-  for (int a = 0; a < sw->naxis; ++a) {
-    snprintf(buf, sizeof buf, "%d %.17g %.17g %d %d\n", sw->axis[a].key, sw->axis[a].start,
-             sw->axis[a].stop, sw->axis[a].count, sw->axis[a].log);
-    MIX(buf);
-  }
-#undef MIX
-  return h;
+int bw_sweep_eval(const bw_sweep *sw, int p, bw_sweep_result *r, char *msg, size_t len) {
+  bw_spec point;
+  memset(r, 0, sizeof *r);
+  bw_status st = bw_sweep_point(sw, p, &point, msg, len);
+  if (st == BW_OK) st = sw->model->eval(&point, r, msg, len);
+  if (st != BW_OK) r->status = BW_POINT_FAILED;
+  if (r->status == BW_POINT_DIVERGED || r->status == BW_POINT_FAILED)
+    for (int m = 0; m < BW_SWEEP_MAX_METRICS; ++m) r->metric[m] = NAN;
+  return st != BW_OK;
 }
 
-/* read finished points of the same sweep; marks done[p] */
-static int read_record(const char *path, unsigned long long hash, const bw_sweep *sw,
-                       bw_sweep_result *results, unsigned char *done) {
-  FILE *fp = fopen(path, "r");
-  if (!fp) return 0;
-  char line[8192];
-  unsigned long long h = 0;
-  int n = 0;
-  if (!fgets(line, sizeof line, fp) || sscanf(line, "# burrow sweep record %llx", &h) != 1 ||
-      h != hash) {
-    fclose(fp);
-    return -1;
-  }
-  while (fgets(line, sizeof line, fp)) {
-    char *p = line, *end;
-    long idx = strtol(p, &end, 10);
-    if (end == p || idx < 0 || idx >= sw->npoints || !strchr(line, '\n')) continue;
-    bw_sweep_result r;
-    memset(&r, 0, sizeof r);
-    p = end;
-    r.status = (int)strtol(p, &end, 10);
-    if (end == p) continue;
-    int ok = 1;
-    for (int m = 0; m < sw->model->nmetric; ++m) {
-      p = end;
-      r.metric[m] = strtod(p, &end);
-      if (end == p) ok = 0;
-    }
-    if (!ok) continue;
-    results[idx] = r;
-    if (!done[idx]) ++n;
-    done[idx] = 1;
-  }
-  fclose(fp);
-  return n;
-}
-
-bw_status bw_sweep_run(const bw_sweep *sw, int nthreads, const char *record_path, int progress,
-                       bw_sweep_result *results, int *nresumed, char *err, size_t errlen) {
-  unsigned char *done = calloc((size_t)sw->npoints, 1);
-  if (!done) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for %d points", sw->npoints);
-  unsigned long long hash = sweep_hash(sw);
-  int resumed = 0;
-  FILE *rec = NULL;
-  if (record_path) {
-    resumed = read_record(record_path, hash, sw, results, done);
-    if (resumed <= 0) {
-      resumed = 0;
-      memset(done, 0, (size_t)sw->npoints);
-      rec = fopen(record_path, "w");
-      if (rec) fprintf(rec, "# burrow sweep record %llx\n", hash);
-    } else {
-      rec = fopen(record_path, "a");
-    }
-    if (!rec) {
-      free(done);
-      return bw_errorf(BW_EIO, err, errlen, "%s: cannot write the sweep record: %s", record_path,
-                       strerror(errno));
-    }
-    fflush(rec);
-  }
-  if (nresumed) *nresumed = resumed;
-  bw_progress prog;
-  bw_progress_begin(&prog, sw->npoints, "points", progress);
-  int ndone = resumed;
-  if (nthreads <= 0) nthreads = omp_get_num_procs();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nthreads)
-  for (int p = 0; p < sw->npoints; ++p) {
-    if (done[p]) continue;
-    bw_spec point;
+void bw_sweep_work(const bw_sweep *sw, bw_sweep_feed *feed) {
+  for (int p = feed->next(feed, -1, NULL); p >= 0;) {
     bw_sweep_result r;
     char msg[1024];
-    memset(&r, 0, sizeof r);
-    bw_status st = bw_sweep_point(sw, p, &point, msg, sizeof msg);
-    if (st == BW_OK) st = sw->model->eval(&point, &r, msg, sizeof msg);
-    if (st != BW_OK) r.status = BW_POINT_FAILED;
-    if (r.status == BW_POINT_DIVERGED || r.status == BW_POINT_FAILED)
-      for (int m = 0; m < BW_SWEEP_MAX_METRICS; ++m) r.metric[m] = NAN;
-    results[p] = r;
-#pragma omp critical(bw_sweep_record)
-    {
-      /* a point that fails is recorded as failed; the sweep goes on */
-      if (st != BW_OK) fprintf(stderr, "burrow sweep: point %d failed: %s\n", p, msg);
-      if (rec) {
-        fprintf(rec, "%d %d", p, r.status);
-        for (int m = 0; m < sw->model->nmetric; ++m) fprintf(rec, " %.17g", r.metric[m]);
-        fputc('\n', rec);
-        fflush(rec);
-      }
-      ++ndone;
-      if (omp_get_thread_num() == 0) bw_progress_update(&prog, ndone);
-    }
+    /* a point that fails is recorded as failed; the sweep goes on */
+    if (bw_sweep_eval(sw, p, &r, msg, sizeof msg))
+      fprintf(stderr, "burrow sweep: point %d failed: %s\n", p, msg);
+    p = feed->next(feed, p, &r);
   }
-  bw_progress_end(&prog);
-  if (rec) fclose(rec);
+}
+
+int bw_sweep_threads(int nthreads) { return nthreads > 0 ? nthreads : omp_get_num_procs(); }
+
+bw_sweep_opts bw_sweep_opts_default(void) {
+  bw_sweep_opts o;
+  memset(&o, 0, sizeof o);
+  o.nshard = 1;
+  return o;
+}
+
+static int local_next(bw_sweep_feed *f, int done, const bw_sweep_result *r) {
+  bw_sweep_local *L = (bw_sweep_local *)f;
+  int p = -1;
+  omp_set_lock(&L->lock);
+  if (done >= 0) {
+    L->results[done] = *r;
+    if (L->have_record && L->st == BW_OK)
+      L->st = bw_sweep_record_add(&L->rec, L->sw, done, r, L->err, sizeof L->err);
+    bw_progress_update(&L->prog, ++L->ndone);
+  }
+  if (L->st == BW_OK && L->cursor < L->ntodo) p = L->todo[L->cursor++];
+  omp_unset_lock(&L->lock);
+  return p;
+}
+
+bw_status bw_sweep_local_begin(bw_sweep_local *L, const bw_sweep *sw, const bw_sweep_opts *o,
+                               bw_sweep_result *results, int *nresumed, char *err, size_t errlen) {
+  memset(L, 0, sizeof *L);
+  L->base.next = local_next;
+  L->sw = sw;
+  L->results = results;
+  int nshard = o->nshard < 1 ? 1 : o->nshard, shard = nshard > 1 ? o->shard : 0;
+  unsigned char *done = calloc((size_t)sw->npoints, 1);
+  if (!done) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for %d points", sw->npoints);
+  int resumed = 0;
+  if (o->record) {
+    bw_status st = bw_sweep_record_open(&L->rec, o->record, sw, shard, nshard, results, done,
+                                        &resumed, err, errlen);
+    if (st != BW_OK) {
+      free(done);
+      return st;
+    }
+    L->have_record = 1;
+  }
+  L->ntotal = (sw->npoints - shard + nshard - 1) / nshard;
+  L->todo = malloc(sizeof *L->todo * (size_t)(L->ntotal > 0 ? L->ntotal : 1));
+  if (!L->todo) {
+    free(done);
+    if (L->have_record) bw_sweep_record_close(&L->rec);
+    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for %d points", sw->npoints);
+  }
+  for (int p = shard; p < sw->npoints; p += nshard)
+    if (!done[p]) L->todo[L->ntodo++] = p;
   free(done);
+  L->ndone = resumed;
+  if (nresumed) *nresumed = resumed;
+  L->st = BW_OK;
+  omp_init_lock(&L->lock);
+  bw_progress_begin(&L->prog, L->ntotal, "points", o->progress);
   return BW_OK;
+}
+
+bw_status bw_sweep_local_end(bw_sweep_local *L, char *err, size_t errlen) {
+  bw_progress_end(&L->prog);
+  if (L->have_record) bw_sweep_record_close(&L->rec);
+  omp_destroy_lock(&L->lock);
+  free(L->todo);
+  L->todo = NULL;
+  if (L->st != BW_OK) return bw_errorf(L->st, err, errlen, "%s", L->err);
+  return BW_OK;
+}
+
+bw_status bw_sweep_run(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_result *results,
+                       int *nresumed, char *err, size_t errlen) {
+  bw_sweep_local L;
+  bw_status st = bw_sweep_local_begin(&L, sw, o, results, nresumed, err, errlen);
+  if (st != BW_OK) return st;
+#pragma omp parallel num_threads(bw_sweep_threads(o->threads))
+  bw_sweep_work(sw, &L.base);
+  return bw_sweep_local_end(&L, err, errlen);
 }
 
 static const char *status_name(int s) {

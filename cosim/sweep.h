@@ -75,11 +75,72 @@ void bw_sweep_unravel(const bw_sweep *sw, int p, int *idx);
 /* the resolved scenario of point p */
 bw_status bw_sweep_point(const bw_sweep *sw, int p, bw_spec *out, char *err, size_t errlen);
 
-/* run every point not yet in the record file (may be NULL: no resume) with
- * nthreads workers (0 = all cores); results[npoints]. progress: show a
- * progress line on stderr (terminal or forced) */
-bw_status bw_sweep_run(const bw_sweep *sw, int nthreads, const char *record_path, int progress,
-                       bw_sweep_result *results, int *nresumed, char *err, size_t errlen);
+/* how a process runs its part of a sweep */
+typedef struct {
+  int threads;         /* worker threads (0 = every core the process may use) */
+  const char *record;  /* resume record (NULL = none): see bw_sweep_record_name */
+  int shard, nshard;   /* run the points p with p % nshard == shard (nshard 1: all) */
+  int progress;        /* progress line on stderr (terminal or forced) */
+} bw_sweep_opts;
+
+/* worker threads for nthreads (0 = every core this process may use) */
+int bw_sweep_threads(int nthreads);
+
+/* one process, every point, no record, threads from sim.threads */
+bw_sweep_opts bw_sweep_opts_default(void);
+
+/* run this shard's points not yet in the record with o->threads workers;
+ * results[npoints] (only this shard's points are set). A point that fails is
+ * recorded as failed and never run again from this record. BW_EINPUT when
+ * the record belongs to another sweep; BW_EIO when it is locked by another
+ * process or cannot be written. */
+bw_status bw_sweep_run(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_result *results,
+                       int *nresumed, char *err, size_t errlen);
+
+/* the sweep's identity (FNV-1a): model, resolved base scenario with
+ * obstacles, axes. A record resumes only the sweep with the same hash. */
+unsigned long long bw_sweep_hash(const bw_sweep *sw);
+
+/* the record of shard K of N in dir ("sweep.record" for N = 1) */
+void bw_sweep_record_name(char *buf, size_t len, const char *dir, int shard, int nshard);
+
+/* delete a record (and its lock) once the sweep's outputs are written */
+void bw_sweep_record_remove(const char *path);
+
+/* fill results from the complete shard records (sweep-shard-K-of-N.record)
+ * found in dirs; *nshard = N. BW_EINPUT naming the shard when one is missing,
+ * incomplete, of another sweep, or two copies of it disagree. */
+bw_status bw_sweep_merge(const bw_sweep *sw, const char *const *dirs, int ndirs,
+                         bw_sweep_result *results, int *nshard, char *err, size_t errlen);
+
+/* ---- MPI (sweep_mpi.c): every function is collective over the ranks ---- */
+
+/* a description of the MPI library built in ("Open MPI v4.1.4"), or NULL */
+const char *bw_sweep_mpi_library(void);
+
+/* the number of ranks an MPI launcher (mpirun, srun) started this process
+ * among, read from its environment; 0 when not started by one */
+int bw_sweep_mpi_launched(void);
+
+/* MPI_Init_thread; *rank, *size. BW_EINPUT when built without MPI */
+bw_status bw_sweep_mpi_init(int *rank, int *size, char *err, size_t errlen);
+void bw_sweep_mpi_finalize(void);
+
+/* the largest of v over all ranks */
+int bw_sweep_mpi_max(int v);
+
+/* rank 0's value of v on every rank */
+int bw_sweep_mpi_bcast(int v);
+
+/* does every rank have the same v (e.g. the sweep's hash) */
+int bw_sweep_mpi_agree(unsigned long long v);
+
+/* bw_sweep_run over every rank: rank 0 hands point indices out one at a time
+ * to the worker threads of every rank (its own included), receives each
+ * result as it finishes and records it; results (rank 0 only; NULL elsewhere)
+ * and *nresumed on rank 0. The status is the same on every rank. */
+bw_status bw_sweep_run_mpi(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_result *results,
+                           int *nresumed, char *err, size_t errlen);
 
 /* write sweep.csv (grid order, %.17g) atomically */
 bw_status bw_sweep_write_csv(const bw_sweep *sw, const bw_sweep_result *results,

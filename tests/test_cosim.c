@@ -16,6 +16,7 @@
 #include "fit.h"
 #include "models.h"
 #include "sweep.h"
+#include "sweep_internal.h"
 
 static void test_fit_exact_arc(void **state) {
   (void)state;
@@ -120,7 +121,10 @@ static void test_sweep_resume(void **state) {
   unlink(rec);
   bw_sweep_result full[9], again[9];
   int resumed = -1;
-  assert_int_equal(bw_sweep_run(sw, 1, rec, 0, full, &resumed, err, sizeof err), BW_OK);
+  bw_sweep_opts o = bw_sweep_opts_default();
+  o.threads = 1;
+  o.record = rec;
+  assert_int_equal(bw_sweep_run(sw, &o, full, &resumed, err, sizeof err), BW_OK);
   assert_int_equal(resumed, 0);
   /* keep the header and the first four records, as if interrupted */
   FILE *fp = fopen(rec, "r");
@@ -128,23 +132,44 @@ static void test_sweep_resume(void **state) {
   int n = 0;
   while (n < 5 && fgets(lines[n], sizeof lines[n], fp)) ++n;
   fclose(fp);
+  assert_int_equal(n, 5);
+  /* a line whose text changed fails its check; a torn last line (no newline) too */
+  char *sp = strchr(lines[4], ' ');
+  assert_non_null(sp);
+  sp[1] = sp[1] == '0' ? '1' : '0'; /* the fourth point's status */
   fp = fopen(rec, "w");
   for (int i = 0; i < n; ++i) fputs(lines[i], fp);
-  fputs("7 0 0.1", fp); /* a half-written last line is ignored */
+  lines[1][strlen(lines[1]) / 2] = '\0';
+  fputs(lines[1], fp); /* half of a line, as a kill during the write would leave */
   fclose(fp);
   memset(again, 0, sizeof again);
-  assert_int_equal(bw_sweep_run(sw, 2, rec, 0, again, &resumed, err, sizeof err), BW_OK);
-  assert_int_equal(resumed, 4);
+  o.threads = 2;
+  assert_int_equal(bw_sweep_run(sw, &o, again, &resumed, err, sizeof err), BW_OK);
+  assert_int_equal(resumed, 3);
   for (int p = 0; p < 9; ++p) {
     assert_int_equal(full[p].status, again[p].status);
     for (int m = 0; m < sw->model->nmetric; ++m)
       assert_memory_equal(&full[p].metric[m], &again[p].metric[m], sizeof(double));
   }
-  /* a record of another sweep is not resumed */
+  /* the record was rewritten without the bad lines: every line now verifies */
+  unsigned char done[9] = {0};
+  int nread, ndropped, exists;
+  assert_int_equal(bw_sweep_record_read(rec, sw, 0, 1, again, done, &nread, &ndropped, &exists,
+                                        err, sizeof err),
+                   BW_OK);
+  assert_int_equal(exists, 1);
+  assert_int_equal(nread, 9);
+  assert_int_equal(ndropped, 0);
+  /* a complete record resumes everything and computes nothing */
+  assert_int_equal(bw_sweep_run(sw, &o, again, &resumed, err, sizeof err), BW_OK);
+  assert_int_equal(resumed, 9);
+  /* a record of another sweep is refused, naming the record */
   sw->axis[0].stop = 16;
-  assert_int_equal(bw_sweep_run(sw, 1, rec, 0, again, &resumed, err, sizeof err), BW_OK);
-  assert_int_equal(resumed, 0);
-  unlink(rec);
+  assert_int_equal(bw_sweep_run(sw, &o, again, &resumed, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, rec));
+  assert_non_null(strstr(err, "different sweep"));
+  bw_sweep_record_remove(rec);
+  assert_int_equal(access(rec, F_OK), -1);
   free(sw);
 }
 
