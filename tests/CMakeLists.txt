@@ -35,3 +35,17 @@ bw_add_test(test_robot_check1d_front SOURCES test_robot_check1d.c LIBS burrow_ro
 target_compile_definitions(test_robot_check1d_front PRIVATE BW_CHECK1D_SIDE=1)
 bw_add_test(test_robot SOURCES test_robot.c LIBS burrow_robot OpenMP::OpenMP_C)
 bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
+
+# sweeps past one process: shards and merges, resume records (always), and
+# the same sweep over 2 and 3 MPI ranks with kills (when MPI is built in)
+add_test(NAME sweep_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cluster.sh $<TARGET_FILE:burrow>
+         ${PROJECT_SOURCE_DIR} shards)
+set_tests_properties(sweep_shards PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
+if(BURROW_MPI)
+  if(NOT BW_MPIEXEC)
+    message(FATAL_ERROR "mpirun not found: install the Debian package openmpi-bin (scripts/install-deps)")
+  endif()
+  add_test(NAME sweep_mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cluster.sh $<TARGET_FILE:burrow>
+           ${PROJECT_SOURCE_DIR} mpi ${BW_MPIEXEC})
+  set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1" RUN_SERIAL ON)
+endif()

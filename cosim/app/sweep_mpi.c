@@ -14,10 +14,12 @@
  * Results travel as raw bytes (doubles bit for bit), so the CSV does not
  * depend on which rank ran a point. */
 #define _POSIX_C_SOURCE 200809L
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "sweep_internal.h"
 
@@ -126,7 +128,18 @@ static void nap(long ns) {
  * take a core from this rank's own workers. */
 static void master(bw_sweep_local *L, int nremote) {
   int stopped = 0, idle = 0;
+  const pid_t launcher = getppid();
   while (stopped < nremote) {
+    /* the launcher (mpirun, orted, slurmstepd) was killed: the job is over.
+     * Ranks would otherwise compute on as orphans until OpenMPI notices
+     * (seconds), holding the record. Every line written is whole. */
+    if (getppid() != launcher) {
+      fprintf(stderr, "burrow sweep: the MPI launcher died: stopping (rerun to resume)\n");
+      bw_outfile_cleanup_all();
+      signal(SIGTERM, SIG_DFL);
+      raise(SIGTERM);
+      _exit(143);
+    }
     int flag;
     MPI_Status s;
     MPI_Iprobe(MPI_ANY_SOURCE, TAG_RESULT, MPI_COMM_WORLD, &flag, &s);
