@@ -27,20 +27,25 @@ same() { # same A B WHAT: byte-identical sweep.csv
 # the small thrust sweep (35 points, two diverged, six stuck) and a small cosim sweep
 printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 2:14:7\naxis.2 = actuator.fmax_n: 0.5:3:5\n[sim]\ncycles = 40\nskip_cycles = 10\n[actuator]\nsaturate = false\n[output]\nplots = false\n' > sw.ini
 printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:3\n[sim]\nduration_s = 0.3\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$src/scenarios/s_curve.ini" > swc.ini
-# a longer thrust sweep to kill in the middle (a few seconds)
-printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 1:20:10\naxis.2 = actuator.fmax_n: 0.2:5:10\n[sim]\ncycles = 200\nskip_cycles = 50\n[output]\nplots = false\n' > long.ini
+# a sweep to kill in the middle: its points grow from 200 to 16000 cycles, so
+# the first lines are recorded at once and the last points keep it running
+printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 2:14:4\naxis.2 = sim.cycles: 200:16000:6\n[sim]\nskip_cycles = 50\n[output]\nplots = false\n' > long.ini
 
 "$burrow" sweep sw.ini --threads 1 --out ref --quiet || bad "serial thrust sweep"
 lines() { if [ -f "$1" ]; then wc -l < "$1"; else echo 0; fi; }
 
-# wait (at most 60 s) until the record of DIR has more than N lines
+# wait until the record of DIR has more than N lines, while process PID runs
 wait_lines() {
-  local i
-  for i in $(seq 3000); do
+  while kill -0 "$3" 2> /dev/null; do
     [ "$(lines "$1/sweep.record")" -gt "$2" ] && return 0
-    sleep 0.02
+    sleep 0.01
   done
   return 1
+}
+# after a kill: the sweep must have been stopped with points still to do
+was_cut() {
+  if [ -f "$1/sweep.record" ] && [ ! -e "$1/sweep.csv" ]; then ok
+  else bad "$1: the sweep finished before it was killed: nothing was tested"; fi
 }
 # wait until no process holds the record's lock (the killed job is gone)
 wait_free() {
@@ -99,16 +104,17 @@ if [ "$mode" = shards ]; then
   mkdir tr
   "$burrow" sweep long.ini --threads 1 --out tr --quiet > /dev/null 2>&1 &
   pid=$!
-  wait_lines tr 12 || bad "the killed sweep recorded nothing"
+  wait_lines tr 6 $pid || bad "the killed sweep recorded nothing"
   kill -9 $pid 2> /dev/null
   wait $pid 2> /dev/null
+  was_cut tr
   n=$(lines tr/sweep.record)
-  head -11 tr/sweep.record > t
-  torn=$(sed -n 12p tr/sweep.record)
+  head -5 tr/sweep.record > t
+  torn=$(sed -n 6p tr/sweep.record)
   printf '%s' "${torn:0:$((${#torn} / 2))}" >> t # the first half, no newline
   mv t tr/sweep.record
   "$burrow" sweep long.ini --threads 2 --out tr > out.txt 2> err.txt || bad "resume after a torn line"
-  if grep -q "sweep.record:12: truncated line dropped" err.txt && grep -q "10 resumed" out.txt; then ok
+  if grep -q "sweep.record:6: truncated line dropped" err.txt && grep -q "4 resumed" out.txt; then ok
   else bad "torn line: $(cat err.txt) $(cat out.txt)"; fi
   "$burrow" sweep long.ini --threads 2 --out longref --quiet
   same longref/sweep.csv tr/sweep.csv "resumed after SIGKILL and a torn line (killed after $n lines)"
@@ -118,9 +124,10 @@ if [ "$mode" = shards ]; then
   mkdir ch
   "$burrow" sweep long.ini --threads 1 --out ch --quiet > /dev/null 2>&1 &
   pid=$!
-  wait_lines ch 5
+  wait_lines ch 3 $pid
   kill -9 $pid 2> /dev/null
   wait $pid 2> /dev/null
+  was_cut ch
   "$burrow" sweep long.ini --set sim.cycles=301 --out ch > /dev/null 2> err.txt
   rc=$?
   if [ $rc -eq 2 ] && grep -q "ch/sweep.record: recorded by a different sweep (record [0-9a-f]*, long.ini now [0-9a-f]*): the sweep file, its base scenario or a --set changed since; delete the record to start over" err.txt
@@ -179,22 +186,24 @@ if [ "$mode" = mpi ]; then
   "$burrow" sweep long.ini --threads 2 --out longref --quiet
   "${mpi[@]}" -np 2 "$burrow" sweep long.ini --threads 1 --out km --quiet > /dev/null 2>&1 &
   pid=$!
-  wait_lines km 10 || bad "the sweep under mpirun recorded nothing"
+  wait_lines km 3 $pid || bad "the sweep under mpirun recorded nothing"
   kill -9 $pid
   wait $pid 2> /dev/null
   wait_free km || bad "ranks still hold the record after mpirun was killed"
+  was_cut km
   n=$(lines km/sweep.record)
   "${mpi[@]}" -np 3 "$burrow" sweep long.ini --threads 1 --out km > out.txt 2> err.txt || bad "resume after SIGKILL to mpirun: $(cat err.txt)"
   same longref/sweep.csv km/sweep.csv "killed mpirun after $n lines, resumed on 3 ranks"
-  if grep -qE "\(.*[1-9][0-9]* resumed\)" out.txt && [ "$n" -lt 101 ]; then ok; else bad "nothing resumed: $(cat out.txt)"; fi
+  if grep -qE "\(.*[1-9][0-9]* resumed\)" out.txt && [ "$n" -lt 25 ]; then ok; else bad "nothing resumed: $(cat out.txt)"; fi
   # ---- SIGKILL to one worker rank: the job ends, the record holds what rank 0 received ----
   "${mpi[@]}" -np 3 "$burrow" sweep long.ini --threads 1 --out kr --quiet > /dev/null 2>&1 &
   pid=$!
-  wait_lines kr 10 || bad "the 3-rank sweep recorded nothing"
+  wait_lines kr 3 $pid || bad "the 3-rank sweep recorded nothing"
   victim=$(pgrep -P $pid | tail -1)
   [ -n "$victim" ] && kill -9 "$victim"
   wait $pid 2> /dev/null
   wait_free kr || bad "ranks still hold the record after a rank was killed"
+  was_cut kr
   n=$(lines kr/sweep.record)
   "$burrow" sweep long.ini --threads 2 --out kr > out.txt 2> err.txt || bad "serial resume after a killed rank: $(cat err.txt)"
   same longref/sweep.csv kr/sweep.csv "killed rank after $n lines, resumed in one process"
