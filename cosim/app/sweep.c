@@ -317,7 +317,10 @@ bw_sweep_opts bw_sweep_opts_default(void) {
 }
 
 static int local_next(bw_sweep_feed *f, int done, const bw_sweep_result *r) {
-  bw_sweep_local *L = (bw_sweep_local *)f;
+  return bw_sweep_local_next((bw_sweep_local *)f, done, r, 1);
+}
+
+int bw_sweep_local_next(bw_sweep_local *L, int done, const bw_sweep_result *r, int take) {
   int p = -1;
   omp_set_lock(&L->lock);
   if (done >= 0) {
@@ -326,7 +329,7 @@ static int local_next(bw_sweep_feed *f, int done, const bw_sweep_result *r) {
       L->st = bw_sweep_record_add(&L->rec, L->sw, done, r, L->err, sizeof L->err);
     bw_progress_update(&L->prog, ++L->ndone);
   }
-  if (L->st == BW_OK && L->cursor < L->ntodo) p = L->todo[L->cursor++];
+  if (take && L->st == BW_OK && L->cursor < L->ntodo) p = L->todo[L->cursor++];
   omp_unset_lock(&L->lock);
   return p;
 }

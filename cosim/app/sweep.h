@@ -138,9 +138,13 @@ int bw_sweep_mpi_agree(unsigned long long v);
 /* bw_sweep_run over every rank: rank 0 hands point indices out one at a time
  * to the worker threads of every rank (its own included), receives each
  * result as it finishes and records it; results (rank 0 only; NULL elsewhere)
- * and *nresumed on rank 0. The status is the same on every rank. */
+ * and *nresumed and *stats (may be NULL) on rank 0. The status is the same on every rank. */
+typedef struct {
+  int remote_points;   /* points computed by the other ranks */
+  double master_busy_s; /* rank 0's master thread receiving, recording, replying */
+} bw_sweep_mpi_stats;
 bw_status bw_sweep_run_mpi(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_result *results,
-                           int *nresumed, char *err, size_t errlen);
+                           int *nresumed, bw_sweep_mpi_stats *stats, char *err, size_t errlen);
 
 /* write sweep.csv (grid order, %.17g) atomically */
 bw_status bw_sweep_write_csv(const bw_sweep *sw, const bw_sweep_result *results,

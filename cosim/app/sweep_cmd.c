@@ -46,7 +46,8 @@ static int parse_shard(const char *text, int *k, int *n) {
 
 static bw_status write_outputs(const bw_sweep *sw, const bw_sweep_result *res, const char *dir,
                                const int count[4], int resumed, int nshard, const ranks *R,
-                               int threads, double wall, char *err, size_t errlen) {
+                               int threads, const bw_sweep_mpi_stats *stats, double wall,
+                               char *err, size_t errlen) {
   char path[1200];
   bw_path_join(path, sizeof path, dir, "sweep.csv");
   bw_status st = bw_sweep_write_csv(sw, res, path, err, errlen);
@@ -68,6 +69,10 @@ static bw_status write_outputs(const bw_sweep *sw, const bw_sweep_result *res, c
   } else {
     cJSON_AddNumberToObject(root, "ranks", R->size);
     cJSON_AddNumberToObject(root, "threads_per_rank", threads);
+    if (R->size > 1) {
+      cJSON_AddNumberToObject(root, "points_by_other_ranks", stats->remote_points);
+      bw_json_num(root, "master_busy_s", stats->master_busy_s);
+    }
   }
   bw_json_num(root, "wall_time_s", wall);
   cJSON_AddItemToObject(root, "base_scenario", bw_spec_to_json(&sw->spec));
@@ -142,6 +147,7 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
     return rc;
   }
   int resumed = 0, nshard = 1;
+  bw_sweep_mpi_stats stats = {0, 0.0};
   double w0 = bw_wall_time();
   if (nmerge) {
     if (R->rank == 0) st = bw_sweep_merge(sw, merge, nmerge, res, &nshard, err, sizeof err);
@@ -149,7 +155,7 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
     bw_sweep_record_name(rec, sizeof rec, dir, so.shard, so.nshard);
     so.record = R->rank == 0 ? rec : NULL;
     if (R->mpi)
-      st = bw_sweep_run_mpi(sw, &so, res, &resumed, err, sizeof err);
+      st = bw_sweep_run_mpi(sw, &so, res, &resumed, &stats, err, sizeof err);
     else
       st = bw_sweep_run(sw, &so, res, &resumed, err, sizeof err);
   }
@@ -167,8 +173,8 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
                sw->path, dir);
       }
     } else {
-      st = write_outputs(sw, res, dir, count, resumed, nshard, R, bw_sweep_threads(so.threads), wall,
-                         err, sizeof err);
+      st = write_outputs(sw, res, dir, count, resumed, nshard, R, bw_sweep_threads(so.threads),
+                         &stats, wall, err, sizeof err);
       if (st == BW_OK && !nmerge && !count[3]) bw_sweep_record_remove(rec); /* nothing to resume */
       if (st == BW_OK && !o->quiet) {
         printf("sweep: %d points of model %s (%d ok, %d stuck, %d diverged, %d failed; ", sw->npoints,

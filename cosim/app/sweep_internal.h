@@ -90,6 +90,10 @@ typedef struct {
 bw_status bw_sweep_local_begin(bw_sweep_local *L, const bw_sweep *sw, const bw_sweep_opts *o,
                                bw_sweep_result *results, int *nresumed, char *err, size_t errlen);
 
+/* the local feed's next, for a caller that may not want a point (take = 0:
+ * deliver only; returns -1) */
+int bw_sweep_local_next(bw_sweep_local *L, int done, const bw_sweep_result *r, int take);
+
 /* close the record (kept: bw_sweep_record_remove deletes it once the
  * outputs are written) and return the first write error, if any */
 bw_status bw_sweep_local_end(bw_sweep_local *L, char *err, size_t errlen);

@@ -4,7 +4,9 @@
  * results; its other threads compute like any worker. Every rank runs
  * `threads` worker threads (OpenMP). A worker thread's message to rank 0
  * carries the result of the point it just finished and asks for the next; the
- * reply is the next index or -1 (none left). Rank 0 records each result as it
+ * reply is the next index or -1 (none left); after a cheap point a thread asks
+ * for its next one before computing the current one (a prefetch), so the
+ * round trip hides behind the work. Rank 0 records each result as it
  * arrives, so a job killed at any moment loses only the points in flight.
  * Why a master and not a shared counter (MPI one-sided): the results have to
  * reach rank 0 as they finish anyway, for the record, so a result message that
@@ -43,6 +45,7 @@ enum { TAG_RESULT = 1, TAG_REPLY = 100 };
 /* a worker thread's message: the point it finished (-1: none) and its result */
 typedef struct {
   int point;
+  int want;   /* 1: reply with the next point (or -1: none left) */
   int thread; /* the reply's tag is TAG_REPLY + thread */
   bw_sweep_result result;
 } wire;
@@ -91,45 +94,84 @@ int bw_sweep_mpi_agree(unsigned long long v) {
   return bw_sweep_mpi_max(v != v0) == 0;
 }
 
-/* ---- a worker rank: each thread asks rank 0, one round trip per point ---- */
+/* ---- a worker rank's threads ---- */
 
-typedef struct {
-  bw_sweep_feed base;
-} remote_feed;
-
-static int remote_next(bw_sweep_feed *f, int done, const bw_sweep_result *r) {
-  (void)f;
-  wire w;
-  memset(&w, 0, sizeof w);
-  w.point = done;
-  w.thread = omp_get_thread_num();
-  if (r) w.result = *r;
-  int next = -1;
-  /* MPI_THREAD_SERIALIZED: one thread of this rank in MPI at a time; the
-   * reply's tag is this thread's, so no thread takes another's reply */
-#pragma omp critical(bw_sweep_mpi)
-  {
-    MPI_Send(&w, (int)sizeof w, MPI_BYTE, 0, TAG_RESULT, MPI_COMM_WORLD);
-    MPI_Recv(&next, 1, MPI_INT, 0, TAG_REPLY + w.thread, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  }
-  return next;
-}
-
-/* ---- rank 0's first thread: the master ---- */
+/* a point cheaper than this is followed by a prefetch: the thread asks for
+ * its next point before computing the current one, so that rank 0's reply
+ * latency (a nap, a time slice on a shared core, the network) hides behind
+ * the computation. Longer points ask after finishing, so that no point waits
+ * queued behind a long one while another thread idles at the end. */
+#define PREFETCH_BELOW_S 0.05
 
 static void nap(long ns) {
   struct timespec ts = {0, ns};
   nanosleep(&ts, NULL);
 }
 
+/* send a message to rank 0; want: ask for a point (the reply is then
+ * received blocking, or left pending in *req when req is given) */
+static int ask(int point, const bw_sweep_result *r, int want, int *reply, MPI_Request *req) {
+  wire w;
+  memset(&w, 0, sizeof w);
+  w.point = point;
+  w.want = want;
+  w.thread = omp_get_thread_num();
+  if (r) w.result = *r;
+  /* MPI_THREAD_SERIALIZED: one thread of this rank in MPI at a time; the
+   * reply's tag is this thread's, so no thread takes another's reply */
+#pragma omp critical(bw_sweep_mpi)
+  {
+    MPI_Send(&w, (int)sizeof w, MPI_BYTE, 0, TAG_RESULT, MPI_COMM_WORLD);
+    if (want && req)
+      MPI_Irecv(reply, 1, MPI_INT, 0, TAG_REPLY + w.thread, MPI_COMM_WORLD, req);
+    else if (want)
+      MPI_Recv(reply, 1, MPI_INT, 0, TAG_REPLY + w.thread, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  }
+  return want ? *reply : -1;
+}
+
+static void await(MPI_Request *req) {
+  for (int done = 0;;) {
+#pragma omp critical(bw_sweep_mpi)
+    MPI_Test(req, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    nap(20000);
+  }
+}
+
+static void remote_work(const bw_sweep *sw) {
+  int reply, p = ask(-1, NULL, 1, &reply, NULL), cheap = 0;
+  while (p >= 0) {
+    MPI_Request req;
+    int next = -1;
+    if (cheap) ask(-1, NULL, 1, &next, &req); /* prefetch */
+    bw_sweep_result r;
+    char msg[1024];
+    const double t0 = bw_wall_time();
+    if (bw_sweep_eval(sw, p, &r, msg, sizeof msg))
+      fprintf(stderr, "burrow sweep: point %d failed: %s\n", p, msg);
+    const int prefetched = cheap;
+    cheap = bw_wall_time() - t0 < PREFETCH_BELOW_S;
+    if (prefetched) {
+      ask(p, &r, 0, NULL, NULL);
+      await(&req);
+    } else {
+      ask(p, &r, 1, &next, NULL);
+    }
+    p = next;
+  }
+}
+
+/* ---- rank 0's first thread: the master ---- */
+
 /* serve the worker threads of the other ranks until each has been told that
  * no point is left. It polls (MPI_Iprobe) and naps when idle rather than
  * blocking in MPI_Recv, which OpenMPI implements as a busy wait that would
  * take a core from this rank's own workers. */
-static void master(bw_sweep_local *L, int nremote) {
-  int stopped = 0, idle = 0;
+static void master(bw_sweep_local *L, int nremote, bw_sweep_mpi_stats *stats) {
+  int stopped = 0, idle = 0, inflight = 0;
   const pid_t launcher = getppid();
-  while (stopped < nremote) {
+  while (stopped < nremote || inflight > 0) {
     /* the launcher (mpirun, orted, slurmstepd) was killed: the job is over.
      * Ranks would otherwise compute on as orphans until OpenMPI notices
      * (seconds), holding the record. Every line written is whole. */
@@ -150,17 +192,28 @@ static void master(bw_sweep_local *L, int nremote) {
       continue;
     }
     idle = 0;
+    const double t0 = bw_wall_time();
     wire w;
     MPI_Recv(&w, (int)sizeof w, MPI_BYTE, s.MPI_SOURCE, TAG_RESULT, MPI_COMM_WORLD,
              MPI_STATUS_IGNORE);
-    int next = L->base.next(&L->base, w.point, w.point >= 0 ? &w.result : NULL);
-    MPI_Send(&next, 1, MPI_INT, s.MPI_SOURCE, TAG_REPLY + w.thread, MPI_COMM_WORLD);
-    if (next < 0) ++stopped;
+    int next = bw_sweep_local_next(L, w.point, w.point >= 0 ? &w.result : NULL, w.want);
+    if (w.point >= 0) --inflight, ++stats->remote_points;
+    if (w.want) {
+      MPI_Send(&next, 1, MPI_INT, s.MPI_SOURCE, TAG_REPLY + w.thread, MPI_COMM_WORLD);
+      if (next < 0)
+        ++stopped; /* each thread is told once: it asks no more */
+      else
+        ++inflight;
+    }
+    stats->master_busy_s += bw_wall_time() - t0;
   }
 }
 
 bw_status bw_sweep_run_mpi(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_result *results,
-                           int *nresumed, char *err, size_t errlen) {
+                           int *nresumed, bw_sweep_mpi_stats *stats, char *err, size_t errlen) {
+  bw_sweep_mpi_stats local_stats;
+  if (!stats) stats = &local_stats;
+  memset(stats, 0, sizeof *stats);
   int rank, size;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -177,7 +230,7 @@ bw_status bw_sweep_run_mpi(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_
 #pragma omp parallel num_threads(threads + 1)
     {
       if (omp_get_thread_num() == 0)
-        master(&L, nremote);
+        master(&L, nremote, stats);
       else
         bw_sweep_work(sw, &L.base);
     }
@@ -186,9 +239,8 @@ bw_status bw_sweep_run_mpi(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_
   } else {
     st = (bw_status)bw_sweep_mpi_bcast(0);
     if (st != BW_OK) return bw_errorf(st, err, errlen, "rank 0 could not start the sweep");
-    remote_feed F = {{remote_next}};
 #pragma omp parallel num_threads(threads)
-    bw_sweep_work(sw, &F.base);
+    remote_work(sw);
   }
   st = (bw_status)bw_sweep_mpi_bcast(st);
   if (st != BW_OK && rank != 0) return bw_errorf(st, err, errlen, "rank 0 failed to record the sweep");
@@ -211,7 +263,8 @@ int bw_sweep_mpi_bcast(int v) { return v; }
 int bw_sweep_mpi_agree(unsigned long long v) { return (void)v, 1; }
 
 bw_status bw_sweep_run_mpi(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_result *results,
-                           int *nresumed, char *err, size_t errlen) {
+                           int *nresumed, bw_sweep_mpi_stats *stats, char *err, size_t errlen) {
+  if (stats) memset(stats, 0, sizeof *stats);
   return bw_sweep_run(sw, o, results, nresumed, err, errlen);
 }
 
