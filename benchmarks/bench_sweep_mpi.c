@@ -5,11 +5,12 @@
  *     1 and 2 ranks of one thread each: wall time of the sweep (sweep.json)
  *     and of the whole job (mpirun to exit), parallel efficiency, and whether
  *     the two sweep.csv are byte-identical;
- *  2. the per-point cost of each sweep measured in one process (mean, largest,
- *     coefficient of variation: the imbalance a dynamic schedule absorbs);
+ *  2. the per-point CPU cost of each sweep measured in one process (mean,
+ *     largest, coefficient of variation: the imbalance a dynamic schedule
+ *     absorbs); CPU time, so that a loaded machine does not inflate it;
  *  3. rank 0's master time per point the other ranks computed (receive the
  *     result, record it, reply with the next index: sweep.json master_busy_s),
- *     which bounds the points per second one master can serve; the launch
+ *     CPU time, which bounds the points per second one master can serve; the launch
  *     cost of a job; and the cost per point of writing sweep.csv on rank 0
  *     (the gather at the end).
  * Options: --quick (a 20 x 20 map of 100 cycles, a 3 x 3 cosim sweep), --json FILE. */
@@ -51,7 +52,7 @@ static double json_number(const char *buf, const char *key) {
 static int run_sweep(const char *ini, int np, const char *out, double *job_s, double *sweep_s) {
   char cmd[2048];
   if (np > 0)
-    snprintf(cmd, sizeof cmd, "%s --oversubscribe -np %d %s sweep %s --threads 1 --quiet --out %s/%s",
+    snprintf(cmd, sizeof cmd, "%s --oversubscribe --bind-to none -np %d %s sweep %s --threads 1 --quiet --out %s/%s",
              BW_MPIEXEC, np, BW_BURROW, ini, dir, out);
   else
     snprintf(cmd, sizeof cmd, "%s sweep %s --threads 1 --quiet --out %s/%s", BW_BURROW, ini, dir, out);
@@ -80,7 +81,15 @@ static int same_csv(const char *a, const char *b) {
   return system(cmd) == 0;
 }
 
-/* per-point costs in this process: mean, max, coefficient of variation */
+/* CPU time of this thread: a point's cost on a core of its own, whatever
+ * else the machine runs */
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* per-point CPU costs in this process: mean, max, coefficient of variation */
 static int point_costs(const char *ini, double *mean, double *max, double *cv, int *npoints) {
   bw_sweep *sw = malloc(sizeof *sw);
   if (!sw || bw_sweep_load(ini, sw, err, sizeof err) != BW_OK) {
@@ -92,9 +101,9 @@ static int point_costs(const char *ini, double *mean, double *max, double *cv, i
   for (int p = 0; p < sw->npoints; ++p) {
     bw_sweep_result r;
     char msg[1024];
-    double t0 = bw_bench_now();
+    double t0 = cpu_now();
     bw_sweep_eval(sw, p, &r, msg, sizeof msg);
-    double t = bw_bench_now() - t0;
+    double t = cpu_now() - t0;
     s += t;
     s2 += t * t;
     mx = fmax(mx, t);
@@ -121,9 +130,9 @@ static double csv_cost(const char *ini) {
   snprintf(path, sizeof path, "%s/csv_cost.csv", dir);
   double best = INFINITY;
   for (int r = 0; res && r < 3; ++r) {
-    double t0 = bw_bench_now();
+    double t0 = cpu_now();
     bw_sweep_write_csv(sw, res, path, err, sizeof err);
-    best = fmin(best, bw_bench_now() - t0);
+    best = fmin(best, cpu_now() - t0);
   }
   double n = sw->npoints;
   free(res);
@@ -189,11 +198,11 @@ int main(int argc, char **argv) {
                     job[1] / (2 * job[2]), "-", 1, "launch and outputs included");
     bw_bench_record(&b, cases[c].name, "sweep.csv identical, 1 and 2 ranks", same, "bool", 1, "cmp");
     snprintf(note, sizeof note, "2 ranks: receive, record, reply; %.0f points by rank 1", remote);
-    bw_bench_record(&b, cases[c].name, "master time per remote point", 1e6 * busy / remote, "us",
+    bw_bench_record(&b, cases[c].name, "master CPU time per remote point", 1e6 * busy / remote, "us",
                     (int)remote, note);
-    bw_bench_record(&b, cases[c].name, "cost per point, mean", 1e3 * mean, "ms", np, "one process");
-    bw_bench_record(&b, cases[c].name, "cost per point, largest", 1e3 * max, "ms", np, "one process");
-    bw_bench_record(&b, cases[c].name, "cost per point, coefficient of variation", cv, "-", np,
+    bw_bench_record(&b, cases[c].name, "CPU cost per point, mean", 1e3 * mean, "ms", np, "one process");
+    bw_bench_record(&b, cases[c].name, "CPU cost per point, largest", 1e3 * max, "ms", np, "one process");
+    bw_bench_record(&b, cases[c].name, "CPU cost per point, coefficient of variation", cv, "-", np,
                     "std / mean");
   }
   double jl, sl;
@@ -205,7 +214,7 @@ int main(int argc, char **argv) {
   if (run_sweep(tiny_ini, 2, "tiny", &jl, &sl)) return 1;
   bw_bench_record(&b, "sweep_mpi_launch", "job wall time of a 2-point sweep, 2 ranks", jl, "s", 1,
                   "mpirun launch, MPI_Init, load, finalize");
-  bw_bench_record(&b, "sweep_mpi_gather", "rank 0 writing sweep.csv, per point",
+  bw_bench_record(&b, "sweep_mpi_gather", "rank 0 writing sweep.csv, CPU per point",
                   1e6 * csv_cost(cases[0].ini), "us", 3, "thrust map rows (11 columns)");
   bw_bench_close(&b);
   char cmd[300];

@@ -141,7 +141,7 @@ int bw_sweep_mpi_agree(unsigned long long v);
  * and *nresumed and *stats (may be NULL) on rank 0. The status is the same on every rank. */
 typedef struct {
   int remote_points;   /* points computed by the other ranks */
-  double master_busy_s; /* rank 0's master thread receiving, recording, replying */
+  double master_busy_s; /* CPU time of rank 0's master receiving, recording, replying */
 } bw_sweep_mpi_stats;
 bw_status bw_sweep_run_mpi(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_result *results,
                            int *nresumed, bw_sweep_mpi_stats *stats, char *err, size_t errlen);

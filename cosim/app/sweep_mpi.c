@@ -164,6 +164,13 @@ static void remote_work(const bw_sweep *sw) {
 
 /* ---- rank 0's first thread: the master ---- */
 
+/* CPU time of the calling thread: the master's own cost, whatever the load */
+static double thread_cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* serve the worker threads of the other ranks until each has been told that
  * no point is left. It polls (MPI_Iprobe) and naps when idle rather than
  * blocking in MPI_Recv, which OpenMPI implements as a busy wait that would
@@ -192,7 +199,7 @@ static void master(bw_sweep_local *L, int nremote, bw_sweep_mpi_stats *stats) {
       continue;
     }
     idle = 0;
-    const double t0 = bw_wall_time();
+    const double t0 = thread_cpu_s();
     wire w;
     MPI_Recv(&w, (int)sizeof w, MPI_BYTE, s.MPI_SOURCE, TAG_RESULT, MPI_COMM_WORLD,
              MPI_STATUS_IGNORE);
@@ -205,7 +212,7 @@ static void master(bw_sweep_local *L, int nremote, bw_sweep_mpi_stats *stats) {
       else
         ++inflight;
     }
-    stats->master_busy_s += bw_wall_time() - t0;
+    stats->master_busy_s += thread_cpu_s() - t0;
   }
 }
 
