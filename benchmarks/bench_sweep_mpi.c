@@ -140,6 +140,36 @@ static double csv_cost(const char *ini) {
   return best / n;
 }
 
+/* rank 0's cost of taking a result through the feed and appending its
+ * record line, per point, one thread (no contention, no messages) */
+static double record_cost(const char *ini) {
+  bw_sweep *sw = malloc(sizeof *sw);
+  if (!sw || bw_sweep_load(ini, sw, err, sizeof err) != BW_OK) {
+    free(sw);
+    return NAN;
+  }
+  bw_sweep_result *res = calloc((size_t)sw->npoints, sizeof *res);
+  char rec[512];
+  snprintf(rec, sizeof rec, "%s/cost.record", dir);
+  bw_sweep_opts o = bw_sweep_opts_default();
+  o.record = rec;
+  bw_sweep_local L;
+  double t = NAN;
+  if (res && bw_sweep_local_begin(&L, sw, &o, res, NULL, err, sizeof err) == BW_OK) {
+    bw_sweep_result r;
+    memset(&r, 0, sizeof r);
+    for (int m = 0; m < sw->model->nmetric; ++m) r.metric[m] = 0.1234567890123 * (m + 1);
+    const double t0 = cpu_now();
+    for (int p = 0; p < sw->npoints; ++p) bw_sweep_local_next(&L, p, &r, 1);
+    t = (cpu_now() - t0) / sw->npoints;
+    bw_sweep_local_end(&L, err, sizeof err);
+  }
+  bw_sweep_record_remove(rec);
+  free(res);
+  free(sw);
+  return t;
+}
+
 typedef struct {
   const char *name, *what;
   char ini[512];
@@ -214,6 +244,8 @@ int main(int argc, char **argv) {
   if (run_sweep(tiny_ini, 2, "tiny", &jl, &sl)) return 1;
   bw_bench_record(&b, "sweep_mpi_launch", "job wall time of a 2-point sweep, 2 ranks", jl, "s", 1,
                   "mpirun launch, MPI_Init, load, finalize");
+  bw_bench_record(&b, "sweep_mpi_master", "record a result and hand out the next, CPU per point",
+                  1e6 * record_cost(cases[0].ini), "us", 1, "one thread, no messages, no contention");
   bw_bench_record(&b, "sweep_mpi_gather", "rank 0 writing sweep.csv, CPU per point",
                   1e6 * csv_cost(cases[0].ini), "us", 3, "thrust map rows (11 columns)");
   bw_bench_close(&b);
