@@ -62,7 +62,8 @@ if [ "$mode" = shards ]; then
   for k in 0 1 2; do
     "$burrow" sweep sw.ini --shard $k/3 --out sh --quiet || bad "shard $k/3"
   done
-  if [ -f sh/sweep-shard-1-of-3.record ] && [ ! -e sh/sweep.csv ]; then ok; else bad "shard files: $(ls sh)"; fi
+  if [ "$(ls sh)" = "$(printf 'sweep-shard-0-of-3.record\nsweep-shard-1-of-3.record\nsweep-shard-2-of-3.record')" ]
+  then ok; else bad "shard files: $(ls sh)"; fi
   "$burrow" sweep sw.ini --merge sh --out mg > mg.txt 2>&1 || bad "merge: $(cat mg.txt)"
   same ref/sweep.csv mg/sweep.csv "3 shards merged"
   # ---- each shard in its own folder (a job array with per-task folders) ----
@@ -118,7 +119,7 @@ if [ "$mode" = shards ]; then
   else bad "torn line: $(cat err.txt) $(cat out.txt)"; fi
   "$burrow" sweep long.ini --threads 2 --out longref --quiet
   same longref/sweep.csv tr/sweep.csv "resumed after SIGKILL and a torn line (killed after $n lines)"
-  if [ ! -e tr/sweep.record ] && [ ! -e tr/sweep.record.lock ]; then ok; else bad "record left after a complete sweep"; fi
+  if [ "$(ls tr)" = "$(printf 'sweep.csv\nsweep.json')" ]; then ok; else bad "files left after a complete sweep: $(ls tr)"; fi
 
   # ---- a changed sweep refuses to resume, with a clear message ----
   mkdir ch

@@ -200,7 +200,7 @@ static bw_status take_lock(const char *path, int *fd_out, char *err, size_t errl
                        "%s: in use by another burrow sweep (%s): wait for it to finish or stop it",
                        path, holder[0] ? holder : "unknown process");
     }
-    struct stat a, b;
+    struct stat a, b; /* still the file at that path (not one a finishing sweep unlinked) */
     if (fstat(fd, &a) == 0 && stat(lock, &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev) {
       char host[64] = "?", text[128];
       gethostname(host, sizeof host - 1);
@@ -314,7 +314,14 @@ void bw_sweep_record_close(bw_sweep_record *rec) {
     fdatasync(rec->fd);
     close(rec->fd);
   }
-  if (rec->lockfd >= 0) close(rec->lockfd);
+  if (rec->lockfd >= 0) {
+    /* unlinked while held: a process that opened it meanwhile finds the
+     * path gone after taking it and starts over (take_lock) */
+    char lock[1200];
+    snprintf(lock, sizeof lock, "%s.lock", rec->path);
+    unlink(lock);
+    close(rec->lockfd);
+  }
   rec->fd = rec->lockfd = -1;
 }
 
