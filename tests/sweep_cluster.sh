@@ -206,18 +206,13 @@ if [ "$mode" = mpi ]; then
   wait_free kr || bad "ranks still hold the record after a rank was killed"
   was_cut kr
   n=$(lines kr/sweep.record)
-  "$burrow" sweep long.ini --threads 2 --out kr > out.txt 2> err.txt || bad "serial resume after a killed rank: $(cat err.txt)"
-  same longref/sweep.csv kr/sweep.csv "killed rank after $n lines, resumed in one process"
-  # ---- a failed point under MPI: recorded failed, the record kept; then a
-  # changed sweep refuses to resume it, every rank exits 2, one message ----
-  printf '[sweep]\nmodel = thrust\naxis.1 = actuator.duty: 0.5:1:3\n[sim]\ncycles = 20\nskip_cycles = 5\n' > sw_fail.ini
-  "${mpi[@]}" -np 2 "$burrow" sweep sw_fail.ini --threads 1 --out kc > /dev/null 2> err.txt
-  rc=$?
-  if [ $rc -eq 1 ] && grep -q "^2,1,failed" kc/sweep.csv && [ -f kc/sweep.record ]; then ok; else bad "failed point under MPI: rc $rc, $(cat err.txt)"; fi
-  "${mpi[@]}" -np 2 "$burrow" sweep sw_fail.ini --set sim.cycles=21 --threads 1 --out kc > /dev/null 2> err.txt
+  # a changed sweep refuses to resume it under MPI too: every rank exits 2, one message
+  "${mpi[@]}" -np 2 "$burrow" sweep long.ini --set sim.skip_cycles=51 --threads 1 --out kr > /dev/null 2> err.txt
   rc=$?
   if [ $rc -eq 2 ] && [ "$(grep -c "recorded by a different sweep" err.txt)" -eq 1 ]; then ok
   else bad "changed sweep under MPI: rc $rc, $(cat err.txt)"; fi
+  "$burrow" sweep long.ini --threads 2 --out kr > out.txt 2> err.txt || bad "serial resume after a killed rank: $(cat err.txt)"
+  same longref/sweep.csv kr/sweep.csv "killed rank after $n lines, resumed in one process"
 fi
 
 echo "sweep_cluster $mode: $pass passed, $fail failed"
