@@ -81,6 +81,15 @@ static int same_csv(const char *a, const char *b) {
   return system(cmd) == 0;
 }
 
+/* the sweep of a file, or NULL (the reason on stderr) */
+static bw_sweep *load_sweep(const char *ini) {
+  bw_sweep *sw = malloc(sizeof *sw);
+  if (sw && bw_sweep_load(ini, sw, err, sizeof err) == BW_OK) return sw;
+  fprintf(stderr, "bench_sweep_mpi: %s\n", sw ? err : "out of memory");
+  free(sw);
+  return NULL;
+}
+
 /* CPU time of this thread: a point's cost on a core of its own, whatever
  * else the machine runs */
 static double cpu_now(void) {
@@ -91,12 +100,8 @@ static double cpu_now(void) {
 
 /* per-point CPU costs in this process: mean, max, coefficient of variation */
 static int point_costs(const char *ini, double *mean, double *max, double *cv, int *npoints) {
-  bw_sweep *sw = malloc(sizeof *sw);
-  if (!sw || bw_sweep_load(ini, sw, err, sizeof err) != BW_OK) {
-    fprintf(stderr, "bench_sweep_mpi: %s\n", err);
-    free(sw);
-    return 1;
-  }
+  bw_sweep *sw = load_sweep(ini);
+  if (!sw) return 1;
   double s = 0, s2 = 0, mx = 0;
   for (int p = 0; p < sw->npoints; ++p) {
     bw_sweep_result r;
@@ -118,11 +123,8 @@ static int point_costs(const char *ini, double *mean, double *max, double *cv, i
 
 /* rank 0's cost of writing sweep.csv, per point */
 static double csv_cost(const char *ini) {
-  bw_sweep *sw = malloc(sizeof *sw);
-  if (!sw || bw_sweep_load(ini, sw, err, sizeof err) != BW_OK) {
-    free(sw);
-    return NAN;
-  }
+  bw_sweep *sw = load_sweep(ini);
+  if (!sw) return NAN;
   bw_sweep_result *res = calloc((size_t)sw->npoints, sizeof *res);
   for (int p = 0; res && p < sw->npoints; ++p)
     for (int m = 0; m < sw->model->nmetric; ++m) res[p].metric[m] = 0.1234567890123 * (p + m);
@@ -143,11 +145,8 @@ static double csv_cost(const char *ini) {
 /* rank 0's cost of taking a result through the feed and appending its
  * record line, per point, one thread (no contention, no messages) */
 static double record_cost(const char *ini) {
-  bw_sweep *sw = malloc(sizeof *sw);
-  if (!sw || bw_sweep_load(ini, sw, err, sizeof err) != BW_OK) {
-    free(sw);
-    return NAN;
-  }
+  bw_sweep *sw = load_sweep(ini);
+  if (!sw) return NAN;
   bw_sweep_result *res = calloc((size_t)sw->npoints, sizeof *res);
   char rec[512];
   snprintf(rec, sizeof rec, "%s/cost.record", dir);
