@@ -127,41 +127,97 @@ int main(int argc, char **argv) {
   }
 
   /* the disturbed-soil map at 2 mm: a 32 mm x 0.2 m shell advancing 10 mm/s,
-   * steps of 1 ms (10 µm); it marks every ~200 steps */
-  bw_disturbed *map;
-  if (bw_disturbed_create(0.002, &map, err, sizeof err)) return fprintf(stderr, "%s\n", err), 1;
+   * steps of 1 ms (10 µm), on a slow turn; it marks every ~200 steps. Both
+   * methods over the same poses: the new one (columns) and the original scan
+   * of the body's box, which must mark the same voxels */
   bw_disturbed_body body = {R, L, NULL};
   bw_pose p;
-  double pos[3] = {0, 0, -0.045};
-  bw_pose_from_rpy(&p, pos, 0, 0, 0.2);
-  double t0 = bw_bench_now();
-  long nm = 0;
-  bw_disturbed_track(map, &body, &p, &nm, err, sizeof err);
-  double tfirst = bw_bench_now() - t0;
-  snprintf(note, sizeof note, "whole shell at 2 mm, %ld voxels", nm);
-  bw_bench_record(&b, "disturbed_first_mark", "time", tfirst * 1e3, "ms", 1, note);
-  int nsteps = quick ? 2000 : 20000, nevents = 0;
-  long nvox = 0;
-  double heading = 0.2;
-  t0 = bw_bench_now();
-  for (int i = 1; i <= nsteps; ++i) {
-    heading += 1e-5; /* a slow turn, radius 1 m */
-    pos[0] += 1e-5 * cos(heading);
-    pos[1] += 1e-5 * sin(heading);
-    bw_pose_from_rpy(&p, pos, 0, 0, heading);
-    bw_disturbed_track(map, &body, &p, &nm, err, sizeof err);
-    nevents += nm > 0;
-    nvox += nm;
+  double pos[3];
+  bw_disturbed *map = NULL, *scan = NULL;
+  int nsteps = quick ? 2000 : 20000;
+  double tstep_m[2] = {0, 0};
+  for (int meth = 1; meth >= 0; --meth) {
+    const char *mname = meth ? "scan" : "columns", *sfx = meth ? "_scan" : "";
+    bw_disturbed *mp;
+    if (bw_disturbed_create(0.002, &mp, err, sizeof err)) return fprintf(stderr, "%s\n", err), 1;
+    bw_disturbed_set_method(mp, meth ? BW_DISTURBED_SCAN : BW_DISTURBED_COLUMNS);
+    pos[0] = 0, pos[1] = 0, pos[2] = -0.045;
+    bw_pose_from_rpy(&p, pos, 0, 0, 0.2);
+    double t0 = cpu_now();
+    long nm = 0;
+    bw_disturbed_track(mp, &body, &p, &nm, err, sizeof err);
+    double tfirst = cpu_now() - t0;
+    snprintf(name, sizeof name, "disturbed_first_mark%s", sfx);
+    snprintf(note, sizeof note, "whole shell at 2 mm, %ld voxels (%s)", nm, mname);
+    bw_bench_record(&b, name, "time", tfirst * 1e3, "ms", 1, note);
+    int nevents = 0;
+    long nvox = 0;
+    double heading = 0.2;
+    t0 = cpu_now();
+    for (int i = 1; i <= nsteps; ++i) {
+      heading += 1e-5; /* a slow turn, radius 1 m */
+      pos[0] += 1e-5 * cos(heading);
+      pos[1] += 1e-5 * sin(heading);
+      bw_pose_from_rpy(&p, pos, 0, 0, heading);
+      bw_disturbed_track(mp, &body, &p, &nm, err, sizeof err);
+      nevents += nm > 0;
+      nvox += nm;
+    }
+    double tstep = (cpu_now() - t0) / nsteps;
+    tstep_m[meth] = tstep;
+    snprintf(name, sizeof name, "disturbed_track_per_step%s", sfx);
+    snprintf(note, sizeof note, "%d steps of 10 um, %d marking events, %ld new voxels (%s)",
+             nsteps, nevents, nvox, mname);
+    bw_bench_record(&b, name, "time per step", tstep * 1e6, "us", 1, note);
+    snprintf(name, sizeof name, "disturbed_track_per_event%s", sfx);
+    snprintf(note, sizeof note, "sweep of one voxel of motion, %.0f new voxels per event",
+             (double)nvox / fmax(nevents, 1));
+    bw_bench_record(&b, name, "time per marking", tstep * nsteps / fmax(nevents, 1) * 1e3, "ms",
+                    nevents, note);
+    if (meth) scan = mp;
+    else
+      map = mp;
   }
-  double tstep = (bw_bench_now() - t0) / nsteps;
-  snprintf(note, sizeof note, "%d steps of 10 um, %d marking events, %ld new voxels", nsteps,
-           nevents, nvox);
-  bw_bench_record(&b, "disturbed_track_per_step", "time per step", tstep * 1e6, "us", 1, note);
-  bw_bench_record(&b, "disturbed_track_per_event", "time per marking", tstep * nsteps / fmax(nevents, 1) * 1e3,
-                  "ms", nevents, "sweep of one voxel of motion");
+  {
+    long only_new = 0, only_scan = 0;
+    bw_disturbed_compare(map, scan, &only_new, &only_scan, err, sizeof err);
+    snprintf(note, sizeof note, "voxels only in one map: %ld (columns) + %ld (scan); scan / columns %.1fx",
+             only_new, only_scan, tstep_m[1] / tstep_m[0]);
+    bw_bench_record(&b, "disturbed_methods_agree", "differing voxels", (double)(only_new + only_scan),
+                    "voxels", 1, note);
+    bw_disturbed_free(scan);
+  }
+  /* cost per marking event against the voxels it adds: the shell (axis along
+   * a turned heading) moved by j voxels per call, forward and sideways */
+  for (int dir = 0; dir < 2; ++dir)
+    for (int j = 1; j <= 8; j *= 2) {
+      bw_disturbed *mp;
+      if (bw_disturbed_create(0.002, &mp, err, sizeof err)) return 1;
+      const double hd = 0.2, step = 0.002 * j;
+      double q[3] = {0, 0, -0.045};
+      bw_pose_from_rpy(&p, q, 0, 0, hd);
+      long nm = 0, nvox = 0;
+      bw_disturbed_track(mp, &body, &p, &nm, err, sizeof err);
+      int nev = quick ? 8 : 32;
+      double t0 = cpu_now();
+      for (int e = 1; e <= nev; ++e) {
+        double ang = dir ? hd + M_PI / 2 : hd;
+        q[0] += step * cos(ang);
+        q[1] += step * sin(ang);
+        bw_pose_from_rpy(&p, q, 0, 0, hd);
+        bw_disturbed_track(mp, &body, &p, &nm, err, sizeof err);
+        nvox += nm;
+      }
+      double te = (cpu_now() - t0) / nev;
+      snprintf(name, sizeof name, "disturbed_event_%s_%dvox", dir ? "side" : "axial", j);
+      snprintf(note, sizeof note, "%.0f new voxels per event, %.0f ns per new voxel",
+               (double)nvox / nev, te * 1e9 / fmax((double)nvox / nev, 1));
+      bw_bench_record(&b, name, "time per marking", te * 1e6, "us", nev, note);
+      bw_disturbed_free(mp);
+    }
   /* cached point queries along the shell */
   int nq = quick ? 100000 : 1000000, hits = 0;
-  t0 = bw_bench_now();
+  double t0 = bw_bench_now();
   for (int i = 0; i < nq; ++i) {
     double q[3] = {pos[0] - 0.1 + 0.2 * (i % 1000) / 1000.0, pos[1] + 0.01 * ((i / 1000) % 3 - 1),
                    pos[2]};

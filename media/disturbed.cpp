@@ -10,6 +10,7 @@
 #include <new>
 #include <sstream>
 #include <string>
+#include <vector>
 
 // OctoMap's header templates print progress on stderr unless this is set
 #define OCTOMAP_NODEBUGOUT
@@ -166,6 +167,52 @@ void body_aabb(const bw_disturbed_body &b, const bw_pose &p, double lo[3], doubl
   }
 }
 
+// The interval of t in which the body-frame line x0 + t u lies inside the
+// body, widened by margin on either side; false if the line misses the body
+// by more than the margin. The margin covers the rounding of this closed
+// form: callers check the keys near the ends with inside().
+bool line_interval(const bw_disturbed_body &b, const double x0[3], const double u[3],
+                   double margin, double *t0, double *t1) {
+  double lo = -HUGE_VAL, hi = HUGE_VAL;
+  // the half-space n·(x - c) <= 0 along the line: (n·u) t <= n·(c - x0)
+  auto clip = [&](double nu, double rhs) {
+    if (nu > 1e-300) hi = std::min(hi, rhs / nu);
+    else if (nu < -1e-300) lo = std::max(lo, rhs / nu);
+    else if (rhs < 0) lo = HUGE_VAL;
+  };
+  if (!b.mesh) {
+    clip(u[0], b.length_m - x0[0]); // x <= L
+    clip(-u[0], x0[0]);             // x >= 0
+    // y² + z² <= R²: A t² + B t + C <= 0
+    const double A = u[1] * u[1] + u[2] * u[2], B = 2 * (x0[1] * u[1] + x0[2] * u[2]),
+                 C = x0[1] * x0[1] + x0[2] * x0[2] - b.radius_m * b.radius_m;
+    if (A > 1e-24) {
+      double disc = B * B - 4 * A * C;
+      if (disc < 0) {
+        // the line passes beside the cylinder: by more than the margin?
+        double dmin = std::sqrt(std::max(0.0, C - B * B / (4 * A) + b.radius_m * b.radius_m));
+        if (dmin - b.radius_m > margin) return false;
+        disc = 0;
+      }
+      const double s = std::sqrt(disc), i2a = 0.5 / A;
+      lo = std::max(lo, (-B - s) * i2a);
+      hi = std::min(hi, (-B + s) * i2a);
+    } else if (std::sqrt(x0[1] * x0[1] + x0[2] * x0[2]) > b.radius_m + margin) {
+      return false; // parallel to the axis, outside
+    }
+  } else {
+    const bw_mesh *m = b.mesh;
+    for (int i = 0; i < m->nfacet; ++i)
+      clip(m->nx[i] * u[0] + m->ny[i] * u[1] + m->nz[i] * u[2],
+           m->nx[i] * (m->cx[i] - x0[0]) + m->ny[i] * (m->cy[i] - x0[1]) +
+               m->nz[i] * (m->cz[i] - x0[2]));
+  }
+  if (!(lo <= hi + 2 * margin)) return false;
+  *t0 = lo - margin;
+  *t1 = hi + margin;
+  return true;
+}
+
 bool pose_finite(const bw_pose *p) {
   for (double x : p->pos_m)
     if (!std::isfinite(x)) return false;
@@ -176,12 +223,75 @@ bool pose_finite(const bw_pose *p) {
 
 } // namespace
 
+// Marks voxels by key, remembering the root-to-leaf path of the last key:
+// consecutive keys of a column, or of neighbouring columns, share all but the
+// lowest levels, so a mark descends only from the deepest node they share
+// (OcTree::search and updateNode both start at the root). The tree it builds
+// is the one OcTree::updateNode(key, true, lazy = true) builds: the same
+// nodes (createNodeChild), the same log-odds update on the leaf; a pruned
+// free leaf on the way (only in a map read from a file) goes to updateNode.
+class Marker {
+public:
+  explicit Marker(octomap::OcTree &t) : t_(t), depth_(t.getTreeDepth()) {}
+  // marks key unless it is occupied already; true if it was not
+  bool mark(const octomap::OcTreeKey &key) {
+    if (!t_.getRoot()) return fallback(key);
+    unsigned d = 0;
+    if (valid_ >= 0) {
+      unsigned x = (unsigned)((key[0] ^ last_[0]) | (key[1] ^ last_[1]) | (key[2] ^ last_[2]));
+      unsigned common = depth_;
+      if (x) common = depth_ - 1 - (31u - (unsigned)__builtin_clz(x)); // highest differing bit
+      d = std::min(common, (unsigned)valid_);
+    } else {
+      path_[0] = t_.getRoot();
+    }
+    last_ = key;
+    bool fresh = false; // path_[d] was created by this call
+    for (; d < depth_; ++d) {
+      octomap::OcTreeNode *n = path_[d];
+      const unsigned pos = octomap::computeChildIdx(key, (int)(depth_ - 1 - d));
+      if (t_.nodeChildExists(n, pos)) {
+        path_[d + 1] = t_.getNodeChild(n, pos);
+      } else if (!fresh && !t_.nodeHasChildren(n)) {
+        // a pruned leaf covering the key: occupied means the voxel is
+        valid_ = (int)d;
+        if (t_.isNodeOccupied(n)) return false;
+        return fallback(key);
+      } else {
+        path_[d + 1] = t_.createNodeChild(n, pos);
+        fresh = true;
+      }
+    }
+    valid_ = (int)depth_;
+    octomap::OcTreeNode *leaf = path_[depth_];
+    if (!fresh && t_.isNodeOccupied(leaf)) return false;
+    t_.updateNodeLogOdds(leaf, t_.getProbHitLog());
+    return true;
+  }
+
+private:
+  bool fallback(const octomap::OcTreeKey &key) {
+    octomap::OcTreeNode *n = t_.search(key);
+    if (n && t_.isNodeOccupied(n)) return false;
+    t_.updateNode(key, true, true);
+    valid_ = -1; // the tree may have been expanded: rebuild the path
+    return true;
+  }
+  octomap::OcTree &t_;
+  unsigned depth_;
+  octomap::OcTreeNode *path_[32];
+  octomap::OcTreeKey last_;
+  int valid_ = -1; // path_[0 .. valid_] holds the last key's nodes
+};
+
 struct bw_disturbed {
   explicit bw_disturbed(double res) : tree(res), res(res) {}
   octomap::OcTree tree;
   double res;
   bool dirty = false;   // inner nodes not yet updated after lazy marking
   bool tracking = false;
+  bw_disturbed_method method = BW_DISTURBED_COLUMNS;
+  std::vector<long> runs, prev_runs; // sweep_columns' runs per column, reused
   bw_pose last{};       // last marked pose (tracking)
   uint64_t epoch = 1;   // bumps on every change: invalidates the cache
   CacheEntry cache[kCacheSize] = {};
@@ -213,8 +323,9 @@ void bw_disturbed_free(bw_disturbed *map) { delete map; }
 double bw_disturbed_resolution(const bw_disturbed *map) { return map->res; }
 
 // mark the voxels covered at sub-poses k0..n of the sweep a -> b that were not
-// covered at the previous sub-pose (those are marked already)
-static long sweep(bw_disturbed *map, const bw_disturbed_body &body, const bw_pose &a,
+// covered at the previous sub-pose (those are marked already): every voxel of
+// the body's box at every sub-pose is tested (the reference method)
+static long sweep_scan(bw_disturbed *map, const bw_disturbed_body &body, const bw_pose &a,
                   const bw_pose &b, bool mark_first) {
   double disp = 0;
   for (int i = 0; i < 3; ++i) disp += (b.pos_m[i] - a.pos_m[i]) * (b.pos_m[i] - a.pos_m[i]);
@@ -253,6 +364,184 @@ static long sweep(bw_disturbed *map, const bw_disturbed_body &body, const bw_pos
     ++map->epoch;
   }
   return nnew;
+}
+
+// The columns of one sub-pose: lines along world axis ax through the voxel
+// centres of the body's key box (klo..khi), and the body frame's view of them
+struct Columns {
+  bool ok = false;           // inside the map's key range
+  int ax = 0, bx = 1, cx = 2; // along ax; the columns are indexed by (bx, cx)
+  octomap::OcTreeKey klo, khi;
+  double o[3], eb[3], ec[3], u[3]; // body frame: world origin, e_bx, e_cx, e_ax
+  // the cylinder's constants along a column (line_interval's, per sub-pose)
+  double iux = 0;  // 1 / u_x (0 when the columns are perpendicular to the axis)
+  double A = 0, i2a = 0; // u_y² + u_z², 1 / (2A)
+};
+
+static Columns columns_of(const octomap::OcTree &t, const bw_disturbed_body &body,
+                          const bw_pose &p) {
+  Columns c;
+  double lo[3], hi[3];
+  body_aabb(body, p, lo, hi);
+  if (!t.coordToKeyChecked(octomap::point3d((float)lo[0], (float)lo[1], (float)lo[2]), c.klo) ||
+      !t.coordToKeyChecked(octomap::point3d((float)hi[0], (float)hi[1], (float)hi[2]), c.khi))
+    return c;
+  c.ok = true;
+  // along the box's longest side: the fewest columns
+  for (int i = 1; i < 3; ++i)
+    if (c.khi[i] - c.klo[i] > c.khi[c.ax] - c.klo[c.ax]) c.ax = i;
+  c.bx = (c.ax + 1) % 3;
+  c.cx = (c.ax + 2) % 3;
+  const double *R = p.rot;
+  for (int j = 0; j < 3; ++j) {
+    // Rᵀ x: column j of R dotted with x
+    c.o[j] = -(R[j] * p.pos_m[0] + R[3 + j] * p.pos_m[1] + R[6 + j] * p.pos_m[2]);
+    c.eb[j] = R[3 * c.bx + j];
+    c.ec[j] = R[3 * c.cx + j];
+    c.u[j] = R[3 * c.ax + j];
+  }
+  c.iux = std::fabs(c.u[0]) > 1e-300 ? 1.0 / c.u[0] : 0.0;
+  c.A = c.u[1] * c.u[1] + c.u[2] * c.u[2];
+  c.i2a = c.A > 1e-24 ? 0.5 / c.A : 0.0;
+  return c;
+}
+
+// The same voxels as sweep_scan, found column by column: along the longest
+// axis of the body's key box, the voxel centres inside the (convex) body at
+// a sub-pose form one run of keys; the run is found in closed form
+// (line_interval), the keys near its ends checked with the same predicate
+// (inside), and only its part outside the previous sub-pose's run (kept from
+// the previous sub-pose) is new. The work per sub-pose is the box's
+// cross-section in columns plus the voxels added, not the body's volume.
+static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, const bw_pose &a,
+                          const bw_pose &b, bool mark_first) {
+  double disp = 0;
+  for (int i = 0; i < 3; ++i) disp += (b.pos_m[i] - a.pos_m[i]) * (b.pos_m[i] - a.pos_m[i]);
+  disp = std::sqrt(disp) + rot_angle(a, b) * body_reach(body);
+  int nsub = std::max(1, (int)std::ceil(disp / (0.5 * map->res)));
+  octomap::OcTree &t = map->tree;
+  const double res = map->res, ires = 1.0 / res;
+  // far above the closed form's rounding (~1e-16 of the body's size), far
+  // below a voxel
+  const double margin = 0.01 * res;
+  // key k's centre is (k - max + 0.5) res
+  const double off = (double)(1 << (t.getTreeDepth() - 1)) - 0.5;
+  long nnew = 0;
+  Marker marker(t);
+  std::vector<long> &runs = map->runs, &prev_runs = map->prev_runs;
+  bw_pose prev = a;
+  Columns pc = columns_of(t, body, a); // the previous sub-pose's columns
+  bool have_prev_runs = false;
+  double q[3];
+  // the run of keys along c.ax (within [k0, k1]) whose centres the body at
+  // pose p covers on the column through q (q[c.ax] ignored); empty if r0 > r1.
+  // Keys whose centres lie in the widened interval are inside except within
+  // 2 margins of its ends, where inside() decides (the body is convex)
+  auto run = [&](const Columns &c, const bw_pose &p, long k0, long k1, long *r0, long *r1) {
+    *r0 = 1;
+    *r1 = 0;
+    const double qb = q[c.bx], qc = q[c.cx];
+    const double x0[3] = {c.o[0] + qb * c.eb[0] + qc * c.ec[0], c.o[1] + qb * c.eb[1] + qc * c.ec[1],
+                          c.o[2] + qb * c.eb[2] + qc * c.ec[2]};
+    double t0, t1;
+    if (body.mesh || c.i2a == 0.0 || c.iux == 0.0) {
+      if (!line_interval(body, x0, c.u, margin, &t0, &t1)) return;
+    } else {
+      // line_interval's cylinder with the per-sub-pose constants: the slab
+      // 0 <= x <= L and the quadratic y² + z² <= R²
+      const double ta = -x0[0] * c.iux, tb = (body.length_m - x0[0]) * c.iux;
+      const double B = 2 * (x0[1] * c.u[1] + x0[2] * c.u[2]),
+                   C = x0[1] * x0[1] + x0[2] * x0[2] - body.radius_m * body.radius_m;
+      double disc = B * B - 4 * c.A * C;
+      if (disc < 0) {
+        double dmin = std::sqrt(std::max(0.0, C - B * B * (0.5 * c.i2a) + body.radius_m * body.radius_m));
+        if (dmin - body.radius_m > margin) return;
+        disc = 0;
+      }
+      const double sq = std::sqrt(disc);
+      const double lo = std::max(std::min(ta, tb), (-B - sq) * c.i2a),
+                   hi = std::min(std::max(ta, tb), (-B + sq) * c.i2a);
+      if (!(lo <= hi + 2 * margin)) return;
+      t0 = lo - margin;
+      t1 = hi + margin;
+    }
+    // the ends in key units, held within a key of [k0, k1] (so that the
+    // conversions to long are defined): the first key at or after x0k, the
+    // last at or before x1k
+    const double klo_d = (double)k0 - 1.0, khi_d = (double)k1 + 1.0;
+    const double x0k = std::min(std::max(t0 * ires + off, klo_d), khi_d),
+                 x1k = std::min(std::max(t1 * ires + off, klo_d), khi_d);
+    const long i0 = (long)x0k, i1 = (long)x1k; // truncation toward zero
+    long a0 = i0 + (x0k > (double)i0), a1 = i1 - (x1k < (double)i1);
+    a0 = std::max(a0, k0);
+    a1 = std::min(a1, k1);
+    // a key within 2 margins (0.02 keys) of a widened end is checked exactly
+    auto in = [&](long kk, double xend) {
+      if (std::fabs((double)kk - xend) > 2 * margin * ires) return true;
+      q[c.ax] = t.keyToCoord((octomap::key_type)kk);
+      return inside(body, p, q);
+    };
+    while (a0 <= a1 && !in(a0, x0k)) ++a0;
+    while (a1 >= a0 && !in(a1, x1k)) --a1;
+    *r0 = a0;
+    *r1 = a1;
+  };
+  for (int k = mark_first ? 0 : 1; k <= nsub; ++k) {
+    const bw_pose cur = k == 0 ? a : interp(a, b, (double)k / nsub);
+    const Columns c = columns_of(t, body, cur);
+    if (!c.ok) continue; // as sweep_scan: outside the map's range, and prev stays
+    const bool check_prev = k > 0, cached = check_prev && have_prev_runs && pc.ax == c.ax;
+    const long nb = (long)c.khi[c.bx] - c.klo[c.bx] + 1, nc = (long)c.khi[c.cx] - c.klo[c.cx] + 1;
+    const long pnb = (long)pc.khi[pc.bx] - pc.klo[pc.bx] + 1;
+    runs.resize((size_t)(2 * nb * nc));
+    octomap::OcTreeKey key;
+    for (long ib = 0; ib < nb; ++ib)
+      for (long ic = 0; ic < nc; ++ic) {
+        key[c.bx] = (octomap::key_type)(c.klo[c.bx] + ib);
+        key[c.cx] = (octomap::key_type)(c.klo[c.cx] + ic);
+        q[c.bx] = t.keyToCoord(key[c.bx]);
+        q[c.cx] = t.keyToCoord(key[c.cx]);
+        long c0, c1, p0 = 1, p1 = 0;
+        run(c, cur, c.klo[c.ax], c.khi[c.ax], &c0, &c1);
+        runs[(size_t)(2 * (ib * nc + ic))] = c0;
+        runs[(size_t)(2 * (ib * nc + ic) + 1)] = c1;
+        if (c0 > c1) continue;
+        if (check_prev) {
+          // the previous sub-pose's run on this column: kept if the column
+          // was in its box, else computed (exactly as sweep_scan's inside())
+          const long jb = (long)key[c.bx] - pc.klo[c.bx], jc = (long)key[c.cx] - pc.klo[c.cx];
+          const long pnc = (long)pc.khi[pc.cx] - pc.klo[pc.cx] + 1;
+          if (cached && jb >= 0 && jb < pnb && jc >= 0 && jc < pnc) {
+            p0 = std::max(prev_runs[(size_t)(2 * (jb * pnc + jc))], c0);
+            p1 = std::min(prev_runs[(size_t)(2 * (jb * pnc + jc) + 1)], c1);
+          } else {
+            run(pc, prev, c0, c1, &p0, &p1);
+          }
+        }
+        // the keys of [c0, c1] outside [p0, p1]: before it and after it
+        const long seg[2][2] = {{c0, p0 <= p1 ? p0 - 1 : c1}, {p0 <= p1 ? p1 + 1 : c1 + 1, c1}};
+        for (const auto &sg : seg)
+          for (long kk = sg[0]; kk <= sg[1]; ++kk) {
+            key[c.ax] = (octomap::key_type)kk;
+            nnew += marker.mark(key);
+          }
+      }
+    prev = cur;
+    pc = c;
+    std::swap(runs, prev_runs);
+    have_prev_runs = true;
+  }
+  if (nnew) {
+    map->dirty = true;
+    ++map->epoch;
+  }
+  return nnew;
+}
+
+static long sweep(bw_disturbed *map, const bw_disturbed_body &body, const bw_pose &a,
+                  const bw_pose &b, bool mark_first) {
+  return map->method == BW_DISTURBED_SCAN ? sweep_scan(map, body, a, b, mark_first)
+                                          : sweep_columns(map, body, a, b, mark_first);
 }
 
 bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
@@ -298,6 +587,47 @@ bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
     map->last = *pose;
   }
   if (nmarked) *nmarked = n;
+  return BW_OK;
+}
+
+void bw_disturbed_set_method(bw_disturbed *map, bw_disturbed_method method) {
+  if (map) map->method = method;
+}
+
+// the voxels of map a's occupied leaves (a pruned leaf stands for all its
+// voxels) that b does not hold occupied
+static long count_missing(const bw_disturbed *a, const bw_disturbed *b) {
+  const octomap::OcTree &ta = a->tree, &tb = b->tree;
+  const unsigned maxd = ta.getTreeDepth();
+  long n = 0;
+  for (auto it = ta.begin_leafs(), end = ta.end_leafs(); it != end; ++it) {
+    if (!ta.isNodeOccupied(*it)) continue;
+    const octomap::OcTreeKey k0 = it.getKey();
+    const unsigned side = 1u << (maxd - it.getDepth());
+    // the leaf's key is its centre's key; its voxels start side/2 below
+    const unsigned base[3] = {k0[0] - side / 2, k0[1] - side / 2, k0[2] - side / 2};
+    for (unsigned i = 0; i < side; ++i)
+      for (unsigned j = 0; j < side; ++j)
+        for (unsigned l = 0; l < side; ++l) {
+          octomap::OcTreeKey k((octomap::key_type)(base[0] + i), (octomap::key_type)(base[1] + j),
+                               (octomap::key_type)(base[2] + l));
+          const octomap::OcTreeNode *nb = tb.search(k);
+          if (!(nb && tb.isNodeOccupied(nb))) ++n;
+        }
+  }
+  return n;
+}
+
+bw_status bw_disturbed_compare(const bw_disturbed *a, const bw_disturbed *b, long *only_a,
+                               long *only_b, char *err, size_t errlen) {
+  if (!a || !b || !only_a || !only_b)
+    return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: a required argument is NULL");
+  if (a->tree.getResolution() != b->tree.getResolution())
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "disturbed map: resolutions %g m and %g m differ: voxels not comparable",
+                     a->tree.getResolution(), b->tree.getResolution());
+  *only_a = count_missing(a, b);
+  *only_b = count_missing(b, a);
   return BW_OK;
 }
 

@@ -224,6 +224,21 @@ bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
                              const bw_pose *pose, long *nmarked, char *err,
                              size_t errlen);
 
+/* how sweeps find the voxels to mark; both mark the same set (the voxels whose
+ * centre the body covers at a sub-pose). COLUMNS (the default): per sub-pose,
+ * the run of covered voxel centres along each column of the body's box is
+ * found in closed form, and only its part the previous sub-pose did not cover
+ * is visited: the cost grows with the box's cross-section and the voxels
+ * added. SCAN: every voxel of the box is tested at every sub-pose (the
+ * original method, kept as the reference for tests and benchmarks). */
+typedef enum { BW_DISTURBED_COLUMNS = 0, BW_DISTURBED_SCAN = 1 } bw_disturbed_method;
+void bw_disturbed_set_method(bw_disturbed *map, bw_disturbed_method method);
+
+/* voxel sets compared: *only_a voxels are marked in a but not in b, *only_b
+ * the other way round. BW_EINPUT if the resolutions differ. */
+bw_status bw_disturbed_compare(const bw_disturbed *a, const bw_disturbed *b, long *only_a,
+                               long *only_b, char *err, size_t errlen);
+
 /* 1 if the world point p_m (m) lies in a disturbed voxel, else 0 (cached: the map
  * is mutated, one map per thread) */
 int bw_disturbed_query(bw_disturbed *map, const double p_m[3]);

@@ -1,6 +1,7 @@
 /* tests/test_media_disturbed.c — the disturbed-soil map (OctoMap shim): swept
  * volume against the swept cylinder, .bt round trip, tracking, cached queries,
- * and the kernel's disturbed_factor */
+ * the column method against the original scan (same voxels on s_curve's path
+ * and a turning run), and the kernel's disturbed_factor */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -179,6 +180,127 @@ static void test_disturbed_factor(void **state) {
   bw_disturbed_free(map);
 }
 
+/* Both marking methods over one pose sequence: the column method (default)
+ * must mark exactly the voxels of the original scan, and report the same
+ * counts. path(i, n, body, &pose) gives pose i of n. */
+typedef void (*path_fn)(int i, int n, bw_pose *p);
+
+static void compare_methods(const char *what, const bw_disturbed_body *body, double h,
+                            path_fn path, int n) {
+  char err[256];
+  bw_disturbed *col, *scan;
+  assert_int_equal(bw_disturbed_create(h, &col, err, sizeof err), BW_OK);
+  assert_int_equal(bw_disturbed_create(h, &scan, err, sizeof err), BW_OK);
+  bw_disturbed_set_method(scan, BW_DISTURBED_SCAN);
+  long ncol = 0, nscan = 0, events = 0;
+  for (int i = 0; i <= n; ++i) {
+    bw_pose p;
+    path(i, n, &p);
+    long a, b;
+    assert_int_equal(bw_disturbed_track(col, body, &p, &a, err, sizeof err), BW_OK);
+    assert_int_equal(bw_disturbed_track(scan, body, &p, &b, err, sizeof err), BW_OK);
+    assert_int_equal(a, b); /* the same new voxels at every event */
+    ncol += a;
+    nscan += b;
+    events += a > 0;
+  }
+  long only_col = -1, only_scan = -1;
+  assert_int_equal(bw_disturbed_compare(col, scan, &only_col, &only_scan, err, sizeof err), BW_OK);
+  double vc = bw_disturbed_volume(col), vs = bw_disturbed_volume(scan);
+  printf("  %s: %ld events, %ld voxels (%.4e m^3); only in columns %ld, only in scan %ld\n", what,
+         events, ncol, vc, only_col, only_scan);
+  assert_true(events > 10);
+  assert_int_equal(only_col, 0);
+  assert_int_equal(only_scan, 0);
+  assert_true(vc == vs);
+  assert_true(fabs(vc - ncol * h * h * h) < 1e-9 * vc);
+  /* a changed map is told apart: one more sweep in one of them */
+  bw_pose p, q;
+  path(n, n, &p);
+  q = p;
+  q.pos_m[2] -= 0.01;
+  assert_int_equal(bw_disturbed_sweep(col, body, &p, &q, &ncol, err, sizeof err), BW_OK);
+  assert_int_equal(bw_disturbed_compare(col, scan, &only_col, &only_scan, err, sizeof err), BW_OK);
+  assert_int_equal(only_col, ncol);
+  assert_int_equal(only_scan, 0);
+  bw_disturbed_free(col);
+  bw_disturbed_free(scan);
+}
+
+/* the s_curve scenario's path: 0.3 m in 20 s over two arcs of radius 0.62 m
+ * turning opposite ways (the robot's measured path), the shell advancing in
+ * 5 Hz strokes that slide back by up to 1 mm each cycle (stick-slip); here
+ * the 6 s about the inflection */
+static void scurve_path(int i, int n, bw_pose *p) {
+  const double T = 20.0, t = 7.0 + 6.0 * i / n, R = 0.62, vbar = 0.3 / T;
+  double s = vbar * t + 0.001 * sin(2 * M_PI * 5 * t), sh = 0.15;
+  double x, y, yaw;
+  if (s <= sh) { /* left turn about (0, R) */
+    yaw = s / R;
+    x = R * sin(yaw);
+    y = R * (1 - cos(yaw));
+  } else { /* right turn, continuing smoothly */
+    double y0 = sh / R, xc = R * sin(y0) + R * sin(y0), yc = R * (1 - cos(y0)) - R * cos(y0);
+    yaw = y0 - (s - sh) / R;
+    x = xc - R * sin(yaw);
+    y = yc + R * cos(yaw);
+  }
+  double pos[3] = {x, y, -0.045};
+  bw_pose_from_rpy(p, pos, 0, 0, yaw);
+}
+
+/* a tight turn while diving and rolling: radius 0.12 m, 0.3 rad of yaw,
+ * pitch down to 0.2 rad, the shell rolling by 0.6 rad */
+static void turn_path(int i, int n, bw_pose *p) {
+  const double u = (double)i / n, R = 0.12, yaw = 0.3 * u, pitch = 0.2 * u;
+  double pos[3] = {R * sin(yaw) + 0.0007, R * (1 - cos(yaw)) - 0.0013, -0.06 - 0.02 * u};
+  bw_pose_from_rpy(p, pos, 0.6 * u, pitch, yaw);
+}
+
+static void test_methods_agree(void **state) {
+  (void)state;
+  bw_disturbed_body shell = {0.016, 0.2, NULL};
+  compare_methods("s_curve, 2 mm", &shell, 0.002, scurve_path, 2400);
+  compare_methods("turning run, 2 mm", &shell, 0.002, turn_path, 1000);
+  /* a convex mesh (a 12-sided prism) on the turning run, 4 mm */
+  shape s = shape_cylinder(0.016, 0.1, 12, 0);
+  for (int i = 0; i < s.nv; ++i) s.v[3 * i] += 0.05;
+  bw_mesh mesh = shape_mesh(&s);
+  shape_free(&s);
+  bw_disturbed_body hull = {0, 0, &mesh};
+  compare_methods("turning run, 12-gon mesh, 4 mm", &hull, 0.004, turn_path, 200);
+  bw_mesh_free(&mesh);
+}
+
+/* sweeping on into a map read back from a .bt file marks the same voxels as
+ * the map it was written from */
+static void test_sweep_after_read(void **state) {
+  (void)state;
+  char err[256], path[128];
+  bw_disturbed_body shell = {0.016, 0.2, NULL};
+  bw_disturbed *m, *back;
+  assert_int_equal(bw_disturbed_create(0.002, &m, err, sizeof err), BW_OK);
+  bw_pose a, b, c;
+  turn_path(0, 4, &a);
+  turn_path(1, 4, &b);
+  turn_path(2, 4, &c);
+  assert_int_equal(bw_disturbed_sweep(m, &shell, &a, &b, NULL, err, sizeof err), BW_OK);
+  snprintf(path, sizeof path, "test_media_disturbed_read_%ld.bt", (long)getpid());
+  assert_int_equal(bw_disturbed_write(m, path, err, sizeof err), BW_OK);
+  assert_int_equal(bw_disturbed_read(path, &back, err, sizeof err), BW_OK);
+  unlink(path);
+  long n1, n2, only1, only2;
+  assert_int_equal(bw_disturbed_sweep(m, &shell, &b, &c, &n1, err, sizeof err), BW_OK);
+  assert_int_equal(bw_disturbed_sweep(back, &shell, &b, &c, &n2, err, sizeof err), BW_OK);
+  assert_true(n1 > 0);
+  assert_int_equal(n1, n2);
+  assert_int_equal(bw_disturbed_compare(m, back, &only1, &only2, err, sizeof err), BW_OK);
+  assert_int_equal(only1, 0);
+  assert_int_equal(only2, 0);
+  bw_disturbed_free(m);
+  bw_disturbed_free(back);
+}
+
 static void test_errors(void **state) {
   (void)state;
   char err[256];
@@ -203,6 +325,8 @@ int main(void) {
       cmocka_unit_test(test_tracking),
       cmocka_unit_test(test_mesh_sweep),
       cmocka_unit_test(test_disturbed_factor),
+      cmocka_unit_test(test_methods_agree),
+      cmocka_unit_test(test_sweep_after_read),
       cmocka_unit_test(test_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
