@@ -11,6 +11,7 @@
 #include <stdlib.h>
 
 #include "cosim.h"
+#include "cosim_cmd.h"
 #include "scenario.h"
 #include "spec_defs.h"
 #include "engine.h"
@@ -30,7 +31,7 @@ static int load(bw_spec *s, const char *law, double duration_s) {
   char a[128];
   snprintf(a, sizeof a, "medium.law=%s", law);
   bw_scenario_set(s, a, err, sizeof err);
-  s->sim.duration_s = duration_s;
+  if (duration_s > 0) s->sim.duration_s = duration_s; /* else the file's */
   return 0;
 }
 
@@ -89,6 +90,51 @@ int main(int argc, char **argv) {
     bw_bench_record(&b, name, "per step: disturbed map", p.disturbed_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "per step: output", p.output_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "net displacement", sum.net_displacement_m, "m", 1, "");
+  }
+
+  /* 1b. s_curve under rft as `burrow run` writes it: the scenario's own
+   * duration, the default outputs (snapshots every cosim.snapshot_every
+   * samples on the writer thread, path.vtp, disturbed.bt, robot.pvd) into a
+   * temporary folder; wall time of the whole call, best of repeats */
+  {
+    bw_spec s;
+    if (load(&s, "rft", 0)) return 1;
+    char dir[] = "/tmp/bench_cosim_XXXXXX";
+    if (!mkdtemp(dir)) return fprintf(stderr, "bench_cosim: no temporary folder\n"), 1;
+    int reps = quick ? 1 : 5;
+    double best = INFINITY;
+    bw_cosim_profile p, bp;
+    memset(&bp, 0, sizeof bp);
+    int nsnap = 0;
+    for (int r = 0; r < reps; ++r) {
+      bw_traj t;
+      bw_run_summary sum;
+      char e2[512];
+      double t0 = bw_bench_now();
+      bw_status st = bw_cosim_command_run(&s, dir, 0, 0, NULL, &t, &sum, &p, e2, sizeof e2);
+      double w = bw_bench_now() - t0;
+      nsnap = s.cosim.snapshot_every > 0 ? (t.n + s.cosim.snapshot_every - 1) / s.cosim.snapshot_every : 0;
+      bw_traj_free(&t);
+      if (st != BW_OK) return fprintf(stderr, "bench_cosim: %s\n", e2), 1;
+      if (w < best) best = w, bp = p;
+    }
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) fprintf(stderr, "bench_cosim: could not remove %s\n", dir);
+    char note[200];
+    snprintf(note, sizeof note, "%.0f s simulated, default outputs incl. %d snapshots; target >= 60",
+             s.sim.duration_s, nsnap);
+    const char *nm = "s_curve_rft_outputs";
+    bw_bench_record(&b, nm, "realtime factor", s.sim.duration_s / best, "x", reps, note);
+    bw_bench_record(&b, nm, "wall time", best, "s", reps, "bw_cosim_command_run, best of repeats");
+    double us = 1e6 / (double)bp.steps;
+    bw_bench_record(&b, nm, "per step: total", bp.total_s * us, "us/step", reps, "");
+    bw_bench_record(&b, nm, "per step: medium", bp.medium_s * us, "us/step", reps, "");
+    bw_bench_record(&b, nm, "per step: engine", bp.engine_s * us, "us/step", reps, "");
+    bw_bench_record(&b, nm, "per step: disturbed map", bp.disturbed_s * us, "us/step", reps,
+                    "target <= 1");
+    bw_bench_record(&b, nm, "per step: output", bp.output_s * us, "us/step", reps,
+                    "snapshots; target <= 0.5");
   }
 
   /* 2. cost per step vs facet count: rft, the medium evaluated every step

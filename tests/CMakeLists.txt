@@ -18,6 +18,8 @@ bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
 set(BW_APP_DIR ${PROJECT_SOURCE_DIR}/cosim/app)
 bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_app)
 target_include_directories(test_scenario PRIVATE ${BW_APP_DIR})
+bw_add_test(test_vtk SOURCES test_vtk.c LIBS burrow_app)
+target_include_directories(test_vtk PRIVATE ${BW_APP_DIR})
 bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_app)
 target_include_directories(test_cosim PRIVATE ${BW_APP_DIR} ${PROJECT_SOURCE_DIR}/cosim)
 # the loop from a def built in C: the library alone, no scenario file

@@ -59,7 +59,7 @@ expect 2 "--model frob: expected one of reduced\|cosim" -- run "$src/scenarios/s
 
 # ---- the 3D co-simulation: files for ParaView and octovis ----
 expect 0 "cosim model" -- run "$src/scenarios/s_curve.ini" --set sim.duration_s=2 --out co
-for f in trajectory.csv summary.json disturbed.bt robot.pvd robot_000000.vtp path_top.png; do
+for f in trajectory.csv summary.json disturbed.bt robot.pvd robot_000000.vtp path.vtp path_top.png; do
   if [ -s "co/$f" ]; then ok; else bad "cosim run did not write $f"; fi
 done
 if grep -q '"model":[[:space:]]*"cosim"' co/summary.json && head -c 16 co/disturbed.bt | grep -q "Octomap"; then ok; else bad "cosim summary or .bt header"; fi
@@ -67,6 +67,7 @@ if grep -q '<VTKFile type="Collection"' co/robot.pvd && grep -q '<VTKFile type="
 # the same scenario twice gives the same bytes
 "$burrow" run "$src/scenarios/s_curve.ini" --set sim.duration_s=2 --out co2 --quiet > /dev/null 2>&1
 if cmp -s co/trajectory.csv co2/trajectory.csv; then ok; else bad "cosim trajectory.csv differs between two runs"; fi
+if cmp -s co/robot_000050.vtp co2/robot_000050.vtp && cmp -s co/path.vtp co2/path.vtp; then ok; else bad "cosim snapshots differ between two runs"; fi
 # Ctrl-C: the run stops, keeps what it has, leaves nothing half-written
 "$burrow" run "$src/scenarios/s_curve.ini" --set sim.duration_s=100000 --out intr --quiet > /dev/null 2> intr.err &
 pid=$!

@@ -329,7 +329,7 @@ static void print_run_summary(const char *dir, const bw_spec *s, const bw_run_su
            sum->seg[i].phi0_deg, 1e3 * sum->seg[i].rms_m);
   printf("results: %s/{trajectory.csv, summary.json%s%s}\n", dir,
          s->output.plots ? ", path_top.png, path_side.png, axial.png, inner.png" : "",
-         strcmp(sum->model, "cosim") == 0 ? ", disturbed.bt, robot.pvd, obstacles.vtp" : "");
+         strcmp(sum->model, "cosim") == 0 ? ", disturbed.bt, robot.pvd, path.vtp, obstacles.vtp" : "");
 }
 
 /* run the scenario's model (cosim or reduced); traj and sum always set */
@@ -337,7 +337,8 @@ static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts 
                            bw_run_summary *sum, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
   if (s->sim.model == BW_MODEL_COSIM)
-    return bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t, sum, err, errlen);
+    return bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t, sum, NULL, err,
+                                errlen);
   return bw_spec_reduced_run(s, t, sum, err, errlen);
 }
 
@@ -535,7 +536,7 @@ int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   if (st == BW_OK && vtp) {
     bw_vtp_piece piece = {&mesh, pose, ff};
-    st = bw_vtp_write(vtp, &piece, 1, NULL, 0, err, sizeof err);
+    st = bw_vtp_write(vtp, &piece, 1, err, sizeof err);
   }
   if (st == BW_OK) {
     cJSON *root = cJSON_CreateObject();

@@ -12,6 +12,9 @@
 #include "output.h"
 #include "vtk.h"
 
+/* parts per snapshot (bw_cosim_snapshot: shell, tip) */
+#define VTP_PARTS 2
+
 /* what the hooks need while a run goes on */
 typedef struct {
   const char *dir;
@@ -19,16 +22,8 @@ typedef struct {
   int nsnap, capsnap;
   double *snap_t;
   char (*snap_file)[32];
-  const bw_traj *traj; /* the run's trajectory (filled as it goes) */
-  int last_sample;
+  bw_vtp_writer *vtp; /* writes the snapshots on its own thread */
 } run_ctx;
-
-static bw_status on_sample(void *user, const bw_traj *traj, int i) {
-  run_ctx *x = user;
-  x->traj = traj;
-  x->last_sample = i;
-  return BW_OK;
-}
 
 static void on_progress(void *user, double t, double t_end) {
   run_ctx *x = user;
@@ -51,17 +46,22 @@ static bw_status on_snapshot(void *user, const bw_cosim_snapshot *snap) {
   }
   snprintf(name, sizeof name, "robot_%06d.vtp", snap->sample);
   bw_path_join(path, sizeof path, x->dir, name);
-  bw_vtp_piece pieces[2];
-  int np = snap->npart < 2 ? snap->npart : 2;
+  bw_vtp_piece pieces[VTP_PARTS];
+  const bw_mesh *meshes[VTP_PARTS];
+  int np = snap->npart < VTP_PARTS ? snap->npart : VTP_PARTS;
   for (int i = 0; i < np; ++i) {
-    pieces[i].mesh = snap->part[i].mesh;
+    pieces[i].mesh = meshes[i] = snap->part[i].mesh;
     pieces[i].pose = snap->part[i].pose;
     pieces[i].facet_force_n = snap->part[i].facet_force_n;
   }
-  /* the path so far, as a polyline in the same file */
-  int n = x->traj ? x->last_sample + 1 : 0;
-  bw_status st = bw_vtp_write(path, pieces, np, n > 1 ? x->traj->pos : NULL, n > 1 ? n : 0, err, sizeof err);
-  if (st != BW_OK) return st;
+  bw_status st = BW_OK;
+  /* the first snapshot lays out the files (the meshes do not change) */
+  if (!x->vtp) st = bw_vtp_writer_open(&x->vtp, meshes, np, err, sizeof err);
+  if (st == BW_OK) st = bw_vtp_writer_put(x->vtp, path, pieces, err, sizeof err);
+  if (st != BW_OK) {
+    fprintf(stderr, "burrow: %s\n", err);
+    return st;
+  }
   x->snap_t[x->nsnap] = snap->t_s;
   snprintf(x->snap_file[x->nsnap], sizeof x->snap_file[0], "%s", name);
   ++x->nsnap;
@@ -135,7 +135,7 @@ static bw_status write_obstacles(const char *dir, bw_engine *e, char *err, size_
   }
   char path[1200];
   bw_path_join(path, sizeof path, dir, "obstacles.vtp");
-  if (st == BW_OK) st = bw_vtp_write(path, pieces, n, NULL, 0, err, errlen);
+  if (st == BW_OK) st = bw_vtp_write(path, pieces, n, err, errlen);
   for (int i = 0; i < made; ++i) bw_mesh_free(&meshes[i]);
   free(meshes);
   free(pieces);
@@ -144,7 +144,7 @@ static bw_status write_obstacles(const char *dir, bw_engine *e, char *err, size_
 
 bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, int profile,
                                volatile sig_atomic_t *stop, bw_traj *traj, bw_run_summary *sum,
-                               char *err, size_t errlen) {
+                               bw_cosim_profile *prof, char *err, size_t errlen) {
   bw_cosim *c = NULL;
   memset(traj, 0, sizeof *traj);
   memset(sum, 0, sizeof *sum);
@@ -161,19 +161,23 @@ bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, 
   bw_cosim_hooks h;
   memset(&h, 0, sizeof h);
   h.user = &x;
-  h.sample = on_sample;
   h.progress = on_progress;
   h.snapshot_every = s->cosim.snapshot_every;
   h.snapshot = on_snapshot;
   h.stop = stop;
   bw_status run = bw_cosim_run(c, traj, sum, &h, err, errlen);
   bw_progress_end(&x.prog);
-  /* what the run produced so far stays valid: the map and the collection */
+  /* what the run produced so far stays valid: the snapshots queued, the map,
+   * the path and the collection */
   char path[1200], msg[1024];
-  st = BW_OK;
-  if (run == BW_OK || run == BW_EDIVERGED || run == BW_EINTERRUPTED) {
+  st = bw_vtp_writer_close(x.vtp, msg, sizeof msg);
+  if (st == BW_OK && (run == BW_OK || run == BW_EDIVERGED || run == BW_EINTERRUPTED)) {
     bw_path_join(path, sizeof path, dir, "disturbed.bt");
     st = bw_disturbed_write(bw_cosim_disturbed(c), path, msg, sizeof msg);
+    if (st == BW_OK && traj->n > 0) {
+      bw_path_join(path, sizeof path, dir, "path.vtp");
+      st = bw_vtp_write_path(path, traj->pos, traj->t, traj->n, msg, sizeof msg);
+    }
     if (st == BW_OK && x.nsnap > 0) {
       const char **files = malloc(sizeof *files * (size_t)x.nsnap);
       for (int i = 0; files && i < x.nsnap; ++i) files[i] = x.snap_file[i];
@@ -182,6 +186,7 @@ bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, 
       free(files);
     }
   }
+  if (prof) bw_cosim_get_profile(c, prof);
   if (profile) {
     bw_cosim_profile p;
     bw_cosim_get_profile(c, &p);
