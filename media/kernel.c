@@ -22,10 +22,20 @@
 
 #include "media_internal.h"
 
+/* the re-checked facets of one chunk, gathered into contiguous arrays (so
+ * that surface_geometry's loop reads no index and vectorises): centroid - ρ,
+ * normal, area, and the vertex offsets δ_k (k = 0..2) */
+typedef struct {
+  double rx[BW_B], ry[BW_B], rz[BW_B], nx[BW_B], ny[BW_B], nz[BW_B], area[BW_B];
+  double dx[3][BW_B], dy[3][BW_B], dz[3][BW_B];
+} bw_kcand_block;
+
 /* per-thread buffers: kept in the workspace, not on the stack */
 struct bw_kernel_scratch {
   bw_kterms T;  /* the fast path's per-facet terms, one chunk */
   bw_kgeo_block G; /* geometries of re-checked facets, one chunk */
+  bw_kcand_block C; /* their mesh data, gathered */
+  double clip[BW_B]; /* 1 where such a facet is cut by the surface */
   double *fac;  /* stress factor per facet in disturbed soil (cap)   */
   double *ones; /* 1 per facet: the factor outside disturbed soil (cap) */
   int *cand;    /* facets to re-check exactly (cap)                   */
@@ -268,43 +278,65 @@ static void sums_to_world(const bw_pose *pose, double s[S_COUNT]) {
  * (∫ S x dA = A/12 (9 S̄ x̄ + Σ S_k x_k)); the corner's S vanishes at Q_j, Q_l.
  * A facet found fully buried gets the whole triangle (the fast rule's
  * integrals), one above the surface nothing. Returns the clipped count. */
-BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_mesh *mesh,
-                                             const int *restrict cand, int n,
-                                             bw_kgeo_block *restrict G) {
-  const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2], k0 = fr->k0;
-  const double *restrict cx = mesh->cx, *restrict cy = mesh->cy, *restrict cz = mesh->cz;
-  const double *restrict mnx = mesh->nx, *restrict mny = mesh->ny, *restrict mnz = mesh->nz;
-  const double *restrict mar = mesh->area, *restrict vo = mesh->voff;
+/* gather the mesh data of facets cand[0 .. n-1] into C */
+static void gather_cands(const bw_kframe *fr, const bw_mesh *mesh, const int *restrict cand,
+                         int n, bw_kcand_block *restrict C) {
   const size_t np = (size_t)mesh->nfacet_pad;
-  int nclip = 0;
+  const double *vo = mesh->voff;
   for (int k = 0; k < n; ++k) {
     const size_t i = (size_t)cand[k];
-    const double rx = cx[i] - fr->rho[0], ry = cy[i] - fr->rho[1], rz = cz[i] - fr->rho[2];
-    const double dc = fr->dref - (g0 * rx + g1 * ry + g2 * rz), A = mar[i];
-    double X[3], Y[3], Z[3], d[3]; /* vertices relative to ρ, and their depths */
+    C->rx[k] = mesh->cx[i] - fr->rho[0];
+    C->ry[k] = mesh->cy[i] - fr->rho[1];
+    C->rz[k] = mesh->cz[i] - fr->rho[2];
+    C->nx[k] = mesh->nx[i];
+    C->ny[k] = mesh->ny[i];
+    C->nz[k] = mesh->nz[i];
+    C->area[k] = mesh->area[i];
     for (int v = 0; v < 3; ++v) {
       const double *dv = vo + 3 * (size_t)v * np + i;
-      X[v] = rx + dv[0];
-      Y[v] = ry + dv[np];
-      Z[v] = rz + dv[2 * np];
-      d[v] = dc - (g0 * dv[0] + g1 * dv[np] + g2 * dv[2 * np]);
+      C->dx[v][k] = dv[0];
+      C->dy[v][k] = dv[np];
+      C->dz[v][k] = dv[2 * np];
     }
-    const int b0 = d[0] > 0.0, b1 = d[1] > 0.0, b2 = d[2] > 0.0, nbur = b0 + b1 + b2;
+  }
+}
+
+BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_kcand_block *restrict C,
+                                             int n, bw_kgeo_block *restrict G,
+                                             double *restrict clip) {
+  const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2], k0 = fr->k0;
+  for (int k = 0; k < n; ++k) {
+    const double rx = C->rx[k], ry = C->ry[k], rz = C->rz[k];
+    const double dc = fr->dref - (g0 * rx + g1 * ry + g2 * rz), A = C->area[k];
+    double X[3], Y[3], Z[3], d[3]; /* vertices relative to ρ, and their depths */
+    for (int v = 0; v < 3; ++v) {
+      const double dvx = C->dx[v][k], dvy = C->dy[v][k], dvz = C->dz[v][k];
+      X[v] = rx + dvx;
+      Y[v] = ry + dvy;
+      Z[v] = rz + dvz;
+      d[v] = dc - (g0 * dvx + g1 * dvy + g2 * dvz);
+    }
+    /* buried flags and count as doubles: int lanes beside double lanes would
+     * stop the loop vectorising */
+    const double b0 = d[0] > 0.0 ? 1.0 : 0.0, b1 = d[1] > 0.0 ? 1.0 : 0.0,
+                 b2 = d[2] > 0.0 ? 1.0 : 0.0, nbur = b0 + b1 + b2;
     const double mn = bw_mind(bw_mind(d[0], d[1]), d[2]), mx = bw_maxd(bw_maxd(d[0], d[1]), d[2]);
-    nclip += (mn < 0.0) & (mx > 0.0);
-    /* L and the two others in the facet's cyclic order */
-    const int l0 = (b0 != b1) & (b0 != b2), l1 = (b1 != b0) & (b1 != b2);
-    const double xL = l0 ? X[0] : l1 ? X[1] : X[2], xj = l0 ? X[1] : l1 ? X[2] : X[0],
-                 xl = l0 ? X[2] : l1 ? X[0] : X[1];
-    const double yL = l0 ? Y[0] : l1 ? Y[1] : Y[2], yj = l0 ? Y[1] : l1 ? Y[2] : Y[0],
-                 yl = l0 ? Y[2] : l1 ? Y[0] : Y[1];
-    const double zL = l0 ? Z[0] : l1 ? Z[1] : Z[2], zj = l0 ? Z[1] : l1 ? Z[2] : Z[0],
-                 zl = l0 ? Z[2] : l1 ? Z[0] : Z[1];
-    const double dL = l0 ? d[0] : l1 ? d[1] : d[2], dj = l0 ? d[1] : l1 ? d[2] : d[0],
-                 dl = l0 ? d[2] : l1 ? d[0] : d[1];
+    clip[k] = (mn < 0.0) & (mx > 0.0) ? 1.0 : 0.0; /* counted below: an int sum
+                                                       here would stop the loop vectorising */
+    /* L and the two others in the facet's cyclic order; vertex v is alone on
+     * its side when |2 b_v - b_others| = 2 (one double compare per select) */
+    const double a0 = fabs(2.0 * b0 - b1 - b2), a1 = fabs(2.0 * b1 - b0 - b2);
+    const double xL = a0 == 2.0 ? X[0] : a1 == 2.0 ? X[1] : X[2], xj = a0 == 2.0 ? X[1] : a1 == 2.0 ? X[2] : X[0],
+                 xl = a0 == 2.0 ? X[2] : a1 == 2.0 ? X[0] : X[1];
+    const double yL = a0 == 2.0 ? Y[0] : a1 == 2.0 ? Y[1] : Y[2], yj = a0 == 2.0 ? Y[1] : a1 == 2.0 ? Y[2] : Y[0],
+                 yl = a0 == 2.0 ? Y[2] : a1 == 2.0 ? Y[0] : Y[1];
+    const double zL = a0 == 2.0 ? Z[0] : a1 == 2.0 ? Z[1] : Z[2], zj = a0 == 2.0 ? Z[1] : a1 == 2.0 ? Z[2] : Z[0],
+                 zl = a0 == 2.0 ? Z[2] : a1 == 2.0 ? Z[0] : Z[1];
+    const double dL = a0 == 2.0 ? d[0] : a1 == 2.0 ? d[1] : d[2], dj = a0 == 2.0 ? d[1] : a1 == 2.0 ? d[2] : d[0],
+                 dl = a0 == 2.0 ? d[2] : a1 == 2.0 ? d[0] : d[1];
     /* weights of the whole triangle and of the corner */
-    const double wt = nbur >= 2 ? 1.0 : 0.0;
-    const double wc = nbur == 1 ? 1.0 : nbur == 2 ? -1.0 : 0.0;
+    const double wt = nbur >= 2.0 ? 1.0 : 0.0;
+    const double wc = nbur == 1.0 ? 1.0 : nbur == 2.0 ? -1.0 : 0.0;
     /* L is alone on its side, so d_L - d_j != 0 whenever the corner counts */
     const double tj = dL / (wc != 0.0 ? dL - dj : 1.0), tl = dL / (wc != 0.0 ? dL - dl : 1.0);
     const double qjx = xL + tj * (xj - xL), qjy = yL + tj * (yj - yL), qjz = zL + tj * (zj - zL);
@@ -328,7 +360,7 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_mesh 
                  ez = (At * rz + Ac * ccz) * ia;
     const double dcen = (At * dc + Ac * dL * third) * ia;
     const double ii = i0 > 0.0 ? 1.0 / i0 : 0.0;
-    const double nx = mnx[i], ny = mny[i], nz = mnz[i];
+    const double nx = C->nx[k], ny = C->ny[k], nz = C->nz[k];
     G->nx[k] = nx;
     G->ny[k] = ny;
     G->nz[k] = nz;
@@ -343,6 +375,8 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_mesh 
     G->area[k] = area;
     G->vol[k] = -dcen * (g0 * nx + g1 * ny + g2 * nz) * area;
   }
+  int nclip = 0;
+  for (int k = 0; k < n; ++k) nclip += clip[k] != 0.0;
   return nclip;
 }
 
@@ -423,7 +457,8 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
     /* no layers and no disturbed soil: in chunks, branch-free */
     for (int c0 = 0; c0 < ncand; c0 += BW_B) {
       const int n = ncand - c0 < BW_B ? ncand - c0 : BW_B;
-      nclip += surface_geometry(&fr, mesh, sc->cand + c0, n, &sc->G);
+      gather_cands(&fr, mesh, sc->cand + c0, n, &sc->C);
+      nclip += surface_geometry(&fr, &sc->C, n, &sc->G, sc->clip);
       m->law->block(&fr, &sc->G, n, T);
       for (int k = 0; k < n; ++k) {
         for (int q = 0; q < nsum; ++q) sums[q] += T->t[q][k];

@@ -16,8 +16,10 @@ add_library(burrow_app STATIC
   cosim_cmd.c
   validate.c)
 target_include_directories(burrow_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# the snapshot writer's thread (vtk.c)
+find_package(Threads REQUIRED)
 target_link_libraries(burrow_app PUBLIC burrow_cosim PkgConfig::INIH PkgConfig::CJSON
-                      PRIVATE PkgConfig::PLPLOT OpenMP::OpenMP_C burrow_flags m)
+                      PRIVATE PkgConfig::PLPLOT OpenMP::OpenMP_C Threads::Threads burrow_flags m)
 
 add_executable(burrow main.c)
 target_include_directories(burrow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
