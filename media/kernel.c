@@ -399,6 +399,18 @@ BW_KERNEL_CLONES static double chunk_sums(const bw_kterms *restrict T, int n, in
   return nc;
 }
 
+/* sums[q] += T[q][k] for k = 0 .. n-1 in order (q < nsum); inlined with a
+ * constant nsum, so that the sums stay in registers */
+static inline __attribute__((always_inline)) void add_in_order(const bw_kterms *restrict T,
+                                                               int n, int nsum,
+                                                               double *restrict sums) {
+  double a[S_COUNT];
+  for (int q = 0; q < nsum; ++q) a[q] = sums[q];
+  for (int k = 0; k < n; ++k)
+    for (int q = 0; q < nsum; ++q) a[q] += T->t[q][k];
+  for (int q = 0; q < nsum; ++q) sums[q] = a[q];
+}
+
 static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *work,
                      const bw_pose *pose, double *ff, double sums[S_COUNT]) {
   const bw_medium *m = c->m;
@@ -460,11 +472,12 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
       gather_cands(&fr, mesh, sc->cand + c0, n, &sc->C);
       nclip += surface_geometry(&fr, &sc->C, n, &sc->G, sc->clip);
       m->law->block(&fr, &sc->G, n, T);
-      for (int k = 0; k < n; ++k) {
-        for (int q = 0; q < nsum; ++q) sums[q] += T->t[q][k];
-        if (ff)
+      if (nsum == S_CAND) add_in_order(T, n, S_CAND, sums);
+      else
+        add_in_order(T, n, S_QX, sums);
+      if (ff)
+        for (int k = 0; k < n; ++k)
           for (int r = 0; r < 3; ++r) ff[3 * sc->cand[c0 + k] + r] = T->t[S_FX + r][k];
-      }
     }
     ncand = 0;
   }
