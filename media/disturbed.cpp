@@ -626,8 +626,12 @@ bw_status bw_disturbed_compare(const bw_disturbed *a, const bw_disturbed *b, lon
     return bw_errorf(BW_EINPUT, err, errlen,
                      "disturbed map: resolutions %g m and %g m differ: voxels not comparable",
                      a->tree.getResolution(), b->tree.getResolution());
-  *only_a = count_missing(a, b);
-  *only_b = count_missing(b, a);
+  try { // OctoMap's leaf iterators allocate
+    *only_a = count_missing(a, b);
+    *only_b = count_missing(b, a);
+  } catch (const std::bad_alloc &) {
+    return bw_errorf(BW_ENOMEM, err, errlen, "disturbed map: out of memory comparing maps");
+  }
   return BW_OK;
 }
 
