@@ -110,8 +110,11 @@ int main(int argc, char **argv) {
         bw_medium_result r;
         double ref[3] = {pos[0], pos[1], pos[2]};
         bw_medium_eval(&m, &mesh, &w, &p, &tw, ref, NULL, 0, NULL, &r, err, sizeof err);
-        snprintf(note, sizeof note, "%d facets, %d clipped, %.2f us/call", mesh.nfacet,
-                 r.nclipped, t * 1e6);
+        /* the targets at 2,000 facets: fully buried <= 3 ns (paper), <= 6 ns
+         * (rft); partly buried <= 8 ns */
+        const double target = part ? 8.0 : law ? 6.0 : 3.0;
+        snprintf(note, sizeof note, "%d facets, %d clipped, %.2f us/call; target <= %g ns",
+                 mesh.nfacet, r.nclipped, t * 1e6, target);
         bw_bench_record(&b, name, "time per facet", t * 1e9 / mesh.nfacet, "ns", repeats, note);
         if (law == 1 && part == 0) {
           double ta = time_eval(&m, &mesh, &w, &p, &tw, BW_EVAL_AXIAL, repeats, batch, NULL);
@@ -166,8 +169,8 @@ int main(int argc, char **argv) {
     double tstep = (cpu_now() - t0) / nsteps;
     tstep_m[meth] = tstep;
     snprintf(name, sizeof name, "disturbed_track_per_step%s", sfx);
-    snprintf(note, sizeof note, "%d steps of 10 um, %d marking events, %ld new voxels (%s)",
-             nsteps, nevents, nvox, mname);
+    snprintf(note, sizeof note, "%d steps of 10 um, %d marking events, %ld new voxels (%s)%s",
+             nsteps, nevents, nvox, mname, meth ? "" : "; target <= 1 us");
     bw_bench_record(&b, name, "time per step", tstep * 1e6, "us", 1, note);
     snprintf(name, sizeof name, "disturbed_track_per_event%s", sfx);
     snprintf(note, sizeof note, "sweep of one voxel of motion, %.0f new voxels per event",
