@@ -322,15 +322,22 @@ void bw_disturbed_free(bw_disturbed *map) { delete map; }
 
 double bw_disturbed_resolution(const bw_disturbed *map) { return map->res; }
 
+// sub-poses of the sweep a -> b: no body point moves more than half a voxel
+// between two (position plus rotation angle times the body's reach)
+static int sub_poses(const bw_disturbed *map, const bw_disturbed_body &body, const bw_pose &a,
+                     const bw_pose &b) {
+  double disp = 0;
+  for (int i = 0; i < 3; ++i) disp += (b.pos_m[i] - a.pos_m[i]) * (b.pos_m[i] - a.pos_m[i]);
+  disp = std::sqrt(disp) + rot_angle(a, b) * body_reach(body);
+  return std::max(1, (int)std::ceil(disp / (0.5 * map->res)));
+}
+
 // mark the voxels covered at sub-poses k0..n of the sweep a -> b that were not
 // covered at the previous sub-pose (those are marked already): every voxel of
 // the body's box at every sub-pose is tested (the reference method)
 static long sweep_scan(bw_disturbed *map, const bw_disturbed_body &body, const bw_pose &a,
-                  const bw_pose &b, bool mark_first) {
-  double disp = 0;
-  for (int i = 0; i < 3; ++i) disp += (b.pos_m[i] - a.pos_m[i]) * (b.pos_m[i] - a.pos_m[i]);
-  disp = std::sqrt(disp) + rot_angle(a, b) * body_reach(body);
-  int nsub = std::max(1, (int)std::ceil(disp / (0.5 * map->res)));
+                       const bw_pose &b, bool mark_first) {
+  const int nsub = sub_poses(map, body, a, b);
   octomap::OcTree &t = map->tree;
   long nnew = 0;
   bw_pose prev = a;
@@ -415,10 +422,7 @@ static Columns columns_of(const octomap::OcTree &t, const bw_disturbed_body &bod
 // cross-section in columns plus the voxels added, not the body's volume.
 static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, const bw_pose &a,
                           const bw_pose &b, bool mark_first) {
-  double disp = 0;
-  for (int i = 0; i < 3; ++i) disp += (b.pos_m[i] - a.pos_m[i]) * (b.pos_m[i] - a.pos_m[i]);
-  disp = std::sqrt(disp) + rot_angle(a, b) * body_reach(body);
-  int nsub = std::max(1, (int)std::ceil(disp / (0.5 * map->res)));
+  const int nsub = sub_poses(map, body, a, b);
   octomap::OcTree &t = map->tree;
   const double res = map->res, ires = 1.0 / res;
   // far above the closed form's rounding (~1e-16 of the body's size), far
