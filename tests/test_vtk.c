@@ -176,9 +176,10 @@ static void test_surface_and_snapshots(void **state) {
   char p4[128];
   snprintf(p4, sizeof p4, "test_vtk_snap_%ld_c.vtp", pid);
   assert_int_equal(bw_vtp_writer_put(w, p4, pc, err, sizeof err), BW_OK);
-  /* more snapshots than the writer has images: put waits for a free one */
-  char pk[8][128];
-  for (int k = 0; k < 8; ++k) {
+  /* more snapshots than the writer's 2 first images and its cap of 32: it
+   * makes more, then waits for a free one */
+  char pk[40][128];
+  for (int k = 0; k < 40; ++k) {
     snprintf(pk[k], sizeof pk[k], "test_vtk_snap_%ld_r%d.vtp", pid, k);
     assert_int_equal(bw_vtp_writer_put(w, pk[k], k % 2 ? q : pc, err, sizeof err), BW_OK);
   }
@@ -193,7 +194,7 @@ static void test_surface_and_snapshots(void **state) {
   assert_true(l1 == l4 && memcmp(b1, b4, l1) == 0);
   assert_true(l3 == l1 && memcmp(b1, b3, l1) != 0);
   check_surface(p3, q, 2);
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < 40; ++k) {
     size_t lk;
     char *bk = slurp(pk[k], &lk);
     assert_non_null(bk);

@@ -237,13 +237,17 @@ bw_status bw_pvd_write(const char *path, const double *times, const char *const 
 
 enum { SLOT_FREE, SLOT_QUEUED, SLOT_WRITING };
 
-/* file images in the ring: one being written, the others filled meanwhile (a
- * loaded machine may leave the thread unscheduled for a few snapshots) */
-#define VTP_SLOTS 4
+/* file images: one being written, the others filled meanwhile. Two are made
+ * at the start and more (up to VTP_SLOTS) only while every one is still
+ * queued: a slow disk or a busy machine can hold the thread up for several
+ * snapshots, and the loop should not wait for it */
+#define VTP_SLOTS 32
+#define VTP_BATCH 4 /* snapshots queued per wake-up of the thread */
 
 struct bw_vtp_writer {
   int npieces;
   const bw_mesh **meshes;
+  int nslot; /* images made */
   vtp_image img[VTP_SLOTS];
   char path[VTP_SLOTS][1100];
   int state[VTP_SLOTS];
@@ -262,7 +266,7 @@ static void *writer_main(void *arg) {
   pthread_mutex_lock(&w->mu);
   for (;;) {
     int s = -1;
-    for (int i = 0; i < VTP_SLOTS; ++i)
+    for (int i = 0; i < w->nslot; ++i)
       if (w->state[i] == SLOT_QUEUED && (s < 0 || w->seq[i] < w->seq[s])) s = i;
     if (s < 0) {
       if (w->quit) break;
@@ -303,7 +307,8 @@ bw_status bw_vtp_writer_open(bw_vtp_writer **out, const bw_mesh *const *meshes, 
   w->npieces = npieces;
   for (int i = 0; i < npieces; ++i) w->meshes[i] = meshes[i];
   bw_status st = BW_OK;
-  for (int i = 0; i < VTP_SLOTS && st == BW_OK; ++i) st = image_init(&w->img[i], meshes, npieces, err, errlen);
+  for (int i = 0; i < 2 && st == BW_OK; ++i) st = image_init(&w->img[i], meshes, npieces, err, errlen);
+  w->nslot = 2;
   if (st != BW_OK) {
     writer_free(w);
     return st;
@@ -331,10 +336,31 @@ bw_status bw_vtp_writer_put(bw_vtp_writer *w, const char *path, const bw_vtp_pie
   pthread_mutex_lock(&w->mu);
   int s = -1;
   for (;;) {
-    for (int i = 0; i < VTP_SLOTS && s < 0; ++i)
+    for (int i = 0; i < w->nslot && s < 0; ++i)
       if (w->state[i] == SLOT_FREE) s = i;
     if (s >= 0 || w->status != BW_OK) break;
+    if (w->nslot < VTP_SLOTS) {
+      /* all queued: one more image (made outside the lock; only this
+       * thread adds images, and the writer reads slots < nslot) */
+      const int k = w->nslot;
+      pthread_mutex_unlock(&w->mu);
+      bw_status sti = image_init(&w->img[k], w->meshes, w->npieces, err, errlen);
+      pthread_mutex_lock(&w->mu);
+      if (sti != BW_OK) break; /* out of memory: wait for a free one */
+      w->state[k] = SLOT_FREE;
+      w->nslot = k + 1;
+      continue;
+    }
+    pthread_cond_broadcast(&w->cv); /* the thread must run: wake it */
     pthread_cond_wait(&w->cv, &w->mu);
+  }
+  while (s < 0 && w->status == BW_OK) {
+    for (int i = 0; i < w->nslot && s < 0; ++i)
+      if (w->state[i] == SLOT_FREE) s = i;
+    if (s < 0) {
+      pthread_cond_broadcast(&w->cv);
+      pthread_cond_wait(&w->cv, &w->mu);
+    }
   }
   bw_status st = w->status;
   if (st != BW_OK) {
@@ -349,7 +375,9 @@ bw_status bw_vtp_writer_put(bw_vtp_writer *w, const char *path, const bw_vtp_pie
   pthread_mutex_lock(&w->mu);
   w->state[s] = SLOT_QUEUED;
   w->seq[s] = w->next_seq++;
-  pthread_cond_broadcast(&w->cv);
+  /* the thread is woken for the first snapshot and then every VTP_BATCH:
+   * each wake-up can cost the loop its core on a busy machine */
+  if (w->seq[s] % VTP_BATCH == 0) pthread_cond_broadcast(&w->cv);
   pthread_mutex_unlock(&w->mu);
   return BW_OK;
 }

@@ -39,11 +39,12 @@ bw_status bw_pvd_write(const char *path, const double *times, const char *const 
 
 /* Snapshots of the same meshes at many poses. Each file's bytes are laid out
  * once (header, topology, part ids); a snapshot fills only its points,
- * tractions and normal stresses into one of four preallocated file images,
- * and a thread of the writer writes the filled images in order (temporary +
- * rename) while the caller goes on: bw_vtp_writer_put waits only when all four
- * are still queued or being written. The bytes are those of bw_vtp_write for
- * the same pieces, whatever the timing. */
+ * tractions and normal stresses into a preallocated file image, and a thread
+ * of the writer writes the filled images in order (temporary + rename) while
+ * the caller goes on. Two images are made at open; while every image is still
+ * queued (a slow disk, a busy machine) bw_vtp_writer_put makes another, up to
+ * 32, and only then waits. The bytes are those of bw_vtp_write for the same
+ * pieces, whatever the timing. */
 typedef struct bw_vtp_writer bw_vtp_writer;
 
 /* a writer for pieces of these npieces meshes (kept by pointer: they must
