@@ -201,7 +201,7 @@ int main(int argc, char **argv) {
       int nev = quick ? 8 : 32;
       double t0 = cpu_now();
       for (int e = 1; e <= nev; ++e) {
-        double ang = dir ? hd + M_PI / 2 : hd;
+        double ang = dir ? hd + BW_PI / 2 : hd;
         q[0] += step * cos(ang);
         q[1] += step * sin(ang);
         bw_pose_from_rpy(&p, q, 0, 0, hd);

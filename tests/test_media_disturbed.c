@@ -233,7 +233,7 @@ static void compare_methods(const char *what, const bw_disturbed_body *body, dou
  * the 6 s about the inflection */
 static void scurve_path(int i, int n, bw_pose *p) {
   const double T = 20.0, t = 7.0 + 6.0 * i / n, R = 0.62, vbar = 0.3 / T;
-  double s = vbar * t + 0.001 * sin(2 * M_PI * 5 * t), sh = 0.15;
+  double s = vbar * t + 0.001 * sin(2 * BW_PI * 5 * t), sh = 0.15;
   double x, y, yaw;
   if (s <= sh) { /* left turn about (0, R) */
     yaw = s / R;
