@@ -23,6 +23,7 @@ typedef struct {
   double *snap_t;
   char (*snap_file)[32];
   bw_vtp_writer *vtp; /* writes the snapshots on its own thread */
+  char err[1024];      /* why a hook failed (the hooks return a status only) */
 } run_ctx;
 
 static void on_progress(void *user, double t, double t_end) {
@@ -33,14 +34,16 @@ static void on_progress(void *user, double t, double t_end) {
 
 static bw_status on_snapshot(void *user, const bw_cosim_snapshot *snap) {
   run_ctx *x = user;
-  char name[32], path[1200], err[1024];
+  char name[32], path[1200];
+  char *err = x->err;
+  const size_t errlen = sizeof x->err;
   if (x->nsnap == x->capsnap) {
     int cap = x->capsnap ? 2 * x->capsnap : 256;
     double *t = realloc(x->snap_t, sizeof *t * (size_t)cap);
-    if (!t) return BW_ENOMEM;
+    if (!t) return bw_errorf(BW_ENOMEM, err, errlen, "snapshots: out of memory");
     x->snap_t = t;
     char(*f)[32] = realloc(x->snap_file, sizeof *f * (size_t)cap);
-    if (!f) return BW_ENOMEM;
+    if (!f) return bw_errorf(BW_ENOMEM, err, errlen, "snapshots: out of memory");
     x->snap_file = f;
     x->capsnap = cap;
   }
@@ -56,12 +59,9 @@ static bw_status on_snapshot(void *user, const bw_cosim_snapshot *snap) {
   }
   bw_status st = BW_OK;
   /* the first snapshot lays out the files (the meshes do not change) */
-  if (!x->vtp) st = bw_vtp_writer_open(&x->vtp, meshes, np, err, sizeof err);
-  if (st == BW_OK) st = bw_vtp_writer_put(x->vtp, path, pieces, err, sizeof err);
-  if (st != BW_OK) {
-    fprintf(stderr, "burrow: %s\n", err);
-    return st;
-  }
+  if (!x->vtp) st = bw_vtp_writer_open(&x->vtp, meshes, np, err, errlen);
+  if (st == BW_OK) st = bw_vtp_writer_put(x->vtp, path, pieces, err, errlen);
+  if (st != BW_OK) return st;
   x->snap_t[x->nsnap] = snap->t_s;
   snprintf(x->snap_file[x->nsnap], sizeof x->snap_file[0], "%s", name);
   ++x->nsnap;
@@ -167,6 +167,7 @@ bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, 
   h.stop = stop;
   bw_status run = bw_cosim_run(c, traj, sum, &h, err, errlen);
   bw_progress_end(&x.prog);
+  if (run != BW_OK && x.err[0]) bw_errorf(run, err, errlen, "%s", x.err); /* a hook's reason */
   /* what the run produced so far stays valid: the snapshots queued, the map,
    * the path and the collection */
   char path[1200], msg[1024];
