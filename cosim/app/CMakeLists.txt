@@ -14,7 +14,9 @@ add_library(burrow_app STATIC
   commands.c
   vtk.c
   cosim_cmd.c
-  validate.c)
+  validate.c
+  paper.c
+  readings.c)
 target_include_directories(burrow_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the snapshot writer's thread (vtk.c)
 find_package(Threads REQUIRED)

@@ -17,6 +17,10 @@ extern "C" {
  * effective F_max is bw_solenoid_fmax */
 bw_status bw_spec_solenoid_def(const bw_spec *s, bw_solenoid_def *d, char *err, size_t errlen);
 
+/* shell and inner mass, kg: Table II's values under robot.masses, unless
+ * robot.shell_mass_kg / robot.inner_mass_kg are set */
+void bw_spec_masses(const bw_spec *s, double *shell_kg, double *inner_kg);
+
 /* the thrust model's parameters; f_fwd/f_back from reduced.* or the medium.
  * *drag_source receives "scenario" or the medium law used (may be NULL) */
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
