@@ -326,13 +326,17 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_kcand
     /* L and the two others in the facet's cyclic order; vertex v is alone on
      * its side when |2 b_v - b_others| = 2 (one double compare per select) */
     const double a0 = fabs(2.0 * b0 - b1 - b2), a1 = fabs(2.0 * b1 - b0 - b2);
-    const double xL = a0 == 2.0 ? X[0] : a1 == 2.0 ? X[1] : X[2], xj = a0 == 2.0 ? X[1] : a1 == 2.0 ? X[2] : X[0],
+    const double xL = a0 == 2.0 ? X[0] : a1 == 2.0 ? X[1] : X[2],
+                 xj = a0 == 2.0 ? X[1] : a1 == 2.0 ? X[2] : X[0],
                  xl = a0 == 2.0 ? X[2] : a1 == 2.0 ? X[0] : X[1];
-    const double yL = a0 == 2.0 ? Y[0] : a1 == 2.0 ? Y[1] : Y[2], yj = a0 == 2.0 ? Y[1] : a1 == 2.0 ? Y[2] : Y[0],
+    const double yL = a0 == 2.0 ? Y[0] : a1 == 2.0 ? Y[1] : Y[2],
+                 yj = a0 == 2.0 ? Y[1] : a1 == 2.0 ? Y[2] : Y[0],
                  yl = a0 == 2.0 ? Y[2] : a1 == 2.0 ? Y[0] : Y[1];
-    const double zL = a0 == 2.0 ? Z[0] : a1 == 2.0 ? Z[1] : Z[2], zj = a0 == 2.0 ? Z[1] : a1 == 2.0 ? Z[2] : Z[0],
+    const double zL = a0 == 2.0 ? Z[0] : a1 == 2.0 ? Z[1] : Z[2],
+                 zj = a0 == 2.0 ? Z[1] : a1 == 2.0 ? Z[2] : Z[0],
                  zl = a0 == 2.0 ? Z[2] : a1 == 2.0 ? Z[0] : Z[1];
-    const double dL = a0 == 2.0 ? d[0] : a1 == 2.0 ? d[1] : d[2], dj = a0 == 2.0 ? d[1] : a1 == 2.0 ? d[2] : d[0],
+    const double dL = a0 == 2.0 ? d[0] : a1 == 2.0 ? d[1] : d[2],
+                 dj = a0 == 2.0 ? d[1] : a1 == 2.0 ? d[2] : d[0],
                  dl = a0 == 2.0 ? d[2] : a1 == 2.0 ? d[0] : d[1];
     /* weights of the whole triangle and of the corner */
     const double wt = nbur >= 2.0 ? 1.0 : 0.0;
