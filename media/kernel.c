@@ -278,6 +278,15 @@ static void sums_to_world(const bw_pose *pose, double s[S_COUNT]) {
  * (∫ S x dA = A/12 (9 S̄ x̄ + Σ S_k x_k)); the corner's S vanishes at Q_j, Q_l.
  * A facet found fully buried gets the whole triangle (the fast rule's
  * integrals), one above the surface nothing. Returns the clipped count. */
+/* a triangle's values v at L (the vertex alone on its side: vertex 0 when
+ * a0 == 2, 1 when a1 == 2, else 2) and at the two others in cyclic order */
+static inline void pick_lone(double a0, double a1, const double v[3], double *L, double *j,
+                             double *l) {
+  *L = a0 == 2.0 ? v[0] : a1 == 2.0 ? v[1] : v[2];
+  *j = a0 == 2.0 ? v[1] : a1 == 2.0 ? v[2] : v[0];
+  *l = a0 == 2.0 ? v[2] : a1 == 2.0 ? v[0] : v[1];
+}
+
 /* gather the mesh data of facets cand[0 .. n-1] into C */
 static void gather_cands(const bw_kframe *fr, const bw_mesh *mesh, const int *restrict cand,
                          int n, bw_kcand_block *restrict C) {
@@ -326,18 +335,11 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_kcand
     /* L and the two others in the facet's cyclic order; vertex v is alone on
      * its side when |2 b_v - b_others| = 2 (one double compare per select) */
     const double a0 = fabs(2.0 * b0 - b1 - b2), a1 = fabs(2.0 * b1 - b0 - b2);
-    const double xL = a0 == 2.0 ? X[0] : a1 == 2.0 ? X[1] : X[2],
-                 xj = a0 == 2.0 ? X[1] : a1 == 2.0 ? X[2] : X[0],
-                 xl = a0 == 2.0 ? X[2] : a1 == 2.0 ? X[0] : X[1];
-    const double yL = a0 == 2.0 ? Y[0] : a1 == 2.0 ? Y[1] : Y[2],
-                 yj = a0 == 2.0 ? Y[1] : a1 == 2.0 ? Y[2] : Y[0],
-                 yl = a0 == 2.0 ? Y[2] : a1 == 2.0 ? Y[0] : Y[1];
-    const double zL = a0 == 2.0 ? Z[0] : a1 == 2.0 ? Z[1] : Z[2],
-                 zj = a0 == 2.0 ? Z[1] : a1 == 2.0 ? Z[2] : Z[0],
-                 zl = a0 == 2.0 ? Z[2] : a1 == 2.0 ? Z[0] : Z[1];
-    const double dL = a0 == 2.0 ? d[0] : a1 == 2.0 ? d[1] : d[2],
-                 dj = a0 == 2.0 ? d[1] : a1 == 2.0 ? d[2] : d[0],
-                 dl = a0 == 2.0 ? d[2] : a1 == 2.0 ? d[0] : d[1];
+    double xL, xj, xl, yL, yj, yl, zL, zj, zl, dL, dj, dl;
+    pick_lone(a0, a1, X, &xL, &xj, &xl);
+    pick_lone(a0, a1, Y, &yL, &yj, &yl);
+    pick_lone(a0, a1, Z, &zL, &zj, &zl);
+    pick_lone(a0, a1, d, &dL, &dj, &dl);
     /* weights of the whole triangle and of the corner */
     const double wt = nbur >= 2.0 ? 1.0 : 0.0;
     const double wc = nbur == 1.0 ? 1.0 : nbur == 2.0 ? -1.0 : 0.0;
