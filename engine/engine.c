@@ -7,7 +7,10 @@
 #include <math.h>
 #include <ode/ode.h>
 #include <pthread.h>
+#include <setjmp.h>
+#include <stdarg.h>
 #include <stdatomic.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -32,7 +35,61 @@ static int thread_ready(void) {
   return g != 0 && thread_generation == g;
 }
 
+/* ---- ODE's error, debug and message handlers ----
+ * ODE has one handler of each kind for the whole process, and its error and
+ * debug handlers must not return (dError/dDebug abort after them). They are
+ * installed once (pthread_once) and dispatch per thread: inside a guarded
+ * ODE call (guard_enter) the thread's guard records the message and
+ * siglongjmps back to the guard's sigsetjmp; outside one they print ODE's
+ * message and abort, as ODE itself would. Messages (warnings; the handler
+ * returns) are counted on the world being stepped by this thread. */
+typedef struct {
+  sigjmp_buf jmp;
+  bw_engine *world;  /* for messages; may be NULL */
+  char msg[256];     /* the error or debug text */
+} ode_guard;
+static _Thread_local ode_guard *thread_guard;
+static pthread_once_t handlers_once = PTHREAD_ONCE_INIT;
+
+static void world_message(bw_engine *e, const char *text); /* below */
+
+static void ode_fatal(const char *kind, int num, const char *fmt, va_list ap) {
+  ode_guard *g = thread_guard;
+  if (g) {
+    int n = snprintf(g->msg, sizeof g->msg, "ODE %s %d: ", kind, num);
+    if (n < 0) n = 0;
+    if ((size_t)n < sizeof g->msg) vsnprintf(g->msg + n, sizeof g->msg - (size_t)n, fmt, ap);
+    thread_guard = NULL;
+    siglongjmp(g->jmp, 1);
+  }
+  fprintf(stderr, "ODE %s %d: ", kind, num);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+  abort();
+}
+static void ode_error_handler(int num, const char *fmt, va_list ap) { ode_fatal("error", num, fmt, ap); }
+static void ode_debug_handler(int num, const char *fmt, va_list ap) {
+  ode_fatal("internal error", num, fmt, ap);
+}
+static void ode_message_handler(int num, const char *fmt, va_list ap) {
+  char text[256];
+  int n = snprintf(text, sizeof text, "ODE message %d: ", num);
+  if (n < 0) n = 0;
+  if ((size_t)n < sizeof text) vsnprintf(text + n, sizeof text - (size_t)n, fmt, ap);
+  ode_guard *g = thread_guard;
+  if (g && g->world)
+    world_message(g->world, text);
+  else
+    fprintf(stderr, "%s\n", text);
+}
+static void install_handlers(void) {
+  dSetErrorHandler(ode_error_handler);
+  dSetDebugHandler(ode_debug_handler);
+  dSetMessageHandler(ode_message_handler);
+}
+
 bw_status bw_engine_init(char *err, size_t errlen) {
+  pthread_once(&handlers_once, install_handlers);
   pthread_mutex_lock(&ode_lock);
   int ok = 1;
   if (ode_refs == 0) {
@@ -138,7 +195,34 @@ struct bw_engine {
   contact_rec *contacts; /* max_contacts, allocated once */
   int ncontacts;
   dContactGeom *cbuf;    /* max_contacts_per_pair */
+
+  /* failures and warnings (see bw_engine_failed) */
+  int failed;            /* an ODE error or debug assertion ended a step */
+  char failure[400];
+  long nmessages;        /* ODE messages (warnings) during this world's calls */
+  char first_message[256];
+  long ndropped;         /* collider contacts dropped for a degenerate normal */
 };
+
+static void world_message(bw_engine *e, const char *text) {
+  if (e->nmessages++ == 0) snprintf(e->first_message, sizeof e->first_message, "%s", text);
+}
+
+int bw_ode_guarded(bw_engine *e, void (*fn)(void *), void *arg, char *msg, size_t msglen) {
+  ode_guard g;
+  g.world = e;
+  g.msg[0] = '\0';
+  ode_guard *volatile prev = thread_guard;
+  if (sigsetjmp(g.jmp, 0)) {
+    thread_guard = prev;
+    if (msg && msglen) snprintf(msg, msglen, "%s", g.msg);
+    return 1;
+  }
+  thread_guard = &g;
+  fn(arg);
+  thread_guard = prev;
+  return 0;
+}
 
 /* grow an array of record pointers (creation time only) */
 static int grow(void ***arr, int *cap, int n) {
@@ -358,6 +442,24 @@ bw_engine *bw_engine_create(const bw_engine_def *def, char *err, size_t errlen) 
   return e;
 }
 
+/* A step that ODE left by its error handler leaves its job list in the
+ * world's threading implementation, and freeing that asserts (and aborts):
+ * the implementation of a failed world is kept, reachable, for the rest of
+ * the process (a few hundred bytes per failed world) */
+static dThreadingImplementationID *abandoned;
+static size_t nabandoned, capabandoned;
+
+static void abandon_threading(dThreadingImplementationID t) {
+  pthread_mutex_lock(&ode_lock);
+  if (nabandoned == capabandoned) {
+    size_t nc = capabandoned ? 2 * capabandoned : 4;
+    void *p = realloc(abandoned, nc * sizeof *abandoned);
+    if (p) abandoned = p, capabandoned = nc;
+  }
+  if (nabandoned < capabandoned) abandoned[nabandoned++] = t;
+  pthread_mutex_unlock(&ode_lock);
+}
+
 void bw_engine_destroy(bw_engine *e) {
   if (!e) return;
   for (int i = 0; i < e->ngeoms; ++i) {
@@ -392,7 +494,12 @@ void bw_engine_destroy(bw_engine *e) {
     dWorldSetStepThreadingImplementation(e->world, NULL, NULL);
     dWorldDestroy(e->world);
   }
-  if (e->threading) dThreadingFreeImplementation(e->threading);
+  if (e->threading) {
+    if (e->failed)
+      abandon_threading(e->threading);
+    else
+      dThreadingFreeImplementation(e->threading);
+  }
   free(e->geoms);
   free(e->obstacles);
   free(e->joints);
@@ -1026,6 +1133,17 @@ static void round_contact(dGeomID g, double radius, int is_capsule, dContactGeom
 
 static void add_contact(bw_engine *e, const geom_rec *gb, const dContactGeom *cg, int oid,
                         double mu) {
+  /* libccd (hull against sphere, box or hull) returns a zero normal for a
+   * contact at zero depth (a body resting exactly on an obstacle): ODE's
+   * friction directions from it are NaN, the step's velocities NaN, and the
+   * quaternion update then fails ODE's assertion. Such a contact carries no
+   * direction and no force: it is dropped and counted; a deeper one in the
+   * next step has a normal again. */
+  double nn = norm3(cg->normal);
+  if (!(fabs(nn - 1.0) < 1e-3) || !finite3(cg->pos) || !isfinite(cg->depth)) {
+    e->ndropped++;
+    return;
+  }
   contact_rec *cr = &e->contacts[e->ncontacts++];
   dContact c;
   memset(&c, 0, sizeof c);
@@ -1190,11 +1308,61 @@ static bw_status diverged(const bw_engine *e, int body, char *err, size_t errlen
                    limit);
 }
 
+/* the part of a step that runs inside ODE, guarded by bw_ode_guarded */
+typedef struct {
+  bw_engine *e;
+  int ok;              /* ODE's step result (0: out of memory) */
+  volatile int locked; /* holds ode_lock (QuickStep): released if ODE fails */
+} step_call;
+
+static void step_in_ode(void *arg) {
+  step_call *c = arg;
+  bw_engine *e = c->e;
+  collide_all(e);
+  if (e->def.stepper == BW_ENGINE_QUICKSTEP) {
+    /* ODE's random generator is process-global: set and read back this
+     * world's seed under the lock so the world's sequence is its own */
+    pthread_mutex_lock(&ode_lock);
+    c->locked = 1;
+    dRandSetSeed(e->seed);
+    c->ok = dWorldQuickStep(e->world, e->def.dt_s);
+    e->seed = dRandGetSeed();
+    c->locked = 0;
+    pthread_mutex_unlock(&ode_lock);
+  } else {
+    c->ok = dWorldStep(e->world, e->def.dt_s);
+  }
+}
+
+/* the first body whose state ODE left non-finite, or -1 */
+static int nonfinite_body(const bw_engine *e) {
+  for (int i = 0; i < e->nbodies; ++i) {
+    dBodyID b = e->bodies[i]->id;
+    const dReal *p = dBodyGetPosition(b), *q = dBodyGetQuaternion(b);
+    const dReal *v = dBodyGetLinearVel(b), *w = dBodyGetAngularVel(b);
+    double qq[3] = {q[1], q[2], q[3]};
+    if (!finite3(p) || !finite3(v) || !finite3(w) || !finite3(qq) || !isfinite(q[0])) return i;
+  }
+  return -1;
+}
+
 bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen) {
   if (!e) return bw_errorf(BW_EINPUT, err, errlen, "step: NULL world");
   if (!thread_ready())
     return bw_errorf(BW_EINPUT, err, errlen,
                      "engine stepped in a thread without bw_engine_thread_init");
+  if (e->failed) return bw_errorf(BW_EDIVERGED, err, errlen, "%s", e->failure);
+  /* forces and torques ODE would integrate into a NaN state: refused here,
+   * naming the body, before ODE sees them */
+  for (int i = 0; i < e->nbodies; ++i) {
+    const dReal *f = dBodyGetForce(e->bodies[i]->id), *t = dBodyGetTorque(e->bodies[i]->id);
+    if (!finite3(f) || !finite3(t))
+      return bw_errorf(BW_EDIVERGED, err, errlen,
+                       "diverged at t = %.9g s (step %.0f): body '%s': non-finite applied "
+                       "force (%g, %g, %g) N or torque (%g, %g, %g) N m",
+                       e->time_s, e->nstep, e->bodies[i]->name, f[0], f[1], f[2], t[0], t[1],
+                       t[2]);
+  }
   double ke0 = bw_engine_kinetic_energy(e);
   /* constant parts of asymmetric stick bounds */
   for (int i = 0; i < e->nsticks; ++i) {
@@ -1204,22 +1372,25 @@ bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen) {
     if (s->bd.nlin > 0) dBodyAddForce(b, s->cf[0], s->cf[1], s->cf[2]);
     if (s->bd.nang > 0) dBodyAddTorque(b, s->ct[0], s->ct[1], s->ct[2]);
   }
-  collide_all(e);
-  int ok;
-  if (e->def.stepper == BW_ENGINE_QUICKSTEP) {
-    /* ODE's random generator is process-global: set and read back this
-     * world's seed under the lock so the world's sequence is its own */
-    pthread_mutex_lock(&ode_lock);
-    dRandSetSeed(e->seed);
-    ok = dWorldQuickStep(e->world, e->def.dt_s);
-    e->seed = dRandGetSeed();
-    pthread_mutex_unlock(&ode_lock);
-  } else {
-    ok = dWorldStep(e->world, e->def.dt_s);
-  }
+  step_call call = {e, 0, 0};
+  char msg[256];
+  double t0 = e->time_s;
+  int failed = bw_ode_guarded(e, step_in_ode, &call, msg, sizeof msg);
+  if (failed && call.locked) pthread_mutex_unlock(&ode_lock);
   e->time_s += e->def.dt_s;
   e->nstep += 1;
-  if (!ok) return bw_errorf(BW_ENOMEM, err, errlen, "ODE step ran out of memory at t = %g s", e->time_s);
+  if (failed) {
+    /* ODE stopped inside its step: its internal state is not trusted again */
+    int b = nonfinite_body(e);
+    e->failed = 1;
+    snprintf(e->failure, sizeof e->failure,
+             "engine failure in the step from t = %.9g s (step %.0f): body '%s': %s; the world "
+             "cannot be stepped further",
+             t0, e->nstep, b >= 0 ? e->bodies[b]->name : "?", msg);
+    return bw_errorf(BW_EDIVERGED, err, errlen, "%s", e->failure);
+  }
+  if (!call.ok)
+    return bw_errorf(BW_ENOMEM, err, errlen, "ODE step ran out of memory at t = %g s", e->time_s);
 
   /* divergence: non-finite state, runaway speed, energy or penetration */
   for (int i = 0; i < e->nbodies; ++i) {
@@ -1252,6 +1423,18 @@ bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen) {
   }
   return BW_OK;
 }
+
+int bw_engine_failed(const bw_engine *e, const char **why) {
+  if (why) *why = e && e->failed ? e->failure : "";
+  return e ? e->failed : 0;
+}
+
+long bw_engine_messages(const bw_engine *e, const char **first) {
+  if (first) *first = e && e->nmessages ? e->first_message : "";
+  return e ? e->nmessages : 0;
+}
+
+long bw_engine_dropped_contacts(const bw_engine *e) { return e ? e->ndropped : 0; }
 
 /* ---- save / restore ---- */
 #define STATE_MAGIC 7.0e6 /* tags a buffer as an engine state, layout version 1 */
@@ -1338,6 +1521,7 @@ static void set_quat_exact(dBodyID b, const double *q) {
 
 bw_status bw_engine_restore(bw_engine *e, const double *buf, size_t n, char *err, size_t errlen) {
   if (!e || !buf) return bw_errorf(BW_EINPUT, err, errlen, "restore: NULL argument");
+  if (e->failed) return bw_errorf(BW_EDIVERGED, err, errlen, "restore: %s", e->failure);
   size_t need = bw_engine_state_size(e);
   if (n < need || buf[0] != STATE_MAGIC || buf[1] != e->nbodies || buf[2] != e->njoints ||
       buf[3] != e->nsticks)

@@ -327,9 +327,33 @@ bw_status bw_engine_contact_get(const bw_engine *e, int i, bw_engine_contact *ou
 
 /* advance by dt: collide, solve, integrate; then check for divergence.
  * BW_EDIVERGED names the time and the body (NaN/inf state, speed or
- * angular speed over the limit, kinetic energy jump, deep penetration);
- * the world then keeps its diverged state */
+ * angular speed over the limit, kinetic energy jump, deep penetration,
+ * non-finite applied forces, checked before the step); the world then keeps
+ * its diverged state.
+ *
+ * Engine failures: ODE's error and debug handlers (installed once for the
+ * process by bw_engine_init; ODE's internal assertions such as a zero or NaN
+ * quaternion arrive there) never abort inside a step: the step returns
+ * BW_EDIVERGED with "engine failure in the step from t = ... s (step N):
+ * body '...': ODE ...". ODE stopped half-way through its step, so the world
+ * is then marked failed: every later step and restore returns the same
+ * BW_EDIVERGED, while the getters still read the (partly updated) state and
+ * bw_engine_destroy works. Callers end the run there and keep the files
+ * written so far; bw_engine_failed tells them why. Outside bw_engine_step,
+ * an ODE error still aborts (as ODE itself does): the engine's other calls
+ * check their inputs before they reach ODE. */
 bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen);
+
+/* 1 once an engine failure ended a step (see bw_engine_step), with its
+ * message in *why (may be NULL; "" when not failed) */
+int bw_engine_failed(const bw_engine *e, const char **why);
+/* ODE messages (its warnings, e.g. "LCP internal error") issued during this
+ * world's steps, and the first of them in *first (may be NULL); they are
+ * counted here, not printed */
+long bw_engine_messages(const bw_engine *e, const char **first);
+/* contacts the colliders returned without a usable normal (libccd gives a
+ * zero normal at zero depth) and the engine dropped, since creation */
+long bw_engine_dropped_contacts(const bw_engine *e);
 
 /* kinetic energy of all bodies, J */
 double bw_engine_kinetic_energy(const bw_engine *e);

@@ -24,4 +24,12 @@ typedef struct {
 bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t errlen);
 void bw_hull_free(bw_hull *h);
 
+/* run fn(arg) with ODE's error and debug handlers returning here instead of
+ * aborting: 0 if fn returned, 1 if ODE failed inside it (its message in msg,
+ * which may be NULL). Thread-safe: the handlers are process-wide but each
+ * thread has its own guard; ODE messages during fn count on world e (may be
+ * NULL: then printed). After a failure, whatever fn was changing in ODE is
+ * in an unknown state: treat the world as corrupt. */
+int bw_ode_guarded(bw_engine *e, void (*fn)(void *), void *arg, char *msg, size_t msglen);
+
 #endif

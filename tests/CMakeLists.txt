@@ -28,6 +28,7 @@ bw_add_test(test_media_disturbed SOURCES test_media_disturbed.c LIBS burrow_medi
 bw_add_test(test_engine SOURCES test_engine.c LIBS burrow_engine)
 bw_add_test(test_engine_collide SOURCES test_engine_collide.c LIBS burrow_engine)
 bw_add_test(test_engine_threads SOURCES test_engine_threads.c LIBS burrow_engine OpenMP::OpenMP_C)
+bw_add_test(test_engine_failure SOURCES test_engine_failure.c LIBS burrow_engine OpenMP::OpenMP_C)
 bw_add_test(test_coupling SOURCES test_coupling.c LIBS burrow_cosim)
 bw_add_test(test_robot_check1d_rear SOURCES test_robot_check1d.c LIBS burrow_robot)
 target_compile_definitions(test_robot_check1d_rear PRIVATE BW_CHECK1D_SIDE=0)
