@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <new>
 #include <sstream>
@@ -187,6 +188,13 @@ struct bw_disturbed {
   CacheEntry cache[kCacheSize] = {};
 };
 
+// Every extern "C" function below catches C++ exceptions (OctoMap and the
+// standard library throw std::bad_alloc, std::length_error, ...): none crosses
+// into C. The status: BW_ENOMEM for an allocation, BW_EINTERNAL otherwise. A
+// map that an exception interrupted while marking may hold part of the
+// marks: its inner nodes and query cache are invalidated.
+static bw_status caught(const bw_disturbed *map, const char *what, char *err, size_t errlen);
+
 static void settle(const bw_disturbed *m) {
   // lazy updates leave inner nodes stale; they matter for writing only
   bw_disturbed *w = const_cast<bw_disturbed *>(m);
@@ -196,9 +204,27 @@ static void settle(const bw_disturbed *m) {
   }
 }
 
+static bw_status caught(const bw_disturbed *map, const char *what, char *err, size_t errlen) {
+  if (map) {
+    bw_disturbed *w = const_cast<bw_disturbed *>(map);
+    w->dirty = true;
+    ++w->epoch;
+  }
+  try {
+    throw;
+  } catch (const std::bad_alloc &) {
+    return bw_errorf(BW_ENOMEM, err, errlen, "disturbed map: out of memory in %s", what);
+  } catch (const std::exception &e) {
+    return bw_errorf(BW_EINTERNAL, err, errlen, "disturbed map: %s failed: %s", what, e.what());
+  } catch (...) {
+    return bw_errorf(BW_EINTERNAL, err, errlen, "disturbed map: %s failed (unknown exception)",
+                     what);
+  }
+}
+
 extern "C" {
 
-bw_status bw_disturbed_create(double res, bw_disturbed **out, char *err, size_t errlen) {
+bw_status bw_disturbed_create(double res, bw_disturbed **out, char *err, size_t errlen) try {
   *out = nullptr;
   if (!(std::isfinite(res) && res > 0))
     return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: resolution %g m must be > 0", res);
@@ -206,9 +232,11 @@ bw_status bw_disturbed_create(double res, bw_disturbed **out, char *err, size_t 
   if (!m) return bw_errorf(BW_ENOMEM, err, errlen, "disturbed map: out of memory");
   *out = m;
   return BW_OK;
+} catch (...) {
+  return caught(nullptr, "create", err, errlen);
 }
 
-void bw_disturbed_free(bw_disturbed *map) { delete map; }
+void bw_disturbed_free(bw_disturbed *map) { delete map; } // destructors do not throw
 
 double bw_disturbed_resolution(const bw_disturbed *map) { return map->res; }
 
@@ -257,7 +285,7 @@ static long sweep(bw_disturbed *map, const bw_disturbed_body &body, const bw_pos
 
 bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
                              const bw_pose *a, const bw_pose *b, long *nmarked, char *err,
-                             size_t errlen) {
+                             size_t errlen) try {
   if (nmarked) *nmarked = 0;
   if (!map || !body || !a || !b)
     return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: a required argument is NULL");
@@ -270,10 +298,12 @@ bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
   long n = sweep(map, *body, *a, *b, true);
   if (nmarked) *nmarked = n;
   return BW_OK;
+} catch (...) {
+  return caught(map, "sweep", err, errlen);
 }
 
 bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
-                             const bw_pose *pose, long *nmarked, char *err, size_t errlen) {
+                             const bw_pose *pose, long *nmarked, char *err, size_t errlen) try {
   if (nmarked) *nmarked = 0;
   if (!map || !body || !pose)
     return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: a required argument is NULL");
@@ -299,9 +329,11 @@ bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
   }
   if (nmarked) *nmarked = n;
   return BW_OK;
+} catch (...) {
+  return caught(map, "track", err, errlen);
 }
 
-int bw_disturbed_query(bw_disturbed *map, const double p[3]) {
+int bw_disturbed_query(bw_disturbed *map, const double p[3]) try {
   octomap::OcTree &t = map->tree;
   octomap::OcTreeKey key;
   for (int i = 0; i < 3; ++i)
@@ -316,9 +348,12 @@ int bw_disturbed_query(bw_disturbed *map, const double p[3]) {
   c.epoch = map->epoch;
   c.occupied = n && t.isNodeOccupied(n) ? 1 : 0;
   return c.occupied;
+} catch (...) {
+  caught(map, "query", nullptr, 0);
+  return 0;
 }
 
-double bw_disturbed_volume(const bw_disturbed *map) {
+double bw_disturbed_volume(const bw_disturbed *map) try {
   const octomap::OcTree &t = map->tree;
   double v = 0;
   for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
@@ -327,10 +362,13 @@ double bw_disturbed_volume(const bw_disturbed *map) {
       v += s * s * s;
     }
   return v;
+} catch (...) {
+  caught(map, "volume", nullptr, 0);
+  return NAN;
 }
 
 bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *err,
-                             size_t errlen) {
+                             size_t errlen) try {
   if (!map || !path) return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: no map or path");
   settle(map);
   std::ostringstream os;
@@ -347,33 +385,39 @@ bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *er
   if (!ok) return bw_errorf(BW_EIO, err, errlen, "%s: OctoMap could not encode the map", path);
   const std::string s = os.str();
   return bw_write_file(path, s.data(), s.size(), err, errlen);
+} catch (...) {
+  return caught(map, "write", err, errlen);
 }
 
-bw_status bw_disturbed_read(const char *path, bw_disturbed **out, char *err, size_t errlen) {
+bw_status bw_disturbed_read(const char *path, bw_disturbed **out, char *err, size_t errlen) try {
   *out = nullptr;
   if (!path) return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: no path");
   FILE *fp = std::fopen(path, "rb");
   if (!fp) return bw_errorf(BW_EIO, err, errlen, "%s: cannot open", path);
   std::fclose(fp);
-  bw_disturbed *m = new (std::nothrow) bw_disturbed(0.1);
+  std::unique_ptr<bw_disturbed> m(new (std::nothrow) bw_disturbed(0.1));
   if (!m) return bw_errorf(BW_ENOMEM, err, errlen, "disturbed map: out of memory");
   bool ok;
   {
     // the library announces what it reads on std::cerr; burrow's own messages
     // go through C stdio, so muting the C++ stream hides only OctoMap's chatter
+    // (restored by the guard also when OctoMap throws)
     std::lock_guard<std::mutex> lock(cerr_mutex);
-    std::streambuf *old = std::cerr.rdbuf(nullptr);
+    struct Mute {
+      std::streambuf *old = std::cerr.rdbuf(nullptr);
+      ~Mute() {
+        std::cerr.rdbuf(old);
+        std::cerr.clear();
+      }
+    } mute;
     ok = m->tree.readBinary(std::string(path));
-    std::cerr.rdbuf(old);
-    std::cerr.clear();
   }
-  if (!ok) {
-    delete m;
-    return bw_errorf(BW_EIO, err, errlen, "%s: not an OctoMap binary (.bt) file", path);
-  }
+  if (!ok) return bw_errorf(BW_EIO, err, errlen, "%s: not an OctoMap binary (.bt) file", path);
   m->res = m->tree.getResolution();
-  *out = m;
+  *out = m.release();
   return BW_OK;
+} catch (...) {
+  return caught(nullptr, "read", err, errlen);
 }
 
 } // extern "C"
