@@ -5,6 +5,7 @@ project(burrow VERSION 0.1.0 LANGUAGES C CXX)
 option(BURROW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BURROW_NATIVE "Optimise for this machine (-march=native)" OFF)
 option(BURROW_MPI "Cluster sweeps over MPI ranks (OpenMPI)" OFF)
+option(BURROW_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -19,7 +20,7 @@ endif()
 # warnings for every target of this project (C only: the OctoMap shim keeps
 # the library's own headers quiet with SYSTEM includes)
 # snprintf truncation is intended wherever it is used (messages, labels)
-set(BW_WARN -Wall -Wextra -Wpedantic -Wno-format-truncation
+set(BW_WARN -Wall -Wextra -Wpedantic $<$<COMPILE_LANG_AND_ID:C,GNU>:-Wno-format-truncation>
     $<$<COMPILE_LANGUAGE:C>:-Wmissing-prototypes>)
 if(DEFINED ENV{CI})
   list(APPEND BW_WARN -Werror)
@@ -31,6 +32,16 @@ if(BURROW_NATIVE)
 endif()
 if(BURROW_SANITIZE)
   target_compile_options(burrow_flags INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(burrow_flags INTERFACE -fsanitize=address,undefined)
+endif()
+if(BURROW_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BURROW_FUZZ=ON needs clang (Debian package clang): "
+                        "cmake -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DBURROW_FUZZ=ON")
+  endif()
+  # every burrow target instrumented for coverage and checked by ASan+UBSan
+  target_compile_options(burrow_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(burrow_flags INTERFACE -fsanitize=address,undefined)
 endif()

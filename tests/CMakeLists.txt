@@ -37,3 +37,21 @@ bw_add_test(test_robot_check1d_front SOURCES test_robot_check1d.c LIBS burrow_ro
 target_compile_definitions(test_robot_check1d_front PRIVATE BW_CHECK1D_SIDE=1)
 bw_add_test(test_robot SOURCES test_robot.c LIBS burrow_robot OpenMP::OpenMP_C)
 bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
+
+# fuzzing: the harnesses of tests/fuzz built with clang in their own build
+# directory and run ~20 s each (skipped when clang is not installed)
+if(BURROW_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  set(BW_FUZZ_DIR ${PROJECT_BINARY_DIR}/fuzz)
+  set(BW_FUZZ_SECS 20 CACHE STRING "seconds each fuzz harness runs in make test")
+  add_test(NAME fuzz_build COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh build
+           ${PROJECT_SOURCE_DIR} ${BW_FUZZ_DIR})
+  set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz SKIP_RETURN_CODE 77 TIMEOUT 900)
+  foreach(h scenario sweep mesh)
+    add_test(NAME fuzz_${h} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh run ${h}
+             ${PROJECT_SOURCE_DIR} ${BW_FUZZ_DIR} ${BW_FUZZ_SECS})
+    set_tests_properties(fuzz_${h} PROPERTIES FIXTURES_REQUIRED fuzz SKIP_RETURN_CODE 77
+                         TIMEOUT 300)
+  endforeach()
+endif()

@@ -1,0 +1,13 @@
+# libFuzzer harnesses (BURROW_FUZZ=ON, clang only): the scenario loader with
+# --set, the sweep parser and the mesh importer. Every burrow target is then
+# built with -fsanitize=fuzzer-no-link,address,undefined (top-level
+# CMakeLists.txt); the harnesses link libFuzzer's main. How to run them for
+# hours: docs/reliability.md. `make test` builds and runs them briefly through
+# tests/fuzz/run.sh.
+foreach(h scenario sweep mesh)
+  add_executable(fuzz_${h} fuzz_${h}.c)
+  target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(fuzz_scenario PRIVATE burrow_cosim burrow_flags)
+target_link_libraries(fuzz_sweep PRIVATE burrow_cosim burrow_flags)
+target_link_libraries(fuzz_mesh PRIVATE burrow_media burrow_flags)
