@@ -7,6 +7,7 @@ add_library(burrow_app STATIC
   scenario.c
   spec_defs.c
   cli.c
+  outdir.c
   output.c
   run_files.c
   sweep.c

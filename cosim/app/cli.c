@@ -6,8 +6,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
 
 #include "commands_internal.h"
+#include "outdir.h"
+
+/* the command line, recorded in the lock of each output folder */
+static char cmdline[512];
 
 int bw_cli_exit_code(bw_status st) {
   switch (st) {
@@ -56,12 +61,16 @@ int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len
   }
   size_t l = strlen(dir);
   while (l > 1 && dir[l - 1] == '/') dir[--l] = '\0';
-  bw_status st = bw_mkdirs(dir, err, sizeof err);
+  bw_status st = bw_cli_claim_dir(dir, err, sizeof err);
   if (st != BW_OK) {
     fprintf(stderr, "burrow: %s\n", err);
     return bw_cli_exit_code(st);
   }
   return 0;
+}
+
+bw_status bw_cli_claim_dir(const char *dir, char *err, size_t errlen) {
+  return bw_outdir_claim(dir, cmdline, err, errlen);
 }
 
 const char *bw_cli_named(const bw_cli_opts *o, const char *name) {
@@ -325,7 +334,23 @@ int bw_cli_main(int argc, char **argv) {
     fprintf(stderr, "burrow %s: missing SCENARIO.ini (see burrow %s --help)\n", cmd->name, cmd->name);
     return 2;
   }
+  size_t used = 0;
+  for (int i = 0; i < argc && used + 2 < sizeof cmdline; ++i) {
+    int n = snprintf(cmdline + used, sizeof cmdline - used, "%s%s", i ? " " : "", argv[i]);
+    if (n < 0) break;
+    used += (size_t)n;
+  }
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
-  return cmd->run(cmd, &o);
+  int rc = cmd->run(cmd, &o);
+  /* what went to standard output is a result too (burrow force writes its
+   * JSON there): a failed write is an I/O error, exit 3 */
+  errno = 0;
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    int e = errno;
+    fprintf(stderr, "burrow: standard output: write failed: %s\n",
+            e ? strerror(e) : "write error");
+    if (rc == 0) rc = 3;
+  }
+  return rc;
 }

@@ -59,8 +59,13 @@ int bw_cli_main(int argc, char **argv);
  * prints the one-line error and returns 2 on bad input */
 int bw_cli_load_spec(const bw_cli_opts *o, bw_spec *s);
 
-/* the output folder: --out, else out/<scenario name>/; created; 0 or exit code */
+/* the output folder: --out, else out/<scenario name>/; created and claimed
+ * (bw_cli_claim_dir); 0 or exit code (message printed) */
 int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len);
+
+/* claim an output folder for this run (bw_outdir_claim: created, checked,
+ * locked against other burrow processes, stale temporaries removed) */
+bw_status bw_cli_claim_dir(const char *dir, char *err, size_t errlen);
 
 /* value of a command-specific --name option, or NULL */
 const char *bw_cli_named(const bw_cli_opts *o, const char *name);

@@ -21,6 +21,7 @@ typedef struct {
   char (*snap_file)[32];
   const bw_traj *traj; /* the run's trajectory (filled as it goes) */
   int last_sample;
+  char err[1024];      /* why a hook failed (the hooks return a status only) */
 } run_ctx;
 
 static bw_status on_sample(void *user, const bw_traj *traj, int i) {
@@ -38,14 +39,16 @@ static void on_progress(void *user, double t, double t_end) {
 
 static bw_status on_snapshot(void *user, const bw_cosim_snapshot *snap) {
   run_ctx *x = user;
-  char name[32], path[1200], err[1024];
+  char name[32], path[1200];
+  char *err = x->err;
+  const size_t errlen = sizeof x->err;
   if (x->nsnap == x->capsnap) {
     int cap = x->capsnap ? 2 * x->capsnap : 256;
     double *t = realloc(x->snap_t, sizeof *t * (size_t)cap);
-    if (!t) return BW_ENOMEM;
+    if (!t) return bw_errorf(BW_ENOMEM, err, errlen, "snapshots: out of memory");
     x->snap_t = t;
     char(*f)[32] = realloc(x->snap_file, sizeof *f * (size_t)cap);
-    if (!f) return BW_ENOMEM;
+    if (!f) return bw_errorf(BW_ENOMEM, err, errlen, "snapshots: out of memory");
     x->snap_file = f;
     x->capsnap = cap;
   }
@@ -60,7 +63,7 @@ static bw_status on_snapshot(void *user, const bw_cosim_snapshot *snap) {
   }
   /* the path so far, as a polyline in the same file */
   int n = x->traj ? x->last_sample + 1 : 0;
-  bw_status st = bw_vtp_write(path, pieces, np, n > 1 ? x->traj->pos : NULL, n > 1 ? n : 0, err, sizeof err);
+  bw_status st = bw_vtp_write(path, pieces, np, n > 1 ? x->traj->pos : NULL, n > 1 ? n : 0, err, errlen);
   if (st != BW_OK) return st;
   x->snap_t[x->nsnap] = snap->t_s;
   snprintf(x->snap_file[x->nsnap], sizeof x->snap_file[0], "%s", name);
@@ -168,6 +171,7 @@ bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, 
   h.stop = stop;
   bw_status run = bw_cosim_run(c, traj, sum, &h, err, errlen);
   bw_progress_end(&x.prog);
+  if (run != BW_OK && x.err[0]) bw_errorf(run, err, errlen, "%s", x.err); /* a hook's reason */
   /* what the run produced so far stays valid: the map and the collection */
   char path[1200], msg[1024];
   st = BW_OK;

@@ -565,7 +565,20 @@ bw_status bw_spec_key_error(const bw_spec *s, const char *section, const char *n
   return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: %s", at, section, name, val, reason);
 }
 
+/* a scenario name becomes a folder under out/: a name, never a path */
+static int name_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-' || c == '.' || c == '+';
+}
+
 bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen) {
+  const char *nm = s->scenario.name;
+  int bad_name = nm[0] == '.';
+  for (const char *c = nm; *c && !bad_name; ++c) bad_name = !name_char(*c);
+  if (bad_name)
+    return bw_spec_key_error(s, "scenario", "name", err, errlen,
+                             "a name, not a path: letters, digits and . _ - + only, not "
+                             "starting with '.' (it names the folder out/NAME/)");
   if (s->sim.skip_cycles >= s->sim.cycles)
     return bw_spec_key_error(s, "sim", "skip_cycles", err, errlen, "must be less than sim.cycles");
   if (s->robot.depth_m < s->robot.radius_m)
@@ -642,6 +655,11 @@ void bw_spec_name(const bw_spec *s, char *buf, size_t len) {
   b = b ? b + 1 : s->path;
   const char *dot = strrchr(b, '.');
   snprintf(buf, len, "%.*s", dot && dot != b ? (int)(dot - b) : (int)strlen(b), b);
+  /* a file's base name is a name already; characters that are not in a
+   * scenario.name (spaces, quotes, a leading '.') become '_' */
+  for (char *c = buf; *c; ++c)
+    if (!name_char(*c) || (c == buf && *c == '.')) *c = '_';
+  if (!buf[0]) snprintf(buf, len, "default");
 }
 
 static const char *type_name(bw_key_type t) {

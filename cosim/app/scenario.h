@@ -227,7 +227,8 @@ void bw_spec_format_key(const bw_spec *s, int key, char *buf, size_t len);
 /* a value of key k stored at p, as text */
 void bw_format_value(const bw_key *k, const void *p, char *buf, size_t len);
 
-/* the scenario's name: scenario.name, else the file's base name, else "default" */
+/* the scenario's name: scenario.name (validated: a name, not a path), else the
+ * file's base name with characters outside [A-Za-z0-9._+-] as '_', else "default" */
 void bw_spec_name(const bw_spec *s, char *buf, size_t len);
 
 /* print the key table: plain text, or markdown for docs/scenario.md */

@@ -110,7 +110,7 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (!folder) folder = "scenarios";
   char dir[1024], err[2048];
   snprintf(dir, sizeof dir, "%s", o->out ? o->out : "out/validate");
-  bw_status st = bw_mkdirs(dir, err, sizeof err);
+  bw_status st = bw_cli_claim_dir(dir, err, sizeof err);
   if (st != BW_OK) return fprintf(stderr, "burrow: %s\n", err), bw_cli_exit_code(st);
   runs = calloc(NRUN, sizeof *runs);
   if (!runs) return fprintf(stderr, "burrow: out of memory\n"), 1;
