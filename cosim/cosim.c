@@ -739,6 +739,7 @@ out:
     sum->diverged = 1;
     snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err ? err : "diverged");
   }
+  sum->interrupted = st == BW_EINTERRUPTED;
   finish(c, traj, sum, net, wall0);
   return st;
 }

@@ -62,6 +62,7 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   o.sample_hz = d->sample_hz;
   o.samples = ts;
   o.sample_cap = (size_t)n;
+  o.stop = d->stop;
   bw_thrust_summary th;
   st = bw_thrust_run(&td, &o, &th, err, errlen);
   sum->steps = (long)th.events;
@@ -69,6 +70,7 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
     sum->diverged = 1;
     snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err);
   } else if (st != BW_OK) {
+    sum->interrupted = st == BW_EINTERRUPTED;
     free(ts), free(times), free(np);
     return st;
   }

@@ -613,6 +613,15 @@ static int not_finite4(double a, double b, double c, double d) {
   return !(isfinite(a) && isfinite(b) && isfinite(c) && isfinite(d));
 }
 
+/* the first sample index k in [from, nsamp] with k / hz >= t1 */
+static size_t first_sample_at(double t1, double hz, size_t from, size_t nsamp) {
+  double g = ceil(t1 * hz);
+  size_t k = g <= (double)from ? from : g >= (double)nsamp ? nsamp : (size_t)g;
+  while (k > from && (double)(k - 1) / hz >= t1) --k;
+  while (k < nsamp && (double)k / hz < t1) ++k;
+  return k;
+}
+
 bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts *o,
                               bw_thrust_summary *out, char *err, size_t errlen) {
   summary_clear(out);
@@ -644,6 +653,8 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   if (st != BW_OK) return st;
 
   for (;;) {
+    if (o->stop && *o->stop)
+      return bw_errorf(BW_EINTERRUPTED, err, errlen, "thrust: interrupted at t = %.6g", t);
     const double x = xr, y = v1 - v2;
     /* the side of a breakpoint we sit on: where the relative motion goes */
     int d = sgn(y);
@@ -683,7 +694,13 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
     for (; isamp < nsamp; ++isamp) {
       const double ts = (double)isamp / hz;
       if (ts >= t1) break;
-      if (isamp < o->sample_cap && o->samples) {
+      if (isamp >= o->sample_cap || !o->samples) {
+        /* not stored: only counted, so jump to the first grid time >= t1
+         * (a 1 s sample grid over a cycle of 1e9 s is 1e12 samples) */
+        isamp = first_sample_at(t1, hz, isamp, nsamp);
+        break;
+      }
+      {
         bw_thrust_sample *sp = &o->samples[isamp];
         segment_eval(m, &g, ts - t, &sp->s1, &sp->s2, &sp->v1, &sp->v2);
         sp->t = ts;
@@ -802,6 +819,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   }
   /* the last grid samples at t_end from the final state */
   if (st == BW_OK) {
+    if (isamp >= o->sample_cap || !o->samples) isamp = nsamp; /* counted, not stored */
     for (; isamp < nsamp; ++isamp) {
       if (isamp < o->sample_cap && o->samples) {
         bw_thrust_sample *sp = &o->samples[isamp];

@@ -312,11 +312,17 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
 
 /* ---- burrow run ---- */
 
-static void print_run_summary(const char *dir, const bw_spec *s, const bw_run_summary *sum) {
+static void print_run_summary(const char *dir, const bw_spec *s, const bw_traj *t,
+                              const bw_run_summary *sum) {
   char name[256];
   bw_spec_name(s, name, sizeof name);
-  printf("%s (%s model): %.3g s simulated in %.3g s wall\n", name, sum->model, sum->duration_s,
-         sum->wall_time_s);
+  if (sum->diverged || sum->interrupted)
+    printf("%s (%s model): %s at t = %.6g s of %.6g s (%.3g s wall); results up to there\n",
+           name, sum->model, sum->diverged ? "DIVERGED" : "INTERRUPTED", bw_run_stopped_at(t),
+           sum->duration_s, sum->wall_time_s);
+  else
+    printf("%s (%s model): %.3g s simulated in %.3g s wall\n", name, sum->model, sum->duration_s,
+           sum->wall_time_s);
   printf("  net displacement %.6g mm, mean axial speed %.6g mm/s, path length %.6g mm\n",
          1e3 * sum->net_displacement_m, 1e3 * sum->mean_axial_speed_m_s, 1e3 * sum->path_length_m);
   printf("  final position (%.4g, %.4g, %.4g) m, rpy (%.3g, %.3g, %.3g) deg\n",
@@ -361,14 +367,24 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   memset(&ov, 0, sizeof ov);
   if (s.sim.model == BW_MODEL_COSIM && st == BW_OK) {
     char oerr[1024];
-    if (bw_spec_reduced_run(&s, &ov, &osum, oerr, sizeof oerr) == BW_OK) overlay = &ov;
+    bw_status ost = bw_spec_reduced_run(&s, &ov, &osum, oerr, sizeof oerr);
+    if (ost == BW_OK) overlay = &ov;
+    if (ost == BW_EINTERRUPTED) {
+      /* the 3D results are complete: written without the overlay, exit 130 */
+      st = ost;
+      snprintf(err, sizeof err, "interrupted during the reduced-model overlay (the 3D run is "
+                                "complete and written, without the overlay)");
+    }
   }
   /* a diverged or interrupted run still writes what it has */
   bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
+  if (wst != BW_OK) {
+    bw_traj_free(&t), bw_traj_free(&ov);
+    return fail(wst, werr);
+  }
+  if (!o->quiet) print_run_summary(dir, &s, &t, &sum);
   bw_traj_free(&t);
   bw_traj_free(&ov);
-  if (wst != BW_OK) return fail(wst, werr);
-  if (!o->quiet) print_run_summary(dir, &s, &sum);
   if (st != BW_OK) return fail(st, err);
   return 0;
 }

@@ -25,12 +25,22 @@ static bw_status write_trajectory(const char *path, const bw_traj *t, char *err,
   return bw_outfile_commit(&f, err, errlen);
 }
 
-static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
+const char *bw_run_status_name(const bw_run_summary *sum) {
+  return sum->diverged ? "diverged" : sum->interrupted ? "interrupted" : "completed";
+}
+
+double bw_run_stopped_at(const bw_traj *t) { return t && t->n > 0 ? t->t[t->n - 1] : 0.0; }
+
+static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summary *sum) {
   char name[256];
   bw_spec_name(s, name, sizeof name);
   cJSON *root = cJSON_CreateObject();
   cJSON_AddStringToObject(root, "model", sum->model);
   cJSON_AddStringToObject(root, "scenario", name);
+  /* completed, diverged or interrupted; the trajectory ends at stopped_at_s
+   * (duration_s is what was asked for) */
+  cJSON_AddStringToObject(root, "status", bw_run_status_name(sum));
+  bw_json_num(root, "stopped_at_s", bw_run_stopped_at(t));
   bw_json_num(root, "duration_s", sum->duration_s);
   bw_json_num(root, "net_displacement_m", sum->net_displacement_m);
   bw_json_num(root, "mean_axial_speed_m_s", sum->mean_axial_speed_m_s);
@@ -167,7 +177,7 @@ bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
   bw_path_join(path, sizeof path, dir, "trajectory.csv");
   bw_status st = write_trajectory(path, t, err, errlen);
   if (st != BW_OK) return st;
-  cJSON *root = summary_json(s, sum);
+  cJSON *root = summary_json(s, t, sum);
   bw_path_join(path, sizeof path, dir, "summary.json");
   st = bw_json_write(root, path, err, errlen);
   cJSON_Delete(root);

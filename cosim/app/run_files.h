@@ -14,6 +14,11 @@ extern "C" {
 bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
                            const bw_traj *overlay, char *err, size_t errlen);
 
+/* "completed", "diverged" or "interrupted" (summary.json's status) */
+const char *bw_run_status_name(const bw_run_summary *sum);
+/* the time of the trajectory's last sample, s (summary.json's stopped_at_s) */
+double bw_run_stopped_at(const bw_traj *t);
+
 /* write trajectory.csv, summary.json and the plots into dir; overlay (may be
  * NULL) is a second trajectory drawn beside the first (e.g. the reduced path) */
 bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,

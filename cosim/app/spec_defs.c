@@ -2,6 +2,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "spec_defs.h"
 
+#include "cli.h"
+
 #include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
@@ -503,6 +505,8 @@ bw_status bw_spec_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *s
   bw_spec_reduced *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   bw_status st = bw_spec_reduced_def(s, x, err, errlen);
+  /* Ctrl-C in a graceful command (run, compare) stops the thrust model too */
+  x->def.stop = &bw_cli_stop;
   if (st == BW_OK) st = bw_reduced_run(&x->def, traj, sum, err, errlen);
   free(x);
   return st;

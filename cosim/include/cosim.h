@@ -171,6 +171,8 @@ typedef struct {
                                  (default 0.016, 0.2) */
   double constraint_length_m; /* L in the segment fits' phi0 = atan(L / R), m (default 0.2) */
   const char *drag_source;    /* where thrust's drag came from, copied into the summary */
+  volatile sig_atomic_t *stop; /* NULL (default) or a flag: once set, the thrust model stops
+                                  and bw_reduced_run returns BW_EINTERRUPTED */
 } bw_reduced_def;
 
 bw_reduced_def bw_reduced_default(void);

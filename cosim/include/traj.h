@@ -54,8 +54,9 @@ typedef struct {
   double wall_time_s;
   double realtime_factor;       /* simulated / wall time */
   long steps;                   /* time steps (cosim) or exact segments (reduced) */
-  int diverged;
+  int diverged;                 /* the run stopped on a divergence (message below) */
   char diverged_msg[512];
+  int interrupted;              /* the run stopped on request (a stop flag, e.g. SIGINT) */
   int nseg;
   bw_segment seg[BW_MAX_SEGMENTS];
   /* reduced model specifics (NaN when not applicable) */

@@ -18,6 +18,7 @@
 #ifndef BW_THRUST_H
 #define BW_THRUST_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "core.h"
@@ -110,6 +111,9 @@ typedef struct {
   bw_thrust_event *events;     /* caller's array or NULL */
   size_t event_cap;            /* its capacity */
   double rtol;                 /* CVODE relative tolerance (cross-check only) */
+  volatile sig_atomic_t *stop; /* NULL (default) or a flag (e.g. set by SIGINT): once it is
+                                  set the run returns BW_EINTERRUPTED at the next segment
+                                  (segments are microseconds of work) */
 } bw_thrust_run_opts;
 
 bw_thrust_run_opts bw_thrust_run_default(void);
