@@ -254,6 +254,10 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return fail(st, err);
   }
   for (int i = 0; i < n; ++i) t.v_axial[i] = speed;
+  char what[128], ferr[1024];
+  snprintf(what, sizeof what, "the kinematic model (speed %g m/s, %s)", speed, speed_src);
+  bw_status fin = bw_traj_check_finite(&t, NULL, what, ferr, sizeof ferr);
+  n = t.n;
   bw_outfile f;
   bw_path_join(path, sizeof path, dir, "path.csv");
   if ((st = bw_outfile_open(&f, path, err, sizeof err)) == BW_OK) {
@@ -268,7 +272,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_run_summary sum;
   memset(&sum, 0, sizeof sum);
   if (st == BW_OK) st = bw_spec_fit_segments(&s, &t, &sum, err, sizeof err);
-  if (st == BW_OK && s.output.plots) {
+  if (st == BW_OK && s.output.plots && n > 1) {
     char title[300], name[200];
     bw_spec_name(&s, name, sizeof name);
     double *x = malloc(sizeof(double) * 3 * (size_t)n);
@@ -307,6 +311,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
              sum.seg[i].t0_s, sum.seg[i].t1_s, sum.seg[i].psi_deg, sum.seg[i].radius_m);
     printf("results: %s/{path.csv%s}\n", dir, s.output.plots ? ", path_top.png, path_side.png" : "");
   }
+  if (fin != BW_OK) return fail(fin, ferr);
   return 0;
 }
 
@@ -362,6 +367,9 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_traj_free(&t);
     return fail(st, err);
   }
+  if (st == BW_OK)
+    st = bw_traj_check_finite(&t, &sum, s.sim.model == BW_MODEL_COSIM ? "the 3D run" : "the reduced model",
+                              err, sizeof err);
   /* the reduced model's path beside the 3D one */
   const bw_traj *overlay = NULL;
   memset(&ov, 0, sizeof ov);

@@ -25,6 +25,34 @@ static bw_status write_trajectory(const char *path, const bw_traj *t, char *err,
   return bw_outfile_commit(&f, err, errlen);
 }
 
+static int sample_finite(const bw_traj *t, int i) {
+  double v[16] = {t->t[i],         t->pos[3 * i],     t->pos[3 * i + 1], t->pos[3 * i + 2],
+                  t->quat[4 * i],  t->quat[4 * i + 1], t->quat[4 * i + 2], t->quat[4 * i + 3],
+                  t->rpy[3 * i],   t->rpy[3 * i + 1], t->rpy[3 * i + 2], t->s_rel[i],
+                  t->v_axial[i],   t->f_solenoid[i],  t->psi[i],         0.0};
+  for (int k = 0; k < 16; ++k)
+    if (!isfinite(v[k])) return 0;
+  return 1;
+}
+
+bw_status bw_traj_check_finite(bw_traj *t, bw_run_summary *sum, const char *what, char *err,
+                               size_t errlen) {
+  int i = 0;
+  while (i < t->n && sample_finite(t, i)) ++i;
+  if (i == t->n) return BW_OK;
+  double at = t->t[i];
+  t->n = i;
+  bw_status st = bw_errorf(BW_EDIVERGED, err, errlen,
+                           "diverged at t = %.9g s (sample %d): %s gave a non-finite position, "
+                           "orientation or velocity; the files hold the %d samples before it",
+                           at, i, what, i);
+  if (sum) {
+    sum->diverged = 1;
+    snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err ? err : "diverged");
+  }
+  return st;
+}
+
 const char *bw_run_status_name(const bw_run_summary *sum) {
   return sum->diverged ? "diverged" : sum->interrupted ? "interrupted" : "completed";
 }

@@ -14,6 +14,12 @@ extern "C" {
 bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
                            const bw_traj *overlay, char *err, size_t errlen);
 
+/* NaN or infinite results are never written as numbers: the trajectory is
+ * cut before its first non-finite sample, sum (may be NULL) marked diverged,
+ * and BW_EDIVERGED names the time and `what` produced it; BW_OK if all finite */
+bw_status bw_traj_check_finite(bw_traj *t, bw_run_summary *sum, const char *what, char *err,
+                               size_t errlen);
+
 /* "completed", "diverged" or "interrupted" (summary.json's status) */
 const char *bw_run_status_name(const bw_run_summary *sum);
 /* the time of the trajectory's last sample, s (summary.json's stopped_at_s) */
