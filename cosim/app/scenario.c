@@ -161,7 +161,9 @@ static bw_status parse_value(const bw_key *k, const char *section, void *p, cons
     errno = 0;
     double v = strtod(value, &end);
     while (end && isspace((unsigned char)*end)) ++end;
-    if (end == value || *end != '\0' || errno == ERANGE)
+    /* an underflow (4.9e-324, 1e-400) is a number: the range and the checks
+     * between keys judge it; an overflow is reported as not finite below */
+    if (end == value || *end != '\0' || (errno == ERANGE && fabs(v) >= 1.0 && isfinite(v)))
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected a real number (%s)", at,
                        section, k->name, value, k->unit[0] ? k->unit : "dimensionless");
     if (!isfinite(v))

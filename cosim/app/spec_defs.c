@@ -6,6 +6,7 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -96,8 +97,15 @@ bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errle
   }
   char msg[1024];
   st = bw_medium_init(m, &d, msg, sizeof msg);
-  if (st != BW_OK)
-    return bw_spec_key_error(s, "medium", d.nlayer ? "layers" : "law", err, errlen, "%s", msg);
+  if (st != BW_OK) {
+    /* the medium names its field ("medium.gravity_m_s2 = 0: ..."): blame that
+     * key when it is one; else the layers or the law */
+    const char *blame = d.nlayer ? "layers" : "law";
+    char field[64];
+    if (sscanf(msg, "medium.%63[a-z0-9_]", field) == 1 && bw_key_find("medium", field) >= 0)
+      blame = field;
+    return bw_spec_key_error(s, "medium", blame, err, errlen, "%s", msg);
+  }
   return BW_OK;
 }
 
@@ -113,14 +121,24 @@ bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err
   g->fin_thickness_m = s->robot.fin_thickness_m;
   char msg[1024];
   if (bw_robot_geometry_check(g, msg, sizeof msg) != BW_OK) {
-    /* blame the geometry key the scenario set last (the check names the field) */
-    static const char *keys[] = {"radius_m", "length_m", "bevel_deg", "tip_collar_m", "mesh_edge_m",
-                                 "fin_length_m", "fin_width_m", "fin_thickness_m"};
+    /* blame the key behind the field the check names ("robot geometry:
+     * FIELD = ..."); a tip longer than the robot is the bevel's doing when
+     * the bevel alone is that long, else the collar's */
+    static const char *fields[][2] = {{"radius_m", "radius_m"},         {"length_m", "length_m"},
+                                      {"bevel_angle_rad", "bevel_deg"}, {"tip_collar_m", "tip_collar_m"},
+                                      {"mesh_edge_m", "mesh_edge_m"},   {"fin_length_m", "fin_length_m"},
+                                      {"fin_width_m", "fin_width_m"},   {"fin_thickness_m", "fin_thickness_m"}};
     const char *blame = "length_m";
-    int best = -1;
-    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
-      int k = bw_key_find("robot", keys[i]);
-      if (s->set[k] && s->origin[k].line > best) best = s->origin[k].line, blame = keys[i];
+    const char *f = strstr(msg, "robot geometry: ");
+    f = f ? f + strlen("robot geometry: ") : msg;
+    if (strncmp(f, "tip ", 4) == 0) {
+      bw_robot_dims dm = bw_robot_geometry_dims(g);
+      blame = dm.bevel_len_m >= g->length_m ? "bevel_deg" : "tip_collar_m";
+    } else {
+      for (size_t i = 0; i < sizeof fields / sizeof fields[0]; ++i) {
+        size_t l = strlen(fields[i][0]);
+        if (strncmp(f, fields[i][0], l) == 0 && f[l] == ' ') blame = fields[i][1];
+      }
     }
     return bw_spec_key_error(s, "robot", blame, err, errlen, "%s", msg);
   }
@@ -471,7 +489,13 @@ bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size
         st = bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
         break;
       default:
-        bw_errorf(st, err, errlen, "%s", msg);
+        /* the robot's bodies: a mass the engine refuses names its key */
+        if (st == BW_EINPUT && strstr(msg, "body 'inner mass'"))
+          st = bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
+        else if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
+          st = bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
+        else
+          bw_errorf(st, err, errlen, "%s", msg);
       }
     }
   }
