@@ -6,6 +6,7 @@ add_library(burrow_app STATIC
   keys.c
   scenario.c
   spec_defs.c
+  budget.c
   cli.c
   outdir.c
   output.c

@@ -469,9 +469,11 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
   if (out) *out = NULL;
   if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
+  bw_status st = bw_spec_check_budget(s, err, errlen);
+  if (st != BW_OK) return st;
   bw_spec_cosim *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
-  bw_status st = bw_spec_cosim_def(s, x, err, errlen);
+  st = bw_spec_cosim_def(s, x, err, errlen);
   if (st == BW_OK) {
     bw_cosim_def_part part;
     int index;

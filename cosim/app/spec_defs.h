@@ -74,6 +74,16 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
  * reported against the scenario key that set it */
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
 
+/* memory this process may use for a run: 3/4 of physical memory (or of
+ * RLIMIT_AS when lower), bytes */
+double bw_memory_budget_bytes(void);
+/* a 3D run's needs, estimated from its keys before anything is allocated
+ * (voxels of the disturbed map, robot facets, samples): BW_EINPUT naming
+ * the key when they cannot fit or cannot mean anything (a voxel wider than
+ * the robot, a map too small to reach it); a warning on stderr when the
+ * snapshots will write more than 5 GB. Called by bw_spec_cosim_create. */
+bw_status bw_spec_check_budget(const bw_spec *s, char *err, size_t errlen);
+
 /* a scenario's reduced pipeline def and its roll schedule's storage (not to be
  * copied: def.roll points into the struct) */
 typedef struct {
