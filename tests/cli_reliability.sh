@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# Reliability and output safety through the burrow binary: no abort, no lost
+# result, nothing written outside the output folder, interruptions and
+# divergences labelled, the right key blamed.
+# usage: tests/cli_reliability.sh BURROW SOURCE_DIR
+set -u
+burrow=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+. "$src/tests/cli_lib.sh"
+sc=$src/scenarios/s_curve.ini
+quick="--set output.plots=false --set cosim.snapshot_every=0"
+
+# wait (up to 30 s) until file $1 exists
+wait_for() { for _ in $(seq 300); do [ -e "$1" ] && return 0; sleep 0.1; done; return 1; }
+# is summary.json $1 complete (its last line closes the object) and is its status $2
+summary_is() { [ -s "$1" ] && tail -n 1 "$1" | grep -q '^}' && grep -qE "\"status\":[[:space:]]*\"$2\"" "$1"; }
+
+# ---- 1. a sphere obstacle beside a turning path: ODE's NaN quaternion aborted
+# the process (exit 134) and the files were lost; now the run ends normally or
+# with a divergence, its files complete (the grazing contact is at t = 11.997 s)
+"$burrow" run "$sc" $quick --set sim.duration_s=12.2 --set obstacle.rock.type=sphere \
+  --set obstacle.rock.radius_m=0.01 --set obstacle.rock.center_m=0.36,0.048,-0.045 \
+  --out rock > rock.txt 2>&1
+rc=$?
+if [ $rc -eq 0 ] || [ $rc -eq 1 ]; then ok; else bad "sphere obstacle on the S-curve exited $rc: $(tail -3 rock.txt)"; fi
+if summary_is rock/summary.json '(completed|diverged)' && [ "$(wc -l < rock/trajectory.csv)" -gt 100 ]; then ok
+else bad "sphere obstacle run: summary.json or trajectory.csv incomplete"; fi
+
+# ---- 2. resources: a voxel of 10 um is ~8 TB of map: refused at once, naming the key
+expect 2 "cosim.disturbed_res_m = .*GB" -- run "$sc" --set cosim.disturbed_res_m=1e-5 --out vox
+expect 2 "cosim.disturbed_res_m = .*at least" -- run "$sc" --set cosim.disturbed_res_m=1e-7 --out vox
+expect 2 "cosim.disturbed_res_m = .*at most" -- run "$sc" --set cosim.disturbed_res_m=1e6 --out vox
+expect 2 "cosim.mesh_edge_m = .*facets" -- run "$sc" --set cosim.mesh_edge_m=1e-5 --out vox
+if [ -e vox/summary.json ]; then bad "a refused run wrote a summary"; else ok; fi
+
+# ---- 3. the scenario name is a name: never a way out of out/
+mkdir -p a/b/c
+printf '[scenario]\nname = ../../../x\n' > a/b/c/trav.ini
+(cd a/b/c && "$burrow" run trav.ini --set sim.duration_s=0.05 > ../../../trav.out 2> ../../../trav.err)
+rc=$?
+if [ $rc -eq 2 ] && grep -q "scenario.name = ../../../x: a name, not a path" trav.err; then ok
+else bad "traversal name: exit $rc: $(cat trav.err)"; fi
+if [ -e x ] || [ -e a/x ] || [ -e a/b/x ]; then bad "a scenario name wrote outside out/"; else ok; fi
+
+# ---- 4. write errors name the file and the reason, exit 3
+if [ -e /dev/full ]; then
+  "$burrow" force "$sc" > /dev/full 2> full.err
+  rc=$?
+  if [ $rc -eq 3 ] && grep -q "standard output: write failed: No space left" full.err; then ok
+  else bad "burrow force > /dev/full exited $rc: $(cat full.err)"; fi
+fi
+touch afile
+expect 3 "afile: output folder: exists and is not a directory" -- run "$sc" --set sim.duration_s=0.05 --out afile
+if [ "$(id -u)" -ne 0 ]; then
+  mkdir ro && chmod 555 ro
+  expect 3 "ro/x: cannot create directory: Permission denied" -- run "$sc" --set sim.duration_s=0.05 --out ro/x
+  chmod 755 ro
+fi
+
+# ---- 5. temporaries a killed run left are removed by the next run into the folder
+mkdir -p tmpd
+echo partial > tmpd/robot_000010.vtp.tmp.999999
+expect 0 "" -- run "$sc" $quick --set sim.duration_s=0.05 --out tmpd
+if [ -e tmpd/robot_000010.vtp.tmp.999999 ]; then bad "stale temporary kept"; else ok; fi
+
+# ---- 6. two runs, one folder: the second is refused, naming the holder
+"$burrow" run "$sc" $quick --set sim.duration_s=20 --out shared > a.out 2> a.err &
+pa=$!
+wait_for shared/.burrow.lock
+expect 3 "shared: output folder in use by another burrow \(pid $pa" -- run "$sc" --set sim.duration_s=0.05 --out shared
+# ---- 7. ... and the first, interrupted, says so in its summary and on the console
+kill -INT $pa
+wait $pa
+rc=$?
+if [ $rc -eq 130 ]; then ok; else bad "interrupted run exited $rc"; fi
+if summary_is shared/summary.json interrupted && grep -qE '"stopped_at_s":[[:space:]]*[0-9]' shared/summary.json &&
+  ! grep -qE '"stopped_at_s":[[:space:]]*20[,.]' shared/summary.json; then ok
+else bad "interrupted summary: $(grep -E 'status|stopped' shared/summary.json)"; fi
+if grep -q "INTERRUPTED at t = " a.out; then ok; else bad "console does not say interrupted: $(head -2 a.out)"; fi
+
+# ---- 8. SIGINT in the reduced model (the overlays run the same code): exit 130 within a second
+"$burrow" run "$sc" --model reduced --set sim.duration_s=20000 --set actuator.freq_hz=5000 \
+  --set sim.sample_hz=0.01 --out red > red.out 2> red.err &
+pr=$!
+sleep 1
+t0=$(date +%s%N)
+kill -INT $pr
+wait $pr
+rc=$?
+ms=$((($(date +%s%N) - t0) / 1000000))
+if [ $rc -eq 130 ] && [ $ms -lt 1000 ]; then ok; else bad "SIGINT in the reduced model: exit $rc after $ms ms"; fi
+
+# ---- 9. NaN is never written as a number
+"$burrow" path "$sc" --set reduced.speed_m_s=1e308 --set output.plots=false --out pnan > pnan.out 2> pnan.err
+rc=$?
+if [ $rc -eq 1 ] && grep -q "non-finite" pnan.err; then ok; else bad "path at 1e308 m/s exited $rc: $(cat pnan.err)"; fi
+if grep -qiE 'nan|inf' pnan/path.csv; then bad "path.csv holds NaN or inf"; else ok; fi
+
+# ---- 10. every rejection names the key that caused it
+expect 2 "robot.mesh_edge_m = 1000: .*mesh_edge_m" -- run "$sc" --set robot.mesh_edge_m=1e3 --out k
+expect 2 "robot.bevel_deg = .*tip" -- run "$sc" --set robot.bevel_deg=1e-6 --out k
+expect 2 "medium.gravity_m_s2 = 0:" -- run "$sc" --set medium.gravity_m_s2=0 --out k
+expect 2 "robot.shell_mass_kg = .*inertia" -- run "$sc" --set robot.shell_mass_kg=1e300 --set robot.inner_mass_kg=1e300 --out k
+expect 2 "sim.dt_s = .*steps" -- run "$sc" --set sim.dt_s=4.9e-324 --out k
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
