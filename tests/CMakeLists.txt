@@ -38,6 +38,8 @@ bw_add_test(test_engine SOURCES test_engine.c LIBS burrow_engine)
 bw_add_test(test_engine_collide SOURCES test_engine_collide.c LIBS burrow_engine)
 bw_add_test(test_engine_threads SOURCES test_engine_threads.c LIBS burrow_engine OpenMP::OpenMP_C)
 bw_add_test(test_engine_failure SOURCES test_engine_failure.c LIBS burrow_engine OpenMP::OpenMP_C)
+set_tests_properties(test_engine_failure PROPERTIES ENVIRONMENT
+  "ASAN_OPTIONS=detect_leaks=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_ode_failure.supp")
 bw_add_test(test_coupling SOURCES test_coupling.c LIBS burrow_app OpenMP::OpenMP_C)
 target_include_directories(test_coupling PRIVATE ${BW_APP_DIR})
 bw_add_test(test_robot_check1d_rear SOURCES test_robot_check1d.c LIBS burrow_robot)

@@ -162,8 +162,8 @@ static bw_status parse_value(const bw_key *k, const char *section, void *p, cons
     double v = strtod(value, &end);
     while (end && isspace((unsigned char)*end)) ++end;
     /* an underflow (4.9e-324, 1e-400) is a number: the range and the checks
-     * between keys judge it; an overflow is reported as not finite below */
-    if (end == value || *end != '\0' || (errno == ERANGE && fabs(v) >= 1.0 && isfinite(v)))
+     * between keys judge it; an overflow (1e999) is not a real number */
+    if (end == value || *end != '\0' || (errno == ERANGE && fabs(v) >= 1.0))
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected a real number (%s)", at,
                        section, k->name, value, k->unit[0] ? k->unit : "dimensionless");
     if (!isfinite(v))
