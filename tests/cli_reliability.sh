@@ -21,13 +21,18 @@ summary_is() { [ -s "$1" ] && tail -n 1 "$1" | grep -q '^}' && grep -qE "\"statu
 # ---- 1. a sphere obstacle beside a turning path: ODE's NaN quaternion aborted
 # the process (exit 134) and the files were lost; now the run ends normally or
 # with a divergence, its files complete (the grazing contact is at t = 11.997 s)
-"$burrow" run "$sc" $quick --set sim.duration_s=12.2 --set obstacle.rock.type=sphere \
+"$burrow" run "$sc" $quick --set sim.duration_s=12.05 --set obstacle.rock.type=sphere \
   --set obstacle.rock.radius_m=0.01 --set obstacle.rock.center_m=0.36,0.048,-0.045 \
   --out rock > rock.txt 2>&1
 rc=$?
 if [ $rc -eq 0 ] || [ $rc -eq 1 ]; then ok; else bad "sphere obstacle on the S-curve exited $rc: $(tail -3 rock.txt)"; fi
 if summary_is rock/summary.json '(completed|diverged)' && [ "$(wc -l < rock/trajectory.csv)" -gt 100 ]; then ok
 else bad "sphere obstacle run: summary.json or trajectory.csv incomplete"; fi
+
+# ... and a sweep containing that point completes (before: every rerun aborted)
+printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 11.5:11.5:1\n[sim]\nduration_s = 12.05\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n[obstacle.rock]\ntype = sphere\nradius_m = 0.01\ncenter_m = 0.36,0.048,-0.045\n' "$sc" > swrock.ini
+expect 0 "1 points of model cosim" -- sweep swrock.ini --threads 1 --out swrock
+if [ "$(wc -l < swrock/sweep.csv)" -eq 2 ]; then ok; else bad "sweep with the rock point: sweep.csv incomplete"; fi
 
 # ---- 2. resources: a voxel of 10 um is ~8 TB of map: refused at once, naming the key
 expect 2 "cosim.disturbed_res_m = .*GB" -- run "$sc" --set cosim.disturbed_res_m=1e-5 --out vox

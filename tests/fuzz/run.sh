@@ -16,7 +16,8 @@ case $mode in
 build)
   src=$2 dir=$3
   cmake -S "$src" -B "$dir" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBURROW_FUZZ=ON >"$dir.configure.log" 2>&1 ||
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS_RELEASE="-O1 -gline-tables-only" \
+    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" -DBURROW_FUZZ=ON >"$dir.configure.log" 2>&1 ||
     { cat "$dir.configure.log"; exit 1; }
   cmake --build "$dir" --target fuzz_scenario fuzz_sweep fuzz_mesh -j "${JOBS:-2}"
   ;;
