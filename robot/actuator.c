@@ -3,9 +3,6 @@
 
 #include <math.h>
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 bw_solenoid_def bw_solenoid_default(void) {
   bw_solenoid_def d = {0};
@@ -29,6 +26,9 @@ bw_status bw_solenoid_check(const bw_solenoid_def *d, char *err, size_t errlen) 
   if (bad_nonneg(d->coeff_n_m))
     return bw_errorf(BW_EINPUT, err, errlen, "solenoid: coeff_n_m = %g: must be >= 0",
                      d->coeff_n_m);
+  if (d->softening != 0 && d->softening != 1)
+    return bw_errorf(BW_EINPUT, err, errlen, "solenoid: softening = %d: must be 0 or 1",
+                     d->softening);
   if (!(isfinite(d->freq_hz) && d->freq_hz > 0.0))
     return bw_errorf(BW_EINPUT, err, errlen, "solenoid: freq_hz = %g: must be > 0", d->freq_hz);
   if (!(isfinite(d->duty) && d->duty > 0.0 && d->duty < 1.0))
@@ -80,7 +80,7 @@ double bw_solenoid_force(const bw_solenoid_def *d, double t_s, double x_m) {
   if (!bw_solenoid_eta(d, t_s)) return 0.0;
   double fm = bw_solenoid_fmax(d);
   /* eq. (7): the force falls off linearly with the gap change x */
-  double f = fm - d->coeff_n_m * x_m;
+  double f = fm + (d->softening ? 1.0 : -1.0) * d->coeff_n_m * x_m;
   if (d->saturate) f = fmin(fm, fmax(0.0, f));
   return f;
 }
@@ -166,7 +166,7 @@ bw_status bw_tipmotor_check(const bw_tipmotor_def *d, char *err, size_t errlen) 
 
 double bw_tipmotor_rate(const bw_tipmotor_def *d, double psi_rad, double psi_target_rad,
                         double target_rate_rad_s) {
-  const double lim = d->rate_limit_deg_s * (M_PI / 180.0);
+  const double lim = d->rate_limit_deg_s * (BW_PI / 180.0);
   double w = target_rate_rad_s + d->gain_per_s * (psi_target_rad - psi_rad);
   return fmin(lim, fmax(-lim, w));
 }

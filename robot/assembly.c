@@ -8,9 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 #define HULL_DIRS 128    /* support directions sampled for a part's collision hull */
 #define ROBOT_DOUBLES 12 /* the robot's own saved state (below) */
@@ -34,9 +31,6 @@ struct bw_robot {
   int eta, impact;
   double friction_n;      /* friction on the shell in the last step */
   int inner_stuck;
-  /* scratch for the step's roll-backs (allocated at build, not per step) */
-  double *buf;
-  size_t nbuf;
 };
 
 bw_robot_def bw_robot_default(void) {
@@ -134,10 +128,6 @@ bw_status bw_robot_check(const bw_robot_def *d, char *err, size_t errlen) {
 
 /* ---- small vector helpers ---- */
 
-static double dot3(const double a[3], const double b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 static void to_engine_mass(const bw_robot_mass *m, bw_engine_mass *o) {
   o->mass_kg = m->mass_kg;
   for (int i = 0; i < 3; ++i) o->com_m[i] = m->com_m[i];
@@ -155,14 +145,14 @@ static void to_engine_mass(const bw_robot_mass *m, bw_engine_mass *o) {
 static bw_status add_hull(bw_engine *e, bw_engine_body b, const bw_mesh *m, char *err,
                           size_t errlen) {
   int idx[HULL_DIRS], n = 0;
-  const double ga = M_PI * (3.0 - sqrt(5.0));
+  const double ga = BW_PI * (3.0 - sqrt(5.0));
   for (int k = 0; k < HULL_DIRS; ++k) {
     double z = 1.0 - (2.0 * k + 1.0) / HULL_DIRS, r = sqrt(1.0 - z * z);
     double d[3] = {r * cos(ga * k), r * sin(ga * k), z};
     int best = 0;
     double bv = -INFINITY;
     for (int i = 0; i < m->nvert; ++i) {
-      double v = dot3(d, &m->vert[3 * i]);
+      double v = bw_dot3(d, &m->vert[3 * i]);
       if (v > bv) bv = v, best = i;
     }
     int seen = 0;
@@ -221,7 +211,6 @@ static bw_status parametric_meshes(const bw_robot_def *d, bw_mesh *shell, bw_mes
 void bw_robot_free(bw_robot *r) {
   if (!r) return;
   for (int i = 0; i < BW_ROBOT_NBODY; ++i) bw_mesh_free(&r->mesh[i]);
-  free(r->buf);
   free(r);
 }
 
@@ -334,14 +323,12 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
   }
 
   r->fc_n = def->inner_friction * def->inner_mass_kg * def->gravity_m_s2;
-  r->inner_stuck = 1;
-  r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e));
-  r->nbuf = bw_engine_state_size(e);
-  r->buf = malloc(sizeof(double) * r->nbuf);
-  if (!r->buf) {
-    st = bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory");
+  if (r->fc_n > 0.0 && (st = bw_engine_slider_motor(e, r->slider, 0.0, r->fc_n)) != BW_OK) {
+    st = bw_errorf(st, err, errlen, "robot: inner friction bound %g N refused", r->fc_n);
     goto fail;
   }
+  r->inner_stuck = 1;
+  r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e));
   *out = r;
   return BW_OK;
 fail:
@@ -374,25 +361,10 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
   return BW_OK;
 }
 
-static double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
 static double rel_rate(const bw_robot *r) {
   double xdot;
   bw_engine_slider_position(r->e, r->slider, NULL, &xdot);
   return xdot;
-}
-
-/* one engine step with an extra friction force f on the shell (its opposite
- * on the inner mass) along the slider; returns the new xdot in *xdot */
-static bw_status trial(bw_robot *r, double f, double *xdot, char *err, size_t errlen) {
-  if (f != 0.0) bw_engine_slider_add_force(r->e, r->slider, f);
-  bw_status st = bw_engine_step(r->e, err, errlen);
-  *xdot = rel_rate(r);
-  return st;
-}
-
-static bw_status rewind_state(bw_robot *r, char *err, size_t errlen) {
-  return bw_engine_restore(r->e, r->buf, r->nbuf, err, errlen);
 }
 
 static void after_step(bw_robot *r, double f, int stuck) {
@@ -402,7 +374,7 @@ static void after_step(bw_robot *r, double f, int stuck) {
   bw_engine_hinge_angle(r->e, r->hinge, &a, NULL);
   double da = a - r->hinge_last_rad;
   /* unwrap: the tip turns far less than pi in one step */
-  da -= 2.0 * M_PI * floor(da / (2.0 * M_PI) + 0.5);
+  da -= 2.0 * BW_PI * floor(da / (2.0 * BW_PI) + 0.5);
   r->psi_rad += da;
   r->hinge_last_rad = a;
 }
@@ -423,49 +395,19 @@ bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen) {
   return BW_OK;
 }
 
+/* one engine step; the inner friction is the slider's motor (vel 0, bound
+ * mu1 m2 g, set at build), solved by the LCP with everything else: it holds
+ * the inner mass while the force needed is below the bound (stuck), else
+ * slides against the bound */
 static bw_status step_friction(bw_robot *r, char *err, size_t errlen) {
-  const double fc = r->fc_n;
-  double v0 = rel_rate(r), a, a1;
-  bw_status st;
-  if (fc == 0.0) {
-    if ((st = trial(r, 0.0, &a, err, errlen)) != BW_OK) return st;
-    after_step(r, 0.0, a == 0.0);
-    return BW_OK;
-  }
-  if ((st = bw_engine_save(r->e, r->buf, r->nbuf, err, errlen)) != BW_OK) return st;
-  if (!r->inner_stuck && v0 != 0.0) {
-    /* sliding: the kinetic force, kept unless xdot reaches zero in the step */
-    double f = -fc * sgn(v0);
-    if ((st = trial(r, f, &a, err, errlen)) != BW_OK) return st;
-    if (sgn(a) == sgn(v0)) {
-      after_step(r, f, 0);
-      return BW_OK;
-    }
-    if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
-  }
-  /* stick or slip: xdot after the step is affine in the friction force, so a
-   * free trial and a trial at the bound give the force that makes xdot = 0 */
-  if ((st = trial(r, 0.0, &a, err, errlen)) != BW_OK) return st;
-  if (a == 0.0) {
-    after_step(r, 0.0, 1);
-    return BW_OK;
-  }
-  if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
-  double fp = -fc * sgn(a);
-  if ((st = trial(r, fp, &a1, err, errlen)) != BW_OK) return st;
-  if (a1 == 0.0 || sgn(a1) != sgn(a)) {
-    if (a1 != 0.0) {
-      double f = fp * a / (a - a1); /* the root of the line through (0, a) and (fp, a1) */
-      if ((st = rewind_state(r, err, errlen)) != BW_OK) return st;
-      if ((st = trial(r, f, &a1, err, errlen)) != BW_OK) return st;
-      after_step(r, f, 1);
-    } else {
-      after_step(r, fp, 1);
-    }
-    return BW_OK;
-  }
-  /* the bound cannot stop it within the step: slides against the bound */
-  after_step(r, fp, 0);
+  bw_status st = bw_engine_step(r->e, err, errlen);
+  if (st != BW_OK) return st;
+  double f = 0.0;
+  if (r->fc_n > 0.0) bw_engine_slider_motor_force(r->e, r->slider, &f);
+  /* at the bound the LCP clamps the row's force to exactly +-fc (the feedback's
+   * axial projection rounds it): inside the bound means held */
+  int stuck = r->fc_n > 0.0 ? fabs(f) < r->fc_n * (1.0 - 1e-9) : rel_rate(r) == 0.0;
+  after_step(r, f, stuck);
   return BW_OK;
 }
 
@@ -530,7 +472,7 @@ bw_engine_stick bw_robot_stick(const bw_robot *r) {
   return r ? r->stick : (bw_engine_stick){-1};
 }
 
-bw_status bw_robot_get_status(const bw_robot *r, bw_robot_status *o) {
+bw_status bw_robot_get_snapshot(const bw_robot *r, bw_robot_snapshot *o) {
   if (!r || !o) return BW_EINPUT;
   memset(o, 0, sizeof *o);
   o->t_s = bw_engine_time(r->e);
@@ -540,10 +482,10 @@ bw_status bw_robot_get_status(const bw_robot *r, bw_robot_status *o) {
   for (int i = 0; i < 3; ++i) o->axis[i] = s.rot[3 * i];
   double d[3] = {s.pos_m[0] - r->pos0_m[0], s.pos_m[1] - r->pos0_m[1],
                  s.pos_m[2] - r->pos0_m[2]};
-  o->s1_m = dot3(d, r->axis0);
+  o->s1_m = bw_dot3(d, r->axis0);
   double v[3];
   bw_engine_body_point_velocity(r->e, r->body[BW_ROBOT_SHELL], s.pos_m, v);
-  o->v1_m_s = dot3(v, o->axis);
+  o->v1_m_s = bw_dot3(v, o->axis);
   bw_engine_slider_position(r->e, r->slider, &o->x_m, &o->xdot_m_s);
   o->solenoid_n = r->solenoid_n;
   o->eta = r->eta;

@@ -155,7 +155,7 @@ static void test_grazing_contact(void **state) {
   /* the degenerate contact is dropped (no direction, no force at zero
    * depth) and the steps stay finite */
   for (int i = 0; i < 20; ++i) assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
-  assert_true(bw_engine_dropped_contacts(e) >= 1);
+  assert_true(bw_engine_degenerate_contacts(e) >= 1);
   assert_int_equal(bw_engine_failed(e, NULL), 0);
   bw_engine_body_state st;
   assert_int_equal(bw_engine_body_get(e, b, &st), BW_OK);

@@ -18,10 +18,7 @@
 
 #include "robot.h"
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-static const double deg = M_PI / 180.0;
+static const double deg = BW_PI / 180.0;
 
 static int setup(void **state) {
   (void)state;
@@ -113,7 +110,7 @@ static void test_roll_shared_with_needle(void **state) {
   bw_roll_def r = bw_roll_default();
   r.nsched = 2;
   r.sched[0] = (bw_kin_point){0.0, 0.0};
-  r.sched[1] = (bw_kin_point){1.0, M_PI};
+  r.sched[1] = (bw_kin_point){1.0, BW_PI};
   r.mode = BW_NEEDLE_ROLL_DUTY;
   r.duty_period_s = 0.4;
   r.duty = 0.25;
@@ -124,8 +121,8 @@ static void test_roll_shared_with_needle(void **state) {
   /* the motor loop: feed-forward plus gain, clamped at the rate limit */
   bw_tipmotor_def m = bw_tipmotor_default();
   assert_true(fabs(bw_tipmotor_rate(&m, 0.0, 0.01, 1.0) - (1.0 + 50.0 * 0.01)) < 1e-15);
-  assert_true(fabs(bw_tipmotor_rate(&m, 0.0, 3.0, 0.0) - 2.0 * M_PI) < 1e-15);
-  assert_true(fabs(bw_tipmotor_rate(&m, 0.0, -3.0, 0.0) + 2.0 * M_PI) < 1e-15);
+  assert_true(fabs(bw_tipmotor_rate(&m, 0.0, 3.0, 0.0) - 2.0 * BW_PI) < 1e-15);
+  assert_true(fabs(bw_tipmotor_rate(&m, 0.0, -3.0, 0.0) + 2.0 * BW_PI) < 1e-15);
 }
 
 /* the inner mass's Coulomb friction: a load 0.1 % below mu1 m2 g leaves it
@@ -149,8 +146,8 @@ static double inner_push(double load_frac, double *xdot) {
     assert_int_equal(bw_robot_add_wrench(r, BW_ROBOT_INNER, F, NULL, bs.com_m), BW_OK);
     assert_int_equal(bw_robot_step(r, err, sizeof err), BW_OK);
   }
-  bw_robot_status s;
-  bw_robot_get_status(r, &s);
+  bw_robot_snapshot s;
+  bw_robot_get_snapshot(r, &s);
   assert_true(s.s1_m == 0.0);
   *xdot = s.xdot_m_s;
   bw_robot_free(r);
@@ -171,6 +168,49 @@ static void test_inner_friction_exact(void **state) {
   print_message("inner slip at 1.001 bound: x = %.9e m, expected %.9e m\n", x, expect);
   assert_true(fabs(x - expect) < 1e-9 * expect);
   assert_true(fabs(v - a * n * dt) < 1e-9 * a * n * dt);
+}
+
+/* the shell's stick handle: in 1-D check mode with bounds that hold the
+ * shell, the rows' axial force is the only axial force on the robot from
+ * outside, so each step it equals the change of the robot's axial momentum,
+ * (m_shell + m_tip) dv1 + m2 dv2 with v2 = v1 - xdot */
+static void test_stick_force_momentum(void **state) {
+  (void)state;
+  const double dt = 1e-4;
+  bw_engine *e = world(dt, 1);
+  bw_robot_def d = bw_robot_default();
+  d.check_1d = 1;
+  d.check_fwd_n = d.check_back_n = 50.0;
+  bw_robot *r = build(e, &d);
+  bw_engine_stick s = bw_robot_stick(r);
+  char err[256];
+  double m[BW_ROBOT_NBODY];
+  for (int k = 0; k < BW_ROBOT_NBODY; ++k) {
+    bw_engine_mass bm;
+    bw_engine_body_mass(e, bw_robot_engine_body(r, (bw_robot_body)k), &bm);
+    m[k] = bm.mass_kg;
+  }
+  double worst = 0.0, peak = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    bw_robot_snapshot a, b;
+    bw_robot_get_snapshot(r, &a);
+    assert_int_equal(bw_robot_pre_step(r, err, sizeof err), BW_OK);
+    assert_int_equal(bw_robot_step(r, err, sizeof err), BW_OK);
+    bw_robot_get_snapshot(r, &b);
+    assert_true(fabs(b.v1_m_s) < 1e-12); /* held */
+    double f[3];
+    assert_int_equal(bw_engine_stick_force(e, s, f, NULL), BW_OK);
+    double fa = f[0] * b.axis[0] + f[1] * b.axis[1] + f[2] * b.axis[2];
+    double dv1 = b.v1_m_s - a.v1_m_s, dv2 = dv1 - (b.xdot_m_s - a.xdot_m_s);
+    double dp = (m[BW_ROBOT_SHELL] + m[BW_ROBOT_TIP]) * dv1 + m[BW_ROBOT_INNER] * dv2;
+    worst = fmax(worst, fabs(fa * dt - dp));
+    peak = fmax(peak, fabs(dp));
+  }
+  print_message("stick impulse vs momentum change: worst %.3g N s of peak %.3g N s\n", worst, peak);
+  assert_true(peak > 1e-5);
+  assert_true(worst < 1e-9 * peak);
+  bw_robot_free(r);
+  bw_engine_destroy(e);
 }
 
 /* relative roll of the tip about the shell axis from the two bodies' poses */
@@ -207,8 +247,8 @@ static void test_tip_follows_schedule(void **state) {
   int checked = 0;
   for (int i = 1; i <= 26000; ++i) {
     assert_int_equal(bw_robot_advance(r, 1, err, sizeof err), BW_OK);
-    bw_robot_status s;
-    bw_robot_get_status(r, &s);
+    bw_robot_snapshot s;
+    bw_robot_get_snapshot(r, &s);
     assert_true(fabs(s.psi_rad - prev) <= lim * 1e-4 * (1.0 + 1e-9));
     prev = s.psi_rad;
     /* settled windows: 0.7 s after each move starts (the longest move, 225 deg,
@@ -223,7 +263,7 @@ static void test_tip_follows_schedule(void **state) {
       ++checked;
       /* the bodies' poses say the same (wrapped) */
       double dp = roll_from_poses(r) - tgt;
-      dp -= 2 * M_PI * floor(dp / (2 * M_PI) + 0.5);
+      dp -= 2 * BW_PI * floor(dp / (2 * BW_PI) + 0.5);
       assert_true(fabs(dp) < 1.0 * deg);
     }
   }
@@ -232,8 +272,8 @@ static void test_tip_follows_schedule(void **state) {
   assert_true(checked > 1000);
   assert_true(worst < 1.0 * deg);
   /* the shell stayed held: exact linear stick */
-  bw_robot_status s;
-  bw_robot_get_status(r, &s);
+  bw_robot_snapshot s;
+  bw_robot_get_snapshot(r, &s);
   assert_true(s.s1_m == 0.0);
   bw_robot_free(r);
   bw_engine_destroy(e);
@@ -246,7 +286,7 @@ static void test_tip_spin(void **state) {
   bw_robot_def d = bw_robot_default();
   d.solenoid.fmax_n = 0.0;
   d.roll.mode = BW_NEEDLE_ROLL_SPIN;
-  d.roll.spin_rate_rad_s = 2.0 * M_PI; /* 1 turn/s, at the rate limit */
+  d.roll.spin_rate_rad_s = 2.0 * BW_PI; /* 1 turn/s, at the rate limit */
   d.tip_motor.rate_limit_deg_s = 720.0;
   bw_robot *r = build(e, &d);
   hold_shell(r);
@@ -255,16 +295,16 @@ static void test_tip_spin(void **state) {
   double worst = 0.0;
   for (int i = 0; i < 10000; ++i) {
     assert_int_equal(bw_robot_advance(r, 1, err, sizeof err), BW_OK);
-    bw_robot_status s;
-    bw_robot_get_status(r, &s);
+    bw_robot_snapshot s;
+    bw_robot_get_snapshot(r, &s);
     worst = fmax(worst, fabs(s.psi_rad - bw_roll_at(&d.roll, s.t_s)));
   }
-  bw_robot_status s;
-  bw_robot_get_status(r, &s);
+  bw_robot_snapshot s;
+  bw_robot_get_snapshot(r, &s);
   print_message("spin: worst lag %.3g deg, psi %.4f rad at t = %.3f s\n", worst / deg, s.psi_rad,
                 s.t_s);
   assert_true(worst < 1.0 * deg);
-  assert_true(s.psi_rad > 2.0 * M_PI * 1.4); /* unwrapped: 1.5 turns */
+  assert_true(s.psi_rad > 2.0 * BW_PI * 1.4); /* unwrapped: 1.5 turns */
   bw_robot_free(r);
   bw_engine_destroy(e);
 }
@@ -303,7 +343,7 @@ static void test_tip_reaction_torque(void **state) {
   (void)state;
   bw_engine *e = world(1e-4, 0);
   bw_robot_def d = bw_robot_default();
-  d.geometry.bevel_angle_rad = 0.5 * M_PI; /* flat front: the tip is a collar, COM on axis */
+  d.geometry.bevel_angle_rad = 0.5 * BW_PI; /* flat front: the tip is a collar, COM on axis */
   d.solenoid.fmax_n = 0.0;
   d.inner_friction = 0.0;
   d.collide = 0;
@@ -695,6 +735,7 @@ int main(void) {
       cmocka_unit_test(test_roll_shared_with_needle),
       cmocka_unit_test(test_bad_defs),
       cmocka_unit_test(test_inner_friction_exact),
+      cmocka_unit_test(test_stick_force_momentum),
       cmocka_unit_test(test_tip_follows_schedule),
       cmocka_unit_test(test_tip_spin),
       cmocka_unit_test(test_tip_reaction_torque),

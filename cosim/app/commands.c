@@ -61,7 +61,13 @@ static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_
   cJSON_AddNumberToObject(root, "cycles", o->cycles);
   cJSON_AddNumberToObject(root, "skip_cycles", o->skip_cycles);
   bw_json_num(root, "t_end_s", r->t_end_s);
-  cJSON_AddStringToObject(root, "stop_side", d->stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear");
+  /* the readings of the paper this run used (docs/reduced-models.md) */
+  cJSON_AddStringToObject(root, "stop_side", bw_thrust_stop_side_name(d->stop_side));
+  cJSON_AddStringToObject(root, "eq7_sign", bw_thrust_eq7_sign_name(d->eq7_sign));
+  cJSON_AddStringToObject(root, "table_i", bw_thrust_table_name(d->table));
+  bw_json_num(root, "shell_mass_kg", d->shell_mass_kg);
+  bw_json_num(root, "inner_mass_kg", d->inner_mass_kg);
+  bw_json_num(root, "inner_friction", d->inner_friction);
   bw_json_num(root, "drag_fwd_n", d->drag_fwd_n);
   bw_json_num(root, "drag_back_n", d->drag_back_n);
   cJSON_AddStringToObject(root, "drag_source", drag_source);
@@ -102,7 +108,7 @@ static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_
   }
   char title[300];
   snprintf(title, sizeof title, "%s: f = %g Hz, F#dmax#u = %g N, stop %s, v = %.3g mm/s", name,
-           d->freq_hz, d->fmax_n, d->stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear",
+           d->freq_hz, d->fmax_n, bw_thrust_stop_side_name(d->stop_side),
            1e3 * r->mean_velocity_m_s);
   bw_series ser[2] = {{t, c1, (int)ns, "#gx#d1#u shell", 9, 0}, {t, c2, (int)ns, "#gx#d2#u inner mass", 1, 0}};
   bw_plot_def pd = {title, "t (s)", "#gx = s k#d1#u / F#dmax#u", 0, 0, 0};
@@ -147,7 +153,7 @@ int bw_cmd_thrust(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (st != BW_OK) return fail(st, err);
   if (!o->quiet) {
     printf("thrust model: f = %g Hz, F_max = %g N, stop %s, f_fwd = %.4g N, f_back = %.4g N\n",
-           d.freq_hz, d.fmax_n, d.stop_side == BW_THRUST_STOP_FRONT ? "front" : "rear",
+           d.freq_hz, d.fmax_n, bw_thrust_stop_side_name(d.stop_side),
            d.drag_fwd_n, d.drag_back_n);
     if (r.diverged)
       printf("  DIVERGED at t = %.4g s\n", r.diverge_time_s);
@@ -185,9 +191,9 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     speed = r.mean_velocity_m_s;
     speed_src = "thrust model";
   }
-  bw_kin_point roll[256];
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
   int nroll;
-  bw_status st = bw_spec_roll_schedule(&s, roll, 256, &nroll, err, sizeof err);
+  bw_status st = bw_spec_roll_schedule(&s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, sizeof err);
   if (st != BW_OK) return fail(st, err);
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   int n = (int)floor(s.sim.duration_s * s.sim.sample_hz + 1e-9) + 1;
@@ -207,7 +213,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     b.steer_rad = s.steering.phi0_deg * BW_DEG;
     b.speed_m_s = speed;
     radius = bw_bicycle_radius(&b);
-    bw_kin_point sign[256];
+    bw_kin_point sign[BW_ROLL_SCHEDULE_MAX];
     for (int i = 0; i < nroll; ++i) {
       sign[i].t_s = roll[i].t_s;
       sign[i].value = bw_bicycle_sign_from_roll(roll[i].value);
@@ -272,6 +278,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_run_summary sum;
   memset(&sum, 0, sizeof sum);
   if (st == BW_OK) st = bw_spec_fit_segments(&s, &t, &sum, err, sizeof err);
+  if (st == BW_OK) bw_run_print_warnings(NULL, &sum);
   if (st == BW_OK && s.output.plots && n > 1) {
     char title[300], name[200];
     bw_spec_name(&s, name, sizeof name);
@@ -386,6 +393,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   /* a diverged or interrupted run still writes what it has */
   bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
+  bw_run_print_warnings(NULL, &sum);
   if (wst != BW_OK) {
     bw_traj_free(&t), bw_traj_free(&ov);
     return fail(wst, werr);
@@ -630,6 +638,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_traj_free(&tc);
     return fail(st, err);
   }
+  bw_run_print_warnings("3D co-simulation", &rc_);
   if ((st = bw_run_write(sub, &sc, &tc, &rc_, NULL, err, sizeof err)) != BW_OK) {
     bw_traj_free(&tc);
     return fail(st, err);
@@ -652,6 +661,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_path_join(sub, sizeof sub, dir, "reduced");
   st = bw_mkdirs(sub, err, sizeof err);
   if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, err, sizeof err);
+  if (st == BW_OK) bw_run_print_warnings("reduced model", &rr);
   if (st == BW_OK) st = bw_run_write(sub, &sr, &tr, &rr, NULL, err, sizeof err);
   if (st != BW_OK) {
     bw_traj_free(&tc), bw_traj_free(&tr);
