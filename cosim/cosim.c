@@ -52,6 +52,8 @@ struct bw_cosim {
   double gravity[3];
   long step;
   long contacts_dropped; /* the engine's count at the last check */
+  long contacts_degenerate; /* the engine's degenerate-contact count at the last check */
+  long engine_messages;  /* the engine's ODE-message count at the last check */
   int ran;
   int engine_inited;
   bw_cosim_profile prof;
@@ -734,6 +736,20 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
                   "t = %.6g s: %ld contacts past the engine's max_contacts = %d not stored",
                   (k + 1) * dt, dropped - c->contacts_dropped, c->def.engine.max_contacts);
       c->contacts_dropped = dropped;
+    }
+    long degenerate = bw_engine_degenerate_contacts(c->e);
+    if (degenerate > c->contacts_degenerate) {
+      bw_run_warn(sum, BW_WARN_DEGENERATE, degenerate - c->contacts_degenerate, (k + 1) * dt,
+                  "t = %.6g s: a contact without a normal (zero depth, libccd) dropped",
+                  (k + 1) * dt);
+      c->contacts_degenerate = degenerate;
+    }
+    const char *first_msg;
+    long nmsg = bw_engine_messages(c->e, &first_msg);
+    if (nmsg > c->engine_messages) {
+      bw_run_warn(sum, BW_WARN_ENGINE_MSG, nmsg - c->engine_messages, (k + 1) * dt,
+                  "t = %.6g s: %s", (k + 1) * dt, first_msg);
+      c->engine_messages = nmsg;
     }
     if (c->qs && (st = qs_project(c, err, errlen)) != BW_OK) goto out;
     bw_robot_snapshot rs;

@@ -49,6 +49,8 @@ const char *bw_warning_name(bw_warning w) {
   case BW_WARN_CONTACTS: return "contacts_past_max";
   case BW_WARN_SAMPLES: return "samples_past_cap";
   case BW_WARN_SEGMENT_FIT: return "segment_fits_failed";
+  case BW_WARN_DEGENERATE: return "contacts_degenerate";
+  case BW_WARN_ENGINE_MSG: return "engine_messages";
   default: return "unknown";
   }
 }

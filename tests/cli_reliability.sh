@@ -28,6 +28,9 @@ rc=$?
 if [ $rc -eq 0 ] || [ $rc -eq 1 ]; then ok; else bad "sphere obstacle on the S-curve exited $rc: $(tail -3 rock.txt)"; fi
 if summary_is rock/summary.json '(completed|diverged)' && [ "$(wc -l < rock/trajectory.csv)" -gt 100 ]; then ok
 else bad "sphere obstacle run: summary.json or trajectory.csv incomplete"; fi
+# (the zero-normal contacts that made the NaN are counted as warnings)
+if tr -d ' \t\n' < rock/summary.json | grep -qE '"contacts_degenerate":\{"count":[1-9]'; then ok
+else bad "sphere obstacle run: no contacts_degenerate warning"; fi
 
 # ... and a sweep containing that point completes (before: every rerun aborted)
 printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 11.5:11.5:1\n[sim]\nduration_s = 12.05\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n[obstacle.rock]\ntype = sphere\nradius_m = 0.01\ncenter_m = 0.36,0.048,-0.045\n' "$sc" > swrock.ini

@@ -49,6 +49,8 @@ typedef enum {
   BW_WARN_SAMPLES,      /* samples of the grid the trajectory could not hold or the
                            model did not give */
   BW_WARN_SEGMENT_FIT,  /* path segments whose circle fit failed, or past BW_MAX_SEGMENTS */
+  BW_WARN_DEGENERATE,   /* collider contacts without a usable normal, dropped by the engine */
+  BW_WARN_ENGINE_MSG,   /* ODE's own warnings (messages such as "LCP internal error") */
   BW_WARN_COUNT
 } bw_warning;
 
