@@ -26,6 +26,8 @@ typedef struct {
   /* command-specific named values: --name VALUE */
   const char *named_key[16];
   const char *named_val[16];
+  const char *const *named_list[16]; /* list options (NAME... in the table): every value */
+  int named_count[16];               /* how many */
   int nnamed;
   int flags[16];                     /* command-specific --flag switches, by index */
 } bw_cli_opts;
@@ -44,7 +46,8 @@ typedef struct bw_cli_command {
   const char *name;
   const char *summary;   /* one line for `burrow --help` */
   const char *usage;     /* full `burrow NAME --help` text */
-  const char *named;     /* accepted --name VALUE options, space separated ("" = none) */
+  const char *named;     /* accepted --name VALUE options, space separated ("" = none);
+                          * NAME... takes every following argument up to the next option */
   const char *switches;  /* accepted --flag options, space separated */
   int takes_scenario;    /* positional argument: 0 = none, 1 = optional, 2 = required */
   int shared;            /* BW_OPT_* mask */
@@ -62,6 +65,10 @@ int bw_cli_load_spec(const bw_cli_opts *o, bw_spec *s);
 /* the output folder: --out, else out/<scenario name>/; created and claimed
  * (bw_cli_claim_dir); 0 or exit code (message printed) */
 int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len);
+/* the same with a lock of its own name in the folder (NULL: the folder's
+ * lock), for parts of one job that share a folder (sweep shards) */
+int bw_cli_out_dir_lock(const bw_cli_opts *o, const bw_spec *s, const char *lock, char *dir,
+                        size_t len);
 
 /* claim an output folder for this run (bw_outdir_claim: created, checked,
  * locked against other burrow processes, stale temporaries removed) */
@@ -69,6 +76,9 @@ bw_status bw_cli_claim_dir(const char *dir, char *err, size_t errlen);
 
 /* value of a command-specific --name option, or NULL */
 const char *bw_cli_named(const bw_cli_opts *o, const char *name);
+
+/* the values of a list option --name V1 V2 ...: their count (0 if not given) */
+int bw_cli_named_list(const bw_cli_opts *o, const char *name, const char *const **vals);
 
 /* was the command-specific switch --name given */
 int bw_cli_switch(const bw_cli_command *cmd, const bw_cli_opts *o, const char *name);

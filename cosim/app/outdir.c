@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +13,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#define LOCK_NAME ".burrow.lock"
 #define MAX_CLAIMS 16
 
 /* folders claimed by this process (dev, inode): the lock fds stay open */
@@ -23,8 +23,8 @@ static struct {
 } claims[MAX_CLAIMS];
 static int nclaims;
 
-/* is name "<anything>.tmp.<digits>" */
-static int is_temporary(const char *name) {
+/* the pid of a temporary "<anything>.tmp.<pid>", or 0 if name is not one */
+static long temporary_pid(const char *name) {
   const char *t = strstr(name, ".tmp.");
   if (!t) return 0;
   const char *last;
@@ -32,10 +32,17 @@ static int is_temporary(const char *name) {
   }
   const char *d = last + 5;
   if (!*d) return 0;
-  for (; *d; ++d)
-    if (*d < '0' || *d > '9') return 0;
-  return 1;
+  long pid = 0;
+  for (; *d; ++d) {
+    if (*d < '0' || *d > '9' || pid > 1000000000L) return 0;
+    pid = 10 * pid + (*d - '0');
+  }
+  return pid;
 }
+
+/* a temporary is stale when no process of its pid lives here (shards of a
+ * sweep may share a folder: their live temporaries stay) */
+static int stale(long pid) { return pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH; }
 
 static void remove_temporaries(const char *dir, int depth) {
   DIR *d = opendir(dir);
@@ -47,7 +54,7 @@ static void remove_temporaries(const char *dir, int depth) {
     snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
     struct stat st;
     if (lstat(path, &st) != 0) continue;
-    if (S_ISREG(st.st_mode) && is_temporary(e->d_name))
+    if (S_ISREG(st.st_mode) && stale(temporary_pid(e->d_name)))
       unlink(path);
     else if (S_ISDIR(st.st_mode) && depth > 0)
       remove_temporaries(path, depth - 1);
@@ -55,7 +62,9 @@ static void remove_temporaries(const char *dir, int depth) {
   closedir(d);
 }
 
-bw_status bw_outdir_claim(const char *dir, const char *what, char *err, size_t errlen) {
+bw_status bw_outdir_claim(const char *dir, const char *lock, const char *what, char *err,
+                          size_t errlen) {
+  if (!lock) lock = BW_OUTDIR_LOCK;
   bw_status s = bw_mkdirs(dir, err, errlen);
   if (s != BW_OK) return s;
   struct stat st;
@@ -70,7 +79,7 @@ bw_status bw_outdir_claim(const char *dir, const char *what, char *err, size_t e
     return bw_errorf(BW_EINTERNAL, err, errlen, "%s: more than %d output folders", dir,
                      MAX_CLAIMS);
   char path[1200];
-  snprintf(path, sizeof path, "%s/%s", dir, LOCK_NAME);
+  snprintf(path, sizeof path, "%s/%s", dir, lock);
   int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   if (fd < 0)
     return bw_errorf(BW_EIO, err, errlen, "%s: output folder cannot be written: %s", dir,
@@ -113,7 +122,7 @@ bw_status bw_outdir_claim(const char *dir, const char *what, char *err, size_t e
   if (ftruncate(fd, 0) != 0 || pwrite(fd, info, (size_t)n, 0) != n) {
     int e = errno;
     close(fd);
-    return bw_errorf(BW_EIO, err, errlen, "%s/%s: cannot write: %s", dir, LOCK_NAME,
+    return bw_errorf(BW_EIO, err, errlen, "%s/%s: cannot write: %s", dir, lock,
                      strerror(e));
   }
   claims[nclaims].dev = st.st_dev;
