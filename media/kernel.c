@@ -22,10 +22,20 @@
 
 #include "media_internal.h"
 
+/* the re-checked facets of one chunk, gathered into contiguous arrays (so
+ * that surface_geometry's loop reads no index and vectorises): centroid - ρ,
+ * normal, area, and the vertex offsets δ_k (k = 0..2) */
+typedef struct {
+  double rx[BW_B], ry[BW_B], rz[BW_B], nx[BW_B], ny[BW_B], nz[BW_B], area[BW_B];
+  double dx[3][BW_B], dy[3][BW_B], dz[3][BW_B];
+} bw_kcand_block;
+
 /* per-thread buffers: kept in the workspace, not on the stack */
 struct bw_kernel_scratch {
   bw_kterms T;  /* the fast path's per-facet terms, one chunk */
   bw_kgeo_block G; /* geometries of re-checked facets, one chunk */
+  bw_kcand_block C; /* their mesh data, gathered */
+  double clip[BW_B]; /* 1 where such a facet is cut by the surface */
   double *fac;  /* stress factor per facet in disturbed soil (cap)   */
   double *ones; /* 1 per facet: the factor outside disturbed soil (cap) */
   int *cand;    /* facets to re-check exactly (cap)                   */
@@ -268,43 +278,71 @@ static void sums_to_world(const bw_pose *pose, double s[S_COUNT]) {
  * (∫ S x dA = A/12 (9 S̄ x̄ + Σ S_k x_k)); the corner's S vanishes at Q_j, Q_l.
  * A facet found fully buried gets the whole triangle (the fast rule's
  * integrals), one above the surface nothing. Returns the clipped count. */
-BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_mesh *mesh,
-                                             const int *restrict cand, int n,
-                                             bw_kgeo_block *restrict G) {
-  const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2], k0 = fr->k0;
-  const double *restrict cx = mesh->cx, *restrict cy = mesh->cy, *restrict cz = mesh->cz;
-  const double *restrict mnx = mesh->nx, *restrict mny = mesh->ny, *restrict mnz = mesh->nz;
-  const double *restrict mar = mesh->area, *restrict vo = mesh->voff;
+/* a triangle's values v at L (the vertex alone on its side: vertex 0 when
+ * a0 == 2, 1 when a1 == 2, else 2) and at the two others in cyclic order */
+static inline void pick_lone(double a0, double a1, const double v[3], double *L, double *j,
+                             double *l) {
+  *L = a0 == 2.0 ? v[0] : a1 == 2.0 ? v[1] : v[2];
+  *j = a0 == 2.0 ? v[1] : a1 == 2.0 ? v[2] : v[0];
+  *l = a0 == 2.0 ? v[2] : a1 == 2.0 ? v[0] : v[1];
+}
+
+/* gather the mesh data of facets cand[0 .. n-1] into C */
+static void gather_cands(const bw_kframe *fr, const bw_mesh *mesh, const int *restrict cand,
+                         int n, bw_kcand_block *restrict C) {
   const size_t np = (size_t)mesh->nfacet_pad;
-  int nclip = 0;
+  const double *vo = mesh->voff;
   for (int k = 0; k < n; ++k) {
     const size_t i = (size_t)cand[k];
-    const double rx = cx[i] - fr->rho[0], ry = cy[i] - fr->rho[1], rz = cz[i] - fr->rho[2];
-    const double dc = fr->dref - (g0 * rx + g1 * ry + g2 * rz), A = mar[i];
-    double X[3], Y[3], Z[3], d[3]; /* vertices relative to ρ, and their depths */
+    C->rx[k] = mesh->cx[i] - fr->rho[0];
+    C->ry[k] = mesh->cy[i] - fr->rho[1];
+    C->rz[k] = mesh->cz[i] - fr->rho[2];
+    C->nx[k] = mesh->nx[i];
+    C->ny[k] = mesh->ny[i];
+    C->nz[k] = mesh->nz[i];
+    C->area[k] = mesh->area[i];
     for (int v = 0; v < 3; ++v) {
       const double *dv = vo + 3 * (size_t)v * np + i;
-      X[v] = rx + dv[0];
-      Y[v] = ry + dv[np];
-      Z[v] = rz + dv[2 * np];
-      d[v] = dc - (g0 * dv[0] + g1 * dv[np] + g2 * dv[2 * np]);
+      C->dx[v][k] = dv[0];
+      C->dy[v][k] = dv[np];
+      C->dz[v][k] = dv[2 * np];
     }
-    const int b0 = d[0] > 0.0, b1 = d[1] > 0.0, b2 = d[2] > 0.0, nbur = b0 + b1 + b2;
+  }
+}
+
+BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_kcand_block *restrict C,
+                                             int n, bw_kgeo_block *restrict G,
+                                             double *restrict clip) {
+  const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2], k0 = fr->k0;
+  for (int k = 0; k < n; ++k) {
+    const double rx = C->rx[k], ry = C->ry[k], rz = C->rz[k];
+    const double dc = fr->dref - (g0 * rx + g1 * ry + g2 * rz), A = C->area[k];
+    double X[3], Y[3], Z[3], d[3]; /* vertices relative to ρ, and their depths */
+    for (int v = 0; v < 3; ++v) {
+      const double dvx = C->dx[v][k], dvy = C->dy[v][k], dvz = C->dz[v][k];
+      X[v] = rx + dvx;
+      Y[v] = ry + dvy;
+      Z[v] = rz + dvz;
+      d[v] = dc - (g0 * dvx + g1 * dvy + g2 * dvz);
+    }
+    /* buried flags and count as doubles: int lanes beside double lanes would
+     * stop the loop vectorising */
+    const double b0 = d[0] > 0.0 ? 1.0 : 0.0, b1 = d[1] > 0.0 ? 1.0 : 0.0,
+                 b2 = d[2] > 0.0 ? 1.0 : 0.0, nbur = b0 + b1 + b2;
     const double mn = bw_mind(bw_mind(d[0], d[1]), d[2]), mx = bw_maxd(bw_maxd(d[0], d[1]), d[2]);
-    nclip += (mn < 0.0) & (mx > 0.0);
-    /* L and the two others in the facet's cyclic order */
-    const int l0 = (b0 != b1) & (b0 != b2), l1 = (b1 != b0) & (b1 != b2);
-    const double xL = l0 ? X[0] : l1 ? X[1] : X[2], xj = l0 ? X[1] : l1 ? X[2] : X[0],
-                 xl = l0 ? X[2] : l1 ? X[0] : X[1];
-    const double yL = l0 ? Y[0] : l1 ? Y[1] : Y[2], yj = l0 ? Y[1] : l1 ? Y[2] : Y[0],
-                 yl = l0 ? Y[2] : l1 ? Y[0] : Y[1];
-    const double zL = l0 ? Z[0] : l1 ? Z[1] : Z[2], zj = l0 ? Z[1] : l1 ? Z[2] : Z[0],
-                 zl = l0 ? Z[2] : l1 ? Z[0] : Z[1];
-    const double dL = l0 ? d[0] : l1 ? d[1] : d[2], dj = l0 ? d[1] : l1 ? d[2] : d[0],
-                 dl = l0 ? d[2] : l1 ? d[0] : d[1];
+    clip[k] = (mn < 0.0) & (mx > 0.0) ? 1.0 : 0.0; /* counted below: an int sum
+                                                       here would stop the loop vectorising */
+    /* L and the two others in the facet's cyclic order; vertex v is alone on
+     * its side when |2 b_v - b_others| = 2 (one double compare per select) */
+    const double a0 = fabs(2.0 * b0 - b1 - b2), a1 = fabs(2.0 * b1 - b0 - b2);
+    double xL, xj, xl, yL, yj, yl, zL, zj, zl, dL, dj, dl;
+    pick_lone(a0, a1, X, &xL, &xj, &xl);
+    pick_lone(a0, a1, Y, &yL, &yj, &yl);
+    pick_lone(a0, a1, Z, &zL, &zj, &zl);
+    pick_lone(a0, a1, d, &dL, &dj, &dl);
     /* weights of the whole triangle and of the corner */
-    const double wt = nbur >= 2 ? 1.0 : 0.0;
-    const double wc = nbur == 1 ? 1.0 : nbur == 2 ? -1.0 : 0.0;
+    const double wt = nbur >= 2.0 ? 1.0 : 0.0;
+    const double wc = nbur == 1.0 ? 1.0 : nbur == 2.0 ? -1.0 : 0.0;
     /* L is alone on its side, so d_L - d_j != 0 whenever the corner counts */
     const double tj = dL / (wc != 0.0 ? dL - dj : 1.0), tl = dL / (wc != 0.0 ? dL - dl : 1.0);
     const double qjx = xL + tj * (xj - xL), qjy = yL + tj * (yj - yL), qjz = zL + tj * (zj - zL);
@@ -328,7 +366,7 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_mesh 
                  ez = (At * rz + Ac * ccz) * ia;
     const double dcen = (At * dc + Ac * dL * third) * ia;
     const double ii = i0 > 0.0 ? 1.0 / i0 : 0.0;
-    const double nx = mnx[i], ny = mny[i], nz = mnz[i];
+    const double nx = C->nx[k], ny = C->ny[k], nz = C->nz[k];
     G->nx[k] = nx;
     G->ny[k] = ny;
     G->nz[k] = nz;
@@ -343,6 +381,8 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_mesh 
     G->area[k] = area;
     G->vol[k] = -dcen * (g0 * nx + g1 * ny + g2 * nz) * area;
   }
+  int nclip = 0;
+  for (int k = 0; k < n; ++k) nclip += clip[k] != 0.0;
   return nclip;
 }
 
@@ -363,6 +403,18 @@ BW_KERNEL_CLONES static double chunk_sums(const bw_kterms *restrict T, int n, in
     for (int l = 0; l < BW_MESH_BLOCK; ++l) lane[l] += cf[k0 + l];
   for (int l = 0; l < BW_MESH_BLOCK; ++l) nc += lane[l];
   return nc;
+}
+
+/* sums[q] += T[q][k] for k = 0 .. n-1 in order (q < nsum); inlined with a
+ * constant nsum, so that the sums stay in registers */
+static inline __attribute__((always_inline)) void add_in_order(const bw_kterms *restrict T,
+                                                               int n, int nsum,
+                                                               double *restrict sums) {
+  double a[S_COUNT];
+  for (int q = 0; q < nsum; ++q) a[q] = sums[q];
+  for (int k = 0; k < n; ++k)
+    for (int q = 0; q < nsum; ++q) a[q] += T->t[q][k];
+  for (int q = 0; q < nsum; ++q) sums[q] = a[q];
 }
 
 static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *work,
@@ -423,13 +475,15 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
     /* no layers and no disturbed soil: in chunks, branch-free */
     for (int c0 = 0; c0 < ncand; c0 += BW_B) {
       const int n = ncand - c0 < BW_B ? ncand - c0 : BW_B;
-      nclip += surface_geometry(&fr, mesh, sc->cand + c0, n, &sc->G);
+      gather_cands(&fr, mesh, sc->cand + c0, n, &sc->C);
+      nclip += surface_geometry(&fr, &sc->C, n, &sc->G, sc->clip);
       m->law->block(&fr, &sc->G, n, T);
-      for (int k = 0; k < n; ++k) {
-        for (int q = 0; q < nsum; ++q) sums[q] += T->t[q][k];
-        if (ff)
+      if (nsum == S_CAND) add_in_order(T, n, S_CAND, sums);
+      else
+        add_in_order(T, n, S_QX, sums);
+      if (ff)
+        for (int k = 0; k < n; ++k)
           for (int r = 0; r < 3; ++r) ff[3 * sc->cand[c0 + k] + r] = T->t[S_FX + r][k];
-      }
     }
     ncand = 0;
   }

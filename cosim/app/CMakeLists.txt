@@ -23,8 +23,10 @@ add_library(burrow_app STATIC
   paper.c
   readings.c)
 target_include_directories(burrow_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# the snapshot writer's thread (vtk.c)
+find_package(Threads REQUIRED)
 target_link_libraries(burrow_app PUBLIC burrow_cosim PkgConfig::INIH PkgConfig::CJSON
-                      PRIVATE PkgConfig::PLPLOT OpenMP::OpenMP_C burrow_flags m)
+                      PRIVATE PkgConfig::PLPLOT OpenMP::OpenMP_C Threads::Threads burrow_flags m)
 
 if(BURROW_MPI)
   target_link_libraries(burrow_app PRIVATE MPI::MPI_C)
