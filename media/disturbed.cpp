@@ -289,6 +289,7 @@ struct bw_disturbed {
   explicit bw_disturbed(double res) : tree(res), res(res) {}
   octomap::OcTree tree;
   double res;
+  bool broken = false;  // an exception interrupted a marking (see caught)
   bool dirty = false;   // inner nodes not yet updated after lazy marking
   bool tracking = false;
   bw_disturbed_method method = BW_DISTURBED_COLUMNS;
@@ -301,8 +302,8 @@ struct bw_disturbed {
 // Every extern "C" function below catches C++ exceptions (OctoMap and the
 // standard library throw std::bad_alloc, std::length_error, ...): none crosses
 // into C. The status: BW_ENOMEM for an allocation, BW_EINTERNAL otherwise. A
-// map that an exception interrupted while marking may hold part of the
-// marks: its inner nodes and query cache are invalidated.
+// map whose marking an exception cut short is not trusted again: sweep,
+// track and write refuse it.
 static bw_status caught(const bw_disturbed *map, const char *what, char *err, size_t errlen);
 
 static void settle(const bw_disturbed *m) {
@@ -317,6 +318,9 @@ static void settle(const bw_disturbed *m) {
 static bw_status caught(const bw_disturbed *map, const char *what, char *err, size_t errlen) {
   if (map) {
     bw_disturbed *w = const_cast<bw_disturbed *>(map);
+    // a marking cut short leaves nodes created but not set, which read as
+    // occupied: the map is not trusted again (sweep, track, write refuse)
+    if (std::strcmp(what, "sweep") == 0 || std::strcmp(what, "track") == 0) w->broken = true;
     w->dirty = true;
     ++w->epoch;
   }
@@ -579,6 +583,9 @@ static long sweep(bw_disturbed *map, const bw_disturbed_body &body, const bw_pos
 bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
                              const bw_pose *a, const bw_pose *b, long *nmarked, char *err,
                              size_t errlen) try {
+  if (map && map->broken)
+    return bw_errorf(BW_ENOMEM, err, errlen,
+                     "disturbed map: incomplete since an earlier out-of-memory while marking");
   if (nmarked) *nmarked = 0;
   if (!map || !body || !a || !b)
     return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: a required argument is NULL");
@@ -597,6 +604,9 @@ bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
 
 bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
                              const bw_pose *pose, long *nmarked, char *err, size_t errlen) try {
+  if (map && map->broken)
+    return bw_errorf(BW_ENOMEM, err, errlen,
+                     "disturbed map: incomplete since an earlier out-of-memory while marking");
   if (nmarked) *nmarked = 0;
   if (!map || !body || !pose)
     return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: a required argument is NULL");
@@ -709,6 +719,9 @@ double bw_disturbed_volume(const bw_disturbed *map) try {
 
 bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *err,
                              size_t errlen) try {
+  if (map && map->broken)
+    return bw_errorf(BW_ENOMEM, err, errlen,
+                     "disturbed map: incomplete since an earlier out-of-memory while marking");
   if (!map || !path) return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: no map or path");
   settle(map);
   std::ostringstream os;

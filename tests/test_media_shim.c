@@ -1,8 +1,8 @@
 /* tests/test_media_shim.c — no C++ exception crosses the OctoMap shim: with
  * operator new failing on purpose (fail_new.cpp) every extern "C" function
  * of media/disturbed.cpp returns BW_ENOMEM (or NaN / 0 for the value
- * functions) instead of terminating the process, leaks nothing, and the map
- * gives the right answer again once memory is back */
+ * functions) instead of terminating the process and leaks nothing; a map
+ * whose marking was cut short refuses further marking and writing */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -61,14 +61,15 @@ static void test_sweep_out_of_memory(void **state) {
   assert_non_null(strstr(err, "disturbed map: out of memory in sweep"));
   assert_int_equal(n, 0);
   assert_true(isnan(vfail));
-  /* with memory back, the same sweep completes the map to the same volume */
-  assert_int_equal(bw_disturbed_sweep(m, &body, &a, &b, &n, err, sizeof err), BW_OK);
-  /* (the voxels marked before the failure stay: n < nref; the sum runs over
-   * differently split leaves, so the volumes agree to rounding) */
-  assert_true(n > 0 && n < nref);
-  assert_true(fabs(bw_disturbed_volume(m) - vref) < 1e-12 * vref);
-  double mid[3] = {0.05, -0.002, -0.05};
-  assert_int_equal(bw_disturbed_query(m, mid), 1);
+  /* a marking cut short leaves nodes created but not set: the map refuses
+   * further marking and writing instead of giving a wrong volume */
+  st = bw_disturbed_sweep(m, &body, &a, &b, &n, err, sizeof err);
+  assert_int_equal(st, BW_ENOMEM);
+  assert_non_null(strstr(err, "incomplete since an earlier out-of-memory"));
+  char path0[128];
+  snprintf(path0, sizeof path0, "test_media_shim_%ld_broken.bt", (long)getpid());
+  assert_int_equal(bw_disturbed_write(m, path0, err, sizeof err), BW_ENOMEM);
+  assert_int_equal(access(path0, F_OK), -1);
 
   /* tracking: the same */
   bw_disturbed *t;
@@ -83,13 +84,13 @@ static void test_sweep_out_of_memory(void **state) {
   char path[128];
   snprintf(path, sizeof path, "test_media_shim_%ld.bt", (long)getpid());
   bw_test_fail_new_after(3);
-  st = bw_disturbed_write(m, path, err, sizeof err);
+  st = bw_disturbed_write(ref, path, err, sizeof err);
   bw_test_fail_new_after(-1);
   /* (the string stream swallows bad_alloc and reports a failed write) */
   assert_true(st == BW_ENOMEM || st == BW_EIO);
   assert_int_equal(access(path, F_OK), -1);
   /* reading: nothing half-made is returned (and nothing leaks) */
-  assert_int_equal(bw_disturbed_write(m, path, err, sizeof err), BW_OK);
+  assert_int_equal(bw_disturbed_write(ref, path, err, sizeof err), BW_OK);
   bw_disturbed *back = (bw_disturbed *)1;
   bw_test_fail_new_after(50);
   st = bw_disturbed_read(path, &back, err, sizeof err);
