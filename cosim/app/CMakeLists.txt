@@ -6,7 +6,9 @@ add_library(burrow_app STATIC
   keys.c
   scenario.c
   spec_defs.c
+  budget.c
   cli.c
+  outdir.c
   output.c
   run_files.c
   sweep.c

@@ -25,12 +25,54 @@ static bw_status write_trajectory(const char *path, const bw_traj *t, char *err,
   return bw_outfile_commit(&f, err, errlen);
 }
 
-static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
+static int sample_finite(const bw_traj *t, int i) {
+  double v[16] = {t->t[i],         t->pos[3 * i],     t->pos[3 * i + 1], t->pos[3 * i + 2],
+                  t->quat[4 * i],  t->quat[4 * i + 1], t->quat[4 * i + 2], t->quat[4 * i + 3],
+                  t->rpy[3 * i],   t->rpy[3 * i + 1], t->rpy[3 * i + 2], t->s_rel[i],
+                  t->v_axial[i],   t->f_solenoid[i],  t->psi[i],         0.0};
+  for (int k = 0; k < 16; ++k)
+    if (!isfinite(v[k])) return 0;
+  return 1;
+}
+
+bw_status bw_traj_check_finite(bw_traj *t, bw_run_summary *sum, const char *what, char *err,
+                               size_t errlen) {
+  int i = 0;
+  while (i < t->n && sample_finite(t, i)) ++i;
+  if (i == t->n) return BW_OK;
+  double at = t->t[i];
+  t->n = i;
+  bw_status st = bw_errorf(BW_EDIVERGED, err, errlen,
+                           "diverged at t = %.9g s (sample %d): %s gave a non-finite position, "
+                           "orientation or velocity; the files hold the %d samples before it",
+                           at, i, what, i);
+  if (sum) {
+    sum->diverged = 1;
+    snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err ? err : "diverged");
+  }
+  return st;
+}
+
+const char *bw_run_status_name(const bw_run_summary *sum) {
+  return sum->diverged      ? "diverged"
+         : sum->interrupted ? "interrupted"
+         : sum->stopped     ? "stopped"
+                            : "completed";
+}
+
+double bw_run_stopped_at(const bw_traj *t) { return t && t->n > 0 ? t->t[t->n - 1] : 0.0; }
+
+static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summary *sum) {
   char name[256];
   bw_spec_name(s, name, sizeof name);
   cJSON *root = cJSON_CreateObject();
   cJSON_AddStringToObject(root, "model", sum->model);
   cJSON_AddStringToObject(root, "scenario", name);
+  /* completed, diverged, interrupted or stopped (left the sand or the
+   * container); the trajectory ends at stopped_at_s (duration_s is what was
+   * asked for) */
+  cJSON_AddStringToObject(root, "status", bw_run_status_name(sum));
+  bw_json_num(root, "stopped_at_s", bw_run_stopped_at(t));
   bw_json_num(root, "duration_s", sum->duration_s);
   bw_json_num(root, "net_displacement_m", sum->net_displacement_m);
   bw_json_num(root, "mean_axial_speed_m_s", sum->mean_axial_speed_m_s);
@@ -187,7 +229,7 @@ bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
   bw_path_join(path, sizeof path, dir, "trajectory.csv");
   bw_status st = write_trajectory(path, t, err, errlen);
   if (st != BW_OK) return st;
-  cJSON *root = summary_json(s, sum);
+  cJSON *root = summary_json(s, t, sum);
   bw_path_join(path, sizeof path, dir, "summary.json");
   st = bw_json_write(root, path, err, errlen);
   cJSON_Delete(root);

@@ -129,7 +129,10 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
     rc = 2;
   }
   int odrc = 0; /* bw_cli_out_dir prints its own message */
-  if (!rc && R->rank == 0) odrc = bw_cli_out_dir(o, &sw->spec, dir, sizeof dir);
+  char lock[64]; /* shards may run at once into one folder: one lock each */
+  snprintf(lock, sizeof lock, ".burrow-shard-%d-of-%d.lock", so.shard, so.nshard);
+  if (!rc && R->rank == 0)
+    odrc = bw_cli_out_dir_lock(o, &sw->spec, so.nshard > 1 ? lock : NULL, dir, sizeof dir);
   if ((rc = agree(R, rc ? rc : odrc, rc ? err : NULL))) {
     free(sw);
     return rc;

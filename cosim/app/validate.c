@@ -304,7 +304,7 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_readings_plan plan;
   if (!rc) rc = readings_plan(o, base, &plan);
   if (rc) return free(base), rc;
-  bw_status st = bw_mkdirs(dir, err, sizeof err);
+  bw_status st = bw_cli_claim_dir(dir, err, sizeof err);
   if (st != BW_OK) return free(base), fprintf(stderr, "burrow: %s\n", err), bw_cli_exit_code(st);
   runs = calloc(NRUN, sizeof *runs);
   if (!runs) return free(base), fprintf(stderr, "burrow: out of memory\n"), 1;

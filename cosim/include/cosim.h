@@ -213,6 +213,8 @@ typedef struct {
                                  mean velocity */
   int bounded;                /* 1: stop where the path leaves bounds (default 0) */
   bw_needle_bounds bounds;    /* the free surface and the container (bw_needle_bounds_default) */
+  volatile sig_atomic_t *stop; /* NULL (default) or a flag: once set, the thrust model stops
+                                  and bw_reduced_run returns BW_EINTERRUPTED */
 } bw_reduced_def;
 
 bw_reduced_def bw_reduced_default(void);

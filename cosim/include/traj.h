@@ -49,6 +49,8 @@ typedef enum {
   BW_WARN_SAMPLES,      /* samples of the grid the trajectory could not hold or the
                            model did not give */
   BW_WARN_SEGMENT_FIT,  /* path segments whose circle fit failed, or past BW_MAX_SEGMENTS */
+  BW_WARN_DEGENERATE,   /* collider contacts without a usable normal, dropped by the engine */
+  BW_WARN_ENGINE_MSG,   /* ODE's own warnings (messages such as "LCP internal error") */
   BW_WARN_COUNT
 } bw_warning;
 
@@ -76,11 +78,12 @@ typedef struct {
   double wall_time_s;
   double realtime_factor;       /* simulated / wall time */
   long steps;                   /* time steps (cosim) or exact segments (reduced) */
-  int diverged;
+  int diverged;                 /* the run stopped on a divergence (message below) */
   char diverged_msg[512];
   int stopped;                  /* the run ended early, validly: the robot left the sand
                                    or the container (stop_msg says when) */
   char stop_msg[256];
+  int interrupted;              /* the run stopped on request (a stop flag, e.g. SIGINT) */
   int nseg;
   bw_segment seg[BW_MAX_SEGMENTS];
   /* reduced model specifics (NaN when not applicable) */

@@ -1,0 +1,16 @@
+# libFuzzer harnesses (BURROW_FUZZ=ON, clang only): the scenario loader with
+# --set, the sweep parser and the mesh importer. Every burrow target is then
+# built with -fsanitize=fuzzer-no-link,address,undefined (top-level
+# CMakeLists.txt); the harnesses link libFuzzer's main. How to run them for
+# hours: docs/reliability.md. `make test` builds and runs them briefly through
+# tests/fuzz/run.sh.
+foreach(h scenario sweep mesh)
+  add_executable(fuzz_${h} fuzz_${h}.c)
+  target_link_options(fuzz_${h} PRIVATE -fsanitize=fuzzer)
+endforeach()
+# the scenario and sweep parsers are the application's (cosim/app, private headers)
+target_link_libraries(fuzz_scenario PRIVATE burrow_app burrow_flags)
+target_link_libraries(fuzz_sweep PRIVATE burrow_app burrow_flags)
+target_include_directories(fuzz_scenario PRIVATE ${BW_APP_DIR})
+target_include_directories(fuzz_sweep PRIVATE ${BW_APP_DIR})
+target_link_libraries(fuzz_mesh PRIVATE burrow_media burrow_flags)
