@@ -394,11 +394,14 @@ BW_KERNEL_CLONES static double chunk_sums(const bw_kterms *restrict T, int n, in
   for (int q = 0; q < nsum; ++q) {
     const double *restrict t = T->t[q];
     double *restrict ac = acc[q];
+    /* unrolled: each lane still adds its facets in index order */
+#pragma GCC unroll 4
     for (int k0 = 0; k0 < n; k0 += BW_MESH_BLOCK)
       for (int l = 0; l < BW_MESH_BLOCK; ++l) ac[l] += t[k0 + l];
   }
   const double *restrict cf = T->t[S_CAND];
   double lane[BW_MESH_BLOCK] = {0}, nc = 0;
+#pragma GCC unroll 4
   for (int k0 = 0; k0 < n; k0 += BW_MESH_BLOCK)
     for (int l = 0; l < BW_MESH_BLOCK; ++l) lane[l] += cf[k0 + l];
   for (int l = 0; l < BW_MESH_BLOCK; ++l) nc += lane[l];
