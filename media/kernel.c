@@ -408,16 +408,50 @@ BW_KERNEL_CLONES static double chunk_sums(const bw_kterms *restrict T, int n, in
   return nc;
 }
 
-/* sums[q] += T[q][k] for k = 0 .. n-1 in order (q < nsum); inlined with a
- * constant nsum, so that the sums stay in registers */
-static inline __attribute__((always_inline)) void add_in_order(const bw_kterms *restrict T,
-                                                               int n, int nsum,
-                                                               double *restrict sums) {
-  double a[S_COUNT];
-  for (int q = 0; q < nsum; ++q) a[q] = sums[q];
-  for (int k = 0; k < n; ++k)
-    for (int q = 0; q < nsum; ++q) a[q] += T->t[q][k];
-  for (int q = 0; q < nsum; ++q) sums[q] = a[q];
+/* sums[q] += T[q][k] for k = 0 .. n-1 in order (q < nsum, nsum a multiple
+ * of 4 or S_CAND, whose extra row T[S_CAND] is summed but not kept). The
+ * sums are taken four at a time as one vector: four facets' rows are loaded
+ * and transposed, then added one facet after another, so every sum gets the
+ * same additions in the same order as a scalar loop (bit-identical), with a
+ * quarter of the adds. */
+typedef double bw_v4 __attribute__((vector_size(32)));
+typedef long long bw_v4i __attribute__((vector_size(32)));
+
+#define BW_LOAD_V4(v, p) memcpy(&(v), (p), sizeof(bw_v4))
+
+BW_KERNEL_CLONES static void add_in_order(const bw_kterms *restrict T, int n, int nsum,
+                                          double *restrict sums) {
+  const bw_v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
+  const int ng = (nsum + 3) / 4;
+  for (int gq = 0; gq < ng; ++gq) {
+    const double *t0 = T->t[4 * gq], *t1 = T->t[4 * gq + 1], *t2 = T->t[4 * gq + 2],
+                 *t3 = T->t[4 * gq + 3];
+    double a4[4] = {sums[4 * gq], 4 * gq + 1 < nsum ? sums[4 * gq + 1] : 0.0,
+                    4 * gq + 2 < nsum ? sums[4 * gq + 2] : 0.0,
+                    4 * gq + 3 < nsum ? sums[4 * gq + 3] : 0.0};
+    bw_v4 acc;
+    BW_LOAD_V4(acc, a4);
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+      bw_v4 r0, r1, r2, r3;
+      BW_LOAD_V4(r0, t0 + k);
+      BW_LOAD_V4(r1, t1 + k);
+      BW_LOAD_V4(r2, t2 + k);
+      BW_LOAD_V4(r3, t3 + k);
+      const bw_v4 u0 = __builtin_shuffle(r0, r1, lo), u1 = __builtin_shuffle(r0, r1, hi),
+                  u2 = __builtin_shuffle(r2, r3, lo), u3 = __builtin_shuffle(r2, r3, hi);
+      acc += __builtin_shuffle(u0, u2, first);  /* facet k     */
+      acc += __builtin_shuffle(u1, u3, first);  /* facet k + 1 */
+      acc += __builtin_shuffle(u0, u2, second); /* facet k + 2 */
+      acc += __builtin_shuffle(u1, u3, second); /* facet k + 3 */
+    }
+    for (; k < n; ++k) {
+      const bw_v4 r = {t0[k], t1[k], t2[k], t3[k]};
+      acc += r;
+    }
+    memcpy(a4, &acc, sizeof a4);
+    for (int q = 4 * gq; q < nsum && q < 4 * gq + 4; ++q) sums[q] = a4[q - 4 * gq];
+  }
 }
 
 static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *work,
@@ -481,9 +515,7 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
       gather_cands(&fr, mesh, sc->cand + c0, n, &sc->C);
       nclip += surface_geometry(&fr, &sc->C, n, &sc->G, sc->clip);
       m->law->block(&fr, &sc->G, n, T);
-      if (nsum == S_CAND) add_in_order(T, n, S_CAND, sums);
-      else
-        add_in_order(T, n, S_QX, sums);
+      add_in_order(T, n, nsum, sums);
       if (ff)
         for (int k = 0; k < n; ++k)
           for (int r = 0; r < 3; ++r) ff[3 * sc->cand[c0 + k] + r] = T->t[S_FX + r][k];
