@@ -6,11 +6,12 @@ add_library(burrow_cosim STATIC
   cosim.c
   traj.c
   reduced.c
-  fit.c)
+  fit.c
+  steer.c)
 target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core
-                      PRIVATE burrow_flags m)
+                      PRIVATE burrow_flags PkgConfig::GSL m)
 
 # the application around it: scenario files, the command line, outputs
 add_subdirectory(app)

@@ -24,10 +24,12 @@
 
 /* the re-checked facets of one chunk, gathered into contiguous arrays (so
  * that surface_geometry's loop reads no index and vectorises): centroid - ρ,
- * normal, area, and the vertex offsets δ_k (k = 0..2) */
+ * normal, area, the vertex offsets δ_k (k = 0..2) and the leading test's
+ * rounding vectors t_0, t_1 */
 typedef struct {
   double rx[BW_B], ry[BW_B], rz[BW_B], nx[BW_B], ny[BW_B], nz[BW_B], area[BW_B];
   double dx[3][BW_B], dy[3][BW_B], dz[3][BW_B];
+  double t0x[BW_B], t0y[BW_B], t0z[BW_B], t1x[BW_B], t1y[BW_B], t1z[BW_B]; /* leading tolerance */
 } bw_kcand_block;
 
 /* per-thread buffers: kept in the workspace, not on the stack */
@@ -220,6 +222,11 @@ static void slow_facet(const eval_ctx *c, const bw_kframe *fr, const bw_mesh *me
     o.vx = fr->v[0] + fr->w[1] * r[2] - fr->w[2] * r[1];
     o.vy = fr->v[1] + fr->w[2] * r[0] - fr->w[0] * r[2];
     o.vz = fr->v[2] + fr->w[0] * r[1] - fr->w[1] * r[0];
+    {
+      const double a0 = mesh->t0x[i] * o.vx + mesh->t0y[i] * o.vy + mesh->t0z[i] * o.vz;
+      const double a1 = mesh->t1x[i] * o.vx + mesh->t1y[i] * o.vy + mesh->t1z[i] * o.vz;
+      o.tol = fabs(a0) + fabs(a1) + fabs(a0 + a1);
+    }
     double la = area;
     if (c->dist) {
       double cw[3];
@@ -301,6 +308,8 @@ static void gather_cands(const bw_kframe *fr, const bw_mesh *mesh, const int *re
     C->ny[k] = mesh->ny[i];
     C->nz[k] = mesh->nz[i];
     C->area[k] = mesh->area[i];
+    C->t0x[k] = mesh->t0x[i], C->t0y[k] = mesh->t0y[i], C->t0z[k] = mesh->t0z[i];
+    C->t1x[k] = mesh->t1x[i], C->t1y[k] = mesh->t1y[i], C->t1z[k] = mesh->t1z[i];
     for (int v = 0; v < 3; ++v) {
       const double *dv = vo + 3 * (size_t)v * np + i;
       C->dx[v][k] = dv[0];
@@ -373,6 +382,11 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_kcand
     G->vx[k] = fr->v[0] + fr->w[1] * ez - fr->w[2] * ey;
     G->vy[k] = fr->v[1] + fr->w[2] * ex - fr->w[0] * ez;
     G->vz[k] = fr->v[2] + fr->w[0] * ey - fr->w[1] * ex;
+    {
+      const double a0 = C->t0x[k] * G->vx[k] + C->t0y[k] * G->vy[k] + C->t0z[k] * G->vz[k];
+      const double a1 = C->t1x[k] * G->vx[k] + C->t1y[k] * G->vy[k] + C->t1z[k] * G->vz[k];
+      G->tol[k] = fabs(a0) + fabs(a1) + fabs(a0 + a1);
+    }
     G->p[k] = i0 > 0.0 ? i0 : 0.0;
     G->mu[k] = fr->mu0;
     G->lx[k] = i0 > 0.0 ? ix * ii : ex;

@@ -20,6 +20,7 @@ struct bw_robot {
   bw_engine_joint hinge;  /* tip (body1) - shell (body2): angle = psi */
   bw_engine_joint rail;   /* check_1d: shell on a slider to the world */
   bw_engine_stick stick;  /* shell against the medium */
+  bw_engine_stick tip_stick; /* tip against the medium (its roll; off until set) */
   bw_mesh mesh[BW_ROBOT_NBODY]; /* shell and tip (+ fin) meshes, body frames */
   double pos0_m[3], axis0[3];   /* initial shell origin and axis e0, world */
   double fc_n;            /* inner friction bound mu1 m2 g, N */
@@ -173,6 +174,43 @@ static bw_status add_hull(bw_engine *e, bw_engine_body b, const bw_mesh *m, char
   return bw_engine_body_add_shape(e, b, &s, err, errlen);
 }
 
+static double mesh_x_extreme(const bw_mesh *m, int max) {
+  double v = max ? -INFINITY : INFINITY;
+  for (int i = 0; i < m->nvert; ++i) v = max ? fmax(v, m->vert[3 * i]) : fmin(v, m->vert[3 * i]);
+  return v;
+}
+
+/* m without its facets in the plane x = plane_x facing nsign x */
+static bw_status drop_plane(const bw_mesh *m, double plane_x, double tol, double nsign,
+                            bw_mesh *out, char *err, size_t errlen) {
+  int *tri = malloc(sizeof(int) * 3 * (size_t)m->nfacet);
+  if (!tri) return bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory for the mesh");
+  int nt = 0;
+  for (int i = 0; i < m->nfacet; ++i) {
+    int inner = fabs(m->cx[i] - plane_x) <= tol && nsign * m->nx[i] > 0.999999;
+    if (inner) continue;
+    for (int k = 0; k < 3; ++k) tri[3 * nt + k] = m->tri[3 * i + k];
+    ++nt;
+  }
+  bw_status st = bw_mesh_from_triangles(m->vert, m->nvert, tri, nt, out, err, errlen);
+  if (st == BW_OK) bw_mesh_set_precision(out, m->vert_rel_eps);
+  free(tri);
+  return st;
+}
+
+bw_status bw_robot_facing_meshes(const bw_mesh *shell, const bw_mesh *tip, bw_mesh *shell_out,
+                                 bw_mesh *tip_out, char *err, size_t errlen) {
+  double xs = mesh_x_extreme(shell, 1), xt = mesh_x_extreme(tip, 0);
+  double rel = fmax(shell->vert_rel_eps, tip->vert_rel_eps);
+  double tol = 1e-9 + 8.0 * rel * fmax(fabs(xs), fabs(xt));
+  double plane = fabs(xs - xt) <= tol ? 0.5 * (xs + xt) : NAN;
+  bw_status st = drop_plane(shell, plane, tol, +1.0, shell_out, err, errlen);
+  if (st != BW_OK) return st;
+  st = drop_plane(tip, plane, tol, -1.0, tip_out, err, errlen);
+  if (st != BW_OK) bw_mesh_free(shell_out);
+  return st;
+}
+
 /* robot-surface view of a medium mesh (shares its arrays) */
 static bw_robot_surface surface_of(const bw_mesh *m) {
   bw_robot_surface s = {m->nvert, m->vert, m->nfacet, m->tri};
@@ -285,6 +323,16 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
       for (int i = 0; i < 3; ++i) bd.pos_m[i] = def->pos_m[i];
     }
     for (int i = 0; i < 4; ++i) bd.quat[i] = def->quat[i];
+    if (b == BW_ROBOT_TIP) {
+      /* the tip starts at the roll's first angle, psi(0): its frame is the
+       * shell's rolled by psi about the axis (q = q_shell (cos psi/2, sin psi/2, 0, 0)) */
+      double h = 0.5 * bw_roll_at(&def->roll, 0.0), c = cos(h), s = sin(h);
+      const double *q = def->quat;
+      bd.quat[0] = q[0] * c - q[1] * s;
+      bd.quat[1] = q[1] * c + q[0] * s;
+      bd.quat[2] = q[2] * c + q[3] * s;
+      bd.quat[3] = q[3] * c - q[2] * s;
+    }
     st = bw_engine_body_create(e, &bd, &r->body[b], err, errlen);
     if (st != BW_OK) goto fail;
   }
@@ -296,6 +344,8 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
                               r->axis0, &r->hinge, err, errlen);
   if (st != BW_OK) goto fail;
   st = bw_engine_stick_create(e, r->body[BW_ROBOT_SHELL], &r->stick, err, errlen);
+  if (st == BW_OK)
+    st = bw_engine_stick_create(e, r->body[BW_ROBOT_TIP], &r->tip_stick, err, errlen);
   if (st != BW_OK) goto fail;
 
   if (def->collide && !def->check_1d) {
@@ -329,6 +379,7 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
   }
   r->inner_stuck = 1;
   r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e));
+  r->psi_rad = bw_roll_at(&def->roll, 0.0); /* the hinge reads 0 there */
   *out = r;
   return BW_OK;
 fail:
@@ -461,6 +512,12 @@ bw_status bw_robot_set_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char
                              size_t errlen) {
   if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
   return bw_engine_stick_set(r->e, r->stick, bd, err, errlen);
+}
+
+bw_status bw_robot_set_tip_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
+                                 size_t errlen) {
+  if (!r) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  return bw_engine_stick_set(r->e, r->tip_stick, bd, err, errlen);
 }
 
 bw_status bw_robot_stick_enable(bw_robot *r, int on) {

@@ -45,6 +45,9 @@ bw_add_test(test_robot_check1d_front SOURCES test_robot_check1d.c LIBS burrow_ro
 target_compile_definitions(test_robot_check1d_front PRIVATE BW_CHECK1D_SIDE=1)
 bw_add_test(test_robot SOURCES test_robot.c LIBS burrow_robot OpenMP::OpenMP_C)
 bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
+bw_add_test(test_steer SOURCES test_steer.c LIBS burrow_cosim PkgConfig::GSL)
+bw_add_test(test_steer3d SOURCES test_steer3d.c LIBS burrow_app PkgConfig::GSL)
+target_include_directories(test_steer3d PRIVATE ${BW_APP_DIR})
 
 # sweeps past one process: shards and merges, resume records (always), and
 # the same sweep over 2 and 3 MPI ranks with kills (when MPI is built in)

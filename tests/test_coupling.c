@@ -21,18 +21,7 @@
 
 static char err[2048];
 
-/* a default spec with "section.key=value" overrides, NULL-terminated */
-static void spec_with(bw_spec *s, ...) {
-  bw_spec_default(s);
-  va_list ap;
-  va_start(ap, s);
-  const char *a;
-  while ((a = va_arg(ap, const char *)) != NULL) {
-    bw_status st = bw_scenario_set(s, a, err, sizeof err);
-    if (st != BW_OK) fail_msg("%s: %s", a, err);
-  }
-  va_end(ap);
-}
+#include "test_spec.h"
 
 static bw_status run_spec(const bw_spec *s, bw_traj *t, bw_run_summary *sum,
                           const bw_cosim_hooks *h) {
@@ -111,7 +100,7 @@ static void test_paper_3d_matches_thrust(void **state) {
 static void test_symmetric_tip_goes_straight(void **state) {
   (void)state;
   bw_spec s;
-  spec_with(&s, FORWARD, "medium.law=rft", "robot.bevel_deg=90", "sim.duration_s=3",
+  spec_with(&s, FORWARD, "medium.law=rft", "cosim.weight=held", "robot.bevel_deg=90", "sim.duration_s=3",
             "sim.dt_s=1e-3", "sim.sample_hz=20", "cosim.mesh_edge_m=0.012", NULL);
   bw_traj t;
   bw_run_summary sum;
@@ -216,7 +205,7 @@ static bw_status on_sample(void *user, const bw_traj *t, int i) {
 static void test_quasi_static_steering(void **state) {
   (void)state;
   bw_spec s;
-  spec_with(&s, FORWARD, "medium.law=rft", "robot.bevel_deg=30", "sim.duration_s=5",
+  spec_with(&s, FORWARD, "medium.law=rft", "cosim.weight=held", "robot.bevel_deg=30", "sim.duration_s=5",
             "sim.dt_s=1e-3", "sim.sample_hz=1000", "cosim.mesh_edge_m=0.008",
             "cosim.medium_every=20", NULL); /* the default's 20 ms at this dt */
   path_acc acc = {0, 0, 1e-3};
