@@ -14,10 +14,14 @@ add_library(burrow_cosim STATIC
   vtk.c
   cosim_out.c
   validate.c
-  coupling.c)
-target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  coupling.c
+  app/dem_deck.c
+  app/dem_parse.c
+  app/dem_run.c
+  app/dem_cmd.c)
+target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core PkgConfig::INIH PkgConfig::CJSON
-                      PkgConfig::PLPLOT OpenMP::OpenMP_C m)
+                      PkgConfig::PLPLOT PkgConfig::GSL PkgConfig::QHULL OpenMP::OpenMP_C m)
 
 add_executable(burrow main.c)
 target_link_libraries(burrow PRIVATE burrow_cosim burrow_flags)

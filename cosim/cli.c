@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -183,6 +184,22 @@ static const bw_cli_command commands[] = {
      "  --facets FILE.csv   per-facet forces (world frame, N)\n"
      "  --vtp FILE.vtp      the surface with per-facet traction for ParaView\n",
      "mesh position rpy-deg velocity omega facets vtp", "", 1, BW_OPT_SET, bw_cmd_force},
+    {"dem", "dem [SCENARIO.ini] [--mesh FILE]: the same body through a DEM bed (LIGGGHTS)",
+     "usage: burrow dem [SCENARIO.ini] [--mesh FILE] [--position X,Y,Z] [--rpy-deg R,P,Y]\n"
+     "                  --velocity VX,VY,VZ [--omega WX,WY,WZ] [--set section.key=value]...\n"
+     "                  [--out DIR] [--ranks N] [--deck-only | --parse-only] [--progress] [--quiet]\n"
+     "  The DEM reference (docs/dem.md): writes a LIGGGHTS deck that pours a bed of\n"
+     "  beads (the [dem] keys) around the body held at its pose (the pose and twist\n"
+     "  arguments of burrow force; the body: --mesh, else the scenario's robot, one\n"
+     "  closed convex surface), then drives it dem.travel_m at the twist and records\n"
+     "  the force and moment on it; runs it (LIGGGHTS: scripts/install-deps --dem);\n"
+     "  writes DIR/dem.json: the series, steady means and deviations over the window\n"
+     "  [dem.steady_from_m, dem.travel_m], the bed's surface, density and beads, the\n"
+     "  cost, the wall distances, and the same from the paper and rft laws.\n"
+     "  --ranks N       run LIGGGHTS on N MPI ranks (mpirun)\n"
+     "  --deck-only     write DIR/deck.in, body.stl, case.ini and stop (for a cluster)\n"
+     "  --parse-only    read the outputs of a deck already run in DIR (the same arguments)\n",
+     "mesh position rpy-deg velocity omega ranks", "deck-only parse-only", 1, BW_OPT_SCENARIO, bw_cmd_dem},
 };
 
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);
@@ -328,4 +345,38 @@ int bw_cli_main(int argc, char **argv) {
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
   return cmd->run(cmd, &o);
+}
+
+/* "X,Y,Z" -> v; 0 or exit code 2 with a message */
+static int parse_vec3(const char *cmd, const char *opt, const char *text, double v[3]) {
+  const char *p = text;
+  for (int k = 0; k < 3; ++k) {
+    char *end;
+    v[k] = strtod(p, &end);
+    if (end == p || !isfinite(v[k])) goto bad;
+    p = end;
+    while (*p == ' ') ++p;
+    if (k < 2) {
+      if (*p != ',') goto bad;
+      ++p;
+    }
+  }
+  if (*p == '\0') return 0;
+bad:
+  fprintf(stderr, "burrow %s: --%s %s: expected three finite numbers X,Y,Z\n", cmd, opt, text);
+  return 2;
+}
+
+int bw_cli_pose_twist(const char *cmd, const bw_cli_opts *o, const bw_spec *s, double pos[3],
+                      double rpy_deg[3], double vel[3], double omega[3]) {
+  pos[0] = pos[1] = 0;
+  pos[2] = s->medium.surface_z_m - s->robot.depth_m;
+  for (int k = 0; k < 3; ++k) rpy_deg[k] = vel[k] = omega[k] = 0;
+  const char *v;
+  int rc;
+  if ((v = bw_cli_named(o, "position")) && (rc = parse_vec3(cmd, "position", v, pos))) return rc;
+  if ((v = bw_cli_named(o, "rpy-deg")) && (rc = parse_vec3(cmd, "rpy-deg", v, rpy_deg))) return rc;
+  if ((v = bw_cli_named(o, "velocity")) && (rc = parse_vec3(cmd, "velocity", v, vel))) return rc;
+  if ((v = bw_cli_named(o, "omega")) && (rc = parse_vec3(cmd, "omega", v, omega))) return rc;
+  return 0;
 }

@@ -73,6 +73,13 @@ int bw_cli_switch(const bw_cli_command *cmd, const bw_cli_opts *o, const char *n
 extern volatile sig_atomic_t bw_cli_stop;
 extern volatile sig_atomic_t bw_cli_graceful;
 
+/* the pose and twist options of `burrow force` and `burrow dem`: --position
+ * (m, default (0, 0, medium.surface_z_m - robot.depth_m)), --rpy-deg (deg),
+ * --velocity (m/s), --omega (rad/s), each "X,Y,Z" (default 0); 0 or exit
+ * code 2 with a message naming the command and option */
+int bw_cli_pose_twist(const char *cmd, const bw_cli_opts *o, const bw_spec *s, double pos[3],
+                      double rpy_deg[3], double vel[3], double omega[3]);
+
 /* exit code for a status: 2 for bad input, 3 for I/O, 1 otherwise */
 int bw_cli_exit_code(bw_status st);
 

@@ -457,39 +457,14 @@ int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o) {
 
 /* ---- burrow force ---- */
 
-/* "X,Y,Z" -> v; 0 or exit code 2 with a message */
-static int parse_vec3(const char *opt, const char *text, double v[3]) {
-  const char *p = text;
-  for (int k = 0; k < 3; ++k) {
-    char *end;
-    v[k] = strtod(p, &end);
-    if (end == p || !isfinite(v[k])) goto bad;
-    p = end;
-    while (*p == ' ') ++p;
-    if (k < 2) {
-      if (*p != ',') goto bad;
-      ++p;
-    }
-  }
-  if (*p == '\0') return 0;
-bad:
-  fprintf(stderr, "burrow force: --%s %s: expected three finite numbers X,Y,Z\n", opt, text);
-  return 2;
-}
-
 int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
   (void)cmd;
   bw_spec s;
   int rc = bw_cli_load_spec(o, &s);
   if (rc) return rc;
   char err[2048];
-  double pos[3] = {0, 0, s.medium.surface_z_m - s.robot.depth_m}, rpy[3] = {0, 0, 0},
-         vel[3] = {0, 0, 0}, omega[3] = {0, 0, 0};
-  const char *v;
-  if ((v = bw_cli_named(o, "position")) && (rc = parse_vec3("position", v, pos))) return rc;
-  if ((v = bw_cli_named(o, "rpy-deg")) && (rc = parse_vec3("rpy-deg", v, rpy))) return rc;
-  if ((v = bw_cli_named(o, "velocity")) && (rc = parse_vec3("velocity", v, vel))) return rc;
-  if ((v = bw_cli_named(o, "omega")) && (rc = parse_vec3("omega", v, omega))) return rc;
+  double pos[3], rpy[3], vel[3], omega[3];
+  if ((rc = bw_cli_pose_twist("force", o, &s, pos, rpy, vel, omega))) return rc;
   bw_medium med;
   bw_status st = bw_spec_medium(&s, &med, err, sizeof err);
   if (st != BW_OK) return fail(st, err);

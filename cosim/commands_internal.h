@@ -11,5 +11,6 @@ int bw_cmd_sweep(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o);
+int bw_cmd_dem(const bw_cli_command *cmd, const bw_cli_opts *o);
 
 #endif

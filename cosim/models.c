@@ -60,6 +60,7 @@ bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errle
   if (!isnan(s->medium.rft_zeta)) d.rft_zeta = s->medium.rft_zeta;
   d.rft_weights = s->medium.rft_weights ? BW_RFT_FITTED : BW_RFT_SUPERPOSE;
   d.rft_smooth_rad = s->medium.rft_smooth_deg * BW_DEG;
+  d.rft_alpha_y = s->medium.rft_alpha_y;
   d.disturbed_factor = s->medium.disturbed_factor;
   /* layers: "top_depth:density:gamma:friction:zeta, ..." */
   const char *p = s->medium.layers;

@@ -96,6 +96,7 @@ typedef struct {
     double surface_z_m;   /* free surface height, m */
     double rft_zeta;      /* RFT scale; NaN = calibrated default */
     int rft_weights;      /* 0 superpose, 1 fitted */
+    double rft_alpha_y;   /* RFT tangential coefficient alpha_y, N/cm^3 */
     double rft_smooth_deg; /* leading-rule smoothing, deg */
     double disturbed_factor; /* stress scale in disturbed soil */
     char layers[BW_STR_MAX]; /* "top:rho:gamma:mu:zeta, ..." */
@@ -137,6 +138,29 @@ typedef struct {
   int nfiles;
   char path[BW_STR_MAX];    /* the scenario file loaded last ("" = none) */
 
+  /* the DEM reference bed (burrow dem; cosim/app/dem.h, docs/dem.md) */
+  struct {
+    double radius_m[3];          /* bead radii of the three size classes, m */
+    double mass_fraction[3];     /* their mass fractions (normalised), - */
+    double bead_density_kg_m3;   /* solid density of the beads, kg/m^3 */
+    double youngs_pa;            /* Young's modulus (beads and body), Pa */
+    double poisson;              /* Poisson's ratio, - */
+    double restitution;          /* coefficient of restitution, - */
+    double friction;             /* bead-bead (and box wall) sliding friction, - */
+    double rolling_friction;     /* bead-bead rolling friction, - */
+    double body_friction;        /* bead-body sliding friction, - */
+    double body_rolling_friction; /* bead-body rolling friction, - */
+    double dt_s;                 /* DEM time step, s */
+    double settle_s;             /* settling time after each of the two pours, s */
+    double insert_fraction;      /* solid fraction the beads are inserted at, - */
+    double packing;              /* expected settled solid fraction (sizes the pour), - */
+    double wall_clearance_m;     /* least distance of box walls and floor from the body, m */
+    double travel_m;             /* distance the body is driven, m */
+    double steady_from_m;        /* steady window starts after this travel, m */
+    double sample_m;             /* travel per output sample (forces averaged over it), m */
+    int snapshots;               /* VTK stress snapshots over the drag */
+    int seed;                    /* random seed of the pour (prime > 10000) */
+  } dem;
   /* the co-simulation's own settings (cosim/coupling.h, docs/cosim.md) */
   struct {
     double mesh_edge_m;      /* target edge of the robot mesh the medium sees, m */

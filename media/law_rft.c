@@ -9,7 +9,8 @@
  * part of n (of v̂ if n is vertical), e1 = e2 × z; v̂ = v1 e1 + v23 with v23 in
  * the vertical plane containing the normal;
  *   F / (ζ d A) = -f1(|v1|) α_y sgn(v1) e1 - f23(|v23|) α_x e2 + f23(|v23|) α_z z
- * with α_y = α_x(0, 0), mirrored (e2 -> -e2, β -> -β, γ -> π - γ) when v23
+ * with α_y = medium.rft_alpha_y (default α_x(0, 0) = 0.136 of Li's fit;
+ * Treers et al.'s public code uses 0.2035), mirrored (e2 -> -e2, β -> -β, γ -> π - γ) when v23
  * points against e2. Weights: plain superposition f1 = f23 = x by default, or
  * the paper's fitted f1, f23 (medium.rft_weights). */
 #include <math.h>
@@ -25,7 +26,6 @@
 #define C01 0.253
 #define CM11 0.007
 #define D10 0.088
-#define ALPHA_Y (C11 + C01 + CM11) /* α_x(0, 0) = 0.136 */
 
 double bw_rft_alpha_z(double beta, double gamma) {
   return A00 + A10 * cos(2 * beta) + B11 * sin(2 * beta + gamma) + B01 * sin(gamma) +
@@ -102,7 +102,7 @@ static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], 
   double c = o->p * lead;
   /* F = c (-w1 α_y sgn(v1) e1 - w23 α_x e2 + w23 α_z z), e1 = X/H, e2 = sg h/H */
   double iH = iSH * sqrt(s2);
-  double k1 = -c * w1 * ALPHA_Y * copysign(1.0, v1) * iH, k2 = -c * w23 * ax * sg * iH,
+  double k1 = -c * w1 * fr->ay * copysign(1.0, v1) * iH, k2 = -c * w23 * ax * sg * iH,
          k3 = c * w23 * az;
   f[0] = k1 * Xx + k2 * hx + k3 * g0;
   f[1] = k1 * Xy + k2 * hy + k3 * g1;

@@ -61,6 +61,10 @@ typedef struct {
 #define BW_RFT_ZETA_PAPER                                                     \
   (0.2 * 0.5 * 1510.0 * 9.81 * 2.0 * (0.2 + 0.016) / (0.370e6 * 0.016))
 
+/* α_y of the 3D extension: Li et al.'s α_x(β = 0, γ = 0) = C11 + C01 + C-11
+ * = 0.136 N/cm^3 (Treers, Cao & Stuart's public code uses 0.2035) */
+#define BW_RFT_ALPHA_Y_LI (-0.124 + 0.253 + 0.007)
+
 typedef struct {
   double gravity_m_s2;    /* g, m/s^2; default 9.81                               */
   double surface_z_m;     /* free surface: the plane z = surface_z_m; default 0   */
@@ -70,6 +74,8 @@ typedef struct {
   double friction;        /* μ, 1; default 0.2 (Table II's μ2)                    */
   double rft_zeta;        /* ζ, 1; default BW_RFT_ZETA_PAPER                      */
   bw_rft_weights rft_weights;    /* default BW_RFT_SUPERPOSE                      */
+  double rft_alpha_y;     /* tangential (out-of-plane) coefficient α_y, N/cm^3 at
+                             ζ = 1; default BW_RFT_ALPHA_Y_LI                     */
   double rft_smooth_rad;  /* leading-facet switch ramps over n·v̂ in [0, sin θ];
                              0 = the published sharp rule (default), rad         */
   double slip_eps_m_s;    /* paper law: friction ramps in linearly over this much

@@ -47,6 +47,7 @@ typedef struct {
   double k0, mu0; /* the top layer's stress gradient (Pa/m) and friction, 1  */
   double ieps;   /* paper: 1 / slip_eps_m_s, s/m                             */
   double sinv;   /* rft: 1 / sin(rft_smooth_rad) (bw_medium.smooth_inv)       */
+  double ay;     /* rft: tangential coefficient α_y, N/cm^3 (def.rft_alpha_y)  */
   int nb;        /* layer tops (m->nbound)                                    */
 } bw_kframe;
 

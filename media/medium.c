@@ -22,6 +22,7 @@ bw_medium_def bw_medium_default(void) {
   d.friction = 0.2;
   d.rft_zeta = BW_RFT_ZETA_PAPER;
   d.rft_weights = BW_RFT_SUPERPOSE;
+  d.rft_alpha_y = BW_RFT_ALPHA_Y_LI;
   d.rft_smooth_rad = 0.0;
   d.slip_eps_m_s = 1e-9;
   d.disturbed_factor = 1.0;
@@ -72,6 +73,7 @@ bw_status bw_medium_def_check(const bw_medium_def *d, char *err, size_t errlen) 
   if ((st = check_positive("medium.gamma", d->gamma, err, errlen))) return st;
   if ((st = check_nonneg("medium.friction", d->friction, err, errlen))) return st;
   if ((st = check_positive("medium.rft_zeta", d->rft_zeta, err, errlen))) return st;
+  if ((st = check_nonneg("medium.rft_alpha_y", d->rft_alpha_y, err, errlen))) return st;
   if (d->rft_weights != BW_RFT_SUPERPOSE && d->rft_weights != BW_RFT_FITTED)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "medium.rft_weights = %d: must be superpose or fitted",
