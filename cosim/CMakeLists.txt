@@ -18,7 +18,8 @@ add_library(burrow_cosim STATIC
   app/dem_deck.c
   app/dem_parse.c
   app/dem_run.c
-  app/dem_cmd.c)
+  app/dem_cmd.c
+  app/dem_fit.c)
 target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core PkgConfig::INIH PkgConfig::CJSON
                       PkgConfig::PLPLOT PkgConfig::GSL PkgConfig::QHULL OpenMP::OpenMP_C m)

@@ -200,6 +200,15 @@ static const bw_cli_command commands[] = {
      "  --deck-only     write DIR/deck.in, body.stl, case.ini and stop (for a cluster)\n"
      "  --parse-only    read the outputs of a deck already run in DIR (the same arguments)\n",
      "mesh position rpy-deg velocity omega ranks", "deck-only parse-only", 1, BW_OPT_SCENARIO, bw_cmd_dem},
+    {"dem-fit", "dem-fit --cases DIR: calibrate the medium laws against burrow dem runs",
+     "usage: burrow dem-fit --cases DIR [--out DIR] [--report FILE.md] [--fragment FILE.ini] [--quiet]\n"
+     "  Reads every DIR/<case>/{dem.json, case.ini} written by burrow dem and fits, by\n"
+     "  GSL's nonlinear least squares, paper's (gamma, mu) and rft's (zeta, alpha_y)\n"
+     "  with either weighting to the DEM's steady forces and yaw moments (docs/dem.md).\n"
+     "  Writes into --out (default out/dem-fit/): calibration.json, the plots, each\n"
+     "  case's dem.json as <case>.json, the report (dem.md, or --report) and the best\n"
+     "  law as a scenario fragment (dem_5mm.ini, or --fragment).\n",
+     "cases report fragment", "", 0, BW_OPT_OUT | BW_OPT_PROGRESS, bw_cmd_dem_fit},
 };
 
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);

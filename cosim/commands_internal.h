@@ -12,5 +12,6 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_dem(const bw_cli_command *cmd, const bw_cli_opts *o);
+int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o);
 
 #endif
