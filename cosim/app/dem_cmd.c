@@ -10,7 +10,7 @@
 #include "commands_internal.h"
 #include "dem.h"
 #include "dem_internal.h"
-#include "models.h"
+#include "spec_defs.h"
 #include "output.h"
 
 static int fail(bw_status st, const char *err) {

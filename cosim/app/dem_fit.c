@@ -18,7 +18,7 @@
 #include "commands_internal.h"
 #include "dem.h"
 #include "dem_internal.h"
-#include "models.h"
+#include "spec_defs.h"
 #include "output.h"
 
 #define MAX_CASES 64
