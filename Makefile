@@ -1,7 +1,7 @@
 # Thin wrapper: the README's two commands, and the benchmarks.
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: demo test bench deps docs clean
+.PHONY: demo test bench deps docs dem clean
 
 deps:
 	./scripts/install-deps
@@ -20,6 +20,14 @@ bench: deps
 	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS_RELEASE="-O3 -DNDEBUG"
 	cmake --build build-bench -j $(JOBS)
 	./benchmarks/run build-bench
+
+# the DEM reference set (tens of minutes; not part of test): LIGGGHTS, every
+# case of docs/dem.md, the calibration, fig. 8 with the calibrated medium
+dem:
+	./scripts/install-deps --dem
+	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+	cmake --build build -j $(JOBS)
+	./scripts/dem-reference build out/dem
 
 docs: demo
 	./build/cosim/burrow help keys --markdown > docs/scenario.md

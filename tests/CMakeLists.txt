@@ -43,3 +43,10 @@ bw_add_test(test_robot_check1d_front SOURCES test_robot_check1d.c LIBS burrow_ro
 target_compile_definitions(test_robot_check1d_front PRIVATE BW_CHECK1D_SIDE=1)
 bw_add_test(test_robot SOURCES test_robot.c LIBS burrow_robot OpenMP::OpenMP_C)
 bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
+# the DEM reference: the body, the deck, the readers (a checked-in LIGGGHTS
+# run in tests/data/dem); the tiny-bed smoke run needs liggghts (skipped
+# without it: exit 77)
+bw_add_test(test_dem SOURCES test_dem.c LIBS burrow_app)
+target_include_directories(test_dem PRIVATE ${BW_APP_DIR})
+add_test(NAME dem_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_smoke.sh $<TARGET_FILE:burrow>)
+set_tests_properties(dem_smoke PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

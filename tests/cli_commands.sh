@@ -255,3 +255,19 @@ if [ "$(head -1 ct/sweep.csv)" = "index,actuator.freq_hz,status,mean_velocity_m_
    tr -d '\n' < ct/sweep.json | grep -q '"points_m":[[:space:]]*"0,0,0; 0.1,0,0; 0,0.1,0; 0,0,0.1"'; then ok; else bad "continuation lines in [sweep] / [obstacle]"; fi
 expect 2 "--mesh.*cannot open|/nope.stl" -- force --mesh /nope.stl
 expect 2 "is a directory" -- thrust . --out o
+
+# ---- burrow dem: without LIGGGHTS it says how to install it (exit 2); the deck needs none ----
+if PATH=/nonexistent "$burrow" dem --set robot.bevel_deg=90 --set robot.length_m=0.06 --position -0.03,0,-0.045 \
+  --velocity 0.02,0,0 --out dem_nol > out.txt 2> err.txt; then
+  bad "burrow dem without liggghts succeeded"
+elif [ $? -eq 2 ] && grep -q "scripts/install-deps --dem" err.txt && [ "$(wc -l < err.txt)" -eq 1 ]; then ok
+else bad "burrow dem without liggghts: $(cat err.txt)"; fi
+PATH=/nonexistent "$burrow" dem --set robot.bevel_deg=90 --set robot.length_m=0.06 --position -0.03,0,-0.045 \
+  --velocity 0.02,0,0 --out dem_deck --deck-only --quiet > out.txt 2> err.txt
+if [ $? -eq 0 ] && grep -q "^fix mv all move/mesh mesh body linear 0.02 0 0$" dem_deck/deck.in && [ -s dem_deck/body.stl ] \
+  && [ -s dem_deck/case.ini ]; then ok; else bad "burrow dem --deck-only: $(cat err.txt)"; fi
+expect 2 "--velocity 0,0,0: the body must move" -- dem --velocity 0,0,0 --deck-only --out dem_v0
+expect 2 "--ranks 0: expected an integer" -- dem --velocity 0.02,0,0 --ranks 0 --deck-only --out dem_r0
+expect 2 "not convex" -- dem --mesh "$src/tests/data/dem/dent.stl" --set robot.mesh_scale=0.001 --position 0,0,-0.05 --velocity 0.02,0,0 --deck-only --out dem_nc
+expect 2 "dem.seed.*prime" -- dem --set dem.seed=15485861 --velocity 0.02,0,0 --deck-only --out dem_seed
+expect 2 "no case folder with a dem.json" -- dem-fit --cases .

@@ -104,6 +104,7 @@ typedef struct {
                                 volume) / box area */
   double top_z_m;            /* median over 2 rmax cells of the highest bead top */
   double probe_lo_m[3], probe_hi_m[3];
+  double probe_margin_m;     /* the probe's clearance from walls, floor, top and body */
   long probe_beads;
 } bw_dem_bed;
 

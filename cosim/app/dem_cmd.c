@@ -331,9 +331,10 @@ cJSON *bw_dem_result_json(const bw_spec *s, const bw_dem_case *c, const bw_dem_p
   vec(bd, "probe_lo_m", r->bed.probe_lo_m, 3);
   vec(bd, "probe_hi_m", r->bed.probe_hi_m, 3);
   cJSON_AddNumberToObject(bd, "probe_beads", (double)r->bed.probe_beads);
+  bw_json_num(bd, "probe_margin_m", r->bed.probe_margin_m);
   cJSON_AddStringToObject(bd, "definitions",
-                          "packing: bead volume (by centre) over the probe's volume, the probe 4 bead radii "
-                          "clear of walls, floor, top and of the body's travel; surface_z_m: floor + (bead "
+                          "packing: bead volume (by centre) over the probe's volume, the probe probe_margin_m "
+                          "(4 bead radii, less in a small bed) clear of walls, floor, top and of the body's travel; surface_z_m: floor + (bead "
                           "volume / packing + body volume) / box area; top_z_m: median over cells of 2 "
                           "radii of the highest bead top");
   cJSON *ct = cJSON_AddObjectToObject(root, "contact");

@@ -160,37 +160,43 @@ bw_status bw_dem_read_bed(const char *path, const bw_spec *s, const bw_dem_plan 
   qsort(top, (size_t)nc, sizeof(double), cmp_double);
   bed->top_z_m = nc ? (nc % 2 ? top[nc / 2] : 0.5 * (top[nc / 2 - 1] + top[nc / 2])) : NAN;
   free(top);
-  /* the packing: bead volume by centre in a probe 4 rmax clear of walls, floor
-   * and top, less a zone 4 rmax around the body's travel */
-  const double m4 = 4 * rm;
-  double lo[3] = {p->lo_m[0] + m4, p->lo_m[1] + m4, p->lo_m[2] + m4};
-  double hi[3] = {p->hi_m[0] - m4, p->hi_m[1] - m4, bed->top_z_m - m4};
-  double zlo[3], zhi[3], vol = 1, ex = 1;
-  for (int k = 0; k < 3; ++k) {
-    zlo[k] = fmax(p->body_lo_m[k] - m4, lo[k]);
-    zhi[k] = fmin(p->body_hi_m[k] + m4, hi[k]);
-    vol *= fmax(hi[k] - lo[k], 0);
-    ex *= fmax(zhi[k] - zlo[k], 0);
-  }
-  double vb = 0;
+  /* the packing: bead volume by centre in a probe M clear of walls, floor and
+   * top, less a zone M around the body's travel; M = 4 rmax, or less (down to
+   * one rmax) in a bed too small to hold 50 beads in that probe */
+  double lo[3], hi[3], vol = 1, ex = 1, vb = 0;
   long nb = 0;
-  for (long i = 0; i < natoms; ++i) {
-    const double *q = b + 4 * i;
-    int in = 1, inz = 1;
+  for (int mult = 4; mult >= 1; --mult) {
+    const double m4 = mult * rm;
+    double zlo[3], zhi[3];
+    lo[0] = p->lo_m[0] + m4, lo[1] = p->lo_m[1] + m4, lo[2] = p->lo_m[2] + m4;
+    hi[0] = p->hi_m[0] - m4, hi[1] = p->hi_m[1] - m4, hi[2] = bed->top_z_m - m4;
+    vol = 1, ex = 1, vb = 0, nb = 0;
     for (int k = 0; k < 3; ++k) {
-      in &= q[k] >= lo[k] && q[k] < hi[k];
-      inz &= q[k] >= zlo[k] && q[k] < zhi[k];
+      zlo[k] = fmax(p->body_lo_m[k] - m4, lo[k]);
+      zhi[k] = fmin(p->body_hi_m[k] + m4, hi[k]);
+      vol *= fmax(hi[k] - lo[k], 0);
+      ex *= fmax(zhi[k] - zlo[k], 0);
     }
-    if (in && !inz) {
-      vb += 4.0 / 3.0 * BW_PI * q[3] * q[3] * q[3];
-      ++nb;
+    for (long i = 0; i < natoms; ++i) {
+      const double *q = b + 4 * i;
+      int in = 1, inz = 1;
+      for (int k = 0; k < 3; ++k) {
+        in &= q[k] >= lo[k] && q[k] < hi[k];
+        inz &= q[k] >= zlo[k] && q[k] < zhi[k];
+      }
+      if (in && !inz) {
+        vb += 4.0 / 3.0 * BW_PI * q[3] * q[3] * q[3];
+        ++nb;
+      }
     }
+    bed->probe_margin_m = m4;
+    if (nb >= 50) break;
   }
   free(b);
   memcpy(bed->probe_lo_m, lo, sizeof lo);
   memcpy(bed->probe_hi_m, hi, sizeof hi);
   bed->probe_beads = nb;
-  if (!(vol - ex > 0) || nb < 50)
+  if (!(vol - ex > 0) || nb < 20)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "%s: the bed is too small to measure its packing (%ld beads in the probe away from "
                      "walls, floor, surface and body)",

@@ -142,6 +142,7 @@ bw_status bw_dem_run(const char *dir, const bw_dem_plan *p, int ranks, int progr
   int interrupted = 0;
   while (in && fgets(line, sizeof line, in)) {
     fputs(line, out);
+    fflush(out); /* liggghts.out follows the run */
     on_line(&g, line);
     if (bw_cli_stop && !interrupted) {
       kill(pid, SIGTERM);

@@ -23,6 +23,15 @@ typedef struct {
   const char *dir;       /* output sub-folder */
 } vcase;
 
+/* the medium calibrated against the DEM reference set (burrow dem-fit,
+ * docs/dem.md), loaded over the scenario file of every case whose folder
+ * ends in _dem */
+#define DEM_MEDIUM "media/dem_5mm.ini"
+static const char *overlay_of(const vcase *c) {
+  size_t n = strlen(c->dir);
+  return n > 4 && strcmp(c->dir + n - 4, "_dem") == 0 ? DEM_MEDIUM : NULL;
+}
+
 typedef struct {
   const vcase *c;
   bw_spec spec;
@@ -48,6 +57,9 @@ static const vcase cases[] = {
     {"fig5_thrust.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig5_reduced"},
     {"fig7_forward.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig7_forward_reduced"},
     {"fig7_reversed.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig7_reversed_reduced"},
+    {"depth_30.ini", {NULL}, BW_MODEL_COSIM, "depth_30_dem"},
+    {"depth_45.ini", {NULL}, BW_MODEL_COSIM, "depth_45_dem"},
+    {"depth_65.ini", {NULL}, BW_MODEL_COSIM, "depth_65_dem"},
 };
 enum { NRUN = (int)(sizeof cases / sizeof cases[0]) };
 
@@ -73,6 +85,10 @@ static bw_status load_case(const char *folder, vrun *r, const char *const *extra
     if (st == BW_OK) r->spec = sw->spec;
     free(sw);
   } else {
+    st = bw_scenario_load(path, &r->spec, err, errlen);
+  }
+  if (st == BW_OK && overlay_of(r->c)) {
+    snprintf(path, sizeof path, "%s/%s", folder, overlay_of(r->c));
     st = bw_scenario_load(path, &r->spec, err, errlen);
   }
   for (int k = 0; st == BW_OK && r->c->set[k]; ++k) st = bw_scenario_set(&r->spec, r->c->set[k], err, errlen);
@@ -102,6 +118,38 @@ static void agreement(FILE *fp, double paper, double got) {
   }
   double rel = (got - paper) / paper;
   fprintf(fp, "%+.0f %% (%s) |\n", 100 * rel, fabs(rel) <= 0.15 ? "agrees within 15 %" : "does not agree");
+}
+
+/* fig. 8 with the medium calibrated against the DEM (the same scenarios, the
+ * fragment loaded over them), and the calibration's own summary: the
+ * fragment's leading comment lines */
+static void dem_row(FILE *fp, const char *folder, const double depth_mm[3], const double paper_mm[3]) {
+  static const char *ddir[3] = {"depth_30_dem", "depth_45_dem", "depth_65_dem"};
+  fprintf(fp, "### Fig. 8 with the DEM-calibrated medium (`%s/%s`, docs/dem.md)\n\n| | ", folder, DEM_MEDIUM);
+  for (int i = 0; i < 3; ++i) fprintf(fp, "%.0f mm | ", depth_mm[i]);
+  fprintf(fp, "\n|---|---|---|---|\n| paper | ");
+  for (int i = 0; i < 3; ++i) fprintf(fp, "%.0f mm | ", paper_mm[i]);
+  fprintf(fp, "\n| co-simulation, DEM-calibrated | ");
+  for (int i = 0; i < 3; ++i) {
+    double r = seg_radius(find(ddir[i]), 0);
+    if (isfinite(r))
+      fprintf(fp, "%.0f mm (%+.0f %%) | ", 1e3 * r, 100 * (r - 1e-3 * paper_mm[i]) / (1e-3 * paper_mm[i]));
+    else
+      fprintf(fp, "not available | ");
+  }
+  const vrun *r45 = find("depth_45_dem");
+  char law[32];
+  bw_spec_format_key(&r45->spec, bw_key_find("medium", "law"), law, sizeof law);
+  fprintf(fp, "\n\nThe medium of that row: law %s, zeta %.4g, alpha_y %.4g, weights %s (the rest of each "
+              "scenario unchanged). The calibration it comes from, as the fragment records it:\n\n```\n",
+          law, r45->spec.medium.rft_zeta, r45->spec.medium.rft_alpha_y,
+          r45->spec.medium.rft_weights ? "fitted" : "superpose");
+  char path[1200], line[512];
+  snprintf(path, sizeof path, "%s/%s", folder, DEM_MEDIUM);
+  FILE *in = fopen(path, "r");
+  while (in && fgets(line, sizeof line, in) && line[0] == ';') fputs(line[1] == ' ' ? line + 2 : line + 1, fp);
+  if (in) fclose(in);
+  fprintf(fp, "```\n\n");
 }
 
 int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
@@ -194,6 +242,7 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   fprintf(fp, "\nThe paper: shallow runs turn wider, below 45 mm the radius is constant. The reduced "
               "model's radius is depth-independent by construction (phi0 = %.0f deg).\n\n",
               find("depth_45_reduced")->spec.steering.phi0_deg);
+  dem_row(fp, folder, depth_mm, paper_mm);
   fprintf(fp, "## Fig. 10: direction of motion at 5.56 Hz vs voltage\n\n"
               "| voltage | paper | cosim | reduced | agreement |\n|---|---|---|---|---|\n");
   static const char *vdir[3] = {"volts_8.5", "volts_10", "volts_11.5"};

@@ -1,0 +1,447 @@
+/* tests/test_dem.c — the DEM reference: the body as one closed convex surface,
+ * the plan and the LIGGGHTS deck for a known body, and the readers of
+ * LIGGGHTS' output on a checked-in run (tests/data/dem: a bed of 397 beads). */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "dem.h"
+#include "dem_internal.h"
+#include "scenario.h"
+#include "spec_defs.h"
+
+static void set(bw_spec *s, const char *kv) {
+  char err[1024];
+  assert_int_equal(bw_scenario_set(s, kv, err, sizeof err), BW_OK);
+}
+
+/* the reference cylinder: R = 16 mm, L = 60 mm, flat ends */
+static void cylinder_spec(bw_spec *s) {
+  bw_spec_default(s);
+  set(s, "robot.bevel_deg=90");
+  set(s, "robot.length_m=0.06");
+}
+
+static void body_of(const bw_spec *s, bw_mesh *raw, bw_mesh *out) {
+  char err[1024];
+  assert_int_equal(bw_spec_robot_mesh(s, raw, err, sizeof err), BW_OK);
+  bw_status st = bw_dem_body_mesh(raw, 0.05 * 0.00225, out, err, sizeof err);
+  if (st != BW_OK) fail_msg("%s", err);
+}
+
+/* the hull of the two-part cylinder (shell + tip glued at a face) is the
+ * polygonal prism: its volume, and its area without the glued faces */
+static void test_hull_cylinder(void **state) {
+  (void)state;
+  bw_spec s;
+  cylinder_spec(&s);
+  bw_mesh raw, m;
+  body_of(&s, &raw, &m);
+  assert_int_equal(bw_mesh_check_closed(&m, NULL, 0), BW_OK);
+  assert_true(fabs(m.volume_m3 - raw.volume_m3) < 1e-12 * raw.volume_m3 + 1e-15);
+  /* n sides: count the distinct side normals */
+  int n = 0;
+  double seen[256][2];
+  for (int i = 0; i < m.nfacet; ++i) {
+    if (fabs(m.nx[i]) > 0.5) continue;
+    int dup = 0;
+    for (int j = 0; j < n && !dup; ++j) dup = fabs(seen[j][0] - m.ny[i]) < 1e-9 && fabs(seen[j][1] - m.nz[i]) < 1e-9;
+    if (!dup && n < 256) seen[n][0] = m.ny[i], seen[n][1] = m.nz[i], ++n;
+  }
+  assert_int_equal(n % 4, 0);
+  const double R = 0.016, L = 0.06;
+  double side = 2 * R * sin(BW_PI / n), disk = 0.5 * n * R * R * sin(2 * BW_PI / n);
+  assert_true(fabs(m.area_m2 - (n * side * L + 2 * disk)) < 1e-12);
+  assert_true(fabs(m.volume_m3 - disk * L) < 1e-12 * disk * L);
+  /* the glued faces were two disks inside: the raw mesh has 2 disks more */
+  assert_true(fabs(raw.area_m2 - m.area_m2 - 2 * disk) < 1e-12);
+  bw_mesh_free(&raw);
+  bw_mesh_free(&m);
+}
+
+/* the robot with its 30 deg bevel: closed, and its volume is the analytic
+ * shell + tip within the mesh's resolution */
+static void test_hull_robot(void **state) {
+  (void)state;
+  bw_spec s;
+  bw_spec_default(&s);
+  set(&s, "robot.length_m=0.12");
+  bw_mesh raw, m;
+  body_of(&s, &raw, &m);
+  assert_int_equal(bw_mesh_check_closed(&m, NULL, 0), BW_OK);
+  double R = 0.016, a = 30 * BW_DEG, Lb = 2 * R / tan(a), c = 0.01, Ls = 0.12 - c - Lb;
+  double V = BW_PI * R * R * (Ls + c + 0.5 * Lb);
+  assert_true(fabs(m.volume_m3 - V) < 0.005 * V);
+  assert_true(fabs(m.volume_m3 - raw.volume_m3) < 1e-3 * V);
+  bw_mesh_free(&raw);
+  bw_mesh_free(&m);
+}
+
+/* an octahedron with its top vertex pushed below the equator: closed, not convex */
+static void test_nonconvex_rejected(void **state) {
+  (void)state;
+  const double v[] = {1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0, 0, 0, -0.3, 0, 0, -1};
+  const int t[] = {0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4, 1, 0, 5, 2, 1, 5, 3, 2, 5, 0, 3, 5};
+  bw_mesh in, out;
+  char err[1024];
+  assert_int_equal(bw_mesh_from_triangles(v, 6, t, 8, &in, err, sizeof err), BW_OK);
+  assert_true(in.volume_m3 > 0);
+  assert_int_equal(bw_dem_body_mesh(&in, 1e-4, &out, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "not convex"));
+  bw_mesh_free(&in);
+}
+
+static char *slurp(const char *path) {
+  FILE *fp = fopen(path, "rb");
+  assert_non_null(fp);
+  fseek(fp, 0, SEEK_END);
+  long n = ftell(fp);
+  fseek(fp, 0, SEEK_SET);
+  char *b = malloc((size_t)n + 1);
+  assert_int_equal(fread(b, 1, (size_t)n, fp), (size_t)n);
+  b[n] = '\0';
+  fclose(fp);
+  return b;
+}
+
+static const char *known[] = {"atom_style", "atom_modify", "boundary", "newton", "communicate", "units",
+                              "processors", "region", "create_box", "neighbor", "neigh_modify", "fix",
+                              "pair_style", "pair_coeff", "timestep", "compute", "thermo_style", "thermo",
+                              "thermo_modify", "print", "run", "unfix", "delete_atoms", "write_dump",
+                              "reset_timestep", "shell", "dump", NULL};
+
+/* the deck as LIGGGHTS reads it: lines joined at '&', comments dropped;
+ * every command known; returns the joined text (one command per line) */
+static char *parse_deck(const char *text) {
+  char *out = calloc(strlen(text) + 2, 1), *o = out;
+  const char *p = text;
+  while (*p) {
+    const char *e = strchr(p, '\n');
+    size_t len = e ? (size_t)(e - p) : strlen(p);
+    char line[8192];
+    assert_true(len < sizeof line);
+    memcpy(line, p, len);
+    line[len] = '\0';
+    p += len + (e ? 1 : 0);
+    char *hash = strchr(line, '#');
+    if (hash && !strchr(line, '"')) *hash = '\0';
+    size_t l = strlen(line);
+    while (l && (line[l - 1] == ' ' || line[l - 1] == '\r')) line[--l] = '\0';
+    int cont = l && line[l - 1] == '&';
+    if (cont) line[--l] = '\0';
+    strcpy(o, line);
+    o += strlen(line);
+    if (!cont) *o++ = '\n';
+  }
+  /* every command known */
+  for (char *q = out; *q;) {
+    char *e = strchr(q, '\n');
+    *e = '\0';
+    while (*q == ' ') ++q;
+    if (*q) {
+      char word[64];
+      sscanf(q, "%63s", word);
+      int ok = 0;
+      for (int k = 0; known[k]; ++k) ok |= strcmp(word, known[k]) == 0;
+      if (!ok) fail_msg("unknown deck command: %s", q);
+    }
+    *e = '\n';
+    q = e + 1;
+  }
+  return out;
+}
+
+static int count(const char *hay, const char *needle) {
+  int n = 0;
+  for (const char *p = hay; (p = strstr(p, needle)); ++p) ++n;
+  return n;
+}
+
+/* the deck for the reference cylinder's axial drag at 45 mm */
+static void test_deck_cylinder(void **state) {
+  (void)state;
+  bw_spec s;
+  cylinder_spec(&s);
+  bw_mesh raw, m;
+  body_of(&s, &raw, &m);
+  bw_dem_case c = {&m, {{0}}, {0.02, 0, 0}, {0, 0, 0}};
+  const double pos[3] = {-0.03, 0, -0.045};
+  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
+  static bw_dem_plan p;
+  char err[1024], dir[64];
+  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_OK);
+  /* the box: walls 30 mm from the body over its 30 mm travel, the floor 30 mm below */
+  assert_true(fabs(p.lo_m[0] - (-0.06)) < 1e-12 && fabs(p.hi_m[0] - 0.09) < 1e-12);
+  assert_true(fabs(p.lo_m[1] - (-0.046)) < 1e-12 && fabs(p.hi_m[1] - 0.046) < 1e-12);
+  assert_true(fabs(p.lo_m[2] - (-0.091)) < 1e-12);
+  assert_true(fabs(p.wall_gap_m[5] - 0.029) < 1e-12);
+  assert_int_equal(p.drag_steps, 30000);
+  assert_int_equal(p.sample_steps, 500);
+  assert_int_equal(p.settle_steps, 3000);
+  /* the planes: n sides and two caps; the body's centre inside every one, a
+   * point 1.01 rmax beyond the top of the body outside the dilated zone */
+  assert_true(p.nplane >= 10);
+  double ctr[3] = {0, 0, -0.045}, top[3] = {0, 0, -0.045 + 0.016 + 1.01 * 0.00275};
+  int top_out = 0;
+  for (int j = 0; j < p.nplane; ++j) {
+    const double *q = p.plane[j];
+    assert_true(q[0] * ctr[0] + q[1] * ctr[1] + q[2] * ctr[2] < q[3]);
+    top_out |= q[0] * top[0] + q[1] * top[1] + q[2] * top[2] > q[3] + p.rmax_m;
+  }
+  assert_true(top_out);
+  /* the pours leave the bed's mass: packing x (box volume up to the surface - body) */
+  double A = (p.hi_m[0] - p.lo_m[0]) * (p.hi_m[1] - p.lo_m[1]);
+  double keep = 2500 * 0.59 * (A * (0 - p.lo_m[2]) - m.volume_m3);
+  assert_true(fabs(p.keep_kg - keep) < 1e-9 * keep);
+  assert_true(p.pour1_kg > 0 && p.pour2_kg > 0 && p.pour1_kg + p.pour2_kg > keep);
+  snprintf(dir, sizeof dir, "test_dem_%ld", (long)getpid());
+  mkdir(dir, 0755);
+  assert_int_equal(bw_dem_write_deck(dir, &s, &c, &p, err, sizeof err), BW_OK);
+  char path[128];
+  snprintf(path, sizeof path, "%s/deck.in", dir);
+  char *raw_deck = slurp(path);
+  char *d = parse_deck(raw_deck);
+  /* the mesh, its wall, the motion and the outputs */
+  assert_int_equal(count(d, "fix body all mesh/surface/stress file body.stl type 2 "), 1);
+  assert_non_null(strstr(d, "reference_point -0.03 0 -0.045\n"));
+  assert_int_equal(count(d, "fix bodywall all wall/gran model hertz tangential history rolling_friction cdt mesh n_meshes 1 meshes body\n"), 1);
+  assert_int_equal(count(d, "fix mv all move/mesh mesh body linear 0.02 0 0\n"), 1);
+  assert_int_equal(count(d, "move/mesh mesh body rotate"), 0);
+  assert_int_equal(count(d, "fix forces all ave/time 1 500 500 f_body[1] f_body[2] f_body[3] f_body[4] f_body[5] "
+                            "f_body[6] f_body[7] f_body[8] f_body[9] file forces.txt\n"), 1);
+  assert_int_equal(count(d, "dump stress all mesh/vtk 3750 post/stress_*.vtk stress stresscomponents body\n"), 1);
+  assert_int_equal(count(d, "write_dump all custom bed.dump id radius x y z\n"), 1);
+  assert_int_equal(count(d, "\nrun 3000\n"), 2);
+  assert_int_equal(count(d, "\nrun 30000\n"), 1);
+  assert_int_equal(count(d, "delete_atoms region bodyzone\n"), 2);
+  assert_non_null(strstr(d, "region domain block -0.06 0.09 -0.046 0.046 -0.091 "));
+  assert_non_null(strstr(d, "fix wfloor all wall/gran model hertz tangential history rolling_friction cdt primitive type 1 zplane -0.091\n"));
+  assert_non_null(strstr(d, "fix pdd all particledistribution/discrete 67867967 3 pts1 0.24 pts2 0.33 pts3 0.43\n"));
+  /* every plane of the body zone is defined and intersected */
+  char want[64];
+  snprintf(want, sizeof want, "region bodyzone intersect %d ", p.nplane);
+  assert_non_null(strstr(d, want));
+  assert_int_equal(count(d, "\nregion bp"), p.nplane);
+  for (int j = 0; j < p.nplane; ++j) {
+    snprintf(want, sizeof want, " bp%d%c", j, j + 1 < p.nplane ? ' ' : ' ');
+    const char *zone = strstr(d, "region bodyzone");
+    assert_non_null(strstr(zone, want));
+  }
+  /* the STL is the body at its pose, one closed surface */
+  snprintf(path, sizeof path, "%s/body.stl", dir);
+  bw_mesh back;
+  assert_int_equal(bw_mesh_load(path, 1.0, &back, err, sizeof err), BW_OK);
+  assert_true(fabs(back.volume_m3 - m.volume_m3) < 1e-6 * m.volume_m3);
+  double zmin = 1, xmax = -1;
+  for (int v = 0; v < back.nvert; ++v) zmin = fmin(zmin, back.vert[3 * v + 2]), xmax = fmax(xmax, back.vert[3 * v]);
+  assert_true(fabs(zmin - (-0.061)) < 1e-9 && fabs(xmax - 0.03) < 1e-9);
+  bw_mesh_free(&back);
+  /* a turning body: the rotation rides on the translation, about the origin */
+  c.w_rad_s[2] = 0.5;
+  static bw_dem_plan p2;
+  assert_int_equal(bw_dem_plan_make(&s, &c, &p2, err, sizeof err), BW_OK);
+  assert_int_equal(bw_dem_write_deck(dir, &s, &c, &p2, err, sizeof err), BW_OK);
+  snprintf(path, sizeof path, "%s/deck.in", dir);
+  free(raw_deck), free(d);
+  raw_deck = slurp(path);
+  d = parse_deck(raw_deck);
+  assert_non_null(strstr(d, "fix rot all move/mesh mesh body rotate origin -0.03 0 -0.045 axis 0 0 1 period 12.5663706144\n"));
+  assert_true(strstr(d, "fix rot") > strstr(d, "fix mv"));
+  free(raw_deck), free(d);
+  remove(path);
+  snprintf(path, sizeof path, "%s/body.stl", dir);
+  remove(path);
+  rmdir(dir);
+  bw_mesh_free(&raw);
+  bw_mesh_free(&m);
+}
+
+/* bad input: zero velocity, a body too close to the surface, a seed that is not prime */
+static void test_plan_errors(void **state) {
+  (void)state;
+  bw_spec s;
+  cylinder_spec(&s);
+  bw_mesh raw, m;
+  body_of(&s, &raw, &m);
+  bw_dem_case c = {&m, {{0}}, {0, 0, 0}, {0, 0, 0}};
+  double pos[3] = {-0.03, 0, -0.045};
+  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
+  static bw_dem_plan p;
+  char err[1024];
+  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "--velocity"));
+  c.v_m_s[0] = 0.02;
+  pos[2] = -0.018;
+  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
+  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "--position"));
+  pos[2] = -0.045;
+  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
+  set(&s, "dem.seed=15485861");
+  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.seed"));
+  bw_mesh_free(&raw);
+  bw_mesh_free(&m);
+}
+
+/* the checked-in run: a cylinder R = 8 mm, L = 30 mm at 20 mm depth dragged
+ * 4 mm along +x at 20 mm/s in a bed of 3.5 / 4 / 4.5 mm beads */
+static void tiny_spec(bw_spec *s) {
+  bw_spec_default(s);
+  set(s, "robot.bevel_deg=90");
+  set(s, "robot.length_m=0.03");
+  set(s, "robot.radius_m=0.008");
+  set(s, "robot.tip_collar_m=0.005");
+  set(s, "robot.mesh_edge_m=0.004");
+  set(s, "dem.radius_m=0.0035,0.004,0.0045");
+  set(s, "dem.wall_clearance_m=0.02");
+  set(s, "dem.travel_m=0.004");
+  set(s, "dem.steady_from_m=0.002");
+  set(s, "dem.sample_m=0.0005");
+  set(s, "dem.snapshots=1");
+}
+
+static void data_path(char *buf, size_t len, const char *name) {
+  const char *src = getenv("BW_SOURCE_DIR");
+  snprintf(buf, len, "%s/tests/data/dem/%s", src ? src : "..", name);
+}
+
+static void test_read_outputs(void **state) {
+  (void)state;
+  bw_spec s;
+  tiny_spec(&s);
+  bw_mesh raw, m;
+  char err[1024], path[1200];
+  assert_int_equal(bw_spec_robot_mesh(&s, &raw, err, sizeof err), BW_OK);
+  assert_int_equal(bw_dem_body_mesh(&raw, 0.05 * 0.0035, &m, err, sizeof err), BW_OK);
+  bw_dem_case c = {&m, {{0}}, {0.02, 0, 0}, {0, 0, 0}};
+  const double pos[3] = {-0.015, 0, -0.02};
+  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
+  static bw_dem_plan p;
+  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_OK);
+  /* forces.txt: 8 samples of 500 steps; step -> time -> travel */
+  bw_dem_series se;
+  data_path(path, sizeof path, "forces.txt");
+  assert_int_equal(bw_dem_read_forces(path, s.dem.dt_s, p.speed_m_s, &se, err, sizeof err), BW_OK);
+  assert_int_equal(se.n, 8);
+  assert_true(fabs(se.t_s[0] - 0.025) < 1e-15 && fabs(se.travel_m[7] - 0.004) < 1e-15);
+  assert_true(se.f[0] == -0.360658 && se.f[1] == 0.110908 && se.f[2] == -0.136446);
+  assert_true(se.m[0] == -8.90395e-05 && se.m[2] == 0.00290079);
+  /* the window [2, 4] mm: samples 4..8, mean and sample deviation by hand */
+  double mean, sd, sum = 0, s2 = 0;
+  int n;
+  bw_dem_window_stats(&se, se.f, 0, 0.002, 0.004, &mean, &sd, &n);
+  assert_int_equal(n, 5);
+  for (int i = 3; i < 8; ++i) sum += se.f[3 * i];
+  for (int i = 3; i < 8; ++i) s2 += (se.f[3 * i] - sum / 5) * (se.f[3 * i] - sum / 5);
+  assert_true(fabs(mean - sum / 5) < 1e-15 && fabs(sd - sqrt(s2 / 4)) < 1e-15);
+  /* the bed: counts and volume against the dump read here independently */
+  bw_dem_bed bed;
+  memset(&bed, 0, sizeof bed);
+  data_path(path, sizeof path, "bed.dump");
+  assert_int_equal(bw_dem_read_bed(path, &s, &p, &bed, err, sizeof err), BW_OK);
+  FILE *fp = fopen(path, "r");
+  char line[512];
+  long nb = 0, cls[3] = {0, 0, 0};
+  double vol = 0;
+  for (int k = 0; k < 9; ++k) assert_non_null(fgets(line, sizeof line, fp));
+  while (fgets(line, sizeof line, fp)) {
+    long id;
+    double r, x, y, z;
+    assert_int_equal(sscanf(line, "%ld %lf %lf %lf %lf", &id, &r, &x, &y, &z), 5);
+    ++nb;
+    vol += 4.0 / 3.0 * BW_PI * r * r * r;
+    cls[r < 0.00375 ? 0 : r < 0.00425 ? 1 : 2]++;
+  }
+  fclose(fp);
+  assert_int_equal(bed.nbeads, nb);
+  assert_int_equal(nb, 397);
+  for (int k = 0; k < 3; ++k) assert_int_equal(bed.nclass[k], cls[k]);
+  assert_true(fabs(bed.bead_volume_m3 - vol) < 1e-12 * vol);
+  assert_true(bed.packing > 0.3 && bed.packing < 0.74);
+  assert_true(fabs(bed.bulk_density_kg_m3 - 2500 * bed.packing) < 1e-9);
+  double A = (p.hi_m[0] - p.lo_m[0]) * (p.hi_m[1] - p.lo_m[1]);
+  assert_true(fabs(bed.surface_z_m - (p.lo_m[2] + (vol / bed.packing + m.volume_m3) / A)) < 1e-12);
+  /* the log: inserted 197 + 241, deleted 24 + 17, five loops */
+  bw_dem_cost cost;
+  data_path(path, sizeof path, "log.liggghts");
+  assert_int_equal(bw_dem_read_log(path, &bed, &cost, err, sizeof err), BW_OK);
+  assert_int_equal(bed.deleted, 41);
+  assert_int_equal(bed.lost, 197 + 241 - 41 - 397);
+  assert_true(fabs(cost.wall_s - (0.0391197 + 0.359375 + 0.0114471 + 0.930651 + 2.2276)) < 1e-12);
+  assert_true(cost.particle_steps == 197.0 + 3000.0 * 173 + 414.0 + 3000.0 * 397 + 4000.0 * 397);
+  assert_int_equal(cost.ranks, 1);
+  bw_dem_series_free(&se);
+  /* a malformed line is named by file and line */
+  snprintf(path, sizeof path, "test_dem_forces_%ld.txt", (long)getpid());
+  fp = fopen(path, "w");
+  fprintf(fp, "# header\n500 1 2 3 4 5 6 7 8 9\n1000 1 2 3 x 5 6 7 8 9\n");
+  fclose(fp);
+  assert_int_equal(bw_dem_read_forces(path, 5e-5, 0.02, &se, err, sizeof err), BW_EINPUT);
+  char want[200];
+  snprintf(want, sizeof want, "%s:3:", path);
+  assert_non_null(strstr(err, want));
+  remove(path);
+  bw_mesh_free(&raw);
+  bw_mesh_free(&m);
+}
+
+/* the laws on the path: pose(t) translates by v t and turns by ω t about the
+ * origin; a body dragged level under rft feels a constant force */
+static void test_law_path(void **state) {
+  (void)state;
+  bw_spec s;
+  cylinder_spec(&s);
+  bw_mesh raw, m;
+  body_of(&s, &raw, &m);
+  bw_dem_case c = {&m, {{0}}, {0.02, 0.01, 0}, {0, 0, 0.3}};
+  const double pos[3] = {-0.03, 0, -0.045};
+  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0.2);
+  bw_pose q, r;
+  bw_dem_pose_at(&c, 2.0, &q);
+  const double end[3] = {-0.03 + 0.04, 0.02, -0.045};
+  bw_pose_from_rpy(&r, end, 0, 0, 0.2 + 0.6);
+  for (int k = 0; k < 9; ++k) assert_true(fabs(q.rot[k] - r.rot[k]) < 1e-14);
+  for (int k = 0; k < 3; ++k) assert_true(fabs(q.pos_m[k] - r.pos_m[k]) < 1e-15);
+  /* level drag under rft: every sample equals one direct evaluation */
+  c.v_m_s[1] = 0, c.w_rad_s[2] = 0;
+  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
+  set(&s, "medium.law=rft");
+  bw_medium med;
+  char err[1024];
+  assert_int_equal(bw_spec_medium(&s, &med, err, sizeof err), BW_OK);
+  double t[4] = {0.25, 0.5, 0.75, 1.0}, tr[4] = {0.005, 0.01, 0.015, 0.02}, f[12], mo[12];
+  bw_dem_series se = {4, t, tr, NULL, NULL};
+  assert_int_equal(bw_dem_law_series(&med, &m, &c, &se, f, mo, err, sizeof err), BW_OK);
+  bw_medium_work w;
+  assert_int_equal(bw_medium_work_init(&w, &m, err, sizeof err), BW_OK);
+  bw_twist tw = {{0.02, 0, 0}, {0, 0, 0}};
+  bw_medium_result res;
+  assert_int_equal(bw_medium_eval(&med, &m, &w, &c.pose, &tw, c.pose.pos_m, NULL, 0, NULL, &res, err, sizeof err), BW_OK);
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 3; ++k) assert_true(fabs(f[3 * i + k] - res.force_n[k]) < 1e-9 * (fabs(res.force_n[0]) + 1e-12));
+  assert_true(res.force_n[0] < 0); /* it resists the motion */
+  bw_medium_work_free(&w);
+  bw_mesh_free(&raw);
+  bw_mesh_free(&m);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_hull_cylinder),  cmocka_unit_test(test_hull_robot),
+      cmocka_unit_test(test_nonconvex_rejected), cmocka_unit_test(test_deck_cylinder),
+      cmocka_unit_test(test_plan_errors),    cmocka_unit_test(test_read_outputs),
+      cmocka_unit_test(test_law_path),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
