@@ -39,6 +39,19 @@ static void body_of(const bw_spec *s, bw_mesh *raw, bw_mesh *out) {
   if (st != BW_OK) fail_msg("%s", err);
 }
 
+/* the reference cylinder at 45 mm (origin at its rear face, x = -30 mm),
+ * yawed by yaw, moving with v and w */
+static void cylinder_case(bw_spec *s, bw_mesh *raw, bw_mesh *m, bw_dem_case *c, const double v[3],
+                          const double w[3], double yaw) {
+  cylinder_spec(s);
+  body_of(s, raw, m);
+  c->mesh = m;
+  memcpy(c->v_m_s, v, sizeof c->v_m_s);
+  memcpy(c->w_rad_s, w, sizeof c->w_rad_s);
+  const double pos[3] = {-0.03, 0, -0.045};
+  bw_pose_from_rpy(&c->pose, pos, 0, 0, yaw);
+}
+
 /* the hull of the two-part cylinder (shell + tip glued at a face) is the
  * polygonal prism: its volume, and its area without the glued faces */
 static void test_hull_cylinder(void **state) {
@@ -171,12 +184,9 @@ static int count(const char *hay, const char *needle) {
 static void test_deck_cylinder(void **state) {
   (void)state;
   bw_spec s;
-  cylinder_spec(&s);
   bw_mesh raw, m;
-  body_of(&s, &raw, &m);
-  bw_dem_case c = {&m, {{0}}, {0.02, 0, 0}, {0, 0, 0}};
-  const double pos[3] = {-0.03, 0, -0.045};
-  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
+  bw_dem_case c;
+  cylinder_case(&s, &raw, &m, &c, (const double[3]){0.02, 0, 0}, (const double[3]){0, 0, 0}, 0);
   static bw_dem_plan p;
   char err[1024], dir[64];
   assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_OK);
@@ -270,12 +280,10 @@ static void test_deck_cylinder(void **state) {
 static void test_plan_errors(void **state) {
   (void)state;
   bw_spec s;
-  cylinder_spec(&s);
   bw_mesh raw, m;
-  body_of(&s, &raw, &m);
-  bw_dem_case c = {&m, {{0}}, {0, 0, 0}, {0, 0, 0}};
+  bw_dem_case c;
+  cylinder_case(&s, &raw, &m, &c, (const double[3]){0, 0, 0}, (const double[3]){0, 0, 0}, 0);
   double pos[3] = {-0.03, 0, -0.045};
-  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
   static bw_dem_plan p;
   char err[1024];
   assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_EINPUT);
@@ -324,7 +332,7 @@ static void test_read_outputs(void **state) {
   char err[1024], path[1200];
   assert_int_equal(bw_spec_robot_mesh(&s, &raw, err, sizeof err), BW_OK);
   assert_int_equal(bw_dem_body_mesh(&raw, 0.05 * 0.0035, &m, err, sizeof err), BW_OK);
-  bw_dem_case c = {&m, {{0}}, {0.02, 0, 0}, {0, 0, 0}};
+  bw_dem_case c = {&m, {{0}, {0}}, {0.02, 0, 0}, {0, 0, 0}};
   const double pos[3] = {-0.015, 0, -0.02};
   bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
   static bw_dem_plan p;
@@ -401,12 +409,10 @@ static void test_read_outputs(void **state) {
 static void test_law_path(void **state) {
   (void)state;
   bw_spec s;
-  cylinder_spec(&s);
   bw_mesh raw, m;
-  body_of(&s, &raw, &m);
-  bw_dem_case c = {&m, {{0}}, {0.02, 0.01, 0}, {0, 0, 0.3}};
+  bw_dem_case c;
+  cylinder_case(&s, &raw, &m, &c, (const double[3]){0.02, 0.01, 0}, (const double[3]){0, 0, 0.3}, 0.2);
   const double pos[3] = {-0.03, 0, -0.045};
-  bw_pose_from_rpy(&c.pose, pos, 0, 0, 0.2);
   bw_pose q, r;
   bw_dem_pose_at(&c, 2.0, &q);
   const double end[3] = {-0.03 + 0.04, 0.02, -0.045};
