@@ -442,12 +442,51 @@ static void test_law_path(void **state) {
   bw_mesh_free(&m);
 }
 
+/* medium.rft_alpha_y: the out-of-plane part of the rft force is linear in it,
+ * and only that part: a cylinder dragged obliquely (its leading facets see an
+ * out-of-plane velocity) under alpha_y = 0, a and 2a */
+static void test_rft_alpha_y(void **state) {
+  (void)state;
+  bw_spec s;
+  bw_mesh raw, m;
+  bw_dem_case c;
+  cylinder_case(&s, &raw, &m, &c, (const double[3]){0.02, 0.015, 0}, (const double[3]){0, 0, 0}, 0);
+  set(&s, "medium.law=rft");
+  double f[3][3];
+  const double ay[3] = {0, 0.2035, 0.407};
+  bw_medium_work w;
+  char err[1024];
+  assert_int_equal(bw_medium_work_init(&w, &m, err, sizeof err), BW_OK);
+  for (int j = 0; j < 3; ++j) {
+    s.medium.rft_alpha_y = ay[j];
+    bw_medium med;
+    assert_int_equal(bw_spec_medium(&s, &med, err, sizeof err), BW_OK);
+    bw_twist tw = {{0.02, 0.015, 0}, {0, 0, 0}};
+    bw_medium_result r;
+    assert_int_equal(bw_medium_eval(&med, &m, &w, &c.pose, &tw, c.pose.pos_m, NULL, 0, NULL, &r, err, sizeof err), BW_OK);
+    memcpy(f[j], r.force_n, sizeof f[j]);
+  }
+  double d1 = 0, d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    assert_true(fabs((f[2][k] - f[1][k]) - (f[1][k] - f[0][k])) < 1e-12 * (fabs(f[1][k]) + 1));
+    d1 += (f[1][k] - f[0][k]) * (f[1][k] - f[0][k]);
+  }
+  d2 = sqrt(f[0][0] * f[0][0] + f[0][1] * f[0][1] + f[0][2] * f[0][2]);
+  assert_true(sqrt(d1) > 1e-3 * d2); /* it acts */
+  /* the default is Li et al.'s alpha_x(0, 0) */
+  bw_spec_default(&s);
+  assert_true(fabs(s.medium.rft_alpha_y - bw_rft_alpha_x(0, 0)) < 1e-15);
+  bw_medium_work_free(&w);
+  bw_mesh_free(&raw);
+  bw_mesh_free(&m);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_hull_cylinder),  cmocka_unit_test(test_hull_robot),
       cmocka_unit_test(test_nonconvex_rejected), cmocka_unit_test(test_deck_cylinder),
       cmocka_unit_test(test_plan_errors),    cmocka_unit_test(test_read_outputs),
-      cmocka_unit_test(test_law_path),
+      cmocka_unit_test(test_law_path),       cmocka_unit_test(test_rft_alpha_y),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
