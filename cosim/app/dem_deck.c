@@ -358,12 +358,14 @@ bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *
   p->pour2_bot_m = zb0 + p->rmax_m;
   p->pour1_kg = keep1, p->pour2_kg = keep2;
   for (int it = 0; it < 8; ++it) {
+    double m1 = p->pour1_kg, m2 = p->pour2_kg;
     p->pour1_top_m = p->pour1_bot_m + p->pour1_kg / (rho * phin * Ain);
     p->pour2_top_m = p->pour2_bot_m + p->pour2_kg / (rho * phin * Ain);
     ilo[2] = p->pour1_bot_m, ihi[2] = p->pour1_top_m;
     p->pour1_kg = keep1 + rho * phin * zone_volume(p, blo, bhi, p->rmax_m, ilo, ihi);
     ilo[2] = p->pour2_bot_m, ihi[2] = p->pour2_top_m;
     p->pour2_kg = keep2 + rho * phin * zone_volume(p, blo, bhi, p->rmax_m, ilo, ihi);
+    if (p->pour1_kg == m1 && p->pour2_kg == m2) break; /* the regions stopped growing */
   }
   p->pour1_top_m = p->pour1_bot_m + p->pour1_kg / (rho * phin * Ain);
   p->pour2_top_m = p->pour2_bot_m + p->pour2_kg / (rho * phin * Ain);
