@@ -320,6 +320,14 @@ static bw_status run_fit(fcase *cs, int n, int law, fit *out, char *err, size_t 
   return st;
 }
 
+/* paper: the friction stress scales with gamma x mu, which the data fix even
+ * where gamma and mu alone are not (the pressure part may fit best at zero) */
+static const char *product(const fit *f) {
+  static char buf[64];
+  snprintf(buf, sizeof buf, " (gamma x mu = %.4g)", f->p[0] * f->p[1]);
+  return buf;
+}
+
 static int name_cmp(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
 
 static const char *law_title[BW_DEM_NLAW] = {"paper", "rft, superposed weights", "rft, fitted weights"};
@@ -457,9 +465,9 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
                   "; (|DEM force| x body length), steady means; RMS over all cases and components:\n",
               n, law_title[best]);
       for (int l = 0; l < BW_DEM_NLAW; ++l)
-        fprintf(fp, ";   %-26s fitted %s = %.4g +- %.2g, %s = %.4g +- %.2g: RMS %.3f (defaults: %.3f)\n",
+        fprintf(fp, ";   %-26s fitted %s = %.4g +- %.2g, %s = %.4g +- %.2g%s: RMS %.3f (defaults: %.3f)\n",
                 law_title[l], l == 0 ? "gamma" : "zeta", fits[l].p[0], fits[l].sd[0], l == 0 ? "mu" : "alpha_y",
-                fits[l].p[1], fits[l].sd[1], fits[l].rms, fits[l].rms0);
+                fits[l].p[1], fits[l].sd[1], l == 0 ? product(&fits[0]) : "", fits[l].rms, fits[l].rms0);
       fprintf(fp, ";\n; per case (%s, fitted): force x, y, z, yaw moment\n", law_title[best]);
       for (int i = 0; i < n; ++i)
         fprintf(fp, ";   %-20s %+7.3f %+7.3f %+7.3f %+7.3f\n", cs[i].name, b->res[NRES * i], b->res[NRES * i + 1],
@@ -550,8 +558,32 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
       for (int i = 0; i < n; ++i)
         fprintf(fp, "| %s | %s | %.0f | %.0f kg/m^3 | %+.1f mm | %.1f mm | %.0f s | %.2g |\n", cs[i].name, cs[i].what,
                 cs[i].beads, cs[i].rho, 1e3 * cs[i].surface, 1e3 * cs[i].cover, cs[i].cost_s, cs[i].sps);
+      /* cases described in DIR (<case>.what) without a dem.json: not run */
+      DIR *dq = opendir(cdir);
+      char *miss[MAX_CASES];
+      int nmiss = 0;
+      struct dirent *dm;
+      while (dq && (dm = readdir(dq))) {
+        size_t ln = strlen(dm->d_name);
+        if (ln < 6 || strcmp(dm->d_name + ln - 5, ".what") != 0 || nmiss == MAX_CASES) continue;
+        char nm[256];
+        snprintf(nm, sizeof nm, "%.*s", (int)(ln - 5), dm->d_name);
+        int have = 0;
+        for (int i = 0; i < n; ++i) have |= strcmp(cs[i].name, nm) == 0;
+        if (!have) miss[nmiss++] = strdup(nm);
+      }
+      if (dq) closedir(dq);
+      qsort(miss, (size_t)nmiss, sizeof miss[0], name_cmp);
+      for (int i = 0; i < nmiss; ++i) {
+        char w[256], pp[1400];
+        snprintf(pp, sizeof pp, "%s/%s.what", cdir, miss[i]);
+        read_line_file(pp, w, sizeof w);
+        fprintf(fp, "| %s | %s | not run | | | | | |\n", miss[i], w);
+        free(miss[i]);
+      }
       fprintf(fp, "\n\"surface\": the measured surface height (intended: 0); \"cover\": intended surface above the "
-                  "body's highest point. Commands (run from the repository's root):\n\n```\n");
+                  "body's highest point.%s Commands (run from the repository's root):\n\n```\n",
+              nmiss ? " Cases marked \"not run\" belong to the reference set but have no result in this report." : "");
       for (int i = 0; i < n; ++i) fprintf(fp, "%s\n", cs[i].cmd[0] ? cs[i].cmd : cs[i].name);
       fprintf(fp, "```\n\n## Steady forces: DEM and the laws (law / DEM in brackets)\n\n"
                   "Body-frame force (x along the body's axis, y to its left, z up) and the yaw moment about "
@@ -623,9 +655,9 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
                   "by the residual.\n\n| law | fitted parameters | RMS residual | RMS with the defaults |\n|---|---|---|---|\n",
               NRES * n);
       for (int l = 0; l < BW_DEM_NLAW; ++l)
-        fprintf(fp, "| %s | %s = %.4g +- %.2g, %s = %.4g +- %.2g | %.3f | %.3f |\n", law_title[l],
+        fprintf(fp, "| %s | %s = %.4g +- %.2g, %s = %.4g +- %.2g%s | %.3f | %.3f |\n", law_title[l],
                 l == 0 ? "gamma" : "zeta", fits[l].p[0], fits[l].sd[0], l == 0 ? "mu" : "alpha_y", fits[l].p[1],
-                fits[l].sd[1], fits[l].rms, fits[l].rms0);
+                fits[l].sd[1], l == 0 ? product(&fits[0]) : "", fits[l].rms, fits[l].rms0);
       fprintf(fp, "\nBest: **%s**, saved as `%s` (also `%scalibration.json`). Residuals per case of the "
                   "fitted laws (force x, y, z, yaw moment):\n\n| case | paper | rft superpose | rft fitted |\n|---|---|---|---|\n",
               law_title[best], frag, link);
