@@ -132,8 +132,12 @@ static void dem_row(FILE *fp, const char *folder, const double depth_mm[3], cons
   for (int i = 0; i < 3; ++i) fprintf(fp, "%.0f mm | ", paper_mm[i]);
   fprintf(fp, "\n| co-simulation, DEM-calibrated | ");
   for (int i = 0; i < 3; ++i) {
-    double r = seg_radius(find(ddir[i]), 0);
-    if (isfinite(r))
+    const vrun *v = find(ddir[i]);
+    double r = seg_radius(v, 0);
+    /* a radius needs an arc: below 20 mm of path the robot stalled */
+    if (v->st == BW_OK && v->sum.path_length_m < 0.02)
+      fprintf(fp, "stalls (%.1f mm of path in %.0f s) | ", 1e3 * v->sum.path_length_m, v->spec.sim.duration_s);
+    else if (isfinite(r))
       fprintf(fp, "%.0f mm (%+.0f %%) | ", 1e3 * r, 100 * (r - 1e-3 * paper_mm[i]) / (1e-3 * paper_mm[i]));
     else
       fprintf(fp, "not available | ");
@@ -142,7 +146,9 @@ static void dem_row(FILE *fp, const char *folder, const double depth_mm[3], cons
   char law[32];
   bw_spec_format_key(&r45->spec, bw_key_find("medium", "law"), law, sizeof law);
   fprintf(fp, "\n\nThe medium of that row: law %s, zeta %.4g, alpha_y %.4g, weights %s (the rest of each "
-              "scenario unchanged). The calibration it comes from, as the fragment records it:\n\n```\n",
+              "scenario unchanged; a run with less than 20 mm of path has no radius: the actuator does not "
+              "overcome that medium's resistance). The calibration it comes from, as the fragment records "
+              "it:\n\n```\n",
           law, r45->spec.medium.rft_zeta, r45->spec.medium.rft_alpha_y,
           r45->spec.medium.rft_weights ? "fitted" : "superpose");
   char path[1200], line[512];
