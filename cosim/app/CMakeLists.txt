@@ -15,6 +15,8 @@ add_library(burrow_app STATIC
   vtk.c
   cosim_cmd.c
   validate.c
+  paper.c
+  readings.c
   dem_deck.c
   dem_parse.c
   dem_run.c
