@@ -18,6 +18,8 @@ bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
 set(BW_APP_DIR ${PROJECT_SOURCE_DIR}/cosim/app)
 bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_app)
 target_include_directories(test_scenario PRIVATE ${BW_APP_DIR})
+bw_add_test(test_vtk SOURCES test_vtk.c LIBS burrow_app)
+target_include_directories(test_vtk PRIVATE ${BW_APP_DIR})
 bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_app)
 target_include_directories(test_cosim PRIVATE ${BW_APP_DIR} ${PROJECT_SOURCE_DIR}/cosim)
 # the loop from a def built in C: the library alone, no scenario file
@@ -43,6 +45,23 @@ bw_add_test(test_robot_check1d_front SOURCES test_robot_check1d.c LIBS burrow_ro
 target_compile_definitions(test_robot_check1d_front PRIVATE BW_CHECK1D_SIDE=1)
 bw_add_test(test_robot SOURCES test_robot.c LIBS burrow_robot OpenMP::OpenMP_C)
 bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
+bw_add_test(test_steer SOURCES test_steer.c LIBS burrow_cosim PkgConfig::GSL)
+bw_add_test(test_steer3d SOURCES test_steer3d.c LIBS burrow_app PkgConfig::GSL)
+target_include_directories(test_steer3d PRIVATE ${BW_APP_DIR})
+
+# sweeps past one process: shards and merges, resume records (always), and
+# the same sweep over 2 and 3 MPI ranks with kills (when MPI is built in)
+add_test(NAME sweep_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cluster.sh $<TARGET_FILE:burrow>
+         ${PROJECT_SOURCE_DIR} shards)
+set_tests_properties(sweep_shards PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
+if(BURROW_MPI)
+  if(NOT BW_MPIEXEC)
+    message(FATAL_ERROR "mpirun not found: install the Debian package openmpi-bin (scripts/install-deps)")
+  endif()
+  add_test(NAME sweep_mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cluster.sh $<TARGET_FILE:burrow>
+           ${PROJECT_SOURCE_DIR} mpi ${BW_MPIEXEC})
+  set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1" RUN_SERIAL ON)
+endif()
 # the DEM reference: the body, the deck, the readers (a checked-in LIGGGHTS
 # run in tests/data/dem); the tiny-bed smoke run needs liggghts (skipped
 # without it: exit 77)

@@ -59,7 +59,7 @@ expect 2 "--model frob: expected one of reduced\|cosim" -- run "$src/scenarios/s
 
 # ---- the 3D co-simulation: files for ParaView and octovis ----
 expect 0 "cosim model" -- run "$src/scenarios/s_curve.ini" --set sim.duration_s=2 --out co
-for f in trajectory.csv summary.json disturbed.bt robot.pvd robot_000000.vtp path_top.png; do
+for f in trajectory.csv summary.json disturbed.bt robot.pvd robot_000000.vtp path.vtp path_top.png; do
   if [ -s "co/$f" ]; then ok; else bad "cosim run did not write $f"; fi
 done
 if grep -q '"model":[[:space:]]*"cosim"' co/summary.json && head -c 16 co/disturbed.bt | grep -q "Octomap"; then ok; else bad "cosim summary or .bt header"; fi
@@ -67,6 +67,7 @@ if grep -q '<VTKFile type="Collection"' co/robot.pvd && grep -q '<VTKFile type="
 # the same scenario twice gives the same bytes
 "$burrow" run "$src/scenarios/s_curve.ini" --set sim.duration_s=2 --out co2 --quiet > /dev/null 2>&1
 if cmp -s co/trajectory.csv co2/trajectory.csv; then ok; else bad "cosim trajectory.csv differs between two runs"; fi
+if cmp -s co/robot_000050.vtp co2/robot_000050.vtp && cmp -s co/path.vtp co2/path.vtp; then ok; else bad "cosim snapshots differ between two runs"; fi
 # Ctrl-C: the run stops, keeps what it has, leaves nothing half-written
 "$burrow" run "$src/scenarios/s_curve.ini" --set sim.duration_s=100000 --out intr --quiet > /dev/null 2> intr.err &
 pid=$!
@@ -237,6 +238,32 @@ if [ "$(wc -l < f.csv)" -eq 13 ] && grep -q "<Polys>" f.vtp; then ok; else bad "
 head -n 40 cube.stl > open.stl; echo "endsolid cube" >> open.stl
 expect 2 "open.stl" -- force --mesh open.stl
 expect 2 "--velocity 1,2: expected three finite numbers" -- force --velocity 1,2
+# the parametric robot as the medium sees it: no faces where shell and tip
+# touch, so its buried area is the outer surface in closed form (30 deg bevel:
+# 2 pi R (L - b) + pi R b + pi R^2 + pi R^2 / sin a, b = 2R / tan a), not 2 pi R^2 more
+expect 0 "parametric robot" -- force --set robot.bevel_deg=30 --set robot.depth_m=0.1
+ar=$(tr -d ' \t\n' < out.txt | sed -E 's/.*"buried_area_m2":([^,}]*).*/\1/')
+if awk -v a="$ar" 'BEGIN { R = 0.016; L = 0.2; pi = atan2(0, -1); t = pi / 6; b = 2 * R * cos(t) / sin(t);
+    e = 2 * pi * R * (L - b) + pi * R * b + pi * R * R + pi * R * R / sin(t);
+    d = (a - e) / e; if (d < 0) d = -d; exit !(d < 0.005) }'; then ok; else bad "force on the parametric robot: buried area $ar"; fi
+
+# ---- the reduced model in 3D: bounds, speed, the rft drag; the weight key ----
+printf '[sim]\nduration_s = 60\n' > red.ini
+# rolled to 90 deg the needle turns up on R = 0.495 m: it stops where its front
+# (0.2 m ahead of the rear) reaches the surface, with the time in the summary
+expect 0 "stopped: breached the surface at t = " -- run red.ini --set sim.model=reduced --set steering.roll_deg=90 --set sim.duration_s=60 --set reduced.speed_m_s=0.005 --set output.plots=false --out red90
+if grep -q '"stopped":[[:space:]]*true' red90/summary.json && grep -q '"mean_axial_speed_m_s":[[:space:]]*0.005,' red90/summary.json; then ok; else bad "reduced: no stop or speed in summary.json"; fi
+tb=$(sed -nE 's/.*"stop_message":[[:space:]]*"breached the surface at t = ([0-9.e+-]+) s.*/\1/p' red90/summary.json)
+if awk -v t="$tb" 'BEGIN { k = sin(22 * atan2(0, -1) / 180) / cos(22 * atan2(0, -1) / 180) / 0.2; lo = 0; hi = 1.5;
+    for (i = 0; i < 100; ++i) { m = (lo + hi) / 2; if (-0.045 + (1 - cos(m)) / k + 0.2 * sin(m) > 0) hi = m; else lo = m }
+    e = lo / (k * 0.005); d = t - e; if (d < 0) d = -d; exit !(d < 1e-3) }'; then ok; else bad "reduced breach time $tb"; fi
+# under rft the reduced model's drag is the co-simulation's axial resistance
+expect 0 "" -- run red.ini --set sim.model=reduced --set medium.law=rft --set sim.duration_s=1 --set output.plots=false --out redrft
+expect 0 "" -- run red.ini --set medium.law=rft --set sim.duration_s=0.01 --set output.plots=false --out cosrft
+a=$(sed -nE 's/.*"axial_resistance_fwd_n":[[:space:]]*([^,]*),.*/\1/p' redrft/summary.json)
+b=$(sed -nE 's/.*"axial_resistance_fwd_n":[[:space:]]*([^,]*),.*/\1/p' cosrft/summary.json)
+if [ -n "$a" ] && [ "$a" = "$b" ] && grep -q '"weight":[[:space:]]*"bearing"' cosrft/summary.json; then ok; else bad "rft drag reduced $a vs cosim $b, or no weight mode"; fi
+expect 2 "cosim.weight = heavy: expected one of held\|bearing\|balance" -- run red.ini --set cosim.weight=heavy --out o
 
 # ---- limits and failed points ----
 printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 1:2:1000000\naxis.2 = actuator.fmax_n: 1:2:1000000\n' > sw_big.ini

@@ -11,6 +11,9 @@ add_library(burrow_app STATIC
   run_files.c
   sweep.c
   sweep_models.c
+  sweep_record.c
+  sweep_mpi.c
+  sweep_cmd.c
   commands.c
   vtk.c
   cosim_cmd.c
@@ -23,8 +26,15 @@ add_library(burrow_app STATIC
   dem_cmd.c
   dem_fit.c)
 target_include_directories(burrow_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# the snapshot writer's thread (vtk.c)
+find_package(Threads REQUIRED)
 target_link_libraries(burrow_app PUBLIC burrow_cosim PkgConfig::INIH PkgConfig::CJSON
-                      PRIVATE PkgConfig::PLPLOT PkgConfig::GSL PkgConfig::QHULL OpenMP::OpenMP_C burrow_flags m)
+                      PRIVATE PkgConfig::PLPLOT PkgConfig::GSL PkgConfig::QHULL OpenMP::OpenMP_C Threads::Threads burrow_flags m)
+
+if(BURROW_MPI)
+  target_link_libraries(burrow_app PRIVATE MPI::MPI_C)
+  target_compile_definitions(burrow_app PRIVATE BW_HAVE_MPI)
+endif()
 
 add_executable(burrow main.c)
 target_include_directories(burrow PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

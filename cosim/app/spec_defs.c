@@ -60,6 +60,49 @@ bw_status bw_spec_solenoid_def(const bw_spec *s, bw_solenoid_def *d, char *err, 
   return BW_OK;
 }
 
+/* the rft axial resistance of the robot (shell + tip as the medium sees them,
+ * cosim.mesh_edge_m) at its start pose: forward and backward, N */
+/* R = Rz(yaw) Ry(pitch) Rx(roll) (rpy in deg) as a (w, x, y, z) quaternion */
+static void rpy_quat(const double rpy_deg[3], double q[4]) {
+  double r = 0.5 * rpy_deg[0] * BW_DEG, p = 0.5 * rpy_deg[1] * BW_DEG,
+         y = 0.5 * rpy_deg[2] * BW_DEG;
+  q[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
+  q[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
+  q[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
+  q[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
+}
+
+static bw_status spec_rft_axial(const bw_spec *s, double *fwd, double *back, char *err,
+                                size_t errlen) {
+  bw_spec m = *s;
+  m.robot.mesh_edge_m = s->cosim.mesh_edge_m;
+  bw_medium med;
+  bw_status st = bw_spec_medium(s, &med, err, errlen);
+  if (st != BW_OK) return st;
+  bw_mesh mesh;
+  if ((st = bw_spec_robot_mesh(&m, &mesh, err, errlen)) != BW_OK) return st;
+  bw_medium_work w;
+  if ((st = bw_medium_work_init(&w, &mesh, err, errlen)) != BW_OK) {
+    bw_mesh_free(&mesh);
+    return st;
+  }
+  double pos[3], q[4];
+  bw_spec_start_pose(s, pos, q);
+  bw_pose pose;
+  st = bw_pose_from_quat(&pose, pos, q, err, errlen);
+  for (int sg = 0; sg < 2 && st == BW_OK; ++sg) {
+    bw_twist tw = {{0, 0, 0}, {0, 0, 0}};
+    for (int i = 0; i < 3; ++i) tw.v_m_s[i] = (sg ? -1.0 : 1.0) * pose.rot[3 * i];
+    bw_medium_result r;
+    st = bw_medium_eval(&med, &mesh, &w, &pose, &tw, pos, NULL, 0, NULL, &r, err, errlen);
+    double fa = r.force_n[0] * pose.rot[0] + r.force_n[1] * pose.rot[3] + r.force_n[2] * pose.rot[6];
+    if (st == BW_OK) *(sg ? back : fwd) = fmax(sg ? fa : -fa, 0.0);
+  }
+  bw_medium_work_free(&w);
+  bw_mesh_free(&mesh);
+  return st;
+}
+
 bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
                              char *err, size_t errlen) {
   *d = bw_thrust_default();
@@ -85,8 +128,18 @@ bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **dr
                                       s->medium.density_kg_m3, s->medium.gravity_m_s2,
                                       s->robot.depth_m, s->robot.radius_m, s->robot.length_m);
   const char *src = "paper law, buried flat-ended cylinder (closed form)";
+  double fb = f1;
+  if (s->medium.law == BW_LAW_RFT &&
+      (isnan(s->reduced.drag_fwd_n) || isnan(s->reduced.drag_back_n))) {
+    /* under rft: the co-simulation's axial resistance, the law on the robot's
+     * surface (as the medium sees it, at cosim.mesh_edge_m) at its start
+     * pose, moving along its axis each way */
+    bw_status st = spec_rft_axial(s, &f1, &fb, err, errlen);
+    if (st != BW_OK) return st;
+    src = "rft law on the robot's surface at its start pose (as the co-simulation)";
+  }
   d->drag_fwd_n = isnan(s->reduced.drag_fwd_n) ? f1 : s->reduced.drag_fwd_n;
-  d->drag_back_n = isnan(s->reduced.drag_back_n) ? f1 : s->reduced.drag_back_n;
+  d->drag_back_n = isnan(s->reduced.drag_back_n) ? fb : s->reduced.drag_back_n;
   if (!isnan(s->reduced.drag_fwd_n) || !isnan(s->reduced.drag_back_n)) src = "scenario (reduced.drag_*)";
   if (drag_source) *drag_source = src;
   if (d->duty >= 1.0)
@@ -203,36 +256,39 @@ bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh 
   return st;
 }
 
-/* append mesh b to mesh a (both body frame) */
-static bw_status mesh_join(bw_mesh *a, const bw_mesh *b, char *err, size_t errlen) {
-  bw_robot_surface parts[2] = {{a->nvert, a->vert, a->nfacet, a->tri},
-                               {b->nvert, b->vert, b->nfacet, b->tri}};
-  bw_mesh out;
-  bw_status st = bw_surface_to_mesh(parts, 2, &out, err, errlen);
+/* shell and tip as the medium sees them (without the faces where they touch,
+ * bw_robot_facing_meshes), joined into one mesh; frees shell and tip */
+static bw_status join_facing(bw_mesh *shell, bw_mesh *tip, bw_mesh *out, char *err,
+                             size_t errlen) {
+  bw_mesh fs, ft;
+  bw_status st = bw_robot_facing_meshes(shell, tip, &fs, &ft, err, errlen);
+  bw_mesh_free(shell);
+  bw_mesh_free(tip);
   if (st != BW_OK) return st;
-  bw_mesh_free(a);
-  *a = out;
-  return BW_OK;
+  bw_robot_surface parts[2] = {{fs.nvert, fs.vert, fs.nfacet, fs.tri},
+                               {ft.nvert, ft.vert, ft.nfacet, ft.tri}};
+  st = bw_surface_to_mesh(parts, 2, out, err, errlen);
+  if (st == BW_OK) bw_mesh_set_precision(out, fmax(fs.vert_rel_eps, ft.vert_rel_eps));
+  bw_mesh_free(&fs);
+  bw_mesh_free(&ft);
+  return st;
 }
 
 bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
   char msg[1200];
+  bw_mesh shell, tip;
   if (s->robot.mesh[0]) {
     bw_status st = bw_mesh_load(s->robot.mesh, s->robot.mesh_scale, out, msg, sizeof msg);
     if (st != BW_OK) return bw_spec_key_error(s, "robot", "mesh", err, errlen, "%s", msg), st;
-    if (s->robot.tip_mesh[0]) {
-      bw_mesh tip;
-      st = bw_mesh_load(s->robot.tip_mesh, s->robot.mesh_scale, &tip, msg, sizeof msg);
-      if (st != BW_OK) {
-        bw_mesh_free(out);
-        return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "%s", msg), st;
-      }
-      st = mesh_join(out, &tip, err, errlen);
-      bw_mesh_free(&tip);
-      if (st != BW_OK) bw_mesh_free(out);
-      return st;
+    if (!s->robot.tip_mesh[0]) return BW_OK;
+    shell = *out;
+    memset(out, 0, sizeof *out);
+    st = bw_mesh_load(s->robot.tip_mesh, s->robot.mesh_scale, &tip, msg, sizeof msg);
+    if (st != BW_OK) {
+      bw_mesh_free(&shell);
+      return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "%s", msg), st;
     }
-    return BW_OK;
+    return join_facing(&shell, &tip, out, err, errlen);
   }
   if (s->robot.tip_mesh[0])
     return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "needs robot.mesh for the shell");
@@ -241,9 +297,14 @@ bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t e
   if (st != BW_OK) return st;
   bw_robot_mesh rm;
   if ((st = bw_robot_mesh_build(&g, &rm, err, errlen)) != BW_OK) return st;
-  st = bw_surface_to_mesh(rm.part, BW_ROBOT_PART_COUNT, out, err, errlen);
+  st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_SHELL], 1, &shell, err, errlen);
+  if (st == BW_OK) {
+    st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_TIP], 2, &tip, err, errlen); /* tip + fin */
+    if (st != BW_OK) bw_mesh_free(&shell);
+  }
   bw_robot_mesh_free(&rm);
-  return st;
+  if (st != BW_OK) return st;
+  return join_facing(&shell, &tip, out, err, errlen);
 }
 
 void bw_spec_container(const bw_spec *s, bw_engine_container_def *c) {
@@ -294,13 +355,7 @@ static bw_status obstacle_def(const bw_spec *s, int i, bw_engine_obstacle_def *d
   d->name = o->name;
   d->mu = o->friction;
   memcpy(d->shape.pos_m, o->center_m, sizeof d->shape.pos_m);
-  /* R = Rz(yaw) Ry(pitch) Rx(roll) as a quaternion */
-  double r = 0.5 * o->rpy_deg[0] * BW_DEG, p = 0.5 * o->rpy_deg[1] * BW_DEG,
-         y = 0.5 * o->rpy_deg[2] * BW_DEG;
-  d->shape.quat[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
-  d->shape.quat[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
-  d->shape.quat[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
-  d->shape.quat[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
+  rpy_quat(o->rpy_deg, d->shape.quat);
   memcpy(d->shape.sides_m, o->size_m, sizeof d->shape.sides_m);
   d->shape.radius_m = o->radius_m;
   if (o->type == BW_OBST_HULL) {
@@ -407,9 +462,7 @@ bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *
   *d = bw_needle_default();
   d->curvature_per_m = tan(s->steering.phi0_deg * BW_DEG) / s->robot.constraint_length_m;
   d->speed_m_s = speed_m_s;
-  d->pos0_m[0] = 0;
-  d->pos0_m[1] = 0;
-  d->pos0_m[2] = -s->robot.depth_m;
+  bw_spec_start_pose(s, d->pos0_m, d->quat0);
   bw_roll_def roll = bw_roll_default();
   bw_status st = spec_roll_mode(s, &roll, err, errlen);
   if (st != BW_OK) return st;
@@ -441,16 +494,17 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
   d->gravity_m_s2 = s->medium.gravity_m_s2;
   if ((st = bw_spec_solenoid_def(s, &d->solenoid, err, errlen)) != BW_OK) return st;
   d->tip_motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
+  d->tip_motor.max_torque_nm = s->actuator.tip_torque_nm;
   /* the roll: schedule, then spin or duty-cycled spinning (as the needle model's) */
   int n = 0;
   st = bw_spec_roll_schedule(s, d->roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen);
   if (st != BW_OK) return st;
   d->roll.nsched = n;
   if ((st = spec_roll_mode(s, &d->roll, err, errlen)) != BW_OK) return st;
-  /* the axis robot.depth_m below the surface, along +x */
-  d->pos_m[0] = 0.0;
-  d->pos_m[1] = 0.0;
-  d->pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
+  /* the start pose: robot.start_position_m, else the axis robot.depth_m below
+   * the surface at the origin, or, with the container on, with its rear face
+   * 10 mm from the container's rear wall (room ahead); robot.start_rpy_deg */
+  bw_spec_start_pose(s, d->pos_m, d->quat);
   /* the reduced model's travel bound and, in check mode, its drag */
   bw_thrust_def td;
   st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
@@ -462,6 +516,18 @@ bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t
     d->check_back_n = td.drag_back_n;
   }
   return BW_OK;
+}
+
+void bw_spec_start_pose(const bw_spec *s, double pos_m[3], double quat[4]) {
+  int kp = bw_key_find("robot", "start_position_m");
+  if (s->set[kp]) {
+    for (int i = 0; i < 3; ++i) pos_m[i] = s->robot.start_position_m[i];
+  } else {
+    pos_m[0] = s->container.enabled ? -0.5 * s->container.size_m[0] + 0.01 : 0.0;
+    pos_m[1] = 0.0;
+    pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
+  }
+  rpy_quat(s->robot.start_rpy_deg, quat);
 }
 
 bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_t errlen) {
@@ -490,6 +556,8 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   d->hold_nm = s->cosim.hold_nm;
   d->disturbed_res_m = s->cosim.disturbed_res_m;
   d->constraint_length_m = s->robot.constraint_length_m;
+  d->weight = (bw_cosim_weight)s->cosim.weight;
+  d->axial_resistance = (bw_cosim_axial)s->cosim.axial_resistance;
   return BW_OK;
 }
 
@@ -539,6 +607,20 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   d->radius_m = s->robot.radius_m;
   d->length_m = s->robot.length_m;
   d->constraint_length_m = s->robot.constraint_length_m;
+  /* reduced.speed_m_s when set (NaN: the thrust model's mean velocity) */
+  d->speed_m_s = s->reduced.speed_m_s;
+  /* the path stops where the robot's axis leaves the sand or the container */
+  d->bounded = 1;
+  d->bounds = bw_needle_bounds_default();
+  d->bounds.length_m = s->robot.length_m;
+  d->bounds.surface_z_m = s->medium.surface_z_m;
+  d->bounds.container = s->container.enabled;
+  for (int i = 0; i < 2; ++i) {
+    d->bounds.box_min_m[i] = -0.5 * s->container.size_m[i];
+    d->bounds.box_max_m[i] = 0.5 * s->container.size_m[i];
+  }
+  d->bounds.box_min_m[2] = s->medium.surface_z_m - s->container.size_m[2];
+  d->bounds.box_max_m[2] = s->medium.surface_z_m + s->container.size_m[2]; /* open top */
   return BW_OK;
 }
 

@@ -36,6 +36,30 @@ extern "C" {
 
 typedef struct bw_cosim bw_cosim;
 
+/* how the robot's weight is carried while it slides under rft (granular RFT
+ * has no static part; docs/cosim.md §Weight and depth) */
+typedef enum {
+  BW_COSIM_WEIGHT_HELD = 0,    /* heave and pitch held by the bed's rows up to their
+                                  bounds; the balance is planar (sideslip, yaw) */
+  BW_COSIM_WEIGHT_BEARING = 1, /* the bed carries the weight statically up to its
+                                  holding bounds; the motion's forces move the robot
+                                  in every direction (four unknowns) */
+  BW_COSIM_WEIGHT_BALANCE = 2  /* the weight enters the four-unknown balance */
+} bw_cosim_weight;
+
+/* the axial row's resistance while the shell slides (docs/cosim.md) */
+typedef enum {
+  BW_COSIM_AXIAL_PURE = 0, /* the law's resistance to pure axial motion */
+  BW_COSIM_AXIAL_TWIST = 1 /* the law's axial resistance at the solved steering twist */
+} bw_cosim_axial;
+
+/* names of the modes ("held", ...; "axial", "twist") and their parsers
+ * (BW_EINPUT for an unknown name) */
+const char *bw_cosim_weight_name(bw_cosim_weight w);
+bw_status bw_cosim_weight_parse(const char *name, bw_cosim_weight *out);
+const char *bw_cosim_axial_name(bw_cosim_axial a);
+bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out);
+
 /* Everything a co-simulation is made of (Box2D style: fill bw_cosim_default(),
  * change what differs, pass to bw_cosim_create, which copies what it keeps). */
 typedef struct {
@@ -57,6 +81,8 @@ typedef struct {
   double disturbed_res_m; /* disturbed-soil map voxel, m, > 0 (default 0.002) */
   double constraint_length_m; /* L of R = L / tan(phi0) in the segment fits, m, > 0
                                  (default 0.2) */
+  bw_cosim_weight weight;     /* default BW_COSIM_WEIGHT_BEARING */
+  bw_cosim_axial axial_resistance; /* default BW_COSIM_AXIAL_PURE */
 } bw_cosim_def;
 
 /* the defaults: bw_engine_default with the scenario's default dt_s (5e-4 s),
@@ -135,7 +161,10 @@ void bw_cosim_free(bw_cosim *c);
  * "cosim", net displacement = integral of the shell's axial velocity, path
  * fits, disturbed volume, steps, wall time, realtime factor). hooks may be
  * NULL. BW_EDIVERGED (time and body named) and BW_EINTERRUPTED leave traj and
- * sum valid up to the last sample (sum->diverged set for the former). */
+ * sum valid up to the last sample (sum->diverged set for the former). A robot
+ * whose axis leaves the sand (a point of it above medium.surface_z_m) ends the
+ * run there with BW_OK and sum->stopped set ("breached the surface at t = ...
+ * s"), traj valid up to then. */
 bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
                        const bw_cosim_hooks *hooks, char *err, size_t errlen);
 
@@ -154,6 +183,15 @@ bw_robot *bw_cosim_robot(bw_cosim *c);
 bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
                                 size_t errlen);
 
+/* The steering balance at the current state (before a run: the start pose,
+ * the tip at the roll's first angle), solved cold in the def's weight mode for
+ * forward (backward = 0) or backward motion: r = (s2, s3, k2, k3), sideslip
+ * along e2, e3 and turn rates about e2, e3 per unit axial speed (held: s3 =
+ * k2 = 0), and |G| the balance's residual there (N). rft only (BW_EINPUT
+ * otherwise). The nose turns toward k3 e2 - k2 e3 per metre slid. */
+bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
+                             char *err, size_t errlen);
+
 /* facets of the meshes the medium sees (shell + tip) */
 int bw_cosim_facet_count(const bw_cosim *c);
 
@@ -171,13 +209,20 @@ typedef struct {
                                  (default 0.016, 0.2) */
   double constraint_length_m; /* L in the segment fits' phi0 = atan(L / R), m (default 0.2) */
   const char *drag_source;    /* where thrust's drag came from, copied into the summary */
+  double speed_m_s;           /* the needle's speed, m/s; NaN (default) = the thrust model's
+                                 mean velocity */
+  int bounded;                /* 1: stop where the path leaves bounds (default 0) */
+  bw_needle_bounds bounds;    /* the free surface and the container (bw_needle_bounds_default) */
 } bw_reduced_def;
 
 bw_reduced_def bw_reduced_default(void);
 
 /* the thrust model over whole cycles covering the duration gives the mean
- * axial speed (cycles from skip_cycles on), the needle model turns it into a
- * path under the roll inputs; samples at sample_hz. traj is allocated here
+ * axial speed (cycles from skip_cycles on; or d->speed_m_s), the needle model
+ * turns it into a path under the roll inputs; samples at sample_hz. With
+ * d->bounded a path that breaches the free surface or leaves the container
+ * stops there: BW_OK, sum->stopped and stop_msg set, traj up to the crossing
+ * (its last sample at the crossing time). traj is allocated here
  * (free with bw_traj_free). A diverged thrust run gives BW_EDIVERGED with
  * traj and sum valid up to the divergence. */
 bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,

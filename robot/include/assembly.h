@@ -142,6 +142,16 @@ bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen);
 /* pre_step + step, n times (no medium; check mode or free-space runs) */
 bw_status bw_robot_advance(bw_robot *r, long nsteps, char *err, size_t errlen);
 
+/* The surfaces the medium sees: shell and tip without the facets of the plane
+ * where they touch (x = the shell's largest x = the tip's smallest x, within
+ * the vertices' rounding; shell facets there facing +x, tip facets -x). Those
+ * faces touch no sand: their pressures cancel between the two bodies, but
+ * their friction bound and RFT resistance would count 2 pi R^2 of surface that
+ * is inside the robot. If the two parts do not meet in such a plane the
+ * meshes are copied as they are. The vertices' precision is kept. */
+bw_status bw_robot_facing_meshes(const bw_mesh *shell, const bw_mesh *tip, bw_mesh *shell_out,
+                                 bw_mesh *tip_out, char *err, size_t errlen);
+
 /* ---- what the co-simulation needs ---- */
 
 /* the engine and the bodies */
@@ -168,6 +178,11 @@ bw_status bw_robot_add_wrench(bw_robot *r, bw_robot_body b, const double force_n
 bw_status bw_robot_set_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
                              size_t errlen);
 bw_status bw_robot_stick_enable(bw_robot *r, int on);
+/* the tip's stick constraint against the medium (world axes; e.g. one angular
+ * row about the axis with the medium's roll resistance of the tip), for the
+ * coming step(s); off until first set */
+bw_status bw_robot_set_tip_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
+                                 size_t errlen);
 /* the engine stick handle of the shell (for bw_engine_stick_force) */
 bw_engine_stick bw_robot_stick(const bw_robot *r);
 
