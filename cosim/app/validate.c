@@ -312,9 +312,7 @@ static void dem_row(FILE *fp, const char *folder, const double depth_mm[3], cons
   static const char *ddir[3] = {"depth_30_dem", "depth_45_dem", "depth_65_dem"};
   fprintf(fp, "### Fig. 8 with the DEM-calibrated medium (`%s/%s`, docs/dem.md)\n\n| | ", folder, DEM_MEDIUM);
   for (int i = 0; i < 3; ++i) fprintf(fp, "%.0f mm | ", depth_mm[i]);
-  fprintf(fp, "\n|---|---|---|---|\n| paper | ");
-  for (int i = 0; i < 3; ++i) fprintf(fp, "%.0f mm | ", paper_mm[i]);
-  fprintf(fp, "\n| co-simulation, DEM-calibrated | ");
+  fprintf(fp, "\n|---|---|---|---|\n| co-simulation, DEM-calibrated | ");
   for (int i = 0; i < 3; ++i) {
     const vrun *v = find(ddir[i]);
     double r = seg_radius(v, 0);
@@ -322,7 +320,8 @@ static void dem_row(FILE *fp, const char *folder, const double depth_mm[3], cons
     if (v->st == BW_OK && v->sum.path_length_m < 0.02)
       fprintf(fp, "stalls (%.1f mm of path in %.0f s) | ", 1e3 * v->sum.path_length_m, v->spec.sim.duration_s);
     else if (isfinite(r))
-      fprintf(fp, "%.0f mm (%+.0f %%) | ", 1e3 * r, 100 * (r - 1e-3 * paper_mm[i]) / (1e-3 * paper_mm[i]));
+      fprintf(fp, "%.0f mm (%+.0f %% from the paper's %.0f mm) | ", 1e3 * r,
+              100 * (r - 1e-3 * paper_mm[i]) / (1e-3 * paper_mm[i]), paper_mm[i]);
     else
       fprintf(fp, "not available | ");
   }
