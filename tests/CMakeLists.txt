@@ -85,3 +85,11 @@ else()
                          TIMEOUT 300)
   endforeach()
 endif()
+
+# the DEM reference: the body, the deck, the readers (a checked-in LIGGGHTS
+# run in tests/data/dem); the tiny-bed smoke run needs liggghts (skipped
+# without it: exit 77)
+bw_add_test(test_dem SOURCES test_dem.c LIBS burrow_app)
+target_include_directories(test_dem PRIVATE ${BW_APP_DIR})
+add_test(NAME dem_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_smoke.sh $<TARGET_FILE:burrow>)
+set_tests_properties(dem_smoke PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

@@ -31,6 +31,15 @@ typedef struct {
   int sweep_base;        /* 1: file is a sweep file; the case runs its base scenario */
 } vcase;
 
+/* the medium calibrated against the DEM reference set (burrow dem-fit,
+ * docs/dem.md), loaded over the scenario file of every case whose folder
+ * ends in _dem */
+#define DEM_MEDIUM "media/dem_5mm.ini"
+static const char *overlay_of(const vcase *c) {
+  size_t n = strlen(c->dir);
+  return n > 4 && strcmp(c->dir + n - 4, "_dem") == 0 ? DEM_MEDIUM : NULL;
+}
+
 typedef struct {
   const vcase *c;
   bw_spec spec;
@@ -57,6 +66,9 @@ static const vcase cases[] = {
     {"s_curve.ini", {NULL}, BW_MODEL_COSIM, "s_curve", NULL, 0},
     {"s_curve.ini", {NULL}, BW_MODEL_REDUCED, "s_curve_reduced", NULL, 0},
     {"fig5_thrust.ini", {"sim.duration_s=10", NULL}, BW_MODEL_REDUCED, "fig5_reduced", NULL, 0},
+    {"depth_30.ini", {NULL}, BW_MODEL_COSIM, "depth_30_dem", NULL, 0},
+    {"depth_45.ini", {NULL}, BW_MODEL_COSIM, "depth_45_dem", NULL, 0},
+    {"depth_65.ini", {NULL}, BW_MODEL_COSIM, "depth_65_dem", NULL, 0},
 };
 enum { NRUN = (int)(sizeof cases / sizeof cases[0]) };
 
@@ -92,6 +104,10 @@ static bw_status load_case(const char *folder, vrun *r, const char *const *extra
     if (st == BW_OK) r->spec = sw->spec;
     free(sw);
   } else {
+    st = bw_scenario_load(path, &r->spec, err, errlen);
+  }
+  if (st == BW_OK && overlay_of(r->c)) {
+    snprintf(path, sizeof path, "%s/%s", folder, overlay_of(r->c));
     st = bw_scenario_load(path, &r->spec, err, errlen);
   }
   for (int k = 0; st == BW_OK && r->c->set[k]; ++k) st = bw_scenario_set(&r->spec, r->c->set[k], err, errlen);
@@ -289,6 +305,43 @@ int bw_cmd_readings(const bw_cli_command *cmd, const bw_cli_opts *o) {
   return rc;
 }
 
+/* fig. 8 with the medium calibrated against the DEM (the same scenarios, the
+ * fragment loaded over them), and the calibration's own summary: the
+ * fragment's leading comment lines */
+static void dem_row(FILE *fp, const char *folder, const double depth_mm[3], const double paper_mm[3]) {
+  static const char *ddir[3] = {"depth_30_dem", "depth_45_dem", "depth_65_dem"};
+  fprintf(fp, "### Fig. 8 with the DEM-calibrated medium (`%s/%s`, docs/dem.md)\n\n| | ", folder, DEM_MEDIUM);
+  for (int i = 0; i < 3; ++i) fprintf(fp, "%.0f mm | ", depth_mm[i]);
+  fprintf(fp, "\n|---|---|---|---|\n| co-simulation, DEM-calibrated | ");
+  for (int i = 0; i < 3; ++i) {
+    const vrun *v = find(ddir[i]);
+    double r = seg_radius(v, 0);
+    /* a radius needs an arc: below 20 mm of path the robot stalled */
+    if (v->st == BW_OK && v->sum.path_length_m < 0.02)
+      fprintf(fp, "stalls (%.1f mm of path in %.0f s) | ", 1e3 * v->sum.path_length_m, v->spec.sim.duration_s);
+    else if (isfinite(r))
+      fprintf(fp, "%.0f mm (%+.0f %% from the paper's %.0f mm) | ", 1e3 * r,
+              100 * (r - 1e-3 * paper_mm[i]) / (1e-3 * paper_mm[i]), paper_mm[i]);
+    else
+      fprintf(fp, "not available | ");
+  }
+  const vrun *r45 = find("depth_45_dem");
+  char law[32];
+  bw_spec_format_key(&r45->spec, bw_key_find("medium", "law"), law, sizeof law);
+  fprintf(fp, "\n\nThe medium of that row: law %s, zeta %.4g, alpha_y %.4g, weights %s (the rest of each "
+              "scenario unchanged; a run with less than 20 mm of path has no radius: the actuator does not "
+              "overcome that medium's resistance). The calibration it comes from, as the fragment records "
+              "it:\n\n```\n",
+          law, r45->spec.medium.rft_zeta, r45->spec.medium.rft_alpha_y,
+          r45->spec.medium.rft_weights ? "fitted" : "superpose");
+  char path[1200], line[512];
+  snprintf(path, sizeof path, "%s/%s", folder, DEM_MEDIUM);
+  FILE *in = fopen(path, "r");
+  while (in && fgets(line, sizeof line, in) && line[0] == ';') fputs(line[1] == ' ' ? line + 2 : line + 1, fp);
+  if (in) fclose(in);
+  fprintf(fp, "```\n\n");
+}
+
 int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   (void)cmd;
   const char *folder = bw_cli_named(o, "scenarios");
@@ -426,6 +479,11 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
             pr->spec.steering.phi0_deg, 1e3 * rred, 1e3 * seg_radius(pr, 0));
   }
   fprintf(fp, "\n");
+  {
+    double dmm[3], pmm[3];
+    for (int i = 0; i < 3; ++i) dmm[i] = 1e3 * find(ddir[i])->spec.robot.depth_m, pmm[i] = 1e3 * paper_radius_m(rid[i]);
+    dem_row(fp, folder, dmm, pmm);
+  }
 
   /* ---- fig. 10 ---- */
   static const char *vdir[3] = {"volts_8.5", "volts_10", "volts_11.5"};
