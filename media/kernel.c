@@ -433,10 +433,16 @@ typedef double bw_v4 __attribute__((vector_size(32)));
 typedef long long bw_v4i __attribute__((vector_size(32)));
 
 #define BW_LOAD_V4(v, p) memcpy(&(v), (p), sizeof(bw_v4))
+/* lanes i0..i3 of the 8 lanes of (a, b): GCC's and clang's spellings (the
+ * fuzz harnesses build this file with clang) */
+#if defined(__clang__)
+#define BW_SHUF(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
+#else
+#define BW_SHUF(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, (bw_v4i){i0, i1, i2, i3})
+#endif
 
 BW_KERNEL_CLONES static void add_in_order(const bw_kterms *restrict T, int n, int nsum,
                                           double *restrict sums) {
-  const bw_v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
   const int ng = (nsum + 3) / 4;
   for (int gq = 0; gq < ng; ++gq) {
     const double *t0 = T->t[4 * gq], *t1 = T->t[4 * gq + 1], *t2 = T->t[4 * gq + 2],
@@ -453,12 +459,12 @@ BW_KERNEL_CLONES static void add_in_order(const bw_kterms *restrict T, int n, in
       BW_LOAD_V4(r1, t1 + k);
       BW_LOAD_V4(r2, t2 + k);
       BW_LOAD_V4(r3, t3 + k);
-      const bw_v4 u0 = __builtin_shuffle(r0, r1, lo), u1 = __builtin_shuffle(r0, r1, hi),
-                  u2 = __builtin_shuffle(r2, r3, lo), u3 = __builtin_shuffle(r2, r3, hi);
-      acc += __builtin_shuffle(u0, u2, first);  /* facet k     */
-      acc += __builtin_shuffle(u1, u3, first);  /* facet k + 1 */
-      acc += __builtin_shuffle(u0, u2, second); /* facet k + 2 */
-      acc += __builtin_shuffle(u1, u3, second); /* facet k + 3 */
+      const bw_v4 u0 = BW_SHUF(r0, r1, 0, 4, 2, 6), u1 = BW_SHUF(r0, r1, 1, 5, 3, 7),
+                  u2 = BW_SHUF(r2, r3, 0, 4, 2, 6), u3 = BW_SHUF(r2, r3, 1, 5, 3, 7);
+      acc += BW_SHUF(u0, u2, 0, 1, 4, 5); /* facet k     */
+      acc += BW_SHUF(u1, u3, 0, 1, 4, 5); /* facet k + 1 */
+      acc += BW_SHUF(u0, u2, 2, 3, 6, 7); /* facet k + 2 */
+      acc += BW_SHUF(u1, u3, 2, 3, 6, 7); /* facet k + 3 */
     }
     for (; k < n; ++k) {
       const bw_v4 r = {t0[k], t1[k], t2[k], t3[k]};

@@ -76,8 +76,9 @@ static void test_hull_cylinder(void **state) {
   double side = 2 * R * sin(BW_PI / n), disk = 0.5 * n * R * R * sin(2 * BW_PI / n);
   assert_true(fabs(m.area_m2 - (n * side * L + 2 * disk)) < 1e-12);
   assert_true(fabs(m.volume_m3 - disk * L) < 1e-12 * disk * L);
-  /* the glued faces were two disks inside: the raw mesh has 2 disks more */
-  assert_true(fabs(raw.area_m2 - m.area_m2 - 2 * disk) < 1e-12);
+  /* the robot's surface mesh leaves out the faces where shell and tip are
+   * glued (bw_robot_facing_meshes), so it is the prism's surface already */
+  assert_true(fabs(raw.area_m2 - m.area_m2) < 1e-12);
   bw_mesh_free(&raw);
   bw_mesh_free(&m);
 }
