@@ -7,6 +7,7 @@ add_library(burrow_cosim STATIC
   traj.c
   reduced.c
   fit.c
+  compare.c
   steer.c)
 target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

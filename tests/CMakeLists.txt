@@ -62,3 +62,6 @@ if(BURROW_MPI)
            ${PROJECT_SOURCE_DIR} mpi ${BW_MPIEXEC})
   set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1" RUN_SERIAL ON)
 endif()
+# burrow compare in 3D: path errors, the needle fit, a short co-simulation
+bw_add_test(test_compare3d SOURCES test_compare3d.c LIBS burrow_app)
+target_include_directories(test_compare3d PRIVATE ${BW_APP_DIR})

@@ -135,15 +135,21 @@ static const bw_cli_command commands[] = {
      "  Ctrl-C ends it at once, leaving no half-written file.\n",
      "", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
     {"compare", "compare SCENARIO.ini: 3D co-simulation and reduced model side by side",
-     "usage: burrow compare SCENARIO.ini [--fit-phi0] [--set section.key=value]... [--out DIR]\n"
+     "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0] [--set section.key=value]... [--out DIR]\n"
      "  Runs the co-simulation and the reduced pipeline on the same scenario and\n"
-     "  writes compare.json (per metric: cosim, reduced, relative difference),\n"
-     "  compare_top.png and compare_side.png (both paths), and each run's own files\n"
-     "  in DIR/cosim and DIR/reduced.\n"
+     "  writes compare.json (per metric: cosim, reduced, relative difference; the 3D\n"
+     "  position error and heading error over time: max, final, a time table),\n"
+     "  compare_error.csv (both errors at every sample), compare_top.png,\n"
+     "  compare_side.png, compare_front.png (y-z), compare_3d.png (both paths in a\n"
+     "  3D perspective), compare_error.png, and each run's own files in DIR/cosim\n"
+     "  and DIR/reduced.\n"
+     "  --fit        give the reduced model the curvature and speed fitted to the\n"
+     "               whole 3D path by nonlinear least squares (compare.json \"fit\":\n"
+     "               the fitted values, the residual before and after)\n"
      "  --fit-phi0   give the reduced model the steering angle fitted to the 3D path\n"
      "               (mean effective phi0 of its segments) instead of steering.phi0_deg;\n"
      "               compare.json says which was used\n",
-     "", "fit-phi0", 2, BW_OPT_SCENARIO, bw_cmd_compare},
+     "", "fit-phi0 fit", 2, BW_OPT_SCENARIO, bw_cmd_compare},
     {"validate", "validate [--out DIR]: every paper experiment, paper vs burrow (validation.md)",
      "usage: burrow validate [--scenarios DIR] [--set section.key=value]... [--out DIR]\n"
      "  Runs the paper's experiments (scenarios/depth_*.ini: fig. 8 radius vs depth;\n"

@@ -517,10 +517,55 @@ static void compare_metric(cJSON *root, const char *name, double a, double b) {
   bw_json_num(o, "relative_difference", scale > 0 ? (a - b) / scale : 0.0);
 }
 
+/* compare_error.csv: both errors at every common sample */
+static bw_status write_compare_errors(const char *path, const bw_traj *tc, int n, const double *e,
+                                      const double *h, char *err, size_t errlen) {
+  bw_outfile f;
+  bw_status st = bw_outfile_open(&f, path, err, errlen);
+  if (st != BW_OK) return st;
+  fputs("t_s,position_error_m,heading_error_deg\n", f.fp);
+  for (int i = 0; i < n; ++i) fprintf(f.fp, "%.9g,%.9g,%.9g\n", tc->t[i], e[i], h[i]);
+  return bw_outfile_commit(&f, err, errlen);
+}
+
+/* the errors in compare.json: max, final, RMS and a table of at most
+ * COMPARE_ROWS rows evenly spaced in time (the last sample included) */
+#define COMPARE_ROWS 101
+static void compare_errors_json(cJSON *root, const bw_traj *tc, const bw_path_diff *d,
+                                const double *e, const double *h, double path_length_m) {
+  cJSON *pe = cJSON_AddObjectToObject(root, "position_error");
+  bw_json_num(pe, "max_m", d->max_m);
+  bw_json_num(pe, "max_at_s", d->max_t_s);
+  bw_json_num(pe, "final_m", d->final_m);
+  bw_json_num(pe, "rms_m", d->rms_m);
+  bw_json_num(pe, "max_over_cosim_path_length", path_length_m > 0 ? d->max_m / path_length_m : NAN);
+  bw_json_num(pe, "end_s", d->t_end_s);
+  cJSON_AddNumberToObject(pe, "samples", d->n);
+  cJSON *he = cJSON_AddObjectToObject(root, "heading_error");
+  bw_json_num(he, "max_deg", d->heading_max_deg);
+  bw_json_num(he, "final_deg", d->heading_final_deg);
+  cJSON *tab = cJSON_AddObjectToObject(root, "error_table");
+  cJSON *tt = cJSON_AddArrayToObject(tab, "t_s");
+  cJSON *te = cJSON_AddArrayToObject(tab, "position_error_m");
+  cJSON *th = cJSON_AddArrayToObject(tab, "heading_error_deg");
+  int rows = d->n < COMPARE_ROWS ? d->n : COMPARE_ROWS;
+  for (int r = 0; r < rows; ++r) {
+    int i = rows > 1 ? (int)((long)r * (d->n - 1) / (rows - 1)) : 0;
+    cJSON_AddItemToArray(tt, cJSON_CreateNumber(tc->t[i]));
+    cJSON_AddItemToArray(te, cJSON_CreateNumber(e[i]));
+    cJSON_AddItemToArray(th, cJSON_CreateNumber(h[i]));
+  }
+}
+
 int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_spec s;
   int rc = bw_cli_load_spec(o, &s);
   if (rc) return rc;
+  int fit = bw_cli_switch(cmd, o, "fit-phi0"), fit3d = bw_cli_switch(cmd, o, "fit");
+  if (fit && fit3d) {
+    fprintf(stderr, "burrow compare: --fit and --fit-phi0: expected one of them (both give the reduced model's steering)\n");
+    return 2;
+  }
   char err[2048], dir[1024], sub[1100], path[1200];
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   bw_cli_graceful = 1;
@@ -542,7 +587,6 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return fail(st, err);
   }
   /* the reduced model's steering angle: the scenario's, or fitted to the 3D path */
-  int fit = bw_cli_switch(cmd, o, "fit-phi0");
   double phi0 = s.steering.phi0_deg;
   if (fit) {
     double sum = 0;
@@ -556,20 +600,51 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     phi0 = sum / n;
     sr.steering.phi0_deg = phi0;
   }
+  /* or its curvature and speed fitted to the whole 3D path, from the
+   * scenario's curvature and the 3D path's mean speed along itself */
+  bw_needle_fit nf;
+  if (fit3d) {
+    bw_spec_reduced *x = malloc(sizeof *x);
+    st = x ? bw_spec_reduced_def(&sr, x, err, sizeof err) : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+    double tend = tc.n > 0 ? tc.t[tc.n - 1] : 0;
+    double v0 = tend > 0 ? copysign(rc_.path_length_m / tend, rc_.net_displacement_m) : 0;
+    if (st == BW_OK) st = bw_needle_fit_path(&x->def, &tc, x->def.needle.curvature_per_m, v0, &nf, err, sizeof err);
+    free(x);
+    if (st != BW_OK) {
+      bw_traj_free(&tc);
+      return fail(st, err);
+    }
+    /* the reduced run (and its resolved scenario) with the fitted values */
+    phi0 = atan(nf.curvature_per_m * s.robot.constraint_length_m) / BW_DEG;
+    sr.steering.phi0_deg = phi0;
+    sr.reduced.speed_m_s = nf.speed_m_s;
+  }
   bw_path_join(sub, sizeof sub, dir, "reduced");
   st = bw_mkdirs(sub, err, sizeof err);
   if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, err, sizeof err);
   if (st == BW_OK) bw_run_print_warnings("reduced model", &rr);
   if (st == BW_OK) st = bw_run_write(sub, &sr, &tr, &rr, NULL, err, sizeof err);
+  bw_path_diff pd;
+  double *ebuf = NULL;
+  if (st == BW_OK) {
+    ebuf = malloc(sizeof(double) * 2 * (size_t)(tc.n > 0 ? tc.n : 1));
+    st = ebuf ? bw_path_compare(&tc, &tr, ebuf, ebuf + tc.n, &pd, err, sizeof err)
+              : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+  }
   if (st != BW_OK) {
+    free(ebuf);
     bw_traj_free(&tc), bw_traj_free(&tr);
     return fail(st, err);
   }
+  const double *perr = ebuf, *herr = ebuf + tc.n;
   cJSON *root = cJSON_CreateObject();
   char name[256];
   bw_spec_name(&s, name, sizeof name);
   cJSON_AddStringToObject(root, "scenario", name);
-  cJSON_AddStringToObject(root, "reduced_phi0_source", fit ? "fitted to the cosim path (--fit-phi0)" : "scenario (steering.phi0_deg)");
+  cJSON_AddStringToObject(root, "reduced_phi0_source",
+                          fit     ? "fitted to the cosim path (--fit-phi0)"
+                          : fit3d ? "curvature and speed fitted to the whole cosim path (--fit)"
+                                  : "scenario (steering.phi0_deg)");
   bw_json_num(root, "reduced_phi0_deg", phi0);
   cJSON *m = cJSON_AddObjectToObject(root, "metrics");
   compare_metric(m, "net_displacement_m", rc_.net_displacement_m, rr.net_displacement_m);
@@ -586,19 +661,62 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     snprintf(key, sizeof key, "segment_%d_radius_m", i + 1);
     compare_metric(m, key, rc_.seg[i].radius_m, rr.seg[i].radius_m);
   }
+  compare_errors_json(root, &tc, &pd, perr, herr, rc_.path_length_m);
+  if (rr.stopped) cJSON_AddStringToObject(root, "reduced_stop_message", rr.stop_msg);
+  if (rc_.stopped) cJSON_AddStringToObject(root, "cosim_stop_message", rc_.stop_msg);
+  if (fit3d) {
+    cJSON *f = cJSON_AddObjectToObject(root, "fit");
+    cJSON_AddStringToObject(f, "method",
+                            "nonlinear least squares over every sample of the 3D path, sum |p_reduced(t) - "
+                            "p_cosim(t)|^2 (GSL multifit_nlinear, trust region, finite-difference Jacobian; "
+                            "the needle model unbounded)");
+    bw_json_num(f, "curvature_per_m", nf.curvature_per_m);
+    bw_json_num(f, "speed_m_s", nf.speed_m_s);
+    bw_json_num(f, "phi0_deg", phi0);
+    bw_json_num(f, "start_curvature_per_m", nf.curvature0_per_m);
+    bw_json_num(f, "start_speed_m_s", nf.speed0_m_s);
+    bw_json_num(f, "residual_rms_before_m", nf.rms0_m);
+    bw_json_num(f, "residual_rms_m", nf.rms_m);
+    bw_json_num(f, "residual_max_m", nf.max_m);
+    cJSON_AddNumberToObject(f, "iterations", nf.iterations);
+    cJSON_AddBoolToObject(f, "converged", nf.converged);
+    cJSON_AddNumberToObject(f, "samples", tc.n);
+  }
   bw_path_join(path, sizeof path, dir, "compare.json");
   st = bw_json_write(root, path, err, sizeof err);
   cJSON_Delete(root);
-  if (st == BW_OK && s.output.plots) st = bw_run_plot_paths(dir, "compare", &s, &tc, &tr, err, sizeof err);
+  bw_path_join(path, sizeof path, dir, "compare_error.csv");
+  if (st == BW_OK) st = write_compare_errors(path, &tc, pd.n, perr, herr, err, sizeof err);
+  if (st == BW_OK && s.output.plots) st = bw_run_plot_paths(dir, "compare", &s, &tc, &tr, 1, err, sizeof err);
+  if (st == BW_OK && s.output.plots) {
+    double *emm = malloc(sizeof(double) * (size_t)(pd.n > 0 ? pd.n : 1));
+    if (!emm) st = bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+    for (int i = 0; emm && i < pd.n; ++i) emm[i] = 1e3 * perr[i];
+    char title[300];
+    snprintf(title, sizeof title, "%s: distance between the two paths at equal times", name);
+    bw_series se[2] = {{tc.t, emm, pd.n, "position error (mm)", 9, 0},
+                       {tc.t, herr, pd.n, "heading error (deg)", 1, 2}};
+    bw_plot_def d = {title, "t (s)", "position error (mm), heading error (deg)", 0, 0, 0};
+    bw_path_join(path, sizeof path, dir, "compare_error.png");
+    if (emm) st = bw_plot_lines(path, &d, se, 2, err, sizeof err);
+    free(emm);
+  }
   if (st == BW_OK && !o->quiet) {
-    printf("%s: cosim vs reduced (reduced phi0 = %.4g deg, %s)\n", name, phi0, fit ? "fitted" : "scenario");
+    printf("%s: cosim vs reduced (reduced phi0 = %.4g deg, %s)\n", name, phi0,
+           fit ? "fitted" : fit3d ? "fitted with the speed" : "scenario");
+    if (fit3d)
+      printf("  fit: curvature %.6g 1/m, speed %.6g mm/s; residual RMS %.4g mm (%.4g mm before)\n",
+             nf.curvature_per_m, 1e3 * nf.speed_m_s, 1e3 * nf.rms_m, 1e3 * nf.rms0_m);
     printf("  net displacement %.6g vs %.6g mm; mean axial speed %.6g vs %.6g mm/s\n",
            1e3 * rc_.net_displacement_m, 1e3 * rr.net_displacement_m, 1e3 * rc_.mean_axial_speed_m_s,
            1e3 * rr.mean_axial_speed_m_s);
+    printf("  position error max %.4g mm (at %.4g s), final %.4g mm; heading error max %.4g deg, final %.4g deg\n",
+           1e3 * pd.max_m, pd.max_t_s, 1e3 * pd.final_m, pd.heading_max_deg, pd.heading_final_deg);
     for (int i = 0; i < nseg; ++i)
       printf("  segment %d radius %.4g vs %.4g m\n", i + 1, rc_.seg[i].radius_m, rr.seg[i].radius_m);
-    printf("results: %s/{compare.json, compare_top.png, compare_side.png, cosim/, reduced/}\n", dir);
+    printf("results: %s/{compare.json, compare_error.csv, compare_{top,side,front,3d,error}.png, cosim/, reduced/}\n", dir);
   }
+  free(ebuf);
   bw_traj_free(&tc), bw_traj_free(&tr);
   if (st != BW_OK) return fail(st, err);
   return 0;

@@ -137,6 +137,33 @@ static void pad(double *lo, double *hi) {
   *hi += 0.04 * span;
 }
 
+/* the legend of a panel's labelled series (top right, inside), if more than one */
+static void legend(const bw_series *s, int ns) {
+  PLINT opt[16], lcol[16], lsty[16], scol[16], snum[16];
+  PLFLT lw[16], ssc[16];
+  const char *text[16], *sym[16];
+  int nl = 0;
+  for (int i = 0; i < ns && nl < 16; ++i) {
+    if (s[i].n <= 0 || !s[i].label || ns < 2) continue;
+    opt[nl] = s[i].style == 1 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
+    lcol[nl] = s[i].color;
+    lsty[nl] = s[i].style == 2 ? 2 : 1;
+    lw[nl] = 1.6;
+    scol[nl] = s[i].color;
+    ssc[nl] = 1.0;
+    snum[nl] = 3;
+    sym[nl] = "#(210)";
+    text[nl] = s[i].label;
+    ++nl;
+  }
+  if (nl == 0) return;
+  PLFLT lwid, lhei;
+  PLINT tcol[16];
+  for (int i = 0; i < nl; ++i) tcol[i] = 15;
+  plcol0(15);
+  pllegend(&lwid, &lhei, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.9, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ssc, snum, sym);
+}
+
 bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series *s, int ns,
                         char *err, size_t errlen) {
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
@@ -176,10 +203,6 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
   plcol0(15);
   plbox("bcnst", 0, 0, "bcnstv", 0, 0);
   pllab(d->xlabel, d->ylabel, d->title);
-  PLINT opt[16], lcol[16], lsty[16], scol[16], snum[16];
-  PLFLT lw[16], ssc[16];
-  const char *text[16], *sym[16];
-  int nl = 0;
   for (int i = 0; i < ns; ++i) {
     if (s[i].n <= 0) continue;
     plcol0(s[i].color);
@@ -192,26 +215,59 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
       pllsty(1);
       plwidth(1.0);
     }
-    if (s[i].label && ns > 1 && nl < 16) {
-      opt[nl] = s[i].style == 1 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
-      lcol[nl] = s[i].color;
-      lsty[nl] = s[i].style == 2 ? 2 : 1;
-      lw[nl] = 1.6;
-      scol[nl] = s[i].color;
-      ssc[nl] = 1.0;
-      snum[nl] = 3;
-      sym[nl] = "#(210)";
-      text[nl] = s[i].label;
-      ++nl;
-    }
   }
-  if (nl > 0) {
-    PLFLT lwid, lhei;
-    PLINT tcol[16];
-    for (int i = 0; i < nl; ++i) tcol[i] = 15;
-    plcol0(15);
-    pllegend(&lwid, &lhei, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.9, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ssc, snum, sym);
+  legend(s, ns);
+  return page_end(tmp, path, err, errlen);
+}
+
+bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zlabel,
+                          const bw_series3 *s, int ns, double alt_deg, double az_deg, char *err,
+                          size_t errlen) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int i = 0; i < ns; ++i) {
+    bounds(s[i].x, s[i].n, &lo[0], &hi[0]);
+    bounds(s[i].y, s[i].n, &lo[1], &hi[1]);
+    bounds(s[i].z, s[i].n, &lo[2], &hi[2]);
   }
+  /* the same scale on the three axes: a cube around the paths, so a turn
+   * looks as sharp as it is and a climb as steep */
+  double span = 0;
+  for (int k = 0; k < 3; ++k) {
+    pad(&lo[k], &hi[k]);
+    span = fmax(span, hi[k] - lo[k]);
+  }
+  for (int k = 0; k < 3; ++k) {
+    double mid = 0.5 * (lo[k] + hi[k]);
+    lo[k] = mid - 0.5 * span;
+    hi[k] = mid + 0.5 * span;
+  }
+  char tmp[1200];
+  tmp_name(tmp, sizeof tmp, path);
+  page_begin(tmp, d);
+  pladv(0);
+  plvpor(0.0, 1.0, 0.0, 0.92);
+  plwind(-1.0, 1.0, -0.9, 1.5);
+  plw3d(1.0, 1.0, 1.0, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], alt_deg, az_deg);
+  plcol0(15);
+  plbox3("bnstu", d->xlabel, 0, 0, "bnstu", d->ylabel, 0, 0, "bcdmnstuv", zlabel, 0, 0);
+  bw_series leg[16];
+  int nl = 0;
+  for (int i = 0; i < ns; ++i) {
+    if (s[i].n <= 0) continue;
+    plcol0(s[i].color);
+    pllsty(s[i].style == 2 ? 2 : 1);
+    plwidth(1.6);
+    plline3(s[i].n, s[i].x, s[i].y, s[i].z);
+    pllsty(1);
+    plwidth(1.0);
+    /* the start of each path marked */
+    plpoin3(1, s[i].x, s[i].y, s[i].z, 4);
+    if (nl < 16) leg[nl++] = (bw_series){s[i].x, s[i].y, s[i].n, s[i].label, s[i].color, s[i].style};
+  }
+  plvpor(0.1, 0.95, 0.12, 0.9);
+  legend(leg, nl);
+  plcol0(15);
+  plmtex("t", 1.0, 0.5, 0.5, d->title);
   return page_end(tmp, path, err, errlen);
 }
 

@@ -45,6 +45,21 @@ typedef struct {
 bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series *s, int ns,
                         char *err, size_t errlen);
 
+/* a line series in 3D (x, y, z: n points each) */
+typedef struct {
+  const double *x, *y, *z;
+  int n;
+  const char *label;
+  int color, style;    /* as bw_series (style 1 is drawn as a line) */
+} bw_series3;
+
+/* one 3D perspective panel (PLplot plw3d, plline3): the series in a cube of
+ * equal scale on the three axes, seen from altitude alt_deg and azimuth
+ * az_deg, each start marked */
+bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zlabel,
+                          const bw_series3 *s, int ns, double alt_deg, double az_deg, char *err,
+                          size_t errlen);
+
 /* filled contour map of z (nx x ny, z[i * ny + j] at x[i], y[j]) on a
  * diverging blue-white-red scale centred at 0, the zero contour drawn, and
  * points with mark[i * ny + j] = 1 (stuck) or 2 (diverged) shown as symbols

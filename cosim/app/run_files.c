@@ -97,7 +97,7 @@ static cJSON *summary_json(const bw_spec *s, const bw_run_summary *sum) {
 }
 
 bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
-                           const bw_traj *ov, char *err, size_t errlen) {
+                           const bw_traj *ov, int all_views, char *err, size_t errlen) {
   char path[1200], file[256];
   int n = t->n, m = ov ? ov->n : 0;
   double *buf = malloc(sizeof(double) * (size_t)(3 * n + 3 * m + 8));
@@ -134,6 +134,28 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
     bw_path_join(path, sizeof path, dir, file);
     st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
   }
+  if (st == BW_OK && all_views) {
+    /* the y-z plane, y along the abscissa (as seen from behind the start, looking along +x) */
+    sr[0].x = y, sr[0].y = z;
+    sr[1].x = oy, sr[1].y = oz;
+    snprintf(title, sizeof title, "%s: path seen from the front (y-z, surface at z = %g m)", name,
+             s->medium.surface_z_m);
+    d.title = title;
+    d.xlabel = "y (m)";
+    d.equal_aspect = 1;
+    snprintf(file, sizeof file, "%s_front.png", stem);
+    bw_path_join(path, sizeof path, dir, file);
+    st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
+  }
+  if (st == BW_OK && all_views) {
+    bw_series3 s3[2] = {{x, y, z, n, ov ? "3D co-simulation" : "path", 9, 0},
+                        {ox, oy, oz, m, "reduced model", 1, 2}};
+    snprintf(title, sizeof title, "%s: both paths in 3D (equal scales)", name);
+    bw_plot_def d3 = {title, "x (m)", "y (m)", 0, 900, 750};
+    snprintf(file, sizeof file, "%s_3d.png", stem);
+    bw_path_join(path, sizeof path, dir, file);
+    st = bw_plot_lines3d(path, &d3, "z (m)", s3, ov ? 2 : 1, 30.0, 210.0, err, errlen);
+  }
   free(buf);
   return st;
 }
@@ -143,7 +165,7 @@ static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t
   char path[1200], title[300], name[200];
   int n = t->n;
   bw_spec_name(s, name, sizeof name);
-  bw_status st = bw_run_plot_paths(dir, "path", s, t, ov, err, errlen);
+  bw_status st = bw_run_plot_paths(dir, "path", s, t, ov, 0, err, errlen);
   double *buf = malloc(sizeof(double) * (size_t)(4 * n + 8));
   if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   double *x = buf, *y = x + n, *z = y + n, *w = z + n;

@@ -10,9 +10,11 @@ extern "C" {
 #endif
 
 /* plots of the path from above and from the side: DIR/<stem>_top.png and
- * DIR/<stem>_side.png, with overlay (may be NULL) drawn beside it */
+ * DIR/<stem>_side.png, with overlay (may be NULL) drawn beside it; with
+ * all_views also from the front (y-z, DIR/<stem>_front.png) and in a 3D
+ * perspective (DIR/<stem>_3d.png) */
 bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
-                           const bw_traj *overlay, char *err, size_t errlen);
+                           const bw_traj *overlay, int all_views, char *err, size_t errlen);
 
 /* write trajectory.csv, summary.json and the plots into dir; overlay (may be
  * NULL) is a second trajectory drawn beside the first (e.g. the reduced path) */

@@ -228,6 +228,45 @@ bw_reduced_def bw_reduced_default(void);
 bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
                          size_t errlen);
 
+/* ---- comparing two paths (burrow compare) ---- */
+typedef struct {
+  int n;                  /* common samples compared (b interpolated onto a's times) */
+  double max_m;           /* largest |p_a(t) - p_b(t)|, m */
+  double max_t_s;         /* when, s */
+  double final_m;         /* at the last common sample, m */
+  double rms_m;           /* RMS over the common samples, m */
+  double heading_max_deg; /* largest angle between the two axes (body +x), deg */
+  double heading_final_deg;
+  double t_end_s;         /* time of the last common sample, s */
+} bw_path_diff;
+
+/* Position and heading error of path b against path a at a's sample times
+ * up to the end of the shorter one (b linearly interpolated in time, its axis
+ * from the nearer sample's orientation interpolated linearly and normalised).
+ * err_m and heading_deg (may be NULL) get out->n values. */
+bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double *err_m, double *heading_deg,
+                          bw_path_diff *out, char *err, size_t errlen);
+
+typedef struct {
+  double curvature_per_m;  /* fitted kappa, 1/m */
+  double speed_m_s;        /* fitted u1, m/s */
+  double curvature0_per_m, speed0_m_s; /* the starting guess */
+  double rms0_m;           /* RMS position residual at the guess, m */
+  double rms_m;            /* after the fit, m */
+  double max_m;            /* largest position residual after the fit, m */
+  int iterations;
+  int converged;           /* 1: GSL's convergence test met */
+} bw_needle_fit;
+
+/* The needle model's curvature and speed fitted to the path ref by nonlinear
+ * least squares over the whole 3D path (GSL gsl_multifit_nlinear, trust
+ * region, finite-difference Jacobian): minimises sum_i |p_needle(t_i) -
+ * p_ref(t_i)|^2 over ref's samples, the needle def d->needle (its roll mode,
+ * start pose) under d's roll schedule, without bounds; starts from kappa0,
+ * v0. BW_EINPUT for fewer than 3 samples or a bad guess. */
+bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double kappa0, double v0,
+                             bw_needle_fit *out, char *err, size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif
