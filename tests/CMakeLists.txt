@@ -27,6 +27,7 @@ bw_add_test(test_cosim_def SOURCES test_cosim_def.c LIBS burrow_cosim)
 
 # command-line tests over the burrow binary
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_reliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_reliability.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
 bw_add_test(test_kinematics SOURCES test_kinematics.c LIBS burrow_robot)
 bw_add_test(test_geometry SOURCES test_geometry.c LIBS burrow_robot)
@@ -34,9 +35,13 @@ bw_add_test(test_media SOURCES test_media.c LIBS burrow_media)
 bw_add_test(test_media_rft SOURCES test_media_rft.c LIBS burrow_media)
 bw_add_test(test_media_mesh SOURCES test_media_mesh.c LIBS burrow_media)
 bw_add_test(test_media_disturbed SOURCES test_media_disturbed.c LIBS burrow_media)
+bw_add_test(test_media_shim SOURCES test_media_shim.c fail_new.cpp LIBS burrow_media)
 bw_add_test(test_engine SOURCES test_engine.c LIBS burrow_engine)
 bw_add_test(test_engine_collide SOURCES test_engine_collide.c LIBS burrow_engine)
 bw_add_test(test_engine_threads SOURCES test_engine_threads.c LIBS burrow_engine OpenMP::OpenMP_C)
+bw_add_test(test_engine_failure SOURCES test_engine_failure.c LIBS burrow_engine OpenMP::OpenMP_C)
+set_tests_properties(test_engine_failure PROPERTIES ENVIRONMENT
+  "ASAN_OPTIONS=detect_leaks=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_ode_failure.supp")
 bw_add_test(test_coupling SOURCES test_coupling.c LIBS burrow_app OpenMP::OpenMP_C)
 target_include_directories(test_coupling PRIVATE ${BW_APP_DIR})
 bw_add_test(test_robot_check1d_rear SOURCES test_robot_check1d.c LIBS burrow_robot)
@@ -65,3 +70,29 @@ endif()
 # burrow compare in 3D: path errors, the needle fit, a short co-simulation
 bw_add_test(test_compare3d SOURCES test_compare3d.c LIBS burrow_app)
 target_include_directories(test_compare3d PRIVATE ${BW_APP_DIR})
+
+# fuzzing: the harnesses of tests/fuzz built with clang in their own build
+# directory and run ~20 s each (skipped when clang is not installed)
+if(BURROW_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  set(BW_FUZZ_DIR ${PROJECT_BINARY_DIR}/fuzz)
+  set(BW_FUZZ_SECS 20 CACHE STRING "seconds each fuzz harness runs in make test")
+  add_test(NAME fuzz_build COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh build
+           ${PROJECT_SOURCE_DIR} ${BW_FUZZ_DIR})
+  set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzz SKIP_RETURN_CODE 77 TIMEOUT 900)
+  foreach(h scenario sweep mesh)
+    add_test(NAME fuzz_${h} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh run ${h}
+             ${PROJECT_SOURCE_DIR} ${BW_FUZZ_DIR} ${BW_FUZZ_SECS})
+    set_tests_properties(fuzz_${h} PROPERTIES FIXTURES_REQUIRED fuzz SKIP_RETURN_CODE 77
+                         TIMEOUT 300)
+  endforeach()
+endif()
+
+# the DEM reference: the body, the deck, the readers (a checked-in LIGGGHTS
+# run in tests/data/dem); the tiny-bed smoke run needs liggghts (skipped
+# without it: exit 77)
+bw_add_test(test_dem SOURCES test_dem.c LIBS burrow_app)
+target_include_directories(test_dem PRIVATE ${BW_APP_DIR})
+add_test(NAME dem_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_smoke.sh $<TARGET_FILE:burrow>)
+set_tests_properties(dem_smoke PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

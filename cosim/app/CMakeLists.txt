@@ -6,7 +6,9 @@ add_library(burrow_app STATIC
   keys.c
   scenario.c
   spec_defs.c
+  budget.c
   cli.c
+  outdir.c
   output.c
   run_files.c
   sweep.c
@@ -19,12 +21,17 @@ add_library(burrow_app STATIC
   cosim_cmd.c
   validate.c
   paper.c
-  readings.c)
+  readings.c
+  dem_deck.c
+  dem_parse.c
+  dem_run.c
+  dem_cmd.c
+  dem_fit.c)
 target_include_directories(burrow_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the snapshot writer's thread (vtk.c)
 find_package(Threads REQUIRED)
 target_link_libraries(burrow_app PUBLIC burrow_cosim PkgConfig::INIH PkgConfig::CJSON
-                      PRIVATE PkgConfig::PLPLOT OpenMP::OpenMP_C Threads::Threads burrow_flags m)
+                      PRIVATE PkgConfig::PLPLOT PkgConfig::GSL PkgConfig::QHULL OpenMP::OpenMP_C Threads::Threads burrow_flags m)
 
 if(BURROW_MPI)
   target_link_libraries(burrow_app PRIVATE MPI::MPI_C)

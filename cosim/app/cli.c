@@ -2,14 +2,20 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
 
 #include "commands_internal.h"
+#include "outdir.h"
 #include "paper.h"
 #include "sweep.h"
+
+/* the command line, recorded in the lock of each output folder */
+static char cmdline[512];
 
 int bw_cli_exit_code(bw_status st) {
   switch (st) {
@@ -45,6 +51,11 @@ int bw_cli_load_spec(const bw_cli_opts *o, bw_spec *s) {
 }
 
 int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len) {
+  return bw_cli_out_dir_lock(o, s, NULL, dir, len);
+}
+
+int bw_cli_out_dir_lock(const bw_cli_opts *o, const bw_spec *s, const char *lock, char *dir,
+                        size_t len) {
   char name[256], err[1200];
   if (o->out) {
     if (strlen(o->out) + 32 >= len) {
@@ -58,12 +69,16 @@ int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len
   }
   size_t l = strlen(dir);
   while (l > 1 && dir[l - 1] == '/') dir[--l] = '\0';
-  bw_status st = bw_mkdirs(dir, err, sizeof err);
+  bw_status st = bw_outdir_claim(dir, lock, cmdline, err, sizeof err);
   if (st != BW_OK) {
     fprintf(stderr, "burrow: %s\n", err);
     return bw_cli_exit_code(st);
   }
   return 0;
+}
+
+bw_status bw_cli_claim_dir(const char *dir, char *err, size_t errlen) {
+  return bw_outdir_claim(dir, NULL, cmdline, err, errlen);
 }
 
 const char *bw_cli_named(const bw_cli_opts *o, const char *name) {
@@ -234,6 +249,31 @@ static const bw_cli_command commands[] = {
      "  --facets FILE.csv   per-facet forces (world frame, N)\n"
      "  --vtp FILE.vtp      the surface with per-facet traction for ParaView\n",
      "mesh position rpy-deg velocity omega facets vtp", "", 1, BW_OPT_SET, bw_cmd_force},
+    {"dem", "dem [SCENARIO.ini] [--mesh FILE]: the same body through a DEM bed (LIGGGHTS)",
+     "usage: burrow dem [SCENARIO.ini] [--mesh FILE] [--position X,Y,Z] [--rpy-deg R,P,Y]\n"
+     "                  --velocity VX,VY,VZ [--omega WX,WY,WZ] [--set section.key=value]...\n"
+     "                  [--out DIR] [--ranks N] [--deck-only | --parse-only] [--progress] [--quiet]\n"
+     "  The DEM reference (docs/dem.md): writes a LIGGGHTS deck that pours a bed of\n"
+     "  beads (the [dem] keys) around the body held at its pose (the pose and twist\n"
+     "  arguments of burrow force; the body: --mesh, else the scenario's robot, one\n"
+     "  closed convex surface), then drives it dem.travel_m at the twist and records\n"
+     "  the force and moment on it; runs it (LIGGGHTS: scripts/install-deps --dem);\n"
+     "  writes DIR/dem.json: the series, steady means and deviations over the window\n"
+     "  [dem.steady_from_m, dem.travel_m], the bed's surface, density and beads, the\n"
+     "  cost, the wall distances, and the same from the paper and rft laws.\n"
+     "  --ranks N       run LIGGGHTS on N MPI ranks (mpirun)\n"
+     "  --deck-only     write DIR/deck.in, body.stl, case.ini and stop (for a cluster)\n"
+     "  --parse-only    read the outputs of a deck already run in DIR (the same arguments)\n",
+     "mesh position rpy-deg velocity omega ranks", "deck-only parse-only", 1, BW_OPT_SCENARIO, bw_cmd_dem},
+    {"dem-fit", "dem-fit --cases DIR: calibrate the medium laws against burrow dem runs",
+     "usage: burrow dem-fit --cases DIR [--out DIR] [--report FILE.md] [--fragment FILE.ini] [--quiet]\n"
+     "  Reads every DIR/<case>/{dem.json, case.ini} written by burrow dem and fits, by\n"
+     "  GSL's nonlinear least squares, paper's (gamma, mu) and rft's (zeta, alpha_y)\n"
+     "  with either weighting to the DEM's steady forces and yaw moments (docs/dem.md).\n"
+     "  Writes into --out (default out/dem-fit/): calibration.json, the plots, each\n"
+     "  case's dem.json as <case>.json, the report (dem.md, or --report) and the best\n"
+     "  law as a scenario fragment (dem_5mm.ini, or --fragment).\n",
+     "cases report fragment", "", 0, BW_OPT_OUT | BW_OPT_PROGRESS, bw_cmd_dem_fit},
     {"steer", "steer [SCENARIO.ini]: the 3D turn vector over the bevel's roll (polar plot)",
      "usage: burrow steer [SCENARIO.ini] [--step-deg D] [--set section.key=value]... [--out DIR]\n"
      "  The quasi-static steering balance of the co-simulation (medium.law = rft, the\n"
@@ -403,7 +443,57 @@ int bw_cli_main(int argc, char **argv) {
     fprintf(stderr, "burrow %s: missing SCENARIO.ini (see burrow %s --help)\n", cmd->name, cmd->name);
     return 2;
   }
+  size_t used = 0;
+  for (int i = 0; i < argc && used + 2 < sizeof cmdline; ++i) {
+    int n = snprintf(cmdline + used, sizeof cmdline - used, "%s%s", i ? " " : "", argv[i]);
+    if (n < 0) break;
+    used += (size_t)n;
+  }
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
-  return cmd->run(cmd, &o);
+  int rc = cmd->run(cmd, &o);
+  /* what went to standard output is a result too (burrow force writes its
+   * JSON there): a failed write is an I/O error, exit 3 */
+  errno = 0;
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    int e = errno;
+    fprintf(stderr, "burrow: standard output: write failed: %s\n",
+            e ? strerror(e) : "write error");
+    if (rc == 0) rc = 3;
+  }
+  return rc;
+}
+
+/* "X,Y,Z" -> v; 0 or exit code 2 with a message */
+static int parse_vec3(const char *cmd, const char *opt, const char *text, double v[3]) {
+  const char *p = text;
+  for (int k = 0; k < 3; ++k) {
+    char *end;
+    v[k] = strtod(p, &end);
+    if (end == p || !isfinite(v[k])) goto bad;
+    p = end;
+    while (*p == ' ') ++p;
+    if (k < 2) {
+      if (*p != ',') goto bad;
+      ++p;
+    }
+  }
+  if (*p == '\0') return 0;
+bad:
+  fprintf(stderr, "burrow %s: --%s %s: expected three finite numbers X,Y,Z\n", cmd, opt, text);
+  return 2;
+}
+
+int bw_cli_pose_twist(const char *cmd, const bw_cli_opts *o, const bw_spec *s, double pos[3],
+                      double rpy_deg[3], double vel[3], double omega[3]) {
+  pos[0] = pos[1] = 0;
+  pos[2] = s->medium.surface_z_m - s->robot.depth_m;
+  for (int k = 0; k < 3; ++k) rpy_deg[k] = vel[k] = omega[k] = 0;
+  const char *v;
+  int rc;
+  if ((v = bw_cli_named(o, "position")) && (rc = parse_vec3(cmd, "position", v, pos))) return rc;
+  if ((v = bw_cli_named(o, "rpy-deg")) && (rc = parse_vec3(cmd, "rpy-deg", v, rpy_deg))) return rc;
+  if ((v = bw_cli_named(o, "velocity")) && (rc = parse_vec3(cmd, "velocity", v, vel))) return rc;
+  if ((v = bw_cli_named(o, "omega")) && (rc = parse_vec3(cmd, "omega", v, omega))) return rc;
+  return 0;
 }

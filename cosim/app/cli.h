@@ -62,8 +62,17 @@ int bw_cli_main(int argc, char **argv);
  * prints the one-line error and returns 2 on bad input */
 int bw_cli_load_spec(const bw_cli_opts *o, bw_spec *s);
 
-/* the output folder: --out, else out/<scenario name>/; created; 0 or exit code */
+/* the output folder: --out, else out/<scenario name>/; created and claimed
+ * (bw_cli_claim_dir); 0 or exit code (message printed) */
 int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len);
+/* the same with a lock of its own name in the folder (NULL: the folder's
+ * lock), for parts of one job that share a folder (sweep shards) */
+int bw_cli_out_dir_lock(const bw_cli_opts *o, const bw_spec *s, const char *lock, char *dir,
+                        size_t len);
+
+/* claim an output folder for this run (bw_outdir_claim: created, checked,
+ * locked against other burrow processes, stale temporaries removed) */
+bw_status bw_cli_claim_dir(const char *dir, char *err, size_t errlen);
 
 /* value of a command-specific --name option, or NULL */
 const char *bw_cli_named(const bw_cli_opts *o, const char *name);
@@ -78,6 +87,13 @@ int bw_cli_switch(const bw_cli_command *cmd, const bw_cli_opts *o, const char *n
  * check it, stop, and write what they have; a second signal ends the process */
 extern volatile sig_atomic_t bw_cli_stop;
 extern volatile sig_atomic_t bw_cli_graceful;
+
+/* the pose and twist options of `burrow force` and `burrow dem`: --position
+ * (m, default (0, 0, medium.surface_z_m - robot.depth_m)), --rpy-deg (deg),
+ * --velocity (m/s), --omega (rad/s), each "X,Y,Z" (default 0); 0 or exit
+ * code 2 with a message naming the command and option */
+int bw_cli_pose_twist(const char *cmd, const bw_cli_opts *o, const bw_spec *s, double pos[3],
+                      double rpy_deg[3], double vel[3], double omega[3]);
 
 /* exit code for a status: 2 for bad input, 3 for I/O, 1 otherwise */
 int bw_cli_exit_code(bw_status st);

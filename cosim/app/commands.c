@@ -259,6 +259,10 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return fail(st, err);
   }
   for (int i = 0; i < n; ++i) t.v_axial[i] = speed;
+  char what[128], ferr[1024];
+  snprintf(what, sizeof what, "the kinematic model (speed %g m/s, %s)", speed, speed_src);
+  bw_status fin = bw_traj_check_finite(&t, NULL, what, ferr, sizeof ferr);
+  n = t.n;
   bw_outfile f;
   bw_path_join(path, sizeof path, dir, "path.csv");
   if ((st = bw_outfile_open(&f, path, err, sizeof err)) == BW_OK) {
@@ -274,7 +278,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   memset(&sum, 0, sizeof sum);
   if (st == BW_OK) st = bw_spec_fit_segments(&s, &t, &sum, err, sizeof err);
   if (st == BW_OK) bw_run_print_warnings(NULL, &sum);
-  if (st == BW_OK && s.output.plots) {
+  if (st == BW_OK && s.output.plots && n > 1) {
     char title[300], name[200];
     bw_spec_name(&s, name, sizeof name);
     double *x = malloc(sizeof(double) * 3 * (size_t)n);
@@ -313,16 +317,26 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
              sum.seg[i].t0_s, sum.seg[i].t1_s, sum.seg[i].psi_deg, sum.seg[i].radius_m);
     printf("results: %s/{path.csv%s}\n", dir, s.output.plots ? ", path_top.png, path_side.png" : "");
   }
+  if (fin != BW_OK) return fail(fin, ferr);
   return 0;
 }
 
 /* ---- burrow run ---- */
 
-static void print_run_summary(const char *dir, const bw_spec *s, const bw_run_summary *sum) {
+static void print_run_summary(const char *dir, const bw_spec *s, const bw_traj *t,
+                              const bw_run_summary *sum) {
   char name[256];
   bw_spec_name(s, name, sizeof name);
-  printf("%s (%s model): %.3g s simulated in %.3g s wall\n", name, sum->model, sum->duration_s,
-         sum->wall_time_s);
+  if (sum->diverged || sum->interrupted)
+    printf("%s (%s model): %s at t = %.6g s of %.6g s (%.3g s wall); results up to there\n",
+           name, sum->model, sum->diverged ? "DIVERGED" : "INTERRUPTED", bw_run_stopped_at(t),
+           sum->duration_s, sum->wall_time_s);
+  else if (sum->stopped)
+    printf("%s (%s model): STOPPED at t = %.6g s of %.6g s (%.3g s wall): %s\n", name,
+           sum->model, bw_run_stopped_at(t), sum->duration_s, sum->wall_time_s, sum->stop_msg);
+  else
+    printf("%s (%s model): %.3g s simulated in %.3g s wall\n", name, sum->model, sum->duration_s,
+           sum->wall_time_s);
   printf("  net displacement %.6g mm, mean axial speed %.6g mm/s, path length %.6g mm\n",
          1e3 * sum->net_displacement_m, 1e3 * sum->mean_axial_speed_m_s, 1e3 * sum->path_length_m);
   printf("  final position (%.4g, %.4g, %.4g) m, rpy (%.3g, %.3g, %.3g) deg\n",
@@ -368,45 +382,38 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_traj_free(&t);
     return fail(st, err);
   }
+  if (st == BW_OK)
+    st = bw_traj_check_finite(&t, &sum, s.sim.model == BW_MODEL_COSIM ? "the 3D run" : "the reduced model",
+                              err, sizeof err);
   /* the reduced model's path beside the 3D one */
   const bw_traj *overlay = NULL;
   memset(&ov, 0, sizeof ov);
   if (s.sim.model == BW_MODEL_COSIM && st == BW_OK) {
     char oerr[1024];
-    if (bw_spec_reduced_run(&s, &ov, &osum, oerr, sizeof oerr) == BW_OK) overlay = &ov;
+    bw_status ost = bw_spec_reduced_run(&s, &ov, &osum, oerr, sizeof oerr);
+    if (ost == BW_OK) overlay = &ov;
+    if (ost == BW_EINTERRUPTED) {
+      /* the 3D results are complete: written without the overlay, exit 130 */
+      st = ost;
+      snprintf(err, sizeof err, "interrupted during the reduced-model overlay (the 3D run is "
+                                "complete and written, without the overlay)");
+    }
   }
   /* a diverged or interrupted run still writes what it has */
   bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
   bw_run_print_warnings(NULL, &sum);
+  if (wst != BW_OK) {
+    bw_traj_free(&t), bw_traj_free(&ov);
+    return fail(wst, werr);
+  }
+  if (!o->quiet) print_run_summary(dir, &s, &t, &sum);
   bw_traj_free(&t);
   bw_traj_free(&ov);
-  if (wst != BW_OK) return fail(wst, werr);
-  if (!o->quiet) print_run_summary(dir, &s, &sum);
   if (st != BW_OK) return fail(st, err);
   return 0;
 }
 
 /* ---- burrow force ---- */
-
-/* "X,Y,Z" -> v; 0 or exit code 2 with a message */
-static int parse_vec3(const char *opt, const char *text, double v[3]) {
-  const char *p = text;
-  for (int k = 0; k < 3; ++k) {
-    char *end;
-    v[k] = strtod(p, &end);
-    if (end == p || !isfinite(v[k])) goto bad;
-    p = end;
-    while (*p == ' ') ++p;
-    if (k < 2) {
-      if (*p != ',') goto bad;
-      ++p;
-    }
-  }
-  if (*p == '\0') return 0;
-bad:
-  fprintf(stderr, "burrow force: --%s %s: expected three finite numbers X,Y,Z\n", opt, text);
-  return 2;
-}
 
 int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
   (void)cmd;
@@ -414,13 +421,8 @@ int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
   int rc = bw_cli_load_spec(o, &s);
   if (rc) return rc;
   char err[2048];
-  double pos[3] = {0, 0, s.medium.surface_z_m - s.robot.depth_m}, rpy[3] = {0, 0, 0},
-         vel[3] = {0, 0, 0}, omega[3] = {0, 0, 0};
-  const char *v;
-  if ((v = bw_cli_named(o, "position")) && (rc = parse_vec3("position", v, pos))) return rc;
-  if ((v = bw_cli_named(o, "rpy-deg")) && (rc = parse_vec3("rpy-deg", v, rpy))) return rc;
-  if ((v = bw_cli_named(o, "velocity")) && (rc = parse_vec3("velocity", v, vel))) return rc;
-  if ((v = bw_cli_named(o, "omega")) && (rc = parse_vec3("omega", v, omega))) return rc;
+  double pos[3], rpy[3], vel[3], omega[3];
+  if ((rc = bw_cli_pose_twist("force", o, &s, pos, rpy, vel, omega))) return rc;
   bw_medium med;
   bw_status st = bw_spec_medium(&s, &med, err, sizeof err);
   if (st != BW_OK) return fail(st, err);

@@ -183,7 +183,9 @@ static bw_status parse_value(const bw_key *k, const char *section, void *p, cons
     errno = 0;
     double v = strtod(value, &end);
     while (end && isspace((unsigned char)*end)) ++end;
-    if (end == value || *end != '\0' || errno == ERANGE)
+    /* an underflow (4.9e-324, 1e-400) is a number: the range and the checks
+     * between keys judge it; an overflow (1e999) is not a real number */
+    if (end == value || *end != '\0' || (errno == ERANGE && fabs(v) >= 1.0))
       return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: expected a real number (%s)", at,
                        section, k->name, value, k->unit[0] ? k->unit : "dimensionless");
     if (!isfinite(v))
@@ -578,7 +580,20 @@ bw_status bw_spec_key_error(const bw_spec *s, const char *section, const char *n
   return bw_errorf(BW_EINPUT, err, errlen, "%s: %s.%s = %s: %s", at, section, name, val, reason);
 }
 
+/* a scenario name becomes a folder under out/: a name, never a path */
+static int name_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-' || c == '.' || c == '+';
+}
+
 bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen) {
+  const char *nm = s->scenario.name;
+  int bad_name = nm[0] == '.';
+  for (const char *c = nm; *c && !bad_name; ++c) bad_name = !name_char(*c);
+  if (bad_name)
+    return bw_spec_key_error(s, "scenario", "name", err, errlen,
+                             "a name, not a path: letters, digits and . _ - + only, not "
+                             "starting with '.' (it names the folder out/NAME/)");
   if (s->sim.skip_cycles >= s->sim.cycles)
     return bw_spec_key_error(s, "sim", "skip_cycles", err, errlen, "must be less than sim.cycles");
   if (s->robot.depth_m < s->robot.radius_m)
@@ -655,6 +670,11 @@ void bw_spec_name(const bw_spec *s, char *buf, size_t len) {
   b = b ? b + 1 : s->path;
   const char *dot = strrchr(b, '.');
   snprintf(buf, len, "%.*s", dot && dot != b ? (int)(dot - b) : (int)strlen(b), b);
+  /* a file's base name is a name already; characters that are not in a
+   * scenario.name (spaces, quotes, a leading '.') become '_' */
+  for (char *c = buf; *c; ++c)
+    if (!name_char(*c) || (c == buf && *c == '.')) *c = '_';
+  if (!buf[0]) snprintf(buf, len, "default");
 }
 
 static const char *type_name(bw_key_type t) {

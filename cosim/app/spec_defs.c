@@ -2,8 +2,11 @@
 #define _POSIX_C_SOURCE 200809L
 #include "spec_defs.h"
 
+#include "cli.h"
+
 #include <ctype.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -163,6 +166,7 @@ bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errle
   if (!isnan(s->medium.rft_zeta)) d.rft_zeta = s->medium.rft_zeta;
   d.rft_weights = s->medium.rft_weights ? BW_RFT_FITTED : BW_RFT_SUPERPOSE;
   d.rft_smooth_rad = s->medium.rft_smooth_deg * BW_DEG;
+  d.rft_alpha_y = s->medium.rft_alpha_y;
   d.disturbed_factor = s->medium.disturbed_factor;
   /* layers: "top_depth:density:gamma:friction:zeta, ..." */
   const char *p = s->medium.layers;
@@ -198,8 +202,15 @@ bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errle
   }
   char msg[1024];
   st = bw_medium_init(m, &d, msg, sizeof msg);
-  if (st != BW_OK)
-    return bw_spec_key_error(s, "medium", d.nlayer ? "layers" : "law", err, errlen, "%s", msg);
+  if (st != BW_OK) {
+    /* the medium names its field ("medium.gravity_m_s2 = 0: ..."): blame that
+     * key when it is one; else the layers or the law */
+    const char *blame = d.nlayer ? "layers" : "law";
+    char field[64];
+    if (sscanf(msg, "medium.%63[a-z0-9_]", field) == 1 && bw_key_find("medium", field) >= 0)
+      blame = field;
+    return bw_spec_key_error(s, "medium", blame, err, errlen, "%s", msg);
+  }
   return BW_OK;
 }
 
@@ -215,14 +226,24 @@ bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err
   g->fin_thickness_m = s->robot.fin_thickness_m;
   char msg[1024];
   if (bw_robot_geometry_check(g, msg, sizeof msg) != BW_OK) {
-    /* blame the geometry key the scenario set last (the check names the field) */
-    static const char *keys[] = {"radius_m", "length_m", "bevel_deg", "tip_collar_m", "mesh_edge_m",
-                                 "fin_length_m", "fin_width_m", "fin_thickness_m"};
+    /* blame the key behind the field the check names ("robot geometry:
+     * FIELD = ..."); a tip longer than the robot is the bevel's doing when
+     * the bevel alone is that long, else the collar's */
+    static const char *fields[][2] = {{"radius_m", "radius_m"},         {"length_m", "length_m"},
+                                      {"bevel_angle_rad", "bevel_deg"}, {"tip_collar_m", "tip_collar_m"},
+                                      {"mesh_edge_m", "mesh_edge_m"},   {"fin_length_m", "fin_length_m"},
+                                      {"fin_width_m", "fin_width_m"},   {"fin_thickness_m", "fin_thickness_m"}};
     const char *blame = "length_m";
-    int best = -1;
-    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
-      int k = bw_key_find("robot", keys[i]);
-      if (s->set[k] && s->origin[k].line > best) best = s->origin[k].line, blame = keys[i];
+    const char *f = strstr(msg, "robot geometry: ");
+    f = f ? f + strlen("robot geometry: ") : msg;
+    if (strncmp(f, "tip ", 4) == 0) {
+      bw_robot_dims dm = bw_robot_geometry_dims(g);
+      blame = dm.bevel_len_m >= g->length_m ? "bevel_deg" : "tip_collar_m";
+    } else {
+      for (size_t i = 0; i < sizeof fields / sizeof fields[0]; ++i) {
+        size_t l = strlen(fields[i][0]);
+        if (strncmp(f, fields[i][0], l) == 0 && f[l] == ' ') blame = fields[i][1];
+      }
     }
     return bw_spec_key_error(s, "robot", blame, err, errlen, "%s", msg);
   }
@@ -563,9 +584,11 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
   if (out) *out = NULL;
   if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
+  bw_status st = bw_spec_check_budget(s, err, errlen);
+  if (st != BW_OK) return st;
   bw_spec_cosim *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
-  bw_status st = bw_spec_cosim_def(s, x, err, errlen);
+  st = bw_spec_cosim_def(s, x, err, errlen);
   if (st == BW_OK) {
     bw_cosim_def_part part;
     int index;
@@ -583,7 +606,13 @@ bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size
         st = bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
         break;
       default:
-        bw_errorf(st, err, errlen, "%s", msg);
+        /* the robot's bodies: a mass the engine refuses names its key */
+        if (st == BW_EINPUT && strstr(msg, "body 'inner mass'"))
+          st = bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
+        else if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
+          st = bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
+        else
+          bw_errorf(st, err, errlen, "%s", msg);
       }
     }
   }
@@ -631,6 +660,8 @@ bw_status bw_spec_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *s
   bw_spec_reduced *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   bw_status st = bw_spec_reduced_def(s, x, err, errlen);
+  /* Ctrl-C in a graceful command (run, compare) stops the thrust model too */
+  x->def.stop = &bw_cli_stop;
   if (st == BW_OK) st = bw_reduced_run(&x->def, traj, sum, err, errlen);
   free(x);
   return st;
