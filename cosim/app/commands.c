@@ -361,10 +361,14 @@ static void print_run_summary(const char *dir, const bw_spec *s, const bw_traj *
 static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts *o, bw_traj *t,
                            bw_run_summary *sum, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
-  if (s->sim.model == BW_MODEL_COSIM)
-    return bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t, sum, NULL, err,
-                                errlen);
-  return bw_spec_reduced_run(s, t, sum, err, errlen);
+  int cosim = s->sim.model == BW_MODEL_COSIM;
+  bw_status st = cosim ? bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t,
+                                              sum, NULL, err, errlen)
+                       : bw_spec_reduced_run(s, t, sum, err, errlen);
+  /* a non-finite result is never written as a number (run and compare alike) */
+  if (st == BW_OK)
+    st = bw_traj_check_finite(t, sum, cosim ? "the 3D run" : "the reduced model", err, errlen);
+  return st;
 }
 
 int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
@@ -382,9 +386,6 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_traj_free(&t);
     return fail(st, err);
   }
-  if (st == BW_OK)
-    st = bw_traj_check_finite(&t, &sum, s.sim.model == BW_MODEL_COSIM ? "the 3D run" : "the reduced model",
-                              err, sizeof err);
   /* the reduced model's path beside the 3D one */
   const bw_traj *overlay = NULL;
   memset(&ov, 0, sizeof ov);
