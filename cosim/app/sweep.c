@@ -329,7 +329,7 @@ int bw_sweep_local_next(bw_sweep_local *L, int done, const bw_sweep_result *r, i
       L->st = bw_sweep_record_add(&L->rec, L->sw, done, r, L->err, sizeof L->err);
     bw_progress_update(&L->prog, ++L->ndone);
   }
-  if (take && L->st == BW_OK && L->cursor < L->ntodo) p = L->todo[L->cursor++];
+  if (take && L->st == BW_OK && L->cursor < L->npending) p = L->pending[L->cursor++];
   omp_unset_lock(&L->lock);
   return p;
 }
@@ -354,14 +354,14 @@ bw_status bw_sweep_local_begin(bw_sweep_local *L, const bw_sweep *sw, const bw_s
     L->have_record = 1;
   }
   L->ntotal = (sw->npoints - shard + nshard - 1) / nshard;
-  L->todo = malloc(sizeof *L->todo * (size_t)(L->ntotal > 0 ? L->ntotal : 1));
-  if (!L->todo) {
+  L->pending = malloc(sizeof *L->pending * (size_t)(L->ntotal > 0 ? L->ntotal : 1));
+  if (!L->pending) {
     free(done);
     if (L->have_record) bw_sweep_record_close(&L->rec);
     return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for %d points", sw->npoints);
   }
   for (int p = shard; p < sw->npoints; p += nshard)
-    if (!done[p]) L->todo[L->ntodo++] = p;
+    if (!done[p]) L->pending[L->npending++] = p;
   free(done);
   L->ndone = resumed;
   if (nresumed) *nresumed = resumed;
@@ -375,8 +375,8 @@ bw_status bw_sweep_local_end(bw_sweep_local *L, char *err, size_t errlen) {
   bw_progress_end(&L->prog);
   if (L->have_record) bw_sweep_record_close(&L->rec);
   omp_destroy_lock(&L->lock);
-  free(L->todo);
-  L->todo = NULL;
+  free(L->pending);
+  L->pending = NULL;
   if (L->st != BW_OK) return bw_errorf(L->st, err, errlen, "%s", L->err);
   return BW_OK;
 }

@@ -75,8 +75,8 @@ typedef struct {
   bw_sweep_feed base;
   const bw_sweep *sw;
   bw_sweep_result *results;
-  int *todo;
-  int ntodo, cursor;
+  int *pending;
+  int npending, cursor;
   int ndone, ntotal; /* this shard's points finished (resumed included), in all */
   int have_record;
   bw_sweep_record rec;
