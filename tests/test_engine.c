@@ -16,17 +16,6 @@
 #include "engine.h"
 #include "test_engine_fixture.h"
 
-static int setup(void **state) {
-  (void)state;
-  char err[256];
-  return bw_engine_init(err, sizeof err) == BW_OK ? 0 : -1;
-}
-static int teardown(void **state) {
-  (void)state;
-  bw_engine_shutdown();
-  return 0;
-}
-
 static bw_engine *world_nog(double dt) {
   bw_engine_def d = bw_engine_default();
   d.gravity_m_s2[2] = 0;
@@ -676,5 +665,5 @@ int main(void) {
       cmocka_unit_test(test_init_refcount),     cmocka_unit_test(test_slider_motor_friction),
       cmocka_unit_test(test_hinge_torque_and_axis),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, engine_group_setup, engine_group_teardown);
 }

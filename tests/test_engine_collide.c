@@ -16,17 +16,6 @@
 #include "engine.h"
 #include "test_engine_fixture.h"
 
-static int setup(void **state) {
-  (void)state;
-  char err[256];
-  return bw_engine_init(err, sizeof err) == BW_OK ? 0 : -1;
-}
-static int teardown(void **state) {
-  (void)state;
-  bw_engine_shutdown();
-  return 0;
-}
-
 static const double QY[4] = {0.70710678118654752, 0, 0.70710678118654752, 0}; /* z -> x */
 
 static bw_engine *world(double g, double dt, int container) {
@@ -525,5 +514,5 @@ int main(void) {
       cmocka_unit_test(test_hull_obstacle),   cmocka_unit_test(test_container),
       cmocka_unit_test(test_obstacle_describe), cmocka_unit_test(test_penetration_runaway),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, engine_group_setup, engine_group_teardown);
 }

@@ -17,17 +17,7 @@
 #include <string.h>
 
 #include "engine.h"
-
-static int setup(void **state) {
-  (void)state;
-  char err[256];
-  return bw_engine_init(err, sizeof err) == BW_OK ? 0 : -1;
-}
-static int teardown(void **state) {
-  (void)state;
-  bw_engine_shutdown();
-  return 0;
-}
+#include "test_engine_fixture.h"
 
 /* the robot's tip hull (its frame), its pose and a 10 mm sphere obstacle as
  * recorded in the step of `burrow run scenarios/s_curve.ini` with a sphere
@@ -266,5 +256,5 @@ int main(void) {
       cmocka_unit_test(test_failure_is_a_status),
       cmocka_unit_test(test_failure_threads),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, engine_group_setup, engine_group_teardown);
 }

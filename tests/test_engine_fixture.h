@@ -10,6 +10,17 @@
 
 #include "engine.h"
 
+/* cmocka group setup and teardown: ODE initialised once per test program */
+static inline int engine_group_setup(void **state) {
+  (void)state;
+  char err[256];
+  return bw_engine_init(err, sizeof err) == BW_OK ? 0 : -1;
+}
+static inline int engine_group_teardown(void **state) {
+  (void)state;
+  bw_engine_shutdown();
+  return 0;
+}
 
 /* |a - b| <= tol in double precision (cmocka's float assert rounds to float);
  * include after <cmocka.h> */

@@ -17,17 +17,6 @@
 #define NWORLD 4
 #define NSTEP 4000
 
-static int setup(void **state) {
-  (void)state;
-  char err[256];
-  return bw_engine_init(err, sizeof err) == BW_OK ? 0 : -1;
-}
-static int teardown(void **state) {
-  (void)state;
-  bw_engine_shutdown();
-  return 0;
-}
-
 /* build world w (parameters differ per world), run it, save its state;
  * returns 0 on success */
 static int run_world(int w, bw_engine_stepper stepper, double *out, size_t cap, size_t *n) {
@@ -118,5 +107,5 @@ int main(void) {
       cmocka_unit_test(test_threads_quickstep),
       cmocka_unit_test(test_init_from_workers),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, engine_group_setup, engine_group_teardown);
 }

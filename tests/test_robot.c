@@ -17,19 +17,9 @@
 #include <unistd.h>
 
 #include "robot.h"
+#include "test_engine_fixture.h"
 
 static const double deg = BW_PI / 180.0;
-
-static int setup(void **state) {
-  (void)state;
-  char err[256];
-  return bw_engine_init(err, sizeof err) == BW_OK ? 0 : -1;
-}
-static int teardown(void **state) {
-  (void)state;
-  bw_engine_shutdown();
-  return 0;
-}
 
 static bw_engine *world(double dt, int gravity) {
   char err[256];
@@ -746,5 +736,5 @@ int main(void) {
       cmocka_unit_test(test_save_restore),
       cmocka_unit_test(test_mesh_files),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, engine_group_setup, engine_group_teardown);
 }

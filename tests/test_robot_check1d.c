@@ -14,23 +14,13 @@
 #include <stdio.h>
 
 #include "robot.h"
+#include "test_engine_fixture.h"
 
 /* the program runs one stop side's cases (built twice: 0 rear, 1 front) so
  * that each stays well under 20 s with the sanitizers */
 #ifndef BW_CHECK1D_SIDE
 #define BW_CHECK1D_SIDE 0
 #endif
-
-static int setup(void **state) {
-  (void)state;
-  char err[256];
-  return bw_engine_init(err, sizeof err) == BW_OK ? 0 : -1;
-}
-static int teardown(void **state) {
-  (void)state;
-  bw_engine_shutdown();
-  return 0;
-}
 
 typedef struct {
   int side;       /* stop side */
@@ -208,5 +198,5 @@ int main(void) {
       cmocka_unit_test(test_check1d_matches_reduced),
       cmocka_unit_test(test_check1d_converges),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, engine_group_setup, engine_group_teardown);
 }

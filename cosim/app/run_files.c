@@ -157,35 +157,27 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
   }
   char title[300], name[200];
   bw_spec_name(s, name, sizeof name);
-  bw_series sr[2] = {{x, y, n, ov ? "3D co-simulation" : "path", 9, 0},
-                     {ox, oy, m, "reduced model", 1, 2}};
-  snprintf(title, sizeof title, "%s: path seen from above", name);
-  bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0};
-  snprintf(file, sizeof file, "%s_top.png", stem);
-  bw_path_join(path, sizeof path, dir, file);
-  bw_status st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
-  if (st == BW_OK) {
-    sr[0].y = z;
-    sr[1].y = oz;
-    snprintf(title, sizeof title, "%s: path seen from the side (surface at z = %g m)", name,
-             s->medium.surface_z_m);
-    d.title = title;
-    d.ylabel = "z (m)";
-    d.equal_aspect = 0;
-    snprintf(file, sizeof file, "%s_side.png", stem);
-    bw_path_join(path, sizeof path, dir, file);
-    st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
-  }
-  if (st == BW_OK && all_views) {
-    /* the y-z plane, y along the abscissa (as seen from behind the start, looking along +x) */
-    sr[0].x = y, sr[0].y = z;
-    sr[1].x = oy, sr[1].y = oz;
-    snprintf(title, sizeof title, "%s: path seen from the front (y-z, surface at z = %g m)", name,
-             s->medium.surface_z_m);
-    d.title = title;
-    d.xlabel = "y (m)";
-    d.equal_aspect = 1;
-    snprintf(file, sizeof file, "%s_front.png", stem);
+  /* the views: from above (x-y), from the side (x-z), and with all_views from
+   * the front (y-z, y along the abscissa, as seen from behind the start
+   * looking along +x) */
+  const struct {
+    const char *suffix, *what, *xlabel, *ylabel;
+    const double *h, *v, *oh, *ov; /* abscissa, ordinate: path, overlay */
+    int equal_aspect, surface;
+  } view[3] = {{"top", "seen from above", "x (m)", "y (m)", x, y, ox, oy, 1, 0},
+               {"side", "seen from the side (", "x (m)", "z (m)", x, z, ox, oz, 0, 1},
+               {"front", "seen from the front (y-z, ", "y (m)", "z (m)", y, z, oy, oz, 1, 1}};
+  bw_status st = BW_OK;
+  for (int k = 0; k < (all_views ? 3 : 2) && st == BW_OK; ++k) {
+    bw_series sr[2] = {{view[k].h, view[k].v, n, ov ? "3D co-simulation" : "path", 9, 0},
+                       {view[k].oh, view[k].ov, m, "reduced model", 1, 2}};
+    if (!view[k].surface)
+      snprintf(title, sizeof title, "%s: path %s", name, view[k].what);
+    else
+      snprintf(title, sizeof title, "%s: path %ssurface at z = %g m)", name, view[k].what,
+               s->medium.surface_z_m);
+    bw_plot_def d = {title, view[k].xlabel, view[k].ylabel, view[k].equal_aspect, 0, 0};
+    snprintf(file, sizeof file, "%s_%s.png", stem, view[k].suffix);
     bw_path_join(path, sizeof path, dir, file);
     st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
   }

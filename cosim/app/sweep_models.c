@@ -43,6 +43,18 @@ static void run_metrics(const bw_run_summary *sum, bw_sweep_result *res) {
   res->status = sum->net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
 }
 
+/* a run's status as a point: diverged runs are points too (marked), other
+ * failures are the point's error */
+static bw_status point_of_run(bw_status st, const bw_run_summary *sum, bw_sweep_result *res) {
+  if (st == BW_EDIVERGED) {
+    res->status = BW_POINT_DIVERGED;
+    return BW_OK;
+  }
+  if (st != BW_OK) return st;
+  run_metrics(sum, res);
+  return BW_OK;
+}
+
 /* reduced pipeline: thrust -> kinematics, without output files */
 static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err, size_t errlen) {
   bw_traj t;
@@ -50,13 +62,7 @@ static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err,
   memset(&t, 0, sizeof t);
   bw_status st = bw_spec_reduced_run(s, &t, &sum, err, errlen);
   bw_traj_free(&t);
-  if (st == BW_EDIVERGED) {
-    res->status = BW_POINT_DIVERGED;
-    return BW_OK;
-  }
-  if (st != BW_OK) return st;
-  run_metrics(&sum, res);
-  return BW_OK;
+  return point_of_run(st, &sum, res);
 }
 
 /* the 3D co-simulation, without output files */
@@ -69,13 +75,7 @@ static bw_status eval_cosim(const bw_spec *s, bw_sweep_result *res, char *err, s
   if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, NULL, err, errlen);
   bw_cosim_free(c);
   bw_traj_free(&t);
-  if (st == BW_EDIVERGED) {
-    res->status = BW_POINT_DIVERGED;
-    return BW_OK;
-  }
-  if (st != BW_OK) return st;
-  run_metrics(&sum, res);
-  return BW_OK;
+  return point_of_run(st, &sum, res);
 }
 
 /* the metric names of run_metrics */
