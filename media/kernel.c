@@ -340,8 +340,8 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_kcand
     const double b0 = d[0] > 0.0 ? 1.0 : 0.0, b1 = d[1] > 0.0 ? 1.0 : 0.0,
                  b2 = d[2] > 0.0 ? 1.0 : 0.0, nbur = b0 + b1 + b2;
     const double mn = bw_mind(bw_mind(d[0], d[1]), d[2]), mx = bw_maxd(bw_maxd(d[0], d[1]), d[2]);
-    clip[k] = (mn < 0.0) & (mx > 0.0) ? 1.0 : 0.0; /* counted below: an int sum
-                                                       here would stop the loop vectorising */
+    clip[k] = ((mn < 0.0) & (mx > 0.0)) ? 1.0 : 0.0; /* counted below: an int sum
+                                                        here would stop the loop vectorising */
     /* L and the two others in the facet's cyclic order; vertex v is alone on
      * its side when |2 b_v - b_others| = 2 (one double compare per select) */
     const double a0 = fabs(2.0 * b0 - b1 - b2), a1 = fabs(2.0 * b1 - b0 - b2);

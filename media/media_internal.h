@@ -33,6 +33,16 @@ static inline double bw_mind(double a, double b) { return a < b ? a : b; }
 #define BW_KERNEL_CLONES
 #endif
 
+/* "these loop iterations do not depend on each other", for GCC's vectoriser
+ * (the release build). clang gets nothing: its assume_safety pragma is a
+ * demand that warns wherever it cannot be met (the fuzz harnesses build
+ * with clang and sanitizers, where it cannot) */
+#if defined(__GNUC__) && !defined(__clang__)
+#define BW_IVDEP _Pragma("GCC ivdep")
+#else
+#define BW_IVDEP
+#endif
+
 /* one evaluation's constants, body frame (see the header comment) */
 typedef struct {
   const bw_medium *m;
@@ -124,10 +134,10 @@ static inline void bw_kgeom(const bw_kframe *fr, const bw_kmesh *mesh, int i, in
     s += m->dk[j] * bw_maxd(dc - tj, 0.0);
     mu += dc > tj ? m->dmu[j] : 0.0;
     kk += dc > tj ? m->dk[j] : 0.0;
-    inside = (d - rad < tj) & (d + rad > tj) ? 0.0 : inside;
+    inside = ((d - rad < tj) & (d + rad > tj)) ? 0.0 : inside;
   }
   inside = trust ? 1.0 : inside;
-  o->cand = (d + rad > 0.0) & (inside == 0.0) ? 1.0 : 0.0;
+  o->cand = ((d + rad > 0.0) & (inside == 0.0)) ? 1.0 : 0.0;
   double a = mesh->area[i] * mesh->fac[i] * inside;
   o->nx = mesh->nx[i];
   o->ny = mesh->ny[i];
@@ -186,7 +196,7 @@ static inline void bw_kstore(bw_kterms *restrict T, int k, const bw_kgeo *o, con
   {                                                                                       \
     const bw_kframe F_ = *fr;                                                             \
     const bw_kmesh K_ = bw_kmesh_of(mesh, fac);                                           \
-    _Pragma("GCC ivdep") /* T (scratch) never overlaps the mesh arrays */                  \
+    BW_IVDEP /* T (scratch) never overlaps the mesh arrays */                          \
     for (int k = 0; k < n; ++k) {                                                         \
       bw_kgeo o_;                                                                         \
       double f_[3], q_[3] = {0.0, 0.0, 0.0}, b_ = 0.0;                                    \
@@ -208,7 +218,7 @@ typedef struct {
 #define BW_KERNEL_BLOCK(FACET, FRIC)                                                      \
   {                                                                                       \
   const bw_kframe F_ = *fr; /* a local copy: no store can change it */                   \
-  _Pragma("GCC ivdep") /* T and G are separate parts of the workspace */                 \
+  BW_IVDEP /* T and G are separate parts of the workspace */                         \
   for (int k = 0; k < n; ++k) {                                                           \
     const bw_kgeo o_ = {G->nx[k], G->ny[k], G->nz[k], G->vx[k], G->vy[k], G->vz[k],       \
                         G->p[k],  G->mu[k], G->lx[k], G->ly[k], G->lz[k], G->area[k],     \
