@@ -304,6 +304,23 @@ static bw_status get_frame(const bw_cosim *c, frame *f) {
     if (p == PART_SHELL) axis_point(&f->pose[p], c->ref_x_m, f->ref);
     twist_at(&f->pose[p], &tw, f->ref, &f->tw[p]);
   }
+  /* the medium sees the tip exactly on the shell's axis, rolled by the hinge
+   * angle (R_tip = R_shell Rx(psi), the common origin): while the tip turns
+   * the engine's joint error tilts its axis against the shell's by up to
+   * ~2e-8 rad, past the leading test's tolerance (media.h), and under rft the
+   * tip's round facets would then lead under pure axial motion and double the
+   * axial resistance (docs/cosim.md, the duty-cycled spin) */
+  bw_robot_snapshot rs;
+  bw_status st = bw_robot_get_snapshot(c->r, &rs);
+  if (st != BW_OK) return st;
+  const double cp = cos(rs.psi_rad), sp = sin(rs.psi_rad), *Rs = f->pose[PART_SHELL].rot;
+  double *Rt = f->pose[PART_TIP].rot;
+  for (int i = 0; i < 3; ++i) {
+    f->pose[PART_TIP].pos_m[i] = f->pose[PART_SHELL].pos_m[i];
+    Rt[3 * i] = Rs[3 * i];
+    Rt[3 * i + 1] = cp * Rs[3 * i + 1] + sp * Rs[3 * i + 2];
+    Rt[3 * i + 2] = -sp * Rs[3 * i + 1] + cp * Rs[3 * i + 2];
+  }
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 3; ++i) f->e[k][i] = f->pose[PART_SHELL].rot[3 * i + k];
   return BW_OK;

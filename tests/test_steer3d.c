@@ -426,11 +426,10 @@ static bw_status on_duty(void *user, const bw_traj *t, int i) {
  * cycles, so the intermittent sliding samples psi evenly). Over whole turns
  * the bevel's lateral push averages out (held: k3(180 - psi) = -k3(psi)), so
  * the path turns by kappa times the distance slid while holding: its
- * curvature is (1 - d') kappa, d' the share of the distance slid while
- * spinning, within 0.05 kappa (kappa: d = 0). The needle model's (1 - d)
- * kappa is this with a speed independent of psi; in the co-simulation the
- * axial resistance depends on where the bevel faces, and the robot slides
- * slower while spinning (d' < d, printed). */
+ * curvature is (1 - d) kappa within 0.05 kappa (kappa: d = 0), the needle
+ * model's rule. The speed depends on where the bevel faces (0.011 to 0.025
+ * m/s forward at fixed psi), so the share d' of the distance slid while
+ * spinning is not exactly d (printed with 1 - d'). */
 static void test_duty_spin_held(void **state) {
   (void)state;
   const double duty[4] = {0, 0.25, 0.5, 0.75};
@@ -456,7 +455,7 @@ static void test_duty_spin_held(void **state) {
                   duty[q], yaw, dist, kappa, kappa / kappa0, dprime, 1 - dprime,
                   t.rpy[3 * (t.n - 1)] / BW_DEG);
     assert_true(kappa0 > 0.5);
-    assert_true(fabs(kappa - (1 - dprime) * kappa0) < 0.05 * kappa0);
+    assert_true(fabs(kappa - (1 - duty[q]) * kappa0) < 0.05 * kappa0);
     bw_traj_free(&t);
   }
 }
