@@ -38,6 +38,7 @@ struct bw_cosim {
   int qs_n;                   /* 2 (held: s2, k3) or 4 */
   bw_steer_state qs[2];
   double ax_twist_n[2];       /* the law's axial resistance at the solved twist, N */
+  double psi_refresh_rad;     /* the tip's roll at the last medium refresh, rad */
   double length_m;            /* the robot's length (rear face to the tip's front), m */
   /* the tip's roll against the medium: its own stick row about the axis with
    * the tip's roll resistance; the shell's roll bound is its own plus its
@@ -137,6 +138,7 @@ bw_cosim_def bw_cosim_default(void) {
   d.duration_s = 60.0;
   d.sample_hz = 1000.0;
   d.medium_every = 40;
+  d.medium_every_deg = 2.0;
   d.bounds_every = 400;
   d.hold_n = 100.0;
   d.hold_nm = 10.0;
@@ -158,6 +160,9 @@ static bw_status check_loop(const bw_cosim_def *d, char *err, size_t errlen) {
     return bw_errorf(BW_EINPUT, err, errlen, "cosim: duration_s = %g: must be > 0", d->duration_s);
   if (!(d->sample_hz > 0) || !isfinite(d->sample_hz))
     return bw_errorf(BW_EINPUT, err, errlen, "cosim: sample_hz = %g: must be > 0", d->sample_hz);
+  if (!(d->medium_every_deg > 0) || !isfinite(d->medium_every_deg))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: medium_every_deg = %g: must be > 0",
+                     d->medium_every_deg);
   if (d->medium_every < 1 || d->bounds_every < 1)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "cosim: medium_every = %d, bounds_every = %d: must be >= 1", d->medium_every,
@@ -617,8 +622,18 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
   if (c->step % c->def.bounds_every == 0)
     if ((st = refresh_bounds(c, &f, err, errlen)) != BW_OK) return st;
-  if (c->step % c->def.medium_every == 0)
+  /* the medium is refreshed every medium_every steps and, for a turning
+   * tip, whenever its roll moved by medium_every_deg since the last refresh
+   * (the roll is part of the pose: a spinning tip turns degrees per step) */
+  bw_robot_snapshot rs;
+  if ((st = bw_robot_get_snapshot(c->r, &rs)) != BW_OK)
+    return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
+  const int refresh = c->step % c->def.medium_every == 0 ||
+                      fabs(rs.psi_rad - c->psi_refresh_rad) >= c->def.medium_every_deg * BW_DEG;
+  if (refresh) {
     if ((st = refresh_medium(c, &f, err, errlen)) != BW_OK) return st;
+    c->psi_refresh_rad = rs.psi_rad;
+  }
   /* the shell's axial velocity at the start of the step picks the drive */
   double u = dot3(f.tw[PART_SHELL].v_m_s, f.e[0]);
   int d = u > 0.0 ? 0 : u < 0.0 ? 1 : 2;
@@ -626,7 +641,7 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
    * (qs_project after the step); the rows hold the axis, the roll and, in the
    * held mode, heave and pitch */
   int steer = c->steer && d < 2;
-  if (steer && (c->step % c->def.medium_every == 0 || !c->qs[d].solved))
+  if (steer && (refresh || !c->qs[d].solved))
     if ((st = qs_solve(c, &f, d, err, errlen)) != BW_OK) return st;
   double t1 = bw_wall_time();
   *t_medium += t1 - t0;

@@ -94,6 +94,8 @@ bw_roll_def bw_roll_default(void) {
   d.duty_period_s = 1.0;
   d.duty = 0.5;
   d.duty_turns = 1;
+  d.duty_basis = BW_NEEDLE_DUTY_TIME;
+  d.duty_period_m = 0.02;
   return d;
 }
 
@@ -116,9 +118,15 @@ bw_status bw_roll_check(const bw_roll_def *d, char *err, size_t errlen) {
   if (!isfinite(d->spin_rate_rad_s))
     return bw_errorf(BW_EINPUT, err, errlen, "roll: spin_rate_rad_s is not finite");
   if (d->mode == BW_NEEDLE_ROLL_DUTY) {
-    if (!(isfinite(d->duty_period_s) && d->duty_period_s > 0.0))
+    const int dist = d->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
+    if (!dist && d->duty_basis != BW_NEEDLE_DUTY_TIME)
+      return bw_errorf(BW_EINPUT, err, errlen, "roll: unknown duty basis %d", (int)d->duty_basis);
+    if (!dist && !(isfinite(d->duty_period_s) && d->duty_period_s > 0.0))
       return bw_errorf(BW_EINPUT, err, errlen, "roll: duty_period_s = %g: must be > 0",
                        d->duty_period_s);
+    if (dist && !(isfinite(d->duty_period_m) && d->duty_period_m > 0.0))
+      return bw_errorf(BW_EINPUT, err, errlen, "roll: duty_period_m = %g: must be > 0",
+                       d->duty_period_m);
     if (!(isfinite(d->duty) && d->duty >= 0.0 && d->duty <= 1.0))
       return bw_errorf(BW_EINPUT, err, errlen, "roll: duty = %g: must be in [0, 1]", d->duty);
     if (d->duty_turns < 1)
@@ -134,12 +142,14 @@ void bw_roll_to_needle(const bw_roll_def *d, bw_needle_def *needle) {
   needle->duty_period_s = d->duty_period_s;
   needle->duty = d->duty;
   needle->duty_turns = d->duty_turns;
+  needle->duty_basis = d->duty_basis;
+  needle->duty_period_m = d->duty_period_m;
 }
 
-double bw_roll_at(const bw_roll_def *d, double t_s) {
+double bw_roll_at(const bw_roll_def *d, double t_s, double slid_m) {
   bw_needle_def n = bw_needle_default();
   bw_roll_to_needle(d, &n);
-  return bw_needle_roll_at(&n, d->nsched > 0 ? d->sched : NULL, d->nsched, t_s);
+  return bw_needle_roll_at_slid(&n, d->nsched > 0 ? d->sched : NULL, d->nsched, t_s, slid_m);
 }
 
 bw_tipmotor_def bw_tipmotor_default(void) {

@@ -32,6 +32,8 @@ struct bw_robot {
   int eta, impact;
   double friction_n;      /* friction on the shell in the last step */
   int inner_stuck;
+  double slid_m;          /* distance the shell slid forward (+e), m: a distance-based
+                             duty cycle's clock */
 };
 
 bw_robot_def bw_robot_default(void) {
@@ -326,7 +328,7 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
     if (b == BW_ROBOT_TIP) {
       /* the tip starts at the roll's first angle, psi(0): its frame is the
        * shell's rolled by psi about the axis (q = q_shell (cos psi/2, sin psi/2, 0, 0)) */
-      double h = 0.5 * bw_roll_at(&def->roll, 0.0), c = cos(h), s = sin(h);
+      double h = 0.5 * bw_roll_at(&def->roll, 0.0, 0.0), c = cos(h), s = sin(h);
       const double *q = def->quat;
       bd.quat[0] = q[0] * c - q[1] * s;
       bd.quat[1] = q[1] * c + q[0] * s;
@@ -378,13 +380,23 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
     goto fail;
   }
   r->inner_stuck = 1;
-  r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e));
-  r->psi_rad = bw_roll_at(&def->roll, 0.0); /* the hinge reads 0 there */
+  r->psi_target_rad = bw_roll_at(&def->roll, bw_engine_time(e), 0.0);
+  r->psi_rad = bw_roll_at(&def->roll, 0.0, 0.0); /* the hinge reads 0 there */
+  r->slid_m = 0.0;
   *out = r;
   return BW_OK;
 fail:
   bw_robot_free(r);
   return st;
+}
+
+/* the shell's velocity along its own axis, m/s */
+static double shell_axial_speed(const bw_robot *r) {
+  bw_engine_body_state s;
+  if (bw_engine_body_get(r->e, r->body[BW_ROBOT_SHELL], &s) != BW_OK) return 0.0;
+  double v[3], e[3] = {s.rot[0], s.rot[3], s.rot[6]};
+  bw_engine_body_point_velocity(r->e, r->body[BW_ROBOT_SHELL], s.pos_m, v);
+  return bw_dot3(v, e);
 }
 
 bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
@@ -403,8 +415,11 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
   r->solenoid_n = bw_solenoid_force(&d->solenoid, t, x);
   bw_status st = bw_engine_slider_add_force(r->e, r->slider, fs + r->solenoid_n);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "robot: slider force refused");
-  /* tip motor: position loop with the target's rate fed forward */
-  double tgt = bw_roll_at(&d->roll, t), tgt1 = bw_roll_at(&d->roll, t + dt);
+  /* tip motor: position loop with the target's rate fed forward (a
+   * distance-based duty cycle advances with the distance slid forward: its
+   * rate is the one at the shell's current axial speed) */
+  double ds = fmax(shell_axial_speed(r), 0.0) * dt;
+  double tgt = bw_roll_at(&d->roll, t, r->slid_m), tgt1 = bw_roll_at(&d->roll, t + dt, r->slid_m + ds);
   r->psi_target_rad = tgt;
   double w = bw_tipmotor_rate(&d->tip_motor, r->psi_rad, tgt, (tgt1 - tgt) / dt);
   st = bw_engine_hinge_motor(r->e, r->hinge, w, d->tip_motor.max_torque_nm);
@@ -428,6 +443,7 @@ static void after_step(bw_robot *r, double f, int stuck) {
   da -= 2.0 * BW_PI * floor(da / (2.0 * BW_PI) + 0.5);
   r->psi_rad += da;
   r->hinge_last_rad = a;
+  r->slid_m += fmax(shell_axial_speed(r), 0.0) * bw_engine_dt(r->e);
 }
 
 static bw_status step_friction(bw_robot *r, char *err, size_t errlen);
@@ -550,6 +566,7 @@ bw_status bw_robot_get_snapshot(const bw_robot *r, bw_robot_snapshot *o) {
   o->inner_friction_n = r->friction_n;
   o->psi_rad = r->psi_rad;
   o->psi_target_rad = r->psi_target_rad;
+  o->slid_m = r->slid_m;
   o->shell_stuck = fabs(o->v1_m_s) <= 1e-12;
   o->inner_stuck = r->inner_stuck;
   o->code = (bw_robot_state_code)((o->shell_stuck ? 0 : 1) + (o->inner_stuck ? 0 : 2));
@@ -575,7 +592,7 @@ bw_status bw_robot_save(const bw_robot *r, double *buf, size_t n, char *err, siz
   *o++ = r->impact;
   *o++ = r->friction_n;
   *o++ = r->inner_stuck;
-  *o++ = 0.0;
+  *o++ = r->slid_m;
   *o++ = 0.0;
   *o++ = 0.0;
   return bw_engine_save(r->e, o, n - ROBOT_DOUBLES, err, errlen);
@@ -597,5 +614,6 @@ bw_status bw_robot_restore(bw_robot *r, const double *buf, size_t n, char *err,
   r->impact = (int)*p++;
   r->friction_n = *p++;
   r->inner_stuck = (int)*p++;
+  r->slid_m = *p++;
   return BW_OK;
 }

@@ -169,6 +169,8 @@ bw_needle_def bw_needle_default(void) {
   d.duty_period_s = 1.0;
   d.duty = 0.5;
   d.duty_turns = 1;
+  d.duty_basis = BW_NEEDLE_DUTY_TIME;
+  d.duty_period_m = 0.02;
   for (int i = 0; i < 3; ++i) d.pos0_m[i] = 0.0;
   d.quat0[0] = 1.0;
   d.quat0[1] = d.quat0[2] = d.quat0[3] = 0.0;
@@ -188,9 +190,17 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
   if (d->mode == BW_NEEDLE_ROLL_SPIN && !isfinite(d->spin_rate_rad_s))
     return bw_errorf(BW_EINPUT, err, errlen, "needle: spin_rate_rad_s must be finite");
   if (d->mode == BW_NEEDLE_ROLL_DUTY) {
-    if (!(d->duty_period_s > 0) || !isfinite(d->duty_period_s))
+    if (d->duty_basis != BW_NEEDLE_DUTY_TIME && d->duty_basis != BW_NEEDLE_DUTY_DISTANCE)
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: unknown duty basis %d",
+                       (int)d->duty_basis);
+    if (d->duty_basis == BW_NEEDLE_DUTY_TIME &&
+        (!(d->duty_period_s > 0) || !isfinite(d->duty_period_s)))
       return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_period_s = %g: must be > 0",
                        d->duty_period_s);
+    if (d->duty_basis == BW_NEEDLE_DUTY_DISTANCE &&
+        (!(d->duty_period_m > 0) || !isfinite(d->duty_period_m)))
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_period_m = %g: must be > 0",
+                       d->duty_period_m);
     if (!(d->duty >= 0 && d->duty <= 1))
       return bw_errorf(BW_EINPUT, err, errlen, "needle: duty = %g: must be in [0, 1]",
                        d->duty);
@@ -213,18 +223,26 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
   return BW_OK;
 }
 
-/* the spin part of psi(t) for the SPIN and DUTY modes, rad */
-static double spin_part(const bw_needle_def *d, double t) {
+/* the spin part of psi for the SPIN and DUTY modes at time t after slid
+ * metres slid, rad: a duty cycle counts its period in time or distance */
+static double spin_part(const bw_needle_def *d, double t, double slid) {
   if (d->mode == BW_NEEDLE_ROLL_SPIN) return d->spin_rate_rad_s * t;
   if (d->mode != BW_NEEDLE_ROLL_DUTY || d->duty == 0.0) return 0.0;
-  double T = d->duty_period_s, k = floor(t / T), ph = (t - k * T) / (d->duty * T);
+  const int dist = d->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
+  double x = dist ? slid : t, T = dist ? d->duty_period_m : d->duty_period_s;
+  double k = floor(x / T), ph = (x - k * T) / (d->duty * T);
   return 2.0 * BW_PI * d->duty_turns * (k + fmin(ph, 1.0));
+}
+
+double bw_needle_roll_at_slid(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                              double t_s, double slid_m) {
+  double base = nroll > 0 && roll ? roll[sched_index(roll, nroll, t_s)].value : 0.0;
+  return base + spin_part(def, t_s, slid_m);
 }
 
 double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
                          double t_s) {
-  double base = nroll > 0 && roll ? roll[sched_index(roll, nroll, t_s)].value : 0.0;
-  return base + spin_part(def, t_s);
+  return bw_needle_roll_at_slid(def, roll, nroll, t_s, fmax(def->speed_m_s, 0.0) * t_s);
 }
 
 void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
@@ -436,8 +454,15 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
   double stop_R[9], stop_p[3], stop_psi = 0.0;
 
   /* duty phase kept as a counter so phase edges are never re-derived by floor() */
-  const int duty = def->mode == BW_NEEDLE_ROLL_DUTY && def->duty > 0.0;
-  const double T = def->duty_period_s, turn = 2.0 * BW_PI * def->duty_turns;
+  /* a distance-based period P is P / u in time at the constant speed u > 0
+   * (u <= 0: nothing is slid forward, the tip does not spin) */
+  const int by_dist = def->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
+  const int duty = def->mode == BW_NEEDLE_ROLL_DUTY && def->duty > 0.0 &&
+                   !(by_dist && !(def->speed_m_s > 0.0));
+  const double T = !by_dist ? def->duty_period_s
+                   : duty    ? def->duty_period_m / def->speed_m_s
+                             : INFINITY;
+  const double turn = 2.0 * BW_PI * def->duty_turns;
   const double spin_fast = duty ? turn / (def->duty * T) : 0.0;
   long k = 0;              /* current duty period */
   int spinning = duty;     /* in the spin phase of period k */

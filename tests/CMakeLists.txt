@@ -53,6 +53,8 @@ bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
 bw_add_test(test_steer SOURCES test_steer.c LIBS burrow_cosim PkgConfig::GSL)
 bw_add_test(test_steer3d SOURCES test_steer3d.c LIBS burrow_app PkgConfig::GSL)
 target_include_directories(test_steer3d PRIVATE ${BW_APP_DIR})
+bw_add_test(test_spin3d SOURCES test_spin3d.c LIBS burrow_app)
+target_include_directories(test_spin3d PRIVATE ${BW_APP_DIR})
 
 # sweeps past one process: shards and merges, resume records (always), and
 # the same sweep over 2 and 3 MPI ranks with kills (when MPI is built in)

@@ -306,6 +306,51 @@ static void test_needle_sampling_invariance(void **state) {
   free(P);
 }
 
+/* a duty cycle counted in distance slid forward: at the constant speed
+ * u > 0 the period P m is P / u s, so the path is the time-based one with
+ * that period; at u <= 0 nothing is slid forward and the tip does not spin */
+static void test_needle_duty_distance(void **state) {
+  (void)state;
+  bw_needle_def a = bw_needle_default(), b;
+  a.mode = BW_NEEDLE_ROLL_DUTY;
+  a.duty = 0.4;
+  a.speed_m_s = 2.5e-3;
+  b = a;
+  a.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+  a.duty_period_m = 0.01;
+  b.duty_period_s = 0.01 / 2.5e-3;
+  bw_kin_point roll[2] = {{0.0, 0.3}, {9.0, -0.7}};
+  enum { N = 301 };
+  double t[N];
+  bw_needle_pose P[N], Q[N];
+  for (int i = 0; i < N; ++i) t[i] = 0.071 * i;
+  assert_int_equal(bw_needle_sample(&a, roll, 2, t, N, P, NULL, 0), BW_OK);
+  assert_int_equal(bw_needle_sample(&b, roll, 2, t, N, Q, NULL, 0), BW_OK);
+  double worst = 0.0;
+  for (int i = 0; i < N; ++i) {
+    for (int k = 0; k < 3; ++k) worst = fmax(worst, fabs(P[i].pos_m[k] - Q[i].pos_m[k]));
+    assert_true(fabs(P[i].psi_rad - Q[i].psi_rad) < 1e-9);
+  }
+  assert_true(worst < 1e-12);
+  /* psi after x metres: the spin phase is the first d P of each period */
+  assert_true(fabs(bw_needle_roll_at_slid(&a, roll, 2, 1.0, 0.002) -
+                   (0.3 + 2.0 * BW_PI * 0.002 / (0.4 * 0.01))) < 1e-12);
+  assert_true(fabs(bw_needle_roll_at_slid(&a, roll, 2, 1.0, 0.009) - (0.3 + 2.0 * BW_PI)) < 1e-12);
+  assert_true(fabs(bw_needle_roll_at_slid(&a, roll, 2, 10.0, 0.0313) -
+                   (-0.7 + 3.0 * 2.0 * BW_PI + 2.0 * BW_PI * 0.0013 / 0.004)) < 1e-9);
+  /* standing still or backing: no spin */
+  for (int q = 0; q < 2; ++q) {
+    a.speed_m_s = q ? -2.5e-3 : 0.0;
+    assert_int_equal(bw_needle_sample(&a, roll, 2, t, N, P, NULL, 0), BW_OK);
+    assert_true(P[N - 1].psi_rad == -0.7 && P[10].psi_rad == 0.3);
+  }
+  /* a distance-based period must be > 0 */
+  a.duty_period_m = 0.0;
+  char err[256];
+  assert_int_equal(bw_needle_sample(&a, roll, 2, t, N, P, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "duty_period_m"));
+}
+
 /* the bicycle and the needle with psi in {0, 180 deg} trace the same plane path */
 static void test_bicycle_needle_agree(void **state) {
   (void)state;
@@ -414,6 +459,7 @@ int main(void) {
       cmocka_unit_test(test_se3_subgroup),         cmocka_unit_test(test_needle_circle_closes),
       cmocka_unit_test(test_needle_spin_helix),    cmocka_unit_test(test_needle_duty_curvature),
       cmocka_unit_test(test_needle_sampling_invariance),
+      cmocka_unit_test(test_needle_duty_distance),
       cmocka_unit_test(test_bicycle_needle_agree), cmocka_unit_test(test_needle_pitch_plane),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -107,7 +107,13 @@ static void test_roll_shared_with_needle(void **state) {
   bw_needle_def n = bw_needle_default();
   bw_roll_to_needle(&r, &n);
   for (double t = 0.0; t < 2.0; t += 0.013)
-    assert_true(bw_roll_at(&r, t) == bw_needle_roll_at(&n, r.sched, r.nsched, t));
+    assert_true(bw_roll_at(&r, t, 0.0) == bw_needle_roll_at(&n, r.sched, r.nsched, t));
+  /* by distance: the same function of the distance slid */
+  r.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+  r.duty_period_m = 0.004;
+  bw_roll_to_needle(&r, &n);
+  for (double x = 0.0; x < 0.02; x += 1.3e-4)
+    assert_true(bw_roll_at(&r, 1.5, x) == bw_needle_roll_at_slid(&n, r.sched, r.nsched, 1.5, x));
   /* the motor loop: feed-forward plus gain, clamped at the rate limit */
   bw_tipmotor_def m = bw_tipmotor_default();
   assert_true(fabs(bw_tipmotor_rate(&m, 0.0, 0.01, 1.0) - (1.0 + 50.0 * 0.01)) < 1e-15);
@@ -247,7 +253,7 @@ static void test_tip_follows_schedule(void **state) {
     int settled = (t > 0.1 && t < 0.2) || (t > 0.9 && t < 1.0) || (t > 1.7 && t < 1.8) ||
                   (t > 2.5);
     if (settled) {
-      double tgt = bw_roll_at(&d.roll, t);
+      double tgt = bw_roll_at(&d.roll, t, s.slid_m);
       double err_rad = fabs(s.psi_rad - tgt);
       worst = fmax(worst, err_rad);
       ++checked;
@@ -287,7 +293,7 @@ static void test_tip_spin(void **state) {
     assert_int_equal(bw_robot_advance(r, 1, err, sizeof err), BW_OK);
     bw_robot_snapshot s;
     bw_robot_get_snapshot(r, &s);
-    worst = fmax(worst, fabs(s.psi_rad - bw_roll_at(&d.roll, s.t_s)));
+    worst = fmax(worst, fabs(s.psi_rad - bw_roll_at(&d.roll, s.t_s, s.slid_m)));
   }
   bw_robot_snapshot s;
   bw_robot_get_snapshot(r, &s);
@@ -295,6 +301,21 @@ static void test_tip_spin(void **state) {
                 s.t_s);
   assert_true(worst < 1.0 * deg);
   assert_true(s.psi_rad > 2.0 * BW_PI * 1.4); /* unwrapped: 1.5 turns */
+  bw_robot_free(r);
+  bw_engine_destroy(e);
+  /* a duty cycle counted in distance slid: a held shell slides nothing, so
+   * the tip does not spin */
+  e = world(1e-4, 1);
+  d.roll.mode = BW_NEEDLE_ROLL_DUTY;
+  d.roll.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+  d.roll.duty_period_m = 0.01;
+  d.roll.duty = 0.5;
+  r = build(e, &d);
+  hold_shell(r);
+  assert_int_equal(bw_robot_advance(r, 5000, err, sizeof err), BW_OK);
+  bw_robot_get_snapshot(r, &s);
+  print_message("distance duty, shell held: slid %.3g m, psi %.3g rad, target %.3g rad\n", s.slid_m, s.psi_rad, s.psi_target_rad);
+  assert_true(s.slid_m < 1e-20 && fabs(s.psi_rad) < 1e-9 && fabs(s.psi_target_rad) < 1e-20);
   bw_robot_free(r);
   bw_engine_destroy(e);
 }

@@ -5,6 +5,7 @@
 #define BW_TEST_SPEC_H
 
 #include <stdarg.h>
+#include <stdio.h>
 
 #include "scenario.h"
 
@@ -19,6 +20,17 @@ static void spec_with(bw_spec *s, ...) {
     if (st != BW_OK) fail_msg("%s: %s", a, err);
   }
   va_end(ap);
+}
+
+/* one "section.key=value" override, printf-style (inline: not every test uses it) */
+static inline void set(bw_spec *s, const char *fmt, ...) {
+  char buf[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  bw_status st = bw_scenario_set(s, buf, err, sizeof err);
+  if (st != BW_OK) fail_msg("%s: %s", buf, err);
 }
 
 #endif

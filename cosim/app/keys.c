@@ -142,8 +142,11 @@ static const bw_key keys[] = {
       "constant spin rate of the tip (0 = no spin)"),
     K(steering, spin_period_s, BW_KEY_REAL, "s", "0", NONNEG, NULL,
       "duty-cycled spinning: period (0 = off)"),
+    K(steering, spin_period_m, BW_KEY_REAL, "m", "0", NONNEG, NULL,
+      "duty-cycled spinning by distance: period in metres slid forward (0 = off; excludes "
+      "spin_period_s); the tip turns only while the robot slides forward"),
     K(steering, spin_duty, BW_KEY_REAL, "", "0", R(0.0, 1.0, 0, 0), NULL,
-      "duty-cycled spinning: fraction of each period spent spinning"),
+      "duty-cycled spinning: fraction of each period (time or distance) spent spinning"),
 
     K(reduced, speed_m_s, BW_KEY_REAL, "m/s", "", NONE, NULL,
       "forward speed of the kinematic models (unset: the thrust model's mean velocity)"),
@@ -174,6 +177,9 @@ static const bw_key keys[] = {
       "voxel edge of the disturbed-soil map (disturbed.bt)"),
     K(cosim, medium_every, BW_KEY_INT, "", "40", R(1.0, 1e6, 0, 0), NULL,
       "time steps between evaluations of the medium (axial bounds, drive wrench) at the current pose"),
+    K(cosim, medium_every_deg, BW_KEY_REAL, "deg", "2", POS, NULL,
+      "the medium is also evaluated whenever the tip's roll moved this much since the last "
+      "evaluation (a spinning tip)"),
     K(cosim, bounds_every, BW_KEY_INT, "", "400", R(1.0, 1e6, 0, 0), NULL,
       "time steps between refreshes of the shell's lateral and angular stick bounds (rft)"),
     K(cosim, hold_n, BW_KEY_REAL, "N", "100", NONNEG, NULL,

@@ -117,6 +117,7 @@ typedef struct {
     char schedule[BW_STR_MAX];   /* "t:psi_deg, ..." roll schedule (overrides roll_deg) */
     double spin_deg_s;           /* constant spin rate of the tip, deg/s */
     double spin_period_s;        /* duty-cycled spinning period (0 = off), s */
+    double spin_period_m;        /* the same counted in distance slid (0 = off), m */
     double spin_duty;            /* fraction of each period spent spinning, - */
   } steering;
   struct {
@@ -176,6 +177,7 @@ typedef struct {
     double mesh_edge_m;      /* target edge of the robot mesh the medium sees, m */
     double disturbed_res_m;  /* voxel edge of the disturbed-soil map, m */
     int medium_every;        /* steps between refreshes of the axial bounds and drive wrench */
+    double medium_every_deg; /* and whenever the tip's roll moved this much, deg */
     int bounds_every;        /* steps between refreshes of the lateral/angular stick bounds */
     double hold_n;           /* paper law: lateral holding force bound, N */
     double hold_nm;          /* paper law: angular holding moment bound, N m */

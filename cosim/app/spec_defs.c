@@ -461,14 +461,26 @@ bw_status bw_spec_roll_schedule(const bw_spec *s, bw_kin_point *pts, int cap, in
   return BW_OK;
 }
 
-/* steering.spin_deg_s / spin_period_s / spin_duty as the roll's mode */
+/* steering.spin_deg_s / spin_period_s / spin_period_m / spin_duty as the
+ * roll's mode */
 static bw_status spec_roll_mode(const bw_spec *s, bw_roll_def *roll, char *err, size_t errlen) {
-  if (s->steering.spin_period_s > 0 && s->steering.spin_deg_s != 0)
-    return bw_spec_key_error(s, "steering", "spin_period_s", err, errlen,
+  if (s->steering.spin_period_m > 0 && s->steering.spin_period_s > 0)
+    return bw_spec_key_error(s, "steering", "spin_period_m", err, errlen,
+                             "a duty cycle counts time (steering.spin_period_s) or distance "
+                             "(steering.spin_period_m), not both");
+  const char *period = s->steering.spin_period_m > 0 ? "spin_period_m" : "spin_period_s";
+  if ((s->steering.spin_period_s > 0 || s->steering.spin_period_m > 0) &&
+      s->steering.spin_deg_s != 0)
+    return bw_spec_key_error(s, "steering", period, err, errlen,
                              "duty-cycled spinning and steering.spin_deg_s exclude each other");
-  if (s->steering.spin_period_s > 0) {
+  if (s->steering.spin_period_s > 0 || s->steering.spin_period_m > 0) {
     roll->mode = BW_NEEDLE_ROLL_DUTY;
-    roll->duty_period_s = s->steering.spin_period_s;
+    if (s->steering.spin_period_m > 0) {
+      roll->duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+      roll->duty_period_m = s->steering.spin_period_m;
+    } else {
+      roll->duty_period_s = s->steering.spin_period_s;
+    }
     roll->duty = s->steering.spin_duty;
   } else if (s->steering.spin_deg_s != 0) {
     roll->mode = BW_NEEDLE_ROLL_SPIN;
@@ -571,6 +583,7 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   d->duration_s = s->sim.duration_s;
   d->sample_hz = s->sim.sample_hz;
   d->medium_every = s->cosim.medium_every;
+  d->medium_every_deg = s->cosim.medium_every_deg;
   d->bounds_every = s->cosim.bounds_every;
   d->hold_n = s->cosim.hold_n;
   d->hold_nm = s->cosim.hold_nm;
@@ -673,7 +686,8 @@ bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summar
   int nroll;
   bw_status st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen);
   if (st != BW_OK) return st;
-  int spinning = s->steering.spin_deg_s != 0 || s->steering.spin_period_s > 0;
+  int spinning = s->steering.spin_deg_s != 0 || s->steering.spin_period_s > 0 ||
+                 s->steering.spin_period_m > 0;
   return bw_run_fit_segments(roll, nroll, spinning, s->robot.constraint_length_m, t, sum, err,
                              errlen);
 }

@@ -74,6 +74,8 @@ typedef struct {
   double sample_hz;       /* trajectory samples per second, > 0 (default 1000) */
   int medium_every;       /* steps between medium refreshes (axial bounds, drive), >= 1
                              (default 40) */
+  double medium_every_deg; /* and whenever the tip's roll moved by this much since the
+                             last refresh, deg, > 0 (default 2) */
   int bounds_every;       /* steps between lateral/angular bound refreshes, >= 1
                              (default 400) */
   double hold_n;          /* paper law: lateral holding bound, N, >= 0 (default 100) */

@@ -74,6 +74,9 @@ typedef struct {
   double duty_period_s;     /* DUTY: period T, s, > 0 (default 1) */
   double duty;              /* DUTY: spinning fraction in [0, 1] (default 0.5) */
   int duty_turns;           /* DUTY: full turns per spin phase, >= 1 (default 1) */
+  bw_needle_duty_basis duty_basis; /* DUTY: the period in time (default) or in distance
+                                      slid forward (kinematics.h) */
+  double duty_period_m;     /* DUTY by distance: period P, m slid forward, > 0 (default 0.02) */
 } bw_roll_def;
 
 bw_roll_def bw_roll_default(void);
@@ -81,9 +84,11 @@ bw_roll_def bw_roll_default(void);
 /* BW_OK, or BW_EINPUT naming the bad field */
 bw_status bw_roll_check(const bw_roll_def *d, char *err, size_t errlen);
 
-/* the roll target psi(t), rad, not wrapped (spin accumulates): the held
- * schedule value plus the spin part, through bw_needle_roll_at */
-double bw_roll_at(const bw_roll_def *d, double t_s);
+/* the roll target psi, rad, not wrapped (spin accumulates), at time t_s
+ * after slid_m metres slid forward: the held schedule
+ * value plus the spin part, through bw_needle_roll_at_slid (a time-based
+ * roll ignores slid_m) */
+double bw_roll_at(const bw_roll_def *d, double t_s, double slid_m);
 
 /* the same roll as the needle model's inputs: copies mode, spin and duty
  * fields into *needle (its other fields are left as they are) */

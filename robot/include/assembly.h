@@ -212,6 +212,7 @@ typedef struct {
   double inner_friction_n;/* friction on the shell from the inner mass in the last step, N */
   double psi_rad;         /* tip roll relative to the shell, unwrapped, rad */
   double psi_target_rad;  /* the controller's target in the last pre_step, rad */
+  double slid_m;          /* distance the shell slid forward (+e) so far, m */
   int shell_stuck;        /* 1: shell velocity along e is zero (|v1| <= 1e-12 m/s) */
   int inner_stuck;        /* 1: the inner mass stuck to the shell in the last step */
   bw_robot_state_code code;

@@ -84,6 +84,14 @@ typedef enum {
   BW_NEEDLE_ROLL_DUTY      /* duty-cycled spinning on top of the schedule (below) */
 } bw_needle_roll_mode;
 
+/* what a duty cycle's period counts: time, or distance slid forward along
+ * the axis (toward the nose: the needle literature's duty cycle over
+ * insertion depth) */
+typedef enum {
+  BW_NEEDLE_DUTY_TIME = 0,
+  BW_NEEDLE_DUTY_DISTANCE
+} bw_needle_duty_basis;
+
 typedef struct {
   double curvature_per_m; /* kappa = tan(phi0)/L, 1/m (default tan(22 deg)/0.2 = 2.0203) */
   double speed_m_s;       /* u1, forward speed along +x body, m/s, any sign (default 1e-3) */
@@ -95,6 +103,11 @@ typedef struct {
                              effective curvature is (1 - d) kappa toward the held angle */
   int duty_turns;         /* BW_NEEDLE_ROLL_DUTY: full turns per spin phase, >= 1 (default 1);
                              the spin rate is 2 pi turns / (d T) */
+  bw_needle_duty_basis duty_basis; /* BW_NEEDLE_ROLL_DUTY: what the period counts (default
+                             TIME: duty_period_s); DISTANCE: duty_period_m slid forward, the
+                             tip spinning for the first d of it, so at the speed u > 0 the
+                             period in time is duty_period_m / u (u <= 0: no spin) */
+  double duty_period_m;   /* BW_NEEDLE_ROLL_DUTY, DISTANCE: period P, m slid, > 0 (default 0.02) */
   double pos0_m[3];       /* start position of the body origin, world, m (default 0) */
   double quat0[4];        /* start orientation body -> world, (w, x, y, z) (default identity) */
 } bw_needle_def;
@@ -118,6 +131,12 @@ bw_needle_def bw_needle_default(void);
  * NULL with nroll = 0: psi = 0 plus spin) */
 double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
                          double t_s);
+
+/* the same after slid_m metres slid forward (>= 0): the schedule and a
+ * time-based spin by t_s, a distance-based duty cycle by slid_m
+ * (bw_needle_roll_at is this with slid_m = max(speed_m_s, 0) t_s) */
+double bw_needle_roll_at_slid(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                              double t_s, double slid_m);
 
 /* Sample the needle path at times t_s[0..nt-1] (nondecreasing, >= 0, s) under the
  * roll schedule roll[0..nroll-1] (angles in rad, times strictly increasing; roll
