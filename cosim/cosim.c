@@ -315,10 +315,8 @@ static bw_status get_frame(const bw_cosim *c, frame *f) {
    * ~2e-8 rad, past the leading test's tolerance (media.h), and under rft the
    * tip's round facets would then lead under pure axial motion and double the
    * axial resistance (docs/cosim.md, the duty-cycled spin) */
-  bw_robot_snapshot rs;
-  bw_status st = bw_robot_get_snapshot(c->r, &rs);
-  if (st != BW_OK) return st;
-  const double cp = cos(rs.psi_rad), sp = sin(rs.psi_rad), *Rs = f->pose[PART_SHELL].rot;
+  const double psi = bw_robot_tip_roll(c->r);
+  const double cp = cos(psi), sp = sin(psi), *Rs = f->pose[PART_SHELL].rot;
   double *Rt = f->pose[PART_TIP].rot;
   for (int i = 0; i < 3; ++i) {
     f->pose[PART_TIP].pos_m[i] = f->pose[PART_SHELL].pos_m[i];
@@ -625,14 +623,12 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   /* the medium is refreshed every medium_every steps and, for a turning
    * tip, whenever its roll moved by medium_every_deg since the last refresh
    * (the roll is part of the pose: a spinning tip turns degrees per step) */
-  bw_robot_snapshot rs;
-  if ((st = bw_robot_get_snapshot(c->r, &rs)) != BW_OK)
-    return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
+  const double psi = bw_robot_tip_roll(c->r);
   const int refresh = c->step % c->def.medium_every == 0 ||
-                      fabs(rs.psi_rad - c->psi_refresh_rad) >= c->def.medium_every_deg * BW_DEG;
+                      fabs(psi - c->psi_refresh_rad) >= c->def.medium_every_deg * BW_DEG;
   if (refresh) {
     if ((st = refresh_medium(c, &f, err, errlen)) != BW_OK) return st;
-    c->psi_refresh_rad = rs.psi_rad;
+    c->psi_refresh_rad = psi;
   }
   /* the shell's axial velocity at the start of the step picks the drive */
   double u = dot3(f.tw[PART_SHELL].v_m_s, f.e[0]);

@@ -390,6 +390,11 @@ fail:
   return st;
 }
 
+/* a duty cycle counted in distance slid forward */
+static int roll_by_distance(const bw_roll_def *d) {
+  return d->mode == BW_NEEDLE_ROLL_DUTY && d->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
+}
+
 /* the shell's velocity along its own axis, m/s */
 static double shell_axial_speed(const bw_robot *r) {
   bw_engine_body_state s;
@@ -418,7 +423,7 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
   /* tip motor: position loop with the target's rate fed forward (a
    * distance-based duty cycle advances with the distance slid forward: its
    * rate is the one at the shell's current axial speed) */
-  double ds = fmax(shell_axial_speed(r), 0.0) * dt;
+  double ds = roll_by_distance(&d->roll) ? fmax(shell_axial_speed(r), 0.0) * dt : 0.0;
   double tgt = bw_roll_at(&d->roll, t, r->slid_m), tgt1 = bw_roll_at(&d->roll, t + dt, r->slid_m + ds);
   r->psi_target_rad = tgt;
   double w = bw_tipmotor_rate(&d->tip_motor, r->psi_rad, tgt, (tgt1 - tgt) / dt);
@@ -443,7 +448,10 @@ static void after_step(bw_robot *r, double f, int stuck) {
   da -= 2.0 * BW_PI * floor(da / (2.0 * BW_PI) + 0.5);
   r->psi_rad += da;
   r->hinge_last_rad = a;
-  r->slid_m += fmax(shell_axial_speed(r), 0.0) * bw_engine_dt(r->e);
+  /* the distance slid forward (what a distance-based duty cycle counts; kept
+   * only for one: it costs a body read per step) */
+  if (roll_by_distance(&r->def.roll))
+    r->slid_m += fmax(shell_axial_speed(r), 0.0) * bw_engine_dt(r->e);
 }
 
 static bw_status step_friction(bw_robot *r, char *err, size_t errlen);
@@ -544,6 +552,8 @@ bw_status bw_robot_stick_enable(bw_robot *r, int on) {
 bw_engine_stick bw_robot_stick(const bw_robot *r) {
   return r ? r->stick : (bw_engine_stick){-1};
 }
+
+double bw_robot_tip_roll(const bw_robot *r) { return r ? r->psi_rad : 0.0; }
 
 bw_status bw_robot_get_snapshot(const bw_robot *r, bw_robot_snapshot *o) {
   if (!r || !o) return BW_EINPUT;

@@ -212,13 +212,18 @@ typedef struct {
   double inner_friction_n;/* friction on the shell from the inner mass in the last step, N */
   double psi_rad;         /* tip roll relative to the shell, unwrapped, rad */
   double psi_target_rad;  /* the controller's target in the last pre_step, rad */
-  double slid_m;          /* distance the shell slid forward (+e) so far, m */
+  double slid_m;          /* distance the shell slid forward (+e) so far, m (kept for a
+                             roll duty cycle counted in distance; 0 otherwise) */
   int shell_stuck;        /* 1: shell velocity along e is zero (|v1| <= 1e-12 m/s) */
   int inner_stuck;        /* 1: the inner mass stuck to the shell in the last step */
   bw_robot_state_code code;
 } bw_robot_snapshot;
 
 bw_status bw_robot_get_snapshot(const bw_robot *r, bw_robot_snapshot *out);
+
+/* the tip's roll relative to the shell, unwrapped, rad (the snapshot's
+ * psi_rad without the rest of it); 0 for NULL */
+double bw_robot_tip_roll(const bw_robot *r);
 
 /* robot + engine state save/restore (the robot's own state: unwrapped psi,
  * stuck flags, controller memory, plus bw_engine_save) */
