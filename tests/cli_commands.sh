@@ -28,6 +28,11 @@ expect 2 "dup.ini:3: actuator.freq_hz = 6: duplicated key \(first set at line 2\
 expect 2 "--set actuator.freq_hz: expected section.key=value" -- thrust --set actuator.freq_hz --out o
 expect 2 "--set: actuator.fmax_n = -1: must be >= 0" -- thrust --set actuator.fmax_n=-1 --out o
 expect 2 "unknown option '--frob'" -- thrust --frob
+expect 2 "--set: steering.spin_period_m = 0.02: a duty cycle counts time \(steering.spin_period_s\) or distance" -- path --set steering.spin_period_m=0.02 --set steering.spin_period_s=1 --out o
+# a duty cycle over 20 mm slid forward at 10 mm/s is the one over 2 s (the needle model)
+"$burrow" path --quiet --set steering.spin_period_m=0.02 --set steering.spin_duty=0.5 --set reduced.speed_m_s=0.01 --set sim.duration_s=4 --set output.plots=false --out pm > /dev/null 2>&1
+"$burrow" path --quiet --set steering.spin_period_s=2 --set steering.spin_duty=0.5 --set reduced.speed_m_s=0.01 --set sim.duration_s=4 --set output.plots=false --out ps > /dev/null 2>&1
+if [ -s pm/path.csv ] && cmp -s pm/path.csv ps/path.csv; then ok; else bad "spin_period_m = 0.02 at 0.01 m/s differs from spin_period_s = 2"; fi
 expect 2 "missing SCENARIO.ini" -- run
 printf '[steering]\nschedule = 0:0, 10\n' > sched.ini
 expect 2 "sched.ini:2: steering.schedule = 0:0, 10: expected" -- run sched.ini --out o
