@@ -424,7 +424,8 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
    * distance-based duty cycle advances with the distance slid forward: its
    * rate is the one at the shell's current axial speed) */
   double ds = roll_by_distance(&d->roll) ? fmax(shell_axial_speed(r), 0.0) * dt : 0.0;
-  double tgt = bw_roll_at(&d->roll, t, r->slid_m), tgt1 = bw_roll_at(&d->roll, t + dt, r->slid_m + ds);
+  double tgt = bw_roll_at(&d->roll, t, r->slid_m);
+  double tgt1 = bw_roll_at(&d->roll, t + dt, r->slid_m + ds);
   r->psi_target_rad = tgt;
   double w = bw_tipmotor_rate(&d->tip_motor, r->psi_rad, tgt, (tgt1 - tgt) / dt);
   st = bw_engine_hinge_motor(r->e, r->hinge, w, d->tip_motor.max_torque_nm);
