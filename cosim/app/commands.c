@@ -817,6 +817,13 @@ int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o) {
     printf("psi_deg  k2_fwd  k3_fwd  (1/m; the nose turns toward k3 e2 - k2 e3)\n");
     for (int i = 0; i < n; ++i)
       printf("%7.1f %8.4f %8.4f\n", psi[i], R[10 * i + 2], R[10 * i + 3]);
+    /* on an even grid over a turn: the mean <k>, what constant spin turns at
+     * (docs/cosim.md, the spinning tip) */
+    if (fabs(n * step - 360.0) < 1e-9) {
+      double m2 = 0.0, m3 = 0.0;
+      for (int i = 0; i < n; ++i) m2 += R[10 * i + 2] / n, m3 += R[10 * i + 3] / n;
+      printf("   mean %8.4f %8.4f  (<k> over a turn: constant spin's turn vector)\n", m2, m3);
+    }
     printf("results: %s/{steer.csv%s}\n", dir, s.output.plots ? ", steer_polar.png" : "");
   }
   free(buf);
