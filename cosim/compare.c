@@ -1,6 +1,7 @@
-/* cosim/compare.c — two paths side by side: the position and heading error
- * over time, and the needle model's curvature and speed fitted to a path by
- * nonlinear least squares over the whole 3D path (cosim.h) */
+/* cosim/compare.c — two paths side by side: the position (of one material
+ * point) and heading error over time, and the needle model's curvature (or the
+ * tabulated model's scale) and speed fitted to a path by nonlinear least
+ * squares over the whole 3D path (cosim.h) */
 #include "cosim.h"
 
 #include <gsl/gsl_errno.h>
@@ -24,34 +25,39 @@ static double angle_deg(const double a[3], const double b[3]) {
   return atan2(s, a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / BW_DEG;
 }
 
-bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double *err_m, double *heading_deg,
-                          bw_path_diff *out, char *err, size_t errlen) {
+bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
+                          double *heading_deg, bw_path_diff *out, char *err, size_t errlen) {
   memset(out, 0, sizeof *out);
   if (a->n < 1 || b->n < 1)
     return bw_errorf(BW_EINPUT, err, errlen, "path compare: a path has no samples");
+  if (!isfinite(point_x_m))
+    return bw_errorf(BW_EINPUT, err, errlen, "path compare: the compared point %g m is not finite", point_x_m);
   double tend = fmin(a->t[a->n - 1], b->t[b->n - 1]);
   int j = 0, n = 0;
   double sum2 = 0;
   for (int i = 0; i < a->n && a->t[i] <= tend + 1e-12; ++i) {
     double t = a->t[i];
     while (j + 1 < b->n - 1 && b->t[j + 1] <= t) ++j;
-    double p[3], eb[3], ea[3];
+    double p[3], eb[3], ea[3], pa[3];
     if (b->n == 1 || b->t[j + 1] <= b->t[j]) {
-      memcpy(p, &b->pos[3 * j], sizeof p);
+      bw_traj_point(b, j, point_x_m, p);
       quat_axis(&b->quat[4 * j], eb);
     } else {
       double u = (t - b->t[j]) / (b->t[j + 1] - b->t[j]);
       u = u < 0 ? 0 : u > 1 ? 1 : u;
-      double e0[3], e1[3];
+      double e0[3], e1[3], p0[3], p1[3];
       quat_axis(&b->quat[4 * j], e0);
       quat_axis(&b->quat[4 * (j + 1)], e1);
+      bw_traj_point(b, j, point_x_m, p0);
+      bw_traj_point(b, j + 1, point_x_m, p1);
       for (int k = 0; k < 3; ++k) {
-        p[k] = (1 - u) * b->pos[3 * j + k] + u * b->pos[3 * (j + 1) + k];
+        p[k] = (1 - u) * p0[k] + u * p1[k];
         eb[k] = (1 - u) * e0[k] + u * e1[k];
       }
     }
-    quat_axis(&a->quat[4 * i], ea);
-    double d[3] = {a->pos[3 * i] - p[0], a->pos[3 * i + 1] - p[1], a->pos[3 * i + 2] - p[2]};
+    bw_traj_point(a, i, point_x_m, pa);
+  quat_axis(&a->quat[4 * i], ea);
+    double d[3] = {pa[0] - p[0], pa[1] - p[1], pa[2] - p[2]};
     double e = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     double h = angle_deg(ea, eb); /* atan2 of cross and dot: eb need not be unit */
     if (err_m) err_m[n] = e;
@@ -74,24 +80,33 @@ bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double *err_m, dou
 typedef struct {
   const bw_reduced_def *d;
   const bw_traj *ref;
-  double kscale, vscale; /* the parameters are (+-kappa / kscale, v / vscale): the needle
-                            model's kappa >= 0, and the sum of squares is even in the first */
+  double point_x_m;
+  double kscale, vscale; /* the parameters are (+-k / kscale, v / vscale), k the needle's
+                            kappa or the table's lambda (>= 0: the sum of squares is even
+                            in the first) */
+  double *ref_point;     /* ref's compared point at each sample (n x 3) */
   bw_needle_pose *pose;
 } fit_ctx;
 
 static int fit_residual(const gsl_vector *x, void *params, gsl_vector *f) {
   fit_ctx *c = params;
   bw_needle_def nd = c->d->needle;
-  nd.curvature_per_m = fabs(gsl_vector_get(x, 0)) * c->kscale;
+  double k = fabs(gsl_vector_get(x, 0)) * c->kscale;
+  if (nd.table) nd.table_scale = k;
+  else nd.curvature_per_m = k;
   nd.speed_m_s = gsl_vector_get(x, 1) * c->vscale;
   const bw_kin_point zero = {0.0, 0.0};
   const bw_kin_point *roll = c->d->nroll > 0 && c->d->roll ? c->d->roll : &zero;
   int nroll = c->d->nroll > 0 && c->d->roll ? c->d->nroll : 1;
   if (bw_needle_sample(&nd, roll, nroll, c->ref->t, c->ref->n, c->pose, NULL, 0) != BW_OK)
     return GSL_EDOM;
-  for (int i = 0; i < c->ref->n; ++i)
-    for (int k = 0; k < 3; ++k)
-      gsl_vector_set(f, (size_t)(3 * i + k), c->pose[i].pos_m[k] - c->ref->pos[3 * i + k]);
+  for (int i = 0; i < c->ref->n; ++i) {
+    double e[3];
+    quat_axis(c->pose[i].quat, e);
+    for (int q = 0; q < 3; ++q)
+      gsl_vector_set(f, (size_t)(3 * i + q),
+                     c->pose[i].pos_m[q] + c->point_x_m * e[q] - c->ref_point[3 * i + q]);
+  }
   return GSL_SUCCESS;
 }
 
@@ -107,17 +122,28 @@ static void fit_stats(const gsl_vector *f, int n, double *rms, double *max) {
   if (max) *max = sqrt(mx);
 }
 
-bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double kappa0, double v0,
-                             bw_needle_fit *out, char *err, size_t errlen) {
+bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
+                             double k0, double v0, bw_needle_fit *out, char *err, size_t errlen) {
   memset(out, 0, sizeof *out);
+  const int tab = d->needle.table != NULL;
+  out->tabulated = tab;
+  out->curvature_per_m = out->table_scale = NAN;
+  out->curvature0_per_m = tab ? NAN : k0;
+  out->table_scale0 = tab ? k0 : NAN;
+  out->speed0_m_s = v0;
   if (ref->n < 3)
     return bw_errorf(BW_EINPUT, err, errlen, "needle fit: the path has %d samples (need 3)", ref->n);
-  if (!isfinite(kappa0) || !isfinite(v0) || v0 == 0)
-    return bw_errorf(BW_EINPUT, err, errlen, "needle fit: bad starting guess kappa %g 1/m, speed %g m/s",
-                     kappa0, v0);
-  fit_ctx c = {d, ref, fmax(fabs(kappa0), 1.0), fabs(v0), NULL};
+  if (!isfinite(k0) || !isfinite(v0) || v0 == 0 || !isfinite(point_x_m))
+    return bw_errorf(BW_EINPUT, err, errlen, "needle fit: bad starting guess %s %g, speed %g m/s (point %g m)",
+                     tab ? "scale" : "kappa (1/m)", k0, v0, point_x_m);
+  fit_ctx c = {d, ref, point_x_m, fmax(fabs(k0), 1.0), fabs(v0), NULL, NULL};
   c.pose = malloc(sizeof *c.pose * (size_t)ref->n);
-  if (!c.pose) return bw_errorf(BW_ENOMEM, err, errlen, "needle fit: out of memory");
+  c.ref_point = malloc(sizeof(double) * 3 * (size_t)ref->n);
+  if (!c.pose || !c.ref_point) {
+    free(c.pose), free(c.ref_point);
+    return bw_errorf(BW_ENOMEM, err, errlen, "needle fit: out of memory");
+  }
+  for (int i = 0; i < ref->n; ++i) bw_traj_point(ref, i, point_x_m, &c.ref_point[3 * i]);
   const size_t nres = 3 * (size_t)ref->n;
   gsl_error_handler_t *old = gsl_set_error_handler_off();
   gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
@@ -136,10 +162,8 @@ bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double
   fdf.n = nres;
   fdf.p = 2;
   fdf.params = &c;
-  gsl_vector_set(x, 0, kappa0 / c.kscale);
+  gsl_vector_set(x, 0, k0 / c.kscale);
   gsl_vector_set(x, 1, v0 / c.vscale);
-  out->curvature0_per_m = kappa0;
-  out->speed0_m_s = v0;
   if (gsl_multifit_nlinear_init(x, &fdf, w) != GSL_SUCCESS) {
     st = bw_errorf(BW_EINPUT, err, errlen, "needle fit: the needle model fails at the starting guess");
     goto done;
@@ -148,7 +172,9 @@ bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double
   int info = 0;
   int gs = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 0.0, NULL, NULL, &info, w);
   const gsl_vector *xb = gsl_multifit_nlinear_position(w);
-  out->curvature_per_m = fabs(gsl_vector_get(xb, 0)) * c.kscale;
+  double k = fabs(gsl_vector_get(xb, 0)) * c.kscale;
+  if (tab) out->table_scale = k;
+  else out->curvature_per_m = k;
   out->speed_m_s = gsl_vector_get(xb, 1) * c.vscale;
   out->iterations = (int)gsl_multifit_nlinear_niter(w);
   out->converged = gs == GSL_SUCCESS;
@@ -167,5 +193,6 @@ done:
   if (w) gsl_multifit_nlinear_free(w);
   gsl_set_error_handler(old);
   free(c.pose);
+  free(c.ref_point);
   return st;
 }

@@ -939,6 +939,26 @@ bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *res
   return st;
 }
 
+bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
+                             size_t errlen) {
+  if (!row) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
+  double r[4];
+  bw_status st = bw_cosim_steer_now(c, 0, r, residual_n, err, errlen);
+  if (st != BW_OK) return st;
+  bw_robot_snapshot rs;
+  if ((st = bw_robot_get_snapshot(c->r, &rs)) != BW_OK)
+    return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
+  /* v(origin) = v(ref) + w x (origin - ref), origin - ref = -x_ref e1, and
+   * (k2 e2 + k3 e3) x e1 = k3 e2 - k2 e3 */
+  row->psi_rad = rs.psi_rad;
+  row->speed = 1.0;
+  row->slip[0] = r[0] - c->ref_x_m * r[3];
+  row->slip[1] = r[1] + c->ref_x_m * r[2];
+  row->turn[0] = r[2];
+  row->turn[1] = r[3];
+  return BW_OK;
+}
+
 bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
                                 size_t errlen) {
   if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");

@@ -31,6 +31,23 @@ bw_status bw_traj_alloc(bw_traj *t, int cap, char *err, size_t errlen) {
   return BW_OK;
 }
 
+void bw_traj_point(const bw_traj *t, int i, double x_m, double p[3]) {
+  const double *q = &t->quat[4 * i], *o = &t->pos[3 * i];
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  double e[3] = {1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)};
+  for (int k = 0; k < 3; ++k) p[k] = o[k] + x_m * e[k];
+}
+
+double bw_traj_point_length(const bw_traj *t, double x_m) {
+  double len = 0, a[3], b[3];
+  for (int i = 0; i < t->n; ++i) {
+    bw_traj_point(t, i, x_m, b);
+    if (i > 0) len += sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
+    memcpy(a, b, sizeof a);
+  }
+  return len;
+}
+
 void bw_traj_free(bw_traj *t) {
   free(t->t);
   free(t->pos);

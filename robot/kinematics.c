@@ -172,7 +172,33 @@ bw_needle_def bw_needle_default(void) {
   for (int i = 0; i < 3; ++i) d.pos0_m[i] = 0.0;
   d.quat0[0] = 1.0;
   d.quat0[1] = d.quat0[2] = d.quat0[3] = 0.0;
+  d.table = NULL;
+  d.ntable = 0;
+  d.table_scale = 1.0;
   return d;
+}
+
+void bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out) {
+  const bw_needle_twist *t = def->table;
+  int n = def->ntable;
+  *out = t[0];
+  out->psi_rad = psi_rad;
+  if (n == 1) return;
+  /* psi into [psi_0, psi_0 + 2 pi), then the row at or before it */
+  double a = psi_rad - t[0].psi_rad, per = 2.0 * BW_PI;
+  a -= per * floor(a / per);
+  if (a >= per) a = 0.0;
+  double x = t[0].psi_rad + a;
+  int i = 0;
+  while (i + 1 < n && t[i + 1].psi_rad <= x) ++i;
+  const bw_needle_twist *lo = &t[i], *hi = &t[(i + 1) % n];
+  double x1 = i + 1 < n ? hi->psi_rad : t[0].psi_rad + per;
+  double u = (x - lo->psi_rad) / (x1 - lo->psi_rad);
+  out->speed = (1.0 - u) * lo->speed + u * hi->speed;
+  for (int k = 0; k < 2; ++k) {
+    out->slip[k] = (1.0 - u) * lo->slip[k] + u * hi->slip[k];
+    out->turn[k] = (1.0 - u) * lo->turn[k] + u * hi->turn[k];
+  }
 }
 
 static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) {
@@ -210,6 +236,23 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
   for (int i = 0; i < 3; ++i)
     if (!isfinite(d->pos0_m[i]))
       return bw_errorf(BW_EINPUT, err, errlen, "needle: pos0_m must be finite");
+  if (d->table) {
+    if (d->ntable < 1)
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table with %d rows", d->ntable);
+    if (!isfinite(d->table_scale))
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: table_scale must be finite");
+    for (int i = 0; i < d->ntable; ++i) {
+      const bw_needle_twist *r = &d->table[i];
+      if (!isfinite(r->psi_rad) || !isfinite(r->slip[0]) || !isfinite(r->slip[1]) ||
+          !isfinite(r->turn[0]) || !isfinite(r->turn[1]) || !(r->speed >= 0) || !isfinite(r->speed))
+        return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table row %d is not finite "
+                         "(or its speed negative)", i);
+      if (i > 0 && !(r->psi_rad > d->table[i - 1].psi_rad))
+        return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table psi must increase (row %d)", i);
+    }
+    if (!(d->table[d->ntable - 1].psi_rad < d->table[0].psi_rad + 2.0 * BW_PI))
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table spans 2 pi or more");
+  }
   return BW_OK;
 }
 
@@ -354,8 +397,33 @@ static void fill_pose(const double R[9], const double p[3], double t, double psi
 
 /* one constant-input segment: body pose (R, p) with roll psi0 and roll rate
  * psidot over dt; returns the new body pose (R, p) */
+/* the tabulated model's segment: the body twist of the table in the body
+ * frame, psi stepped by at most BW_NEEDLE_TABLE_DPSI per piece */
+static void table_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
+                          double R[9], double p[3]) {
+  int n = (int)ceil(fabs(psidot * dt) / BW_NEEDLE_TABLE_DPSI - 1e-12);
+  if (n < 1) n = 1;
+  double h = dt / n, lam = d->table_scale;
+  for (int j = 0; j < n; ++j) {
+    bw_needle_twist r;
+    bw_needle_twist_at(d, psi0 + psidot * (j + 0.5) * h, &r);
+    double u = d->speed_m_s * r.speed;
+    double v[3] = {u, lam * u * r.slip[0], lam * u * r.slip[1]};
+    double w[3] = {0.0, lam * u * r.turn[0], lam * u * r.turn[1]};
+    double dR[9], dp[3];
+    bw_needle_se3_exp(v, w, h, dR, dp);
+    for (int k = 0; k < 3; ++k) p[k] += R[3 * k] * dp[0] + R[3 * k + 1] * dp[1] + R[3 * k + 2] * dp[2];
+    mat_mul(R, dR, R);
+    orthonormalise(R);
+  }
+}
+
 static void needle_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
                            double R[9], double p[3]) {
+  if (d->table) {
+    table_segment(d, psi0, psidot, dt, R, p);
+    return;
+  }
   double u = d->speed_m_s;
   double v[3] = {u, 0.0, 0.0}, w[3] = {psidot, 0.0, d->curvature_per_m * u};
   double dR[9], dp[3], Rt[9];

@@ -122,17 +122,21 @@ if [ -s cmp/compare_top.png ] && [ -s cmp/cosim/trajectory.csv ] && [ -s cmp/red
 
 # ---- compare in 3D with --fit: the schedule 0:0, 1:90, 2:180 over 3 s; compare.json's
 # errors are consistent (max >= final >= 0, max >= rms, heading max >= final), the fit's
-# residual dropped, and every plot and the error table exist ----
-expect 0 "fit: curvature" -- compare "$src/scenarios/s_curve.ini" --fit --set "steering.schedule=0:0, 1:90, 2:180" \
+# residual dropped (the plain needle's and the tabulated model's), and every plot and
+# the error table exist ----
+expect 0 "fit, needle: curvature" -- compare "$src/scenarios/s_curve.ini" --fit --set "steering.schedule=0:0, 1:90, 2:180" \
   --set sim.duration_s=3 --set cosim.mesh_edge_m=0.008 --set cosim.snapshot_every=0 --out cmp3
 j=$(tr -d ' \t\n' < cmp3/compare.json)
 field() { printf '%s' "$j" | sed -E "s/.*\"$1\":\{[^}]*\"$2\":([^,}]*).*/\1/"; }
 pmax=$(field position_error max_m); pfin=$(field position_error final_m); prms=$(field position_error rms_m)
 hmax=$(field heading_error max_deg); hfin=$(field heading_error final_deg)
-r0=$(field fit residual_rms_before_m); r1=$(field fit residual_rms_m)
-if awk -v a="$pmax" -v b="$pfin" -v c="$prms" -v h="$hmax" -v g="$hfin" -v r0="$r0" -v r1="$r1" \
-   'BEGIN { exit !(a >= b && b >= 0 && a >= c && c > 0 && h >= g && g >= 0 && r1 < r0) }'; then ok
-else bad "compare --fit: position error $pmax/$pfin/$prms, heading $hmax/$hfin, residual $r0 -> $r1"; fi
+r0=$(field needle residual_rms_before_m); r1=$(field needle residual_rms_m)
+t0=$(field table residual_rms_before_m); t1=$(field table residual_rms_m)
+if awk -v a="$pmax" -v b="$pfin" -v c="$prms" -v h="$hmax" -v g="$hfin" -v r0="$r0" -v r1="$r1" -v t0="$t0" -v t1="$t1" \
+   'BEGIN { exit !(a >= b && b >= 0 && a >= c && c > 0 && h >= g && g >= 0 && r1 < r0 && t1 < t0) }'; then ok
+else bad "compare --fit: position error $pmax/$pfin/$prms, heading $hmax/$hfin, residual $r0 -> $r1, table $t0 -> $t1"; fi
+if printf '%s' "$j" | grep -q '"compared_point":{"name":"nose","body_x_m":0.2'; then ok
+else bad "compare.json: the compared point"; fi
 rows=$(grep -c . cmp3/compare_error.csv)
 if [ "$rows" -gt 100 ] && [ -s cmp3/compare_front.png ] && [ -s cmp3/compare_3d.png ] && [ -s cmp3/compare_error.png ]; then ok
 else bad "compare 3D outputs ($rows rows in compare_error.csv)"; fi

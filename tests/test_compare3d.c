@@ -1,8 +1,11 @@
 /* tests/test_compare3d.c — burrow compare in 3D (docs/outputs.md): the path
- * error of two paths against known offsets and rotations; the needle model's
- * curvature and speed fitted by least squares recover a needle path's own;
- * and the fit to a short co-simulation under the schedule 0:0, T:90, 2T:180.
- * Runs are short and meshes coarse (ASan). */
+ * error of two paths against known offsets and rotations; the tabulated
+ * needle model's screw motions (circle, helix) and its equivalence with the
+ * plain needle; the needle model's curvature (the tabulated model's scale)
+ * and speed fitted by least squares recover a synthetic path's own; and the
+ * fit to a short co-simulation under the schedule 0:0, T:90, 2T:180 at the
+ * nose: within 5 % of the path length everywhere with the tabulated model
+ * under held. Runs are short and meshes coarse (ASan). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <setjmp.h>
@@ -52,20 +55,20 @@ static void test_path_compare(void **state) {
   needle_path(x, 1.5, 0.01, &a);
   needle_path(x, 1.5, 0.01, &b);
   bw_path_diff d;
-  assert_int_equal(bw_path_compare(&a, &b, NULL, NULL, &d, err, sizeof err), BW_OK);
+  assert_int_equal(bw_path_compare(&a, &b, 0.0, NULL, NULL, &d, err, sizeof err), BW_OK);
   assert_int_equal(d.n, a.n);
   assert_true(d.max_m == 0 && d.final_m == 0 && d.heading_max_deg < 1e-6);
   /* b shifted by (3, -4, 12) mm: 13 mm everywhere, no heading error */
   for (int i = 0; i < b.n; ++i) b.pos[3 * i] += 0.003, b.pos[3 * i + 1] -= 0.004, b.pos[3 * i + 2] += 0.012;
   double *e = malloc(sizeof(double) * 2 * (size_t)a.n);
-  assert_int_equal(bw_path_compare(&a, &b, e, e + a.n, &d, err, sizeof err), BW_OK);
+  assert_int_equal(bw_path_compare(&a, &b, 0.0, e, e + a.n, &d, err, sizeof err), BW_OK);
   for (int i = 0; i < d.n; ++i) assert_true(fabs(e[i] - 0.013) < 1e-12 && e[a.n + i] < 1e-6);
   assert_true(fabs(d.max_m - 0.013) < 1e-12 && fabs(d.final_m - 0.013) < 1e-12 && fabs(d.rms_m - 0.013) < 1e-12);
   bw_traj_free(&b);
   /* a faster needle: the error grows with time, max = final at the end, and the
    * heading error at the end is the difference of the turned angles */
   needle_path(x, 1.5, 0.012, &b);
-  assert_int_equal(bw_path_compare(&a, &b, e, e + a.n, &d, err, sizeof err), BW_OK);
+  assert_int_equal(bw_path_compare(&a, &b, 0.0, e, e + a.n, &d, err, sizeof err), BW_OK);
   assert_true(d.max_m >= d.final_m && d.final_m > 0 && d.rms_m <= d.max_m);
   assert_true(fabs(d.max_t_s - a.t[a.n - 1]) < 1e-9);
   assert_true(d.heading_max_deg >= d.heading_final_deg && d.heading_final_deg > 0);
@@ -89,25 +92,161 @@ static void test_fit_recovers(void **state) {
   assert_int_equal(bw_spec_reduced_def(&s, x, err, sizeof err), BW_OK);
   bw_traj ref;
   needle_path(x, 1.3, 0.0125, &ref);
+  for (int k = 0; k < 2; ++k) { /* the shell origin, the nose */
+    bw_needle_fit f;
+    assert_int_equal(bw_needle_fit_path(&x->def, &ref, 0.2 * k, 2.0, 0.02, &f, err, sizeof err), BW_OK);
+    print_message("fit at %g m: kappa %.12g speed %.12g, rms %.3g m (before %.3g), %d iterations\n", 0.2 * k,
+                  f.curvature_per_m, f.speed_m_s, f.rms_m, f.rms0_m, f.iterations);
+    assert_true(f.converged && !f.tabulated && isnan(f.table_scale));
+    assert_true(fabs(f.curvature_per_m - 1.3) < 1e-7 * 1.3);
+    assert_true(fabs(f.speed_m_s - 0.0125) < 1e-7 * 0.0125);
+    assert_true(f.rms_m < 1e-9 && f.max_m < 1e-9 && f.rms0_m > 0.01);
+  }
+  bw_traj_free(&ref);
+  free(x);
+}
+
+/* a turn table of n rows at psi = 0, 360/n, ...: the plain needle's circle
+ * kappa (speed 1, no sideslip), or with asym an asymmetric one (a speed,
+ * sideslip and turn rates that are no circle, as the balance gives) */
+static void make_table(double kappa, int asym, int n, bw_needle_twist *rows) {
+  for (int i = 0; i < n; ++i) {
+    double p = 2.0 * BW_PI * i / n;
+    rows[i].psi_rad = p;
+    rows[i].speed = asym ? 1.0 + 0.2 * sin(p) : 1.0;
+    rows[i].slip[0] = asym ? 0.05 * cos(p) : 0.0;
+    rows[i].slip[1] = asym ? -0.02 + 0.01 * sin(p) : 0.0;
+    rows[i].turn[0] = -kappa * sin(p) - (asym ? 0.4 : 0.0);
+    rows[i].turn[1] = kappa * cos(p) * (asym ? 1.2 : 1.0);
+  }
+}
+
+static void sample(const bw_needle_def *d, const bw_kin_point *roll, int nroll, const double *t, int n,
+                   bw_needle_pose *out) {
+  if (bw_needle_sample(d, roll, nroll, t, n, out, err, sizeof err) != BW_OK) fail_msg("needle: %s", err);
+}
+
+/* the tabulated model with psi held is one screw motion of the body twist
+ * v = u (1, slip), w = u (0, turn) (scaled): with v . w = 0 a circle about the
+ * centre (w x v) / |w|^2 in the plane normal to w, every material point at
+ * its own constant distance (the body origin |v| / |w|, the nose |c - x e1|);
+ * otherwise a helix, back to the start orientation after one turn, T = 2 pi /
+ * (u |w|), and advanced by 2 pi (v . w) / |w|^2 along w. The plain needle's
+ * circle as a table gives the plain needle's path: exactly for a held
+ * schedule on the table's rows, within the sub-step's interpolation while
+ * spinning. */
+static void test_table_kinematics(void **state) {
+  (void)state;
+  enum { N = 721 };
+  double *t = malloc(sizeof(double) * N);
+  bw_needle_pose *a = malloc(sizeof *a * N), *b = malloc(sizeof *b * N);
+  for (int h = 0; h < 2; ++h) {
+    bw_needle_twist row = {0.3, 1.3, {0.05, h ? -0.1 : 0.0}, {h ? -0.3 : 0.0, 1.6}};
+    bw_needle_def d = bw_needle_default();
+    d.table = &row;
+    d.ntable = 1;
+    d.table_scale = 0.9;
+    d.speed_m_s = 0.01;
+    const double u = d.speed_m_s * row.speed, lam = d.table_scale;
+    double v[3] = {1.0, lam * row.slip[0], lam * row.slip[1]}, w[3] = {0.0, lam * row.turn[0], lam * row.turn[1]};
+    double w2 = w[1] * w[1] + w[2] * w[2], vw = v[1] * w[1] + v[2] * w[2];
+    double T = 2.0 * BW_PI / (u * sqrt(w2));
+    for (int i = 0; i < N; ++i) t[i] = T * i / (N - 1);
+    const bw_kin_point roll = {0.0, 0.7}; /* any held psi: one row */
+    sample(&d, &roll, 1, t, N, a);
+    double worst = 0;
+    if (!h) {
+      double c[3] = {w[1] * v[2] - w[2] * v[1], w[2] * v[0] - w[0] * v[2], w[0] * v[1] - w[1] * v[0]};
+      for (int k = 0; k < 3; ++k) c[k] /= w2;
+      double r0 = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / sqrt(w2);
+      double rx = sqrt((c[0] - 0.2) * (c[0] - 0.2) + c[1] * c[1] + c[2] * c[2]);
+      for (int i = 0; i < N; ++i) {
+        bw_traj tr = {1, 1, &a[i].t_s, a[i].pos_m, a[i].quat, NULL, NULL, NULL, NULL, NULL, NULL};
+        double p[3];
+        bw_traj_point(&tr, 0, 0.2, p);
+        double d0 = 0, dx = 0, dn = 0;
+        for (int k = 0; k < 3; ++k) {
+          d0 += (a[i].pos_m[k] - c[k]) * (a[i].pos_m[k] - c[k]);
+          dx += (p[k] - c[k]) * (p[k] - c[k]);
+          dn += (a[i].pos_m[k] - c[k]) * w[k];
+        }
+        worst = fmax(worst, fmax(fabs(sqrt(d0) - r0), fmax(fabs(sqrt(dx) - rx), fabs(dn) / sqrt(w2))));
+      }
+      print_message("table circle: radius %.6g m (origin), %.6g m (nose); worst deviation %.3g m\n", r0, rx, worst);
+      assert_true(worst < 1e-12);
+    } else {
+      const bw_needle_pose *e = &a[N - 1];
+      for (int k = 0; k < 3; ++k) worst = fmax(worst, fabs(e->pos_m[k] - 2.0 * BW_PI * vw / (w2 * sqrt(w2)) * w[k]));
+      print_message("table helix: advance %.6g m per turn; end position off by %.3g m, quat w %.15g\n",
+                    2.0 * BW_PI * vw / (w2 * sqrt(w2)) * sqrt(w2), worst, e->quat[0]);
+      assert_true(worst < 1e-12 && fabs(e->quat[0] - 1.0) < 1e-12);
+    }
+  }
+  /* the plain needle's circle as a table: held schedule, then constant spin */
+  bw_needle_twist rows[72];
+  make_table(1.5, 0, 72, rows);
+  const bw_kin_point sched[3] = {{0, 0}, {10, 0.5 * BW_PI}, {20, BW_PI}};
+  for (int spin = 0; spin < 2; ++spin) {
+    bw_needle_def d = bw_needle_default();
+    d.curvature_per_m = 1.5;
+    d.speed_m_s = 0.01;
+    if (spin) d.mode = BW_NEEDLE_ROLL_SPIN, d.spin_rate_rad_s = 30.0 * BW_DEG;
+    for (int i = 0; i < N; ++i) t[i] = 30.0 * i / (N - 1);
+    sample(&d, sched, 3, t, N, a);
+    d.table = rows;
+    d.ntable = 72;
+    sample(&d, sched, 3, t, N, b);
+    double worst = 0;
+    for (int i = 0; i < N; ++i)
+      for (int k = 0; k < 3; ++k) worst = fmax(worst, fabs(a[i].pos_m[k] - b[i].pos_m[k]));
+    print_message("plain needle as a table (%s): worst %.3g m over 0.3 m\n", spin ? "spinning" : "held", worst);
+    /* spinning: the table's chords of cos, sin at 5 deg carry kappa (1 - cos 2.5 deg) at worst */
+    assert_true(worst < (spin ? 1e-4 : 1e-12));
+  }
+  free(t), free(a), free(b);
+}
+
+/* least squares recover the tabulated model's own scale and speed from a
+ * synthetic path (an asymmetric table, its speed varying with psi), at the
+ * nose, from a guess 25 % and 25 % off */
+static void test_fit_recovers_table(void **state) {
+  (void)state;
+  bw_spec s;
+  schedule_spec(&s, 10);
+  bw_spec_reduced *x = malloc(sizeof *x);
+  assert_int_equal(bw_spec_reduced_def(&s, x, err, sizeof err), BW_OK);
+  make_table(1.4, 1, 24, x->table);
+  x->def.needle.table = x->table;
+  x->def.needle.ntable = 24;
+  x->def.needle.table_scale = 0.8;
+  x->def.speed_m_s = 0.012;
+  x->def.bounded = 0;
+  bw_traj ref;
+  bw_run_summary sum;
+  if (bw_reduced_run(&x->def, &ref, &sum, err, sizeof err) != BW_OK) fail_msg("reduced: %s", err);
   bw_needle_fit f;
-  assert_int_equal(bw_needle_fit_path(&x->def, &ref, 2.0, 0.02, &f, err, sizeof err), BW_OK);
-  print_message("fit: kappa %.12g speed %.12g, rms %.3g m (before %.3g), %d iterations\n", f.curvature_per_m,
+  assert_int_equal(bw_needle_fit_path(&x->def, &ref, 0.2, 1.0, 0.015, &f, err, sizeof err), BW_OK);
+  print_message("table fit: scale %.12g speed %.12g, rms %.3g m (before %.3g), %d iterations\n", f.table_scale,
                 f.speed_m_s, f.rms_m, f.rms0_m, f.iterations);
-  assert_true(f.converged);
-  assert_true(fabs(f.curvature_per_m - 1.3) < 1e-7 * 1.3);
-  assert_true(fabs(f.speed_m_s - 0.0125) < 1e-7 * 0.0125);
+  assert_true(f.converged && f.tabulated && isnan(f.curvature_per_m));
+  assert_true(fabs(f.table_scale - 0.8) < 1e-7 * 0.8);
+  assert_true(fabs(f.speed_m_s - 0.012) < 1e-7 * 0.012);
   assert_true(f.rms_m < 1e-9 && f.max_m < 1e-9 && f.rms0_m > 0.01);
   bw_traj_free(&ref);
   free(x);
 }
 
 /* the fit to a short co-simulation (the schedule scaled to T = 3 s, held as
- * in the paper's scenarios): the fit lowers the residual; the reduced run with
- * the fitted values (phi0 = atan(kappa L), reduced.speed_m_s) reproduces the
- * fit's residual path to rounding (two routes to the same needle path); and
- * the error of that run against the 3D path is what compare.json reports. The
- * issue's "within 5 % of the path length everywhere" is measured and printed,
- * not asserted: it does not hold (docs/outputs.md, burrow compare) */
+ * in the paper's scenarios), compared at the nose (bw_spec_path_point_x).
+ * The turn table itself: under held psi = 90 deg does not turn, 180 deg
+ * mirrors 0. Both fits lower their residual; the reduced run with the fitted
+ * values (the tabulated model: reduced.table_scale, reduced.speed_m_s)
+ * reproduces the fit's residual path (two routes to the same path), and its
+ * error against the 3D path is what compare.json reports. The issue's test:
+ * after the fit the tabulated model's path is within 5 % of the nose's path
+ * length everywhere (measured at T = 10 s: 0.65 %); the plain needle, one
+ * kappa for every psi, is not (8.6 % here), nor is either model under balance
+ * at T = 10 s (docs/outputs.md) */
 static void test_fit_cosim(void **state) {
   (void)state;
   bw_spec s;
@@ -118,27 +257,49 @@ static void test_fit_cosim(void **state) {
   bw_run_summary sc, sr;
   assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
   bw_cosim_free(c);
+  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
+  assert_true(px == s.robot.length_m && plen > 0.1);
   bw_spec_reduced *x = malloc(sizeof *x);
   assert_int_equal(bw_spec_reduced_def(&s, x, err, sizeof err), BW_OK);
-  double tend = tc.t[tc.n - 1];
-  bw_needle_fit f;
-  assert_int_equal(bw_needle_fit_path(&x->def, &tc, x->def.needle.curvature_per_m,
-                                      sc.path_length_m / tend, &f, err, sizeof err), BW_OK);
-  assert_true(f.converged);
-  assert_true(f.rms_m < f.rms0_m);
-  s.steering.phi0_deg = atan(f.curvature_per_m * s.robot.constraint_length_m) / BW_DEG;
-  s.reduced.speed_m_s = f.speed_m_s;
-  assert_int_equal(bw_spec_reduced_run(&s, &tr, &sr, err, sizeof err), BW_OK);
+  double tend = tc.t[tc.n - 1], v0 = sc.path_length_m / tend;
+  bw_needle_fit f, g;
+  assert_int_equal(bw_needle_fit_path(&x->def, &tc, px, x->def.needle.curvature_per_m, v0, &f, err, sizeof err),
+                   BW_OK);
+  assert_true(f.converged && f.rms_m < f.rms0_m);
+  /* the tabulated model */
+  bw_spec st = s;
+  st.reduced.kinematics = BW_KIN_TABLE;
+  assert_int_equal(bw_spec_reduced_def(&st, x, err, sizeof err), BW_OK);
+  const bw_needle_twist *row = x->table;
+  assert_int_equal(x->def.needle.ntable, 24);
+  print_message("table (held): psi 0: speed %.4g, slip %.4g, turn %.4g 1/m; psi 90: speed %.4g, turn %.3g %.3g; "
+                "psi 180: speed %.4g, slip %.4g, turn %.4g 1/m\n", row[0].speed, row[0].slip[0], row[0].turn[1],
+                row[6].speed, row[6].turn[0], row[6].turn[1], row[12].speed, row[12].slip[0], row[12].turn[1]);
+  assert_true(fabs(row[6].turn[0]) < 1e-9 && fabs(row[6].turn[1]) < 1e-9 && row[0].turn[1] > 1.0);
+  assert_true(fabs(row[12].turn[1] + row[0].turn[1]) < 0.02 * row[0].turn[1]);
+  assert_true(fabs(row[12].slip[0] + row[0].slip[0]) < 0.02 * fabs(row[0].slip[0]) + 1e-4);
+  assert_true(row[0].turn[0] == 0 && row[0].slip[1] == 0 && row[0].speed == 1.0);
+  assert_int_equal(bw_needle_fit_path(&x->def, &tc, px, 1.0, v0, &g, err, sizeof err), BW_OK);
+  assert_true(g.converged && g.rms_m < g.rms0_m);
+  print_message("cosim: nose path %.4g m; needle fit kappa %.4g 1/m, %.4g mm/s: max %.3g mm = %.3g of it; "
+                "table fit scale %.4g, %.4g mm/s: rms %.3g -> %.3g mm, max %.3g mm = %.3g of it\n", plen,
+                f.curvature_per_m, 1e3 * f.speed_m_s, 1e3 * f.max_m, f.max_m / plen, g.table_scale,
+                1e3 * g.speed_m_s, 1e3 * g.rms0_m, 1e3 * g.rms_m, 1e3 * g.max_m, g.max_m / plen);
+  assert_true(g.max_m < 0.05 * plen);
+  assert_true(g.max_m < f.max_m);
+  assert_true(fabs(g.table_scale - 1.0) < 0.2);
+  /* the reduced run with the fitted scale and speed: the fit's residual path */
+  st.reduced.table_scale = g.table_scale;
+  st.reduced.speed_m_s = g.speed_m_s;
+  assert_int_equal(bw_spec_reduced_run(&st, &tr, &sr, err, sizeof err), BW_OK);
   assert_false(sr.stopped);
   bw_path_diff d;
-  assert_int_equal(bw_path_compare(&tc, &tr, NULL, NULL, &d, err, sizeof err), BW_OK);
+  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
   assert_int_equal(d.n, tc.n);
-  assert_true(fabs(d.max_m - f.max_m) < 1e-9 && fabs(d.rms_m - f.rms_m) < 1e-9);
+  assert_true(fabs(d.max_m - g.max_m) < 1e-9 && fabs(d.rms_m - g.rms_m) < 1e-9);
   assert_true(d.max_m >= d.final_m && d.max_m >= d.rms_m && d.heading_max_deg >= d.heading_final_deg);
-  print_message("cosim %.4g m slid; fit kappa %.4g 1/m, speed %.4g mm/s; rms %.3g -> %.3g mm; "
-                "max error %.3g mm = %.3g of the path length (at %.3g s); heading max %.3g deg\n",
-                sc.path_length_m, f.curvature_per_m, 1e3 * f.speed_m_s, 1e3 * f.rms0_m, 1e3 * f.rms_m,
-                1e3 * d.max_m, d.max_m / sc.path_length_m, d.max_t_s, d.heading_max_deg);
+  print_message("reduced run with the fit: max error %.3g mm (at %.3g s); heading max %.3g deg\n", 1e3 * d.max_m,
+                d.max_t_s, d.heading_max_deg);
   bw_traj_free(&tc), bw_traj_free(&tr);
   free(x);
 }
@@ -147,6 +308,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_path_compare),
       cmocka_unit_test(test_fit_recovers),
+      cmocka_unit_test(test_table_kinematics),
+      cmocka_unit_test(test_fit_recovers_table),
       cmocka_unit_test(test_fit_cosim),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -169,6 +169,10 @@ int bw_cmd_thrust(const bw_cli_command *cmd, const bw_cli_opts *o) {
 
 /* ---- burrow path ---- */
 
+static const char *kin_name(int k) {
+  return k == BW_KIN_BICYCLE ? "bicycle" : k == BW_KIN_TABLE ? "tabulated needle" : "needle";
+}
+
 int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   (void)cmd;
   bw_spec s;
@@ -238,8 +242,10 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     free(bp);
   } else {
     bw_needle_def nd;
-    st = bw_spec_needle_def(&s, speed, &nd, err, sizeof err);
-    radius = 1.0 / nd.curvature_per_m;
+    bw_needle_twist *rows = malloc(sizeof *rows * BW_SPEC_TABLE_MAX);
+    st = rows ? bw_spec_needle_def_tab(&s, speed, &nd, rows, err, sizeof err)
+              : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+    radius = nd.table ? NAN : 1.0 / nd.curvature_per_m;
     bw_needle_pose *np = malloc(sizeof *np * (size_t)n);
     if (st == BW_OK && !np) st = bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory for the samples");
     if (st == BW_OK) st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, sizeof err);
@@ -252,6 +258,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
       t.psi[i] = np[i].psi_rad;
     }
     free(np);
+    free(rows);
   }
   free(times);
   if (st != BW_OK) {
@@ -287,13 +294,9 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
       return fail(BW_ENOMEM, "out of memory for the plot");
     }
     double *y = x + n, *z = y + n;
-    for (int i = 0; i < n; ++i) {
-      x[i] = t.pos[3 * i];
-      y[i] = t.pos[3 * i + 1];
-      z[i] = t.pos[3 * i + 2];
-    }
+    bw_spec_path_points(&s, &t, x, y, z);
     snprintf(title, sizeof title, "%s: %s model, R = L/tan#gf#d0#u = %.3f m, v = %.3g mm/s", name,
-             s.reduced.kinematics == BW_KIN_BICYCLE ? "bicycle" : "needle", radius, 1e3 * speed);
+             kin_name(s.reduced.kinematics), radius, 1e3 * speed);
     bw_series sr = {x, y, n, NULL, 9, 0};
     bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0};
     bw_path_join(path, sizeof path, dir, "path_top.png");
@@ -311,7 +314,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (st != BW_OK) return fail(st, err);
   if (!o->quiet) {
     printf("%s model: speed %.6g mm/s (%s), R = L/tan(phi0) = %.6g m\n",
-           s.reduced.kinematics == BW_KIN_BICYCLE ? "bicycle" : "needle", 1e3 * speed, speed_src, radius);
+           kin_name(s.reduced.kinematics), 1e3 * speed, speed_src, radius);
     for (int i = 0; i < sum.nseg; ++i)
       printf("  segment %d: t = [%.3g, %.3g] s, psi = %g deg, fitted R = %.6g m\n", i + 1,
              sum.seg[i].t0_s, sum.seg[i].t1_s, sum.seg[i].psi_deg, sum.seg[i].radius_m);
@@ -603,24 +606,42 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     phi0 = sum / n;
     sr.steering.phi0_deg = phi0;
   }
-  /* or its curvature and speed fitted to the whole 3D path, from the
-   * scenario's curvature and the 3D path's mean speed along itself */
-  bw_needle_fit nf;
+  /* or, with --fit, the plain needle's curvature and speed fitted to the whole
+   * 3D path (from the scenario's curvature and the 3D path's mean speed along
+   * itself), and under rft the tabulated model's scale and speed (from 1);
+   * the reduced run uses the scenario's reduced.kinematics with its fit */
+  const double px = bw_spec_path_point_x(&s);
+  bw_needle_fit nf, tf;
+  int have_tab = 0;
   if (fit3d) {
     bw_spec_reduced *x = malloc(sizeof *x);
-    st = x ? bw_spec_reduced_def(&sr, x, err, sizeof err) : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+    bw_spec sn = sr;
+    if (sn.reduced.kinematics == BW_KIN_TABLE) sn.reduced.kinematics = BW_KIN_NEEDLE;
+    st = x ? bw_spec_reduced_def(&sn, x, err, sizeof err) : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
     double tend = tc.n > 0 ? tc.t[tc.n - 1] : 0;
     double v0 = tend > 0 ? copysign(rc_.path_length_m / tend, rc_.net_displacement_m) : 0;
-    if (st == BW_OK) st = bw_needle_fit_path(&x->def, &tc, x->def.needle.curvature_per_m, v0, &nf, err, sizeof err);
+    if (st == BW_OK) st = bw_needle_fit_path(&x->def, &tc, px, x->def.needle.curvature_per_m, v0, &nf, err, sizeof err);
+    if (st == BW_OK && s.medium.law == BW_LAW_RFT) {
+      sn.reduced.kinematics = BW_KIN_TABLE;
+      sn.reduced.table_scale = 1.0;
+      st = bw_spec_reduced_def(&sn, x, err, sizeof err);
+      if (st == BW_OK) st = bw_needle_fit_path(&x->def, &tc, px, 1.0, v0, &tf, err, sizeof err);
+      have_tab = st == BW_OK;
+    }
     free(x);
     if (st != BW_OK) {
       bw_traj_free(&tc);
       return fail(st, err);
     }
     /* the reduced run (and its resolved scenario) with the fitted values */
-    phi0 = atan(nf.curvature_per_m * s.robot.constraint_length_m) / BW_DEG;
-    sr.steering.phi0_deg = phi0;
-    sr.reduced.speed_m_s = nf.speed_m_s;
+    if (sr.reduced.kinematics == BW_KIN_TABLE) {
+      sr.reduced.table_scale = tf.table_scale;
+      sr.reduced.speed_m_s = tf.speed_m_s;
+    } else {
+      phi0 = atan(nf.curvature_per_m * s.robot.constraint_length_m) / BW_DEG;
+      sr.steering.phi0_deg = phi0;
+      sr.reduced.speed_m_s = nf.speed_m_s;
+    }
   }
   bw_path_join(sub, sizeof sub, dir, "reduced");
   st = bw_mkdirs(sub, err, sizeof err);
@@ -631,7 +652,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   double *ebuf = NULL;
   if (st == BW_OK) {
     ebuf = malloc(sizeof(double) * 2 * (size_t)(tc.n > 0 ? tc.n : 1));
-    st = ebuf ? bw_path_compare(&tc, &tr, ebuf, ebuf + tc.n, &pd, err, sizeof err)
+    st = ebuf ? bw_path_compare(&tc, &tr, px, ebuf, ebuf + tc.n, &pd, err, sizeof err)
               : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
   }
   if (st != BW_OK) {
@@ -644,11 +665,24 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   char name[256];
   bw_spec_name(&s, name, sizeof name);
   cJSON_AddStringToObject(root, "scenario", name);
+  const int tab = sr.reduced.kinematics == BW_KIN_TABLE;
+  const double plen = bw_traj_point_length(&tc, px); /* the compared point's path */
+  cJSON_AddStringToObject(root, "reduced_kinematics", tab ? "table" : "needle");
   cJSON_AddStringToObject(root, "reduced_phi0_source",
-                          fit     ? "fitted to the cosim path (--fit-phi0)"
+                          tab     ? "unused (reduced.kinematics = table)"
+                          : fit   ? "fitted to the cosim path (--fit-phi0)"
                           : fit3d ? "curvature and speed fitted to the whole cosim path (--fit)"
                                   : "scenario (steering.phi0_deg)");
   bw_json_num(root, "reduced_phi0_deg", phi0);
+  if (tab) bw_json_num(root, "reduced_table_scale", sr.reduced.table_scale);
+  cJSON *cp = cJSON_AddObjectToObject(root, "compared_point");
+  cJSON_AddStringToObject(cp, "name", BW_PATH_POINT_NAME);
+  bw_json_num(cp, "body_x_m", px);
+  bw_json_num(cp, "cosim_path_length_m", plen);
+  cJSON_AddStringToObject(cp, "definition",
+                          "the point robot.length_m ahead of the shell origin (rear face centre) on the "
+                          "robot's axis, in both models; the position errors, the fit and the path plots "
+                          "follow it");
   cJSON *m = cJSON_AddObjectToObject(root, "metrics");
   compare_metric(m, "net_displacement_m", rc_.net_displacement_m, rr.net_displacement_m);
   compare_metric(m, "mean_axial_speed_m_s", rc_.mean_axial_speed_m_s, rr.mean_axial_speed_m_s);
@@ -664,26 +698,38 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     snprintf(key, sizeof key, "segment_%d_radius_m", i + 1);
     compare_metric(m, key, rc_.seg[i].radius_m, rr.seg[i].radius_m);
   }
-  compare_errors_json(root, &tc, &pd, perr, herr, rc_.path_length_m);
+  compare_errors_json(root, &tc, &pd, perr, herr, plen);
   if (rr.stopped) cJSON_AddStringToObject(root, "reduced_stop_message", rr.stop_msg);
   if (rc_.stopped) cJSON_AddStringToObject(root, "cosim_stop_message", rc_.stop_msg);
   if (fit3d) {
     cJSON *f = cJSON_AddObjectToObject(root, "fit");
     cJSON_AddStringToObject(f, "method",
                             "nonlinear least squares over every sample of the 3D path, sum |p_reduced(t) - "
-                            "p_cosim(t)|^2 (GSL multifit_nlinear, trust region, finite-difference Jacobian; "
-                            "the needle model unbounded)");
-    bw_json_num(f, "curvature_per_m", nf.curvature_per_m);
-    bw_json_num(f, "speed_m_s", nf.speed_m_s);
-    bw_json_num(f, "phi0_deg", phi0);
-    bw_json_num(f, "start_curvature_per_m", nf.curvature0_per_m);
-    bw_json_num(f, "start_speed_m_s", nf.speed0_m_s);
-    bw_json_num(f, "residual_rms_before_m", nf.rms0_m);
-    bw_json_num(f, "residual_rms_m", nf.rms_m);
-    bw_json_num(f, "residual_max_m", nf.max_m);
-    cJSON_AddNumberToObject(f, "iterations", nf.iterations);
-    cJSON_AddBoolToObject(f, "converged", nf.converged);
+                            "p_cosim(t)|^2 at the compared point (GSL multifit_nlinear, trust region, "
+                            "finite-difference Jacobian; the models unbounded)");
     cJSON_AddNumberToObject(f, "samples", tc.n);
+    cJSON_AddStringToObject(f, "used_by_the_reduced_run", tab ? "table" : "needle");
+    for (int k = 0; k < 1 + have_tab; ++k) {
+      const bw_needle_fit *g = k ? &tf : &nf;
+      cJSON *o = cJSON_AddObjectToObject(f, k ? "table" : "needle");
+      if (k) {
+        bw_json_num(o, "table_scale", g->table_scale);
+        bw_json_num(o, "start_table_scale", g->table_scale0);
+      } else {
+        bw_json_num(o, "curvature_per_m", g->curvature_per_m);
+        bw_json_num(o, "phi0_deg", atan(g->curvature_per_m * s.robot.constraint_length_m) / BW_DEG);
+        bw_json_num(o, "start_curvature_per_m", g->curvature0_per_m);
+      }
+      bw_json_num(o, "speed_m_s", g->speed_m_s);
+      bw_json_num(o, "start_speed_m_s", g->speed0_m_s);
+      bw_json_num(o, "residual_rms_before_m", g->rms0_m);
+      bw_json_num(o, "residual_rms_m", g->rms_m);
+      bw_json_num(o, "residual_max_m", g->max_m);
+      bw_json_num(o, "residual_max_over_cosim_path_length",
+                  plen > 0 ? g->max_m / plen : NAN);
+      cJSON_AddNumberToObject(o, "iterations", g->iterations);
+      cJSON_AddBoolToObject(o, "converged", g->converged);
+    }
   }
   bw_path_join(path, sizeof path, dir, "compare.json");
   st = bw_json_write(root, path, err, sizeof err);
@@ -708,8 +754,11 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     printf("%s: cosim vs reduced (reduced phi0 = %.4g deg, %s)\n", name, phi0,
            fit ? "fitted" : fit3d ? "fitted with the speed" : "scenario");
     if (fit3d)
-      printf("  fit: curvature %.6g 1/m, speed %.6g mm/s; residual RMS %.4g mm (%.4g mm before)\n",
-             nf.curvature_per_m, 1e3 * nf.speed_m_s, 1e3 * nf.rms_m, 1e3 * nf.rms0_m);
+      printf("  fit, needle: curvature %.6g 1/m, speed %.6g mm/s; residual RMS %.4g mm (%.4g mm before), max %.4g mm\n",
+             nf.curvature_per_m, 1e3 * nf.speed_m_s, 1e3 * nf.rms_m, 1e3 * nf.rms0_m, 1e3 * nf.max_m);
+    if (have_tab)
+      printf("  fit, table: scale %.6g, speed %.6g mm/s; residual RMS %.4g mm (%.4g mm before), max %.4g mm\n",
+             tf.table_scale, 1e3 * tf.speed_m_s, 1e3 * tf.rms_m, 1e3 * tf.rms0_m, 1e3 * tf.max_m);
     printf("  net displacement %.6g vs %.6g mm; mean axial speed %.6g vs %.6g mm/s\n",
            1e3 * rc_.net_displacement_m, 1e3 * rr.net_displacement_m, 1e3 * rc_.mean_axial_speed_m_s,
            1e3 * rr.mean_axial_speed_m_s);

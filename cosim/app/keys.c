@@ -147,8 +147,16 @@ static const bw_key keys[] = {
 
     K(reduced, speed_m_s, BW_KEY_REAL, "m/s", "", NONE, NULL,
       "forward speed of the kinematic models (unset: the thrust model's mean velocity)"),
-    K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle",
-      "kinematic model: needle = 3D on SE(3) (Webster et al.), bicycle = 2D eq. (3), binary +-phi0"),
+    K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle|table",
+      "kinematic model: needle = 3D on SE(3) (Webster et al.), bicycle = 2D eq. (3), binary +-phi0; "
+      "table = the needle model moved by the co-simulation's quasi-static steering balance "
+      "(sideslip and turn rates per metre slid, tabulated over psi at the start pose; rft only)"),
+    K(reduced, table_step_deg, BW_KEY_REAL, "deg", "15", R(1.0, 180.0, 0, 0), NULL,
+      "kinematics = table: psi step of the turn table (rows at 0, step, ... below 360 deg, "
+      "linear between them)"),
+    K(reduced, table_scale, BW_KEY_REAL, "", "1", NONNEG, NULL,
+      "kinematics = table: lambda, multiplies the table's sideslip and turn rates together "
+      "(burrow compare --fit fits it)"),
     K(reduced, drag_fwd_n, BW_KEY_REAL, "N", "", NONNEG, NULL,
       "f_fwd, medium resistance to forward shell motion (unset: from the medium law at robot.depth_m)"),
     K(reduced, drag_back_n, BW_KEY_REAL, "N", "", NONNEG, NULL,

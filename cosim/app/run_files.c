@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "output.h"
+#include "spec_defs.h"
 
 static bw_status write_trajectory(const char *path, const bw_traj *t, char *err, size_t errlen) {
   bw_outfile f;
@@ -138,6 +139,15 @@ static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summ
   return root;
 }
 
+void bw_spec_path_points(const bw_spec *s, const bw_traj *t, double *x, double *y, double *z) {
+  const double px = bw_spec_path_point_x(s);
+  for (int i = 0; i < t->n; ++i) {
+    double p[3];
+    bw_traj_point(t, i, px, p);
+    x[i] = p[0], y[i] = p[1], z[i] = p[2];
+  }
+}
+
 bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
                            const bw_traj *ov, int all_views, char *err, size_t errlen) {
   char path[1200], file[256];
@@ -145,16 +155,8 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
   double *buf = malloc(sizeof(double) * (size_t)(3 * n + 3 * m + 8));
   if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   double *x = buf, *y = x + n, *z = y + n, *ox = z + n, *oy = ox + m, *oz = oy + m;
-  for (int i = 0; i < n; ++i) {
-    x[i] = t->pos[3 * i];
-    y[i] = t->pos[3 * i + 1];
-    z[i] = t->pos[3 * i + 2];
-  }
-  for (int i = 0; i < m; ++i) {
-    ox[i] = ov->pos[3 * i];
-    oy[i] = ov->pos[3 * i + 1];
-    oz[i] = ov->pos[3 * i + 2];
-  }
+  bw_spec_path_points(s, t, x, y, z);
+  if (ov) bw_spec_path_points(s, ov, ox, oy, oz);
   char title[300], name[200];
   bw_spec_name(s, name, sizeof name);
   /* the views: from above (x-y), from the side (x-z), and with all_views from

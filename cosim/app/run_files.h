@@ -9,7 +9,12 @@
 extern "C" {
 #endif
 
-/* plots of the path from above and from the side: DIR/<stem>_top.png and
+/* the path of the point every path is plotted and compared at
+ * (bw_spec_path_point_x: the nose) over t's samples, into x, y, z (t->n each) */
+void bw_spec_path_points(const bw_spec *s, const bw_traj *t, double *x, double *y, double *z);
+
+/* plots of the path of the nose (bw_spec_path_points) from above and from the
+ * side: DIR/<stem>_top.png and
  * DIR/<stem>_side.png, with overlay (may be NULL) drawn beside it; with
  * all_views also from the front (y-z, DIR/<stem>_front.png) and in a 3D
  * perspective (DIR/<stem>_3d.png) */

@@ -490,6 +490,80 @@ bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *
   return BW_OK;
 }
 
+bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, int *n, char *err,
+                             size_t errlen) {
+  *n = 0;
+  if (s->medium.law != BW_LAW_RFT)
+    return bw_spec_key_error(s, "medium", "law", err, errlen,
+                             "reduced.kinematics = table needs rft (the paper law does not steer)");
+  double step = s->reduced.table_step_deg;
+  int m = (int)floor(360.0 / step - 1e-9) + 1;
+  if (m > cap) return bw_spec_key_error(s, "reduced", "table_step_deg", err, errlen, "more than %d rows", cap);
+  /* the thrust model over the run's cycles, as the reduced pipeline runs it */
+  bw_thrust_def td;
+  bw_status st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
+  if (st != BW_OK) return st;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = (int)ceil(s->sim.duration_s * td.freq_hz - 1e-9);
+  if (o.cycles < 1) o.cycles = 1;
+  o.skip_cycles = s->sim.skip_cycles < o.cycles ? s->sim.skip_cycles : o.cycles - 1;
+  bw_spec *si = malloc(sizeof *si);
+  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  for (int i = 0; i < m && st == BW_OK; ++i) {
+    /* the tip held at psi from the start: roll_deg, no schedule, no spin */
+    *si = *s;
+    si->steering.roll_deg = i * step;
+    si->steering.schedule[0] = '\0';
+    si->steering.spin_deg_s = 0;
+    si->steering.spin_period_s = 0;
+    bw_cosim *c = NULL;
+    st = bw_spec_cosim_create(si, &c, err, errlen);
+    if (st == BW_OK) st = bw_cosim_steer_row(c, &rows[i], NULL, err, errlen);
+    /* the axial speed at this roll: the thrust model with the co-simulation's
+     * axial resistance there (unless reduced.drag_* fix it) */
+    double fwd = td.drag_fwd_n, back = td.drag_back_n;
+    if (st == BW_OK) st = bw_cosim_axial_bounds(c, &fwd, &back, err, errlen);
+    bw_cosim_free(c);
+    bw_thrust_def ti = td;
+    if (isnan(s->reduced.drag_fwd_n)) ti.drag_fwd_n = fwd;
+    if (isnan(s->reduced.drag_back_n)) ti.drag_back_n = back;
+    bw_thrust_summary th;
+    if (st == BW_OK) st = bw_thrust_run(&ti, &o, &th, err, errlen);
+    rows[i].psi_rad = i * step * BW_DEG;
+    rows[i].speed = st == BW_OK ? th.mean_velocity_m_s : 0.0;
+  }
+  free(si);
+  if (st != BW_OK) return st;
+  /* the speeds relative to the start's roll, where the reduced pipeline's own
+   * speed applies */
+  bw_needle_def nd = bw_needle_default();
+  nd.table = rows;
+  nd.ntable = m;
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+  int nroll = 0;
+  if ((st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen)) != BW_OK) return st;
+  bw_needle_twist r0;
+  bw_needle_twist_at(&nd, nroll > 0 ? roll[0].value : 0.0, &r0);
+  if (!(r0.speed > 0))
+    return bw_spec_key_error(s, "reduced", "kinematics", err, errlen,
+                             "the thrust model does not move forward at the start's roll (%g m/s)", r0.speed);
+  for (int i = 0; i < m; ++i) rows[i].speed = fmax(rows[i].speed, 0.0) / r0.speed;
+  *n = m;
+  return BW_OK;
+}
+
+bw_status bw_spec_needle_def_tab(const bw_spec *s, double speed_m_s, bw_needle_def *d,
+                                 bw_needle_twist *rows, char *err, size_t errlen) {
+  bw_status st = bw_spec_needle_def(s, speed_m_s, d, err, errlen);
+  if (st != BW_OK || s->reduced.kinematics != BW_KIN_TABLE) return st;
+  if ((st = bw_spec_turn_table(s, rows, BW_SPEC_TABLE_MAX, &d->ntable, err, errlen)) != BW_OK) return st;
+  d->table = rows;
+  d->table_scale = s->reduced.table_scale;
+  return BW_OK;
+}
+
+double bw_spec_path_point_x(const bw_spec *s) { return s->robot.length_m; }
+
 bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t errlen) {
   *d = bw_robot_default();
   bw_status st = bw_spec_geometry(s, &d->geometry, err, errlen);
@@ -628,7 +702,7 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   st = bw_spec_roll_schedule(s, x->roll, BW_ROLL_SCHEDULE_MAX, &d->nroll, err, errlen);
   if (st != BW_OK) return st;
   d->roll = x->roll;
-  if ((st = bw_spec_needle_def(s, 0.0, &d->needle, err, errlen)) != BW_OK) return st;
+  if ((st = bw_spec_needle_def_tab(s, 0.0, &d->needle, x->table, err, errlen)) != BW_OK) return st;
   d->duration_s = s->sim.duration_s;
   d->sample_hz = s->sim.sample_hz;
   d->skip_cycles = s->sim.skip_cycles;

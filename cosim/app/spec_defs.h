@@ -97,11 +97,38 @@ double bw_memory_budget_bytes(void);
  * snapshots will write more than 5 GB. Called by bw_spec_cosim_create. */
 bw_status bw_spec_check_budget(const bw_spec *s, char *err, size_t errlen);
 
-/* a scenario's reduced pipeline def and its roll schedule's storage (not to be
- * copied: def.roll points into the struct) */
+/* The turn table of the tabulated needle model (reduced.kinematics = table,
+ * docs/reduced-models.md): the co-simulation's quasi-static steering balance,
+ * forward motion, at the start pose with the tip held at psi = 0, step, ...
+ * below 360 deg (reduced.table_step_deg), one bw_cosim per row, as
+ * bw_cosim_steer_row gives it, and the speed at each roll: the thrust model
+ * over the run's cycles with the co-simulation's axial resistance at that roll
+ * (unless reduced.drag_* set it), relative to the one at the start's roll (the
+ * schedule's first). rft only (else the key error names medium.law). *n rows,
+ * at most cap. */
+#define BW_SPEC_TABLE_MAX 360
+bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, int *n, char *err,
+                             size_t errlen);
+
+/* the scenario's needle def (bw_spec_needle_def) with its turn table when
+ * reduced.kinematics = table (rows: storage for BW_SPEC_TABLE_MAX, which
+ * d->table then points into), reduced.table_scale */
+bw_status bw_spec_needle_def_tab(const bw_spec *s, double speed_m_s, bw_needle_def *d,
+                                 bw_needle_twist *rows, char *err, size_t errlen);
+
+/* the material point of the robot every path is compared and plotted at: the
+ * nose, robot.length_m ahead of the shell origin (the rear face centre) on the
+ * axis (docs/outputs.md) */
+double bw_spec_path_point_x(const bw_spec *s);
+#define BW_PATH_POINT_NAME "nose"
+
+/* a scenario's reduced pipeline def and the storage of its roll schedule and
+ * turn table (not to be copied: def.roll, def.needle.table point into the
+ * struct) */
 typedef struct {
   bw_reduced_def def;
   bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+  bw_needle_twist table[BW_SPEC_TABLE_MAX];
 } bw_spec_reduced;
 
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen);

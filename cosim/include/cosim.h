@@ -192,6 +192,15 @@ bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char
 bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
                              char *err, size_t errlen);
 
+/* The same balance (forward motion) as a row of the tabulated needle model
+ * (kinematics.h): the lateral velocity of the shell origin (the rear face
+ * centre) per unit axial speed along the shell's body y and z, s2 - x_ref k3 and
+ * s3 + x_ref k2 with x_ref the balance's reference point on the axis, and the
+ * turn rates (k2, k3) about body y, z. row->psi_rad is the tip's roll now,
+ * row->speed 1 (the balance says nothing about the axial speed). */
+bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
+                             size_t errlen);
+
 /* facets of the meshes the medium sees (shell + tip) */
 int bw_cosim_facet_count(const bw_cosim *c);
 
@@ -245,14 +254,19 @@ typedef struct {
 /* Position and heading error of path b against path a at a's sample times
  * up to the end of the shorter one (b linearly interpolated in time, its axis
  * from the nearer sample's orientation interpolated linearly and normalised).
+ * The position is that of one material point of the robot, point_x_m ahead of
+ * the shell origin on its axis (bw_traj_point; 0: the shell origin itself).
  * err_m and heading_deg (may be NULL) get out->n values. */
-bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double *err_m, double *heading_deg,
-                          bw_path_diff *out, char *err, size_t errlen);
+bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
+                          double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
 
 typedef struct {
-  double curvature_per_m;  /* fitted kappa, 1/m */
+  int tabulated;           /* 1: the tabulated model's scale was fitted (d->needle.table set),
+                              0: the plain needle's curvature */
+  double curvature_per_m;  /* fitted kappa, 1/m (plain; NaN when tabulated) */
+  double table_scale;      /* fitted lambda (tabulated; NaN when plain) */
   double speed_m_s;        /* fitted u1, m/s */
-  double curvature0_per_m, speed0_m_s; /* the starting guess */
+  double curvature0_per_m, table_scale0, speed0_m_s; /* the starting guess (NaN: unused) */
   double rms0_m;           /* RMS position residual at the guess, m */
   double rms_m;            /* after the fit, m */
   double max_m;            /* largest position residual after the fit, m */
@@ -260,14 +274,17 @@ typedef struct {
   int converged;           /* 1: GSL's convergence test met */
 } bw_needle_fit;
 
-/* The needle model's curvature and speed fitted to the path ref by nonlinear
- * least squares over the whole 3D path (GSL gsl_multifit_nlinear, trust
- * region, finite-difference Jacobian): minimises sum_i |p_needle(t_i) -
- * p_ref(t_i)|^2 over ref's samples, the needle def d->needle (its roll mode,
- * start pose) under d's roll schedule, without bounds; starts from kappa0,
- * v0. BW_EINPUT for fewer than 3 samples or a bad guess. */
-bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double kappa0, double v0,
-                             bw_needle_fit *out, char *err, size_t errlen);
+/* The needle model's curvature (or, with d->needle.table set, the tabulated
+ * model's scale lambda) and speed fitted to the path ref by nonlinear least
+ * squares over the whole 3D path (GSL gsl_multifit_nlinear, trust region,
+ * finite-difference Jacobian): minimises sum_i |p_needle(t_i) - p_ref(t_i)|^2
+ * over ref's samples, p the material point point_x_m ahead of the shell origin
+ * on the axis (bw_traj_point) in both, the needle def d->needle (its roll mode,
+ * start pose) under d's roll schedule, without bounds; starts from k0 (kappa,
+ * 1/m, or lambda) and v0. Curvature and scale are kept >= 0. BW_EINPUT for
+ * fewer than 3 samples or a bad guess. */
+bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
+                             double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -27,6 +27,13 @@ typedef struct {
 } bw_traj;
 
 bw_status bw_traj_alloc(bw_traj *t, int cap, char *err, size_t errlen);
+
+/* the world position of the material point x_m ahead of the shell origin on
+ * the shell's axis (body +x) at sample i: pos + x_m R(quat) e_x */
+void bw_traj_point(const bw_traj *t, int i, double x_m, double p[3]);
+
+/* the length of that point's path over the samples (the polyline), m */
+double bw_traj_point_length(const bw_traj *t, double x_m);
 void bw_traj_free(bw_traj *t);
 
 #define BW_MAX_SEGMENTS 64

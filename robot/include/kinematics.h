@@ -84,6 +84,18 @@ typedef enum {
   BW_NEEDLE_ROLL_DUTY      /* duty-cycled spinning on top of the schedule (below) */
 } bw_needle_roll_mode;
 
+/* one row of a turn table (the tabulated needle model, below): the body's
+ * axial speed and lateral twist per metre slid forward while the tip is held
+ * at roll psi */
+typedef struct {
+  double psi_rad;  /* tip roll, rad */
+  double speed;    /* axial speed at this roll as a multiple of the def's speed_m_s (>= 0) */
+  double slip[2];  /* lateral velocity of the body origin along body +y, +z per unit
+                      axial speed (sideslip, 1) */
+  double turn[2];  /* turn rates about body +y, +z per metre slid, rad/m: the axis turns
+                      toward turn[1] y - turn[0] z */
+} bw_needle_twist;
+
 typedef struct {
   double curvature_per_m; /* kappa = tan(phi0)/L, 1/m (default tan(22 deg)/0.2 = 2.0203) */
   double speed_m_s;       /* u1, forward speed along +x body, m/s, any sign (default 1e-3) */
@@ -97,7 +109,26 @@ typedef struct {
                              the spin rate is 2 pi turns / (d T) */
   double pos0_m[3];       /* start position of the body origin, world, m (default 0) */
   double quat0[4];        /* start orientation body -> world, (w, x, y, z) (default identity) */
+  /* The tabulated needle model: with table set, the body (which does not roll with
+   * the tip) moves with the body twist, per unit axial speed u = speed_m_s speed(psi),
+   *   v = (1, lambda slip_y(psi), lambda slip_z(psi)),  w = (0, lambda turn_y(psi), lambda turn_z(psi))
+   * instead of the circle kappa toward psi (curvature_per_m is then unused).
+   * The rows are linear in psi between table points, periodic in 2 pi. Held psi
+   * gives one screw motion per segment (a circle when slip . turn = 0, else a
+   * helix); while psi turns, the segment is split so psi moves at most
+   * BW_NEEDLE_TABLE_DPSI per piece, each piece at its mid-psi twist. The plain
+   * needle is the table speed = 1, slip = 0, turn = kappa (-sin psi, cos psi). */
+  const bw_needle_twist *table; /* NULL (default): the circle kappa */
+  int ntable;             /* rows, >= 1; psi strictly increasing over less than 2 pi */
+  double table_scale;     /* lambda, scales slip and turn together, so the point without
+                             sideslip stays where it is (default 1) */
 } bw_needle_def;
+
+#define BW_NEEDLE_TABLE_DPSI (0.25 * BW_PI / 180.0)
+
+/* the table's row at psi (rad), linear between rows, periodic; the scale not
+ * applied. def->table must be set (checked by the sampler). */
+void bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out);
 
 typedef struct {
   double t_s;       /* sample time, s */
