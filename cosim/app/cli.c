@@ -157,10 +157,13 @@ static const bw_cli_command commands[] = {
      "  compare_error.csv (both errors at every sample), compare_top.png,\n"
      "  compare_side.png, compare_front.png (y-z), compare_3d.png (both paths in a\n"
      "  3D perspective), compare_error.png, and each run's own files in DIR/cosim\n"
-     "  and DIR/reduced.\n"
-     "  --fit        give the reduced model the curvature and speed fitted to the\n"
-     "               whole 3D path by nonlinear least squares (compare.json \"fit\":\n"
-     "               the fitted values, the residual before and after)\n"
+     "  and DIR/reduced. Positions are those of the nose (the point of the axis\n"
+     "  robot.length_m ahead of the rear face) in both models.\n"
+     "  --fit        fit by nonlinear least squares over the whole 3D path the plain\n"
+     "               needle's curvature and speed, and under rft the tabulated\n"
+     "               model's scale and speed (reduced.kinematics = table); the\n"
+     "               reduced run uses reduced.kinematics with its fit (compare.json\n"
+     "               \"fit\": both fits, the residual before and after)\n"
      "  --fit-phi0   give the reduced model the steering angle fitted to the 3D path\n"
      "               (mean effective phi0 of its segments) instead of steering.phi0_deg;\n"
      "               compare.json says which was used\n",
@@ -202,9 +205,10 @@ static const bw_cli_command commands[] = {
      "", "", 1, BW_OPT_SCENARIO, bw_cmd_thrust},
     {"path", "path [SCENARIO.ini]: the kinematic model alone (bicycle or 3D needle, fig. 3)",
      "usage: burrow path [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
-     "  Propagates the kinematic model (reduced.kinematics = needle | bicycle) in closed\n"
-     "  form under the steering inputs (steering.*) at reduced.speed_m_s (unset: the\n"
-     "  thrust model's mean velocity) and writes path.csv, path_top.png, path_side.png.\n",
+     "  Propagates the kinematic model (reduced.kinematics = needle | bicycle | table)\n"
+     "  in closed form under the steering inputs (steering.*) at reduced.speed_m_s\n"
+     "  (unset: the thrust model's mean velocity) and writes path.csv (the rear face\n"
+     "  centre) and path_top.png, path_side.png (the nose).\n",
      "", "", 1, BW_OPT_SCENARIO, bw_cmd_path},
     {"sweep", "sweep SWEEP.ini: a grid over any scenario keys, in parallel, resumable",
      "usage: burrow sweep SWEEP.ini [--threads N] [--set section.key=value]... [--out DIR]\n"
