@@ -244,7 +244,8 @@ static void test_fit_recovers_table(void **state) {
  * reproduces the fit's residual path (two routes to the same path), and its
  * error against the 3D path is what compare.json reports. The issue's test:
  * after the fit the tabulated model's path is within 5 % of the nose's path
- * length everywhere (measured at T = 10 s: 0.65 %); the plain needle, one
+ * length everywhere (measured at T = 10 s: 0.65 %), and so it is unfitted,
+ * from the balance and the thrust model alone (T = 10 s: 1.4 %); the plain needle, one
  * kappa for every psi, is not (8.6 % here), nor is either model under balance
  * at T = 10 s (docs/outputs.md) */
 static void test_fit_cosim(void **state) {
@@ -288,12 +289,20 @@ static void test_fit_cosim(void **state) {
   assert_true(g.max_m < 0.05 * plen);
   assert_true(g.max_m < f.max_m);
   assert_true(fabs(g.table_scale - 1.0) < 0.2);
+  /* unfitted, the tabulated model predicts the path: lambda = 1, the thrust
+   * model's speed */
+  assert_int_equal(bw_spec_reduced_run(&st, &tr, &sr, err, sizeof err), BW_OK);
+  bw_path_diff d;
+  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  print_message("tabulated model unfitted (%.4g mm/s): max error %.3g mm = %.3g of the nose's path\n",
+                1e3 * sr.mean_axial_speed_m_s, 1e3 * d.max_m, d.max_m / plen);
+  assert_true(!sr.stopped && d.n == tc.n && d.max_m < 0.05 * plen);
+  bw_traj_free(&tr);
   /* the reduced run with the fitted scale and speed: the fit's residual path */
   st.reduced.table_scale = g.table_scale;
   st.reduced.speed_m_s = g.speed_m_s;
   assert_int_equal(bw_spec_reduced_run(&st, &tr, &sr, err, sizeof err), BW_OK);
   assert_false(sr.stopped);
-  bw_path_diff d;
   assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
   assert_int_equal(d.n, tc.n);
   assert_true(fabs(d.max_m - g.max_m) < 1e-9 && fabs(d.rms_m - g.rms_m) < 1e-9);

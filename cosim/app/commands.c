@@ -295,8 +295,12 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     }
     double *y = x + n, *z = y + n;
     bw_spec_path_points(&s, &t, x, y, z);
-    snprintf(title, sizeof title, "%s: %s model, R = L/tan#gf#d0#u = %.3f m, v = %.3g mm/s", name,
-             kin_name(s.reduced.kinematics), radius, 1e3 * speed);
+    if (isnan(radius))
+      snprintf(title, sizeof title, "%s: %s model, v = %.3g mm/s", name, kin_name(s.reduced.kinematics),
+               1e3 * speed);
+    else
+      snprintf(title, sizeof title, "%s: %s model, R = L/tan#gf#d0#u = %.3f m, v = %.3g mm/s", name,
+               kin_name(s.reduced.kinematics), radius, 1e3 * speed);
     bw_series sr = {x, y, n, NULL, 9, 0};
     bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0};
     bw_path_join(path, sizeof path, dir, "path_top.png");
@@ -313,8 +317,12 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_traj_free(&t);
   if (st != BW_OK) return fail(st, err);
   if (!o->quiet) {
-    printf("%s model: speed %.6g mm/s (%s), R = L/tan(phi0) = %.6g m\n",
-           kin_name(s.reduced.kinematics), 1e3 * speed, speed_src, radius);
+    if (isnan(radius))
+      printf("%s model: speed %.6g mm/s at the start's roll (%s), turn rates from the steering balance\n",
+             kin_name(s.reduced.kinematics), 1e3 * speed, speed_src);
+    else
+      printf("%s model: speed %.6g mm/s (%s), R = L/tan(phi0) = %.6g m\n", kin_name(s.reduced.kinematics),
+             1e3 * speed, speed_src, radius);
     for (int i = 0; i < sum.nseg; ++i)
       printf("  segment %d: t = [%.3g, %.3g] s, psi = %g deg, fitted R = %.6g m\n", i + 1,
              sum.seg[i].t0_s, sum.seg[i].t1_s, sum.seg[i].psi_deg, sum.seg[i].radius_m);
