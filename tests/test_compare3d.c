@@ -58,17 +58,23 @@ static void test_path_compare(void **state) {
   assert_int_equal(bw_path_compare(&a, &b, 0.0, NULL, NULL, &d, err, sizeof err), BW_OK);
   assert_int_equal(d.n, a.n);
   assert_true(d.max_m == 0 && d.final_m == 0 && d.heading_max_deg < 1e-6);
+  assert_true(d.dist_n == a.n && d.dist_max_m == 0);
   /* b shifted by (3, -4, 12) mm: 13 mm everywhere, no heading error */
   for (int i = 0; i < b.n; ++i) b.pos[3 * i] += 0.003, b.pos[3 * i + 1] -= 0.004, b.pos[3 * i + 2] += 0.012;
   double *e = malloc(sizeof(double) * 2 * (size_t)a.n);
   assert_int_equal(bw_path_compare(&a, &b, 0.0, e, e + a.n, &d, err, sizeof err), BW_OK);
   for (int i = 0; i < d.n; ++i) assert_true(fabs(e[i] - 0.013) < 1e-12 && e[a.n + i] < 1e-6);
   assert_true(fabs(d.max_m - 0.013) < 1e-12 && fabs(d.final_m - 0.013) < 1e-12 && fabs(d.rms_m - 0.013) < 1e-12);
+  assert_true(fabs(d.dist_max_m - 0.013) < 1e-12 && fabs(d.dist_rms_m - 0.013) < 1e-12);
   bw_traj_free(&b);
   /* a faster needle: the error grows with time, max = final at the end, and the
-   * heading error at the end is the difference of the turned angles */
+   * heading error at the end is the difference of the turned angles; at equal
+   * distance along the paths (the same circles, then helices) there is none
+   * but the polylines' chords */
   needle_path(x, 1.5, 0.012, &b);
   assert_int_equal(bw_path_compare(&a, &b, 0.0, e, e + a.n, &d, err, sizeof err), BW_OK);
+  /* the schedule is in time: the faster needle rolls earlier along its path */
+  assert_true(d.dist_n == a.n && d.dist_max_m > 0.005);
   assert_true(d.max_m >= d.final_m && d.final_m > 0 && d.rms_m <= d.max_m);
   assert_true(fabs(d.max_t_s - a.t[a.n - 1]) < 1e-9);
   assert_true(d.heading_max_deg >= d.heading_final_deg && d.heading_final_deg > 0);
@@ -77,6 +83,16 @@ static void test_path_compare(void **state) {
   int i = 5 * 50; /* t = 5 s */
   assert_true(fabs(a.t[i] - 5.0) < 1e-9);
   assert_true(fabs(e[a.n + i] - 1.5 * 0.002 * 5.0 / BW_DEG) < 1e-6);
+  bw_traj_free(&a), bw_traj_free(&b);
+  /* with psi held, at equal distance along the paths (the same circle) there
+   * is no error but the polylines' chords */
+  x->def.nroll = 1;
+  needle_path(x, 1.5, 0.01, &a);
+  needle_path(x, 1.5, 0.012, &b);
+  assert_int_equal(bw_path_compare(&a, &b, 0.2, e, e + a.n, &d, err, sizeof err), BW_OK);
+  print_message("faster needle, psi held: %.3g mm at equal time, %.3g mm at equal distance\n", 1e3 * d.max_m,
+                1e3 * d.dist_max_m);
+  assert_true(d.dist_n == a.n && d.dist_max_m < 1e-6 && d.max_m > 0.01);
   free(e);
   bw_traj_free(&a), bw_traj_free(&b);
   free(x);
@@ -307,8 +323,8 @@ static void test_fit_cosim(void **state) {
   assert_int_equal(d.n, tc.n);
   assert_true(fabs(d.max_m - g.max_m) < 1e-9 && fabs(d.rms_m - g.rms_m) < 1e-9);
   assert_true(d.max_m >= d.final_m && d.max_m >= d.rms_m && d.heading_max_deg >= d.heading_final_deg);
-  print_message("reduced run with the fit: max error %.3g mm (at %.3g s); heading max %.3g deg\n", 1e3 * d.max_m,
-                d.max_t_s, d.heading_max_deg);
+  print_message("reduced run with the fit: max error %.3g mm (at %.3g s), %.3g mm at equal distance; heading max "
+                "%.3g deg\n", 1e3 * d.max_m, d.max_t_s, 1e3 * d.dist_max_m, d.heading_max_deg);
   bw_traj_free(&tc), bw_traj_free(&tr);
   free(x);
 }

@@ -555,6 +555,11 @@ static void compare_errors_json(cJSON *root, const bw_traj *tc, const bw_path_di
   bw_json_num(pe, "max_over_cosim_path_length", path_length_m > 0 ? d->max_m / path_length_m : NAN);
   bw_json_num(pe, "end_s", d->t_end_s);
   cJSON_AddNumberToObject(pe, "samples", d->n);
+  cJSON *pd = cJSON_AddObjectToObject(root, "position_error_at_equal_distance");
+  bw_json_num(pd, "max_m", d->dist_max_m);
+  bw_json_num(pd, "rms_m", d->dist_rms_m);
+  bw_json_num(pd, "max_over_cosim_path_length", path_length_m > 0 ? d->dist_max_m / path_length_m : NAN);
+  cJSON_AddNumberToObject(pd, "samples", d->dist_n);
   cJSON *he = cJSON_AddObjectToObject(root, "heading_error");
   bw_json_num(he, "max_deg", d->heading_max_deg);
   bw_json_num(he, "final_deg", d->heading_final_deg);
@@ -772,6 +777,8 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
            1e3 * rr.mean_axial_speed_m_s);
     printf("  position error max %.4g mm (at %.4g s), final %.4g mm; heading error max %.4g deg, final %.4g deg\n",
            1e3 * pd.max_m, pd.max_t_s, 1e3 * pd.final_m, pd.heading_max_deg, pd.heading_final_deg);
+    printf("  at equal distance along the paths: max %.4g mm, RMS %.4g mm\n", 1e3 * pd.dist_max_m,
+           1e3 * pd.dist_rms_m);
     for (int i = 0; i < nseg; ++i)
       printf("  segment %d radius %.4g vs %.4g m\n", i + 1, rc_.seg[i].radius_m, rr.seg[i].radius_m);
     printf("results: %s/{compare.json, compare_error.csv, compare_{top,side,front,3d,error}.png, cosim/, reduced/}\n", dir);

@@ -249,6 +249,11 @@ typedef struct {
   double heading_max_deg; /* largest angle between the two axes (body +x), deg */
   double heading_final_deg;
   double t_end_s;         /* time of the last common sample, s */
+  /* the same point at equal distance along the two paths instead of equal
+   * time (the speeds taken out: what is left is the paths' shape) */
+  int dist_n;             /* a's samples within b's path length */
+  double dist_max_m;      /* largest distance to b's point at the same arc length, m */
+  double dist_rms_m;      /* RMS over those samples, m */
 } bw_path_diff;
 
 /* Position and heading error of path b against path a at a's sample times
@@ -256,7 +261,9 @@ typedef struct {
  * from the nearer sample's orientation interpolated linearly and normalised).
  * The position is that of one material point of the robot, point_x_m ahead of
  * the shell origin on its axis (bw_traj_point; 0: the shell origin itself).
- * err_m and heading_deg (may be NULL) get out->n values. */
+ * err_m and heading_deg (may be NULL) get out->n values. The dist_* fields
+ * compare the point at equal arc length of the two polylines (b's linearly
+ * interpolated), for a's samples up to b's length. */
 bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
                           double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
 
