@@ -150,7 +150,8 @@ static const bw_key keys[] = {
     K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle|table",
       "kinematic model: needle = 3D on SE(3) (Webster et al.), bicycle = 2D eq. (3), binary +-phi0; "
       "table = the needle model moved by the co-simulation's quasi-static steering balance "
-      "(sideslip and turn rates per metre slid, tabulated over psi at the start pose; rft only)"),
+      "(sideslip and turn rates per metre slid) and the thrust model's speed, tabulated over psi "
+      "at the start pose (rft only; docs/reduced-models.md)"),
     K(reduced, table_step_deg, BW_KEY_REAL, "deg", "15", R(1.0, 180.0, 0, 0), NULL,
       "kinematics = table: psi step of the turn table (rows at 0, step, ... below 360 deg, "
       "linear between them)"),
