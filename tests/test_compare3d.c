@@ -44,13 +44,19 @@ static void schedule_spec(bw_spec *s, double T) {
             "cosim.weight=held", "cosim.mesh_edge_m=0.008", sched, dur, NULL);
 }
 
+/* the reduced def of the schedule at T (allocated) */
+static bw_spec_reduced *schedule_reduced(double T) {
+  bw_spec s;
+  schedule_spec(&s, T);
+  bw_spec_reduced *x = malloc(sizeof *x);
+  if (!x || bw_spec_reduced_def(&s, x, err, sizeof err) != BW_OK) fail_msg("reduced def: %s", x ? err : "no memory");
+  return x;
+}
+
 /* the error of a path against itself, shifted, and turned */
 static void test_path_compare(void **state) {
   (void)state;
-  bw_spec s;
-  schedule_spec(&s, 10);
-  bw_spec_reduced *x = malloc(sizeof *x);
-  assert_int_equal(bw_spec_reduced_def(&s, x, err, sizeof err), BW_OK);
+  bw_spec_reduced *x = schedule_reduced(10);
   bw_traj a, b;
   needle_path(x, 1.5, 0.01, &a);
   needle_path(x, 1.5, 0.01, &b);
@@ -102,10 +108,7 @@ static void test_path_compare(void **state) {
  * guess 35 % and 60 % off, with the residual at rounding level */
 static void test_fit_recovers(void **state) {
   (void)state;
-  bw_spec s;
-  schedule_spec(&s, 10);
-  bw_spec_reduced *x = malloc(sizeof *x);
-  assert_int_equal(bw_spec_reduced_def(&s, x, err, sizeof err), BW_OK);
+  bw_spec_reduced *x = schedule_reduced(10);
   bw_traj ref;
   needle_path(x, 1.3, 0.0125, &ref);
   for (int k = 0; k < 2; ++k) { /* the shell origin, the nose */
@@ -227,10 +230,7 @@ static void test_table_kinematics(void **state) {
  * nose, from a guess 25 % and 25 % off */
 static void test_fit_recovers_table(void **state) {
   (void)state;
-  bw_spec s;
-  schedule_spec(&s, 10);
-  bw_spec_reduced *x = malloc(sizeof *x);
-  assert_int_equal(bw_spec_reduced_def(&s, x, err, sizeof err), BW_OK);
+  bw_spec_reduced *x = schedule_reduced(10);
   make_table(1.4, 1, 24, x->table);
   x->def.needle.table = x->table;
   x->def.needle.ntable = 24;
