@@ -536,6 +536,15 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
   int spinning = duty;     /* in the spin phase of period k */
   double edge = duty ? (def->duty < 1.0 ? def->duty * T : INFINITY) : INFINITY;
   double spin_acc = 0.0;   /* DUTY: spin part of psi at tc, rad */
+  /* a distance-based duty cycle under a turn table, whose speed depends on
+   * psi: the phases are walked in distance slid forward (s_acc, the next
+   * edge at edge_s), each segment at the speed of its psi, and while
+   * spinning psi moves at most BW_NEEDLE_TABLE_DPSI per segment at the rate
+   * that keeps it linear in distance */
+  const int walk = duty && by_dist && def->table;
+  const double P = def->duty_period_m;
+  double s_acc = 0.0, edge_s = def->duty < 1.0 ? def->duty * P : INFINITY;
+  if (walk) edge = INFINITY;
 
   double tc = 0.0;
   int j = nroll > 0 ? sched_index(roll, nroll, 0.0) : 0;
@@ -545,12 +554,24 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       continue;
     }
     while (tc < t_s[i]) {
-      double tb = t_s[i];
+      double tb = t_s[i], u_walk = 0.0;
       if (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s < tb) tb = roll[j + 1].t_s;
+      double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate;
+      if (walk) {
+        /* the speed at the segment's psi (mid-psi of a full spinning step) */
+        bw_needle_twist tw;
+        bw_needle_twist_at(def, base + spin_acc + (spinning ? 0.5 * BW_NEEDLE_TABLE_DPSI : 0.0), &tw);
+        u_walk = fmax(def->speed_m_s * tw.speed, 0.0);
+        double c = turn / (def->duty * P), w = spinning ? c * u_walk : 0.0;
+        edge = u_walk > 0.0 ? tc + (edge_s - s_acc) / u_walk : INFINITY;
+        if (w > 0.0 && tc + BW_NEEDLE_TABLE_DPSI / w < tb) tb = tc + BW_NEEDLE_TABLE_DPSI / w;
+      }
       if (edge < tb) tb = edge;
       if (tb < tc) tb = tc; /* an edge lost to rounding: never step back */
-      double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate;
-      if (def->mode == BW_NEEDLE_ROLL_SPIN) {
+      if (walk) {
+        psi0 = base + spin_acc;
+        rate = spinning ? turn / (def->duty * P) * u_walk : 0.0;
+      } else if (def->mode == BW_NEEDLE_ROLL_SPIN) {
         psi0 = base + def->spin_rate_rad_s * tc;
         rate = def->spin_rate_rad_s;
       } else if (duty) {
@@ -590,9 +611,23 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
         break;
       }
       spin_acc += rate * (tb - tc);
+      s_acc += u_walk * (tb - tc);
       tc = tb;
       while (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s <= tc) ++j;
-      if (tc >= edge) {
+      if (walk && tc >= edge) {
+        /* snap psi to whole turns and the distance to the edge */
+        s_acc = edge_s;
+        if (spinning) {
+          spin_acc = turn * (double)(k + 1);
+          spinning = 0;
+          edge_s = (double)(k + 1) * P;
+        } else {
+          ++k;
+          spin_acc = turn * (double)k;
+          spinning = 1;
+          edge_s = ((double)k + def->duty) * P;
+        }
+      } else if (tc >= edge) {
         /* snap the spin part to whole turns at each phase edge */
         if (spinning) {
           spin_acc = turn * (double)(k + 1);
@@ -610,7 +645,10 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
       continue;
     }
-    fill_pose(R, p, t_s[i], bw_needle_roll_at(def, roll, nroll, t_s[i]), &out[i]);
+    fill_pose(R, p, t_s[i],
+              walk ? (nroll > 0 ? roll[j].value : 0.0) + spin_acc
+                   : bw_needle_roll_at(def, roll, nroll, t_s[i]),
+              &out[i]);
   }
   if (stop) *stop = sp;
   return BW_OK;

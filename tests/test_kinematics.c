@@ -351,6 +351,79 @@ static void test_needle_duty_distance(void **state) {
   assert_non_null(strstr(err, "duty_period_m"));
 }
 
+/* under a turn table whose speed depends on psi, a duty cycle counted in
+ * distance is the same curve in space whatever the speeds (psi is a function
+ * of the distance slid, and so is the twist per metre), only traversed at
+ * other times; counted in time it is another curve */
+static void test_needle_table_duty_distance(void **state) {
+  (void)state;
+  enum { NR = 72, N = 4001 };
+  bw_needle_twist flat[NR], fast[NR];
+  for (int i = 0; i < NR; ++i) {
+    double psi = 2.0 * BW_PI * i / NR;
+    flat[i] = (bw_needle_twist){psi, 1.0, {0.0, 0.0}, {-2.0 * sin(psi), 2.0 * cos(psi) + 0.5}};
+    fast[i] = flat[i];
+    fast[i].speed = 1.0 + 0.6 * cos(psi);
+  }
+  bw_needle_def a = bw_needle_default();
+  a.mode = BW_NEEDLE_ROLL_DUTY;
+  a.duty = 0.5;
+  a.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+  a.duty_period_m = 0.01;
+  a.speed_m_s = 0.01;
+  a.table = flat;
+  a.ntable = NR;
+  bw_needle_def b = a;
+  b.table = fast;
+  double *t = malloc(2 * N * sizeof *t), *ta = t + N;
+  bw_needle_pose *P = malloc(N * sizeof *P), *Q = malloc(N * sizeof *Q);
+  /* the fast table over 8 s, the flat one over 12.8 s (at most 1.6 times
+   * slower): the flat path covers the fast one's */
+  for (int i = 0; i < N; ++i) t[i] = 0.002 * i, ta[i] = 0.0032 * i;
+  assert_int_equal(bw_needle_sample(&a, NULL, 0, ta, N, P, NULL, 0), BW_OK);
+  assert_int_equal(bw_needle_sample(&b, NULL, 0, t, N, Q, NULL, 0), BW_OK);
+  /* every point of the fast table's path on the flat one's (to the nearest
+   * sample, 20 um apart, or between two) */
+  double worst = 0.0, moved = 0.0;
+  for (int i = 0; i < N; i += 10) {
+    double best = INFINITY;
+    for (int m = 0; m + 1 < N; ++m) {
+      const double *p0 = P[m].pos_m, *p1 = P[m + 1].pos_m, *q = Q[i].pos_m;
+      double d[3], e[3], dd = 0, de = 0;
+      for (int k = 0; k < 3; ++k) d[k] = p1[k] - p0[k], e[k] = q[k] - p0[k], dd += d[k] * d[k],
+                                  de += d[k] * e[k];
+      double f = dd > 0 ? fmax(0.0, fmin(1.0, de / dd)) : 0.0, r2 = 0;
+      for (int k = 0; k < 3; ++k) r2 += (e[k] - f * d[k]) * (e[k] - f * d[k]);
+      best = fmin(best, sqrt(r2));
+    }
+    worst = fmax(worst, best);
+    moved = fmax(moved, fabs(Q[i].pos_m[0] - P[i].pos_m[0]));
+  }
+  print_message("table duty by distance: fast table's path within %.3g m of the flat one's "
+                "(the two %.3g m apart at the same sample)\n", worst, moved);
+  assert_true(moved > 1e-3); /* other times */
+  assert_true(worst < 1e-6);
+  /* counted in time, the fast table's path is another curve */
+  b.duty_basis = BW_NEEDLE_DUTY_TIME;
+  b.duty_period_s = 1.0;
+  assert_int_equal(bw_needle_sample(&b, NULL, 0, t, N, Q, NULL, 0), BW_OK);
+  double off = 0.0;
+  for (int i = 0; i < N; i += 100) {
+    double best = INFINITY;
+    for (int m = 0; m < N; ++m) {
+      double r2 = 0;
+      for (int k = 0; k < 3; ++k) r2 += (Q[i].pos_m[k] - P[m].pos_m[k]) * (Q[i].pos_m[k] - P[m].pos_m[k]);
+      best = fmin(best, sqrt(r2));
+    }
+    off = fmax(off, best);
+  }
+  print_message("  counted in time: %.3g m off\n", off);
+  assert_true(off > 1e-4);
+  free(t);
+  free(P);
+  free(Q);
+}
+
 /* the bicycle and the needle with psi in {0, 180 deg} trace the same plane path */
 static void test_bicycle_needle_agree(void **state) {
   (void)state;
@@ -460,6 +533,7 @@ int main(void) {
       cmocka_unit_test(test_needle_spin_helix),    cmocka_unit_test(test_needle_duty_curvature),
       cmocka_unit_test(test_needle_sampling_invariance),
       cmocka_unit_test(test_needle_duty_distance),
+      cmocka_unit_test(test_needle_table_duty_distance),
       cmocka_unit_test(test_bicycle_needle_agree), cmocka_unit_test(test_needle_pitch_plane),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
