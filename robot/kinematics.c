@@ -614,31 +614,24 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       s_acc += u_walk * (tb - tc);
       tc = tb;
       while (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s <= tc) ++j;
-      if (walk && tc >= edge) {
-        /* snap psi to whole turns and the distance to the edge */
-        s_acc = edge_s;
+      if (tc >= edge) {
+        /* snap the spin part to whole turns at each phase edge (and a walk's
+         * distance to its edge; its time edge is recomputed per segment) */
+        if (walk) s_acc = edge_s;
+        const double per = walk ? P : T;
+        double next;
         if (spinning) {
           spin_acc = turn * (double)(k + 1);
           spinning = 0;
-          edge_s = (double)(k + 1) * P;
+          next = (double)(k + 1) * per;
         } else {
           ++k;
           spin_acc = turn * (double)k;
           spinning = 1;
-          edge_s = ((double)k + def->duty) * P;
+          next = ((double)k + def->duty) * per;
         }
-      } else if (tc >= edge) {
-        /* snap the spin part to whole turns at each phase edge */
-        if (spinning) {
-          spin_acc = turn * (double)(k + 1);
-          spinning = 0;
-          edge = (double)(k + 1) * T;
-        } else {
-          ++k;
-          spin_acc = turn * (double)k;
-          spinning = 1;
-          edge = ((double)k + def->duty) * T;
-        }
+        if (walk) edge_s = next;
+        else edge = next;
       }
     }
     if (stopped) {
