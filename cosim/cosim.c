@@ -20,6 +20,7 @@ struct bw_cosim {
   bw_medium_work work[NPART];
   double *facet_force[NPART];    /* snapshot scratch, N (nfacet x 3) */
   double ref_x_m;                /* reference point on the axis (body frame x), m */
+  double axis_x_m[2];            /* the rear face (shell's mesh) and the tip's front, body frame x, m */
   int rft;                       /* 1: rate-independent law with axial probes */
   int check_1d;
   /* lateral (e2, e3) and angular (e, e2, e3) stick bounds, refreshed every
@@ -251,6 +252,9 @@ bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_pa
     c->sweep.radius_m = d->robot.geometry.radius_m;
     c->sweep.length_m = mesh_x_extreme(mt, 1);
     c->sweep.mesh = NULL;
+    /* the ends breached() checks every step: found once, not per step */
+    c->axis_x_m[0] = mesh_x_extreme(&c->mesh[PART_SHELL], 0);
+    c->axis_x_m[1] = mesh_x_extreme(&c->mesh[PART_TIP], 1);
   }
   for (int p = 0; p < NPART; ++p) {
     if ((st = bw_medium_work_init(&c->work[p], &c->mesh[p], err, errlen)) != BW_OK) goto fail;
@@ -332,6 +336,28 @@ static bw_status probe(bw_cosim *c, const frame *f, const double v[3], const dou
   return BW_OK;
 }
 
+/* the medium's response of shell and tip at their current poses to n
+ * twists (about ref) in one pass per body: r[part][t] */
+static bw_status eval_parts(bw_cosim *c, const frame *f, int n, const bw_twist *tw,
+                            bw_medium_result r[NPART][BW_MEDIUM_MAX_TWISTS], char *err,
+                            size_t errlen) {
+  for (int p = 0; p < NPART; ++p) {
+    bw_status st = bw_medium_eval_twists(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], n, tw,
+                                         f->ref, c->map, r[p], err, errlen);
+    if (st != BW_OK) return st;
+  }
+  return BW_OK;
+}
+
+/* the whole robot's force (moment: 1) of twist t of eval_parts' results,
+ * summed over the parts in order as probe() does */
+static void parts_sum(bw_medium_result r[NPART][BW_MEDIUM_MAX_TWISTS], int t, int moment,
+                      double out[3]) {
+  for (int i = 0; i < 3; ++i) out[i] = 0.0;
+  for (int p = 0; p < NPART; ++p)
+    for (int i = 0; i < 3; ++i) out[i] += moment ? r[p][t].moment_nm[i] : r[p][t].force_n[i];
+}
+
 /* The roll about the axis (rft). The tip rolls on its hinge against the
  * medium: its own row about e with the tip's resistance to rolling (unit
  * rate, each way). The shell's roll is resisted by the medium only through
@@ -340,26 +366,17 @@ static bw_status probe(bw_cosim *c, const frame *f, const double v[3], const dou
  * bound mu sigma A of the bed's lithostatic stress on the shell (the paper
  * law's friction bound) at lever arm R, plus whatever rft gives (a non-round
  * shell). So the motor's reaction turns the shell only past that bound, and
- * nothing can spin the robot up. */
-static bw_status roll_bounds(bw_cosim *c, const frame *f, char *err, size_t errlen) {
+ * nothing can spin the robot up. rs, rt: shell and tip at unit roll rate +e
+ * ([0]) and -e ([1]). */
+static bw_status roll_bounds(bw_cosim *c, const frame *f, const bw_medium_result rs[2],
+                             const bw_medium_result rt[2], char *err, size_t errlen) {
   const double *e = f->e[0];
-  const double zero[3] = {0, 0, 0};
   for (int sg = 0; sg < 2; ++sg) {
     double s = sg == 0 ? 1.0 : -1.0;
-    bw_twist tw;
-    for (int i = 0; i < 3; ++i) tw.v_m_s[i] = zero[i], tw.w_rad_s[i] = s * e[i];
-    bw_medium_result rs, rt;
-    bw_status st = bw_medium_eval(&c->medium, &c->mesh[PART_SHELL], &c->work[PART_SHELL],
-                                  &f->pose[PART_SHELL], &tw, f->ref, c->map, 0, NULL, &rs, err,
-                                  errlen);
-    if (st == BW_OK)
-      st = bw_medium_eval(&c->medium, &c->mesh[PART_TIP], &c->work[PART_TIP], &f->pose[PART_TIP],
-                          &tw, f->ref, c->map, 0, NULL, &rt, err, errlen);
-    if (st != BW_OK) return st;
-    double shell = fmax(-s * dot3(rs.moment_nm, e), 0.0);
+    double shell = fmax(-s * dot3(rs[sg].moment_nm, e), 0.0);
     if (sg == 0) c->ang_fwd_nm[0] = shell;
     else c->ang_back_nm[0] = shell;
-    c->tip_roll_nm[sg] = fmax(-s * dot3(rt.moment_nm, e), 0.0);
+    c->tip_roll_nm[sg] = fmax(-s * dot3(rt[sg].moment_nm, e), 0.0);
   }
   bw_medium_result rp;
   bw_status st = bw_medium_eval(&c->paper, &c->mesh[PART_SHELL], &c->work[PART_SHELL],
@@ -374,37 +391,57 @@ static bw_status roll_bounds(bw_cosim *c, const frame *f, char *err, size_t errl
 
 /* lateral and angular holding bounds: rft, the resistance to unit motion along
  * and about the shell axes (rate-independent, so unit speed gives the bound);
- * paper, whose law bears no lateral load, cosim.hold_n / hold_nm */
+ * paper, whose law bears no lateral load, cosim.hold_n / hold_nm. The ten
+ * unit twists (along e2, e3 and about e, e2, e3, each way) are evaluated in
+ * one pass per body. */
 static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t errlen) {
   if (!c->rft) {
     for (int k = 0; k < 2; ++k) c->lat_fwd_n[k] = c->lat_back_n[k] = c->def.hold_n;
     for (int k = 0; k < 3; ++k) c->ang_fwd_nm[k] = c->ang_back_nm[k] = c->def.hold_nm;
     return BW_OK;
   }
-  const double zero[3] = {0, 0, 0};
-  double F[3], M[3], u[3];
+  bw_twist tw[10];
+  int lat[3][2], ang[3][2], n = 0;
+  for (int k = 0; k < 3; ++k)
+    for (int sg = 0; sg < 2; ++sg) {
+      double s = sg == 0 ? 1.0 : -1.0;
+      lat[k][sg] = k > 0 ? n : -1;
+      for (int q = 0; q < (k > 0 ? 2 : 1); ++q) {
+        const int rot = k == 0 || q == 1; /* k > 0: along a_k, then about it */
+        for (int i = 0; i < 3; ++i) {
+          tw[n].v_m_s[i] = rot ? 0.0 : s * f->e[k][i];
+          tw[n].w_rad_s[i] = rot ? s * f->e[k][i] : 0.0;
+        }
+        if (rot) ang[k][sg] = n;
+        ++n;
+      }
+    }
+  bw_medium_result r[NPART][BW_MEDIUM_MAX_TWISTS];
+  bw_status st = eval_parts(c, f, n, tw, r, err, errlen);
+  if (st != BW_OK) return st;
+  double F[3], M[3];
   for (int k = 0; k < 3; ++k) {
     const double *a = f->e[k];
     for (int sg = 0; sg < 2; ++sg) {
       double s = sg == 0 ? 1.0 : -1.0;
-      for (int i = 0; i < 3; ++i) u[i] = s * a[i];
-      bw_status st;
       if (k > 0) {
-        st = probe(c, f, u, zero, F, M, err, errlen);
-        if (st != BW_OK) return st;
+        parts_sum(r, lat[k][sg], 0, F);
         double b = fmax(-s * dot3(F, a), 0.0);
         if (sg == 0) c->lat_fwd_n[k - 1] = b;
         else c->lat_back_n[k - 1] = b;
       }
       if (k == 0 && c->steer) continue; /* the roll: below */
-      st = probe(c, f, zero, u, F, M, err, errlen);
-      if (st != BW_OK) return st;
+      parts_sum(r, ang[k][sg], 1, M);
       double b = fmax(-s * dot3(M, a), 0.0);
       if (sg == 0) c->ang_fwd_nm[k] = b;
       else c->ang_back_nm[k] = b;
     }
   }
-  if (c->steer) return roll_bounds(c, f, err, errlen);
+  if (c->steer) {
+    const bw_medium_result rs[2] = {r[PART_SHELL][ang[0][0]], r[PART_SHELL][ang[0][1]]};
+    const bw_medium_result rt[2] = {r[PART_TIP][ang[0][0]], r[PART_TIP][ang[0][1]]};
+    return roll_bounds(c, f, rs, rt, err, errlen);
+  }
   return BW_OK;
 }
 
@@ -551,16 +588,18 @@ static bw_status refresh_medium(bw_cosim *c, const frame *f, char *err, size_t e
      * unit speed gives it): its axial part is the row's bound (stick bound =
      * kinetic resistance), the rest (the bevel's lateral force and moments)
      * the drive; at rest (d = 2) it gives none */
-    const double zero[3] = {0, 0, 0};
+    bw_twist tw[2];
     for (int d = 0; d < 2; ++d) {
-      double sg = d == 0 ? 1.0 : -1.0, v[3] = {sg * e[0], sg * e[1], sg * e[2]};
-      bw_twist tw;
-      for (int i = 0; i < 3; ++i) tw.v_m_s[i] = v[i], tw.w_rad_s[i] = zero[i];
+      double sg = d == 0 ? 1.0 : -1.0;
+      for (int i = 0; i < 3; ++i) tw[d].v_m_s[i] = sg * e[i], tw[d].w_rad_s[i] = 0.0;
+    }
+    /* both directions in one pass per body */
+    bw_medium_result rr[NPART][BW_MEDIUM_MAX_TWISTS];
+    bw_status st = eval_parts(c, f, 2, tw, rr, err, errlen);
+    if (st != BW_OK) return st;
+    for (int d = 0; d < 2; ++d) {
       for (int p = 0; p < NPART; ++p) {
-        bw_medium_result r;
-        bw_status st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], &tw,
-                                      f->ref, c->map, 0, NULL, &r, err, errlen);
-        if (st != BW_OK) return st;
+        const bw_medium_result r = rr[p][d];
         double fa = dot3(r.force_n, e);
         if (d == 0) c->ax_fwd_n += fmax(-fa, 0.0);
         else c->ax_back_n += fmax(fa, 0.0);
@@ -767,9 +806,8 @@ static bw_status track(bw_cosim *c, char *err, size_t errlen) {
 static int breached(const bw_cosim *c, double where[3]) {
   bw_pose p;
   if (bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p, NULL) != BW_OK) return 0;
-  double x0 = mesh_x_extreme(&c->mesh[PART_SHELL], 0), x1 = mesh_x_extreme(&c->mesh[PART_TIP], 1);
   for (int k = 0; k < 2; ++k) {
-    axis_point(&p, k ? x1 : x0, where);
+    axis_point(&p, c->axis_x_m[k], where);
     if (where[2] > c->medium.def.surface_z_m) return 1;
   }
   return 0;

@@ -395,6 +395,9 @@ BW_KERNEL_CLONES static int surface_geometry(const bw_kframe *fr, const bw_kcand
     G->lz[k] = i0 > 0.0 ? iz * ii : ez;
     G->area[k] = area;
     G->vol[k] = -dcen * (g0 * nx + g1 * ny + g2 * nz) * area;
+    G->rx[k] = ex;
+    G->ry[k] = ey;
+    G->rz[k] = ez;
   }
   int nclip = 0;
   for (int k = 0; k < n; ++k) nclip += clip[k] != 0.0;
@@ -475,44 +478,123 @@ BW_KERNEL_CLONES static void add_in_order(const bw_kterms *restrict T, int n, in
   }
 }
 
-static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *work,
-                     const bw_pose *pose, double *ff, double sums[S_COUNT]) {
-  const bw_medium *m = c->m;
-  bw_kframe fr;
-  make_frame(c, pose, &fr);
+/* Several twists at one pose: the fast path's geometry of facets i0 ..
+ * i0+n-1 into G (everything but the velocities) and their re-check flags
+ * into cand, from bw_kgeom as the fused loops use it */
+#define BW_GEOM_LOOP(NB)                                                                  \
+  {                                                                                       \
+    const bw_kframe F_ = *fr;                                                             \
+    const bw_kmesh K_ = bw_kmesh_of(mesh, fac);                                           \
+    BW_IVDEP /* G and cand (scratch) never overlap the mesh arrays */                     \
+    for (int k = 0; k < n; ++k) {                                                         \
+      bw_kgeo o_;                                                                         \
+      bw_kgeom(&F_, &K_, i0 + k, (NB), 0, &o_);                                           \
+      G->nx[k] = o_.nx, G->ny[k] = o_.ny, G->nz[k] = o_.nz;                               \
+      G->p[k] = o_.p, G->mu[k] = o_.mu, G->area[k] = o_.area, G->vol[k] = o_.vol;         \
+      G->lx[k] = o_.lx, G->ly[k] = o_.ly, G->lz[k] = o_.lz;                               \
+      G->rx[k] = K_.cx[i0 + k] - F_.rho[0];                                               \
+      G->ry[k] = K_.cy[i0 + k] - F_.rho[1];                                               \
+      G->rz[k] = K_.cz[i0 + k] - F_.rho[2];                                               \
+      cand[k] = o_.cand;                                                                  \
+    }                                                                                     \
+  }
+
+BW_KERNEL_CLONES static void fast_geometry(const bw_kframe *fr, const bw_mesh *mesh,
+                                           const double *fac, int i0, int n,
+                                           bw_kgeo_block *restrict G, double *restrict cand) {
+  if (fr->nb == 0) {
+    BW_GEOM_LOOP(0)
+  } else {
+    BW_GEOM_LOOP(fr->nb)
+  }
+}
+
+/* the velocities of G's points 0 .. n-1 (G->rx ...) and the leading test's
+ * rounding bounds (vectors t0, t1 per point) for fr's twist: the expressions
+ * of bw_kgeom and surface_geometry, so the result is the same bits */
+BW_KERNEL_CLONES static void twist_fill(const bw_kframe *fr, const double *restrict t0x,
+                                        const double *restrict t0y, const double *restrict t0z,
+                                        const double *restrict t1x, const double *restrict t1y,
+                                        const double *restrict t1z, int n,
+                                        bw_kgeo_block *restrict G) {
+  const double v0 = fr->v[0], v1 = fr->v[1], v2 = fr->v[2];
+  const double w0 = fr->w[0], w1 = fr->w[1], w2 = fr->w[2];
+  for (int k = 0; k < n; ++k) {
+    const double rx = G->rx[k], ry = G->ry[k], rz = G->rz[k];
+    const double vx = v0 + w1 * rz - w2 * ry, vy = v1 + w2 * rx - w0 * rz,
+                 vz = v2 + w0 * ry - w1 * rx;
+    const double a0 = t0x[k] * vx + t0y[k] * vy + t0z[k] * vz;
+    const double a1 = t1x[k] * vx + t1y[k] * vy + t1z[k] * vz;
+    G->vx[k] = vx;
+    G->vy[k] = vy;
+    G->vz[k] = vz;
+    G->tol[k] = fabs(a0) + fabs(a1) + fabs(a0 + a1);
+  }
+}
+
+/* nt evaluations at one pose, c[t] the twist of the t-th (same medium,
+ * reference point and map in all): sums[t] as one evaluation of c[t] alone
+ * would give, bit for bit. Every evaluation adds its summands in the same
+ * order as a lone one; only the pose-only parts are shared. ff: facet forces
+ * of c[0]. Returns the clipped count. */
+static int eval_multi(const eval_ctx *c, int nt, const bw_mesh *mesh, bw_medium_work *work,
+                      const bw_pose *pose, double *ff, double (*sums)[S_COUNT]) {
+  const bw_medium *m = c[0].m;
+  bw_kframe fr[BW_MEDIUM_MAX_TWISTS];
+  for (int t = 0; t < nt; ++t) make_frame(&c[t], pose, &fr[t]);
   struct bw_kernel_scratch *sc = work->scratch;
   bw_kterms *T = &sc->T;
+  bw_kgeo_block *G = &sc->G;
   const double surf = m->def.surface_z_m;
   const double *fac = sc->ones;
-  if (c->dist) {
+  bw_disturbed *dist = c[0].dist;
+  if (dist) {
     /* disturbed soil: the factor at the centroid of every facet that may be
      * on the fast path (the others are queried when re-checked) */
     for (int i = 0; i < mesh->nfacet; ++i) {
       double cb[3] = {mesh->cx[i], mesh->cy[i], mesh->cz[i]}, cw[3];
       to_world(pose, cb, cw);
       sc->fac[i] = 1.0;
-      double rad = fr.ag[0] * mesh->extx[i] + fr.ag[1] * mesh->exty[i] + fr.ag[2] * mesh->extz[i];
-      if (surf - cw[2] - rad >= 0.0 && bw_disturbed_query(c->dist, cw))
+      double rad = fr[0].ag[0] * mesh->extx[i] + fr[0].ag[1] * mesh->exty[i] +
+                   fr[0].ag[2] * mesh->extz[i];
+      if (surf - cw[2] - rad >= 0.0 && bw_disturbed_query(dist, cw))
         sc->fac[i] = m->def.disturbed_factor;
     }
     for (int i = mesh->nfacet; i < mesh->nfacet_pad; ++i) sc->fac[i] = 1.0;
     fac = sc->fac;
   }
-  /* BW_MESH_BLOCK lanes per sum: lane l adds facets l, l + 8, ... in order */
-  double acc[S_COUNT][BW_MESH_BLOCK];
-  memset(acc, 0, sizeof acc);
+  /* BW_MESH_BLOCK lanes per sum and twist: lane l adds facets l, l + 8, ... in order */
+  double acc[BW_MEDIUM_MAX_TWISTS][S_COUNT][BW_MESH_BLOCK];
+  memset(acc, 0, sizeof acc[0] * (size_t)nt);
   const int nsum = m->law->friction ? S_CAND : S_QX; /* the sums the law writes */
   int ncand = 0;
   for (int i0 = 0; i0 < mesh->nfacet_pad; i0 += BW_B) {
     /* n is a multiple of BW_MESH_BLOCK: the mesh arrays are padded */
     const int n = mesh->nfacet_pad - i0 < BW_B ? mesh->nfacet_pad - i0 : BW_B;
-    m->law->fast(&fr, mesh, fac, i0, n, T);
     const int kend = mesh->nfacet - i0 < BW_B ? mesh->nfacet - i0 : BW_B;
-    const double *restrict cf = T->t[S_CAND];
-    if (chunk_sums(T, n, nsum, acc) > 0)
+    const double *cf = T->t[S_CAND];
+    double nc;
+    if (nt == 1) {
+      /* one twist: geometry and law in one fused loop */
+      m->law->fast(&fr[0], mesh, fac, i0, n, T);
+      nc = chunk_sums(T, n, nsum, acc[0]);
+    } else {
+      /* the geometry once, then per twist the velocities and the law */
+      fast_geometry(&fr[0], mesh, fac, i0, n, G, sc->clip);
+      cf = sc->clip;
+      nc = 0;
+      for (int k = 0; k < n; ++k) nc += cf[k];
+      for (int t = nt - 1; t >= 0; --t) {
+        twist_fill(&fr[t], mesh->t0x + i0, mesh->t0y + i0, mesh->t0z + i0, mesh->t1x + i0,
+                   mesh->t1y + i0, mesh->t1z + i0, n, G);
+        m->law->block(&fr[t], G, n, T);
+        chunk_sums(T, n, nsum, acc[t]);
+      }
+    }
+    if (nc > 0)
       for (int k = 0; k < kend; ++k)
         if (cf[k] != 0.0) sc->cand[ncand++] = i0 + k;
-    if (ff)
+    if (ff) /* T holds c[0]'s terms: with several twists it is done last */
       for (int k = 0; k < kend; ++k) {
         ff[3 * (i0 + k)] = T->t[S_FX][k];
         ff[3 * (i0 + k) + 1] = T->t[S_FY][k];
@@ -520,23 +602,29 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
       }
   }
   /* lanes merged in a fixed order */
-  for (int s = 0; s < S_COUNT; ++s) {
-    double t = 0;
-    for (int k = 0; k < BW_MESH_BLOCK; ++k) t += acc[s][k];
-    sums[s] = t;
-  }
+  for (int t = 0; t < nt; ++t)
+    for (int s = 0; s < S_COUNT; ++s) {
+      double a = 0;
+      for (int k = 0; k < BW_MESH_BLOCK; ++k) a += acc[t][s][k];
+      sums[t][s] = a;
+    }
   /* the re-checked facets, in index order: the exact depth range from the
    * vertex offsets decides between the fast rule and clipping */
   int nclip = 0;
   const size_t np = (size_t)mesh->nfacet_pad;
-  if (m->nbound == 0 && !c->dist) {
+  if (m->nbound == 0 && !dist) {
     /* no layers and no disturbed soil: in chunks, branch-free */
+    const bw_kcand_block *C = &sc->C;
     for (int c0 = 0; c0 < ncand; c0 += BW_B) {
       const int n = ncand - c0 < BW_B ? ncand - c0 : BW_B;
-      gather_cands(&fr, mesh, sc->cand + c0, n, &sc->C);
-      nclip += surface_geometry(&fr, &sc->C, n, &sc->G, sc->clip);
-      m->law->block(&fr, &sc->G, n, T);
-      add_in_order(T, n, nsum, sums);
+      gather_cands(&fr[0], mesh, sc->cand + c0, n, &sc->C);
+      nclip += surface_geometry(&fr[0], C, n, G, sc->clip);
+      for (int t = nt - 1; t >= 0; --t) {
+        if (t > 0 || nt > 1)
+          twist_fill(&fr[t], C->t0x, C->t0y, C->t0z, C->t1x, C->t1y, C->t1z, n, G);
+        m->law->block(&fr[t], G, n, T);
+        add_in_order(T, n, nsum, sums[t]);
+      }
       if (ff)
         for (int k = 0; k < n; ++k)
           for (int r = 0; r < 3; ++r) ff[3 * sc->cand[c0 + k] + r] = T->t[S_FX + r][k];
@@ -545,38 +633,42 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
   }
   for (int ic = 0; ic < ncand; ++ic) {
     const int i = sc->cand[ic];
+    const bw_kframe *f0 = &fr[0];
     double zmax = -INFINITY, zmin = INFINITY;
     for (int k = 0; k < 3; ++k) {
       const double *dk = mesh->voff + 3 * (size_t)k * np + (size_t)i;
-      double z = fr.g[0] * dk[0] + fr.g[1] * dk[np] + fr.g[2] * dk[2 * np];
+      double z = f0->g[0] * dk[0] + f0->g[1] * dk[np] + f0->g[2] * dk[2 * np];
       zmax = bw_maxd(zmax, z);
       zmin = bw_mind(zmin, z);
     }
-    double d = fr.dref - (fr.g[0] * (mesh->cx[i] - fr.rho[0]) + fr.g[1] * (mesh->cy[i] - fr.rho[1]) +
-                          fr.g[2] * (mesh->cz[i] - fr.rho[2]));
+    double d = f0->dref - (f0->g[0] * (mesh->cx[i] - f0->rho[0]) +
+                           f0->g[1] * (mesh->cy[i] - f0->rho[1]) +
+                           f0->g[2] * (mesh->cz[i] - f0->rho[2]));
     double dtop = d - zmax, dbot = d - zmin;
     if (dbot <= 0.0) continue; /* above the surface */
     int simple = dtop >= 0.0;
     for (int j = 0; j < m->nbound; ++j) simple &= !((dtop < m->top[j]) & (dbot > m->top[j]));
-    double f[3];
-    if (simple) {
-      if (c->dist) {
-        double cb[3] = {mesh->cx[i], mesh->cy[i], mesh->cz[i]}, cw[3];
-        to_world(pose, cb, cw);
-        sc->fac[i] = bw_disturbed_query(c->dist, cw) ? m->def.disturbed_factor : 1.0;
-      }
-      const bw_kmesh km = bw_kmesh_of(mesh, fac);
-      bw_kgeo o;
-      double q[3] = {0.0, 0.0, 0.0}, bound = 0.0;
-      bw_kgeom(&fr, &km, i, m->nbound, 1, &o);
-      m->law->one(&fr, &o, f, q, &bound);
-      add_terms(sums, &o, f, q, bound, o.area, o.vol);
-    } else {
-      ++nclip;
-      slow_facet(c, &fr, mesh, pose, i, sums, f);
+    if (simple && dist) {
+      double cb[3] = {mesh->cx[i], mesh->cy[i], mesh->cz[i]}, cw[3];
+      to_world(pose, cb, cw);
+      sc->fac[i] = bw_disturbed_query(dist, cw) ? m->def.disturbed_factor : 1.0;
     }
-    if (ff)
-      for (int r = 0; r < 3; ++r) ff[3 * i + r] = f[r];
+    nclip += !simple;
+    for (int t = 0; t < nt; ++t) {
+      double f[3];
+      if (simple) {
+        const bw_kmesh km = bw_kmesh_of(mesh, fac);
+        bw_kgeo o;
+        double q[3] = {0.0, 0.0, 0.0}, bound = 0.0;
+        bw_kgeom(&fr[t], &km, i, m->nbound, 1, &o);
+        m->law->one(&fr[t], &o, f, q, &bound);
+        add_terms(sums[t], &o, f, q, bound, o.area, o.vol);
+      } else {
+        slow_facet(&c[t], &fr[t], mesh, pose, i, sums[t], f);
+      }
+      if (ff && t == 0)
+        for (int r = 0; r < 3; ++r) ff[3 * i + r] = f[r];
+    }
   }
   if (ff)
     for (int i = 0; i < mesh->nfacet; ++i) {
@@ -584,7 +676,7 @@ static int eval_once(const eval_ctx *c, const bw_mesh *mesh, bw_medium_work *wor
       const double *R = pose->rot;
       for (int r = 0; r < 3; ++r) x[r] = R[3 * r] * b[0] + R[3 * r + 1] * b[1] + R[3 * r + 2] * b[2];
     }
-  sums_to_world(pose, sums);
+  for (int t = 0; t < nt; ++t) sums_to_world(pose, sums[t]);
   return nclip;
 }
 
@@ -594,25 +686,11 @@ static int all_finite(const double *x, int n) {
   return 1;
 }
 
-bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
-                         const bw_pose *pose, const bw_twist *twist, const double ref_m[3],
-                         bw_disturbed *disturbed, unsigned flags, double *facet_force_n,
-                         bw_medium_result *out, char *err, size_t errlen) {
-  if (!m || !m->law || !mesh || !work || !pose || !ref_m || !out)
-    return bw_errorf(BW_EINPUT, err, errlen, "medium eval: a required argument is NULL");
-  if (work->cap < mesh->nfacet_pad)
-    return bw_errorf(BW_EINPUT, err, errlen,
-                     "medium eval: workspace serves %d facets, mesh has %d (make it for this mesh)",
-                     work->cap, mesh->nfacet_pad);
-  if (!all_finite(pose->pos_m, 3) || !all_finite(pose->rot, 9) || !all_finite(ref_m, 3) ||
-      (twist && (!all_finite(twist->v_m_s, 3) || !all_finite(twist->w_rad_s, 3))))
-    return bw_errorf(BW_EINPUT, err, errlen, "medium eval: pose, twist or reference point is not finite");
-  static const double zero[3] = {0, 0, 0};
-  eval_ctx c = {m, twist ? twist->v_m_s : zero, twist ? twist->w_rad_s : zero, ref_m,
-                m->def.disturbed_factor != 1.0 ? disturbed : NULL};
-  double s[S_COUNT];
+/* the result of one evaluation from its world sums */
+static void fill_result(const bw_medium *m, const double s[S_COUNT], int nclip,
+                        bw_medium_result *out) {
   memset(out, 0, sizeof *out);
-  out->nclipped = eval_once(&c, mesh, work, pose, facet_force_n, s);
+  out->nclipped = nclip;
   for (int k = 0; k < 3; ++k) {
     out->force_n[k] = s[S_FX + k];
     out->moment_nm[k] = s[S_MX + k];
@@ -622,17 +700,58 @@ bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work
   out->buried_area_m2 = s[S_AREA];
   out->buried_volume_m3 = s[S_VOL];
   out->friction_bound_n = s[S_BOUND];
-  if (m->def.law == BW_LAW_PAPER) {
-    out->axial_fwd_n = out->axial_back_n = s[S_BOUND];
-  } else if (flags & BW_EVAL_AXIAL) {
-    /* rate-independent law: the drag of unit axial motion, forward and back */
-    const double *R = pose->rot;
-    double e[3] = {R[0], R[3], R[6]};
+  if (m->def.law == BW_LAW_PAPER) out->axial_fwd_n = out->axial_back_n = s[S_BOUND];
+}
+
+/* the arguments every evaluation checks */
+static bw_status check_eval(const bw_medium *m, const bw_mesh *mesh, const bw_medium_work *work,
+                            const bw_pose *pose, const double ref_m[3], const void *out,
+                            char *err, size_t errlen) {
+  if (!m || !m->law || !mesh || !work || !pose || !ref_m || !out)
+    return bw_errorf(BW_EINPUT, err, errlen, "medium eval: a required argument is NULL");
+  if (work->cap < mesh->nfacet_pad)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "medium eval: workspace serves %d facets, mesh has %d (make it for this mesh)",
+                     work->cap, mesh->nfacet_pad);
+  if (!all_finite(pose->pos_m, 3) || !all_finite(pose->rot, 9) || !all_finite(ref_m, 3))
+    return bw_errorf(BW_EINPUT, err, errlen, "medium eval: pose, twist or reference point is not finite");
+  return BW_OK;
+}
+
+static int twist_finite(const bw_twist *tw) {
+  return !tw || (all_finite(tw->v_m_s, 3) && all_finite(tw->w_rad_s, 3));
+}
+
+static const double zero3[3] = {0, 0, 0};
+
+bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
+                         const bw_pose *pose, const bw_twist *twist, const double ref_m[3],
+                         bw_disturbed *disturbed, unsigned flags, double *facet_force_n,
+                         bw_medium_result *out, char *err, size_t errlen) {
+  bw_status st = check_eval(m, mesh, work, pose, ref_m, out, err, errlen);
+  if (st != BW_OK) return st;
+  if (!twist_finite(twist))
+    return bw_errorf(BW_EINPUT, err, errlen, "medium eval: pose, twist or reference point is not finite");
+  bw_disturbed *dist = m->def.disturbed_factor != 1.0 ? disturbed : NULL;
+  /* rft with BW_EVAL_AXIAL: the drag of unit axial motion, forward and back
+   * (rate-independent law), as two more twists of the same pass */
+  const int axial = m->def.law != BW_LAW_PAPER && (flags & BW_EVAL_AXIAL);
+  const double *R = pose->rot;
+  const double e[3] = {R[0], R[3], R[6]};
+  double va[2][3];
+  eval_ctx c[3] = {{m, twist ? twist->v_m_s : zero3, twist ? twist->w_rad_s : zero3, ref_m, dist}};
+  for (int dir = 0; dir < 2; ++dir) {
+    const double sg = dir == 0 ? 1.0 : -1.0;
+    for (int k = 0; k < 3; ++k) va[dir][k] = sg * e[k];
+    eval_ctx ca = {m, va[dir], zero3, ref_m, dist};
+    c[1 + dir] = ca;
+  }
+  double s[3][S_COUNT];
+  const int nclip = eval_multi(c, axial ? 3 : 1, mesh, work, pose, facet_force_n, s);
+  fill_result(m, s[0], nclip, out);
+  if (axial)
     for (int dir = 0; dir < 2; ++dir) {
-      double sg = dir == 0 ? 1.0 : -1.0, va[3] = {sg * e[0], sg * e[1], sg * e[2]};
-      eval_ctx ca = {m, va, zero, ref_m, c.dist};
-      double sa[S_COUNT];
-      eval_once(&ca, mesh, work, pose, NULL, sa);
+      const double *sa = s[1 + dir];
       double fe = sa[S_FX] * e[0] + sa[S_FY] * e[1] + sa[S_FZ] * e[2];
       double *fo = dir == 0 ? out->axial_fwd_force_n : out->axial_back_force_n;
       double *mo = dir == 0 ? out->axial_fwd_moment_nm : out->axial_back_moment_nm;
@@ -644,6 +763,29 @@ bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work
       else
         out->axial_back_n = fe;
     }
+  return BW_OK;
+}
+
+bw_status bw_medium_eval_twists(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
+                                const bw_pose *pose, int ntwist, const bw_twist *twists,
+                                const double ref_m[3], bw_disturbed *disturbed,
+                                bw_medium_result *out, char *err, size_t errlen) {
+  bw_status st = check_eval(m, mesh, work, pose, ref_m, out, err, errlen);
+  if (st != BW_OK) return st;
+  if (ntwist < 1 || ntwist > BW_MEDIUM_MAX_TWISTS)
+    return bw_errorf(BW_EINPUT, err, errlen, "medium eval: %d twists (1 .. %d)", ntwist,
+                     BW_MEDIUM_MAX_TWISTS);
+  bw_disturbed *dist = m->def.disturbed_factor != 1.0 ? disturbed : NULL;
+  eval_ctx c[BW_MEDIUM_MAX_TWISTS];
+  for (int t = 0; t < ntwist; ++t) {
+    const bw_twist *tw = twists ? &twists[t] : NULL;
+    if (!twist_finite(tw))
+      return bw_errorf(BW_EINPUT, err, errlen, "medium eval: twist %d is not finite", t);
+    eval_ctx ct = {m, tw ? tw->v_m_s : zero3, tw ? tw->w_rad_s : zero3, ref_m, dist};
+    c[t] = ct;
   }
+  double s[BW_MEDIUM_MAX_TWISTS][S_COUNT];
+  const int nclip = eval_multi(c, ntwist, mesh, work, pose, NULL, s);
+  for (int t = 0; t < ntwist; ++t) fill_result(m, s[t], nclip, &out[t]);
   return BW_OK;
 }

@@ -212,6 +212,10 @@ typedef struct {
   double nx[BW_B], ny[BW_B], nz[BW_B], vx[BW_B], vy[BW_B], vz[BW_B];
   double p[BW_B], mu[BW_B], lx[BW_B], ly[BW_B], lz[BW_B], area[BW_B], vol[BW_B];
   double tol[BW_B];
+  /* the point whose velocity is vx, vy, vz, relative to ρ (the centroid of
+   * the facet or of its buried part): kept so that further twists can refill
+   * the velocities without redoing the geometry */
+  double rx[BW_B], ry[BW_B], rz[BW_B];
 } bw_kgeo_block;
 
 /* A law's rule over geometries 0 .. n-1 of G into T (as BW_KERNEL_LOOP) */

@@ -422,6 +422,90 @@ static void test_deterministic_across_threads(void **state) {
   }
 }
 
+/* several twists in one pass give each twist's lone evaluation bit for bit:
+ * both laws, fully and partly buried, with layers (the per-facet re-check),
+ * in disturbed soil (the factor queried once per facet), and the axial
+ * probes of BW_EVAL_AXIAL against lone evaluations at ±e */
+static void check_twists_match(bw_medium_def d, bw_disturbed *map, double depth) {
+  bw_medium m = medium_of(d);
+  body b = body_make(shape_blob(0.03, 3, 0.2, 7));
+  double pos[3] = {0.01, -0.02, depth};
+  bw_pose p;
+  bw_pose_from_rpy(&p, pos, 0.3, -0.2, 0.5);
+  double ref[3] = {0.0, -0.01, depth + 0.005};
+  bw_twist tw[5] = {{{0.02, 0.01, -0.03}, {0, 0, 0}},
+                    {{p.rot[0], p.rot[3], p.rot[6]}, {0, 0, 0}},
+                    {{0, 0, 0}, {0.3, -0.2, 0.1}},
+                    {{0, 0, 0}, {0, 0, 0}},
+                    {{-0.01, 0.04, 0.002}, {1.5, 0.2, -0.7}}};
+  bw_medium_result multi[5], one;
+  char err[256];
+  assert_int_equal(bw_medium_eval_twists(&m, &b.mesh, &b.work, &p, 5, tw, ref, map, multi, err,
+                                         sizeof err),
+                   BW_OK);
+  for (int t = 0; t < 5; ++t) {
+    assert_int_equal(bw_medium_eval(&m, &b.mesh, &b.work, &p, &tw[t], ref, map, 0, NULL, &one,
+                                    err, sizeof err),
+                     BW_OK);
+    assert_memory_equal(&one, &multi[t], sizeof one);
+  }
+  if (d.law == BW_LAW_RFT) {
+    /* BW_EVAL_AXIAL: the ±e wrenches are those of lone evaluations */
+    bw_medium_result ax, fwd, back;
+    double e[3] = {p.rot[0], p.rot[3], p.rot[6]};
+    bw_twist tf = {{e[0], e[1], e[2]}, {0, 0, 0}}, tb = {{-e[0], -e[1], -e[2]}, {0, 0, 0}};
+    assert_int_equal(bw_medium_eval(&m, &b.mesh, &b.work, &p, &tw[4], ref, map, BW_EVAL_AXIAL,
+                                    NULL, &ax, err, sizeof err),
+                     BW_OK);
+    assert_int_equal(bw_medium_eval(&m, &b.mesh, &b.work, &p, &tf, ref, map, 0, NULL, &fwd, err,
+                                    sizeof err),
+                     BW_OK);
+    assert_int_equal(bw_medium_eval(&m, &b.mesh, &b.work, &p, &tb, ref, map, 0, NULL, &back, err,
+                                    sizeof err),
+                     BW_OK);
+    assert_memory_equal(ax.force_n, multi[4].force_n, sizeof ax.force_n);
+    assert_memory_equal(ax.axial_fwd_force_n, fwd.force_n, sizeof fwd.force_n);
+    assert_memory_equal(ax.axial_back_force_n, back.force_n, sizeof back.force_n);
+    assert_memory_equal(ax.axial_fwd_moment_nm, fwd.moment_nm, sizeof fwd.moment_nm);
+    assert_memory_equal(ax.axial_back_moment_nm, back.moment_nm, sizeof back.moment_nm);
+  }
+  /* partly buried: the clipped path is exercised */
+  if (depth > -0.03) assert_true(multi[0].nclipped > 0);
+  assert_int_equal(bw_medium_eval_twists(&m, &b.mesh, &b.work, &p, 0, tw, ref, map, multi, err,
+                                         sizeof err),
+                   BW_EINPUT);
+  body_free(&b);
+}
+
+static void test_twists_match_single(void **state) {
+  (void)state;
+  bw_disturbed *map;
+  char err[256];
+  assert_int_equal(bw_disturbed_create(0.004, &map, err, sizeof err), BW_OK);
+  bw_disturbed_body cyl = {0.02, 0.05, NULL};
+  bw_pose mp;
+  double mpos[3] = {-0.02, -0.02, -0.02};
+  bw_pose_from_rpy(&mp, mpos, 0, 0, 0.4);
+  assert_int_equal(bw_disturbed_track(map, &cyl, &mp, NULL, err, sizeof err), BW_OK);
+  /* and a column down to the deeper pose */
+  bw_pose mq = mp;
+  mq.pos_m[2] = -0.1;
+  assert_int_equal(bw_disturbed_sweep(map, &cyl, &mp, &mq, NULL, err, sizeof err), BW_OK);
+  for (int law = 0; law < 2; ++law)
+    for (int cfg = 0; cfg < 3; ++cfg) {
+      bw_medium_def d = bw_medium_default();
+      d.law = law ? BW_LAW_RFT : BW_LAW_PAPER;
+      if (cfg == 1) {
+        d.nlayer = 1;
+        d.layer[0] = (bw_medium_layer){0.095, 1800, 0.8, 0.35, 0.7};
+      }
+      if (cfg == 2) d.disturbed_factor = 0.5;
+      check_twists_match(d, cfg == 2 ? map : NULL, -0.1);
+      check_twists_match(d, cfg == 2 ? map : NULL, -0.01);
+    }
+  bw_disturbed_free(map);
+}
+
 static void test_def_validation(void **state) {
   (void)state;
   char err[256];
@@ -495,6 +579,7 @@ int main(void) {
       cmocka_unit_test(test_layers_exact),
       cmocka_unit_test(test_clipped_and_fast_paths_agree),
       cmocka_unit_test(test_deterministic_across_threads),
+      cmocka_unit_test(test_twists_match_single),
       cmocka_unit_test(test_def_validation),
       cmocka_unit_test(test_pose_constructors),
   };

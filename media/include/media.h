@@ -296,7 +296,7 @@ void bw_medium_work_free(bw_medium_work *w);
 
 /* what bw_medium_eval should compute besides the wrench */
 enum {
-  BW_EVAL_AXIAL = 1 /* rft: two extra evaluations for unit motion along ±e */
+  BW_EVAL_AXIAL = 1 /* rft: the wrenches of unit motion along ±e too (in the same pass) */
 };
 
 typedef struct {
@@ -337,6 +337,20 @@ bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work
                          const bw_pose *pose, const bw_twist *twist, const double ref_m[3],
                          bw_disturbed *disturbed, unsigned flags, double *facet_force_n,
                          bw_medium_result *out, char *err, size_t errlen);
+
+/* most twists one bw_medium_eval_twists call takes */
+#define BW_MEDIUM_MAX_TWISTS 16
+
+/* The wrench of the same body at the same pose for ntwist twists (1 ..
+ * BW_MEDIUM_MAX_TWISTS) in one pass over the mesh: out[t] is exactly (bit for
+ * bit) what bw_medium_eval gives for twists[t] with flags 0 and no facet
+ * forces. The pose-only work (depths, stress, centres of pressure, layers,
+ * disturbed soil, which facets are clipped) is done once, the law per twist:
+ * cheaper than ntwist calls. twists NULL: ntwist times at rest. */
+bw_status bw_medium_eval_twists(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
+                                const bw_pose *pose, int ntwist, const bw_twist *twists,
+                                const double ref_m[3], bw_disturbed *disturbed,
+                                bw_medium_result *out, char *err, size_t errlen);
 
 /* Generic RFT coefficients of Li, Zhang & Goldman (Science 2013), N/cm^3 at
  * ζ = 1: β the plate's attack angle, γ the motion angle (γ > 0 downward), rad */
