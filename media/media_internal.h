@@ -13,7 +13,7 @@
 
 /* facets per chunk handed through the fast loop: long enough for the loop
  * vectoriser, short enough that the per-facet terms stay in L1 */
-#define BW_B 256
+#define BW_B 128
 
 /* max / min as a compare-and-select: libm's fmax/fmin are calls (their NaN
  * rules keep gcc from inlining them) and would stop the loops vectorising */
