@@ -73,6 +73,32 @@ static double time_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work 
   return best;
 }
 
+/* seconds per call of bw_medium_eval_twists with nt twists (one pass), or
+ * (lone) of nt bw_medium_eval calls: the same results, bit for bit */
+static double time_twists(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *w,
+                          const bw_pose *p, const bw_twist *tw, int nt, int lone, int repeats,
+                          double batch_s) {
+  bw_medium_result r[BW_MEDIUM_MAX_TWISTS];
+  char err[256];
+  double ref[3] = {p->pos_m[0], p->pos_m[1], p->pos_m[2]}, best = HUGE_VAL;
+  int n = 1;
+  for (int pass = 0;; ++pass) {
+    double t0 = cpu_now();
+    for (int i = 0; i < n; ++i) {
+      if (lone)
+        for (int t = 0; t < nt; ++t)
+          bw_medium_eval(m, mesh, w, p, &tw[t], ref, NULL, 0, NULL, &r[t], err, sizeof err);
+      else
+        bw_medium_eval_twists(m, mesh, w, p, nt, tw, ref, NULL, r, err, sizeof err);
+    }
+    double dt = cpu_now() - t0;
+    if (pass >= 1) best = fmin(best, dt / n);
+    if (pass == 0) n = (int)fmax(1.0, n * batch_s / fmax(dt, 1e-9));
+    if (pass >= repeats) break;
+  }
+  return best;
+}
+
 int main(int argc, char **argv) {
   bw_bench b;
   bw_bench_open(&b, argc, argv);
@@ -119,6 +145,29 @@ int main(int argc, char **argv) {
           snprintf(note, sizeof note, "with BW_EVAL_AXIAL (3 evaluations), ratio %.2f to plain",
                    ta / t);
           bw_bench_record(&b, name, "time per facet", ta * 1e9 / mesh.nfacet, "ns", repeats, note);
+        }
+        if (in == 1) {
+          /* the co-simulation's holding bounds: ten unit twists at one pose
+           * (along e2, e3 and about e, e2, e3, each way) in one pass, beside
+           * the ten lone evaluations they replace (the same bits) */
+          bw_twist ten[10];
+          for (int k = 0, n = 0; k < 3; ++k)
+            for (int sg = 0; sg < 2; ++sg)
+              for (int q = k ? 0 : 1; q < 2; ++q, ++n)
+                for (int i = 0; i < 3; ++i) {
+                  const double a = (sg ? -1.0 : 1.0) * p.rot[3 * i + k];
+                  ten[n].v_m_s[i] = q ? 0.0 : a;
+                  ten[n].w_rad_s[i] = q ? a : 0.0;
+                }
+          double t1 = time_twists(&m, &mesh, &w, &p, ten, 10, 0, repeats, batch);
+          double t10 = time_twists(&m, &mesh, &w, &p, ten, 10, 1, repeats, batch);
+          snprintf(name, sizeof name, "kernel_%s_twists10_%s_%d", law ? "rft" : "paper",
+                   part ? "partial" : "buried", mesh.nfacet);
+          snprintf(note, sizeof note,
+                   "10 twists in one pass: %.2f us; as 10 lone evaluations: %.2f us (ratio %.2f)",
+                   t1 * 1e6, t10 * 1e6, t1 / t10);
+          bw_bench_record(&b, name, "time per facet and twist", t1 * 1e8 / mesh.nfacet, "ns",
+                          repeats, note);
         }
       }
       bw_medium_work_free(&w);
