@@ -10,6 +10,7 @@
 
 #include <pthread.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "test_media_shapes.h"
 
@@ -448,6 +449,16 @@ static void check_twists_match(bw_medium_def d, bw_disturbed *map, double depth)
                                     err, sizeof err),
                      BW_OK);
     assert_memory_equal(&one, &multi[t], sizeof one);
+    /* with facet forces kept the fast path runs every facet through the
+     * fused loop (rft: no leading-facet selection): the same sums */
+    double *ff = malloc(sizeof(double) * 3 * (size_t)b.mesh.nfacet);
+    assert_non_null(ff);
+    bw_medium_result withff;
+    assert_int_equal(bw_medium_eval(&m, &b.mesh, &b.work, &p, &tw[t], ref, map, 0, ff, &withff,
+                                    err, sizeof err),
+                     BW_OK);
+    assert_memory_equal(&one, &withff, sizeof one);
+    free(ff);
   }
   if (d.law == BW_LAW_RFT) {
     /* BW_EVAL_AXIAL: the ±e wrenches are those of lone evaluations */
