@@ -474,6 +474,16 @@ static void check_twists_match(bw_medium_def d, bw_disturbed *map, double depth)
     assert_int_equal(bw_medium_eval(&m, &b.mesh, &b.work, &p, &tb, ref, map, 0, NULL, &back, err,
                                     sizeof err),
                      BW_OK);
+    /* the same with the facet forces kept (the twists then go through the
+     * per-facet terms, a different loop) */
+    bw_medium_result axff;
+    double *ff = malloc(sizeof(double) * 3 * (size_t)b.mesh.nfacet);
+    assert_non_null(ff);
+    assert_int_equal(bw_medium_eval(&m, &b.mesh, &b.work, &p, &tw[4], ref, map, BW_EVAL_AXIAL,
+                                    ff, &axff, err, sizeof err),
+                     BW_OK);
+    free(ff);
+    assert_memory_equal(&ax, &axff, sizeof ax);
     assert_memory_equal(ax.force_n, multi[4].force_n, sizeof ax.force_n);
     assert_memory_equal(ax.axial_fwd_force_n, fwd.force_n, sizeof fwd.force_n);
     assert_memory_equal(ax.axial_back_force_n, back.force_n, sizeof back.force_n);
