@@ -12,7 +12,10 @@
 #include "media.h"
 
 /* facets per chunk handed through the fast loop: long enough for the loop
- * vectoriser, short enough that the per-facet terms stay in L1 */
+ * vectoriser, short enough that the per-facet terms (16 rows, 16 KB) and the
+ * re-checked facets' blocks stay in L1 beside the mesh data streaming in
+ * (256 took 32 KB for the terms alone; 128 made the partly buried path
+ * about 13 % faster). The sums do not depend on it (lanes, index order). */
 #define BW_B 128
 
 /* max / min as a compare-and-select: libm's fmax/fmin are calls (their NaN
