@@ -20,7 +20,7 @@ struct bw_cosim {
   bw_medium_work work[NPART];
   double *facet_force[NPART];    /* snapshot scratch, N (nfacet x 3) */
   double ref_x_m;                /* reference point on the axis (body frame x), m */
-  double axis_x_m[2];            /* the rear face (shell's mesh) and the tip's front, body frame x, m */
+  double axis_x_m[2];            /* rear face (shell mesh), tip's front: body frame x, m */
   int rft;                       /* 1: rate-independent law with axial probes */
   int check_1d;
   /* lateral (e2, e3) and angular (e, e2, e3) stick bounds, refreshed every

@@ -703,23 +703,25 @@ static void fill_result(const bw_medium *m, const double s[S_COUNT], int nclip,
   if (m->def.law == BW_LAW_PAPER) out->axial_fwd_n = out->axial_back_n = s[S_BOUND];
 }
 
-/* the arguments every evaluation checks */
+static int twist_finite(const bw_twist *tw) {
+  return !tw || (all_finite(tw->v_m_s, 3) && all_finite(tw->w_rad_s, 3));
+}
+
+/* the arguments every evaluation checks (twist: one of them, may be NULL) */
 static bw_status check_eval(const bw_medium *m, const bw_mesh *mesh, const bw_medium_work *work,
-                            const bw_pose *pose, const double ref_m[3], const void *out,
-                            char *err, size_t errlen) {
+                            const bw_pose *pose, const bw_twist *twist, const double ref_m[3],
+                            const void *out, char *err, size_t errlen) {
   if (!m || !m->law || !mesh || !work || !pose || !ref_m || !out)
     return bw_errorf(BW_EINPUT, err, errlen, "medium eval: a required argument is NULL");
   if (work->cap < mesh->nfacet_pad)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "medium eval: workspace serves %d facets, mesh has %d (make it for this mesh)",
                      work->cap, mesh->nfacet_pad);
-  if (!all_finite(pose->pos_m, 3) || !all_finite(pose->rot, 9) || !all_finite(ref_m, 3))
-    return bw_errorf(BW_EINPUT, err, errlen, "medium eval: pose, twist or reference point is not finite");
+  if (!all_finite(pose->pos_m, 3) || !all_finite(pose->rot, 9) || !all_finite(ref_m, 3) ||
+      !twist_finite(twist))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "medium eval: pose, twist or reference point is not finite");
   return BW_OK;
-}
-
-static int twist_finite(const bw_twist *tw) {
-  return !tw || (all_finite(tw->v_m_s, 3) && all_finite(tw->w_rad_s, 3));
 }
 
 static const double zero3[3] = {0, 0, 0};
@@ -728,10 +730,8 @@ bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work
                          const bw_pose *pose, const bw_twist *twist, const double ref_m[3],
                          bw_disturbed *disturbed, unsigned flags, double *facet_force_n,
                          bw_medium_result *out, char *err, size_t errlen) {
-  bw_status st = check_eval(m, mesh, work, pose, ref_m, out, err, errlen);
+  bw_status st = check_eval(m, mesh, work, pose, twist, ref_m, out, err, errlen);
   if (st != BW_OK) return st;
-  if (!twist_finite(twist))
-    return bw_errorf(BW_EINPUT, err, errlen, "medium eval: pose, twist or reference point is not finite");
   bw_disturbed *dist = m->def.disturbed_factor != 1.0 ? disturbed : NULL;
   /* rft with BW_EVAL_AXIAL: the drag of unit axial motion, forward and back
    * (rate-independent law), as two more twists of the same pass */
@@ -770,7 +770,7 @@ bw_status bw_medium_eval_twists(const bw_medium *m, const bw_mesh *mesh, bw_medi
                                 const bw_pose *pose, int ntwist, const bw_twist *twists,
                                 const double ref_m[3], bw_disturbed *disturbed,
                                 bw_medium_result *out, char *err, size_t errlen) {
-  bw_status st = check_eval(m, mesh, work, pose, ref_m, out, err, errlen);
+  bw_status st = check_eval(m, mesh, work, pose, NULL, ref_m, out, err, errlen);
   if (st != BW_OK) return st;
   if (ntwist < 1 || ntwist > BW_MEDIUM_MAX_TWISTS)
     return bw_errorf(BW_EINPUT, err, errlen, "medium eval: %d twists (1 .. %d)", ntwist,

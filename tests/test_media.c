@@ -495,6 +495,13 @@ static void check_twists_match(bw_medium_def d, bw_disturbed *map, double depth)
   assert_int_equal(bw_medium_eval_twists(&m, &b.mesh, &b.work, &p, 0, tw, ref, map, multi, err,
                                          sizeof err),
                    BW_EINPUT);
+  assert_int_equal(bw_medium_eval_twists(&m, &b.mesh, &b.work, &p, BW_MEDIUM_MAX_TWISTS + 1, tw,
+                                         ref, map, multi, err, sizeof err),
+                   BW_EINPUT);
+  tw[2].w_rad_s[1] = NAN;
+  assert_int_equal(bw_medium_eval_twists(&m, &b.mesh, &b.work, &p, 5, tw, ref, map, multi, err,
+                                         sizeof err),
+                   BW_EINPUT);
   body_free(&b);
 }
 
