@@ -299,10 +299,12 @@ typedef struct {
   double e[3][3];     /* shell axes e1 = e, e2, e3, world */
 } frame;
 
-static bw_status get_frame(const bw_cosim *c, frame *f) {
+/* the frame of the first npart parts (NPART, or 1: the shell only, its
+ * pose, twist, ref and axes) */
+static bw_status get_frame_parts(const bw_cosim *c, frame *f, int npart) {
   const bw_robot_body body[NPART] = {BW_ROBOT_SHELL, BW_ROBOT_TIP};
   bw_twist tw;
-  for (int p = 0; p < NPART; ++p) {
+  for (int p = 0; p < npart; ++p) {
     bw_status st = bw_robot_body_pose(c->r, body[p], &f->pose[p], &tw);
     if (st != BW_OK) return st;
     if (p == PART_SHELL) axis_point(&f->pose[p], c->ref_x_m, f->ref);
@@ -312,6 +314,8 @@ static bw_status get_frame(const bw_cosim *c, frame *f) {
     for (int i = 0; i < 3; ++i) f->e[k][i] = f->pose[PART_SHELL].rot[3 * i + k];
   return BW_OK;
 }
+
+static bw_status get_frame(const bw_cosim *c, frame *f) { return get_frame_parts(c, f, NPART); }
 
 /* the medium's resistance of the whole robot to a unit twist (v of ref,
  * omega): force and moment about ref, N and N m */
@@ -542,7 +546,7 @@ static bw_status qs_solve(bw_cosim *c, const frame *f, int d, char *err, size_t 
  * satisfied */
 static bw_status qs_project(bw_cosim *c, char *err, size_t errlen) {
   frame f;
-  bw_status st = get_frame(c, &f);
+  bw_status st = get_frame_parts(c, &f, 1); /* the shell's twist and axes are all it reads */
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
   const bw_twist *t = &f.tw[PART_SHELL];
   double u = dot3(t->v_m_s, f.e[0]);
@@ -795,19 +799,22 @@ static bw_status snapshot(bw_cosim *c, const bw_cosim_hooks *h, int sample, char
   return h->snapshot(h->user, &s);
 }
 
-static bw_status track(bw_cosim *c, char *err, size_t errlen) {
-  bw_pose p;
-  bw_status st = bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p, NULL);
+static bw_status shell_pose(const bw_cosim *c, bw_pose *p, char *err, size_t errlen) {
+  bw_status st = bw_robot_body_pose(c->r, BW_ROBOT_SHELL, p, NULL);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the shell's pose");
-  return bw_disturbed_track(c->map, &c->sweep, &p, NULL, err, errlen);
+  return BW_OK;
 }
 
-/* a point of the robot's axis (rear face centre, tip) above the free surface */
-static int breached(const bw_cosim *c, double where[3]) {
-  bw_pose p;
-  if (bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p, NULL) != BW_OK) return 0;
+/* the map follows the shell at pose p */
+static bw_status track(bw_cosim *c, const bw_pose *p, char *err, size_t errlen) {
+  return bw_disturbed_track(c->map, &c->sweep, p, NULL, err, errlen);
+}
+
+/* a point of the robot's axis (rear face centre, tip) above the free surface,
+ * the shell at pose p */
+static int breached(const bw_cosim *c, const bw_pose *p, double where[3]) {
   for (int k = 0; k < 2; ++k) {
-    axis_point(&p, c->axis_x_m[k], where);
+    axis_point(p, c->axis_x_m[k], where);
     if (where[2] > c->medium.def.surface_z_m) return 1;
   }
   return 0;
@@ -865,7 +872,11 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
   long every = nsteps / 100 > 0 ? nsteps / 100 : 1;
 
   double t0 = bw_wall_time();
-  if (!c->check_1d && (st = track(c, err, errlen)) != BW_OK) return st;
+  if (!c->check_1d) {
+    bw_pose p0;
+    if ((st = shell_pose(c, &p0, err, errlen)) != BW_OK) return st;
+    if ((st = track(c, &p0, err, errlen)) != BW_OK) return st;
+  }
   double t1 = bw_wall_time();
   c->prof.disturbed_s += t1 - t0;
   int next = 0; /* next sample index */
@@ -925,10 +936,14 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     bw_robot_snapshot rs;
     bw_robot_get_snapshot(c->r, &rs);
     net += rs.v1_m_s * dt;
-    /* a robot that leaves the sand stops there (the medium no longer holds it) */
+    /* a robot that leaves the sand stops there (the medium no longer holds it);
+     * the breach check and the map read the shell's pose once */
+    bw_pose shell;
+    memset(&shell, 0, sizeof shell);
     if (!c->check_1d) {
       double where[3];
-      if (breached(c, where)) {
+      if ((st = shell_pose(c, &shell, err, errlen)) != BW_OK) goto out;
+      if (breached(c, &shell, where)) {
         double tb = bw_engine_time(c->e);
         snprintf(sum->stop_msg, sizeof sum->stop_msg,
                  "breached the surface at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)", tb,
@@ -940,7 +955,7 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     }
     /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
     if (!c->check_1d) {
-      if ((st = track(c, err, errlen)) != BW_OK) goto out;
+      if ((st = track(c, &shell, err, errlen)) != BW_OK) goto out;
       c->prof.disturbed_s += bw_wall_time() - t1;
     }
   }
