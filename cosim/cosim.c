@@ -39,6 +39,7 @@ struct bw_cosim {
   bw_steer_state qs[2];
   double ax_twist_n[2];       /* the law's axial resistance at the solved twist, N */
   double length_m;            /* the robot's length (rear face to the tip's front), m */
+  double axis_x_m[2];         /* the medium meshes' rear and front x (breach check), m */
   /* the tip's roll against the medium: its own stick row about the axis with
    * the tip's roll resistance; the shell's roll bound is its own plus its
    * static friction (refresh_bounds) */
@@ -251,6 +252,8 @@ bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_pa
     c->sweep.radius_m = d->robot.geometry.radius_m;
     c->sweep.length_m = mesh_x_extreme(mt, 1);
     c->sweep.mesh = NULL;
+    c->axis_x_m[0] = mesh_x_extreme(&c->mesh[PART_SHELL], 0);
+    c->axis_x_m[1] = mesh_x_extreme(&c->mesh[PART_TIP], 1);
   }
   for (int p = 0; p < NPART; ++p) {
     if ((st = bw_medium_work_init(&c->work[p], &c->mesh[p], err, errlen)) != BW_OK) goto fail;
@@ -767,9 +770,8 @@ static bw_status track(bw_cosim *c, char *err, size_t errlen) {
 static int breached(const bw_cosim *c, double where[3]) {
   bw_pose p;
   if (bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p, NULL) != BW_OK) return 0;
-  double x0 = mesh_x_extreme(&c->mesh[PART_SHELL], 0), x1 = mesh_x_extreme(&c->mesh[PART_TIP], 1);
   for (int k = 0; k < 2; ++k) {
-    axis_point(&p, k ? x1 : x0, where);
+    axis_point(&p, c->axis_x_m[k], where);
     if (where[2] > c->medium.def.surface_z_m) return 1;
   }
   return 0;
@@ -901,9 +903,11 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
       }
     }
     /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
+    t0 = bw_wall_time();
+    c->prof.post_s += t0 - t1;
     if (!c->check_1d) {
       if ((st = track(c, err, errlen)) != BW_OK) goto out;
-      c->prof.disturbed_s += bw_wall_time() - t1;
+      c->prof.disturbed_s += bw_wall_time() - t0;
     }
   }
 out:

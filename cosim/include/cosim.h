@@ -138,7 +138,8 @@ typedef struct {
   long steps;
   double medium_s;    /* facet kernel: wrenches and bounds */
   double engine_s;    /* actuators, stick rows, engine step(s) */
-  double disturbed_s; /* disturbed-soil map */
+  double post_s;      /* after the step: steering projection, warnings, breach check */
+  double disturbed_s; /* disturbed-soil map (bw_disturbed_track alone) */
   double output_s;    /* samples, hooks */
   double total_s;
 } bw_cosim_profile;
