@@ -759,19 +759,16 @@ static bw_status snapshot(bw_cosim *c, const bw_cosim_hooks *h, int sample, char
   return h->snapshot(h->user, &s);
 }
 
-static bw_status track(bw_cosim *c, char *err, size_t errlen) {
-  bw_pose p;
-  bw_status st = bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p, NULL);
-  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the shell's pose");
-  return bw_disturbed_track(c->map, &c->sweep, &p, NULL, err, errlen);
+static bw_status shell_pose(bw_cosim *c, bw_pose *p, char *err, size_t errlen) {
+  bw_status st = bw_robot_body_pose(c->r, BW_ROBOT_SHELL, p, NULL);
+  return st != BW_OK ? bw_errorf(st, err, errlen, "cosim: cannot read the shell's pose") : BW_OK;
 }
 
-/* a point of the robot's axis (rear face centre, tip) above the free surface */
-static int breached(const bw_cosim *c, double where[3]) {
-  bw_pose p;
-  if (bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p, NULL) != BW_OK) return 0;
+/* a point of the robot's axis (rear face centre, tip) above the free surface;
+ * p: the shell's pose */
+static int breached(const bw_cosim *c, const bw_pose *p, double where[3]) {
   for (int k = 0; k < 2; ++k) {
-    axis_point(&p, c->axis_x_m[k], where);
+    axis_point(p, c->axis_x_m[k], where);
     if (where[2] > c->medium.def.surface_z_m) return 1;
   }
   return 0;
@@ -829,7 +826,11 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
   long every = nsteps / 100 > 0 ? nsteps / 100 : 1;
 
   double t0 = bw_wall_time();
-  if (!c->check_1d && (st = track(c, err, errlen)) != BW_OK) return st;
+  bw_pose shell;
+  if (!c->check_1d) {
+    if ((st = shell_pose(c, &shell, err, errlen)) != BW_OK) return st;
+    if ((st = bw_disturbed_track(c->map, &c->sweep, &shell, NULL, err, errlen)) != BW_OK) return st;
+  }
   double t1 = bw_wall_time();
   c->prof.disturbed_s += t1 - t0;
   int next = 0; /* next sample index */
@@ -892,7 +893,8 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     /* a robot that leaves the sand stops there (the medium no longer holds it) */
     if (!c->check_1d) {
       double where[3];
-      if (breached(c, where)) {
+      if ((st = shell_pose(c, &shell, err, errlen)) != BW_OK) goto out;
+      if (breached(c, &shell, where)) {
         double tb = bw_engine_time(c->e);
         snprintf(sum->stop_msg, sizeof sum->stop_msg,
                  "breached the surface at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)", tb,
@@ -906,7 +908,8 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
     t0 = bw_wall_time();
     c->prof.post_s += t0 - t1;
     if (!c->check_1d) {
-      if ((st = track(c, err, errlen)) != BW_OK) goto out;
+      /* the shell's pose read for the breach check */
+      if ((st = bw_disturbed_track(c->map, &c->sweep, &shell, NULL, err, errlen)) != BW_OK) goto out;
       c->prof.disturbed_s += bw_wall_time() - t0;
     }
   }

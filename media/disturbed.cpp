@@ -224,6 +224,19 @@ bool pose_finite(const bw_pose *p) {
 
 } // namespace
 
+// The columns of one sub-pose: lines along world axis ax through the voxel
+// centres of the body's key box (klo..khi), and the body frame's view of them
+struct Columns {
+  bool ok = false;           // inside the map's key range
+  int ax = 0, bx = 1, cx = 2; // along ax; the columns are indexed by (bx, cx)
+  octomap::OcTreeKey klo, khi;
+  double o[3], eb[3], ec[3], u[3]; // body frame: world origin, e_bx, e_cx, e_ax
+  // the cylinder's constants along a column (line_interval's, per sub-pose)
+  double iux = 0;  // 1 / u_x (0 when the columns are perpendicular to the axis)
+  double A = 0, i2a = 0; // u_y² + u_z², 1 / (2A)
+  bool cyl = false; // a cylinder with these constants usable (line_interval otherwise)
+};
+
 // Marks voxels by key, remembering the root-to-leaf path of the last key:
 // consecutive keys of a column, or of neighbouring columns, share all but the
 // lowest levels, so a mark descends only from the deepest node they share
@@ -294,7 +307,15 @@ struct bw_disturbed {
   bool tracking = false;
   bw_disturbed_method method = BW_DISTURBED_COLUMNS;
   std::vector<long> runs, prev_runs; // sweep_columns' runs per column, reused
+  // prev_runs after a sweep: the runs of its last sub-pose (pose, columns,
+  // body), so that the next sweep from that pose need not find them again
+  bool runs_kept = false;
+  bw_pose runs_pose{};
+  bw_disturbed_body runs_body{};
+  Columns runs_cols;
   bw_pose last{};       // last marked pose (tracking)
+  bw_disturbed_body reach_body{}; // the body whose reach is cached
+  double reach = 0;     // body_reach(reach_body)
   uint64_t epoch = 1;   // bumps on every change: invalidates the cache
   CacheEntry cache[kCacheSize] = {};
 };
@@ -364,6 +385,18 @@ static int sub_poses(const bw_disturbed *map, const bw_disturbed_body &body, con
   return std::max(1, (int)std::ceil(disp / (0.5 * map->res)));
 }
 
+// sub-pose k of n of the sweep a -> b; the last is b itself (not b up to the
+// rounding of the interpolation), so that the next sweep, which starts at b,
+// can take over the last sub-pose's runs (sweep_columns)
+static bw_pose sub_pose(const bw_pose &a, const bw_pose &b, int k, int n) {
+  return k == 0 ? a : k == n ? b : interp(a, b, (double)k / n);
+}
+
+static bool same_pose(const bw_pose &a, const bw_pose &b) {
+  return std::memcmp(a.pos_m, b.pos_m, sizeof a.pos_m) == 0 &&
+         std::memcmp(a.rot, b.rot, sizeof a.rot) == 0;
+}
+
 // mark the voxels covered at sub-poses k0..n of the sweep a -> b that were not
 // covered at the previous sub-pose (those are marked already): every voxel of
 // the body's box at every sub-pose is tested (the reference method)
@@ -374,7 +407,7 @@ static long sweep_scan(bw_disturbed *map, const bw_disturbed_body &body, const b
   long nnew = 0;
   bw_pose prev = a;
   for (int k = mark_first ? 0 : 1; k <= nsub; ++k) {
-    bw_pose cur = k == 0 ? a : interp(a, b, (double)k / nsub);
+    bw_pose cur = sub_pose(a, b, k, nsub);
     double lo[3], hi[3];
     body_aabb(body, cur, lo, hi);
     octomap::OcTreeKey klo, khi;
@@ -405,20 +438,10 @@ static long sweep_scan(bw_disturbed *map, const bw_disturbed_body &body, const b
   return nnew;
 }
 
-// The columns of one sub-pose: lines along world axis ax through the voxel
-// centres of the body's key box (klo..khi), and the body frame's view of them
-struct Columns {
-  bool ok = false;           // inside the map's key range
-  int ax = 0, bx = 1, cx = 2; // along ax; the columns are indexed by (bx, cx)
-  octomap::OcTreeKey klo, khi;
-  double o[3], eb[3], ec[3], u[3]; // body frame: world origin, e_bx, e_cx, e_ax
-  // the cylinder's constants along a column (line_interval's, per sub-pose)
-  double iux = 0;  // 1 / u_x (0 when the columns are perpendicular to the axis)
-  double A = 0, i2a = 0; // u_y² + u_z², 1 / (2A)
-};
 
+// ax < 0: along the box's longest side; else along world axis ax
 static Columns columns_of(const octomap::OcTree &t, const bw_disturbed_body &body,
-                          const bw_pose &p) {
+                          const bw_pose &p, int ax = -1) {
   Columns c;
   double lo[3], hi[3];
   body_aabb(body, p, lo, hi);
@@ -427,8 +450,10 @@ static Columns columns_of(const octomap::OcTree &t, const bw_disturbed_body &bod
     return c;
   c.ok = true;
   // along the box's longest side: the fewest columns
-  for (int i = 1; i < 3; ++i)
-    if (c.khi[i] - c.klo[i] > c.khi[c.ax] - c.klo[c.ax]) c.ax = i;
+  if (ax >= 0) c.ax = ax;
+  else
+    for (int i = 1; i < 3; ++i)
+      if (c.khi[i] - c.klo[i] > c.khi[c.ax] - c.klo[c.ax]) c.ax = i;
   c.bx = (c.ax + 1) % 3;
   c.cx = (c.ax + 2) % 3;
   const double *R = p.rot;
@@ -442,6 +467,7 @@ static Columns columns_of(const octomap::OcTree &t, const bw_disturbed_body &bod
   c.iux = std::fabs(c.u[0]) > 1e-300 ? 1.0 / c.u[0] : 0.0;
   c.A = c.u[1] * c.u[1] + c.u[2] * c.u[2];
   c.i2a = c.A > 1e-24 ? 0.5 / c.A : 0.0;
+  c.cyl = !body.mesh && c.i2a != 0.0 && c.iux != 0.0;
   return c;
 }
 
@@ -466,21 +492,28 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
   Marker marker(t);
   std::vector<long> &runs = map->runs, &prev_runs = map->prev_runs;
   bw_pose prev = a;
-  Columns pc = columns_of(t, body, a); // the previous sub-pose's columns
-  bool have_prev_runs = false;
+  Columns pc;             // the previous sub-pose's columns
+  bool have_prev_runs = false; // and prev_runs holds its runs
+  if (!mark_first && map->runs_kept && same_pose(map->runs_pose, a) &&
+      std::memcmp(&map->runs_body, &body, sizeof body) == 0) {
+    pc = map->runs_cols; // the last sweep ended at a
+    have_prev_runs = true;
+  } else {
+    pc = columns_of(t, body, a);
+  }
+  map->runs_kept = false; // until this sweep completes
   double q[3];
   // the run of keys along c.ax (within [k0, k1]) whose centres the body at
   // pose p covers on the column through q (q[c.ax] ignored); empty if r0 > r1.
   // Keys whose centres lie in the widened interval are inside except within
   // 2 margins of its ends, where inside() decides (the body is convex)
-  auto run = [&](const Columns &c, const bw_pose &p, long k0, long k1, long *r0, long *r1) {
+  // run_at: the same with x0, the column's body-frame point at t = 0, given
+  auto run_at = [&](const Columns &c, const bw_pose &p, const double x0[3], long k0, long k1,
+                    long *r0, long *r1) __attribute__((always_inline)) {
     *r0 = 1;
     *r1 = 0;
-    const double qb = q[c.bx], qc = q[c.cx];
-    const double x0[3] = {c.o[0] + qb * c.eb[0] + qc * c.ec[0], c.o[1] + qb * c.eb[1] + qc * c.ec[1],
-                          c.o[2] + qb * c.eb[2] + qc * c.ec[2]};
     double t0, t1;
-    if (body.mesh || c.i2a == 0.0 || c.iux == 0.0) {
+    if (!c.cyl) {
       if (!line_interval(body, x0, c.u, margin, &t0, &t1)) return;
     } else {
       // line_interval's cylinder with the per-sub-pose constants: the slab
@@ -522,50 +555,83 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
     *r0 = a0;
     *r1 = a1;
   };
+  auto run = [&](const Columns &c, const bw_pose &p, long k0, long k1, long *r0, long *r1) {
+    const double qb = q[c.bx], qc = q[c.cx];
+    const double x0[3] = {c.o[0] + qb * c.eb[0] + qc * c.ec[0], c.o[1] + qb * c.eb[1] + qc * c.ec[1],
+                          c.o[2] + qb * c.eb[2] + qc * c.ec[2]};
+    run_at(c, p, x0, k0, k1, r0, r1);
+  };
   for (int k = mark_first ? 0 : 1; k <= nsub; ++k) {
-    const bw_pose cur = k == 0 ? a : interp(a, b, (double)k / nsub);
+    const bw_pose cur = sub_pose(a, b, k, nsub);
     const Columns c = columns_of(t, body, cur);
     if (!c.ok) continue; // as sweep_scan: outside the map's range, and prev stays
     const bool check_prev = k > 0, cached = check_prev && have_prev_runs && pc.ax == c.ax;
     const long nb = (long)c.khi[c.bx] - c.klo[c.bx] + 1, nc = (long)c.khi[c.cx] - c.klo[c.cx] + 1;
-    const long pnb = (long)pc.khi[pc.bx] - pc.klo[pc.bx] + 1;
+    const long pnb = (long)pc.khi[pc.bx] - pc.klo[pc.bx] + 1,
+               pnc = (long)pc.khi[pc.cx] - pc.klo[pc.cx] + 1;
+    // the previous sub-pose's columns along this sub-pose's axis, for runs
+    // its kept runs do not hold (computed per column)
+    Columns pa;
+    if (check_prev) pa = pc.ax == c.ax ? pc : columns_of(t, body, prev, c.ax);
     runs.resize((size_t)(2 * nb * nc));
     octomap::OcTreeKey key;
-    for (long ib = 0; ib < nb; ++ib)
-      for (long ic = 0; ic < nc; ++ic) {
-        key[c.bx] = (octomap::key_type)(c.klo[c.bx] + ib);
+    const long ka0 = c.klo[c.ax], ka1 = c.khi[c.ax];
+    auto mark = [&](long k0, long k1) {
+      for (long kk = k0; kk <= k1; ++kk) {
+        key[c.ax] = (octomap::key_type)kk;
+        nnew += marker.mark(key);
+      }
+    };
+    for (long ib = 0; ib < nb; ++ib) {
+      key[c.bx] = (octomap::key_type)(c.klo[c.bx] + ib);
+      const double qb = t.keyToCoord(key[c.bx]);
+      q[c.bx] = qb;
+      // the row's part of the column points (run's x0, in the same order)
+      const double rb[3] = {c.o[0] + qb * c.eb[0], c.o[1] + qb * c.eb[1], c.o[2] + qb * c.eb[2]};
+      const long jb = (long)key[c.bx] - pc.klo[c.bx];
+      const bool row_kept = cached && jb >= 0 && jb < pnb;
+      long *out = runs.data() + 2 * ib * nc;
+      for (long ic = 0; ic < nc; ++ic, out += 2) {
         key[c.cx] = (octomap::key_type)(c.klo[c.cx] + ic);
-        q[c.bx] = t.keyToCoord(key[c.bx]);
-        q[c.cx] = t.keyToCoord(key[c.cx]);
+        const double qc = t.keyToCoord(key[c.cx]);
+        q[c.cx] = qc;
+        const double x0[3] = {rb[0] + qc * c.ec[0], rb[1] + qc * c.ec[1], rb[2] + qc * c.ec[2]};
         long c0, c1, p0 = 1, p1 = 0;
-        run(c, cur, c.klo[c.ax], c.khi[c.ax], &c0, &c1);
-        runs[(size_t)(2 * (ib * nc + ic))] = c0;
-        runs[(size_t)(2 * (ib * nc + ic) + 1)] = c1;
+        run_at(c, cur, x0, ka0, ka1, &c0, &c1);
+        out[0] = c0;
+        out[1] = c1;
         if (c0 > c1) continue;
         if (check_prev) {
           // the previous sub-pose's run on this column: kept if the column
           // was in its box, else computed (exactly as sweep_scan's inside())
-          const long jb = (long)key[c.bx] - pc.klo[c.bx], jc = (long)key[c.cx] - pc.klo[c.cx];
-          const long pnc = (long)pc.khi[pc.cx] - pc.klo[pc.cx] + 1;
-          if (cached && jb >= 0 && jb < pnb && jc >= 0 && jc < pnc) {
-            p0 = std::max(prev_runs[(size_t)(2 * (jb * pnc + jc))], c0);
-            p1 = std::min(prev_runs[(size_t)(2 * (jb * pnc + jc) + 1)], c1);
+          const long jc = (long)key[c.cx] - pc.klo[c.cx];
+          if (row_kept && jc >= 0 && jc < pnc) {
+            const long *pr = prev_runs.data() + 2 * (jb * pnc + jc);
+            p0 = std::max(pr[0], c0);
+            p1 = std::min(pr[1], c1);
           } else {
-            run(pc, prev, c0, c1, &p0, &p1);
+            run(pa, prev, c0, c1, &p0, &p1);
           }
         }
         // the keys of [c0, c1] outside [p0, p1]: before it and after it
-        const long seg[2][2] = {{c0, p0 <= p1 ? p0 - 1 : c1}, {p0 <= p1 ? p1 + 1 : c1 + 1, c1}};
-        for (const auto &sg : seg)
-          for (long kk = sg[0]; kk <= sg[1]; ++kk) {
-            key[c.ax] = (octomap::key_type)kk;
-            nnew += marker.mark(key);
-          }
+        if (p0 > p1) {
+          mark(c0, c1);
+        } else {
+          mark(c0, p0 - 1);
+          mark(p1 + 1, c1);
+        }
       }
+    }
     prev = cur;
     pc = c;
     std::swap(runs, prev_runs);
     have_prev_runs = true;
+  }
+  if (have_prev_runs) {
+    map->runs_kept = true;
+    map->runs_pose = prev;
+    map->runs_body = body;
+    map->runs_cols = pc;
   }
   if (nnew) {
     map->dirty = true;
@@ -622,10 +688,24 @@ bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
     map->tracking = true;
     map->last = *pose;
   } else {
-    double disp = 0;
+    if (map->reach_body.radius_m != body->radius_m || map->reach_body.length_m != body->length_m ||
+        map->reach_body.mesh != body->mesh) {
+      map->reach_body = *body;
+      map->reach = body_reach(*body);
+    }
+    double disp = 0, f2 = 0;
     for (int i = 0; i < 3; ++i)
       disp += (pose->pos_m[i] - map->last.pos_m[i]) * (pose->pos_m[i] - map->last.pos_m[i]);
-    disp = std::sqrt(disp) + rot_angle(map->last, *pose) * body_reach(*body);
+    for (int i = 0; i < 9; ++i) f2 += (pose->rot[i] - map->last.rot[i]) * (pose->rot[i] - map->last.rot[i]);
+    disp = std::sqrt(disp);
+    // most steps move far less than a voxel: decided without the angle
+    // (two quaternions and an acos) by a bound on it. For rotations a
+    // turn by θ has |ΔR|_F = 2√2 sin(θ/2), and θ <= π sin(θ/2) on [0, π], so
+    // θ <= (π / 2√2) |ΔR|_F = 1.111 |ΔR|_F; 1.2 and 1e-6 rad cover rounding
+    // and matrices orthonormal only to rounding (their angle is off by
+    // ~1e-8 rad). Only when the bound reaches a voxel is the angle computed.
+    if (disp + (1.2 * std::sqrt(f2) + 1e-6) * map->reach < map->res) return BW_OK;
+    disp += rot_angle(map->last, *pose) * map->reach;
     if (disp < map->res) return BW_OK; // not yet moved by a voxel
     n = sweep(map, *body, map->last, *pose, false);
     map->last = *pose;

@@ -257,11 +257,22 @@ static void turn_path(int i, int n, bw_pose *p) {
   bw_pose_from_rpy(p, pos, 0.6 * u, pitch, yaw);
 }
 
+/* diving at 45 degrees, the pitch nodding about it: the longest side of the
+ * body's box, along which the columns run, flips between x and z again and
+ * again between sub-poses (the previous sub-pose's runs are then found along
+ * the new axis) */
+static void axis_switch_path(int i, int n, bw_pose *p) {
+  const double u = (double)i / n, pitch = -BW_PI / 4 + 0.04 * sin(2 * BW_PI * 6 * u);
+  double pos[3] = {0.03 * u + 0.0007, 0.0004 * sin(2 * BW_PI * 9 * u) - 0.0013, -0.08 - 0.03 * u};
+  bw_pose_from_rpy(p, pos, 0.3 * u, pitch, 0.02 * u);
+}
+
 static void test_methods_agree(void **state) {
   (void)state;
   bw_disturbed_body shell = {0.016, 0.2, NULL};
   compare_methods("s_curve, 2 mm", &shell, 0.002, scurve_path, 2400);
   compare_methods("turning run, 2 mm", &shell, 0.002, turn_path, 1000);
+  compare_methods("column axis switching, 2 mm", &shell, 0.002, axis_switch_path, 300);
   /* a convex mesh (a 12-sided prism) on the turning run, 4 mm */
   shape s = shape_cylinder(0.016, 0.1, 12, 0);
   for (int i = 0; i < s.nv; ++i) s.v[3 * i] += 0.05;
