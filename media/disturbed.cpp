@@ -307,6 +307,7 @@ struct bw_disturbed {
   bool tracking = false;
   bw_disturbed_method method = BW_DISTURBED_COLUMNS;
   std::vector<long> runs, prev_runs; // sweep_columns' runs per column, reused
+  std::vector<double> ends;          // cylinder_ends' output for one row, reused
   // prev_runs after a sweep: the runs of its last sub-pose (pose, columns,
   // body), so that the next sweep from that pose need not find them again
   bool runs_kept = false;
@@ -471,6 +472,45 @@ static Columns columns_of(const octomap::OcTree &t, const bw_disturbed_body &bod
   return c;
 }
 
+// The widened ends in key units (as sweep_columns' run: line_interval's
+// cylinder with the sub-pose's constants, widened by margin, held within a
+// key of the box) on the n columns of one row, whose body-frame points are
+// rb + q_i e_c with q_i = q0 + i res: e0[i], e1[i], or (khi_d, klo_d) for an
+// empty run. One pass without branches, which the compiler vectorises (two
+// columns per SSE2 register); the keys near the ends are checked exactly
+// after, so the rounding here (~1e-16 of the body's size) does not matter.
+static void cylinder_ends(const Columns &c, const bw_disturbed_body &body, const double rb[3],
+                          double q0, double res, double margin, double ires, double off,
+                          double klo_d, double khi_d, int n, double *__restrict e0,
+                          double *__restrict e1) {
+  const double R = body.radius_m, R2 = R * R, L = body.length_m, iux = c.iux, i2a = c.i2a;
+  const double A4 = 4 * c.A, uy = c.u[1], uz = c.u[2];
+  const double ex = c.ec[0], ey = c.ec[1], ez = c.ec[2], rx = rb[0], ry = rb[1], rz = rb[2];
+  for (int i = 0; i < n; ++i) {
+    const double qc = q0 + (double)i * res;
+    const double x0 = rx + qc * ex, y0 = ry + qc * ey, z0 = rz + qc * ez;
+    const double ta = -x0 * iux, tb = (L - x0) * iux;
+    const double B = 2 * (y0 * uy + z0 * uz), C = y0 * y0 + z0 * z0 - R2;
+    const double disc = B * B - A4 * C;
+    // disc < 0: the line passes beside the cylinder, at dmin from its axis
+    const double d2 = C - B * B * (0.5 * i2a) + R2;
+    const double dmin = std::sqrt(d2 > 0 ? d2 : 0.0);
+    const double sq = std::sqrt(disc > 0 ? disc : 0.0);
+    const double smin = ta < tb ? ta : tb, smax = ta < tb ? tb : ta;
+    const double qlo = (-B - sq) * i2a, qhi = (-B + sq) * i2a;
+    const double lo = smin > qlo ? smin : qlo, hi = smax < qhi ? smax : qhi;
+    double a = (lo - margin) * ires + off, b = (hi + margin) * ires + off;
+    a = a > klo_d ? a : klo_d;
+    a = a < khi_d ? a : khi_d;
+    b = b > klo_d ? b : klo_d;
+    b = b < khi_d ? b : khi_d;
+    // & and |, not && and ||: no branches
+    const bool hit = ((disc >= 0) | (dmin - R <= margin)) & (lo <= hi + 2 * margin);
+    e0[i] = hit ? a : khi_d;
+    e1[i] = hit ? b : klo_d;
+  }
+}
+
 // The same voxels as sweep_scan, found column by column: along the longest
 // axis of the body's key box, the voxel centres inside the (convex) body at
 // a sub-pose form one run of keys; the run is found in closed form
@@ -491,6 +531,7 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
   long nnew = 0;
   Marker marker(t);
   std::vector<long> &runs = map->runs, &prev_runs = map->prev_runs;
+  std::vector<double> &ends = map->ends;
   bw_pose prev = a;
   Columns pc;             // the previous sub-pose's columns
   bool have_prev_runs = false; // and prev_runs holds its runs
@@ -507,6 +548,31 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
   // pose p covers on the column through q (q[c.ax] ignored); empty if r0 > r1.
   // Keys whose centres lie in the widened interval are inside except within
   // 2 margins of its ends, where inside() decides (the body is convex)
+  // keys: the run from the widened ends in key units, x0k and x1k (within a
+  // key of [k0, k1]): the first key at or after x0k, the last at or before
+  // x1k, those within 2 margins of an end decided by inside()
+  auto keys = [&](const Columns &c, const bw_pose &p, long k0, long k1, double x0k, double x1k,
+                  long *r0, long *r1) __attribute__((always_inline)) {
+    const long i0 = (long)x0k, i1 = (long)x1k; // truncation toward zero
+    long a0 = i0 + (x0k > (double)i0), a1 = i1 - (x1k < (double)i1);
+    // a key within 2 margins (0.02 keys) of a widened end is checked exactly;
+    // the next key in is a key farther, so only a0 and a1 can be
+    const double tol = 2 * margin * ires;
+    const bool near = ((double)a0 - x0k <= tol) | (x1k - (double)a1 <= tol);
+    a0 = std::max(a0, k0);
+    a1 = std::min(a1, k1);
+    if (near) {
+      auto in = [&](long kk, double xend) {
+        if (std::fabs((double)kk - xend) > tol) return true;
+        q[c.ax] = t.keyToCoord((octomap::key_type)kk);
+        return inside(body, p, q);
+      };
+      while (a0 <= a1 && !in(a0, x0k)) ++a0;
+      while (a1 >= a0 && !in(a1, x1k)) --a1;
+    }
+    *r0 = a0;
+    *r1 = a1;
+  };
   // run_at: the same with x0, the column's body-frame point at t = 0, given
   auto run_at = [&](const Columns &c, const bw_pose &p, const double x0[3], long k0, long k1,
                     long *r0, long *r1) __attribute__((always_inline)) {
@@ -535,25 +601,10 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
       t1 = hi + margin;
     }
     // the ends in key units, held within a key of [k0, k1] (so that the
-    // conversions to long are defined): the first key at or after x0k, the
-    // last at or before x1k
+    // conversions to long are defined)
     const double klo_d = (double)k0 - 1.0, khi_d = (double)k1 + 1.0;
-    const double x0k = std::min(std::max(t0 * ires + off, klo_d), khi_d),
-                 x1k = std::min(std::max(t1 * ires + off, klo_d), khi_d);
-    const long i0 = (long)x0k, i1 = (long)x1k; // truncation toward zero
-    long a0 = i0 + (x0k > (double)i0), a1 = i1 - (x1k < (double)i1);
-    a0 = std::max(a0, k0);
-    a1 = std::min(a1, k1);
-    // a key within 2 margins (0.02 keys) of a widened end is checked exactly
-    auto in = [&](long kk, double xend) {
-      if (std::fabs((double)kk - xend) > 2 * margin * ires) return true;
-      q[c.ax] = t.keyToCoord((octomap::key_type)kk);
-      return inside(body, p, q);
-    };
-    while (a0 <= a1 && !in(a0, x0k)) ++a0;
-    while (a1 >= a0 && !in(a1, x1k)) --a1;
-    *r0 = a0;
-    *r1 = a1;
+    keys(c, p, k0, k1, std::min(std::max(t0 * ires + off, klo_d), khi_d),
+         std::min(std::max(t1 * ires + off, klo_d), khi_d), r0, r1);
   };
   auto run = [&](const Columns &c, const bw_pose &p, long k0, long k1, long *r0, long *r1) {
     const double qb = q[c.bx], qc = q[c.cx];
@@ -574,6 +625,7 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
     Columns pa;
     if (check_prev) pa = pc.ax == c.ax ? pc : columns_of(t, body, prev, c.ax);
     runs.resize((size_t)(2 * nb * nc));
+    ends.resize((size_t)(2 * nc));
     octomap::OcTreeKey key;
     const long ka0 = c.klo[c.ax], ka1 = c.khi[c.ax];
     auto mark = [&](long k0, long k1) {
@@ -591,13 +643,20 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
       const long jb = (long)key[c.bx] - pc.klo[c.bx];
       const bool row_kept = cached && jb >= 0 && jb < pnb;
       long *out = runs.data() + 2 * ib * nc;
+      if (c.cyl)
+        cylinder_ends(c, body, rb, t.keyToCoord(c.klo[c.cx]), res, margin, ires, off,
+                      (double)ka0 - 1.0, (double)ka1 + 1.0, (int)nc, ends.data(), ends.data() + nc);
       for (long ic = 0; ic < nc; ++ic, out += 2) {
         key[c.cx] = (octomap::key_type)(c.klo[c.cx] + ic);
         const double qc = t.keyToCoord(key[c.cx]);
         q[c.cx] = qc;
-        const double x0[3] = {rb[0] + qc * c.ec[0], rb[1] + qc * c.ec[1], rb[2] + qc * c.ec[2]};
         long c0, c1, p0 = 1, p1 = 0;
-        run_at(c, cur, x0, ka0, ka1, &c0, &c1);
+        if (c.cyl) {
+          keys(c, cur, ka0, ka1, ends[(size_t)ic], ends[(size_t)(nc + ic)], &c0, &c1);
+        } else {
+          const double x0[3] = {rb[0] + qc * c.ec[0], rb[1] + qc * c.ec[1], rb[2] + qc * c.ec[2]};
+          run_at(c, cur, x0, ka0, ka1, &c0, &c1);
+        }
         out[0] = c0;
         out[1] = c1;
         if (c0 > c1) continue;
@@ -680,20 +739,14 @@ bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
     return bw_errorf(BW_EINPUT, err, errlen,
                      "disturbed map: cylinder radius %g m and length %g m must be > 0",
                      body->radius_m, body->length_m);
-  if (!pose_finite(pose))
-    return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: pose is not finite");
-  long n;
-  if (!map->tracking) {
-    n = sweep(map, *body, *pose, *pose, true);
-    map->tracking = true;
-    map->last = *pose;
-  } else {
+  double disp = 0;
+  if (map->tracking) {
     if (map->reach_body.radius_m != body->radius_m || map->reach_body.length_m != body->length_m ||
         map->reach_body.mesh != body->mesh) {
       map->reach_body = *body;
       map->reach = body_reach(*body);
     }
-    double disp = 0, f2 = 0;
+    double f2 = 0;
     for (int i = 0; i < 3; ++i)
       disp += (pose->pos_m[i] - map->last.pos_m[i]) * (pose->pos_m[i] - map->last.pos_m[i]);
     for (int i = 0; i < 9; ++i) f2 += (pose->rot[i] - map->last.rot[i]) * (pose->rot[i] - map->last.rot[i]);
@@ -704,7 +757,18 @@ bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
     // θ <= (π / 2√2) |ΔR|_F = 1.111 |ΔR|_F; 1.2 and 1e-6 rad cover rounding
     // and matrices orthonormal only to rounding (their angle is off by
     // ~1e-8 rad). Only when the bound reaches a voxel is the angle computed.
+    // A pose with a NaN or an infinity never passes (comparisons false): it
+    // goes on to the check below.
     if (disp + (1.2 * std::sqrt(f2) + 1e-6) * map->reach < map->res) return BW_OK;
+  }
+  if (!pose_finite(pose))
+    return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: pose is not finite");
+  long n;
+  if (!map->tracking) {
+    n = sweep(map, *body, *pose, *pose, true);
+    map->tracking = true;
+    map->last = *pose;
+  } else {
     disp += rot_angle(map->last, *pose) * map->reach;
     if (disp < map->res) return BW_OK; // not yet moved by a voxel
     n = sweep(map, *body, map->last, *pose, false);
