@@ -187,6 +187,44 @@ int main(int argc, char **argv) {
                     "voxels", 1, note);
     bw_disturbed_free(scan);
   }
+  /* s_curve's motion at its step (dt 0.5 ms, 40,000 steps, 20 s): the shell
+   * along an arc of radius 0.62 m at 15 mm/s, in 5 Hz strokes that slide back
+   * by up to 1 mm (stick-slip); poses made before timing; per step over the
+   * whole run, the first mark included; best of repeats */
+  {
+    const int n = quick ? 8000 : 40000, reps = quick ? 1 : 5;
+    bw_pose *poses = malloc(sizeof *poses * (size_t)(n + 1));
+    if (!poses) return 1;
+    for (int i = 0; i <= n; ++i) {
+      double t = 20.0 * i / 40000, s = 0.015 * t + 0.001 * sin(2 * BW_PI * 5 * t), yaw = s / 0.62;
+      double q[3] = {0.62 * sin(yaw), 0.62 * (1 - cos(yaw)), -0.045};
+      bw_pose_from_rpy(&poses[i], q, 0, 0, yaw);
+    }
+    double best = HUGE_VAL;
+    long nvox = 0;
+    int nev = 0;
+    for (int r = 0; r < reps; ++r) {
+      bw_disturbed *mp;
+      if (bw_disturbed_create(0.002, &mp, err, sizeof err)) return 1;
+      long nm = 0;
+      nvox = 0, nev = 0;
+      double t0 = cpu_now();
+      for (int i = 0; i <= n; ++i) {
+        bw_disturbed_track(mp, &body, &poses[i], &nm, err, sizeof err);
+        nvox += nm;
+        nev += i > 0 && nm > 0;
+      }
+      best = fmin(best, cpu_now() - t0);
+      bw_disturbed_free(mp);
+    }
+    free(poses);
+    snprintf(note, sizeof note,
+             "%d steps of dt 0.5 ms (%g s), strokes sliding back 1 mm; %d events, %ld voxels; "
+             "target <= 1 us",
+             n, n * 0.0005, nev, nvox);
+    bw_bench_record(&b, "disturbed_track_s_curve", "time per step", best / (n + 1) * 1e6, "us",
+                    reps, note);
+  }
   /* cost per marking event against the voxels it adds: the shell (axis along
    * a turned heading) moved by j voxels per call, forward and sideways */
   for (int dir = 0; dir < 2; ++dir)
