@@ -109,6 +109,7 @@ int main(int argc, char **argv) {
     bw_bench_record(&b, name, "per step: total", p.total_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "per step: medium", p.medium_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "per step: engine", p.engine_s * us, "us/step", 1, "");
+    bw_bench_record(&b, name, "per step: after the step", p.post_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "per step: disturbed map", p.disturbed_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "per step: output", p.output_s * us, "us/step", 1, "");
     bw_bench_record(&b, name, "net displacement", sum.net_displacement_m, "m", 1, "");
@@ -128,6 +129,7 @@ int main(int argc, char **argv) {
     bw_cosim_profile p, bp;
     memset(&bp, 0, sizeof bp);
     int nsnap = 0;
+    double best_map = INFINITY; /* the map's own best: the other phases' noise apart */
     for (int r = 0; r < reps; ++r) {
       bw_traj t;
       bw_run_summary sum;
@@ -139,6 +141,7 @@ int main(int argc, char **argv) {
       bw_traj_free(&t);
       if (st != BW_OK) return fprintf(stderr, "bench_cosim: %s\n", e2), 1;
       if (w < best) best = w, bp = p;
+      best_map = fmin(best_map, p.disturbed_s / (double)p.steps);
     }
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
@@ -153,8 +156,11 @@ int main(int argc, char **argv) {
     bw_bench_record(&b, nm, "per step: total", bp.total_s * us, "us/step", reps, "");
     bw_bench_record(&b, nm, "per step: medium", bp.medium_s * us, "us/step", reps, "");
     bw_bench_record(&b, nm, "per step: engine", bp.engine_s * us, "us/step", reps, "");
+    bw_bench_record(&b, nm, "per step: after the step", bp.post_s * us, "us/step", reps, "");
     bw_bench_record(&b, nm, "per step: disturbed map", bp.disturbed_s * us, "us/step", reps,
                     "target <= 1");
+    bw_bench_record(&b, nm, "per step: disturbed map, best", best_map * 1e6, "us/step", reps,
+                    "wall time, best of the repeats; target <= 1");
     bw_bench_record(&b, nm, "per step: output", bp.output_s * us, "us/step", reps,
                     "snapshots; target <= 0.5");
   }
