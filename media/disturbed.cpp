@@ -229,7 +229,7 @@ bool pose_finite(const bw_pose *p) {
 struct Columns {
   bool ok = false;           // inside the map's key range
   int ax = 0, bx = 1, cx = 2; // along ax; the columns are indexed by (bx, cx)
-  octomap::OcTreeKey klo, khi;
+  octomap::OcTreeKey klo{0, 0, 0}, khi{0, 0, 0};
   double o[3], eb[3], ec[3], u[3]; // body frame: world origin, e_bx, e_cx, e_ax
   // the cylinder's constants along a column (line_interval's, per sub-pose)
   double iux = 0;  // 1 / u_x (0 when the columns are perpendicular to the axis)
@@ -439,20 +439,19 @@ static long sweep_scan(bw_disturbed *map, const bw_disturbed_body &body, const b
   return nnew;
 }
 
-
-// ax < 0: along the box's longest side; else along world axis ax
+// ax < 0: along the box's longest side; else along world axis ax. The body
+// frame's view is filled also when the box is outside the map's key range
+// (ok false): a previous sub-pose's runs are still found through it
 static Columns columns_of(const octomap::OcTree &t, const bw_disturbed_body &body,
                           const bw_pose &p, int ax = -1) {
   Columns c;
   double lo[3], hi[3];
   body_aabb(body, p, lo, hi);
-  if (!t.coordToKeyChecked(octomap::point3d((float)lo[0], (float)lo[1], (float)lo[2]), c.klo) ||
-      !t.coordToKeyChecked(octomap::point3d((float)hi[0], (float)hi[1], (float)hi[2]), c.khi))
-    return c;
-  c.ok = true;
+  c.ok = t.coordToKeyChecked(octomap::point3d((float)lo[0], (float)lo[1], (float)lo[2]), c.klo) &&
+         t.coordToKeyChecked(octomap::point3d((float)hi[0], (float)hi[1], (float)hi[2]), c.khi);
   // along the box's longest side: the fewest columns
   if (ax >= 0) c.ax = ax;
-  else
+  else if (c.ok)
     for (int i = 1; i < 3; ++i)
       if (c.khi[i] - c.klo[i] > c.khi[c.ax] - c.klo[c.ax]) c.ax = i;
   c.bx = (c.ax + 1) % 3;
@@ -544,10 +543,6 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
   }
   map->runs_kept = false; // until this sweep completes
   double q[3];
-  // the run of keys along c.ax (within [k0, k1]) whose centres the body at
-  // pose p covers on the column through q (q[c.ax] ignored); empty if r0 > r1.
-  // Keys whose centres lie in the widened interval are inside except within
-  // 2 margins of its ends, where inside() decides (the body is convex)
   // keys: the run from the widened ends in key units, x0k and x1k (within a
   // key of [k0, k1]): the first key at or after x0k, the last at or before
   // x1k, those within 2 margins of an end decided by inside()
@@ -573,7 +568,11 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
     *r0 = a0;
     *r1 = a1;
   };
-  // run_at: the same with x0, the column's body-frame point at t = 0, given
+  // run_at: the run of keys along c.ax (within [k0, k1]) whose centres the
+  // body at pose p covers on the column whose body-frame point at t = 0 is
+  // x0; empty if r0 > r1. Keys whose centres lie in the widened interval are
+  // inside except within 2 margins of its ends, where inside() decides (the
+  // body is convex)
   auto run_at = [&](const Columns &c, const bw_pose &p, const double x0[3], long k0, long k1,
                     long *r0, long *r1) __attribute__((always_inline)) {
     *r0 = 1;
@@ -606,6 +605,7 @@ static long sweep_columns(bw_disturbed *map, const bw_disturbed_body &body, cons
     keys(c, p, k0, k1, std::min(std::max(t0 * ires + off, klo_d), khi_d),
          std::min(std::max(t1 * ires + off, klo_d), khi_d), r0, r1);
   };
+  // run: the same on the column through q (q[c.ax] ignored)
   auto run = [&](const Columns &c, const bw_pose &p, long k0, long k1, long *r0, long *r1) {
     const double qb = q[c.bx], qc = q[c.cx];
     const double x0[3] = {c.o[0] + qb * c.eb[0] + qc * c.ec[0], c.o[1] + qb * c.eb[1] + qc * c.ec[1],

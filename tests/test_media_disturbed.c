@@ -267,12 +267,21 @@ static void axis_switch_path(int i, int n, bw_pose *p) {
   bw_pose_from_rpy(p, pos, 0.3 * u, pitch, 0.02 * u);
 }
 
+/* backing into the map's key range (±65.536 m at 2 mm) along x: the first
+ * sub-poses' boxes lie partly outside it and mark nothing, and the first
+ * sub-pose inside takes its predecessor's runs from a box outside it */
+static void range_edge_path(int i, int n, bw_pose *p) {
+  double pos[3] = {65.40 - 0.15 * i / n, 0.0013, -0.05};
+  bw_pose_from_rpy(p, pos, 0.1, 0.05, 0.02);
+}
+
 static void test_methods_agree(void **state) {
   (void)state;
   bw_disturbed_body shell = {0.016, 0.2, NULL};
   compare_methods("s_curve, 2 mm", &shell, 0.002, scurve_path, 2400);
   compare_methods("turning run, 2 mm", &shell, 0.002, turn_path, 1000);
   compare_methods("column axis switching, 2 mm", &shell, 0.002, axis_switch_path, 300);
+  compare_methods("into the key range, 2 mm", &shell, 0.002, range_edge_path, 150);
   /* a convex mesh (a 12-sided prism) on the turning run, 4 mm */
   shape s = shape_cylinder(0.016, 0.1, 12, 0);
   for (int i = 0; i < s.nv; ++i) s.v[3 * i] += 0.05;
