@@ -144,7 +144,8 @@ static const bw_cli_command commands[] = {
      "                    (the paper's quasi-static decoupling)\n"
      "  --progress        progress bar even when stderr is not a terminal (it shows\n"
      "                    on a terminal for runs longer than 2 s)\n"
-     "  --profile         time per step in medium, engine, disturbed map and output\n"
+     "  --profile         time per step in medium, engine, after the step, disturbed\n"
+     "                    map and output\n"
      "  --quiet           no summary on stdout\n"
      "  Ctrl-C stops the run and writes what it has (exit code 130); a second\n"
      "  Ctrl-C ends it at once, leaving no half-written file.\n",
