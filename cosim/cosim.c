@@ -40,6 +40,7 @@ struct bw_cosim {
   bw_steer_state qs[2];
   double ax_twist_n[2];       /* the law's axial resistance at the solved twist, N */
   double length_m;            /* the robot's length (rear face to the tip's front), m */
+  double axis_x_m[2];         /* the medium meshes' rear and front x (breach check), m */
   /* the tip's roll against the medium: its own stick row about the axis with
    * the tip's roll resistance; the shell's roll bound is its own plus its
    * static friction (refresh_bounds) */
@@ -954,9 +955,11 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
       }
     }
     /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
+    t0 = bw_wall_time();
+    c->prof.post_s += t0 - t1;
     if (!c->check_1d) {
       if ((st = track(c, &shell, err, errlen)) != BW_OK) goto out;
-      c->prof.disturbed_s += bw_wall_time() - t1;
+      c->prof.disturbed_s += bw_wall_time() - t0;
     }
   }
 out:
