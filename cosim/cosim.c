@@ -40,7 +40,6 @@ struct bw_cosim {
   bw_steer_state qs[2];
   double ax_twist_n[2];       /* the law's axial resistance at the solved twist, N */
   double length_m;            /* the robot's length (rear face to the tip's front), m */
-  double axis_x_m[2];         /* the medium meshes' rear and front x (breach check), m */
   /* the tip's roll against the medium: its own stick row about the axis with
    * the tip's roll resistance; the shell's roll bound is its own plus its
    * static friction (refresh_bounds) */
