@@ -73,6 +73,32 @@ static double time_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work 
   return best;
 }
 
+/* seconds per call of bw_medium_eval_twists with nt twists (one pass), or
+ * (lone) of nt bw_medium_eval calls: the same results, bit for bit */
+static double time_twists(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *w,
+                          const bw_pose *p, const bw_twist *tw, int nt, int lone, int repeats,
+                          double batch_s) {
+  bw_medium_result r[BW_MEDIUM_MAX_TWISTS];
+  char err[256];
+  double ref[3] = {p->pos_m[0], p->pos_m[1], p->pos_m[2]}, best = HUGE_VAL;
+  int n = 1;
+  for (int pass = 0;; ++pass) {
+    double t0 = cpu_now();
+    for (int i = 0; i < n; ++i) {
+      if (lone)
+        for (int t = 0; t < nt; ++t)
+          bw_medium_eval(m, mesh, w, p, &tw[t], ref, NULL, 0, NULL, &r[t], err, sizeof err);
+      else
+        bw_medium_eval_twists(m, mesh, w, p, nt, tw, ref, NULL, r, err, sizeof err);
+    }
+    double dt = cpu_now() - t0;
+    if (pass >= 1) best = fmin(best, dt / n);
+    if (pass == 0) n = (int)fmax(1.0, n * batch_s / fmax(dt, 1e-9));
+    if (pass >= repeats) break;
+  }
+  return best;
+}
+
 int main(int argc, char **argv) {
   bw_bench b;
   bw_bench_open(&b, argc, argv);
@@ -119,6 +145,29 @@ int main(int argc, char **argv) {
           snprintf(note, sizeof note, "with BW_EVAL_AXIAL (3 evaluations), ratio %.2f to plain",
                    ta / t);
           bw_bench_record(&b, name, "time per facet", ta * 1e9 / mesh.nfacet, "ns", repeats, note);
+        }
+        if (in == 1) {
+          /* the co-simulation's holding bounds: ten unit twists at one pose
+           * (along e2, e3 and about e, e2, e3, each way) in one pass, beside
+           * the ten lone evaluations they replace (the same bits) */
+          bw_twist ten[10];
+          for (int k = 0, n = 0; k < 3; ++k)
+            for (int sg = 0; sg < 2; ++sg)
+              for (int q = k ? 0 : 1; q < 2; ++q, ++n)
+                for (int i = 0; i < 3; ++i) {
+                  const double a = (sg ? -1.0 : 1.0) * p.rot[3 * i + k];
+                  ten[n].v_m_s[i] = q ? 0.0 : a;
+                  ten[n].w_rad_s[i] = q ? a : 0.0;
+                }
+          double t1 = time_twists(&m, &mesh, &w, &p, ten, 10, 0, repeats, batch);
+          double t10 = time_twists(&m, &mesh, &w, &p, ten, 10, 1, repeats, batch);
+          snprintf(name, sizeof name, "kernel_%s_twists10_%s_%d", law ? "rft" : "paper",
+                   part ? "partial" : "buried", mesh.nfacet);
+          snprintf(note, sizeof note,
+                   "10 twists in one pass: %.2f us; as 10 lone evaluations: %.2f us (ratio %.2f)",
+                   t1 * 1e6, t10 * 1e6, t1 / t10);
+          bw_bench_record(&b, name, "time per facet and twist", t1 * 1e8 / mesh.nfacet, "ns",
+                          repeats, note);
         }
       }
       bw_medium_work_free(&w);
@@ -186,6 +235,44 @@ int main(int argc, char **argv) {
     bw_bench_record(&b, "disturbed_methods_agree", "differing voxels", (double)(only_new + only_scan),
                     "voxels", 1, note);
     bw_disturbed_free(scan);
+  }
+  /* s_curve's motion at its step (dt 0.5 ms, 40,000 steps, 20 s): the shell
+   * along an arc of radius 0.62 m at 15 mm/s, in 5 Hz strokes that slide back
+   * by up to 1 mm (stick-slip); poses made before timing; per step over the
+   * whole run, the first mark included; best of repeats */
+  {
+    const int n = quick ? 8000 : 40000, reps = quick ? 1 : 5;
+    bw_pose *poses = malloc(sizeof *poses * (size_t)(n + 1));
+    if (!poses) return 1;
+    for (int i = 0; i <= n; ++i) {
+      double t = 20.0 * i / 40000, s = 0.015 * t + 0.001 * sin(2 * BW_PI * 5 * t), yaw = s / 0.62;
+      double q[3] = {0.62 * sin(yaw), 0.62 * (1 - cos(yaw)), -0.045};
+      bw_pose_from_rpy(&poses[i], q, 0, 0, yaw);
+    }
+    double best = HUGE_VAL;
+    long nvox = 0;
+    int nev = 0;
+    for (int r = 0; r < reps; ++r) {
+      bw_disturbed *mp;
+      if (bw_disturbed_create(0.002, &mp, err, sizeof err)) return 1;
+      long nm = 0;
+      nvox = 0, nev = 0;
+      double t0 = cpu_now();
+      for (int i = 0; i <= n; ++i) {
+        bw_disturbed_track(mp, &body, &poses[i], &nm, err, sizeof err);
+        nvox += nm;
+        nev += i > 0 && nm > 0;
+      }
+      best = fmin(best, cpu_now() - t0);
+      bw_disturbed_free(mp);
+    }
+    free(poses);
+    snprintf(note, sizeof note,
+             "%d steps of dt 0.5 ms (%g s), strokes sliding back 1 mm; %d events, %ld voxels; "
+             "target <= 1 us",
+             n, n * 0.0005, nev, nvox);
+    bw_bench_record(&b, "disturbed_track_s_curve", "time per step", best / (n + 1) * 1e6, "us",
+                    reps, note);
   }
   /* cost per marking event against the voxels it adds: the shell (axis along
    * a turned heading) moved by j voxels per call, forward and sideways */

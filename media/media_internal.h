@@ -12,8 +12,11 @@
 #include "media.h"
 
 /* facets per chunk handed through the fast loop: long enough for the loop
- * vectoriser, short enough that the per-facet terms stay in L1 */
-#define BW_B 256
+ * vectoriser, short enough that the per-facet terms (16 rows, 16 KB) and the
+ * re-checked facets' blocks stay in L1 beside the mesh data streaming in
+ * (256 took 32 KB for the terms alone; 128 made the partly buried path
+ * about 13 % faster). The sums do not depend on it (lanes, index order). */
+#define BW_B 128
 
 /* max / min as a compare-and-select: libm's fmax/fmin are calls (their NaN
  * rules keep gcc from inlining them) and would stop the loops vectorising */
@@ -212,6 +215,10 @@ typedef struct {
   double nx[BW_B], ny[BW_B], nz[BW_B], vx[BW_B], vy[BW_B], vz[BW_B];
   double p[BW_B], mu[BW_B], lx[BW_B], ly[BW_B], lz[BW_B], area[BW_B], vol[BW_B];
   double tol[BW_B];
+  /* the point whose velocity is vx, vy, vz, relative to ρ (the centroid of
+   * the facet or of its buried part): kept so that further twists can refill
+   * the velocities without redoing the geometry */
+  double rx[BW_B], ry[BW_B], rz[BW_B];
 } bw_kgeo_block;
 
 /* A law's rule over geometries 0 .. n-1 of G into T (as BW_KERNEL_LOOP) */

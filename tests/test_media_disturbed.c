@@ -257,11 +257,31 @@ static void turn_path(int i, int n, bw_pose *p) {
   bw_pose_from_rpy(p, pos, 0.6 * u, pitch, yaw);
 }
 
+/* diving at 45 degrees, the pitch nodding about it: the longest side of the
+ * body's box, along which the columns run, flips between x and z again and
+ * again between sub-poses (the previous sub-pose's runs are then found along
+ * the new axis) */
+static void axis_switch_path(int i, int n, bw_pose *p) {
+  const double u = (double)i / n, pitch = -BW_PI / 4 + 0.04 * sin(2 * BW_PI * 6 * u);
+  double pos[3] = {0.03 * u + 0.0007, 0.0004 * sin(2 * BW_PI * 9 * u) - 0.0013, -0.08 - 0.03 * u};
+  bw_pose_from_rpy(p, pos, 0.3 * u, pitch, 0.02 * u);
+}
+
+/* backing into the map's key range (±65.536 m at 2 mm) along x: the first
+ * sub-poses' boxes lie partly outside it and mark nothing, and the first
+ * sub-pose inside takes its predecessor's runs from a box outside it */
+static void range_edge_path(int i, int n, bw_pose *p) {
+  double pos[3] = {65.40 - 0.15 * i / n, 0.0013, -0.05};
+  bw_pose_from_rpy(p, pos, 0.1, 0.05, 0.02);
+}
+
 static void test_methods_agree(void **state) {
   (void)state;
   bw_disturbed_body shell = {0.016, 0.2, NULL};
   compare_methods("s_curve, 2 mm", &shell, 0.002, scurve_path, 2400);
   compare_methods("turning run, 2 mm", &shell, 0.002, turn_path, 1000);
+  compare_methods("column axis switching, 2 mm", &shell, 0.002, axis_switch_path, 300);
+  compare_methods("into the key range, 2 mm", &shell, 0.002, range_edge_path, 150);
   /* a convex mesh (a 12-sided prism) on the turning run, 4 mm */
   shape s = shape_cylinder(0.016, 0.1, 12, 0);
   for (int i = 0; i < s.nv; ++i) s.v[3 * i] += 0.05;
