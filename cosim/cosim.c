@@ -324,7 +324,7 @@ static bw_status get_frame_parts(const bw_cosim *c, frame *f, int npart) {
   const double psi = bw_robot_tip_roll(c->r);
   const double cp = cos(psi), sp = sin(psi), *Rs = f->pose[PART_SHELL].rot;
   double *Rt = f->pose[PART_TIP].rot;
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 3 && npart > PART_TIP; ++i) {
     f->pose[PART_TIP].pos_m[i] = f->pose[PART_SHELL].pos_m[i];
     Rt[3 * i] = Rs[3 * i];
     Rt[3 * i + 1] = cp * Rs[3 * i + 1] + sp * Rs[3 * i + 2];
