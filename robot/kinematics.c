@@ -169,6 +169,8 @@ bw_needle_def bw_needle_default(void) {
   d.duty_period_s = 1.0;
   d.duty = 0.5;
   d.duty_turns = 1;
+  d.duty_basis = BW_NEEDLE_DUTY_TIME;
+  d.duty_period_m = 0.02;
   for (int i = 0; i < 3; ++i) d.pos0_m[i] = 0.0;
   d.quat0[0] = 1.0;
   d.quat0[1] = d.quat0[2] = d.quat0[3] = 0.0;
@@ -214,9 +216,17 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
   if (d->mode == BW_NEEDLE_ROLL_SPIN && !isfinite(d->spin_rate_rad_s))
     return bw_errorf(BW_EINPUT, err, errlen, "needle: spin_rate_rad_s must be finite");
   if (d->mode == BW_NEEDLE_ROLL_DUTY) {
-    if (!(d->duty_period_s > 0) || !isfinite(d->duty_period_s))
+    if (d->duty_basis != BW_NEEDLE_DUTY_TIME && d->duty_basis != BW_NEEDLE_DUTY_DISTANCE)
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: unknown duty basis %d",
+                       (int)d->duty_basis);
+    if (d->duty_basis == BW_NEEDLE_DUTY_TIME &&
+        (!(d->duty_period_s > 0) || !isfinite(d->duty_period_s)))
       return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_period_s = %g: must be > 0",
                        d->duty_period_s);
+    if (d->duty_basis == BW_NEEDLE_DUTY_DISTANCE &&
+        (!(d->duty_period_m > 0) || !isfinite(d->duty_period_m)))
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_period_m = %g: must be > 0",
+                       d->duty_period_m);
     if (!(d->duty >= 0 && d->duty <= 1))
       return bw_errorf(BW_EINPUT, err, errlen, "needle: duty = %g: must be in [0, 1]",
                        d->duty);
@@ -256,18 +266,26 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
   return BW_OK;
 }
 
-/* the spin part of psi(t) for the SPIN and DUTY modes, rad */
-static double spin_part(const bw_needle_def *d, double t) {
+/* the spin part of psi for the SPIN and DUTY modes at time t after slid
+ * metres slid, rad: a duty cycle counts its period in time or distance */
+static double spin_part(const bw_needle_def *d, double t, double slid) {
   if (d->mode == BW_NEEDLE_ROLL_SPIN) return d->spin_rate_rad_s * t;
   if (d->mode != BW_NEEDLE_ROLL_DUTY || d->duty == 0.0) return 0.0;
-  double T = d->duty_period_s, k = floor(t / T), ph = (t - k * T) / (d->duty * T);
+  const int dist = d->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
+  double x = dist ? slid : t, T = dist ? d->duty_period_m : d->duty_period_s;
+  double k = floor(x / T), ph = (x - k * T) / (d->duty * T);
   return 2.0 * BW_PI * d->duty_turns * (k + fmin(ph, 1.0));
+}
+
+double bw_needle_roll_at_slid(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                              double t_s, double slid_m) {
+  double base = nroll > 0 && roll ? roll[sched_index(roll, nroll, t_s)].value : 0.0;
+  return base + spin_part(def, t_s, slid_m);
 }
 
 double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
                          double t_s) {
-  double base = nroll > 0 && roll ? roll[sched_index(roll, nroll, t_s)].value : 0.0;
-  return base + spin_part(def, t_s);
+  return bw_needle_roll_at_slid(def, roll, nroll, t_s, fmax(def->speed_m_s, 0.0) * t_s);
 }
 
 void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
@@ -504,13 +522,29 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
   double stop_R[9], stop_p[3], stop_psi = 0.0;
 
   /* duty phase kept as a counter so phase edges are never re-derived by floor() */
-  const int duty = def->mode == BW_NEEDLE_ROLL_DUTY && def->duty > 0.0;
-  const double T = def->duty_period_s, turn = 2.0 * BW_PI * def->duty_turns;
+  /* a distance-based period P is P / u in time at the constant speed u > 0
+   * (u <= 0: nothing is slid forward, the tip does not spin) */
+  const int by_dist = def->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
+  const int duty = def->mode == BW_NEEDLE_ROLL_DUTY && def->duty > 0.0 &&
+                   !(by_dist && !(def->speed_m_s > 0.0));
+  const double T = !by_dist ? def->duty_period_s
+                   : duty    ? def->duty_period_m / def->speed_m_s
+                             : INFINITY;
+  const double turn = 2.0 * BW_PI * def->duty_turns;
   const double spin_fast = duty ? turn / (def->duty * T) : 0.0;
   long k = 0;              /* current duty period */
   int spinning = duty;     /* in the spin phase of period k */
   double edge = duty ? (def->duty < 1.0 ? def->duty * T : INFINITY) : INFINITY;
   double spin_acc = 0.0;   /* DUTY: spin part of psi at tc, rad */
+  /* a distance-based duty cycle under a turn table, whose speed depends on
+   * psi: the phases are walked in distance slid forward (s_acc, the next
+   * edge at edge_s), each segment at the speed of its psi, and while
+   * spinning psi moves at most BW_NEEDLE_TABLE_DPSI per segment at the rate
+   * that keeps it linear in distance */
+  const int walk = duty && by_dist && def->table;
+  const double P = def->duty_period_m;
+  double s_acc = 0.0, edge_s = def->duty < 1.0 ? def->duty * P : INFINITY;
+  if (walk) edge = INFINITY;
 
   double tc = 0.0;
   int j = nroll > 0 ? sched_index(roll, nroll, 0.0) : 0;
@@ -520,12 +554,24 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       continue;
     }
     while (tc < t_s[i]) {
-      double tb = t_s[i];
+      double tb = t_s[i], u_walk = 0.0;
       if (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s < tb) tb = roll[j + 1].t_s;
+      double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate;
+      if (walk) {
+        /* the speed at the segment's psi (mid-psi of a full spinning step) */
+        bw_needle_twist tw;
+        bw_needle_twist_at(def, base + spin_acc + (spinning ? 0.5 * BW_NEEDLE_TABLE_DPSI : 0.0), &tw);
+        u_walk = fmax(def->speed_m_s * tw.speed, 0.0);
+        double c = turn / (def->duty * P), w = spinning ? c * u_walk : 0.0;
+        edge = u_walk > 0.0 ? tc + (edge_s - s_acc) / u_walk : INFINITY;
+        if (w > 0.0 && tc + BW_NEEDLE_TABLE_DPSI / w < tb) tb = tc + BW_NEEDLE_TABLE_DPSI / w;
+      }
       if (edge < tb) tb = edge;
       if (tb < tc) tb = tc; /* an edge lost to rounding: never step back */
-      double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate;
-      if (def->mode == BW_NEEDLE_ROLL_SPIN) {
+      if (walk) {
+        psi0 = base + spin_acc;
+        rate = spinning ? turn / (def->duty * P) * u_walk : 0.0;
+      } else if (def->mode == BW_NEEDLE_ROLL_SPIN) {
         psi0 = base + def->spin_rate_rad_s * tc;
         rate = def->spin_rate_rad_s;
       } else if (duty) {
@@ -565,27 +611,37 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
         break;
       }
       spin_acc += rate * (tb - tc);
+      s_acc += u_walk * (tb - tc);
       tc = tb;
       while (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s <= tc) ++j;
       if (tc >= edge) {
-        /* snap the spin part to whole turns at each phase edge */
+        /* snap the spin part to whole turns at each phase edge (and a walk's
+         * distance to its edge; its time edge is recomputed per segment) */
+        if (walk) s_acc = edge_s;
+        const double per = walk ? P : T;
+        double next;
         if (spinning) {
           spin_acc = turn * (double)(k + 1);
           spinning = 0;
-          edge = (double)(k + 1) * T;
+          next = (double)(k + 1) * per;
         } else {
           ++k;
           spin_acc = turn * (double)k;
           spinning = 1;
-          edge = ((double)k + def->duty) * T;
+          next = ((double)k + def->duty) * per;
         }
+        if (walk) edge_s = next;
+        else edge = next;
       }
     }
     if (stopped) {
       fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
       continue;
     }
-    fill_pose(R, p, t_s[i], bw_needle_roll_at(def, roll, nroll, t_s[i]), &out[i]);
+    fill_pose(R, p, t_s[i],
+              walk ? (nroll > 0 ? roll[j].value : 0.0) + spin_acc
+                   : bw_needle_roll_at(def, roll, nroll, t_s[i]),
+              &out[i]);
   }
   if (stop) *stop = sp;
   return BW_OK;

@@ -306,6 +306,124 @@ static void test_needle_sampling_invariance(void **state) {
   free(P);
 }
 
+/* a duty cycle counted in distance slid forward: at the constant speed
+ * u > 0 the period P m is P / u s, so the path is the time-based one with
+ * that period; at u <= 0 nothing is slid forward and the tip does not spin */
+static void test_needle_duty_distance(void **state) {
+  (void)state;
+  bw_needle_def a = bw_needle_default(), b;
+  a.mode = BW_NEEDLE_ROLL_DUTY;
+  a.duty = 0.4;
+  a.speed_m_s = 2.5e-3;
+  b = a;
+  a.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+  a.duty_period_m = 0.01;
+  b.duty_period_s = 0.01 / 2.5e-3;
+  bw_kin_point roll[2] = {{0.0, 0.3}, {9.0, -0.7}};
+  enum { N = 301 };
+  double t[N];
+  bw_needle_pose P[N], Q[N];
+  for (int i = 0; i < N; ++i) t[i] = 0.071 * i;
+  assert_int_equal(bw_needle_sample(&a, roll, 2, t, N, P, NULL, 0), BW_OK);
+  assert_int_equal(bw_needle_sample(&b, roll, 2, t, N, Q, NULL, 0), BW_OK);
+  double worst = 0.0;
+  for (int i = 0; i < N; ++i) {
+    for (int k = 0; k < 3; ++k) worst = fmax(worst, fabs(P[i].pos_m[k] - Q[i].pos_m[k]));
+    assert_true(fabs(P[i].psi_rad - Q[i].psi_rad) < 1e-9);
+  }
+  assert_true(worst < 1e-12);
+  /* psi after x metres: the spin phase is the first d P of each period */
+  assert_true(fabs(bw_needle_roll_at_slid(&a, roll, 2, 1.0, 0.002) -
+                   (0.3 + 2.0 * BW_PI * 0.002 / (0.4 * 0.01))) < 1e-12);
+  assert_true(fabs(bw_needle_roll_at_slid(&a, roll, 2, 1.0, 0.009) - (0.3 + 2.0 * BW_PI)) < 1e-12);
+  assert_true(fabs(bw_needle_roll_at_slid(&a, roll, 2, 10.0, 0.0313) -
+                   (-0.7 + 3.0 * 2.0 * BW_PI + 2.0 * BW_PI * 0.0013 / 0.004)) < 1e-9);
+  /* standing still or backing: no spin */
+  for (int q = 0; q < 2; ++q) {
+    a.speed_m_s = q ? -2.5e-3 : 0.0;
+    assert_int_equal(bw_needle_sample(&a, roll, 2, t, N, P, NULL, 0), BW_OK);
+    assert_true(P[N - 1].psi_rad == -0.7 && P[10].psi_rad == 0.3);
+  }
+  /* a distance-based period must be > 0 */
+  a.duty_period_m = 0.0;
+  char err[256];
+  assert_int_equal(bw_needle_sample(&a, roll, 2, t, N, P, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "duty_period_m"));
+}
+
+/* under a turn table whose speed depends on psi, a duty cycle counted in
+ * distance is the same curve in space whatever the speeds (psi is a function
+ * of the distance slid, and so is the twist per metre), only traversed at
+ * other times; counted in time it is another curve */
+static void test_needle_table_duty_distance(void **state) {
+  (void)state;
+  enum { NR = 72, N = 4001 };
+  bw_needle_twist flat[NR], fast[NR];
+  for (int i = 0; i < NR; ++i) {
+    double psi = 2.0 * BW_PI * i / NR;
+    flat[i] = (bw_needle_twist){psi, 1.0, {0.0, 0.0}, {-2.0 * sin(psi), 2.0 * cos(psi) + 0.5}};
+    fast[i] = flat[i];
+    fast[i].speed = 1.0 + 0.6 * cos(psi);
+  }
+  bw_needle_def a = bw_needle_default();
+  a.mode = BW_NEEDLE_ROLL_DUTY;
+  a.duty = 0.5;
+  a.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+  a.duty_period_m = 0.01;
+  a.speed_m_s = 0.01;
+  a.table = flat;
+  a.ntable = NR;
+  bw_needle_def b = a;
+  b.table = fast;
+  double *t = malloc(2 * N * sizeof *t), *ta = t + N;
+  bw_needle_pose *P = malloc(N * sizeof *P), *Q = malloc(N * sizeof *Q);
+  /* the fast table over 8 s, the flat one over 12.8 s (at most 1.6 times
+   * slower): the flat path covers the fast one's */
+  for (int i = 0; i < N; ++i) t[i] = 0.002 * i, ta[i] = 0.0032 * i;
+  assert_int_equal(bw_needle_sample(&a, NULL, 0, ta, N, P, NULL, 0), BW_OK);
+  assert_int_equal(bw_needle_sample(&b, NULL, 0, t, N, Q, NULL, 0), BW_OK);
+  /* every point of the fast table's path on the flat one's (to the nearest
+   * sample, 20 um apart, or between two) */
+  double worst = 0.0, moved = 0.0;
+  for (int i = 0; i < N; i += 10) {
+    double best = INFINITY;
+    for (int m = 0; m + 1 < N; ++m) {
+      const double *p0 = P[m].pos_m, *p1 = P[m + 1].pos_m, *q = Q[i].pos_m;
+      double d[3], e[3], dd = 0, de = 0;
+      for (int k = 0; k < 3; ++k) d[k] = p1[k] - p0[k], e[k] = q[k] - p0[k], dd += d[k] * d[k],
+                                  de += d[k] * e[k];
+      double f = dd > 0 ? fmax(0.0, fmin(1.0, de / dd)) : 0.0, r2 = 0;
+      for (int k = 0; k < 3; ++k) r2 += (e[k] - f * d[k]) * (e[k] - f * d[k]);
+      best = fmin(best, sqrt(r2));
+    }
+    worst = fmax(worst, best);
+    moved = fmax(moved, fabs(Q[i].pos_m[0] - P[i].pos_m[0]));
+  }
+  print_message("table duty by distance: fast table's path within %.3g m of the flat one's "
+                "(the two %.3g m apart at the same sample)\n", worst, moved);
+  assert_true(moved > 1e-3); /* other times */
+  assert_true(worst < 1e-6);
+  /* counted in time, the fast table's path is another curve */
+  b.duty_basis = BW_NEEDLE_DUTY_TIME;
+  b.duty_period_s = 1.0;
+  assert_int_equal(bw_needle_sample(&b, NULL, 0, t, N, Q, NULL, 0), BW_OK);
+  double off = 0.0;
+  for (int i = 0; i < N; i += 100) {
+    double best = INFINITY;
+    for (int m = 0; m < N; ++m) {
+      double r2 = 0;
+      for (int k = 0; k < 3; ++k) r2 += (Q[i].pos_m[k] - P[m].pos_m[k]) * (Q[i].pos_m[k] - P[m].pos_m[k]);
+      best = fmin(best, sqrt(r2));
+    }
+    off = fmax(off, best);
+  }
+  print_message("  counted in time: %.3g m off\n", off);
+  assert_true(off > 1e-4);
+  free(t);
+  free(P);
+  free(Q);
+}
+
 /* the bicycle and the needle with psi in {0, 180 deg} trace the same plane path */
 static void test_bicycle_needle_agree(void **state) {
   (void)state;
@@ -414,6 +532,8 @@ int main(void) {
       cmocka_unit_test(test_se3_subgroup),         cmocka_unit_test(test_needle_circle_closes),
       cmocka_unit_test(test_needle_spin_helix),    cmocka_unit_test(test_needle_duty_curvature),
       cmocka_unit_test(test_needle_sampling_invariance),
+      cmocka_unit_test(test_needle_duty_distance),
+      cmocka_unit_test(test_needle_table_duty_distance),
       cmocka_unit_test(test_bicycle_needle_agree), cmocka_unit_test(test_needle_pitch_plane),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
