@@ -26,6 +26,13 @@ bw_reduced_def bw_reduced_default(void) {
   return d;
 }
 
+void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip) {
+  int n = (int)ceil(duration_s * freq_hz - 1e-9);
+  if (n < 1) n = 1;
+  *cycles = n;
+  *skip = skip_cycles < n ? skip_cycles : n - 1;
+}
+
 bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
                          size_t errlen) {
   double wall0 = bw_wall_time();
@@ -47,8 +54,8 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   if (st != BW_OK) return st;
 
   /* thrust model over whole cycles covering the duration */
-  int ncyc = (int)ceil(d->duration_s * td.freq_hz - 1e-9);
-  if (ncyc < 1) ncyc = 1;
+  int ncyc, nskip;
+  bw_reduced_cycles(d->duration_s, td.freq_hz, d->skip_cycles, &ncyc, &nskip);
   int n = (int)floor(d->duration_s * d->sample_hz + 1e-9) + 1;
   st = bw_traj_alloc(traj, n, err, errlen);
   if (st != BW_OK) return st;
@@ -61,7 +68,7 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   }
   bw_thrust_run_opts o = bw_thrust_run_default();
   o.cycles = ncyc;
-  o.skip_cycles = d->skip_cycles < ncyc ? d->skip_cycles : ncyc - 1;
+  o.skip_cycles = nskip;
   o.sample_hz = d->sample_hz;
   o.samples = ts;
   o.sample_cap = (size_t)n;

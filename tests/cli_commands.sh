@@ -33,6 +33,12 @@ expect 2 "--set: steering.spin_period_m = 0.02: a duty cycle counts time \(steer
 "$burrow" path --quiet --set steering.spin_period_m=0.02 --set steering.spin_duty=0.5 --set reduced.speed_m_s=0.01 --set sim.duration_s=4 --set output.plots=false --out pm > /dev/null 2>&1
 "$burrow" path --quiet --set steering.spin_period_s=2 --set steering.spin_duty=0.5 --set reduced.speed_m_s=0.01 --set sim.duration_s=4 --set output.plots=false --out ps > /dev/null 2>&1
 if [ -s pm/path.csv ] && cmp -s pm/path.csv ps/path.csv; then ok; else bad "spin_period_m = 0.02 at 0.01 m/s differs from spin_period_s = 2"; fi
+# the tabulated model's rows are co-simulations evaluated at the start pose only: the
+# run's snapshot volume (here ~7 GB, were it a 3D run) is neither warned about nor
+# counted against memory
+"$burrow" path "$src/scenarios/s_curve.ini" --quiet --set reduced.kinematics=table --set reduced.table_step_deg=120 \
+  --set sim.duration_s=600 --set sim.sample_hz=100 --set cosim.snapshot_every=1 --set output.plots=false --out ptab > ptab.out 2> ptab.err
+if [ -s ptab/path.csv ] && [ ! -s ptab.err ]; then ok; else bad "path with the table: $(head -c 300 ptab.err)"; fi
 expect 2 "missing SCENARIO.ini" -- run
 printf '[steering]\nschedule = 0:0, 10\n' > sched.ini
 expect 2 "sched.ini:2: steering.schedule = 0:0, 10: expected" -- run sched.ini --out o

@@ -30,7 +30,7 @@ double bw_memory_budget_bytes(void) {
   return 0.75 * phys;
 }
 
-bw_status bw_spec_check_budget(const bw_spec *s, char *err, size_t errlen) {
+bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errlen) {
   const double r = s->robot.radius_m, L = s->robot.length_m;
   const double res = s->cosim.disturbed_res_m, edge = s->cosim.mesh_edge_m;
   const double budget = bw_memory_budget_bytes();
@@ -67,7 +67,9 @@ bw_status bw_spec_check_budget(const bw_spec *s, char *err, size_t errlen) {
     facets = 2.31 * area / (edge * edge); /* equilateral triangles of side edge */
   }
   const double fac_bytes = facets * BYTES_PER_FACET;
-  const double samples = floor(s->sim.duration_s * s->sim.sample_hz) + 1.0;
+  /* the samples and snapshots only of a run (a co-simulation built for its
+   * start pose records none) */
+  const double samples = run ? floor(s->sim.duration_s * s->sim.sample_hz) + 1.0 : 0.0;
   const double smp_bytes = samples * BYTES_PER_SAMPLE;
   const double total = vox_bytes + fac_bytes + smp_bytes;
   if (total > budget) {
@@ -87,7 +89,7 @@ bw_status bw_spec_check_budget(const bw_spec *s, char *err, size_t errlen) {
                              total / 1e9, what, budget / 1e9);
   }
   /* snapshots: disk, not memory; said once before a long write */
-  if (s->cosim.snapshot_every > 0) {
+  if (run && s->cosim.snapshot_every > 0) {
     double nsnap = floor((samples - 1.0) / s->cosim.snapshot_every) + 1.0;
     double disk = nsnap * facets * SNAPSHOT_BYTES_PER_FACET;
     if (disk > 5e9)

@@ -827,7 +827,7 @@ int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o) {
     snprintf(a, sizeof a, "steering.schedule=");
     if (st == BW_OK) st = bw_scenario_set(&si, a, err, sizeof err);
     bw_cosim *c = NULL;
-    if (st == BW_OK) st = bw_spec_cosim_create(&si, &c, err, sizeof err);
+    if (st == BW_OK) st = bw_spec_cosim_create_pose(&si, &c, err, sizeof err);
     for (int d = 0; d < 2 && st == BW_OK; ++d)
       st = bw_cosim_steer_now(c, d, &R[10 * i + 5 * d], &R[10 * i + 5 * d + 4], err, sizeof err);
     bw_cosim_free(c);

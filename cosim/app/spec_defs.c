@@ -516,9 +516,7 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
   bw_status st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
   if (st != BW_OK) return st;
   bw_thrust_run_opts o = bw_thrust_run_default();
-  o.cycles = (int)ceil(s->sim.duration_s * td.freq_hz - 1e-9);
-  if (o.cycles < 1) o.cycles = 1;
-  o.skip_cycles = s->sim.skip_cycles < o.cycles ? s->sim.skip_cycles : o.cycles - 1;
+  bw_reduced_cycles(s->sim.duration_s, td.freq_hz, s->sim.skip_cycles, &o.cycles, &o.skip_cycles);
   bw_spec *si = malloc(sizeof *si);
   if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   for (int i = 0; i < m && st == BW_OK; ++i) {
@@ -529,7 +527,7 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
     si->steering.spin_deg_s = 0;
     si->steering.spin_period_s = 0;
     bw_cosim *c = NULL;
-    st = bw_spec_cosim_create(si, &c, err, errlen);
+    st = bw_spec_cosim_create_pose(si, &c, err, errlen);
     if (st == BW_OK) st = bw_cosim_steer_row(c, &rows[i], NULL, err, errlen);
     /* the axial speed at this roll: the thrust model with the co-simulation's
      * axial resistance there (unless reduced.drag_* fix it) */
@@ -543,6 +541,12 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
     if (st == BW_OK) st = bw_thrust_run(&ti, &o, &th, err, errlen);
     rows[i].psi_rad = i * step * BW_DEG;
     rows[i].speed = st == BW_OK ? th.mean_velocity_m_s : 0.0;
+    if (st != BW_OK) {
+      /* which row failed, before what the row's build said */
+      char msg[1024];
+      snprintf(msg, sizeof msg, "%s", err ? err : "");
+      bw_errorf(st, err, errlen, "turn table row at psi = %g deg: %s", i * step, msg);
+    }
   }
   free(si);
   if (st != BW_OK) return st;
@@ -668,10 +672,11 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   return BW_OK;
 }
 
-bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
+static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, char *err,
+                                   size_t errlen) {
   if (out) *out = NULL;
   if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
-  bw_status st = bw_spec_check_budget(s, err, errlen);
+  bw_status st = bw_spec_check_budget(s, run, err, errlen);
   if (st != BW_OK) return st;
   bw_spec_cosim *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
@@ -705,6 +710,14 @@ bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size
   }
   free(x);
   return st;
+}
+
+bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
+  return spec_cosim_create(s, 1, out, err, errlen);
+}
+
+bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
+  return spec_cosim_create(s, 0, out, err, errlen);
 }
 
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen) {

@@ -86,6 +86,10 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
 /* translate s and create the co-simulation; a def part the library refuses is
  * reported against the scenario key that set it */
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
+/* the same for a co-simulation that is not run, only evaluated at its start
+ * pose (the turn table's rows): the budget of that pose alone, no samples and
+ * no snapshot warning */
+bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
 
 /* memory this process may use for a run: 3/4 of physical memory (or of
  * RLIMIT_AS when lower), bytes */
@@ -94,8 +98,10 @@ double bw_memory_budget_bytes(void);
  * (voxels of the disturbed map, robot facets, samples): BW_EINPUT naming
  * the key when they cannot fit or cannot mean anything (a voxel wider than
  * the robot, a map too small to reach it); a warning on stderr when the
- * snapshots will write more than 5 GB. Called by bw_spec_cosim_create. */
-bw_status bw_spec_check_budget(const bw_spec *s, char *err, size_t errlen);
+ * snapshots will write more than 5 GB. run 0: a co-simulation only evaluated
+ * at its start pose (no samples, no snapshots counted or warned about).
+ * Called by bw_spec_cosim_create (run 1) and bw_spec_cosim_create_pose (0). */
+bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errlen);
 
 /* The turn table of the tabulated needle model (reduced.kinematics = table,
  * docs/reduced-models.md): the co-simulation's quasi-static steering balance,

@@ -231,6 +231,11 @@ typedef struct {
 
 bw_reduced_def bw_reduced_default(void);
 
+/* the thrust model's cycles in a reduced run of duration_s at freq_hz: whole
+ * cycles covering the duration (at least 1), *skip of them (skip_cycles, at
+ * most all but the last) left out of the mean velocity */
+void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
+
 /* the thrust model over whole cycles covering the duration gives the mean
  * axial speed (cycles from skip_cycles on; or d->speed_m_s), the needle model
  * turns it into a path under the roll inputs; samples at sample_hz. With
