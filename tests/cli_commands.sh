@@ -151,6 +151,18 @@ else bad "compare.json: the compared point"; fi
 rows=$(grep -c . cmp3/compare_error.csv)
 if [ "$rows" -gt 100 ] && [ -s cmp3/compare_front.png ] && [ -s cmp3/compare_3d.png ] && [ -s cmp3/compare_error.png ]; then ok
 else bad "compare 3D outputs ($rows rows in compare_error.csv)"; fi
+# --fit with the bicycle: compare.json names the key's value (as reduced/summary.json's
+# resolved scenario does) and the needle's fit, whose curvature the reduced run takes as phi0
+expect 0 "fit, needle: curvature" -- compare "$src/scenarios/s_curve.ini" --fit --set reduced.kinematics=bicycle \
+  --set sim.duration_s=1 --set cosim.mesh_edge_m=0.008 --set cosim.snapshot_every=0 --set output.plots=false --out cmpb
+jb=$(tr -d ' \t\n' < cmpb/compare.json); sb=$(tr -d ' \t\n' < cmpb/reduced/summary.json)
+kb=$(printf '%s' "$sb" | sed -E 's/.*"kinematics":"([a-z]*)".*/\1/')
+pb=$(printf '%s' "$jb" | sed -E 's/.*"needle":\{[^}]*"phi0_deg":([^,}]*).*/\1/')
+ps=$(printf '%s' "$sb" | sed -E 's/.*"phi0_deg":([^,}]*).*/\1/')
+if [ "$kb" = bicycle ] && printf '%s' "$jb" | grep -q "\"reduced_kinematics\":\"$kb\"" &&
+   printf '%s' "$jb" | grep -q '"used_by_the_reduced_run":"needle"' &&
+   awk -v a="$pb" -v b="$ps" 'BEGIN { d = a - b; exit !(a > 0 && d < 1e-9 && d > -1e-9) }'; then ok
+else bad "compare --fit, bicycle: summary kinematics '$kb', fitted phi0 $pb vs the run's $ps: $(printf '%s' "$jb" | head -c 200)"; fi
 expect 2 "--fit and --fit-phi0" -- compare "$src/scenarios/s_curve.ini" --fit --fit-phi0 --out cmp4
 
 # ---- the S-curve: one flip of the heading rate, two arcs fitted within 1 mm, radii within 10 % ----

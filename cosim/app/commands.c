@@ -680,7 +680,10 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   cJSON_AddStringToObject(root, "scenario", name);
   const int tab = sr.reduced.kinematics == BW_KIN_TABLE;
   const double plen = bw_traj_point_length(&tc, px); /* the compared point's path */
-  cJSON_AddStringToObject(root, "reduced_kinematics", tab ? "table" : "needle");
+  /* the key's own value (as in reduced/summary.json's resolved scenario) */
+  char kin[32];
+  bw_spec_format_key(&sr, bw_key_find("reduced", "kinematics"), kin, sizeof kin);
+  cJSON_AddStringToObject(root, "reduced_kinematics", kin);
   cJSON_AddStringToObject(root, "reduced_phi0_source",
                           tab     ? "unused (reduced.kinematics = table)"
                           : fit   ? "fitted to the cosim path (--fit-phi0)"
@@ -721,6 +724,8 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
                             "p_cosim(t)|^2 at the compared point (GSL multifit_nlinear, trust region, "
                             "finite-difference Jacobian; the models unbounded)");
     cJSON_AddNumberToObject(f, "samples", tc.n);
+    /* the fit the reduced run applied: the needle's also for the bicycle (its
+     * curvature as phi0 = atan(kappa L); the reduced run propagates the needle) */
     cJSON_AddStringToObject(f, "used_by_the_reduced_run", tab ? "table" : "needle");
     for (int k = 0; k < 1 + have_tab; ++k) {
       const bw_needle_fit *g = k ? &tf : &nf;
