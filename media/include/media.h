@@ -344,9 +344,13 @@ bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work
 /* The wrench of the same body at the same pose for ntwist twists (1 ..
  * BW_MEDIUM_MAX_TWISTS) in one pass over the mesh: out[t] is exactly (bit for
  * bit) what bw_medium_eval gives for twists[t] with flags 0 and no facet
- * forces. The pose-only work (depths, stress, centres of pressure, layers,
- * disturbed soil, which facets are clipped) is done once, the law per twist:
- * cheaper than ntwist calls. twists NULL: ntwist times at rest. */
+ * forces. Done once: the disturbed-soil factors, the fast path's geometry
+ * (depths, layers, stress, areas, centres of pressure) and which facets are
+ * re-checked; without layers and disturbed soil also the re-checked facets'
+ * surface clipping. With layers or disturbed soil the re-checked facets share
+ * only the decision (fast rule or clipping): their geometry, and the polygon
+ * clipping of the clipped ones, is redone per twist. The law runs per twist.
+ * Cheaper than ntwist calls. twists NULL: ntwist times at rest. */
 bw_status bw_medium_eval_twists(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
                                 const bw_pose *pose, int ntwist, const bw_twist *twists,
                                 const double ref_m[3], bw_disturbed *disturbed,
