@@ -620,7 +620,7 @@ static int eval_multi(const eval_ctx *c, int nt, const bw_mesh *mesh, bw_medium_
       gather_cands(&fr[0], mesh, sc->cand + c0, n, &sc->C);
       nclip += surface_geometry(&fr[0], C, n, G, sc->clip);
       for (int t = nt - 1; t >= 0; --t) {
-        if (t > 0 || nt > 1)
+        if (nt > 1) /* one twist: surface_geometry filled c[0]'s velocities */
           twist_fill(&fr[t], C->t0x, C->t0y, C->t0z, C->t1x, C->t1y, C->t1z, n, G);
         m->law->block(&fr[t], G, n, T);
         add_in_order(T, n, nsum, sums[t]);
