@@ -180,7 +180,8 @@ bw_needle_def bw_needle_default(void) {
   return d;
 }
 
-void bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out) {
+/* bw_needle_twist_at on a checked table (check_table) */
+static void twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out) {
   const bw_needle_twist *t = def->table;
   int n = def->ntable;
   *out = t[0];
@@ -201,6 +202,48 @@ void bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twis
     out->slip[k] = (1.0 - u) * lo->slip[k] + u * hi->slip[k];
     out->turn[k] = (1.0 - u) * lo->turn[k] + u * hi->turn[k];
   }
+}
+
+/* the turn table of d (set): rows, their fields, psi increasing over less
+ * than 2 pi, the scale */
+static bw_status check_table(const bw_needle_def *d, char *err, size_t errlen) {
+  if (d->ntable < 1)
+    return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table with %d rows: at least 1", d->ntable);
+  if (!isfinite(d->table_scale) || d->table_scale < 0)
+    return bw_errorf(BW_EINPUT, err, errlen, "needle: table_scale = %g: must be finite and >= 0",
+                     d->table_scale);
+  for (int i = 0; i < d->ntable; ++i) {
+    const bw_needle_twist *r = &d->table[i];
+    const struct {
+      const char *name;
+      double v;
+    } f[] = {{"psi_rad", r->psi_rad}, {"slip[0]", r->slip[0]}, {"slip[1]", r->slip[1]},
+             {"turn[0]", r->turn[0]}, {"turn[1]", r->turn[1]}, {"speed", r->speed}};
+    for (int k = 0; k < (int)(sizeof f / sizeof f[0]); ++k)
+      if (!isfinite(f[k].v))
+        return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table row %d: %s = %g: must be finite",
+                         i, f[k].name, f[k].v);
+    if (r->speed < 0)
+      return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table row %d: speed = %g: must be >= 0",
+                       i, r->speed);
+    if (i > 0 && !(r->psi_rad > d->table[i - 1].psi_rad))
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "needle: turn table row %d: psi_rad = %g: must be above row %d's %g", i,
+                       r->psi_rad, i - 1, d->table[i - 1].psi_rad);
+  }
+  if (!(d->table[d->ntable - 1].psi_rad < d->table[0].psi_rad + 2.0 * BW_PI))
+    return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table spans 2 pi or more");
+  return BW_OK;
+}
+
+bw_status bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out,
+                             char *err, size_t errlen) {
+  if (!def || !out) return bw_errorf(BW_EINPUT, err, errlen, "needle: NULL");
+  if (!def->table) return bw_errorf(BW_EINPUT, err, errlen, "needle: no turn table");
+  if (!isfinite(psi_rad)) return bw_errorf(BW_EINPUT, err, errlen, "needle: psi = %g: must be finite", psi_rad);
+  bw_status st = check_table(def, err, errlen);
+  if (st == BW_OK) twist_at(def, psi_rad, out);
+  return st;
 }
 
 static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) {
@@ -246,23 +289,7 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
   for (int i = 0; i < 3; ++i)
     if (!isfinite(d->pos0_m[i]))
       return bw_errorf(BW_EINPUT, err, errlen, "needle: pos0_m must be finite");
-  if (d->table) {
-    if (d->ntable < 1)
-      return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table with %d rows", d->ntable);
-    if (!isfinite(d->table_scale))
-      return bw_errorf(BW_EINPUT, err, errlen, "needle: table_scale must be finite");
-    for (int i = 0; i < d->ntable; ++i) {
-      const bw_needle_twist *r = &d->table[i];
-      if (!isfinite(r->psi_rad) || !isfinite(r->slip[0]) || !isfinite(r->slip[1]) ||
-          !isfinite(r->turn[0]) || !isfinite(r->turn[1]) || !(r->speed >= 0) || !isfinite(r->speed))
-        return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table row %d is not finite "
-                         "(or its speed negative)", i);
-      if (i > 0 && !(r->psi_rad > d->table[i - 1].psi_rad))
-        return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table psi must increase (row %d)", i);
-    }
-    if (!(d->table[d->ntable - 1].psi_rad < d->table[0].psi_rad + 2.0 * BW_PI))
-      return bw_errorf(BW_EINPUT, err, errlen, "needle: turn table spans 2 pi or more");
-  }
+  if (d->table) return check_table(d, err, errlen);
   return BW_OK;
 }
 
@@ -413,8 +440,6 @@ static void fill_pose(const double R[9], const double p[3], double t, double psi
   o->psi_rad = psi;
 }
 
-/* one constant-input segment: body pose (R, p) with roll psi0 and roll rate
- * psidot over dt; returns the new body pose (R, p) */
 /* the tabulated model's segment: the body twist of the table in the body
  * frame, psi stepped by at most BW_NEEDLE_TABLE_DPSI per piece */
 static void table_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
@@ -424,7 +449,7 @@ static void table_segment(const bw_needle_def *d, double psi0, double psidot, do
   double h = dt / n, lam = d->table_scale;
   for (int j = 0; j < n; ++j) {
     bw_needle_twist r;
-    bw_needle_twist_at(d, psi0 + psidot * (j + 0.5) * h, &r);
+    twist_at(d, psi0 + psidot * (j + 0.5) * h, &r);
     double u = d->speed_m_s * r.speed;
     double v[3] = {u, lam * u * r.slip[0], lam * u * r.slip[1]};
     double w[3] = {0.0, lam * u * r.turn[0], lam * u * r.turn[1]};
@@ -436,6 +461,8 @@ static void table_segment(const bw_needle_def *d, double psi0, double psidot, do
   }
 }
 
+/* one constant-input segment: body pose (R, p) with roll psi0 and roll rate
+ * psidot over dt; returns the new body pose (R, p) */
 static void needle_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
                            double R[9], double p[3]) {
   if (d->table) {
@@ -560,7 +587,7 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       if (walk) {
         /* the speed at the segment's psi (mid-psi of a full spinning step) */
         bw_needle_twist tw;
-        bw_needle_twist_at(def, base + spin_acc + (spinning ? 0.5 * BW_NEEDLE_TABLE_DPSI : 0.0), &tw);
+        twist_at(def, base + spin_acc + (spinning ? 0.5 * BW_NEEDLE_TABLE_DPSI : 0.0), &tw);
         u_walk = fmax(def->speed_m_s * tw.speed, 0.0);
         double c = turn / (def->duty * P), w = spinning ? c * u_walk : 0.0;
         edge = u_walk > 0.0 ? tc + (edge_s - s_acc) / u_walk : INFINITY;

@@ -524,6 +524,57 @@ static void test_needle_bounds(void **state) {
                    BW_EINPUT);
 }
 
+/* the table's row at psi: linear between rows and periodic (two rows, the speed
+ * 1 at psi = 0 and 3 at pi, so 2 halfway either way round), and bad input a
+ * status naming what is wrong, never a crash */
+static void test_needle_twist_at(void **state) {
+  (void)state;
+  bw_needle_twist tab[2] = {{0.0, 1.0, {0.0, 0.0}, {0.0, 1.0}},
+                            {BW_PI, 3.0, {0.2, 0.0}, {0.0, -1.0}}};
+  bw_needle_def d = bw_needle_default();
+  d.table = tab;
+  d.ntable = 2;
+  char err[256];
+  bw_needle_twist r;
+  const double psi[4] = {0.5 * BW_PI, -0.5 * BW_PI, 2.0 * BW_PI, 4.5 * BW_PI};
+  const double speed[4] = {2.0, 2.0, 1.0, 2.0}, slip[4] = {0.1, 0.1, 0.0, 0.1};
+  for (int i = 0; i < 4; ++i) {
+    assert_int_equal(bw_needle_twist_at(&d, psi[i], &r, err, sizeof err), BW_OK);
+    assert_true(fabs(r.speed - speed[i]) < 1e-12);
+    assert_true(fabs(r.slip[0] - slip[i]) < 1e-12);
+    assert_true(fabs(r.turn[1] - (speed[i] == 1.0 ? 1.0 : 0.0)) < 1e-12);
+    assert_true(r.psi_rad == psi[i]);
+  }
+  /* no def, no output, no table, no rows: refused */
+  assert_int_equal(bw_needle_twist_at(NULL, 0.0, &r, err, sizeof err), BW_EINPUT);
+  assert_int_equal(bw_needle_twist_at(&d, 0.0, NULL, err, sizeof err), BW_EINPUT);
+  assert_int_equal(bw_needle_twist_at(&d, NAN, &r, err, sizeof err), BW_EINPUT);
+  bw_needle_def e = d;
+  e.ntable = 0;
+  assert_int_equal(bw_needle_twist_at(&e, 0.0, &r, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "0 rows"));
+  e = d;
+  e.table = NULL;
+  assert_int_equal(bw_needle_twist_at(&e, 0.0, &r, err, sizeof err), BW_EINPUT);
+  /* a row's field named with its value; a negative scale refused, also by the sampler */
+  tab[1].slip[1] = INFINITY;
+  assert_int_equal(bw_needle_twist_at(&d, 0.0, &r, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "row 1: slip[1] = inf"));
+  tab[1].slip[1] = 0.0;
+  tab[1].speed = -1.0;
+  assert_int_equal(bw_needle_twist_at(&d, 0.0, &r, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "row 1: speed = -1: must be >= 0"));
+  tab[1].speed = 3.0;
+  d.table_scale = -0.5;
+  assert_int_equal(bw_needle_twist_at(&d, 0.0, &r, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "table_scale = -0.5"));
+  double t[2] = {0.0, 1.0};
+  bw_needle_pose P[2];
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 2, P, err, sizeof err), BW_EINPUT);
+  d.table_scale = 0.0; /* lambda = 0: straight, allowed */
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 2, P, err, sizeof err), BW_OK);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_needle_bounds),
@@ -533,7 +584,7 @@ int main(void) {
       cmocka_unit_test(test_needle_spin_helix),    cmocka_unit_test(test_needle_duty_curvature),
       cmocka_unit_test(test_needle_sampling_invariance),
       cmocka_unit_test(test_needle_duty_distance),
-      cmocka_unit_test(test_needle_table_duty_distance),
+      cmocka_unit_test(test_needle_table_duty_distance), cmocka_unit_test(test_needle_twist_at),
       cmocka_unit_test(test_bicycle_needle_agree), cmocka_unit_test(test_needle_pitch_plane),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

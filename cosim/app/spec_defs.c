@@ -559,7 +559,7 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
   int nroll = 0;
   if ((st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen)) != BW_OK) return st;
   bw_needle_twist r0;
-  bw_needle_twist_at(&nd, nroll > 0 ? roll[0].value : 0.0, &r0);
+  if ((st = bw_needle_twist_at(&nd, nroll > 0 ? roll[0].value : 0.0, &r0, err, errlen)) != BW_OK) return st;
   if (!(r0.speed > 0))
     return bw_spec_key_error(s, "reduced", "kinematics", err, errlen,
                              "the thrust model does not move forward at the start's roll (%g m/s)", r0.speed);

@@ -140,8 +140,11 @@ typedef struct {
 #define BW_NEEDLE_TABLE_DPSI (0.25 * BW_PI / 180.0)
 
 /* the table's row at psi (rad), linear between rows, periodic; the scale not
- * applied. def->table must be set (checked by the sampler). */
-void bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out);
+ * applied. BW_EINPUT (out untouched) without def, out or a table, or when the
+ * table is one the sampler refuses (rows, finite fields, speed >= 0, psi
+ * increasing over less than 2 pi, table_scale >= 0). */
+bw_status bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out,
+                             char *err, size_t errlen);
 
 typedef struct {
   double t_s;       /* sample time, s */
