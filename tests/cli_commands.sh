@@ -39,6 +39,9 @@ if [ -s pm/path.csv ] && cmp -s pm/path.csv ps/path.csv; then ok; else bad "spin
 "$burrow" path "$src/scenarios/s_curve.ini" --quiet --set reduced.kinematics=table --set reduced.table_step_deg=120 \
   --set sim.duration_s=600 --set sim.sample_hz=100 --set cosim.snapshot_every=1 --set output.plots=false --out ptab > ptab.out 2> ptab.err
 if [ -s ptab/path.csv ] && [ ! -s ptab.err ]; then ok; else bad "path with the table: $(head -c 300 ptab.err)"; fi
+# a row the co-simulation refuses names its roll before the key
+expect 2 "turn table row at psi = 0 deg: --set: cosim.disturbed_res_m = 0.02: voxels wider" -- path "$src/scenarios/s_curve.ini" \
+  --set reduced.kinematics=table --set cosim.disturbed_res_m=0.02 --out o
 expect 2 "missing SCENARIO.ini" -- run
 printf '[steering]\nschedule = 0:0, 10\n' > sched.ini
 expect 2 "sched.ini:2: steering.schedule = 0:0, 10: expected" -- run sched.ini --out o

@@ -241,11 +241,11 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     }
     free(bp);
   } else {
-    bw_needle_def nd;
+    bw_needle_def nd = bw_needle_default();
     bw_needle_twist *rows = malloc(sizeof *rows * BW_SPEC_TABLE_MAX);
     st = rows ? bw_spec_needle_def_tab(&s, speed, &nd, rows, err, sizeof err)
               : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
-    radius = nd.table ? NAN : 1.0 / nd.curvature_per_m;
+    radius = st == BW_OK && !nd.table ? 1.0 / nd.curvature_per_m : NAN;
     bw_needle_pose *np = malloc(sizeof *np * (size_t)n);
     if (st == BW_OK && !np) st = bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory for the samples");
     if (st == BW_OK) st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, sizeof err);
