@@ -25,40 +25,32 @@ static double angle_deg(const double a[3], const double b[3]) {
   return atan2(s, a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / BW_DEG;
 }
 
-static double dist3(const double a[3], const double b[3]) {
-  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
-
-/* the dist_* fields of bw_path_compare: a's point against b's at the same arc
- * length, both polylines through the samples */
+/* the dist_* fields and point_length_m of bw_path_compare: a's point against
+ * b's at the same arc length, both polylines through the samples */
 static bw_status equal_distance(const bw_traj *a, const bw_traj *b, double x_m, bw_path_diff *out,
                                 char *err, size_t errlen) {
-  double *pb = malloc(sizeof(double) * 4 * (size_t)b->n), *sb = pb + 3 * (size_t)b->n;
-  if (!pb) return bw_errorf(BW_ENOMEM, err, errlen, "path compare: out of memory");
-  for (int j = 0; j < b->n; ++j) {
-    bw_traj_point(b, j, x_m, &pb[3 * j]);
-    sb[j] = j > 0 ? sb[j - 1] + dist3(&pb[3 * j], &pb[3 * j - 3]) : 0.0;
-  }
-  double sa = 0, pa[3], prev[3], sum2 = 0;
+  double *pa = malloc(sizeof(double) * 4 * ((size_t)a->n + (size_t)b->n));
+  if (!pa) return bw_errorf(BW_ENOMEM, err, errlen, "path compare: out of memory");
+  double *sa = pa + 3 * (size_t)a->n, *pb = sa + a->n, *sb = pb + 3 * (size_t)b->n;
+  out->point_length_m = bw_traj_point_path(a, x_m, pa, sa);
+  bw_traj_point_path(b, x_m, pb, sb);
+  double sum2 = 0;
   int j = 0, n = 0;
   for (int i = 0; i < a->n; ++i) {
-    bw_traj_point(a, i, x_m, pa);
-    if (i > 0) sa += dist3(pa, prev);
-    memcpy(prev, pa, sizeof prev);
-    if (sa > sb[b->n - 1] + 1e-15) break;
-    while (j + 1 < b->n - 1 && sb[j + 1] <= sa) ++j;
-    double u = b->n > 1 && sb[j + 1] > sb[j] ? (sa - sb[j]) / (sb[j + 1] - sb[j]) : 0.0;
+    if (sa[i] > sb[b->n - 1] + 1e-15) break;
+    while (j + 1 < b->n - 1 && sb[j + 1] <= sa[i]) ++j;
+    double u = b->n > 1 && sb[j + 1] > sb[j] ? (sa[i] - sb[j]) / (sb[j + 1] - sb[j]) : 0.0;
     u = u < 0 ? 0 : u > 1 ? 1 : u;
     double q[3];
     for (int k = 0; k < 3; ++k) q[k] = b->n > 1 ? (1 - u) * pb[3 * j + k] + u * pb[3 * (j + 1) + k] : pb[k];
-    double e = dist3(pa, q);
+    double e = bw_dist3(&pa[3 * i], q);
     out->dist_max_m = fmax(out->dist_max_m, e);
     sum2 += e * e;
     ++n;
   }
   out->dist_n = n;
   out->dist_rms_m = n > 0 ? sqrt(sum2 / n) : 0;
-  free(pb);
+  free(pa);
   return BW_OK;
 }
 
@@ -94,7 +86,7 @@ bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, 
     }
     bw_traj_point(a, i, point_x_m, pa);
     quat_axis(&a->quat[4 * i], ea);
-    double e = dist3(pa, p);
+    double e = bw_dist3(pa, p);
     double h = angle_deg(ea, eb); /* atan2 of cross and dot: eb need not be unit */
     if (err_m) err_m[n] = e;
     if (heading_deg) heading_deg[n] = h;

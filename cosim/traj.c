@@ -38,14 +38,24 @@ void bw_traj_point(const bw_traj *t, int i, double x_m, double p[3]) {
   for (int k = 0; k < 3; ++k) p[k] = o[k] + x_m * e[k];
 }
 
-double bw_traj_point_length(const bw_traj *t, double x_m) {
+double bw_dist3(const double a[3], const double b[3]) {
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+double bw_traj_point_path(const bw_traj *t, double x_m, double *p, double *s) {
   double len = 0, a[3], b[3];
   for (int i = 0; i < t->n; ++i) {
     bw_traj_point(t, i, x_m, b);
-    if (i > 0) len += sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]));
+    if (i > 0) len += bw_dist3(b, a);
+    if (p) memcpy(&p[3 * i], b, sizeof b);
+    if (s) s[i] = len;
     memcpy(a, b, sizeof a);
   }
   return len;
+}
+
+double bw_traj_point_length(const bw_traj *t, double x_m) {
+  return bw_traj_point_path(t, x_m, NULL, NULL);
 }
 
 void bw_traj_free(bw_traj *t) {

@@ -679,7 +679,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_spec_name(&s, name, sizeof name);
   cJSON_AddStringToObject(root, "scenario", name);
   const int tab = sr.reduced.kinematics == BW_KIN_TABLE;
-  const double plen = bw_traj_point_length(&tc, px); /* the compared point's path */
+  const double plen = pd.point_length_m; /* the compared point's path */
   /* the key's own value (as in reduced/summary.json's resolved scenario) */
   char kin[32];
   bw_spec_format_key(&sr, bw_key_find("reduced", "kinematics"), kin, sizeof kin);

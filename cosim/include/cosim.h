@@ -262,6 +262,8 @@ typedef struct {
   int dist_n;             /* a's samples within b's path length */
   double dist_max_m;      /* largest distance to b's point at the same arc length, m */
   double dist_rms_m;      /* RMS over those samples, m */
+  double point_length_m;  /* the length of a's point's path over all its samples, m
+                             (bw_traj_point_length) */
 } bw_path_diff;
 
 /* Position and heading error of path b against path a at a's sample times

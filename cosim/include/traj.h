@@ -32,6 +32,12 @@ bw_status bw_traj_alloc(bw_traj *t, int cap, char *err, size_t errlen);
  * the shell's axis (body +x) at sample i: pos + x_m R(quat) e_x */
 void bw_traj_point(const bw_traj *t, int i, double x_m, double p[3]);
 
+/* |a - b|, m */
+double bw_dist3(const double a[3], const double b[3]);
+/* that point at every sample (p: 3 t->n, may be NULL) and the length of its
+ * path (the polyline through the samples) up to each (s: t->n, may be NULL);
+ * returns the whole length, m */
+double bw_traj_point_path(const bw_traj *t, double x_m, double *p, double *s);
 /* the length of that point's path over the samples (the polyline), m */
 double bw_traj_point_length(const bw_traj *t, double x_m);
 void bw_traj_free(bw_traj *t);
