@@ -207,9 +207,11 @@ static const bw_cli_command commands[] = {
     {"path", "path [SCENARIO.ini]: the kinematic model alone (bicycle or 3D needle, fig. 3)",
      "usage: burrow path [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
      "  Propagates the kinematic model (reduced.kinematics = needle | bicycle | table)\n"
-     "  in closed form under the steering inputs (steering.*) at reduced.speed_m_s\n"
-     "  (unset: the thrust model's mean velocity) and writes path.csv (the rear face\n"
-     "  centre) and path_top.png, path_side.png (the nose).\n",
+     "  under the steering inputs (steering.*) at reduced.speed_m_s (unset: the thrust\n"
+     "  model's mean velocity; for table the speed at the start's roll, scaled by the\n"
+     "  table's speed(psi)): in closed form per segment, except the table model while\n"
+     "  the tip turns, stepped in pieces of at most 0.25 deg of psi. Writes path.csv\n"
+     "  (the rear face centre) and path_top.png, path_side.png (the nose).\n",
      "", "", 1, BW_OPT_SCENARIO, bw_cmd_path},
     {"sweep", "sweep SWEEP.ini: a grid over any scenario keys, in parallel, resumable",
      "usage: burrow sweep SWEEP.ini [--threads N] [--set section.key=value]... [--out DIR]\n"

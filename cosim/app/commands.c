@@ -769,8 +769,11 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     free(emm);
   }
   if (st == BW_OK && !o->quiet) {
-    printf("%s: cosim vs reduced (reduced phi0 = %.4g deg, %s)\n", name, phi0,
-           fit ? "fitted" : fit3d ? "fitted with the speed" : "scenario");
+    const char *src = fit ? "fitted" : fit3d ? "fitted with the speed" : "scenario";
+    if (tab) /* the tabulated model has no phi0 */
+      printf("%s: cosim vs reduced (reduced table scale = %.4g, %s)\n", name, sr.reduced.table_scale, src);
+    else
+      printf("%s: cosim vs reduced (reduced phi0 = %.4g deg, %s)\n", name, phi0, src);
     if (fit3d)
       printf("  fit, needle: curvature %.6g 1/m, speed %.6g mm/s; residual RMS %.4g mm (%.4g mm before), max %.4g mm\n",
              nf.curvature_per_m, 1e3 * nf.speed_m_s, 1e3 * nf.rms_m, 1e3 * nf.rms0_m, 1e3 * nf.max_m);
