@@ -275,7 +275,19 @@ static void test_fit_cosim(void **state) {
   assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
   bw_cosim_free(c);
   const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
-  assert_true(px == s.robot.length_m && plen > 0.1);
+  /* the compared point is the nose, robot.length_m ahead of the rear face
+   * centre along the axis: every sample's against the axis from the recorded
+   * roll-pitch-yaw, R = Rz(yaw) Ry(pitch) Rx(roll), not the quaternion
+   * bw_traj_point reads */
+  double enose = 0.0;
+  for (int i = 0; i < tc.n; ++i) {
+    const double pi_ = tc.rpy[3 * i + 1], yi = tc.rpy[3 * i + 2];
+    const double e[3] = {cos(pi_) * cos(yi), cos(pi_) * sin(yi), -sin(pi_)};
+    double p[3];
+    bw_traj_point(&tc, i, px, p);
+    for (int k = 0; k < 3; ++k) enose = fmax(enose, fabs(p[k] - (tc.pos[3 * i + k] + s.robot.length_m * e[k])));
+  }
+  assert_true(enose < 1e-9 && plen > 0.1);
   bw_spec_reduced *x = malloc(sizeof *x);
   assert_int_equal(bw_spec_reduced_def(&s, x, err, sizeof err), BW_OK);
   double tend = tc.t[tc.n - 1], v0 = sc.path_length_m / tend;
