@@ -47,13 +47,18 @@ static double cpu_now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* seconds per call: the minimum over repeats of the mean of a timed batch */
+/* seconds per call: the minimum over repeats of the mean of a timed batch;
+ * -1 (said on stderr) when the evaluation refuses its input */
 static double time_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *w,
                         const bw_pose *p, const bw_twist *tw, unsigned flags, int repeats,
                         double batch_s, bw_disturbed *dist) {
   bw_medium_result r;
   char err[256];
   double ref[3] = {p->pos_m[0], p->pos_m[1], p->pos_m[2]}, best = HUGE_VAL;
+  if (bw_medium_eval(m, mesh, w, p, tw, ref, dist, flags, NULL, &r, err, sizeof err) != BW_OK) {
+    fprintf(stderr, "bench_media: %s\n", err);
+    return -1.0;
+  }
   int n = 1;
   for (;;) { /* calibrate the batch to about batch_s */
     double t0 = cpu_now();
@@ -74,13 +79,25 @@ static double time_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work 
 }
 
 /* seconds per call of bw_medium_eval_twists with nt twists (one pass), or
- * (lone) of nt bw_medium_eval calls: the same results, bit for bit */
+ * (lone) of nt bw_medium_eval calls: the same results, bit for bit; -1 (said
+ * on stderr) when the evaluation refuses its input */
 static double time_twists(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *w,
                           const bw_pose *p, const bw_twist *tw, int nt, int lone, int repeats,
                           double batch_s) {
   bw_medium_result r[BW_MEDIUM_MAX_TWISTS];
   char err[256];
   double ref[3] = {p->pos_m[0], p->pos_m[1], p->pos_m[2]}, best = HUGE_VAL;
+  /* once, checked before timing: a refused call would time nothing */
+  bw_status st = BW_OK;
+  if (lone)
+    for (int t = 0; t < nt && st == BW_OK; ++t)
+      st = bw_medium_eval(m, mesh, w, p, &tw[t], ref, NULL, 0, NULL, &r[t], err, sizeof err);
+  else
+    st = bw_medium_eval_twists(m, mesh, w, p, nt, tw, ref, NULL, r, err, sizeof err);
+  if (st != BW_OK) {
+    fprintf(stderr, "bench_media: %s\n", err);
+    return -1.0;
+  }
   int n = 1;
   for (int pass = 0;; ++pass) {
     double t0 = cpu_now();
@@ -128,6 +145,7 @@ int main(int argc, char **argv) {
         bw_twist tw = {{0.01 * p.rot[0] + 0.001, 0.01 * p.rot[3], 0.01 * p.rot[6] - 0.0005},
                        {0.0, 0.01, 0.02}};
         double t = time_eval(&m, &mesh, &w, &p, &tw, 0, repeats, batch, NULL);
+        if (t < 0) return 1;
         snprintf(name, sizeof name, "kernel_%s_%s_%d", law ? "rft" : "paper",
                  part ? "partial" : "buried", mesh.nfacet);
         bw_medium_result r;
@@ -141,6 +159,7 @@ int main(int argc, char **argv) {
         bw_bench_record(&b, name, "time per facet", t * 1e9 / mesh.nfacet, "ns", repeats, note);
         if (law == 1 && part == 0) {
           double ta = time_eval(&m, &mesh, &w, &p, &tw, BW_EVAL_AXIAL, repeats, batch, NULL);
+          if (ta < 0) return 1;
           snprintf(name, sizeof name, "kernel_rft_axial_%d", mesh.nfacet);
           snprintf(note, sizeof note, "with BW_EVAL_AXIAL (3 evaluations), ratio %.2f to plain",
                    ta / t);
@@ -161,6 +180,7 @@ int main(int argc, char **argv) {
                 }
           double t1 = time_twists(&m, &mesh, &w, &p, ten, 10, 0, repeats, batch);
           double t10 = time_twists(&m, &mesh, &w, &p, ten, 10, 1, repeats, batch);
+          if (t1 < 0 || t10 < 0) return 1;
           snprintf(name, sizeof name, "kernel_%s_twists10_%s_%d", law ? "rft" : "paper",
                    part ? "partial" : "buried", mesh.nfacet);
           snprintf(note, sizeof note,
@@ -326,6 +346,7 @@ int main(int argc, char **argv) {
     bw_twist tw = {{0.01, 0, 0}, {0, 0, 0}};
     double ta = time_eval(&m1, &mesh, &w, &p, &tw, 0, repeats, batch, map);
     double tb = time_eval(&m2, &mesh, &w, &p, &tw, 0, repeats, batch, map);
+    if (ta < 0 || tb < 0) return 1;
     snprintf(note, sizeof note, "factor 0.5 vs 1 (no queries): ratio %.1f", tb / ta);
     bw_bench_record(&b, "kernel_paper_disturbed_2000", "time per facet", tb * 1e9 / mesh.nfacet,
                     "ns", repeats, note);
