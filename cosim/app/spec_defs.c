@@ -541,10 +541,10 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
     if (st == BW_OK) st = bw_thrust_run(&ti, &o, &th, err, errlen);
     rows[i].psi_rad = i * step * BW_DEG;
     rows[i].speed = st == BW_OK ? th.mean_velocity_m_s : 0.0;
-    if (st != BW_OK) {
+    if (st != BW_OK && err && errlen > 0) {
       /* which row failed, before what the row's build said */
       char msg[1024];
-      snprintf(msg, sizeof msg, "%s", err ? err : "");
+      snprintf(msg, sizeof msg, "%s", err);
       bw_errorf(st, err, errlen, "turn table row at psi = %g deg: %s", i * step, msg);
     }
   }
