@@ -163,8 +163,9 @@ static const bw_cli_command commands[] = {
      "  --fit        fit by nonlinear least squares over the whole 3D path the plain\n"
      "               needle's curvature and speed, and under rft the tabulated\n"
      "               model's scale and speed (reduced.kinematics = table); the\n"
-     "               reduced run uses reduced.kinematics with its fit (compare.json\n"
-     "               \"fit\": both fits, the residual before and after)\n"
+     "               reduced run uses reduced.kinematics with its fit (bicycle: the\n"
+     "               needle's, phi0 = atan(kappa L); compare.json \"fit\": both fits,\n"
+     "               the residual before and after)\n"
      "  --fit-phi0   give the reduced model the steering angle fitted to the 3D path\n"
      "               (mean effective phi0 of its segments) instead of steering.phi0_deg;\n"
      "               compare.json says which was used\n",
