@@ -33,6 +33,15 @@ expect 2 "--set: steering.spin_period_m = 0.02: a duty cycle counts time \(steer
 "$burrow" path --quiet --set steering.spin_period_m=0.02 --set steering.spin_duty=0.5 --set reduced.speed_m_s=0.01 --set sim.duration_s=4 --set output.plots=false --out pm > /dev/null 2>&1
 "$burrow" path --quiet --set steering.spin_period_s=2 --set steering.spin_duty=0.5 --set reduced.speed_m_s=0.01 --set sim.duration_s=4 --set output.plots=false --out ps > /dev/null 2>&1
 if [ -s pm/path.csv ] && cmp -s pm/path.csv ps/path.csv; then ok; else bad "spin_period_m = 0.02 at 0.01 m/s differs from spin_period_s = 2"; fi
+# the tabulated model's rows are co-simulations evaluated at the start pose only: the
+# run's snapshot volume (here ~7 GB, were it a 3D run) is neither warned about nor
+# counted against memory
+"$burrow" path "$src/scenarios/s_curve.ini" --quiet --set reduced.kinematics=table --set reduced.table_step_deg=120 \
+  --set sim.duration_s=600 --set sim.sample_hz=100 --set cosim.snapshot_every=1 --set output.plots=false --out ptab > ptab.out 2> ptab.err
+if [ -s ptab/path.csv ] && [ ! -s ptab.err ]; then ok; else bad "path with the table: $(head -c 300 ptab.err)"; fi
+# a row the co-simulation refuses names its roll before the key
+expect 2 "turn table row at psi = 0 deg: --set: cosim.disturbed_res_m = 0.02: voxels wider" -- path "$src/scenarios/s_curve.ini" \
+  --set reduced.kinematics=table --set cosim.disturbed_res_m=0.02 --out o
 expect 2 "missing SCENARIO.ini" -- run
 printf '[steering]\nschedule = 0:0, 10\n' > sched.ini
 expect 2 "sched.ini:2: steering.schedule = 0:0, 10: expected" -- run sched.ini --out o
@@ -145,6 +154,18 @@ else bad "compare.json: the compared point"; fi
 rows=$(grep -c . cmp3/compare_error.csv)
 if [ "$rows" -gt 100 ] && [ -s cmp3/compare_front.png ] && [ -s cmp3/compare_3d.png ] && [ -s cmp3/compare_error.png ]; then ok
 else bad "compare 3D outputs ($rows rows in compare_error.csv)"; fi
+# --fit with the bicycle: compare.json names the key's value (as reduced/summary.json's
+# resolved scenario does) and the needle's fit, whose curvature the reduced run takes as phi0
+expect 0 "fit, needle: curvature" -- compare "$src/scenarios/s_curve.ini" --fit --set reduced.kinematics=bicycle \
+  --set sim.duration_s=1 --set cosim.mesh_edge_m=0.008 --set cosim.snapshot_every=0 --set output.plots=false --out cmpb
+jb=$(tr -d ' \t\n' < cmpb/compare.json); sb=$(tr -d ' \t\n' < cmpb/reduced/summary.json)
+kb=$(printf '%s' "$sb" | sed -E 's/.*"kinematics":"([a-z]*)".*/\1/')
+pb=$(printf '%s' "$jb" | sed -E 's/.*"needle":\{[^}]*"phi0_deg":([^,}]*).*/\1/')
+ps=$(printf '%s' "$sb" | sed -E 's/.*"phi0_deg":([^,}]*).*/\1/')
+if [ "$kb" = bicycle ] && printf '%s' "$jb" | grep -q "\"reduced_kinematics\":\"$kb\"" &&
+   printf '%s' "$jb" | grep -q '"used_by_the_reduced_run":"needle"' &&
+   awk -v a="$pb" -v b="$ps" 'BEGIN { d = a - b; exit !(a > 0 && d < 1e-9 && d > -1e-9) }'; then ok
+else bad "compare --fit, bicycle: summary kinematics '$kb', fitted phi0 $pb vs the run's $ps: $(printf '%s' "$jb" | head -c 200)"; fi
 expect 2 "--fit and --fit-phi0" -- compare "$src/scenarios/s_curve.ini" --fit --fit-phi0 --out cmp4
 
 # ---- the S-curve: one flip of the heading rate, two arcs fitted within 1 mm, radii within 10 % ----

@@ -241,11 +241,11 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     }
     free(bp);
   } else {
-    bw_needle_def nd;
+    bw_needle_def nd = bw_needle_default();
     bw_needle_twist *rows = malloc(sizeof *rows * BW_SPEC_TABLE_MAX);
     st = rows ? bw_spec_needle_def_tab(&s, speed, &nd, rows, err, sizeof err)
               : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
-    radius = nd.table ? NAN : 1.0 / nd.curvature_per_m;
+    radius = st == BW_OK && !nd.table ? 1.0 / nd.curvature_per_m : NAN;
     bw_needle_pose *np = malloc(sizeof *np * (size_t)n);
     if (st == BW_OK && !np) st = bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory for the samples");
     if (st == BW_OK) st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, sizeof err);
@@ -679,8 +679,11 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_spec_name(&s, name, sizeof name);
   cJSON_AddStringToObject(root, "scenario", name);
   const int tab = sr.reduced.kinematics == BW_KIN_TABLE;
-  const double plen = bw_traj_point_length(&tc, px); /* the compared point's path */
-  cJSON_AddStringToObject(root, "reduced_kinematics", tab ? "table" : "needle");
+  const double plen = pd.point_length_m; /* the compared point's path */
+  /* the key's own value (as in reduced/summary.json's resolved scenario) */
+  char kin[32];
+  bw_spec_format_key(&sr, bw_key_find("reduced", "kinematics"), kin, sizeof kin);
+  cJSON_AddStringToObject(root, "reduced_kinematics", kin);
   cJSON_AddStringToObject(root, "reduced_phi0_source",
                           tab     ? "unused (reduced.kinematics = table)"
                           : fit   ? "fitted to the cosim path (--fit-phi0)"
@@ -721,6 +724,8 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
                             "p_cosim(t)|^2 at the compared point (GSL multifit_nlinear, trust region, "
                             "finite-difference Jacobian; the models unbounded)");
     cJSON_AddNumberToObject(f, "samples", tc.n);
+    /* the fit the reduced run applied: the needle's also for the bicycle (its
+     * curvature as phi0 = atan(kappa L); the reduced run propagates the needle) */
     cJSON_AddStringToObject(f, "used_by_the_reduced_run", tab ? "table" : "needle");
     for (int k = 0; k < 1 + have_tab; ++k) {
       const bw_needle_fit *g = k ? &tf : &nf;
@@ -764,8 +769,11 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     free(emm);
   }
   if (st == BW_OK && !o->quiet) {
-    printf("%s: cosim vs reduced (reduced phi0 = %.4g deg, %s)\n", name, phi0,
-           fit ? "fitted" : fit3d ? "fitted with the speed" : "scenario");
+    const char *src = fit ? "fitted" : fit3d ? "fitted with the speed" : "scenario";
+    if (tab) /* the tabulated model has no phi0 */
+      printf("%s: cosim vs reduced (reduced table scale = %.4g, %s)\n", name, sr.reduced.table_scale, src);
+    else
+      printf("%s: cosim vs reduced (reduced phi0 = %.4g deg, %s)\n", name, phi0, src);
     if (fit3d)
       printf("  fit, needle: curvature %.6g 1/m, speed %.6g mm/s; residual RMS %.4g mm (%.4g mm before), max %.4g mm\n",
              nf.curvature_per_m, 1e3 * nf.speed_m_s, 1e3 * nf.rms_m, 1e3 * nf.rms0_m, 1e3 * nf.max_m);
@@ -827,7 +835,7 @@ int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o) {
     snprintf(a, sizeof a, "steering.schedule=");
     if (st == BW_OK) st = bw_scenario_set(&si, a, err, sizeof err);
     bw_cosim *c = NULL;
-    if (st == BW_OK) st = bw_spec_cosim_create(&si, &c, err, sizeof err);
+    if (st == BW_OK) st = bw_spec_cosim_create_pose(&si, &c, err, sizeof err);
     for (int d = 0; d < 2 && st == BW_OK; ++d)
       st = bw_cosim_steer_now(c, d, &R[10 * i + 5 * d], &R[10 * i + 5 * d + 4], err, sizeof err);
     bw_cosim_free(c);

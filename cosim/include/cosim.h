@@ -231,6 +231,11 @@ typedef struct {
 
 bw_reduced_def bw_reduced_default(void);
 
+/* the thrust model's cycles in a reduced run of duration_s at freq_hz: whole
+ * cycles covering the duration (at least 1), *skip of them (skip_cycles, at
+ * most all but the last) left out of the mean velocity */
+void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
+
 /* the thrust model over whole cycles covering the duration gives the mean
  * axial speed (cycles from skip_cycles on; or d->speed_m_s), the needle model
  * turns it into a path under the roll inputs; samples at sample_hz. With
@@ -257,6 +262,8 @@ typedef struct {
   int dist_n;             /* a's samples within b's path length */
   double dist_max_m;      /* largest distance to b's point at the same arc length, m */
   double dist_rms_m;      /* RMS over those samples, m */
+  double point_length_m;  /* the length of a's point's path over all its samples, m
+                             (bw_traj_point_length) */
 } bw_path_diff;
 
 /* Position and heading error of path b against path a at a's sample times
