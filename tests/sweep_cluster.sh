@@ -121,6 +121,27 @@ if [ "$mode" = shards ]; then
   same longref/sweep.csv tr/sweep.csv "resumed after SIGKILL and a torn line (killed after $n lines)"
   if [ "$(ls tr)" = "$(printf 'sweep.csv\nsweep.json')" ]; then ok; else bad "files left after a complete sweep: $(ls tr)"; fi
 
+  # ---- SIGINT: a graceful stop; the record valid, the rerun resumes to the same bytes ----
+  # four cosim points of ~0.3 s each (more under ASan): interrupted after the first
+  printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:4\n[sim]\nduration_s = 2\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$src/scenarios/s_curve.ini" > swi.ini
+  "$burrow" sweep swi.ini --threads 1 --out iref --quiet || bad "uninterrupted cosim sweep"
+  mkdir si
+  "$burrow" sweep swi.ini --threads 1 --out si > si.out 2> si.err &
+  pid=$!
+  wait_lines si 1 $pid || bad "the sweep to interrupt recorded nothing"
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  n=$(($(lines si/sweep.record) - 1))
+  if [ $rc -eq 130 ] && [ ! -e si/sweep.csv ] && [ ! -e si/sweep.json ] &&
+     grep -qx "sweep: interrupted after $n of 4 points ($n this run); the record is si/sweep.record; rerun the same command to resume" si.err &&
+     [ "$n" -ge 1 ] && [ "$n" -lt 4 ]; then ok
+  else bad "SIGINT to a cosim sweep: rc $rc, $n points recorded, $(ls si), $(cat si.err)"; fi
+  # every line of the record is whole and verified: the rerun drops nothing and resumes them all
+  "$burrow" sweep swi.ini --threads 1 --out si > si.out 2> si.err || bad "resume after SIGINT: $(cat si.err)"
+  if grep -q "; $n resumed)" si.out && ! grep -q dropped si.err; then ok; else bad "resume after SIGINT: $(cat si.out si.err)"; fi
+  same iref/sweep.csv si/sweep.csv "interrupted by SIGINT after $n points, resumed"
+
   # ---- a changed sweep refuses to resume, with a clear message ----
   mkdir ch
   "$burrow" sweep long.ini --threads 1 --out ch --quiet > /dev/null 2>&1 &

@@ -285,25 +285,28 @@ bw_status bw_sweep_point(const bw_sweep *sw, int p, bw_spec *out, char *err, siz
 
 /* ---- execution ---- */
 
-int bw_sweep_eval(const bw_sweep *sw, int p, bw_sweep_result *r, char *msg, size_t len) {
+bw_status bw_sweep_eval(const bw_sweep *sw, int p, volatile sig_atomic_t *stop,
+                        bw_sweep_result *r, char *msg, size_t len) {
   bw_spec point;
   memset(r, 0, sizeof *r);
   bw_status st = bw_sweep_point(sw, p, &point, msg, len);
-  if (st == BW_OK) st = sw->model->eval(&point, r, msg, len);
+  if (st == BW_OK) st = sw->model->eval(&point, stop, r, msg, len);
+  if (st == BW_EINTERRUPTED) return st; /* no result: run again on resume */
   if (st != BW_OK) r->status = BW_POINT_FAILED;
   if (r->status == BW_POINT_DIVERGED || r->status == BW_POINT_FAILED)
     for (int m = 0; m < BW_SWEEP_MAX_METRICS; ++m) r->metric[m] = NAN;
-  return st != BW_OK;
+  return st;
 }
 
 void bw_sweep_work(const bw_sweep *sw, bw_sweep_feed *feed) {
   for (int p = feed->next(feed, -1, NULL); p >= 0;) {
     bw_sweep_result r;
     char msg[1024];
+    bw_status st = bw_sweep_eval(sw, p, feed->stop, &r, msg, sizeof msg);
     /* a point that fails is recorded as failed; the sweep goes on */
-    if (bw_sweep_eval(sw, p, &r, msg, sizeof msg))
+    if (st != BW_OK && st != BW_EINTERRUPTED)
       fprintf(stderr, "burrow sweep: point %d failed: %s\n", p, msg);
-    p = feed->next(feed, p, &r);
+    p = feed->next(feed, p, st == BW_EINTERRUPTED ? NULL : &r);
   }
 }
 
@@ -323,13 +326,15 @@ static int local_next(bw_sweep_feed *f, int done, const bw_sweep_result *r) {
 int bw_sweep_local_next(bw_sweep_local *L, int done, const bw_sweep_result *r, int take) {
   int p = -1;
   omp_set_lock(&L->lock);
-  if (done >= 0) {
+  if (done >= 0 && !r) L->stopped = 1; /* stopped in flight: not recorded */
+  if (done >= 0 && r) {
     L->results[done] = *r;
     if (L->have_record && L->st == BW_OK)
       L->st = bw_sweep_record_add(&L->rec, L->sw, done, r, L->err, sizeof L->err);
     bw_progress_update(&L->prog, ++L->ndone);
   }
-  if (take && L->st == BW_OK && L->cursor < L->npending) p = L->pending[L->cursor++];
+  int stop = L->stopped || (L->base.stop && *L->base.stop);
+  if (take && L->st == BW_OK && !stop && L->cursor < L->npending) p = L->pending[L->cursor++];
   omp_unset_lock(&L->lock);
   return p;
 }
@@ -338,6 +343,7 @@ bw_status bw_sweep_local_begin(bw_sweep_local *L, const bw_sweep *sw, const bw_s
                                bw_sweep_result *results, int *nresumed, char *err, size_t errlen) {
   memset(L, 0, sizeof *L);
   L->base.next = local_next;
+  L->base.stop = o->stop;
   L->sw = sw;
   L->results = results;
   int nshard = o->nshard < 1 ? 1 : o->nshard, shard = nshard > 1 ? o->shard : 0;
@@ -363,7 +369,7 @@ bw_status bw_sweep_local_begin(bw_sweep_local *L, const bw_sweep *sw, const bw_s
   for (int p = shard; p < sw->npoints; p += nshard)
     if (!done[p]) L->pending[L->npending++] = p;
   free(done);
-  L->ndone = resumed;
+  L->ndone = L->nresumed = resumed;
   if (nresumed) *nresumed = resumed;
   L->st = BW_OK;
   omp_init_lock(&L->lock);
@@ -378,6 +384,9 @@ bw_status bw_sweep_local_end(bw_sweep_local *L, char *err, size_t errlen) {
   free(L->pending);
   L->pending = NULL;
   if (L->st != BW_OK) return bw_errorf(L->st, err, errlen, "%s", L->err);
+  if (L->ndone < L->ntotal)
+    return bw_errorf(BW_EINTERRUPTED, err, errlen, "interrupted after %d of %d points (%d this run)",
+                     L->ndone, L->ntotal, L->ndone - L->nresumed);
   return BW_OK;
 }
 

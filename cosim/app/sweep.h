@@ -8,6 +8,8 @@
 #ifndef BW_SWEEP_H
 #define BW_SWEEP_H
 
+#include <signal.h>
+
 #include "scenario.h"
 
 #ifdef __cplusplus
@@ -43,8 +45,11 @@ typedef struct {
   const char *name;                          /* "thrust", ... */
   int nmetric;
   const char *metric[BW_SWEEP_MAX_METRICS];  /* metric names (with unit suffixes) */
-  /* evaluate one point; thread-safe; BW_OK with res->status set */
-  bw_status (*eval)(const bw_spec *point, bw_sweep_result *res, char *err, size_t errlen);
+  /* evaluate one point; thread-safe; BW_OK with res->status set.
+   * stop (may be NULL): once set, a long point (cosim, reduced) stops and
+   * returns BW_EINTERRUPTED, which is no result; a thrust point finishes */
+  bw_status (*eval)(const bw_spec *point, volatile sig_atomic_t *stop, bw_sweep_result *res,
+                    char *err, size_t errlen);
 } bw_sweep_model;
 
 typedef struct {
@@ -81,6 +86,8 @@ typedef struct {
   const char *record;  /* resume record (NULL = none): see bw_sweep_record_name */
   int shard, nshard;   /* run the points p with p % nshard == shard (nshard 1: all) */
   int progress;        /* progress line on stderr (terminal or forced) */
+  volatile sig_atomic_t *stop; /* NULL or a flag (SIGINT): once set no point is handed
+                                * out, points in flight finish or stop (see eval) */
 } bw_sweep_opts;
 
 /* worker threads for nthreads (0 = every core this process may use) */
@@ -91,7 +98,10 @@ bw_sweep_opts bw_sweep_opts_default(void);
 
 /* run this shard's points not yet in the record with o->threads workers;
  * results[npoints] (only this shard's points are set). A point that fails is
- * recorded as failed and never run again from this record. BW_EINPUT when
+ * recorded as failed and never run again from this record. BW_EINTERRUPTED
+ * when o->stop stopped it before every point was done ("interrupted after N
+ * of M points (K this run)"; the points stopped in flight are not recorded,
+ * the record holds every finished one). BW_EINPUT when
  * the record belongs to another sweep; BW_EIO when it is locked by another
  * process or cannot be written. */
 bw_status bw_sweep_run(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_result *results,

@@ -157,12 +157,25 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
   } else {
     bw_sweep_record_name(rec, sizeof rec, dir, so.shard, so.nshard);
     so.record = R->rank == 0 ? rec : NULL;
+    /* the first Ctrl-C (SIGTERM, or mpirun forwarding either) stops handing
+     * out points; points in flight finish or stop; the record keeps every
+     * finished one */
+    so.stop = &bw_cli_stop;
+    bw_cli_graceful = 1;
     if (R->mpi)
       st = bw_sweep_run_mpi(sw, &so, res, &resumed, &stats, err, sizeof err);
     else
       st = bw_sweep_run(sw, &so, res, &resumed, err, sizeof err);
   }
   double wall = bw_wall_time() - w0;
+  bw_cli_graceful = 0; /* writing the outputs: a signal ends the process (temporaries removed) */
+  if (st == BW_EINTERRUPTED) { /* an incomplete grid: no sweep.csv, json or plot */
+    if (R->rank == 0)
+      fprintf(stderr, "sweep: %s; the record is %s; rerun the same command to resume\n", err, rec);
+    free(res);
+    free(sw);
+    return agree(R, bw_cli_exit_code(st), NULL);
+  }
   int count[4] = {0, 0, 0, 0};
   if (R->rank == 0 && st == BW_OK) {
     for (int p = so.shard; p < sw->npoints; p += so.nshard) count[res[p].status & 3]++;

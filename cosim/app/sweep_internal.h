@@ -55,19 +55,24 @@ void bw_sweep_record_close(bw_sweep_record *rec);
 /* ---- execution ---- */
 
 /* where a worker thread gets points: deliver the result of point `done`
- * (-1: none yet) and take the next point, or -1 when there is none. Called
+ * (-1: none yet; r NULL: the point was stopped by the stop flag and has no
+ * result) and take the next point, or -1 when there is none. Called
  * concurrently from every worker thread of the process. */
 typedef struct bw_sweep_feed {
   int (*next)(struct bw_sweep_feed *f, int done, const bw_sweep_result *r);
+  volatile sig_atomic_t *stop; /* passed to the model's eval (NULL: none) */
 } bw_sweep_feed;
 
 /* the loop of one worker thread: evaluates points until the feed has none.
- * A point that fails is reported on stderr and delivered as failed. */
+ * A point that fails is reported on stderr and delivered as failed; a point
+ * the stop flag stopped is handed back without a result. */
 void bw_sweep_work(const bw_sweep *sw, bw_sweep_feed *feed);
 
-/* evaluate point p; a failure becomes BW_POINT_FAILED with NaN metrics and
- * returns nonzero with the reason in msg */
-int bw_sweep_eval(const bw_sweep *sw, int p, bw_sweep_result *r, char *msg, size_t len);
+/* evaluate point p: BW_OK; BW_EINTERRUPTED when stop stopped it (no
+ * result: it must not be recorded); any other status is a failure, r is
+ * BW_POINT_FAILED with NaN metrics and msg the reason */
+bw_status bw_sweep_eval(const bw_sweep *sw, int p, volatile sig_atomic_t *stop,
+                        bw_sweep_result *r, char *msg, size_t len);
 
 /* the feed of one process: the points still to do (this shard's, not in the
  * record) in grid order, the results by index and the record, under a lock */
@@ -78,6 +83,8 @@ typedef struct {
   int *pending;
   int npending, cursor;
   int ndone, ntotal; /* this shard's points finished (resumed included), in all */
+  int nresumed;      /* of ndone, read from the record */
+  int stopped;       /* a point came back stopped (on any rank): hand out no more */
   int have_record;
   bw_sweep_record rec;
   bw_progress prog;
@@ -95,7 +102,8 @@ bw_status bw_sweep_local_begin(bw_sweep_local *L, const bw_sweep *sw, const bw_s
 int bw_sweep_local_next(bw_sweep_local *L, int done, const bw_sweep_result *r, int take);
 
 /* close the record (kept: bw_sweep_record_remove deletes it once the
- * outputs are written) and return the first write error, if any */
+ * outputs are written) and return the first write error, if any, else
+ * BW_EINTERRUPTED when points are missing (the stop flag) */
 bw_status bw_sweep_local_end(bw_sweep_local *L, char *err, size_t errlen);
 
 #ifdef __cplusplus

@@ -7,7 +7,9 @@
 #include "sweep.h"
 
 /* thrust model alone: metrics over cycles [sim.skip_cycles, sim.cycles) */
-static bw_status eval_thrust(const bw_spec *s, bw_sweep_result *res, char *err, size_t errlen) {
+static bw_status eval_thrust(const bw_spec *s, volatile sig_atomic_t *stop, bw_sweep_result *res,
+                             char *err, size_t errlen) {
+  (void)stop; /* a point costs milliseconds: it finishes */
   bw_thrust_def d;
   bw_status st = bw_spec_thrust_def(s, &d, NULL, err, errlen);
   if (st != BW_OK) return st;
@@ -55,8 +57,11 @@ static bw_status point_of_run(bw_status st, const bw_run_summary *sum, bw_sweep_
   return BW_OK;
 }
 
-/* reduced pipeline: thrust -> kinematics, without output files */
-static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err, size_t errlen) {
+/* reduced pipeline: thrust -> kinematics, without output files; it stops
+ * on the command line's flag (bw_spec_reduced_run), which stop is */
+static bw_status eval_reduced(const bw_spec *s, volatile sig_atomic_t *stop, bw_sweep_result *res,
+                              char *err, size_t errlen) {
+  (void)stop;
   bw_traj t;
   bw_run_summary sum;
   memset(&t, 0, sizeof t);
@@ -66,13 +71,17 @@ static bw_status eval_reduced(const bw_spec *s, bw_sweep_result *res, char *err,
 }
 
 /* the 3D co-simulation, without output files */
-static bw_status eval_cosim(const bw_spec *s, bw_sweep_result *res, char *err, size_t errlen) {
+static bw_status eval_cosim(const bw_spec *s, volatile sig_atomic_t *stop, bw_sweep_result *res,
+                            char *err, size_t errlen) {
   bw_cosim *c = NULL;
   bw_traj t;
   bw_run_summary sum;
   memset(&t, 0, sizeof t);
   bw_status st = bw_spec_cosim_create(s, &c, err, errlen);
-  if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, NULL, err, errlen);
+  bw_cosim_hooks h;
+  memset(&h, 0, sizeof h);
+  h.stop = stop;
+  if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, &h, err, errlen);
   bw_cosim_free(c);
   bw_traj_free(&t);
   return point_of_run(st, &sum, res);

@@ -45,6 +45,7 @@ enum { TAG_RESULT = 1, TAG_REPLY = 100 };
 /* a worker thread's message: the point it finished (-1: none) and its result */
 typedef struct {
   int point;
+  int stopped; /* 1: the stop flag stopped the point: no result, not recorded */
   int want;   /* 1: reply with the next point (or -1: none left) */
   int thread; /* the reply's tag is TAG_REPLY + thread */
   bw_sweep_result result;
@@ -114,6 +115,7 @@ static int ask(int point, const bw_sweep_result *r, int want, int *reply, MPI_Re
   wire w;
   memset(&w, 0, sizeof w);
   w.point = point;
+  w.stopped = point >= 0 && !r;
   w.want = want;
   w.thread = omp_get_thread_num();
   if (r) w.result = *r;
@@ -139,7 +141,7 @@ static void await(MPI_Request *req) {
   }
 }
 
-static void remote_work(const bw_sweep *sw) {
+static void remote_work(const bw_sweep *sw, volatile sig_atomic_t *stop) {
   int reply, p = ask(-1, NULL, 1, &reply, NULL), cheap = 0;
   while (p >= 0) {
     MPI_Request req;
@@ -148,15 +150,17 @@ static void remote_work(const bw_sweep *sw) {
     bw_sweep_result r;
     char msg[1024];
     const double t0 = bw_wall_time();
-    if (bw_sweep_eval(sw, p, &r, msg, sizeof msg))
+    bw_status st = bw_sweep_eval(sw, p, stop, &r, msg, sizeof msg);
+    if (st != BW_OK && st != BW_EINTERRUPTED)
       fprintf(stderr, "burrow sweep: point %d failed: %s\n", p, msg);
+    const bw_sweep_result *res = st == BW_EINTERRUPTED ? NULL : &r; /* NULL: stopped */
     const int prefetched = cheap;
     cheap = bw_wall_time() - t0 < PREFETCH_BELOW_S;
     if (prefetched) {
-      ask(p, &r, 0, NULL, NULL);
+      ask(p, res, 0, NULL, NULL);
       await(&req);
     } else {
-      ask(p, &r, 1, &next, NULL);
+      ask(p, res, 1, &next, NULL);
     }
     p = next;
   }
@@ -203,8 +207,11 @@ static void master(bw_sweep_local *L, int nremote, bw_sweep_mpi_stats *stats) {
     wire w;
     MPI_Recv(&w, (int)sizeof w, MPI_BYTE, s.MPI_SOURCE, TAG_RESULT, MPI_COMM_WORLD,
              MPI_STATUS_IGNORE);
-    int next = bw_sweep_local_next(L, w.point, w.point >= 0 ? &w.result : NULL, w.want);
-    if (w.point >= 0) --inflight, ++stats->remote_points;
+    /* a point stopped in flight comes back without a result: not recorded,
+     * and no point is handed out after it (that rank had the signal) */
+    int next = bw_sweep_local_next(L, w.point, w.point >= 0 && !w.stopped ? &w.result : NULL,
+                                   w.want);
+    if (w.point >= 0) --inflight, stats->remote_points += !w.stopped;
     if (w.want) {
       MPI_Send(&next, 1, MPI_INT, s.MPI_SOURCE, TAG_REPLY + w.thread, MPI_COMM_WORLD);
       if (next < 0)
@@ -247,9 +254,10 @@ bw_status bw_sweep_run_mpi(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_
     st = (bw_status)bw_sweep_mpi_bcast(0);
     if (st != BW_OK) return bw_errorf(st, err, errlen, "rank 0 could not start the sweep");
 #pragma omp parallel num_threads(threads)
-    remote_work(sw);
+    remote_work(sw, o->stop);
   }
   st = (bw_status)bw_sweep_mpi_bcast(st);
+  if (st == BW_EINTERRUPTED && rank != 0) return bw_errorf(st, err, errlen, "interrupted");
   if (st != BW_OK && rank != 0) return bw_errorf(st, err, errlen, "rank 0 failed to record the sweep");
   return st;
 }
