@@ -204,6 +204,23 @@ if [ "$mode" = mpi ]; then
       bad "mpirun -np $np cosim: $(cat err.txt)"
     same cref/sweep.csv c$np/sweep.csv "cosim sweep on $np ranks"
   done
+  # ---- SIGINT to mpirun: it sends SIGTERM to the ranks (about a second later,
+  # SIGKILL a second after that); they stop, rank 0 says so, the record resumes ----
+  printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:24\n[sim]\nduration_s = 2\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$src/scenarios/s_curve.ini" > swm.ini
+  "$burrow" sweep swm.ini --threads 1 --out mref --quiet || bad "serial cosim sweep of 24 points"
+  "${mpi[@]}" -np 2 "$burrow" sweep swm.ini --threads 1 --out mi > mi.out 2> mi.err &
+  pid=$!
+  wait_lines mi 1 $pid || bad "the sweep under mpirun to interrupt recorded nothing"
+  kill -INT $pid
+  wait $pid 2> /dev/null
+  wait_free mi || bad "ranks still hold the record after SIGINT to mpirun"
+  n=$(($(lines mi/sweep.record) - 1))
+  if [ ! -e mi/sweep.csv ] && [ "$n" -lt 24 ] &&
+     grep -qx "sweep: interrupted after $n of 24 points ($n this run); the record is mi/sweep.record; rerun the same command to resume" mi.err
+  then ok; else bad "SIGINT to mpirun: $n points recorded, $(ls mi), $(cat mi.err)"; fi
+  "$burrow" sweep swm.ini --threads 2 --out mi > mi.out 2> mi.err || bad "resume after SIGINT to mpirun: $(cat mi.err)"
+  if grep -q "; $n resumed)" mi.out && ! grep -q dropped mi.err; then ok; else bad "resume after SIGINT to mpirun: $(cat mi.out mi.err)"; fi
+  same mref/sweep.csv mi/sweep.csv "SIGINT to mpirun after $n points, resumed in one process"
   # ---- SIGKILL to mpirun mid-sweep, then resume on another rank count ----
   "$burrow" sweep long.ini --threads 2 --out longref --quiet
   "${mpi[@]}" -np 2 "$burrow" sweep long.ini --threads 1 --out km --quiet > /dev/null 2>&1 &
