@@ -108,6 +108,24 @@ rc=$?
 ms=$((($(date +%s%N) - t0) / 1000000))
 if [ $rc -eq 130 ] && [ $ms -lt 1000 ]; then ok; else bad "SIGINT in the reduced model: exit $rc after $ms ms"; fi
 
+# ---- 8b. SIGINT in burrow validate: no run starts, those in flight stop, no report
+"$burrow" validate --scenarios "$src/scenarios" $quick --set sim.duration_s=10 --out val > val.out 2> val.err &
+pv=$!
+sleep 2
+t0=$(date +%s%N)
+kill -INT $pv
+wait $pv
+rc=$?
+ms=$((($(date +%s%N) - t0) / 1000000))
+if [ $rc -eq 130 ] && [ $ms -lt 1000 ] && [ ! -e val/validation.md ] && [ ! -e val/readings.csv ] &&
+   grep -qE "^validate: interrupted: [0-9]+ of 19 runs finished \(.*\), [0-9]+ stopped in flight, [0-9]+ not started; the finished runs' files are in val/<run>/; validation.md needs every run and was not written" val.err
+then ok; else bad "SIGINT in validate: exit $rc after $ms ms, $(ls val), $(cat val.err)"; fi
+# the runs it lists as finished are complete in their folders, and only those
+fin=$(sed -n 's/^validate: interrupted: [0-9]* of 19 runs finished (\(.*\)), [0-9]* stopped.*/\1/p' val.err | tr -d ,)
+[ "$fin" = none ] && fin=
+for d in $fin; do summary_is "val/$d/summary.json" completed || bad "validate: finished run $d incomplete"; done
+if [ "$(ls val | wc -l)" -eq "$(echo $fin | wc -w)" ]; then ok; else bad "validate wrote runs it did not finish: $(ls val)"; fi
+
 # ---- 9. NaN is never written as a number
 "$burrow" path "$sc" --set reduced.speed_m_s=1e308 --set output.plots=false --out pnan > pnan.out 2> pnan.err
 rc=$?

@@ -46,6 +46,7 @@ typedef struct {
   bw_traj traj;
   bw_run_summary sum;
   bw_status st;
+  int started; /* 0: not started before the stop flag (st BW_EINTERRUPTED) */
   char err[1024];
 } vrun;
 
@@ -342,6 +343,41 @@ static void dem_row(FILE *fp, const char *folder, const double depth_mm[3], cons
   fprintf(fp, "```\n\n");
 }
 
+/* the files of run r in its sub-folder of dir, and its warnings; nonzero
+ * (message printed) when they could not be written */
+static int write_run(const char *dir, vrun *r) {
+  char sub[1100], err[2048];
+  bw_path_join(sub, sizeof sub, dir, r->c->dir);
+  bw_status wst = bw_mkdirs(sub, err, sizeof err);
+  if (wst == BW_OK && r->traj.n > 0) wst = bw_run_write(sub, &r->spec, &r->traj, &r->sum, NULL, err, sizeof err);
+  if (r->traj.n > 0) bw_run_print_warnings(r->c->dir, &r->sum);
+  if (wst != BW_OK) fprintf(stderr, "burrow validate: %s: %s\n", r->c->dir, err);
+  return wst != BW_OK;
+}
+
+/* after a Ctrl-C: the runs that finished are written, each complete in its
+ * folder; the report compares every run with the paper and needs all of
+ * them, so neither it nor the readings are written. Exit code 130 (3 when a
+ * finished run could not be written). */
+static int interrupted(const char *dir, int nstopped) {
+  int werr = 0, nfin = 0;
+  char list[1024] = "";
+  for (int i = 0; i < NRUN; ++i) {
+    if (runs[i].st == BW_EINTERRUPTED) continue;
+    werr += write_run(dir, &runs[i]);
+    size_t l = strlen(list);
+    snprintf(list + l, sizeof list - l, "%s%s", nfin++ ? ", " : "", runs[i].c->dir);
+  }
+  int inflight = 0;
+  for (int i = 0; i < NRUN; ++i) inflight += runs[i].st == BW_EINTERRUPTED && runs[i].started;
+  fprintf(stderr,
+          "validate: interrupted: %d of %d runs finished (%s), %d stopped in flight, %d not "
+          "started; the finished runs' files are in %s/<run>/; validation.md needs every run and "
+          "was not written (nor readings.csv): rerun burrow validate\n",
+          nfin, NRUN, nfin ? list : "none", inflight, nstopped - inflight, dir);
+  return werr ? 3 : 130;
+}
+
 int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   (void)cmd;
   const char *folder = bw_cli_named(o, "scenarios");
@@ -359,6 +395,10 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (rc) return free(base), rc;
   bw_status st = bw_cli_claim_dir(dir, err, sizeof err);
   if (st != BW_OK) return free(base), fprintf(stderr, "burrow: %s\n", err), bw_cli_exit_code(st);
+  /* the first Ctrl-C from here: no run starts, the runs in flight stop (the
+   * 3D loop and the thrust model honour the flag), the finished ones are
+   * written; the readings and the report need every run */
+  bw_cli_graceful = 1;
   runs = calloc(NRUN, sizeof *runs);
   if (!runs) return free(base), fprintf(stderr, "burrow: out of memory\n"), 1;
   /* load every case first: bad input stops before any run */
@@ -374,14 +414,20 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
   int done = 0;
   bw_progress prog;
   bw_progress_begin(&prog, NRUN, "runs", o->progress);
+  bw_cosim_hooks hooks;
+  memset(&hooks, 0, sizeof hooks);
+  hooks.stop = &bw_cli_stop;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < NRUN; ++i) {
     vrun *r = &runs[i];
     memset(&r->traj, 0, sizeof r->traj);
-    if (r->c->model == BW_MODEL_COSIM) {
+    r->started = !bw_cli_stop;
+    if (!r->started) {
+      r->st = bw_errorf(BW_EINTERRUPTED, r->err, sizeof r->err, "interrupted before it started");
+    } else if (r->c->model == BW_MODEL_COSIM) {
       bw_cosim *c = NULL;
       r->st = bw_spec_cosim_create(&r->spec, &c, r->err, sizeof r->err);
-      if (r->st == BW_OK) r->st = bw_cosim_run(c, &r->traj, &r->sum, NULL, r->err, sizeof r->err);
+      if (r->st == BW_OK) r->st = bw_cosim_run(c, &r->traj, &r->sum, &hooks, r->err, sizeof r->err);
       bw_cosim_free(c);
     } else {
       r->st = bw_spec_reduced_run(&r->spec, &r->traj, &r->sum, r->err, sizeof r->err);
@@ -393,29 +439,32 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
     }
   }
   bw_progress_end(&prog);
+  bw_cli_graceful = 0; /* from here a signal ends the process (no half-written file) */
   double wall = bw_wall_time() - w0;
+  int nstopped = 0;
+  for (int i = 0; i < NRUN; ++i) nstopped += runs[i].st == BW_EINTERRUPTED;
+  if (nstopped) {
+    rc = interrupted(dir, nstopped);
+    for (int i = 0; i < NRUN; ++i) bw_traj_free(&runs[i].traj);
+    free(runs), free(base);
+    return rc;
+  }
   bw_reading_row *rows = NULL;
   int nrows = 0;
   double rwall = 0;
-  rc = readings_write(dir, base, &plan, &rows, &nrows, &rwall);
-  /* files, in case order */
-  int failed = rc ? 1 : 0;
+  /* files, in case order (before the readings: a signal during those ends
+   * the process, and the runs are kept) */
+  int failed = 0;
   for (int i = 0; i < NRUN; ++i) {
     vrun *r = &runs[i];
-    char sub[1100];
-    bw_path_join(sub, sizeof sub, dir, r->c->dir);
-    bw_status wst = bw_mkdirs(sub, err, sizeof err);
-    if (wst == BW_OK && r->traj.n > 0) wst = bw_run_write(sub, &r->spec, &r->traj, &r->sum, NULL, err, sizeof err);
-    if (r->traj.n > 0) bw_run_print_warnings(r->c->dir, &r->sum);
-    if (wst != BW_OK) {
-      ++failed;
-      fprintf(stderr, "burrow validate: %s: %s\n", r->c->dir, err);
-    }
+    failed += write_run(dir, r);
     if (r->st != BW_OK) {
       ++failed;
       fprintf(stderr, "burrow validate: %s (%s): %s\n", r->c->dir, r->c->file, r->err);
     }
   }
+  rc = readings_write(dir, base, &plan, &rows, &nrows, &rwall);
+  if (rc) ++failed;
   /* the report */
   char path[1200];
   bw_path_join(path, sizeof path, dir, "validation.md");
