@@ -107,7 +107,7 @@ static int point_costs(const char *ini, double *mean, double *max, double *cv, i
     bw_sweep_result r;
     char msg[1024];
     double t0 = cpu_now();
-    bw_sweep_eval(sw, p, &r, msg, sizeof msg);
+    bw_sweep_eval(sw, p, NULL, &r, msg, sizeof msg);
     double t = cpu_now() - t0;
     s += t;
     s2 += t * t;

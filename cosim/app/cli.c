@@ -180,7 +180,11 @@ static const bw_cli_command commands[] = {
      "  agreement; each run's files in its own sub-folder. --set applies to every run.\n"
      "  Also runs the readings factorial of `burrow readings` (readings.csv, and its\n"
      "  table in validation.md; --depths, --map, --scan, --threads as there).\n"
-     "  --scenarios DIR   where the scenario files are (default scenarios)\n",
+     "  --scenarios DIR   where the scenario files are (default scenarios)\n"
+     "  Ctrl-C starts no further run and stops the runs in flight; the finished runs\n"
+     "  are written to their folders, validation.md and readings.csv (which need\n"
+     "  every run) are not; one line names what ran (exit code 130). During the\n"
+     "  readings factorial and the writing, Ctrl-C ends it at once.\n",
      "scenarios depths map scan threads", "", 0, BW_OPT_SCENARIO, bw_cmd_validate},
     {"readings", "readings [SCENARIO.ini]: which readings of the paper reproduce its claims",
      "usage: burrow readings [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
@@ -240,7 +244,12 @@ static const bw_cli_command commands[] = {
      "                  outputs (the same bytes as one run); a missing or incomplete\n"
      "                  shard is named\n"
      "  Under mpirun or srun (when MPI is built in: burrow --version) rank 0 hands\n"
-     "  out points to every rank's threads and writes every output. See docs/cluster.md.\n",
+     "  out points to every rank's threads and writes every output. See docs/cluster.md.\n"
+     "  Ctrl-C (SIGINT or SIGTERM; under mpirun, on every rank) hands out no further\n"
+     "  point: thrust points in flight finish, cosim and reduced points stop and are\n"
+     "  not recorded; every finished point is in the record, sweep.csv, sweep.json\n"
+     "  and sweep.png are not written for the incomplete grid, one line says how far\n"
+     "  it got (exit code 130): rerun the same command to resume.\n",
      "threads shard merge...", "", 2, BW_OPT_SCENARIO, bw_cmd_sweep},
     {"force", "force [SCENARIO.ini] [--mesh FILE]: resistive force and moment on any shape (JSON)",
      "usage: burrow force [SCENARIO.ini] [--mesh FILE] [--position X,Y,Z] [--rpy-deg R,P,Y]\n"
@@ -306,7 +315,8 @@ static void print_help(FILE *fp) {
   for (int i = 0; i < ncommands; ++i) fprintf(fp, "  %-9s %s\n", commands[i].name, commands[i].summary);
   fprintf(fp,
           "\noptions:\n  --help     this text\n  --version  print the version\n\n"
-          "Exit codes: 0 ok, 1 run failed (e.g. diverged), 2 bad input, 3 I/O error.\n");
+          "Exit codes: 0 ok, 1 run failed (e.g. diverged), 2 bad input, 3 I/O error,\n"
+          "130 interrupted (Ctrl-C).\n");
 }
 
 static int cmd_help(const bw_cli_command *cmd, const bw_cli_opts *o) {
