@@ -97,26 +97,26 @@ else bad "interrupted summary: $(grep -E 'status|stopped' shared/summary.json)";
 if grep -q "INTERRUPTED at t = " a.out; then ok; else bad "console does not say interrupted: $(head -2 a.out)"; fi
 
 # ---- 8. SIGINT in the reduced model (the overlays run the same code): exit 130 within a second
-"$burrow" run "$sc" --model reduced --set sim.duration_s=20000 --set actuator.freq_hz=5000 \
-  --set sim.sample_hz=0.01 --out red > red.out 2> red.err &
-pr=$!
-sleep 1
-t0=$(date +%s%N)
-kill -INT $pr
-wait $pr
-rc=$?
-ms=$((($(date +%s%N) - t0) / 1000000))
+# interrupt NAME SECS ARGS...: run burrow ARGS (stdout NAME.out, stderr NAME.err),
+# SIGINT after SECS; rc its exit code, ms the time from the signal to its end
+interrupt() {
+  local name=$1 secs=$2 pid t0
+  shift 2
+  "$burrow" "$@" > "$name.out" 2> "$name.err" &
+  pid=$!
+  sleep "$secs"
+  t0=$(date +%s%N)
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  ms=$((($(date +%s%N) - t0) / 1000000))
+}
+interrupt red 1 run "$sc" --model reduced --set sim.duration_s=20000 --set actuator.freq_hz=5000 \
+  --set sim.sample_hz=0.01 --out red
 if [ $rc -eq 130 ] && [ $ms -lt 1000 ]; then ok; else bad "SIGINT in the reduced model: exit $rc after $ms ms"; fi
 
 # ---- 8b. SIGINT in burrow validate: no run starts, those in flight stop, no report
-"$burrow" validate --scenarios "$src/scenarios" $quick --set sim.duration_s=10 --out val > val.out 2> val.err &
-pv=$!
-sleep 2
-t0=$(date +%s%N)
-kill -INT $pv
-wait $pv
-rc=$?
-ms=$((($(date +%s%N) - t0) / 1000000))
+interrupt val 2 validate --scenarios "$src/scenarios" $quick --set sim.duration_s=10 --out val
 if [ $rc -eq 130 ] && [ $ms -lt 1000 ] && [ ! -e val/validation.md ] && [ ! -e val/readings.csv ] &&
    grep -qE "^validate: interrupted: [0-9]+ of 19 runs finished \(.*\), [0-9]+ stopped in flight, [0-9]+ not started; the finished runs' files are in val/<run>/; validation.md needs every run and was not written" val.err
 then ok; else bad "SIGINT in validate: exit $rc after $ms ms, $(ls val), $(cat val.err)"; fi
