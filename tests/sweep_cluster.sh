@@ -207,7 +207,7 @@ if [ "$mode" = mpi ]; then
   # ---- SIGINT to mpirun: it sends SIGTERM to the ranks (about a second later,
   # SIGKILL a second after that); they stop, rank 0 says so, the record resumes ----
   printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:24\n[sim]\nduration_s = 2\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$src/scenarios/s_curve.ini" > swm.ini
-  "$burrow" sweep swm.ini --threads 1 --out mref --quiet || bad "serial cosim sweep of 24 points"
+  "$burrow" sweep swm.ini --threads 2 --out mref --quiet || bad "cosim sweep of 24 points in one process"
   "${mpi[@]}" -np 2 "$burrow" sweep swm.ini --threads 1 --out mi > mi.out 2> mi.err &
   pid=$!
   wait_lines mi 1 $pid || bad "the sweep under mpirun to interrupt recorded nothing"
