@@ -116,12 +116,14 @@ interrupt red 1 run "$sc" --model reduced --set sim.duration_s=20000 --set actua
 if [ $rc -eq 130 ] && [ $ms -lt 1000 ]; then ok; else bad "SIGINT in the reduced model: exit $rc after $ms ms"; fi
 
 # ---- 8b. SIGINT in burrow validate: no run starts, those in flight stop, no report
-interrupt val 2 validate --scenarios "$src/scenarios" $quick --set sim.duration_s=10 --out val
+# (runs long enough that the signal lands among them in any build: the
+# readings that follow them do not stop gracefully)
+interrupt val 2 validate --scenarios "$src/scenarios" $quick --set sim.duration_s=200 --out val
 if [ $rc -eq 130 ] && [ $ms -lt 1000 ] && [ ! -e val/validation.md ] && [ ! -e val/readings.csv ] &&
-   grep -qE "^validate: interrupted: [0-9]+ of 19 runs finished \(.*\), [0-9]+ stopped in flight, [0-9]+ not started; the finished runs' files are in val/<run>/; validation.md needs every run and was not written" val.err
+   grep -qE "^validate: interrupted: [0-9]+ of 19 runs finished \(.*; 0 of them failed\), [0-9]+ stopped in flight, [0-9]+ not started; the finished runs' files are in val/<run>/; validation.md needs every run and was not written" val.err
 then ok; else bad "SIGINT in validate: exit $rc after $ms ms, $(ls val), $(cat val.err)"; fi
 # the runs it lists as finished are complete in their folders, and only those
-fin=$(sed -n 's/^validate: interrupted: [0-9]* of 19 runs finished (\(.*\)), [0-9]* stopped.*/\1/p' val.err | tr -d ,)
+fin=$(sed -n 's/^validate: interrupted: [0-9]* of 19 runs finished (\(.*\); [0-9]* of them failed), [0-9]* stopped.*/\1/p' val.err | tr -d ,)
 [ "$fin" = none ] && fin=
 for d in $fin; do summary_is "val/$d/summary.json" completed || bad "validate: finished run $d incomplete"; done
 if [ "$(ls val | wc -l)" -eq "$(echo $fin | wc -w)" ]; then ok; else bad "validate wrote runs it did not finish: $(ls val)"; fi

@@ -356,25 +356,31 @@ static int write_run(const char *dir, vrun *r) {
 }
 
 /* after a Ctrl-C: the runs that finished are written, each complete in its
- * folder; the report compares every run with the paper and needs all of
- * them, so neither it nor the readings are written. Exit code 130 (3 when a
- * finished run could not be written). */
+ * folder (a run that failed or diverged is named with its message, as
+ * without the signal); the report compares every run with the paper and
+ * needs all of them, so neither it nor the readings are written. Exit code
+ * 130 (3 when a finished run could not be written). */
 static int interrupted(const char *dir, int nstopped) {
-  int werr = 0, nfin = 0;
+  int werr = 0, nfin = 0, nfail = 0;
   char list[1024] = "";
   for (int i = 0; i < NRUN; ++i) {
-    if (runs[i].st == BW_EINTERRUPTED) continue;
+    const vrun *r = &runs[i];
+    if (r->st == BW_EINTERRUPTED) continue;
     werr += write_run(dir, &runs[i]);
+    if (r->st != BW_OK) {
+      ++nfail;
+      fprintf(stderr, "burrow validate: %s (%s): %s\n", r->c->dir, r->c->file, r->err);
+    }
     size_t l = strlen(list);
-    snprintf(list + l, sizeof list - l, "%s%s", nfin++ ? ", " : "", runs[i].c->dir);
+    snprintf(list + l, sizeof list - l, "%s%s", nfin++ ? ", " : "", r->c->dir);
   }
   int inflight = 0;
   for (int i = 0; i < NRUN; ++i) inflight += runs[i].st == BW_EINTERRUPTED && runs[i].started;
   fprintf(stderr,
-          "validate: interrupted: %d of %d runs finished (%s), %d stopped in flight, %d not "
-          "started; the finished runs' files are in %s/<run>/; validation.md needs every run and "
-          "was not written (nor readings.csv): rerun burrow validate\n",
-          nfin, NRUN, nfin ? list : "none", inflight, nstopped - inflight, dir);
+          "validate: interrupted: %d of %d runs finished (%s; %d of them failed), %d stopped in "
+          "flight, %d not started; the finished runs' files are in %s/<run>/; validation.md needs "
+          "every run and was not written (nor readings.csv): rerun burrow validate\n",
+          nfin, NRUN, nfin ? list : "none", nfail, inflight, nstopped - inflight, dir);
   return werr ? 3 : 130;
 }
 
@@ -430,7 +436,8 @@ int bw_cmd_validate(const bw_cli_command *cmd, const bw_cli_opts *o) {
       if (r->st == BW_OK) r->st = bw_cosim_run(c, &r->traj, &r->sum, &hooks, r->err, sizeof r->err);
       bw_cosim_free(c);
     } else {
-      r->st = bw_spec_reduced_run(&r->spec, &r->traj, &r->sum, r->err, sizeof r->err);
+      r->st = bw_spec_reduced_run(&r->spec, &bw_cli_stop, &r->traj, &r->sum, r->err,
+                                  sizeof r->err);
     }
 #pragma omp critical(bw_validate_progress)
     {
