@@ -319,7 +319,7 @@ static void test_fit_cosim(void **state) {
   assert_true(fabs(g.table_scale - 1.0) < 0.2);
   /* unfitted, the tabulated model predicts the path: lambda = 1, the thrust
    * model's speed */
-  assert_int_equal(bw_spec_reduced_run(&st, &tr, &sr, err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_reduced_run(&st, NULL, &tr, &sr, err, sizeof err), BW_OK);
   bw_path_diff d;
   assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
   print_message("tabulated model unfitted (%.4g mm/s): max error %.3g mm = %.3g of the nose's path\n",
@@ -329,7 +329,7 @@ static void test_fit_cosim(void **state) {
   /* the reduced run with the fitted scale and speed: the fit's residual path */
   st.reduced.table_scale = g.table_scale;
   st.reduced.speed_m_s = g.speed_m_s;
-  assert_int_equal(bw_spec_reduced_run(&st, &tr, &sr, err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_reduced_run(&st, NULL, &tr, &sr, err, sizeof err), BW_OK);
   assert_false(sr.stopped);
   assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
   assert_int_equal(d.n, tc.n);

@@ -209,7 +209,7 @@ static void test_reduced_pipeline(void **state) {
   assert_int_equal(bw_scenario_set(&s, "steering.schedule=0:0, 10:180", err, sizeof err), BW_OK);
   bw_traj t;
   bw_run_summary sum;
-  assert_int_equal(bw_spec_reduced_run(&s, &t, &sum, err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_reduced_run(&s, NULL, &t, &sum, err, sizeof err), BW_OK);
   assert_int_equal(t.n, 401);
   /* the same mean velocity from the thrust model alone over the same cycles */
   bw_thrust_def d;

@@ -375,7 +375,7 @@ static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts 
   int cosim = s->sim.model == BW_MODEL_COSIM;
   bw_status st = cosim ? bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t,
                                               sum, NULL, err, errlen)
-                       : bw_spec_reduced_run(s, t, sum, err, errlen);
+                       : bw_spec_reduced_run(s, &bw_cli_stop, t, sum, err, errlen);
   /* a non-finite result is never written as a number (run and compare alike) */
   if (st == BW_OK)
     st = bw_traj_check_finite(t, sum, cosim ? "the 3D run" : "the reduced model", err, errlen);
@@ -402,7 +402,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   memset(&ov, 0, sizeof ov);
   if (s.sim.model == BW_MODEL_COSIM && st == BW_OK) {
     char oerr[1024];
-    bw_status ost = bw_spec_reduced_run(&s, &ov, &osum, oerr, sizeof oerr);
+    bw_status ost = bw_spec_reduced_run(&s, &bw_cli_stop, &ov, &osum, oerr, sizeof oerr);
     if (ost == BW_OK) overlay = &ov;
     if (ost == BW_EINTERRUPTED) {
       /* the 3D results are complete: written without the overlay, exit 130 */

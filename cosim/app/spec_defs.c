@@ -2,8 +2,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include "spec_defs.h"
 
-#include "cli.h"
-
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -752,16 +750,15 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   return BW_OK;
 }
 
-bw_status bw_spec_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *sum, char *err,
-                              size_t errlen) {
+bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_traj *traj,
+                              bw_run_summary *sum, char *err, size_t errlen) {
   memset(traj, 0, sizeof *traj);
   memset(sum, 0, sizeof *sum);
   sum->model = "reduced";
   bw_spec_reduced *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   bw_status st = bw_spec_reduced_def(s, x, err, errlen);
-  /* Ctrl-C in a graceful command (run, compare) stops the thrust model too */
-  x->def.stop = &bw_cli_stop;
+  x->def.stop = stop;
   if (st == BW_OK) st = bw_reduced_run(&x->def, traj, sum, err, errlen);
   free(x);
   return st;

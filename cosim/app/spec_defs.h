@@ -139,9 +139,11 @@ typedef struct {
 
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen);
 
-/* the reduced pipeline of a scenario (bw_reduced_run on bw_spec_reduced_def) */
-bw_status bw_spec_reduced_run(const bw_spec *s, bw_traj *traj, bw_run_summary *sum, char *err,
-                              size_t errlen);
+/* the reduced pipeline of a scenario (bw_reduced_run on bw_spec_reduced_def);
+ * stop: NULL or a flag (the command line's Ctrl-C flag, a sweep's) that ends
+ * the run with BW_EINTERRUPTED once set */
+bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_traj *traj,
+                              bw_run_summary *sum, char *err, size_t errlen);
 
 /* bw_run_fit_segments with the scenario's roll schedule, spin and
  * robot.constraint_length_m */

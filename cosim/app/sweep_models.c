@@ -58,14 +58,13 @@ static bw_status point_of_run(bw_status st, const bw_run_summary *sum, bw_sweep_
 }
 
 /* reduced pipeline: thrust -> kinematics, without output files; it stops
- * on the command line's flag (bw_spec_reduced_run), which stop is */
+ * once *stop is set */
 static bw_status eval_reduced(const bw_spec *s, volatile sig_atomic_t *stop, bw_sweep_result *res,
                               char *err, size_t errlen) {
-  (void)stop;
   bw_traj t;
   bw_run_summary sum;
   memset(&t, 0, sizeof t);
-  bw_status st = bw_spec_reduced_run(s, &t, &sum, err, errlen);
+  bw_status st = bw_spec_reduced_run(s, stop, &t, &sum, err, errlen);
   bw_traj_free(&t);
   return point_of_run(st, &sum, res);
 }
