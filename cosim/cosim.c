@@ -317,8 +317,9 @@ static bw_status get_frame_parts(const bw_cosim *c, frame *f, int npart) {
   }
   /* the medium sees the tip exactly on the shell's axis, rolled by the hinge
    * angle (R_tip = R_shell Rx(psi), the common origin): while the tip turns
-   * the engine's joint error tilts its axis against the shell's by up to
-   * ~2e-8 rad, past the leading test's tolerance (media.h), and under rft the
+   * the engine's joint error moves its frame off this one (entries of the
+   * pose measured up to ~1e-5 with a fast tip, the axis tilted by more than
+   * the leading test's tolerance, media.h), and under rft the
    * tip's round facets would then lead under pure axial motion and double the
    * axial resistance (docs/cosim.md, the duty-cycled spin) */
   const double psi = bw_robot_tip_roll(c->r);
