@@ -322,14 +322,16 @@ static bw_status get_frame_parts(const bw_cosim *c, frame *f, int npart) {
    * the leading test's tolerance, media.h), and under rft the
    * tip's round facets would then lead under pure axial motion and double the
    * axial resistance (docs/cosim.md, the duty-cycled spin) */
-  const double psi = bw_robot_tip_roll(c->r);
-  const double cp = cos(psi), sp = sin(psi), *Rs = f->pose[PART_SHELL].rot;
-  double *Rt = f->pose[PART_TIP].rot;
-  for (int i = 0; i < 3 && npart > PART_TIP; ++i) {
-    f->pose[PART_TIP].pos_m[i] = f->pose[PART_SHELL].pos_m[i];
-    Rt[3 * i] = Rs[3 * i];
-    Rt[3 * i + 1] = cp * Rs[3 * i + 1] + sp * Rs[3 * i + 2];
-    Rt[3 * i + 2] = -sp * Rs[3 * i + 1] + cp * Rs[3 * i + 2];
+  if (npart > PART_TIP) {
+    const double psi = bw_robot_tip_roll(c->r);
+    const double cp = cos(psi), sp = sin(psi), *Rs = f->pose[PART_SHELL].rot;
+    double *Rt = f->pose[PART_TIP].rot;
+    for (int i = 0; i < 3; ++i) {
+      f->pose[PART_TIP].pos_m[i] = f->pose[PART_SHELL].pos_m[i];
+      Rt[3 * i] = Rs[3 * i];
+      Rt[3 * i + 1] = cp * Rs[3 * i + 1] + sp * Rs[3 * i + 2];
+      Rt[3 * i + 2] = -sp * Rs[3 * i + 1] + cp * Rs[3 * i + 2];
+    }
   }
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 3; ++i) f->e[k][i] = f->pose[PART_SHELL].rot[3 * i + k];

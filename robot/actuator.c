@@ -112,28 +112,12 @@ bw_status bw_roll_check(const bw_roll_def *d, char *err, size_t errlen) {
                        "roll: schedule times must increase strictly (point %d: %g s)", i,
                        d->sched[i].t_s);
   }
-  if (d->mode != BW_NEEDLE_ROLL_HOLD && d->mode != BW_NEEDLE_ROLL_SPIN &&
-      d->mode != BW_NEEDLE_ROLL_DUTY)
-    return bw_errorf(BW_EINPUT, err, errlen, "roll: unknown mode %d", (int)d->mode);
   if (!isfinite(d->spin_rate_rad_s))
     return bw_errorf(BW_EINPUT, err, errlen, "roll: spin_rate_rad_s is not finite");
-  if (d->mode == BW_NEEDLE_ROLL_DUTY) {
-    const int dist = d->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
-    if (!dist && d->duty_basis != BW_NEEDLE_DUTY_TIME)
-      return bw_errorf(BW_EINPUT, err, errlen, "roll: unknown duty basis %d", (int)d->duty_basis);
-    if (!dist && !(isfinite(d->duty_period_s) && d->duty_period_s > 0.0))
-      return bw_errorf(BW_EINPUT, err, errlen, "roll: duty_period_s = %g: must be > 0",
-                       d->duty_period_s);
-    if (dist && !(isfinite(d->duty_period_m) && d->duty_period_m > 0.0))
-      return bw_errorf(BW_EINPUT, err, errlen, "roll: duty_period_m = %g: must be > 0",
-                       d->duty_period_m);
-    if (!(isfinite(d->duty) && d->duty >= 0.0 && d->duty <= 1.0))
-      return bw_errorf(BW_EINPUT, err, errlen, "roll: duty = %g: must be in [0, 1]", d->duty);
-    if (d->duty_turns < 1)
-      return bw_errorf(BW_EINPUT, err, errlen, "roll: duty_turns = %d: must be >= 1",
-                       d->duty_turns);
-  }
-  return BW_OK;
+  /* the mode and the duty cycle: the needle model's own rule (one schedule) */
+  bw_needle_def n = bw_needle_default();
+  bw_roll_to_needle(d, &n);
+  return bw_needle_roll_check(&n, "roll", err, errlen);
 }
 
 void bw_roll_to_needle(const bw_roll_def *d, bw_needle_def *needle) {

@@ -246,6 +246,32 @@ bw_status bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle
   return st;
 }
 
+bw_status bw_needle_roll_check(const bw_needle_def *d, const char *who, char *err,
+                               size_t errlen) {
+  if (d->mode != BW_NEEDLE_ROLL_HOLD && d->mode != BW_NEEDLE_ROLL_SPIN &&
+      d->mode != BW_NEEDLE_ROLL_DUTY)
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: unknown roll mode %d", who, (int)d->mode);
+  if (d->mode == BW_NEEDLE_ROLL_SPIN && !isfinite(d->spin_rate_rad_s))
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: spin_rate_rad_s must be finite", who);
+  if (d->mode != BW_NEEDLE_ROLL_DUTY) return BW_OK;
+  const int dist = d->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
+  if (!dist && d->duty_basis != BW_NEEDLE_DUTY_TIME)
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: unknown duty basis %d", who,
+                     (int)d->duty_basis);
+  if (!dist && !(isfinite(d->duty_period_s) && d->duty_period_s > 0.0))
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: duty_period_s = %g: must be > 0", who,
+                     d->duty_period_s);
+  if (dist && !(isfinite(d->duty_period_m) && d->duty_period_m > 0.0))
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: duty_period_m = %g: must be > 0", who,
+                     d->duty_period_m);
+  if (!(isfinite(d->duty) && d->duty >= 0.0 && d->duty <= 1.0))
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: duty = %g: must be in [0, 1]", who, d->duty);
+  if (d->duty_turns < 1)
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: duty_turns = %d: must be >= 1", who,
+                     d->duty_turns);
+  return BW_OK;
+}
+
 static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) {
   if (!d) return bw_errorf(BW_EINPUT, err, errlen, "needle: no def");
   if (!isfinite(d->curvature_per_m) || d->curvature_per_m < 0)
@@ -253,30 +279,8 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
                      d->curvature_per_m);
   if (!isfinite(d->speed_m_s))
     return bw_errorf(BW_EINPUT, err, errlen, "needle: speed_m_s must be finite");
-  if (d->mode != BW_NEEDLE_ROLL_HOLD && d->mode != BW_NEEDLE_ROLL_SPIN &&
-      d->mode != BW_NEEDLE_ROLL_DUTY)
-    return bw_errorf(BW_EINPUT, err, errlen, "needle: unknown roll mode %d", (int)d->mode);
-  if (d->mode == BW_NEEDLE_ROLL_SPIN && !isfinite(d->spin_rate_rad_s))
-    return bw_errorf(BW_EINPUT, err, errlen, "needle: spin_rate_rad_s must be finite");
-  if (d->mode == BW_NEEDLE_ROLL_DUTY) {
-    if (d->duty_basis != BW_NEEDLE_DUTY_TIME && d->duty_basis != BW_NEEDLE_DUTY_DISTANCE)
-      return bw_errorf(BW_EINPUT, err, errlen, "needle: unknown duty basis %d",
-                       (int)d->duty_basis);
-    if (d->duty_basis == BW_NEEDLE_DUTY_TIME &&
-        (!(d->duty_period_s > 0) || !isfinite(d->duty_period_s)))
-      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_period_s = %g: must be > 0",
-                       d->duty_period_s);
-    if (d->duty_basis == BW_NEEDLE_DUTY_DISTANCE &&
-        (!(d->duty_period_m > 0) || !isfinite(d->duty_period_m)))
-      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_period_m = %g: must be > 0",
-                       d->duty_period_m);
-    if (!(d->duty >= 0 && d->duty <= 1))
-      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty = %g: must be in [0, 1]",
-                       d->duty);
-    if (d->duty_turns < 1)
-      return bw_errorf(BW_EINPUT, err, errlen, "needle: duty_turns = %d: must be >= 1",
-                       d->duty_turns);
-  }
+  bw_status st = bw_needle_roll_check(d, "needle", err, errlen);
+  if (st != BW_OK) return st;
   double qn = 0.0;
   for (int i = 0; i < 4; ++i) {
     if (!isfinite(d->quat0[i]))

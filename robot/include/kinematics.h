@@ -161,6 +161,12 @@ typedef struct {
 /* defaults above (Table II: L = 0.2 m, phi0 = 22 deg) */
 bw_needle_def bw_needle_default(void);
 
+/* the roll's part of a def (mode, spin rate, duty cycle) checked: BW_OK or
+ * BW_EINPUT with a message starting "who: " (the needle model's and the
+ * robot's tip roll share this rule) */
+bw_status bw_needle_roll_check(const bw_needle_def *d, const char *who, char *err,
+                               size_t errlen);
+
 /* the tip roll angle psi(t), rad, for the given def and roll schedule (may be
  * NULL with nroll = 0: psi = 0 plus spin) */
 double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
