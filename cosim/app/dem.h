@@ -9,6 +9,8 @@
 #ifndef BW_DEM_H
 #define BW_DEM_H
 
+#include <signal.h>
+
 #include <cjson/cJSON.h>
 
 #include "media.h"
@@ -157,9 +159,10 @@ const char *bw_dem_liggghts(char *buf, size_t len);
 /* run the deck in dir (ranks > 1: through mpirun); progress on stderr from
  * LIGGGHTS' thermo lines (shown when stderr is a terminal or force); its
  * screen output goes to dir/liggghts.out. BW_EIO if it cannot start,
- * BW_ESOLVER if it fails (exit status, or interrupted: BW_EINTERRUPTED). */
+ * BW_ESOLVER if it fails (exit status). stop (may be NULL): when it becomes
+ * nonzero, LIGGGHTS is sent SIGTERM and the run returns BW_EINTERRUPTED. */
 bw_status bw_dem_run(const char *dir, const bw_dem_plan *p, int ranks, int progress,
-                     double *wall_s, char *err, size_t errlen);
+                     volatile sig_atomic_t *stop, double *wall_s, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -194,7 +194,7 @@ int bw_cmd_dem(const bw_cli_command *cmd, const bw_cli_opts *o) {
   double wall = 0;
   if (!parse_only) {
     bw_cli_graceful = 1;
-    st = bw_dem_run(dir, plan, ranks, o->progress, &wall, err, sizeof err);
+    st = bw_dem_run(dir, plan, ranks, o->progress, &bw_cli_stop, &wall, err, sizeof err);
     if (st != BW_OK) {
       free(plan), bw_mesh_free(&mesh);
       return fail(st, err);

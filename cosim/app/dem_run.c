@@ -12,7 +12,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cli.h"
 #include "dem.h"
 #include "output.h"
 
@@ -72,7 +71,7 @@ static void on_line(progress *g, const char *line) {
 }
 
 bw_status bw_dem_run(const char *dir, const bw_dem_plan *p, int ranks, int progress_force,
-                     double *wall_s, char *err, size_t errlen) {
+                     volatile sig_atomic_t *stop, double *wall_s, char *err, size_t errlen) {
   char exe[1024], mpi[1024];
   if (!bw_dem_liggghts(exe, sizeof exe))
     return bw_errorf(BW_EINPUT, err, errlen,
@@ -144,7 +143,7 @@ bw_status bw_dem_run(const char *dir, const bw_dem_plan *p, int ranks, int progr
     fputs(line, out);
     fflush(out); /* liggghts.out follows the run */
     on_line(&g, line);
-    if (bw_cli_stop && !interrupted) {
+    if (stop && *stop && !interrupted) {
       kill(pid, SIGTERM);
       interrupted = 1;
     }
