@@ -97,12 +97,14 @@ find_program(BW_MPIEXEC NAMES mpirun mpiexec)
 message(STATUS "burrow: MPI sweeps ${BURROW_MPI}")
 
 # ---- modules: dependencies point one way (DESIGN.md) ----
-#   core  <- media, engine  <- robot  <- cosim
+#   core  <- media, engine  <- robot  <- cosim  <- app
 add_subdirectory(core)
 add_subdirectory(media)
 add_subdirectory(engine)
 add_subdirectory(robot)
 add_subdirectory(cosim)
+# the application: scenario files, outputs, sweeps, DEM, paper, command line
+add_subdirectory(app)
 
 if(PROJECT_IS_TOP_LEVEL)
   enable_testing()

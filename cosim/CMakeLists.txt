@@ -13,6 +13,3 @@ target_include_directories(burrow_cosim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_cosim PUBLIC burrow_robot burrow_media burrow_engine burrow_core
                       PRIVATE burrow_flags PkgConfig::GSL m)
-
-# the application around it: scenario files, the command line, outputs
-add_subdirectory(app)

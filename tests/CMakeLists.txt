@@ -13,15 +13,12 @@ function(bw_add_test name)
 endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
-# tests of the application and of library internals name the private
-# headers they need explicitly
-set(BW_APP_DIR ${PROJECT_SOURCE_DIR}/cosim/app)
-bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_app)
-target_include_directories(test_scenario PRIVATE ${BW_APP_DIR})
-bw_add_test(test_vtk SOURCES test_vtk.c LIBS burrow_app)
-target_include_directories(test_vtk PRIVATE ${BW_APP_DIR})
-bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_app)
-target_include_directories(test_cosim PRIVATE ${BW_APP_DIR} ${PROJECT_SOURCE_DIR}/cosim)
+# tests of the application link the app target they test; tests of library
+# or module internals name the private headers they need explicitly
+bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_app_scenario)
+bw_add_test(test_vtk SOURCES test_vtk.c LIBS burrow_app_output)
+bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_app_sweep burrow_app_output)
+target_include_directories(test_cosim PRIVATE ${PROJECT_SOURCE_DIR}/app/sweep ${PROJECT_SOURCE_DIR}/cosim)
 # the loop from a def built in C: the library alone, no scenario file
 bw_add_test(test_cosim_def SOURCES test_cosim_def.c LIBS burrow_cosim)
 
@@ -42,8 +39,7 @@ bw_add_test(test_engine_threads SOURCES test_engine_threads.c LIBS burrow_engine
 bw_add_test(test_engine_failure SOURCES test_engine_failure.c LIBS burrow_engine OpenMP::OpenMP_C)
 set_tests_properties(test_engine_failure PROPERTIES ENVIRONMENT
   "ASAN_OPTIONS=detect_leaks=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_ode_failure.supp")
-bw_add_test(test_coupling SOURCES test_coupling.c LIBS burrow_app OpenMP::OpenMP_C)
-target_include_directories(test_coupling PRIVATE ${BW_APP_DIR})
+bw_add_test(test_coupling SOURCES test_coupling.c LIBS burrow_app_scenario OpenMP::OpenMP_C)
 bw_add_test(test_robot_check1d_rear SOURCES test_robot_check1d.c LIBS burrow_robot)
 target_compile_definitions(test_robot_check1d_rear PRIVATE BW_CHECK1D_SIDE=0)
 bw_add_test(test_robot_check1d_front SOURCES test_robot_check1d.c LIBS burrow_robot)
@@ -51,10 +47,8 @@ target_compile_definitions(test_robot_check1d_front PRIVATE BW_CHECK1D_SIDE=1)
 bw_add_test(test_robot SOURCES test_robot.c LIBS burrow_robot OpenMP::OpenMP_C)
 bw_add_test(test_thrust SOURCES test_thrust.c LIBS burrow_robot)
 bw_add_test(test_steer SOURCES test_steer.c LIBS burrow_cosim PkgConfig::GSL)
-bw_add_test(test_steer3d SOURCES test_steer3d.c LIBS burrow_app PkgConfig::GSL)
-target_include_directories(test_steer3d PRIVATE ${BW_APP_DIR})
-bw_add_test(test_spin3d SOURCES test_spin3d.c LIBS burrow_app)
-target_include_directories(test_spin3d PRIVATE ${BW_APP_DIR})
+bw_add_test(test_steer3d SOURCES test_steer3d.c LIBS burrow_app_scenario PkgConfig::GSL)
+bw_add_test(test_spin3d SOURCES test_spin3d.c LIBS burrow_app_scenario)
 
 # sweeps past one process: shards and merges, resume records (always), and
 # the same sweep over 2 and 3 MPI ranks with kills (when MPI is built in)
@@ -70,8 +64,7 @@ if(BURROW_MPI)
   set_tests_properties(sweep_mpi PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1" RUN_SERIAL ON)
 endif()
 # burrow compare in 3D: path errors, the needle fit, a short co-simulation
-bw_add_test(test_compare3d SOURCES test_compare3d.c LIBS burrow_app)
-target_include_directories(test_compare3d PRIVATE ${BW_APP_DIR})
+bw_add_test(test_compare3d SOURCES test_compare3d.c LIBS burrow_app_scenario)
 
 # fuzzing: the harnesses of tests/fuzz built with clang in their own build
 # directory and run ~20 s each (skipped when clang is not installed)
@@ -94,7 +87,6 @@ endif()
 # the DEM reference: the body, the deck, the readers (a checked-in LIGGGHTS
 # run in tests/data/dem); the tiny-bed smoke run needs liggghts (skipped
 # without it: exit 77)
-bw_add_test(test_dem SOURCES test_dem.c LIBS burrow_app)
-target_include_directories(test_dem PRIVATE ${BW_APP_DIR})
+bw_add_test(test_dem SOURCES test_dem.c LIBS burrow_app_dem)
 add_test(NAME dem_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_smoke.sh $<TARGET_FILE:burrow>)
 set_tests_properties(dem_smoke PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

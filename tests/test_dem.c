@@ -16,7 +16,6 @@
 #include <unistd.h>
 
 #include "dem.h"
-#include "dem_internal.h"
 #include "scenario.h"
 #include "spec_defs.h"
 

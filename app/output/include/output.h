@@ -1,0 +1,89 @@
+/* app/output/include/output.h — result files: CSV with a units header, JSON, PNG plots,
+ * progress on a terminal. Every file is written under a temporary name and
+ * renamed when complete. */
+#ifndef BW_OUTPUT_H
+#define BW_OUTPUT_H
+
+#include <cjson/cJSON.h>
+#include <stddef.h>
+
+#include "core.h"
+#include "scenario.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* join dir and name into buf */
+void bw_path_join(char *buf, size_t len, const char *dir, const char *name);
+
+/* write a cJSON tree (pretty-printed, trailing newline) atomically */
+bw_status bw_json_write(const cJSON *root, const char *path, char *err, size_t errlen);
+
+/* the full resolved scenario as a JSON object {section: {key: value}} */
+cJSON *bw_spec_to_json(const bw_spec *s);
+
+/* add a number; non-finite values become null (JSON has no NaN) */
+cJSON *bw_json_num(cJSON *obj, const char *name, double v);
+
+/* ---- plots (PLplot, pngcairo). Not thread-safe: plot from one thread. ---- */
+typedef struct {
+  const double *x, *y; /* n points */
+  int n;
+  const char *label;   /* legend text (NULL = no legend entry) */
+  int color;           /* PLplot cmap0 index: 1 red, 3 green, 9 blue, 15 black ... */
+  int style;           /* 0 line, 1 points, 2 dashed line */
+} bw_series;
+
+typedef struct {
+  const char *title, *xlabel, *ylabel;
+  int equal_aspect;    /* 1: same scale on both axes (paths) */
+  int width_px, height_px; /* 0 = 900 x 650 */
+} bw_plot_def;
+
+/* one panel of line series */
+bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series *s, int ns,
+                        char *err, size_t errlen);
+
+/* a line series in 3D (x, y, z: n points each) */
+typedef struct {
+  const double *x, *y, *z;
+  int n;
+  const char *label;
+  int color, style;    /* as bw_series (style 1 is drawn as a line) */
+} bw_series3;
+
+/* one 3D perspective panel (PLplot plw3d, plline3): the series in a cube of
+ * equal scale on the three axes, seen from altitude alt_deg and azimuth
+ * az_deg, each start marked */
+bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zlabel,
+                          const bw_series3 *s, int ns, double alt_deg, double az_deg, char *err,
+                          size_t errlen);
+
+/* filled contour map of z (nx x ny, z[i * ny + j] at x[i], y[j]) on a
+ * diverging blue-white-red scale centred at 0, the zero contour drawn, and
+ * points with mark[i * ny + j] = 1 (stuck) or 2 (diverged) shown as symbols
+ * (mark may be NULL); non-finite z are left blank */
+bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, int nx,
+                      const double *y, int ny, const double *z, const unsigned char *mark,
+                      const char *zlabel, char *err, size_t errlen);
+
+/* ---- progress on stderr ---- */
+typedef struct {
+  double total;      /* simulated seconds (or points) to do */
+  double start_wall; /* wall clock at start, s */
+  double last_wall;  /* last redraw */
+  int enabled;       /* terminal, or forced */
+  int shown;         /* something was drawn (needs a final newline) */
+  const char *unit;  /* "s" or "points" */
+} bw_progress;
+
+/* enabled when stderr is a terminal or force; shows nothing for the first 2 s */
+void bw_progress_begin(bw_progress *p, double total, const char *unit, int force);
+void bw_progress_update(bw_progress *p, double done);
+void bw_progress_end(bw_progress *p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

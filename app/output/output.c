@@ -1,0 +1,376 @@
+/* app/output/output.c — JSON, plots and progress */
+#define _POSIX_C_SOURCE 200809L
+#include "output.h"
+
+#include <math.h>
+#include <plplot/plplot.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+void bw_path_join(char *buf, size_t len, const char *dir, const char *name) {
+  if (!dir || !*dir)
+    snprintf(buf, len, "%s", name);
+  else
+    snprintf(buf, len, "%s/%s", dir, name);
+}
+
+bw_status bw_json_write(const cJSON *root, const char *path, char *err, size_t errlen) {
+  char *text = cJSON_Print(root);
+  if (!text) return bw_errorf(BW_ENOMEM, err, errlen, "%s: out of memory printing JSON", path);
+  size_t n = strlen(text);
+  bw_outfile f;
+  bw_status st = bw_outfile_open(&f, path, err, errlen);
+  if (st == BW_OK) {
+    fwrite(text, 1, n, f.fp);
+    fputc('\n', f.fp);
+    st = bw_outfile_commit(&f, err, errlen);
+  }
+  cJSON_free(text);
+  return st;
+}
+
+cJSON *bw_json_num(cJSON *obj, const char *name, double v) {
+  return isfinite(v) ? cJSON_AddNumberToObject(obj, name, v) : cJSON_AddNullToObject(obj, name);
+}
+
+cJSON *bw_spec_to_json(const bw_spec *s) {
+  int n;
+  const bw_key *k = bw_keys(&n);
+  cJSON *root = cJSON_CreateObject(), *sec = NULL;
+  const char *cur = "";
+  for (int i = 0; i < n; ++i) {
+    if (strcmp(cur, k[i].section) != 0) {
+      cur = k[i].section;
+      sec = cJSON_AddObjectToObject(root, cur);
+    }
+    const void *p = (const char *)s + k[i].offset;
+    char buf[BW_STR_MAX];
+    switch (k[i].type) {
+    case BW_KEY_REAL: bw_json_num(sec, k[i].name, *(const double *)p); break;
+    case BW_KEY_INT: cJSON_AddNumberToObject(sec, k[i].name, *(const int *)p); break;
+    case BW_KEY_BOOL: cJSON_AddBoolToObject(sec, k[i].name, *(const int *)p); break;
+    case BW_KEY_VEC3: {
+      cJSON *a = cJSON_AddArrayToObject(sec, k[i].name);
+      for (int c = 0; c < 3; ++c) cJSON_AddItemToArray(a, cJSON_CreateNumber(((const double *)p)[c]));
+      break;
+    }
+    case BW_KEY_ENUM:
+    case BW_KEY_STRING:
+      bw_spec_format_key(s, i, buf, sizeof buf);
+      cJSON_AddStringToObject(sec, k[i].name, buf);
+      break;
+    }
+  }
+  /* obstacles: name -> {key: text} */
+  cJSON *obs = cJSON_AddObjectToObject(root, "obstacle");
+  k = bw_obstacle_keys(&n);
+  for (int j = 0; j < s->nobstacle; ++j) {
+    cJSON *o = cJSON_AddObjectToObject(obs, s->obstacle[j].name);
+    for (int i = 0; i < n; ++i) {
+      char buf[BW_STR_MAX];
+      bw_format_value(&k[i], (const char *)&s->obstacle[j] + k[i].offset, buf, sizeof buf);
+      cJSON_AddStringToObject(o, k[i].name, buf);
+    }
+  }
+  return root;
+}
+
+/* ---- plots ---- */
+
+/* start a PNG page on a white background with black text */
+static void page_begin(const char *tmp, const bw_plot_def *d) {
+  int w = d->width_px > 0 ? d->width_px : 900, h = d->height_px > 0 ? d->height_px : 650;
+  bw_outfile_track(tmp, 1);
+  plsdev("pngcairo");
+  plsfnam(tmp);
+  plspage(0, 0, w, h, 0, 0);
+  plscolbg(255, 255, 255);
+  plinit();
+  plscol0(15, 0, 0, 0);    /* index 15 (white by default) becomes black text */
+  plscol0(2, 230, 140, 0); /* yellow on white is unreadable: orange */
+  plcol0(15);
+  plschr(0, 0.85);
+}
+
+/* PLplot writes the file itself: render to a temporary, then rename */
+static bw_status page_end(const char *tmp, const char *path, char *err, size_t errlen) {
+  plend();
+  bw_outfile_track(tmp, 0);
+  if (access(tmp, F_OK) != 0) return bw_errorf(BW_EIO, err, errlen, "%s: plot not written", path);
+  if (rename(tmp, path) != 0) {
+    unlink(tmp);
+    return bw_errorf(BW_EIO, err, errlen, "%s: cannot rename plot", path);
+  }
+  return BW_OK;
+}
+
+static void tmp_name(char *tmp, size_t len, const char *path) {
+  snprintf(tmp, len, "%s.tmp.%ld", path, (long)getpid());
+}
+
+static void bounds(const double *v, int n, double *lo, double *hi) {
+  for (int i = 0; i < n; ++i) {
+    if (!isfinite(v[i])) continue;
+    if (v[i] < *lo) *lo = v[i];
+    if (v[i] > *hi) *hi = v[i];
+  }
+}
+
+static void pad(double *lo, double *hi) {
+  if (!(*lo <= *hi)) {
+    *lo = 0;
+    *hi = 1;
+  }
+  double span = *hi - *lo, mag = fmax(fabs(*lo), fabs(*hi));
+  /* a range at the rounding level of the values (a flat line) gets a visible one:
+   * PLplot would otherwise try to label it with ticks 1e-18 apart */
+  if (span <= 1e-9 * mag || span <= 1e-300) {
+    double mid = 0.5 * (*lo + *hi);
+    span = mag > 0 ? 0.1 * mag : 1.0;
+    *lo = mid - 0.5 * span;
+    *hi = mid + 0.5 * span;
+  }
+  *lo -= 0.04 * span;
+  *hi += 0.04 * span;
+}
+
+/* the legend of a panel's labelled series (top right, inside), if more than one */
+static void legend(const bw_series *s, int ns) {
+  PLINT opt[16], lcol[16], lsty[16], scol[16], snum[16];
+  PLFLT lw[16], ssc[16];
+  const char *text[16], *sym[16];
+  int nl = 0;
+  for (int i = 0; i < ns && nl < 16; ++i) {
+    if (s[i].n <= 0 || !s[i].label || ns < 2) continue;
+    opt[nl] = s[i].style == 1 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
+    lcol[nl] = s[i].color;
+    lsty[nl] = s[i].style == 2 ? 2 : 1;
+    lw[nl] = 1.6;
+    scol[nl] = s[i].color;
+    ssc[nl] = 1.0;
+    snum[nl] = 3;
+    sym[nl] = "#(210)";
+    text[nl] = s[i].label;
+    ++nl;
+  }
+  if (nl == 0) return;
+  PLFLT lwid, lhei;
+  PLINT tcol[16];
+  for (int i = 0; i < nl; ++i) tcol[i] = 15;
+  plcol0(15);
+  pllegend(&lwid, &lhei, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.9, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ssc, snum, sym);
+}
+
+bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series *s, int ns,
+                        char *err, size_t errlen) {
+  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+  for (int i = 0; i < ns; ++i) {
+    bounds(s[i].x, s[i].n, &xlo, &xhi);
+    bounds(s[i].y, s[i].n, &ylo, &yhi);
+  }
+  pad(&xlo, &xhi);
+  pad(&ylo, &yhi);
+  if (d->equal_aspect) {
+    /* a nearly straight path: widen the short side so the page keeps a usable
+     * height (PLplot refuses viewports thinner than its margins) */
+    double sx = xhi - xlo, sy = yhi - ylo, lo_ratio = 0.2;
+    if (sy < lo_ratio * sx) {
+      double mid = 0.5 * (ylo + yhi);
+      ylo = mid - 0.5 * lo_ratio * sx;
+      yhi = mid + 0.5 * lo_ratio * sx;
+    } else if (sx < lo_ratio * sy) {
+      double mid = 0.5 * (xlo + xhi);
+      xlo = mid - 0.5 * lo_ratio * sy;
+      xhi = mid + 0.5 * lo_ratio * sy;
+    }
+  }
+  char tmp[1200];
+  tmp_name(tmp, sizeof tmp, path);
+  page_begin(tmp, d);
+  pladv(0);
+  plvsta();
+  if (d->equal_aspect) {
+    plvpas(0.1, 0.95, 0.12, 0.9, (yhi - ylo) / (xhi - xlo));
+  } else {
+    plvpor(0.1, 0.95, 0.12, 0.9);
+  }
+  plwind(xlo, xhi, ylo, yhi);
+  plcol0(7);
+  plbox("g", 0, 0, "g", 0, 0);
+  plcol0(15);
+  plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+  pllab(d->xlabel, d->ylabel, d->title);
+  for (int i = 0; i < ns; ++i) {
+    if (s[i].n <= 0) continue;
+    plcol0(s[i].color);
+    if (s[i].style == 1) {
+      plstring(s[i].n, s[i].x, s[i].y, "#(210)");
+    } else {
+      pllsty(s[i].style == 2 ? 2 : 1);
+      plwidth(1.6);
+      plline(s[i].n, s[i].x, s[i].y);
+      pllsty(1);
+      plwidth(1.0);
+    }
+  }
+  legend(s, ns);
+  return page_end(tmp, path, err, errlen);
+}
+
+bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zlabel,
+                          const bw_series3 *s, int ns, double alt_deg, double az_deg, char *err,
+                          size_t errlen) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int i = 0; i < ns; ++i) {
+    bounds(s[i].x, s[i].n, &lo[0], &hi[0]);
+    bounds(s[i].y, s[i].n, &lo[1], &hi[1]);
+    bounds(s[i].z, s[i].n, &lo[2], &hi[2]);
+  }
+  /* the same scale on the three axes: a cube around the paths, so a turn
+   * looks as sharp as it is and a climb as steep */
+  double span = 0;
+  for (int k = 0; k < 3; ++k) {
+    pad(&lo[k], &hi[k]);
+    span = fmax(span, hi[k] - lo[k]);
+  }
+  for (int k = 0; k < 3; ++k) {
+    double mid = 0.5 * (lo[k] + hi[k]);
+    lo[k] = mid - 0.5 * span;
+    hi[k] = mid + 0.5 * span;
+  }
+  char tmp[1200];
+  tmp_name(tmp, sizeof tmp, path);
+  page_begin(tmp, d);
+  pladv(0);
+  plvpor(0.0, 1.0, 0.0, 0.92);
+  plwind(-1.0, 1.0, -0.9, 1.5);
+  plw3d(1.0, 1.0, 1.0, lo[0], hi[0], lo[1], hi[1], lo[2], hi[2], alt_deg, az_deg);
+  plcol0(15);
+  plbox3("bnstu", d->xlabel, 0, 0, "bnstu", d->ylabel, 0, 0, "bcdmnstuv", zlabel, 0, 0);
+  bw_series leg[16];
+  int nl = 0;
+  for (int i = 0; i < ns; ++i) {
+    if (s[i].n <= 0) continue;
+    plcol0(s[i].color);
+    pllsty(s[i].style == 2 ? 2 : 1);
+    plwidth(1.6);
+    plline3(s[i].n, s[i].x, s[i].y, s[i].z);
+    pllsty(1);
+    plwidth(1.0);
+    /* the start of each path marked */
+    plpoin3(1, s[i].x, s[i].y, s[i].z, 4);
+    if (nl < 16) leg[nl++] = (bw_series){s[i].x, s[i].y, s[i].n, s[i].label, s[i].color, s[i].style};
+  }
+  plvpor(0.1, 0.95, 0.12, 0.9);
+  legend(leg, nl);
+  plcol0(15);
+  plmtex("t", 1.0, 0.5, 0.5, d->title);
+  return page_end(tmp, path, err, errlen);
+}
+
+bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, int nx,
+                      const double *y, int ny, const double *z, const unsigned char *mark,
+                      const char *zlabel, char *err, size_t errlen) {
+  if (nx < 2 || ny < 2)
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: a map needs at least 2 x 2 points", path);
+  double zmax = 0;
+  for (int i = 0; i < nx * ny; ++i)
+    if (isfinite(z[i]) && fabs(z[i]) > zmax) zmax = fabs(z[i]);
+  if (zmax == 0) zmax = 1;
+  PLFLT **zz;
+  plAlloc2dGrid(&zz, nx, ny);
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) zz[i][j] = isfinite(z[i * ny + j]) ? z[i * ny + j] : NAN;
+  PLcGrid grid;
+  grid.xg = (PLFLT *)x;
+  grid.yg = (PLFLT *)y;
+  grid.nx = nx;
+  grid.ny = ny;
+  grid.zg = NULL;
+  enum { NLEV = 21 };
+  PLFLT lev[NLEV];
+  for (int i = 0; i < NLEV; ++i) lev[i] = -zmax + 2 * zmax * i / (NLEV - 1);
+
+  char tmp[1200];
+  tmp_name(tmp, sizeof tmp, path);
+  page_begin(tmp, d);
+  PLFLT pos[3] = {0, 0.5, 1}, r[3] = {0.1, 1, 0.8}, g[3] = {0.2, 1, 0.1}, b[3] = {0.8, 1, 0.1};
+  plscmap1l(1, 3, pos, r, g, b, NULL);
+  pladv(0);
+  plvpor(0.1, 0.8, 0.12, 0.9);
+  plwind(x[0], x[nx - 1], y[0], y[ny - 1]);
+  plshades((const PLFLT *const *)zz, nx, ny, NULL, x[0], x[nx - 1], y[0], y[ny - 1], lev, NLEV,
+           0.0, 0, 0.0, plfill, 1, pltr1, &grid);
+  plcol0(15);
+  plwidth(2.0);
+  PLFLT zero[1] = {0};
+  plcont((const PLFLT *const *)zz, nx, ny, 1, nx, 1, ny, zero, 1, pltr1, &grid);
+  plwidth(1.0);
+  if (mark) {
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < ny; ++j) {
+        if (!mark[i * ny + j]) continue;
+        PLFLT px = x[i], py = y[j];
+        plcol0(mark[i * ny + j] == 2 ? 15 : 7);
+        plstring(1, &px, &py, mark[i * ny + j] == 2 ? "#(228)" : "#(210)");
+      }
+  }
+  plcol0(15);
+  plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+  pllab(d->xlabel, d->ylabel, d->title);
+  /* colour bar */
+  PLFLT cw, ch;
+  PLINT lab_opts[1] = {PL_COLORBAR_LABEL_RIGHT};
+  const char *labels[1] = {zlabel ? zlabel : ""};
+  PLINT axis_opts_n = 1;
+  const char *axis_opts[1] = {"bcvtm"};
+  PLFLT ticks[1] = {0};
+  PLINT subticks[1] = {0};
+  PLINT nvals[1] = {NLEV};
+  const PLFLT *vals[1] = {lev};
+  plcolorbar(&cw, &ch, PL_COLORBAR_SHADE | PL_COLORBAR_SHADE_LABEL, PL_POSITION_RIGHT, 0.03, 0.0,
+             0.04, 0.78, 0, 15, 1, 0.0, 0.0, 0, 1.0, 1, lab_opts, labels, axis_opts_n, axis_opts,
+             ticks, subticks, nvals, vals);
+  plFree2dGrid(zz, nx, ny);
+  return page_end(tmp, path, err, errlen);
+}
+
+/* ---- progress ---- */
+
+void bw_progress_begin(bw_progress *p, double total, const char *unit, int force) {
+  memset(p, 0, sizeof *p);
+  p->total = total;
+  p->unit = unit;
+  p->start_wall = p->last_wall = bw_wall_time();
+  p->enabled = force || isatty(STDERR_FILENO);
+}
+
+void bw_progress_update(bw_progress *p, double done) {
+  if (!p->enabled) return;
+  double now = bw_wall_time();
+  if (now - p->start_wall < 2.0 || now - p->last_wall < 0.2) return;
+  p->last_wall = now;
+  double frac = p->total > 0 ? done / p->total : 1.0;
+  if (frac > 1) frac = 1;
+  double el = now - p->start_wall, eta = frac > 0 ? el * (1 - frac) / frac : 0;
+  char bar[31];
+  int fill = (int)(frac * 30);
+  for (int i = 0; i < 30; ++i) bar[i] = i < fill ? '#' : '.';
+  bar[30] = '\0';
+  if (strcmp(p->unit, "s") == 0)
+    fprintf(stderr, "\r[%s] %5.1f%%  t = %.2f / %.2f s  realtime x%.2f  ETA %.0f s   ", bar,
+            100 * frac, done, p->total, el > 0 ? done / el : 0.0, eta);
+  else
+    fprintf(stderr, "\r[%s] %5.1f%%  %.0f / %.0f %s  ETA %.0f s   ", bar, 100 * frac, done,
+            p->total, p->unit, eta);
+  fflush(stderr);
+  p->shown = 1;
+}
+
+void bw_progress_end(bw_progress *p) {
+  if (p->shown) fputc('\n', stderr);
+  p->shown = 0;
+}

@@ -1,0 +1,265 @@
+/* app/output/run_files.c — a run's files: trajectory.csv, summary.json and the
+ * plots, written the same way whichever model made the run */
+#define _POSIX_C_SOURCE 200809L
+#include "run_files.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "output.h"
+#include "spec_defs.h"
+
+static bw_status write_trajectory(const char *path, const bw_traj *t, char *err, size_t errlen) {
+  bw_outfile f;
+  bw_status st = bw_outfile_open(&f, path, err, errlen);
+  if (st != BW_OK) return st;
+  fputs("t_s,x_m,y_m,z_m,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,s_rel_m,v_axial_m_s,state,"
+        "f_solenoid_n,psi_deg\n",
+        f.fp);
+  for (int i = 0; i < t->n; ++i) {
+    const double *p = &t->pos[3 * i], *q = &t->quat[4 * i], *r = &t->rpy[3 * i];
+    fprintf(f.fp, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g\n",
+            t->t[i], p[0], p[1], p[2], q[0], q[1], q[2], q[3], r[0] / BW_DEG, r[1] / BW_DEG, r[2] / BW_DEG,
+            t->s_rel[i], t->v_axial[i], t->state[i], t->f_solenoid[i], t->psi[i] / BW_DEG);
+  }
+  return bw_outfile_commit(&f, err, errlen);
+}
+
+static int sample_finite(const bw_traj *t, int i) {
+  double v[16] = {t->t[i],         t->pos[3 * i],     t->pos[3 * i + 1], t->pos[3 * i + 2],
+                  t->quat[4 * i],  t->quat[4 * i + 1], t->quat[4 * i + 2], t->quat[4 * i + 3],
+                  t->rpy[3 * i],   t->rpy[3 * i + 1], t->rpy[3 * i + 2], t->s_rel[i],
+                  t->v_axial[i],   t->f_solenoid[i],  t->psi[i],         0.0};
+  for (int k = 0; k < 16; ++k)
+    if (!isfinite(v[k])) return 0;
+  return 1;
+}
+
+bw_status bw_traj_check_finite(bw_traj *t, bw_run_summary *sum, const char *what, char *err,
+                               size_t errlen) {
+  int i = 0;
+  while (i < t->n && sample_finite(t, i)) ++i;
+  if (i == t->n) return BW_OK;
+  double at = t->t[i];
+  t->n = i;
+  bw_status st = bw_errorf(BW_EDIVERGED, err, errlen,
+                           "diverged at t = %.9g s (sample %d): %s gave a non-finite position, "
+                           "orientation or velocity; the files hold the %d samples before it",
+                           at, i, what, i);
+  if (sum) {
+    sum->diverged = 1;
+    snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err ? err : "diverged");
+  }
+  return st;
+}
+
+const char *bw_run_status_name(const bw_run_summary *sum) {
+  return sum->diverged      ? "diverged"
+         : sum->interrupted ? "interrupted"
+         : sum->stopped     ? "stopped"
+                            : "completed";
+}
+
+double bw_run_stopped_at(const bw_traj *t) { return t && t->n > 0 ? t->t[t->n - 1] : 0.0; }
+
+static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summary *sum) {
+  char name[256];
+  bw_spec_name(s, name, sizeof name);
+  cJSON *root = cJSON_CreateObject();
+  cJSON_AddStringToObject(root, "model", sum->model);
+  cJSON_AddStringToObject(root, "scenario", name);
+  /* completed, diverged, interrupted or stopped (left the sand or the
+   * container); the trajectory ends at stopped_at_s (duration_s is what was
+   * asked for) */
+  cJSON_AddStringToObject(root, "status", bw_run_status_name(sum));
+  bw_json_num(root, "stopped_at_s", bw_run_stopped_at(t));
+  bw_json_num(root, "duration_s", sum->duration_s);
+  bw_json_num(root, "net_displacement_m", sum->net_displacement_m);
+  bw_json_num(root, "mean_axial_speed_m_s", sum->mean_axial_speed_m_s);
+  bw_json_num(root, "path_length_m", sum->path_length_m);
+  bw_json_num(root, "chord_m", sum->chord_m);
+  cJSON *segs = cJSON_AddArrayToObject(root, "segments");
+  for (int i = 0; i < sum->nseg; ++i) {
+    const bw_segment *g = &sum->seg[i];
+    cJSON *o = cJSON_CreateObject();
+    bw_json_num(o, "start_s", g->t0_s);
+    bw_json_num(o, "end_s", g->t1_s);
+    bw_json_num(o, "psi_deg", g->psi_deg);
+    bw_json_num(o, "radius_m", g->radius_m);
+    bw_json_num(o, "effective_phi0_deg", g->phi0_deg);
+    bw_json_num(o, "fit_rms_m", g->rms_m);
+    cJSON_AddNumberToObject(o, "samples", g->npoints);
+    cJSON_AddItemToArray(segs, o);
+  }
+  cJSON *fp = cJSON_AddArrayToObject(root, "final_position_m");
+  cJSON *fr = cJSON_AddArrayToObject(root, "final_rpy_deg");
+  for (int k = 0; k < 3; ++k) {
+    cJSON_AddItemToArray(fp, cJSON_CreateNumber(sum->final_position_m[k]));
+    cJSON_AddItemToArray(fr, cJSON_CreateNumber(sum->final_rpy_deg[k]));
+  }
+  bw_json_num(root, "depth_change_m", sum->depth_change_m);
+  bw_json_num(root, "disturbed_volume_m3", sum->disturbed_volume_m3);
+  bw_json_num(root, "wall_time_s", sum->wall_time_s);
+  bw_json_num(root, "realtime_factor", sum->realtime_factor);
+  cJSON_AddNumberToObject(root, "steps", (double)sum->steps);
+  cJSON_AddBoolToObject(root, "diverged", sum->diverged);
+  if (sum->diverged) cJSON_AddStringToObject(root, "diverged_message", sum->diverged_msg);
+  cJSON_AddBoolToObject(root, "stopped", sum->stopped);
+  if (sum->stopped) cJSON_AddStringToObject(root, "stop_message", sum->stop_msg);
+  cJSON *w = cJSON_AddObjectToObject(root, "warnings");
+  for (int k = 0; k < BW_WARN_COUNT; ++k) {
+    const bw_warning_stat *ws = &sum->warning[k];
+    cJSON *o = cJSON_AddObjectToObject(w, bw_warning_name((bw_warning)k));
+    cJSON_AddNumberToObject(o, "count", (double)ws->count);
+    if (ws->count > 0) {
+      bw_json_num(o, "first_time_s", ws->first_t_s);
+      cJSON_AddStringToObject(o, "first", ws->first);
+    }
+  }
+  bw_json_num(root, "axial_resistance_fwd_n", sum->drag_fwd_n);
+  bw_json_num(root, "axial_resistance_back_n", sum->drag_back_n);
+  if (sum->weight_mode) {
+    cJSON *w = cJSON_AddObjectToObject(root, "steering");
+    cJSON_AddStringToObject(w, "weight", sum->weight_mode);
+    cJSON_AddStringToObject(w, "axial_resistance", sum->axial_mode ? sum->axial_mode : "");
+    /* time means over the steps in which the shell slid */
+    bw_json_num(w, "axial_resistance_pure_mean_n", sum->axial_pure_mean_n);
+    bw_json_num(w, "axial_resistance_twist_mean_n", sum->axial_twist_mean_n);
+  }
+  if (strcmp(sum->model, "reduced") == 0) {
+    cJSON *r = cJSON_AddObjectToObject(root, "reduced");
+    bw_json_num(r, "thrust_mean_velocity_m_s", sum->thrust_mean_velocity_m_s);
+    bw_json_num(r, "drag_fwd_n", sum->drag_fwd_n);
+    bw_json_num(r, "drag_back_n", sum->drag_back_n);
+    cJSON_AddStringToObject(r, "drag_source", sum->drag_source ? sum->drag_source : "");
+    cJSON_AddStringToObject(r, "stop_side", bw_thrust_stop_side_name((bw_thrust_stop_side)s->robot.stop_side));
+  }
+  cJSON_AddItemToObject(root, "resolved_scenario", bw_spec_to_json(s));
+  return root;
+}
+
+void bw_spec_path_points(const bw_spec *s, const bw_traj *t, double *x, double *y, double *z) {
+  const double px = bw_spec_path_point_x(s);
+  for (int i = 0; i < t->n; ++i) {
+    double p[3];
+    bw_traj_point(t, i, px, p);
+    x[i] = p[0], y[i] = p[1], z[i] = p[2];
+  }
+}
+
+bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
+                           const bw_traj *ov, int all_views, char *err, size_t errlen) {
+  char path[1200], file[256];
+  int n = t->n, m = ov ? ov->n : 0;
+  double *buf = malloc(sizeof(double) * (size_t)(3 * n + 3 * m + 8));
+  if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  double *x = buf, *y = x + n, *z = y + n, *ox = z + n, *oy = ox + m, *oz = oy + m;
+  bw_spec_path_points(s, t, x, y, z);
+  if (ov) bw_spec_path_points(s, ov, ox, oy, oz);
+  char title[300], name[200];
+  bw_spec_name(s, name, sizeof name);
+  /* the views: from above (x-y), from the side (x-z), and with all_views from
+   * the front (y-z, y along the abscissa, as seen from behind the start
+   * looking along +x) */
+  const struct {
+    const char *suffix, *what, *xlabel, *ylabel;
+    const double *h, *v, *oh, *ov; /* abscissa, ordinate: path, overlay */
+    int equal_aspect, surface;
+  } view[3] = {{"top", "seen from above", "x (m)", "y (m)", x, y, ox, oy, 1, 0},
+               {"side", "seen from the side (", "x (m)", "z (m)", x, z, ox, oz, 0, 1},
+               {"front", "seen from the front (y-z, ", "y (m)", "z (m)", y, z, oy, oz, 1, 1}};
+  bw_status st = BW_OK;
+  for (int k = 0; k < (all_views ? 3 : 2) && st == BW_OK; ++k) {
+    bw_series sr[2] = {{view[k].h, view[k].v, n, ov ? "3D co-simulation" : "path", 9, 0},
+                       {view[k].oh, view[k].ov, m, "reduced model", 1, 2}};
+    if (!view[k].surface)
+      snprintf(title, sizeof title, "%s: path %s", name, view[k].what);
+    else
+      snprintf(title, sizeof title, "%s: path %ssurface at z = %g m)", name, view[k].what,
+               s->medium.surface_z_m);
+    bw_plot_def d = {title, view[k].xlabel, view[k].ylabel, view[k].equal_aspect, 0, 0};
+    snprintf(file, sizeof file, "%s_%s.png", stem, view[k].suffix);
+    bw_path_join(path, sizeof path, dir, file);
+    st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
+  }
+  if (st == BW_OK && all_views) {
+    bw_series3 s3[2] = {{x, y, z, n, ov ? "3D co-simulation" : "path", 9, 0},
+                        {ox, oy, oz, m, "reduced model", 1, 2}};
+    snprintf(title, sizeof title, "%s: both paths in 3D (equal scales)", name);
+    bw_plot_def d3 = {title, "x (m)", "y (m)", 0, 900, 750};
+    snprintf(file, sizeof file, "%s_3d.png", stem);
+    bw_path_join(path, sizeof path, dir, file);
+    st = bw_plot_lines3d(path, &d3, "z (m)", s3, ov ? 2 : 1, 30.0, 210.0, err, errlen);
+  }
+  free(buf);
+  return st;
+}
+
+static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t,
+                             const bw_traj *ov, char *err, size_t errlen) {
+  char path[1200], title[300], name[200];
+  int n = t->n;
+  bw_spec_name(s, name, sizeof name);
+  bw_status st = bw_run_plot_paths(dir, "path", s, t, ov, 0, err, errlen);
+  double *buf = malloc(sizeof(double) * (size_t)(4 * n + 8));
+  if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  double *x = buf, *y = x + n, *z = y + n, *w = z + n;
+  if (st == BW_OK) {
+    /* axial displacement: the integral of the shell's axial velocity */
+    w[0] = 0;
+    for (int i = 1; i < n; ++i) w[i] = w[i - 1] + 0.5 * (t->v_axial[i] + t->v_axial[i - 1]) * (t->t[i] - t->t[i - 1]);
+    for (int i = 0; i < n; ++i) w[i] *= 1e3;
+    bw_series sa = {t->t, w, n, NULL, 9, 0};
+    snprintf(title, sizeof title, "%s: axial displacement of the shell", name);
+    bw_plot_def da = {title, "t (s)", "displacement along the axis (mm)", 0, 0, 0};
+    bw_path_join(path, sizeof path, dir, "axial.png");
+    st = bw_plot_lines(path, &da, &sa, 1, err, errlen);
+  }
+  if (st == BW_OK && n > 1) {
+    /* the inner mass over the last three cycles */
+    double tend = t->t[n - 1], t0 = tend - 3.0 / s->actuator.freq_hz;
+    int i0 = 0;
+    while (i0 < n - 1 && t->t[i0] < t0) ++i0;
+    int k = n - i0;
+    for (int i = 0; i < k; ++i) {
+      x[i] = t->t[i0 + i];
+      y[i] = 1e3 * t->s_rel[i0 + i];
+      z[i] = 1e3 * (w[i0 + i] - w[i0]) / 1e3;
+    }
+    bw_series si[2] = {{x, y, k, "inner mass relative to shell (mm)", 1, 0},
+                       {x, z, k, "shell axial displacement (mm)", 9, 0}};
+    snprintf(title, sizeof title, "%s: inner-mass motion, last 3 cycles", name);
+    bw_plot_def di = {title, "t (s)", "mm", 0, 0, 0};
+    bw_path_join(path, sizeof path, dir, "inner.png");
+    st = bw_plot_lines(path, &di, si, 2, err, errlen);
+  }
+  free(buf);
+  return st;
+}
+
+bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
+                       const bw_run_summary *sum, const bw_traj *overlay, char *err,
+                       size_t errlen) {
+  char path[1200];
+  bw_path_join(path, sizeof path, dir, "trajectory.csv");
+  bw_status st = write_trajectory(path, t, err, errlen);
+  if (st != BW_OK) return st;
+  cJSON *root = summary_json(s, t, sum);
+  bw_path_join(path, sizeof path, dir, "summary.json");
+  st = bw_json_write(root, path, err, errlen);
+  cJSON_Delete(root);
+  if (st != BW_OK) return st;
+  if (s->output.plots && t->n > 1) st = write_plots(dir, s, t, overlay, err, errlen);
+  return st;
+}
+
+void bw_run_print_warnings(const char *label, const bw_run_summary *sum) {
+  for (int k = 0; k < BW_WARN_COUNT; ++k) {
+    const bw_warning_stat *ws = &sum->warning[k];
+    if (ws->count == 0) continue;
+    fprintf(stderr, "burrow: warning: %s%s%s (%s: %ld in the run, counted in summary.json)\n",
+            label ? label : "", label ? ": " : "", ws->first, bw_warning_name((bw_warning)k),
+            ws->count);
+  }
+}

@@ -1,0 +1,156 @@
+/* app/scenario/include/spec_defs.h — the one translation from a resolved scenario to the
+ * libraries' def structs. It owns the mapping of a bad value back to its
+ * file:line and key (bw_spec_key_error); the libraries below never see a
+ * scenario. */
+#ifndef BW_SPEC_DEFS_H
+#define BW_SPEC_DEFS_H
+
+#include "cosim.h"
+#include "scenario.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* the solenoid of a scenario (actuator.*: F_max or volts through
+ * newtons_per_volt or volts_table, alpha_s, f, duty, saturation); its
+ * effective F_max is bw_solenoid_fmax */
+bw_status bw_spec_solenoid_def(const bw_spec *s, bw_solenoid_def *d, char *err, size_t errlen);
+
+/* shell and inner mass, kg: Table II's values under robot.masses, unless
+ * robot.shell_mass_kg / robot.inner_mass_kg are set */
+void bw_spec_masses(const bw_spec *s, double *shell_kg, double *inner_kg);
+
+/* the thrust model's parameters; f_fwd/f_back from reduced.* or the medium.
+ * *drag_source receives "scenario" or the medium law used (may be NULL) */
+bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
+                             char *err, size_t errlen);
+
+/* the medium of a scenario (medium.*, layers parsed from medium.layers) */
+bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errlen);
+
+/* the parametric robot's geometry (robot.*) */
+bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err, size_t errlen);
+
+/* a mesh as the medium sees it: an indexed triangle surface -> bw_mesh */
+bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
+                             size_t errlen);
+
+/* the robot's start pose: robot.start_position_m (unset: the axis robot.depth_m
+ * below the surface at x = y = 0, or with the container on at 10 mm from its
+ * rear wall) and robot.start_rpy_deg (R = Rz(yaw) Ry(pitch) Rx(roll), pitch > 0
+ * nose down, as everywhere) as a (w, x, y, z) quaternion */
+void bw_spec_start_pose(const bw_spec *s, double pos_m[3], double quat[4]);
+
+/* the whole robot surface the medium sees (shell, tip at psi = 0, fin; without
+ * the faces where shell and tip touch, bw_robot_facing_meshes) as one mesh in
+ * the body frame: robot.mesh (+ robot.tip_mesh) when set, else the parametric
+ * robot */
+bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen);
+
+/* the container walls of a scenario (container.*; the open top at the free
+ * surface, centred on x = y = 0) */
+void bw_spec_container(const bw_spec *s, bw_engine_container_def *c);
+
+/* create the scenario's [obstacle.NAME] sections as static obstacles in e;
+ * errors name the obstacle's section and line */
+bw_status bw_spec_add_obstacles(const bw_spec *s, bw_engine *e, char *err, size_t errlen);
+
+/* parse steering.schedule ("t:psi_deg, ...") into points (rad); with an empty
+ * schedule one point {0, roll_deg}. *n receives the count (<= cap). */
+bw_status bw_spec_roll_schedule(const bw_spec *s, bw_kin_point *pts, int cap, int *n, char *err,
+                                size_t errlen);
+
+/* the needle model of a scenario at forward speed speed_m_s; starts at
+ * (0, 0, -depth) heading +x */
+bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *d, char *err,
+                             size_t errlen);
+
+/* the robot of a scenario's 3D run (robot.*, actuator.*, steering.*, the
+ * initial pose robot.depth_m below the surface along +x, cosim.mesh_edge_m,
+ * cosim.check_1d with the reduced model's drag); mesh paths point into s */
+bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t errlen);
+
+/* a scenario's co-simulation def and the storage its pointers point into
+ * (obstacle defs, hull points; mesh paths point into the bw_spec, which must
+ * outlive it). Not to be copied: def.obstacle points into the struct. */
+typedef struct {
+  bw_cosim_def def;
+  bw_engine_obstacle_def obstacle[BW_MAX_OBSTACLES];
+  double points_m[BW_MAX_OBSTACLES][3 * 256];
+} bw_spec_cosim;
+
+/* the translation: bw_spec_validate, then every def of the 3D run */
+bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_t errlen);
+
+/* translate s and create the co-simulation; a def part the library refuses is
+ * reported against the scenario key that set it */
+bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
+/* the same for a co-simulation that is not run, only evaluated at its start
+ * pose (the turn table's rows): the budget of that pose alone, no samples and
+ * no snapshot warning */
+bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
+
+/* memory this process may use for a run: 3/4 of physical memory (or of
+ * RLIMIT_AS when lower), bytes */
+double bw_memory_budget_bytes(void);
+/* a 3D run's needs, estimated from its keys before anything is allocated
+ * (voxels of the disturbed map, robot facets, samples): BW_EINPUT naming
+ * the key when they cannot fit or cannot mean anything (a voxel wider than
+ * the robot, a map too small to reach it); a warning on stderr when the
+ * snapshots will write more than 5 GB. run 0: a co-simulation only evaluated
+ * at its start pose (no samples, no snapshots counted or warned about).
+ * Called by bw_spec_cosim_create (run 1) and bw_spec_cosim_create_pose (0). */
+bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errlen);
+
+/* The turn table of the tabulated needle model (reduced.kinematics = table,
+ * docs/reduced-models.md): the co-simulation's quasi-static steering balance,
+ * forward motion, at the start pose with the tip held at psi = 0, step, ...
+ * below 360 deg (reduced.table_step_deg), one bw_cosim per row, as
+ * bw_cosim_steer_row gives it, and the speed at each roll: the thrust model
+ * over the run's cycles with the co-simulation's axial resistance at that roll
+ * (unless reduced.drag_* set it), relative to the one at the start's roll (the
+ * schedule's first). rft only (else the key error names medium.law). *n rows,
+ * at most cap. */
+#define BW_SPEC_TABLE_MAX 360
+bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, int *n, char *err,
+                             size_t errlen);
+
+/* the scenario's needle def (bw_spec_needle_def) with its turn table when
+ * reduced.kinematics = table (rows: storage for BW_SPEC_TABLE_MAX, which
+ * d->table then points into), reduced.table_scale */
+bw_status bw_spec_needle_def_tab(const bw_spec *s, double speed_m_s, bw_needle_def *d,
+                                 bw_needle_twist *rows, char *err, size_t errlen);
+
+/* the material point of the robot every path is compared and plotted at: the
+ * nose, robot.length_m ahead of the shell origin (the rear face centre) on the
+ * axis (docs/outputs.md) */
+double bw_spec_path_point_x(const bw_spec *s);
+#define BW_PATH_POINT_NAME "nose"
+
+/* a scenario's reduced pipeline def and the storage of its roll schedule and
+ * turn table (not to be copied: def.roll, def.needle.table point into the
+ * struct) */
+typedef struct {
+  bw_reduced_def def;
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+  bw_needle_twist table[BW_SPEC_TABLE_MAX];
+} bw_spec_reduced;
+
+bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen);
+
+/* the reduced pipeline of a scenario (bw_reduced_run on bw_spec_reduced_def);
+ * stop: NULL or a flag (the command line's Ctrl-C flag, a sweep's) that ends
+ * the run with BW_EINTERRUPTED once set */
+bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_traj *traj,
+                              bw_run_summary *sum, char *err, size_t errlen);
+
+/* bw_run_fit_segments with the scenario's roll schedule, spin and
+ * robot.constraint_length_m */
+bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
+                               size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

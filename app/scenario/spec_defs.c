@@ -1,0 +1,777 @@
+/* app/scenario/spec_defs.c — the one scenario -> defs translation (spec_defs.h) */
+#define _POSIX_C_SOURCE 200809L
+#include "spec_defs.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+
+
+void bw_spec_masses(const bw_spec *s, double *shell_kg, double *inner_kg) {
+  /* robot.masses picks Table II's values; a key set explicitly wins */
+  bw_thrust_paper_masses((bw_thrust_masses)s->robot.masses, shell_kg, inner_kg);
+  if (s->set[bw_key_find("robot", "shell_mass_kg")]) *shell_kg = s->robot.shell_mass_kg;
+  if (s->set[bw_key_find("robot", "inner_mass_kg")]) *inner_kg = s->robot.inner_mass_kg;
+}
+
+bw_status bw_spec_solenoid_def(const bw_spec *s, bw_solenoid_def *d, char *err, size_t errlen) {
+  *d = bw_solenoid_default();
+  d->fmax_n = s->actuator.fmax_n;
+  d->coeff_n_m = s->actuator.solenoid_coeff_n_m;
+  d->freq_hz = s->actuator.freq_hz;
+  d->duty = s->actuator.duty;
+  d->saturate = s->actuator.saturate;
+  d->softening = s->actuator.eq7_sign ? 1 : 0;
+  d->volts = s->actuator.volts;
+  d->newtons_per_volt = s->actuator.newtons_per_volt;
+  /* volts_table: "V:N, V:N, ..." */
+  const char *p = s->actuator.volts_table;
+  while (*p) {
+    while (isspace((unsigned char)*p) || *p == ',') ++p;
+    if (!*p) break;
+    if (d->table_n == BW_SOLENOID_TABLE_MAX)
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen, "at most %d points",
+                               BW_SOLENOID_TABLE_MAX);
+    char *end;
+    double v = strtod(p, &end);
+    if (end == p || *end != ':')
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "point %d: expected \"volts:newtons\"", d->table_n + 1);
+    p = end + 1;
+    double f = strtod(p, &end);
+    if (end == p)
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "point %d: expected \"volts:newtons\"", d->table_n + 1);
+    p = end;
+    while (isspace((unsigned char)*p)) ++p;
+    if (*p && *p != ',')
+      return bw_spec_key_error(s, "actuator", "volts_table", err, errlen,
+                               "expected ',' between points (after point %d)", d->table_n + 1);
+    d->table_volts[d->table_n] = v;
+    d->table_fmax_n[d->table_n] = f;
+    ++d->table_n;
+  }
+  char msg[512];
+  if (bw_solenoid_check(d, msg, sizeof msg) != BW_OK)
+    return bw_spec_key_error(s, "actuator", d->table_n ? "volts_table" : "volts", err, errlen, "%s",
+                             msg);
+  return BW_OK;
+}
+
+/* the rft axial resistance of the robot (shell + tip as the medium sees them,
+ * cosim.mesh_edge_m) at its start pose: forward and backward, N */
+/* R = Rz(yaw) Ry(pitch) Rx(roll) (rpy in deg) as a (w, x, y, z) quaternion */
+static void rpy_quat(const double rpy_deg[3], double q[4]) {
+  double r = 0.5 * rpy_deg[0] * BW_DEG, p = 0.5 * rpy_deg[1] * BW_DEG,
+         y = 0.5 * rpy_deg[2] * BW_DEG;
+  q[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
+  q[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
+  q[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
+  q[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
+}
+
+static bw_status spec_rft_axial(const bw_spec *s, double *fwd, double *back, char *err,
+                                size_t errlen) {
+  bw_spec m = *s;
+  m.robot.mesh_edge_m = s->cosim.mesh_edge_m;
+  bw_medium med;
+  bw_status st = bw_spec_medium(s, &med, err, errlen);
+  if (st != BW_OK) return st;
+  bw_mesh mesh;
+  if ((st = bw_spec_robot_mesh(&m, &mesh, err, errlen)) != BW_OK) return st;
+  bw_medium_work w;
+  if ((st = bw_medium_work_init(&w, &mesh, err, errlen)) != BW_OK) {
+    bw_mesh_free(&mesh);
+    return st;
+  }
+  double pos[3], q[4];
+  bw_spec_start_pose(s, pos, q);
+  bw_pose pose;
+  st = bw_pose_from_quat(&pose, pos, q, err, errlen);
+  for (int sg = 0; sg < 2 && st == BW_OK; ++sg) {
+    bw_twist tw = {{0, 0, 0}, {0, 0, 0}};
+    for (int i = 0; i < 3; ++i) tw.v_m_s[i] = (sg ? -1.0 : 1.0) * pose.rot[3 * i];
+    bw_medium_result r;
+    st = bw_medium_eval(&med, &mesh, &w, &pose, &tw, pos, NULL, 0, NULL, &r, err, errlen);
+    double fa = r.force_n[0] * pose.rot[0] + r.force_n[1] * pose.rot[3] + r.force_n[2] * pose.rot[6];
+    if (st == BW_OK) *(sg ? back : fwd) = fmax(sg ? fa : -fa, 0.0);
+  }
+  bw_medium_work_free(&w);
+  bw_mesh_free(&mesh);
+  return st;
+}
+
+bw_status bw_spec_thrust_def(const bw_spec *s, bw_thrust_def *d, const char **drag_source,
+                             char *err, size_t errlen) {
+  *d = bw_thrust_default();
+  bw_spec_masses(s, &d->shell_mass_kg, &d->inner_mass_kg);
+  d->inner_friction = s->robot.inner_friction;
+  d->spring_n_m = s->robot.spring_n_m;
+  d->impact_spring_n_m = s->robot.impact_spring_n_m;
+  d->impact_gap_m = s->robot.impact_gap_m;
+  d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_THRUST_STOP_FRONT : BW_THRUST_STOP_REAR;
+  d->eq7_sign = s->actuator.eq7_sign ? BW_THRUST_EQ7_SOFTENING : BW_THRUST_EQ7_AS_PRINTED;
+  d->table = s->reduced.table_i ? BW_THRUST_TABLE_AS_PRINTED : BW_THRUST_TABLE_CONSISTENT;
+  bw_solenoid_def sol;
+  bw_status st = bw_spec_solenoid_def(s, &sol, err, errlen);
+  if (st != BW_OK) return st;
+  d->freq_hz = s->actuator.freq_hz;
+  d->fmax_n = bw_solenoid_fmax(&sol); /* the robot's solenoid: volts through its map or table */
+  d->duty = s->actuator.duty;
+  d->solenoid_coeff_n_m = s->actuator.solenoid_coeff_n_m;
+  d->saturate = s->actuator.saturate;
+  d->gravity_m_s2 = s->medium.gravity_m_s2;
+  /* the paper's f1: the medium law's axial resistance at the robot's depth */
+  double f1 = bw_thrust_cylinder_drag(s->medium.friction, s->medium.gamma,
+                                      s->medium.density_kg_m3, s->medium.gravity_m_s2,
+                                      s->robot.depth_m, s->robot.radius_m, s->robot.length_m);
+  const char *src = "paper law, buried flat-ended cylinder (closed form)";
+  double fb = f1;
+  if (s->medium.law == BW_LAW_RFT &&
+      (isnan(s->reduced.drag_fwd_n) || isnan(s->reduced.drag_back_n))) {
+    /* under rft: the co-simulation's axial resistance, the law on the robot's
+     * surface (as the medium sees it, at cosim.mesh_edge_m) at its start
+     * pose, moving along its axis each way */
+    bw_status st = spec_rft_axial(s, &f1, &fb, err, errlen);
+    if (st != BW_OK) return st;
+    src = "rft law on the robot's surface at its start pose (as the co-simulation)";
+  }
+  d->drag_fwd_n = isnan(s->reduced.drag_fwd_n) ? f1 : s->reduced.drag_fwd_n;
+  d->drag_back_n = isnan(s->reduced.drag_back_n) ? fb : s->reduced.drag_back_n;
+  if (!isnan(s->reduced.drag_fwd_n) || !isnan(s->reduced.drag_back_n)) src = "scenario (reduced.drag_*)";
+  if (drag_source) *drag_source = src;
+  if (d->duty >= 1.0)
+    return bw_spec_key_error(s, "actuator", "duty", err, errlen,
+                             "the thrust model needs a duty below 1 (a square wave with an off phase)");
+  return bw_thrust_validate(d, err, errlen);
+}
+
+bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errlen) {
+  bw_medium_def d = bw_medium_default();
+  /* medium.law's choices are listed in bw_medium_law order */
+  char law[32];
+  bw_spec_format_key(s, bw_key_find("medium", "law"), law, sizeof law);
+  bw_status st = bw_medium_law_parse(law, &d.law, err, errlen);
+  if (st != BW_OK) return st;
+  d.gravity_m_s2 = s->medium.gravity_m_s2;
+  d.surface_z_m = s->medium.surface_z_m;
+  d.density_kg_m3 = s->medium.density_kg_m3;
+  d.gamma = s->medium.gamma;
+  d.friction = s->medium.friction;
+  if (!isnan(s->medium.rft_zeta)) d.rft_zeta = s->medium.rft_zeta;
+  d.rft_weights = s->medium.rft_weights ? BW_RFT_FITTED : BW_RFT_SUPERPOSE;
+  d.rft_smooth_rad = s->medium.rft_smooth_deg * BW_DEG;
+  d.rft_alpha_y = s->medium.rft_alpha_y;
+  d.disturbed_factor = s->medium.disturbed_factor;
+  /* layers: "top_depth:density:gamma:friction:zeta, ..." */
+  const char *p = s->medium.layers;
+  while (*p) {
+    while (isspace((unsigned char)*p) || *p == ',') ++p;
+    if (!*p) break;
+    if (d.nlayer == BW_MEDIUM_MAX_LAYERS)
+      return bw_spec_key_error(s, "medium", "layers", err, errlen, "at most %d layers",
+                               BW_MEDIUM_MAX_LAYERS);
+    double v[5];
+    for (int k = 0; k < 5; ++k) {
+      char *end;
+      v[k] = strtod(p, &end);
+      if (end == p || !isfinite(v[k]))
+        return bw_spec_key_error(s, "medium", "layers", err, errlen,
+                                 "layer %d: expected top_depth:density:gamma:friction:zeta",
+                                 d.nlayer + 1);
+      p = end;
+      while (isspace((unsigned char)*p)) ++p;
+      if (k < 4) {
+        if (*p != ':')
+          return bw_spec_key_error(s, "medium", "layers", err, errlen,
+                                   "layer %d: expected 5 numbers separated by ':'", d.nlayer + 1);
+        ++p;
+      }
+    }
+    bw_medium_layer *L = &d.layer[d.nlayer++];
+    L->top_depth_m = v[0];
+    L->density_kg_m3 = v[1];
+    L->gamma = v[2];
+    L->friction = v[3];
+    L->rft_zeta = v[4];
+  }
+  char msg[1024];
+  st = bw_medium_init(m, &d, msg, sizeof msg);
+  if (st != BW_OK) {
+    /* the medium names its field ("medium.gravity_m_s2 = 0: ..."): blame that
+     * key when it is one; else the layers or the law */
+    const char *blame = d.nlayer ? "layers" : "law";
+    char field[64];
+    if (sscanf(msg, "medium.%63[a-z0-9_]", field) == 1 && bw_key_find("medium", field) >= 0)
+      blame = field;
+    return bw_spec_key_error(s, "medium", blame, err, errlen, "%s", msg);
+  }
+  return BW_OK;
+}
+
+bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err, size_t errlen) {
+  *g = bw_robot_geometry_default();
+  g->radius_m = s->robot.radius_m;
+  g->length_m = s->robot.length_m;
+  g->bevel_angle_rad = s->robot.bevel_deg * BW_DEG;
+  g->tip_collar_m = s->robot.tip_collar_m;
+  g->mesh_edge_m = s->robot.mesh_edge_m;
+  g->fin_length_m = s->robot.fin_length_m;
+  g->fin_width_m = s->robot.fin_width_m;
+  g->fin_thickness_m = s->robot.fin_thickness_m;
+  char msg[1024];
+  if (bw_robot_geometry_check(g, msg, sizeof msg) != BW_OK) {
+    /* blame the key behind the field the check names ("robot geometry:
+     * FIELD = ..."); a tip longer than the robot is the bevel's doing when
+     * the bevel alone is that long, else the collar's */
+    static const char *fields[][2] = {{"radius_m", "radius_m"},         {"length_m", "length_m"},
+                                      {"bevel_angle_rad", "bevel_deg"}, {"tip_collar_m", "tip_collar_m"},
+                                      {"mesh_edge_m", "mesh_edge_m"},   {"fin_length_m", "fin_length_m"},
+                                      {"fin_width_m", "fin_width_m"},   {"fin_thickness_m", "fin_thickness_m"}};
+    const char *blame = "length_m";
+    const char *f = strstr(msg, "robot geometry: ");
+    f = f ? f + strlen("robot geometry: ") : msg;
+    if (strncmp(f, "tip ", 4) == 0) {
+      bw_robot_dims dm = bw_robot_geometry_dims(g);
+      blame = dm.bevel_len_m >= g->length_m ? "bevel_deg" : "tip_collar_m";
+    } else {
+      for (size_t i = 0; i < sizeof fields / sizeof fields[0]; ++i) {
+        size_t l = strlen(fields[i][0]);
+        if (strncmp(f, fields[i][0], l) == 0 && f[l] == ' ') blame = fields[i][1];
+      }
+    }
+    return bw_spec_key_error(s, "robot", blame, err, errlen, "%s", msg);
+  }
+  return BW_OK;
+}
+
+bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
+                             size_t errlen) {
+  int nv = 0, nt = 0;
+  for (int i = 0; i < nparts; ++i) {
+    nv += parts[i].nvert;
+    nt += parts[i].ntri;
+  }
+  double *v = malloc(sizeof(double) * 3 * (size_t)(nv ? nv : 1));
+  int *t = malloc(sizeof(int) * 3 * (size_t)(nt ? nt : 1));
+  if (!v || !t) {
+    free(v), free(t);
+    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the mesh");
+  }
+  int ov = 0, ot = 0;
+  for (int i = 0; i < nparts; ++i) {
+    if (parts[i].nvert == 0) continue; /* an absent part (no fin) */
+    memcpy(v + 3 * ov, parts[i].vert, sizeof(double) * 3 * (size_t)parts[i].nvert);
+    for (int k = 0; k < 3 * parts[i].ntri; ++k) t[3 * ot + k] = parts[i].tri[k] + ov;
+    ov += parts[i].nvert;
+    ot += parts[i].ntri;
+  }
+  bw_status st = bw_mesh_from_triangles(v, nv, t, nt, out, err, errlen);
+  free(v), free(t);
+  return st;
+}
+
+/* shell and tip as the medium sees them (without the faces where they touch,
+ * bw_robot_facing_meshes), joined into one mesh; frees shell and tip */
+static bw_status join_facing(bw_mesh *shell, bw_mesh *tip, bw_mesh *out, char *err,
+                             size_t errlen) {
+  bw_mesh fs, ft;
+  bw_status st = bw_robot_facing_meshes(shell, tip, &fs, &ft, err, errlen);
+  bw_mesh_free(shell);
+  bw_mesh_free(tip);
+  if (st != BW_OK) return st;
+  bw_robot_surface parts[2] = {{fs.nvert, fs.vert, fs.nfacet, fs.tri},
+                               {ft.nvert, ft.vert, ft.nfacet, ft.tri}};
+  st = bw_surface_to_mesh(parts, 2, out, err, errlen);
+  if (st == BW_OK) bw_mesh_set_precision(out, fmax(fs.vert_rel_eps, ft.vert_rel_eps));
+  bw_mesh_free(&fs);
+  bw_mesh_free(&ft);
+  return st;
+}
+
+bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
+  char msg[1200];
+  bw_mesh shell, tip;
+  if (s->robot.mesh[0]) {
+    bw_status st = bw_mesh_load(s->robot.mesh, s->robot.mesh_scale, out, msg, sizeof msg);
+    if (st != BW_OK) return bw_spec_key_error(s, "robot", "mesh", err, errlen, "%s", msg), st;
+    if (!s->robot.tip_mesh[0]) return BW_OK;
+    shell = *out;
+    memset(out, 0, sizeof *out);
+    st = bw_mesh_load(s->robot.tip_mesh, s->robot.mesh_scale, &tip, msg, sizeof msg);
+    if (st != BW_OK) {
+      bw_mesh_free(&shell);
+      return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "%s", msg), st;
+    }
+    return join_facing(&shell, &tip, out, err, errlen);
+  }
+  if (s->robot.tip_mesh[0])
+    return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "needs robot.mesh for the shell");
+  bw_robot_geometry_def g;
+  bw_status st = bw_spec_geometry(s, &g, err, errlen);
+  if (st != BW_OK) return st;
+  bw_robot_mesh rm;
+  if ((st = bw_robot_mesh_build(&g, &rm, err, errlen)) != BW_OK) return st;
+  st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_SHELL], 1, &shell, err, errlen);
+  if (st == BW_OK) {
+    st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_TIP], 2, &tip, err, errlen); /* tip + fin */
+    if (st != BW_OK) bw_mesh_free(&shell);
+  }
+  bw_robot_mesh_free(&rm);
+  if (st != BW_OK) return st;
+  return join_facing(&shell, &tip, out, err, errlen);
+}
+
+void bw_spec_container(const bw_spec *s, bw_engine_container_def *c) {
+  *c = bw_engine_default().container;
+  c->enabled = s->container.enabled;
+  memcpy(c->size_m, s->container.size_m, sizeof c->size_m);
+  c->top_m[0] = 0;
+  c->top_m[1] = 0;
+  c->top_m[2] = s->medium.surface_z_m;
+  c->mu = s->container.friction;
+}
+
+/* "x,y,z; x,y,z; ..." -> points; returns the count or -1 */
+static int parse_points(const char *text, double *pts, int cap) {
+  int n = 0;
+  const char *p = text;
+  while (*p) {
+    while (isspace((unsigned char)*p) || *p == ';') ++p;
+    if (!*p) break;
+    if (n == cap) return -1;
+    for (int k = 0; k < 3; ++k) {
+      char *end;
+      pts[3 * n + k] = strtod(p, &end);
+      if (end == p || !isfinite(pts[3 * n + k])) return -1;
+      p = end;
+      while (isspace((unsigned char)*p)) ++p;
+      if (k < 2) {
+        if (*p != ',') return -1;
+        ++p;
+      }
+    }
+    while (isspace((unsigned char)*p)) ++p;
+    if (*p && *p != ';') return -1;
+    ++n;
+  }
+  return n;
+}
+
+/* obstacle i of s as an engine def (hull points into pts, 3 x 256) */
+static bw_status obstacle_def(const bw_spec *s, int i, bw_engine_obstacle_def *d, double *pts,
+                              char *err, size_t errlen) {
+  static const bw_engine_shape_type types[] = {BW_ENGINE_SHAPE_BOX, BW_ENGINE_SHAPE_SPHERE,
+                                               BW_ENGINE_SHAPE_HULL};
+  const bw_obstacle_spec *o = &s->obstacle[i];
+  const char *file = o->file > 0 ? s->files[o->file - 1] : "--set";
+  int pline = o->key_line[5] > 0 ? o->key_line[5] : o->line; /* points_m's own line */
+  *d = bw_engine_obstacle_default(types[o->type]);
+  d->name = o->name;
+  d->mu = o->friction;
+  memcpy(d->shape.pos_m, o->center_m, sizeof d->shape.pos_m);
+  rpy_quat(o->rpy_deg, d->shape.quat);
+  memcpy(d->shape.sides_m, o->size_m, sizeof d->shape.sides_m);
+  d->shape.radius_m = o->radius_m;
+  if (o->type == BW_OBST_HULL) {
+    int n = parse_points(o->points_m, pts, 256);
+    if (n < 4)
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "%s:%d: obstacle.%s.points_m = %s: expected at least 4 points \"x,y,z; x,y,z; ...\" "
+                       "(at most 256)", file, pline, o->name, o->points_m);
+    d->shape.points_m = pts;
+    d->shape.npoints = n;
+  }
+  return BW_OK;
+}
+
+/* the engine refused obstacle i of s with msg */
+static bw_status obstacle_error(const bw_spec *s, int i, const char *msg, char *err,
+                                size_t errlen) {
+  const bw_obstacle_spec *o = &s->obstacle[i];
+  const char *file = o->file > 0 ? s->files[o->file - 1] : "--set";
+  return bw_errorf(BW_EINPUT, err, errlen, "%s:%d: [obstacle.%s]: %s", file, o->line, o->name, msg);
+}
+
+bw_status bw_spec_add_obstacles(const bw_spec *s, bw_engine *e, char *err, size_t errlen) {
+  for (int i = 0; i < s->nobstacle; ++i) {
+    bw_engine_obstacle_def d;
+    double pts[3 * 256];
+    bw_status st = obstacle_def(s, i, &d, pts, err, errlen);
+    if (st != BW_OK) return st;
+    bw_engine_obstacle h;
+    char msg[1024];
+    if (bw_engine_obstacle_create(e, &d, &h, msg, sizeof msg) != BW_OK)
+      return obstacle_error(s, i, msg, err, errlen);
+  }
+  return BW_OK;
+}
+
+bw_status bw_spec_roll_schedule(const bw_spec *s, bw_kin_point *pts, int cap, int *n, char *err,
+                                size_t errlen) {
+  *n = 0;
+  const char *p = s->steering.schedule;
+  while (isspace((unsigned char)*p)) ++p;
+  if (!*p) {
+    pts[0].t_s = 0;
+    pts[0].value = s->steering.roll_deg * BW_DEG;
+    *n = 1;
+    return BW_OK;
+  }
+  while (*p) {
+    char *end;
+    double t = strtod(p, &end);
+    if (end == p)
+      return bw_spec_key_error(s, "steering", "schedule", err, errlen,
+                               "expected \"time_s:angle_deg, ...\" (entry %d has no time)", *n + 1);
+    p = end;
+    while (isspace((unsigned char)*p)) ++p;
+    if (*p != ':')
+      return bw_spec_key_error(s, "steering", "schedule", err, errlen,
+                               "expected \"time_s:angle_deg, ...\" (entry %d has no ':')", *n + 1);
+    ++p;
+    double a = strtod(p, &end);
+    if (end == p)
+      return bw_spec_key_error(s, "steering", "schedule", err, errlen,
+                               "expected \"time_s:angle_deg, ...\" (entry %d has no angle)", *n + 1);
+    p = end;
+    while (isspace((unsigned char)*p)) ++p;
+    if (*p == ',') ++p;
+    else if (*p)
+      return bw_spec_key_error(s, "steering", "schedule", err, errlen,
+                               "expected ',' between entries (after entry %d)", *n + 1);
+    while (isspace((unsigned char)*p)) ++p;
+    if (!isfinite(t) || !isfinite(a) || t < 0)
+      return bw_spec_key_error(s, "steering", "schedule", err, errlen,
+                               "entry %d: times must be finite and >= 0, angles finite", *n + 1);
+    if (*n > 0 && !(t > pts[*n - 1].t_s))
+      return bw_spec_key_error(s, "steering", "schedule", err, errlen,
+                               "entry %d: times must increase", *n + 1);
+    if (*n == cap)
+      return bw_spec_key_error(s, "steering", "schedule", err, errlen, "more than %d entries", cap);
+    pts[*n].t_s = t;
+    pts[*n].value = a * BW_DEG;
+    ++*n;
+  }
+  return BW_OK;
+}
+
+/* steering.spin_deg_s / spin_period_s / spin_period_m / spin_duty as the
+ * roll's mode */
+static bw_status spec_roll_mode(const bw_spec *s, bw_roll_def *roll, char *err, size_t errlen) {
+  if (s->steering.spin_period_m > 0 && s->steering.spin_period_s > 0)
+    return bw_spec_key_error(s, "steering", "spin_period_m", err, errlen,
+                             "a duty cycle counts time (steering.spin_period_s) or distance "
+                             "(steering.spin_period_m), not both");
+  const char *period = s->steering.spin_period_m > 0 ? "spin_period_m" : "spin_period_s";
+  if ((s->steering.spin_period_s > 0 || s->steering.spin_period_m > 0) &&
+      s->steering.spin_deg_s != 0)
+    return bw_spec_key_error(s, "steering", period, err, errlen,
+                             "duty-cycled spinning and steering.spin_deg_s exclude each other");
+  if (s->steering.spin_period_s > 0 || s->steering.spin_period_m > 0) {
+    roll->mode = BW_NEEDLE_ROLL_DUTY;
+    if (s->steering.spin_period_m > 0) {
+      roll->duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+      roll->duty_period_m = s->steering.spin_period_m;
+    } else {
+      roll->duty_period_s = s->steering.spin_period_s;
+    }
+    roll->duty = s->steering.spin_duty;
+  } else if (s->steering.spin_deg_s != 0) {
+    roll->mode = BW_NEEDLE_ROLL_SPIN;
+    roll->spin_rate_rad_s = s->steering.spin_deg_s * BW_DEG;
+  }
+  return BW_OK;
+}
+
+bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *d, char *err,
+                             size_t errlen) {
+  *d = bw_needle_default();
+  d->curvature_per_m = tan(s->steering.phi0_deg * BW_DEG) / s->robot.constraint_length_m;
+  d->speed_m_s = speed_m_s;
+  bw_spec_start_pose(s, d->pos0_m, d->quat0);
+  bw_roll_def roll = bw_roll_default();
+  bw_status st = spec_roll_mode(s, &roll, err, errlen);
+  if (st != BW_OK) return st;
+  bw_roll_to_needle(&roll, d);
+  return BW_OK;
+}
+
+bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, int *n, char *err,
+                             size_t errlen) {
+  *n = 0;
+  if (s->medium.law != BW_LAW_RFT)
+    return bw_spec_key_error(s, "medium", "law", err, errlen,
+                             "reduced.kinematics = table needs rft (the paper law does not steer)");
+  double step = s->reduced.table_step_deg;
+  int m = (int)floor(360.0 / step - 1e-9) + 1;
+  if (m > cap) return bw_spec_key_error(s, "reduced", "table_step_deg", err, errlen, "more than %d rows", cap);
+  /* the thrust model over the run's cycles, as the reduced pipeline runs it */
+  bw_thrust_def td;
+  bw_status st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
+  if (st != BW_OK) return st;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  bw_reduced_cycles(s->sim.duration_s, td.freq_hz, s->sim.skip_cycles, &o.cycles, &o.skip_cycles);
+  bw_spec *si = malloc(sizeof *si);
+  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  for (int i = 0; i < m && st == BW_OK; ++i) {
+    /* the tip held at psi from the start: roll_deg, no schedule, no spin */
+    *si = *s;
+    si->steering.roll_deg = i * step;
+    si->steering.schedule[0] = '\0';
+    si->steering.spin_deg_s = 0;
+    si->steering.spin_period_s = 0;
+    bw_cosim *c = NULL;
+    st = bw_spec_cosim_create_pose(si, &c, err, errlen);
+    if (st == BW_OK) st = bw_cosim_steer_row(c, &rows[i], NULL, err, errlen);
+    /* the axial speed at this roll: the thrust model with the co-simulation's
+     * axial resistance there (unless reduced.drag_* fix it) */
+    double fwd = td.drag_fwd_n, back = td.drag_back_n;
+    if (st == BW_OK) st = bw_cosim_axial_bounds(c, &fwd, &back, err, errlen);
+    bw_cosim_free(c);
+    bw_thrust_def ti = td;
+    if (isnan(s->reduced.drag_fwd_n)) ti.drag_fwd_n = fwd;
+    if (isnan(s->reduced.drag_back_n)) ti.drag_back_n = back;
+    bw_thrust_summary th;
+    if (st == BW_OK) st = bw_thrust_run(&ti, &o, &th, err, errlen);
+    rows[i].psi_rad = i * step * BW_DEG;
+    rows[i].speed = st == BW_OK ? th.mean_velocity_m_s : 0.0;
+    if (st != BW_OK && err && errlen > 0) {
+      /* which row failed, before what the row's build said */
+      char msg[1024];
+      snprintf(msg, sizeof msg, "%s", err);
+      bw_errorf(st, err, errlen, "turn table row at psi = %g deg: %s", i * step, msg);
+    }
+  }
+  free(si);
+  if (st != BW_OK) return st;
+  /* the speeds relative to the start's roll, where the reduced pipeline's own
+   * speed applies */
+  bw_needle_def nd = bw_needle_default();
+  nd.table = rows;
+  nd.ntable = m;
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+  int nroll = 0;
+  if ((st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen)) != BW_OK) return st;
+  bw_needle_twist r0;
+  if ((st = bw_needle_twist_at(&nd, nroll > 0 ? roll[0].value : 0.0, &r0, err, errlen)) != BW_OK) return st;
+  if (!(r0.speed > 0))
+    return bw_spec_key_error(s, "reduced", "kinematics", err, errlen,
+                             "the thrust model does not move forward at the start's roll (%g m/s)", r0.speed);
+  for (int i = 0; i < m; ++i) rows[i].speed = fmax(rows[i].speed, 0.0) / r0.speed;
+  *n = m;
+  return BW_OK;
+}
+
+bw_status bw_spec_needle_def_tab(const bw_spec *s, double speed_m_s, bw_needle_def *d,
+                                 bw_needle_twist *rows, char *err, size_t errlen) {
+  bw_status st = bw_spec_needle_def(s, speed_m_s, d, err, errlen);
+  if (st != BW_OK || s->reduced.kinematics != BW_KIN_TABLE) return st;
+  if ((st = bw_spec_turn_table(s, rows, BW_SPEC_TABLE_MAX, &d->ntable, err, errlen)) != BW_OK) return st;
+  d->table = rows;
+  d->table_scale = s->reduced.table_scale;
+  return BW_OK;
+}
+
+double bw_spec_path_point_x(const bw_spec *s) { return s->robot.length_m; }
+
+bw_status bw_spec_robot_def(const bw_spec *s, bw_robot_def *d, char *err, size_t errlen) {
+  *d = bw_robot_default();
+  bw_status st = bw_spec_geometry(s, &d->geometry, err, errlen);
+  if (st != BW_OK) return st;
+  d->geometry.mesh_edge_m = s->cosim.mesh_edge_m;
+  char msg[512];
+  if (bw_robot_geometry_check(&d->geometry, msg, sizeof msg) != BW_OK)
+    return bw_spec_key_error(s, "cosim", "mesh_edge_m", err, errlen, "%s", msg);
+  if (s->robot.mesh[0]) {
+    d->mesh_path = s->robot.mesh;
+    d->tip_mesh_path = s->robot.tip_mesh[0] ? s->robot.tip_mesh : NULL;
+  } else if (s->robot.tip_mesh[0]) {
+    d->tip_mesh_path = s->robot.tip_mesh;
+  }
+  d->mesh_scale_m_per_unit = s->robot.mesh_scale;
+  bw_spec_masses(s, &d->shell_mass_kg, &d->inner_mass_kg);
+  d->inner_friction = s->robot.inner_friction;
+  d->spring_n_m = s->robot.spring_n_m;
+  d->impact_spring_n_m = s->robot.impact_spring_n_m;
+  d->impact_gap_m = s->robot.impact_gap_m;
+  d->stop_side = s->robot.stop_side == BW_STOP_FRONT ? BW_ROBOT_STOP_FRONT : BW_ROBOT_STOP_REAR;
+  d->gravity_m_s2 = s->medium.gravity_m_s2;
+  if ((st = bw_spec_solenoid_def(s, &d->solenoid, err, errlen)) != BW_OK) return st;
+  d->tip_motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
+  d->tip_motor.max_torque_nm = s->actuator.tip_torque_nm;
+  /* the roll: schedule, then spin or duty-cycled spinning (as the needle model's) */
+  int n = 0;
+  st = bw_spec_roll_schedule(s, d->roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen);
+  if (st != BW_OK) return st;
+  d->roll.nsched = n;
+  if ((st = spec_roll_mode(s, &d->roll, err, errlen)) != BW_OK) return st;
+  /* the start pose: robot.start_position_m, else the axis robot.depth_m below
+   * the surface at the origin, or, with the container on, with its rear face
+   * 10 mm from the container's rear wall (room ahead); robot.start_rpy_deg */
+  bw_spec_start_pose(s, d->pos_m, d->quat);
+  /* the reduced model's travel bound and, in check mode, its drag */
+  bw_thrust_def td;
+  st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
+  if (st != BW_OK) return st;
+  d->diverge_x_m = td.diverge_x_m;
+  d->check_1d = s->cosim.check_1d;
+  if (d->check_1d) {
+    d->check_fwd_n = td.drag_fwd_n;
+    d->check_back_n = td.drag_back_n;
+  }
+  return BW_OK;
+}
+
+void bw_spec_start_pose(const bw_spec *s, double pos_m[3], double quat[4]) {
+  int kp = bw_key_find("robot", "start_position_m");
+  if (s->set[kp]) {
+    for (int i = 0; i < 3; ++i) pos_m[i] = s->robot.start_position_m[i];
+  } else {
+    pos_m[0] = s->container.enabled ? -0.5 * s->container.size_m[0] + 0.01 : 0.0;
+    pos_m[1] = 0.0;
+    pos_m[2] = s->medium.surface_z_m - s->robot.depth_m;
+  }
+  rpy_quat(s->robot.start_rpy_deg, quat);
+}
+
+bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_t errlen) {
+  bw_status st = bw_spec_validate(s, err, errlen);
+  if (st != BW_OK) return st;
+  bw_cosim_def *d = &x->def;
+  *d = bw_cosim_default();
+  bw_medium m;
+  if ((st = bw_spec_medium(s, &m, err, errlen)) != BW_OK) return st;
+  d->medium = m.def;
+  d->engine = bw_engine_default();
+  d->engine.dt_s = s->sim.dt_s;
+  d->engine.gravity_m_s2[0] = d->engine.gravity_m_s2[1] = 0.0;
+  d->engine.gravity_m_s2[2] = -s->medium.gravity_m_s2;
+  bw_spec_container(s, &d->engine.container);
+  for (int i = 0; i < s->nobstacle; ++i)
+    if ((st = obstacle_def(s, i, &x->obstacle[i], x->points_m[i], err, errlen)) != BW_OK) return st;
+  d->nobstacle = s->nobstacle;
+  d->obstacle = x->obstacle;
+  if ((st = bw_spec_robot_def(s, &d->robot, err, errlen)) != BW_OK) return st;
+  d->duration_s = s->sim.duration_s;
+  d->sample_hz = s->sim.sample_hz;
+  d->medium_every = s->cosim.medium_every;
+  d->medium_every_deg = s->cosim.medium_every_deg;
+  d->bounds_every = s->cosim.bounds_every;
+  d->hold_n = s->cosim.hold_n;
+  d->hold_nm = s->cosim.hold_nm;
+  d->disturbed_res_m = s->cosim.disturbed_res_m;
+  d->constraint_length_m = s->robot.constraint_length_m;
+  d->weight = (bw_cosim_weight)s->cosim.weight;
+  d->axial_resistance = (bw_cosim_axial)s->cosim.axial_resistance;
+  return BW_OK;
+}
+
+static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, char *err,
+                                   size_t errlen) {
+  if (out) *out = NULL;
+  if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
+  bw_status st = bw_spec_check_budget(s, run, err, errlen);
+  if (st != BW_OK) return st;
+  bw_spec_cosim *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  st = bw_spec_cosim_def(s, x, err, errlen);
+  if (st == BW_OK) {
+    bw_cosim_def_part part;
+    int index;
+    char msg[1024] = "";
+    st = bw_cosim_create(&x->def, out, &part, &index, msg, sizeof msg);
+    if (st != BW_OK) {
+      switch (part) {
+      case BW_COSIM_DEF_ENGINE:
+        st = bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
+        break;
+      case BW_COSIM_DEF_OBSTACLE:
+        st = obstacle_error(s, index, msg, err, errlen);
+        break;
+      case BW_COSIM_DEF_DISTURBED:
+        st = bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
+        break;
+      default:
+        /* the robot's bodies: a mass the engine refuses names its key */
+        if (st == BW_EINPUT && strstr(msg, "body 'inner mass'"))
+          st = bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
+        else if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
+          st = bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
+        else
+          bw_errorf(st, err, errlen, "%s", msg);
+      }
+    }
+  }
+  free(x);
+  return st;
+}
+
+bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
+  return spec_cosim_create(s, 1, out, err, errlen);
+}
+
+bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
+  return spec_cosim_create(s, 0, out, err, errlen);
+}
+
+bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen) {
+  bw_reduced_def *d = &x->def;
+  *d = bw_reduced_default();
+  bw_status st = bw_spec_thrust_def(s, &d->thrust, &d->drag_source, err, errlen);
+  if (st != BW_OK) return st;
+  st = bw_spec_roll_schedule(s, x->roll, BW_ROLL_SCHEDULE_MAX, &d->nroll, err, errlen);
+  if (st != BW_OK) return st;
+  d->roll = x->roll;
+  if ((st = bw_spec_needle_def_tab(s, 0.0, &d->needle, x->table, err, errlen)) != BW_OK) return st;
+  d->duration_s = s->sim.duration_s;
+  d->sample_hz = s->sim.sample_hz;
+  d->skip_cycles = s->sim.skip_cycles;
+  d->radius_m = s->robot.radius_m;
+  d->length_m = s->robot.length_m;
+  d->constraint_length_m = s->robot.constraint_length_m;
+  /* reduced.speed_m_s when set (NaN: the thrust model's mean velocity) */
+  d->speed_m_s = s->reduced.speed_m_s;
+  /* the path stops where the robot's axis leaves the sand or the container */
+  d->bounded = 1;
+  d->bounds = bw_needle_bounds_default();
+  d->bounds.length_m = s->robot.length_m;
+  d->bounds.surface_z_m = s->medium.surface_z_m;
+  d->bounds.container = s->container.enabled;
+  for (int i = 0; i < 2; ++i) {
+    d->bounds.box_min_m[i] = -0.5 * s->container.size_m[i];
+    d->bounds.box_max_m[i] = 0.5 * s->container.size_m[i];
+  }
+  d->bounds.box_min_m[2] = s->medium.surface_z_m - s->container.size_m[2];
+  d->bounds.box_max_m[2] = s->medium.surface_z_m + s->container.size_m[2]; /* open top */
+  return BW_OK;
+}
+
+bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_traj *traj,
+                              bw_run_summary *sum, char *err, size_t errlen) {
+  memset(traj, 0, sizeof *traj);
+  memset(sum, 0, sizeof *sum);
+  sum->model = "reduced";
+  bw_spec_reduced *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  bw_status st = bw_spec_reduced_def(s, x, err, errlen);
+  x->def.stop = stop;
+  if (st == BW_OK) st = bw_reduced_run(&x->def, traj, sum, err, errlen);
+  free(x);
+  return st;
+}
+
+bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
+                               size_t errlen) {
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+  int nroll;
+  bw_status st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen);
+  if (st != BW_OK) return st;
+  int spinning = s->steering.spin_deg_s != 0 || s->steering.spin_period_s > 0 ||
+                 s->steering.spin_period_m > 0;
+  return bw_run_fit_segments(roll, nroll, spinning, s->robot.constraint_length_m, t, sum, err,
+                             errlen);
+}

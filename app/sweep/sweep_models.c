@@ -1,0 +1,113 @@
+/* app/sweep/sweep_models.c — the models a sweep can run, one row each */
+#include <math.h>
+#include <string.h>
+
+#include "cosim.h"
+#include "spec_defs.h"
+#include "sweep.h"
+
+/* thrust model alone: metrics over cycles [sim.skip_cycles, sim.cycles) */
+static bw_status eval_thrust(const bw_spec *s, volatile sig_atomic_t *stop, bw_sweep_result *res,
+                             char *err, size_t errlen) {
+  (void)stop; /* a point costs milliseconds: it finishes */
+  bw_thrust_def d;
+  bw_status st = bw_spec_thrust_def(s, &d, NULL, err, errlen);
+  if (st != BW_OK) return st;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = s->sim.cycles;
+  o.skip_cycles = s->sim.skip_cycles;
+  bw_thrust_summary r;
+  st = bw_thrust_run(&d, &o, &r, err, errlen);
+  if (st == BW_EDIVERGED) {
+    res->status = BW_POINT_DIVERGED;
+    return BW_OK;
+  }
+  if (st != BW_OK) return st;
+  res->metric[0] = r.mean_velocity_m_s;
+  res->metric[1] = r.net_displacement_m;
+  for (int k = 0; k < 4; ++k) res->metric[2 + k] = r.state_fraction[k];
+  res->metric[6] = (double)r.events;
+  /* stuck: the shell never slid, so it never moved */
+  res->status = r.net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+  return BW_OK;
+}
+
+/* the metrics of a whole run (reduced or cosim), in the models' metric order */
+static void run_metrics(const bw_run_summary *sum, bw_sweep_result *res) {
+  res->metric[0] = sum->mean_axial_speed_m_s;
+  res->metric[1] = sum->net_displacement_m;
+  res->metric[2] = sum->path_length_m;
+  for (int k = 0; k < 3; ++k) res->metric[3 + k] = sum->final_position_m[k];
+  res->metric[6] = sum->final_rpy_deg[2];
+  res->metric[7] = sum->depth_change_m;
+  res->metric[8] = sum->nseg > 0 ? sum->seg[0].radius_m : NAN;
+  res->metric[9] = sum->disturbed_volume_m3;
+  res->status = sum->net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+}
+
+/* a run's status as a point: diverged runs are points too (marked), other
+ * failures are the point's error */
+static bw_status point_of_run(bw_status st, const bw_run_summary *sum, bw_sweep_result *res) {
+  if (st == BW_EDIVERGED) {
+    res->status = BW_POINT_DIVERGED;
+    return BW_OK;
+  }
+  if (st != BW_OK) return st;
+  run_metrics(sum, res);
+  return BW_OK;
+}
+
+/* reduced pipeline: thrust -> kinematics, without output files; it stops
+ * once *stop is set */
+static bw_status eval_reduced(const bw_spec *s, volatile sig_atomic_t *stop, bw_sweep_result *res,
+                              char *err, size_t errlen) {
+  bw_traj t;
+  bw_run_summary sum;
+  memset(&t, 0, sizeof t);
+  bw_status st = bw_spec_reduced_run(s, stop, &t, &sum, err, errlen);
+  bw_traj_free(&t);
+  return point_of_run(st, &sum, res);
+}
+
+/* the 3D co-simulation, without output files */
+static bw_status eval_cosim(const bw_spec *s, volatile sig_atomic_t *stop, bw_sweep_result *res,
+                            char *err, size_t errlen) {
+  bw_cosim *c = NULL;
+  bw_traj t;
+  bw_run_summary sum;
+  memset(&t, 0, sizeof t);
+  bw_status st = bw_spec_cosim_create(s, &c, err, errlen);
+  bw_cosim_hooks h;
+  memset(&h, 0, sizeof h);
+  h.stop = stop;
+  if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, &h, err, errlen);
+  bw_cosim_free(c);
+  bw_traj_free(&t);
+  return point_of_run(st, &sum, res);
+}
+
+/* the metric names of run_metrics */
+#define RUN_METRICS                                                                        \
+  {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m", \
+   "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m", "disturbed_volume_m3"}
+
+static const bw_sweep_model models[] = {
+    {"thrust",
+     7,
+     {"mean_velocity_m_s", "net_displacement_m", "stick_stick", "slip_stick", "stick_slip",
+      "slip_slip", "events"},
+     eval_thrust},
+    {"reduced",
+     10,
+     RUN_METRICS,
+     eval_reduced},
+    {"cosim",
+     10,
+     RUN_METRICS,
+     eval_cosim},
+};
+
+const bw_sweep_model *bw_sweep_models(int *n) {
+  *n = (int)(sizeof models / sizeof models[0]);
+  return models;
+}
