@@ -22,6 +22,8 @@ target_include_directories(test_cosim PRIVATE ${PROJECT_SOURCE_DIR}/app/sweep ${
 # the loop from a def built in C: the library alone, no scenario file
 bw_add_test(test_cosim_def SOURCES test_cosim_def.c LIBS burrow_cosim)
 
+# the application's layers: no app/ module but the command line uses its headers
+add_test(NAME app_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app_layers.sh ${PROJECT_SOURCE_DIR})
 # command-line tests over the burrow binary
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_reliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_reliability.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
