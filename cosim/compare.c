@@ -13,10 +13,9 @@
 
 /* the body axis (+x body) in world of a (w, x, y, z) quaternion */
 static void quat_axis(const double q[4], double e[3]) {
-  double w = q[0], x = q[1], y = q[2], z = q[3];
-  e[0] = 1 - 2 * (y * y + z * z);
-  e[1] = 2 * (x * y + w * z);
-  e[2] = 2 * (x * z - w * y);
+  double R[9];
+  bw_quat_to_mat(q, R);
+  e[0] = R[0], e[1] = R[3], e[2] = R[6];
 }
 
 static double angle_deg(const double a[3], const double b[3]) {

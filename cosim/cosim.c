@@ -773,14 +773,6 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   return BW_OK;
 }
 
-/* rpy with R = Rz(yaw) Ry(pitch) Rx(roll), burrow's one convention: pitch > 0
- * tilts the nose down (+ 0.0 turns a -0 into 0) */
-static void rpy_of(const double R[9], double rpy[3]) {
-  rpy[0] = atan2(R[7], R[8]);
-  rpy[1] = atan2(-R[6], hypot(R[0], R[3])) + 0.0;
-  rpy[2] = atan2(R[3], R[0]);
-}
-
 static bw_status record(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, char *err,
                         size_t errlen) {
   if (traj->n >= traj->cap) {
@@ -797,7 +789,7 @@ static bw_status record(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, char *e
   traj->t[i] = rs.t_s;
   for (int k = 0; k < 3; ++k) traj->pos[3 * i + k] = bs.pos_m[k];
   for (int k = 0; k < 4; ++k) traj->quat[4 * i + k] = bs.quat[k];
-  rpy_of(bs.rot, &traj->rpy[3 * i]);
+  bw_mat_to_rpy(bs.rot, &traj->rpy[3 * i]);
   traj->s_rel[i] = -rs.x_m;
   traj->v_axial[i] = rs.v1_m_s;
   traj->f_solenoid[i] = rs.solenoid_n;

@@ -34,54 +34,11 @@ struct CacheEntry {
 
 double norm3(const double *a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
-// rotation matrix (row-major) to unit quaternion (w, x, y, z), Shepperd's method
-void mat_to_quat(const double *R, double q[4]) {
-  double tr = R[0] + R[4] + R[8];
-  if (tr > 0) {
-    double s = std::sqrt(tr + 1.0) * 2;
-    q[0] = 0.25 * s;
-    q[1] = (R[7] - R[5]) / s;
-    q[2] = (R[2] - R[6]) / s;
-    q[3] = (R[3] - R[1]) / s;
-  } else if (R[0] > R[4] && R[0] > R[8]) {
-    double s = std::sqrt(1.0 + R[0] - R[4] - R[8]) * 2;
-    q[0] = (R[7] - R[5]) / s;
-    q[1] = 0.25 * s;
-    q[2] = (R[1] + R[3]) / s;
-    q[3] = (R[2] + R[6]) / s;
-  } else if (R[4] > R[8]) {
-    double s = std::sqrt(1.0 + R[4] - R[0] - R[8]) * 2;
-    q[0] = (R[2] - R[6]) / s;
-    q[1] = (R[1] + R[3]) / s;
-    q[2] = 0.25 * s;
-    q[3] = (R[5] + R[7]) / s;
-  } else {
-    double s = std::sqrt(1.0 + R[8] - R[0] - R[4]) * 2;
-    q[0] = (R[3] - R[1]) / s;
-    q[1] = (R[2] + R[6]) / s;
-    q[2] = (R[5] + R[7]) / s;
-    q[3] = 0.25 * s;
-  }
-}
-
-void quat_to_mat(const double q[4], double *R) {
-  double w = q[0], x = q[1], y = q[2], z = q[3];
-  R[0] = 1 - 2 * (y * y + z * z);
-  R[1] = 2 * (x * y - w * z);
-  R[2] = 2 * (x * z + w * y);
-  R[3] = 2 * (x * y + w * z);
-  R[4] = 1 - 2 * (x * x + z * z);
-  R[5] = 2 * (y * z - w * x);
-  R[6] = 2 * (x * z - w * y);
-  R[7] = 2 * (y * z + w * x);
-  R[8] = 1 - 2 * (x * x + y * y);
-}
-
 // angle between two orientations, rad
 double rot_angle(const bw_pose &a, const bw_pose &b) {
   double qa[4], qb[4];
-  mat_to_quat(a.rot, qa);
-  mat_to_quat(b.rot, qb);
+  bw_mat_to_quat(a.rot, qa);
+  bw_mat_to_quat(b.rot, qb);
   double d = std::fabs(qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3]);
   return 2.0 * std::acos(std::min(1.0, d));
 }
@@ -91,8 +48,8 @@ bw_pose interp(const bw_pose &a, const bw_pose &b, double t) {
   bw_pose p;
   for (int i = 0; i < 3; ++i) p.pos_m[i] = a.pos_m[i] + t * (b.pos_m[i] - a.pos_m[i]);
   double qa[4], qb[4], q[4];
-  mat_to_quat(a.rot, qa);
-  mat_to_quat(b.rot, qb);
+  bw_mat_to_quat(a.rot, qa);
+  bw_mat_to_quat(b.rot, qb);
   double d = qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3];
   if (d < 0) {
     for (double &x : qb) x = -x;
@@ -114,7 +71,7 @@ bw_pose interp(const bw_pose &a, const bw_pose &b, double t) {
   }
   n = std::sqrt(n);
   for (double &x : q) x /= n;
-  quat_to_mat(q, p.rot);
+  bw_quat_to_mat(q, p.rot);
   return p;
 }
 

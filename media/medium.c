@@ -142,38 +142,18 @@ double bw_medium_stress_scale(const bw_medium *m, double depth_m) {
 
 bw_status bw_pose_from_quat(bw_pose *p, const double pos_m[3], const double q[4], char *err,
                             size_t errlen) {
-  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  double u[4];
+  double n = bw_quat_normalize(q, u);
   if (!(isfinite(n) && n > 0))
     return bw_errorf(BW_EINPUT, err, errlen, "pose: quaternion (%g, %g, %g, %g) is not a rotation",
                      q[0], q[1], q[2], q[3]);
-  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-  double *R = p->rot;
-  R[0] = 1 - 2 * (y * y + z * z);
-  R[1] = 2 * (x * y - w * z);
-  R[2] = 2 * (x * z + w * y);
-  R[3] = 2 * (x * y + w * z);
-  R[4] = 1 - 2 * (x * x + z * z);
-  R[5] = 2 * (y * z - w * x);
-  R[6] = 2 * (x * z - w * y);
-  R[7] = 2 * (y * z + w * x);
-  R[8] = 1 - 2 * (x * x + y * y);
+  bw_quat_to_mat(u, p->rot);
   for (int i = 0; i < 3; ++i) p->pos_m[i] = pos_m[i];
   return BW_OK;
 }
 
 void bw_pose_from_rpy(bw_pose *p, const double pos_m[3], double roll, double pitch,
                       double yaw) {
-  double cr = cos(roll), sr = sin(roll), cp = cos(pitch), sp = sin(pitch);
-  double cy = cos(yaw), sy = sin(yaw);
-  double *R = p->rot;
-  R[0] = cy * cp;
-  R[1] = cy * sp * sr - sy * cr;
-  R[2] = cy * sp * cr + sy * sr;
-  R[3] = sy * cp;
-  R[4] = sy * sp * sr + cy * cr;
-  R[5] = sy * sp * cr - cy * sr;
-  R[6] = -sp;
-  R[7] = cp * sr;
-  R[8] = cp * cr;
+  bw_rpy_to_mat(roll, pitch, yaw, p->rot);
   for (int i = 0; i < 3; ++i) p->pos_m[i] = pos_m[i];
 }

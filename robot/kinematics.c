@@ -319,53 +319,11 @@ double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int
   return bw_needle_roll_at_slid(def, roll, nroll, t_s, fmax(def->speed_m_s, 0.0) * t_s);
 }
 
-void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
-                       double p[3]) {
-  double W[9] = {0, -w[2] * dt, w[1] * dt, w[2] * dt, 0, -w[0] * dt, -w[1] * dt, w[0] * dt, 0};
-  double W2[9];
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      double s = 0.0;
-      for (int k = 0; k < 3; ++k) s += W[3 * r + k] * W[3 * k + c];
-      W2[3 * r + c] = s;
-    }
-  double a2 = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * dt * dt, a = sqrt(a2);
-  double A, B, C; /* sin a / a, (1 - cos a)/a^2, (a - sin a)/a^3 */
-  if (a < 1e-3) {
-    A = 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0);
-    B = 0.5 - a2 / 24.0 * (1.0 - a2 / 30.0);
-    C = 1.0 / 6.0 - a2 / 120.0 * (1.0 - a2 / 42.0);
-  } else {
-    A = sin(a) / a;
-    /* 2 sin^2(a/2) avoids the cancellation in 1 - cos a */
-    double sh = sin(0.5 * a);
-    B = 2.0 * sh * sh / a2;
-    C = (a - sin(a)) / (a2 * a);
-  }
-  double vd[3] = {v[0] * dt, v[1] * dt, v[2] * dt};
-  for (int r = 0; r < 3; ++r) {
-    double s = vd[r];
-    for (int c = 0; c < 3; ++c) {
-      R[3 * r + c] = (r == c ? 1.0 : 0.0) + A * W[3 * r + c] + B * W2[3 * r + c];
-      s += (B * W[3 * r + c] + C * W2[3 * r + c]) * vd[c];
-    }
-    p[r] = s;
-  }
-}
-
-static void mat_mul(const double *A, const double *B, double *C) {
-  double T[9];
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      T[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
-  for (int i = 0; i < 9; ++i) C[i] = T[i];
-}
-
 /* C = A Rx(ang) */
 static void mul_rx(const double *A, double ang, double *C) {
   double c = cos(ang), s = sin(ang);
   double Rx[9] = {1, 0, 0, 0, c, -s, 0, s, c};
-  mat_mul(A, Rx, C);
+  bw_mat3_mul(A, Rx, C);
 }
 
 /* Gram-Schmidt on the columns: many composed segments must stay a rotation */
@@ -385,62 +343,16 @@ static void orthonormalise(double *R) {
   }
 }
 
-static void quat_to_mat(const double q[4], double R[9]) {
-  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-  R[0] = 1 - 2 * (y * y + z * z);
-  R[1] = 2 * (x * y - w * z);
-  R[2] = 2 * (x * z + w * y);
-  R[3] = 2 * (x * y + w * z);
-  R[4] = 1 - 2 * (x * x + z * z);
-  R[5] = 2 * (y * z - w * x);
-  R[6] = 2 * (x * z - w * y);
-  R[7] = 2 * (y * z + w * x);
-  R[8] = 1 - 2 * (x * x + y * y);
-}
-
-/* Shepperd's method: branch on the largest of w, x, y, z for accuracy */
-static void mat_to_quat(const double R[9], double q[4]) {
-  double tr = R[0] + R[4] + R[8];
-  if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
-    double s = 2.0 * sqrt(1.0 + tr);
-    q[0] = 0.25 * s;
-    q[1] = (R[7] - R[5]) / s;
-    q[2] = (R[2] - R[6]) / s;
-    q[3] = (R[3] - R[1]) / s;
-  } else if (R[0] >= R[4] && R[0] >= R[8]) {
-    double s = 2.0 * sqrt(1.0 + R[0] - R[4] - R[8]);
-    q[0] = (R[7] - R[5]) / s;
-    q[1] = 0.25 * s;
-    q[2] = (R[1] + R[3]) / s;
-    q[3] = (R[2] + R[6]) / s;
-  } else if (R[4] >= R[8]) {
-    double s = 2.0 * sqrt(1.0 + R[4] - R[0] - R[8]);
-    q[0] = (R[2] - R[6]) / s;
-    q[1] = (R[1] + R[3]) / s;
-    q[2] = 0.25 * s;
-    q[3] = (R[5] + R[7]) / s;
-  } else {
-    double s = 2.0 * sqrt(1.0 + R[8] - R[0] - R[4]);
-    q[0] = (R[3] - R[1]) / s;
-    q[1] = (R[2] + R[6]) / s;
-    q[2] = (R[5] + R[7]) / s;
-    q[3] = 0.25 * s;
-  }
-  if (q[0] < 0)
-    for (int i = 0; i < 4; ++i) q[i] = -q[i];
-}
-
 static void fill_pose(const double R[9], const double p[3], double t, double psi,
                       bw_needle_pose *o) {
   o->t_s = t;
   for (int i = 0; i < 3; ++i) o->pos_m[i] = p[i];
-  mat_to_quat(R, o->quat);
-  /* R = Rz(yaw) Ry(pitch) Rx(roll): the axis R e_x = (cp cy, cp sy, -sp);
-   * + 0.0 turns a -0 into 0 */
-  o->pitch_rad = asin(fmax(-1.0, fmin(1.0, -R[6]))) + 0.0;
-  o->yaw_rad = atan2(R[3], R[0]);
-  o->roll_rad = atan2(R[7], R[8]);
+  bw_mat_to_quat(R, o->quat);
+  double rpy[3];
+  bw_mat_to_rpy(R, rpy);
+  o->roll_rad = rpy[0];
+  o->pitch_rad = rpy[1];
+  o->yaw_rad = rpy[2];
   o->psi_rad = psi;
 }
 
@@ -458,9 +370,9 @@ static void table_segment(const bw_needle_def *d, double psi0, double psidot, do
     double v[3] = {u, lam * u * r.slip[0], lam * u * r.slip[1]};
     double w[3] = {0.0, lam * u * r.turn[0], lam * u * r.turn[1]};
     double dR[9], dp[3];
-    bw_needle_se3_exp(v, w, h, dR, dp);
+    bw_se3_exp(v, w, h, dR, dp);
     for (int k = 0; k < 3; ++k) p[k] += R[3 * k] * dp[0] + R[3 * k + 1] * dp[1] + R[3 * k + 2] * dp[2];
-    mat_mul(R, dR, R);
+    bw_mat3_mul(R, dR, R);
     orthonormalise(R);
   }
 }
@@ -476,11 +388,11 @@ static void needle_segment(const bw_needle_def *d, double psi0, double psidot, d
   double u = d->speed_m_s;
   double v[3] = {u, 0.0, 0.0}, w[3] = {psidot, 0.0, d->curvature_per_m * u};
   double dR[9], dp[3], Rt[9];
-  bw_needle_se3_exp(v, w, dt, dR, dp);
+  bw_se3_exp(v, w, dt, dR, dp);
   mul_rx(R, psi0, Rt); /* tip frame */
   for (int r = 0; r < 3; ++r)
     p[r] += Rt[3 * r] * dp[0] + Rt[3 * r + 1] * dp[1] + Rt[3 * r + 2] * dp[2];
-  mat_mul(Rt, dR, Rt);
+  bw_mat3_mul(Rt, dR, Rt);
   mul_rx(Rt, -(psi0 + psidot * dt), R);
   orthonormalise(R);
 }
@@ -536,8 +448,9 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
                   isfinite(bounds->surface_z_m)))
     return bw_errorf(BW_EINPUT, err, errlen, "needle bounds: length %g m, surface %g m",
                      bounds->length_m, bounds->surface_z_m);
-  double R[9], p[3];
-  quat_to_mat(def->quat0, R);
+  double R[9], p[3], q0[4];
+  bw_quat_normalize(def->quat0, q0); /* a unit norm within 1e-6 (check_needle) */
+  bw_quat_to_mat(q0, R);
   for (int i = 0; i < 3; ++i) p[i] = def->pos0_m[i];
   bw_needle_stop sp;
   memset(&sp, 0, sizeof sp);

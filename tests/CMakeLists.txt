@@ -13,6 +13,7 @@ function(bw_add_test name)
 endfunction()
 
 bw_add_test(test_core SOURCES test_core.c LIBS burrow_core)
+bw_add_test(test_spatial SOURCES test_spatial.c LIBS burrow_core)
 # tests of the application link the app target they test; tests of library
 # or module internals name the private headers they need explicitly
 bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_app_scenario)

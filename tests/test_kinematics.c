@@ -148,8 +148,8 @@ static void test_se3_subgroup(void **state) {
   const double dts[2] = {1e-4, 0.7};
   for (int c = 0; c < 2; ++c) {
     double R1[9], p1[3], R2[9], p2[3];
-    bw_needle_se3_exp(v, w, dts[c], R1, p1);
-    bw_needle_se3_exp(v, w, 2.0 * dts[c], R2, p2);
+    bw_se3_exp(v, w, dts[c], R1, p1);
+    bw_se3_exp(v, w, 2.0 * dts[c], R2, p2);
     /* (R1, p1)(R1, p1) = (R1 R1, R1 p1 + p1) */
     for (int r = 0; r < 3; ++r) {
       double pr = p1[r];
@@ -165,8 +165,8 @@ static void test_se3_subgroup(void **state) {
   /* the branches meet: a just below and just above the series threshold */
   double R3[9], p3[3], R4[9], p4[3];
   double nw = sqrt(0.38);
-  bw_needle_se3_exp(v, w, 0.999e-3 / nw, R3, p3);
-  bw_needle_se3_exp(v, w, 1.001e-3 / nw, R4, p4);
+  bw_se3_exp(v, w, 0.999e-3 / nw, R3, p3);
+  bw_se3_exp(v, w, 1.001e-3 / nw, R4, p4);
   double dt = 0.002e-3 / nw;
   for (int r = 0; r < 3; ++r)
     assert_true(fabs((p4[r] - p3[r]) / dt - v[r]) < 1e-6);

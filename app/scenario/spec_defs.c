@@ -65,12 +65,7 @@ bw_status bw_spec_solenoid_def(const bw_spec *s, bw_solenoid_def *d, char *err, 
  * cosim.mesh_edge_m) at its start pose: forward and backward, N */
 /* R = Rz(yaw) Ry(pitch) Rx(roll) (rpy in deg) as a (w, x, y, z) quaternion */
 static void rpy_quat(const double rpy_deg[3], double q[4]) {
-  double r = 0.5 * rpy_deg[0] * BW_DEG, p = 0.5 * rpy_deg[1] * BW_DEG,
-         y = 0.5 * rpy_deg[2] * BW_DEG;
-  q[0] = cos(r) * cos(p) * cos(y) + sin(r) * sin(p) * sin(y);
-  q[1] = sin(r) * cos(p) * cos(y) - cos(r) * sin(p) * sin(y);
-  q[2] = cos(r) * sin(p) * cos(y) + sin(r) * cos(p) * sin(y);
-  q[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
+  bw_rpy_to_quat(rpy_deg[0] * BW_DEG, rpy_deg[1] * BW_DEG, rpy_deg[2] * BW_DEG, q);
 }
 
 static bw_status spec_rft_axial(const bw_spec *s, double *fwd, double *back, char *err,

@@ -1,11 +1,14 @@
 /* core/core.h — what every burrow module shares: status codes, error
- * messages in a caller's buffer, atomic file output, small vector helpers.
+ * messages in a caller's buffer, atomic file output, small vector helpers,
+ * spatial math (spatial.h).
  * Nothing here knows about physics. */
 #ifndef BW_CORE_H
 #define BW_CORE_H
 
 #include <stddef.h>
 #include <stdio.h>
+
+#include "spatial.h" /* rotations, quaternions, rpy, SE(3) */
 
 #ifdef __cplusplus
 extern "C" {

@@ -223,12 +223,6 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
                                    bw_needle_pose *out, bw_needle_stop *stop, char *err,
                                    size_t errlen);
 
-/* The SE(3) exponential of a body twist (v, m/s; w, rad/s) over dt (s), in closed
- * form (Rodrigues for the rotation, V = I + (1-cos a)/a^2 W + (a-sin a)/a^3 W^2
- * for the translation, series for small a). R is row-major 3x3, p in m. */
-void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
-                       double p[3]);
-
 #ifdef __cplusplus
 }
 #endif
