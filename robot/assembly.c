@@ -219,32 +219,91 @@ static bw_robot_surface surface_of(const bw_mesh *m) {
   return s;
 }
 
-/* the parametric meshes: shell, and tip + fin merged into one mesh */
-static bw_status parametric_meshes(const bw_robot_def *d, bw_mesh *shell, bw_mesh *tip,
-                                   char *err, size_t errlen) {
+bw_status bw_robot_surface_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
+                                size_t errlen) {
+  int nv = 0, nt = 0;
+  for (int i = 0; i < nparts; ++i) {
+    nv += parts[i].nvert;
+    nt += parts[i].ntri;
+  }
+  double *v = malloc(sizeof(double) * 3 * (size_t)(nv ? nv : 1));
+  int *t = malloc(sizeof(int) * 3 * (size_t)(nt ? nt : 1));
+  if (!v || !t) {
+    free(v), free(t);
+    return bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory for the mesh");
+  }
+  int ov = 0, ot = 0;
+  for (int i = 0; i < nparts; ++i) {
+    if (parts[i].nvert == 0) continue; /* an absent part (no fin) */
+    memcpy(v + 3 * ov, parts[i].vert, sizeof(double) * 3 * (size_t)parts[i].nvert);
+    for (int k = 0; k < 3 * parts[i].ntri; ++k) t[3 * ot + k] = parts[i].tri[k] + ov;
+    ov += parts[i].nvert;
+    ot += parts[i].ntri;
+  }
+  bw_status st = bw_mesh_from_triangles(v, nv, t, nt, out, err, errlen);
+  free(v), free(t);
+  return st;
+}
+
+bw_status bw_robot_meshes(const bw_robot_def *d, bw_mesh *shell, bw_mesh *tip, int *bad_file,
+                          char *err, size_t errlen) {
+  if (bad_file) *bad_file = 0;
+  memset(shell, 0, sizeof *shell);
+  memset(tip, 0, sizeof *tip);
+  if (d->mesh_path || d->tip_mesh_path) {
+    if (!d->mesh_path || !d->tip_mesh_path) {
+      if (bad_file) *bad_file = d->mesh_path ? 2 : 1;
+      return bw_errorf(BW_EINPUT, err, errlen, d->mesh_path ? "needs tip_mesh (the rotating part)"
+                                                            : "needs mesh (the shell)");
+    }
+    bw_status st = bw_mesh_load(d->mesh_path, d->mesh_scale_m_per_unit, shell, err, errlen);
+    if (st != BW_OK) {
+      if (bad_file) *bad_file = 1;
+      return st;
+    }
+    st = bw_mesh_load(d->tip_mesh_path, d->mesh_scale_m_per_unit, tip, err, errlen);
+    if (st != BW_OK) {
+      if (bad_file) *bad_file = 2;
+      bw_mesh_free(shell);
+    }
+    return st;
+  }
+  /* the parametric robot: the shell, and the tip + fin merged into one mesh */
   bw_robot_mesh rm;
   bw_status st = bw_robot_mesh_build(&d->geometry, &rm, err, errlen);
   if (st != BW_OK) return st;
-  const bw_robot_surface *s = &rm.part[BW_ROBOT_PART_SHELL];
-  st = bw_mesh_from_triangles(s->vert, s->nvert, s->tri, s->ntri, shell, err, errlen);
+  st = bw_robot_surface_mesh(&rm.part[BW_ROBOT_PART_SHELL], 1, shell, err, errlen);
   if (st == BW_OK) {
-    const bw_robot_surface *t = &rm.part[BW_ROBOT_PART_TIP], *f = &rm.part[BW_ROBOT_PART_FIN];
-    int nv = t->nvert + f->nvert, nt = t->ntri + f->ntri;
-    double *v = malloc(sizeof(double) * 3 * (size_t)nv);
-    int *tr = malloc(sizeof(int) * 3 * (size_t)nt);
-    if (!v || !tr) {
-      st = bw_errorf(BW_ENOMEM, err, errlen, "robot: out of memory for the tip mesh");
-    } else {
-      memcpy(v, t->vert, sizeof(double) * 3 * (size_t)t->nvert);
-      if (f->nvert) memcpy(v + 3 * t->nvert, f->vert, sizeof(double) * 3 * (size_t)f->nvert);
-      memcpy(tr, t->tri, sizeof(int) * 3 * (size_t)t->ntri);
-      for (int i = 0; i < 3 * f->ntri; ++i) tr[3 * t->ntri + i] = f->tri[i] + t->nvert;
-      st = bw_mesh_from_triangles(v, nv, tr, nt, tip, err, errlen);
-    }
-    free(v);
-    free(tr);
+    st = bw_robot_surface_mesh(&rm.part[BW_ROBOT_PART_TIP], 2, tip, err, errlen);
+    if (st != BW_OK) bw_mesh_free(shell);
   }
   bw_robot_mesh_free(&rm);
+  return st;
+}
+
+bw_status bw_robot_medium_mesh(const bw_robot_def *d, bw_mesh *out, int *bad_file, char *err,
+                               size_t errlen) {
+  memset(out, 0, sizeof *out);
+  if (bad_file) *bad_file = 0;
+  if (d->mesh_path && !d->tip_mesh_path) {
+    /* one mesh: the whole body, nothing to take apart */
+    bw_status st = bw_mesh_load(d->mesh_path, d->mesh_scale_m_per_unit, out, err, errlen);
+    if (st != BW_OK && bad_file) *bad_file = 1;
+    return st;
+  }
+  bw_mesh shell, tip, fs, ft;
+  bw_status st = bw_robot_meshes(d, &shell, &tip, bad_file, err, errlen);
+  if (st != BW_OK) return st;
+  st = bw_robot_facing_meshes(&shell, &tip, &fs, &ft, err, errlen);
+  bw_mesh_free(&shell);
+  bw_mesh_free(&tip);
+  if (st != BW_OK) return st;
+  bw_robot_surface parts[2] = {{fs.nvert, fs.vert, fs.nfacet, fs.tri},
+                               {ft.nvert, ft.vert, ft.nfacet, ft.tri}};
+  st = bw_robot_surface_mesh(parts, 2, out, err, errlen);
+  if (st == BW_OK) bw_mesh_set_precision(out, fmax(fs.vert_rel_eps, ft.vert_rel_eps));
+  bw_mesh_free(&fs);
+  bw_mesh_free(&ft);
   return st;
 }
 
@@ -268,15 +327,7 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
   r->e = e;
 
   /* meshes */
-  if (def->mesh_path) {
-    st = bw_mesh_load(def->mesh_path, def->mesh_scale_m_per_unit, &r->mesh[BW_ROBOT_SHELL], err,
-                      errlen);
-    if (st == BW_OK)
-      st = bw_mesh_load(def->tip_mesh_path, def->mesh_scale_m_per_unit, &r->mesh[BW_ROBOT_TIP],
-                        err, errlen);
-  } else {
-    st = parametric_meshes(def, &r->mesh[BW_ROBOT_SHELL], &r->mesh[BW_ROBOT_TIP], err, errlen);
-  }
+  st = bw_robot_meshes(def, &r->mesh[BW_ROBOT_SHELL], &r->mesh[BW_ROBOT_TIP], NULL, err, errlen);
   if (st != BW_OK) goto fail;
 
   /* mass properties: shell_mass_kg over the shell and tip parts (fin included) */

@@ -700,6 +700,39 @@ static void test_mesh_files(void **state) {
   assert_int_equal(bw_robot_advance(r, 100, err, sizeof err), BW_OK);
   bw_robot_free(r);
 
+  /* the surface the medium sees: both boxes without the x = 150 mm faces
+   * where they touch, one closed 200 x 30 x 30 mm box (its 4 + 4 side
+   * triangles, both ends) */
+  bw_mesh mm;
+  int bad_file = -1;
+  assert_int_equal(bw_robot_medium_mesh(&d, &mm, &bad_file, err, sizeof err), BW_OK);
+  assert_int_equal(bad_file, 0);
+  assert_int_equal(mm.nfacet, 20);
+  assert_true(fabs(mm.area_m2 - (4 * 0.2 * 0.03 + 2 * 0.03 * 0.03)) < 1e-9);
+  assert_true(fabs(mm.volume_m3 - 0.2 * 0.03 * 0.03) < 1e-12);
+  bw_mesh_free(&mm);
+  /* the parametric robot's medium mesh is its body meshes less the touching faces */
+  bw_robot_def pd = bw_robot_default();
+  bw_mesh ps, pt;
+  assert_int_equal(bw_robot_medium_mesh(&pd, &mm, NULL, err, sizeof err), BW_OK);
+  assert_int_equal(bw_robot_meshes(&pd, &ps, &pt, NULL, err, sizeof err), BW_OK);
+  assert_true(mm.nfacet < ps.nfacet + pt.nfacet);
+  assert_true(mm.area_m2 < ps.area_m2 + pt.area_m2);
+  /* the faces dropped are the two discs of radius R: 2 pi R^2 within the polygon's error */
+  double R = pd.geometry.radius_m, dropped = ps.area_m2 + pt.area_m2 - mm.area_m2;
+  assert_true(dropped < 2 * BW_PI * R * R && dropped > 0.98 * 2 * BW_PI * R * R);
+  bw_mesh_free(&mm), bw_mesh_free(&ps), bw_mesh_free(&pt);
+  /* a file that cannot be read is named: 1 the shell's, 2 the tip's */
+  char nofile[300];
+  snprintf(nofile, sizeof nofile, "%s/absent.stl", dir);
+  d.mesh_path = nofile;
+  assert_int_not_equal(bw_robot_medium_mesh(&d, &mm, &bad_file, err, sizeof err), BW_OK);
+  assert_int_equal(bad_file, 1);
+  d.mesh_path = shell;
+  d.tip_mesh_path = nofile;
+  assert_int_not_equal(bw_robot_medium_mesh(&d, &mm, &bad_file, err, sizeof err), BW_OK);
+  assert_int_equal(bad_file, 2);
+
   d.tip_mesh_path = bad; /* an open surface */
   r = (bw_robot *)1;
   assert_int_equal(bw_robot_build(e, &d, &r, err, sizeof err), BW_EMESH);

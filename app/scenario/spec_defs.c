@@ -243,81 +243,22 @@ bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err
   return BW_OK;
 }
 
-bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
-                             size_t errlen) {
-  int nv = 0, nt = 0;
-  for (int i = 0; i < nparts; ++i) {
-    nv += parts[i].nvert;
-    nt += parts[i].ntri;
-  }
-  double *v = malloc(sizeof(double) * 3 * (size_t)(nv ? nv : 1));
-  int *t = malloc(sizeof(int) * 3 * (size_t)(nt ? nt : 1));
-  if (!v || !t) {
-    free(v), free(t);
-    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the mesh");
-  }
-  int ov = 0, ot = 0;
-  for (int i = 0; i < nparts; ++i) {
-    if (parts[i].nvert == 0) continue; /* an absent part (no fin) */
-    memcpy(v + 3 * ov, parts[i].vert, sizeof(double) * 3 * (size_t)parts[i].nvert);
-    for (int k = 0; k < 3 * parts[i].ntri; ++k) t[3 * ot + k] = parts[i].tri[k] + ov;
-    ov += parts[i].nvert;
-    ot += parts[i].ntri;
-  }
-  bw_status st = bw_mesh_from_triangles(v, nv, t, nt, out, err, errlen);
-  free(v), free(t);
-  return st;
-}
-
-/* shell and tip as the medium sees them (without the faces where they touch,
- * bw_robot_facing_meshes), joined into one mesh; frees shell and tip */
-static bw_status join_facing(bw_mesh *shell, bw_mesh *tip, bw_mesh *out, char *err,
-                             size_t errlen) {
-  bw_mesh fs, ft;
-  bw_status st = bw_robot_facing_meshes(shell, tip, &fs, &ft, err, errlen);
-  bw_mesh_free(shell);
-  bw_mesh_free(tip);
-  if (st != BW_OK) return st;
-  bw_robot_surface parts[2] = {{fs.nvert, fs.vert, fs.nfacet, fs.tri},
-                               {ft.nvert, ft.vert, ft.nfacet, ft.tri}};
-  st = bw_surface_to_mesh(parts, 2, out, err, errlen);
-  if (st == BW_OK) bw_mesh_set_precision(out, fmax(fs.vert_rel_eps, ft.vert_rel_eps));
-  bw_mesh_free(&fs);
-  bw_mesh_free(&ft);
-  return st;
-}
-
 bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
   char msg[1200];
-  bw_mesh shell, tip;
-  if (s->robot.mesh[0]) {
-    bw_status st = bw_mesh_load(s->robot.mesh, s->robot.mesh_scale, out, msg, sizeof msg);
-    if (st != BW_OK) return bw_spec_key_error(s, "robot", "mesh", err, errlen, "%s", msg), st;
-    if (!s->robot.tip_mesh[0]) return BW_OK;
-    shell = *out;
-    memset(out, 0, sizeof *out);
-    st = bw_mesh_load(s->robot.tip_mesh, s->robot.mesh_scale, &tip, msg, sizeof msg);
-    if (st != BW_OK) {
-      bw_mesh_free(&shell);
-      return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "%s", msg), st;
-    }
-    return join_facing(&shell, &tip, out, err, errlen);
-  }
-  if (s->robot.tip_mesh[0])
+  if (s->robot.tip_mesh[0] && !s->robot.mesh[0])
     return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "needs robot.mesh for the shell");
-  bw_robot_geometry_def g;
-  bw_status st = bw_spec_geometry(s, &g, err, errlen);
+  bw_robot_def d = bw_robot_default();
+  bw_status st = bw_spec_geometry(s, &d.geometry, err, errlen);
   if (st != BW_OK) return st;
-  bw_robot_mesh rm;
-  if ((st = bw_robot_mesh_build(&g, &rm, err, errlen)) != BW_OK) return st;
-  st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_SHELL], 1, &shell, err, errlen);
-  if (st == BW_OK) {
-    st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_TIP], 2, &tip, err, errlen); /* tip + fin */
-    if (st != BW_OK) bw_mesh_free(&shell);
-  }
-  bw_robot_mesh_free(&rm);
-  if (st != BW_OK) return st;
-  return join_facing(&shell, &tip, out, err, errlen);
+  d.mesh_path = s->robot.mesh[0] ? s->robot.mesh : NULL;
+  d.tip_mesh_path = s->robot.tip_mesh[0] ? s->robot.tip_mesh : NULL;
+  d.mesh_scale_m_per_unit = s->robot.mesh_scale;
+  int bad = 0;
+  st = bw_robot_medium_mesh(&d, out, &bad, msg, sizeof msg);
+  if (st != BW_OK && bad)
+    return bw_spec_key_error(s, "robot", bad == 1 ? "mesh" : "tip_mesh", err, errlen, "%s", msg), st;
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "%s", msg);
+  return BW_OK;
 }
 
 void bw_spec_container(const bw_spec *s, bw_engine_container_def *c) {

@@ -152,6 +152,27 @@ bw_status bw_robot_advance(bw_robot *r, long nsteps, char *err, size_t errlen);
 bw_status bw_robot_facing_meshes(const bw_mesh *shell, const bw_mesh *tip, bw_mesh *shell_out,
                                  bw_mesh *tip_out, char *err, size_t errlen);
 
+/* The robot's two body meshes, body frame, as bw_robot_build makes them: the
+ * files d->mesh_path (shell) and d->tip_mesh_path (tip) at
+ * d->mesh_scale_m_per_unit when set, else the parametric robot of d->geometry
+ * (the tip with the fin merged into it). Reads only those four fields.
+ * bad_file (may be NULL) receives 1 when the shell's file is missing or bad,
+ * 2 for the tip's, else 0. Free both with bw_mesh_free. */
+bw_status bw_robot_meshes(const bw_robot_def *d, bw_mesh *shell, bw_mesh *tip, int *bad_file,
+                          char *err, size_t errlen);
+
+/* The whole surface the medium sees as one mesh, body frame (the tip at
+ * psi = 0): bw_robot_meshes through bw_robot_facing_meshes, joined. A
+ * d->mesh_path without d->tip_mesh_path is taken as the whole body, as it is.
+ * bad_file as in bw_robot_meshes. */
+bw_status bw_robot_medium_mesh(const bw_robot_def *d, bw_mesh *out, int *bad_file, char *err,
+                               size_t errlen);
+
+/* indexed triangle surfaces (parts with 0 vertices skipped) joined into one
+ * bw_mesh, in order */
+bw_status bw_robot_surface_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
+                                size_t errlen);
+
 /* ---- what the co-simulation needs ---- */
 
 /* the engine and the bodies */

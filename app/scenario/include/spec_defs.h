@@ -32,10 +32,6 @@ bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errle
 /* the parametric robot's geometry (robot.*) */
 bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err, size_t errlen);
 
-/* a mesh as the medium sees it: an indexed triangle surface -> bw_mesh */
-bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh *out, char *err,
-                             size_t errlen);
-
 /* the robot's start pose: robot.start_position_m (unset: the axis robot.depth_m
  * below the surface at x = y = 0, or with the container on at 10 mm from its
  * rear wall) and robot.start_rpy_deg (R = Rz(yaw) Ry(pitch) Rx(roll), pitch > 0
@@ -43,9 +39,9 @@ bw_status bw_surface_to_mesh(const bw_robot_surface *parts, int nparts, bw_mesh 
 void bw_spec_start_pose(const bw_spec *s, double pos_m[3], double quat[4]);
 
 /* the whole robot surface the medium sees (shell, tip at psi = 0, fin; without
- * the faces where shell and tip touch, bw_robot_facing_meshes) as one mesh in
- * the body frame: robot.mesh (+ robot.tip_mesh) when set, else the parametric
- * robot */
+ * the faces where shell and tip touch) as one mesh in the body frame:
+ * robot.mesh (+ robot.tip_mesh) when set, else the parametric robot at
+ * robot.mesh_edge_m; bw_robot_medium_mesh with errors named by key */
 bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen);
 
 /* the container walls of a scenario (container.*; the open top at the free
