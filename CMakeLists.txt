@@ -97,8 +97,9 @@ find_program(BW_MPIEXEC NAMES mpirun mpiexec)
 message(STATUS "burrow: MPI sweeps ${BURROW_MPI}")
 
 # ---- modules: dependencies point one way (DESIGN.md) ----
-#   core  <- media, engine  <- robot  <- cosim  <- app
+#   core  <- reduced, media, engine  <- robot  <- cosim  <- app
 add_subdirectory(core)
+add_subdirectory(reduced)
 add_subdirectory(media)
 add_subdirectory(engine)
 add_subdirectory(robot)

@@ -11,7 +11,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "robot.h"
+#include "reduced.h"
 
 static double uniform(uint64_t *s, double a, double b) {
   *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "robot.h"
+#include "reduced.h"
 
 
 static void quat_mat(const double q[4], double R[9]) {

@@ -11,7 +11,7 @@
 
 #include <cmocka.h>
 
-#include "robot.h"
+#include "reduced.h"
 
 
 /* small deterministic generator for parameter sets */

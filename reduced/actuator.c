@@ -1,4 +1,4 @@
-/* robot/actuator.c — solenoid eq. (7), roll target, tip motor loop */
+/* reduced/actuator.c — solenoid eq. (7), roll target, tip motor loop */
 #include "actuator.h"
 
 #include <math.h>

@@ -1,4 +1,4 @@
-/* robot/thrust_cvode.c — the thrust model integrated by SUNDIALS CVODE (Adams,
+/* reduced/thrust_cvode.c — the thrust model integrated by SUNDIALS CVODE (Adams,
  * fixed-point iteration) with CVodeRootInit for the same events as the exact
  * integrator: an independent cross-check and the speed baseline. Its
  * right-hand side and mode logic are written separately from thrust.c; only

@@ -1,4 +1,4 @@
-/* cosim/include/traj.h — what a run (reduced or 3D) produces: a sampled
+/* reduced/include/traj.h — what a run (reduced or 3D) produces: a sampled
  * trajectory and a summary, the same whichever model made them so the two
  * can be compared line by line (part of the doorway cosim.h) */
 #ifndef BW_TRAJ_H

@@ -1,4 +1,4 @@
-/* cosim/fit.c — circle fits */
+/* reduced/fit.c — circle fits */
 #include "fit.h"
 
 #include <math.h>

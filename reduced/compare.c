@@ -1,8 +1,8 @@
-/* cosim/compare.c — two paths side by side: the position (of one material
+/* reduced/compare.c — two paths side by side: the position (of one material
  * point) and heading error over time, and the needle model's curvature (or the
  * tabulated model's scale) and speed fitted to a path by nonlinear least
- * squares over the whole 3D path (cosim.h) */
-#include "cosim.h"
+ * squares over the whole 3D path (reduced.h) */
+#include "reduced.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multifit_nlinear.h>

@@ -1,6 +1,6 @@
-/* cosim/reduced.c — the reduced pipeline: the hybrid thrust model gives the
- * mean axial speed, the needle model turns it into a path (cosim.h) */
-#include "cosim.h"
+/* reduced/reduced.c — the reduced pipeline: the hybrid thrust model gives the
+ * mean axial speed, the needle model turns it into a path (reduced.h) */
+#include "reduced.h"
 
 #include <math.h>
 #include <stdio.h>

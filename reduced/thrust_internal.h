@@ -1,4 +1,4 @@
-/* robot/thrust_internal.h — the compiled thrust model shared by the exact
+/* reduced/thrust_internal.h — the compiled thrust model shared by the exact
  * integrator and the CVODE cross-check (parameters only, no logic). */
 #ifndef BW_THRUST_INTERNAL_H
 #define BW_THRUST_INTERNAL_H

@@ -1,4 +1,4 @@
-/* robot/thrust.c — exact event-driven integration of the hybrid stick-slip
+/* reduced/thrust.c — exact event-driven integration of the hybrid stick-slip
  * thrust model (thrust.h). Between events every state is a linear ODE with
  * constant forcing; each segment is solved in closed form and events are the
  * first roots of the analytic event functions. */

@@ -1,4 +1,4 @@
-/* robot/kinematics.c — closed-form propagation of the bicycle (eq. 3) and the
+/* reduced/kinematics.c — closed-form propagation of the bicycle (eq. 3) and the
  * needle model (Webster et al. 2006) under piecewise-constant inputs. */
 #include "kinematics.h"
 

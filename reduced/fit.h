@@ -1,4 +1,4 @@
-/* cosim/fit.h — fits used to summarise paths: circles through 3D points */
+/* reduced/fit.h — fits used to summarise paths: circles through 3D points */
 #ifndef BW_FIT_H
 #define BW_FIT_H
 

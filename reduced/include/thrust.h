@@ -1,4 +1,4 @@
-/* robot/thrust.h — the reduced hybrid stick-slip thrust model (paper §III-B, D).
+/* reduced/thrust.h — the reduced hybrid stick-slip thrust model (paper §III-B, D).
  *
  * Two bodies on the body axis e (rear -> tip, forward = +e): shell s1 (mass m1)
  * and inner mass s2 (m2), x = s1 - s2.

@@ -1,4 +1,4 @@
-/* cosim/traj.c — trajectories, summaries and segment fits (traj.h) */
+/* reduced/traj.c — trajectories, summaries and segment fits (traj.h) */
 #include "traj.h"
 
 #include <math.h>

@@ -1,0 +1,127 @@
+/* reduced/include/reduced.h — the reduced models' doorway: everything here
+ * needs no rigid-body engine and no medium (core, SUNDIALS, GSL only):
+ *   - the hybrid stick-slip thrust model, exact and its CVODE twin (thrust.h);
+ *   - the bicycle, needle and tabulated needle kinematics on SE(3)
+ *     (kinematics.h);
+ *   - the actuator laws and the roll schedule both the reduced models and the
+ *     3D robot use (actuator.h);
+ *   - trajectories, summaries and segment fits, shared with the 3D run
+ *     (traj.h);
+ *   - the reduced pipeline (thrust speed -> needle path), comparing two paths
+ *     and fitting the needle model to a path (below). */
+#ifndef BW_REDUCED_H
+#define BW_REDUCED_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "core.h"
+#include "actuator.h"
+#include "kinematics.h"
+#include "thrust.h"
+#include "traj.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- the reduced pipeline ---- */
+typedef struct {
+  bw_thrust_def thrust;       /* the hybrid thrust model (bw_thrust_default()) */
+  bw_needle_def needle;       /* the needle model (bw_needle_default()); its speed_m_s is
+                                 set from the thrust model's mean velocity */
+  int nroll;                  /* roll schedule points for bw_needle_sample (default 1) */
+  const bw_kin_point *roll;   /* nroll points; NULL (default) = psi 0 from t = 0 */
+  double duration_s;          /* s, > 0 (default 60) */
+  double sample_hz;           /* samples per second, > 0 (default 1000) */
+  int skip_cycles;            /* thrust cycles left out of the mean velocity (default 50) */
+  double radius_m, length_m;  /* the shell, for the swept (disturbed) volume, m
+                                 (default 0.016, 0.2) */
+  double constraint_length_m; /* L in the segment fits' phi0 = atan(L / R), m (default 0.2) */
+  const char *drag_source;    /* where thrust's drag came from, copied into the summary */
+  double speed_m_s;           /* the needle's speed, m/s; NaN (default) = the thrust model's
+                                 mean velocity */
+  int bounded;                /* 1: stop where the path leaves bounds (default 0) */
+  bw_needle_bounds bounds;    /* the free surface and the container (bw_needle_bounds_default) */
+  volatile sig_atomic_t *stop; /* NULL (default) or a flag: once set, the thrust model stops
+                                  and bw_reduced_run returns BW_EINTERRUPTED */
+} bw_reduced_def;
+
+bw_reduced_def bw_reduced_default(void);
+
+/* the thrust model's cycles in a reduced run of duration_s at freq_hz: whole
+ * cycles covering the duration (at least 1), *skip of them (skip_cycles, at
+ * most all but the last) left out of the mean velocity */
+void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
+
+/* the thrust model over whole cycles covering the duration gives the mean
+ * axial speed (cycles from skip_cycles on; or d->speed_m_s), the needle model
+ * turns it into a path under the roll inputs; samples at sample_hz. With
+ * d->bounded a path that breaches the free surface or leaves the container
+ * stops there: BW_OK, sum->stopped and stop_msg set, traj up to the crossing
+ * (its last sample at the crossing time). traj is allocated here
+ * (free with bw_traj_free). A diverged thrust run gives BW_EDIVERGED with
+ * traj and sum valid up to the divergence. */
+bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
+                         size_t errlen);
+
+/* ---- comparing two paths (burrow compare) ---- */
+typedef struct {
+  int n;                  /* common samples compared (b interpolated onto a's times) */
+  double max_m;           /* largest |p_a(t) - p_b(t)|, m */
+  double max_t_s;         /* when, s */
+  double final_m;         /* at the last common sample, m */
+  double rms_m;           /* RMS over the common samples, m */
+  double heading_max_deg; /* largest angle between the two axes (body +x), deg */
+  double heading_final_deg;
+  double t_end_s;         /* time of the last common sample, s */
+  /* the same point at equal distance along the two paths instead of equal
+   * time (the speeds taken out: what is left is the paths' shape) */
+  int dist_n;             /* a's samples within b's path length */
+  double dist_max_m;      /* largest distance to b's point at the same arc length, m */
+  double dist_rms_m;      /* RMS over those samples, m */
+  double point_length_m;  /* the length of a's point's path over all its samples, m
+                             (bw_traj_point_length) */
+} bw_path_diff;
+
+/* Position and heading error of path b against path a at a's sample times
+ * up to the end of the shorter one (b linearly interpolated in time, its axis
+ * from the nearer sample's orientation interpolated linearly and normalised).
+ * The position is that of one material point of the robot, point_x_m ahead of
+ * the shell origin on its axis (bw_traj_point; 0: the shell origin itself).
+ * err_m and heading_deg (may be NULL) get out->n values. The dist_* fields
+ * compare the point at equal arc length of the two polylines (b's linearly
+ * interpolated), for a's samples up to b's length. */
+bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
+                          double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
+
+typedef struct {
+  int tabulated;           /* 1: the tabulated model's scale was fitted (d->needle.table set),
+                              0: the plain needle's curvature */
+  double curvature_per_m;  /* fitted kappa, 1/m (plain; NaN when tabulated) */
+  double table_scale;      /* fitted lambda (tabulated; NaN when plain) */
+  double speed_m_s;        /* fitted u1, m/s */
+  double curvature0_per_m, table_scale0, speed0_m_s; /* the starting guess (NaN: unused) */
+  double rms0_m;           /* RMS position residual at the guess, m */
+  double rms_m;            /* after the fit, m */
+  double max_m;            /* largest position residual after the fit, m */
+  int iterations;
+  int converged;           /* 1: GSL's convergence test met */
+} bw_needle_fit;
+
+/* The needle model's curvature (or, with d->needle.table set, the tabulated
+ * model's scale lambda) and speed fitted to the path ref by nonlinear least
+ * squares over the whole 3D path (GSL gsl_multifit_nlinear, trust region,
+ * finite-difference Jacobian): minimises sum_i |p_needle(t_i) - p_ref(t_i)|^2
+ * over ref's samples, p the material point point_x_m ahead of the shell origin
+ * on the axis (bw_traj_point) in both, the needle def d->needle (its roll mode,
+ * start pose) under d's roll schedule, without bounds; starts from k0 (kappa,
+ * 1/m, or lambda) and v0. Curvature and scale are kept >= 0. BW_EINPUT for
+ * fewer than 3 samples or a bad guess. */
+bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
+                             double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
