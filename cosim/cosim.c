@@ -1,63 +1,112 @@
-/* cosim/cosim.c — the co-simulation loop (cosim.h, docs/cosim.md) */
+/* cosim/cosim.c — the co-simulation: model (built once, read-only) and data
+ * (one run), the step, the medium providers (cosim.h, docs/cosim.md,
+ * docs/library.md) */
 #include "cosim.h"
 
 #include "steer.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-enum { PART_SHELL = 0, PART_TIP = 1, NPART = 2 };
-struct bw_cosim {
-  bw_cosim_def def; /* as given to create (obstacle = NULL: they are in the engine) */
+enum { PART_SHELL = BW_COSIM_PART_SHELL, PART_TIP = BW_COSIM_PART_TIP, NPART = BW_COSIM_NPART };
+
+/* the kernel provider's model part: the def's law and, for the roll's static
+ * friction under a steering law, the paper law on the same bed */
+typedef struct {
   bw_medium medium;
+  bw_medium paper;
+  int has_paper;
+} kernel_model;
+
+struct bw_cosim_model {
+  bw_cosim_def def;                 /* as given; obstacle, its hull points and the robot's
+                                       mesh paths point at the copies below */
+  bw_engine_obstacle_def *obstacle; /* def.nobstacle copies */
+  double *obstacle_points;          /* their hull points */
+  char *mesh_path, *tip_mesh_path;
+  kernel_model kernel;              /* the default provider's model part */
+  const bw_medium_provider *prov;
+  const void *prov_user;
+  bw_mesh mesh[NPART];              /* medium-facing meshes, body frames (interface removed) */
+  bw_disturbed_body sweep;          /* the robot as a cylinder for the map */
+  double ref_x_m;                   /* reference point on the axis (body frame x), m */
+  double axis_x_m[2];               /* rear face (shell mesh), tip's front: body frame x, m */
+  double length_m;                  /* the robot's length (rear face to the tip's front), m */
+  double mass_kg[BW_ROBOT_NBODY];
+  double gravity[3];
+  int rate_indep;                   /* the provider answers probes (stick bounds, drive) */
+  int rft;                          /* ... and steers (the quasi-static balance) */
+  int check_1d;
+  int steer;                        /* rft && !check_1d */
+  int qs_n;                         /* 2 (held: s2, k3) or 4 */
+  long nsteps;                      /* engine steps of the duration */
+  int nsamp;                        /* samples of the duration */
+  int engine_inited;
+};
+
+struct bw_cosim_data {
+  const bw_cosim_model *m;
   bw_engine *e;
   bw_robot *r;
   bw_disturbed *map;
-  bw_disturbed_body sweep;       /* the robot as a cylinder for the map */
-  bw_mesh mesh[NPART];           /* medium-facing meshes, body frames (interface removed) */
-  bw_medium_work work[NPART];
+  void *prov;                    /* the provider's run instance */
   double *facet_force[NPART];    /* snapshot scratch, N (nfacet x 3) */
-  double ref_x_m;                /* reference point on the axis (body frame x), m */
-  double axis_x_m[2];            /* rear face (shell mesh), tip's front: body frame x, m */
-  int rft;                       /* 1: rate-independent law with axial probes */
-  int check_1d;
+  int engine_inited;
+  bw_cosim_hooks hooks;
   /* lateral (e2, e3) and angular (e, e2, e3) stick bounds, refreshed every
    * cosim.bounds_every steps */
   double lat_fwd_n[2], lat_back_n[2];
   double ang_fwd_nm[3], ang_back_nm[3];
   /* axial bounds and drive wrenches, refreshed every cosim.medium_every steps:
-   * drive_*[part][d], d = 0 moving forward, 1 backward, 2 at rest */
+   * drive_*[part][d], d = 0 moving forward, 1 backward, 2 at rest; full_* the
+   * law's whole wrench (the drive plus its axial part) */
   double ax_fwd_n, ax_back_n;
   double drive_f[NPART][3][3], drive_m[NPART][3][3];
+  double full_f[NPART][3][3], full_m[NPART][3][3];
+  int last_dir;                  /* direction d of the last step's motion */
+  /* a state-dependent provider's wrench of the last step */
+  double dyn_f[NPART][3], dyn_m[NPART][3];
+  double last_ref[3];
   /* quasi-static steering (rft, docs/cosim.md): the shell's lateral motion
    * per unit axial speed, r = (s2, s3, k2, k3), at which the medium's lateral
    * wrench and the weight mode's part of gravity balance, for forward [0] and
    * backward [1] motion (steer.h) */
-  int steer;
-  int qs_n;                   /* 2 (held: s2, k3) or 4 */
   bw_steer_state qs[2];
   double ax_twist_n[2];       /* the law's axial resistance at the solved twist, N */
   double psi_refresh_rad;     /* the tip's roll at the last medium refresh, rad */
-  double length_m;            /* the robot's length (rear face to the tip's front), m */
   /* the tip's roll against the medium: its own stick row about the axis with
    * the tip's roll resistance; the shell's roll bound is its own plus its
    * static friction (refresh_bounds) */
   double tip_roll_nm[2];      /* tip's resistance to rolling +e / -e, N m */
-  bw_medium paper;            /* the paper law on the same bed: the shell's static friction */
   /* time means of the axial resistance while the shell slides (summary) */
   double ax_pure_sum, ax_twist_sum;
   long ax_count;
-  double mass_kg[BW_ROBOT_NBODY];
-  double gravity[3];
   long step;
-  long contacts_dropped; /* the engine's count at the last check */
+  long contacts_dropped;    /* the engine's count at the last check */
   long contacts_degenerate; /* the engine's degenerate-contact count at the last check */
-  long engine_messages;  /* the engine's ODE-message count at the last check */
-  int ran;
-  int engine_inited;
+  long engine_messages;     /* the engine's ODE-message count at the last check */
+  /* the run */
+  int begun;                /* sample 0 recorded */
+  int next;                 /* next sample index */
+  long every;               /* steps between progress calls */
+  double net;               /* integral of the shell's axial velocity, m */
+  double wall_s;            /* wall time inside the steps, s */
+  bw_cosim_run_state run;
+  bw_status status;         /* how a failed run ended */
+  char msg[512];            /* and its message */
+  bw_traj traj;
+  bw_run_summary sum;       /* warnings, stop and divergence messages as they come */
   bw_cosim_profile prof;
+};
+
+/* the one-shot wrapper */
+struct bw_cosim {
+  bw_cosim_model *m;
+  bw_cosim_data *d;
+  int ran;
 };
 
 /* core.h's dot product (the steering solve spells it dot3) */
@@ -84,20 +133,79 @@ static double mesh_x_extreme(const bw_mesh *m, int max) {
   return v;
 }
 
-void bw_cosim_free(bw_cosim *c) {
-  if (!c) return;
-  bw_robot_free(c->r);
-  bw_engine_destroy(c->e);
-  bw_disturbed_free(c->map);
-  for (int p = 0; p < NPART; ++p) {
-    bw_medium_work_free(&c->work[p]);
-    bw_mesh_free(&c->mesh[p]);
-    free(c->facet_force[p]);
-  }
-  if (c->engine_inited) bw_engine_shutdown();
-  free(c);
+/* ---- the kernel provider ---- */
+
+typedef struct {
+  const kernel_model *km;
+  const bw_mesh *mesh[NPART];
+  bw_medium_work work[NPART];
+  bw_disturbed *map;
+} kernel_run;
+
+static unsigned kernel_caps(const void *user) {
+  const kernel_model *km = user;
+  return BW_MEDIUM_RATE_INDEPENDENT | (km->medium.def.law == BW_LAW_RFT ? BW_MEDIUM_STEERS : 0u);
 }
 
+static void kernel_close(void *inst) {
+  kernel_run *k = inst;
+  if (!k) return;
+  for (int p = 0; p < NPART; ++p) bw_medium_work_free(&k->work[p]);
+  free(k);
+}
+
+static bw_status kernel_open(const void *user, const bw_medium_setup *s, void **inst, char *err,
+                             size_t errlen) {
+  *inst = NULL;
+  kernel_run *k = calloc(1, sizeof *k);
+  if (!k) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  k->km = user; /* the model's kernel_model */
+  k->map = s->map;
+  for (int p = 0; p < NPART; ++p) {
+    k->mesh[p] = s->mesh[p];
+    bw_status st = bw_medium_work_init(&k->work[p], s->mesh[p], err, errlen);
+    if (st != BW_OK) {
+      kernel_close(k);
+      return st;
+    }
+  }
+  *inst = k;
+  return BW_OK;
+}
+
+static bw_status kernel_eval(void *inst, int part, const bw_pose *pose, int n,
+                             const bw_twist *tw, const double ref_m[3], unsigned flags,
+                             double *facet_force_n, bw_medium_result *out, char *err,
+                             size_t errlen) {
+  kernel_run *k = inst;
+  if (part < 0 || part >= NPART || n < 0 || n > BW_MEDIUM_MAX_TWISTS)
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: medium query part %d, %d twists", part, n);
+  /* one twist (or none) through bw_medium_eval, several in one pass */
+  if (n <= 1)
+    return bw_medium_eval(&k->km->medium, k->mesh[part], &k->work[part], pose, n == 1 ? tw : NULL,
+                          ref_m, k->map, flags, facet_force_n, out, err, errlen);
+  return bw_medium_eval_twists(&k->km->medium, k->mesh[part], &k->work[part], pose, n, tw, ref_m,
+                               k->map, out, err, errlen);
+}
+
+static bw_status kernel_holding(void *inst, int part, const bw_pose *pose, const double ref_m[3],
+                                double *bound_n, char *err, size_t errlen) {
+  kernel_run *k = inst;
+  *bound_n = 0.0;
+  if (!k->km->has_paper) return BW_OK;
+  bw_medium_result rp;
+  bw_status st = bw_medium_eval(&k->km->paper, k->mesh[part], &k->work[part], pose, NULL, ref_m,
+                                k->map, 0, NULL, &rp, err, errlen);
+  if (st == BW_OK) *bound_n = rp.friction_bound_n;
+  return st;
+}
+
+static const bw_medium_provider kernel_provider = {
+    "kernel", kernel_caps, kernel_open, kernel_close, kernel_eval, kernel_holding, NULL};
+
+const bw_medium_provider *bw_medium_provider_kernel(void) { return &kernel_provider; }
+
+/* ---- names and defaults ---- */
 const char *bw_cosim_weight_name(bw_cosim_weight w) {
   return w == BW_COSIM_WEIGHT_HELD      ? "held"
          : w == BW_COSIM_WEIGHT_BEARING ? "bearing"
@@ -180,8 +288,85 @@ static bw_status check_loop(const bw_cosim_def *d, char *err, size_t errlen) {
   return BW_OK;
 }
 
-bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_part *part,
-                          int *index, char *err, size_t errlen) {
+void bw_cosim_model_free(bw_cosim_model *m) {
+  if (!m) return;
+  for (int p = 0; p < NPART; ++p) bw_mesh_free(&m->mesh[p]);
+  free(m->obstacle);
+  free(m->obstacle_points);
+  free(m->mesh_path);
+  free(m->tip_mesh_path);
+  if (m->engine_inited) bw_engine_shutdown();
+  free(m);
+}
+
+const bw_cosim_def *bw_cosim_model_def(const bw_cosim_model *m) { return m ? &m->def : NULL; }
+
+static char *dup_str(const char *s) {
+  if (!s) return NULL;
+  size_t n = strlen(s) + 1;
+  char *o = malloc(n);
+  if (o) memcpy(o, s, n);
+  return o;
+}
+
+/* the def's pointed-to parts copied into m, and m->def pointing at them */
+static bw_status copy_def(bw_cosim_model *m, const bw_cosim_def *d, char *err, size_t errlen) {
+  m->def = *d;
+  m->def.obstacle = NULL;
+  m->def.robot.mesh_path = m->def.robot.tip_mesh_path = NULL;
+  if (d->robot.mesh_path && !(m->mesh_path = dup_str(d->robot.mesh_path))) goto nomem;
+  if (d->robot.tip_mesh_path && !(m->tip_mesh_path = dup_str(d->robot.tip_mesh_path)))
+    goto nomem;
+  m->def.robot.mesh_path = m->mesh_path;
+  m->def.robot.tip_mesh_path = m->tip_mesh_path;
+  if (d->nobstacle > 0) {
+    size_t npt = 0;
+    for (int i = 0; i < d->nobstacle; ++i)
+      if (d->obstacle[i].shape.points_m && d->obstacle[i].shape.npoints > 0)
+        npt += (size_t)d->obstacle[i].shape.npoints;
+    m->obstacle = calloc((size_t)d->nobstacle, sizeof *m->obstacle);
+    if (!m->obstacle) goto nomem;
+    if (npt > 0 && !(m->obstacle_points = malloc(3 * npt * sizeof(double)))) goto nomem;
+    size_t at = 0;
+    for (int i = 0; i < d->nobstacle; ++i) {
+      m->obstacle[i] = d->obstacle[i];
+      const bw_engine_shape_def *sh = &d->obstacle[i].shape;
+      if (sh->points_m && sh->npoints > 0) {
+        memcpy(m->obstacle_points + 3 * at, sh->points_m, 3 * (size_t)sh->npoints * sizeof(double));
+        m->obstacle[i].shape.points_m = m->obstacle_points + 3 * at;
+        at += (size_t)sh->npoints;
+      }
+    }
+    m->def.obstacle = m->obstacle;
+  }
+  return BW_OK;
+nomem:
+  return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+}
+
+/* a world with the def's obstacles and the robot (d: the model's def) */
+static bw_status build_world(const bw_cosim_def *d, bw_engine **e, bw_robot **r,
+                             bw_cosim_def_part *part, int *index, char *err, size_t errlen) {
+  *e = bw_engine_create(&d->engine, err, errlen);
+  if (!*e) return refuse(part, BW_COSIM_DEF_ENGINE, BW_EINPUT);
+  for (int i = 0; i < d->nobstacle; ++i) {
+    bw_engine_obstacle h;
+    bw_status st = bw_engine_obstacle_create(*e, &d->obstacle[i], &h, err, errlen);
+    if (st != BW_OK) {
+      if (index) *index = i;
+      return refuse(part, BW_COSIM_DEF_OBSTACLE, st);
+    }
+  }
+  bw_status st = bw_robot_build(*e, &d->robot, r, err, errlen);
+  if (st != BW_OK) return refuse(part, BW_COSIM_DEF_ROBOT, st);
+  return BW_OK;
+}
+
+/* the model; with keep_e/keep_r the scratch world is handed to the caller
+ * (the one-shot wrapper's data adopts it instead of building another) */
+static bw_status model_create(const bw_cosim_def *d, bw_cosim_model **out, bw_engine **keep_e,
+                              bw_robot **keep_r, bw_cosim_def_part *part, int *index, char *err,
+                              size_t errlen) {
   if (part) *part = BW_COSIM_DEF_NONE;
   if (index) *index = -1;
   if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
@@ -189,46 +374,48 @@ bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_pa
   if (!d) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no def");
   bw_status st = check_loop(d, err, errlen);
   if (st != BW_OK) return refuse(part, BW_COSIM_DEF_LOOP, st);
-  bw_cosim *c = calloc(1, sizeof *c);
-  if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
-  c->def = *d;
-  c->def.nobstacle = 0;
-  c->def.obstacle = NULL;
-  c->check_1d = d->robot.check_1d;
-  if ((st = bw_medium_init(&c->medium, &d->medium, err, errlen)) != BW_OK) {
+  bw_cosim_model *m = calloc(1, sizeof *m);
+  if (!m) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  bw_engine *e = NULL;
+  bw_robot *r = NULL;
+  if ((st = copy_def(m, d, err, errlen)) != BW_OK) goto fail;
+  d = &m->def;
+  m->check_1d = d->robot.check_1d;
+  if ((st = bw_medium_init(&m->kernel.medium, &d->medium, err, errlen)) != BW_OK) {
     refuse(part, BW_COSIM_DEF_MEDIUM, st);
     goto fail;
   }
-  c->rft = c->medium.def.law == BW_LAW_RFT;
+  m->prov = d->provider ? d->provider : &kernel_provider;
+  m->prov_user = d->provider ? d->provider_user : (const void *)&m->kernel;
+  if (!m->prov->caps || !m->prov->open) {
+    st = refuse(part, BW_COSIM_DEF_MEDIUM,
+                bw_errorf(BW_EINPUT, err, errlen, "cosim: medium provider '%s' without caps/open",
+                          m->prov->name ? m->prov->name : "?"));
+    goto fail;
+  }
+  unsigned caps = m->prov->caps(m->prov_user);
+  m->rate_indep = (caps & BW_MEDIUM_RATE_INDEPENDENT) != 0;
+  m->rft = m->rate_indep && (caps & BW_MEDIUM_STEERS) != 0;
+  if ((m->rate_indep && !m->prov->eval) || (!m->rate_indep && !m->prov->advance) ||
+      (m->rft && !m->prov->holding)) {
+    st = refuse(part, BW_COSIM_DEF_MEDIUM,
+                bw_errorf(BW_EINPUT, err, errlen,
+                          "cosim: medium provider '%s' lacks the functions its caps need",
+                          m->prov->name ? m->prov->name : "?"));
+    goto fail;
+  }
   if ((st = bw_engine_init(err, errlen)) != BW_OK) goto fail;
-  c->engine_inited = 1;
-
-  c->e = bw_engine_create(&d->engine, err, errlen);
-  if (!c->e) {
-    st = refuse(part, BW_COSIM_DEF_ENGINE, BW_EINPUT);
-    goto fail;
-  }
-  for (int i = 0; i < d->nobstacle; ++i) {
-    bw_engine_obstacle h;
-    if ((st = bw_engine_obstacle_create(c->e, &d->obstacle[i], &h, err, errlen)) != BW_OK) {
-      refuse(part, BW_COSIM_DEF_OBSTACLE, st);
-      if (index) *index = i;
-      goto fail;
-    }
-  }
-  if ((st = bw_robot_build(c->e, &d->robot, &c->r, err, errlen)) != BW_OK) {
-    refuse(part, BW_COSIM_DEF_ROBOT, st);
-    goto fail;
-  }
+  m->engine_inited = 1;
+  if ((st = build_world(d, &e, &r, part, index, err, errlen)) != BW_OK) goto fail;
 
   for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
     bw_engine_mass bm;
-    bw_engine_body_mass(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bm);
-    c->mass_kg[b] = bm.mass_kg;
+    bw_engine_body_mass(e, bw_robot_engine_body(r, (bw_robot_body)b), &bm);
+    m->mass_kg[b] = bm.mass_kg;
   }
-  for (int i = 0; i < 3; ++i) c->gravity[i] = d->engine.gravity_m_s2[i];
-  c->steer = c->rft && !c->check_1d;
-  c->qs_n = d->weight == BW_COSIM_WEIGHT_HELD ? 2 : 4;
+  for (int i = 0; i < 3; ++i) m->gravity[i] = d->engine.gravity_m_s2[i];
+  m->steer = m->rft && !m->check_1d;
+  m->qs_n = d->weight == BW_COSIM_WEIGHT_HELD ? 2 : 4;
   if (d->weight != BW_COSIM_WEIGHT_HELD && d->weight != BW_COSIM_WEIGHT_BEARING &&
       d->weight != BW_COSIM_WEIGHT_BALANCE) {
     st = refuse(part, BW_COSIM_DEF_LOOP,
@@ -241,59 +428,234 @@ bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_pa
                           (int)d->axial_resistance));
     goto fail;
   }
-  if (c->steer) {
+  if (m->steer && !d->provider) {
     bw_medium_def pd = d->medium;
     pd.law = BW_LAW_PAPER;
-    if ((st = bw_medium_init(&c->paper, &pd, err, errlen)) != BW_OK) goto fail;
+    if ((st = bw_medium_init(&m->kernel.paper, &pd, err, errlen)) != BW_OK) goto fail;
+    m->kernel.has_paper = 1;
   }
   /* the meshes the medium sees: shell and tip without their common face */
   {
-    const bw_mesh *ms = bw_robot_body_mesh(c->r, BW_ROBOT_SHELL);
-    const bw_mesh *mt = bw_robot_body_mesh(c->r, BW_ROBOT_TIP);
-    st = bw_robot_facing_meshes(ms, mt, &c->mesh[PART_SHELL], &c->mesh[PART_TIP], err, errlen);
+    const bw_mesh *ms = bw_robot_body_mesh(r, BW_ROBOT_SHELL);
+    const bw_mesh *mt = bw_robot_body_mesh(r, BW_ROBOT_TIP);
+    st = bw_robot_facing_meshes(ms, mt, &m->mesh[PART_SHELL], &m->mesh[PART_TIP], err, errlen);
     if (st != BW_OK) goto fail;
-    c->ref_x_m = 0.5 * mesh_x_extreme(mt, 1);
-    c->length_m = mesh_x_extreme(mt, 1) - mesh_x_extreme(ms, 0);
-    c->sweep.radius_m = d->robot.geometry.radius_m;
-    c->sweep.length_m = mesh_x_extreme(mt, 1);
-    c->sweep.mesh = NULL;
+    m->ref_x_m = 0.5 * mesh_x_extreme(mt, 1);
+    m->length_m = mesh_x_extreme(mt, 1) - mesh_x_extreme(ms, 0);
+    m->sweep.radius_m = d->robot.geometry.radius_m;
+    m->sweep.length_m = mesh_x_extreme(mt, 1);
+    m->sweep.mesh = NULL;
     /* the ends breached() checks every step: found once, not per step */
-    c->axis_x_m[0] = mesh_x_extreme(&c->mesh[PART_SHELL], 0);
-    c->axis_x_m[1] = mesh_x_extreme(&c->mesh[PART_TIP], 1);
+    m->axis_x_m[0] = mesh_x_extreme(&m->mesh[PART_SHELL], 0);
+    m->axis_x_m[1] = mesh_x_extreme(&m->mesh[PART_TIP], 1);
   }
-  for (int p = 0; p < NPART; ++p) {
-    if ((st = bw_medium_work_init(&c->work[p], &c->mesh[p], err, errlen)) != BW_OK) goto fail;
-    c->facet_force[p] = malloc(sizeof(double) * 3 * (size_t)c->mesh[p].nfacet_pad);
-    if (!c->facet_force[p]) {
-      st = bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  {
+    /* the map's resolution checked by the map itself (each run makes its own) */
+    bw_disturbed *probe_map = NULL;
+    st = bw_disturbed_create(d->disturbed_res_m, &probe_map, err, errlen);
+    bw_disturbed_free(probe_map);
+    if (st != BW_OK) {
+      refuse(part, BW_COSIM_DEF_DISTURBED, st);
       goto fail;
     }
   }
-  st = bw_disturbed_create(d->disturbed_res_m, &c->map, err, errlen);
-  if (st != BW_OK) {
-    refuse(part, BW_COSIM_DEF_DISTURBED, st);
-    goto fail;
+  m->nsteps = lround(d->duration_s / d->engine.dt_s);
+  m->nsamp = (int)floor(d->duration_s * d->sample_hz + 1e-9) + 1;
+  if (keep_e && keep_r) {
+    *keep_e = e;
+    *keep_r = r;
+  } else {
+    bw_robot_free(r);
+    bw_engine_destroy(e);
   }
-  *out = c;
+  *out = m;
   return BW_OK;
 fail:
-  bw_cosim_free(c);
+  bw_robot_free(r);
+  bw_engine_destroy(e);
+  bw_cosim_model_free(m);
   return st;
 }
 
-bw_disturbed *bw_cosim_disturbed(bw_cosim *c) { return c ? c->map : NULL; }
-bw_robot *bw_cosim_robot(bw_cosim *c) { return c ? c->r : NULL; }
-int bw_cosim_facet_count(const bw_cosim *c) {
-  return c ? c->mesh[PART_SHELL].nfacet + c->mesh[PART_TIP].nfacet : 0;
+bw_status bw_cosim_model_create(const bw_cosim_def *d, bw_cosim_model **out,
+                                bw_cosim_def_part *part, int *index, char *err, size_t errlen) {
+  return model_create(d, out, NULL, NULL, part, index, err, errlen);
 }
 
-void bw_cosim_get_profile(const bw_cosim *c, bw_cosim_profile *out) {
+/* ---- data ---- */
+
+/* what a data holds of its run, released (the struct and its hooks kept) */
+static void data_release(bw_cosim_data *c) {
+  if (c->prov && c->m->prov->close) c->m->prov->close(c->prov);
+  c->prov = NULL;
+  bw_robot_free(c->r);
+  bw_engine_destroy(c->e);
+  bw_disturbed_free(c->map);
+  c->r = NULL;
+  c->e = NULL;
+  c->map = NULL;
+  for (int p = 0; p < NPART; ++p) {
+    free(c->facet_force[p]);
+    c->facet_force[p] = NULL;
+  }
+  bw_traj_free(&c->traj);
+}
+
+void bw_cosim_data_free(bw_cosim_data *c) {
+  if (!c) return;
+  data_release(c);
+  if (c->engine_inited) bw_engine_shutdown();
+  free(c);
+}
+
+static void sum_init(bw_cosim_data *c);
+
+/* a data at the start on world e with robot r (made here when NULL) */
+static bw_status data_init(const bw_cosim_model *m, bw_cosim_data *c, bw_engine *e, bw_robot *r,
+                           char *err, size_t errlen) {
+  bw_cosim_hooks hooks = c->hooks;
+  int inited = c->engine_inited;
+  memset(c, 0, sizeof *c);
+  c->m = m;
+  c->hooks = hooks;
+  c->engine_inited = inited;
+  c->e = e;
+  c->r = r;
+  bw_status st = BW_OK;
+  if (!c->e && (st = build_world(&m->def, &c->e, &c->r, NULL, NULL, err, errlen)) != BW_OK)
+    return st;
+  for (int p = 0; p < NPART; ++p) {
+    c->facet_force[p] = calloc(3 * (size_t)m->mesh[p].nfacet_pad, sizeof(double));
+    if (!c->facet_force[p]) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  }
+  if ((st = bw_disturbed_create(m->def.disturbed_res_m, &c->map, err, errlen)) != BW_OK)
+    return st;
+  bw_medium_setup su;
+  memset(&su, 0, sizeof su);
+  for (int p = 0; p < NPART; ++p) su.mesh[p] = &m->mesh[p];
+  su.medium = &m->def.medium;
+  su.map = c->map;
+  su.dt_s = m->def.engine.dt_s;
+  su.gravity_m_s2 = m->gravity;
+  if ((st = m->prov->open(m->prov_user, &su, &c->prov, err, errlen)) != BW_OK) return st;
+  c->last_dir = 2;
+  c->status = BW_OK;
+  sum_init(c);
+  return BW_OK;
+}
+
+bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, char *err,
+                               size_t errlen) {
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  *out = NULL;
+  if (!m) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no model");
+  bw_cosim_data *c = calloc(1, sizeof *c);
+  if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  bw_status st = bw_engine_init(err, errlen);
+  if (st != BW_OK) {
+    free(c);
+    return st;
+  }
+  c->engine_inited = 1;
+  if ((st = data_init(m, c, NULL, NULL, err, errlen)) != BW_OK) {
+    bw_cosim_data_free(c);
+    return st;
+  }
+  *out = c;
+  return BW_OK;
+}
+
+static bw_status check_pair(const bw_cosim_model *m, const bw_cosim_data *c, char *err,
+                            size_t errlen) {
+  if (!m || !c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL model or data");
+  if (c->m != m) return bw_errorf(BW_EINPUT, err, errlen, "cosim: data of another model");
+  if (!c->e || !c->r) return bw_errorf(BW_EINPUT, err, errlen, "cosim: data without a world (a failed reset)");
+  return BW_OK;
+}
+
+bw_status bw_cosim_reset(const bw_cosim_model *m, bw_cosim_data *c, char *err, size_t errlen) {
+  if (!m || !c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL model or data");
+  if (c->m != m) return bw_errorf(BW_EINPUT, err, errlen, "cosim: data of another model");
+  data_release(c);
+  return data_init(m, c, NULL, NULL, err, errlen);
+}
+
+void bw_cosim_set_hooks(bw_cosim_data *c, const bw_cosim_hooks *h) {
+  if (!c) return;
+  if (h) c->hooks = *h;
+  else memset(&c->hooks, 0, sizeof c->hooks);
+}
+
+bw_robot *bw_cosim_data_robot(bw_cosim_data *c) { return c ? c->r : NULL; }
+bw_disturbed *bw_cosim_data_map(bw_cosim_data *c) { return c ? c->map : NULL; }
+const bw_traj *bw_cosim_traj(const bw_cosim_data *c) { return c ? &c->traj : NULL; }
+bw_cosim_run_state bw_cosim_done(const bw_cosim_data *c) { return c ? c->run : BW_COSIM_FAILED; }
+
+void bw_cosim_data_profile(const bw_cosim_data *c, bw_cosim_profile *out) {
   if (!out) return;
   if (!c) {
     memset(out, 0, sizeof *out);
     return;
   }
   *out = c->prof;
+}
+
+/* ---- the one-shot wrapper ---- */
+
+void bw_cosim_free(bw_cosim *c) {
+  if (!c) return;
+  bw_cosim_data_free(c->d);
+  bw_cosim_model_free(c->m);
+  free(c);
+}
+
+bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_part *part,
+                          int *index, char *err, size_t errlen) {
+  if (part) *part = BW_COSIM_DEF_NONE;
+  if (index) *index = -1;
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  *out = NULL;
+  bw_cosim *c = calloc(1, sizeof *c);
+  if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  bw_engine *e = NULL;
+  bw_robot *r = NULL;
+  bw_status st = model_create(d, &c->m, &e, &r, part, index, err, errlen);
+  if (st != BW_OK) {
+    free(c);
+    return st;
+  }
+  /* the data adopts the model's scratch world: the robot is built once */
+  if (!(c->d = calloc(1, sizeof *c->d))) {
+    bw_robot_free(r);
+    bw_engine_destroy(e);
+    bw_cosim_free(c);
+    return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  }
+  if ((st = bw_engine_init(err, errlen)) != BW_OK) {
+    bw_robot_free(r);
+    bw_engine_destroy(e);
+    bw_cosim_free(c);
+    return st;
+  }
+  c->d->engine_inited = 1;
+  if ((st = data_init(c->m, c->d, e, r, err, errlen)) != BW_OK) {
+    bw_cosim_free(c);
+    return st;
+  }
+  *out = c;
+  return BW_OK;
+}
+
+const bw_cosim_model *bw_cosim_get_model(const bw_cosim *c) { return c ? c->m : NULL; }
+bw_cosim_data *bw_cosim_get_data(bw_cosim *c) { return c ? c->d : NULL; }
+bw_disturbed *bw_cosim_disturbed(bw_cosim *c) { return c ? c->d->map : NULL; }
+bw_robot *bw_cosim_robot(bw_cosim *c) { return c ? c->d->r : NULL; }
+int bw_cosim_facet_count(const bw_cosim *c) {
+  return c ? c->m->mesh[PART_SHELL].nfacet + c->m->mesh[PART_TIP].nfacet : 0;
+}
+
+void bw_cosim_get_profile(const bw_cosim *c, bw_cosim_profile *out) {
+  bw_cosim_data_profile(c ? c->d : NULL, out);
 }
 
 /* the world state of shell and tip: poses, twists about ref */
@@ -306,13 +668,13 @@ typedef struct {
 
 /* the frame of the first npart parts (NPART, or 1: the shell only, its
  * pose, twist, ref and axes) */
-static bw_status get_frame_parts(const bw_cosim *c, frame *f, int npart) {
+static bw_status get_frame_parts(const bw_cosim_data *c, frame *f, int npart) {
   const bw_robot_body body[NPART] = {BW_ROBOT_SHELL, BW_ROBOT_TIP};
   bw_twist tw;
   for (int p = 0; p < npart; ++p) {
     bw_status st = bw_robot_body_pose(c->r, body[p], &f->pose[p], &tw);
     if (st != BW_OK) return st;
-    if (p == PART_SHELL) axis_point(&f->pose[p], c->ref_x_m, f->ref);
+    if (p == PART_SHELL) axis_point(&f->pose[p], c->m->ref_x_m, f->ref);
     twist_at(&f->pose[p], &tw, f->ref, &f->tw[p]);
   }
   /* the medium sees the tip exactly on the shell's axis, rolled by the hinge
@@ -338,11 +700,11 @@ static bw_status get_frame_parts(const bw_cosim *c, frame *f, int npart) {
   return BW_OK;
 }
 
-static bw_status get_frame(const bw_cosim *c, frame *f) { return get_frame_parts(c, f, NPART); }
+static bw_status get_frame(const bw_cosim_data *c, frame *f) { return get_frame_parts(c, f, NPART); }
 
 /* the medium's resistance of the whole robot to a unit twist (v of ref,
  * omega): force and moment about ref, N and N m */
-static bw_status probe(bw_cosim *c, const frame *f, const double v[3], const double w[3],
+static bw_status probe(bw_cosim_data *c, const frame *f, const double v[3], const double w[3],
                        double force[3], double moment[3], char *err, size_t errlen) {
   bw_twist tw;
   for (int i = 0; i < 3; ++i) {
@@ -352,8 +714,8 @@ static bw_status probe(bw_cosim *c, const frame *f, const double v[3], const dou
   }
   for (int p = 0; p < NPART; ++p) {
     bw_medium_result r;
-    bw_status st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], &tw, f->ref,
-                                  c->map, 0, NULL, &r, err, errlen);
+    bw_status st =
+        c->m->prov->eval(c->prov, p, &f->pose[p], 1, &tw, f->ref, 0, NULL, &r, err, errlen);
     if (st != BW_OK) return st;
     for (int i = 0; i < 3; ++i) {
       force[i] += r.force_n[i];
@@ -365,12 +727,12 @@ static bw_status probe(bw_cosim *c, const frame *f, const double v[3], const dou
 
 /* the medium's response of shell and tip at their current poses to n
  * twists (about ref) in one pass per body: r[part][t] */
-static bw_status eval_parts(bw_cosim *c, const frame *f, int n, const bw_twist *tw,
+static bw_status eval_parts(bw_cosim_data *c, const frame *f, int n, const bw_twist *tw,
                             bw_medium_result r[NPART][BW_MEDIUM_MAX_TWISTS], char *err,
                             size_t errlen) {
   for (int p = 0; p < NPART; ++p) {
-    bw_status st = bw_medium_eval_twists(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], n, tw,
-                                         f->ref, c->map, r[p], err, errlen);
+    bw_status st =
+        c->m->prov->eval(c->prov, p, &f->pose[p], n, tw, f->ref, 0, NULL, r[p], err, errlen);
     if (st != BW_OK) return st;
   }
   return BW_OK;
@@ -395,7 +757,7 @@ static void parts_sum(bw_medium_result r[NPART][BW_MEDIUM_MAX_TWISTS], int t, in
  * shell). So the motor's reaction turns the shell only past that bound, and
  * nothing can spin the robot up. rs, rt: shell and tip at unit roll rate +e
  * ([0]) and -e ([1]). */
-static bw_status roll_bounds(bw_cosim *c, const frame *f, const bw_medium_result rs[2],
+static bw_status roll_bounds(bw_cosim_data *c, const frame *f, const bw_medium_result rs[2],
                              const bw_medium_result rt[2], char *err, size_t errlen) {
   const double *e = f->e[0];
   for (int sg = 0; sg < 2; ++sg) {
@@ -405,12 +767,11 @@ static bw_status roll_bounds(bw_cosim *c, const frame *f, const bw_medium_result
     else c->ang_back_nm[0] = shell;
     c->tip_roll_nm[sg] = fmax(-s * dot3(rt[sg].moment_nm, e), 0.0);
   }
-  bw_medium_result rp;
-  bw_status st = bw_medium_eval(&c->paper, &c->mesh[PART_SHELL], &c->work[PART_SHELL],
-                                &f->pose[PART_SHELL], NULL, f->ref, c->map, 0, NULL, &rp, err,
-                                errlen);
+  double bound;
+  bw_status st =
+      c->m->prov->holding(c->prov, PART_SHELL, &f->pose[PART_SHELL], f->ref, &bound, err, errlen);
   if (st != BW_OK) return st;
-  double fric = rp.friction_bound_n * c->def.robot.geometry.radius_m;
+  double fric = bound * c->m->def.robot.geometry.radius_m;
   c->ang_fwd_nm[0] += fric;
   c->ang_back_nm[0] += fric;
   return BW_OK;
@@ -421,10 +782,10 @@ static bw_status roll_bounds(bw_cosim *c, const frame *f, const bw_medium_result
  * paper, whose law bears no lateral load, cosim.hold_n / hold_nm. The ten
  * unit twists (along e2, e3 and about e, e2, e3, each way) are evaluated in
  * one pass per body. */
-static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t errlen) {
-  if (!c->rft) {
-    for (int k = 0; k < 2; ++k) c->lat_fwd_n[k] = c->lat_back_n[k] = c->def.hold_n;
-    for (int k = 0; k < 3; ++k) c->ang_fwd_nm[k] = c->ang_back_nm[k] = c->def.hold_nm;
+static bw_status refresh_bounds(bw_cosim_data *c, const frame *f, char *err, size_t errlen) {
+  if (!c->m->rft) {
+    for (int k = 0; k < 2; ++k) c->lat_fwd_n[k] = c->lat_back_n[k] = c->m->def.hold_n;
+    for (int k = 0; k < 3; ++k) c->ang_fwd_nm[k] = c->ang_back_nm[k] = c->m->def.hold_nm;
     return BW_OK;
   }
   bw_twist tw[10];
@@ -457,14 +818,14 @@ static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t e
         if (sg == 0) c->lat_fwd_n[k - 1] = b;
         else c->lat_back_n[k - 1] = b;
       }
-      if (k == 0 && c->steer) continue; /* the roll: below */
+      if (k == 0 && c->m->steer) continue; /* the roll: below */
       parts_sum(r, ang[k][sg], 1, M);
       double b = fmax(-s * dot3(M, a), 0.0);
       if (sg == 0) c->ang_fwd_nm[k] = b;
       else c->ang_back_nm[k] = b;
     }
   }
-  if (c->steer) {
+  if (c->m->steer) {
     const bw_medium_result rs[2] = {r[PART_SHELL][ang[0][0]], r[PART_SHELL][ang[0][1]]};
     const bw_medium_result rt[2] = {r[PART_TIP][ang[0][0]], r[PART_TIP][ang[0][1]]};
     return roll_bounds(c, f, rs, rt, err, errlen);
@@ -474,7 +835,7 @@ static bw_status refresh_bounds(bw_cosim *c, const frame *f, char *err, size_t e
 
 /* the steering solve's probe: the medium on shell + tip at the current poses */
 typedef struct {
-  bw_cosim *c;
+  bw_cosim_data *c;
   const frame *f;
 } qs_user;
 
@@ -485,7 +846,7 @@ static bw_status qs_probe(void *user, const double v[3], const double w[3], doub
 }
 
 /* gravity on the three bodies: force and moment about ref */
-static bw_status gravity_wrench(bw_cosim *c, const frame *f, double F[3], double M[3]) {
+static bw_status gravity_wrench(bw_cosim_data *c, const frame *f, double F[3], double M[3]) {
   for (int i = 0; i < 3; ++i) F[i] = M[i] = 0.0;
   for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
     bw_engine_body_state bs;
@@ -493,7 +854,7 @@ static bw_status gravity_wrench(bw_cosim *c, const frame *f, double F[3], double
     if (st != BW_OK) return st;
     double fg[3], d[3];
     for (int i = 0; i < 3; ++i) {
-      fg[i] = c->mass_kg[b] * c->gravity[i];
+      fg[i] = c->m->mass_kg[b] * c->m->gravity[i];
       d[i] = bs.com_m[i] - f->ref[i];
       F[i] += fg[i];
     }
@@ -518,16 +879,16 @@ static double uncarried(double W, double bound_pos, double bound_neg) {
  *   bearing  all four; the bed carries gravity's lateral force and moments up
  *            to its holding bounds, only the excess enters the balance;
  *   balance  all four; the whole weight enters the balance. */
-static bw_status qs_problem(bw_cosim *c, const frame *f, int d, bw_steer_problem *p) {
+static bw_status qs_problem(bw_cosim_data *c, const frame *f, int d, bw_steer_problem *p) {
   memset(p, 0, sizeof *p);
-  p->n = c->qs_n;
+  p->n = c->m->qs_n;
   p->sg = d == 0 ? 1.0 : -1.0;
   memcpy(p->e, f->e, sizeof p->e);
-  p->length_m = c->length_m;
+  p->length_m = c->m->length_m;
   double F[3], M[3];
   bw_status st = gravity_wrench(c, f, F, M);
   if (st != BW_OK) return st;
-  if (c->def.weight == BW_COSIM_WEIGHT_BEARING) {
+  if (c->m->def.weight == BW_COSIM_WEIGHT_BEARING) {
     /* components along e2, e3 (force) and about e2, e3 (moment) */
     double W[4] = {dot3(F, f->e[1]), dot3(F, f->e[2]), dot3(M, f->e[1]), dot3(M, f->e[2])};
     double X[4] = {uncarried(W[0], c->lat_fwd_n[0], c->lat_back_n[0]),
@@ -548,7 +909,7 @@ static bw_status qs_problem(bw_cosim *c, const frame *f, int d, bw_steer_problem
 /* the steering solve for direction d (warm-started; a cold first solve takes
  * up to 40 Newton steps), and the law's axial resistance at the solution
  * (from the solve's own last evaluation) */
-static bw_status qs_solve(bw_cosim *c, const frame *f, int d, char *err, size_t errlen) {
+static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, char *err, size_t errlen) {
   bw_steer_problem p;
   bw_status st = qs_problem(c, f, d, &p);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's bodies");
@@ -567,7 +928,7 @@ static bw_status qs_solve(bw_cosim *c, const frame *f, int d, char *err, size_t 
  * about e3; with four unknowns also sideslip along e3 and turn rate about e2)
  * by a rigid velocity increment of all three bodies, so joints stay
  * satisfied */
-static bw_status qs_project(bw_cosim *c, char *err, size_t errlen) {
+static bw_status qs_project(bw_cosim_data *c, char *err, size_t errlen) {
   frame f;
   bw_status st = get_frame_parts(c, &f, 1); /* the shell's twist and axes are all it reads */
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
@@ -575,7 +936,7 @@ static bw_status qs_project(bw_cosim *c, char *err, size_t errlen) {
   double u = dot3(t->v_m_s, f.e[0]);
   if (u == 0.0) return BW_OK;
   const double *r = c->qs[u > 0 ? 0 : 1].r;
-  const int four = c->qs_n == 4;
+  const int four = c->m->qs_n == 4;
   double au = fabs(u), dv[3], dw[3];
   double c2 = r[0] * au - dot3(t->v_m_s, f.e[1]);
   double c3 = four ? r[1] * au - dot3(t->v_m_s, f.e[2]) : 0.0;
@@ -607,10 +968,10 @@ static bw_status qs_project(bw_cosim *c, char *err, size_t errlen) {
  * pressure). Rate-independent laws depend on the pose and the direction of
  * motion only, and the pose changes by micrometres per step, so this is
  * refreshed every cosim.medium_every steps (convergence: docs/cosim.md). */
-static bw_status refresh_medium(bw_cosim *c, const frame *f, char *err, size_t errlen) {
+static bw_status refresh_medium(bw_cosim_data *c, const frame *f, char *err, size_t errlen) {
   const double *e = f->e[0];
   c->ax_fwd_n = c->ax_back_n = 0.0;
-  if (c->rft) {
+  if (c->m->rft) {
     /* rft: the wrench of unit axial motion each way (rate-independent, so
      * unit speed gives it): its axial part is the row's bound (stick bound =
      * kinetic resistance), the rest (the bevel's lateral force and moments)
@@ -634,6 +995,9 @@ static bw_status refresh_medium(bw_cosim *c, const frame *f, char *err, size_t e
           c->drive_f[p][d][i] = r.force_n[i] - fa * e[i];
           c->drive_m[p][d][i] = r.moment_nm[i];
           c->drive_f[p][2][i] = c->drive_m[p][2][i] = 0.0;
+          c->full_f[p][d][i] = r.force_n[i];
+          c->full_m[p][d][i] = r.moment_nm[i];
+          c->full_f[p][2][i] = c->full_m[p][2][i] = 0.0;
         }
       }
     }
@@ -644,8 +1008,8 @@ static bw_status refresh_medium(bw_cosim *c, const frame *f, char *err, size_t e
    * or sliding the rows carry all of the friction */
   for (int p = 0; p < NPART; ++p) {
     bw_medium_result r;
-    bw_status st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f->pose[p], NULL, f->ref,
-                                  c->map, 0, NULL, &r, err, errlen);
+    bw_status st =
+        c->m->prov->eval(c->prov, p, &f->pose[p], 0, NULL, f->ref, 0, NULL, &r, err, errlen);
     if (st != BW_OK) return st;
     c->ax_fwd_n += r.axial_fwd_n;
     c->ax_back_n += r.axial_back_n;
@@ -653,25 +1017,57 @@ static bw_status refresh_medium(bw_cosim *c, const frame *f, char *err, size_t e
       for (int i = 0; i < 3; ++i) {
         c->drive_f[p][d][i] = r.pressure_force_n[i];
         c->drive_m[p][d][i] = r.pressure_moment_nm[i];
+        c->full_f[p][d][i] = r.pressure_force_n[i];
+        c->full_m[p][d][i] = r.pressure_moment_nm[i];
       }
   }
   return BW_OK;
 }
 
-/* steps 2 and 3 of the loop: medium wrenches and bounds onto the robot */
-static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t errlen) {
+/* steps 2 and 3 for a state-dependent provider: the bed advanced over the
+ * coming step with the parts' present motion, its wrench applied explicitly
+ * (no stick rows: the bed holds what it holds) */
+static bw_status apply_dynamic(bw_cosim_data *c, double *t_medium, char *err, size_t errlen) {
   double t0 = bw_wall_time();
   frame f;
   bw_status st = get_frame(c, &f);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
-  if (c->step % c->def.bounds_every == 0)
+  double t = bw_engine_time(c->e), dt = c->m->def.engine.dt_s;
+  st = c->m->prov->advance(c->prov, t, dt, f.pose, f.tw, f.ref, c->dyn_f, c->dyn_m, err, errlen);
+  if (st != BW_OK) return st;
+  double u = dot3(f.tw[PART_SHELL].v_m_s, f.e[0]);
+  c->last_dir = u > 0.0 ? 0 : u < 0.0 ? 1 : 2;
+  memcpy(c->last_ref, f.ref, sizeof f.ref);
+  *t_medium += bw_wall_time() - t0;
+  const bw_robot_body body[NPART] = {BW_ROBOT_SHELL, BW_ROBOT_TIP};
+  for (int p = 0; p < NPART; ++p) {
+    for (int i = 0; i < 3; ++i)
+      if (!isfinite(c->dyn_f[p][i]) || !isfinite(c->dyn_m[p][i]))
+        return bw_errorf(BW_EDIVERGED, err, errlen,
+                         "diverged at t = %.9g s: the medium provider '%s' gave a non-finite "
+                         "wrench on the %s",
+                         t, c->m->prov->name ? c->m->prov->name : "?",
+                         p == PART_SHELL ? "shell" : "tip");
+    if ((st = bw_robot_add_wrench(c->r, body[p], c->dyn_f[p], c->dyn_m[p], f.ref)) != BW_OK)
+      return bw_errorf(st, err, errlen, "cosim: medium wrench refused");
+  }
+  return BW_OK;
+}
+
+/* steps 2 and 3 of the loop: medium wrenches and bounds onto the robot */
+static bw_status apply_medium(bw_cosim_data *c, double *t_medium, char *err, size_t errlen) {
+  double t0 = bw_wall_time();
+  frame f;
+  bw_status st = get_frame(c, &f);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
+  if (c->step % c->m->def.bounds_every == 0)
     if ((st = refresh_bounds(c, &f, err, errlen)) != BW_OK) return st;
   /* the medium is refreshed every medium_every steps and, for a turning
    * tip, whenever its roll moved by medium_every_deg since the last refresh
    * (the roll is part of the pose: a spinning tip turns degrees per step) */
   const double psi = bw_robot_tip_roll(c->r);
-  const int refresh = c->step % c->def.medium_every == 0 ||
-                      fabs(psi - c->psi_refresh_rad) >= c->def.medium_every_deg * BW_DEG;
+  const int refresh = c->step % c->m->def.medium_every == 0 ||
+                      fabs(psi - c->psi_refresh_rad) >= c->m->def.medium_every_deg * BW_DEG;
   if (refresh) {
     if ((st = refresh_medium(c, &f, err, errlen)) != BW_OK) return st;
     c->psi_refresh_rad = psi;
@@ -679,10 +1075,12 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   /* the shell's axial velocity at the start of the step picks the drive */
   double u = dot3(f.tw[PART_SHELL].v_m_s, f.e[0]);
   int d = u > 0.0 ? 0 : u < 0.0 ? 1 : 2;
+  c->last_dir = d;
+  memcpy(c->last_ref, f.ref, sizeof f.ref);
   /* rft while sliding: lateral motion and turning follow the steering balance
    * (qs_project after the step); the rows hold the axis, the roll and, in the
    * held mode, heave and pitch */
-  int steer = c->steer && d < 2;
+  int steer = c->m->steer && d < 2;
   if (steer && (refresh || !c->qs[d].solved))
     if ((st = qs_solve(c, &f, d, err, errlen)) != BW_OK) return st;
   double t1 = bw_wall_time();
@@ -692,7 +1090,7 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
   /* rows: the axis (the medium's axial resistance), then the held directions;
    * while steering the directions of the balance are left to it */
   const int lin_k[3] = {0, 2, 1}, ang_k[3] = {0, 1, 2};
-  const int four = steer && c->qs_n == 4;
+  const int four = steer && c->m->qs_n == 4;
   bd.nlin = four ? 1 : steer ? 2 : 3;
   bd.nang = four ? 1 : steer ? 2 : 3;
   for (int j = 0; j < 3; ++j) {
@@ -713,13 +1111,13 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
     c->ax_pure_sum += pure;
     c->ax_twist_sum += c->ax_twist_n[d];
     c->ax_count++;
-    if (c->def.axial_resistance == BW_COSIM_AXIAL_TWIST) {
+    if (c->m->def.axial_resistance == BW_COSIM_AXIAL_TWIST) {
       if (d == 0) bd.lin_fwd_n[0] = c->ax_twist_n[0];
       else bd.lin_back_n[0] = c->ax_twist_n[1];
     }
   }
   if ((st = bw_robot_set_stick(c->r, &bd, err, errlen)) != BW_OK) return st;
-  if (c->steer) {
+  if (c->m->steer) {
     /* the tip's roll against the medium */
     bw_engine_stick_bounds tb;
     memset(&tb, 0, sizeof tb);
@@ -740,10 +1138,10 @@ static bw_status apply_medium(bw_cosim *c, double *t_medium, char *err, size_t e
       if ((st = bw_engine_body_get(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bs)) !=
           BW_OK)
         return bw_errorf(st, err, errlen, "cosim: cannot read the robot's bodies");
-      double g2 = dot3(c->gravity, e2), g3 = four ? dot3(c->gravity, e3) : 0.0;
+      double g2 = dot3(c->m->gravity, e2), g3 = four ? dot3(c->m->gravity, e3) : 0.0;
       double fg[3], fc[3], mr[3], dcom[3];
       for (int i = 0; i < 3; ++i) {
-        fg[i] = -c->mass_kg[b] * (g2 * e2[i] + g3 * e3[i]);
+        fg[i] = -c->m->mass_kg[b] * (g2 * e2[i] + g3 * e3[i]);
         dcom[i] = bs.com_m[i] - f.ref[i];
       }
       mr[0] = dcom[1] * fg[2] - dcom[2] * fg[1];
@@ -781,7 +1179,7 @@ static void rpy_of(const double R[9], double rpy[3]) {
   rpy[2] = atan2(R[3], R[0]);
 }
 
-static bw_status record(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, char *err,
+static bw_status record(bw_cosim_data *c, bw_traj *traj, bw_run_summary *sum, char *err,
                         size_t errlen) {
   if (traj->n >= traj->cap) {
     bw_run_warn(sum, BW_WARN_SAMPLES, 1, bw_engine_time(c->e),
@@ -807,7 +1205,7 @@ static bw_status record(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, char *e
   return BW_OK;
 }
 
-static bw_status snapshot(bw_cosim *c, const bw_cosim_hooks *h, int sample, char *err,
+static bw_status snapshot(bw_cosim_data *c, const bw_cosim_hooks *h, int sample, char *err,
                           size_t errlen) {
   frame f;
   bw_status st = get_frame(c, &f);
@@ -819,56 +1217,270 @@ static bw_status snapshot(bw_cosim *c, const bw_cosim_hooks *h, int sample, char
   const char *names[NPART] = {"shell", "tip"};
   for (int p = 0; p < NPART; ++p) {
     bw_medium_result r;
-    st = bw_medium_eval(&c->medium, &c->mesh[p], &c->work[p], &f.pose[p], &f.tw[p], f.ref, c->map,
-                        0, c->facet_force[p], &r, err, errlen);
-    if (st != BW_OK) return st;
+    /* per-facet forces from a law that answers for any twist; a
+     * state-dependent provider's stay zero */
+    if (c->m->rate_indep &&
+        (st = c->m->prov->eval(c->prov, p, &f.pose[p], 1, &f.tw[p], f.ref, 0, c->facet_force[p], &r,
+                               err, errlen)) != BW_OK)
+      return st;
     s.part[p].name = names[p];
-    s.part[p].mesh = &c->mesh[p];
+    s.part[p].mesh = &c->m->mesh[p];
     s.part[p].pose = f.pose[p];
     s.part[p].facet_force_n = c->facet_force[p];
   }
   return h->snapshot(h->user, &s);
 }
 
-static bw_status shell_pose(const bw_cosim *c, bw_pose *p, char *err, size_t errlen) {
+static bw_status shell_pose(const bw_cosim_data *c, bw_pose *p, char *err, size_t errlen) {
   bw_status st = bw_robot_body_pose(c->r, BW_ROBOT_SHELL, p, NULL);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the shell's pose");
   return BW_OK;
 }
 
 /* the map follows the shell at pose p */
-static bw_status track(bw_cosim *c, const bw_pose *p, char *err, size_t errlen) {
-  return bw_disturbed_track(c->map, &c->sweep, p, NULL, err, errlen);
+static bw_status track(bw_cosim_data *c, const bw_pose *p, char *err, size_t errlen) {
+  return bw_disturbed_track(c->map, &c->m->sweep, p, NULL, err, errlen);
 }
 
 /* a point of the robot's axis (rear face centre, tip) above the free surface,
  * the shell at pose p */
-static int breached(const bw_cosim *c, const bw_pose *p, double where[3]) {
+static int breached(const bw_cosim_data *c, const bw_pose *p, double where[3]) {
   for (int k = 0; k < 2; ++k) {
-    axis_point(p, c->axis_x_m[k], where);
-    if (where[2] > c->medium.def.surface_z_m) return 1;
+    axis_point(p, c->m->axis_x_m[k], where);
+    if (where[2] > c->m->kernel.medium.def.surface_z_m) return 1;
   }
   return 0;
 }
 
-static void finish(bw_cosim *c, bw_traj *traj, bw_run_summary *sum, double net, double wall0) {
-  if (c->ax_count > 0) {
-    sum->axial_pure_mean_n = c->ax_pure_sum / (double)c->ax_count;
-    sum->axial_twist_mean_n = c->ax_twist_sum / (double)c->ax_count;
+
+/* ---- the run: samples, steps, summary ---- */
+
+/* the summary's fixed fields, before any step */
+static void sum_init(bw_cosim_data *c) {
+  const bw_cosim_model *m = c->m;
+  bw_run_summary *sum = &c->sum;
+  memset(sum, 0, sizeof *sum);
+  sum->model = "cosim";
+  sum->drag_source = m->check_1d      ? "1-D check mode: reduced model's drag"
+                     : m->rate_indep ? "medium kernel"
+                                     : m->prov->name;
+  sum->thrust_mean_velocity_m_s = NAN;
+  sum->drag_fwd_n = sum->drag_back_n = NAN;
+  sum->weight_mode = m->steer ? bw_cosim_weight_name(m->def.weight) : NULL;
+  sum->axial_mode = m->steer ? bw_cosim_axial_name(m->def.axial_resistance) : NULL;
+  sum->axial_pure_mean_n = sum->axial_twist_mean_n = NAN;
+}
+
+/* the axial stick bounds of the last medium evaluation (before the first
+ * step: at the initial pose); NaN for a state-dependent provider */
+static bw_status data_axial_bounds(bw_cosim_data *c, double *fwd_n, double *back_n, char *err,
+                                   size_t errlen) {
+  if (!c->m->rate_indep) {
+    if (fwd_n) *fwd_n = NAN;
+    if (back_n) *back_n = NAN;
+    return BW_OK;
   }
-  sum->steps = c->step;
-  sum->duration_s = c->def.duration_s;
-  sum->net_displacement_m = net;
+  if (c->step == 0 && !c->m->check_1d) {
+    frame f;
+    bw_status st = get_frame(c, &f);
+    if (st == BW_OK) st = refresh_medium(c, &f, err, errlen);
+    if (st != BW_OK) return st;
+  }
+  if (fwd_n) *fwd_n = c->ax_fwd_n;
+  if (back_n) *back_n = c->ax_back_n;
+  return BW_OK;
+}
+
+/* 5. the samples due at step k (sample i at step round(i / (hz dt))), the
+ * snapshots among them, and the progress callback */
+static bw_status emit(bw_cosim_data *c, long k, char *err, size_t errlen) {
+  const bw_cosim_model *m = c->m;
+  const bw_cosim_hooks *h = &c->hooks;
+  const double dt = m->def.engine.dt_s, hz = m->def.sample_hz;
+  double t0 = bw_wall_time();
+  bw_status st = BW_OK;
+  while (c->next < m->nsamp && (double)k * dt >= c->next / hz - 0.5 * dt) {
+    if ((st = record(c, &c->traj, &c->sum, err, errlen)) != BW_OK) return st;
+    if (h->sample && (st = h->sample(h->user, &c->traj, c->traj.n - 1)) != BW_OK) return st;
+    if (h->snapshot && h->snapshot_every > 0 && c->next % h->snapshot_every == 0)
+      if ((st = snapshot(c, h, c->next, err, errlen)) != BW_OK) return st;
+    ++c->next;
+  }
+  if (h->progress && (k % c->every == 0 || k == m->nsteps))
+    h->progress(h->user, k * dt, m->nsteps * dt);
+  c->prof.output_s += bw_wall_time() - t0;
+  return BW_OK;
+}
+
+/* before the first step: the trajectory, the axial resistance at the initial
+ * pose (for comparisons with the reduced model's drag), the map at the start
+ * pose and the samples of t = 0 */
+static bw_status begin(bw_cosim_data *c, char *err, size_t errlen) {
+  const bw_cosim_model *m = c->m;
+  c->begun = 1;
+  bw_status st = bw_traj_alloc(&c->traj, m->nsamp, err, errlen);
+  if (st != BW_OK) return st;
+  if (!m->check_1d) {
+    st = data_axial_bounds(c, &c->sum.drag_fwd_n, &c->sum.drag_back_n, err, errlen);
+    if (st != BW_OK) return st;
+  }
+  c->every = m->nsteps / 100 > 0 ? m->nsteps / 100 : 1;
+  double t0 = bw_wall_time();
+  if (!m->check_1d) {
+    bw_pose p0;
+    if ((st = shell_pose(c, &p0, err, errlen)) != BW_OK) return st;
+    if ((st = track(c, &p0, err, errlen)) != BW_OK) return st;
+  }
+  c->prof.disturbed_s += bw_wall_time() - t0;
+  if ((st = emit(c, 0, err, errlen)) != BW_OK) return st;
+  if (m->nsteps == 0) c->run = BW_COSIM_FINISHED;
+  return BW_OK;
+}
+
+/* the engine's warnings since the last check, counted in the summary */
+static void engine_warnings(bw_cosim_data *c, long k) {
+  const double dt = c->m->def.engine.dt_s;
+  bw_run_summary *sum = &c->sum;
+  long dropped = bw_engine_contacts_dropped(c->e);
+  if (dropped > c->contacts_dropped) {
+    bw_run_warn(sum, BW_WARN_CONTACTS, dropped - c->contacts_dropped, (k + 1) * dt,
+                "t = %.6g s: %ld contacts past the engine's max_contacts = %d not stored",
+                (k + 1) * dt, dropped - c->contacts_dropped, c->m->def.engine.max_contacts);
+    c->contacts_dropped = dropped;
+  }
+  long degenerate = bw_engine_degenerate_contacts(c->e);
+  if (degenerate > c->contacts_degenerate) {
+    bw_run_warn(sum, BW_WARN_DEGENERATE, degenerate - c->contacts_degenerate, (k + 1) * dt,
+                "t = %.6g s: a contact without a normal (zero depth, libccd) dropped",
+                (k + 1) * dt);
+    c->contacts_degenerate = degenerate;
+  }
+  const char *first_msg;
+  long nmsg = bw_engine_messages(c->e, &first_msg);
+  if (nmsg > c->engine_messages) {
+    bw_run_warn(sum, BW_WARN_ENGINE_MSG, nmsg - c->engine_messages, (k + 1) * dt,
+                "t = %.6g s: %s", (k + 1) * dt, first_msg);
+    c->engine_messages = nmsg;
+  }
+}
+
+/* steps 1-4 from step k to k + 1; a breach ends the run (c->run STOPPED) */
+static bw_status one_step(bw_cosim_data *c, long k, char *err, size_t errlen) {
+  const bw_cosim_model *m = c->m;
+  const double dt = m->def.engine.dt_s;
+  if (c->hooks.stop && *c->hooks.stop)
+    return bw_errorf(BW_EINTERRUPTED, err, errlen, "interrupted at t = %.6g s", k * dt);
+  /* 1. actuators */
+  double t0 = bw_wall_time();
+  bw_status st = bw_robot_pre_step(c->r, err, errlen);
+  if (st != BW_OK) return st;
+  double tm = 0.0;
+  /* 2.-3. medium wrench and bounds (the 1-D check's rows were set at build) */
+  if (!m->check_1d) {
+    st = m->rate_indep ? apply_medium(c, &tm, err, errlen) : apply_dynamic(c, &tm, err, errlen);
+    if (st != BW_OK) return st;
+  }
+  /* 3. the engine step with stick/slip */
+  st = bw_robot_step(c->r, err, errlen);
+  c->step = k + 1;
+  double t1 = bw_wall_time();
+  c->prof.medium_s += tm;
+  c->prof.engine_s += t1 - t0 - tm;
+  if (st != BW_OK) return st;
+  engine_warnings(c, k);
+  if (m->steer && (st = qs_project(c, err, errlen)) != BW_OK) return st;
+  bw_robot_snapshot rs;
+  bw_robot_get_snapshot(c->r, &rs);
+  c->net += rs.v1_m_s * dt;
+  /* a robot that leaves the sand stops there (the medium no longer holds it);
+   * the breach check and the map read the shell's pose once */
+  bw_pose shell;
+  memset(&shell, 0, sizeof shell);
+  if (!m->check_1d) {
+    double where[3];
+    if ((st = shell_pose(c, &shell, err, errlen)) != BW_OK) return st;
+    if (breached(c, &shell, where)) {
+      double tb = bw_engine_time(c->e);
+      snprintf(c->sum.stop_msg, sizeof c->sum.stop_msg,
+               "breached the surface at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)", tb,
+               where[0], where[1], where[2]);
+      c->sum.stopped = 1;
+      c->run = BW_COSIM_STOPPED;
+      st = record(c, &c->traj, &c->sum, err, errlen);
+      c->prof.post_s += bw_wall_time() - t1;
+      return st;
+    }
+  }
+  /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
+  t0 = bw_wall_time();
+  c->prof.post_s += t0 - t1;
+  if (!m->check_1d) {
+    if ((st = track(c, &shell, err, errlen)) != BW_OK) return st;
+    c->prof.disturbed_s += bw_wall_time() - t0;
+  }
+  return BW_OK;
+}
+
+bw_status bw_cosim_step(const bw_cosim_model *m, bw_cosim_data *c, long nsteps, char *err,
+                        size_t errlen) {
+  bw_status st = check_pair(m, c, err, errlen);
+  if (st != BW_OK) return st;
+  if (nsteps < 0) return bw_errorf(BW_EINPUT, err, errlen, "cosim step: %ld steps", nsteps);
+  if (c->run != BW_COSIM_RUNNING) return BW_OK;
+  /* the messages of the steps go to the caller's buffer, or to the data's */
+  char *e = err && errlen > 0 ? err : c->msg;
+  size_t el = err && errlen > 0 ? errlen : sizeof c->msg;
+  double wall0 = bw_wall_time();
+  if (!c->begun) st = begin(c, e, el);
+  for (long i = 0; st == BW_OK && i < nsteps && c->run == BW_COSIM_RUNNING; ++i) {
+    long k = c->step;
+    if ((st = one_step(c, k, e, el)) != BW_OK || c->run != BW_COSIM_RUNNING) break;
+    if ((st = emit(c, k + 1, e, el)) != BW_OK) break;
+    if (k + 1 == m->nsteps) c->run = BW_COSIM_FINISHED;
+  }
+  c->prof.steps = c->step;
+  double wall = bw_wall_time() - wall0;
+  c->prof.total_s += wall;
+  c->wall_s += wall;
+  if (st != BW_OK) {
+    c->run = BW_COSIM_FAILED;
+    c->status = st;
+    if (e != c->msg) snprintf(c->msg, sizeof c->msg, "%s", e);
+    if (st == BW_EDIVERGED) {
+      c->sum.diverged = 1;
+      snprintf(c->sum.diverged_msg, sizeof c->sum.diverged_msg, "%s", c->msg);
+    }
+    c->sum.interrupted = st == BW_EINTERRUPTED;
+  }
+  return st;
+}
+
+bw_status bw_cosim_summary(const bw_cosim_model *m, bw_cosim_data *c, bw_run_summary *out,
+                           char *err, size_t errlen) {
+  bw_status st = check_pair(m, c, err, errlen);
+  if (st != BW_OK) return st;
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim summary: NULL");
+  double wall0 = bw_wall_time();
+  *out = c->sum;
+  if (c->ax_count > 0) {
+    out->axial_pure_mean_n = c->ax_pure_sum / (double)c->ax_count;
+    out->axial_twist_mean_n = c->ax_twist_sum / (double)c->ax_count;
+  }
+  out->steps = c->step;
+  out->duration_s = m->def.duration_s;
+  out->net_displacement_m = c->net;
   double t = bw_engine_time(c->e);
-  sum->mean_axial_speed_m_s = t > 0 ? net / t : 0.0;
-  bw_run_finish_summary(traj, sum);
-  sum->disturbed_volume_m3 = bw_disturbed_volume(c->map);
+  out->mean_axial_speed_m_s = t > 0 ? c->net / t : 0.0;
+  bw_run_finish_summary(&c->traj, out);
+  out->disturbed_volume_m3 = bw_disturbed_volume(c->map);
+  /* the segments of the roll commanded (the def's, or the controls since) */
   char msg[256];
-  const bw_roll_def *roll = &c->def.robot.roll;
+  const bw_roll_def *roll = &bw_robot_get_def(c->r)->roll;
   bw_run_fit_segments(roll->sched, roll->nsched, roll->mode != BW_NEEDLE_ROLL_HOLD,
-                      c->def.constraint_length_m, traj, sum, msg, sizeof msg);
-  sum->wall_time_s = bw_wall_time() - wall0;
-  sum->realtime_factor = sum->wall_time_s > 0 ? t / sum->wall_time_s : INFINITY;
+                      m->def.constraint_length_m, &c->traj, out, msg, sizeof msg);
+  out->wall_time_s = c->wall_s + (bw_wall_time() - wall0);
+  out->realtime_factor = out->wall_time_s > 0 ? t / out->wall_time_s : INFINITY;
+  return BW_OK;
 }
 
 bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
@@ -876,140 +1488,160 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
   if (!c || !traj || !sum) return bw_errorf(BW_EINPUT, err, errlen, "cosim run: NULL argument");
   memset(traj, 0, sizeof *traj);
   memset(sum, 0, sizeof *sum);
-  sum->model = "cosim";
-  sum->drag_source = c->check_1d ? "1-D check mode: reduced model's drag" : "medium kernel";
-  sum->thrust_mean_velocity_m_s = NAN;
-  sum->drag_fwd_n = sum->drag_back_n = NAN;
-  sum->weight_mode = c->steer ? bw_cosim_weight_name(c->def.weight) : NULL;
-  sum->axial_mode = c->steer ? bw_cosim_axial_name(c->def.axial_resistance) : NULL;
-  sum->axial_pure_mean_n = sum->axial_twist_mean_n = NAN;
   if (c->ran) return bw_errorf(BW_EINPUT, err, errlen, "cosim run: this co-simulation already ran");
   c->ran = 1;
-  const bw_cosim_hooks none = {0};
-  const bw_cosim_hooks *h = hooks ? hooks : &none;
-  const bw_cosim_def *s = &c->def;
-  double dt = s->engine.dt_s, hz = s->sample_hz;
-  long nsteps = lround(s->duration_s / dt);
-  int nsamp = (int)floor(s->duration_s * hz + 1e-9) + 1;
-  bw_status st = bw_traj_alloc(traj, nsamp, err, errlen);
-  if (st != BW_OK) return st;
-  /* the axial resistance at the initial pose, for comparisons with the
-   * reduced model's drag */
-  if (!c->check_1d) {
-    st = bw_cosim_axial_bounds(c, &sum->drag_fwd_n, &sum->drag_back_n, err, errlen);
-    if (st != BW_OK) return st;
-  }
-  double wall0 = bw_wall_time(), net = 0.0;
-  long every = nsteps / 100 > 0 ? nsteps / 100 : 1;
-
-  double t0 = bw_wall_time();
-  if (!c->check_1d) {
-    bw_pose p0;
-    if ((st = shell_pose(c, &p0, err, errlen)) != BW_OK) return st;
-    if ((st = track(c, &p0, err, errlen)) != BW_OK) return st;
-  }
-  double t1 = bw_wall_time();
-  c->prof.disturbed_s += t1 - t0;
-  int next = 0; /* next sample index */
-  for (long k = 0;; ++k) {
-    /* 5. samples at sim.sample_hz (sample i at step round(i / (hz dt))) */
-    t0 = bw_wall_time();
-    while (next < nsamp && (double)k * dt >= next / hz - 0.5 * dt) {
-      if ((st = record(c, traj, sum, err, errlen)) != BW_OK) goto out;
-      if (h->sample && (st = h->sample(h->user, traj, traj->n - 1)) != BW_OK) goto out;
-      if (h->snapshot && h->snapshot_every > 0 && next % h->snapshot_every == 0)
-        if ((st = snapshot(c, h, next, err, errlen)) != BW_OK) goto out;
-      ++next;
-    }
-    if (h->progress && (k % every == 0 || k == nsteps)) h->progress(h->user, k * dt, nsteps * dt);
-    t1 = bw_wall_time();
-    c->prof.output_s += t1 - t0;
-    if (k == nsteps) break;
-    if (h->stop && *h->stop) {
-      st = bw_errorf(BW_EINTERRUPTED, err, errlen, "interrupted at t = %.6g s", k * dt);
-      goto out;
-    }
-    /* 1. actuators */
-    t0 = bw_wall_time();
-    if ((st = bw_robot_pre_step(c->r, err, errlen)) != BW_OK) goto out;
-    double tm = 0.0;
-    /* 2.-3. medium wrench and bounds (the 1-D check's rows were set at build) */
-    if (!c->check_1d && (st = apply_medium(c, &tm, err, errlen)) != BW_OK) goto out;
-    /* 3. the engine step with stick/slip */
-    st = bw_robot_step(c->r, err, errlen);
-    c->step = k + 1;
-    t1 = bw_wall_time();
-    c->prof.medium_s += tm;
-    c->prof.engine_s += t1 - t0 - tm;
-    if (st != BW_OK) goto out;
-    long dropped = bw_engine_contacts_dropped(c->e);
-    if (dropped > c->contacts_dropped) {
-      bw_run_warn(sum, BW_WARN_CONTACTS, dropped - c->contacts_dropped, (k + 1) * dt,
-                  "t = %.6g s: %ld contacts past the engine's max_contacts = %d not stored",
-                  (k + 1) * dt, dropped - c->contacts_dropped, c->def.engine.max_contacts);
-      c->contacts_dropped = dropped;
-    }
-    long degenerate = bw_engine_degenerate_contacts(c->e);
-    if (degenerate > c->contacts_degenerate) {
-      bw_run_warn(sum, BW_WARN_DEGENERATE, degenerate - c->contacts_degenerate, (k + 1) * dt,
-                  "t = %.6g s: a contact without a normal (zero depth, libccd) dropped",
-                  (k + 1) * dt);
-      c->contacts_degenerate = degenerate;
-    }
-    const char *first_msg;
-    long nmsg = bw_engine_messages(c->e, &first_msg);
-    if (nmsg > c->engine_messages) {
-      bw_run_warn(sum, BW_WARN_ENGINE_MSG, nmsg - c->engine_messages, (k + 1) * dt,
-                  "t = %.6g s: %s", (k + 1) * dt, first_msg);
-      c->engine_messages = nmsg;
-    }
-    if (c->steer && (st = qs_project(c, err, errlen)) != BW_OK) goto out;
-    bw_robot_snapshot rs;
-    bw_robot_get_snapshot(c->r, &rs);
-    net += rs.v1_m_s * dt;
-    /* a robot that leaves the sand stops there (the medium no longer holds it);
-     * the breach check and the map read the shell's pose once */
-    bw_pose shell;
-    memset(&shell, 0, sizeof shell);
-    if (!c->check_1d) {
-      double where[3];
-      if ((st = shell_pose(c, &shell, err, errlen)) != BW_OK) goto out;
-      if (breached(c, &shell, where)) {
-        double tb = bw_engine_time(c->e);
-        snprintf(sum->stop_msg, sizeof sum->stop_msg,
-                 "breached the surface at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)", tb,
-                 where[0], where[1], where[2]);
-        sum->stopped = 1;
-        st = record(c, traj, sum, err, errlen);
-        c->prof.post_s += bw_wall_time() - t1;
-        if (st != BW_OK) goto out;
-        break;
-      }
-    }
-    /* 4. the disturbed-soil map (bw_disturbed_track waits for a voxel of motion) */
-    t0 = bw_wall_time();
-    c->prof.post_s += t0 - t1;
-    if (!c->check_1d) {
-      if ((st = track(c, &shell, err, errlen)) != BW_OK) goto out;
-      c->prof.disturbed_s += bw_wall_time() - t0;
-    }
-  }
-out:
-  c->prof.steps = c->step;
-  c->prof.total_s += bw_wall_time() - wall0;
-  if (st == BW_EDIVERGED) {
-    sum->diverged = 1;
-    snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err ? err : "diverged");
-  }
-  sum->interrupted = st == BW_EINTERRUPTED;
-  finish(c, traj, sum, net, wall0);
+  bw_cosim_set_hooks(c->d, hooks);
+  /* the loop over the step: the whole duration in one call */
+  bw_status st = bw_cosim_step(c->m, c->d, c->m->nsteps, err, errlen);
+  bw_status ss = bw_cosim_summary(c->m, c->d, sum, NULL, 0);
+  /* the trajectory passes to the caller */
+  *traj = c->d->traj;
+  memset(&c->d->traj, 0, sizeof c->d->traj);
+  if (st == BW_OK && ss != BW_OK)
+    return bw_errorf(ss, err, errlen, "cosim run: no summary");
   return st;
 }
 
-bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
+/* ---- state and controls ---- */
+
+bw_status bw_cosim_get_state(const bw_cosim_model *m, const bw_cosim_data *c,
+                             bw_cosim_state *out, char *err, size_t errlen) {
+  bw_status st = check_pair(m, c, err, errlen);
+  if (st != BW_OK) return st;
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim state: NULL");
+  memset(out, 0, sizeof *out);
+  out->t_s = bw_engine_time(c->e);
+  out->step = c->step;
+  out->run = c->run;
+  for (int b = 0; b < BW_ROBOT_NBODY; ++b) {
+    bw_engine_body_state bs;
+    if ((st = bw_engine_body_get(c->e, bw_robot_engine_body(c->r, (bw_robot_body)b), &bs)) !=
+            BW_OK ||
+        (st = bw_robot_body_pose(c->r, (bw_robot_body)b, &out->pose[b], &out->twist[b])) != BW_OK)
+      return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
+    for (int k = 0; k < 4; ++k) out->quat[b][k] = bs.quat[k];
+    if (b == BW_ROBOT_SHELL) rpy_of(bs.rot, out->rpy_rad);
+  }
+  bw_robot_snapshot rs;
+  if ((st = bw_robot_get_snapshot(c->r, &rs)) != BW_OK)
+    return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
+  out->tip_roll_rad = rs.psi_rad;
+  out->tip_roll_target_rad = rs.psi_target_rad;
+  out->stick = rs.code;
+  out->rel_m = -rs.x_m;
+  out->v_axial_m_s = rs.v1_m_s;
+  out->solenoid_n = rs.solenoid_n;
+  out->solenoid_on = bw_robot_solenoid_on(c->r);
+  out->slid_m = rs.slid_m;
+  out->net_m = c->net;
+  const int d = c->last_dir;
+  for (int p = 0; p < NPART; ++p)
+    for (int i = 0; i < 3; ++i) {
+      out->medium_force_n[p][i] = m->rate_indep ? c->full_f[p][d][i] : c->dyn_f[p][i];
+      out->medium_moment_nm[p][i] = m->rate_indep ? c->full_m[p][d][i] : c->dyn_m[p][i];
+    }
+  memcpy(out->ref_m, c->last_ref, sizeof out->ref_m);
+  if (c->step == 0) {
+    /* before the first step: the reference point at the start pose */
+    bw_pose p0;
+    if (bw_robot_body_pose(c->r, BW_ROBOT_SHELL, &p0, NULL) == BW_OK)
+      axis_point(&p0, m->ref_x_m, out->ref_m);
+  }
+  bw_engine_stick_force(c->e, bw_robot_stick(c->r), out->stick_force_n, out->stick_moment_nm);
+  return BW_OK;
+}
+
+bw_status bw_cosim_set_roll_def(const bw_cosim_model *m, bw_cosim_data *c,
+                                const bw_roll_def *roll, char *err, size_t errlen) {
+  bw_status st = check_pair(m, c, err, errlen);
+  if (st != BW_OK) return st;
+  if (c->run != BW_COSIM_RUNNING)
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: the run has ended (reset it first)");
+  return bw_robot_set_roll(c->r, roll, err, errlen);
+}
+
+bw_status bw_cosim_set_roll(const bw_cosim_model *m, bw_cosim_data *c, double psi_rad,
+                            double at_s, char *err, size_t errlen) {
+  bw_status st = check_pair(m, c, err, errlen);
+  if (st != BW_OK) return st;
+  if (!isfinite(psi_rad))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: roll target %g rad: must be finite", psi_rad);
+  const bw_roll_def *old = &bw_robot_get_def(c->r)->roll;
+  const double now = bw_engine_time(c->e);
+  bw_roll_def roll = bw_roll_default();
+  if (!(at_s > now)) {
+    /* from now: one held point */
+    roll.nsched = 1;
+    roll.sched[0].t_s = 0.0;
+    roll.sched[0].value = psi_rad;
+    return bw_cosim_set_roll_def(m, c, &roll, err, errlen);
+  }
+  if (!isfinite(at_s))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: roll change at t = %g s: must be finite",
+                     at_s);
+  if (old->mode != BW_NEEDLE_ROLL_HOLD)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "cosim: a roll change ahead (t = %g s) needs a held roll, not a spin or "
+                     "duty cycle: set the roll now instead",
+                     at_s);
+  /* the point active now and the later ones before at_s, then the new one */
+  int j = 0;
+  while (j + 1 < old->nsched && old->sched[j + 1].t_s <= now) ++j;
+  int n = 0;
+  if (old->nsched == 0) {
+    roll.sched[n].t_s = 0.0;
+    roll.sched[n++].value = 0.0;
+  }
+  for (int i = j; i < old->nsched && old->sched[i].t_s < at_s; ++i) roll.sched[n++] = old->sched[i];
+  if (n >= BW_ROLL_SCHEDULE_MAX)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "cosim: roll change at t = %g s: the schedule ahead holds %d points already",
+                     at_s, n);
+  roll.sched[n].t_s = at_s;
+  roll.sched[n++].value = psi_rad;
+  roll.nsched = n;
+  return bw_cosim_set_roll_def(m, c, &roll, err, errlen);
+}
+
+bw_status bw_cosim_set_spin(const bw_cosim_model *m, bw_cosim_data *c, double rate_rad_s,
+                            char *err, size_t errlen) {
+  bw_status st = check_pair(m, c, err, errlen);
+  if (st != BW_OK) return st;
+  if (!isfinite(rate_rad_s))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: spin rate %g rad/s: must be finite",
+                     rate_rad_s);
+  bw_robot_snapshot rs;
+  if ((st = bw_robot_get_snapshot(c->r, &rs)) != BW_OK)
+    return bw_errorf(st, err, errlen, "cosim: cannot read the robot's state");
+  const double now = bw_engine_time(c->e);
+  const double cur = bw_roll_at(&bw_robot_get_def(c->r)->roll, now, rs.slid_m);
+  /* psi(t) = cur + rate (t - now): the spin part is rate t, the held part the rest */
+  bw_roll_def roll = bw_roll_default();
+  roll.nsched = 1;
+  roll.sched[0].t_s = 0.0;
+  roll.sched[0].value = cur - rate_rad_s * now;
+  roll.mode = BW_NEEDLE_ROLL_SPIN;
+  roll.spin_rate_rad_s = rate_rad_s;
+  return bw_cosim_set_roll_def(m, c, &roll, err, errlen);
+}
+
+bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *c, int on, double volts,
+                                char *err, size_t errlen) {
+  bw_status st = check_pair(m, c, err, errlen);
+  if (st != BW_OK) return st;
+  if (c->run != BW_COSIM_RUNNING)
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: the run has ended (reset it first)");
+  if (!(volts <= 0.0) && !isfinite(volts))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: volts = %g: must be finite", volts);
+  bw_solenoid_def s = bw_robot_get_def(c->r)->solenoid;
+  if (volts > 0.0) s.volts = volts;
+  return bw_robot_set_solenoid(c->r, &s, on != 0, err, errlen);
+}
+
+static bw_status data_steer_now(bw_cosim_data *c, int backward, double r[4], double *residual_n,
                              char *err, size_t errlen) {
   if (!c || !r) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
-  if (!c->steer)
+  if (!c->m->steer)
     return bw_errorf(BW_EINPUT, err, errlen, "cosim: the steering balance needs medium.law = rft");
   frame f;
   bw_status st = get_frame(c, &f);
@@ -1027,11 +1659,11 @@ bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *res
   return st;
 }
 
-bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
+static bw_status data_steer_row(bw_cosim_data *c, bw_needle_twist *row, double *residual_n, char *err,
                              size_t errlen) {
   if (!row) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
   double r[4];
-  bw_status st = bw_cosim_steer_now(c, 0, r, residual_n, err, errlen);
+  bw_status st = data_steer_now(c, 0, r, residual_n, err, errlen);
   if (st != BW_OK) return st;
   bw_robot_snapshot rs;
   if ((st = bw_robot_get_snapshot(c->r, &rs)) != BW_OK)
@@ -1040,23 +1672,27 @@ bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual
    * (k2 e2 + k3 e3) x e1 = k3 e2 - k2 e3 */
   row->psi_rad = rs.psi_rad;
   row->speed = 1.0;
-  row->slip[0] = r[0] - c->ref_x_m * r[3];
-  row->slip[1] = r[1] + c->ref_x_m * r[2];
+  row->slip[0] = r[0] - c->m->ref_x_m * r[3];
+  row->slip[1] = r[1] + c->m->ref_x_m * r[2];
   row->turn[0] = r[2];
   row->turn[1] = r[3];
   return BW_OK;
 }
 
+bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
+                             char *err, size_t errlen) {
+  if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
+  return data_steer_now(c->d, backward, r, residual_n, err, errlen);
+}
+
+bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
+                             size_t errlen) {
+  if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
+  return data_steer_row(c->d, row, residual_n, err, errlen);
+}
+
 bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
                                 size_t errlen) {
   if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
-  if (c->step == 0 && !c->check_1d) {
-    frame f;
-    bw_status st = get_frame(c, &f);
-    if (st == BW_OK) st = refresh_medium(c, &f, err, errlen);
-    if (st != BW_OK) return st;
-  }
-  if (fwd_n) *fwd_n = c->ax_fwd_n;
-  if (back_n) *back_n = c->ax_back_n;
-  return BW_OK;
+  return data_axial_bounds(c->d, fwd_n, back_n, err, errlen);
 }

@@ -34,6 +34,7 @@ struct bw_robot {
   int inner_stuck;
   double slid_m;          /* distance the shell slid forward (+e), m: a distance-based
                              duty cycle's clock */
+  int drive_off;          /* the solenoid switched off (bw_robot_set_solenoid) */
 };
 
 bw_robot_def bw_robot_default(void) {
@@ -416,8 +417,8 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen) {
   const double b = rear ? d->impact_gap_m : -d->impact_gap_m;
   r->impact = rear ? x > d->impact_gap_m : -x > d->impact_gap_m;
   double fs = -d->spring_n_m * x - (r->impact ? d->impact_spring_n_m * (x - b) : 0.0);
-  r->eta = bw_solenoid_eta(&d->solenoid, t);
-  r->solenoid_n = bw_solenoid_force(&d->solenoid, t, x);
+  r->eta = r->drive_off ? 0 : bw_solenoid_eta(&d->solenoid, t);
+  r->solenoid_n = r->drive_off ? 0.0 : bw_solenoid_force(&d->solenoid, t, x);
   bw_status st = bw_engine_slider_add_force(r->e, r->slider, fs + r->solenoid_n);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "robot: slider force refused");
   /* tip motor: position loop with the target's rate fed forward (a
@@ -604,7 +605,7 @@ bw_status bw_robot_save(const bw_robot *r, double *buf, size_t n, char *err, siz
   *o++ = r->friction_n;
   *o++ = r->inner_stuck;
   *o++ = r->slid_m;
-  *o++ = 0.0;
+  *o++ = r->drive_off;
   *o++ = 0.0;
   return bw_engine_save(r->e, o, n - ROBOT_DOUBLES, err, errlen);
 }
@@ -626,5 +627,28 @@ bw_status bw_robot_restore(bw_robot *r, const double *buf, size_t n, char *err,
   r->friction_n = *p++;
   r->inner_stuck = (int)*p++;
   r->slid_m = *p++;
+  r->drive_off = (int)*p++;
   return BW_OK;
 }
+
+const bw_robot_def *bw_robot_get_def(const bw_robot *r) { return r ? &r->def : NULL; }
+
+bw_status bw_robot_set_roll(bw_robot *r, const bw_roll_def *roll, char *err, size_t errlen) {
+  if (!r || !roll) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  bw_status st = bw_roll_check(roll, err, errlen);
+  if (st != BW_OK) return st;
+  r->def.roll = *roll;
+  return BW_OK;
+}
+
+bw_status bw_robot_set_solenoid(bw_robot *r, const bw_solenoid_def *s, int on, char *err,
+                                size_t errlen) {
+  if (!r || !s) return bw_errorf(BW_EINPUT, err, errlen, "robot: NULL");
+  bw_status st = bw_solenoid_check(s, err, errlen);
+  if (st != BW_OK) return st;
+  r->def.solenoid = *s;
+  r->drive_off = !on;
+  return BW_OK;
+}
+
+int bw_robot_solenoid_on(const bw_robot *r) { return r && !r->drive_off; }

@@ -1,23 +1,30 @@
 /* cosim/include/cosim.h — the co-simulation library's doorway: the robot in
  * the engine, the granular medium integrated over its surface every step, the
- * disturbed-soil map (docs/cosim.md); the reduced pipeline; the trajectories
- * and summaries both produce (traj.h). It knows no scenario file: a
- * co-simulation is built from a bw_cosim_def.
+ * disturbed-soil map (docs/cosim.md, docs/library.md); the reduced pipeline;
+ * the trajectories and summaries both produce (traj.h). It knows no scenario
+ * file: a co-simulation is built from a bw_cosim_def.
  *
- * Each step of bw_cosim_run, in this order:
+ * Model and data (MuJoCo's mjModel / mjData): a bw_cosim_model is built once
+ * from a def and is read-only afterwards, so any number of bw_cosim_data (one
+ * run each: the engine world, the robot's state, the disturbed map, the
+ * medium's scratch, the trajectory) may share it, on different threads, with
+ * results bit-identical to serial runs. bw_cosim_step advances a data by
+ * engine steps; between steps the state can be read and the controls changed
+ * (the tip's roll target or spin, the solenoid); bw_cosim_reset returns to the
+ * start. bw_cosim_run is the loop over the step for the def's duration.
+ *
+ * Each engine step, in this order:
  *   1. the actuators set the internal forces (bw_robot_pre_step);
- *   2. shell and tip facets go to the world with their poses and twists and the
- *      medium returns each body's wrench and axial resistance (bw_medium_eval);
+ *   2. the medium provider gives each part's (shell, tip) wrench and, for a
+ *      rate-independent law, its axial resistance and holding bounds;
  *   3. the shell's stick rows get the bounds (axial: the medium's resistance,
  *      which is also the kinetic resistance; lateral and angular: holding
  *      bounds) and the bodies the drive wrench (bw_robot_set_stick,
  *      bw_robot_add_wrench); the engine steps with stick/slip in its LCP
- *      (bw_robot_step);
+ *      (bw_robot_step); a state-dependent medium (a DEM bed) instead gives the
+ *      wrench of the present motion, applied explicitly, with no stick rows;
  *   4. the disturbed-soil map follows the shell once it moved a voxel;
- *   5. samples at def.sample_hz.
- * The model (def, meshes, medium) is fixed at create; a run owns its world
- * and map, so runs on different threads are independent and bit-identical to
- * serial ones. */
+ *   5. samples at def.sample_hz. */
 #ifndef BW_COSIM_H
 #define BW_COSIM_H
 
@@ -60,6 +67,71 @@ bw_status bw_cosim_weight_parse(const char *name, bw_cosim_weight *out);
 const char *bw_cosim_axial_name(bw_cosim_axial a);
 bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out);
 
+/* ---- the medium as an interface ----
+ * The loop asks a medium provider for the wrench on each medium-facing part
+ * (shell, tip) and, for rate-independent laws, for the bounds the stick rows
+ * hold with. The facet kernel under the def's medium law (paper or rft) is the
+ * default provider; another (a DEM bed, a test medium) plugs in through
+ * bw_cosim_def.provider without changing the loop. A provider's model part
+ * (user) is read-only and shared by all runs; open() makes the per-run
+ * instance that its other functions get. */
+enum {
+  BW_COSIM_PART_SHELL = 0, /* the fixed shell without the face it shares with the tip */
+  BW_COSIM_PART_TIP = 1,   /* the rotating tip (and fin) */
+  BW_COSIM_NPART = 2
+};
+
+/* what a provider's run instance is opened with (valid for the run) */
+typedef struct {
+  const bw_mesh *mesh[BW_COSIM_NPART]; /* medium-facing meshes, body frames */
+  const bw_medium_def *medium;         /* the def's medium (surface, gravity, law) */
+  bw_disturbed *map;                   /* the run's disturbed-soil map */
+  double dt_s;                         /* the engine step, s */
+  const double *gravity_m_s2;          /* world gravity (3) */
+} bw_medium_setup;
+
+/* capabilities (bits of bw_medium_provider.caps) */
+enum {
+  BW_MEDIUM_RATE_INDEPENDENT = 1, /* the wrench depends on the pose and the direction of
+                                     motion only, so eval answers probe twists: the loop
+                                     takes stick bounds, drive and steering from them */
+  BW_MEDIUM_STEERS = 2            /* (with RATE_INDEPENDENT) lateral resistance that steers:
+                                     the quasi-static steering balance runs (rft) */
+};
+
+typedef struct {
+  const char *name; /* "kernel", "dem", ... (summary and messages) */
+  /* BW_MEDIUM_* bits for this model part */
+  unsigned (*caps)(const void *user);
+  /* make the run instance (*inst); BW_ENOMEM, or a status naming the failure */
+  bw_status (*open)(const void *user, const bw_medium_setup *setup, void **inst, char *err,
+                    size_t errlen);
+  void (*close)(void *inst); /* NULL-safe */
+  /* RATE_INDEPENDENT: part's result at pose for n twists (v of ref, omega; world),
+   * moments about ref: n = 0 at rest (tw unused), else out[0..n-1]
+   * (n <= BW_MEDIUM_MAX_TWISTS); flags and facet_force_n (nfacet x 3, may be
+   * NULL) as bw_medium_eval's, n <= 1 only */
+  bw_status (*eval)(void *inst, int part, const bw_pose *pose, int n, const bw_twist *tw,
+                    const double ref_m[3], unsigned flags, double *facet_force_n,
+                    bw_medium_result *out, char *err, size_t errlen);
+  /* RATE_INDEPENDENT | STEERS: the part's static (Coulomb) friction bound at
+   * pose, the lithostatic holding a rate-independent law lacks, N (NULL: none) */
+  bw_status (*holding)(void *inst, int part, const bw_pose *pose, const double ref_m[3],
+                       double *friction_bound_n, char *err, size_t errlen);
+  /* state-dependent providers (no RATE_INDEPENDENT): the bed advanced over the
+   * coming step [t_s, t_s + dt_s] with the parts at poses pose[] moving with
+   * twists tw[] (about ref_m), and the wrench it puts on each part over that
+   * step (world, moments about ref_m), applied explicitly */
+  bw_status (*advance)(void *inst, double t_s, double dt_s, const bw_pose pose[],
+                       const bw_twist tw[], const double ref_m[3],
+                       double force_n[][3], double moment_nm[][3], char *err, size_t errlen);
+} bw_medium_provider;
+
+/* the default provider: the facet kernel (media.h) under bw_cosim_def.medium's
+ * law, with its model part made by the model (bw_cosim_def.provider NULL);
+ * for reading its name and caps, not for plugging in by hand */
+const bw_medium_provider *bw_medium_provider_kernel(void);
+
 /* Everything a co-simulation is made of (Box2D style: fill bw_cosim_default(),
  * change what differs, pass to bw_cosim_create, which copies what it keeps). */
 typedef struct {
@@ -85,6 +157,10 @@ typedef struct {
                                  (default 0.2) */
   bw_cosim_weight weight;     /* default BW_COSIM_WEIGHT_BEARING */
   bw_cosim_axial axial_resistance; /* default BW_COSIM_AXIAL_PURE */
+  /* the medium provider: NULL (default) = the facet kernel under medium.law;
+   * else provider with its model part provider_user (must outlive the model) */
+  const bw_medium_provider *provider;
+  const void *provider_user;
 } bw_cosim_def;
 
 /* the defaults: bw_engine_default with the scenario's default dt_s (5e-4 s),
@@ -146,6 +222,127 @@ typedef struct {
   double total_s;
 } bw_cosim_profile;
 
+/* ---- model and data ---- */
+typedef struct bw_cosim_model bw_cosim_model;
+typedef struct bw_cosim_data bw_cosim_data;
+
+/* Build a model from d (copied, with the obstacles, their hull points and the
+ * mesh paths): the def checked, the medium initialised, the robot built once
+ * in a scratch world for its medium-facing meshes and masses. *out is NULL on
+ * failure, and then *part (may be NULL) says which part of d was refused and
+ * *index (may be NULL) which obstacle. Calls bw_engine_init (undone by
+ * bw_cosim_model_free). */
+bw_status bw_cosim_model_create(const bw_cosim_def *d, bw_cosim_model **out,
+                                bw_cosim_def_part *part, int *index, char *err, size_t errlen);
+/* NULL ok; every data made from m must be freed first */
+void bw_cosim_model_free(bw_cosim_model *m);
+/* the def the model was built from (obstacle and path pointers are the model's copies) */
+const bw_cosim_def *bw_cosim_model_def(const bw_cosim_model *m);
+
+/* a run on model m at its start: its own world, robot, map and medium
+ * instance; *out NULL on failure */
+bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, char *err,
+                               size_t errlen);
+void bw_cosim_data_free(bw_cosim_data *d); /* NULL ok */
+/* back to the start (t = 0, the def's controls, an empty trajectory and map):
+ * what bw_cosim_data_create gives; the hooks are kept */
+bw_status bw_cosim_reset(const bw_cosim_model *m, bw_cosim_data *d, char *err, size_t errlen);
+/* the run's callbacks and stop flag (copied; NULL: none), for the steps to come */
+void bw_cosim_set_hooks(bw_cosim_data *d, const bw_cosim_hooks *hooks);
+
+/* Up to nsteps engine steps of def.engine.dt_s. The first call records the
+ * sample at t = 0 (nsteps = 0 does only that); samples follow every
+ * 1/def.sample_hz into the data's trajectory. Fewer steps are taken when the
+ * run ends: the duration reached, the robot breached the surface (BW_OK,
+ * the summary's stop message), a failure or the stop flag (its status; the
+ * trajectory stays valid up to the last sample). After the end it returns
+ * BW_OK and does nothing (check bw_cosim_done). */
+bw_status bw_cosim_step(const bw_cosim_model *m, bw_cosim_data *d, long nsteps, char *err,
+                        size_t errlen);
+
+/* how a run stands */
+typedef enum {
+  BW_COSIM_RUNNING = 0,
+  BW_COSIM_FINISHED = 1, /* def.duration_s reached */
+  BW_COSIM_STOPPED = 2,  /* ended early, validly: breached the surface */
+  BW_COSIM_FAILED = 3    /* a step failed (diverged) or was interrupted */
+} bw_cosim_run_state;
+bw_cosim_run_state bw_cosim_done(const bw_cosim_data *d);
+
+/* the samples so far (owned by d, valid until the next step, reset or free) */
+const bw_traj *bw_cosim_traj(const bw_cosim_data *d);
+
+/* the summary of the run so far (model "cosim", net displacement = integral
+ * of the shell's axial velocity, path fits under the roll actually commanded,
+ * disturbed volume, steps, wall time inside the steps, warnings) */
+bw_status bw_cosim_summary(const bw_cosim_model *m, bw_cosim_data *d, bw_run_summary *sum,
+                           char *err, size_t errlen);
+
+/* the state between steps */
+typedef struct {
+  double t_s;                        /* simulated time, s */
+  long step;                         /* engine steps taken */
+  bw_cosim_run_state run;
+  /* bodies in bw_robot_body order (shell, inner, tip): pose of the body frame
+   * (the shell's origin is its rear face centre, trajectory.csv's x, y, z), its
+   * orientation as a unit quaternion (w, x, y, z) and its twist (v of the
+   * body origin, omega; world) */
+  bw_pose pose[BW_ROBOT_NBODY];
+  double quat[BW_ROBOT_NBODY][4];
+  bw_twist twist[BW_ROBOT_NBODY];
+  double rpy_rad[3];                 /* the shell's roll, pitch, yaw (trajectory.csv's) */
+  double tip_roll_rad;               /* psi, the tip's roll on the shell, unwrapped */
+  double tip_roll_target_rad;        /* the motor's target in the last step */
+  bw_robot_state_code stick;         /* stick/slip state of shell and inner mass */
+  double rel_m;                      /* s2 - s1: inner mass relative to the shell, m */
+  double v_axial_m_s;                /* shell velocity along its axis, m/s */
+  double solenoid_n;                 /* eq. (7) force in the last step, N */
+  int solenoid_on;                   /* the drive is switched on */
+  double slid_m;                     /* distance slid forward so far, m (distance duty) */
+  double net_m;                      /* integral of v_axial so far, m */
+  /* the medium's wrench on shell and tip (BW_COSIM_PART_*), world, moments
+   * about ref_m: a rate-independent law's for the direction of the last
+   * step's motion at its last refresh (the axial part included; the stick
+   * rows' holding is stick_force_n); a state-dependent provider's for the
+   * last step */
+  double medium_force_n[BW_COSIM_NPART][3];
+  double medium_moment_nm[BW_COSIM_NPART][3];
+  double ref_m[3];                   /* the reference point on the axis, world, m */
+  double stick_force_n[3];           /* the shell's stick rows in the last step, world, N */
+  double stick_moment_nm[3];         /* N m (about the shell's centre of mass) */
+} bw_cosim_state;
+bw_status bw_cosim_get_state(const bw_cosim_model *m, const bw_cosim_data *d,
+                             bw_cosim_state *out, char *err, size_t errlen);
+
+/* ---- controls between steps (they replace the def's for the rest of the run) ----
+ * The tip motor feeds the target's rate forward over each step from the
+ * target at its end: a schedule point at time t already acts in the step
+ * ending at t. A control set "now" acts from the next step; to reproduce a
+ * schedule exactly, set it before its time with at_s. */
+/* hold the roll target psi_rad (absolute, unwrapped, rad) from time at_s
+ * (NaN or <= now: from now; later: the current target until then, which
+ * needs a held roll, not a spin) */
+bw_status bw_cosim_set_roll(const bw_cosim_model *m, bw_cosim_data *d, double psi_rad,
+                            double at_s, char *err, size_t errlen);
+/* spin the target at rate_rad_s from now, continuing from the current target */
+bw_status bw_cosim_set_spin(const bw_cosim_model *m, bw_cosim_data *d, double rate_rad_s,
+                            char *err, size_t errlen);
+/* the whole roll definition (bw_roll_check; times absolute, a distance duty
+ * cycle counts the distance slid so far) */
+bw_status bw_cosim_set_roll_def(const bw_cosim_model *m, bw_cosim_data *d,
+                                const bw_roll_def *roll, char *err, size_t errlen);
+/* the solenoid on (1) or off (0: no force) and, with volts > 0, its supply
+ * voltage (F_max through the def's volts -> force map) */
+bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *d, int on, double volts,
+                                char *err, size_t errlen);
+
+/* the phase timings of a data so far */
+void bw_cosim_data_profile(const bw_cosim_data *d, bw_cosim_profile *out);
+/* a data's robot (poses, meshes) and disturbed map; owned by d */
+bw_robot *bw_cosim_data_robot(bw_cosim_data *d);
+bw_disturbed *bw_cosim_data_map(bw_cosim_data *d);
+
+/* ---- one model with one data, run once (the command line's run) ---- */
 /* Build a co-simulation from d: the engine world (d->engine), the obstacles,
  * the robot (d->robot; robot.check_1d builds the 1-D check mode with its
  * check bounds), the medium and the disturbed map. Calls bw_engine_init
@@ -158,7 +355,12 @@ bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_pa
 /* free everything create made; NULL ok */
 void bw_cosim_free(bw_cosim *c);
 
-/* Run def.duration_s at engine.dt_s from the built state (once per bw_cosim).
+/* its model and data (owned by c), for the step API */
+const bw_cosim_model *bw_cosim_get_model(const bw_cosim *c);
+bw_cosim_data *bw_cosim_get_data(bw_cosim *c);
+
+/* Run def.duration_s at engine.dt_s from the built state (once per bw_cosim):
+ * bw_cosim_step until the run ends, then its trajectory and summary.
  * traj is allocated here (free with bw_traj_free, also after an error) and
  * gets a sample at t = 0 and every 1/def.sample_hz; sum is filled (model
  * "cosim", net displacement = integral of the shell's axial velocity, path

@@ -186,6 +186,20 @@ bw_status bw_robot_set_tip_stick(bw_robot *r, const bw_engine_stick_bounds *bd, 
 /* the engine stick handle of the shell (for bw_engine_stick_force) */
 bw_engine_stick bw_robot_stick(const bw_robot *r);
 
+/* ---- controls (from the next pre_step on) ---- */
+
+/* the def the robot was built from, with the controls changed since */
+const bw_robot_def *bw_robot_get_def(const bw_robot *r);
+/* the tip's roll target definition (bw_roll_check; times absolute, a distance
+ * duty cycle continues from the distance slid so far) */
+bw_status bw_robot_set_roll(bw_robot *r, const bw_roll_def *roll, char *err, size_t errlen);
+/* the solenoid's definition (bw_solenoid_check) and whether it is driven
+ * (on = 0: no solenoid force, the springs and friction act as before) */
+bw_status bw_robot_set_solenoid(bw_robot *r, const bw_solenoid_def *s, int on, char *err,
+                                size_t errlen);
+/* 1 while the solenoid is driven (the default), 0 when switched off */
+int bw_robot_solenoid_on(const bw_robot *r);
+
 /* ---- state ---- */
 
 /* the reduced model's four states, shell first (same values as bw_thrust_state) */
