@@ -24,6 +24,8 @@ bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_app)
 target_include_directories(test_cosim PRIVATE ${BW_APP_DIR} ${PROJECT_SOURCE_DIR}/cosim)
 # the loop from a def built in C: the library alone, no scenario file
 bw_add_test(test_cosim_def SOURCES test_cosim_def.c LIBS burrow_cosim)
+find_package(Threads REQUIRED)
+bw_add_test(test_cosim_step SOURCES test_cosim_step.c LIBS burrow_cosim Threads::Threads)
 
 # command-line tests over the burrow binary
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
