@@ -12,7 +12,10 @@
  * with α_y = medium.rft_alpha_y (default α_x(0, 0) = 0.136 of Li's fit;
  * Treers et al.'s public code uses 0.2035), mirrored (e2 -> -e2, β -> -β, γ -> π - γ) when v23
  * points against e2. Weights: plain superposition f1 = f23 = x by default, or
- * the paper's fitted f1, f23 (medium.rft_weights). */
+ * the paper's fitted f1, f23 (medium.rft_weights). For facets within
+ * BW_RFT_FLAT_RAD of the horizontal the vertical plane blends into the
+ * velocity's (rft_rule), so that the law is continuous in the facet's
+ * orientation. */
 #include <math.h>
 
 #include "media_internal.h"
@@ -52,15 +55,65 @@ static inline double f23_fit(double x) {
   return 1.993927 * (atanh(1.611468 * x - 0.973746) + atanh(0.973746)) / 5.810836;
 }
 
-/* One facet, body frame: the world's vertical is g; F1, F23 are the weights.
- * The published rule normalises v, e2 and v23; here the unit vectors are
- * never formed. With h the horizontal direction of e2 (unnormalised, |h| = H),
- * X = h × g (so e1 = X / H), S = |v|, b = v·h, z = v·g, y = v·X:
+/* The force of one facet for the vertical plane spanned by the world's
+ * vertical g and the horizontal direction h (unnormalised, |h|² = h2):
+ * the published rule normalises v, e2 and v23; here the unit vectors are
+ * never formed. With X = h × g (so e1 = X / H, H = |h|), S = |v|, b = v·h,
+ * z = v·g, y = v·X:
  *   v̂·e1 = y / (S H), v̂·e2 = b / (S H), v23 = W / (S H), W = sqrt(b² + z² H²),
  *   cos γ = |b| / W, sin γ = -z H / W, n·e2 = sgn(b) (n·h) / H,
- * so three square roots and one division (1/(SH) and 1/W from 1/(SH·W)) do.
+ * so two square roots and one division (1/(SH) and 1/W from 1/(SH·W)) do.
  * The angles enter only through cos/sin of 2β and γ, so no atan2 is needed:
- * β = atan2(n_z, n·e2) + π/2 gives cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2). */
+ * β = atan2(n_z, n·e2) + π/2 gives cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2).
+ * The result depends on the line of h only (h -> -h mirrors e1 and e2 back).
+ * c: the facet's stress scale times its leading weight, N. */
+static inline void rft_plane(const bw_kframe *fr, const bw_kgeo *o, double hx, double hy,
+                             double hz, double h2, double s, double z, double nzw, double c,
+                             double f[3], double F1(double), double F23(double)) {
+  const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2];
+  const double vx = o->vx, vy = o->vy, vz = o->vz;
+  double Xx = hy * g2 - hz * g1, Xy = hz * g0 - hx * g2, Xz = hx * g1 - hy * g0;
+  double y = vx * Xx + vy * Xy + vz * Xz, b = vx * hx + vy * hy + vz * hz;
+  double nh = o->nx * hx + o->ny * hy + o->nz * hz;
+  double H = sqrt(h2), SH = bw_maxd(s * H, 1e-150);
+  double W = bw_maxd(sqrt(b * b + z * z * h2), 1e-150);
+  double inv = 1.0 / (SH * W), iSH = W * inv, iW = SH * inv;
+  double v1 = y * iSH, v23 = W * iSH;
+  double sg = copysign(1.0, b); /* mirror so v23 runs along +e2 */
+  double cg = fabs(b) * iW, sgm = -z * H * iW; /* cos γ, sin γ (γ > 0 down) */
+  double iH = iSH * s;                         /* 1/H = S / (S H) */
+  double ne2 = sg * nh * iH;                   /* n·e2 */
+  double c2b = nzw * nzw - ne2 * ne2, s2b = -2.0 * nzw * ne2;
+  double az = A00 + A10 * c2b + B11 * (s2b * cg + c2b * sgm) + B01 * sgm +
+              BM11 * (c2b * sgm - s2b * cg);
+  double ax = C11 * (c2b * cg - s2b * sgm) + C01 * cg + CM11 * (c2b * cg + s2b * sgm) + D10 * s2b;
+  double w1 = F1(fabs(v1)), w23 = F23(v23);
+  /* F = c (-w1 α_y sgn(v1) e1 - w23 α_x e2 + w23 α_z z), e1 = X/H, e2 = sg h/H */
+  double k1 = -c * w1 * fr->ay * copysign(1.0, v1) * iH, k2 = -c * w23 * ax * sg * iH,
+         k3 = c * w23 * az;
+  f[0] = k1 * Xx + k2 * hx + k3 * g0;
+  f[1] = k1 * Xy + k2 * hy + k3 * g1;
+  f[2] = k1 * Xz + k2 * hz + k3 * g2;
+}
+
+/* One facet, body frame: the world's vertical is g; F1, F23 are the weights.
+ * The vertical plane of the 3D rule is the normal's (e2 along the horizontal
+ * part h of n). For a horizontal facet that plane is undefined (h = 0) and
+ * the limit of the normal's plane depends on the side from which n reaches
+ * the vertical, so the rule as published jumps there; a horizontal plate's
+ * natural plane is the velocity's (2D RFT: the plate dragged in its plane of
+ * motion; e2 along the horizontal part u of v). No single choice of plane is
+ * continuous in both n and v near the vertical, so the force is a blend of
+ * the two planes' forces,
+ *   F = w F(h) + (1 - w) F(u),  w = t / (t + (1 - t) |u|²/|v|²),
+ *   t = smoothstep(|h| / sin BW_RFT_FLAT_RAD),
+ * which is the normal's plane (w = 1) wherever the facet is tilted by more
+ * than BW_RFT_FLAT_RAD, the velocity's plane (w = 0) for a horizontal facet
+ * whatever the rounding of its normal, and the normal's again as the motion
+ * turns vertical (where the velocity's plane is undefined). At a horizontal
+ * facet moving vertically both planes give the same force, so F is
+ * continuous everywhere. A degenerate h or u (a weight of 0 up to rounding)
+ * takes the frame's world x. */
 static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], double F1(double),
                             double F23(double)) {
   const double sinv = fr->sinv;
@@ -68,47 +121,32 @@ static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], 
   const double nx = o->nx, ny = o->ny, nz = o->nz;
   const double vx = o->vx, vy = o->vy, vz = o->vz;
   double nzw = g0 * nx + g1 * ny + g2 * nz, z = g0 * vx + g1 * vy + g2 * vz;
-  double s2 = vx * vx + vy * vy + vz * vz;
-  /* h: the horizontal part of n; of v if n is vertical; world x if both are
-   * (the thresholds of the unit vectors: 1e-24 on |h|², for v relative to |v|²) */
+  double s2 = vx * vx + vy * vy + vz * vz, s = sqrt(s2);
   double hx = nx - nzw * g0, hy = ny - nzw * g1, hz = nz - nzw * g2;
   double ux = vx - z * g0, uy = vy - z * g1, uz = vz - z * g2;
   double h2 = hx * hx + hy * hy + hz * hz, u2 = ux * ux + uy * uy + uz * uz;
-  int nvert = h2 < 1e-24;
-  int vvert = nvert & (u2 < 1e-24 * s2);
-  hx = vvert ? fr->ex[0] : nvert ? ux : hx;
-  hy = vvert ? fr->ex[1] : nvert ? uy : hy;
-  hz = vvert ? fr->ex[2] : nvert ? uz : hz;
-  h2 = vvert ? 1.0 : nvert ? u2 : h2;
-  double Xx = hy * g2 - hz * g1, Xy = hz * g0 - hx * g2, Xz = hx * g1 - hy * g0;
-  double y = vx * Xx + vy * Xy + vz * Xz, b = vx * hx + vy * hy + vz * hz;
-  double nh = nx * hx + ny * hy + nz * hz;
-  double H = sqrt(h2), SH = bw_maxd(sqrt(s2) * H, 1e-150);
-  double W = bw_maxd(sqrt(b * b + z * z * h2), 1e-150);
-  double inv = 1.0 / (SH * W), iSH = W * inv, iW = SH * inv;
+  int hdeg = h2 < 1e-24, udeg = u2 < 1e-24 * s2;
+  hx = hdeg ? fr->ex[0] : hx, hy = hdeg ? fr->ex[1] : hy, hz = hdeg ? fr->ex[2] : hz;
+  h2 = hdeg ? 1.0 : h2;
+  ux = udeg ? fr->ex[0] : ux, uy = udeg ? fr->ex[1] : uy, uz = udeg ? fr->ex[2] : uz;
+  double r = udeg ? 0.0 : u2 / bw_maxd(s2, 1e-300);
+  double x = bw_mind(sqrt(h2) * (1.0 / BW_RFT_FLAT_SIN), 1.0);
+  x = hdeg ? 0.0 : x;
+  double t = x * x * (3.0 - 2.0 * x);
+  double den = t + (1.0 - t) * r;
+  double w = den > 0.0 ? t / den : 1.0;
+  u2 = udeg ? 1.0 : u2;
   /* leading weight: 0 for n·v̂ <= BW_LEAD_TOL_MIN plus the rounding bound
    * of n·v̂ (tangent facets are not leading, whatever the rounding of their
-   * normal: bw_mesh.t0x ...), ramps to 1 over the smoothing angle;
-   * 1/S = H / (S H) */
-  double vn = (nx * vx + ny * vy + nz * vz - o->tol) * H * iSH;
+   * normal: bw_mesh.t0x ...), ramps to 1 over the smoothing angle */
+  double vn = (nx * vx + ny * vy + nz * vz - o->tol) / bw_maxd(s, 1e-150);
   double lead = bw_mind(bw_maxd((vn - BW_LEAD_TOL_MIN) * sinv, 0.0), 1.0);
-  double v1 = y * iSH, v23 = W * iSH;
-  double sg = copysign(1.0, b); /* mirror so v23 runs along +e2 */
-  double cg = fabs(b) * iW, sgm = -z * H * iW; /* cos γ, sin γ (γ > 0 down) */
-  double ne2 = sg * nh * (iSH * sqrt(s2)); /* n·e2, 1/H = S / (S H) */
-  double c2b = nzw * nzw - ne2 * ne2, s2b = -2.0 * nzw * ne2;
-  double az = A00 + A10 * c2b + B11 * (s2b * cg + c2b * sgm) + B01 * sgm +
-              BM11 * (c2b * sgm - s2b * cg);
-  double ax = C11 * (c2b * cg - s2b * sgm) + C01 * cg + CM11 * (c2b * cg + s2b * sgm) + D10 * s2b;
-  double w1 = F1(fabs(v1)), w23 = F23(v23);
-  double c = o->p * lead;
-  /* F = c (-w1 α_y sgn(v1) e1 - w23 α_x e2 + w23 α_z z), e1 = X/H, e2 = sg h/H */
-  double iH = iSH * sqrt(s2);
-  double k1 = -c * w1 * fr->ay * copysign(1.0, v1) * iH, k2 = -c * w23 * ax * sg * iH,
-         k3 = c * w23 * az;
-  f[0] = k1 * Xx + k2 * hx + k3 * g0;
-  f[1] = k1 * Xy + k2 * hy + k3 * g1;
-  f[2] = k1 * Xz + k2 * hz + k3 * g2;
+  double c = o->p * lead, fh[3], fu[3];
+  rft_plane(fr, o, hx, hy, hz, h2, s, z, nzw, c * w, fh, F1, F23);
+  rft_plane(fr, o, ux, uy, uz, u2, s, z, nzw, c * (1.0 - w), fu, F1, F23);
+  f[0] = fh[0] + fu[0];
+  f[1] = fh[1] + fu[1];
+  f[2] = fh[2] + fu[2];
 }
 
 static inline double lin(double x) { return x; }

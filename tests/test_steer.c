@@ -159,8 +159,43 @@ static void test_planar(void **state) {
   free_problem(&b);
 }
 
+/* The law is continuous in the roll: at psi = 45 deg (and 135 deg) facets
+ * of the 8 mm tip mesh pass through the horizontal, where the 3D rule's
+ * vertical plane changes from the normal's to the velocity's
+ * (media/law_rft.c blends the two forces over BW_RFT_FLAT_RAD). The turn
+ * vector of both solves at psi - 0.001, psi and psi + 0.001 deg agrees within
+ * 0.5 % of its magnitude, in the bearing and the balance mode. */
+static void test_roll_continuous(void **state) {
+  (void)state;
+  const double centre[2] = {45, 135}, dpsi[3] = {-0.001, 0, 0.001};
+  for (int balance = 0; balance < 2; ++balance)
+    for (int c = 0; c < 2; ++c) {
+      double kn[3][2], kg[3][2];
+      for (int q = 0; q < 3; ++q) {
+        sb_problem b;
+        setup_problem(&b, centre[c] + dpsi[q], 0.045, BW_RFT_ZETA_PAPER);
+        if (balance) b.ext_f[2] = -0.464 * 9.81;
+        double rn[4], rg[4], mn, mg;
+        solve_both(&b, rn, rg, &mn, &mg);
+        assert_true(mg < 0.01);
+        kn[q][0] = rn[2], kn[q][1] = rn[3], kg[q][0] = rg[2], kg[q][1] = rg[3];
+        print_message("%s psi %9.3f: turn (%.6f, %.6f) 1/m, independent (%.6f, %.6f) 1/m\n",
+                      balance ? "balance" : "bearing", centre[c] + dpsi[q], kn[q][0], kn[q][1],
+                      kg[q][0], kg[q][1]);
+        free_problem(&b);
+      }
+      for (int q = 0; q < 3; ++q)
+        for (int p = 0; p < q; ++p) {
+          double mag = hypot(kg[1][0], kg[1][1]);
+          assert_true(hypot(kn[q][0] - kn[p][0], kn[q][1] - kn[p][1]) < 0.005 * mag);
+          assert_true(hypot(kg[q][0] - kg[p][0], kg[q][1] - kg[p][1]) < 0.005 * mag);
+        }
+    }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_roll_continuous),
       cmocka_unit_test(test_bearing),
       cmocka_unit_test(test_balance),
       cmocka_unit_test(test_planar),

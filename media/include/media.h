@@ -196,6 +196,12 @@ bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, 
 /* the smallest leading tolerance (the exact-arithmetic threshold), 1 */
 #define BW_LEAD_TOL_MIN 1e-9
 
+/* rft: the tilt below which a facet's vertical plane blends from its
+ * normal's into its velocity's (docs/medium.md, "Horizontal facets"), rad
+ * (1 deg), and its sine */
+#define BW_RFT_FLAT_RAD 0.017453292519943295
+#define BW_RFT_FLAT_SIN 0.01745240643728351
+
 /* set the vertices' relative precision (> 0) and recompute the leading
  * tolerance vectors t_k from it (bw_mesh_from_triangles sets 2^-52) */
 void bw_mesh_set_precision(bw_mesh *m, double vert_rel_eps);
