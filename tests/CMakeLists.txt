@@ -22,6 +22,8 @@ bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_app_sweep burrow_app_out
 target_include_directories(test_cosim PRIVATE ${PROJECT_SOURCE_DIR}/app/sweep ${PROJECT_SOURCE_DIR}/reduced)
 # the loop from a def built in C: the library alone, no scenario file
 bw_add_test(test_cosim_def SOURCES test_cosim_def.c LIBS burrow_cosim)
+find_package(Threads REQUIRED)
+bw_add_test(test_cosim_step SOURCES test_cosim_step.c LIBS burrow_cosim Threads::Threads)
 
 # the application's layers: no app/ module but the command line uses its headers
 add_test(NAME app_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app_layers.sh ${PROJECT_SOURCE_DIR})
