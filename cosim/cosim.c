@@ -238,6 +238,7 @@ bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out) {
 bw_cosim_def bw_cosim_default(void) {
   bw_cosim_def d;
   memset(&d, 0, sizeof d);
+  d.gravity_m_s2[2] = -9.81;
   d.engine = bw_engine_default();
   d.engine.dt_s = 5e-4;
   d.robot = bw_robot_default();
@@ -282,6 +283,10 @@ static bw_status check_loop(const bw_cosim_def *d, char *err, size_t errlen) {
   if (!(d->constraint_length_m > 0))
     return bw_errorf(BW_EINPUT, err, errlen, "cosim: constraint_length_m = %g: must be > 0",
                      d->constraint_length_m);
+  for (int i = 0; i < 3; ++i)
+    if (!isfinite(d->gravity_m_s2[i]))
+      return bw_errorf(BW_EINPUT, err, errlen, "cosim: gravity_m_s2 (%g, %g, %g): must be finite",
+                       d->gravity_m_s2[0], d->gravity_m_s2[1], d->gravity_m_s2[2]);
   if (d->nobstacle < 0 || (d->nobstacle > 0 && !d->obstacle))
     return bw_errorf(BW_EINPUT, err, errlen, "cosim: %d obstacles without their defs",
                      d->nobstacle);
@@ -312,6 +317,13 @@ static char *dup_str(const char *s) {
 /* the def's pointed-to parts copied into m, and m->def pointing at them */
 static bw_status copy_def(bw_cosim_model *m, const bw_cosim_def *d, char *err, size_t errlen) {
   m->def = *d;
+  /* the one gravity, propagated: the engine's vector, the robot's and the
+   * medium's g (the medium keeps its own in a weightless run) */
+  const double *g = d->gravity_m_s2;
+  double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  for (int i = 0; i < 3; ++i) m->def.engine.gravity_m_s2[i] = g[i];
+  m->def.robot.gravity_m_s2 = gn;
+  if (gn > 0) m->def.medium.gravity_m_s2 = gn;
   m->def.obstacle = NULL;
   m->def.robot.mesh_path = m->def.robot.tip_mesh_path = NULL;
   if (d->robot.mesh_path && !(m->mesh_path = dup_str(d->robot.mesh_path))) goto nomem;

@@ -189,12 +189,69 @@ static void test_warnings_counted(void **state) {
   bw_traj_free(&t);
 }
 
+/* the def's one gravity reaches the engine, the robot and the medium: a run
+ * whose sub-defs say other gravities gives the same bytes, the model's def
+ * reads the propagated values, and a different gravity gives another path */
+static void test_gravity_owned_once(void **state) {
+  (void)state;
+  bw_cosim_def d = bw_cosim_default();
+  d.duration_s = 0.2;
+  d.sample_hz = 100.0;
+  d.medium.law = BW_LAW_PAPER; /* its stress is gamma rho g d: g matters */
+  d.robot.solenoid.fmax_n = 2.3;
+  d.robot.solenoid.freq_hz = 5.0;
+  d.robot.inner_friction = 0.05; /* mu1 m2 g: g matters */
+  d.robot.geometry.mesh_edge_m = 0.008;
+  bw_cosim_def odd = d;
+  odd.engine.gravity_m_s2[0] = 3.0, odd.engine.gravity_m_s2[2] = 1.0;
+  odd.robot.gravity_m_s2 = 1.0;
+  odd.medium.gravity_m_s2 = 2.0;
+  bw_cosim_def moon = d;
+  moon.gravity_m_s2[2] = -1.62;
+  const bw_cosim_def *defs[3] = {&d, &odd, &moon};
+  bw_traj t[3];
+  bw_run_summary sum[3];
+  for (int k = 0; k < 3; ++k) {
+    bw_cosim_model *m = NULL;
+    assert_int_equal(bw_cosim_model_create(defs[k], &m, NULL, NULL, err, sizeof err), BW_OK);
+    const bw_cosim_def *md = bw_cosim_model_def(m);
+    double g = -defs[k]->gravity_m_s2[2];
+    assert_true(md->engine.gravity_m_s2[0] == 0 && md->engine.gravity_m_s2[2] == -g);
+    assert_true(md->robot.gravity_m_s2 == g && md->medium.gravity_m_s2 == g);
+    bw_cosim_model_free(m);
+    bw_cosim *c = NULL;
+    assert_int_equal(bw_cosim_create(defs[k], &c, NULL, NULL, err, sizeof err), BW_OK);
+    assert_int_equal(bw_cosim_run(c, &t[k], &sum[k], NULL, err, sizeof err), BW_OK);
+    bw_cosim_free(c);
+  }
+  assert_int_equal(t[1].n, t[0].n);
+  assert_memory_equal(t[0].pos, t[1].pos, sizeof(double) * 3 * (size_t)t[0].n);
+  assert_memory_equal(t[0].quat, t[1].quat, sizeof(double) * 4 * (size_t)t[0].n);
+  assert_true(sum[2].net_displacement_m != sum[0].net_displacement_m);
+  /* weightless: the engine and the robot get 0, the medium keeps its own g */
+  bw_cosim_def w = d;
+  w.gravity_m_s2[2] = 0.0;
+  bw_cosim_model *m = NULL;
+  assert_int_equal(bw_cosim_model_create(&w, &m, NULL, NULL, err, sizeof err), BW_OK);
+  const bw_cosim_def *md = bw_cosim_model_def(m);
+  assert_true(md->engine.gravity_m_s2[2] == 0 && md->robot.gravity_m_s2 == 0);
+  assert_true(md->medium.gravity_m_s2 == 9.81);
+  bw_cosim_model_free(m);
+  /* not finite: refused as the loop's */
+  w.gravity_m_s2[1] = NAN;
+  bw_cosim_def_part part = BW_COSIM_DEF_NONE;
+  assert_int_equal(bw_cosim_model_create(&w, &m, &part, NULL, err, sizeof err), BW_EINPUT);
+  assert_int_equal(part, BW_COSIM_DEF_LOOP);
+  for (int k = 0; k < 3; ++k) bw_traj_free(&t[k]);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_check_1d_matches_thrust_model),
       cmocka_unit_test(test_medium_run_reproducible),
       cmocka_unit_test(test_refused_parts),
       cmocka_unit_test(test_warnings_counted),
+      cmocka_unit_test(test_gravity_owned_once),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

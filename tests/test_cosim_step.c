@@ -419,7 +419,7 @@ static void test_state_dependent_provider(void **state) {
   viscous_user u = {0.5, 5.0, 0};
   bw_cosim_def d = bw_cosim_default();
   d.robot.geometry.mesh_edge_m = 0.008;
-  for (int i = 0; i < 3; ++i) d.engine.gravity_m_s2[i] = 0.0;
+  for (int i = 0; i < 3; ++i) d.gravity_m_s2[i] = 0.0;
   d.robot.solenoid.fmax_n = 0.0; /* no drive: the medium alone moves it */
   d.robot.geometry.bevel_angle_rad = BW_PI / 2;
   d.duration_s = 1.5;

@@ -584,8 +584,8 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   d->medium = m.def;
   d->engine = bw_engine_default();
   d->engine.dt_s = s->sim.dt_s;
-  d->engine.gravity_m_s2[0] = d->engine.gravity_m_s2[1] = 0.0;
-  d->engine.gravity_m_s2[2] = -s->medium.gravity_m_s2;
+  d->gravity_m_s2[0] = d->gravity_m_s2[1] = 0.0;
+  d->gravity_m_s2[2] = -s->medium.gravity_m_s2;
   bw_spec_container(s, &d->engine.container);
   for (int i = 0; i < s->nobstacle; ++i)
     if ((st = obstacle_def(s, i, &x->obstacle[i], x->points_m[i], err, errlen)) != BW_OK) return st;

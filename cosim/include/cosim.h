@@ -136,10 +136,15 @@ const bw_medium_provider *bw_medium_provider_kernel(void);
 /* Everything a co-simulation is made of (Box2D style: fill bw_cosim_default(),
  * change what differs, pass to bw_cosim_create, which copies what it keeps). */
 typedef struct {
-  bw_engine_def engine;   /* dt_s, gravity, the container walls (container) */
+  double gravity_m_s2[3]; /* the run's one gravity, world, m/s^2 (default (0, 0, -9.81)):
+                             create sets the engine's gravity to it and the robot's
+                             (inner friction) and the medium's g to its length; their own
+                             gravity fields are not read. A weightless run (0) keeps the
+                             medium def's g, which its stress law needs (> 0) */
+  bw_engine_def engine;   /* dt_s, the container walls (container); gravity: above */
   bw_robot_def robot;     /* the robot: shape, masses, actuators, roll, initial pose,
-                             check_1d; its gravity_m_s2 should match engine's */
-  bw_medium_def medium;   /* the granular medium (bw_medium_init at create) */
+                             check_1d; gravity: above */
+  bw_medium_def medium;   /* the granular medium (bw_medium_init at create); g: above */
   int nobstacle;          /* static obstacles, created in the engine at create */
   const bw_engine_obstacle_def *obstacle; /* nobstacle defs, read at create only */
   /* the loop */
@@ -165,7 +170,7 @@ typedef struct {
 } bw_cosim_def;
 
 /* the defaults: bw_engine_default with the scenario's default dt_s (5e-4 s),
- * bw_robot_default, bw_medium_default (gravity 9.81 everywhere), no
+ * gravity (0, 0, -9.81), bw_robot_default, bw_medium_default, no
  * obstacles, the loop settings above (the scenario keys' defaults) */
 bw_cosim_def bw_cosim_default(void);
 
