@@ -245,6 +245,79 @@ static void test_gravity_owned_once(void **state) {
   for (int k = 0; k < 3; ++k) bw_traj_free(&t[k]);
 }
 
+/* the turn table from a def: rows on the step's angles, the start's roll at
+ * speed 1, and the mirror y -> -y (gravity and the surface unchanged) mapping
+ * the bevel at 0 deg onto the bevel at 180 deg: sideslip along y and the turn
+ * about z change sign, the turn about y and the speed do not; at 90 and
+ * 270 deg the bevel is its own mirror image, so those two vanish. The balance
+ * is solved to a residual, not exactly: the mirror pairs measured agree to
+ * 0.03-0.4 % of |k| at 8, 4 and 2 mm facets alike (no trend with the mesh), so
+ * the bound is 1 % of |k| for the turn and the sideslip */
+static void test_turn_table(void **state) {
+  (void)state;
+  bw_cosim_def d = bw_cosim_default();
+  d.medium.law = BW_LAW_RFT;
+  d.robot.geometry.mesh_edge_m = 0.008;
+  d.robot.solenoid.fmax_n = 2.3;
+  d.robot.solenoid.freq_hz = 5.0;
+  d.robot.stop_side = BW_ROBOT_STOP_FRONT;
+  bw_turn_table_def t = bw_turn_table_default();
+  t.step_deg = 90.0;
+  t.thrust.fmax_n = 2.3;
+  t.thrust.freq_hz = 5.0;
+  t.thrust.stop_side = BW_THRUST_STOP_FRONT;
+  t.run.cycles = 20;
+  t.run.skip_cycles = 5;
+  bw_needle_twist rows[8];
+  int n = 0;
+  bw_turn_table_fail f;
+  assert_int_equal(bw_cosim_turn_table(&d, &t, rows, 8, &n, &f, err, sizeof err), BW_OK);
+  assert_int_equal(n, 4);
+  for (int i = 0; i < n; ++i) {
+    assert_true(rows[i].psi_rad == i * 90.0 * BW_DEG);
+    print_message("psi %3.0f deg: speed %.6f slip (%.3e, %.3e) turn (%.4f, %.4f) 1/m\n",
+                  rows[i].psi_rad / BW_DEG, rows[i].speed, rows[i].slip[0], rows[i].slip[1],
+                  rows[i].turn[0], rows[i].turn[1]);
+  }
+  assert_true(rows[0].speed == 1.0);
+  double k = fmax(fabs(rows[0].turn[0]), fabs(rows[0].turn[1]));
+  assert_true(fabs(rows[0].turn[1]) > 0.1); /* it turns in the horizontal plane */
+  const double tol = 0.01 * k, stol = 0.01 * fabs(rows[0].slip[0]);
+  assert_true(fabs(rows[2].turn[1] + rows[0].turn[1]) <= tol);
+  assert_true(fabs(rows[2].turn[0] - rows[0].turn[0]) <= tol);
+  assert_true(fabs(rows[2].slip[0] + rows[0].slip[0]) <= stol);
+  assert_true(fabs(rows[2].slip[1] - rows[0].slip[1]) <= stol);
+  assert_true(fabs(rows[2].speed - 1.0) <= 1e-6); /* the axial resistance is mirror-exact */
+  for (int i = 1; i < 4; i += 2) {
+    assert_true(fabs(rows[i].turn[1]) <= tol);
+    assert_true(fabs(rows[i].slip[0]) <= stol);
+  }
+  /* pitching (about y) at 90 and 270 deg, where the bevel faces up and down */
+  assert_true(fabs(rows[1].turn[0]) > 0.1 && fabs(rows[3].turn[0]) > 0.1);
+  /* the drag fixed: the speed no longer depends on the roll */
+  t.fixed_drag_fwd = t.fixed_drag_back = 1;
+  t.thrust.drag_fwd_n = t.thrust.drag_back_n = 0.8;
+  assert_int_equal(bw_cosim_turn_table(&d, &t, rows, 8, &n, &f, err, sizeof err), BW_OK);
+  for (int i = 0; i < n; ++i) assert_true(rows[i].speed == 1.0);
+  /* refused: the paper law (it does not steer), a step out of range, too few rows */
+  bw_cosim_def p = d;
+  p.medium.law = BW_LAW_PAPER;
+  assert_int_equal(bw_cosim_turn_table(&p, &t, rows, 8, &n, &f, err, sizeof err), BW_EINPUT);
+  assert_int_equal(n, 0);
+  t.step_deg = 0.0;
+  assert_int_equal(bw_cosim_turn_table(&d, &t, rows, 8, &n, &f, err, sizeof err), BW_EINPUT);
+  t.step_deg = 30.0;
+  assert_int_equal(bw_cosim_turn_table(&d, &t, rows, 8, &n, &f, err, sizeof err), BW_EINPUT);
+  /* a row whose co-simulation is refused is named, with the part */
+  bw_cosim_def bad = d;
+  bad.disturbed_res_m = -1.0;
+  t.step_deg = 90.0;
+  assert_int_equal(bw_cosim_turn_table(&bad, &t, rows, 8, &n, &f, err, sizeof err), BW_EINPUT);
+  assert_int_equal(f.row, 0);
+  assert_int_equal(f.part, BW_COSIM_DEF_DISTURBED);
+  assert_non_null(strstr(err, "turn table row at psi = 0 deg: "));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_check_1d_matches_thrust_model),
@@ -252,6 +325,7 @@ int main(void) {
       cmocka_unit_test(test_refused_parts),
       cmocka_unit_test(test_warnings_counted),
       cmocka_unit_test(test_gravity_owned_once),
+      cmocka_unit_test(test_turn_table),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -436,6 +436,9 @@ bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *
   return BW_OK;
 }
 
+static bw_status spec_cosim_refused(const bw_spec *s, bw_status st, bw_cosim_def_part part,
+                                    int index, const char *msg, char *err, size_t errlen);
+
 bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, int *n, char *err,
                              size_t errlen) {
   *n = 0;
@@ -445,61 +448,44 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
   double step = s->reduced.table_step_deg;
   int m = (int)floor(360.0 / step - 1e-9) + 1;
   if (m > cap) return bw_spec_key_error(s, "reduced", "table_step_deg", err, errlen, "more than %d rows", cap);
+  /* the rows' co-simulations are evaluated at their start pose only: their
+   * budget (the same for every row) refuses the first */
+  char msg[1024] = "";
+  bw_status st = bw_spec_check_budget(s, 0, msg, sizeof msg);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "turn table row at psi = 0 deg: %s", msg);
+  bw_turn_table_def t = bw_turn_table_default();
+  t.step_deg = step;
   /* the thrust model over the run's cycles, as the reduced pipeline runs it */
-  bw_thrust_def td;
-  bw_status st = bw_spec_thrust_def(s, &td, NULL, err, errlen);
-  if (st != BW_OK) return st;
-  bw_thrust_run_opts o = bw_thrust_run_default();
-  bw_reduced_cycles(s->sim.duration_s, td.freq_hz, s->sim.skip_cycles, &o.cycles, &o.skip_cycles);
-  bw_spec *si = malloc(sizeof *si);
-  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
-  for (int i = 0; i < m && st == BW_OK; ++i) {
-    /* the tip held at psi from the start: roll_deg, no schedule, no spin */
-    *si = *s;
-    si->steering.roll_deg = i * step;
-    si->steering.schedule[0] = '\0';
-    si->steering.spin_deg_s = 0;
-    si->steering.spin_period_s = 0;
-    bw_cosim *c = NULL;
-    st = bw_spec_cosim_create_pose(si, &c, err, errlen);
-    if (st == BW_OK) st = bw_cosim_steer_row(c, &rows[i], NULL, err, errlen);
-    /* the axial speed at this roll: the thrust model with the co-simulation's
-     * axial resistance there (unless reduced.drag_* fix it) */
-    double fwd = td.drag_fwd_n, back = td.drag_back_n;
-    if (st == BW_OK) st = bw_cosim_axial_bounds(c, &fwd, &back, err, errlen);
-    bw_cosim_free(c);
-    bw_thrust_def ti = td;
-    if (isnan(s->reduced.drag_fwd_n)) ti.drag_fwd_n = fwd;
-    if (isnan(s->reduced.drag_back_n)) ti.drag_back_n = back;
-    bw_thrust_summary th;
-    if (st == BW_OK) st = bw_thrust_run(&ti, &o, &th, err, errlen);
-    rows[i].psi_rad = i * step * BW_DEG;
-    rows[i].speed = st == BW_OK ? th.mean_velocity_m_s : 0.0;
-    if (st != BW_OK && err && errlen > 0) {
-      /* which row failed, before what the row's build said */
-      char msg[1024];
-      snprintf(msg, sizeof msg, "%s", err);
-      bw_errorf(st, err, errlen, "turn table row at psi = %g deg: %s", i * step, msg);
-    }
-  }
-  free(si);
-  if (st != BW_OK) return st;
-  /* the speeds relative to the start's roll, where the reduced pipeline's own
-   * speed applies */
-  bw_needle_def nd = bw_needle_default();
-  nd.table = rows;
-  nd.ntable = m;
+  if ((st = bw_spec_thrust_def(s, &t.thrust, NULL, err, errlen)) != BW_OK) return st;
+  bw_reduced_cycles(s->sim.duration_s, t.thrust.freq_hz, s->sim.skip_cycles, &t.run.cycles,
+                    &t.run.skip_cycles);
+  t.fixed_drag_fwd = !isnan(s->reduced.drag_fwd_n);
+  t.fixed_drag_back = !isnan(s->reduced.drag_back_n);
+  /* the speeds relative to the start's roll (the schedule's first) */
   bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
   int nroll = 0;
   if ((st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen)) != BW_OK) return st;
-  bw_needle_twist r0;
-  if ((st = bw_needle_twist_at(&nd, nroll > 0 ? roll[0].value : 0.0, &r0, err, errlen)) != BW_OK) return st;
-  if (!(r0.speed > 0))
-    return bw_spec_key_error(s, "reduced", "kinematics", err, errlen,
-                             "the thrust model does not move forward at the start's roll (%g m/s)", r0.speed);
-  for (int i = 0; i < m; ++i) rows[i].speed = fmax(rows[i].speed, 0.0) / r0.speed;
-  *n = m;
-  return BW_OK;
+  t.psi0_rad = nroll > 0 ? roll[0].value : 0.0;
+  bw_spec_cosim *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  if ((st = bw_spec_cosim_def(s, x, err, errlen)) == BW_OK) {
+    bw_turn_table_fail f;
+    st = bw_cosim_turn_table(&x->def, &t, rows, cap, n, &f, msg, sizeof msg);
+    if (st != BW_OK && f.not_forward) {
+      bw_spec_key_error(s, "reduced", "kinematics", err, errlen, "%s", msg);
+    } else if (st != BW_OK && f.row >= 0 && f.part != BW_COSIM_DEF_NONE) {
+      /* the row named before the key that set the refused part */
+      char row[64], keyed[1200];
+      int nrow = snprintf(row, sizeof row, "turn table row at psi = %g deg: ", f.row * step);
+      const char *raw = strncmp(msg, row, (size_t)nrow) == 0 ? msg + nrow : msg;
+      spec_cosim_refused(s, st, f.part, f.index, raw, keyed, sizeof keyed);
+      bw_errorf(st, err, errlen, "%s%s", row, keyed);
+    } else if (st != BW_OK) {
+      bw_errorf(st, err, errlen, "%s", msg);
+    }
+  }
+  free(x);
+  return st;
 }
 
 bw_status bw_spec_needle_def_tab(const bw_spec *s, double speed_m_s, bw_needle_def *d,
@@ -606,6 +592,27 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   return BW_OK;
 }
 
+/* a def part bw_cosim_create (or a turn table row's) refused, reported
+ * against the scenario key that set it */
+static bw_status spec_cosim_refused(const bw_spec *s, bw_status st, bw_cosim_def_part part,
+                                    int index, const char *msg, char *err, size_t errlen) {
+  switch (part) {
+  case BW_COSIM_DEF_ENGINE:
+    return bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
+  case BW_COSIM_DEF_OBSTACLE:
+    return obstacle_error(s, index, msg, err, errlen);
+  case BW_COSIM_DEF_DISTURBED:
+    return bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
+  default:
+    /* the robot's bodies: a mass the engine refuses names its key */
+    if (st == BW_EINPUT && strstr(msg, "body 'inner mass'"))
+      return bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
+    if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
+      return bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
+    return bw_errorf(st, err, errlen, "%s", msg);
+  }
+}
+
 static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, char *err,
                                    size_t errlen) {
   if (out) *out = NULL;
@@ -620,27 +627,7 @@ static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, ch
     int index;
     char msg[1024] = "";
     st = bw_cosim_create(&x->def, out, &part, &index, msg, sizeof msg);
-    if (st != BW_OK) {
-      switch (part) {
-      case BW_COSIM_DEF_ENGINE:
-        st = bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
-        break;
-      case BW_COSIM_DEF_OBSTACLE:
-        st = obstacle_error(s, index, msg, err, errlen);
-        break;
-      case BW_COSIM_DEF_DISTURBED:
-        st = bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
-        break;
-      default:
-        /* the robot's bodies: a mass the engine refuses names its key */
-        if (st == BW_EINPUT && strstr(msg, "body 'inner mass'"))
-          st = bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
-        else if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
-          st = bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
-        else
-          bw_errorf(st, err, errlen, "%s", msg);
-      }
-    }
+    if (st != BW_OK) st = spec_cosim_refused(s, st, part, index, msg, err, errlen);
   }
   free(x);
   return st;

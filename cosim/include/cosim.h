@@ -415,6 +415,47 @@ bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual
 /* facets of the meshes the medium sees (shell + tip) */
 int bw_cosim_facet_count(const bw_cosim *c);
 
+/* ---- the turn table of the tabulated needle model (turn_table.c) ---- */
+typedef struct {
+  double step_deg;            /* the rows' roll step, deg, in (0, 360]: rows at psi = i step
+                                 below 360 deg (default 10). In degrees, as the table is
+                                 given, so a row lands exactly on 90 or 180 deg */
+  double psi0_rad;            /* the roll the speeds are relative to: where the reduced
+                                 pipeline's own speed applies (default 0) */
+  bw_thrust_def thrust;       /* the thrust model giving each row's speed (bw_thrust_default) */
+  bw_thrust_run_opts run;     /* its cycles (bw_thrust_run_default) */
+  int fixed_drag_fwd;         /* 1: keep thrust.drag_fwd_n instead of the co-simulation's
+                                 forward axial resistance at each roll (default 0) */
+  int fixed_drag_back;        /* the same for drag_back_n (default 0) */
+} bw_turn_table_def;
+
+bw_turn_table_def bw_turn_table_default(void);
+
+/* what a failed bw_cosim_turn_table refused: the row (-1: none) and, when its
+ * co-simulation was refused, which part of the def and obstacle (as
+ * bw_cosim_create reports them); not_forward: the thrust model does not move
+ * forward at psi0 (no speed to be relative to) */
+typedef struct {
+  int row;
+  bw_cosim_def_part part;
+  int index;
+  int not_forward;
+} bw_turn_table_fail;
+
+/* The turn table of the tabulated needle model (docs/reduced-models.md): for
+ * each roll psi_i = i t->step_deg below 360 deg, the co-simulation of d (rft:
+ * medium.law must steer) built with the tip held at psi_i from the start (the
+ * def's roll schedule and spin replaced), its quasi-static steering balance
+ * at the start pose as a row (bw_cosim_steer_row), and the row's speed: the
+ * thrust model t->thrust over t->run's cycles with the co-simulation's axial
+ * resistance at that roll as its drag (unless fixed), divided by the speed
+ * interpolated at t->psi0_rad (negative speeds count 0). rows: cap entries;
+ * *n rows written (0 on failure). fail (may be NULL) says what was refused;
+ * err names the row ("turn table row at psi = 30 deg: ..."). */
+bw_status bw_cosim_turn_table(const bw_cosim_def *d, const bw_turn_table_def *t,
+                              bw_needle_twist *rows, int cap, int *n, bw_turn_table_fail *fail,
+                              char *err, size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif
