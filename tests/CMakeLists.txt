@@ -92,6 +92,6 @@ endif()
 # the DEM reference: the body, the deck, the readers (a checked-in LIGGGHTS
 # run in tests/data/dem); the tiny-bed smoke run needs liggghts (skipped
 # without it: exit 77)
-bw_add_test(test_dem SOURCES test_dem.c LIBS burrow_app_dem)
+bw_add_test(test_dem SOURCES test_dem.c LIBS burrow_app_dem burrow_app_cli)
 add_test(NAME dem_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_smoke.sh $<TARGET_FILE:burrow>)
 set_tests_properties(dem_smoke PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

@@ -2,7 +2,8 @@
 # The application's layers (README, layout): the command line (app/cli/) is
 # the top; no other app/ module includes one of its headers or names one of
 # its symbols (bw_cli_*, bw_cmd_*: the stop flag, options, commands), so the
-# stop flag and options reach the modules only as arguments.
+# stop flag and options reach the modules only as arguments; and the DEM
+# module (app/dem/) knows no scenario struct.
 # usage: tests/app_layers.sh SOURCE_DIR
 set -u
 src=$1
@@ -27,6 +28,19 @@ for f in $(find . -path ./cli -prune -o \( -name '*.c' -o -name '*.h' -o -name '
     fail=1
   fi
 done
+# the DEM module works on its own def (bw_dem_def): no scenario struct inside
+ndem=0
+for f in $(find dem \( -name '*.c' -o -name '*.h' \) -print | sort); do
+  ndem=$((ndem + 1))
+  if grep -nE '\bbw_spec(_[A-Za-z0-9_]+)?\b|[^_]scenario\.h' "$f"; then
+    echo "app_layers: app/$f uses the scenario (bw_spec*, scenario.h): the DEM code takes a bw_dem_def"
+    fail=1
+  fi
+done
+if [ "$ndem" -lt 3 ]; then
+  echo "app_layers: only $ndem files in app/dem/"
+  exit 1
+fi
 if [ "$nfiles" -lt 10 ]; then
   echo "app_layers: only $nfiles files under app/ outside app/cli/ (expected the modules' sources)"
   exit 1

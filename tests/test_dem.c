@@ -16,8 +16,16 @@
 #include <unistd.h>
 
 #include "dem.h"
+#include "dem_internal.h" /* bw_cli_dem_def: the scenario -> DEM def of the command line */
 #include "scenario.h"
 #include "spec_defs.h"
+
+/* the DEM def of a scenario, as burrow dem makes it (one at a time) */
+static const bw_dem_def *dem_def(const bw_spec *s) {
+  static bw_dem_def d;
+  bw_cli_dem_def(s, &d);
+  return &d;
+}
 
 static void set(bw_spec *s, const char *kv) {
   char err[1024];
@@ -193,7 +201,7 @@ static void test_deck_cylinder(void **state) {
   cylinder_case(&s, &raw, &m, &c, (const double[3]){0.02, 0, 0}, (const double[3]){0, 0, 0}, 0);
   static bw_dem_plan p;
   char err[1024], dir[64];
-  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_OK);
+  assert_int_equal(bw_dem_plan_make(dem_def(&s), &c, &p, err, sizeof err), BW_OK);
   /* the box: walls 30 mm from the body over its 30 mm travel, the floor 30 mm below */
   assert_true(fabs(p.lo_m[0] - (-0.06)) < 1e-12 && fabs(p.hi_m[0] - 0.09) < 1e-12);
   assert_true(fabs(p.lo_m[1] - (-0.046)) < 1e-12 && fabs(p.hi_m[1] - 0.046) < 1e-12);
@@ -220,7 +228,7 @@ static void test_deck_cylinder(void **state) {
   assert_true(p.pour1_kg > 0 && p.pour2_kg > 0 && p.pour1_kg + p.pour2_kg > keep);
   snprintf(dir, sizeof dir, "test_dem_%ld", (long)getpid());
   mkdir(dir, 0755);
-  assert_int_equal(bw_dem_write_deck(dir, &s, &c, &p, err, sizeof err), BW_OK);
+  assert_int_equal(bw_dem_write_deck(dir, dem_def(&s), &c, &p, err, sizeof err), BW_OK);
   char path[128];
   snprintf(path, sizeof path, "%s/deck.in", dir);
   char *raw_deck = slurp(path);
@@ -263,8 +271,8 @@ static void test_deck_cylinder(void **state) {
   /* a turning body: the rotation rides on the translation, about the origin */
   c.w_rad_s[2] = 0.5;
   static bw_dem_plan p2;
-  assert_int_equal(bw_dem_plan_make(&s, &c, &p2, err, sizeof err), BW_OK);
-  assert_int_equal(bw_dem_write_deck(dir, &s, &c, &p2, err, sizeof err), BW_OK);
+  assert_int_equal(bw_dem_plan_make(dem_def(&s), &c, &p2, err, sizeof err), BW_OK);
+  assert_int_equal(bw_dem_write_deck(dir, dem_def(&s), &c, &p2, err, sizeof err), BW_OK);
   snprintf(path, sizeof path, "%s/deck.in", dir);
   free(raw_deck), free(d);
   raw_deck = slurp(path);
@@ -290,17 +298,17 @@ static void test_plan_errors(void **state) {
   double pos[3] = {-0.03, 0, -0.045};
   static bw_dem_plan p;
   char err[1024];
-  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_EINPUT);
+  assert_int_equal(bw_dem_plan_make(dem_def(&s), &c, &p, err, sizeof err), BW_EINPUT);
   assert_non_null(strstr(err, "--velocity"));
   c.v_m_s[0] = 0.02;
   pos[2] = -0.018;
   bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
-  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_EINPUT);
+  assert_int_equal(bw_dem_plan_make(dem_def(&s), &c, &p, err, sizeof err), BW_EINPUT);
   assert_non_null(strstr(err, "--position"));
   pos[2] = -0.045;
   bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
   set(&s, "dem.seed=15485861");
-  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_EINPUT);
+  assert_int_equal(bw_dem_plan_make(dem_def(&s), &c, &p, err, sizeof err), BW_EINPUT);
   assert_non_null(strstr(err, "dem.seed"));
   bw_mesh_free(&raw);
   bw_mesh_free(&m);
@@ -340,7 +348,7 @@ static void test_read_outputs(void **state) {
   const double pos[3] = {-0.015, 0, -0.02};
   bw_pose_from_rpy(&c.pose, pos, 0, 0, 0);
   static bw_dem_plan p;
-  assert_int_equal(bw_dem_plan_make(&s, &c, &p, err, sizeof err), BW_OK);
+  assert_int_equal(bw_dem_plan_make(dem_def(&s), &c, &p, err, sizeof err), BW_OK);
   /* forces.txt: 8 samples of 500 steps; step -> time -> travel */
   bw_dem_series se;
   data_path(path, sizeof path, "forces.txt");
@@ -361,7 +369,7 @@ static void test_read_outputs(void **state) {
   bw_dem_bed bed;
   memset(&bed, 0, sizeof bed);
   data_path(path, sizeof path, "bed.dump");
-  assert_int_equal(bw_dem_read_bed(path, &s, &p, &bed, err, sizeof err), BW_OK);
+  assert_int_equal(bw_dem_read_bed(path, dem_def(&s), &p, &bed, err, sizeof err), BW_OK);
   FILE *fp = fopen(path, "r");
   char line[512];
   long nb = 0, cls[3] = {0, 0, 0};
@@ -485,11 +493,63 @@ static void test_rft_alpha_y(void **state) {
   bw_mesh_free(&m);
 }
 
+/* the DEM def's defaults are the dem.* keys' (the key table and
+ * bw_dem_default say them twice: they must agree), and its check names the
+ * field it refuses as dem.<field> (medium.<field> for the bed's surface and g) */
+static void test_dem_def(void **state) {
+  (void)state;
+  bw_spec s;
+  bw_spec_default(&s);
+  bw_dem_def keys, d = bw_dem_default();
+  bw_cli_dem_def(&s, &keys);
+  assert_memory_equal(&keys, &d, sizeof d);
+  char err[512];
+  assert_int_equal(bw_dem_check(&d, err, sizeof err), BW_OK);
+  bw_dem_def b = d;
+  b.radius_m[1] = 0;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.radius_m = "));
+  b = d, b.mass_fraction[0] = b.mass_fraction[1] = b.mass_fraction[2] = 0;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.mass_fraction = (0, 0, 0): must not all be zero"));
+  b = d, b.poisson = 0.5;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.poisson = 0.5: must be in [0, 0.5)"));
+  b = d, b.restitution = 0;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.restitution = 0:"));
+  b = d, b.steady_from_m = b.travel_m;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.steady_from_m = 0.03: must be less than dem.travel_m"));
+  b = d, b.seed = 15485861; /* not a prime (checked here) */
+  int prime = 1;
+  for (long k = 2; k * k <= b.seed; ++k) prime = prime && b.seed % k != 0;
+  assert_false(prime);
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.seed = 15485861: must be a prime"));
+  b = d, b.snapshots = 1001;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.snapshots = 1001"));
+  b = d, b.gravity_m_s2 = 0;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "medium.gravity_m_s2 = 0"));
+  b = d, b.dt_s = NAN;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.dt_s = nan"));
+  /* the command line names the key of a refused field with its file and line */
+  b = d, b.seed = 15485861;
+  char msg[512], keyed[1024];
+  bw_dem_check(&b, msg, sizeof msg);
+  set(&s, "dem.seed=15485861");
+  assert_int_equal(bw_cli_dem_key_error(&s, BW_EINPUT, msg, keyed, sizeof keyed), BW_EINPUT);
+  assert_non_null(strstr(keyed, "--set: dem.seed = 15485861: must be a prime"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_hull_cylinder),  cmocka_unit_test(test_hull_robot),
       cmocka_unit_test(test_nonconvex_rejected), cmocka_unit_test(test_deck_cylinder),
-      cmocka_unit_test(test_plan_errors),    cmocka_unit_test(test_read_outputs),
+      cmocka_unit_test(test_plan_errors),    cmocka_unit_test(test_dem_def),    cmocka_unit_test(test_read_outputs),
       cmocka_unit_test(test_law_path),       cmocka_unit_test(test_rft_alpha_y),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

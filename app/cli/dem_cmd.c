@@ -30,6 +30,46 @@ static void to_body(const bw_pose *p, const double a[3], double b[3]) {
   for (int i = 0; i < 3; ++i) b[i] = p->rot[i] * a[0] + p->rot[3 + i] * a[1] + p->rot[6 + i] * a[2];
 }
 
+void bw_cli_dem_def(const bw_spec *s, bw_dem_def *d) {
+  *d = bw_dem_default();
+  for (int i = 0; i < 3; ++i) {
+    d->radius_m[i] = s->dem.radius_m[i];
+    d->mass_fraction[i] = s->dem.mass_fraction[i];
+  }
+  d->bead_density_kg_m3 = s->dem.bead_density_kg_m3;
+  d->youngs_pa = s->dem.youngs_pa;
+  d->poisson = s->dem.poisson;
+  d->restitution = s->dem.restitution;
+  d->friction = s->dem.friction;
+  d->rolling_friction = s->dem.rolling_friction;
+  d->body_friction = s->dem.body_friction;
+  d->body_rolling_friction = s->dem.body_rolling_friction;
+  d->dt_s = s->dem.dt_s;
+  d->settle_s = s->dem.settle_s;
+  d->insert_fraction = s->dem.insert_fraction;
+  d->packing = s->dem.packing;
+  d->wall_clearance_m = s->dem.wall_clearance_m;
+  d->travel_m = s->dem.travel_m;
+  d->steady_from_m = s->dem.steady_from_m;
+  d->sample_m = s->dem.sample_m;
+  d->snapshots = s->dem.snapshots;
+  d->seed = s->dem.seed;
+  d->surface_z_m = s->medium.surface_z_m;
+  d->gravity_m_s2 = s->medium.gravity_m_s2;
+}
+
+bw_status bw_cli_dem_key_error(const bw_spec *s, bw_status st, const char *msg, char *err,
+                               size_t errlen) {
+  char sec[16], field[64];
+  const char *rest = strstr(msg, ": ");
+  if (rest && sscanf(msg, "%15[a-z].%63[a-z0-9_]", sec, field) == 2 && bw_key_find(sec, field) >= 0) {
+    bw_spec_key_error(s, sec, field, err, errlen, "%s", rest + 2);
+    return st;
+  }
+  if (err != msg) bw_errorf(st, err, errlen, "%s", msg);
+  return st;
+}
+
 bw_status bw_dem_steady(const bw_dem_case *c, const bw_dem_series *s, const double *f, const double *m,
                         double from_m, double to_m, bw_dem_stats *out) {
   /* body-frame force series */
@@ -136,7 +176,11 @@ int bw_cmd_dem(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_mesh_free(&mesh);
     return fail(BW_ENOMEM, "out of memory");
   }
-  st = bw_dem_plan_make(&s, &c, plan, err, sizeof err);
+  bw_dem_def dd;
+  bw_cli_dem_def(&s, &dd);
+  char msg[1024] = "";
+  st = bw_dem_plan_make(&dd, &c, plan, msg, sizeof msg);
+  if (st != BW_OK) bw_cli_dem_key_error(&s, st, msg, err, sizeof err);
   if (st == BW_OK && (rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) {
     free(plan), bw_mesh_free(&mesh);
     return rc;
@@ -146,7 +190,7 @@ int bw_cmd_dem(const bw_cli_command *cmd, const bw_cli_opts *o) {
     char tmp[1100];
     snprintf(tmp, sizeof tmp, "%s/.deck-check", dir);
     st = bw_mkdirs(tmp, err, sizeof err);
-    if (st == BW_OK) st = bw_dem_write_deck(tmp, &s, &c, plan, err, sizeof err);
+    if (st == BW_OK) st = bw_dem_write_deck(tmp, &dd, &c, plan, err, sizeof err);
     if (st == BW_OK) {
       char a[1200], b[1200];
       bw_path_join(a, sizeof a, tmp, "deck.in");
@@ -162,7 +206,7 @@ int bw_cmd_dem(const bw_cli_command *cmd, const bw_cli_opts *o) {
       remove(tmp);
     }
   } else if (st == BW_OK) {
-    st = bw_dem_write_deck(dir, &s, &c, plan, err, sizeof err);
+    st = bw_dem_write_deck(dir, &dd, &c, plan, err, sizeof err);
   }
   if (st == BW_OK && !parse_only) {
     /* the resolved scenario beside the deck: calibration re-reads it */
@@ -261,7 +305,9 @@ bw_status bw_dem_collect(const char *dir, const bw_spec *s, const bw_dem_case *c
   bw_status st = bw_dem_read_forces(path, s->dem.dt_s, p->speed_m_s, &r->series, err, errlen);
   if (st == BW_OK) {
     bw_path_join(path, sizeof path, dir, "bed.dump");
-    st = bw_dem_read_bed(path, s, p, &r->bed, err, errlen);
+    bw_dem_def dd;
+    bw_cli_dem_def(s, &dd);
+    st = bw_dem_read_bed(path, &dd, p, &r->bed, err, errlen);
   }
   if (st == BW_OK) {
     bw_path_join(path, sizeof path, dir, "log.liggghts");

@@ -3,10 +3,21 @@
 #define BW_DEM_INTERNAL_H
 
 #include "dem.h"
+#include "scenario.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* the scenario's DEM def: the dem.* keys, medium.surface_z_m and
+ * medium.gravity_m_s2 */
+void bw_cli_dem_def(const bw_spec *s, bw_dem_def *d);
+
+/* a DEM library message that names its field ("dem.seed = 4: ...",
+ * "medium.gravity_m_s2 = 0: ...") as the scenario's key error
+ * ("file:line: dem.seed = 4: ..."); any other message as it is. Returns st. */
+bw_status bw_cli_dem_key_error(const bw_spec *s, bw_status st, const char *msg, char *err,
+                               size_t errlen);
 
 /* the laws set beside the DEM: paper, rft (superpose), rft (fitted) */
 #define BW_DEM_NLAW 3

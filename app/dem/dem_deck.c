@@ -258,27 +258,22 @@ static double zone_volume(const bw_dem_plan *p, const double zlo[3], const doubl
 }
 
 /* beads per kg of the size mix (mass fractions w_i, radii r_i) */
-static double beads_per_kg(const bw_spec *s) {
+static double beads_per_kg(const bw_dem_def *def) {
   double wsum = 0, n = 0;
-  for (int i = 0; i < 3; ++i) wsum += s->dem.mass_fraction[i];
+  for (int i = 0; i < 3; ++i) wsum += def->mass_fraction[i];
   for (int i = 0; i < 3; ++i) {
-    double r = s->dem.radius_m[i];
-    n += s->dem.mass_fraction[i] / wsum / (s->dem.bead_density_kg_m3 * 4.0 / 3.0 * BW_PI * r * r * r);
+    double r = def->radius_m[i];
+    n += def->mass_fraction[i] / wsum / (def->bead_density_kg_m3 * 4.0 / 3.0 * BW_PI * r * r * r);
   }
   return n;
 }
 
-bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *p, char *err,
+bw_status bw_dem_plan_make(const bw_dem_def *def, const bw_dem_case *c, bw_dem_plan *p, char *err,
                            size_t errlen) {
   memset(p, 0, sizeof *p);
-  const double *r = s->dem.radius_m;
-  double wsum = s->dem.mass_fraction[0] + s->dem.mass_fraction[1] + s->dem.mass_fraction[2];
-  if (!(wsum > 0))
-    return bw_spec_key_error(s, "dem", "mass_fraction", err, errlen, "must not all be zero");
-  int prime = s->dem.seed > 10000;
-  for (int d = 2; prime && (long)d * d <= s->dem.seed; ++d) prime = s->dem.seed % d != 0;
-  if (!prime)
-    return bw_spec_key_error(s, "dem", "seed", err, errlen, "must be a prime number > 10000 (LIGGGHTS' generator)");
+  bw_status cst = bw_dem_check(def, err, errlen);
+  if (cst != BW_OK) return cst;
+  const double *r = def->radius_m;
   p->rmax_m = fmax(r[0], fmax(r[1], r[2]));
   p->rmin_m = fmin(r[0], fmin(r[1], r[2]));
   p->speed_m_s = sqrt(c->v_m_s[0] * c->v_m_s[0] + c->v_m_s[1] * c->v_m_s[1] + c->v_m_s[2] * c->v_m_s[2]);
@@ -286,23 +281,22 @@ bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *
     return bw_errorf(BW_EINPUT, err, errlen,
                      "burrow dem: --velocity 0,0,0: the body must move (the drag runs dem.travel_m "
                      "at this velocity)");
-  if (!(s->dem.steady_from_m < s->dem.travel_m))
-    return bw_spec_key_error(s, "dem", "steady_from_m", err, errlen, "must be less than dem.travel_m = %g",
-                             s->dem.travel_m);
-  const double dt = s->dem.dt_s;
-  p->drag_s = s->dem.travel_m / p->speed_m_s;
-  p->sample_steps = lround(s->dem.sample_m / p->speed_m_s / dt);
+  const double dt = def->dt_s;
+  p->drag_s = def->travel_m / p->speed_m_s;
+  p->sample_steps = lround(def->sample_m / p->speed_m_s / dt);
   if (p->sample_steps < 1) p->sample_steps = 1;
   double steps = ceil(p->drag_s / dt / (double)p->sample_steps - 1e-9) * (double)p->sample_steps;
-  double settle = ceil(s->dem.settle_s / dt - 1e-9);
+  double settle = ceil(def->settle_s / dt - 1e-9);
   if (steps > 2e9 || settle > 2e9)
-    return bw_spec_key_error(s, "dem", "dt_s", err, errlen, "the drag or settling would take more than 2e9 steps");
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "dem.dt_s = %g: the drag or settling would take more than 2e9 steps", dt);
   if (steps / (double)p->sample_steps > 1e6)
-    return bw_spec_key_error(s, "dem", "sample_m", err, errlen, "more than 1e6 samples over dem.travel_m");
+    return bw_errorf(BW_EINPUT, err, errlen, "dem.sample_m = %g: more than 1e6 samples over dem.travel_m",
+                     def->sample_m);
   p->drag_steps = (long)steps;
   p->settle_steps = (long)settle;
   p->thermo_steps = 500;
-  p->snapshot_steps = s->dem.snapshots > 0 ? (p->drag_steps + s->dem.snapshots - 1) / s->dem.snapshots : 0;
+  p->snapshot_steps = def->snapshots > 0 ? (p->drag_steps + def->snapshots - 1) / def->snapshots : 0;
 
   /* the body's bounds over its travel (33 poses; rotation is slow over a drag) */
   for (int k = 0; k < 3; ++k) p->body_lo_m[k] = INFINITY, p->body_hi_m[k] = -INFINITY;
@@ -317,8 +311,8 @@ bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *
       if (j == 0) zb0 = fmin(zb0, x[2]);
     }
   }
-  const double cl = s->dem.wall_clearance_m;
-  p->surface_z_m = s->medium.surface_z_m;
+  const double cl = def->wall_clearance_m;
+  p->surface_z_m = def->surface_z_m;
   if (p->body_hi_m[2] > p->surface_z_m - 2 * p->rmax_m)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "burrow dem: --position: the body reaches %.4g m, less than one bead diameter "
@@ -337,7 +331,7 @@ bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *
 
   /* two pours: up to the body's lowest point, then around and over it, each
    * inserted at dem.insert_fraction in a block shrunk by rmax from the walls */
-  const double rho = s->dem.bead_density_kg_m3, phi = s->dem.packing, phin = s->dem.insert_fraction;
+  const double rho = def->bead_density_kg_m3, phi = def->packing, phin = def->insert_fraction;
   double Lx = p->hi_m[0] - p->lo_m[0], Ly = p->hi_m[1] - p->lo_m[1];
   double A = Lx * Ly, Ain = (Lx - 2 * p->rmax_m) * (Ly - 2 * p->rmax_m);
   /* the bed below the body's lowest point, and the rest up to the surface */
@@ -371,7 +365,7 @@ bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *
   p->pour2_top_m = p->pour2_bot_m + p->pour2_kg / (rho * phin * Ain);
   p->keep_kg = keep1 + keep2;
   p->hi_m[2] = p->pour2_top_m + 2 * p->rmax_m;
-  p->beads_est = p->keep_kg * beads_per_kg(s);
+  p->beads_est = p->keep_kg * beads_per_kg(def);
   return BW_OK;
 }
 
@@ -398,7 +392,7 @@ static bw_status write_stl(const char *path, const bw_dem_case *c, char *err, si
   return bw_outfile_commit(&f, err, errlen);
 }
 
-bw_status bw_dem_write_deck(const char *dir, const bw_spec *s, const bw_dem_case *c,
+bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem_case *c,
                             const bw_dem_plan *p, char *err, size_t errlen) {
   char path[1200];
   bw_path_join(path, sizeof path, dir, "body.stl");
@@ -410,8 +404,8 @@ bw_status bw_dem_write_deck(const char *dir, const bw_spec *s, const bw_dem_case
   FILE *o = f.fp;
   const bw_dem_plan *P = p;
   const double rm = P->rmax_m;
-  const double E = s->dem.youngs_pa, nu = s->dem.poisson, e = s->dem.restitution;
-  const double *r = s->dem.radius_m, *w = s->dem.mass_fraction;
+  const double E = def->youngs_pa, nu = def->poisson, e = def->restitution;
+  const double *r = def->radius_m, *w = def->mass_fraction;
   double wsum = w[0] + w[1] + w[2];
   const char *model = "model hertz tangential history rolling_friction cdt";
   fprintf(o,
@@ -436,10 +430,10 @@ bw_status bw_dem_write_deck(const char *dir, const bw_spec *s, const bw_dem_case
           "fix m5 all property/global coefficientRollingFriction peratomtypepair 2 %.9g %.9g %.9g %.9g\n"
           "pair_style gran %s\npair_coeff * *\ntimestep %.9g\n"
           "fix gravi all gravity %.9g vector 0 0 -1\n\n",
-          E, E, nu, nu, e, e, e, e, s->dem.friction, s->dem.body_friction, s->dem.body_friction,
-          s->dem.body_friction, s->dem.rolling_friction, s->dem.body_rolling_friction,
-          s->dem.body_rolling_friction, s->dem.body_rolling_friction, model, s->dem.dt_s,
-          s->medium.gravity_m_s2);
+          E, E, nu, nu, e, e, e, e, def->friction, def->body_friction, def->body_friction,
+          def->body_friction, def->rolling_friction, def->body_rolling_friction,
+          def->body_rolling_friction, def->body_rolling_friction, model, def->dt_s,
+          def->gravity_m_s2);
   fprintf(o,
           "# the box: floor and four side walls (the top is open)\n"
           "fix wfloor all wall/gran %s primitive type 1 zplane %.9g\n"
@@ -458,7 +452,7 @@ bw_status bw_dem_write_deck(const char *dir, const bw_spec *s, const bw_dem_case
   static const int seeds[4] = {15485867, 32452843, 49979687, 67867967};
   for (int i = 0; i < 3; ++i)
     fprintf(o, "fix pts%d all particletemplate/sphere %d atom_type 1 density constant %.9g radius constant %.9g\n",
-            i + 1, seeds[i], s->dem.bead_density_kg_m3, r[i]);
+            i + 1, seeds[i], def->bead_density_kg_m3, r[i]);
   fprintf(o, "fix pdd all particledistribution/discrete %d 3 pts1 %.9g pts2 %.9g pts3 %.9g\n", seeds[3],
           w[0] / wsum, w[1] / wsum, w[2] / wsum);
   fprintf(o, "fix integr all nve/sphere\n\n");
@@ -489,7 +483,7 @@ bw_status bw_dem_write_deck(const char *dir, const bw_spec *s, const bw_dem_case
           "run 1\nunfix ins1\ndelete_atoms region bodyzone\n"
           "fix bodywall all wall/gran %s mesh n_meshes 1 meshes body\n"
           "run %ld\n\n",
-          P->settle_steps, xi0, xi1, yi0, yi1, P->pour1_bot_m, P->pour1_top_m, s->dem.seed, P->pour1_kg, model,
+          P->settle_steps, xi0, xi1, yi0, yi1, P->pour1_bot_m, P->pour1_top_m, def->seed, P->pour1_kg, model,
           P->settle_steps);
   fprintf(o,
           "# pour 2: around and over the body\n"
@@ -499,7 +493,7 @@ bw_status bw_dem_write_deck(const char *dir, const bw_spec *s, const bw_dem_case
           "all_in yes mass_in_region %.9g region ins2\n"
           "run 1\nunfix ins2\ndelete_atoms region bodyzone\n"
           "run %ld\n\n",
-          P->settle_steps, xi0, xi1, yi0, yi1, P->pour2_bot_m, P->pour2_top_m, s->dem.seed, P->pour2_kg, P->settle_steps);
+          P->settle_steps, xi0, xi1, yi0, yi1, P->pour2_bot_m, P->pour2_top_m, def->seed, P->pour2_kg, P->settle_steps);
   fprintf(o,
           "# the settled bed\nwrite_dump all custom bed.dump id radius x y z\n\n"
           "# the drag: translate, then rotate about the moving origin\n"

@@ -78,7 +78,7 @@ static int cmp_double(const void *a, const void *b) {
   return x < y ? -1 : x > y;
 }
 
-bw_status bw_dem_read_bed(const char *path, const bw_spec *s, const bw_dem_plan *p, bw_dem_bed *bed,
+bw_status bw_dem_read_bed(const char *path, const bw_dem_def *def, const bw_dem_plan *p, bw_dem_bed *bed,
                           char *err, size_t errlen) {
   FILE *fp = fopen(path, "r");
   if (!fp) return bw_errorf(BW_EIO, err, errlen, "%s: %s", path, strerror(errno));
@@ -130,7 +130,7 @@ bw_status bw_dem_read_bed(const char *path, const bw_spec *s, const bw_dem_plan 
     double r = b[4 * i + 3];
     bed->bead_volume_m3 += 4.0 / 3.0 * BW_PI * r * r * r;
     for (int k = 0; k < 3; ++k)
-      if (fabs(r - s->dem.radius_m[k]) < 1e-6) {
+      if (fabs(r - def->radius_m[k]) < 1e-6) {
         ++bed->nclass[k];
         break;
       }
@@ -202,7 +202,7 @@ bw_status bw_dem_read_bed(const char *path, const bw_spec *s, const bw_dem_plan 
                      "walls, floor, surface and body)",
                      path, nb);
   bed->packing = vb / (vol - ex);
-  bed->bulk_density_kg_m3 = bed->packing * s->dem.bead_density_kg_m3;
+  bed->bulk_density_kg_m3 = bed->packing * def->bead_density_kg_m3;
   double A = (p->hi_m[0] - p->lo_m[0]) * (p->hi_m[1] - p->lo_m[1]);
   bed->surface_z_m = p->lo_m[2] + (bed->bead_volume_m3 / bed->packing + p->body_volume_m3) / A;
   return BW_OK;

@@ -14,11 +14,44 @@
 #include <cjson/cJSON.h>
 
 #include "media.h"
-#include "scenario.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* ---- the bed and the drag: what a DEM case is made of ---- */
+/* Box2D style: bw_dem_default() (the dem.* keys' defaults, docs/dem.md),
+ * change what differs; bw_dem_check names a bad field as dem.<field>. SI. */
+typedef struct {
+  double radius_m[3];          /* bead radii of the three size classes, m, > 0 */
+  double mass_fraction[3];     /* their mass fractions (normalised), >= 0, not all 0 */
+  double bead_density_kg_m3;   /* solid density of the beads, kg/m^3, > 0 */
+  double youngs_pa;            /* Young's modulus (beads and body), Pa, > 0 */
+  double poisson;              /* Poisson's ratio, [0, 0.5) */
+  double restitution;          /* coefficient of restitution, (0, 1] */
+  double friction;             /* bead-bead (and box wall) sliding friction, >= 0 */
+  double rolling_friction;     /* bead-bead rolling friction, >= 0 */
+  double body_friction;        /* bead-body sliding friction, >= 0 */
+  double body_rolling_friction; /* bead-body rolling friction, >= 0 */
+  double dt_s;                 /* DEM time step, s, > 0 */
+  double settle_s;             /* settling time after each of the two pours, s, > 0 */
+  double insert_fraction;      /* solid fraction the beads are inserted at, (0, 0.45] */
+  double packing;              /* expected settled solid fraction (sizes the pour), (0, 0.74] */
+  double wall_clearance_m;     /* least distance of box walls and floor from the body, m, > 0 */
+  double travel_m;             /* distance the body is driven, m, > 0 */
+  double steady_from_m;        /* steady window starts after this travel, m, [0, travel_m) */
+  double sample_m;             /* travel per output sample (forces averaged over it), m, > 0 */
+  int snapshots;               /* VTK stress snapshots over the drag, [0, 1000] */
+  int seed;                    /* random seed of the pour, a prime > 10000 */
+  double surface_z_m;          /* the bed's free surface (the medium's), m (default 0) */
+  double gravity_m_s2;         /* g, m/s^2, > 0 (default 9.81) */
+} bw_dem_def;
+
+bw_dem_def bw_dem_default(void);
+
+/* BW_EINPUT with "dem.<field> = <value>: <what is expected>" for the first
+ * field out of its range (medium's fields: "medium.surface_z_m", ...) */
+bw_status bw_dem_check(const bw_dem_def *d, char *err, size_t errlen);
 
 /* ---- the case and the deck ---- */
 
@@ -69,7 +102,7 @@ bw_status bw_dem_body_mesh(const bw_mesh *in, double tol_m, bw_mesh *out, char *
  * inside it are deleted through its facet planes), the twist is zero, the
  * body is not below the surface by at least one bead diameter, or the
  * window is empty. */
-bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *p, char *err,
+bw_status bw_dem_plan_make(const bw_dem_def *d, const bw_dem_case *c, bw_dem_plan *p, char *err,
                            size_t errlen);
 
 /* Write DIR/deck.in and DIR/body.stl (the body at its initial pose, world
@@ -80,7 +113,7 @@ bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *
  * and writes forces.txt (fix ave/time of mesh/surface/stress: force, moment
  * about the body origin, the origin; every sample_steps, averaged over them)
  * and post/stress_*.vtk. Atomic per file. */
-bw_status bw_dem_write_deck(const char *dir, const bw_spec *s, const bw_dem_case *c,
+bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *d, const bw_dem_case *c,
                             const bw_dem_plan *p, char *err, size_t errlen);
 
 /* ---- what LIGGGHTS wrote ---- */
@@ -127,7 +160,7 @@ void bw_dem_series_free(bw_dem_series *s);
 
 /* parse bed.dump (LIGGGHTS custom dump: id radius x y z) and measure the bed
  * against the plan: counts, sizes, packing, surface */
-bw_status bw_dem_read_bed(const char *path, const bw_spec *s, const bw_dem_plan *p,
+bw_status bw_dem_read_bed(const char *path, const bw_dem_def *d, const bw_dem_plan *p,
                           bw_dem_bed *bed, char *err, size_t errlen);
 
 /* parse the LIGGGHTS log: beads deleted and lost, loop times, particle steps */
