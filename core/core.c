@@ -3,6 +3,8 @@
 #include "core.h"
 
 #include <errno.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -144,4 +146,51 @@ double bw_wall_time(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+const char *bw_version(void) { return BW_VERSION; }
+
+/* ---- Ctrl-C for library callers: one catch at a time ---- */
+static pthread_mutex_t sigint_lock = PTHREAD_MUTEX_INITIALIZER;
+static volatile sig_atomic_t *volatile sigint_flag;
+static struct sigaction sigint_previous;
+static int sigint_held;
+
+static void sigint_set_flag(int sig) {
+  (void)sig;
+  volatile sig_atomic_t *f = sigint_flag;
+  if (f) *f = 1;
+}
+
+bw_status bw_sigint_catch(volatile sig_atomic_t *flag, char *err, size_t errlen) {
+  if (!flag) return bw_errorf(BW_EINPUT, err, errlen, "bw_sigint_catch: the flag is NULL");
+  pthread_mutex_lock(&sigint_lock);
+  if (sigint_held) {
+    pthread_mutex_unlock(&sigint_lock);
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "bw_sigint_catch: SIGINT is already caught (one catch at a time)");
+  }
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = sigint_set_flag;
+  sigemptyset(&sa.sa_mask);
+  sigint_flag = flag;
+  if (sigaction(SIGINT, &sa, &sigint_previous) != 0) {
+    sigint_flag = NULL;
+    pthread_mutex_unlock(&sigint_lock);
+    return bw_errorf(BW_EINTERNAL, err, errlen, "bw_sigint_catch: sigaction: %s", strerror(errno));
+  }
+  sigint_held = 1;
+  pthread_mutex_unlock(&sigint_lock);
+  return BW_OK;
+}
+
+void bw_sigint_release(void) {
+  pthread_mutex_lock(&sigint_lock);
+  if (sigint_held) {
+    sigaction(SIGINT, &sigint_previous, NULL);
+    sigint_flag = NULL;
+    sigint_held = 0;
+  }
+  pthread_mutex_unlock(&sigint_lock);
 }

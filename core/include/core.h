@@ -4,14 +4,27 @@
 #ifndef BW_CORE_H
 #define BW_CORE_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
+
+#include "version.h" /* BW_VERSION, generated from the project's VERSION */
+
+/* BW_API marks the functions libburrow.so exports: the libraries are
+ * compiled with hidden visibility, so everything else stays internal */
+#if defined(__GNUC__) || defined(__clang__)
+#define BW_API __attribute__((visibility("default")))
+#else
+#define BW_API
+#endif
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define BW_VERSION "0.1.0"
+/* the library's version, "MAJOR.MINOR.PATCH" (the BW_VERSION it was built
+ * with; a program compiled against other headers may differ) */
+const char *bw_version(void);
 
 /* pi and degrees (M_PI is not C11) */
 #define BW_PI 3.14159265358979323846
@@ -90,6 +103,18 @@ void bw_outfile_cleanup_all(void);
 
 /* wall clock, s (monotonic): for timings, never for results */
 double bw_wall_time(void);
+
+/* ---- Ctrl-C for library callers ----
+ * Long calls check a stop flag (bw_cosim_hooks.stop, bw_reduced_def.stop,
+ * bw_thrust_run_opts.stop) and return BW_EINTERRUPTED once it is set. A
+ * program that owns its signals sets the flag from its own handler. A caller
+ * that does not (a script, a notebook) can let burrow do it around a call:
+ * between bw_sigint_catch(flag) and bw_sigint_release(), SIGINT sets *flag to
+ * 1 instead of what it did before, and release puts the previous disposition
+ * back. One catch at a time per process: BW_EINPUT if SIGINT is already
+ * caught. */
+bw_status bw_sigint_catch(volatile sig_atomic_t *flag, char *err, size_t errlen);
+void bw_sigint_release(void);
 
 #ifdef __cplusplus
 }

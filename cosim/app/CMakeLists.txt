@@ -26,7 +26,8 @@ add_library(burrow_app STATIC
   dem_parse.c
   dem_run.c
   dem_cmd.c
-  dem_fit.c)
+  dem_fit.c
+  case.c)
 target_include_directories(burrow_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the snapshot writer's thread (vtk.c)
 find_package(Threads REQUIRED)

@@ -365,7 +365,7 @@ int bw_cli_main(int argc, char **argv) {
   }
   if (strcmp(argv[1], "--version") == 0) {
     const char *mpi = bw_sweep_mpi_library();
-    printf("burrow %s\n", BW_VERSION);
+    printf("burrow %s\n", bw_version());
     if (mpi)
       printf("MPI: built in (%s): mpirun -np N burrow sweep SWEEP.ini\n", mpi);
     else
