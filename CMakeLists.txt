@@ -8,6 +8,9 @@ option(BURROW_NATIVE "Optimise for this machine (-march=native)" OFF)
 find_package(MPI COMPONENTS C QUIET)
 option(BURROW_MPI "Cluster sweeps over MPI ranks (OpenMPI)" ${MPI_C_FOUND})
 option(BURROW_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang only)" OFF)
+# the installed library: libburrow.so beside the static module libraries the
+# burrow executable and the tests link
+option(BURROW_SHARED "Build the shared library libburrow.so (needed by the Python package)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -96,6 +99,15 @@ endif()
 find_program(BW_MPIEXEC NAMES mpirun mpiexec)
 message(STATUS "burrow: MPI sweeps ${BURROW_MPI}")
 
+# the interpreter the tests' helper scripts run with
+find_program(BW_PYTHON_FOR_TOOLS NAMES python3)
+
+# the libraries' code is position-independent so libburrow.so can be made of
+# it (cmake/library.cmake also compiles them with hidden visibility)
+if(BURROW_SHARED)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # ---- modules: dependencies point one way (DESIGN.md) ----
 #   core  <- media, engine  <- robot  <- cosim  <- app
 add_subdirectory(core)
@@ -105,6 +117,8 @@ add_subdirectory(robot)
 add_subdirectory(cosim)
 # the application: scenario files, outputs, sweeps, DEM, paper, command line
 add_subdirectory(app)
+# libburrow.so, the headers, install, CMake and pkg-config packages
+include(cmake/library.cmake)
 
 if(PROJECT_IS_TOP_LEVEL)
   enable_testing()

@@ -92,3 +92,27 @@ endif()
 bw_add_test(test_dem SOURCES test_dem.c LIBS burrow_app_dem)
 add_test(NAME dem_smoke COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_smoke.sh $<TARGET_FILE:burrow>)
 set_tests_properties(dem_smoke PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
+
+# the installed library: cmake --install into a fresh prefix, then every
+# public header alone in C and C++ (and the exported symbols), the example
+# built through pkg-config and through find_package(burrow) and run against
+# the installed command
+if(BURROW_SHARED)
+  set(BW_TEST_PREFIX ${PROJECT_BINARY_DIR}/test-install/prefix)
+  set(bw_san 0)
+  if(BURROW_SANITIZE)
+    set(bw_san 1)
+  endif()
+  add_test(NAME install_prefix COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh prefix
+           ${PROJECT_BINARY_DIR} ${BW_TEST_PREFIX})
+  set_tests_properties(install_prefix PROPERTIES FIXTURES_SETUP installed)
+  add_test(NAME public_headers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh headers
+           ${PROJECT_SOURCE_DIR} ${BW_TEST_PREFIX} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} ${bw_san})
+  add_test(NAME install_pkgconfig COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh pkgconfig
+           ${PROJECT_SOURCE_DIR} ${BW_TEST_PREFIX} ${CMAKE_C_COMPILER} ${bw_san})
+  add_test(NAME install_find_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh cmake
+           ${PROJECT_SOURCE_DIR} ${BW_TEST_PREFIX} ${CMAKE_C_COMPILER} ${bw_san})
+  set_tests_properties(public_headers install_pkgconfig install_find_package PROPERTIES
+                       FIXTURES_REQUIRED installed
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;BW_PYTHON=${BW_PYTHON_FOR_TOOLS}")
+endif()

@@ -24,7 +24,7 @@ extern "C" {
 
 /* the library's version, "MAJOR.MINOR.PATCH" (the BW_VERSION it was built
  * with; a program compiled against other headers may differ) */
-const char *bw_version(void);
+BW_API const char *bw_version(void);
 
 /* pi and degrees (M_PI is not C11) */
 #define BW_PI 3.14159265358979323846
@@ -65,13 +65,13 @@ typedef enum {
 } bw_status;
 
 /* the text of a status code; never NULL */
-const char *bw_status_text(bw_status st);
+BW_API const char *bw_status_text(bw_status st);
 
 /* name of a status code ("BW_EINPUT"); never NULL */
-const char *bw_status_name(bw_status st);
+BW_API const char *bw_status_name(bw_status st);
 
 /* printf into err (size errlen, may be NULL/0) and return st */
-bw_status bw_errorf(bw_status st, char *err, size_t errlen, const char *fmt, ...)
+BW_API bw_status bw_errorf(bw_status st, char *err, size_t errlen, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
@@ -85,24 +85,24 @@ typedef struct {
 } bw_outfile;
 
 /* open a temporary file next to path; BW_EIO with a message on failure */
-bw_status bw_outfile_open(bw_outfile *f, const char *path, char *err, size_t errlen);
+BW_API bw_status bw_outfile_open(bw_outfile *f, const char *path, char *err, size_t errlen);
 /* flush, close and rename to the final name; on error remove the temporary */
-bw_status bw_outfile_commit(bw_outfile *f, char *err, size_t errlen);
+BW_API bw_status bw_outfile_commit(bw_outfile *f, char *err, size_t errlen);
 /* close and remove the temporary (nothing appears under the final name) */
-void bw_outfile_abort(bw_outfile *f);
+BW_API void bw_outfile_abort(bw_outfile *f);
 /* write a whole buffer atomically */
-bw_status bw_write_file(const char *path, const void *data, size_t len, char *err,
-                        size_t errlen);
+BW_API bw_status bw_write_file(const char *path, const void *data, size_t len, char *err,
+                               size_t errlen);
 /* create a directory and its parents (like mkdir -p) */
-bw_status bw_mkdirs(const char *path, char *err, size_t errlen);
+BW_API bw_status bw_mkdirs(const char *path, char *err, size_t errlen);
 /* register (on = 1) or forget (on = 0) a temporary file that another library
  * writes (e.g. a plot), so an interrupted run removes it too */
-void bw_outfile_track(const char *tmp, int on);
+BW_API void bw_outfile_track(const char *tmp, int on);
 /* remove every temporary output file still open (safe in a signal handler) */
-void bw_outfile_cleanup_all(void);
+BW_API void bw_outfile_cleanup_all(void);
 
 /* wall clock, s (monotonic): for timings, never for results */
-double bw_wall_time(void);
+BW_API double bw_wall_time(void);
 
 /* ---- Ctrl-C for library callers ----
  * Long calls check a stop flag (bw_cosim_hooks.stop, bw_reduced_def.stop,
@@ -113,8 +113,8 @@ double bw_wall_time(void);
  * 1 instead of what it did before, and release puts the previous disposition
  * back. One catch at a time per process: BW_EINPUT if SIGINT is already
  * caught. */
-bw_status bw_sigint_catch(volatile sig_atomic_t *flag, char *err, size_t errlen);
-void bw_sigint_release(void);
+BW_API bw_status bw_sigint_catch(volatile sig_atomic_t *flag, char *err, size_t errlen);
+BW_API void bw_sigint_release(void);
 
 #ifdef __cplusplus
 }

@@ -55,10 +55,10 @@ typedef enum {
 
 /* names of the modes ("held", ...; "axial", "twist") and their parsers
  * (BW_EINPUT for an unknown name) */
-const char *bw_cosim_weight_name(bw_cosim_weight w);
-bw_status bw_cosim_weight_parse(const char *name, bw_cosim_weight *out);
-const char *bw_cosim_axial_name(bw_cosim_axial a);
-bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out);
+BW_API const char *bw_cosim_weight_name(bw_cosim_weight w);
+BW_API bw_status bw_cosim_weight_parse(const char *name, bw_cosim_weight *out);
+BW_API const char *bw_cosim_axial_name(bw_cosim_axial a);
+BW_API bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out);
 
 /* Everything a co-simulation is made of (Box2D style: fill bw_cosim_default(),
  * change what differs, pass to bw_cosim_create, which copies what it keeps). */
@@ -90,7 +90,7 @@ typedef struct {
 /* the defaults: bw_engine_default with the scenario's default dt_s (5e-4 s),
  * bw_robot_default, bw_medium_default (gravity 9.81 everywhere), no
  * obstacles, the loop settings above (the scenario keys' defaults) */
-bw_cosim_def bw_cosim_default(void);
+BW_API bw_cosim_def bw_cosim_default(void);
 
 /* which part of a def a failed bw_cosim_create refused (for callers that map
  * def fields back to their own inputs) */
@@ -152,11 +152,11 @@ typedef struct {
  * (undone by bw_cosim_free). *out is NULL on failure, and then *part (may be
  * NULL) says which part of d was refused and *index (may be NULL) which
  * obstacle. */
-bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_part *part,
-                          int *index, char *err, size_t errlen);
+BW_API bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_part *part,
+                                 int *index, char *err, size_t errlen);
 
 /* free everything create made; NULL ok */
-void bw_cosim_free(bw_cosim *c);
+BW_API void bw_cosim_free(bw_cosim *c);
 
 /* Run def.duration_s at engine.dt_s from the built state (once per bw_cosim).
  * traj is allocated here (free with bw_traj_free, also after an error) and
@@ -168,23 +168,23 @@ void bw_cosim_free(bw_cosim *c);
  * whose axis leaves the sand (a point of it above medium.surface_z_m) ends the
  * run there with BW_OK and sum->stopped set ("breached the surface at t = ...
  * s"), traj valid up to then. */
-bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
-                       const bw_cosim_hooks *hooks, char *err, size_t errlen);
+BW_API bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
+                              const bw_cosim_hooks *hooks, char *err, size_t errlen);
 
 /* the phase timings so far */
-void bw_cosim_get_profile(const bw_cosim *c, bw_cosim_profile *out);
+BW_API void bw_cosim_get_profile(const bw_cosim *c, bw_cosim_profile *out);
 
 /* the disturbed-soil map (for bw_disturbed_write); owned by c */
-bw_disturbed *bw_cosim_disturbed(bw_cosim *c);
+BW_API bw_disturbed *bw_cosim_disturbed(bw_cosim *c);
 
 /* the robot in the world (poses, status, meshes); owned by c */
-bw_robot *bw_cosim_robot(bw_cosim *c);
+BW_API bw_robot *bw_cosim_robot(bw_cosim *c);
 
 /* the axial stick bounds of the last medium evaluation (shell + tip), N:
  * resistance to forward and to backward motion (before the run: at the
  * initial pose); either pointer may be NULL */
-bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
-                                size_t errlen);
+BW_API bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
+                                       size_t errlen);
 
 /* The steering balance at the current state (before a run: the start pose,
  * the tip at the roll's first angle), solved cold in the def's weight mode for
@@ -192,8 +192,8 @@ bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char
  * along e2, e3 and turn rates about e2, e3 per unit axial speed (held: s3 =
  * k2 = 0), and |G| the balance's residual there (N). rft only (BW_EINPUT
  * otherwise). The nose turns toward k3 e2 - k2 e3 per metre slid. */
-bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
-                             char *err, size_t errlen);
+BW_API bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
+                                    char *err, size_t errlen);
 
 /* The same balance (forward motion) as a row of the tabulated needle model
  * (kinematics.h): the lateral velocity of the shell origin (the rear face
@@ -201,11 +201,11 @@ bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *res
  * s3 + x_ref k2 with x_ref the balance's reference point on the axis, and the
  * turn rates (k2, k3) about body y, z. row->psi_rad is the tip's roll now,
  * row->speed 1 (the balance says nothing about the axial speed). */
-bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
-                             size_t errlen);
+BW_API bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
+                                    size_t errlen);
 
 /* facets of the meshes the medium sees (shell + tip) */
-int bw_cosim_facet_count(const bw_cosim *c);
+BW_API int bw_cosim_facet_count(const bw_cosim *c);
 
 /* ---- the reduced pipeline ---- */
 typedef struct {
@@ -229,12 +229,12 @@ typedef struct {
                                   and bw_reduced_run returns BW_EINTERRUPTED */
 } bw_reduced_def;
 
-bw_reduced_def bw_reduced_default(void);
+BW_API bw_reduced_def bw_reduced_default(void);
 
 /* the thrust model's cycles in a reduced run of duration_s at freq_hz: whole
  * cycles covering the duration (at least 1), *skip of them (skip_cycles, at
  * most all but the last) left out of the mean velocity */
-void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
+BW_API void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
 
 /* the thrust model over whole cycles covering the duration gives the mean
  * axial speed (cycles from skip_cycles on; or d->speed_m_s), the needle model
@@ -244,8 +244,8 @@ void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *
  * (its last sample at the crossing time). traj is allocated here
  * (free with bw_traj_free). A diverged thrust run gives BW_EDIVERGED with
  * traj and sum valid up to the divergence. */
-bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
-                         size_t errlen);
+BW_API bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
+                                size_t errlen);
 
 /* ---- comparing two paths (burrow compare) ---- */
 typedef struct {
@@ -274,8 +274,8 @@ typedef struct {
  * err_m and heading_deg (may be NULL) get out->n values. The dist_* fields
  * compare the point at equal arc length of the two polylines (b's linearly
  * interpolated), for a's samples up to b's length. */
-bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
-                          double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
+BW_API bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
+                                 double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
 
 typedef struct {
   int tabulated;           /* 1: the tabulated model's scale was fitted (d->needle.table set),
@@ -300,8 +300,8 @@ typedef struct {
  * start pose) under d's roll schedule, without bounds; starts from k0 (kappa,
  * 1/m, or lambda) and v0. Curvature and scale are kept >= 0. BW_EINPUT for
  * fewer than 3 samples or a bad guess. */
-bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
-                             double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
+BW_API bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
+                                    double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -63,9 +63,9 @@ typedef struct {
 
 /* the residual G (n entries, above) at r (4 entries; the planar mode reads
  * r[0] and r[3] only) */
-bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
-                            const double r[BW_STEER_MAXN], double G[BW_STEER_MAXN], char *err,
-                            size_t errlen);
+BW_API bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                                   const double r[BW_STEER_MAXN], double G[BW_STEER_MAXN], char *err,
+                                   size_t errlen);
 
 /* up to iters damped Newton steps from s->r (a fresh Jacobian every
  * BW_STEER_JAC_EVERY steps or when a step fails to descend); on return s->r
@@ -75,12 +75,12 @@ bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn probe, 
  * one converges below tol_n2) and keeps the best; so does a warm solve that stops above restart_n2 with no
  * descent on a fresh Jacobian (a kink of the law can trap the iteration). */
 #define BW_STEER_JAC_EVERY 16
-bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
-                         bw_steer_state *s, int iters, char *err, size_t errlen);
+BW_API bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
+                                bw_steer_state *s, int iters, char *err, size_t errlen);
 
 /* the turn-rate vector per unit axial speed of r, world (k2 e2 + k3 e3), rad/m */
-void bw_steer_turn_vector(const bw_steer_problem *p, const double r[BW_STEER_MAXN],
-                          double k[3]);
+BW_API void bw_steer_turn_vector(const bw_steer_problem *p, const double r[BW_STEER_MAXN],
+                                 double k[3]);
 
 #ifdef __cplusplus
 }

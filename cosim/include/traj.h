@@ -26,21 +26,21 @@ typedef struct {
   int *state;         /* stick/slip state (bw_thrust_state) (n)     */
 } bw_traj;
 
-bw_status bw_traj_alloc(bw_traj *t, int cap, char *err, size_t errlen);
+BW_API bw_status bw_traj_alloc(bw_traj *t, int cap, char *err, size_t errlen);
 
 /* the world position of the material point x_m ahead of the shell origin on
  * the shell's axis (body +x) at sample i: pos + x_m R(quat) e_x */
-void bw_traj_point(const bw_traj *t, int i, double x_m, double p[3]);
+BW_API void bw_traj_point(const bw_traj *t, int i, double x_m, double p[3]);
 
 /* |a - b|, m */
-double bw_dist3(const double a[3], const double b[3]);
+BW_API double bw_dist3(const double a[3], const double b[3]);
 /* that point at every sample (p: 3 t->n, may be NULL) and the length of its
  * path (the polyline through the samples) up to each (s: t->n, may be NULL);
  * returns the whole length, m */
-double bw_traj_point_path(const bw_traj *t, double x_m, double *p, double *s);
+BW_API double bw_traj_point_path(const bw_traj *t, double x_m, double *p, double *s);
 /* the length of that point's path over the samples (the polyline), m */
-double bw_traj_point_length(const bw_traj *t, double x_m);
-void bw_traj_free(bw_traj *t);
+BW_API double bw_traj_point_length(const bw_traj *t, double x_m);
+BW_API void bw_traj_free(bw_traj *t);
 
 #define BW_MAX_SEGMENTS 64
 
@@ -75,7 +75,7 @@ typedef struct {
 
 /* the key of a warning kind in summary.json: "contacts_past_max",
  * "samples_past_cap", "segment_fits_failed" */
-const char *bw_warning_name(bw_warning w);
+BW_API const char *bw_warning_name(bw_warning w);
 
 typedef struct {
   const char *model;            /* "reduced" or "cosim" */
@@ -115,7 +115,7 @@ typedef struct {
 
 /* count n occurrences of warning w at simulated time t_s (NaN if none); the
  * message (printf format) is kept if it is the first of its kind */
-void bw_run_warn(bw_run_summary *sum, bw_warning w, long n, double t_s, const char *fmt, ...)
+BW_API void bw_run_warn(bw_run_summary *sum, bw_warning w, long n, double t_s, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 5, 6)))
 #endif
@@ -125,12 +125,12 @@ void bw_run_warn(bw_run_summary *sum, bw_warning w, long n, double t_s, const ch
  * BW_ROLL_SCHEDULE_MAX, none = psi 0; spinning: one segment, psi NaN) and fit a circle to each
  * segment's samples (segments with fewer than 5 samples are skipped); the
  * effective steering angle is atan(constraint_length_m / R) */
-bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
-                              double constraint_length_m, const bw_traj *t, bw_run_summary *sum,
-                              char *err, size_t errlen);
+BW_API bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
+                                     double constraint_length_m, const bw_traj *t, bw_run_summary *sum,
+                                     char *err, size_t errlen);
 
 /* path length, chord, final pose, depth change from the trajectory */
-void bw_run_finish_summary(const bw_traj *t, bw_run_summary *sum);
+BW_API void bw_run_finish_summary(const bw_traj *t, bw_run_summary *sum);
 
 #ifdef __cplusplus
 }

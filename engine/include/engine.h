@@ -29,13 +29,13 @@ extern "C" {
 
 /* initialise ODE for the process (reference counted; safe from any thread)
  * and for the calling thread */
-bw_status bw_engine_init(char *err, size_t errlen);
+BW_API bw_status bw_engine_init(char *err, size_t errlen);
 /* prepare the calling thread (e.g. an OpenMP worker) to use worlds; cheap
  * and idempotent; thread data is released automatically at thread exit */
-bw_status bw_engine_thread_init(char *err, size_t errlen);
+BW_API bw_status bw_engine_thread_init(char *err, size_t errlen);
 /* undo one bw_engine_init; the last call closes ODE (all worlds must be
  * destroyed and worker threads finished with them) */
-void bw_engine_shutdown(void);
+BW_API void bw_engine_shutdown(void);
 
 /* ---- handles ---- */
 typedef struct bw_engine bw_engine; /* one world with its own threading */
@@ -84,16 +84,16 @@ typedef struct {
 } bw_engine_def;
 
 /* defaults as documented above */
-bw_engine_def bw_engine_default(void);
+BW_API bw_engine_def bw_engine_default(void);
 
 /* make a world; NULL and a message in err on bad input (err may be NULL) */
-bw_engine *bw_engine_create(const bw_engine_def *def, char *err, size_t errlen);
+BW_API bw_engine *bw_engine_create(const bw_engine_def *def, char *err, size_t errlen);
 /* destroy a world and everything in it; NULL is ignored */
-void bw_engine_destroy(bw_engine *e);
+BW_API void bw_engine_destroy(bw_engine *e);
 /* the world's simulated time, s */
-double bw_engine_time(const bw_engine *e);
+BW_API double bw_engine_time(const bw_engine *e);
 /* the world's time step, s */
-double bw_engine_dt(const bw_engine *e);
+BW_API double bw_engine_dt(const bw_engine *e);
 
 /* ---- mass properties ---- */
 typedef struct {
@@ -105,12 +105,12 @@ typedef struct {
 
 /* solid cylinder of total mass along body axis `axis` (0 = x, 1 = y, 2 = z),
  * centred at the origin */
-void bw_engine_mass_cylinder(double mass_kg, double radius_m, double length_m, int axis,
-                             bw_engine_mass *out);
+BW_API void bw_engine_mass_cylinder(double mass_kg, double radius_m, double length_m, int axis,
+                                    bw_engine_mass *out);
 /* solid box with full side lengths, centred at the origin */
-void bw_engine_mass_box(double mass_kg, const double sides_m[3], bw_engine_mass *out);
+BW_API void bw_engine_mass_box(double mass_kg, const double sides_m[3], bw_engine_mass *out);
 /* solid sphere, centred at the origin */
-void bw_engine_mass_sphere(double mass_kg, double radius_m, bw_engine_mass *out);
+BW_API void bw_engine_mass_sphere(double mass_kg, double radius_m, bw_engine_mass *out);
 
 /* ---- bodies ---- */
 typedef struct {
@@ -123,11 +123,11 @@ typedef struct {
   int gravity;          /* 1 (default): gravity acts on the body */
 } bw_engine_body_def;
 
-bw_engine_body_def bw_engine_body_default(void);
+BW_API bw_engine_body_def bw_engine_body_default(void);
 
 /* add a body; mass must be > 0 and the inertia positive definite */
-bw_status bw_engine_body_create(bw_engine *e, const bw_engine_body_def *def,
-                                bw_engine_body *out, char *err, size_t errlen);
+BW_API bw_status bw_engine_body_create(bw_engine *e, const bw_engine_body_def *def,
+                                       bw_engine_body *out, char *err, size_t errlen);
 
 /* a body's kinematic state, copied out */
 typedef struct {
@@ -139,28 +139,28 @@ typedef struct {
   double omega_rad_s[3];/* angular velocity, world */
 } bw_engine_body_state;
 
-bw_status bw_engine_body_get(const bw_engine *e, bw_engine_body b, bw_engine_body_state *out);
+BW_API bw_status bw_engine_body_get(const bw_engine *e, bw_engine_body b, bw_engine_body_state *out);
 /* set pose: origin position (world, m) and quaternion (w,x,y,z; normalised here) */
-bw_status bw_engine_body_set_pose(bw_engine *e, bw_engine_body b, const double pos_m[3],
-                                  const double quat[4]);
+BW_API bw_status bw_engine_body_set_pose(bw_engine *e, bw_engine_body b, const double pos_m[3],
+                                         const double quat[4]);
 /* set COM velocity (m/s) and angular velocity (rad/s), both world frame */
-bw_status bw_engine_body_set_velocity(bw_engine *e, bw_engine_body b, const double vel_m_s[3],
-                                      const double omega_rad_s[3]);
+BW_API bw_status bw_engine_body_set_velocity(bw_engine *e, bw_engine_body b, const double vel_m_s[3],
+                                             const double omega_rad_s[3]);
 /* velocity of a world point moving with the body, m/s */
-bw_status bw_engine_body_point_velocity(const bw_engine *e, bw_engine_body b,
-                                        const double point_m[3], double out_m_s[3]);
+BW_API bw_status bw_engine_body_point_velocity(const bw_engine *e, bw_engine_body b,
+                                               const double point_m[3], double out_m_s[3]);
 /* add a force (world, N) at a world point (m) for the next step only;
  * point may be NULL for the COM. Non-finite values are not refused here:
  * the step's divergence check reports them with the body's name */
-bw_status bw_engine_body_add_force(bw_engine *e, bw_engine_body b, const double force_n[3],
-                                   const double point_m[3]);
+BW_API bw_status bw_engine_body_add_force(bw_engine *e, bw_engine_body b, const double force_n[3],
+                                          const double point_m[3]);
 /* add a torque (world, N m) for the next step only */
-bw_status bw_engine_body_add_torque(bw_engine *e, bw_engine_body b, const double torque_nm[3]);
+BW_API bw_status bw_engine_body_add_torque(bw_engine *e, bw_engine_body b, const double torque_nm[3]);
 /* the body's mass properties as given */
-bw_status bw_engine_body_mass(const bw_engine *e, bw_engine_body b, bw_engine_mass *out);
+BW_API bw_status bw_engine_body_mass(const bw_engine *e, bw_engine_body b, bw_engine_mass *out);
 /* the body's name; never NULL ("" for a bad handle) */
-const char *bw_engine_body_name(const bw_engine *e, bw_engine_body b);
-int bw_engine_body_count(const bw_engine *e);
+BW_API const char *bw_engine_body_name(const bw_engine *e, bw_engine_body b);
+BW_API int bw_engine_body_count(const bw_engine *e);
 
 /* ---- collision shapes on bodies (they collide with obstacles and walls only) ----
  * Contacts are ODE contact joints (friction pyramid mu * normal force, a
@@ -191,62 +191,62 @@ typedef struct {
   double quat[4];         /* default identity */
 } bw_engine_shape_def;
 
-bw_engine_shape_def bw_engine_shape_default(bw_engine_shape_type type);
+BW_API bw_engine_shape_def bw_engine_shape_default(bw_engine_shape_type type);
 
 /* attach a collision shape to a body */
-bw_status bw_engine_body_add_shape(bw_engine *e, bw_engine_body b, const bw_engine_shape_def *s,
-                                   char *err, size_t errlen);
+BW_API bw_status bw_engine_body_add_shape(bw_engine *e, bw_engine_body b, const bw_engine_shape_def *s,
+                                          char *err, size_t errlen);
 
 /* ---- joints (between two bodies; body2 may be BW_ENGINE_WORLD) ---- */
 
 /* slider: body2 moves relative to body1 along axis (world, at creation; then
  * fixed in body1); position 0 at creation */
-bw_status bw_engine_slider_create(bw_engine *e, bw_engine_body body1, bw_engine_body body2,
-                                  const double axis[3], bw_engine_joint *out, char *err,
-                                  size_t errlen);
+BW_API bw_status bw_engine_slider_create(bw_engine *e, bw_engine_body body1, bw_engine_body body2,
+                                         const double axis[3], bw_engine_joint *out, char *err,
+                                         size_t errlen);
 /* slider extension (m) and its rate (m/s) along the current axis: body1
  * relative to body2, as ODE measures it */
-bw_status bw_engine_slider_position(const bw_engine *e, bw_engine_joint j, double *pos_m,
-                                    double *rate_m_s);
+BW_API bw_status bw_engine_slider_position(const bw_engine *e, bw_engine_joint j, double *pos_m,
+                                           double *rate_m_s);
 /* the slider's current axis, world, unit */
-bw_status bw_engine_slider_axis(const bw_engine *e, bw_engine_joint j, double axis[3]);
+BW_API bw_status bw_engine_slider_axis(const bw_engine *e, bw_engine_joint j, double axis[3]);
 /* add +f along the current axis on body1 and -f on body2 for the next step
  * (internal force: no net force on the pair), N */
-bw_status bw_engine_slider_add_force(bw_engine *e, bw_engine_joint j, double force_n);
+BW_API bw_status bw_engine_slider_add_force(bw_engine *e, bw_engine_joint j, double force_n);
 /* motor: drive the slider rate toward vel_m_s with at most |force| <= max_force_n
  * (0 switches it off); stays until changed. The LCP solves it with the other
  * constraints in one step (CFM 0): with vel 0 it is Coulomb friction between
  * the two bodies, holding them exactly while the force it needs is below the
  * bound and sliding against the bound otherwise */
-bw_status bw_engine_slider_motor(bw_engine *e, bw_engine_joint j, double vel_m_s,
-                                 double max_force_n);
+BW_API bw_status bw_engine_slider_motor(bw_engine *e, bw_engine_joint j, double vel_m_s,
+                                        double max_force_n);
 /* the motor's force on body1 along the axis in the last step, N (its opposite
  * acts on body2; from the joint feedback) */
-bw_status bw_engine_slider_motor_force(const bw_engine *e, bw_engine_joint j, double *force_n);
+BW_API bw_status bw_engine_slider_motor_force(const bw_engine *e, bw_engine_joint j, double *force_n);
 
 /* hinge: about axis (world) through anchor (world, m); angle 0 at creation */
-bw_status bw_engine_hinge_create(bw_engine *e, bw_engine_body body1, bw_engine_body body2,
-                                 const double anchor_m[3], const double axis[3],
-                                 bw_engine_joint *out, char *err, size_t errlen);
+BW_API bw_status bw_engine_hinge_create(bw_engine *e, bw_engine_body body1, bw_engine_body body2,
+                                        const double anchor_m[3], const double axis[3],
+                                        bw_engine_joint *out, char *err, size_t errlen);
 /* hinge angle (rad, body1 relative to body2 about the axis, in (-pi, pi]) and
  * rate (rad/s): (omega1 - omega2) . axis, as ODE measures it */
-bw_status bw_engine_hinge_angle(const bw_engine *e, bw_engine_joint j, double *angle_rad,
-                                double *rate_rad_s);
+BW_API bw_status bw_engine_hinge_angle(const bw_engine *e, bw_engine_joint j, double *angle_rad,
+                                       double *rate_rad_s);
 /* motor: drive the hinge rate toward vel_rad_s with at most |torque| <= max_torque_nm
  * (0 switches the motor off); stays until changed. A DC-motor position
  * controller sets vel_rad_s from the angle error each step */
-bw_status bw_engine_hinge_motor(bw_engine *e, bw_engine_joint j, double vel_rad_s,
-                                double max_torque_nm);
+BW_API bw_status bw_engine_hinge_motor(bw_engine *e, bw_engine_joint j, double vel_rad_s,
+                                       double max_torque_nm);
 /* add torque about the current axis on body1 (+) and body2 (-) for the next step, N m */
-bw_status bw_engine_hinge_add_torque(bw_engine *e, bw_engine_joint j, double torque_nm);
+BW_API bw_status bw_engine_hinge_add_torque(bw_engine *e, bw_engine_joint j, double torque_nm);
 /* the hinge's current axis, world, unit */
-bw_status bw_engine_hinge_axis(const bw_engine *e, bw_engine_joint j, double axis[3]);
+BW_API bw_status bw_engine_hinge_axis(const bw_engine *e, bw_engine_joint j, double axis[3]);
 
 /* fixed joint: holds the current relative pose */
-bw_status bw_engine_fixed_create(bw_engine *e, bw_engine_body body1, bw_engine_body body2,
-                                 bw_engine_joint *out, char *err, size_t errlen);
+BW_API bw_status bw_engine_fixed_create(bw_engine *e, bw_engine_body body1, bw_engine_body body2,
+                                        bw_engine_joint *out, char *err, size_t errlen);
 /* enable (1) or disable (0) a joint from the next step */
-bw_status bw_engine_joint_enable(bw_engine *e, bw_engine_joint j, int on);
+BW_API bw_status bw_engine_joint_enable(bw_engine *e, bw_engine_joint j, int on);
 
 /* constraint force/torque (world, N and N m, about each COM) a joint applied
  * in the last step, on body1 and on body2 (zeros for the world) */
@@ -254,7 +254,7 @@ typedef struct {
   double f1_n[3], t1_nm[3];
   double f2_n[3], t2_nm[3];
 } bw_engine_feedback;
-bw_status bw_engine_joint_feedback(const bw_engine *e, bw_engine_joint j, bw_engine_feedback *out);
+BW_API bw_status bw_engine_joint_feedback(const bw_engine *e, bw_engine_joint j, bw_engine_feedback *out);
 
 /* ---- stick/slip of a body against the medium (docs/engine-stick.md) ----
  * Up to 3 linear and 3 angular world axes. Along each axis a, the medium can
@@ -276,18 +276,18 @@ typedef struct {
 } bw_engine_stick_bounds;
 
 /* add a (disabled) stick constraint on a body */
-bw_status bw_engine_stick_create(bw_engine *e, bw_engine_body b, bw_engine_stick *out,
-                                 char *err, size_t errlen);
+BW_API bw_status bw_engine_stick_create(bw_engine *e, bw_engine_body b, bw_engine_stick *out,
+                                        char *err, size_t errlen);
 /* new axes and bounds for the next step(s); enables the constraint */
-bw_status bw_engine_stick_set(bw_engine *e, bw_engine_stick s, const bw_engine_stick_bounds *bd,
-                              char *err, size_t errlen);
+BW_API bw_status bw_engine_stick_set(bw_engine *e, bw_engine_stick s, const bw_engine_stick_bounds *bd,
+                                     char *err, size_t errlen);
 /* enable (1) or disable (0) from the next step */
-bw_status bw_engine_stick_enable(bw_engine *e, bw_engine_stick s, int on);
+BW_API bw_status bw_engine_stick_enable(bw_engine *e, bw_engine_stick s, int on);
 /* the medium's holding force/torque on the body in the last step, world
  * (constraint part plus the constant asymmetric part; zeros if disabled);
  * either pointer may be NULL */
-bw_status bw_engine_stick_force(const bw_engine *e, bw_engine_stick s, double force_n[3],
-                                double torque_nm[3]);
+BW_API bw_status bw_engine_stick_force(const bw_engine *e, bw_engine_stick s, double force_n[3],
+                                       double torque_nm[3]);
 
 /* ---- static obstacles ---- */
 typedef struct {
@@ -296,10 +296,10 @@ typedef struct {
   double mu;              /* friction coefficient; default 0.5 */
 } bw_engine_obstacle_def;
 
-bw_engine_obstacle_def bw_engine_obstacle_default(bw_engine_shape_type type);
-bw_status bw_engine_obstacle_create(bw_engine *e, const bw_engine_obstacle_def *def,
-                                    bw_engine_obstacle *out, char *err, size_t errlen);
-int bw_engine_obstacle_count(const bw_engine *e);
+BW_API bw_engine_obstacle_def bw_engine_obstacle_default(bw_engine_shape_type type);
+BW_API bw_status bw_engine_obstacle_create(bw_engine *e, const bw_engine_obstacle_def *def,
+                                           bw_engine_obstacle *out, char *err, size_t errlen);
+BW_API int bw_engine_obstacle_count(const bw_engine *e);
 
 /* an obstacle described for drawing: type, name, pose, size; for HULL the
  * given points (obstacle frame, nvert x 3; interior points included) and the
@@ -314,11 +314,11 @@ typedef struct {
   double sides_m[3];
   int nvert, ntri;        /* HULL: vertex and triangle counts */
 } bw_engine_obstacle_info;
-bw_status bw_engine_obstacle_describe(const bw_engine *e, bw_engine_obstacle o,
-                                      bw_engine_obstacle_info *out, double *verts_m,
-                                      size_t vert_cap, int *tris, size_t tri_cap);
+BW_API bw_status bw_engine_obstacle_describe(const bw_engine *e, bw_engine_obstacle o,
+                                             bw_engine_obstacle_info *out, double *verts_m,
+                                             size_t vert_cap, int *tris, size_t tri_cap);
 /* the container as configured (enabled flag, size, top centre) */
-bw_engine_container_def bw_engine_container(const bw_engine *e);
+BW_API bw_engine_container_def bw_engine_container(const bw_engine *e);
 
 /* ---- contacts of the last step, in generation order ---- */
 typedef struct {
@@ -330,11 +330,11 @@ typedef struct {
   int obstacle;         /* obstacle id, or -1..-5 for container walls
                            (floor, -x, +x, -y, +y) */
 } bw_engine_contact;
-int bw_engine_contact_count(const bw_engine *e);
+BW_API int bw_engine_contact_count(const bw_engine *e);
 /* contacts found but not stored since creation because the step's buffer held
  * max_contacts already (a diagnostic: not part of the saved state) */
-long bw_engine_contacts_dropped(const bw_engine *e);
-bw_status bw_engine_contact_get(const bw_engine *e, int i, bw_engine_contact *out);
+BW_API long bw_engine_contacts_dropped(const bw_engine *e);
+BW_API bw_status bw_engine_contact_get(const bw_engine *e, int i, bw_engine_contact *out);
 
 /* ---- stepping ---- */
 
@@ -355,31 +355,31 @@ bw_status bw_engine_contact_get(const bw_engine *e, int i, bw_engine_contact *ou
  * written so far; bw_engine_failed tells them why. Outside bw_engine_step,
  * an ODE error still aborts (as ODE itself does): the engine's other calls
  * check their inputs before they reach ODE. */
-bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen);
+BW_API bw_status bw_engine_step(bw_engine *e, char *err, size_t errlen);
 
 /* 1 once an engine failure ended a step (see bw_engine_step), with its
  * message in *why (may be NULL; "" when not failed) */
-int bw_engine_failed(const bw_engine *e, const char **why);
+BW_API int bw_engine_failed(const bw_engine *e, const char **why);
 /* ODE messages (its warnings, e.g. "LCP internal error") issued during this
  * world's steps, and the first of them in *first (may be NULL); they are
  * counted here, not printed */
-long bw_engine_messages(const bw_engine *e, const char **first);
+BW_API long bw_engine_messages(const bw_engine *e, const char **first);
 /* contacts the colliders returned without a usable normal (libccd gives a
  * zero normal at zero depth) and the engine dropped, since creation */
-long bw_engine_degenerate_contacts(const bw_engine *e);
+BW_API long bw_engine_degenerate_contacts(const bw_engine *e);
 
 /* kinetic energy of all bodies, J */
-double bw_engine_kinetic_energy(const bw_engine *e);
+BW_API double bw_engine_kinetic_energy(const bw_engine *e);
 
 /* ---- save / restore ----
  * The state: time, step count, QuickStep seed, every body's pose, velocities
  * and pending forces, joint enable flags and motor settings, stick bounds.
  * Restoring into the same world (or one built by the same calls) and
  * stepping reproduces the same bytes. */
-size_t bw_engine_state_size(const bw_engine *e); /* number of doubles */
-bw_status bw_engine_save(const bw_engine *e, double *buf, size_t n, char *err, size_t errlen);
-bw_status bw_engine_restore(bw_engine *e, const double *buf, size_t n, char *err,
-                            size_t errlen);
+BW_API size_t bw_engine_state_size(const bw_engine *e); /* number of doubles */
+BW_API bw_status bw_engine_save(const bw_engine *e, double *buf, size_t n, char *err, size_t errlen);
+BW_API bw_status bw_engine_restore(bw_engine *e, const double *buf, size_t n, char *err,
+                                   size_t errlen);
 
 #ifdef __cplusplus
 }

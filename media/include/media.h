@@ -87,17 +87,17 @@ typedef struct {
 } bw_medium_def;
 
 /* the defaults listed above (paper Table II, flat surface at z = 0, no layers) */
-bw_medium_def bw_medium_default(void);
+BW_API bw_medium_def bw_medium_default(void);
 
 /* validate a definition; BW_EINPUT with a message naming the field
  * ("medium.layer[1].top_depth_m = 0.01: must be > previous layer's 0.02") */
-bw_status bw_medium_def_check(const bw_medium_def *def, char *err, size_t errlen);
+BW_API bw_status bw_medium_def_check(const bw_medium_def *def, char *err, size_t errlen);
 
 /* name of a law ("paper", "rft"); NULL for an unknown value */
-const char *bw_medium_law_name(bw_medium_law law);
+BW_API const char *bw_medium_law_name(bw_medium_law law);
 /* parse a law name; BW_EINPUT if unknown */
-bw_status bw_medium_law_parse(const char *name, bw_medium_law *out, char *err,
-                              size_t errlen);
+BW_API bw_status bw_medium_law_parse(const char *name, bw_medium_law *out, char *err,
+                                     size_t errlen);
 
 struct bw_law;
 
@@ -117,10 +117,10 @@ typedef struct {
 } bw_medium;
 
 /* check def and build the medium; BW_EINPUT with a message on a bad field */
-bw_status bw_medium_init(bw_medium *m, const bw_medium_def *def, char *err, size_t errlen);
+BW_API bw_status bw_medium_init(bw_medium *m, const bw_medium_def *def, char *err, size_t errlen);
 
 /* stress scale S(d), Pa, at depth d_m (0 above the surface) */
-double bw_medium_stress_scale(const bw_medium *m, double depth_m);
+BW_API double bw_medium_stress_scale(const bw_medium *m, double depth_m);
 
 /* ---- poses and twists -------------------------------------------------------- */
 
@@ -136,11 +136,11 @@ typedef struct {
 
 /* pose from a position (m) and a unit quaternion (w, x, y, z; normalised here;
  * BW_EINPUT if zero or not finite) */
-bw_status bw_pose_from_quat(bw_pose *p, const double pos_m[3], const double q_wxyz[4],
-                            char *err, size_t errlen);
+BW_API bw_status bw_pose_from_quat(bw_pose *p, const double pos_m[3], const double q_wxyz[4],
+                                   char *err, size_t errlen);
 /* pose from a position (m) and roll, pitch, yaw (rad): R = Rz(yaw) Ry(pitch) Rx(roll) */
-void bw_pose_from_rpy(bw_pose *p, const double pos_m[3], double roll_rad, double pitch_rad,
-                      double yaw_rad);
+BW_API void bw_pose_from_rpy(bw_pose *p, const double pos_m[3], double roll_rad, double pitch_rad,
+                             double yaw_rad);
 
 /* ---- surface meshes ---------------------------------------------------------- */
 
@@ -190,29 +190,29 @@ typedef struct {
  * bad indices, non-finite vertices, zero-area facets. Does not require the mesh
  * to be closed (an open plate is a valid RFT body): see bw_mesh_check_closed.
  * out is zeroed first; free it with bw_mesh_free. */
-bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, int ntri,
-                                 bw_mesh *out, char *err, size_t errlen);
+BW_API bw_status bw_mesh_from_triangles(const double *vert, int nvert, const int *tri, int ntri,
+                                        bw_mesh *out, char *err, size_t errlen);
 
 /* the smallest leading tolerance (the exact-arithmetic threshold), 1 */
 #define BW_LEAD_TOL_MIN 1e-9
 
 /* set the vertices' relative precision (> 0) and recompute the leading
  * tolerance vectors t_k from it (bw_mesh_from_triangles sets 2^-52) */
-void bw_mesh_set_precision(bw_mesh *m, double vert_rel_eps);
+BW_API void bw_mesh_set_precision(bw_mesh *m, double vert_rel_eps);
 
 /* watertightness and orientation: every edge shared by exactly two facets that
  * traverse it in opposite directions, and a positive enclosed volume (outward
  * normals). BW_EMESH naming the first offending edge / facet otherwise. */
-bw_status bw_mesh_check_closed(const bw_mesh *m, char *err, size_t errlen);
+BW_API bw_status bw_mesh_check_closed(const bw_mesh *m, char *err, size_t errlen);
 
 /* import an STL or OBJ file through Assimp (vertices welded by position),
  * scale_m_per_unit converts file units to metres (1 for files in metres), and
  * run bw_mesh_check_closed. BW_EIO if unreadable, BW_EMESH if bad. */
-bw_status bw_mesh_load(const char *path, double scale_m_per_unit, bw_mesh *out, char *err,
-                       size_t errlen);
+BW_API bw_status bw_mesh_load(const char *path, double scale_m_per_unit, bw_mesh *out, char *err,
+                              size_t errlen);
 
 /* release a mesh's arrays (NULL-safe); leaves it zeroed */
-void bw_mesh_free(bw_mesh *m);
+BW_API void bw_mesh_free(bw_mesh *m);
 
 /* ---- disturbed soil (OctoMap shim, media/disturbed.cpp) ----------------------- */
 
@@ -228,26 +228,26 @@ typedef struct {
 
 /* create an empty map with voxels of resolution_m (default 0.002); BW_EINPUT
  * if resolution_m <= 0, BW_ENOMEM */
-bw_status bw_disturbed_create(double resolution_m, bw_disturbed **out, char *err,
-                              size_t errlen);
+BW_API bw_status bw_disturbed_create(double resolution_m, bw_disturbed **out, char *err,
+                                     size_t errlen);
 /* free a map (NULL-safe) */
-void bw_disturbed_free(bw_disturbed *map);
+BW_API void bw_disturbed_free(bw_disturbed *map);
 /* voxel edge, m */
-double bw_disturbed_resolution(const bw_disturbed *map);
+BW_API double bw_disturbed_resolution(const bw_disturbed *map);
 
 /* mark every voxel whose centre the body covers while moving from pose a to
  * pose b (poses interpolated so no body point moves more than half a voxel
  * between samples). nmarked (may be NULL) receives the new voxels. */
-bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
-                             const bw_pose *a, const bw_pose *b, long *nmarked,
-                             char *err, size_t errlen);
+BW_API bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
+                                    const bw_pose *a, const bw_pose *b, long *nmarked,
+                                    char *err, size_t errlen);
 
 /* follow one body over a run: the first call marks the body at pose; later calls
  * sweep from the last marked pose, but only once some body point has moved by at
  * least one voxel (otherwise nothing happens, *nmarked = 0). */
-bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
-                             const bw_pose *pose, long *nmarked, char *err,
-                             size_t errlen);
+BW_API bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
+                                    const bw_pose *pose, long *nmarked, char *err,
+                                    size_t errlen);
 
 /* how sweeps find the voxels to mark; both mark the same set (the voxels whose
  * centre the body covers at a sub-pose). COLUMNS (the default): per sub-pose,
@@ -257,26 +257,26 @@ bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
  * added. SCAN: every voxel of the box is tested at every sub-pose (the
  * original method, kept as the reference for tests and benchmarks). */
 typedef enum { BW_DISTURBED_COLUMNS = 0, BW_DISTURBED_SCAN = 1 } bw_disturbed_method;
-void bw_disturbed_set_method(bw_disturbed *map, bw_disturbed_method method);
+BW_API void bw_disturbed_set_method(bw_disturbed *map, bw_disturbed_method method);
 
 /* voxel sets compared: *only_a voxels are marked in a but not in b, *only_b
  * the other way round. BW_EINPUT if the resolutions differ. */
-bw_status bw_disturbed_compare(const bw_disturbed *a, const bw_disturbed *b, long *only_a,
-                               long *only_b, char *err, size_t errlen);
+BW_API bw_status bw_disturbed_compare(const bw_disturbed *a, const bw_disturbed *b, long *only_a,
+                                      long *only_b, char *err, size_t errlen);
 
 /* 1 if the world point p_m (m) lies in a disturbed voxel, else 0 (cached: the map
  * is mutated, one map per thread) */
-int bw_disturbed_query(bw_disturbed *map, const double p_m[3]);
+BW_API int bw_disturbed_query(bw_disturbed *map, const double p_m[3]);
 
 /* disturbed volume, m^3: sum of getSize()^3 over occupied leaves */
-double bw_disturbed_volume(const bw_disturbed *map);
+BW_API double bw_disturbed_volume(const bw_disturbed *map);
 
 /* write the map as an OctoMap binary .bt file (atomic: temporary + rename) */
-bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *err,
-                             size_t errlen);
+BW_API bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *err,
+                                    size_t errlen);
 /* read a .bt file into a new map */
-bw_status bw_disturbed_read(const char *path, bw_disturbed **out, char *err,
-                            size_t errlen);
+BW_API bw_status bw_disturbed_read(const char *path, bw_disturbed **out, char *err,
+                                   size_t errlen);
 
 /* ---- the kernel ----------------------------------------------------------------- */
 
@@ -290,9 +290,9 @@ typedef struct {
 } bw_medium_work;
 
 /* allocate scratch for mesh; BW_ENOMEM */
-bw_status bw_medium_work_init(bw_medium_work *w, const bw_mesh *mesh, char *err,
-                              size_t errlen);
-void bw_medium_work_free(bw_medium_work *w);
+BW_API bw_status bw_medium_work_init(bw_medium_work *w, const bw_mesh *mesh, char *err,
+                                     size_t errlen);
+BW_API void bw_medium_work_free(bw_medium_work *w);
 
 /* what bw_medium_eval should compute besides the wrench */
 enum {
@@ -333,10 +333,10 @@ typedef struct {
  * when def.disturbed_factor == 1). facet_force_n may be NULL, else nfacet x 3
  * world forces, N. twist NULL means at rest. Deterministic summation order; no
  * allocation; no threads. BW_EINPUT if work is too small or ref/pose not finite. */
-bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
-                         const bw_pose *pose, const bw_twist *twist, const double ref_m[3],
-                         bw_disturbed *disturbed, unsigned flags, double *facet_force_n,
-                         bw_medium_result *out, char *err, size_t errlen);
+BW_API bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
+                                const bw_pose *pose, const bw_twist *twist, const double ref_m[3],
+                                bw_disturbed *disturbed, unsigned flags, double *facet_force_n,
+                                bw_medium_result *out, char *err, size_t errlen);
 
 /* most twists one bw_medium_eval_twists call takes */
 #define BW_MEDIUM_MAX_TWISTS 16
@@ -351,15 +351,15 @@ bw_status bw_medium_eval(const bw_medium *m, const bw_mesh *mesh, bw_medium_work
  * only the decision (fast rule or clipping): their geometry, and the polygon
  * clipping of the clipped ones, is redone per twist. The law runs per twist.
  * Cheaper than ntwist calls. twists NULL: ntwist times at rest. */
-bw_status bw_medium_eval_twists(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
-                                const bw_pose *pose, int ntwist, const bw_twist *twists,
-                                const double ref_m[3], bw_disturbed *disturbed,
-                                bw_medium_result *out, char *err, size_t errlen);
+BW_API bw_status bw_medium_eval_twists(const bw_medium *m, const bw_mesh *mesh, bw_medium_work *work,
+                                       const bw_pose *pose, int ntwist, const bw_twist *twists,
+                                       const double ref_m[3], bw_disturbed *disturbed,
+                                       bw_medium_result *out, char *err, size_t errlen);
 
 /* Generic RFT coefficients of Li, Zhang & Goldman (Science 2013), N/cm^3 at
  * ζ = 1: β the plate's attack angle, γ the motion angle (γ > 0 downward), rad */
-double bw_rft_alpha_z(double beta_rad, double gamma_rad);
-double bw_rft_alpha_x(double beta_rad, double gamma_rad);
+BW_API double bw_rft_alpha_z(double beta_rad, double gamma_rad);
+BW_API double bw_rft_alpha_x(double beta_rad, double gamma_rad);
 
 #ifdef __cplusplus
 }

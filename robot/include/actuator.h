@@ -44,22 +44,22 @@ typedef struct {
 } bw_solenoid_def;
 
 /* the defaults above */
-bw_solenoid_def bw_solenoid_default(void);
+BW_API bw_solenoid_def bw_solenoid_default(void);
 
 /* BW_OK, or BW_EINPUT naming the bad field; err may be NULL */
-bw_status bw_solenoid_check(const bw_solenoid_def *d, char *err, size_t errlen);
+BW_API bw_status bw_solenoid_check(const bw_solenoid_def *d, char *err, size_t errlen);
 
 /* the effective F_max, N: fmax_n, or from volts through the map or table */
-double bw_solenoid_fmax(const bw_solenoid_def *d);
+BW_API double bw_solenoid_fmax(const bw_solenoid_def *d);
 
 /* the square wave eta(t) in {0, 1}: 1 on [k T, (k + D) T), T = 1/f, t in s */
-int bw_solenoid_eta(const bw_solenoid_def *d, double t_s);
+BW_API int bw_solenoid_eta(const bw_solenoid_def *d, double t_s);
 
 /* eq. (7): the force on the shell (+e; the inner mass feels its opposite), N,
  * at time t_s (s) and relative position x_m = s1 - s2 (m): eta (F_max - alpha_s x)
  * (softening: eta (F_max + alpha_s x)),
  * clamped to [0, F_max] when saturate is on */
-double bw_solenoid_force(const bw_solenoid_def *d, double t_s, double x_m);
+BW_API double bw_solenoid_force(const bw_solenoid_def *d, double t_s, double x_m);
 
 /* ---- tip roll target psi(t) ---- */
 
@@ -79,20 +79,20 @@ typedef struct {
   double duty_period_m;     /* DUTY by distance: period P, m slid forward, > 0 (default 0.02) */
 } bw_roll_def;
 
-bw_roll_def bw_roll_default(void);
+BW_API bw_roll_def bw_roll_default(void);
 
 /* BW_OK, or BW_EINPUT naming the bad field */
-bw_status bw_roll_check(const bw_roll_def *d, char *err, size_t errlen);
+BW_API bw_status bw_roll_check(const bw_roll_def *d, char *err, size_t errlen);
 
 /* the roll target psi, rad, not wrapped (spin accumulates), at time t_s
  * after slid_m metres slid forward: the held schedule
  * value plus the spin part, through bw_needle_roll_at_slid (a time-based
  * roll ignores slid_m) */
-double bw_roll_at(const bw_roll_def *d, double t_s, double slid_m);
+BW_API double bw_roll_at(const bw_roll_def *d, double t_s, double slid_m);
 
 /* the same roll as the needle model's inputs: copies mode, spin and duty
  * fields into *needle (its other fields are left as they are) */
-void bw_roll_to_needle(const bw_roll_def *d, bw_needle_def *needle);
+BW_API void bw_roll_to_needle(const bw_roll_def *d, bw_needle_def *needle);
 
 /* ---- tip motor: DC-motor position control of psi ----
  * The commanded roll rate is w = clamp(dpsi_target/dt + gain (psi_target - psi),
@@ -107,14 +107,14 @@ typedef struct {
   double max_torque_nm;    /* stall torque, N m, > 0 (default 0.05) */
 } bw_tipmotor_def;
 
-bw_tipmotor_def bw_tipmotor_default(void);
+BW_API bw_tipmotor_def bw_tipmotor_default(void);
 
-bw_status bw_tipmotor_check(const bw_tipmotor_def *d, char *err, size_t errlen);
+BW_API bw_status bw_tipmotor_check(const bw_tipmotor_def *d, char *err, size_t errlen);
 
 /* the commanded roll rate, rad/s: psi and psi_target in rad, target_rate in
  * rad/s (the feed-forward, may be 0) */
-double bw_tipmotor_rate(const bw_tipmotor_def *d, double psi_rad, double psi_target_rad,
-                        double target_rate_rad_s);
+BW_API double bw_tipmotor_rate(const bw_tipmotor_def *d, double psi_rad, double psi_target_rad,
+                               double target_rate_rad_s);
 
 #ifdef __cplusplus
 }

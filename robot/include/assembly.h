@@ -106,10 +106,10 @@ typedef struct {
 } bw_robot_def;
 
 /* the defaults above */
-bw_robot_def bw_robot_default(void);
+BW_API bw_robot_def bw_robot_default(void);
 
 /* BW_OK, or BW_EINPUT naming the bad field (files are not read here) */
-bw_status bw_robot_check(const bw_robot_def *def, char *err, size_t errlen);
+BW_API bw_status bw_robot_check(const bw_robot_def *def, char *err, size_t errlen);
 
 typedef struct bw_robot bw_robot;
 
@@ -119,16 +119,16 @@ typedef struct bw_robot bw_robot;
  * of shell and tip from the meshes, the inner cylinder, the slider, the hinge,
  * the shell's (disabled) stick constraint, collision hulls, and in check_1d the
  * slider to the world. *out is NULL on failure. */
-bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, char *err,
-                         size_t errlen);
+BW_API bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, char *err,
+                                size_t errlen);
 
 /* free the robot's own memory (the engine bodies stay in the engine); NULL ok */
-void bw_robot_free(bw_robot *r);
+BW_API void bw_robot_free(bw_robot *r);
 
 /* Actuator and controller forces for the coming step at the engine's time t:
  * springs and solenoid along the current slider axis, the tip motor's commanded
  * rate and torque limit (the motor holds its setting until the next call). */
-bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen);
+BW_API bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen);
 
 /* One engine step with the inner mass's Coulomb friction as a bounded impulse:
  * the slider's motor (bw_engine_slider_motor: rate 0, |force| <= mu1 m2 g)
@@ -137,10 +137,10 @@ bw_status bw_robot_pre_step(bw_robot *r, char *err, size_t errlen);
  * and slides against the bound otherwise, in one step. BW_EDIVERGED from the
  * engine names the time and the body; also when |x| exceeds def.diverge_x_m
  * (the inner mass has left its travel). */
-bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen);
+BW_API bw_status bw_robot_step(bw_robot *r, char *err, size_t errlen);
 
 /* pre_step + step, n times (no medium; check mode or free-space runs) */
-bw_status bw_robot_advance(bw_robot *r, long nsteps, char *err, size_t errlen);
+BW_API bw_status bw_robot_advance(bw_robot *r, long nsteps, char *err, size_t errlen);
 
 /* The surfaces the medium sees: shell and tip without the facets of the plane
  * where they touch (x = the shell's largest x = the tip's smallest x, within
@@ -149,42 +149,42 @@ bw_status bw_robot_advance(bw_robot *r, long nsteps, char *err, size_t errlen);
  * their friction bound and RFT resistance would count 2 pi R^2 of surface that
  * is inside the robot. If the two parts do not meet in such a plane the
  * meshes are copied as they are. The vertices' precision is kept. */
-bw_status bw_robot_facing_meshes(const bw_mesh *shell, const bw_mesh *tip, bw_mesh *shell_out,
-                                 bw_mesh *tip_out, char *err, size_t errlen);
+BW_API bw_status bw_robot_facing_meshes(const bw_mesh *shell, const bw_mesh *tip, bw_mesh *shell_out,
+                                        bw_mesh *tip_out, char *err, size_t errlen);
 
 /* ---- what the co-simulation needs ---- */
 
 /* the engine and the bodies */
-bw_engine *bw_robot_engine(bw_robot *r);
-bw_engine_body bw_robot_engine_body(const bw_robot *r, bw_robot_body b);
+BW_API bw_engine *bw_robot_engine(bw_robot *r);
+BW_API bw_engine_body bw_robot_engine_body(const bw_robot *r, bw_robot_body b);
 
 /* the medium's view of a body: its mesh in its body frame (the tip mesh holds
  * tip + fin; NULL for the inner mass, which does not touch the medium) */
-const bw_mesh *bw_robot_body_mesh(const bw_robot *r, bw_robot_body b);
+BW_API const bw_mesh *bw_robot_body_mesh(const bw_robot *r, bw_robot_body b);
 
 /* a body's pose (body frame -> world) and twist (v of the body-frame origin and
  * omega, world); either output may be NULL */
-bw_status bw_robot_body_pose(const bw_robot *r, bw_robot_body b, bw_pose *pose,
-                             bw_twist *twist);
+BW_API bw_status bw_robot_body_pose(const bw_robot *r, bw_robot_body b, bw_pose *pose,
+                                    bw_twist *twist);
 
 /* add a world wrench for the coming step: force_n (N) acting at ref_m (world, m)
  * plus moment_nm (N m, about ref_m); moment may be NULL */
-bw_status bw_robot_add_wrench(bw_robot *r, bw_robot_body b, const double force_n[3],
-                              const double moment_nm[3], const double ref_m[3]);
+BW_API bw_status bw_robot_add_wrench(bw_robot *r, bw_robot_body b, const double force_n[3],
+                                     const double moment_nm[3], const double ref_m[3]);
 
 /* the shell's stick constraint against the medium (engine stick rows, world
  * axes) for the coming step(s), or switch it off; in check_1d build set it to
  * the check bounds (changing it there changes the check) */
-bw_status bw_robot_set_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
-                             size_t errlen);
-bw_status bw_robot_stick_enable(bw_robot *r, int on);
+BW_API bw_status bw_robot_set_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
+                                    size_t errlen);
+BW_API bw_status bw_robot_stick_enable(bw_robot *r, int on);
 /* the tip's stick constraint against the medium (world axes; e.g. one angular
  * row about the axis with the medium's roll resistance of the tip), for the
  * coming step(s); off until first set */
-bw_status bw_robot_set_tip_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
-                                 size_t errlen);
+BW_API bw_status bw_robot_set_tip_stick(bw_robot *r, const bw_engine_stick_bounds *bd, char *err,
+                                        size_t errlen);
 /* the engine stick handle of the shell (for bw_engine_stick_force) */
-bw_engine_stick bw_robot_stick(const bw_robot *r);
+BW_API bw_engine_stick bw_robot_stick(const bw_robot *r);
 
 /* ---- state ---- */
 
@@ -219,18 +219,18 @@ typedef struct {
   bw_robot_state_code code;
 } bw_robot_snapshot;
 
-bw_status bw_robot_get_snapshot(const bw_robot *r, bw_robot_snapshot *out);
+BW_API bw_status bw_robot_get_snapshot(const bw_robot *r, bw_robot_snapshot *out);
 
 /* the tip's roll relative to the shell, unwrapped, rad (the snapshot's
  * psi_rad without the rest of it); 0 for NULL */
-double bw_robot_tip_roll(const bw_robot *r);
+BW_API double bw_robot_tip_roll(const bw_robot *r);
 
 /* robot + engine state save/restore (the robot's own state: unwrapped psi,
  * stuck flags, controller memory, plus bw_engine_save) */
-size_t bw_robot_state_size(const bw_robot *r); /* doubles */
-bw_status bw_robot_save(const bw_robot *r, double *buf, size_t n, char *err, size_t errlen);
-bw_status bw_robot_restore(bw_robot *r, const double *buf, size_t n, char *err,
-                           size_t errlen);
+BW_API size_t bw_robot_state_size(const bw_robot *r); /* doubles */
+BW_API bw_status bw_robot_save(const bw_robot *r, double *buf, size_t n, char *err, size_t errlen);
+BW_API bw_status bw_robot_restore(bw_robot *r, const double *buf, size_t n, char *err,
+                                  size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -49,12 +49,12 @@ typedef struct {
 } bw_robot_geometry_def;
 
 /* the defaults above */
-bw_robot_geometry_def bw_robot_geometry_default(void);
+BW_API bw_robot_geometry_def bw_robot_geometry_default(void);
 
 /* Check a def: every length > 0 and finite, the tip (collar + bevel) shorter than
  * the body, mesh_edge_m no larger than R (a coarser mesh is not this shape).
  * Returns BW_OK or BW_EINPUT with a message naming the field. */
-bw_status bw_robot_geometry_check(const bw_robot_geometry_def *def, char *err, size_t errlen);
+BW_API bw_status bw_robot_geometry_check(const bw_robot_geometry_def *def, char *err, size_t errlen);
 
 /* derived lengths of the shape, m */
 typedef struct {
@@ -65,7 +65,7 @@ typedef struct {
 } bw_robot_dims;
 
 /* the derived lengths of a def (checked by the caller) */
-bw_robot_dims bw_robot_geometry_dims(const bw_robot_geometry_def *def);
+BW_API bw_robot_dims bw_robot_geometry_dims(const bw_robot_geometry_def *def);
 
 /* An indexed triangle mesh: one closed, watertight part. */
 typedef struct {
@@ -92,11 +92,11 @@ typedef struct {
  * every edge shared by exactly two triangles with opposite orientation.
  * mesh is overwritten; free with bw_robot_mesh_free. BW_EINPUT on a bad def,
  * BW_ENOMEM on allocation failure (mesh left empty). */
-bw_status bw_robot_mesh_build(const bw_robot_geometry_def *def, bw_robot_mesh *mesh, char *err,
-                              size_t errlen);
+BW_API bw_status bw_robot_mesh_build(const bw_robot_geometry_def *def, bw_robot_mesh *mesh, char *err,
+                                     size_t errlen);
 
 /* free what bw_robot_mesh_build allocated and zero the struct (NULL is fine) */
-void bw_robot_mesh_free(bw_robot_mesh *mesh);
+BW_API void bw_robot_mesh_free(bw_robot_mesh *mesh);
 
 /* analytic volume (m^3) and surface area (m^2) of one part of the exact shape
  * (either output may be NULL):
@@ -104,12 +104,12 @@ void bw_robot_mesh_free(bw_robot_mesh *mesh);
  *   tip:   V = pi R^2 (c + Lb / 2),             A = pi R^2 + 2 pi R c + pi R Lb + pi R^2 / sin a
  *   fin:   V = l w t,                           A = 2 (l w + l t + w t)   (0 when off)
  * with Ls the shell length, c the collar, Lb = 2 R / tan a. */
-void bw_robot_geometry_analytic(const bw_robot_geometry_def *def, bw_robot_part part,
-                                double *volume_m3, double *area_m2);
+BW_API void bw_robot_geometry_analytic(const bw_robot_geometry_def *def, bw_robot_part part,
+                                       double *volume_m3, double *area_m2);
 
 /* volume (m^3, by the divergence theorem, > 0 for outward normals) and area
  * (m^2) of a closed mesh; either output may be NULL */
-void bw_robot_surface_measure(const bw_robot_surface *s, double *volume_m3, double *area_m2);
+BW_API void bw_robot_surface_measure(const bw_robot_surface *s, double *volume_m3, double *area_m2);
 
 /* ---- mass properties ---- */
 
@@ -130,17 +130,17 @@ typedef enum {
  * model: SOLID by the polyhedral volume integrals (Mirtich 1996, in Eberly's
  * form), SHELL by exact integrals over each flat triangle. BW_EMESH if the
  * mesh encloses no positive volume (SOLID) or has no area (SHELL). */
-bw_status bw_robot_surface_mass(const bw_robot_surface *s, double mass_kg,
-                                bw_robot_mass_model model, bw_robot_mass *out, char *err,
-                                size_t errlen);
+BW_API bw_status bw_robot_surface_mass(const bw_robot_surface *s, double mass_kg,
+                                       bw_robot_mass_model model, bw_robot_mass *out, char *err,
+                                       size_t errlen);
 
 /* Combine two rigid bodies (parallel-axis theorem); out may alias a or b. */
-void bw_robot_mass_combine(const bw_robot_mass *a, const bw_robot_mass *b, bw_robot_mass *out);
+BW_API void bw_robot_mass_combine(const bw_robot_mass *a, const bw_robot_mass *b, bw_robot_mass *out);
 
 /* Analytic solid cylinder of mass_kg, radius_m, length_m along +x, centred at
  * (centre_x_m, 0, 0): I_xx = m R^2 / 2, I_yy = I_zz = m (3 R^2 + L^2) / 12. */
-void bw_robot_mass_cylinder(double mass_kg, double radius_m, double length_m,
-                            double centre_x_m, bw_robot_mass *out);
+BW_API void bw_robot_mass_cylinder(double mass_kg, double radius_m, double length_m,
+                                   double centre_x_m, bw_robot_mass *out);
 
 /* Mass properties of the robot's bodies: the shell body s1 (all parts, total
  * shell_mass_kg spread uniformly over them under model), the fixed shell part
@@ -148,10 +148,10 @@ void bw_robot_mass_cylinder(double mass_kg, double radius_m, double length_m,
  * mass (by volume for SOLID, by area for SHELL). Any output may be NULL. The
  * inner mass is a separate body: use bw_robot_mass_cylinder with its own
  * dimensions. */
-bw_status bw_robot_mass_properties(const bw_robot_mesh *mesh, double shell_mass_kg,
-                                   bw_robot_mass_model model, bw_robot_mass *shell_body,
-                                   bw_robot_mass *shell_part, bw_robot_mass *tip_part,
-                                   char *err, size_t errlen);
+BW_API bw_status bw_robot_mass_properties(const bw_robot_mesh *mesh, double shell_mass_kg,
+                                          bw_robot_mass_model model, bw_robot_mass *shell_body,
+                                          bw_robot_mass *shell_part, bw_robot_mass *tip_part,
+                                          char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

@@ -40,31 +40,31 @@ typedef struct {
 } bw_bicycle_pose;
 
 /* defaults above: Table II's L = 0.2 m and phi0 = 22 deg, R = L/tan(phi0) = 0.495 m */
-bw_bicycle_def bw_bicycle_default(void);
+BW_API bw_bicycle_def bw_bicycle_default(void);
 
 /* turning radius of the rear point, m: R = L / tan(phi0) (fig. 3); +inf for phi0 = 0 */
-double bw_bicycle_radius(const bw_bicycle_def *def);
+BW_API double bw_bicycle_radius(const bw_bicycle_def *def);
 
 /* Sample the bicycle path at times t_s[0..nt-1] (nondecreasing, >= 0, s) under the
  * binary steering schedule sched[0..nsched-1] (times strictly increasing; value > 0
  * steers +phi0, value < 0 steers -phi0, 0 is rejected: the paper's steering has no
  * straight). Each segment is an exact circular arc. out has nt entries.
  * Returns BW_OK, or BW_EINPUT with a message in err (may be NULL). */
-bw_status bw_bicycle_sample(const bw_bicycle_def *def, const bw_kin_point *sched, int nsched,
-                            const double *t_s, int nt, bw_bicycle_pose *out, char *err,
-                            size_t errlen);
+BW_API bw_status bw_bicycle_sample(const bw_bicycle_def *def, const bw_kin_point *sched, int nsched,
+                                   const double *t_s, int nt, bw_bicycle_pose *out, char *err,
+                                   size_t errlen);
 
 /* Turn per-segment distances into a time schedule for bw_bicycle_sample: segment i
  * covers dist_m[i] (> 0, m) of rear-point travel with sign value[i], at speed
  * speed_m_s (!= 0). out[i].t_s = sum_{j<i} dist_m[j] / |speed|. out has n entries. */
-bw_status bw_bicycle_schedule_from_distances(const double *dist_m, const double *value, int n,
-                                             double speed_m_s, bw_kin_point *out, char *err,
-                                             size_t errlen);
+BW_API bw_status bw_bicycle_schedule_from_distances(const double *dist_m, const double *value, int n,
+                                                    double speed_m_s, bw_kin_point *out, char *err,
+                                                    size_t errlen);
 
 /* The bicycle's steering sign for a bevel roll angle psi (rad): +1 if cos(psi) > 0
  * (psi near 0 turns toward +y), -1 if cos(psi) < 0, 0 when |cos(psi)| < 1e-9 (a
  * roll of +-90 deg pitches and has no planar counterpart). */
-int bw_bicycle_sign_from_roll(double psi_rad);
+BW_API int bw_bicycle_sign_from_roll(double psi_rad);
 
 /* ---- 3D needle model (Webster et al. 2006) ----
  * Body (shell) frame: +x the robot axis e (rear -> tip), the bevel plane at roll
@@ -143,8 +143,8 @@ typedef struct {
  * applied. BW_EINPUT (out untouched) without def, out or a table, or when the
  * table is one the sampler refuses (rows, finite fields, speed >= 0, psi
  * increasing over less than 2 pi, table_scale >= 0). */
-bw_status bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out,
-                             char *err, size_t errlen);
+BW_API bw_status bw_needle_twist_at(const bw_needle_def *def, double psi_rad, bw_needle_twist *out,
+                                    char *err, size_t errlen);
 
 typedef struct {
   double t_s;       /* sample time, s */
@@ -159,33 +159,33 @@ typedef struct {
 } bw_needle_pose;
 
 /* defaults above (Table II: L = 0.2 m, phi0 = 22 deg) */
-bw_needle_def bw_needle_default(void);
+BW_API bw_needle_def bw_needle_default(void);
 
 /* the roll's part of a def (mode, spin rate, duty cycle) checked: BW_OK or
  * BW_EINPUT with a message starting "who: " (the needle model's and the
  * robot's tip roll share this rule) */
-bw_status bw_needle_roll_check(const bw_needle_def *d, const char *who, char *err,
-                               size_t errlen);
+BW_API bw_status bw_needle_roll_check(const bw_needle_def *d, const char *who, char *err,
+                                      size_t errlen);
 
 /* the tip roll angle psi(t), rad, for the given def and roll schedule (may be
  * NULL with nroll = 0: psi = 0 plus spin) */
-double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
-                         double t_s);
+BW_API double bw_needle_roll_at(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                                double t_s);
 
 /* the same after slid_m metres slid forward (>= 0): the schedule and a
  * time-based spin by t_s, a distance-based duty cycle by slid_m
  * (bw_needle_roll_at is this with slid_m = max(speed_m_s, 0) t_s) */
-double bw_needle_roll_at_slid(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
-                              double t_s, double slid_m);
+BW_API double bw_needle_roll_at_slid(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                                     double t_s, double slid_m);
 
 /* Sample the needle path at times t_s[0..nt-1] (nondecreasing, >= 0, s) under the
  * roll schedule roll[0..nroll-1] (angles in rad, times strictly increasing; roll
  * may be NULL with nroll = 0, meaning psi = 0). Segments are split at schedule
  * points, duty-phase edges and sample times; each is one closed-form screw motion.
  * out has nt entries. Returns BW_OK, or BW_EINPUT with a message in err (may be NULL). */
-bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
-                           const double *t_s, int nt, bw_needle_pose *out, char *err,
-                           size_t errlen);
+BW_API bw_status bw_needle_sample(const bw_needle_def *def, const bw_kin_point *roll, int nroll,
+                                  const double *t_s, int nt, bw_needle_pose *out, char *err,
+                                  size_t errlen);
 
 /* Where the needle may go: the robot's axis from the body origin to
  * length_m ahead of it along +x body must stay below the free surface and
@@ -211,23 +211,23 @@ typedef struct {
   double pos_m[3];     /* the point of the axis that crossed, world, m */
 } bw_needle_stop;
 
-bw_needle_bounds bw_needle_bounds_default(void);
+BW_API bw_needle_bounds bw_needle_bounds_default(void);
 
 /* bw_needle_sample within bounds (may be NULL: no bounds): a segment whose end
  * is outside is cut at the crossing (bisection on the closed-form segment;
  * the axis is a straight segment, so an end point crosses first), the samples
  * from then on get the pose at the crossing, and *stop (may be NULL) says why
  * and when. The start pose must be inside (else BW_EINPUT). */
-bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bounds *bounds,
-                                   const bw_kin_point *roll, int nroll, const double *t_s, int nt,
-                                   bw_needle_pose *out, bw_needle_stop *stop, char *err,
-                                   size_t errlen);
+BW_API bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bounds *bounds,
+                                          const bw_kin_point *roll, int nroll, const double *t_s, int nt,
+                                          bw_needle_pose *out, bw_needle_stop *stop, char *err,
+                                          size_t errlen);
 
 /* The SE(3) exponential of a body twist (v, m/s; w, rad/s) over dt (s), in closed
  * form (Rodrigues for the rotation, V = I + (1-cos a)/a^2 W + (a-sin a)/a^3 W^2
  * for the translation, series for small a). R is row-major 3x3, p in m. */
-void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
-                       double p[3]);
+BW_API void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
+                              double p[3]);
 
 #ifdef __cplusplus
 }

@@ -106,32 +106,32 @@ typedef struct {
 } bw_thrust_def;
 
 /* Table II defaults (see the field comments) */
-bw_thrust_def bw_thrust_default(void);
+BW_API bw_thrust_def bw_thrust_default(void);
 
 /* Table II's two masses under a reading: shell and inner mass, kg */
-void bw_thrust_paper_masses(bw_thrust_masses reading, double *shell_kg, double *inner_kg);
+BW_API void bw_thrust_paper_masses(bw_thrust_masses reading, double *shell_kg, double *inner_kg);
 
 /* names of the readings ("inequality", "as_printed", "consistent", "text", ...;
  * never NULL) */
-const char *bw_thrust_stop_side_name(bw_thrust_stop_side s);
-const char *bw_thrust_eq7_sign_name(bw_thrust_eq7_sign s);
-const char *bw_thrust_table_name(bw_thrust_table t);
-const char *bw_thrust_masses_name(bw_thrust_masses m);
+BW_API const char *bw_thrust_stop_side_name(bw_thrust_stop_side s);
+BW_API const char *bw_thrust_eq7_sign_name(bw_thrust_eq7_sign s);
+BW_API const char *bw_thrust_table_name(bw_thrust_table t);
+BW_API const char *bw_thrust_masses_name(bw_thrust_masses m);
 
 /* Table I of a reading: the state a segment in state `from` enters when the
  * shell velocity (shell_zero = 1) or the relative velocity (shell_zero = 0)
  * reaches zero */
-bw_thrust_state bw_thrust_table_target(bw_thrust_table t, bw_thrust_state from, int shell_zero);
+BW_API bw_thrust_state bw_thrust_table_target(bw_thrust_table t, bw_thrust_state from, int shell_zero);
 
 /* axial Coulomb resistance of a fully buried horizontal cylinder with flat ends
  * under sigma = gamma rho g d: mu gamma rho g d (2 pi R L + 2 pi R^2), N.
  * mu: friction coefficient, gamma: -, rho_kg_m3, g (m/s^2), depth_m of the axis,
  * radius_m, length_m. */
-double bw_thrust_cylinder_drag(double mu, double gamma, double rho_kg_m3, double g,
-                               double depth_m, double radius_m, double length_m);
+BW_API double bw_thrust_cylinder_drag(double mu, double gamma, double rho_kg_m3, double g,
+                                      double depth_m, double radius_m, double length_m);
 
 /* BW_OK, or BW_EINPUT with a message naming the bad field. err may be NULL. */
-bw_status bw_thrust_validate(const bw_thrust_def *d, char *err, size_t errlen);
+BW_API bw_status bw_thrust_validate(const bw_thrust_def *d, char *err, size_t errlen);
 
 /* one sample on the sample grid t = i / sample_hz */
 typedef struct {
@@ -164,7 +164,7 @@ typedef struct {
                                   (segments are microseconds of work) */
 } bw_thrust_run_opts;
 
-bw_thrust_run_opts bw_thrust_run_default(void);
+BW_API bw_thrust_run_opts bw_thrust_run_default(void);
 
 /* energy bookkeeping over the run, J: solenoid_work = shell_dissipation +
  * inner_dissipation + kinetic_change + spring_change */
@@ -198,14 +198,14 @@ typedef struct {
  * diverged = 1) when |x| exceeds d->diverge_x_m or a value is not finite;
  * BW_EINPUT for bad input; BW_ESOLVER when no or several stick/slip modes
  * are consistent at an event. out must not be NULL; err may be NULL. */
-bw_status bw_thrust_run(const bw_thrust_def *d, const bw_thrust_run_opts *o,
-                        bw_thrust_summary *out, char *err, size_t errlen);
+BW_API bw_status bw_thrust_run(const bw_thrust_def *d, const bw_thrust_run_opts *o,
+                               bw_thrust_summary *out, char *err, size_t errlen);
 
 /* the same model integrated by CVODE (Adams, rtol o->rtol) with root functions
  * for the same events; same outputs except the energy terms. Allocates the
  * solver (once per run). */
-bw_status bw_thrust_run_cvode(const bw_thrust_def *d, const bw_thrust_run_opts *o,
-                              bw_thrust_summary *out, char *err, size_t errlen);
+BW_API bw_status bw_thrust_run_cvode(const bw_thrust_def *d, const bw_thrust_run_opts *o,
+                                     bw_thrust_summary *out, char *err, size_t errlen);
 
 /* ---- corrected dimensionless form ----
  * chi = s k1 / F_max, tau = t omega_n, omega_n = sqrt(k1 / m1):
@@ -235,21 +235,21 @@ typedef struct {
 } bw_thrust_scales;
 
 /* def -> groups and scales (BW_EINPUT on an invalid def) */
-bw_status bw_thrust_to_nondim(const bw_thrust_def *d, bw_thrust_nondim *nd,
-                              bw_thrust_scales *sc, char *err, size_t errlen);
+BW_API bw_status bw_thrust_to_nondim(const bw_thrust_def *d, bw_thrust_nondim *nd,
+                                     bw_thrust_scales *sc, char *err, size_t errlen);
 /* groups and scales -> def (BW_EINPUT on bad groups) */
-bw_status bw_thrust_from_nondim(const bw_thrust_nondim *nd, const bw_thrust_scales *sc,
-                                bw_thrust_def *d, char *err, size_t errlen);
+BW_API bw_status bw_thrust_from_nondim(const bw_thrust_nondim *nd, const bw_thrust_scales *sc,
+                                       bw_thrust_def *d, char *err, size_t errlen);
 
 /* exact run in dimensionless variables: times in tau, positions in chi,
  * velocities in dchi/dtau, o->sample_hz in samples per unit tau; energies in
  * units of F_max^2 / k1. */
-bw_status bw_thrust_run_nondim(const bw_thrust_nondim *nd, const bw_thrust_run_opts *o,
-                               bw_thrust_summary *out, char *err, size_t errlen);
+BW_API bw_status bw_thrust_run_nondim(const bw_thrust_nondim *nd, const bw_thrust_run_opts *o,
+                                      bw_thrust_summary *out, char *err, size_t errlen);
 
 /* names for output: "stick_stick" ..., "eta" ... (never NULL) */
-const char *bw_thrust_state_name(bw_thrust_state s);
-const char *bw_thrust_event_name(bw_thrust_event_kind k);
+BW_API const char *bw_thrust_state_name(bw_thrust_state s);
+BW_API const char *bw_thrust_event_name(bw_thrust_event_kind k);
 
 #ifdef __cplusplus
 }
