@@ -1263,7 +1263,8 @@ static void sum_init(bw_cosim_data *c) {
   sum->model = "cosim";
   sum->drag_source = m->check_1d      ? "1-D check mode: reduced model's drag"
                      : m->rate_indep ? "medium kernel"
-                                     : m->prov->name;
+                     : m->prov->name ? m->prov->name
+                                     : "medium provider";
   sum->thrust_mean_velocity_m_s = NAN;
   sum->drag_fwd_n = sum->drag_back_n = NAN;
   sum->weight_mode = m->steer ? bw_cosim_weight_name(m->def.weight) : NULL;
