@@ -4,7 +4,8 @@ add_library(burrow_app_scenario STATIC
   keys.c
   scenario.c
   spec_defs.c
-  budget.c)
+  budget.c
+  case.c)
 target_include_directories(burrow_app_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(burrow_app_scenario PUBLIC burrow_cosim
                       PRIVATE PkgConfig::INIH burrow_flags m)

@@ -47,12 +47,12 @@ typedef struct {
                                   and bw_reduced_run returns BW_EINTERRUPTED */
 } bw_reduced_def;
 
-bw_reduced_def bw_reduced_default(void);
+BW_API bw_reduced_def bw_reduced_default(void);
 
 /* the thrust model's cycles in a reduced run of duration_s at freq_hz: whole
  * cycles covering the duration (at least 1), *skip of them (skip_cycles, at
  * most all but the last) left out of the mean velocity */
-void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
+BW_API void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
 
 /* the thrust model over whole cycles covering the duration gives the mean
  * axial speed (cycles from skip_cycles on; or d->speed_m_s), the needle model
@@ -62,8 +62,8 @@ void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *
  * (its last sample at the crossing time). traj is allocated here
  * (free with bw_traj_free). A diverged thrust run gives BW_EDIVERGED with
  * traj and sum valid up to the divergence. */
-bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
-                         size_t errlen);
+BW_API bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
+                                size_t errlen);
 
 /* ---- comparing two paths (burrow compare) ---- */
 typedef struct {
@@ -92,8 +92,8 @@ typedef struct {
  * err_m and heading_deg (may be NULL) get out->n values. The dist_* fields
  * compare the point at equal arc length of the two polylines (b's linearly
  * interpolated), for a's samples up to b's length. */
-bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
-                          double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
+BW_API bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
+                                 double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
 
 typedef struct {
   int tabulated;           /* 1: the tabulated model's scale was fitted (d->needle.table set),
@@ -118,8 +118,8 @@ typedef struct {
  * start pose) under d's roll schedule, without bounds; starts from k0 (kappa,
  * 1/m, or lambda) and v0. Curvature and scale are kept >= 0. BW_EINPUT for
  * fewer than 3 samples or a bad guess. */
-bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
-                             double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
+BW_API bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
+                                    double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }
