@@ -1,8 +1,9 @@
 /* burrow.h — the whole library in one include (<burrow/burrow.h>): status
- * codes and the version (core.h), the granular medium (media.h), the
- * rigid-body engine (engine.h), the robot and its reduced models (robot.h),
- * the co-simulation and the reduced pipeline (cosim.h), and scenario files as
- * library objects (case.h). The manual: docs/library.md. */
+ * codes, the version and spatial math (core.h), the reduced models and their
+ * pipeline (reduced.h), the granular medium (media.h), the rigid-body engine
+ * (engine.h), the robot (robot.h), the co-simulation and the turn table
+ * (cosim.h), and scenario files as library objects (case.h). The manual:
+ * docs/library.md. */
 #ifndef BW_BURROW_H
 #define BW_BURROW_H
 
