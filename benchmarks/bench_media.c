@@ -195,6 +195,50 @@ int main(int argc, char **argv) {
     }
   }
 
+  /* rft on coefficients fitted to a plate table (medium.rft_coefficients =
+   * FILE) against Li's built-in set: the same kernel, coefficients read from
+   * the medium instead of constants; timed interleaved, 2,000 facets buried
+   * (target: no slower than 1.2x) */
+  {
+    bw_rft_table t = {0};
+    const bw_rft_coeffs li = bw_rft_coeffs_li2013();
+    for (int i = -6; i <= 6; ++i)
+      for (int j = -6; j <= 6; ++j) {
+        double be = 15.0 * i * BW_DEG, ga = 15.0 * j * BW_DEG;
+        if (bw_rft_table_add(&t, be, ga, 0.03, 1.3 * bw_rft_coeffs_alpha_x(&li, be, ga),
+                             0.8 * bw_rft_coeffs_alpha_z(&li, be, ga), 0, 0, err, sizeof err))
+          return fprintf(stderr, "%s\n", err), 1;
+      }
+    bw_medium_def d = bw_medium_default();
+    d.law = BW_LAW_RFT;
+    bw_medium mli, mtab;
+    if (bw_medium_init(&mli, &d, err, sizeof err) ||
+        bw_rft_coeffs_fit(&t, &d.rft_coeffs, NULL, NULL, err, sizeof err) ||
+        bw_medium_init(&mtab, &d, err, sizeof err))
+      return fprintf(stderr, "%s\n", err), 1;
+    bw_rft_table_free(&t);
+    bw_mesh mesh;
+    bw_medium_work w;
+    if (shell_mesh(500, R, L, &mesh) || bw_medium_work_init(&w, &mesh, err, sizeof err)) return 1;
+    double pos[3] = {0, 0, -0.045};
+    bw_pose p;
+    bw_pose_from_rpy(&p, pos, 0.1, 0.05, 0.3);
+    bw_twist tw = {{0.01 * p.rot[0] + 0.001, 0.01 * p.rot[3], 0.01 * p.rot[6] - 0.0005},
+                   {0.0, 0.01, 0.02}};
+    double tli = HUGE_VAL, ttab = HUGE_VAL;
+    for (int rep = 0; rep < 3; ++rep) {
+      tli = fmin(tli, time_eval(&mli, &mesh, &w, &p, &tw, 0, repeats, batch, NULL));
+      ttab = fmin(ttab, time_eval(&mtab, &mesh, &w, &p, &tw, 0, repeats, batch, NULL));
+    }
+    if (tli < 0 || ttab < 0) return 1;
+    snprintf(note, sizeof note, "%d facets buried; Li's built-in set %.3g ns; target <= 1.2",
+             mesh.nfacet, tli * 1e9 / mesh.nfacet);
+    bw_bench_record(&b, "kernel_rft_table_coefficients", "time ratio to Li's", ttab / tli, "x",
+                    3 * repeats, note);
+    bw_medium_work_free(&w);
+    bw_mesh_free(&mesh);
+  }
+
   /* the disturbed-soil map at 2 mm: a 32 mm x 0.2 m shell advancing 10 mm/s,
    * steps of 1 ms (10 µm), on a slow turn; it marks every ~200 steps. Both
    * methods over the same poses: the new one (columns) and the original scan

@@ -9,6 +9,7 @@ add_library(burrow_media STATIC
   medium.c
   law_paper.c
   law_rft.c
+  rft_table.c
   mesh.c
   mesh_import.c
   kernel.c
@@ -18,5 +19,5 @@ target_include_directories(burrow_media PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 # assume no floating-point traps; values are unchanged (IEEE results, no
 # reassociation), so results stay bit-reproducible
 target_compile_options(burrow_media PRIVATE $<$<COMPILE_LANGUAGE:C>:-fno-trapping-math>)
-target_link_libraries(burrow_media PUBLIC burrow_core m PRIVATE burrow_flags PkgConfig::ASSIMP octomap)
+target_link_libraries(burrow_media PUBLIC burrow_core m PRIVATE burrow_flags PkgConfig::ASSIMP PkgConfig::GSL octomap)
 set_target_properties(burrow_media PROPERTIES LINKER_LANGUAGE CXX)

@@ -20,24 +20,29 @@
 
 #include "media_internal.h"
 
-#define A00 0.206
-#define A10 0.169
-#define B11 0.212
-#define B01 0.358
-#define BM11 0.055
-#define C11 (-0.124)
-#define C01 0.253
-#define CM11 0.007
-#define D10 0.088
+bw_rft_coeffs bw_rft_coeffs_li2013(void) {
+  bw_rft_coeffs c = {0.206, 0.169, 0.212, 0.358, 0.055, -0.124, 0.253, 0.007, 0.088};
+  return c;
+}
+
+double bw_rft_coeffs_alpha_z(const bw_rft_coeffs *c, double beta, double gamma) {
+  return c->a00 + c->a10 * cos(2 * beta) + c->b11 * sin(2 * beta + gamma) +
+         c->b01 * sin(gamma) + c->bm11 * sin(-2 * beta + gamma);
+}
+
+double bw_rft_coeffs_alpha_x(const bw_rft_coeffs *c, double beta, double gamma) {
+  return c->c11 * cos(2 * beta + gamma) + c->c01 * cos(gamma) + c->cm11 * cos(-2 * beta + gamma) +
+         c->d10 * sin(2 * beta);
+}
 
 double bw_rft_alpha_z(double beta, double gamma) {
-  return A00 + A10 * cos(2 * beta) + B11 * sin(2 * beta + gamma) + B01 * sin(gamma) +
-         BM11 * sin(-2 * beta + gamma);
+  const bw_rft_coeffs c = bw_rft_coeffs_li2013();
+  return bw_rft_coeffs_alpha_z(&c, beta, gamma);
 }
 
 double bw_rft_alpha_x(double beta, double gamma) {
-  return C11 * cos(2 * beta + gamma) + C01 * cos(gamma) + CM11 * cos(-2 * beta + gamma) +
-         D10 * sin(2 * beta);
+  const bw_rft_coeffs c = bw_rft_coeffs_li2013();
+  return bw_rft_coeffs_alpha_x(&c, beta, gamma);
 }
 
 static double rft_gradient(double rho, double gamma, double zeta, double g) {
@@ -84,9 +89,11 @@ static inline void rft_plane(const bw_kframe *fr, const bw_kgeo *o, double hx, d
   double iH = iSH * s;                         /* 1/H = S / (S H) */
   double ne2 = sg * nh * iH;                   /* n·e2 */
   double c2b = nzw * nzw - ne2 * ne2, s2b = -2.0 * nzw * ne2;
-  double az = A00 + A10 * c2b + B11 * (s2b * cg + c2b * sgm) + B01 * sgm +
-              BM11 * (c2b * sgm - s2b * cg);
-  double ax = C11 * (c2b * cg - s2b * sgm) + C01 * cg + CM11 * (c2b * cg + s2b * sgm) + D10 * s2b;
+  const bw_rft_coeffs *cf = &fr->cf;
+  double az = cf->a00 + cf->a10 * c2b + cf->b11 * (s2b * cg + c2b * sgm) + cf->b01 * sgm +
+              cf->bm11 * (c2b * sgm - s2b * cg);
+  double ax = cf->c11 * (c2b * cg - s2b * sgm) + cf->c01 * cg + cf->cm11 * (c2b * cg + s2b * sgm) +
+              cf->d10 * s2b;
   double w1 = F1(fabs(v1)), w23 = F23(v23);
   /* F = c (-w1 α_y sgn(v1) e1 - w23 α_x e2 + w23 α_z z), e1 = X/H, e2 = sg h/H */
   double k1 = -c * w1 * fr->ay * copysign(1.0, v1) * iH, k2 = -c * w23 * ax * sg * iH,

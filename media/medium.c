@@ -22,6 +22,7 @@ bw_medium_def bw_medium_default(void) {
   d.friction = 0.2;
   d.rft_zeta = BW_RFT_ZETA_PAPER;
   d.rft_weights = BW_RFT_SUPERPOSE;
+  d.rft_coeffs = bw_rft_coeffs_li2013();
   d.rft_alpha_y = BW_RFT_ALPHA_Y_LI;
   d.rft_smooth_rad = 0.0;
   d.slip_eps_m_s = 1e-9;
@@ -74,6 +75,16 @@ bw_status bw_medium_def_check(const bw_medium_def *d, char *err, size_t errlen) 
   if ((st = check_nonneg("medium.friction", d->friction, err, errlen))) return st;
   if ((st = check_positive("medium.rft_zeta", d->rft_zeta, err, errlen))) return st;
   if ((st = check_nonneg("medium.rft_alpha_y", d->rft_alpha_y, err, errlen))) return st;
+  {
+    const bw_rft_coeffs *c = &d->rft_coeffs;
+    const double cf[9] = {c->a00, c->a10, c->b11, c->b01, c->bm11, c->c11, c->c01, c->cm11, c->d10};
+    static const char *const name[9] = {"a00", "a10", "b11", "b01", "bm11",
+                                        "c11", "c01", "cm11", "d10"};
+    for (int k = 0; k < 9; ++k)
+      if (!isfinite(cf[k]))
+        return bw_errorf(BW_EINPUT, err, errlen,
+                         "medium.rft_coefficients: %s = %g: must be finite", name[k], cf[k]);
+  }
   if (d->rft_weights != BW_RFT_SUPERPOSE && d->rft_weights != BW_RFT_FITTED)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "medium.rft_weights = %d: must be superpose or fitted",

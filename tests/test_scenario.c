@@ -331,8 +331,46 @@ static void test_reading_keys(void **state) {
                "expected one of as_printed|softening");
 }
 
+/* medium.rft_coefficients: a plate table's fitted coefficients reach the
+ * medium; a bad table is the key's error */
+static void test_rft_coefficients_key(void **state) {
+  (void)state;
+  char table[256], err[512], set[400];
+  snprintf(table, sizeof table, "test_scenario_%ld_rft.csv", (long)getpid());
+  bw_rft_table t = {0};
+  const bw_rft_coeffs li = bw_rft_coeffs_li2013();
+  for (int i = -6; i <= 6; ++i)
+    for (int j = -6; j <= 6; ++j) {
+      double b = 15.0 * i * BW_DEG, g = 15.0 * j * BW_DEG;
+      assert_int_equal(bw_rft_table_add(&t, b, g, 0.03, 0.5 * bw_rft_coeffs_alpha_x(&li, b, g),
+                                        3.0 * bw_rft_coeffs_alpha_z(&li, b, g), 0, 0, err,
+                                        sizeof err),
+                       BW_OK);
+    }
+  assert_int_equal(bw_rft_table_write(table, &t, "test", err, sizeof err), BW_OK);
+  bw_rft_table_free(&t);
+  bw_spec s;
+  bw_spec_default(&s);
+  bw_medium m;
+  assert_int_equal(bw_spec_medium(&s, &m, err, sizeof err), BW_OK);
+  assert_true(m.def.rft_coeffs.b01 == li.b01); /* the default: Li's */
+  snprintf(set, sizeof set, "medium.rft_coefficients=%s", table);
+  assert_int_equal(bw_scenario_set(&s, set, err, sizeof err), BW_OK);
+  assert_int_equal(bw_spec_medium(&s, &m, err, sizeof err), BW_OK);
+  assert_true(fabs(m.def.rft_coeffs.b01 - 3.0 * li.b01) < 1e-12);
+  assert_true(fabs(m.def.rft_coeffs.c01 - 0.5 * li.c01) < 1e-12);
+  FILE *fp = fopen(table, "w");
+  fprintf(fp, "nonsense\n");
+  fclose(fp);
+  assert_int_equal(bw_spec_medium(&s, &m, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "medium.rft_coefficients"));
+  assert_non_null(strstr(err, "expected the header row"));
+  unlink(table);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_rft_coefficients_key),
       cmocka_unit_test(test_defaults_are_table_ii), cmocka_unit_test(test_every_default_parses),
       cmocka_unit_test(test_values_and_units),      cmocka_unit_test(test_bad_values),
       cmocka_unit_test(test_unknown_keys_suggest),  cmocka_unit_test(test_file_level_errors),

@@ -121,6 +121,10 @@ static const bw_key keys[] = {
       "cylinder equals the paper's friction drag; see docs/medium.md)"),
     K(medium, rft_weights, BW_KEY_ENUM, "", "superpose", NONE, "superpose|fitted",
       "3D RFT: plain superposition of velocity parts, or Treers et al.'s fitted weights"),
+    K(medium, rft_coefficients, BW_KEY_STRING, "", "li2013", NONE, NULL,
+      "RFT alpha_x, alpha_z: li2013 (Li, Zhang & Goldman 2013's generic fit) or a plate table "
+      "file (CSV as burrow's RFT coefficient tables; Li's Fourier form fitted to its rows; "
+      "docs/medium.md)"),
     K(medium, rft_alpha_y, BW_KEY_REAL, "N/cm^3", "0.136", NONNEG, NULL,
       "3D RFT tangential coefficient alpha_y (0.136 = alpha_x(0,0) of Li's fit; Treers' code: 0.2035)"),
     K(medium, rft_smooth_deg, BW_KEY_REAL, "deg", "0", R(0.0, 90.0, 0, 1), NULL,

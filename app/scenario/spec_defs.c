@@ -165,6 +165,19 @@ bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errle
   d.rft_weights = s->medium.rft_weights ? BW_RFT_FITTED : BW_RFT_SUPERPOSE;
   d.rft_smooth_rad = s->medium.rft_smooth_deg * BW_DEG;
   d.rft_alpha_y = s->medium.rft_alpha_y;
+  /* alpha_x, alpha_z: Li's, or fitted to a plate table */
+  if (strcmp(s->medium.rft_coefficients, "li2013") != 0) {
+    if (!s->medium.rft_coefficients[0])
+      return bw_spec_key_error(s, "medium", "rft_coefficients", err, errlen,
+                               "expected li2013 or a coefficient table file");
+    bw_rft_table t;
+    char msg[512];
+    st = bw_rft_table_read(s->medium.rft_coefficients, &t, msg, sizeof msg);
+    if (st == BW_OK) st = bw_rft_coeffs_fit(&t, &d.rft_coeffs, NULL, NULL, msg, sizeof msg);
+    bw_rft_table_free(&t);
+    if (st != BW_OK)
+      return bw_spec_key_error(s, "medium", "rft_coefficients", err, errlen, "%s", msg);
+  }
   d.disturbed_factor = s->medium.disturbed_factor;
   /* layers: "top_depth:density:gamma:friction:zeta, ..." */
   const char *p = s->medium.layers;

@@ -65,6 +65,62 @@ typedef struct {
  * = 0.136 N/cm^3 (Treers, Cao & Stuart's public code uses 0.2035) */
 #define BW_RFT_ALPHA_Y_LI (-0.124 + 0.253 + 0.007)
 
+/* The RFT coefficient functions as Li, Zhang & Goldman's (Science 2013)
+ * first-order Fourier series, N/cm^3 at ζ = 1 (β the plate's attack angle, γ
+ * the direction of motion in the vertical plane, γ > 0 downward):
+ *   α_z = a00 + a10 cos 2β + b11 sin(2β+γ) + b01 sin γ + bm11 sin(-2β+γ)
+ *   α_x = c11 cos(2β+γ) + c01 cos γ + cm11 cos(-2β+γ) + d10 sin 2β
+ * Li's generic values (bw_rft_coeffs_li2013) are the default; a medium
+ * measured by plates (a DEM bed: burrow dem-plates) gives its own through a
+ * coefficient table (bw_rft_table, fitted by bw_rft_coeffs_fit). */
+typedef struct {
+  double a00, a10, b11, b01, bm11; /* α_z, N/cm^3 */
+  double c11, c01, cm11, d10;      /* α_x, N/cm^3 */
+} bw_rft_coeffs;
+
+/* Li et al. 2013's generic coefficients (the C-11 term a cosine) */
+bw_rft_coeffs bw_rft_coeffs_li2013(void);
+/* α_z and α_x of a coefficient set, N/cm^3 at ζ = 1 */
+double bw_rft_coeffs_alpha_z(const bw_rft_coeffs *c, double beta_rad, double gamma_rad);
+double bw_rft_coeffs_alpha_x(const bw_rft_coeffs *c, double beta_rad, double gamma_rad);
+
+/* a table of measured stresses per unit depth: n rows of a plate at attack
+ * angle β and intrusion angle γ at depth d (the rows of one (β, γ) at two
+ * depths check the law's linearity in depth) */
+typedef struct {
+  int n, cap;
+  double *beta_rad, *gamma_rad, *depth_m;  /* (n) */
+  double *alpha_x, *alpha_z;               /* mean stress / depth, N/cm^3 (n) */
+  double *alpha_x_sd, *alpha_z_sd;         /* their spread (sd over beds or samples), N/cm^3;
+                                              0 = not given (n) */
+} bw_rft_table;
+
+/* add a row (grows the table; BW_ENOMEM) */
+bw_status bw_rft_table_add(bw_rft_table *t, double beta_rad, double gamma_rad, double depth_m,
+                           double alpha_x, double alpha_z, double alpha_x_sd, double alpha_z_sd,
+                           char *err, size_t errlen);
+void bw_rft_table_free(bw_rft_table *t); /* NULL-safe; leaves it empty */
+
+/* The table as CSV, atomically: a '#' comment header (what it is, and the
+ * coefficients fitted to it), then the header row
+ *   beta_deg,gamma_deg,depth_m,alpha_x_n_cm3,alpha_z_n_cm3,alpha_x_sd_n_cm3,alpha_z_sd_n_cm3
+ * and one row per entry (17 significant digits: a read gives the same doubles). */
+bw_status bw_rft_table_write(const char *path, const bw_rft_table *t, const char *what, char *err,
+                             size_t errlen);
+/* read what bw_rft_table_write wrote (comments and blank lines skipped, the
+ * header row required); BW_EIO unreadable, BW_EINPUT naming file:line and the
+ * column for a bad row (angles within [-90, 90] deg, depth > 0, finite values,
+ * sd >= 0) */
+bw_status bw_rft_table_read(const char *path, bw_rft_table *t, char *err, size_t errlen);
+
+/* The nine coefficients fitted to a table by linear least squares (GSL's
+ * gsl_multifit_linear; α_x and α_z each in their own basis, rows weighted by
+ * 1/sd^2 where every row has sd > 0, else equally). rms_x, rms_z (may be NULL):
+ * the RMS residuals, N/cm^3. BW_EINPUT with fewer than 5 rows or a basis the
+ * rows do not determine (e.g. every row at one β). */
+bw_status bw_rft_coeffs_fit(const bw_rft_table *t, bw_rft_coeffs *out, double *rms_x,
+                            double *rms_z, char *err, size_t errlen);
+
 typedef struct {
   double gravity_m_s2;    /* g, m/s^2; default 9.81                               */
   double surface_z_m;     /* free surface: the plane z = surface_z_m; default 0   */
@@ -74,6 +130,7 @@ typedef struct {
   double friction;        /* μ, 1; default 0.2 (Table II's μ2)                    */
   double rft_zeta;        /* ζ, 1; default BW_RFT_ZETA_PAPER                      */
   bw_rft_weights rft_weights;    /* default BW_RFT_SUPERPOSE                      */
+  bw_rft_coeffs rft_coeffs; /* α_z, α_x; default bw_rft_coeffs_li2013()           */
   double rft_alpha_y;     /* tangential (out-of-plane) coefficient α_y, N/cm^3 at
                              ζ = 1; default BW_RFT_ALPHA_Y_LI                     */
   double rft_smooth_rad;  /* leading-facet switch ramps over n·v̂ in [0, sin θ];

@@ -105,6 +105,7 @@ typedef struct {
     double surface_z_m;   /* free surface height, m */
     double rft_zeta;      /* RFT scale; NaN = calibrated default */
     int rft_weights;      /* 0 superpose, 1 fitted */
+    char rft_coefficients[BW_STR_MAX]; /* "li2013" or a plate table file */
     double rft_alpha_y;   /* RFT tangential coefficient alpha_y, N/cm^3 */
     double rft_smooth_deg; /* leading-rule smoothing, deg */
     double disturbed_factor; /* stress scale in disturbed soil */
