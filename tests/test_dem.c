@@ -545,9 +545,67 @@ static void test_dem_def(void **state) {
   assert_non_null(strstr(keyed, "--set: dem.seed = 15485861: must be a prime"));
 }
 
+/* The plate cases are in the law's convention: a very thin plate under rft
+ * (zeta = 1, Li's coefficients) gives back alpha(beta, gamma) through
+ * bw_dem_plate_alpha at every angle of a 15 deg grid, the edges' share below
+ * 1e-4. So a DEM run of the same case measures the alpha the law would need.
+ * Edge-on cases (beta = -gamma mod 180 deg: the plate moves in its own plane)
+ * have no leading face: their force is the edges' alone (~0 for this plate),
+ * where Li's fit is not 0 (e.g. alpha_z(-90, -90) = -0.054): left out. */
+static void test_plate_convention(void **state) {
+  (void)state;
+  bw_dem_plate_def pd = bw_dem_plate_default();
+  pd.thickness_m = 1e-7;
+  bw_medium_def md = bw_medium_default();
+  md.law = BW_LAW_RFT;
+  md.rft_zeta = 1.0;
+  md.rft_alpha_y = 0.0;
+  bw_medium med;
+  char err[512];
+  assert_int_equal(bw_medium_init(&med, &md, err, sizeof err), BW_OK);
+  const bw_rft_coeffs li = bw_rft_coeffs_li2013();
+  double worst = 0.0;
+  for (int i = -6; i <= 6; ++i)
+    for (int j = -6; j <= 6; ++j) {
+      if ((i + j) % 12 == 0) continue; /* edge-on */
+      const double b = 15.0 * i * BW_DEG, g = 15.0 * j * BW_DEG, depth = 0.06;
+      bw_mesh mesh;
+      bw_dem_case c;
+      assert_int_equal(bw_dem_plate_case(&pd, b, g, depth, 0.0, &mesh, &c, err, sizeof err), BW_OK);
+      bw_medium_work w;
+      assert_int_equal(bw_medium_work_init(&w, &mesh, err, sizeof err), BW_OK);
+      bw_twist tw = {{c.v_m_s[0], c.v_m_s[1], c.v_m_s[2]}, {0, 0, 0}};
+      bw_medium_result r;
+      assert_int_equal(bw_medium_eval(&med, &mesh, &w, &c.pose, &tw, c.pose.pos_m, NULL, 0, NULL,
+                                      &r, err, sizeof err),
+                       BW_OK);
+      double ax, az;
+      bw_dem_plate_alpha(&pd, depth, r.force_n, &ax, &az);
+      const double ex = fabs(ax - bw_rft_coeffs_alpha_x(&li, b, g));
+      const double ez = fabs(az - bw_rft_coeffs_alpha_z(&li, b, g));
+      worst = fmax(worst, fmax(ex, ez));
+      if (ex > 1e-4 || ez > 1e-4)
+        fail_msg("beta %g gamma %g: alpha_x %g (Li %g), alpha_z %g (Li %g)", b / BW_DEG,
+                 g / BW_DEG, ax, bw_rft_coeffs_alpha_x(&li, b, g), az,
+                 bw_rft_coeffs_alpha_z(&li, b, g));
+      assert_true(fabs(r.force_n[1]) < 1e-9 * (1.0 + fabs(r.force_n[0]) + fabs(r.force_n[2])));
+      bw_medium_work_free(&w);
+      bw_mesh_free(&mesh);
+    }
+  assert_true(worst < 1e-4);
+  /* angles outside the square and a plate above the surface are refused */
+  bw_mesh mesh;
+  bw_dem_case c;
+  assert_int_equal(bw_dem_plate_case(&pd, 1.6, 0.0, 0.05, 0.0, &mesh, &c, err, sizeof err),
+                   BW_EINPUT);
+  assert_non_null(strstr(err, "[-90, 90]"));
+  assert_int_equal(bw_dem_plate_case(&pd, 0.0, 0.0, -0.01, 0.0, &mesh, &c, err, sizeof err),
+                   BW_EINPUT);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_hull_cylinder),  cmocka_unit_test(test_hull_robot),
+      cmocka_unit_test(test_plate_convention), cmocka_unit_test(test_hull_cylinder),  cmocka_unit_test(test_hull_robot),
       cmocka_unit_test(test_nonconvex_rejected), cmocka_unit_test(test_deck_cylinder),
       cmocka_unit_test(test_plan_errors),    cmocka_unit_test(test_dem_def),    cmocka_unit_test(test_read_outputs),
       cmocka_unit_test(test_law_path),       cmocka_unit_test(test_rft_alpha_y),

@@ -7,6 +7,7 @@ add_library(burrow_app_cli STATIC
   sweep_cmd.c
   dem_cmd.c
   dem_fit.c
+  dem_plates_cmd.c
   validate.c)
 target_include_directories(burrow_app_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_app_cli

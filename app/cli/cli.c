@@ -291,6 +291,21 @@ static const bw_cli_command commands[] = {
      "  case's dem.json as <case>.json, the report (dem.md, or --report) and the best\n"
      "  law as a scenario fragment (dem_5mm.ini, or --fragment).\n",
      "cases report fragment", "", 0, BW_OPT_OUT | BW_OPT_PROGRESS, bw_cmd_dem_fit},
+    {"dem-plates", "dem-plates [SCENARIO.ini]: RFT coefficients measured by plates in the DEM bed",
+     "usage: burrow dem-plates [SCENARIO.ini] [--step-deg D] [--depths D1,D2] [--out DIR]\n"
+     "                         [--ranks N] [--deck-only] [--set section.key=value]... [--quiet]\n"
+     "       burrow dem-plates --fit FILE.csv\n"
+     "  Li et al.'s method in the bed of burrow dem (the [dem] keys): a 50 x 50 x 5 mm\n"
+     "  plate at attack angle beta and intrusion angle gamma (both over (-90, 90] every\n"
+     "  D deg, default 15) at each depth (m, default 0.04,0.07), one LIGGGHTS case each\n"
+     "  in DIR/<case>/ (default out/dem-plates); the steady force over the window gives\n"
+     "  alpha_x, alpha_z per unit depth (docs/medium.md). Writes DIR/plates.csv, the\n"
+     "  table medium.rft_coefficients reads, and prints Li's form fitted to it. Cases\n"
+     "  with a forces.txt are read, not rerun.\n"
+     "  --deck-only     write the decks and stop (run them elsewhere, then again)\n"
+     "  --fit FILE.csv  refit a table written before and print the coefficients\n",
+     "step-deg depths ranks fit", "deck-only", 1, BW_OPT_SCENARIO,
+     bw_cmd_dem_plates},
     {"steer", "steer [SCENARIO.ini]: the 3D turn vector over the bevel's roll (polar plot)",
      "usage: burrow steer [SCENARIO.ini] [--step-deg D] [--set section.key=value]... [--out DIR]\n"
      "  The quasi-static steering balance of the co-simulation (medium.law = rft, the\n"

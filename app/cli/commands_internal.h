@@ -14,6 +14,7 @@ int bw_cmd_readings(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_dem(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o);
+int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o);
 
 #endif

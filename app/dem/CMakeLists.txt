@@ -5,7 +5,8 @@ add_library(burrow_app_dem STATIC
   dem_def.c
   dem_deck.c
   dem_parse.c
-  dem_run.c)
+  dem_run.c
+  dem_plates.c)
 target_include_directories(burrow_app_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(burrow_app_dem PUBLIC burrow_cosim PkgConfig::CJSON
                       PRIVATE burrow_app_output PkgConfig::QHULL burrow_flags m)

@@ -116,6 +116,37 @@ bw_status bw_dem_plan_make(const bw_dem_def *d, const bw_dem_case *c, bw_dem_pla
 bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *d, const bw_dem_case *c,
                             const bw_dem_plan *p, char *err, size_t errlen);
 
+/* ---- plates: RFT coefficients measured by Li et al.'s method ----
+ * A thin rigid plate at attack angle beta (the plate's line against the
+ * horizontal, in the vertical plane of the motion) moved at intrusion angle
+ * gamma (the velocity against the horizontal, gamma > 0 downward), its
+ * horizontal motion along world +x: the steady force over depth and face
+ * area is alpha(beta, gamma) in burrow's rft convention (media.h):
+ *   alpha_x = -F_x / (1e6 d A),  alpha_z = F_z / (1e6 d A)   (N/cm^3)
+ * with d the depth of the plate's centre and A the area of one face. */
+typedef struct {
+  double length_m;    /* along the motion's vertical plane (default 0.05: ten 5 mm beads) */
+  double width_m;     /* across it (default 0.05) */
+  double thickness_m; /* default 0.005 (one bead diameter: beads cannot pass it) */
+  double speed_m_s;   /* default 0.02, as burrow dem's reference cases */
+} bw_dem_plate_def;
+
+bw_dem_plate_def bw_dem_plate_default(void);
+
+/* the closed box mesh of the plate (body frame: centred, faces normal to
+ * body z), and the case: the plate's centre depth_m below surface_z_m, the
+ * body rotated by pitch = -beta (its face normal (sin beta, 0, -cos beta)),
+ * moving at speed_m_s along (cos gamma, 0, -sin gamma). BW_EINPUT for angles
+ * outside [-pi/2, pi/2], a non-positive size or depth. mesh: free with
+ * bw_mesh_free; c->mesh points at it. */
+bw_status bw_dem_plate_case(const bw_dem_plate_def *p, double beta_rad, double gamma_rad,
+                                   double depth_m, double surface_z_m, bw_mesh *mesh,
+                                   bw_dem_case *c, char *err, size_t errlen);
+
+/* the stresses per unit depth of a force on the plate at depth_m (above) */
+void bw_dem_plate_alpha(const bw_dem_plate_def *p, double depth_m, const double f_n[3],
+                               double *alpha_x, double *alpha_z);
+
 /* ---- what LIGGGHTS wrote ---- */
 
 typedef struct {

@@ -1,0 +1,210 @@
+/* app/cli/dem_plates_cmd.c — burrow dem-plates: RFT coefficients measured in
+ * the DEM bed by Li et al.'s method. One burrow dem case per plate (attack
+ * angle beta, intrusion angle gamma, depth) over a grid of (-90, 90]^2; the
+ * steady force over the window gives alpha_x, alpha_z per unit depth
+ * (bw_dem_plate_alpha), written as a coefficient table (media.h) that
+ * medium.rft_coefficients reads, with Li's Fourier form fitted to it. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "commands_internal.h"
+#include "dem.h"
+#include "dem_internal.h"
+#include "output.h"
+
+static int fail(bw_status st, const char *err) {
+  fprintf(stderr, "burrow dem-plates: %s\n", err);
+  return st == BW_EINPUT ? 2 : st == BW_EINTERRUPTED ? 130 : 3;
+}
+
+/* the table's coefficients fitted and printed */
+static int print_fit(const bw_rft_table *t, const char *what) {
+  bw_rft_coeffs c;
+  double rx, rz;
+  char err[512];
+  bw_status st = bw_rft_coeffs_fit(t, &c, &rx, &rz, err, sizeof err);
+  if (st != BW_OK) return fail(st, err);
+  const bw_rft_coeffs li = bw_rft_coeffs_li2013();
+  printf("%s: %d plate rows; Li et al.'s form fitted (N/cm^3 at zeta = 1; Li 2013 beside):\n", what,
+         t->n);
+  printf("  alpha_z: a00 %8.4f (%6.3f)  a10 %8.4f (%6.3f)  b11 %8.4f (%6.3f)  b01 %8.4f (%6.3f)  "
+         "bm11 %8.4f (%6.3f)   rms %.3g\n",
+         c.a00, li.a00, c.a10, li.a10, c.b11, li.b11, c.b01, li.b01, c.bm11, li.bm11, rz);
+  printf("  alpha_x: c11 %8.4f (%6.3f)  c01 %8.4f (%6.3f)  cm11 %8.4f (%6.3f)  d10 %8.4f (%6.3f)   "
+         "rms %.3g\n",
+         c.c11, li.c11, c.c01, li.c01, c.cm11, li.cm11, c.d10, li.d10, rx);
+  return 0;
+}
+
+/* "d1,d2,..." depths, m, > 0 */
+static int parse_depths(const char *v, double *d, int cap, int *n) {
+  *n = 0;
+  const char *p = v;
+  while (*p) {
+    char *end;
+    double x = strtod(p, &end);
+    if (end == p || !(x > 0) || !isfinite(x) || *n == cap) return 0;
+    d[(*n)++] = x;
+    p = end;
+    if (*p == ',') ++p;
+    else if (*p) return 0;
+  }
+  return *n > 0;
+}
+
+int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
+  (void)cmd;
+  char err[2048];
+  /* --fit FILE: refit a table written before (no LIGGGHTS needed) */
+  const char *fit = bw_cli_named(o, "fit");
+  if (fit) {
+    bw_rft_table t;
+    bw_status st = bw_rft_table_read(fit, &t, err, sizeof err);
+    if (st != BW_OK) return fail(st == BW_EIO ? BW_EINPUT : st, err);
+    int rc = print_fit(&t, fit);
+    bw_rft_table_free(&t);
+    return rc;
+  }
+  bw_spec s;
+  int rc = bw_cli_load_spec(o, &s);
+  if (rc) return rc;
+  double step_deg = 15.0, depth[8] = {0.04, 0.07};
+  int ndepth = 2;
+  const char *v = bw_cli_named(o, "step-deg");
+  if (v) {
+    char *end;
+    step_deg = strtod(v, &end);
+    if (end == v || *end || !(step_deg >= 5.0 && step_deg <= 90.0) ||
+        fabs(90.0 / step_deg - floor(90.0 / step_deg + 0.5)) > 1e-9) {
+      fprintf(stderr, "burrow dem-plates: --step-deg %s: expected a divisor of 90 in [5, 90]\n", v);
+      return 2;
+    }
+  }
+  if ((v = bw_cli_named(o, "depths")) && !parse_depths(v, depth, 8, &ndepth)) {
+    fprintf(stderr, "burrow dem-plates: --depths %s: expected up to 8 depths > 0, m, comma separated\n",
+            v);
+    return 2;
+  }
+  int ranks = 1;
+  if ((v = bw_cli_named(o, "ranks"))) {
+    char *end;
+    long n = strtol(v, &end, 10);
+    if (end == v || *end || n < 1 || n > 4096) {
+      fprintf(stderr, "burrow dem-plates: --ranks %s: expected an integer in [1, 4096]\n", v);
+      return 2;
+    }
+    ranks = (int)n;
+  }
+  const int deck_only = bw_cli_switch(cmd, o, "deck-only");
+  char exe[1024];
+  if (!deck_only && !bw_dem_liggghts(exe, sizeof exe)) {
+    fprintf(stderr, "burrow dem-plates: LIGGGHTS is not installed (no liggghts on PATH): install it "
+                    "with scripts/install-deps --dem, or write the decks only with --deck-only\n");
+    return 2;
+  }
+  char dir[1024];
+  snprintf(dir, sizeof dir, "%s", o->out ? o->out : "out/dem-plates");
+  bw_status st = bw_mkdirs(dir, err, sizeof err);
+  if (st != BW_OK) return fail(st, err);
+  bw_dem_def dd;
+  bw_cli_dem_def(&s, &dd);
+  const bw_dem_plate_def pd = bw_dem_plate_default();
+  const int nang = (int)lround(180.0 / step_deg); /* (-90, 90] */
+  const int ncase = nang * nang * ndepth;
+  if (!o->quiet)
+    printf("dem-plates: %d cases (beta, gamma in (-90, 90] deg every %g deg, %d depths), plate %g x %g x "
+           "%g m at %g m/s\n",
+           ncase, step_deg, ndepth, pd.length_m, pd.width_m, pd.thickness_m, pd.speed_m_s);
+  bw_rft_table t = {0};
+  bw_dem_plan *plan = malloc(sizeof *plan);
+  if (!plan) return fail(BW_ENOMEM, "out of memory");
+  double beads = 0.0, steps = 0.0;
+  int done = 0;
+  bw_cli_graceful = 1;
+  for (int k = 0; k < ndepth && st == BW_OK; ++k)
+    for (int i = 1; i <= nang && st == BW_OK; ++i)
+      for (int j = 1; j <= nang && st == BW_OK; ++j) {
+        const double bd = -90.0 + i * step_deg, gd = -90.0 + j * step_deg;
+        bw_mesh mesh;
+        bw_dem_case c;
+        char msg[1024] = "", cdir[1200], path[1300];
+        st = bw_dem_plate_case(&pd, bd * BW_DEG, gd * BW_DEG, depth[k], s.medium.surface_z_m, &mesh,
+                               &c, err, sizeof err);
+        if (st != BW_OK) break;
+        st = bw_dem_plan_make(&dd, &c, plan, msg, sizeof msg);
+        if (st != BW_OK) {
+          bw_errorf(st, err, sizeof err, "beta %g, gamma %g deg, depth %g m: %s", bd, gd, depth[k], msg);
+          bw_mesh_free(&mesh);
+          break;
+        }
+        beads += plan->beads_est;
+        steps += plan->beads_est * (double)(2 * plan->settle_steps + plan->drag_steps);
+        snprintf(cdir, sizeof cdir, "%s/b%+03.0f_g%+03.0f_d%03.0fmm", dir, bd, gd, 1e3 * depth[k]);
+        st = bw_mkdirs(cdir, err, sizeof err);
+        if (st == BW_OK) st = bw_dem_write_deck(cdir, &dd, &c, plan, err, sizeof err);
+        /* a case folder with its forces is taken as run (delete it to rerun) */
+        bw_path_join(path, sizeof path, cdir, "forces.txt");
+        struct stat sb;
+        const int have = stat(path, &sb) == 0 && sb.st_size > 0;
+        if (st == BW_OK && !deck_only && !have) {
+          double wall = 0.0;
+          st = bw_dem_run(cdir, plan, ranks, o->progress, &bw_cli_stop, &wall, err, sizeof err);
+          if (st == BW_OK && !o->quiet)
+            printf("  beta %+4.0f gamma %+4.0f depth %.3g m: %.0f s\n", bd, gd, depth[k], wall);
+        }
+        if (st == BW_OK && (!deck_only || have)) {
+          bw_dem_series se;
+          st = bw_dem_read_forces(path, dd.dt_s, plan->speed_m_s, &se, err, sizeof err);
+          if (st == BW_OK) {
+            double fx, fz, sx, sz;
+            int nx, nz;
+            bw_dem_window_stats(&se, se.f, 0, dd.steady_from_m, dd.travel_m, &fx, &sx, &nx);
+            bw_dem_window_stats(&se, se.f, 2, dd.steady_from_m, dd.travel_m, &fz, &sz, &nz);
+            const double f[3] = {fx, 0.0, fz}, fsd[3] = {sx, 0.0, sz};
+            double ax, az, axs, azs;
+            bw_dem_plate_alpha(&pd, depth[k], f, &ax, &az);
+            bw_dem_plate_alpha(&pd, depth[k], fsd, &axs, &azs);
+            st = bw_rft_table_add(&t, bd * BW_DEG, gd * BW_DEG, depth[k], ax, az, fabs(axs),
+                                  fabs(azs), err, sizeof err);
+            ++done;
+            bw_dem_series_free(&se);
+          }
+        }
+        bw_mesh_free(&mesh);
+      }
+  free(plan);
+  if (st != BW_OK) {
+    bw_rft_table_free(&t);
+    return fail(st, err);
+  }
+  if (!o->quiet)
+    printf("dem-plates: ~%.0f beads per case on average, %.3g particle-steps in all (about %.0f s on 2 "
+           "ranks at 1e-7 s per particle-step)\n",
+           beads / ncase, steps, 1e-7 * steps);
+  if (deck_only && done < ncase) {
+    if (!o->quiet)
+      printf("decks: %s/<case>/{deck.in, body.stl}: run each with liggghts -in deck.in in its folder, "
+             "then burrow dem-plates again without --deck-only (cases with forces.txt are read, not "
+             "rerun)\n",
+             dir);
+    bw_rft_table_free(&t);
+    return 0;
+  }
+  char path[1200], what[512];
+  bw_path_join(path, sizeof path, dir, "plates.csv");
+  snprintf(what, sizeof what,
+           "burrow dem-plates: plate %g x %g x %g m at %g m/s, beads of radii %g/%g/%g m, window "
+           "[%g, %g] m of travel; sd: over the window's samples",
+           pd.length_m, pd.width_m, pd.thickness_m, pd.speed_m_s, dd.radius_m[0], dd.radius_m[1],
+           dd.radius_m[2], dd.steady_from_m, dd.travel_m);
+  st = bw_rft_table_write(path, &t, what, err, sizeof err);
+  if (st == BW_OK) rc = print_fit(&t, path);
+  bw_rft_table_free(&t);
+  if (st != BW_OK) return fail(st, err);
+  if (!o->quiet) printf("results: %s (medium.rft_coefficients = %s)\n", path, path);
+  return rc;
+}
