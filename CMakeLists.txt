@@ -99,8 +99,38 @@ endif()
 find_program(BW_MPIEXEC NAMES mpirun mpiexec)
 message(STATUS "burrow: MPI sweeps ${BURROW_MPI}")
 
+# the Python package: on by default when an interpreter with cffi and numpy
+# (Debian's python3-cffi, python3-numpy) and Python's headers are found.
+# Debian's /usr/bin/python3 first: the python3 first on PATH may be another
+# interpreter without these packages.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+set(bw_python_found OFF)
+if(Python3_Interpreter_FOUND AND Python3_Development.Module_FOUND)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import cffi, numpy"
+                  RESULT_VARIABLE bw_rc OUTPUT_QUIET ERROR_QUIET)
+  if(bw_rc EQUAL 0)
+    set(bw_python_found ON)
+  endif()
+endif()
+option(BURROW_PYTHON "The Python package burrow (cffi over libburrow.so, numpy)" ${bw_python_found})
+if(BURROW_PYTHON AND NOT bw_python_found)
+  message(FATAL_ERROR "Python with cffi and numpy not found (${Python3_EXECUTABLE}): install the Debian "
+                      "packages python3-cffi python3-numpy python3-dev (scripts/install-deps), or "
+                      "configure with -DBURROW_PYTHON=OFF")
+endif()
+if(BURROW_PYTHON AND NOT BURROW_SHARED)
+  message(FATAL_ERROR "BURROW_PYTHON needs BURROW_SHARED=ON (the package binds libburrow.so)")
+endif()
 # the interpreter the tests' helper scripts run with
-find_program(BW_PYTHON_FOR_TOOLS NAMES python3)
+if(Python3_Interpreter_FOUND)
+  set(BW_PYTHON_FOR_TOOLS ${Python3_EXECUTABLE})
+else()
+  set(BW_PYTHON_FOR_TOOLS python3)
+endif()
+message(STATUS "burrow: Python package ${BURROW_PYTHON} (${Python3_EXECUTABLE})")
 
 # the libraries' code is position-independent so libburrow.so can be made of
 # it (cmake/library.cmake also compiles them with hidden visibility)
@@ -119,6 +149,9 @@ add_subdirectory(cosim)
 add_subdirectory(app)
 # libburrow.so, the headers, install, CMake and pkg-config packages
 include(cmake/library.cmake)
+if(BURROW_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PROJECT_IS_TOP_LEVEL)
   enable_testing()

@@ -33,3 +33,11 @@ if(BURROW_MPI AND BW_MPIEXEC)
                              BW_BURROW="$<TARGET_FILE:burrow>" BW_MPIEXEC="${BW_MPIEXEC}")
   add_dependencies(bench_sweep_mpi burrow)
 endif()
+# Python's step(n) against C (a Python program; its wrapper runs it on the
+# build tree's package)
+if(BURROW_PYTHON)
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/bench_python
+       CONTENT "#!/bin/sh\nPYTHONPATH=${PROJECT_BINARY_DIR}/python BW_SOURCE_DIR=${PROJECT_SOURCE_DIR} exec ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_python.py \"$@\"\n"
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+  set_property(GLOBAL APPEND PROPERTY BW_BENCHES bench_python)
+endif()

@@ -62,6 +62,9 @@ typedef struct {
 void bw_traj_free(bw_traj *t);
 typedef struct { double t0_s, t1_s; double psi_deg; double radius_m; double phi0_deg;
                  double rms_m; int npoints; ...; } bw_segment;
+typedef struct { long count; double first_t_s; char first[...]; ...; } bw_warning_stat;
+typedef enum { BW_WARN_COUNT, ... } bw_warning;
+const char *bw_warning_name(bw_warning w);
 typedef struct {
   const char *model;
   double duration_s; double net_displacement_m; double mean_axial_speed_m_s;
@@ -71,6 +74,7 @@ typedef struct {
   int nseg; bw_segment seg[...];
   double thrust_mean_velocity_m_s; const char *drag_source; double drag_fwd_n, drag_back_n;
   const char *weight_mode; const char *axial_mode;
+  bw_warning_stat warning[...];
   ...;
 } bw_run_summary;
 
@@ -118,9 +122,7 @@ bw_status bw_thrust_run(const bw_thrust_def *d, const bw_thrust_run_opts *o,
 const char *bw_thrust_state_name(bw_thrust_state s);
 
 /* the co-simulation */
-typedef struct { ...; } bw_cosim_def;
-typedef struct bw_cosim bw_cosim;
-void bw_cosim_free(bw_cosim *c);
+typedef struct { double duration_s; double sample_hz; ...; } bw_cosim_def;
 typedef struct bw_cosim_model bw_cosim_model;
 typedef struct bw_cosim_data bw_cosim_data;
 typedef struct {
@@ -133,28 +135,35 @@ bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, cha
                                size_t errlen);
 void bw_cosim_data_free(bw_cosim_data *d);
 bw_status bw_cosim_reset(const bw_cosim_model *m, bw_cosim_data *d, char *err, size_t errlen);
-void bw_cosim_set_hooks(bw_cosim_data *d, const bw_cosim_hooks *h);
+void bw_cosim_set_hooks(bw_cosim_data *d, const bw_cosim_hooks *hooks);
 bw_status bw_cosim_step(const bw_cosim_model *m, bw_cosim_data *d, long nsteps, char *err,
                         size_t errlen);
-int bw_cosim_done(const bw_cosim_data *d);
+typedef enum { BW_COSIM_RUNNING, BW_COSIM_FINISHED, BW_COSIM_STOPPED, BW_COSIM_FAILED, ... }
+  bw_cosim_run_state;
+bw_cosim_run_state bw_cosim_done(const bw_cosim_data *d);
 const bw_traj *bw_cosim_traj(const bw_cosim_data *d);
-bw_status bw_cosim_finish(const bw_cosim_model *m, bw_cosim_data *d, bw_run_summary *sum,
-                          char *err, size_t errlen);
+bw_status bw_cosim_summary(const bw_cosim_model *m, bw_cosim_data *d, bw_run_summary *sum,
+                           char *err, size_t errlen);
+typedef enum { BW_ROBOT_STICK_STICK, BW_ROBOT_SLIP_STICK, BW_ROBOT_STICK_SLIP,
+               BW_ROBOT_SLIP_SLIP, ... } bw_robot_state_code;
 typedef struct {
-  double t_s; long step;
-  bw_pose pose[3]; bw_twist twist[3]; double quat[3][4];
+  double t_s; long step; bw_cosim_run_state run;
+  bw_pose pose[3]; double quat[3][4]; bw_twist twist[3]; double rpy_rad[3];
   double tip_roll_rad, tip_roll_target_rad;
-  int stick_code;
-  double rel_m, v_axial_m_s, solenoid_n;
-  double medium_force_n[2][3], medium_moment_nm[2][3];
-  int done;
+  bw_robot_state_code stick;
+  double rel_m, v_axial_m_s, solenoid_n; int solenoid_on; double slid_m, net_m;
+  double medium_force_n[2][3], medium_moment_nm[2][3]; double ref_m[3];
+  double stick_force_n[3], stick_moment_nm[3];
   ...;
 } bw_cosim_state;
 bw_status bw_cosim_get_state(const bw_cosim_model *m, const bw_cosim_data *d,
-                             bw_cosim_state *out);
-bw_status bw_cosim_set_roll(const bw_cosim_model *m, bw_cosim_data *d, double psi_rad);
-bw_status bw_cosim_set_spin(const bw_cosim_model *m, bw_cosim_data *d, double rate_rad_s);
-bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *d, int on, double volts);
+                             bw_cosim_state *out, char *err, size_t errlen);
+bw_status bw_cosim_set_roll(const bw_cosim_model *m, bw_cosim_data *d, double psi_rad,
+                            double at_s, char *err, size_t errlen);
+bw_status bw_cosim_set_spin(const bw_cosim_model *m, bw_cosim_data *d, double rate_rad_s,
+                            char *err, size_t errlen);
+bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *d, int on, double volts,
+                                char *err, size_t errlen);
 
 /* a scenario as a library object (case.h) */
 typedef struct bw_case bw_case;
@@ -167,7 +176,7 @@ bw_status bw_case_get(const bw_case *c, const char *key, char *buf, size_t len, 
                       size_t errlen);
 int bw_case_is_cosim(const bw_case *c);
 bw_status bw_case_cosim_def(bw_case *c, const bw_cosim_def **out, char *err, size_t errlen);
-bw_status bw_case_cosim_model(bw_case *c, bw_cosim_model **out, char *err, size_t errlen);
+bw_status bw_case_cosim_model(const bw_case *c, bw_cosim_model **out, char *err, size_t errlen);
 bw_status bw_case_reduced_def(bw_case *c, const bw_reduced_def **out, char *err, size_t errlen);
 bw_status bw_case_thrust_def(const bw_case *c, bw_thrust_def *out, const char **drag_source,
                              char *err, size_t errlen);

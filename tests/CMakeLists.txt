@@ -118,3 +118,33 @@ if(BURROW_SHARED)
                        FIXTURES_REQUIRED installed
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;BW_PYTHON=${BW_PYTHON_FOR_TOOLS}")
 endif()
+
+# the Python package (pytest): from the build tree against the command line,
+# and imported from the installed tree. A sanitized libburrow.so needs the
+# sanitizer runtimes loaded first into the interpreter (LD_PRELOAD), and
+# Python's own allocations at exit are not burrow's leaks.
+if(BURROW_PYTHON)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE bw_rc
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(NOT bw_rc EQUAL 0)
+    message(FATAL_ERROR "pytest not found for ${Python3_EXECUTABLE}: install the Debian package "
+                        "python3-pytest (scripts/install-deps), or configure with -DBURROW_PYTHON=OFF")
+  endif()
+  set(bw_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1"
+      "BW_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      "BW_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  if(BURROW_SANITIZE)
+    execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE bw_asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libubsan.so
+                    OUTPUT_VARIABLE bw_ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND bw_py_env "LD_PRELOAD=${bw_asan}:${bw_ubsan}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python PROPERTIES ENVIRONMENT "${bw_py_env}" TIMEOUT 900)
+  add_test(NAME install_python COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh python
+           ${PROJECT_SOURCE_DIR} ${BW_TEST_PREFIX} ${Python3_EXECUTABLE} ${BURROW_PYTHON_INSTALL_DIR})
+  list(REMOVE_AT bw_py_env 0)  # not the build tree: the installed package
+  set_tests_properties(install_python PROPERTIES FIXTURES_REQUIRED installed ENVIRONMENT "${bw_py_env}")
+endif()

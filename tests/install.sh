@@ -4,6 +4,7 @@
 #   install.sh pkgconfig SRC PREFIX CC SAN   build examples/run_scenario.c through
 #                                            pkg-config (burrow.pc) and run it
 #   install.sh cmake SRC PREFIX CC SAN       the same through find_package(burrow)
+#   install.sh python SRC PREFIX PY PYDIR   import the installed Python package and run it
 #   install.sh headers SRC PREFIX CC CXX SAN every installed header alone in C11 and C++17,
 #                                            every module header installed, BW_API on every
 #                                            declaration, the library's exports exactly those
@@ -109,6 +110,28 @@ headers)
   py=${BW_PYTHON:-python3}
   "$py" "$src/scripts/bw-api" missing "$inc"/*.h || bad "declarations without BW_API"
   "$py" "$src/scripts/bw-api" exports "$prefix/lib/libburrow.so" "$inc"/*.h || bad "libburrow.so's exports"
+  ;;
+python)
+  src=$1 prefix=$2 py=$3 pydir=$4
+  work=$prefix/../python
+  rm -rf "$work" && mkdir -p "$work"
+  # the installed package alone: no build tree on the path, run from elsewhere
+  (cd "$work" && PYTHONPATH=$prefix/$pydir "$py" - "$src" "$prefix" > "$work/out.txt" 2>&1) <<'PY' ||
+import os, sys
+import burrow
+src, prefix = sys.argv[1], sys.argv[2]
+assert os.path.realpath(burrow.__file__).startswith(os.path.realpath(prefix)), burrow.__file__
+v = open(os.path.join(prefix, "include", "burrow", "version.h")).read()
+assert f'#define BW_VERSION "{burrow.version()}"' in v, burrow.version()
+assert burrow.__version__ == burrow.version()
+scn = burrow.load_scenario(os.path.join(src, "scenarios", "s_curve.ini"),
+                           {"sim.duration_s": 1, "cosim.mesh_edge_m": 0.008})
+sim = burrow.Cosim(scn)
+sim.step(100)
+traj = sim.run()
+print(len(traj["t_s"]), traj["x_m"][-1], burrow.thrust().summary["mean_velocity_m_s"])
+PY
+    bad "the installed Python package: $(tail -n 20 "$work/out.txt")"
   ;;
 *)
   echo "install.sh: unknown mode '$mode'" >&2

@@ -101,6 +101,12 @@ bw_status bw_case_cosim_create(const bw_case *c, bw_cosim **out, char *err, size
   return bw_spec_cosim_create(&c->spec, out, err, errlen);
 }
 
+bw_status bw_case_cosim_model(const bw_case *c, bw_cosim_model **out, char *err, size_t errlen) {
+  if (out) *out = NULL;
+  if (!c || !out) return bw_errorf(BW_EINPUT, err, errlen, "bw_case_cosim_model: NULL argument");
+  return bw_spec_cosim_model(&c->spec, out, err, errlen);
+}
+
 bw_status bw_case_reduced_def(bw_case *c, const bw_reduced_def **out, char *err, size_t errlen) {
   if (!c || !out) return bw_errorf(BW_EINPUT, err, errlen, "bw_case_reduced_def: NULL argument");
   *out = NULL;

@@ -670,6 +670,27 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   return BW_OK;
 }
 
+/* a def part the library refused (st, part, index, its message msg),
+ * reported against the scenario key that set it */
+static bw_status def_part_error(const bw_spec *s, bw_status st, bw_cosim_def_part part, int index,
+                                const char *msg, char *err, size_t errlen) {
+  switch (part) {
+  case BW_COSIM_DEF_ENGINE:
+    return bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
+  case BW_COSIM_DEF_OBSTACLE:
+    return obstacle_error(s, index, msg, err, errlen);
+  case BW_COSIM_DEF_DISTURBED:
+    return bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
+  default:
+    /* the robot's bodies: a mass the engine refuses names its key */
+    if (st == BW_EINPUT && strstr(msg, "body 'inner mass'"))
+      return bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
+    if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
+      return bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
+    return bw_errorf(st, err, errlen, "%s", msg);
+  }
+}
+
 static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, char *err,
                                    size_t errlen) {
   if (out) *out = NULL;
@@ -680,31 +701,31 @@ static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, ch
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
   st = bw_spec_cosim_def(s, x, err, errlen);
   if (st == BW_OK) {
-    bw_cosim_def_part part;
-    int index;
+    bw_cosim_def_part part = BW_COSIM_DEF_NONE;
+    int index = 0;
     char msg[1024] = "";
     st = bw_cosim_create(&x->def, out, &part, &index, msg, sizeof msg);
-    if (st != BW_OK) {
-      switch (part) {
-      case BW_COSIM_DEF_ENGINE:
-        st = bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
-        break;
-      case BW_COSIM_DEF_OBSTACLE:
-        st = obstacle_error(s, index, msg, err, errlen);
-        break;
-      case BW_COSIM_DEF_DISTURBED:
-        st = bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen, "%s", msg);
-        break;
-      default:
-        /* the robot's bodies: a mass the engine refuses names its key */
-        if (st == BW_EINPUT && strstr(msg, "body 'inner mass'"))
-          st = bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
-        else if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
-          st = bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
-        else
-          bw_errorf(st, err, errlen, "%s", msg);
-      }
-    }
+    if (st != BW_OK) st = def_part_error(s, st, part, index, msg, err, errlen);
+  }
+  free(x);
+  return st;
+}
+
+bw_status bw_spec_cosim_model(const bw_spec *s, bw_cosim_model **out, char *err, size_t errlen) {
+  if (out) *out = NULL;
+  if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
+  bw_status st = bw_spec_check_budget(s, 1, err, errlen);
+  if (st != BW_OK) return st;
+  bw_spec_cosim *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  st = bw_spec_cosim_def(s, x, err, errlen);
+  if (st == BW_OK) {
+    bw_cosim_def_part part = BW_COSIM_DEF_NONE;
+    int index = 0;
+    char msg[1024] = "";
+    /* the model copies what the def points to: x may go */
+    st = bw_cosim_model_create(&x->def, out, &part, &index, msg, sizeof msg);
+    if (st != BW_OK) st = def_part_error(s, st, part, index, msg, err, errlen);
   }
   free(x);
   return st;

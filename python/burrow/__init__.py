@@ -310,6 +310,12 @@ def _summary(s):
         "weight_mode": _cstr(s.weight_mode),
         "axial_mode": _cstr(s.axial_mode),
     }
+    d["warnings"] = {
+        _cstr(lib.bw_warning_name(w)): {"count": s.warning[w].count,
+                                          "first_t_s": s.warning[w].first_t_s,
+                                          "first": ffi.string(s.warning[w].first).decode(errors="replace")}
+        for w in range(lib.BW_WARN_COUNT) if s.warning[w].count > 0
+    }
     if s.diverged:
         d["diverged_msg"] = ffi.string(s.diverged_msg).decode(errors="replace")
     if s.stopped:
@@ -340,59 +346,66 @@ _STICK = {0: "stick_stick", 1: "slip_stick", 2: "stick_slip", 3: "slip_slip"}
 _DONE = {0: "running", 1: "completed", 2: "stopped", 3: "failed"}
 
 
-def _rpy_from_quat(q):
-    """roll, pitch, yaw (rad) of R = Rz(yaw) Ry(pitch) Rx(roll), pitch > 0 nose down"""
-    w, x, y, z = q
-    r20 = 2 * (x * z - w * y)
-    r21 = 2 * (y * z + w * x)
-    r22 = 1 - 2 * (x * x + y * y)
-    r10 = 2 * (x * y + w * z)
-    r00 = 1 - 2 * (y * y + z * z)
-    return (math.atan2(r21, r22), math.asin(max(-1.0, min(1.0, -r20))), math.atan2(r10, r00))
+def _vec(field):
+    """a copy of a cffi array field as a numpy array"""
+    return np.frombuffer(ffi.buffer(field), dtype=np.float64).copy()
 
 
 class State:
-    """the co-simulation's state between steps (Cosim.state()); arrays are copies.
+    """the co-simulation's state between steps (Cosim.state()): a copy of the
+    library's, its arrays made on access (numpy copies).
 
     position      the shell origin (the rear face centre), world, m      (3,)
     quaternion    the shell's orientation (w, x, y, z), as trajectory.csv (4,)
     roll_deg      the tip's roll angle psi, deg (not wrapped)
     roll_target_deg  the roll the tip motor is driven to, deg
-    rpy_deg       the shell's roll, pitch (> 0 nose down), yaw from the quaternion, deg
-    velocity, angular_velocity   the shell's twist, world, m/s and rad/s
-    inner_position, tip_position, tip_quaternion   the other bodies
-    time, step, s_rel_m, v_axial_m_s, solenoid_n, stick_state,
-    medium_force_n, medium_moment_nm   (2, 3): the last medium wrench on shell and tip"""
+    rpy_deg       the shell's roll, pitch (> 0 nose down), yaw, deg (trajectory.csv's)
+    velocity, angular_velocity   the shell's twist (of its origin), world, m/s and rad/s
+    inner_position, tip_position, tip_quaternion   the other bodies' frames
+    time (s), step (engine steps taken), status ("running", "completed", "stopped", "failed")
+    s_rel_m       the inner mass relative to the shell along the axis, m
+    v_axial_m_s, solenoid_n, solenoid_on, stick_state ("stick_stick", ...)
+    slid_m, net_m the distance slid forward, the integral of the axial velocity, m
+    medium_force_n, medium_moment_nm   (2, 3): the medium's last wrench on shell and tip,
+                  world, moments about ref_m (the reference point on the axis)"""
 
-    __slots__ = ("time", "step", "position", "quaternion", "roll_deg", "roll_target_deg",
-                 "rpy_deg", "velocity", "angular_velocity", "inner_position", "tip_position",
-                 "tip_quaternion", "s_rel_m", "v_axial_m_s", "solenoid_n", "stick_state",
-                 "medium_force_n", "medium_moment_nm", "done")
+    __slots__ = ("_s",)
 
     def __init__(self, s):
-        self.time = s.t_s
-        self.step = s.step
-        self.position = np.array(list(s.pose[0].pos_m))
-        self.quaternion = np.array(list(s.quat[0]))
-        self.roll_deg = s.tip_roll_rad / _DEG
-        self.roll_target_deg = s.tip_roll_target_rad / _DEG
-        self.rpy_deg = np.degrees(_rpy_from_quat(self.quaternion))
-        self.velocity = np.array(list(s.twist[0].v_m_s))
-        self.angular_velocity = np.array(list(s.twist[0].w_rad_s))
-        self.inner_position = np.array(list(s.pose[1].pos_m))
-        self.tip_position = np.array(list(s.pose[2].pos_m))
-        self.tip_quaternion = np.array(list(s.quat[2]))
-        self.s_rel_m = s.rel_m
-        self.v_axial_m_s = s.v_axial_m_s
-        self.solenoid_n = s.solenoid_n
-        self.stick_state = _STICK.get(s.stick_code, str(s.stick_code))
-        self.medium_force_n = np.array([list(s.medium_force_n[i]) for i in range(2)])
-        self.medium_moment_nm = np.array([list(s.medium_moment_nm[i]) for i in range(2)])
-        self.done = _DONE.get(s.done, str(s.done))
+        self._s = s
+
+    time = property(lambda self: self._s.t_s)
+    step = property(lambda self: self._s.step)
+    status = property(lambda self: _DONE.get(int(self._s.run), "failed"))
+    position = property(lambda self: _vec(self._s.pose[0].pos_m))
+    quaternion = property(lambda self: _vec(self._s.quat[0]))
+    rpy_deg = property(lambda self: _vec(self._s.rpy_rad) / _DEG)
+    roll_deg = property(lambda self: self._s.tip_roll_rad / _DEG)
+    roll_target_deg = property(lambda self: self._s.tip_roll_target_rad / _DEG)
+    velocity = property(lambda self: _vec(self._s.twist[0].v_m_s))
+    angular_velocity = property(lambda self: _vec(self._s.twist[0].w_rad_s))
+    inner_position = property(lambda self: _vec(self._s.pose[1].pos_m))
+    tip_position = property(lambda self: _vec(self._s.pose[2].pos_m))
+    tip_quaternion = property(lambda self: _vec(self._s.quat[2]))
+    s_rel_m = property(lambda self: self._s.rel_m)
+    v_axial_m_s = property(lambda self: self._s.v_axial_m_s)
+    solenoid_n = property(lambda self: self._s.solenoid_n)
+    solenoid_on = property(lambda self: bool(self._s.solenoid_on))
+    stick_state = property(lambda self: _STICK.get(int(self._s.stick), str(self._s.stick)))
+    slid_m = property(lambda self: self._s.slid_m)
+    net_m = property(lambda self: self._s.net_m)
+    medium_force_n = property(lambda self: _vec(self._s.medium_force_n).reshape(2, 3))
+    medium_moment_nm = property(lambda self: _vec(self._s.medium_moment_nm).reshape(2, 3))
+    ref_m = property(lambda self: _vec(self._s.ref_m))
 
     def __repr__(self):
         p = ", ".join(f"{v:.6g}" for v in self.position)
         return f"<burrow.State t={self.time:.6g} s position=({p}) m roll={self.roll_deg:.6g} deg>"
+
+
+# calls of fewer engine steps than this are short (milliseconds): Ctrl-C
+# during one is raised by Python as it returns, so they skip the SIGINT catch
+_CATCH_STEPS = 256
 
 
 class Cosim:
@@ -414,11 +427,11 @@ class Cosim:
             self._model = None
             _raise(st, err)
         self._data = dp[0]
+        self._err = _errbuf()
         self._flag = ffi.new("sig_atomic_t *")
         self._hooks = ffi.new("bw_cosim_hooks *")
         self._hooks.stop = self._flag
         lib.bw_cosim_set_hooks(self._data, self._hooks)
-        self._state = ffi.new("bw_cosim_state *")
 
     def close(self):
         """free the run and the model (also done when the object goes)"""
@@ -446,87 +459,110 @@ class Cosim:
     def step(self, n=1):
         """up to n engine steps of sim.dt_s (fewer when the run ends: the
         duration reached, the robot out of the sand, a failure). A divergence
-        raises DivergedError; Ctrl-C stops at the next step and raises
-        KeyboardInterrupt. The run's samples so far stay readable."""
+        raises DivergedError. Ctrl-C stops a call of many steps at the next
+        step and raises KeyboardInterrupt (the run has then ended); a short
+        call (fewer than 256 steps) finishes and KeyboardInterrupt is raised
+        as it returns. The samples so far stay readable either way."""
         self._live()
         n = int(n)
         if n < 1:
             raise InputError("BW_EINPUT", f"step: n = {n}: must be >= 1")
-        err = _errbuf()
-        with _Interruptible(self._flag):
-            st = lib.bw_cosim_step(self._model, self._data, n, err, _ERRLEN)
-        _check(st, err)
+        if n < _CATCH_STEPS:
+            st = lib.bw_cosim_step(self._model, self._data, n, self._err, _ERRLEN)
+        else:
+            with _Interruptible(self._flag):
+                st = lib.bw_cosim_step(self._model, self._data, n, self._err, _ERRLEN)
+        if st != lib.BW_OK:
+            _raise(st, self._err)
 
     def run(self):
         """step to the end; the trajectory (Result, .summary set)"""
         self._live()
-        if not self.done:
-            self.step(2 ** 62)
+        while lib.bw_cosim_done(self._data) == lib.BW_COSIM_RUNNING:
+            self.step(1 << 30)
         return self.trajectory(summary=True)
 
     @property
     def done(self):
         """True once the run has ended (completed, stopped or failed)"""
         self._live()
-        return lib.bw_cosim_done(self._data) != 0
+        return lib.bw_cosim_done(self._data) != lib.BW_COSIM_RUNNING
 
     @property
     def status(self):
         """"running", "completed" (the duration reached), "stopped" (the robot
         left the sand) or "failed" (diverged, interrupted)"""
         self._live()
-        return _DONE.get(lib.bw_cosim_done(self._data), "failed")
+        return _DONE.get(int(lib.bw_cosim_done(self._data)), "failed")
+
+    def _read_state(self):
+        s = ffi.new("bw_cosim_state *")
+        st = lib.bw_cosim_get_state(self._model, self._data, s, self._err, _ERRLEN)
+        if st != lib.BW_OK:
+            _raise(st, self._err)
+        return s
 
     def state(self):
         """the state now (State)"""
         self._live()
-        _check(lib.bw_cosim_get_state(self._model, self._data, self._state), None)
-        return State(self._state)
+        return State(self._read_state())
 
     @property
     def time(self):
         """simulated time, s"""
         self._live()
-        _check(lib.bw_cosim_get_state(self._model, self._data, self._state), None)
-        return self._state.t_s
+        return self._read_state().t_s
 
-    def set_roll_deg(self, deg):
-        """hold the tip's roll target at deg from now on"""
+    def set_roll_deg(self, deg, at_s=None):
+        """hold the tip's roll target at deg (absolute, not wrapped) from the
+        next step on, or from time at_s (s) when given: the motor feeds the
+        target's rate forward over each step from the target at its end, so a
+        roll set with at_s = t acts exactly as a schedule point at t"""
         self._live()
-        _check(lib.bw_cosim_set_roll(self._model, self._data, float(deg) * _DEG), None)
+        err = _errbuf()
+        at = math.nan if at_s is None else float(at_s)
+        _check(lib.bw_cosim_set_roll(self._model, self._data, float(deg) * _DEG, at, err,
+                                     _ERRLEN), err)
 
     def set_spin_deg_s(self, rate):
-        """spin the tip at rate deg/s from now on"""
+        """spin the tip's roll target at rate deg/s from now on, from the current target"""
         self._live()
-        _check(lib.bw_cosim_set_spin(self._model, self._data, float(rate) * _DEG), None)
+        err = _errbuf()
+        _check(lib.bw_cosim_set_spin(self._model, self._data, float(rate) * _DEG, err, _ERRLEN),
+               err)
 
     def set_actuator(self, on=True, volts=None):
-        """switch the solenoid's square wave on or off; volts (None: keep
-        F_max) sets the supply voltage"""
+        """switch the solenoid on or off (off: no force); volts (None: keep
+        the supply) sets its supply voltage, F_max through the scenario's
+        volts -> force map"""
         self._live()
-        v = -1.0 if volts is None else float(volts)
-        _check(lib.bw_cosim_set_actuator(self._model, self._data, 1 if on else 0, v), None)
+        err = _errbuf()
+        v = 0.0 if volts is None else float(volts)
+        if volts is not None and not v > 0:
+            raise InputError("BW_EINPUT", f"set_actuator: volts = {volts!r}: must be > 0")
+        _check(lib.bw_cosim_set_actuator(self._model, self._data, 1 if on else 0, v, err,
+                                         _ERRLEN), err)
 
     def reset(self):
-        """back to the start pose at t = 0 (the samples are dropped)"""
+        """back to the start: t = 0, the scenario's controls, no samples"""
         self._live()
         err = _errbuf()
         _check(lib.bw_cosim_reset(self._model, self._data, err, _ERRLEN), err)
 
     def trajectory(self, summary=False):
-        """the samples so far as trajectory.csv's columns (Result of numpy
-        copies); with summary=True also .summary (summary()) """
+        """the samples so far as trajectory.csv's columns (a Result of numpy
+        copies); with summary=True also .summary (summary())"""
         self._live()
         cols = _traj_columns(lib.bw_cosim_traj(self._data))
         return Result(cols, self.summary() if summary else None)
 
     def summary(self):
         """the run's summary so far (summary.json's numbers: displacement,
-        path fits, disturbed volume, ...)"""
+        path fits under the roll actually commanded, disturbed volume, ...)"""
         self._live()
         s = ffi.new("bw_run_summary *")
         err = _errbuf()
-        _check(lib.bw_cosim_finish(self._model, self._data, s, err, _ERRLEN), err)
+        _check(lib.bw_cosim_summary(self._model, self._data, s, err, _ERRLEN), err)
         return _summary(s)
 
 

@@ -58,6 +58,12 @@ BW_API bw_status bw_case_cosim_def(bw_case *c, const bw_cosim_def **out, char *e
  * reported against the scenario key that set it. Free with bw_cosim_free. */
 BW_API bw_status bw_case_cosim_create(const bw_case *c, bw_cosim **out, char *err, size_t errlen);
 
+/* The same as a model for the step API (bw_cosim_data_create,
+ * bw_cosim_step, ...; cosim.h): read-only, shareable by any number of runs on
+ * any threads. Free with bw_cosim_model_free after its data. */
+BW_API bw_status bw_case_cosim_model(const bw_case *c, bw_cosim_model **out, char *err,
+                                     size_t errlen);
+
 /* The reduced pipeline's def (thrust model, needle or tabulated needle
  * model with its turn table, roll schedule, bounds; pointers into c). The
  * turn table (reduced.kinematics = table) is computed on the first call:

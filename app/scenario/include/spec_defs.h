@@ -86,6 +86,9 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
 /* translate s and create the co-simulation; a def part the library refuses is
  * reported against the scenario key that set it */
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
+/* the same as a model for the step API (bw_cosim_model, read-only, any
+ * number of bw_cosim_data on it), after the run's memory budget check */
+bw_status bw_spec_cosim_model(const bw_spec *s, bw_cosim_model **out, char *err, size_t errlen);
 /* the same for a co-simulation that is not run, only evaluated at its start
  * pose (the turn table's rows): the budget of that pose alone, no samples and
  * no snapshot warning */
