@@ -79,10 +79,10 @@ typedef struct {
 } bw_rft_coeffs;
 
 /* Li et al. 2013's generic coefficients (the C-11 term a cosine) */
-bw_rft_coeffs bw_rft_coeffs_li2013(void);
+BW_API bw_rft_coeffs bw_rft_coeffs_li2013(void);
 /* α_z and α_x of a coefficient set, N/cm^3 at ζ = 1 */
-double bw_rft_coeffs_alpha_z(const bw_rft_coeffs *c, double beta_rad, double gamma_rad);
-double bw_rft_coeffs_alpha_x(const bw_rft_coeffs *c, double beta_rad, double gamma_rad);
+BW_API double bw_rft_coeffs_alpha_z(const bw_rft_coeffs *c, double beta_rad, double gamma_rad);
+BW_API double bw_rft_coeffs_alpha_x(const bw_rft_coeffs *c, double beta_rad, double gamma_rad);
 
 /* a table of measured stresses per unit depth: n rows of a plate at attack
  * angle β and intrusion angle γ at depth d (the rows of one (β, γ) at two
@@ -96,30 +96,30 @@ typedef struct {
 } bw_rft_table;
 
 /* add a row (grows the table; BW_ENOMEM) */
-bw_status bw_rft_table_add(bw_rft_table *t, double beta_rad, double gamma_rad, double depth_m,
-                           double alpha_x, double alpha_z, double alpha_x_sd, double alpha_z_sd,
-                           char *err, size_t errlen);
-void bw_rft_table_free(bw_rft_table *t); /* NULL-safe; leaves it empty */
+BW_API bw_status bw_rft_table_add(bw_rft_table *t, double beta_rad, double gamma_rad, double depth_m,
+                                  double alpha_x, double alpha_z, double alpha_x_sd, double alpha_z_sd,
+                                  char *err, size_t errlen);
+BW_API void bw_rft_table_free(bw_rft_table *t); /* NULL-safe; leaves it empty */
 
 /* The table as CSV, atomically: a '#' comment header (what it is, and the
  * coefficients fitted to it), then the header row
  *   beta_deg,gamma_deg,depth_m,alpha_x_n_cm3,alpha_z_n_cm3,alpha_x_sd_n_cm3,alpha_z_sd_n_cm3
  * and one row per entry (17 significant digits: a read gives the same doubles). */
-bw_status bw_rft_table_write(const char *path, const bw_rft_table *t, const char *what, char *err,
-                             size_t errlen);
+BW_API bw_status bw_rft_table_write(const char *path, const bw_rft_table *t, const char *what, char *err,
+                                    size_t errlen);
 /* read what bw_rft_table_write wrote (comments and blank lines skipped, the
  * header row required); BW_EIO unreadable, BW_EINPUT naming file:line and the
  * column for a bad row (angles within [-90, 90] deg, depth > 0, finite values,
  * sd >= 0) */
-bw_status bw_rft_table_read(const char *path, bw_rft_table *t, char *err, size_t errlen);
+BW_API bw_status bw_rft_table_read(const char *path, bw_rft_table *t, char *err, size_t errlen);
 
 /* The nine coefficients fitted to a table by linear least squares (GSL's
  * gsl_multifit_linear; α_x and α_z each in their own basis, rows weighted by
  * 1/sd^2 where every row has sd > 0, else equally). rms_x, rms_z (may be NULL):
  * the RMS residuals, N/cm^3. BW_EINPUT with fewer than 5 rows or a basis the
  * rows do not determine (e.g. every row at one β). */
-bw_status bw_rft_coeffs_fit(const bw_rft_table *t, bw_rft_coeffs *out, double *rms_x,
-                            double *rms_z, char *err, size_t errlen);
+BW_API bw_status bw_rft_coeffs_fit(const bw_rft_table *t, bw_rft_coeffs *out, double *rms_x,
+                                   double *rms_z, char *err, size_t errlen);
 
 typedef struct {
   double gravity_m_s2;    /* g, m/s^2; default 9.81                               */
