@@ -449,8 +449,8 @@ bw_status bw_spec_needle_def(const bw_spec *s, double speed_m_s, bw_needle_def *
   return BW_OK;
 }
 
-static bw_status spec_cosim_refused(const bw_spec *s, bw_status st, bw_cosim_def_part part,
-                                    int index, const char *msg, char *err, size_t errlen);
+static bw_status def_part_error(const bw_spec *s, bw_status st, bw_cosim_def_part part, int index,
+                                const char *msg, char *err, size_t errlen);
 
 bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, int *n, char *err,
                              size_t errlen) {
@@ -491,7 +491,7 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
       char row[64], keyed[1200];
       int nrow = snprintf(row, sizeof row, "turn table row at psi = %g deg: ", f.row * step);
       const char *raw = strncmp(msg, row, (size_t)nrow) == 0 ? msg + nrow : msg;
-      spec_cosim_refused(s, st, f.part, f.index, raw, keyed, sizeof keyed);
+      def_part_error(s, st, f.part, f.index, raw, keyed, sizeof keyed);
       bw_errorf(st, err, errlen, "%s%s", row, keyed);
     } else if (st != BW_OK) {
       bw_errorf(st, err, errlen, "%s", msg);
@@ -605,10 +605,10 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   return BW_OK;
 }
 
-/* a def part bw_cosim_create (or a turn table row's) refused, reported
- * against the scenario key that set it */
-static bw_status spec_cosim_refused(const bw_spec *s, bw_status st, bw_cosim_def_part part,
-                                    int index, const char *msg, char *err, size_t errlen) {
+/* a def part the library refused (st, part, index, its message msg),
+ * reported against the scenario key that set it */
+static bw_status def_part_error(const bw_spec *s, bw_status st, bw_cosim_def_part part, int index,
+                                const char *msg, char *err, size_t errlen) {
   switch (part) {
   case BW_COSIM_DEF_ENGINE:
     return bw_spec_key_error(s, "sim", "dt_s", err, errlen, "engine: %s", msg);
@@ -636,11 +636,31 @@ static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, ch
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
   st = bw_spec_cosim_def(s, x, err, errlen);
   if (st == BW_OK) {
-    bw_cosim_def_part part;
-    int index;
+    bw_cosim_def_part part = BW_COSIM_DEF_NONE;
+    int index = 0;
     char msg[1024] = "";
     st = bw_cosim_create(&x->def, out, &part, &index, msg, sizeof msg);
-    if (st != BW_OK) st = spec_cosim_refused(s, st, part, index, msg, err, errlen);
+    if (st != BW_OK) st = def_part_error(s, st, part, index, msg, err, errlen);
+  }
+  free(x);
+  return st;
+}
+
+bw_status bw_spec_cosim_model(const bw_spec *s, bw_cosim_model **out, char *err, size_t errlen) {
+  if (out) *out = NULL;
+  if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
+  bw_status st = bw_spec_check_budget(s, 1, err, errlen);
+  if (st != BW_OK) return st;
+  bw_spec_cosim *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  st = bw_spec_cosim_def(s, x, err, errlen);
+  if (st == BW_OK) {
+    bw_cosim_def_part part = BW_COSIM_DEF_NONE;
+    int index = 0;
+    char msg[1024] = "";
+    /* the model copies what the def points to: x may go */
+    st = bw_cosim_model_create(&x->def, out, &part, &index, msg, sizeof msg);
+    if (st != BW_OK) st = def_part_error(s, st, part, index, msg, err, errlen);
   }
   free(x);
   return st;
