@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 
@@ -177,6 +178,9 @@ bw_needle_def bw_needle_default(void) {
   d.table = NULL;
   d.ntable = 0;
   d.table_scale = 1.0;
+  d.row = NULL;
+  d.row_user = NULL;
+  d.row_step_m = 0.002;
   return d;
 }
 
@@ -293,6 +297,10 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
   for (int i = 0; i < 3; ++i)
     if (!isfinite(d->pos0_m[i]))
       return bw_errorf(BW_EINPUT, err, errlen, "needle: pos0_m must be finite");
+  if (d->row && !(d->table && isfinite(d->row_step_m) && d->row_step_m > 0))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "needle: a pose-dependent row needs a table and row_step_m > 0 (%g m)",
+                     d->row_step_m);
   if (d->table) return check_table(d, err, errlen);
   return BW_OK;
 }
@@ -385,7 +393,9 @@ static void orthonormalise(double *R) {
   }
 }
 
-static void quat_to_mat(const double q[4], double R[9]) {
+void bw_needle_quat_to_mat(const double q[4], double R[9]);
+static void quat_to_mat(const double q[4], double R[9]) { bw_needle_quat_to_mat(q, R); }
+void bw_needle_quat_to_mat(const double q[4], double R[9]) {
   double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
   R[0] = 1 - 2 * (y * y + z * z);
@@ -446,8 +456,46 @@ static void fill_pose(const double R[9], const double p[3], double t, double psi
 
 /* the tabulated model's segment: the body twist of the table in the body
  * frame, psi stepped by at most BW_NEEDLE_TABLE_DPSI per piece */
+static void move_by(const bw_needle_def *d, const bw_needle_twist *r, double h, double R[9],
+                    double p[3]) {
+  double lam = d->table_scale, u = d->speed_m_s * r->speed;
+  double v[3] = {u, lam * u * r->slip[0], lam * u * r->slip[1]};
+  double w[3] = {0.0, lam * u * r->turn[0], lam * u * r->turn[1]};
+  double dR[9], dp[3];
+  bw_needle_se3_exp(v, w, h, dR, dp);
+  for (int k = 0; k < 3; ++k) p[k] += R[3 * k] * dp[0] + R[3 * k + 1] * dp[1] + R[3 * k + 2] * dp[2];
+  mat_mul(R, dR, R);
+  orthonormalise(R);
+}
+
+/* the pose-dependent model's segment: pieces of at most row_step_m slid and
+ * BW_NEEDLE_TABLE_DPSI of psi, each by the row at its midpoint pose */
+static void row_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
+                        double R[9], double p[3]) {
+  int n = (int)ceil(fabs(psidot * dt) / BW_NEEDLE_TABLE_DPSI - 1e-12);
+  bw_needle_twist r;
+  d->row(d->row_user, p, R, psi0, &r);
+  int ns = (int)ceil(fabs(d->speed_m_s * r.speed * dt) / d->row_step_m - 1e-12);
+  if (ns > n) n = ns;
+  if (n < 1) n = 1;
+  const double h = dt / n;
+  for (int j = 0; j < n; ++j) {
+    double psi = psi0 + psidot * (j + 0.5) * h, Rm[9], pm[3];
+    d->row(d->row_user, p, R, psi, &r);
+    memcpy(Rm, R, sizeof Rm);
+    memcpy(pm, p, sizeof pm);
+    move_by(d, &r, 0.5 * h, Rm, pm);
+    d->row(d->row_user, pm, Rm, psi, &r);
+    move_by(d, &r, h, R, p);
+  }
+}
+
 static void table_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
                           double R[9], double p[3]) {
+  if (d->row) {
+    row_segment(d, psi0, psidot, dt, R, p);
+    return;
+  }
   int n = (int)ceil(fabs(psidot * dt) / BW_NEEDLE_TABLE_DPSI - 1e-12);
   if (n < 1) n = 1;
   double h = dt / n, lam = d->table_scale;
@@ -677,3 +725,172 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
   if (stop) *stop = sp;
   return BW_OK;
 }
+
+/* ---- the pose table ---- */
+
+bw_pose_grid_def bw_pose_grid_default(void) {
+  bw_pose_grid_def d;
+  memset(&d, 0, sizeof d);
+  d.psi_step_rad = 15.0 * deg;
+  d.pitch_step_rad = 5.0 * deg;
+  d.pitch_max_rad = 60.0 * deg;
+  d.depth_step_m = 0.01;
+  d.depth_min_m = 0.02;
+  d.depth_max_m = 0.5;
+  d.centre_x_m = 0.1;
+  d.speed_ref = 1.0;
+  return d;
+}
+
+struct bw_pose_grid {
+  bw_pose_grid_def d;
+  int npsi, npitch, ndepth;
+  int jlo, klo;           /* index of the first pitch and depth node from the reference */
+  bw_needle_twist *cell;  /* npsi x npitch x ndepth, psi fastest */
+  unsigned char *have;    /* 1: solved */
+  bw_status st;
+  char err[512];
+  long cells, rows, clamped;
+  double solve_s;
+};
+
+bw_status bw_pose_grid_create(const bw_pose_grid_def *d, bw_pose_grid **out, char *err,
+                              size_t errlen) {
+  *out = NULL;
+  double m = d->psi_step_rad > 0 ? 2.0 * BW_PI / d->psi_step_rad : 0.0;
+  if (!(m >= 1.0 && fabs(m - floor(m + 0.5)) < 1e-9) || !(d->pitch_step_rad > 0) ||
+      !(d->pitch_max_rad >= 0 && d->pitch_max_rad < 0.5 * BW_PI) || !(d->depth_step_m > 0) ||
+      !(d->depth_min_m <= d->depth0_m && d->depth0_m <= d->depth_max_m) ||
+      !(fabs(d->pitch0_rad) <= d->pitch_max_rad) || !d->solve || !(d->speed_ref > 0) ||
+      !isfinite(d->surface_z_m) || !isfinite(d->centre_x_m))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "pose table: psi step %g deg (360 / it whole), pitch step %g deg up to %g, "
+                     "depth step %g m over [%g, %g] holding the reference %g m, pitch %g deg, "
+                     "a solver and speed_ref > 0 (%g)",
+                     d->psi_step_rad / deg, d->pitch_step_rad / deg, d->pitch_max_rad / deg,
+                     d->depth_step_m, d->depth_min_m, d->depth_max_m, d->depth0_m,
+                     d->pitch0_rad / deg, d->speed_ref);
+  bw_pose_grid *g = calloc(1, sizeof *g);
+  if (!g) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  g->d = *d;
+  g->npsi = (int)floor(m + 0.5);
+  g->jlo = (int)floor((d->pitch0_rad + d->pitch_max_rad) / d->pitch_step_rad + 1e-9);
+  int jhi = (int)floor((d->pitch_max_rad - d->pitch0_rad) / d->pitch_step_rad + 1e-9);
+  g->npitch = g->jlo + jhi + 1;
+  g->klo = (int)floor((d->depth0_m - d->depth_min_m) / d->depth_step_m + 1e-9);
+  int khi = (int)floor((d->depth_max_m - d->depth0_m) / d->depth_step_m + 1e-9);
+  g->ndepth = g->klo + khi + 1;
+  size_t n = (size_t)g->npsi * (size_t)g->npitch * (size_t)g->ndepth;
+  g->cell = calloc(n, sizeof *g->cell);
+  g->have = calloc(n, 1);
+  if (!g->cell || !g->have) {
+    bw_pose_grid_free(g);
+    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for a pose table of %zu cells", n);
+  }
+  g->st = BW_OK;
+  *out = g;
+  return BW_OK;
+}
+
+void bw_pose_grid_free(bw_pose_grid *g) {
+  if (!g) return;
+  free(g->cell);
+  free(g->have);
+  free(g);
+}
+
+static const bw_needle_twist *grid_cell(bw_pose_grid *g, int i, int j, int k) {
+  size_t at = ((size_t)k * (size_t)g->npitch + (size_t)j) * (size_t)g->npsi + (size_t)i;
+  if (!g->have[at] && g->st == BW_OK) {
+    double t0 = bw_wall_time();
+    bw_needle_twist r;
+    memset(&r, 0, sizeof r);
+    double psi = i * g->d.psi_step_rad;
+    double pitch = g->d.pitch0_rad + (j - g->jlo) * g->d.pitch_step_rad;
+    double depth = g->d.depth0_m + (k - g->klo) * g->d.depth_step_m;
+    bw_status st = g->d.solve(g->d.user, psi, pitch, depth, &r, g->err, sizeof g->err);
+    g->solve_s += bw_wall_time() - t0;
+    if (st != BW_OK) {
+      g->st = st;
+      memset(&r, 0, sizeof r);
+    }
+    g->cell[at] = r;
+    g->have[at] = 1;
+    ++g->cells;
+  }
+  return &g->cell[at];
+}
+
+/* index and fraction of x on nodes x0 + (i - lo) h, i in [0, n), clamped */
+static int grid_axis(double x, double x0, double h, int lo, int n, double *f, int *clamped) {
+  double a = (x - x0) / h + lo;
+  if (a < 0) a = 0, *clamped = 1;
+  if (a > n - 1) a = n - 1, *clamped = 1;
+  int i = (int)floor(a);
+  if (i >= n - 1) i = n > 1 ? n - 2 : 0;
+  *f = n > 1 ? a - i : 0.0;
+  return i;
+}
+
+void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], double psi_rad,
+                      bw_needle_twist *row) {
+  bw_pose_grid *g = grid;
+  ++g->rows;
+  /* R = Rz(yaw) Ry(pitch) Rx(roll): the axis (R0, R3, R6) */
+  double roll = atan2(R[7], R[8]);
+  double pitch = asin(fmax(-1.0, fmin(1.0, -R[6])));
+  double depth = g->d.surface_z_m - (pos_m[2] + g->d.centre_x_m * R[6]);
+  double a = (psi_rad + roll) / g->d.psi_step_rad;
+  int i0 = (int)floor(a);
+  double fi = a - i0;
+  i0 %= g->npsi;
+  if (i0 < 0) i0 += g->npsi;
+  int i1 = (i0 + 1) % g->npsi, clamped = 0;
+  double fj, fk;
+  int j0 = grid_axis(pitch, g->d.pitch0_rad, g->d.pitch_step_rad, g->jlo, g->npitch, &fj, &clamped);
+  int k0 = grid_axis(depth, g->d.depth0_m, g->d.depth_step_m, g->klo, g->ndepth, &fk, &clamped);
+  g->clamped += clamped;
+  double sp = 0, sl[2] = {0, 0}, tu[2] = {0, 0}, sl0[2] = {0, 0}, tu0[2] = {0, 0};
+  for (int c = 0; c < 8; ++c) {
+    int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+    double w = (di ? fi : 1 - fi) * (dj ? fj : 1 - fj) * (dk ? fk : 1 - fk);
+    if (w == 0.0) continue;
+    int j = g->npitch > 1 ? j0 + dj : 0, k = g->ndepth > 1 ? k0 + dk : 0;
+    const bw_needle_twist *r = grid_cell(g, di ? i1 : i0, j, k);
+    sp += w * r->speed;
+    /* the lateral twist per unit time (speed x row) is what varies smoothly
+     * where a cell's net speed passes through zero */
+    for (int q = 0; q < 2; ++q) {
+      sl[q] += w * r->speed * r->slip[q], tu[q] += w * r->speed * r->turn[q];
+      sl0[q] += w * r->slip[q], tu0[q] += w * r->turn[q];
+    }
+  }
+  if (fabs(sp) > 1e-12) {
+    for (int q = 0; q < 2; ++q) sl[q] /= sp, tu[q] /= sp;
+  } else {
+    for (int q = 0; q < 2; ++q) sl[q] = sl0[q], tu[q] = tu0[q];
+  }
+  /* from the cell's frame (level in roll) into the body's, rolled by roll */
+  double c = cos(roll), s = sin(roll);
+  row->psi_rad = psi_rad;
+  row->speed = sp / g->d.speed_ref;
+  row->slip[0] = c * sl[0] + s * sl[1];
+  row->slip[1] = -s * sl[0] + c * sl[1];
+  row->turn[0] = c * tu[0] + s * tu[1];
+  row->turn[1] = -s * tu[0] + c * tu[1];
+}
+
+bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen) {
+  if (g->st == BW_OK) return BW_OK;
+  return bw_errorf(g->st, err, errlen, "%s", g->err);
+}
+
+void bw_pose_grid_stats(const bw_pose_grid *g, long *cells, long *rows, long *clamped,
+                        double *solve_s) {
+  if (cells) *cells = g->cells;
+  if (rows) *rows = g->rows;
+  if (clamped) *clamped = g->clamped;
+  if (solve_s) *solve_s = g->solve_s;
+}
+
+void bw_pose_grid_set_speed_ref(bw_pose_grid *g, double speed_ref) { g->d.speed_ref = speed_ref; }

@@ -575,9 +575,91 @@ static void test_needle_twist_at(void **state) {
   assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 2, P, err, sizeof err), BW_OK);
 }
 
+/* a pose table's solver: the plain needle's row at psi (kappa 2 toward psi)
+ * with the speed linear in pitch and depth */
+static bw_status plain_cell(void *user, double psi, double pitch, double depth,
+                            bw_needle_twist *row, char *err, size_t errlen) {
+  (void)err, (void)errlen;
+  int *calls = user; /* calls[1]: 0 for a constant speed */
+  ++calls[0];
+  row->psi_rad = psi;
+  row->speed = calls[1] ? 1.0 + 0.5 * pitch + 3.0 * depth : 1.0;
+  row->slip[0] = row->slip[1] = 0.0;
+  row->turn[0] = -2.0 * sin(psi);
+  row->turn[1] = 2.0 * cos(psi);
+  return BW_OK;
+}
+
+/* the pose table: trilinear in pitch and depth (a linear speed comes back
+ * exactly between nodes), the shell's roll taken out (a rolled body at tip
+ * roll psi turns as the level one at psi + roll, in its own axes), cells
+ * solved once; a pose-independent row gives the plain needle's circle */
+static void test_pose_grid(void **state) {
+  (void)state;
+  int calls[2] = {0, 1};
+  bw_pose_grid_def gd = bw_pose_grid_default();
+  gd.depth0_m = 0.05;
+  gd.solve = plain_cell;
+  gd.user = calls;
+  bw_pose_grid *g;
+  char err[256];
+  assert_int_equal(bw_pose_grid_create(&gd, &g, err, sizeof err), BW_OK);
+  /* pitch 7.3 deg (between nodes), rolled by 30 deg, centre 63.7 mm deep */
+  const double pitch = 7.3 * BW_PI / 180, roll = 30.0 * BW_PI / 180;
+  double R[9], cp = cos(pitch), sp = sin(pitch), cr = cos(roll), sr = sin(roll);
+  /* R = Ry(pitch) Rx(roll) */
+  const double Rv[9] = {cp, sp * sr, sp * cr, 0, cr, -sr, -sp, cp * sr, cp * cr};
+  memcpy(R, Rv, sizeof R);
+  double pos[3] = {0.0, 0.0, -0.0637 - 0.1 * R[6]};
+  bw_needle_twist r;
+  const double psi = 60.0 * BW_PI / 180; /* psi + roll = 90 deg, a node */
+  bw_pose_grid_row(g, pos, R, psi, &r);
+  assert_int_equal(bw_pose_grid_status(g, err, sizeof err), BW_OK);
+  assert_true(fabs(r.speed - (1.0 + 0.5 * pitch + 3.0 * 0.0637)) < 1e-12);
+  assert_true(fabs(r.turn[0] + 2.0 * sin(psi)) < 1e-12);
+  assert_true(fabs(r.turn[1] - 2.0 * cos(psi)) < 1e-12);
+  long cells;
+  bw_pose_grid_stats(g, &cells, NULL, NULL, NULL);
+  assert_int_equal(cells, 4); /* one psi node, 2 x 2 pitch and depth nodes */
+  bw_pose_grid_row(g, pos, R, psi, &r);
+  assert_int_equal(calls[0], 4);
+  calls[1] = 0;
+  bw_pose_grid_free(g);
+
+  /* held psi = 90 deg from level (the circle pitches the body: the grid's
+   * pitch and depth move, the row does not): the pose model is the plain
+   * circle */
+  gd.depth0_m = 0.1;
+  gd.centre_x_m = 0.0;
+  assert_int_equal(bw_pose_grid_create(&gd, &g, err, sizeof err), BW_OK);
+  bw_needle_twist tab[1] = {{0.0, 1.0, {0, 0}, {0, 2.0}}};
+  bw_needle_def a = bw_needle_default(), b = bw_needle_default();
+  a.curvature_per_m = 2.0;
+  a.speed_m_s = b.speed_m_s = 0.01;
+  a.pos0_m[2] = b.pos0_m[2] = -0.1;
+  b.table = tab;
+  b.ntable = 1;
+  b.row = bw_pose_grid_row;
+  b.row_user = g;
+  b.row_step_m = 0.001;
+  const bw_kin_point roll_sched[1] = {{0.0, -0.5 * BW_PI}};
+  enum { N = 11 };
+  double t[N];
+  for (int i = 0; i < N; ++i) t[i] = i * 2.0;
+  bw_needle_pose pa[N], pb[N];
+  assert_int_equal(bw_needle_sample(&a, roll_sched, 1, t, N, pa, err, sizeof err), BW_OK);
+  assert_int_equal(bw_needle_sample(&b, roll_sched, 1, t, N, pb, err, sizeof err), BW_OK);
+  for (int i = 0; i < N; ++i)
+    for (int k = 0; k < 3; ++k) assert_true(fabs(pa[i].pos_m[k] - pb[i].pos_m[k]) < 1e-12);
+  bw_pose_grid_free(g);
+  /* a bad grid refused */
+  gd.psi_step_rad = 0.7;
+  assert_int_equal(bw_pose_grid_create(&gd, &g, err, sizeof err), BW_EINPUT);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_needle_bounds),
+      cmocka_unit_test(test_needle_bounds), cmocka_unit_test(test_pose_grid),
       cmocka_unit_test(test_bicycle_arc_radius),   cmocka_unit_test(test_bicycle_vs_rk4),
       cmocka_unit_test(test_bicycle_distance_schedule), cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_se3_subgroup),         cmocka_unit_test(test_needle_circle_closes),

@@ -170,7 +170,7 @@ int bw_cmd_thrust(const bw_cli_command *cmd, const bw_cli_opts *o) {
 /* ---- burrow path ---- */
 
 static const char *kin_name(int k) {
-  return k == BW_KIN_BICYCLE ? "bicycle" : k == BW_KIN_TABLE ? "tabulated needle" : "needle";
+  return k == BW_KIN_BICYCLE ? "bicycle" : k == BW_KIN_TABLE ? "tabulated needle" : k == BW_KIN_POSE ? "pose-dependent needle" : "needle";
 }
 
 int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
@@ -585,6 +585,11 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     fprintf(stderr, "burrow compare: --fit and --fit-phi0: expected one of them (both give the reduced model's steering)\n");
     return 2;
   }
+  if ((fit || fit3d) && s.reduced.kinematics == BW_KIN_POSE) {
+    fprintf(stderr, "burrow compare: reduced.kinematics = pose is compared unfitted: drop --fit%s\n",
+            fit ? "-phi0" : "");
+    return 2;
+  }
   char err[2048], dir[1024], sub[1100], path[1200];
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   bw_cli_graceful = 1;
@@ -678,14 +683,15 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   char name[256];
   bw_spec_name(&s, name, sizeof name);
   cJSON_AddStringToObject(root, "scenario", name);
-  const int tab = sr.reduced.kinematics == BW_KIN_TABLE;
+  const int tab = sr.reduced.kinematics == BW_KIN_TABLE || sr.reduced.kinematics == BW_KIN_POSE;
   const double plen = pd.point_length_m; /* the compared point's path */
   /* the key's own value (as in reduced/summary.json's resolved scenario) */
   char kin[32];
   bw_spec_format_key(&sr, bw_key_find("reduced", "kinematics"), kin, sizeof kin);
   cJSON_AddStringToObject(root, "reduced_kinematics", kin);
   cJSON_AddStringToObject(root, "reduced_phi0_source",
-                          tab     ? "unused (reduced.kinematics = table)"
+                          tab     ? (sr.reduced.kinematics == BW_KIN_POSE ? "unused (reduced.kinematics = pose)"
+                                                                : "unused (reduced.kinematics = table)")
                           : fit   ? "fitted to the cosim path (--fit-phi0)"
                           : fit3d ? "curvature and speed fitted to the whole cosim path (--fit)"
                                   : "scenario (steering.phi0_deg)");

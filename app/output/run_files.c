@@ -102,6 +102,13 @@ static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summ
   bw_json_num(root, "disturbed_volume_m3", sum->disturbed_volume_m3);
   bw_json_num(root, "wall_time_s", sum->wall_time_s);
   bw_json_num(root, "realtime_factor", sum->realtime_factor);
+  if (sum->pose_cells > 0) {
+    /* reduced.kinematics = pose: what the pose table cost */
+    cJSON *pt = cJSON_AddObjectToObject(root, "pose_table");
+    cJSON_AddNumberToObject(pt, "cells_solved", (double)sum->pose_cells);
+    cJSON_AddNumberToObject(pt, "rows_clamped", (double)sum->pose_clamped);
+    bw_json_num(pt, "solve_wall_time_s", sum->pose_solve_s);
+  }
   cJSON_AddNumberToObject(root, "steps", (double)sum->steps);
   cJSON_AddBoolToObject(root, "diverged", sum->diverged);
   if (sum->diverged) cJSON_AddStringToObject(root, "diverged_message", sum->diverged_msg);

@@ -151,14 +151,22 @@ static const bw_key keys[] = {
     K(reduced, speed_m_s, BW_KEY_REAL, "m/s", "", NONE, NULL,
       "forward speed of the kinematic models (unset: the thrust model's mean velocity); "
       "kinematics = table: the speed at the start's roll, scaled by the table's speed(psi)"),
-    K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle|table",
+    K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle|table|pose",
       "kinematic model: needle = 3D on SE(3) (Webster et al.), bicycle = 2D eq. (3), binary +-phi0; "
       "table = the needle model moved by the co-simulation's quasi-static steering balance "
       "(sideslip and turn rates per metre slid) and the thrust model's speed, tabulated over psi "
-      "at the start pose (rft only; docs/reduced-models.md)"),
+      "at the start pose (rft only; docs/reduced-models.md); pose = the same balance and speed "
+      "at the pose the path is at (roll, pitch, depth), solved on a grid as the path reaches it "
+      "and interpolated (rft only)"),
     K(reduced, table_step_deg, BW_KEY_REAL, "deg", "15", R(1.0, 180.0, 0, 0), NULL,
       "kinematics = table: psi step of the turn table (rows at 0, step, ... below 360 deg, "
       "linear between them)"),
+    K(reduced, pose_pitch_step_deg, BW_KEY_REAL, "deg", "5", R(0.5, 30.0, 0, 0), NULL,
+      "kinematics = pose: pitch step of the pose table (nodes at the start's pitch +- steps, "
+      "up to 60 deg)"),
+    K(reduced, pose_depth_step_m, BW_KEY_REAL, "m", "0.01", R(0.001, 0.1, 0, 0), NULL,
+      "kinematics = pose: depth step of the pose table (nodes at the start's depth of the axis "
+      "centre +- steps)"),
     K(reduced, table_scale, BW_KEY_REAL, "", "1", NONNEG, NULL,
       "kinematics = table: lambda, multiplies the table's sideslip and turn rates together "
       "(burrow compare --fit fits it)"),

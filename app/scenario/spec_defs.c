@@ -566,10 +566,172 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
   return BW_OK;
 }
 
+struct bw_spec_pose_cells {
+  bw_spec spec;            /* the scenario, without obstacles, schedule or spin */
+  bw_thrust_def td;
+  bw_thrust_run_opts o;
+};
+
+/* one cell of the pose table: the balance and the thrust model's speed with
+ * the robot at pitch (roll 0, yaw 0), its axis centre at depth, the tip held
+ * at psi */
+static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double depth_m,
+                           bw_needle_twist *row, char *err, size_t errlen) {
+  bw_spec_pose_cells *pc = user;
+  bw_spec *si = malloc(sizeof *si);
+  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  *si = pc->spec;
+  si->steering.roll_deg = psi_rad / BW_DEG;
+  si->robot.start_rpy_deg[0] = 0.0;
+  si->robot.start_rpy_deg[1] = pitch_rad / BW_DEG;
+  si->robot.start_rpy_deg[2] = 0.0;
+  /* the axis centre (L/2 along (cos p, 0, -sin p)) at depth */
+  si->robot.start_position_m[2] =
+      si->medium.surface_z_m - depth_m + 0.5 * si->robot.length_m * sin(pitch_rad);
+  bw_cosim *c = NULL;
+  bw_status st = bw_spec_cosim_create_pose(si, &c, err, errlen);
+  if (st == BW_OK) st = bw_cosim_steer_row(c, row, NULL, err, errlen);
+  /* the balance for backward strokes, as a row at the rear face centre too */
+  double rb[4] = {0, 0, 0, 0}, x_ref = 0.0;
+  if (st == BW_OK) st = bw_cosim_steer_now(c, 1, rb, NULL, err, errlen);
+  if (st == BW_OK) {
+    bw_cosim_state cs;
+    st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, err, errlen);
+    const bw_pose *ps = &cs.pose[BW_ROBOT_SHELL];
+    for (int i = 0; i < 3; ++i) x_ref += (cs.ref_m[i] - ps->pos_m[i]) * ps->rot[3 * i];
+  }
+  const double back_slip[2] = {rb[0] - x_ref * rb[3], rb[1] + x_ref * rb[2]};
+  const double back_turn[2] = {rb[2], rb[3]};
+  double fwd = pc->td.drag_fwd_n, back = pc->td.drag_back_n;
+  if (st == BW_OK) st = bw_cosim_axial_bounds(c, &fwd, &back, err, errlen);
+  bw_cosim_free(c);
+  bw_thrust_def ti = pc->td;
+  if (isnan(si->reduced.drag_fwd_n)) ti.drag_fwd_n = fwd;
+  if (isnan(si->reduced.drag_back_n)) ti.drag_back_n = back;
+  /* the weight's part along the pitched axis, W sin(pitch) forward (pitch >
+   * 0 nose down), is a constant force on the robot: on the shell it is
+   * exactly a shift of the two bounds (stick holds F_int in [W_ax - f_back,
+   * W_ax + f_fwd], slip feels f_fwd - W_ax forward, f_back + W_ax back);
+   * the inner mass's share is put on the shell with it */
+  double wax = (ti.shell_mass_kg + ti.inner_mass_kg) * ti.gravity_m_s2 * sin(pitch_rad);
+  ti.drag_fwd_n = fmax(ti.drag_fwd_n - wax, 0.0);
+  ti.drag_back_n = fmax(ti.drag_back_n + wax, 0.0);
+  bw_thrust_summary th;
+  if (st == BW_OK) st = bw_thrust_run(&ti, &pc->o, &th, err, errlen);
+  if (st == BW_OK) {
+    /* the strokes: the run slid D_f forward and D_b back (net = D_f - D_b,
+     * the medium's dissipation f_fwd D_f + f_back D_b), each turning by its
+     * own balance; per metre of net travel the robot turns (D_f k_f + D_b
+     * k_b) / net and sideslips likewise */
+    double net = th.net_displacement_m, e = th.energy.shell_dissipation_j;
+    double fsum = ti.drag_fwd_n + ti.drag_back_n;
+    double df = fsum > 0 ? (e + ti.drag_back_n * net) / fsum : fmax(net, 0.0);
+    double db = df - net;
+    row->speed = th.mean_velocity_m_s;
+    if (fabs(net) > 1e-9 && df >= 0 && db >= 0) {
+      double af = df / net, ab = db / net;
+      for (int i = 0; i < 2; ++i) {
+        row->slip[i] = af * row->slip[i] + ab * back_slip[i];
+        row->turn[i] = af * row->turn[i] + ab * back_turn[i];
+      }
+    }
+  }
+  row->psi_rad = psi_rad;
+  free(si);
+  if (st != BW_OK && err && errlen > 0) {
+    char msg[1024];
+    snprintf(msg, sizeof msg, "%s", err);
+    bw_errorf(st, err, errlen, "pose table cell at psi = %g deg, pitch = %g deg, depth = %g m: %s",
+              psi_rad / BW_DEG, pitch_rad / BW_DEG, depth_m, msg);
+  }
+  return st;
+}
+
+void bw_spec_pose_cells_free(bw_spec_pose_cells *c) { free(c); }
+
+bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_cells **cells,
+                            char *err, size_t errlen) {
+  *grid = NULL;
+  *cells = NULL;
+  if (s->medium.law != BW_LAW_RFT)
+    return bw_spec_key_error(s, "medium", "law", err, errlen,
+                             "reduced.kinematics = pose needs rft (the paper law does not steer)");
+  bw_spec_pose_cells *pc = malloc(sizeof *pc);
+  if (!pc) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  pc->spec = *s;
+  bw_spec *si = &pc->spec;
+  si->steering.schedule[0] = '\0';
+  si->steering.spin_deg_s = 0;
+  si->steering.spin_period_s = 0;
+  si->steering.spin_period_m = 0;
+  si->nobstacle = 0;
+  double pos[3], q[4];
+  bw_spec_start_pose(s, pos, q);
+  /* every cell names its start position (x, y of the scenario's start) */
+  si->set[bw_key_find("robot", "start_position_m")] = 1;
+  for (int i = 0; i < 3; ++i) si->robot.start_position_m[i] = pos[i];
+  bw_status st = bw_spec_thrust_def(s, &pc->td, NULL, err, errlen);
+  if (st != BW_OK) {
+    free(pc);
+    return st;
+  }
+  pc->o = bw_thrust_run_default();
+  bw_reduced_cycles(s->sim.duration_s, pc->td.freq_hz, s->sim.skip_cycles, &pc->o.cycles,
+                    &pc->o.skip_cycles);
+  double R[9];
+  bw_needle_quat_to_mat(q, R);
+  const double L = s->robot.length_m;
+  bw_pose_grid_def gd = bw_pose_grid_default();
+  gd.psi_step_rad = 360.0 / floor(360.0 / s->reduced.table_step_deg + 0.5) * BW_DEG;
+  gd.pitch_step_rad = s->reduced.pose_pitch_step_deg * BW_DEG;
+  gd.depth_step_m = s->reduced.pose_depth_step_m;
+  gd.surface_z_m = s->medium.surface_z_m;
+  gd.centre_x_m = 0.5 * L;
+  gd.pitch0_rad = asin(fmax(-1.0, fmin(1.0, -R[6])));
+  gd.depth0_m = s->medium.surface_z_m - (pos[2] + 0.5 * L * R[6]);
+  /* the axis centre from a radius below the surface down to the container's floor */
+  gd.depth_min_m = fmin(gd.depth0_m, s->robot.radius_m);
+  gd.depth_max_m = fmax(gd.depth0_m, s->container.enabled ? s->container.size_m[2] : 0.5);
+  gd.pitch_max_rad = fmax(60.0 * BW_DEG, fabs(gd.pitch0_rad));
+  if (gd.pitch_max_rad >= 0.5 * BW_PI) gd.pitch_max_rad = 0.5 * BW_PI - 1e-6;
+  gd.solve = pose_cell;
+  gd.user = pc;
+  bw_pose_grid *g = NULL;
+  if ((st = bw_pose_grid_create(&gd, &g, err, errlen)) != BW_OK) {
+    free(pc);
+    return st;
+  }
+  /* the speeds relative to the start's (pose and first roll) */
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+  int nroll = 0;
+  if ((st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen)) != BW_OK) {
+    bw_pose_grid_free(g);
+    free(pc);
+    return st;
+  }
+  bw_needle_twist r0;
+  bw_pose_grid_row(g, pos, R, nroll > 0 ? roll[0].value : 0.0, &r0);
+  if ((st = bw_pose_grid_status(g, err, errlen)) == BW_OK && !(r0.speed > 0))
+    st = bw_spec_key_error(s, "reduced", "kinematics", err, errlen,
+                           "the thrust model does not move forward at the start pose (%g m/s)",
+                           r0.speed);
+  if (st != BW_OK) {
+    bw_pose_grid_free(g);
+    free(pc);
+    return st;
+  }
+  bw_pose_grid_set_speed_ref(g, r0.speed);
+  *grid = g;
+  *cells = pc;
+  return BW_OK;
+}
+
 bw_status bw_spec_needle_def_tab(const bw_spec *s, double speed_m_s, bw_needle_def *d,
                                  bw_needle_twist *rows, char *err, size_t errlen) {
   bw_status st = bw_spec_needle_def(s, speed_m_s, d, err, errlen);
-  if (st != BW_OK || s->reduced.kinematics != BW_KIN_TABLE) return st;
+  if (st != BW_OK || (s->reduced.kinematics != BW_KIN_TABLE &&
+                      s->reduced.kinematics != BW_KIN_POSE))
+    return st;
   if ((st = bw_spec_turn_table(s, rows, BW_SPEC_TABLE_MAX, &d->ntable, err, errlen)) != BW_OK) return st;
   d->table = rows;
   d->table_scale = s->reduced.table_scale;
@@ -727,6 +889,15 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   if (st != BW_OK) return st;
   d->roll = x->roll;
   if ((st = bw_spec_needle_def_tab(s, 0.0, &d->needle, x->table, err, errlen)) != BW_OK) return st;
+  x->grid = NULL;
+  x->cells = NULL;
+  if (s->reduced.kinematics == BW_KIN_POSE) {
+    /* the start table stays for the duty cycle's phase speeds; the rows come
+     * from the pose table */
+    if ((st = bw_spec_pose_grid(s, &x->grid, &x->cells, err, errlen)) != BW_OK) return st;
+    d->needle.row = bw_pose_grid_row;
+    d->needle.row_user = x->grid;
+  }
   d->duration_s = s->sim.duration_s;
   d->sample_hz = s->sim.sample_hz;
   d->skip_cycles = s->sim.skip_cycles;
@@ -760,8 +931,28 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
   bw_status st = bw_spec_reduced_def(s, x, err, errlen);
   x->def.stop = stop;
   if (st == BW_OK) st = bw_reduced_run(&x->def, traj, sum, err, errlen);
+  if (st == BW_OK && x->grid) st = bw_pose_grid_status(x->grid, err, errlen);
+  if (st == BW_OK && x->grid) {
+    long cells, clamped;
+    double solve_s;
+    bw_pose_grid_stats(x->grid, &cells, NULL, &clamped, &solve_s);
+    sum->pose_cells = cells;
+    sum->pose_clamped = clamped;
+    sum->pose_solve_s = solve_s;
+  }
+  bw_spec_reduced_release(x);
   free(x);
   return st;
+}
+
+void bw_spec_reduced_release(bw_spec_reduced *x) {
+  if (!x) return;
+  bw_pose_grid_free(x->grid);
+  bw_spec_pose_cells_free(x->cells);
+  x->grid = NULL;
+  x->cells = NULL;
+  x->def.needle.row = NULL;
+  x->def.needle.row_user = NULL;
 }
 
 bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,

@@ -90,6 +90,9 @@ typedef struct {
   double disturbed_volume_m3;
   double wall_time_s;
   double realtime_factor;       /* simulated / wall time */
+  long pose_cells;              /* the pose-dependent reduced model: pose table cells solved */
+  long pose_clamped;            /* rows asked for outside its pitch or depth range */
+  double pose_solve_s;          /* wall time in the cells' solves, s */
   long steps;                   /* time steps (cosim) or exact segments (reduced) */
   int diverged;                 /* the run stopped on a divergence (message below) */
   char diverged_msg[512];

@@ -104,6 +104,14 @@ typedef struct {
                       toward turn[1] y - turn[0] z */
 } bw_needle_twist;
 
+/* The pose-dependent needle model's row: the body's twist per unit axial
+ * speed (as a turn table row, speed a multiple of the def's speed_m_s) with
+ * the body at pos_m (its origin, world, m) and rotation R (body -> world,
+ * row-major 3x3) and the tip at roll psi_rad. It cannot fail: a model whose
+ * rows can keeps its own status (bw_pose_grid). */
+typedef void (*bw_needle_row_fn)(void *user, const double pos_m[3], const double R[9],
+                                 double psi_rad, bw_needle_twist *row);
+
 typedef struct {
   double curvature_per_m; /* kappa = tan(phi0)/L, 1/m (default tan(22 deg)/0.2 = 2.0203) */
   double speed_m_s;       /* u1, forward speed along +x body, m/s, any sign (default 1e-3) */
@@ -135,6 +143,15 @@ typedef struct {
   int ntable;             /* rows, >= 1; psi strictly increasing over less than 2 pi */
   double table_scale;     /* lambda, scales slip and turn together, so the point without
                              sideslip stays where it is (default 1) */
+  /* The pose-dependent model: with row set (and a table, which then only
+   * gives the speed that times a distance-based duty cycle's phases), the
+   * twist comes from row at the body's present pose instead of the table's
+   * row at psi; each segment is split into pieces of at most row_step_m
+   * slid (and BW_NEEDLE_TABLE_DPSI of psi), each moved by the row at the
+   * pose halfway along it (the explicit midpoint rule), lambda applied. */
+  bw_needle_row_fn row;   /* NULL (default) */
+  void *row_user;
+  double row_step_m;      /* m slid per piece, > 0 (default 0.002) */
 } bw_needle_def;
 
 #define BW_NEEDLE_TABLE_DPSI (0.25 * BW_PI / 180.0)
@@ -228,6 +245,59 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
  * for the translation, series for small a). R is row-major 3x3, p in m. */
 void bw_needle_se3_exp(const double v[3], const double w[3], double dt, double R[9],
                        double p[3]);
+
+/* ---- the pose table: the balance at a pose, cached on a grid ----
+ * A cell is the row of the robot held level in roll at pitch, with its axis
+ * centre at depth below the free surface and its tip at absolute roll psi
+ * (the shell's roll plus the tip's on it; the medium sees only their sum,
+ * the shell being round), in that cell's body frame. Cells are solved on
+ * first use (so a path pays only for the cells it passes) on a grid aligned
+ * with a reference pose (pitch0, depth0), and a row at any pose is the
+ * trilinear interpolation in (psi, pitch, depth) of the eight cells around
+ * it, psi periodic, pitch and depth clamped to the grid (counted), its
+ * lateral vectors turned from the cell frame into the body's rolled one.
+ * Engine-free: the solver is the caller's (the co-simulation's balance). */
+typedef bw_status (*bw_pose_cell_fn)(void *user, double psi_rad, double pitch_rad,
+                                     double depth_m, bw_needle_twist *row, char *err,
+                                     size_t errlen);
+
+typedef struct {
+  double psi_step_rad;    /* > 0, 2 pi / it a whole number of rows (default 15 deg) */
+  double pitch_step_rad;  /* > 0 (default 5 deg) */
+  double pitch_max_rad;   /* |pitch| covered, rad (default 60 deg) */
+  double depth_step_m;    /* > 0 (default 0.01) */
+  double depth_min_m, depth_max_m; /* depths covered, m (default 0.02, 0.5) */
+  double pitch0_rad, depth0_m;     /* a node of the grid (the start pose's) */
+  double surface_z_m;     /* the free surface, world z, m (default 0) */
+  double centre_x_m;      /* the axis point whose depth counts, body x, m (default 0.1) */
+  double speed_ref;       /* the cells' speeds are divided by this (default 1) */
+  bw_pose_cell_fn solve;
+  void *user;
+} bw_pose_grid_def;
+
+bw_pose_grid_def bw_pose_grid_default(void);
+
+typedef struct bw_pose_grid bw_pose_grid;
+
+/* a grid (no cell solved yet); BW_EINPUT for a bad def */
+bw_status bw_pose_grid_create(const bw_pose_grid_def *d, bw_pose_grid **out, char *err,
+                              size_t errlen);
+void bw_pose_grid_free(bw_pose_grid *g); /* NULL ok */
+/* the row at a pose (bw_needle_row_fn; user = the grid). A cell solve that
+ * fails gives zero rows from then on; bw_pose_grid_status says why. */
+void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], double psi_rad,
+                      bw_needle_twist *row);
+/* BW_OK, or the first failed cell's status with its message in err */
+bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen);
+/* cells solved, rows asked for, rows clamped to the grid's pitch or depth
+ * range, wall time in the solves (s); any may be NULL */
+void bw_pose_grid_stats(const bw_pose_grid *g, long *cells, long *rows, long *clamped,
+                        double *solve_s);
+/* the speed reference (bw_pose_grid_def.speed_ref) changed */
+void bw_pose_grid_set_speed_ref(bw_pose_grid *g, double speed_ref);
+
+/* the rotation (body -> world, row-major) of a unit quaternion (w, x, y, z) */
+void bw_needle_quat_to_mat(const double q[4], double R[9]);
 
 #ifdef __cplusplus
 }

@@ -22,7 +22,7 @@ extern "C" {
  * bw_thrust_stop_side */
 typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
 typedef enum { BW_MODEL_REDUCED = 0, BW_MODEL_COSIM = 1 } bw_model_key;
-typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1, BW_KIN_TABLE = 2 } bw_kinematics_key;
+typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1, BW_KIN_TABLE = 2, BW_KIN_POSE = 3 } bw_kinematics_key;
 
 #define BW_MAX_OBSTACLES 16
 
@@ -128,6 +128,8 @@ typedef struct {
     int table_i;        /* bw_thrust_table: Table I consistent or as printed */
     double table_step_deg; /* kinematics = table: psi step of the turn table, deg */
     double table_scale;    /* kinematics = table: lambda on the table's lateral twist */
+    double pose_pitch_step_deg; /* kinematics = pose: the pose table's pitch step, deg */
+    double pose_depth_step_m;   /* kinematics = pose: its depth step, m */
   } reduced;
   struct {
     int plots; /* write PNG plots */

@@ -131,13 +131,34 @@ double bw_spec_path_point_x(const bw_spec *s);
 /* a scenario's reduced pipeline def and the storage of its roll schedule and
  * turn table (not to be copied: def.roll, def.needle.table point into the
  * struct) */
+typedef struct bw_spec_pose_cells bw_spec_pose_cells;
 typedef struct {
   bw_reduced_def def;
   bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
   bw_needle_twist table[BW_SPEC_TABLE_MAX];
+  /* reduced.kinematics = pose: the pose table def.needle.row reads (NULL otherwise) */
+  bw_pose_grid *grid;
+  bw_spec_pose_cells *cells;
 } bw_spec_reduced;
 
+/* x filled (x->grid and x->cells set for reduced.kinematics = pose: release
+ * them with bw_spec_reduced_release, also before filling x again) */
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen);
+void bw_spec_reduced_release(bw_spec_reduced *x);
+
+/* The pose table of reduced.kinematics = pose (robot/kinematics.h
+ * bw_pose_grid): a cell at (psi, pitch, depth) is the co-simulation's
+ * steering balance (bw_cosim_steer_row) with the robot built at that pose
+ * (no obstacles: the medium's answer alone), the tip held at psi, and the
+ * thrust model's speed with the co-simulation's axial resistance there
+ * (unless reduced.drag_* set it), as the turn table's rows; grid steps
+ * reduced.table_step_deg, reduced.pose_pitch_step_deg,
+ * reduced.pose_depth_step_m, aligned with the start pose; speeds relative
+ * to the start's. *cells is the solver's state (free with
+ * bw_spec_pose_cells_free after the grid). */
+bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_cells **cells,
+                            char *err, size_t errlen);
+void bw_spec_pose_cells_free(bw_spec_pose_cells *c);
 
 /* the reduced pipeline of a scenario (bw_reduced_run on bw_spec_reduced_def);
  * stop: NULL or a flag (the command line's Ctrl-C flag, a sweep's) that ends
