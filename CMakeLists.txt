@@ -103,6 +103,7 @@ add_subdirectory(media)
 add_subdirectory(engine)
 add_subdirectory(robot)
 add_subdirectory(cosim)
+add_subdirectory(plan)
 # the application: scenario files, outputs, sweeps, DEM, paper, command line
 add_subdirectory(app)
 

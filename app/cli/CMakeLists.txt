@@ -7,7 +7,9 @@ add_library(burrow_app_cli STATIC
   sweep_cmd.c
   dem_cmd.c
   dem_fit.c
-  validate.c)
+  validate.c
+  plan_cmd.c
+  target_run.c)
 target_include_directories(burrow_app_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_app_cli
                       PUBLIC burrow_app_scenario burrow_app_output burrow_app_sweep burrow_app_dem

@@ -147,9 +147,15 @@ static const bw_cli_command commands[] = {
      "  --profile         time per step in medium, engine, after the step, disturbed\n"
      "                    map and output\n"
      "  --quiet           no summary on stdout\n"
+     "  --target X,Y,Z    steer the nose to X,Y,Z (world, m) closed-loop: plan on the\n"
+     "                    tabulated model (burrow plan), measure the pose every stroke,\n"
+     "                    replan every target.replan_m slid and command the plan's first\n"
+     "                    arc; writes target.json, target.csv and target_*.png besides\n"
+     "                    the run's files; exit 1 when the target is not reached, 2 when\n"
+     "                    it is refused (docs/target.md)\n"
      "  Ctrl-C stops the run and writes what it has (exit code 130); a second\n"
      "  Ctrl-C ends it at once, leaving no half-written file.\n",
-     "", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
+     "target", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
     {"compare", "compare SCENARIO.ini: 3D co-simulation and reduced model side by side",
      "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0] [--set section.key=value]... [--out DIR]\n"
      "  Runs the co-simulation and the reduced pipeline on the same scenario and\n"
@@ -301,6 +307,19 @@ static const bw_cli_command commands[] = {
      "  steer.csv and steer_polar.png (the forward turn vector over psi in the plane\n"
      "  normal to the axis, e2 right, e3 up, beside the needle model's circle).\n",
      "step-deg", "", 1, BW_OPT_SET | BW_OPT_OUT | BW_OPT_PROGRESS, bw_cmd_steer},
+    {"plan", "plan SCENARIO.ini --target X,Y,Z: rolls and duty cycles that steer the nose to a point",
+     "usage: burrow plan SCENARIO.ini [--target X,Y,Z] [--set section.key=value]... [--out DIR]\n"
+     "  Plans, on the tabulated needle model (the co-simulation's steering balance at\n"
+     "  the start pose over the bevel's roll, medium.law = rft), a path of arcs of held\n"
+     "  roll or duty-cycled spin (by distance) that brings the nose within target.tol_m\n"
+     "  of X,Y,Z (world, m; else target.position_m), keeping target.margin_m from the\n"
+     "  [obstacle.NAME] sections and the container and staying below the free surface,\n"
+     "  with the least distance slid: A* over a lattice of arcs (docs/target.md).\n"
+     "  Writes plan.json (the arcs: roll, duty, length; the search's cost), plan.csv\n"
+     "  (the nose's planned path) and plan_{top,side,front,3d}.png. A target outside\n"
+     "  the model's reachable set, blocked by obstacles or not found within\n"
+     "  target.max_length_m is refused with exit code 2 and the reason.\n",
+     "target", "", 2, BW_OPT_SCENARIO, bw_cmd_plan},
 };
 
 static const int ncommands = (int)(sizeof commands / sizeof commands[0]);

@@ -387,6 +387,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_spec s;
   int rc = bw_cli_load_spec(o, &s);
   if (rc) return rc;
+  if (bw_cli_named(o, "target")) return bw_cmd_run_target(o, &s);
   char err[2048], dir[1024], werr[2048];
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   bw_cli_graceful = 1; /* the first Ctrl-C stops the run and keeps what it has */

@@ -6,5 +6,5 @@ add_library(burrow_app_scenario STATIC
   spec_defs.c
   budget.c)
 target_include_directories(burrow_app_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(burrow_app_scenario PUBLIC burrow_cosim
+target_link_libraries(burrow_app_scenario PUBLIC burrow_cosim burrow_plan
                       PRIVATE PkgConfig::INIH burrow_flags m)

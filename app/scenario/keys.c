@@ -187,6 +187,18 @@ static const bw_key keys[] = {
       "inner size x, y, z of the container (the paper's 0.5 x 0.3 x 0.8 m box; it names no axes: "
       "this order is assumed)"),
     K(container, friction, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "friction coefficient of the walls"),
+    K(target, position_m, BW_KEY_VEC3, "m", "0, 0, 0", NONE, NULL,
+      "burrow plan / run --target: the point the nose is steered to (world; --target X,Y,Z "
+      "overrides it; one of the two must be given)"),
+    K(target, tol_m, BW_KEY_REAL, "m", "0.005", POS, NULL,
+      "the target counts as reached when the nose is within this distance"),
+    K(target, margin_m, BW_KEY_REAL, "m", "0.005", NONNEG, NULL,
+      "clearance the planned robot (its axis inflated by robot.radius_m) keeps from obstacles "
+      "and the container's walls"),
+    K(target, max_length_m, BW_KEY_REAL, "m", "1", POS, NULL,
+      "the longest plan, in distance slid forward"),
+    K(target, replan_m, BW_KEY_REAL, "m", "0.01", POS, NULL,
+      "burrow run --target: the closed loop measures the pose and replans every this much slid"),
     /* the co-simulation (cosim/coupling.c; defaults from the convergence study
      * in docs/cosim.md) */
     K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.008", POS, NULL,

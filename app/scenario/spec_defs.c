@@ -388,6 +388,41 @@ static bw_status obstacle_def(const bw_spec *s, int i, bw_engine_obstacle_def *d
   return BW_OK;
 }
 
+bw_status bw_spec_plan_obstacles(const bw_spec *s, bw_plan_obstacle *out, char *err,
+                                 size_t errlen) {
+  for (int i = 0; i < s->nobstacle; ++i) {
+    bw_engine_obstacle_def d;
+    double pts[3 * 256];
+    bw_status st = obstacle_def(s, i, &d, pts, err, errlen);
+    if (st != BW_OK) return st;
+    bw_plan_obstacle *o = &out[i];
+    memset(o, 0, sizeof *o);
+    o->name = s->obstacle[i].name;
+    bw_needle_quat_to_mat(d.shape.quat, o->rot);
+    memcpy(o->pos_m, d.shape.pos_m, sizeof o->pos_m);
+    if (d.shape.type == BW_ENGINE_SHAPE_SPHERE) {
+      o->shape = BW_PLAN_SPHERE;
+      o->radius_m = d.shape.radius_m;
+    } else if (d.shape.type == BW_ENGINE_SHAPE_BOX) {
+      o->shape = BW_PLAN_BOX;
+      for (int k = 0; k < 3; ++k) o->half_m[k] = 0.5 * d.shape.sides_m[k];
+    } else {
+      /* a hull: its bounding box in its own frame (the planner keeps clear
+       * of at least the hull) */
+      double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+      for (int j = 0; j < d.shape.npoints; ++j)
+        for (int k = 0; k < 3; ++k) lo[k] = fmin(lo[k], pts[3 * j + k]), hi[k] = fmax(hi[k], pts[3 * j + k]);
+      o->shape = BW_PLAN_BOX;
+      for (int k = 0; k < 3; ++k) {
+        double c = 0.5 * (lo[k] + hi[k]);
+        o->half_m[k] = 0.5 * (hi[k] - lo[k]);
+        for (int r = 0; r < 3; ++r) o->pos_m[r] += o->rot[3 * r + k] * c;
+      }
+    }
+  }
+  return BW_OK;
+}
+
 /* the engine refused obstacle i of s with msg */
 static bw_status obstacle_error(const bw_spec *s, int i, const char *msg, char *err,
                                 size_t errlen) {

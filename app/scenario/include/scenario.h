@@ -139,6 +139,13 @@ typedef struct {
     double size_m[3];  /* inner size, m */
     double friction;   /* wall friction */
   } container;
+  struct {
+    double position_m[3]; /* the point the nose is steered to, world, m */
+    double tol_m;         /* reached within, m */
+    double margin_m;      /* clearance kept from obstacles and the container, m */
+    double max_length_m;  /* longest plan, m slid */
+    double replan_m;      /* closed loop: replan every this much slid, m */
+  } target;
   int nobstacle;
   bw_obstacle_spec obstacle[BW_MAX_OBSTACLES];
 

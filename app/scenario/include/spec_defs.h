@@ -6,6 +6,7 @@
 #define BW_SPEC_DEFS_H
 
 #include "cosim.h"
+#include "plan.h"
 #include "scenario.h"
 
 #ifdef __cplusplus
@@ -159,6 +160,11 @@ void bw_spec_reduced_release(bw_spec_reduced *x);
 bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_cells **cells,
                             char *err, size_t errlen);
 void bw_spec_pose_cells_free(bw_spec_pose_cells *c);
+
+/* the scenario's obstacles for the planner (out: s->nobstacle entries; a
+ * hull as its bounding box in its own frame); names point into s */
+bw_status bw_spec_plan_obstacles(const bw_spec *s, bw_plan_obstacle *out, char *err,
+                                 size_t errlen);
 
 /* the reduced pipeline of a scenario (bw_reduced_run on bw_spec_reduced_def);
  * stop: NULL or a flag (the command line's Ctrl-C flag, a sweep's) that ends
