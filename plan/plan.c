@@ -18,10 +18,11 @@ bw_plan_def bw_plan_default(void) {
   d.npsi = 12;
   d.nduty = 3;
   d.cell_m = 0.005;
-  d.cell_rad = 5.0 * BW_PI / 180.0;
+  d.cell_rad = 10.0 * BW_PI / 180.0;
   d.max_length_m = 1.0;
   d.max_nodes = 200000;
   d.switch_cost_m = 0.002;
+  d.shot_m = 0.1;
   d.robot_radius_m = 0.016;
   d.robot_length_m = 0.2;
   d.margin_m = 0.005;
@@ -256,6 +257,54 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
                           cur->R[5], cur->R[6], cur->R[7], cur->R[8]};
     const double p0[3] = {cur->p[0], cur->p[1], cur->p[2]}, g0 = cur->g;
     const int self = it.node;
+    /* near the target (and from the start), shoot: each primitive held on
+     * to its closest approach within shot_m, a goal when within tol_m */
+    double q0[3];
+    nose_of(d, R0, p0, q0);
+    const double e0 = dist3(q0, d->target_m);
+    const double horizon = fmin(self == 0 ? d->max_length_m : d->shot_m, d->max_length_m - g0);
+    if ((self == 0 || e0 <= d->shot_m) && horizon > 0) {
+      const int ns = (int)ceil(horizon / h - 1e-9);
+      for (int k = 0; k < npr; ++k) {
+        const double sw = cur->prim >= 0 && cur->prim != k ? d->switch_cost_m : 0.0;
+        double dR[9], dp[3], R[9], p[3], best = INFINITY, best_s = 0;
+        bw_needle_se3_exp(pr[k].v, pr[k].w, h, dR, dp);
+        memcpy(R, R0, sizeof R);
+        memcpy(p, p0, sizeof p);
+        for (int j = 1; j <= ns; ++j) {
+          for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
+          mat_mul3(R, dR, R);
+          if (bw_plan_clearance(&dd, R, p, NULL) <= 0) break;
+          double q[3];
+          nose_of(d, R, p, q);
+          double e = dist3(q, d->target_m);
+          if (e < best) best = e, best_s = j * h;
+          else if (e > best + 2.0 * d->step_m) break; /* going away */
+        }
+        ++out->primitives;
+        if (!(best <= d->tol_m)) continue;
+        if (nn + 2 > ncap) {
+          ncap *= 2;
+          node *nw = realloc(nodes, sizeof *nodes * ncap);
+          if (!nw) {
+            st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
+            goto done;
+          }
+          nodes = nw;
+          cur = &nodes[self];
+        }
+        node *gn = &nodes[nn];
+        memcpy(gn->R, R0, sizeof gn->R);
+        memcpy(gn->p, p0, sizeof gn->p);
+        gn->g = g0 + best_s + sw, gn->parent = self, gn->prim = k, gn->part_m = best_s;
+        gn->goal = 1, gn->closed = 0;
+        if (!heap_push(&hp, gn->g, (int)nn)) {
+          st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
+          goto done;
+        }
+        ++nn;
+      }
+    }
     if (g0 + d->step_m > d->max_length_m + 1e-12) continue;
     for (int k = 0; k < npr; ++k) {
       ++out->primitives;

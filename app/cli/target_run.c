@@ -113,7 +113,12 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
   double last_plan_slid = -INFINITY, best = INFINITY, best_t = 0;
   /* the distance the shell origin moved, summed over the strokes */
   double moved = 0.0, last_pos[3] = {NAN, NAN, NAN};
-  int reached = 0, gave_up = 0;
+  int reached = 0, gave_up = 0, coasting = 0, have_plan = 0, followed = 0;
+  bw_plan_result last_plan;
+  int inside_margin = 0; /* replans made without the margin */
+  double plan_moved = 0.0;
+  double prev_e = INFINITY;
+  char coast_why[512] = "";
   char why[600] = "";
   bw_cosim_state cs;
   bw_plan_arc cur_arc = first.arc[0];
@@ -133,13 +138,31 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
       snprintf(why, sizeof why, "reached target within %.2f mm at t = %.2f s", 1e3 * e, cs.t_s);
       break;
     }
-    if (moved - last_plan_slid >= s->target.replan_m || !have_arc) {
+    /* past the closest approach on the last arc with no plan left: stop there */
+    if (coasting && e > prev_e) {
+      gave_up = 1;
+      snprintf(why, sizeof why, "not reached: closest %.2f mm at t = %.2f s (no plan from there: %s)",
+               1e3 * best, best_t, coast_why);
+      break;
+    }
+    prev_e = e;
+    /* replan every target.replan_m moved, and every stroke near the target */
+    if (!coasting && (moved - last_plan_slid >= s->target.replan_m || !have_arc ||
+                      e < 10.0 * pd.tol_m)) {
       /* replan from the measured pose */
       const bw_pose *p = &cs.pose[BW_ROBOT_SHELL];
       memcpy(pd.pos0_m, p->pos_m, sizeof pd.pos0_m);
       memcpy(pd.quat0, cs.quat[BW_ROBOT_SHELL], sizeof pd.quat0);
       bw_plan_result r;
       bw_status pst = bw_plan_solve(&pd, &r, err, sizeof err);
+      if (pst == BW_EINPUT && pd.margin_m > 0) {
+        /* the robot came inside the margin (the model erred): plan on
+         * without it rather than stop */
+        bw_plan_def p0 = pd;
+        p0.margin_m = 0.0;
+        pst = bw_plan_solve(&p0, &r, err, sizeof err);
+        if (pst == BW_OK) ++inside_margin;
+      }
       if (pst == BW_EINPUT) {
         /* the measured pose left the limits the plan keeps (margin) */
         gave_up = 1;
@@ -159,19 +182,46 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
       ctl_rec *cr = &rec[nrec++];
       cr->t_s = cs.t_s, cr->slid_m = moved, cr->error_m = e, cr->outcome = (int)r.outcome;
       cr->plan_m = r.outcome == BW_PLAN_REACHED ? r.length_m : NAN;
-      if (r.outcome != BW_PLAN_REACHED) {
-        gave_up = 1;
-        snprintf(why, sizeof why, "not reached: at t = %.2f s, %.1f mm from the target: %s", cs.t_s,
-                 1e3 * e, r.why);
-        cr->psi_rad = cur_arc.psi_rad, cr->duty = cur_arc.duty;
-        break;
+      if (r.outcome != BW_PLAN_REACHED && have_plan && r.outcome != BW_PLAN_OUTSIDE_SET &&
+          moved - plan_moved < last_plan.length_m) {
+        /* no new plan from this pose (the lattice is coarse beside a limit):
+         * follow the last plan's arc at the distance moved since */
+        double along = moved - plan_moved, acc = 0.0;
+        int k = 0;
+        while (k + 1 < last_plan.narc && acc + last_plan.arc[k].length_m <= along)
+          acc += last_plan.arc[k++].length_m;
+        r = last_plan;
+        r.arc[0] = last_plan.arc[k];
+        r.narc = 1;
+        cr->outcome = (int)BW_PLAN_REACHED;
+        cr->plan_m = last_plan.length_m - along;
+        ++followed;
+      } else if (r.outcome == BW_PLAN_REACHED) {
+        last_plan = r;
+        plan_moved = moved;
+        have_plan = 1;
       }
+      if (r.outcome != BW_PLAN_REACHED) {
+        cr->psi_rad = cur_arc.psi_rad, cr->duty = cur_arc.duty;
+        if (e < 10.0 * pd.tol_m && r.outcome == BW_PLAN_NOT_FOUND) {
+          /* close but no plan (the target passed beside the nose): keep the
+           * last arc to its closest approach */
+          coasting = 1;
+          snprintf(coast_why, sizeof coast_why, "%s", r.why);
+        } else {
+          gave_up = 1;
+          snprintf(why, sizeof why, "not reached: at t = %.2f s, %.1f mm from the target: %s",
+                   cs.t_s, 1e3 * e, r.why);
+          break;
+        }
+      } else {
       last_plan_slid = moved;
       cr->psi_rad = r.arc[0].psi_rad, cr->duty = r.arc[0].duty;
       if (!have_arc || r.arc[0].psi_rad != cur_arc.psi_rad || r.arc[0].duty != cur_arc.duty) {
         if ((st = apply_arc(s, m, dd, &cs, &r.arc[0], x->speed_m_s, err, sizeof err)) != BW_OK) break;
         cur_arc = r.arc[0];
         have_arc = 1;
+      }
       }
     }
     st = bw_cosim_step(m, dd, chunk, err, sizeof err);
@@ -237,6 +287,8 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
     bw_json_num(root, "wall_time_s", wall);
     bw_json_num(root, "realtime_factor", t.n > 0 && wall > 0 ? t.t[t.n - 1] / wall : NAN);
     cJSON_AddNumberToObject(root, "replans", nrec);
+    cJSON_AddNumberToObject(root, "replans_without_a_plan_following_the_last", followed);
+    cJSON_AddNumberToObject(root, "replans_inside_the_margin", inside_margin);
     cJSON_AddItemToObject(root, "first_plan", bw_plan_json(&x->def, &first));
     bw_path_join(path, sizeof path, dir, "target.json");
     wst = bw_json_write(root, path, werr, sizeof werr);

@@ -15,7 +15,9 @@
  * the nose's cell (cell_m) and the axis's heading and elevation (cell_rad),
  * cost the distance slid plus switch_cost_m per change of roll or duty, heuristic the straight distance to the target over
  * the fastest the nose moves per metre slid (admissible). The nose's closest
- * approach along every primitive is a goal when within tol_m. Guarantees:
+ * approach along every primitive is a goal when within tol_m, and so is
+ * one primitive held on to the target from the start or from a state near
+ * it (shot_m): a target a single arc reaches is reached by it. Guarantees:
  * resolution-complete and optimal on the lattice (the shortest slid
  * distance among primitive sequences the merging keeps), not in the
  * continuum; cost bounded by max_nodes expansions of npsi * nduty
@@ -72,9 +74,13 @@ typedef struct {
   int npsi;                     /* rolls 0, 2 pi / npsi, ... (default 12) */
   int nduty;                    /* duty cycles 0, 1 / (nduty - 1), ..., 1 (default 3) */
   double cell_m;                /* state merging: nose cell, m (default 0.005) */
-  double cell_rad;              /* and heading / elevation bin, rad (default 5 deg) */
+  double cell_rad;              /* and heading / elevation bin, rad (default 10 deg) */
   double max_length_m;          /* longest plan slid, m (default 1) */
   long max_nodes;               /* expansions at most (default 200000) */
+  double shot_m;                /* from the start, and from states whose nose is this near
+                                   the target, each primitive is also held on to its
+                                   closest approach (up to this far; from the start up
+                                   to max_length_m): one arc to the target (default 0.1) */
   double switch_cost_m;         /* a change of roll or duty costs as much as this slid, m
                                    (default 0.002: of equal lengths, fewer changes) */
   /* the limits: the robot's axis from the origin to robot_length_m ahead,

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Steering to a target from the command line: burrow plan refuses a target
+# outside the reachable set (exit 2, the reason), plans one beside the start,
+# and burrow run --target reaches it closed-loop within 10 mm although the
+# planner's model turns 20 % less than the co-simulation (reduced.table_scale = 0.8).
+# usage: tests/cli_target.sh BURROW SOURCE_DIR
+set -u
+burrow=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+. "$src/tests/cli_lib.sh"
+sc="$src/scenarios/target_side.ini"
+
+# below the start: no roll turns the nose down (held: the plane only)
+expect 2 "refused: outside the reachable set" -- plan "$sc" --target 0.35,0,-0.08 --out below
+expect 2 "--target 1,2: expected X,Y,Z" -- plan "$sc" --target 1,2 --out bad
+expect 2 "above the free surface" -- plan "$sc" --target 0.3,0,0.01 --out above
+expect 2 "needs rft" -- plan "$sc" --set medium.law=paper --out paper
+expect 0 "reached: " -- plan "$sc" --set output.plots=false --out plan
+if grep -q '"outcome":[[:space:]]*"reached"' plan/plan.json && [ "$(head -1 plan/plan.csv)" = "slid_m,nose_x_m,nose_y_m,nose_z_m" ]; then ok
+else bad "plan.json / plan.csv"; fi
+
+# closed loop with the model's turn scaled by 0.8
+expect 0 "reached target within" -- run "$sc" --target 0.35,0.03,-0.045 --set reduced.table_scale=0.8 --set sim.duration_s=16 \
+  --set output.plots=false --out loop
+e=$(grep -o '"final_error_m":[[:space:]]*[0-9.e+-]*' loop/target.json | grep -o '[0-9.e+-]*$')
+if awk -v e="$e" 'BEGIN { exit !(e < 0.010) }'; then ok; else bad "closed loop final error $e m, expected < 0.010"; fi
+if [ -s loop/trajectory.csv ] && [ -s loop/target.csv ]; then ok; else bad "closed-loop files"; fi
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
