@@ -1,4 +1,4 @@
-# The installed library: libburrow.so (core, media, engine, robot, cosim and
+# The installed library: libburrow.so (core, media, engine, robot, cosim, plan and
 # the scenario module), its public headers under include/burrow/, the
 # burrow executable, a CMake package (find_package(burrow) -> burrow::burrow)
 # and a pkg-config file (burrow.pc). The module libraries are compiled with
@@ -26,10 +26,11 @@ set(BW_PUBLIC_HEADERS
   ${PROJECT_SOURCE_DIR}/cosim/include/cosim.h
   ${PROJECT_SOURCE_DIR}/cosim/include/steer.h
   ${PROJECT_SOURCE_DIR}/cosim/include/traj.h
+  ${PROJECT_SOURCE_DIR}/plan/include/plan.h
   ${PROJECT_SOURCE_DIR}/app/scenario/include/case.h)
 # the module libraries libburrow.so is made of
 set(BW_LIBRARY_TARGETS burrow_core burrow_media burrow_engine burrow_robot burrow_cosim
-    burrow_app_scenario)
+    burrow_plan burrow_app_scenario)
 
 # hidden visibility for the libraries libburrow.so is made of (the
 # application's targets keep the default: with it hidden in the plotting

@@ -11,6 +11,7 @@
 #include "engine.h"
 #include "robot.h"
 #include "cosim.h"
+#include "plan.h"
 #include "case.h"
 
 #endif

@@ -94,7 +94,7 @@ typedef struct {
   const bw_plan_obstacle *obstacle;
 } bw_plan_def;
 
-bw_plan_def bw_plan_default(void);
+BW_API bw_plan_def bw_plan_default(void);
 
 typedef enum {
   BW_PLAN_REACHED = 0,      /* a plan within tol_m */
@@ -120,23 +120,23 @@ typedef struct {
 /* Plan on d. BW_OK with out->outcome saying whether a plan was found;
  * BW_EINPUT for a bad def (a start outside the limits, a target inside an
  * obstacle or above the surface); BW_ENOMEM. */
-bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, size_t errlen);
+BW_API bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, size_t errlen);
 
 /* the body twist per metre slid of (psi, duty) on d's table (lambda
  * applied): v = (1, .., ..), w = (0, .., ..), and the speed multiple */
-void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3], double w[3],
+BW_API void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3], double w[3],
                    double *speed);
 
 /* the shell poses along a plan every ds_m slid (n at most cap, from the
  * start; *n set): positions (n x 3) and rotations (n x 9, row-major); the
  * slid distance of each in s_m (may be NULL) */
-void bw_plan_sample(const bw_plan_def *d, const bw_plan_result *r, double ds_m, int cap,
+BW_API void bw_plan_sample(const bw_plan_def *d, const bw_plan_result *r, double ds_m, int cap,
                     double *pos_m, double *rot, double *s_m, int *n);
 
 /* distance from the robot's inflated axis at (R, p) to the limits and
  * obstacles: > 0 clear; *which (may be NULL) names what is nearest
  * ("surface", "container", an obstacle's name) */
-double bw_plan_clearance(const bw_plan_def *d, const double R[9], const double p[3],
+BW_API double bw_plan_clearance(const bw_plan_def *d, const double R[9], const double p[3],
                          const char **which);
 
 #ifdef __cplusplus

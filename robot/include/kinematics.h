@@ -275,29 +275,29 @@ typedef struct {
   void *user;
 } bw_pose_grid_def;
 
-bw_pose_grid_def bw_pose_grid_default(void);
+BW_API bw_pose_grid_def bw_pose_grid_default(void);
 
 typedef struct bw_pose_grid bw_pose_grid;
 
 /* a grid (no cell solved yet); BW_EINPUT for a bad def */
-bw_status bw_pose_grid_create(const bw_pose_grid_def *d, bw_pose_grid **out, char *err,
+BW_API bw_status bw_pose_grid_create(const bw_pose_grid_def *d, bw_pose_grid **out, char *err,
                               size_t errlen);
-void bw_pose_grid_free(bw_pose_grid *g); /* NULL ok */
+BW_API void bw_pose_grid_free(bw_pose_grid *g); /* NULL ok */
 /* the row at a pose (bw_needle_row_fn; user = the grid). A cell solve that
  * fails gives zero rows from then on; bw_pose_grid_status says why. */
-void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], double psi_rad,
+BW_API void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], double psi_rad,
                       bw_needle_twist *row);
 /* BW_OK, or the first failed cell's status with its message in err */
-bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen);
+BW_API bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen);
 /* cells solved, rows asked for, rows clamped to the grid's pitch or depth
  * range, wall time in the solves (s); any may be NULL */
-void bw_pose_grid_stats(const bw_pose_grid *g, long *cells, long *rows, long *clamped,
+BW_API void bw_pose_grid_stats(const bw_pose_grid *g, long *cells, long *rows, long *clamped,
                         double *solve_s);
 /* the speed reference (bw_pose_grid_def.speed_ref) changed */
-void bw_pose_grid_set_speed_ref(bw_pose_grid *g, double speed_ref);
+BW_API void bw_pose_grid_set_speed_ref(bw_pose_grid *g, double speed_ref);
 
 /* the rotation (body -> world, row-major) of a unit quaternion (w, x, y, z) */
-void bw_needle_quat_to_mat(const double q[4], double R[9]);
+BW_API void bw_needle_quat_to_mat(const double q[4], double R[9]);
 
 #ifdef __cplusplus
 }
