@@ -35,3 +35,11 @@ if(BURROW_MPI AND BW_MPIEXEC)
 endif()
 bw_add_bench(bench_target SOURCES bench_target.c LIBS burrow_app_scenario)
 target_compile_definitions(bench_target PRIVATE BW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Python's step(n) against C (a Python program; its wrapper runs it on the
+# build tree's package)
+if(BURROW_PYTHON)
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/bench_python
+       CONTENT "#!/bin/sh\nPYTHONPATH=${PROJECT_BINARY_DIR}/python BW_SOURCE_DIR=${PROJECT_SOURCE_DIR} exec ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_python.py \"$@\"\n"
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+  set_property(GLOBAL APPEND PROPERTY BW_BENCHES bench_python)
+endif()
