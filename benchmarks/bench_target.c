@@ -8,6 +8,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "cosim.h"
 #include "plan.h"
@@ -128,6 +129,7 @@ int main(int argc, char **argv) {
     bw_cosim_data *dd = bw_cosim_get_data(c);
     long chunk = (long)floor(1.0 / (s.actuator.freq_hz * s.sim.dt_s) + 0.5);
     double t0 = bw_bench_now(), tplan = 0.0;
+    const clock_t c0 = clock(); /* CPU time too: the machine may be shared */
     int nplan = 0;
     bw_cosim_step(m, dd, 0, err, sizeof err);
     while (bw_cosim_done(dd) == BW_COSIM_RUNNING) {
@@ -147,12 +149,14 @@ int main(int argc, char **argv) {
       }
       if (bw_cosim_step(m, dd, chunk, err, sizeof err) != BW_OK) break;
     }
-    double wall = bw_bench_now() - t0;
+    double wall = bw_bench_now() - t0, cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
     bw_cosim_state st;
     bw_cosim_get_state(m, dd, &st, err, sizeof err);
     char note[128];
     snprintf(note, sizeof note, "%d replans, %.3g s of them", nplan, tplan);
     bw_bench_record(&b, "closed_loop_side", "realtime factor", st.t_s / wall, "x", 1, note);
+    bw_bench_record(&b, "closed_loop_side", "realtime factor (CPU time)", st.t_s / cpu, "x", 1,
+                    "simulated s per CPU s of this process");
     bw_cosim_free(c);
   }
   bw_bench_close(&b);
