@@ -192,12 +192,13 @@ typedef struct {
 static long long cell_key(const bw_plan_def *d, const double R[9], const double p[3]) {
   double q[3];
   nose_of(d, R, p, q);
-  long long k = 0;
-  for (int i = 0; i < 3; ++i) k = k * 1000003LL + (long long)floor(q[i] / d->cell_m);
+  /* unsigned arithmetic: the key wraps (a hash), never overflows */
+  unsigned long long k = 0;
+  for (int i = 0; i < 3; ++i) k = k * 1000003ULL + (unsigned long long)(long long)floor(q[i] / d->cell_m);
   double yaw = atan2(R[3], R[0]), el = asin(fmax(-1.0, fmin(1.0, R[6])));
-  k = k * 1009LL + (long long)floor(yaw / d->cell_rad);
-  k = k * 1009LL + (long long)floor(el / d->cell_rad);
-  return k;
+  k = k * 1009ULL + (unsigned long long)(long long)floor(yaw / d->cell_rad);
+  k = k * 1009ULL + (unsigned long long)(long long)floor(el / d->cell_rad);
+  return (long long)(k >> 1);
 }
 
 typedef struct {
