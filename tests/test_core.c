@@ -10,6 +10,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <signal.h>
+
 #include "core.h"
 
 static void test_status_texts(void **state) {
@@ -53,11 +55,56 @@ static void test_outfile_bad_dir(void **state) {
   assert_non_null(strstr(err, "/nonexistent-dir/x.txt"));
 }
 
+/* the version is the project's, in all three forms */
+static void test_version(void **state) {
+  (void)state;
+  char want[32];
+  snprintf(want, sizeof want, "%d.%d.%d", BW_VERSION_MAJOR, BW_VERSION_MINOR, BW_VERSION_PATCH);
+  assert_string_equal(bw_version(), want);
+  assert_string_equal(BW_VERSION, want);
+}
+
+static volatile sig_atomic_t own_handler_ran;
+static void own_handler(int sig) {
+  (void)sig;
+  own_handler_ran = 1;
+}
+
+/* while caught, SIGINT sets the flag (and nothing else runs); release puts
+ * the previous handler back; one catch at a time */
+static void test_sigint_catch(void **state) {
+  (void)state;
+  char err[256];
+  struct sigaction sa, old;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = own_handler;
+  sigemptyset(&sa.sa_mask);
+  assert_int_equal(sigaction(SIGINT, &sa, &old), 0);
+  static volatile sig_atomic_t flag, other;
+  flag = 0;
+  own_handler_ran = 0;
+  assert_int_equal(bw_sigint_catch(&flag, err, sizeof err), BW_OK);
+  assert_int_equal(bw_sigint_catch(&other, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "already caught"));
+  raise(SIGINT);
+  assert_int_equal(flag, 1);
+  assert_int_equal(other, 0);
+  assert_int_equal(own_handler_ran, 0);
+  bw_sigint_release();
+  bw_sigint_release(); /* a second release does nothing */
+  raise(SIGINT);
+  assert_int_equal(own_handler_ran, 1);
+  assert_int_equal(bw_sigint_catch(NULL, err, sizeof err), BW_EINPUT);
+  sigaction(SIGINT, &old, NULL);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_status_texts),
       cmocka_unit_test(test_outfile_atomic),
       cmocka_unit_test(test_outfile_bad_dir),
+      cmocka_unit_test(test_version),
+      cmocka_unit_test(test_sigint_catch),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
