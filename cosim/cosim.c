@@ -980,6 +980,7 @@ bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
                  "breached the surface at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)", tb,
                  where[0], where[1], where[2]);
         sum->stopped = 1;
+        sum->stop_kind = BW_STOP_BREACHED;
         st = record(c, traj, sum, err, errlen);
         c->prof.post_s += bw_wall_time() - t1;
         if (st != BW_OK) goto out;

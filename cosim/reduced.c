@@ -105,6 +105,7 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   if (d->bounded && stop.exit != BW_NEEDLE_INSIDE) {
     /* the samples up to the crossing, then one at the crossing itself */
     sum->stopped = 1;
+    sum->stop_kind = stop.exit == BW_NEEDLE_BREACHED ? BW_STOP_BREACHED : BW_STOP_LEFT_CONTAINER;
     snprintf(sum->stop_msg, sizeof sum->stop_msg, "%s at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)",
              stop.exit == BW_NEEDLE_BREACHED ? "breached the surface" : "left the container",
              stop.t_s, stop.pos_m[0], stop.pos_m[1], stop.pos_m[2]);

@@ -78,7 +78,31 @@ const char *bw_warning_name(bw_warning w) {
   case BW_WARN_SEGMENT_FIT: return "segment_fits_failed";
   case BW_WARN_DEGENERATE: return "contacts_degenerate";
   case BW_WARN_ENGINE_MSG: return "engine_messages";
+  case BW_WARN_KEY_IGNORED: return "keys_without_effect";
   default: return "unknown";
+  }
+}
+
+bw_run_headway bw_run_progress(const bw_run_summary *sum, double t_run_s) {
+  double net = sum->net_displacement_m;
+  if (!(fabs(net) >= BW_STALL_SPEED_M_S * t_run_s)) return BW_PROGRESS_STALLED;
+  return net > 0 ? BW_PROGRESS_FORWARD : BW_PROGRESS_BACKWARD;
+}
+
+const char *bw_progress_name(bw_run_headway p) {
+  switch (p) {
+  case BW_PROGRESS_FORWARD: return "forward";
+  case BW_PROGRESS_BACKWARD: return "backward";
+  case BW_PROGRESS_STALLED: return "stalled";
+  default: return "unknown";
+  }
+}
+
+const char *bw_stop_kind_name(bw_stop_kind k) {
+  switch (k) {
+  case BW_STOP_BREACHED: return "breached";
+  case BW_STOP_LEFT_CONTAINER: return "left_container";
+  default: return "";
   }
 }
 
@@ -170,6 +194,14 @@ bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
       g->radius_m = NAN;
       g->phi0_deg = NAN;
       g->rms_m = NAN;
+      continue;
+    }
+    /* a circle means something only for a planar path (a helix has none) */
+    double chord = bw_dist3(&pts[0], &pts[3 * (m - 1)]);
+    g->plane_rms_m = f.plane_rms_m;
+    g->planar = !(f.plane_rms_m > fmax(BW_PLANAR_ABS_M, BW_PLANAR_REL * chord));
+    if (!g->planar) {
+      g->radius_m = g->phi0_deg = g->rms_m = NAN;
       continue;
     }
     g->radius_m = f.radius_m;

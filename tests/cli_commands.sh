@@ -323,7 +323,7 @@ expect 2 "syn.ini:1: syntax error" -- thrust syn.ini --out o
 printf '[sweep]\nmodel = thrust\naxis.1 = actuator.duty: 0.5:1:3\n[sim]\ncycles = 20\nskip_cycles = 5\n' > sw_fail.ini
 "$burrow" sweep sw_fail.ini --out sf > /dev/null 2> sf.err
 rc=$?
-if [ $rc -eq 1 ] && grep -q ",failed" sf/sweep.csv && [ "$(grep -c ',ok\|,stuck' sf/sweep.csv)" -eq 2 ]; then ok; else bad "sweep with a failing point: rc $rc, $(cat sf.err)"; fi
+if [ $rc -eq 1 ] && grep -q ",failed" sf/sweep.csv && [ "$(grep -c ',ok\|,stalled\|,backward' sf/sweep.csv)" -eq 2 ]; then ok; else bad "sweep with a failing point: rc $rc, $(cat sf.err)"; fi
 printf '[sweep]\nmodel = thrust\nbase = nothere.ini\naxis.1 = actuator.freq_hz: 1:2:2\n' > sw_base.ini
 expect 2 "sw_base.ini:3: sweep.base = nothere.ini: .*cannot open" -- sweep sw_base.ini --out o
 

@@ -24,7 +24,7 @@ same() { # same A B WHAT: byte-identical sweep.csv
   if cmp -s "$1" "$2"; then ok; else bad "$3: $2 differs from $1"; fi
 }
 
-# the small thrust sweep (35 points, two diverged, six stuck) and a small cosim sweep
+# the small thrust sweep (35 points, two diverged, six stalled) and a small cosim sweep
 printf '[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 2:14:7\naxis.2 = actuator.fmax_n: 0.5:3:5\n[sim]\ncycles = 40\nskip_cycles = 10\n[actuator]\nsaturate = false\n[output]\nplots = false\n' > sw.ini
 printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:3\n[sim]\nduration_s = 0.3\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$src/scenarios/s_curve.ini" > swc.ini
 # a sweep to kill in the middle: its points grow from 200 to 16000 cycles, so

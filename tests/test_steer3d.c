@@ -276,11 +276,19 @@ static const double PSIS[] = {0, 45, 90, 180, -90};
 static double k_bearing[5][2];
 static int have_bearing;
 
+/* the bearing mode's turn vectors over PSIS (each checked against the
+ * independent balance), computed once by whichever test needs them first */
+static void bearing_turns(void) {
+  if (have_bearing) return;
+  for (int q = 0; q < 5; ++q)
+    check_turn(BW_COSIM_WEIGHT_BEARING, PSIS[q], 0.045, BW_RFT_ZETA_PAPER, k_bearing[q]);
+  have_bearing = 1;
+}
+
 static void test_turn_bearing(void **state) {
   (void)state;
+  bearing_turns();
   double(*k)[2] = k_bearing;
-  for (int q = 0; q < 5; ++q) check_turn(BW_COSIM_WEIGHT_BEARING, PSIS[q], 0.045, BW_RFT_ZETA_PAPER, k[q]);
-  have_bearing = 1;
   /* the weight carried statically: every bevel climbs (k2 < 0 lifts the
    * nose), even one facing down; up and down are not mirror images */
   for (int q = 0; q < 5; ++q) assert_true(k[q][0] < 0);
@@ -294,8 +302,8 @@ static void test_turn_balance(void **state) {
   /* with the weight in the balance a level bevel (psi 0, 180) climbs far
    * less than with the weight carried (k2 larger; a bevel facing up climbs
    * as much: the weight sinks it onto its bevel) */
-  if (have_bearing)
-    for (int q = 0; q < 5; q += 3) assert_true(k[q][0] > 0.5 * k_bearing[q][0]);
+  bearing_turns(); /* whether or not test_turn_bearing ran first */
+  for (int q = 0; q < 5; q += 3) assert_true(k[q][0] > 0.5 * k_bearing[q][0]);
 }
 
 /* deep: 0.3 m with zeta scaled by 0.045 / 0.3 (the same stresses at the

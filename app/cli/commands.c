@@ -353,19 +353,30 @@ static void print_run_summary(const char *dir, const bw_spec *s, const bw_traj *
   printf("  final position (%.4g, %.4g, %.4g) m, rpy (%.3g, %.3g, %.3g) deg\n",
          sum->final_position_m[0], sum->final_position_m[1], sum->final_position_m[2],
          sum->final_rpy_deg[0], sum->final_rpy_deg[1], sum->final_rpy_deg[2]);
-  for (int i = 0; i < sum->nseg; ++i)
-    printf("  segment %d: t = [%.3g, %.3g] s, psi = %g deg, R = %.4g m, effective phi0 = %.3g deg, "
-           "fit rms %.2g mm\n",
-           i + 1, sum->seg[i].t0_s, sum->seg[i].t1_s, sum->seg[i].psi_deg, sum->seg[i].radius_m,
-           sum->seg[i].phi0_deg, 1e3 * sum->seg[i].rms_m);
+  for (int i = 0; i < sum->nseg; ++i) {
+    const bw_segment *g = &sum->seg[i];
+    char psi[64];
+    if (isnan(g->psi_deg)) snprintf(psi, sizeof psi, "spinning");
+    else snprintf(psi, sizeof psi, "psi = %g deg", g->psi_deg);
+    if (!g->planar)
+      printf("  segment %d: t = [%.3g, %.3g] s, %s: the path is not planar (%.2g mm RMS from its "
+             "best-fit plane): no circle fit\n",
+             i + 1, g->t0_s, g->t1_s, psi, 1e3 * g->plane_rms_m);
+    else
+      printf("  segment %d: t = [%.3g, %.3g] s, %s, R = %.4g m, effective phi0 = %.3g deg, fit "
+             "rms %.2g mm\n",
+             i + 1, g->t0_s, g->t1_s, psi, g->radius_m, g->phi0_deg, 1e3 * g->rms_m);
+  }
   if (sum->weight_mode)
     printf("  weight %s, axial resistance %s: time means while sliding %.4g N pure axial, %.4g N "
            "at the steering twist\n",
            sum->weight_mode, sum->axial_mode, sum->axial_pure_mean_n, sum->axial_twist_mean_n);
   if (sum->stopped) printf("  stopped: %s\n", sum->stop_msg);
-  printf("results: %s/{trajectory.csv, summary.json%s%s}\n", dir,
+  int cosim = strcmp(sum->model, "cosim") == 0;
+  printf("results: %s/{trajectory.csv, summary.json%s%s%s%s}\n", dir,
          s->output.plots ? ", path_top.png, path_side.png, axial.png, inner.png" : "",
-         strcmp(sum->model, "cosim") == 0 ? ", disturbed.bt, robot.pvd, path.vtp, obstacles.vtp" : "");
+         cosim ? ", disturbed.bt, path.vtp" : "", cosim && s->cosim.snapshot_every > 0 ? ", robot.pvd" : "",
+         strcmp(sum->model, "cosim") == 0 && s->nobstacle > 0 ? ", obstacles.vtp" : "");
 }
 
 /* run the scenario's model (cosim or reduced); traj and sum always set */
@@ -373,9 +384,12 @@ static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts 
                            bw_run_summary *sum, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
   int cosim = s->sim.model == BW_MODEL_COSIM;
+  /* keys without effect: printed before the run, counted in its summary after */
+  bw_spec_warn_unused(s, cosim, NULL, stderr);
   bw_status st = cosim ? bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t,
                                               sum, NULL, err, errlen)
                        : bw_spec_reduced_run(s, &bw_cli_stop, t, sum, err, errlen);
+  bw_spec_warn_unused(s, cosim, sum, NULL);
   /* a non-finite result is never written as a number (run and compare alike) */
   if (st == BW_OK)
     st = bw_traj_check_finite(t, sum, cosim ? "the 3D run" : "the reduced model", err, errlen);
@@ -414,6 +428,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   /* a diverged or interrupted run still writes what it has */
   bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
   bw_run_print_warnings(NULL, &sum);
+  bw_run_print_notes(NULL, &t, &sum);
   if (wst != BW_OK) {
     bw_traj_free(&t), bw_traj_free(&ov);
     return fail(wst, werr);
@@ -601,6 +616,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return fail(st, err);
   }
   bw_run_print_warnings("3D co-simulation", &rc_);
+  bw_run_print_notes("3D co-simulation", &tc, &rc_);
   if ((st = bw_run_write(sub, &sc, &tc, &rc_, NULL, err, sizeof err)) != BW_OK) {
     bw_traj_free(&tc);
     return fail(st, err);
@@ -660,6 +676,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   st = bw_mkdirs(sub, err, sizeof err);
   if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, err, sizeof err);
   if (st == BW_OK) bw_run_print_warnings("reduced model", &rr);
+  if (st == BW_OK) bw_run_print_notes("reduced model", &tr, &rr);
   if (st == BW_OK) st = bw_run_write(sub, &sr, &tr, &rr, NULL, err, sizeof err);
   bw_path_diff pd;
   double *ebuf = NULL;

@@ -74,6 +74,10 @@ static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summ
    * asked for) */
   cJSON_AddStringToObject(root, "status", bw_run_status_name(sum));
   bw_json_num(root, "stopped_at_s", bw_run_stopped_at(t));
+  /* why it stopped early (breached, left_container) and its overall progress
+   * along the axis (forward, backward, stalled: below BW_STALL_SPEED_M_S) */
+  if (sum->stopped) cJSON_AddStringToObject(root, "stop_reason", bw_stop_kind_name((bw_stop_kind)sum->stop_kind));
+  cJSON_AddStringToObject(root, "progress", bw_progress_name(bw_run_progress(sum, bw_run_stopped_at(t))));
   bw_json_num(root, "duration_s", sum->duration_s);
   bw_json_num(root, "net_displacement_m", sum->net_displacement_m);
   bw_json_num(root, "mean_axial_speed_m_s", sum->mean_axial_speed_m_s);
@@ -89,6 +93,8 @@ static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summ
     bw_json_num(o, "radius_m", g->radius_m);
     bw_json_num(o, "effective_phi0_deg", g->phi0_deg);
     bw_json_num(o, "fit_rms_m", g->rms_m);
+    cJSON_AddBoolToObject(o, "planar", g->planar);
+    bw_json_num(o, "plane_rms_m", g->plane_rms_m);
     cJSON_AddNumberToObject(o, "samples", g->npoints);
     cJSON_AddItemToArray(segs, o);
   }
@@ -257,9 +263,28 @@ bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
 void bw_run_print_warnings(const char *label, const bw_run_summary *sum) {
   for (int k = 0; k < BW_WARN_COUNT; ++k) {
     const bw_warning_stat *ws = &sum->warning[k];
-    if (ws->count == 0) continue;
+    /* keys without effect are printed each as they are found (bw_spec_warn_unused) */
+    if (ws->count == 0 || k == BW_WARN_KEY_IGNORED) continue;
     fprintf(stderr, "burrow: warning: %s%s%s (%s: %ld in the run, counted in summary.json)\n",
             label ? label : "", label ? ": " : "", ws->first, bw_warning_name((bw_warning)k),
             ws->count);
   }
+}
+
+void bw_run_print_notes(const char *label, const bw_traj *t, const bw_run_summary *sum) {
+  const char *l = label ? label : "", *sep = label ? ": " : "";
+  double tr = bw_run_stopped_at(t);
+  if (sum->stopped)
+    fprintf(stderr, "burrow: note: %s%sthe run stopped early: %s\n", l, sep, sum->stop_msg);
+  bw_run_headway p = bw_run_progress(sum, tr);
+  if (p == BW_PROGRESS_BACKWARD)
+    fprintf(stderr,
+            "burrow: note: %s%sthe robot went backward overall: net displacement %.4g mm along "
+            "its axis in %.4g s\n",
+            l, sep, 1e3 * sum->net_displacement_m, tr);
+  else if (p == BW_PROGRESS_STALLED && !sum->diverged)
+    fprintf(stderr,
+            "burrow: note: %s%sthe robot stalled: net displacement %.3g mm in %.4g s (below %.2g "
+            "mm/s on average)\n",
+            l, sep, 1e3 * sum->net_displacement_m, tr, 1e3 * BW_STALL_SPEED_M_S);
 }

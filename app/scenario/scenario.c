@@ -565,6 +565,20 @@ bw_status bw_scenario_set(bw_spec *s, const char *assignment, char *err, size_t 
   return bw_spec_set_key(s, key, value, NULL, 0, err, errlen);
 }
 
+void bw_spec_key_where(const bw_spec *s, int key, char *buf, size_t len) {
+  char at[1200], val[BW_STR_MAX];
+  int n;
+  const bw_key *k = bw_keys(&n);
+  if (key < 0 || key >= n) {
+    snprintf(buf, len, "?");
+    return;
+  }
+  where(at, sizeof at, origin_file(s, key), s->origin[key].line);
+  if (!s->set[key]) snprintf(at, sizeof at, "(default)");
+  bw_spec_format_key(s, key, val, sizeof val);
+  snprintf(buf, len, "%s: %s.%s = %s", at, k[key].section, k[key].name, val);
+}
+
 bw_status bw_spec_key_error(const bw_spec *s, const char *section, const char *name, char *err,
                             size_t errlen, const char *fmt, ...) {
   int key = bw_key_find(section, name);

@@ -775,3 +775,75 @@ bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summar
   return bw_run_fit_segments(roll, nroll, spinning, s->robot.constraint_length_m, t, sum, err,
                              errlen);
 }
+
+/* one key without effect: "file:line: section.key = value: <why>" */
+static void unused(const bw_spec *s, bw_run_summary *sum, FILE *fp, const char *section,
+                   const char *name, const char *why) {
+  char at[1600];
+  bw_spec_key_where(s, bw_key_find(section, name), at, sizeof at);
+  bw_run_warn(sum, BW_WARN_KEY_IGNORED, 1, NAN, "%s: has no effect: %s", at, why);
+  if (fp) fprintf(fp, "burrow: warning: %s: has no effect: %s\n", at, why);
+}
+
+static int key_set(const bw_spec *s, const char *section, const char *name) {
+  int k = bw_key_find(section, name);
+  return k >= 0 && s->set[k];
+}
+
+/* the first steering key the user set (roll, schedule or spin), or NULL */
+static const char *steering_key(const bw_spec *s) {
+  static const char *const names[] = {"roll_deg", "schedule", "spin_deg_s", "spin_period_s",
+                                      "spin_period_m"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i)
+    if (key_set(s, "steering", names[i])) return names[i];
+  return NULL;
+}
+
+void bw_spec_warn_unused(const bw_spec *s, int cosim, bw_run_summary *sum, FILE *fp) {
+  int spin_period = s->steering.spin_period_s > 0 || s->steering.spin_period_m > 0;
+  if (key_set(s, "steering", "roll_deg") && s->steering.schedule[0])
+    unused(s, sum, fp, "steering", "roll_deg", "steering.schedule overrides it");
+  if (key_set(s, "steering", "spin_duty") && !spin_period)
+    unused(s, sum, fp, "steering", "spin_duty",
+           "no duty cycle without steering.spin_period_s or steering.spin_period_m");
+  if (spin_period && s->steering.spin_duty == 0)
+    unused(s, sum, fp, "steering", s->steering.spin_period_m > 0 ? "spin_period_m" : "spin_period_s",
+           "steering.spin_duty = 0: the tip never spins");
+  const char *steer = steering_key(s);
+  if (cosim) {
+    if (s->cosim.check_1d && steer)
+      unused(s, sum, fp, "steering", steer, "cosim.check_1d = true: the robot rides a rail");
+    else if (s->medium.law == BW_LAW_PAPER && steer)
+      unused(s, sum, fp, "steering", steer,
+             "medium.law = paper does not steer the 3D run (its lateral rows hold the robot; "
+             "the bevel steers under rft)");
+    if (s->medium.law == BW_LAW_PAPER) {
+      if (key_set(s, "cosim", "weight"))
+        unused(s, sum, fp, "cosim", "weight", "it applies under medium.law = rft only");
+      if (key_set(s, "cosim", "axial_resistance"))
+        unused(s, sum, fp, "cosim", "axial_resistance", "it applies under medium.law = rft only");
+    }
+    if (s->medium.law == BW_LAW_RFT && s->cosim.weight == BW_COSIM_WEIGHT_HELD && !s->cosim.check_1d) {
+      /* held: heave and pitch are held, so only the in-plane part of a turn acts */
+      int out_of_plane = s->steering.spin_deg_s != 0 || spin_period;
+      bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+      int nroll = 0;
+      char e[256];
+      if (bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, e, sizeof e) == BW_OK)
+        for (int i = 0; i < nroll; ++i) out_of_plane |= fabs(sin(roll[i].value)) > 1e-9;
+      if (out_of_plane && steer)
+        unused(s, sum, fp, "steering", steer,
+               "in part: under cosim.weight = held heave and pitch are held, so only the "
+               "in-plane part cos(psi) of the bevel's turn acts (bearing or balance steer in 3D)");
+    }
+  } else {
+    if (key_set(s, "cosim", "weight"))
+      unused(s, sum, fp, "cosim", "weight", "the reduced model has no weight mode");
+  }
+  if (s->reduced.kinematics != BW_KIN_TABLE && (!cosim || s->sim.model == BW_MODEL_REDUCED)) {
+    if (key_set(s, "reduced", "table_step_deg"))
+      unused(s, sum, fp, "reduced", "table_step_deg", "it applies under reduced.kinematics = table only");
+    if (key_set(s, "reduced", "table_scale"))
+      unused(s, sum, fp, "reduced", "table_scale", "it applies under reduced.kinematics = table only");
+  }
+}

@@ -403,8 +403,11 @@ bw_status bw_sweep_run(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_resu
 static const char *status_name(int s) {
   switch (s) {
   case BW_POINT_OK: return "ok";
-  case BW_POINT_STUCK: return "stuck";
+  case BW_POINT_STALLED: return "stalled";
   case BW_POINT_DIVERGED: return "diverged";
+  case BW_POINT_BREACHED: return "breached";
+  case BW_POINT_LEFT: return "left_container";
+  case BW_POINT_BACKWARD: return "backward";
   default: return "failed";
   }
 }
@@ -493,7 +496,9 @@ bw_status bw_sweep_plot(const bw_sweep *sw, const bw_sweep_result *results, cons
       for (int j = 0; j < ny; ++j) {
         const bw_sweep_result *r = &results[(i * ny + j) * stride];
         z[i * ny + j] = r->metric[sw->sel[0]];
-        mark[i * ny + j] = r->status == BW_POINT_STUCK ? 1 : r->status >= BW_POINT_DIVERGED ? 2 : 0;
+        mark[i * ny + j] = r->status == BW_POINT_STALLED ? 1
+                           : r->status == BW_POINT_DIVERGED || r->status == BW_POINT_FAILED ? 2
+                                                                                           : 0;
       }
     const bw_key *ky = &k[sw->axis[1].key];
     snprintf(yl, sizeof yl, "%s.%s%s%s%s", ky->section, ky->name, ky->unit[0] ? " (" : "",

@@ -28,12 +28,15 @@ static bw_status eval_thrust(const bw_spec *s, volatile sig_atomic_t *stop, bw_s
   for (int k = 0; k < 4; ++k) res->metric[2 + k] = r.state_fraction[k];
   res->metric[6] = (double)r.events;
   /* stuck: the shell never slid, so it never moved */
-  res->status = r.net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+  res->status = r.net_displacement_m == 0.0 ? BW_POINT_STALLED
+                : r.net_displacement_m < 0   ? BW_POINT_BACKWARD
+                                             : BW_POINT_OK;
   return BW_OK;
 }
 
-/* the metrics of a whole run (reduced or cosim), in the models' metric order */
-static void run_metrics(const bw_run_summary *sum, bw_sweep_result *res) {
+/* the metrics of a whole run (reduced or cosim), in the models' metric order;
+ * t_run_s: the time it ran (the last sample's) */
+static void run_metrics(const bw_run_summary *sum, double t_run_s, bw_sweep_result *res) {
   res->metric[0] = sum->mean_axial_speed_m_s;
   res->metric[1] = sum->net_displacement_m;
   res->metric[2] = sum->path_length_m;
@@ -42,18 +45,27 @@ static void run_metrics(const bw_run_summary *sum, bw_sweep_result *res) {
   res->metric[7] = sum->depth_change_m;
   res->metric[8] = sum->nseg > 0 ? sum->seg[0].radius_m : NAN;
   res->metric[9] = sum->disturbed_volume_m3;
-  res->status = sum->net_displacement_m == 0.0 ? BW_POINT_STUCK : BW_POINT_OK;
+  res->metric[10] = sum->final_rpy_deg[0];
+  res->metric[11] = sum->final_rpy_deg[1];
+  res->metric[12] = t_run_s;
+  bw_run_headway p = bw_run_progress(sum, t_run_s);
+  res->status = sum->stopped ? (sum->stop_kind == BW_STOP_LEFT_CONTAINER ? BW_POINT_LEFT
+                                                                        : BW_POINT_BREACHED)
+                : p == BW_PROGRESS_STALLED  ? BW_POINT_STALLED
+                : p == BW_PROGRESS_BACKWARD ? BW_POINT_BACKWARD
+                                            : BW_POINT_OK;
 }
 
 /* a run's status as a point: diverged runs are points too (marked), other
  * failures are the point's error */
-static bw_status point_of_run(bw_status st, const bw_run_summary *sum, bw_sweep_result *res) {
+static bw_status point_of_run(bw_status st, const bw_traj *t, const bw_run_summary *sum,
+                              bw_sweep_result *res) {
   if (st == BW_EDIVERGED) {
     res->status = BW_POINT_DIVERGED;
     return BW_OK;
   }
   if (st != BW_OK) return st;
-  run_metrics(sum, res);
+  run_metrics(sum, t->n > 0 ? t->t[t->n - 1] : 0.0, res);
   return BW_OK;
 }
 
@@ -65,8 +77,9 @@ static bw_status eval_reduced(const bw_spec *s, volatile sig_atomic_t *stop, bw_
   bw_run_summary sum;
   memset(&t, 0, sizeof t);
   bw_status st = bw_spec_reduced_run(s, stop, &t, &sum, err, errlen);
+  st = point_of_run(st, &t, &sum, res);
   bw_traj_free(&t);
-  return point_of_run(st, &sum, res);
+  return st;
 }
 
 /* the 3D co-simulation, without output files */
@@ -82,14 +95,16 @@ static bw_status eval_cosim(const bw_spec *s, volatile sig_atomic_t *stop, bw_sw
   h.stop = stop;
   if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, &h, err, errlen);
   bw_cosim_free(c);
+  st = point_of_run(st, &t, &sum, res);
   bw_traj_free(&t);
-  return point_of_run(st, &sum, res);
+  return st;
 }
 
 /* the metric names of run_metrics */
 #define RUN_METRICS                                                                        \
   {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m", \
-   "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m", "disturbed_volume_m3"}
+   "final_z_m", "final_yaw_deg", "depth_change_m", "radius_m", "disturbed_volume_m3",        \
+   "final_roll_deg", "final_pitch_deg", "time_run_s"}
 
 static const bw_sweep_model models[] = {
     {"thrust",
@@ -98,11 +113,11 @@ static const bw_sweep_model models[] = {
       "slip_slip", "events"},
      eval_thrust},
     {"reduced",
-     10,
+     13,
      RUN_METRICS,
      eval_reduced},
     {"cosim",
-     10,
+     13,
      RUN_METRICS,
      eval_cosim},
 };

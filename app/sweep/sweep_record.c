@@ -107,7 +107,7 @@ static int parse_line(char *line, const bw_sweep *sw, int *p, bw_sweep_result *r
   if (end == s || idx < 0 || idx >= sw->npoints) return 0;
   s = end;
   long status = strtol(s, &end, 10);
-  if (end == s || status < BW_POINT_OK || status > BW_POINT_FAILED) return 0;
+  if (end == s || status < BW_POINT_OK || status > BW_POINT_BACKWARD) return 0;
   r->status = (int)status;
   for (int m = 0; m < sw->model->nmetric; ++m) {
     s = end;

@@ -44,15 +44,23 @@ void bw_traj_free(bw_traj *t);
 
 #define BW_MAX_SEGMENTS 64
 
-/* one constant-steering segment and its circle fit */
+/* one constant-steering segment and its circle fit; a segment whose path
+ * is not planar (its RMS distance from the best-fit plane above
+ * max(BW_PLANAR_ABS_M, BW_PLANAR_REL x its chord): a helix) gets no circle
+ * (radius, phi0 and rms NaN, planar 0) */
 typedef struct {
   double t0_s, t1_s;      /* start and end time */
-  double psi_deg;         /* commanded tip roll during the segment */
+  double psi_deg;         /* commanded tip roll during the segment (NaN: spinning) */
   double radius_m;        /* fitted radius of curvature (inf if straight) */
   double phi0_deg;        /* effective steering angle from R = L / tan(phi0) */
   double rms_m;           /* RMS residual of the fit */
+  double plane_rms_m;     /* RMS distance of the path from its best-fit plane, m */
+  int planar;             /* the path lies in a plane: the circle fit is meaningful */
   int npoints;            /* samples used */
 } bw_segment;
+
+#define BW_PLANAR_ABS_M 1e-4 /* m */
+#define BW_PLANAR_REL 0.005  /* of the segment's chord */
 
 /* warnings of a run, counted by kind as MuJoCo counts mjData.warning: the
  * run goes on; the count and the first message of each kind are kept in the
@@ -64,6 +72,8 @@ typedef enum {
   BW_WARN_SEGMENT_FIT,  /* path segments whose circle fit failed, or past BW_MAX_SEGMENTS */
   BW_WARN_DEGENERATE,   /* collider contacts without a usable normal, dropped by the engine */
   BW_WARN_ENGINE_MSG,   /* ODE's own warnings (messages such as "LCP internal error") */
+  BW_WARN_KEY_IGNORED,  /* scenario keys the user set that have no effect in this run
+                           (counted by the application, which knows the keys) */
   BW_WARN_COUNT
 } bw_warning;
 
@@ -74,7 +84,8 @@ typedef struct {
 } bw_warning_stat;
 
 /* the key of a warning kind in summary.json: "contacts_past_max",
- * "samples_past_cap", "segment_fits_failed" */
+ * "samples_past_cap", "segment_fits_failed", "contacts_degenerate",
+ * "engine_messages", "keys_without_effect" */
 const char *bw_warning_name(bw_warning w);
 
 typedef struct {
@@ -95,6 +106,7 @@ typedef struct {
   char diverged_msg[512];
   int stopped;                  /* the run ended early, validly: the robot left the sand
                                    or the container (stop_msg says when) */
+  int stop_kind;                /* why it stopped (bw_stop_kind; BW_STOP_NONE if it did not) */
   char stop_msg[256];
   int interrupted;              /* the run stopped on request (a stop flag, e.g. SIGINT) */
   int nseg;
@@ -112,6 +124,24 @@ typedef struct {
   double axial_pure_mean_n, axial_twist_mean_n;
   bw_warning_stat warning[BW_WARN_COUNT];
 } bw_run_summary;
+
+/* why a run ended early (bw_run_summary.stop_kind) */
+typedef enum { BW_STOP_NONE = 0, BW_STOP_BREACHED, BW_STOP_LEFT_CONTAINER } bw_stop_kind;
+
+/* the overall progress of a run: its net displacement along the axis over
+ * the time it ran, against BW_STALL_SPEED_M_S */
+typedef enum { BW_PROGRESS_FORWARD = 0, BW_PROGRESS_BACKWARD, BW_PROGRESS_STALLED } bw_run_headway;
+
+/* below this mean axial speed (|net displacement| / time run) a run has
+ * stalled: 0.1 mm/s, under 1 % of the paper's speeds (10 to 25 mm/s), m/s */
+#define BW_STALL_SPEED_M_S 1e-4
+
+/* the progress of a run that ran for t_run_s seconds (the last sample's time) */
+bw_run_headway bw_run_progress(const bw_run_summary *sum, double t_run_s);
+/* "forward", "backward", "stalled" */
+const char *bw_progress_name(bw_run_headway p);
+/* "breached", "left_container" ("" for BW_STOP_NONE) */
+const char *bw_stop_kind_name(bw_stop_kind k);
 
 /* count n occurrences of warning w at simulated time t_s (NaN if none); the
  * message (printf format) is kept if it is the first of its kind */

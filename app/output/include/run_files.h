@@ -42,6 +42,10 @@ bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
  * prefixed by label (may be NULL) */
 void bw_run_print_warnings(const char *label, const bw_run_summary *sum);
 
+/* print a note on stderr when the run stopped early (breached the surface,
+ * left the container), went backward overall or stalled (bw_run_progress) */
+void bw_run_print_notes(const char *label, const bw_traj *t, const bw_run_summary *sum);
+
 #ifdef __cplusplus
 }
 #endif

@@ -261,6 +261,10 @@ bw_status bw_spec_key_error(const bw_spec *s, const char *section, const char *n
 #endif
     ;
 
+/* where key (an index of bw_keys) got its value and the value:
+ * "file:line: section.key = value" ("--set: ...", "(default): ...") */
+void bw_spec_key_where(const bw_spec *s, int key, char *buf, size_t len);
+
 /* checks that involve several keys (skip_cycles < cycles, ...) */
 bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen);
 

@@ -5,6 +5,8 @@
 #ifndef BW_SPEC_DEFS_H
 #define BW_SPEC_DEFS_H
 
+#include <stdio.h>
+
 #include "cosim.h"
 #include "scenario.h"
 
@@ -149,6 +151,12 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
  * robot.constraint_length_m */
 bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
                                size_t errlen);
+
+/* count in sum (BW_WARN_KEY_IGNORED, one each; sum may be NULL) the keys
+ * the user set that have no effect on this run: cosim 1 for the 3D run, 0
+ * for the reduced model; each message names file:line, the key, its value
+ * and why, and is printed to fp as "burrow: warning: ..." (fp may be NULL) */
+void bw_spec_warn_unused(const bw_spec *s, int cosim, bw_run_summary *sum, FILE *fp);
 
 #ifdef __cplusplus
 }

@@ -29,10 +29,14 @@ typedef struct {
 
 /* what a model reports for one point */
 typedef enum {
-  BW_POINT_OK = 0,       /* metrics valid */
-  BW_POINT_STUCK = 1,    /* metrics valid, the robot never moved */
-  BW_POINT_DIVERGED = 2, /* no metric is reported */
-  BW_POINT_FAILED = 3    /* the run failed for another reason */
+  BW_POINT_OK = 0,        /* metrics valid, the robot moved forward overall */
+  BW_POINT_STALLED = 1,   /* metrics valid, the robot never moved (thrust: never slid;
+                             runs: below BW_STALL_SPEED_M_S on average) */
+  BW_POINT_DIVERGED = 2,  /* no metric is reported */
+  BW_POINT_FAILED = 3,    /* the run failed for another reason */
+  BW_POINT_BREACHED = 4,  /* metrics valid up to where the robot left the sand */
+  BW_POINT_LEFT = 5,      /* metrics valid up to where the robot left the container */
+  BW_POINT_BACKWARD = 6   /* metrics valid, the robot went backward overall */
 } bw_point_status;
 
 typedef struct {
