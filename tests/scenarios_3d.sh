@@ -13,12 +13,13 @@ cd "$work"
 . "$src/tests/cli_lib.sh"
 coarse="--set sim.dt_s=1e-3 --set cosim.medium_every=20 --set cosim.snapshot_every=0 --set output.plots=false"
 
-# run NAME DURATION [ARGS...]: scenarios/3d/NAME.ini into folder NAME
+# run NAME DURATION [OUT [ARGS...]]: scenarios/3d/NAME.ini into folder OUT (default NAME)
 run() {
-  local name=$1 dur=$2
+  local name=$1 dur=$2 out=${3:-$1}
   shift 2
+  [ $# -gt 0 ] && shift
   "$burrow" run "$src/scenarios/3d/$name.ini" $coarse --set sim.duration_s="$dur" "$@" --quiet \
-    --out "$name" > "$name.log" 2>&1 || bad "$name: burrow run failed: $(tail -n 3 "$name.log")"
+    --out "$out" > "$out.log" 2>&1 || bad "$out: burrow run failed: $(tail -n 3 "$out.log")"
 }
 # at FOLDER T: "t y z pitch yaw nose_z" of the last sample at or before T (nose: 0.2 m ahead)
 at() {
@@ -36,7 +37,7 @@ check() {
 run climb 4
 read -r t y z p w nz <<< "$(at climb 4)"
 check "climb at 4 s (pitch < -1.5 deg, nose higher, no breach)" '$1 < -1.5 && $2 > -0.045 && $3 > 3.9' "$p" "$nz" "$t"
-check "climb: forward" '$1 == 1' "$(grep -c '"progress": "forward"' climb/summary.json)"
+check "climb: forward" '$1 == 1' "$(grep -cE '"progress":[[:space:]]*"forward"' climb/summary.json)"
 
 # dive: nose down, the nose deeper
 run dive 4
@@ -47,11 +48,11 @@ check "dive at 4 s (pitch > 0.8 deg, nose deeper)" '$1 > 0.8 && $2 < -0.045 - 0.
 run helix 7
 read -r ymax ymin wmax wmin <<< "$(awk -F, 'NR == 2 { a = b = $3; c = d = $11 } NR > 1 { if ($3 > a) a = $3; if ($3 < b) b = $3; if ($11 > c) c = $11; if ($11 < d) d = $11 } END { print a, b, c, d }' helix/trajectory.csv)"
 check "helix (yaw up past 1 deg and back below 0, |y| < 5 mm)" '$3 > 1 && $4 < 0 && $1 < 0.005 && $2 > -0.005' "$ymax" "$ymin" "$wmax" "$wmin"
-if grep -q '"planar": false' helix/summary.json; then ok; else bad "helix: no word that the path is not planar: $(grep -A3 segments helix/summary.json)"; fi
+if grep -qE '"planar":[[:space:]]*false' helix/summary.json; then ok; else bad "helix: no word that the path is not planar: $(grep -A3 segments helix/summary.json)"; fi
 
 # straighten: the duty cycle halves the turn of the held bevel (one 4 s period)
 run straighten 4
-run straighten 4 --set steering.spin_period_s=0 --set steering.spin_duty=0 --out straight0
+run straighten 4 straight0 --set steering.spin_period_s=0 --set steering.spin_duty=0
 read -r _ _ _ _ w1 _ <<< "$(at straighten 4)"
 read -r _ _ _ _ w0 _ <<< "$(at straight0 4)"
 check "straighten: yaw with the duty cycle / yaw held (0.3 .. 0.65)" '$2 > 1 && $1 / $2 > 0.3 && $1 / $2 < 0.65' "$w1" "$w0"

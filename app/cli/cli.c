@@ -56,6 +56,11 @@ int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len
 
 int bw_cli_out_dir_lock(const bw_cli_opts *o, const bw_spec *s, const char *lock, char *dir,
                         size_t len) {
+  return bw_cli_out_dir_sub(o, s, NULL, lock, dir, len);
+}
+
+int bw_cli_out_dir_sub(const bw_cli_opts *o, const bw_spec *s, const char *sub, const char *lock,
+                       char *dir, size_t len) {
   char name[256], err[1200];
   if (o->out) {
     if (strlen(o->out) + 32 >= len) {
@@ -65,7 +70,7 @@ int bw_cli_out_dir_lock(const bw_cli_opts *o, const bw_spec *s, const char *lock
     snprintf(dir, len, "%s", o->out);
   } else {
     bw_spec_name(s, name, sizeof name);
-    snprintf(dir, len, "out/%s", name);
+    snprintf(dir, len, "out/%s%s%s", name, sub ? "/" : "", sub ? sub : "");
   }
   size_t l = strlen(dir);
   while (l > 1 && dir[l - 1] == '/') dir[--l] = '\0';

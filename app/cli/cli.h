@@ -69,6 +69,9 @@ int bw_cli_out_dir(const bw_cli_opts *o, const bw_spec *s, char *dir, size_t len
  * lock), for parts of one job that share a folder (sweep shards) */
 int bw_cli_out_dir_lock(const bw_cli_opts *o, const bw_spec *s, const char *lock, char *dir,
                         size_t len);
+/* the same, the default being out/<scenario name>/SUB/ (SUB NULL: none) */
+int bw_cli_out_dir_sub(const bw_cli_opts *o, const bw_spec *s, const char *sub, const char *lock,
+                       char *dir, size_t len);
 
 /* claim an output folder for this run (bw_outdir_claim: created, checked,
  * locked against other burrow processes, stale temporaries removed) */

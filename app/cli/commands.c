@@ -601,7 +601,8 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return 2;
   }
   char err[2048], dir[1024], sub[1100], path[1200];
-  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
+  /* by default its own folder, out/NAME/compare/: never mixed with a run's files */
+  if ((rc = bw_cli_out_dir_sub(o, &s, "compare", NULL, dir, sizeof dir))) return rc;
   bw_cli_graceful = 1;
   bw_spec sc = s, sr = s;
   sc.sim.model = BW_MODEL_COSIM;

@@ -3,6 +3,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cosim_cmd.h"
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +26,37 @@ typedef struct {
   bw_vtp_writer *vtp; /* writes the snapshots on its own thread */
   char err[1024];      /* why a hook failed (the hooks return a status only) */
 } run_ctx;
+
+/* a file of an earlier run's snapshot series: robot_NNNNNN.vtp (6 digits or more) */
+static int is_snapshot_name(const char *n) {
+  size_t len = strlen(n);
+  if (len < 16 || strncmp(n, "robot_", 6) != 0 || strcmp(n + len - 4, ".vtp") != 0) return 0;
+  for (size_t i = 6; i < len - 4; ++i)
+    if (n[i] < '0' || n[i] > '9') return 0;
+  return 1;
+}
+
+/* remove an earlier run's snapshots, robot.pvd and obstacles.vtp from dir, so that a rerun
+ * into the same folder leaves only its own series */
+static bw_status clean_snapshots(const char *dir, char *err, size_t errlen) {
+  DIR *d = opendir(dir);
+  if (!d) return BW_OK; /* nothing there yet */
+  char path[1200];
+  bw_status st = BW_OK;
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    if (!is_snapshot_name(e->d_name) && strcmp(e->d_name, "robot.pvd") != 0 &&
+        strcmp(e->d_name, "obstacles.vtp") != 0)
+      continue;
+    bw_path_join(path, sizeof path, dir, e->d_name);
+    if (remove(path) != 0) {
+      st = bw_errorf(BW_EIO, err, errlen, "%s: cannot remove an earlier run's snapshot", path);
+      break;
+    }
+  }
+  closedir(d);
+  return st;
+}
 
 static void on_progress(void *user, double t, double t_end) {
   run_ctx *x = user;
@@ -150,6 +182,10 @@ bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, 
   memset(sum, 0, sizeof *sum);
   bw_status st = bw_spec_cosim_create(s, &c, err, errlen);
   if (st != BW_OK) return st;
+  if ((st = clean_snapshots(dir, err, errlen)) != BW_OK) {
+    bw_cosim_free(c);
+    return st;
+  }
   if ((st = write_obstacles(dir, bw_robot_engine(bw_cosim_robot(c)), err, errlen)) != BW_OK) {
     bw_cosim_free(c);
     return st;
@@ -162,7 +198,7 @@ bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, 
   memset(&h, 0, sizeof h);
   h.user = &x;
   h.progress = on_progress;
-  h.snapshot_every = s->cosim.snapshot_every;
+  h.snapshot_every = bw_spec_snapshot_stride(s);
   h.snapshot = on_snapshot;
   h.stop = stop;
   bw_status run = bw_cosim_run(c, traj, sum, &h, err, errlen);

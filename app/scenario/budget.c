@@ -89,14 +89,15 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
                              total / 1e9, what, budget / 1e9);
   }
   /* snapshots: disk, not memory; said once before a long write */
-  if (run && s->cosim.snapshot_every > 0) {
-    double nsnap = floor((samples - 1.0) / s->cosim.snapshot_every) + 1.0;
+  int stride = bw_spec_snapshot_stride(s);
+  if (run && stride > 0) {
+    double nsnap = floor((samples - 1.0) / stride) + 1.0;
     double disk = nsnap * facets * SNAPSHOT_BYTES_PER_FACET;
     if (disk > 5e9)
       fprintf(stderr,
               "burrow: warning: %.3g snapshots of %.3g facets will write ~%.3g GB "
-              "(cosim.snapshot_every = %d)\n",
-              nsnap, facets, disk / 1e9, s->cosim.snapshot_every);
+              "(cosim.snapshot_every = %d, cosim.snapshot_max = %d)\n",
+              nsnap, facets, disk / 1e9, s->cosim.snapshot_every, s->cosim.snapshot_max);
   }
   return BW_OK;
 }

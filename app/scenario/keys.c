@@ -200,6 +200,9 @@ static const bw_key keys[] = {
       "1-D check mode: the robot rides a rail along its axis against the reduced model's drag"),
     K(cosim, snapshot_every, BW_KEY_INT, "", "10", R(0.0, 1e9, 0, 0), NULL,
       "samples between robot-surface snapshots (robot.pvd; 0 = none)"),
+    K(cosim, snapshot_max, BW_KEY_INT, "", "200", R(0.0, 1e9, 0, 0), NULL,
+      "the most robot-surface snapshots a run writes (0 = no limit): a longer run spaces them "
+      "by a multiple of snapshot_every (200 snapshots of the default robot are ~16 MB)"),
     K(cosim, weight, BW_KEY_ENUM, "", "bearing", NONE, "held|bearing|balance",
       "how the weight is carried while sliding under rft: held = heave and pitch held (planar "
       "steering), bearing = the bed carries it statically, balance = it enters the steering "

@@ -3,6 +3,7 @@
 #include "spec_defs.h"
 
 #include <ctype.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -774,6 +775,18 @@ bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summar
                  s->steering.spin_period_m > 0;
   return bw_run_fit_segments(roll, nroll, spinning, s->robot.constraint_length_m, t, sum, err,
                              errlen);
+}
+
+int bw_spec_snapshot_stride(const bw_spec *s) {
+  int every = s->cosim.snapshot_every, max = s->cosim.snapshot_max;
+  if (every <= 0) return 0;
+  double nsamp = floor(s->sim.duration_s * s->sim.sample_hz + 1e-9) + 1.0;
+  if (max <= 0 || floor((nsamp - 1.0) / every) + 1.0 <= max) return every;
+  if (max == 1) return INT_MAX;
+  /* the smallest multiple of every with floor((nsamp - 1) / stride) + 1 <= max */
+  double m = ceil((nsamp - 1.0) / ((double)every * (max - 1)));
+  double stride = m * every;
+  return stride >= INT_MAX ? INT_MAX : (int)stride;
 }
 
 /* one key without effect: "file:line: section.key = value: <why>" */

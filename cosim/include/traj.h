@@ -46,8 +46,9 @@ void bw_traj_free(bw_traj *t);
 
 /* one constant-steering segment and its circle fit; a segment whose path
  * is not planar (its RMS distance from the best-fit plane above
- * max(BW_PLANAR_ABS_M, BW_PLANAR_REL x its chord): a helix) gets no circle
- * (radius, phi0 and rms NaN, planar 0) */
+ * max(BW_PLANAR_ABS_M, BW_PLANAR_REL x its RMS distance, within that plane,
+ * from its best-fit line): a helix) gets no circle (radius, phi0 and rms NaN,
+ * planar 0) */
 typedef struct {
   double t0_s, t1_s;      /* start and end time */
   double psi_deg;         /* commanded tip roll during the segment (NaN: spinning) */
@@ -60,7 +61,7 @@ typedef struct {
 } bw_segment;
 
 #define BW_PLANAR_ABS_M 1e-4 /* m */
-#define BW_PLANAR_REL 0.005  /* of the segment's chord */
+#define BW_PLANAR_REL 0.25   /* of the in-plane spread */
 
 /* warnings of a run, counted by kind as MuJoCo counts mjData.warning: the
  * run goes on; the count and the first message of each kind are kept in the

@@ -185,6 +185,7 @@ typedef struct {
     double hold_nm;          /* paper law: angular holding moment bound, N m */
     int check_1d;            /* run the 1-D check mode (robot confined to its axis) */
     int snapshot_every;      /* samples between surface snapshots (0 = none) */
+    int snapshot_max;        /* most snapshots per run (0 = no limit) */
     int weight;              /* index into held|bearing|balance (= bw_cosim_weight) */
     int axial_resistance;    /* index into axial|twist (= bw_cosim_axial) */
   } cosim;

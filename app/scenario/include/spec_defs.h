@@ -152,6 +152,11 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
 bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
                                size_t errlen);
 
+/* the samples between the 3D run's surface snapshots: cosim.snapshot_every,
+ * or the multiple of it that keeps their count within cosim.snapshot_max
+ * (0: no snapshots) */
+int bw_spec_snapshot_stride(const bw_spec *s);
+
 /* count in sum (BW_WARN_KEY_IGNORED, one each; sum may be NULL) the keys
  * the user set that have no effect on this run: cosim 1 for the 3D run, 0
  * for the reduced model; each message names file:line, the key, its value
