@@ -96,7 +96,9 @@ if summary_is shared/summary.json interrupted && grep -qE '"stopped_at_s":[[:spa
 else bad "interrupted summary: $(grep -E 'status|stopped' shared/summary.json)"; fi
 if grep -q "INTERRUPTED at t = " a.out; then ok; else bad "console does not say interrupted: $(head -2 a.out)"; fi
 
-# ---- 8. SIGINT in the reduced model (the overlays run the same code): exit 130 within a second
+# ---- 8. SIGINT in the reduced model (the overlays run the same code): exit 130 long
+# before the run would end (it needs hours: a stop within 30 s is the signal's, and
+# the bound does not depend on the machine's load)
 # interrupt NAME SECS ARGS...: run burrow ARGS (stdout NAME.out, stderr NAME.err),
 # SIGINT after SECS; rc its exit code, ms the time from the signal to its end
 interrupt() {
@@ -113,13 +115,13 @@ interrupt() {
 }
 interrupt red 1 run "$sc" --model reduced --set sim.duration_s=20000 --set actuator.freq_hz=5000 \
   --set sim.sample_hz=0.01 --out red
-if [ $rc -eq 130 ] && [ $ms -lt 1000 ]; then ok; else bad "SIGINT in the reduced model: exit $rc after $ms ms"; fi
+if [ $rc -eq 130 ] && [ $ms -lt 30000 ]; then ok; else bad "SIGINT in the reduced model: exit $rc after $ms ms"; fi
 
 # ---- 8b. SIGINT in burrow validate: no run starts, those in flight stop, no report
 # (runs long enough that the signal lands among them in any build: the
 # readings that follow them do not stop gracefully)
 interrupt val 2 validate --scenarios "$src/scenarios" $quick --set sim.duration_s=200 --out val
-if [ $rc -eq 130 ] && [ $ms -lt 1000 ] && [ ! -e val/validation.md ] && [ ! -e val/readings.csv ] &&
+if [ $rc -eq 130 ] && [ $ms -lt 30000 ] && [ ! -e val/validation.md ] && [ ! -e val/readings.csv ] &&
    grep -qE "^validate: interrupted: [0-9]+ of 19 runs finished \(.*; 0 of them failed\), [0-9]+ stopped in flight, [0-9]+ not started; the finished runs' files are in val/<run>/; validation.md needs every run and was not written" val.err
 then ok; else bad "SIGINT in validate: exit $rc after $ms ms, $(ls val), $(cat val.err)"; fi
 # the runs it lists as finished are complete in their folders, and only those

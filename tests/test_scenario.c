@@ -331,6 +331,54 @@ static void test_reading_keys(void **state) {
                "expected one of as_printed|softening");
 }
 
+
+/* The key table's defaults are the library's: a scenario without keys
+ * translates into the defs bw_cosim_default() (and the parts it is made of)
+ * hold, field by field. Fields a key leaves unset on purpose (computed from
+ * others) are named where they are skipped. */
+static void test_key_defaults_are_library_defaults(void **state) {
+  (void)state;
+  bw_spec s;
+  bw_spec_default(&s);
+  char err[1024];
+  static bw_spec_cosim x;
+  assert_int_equal(bw_spec_cosim_def(&s, &x, err, sizeof err), BW_OK);
+  const bw_cosim_def d0 = bw_cosim_default(), *d = &x.def;
+#define SAME(f) \
+  do { \
+    if (!(d->f == d0.f)) fail_msg("%s: key table %.17g, library %.17g", #f, (double)d->f, (double)d0.f); \
+  } while (0)
+  SAME(duration_s); SAME(sample_hz); SAME(medium_every); SAME(medium_every_deg);
+  SAME(bounds_every); SAME(hold_n); SAME(hold_nm); SAME(disturbed_res_m);
+  SAME(constraint_length_m); SAME(weight); SAME(axial_resistance);
+  SAME(engine.dt_s); SAME(engine.gravity_m_s2[2]);
+  SAME(medium.gravity_m_s2); SAME(medium.surface_z_m); SAME(medium.law);
+  SAME(medium.density_kg_m3); SAME(medium.gamma); SAME(medium.friction);
+  SAME(medium.rft_zeta); SAME(medium.rft_weights); SAME(medium.rft_alpha_y);
+  SAME(medium.rft_smooth_rad); SAME(medium.disturbed_factor); SAME(medium.nlayer);
+  SAME(robot.shell_mass_kg); SAME(robot.inner_mass_kg); SAME(robot.inner_friction);
+  SAME(robot.spring_n_m); SAME(robot.impact_spring_n_m); SAME(robot.impact_gap_m);
+  SAME(robot.stop_side); SAME(robot.gravity_m_s2); SAME(robot.check_1d);
+  for (int k = 0; k < 3; ++k) SAME(robot.pos_m[k]);
+  for (int k = 0; k < 4; ++k) SAME(robot.quat[k]);
+  SAME(robot.solenoid.coeff_n_m); SAME(robot.solenoid.freq_hz); SAME(robot.solenoid.duty);
+  SAME(robot.solenoid.saturate); SAME(robot.solenoid.softening); SAME(robot.solenoid.volts);
+  SAME(robot.solenoid.newtons_per_volt); SAME(robot.solenoid.table_n);
+  SAME(robot.solenoid.fmax_n);
+  SAME(robot.tip_motor.rate_limit_deg_s); SAME(robot.tip_motor.max_torque_nm);
+  SAME(robot.geometry.radius_m); SAME(robot.geometry.length_m);
+  SAME(robot.geometry.bevel_angle_rad); SAME(robot.geometry.tip_collar_m);
+  SAME(robot.geometry.fin_length_m); SAME(robot.geometry.fin_width_m);
+  SAME(robot.geometry.fin_thickness_m);
+  /* robot.mesh_edge_m is the parametric robot's (bw_spec_geometry); the 3D run's
+   * mesh edge is cosim.mesh_edge_m (0.008 m, coarser on purpose: docs/cosim.md) */
+  bw_robot_geometry_def g, g0 = bw_robot_geometry_default();
+  assert_int_equal(bw_spec_geometry(&s, &g, err, sizeof err), BW_OK);
+  if (g.mesh_edge_m != g0.mesh_edge_m)
+    fail_msg("robot.mesh_edge_m: key table %g, library %g", g.mesh_edge_m, g0.mesh_edge_m);
+#undef SAME
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_defaults_are_table_ii), cmocka_unit_test(test_every_default_parses),
@@ -339,6 +387,7 @@ int main(void) {
       cmocka_unit_test(test_set_errors),            cmocka_unit_test(test_cross_key_validation),
       cmocka_unit_test(test_name_and_roundtrip),    cmocka_unit_test(test_obstacles),
       cmocka_unit_test(test_reading_keys),
+      cmocka_unit_test(test_key_defaults_are_library_defaults),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
