@@ -110,7 +110,7 @@ static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_
            d->freq_hz, d->fmax_n, bw_thrust_stop_side_name(d->stop_side),
            1e3 * r->mean_velocity_m_s);
   bw_series ser[2] = {{t, c1, (int)ns, "#gx#d1#u shell", 9, 0}, {t, c2, (int)ns, "#gx#d2#u inner mass", 1, 0}};
-  bw_plot_def pd = {title, "t (s)", "#gx = s k#d1#u / F#dmax#u", 0, 0, 0};
+  bw_plot_def pd = {title, "t (s)", "#gx = s k#d1#u / F#dmax#u", 0, 0, 0, 0};
   bw_path_join(path, sizeof path, dir, "thrust.png");
   st = bw_plot_lines(path, &pd, ser, 2, err, errlen);
   free(buf);
@@ -210,6 +210,8 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   for (int i = 0; i < n; ++i) times[i] = t.t[i] = i / s.sim.sample_hz;
   t.n = n;
   double radius;
+  bw_needle_stop nstop;
+  memset(&nstop, 0, sizeof nstop);
   if (s.reduced.kinematics == BW_KIN_BICYCLE) {
     bw_bicycle_def b = bw_bicycle_default();
     b.wheelbase_m = s.robot.constraint_length_m;
@@ -248,7 +250,21 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     radius = st == BW_OK && !nd.table ? 1.0 / nd.curvature_per_m : NAN;
     bw_needle_pose *np = malloc(sizeof *np * (size_t)n);
     if (st == BW_OK && !np) st = bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory for the samples");
-    if (st == BW_OK) st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, sizeof err);
+    /* the path stops where the axis leaves the sand (or the container), as
+     * run --model reduced does */
+    bw_needle_bounds nb;
+    bw_spec_needle_bounds(&s, &nb);
+    if (st == BW_OK)
+      st = bw_needle_sample_bounded(&nd, &nb, roll, nroll, times, n, np, &nstop, err, sizeof err);
+    if (st == BW_OK && nstop.exit != BW_NEEDLE_INSIDE) {
+      n = t.n = nstop.nvalid + 1; /* the last sample at the crossing itself */
+      t.t[nstop.nvalid] = nstop.t_s;
+      fprintf(stderr,
+              "burrow: note: the path stopped early: %s at t = %.6g s (axis point at (%.4g, %.4g, "
+              "%.4g) m)\n",
+              nstop.exit == BW_NEEDLE_BREACHED ? "breached the surface" : "left the container",
+              nstop.t_s, nstop.pos_m[0], nstop.pos_m[1], nstop.pos_m[2]);
+    }
     for (int i = 0; st == BW_OK && i < n; ++i) {
       memcpy(&t.pos[3 * i], np[i].pos_m, sizeof np[i].pos_m);
       memcpy(&t.quat[4 * i], np[i].quat, sizeof np[i].quat);
@@ -302,7 +318,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
       snprintf(title, sizeof title, "%s: %s model, R = L/tan#gf#d0#u = %.3f m, v = %.3g mm/s", name,
                kin_name(s.reduced.kinematics), radius, 1e3 * speed);
     bw_series sr = {x, y, n, NULL, 9, 0};
-    bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0};
+    bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0, 0};
     bw_path_join(path, sizeof path, dir, "path_top.png");
     st = bw_plot_lines(path, &d, &sr, 1, err, sizeof err);
     if (st == BW_OK) {
@@ -781,7 +797,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     snprintf(title, sizeof title, "%s: distance between the two paths at equal times", name);
     bw_series se[2] = {{tc.t, emm, pd.n, "position error (mm)", 9, 0},
                        {tc.t, herr, pd.n, "heading error (deg)", 1, 2}};
-    bw_plot_def d = {title, "t (s)", "position error (mm), heading error (deg)", 0, 0, 0};
+    bw_plot_def d = {title, "t (s)", "position error (mm), heading error (deg)", 0, 0, 0, 0};
     bw_path_join(path, sizeof path, dir, "compare_error.png");
     if (emm) st = bw_plot_lines(path, &d, se, 2, err, sizeof err);
     free(emm);
@@ -897,7 +913,7 @@ int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o) {
       bw_series sr[3] = {{ly, lz, n + 1, "co-simulation balance (forward)", 1, 0},
                          {ty, tz, n, NULL, 1, 1},
                          {cy, cz, 181, "needle model: kappa (cos psi, sin psi)", 9, 2}};
-      bw_plot_def pd = {title, "toward e2 (1/m)", "toward e3, up (1/m)", 1, 700, 700};
+      bw_plot_def pd = {title, "toward e2 (1/m)", "toward e3, up (1/m)", 1, 700, 700, 0};
       bw_path_join(path, sizeof path, dir, "steer_polar.png");
       st = bw_plot_lines(path, &pd, sr, 3, err, sizeof err);
       free(ly);

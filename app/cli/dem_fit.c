@@ -361,7 +361,7 @@ static void plot_case(const char *dir, const fcase *f, int comp, const double *l
   char title[300], yl[64];
   snprintf(title, sizeof title, "%s", f->what[0] ? f->what : f->name);
   snprintf(yl, sizeof yl, "force %s, N", cname[comp]);
-  bw_plot_def d = {title, "travel, mm", yl, 0, 900, 560};
+  bw_plot_def d = {title, "travel, mm", yl, 0, 900, 560, 0};
   snprintf(png, pnglen, "%s_%c.png", f->name, "xyz"[comp]);
   char path[1400], err[512];
   snprintf(path, sizeof path, "%s/%s", dir, png);

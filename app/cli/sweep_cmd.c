@@ -45,7 +45,7 @@ static int parse_shard(const char *text, int *k, int *n) {
 }
 
 static bw_status write_outputs(const bw_sweep *sw, const bw_sweep_result *res, const char *dir,
-                               const int count[4], int resumed, int nshard, const ranks *R,
+                               const int count[BW_POINT_NSTATUS], int resumed, int nshard, const ranks *R,
                                int threads, const bw_sweep_mpi_stats *stats, double wall,
                                char *err, size_t errlen) {
   char path[1200];
@@ -59,10 +59,8 @@ static bw_status write_outputs(const bw_sweep *sw, const bw_sweep_result *res, c
   cJSON *root = cJSON_CreateObject();
   cJSON_AddStringToObject(root, "model", sw->model->name);
   cJSON_AddNumberToObject(root, "points", sw->npoints);
-  cJSON_AddNumberToObject(root, "ok", count[0]);
-  cJSON_AddNumberToObject(root, "stuck", count[1]);
-  cJSON_AddNumberToObject(root, "diverged", count[2]);
-  cJSON_AddNumberToObject(root, "failed", count[3]);
+  for (int k = 0; k < BW_POINT_NSTATUS; ++k)
+    cJSON_AddNumberToObject(root, bw_point_status_name(k), count[k]);
   cJSON_AddNumberToObject(root, "resumed", resumed);
   if (nshard > 1) {
     cJSON_AddNumberToObject(root, "merged_shards", nshard);
@@ -176,15 +174,18 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
     free(sw);
     return agree(R, bw_cli_exit_code(st), NULL);
   }
-  int count[4] = {0, 0, 0, 0};
+  int count[BW_POINT_NSTATUS] = {0};
+  char counts[512];
   if (R->rank == 0 && st == BW_OK) {
-    for (int p = so.shard; p < sw->npoints; p += so.nshard) count[res[p].status & 3]++;
+    for (int p = so.shard; p < sw->npoints; p += so.nshard)
+      if (res[p].status >= 0 && res[p].status < BW_POINT_NSTATUS) count[res[p].status]++;
+    bw_point_counts(count, counts, sizeof counts);
     if (so.nshard > 1) { /* a part: its record is its output */
       if (!o->quiet) {
-        printf("sweep shard %d/%d: %d of %d points of model %s (%d ok, %d stuck, %d diverged, %d "
-               "failed; %d resumed) in %.3g s\n",
-               so.shard, so.nshard, count[0] + count[1] + count[2] + count[3], sw->npoints,
-               sw->model->name, count[0], count[1], count[2], count[3], resumed, wall);
+        int done = 0;
+        for (int k = 0; k < BW_POINT_NSTATUS; ++k) done += count[k];
+        printf("sweep shard %d/%d: %d of %d points of model %s (%s; %d resumed) in %.3g s\n",
+               so.shard, so.nshard, done, sw->npoints, sw->model->name, counts, resumed, wall);
         printf("results: %s; when every shard is done: burrow sweep %s --merge %s\n", rec,
                sw->path, dir);
       }
@@ -193,8 +194,7 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
                          &stats, wall, err, sizeof err);
       if (st == BW_OK && !nmerge && !count[3]) bw_sweep_record_remove(rec); /* nothing to resume */
       if (st == BW_OK && !o->quiet) {
-        printf("sweep: %d points of model %s (%d ok, %d stuck, %d diverged, %d failed; ", sw->npoints,
-               sw->model->name, count[0], count[1], count[2], count[3]);
+        printf("sweep: %d points of model %s (%s; ", sw->npoints, sw->model->name, counts);
         if (nmerge)
           printf("merged from %d shards)\n", nshard);
         else

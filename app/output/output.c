@@ -173,6 +173,11 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
   }
   pad(&xlo, &xhi);
   pad(&ylo, &yhi);
+  if (d->min_yspan > 0 && yhi - ylo < d->min_yspan) {
+    double mid = 0.5 * (ylo + yhi);
+    ylo = mid - 0.5 * d->min_yspan;
+    yhi = mid + 0.5 * d->min_yspan;
+  }
   if (d->equal_aspect) {
     /* a nearly straight path: widen the short side so the page keeps a usable
      * height (PLplot refuses viewports thinner than its margins) */
@@ -276,10 +281,17 @@ bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, i
                       const char *zlabel, char *err, size_t errlen) {
   if (nx < 2 || ny < 2)
     return bw_errorf(BW_EINPUT, err, errlen, "%s: a map needs at least 2 x 2 points", path);
-  double zmax = 0;
+  /* each sign scaled to its own extreme, white at 0: forward speeds of a few
+   * mm/s beside backward ones of 90 mm/s still show red (a side with no data
+   * borrows the other's scale) */
+  double zpos = 0, zneg = 0;
   for (int i = 0; i < nx * ny; ++i)
-    if (isfinite(z[i]) && fabs(z[i]) > zmax) zmax = fabs(z[i]);
-  if (zmax == 0) zmax = 1;
+    if (isfinite(z[i])) {
+      if (z[i] > zpos) zpos = z[i];
+      if (-z[i] > zneg) zneg = -z[i];
+    }
+  if (zpos == 0) zpos = zneg > 0 ? zneg : 1;
+  if (zneg == 0) zneg = zpos;
   PLFLT **zz;
   plAlloc2dGrid(&zz, nx, ny);
   for (int i = 0; i < nx; ++i)
@@ -290,9 +302,12 @@ bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, i
   grid.nx = nx;
   grid.ny = ny;
   grid.zg = NULL;
-  enum { NLEV = 21 };
+  /* 21 shades: 10 per sign and one straddling 0 (white, so a zero reads as
+   * neither sign) */
+  enum { NLEV = 22 };
   PLFLT lev[NLEV];
-  for (int i = 0; i < NLEV; ++i) lev[i] = -zmax + 2 * zmax * i / (NLEV - 1);
+  const double h = 0.5 * (NLEV - 1);
+  for (int i = 0; i < NLEV; ++i) lev[i] = i < NLEV / 2 ? -zneg * (h - i) / h : zpos * (i - h) / h;
 
   char tmp[1200];
   tmp_name(tmp, sizeof tmp, path);
@@ -331,7 +346,9 @@ bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, i
   PLINT subticks[1] = {0};
   PLINT nvals[1] = {NLEV};
   const PLFLT *vals[1] = {lev};
-  plcolorbar(&cw, &ch, PL_COLORBAR_SHADE | PL_COLORBAR_SHADE_LABEL, PL_POSITION_RIGHT, 0.03, 0.0,
+  /* ticks by value (the two signs' shades differ in width): shade labels would
+   * crowd the smaller sign's */
+  plcolorbar(&cw, &ch, PL_COLORBAR_SHADE, PL_POSITION_RIGHT, 0.03, 0.0,
              0.04, 0.78, 0, 15, 1, 0.0, 0.0, 0, 1.0, 1, lab_opts, labels, axis_opts_n, axis_opts,
              ticks, subticks, nvals, vals);
   plFree2dGrid(zz, nx, ny);

@@ -184,7 +184,9 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
     else
       snprintf(title, sizeof title, "%s: path %ssurface at z = %g m)", name, view[k].what,
                s->medium.surface_z_m);
-    bw_plot_def d = {title, view[k].xlabel, view[k].ylabel, view[k].equal_aspect, 0, 0};
+    /* depth: at least 20 mm shown, so a planar run's micron drift stays flat */
+    bw_plot_def d = {title, view[k].xlabel, view[k].ylabel, view[k].equal_aspect, 0, 0,
+                     view[k].surface && !view[k].equal_aspect ? 0.02 : 0.0};
     snprintf(file, sizeof file, "%s_%s.png", stem, view[k].suffix);
     bw_path_join(path, sizeof path, dir, file);
     st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
@@ -193,7 +195,7 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
     bw_series3 s3[2] = {{x, y, z, n, ov ? "3D co-simulation" : "path", 9, 0},
                         {ox, oy, oz, m, "reduced model", 1, 2}};
     snprintf(title, sizeof title, "%s: both paths in 3D (equal scales)", name);
-    bw_plot_def d3 = {title, "x (m)", "y (m)", 0, 900, 750};
+    bw_plot_def d3 = {title, "x (m)", "y (m)", 0, 900, 750, 0};
     snprintf(file, sizeof file, "%s_3d.png", stem);
     bw_path_join(path, sizeof path, dir, file);
     st = bw_plot_lines3d(path, &d3, "z (m)", s3, ov ? 2 : 1, 30.0, 210.0, err, errlen);
@@ -212,13 +214,24 @@ static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t
   if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   double *x = buf, *y = x + n, *z = y + n, *w = z + n;
   if (st == BW_OK) {
-    /* axial displacement: the integral of the shell's axial velocity */
+    /* axial displacement from the positions: each step between samples
+     * projected on the mean of the two samples' axes (the axial velocity
+     * sampled slower than the strokes aliases them; positions do not) */
     w[0] = 0;
-    for (int i = 1; i < n; ++i) w[i] = w[i - 1] + 0.5 * (t->v_axial[i] + t->v_axial[i - 1]) * (t->t[i] - t->t[i - 1]);
+    for (int i = 1; i < n; ++i) {
+      double a0[3], a1[3], dp = 0;
+      bw_traj_point(t, i - 1, 1.0, a0);
+      bw_traj_point(t, i, 1.0, a1);
+      for (int k = 0; k < 3; ++k) {
+        double e = 0.5 * ((a0[k] - t->pos[3 * (i - 1) + k]) + (a1[k] - t->pos[3 * i + k]));
+        dp += (t->pos[3 * i + k] - t->pos[3 * (i - 1) + k]) * e;
+      }
+      w[i] = w[i - 1] + dp;
+    }
     for (int i = 0; i < n; ++i) w[i] *= 1e3;
     bw_series sa = {t->t, w, n, NULL, 9, 0};
     snprintf(title, sizeof title, "%s: axial displacement of the shell", name);
-    bw_plot_def da = {title, "t (s)", "displacement along the axis (mm)", 0, 0, 0};
+    bw_plot_def da = {title, "t (s)", "displacement along the axis (mm)", 0, 0, 0, 0};
     bw_path_join(path, sizeof path, dir, "axial.png");
     st = bw_plot_lines(path, &da, &sa, 1, err, errlen);
   }
@@ -236,7 +249,7 @@ static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t
     bw_series si[2] = {{x, y, k, "inner mass relative to shell (mm)", 1, 0},
                        {x, z, k, "shell axial displacement (mm)", 9, 0}};
     snprintf(title, sizeof title, "%s: inner-mass motion, last 3 cycles", name);
-    bw_plot_def di = {title, "t (s)", "mm", 0, 0, 0};
+    bw_plot_def di = {title, "t (s)", "mm", 0, 0, 0, 0};
     bw_path_join(path, sizeof path, dir, "inner.png");
     st = bw_plot_lines(path, &di, si, 2, err, errlen);
   }

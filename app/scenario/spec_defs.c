@@ -738,17 +738,21 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   d->speed_m_s = s->reduced.speed_m_s;
   /* the path stops where the robot's axis leaves the sand or the container */
   d->bounded = 1;
-  d->bounds = bw_needle_bounds_default();
-  d->bounds.length_m = s->robot.length_m;
-  d->bounds.surface_z_m = s->medium.surface_z_m;
-  d->bounds.container = s->container.enabled;
-  for (int i = 0; i < 2; ++i) {
-    d->bounds.box_min_m[i] = -0.5 * s->container.size_m[i];
-    d->bounds.box_max_m[i] = 0.5 * s->container.size_m[i];
-  }
-  d->bounds.box_min_m[2] = s->medium.surface_z_m - s->container.size_m[2];
-  d->bounds.box_max_m[2] = s->medium.surface_z_m + s->container.size_m[2]; /* open top */
+  bw_spec_needle_bounds(s, &d->bounds);
   return BW_OK;
+}
+
+void bw_spec_needle_bounds(const bw_spec *s, bw_needle_bounds *b) {
+  *b = bw_needle_bounds_default();
+  b->length_m = s->robot.length_m;
+  b->surface_z_m = s->medium.surface_z_m;
+  b->container = s->container.enabled;
+  for (int i = 0; i < 2; ++i) {
+    b->box_min_m[i] = -0.5 * s->container.size_m[i];
+    b->box_max_m[i] = 0.5 * s->container.size_m[i];
+  }
+  b->box_min_m[2] = s->medium.surface_z_m - s->container.size_m[2];
+  b->box_max_m[2] = s->medium.surface_z_m + s->container.size_m[2]; /* open top */
 }
 
 bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_traj *traj,

@@ -400,7 +400,7 @@ bw_status bw_sweep_run(const bw_sweep *sw, const bw_sweep_opts *o, bw_sweep_resu
   return bw_sweep_local_end(&L, err, errlen);
 }
 
-static const char *status_name(int s) {
+const char *bw_point_status_name(int s) {
   switch (s) {
   case BW_POINT_OK: return "ok";
   case BW_POINT_STALLED: return "stalled";
@@ -409,6 +409,22 @@ static const char *status_name(int s) {
   case BW_POINT_LEFT: return "left_container";
   case BW_POINT_BACKWARD: return "backward";
   default: return "failed";
+  }
+}
+
+void bw_point_counts(const int count[BW_POINT_NSTATUS], char *buf, size_t len) {
+  static const int order[BW_POINT_NSTATUS] = {BW_POINT_OK,       BW_POINT_STALLED, BW_POINT_BACKWARD,
+                                              BW_POINT_BREACHED, BW_POINT_LEFT,    BW_POINT_DIVERGED,
+                                              BW_POINT_FAILED};
+  size_t n = 0;
+  buf[0] = '\0';
+  for (int k = 0; k < BW_POINT_NSTATUS && n < len; ++k) {
+    int st = order[k];
+    int always = st == BW_POINT_OK || st == BW_POINT_STALLED || st == BW_POINT_DIVERGED ||
+                 st == BW_POINT_FAILED;
+    if (!always && count[st] == 0) continue;
+    n += (size_t)snprintf(buf + n, len - n, "%s%d %s", n ? ", " : "", count[st],
+                          bw_point_status_name(st));
   }
 }
 
@@ -428,7 +444,7 @@ bw_status bw_sweep_write_csv(const bw_sweep *sw, const bw_sweep_result *results,
     bw_sweep_unravel(sw, p, idx);
     fprintf(f.fp, "%d", p);
     for (int a = 0; a < sw->naxis; ++a) fprintf(f.fp, ",%.17g", bw_sweep_axis_value(&sw->axis[a], idx[a]));
-    fprintf(f.fp, ",%s", status_name(results[p].status));
+    fprintf(f.fp, ",%s", bw_point_status_name(results[p].status));
     for (int m = 0; m < sw->nsel; ++m) {
       double v = results[p].metric[sw->sel[m]];
       if (isfinite(v))
@@ -455,7 +471,7 @@ bw_status bw_sweep_plot(const bw_sweep *sw, const bw_sweep_result *results, cons
   snprintf(xl, sizeof xl, "%s.%s%s%s%s", kx->section, kx->name, kx->unit[0] ? " (" : "", kx->unit,
            kx->unit[0] ? ")" : "");
   snprintf(title, sizeof title, "burrow sweep: %s (%s model)", metric, sw->model->name);
-  bw_plot_def d = {title, xl, metric, 0, 0, 0};
+  bw_plot_def d = {title, xl, metric, 0, 0, 0, 0};
   int nx = sw->axis[0].count;
   double *x = malloc(sizeof(double) * (size_t)nx);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
@@ -503,7 +519,7 @@ bw_status bw_sweep_plot(const bw_sweep *sw, const bw_sweep_result *results, cons
     const bw_key *ky = &k[sw->axis[1].key];
     snprintf(yl, sizeof yl, "%s.%s%s%s%s", ky->section, ky->name, ky->unit[0] ? " (" : "",
              ky->unit, ky->unit[0] ? ")" : "");
-    snprintf(title, sizeof title, "%s (%s model); red forward, blue reversed; o stuck, x diverged", metric,
+    snprintf(title, sizeof title, "%s (%s model); red forward, blue reversed; o stalled, x diverged", metric,
              sw->model->name);
     d.ylabel = yl;
     st = bw_plot_map(path, &d, x, nx, y, ny, z, mark, metric, err, errlen);

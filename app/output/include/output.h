@@ -39,6 +39,9 @@ typedef struct {
   const char *title, *xlabel, *ylabel;
   int equal_aspect;    /* 1: same scale on both axes (paths) */
   int width_px, height_px; /* 0 = 900 x 650 */
+  double min_yspan;    /* bw_plot_lines: the ordinate spans at least this much, centred
+                          on the data, in its units (0: the data's range): a path's
+                          depth noise of microns is not drawn across the whole panel */
 } bw_plot_def;
 
 /* one panel of line series */
@@ -61,8 +64,10 @@ bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zl
                           size_t errlen);
 
 /* filled contour map of z (nx x ny, z[i * ny + j] at x[i], y[j]) on a
- * diverging blue-white-red scale centred at 0, the zero contour drawn, and
- * points with mark[i * ny + j] = 1 (stuck) or 2 (diverged) shown as symbols
+ * diverging blue-white-red scale, white at 0, each sign's half scaled to
+ * that sign's extreme (so both signs show whatever their sizes), the zero
+ * contour drawn, and points with mark[i * ny + j] = 1 (stalled) or 2
+ * (diverged or failed) shown as symbols
  * (mark may be NULL); non-finite z are left blank */
 bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, int nx,
                       const double *y, int ny, const double *z, const unsigned char *mark,

@@ -152,6 +152,10 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
 bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
                                size_t errlen);
 
+/* the region a reduced path stays in: the robot's axis below the free
+ * surface and, with container.enabled, inside the container */
+void bw_spec_needle_bounds(const bw_spec *s, bw_needle_bounds *b);
+
 /* the samples between the 3D run's surface snapshots: cosim.snapshot_every,
  * or the multiple of it that keeps their count within cosim.snapshot_max
  * (0: no snapshots) */

@@ -36,8 +36,15 @@ typedef enum {
   BW_POINT_FAILED = 3,    /* the run failed for another reason */
   BW_POINT_BREACHED = 4,  /* metrics valid up to where the robot left the sand */
   BW_POINT_LEFT = 5,      /* metrics valid up to where the robot left the container */
-  BW_POINT_BACKWARD = 6   /* metrics valid, the robot went backward overall */
+  BW_POINT_BACKWARD = 6,  /* metrics valid, the robot went backward overall */
+  BW_POINT_NSTATUS = 7
 } bw_point_status;
+
+/* "ok", "stalled", "diverged", "failed", "breached", "left_container",
+ * "backward" (sweep.csv's status column and sweep.json's counts) */
+const char *bw_point_status_name(int status);
+/* "N ok, N stalled, N diverged, N failed" and the other statuses where not 0 */
+void bw_point_counts(const int count[BW_POINT_NSTATUS], char *buf, size_t len);
 
 typedef struct {
   int status;                            /* bw_point_status */
