@@ -395,17 +395,36 @@ static void print_run_summary(const char *dir, const bw_spec *s, const bw_traj *
          strcmp(sum->model, "cosim") == 0 && s->nobstacle > 0 ? ", obstacles.vtp" : "");
 }
 
+/* the scenario translates into the model's defs (a bad value fails the run
+ * with its one-line error, before which nothing else is printed) */
+static int spec_translates(const bw_spec *s, int cosim) {
+  char e[1024];
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+  int nroll;
+  if (bw_spec_validate(s, e, sizeof e) != BW_OK ||
+      bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, e, sizeof e) != BW_OK)
+    return 0;
+  if (!cosim) return 1;
+  bw_spec_cosim *x = malloc(sizeof *x);
+  int ok = x && bw_spec_cosim_def(s, x, e, sizeof e) == BW_OK;
+  free(x);
+  return ok;
+}
+
 /* run the scenario's model (cosim or reduced); traj and sum always set */
 static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts *o, bw_traj *t,
                            bw_run_summary *sum, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
   int cosim = s->sim.model == BW_MODEL_COSIM;
-  /* keys without effect: printed before the run, counted in its summary after */
-  bw_spec_warn_unused(s, cosim, NULL, stderr);
+  /* keys without effect: printed before the run (once its defs are known to
+   * be valid), counted in its summary after */
+  int early = spec_translates(s, cosim);
+  if (early) bw_spec_warn_unused(s, cosim, NULL, stderr);
   bw_status st = cosim ? bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t,
                                               sum, NULL, err, errlen)
                        : bw_spec_reduced_run(s, &bw_cli_stop, t, sum, err, errlen);
-  bw_spec_warn_unused(s, cosim, sum, NULL);
+  int ran = st == BW_OK || st == BW_EDIVERGED || st == BW_EINTERRUPTED;
+  bw_spec_warn_unused(s, cosim, sum, !early && ran ? stderr : NULL);
   /* a non-finite result is never written as a number (run and compare alike) */
   if (st == BW_OK)
     st = bw_traj_check_finite(t, sum, cosim ? "the 3D run" : "the reduced model", err, errlen);
