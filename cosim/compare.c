@@ -109,9 +109,9 @@ typedef struct {
   const bw_reduced_def *d;
   const bw_traj *ref;
   double point_x_m;
-  double kscale, vscale; /* the parameters are (+-k / kscale, v / vscale), k the needle's
-                            kappa or the table's lambda (>= 0: the sum of squares is even
-                            in the first) */
+  double kmax, vmax;     /* the parameters x map to k = kmax (1 - cos x0) / 2 in [0, kmax]
+                            (k the needle's kappa or the table's lambda) and
+                            v = vmax (1 - cos x1) / 2 between 0 and vmax (signed) */
   double *ref_point;     /* ref's compared point at each sample (n x 3) */
   bw_needle_pose *pose;
 } fit_ctx;
@@ -119,10 +119,10 @@ typedef struct {
 static int fit_residual(const gsl_vector *x, void *params, gsl_vector *f) {
   fit_ctx *c = params;
   bw_needle_def nd = c->d->needle;
-  double k = fabs(gsl_vector_get(x, 0)) * c->kscale;
+  double k = 0.5 * c->kmax * (1.0 - cos(gsl_vector_get(x, 0)));
   if (nd.table) nd.table_scale = k;
   else nd.curvature_per_m = k;
-  nd.speed_m_s = gsl_vector_get(x, 1) * c->vscale;
+  nd.speed_m_s = 0.5 * c->vmax * (1.0 - cos(gsl_vector_get(x, 1)));
   const bw_kin_point zero = {0.0, 0.0};
   const bw_kin_point *roll = c->d->nroll > 0 && c->d->roll ? c->d->roll : &zero;
   int nroll = c->d->nroll > 0 && c->d->roll ? c->d->nroll : 1;
@@ -164,7 +164,10 @@ bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double
   if (!isfinite(k0) || !isfinite(v0) || v0 == 0 || !isfinite(point_x_m))
     return bw_errorf(BW_EINPUT, err, errlen, "needle fit: bad starting guess %s %g, speed %g m/s (point %g m)",
                      tab ? "scale" : "kappa (1/m)", k0, v0, point_x_m);
-  fit_ctx c = {d, ref, point_x_m, fmax(fabs(k0), 1.0), fabs(v0), NULL, NULL};
+  double L = d->bounds.length_m > 0 ? d->bounds.length_m : 0.2;
+  fit_ctx c = {d, ref, point_x_m, tab ? BW_FIT_TABLE_SCALE_MAX : 1.0 / L, 2.0 * v0, NULL, NULL};
+  out->k_max = c.kmax;
+  out->v_max_m_s = fabs(c.vmax);
   c.pose = malloc(sizeof *c.pose * (size_t)ref->n);
   c.ref_point = malloc(sizeof(double) * 3 * (size_t)ref->n);
   if (!c.pose || !c.ref_point) {
@@ -190,8 +193,10 @@ bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double
   fdf.n = nres;
   fdf.p = 2;
   fdf.params = &c;
-  gsl_vector_set(x, 0, k0 / c.kscale);
-  gsl_vector_set(x, 1, v0 / c.vscale);
+  /* the guess inside the bounds (off them: the map's slope is 0 there) */
+  double k0c = fmin(fmax(fabs(k0), 0.02 * c.kmax), 0.98 * c.kmax);
+  gsl_vector_set(x, 0, acos(1.0 - 2.0 * k0c / c.kmax));
+  gsl_vector_set(x, 1, 0.5 * BW_PI); /* v0 itself, the middle of its interval */
   if (gsl_multifit_nlinear_init(x, &fdf, w) != GSL_SUCCESS) {
     st = bw_errorf(BW_EINPUT, err, errlen, "needle fit: the needle model fails at the starting guess");
     goto done;
@@ -200,10 +205,12 @@ bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double
   int info = 0;
   int gs = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 0.0, NULL, NULL, &info, w);
   const gsl_vector *xb = gsl_multifit_nlinear_position(w);
-  double k = fabs(gsl_vector_get(xb, 0)) * c.kscale;
+  double k = 0.5 * c.kmax * (1.0 - cos(gsl_vector_get(xb, 0)));
   if (tab) out->table_scale = k;
   else out->curvature_per_m = k;
-  out->speed_m_s = gsl_vector_get(xb, 1) * c.vscale;
+  out->speed_m_s = 0.5 * c.vmax * (1.0 - cos(gsl_vector_get(xb, 1)));
+  double uk = k / c.kmax, uv = out->speed_m_s / c.vmax;
+  out->at_bound = uk < 1e-3 || uk > 1 - 1e-3 || uv < 1e-3 || uv > 1 - 1e-3;
   out->iterations = (int)gsl_multifit_nlinear_niter(w);
   out->converged = gs == GSL_SUCCESS;
   /* the residual at the returned parameters, evaluated afresh */

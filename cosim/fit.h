@@ -1,4 +1,4 @@
-/* cosim/fit.h — fits used to summarise paths: circles through 3D points */
+/* cosim/fit.h — fits used to summarise paths: circles through 3D points (GSL) */
 #ifndef BW_FIT_H
 #define BW_FIT_H
 
@@ -15,16 +15,18 @@ typedef struct {
   double rms_m;        /* RMS distance of the points from the fitted circle, m */
   double max_m;        /* largest distance, m */
   double plane_rms_m;  /* RMS distance from the best-fit plane, m */
+  double line_rms_m;   /* RMS distance, within that plane, from the best-fit line, m */
+  int converged;       /* the geometric refinement met its tolerance (GSL) */
+  int iterations;      /* its iterations */
 } bw_circle_fit;
 
 /* Fit a circle to n >= 3 points p (n x 3, m): best-fit plane by principal
- * axes, then an algebraic (Kasa) circle in that plane refined by Gauss-Newton
- * on the geometric distance. Collinear points give radius = inf. */
+ * axes (GSL's symmetric eigensolver), an algebraic (Kasa) circle in that
+ * plane by linear least squares, refined on the geometric distance by
+ * GSL's trust-region Levenberg-Marquardt (converged says whether it met its
+ * tolerance; if not, the best point it reached is kept). Collinear points
+ * give radius = inf. */
 bw_status bw_fit_circle(const double *p, int n, bw_circle_fit *out, char *err, size_t errlen);
-
-/* eigen-decomposition of a symmetric 3x3 matrix (row-major) by Jacobi
- * rotations: eigenvalues ascending in w, eigenvectors as columns of V */
-void bw_sym3_eigen(const double A[9], double w[3], double V[9]);
 
 #ifdef __cplusplus
 }

@@ -7,11 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_eigen.h>
-#include <gsl/gsl_matrix.h>
-#include <gsl/gsl_sort.h>
-#include <gsl/gsl_vector.h>
-
 #include "fit.h"
 
 
@@ -144,27 +139,6 @@ void bw_run_finish_summary(const bw_traj *t, bw_run_summary *sum) {
   sum->depth_change_m = -(t->pos[3 * e + 2] - t->pos[2]);
 }
 
-/* the RMS distance of the n points p (n x 3) from their best-fit line within
- * their best-fit plane: the square root of the middle eigenvalue of their
- * covariance (GSL's symmetric eigensolver), m */
-static double path_spread(const double *p, int n) {
-  double c[3] = {0, 0, 0}, A[9] = {0};
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) c[k] += p[3 * i + k] / n;
-  for (int i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) A[3 * a + b] += (p[3 * i + a] - c[a]) * (p[3 * i + b] - c[b]) / n;
-  double ev[3];
-  gsl_matrix_view M = gsl_matrix_view_array(A, 3, 3);
-  gsl_vector_view w = gsl_vector_view_array(ev, 3);
-  gsl_eigen_symm_workspace *ws = gsl_eigen_symm_alloc(3);
-  if (!ws) return NAN;
-  gsl_eigen_symm(&M.matrix, &w.vector, ws);
-  gsl_eigen_symm_free(ws);
-  gsl_sort(ev, 1, 3);
-  return sqrt(fmax(ev[1], 0.0));
-}
-
 bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
                               double constraint_length_m, const bw_traj *t, bw_run_summary *sum,
                               char *err, size_t errlen) {
@@ -224,10 +198,9 @@ bw_status bw_run_fit_segments(const bw_kin_point *roll, int nroll, int spinning,
     }
     /* a circle means something only for a planar path (a helix has none):
      * its spread off the best-fit plane against its spread in the plane off
-     * the best-fit line (the smallest and middle principal axes) */
-    double line_rms = path_spread(pts, m);
+     * the best-fit line (the smallest and middle principal axes of the fit) */
     g->plane_rms_m = f.plane_rms_m;
-    g->planar = !(f.plane_rms_m > fmax(BW_PLANAR_ABS_M, BW_PLANAR_REL * line_rms));
+    g->planar = !(f.plane_rms_m > fmax(BW_PLANAR_ABS_M, BW_PLANAR_REL * f.line_rms_m));
     if (!g->planar) {
       g->radius_m = g->phi0_deg = g->rms_m = NAN;
       continue;

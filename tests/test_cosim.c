@@ -31,6 +31,7 @@ static void test_fit_exact_arc(void **state) {
   assert_true(fabs(f.radius_m - 0.37) < 1e-10);
   for (int k = 0; k < 3; ++k) assert_true(fabs(f.center_m[k] - c[k]) < 1e-9);
   assert_true(f.rms_m < 1e-10);
+  assert_true(f.converged && f.plane_rms_m < 1e-8); /* the covariance's rounding */
   /* normal is perpendicular to the plane */
   double n = u[0] * f.normal[0] + u[1] * f.normal[1] + u[2] * f.normal[2];
   assert_true(fabs(n) < 1e-9);
@@ -52,6 +53,7 @@ static void test_fit_noise_and_line(void **state) {
   assert_int_equal(bw_fit_circle(p, 200, &f, NULL, 0), BW_OK);
   assert_true(fabs(f.radius_m - 0.25) < 2e-5);
   assert_true(f.rms_m < 5e-5 && f.rms_m > 1e-6);
+  assert_true(f.converged);
   for (int i = 0; i < 200; ++i) {
     p[3 * i] = 0.01 * i;
     p[3 * i + 1] = 0.02 * i;
@@ -62,16 +64,40 @@ static void test_fit_noise_and_line(void **state) {
   assert_int_equal(bw_fit_circle(p, 2, &f, NULL, 0), BW_EINPUT);
 }
 
-static void test_eigen(void **state) {
+/* a segment's circle is fitted where its path is planar and refused where
+ * it is not: an arc in a tilted plane against a helix of 3 mm radius and
+ * 0.1 m pitch around a line (the path of a spinning bevel) */
+static void test_segment_planarity(void **state) {
   (void)state;
-  double A[9] = {4, 1, 0.5, 1, 3, 0.2, 0.5, 0.2, 1}, w[3], V[9];
-  bw_sym3_eigen(A, w, V);
-  assert_true(w[0] <= w[1] && w[1] <= w[2]);
-  for (int j = 0; j < 3; ++j) /* A v = w v */
-    for (int r = 0; r < 3; ++r) {
-      double av = A[3 * r] * V[j] + A[3 * r + 1] * V[3 + j] + A[3 * r + 2] * V[6 + j];
-      assert_true(fabs(av - w[j] * V[3 * r + j]) < 1e-12);
+  bw_traj t;
+  assert_int_equal(bw_traj_alloc(&t, 400, NULL, 0), BW_OK);
+  for (int helix = 0; helix < 2; ++helix) {
+    for (int i = 0; i < 400; ++i) {
+      double s = 0.13 * i / 399.0, a = 2 * BW_PI * s / 0.1;
+      double *p = &t.pos[3 * i];
+      t.t[i] = 0.03 * i;
+      if (helix) {
+        p[0] = s, p[1] = 0.003 * cos(a), p[2] = -0.045 + 0.003 * sin(a);
+      } else { /* R = 0.5 m in the plane tilted 20 deg about x */
+        double y = 0.5 - 0.5 * cos(s / 0.5);
+        p[0] = 0.5 * sin(s / 0.5), p[1] = y * cos(0.35), p[2] = -0.045 + y * sin(0.35);
+      }
+      t.quat[4 * i] = 1, t.quat[4 * i + 1] = t.quat[4 * i + 2] = t.quat[4 * i + 3] = 0;
     }
+    t.n = 400;
+    bw_run_summary sum;
+    memset(&sum, 0, sizeof sum);
+    assert_int_equal(bw_run_fit_segments(NULL, 0, helix, 0.2, &t, &sum, NULL, 0), BW_OK);
+    assert_int_equal(sum.nseg, 1);
+    if (helix) {
+      assert_false(sum.seg[0].planar);
+      assert_true(isnan(sum.seg[0].radius_m) && sum.seg[0].plane_rms_m > 1e-3);
+    } else {
+      assert_true(sum.seg[0].planar);
+      assert_true(fabs(sum.seg[0].radius_m - 0.5) < 1e-9);
+    }
+  }
+  bw_traj_free(&t);
 }
 
 static char path[256];
@@ -293,7 +319,7 @@ static void test_solenoid_voltage(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_fit_exact_arc), cmocka_unit_test(test_fit_noise_and_line),
-      cmocka_unit_test(test_eigen),         cmocka_unit_test(test_sweep_grid),
+      cmocka_unit_test(test_segment_planarity),         cmocka_unit_test(test_sweep_grid),
       cmocka_unit_test(test_sweep_resume),  cmocka_unit_test(test_schedule),
       cmocka_unit_test(test_reduced_pipeline), cmocka_unit_test(test_obstacles_in_engine),
       cmocka_unit_test(test_solenoid_voltage),

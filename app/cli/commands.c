@@ -733,6 +733,15 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   cJSON_AddStringToObject(root, "scenario", name);
   const int tab = sr.reduced.kinematics == BW_KIN_TABLE;
   const double plen = pd.point_length_m; /* the compared point's path */
+  /* ... and its length over the compared window (up to the shorter run's
+   * end: a reduced path that breached first is compared that far only) */
+  double plen_win = 0;
+  for (int i = 1; i < pd.n && i < tc.n; ++i) {
+    double a[3], b[3];
+    bw_traj_point(&tc, i - 1, px, a);
+    bw_traj_point(&tc, i, px, b);
+    plen_win += bw_dist3(a, b);
+  }
   /* the key's own value (as in reduced/summary.json's resolved scenario) */
   char kin[32];
   bw_spec_format_key(&sr, bw_key_find("reduced", "kinematics"), kin, sizeof kin);
@@ -748,6 +757,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   cJSON_AddStringToObject(cp, "name", BW_PATH_POINT_NAME);
   bw_json_num(cp, "body_x_m", px);
   bw_json_num(cp, "cosim_path_length_m", plen);
+  bw_json_num(cp, "cosim_path_length_compared_m", plen_win);
   cJSON_AddStringToObject(cp, "definition",
                           "the point robot.length_m ahead of the shell origin (rear face centre) on the "
                           "robot's axis, in both models; the position errors, the fit and the path plots "
@@ -767,7 +777,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     snprintf(key, sizeof key, "segment_%d_radius_m", i + 1);
     compare_metric(m, key, rc_.seg[i].radius_m, rr.seg[i].radius_m);
   }
-  compare_errors_json(root, &tc, &pd, perr, herr, plen);
+  compare_errors_json(root, &tc, &pd, perr, herr, plen_win);
   if (rr.stopped) cJSON_AddStringToObject(root, "reduced_stop_message", rr.stop_msg);
   if (rc_.stopped) cJSON_AddStringToObject(root, "cosim_stop_message", rc_.stop_msg);
   if (fit3d) {
@@ -775,7 +785,9 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     cJSON_AddStringToObject(f, "method",
                             "nonlinear least squares over every sample of the 3D path, sum |p_reduced(t) - "
                             "p_cosim(t)|^2 at the compared point (GSL multifit_nlinear, trust region, "
-                            "finite-difference Jacobian; the models unbounded)");
+                            "finite-difference Jacobian), bounded: curvature in [0, 1 / robot length] "
+                            "(table scale in [0, 10]), speed between 0 and twice the start (its sign); "
+                            "at_bound: the result lies on a bound");
     cJSON_AddNumberToObject(f, "samples", tc.n);
     /* the fit the reduced run applied: the needle's also for the bicycle (its
      * curvature as phi0 = atan(kappa L); the reduced run propagates the needle) */
@@ -798,6 +810,9 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
       bw_json_num(o, "residual_max_m", g->max_m);
       bw_json_num(o, "residual_max_over_cosim_path_length",
                   plen > 0 ? g->max_m / plen : NAN);
+      bw_json_num(o, "bound_max", g->k_max);
+      bw_json_num(o, "speed_bound_m_s", g->v_max_m_s);
+      cJSON_AddBoolToObject(o, "at_bound", g->at_bound);
       cJSON_AddNumberToObject(o, "iterations", g->iterations);
       cJSON_AddBoolToObject(o, "converged", g->converged);
     }

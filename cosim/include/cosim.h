@@ -491,7 +491,13 @@ typedef struct {
   double max_m;            /* largest position residual after the fit, m */
   int iterations;
   int converged;           /* 1: GSL's convergence test met */
+  double k_max;            /* the bound of kappa (1/m: 1 / the robot's length) or of lambda
+                              (BW_FIT_TABLE_SCALE_MAX); the lower bound is 0 */
+  double v_max_m_s;        /* the bound of |u1|: twice |v0|, u1 keeping v0's sign, m/s */
+  int at_bound;            /* the result lies at a bound (within 0.1 % of its range) */
 } bw_needle_fit;
+
+#define BW_FIT_TABLE_SCALE_MAX 10.0
 
 /* The needle model's curvature (or, with d->needle.table set, the tabulated
  * model's scale lambda) and speed fitted to the path ref by nonlinear least
@@ -499,9 +505,12 @@ typedef struct {
  * finite-difference Jacobian): minimises sum_i |p_needle(t_i) - p_ref(t_i)|^2
  * over ref's samples, p the material point point_x_m ahead of the shell origin
  * on the axis (bw_traj_point) in both, the needle def d->needle (its roll mode,
- * start pose) under d's roll schedule, without bounds; starts from k0 (kappa,
- * 1/m, or lambda) and v0. Curvature and scale are kept >= 0. BW_EINPUT for
- * fewer than 3 samples or a bad guess. */
+ * start pose) under d's roll schedule; starts from k0 (kappa, 1/m, or
+ * lambda) and v0. Bounded (each parameter through a cosine map of its
+ * interval, so the iteration never leaves it): kappa in [0, 1 / L] with L the
+ * robot's length (d->bounds.length_m; a turn tighter than the robot's own
+ * length is not a needle's), lambda in [0, BW_FIT_TABLE_SCALE_MAX], u1 between 0
+ * and 2 v0. BW_EINPUT for fewer than 3 samples or a bad guess. */
 bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
                              double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
 
