@@ -96,7 +96,7 @@ endif()
 find_program(BW_MPIEXEC NAMES mpirun mpiexec)
 message(STATUS "burrow: MPI sweeps ${BURROW_MPI}")
 
-# ---- modules: dependencies point one way (DESIGN.md) ----
+# ---- modules: dependencies point one way (README.md, Layout) ----
 #   core  <- media, engine  <- robot  <- cosim  <- app
 add_subdirectory(core)
 add_subdirectory(media)

@@ -1,4 +1,4 @@
-/* benchmarks/bench_robot.c — the robot built in the engine (robot/assembly.h):
+/* benchmarks/bench_robot.c — the robot built in the engine (robot/include/assembly.h):
  *   1. step cost of the 3-body robot (shell, inner mass on its slider, tip on
  *      its hinge; solenoid at 10 Hz, tip spinning), us per robot step, with the
  *      inner friction as the slider's motor row in the LCP (bw_robot_step) and

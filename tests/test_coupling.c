@@ -1,4 +1,4 @@
-/* tests/test_coupling.c — the co-simulation loop (cosim/coupling.h): the 1-D
+/* tests/test_coupling.c — the co-simulation loop (cosim/include/cosim.h): the 1-D
  * reduction to the exact thrust model, a symmetric tip going straight, the
  * quasi-static steering balance, the disturbed volume, determinism across
  * threads, divergence and interruption. Runs are short and meshes coarse

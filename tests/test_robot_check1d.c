@@ -1,6 +1,6 @@
 /* tests/test_robot_check1d.c — the 3D robot in 1-D check mode (engine, three
  * bodies, stick rows, inner friction as a bounded impulse) against the exact
- * event-driven reduced thrust model (robot/thrust.h): same parameters, both stop
+ * event-driven reduced thrust model (robot/include/thrust.h): same parameters, both stop
  * sides (one per program, BW_CHECK1D_SIDE), forward, reversed and stuck cases
  * (14 sets in all); and first-order convergence in dt. */
 #define _POSIX_C_SOURCE 200809L

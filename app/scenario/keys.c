@@ -1,8 +1,8 @@
 /* app/scenario/keys.c — the one table of scenario keys.
  *
- * Defaults are the paper's Table II with the mass assignment of DESIGN.md
- * (m1 = 0.164 kg is the shell, as the paper's symbols and text say; Table II's
- * descriptions swap them). Ranges: lo > hi means unbounded. */
+ * Defaults are the paper's Table II with the mass assignment of
+ * docs/reduced-models.md (m1 = 0.164 kg is the shell, as the paper's symbols
+ * and text say; Table II's descriptions swap them). Ranges: lo > hi means unbounded. */
 #include <math.h>
 #include <stddef.h>
 
@@ -179,7 +179,7 @@ static const bw_key keys[] = {
       "inner size x, y, z of the container (the paper's 0.5 x 0.3 x 0.8 m box; it names no axes: "
       "this order is assumed)"),
     K(container, friction, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "friction coefficient of the walls"),
-    /* the co-simulation (cosim/coupling.c; defaults from the convergence study
+    /* the co-simulation (cosim/cosim.c; defaults from the convergence study
      * in docs/cosim.md) */
     K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.008", POS, NULL,
       "target edge of the robot mesh the medium sees in the 3D run (at most robot.radius_m)"),

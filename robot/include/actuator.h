@@ -1,4 +1,4 @@
-/* robot/actuator.h — the robot's actuators and controllers, shared by the
+/* robot/include/actuator.h — the robot's actuators and controllers, shared by the
  * reduced models and the robot built in the engine:
  *   - the solenoid of eq. (7), F = eta(t) (F_max - alpha_s x), with its square
  *     wave eta(t), optional saturation to [0, F_max] and an optional voltage

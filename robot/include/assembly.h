@@ -1,4 +1,4 @@
-/* robot/assembly.h — the robot built in the engine (docs/robot.md).
+/* robot/include/assembly.h — the robot built in the engine (docs/robot.md).
  *
  * Three bodies:
  *   shell  the fixed shell part with its front face (body frame = geometry.h's:

@@ -1,4 +1,4 @@
-/* robot/geometry.h — the parametric robot: a cylindrical shell with a flat rear
+/* robot/include/geometry.h — the parametric robot: a cylindrical shell with a flat rear
  * end and a rotating bevel tip, meshed as closed, watertight triangle surfaces;
  * the analytic volume and area of that shape; mass properties from the mesh
  * (polyhedral integrals) and for the inner mass.

@@ -1,4 +1,4 @@
-/* robot/kinematics.h — the reduced kinematic models (paper §III-A, ref. [14]):
+/* robot/include/kinematics.h — the reduced kinematic models (paper §III-A, ref. [14]):
  * the 2D bicycle of eq. (3) and the 3D needle model of Webster et al. (2006) on
  * SE(3). Both take piecewise-constant inputs and propagate in closed form (exact
  * arcs and screw motions), so a sampled pose carries no integration error.

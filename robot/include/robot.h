@@ -1,4 +1,4 @@
-/* robot/robot.h — the robot module's doorway: geometry and surface mesh, mass
+/* robot/include/robot.h — the robot module's doorway: geometry and surface mesh, mass
  * properties, the reduced models that need no engine (hybrid thrust model,
  * bicycle and needle kinematics), actuators and controllers, and the robot
  * built in the engine (assembly). */

@@ -1,4 +1,4 @@
-/* robot/thrust.h — the reduced hybrid stick-slip thrust model (paper §III-B, D).
+/* robot/include/thrust.h — the reduced hybrid stick-slip thrust model (paper §III-B, D).
  *
  * Two bodies on the body axis e (rear -> tip, forward = +e): shell s1 (mass m1)
  * and inner mass s2 (m2), x = s1 - s2.
@@ -98,7 +98,8 @@ typedef struct {
   bw_thrust_eq7_sign eq7_sign; /* as_printed */
   int saturate;               /* 1: F limited to [0, F_max]; 0: linear law */
   bw_thrust_table table;      /* Table I reading, consistent */
-  double drag_fwd_n;          /* f_fwd, bw_thrust_cylinder_drag of the defaults (~1.33) */
+  double drag_fwd_n;          /* f_fwd, bw_thrust_cylinder_drag of the defaults (1.4475 N:
+                                 mantle and both ends at d = 0.045 m) */
   double drag_back_n;         /* f_back, same */
   double gravity_m_s2;        /* g, 9.81 */
   double diverge_x_m;         /* divergence bound on |x|, 0.1 (half the 0.2 m body,

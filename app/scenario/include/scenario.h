@@ -174,7 +174,7 @@ typedef struct {
     int snapshots;               /* VTK stress snapshots over the drag */
     int seed;                    /* random seed of the pour (prime > 10000) */
   } dem;
-  /* the co-simulation's own settings (cosim/coupling.h, docs/cosim.md) */
+  /* the co-simulation's own settings (cosim/include/cosim.h, docs/cosim.md) */
   struct {
     double mesh_edge_m;      /* target edge of the robot mesh the medium sees, m */
     double disturbed_res_m;  /* voxel edge of the disturbed-soil map, m */
