@@ -377,6 +377,8 @@ static void test_key_defaults_are_library_defaults(void **state) {
   if (g.mesh_edge_m != g0.mesh_edge_m)
     fail_msg("robot.mesh_edge_m: key table %g, library %g", g.mesh_edge_m, g0.mesh_edge_m);
 #undef SAME
+}
+
 /* medium.rft_coefficients: a plate table's fitted coefficients reach the
  * medium; a bad table is the key's error */
 static void test_rft_coefficients_key(void **state) {
