@@ -155,14 +155,22 @@ static const bw_key keys[] = {
     K(reduced, speed_m_s, BW_KEY_REAL, "m/s", "", NONE, NULL,
       "forward speed of the kinematic models (unset: the thrust model's mean velocity); "
       "kinematics = table: the speed at the start's roll, scaled by the table's speed(psi)"),
-    K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle|table",
+    K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle|table|pose",
       "kinematic model: needle = 3D on SE(3) (Webster et al.), bicycle = 2D eq. (3), binary +-phi0; "
       "table = the needle model moved by the co-simulation's quasi-static steering balance "
       "(sideslip and turn rates per metre slid) and the thrust model's speed, tabulated over psi "
-      "at the start pose (rft only; docs/reduced-models.md)"),
+      "at the start pose (rft only; docs/reduced-models.md); pose = the same balance and speed "
+      "at the pose the path is at (roll, pitch, depth), solved on a grid as the path reaches it "
+      "and interpolated (rft only)"),
     K(reduced, table_step_deg, BW_KEY_REAL, "deg", "15", R(1.0, 180.0, 0, 0), NULL,
       "kinematics = table: psi step of the turn table (rows at 0, step, ... below 360 deg, "
       "linear between them)"),
+    K(reduced, pose_pitch_step_deg, BW_KEY_REAL, "deg", "5", R(0.5, 30.0, 0, 0), NULL,
+      "kinematics = pose: pitch step of the pose table (nodes at the start's pitch +- steps, "
+      "up to 60 deg)"),
+    K(reduced, pose_depth_step_m, BW_KEY_REAL, "m", "0.01", R(0.001, 0.1, 0, 0), NULL,
+      "kinematics = pose: depth step of the pose table (nodes at the start's depth of the axis "
+      "centre +- steps)"),
     K(reduced, table_scale, BW_KEY_REAL, "", "1", NONNEG, NULL,
       "kinematics = table: lambda, multiplies the table's sideslip and turn rates together "
       "(burrow compare --fit fits it)"),
@@ -183,6 +191,18 @@ static const bw_key keys[] = {
       "inner size x, y, z of the container (the paper's 0.5 x 0.3 x 0.8 m box; it names no axes: "
       "this order is assumed)"),
     K(container, friction, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "friction coefficient of the walls"),
+    K(target, position_m, BW_KEY_VEC3, "m", "0, 0, 0", NONE, NULL,
+      "burrow plan / run --target: the point the nose is steered to (world; --target X,Y,Z "
+      "overrides it; one of the two must be given)"),
+    K(target, tol_m, BW_KEY_REAL, "m", "0.005", POS, NULL,
+      "the target counts as reached when the nose is within this distance"),
+    K(target, margin_m, BW_KEY_REAL, "m", "0.005", NONNEG, NULL,
+      "clearance the planned robot (its axis inflated by robot.radius_m) keeps from obstacles "
+      "and the container's walls"),
+    K(target, max_length_m, BW_KEY_REAL, "m", "1", POS, NULL,
+      "the longest plan, in distance slid forward"),
+    K(target, replan_m, BW_KEY_REAL, "m", "0.01", POS, NULL,
+      "burrow run --target: the closed loop measures the pose and replans every this much slid"),
     /* the co-simulation (cosim/cosim.c; defaults from the convergence study
      * in docs/cosim.md) */
     K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.008", POS, NULL,
