@@ -190,7 +190,7 @@ bw_status bw_plan_plots(const char *dir, const char *stem, const char *title,
     snprintf(file, sizeof file, "%s_%s.png", stem, views[v].name);
     snprintf(t, sizeof t, "%s (%s)", title, views[v].name);
     bw_path_join(path, sizeof path, dir, file);
-    bw_plot_def pd = {t, views[v].xl, views[v].yl, 1, 0, 0};
+    bw_plot_def pd = {t, views[v].xl, views[v].yl, 1, 0, 0, 0};
     st = bw_plot_lines(path, &pd, sr, ns, err, errlen);
   }
   if (st == BW_OK) {
@@ -245,7 +245,7 @@ bw_status bw_plan_plots(const char *dir, const char *stem, const char *title,
     snprintf(file, sizeof file, "%s_3d.png", stem);
     snprintf(t, sizeof t, "%s (3D)", title);
     bw_path_join(path, sizeof path, dir, file);
-    bw_plot_def pd = {t, "x (mm)", "y (mm)", 1, 0, 0};
+    bw_plot_def pd = {t, "x (mm)", "y (mm)", 1, 0, 0, 0};
     st = bw_plot_lines3d(path, &pd, "z (mm)", s3, ns, 30.0, -60.0, err, errlen);
     free(x3);
   }

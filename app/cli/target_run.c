@@ -326,7 +326,7 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
         bw_series sr[3] = {{tt, roll, n, "roll commanded (deg)", 9, 0},
                            {tt, duty, n, "duty cycle (%)", 1, 0},
                            {et, ee, nrec, "nose to target (mm)", 3, 0}};
-        bw_plot_def pdf = {title, "t (s)", "deg, %, mm", 0, 0, 0};
+        bw_plot_def pdf = {title, "t (s)", "deg, %, mm", 0, 0, 0, 0};
         bw_path_join(path, sizeof path, dir, "target_controls.png");
         wst = bw_plot_lines(path, &pdf, sr, 3, werr, sizeof werr);
       }
