@@ -74,6 +74,10 @@ static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summ
    * asked for) */
   cJSON_AddStringToObject(root, "status", bw_run_status_name(sum));
   bw_json_num(root, "stopped_at_s", bw_run_stopped_at(t));
+  /* why it stopped early (breached, left_container) and its overall progress
+   * along the axis (forward, backward, stalled: below BW_STALL_SPEED_M_S) */
+  if (sum->stopped) cJSON_AddStringToObject(root, "stop_reason", bw_stop_kind_name((bw_stop_kind)sum->stop_kind));
+  cJSON_AddStringToObject(root, "progress", bw_progress_name(bw_run_progress(sum, bw_run_stopped_at(t))));
   bw_json_num(root, "duration_s", sum->duration_s);
   bw_json_num(root, "net_displacement_m", sum->net_displacement_m);
   bw_json_num(root, "mean_axial_speed_m_s", sum->mean_axial_speed_m_s);
@@ -89,6 +93,8 @@ static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summ
     bw_json_num(o, "radius_m", g->radius_m);
     bw_json_num(o, "effective_phi0_deg", g->phi0_deg);
     bw_json_num(o, "fit_rms_m", g->rms_m);
+    cJSON_AddBoolToObject(o, "planar", g->planar);
+    bw_json_num(o, "plane_rms_m", g->plane_rms_m);
     cJSON_AddNumberToObject(o, "samples", g->npoints);
     cJSON_AddItemToArray(segs, o);
   }
@@ -185,7 +191,9 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
     else
       snprintf(title, sizeof title, "%s: path %ssurface at z = %g m)", name, view[k].what,
                s->medium.surface_z_m);
-    bw_plot_def d = {title, view[k].xlabel, view[k].ylabel, view[k].equal_aspect, 0, 0};
+    /* depth: at least 20 mm shown, so a planar run's micron drift stays flat */
+    bw_plot_def d = {title, view[k].xlabel, view[k].ylabel, view[k].equal_aspect, 0, 0,
+                     view[k].surface && !view[k].equal_aspect ? 0.02 : 0.0};
     snprintf(file, sizeof file, "%s_%s.png", stem, view[k].suffix);
     bw_path_join(path, sizeof path, dir, file);
     st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
@@ -194,7 +202,7 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
     bw_series3 s3[2] = {{x, y, z, n, ov ? "3D co-simulation" : "path", 9, 0},
                         {ox, oy, oz, m, "reduced model", 1, 2}};
     snprintf(title, sizeof title, "%s: both paths in 3D (equal scales)", name);
-    bw_plot_def d3 = {title, "x (m)", "y (m)", 0, 900, 750};
+    bw_plot_def d3 = {title, "x (m)", "y (m)", 0, 900, 750, 0};
     snprintf(file, sizeof file, "%s_3d.png", stem);
     bw_path_join(path, sizeof path, dir, file);
     st = bw_plot_lines3d(path, &d3, "z (m)", s3, ov ? 2 : 1, 30.0, 210.0, err, errlen);
@@ -213,13 +221,24 @@ static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t
   if (!buf) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   double *x = buf, *y = x + n, *z = y + n, *w = z + n;
   if (st == BW_OK) {
-    /* axial displacement: the integral of the shell's axial velocity */
+    /* axial displacement from the positions: each step between samples
+     * projected on the mean of the two samples' axes (the axial velocity
+     * sampled slower than the strokes aliases them; positions do not) */
     w[0] = 0;
-    for (int i = 1; i < n; ++i) w[i] = w[i - 1] + 0.5 * (t->v_axial[i] + t->v_axial[i - 1]) * (t->t[i] - t->t[i - 1]);
+    for (int i = 1; i < n; ++i) {
+      double a0[3], a1[3], dp = 0;
+      bw_traj_point(t, i - 1, 1.0, a0);
+      bw_traj_point(t, i, 1.0, a1);
+      for (int k = 0; k < 3; ++k) {
+        double e = 0.5 * ((a0[k] - t->pos[3 * (i - 1) + k]) + (a1[k] - t->pos[3 * i + k]));
+        dp += (t->pos[3 * i + k] - t->pos[3 * (i - 1) + k]) * e;
+      }
+      w[i] = w[i - 1] + dp;
+    }
     for (int i = 0; i < n; ++i) w[i] *= 1e3;
     bw_series sa = {t->t, w, n, NULL, 9, 0};
     snprintf(title, sizeof title, "%s: axial displacement of the shell", name);
-    bw_plot_def da = {title, "t (s)", "displacement along the axis (mm)", 0, 0, 0};
+    bw_plot_def da = {title, "t (s)", "displacement along the axis (mm)", 0, 0, 0, 0};
     bw_path_join(path, sizeof path, dir, "axial.png");
     st = bw_plot_lines(path, &da, &sa, 1, err, errlen);
   }
@@ -237,7 +256,7 @@ static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t
     bw_series si[2] = {{x, y, k, "inner mass relative to shell (mm)", 1, 0},
                        {x, z, k, "shell axial displacement (mm)", 9, 0}};
     snprintf(title, sizeof title, "%s: inner-mass motion, last 3 cycles", name);
-    bw_plot_def di = {title, "t (s)", "mm", 0, 0, 0};
+    bw_plot_def di = {title, "t (s)", "mm", 0, 0, 0, 0};
     bw_path_join(path, sizeof path, dir, "inner.png");
     st = bw_plot_lines(path, &di, si, 2, err, errlen);
   }
@@ -264,9 +283,28 @@ bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
 void bw_run_print_warnings(const char *label, const bw_run_summary *sum) {
   for (int k = 0; k < BW_WARN_COUNT; ++k) {
     const bw_warning_stat *ws = &sum->warning[k];
-    if (ws->count == 0) continue;
+    /* keys without effect are printed each as they are found (bw_spec_warn_unused) */
+    if (ws->count == 0 || k == BW_WARN_KEY_IGNORED) continue;
     fprintf(stderr, "burrow: warning: %s%s%s (%s: %ld in the run, counted in summary.json)\n",
             label ? label : "", label ? ": " : "", ws->first, bw_warning_name((bw_warning)k),
             ws->count);
   }
+}
+
+void bw_run_print_notes(const char *label, const bw_traj *t, const bw_run_summary *sum) {
+  const char *l = label ? label : "", *sep = label ? ": " : "";
+  double tr = bw_run_stopped_at(t);
+  if (sum->stopped)
+    fprintf(stderr, "burrow: note: %s%sthe run stopped early: %s\n", l, sep, sum->stop_msg);
+  bw_run_headway p = bw_run_progress(sum, tr);
+  if (p == BW_PROGRESS_BACKWARD)
+    fprintf(stderr,
+            "burrow: note: %s%sthe robot went backward overall: net displacement %.4g mm along "
+            "its axis in %.4g s\n",
+            l, sep, 1e3 * sum->net_displacement_m, tr);
+  else if (p == BW_PROGRESS_STALLED && !sum->diverged)
+    fprintf(stderr,
+            "burrow: note: %s%sthe robot stalled: net displacement %.3g mm in %.4g s (below %.2g "
+            "mm/s on average)\n",
+            l, sep, 1e3 * sum->net_displacement_m, tr, 1e3 * BW_STALL_SPEED_M_S);
 }

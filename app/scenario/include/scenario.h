@@ -184,7 +184,7 @@ typedef struct {
     int snapshots;               /* VTK stress snapshots over the drag */
     int seed;                    /* random seed of the pour (prime > 10000) */
   } dem;
-  /* the co-simulation's own settings (cosim/coupling.h, docs/cosim.md) */
+  /* the co-simulation's own settings (cosim/include/cosim.h, docs/cosim.md) */
   struct {
     double mesh_edge_m;      /* target edge of the robot mesh the medium sees, m */
     double disturbed_res_m;  /* voxel edge of the disturbed-soil map, m */
@@ -195,6 +195,7 @@ typedef struct {
     double hold_nm;          /* paper law: angular holding moment bound, N m */
     int check_1d;            /* run the 1-D check mode (robot confined to its axis) */
     int snapshot_every;      /* samples between surface snapshots (0 = none) */
+    int snapshot_max;        /* most snapshots per run (0 = no limit) */
     int weight;              /* index into held|bearing|balance (= bw_cosim_weight) */
     int axial_resistance;    /* index into axial|twist (= bw_cosim_axial) */
   } cosim;
@@ -270,6 +271,10 @@ bw_status bw_spec_key_error(const bw_spec *s, const char *section, const char *n
     __attribute__((format(printf, 6, 7)))
 #endif
     ;
+
+/* where key (an index of bw_keys) got its value and the value:
+ * "file:line: section.key = value" ("--set: ...", "(default): ...") */
+void bw_spec_key_where(const bw_spec *s, int key, char *buf, size_t len);
 
 /* checks that involve several keys (skip_cycles < cycles, ...) */
 bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen);
