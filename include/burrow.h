@@ -13,6 +13,7 @@
 #include "engine.h"
 #include "robot.h"
 #include "cosim.h"
+#include "plan.h"
 #include "case.h"
 
 #endif

@@ -22,7 +22,7 @@ extern "C" {
  * bw_thrust_stop_side */
 typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
 typedef enum { BW_MODEL_REDUCED = 0, BW_MODEL_COSIM = 1 } bw_model_key;
-typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1, BW_KIN_TABLE = 2 } bw_kinematics_key;
+typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1, BW_KIN_TABLE = 2, BW_KIN_POSE = 3 } bw_kinematics_key;
 
 #define BW_MAX_OBSTACLES 16
 
@@ -129,6 +129,8 @@ typedef struct {
     int table_i;        /* bw_thrust_table: Table I consistent or as printed */
     double table_step_deg; /* kinematics = table: psi step of the turn table, deg */
     double table_scale;    /* kinematics = table: lambda on the table's lateral twist */
+    double pose_pitch_step_deg; /* kinematics = pose: the pose table's pitch step, deg */
+    double pose_depth_step_m;   /* kinematics = pose: its depth step, m */
   } reduced;
   struct {
     int plots; /* write PNG plots */
@@ -138,6 +140,13 @@ typedef struct {
     double size_m[3];  /* inner size, m */
     double friction;   /* wall friction */
   } container;
+  struct {
+    double position_m[3]; /* the point the nose is steered to, world, m */
+    double tol_m;         /* reached within, m */
+    double margin_m;      /* clearance kept from obstacles and the container, m */
+    double max_length_m;  /* longest plan, m slid */
+    double replan_m;      /* closed loop: replan every this much slid, m */
+  } target;
   int nobstacle;
   bw_obstacle_spec obstacle[BW_MAX_OBSTACLES];
 
@@ -175,7 +184,7 @@ typedef struct {
     int snapshots;               /* VTK stress snapshots over the drag */
     int seed;                    /* random seed of the pour (prime > 10000) */
   } dem;
-  /* the co-simulation's own settings (cosim/coupling.h, docs/cosim.md) */
+  /* the co-simulation's own settings (cosim/include/cosim.h, docs/cosim.md) */
   struct {
     double mesh_edge_m;      /* target edge of the robot mesh the medium sees, m */
     double disturbed_res_m;  /* voxel edge of the disturbed-soil map, m */
@@ -186,6 +195,7 @@ typedef struct {
     double hold_nm;          /* paper law: angular holding moment bound, N m */
     int check_1d;            /* run the 1-D check mode (robot confined to its axis) */
     int snapshot_every;      /* samples between surface snapshots (0 = none) */
+    int snapshot_max;        /* most snapshots per run (0 = no limit) */
     int weight;              /* index into held|bearing|balance (= bw_cosim_weight) */
     int axial_resistance;    /* index into axial|twist (= bw_cosim_axial) */
   } cosim;
@@ -261,6 +271,10 @@ bw_status bw_spec_key_error(const bw_spec *s, const char *section, const char *n
     __attribute__((format(printf, 6, 7)))
 #endif
     ;
+
+/* where key (an index of bw_keys) got its value and the value:
+ * "file:line: section.key = value" ("--set: ...", "(default): ...") */
+void bw_spec_key_where(const bw_spec *s, int key, char *buf, size_t len);
 
 /* checks that involve several keys (skip_cycles < cycles, ...) */
 bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen);

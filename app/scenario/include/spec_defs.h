@@ -5,7 +5,10 @@
 #ifndef BW_SPEC_DEFS_H
 #define BW_SPEC_DEFS_H
 
+#include <stdio.h>
+
 #include "cosim.h"
+#include "plan.h"
 #include "scenario.h"
 
 #ifdef __cplusplus
@@ -82,6 +85,9 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
 /* translate s and create the co-simulation; a def part the library refuses is
  * reported against the scenario key that set it */
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
+/* the same as a model for the step API (bw_cosim_model, read-only, any
+ * number of bw_cosim_data on it), after the run's memory budget check */
+bw_status bw_spec_cosim_model(const bw_spec *s, bw_cosim_model **out, char *err, size_t errlen);
 /* the same for a co-simulation that is not run, only evaluated at its start
  * pose (the turn table's rows): the budget of that pose alone, no samples and
  * no snapshot warning */
@@ -127,13 +133,39 @@ double bw_spec_path_point_x(const bw_spec *s);
 /* a scenario's reduced pipeline def and the storage of its roll schedule and
  * turn table (not to be copied: def.roll, def.needle.table point into the
  * struct) */
+typedef struct bw_spec_pose_cells bw_spec_pose_cells;
 typedef struct {
   bw_reduced_def def;
   bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
   bw_needle_twist table[BW_SPEC_TABLE_MAX];
+  /* reduced.kinematics = pose: the pose table def.needle.row reads (NULL otherwise) */
+  bw_pose_grid *grid;
+  bw_spec_pose_cells *cells;
 } bw_spec_reduced;
 
+/* x filled (x->grid and x->cells set for reduced.kinematics = pose: release
+ * them with bw_spec_reduced_release, also before filling x again) */
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen);
+void bw_spec_reduced_release(bw_spec_reduced *x);
+
+/* The pose table of reduced.kinematics = pose (robot/kinematics.h
+ * bw_pose_grid): a cell at (psi, pitch, depth) is the co-simulation's
+ * steering balance (bw_cosim_steer_row) with the robot built at that pose
+ * (no obstacles: the medium's answer alone), the tip held at psi, and the
+ * thrust model's speed with the co-simulation's axial resistance there
+ * (unless reduced.drag_* set it), as the turn table's rows; grid steps
+ * reduced.table_step_deg, reduced.pose_pitch_step_deg,
+ * reduced.pose_depth_step_m, aligned with the start pose; speeds relative
+ * to the start's. *cells is the solver's state (free with
+ * bw_spec_pose_cells_free after the grid). */
+bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_cells **cells,
+                            char *err, size_t errlen);
+void bw_spec_pose_cells_free(bw_spec_pose_cells *c);
+
+/* the scenario's obstacles for the planner (out: s->nobstacle entries; a
+ * hull as its bounding box in its own frame); names point into s */
+bw_status bw_spec_plan_obstacles(const bw_spec *s, bw_plan_obstacle *out, char *err,
+                                 size_t errlen);
 
 /* the reduced pipeline of a scenario (bw_reduced_run on bw_spec_reduced_def);
  * stop: NULL or a flag (the command line's Ctrl-C flag, a sweep's) that ends
@@ -145,6 +177,21 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
  * robot.constraint_length_m */
 bw_status bw_spec_fit_segments(const bw_spec *s, const bw_traj *t, bw_run_summary *sum, char *err,
                                size_t errlen);
+
+/* the region a reduced path stays in: the robot's axis below the free
+ * surface and, with container.enabled, inside the container */
+void bw_spec_needle_bounds(const bw_spec *s, bw_needle_bounds *b);
+
+/* the samples between the 3D run's surface snapshots: cosim.snapshot_every,
+ * or the multiple of it that keeps their count within cosim.snapshot_max
+ * (0: no snapshots) */
+int bw_spec_snapshot_stride(const bw_spec *s);
+
+/* count in sum (BW_WARN_KEY_IGNORED, one each; sum may be NULL) the keys
+ * the user set that have no effect on this run: cosim 1 for the 3D run, 0
+ * for the reduced model; each message names file:line, the key, its value
+ * and why, and is printed to fp as "burrow: warning: ..." (fp may be NULL) */
+void bw_spec_warn_unused(const bw_spec *s, int cosim, bw_run_summary *sum, FILE *fp);
 
 #ifdef __cplusplus
 }
