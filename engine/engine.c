@@ -521,6 +521,19 @@ static body_rec *body_of(const bw_engine *e, bw_engine_body b) {
   return e->bodies[b.id];
 }
 
+typedef struct {
+  dBodyID id;
+  double mass_kg;
+  const double *inertia;
+} set_mass_call;
+static void set_mass(void *arg) {
+  const set_mass_call *c = arg;
+  dMass m;
+  const double *I = c->inertia;
+  dMassSetParameters(&m, c->mass_kg, 0, 0, 0, I[0], I[1], I[2], I[3], I[4], I[5]);
+  dBodySetMass(c->id, &m);
+}
+
 bw_status bw_engine_body_create(bw_engine *e, const bw_engine_body_def *d, bw_engine_body *out,
                                 char *err, size_t errlen) {
   if (!e || !d || !out) return bw_errorf(BW_EINPUT, err, errlen, "body: NULL argument");
@@ -546,10 +559,13 @@ bw_status bw_engine_body_create(bw_engine *e, const bw_engine_body_def *d, bw_en
   r->id = dBodyCreate(e->world);
   /* ODE needs the centre of mass at the body origin: the ODE body sits at
    * the COM and the caller's frame origin is offset by -com */
-  dMass m;
-  const double *I = d->mass.inertia;
-  dMassSetParameters(&m, d->mass.mass_kg, 0, 0, 0, I[0], I[1], I[2], I[3], I[4], I[5]);
-  dBodySetMass(r->id, &m);
+  set_mass_call mc = {r->id, d->mass.mass_kg, d->mass.inertia};
+  char msg[256];
+  if (bw_ode_guarded(e, set_mass, &mc, msg, sizeof msg)) {
+    dBodyDestroy(r->id);
+    free(r);
+    return bw_errorf(BW_EINPUT, err, errlen, "body '%s': mass refused by the engine: %s", nm, msg);
+  }
   dBodySetGravityMode(r->id, d->gravity ? 1 : 0);
   e->bodies[e->nbodies] = r;
   out->id = e->nbodies++;
@@ -644,6 +660,12 @@ const char *bw_engine_body_name(const bw_engine *e, bw_engine_body b) {
 int bw_engine_body_count(const bw_engine *e) { return e ? e->nbodies : 0; }
 
 /* ---- shapes ---- */
+static void create_convex(void *arg) {
+  geom_rec *gr = arg;
+  gr->g = dCreateConvex(0, gr->hull.planes, (unsigned)gr->hull.nplanes, gr->hull.pts,
+                        (unsigned)gr->hull.npts, gr->hull.polys);
+}
+
 static bw_status make_geom(const bw_engine_shape_def *s, int allow_capsule, geom_rec *gr,
                            char *err, size_t errlen) {
   double qn = sqrt(s->quat[0] * s->quat[0] + s->quat[1] * s->quat[1] + s->quat[2] * s->quat[2] +
@@ -675,9 +697,13 @@ static bw_status make_geom(const bw_engine_shape_def *s, int allow_capsule, geom
   case BW_ENGINE_SHAPE_HULL: {
     bw_status st = bw_hull_build(s->points_m, s->npoints, &gr->hull, err, errlen);
     if (st != BW_OK) return st;
-    /* ODE keeps these arrays by pointer: the hull owns them */
-    gr->g = dCreateConvex(0, gr->hull.planes, (unsigned)gr->hull.nplanes, gr->hull.pts,
-                          (unsigned)gr->hull.npts, gr->hull.polys);
+    /* ODE keeps these arrays by pointer: the hull owns them; its argument
+     * checks abort, so the call runs inside the failure guard */
+    char msg[256];
+    if (bw_ode_guarded(NULL, create_convex, gr, msg, sizeof msg)) {
+      bw_hull_free(&gr->hull);
+      return bw_errorf(BW_EINPUT, err, errlen, "convex hull refused by the engine: %s", msg);
+    }
     break;
   }
   default:

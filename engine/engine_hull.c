@@ -50,7 +50,72 @@ static int hull2d(pt2 *p, int m, double eps, int *out) {
   return n;
 }
 
+/* is every edge of the polygons used once in each direction (a closed
+ * surface, what ODE's convex geom walks when it lists its edges) */
+static int hull_closed(const unsigned *polys, int npoly_words) {
+  for (int w = 0; w < npoly_words;) {
+    int k = (int)polys[w];
+    for (int i = 0; i < k; ++i) {
+      unsigned a = polys[w + 1 + i], b = polys[w + 1 + (i + 1) % k];
+      int fwd = 0, back = 0;
+      for (int w2 = 0; w2 < npoly_words;) {
+        int k2 = (int)polys[w2];
+        for (int j = 0; j < k2; ++j) {
+          unsigned c = polys[w2 + 1 + j], d = polys[w2 + 1 + (j + 1) % k2];
+          fwd += c == a && d == b;
+          back += c == b && d == a;
+        }
+        w2 += 1 + k2;
+      }
+      if (fwd != 1 || back != 1) return 0;
+    }
+    w += 1 + k;
+  }
+  return 1;
+}
+
+static bw_status hull_build(const double *pts, int n, bw_hull *h, char *err, size_t errlen);
+
 bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t errlen) {
+  memset(h, 0, sizeof *h);
+  if (!pts || n < 4 || n > BW_HULL_MAX_POINTS)
+    return bw_errorf(BW_EINPUT, err, errlen, "convex hull needs 4..%d points, got %d",
+                     BW_HULL_MAX_POINTS, n);
+  /* points closer than 1e-6 of the hull's size are one point: slivers of
+   * faces between them are what ODE's convex geom cannot take (it asserts,
+   * crashes or loops on them) */
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      double x = pts[3 * i + k];
+      if (!isfinite(x))
+        return bw_errorf(BW_EINPUT, err, errlen, "convex hull point %d is not finite", i);
+      lo[k] = fmin(lo[k], x);
+      hi[k] = fmax(hi[k], x);
+    }
+  double scale = fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
+  if (!(scale > 0)) return bw_errorf(BW_EINPUT, err, errlen, "convex hull points coincide");
+  const double weld = 1e-6 * scale;
+  double *w = malloc(sizeof(double) * 3 * (size_t)n);
+  if (!w) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory building a hull");
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    int dup = 0;
+    for (int j = 0; j < m && !dup; ++j) {
+      double d[3];
+      bw_sub3(pts + 3 * i, w + 3 * j, d);
+      dup = bw_dot3(d, d) <= weld * weld;
+    }
+    if (!dup) memcpy(w + 3 * m++, pts + 3 * i, sizeof(double) * 3);
+  }
+  bw_status st = m < 4 ? bw_errorf(BW_EINPUT, err, errlen,
+                                   "convex hull points are flat (no volume)")
+                       : hull_build(w, m, h, err, errlen);
+  free(w);
+  return st;
+}
+
+static bw_status hull_build(const double *pts, int n, bw_hull *h, char *err, size_t errlen) {
   memset(h, 0, sizeof *h);
   if (!pts || n < 4 || n > BW_HULL_MAX_POINTS)
     return bw_errorf(BW_EINPUT, err, errlen, "convex hull needs 4..%d points, got %d",
@@ -147,7 +212,12 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
       }
     }
     int k = hull2d(p2, m, eps * scale, face);
-    if (k < 3) continue;
+    if (k < 3) {
+      /* a plane without a face of its own: a sliver the 2D hull dropped */
+      free(face), free(p2), free(polys), free(tris), free(planes);
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "convex hull is degenerate (a face thinner than %g m)", eps);
+    }
     polys[npoly++] = (unsigned)k;
     for (int i = 0; i < k; ++i) polys[npoly++] = (unsigned)face[i];
     for (int i = 1; i + 1 < k; ++i) {
@@ -159,6 +229,11 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
   }
   free(face);
   free(p2);
+  if (!hull_closed(polys, npoly)) {
+    free(polys), free(tris), free(planes);
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "convex hull is degenerate (its faces do not close: nearly coplanar points)");
+  }
 
   /* ODE's planes are in the shape frame: undo the centring */
   for (int p = 0; p < np; ++p) planes[4 * p + 3] += bw_dot3(planes + 4 * p, c);

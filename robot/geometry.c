@@ -2,6 +2,7 @@
  * and bevel tip, analytic measures, and mass properties by surface integrals. */
 #include "geometry.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,6 +67,26 @@ bw_status bw_robot_geometry_check(const bw_robot_geometry_def *d, char *err, siz
     return bw_errorf(BW_EINPUT, err, errlen,
                      "robot geometry: fin_thickness_m = %g: must be > 0 with a fin",
                      d->fin_thickness_m);
+  /* a fin the collision hull and the mesh can resolve: thinner or narrower
+   * than a thousandth of the radius it is a sliver (the engine's convex
+   * hull of the tip cannot take one) */
+  if (d->fin_length_m > 0) {
+    const double min = 1e-3 * d->radius_m;
+    if (d->fin_length_m < min)
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "robot geometry: fin_length_m = %g: a fin at least %g m long "
+                       "(radius_m / 1000), or 0 for none",
+                       d->fin_length_m, min);
+    if (d->fin_width_m > 0 && d->fin_width_m < min)
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "robot geometry: fin_width_m = %g: at least %g m (radius_m / 1000), or 0 "
+                       "for the shell's diameter",
+                       d->fin_width_m, min);
+    if (d->fin_thickness_m < min)
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "robot geometry: fin_thickness_m = %g: at least %g m (radius_m / 1000)",
+                       d->fin_thickness_m, min);
+  }
   if (d->mesh_edge_m > d->radius_m)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "robot geometry: mesh_edge_m = %g: must be <= radius_m = %g",
@@ -259,6 +280,59 @@ static void mesh_side(builder *b, double R, int n, int m, double xa, double len0
     }
 }
 
+/* ---- counting what the builders make (doubles: no overflow) ---- */
+
+static double count_up4(double x) {
+  double n = ceil(x - 1e-9);
+  if (n < 8) n = 8;
+  return 4.0 * ceil(n / 4.0);
+}
+
+/* inner vertices and triangles of mesh_disk with a boundary of n and nr rings */
+static void count_disk(double n, double nr, double *nv, double *nt) {
+  double sum = 0.0;
+  if (nr <= 1e6) {
+    for (double k = nr - 1; k >= 1; --k) sum += fmax(3.0, round(n * k / nr));
+  } else {
+    sum = 0.5 * n * (nr - 1.0); /* the same sum, its rounding negligible */
+  }
+  *nv += sum + 1.0;
+  *nt += n + 2.0 * sum;
+}
+
+static void count_part(double R, double h, double len, double stretch, double *nv, double *nt) {
+  double n = count_up4(2.0 * BW_PI * R * stretch / h);
+  double m = fmax(1.0, ceil(len / h - 1e-9));
+  *nv += (m + 1.0) * n;
+  *nt += 2.0 * m * n;
+  count_disk(n, ceil(R / h - 1e-9), nv, nt);
+  count_disk(n, ceil(R * stretch / h - 1e-9), nv, nt);
+}
+
+bw_status bw_robot_mesh_size(const bw_robot_geometry_def *def, bw_robot_mesh_count *out,
+                             char *err, size_t errlen) {
+  memset(out, 0, sizeof *out);
+  bw_status st = bw_robot_geometry_check(def, err, errlen);
+  if (st != BW_OK) return st;
+  bw_robot_dims dm = bw_robot_geometry_dims(def);
+  double R = def->radius_m, h = def->mesh_edge_m, a = def->bevel_angle_rad;
+  count_part(R, h, dm.shell_len_m, 1.0, &out->nvert[BW_ROBOT_PART_SHELL],
+             &out->ntri[BW_ROBOT_PART_SHELL]);
+  double stretch = dm.bevel_len_m > 0 ? 1.0 / sin(a) : 1.0;
+  count_part(R, h, def->tip_collar_m + dm.bevel_len_m, stretch, &out->nvert[BW_ROBOT_PART_TIP],
+             &out->ntri[BW_ROBOT_PART_TIP]);
+  if (def->fin_length_m > 0) {
+    double w = def->fin_width_m > 0 ? def->fin_width_m : 2.0 * R;
+    double n0 = fmax(1.0, ceil(def->fin_length_m / h - 1e-9)), n1 = fmax(1.0, ceil(w / h - 1e-9)),
+           n2 = fmax(1.0, ceil(def->fin_thickness_m / h - 1e-9));
+    double lattice = (n0 + 1.0) * (n1 + 1.0) * (n2 + 1.0);
+    out->nvert[BW_ROBOT_PART_FIN] = lattice - (n0 - 1.0) * (n1 - 1.0) * (n2 - 1.0);
+    out->ntri[BW_ROBOT_PART_FIN] = 4.0 * (n0 * n1 + n1 * n2 + n2 * n0);
+    out->scratch_bytes = lattice * (double)sizeof(int);
+  }
+  return BW_OK;
+}
+
 /* one closed part: cut cylinder from xa, rear cap at xa, front disk mapped by fm */
 static bw_status build_part(bw_robot_surface *s, double R, double h, double xa, double len0,
                             double lenb, double face_stretch, const disk_map *fm) {
@@ -353,8 +427,18 @@ bw_status bw_robot_mesh_build(const bw_robot_geometry_def *def, bw_robot_mesh *m
                               size_t errlen) {
   if (!mesh) return bw_errorf(BW_EINPUT, err, errlen, "robot mesh: no output");
   memset(mesh, 0, sizeof *mesh);
-  bw_status st = bw_robot_geometry_check(def, err, errlen);
+  /* the counts first: indices are ints, and a mesh past them (or past
+   * memory) is refused before anything is allocated */
+  bw_robot_mesh_count cnt;
+  bw_status st = bw_robot_mesh_size(def, &cnt, err, errlen);
   if (st != BW_OK) return st;
+  for (int p = 0; p < BW_ROBOT_PART_COUNT; ++p)
+    if (3.0 * cnt.ntri[p] > 0.5 * INT_MAX || 3.0 * cnt.nvert[p] > 0.5 * INT_MAX ||
+        cnt.scratch_bytes > 0.5 * INT_MAX * (double)sizeof(int))
+      return bw_errorf(BW_ENOMEM, err, errlen,
+                       "robot mesh: %.3g triangles at mesh_edge_m = %g m: more than a mesh "
+                       "can index",
+                       cnt.ntri[p], def->mesh_edge_m);
   bw_robot_dims dm = bw_robot_geometry_dims(def);
   double R = def->radius_m, h = def->mesh_edge_m, a = def->bevel_angle_rad;
 

@@ -28,6 +28,7 @@ bw_add_test(test_cosim_def SOURCES test_cosim_def.c LIBS burrow_cosim)
 # command-line tests over the burrow binary
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_reliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_reliability.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_safety.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
 bw_add_test(test_kinematics SOURCES test_kinematics.c LIBS burrow_robot)
 bw_add_test(test_geometry SOURCES test_geometry.c LIBS burrow_robot)

@@ -76,10 +76,12 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 
 # ---- 5. temporaries a killed run left are removed by the next run into the folder
+# (temporaries are named NAME.tmp.HOST.PID, HOST as burrow spells this host)
+host=$(hostname | tr -c 'A-Za-z0-9\n-' '-')
 mkdir -p tmpd
-echo partial > tmpd/robot_000010.vtp.tmp.999999
+echo partial > "tmpd/robot_000010.vtp.tmp.$host.999999"
 expect 0 "" -- run "$sc" $quick --set sim.duration_s=0.05 --out tmpd
-if [ -e tmpd/robot_000010.vtp.tmp.999999 ]; then bad "stale temporary kept"; else ok; fi
+if [ -e "tmpd/robot_000010.vtp.tmp.$host.999999" ]; then bad "stale temporary kept"; else ok; fi
 
 # ---- 6. two runs, one folder: the second is refused, naming the holder
 "$burrow" run "$sc" $quick --set sim.duration_s=20 --out shared > a.out 2> a.err &

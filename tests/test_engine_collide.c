@@ -360,6 +360,54 @@ static void test_hull_body_on_box(void **state) {
   bw_engine_destroy(e);
 }
 
+/* a hull with a sliver: the plank continued by a plate t thick (the robot's
+ * tip with a thin fin). ODE's convex geom asserts, crashes or loops on the
+ * faces of nearly coincident points; the hull welds points closer than 1e-6
+ * of its size and refuses faces that do not close, so every thickness either
+ * builds a hull that collides like a solid or is refused as input */
+static void test_hull_sliver(void **state) {
+  (void)state;
+  const double ts[] = {1e-13, 1e-11, 1e-9, 1e-7, 1e-6, 1e-5, 1e-4};
+  for (size_t c = 0; c < sizeof ts / sizeof ts[0]; ++c) {
+    const double a = 0.02, t = ts[c];
+    double pts[3 * 12];
+    for (int i = 0; i < 8; ++i) {
+      pts[3 * i] = (i & 1) ? 0.1 : -0.1;
+      pts[3 * i + 1] = (i & 2) ? a : -a;
+      pts[3 * i + 2] = (i & 4) ? a : -a;
+    }
+    for (int i = 0; i < 4; ++i) {
+      pts[3 * (8 + i)] = 0.15;
+      pts[3 * (8 + i) + 1] = (i & 1) ? a : -a;
+      pts[3 * (8 + i) + 2] = (i & 2) ? a : a - t;
+    }
+    char err[256];
+    bw_engine *e = world(9.81, 1e-4, 0);
+    bw_engine_body_def d = bw_engine_body_default();
+    bw_engine_mass_box(0.2, (double[3]){0.25, 2 * a, 2 * a}, &d.mass);
+    d.pos_m[2] = 0.03;
+    bw_engine_body b;
+    assert_int_equal(bw_engine_body_create(e, &d, &b, err, sizeof err), BW_OK);
+    bw_engine_shape_def sh = bw_engine_shape_default(BW_ENGINE_SHAPE_HULL);
+    sh.points_m = pts;
+    sh.npoints = 12;
+    bw_status st = bw_engine_body_add_shape(e, b, &sh, err, sizeof err);
+    assert_true(st == BW_OK || st == BW_EINPUT);
+    if (st == BW_OK) {
+      add_box(e, "table", (double[3]){0, 0, -0.05}, (double[3]){0.4, 0.4, 0.1}, 0.5);
+      for (int i = 0; i < 3000; ++i) assert_int_equal(bw_engine_step(e, err, sizeof err), BW_OK);
+      bw_engine_body_state s1;
+      bw_engine_body_get(e, b, &s1);
+      /* resting on the table: the plank's half height above it, give or take
+       * the contact's give */
+      assert_true(fabs(s1.com_m[2] - a) < 2e-3);
+    } else {
+      assert_non_null(strstr(err, "hull"));
+    }
+    bw_engine_destroy(e);
+  }
+}
+
 /* a full contact buffer drops contacts and counts them: the plank resting on
  * the table has 4 corner contacts (+ its MPR contact); with max_contacts = 2
  * the step keeps 2 and counts the rest of its candidates */
@@ -510,7 +558,7 @@ int main(void) {
       cmocka_unit_test(test_drop_capsule),    cmocka_unit_test(test_drop_cylinder),
       cmocka_unit_test(test_driven_into_box), cmocka_unit_test(test_friction),
       cmocka_unit_test(test_deflect_frictionless), cmocka_unit_test(test_hull_body_on_box),
-      cmocka_unit_test(test_contacts_dropped),
+      cmocka_unit_test(test_contacts_dropped), cmocka_unit_test(test_hull_sliver),
       cmocka_unit_test(test_hull_obstacle),   cmocka_unit_test(test_container),
       cmocka_unit_test(test_obstacle_describe), cmocka_unit_test(test_penetration_runaway),
   };

@@ -376,6 +376,41 @@ static void test_fin(void **state) {
   assert_non_null(strstr(err, "fin_thickness_m"));
 }
 
+/* the counts that budget memory are those the builder makes, exactly */
+static void test_mesh_size(void **state) {
+  (void)state;
+  const double edges[] = {0.002, 0.0037, 0.008, 0.016};
+  const double fins[][3] = {{0, 0, 0.002}, {0.025, 0, 0.0015}, {0.02, 0.05, 0.001}, {0.013, 0.003, 0.007}};
+  char err[256];
+  for (int e = 0; e < 4; ++e)
+    for (int f = 0; f < 4; ++f) {
+      bw_robot_geometry_def d = bw_robot_geometry_default();
+      d.mesh_edge_m = edges[e];
+      d.fin_length_m = fins[f][0];
+      d.fin_width_m = fins[f][1];
+      d.fin_thickness_m = fins[f][2];
+      bw_robot_mesh_count c;
+      bw_robot_mesh m;
+      assert_int_equal(bw_robot_mesh_size(&d, &c, err, sizeof err), BW_OK);
+      assert_int_equal(bw_robot_mesh_build(&d, &m, err, sizeof err), BW_OK);
+      for (int p = 0; p < BW_ROBOT_PART_COUNT; ++p) {
+        assert_true(c.nvert[p] == (double)m.part[p].nvert);
+        assert_true(c.ntri[p] == (double)m.part[p].ntri);
+      }
+      bw_robot_mesh_free(&m);
+    }
+  /* a mesh no int can index is refused before anything is allocated */
+  bw_robot_geometry_def d = bw_robot_geometry_default();
+  d.mesh_edge_m = 1e-300;
+  bw_robot_mesh m;
+  assert_int_equal(bw_robot_mesh_build(&d, &m, err, sizeof err), BW_ENOMEM);
+  assert_non_null(strstr(err, "triangles"));
+  d = bw_robot_geometry_default();
+  d.fin_length_m = 0.02;
+  d.fin_width_m = 37000;
+  assert_int_equal(bw_robot_mesh_build(&d, &m, err, sizeof err), BW_ENOMEM);
+}
+
 static void test_bad_geometry(void **state) {
   (void)state;
   char err[256];
@@ -404,6 +439,7 @@ int main(void) {
       cmocka_unit_test(test_mass_cylinder),
       cmocka_unit_test(test_mass_tip_and_combine),
       cmocka_unit_test(test_fin),
+      cmocka_unit_test(test_mesh_size),
       cmocka_unit_test(test_bad_geometry),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -64,28 +64,66 @@ bw_status bw_errorf(bw_status st, char *err, size_t errlen, const char *fmt, ...
 #endif
     ;
 
-/* ---- atomic output: write to "<path>.tmp.<pid>", rename on close ---- */
+/* ---- atomic output ----
+ * A file is written under a temporary name "<path>.tmp.<host>.<pid>" in its
+ * own folder, created exclusively (O_EXCL | O_NOFOLLOW: a link planted under
+ * that name is refused, never followed), synced, and renamed over path when
+ * complete. Only a regular file (or nothing) at path is replaced: a FIFO or a
+ * character device there (also behind a symbolic link, e.g. /dev/stdout) is
+ * written into as a stream; a symbolic link to a file, a directory, a block
+ * device or a socket is refused (BW_EIO naming it). */
+#define BW_TMP_PATH_MAX 1100 /* longest temporary name, bytes with the NUL */
 typedef struct {
   FILE *fp;          /* stream to write to */
   char path[1024];   /* final name */
-  char tmp[1100];    /* temporary name */
+  char tmp[BW_TMP_PATH_MAX]; /* temporary name ("" when writing into a stream) */
+  int stream;        /* 1: path is a FIFO or device, written in place */
 } bw_outfile;
 
-/* open a temporary file next to path; BW_EIO with a message on failure */
+/* open a temporary file next to path; BW_EIO with a message on failure
+ * (BW_ENOMEM when the temporary cannot be registered for removal) */
 bw_status bw_outfile_open(bw_outfile *f, const char *path, char *err, size_t errlen);
-/* flush, close and rename to the final name; on error remove the temporary */
+/* flush, sync, close and rename to the final name; on error remove the
+ * temporary and return BW_EIO naming path and the reason */
 bw_status bw_outfile_commit(bw_outfile *f, char *err, size_t errlen);
 /* close and remove the temporary (nothing appears under the final name) */
 void bw_outfile_abort(bw_outfile *f);
 /* write a whole buffer atomically */
 bw_status bw_write_file(const char *path, const void *data, size_t len, char *err,
                         size_t errlen);
+
+/* the pieces of bw_outfile, for writers that hold a descriptor or let a
+ * library write the file (a plot):
+ * what is at path: BW_OK and *stream = 0 for nothing or a regular file
+ * (replaced by rename), *stream = 1 for a FIFO or a character device (written
+ * into), BW_EIO naming anything else */
+bw_status bw_outfile_target(const char *path, int *stream, char *err, size_t errlen);
+/* this process's temporary name for path into tmp (len bytes) */
+bw_status bw_outfile_temp_name(const char *path, char *tmp, size_t len, char *err,
+                               size_t errlen);
+/* create tmp exclusively (never through a link) and register it for removal
+ * on a signal; *fd open for reading and writing */
+bw_status bw_outfile_temp_create(const char *tmp, int *fd, char *err, size_t errlen);
+/* sync and close fd (may be -1: already closed), rename tmp over path (a
+ * regular file or nothing), forget tmp; on error tmp is removed */
+bw_status bw_outfile_temp_finish(int fd, const char *tmp, const char *path, char *err,
+                                 size_t errlen);
+/* is name ("<anything>.tmp.<host>.<pid>") a temporary of this host whose
+ * process no longer exists (a killed run's leftover); temporaries of other
+ * hosts are never judged stale */
+int bw_outfile_temp_stale(const char *name);
+/* this host's name as temporary names carry it */
+const char *bw_outfile_host(void);
+
 /* create a directory and its parents (like mkdir -p) */
 bw_status bw_mkdirs(const char *path, char *err, size_t errlen);
-/* register (on = 1) or forget (on = 0) a temporary file that another library
- * writes (e.g. a plot), so an interrupted run removes it too */
-void bw_outfile_track(const char *tmp, int on);
-/* remove every temporary output file still open (safe in a signal handler) */
+/* register (on = 1) or forget (on = 0) a temporary file, so an interrupted
+ * run removes it too; safe from several threads at once (a path is forgotten
+ * by the thread that registered it). 0, or -1: out of memory registering
+ * (on), not registered (off). No limit on how many are open at once. */
+int bw_outfile_track(const char *tmp, int on);
+/* remove every temporary output file still open (async-signal-safe: no
+ * allocation, no lock) */
 void bw_outfile_cleanup_all(void);
 
 /* wall clock, s (monotonic): for timings, never for results */

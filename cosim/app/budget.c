@@ -6,17 +6,20 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include "spec_defs.h"
 
-/* per-item costs, bytes (measured orders of magnitude, on the high side):
- * an OctoMap leaf with its share of inner nodes and allocator overhead; a
- * facet in the mesh, the kernel's work arrays and the per-facet forces; a
- * trajectory sample (16 doubles and an int); a snapshot facet in a .vtp */
+/* per-item costs, bytes (peak resident memory over the item count of runs
+ * dominated by one item, measured in a Release build, rounded up): an
+ * OctoMap leaf with its share of inner nodes and allocator overhead; a
+ * robot triangle (BW_BYTES_PER_FACET: the built surface, the engine's and
+ * the medium's meshes, the kernel's work arrays, per-facet forces, the
+ * snapshot layout); a trajectory sample (16 doubles and an int); a snapshot
+ * facet in a .vtp */
 #define BYTES_PER_VOXEL 48.0
-#define BYTES_PER_FACET 300.0
 #define BYTES_PER_SAMPLE 140.0
 #define SNAPSHOT_BYTES_PER_FACET 150.0
 #define OCTOMAP_HALF_RANGE 32768.0 /* voxels either side of the origin */
@@ -30,9 +33,66 @@ double bw_memory_budget_bytes(void) {
   return 0.75 * phys;
 }
 
+/* the triangles of the parametric robot's mesh at sec.mesh_edge_m (0 for a
+ * mesh file), the scratch memory of building it, and the key that makes
+ * most of them: sec.mesh_edge_m, or the fin's length or width when the fin
+ * has most of the triangles */
+static bw_status robot_mesh_count(const bw_spec *s, const char *sec, double *facets,
+                                  double *scratch, const char **key, char *err, size_t errlen) {
+  *facets = *scratch = 0.0;
+  *key = "mesh_edge_m";
+  if (s->robot.mesh[0]) return BW_OK;
+  bw_robot_geometry_def g;
+  bw_status st = bw_spec_geometry(s, &g, err, errlen);
+  if (st != BW_OK) return st;
+  g.mesh_edge_m = strcmp(sec, "cosim") == 0 ? s->cosim.mesh_edge_m : s->robot.mesh_edge_m;
+  bw_robot_mesh_count c;
+  char msg[512];
+  if (bw_robot_mesh_size(&g, &c, msg, sizeof msg) != BW_OK)
+    return bw_spec_key_error(s, sec, "mesh_edge_m", err, errlen, "%s", msg);
+  for (int p = 0; p < BW_ROBOT_PART_COUNT; ++p) *facets += c.ntri[p];
+  *scratch = c.scratch_bytes;
+  if (c.ntri[BW_ROBOT_PART_FIN] > 0.5 * *facets) {
+    double w = g.fin_width_m > 0 ? g.fin_width_m : 2.0 * g.radius_m;
+    *key = w >= g.fin_length_m && g.fin_width_m > 0 ? "fin_width_m" : "fin_length_m";
+  } else {
+    /* the body's triangles grow with length / edge and radius / edge: blame
+     * the one of the three furthest beyond its default */
+    bw_spec d;
+    bw_spec_default(&d);
+    double dedge = strcmp(sec, "cosim") == 0 ? d.cosim.mesh_edge_m : d.robot.mesh_edge_m;
+    double f_edge = dedge / g.mesh_edge_m, f_len = g.length_m / d.robot.length_m,
+           f_rad = g.radius_m / d.robot.radius_m;
+    if (f_len > f_edge && f_len >= f_rad) *key = "length_m";
+    else if (f_rad > f_edge) *key = "radius_m";
+  }
+  return BW_OK;
+}
+
+bw_status bw_spec_check_mesh_budget(const bw_spec *s, const char *sec, char *err,
+                                    size_t errlen) {
+  double facets, scratch;
+  const char *key;
+  bw_status st = robot_mesh_count(s, sec, &facets, &scratch, &key, err, errlen);
+  if (st != BW_OK) return st;
+  double need = facets * BW_BYTES_PER_FACET + scratch;
+  const double budget = bw_memory_budget_bytes();
+  if (need > budget) {
+    const char *ksec = strcmp(key, "mesh_edge_m") == 0 ? sec : "robot";
+    double edge = strcmp(sec, "cosim") == 0 ? s->cosim.mesh_edge_m : s->robot.mesh_edge_m;
+    if (!(facets < 1e300)) facets = 1e300, need = 1e300; /* "inf" says nothing */
+    return bw_spec_key_error(s, ksec, key, err, errlen,
+                             "the robot's mesh at %s.mesh_edge_m = %g m would have %.3g facets "
+                             "(~%.3g GB) and this machine has ~%.3g GB for it",
+                             sec, edge, facets, need / 1e9, budget / 1e9);
+  }
+  return BW_OK;
+}
+
 bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errlen) {
+  bw_status st;
   const double r = s->robot.radius_m, L = s->robot.length_m;
-  const double res = s->cosim.disturbed_res_m, edge = s->cosim.mesh_edge_m;
+  const double res = s->cosim.disturbed_res_m;
   const double budget = bw_memory_budget_bytes();
   /* the disturbed-soil map: voxel centres must fall inside the robot (a
    * voxel wider than the shell's radius resolves nothing), and the map's
@@ -57,29 +117,27 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
   const double vox_bytes = voxels * BYTES_PER_VOXEL;
   /* the mesh the medium sees (a parametric robot; a mesh file is counted
    * when it is read) */
-  double facets = 0.0;
-  if (!s->robot.mesh[0]) {
-    double area = 2.0 * BW_PI * r * L + 2.0 * BW_PI * r * r;
-    if (s->robot.fin_length_m > 0) {
-      double w = s->robot.fin_width_m > 0 ? s->robot.fin_width_m : 2.0 * r;
-      area += 2.0 * s->robot.fin_length_m * w;
-    }
-    facets = 2.31 * area / (edge * edge); /* equilateral triangles of side edge */
-  }
-  const double fac_bytes = facets * BYTES_PER_FACET;
+  double facets = 0.0, scratch = 0.0;
+  const char *mesh_key = "mesh_edge_m";
+  st = robot_mesh_count(s, "cosim", &facets, &scratch, &mesh_key, err, errlen);
+  if (st != BW_OK) return st;
+  const double fac_bytes = facets * BW_BYTES_PER_FACET + scratch;
   /* the samples and snapshots only of a run (a co-simulation built for its
    * start pose records none) */
   const double samples = run ? floor(s->sim.duration_s * s->sim.sample_hz) + 1.0 : 0.0;
   const double smp_bytes = samples * BYTES_PER_SAMPLE;
-  const double total = vox_bytes + fac_bytes + smp_bytes;
+  double total = vox_bytes + fac_bytes + smp_bytes;
+  if (!(total < 1e300)) total = 1e300; /* "inf" says nothing */
   if (total > budget) {
     const char *sec = "cosim", *key = "disturbed_res_m";
     char what[256];
     if (vox_bytes >= fac_bytes && vox_bytes >= smp_bytes) {
       snprintf(what, sizeof what, "%.3g voxels in the robot alone (~%.3g GB)", voxels, vox_bytes / 1e9);
     } else if (fac_bytes >= smp_bytes) {
-      key = "mesh_edge_m";
-      snprintf(what, sizeof what, "%.3g robot facets (~%.3g GB)", facets, fac_bytes / 1e9);
+      key = mesh_key;
+      if (strcmp(key, "mesh_edge_m") != 0) sec = "robot";
+      snprintf(what, sizeof what, "%.3g robot facets at cosim.mesh_edge_m = %g m (~%.3g GB)",
+               facets, s->cosim.mesh_edge_m, fac_bytes / 1e9);
     } else {
       sec = "sim", key = "sample_hz";
       snprintf(what, sizeof what, "%.3g trajectory samples (~%.3g GB)", samples, smp_bytes / 1e9);

@@ -245,7 +245,7 @@ static const bw_cli_command commands[] = {
      "                  shard is named\n"
      "  Under mpirun or srun (when MPI is built in: burrow --version) rank 0 hands\n"
      "  out points to every rank's threads and writes every output. See docs/cluster.md.\n"
-     "  Ctrl-C (SIGINT or SIGTERM; under mpirun, on every rank) hands out no further\n"
+     "  Ctrl-C (SIGINT, SIGTERM or SIGHUP; under mpirun, on every rank) hands out no further\n"
      "  point: thrust points in flight finish, cosim and reduced points stop and are\n"
      "  not recorded; every finished point is in the record, sweep.csv, sweep.json\n"
      "  and sweep.png are not written for the incomplete grid, one line says how far\n"
@@ -344,14 +344,34 @@ static int cmd_help(const bw_cli_command *cmd, const bw_cli_opts *o) {
 volatile sig_atomic_t bw_cli_stop = 0;
 volatile sig_atomic_t bw_cli_graceful = 0;
 
+/* SIGINT, SIGTERM and SIGHUP (a closed terminal): while a run is graceful
+ * the first one sets the stop flag; any other ends the process at once with
+ * its temporaries removed, by the signal's default action (the handler stays
+ * installed, so a second identical signal reaches it too) */
 static void on_signal(int sig) {
   if (bw_cli_graceful && !bw_cli_stop) {
     bw_cli_stop = 1;
     return;
   }
   bw_outfile_cleanup_all();
-  signal(sig, SIG_DFL);
-  raise(sig);
+  struct sigaction dfl;
+  memset(&dfl, 0, sizeof dfl);
+  dfl.sa_handler = SIG_DFL;
+  sigemptyset(&dfl.sa_mask);
+  sigaction(sig, &dfl, NULL);
+  raise(sig); /* pending until the handler returns (sig is blocked in it) */
+}
+
+static void install_signals(void) {
+  static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  /* one handler at a time: a different signal waits until the cleanup ends */
+  for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; ++i) sigaddset(&sa.sa_mask, sigs[i]);
+  sa.sa_flags = SA_RESTART;
+  for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; ++i) sigaction(sigs[i], &sa, NULL);
 }
 
 int bw_cli_main(int argc, char **argv) {
@@ -467,8 +487,7 @@ int bw_cli_main(int argc, char **argv) {
     if (n < 0) break;
     used += (size_t)n;
   }
-  signal(SIGINT, on_signal);
-  signal(SIGTERM, on_signal);
+  install_signals();
   int rc = cmd->run(cmd, &o);
   /* what went to standard output is a result too (burrow force writes its
    * JSON there): a failed write is an I/O error, exit 3 */

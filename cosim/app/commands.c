@@ -411,7 +411,9 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
                                 "complete and written, without the overlay)");
     }
   }
-  /* a diverged or interrupted run still writes what it has */
+  /* a diverged or interrupted run still writes what it has; from here a
+   * signal ends the process at once (temporaries removed, finished files kept) */
+  bw_cli_graceful = 0;
   bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
   bw_run_print_warnings(NULL, &sum);
   if (wst != BW_OK) {

@@ -2,7 +2,12 @@
 #define _POSIX_C_SOURCE 200809L
 #include "output.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <sys/stat.h>
 #include <plplot/plplot.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -80,35 +85,141 @@ cJSON *bw_spec_to_json(const bw_spec *s) {
 
 /* ---- plots ---- */
 
+/* a plot's file: PLplot writes the PNG through a stream of ours into a
+ * temporary created like any output (never through a link), which is
+ * checked whole (PLplot reports no write error) and renamed */
+typedef struct {
+  char tmp[BW_TMP_PATH_MAX]; /* "" when the target is a FIFO or device */
+  int fd;
+} plot_page;
+
+/* PLplot ends the process on errors it cannot return from (plexit: e.g. no
+ * room for its temporary file in TMPDIR); its exit handler jumps back to the
+ * page being started instead, which reports the message */
+static _Thread_local sigjmp_buf *plot_jmp;
+static _Thread_local char plot_msg[256];
+static int on_plexit(PLCHAR_VECTOR msg) {
+  snprintf(plot_msg, sizeof plot_msg, "%s", msg ? msg : "");
+  if (plot_jmp) siglongjmp(*plot_jmp, 1);
+  return 1;
+}
+
 /* start a PNG page on a white background with black text */
-static void page_begin(const char *tmp, const bw_plot_def *d) {
+static bw_status page_begin(plot_page *pg, const char *path, const bw_plot_def *d, char *err,
+                            size_t errlen) {
   int w = d->width_px > 0 ? d->width_px : 900, h = d->height_px > 0 ? d->height_px : 650;
-  bw_outfile_track(tmp, 1);
+  int stream;
+  pg->tmp[0] = '\0';
+  pg->fd = -1;
+  bw_status st = bw_outfile_target(path, &stream, err, errlen);
+  if (st != BW_OK) return st;
+  if (stream) {
+    if ((pg->fd = open(path, O_WRONLY | O_CLOEXEC)) < 0)
+      return bw_errorf(BW_EIO, err, errlen, "%s: cannot write: %s", path, strerror(errno));
+  } else {
+    if ((st = bw_outfile_temp_name(path, pg->tmp, sizeof pg->tmp, err, errlen)) != BW_OK ||
+        (st = bw_outfile_temp_create(pg->tmp, &pg->fd, err, errlen)) != BW_OK) {
+      pg->tmp[0] = '\0';
+      return st;
+    }
+  }
+  /* PLplot closes the stream it is given: a duplicate of the descriptor */
+  int fd2 = dup(pg->fd);
+  FILE *fp = fd2 >= 0 ? fdopen(fd2, "wb") : NULL;
+  if (!fp) {
+    int e = errno;
+    if (fd2 >= 0) close(fd2);
+    close(pg->fd);
+    if (pg->tmp[0]) {
+      unlink(pg->tmp);
+      bw_outfile_track(pg->tmp, 0);
+    }
+    return bw_errorf(BW_EIO, err, errlen, "%s: cannot write: %s", path, strerror(e));
+  }
+  sigjmp_buf jb;
+  if (sigsetjmp(jb, 0)) {
+    plot_jmp = NULL;
+    close(pg->fd);
+    if (pg->tmp[0]) {
+      unlink(pg->tmp);
+      bw_outfile_track(pg->tmp, 0);
+    }
+    size_t l = strlen(plot_msg);
+    while (l > 0 && (plot_msg[l - 1] == '\n' || plot_msg[l - 1] == ' ')) plot_msg[--l] = '\0';
+    return bw_errorf(BW_EIO, err, errlen, "%s: plot not written: PLplot: %s", path,
+                     plot_msg[0] ? plot_msg : "failed");
+  }
+  plot_jmp = &jb;
+  plsexit(on_plexit);
   plsdev("pngcairo");
-  plsfnam(tmp);
+  plsfile(fp);
   plspage(0, 0, w, h, 0, 0);
   plscolbg(255, 255, 255);
   plinit();
+  plot_jmp = NULL;
   plscol0(15, 0, 0, 0);    /* index 15 (white by default) becomes black text */
   plscol0(2, 230, 140, 0); /* yellow on white is unreadable: orange */
   plcol0(15);
   plschr(0, 0.85);
-}
-
-/* PLplot writes the file itself: render to a temporary, then rename */
-static bw_status page_end(const char *tmp, const char *path, char *err, size_t errlen) {
-  plend();
-  bw_outfile_track(tmp, 0);
-  if (access(tmp, F_OK) != 0) return bw_errorf(BW_EIO, err, errlen, "%s: plot not written", path);
-  if (rename(tmp, path) != 0) {
-    unlink(tmp);
-    return bw_errorf(BW_EIO, err, errlen, "%s: cannot rename plot", path);
-  }
   return BW_OK;
 }
 
-static void tmp_name(char *tmp, size_t len, const char *path) {
-  snprintf(tmp, len, "%s.tmp.%ld", path, (long)getpid());
+static uint32_t be32(const unsigned char *p) {
+  return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | (uint32_t)p[3];
+}
+
+/* is the file behind fd a whole PNG: the signature, then chunks whose
+ * lengths tile the file exactly up to an IEND chunk at its end (a write cut
+ * short by a full disk leaves a file without its end) */
+static int png_complete(int fd) {
+  struct stat st;
+  if (fstat(fd, &st) != 0 || st.st_size < 8 + 12 + 12 || st.st_size > (off_t)1 << 30) return 0;
+  size_t n = (size_t)st.st_size;
+  unsigned char *buf = malloc(n);
+  if (!buf) return 0;
+  size_t got = 0;
+  while (got < n) {
+    ssize_t r = pread(fd, buf + got, n - got, (off_t)got);
+    if (r <= 0) break;
+    got += (size_t)r;
+  }
+  int ok = got == n && memcmp(buf, "\211PNG\r\n\032\n", 8) == 0;
+  size_t at = 8;
+  int end = 0;
+  while (ok && !end) {
+    if (n - at < 12) {
+      ok = 0;
+      break;
+    }
+    size_t len = be32(buf + at);
+    if (len > n - at - 12) {
+      ok = 0;
+      break;
+    }
+    end = memcmp(buf + at + 4, "IEND", 4) == 0;
+    at += 12 + len;
+  }
+  ok = ok && end && at == n;
+  free(buf);
+  return ok;
+}
+
+/* finish the page: the PNG complete and synced under its final name */
+static bw_status page_end(plot_page *pg, const char *path, char *err, size_t errlen) {
+  plend();
+  if (!pg->tmp[0]) {
+    if (close(pg->fd) != 0)
+      return bw_errorf(BW_EIO, err, errlen, "%s: write failed: %s", path, strerror(errno));
+    return BW_OK;
+  }
+  if (!png_complete(pg->fd)) {
+    close(pg->fd);
+    unlink(pg->tmp);
+    bw_outfile_track(pg->tmp, 0);
+    return bw_errorf(BW_EIO, err, errlen,
+                     "%s: plot not written completely (a full disk or a write error)", path);
+  }
+  return bw_outfile_temp_finish(pg->fd, pg->tmp, path, err, errlen);
 }
 
 static void bounds(const double *v, int n, double *lo, double *hi) {
@@ -187,9 +298,9 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
       xhi = mid + 0.5 * lo_ratio * sy;
     }
   }
-  char tmp[1200];
-  tmp_name(tmp, sizeof tmp, path);
-  page_begin(tmp, d);
+  plot_page pg;
+  bw_status pst = page_begin(&pg, path, d, err, errlen);
+  if (pst != BW_OK) return pst;
   pladv(0);
   plvsta();
   if (d->equal_aspect) {
@@ -217,7 +328,7 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
     }
   }
   legend(s, ns);
-  return page_end(tmp, path, err, errlen);
+  return page_end(&pg, path, err, errlen);
 }
 
 bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zlabel,
@@ -241,9 +352,9 @@ bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zl
     lo[k] = mid - 0.5 * span;
     hi[k] = mid + 0.5 * span;
   }
-  char tmp[1200];
-  tmp_name(tmp, sizeof tmp, path);
-  page_begin(tmp, d);
+  plot_page pg;
+  bw_status pst = page_begin(&pg, path, d, err, errlen);
+  if (pst != BW_OK) return pst;
   pladv(0);
   plvpor(0.0, 1.0, 0.0, 0.92);
   plwind(-1.0, 1.0, -0.9, 1.5);
@@ -268,7 +379,7 @@ bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zl
   legend(leg, nl);
   plcol0(15);
   plmtex("t", 1.0, 0.5, 0.5, d->title);
-  return page_end(tmp, path, err, errlen);
+  return page_end(&pg, path, err, errlen);
 }
 
 bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, int nx,
@@ -294,9 +405,12 @@ bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, i
   PLFLT lev[NLEV];
   for (int i = 0; i < NLEV; ++i) lev[i] = -zmax + 2 * zmax * i / (NLEV - 1);
 
-  char tmp[1200];
-  tmp_name(tmp, sizeof tmp, path);
-  page_begin(tmp, d);
+  plot_page pg;
+  bw_status pst = page_begin(&pg, path, d, err, errlen);
+  if (pst != BW_OK) {
+    plFree2dGrid(zz, nx, ny);
+    return pst;
+  }
   PLFLT pos[3] = {0, 0.5, 1}, r[3] = {0.1, 1, 0.8}, g[3] = {0.2, 1, 0.1}, b[3] = {0.8, 1, 0.1};
   plscmap1l(1, 3, pos, r, g, b, NULL);
   pladv(0);
@@ -335,7 +449,7 @@ bw_status bw_plot_map(const char *path, const bw_plot_def *d, const double *x, i
              0.04, 0.78, 0, 15, 1, 0.0, 0.0, 0, 1.0, 1, lab_opts, labels, axis_opts_n, axis_opts,
              ticks, subticks, nvals, vals);
   plFree2dGrid(zz, nx, ny);
-  return page_end(tmp, path, err, errlen);
+  return page_end(&pg, path, err, errlen);
 }
 
 /* ---- progress ---- */

@@ -73,15 +73,16 @@ static void rpy_quat(const double rpy_deg[3], double q[4]) {
   q[3] = cos(r) * cos(p) * sin(y) - sin(r) * sin(p) * cos(y);
 }
 
+static bw_status spec_robot_mesh_at(const bw_spec *s, const char *sec, bw_mesh *out, char *err,
+                                    size_t errlen);
+
 static bw_status spec_rft_axial(const bw_spec *s, double *fwd, double *back, char *err,
                                 size_t errlen) {
-  bw_spec m = *s;
-  m.robot.mesh_edge_m = s->cosim.mesh_edge_m;
   bw_medium med;
   bw_status st = bw_spec_medium(s, &med, err, errlen);
   if (st != BW_OK) return st;
   bw_mesh mesh;
-  if ((st = bw_spec_robot_mesh(&m, &mesh, err, errlen)) != BW_OK) return st;
+  if ((st = spec_robot_mesh_at(s, "cosim", &mesh, err, errlen)) != BW_OK) return st;
   bw_medium_work w;
   if ((st = bw_medium_work_init(&w, &mesh, err, errlen)) != BW_OK) {
     bw_mesh_free(&mesh);
@@ -292,7 +293,10 @@ static bw_status join_facing(bw_mesh *shell, bw_mesh *tip, bw_mesh *out, char *e
   return st;
 }
 
-bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
+/* the robot's surface as the medium sees it, at sec.mesh_edge_m ("robot"
+ * or "cosim"), after its memory is estimated */
+static bw_status spec_robot_mesh_at(const bw_spec *s, const char *sec, bw_mesh *out, char *err,
+                                    size_t errlen) {
   char msg[1200];
   bw_mesh shell, tip;
   if (s->robot.mesh[0]) {
@@ -313,8 +317,11 @@ bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t e
   bw_robot_geometry_def g;
   bw_status st = bw_spec_geometry(s, &g, err, errlen);
   if (st != BW_OK) return st;
+  if ((st = bw_spec_check_mesh_budget(s, sec, err, errlen)) != BW_OK) return st;
+  if (strcmp(sec, "cosim") == 0) g.mesh_edge_m = s->cosim.mesh_edge_m;
   bw_robot_mesh rm;
-  if ((st = bw_robot_mesh_build(&g, &rm, err, errlen)) != BW_OK) return st;
+  if ((st = bw_robot_mesh_build(&g, &rm, msg, sizeof msg)) != BW_OK)
+    return bw_spec_key_error(s, sec, "mesh_edge_m", err, errlen, "%s", msg);
   st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_SHELL], 1, &shell, err, errlen);
   if (st == BW_OK) {
     st = bw_surface_to_mesh(&rm.part[BW_ROBOT_PART_TIP], 2, &tip, err, errlen); /* tip + fin */
@@ -323,6 +330,10 @@ bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t e
   bw_robot_mesh_free(&rm);
   if (st != BW_OK) return st;
   return join_facing(&shell, &tip, out, err, errlen);
+}
+
+bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
+  return spec_robot_mesh_at(s, "robot", out, err, errlen);
 }
 
 void bw_spec_container(const bw_spec *s, bw_engine_container_def *c) {

@@ -102,6 +102,17 @@ double bw_memory_budget_bytes(void);
  * at its start pose (no samples, no snapshots counted or warned about).
  * Called by bw_spec_cosim_create (run 1) and bw_spec_cosim_create_pose (0). */
 bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errlen);
+/* the parametric robot's mesh at sec.mesh_edge_m (sec "robot": force, dem;
+ * "cosim": the surface the medium sees), built and evaluated once: BW_EINPUT
+ * naming the key that makes most of its facets, with the estimate, when it
+ * cannot fit in memory. Called by bw_spec_robot_mesh before it builds. */
+bw_status bw_spec_check_mesh_budget(const bw_spec *s, const char *sec, char *err,
+                                    size_t errlen);
+
+/* bytes per robot triangle: peak resident memory over triangles, measured
+ * in a Release build on runs dominated by a wide fin (560 in a 3D run with
+ * snapshots, 580 in burrow force), with a margin */
+#define BW_BYTES_PER_FACET 640.0
 
 /* The turn table of the tabulated needle model (reduced.kinematics = table,
  * docs/reduced-models.md): the co-simulation's quasi-static steering balance,

@@ -187,9 +187,24 @@ static bw_status take_lock(const char *path, int *fd_out, char *err, size_t errl
   char lock[1200];
   snprintf(lock, sizeof lock, "%s.lock", path);
   for (int attempt = 0; attempt < 8; ++attempt) {
-    int fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    /* never through a link: a planted one would make the sweep truncate its
+     * target */
+    int fd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0666);
+    if (fd < 0 && errno == ELOOP)
+      return bw_errorf(BW_EIO, err, errlen,
+                       "%s: is a symbolic link: the sweep's lock must be a file of its own "
+                       "(remove it)",
+                       lock);
     if (fd < 0)
       return bw_errorf(BW_EIO, err, errlen, "%s: cannot create: %s", lock, strerror(errno));
+    struct stat ls;
+    if (fstat(fd, &ls) != 0 || !S_ISREG(ls.st_mode) || ls.st_nlink != 1) {
+      close(fd);
+      return bw_errorf(BW_EIO, err, errlen,
+                       "%s: is not a regular file with one link: the sweep's lock must be a "
+                       "file of its own (remove it)",
+                       lock);
+    }
     if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
       char holder[128] = "";
       ssize_t n = read(fd, holder, sizeof holder - 1);
@@ -236,11 +251,14 @@ static bw_status write_all(int fd, const char *buf, size_t n, const char *path, 
 static bw_status rewrite(const char *path, const bw_sweep *sw, int shard, int nshard,
                          const bw_sweep_result *results, const unsigned char *done, char *err,
                          size_t errlen) {
-  char tmp[1200], buf[8192];
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-  if (fd < 0) return bw_errorf(BW_EIO, err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
-  bw_outfile_track(tmp, 1);
+  char tmp[BW_TMP_PATH_MAX], buf[8192];
+  int fd, stream;
+  bw_status st0 = bw_outfile_target(path, &stream, err, errlen);
+  if (st0 == BW_OK && stream)
+    st0 = bw_errorf(BW_EIO, err, errlen, "%s: the sweep record must be a regular file", path);
+  if (st0 == BW_OK) st0 = bw_outfile_temp_name(path, tmp, sizeof tmp, err, errlen);
+  if (st0 == BW_OK) st0 = bw_outfile_temp_create(tmp, &fd, err, errlen);
+  if (st0 != BW_OK) return st0;
   int n = format_header(buf, sizeof buf, sw, shard, nshard);
   bw_status st = write_all(fd, buf, (size_t)n, path, err, errlen);
   for (int p = 0; st == BW_OK && p < sw->npoints; ++p) {
@@ -248,15 +266,13 @@ static bw_status rewrite(const char *path, const bw_sweep *sw, int shard, int ns
     n = format_line(buf, sizeof buf, sw, p, &results[p]);
     st = write_all(fd, buf, (size_t)n, path, err, errlen);
   }
-  if (st == BW_OK && fsync(fd) != 0)
-    st = bw_errorf(BW_EIO, err, errlen, "%s: cannot sync: %s", tmp, strerror(errno));
-  if (close(fd) != 0 && st == BW_OK)
-    st = bw_errorf(BW_EIO, err, errlen, "%s: cannot write: %s", tmp, strerror(errno));
-  if (st == BW_OK && rename(tmp, path) != 0)
-    st = bw_errorf(BW_EIO, err, errlen, "%s: cannot rename: %s", path, strerror(errno));
-  if (st != BW_OK) unlink(tmp);
-  bw_outfile_track(tmp, 0);
-  return st;
+  if (st != BW_OK) {
+    close(fd);
+    unlink(tmp);
+    bw_outfile_track(tmp, 0);
+    return st;
+  }
+  return bw_outfile_temp_finish(fd, tmp, path, err, errlen);
 }
 
 bw_status bw_sweep_record_open(bw_sweep_record *rec, const char *path, const bw_sweep *sw,
@@ -277,7 +293,7 @@ bw_status bw_sweep_record_open(bw_sweep_record *rec, const char *path, const bw_
   if (st == BW_OK && (!exists || ndropped))
     st = rewrite(path, sw, shard, nshard, results, done, err, errlen);
   if (st == BW_OK) {
-    rec->fd = open(path, O_WRONLY | O_APPEND | O_CLOEXEC);
+    rec->fd = open(path, O_WRONLY | O_APPEND | O_NOFOLLOW | O_CLOEXEC);
     if (rec->fd < 0)
       st = bw_errorf(BW_EIO, err, errlen, "%s: cannot write the sweep record: %s", path,
                      strerror(errno));

@@ -95,6 +95,17 @@ typedef struct {
 bw_status bw_robot_mesh_build(const bw_robot_geometry_def *def, bw_robot_mesh *mesh, char *err,
                               size_t errlen);
 
+/* what bw_robot_mesh_build makes, counted without building it (doubles, so
+ * that a def whose mesh could never be built is counted too) */
+typedef struct {
+  double nvert[BW_ROBOT_PART_COUNT]; /* vertices per part */
+  double ntri[BW_ROBOT_PART_COUNT];  /* triangles per part */
+  double scratch_bytes;              /* working memory while building (the fin's lattice) */
+} bw_robot_mesh_count;
+/* the counts of bw_robot_mesh_build's parts for def; BW_EINPUT on a bad def */
+bw_status bw_robot_mesh_size(const bw_robot_geometry_def *def, bw_robot_mesh_count *out,
+                             char *err, size_t errlen);
+
 /* free what bw_robot_mesh_build allocated and zero the struct (NULL is fine) */
 void bw_robot_mesh_free(bw_robot_mesh *mesh);
 

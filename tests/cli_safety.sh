@@ -1,0 +1,172 @@
+#!/usr/bin/env bash
+# Nothing outside the output folder is touched and no input exhausts the
+# machine, through the burrow binary: output targets that are not regular
+# files, planted links at locks and temporaries, which leftovers are removed,
+# degenerate fins refused before the engine sees them, memory refused from
+# the estimate, signals.
+# usage: tests/cli_safety.sh BURROW SOURCE_DIR
+set -u
+burrow=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+. "$src/tests/cli_lib.sh"
+sc=$src/scenarios/s_curve.ini
+quick="--set output.plots=false --set cosim.snapshot_every=0"
+host=$(hostname | tr -c 'A-Za-z0-9\n-' '-')
+
+# ---- 1. output targets: a FIFO is written into, a device stays a device, a
+# symbolic link or a directory is refused (exit 3), never replaced
+mkfifo fifo
+(cat fifo > fifo.got) &
+reader=$!
+expect 0 "" -- force "$sc" --facets fifo
+wait $reader
+if [ -p fifo ] && [ "$(head -c 8 fifo.got)" != "" ] && [ "$(wc -l < fifo.got)" -gt 100 ]; then ok
+else bad "--facets FIFO: $(ls -l fifo), $(wc -l < fifo.got) lines read"; fi
+mkfifo vfifo
+(cat vfifo > vfifo.got) &
+reader=$!
+expect 0 "" -- force "$sc" --vtp vfifo
+wait $reader
+if [ -p vfifo ] && grep -q "VTKFile" vfifo.got; then ok; else bad "--vtp FIFO: $(ls -l vfifo)"; fi
+# a character device of our own (mknod needs root; /dev/null itself is not
+# put at risk)
+if mknod cdev c 1 3 2> /dev/null; then
+  expect 0 "" -- force "$sc" --facets cdev
+  if [ -c cdev ]; then ok; else bad "--facets on a character device replaced it: $(ls -l cdev)"; fi
+fi
+echo keep > outside.txt
+ln -s outside.txt link.csv
+expect 3 "link.csv: is a symbolic link to a file" -- force "$sc" --facets link.csv
+expect 3 "link.csv: is a symbolic link" -- force "$sc" --vtp link.csv
+if [ -L link.csv ] && [ "$(cat outside.txt)" = keep ]; then ok; else bad "a link target was written"; fi
+ln -s nowhere dangling.csv
+expect 3 "dangling.csv: is a symbolic link to nothing" -- force "$sc" --facets dangling.csv
+if [ ! -e nowhere ]; then ok; else bad "a dangling link's target was created"; fi
+mkdir adir
+expect 3 "adir: is a directory" -- force "$sc" --facets adir
+
+# ---- 2. locks and temporaries are never followed through a planted link
+mkdir -p lk
+ln -s ../outside.txt lk/.burrow.lock
+expect 3 "lk/.burrow.lock: is a symbolic link" -- run "$sc" $quick --set sim.duration_s=0.05 --out lk
+if [ "$(cat outside.txt)" = keep ]; then ok; else bad "the folder lock truncated the link's target"; fi
+printf '[sweep]\nmodel = thrust\nbase = %s\naxis.1 = actuator.volts: 8:12:2\n[sim]\ncycles = 4\nskip_cycles = 1\n[output]\nplots = false\n' "$sc" > sw.ini
+mkdir -p swl
+ln -s ../outside.txt swl/sweep.record.lock
+expect 3 "sweep.record.lock: is a symbolic link" -- sweep sw.ini --threads 1 --out swl
+if [ "$(cat outside.txt)" = keep ]; then ok; else bad "the record lock truncated the link's target"; fi
+# a link planted under the name of the run's temporary for summary.json (the
+# pid is known in advance: exec keeps it); today's name and the older
+# NAME.tmp.PID both
+mkdir -p tl
+sh -c 'ln -s ../outside.txt "tl/summary.json.tmp.$1.$$"; ln -s ../outside.txt "tl/summary.json.tmp.$$";
+  exec "$2" run "$3" --set output.plots=false --set cosim.snapshot_every=0 --set sim.duration_s=0.05 --out tl' \
+  sh "$host" "$burrow" "$sc" > tl.out 2> tl.err
+rc=$?
+if [ "$(cat outside.txt)" = keep ]; then ok; else bad "a planted temporary link redirected summary.json"; fi
+if [ $rc -eq 3 ] && grep -q "summary.json.tmp.$host.*exists and is not a leftover of burrow" tl.err; then ok
+else bad "planted temporary link: exit $rc: $(cat tl.err)"; fi
+# only burrow's own leftovers are removed: this host's dead pids, regular
+# files; not another host's, not a user's file of a similar name, not a link
+mkdir -p lo
+echo a > "lo/trajectory.csv.tmp.$host.999999"
+echo b > "lo/trajectory.csv.tmp.othernode.999999"
+echo c > "lo/notes.tmp.999999"
+ln -s ../outside.txt "lo/x.csv.tmp.$host.999998"
+expect 0 "" -- run "$sc" $quick --set sim.duration_s=0.05 --out lo
+if [ ! -e "lo/trajectory.csv.tmp.$host.999999" ]; then ok; else bad "this host's stale temporary kept"; fi
+if [ -e "lo/trajectory.csv.tmp.othernode.999999" ]; then ok; else bad "another node's temporary removed"; fi
+if [ -e lo/notes.tmp.999999 ]; then ok; else bad "a file that is not burrow's removed"; fi
+if [ -L "lo/x.csv.tmp.$host.999998" ] && [ "$(cat outside.txt)" = keep ]; then ok; else bad "a link named like a temporary was removed or followed"; fi
+
+# ---- 3. shards and the folder: a run is refused while a shard holds the folder
+printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 8:12:3\n[sim]\nduration_s = 200\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$sc" > swlong.ini
+"$burrow" sweep swlong.ini --threads 1 --shard 0/2 --out sh > sh.out 2> sh.err &
+ps=$!
+for _ in $(seq 300); do [ -e sh/.burrow-shard-0-of-2.lock ] && break; sleep 0.1; done
+expect 3 "sh: output folder in use by another burrow \(a sweep shard, pid $ps\)" -- run "$sc" $quick --set sim.duration_s=0.05 --out sh
+expect 3 "sh: output folder in use by another burrow" -- sweep swlong.ini --threads 1 --out sh
+kill -TERM $ps
+wait $ps
+
+# ---- 4. degenerate fins never reach the engine: exit 2 naming the key
+expect 2 "robot.fin_width_m = .*at least" -- force "$sc" --set robot.fin_width_m=1e-9
+expect 2 "robot.fin_thickness_m = .*at least" -- force "$sc" --set robot.fin_thickness_m=1e-13
+expect 2 "robot.fin_width_m = .*at least" -- run "$sc" $quick --set robot.fin_width_m=1e-9 --out fin
+expect 2 "robot.fin_thickness_m = .*at least" -- run "$sc" $quick --set robot.fin_thickness_m=1e-11 --out fin
+expect 2 "robot.fin_length_m = .*at least" -- run "$sc" $quick --set robot.fin_length_m=1e-12 --out fin
+# the thinnest fin accepted runs
+expect 0 "" -- run "$sc" $quick --set robot.fin_thickness_m=1.6e-5 --set robot.fin_width_m=1.6e-5 --set sim.duration_s=0.2 --out fin
+
+# ---- 5. memory: refused from the estimate before anything is built, with
+# the estimate and the key (the timeout only keeps a regression from taking
+# the machine's memory)
+mem() {
+  local pat=$1
+  shift
+  timeout 20 "$burrow" "$@" > mem.out 2> mem.err
+  local rc=$?
+  if [ $rc -eq 2 ] && grep -qE -- "$pat" mem.err; then ok; else bad "burrow $*: exit $rc: $(head -c 300 mem.err)"; fi
+}
+mem "robot.fin_width_m = 37000: .*facets \(~[0-9.e+]+ GB\) and this machine has" path "$sc" --set robot.fin_width_m=37000 --out m1
+mem "robot.mesh_edge_m = 1e-300: .*facets" force "$sc" --set robot.mesh_edge_m=1e-300
+mem "cosim.mesh_edge_m = 3.7e-12: .*facets" run "$sc" --model reduced --set cosim.mesh_edge_m=3.7e-12 --out m2
+mem "robot.fin_width_m = 37000: the run needs" run "$sc" --set robot.fin_width_m=37000 --out m3
+mem "robot.fin_length_m = 100000: .*facets" thrust "$sc" --set robot.fin_length_m=1e5 --out m4
+mem "robot.length_m = 1000000000: .*facets" force "$sc" --set robot.length_m=1e9
+
+# ---- 6. signals: SIGHUP (a closed terminal) stops a run like SIGTERM; a
+# second signal ends it at once with no temporary left
+wait_for() { for _ in $(seq 300); do [ -e "$1" ] && return 0; sleep 0.1; done; return 1; }
+"$burrow" run "$sc" $quick --set sim.duration_s=200 --out hup > hup.out 2> hup.err &
+p=$!
+wait_for hup/.burrow.lock
+sleep 1
+kill -HUP $p
+wait $p
+rc=$?
+if [ $rc -eq 130 ] && grep -qE '"status":[[:space:]]*"interrupted"' hup/summary.json; then ok
+else bad "SIGHUP: exit $rc, $(grep status hup/summary.json 2> /dev/null)"; fi
+# snapshots of a wide fin take most of the writing: the second signal lands
+# while temporaries are open
+"$burrow" run "$sc" --set robot.fin_width_m=2 --set cosim.snapshot_every=1 --set sim.duration_s=200 \
+  --out twice > twice.out 2> twice.err &
+p=$!
+wait_for twice/robot.pvd
+sleep 1
+kill -TERM $p
+sleep 0.3
+kill -TERM $p 2> /dev/null
+wait $p
+rc=$?
+if [ $rc -eq 130 ] || [ $rc -eq 143 ]; then ok; else bad "two SIGTERMs: exit $rc: $(tail -2 twice.err)"; fi
+if ls twice/*.tmp.* > /dev/null 2>&1; then bad "two SIGTERMs left temporaries: $(ls twice | grep tmp)"; else ok; fi
+
+# ---- 7. plots: a write error is an error (exit 3), never a truncated PNG
+# under its final name. Writes past 20 KB fail with EFBIG (RLIMIT_FSIZE,
+# SIGXFSZ ignored): the CSV and JSON files fit, no plot does.
+(trap '' XFSZ; ulimit -f 20; exec "$burrow" run "$sc" --set cosim.snapshot_every=0 --set sim.duration_s=0.5 --out png) > png.out 2> png.err
+rc=$?
+if [ $rc -eq 3 ] && grep -q "png/path_top.png: plot not written completely" png.err; then ok
+else bad "plots past RLIMIT_FSIZE: exit $rc: $(cat png.err)"; fi
+if ls png/*.png png/*.tmp.* > /dev/null 2>&1; then bad "a failed plot left a file: $(ls png)"; else ok; fi
+if summary_ok=$(grep -c '"status"' png/summary.json) && [ "$summary_ok" -ge 1 ]; then ok; else bad "plots failing lost summary.json"; fi
+# a full TMPDIR (PLplot keeps a file there): exit 3 naming the plot, not
+# PLplot ending the process; needs a tiny tmpfs (mount: root)
+mkdir -p fulltmp
+if mount -t tmpfs -o size=64k tmpfs fulltmp 2> /dev/null; then
+  dd if=/dev/zero of=fulltmp/fill bs=4k > /dev/null 2>&1
+  TMPDIR=$PWD/fulltmp "$burrow" run "$sc" --set cosim.snapshot_every=0 --set sim.duration_s=0.5 --out ftmp > ftmp.out 2> ftmp.err
+  rc=$?
+  umount fulltmp
+  if [ $rc -eq 3 ] && grep -q "ftmp/path_top.png: plot not written: PLplot" ftmp.err && ! grep -q "IMMEDIATE EXIT" ftmp.err; then ok
+  else bad "full TMPDIR: exit $rc: $(cat ftmp.err)"; fi
+else
+  echo "skipped: a full TMPDIR needs a tmpfs mount, not permitted here"
+fi
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
