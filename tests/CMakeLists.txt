@@ -70,7 +70,8 @@ endif()
 bw_add_test(test_compare3d SOURCES test_compare3d.c LIBS burrow_app_scenario)
 
 # fuzzing: the harnesses of tests/fuzz built with clang in their own build
-# directory and run ~20 s each (skipped when clang is not installed)
+# directory and run ~20 s each, the key combinations for a fixed number of
+# executions (skipped when clang is not installed)
 if(BURROW_FUZZ)
   add_subdirectory(fuzz)
 else()
@@ -85,6 +86,12 @@ else()
     set_tests_properties(fuzz_${h} PROPERTIES FIXTURES_REQUIRED fuzz SKIP_RETURN_CODE 77
                          TIMEOUT 300)
   endforeach()
+  # random --set combinations over every key: bounded by executions, not by
+  # time, so the same inputs run on any machine
+  set(BW_FUZZ_KEYS_RUNS 1000 CACHE STRING "executions of the key-combination harness in make test")
+  add_test(NAME fuzz_keys COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh runs keys
+           ${PROJECT_SOURCE_DIR} ${BW_FUZZ_DIR} ${BW_FUZZ_KEYS_RUNS})
+  set_tests_properties(fuzz_keys PROPERTIES FIXTURES_REQUIRED fuzz SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 # the DEM reference: the body, the deck, the readers (a checked-in LIGGGHTS

@@ -117,8 +117,46 @@ mem "cosim.mesh_edge_m = 3.7e-12: .*facets" run "$sc" --model reduced --set cosi
 mem "robot.fin_width_m = 37000: the run needs" run "$sc" --set robot.fin_width_m=37000 --out m3
 mem "robot.fin_length_m = 100000: .*facets" thrust "$sc" --set robot.fin_length_m=1e5 --out m4
 mem "robot.length_m = 1000000000: .*facets" force "$sc" --set robot.length_m=1e9
+mem "sim.duration_s = 1[.0-9]*e\+300: .*samples" run "$sc" --set sim.duration_s=1e300 --out m5
+# input refused for its memory creates no output folder
+if [ -e m2 ] || [ -e m3 ] || [ -e m5 ]; then bad "a refused run created its folder: $(ls -d m2 m3 m5 2> /dev/null)"; else ok; fi
 
-# ---- 6. signals: SIGHUP (a closed terminal) stops a run like SIGTERM; a
+# values the key table advertises as valid are accepted or refused naming
+# the key itself
+expect 2 "actuator.duty = 1: .*in \(0, 1\)" -- run "$sc" $quick --set actuator.duty=1 --out adv
+expect 2 "medium.gravity_m_s2 = 0: .*> 0" -- run "$sc" $quick --set medium.gravity_m_s2=0 --out adv
+expect 2 "medium.gamma = 0: .*> 0" -- run "$sc" $quick --set medium.gamma=0 --out adv
+expect 2 "medium.rft_smooth_deg = 45: .*in \[0, 28.6" -- run "$sc" $quick --set medium.rft_smooth_deg=45 --out adv
+expect 0 "" -- run "$sc" $quick --set medium.rft_smooth_deg=28 --set sim.duration_s=0.05 --out adv
+
+# a section name inih would cut (at 49 bytes) is refused, not merged
+n40=obstacle.aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa
+printf '[%s1]\ntype = sphere\nradius_m = 0.01\ncenter_m = 1,0,-1\n[%s2]\ntype = sphere\nradius_m = 0.01\ncenter_m = 2,0,-1\n' "$n40" "$n40" > longsec.ini
+expect 2 "longsec.ini:1: section name of [0-9]+ bytes: at most 49" -- run longsec.ini $quick --out ls
+# [sweep] keys appear once
+printf '[sweep]\nmodel = thrust\nmodel = cosim\naxis.1 = actuator.volts: 8:12:2\n' > dup.ini
+expect 2 "dup.ini:3: sweep.model: duplicated key \(first at line 2\)" -- sweep dup.ini --out dup
+# a mesh named in a scenario file is found beside that file
+mkdir -p msh/sub
+printf 'v 0 0 0\nv 0.02 0 0\nv 0 0.02 0\nv 0 0 0.02\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n' > msh/sub/tetra.obj
+printf '[robot]\nmesh = tetra.obj\n' > msh/sub/m.ini
+expect 0 "" -- force msh/sub/m.ini
+# --help and --version report a failed standard output
+if [ -e /dev/full ]; then
+  "$burrow" --version > /dev/full 2> full.err
+  rc=$?
+  if [ $rc -eq 3 ] && grep -q "standard output: write failed" full.err; then ok; else bad "--version > /dev/full exited $rc"; fi
+fi
+
+# the disturbed map's span is checked from the start position and the surface
+expect 2 "cosim.disturbed_res_m = .*start position" -- run "$sc" $quick --set robot.start_position_m=100,0,-0.045 --out span
+expect 2 "cosim.disturbed_res_m = .*surface" -- run "$sc" $quick --set medium.surface_z_m=500 --out span
+
+# ---- 6. --set values are refused, never cut, past 1023 bytes (as in a file)
+long=$(printf '%s' "0:0"; for i in $(seq 1 200); do printf ', %d:%d' "$i" $((i % 2 * 180)); done)
+expect 2 "--set steering.schedule: value is [0-9]+ bytes, longer than 1023" -- path "$sc" --set "steering.schedule=$long" --out lset
+
+# ---- 6b. signals: SIGHUP (a closed terminal) stops a run like SIGTERM; a
 # second signal ends it at once with no temporary left
 wait_for() { for _ in $(seq 300); do [ -e "$1" ] && return 0; sleep 0.1; done; return 1; }
 "$burrow" run "$sc" $quick --set sim.duration_s=200 --out hup > hup.out 2> hup.err &
@@ -144,6 +182,19 @@ wait $p
 rc=$?
 if [ $rc -eq 130 ] || [ $rc -eq 143 ]; then ok; else bad "two SIGTERMs: exit $rc: $(tail -2 twice.err)"; fi
 if ls twice/*.tmp.* > /dev/null 2>&1; then bad "two SIGTERMs left temporaries: $(ls twice | grep tmp)"; else ok; fi
+
+# compare interrupted keeps the part of the 3D run that ran, as run does
+"$burrow" compare "$sc" $quick --set sim.duration_s=200 --out cmpi > cmpi.out 2> cmpi.err &
+p=$!
+wait_for cmpi/.burrow.lock
+sleep 2
+kill -INT $p
+wait $p
+rc=$?
+if [ $rc -eq 130 ] && grep -qE '"status":[[:space:]]*"interrupted"' cmpi/cosim/summary.json &&
+  [ "$(wc -l < cmpi/cosim/trajectory.csv)" -gt 2 ] && [ ! -e cmpi/compare.json ] &&
+  grep -q "burrow compare: interrupted at t = " cmpi.err; then ok
+else bad "compare interrupted: exit $rc, $(ls cmpi cmpi/cosim 2> /dev/null | tr '\n' ' '), $(cat cmpi.err)"; fi
 
 # ---- 7. plots: a write error is an error (exit 3), never a truncated PNG
 # under its final name. Writes past 20 KB fail with EFBIG (RLIMIT_FSIZE,

@@ -117,7 +117,7 @@ static void test_bad_values(void **state) {
   expect_error("[actuator]\nfreq_hz = nan\n", 2, "actuator.freq_hz = nan", "finite");
   expect_error("[actuator]\nfmax_n = inf\n", 2, "actuator.fmax_n = inf", "finite");
   expect_error("[actuator]\nfmax_n = 1e999\n", 2, "actuator.fmax_n = 1e999", "expected a real number");
-  expect_error("[actuator]\nduty = 1.5\n", 2, "actuator.duty = 1.5", "must be in (0, 1]");
+  expect_error("[actuator]\nduty = 1.5\n", 2, "actuator.duty = 1.5", "must be in (0, 1)");
   expect_error("[actuator]\nsaturate = maybe\n", 2, "actuator.saturate = maybe", "expected true or false");
   expect_error("[sim]\ncycles = 2.5\n", 2, "sim.cycles = 2.5", "expected an integer");
   expect_error("[robot]\nstop_side = middle\n", 2, "robot.stop_side = middle", "expected one of inequality|heaviside|rear=inequality|front=heaviside");

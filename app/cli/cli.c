@@ -374,6 +374,20 @@ static void install_signals(void) {
   for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; ++i) sigaction(sigs[i], &sa, NULL);
 }
 
+/* what went to standard output is a result too (burrow force writes its
+ * JSON there, --help and --version their text): a failed write is an I/O
+ * error, exit 3 */
+static int stdout_checked(int rc) {
+  errno = 0;
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    int e = errno;
+    fprintf(stderr, "burrow: standard output: write failed: %s\n",
+            e ? strerror(e) : "write error");
+    if (rc == 0) rc = 3;
+  }
+  return rc;
+}
+
 int bw_cli_main(int argc, char **argv) {
   if (argc < 2) {
     print_help(stderr);
@@ -381,7 +395,7 @@ int bw_cli_main(int argc, char **argv) {
   }
   if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
     print_help(stdout);
-    return 0;
+    return stdout_checked(0);
   }
   if (strcmp(argv[1], "--version") == 0) {
     const char *mpi = bw_sweep_mpi_library();
@@ -390,7 +404,7 @@ int bw_cli_main(int argc, char **argv) {
       printf("MPI: built in (%s): mpirun -np N burrow sweep SWEEP.ini\n", mpi);
     else
       printf("MPI: not built in (burrow sweep runs in one process; --shard K/N still splits a sweep)\n");
-    return 0;
+    return stdout_checked(0);
   }
   const bw_cli_command *cmd = NULL;
   for (int i = 0; i < ncommands; ++i)
@@ -405,7 +419,7 @@ int bw_cli_main(int argc, char **argv) {
     const char *a = argv[i];
     if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
       fputs(cmd->usage, stdout);
-      return 0;
+      return stdout_checked(0);
     }
     if (strncmp(a, "--", 2) != 0) {
       if (o.scenario || !cmd->takes_scenario) {
@@ -488,17 +502,7 @@ int bw_cli_main(int argc, char **argv) {
     used += (size_t)n;
   }
   install_signals();
-  int rc = cmd->run(cmd, &o);
-  /* what went to standard output is a result too (burrow force writes its
-   * JSON there): a failed write is an I/O error, exit 3 */
-  errno = 0;
-  if (fflush(stdout) != 0 || ferror(stdout)) {
-    int e = errno;
-    fprintf(stderr, "burrow: standard output: write failed: %s\n",
-            e ? strerror(e) : "write error");
-    if (rc == 0) rc = 3;
-  }
-  return rc;
+  return stdout_checked(cmd->run(cmd, &o));
 }
 
 /* "X,Y,Z" -> v; 0 or exit code 2 with a message */

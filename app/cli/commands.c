@@ -18,6 +18,21 @@ static int fail(bw_status st, const char *err) {
   return bw_cli_exit_code(st);
 }
 
+/* what a run of s will need, checked before its output folder is created:
+ * input refused for its memory leaves no folder behind (the same checks run
+ * again where the memory is allocated) */
+static int preflight(const bw_spec *s, int model) {
+  char err[2048];
+  bw_status st = BW_OK;
+  if (model == BW_MODEL_COSIM)
+    st = bw_spec_check_budget(s, 1, err, sizeof err);
+  else if (s->reduced.kinematics == BW_KIN_TABLE)
+    st = bw_spec_check_budget(s, 0, err, sizeof err); /* the turn table's poses */
+  if (st == BW_OK && s->medium.law == BW_LAW_RFT)
+    st = bw_spec_check_mesh_budget(s, "cosim", err, sizeof err); /* the drag's mesh */
+  return st == BW_OK ? 0 : fail(st, err);
+}
+
 /* ---- burrow thrust ---- */
 
 static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_thrust_def *d,
@@ -388,6 +403,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   int rc = bw_cli_load_spec(o, &s);
   if (rc) return rc;
   char err[2048], dir[1024], werr[2048];
+  if ((rc = preflight(&s, s.sim.model))) return rc;
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   bw_cli_graceful = 1; /* the first Ctrl-C stops the run and keeps what it has */
   bw_traj t, ov;
@@ -588,6 +604,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return 2;
   }
   char err[2048], dir[1024], sub[1100], path[1200];
+  if ((rc = preflight(&s, BW_MODEL_COSIM)) || (rc = preflight(&s, BW_MODEL_REDUCED))) return rc;
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   bw_cli_graceful = 1;
   bw_spec sc = s, sr = s;
@@ -598,14 +615,27 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_path_join(sub, sizeof sub, dir, "cosim");
   bw_status st = bw_mkdirs(sub, err, sizeof err);
   if (st == BW_OK) st = run_model(&sc, sub, o, &tc, &rc_, err, sizeof err);
-  if (st != BW_OK) {
+  if (st != BW_OK && st != BW_EDIVERGED && st != BW_EINTERRUPTED) {
     bw_traj_free(&tc);
     return fail(st, err);
   }
+  /* an interrupted or diverged 3D run keeps what it ran, as burrow run does;
+   * the comparison needs the whole run and stops there */
+  const bw_status cst = st;
+  if (cst != BW_OK) bw_cli_graceful = 0;
   bw_run_print_warnings("3D co-simulation", &rc_);
   if ((st = bw_run_write(sub, &sc, &tc, &rc_, NULL, err, sizeof err)) != BW_OK) {
     bw_traj_free(&tc);
     return fail(st, err);
+  }
+  if (cst != BW_OK) {
+    double tend = tc.n > 0 ? tc.t[tc.n - 1] : 0.0;
+    fprintf(stderr,
+            "burrow compare: %s at t = %g s: the 3D run's files up to there are in %s; "
+            "compare.json and the reduced run need the whole 3D run and were not written\n",
+            cst == BW_EINTERRUPTED ? "interrupted" : "the 3D run diverged", tend, sub);
+    bw_traj_free(&tc);
+    return bw_cli_exit_code(cst);
   }
   /* the reduced model's steering angle: the scenario's, or fitted to the 3D path */
   double phi0 = s.steering.phi0_deg;
@@ -661,6 +691,26 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_path_join(sub, sizeof sub, dir, "reduced");
   st = bw_mkdirs(sub, err, sizeof err);
   if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, err, sizeof err);
+  if (st == BW_EINTERRUPTED || st == BW_EDIVERGED) {
+    /* the reduced run's part is kept too; no comparison of a partial path */
+    const bw_status rst = st;
+    bw_cli_graceful = 0;
+    bw_run_print_warnings("reduced model", &rr);
+    st = bw_run_write(sub, &sr, &tr, &rr, NULL, err, sizeof err);
+    if (st == BW_OK) {
+      fprintf(stderr,
+              "burrow compare: %s: the 3D run is complete in %s/cosim, the reduced run's "
+              "part in %s; compare.json needs both whole and was not written\n",
+              rst == BW_EINTERRUPTED ? "interrupted during the reduced run"
+                                     : "the reduced model diverged",
+              dir, sub);
+      st = rst;
+      snprintf(err, sizeof err, "%s", rst == BW_EINTERRUPTED ? "interrupted" : "diverged");
+    }
+    bw_traj_free(&tc), bw_traj_free(&tr);
+    return st == rst ? bw_cli_exit_code(st) : fail(st, err);
+  }
+  bw_cli_graceful = 0; /* both runs done: a signal while writing ends at once */
   if (st == BW_OK) bw_run_print_warnings("reduced model", &rr);
   if (st == BW_OK) st = bw_run_write(sub, &sr, &tr, &rr, NULL, err, sizeof err);
   bw_path_diff pd;

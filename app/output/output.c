@@ -104,6 +104,25 @@ static int on_plexit(PLCHAR_VECTOR msg) {
   return 1;
 }
 
+/* PLplot's device on fp (w x h pixels); nonzero when PLplot gave up (its
+ * message in plot_msg). Nothing here is used after the jump but the return. */
+static int plot_init(FILE *fp, int w, int h) {
+  sigjmp_buf jb;
+  if (sigsetjmp(jb, 0)) {
+    plot_jmp = NULL;
+    return 1;
+  }
+  plot_jmp = &jb;
+  plsexit(on_plexit);
+  plsdev("pngcairo");
+  plsfile(fp);
+  plspage(0, 0, w, h, 0, 0);
+  plscolbg(255, 255, 255);
+  plinit();
+  plot_jmp = NULL;
+  return 0;
+}
+
 /* start a PNG page on a white background with black text */
 static bw_status page_begin(plot_page *pg, const char *path, const bw_plot_def *d, char *err,
                             size_t errlen) {
@@ -136,9 +155,7 @@ static bw_status page_begin(plot_page *pg, const char *path, const bw_plot_def *
     }
     return bw_errorf(BW_EIO, err, errlen, "%s: cannot write: %s", path, strerror(e));
   }
-  sigjmp_buf jb;
-  if (sigsetjmp(jb, 0)) {
-    plot_jmp = NULL;
+  if (plot_init(fp, w, h) != 0) {
     close(pg->fd);
     if (pg->tmp[0]) {
       unlink(pg->tmp);
@@ -149,14 +166,6 @@ static bw_status page_begin(plot_page *pg, const char *path, const bw_plot_def *
     return bw_errorf(BW_EIO, err, errlen, "%s: plot not written: PLplot: %s", path,
                      plot_msg[0] ? plot_msg : "failed");
   }
-  plot_jmp = &jb;
-  plsexit(on_plexit);
-  plsdev("pngcairo");
-  plsfile(fp);
-  plspage(0, 0, w, h, 0, 0);
-  plscolbg(255, 255, 255);
-  plinit();
-  plot_jmp = NULL;
   plscol0(15, 0, 0, 0);    /* index 15 (white by default) becomes black text */
   plscol0(2, 230, 140, 0); /* yellow on white is unreadable: orange */
   plcol0(15);

@@ -6,6 +6,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -30,7 +31,32 @@ double bw_memory_budget_bytes(void) {
   struct rlimit rl;
   if (getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY && (double)rl.rlim_cur < phys)
     phys = (double)rl.rlim_cur;
+  /* a batch job's allocation: the cgroup's limit (cgroup v2), when lower */
+  FILE *fp = fopen("/sys/fs/cgroup/memory.max", "r");
+  if (fp) {
+    char b[64];
+    if (fgets(b, sizeof b, fp) && strncmp(b, "max", 3) != 0) {
+      double v = strtod(b, NULL);
+      if (v > 0 && v < phys) phys = v;
+    }
+    fclose(fp);
+  }
+  /* the user's own cap, GB */
+  const char *e = getenv("BURROW_MEMORY_GB");
+  if (e && *e) {
+    char *end;
+    double g = strtod(e, &end);
+    if (end != e && *end == '\0' && g > 0 && isfinite(g)) return g * 1e9;
+  }
   return 0.75 * phys;
+}
+
+/* a numeric key's default, from the key table (1 when it has none) */
+static double key_default(const char *sec, const char *name) {
+  int n, k = bw_key_find(sec, name);
+  const bw_key *keys = bw_keys(&n);
+  double v = k >= 0 && keys[k].def[0] ? strtod(keys[k].def, NULL) : 1.0;
+  return v > 0 ? v : 1.0;
 }
 
 /* the triangles of the parametric robot's mesh at sec.mesh_edge_m (0 for a
@@ -58,11 +84,9 @@ static bw_status robot_mesh_count(const bw_spec *s, const char *sec, double *fac
   } else {
     /* the body's triangles grow with length / edge and radius / edge: blame
      * the one of the three furthest beyond its default */
-    bw_spec d;
-    bw_spec_default(&d);
-    double dedge = strcmp(sec, "cosim") == 0 ? d.cosim.mesh_edge_m : d.robot.mesh_edge_m;
-    double f_edge = dedge / g.mesh_edge_m, f_len = g.length_m / d.robot.length_m,
-           f_rad = g.radius_m / d.robot.radius_m;
+    double f_edge = key_default(sec, "mesh_edge_m") / g.mesh_edge_m,
+           f_len = g.length_m / key_default("robot", "length_m"),
+           f_rad = g.radius_m / key_default("robot", "radius_m");
     if (f_len > f_edge && f_len >= f_rad) *key = "length_m";
     else if (f_rad > f_edge) *key = "radius_m";
   }
@@ -102,7 +126,13 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
                              "voxels wider than the robot's radius (robot.radius_m = %g m) "
                              "resolve nothing: the map would stay empty; at most %g m",
                              r, r);
-  double reach = fabs(s->robot.depth_m) + r + L;
+  /* from the start pose (robot.start_position_m, else robot.depth_m below
+   * medium.surface_z_m) and the surface itself: a scenario translated far
+   * from the origin must not run with an empty map */
+  double pos[3], q[4];
+  bw_spec_start_pose(s, pos, q);
+  double reach = fmax(fabs(pos[0]), fmax(fabs(pos[1]), fabs(pos[2]))) + r + L;
+  reach = fmax(reach, fabs(s->medium.surface_z_m));
   if (s->container.enabled) {
     double c = fmax(0.5 * s->container.size_m[0], fmax(0.5 * s->container.size_m[1], s->container.size_m[2]));
     reach = fmax(reach, c);
@@ -110,7 +140,8 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
   if (OCTOMAP_HALF_RANGE * res < reach)
     return bw_spec_key_error(s, "cosim", "disturbed_res_m", err, errlen,
                              "the map spans +-%g m around the origin (32768 voxels each way) and "
-                             "the robot reaches %g m from it: at least %.3g m",
+                             "the robot (from its start position) or the surface reaches %g m "
+                             "from it: at least %.3g m",
                              OCTOMAP_HALF_RANGE * res, reach, reach / OCTOMAP_HALF_RANGE);
   const double vbody = BW_PI * r * r * L;
   const double voxels = vbody / (res * res * res); /* at the first pose alone */
@@ -139,7 +170,12 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
       snprintf(what, sizeof what, "%.3g robot facets at cosim.mesh_edge_m = %g m (~%.3g GB)",
                facets, s->cosim.mesh_edge_m, fac_bytes / 1e9);
     } else {
-      sec = "sim", key = "sample_hz";
+      /* samples = duration x rate: blame the one further beyond its default */
+      sec = "sim";
+      key = s->sim.duration_s / key_default("sim", "duration_s") >
+                    s->sim.sample_hz / key_default("sim", "sample_hz")
+                ? "duration_s"
+                : "sample_hz";
       snprintf(what, sizeof what, "%.3g trajectory samples (~%.3g GB)", samples, smp_bytes / 1e9);
     }
     return bw_spec_key_error(s, sec, key, err, errlen,

@@ -12,7 +12,6 @@
 #define NONE 1.0, 0.0, 0, 0 /* no range */
 #define POS 0.0, INFINITY, 1, 0 /* > 0 */
 #define NONNEG 0.0, INFINITY, 0, 0 /* >= 0 */
-#define UNIT_OPEN 0.0, 1.0, 1, 0 /* (0, 1] */
 
 #define FIELD(sec, field) offsetof(bw_spec, sec.field), sizeof(((bw_spec *)0)->sec.field)
 #define K(sec, field, type, unit, def, range, choices, doc) \
@@ -79,7 +78,7 @@ static const bw_key keys[] = {
     K(robot, mesh_edge_m, BW_KEY_REAL, "m", "0.002", POS, NULL,
       "target edge length of the parametric robot's surface mesh"),
     K(robot, mesh, BW_KEY_STRING, "", "", NONE, NULL,
-      "STL/OBJ file of the shell surface (replaces the parametric shell)"),
+      "STL/OBJ file of the shell surface (replaces the parametric shell; relative to the scenario file)"),
     K(robot, tip_mesh, BW_KEY_STRING, "", "", NONE, NULL,
       "STL/OBJ file of the rotating tip (with robot.mesh)"),
     K(robot, mesh_scale, BW_KEY_REAL, "m/unit", "1", POS, NULL,
@@ -87,7 +86,7 @@ static const bw_key keys[] = {
 
     K(actuator, freq_hz, BW_KEY_REAL, "Hz", "10", POS, NULL, "square-wave frequency f of eta(t)"),
     K(actuator, fmax_n, BW_KEY_REAL, "N", "2", NONNEG, NULL, "F_max of eq. (7)"),
-    K(actuator, duty, BW_KEY_REAL, "", "0.5", UNIT_OPEN, NULL, "on fraction of the square wave (on at t = 0)"),
+    K(actuator, duty, BW_KEY_REAL, "", "0.5", R(0.0, 1.0, 1, 1), NULL, "on fraction of the square wave (on at t = 0)"),
     K(actuator, solenoid_coeff_n_m, BW_KEY_REAL, "N/m", "200", NONNEG, NULL,
       "alpha_s of eq. (7): F = eta (F_max - alpha_s x)"),
     K(actuator, volts, BW_KEY_REAL, "V", "0", NONNEG, NULL,
@@ -113,7 +112,7 @@ static const bw_key keys[] = {
     K(medium, law, BW_KEY_ENUM, "", "paper", NONE, "paper|rft",
       "stress law: paper = gamma rho g d with Coulomb friction; rft = resistive force theory"),
     K(medium, density_kg_m3, BW_KEY_REAL, "kg/m^3", "1510", POS, NULL, "rho, bulk density of the medium"),
-    K(medium, gamma, BW_KEY_REAL, "", "0.5", NONNEG, NULL, "gamma of sigma(d) = gamma rho g d"),
+    K(medium, gamma, BW_KEY_REAL, "", "0.5", POS, NULL, "gamma of sigma(d) = gamma rho g d"),
     K(medium, friction, BW_KEY_REAL, "", "0.2", NONNEG, NULL, "mu2, friction of the shell on the medium"),
     K(medium, surface_z_m, BW_KEY_REAL, "m", "0", NONE, NULL, "height of the flat free surface (z up)"),
     K(medium, rft_zeta, BW_KEY_REAL, "", "", POS, NULL,
@@ -123,13 +122,13 @@ static const bw_key keys[] = {
       "3D RFT: plain superposition of velocity parts, or Treers et al.'s fitted weights"),
     K(medium, rft_alpha_y, BW_KEY_REAL, "N/cm^3", "0.136", NONNEG, NULL,
       "3D RFT tangential coefficient alpha_y (0.136 = alpha_x(0,0) of Li's fit; Treers' code: 0.2035)"),
-    K(medium, rft_smooth_deg, BW_KEY_REAL, "deg", "0", R(0.0, 90.0, 0, 1), NULL,
+    K(medium, rft_smooth_deg, BW_KEY_REAL, "deg", "0", R(0.0, 0.5 / BW_DEG, 0, 0), NULL,
       "RFT leading-facet switch ramped over this angle (0 = the published sharp rule)"),
     K(medium, disturbed_factor, BW_KEY_REAL, "", "1", NONNEG, NULL,
       "stress scale inside soil the robot has disturbed (1 = no effect)"),
     K(medium, layers, BW_KEY_STRING, "depth_m:rho:gamma:mu:zeta", "", NONE, NULL,
       "layers below the top one: \"top_depth:density:gamma:friction:zeta, ...\""),
-    K(medium, gravity_m_s2, BW_KEY_REAL, "m/s^2", "9.81", NONNEG, NULL, "gravitational acceleration g"),
+    K(medium, gravity_m_s2, BW_KEY_REAL, "m/s^2", "9.81", POS, NULL, "gravitational acceleration g"),
 
     K(steering, phi0_deg, BW_KEY_REAL, "deg", "22", R(0.0, 90.0, 0, 1), NULL,
       "phi0, steering angle of the kinematic models; R = L / tan(phi0)"),

@@ -5,7 +5,7 @@
  * binary data and over-long lines instead of silently splitting them, and
  * to tell continuation lines (which append to string keys) from duplicated
  * keys. */
-#define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "scenario.h"
 
 #include <ctype.h>
@@ -249,6 +249,24 @@ static bw_status set_key(bw_spec *s, int key, const char *value, int file_idx, i
   const bw_key *k = &bw_keys(&n)[key];
   char at[1200];
   where(at, sizeof at, file, line);
+  /* a mesh named in a scenario file is relative to that file (as a sweep's
+   * base is), not to the current folder; from --set, to the current folder */
+  char joined[2 * BW_STR_MAX];
+  if (file && k->type == BW_KEY_STRING && strcmp(k->section, "robot") == 0 &&
+      (strcmp(k->name, "mesh") == 0 || strcmp(k->name, "tip_mesh") == 0) && value[0] &&
+      value[0] != '/') {
+    /* made absolute, so that a scenario written back out (summary.json, a
+     * sweep point, a DEM case) still names the same file wherever it is read */
+    char dir[BW_STR_MAX], *abs;
+    const char *slash = strrchr(file, '/');
+    snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - file) : 1, slash ? file : ".");
+    if (!dir[0]) snprintf(dir, sizeof dir, "/");
+    if ((abs = realpath(dir, NULL))) {
+      snprintf(joined, sizeof joined, "%s/%s", abs, value);
+      free(abs);
+      value = joined;
+    }
+  }
   bw_status st = parse_value(k, k->section, FIELD_PTR(s, k), value, at, err, errlen);
   if (st != BW_OK) return st;
   s->set[key] = 1;
@@ -299,6 +317,8 @@ typedef struct {
   size_t errlen;
 } loader;
 
+#define BW_INI_MAX_SECTION 50 /* inih's INI_MAX_SECTION (Debian's build) */
+
 /* fgets-like reader for ini_parse_stream: one whole line per call */
 static char *read_line(char *str, int num, void *stream) {
   loader *L = stream;
@@ -328,6 +348,22 @@ static char *read_line(char *str, int num, void *stream) {
   }
   str[len] = '\0';
   L->continuation = (str[0] == ' ' || str[0] == '\t');
+  /* inih keeps 49 bytes of a section name and drops the rest silently (two
+   * long obstacle names would become one section): refused here */
+  const char *b = str;
+  while (*b == ' ' || *b == '\t') ++b;
+  if (*b == '[') {
+    const char *e = strchr(b, ']');
+    size_t n = e ? (size_t)(e - b - 1) : strcspn(b + 1, "\r\n");
+    if (n >= BW_INI_MAX_SECTION) {
+      L->bad = 1;
+      L->st = bw_errorf(BW_EINPUT, L->err, L->errlen,
+                        "%s:%d: section name of %zu bytes: at most %d ([obstacle.NAME]: NAME of "
+                        "at most 47)",
+                        L->path, L->line, n, BW_INI_MAX_SECTION - 1);
+      return NULL;
+    }
+  }
   return str;
 }
 
@@ -539,12 +575,19 @@ bw_status bw_scenario_set(bw_spec *s, const char *assignment, char *err, size_t 
                      "--set %s: expected section.key=value (no '=' found)", assignment);
   char lhs[200], value[BW_STR_MAX];
   size_t ll = (size_t)(eq - assignment);
-  if (ll >= sizeof lhs) ll = sizeof lhs - 1;
+  if (ll >= sizeof lhs)
+    return bw_errorf(BW_EINPUT, err, errlen, "--set %.40s...: the key is %zu bytes, longer than %zu",
+                     assignment, ll, sizeof lhs - 1);
   memcpy(lhs, assignment, ll);
   lhs[ll] = '\0';
   while (ll > 0 && isspace((unsigned char)lhs[ll - 1])) lhs[--ll] = '\0';
   const char *v = eq + 1;
   while (isspace((unsigned char)*v)) ++v;
+  /* refused, not cut: a schedule cut short would silently lose its points */
+  if (strlen(v) >= sizeof value)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "--set %s: value is %zu bytes, longer than %zu (as in a scenario file)",
+                     lhs, strlen(v), sizeof value - 1);
   snprintf(value, sizeof value, "%s", v);
   char *dot = strchr(lhs, '.');
   if (!dot)
@@ -586,6 +629,14 @@ static int name_char(char c) {
          c == '-' || c == '.' || c == '+';
 }
 
+/* value / the key's default (1 when it has none) */
+static double beyond_default(const char *sec, const char *name, double v) {
+  int n, k = bw_key_find(sec, name);
+  const bw_key *keys = bw_keys(&n);
+  double d = k >= 0 && keys[k].def[0] ? strtod(keys[k].def, NULL) : 1.0;
+  return d > 0 ? v / d : v;
+}
+
 bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen) {
   const char *nm = s->scenario.name;
   int bad_name = nm[0] == '.';
@@ -599,13 +650,24 @@ bw_status bw_spec_validate(const bw_spec *s, char *err, size_t errlen) {
   if (s->robot.depth_m < s->robot.radius_m)
     return bw_spec_key_error(s, "robot", "depth_m", err, errlen,
                      "must be at least robot.radius_m (the robot must be buried)");
-  /* samples are stored: keep their count an int with room to spare */
+  /* samples are stored: keep their count an int with room to spare. A
+   * product of two keys blames the one further beyond its default. */
   if (s->sim.duration_s * s->sim.sample_hz > 1e8)
-    return bw_spec_key_error(s, "sim", "sample_hz", err, errlen,
+    return bw_spec_key_error(s, "sim",
+                             beyond_default("sim", "duration_s", s->sim.duration_s) >
+                                     beyond_default("sim", "sample_hz", s->sim.sample_hz)
+                                 ? "duration_s"
+                                 : "sample_hz",
+                             err, errlen,
                              "sim.duration_s x sim.sample_hz = %g samples: at most 1e8",
                              s->sim.duration_s * s->sim.sample_hz);
   if (s->sim.duration_s / s->sim.dt_s > 2e9)
-    return bw_spec_key_error(s, "sim", "dt_s", err, errlen,
+    return bw_spec_key_error(s, "sim",
+                             beyond_default("sim", "duration_s", s->sim.duration_s) >
+                                     1.0 / beyond_default("sim", "dt_s", s->sim.dt_s)
+                                 ? "duration_s"
+                                 : "dt_s",
+                             err, errlen,
                              "sim.duration_s / sim.dt_s = %g steps: at most 2e9",
                              s->sim.duration_s / s->sim.dt_s);
   if (s->sim.dt_s >= s->sim.duration_s)

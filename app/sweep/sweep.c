@@ -28,6 +28,15 @@ typedef struct {
 static bw_status on_sweep_key(void *user, const char *name, const char *value, const char *file,
                               int line, char *err, size_t errlen) {
   sweep_keys *K = user;
+  /* each key once: a second one would silently win (its continuation lines
+   * come with the first line's number) */
+  int first = strcmp(name, "model") == 0     ? K->model_line
+              : strcmp(name, "base") == 0    ? K->base_line
+              : strcmp(name, "metrics") == 0 ? K->metrics_line
+                                             : 0;
+  if (first && first != line)
+    return bw_errorf(BW_EINPUT, err, errlen, "%s:%d: sweep.%s: duplicated key (first at line %d)",
+                     file, line, name, first);
   if (strcmp(name, "model") == 0) {
     snprintf(K->model, sizeof K->model, "%s", value);
     K->model_line = line;

@@ -4,6 +4,9 @@
 #                                 and build the three harnesses
 #   run.sh run NAME SRC DIR SECS  run harness NAME (scenario, sweep, mesh) for SECS
 #                                 seconds from a fresh copy of its seed corpus
+#   run.sh runs NAME SRC DIR N    run harness NAME (keys) for N executions from a
+#                                 fixed seed: the same inputs, the same length, in
+#                                 every run
 # Exit 77 (ctest: skipped) when clang is not installed. A crash, sanitizer report
 # or leak fails the run; the input that caused it is kept in DIR/artifacts/.
 set -eu
@@ -19,10 +22,10 @@ build)
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS_RELEASE="-O1 -gline-tables-only" \
     -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" -DBURROW_MPI=OFF -DBURROW_FUZZ=ON >"$dir.configure.log" 2>&1 ||
     { cat "$dir.configure.log"; exit 1; }
-  cmake --build "$dir" --target fuzz_scenario fuzz_sweep fuzz_mesh -j "${JOBS:-2}"
+  cmake --build "$dir" --target fuzz_scenario fuzz_sweep fuzz_mesh fuzz_keys -j "${JOBS:-2}"
   ;;
-run)
-  name=$2 src=$3 dir=$4 secs=$5
+run | runs)
+  name=$2 src=$3 dir=$4 limit=$5
   exe=$dir/tests/fuzz/fuzz_$name
   [ -x "$exe" ] || { echo "fuzz: $exe not built (run.sh build first)"; exit 1; }
   corpus=$dir/corpus-$name
@@ -46,6 +49,13 @@ run)
   mesh)
     cp "$src"/tests/fuzz/corpus/mesh/* "$corpus/"
     dict=$src/tests/fuzz/mesh.dict ;;
+  keys)
+    # records of (key, kind, arg): one key, a fin and a mesh edge, a roll
+    # schedule of raw text
+    printf '\000\000\000' >"$corpus/one"
+    printf '\040\001\015\041\000\030\042\001\007' >"$corpus/fin"
+    printf '\100\002\200%s' "0:0, 1:180, 2:0, 3:180, 4:0, 5:180, 6:0, 7:180, 8:0, 9:180" >"$corpus/schedule"
+    dict=$src/tests/fuzz/scenario.dict ;;
   *) echo "fuzz: unknown harness $name"; exit 2 ;;
   esac
   # Assimp's leak in its OBJ importer is not ours: suppressed (lsan.supp)
@@ -53,7 +63,9 @@ run)
   export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
   cd "$dir"
-  "$exe" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+  if [ "$mode" = runs ]; then bound="-runs=$limit -seed=1"; else bound="-max_total_time=$limit"; fi
+  # shellcheck disable=SC2086
+  "$exe" $bound -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
     -dict="$dict" -artifact_prefix="$dir/artifacts/$name-" -print_final_stats=1 \
     "$corpus" 2>"$dir/fuzz-$name.log" || { tail -60 "$dir/fuzz-$name.log"; exit 1; }
   grep -E '^stat::number_of_executed_units|^Done|#[0-9]+.*DONE' "$dir/fuzz-$name.log" | tail -2

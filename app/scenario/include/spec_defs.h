@@ -91,8 +91,9 @@ bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size
  * no snapshot warning */
 bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
 
-/* memory this process may use for a run: 3/4 of physical memory (or of
- * RLIMIT_AS when lower), bytes */
+/* memory this process may use for a run, bytes: BURROW_MEMORY_GB (a
+ * positive number, GB) when set, else 3/4 of physical memory, of RLIMIT_AS
+ * or of the cgroup's memory.max (a batch job's allocation), the lowest */
 double bw_memory_budget_bytes(void);
 /* a 3D run's needs, estimated from its keys before anything is allocated
  * (voxels of the disturbed map, robot facets, samples): BW_EINPUT naming
