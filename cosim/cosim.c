@@ -252,6 +252,7 @@ bw_cosim_def bw_cosim_default(void) {
   d.hold_n = 100.0;
   d.hold_nm = 10.0;
   d.disturbed_res_m = 0.002;
+  d.disturbed_max_bytes = 0.0;
   d.constraint_length_m = 0.2;
   d.weight = BW_COSIM_WEIGHT_BEARING;
   d.axial_resistance = BW_COSIM_AXIAL_PURE;
@@ -454,6 +455,9 @@ static bw_status model_create(const bw_cosim_def *d, bw_cosim_model **out, bw_en
     bw_disturbed *probe_map = NULL;
     st = bw_disturbed_create(d->disturbed_res_m, &probe_map, err, errlen);
     bw_disturbed_free(probe_map);
+    if (st == BW_OK && !(d->disturbed_max_bytes >= 0 && isfinite(d->disturbed_max_bytes)))
+      st = bw_errorf(BW_EINPUT, err, errlen, "disturbed_max_bytes = %g: must be >= 0",
+                     d->disturbed_max_bytes);
     if (st != BW_OK) {
       refuse(part, BW_COSIM_DEF_DISTURBED, st);
       goto fail;
@@ -1418,6 +1422,18 @@ static bw_status one_step(bw_cosim_data *c, long k, char *err, size_t errlen) {
   if (!m->check_1d) {
     if ((st = track(c, &shell, err, errlen)) != BW_OK) return st;
     c->prof.disturbed_s += bw_wall_time() - t0;
+    /* the swept volume is not known before the run: the map's memory is
+     * watched, and past its share the run stops, every file complete */
+    double bytes = bw_disturbed_nodes(c->map) * BW_DISTURBED_NODE_BYTES;
+    if (m->def.disturbed_max_bytes > 0 && bytes > m->def.disturbed_max_bytes) {
+      snprintf(c->sum.stop_msg, sizeof c->sum.stop_msg,
+               "the disturbed-soil map reached ~%.3g GB at t = %.6g s, its share of the memory "
+               "budget (%.3g GB): a coarser cosim.disturbed_res_m or a shorter run fits",
+               bytes / 1e9, bw_engine_time(c->e), m->def.disturbed_max_bytes / 1e9);
+      c->sum.stopped = 1;
+      c->run = BW_COSIM_STOPPED;
+      return record(c, &c->traj, &c->sum, err, errlen);
+    }
   }
   return BW_OK;
 }

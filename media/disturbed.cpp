@@ -847,6 +847,12 @@ int bw_disturbed_query(bw_disturbed *map, const double p[3]) try {
   return 0;
 }
 
+double bw_disturbed_nodes(const bw_disturbed *map) try {
+  return map ? (double)map->tree.size() : 0.0;
+} catch (...) {
+  return 0.0;
+}
+
 double bw_disturbed_volume(const bw_disturbed *map) try {
   const octomap::OcTree &t = map->tree;
   double v = 0;

@@ -352,9 +352,18 @@ bw_status bw_robot_build(bw_engine *e, const bw_robot_def *def, bw_robot **out, 
   if (st != BW_OK) goto fail;
 
   if (def->collide && !def->check_1d) {
-    st = add_hull(e, r->body[BW_ROBOT_SHELL], &r->mesh[BW_ROBOT_SHELL], err, errlen);
-    if (st == BW_OK) st = add_hull(e, r->body[BW_ROBOT_TIP], &r->mesh[BW_ROBOT_TIP], err, errlen);
-    if (st != BW_OK) goto fail;
+    /* which part's hull failed is said: the caller names the key behind it */
+    char msg[512];
+    const char *part = "shell";
+    st = add_hull(e, r->body[BW_ROBOT_SHELL], &r->mesh[BW_ROBOT_SHELL], msg, sizeof msg);
+    if (st == BW_OK) {
+      part = "tip";
+      st = add_hull(e, r->body[BW_ROBOT_TIP], &r->mesh[BW_ROBOT_TIP], msg, sizeof msg);
+    }
+    if (st != BW_OK) {
+      bw_errorf(st, err, errlen, "robot %s: collision hull: %s", part, msg);
+      goto fail;
+    }
   }
 
   if (def->check_1d) {

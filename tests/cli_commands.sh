@@ -15,7 +15,7 @@ expect 2 "type.ini:2: actuator.freq_hz = three: expected a real number" -- thrus
 printf '[actuator]\nfreq_hz = nan\n' > nan.ini
 expect 2 "nan.ini:2: actuator.freq_hz = nan: must be a finite number" -- thrust nan.ini --out o
 printf '[actuator]\nduty = 2\n' > range.ini
-expect 2 "range.ini:2: actuator.duty = 2: must be in \(0, 1\]" -- thrust range.ini --out o
+expect 2 "range.ini:2: actuator.duty = 2: must be in \(0, 1\)" -- thrust range.ini --out o
 expect 2 "missing.ini: cannot open" -- thrust missing.ini --out o
 : > empty.ini
 expect 2 "empty.ini: empty scenario" -- thrust empty.ini --out o
@@ -320,8 +320,10 @@ expect 2 "--set: sim.sample_hz = 1000000000000: .*at most 1e8" -- path --set sim
 expect 2 "sim.skip_cycles = 3000000000: expected an integer" -- thrust --set sim.skip_cycles=3000000000 --out o
 printf 'junk line\n[sim]\ncycles = x\n' > syn.ini
 expect 2 "syn.ini:1: syntax error" -- thrust syn.ini --out o
-printf '[sweep]\nmodel = thrust\naxis.1 = actuator.duty: 0.5:1:3\n[sim]\ncycles = 20\nskip_cycles = 5\n' > sw_fail.ini
-"$burrow" sweep sw_fail.ini --out sf > /dev/null 2> sf.err
+# a point that fails when it runs: its mesh past the memory budget (the 10 m
+# fin's 20,000 triangles need ~0.013 GB of the 0.01 GB given)
+printf '[sweep]\nmodel = thrust\naxis.1 = robot.fin_width_m: 0.01:10:3\n[robot]\nfin_length_m = 0.02\n[medium]\nlaw = rft\n[sim]\ncycles = 20\nskip_cycles = 5\n' > sw_fail.ini
+BURROW_MEMORY_GB=0.01 "$burrow" sweep sw_fail.ini --out sf > /dev/null 2> sf.err
 rc=$?
 if [ $rc -eq 1 ] && grep -q ",failed" sf/sweep.csv && [ "$(grep -c ',ok\|,stuck' sf/sweep.csv)" -eq 2 ]; then ok; else bad "sweep with a failing point: rc $rc, $(cat sf.err)"; fi
 printf '[sweep]\nmodel = thrust\nbase = nothere.ini\naxis.1 = actuator.freq_hz: 1:2:2\n' > sw_base.ini

@@ -219,5 +219,17 @@ else
   echo "skipped: a full TMPDIR needs a tmpfs mount, not permitted here"
 fi
 
+# ---- 8. the map's memory is watched during the run: past its share of the
+# budget (BURROW_MEMORY_GB here) the run stops with every file complete.
+# At 0.5 mm the robot alone is ~1.3 million voxels (~62 MB): admitted under
+# 0.07 GB, the map with its inner nodes passes its share at once
+BURROW_MEMORY_GB=0.07 "$burrow" run "$sc" $quick --set cosim.disturbed_res_m=0.0005 --set sim.duration_s=2 \
+  --out mapcap > mapcap.out 2> mapcap.err
+rc=$?
+if [ $rc -eq 0 ] && grep -qE '"status":[[:space:]]*"stopped"' mapcap/summary.json &&
+  grep -q "disturbed-soil map reached" mapcap/summary.json && [ -s mapcap/disturbed.bt ] &&
+  [ "$(wc -l < mapcap/trajectory.csv)" -ge 2 ]; then ok
+else bad "map past its budget: exit $rc, $(grep -E 'status|stop_message' mapcap/summary.json 2> /dev/null), $(tail -2 mapcap.err)"; fi
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

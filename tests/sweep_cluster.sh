@@ -170,14 +170,16 @@ if [ "$mode" = shards ]; then
   holder=
 
   # ---- a failed point is recorded failed and never run again ----
-  printf '[sweep]\nmodel = thrust\naxis.1 = actuator.duty: 0.5:1:3\n[sim]\ncycles = 20\nskip_cycles = 5\n' > sw_fail.ini
-  "$burrow" sweep sw_fail.ini --out fl > out.txt 2> err.txt
+  # a point that fails when it runs: its mesh past the memory budget (the 10 m
+# fin's 20,000 triangles need ~0.013 GB of the 0.01 GB given)
+printf '[sweep]\nmodel = thrust\naxis.1 = robot.fin_width_m: 0.01:10:3\n[robot]\nfin_length_m = 0.02\n[medium]\nlaw = rft\n[sim]\ncycles = 20\nskip_cycles = 5\n' > sw_fail.ini
+  BURROW_MEMORY_GB=0.01 "$burrow" sweep sw_fail.ini --out fl > out.txt 2> err.txt
   rc=$?
-  if [ $rc -eq 1 ] && grep -q "^2,1,failed,,,,,,," fl/sweep.csv && grep -q "point 2 failed" err.txt &&
+  if [ $rc -eq 1 ] && grep -q "^2,10,failed,,,,,,," fl/sweep.csv && grep -q "point 2 failed" err.txt &&
      grep -q "1 failed points are kept as failed in fl/sweep.record" out.txt; then ok
   else bad "failed point: rc $rc, $(cat err.txt)"; fi
   cp fl/sweep.csv fl1.csv
-  "$burrow" sweep sw_fail.ini --out fl > out.txt 2> err.txt
+  BURROW_MEMORY_GB=0.01 "$burrow" sweep sw_fail.ini --out fl > out.txt 2> err.txt
   rc=$?
   if [ $rc -eq 1 ] && ! grep -q "point 2 failed" err.txt && grep -q "3 resumed" out.txt; then ok
   else bad "failed point run again: rc $rc, $(cat err.txt) $(cat out.txt)"; fi

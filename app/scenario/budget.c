@@ -194,3 +194,16 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
   }
   return BW_OK;
 }
+
+double bw_spec_map_budget_bytes(const bw_spec *s) {
+  double facets = 0.0, scratch = 0.0;
+  const char *key;
+  char err[512];
+  if (robot_mesh_count(s, "cosim", &facets, &scratch, &key, err, sizeof err) != BW_OK)
+    facets = 0.0;
+  const double samples = floor(s->sim.duration_s * s->sim.sample_hz) + 1.0;
+  const double rest = facets * BW_BYTES_PER_FACET + scratch + samples * BYTES_PER_SAMPLE;
+  const double budget = bw_memory_budget_bytes();
+  /* a tenth of the budget at least: the run was admitted with its own volume */
+  return fmax(budget - rest, 0.1 * budget);
+}

@@ -675,6 +675,7 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   d->hold_n = s->cosim.hold_n;
   d->hold_nm = s->cosim.hold_nm;
   d->disturbed_res_m = s->cosim.disturbed_res_m;
+  d->disturbed_max_bytes = bw_spec_map_budget_bytes(s);
   d->constraint_length_m = s->robot.constraint_length_m;
   d->weight = (bw_cosim_weight)s->cosim.weight;
   d->axial_resistance = (bw_cosim_axial)s->cosim.axial_resistance;
@@ -712,6 +713,19 @@ static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, ch
           st = bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
         else if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
           st = bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
+        else if ((st == BW_EINPUT || st == BW_EMESH) && strstr(msg, "hull"))
+          /* a collision hull from the surface: the mesh file's, else the fin's */
+          st = bw_spec_key_error(s, "robot",
+                                 strstr(msg, "robot tip:") ? (s->robot.tip_mesh[0] ? "tip_mesh"
+                                                              : s->robot.fin_length_m > 0
+                                                                  ? "fin_thickness_m"
+                                                                  : "bevel_deg")
+                                 : s->robot.mesh[0] ? "mesh"
+                                                    : "radius_m",
+                                 err, errlen, "%s", msg);
+        else if (st == BW_EMESH)
+          st = bw_spec_key_error(s, "robot", s->robot.mesh[0] ? "mesh" : "mesh_edge_m", err,
+                                 errlen, "%s", msg);
         else
           bw_errorf(st, err, errlen, "%s", msg);
       }

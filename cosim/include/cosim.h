@@ -153,6 +153,9 @@ typedef struct {
   double hold_n;          /* paper law: lateral holding bound, N, >= 0 (default 100) */
   double hold_nm;         /* paper law: angular holding bound, N m, >= 0 (default 10) */
   double disturbed_res_m; /* disturbed-soil map voxel, m, > 0 (default 0.002) */
+  double disturbed_max_bytes; /* the map may grow to this many bytes (its nodes at
+                                 BW_DISTURBED_NODE_BYTES); past it the run stops
+                                 with what it has ("stopped"); 0 = no limit (default) */
   double constraint_length_m; /* L of R = L / tan(phi0) in the segment fits, m, > 0
                                  (default 0.2) */
   bw_cosim_weight weight;     /* default BW_COSIM_WEIGHT_BEARING */

@@ -276,6 +276,10 @@ int bw_disturbed_query(bw_disturbed *map, const double p_m[3]);
 
 /* disturbed volume, m^3: sum of getSize()^3 over occupied leaves */
 double bw_disturbed_volume(const bw_disturbed *map);
+/* the map's tree nodes (leaves and inner nodes; O(1)), 0 for NULL: what its
+ * memory grows with, about BW_DISTURBED_NODE_BYTES each */
+double bw_disturbed_nodes(const bw_disturbed *map);
+#define BW_DISTURBED_NODE_BYTES 48.0
 
 /* write the map as an OctoMap binary .bt file (atomic: temporary + rename) */
 bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *err,

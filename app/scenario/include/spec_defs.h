@@ -107,6 +107,10 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
  * "cosim": the surface the medium sees), built and evaluated once: BW_EINPUT
  * naming the key that makes most of its facets, with the estimate, when it
  * cannot fit in memory. Called by bw_spec_robot_mesh before it builds. */
+/* the bytes the disturbed-soil map may grow to during a run of s: the
+ * memory budget less the mesh and the samples (bw_cosim_def's
+ * disturbed_max_bytes: past it the run stops with what it has) */
+double bw_spec_map_budget_bytes(const bw_spec *s);
 bw_status bw_spec_check_mesh_budget(const bw_spec *s, const char *sec, char *err,
                                     size_t errlen);
 
