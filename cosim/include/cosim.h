@@ -62,10 +62,10 @@ typedef enum {
 
 /* names of the modes ("held", ...; "axial", "twist") and their parsers
  * (BW_EINPUT for an unknown name) */
-const char *bw_cosim_weight_name(bw_cosim_weight w);
-bw_status bw_cosim_weight_parse(const char *name, bw_cosim_weight *out);
-const char *bw_cosim_axial_name(bw_cosim_axial a);
-bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out);
+BW_API const char *bw_cosim_weight_name(bw_cosim_weight w);
+BW_API bw_status bw_cosim_weight_parse(const char *name, bw_cosim_weight *out);
+BW_API const char *bw_cosim_axial_name(bw_cosim_axial a);
+BW_API bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out);
 
 /* ---- the medium as an interface ----
  * The loop asks a medium provider for the wrench on each medium-facing part
@@ -130,7 +130,7 @@ typedef struct {
 /* the default provider: the facet kernel (media.h) under bw_cosim_def.medium's
  * law, with its model part made by the model (bw_cosim_def.provider NULL);
  * for reading its name and caps, not for plugging in by hand */
-const bw_medium_provider *bw_medium_provider_kernel(void);
+BW_API const bw_medium_provider *bw_medium_provider_kernel(void);
 
 /* Everything a co-simulation is made of (Box2D style: fill bw_cosim_default(),
  * change what differs, pass to bw_cosim_create, which copies what it keeps). */
@@ -169,7 +169,7 @@ typedef struct {
 /* the defaults: bw_engine_default with the scenario's default dt_s (5e-4 s),
  * bw_robot_default, bw_medium_default (gravity 9.81 everywhere), no
  * obstacles, the loop settings above (the scenario keys' defaults) */
-bw_cosim_def bw_cosim_default(void);
+BW_API bw_cosim_def bw_cosim_default(void);
 
 /* which part of a def a failed bw_cosim_create refused (for callers that map
  * def fields back to their own inputs) */
@@ -235,23 +235,23 @@ typedef struct bw_cosim_data bw_cosim_data;
  * failure, and then *part (may be NULL) says which part of d was refused and
  * *index (may be NULL) which obstacle. Calls bw_engine_init (undone by
  * bw_cosim_model_free). */
-bw_status bw_cosim_model_create(const bw_cosim_def *d, bw_cosim_model **out,
-                                bw_cosim_def_part *part, int *index, char *err, size_t errlen);
+BW_API bw_status bw_cosim_model_create(const bw_cosim_def *d, bw_cosim_model **out,
+                                       bw_cosim_def_part *part, int *index, char *err, size_t errlen);
 /* NULL ok; every data made from m must be freed first */
-void bw_cosim_model_free(bw_cosim_model *m);
+BW_API void bw_cosim_model_free(bw_cosim_model *m);
 /* the def the model was built from (obstacle and path pointers are the model's copies) */
-const bw_cosim_def *bw_cosim_model_def(const bw_cosim_model *m);
+BW_API const bw_cosim_def *bw_cosim_model_def(const bw_cosim_model *m);
 
 /* a run on model m at its start: its own world, robot, map and medium
  * instance; *out NULL on failure */
-bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, char *err,
-                               size_t errlen);
-void bw_cosim_data_free(bw_cosim_data *d); /* NULL ok */
+BW_API bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, char *err,
+                                      size_t errlen);
+BW_API void bw_cosim_data_free(bw_cosim_data *d); /* NULL ok */
 /* back to the start (t = 0, the def's controls, an empty trajectory and map):
  * what bw_cosim_data_create gives; the hooks are kept */
-bw_status bw_cosim_reset(const bw_cosim_model *m, bw_cosim_data *d, char *err, size_t errlen);
+BW_API bw_status bw_cosim_reset(const bw_cosim_model *m, bw_cosim_data *d, char *err, size_t errlen);
 /* the run's callbacks and stop flag (copied; NULL: none), for the steps to come */
-void bw_cosim_set_hooks(bw_cosim_data *d, const bw_cosim_hooks *hooks);
+BW_API void bw_cosim_set_hooks(bw_cosim_data *d, const bw_cosim_hooks *hooks);
 
 /* Up to nsteps engine steps of def.engine.dt_s. The first call records the
  * sample at t = 0 (nsteps = 0 does only that); samples follow every
@@ -260,8 +260,8 @@ void bw_cosim_set_hooks(bw_cosim_data *d, const bw_cosim_hooks *hooks);
  * the summary's stop message), a failure or the stop flag (its status; the
  * trajectory stays valid up to the last sample). After the end it returns
  * BW_OK and does nothing (check bw_cosim_done). */
-bw_status bw_cosim_step(const bw_cosim_model *m, bw_cosim_data *d, long nsteps, char *err,
-                        size_t errlen);
+BW_API bw_status bw_cosim_step(const bw_cosim_model *m, bw_cosim_data *d, long nsteps, char *err,
+                               size_t errlen);
 
 /* how a run stands */
 typedef enum {
@@ -270,16 +270,16 @@ typedef enum {
   BW_COSIM_STOPPED = 2,  /* ended early, validly: breached the surface */
   BW_COSIM_FAILED = 3    /* a step failed (diverged) or was interrupted */
 } bw_cosim_run_state;
-bw_cosim_run_state bw_cosim_done(const bw_cosim_data *d);
+BW_API bw_cosim_run_state bw_cosim_done(const bw_cosim_data *d);
 
 /* the samples so far (owned by d, valid until the next step, reset or free) */
-const bw_traj *bw_cosim_traj(const bw_cosim_data *d);
+BW_API const bw_traj *bw_cosim_traj(const bw_cosim_data *d);
 
 /* the summary of the run so far (model "cosim", net displacement = integral
  * of the shell's axial velocity, path fits under the roll actually commanded,
  * disturbed volume, steps, wall time inside the steps, warnings) */
-bw_status bw_cosim_summary(const bw_cosim_model *m, bw_cosim_data *d, bw_run_summary *sum,
-                           char *err, size_t errlen);
+BW_API bw_status bw_cosim_summary(const bw_cosim_model *m, bw_cosim_data *d, bw_run_summary *sum,
+                                  char *err, size_t errlen);
 
 /* the state between steps */
 typedef struct {
@@ -314,8 +314,8 @@ typedef struct {
   double stick_force_n[3];           /* the shell's stick rows in the last step, world, N */
   double stick_moment_nm[3];         /* N m (about the shell's centre of mass) */
 } bw_cosim_state;
-bw_status bw_cosim_get_state(const bw_cosim_model *m, const bw_cosim_data *d,
-                             bw_cosim_state *out, char *err, size_t errlen);
+BW_API bw_status bw_cosim_get_state(const bw_cosim_model *m, const bw_cosim_data *d,
+                                    bw_cosim_state *out, char *err, size_t errlen);
 
 /* ---- controls between steps (they replace the def's for the rest of the run) ----
  * The tip motor feeds the target's rate forward over each step from the
@@ -325,25 +325,25 @@ bw_status bw_cosim_get_state(const bw_cosim_model *m, const bw_cosim_data *d,
 /* hold the roll target psi_rad (absolute, unwrapped, rad) from time at_s
  * (NaN or <= now: from now; later: the current target until then, which
  * needs a held roll, not a spin) */
-bw_status bw_cosim_set_roll(const bw_cosim_model *m, bw_cosim_data *d, double psi_rad,
-                            double at_s, char *err, size_t errlen);
+BW_API bw_status bw_cosim_set_roll(const bw_cosim_model *m, bw_cosim_data *d, double psi_rad,
+                                   double at_s, char *err, size_t errlen);
 /* spin the target at rate_rad_s from now, continuing from the current target */
-bw_status bw_cosim_set_spin(const bw_cosim_model *m, bw_cosim_data *d, double rate_rad_s,
-                            char *err, size_t errlen);
+BW_API bw_status bw_cosim_set_spin(const bw_cosim_model *m, bw_cosim_data *d, double rate_rad_s,
+                                   char *err, size_t errlen);
 /* the whole roll definition (bw_roll_check; times absolute, a distance duty
  * cycle counts the distance slid so far) */
-bw_status bw_cosim_set_roll_def(const bw_cosim_model *m, bw_cosim_data *d,
-                                const bw_roll_def *roll, char *err, size_t errlen);
+BW_API bw_status bw_cosim_set_roll_def(const bw_cosim_model *m, bw_cosim_data *d,
+                                       const bw_roll_def *roll, char *err, size_t errlen);
 /* the solenoid on (1) or off (0: no force) and, with volts > 0, its supply
  * voltage (F_max through the def's volts -> force map) */
-bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *d, int on, double volts,
-                                char *err, size_t errlen);
+BW_API bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *d, int on, double volts,
+                                       char *err, size_t errlen);
 
 /* the phase timings of a data so far */
-void bw_cosim_data_profile(const bw_cosim_data *d, bw_cosim_profile *out);
+BW_API void bw_cosim_data_profile(const bw_cosim_data *d, bw_cosim_profile *out);
 /* a data's robot (poses, meshes) and disturbed map; owned by d */
-bw_robot *bw_cosim_data_robot(bw_cosim_data *d);
-bw_disturbed *bw_cosim_data_map(bw_cosim_data *d);
+BW_API bw_robot *bw_cosim_data_robot(bw_cosim_data *d);
+BW_API bw_disturbed *bw_cosim_data_map(bw_cosim_data *d);
 
 /* ---- one model with one data, run once (the command line's run) ---- */
 /* Build a co-simulation from d: the engine world (d->engine), the obstacles,
@@ -352,15 +352,15 @@ bw_disturbed *bw_cosim_data_map(bw_cosim_data *d);
  * (undone by bw_cosim_free). *out is NULL on failure, and then *part (may be
  * NULL) says which part of d was refused and *index (may be NULL) which
  * obstacle. */
-bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_part *part,
-                          int *index, char *err, size_t errlen);
+BW_API bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_part *part,
+                                 int *index, char *err, size_t errlen);
 
 /* free everything create made; NULL ok */
-void bw_cosim_free(bw_cosim *c);
+BW_API void bw_cosim_free(bw_cosim *c);
 
 /* its model and data (owned by c), for the step API */
-const bw_cosim_model *bw_cosim_get_model(const bw_cosim *c);
-bw_cosim_data *bw_cosim_get_data(bw_cosim *c);
+BW_API const bw_cosim_model *bw_cosim_get_model(const bw_cosim *c);
+BW_API bw_cosim_data *bw_cosim_get_data(bw_cosim *c);
 
 /* Run def.duration_s at engine.dt_s from the built state (once per bw_cosim):
  * bw_cosim_step until the run ends, then its trajectory and summary.
@@ -373,23 +373,23 @@ bw_cosim_data *bw_cosim_get_data(bw_cosim *c);
  * whose axis leaves the sand (a point of it above medium.surface_z_m) ends the
  * run there with BW_OK and sum->stopped set ("breached the surface at t = ...
  * s"), traj valid up to then. */
-bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
-                       const bw_cosim_hooks *hooks, char *err, size_t errlen);
+BW_API bw_status bw_cosim_run(bw_cosim *c, bw_traj *traj, bw_run_summary *sum,
+                              const bw_cosim_hooks *hooks, char *err, size_t errlen);
 
 /* the phase timings so far */
-void bw_cosim_get_profile(const bw_cosim *c, bw_cosim_profile *out);
+BW_API void bw_cosim_get_profile(const bw_cosim *c, bw_cosim_profile *out);
 
 /* the disturbed-soil map (for bw_disturbed_write); owned by c */
-bw_disturbed *bw_cosim_disturbed(bw_cosim *c);
+BW_API bw_disturbed *bw_cosim_disturbed(bw_cosim *c);
 
 /* the robot in the world (poses, status, meshes); owned by c */
-bw_robot *bw_cosim_robot(bw_cosim *c);
+BW_API bw_robot *bw_cosim_robot(bw_cosim *c);
 
 /* the axial stick bounds of the last medium evaluation (shell + tip), N:
  * resistance to forward and to backward motion (before the run: at the
  * initial pose); either pointer may be NULL */
-bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
-                                size_t errlen);
+BW_API bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
+                                       size_t errlen);
 
 /* The steering balance at the current state (before a run: the start pose,
  * the tip at the roll's first angle), solved cold in the def's weight mode for
@@ -397,8 +397,8 @@ bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char
  * along e2, e3 and turn rates about e2, e3 per unit axial speed (held: s3 =
  * k2 = 0), and |G| the balance's residual there (N). rft only (BW_EINPUT
  * otherwise). The nose turns toward k3 e2 - k2 e3 per metre slid. */
-bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
-                             char *err, size_t errlen);
+BW_API bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
+                                    char *err, size_t errlen);
 
 /* The same balance (forward motion) as a row of the tabulated needle model
  * (kinematics.h): the lateral velocity of the shell origin (the rear face
@@ -406,11 +406,11 @@ bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *res
  * s3 + x_ref k2 with x_ref the balance's reference point on the axis, and the
  * turn rates (k2, k3) about body y, z. row->psi_rad is the tip's roll now,
  * row->speed 1 (the balance says nothing about the axial speed). */
-bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
-                             size_t errlen);
+BW_API bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
+                                    size_t errlen);
 
 /* facets of the meshes the medium sees (shell + tip) */
-int bw_cosim_facet_count(const bw_cosim *c);
+BW_API int bw_cosim_facet_count(const bw_cosim *c);
 
 /* ---- the reduced pipeline ---- */
 typedef struct {
@@ -434,12 +434,12 @@ typedef struct {
                                   and bw_reduced_run returns BW_EINTERRUPTED */
 } bw_reduced_def;
 
-bw_reduced_def bw_reduced_default(void);
+BW_API bw_reduced_def bw_reduced_default(void);
 
 /* the thrust model's cycles in a reduced run of duration_s at freq_hz: whole
  * cycles covering the duration (at least 1), *skip of them (skip_cycles, at
  * most all but the last) left out of the mean velocity */
-void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
+BW_API void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *cycles, int *skip);
 
 /* the thrust model over whole cycles covering the duration gives the mean
  * axial speed (cycles from skip_cycles on; or d->speed_m_s), the needle model
@@ -449,8 +449,8 @@ void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *
  * (its last sample at the crossing time). traj is allocated here
  * (free with bw_traj_free). A diverged thrust run gives BW_EDIVERGED with
  * traj and sum valid up to the divergence. */
-bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
-                         size_t errlen);
+BW_API bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
+                                size_t errlen);
 
 /* ---- comparing two paths (burrow compare) ---- */
 typedef struct {
@@ -479,8 +479,8 @@ typedef struct {
  * err_m and heading_deg (may be NULL) get out->n values. The dist_* fields
  * compare the point at equal arc length of the two polylines (b's linearly
  * interpolated), for a's samples up to b's length. */
-bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
-                          double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
+BW_API bw_status bw_path_compare(const bw_traj *a, const bw_traj *b, double point_x_m, double *err_m,
+                                 double *heading_deg, bw_path_diff *out, char *err, size_t errlen);
 
 typedef struct {
   int tabulated;           /* 1: the tabulated model's scale was fitted (d->needle.table set),
@@ -505,8 +505,8 @@ typedef struct {
  * start pose) under d's roll schedule, without bounds; starts from k0 (kappa,
  * 1/m, or lambda) and v0. Curvature and scale are kept >= 0. BW_EINPUT for
  * fewer than 3 samples or a bad guess. */
-bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
-                             double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
+BW_API bw_status bw_needle_fit_path(const bw_reduced_def *d, const bw_traj *ref, double point_x_m,
+                                    double k0, double v0, bw_needle_fit *out, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }
