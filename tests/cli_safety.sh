@@ -231,5 +231,11 @@ if [ $rc -eq 0 ] && grep -qE '"status":[[:space:]]*"stopped"' mapcap/summary.jso
   [ "$(wc -l < mapcap/trajectory.csv)" -ge 2 ]; then ok
 else bad "map past its budget: exit $rc, $(grep -E 'status|stop_message' mapcap/summary.json 2> /dev/null), $(tail -2 mapcap.err)"; fi
 
+# ---- 9. a DEM bed no run can hold is refused naming its key (it wrote a
+# deck of NaN); the thrust model's samples are budgeted before it computes
+expect 2 "dem.wall_clearance_m = 1[.0-9]*e\+300: the bed would hold" -- dem --set robot.bevel_deg=90 --set robot.length_m=0.06 --position -0.03,0,-0.045 --velocity 0.02,0,0 --set dem.wall_clearance_m=1e300 --deck-only --out demw
+if [ -e demw/deck.in ]; then bad "a refused DEM bed wrote its deck"; else ok; fi
+mem "sim.sample_hz = .*samples over sim.cycles" thrust "$sc" --set actuator.freq_hz=1e-9 --set sim.cycles=3 --set sim.skip_cycles=1 --out thr
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -142,6 +142,17 @@ int bw_cmd_thrust(const bw_cli_command *cmd, const bw_cli_opts *o) {
   const char *src;
   bw_status st = bw_spec_thrust_def(&s, &d, &src, err, sizeof err);
   if (st != BW_OK) return fail(st, err);
+  /* the samples' memory is known before the model runs: refused before it
+   * computes (the events, a few per cycle, are counted by a first pass) */
+  const double nsamp = floor(s.sim.cycles / d.freq_hz * s.sim.sample_hz) + 1.0;
+  const double need = nsamp * (double)sizeof(bw_thrust_sample);
+  if (!(need <= bw_memory_budget_bytes()))
+    return fail(bw_spec_key_error(&s, "sim", "sample_hz", err, sizeof err,
+                                  "%.3g samples over sim.cycles = %d at actuator.freq_hz = %g "
+                                  "need ~%.3g GB and this machine has ~%.3g GB for them",
+                                  nsamp, s.sim.cycles, d.freq_hz, need / 1e9,
+                                  bw_memory_budget_bytes() / 1e9),
+                err);
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   bw_thrust_run_opts ro = bw_thrust_run_default();
   ro.cycles = s.sim.cycles;

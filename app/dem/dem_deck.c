@@ -372,6 +372,15 @@ bw_status bw_dem_plan_make(const bw_spec *s, const bw_dem_case *c, bw_dem_plan *
   p->keep_kg = keep1 + keep2;
   p->hi_m[2] = p->pour2_top_m + 2 * p->rmax_m;
   p->beads_est = p->keep_kg * beads_per_kg(s);
+  /* a bed no DEM run can hold (or whose size overflowed: dem.wall_clearance_m
+   * = 1e300 made a deck of NaN) is refused before any file is written */
+  int finite = isfinite(p->beads_est) && isfinite(p->hi_m[2]);
+  for (int k = 0; k < 3; ++k) finite = finite && isfinite(p->lo_m[k]) && isfinite(p->hi_m[k]);
+  if (!finite || p->beads_est > 1e9)
+    return bw_spec_key_error(s, "dem", "wall_clearance_m", err, errlen,
+                             "the bed would hold %.3g beads: at most 1e9 (a clearance of a few "
+                             "body sizes is what the reference needs)",
+                             finite ? p->beads_est : INFINITY);
   return BW_OK;
 }
 

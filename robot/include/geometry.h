@@ -103,7 +103,7 @@ typedef struct {
   double scratch_bytes;              /* working memory while building (the fin's lattice) */
 } bw_robot_mesh_count;
 /* the counts of bw_robot_mesh_build's parts for def; BW_EINPUT on a bad def */
-bw_status bw_robot_mesh_size(const bw_robot_geometry_def *def, bw_robot_mesh_count *out,
+BW_API bw_status bw_robot_mesh_size(const bw_robot_geometry_def *def, bw_robot_mesh_count *out,
                              char *err, size_t errlen);
 
 /* free what bw_robot_mesh_build allocated and zero the struct (NULL is fine) */
