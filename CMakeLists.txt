@@ -145,6 +145,7 @@ add_subdirectory(media)
 add_subdirectory(engine)
 add_subdirectory(robot)
 add_subdirectory(cosim)
+add_subdirectory(plan)
 # the application: scenario files, outputs, sweeps, DEM, paper, command line
 add_subdirectory(app)
 # libburrow.so, the headers, install, CMake and pkg-config packages
