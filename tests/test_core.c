@@ -144,6 +144,8 @@ static void test_outfile_targets(void **state) {
   assert_false(bw_outfile_temp_stale(name));
   assert_false(bw_outfile_temp_stale("a.csv.tmp.another-node.999999999"));
   assert_false(bw_outfile_temp_stale("a.csv.tmp.999999999"));
+}
+
 /* the version is the project's, in all three forms */
 static void test_version(void **state) {
   (void)state;
