@@ -1410,6 +1410,7 @@ static bw_status one_step(bw_cosim_data *c, long k, char *err, size_t errlen) {
                "breached the surface at t = %.6g s (axis point at (%.4g, %.4g, %.4g) m)", tb,
                where[0], where[1], where[2]);
       c->sum.stopped = 1;
+      c->sum.stop_kind = BW_STOP_BREACHED;
       c->run = BW_COSIM_STOPPED;
       st = record(c, &c->traj, &c->sum, err, errlen);
       c->prof.post_s += bw_wall_time() - t1;

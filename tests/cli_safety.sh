@@ -170,7 +170,7 @@ if [ $rc -eq 130 ] && grep -qE '"status":[[:space:]]*"interrupted"' hup/summary.
 else bad "SIGHUP: exit $rc, $(grep status hup/summary.json 2> /dev/null)"; fi
 # snapshots of a wide fin take most of the writing: the second signal lands
 # while temporaries are open
-"$burrow" run "$sc" --set robot.fin_width_m=2 --set cosim.snapshot_every=1 --set sim.duration_s=200 \
+"$burrow" run "$sc" --set cosim.snapshot_every=1 --set sim.duration_s=200 \
   --out twice > twice.out 2> twice.err &
 p=$!
 wait_for twice/robot.pvd

@@ -125,7 +125,7 @@ static bw_status write_thrust_files(const char *dir, const bw_spec *s, const bw_
            d->freq_hz, d->fmax_n, bw_thrust_stop_side_name(d->stop_side),
            1e3 * r->mean_velocity_m_s);
   bw_series ser[2] = {{t, c1, (int)ns, "#gx#d1#u shell", 9, 0}, {t, c2, (int)ns, "#gx#d2#u inner mass", 1, 0}};
-  bw_plot_def pd = {title, "t (s)", "#gx = s k#d1#u / F#dmax#u", 0, 0, 0};
+  bw_plot_def pd = {title, "t (s)", "#gx = s k#d1#u / F#dmax#u", 0, 0, 0, 0};
   bw_path_join(path, sizeof path, dir, "thrust.png");
   st = bw_plot_lines(path, &pd, ser, 2, err, errlen);
   free(buf);
@@ -236,6 +236,8 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   for (int i = 0; i < n; ++i) times[i] = t.t[i] = i / s.sim.sample_hz;
   t.n = n;
   double radius;
+  bw_needle_stop nstop;
+  memset(&nstop, 0, sizeof nstop);
   if (s.reduced.kinematics == BW_KIN_BICYCLE) {
     bw_bicycle_def b = bw_bicycle_default();
     b.wheelbase_m = s.robot.constraint_length_m;
@@ -274,7 +276,21 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     radius = st == BW_OK && !nd.table ? 1.0 / nd.curvature_per_m : NAN;
     bw_needle_pose *np = malloc(sizeof *np * (size_t)n);
     if (st == BW_OK && !np) st = bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory for the samples");
-    if (st == BW_OK) st = bw_needle_sample(&nd, roll, nroll, times, n, np, err, sizeof err);
+    /* the path stops where the axis leaves the sand (or the container), as
+     * run --model reduced does */
+    bw_needle_bounds nb;
+    bw_spec_needle_bounds(&s, &nb);
+    if (st == BW_OK)
+      st = bw_needle_sample_bounded(&nd, &nb, roll, nroll, times, n, np, &nstop, err, sizeof err);
+    if (st == BW_OK && nstop.exit != BW_NEEDLE_INSIDE) {
+      n = t.n = nstop.nvalid + 1; /* the last sample at the crossing itself */
+      t.t[nstop.nvalid] = nstop.t_s;
+      fprintf(stderr,
+              "burrow: note: the path stopped early: %s at t = %.6g s (axis point at (%.4g, %.4g, "
+              "%.4g) m)\n",
+              nstop.exit == BW_NEEDLE_BREACHED ? "breached the surface" : "left the container",
+              nstop.t_s, nstop.pos_m[0], nstop.pos_m[1], nstop.pos_m[2]);
+    }
     for (int i = 0; st == BW_OK && i < n; ++i) {
       memcpy(&t.pos[3 * i], np[i].pos_m, sizeof np[i].pos_m);
       memcpy(&t.quat[4 * i], np[i].quat, sizeof np[i].quat);
@@ -328,7 +344,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
       snprintf(title, sizeof title, "%s: %s model, R = L/tan#gf#d0#u = %.3f m, v = %.3g mm/s", name,
                kin_name(s.reduced.kinematics), radius, 1e3 * speed);
     bw_series sr = {x, y, n, NULL, 9, 0};
-    bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0};
+    bw_plot_def d = {title, "x (m)", "y (m)", 1, 0, 0, 0};
     bw_path_join(path, sizeof path, dir, "path_top.png");
     st = bw_plot_lines(path, &d, &sr, 1, err, sizeof err);
     if (st == BW_OK) {
@@ -379,19 +395,46 @@ static void print_run_summary(const char *dir, const bw_spec *s, const bw_traj *
   printf("  final position (%.4g, %.4g, %.4g) m, rpy (%.3g, %.3g, %.3g) deg\n",
          sum->final_position_m[0], sum->final_position_m[1], sum->final_position_m[2],
          sum->final_rpy_deg[0], sum->final_rpy_deg[1], sum->final_rpy_deg[2]);
-  for (int i = 0; i < sum->nseg; ++i)
-    printf("  segment %d: t = [%.3g, %.3g] s, psi = %g deg, R = %.4g m, effective phi0 = %.3g deg, "
-           "fit rms %.2g mm\n",
-           i + 1, sum->seg[i].t0_s, sum->seg[i].t1_s, sum->seg[i].psi_deg, sum->seg[i].radius_m,
-           sum->seg[i].phi0_deg, 1e3 * sum->seg[i].rms_m);
+  for (int i = 0; i < sum->nseg; ++i) {
+    const bw_segment *g = &sum->seg[i];
+    char psi[64];
+    if (isnan(g->psi_deg)) snprintf(psi, sizeof psi, "spinning");
+    else snprintf(psi, sizeof psi, "psi = %g deg", g->psi_deg);
+    if (!g->planar)
+      printf("  segment %d: t = [%.3g, %.3g] s, %s: the path is not planar (%.2g mm RMS from its "
+             "best-fit plane): no circle fit\n",
+             i + 1, g->t0_s, g->t1_s, psi, 1e3 * g->plane_rms_m);
+    else
+      printf("  segment %d: t = [%.3g, %.3g] s, %s, R = %.4g m, effective phi0 = %.3g deg, fit "
+             "rms %.2g mm\n",
+             i + 1, g->t0_s, g->t1_s, psi, g->radius_m, g->phi0_deg, 1e3 * g->rms_m);
+  }
   if (sum->weight_mode)
     printf("  weight %s, axial resistance %s: time means while sliding %.4g N pure axial, %.4g N "
            "at the steering twist\n",
            sum->weight_mode, sum->axial_mode, sum->axial_pure_mean_n, sum->axial_twist_mean_n);
   if (sum->stopped) printf("  stopped: %s\n", sum->stop_msg);
-  printf("results: %s/{trajectory.csv, summary.json%s%s}\n", dir,
+  int cosim = strcmp(sum->model, "cosim") == 0;
+  printf("results: %s/{trajectory.csv, summary.json%s%s%s%s}\n", dir,
          s->output.plots ? ", path_top.png, path_side.png, axial.png, inner.png" : "",
-         strcmp(sum->model, "cosim") == 0 ? ", disturbed.bt, robot.pvd, path.vtp, obstacles.vtp" : "");
+         cosim ? ", disturbed.bt, path.vtp" : "", cosim && s->cosim.snapshot_every > 0 ? ", robot.pvd" : "",
+         strcmp(sum->model, "cosim") == 0 && s->nobstacle > 0 ? ", obstacles.vtp" : "");
+}
+
+/* the scenario translates into the model's defs (a bad value fails the run
+ * with its one-line error, before which nothing else is printed) */
+static int spec_translates(const bw_spec *s, int cosim) {
+  char e[1024];
+  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
+  int nroll;
+  if (bw_spec_validate(s, e, sizeof e) != BW_OK ||
+      bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, e, sizeof e) != BW_OK)
+    return 0;
+  if (!cosim) return 1;
+  bw_spec_cosim *x = malloc(sizeof *x);
+  int ok = x && bw_spec_cosim_def(s, x, e, sizeof e) == BW_OK;
+  free(x);
+  return ok;
 }
 
 /* run the scenario's model (cosim or reduced); traj and sum always set */
@@ -399,9 +442,15 @@ static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts 
                            bw_run_summary *sum, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
   int cosim = s->sim.model == BW_MODEL_COSIM;
+  /* keys without effect: printed before the run (once its defs are known to
+   * be valid), counted in its summary after */
+  int early = spec_translates(s, cosim);
+  if (early) bw_spec_warn_unused(s, cosim, NULL, stderr);
   bw_status st = cosim ? bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t,
                                               sum, NULL, err, errlen)
                        : bw_spec_reduced_run(s, &bw_cli_stop, t, sum, err, errlen);
+  int ran = st == BW_OK || st == BW_EDIVERGED || st == BW_EINTERRUPTED;
+  bw_spec_warn_unused(s, cosim, sum, !early && ran ? stderr : NULL);
   /* a non-finite result is never written as a number (run and compare alike) */
   if (st == BW_OK)
     st = bw_traj_check_finite(t, sum, cosim ? "the 3D run" : "the reduced model", err, errlen);
@@ -444,6 +493,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_cli_graceful = 0;
   bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
   bw_run_print_warnings(NULL, &sum);
+  bw_run_print_notes(NULL, &t, &sum);
   if (wst != BW_OK) {
     bw_traj_free(&t), bw_traj_free(&ov);
     return fail(wst, werr);
@@ -622,7 +672,8 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   char err[2048], dir[1024], sub[1100], path[1200];
   if ((rc = preflight(&s, BW_MODEL_COSIM)) || (rc = preflight(&s, BW_MODEL_REDUCED))) return rc;
-  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
+  /* by default its own folder, out/NAME/compare/: never mixed with a run's files */
+  if ((rc = bw_cli_out_dir_sub(o, &s, "compare", NULL, dir, sizeof dir))) return rc;
   bw_cli_graceful = 1;
   bw_spec sc = s, sr = s;
   sc.sim.model = BW_MODEL_COSIM;
@@ -641,6 +692,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   const bw_status cst = st;
   if (cst != BW_OK) bw_cli_graceful = 0;
   bw_run_print_warnings("3D co-simulation", &rc_);
+  bw_run_print_notes("3D co-simulation", &tc, &rc_);
   if ((st = bw_run_write(sub, &sc, &tc, &rc_, NULL, err, sizeof err)) != BW_OK) {
     bw_traj_free(&tc);
     return fail(st, err);
@@ -729,6 +781,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   bw_cli_graceful = 0; /* both runs done: a signal while writing ends at once */
   if (st == BW_OK) bw_run_print_warnings("reduced model", &rr);
+  if (st == BW_OK) bw_run_print_notes("reduced model", &tr, &rr);
   if (st == BW_OK) st = bw_run_write(sub, &sr, &tr, &rr, NULL, err, sizeof err);
   bw_path_diff pd;
   double *ebuf = NULL;
@@ -749,6 +802,15 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   cJSON_AddStringToObject(root, "scenario", name);
   const int tab = sr.reduced.kinematics == BW_KIN_TABLE || sr.reduced.kinematics == BW_KIN_POSE;
   const double plen = pd.point_length_m; /* the compared point's path */
+  /* ... and its length over the compared window (up to the shorter run's
+   * end: a reduced path that breached first is compared that far only) */
+  double plen_win = 0;
+  for (int i = 1; i < pd.n && i < tc.n; ++i) {
+    double a[3], b[3];
+    bw_traj_point(&tc, i - 1, px, a);
+    bw_traj_point(&tc, i, px, b);
+    plen_win += bw_dist3(a, b);
+  }
   /* the key's own value (as in reduced/summary.json's resolved scenario) */
   char kin[32];
   bw_spec_format_key(&sr, bw_key_find("reduced", "kinematics"), kin, sizeof kin);
@@ -765,6 +827,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   cJSON_AddStringToObject(cp, "name", BW_PATH_POINT_NAME);
   bw_json_num(cp, "body_x_m", px);
   bw_json_num(cp, "cosim_path_length_m", plen);
+  bw_json_num(cp, "cosim_path_length_compared_m", plen_win);
   cJSON_AddStringToObject(cp, "definition",
                           "the point robot.length_m ahead of the shell origin (rear face centre) on the "
                           "robot's axis, in both models; the position errors, the fit and the path plots "
@@ -784,7 +847,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     snprintf(key, sizeof key, "segment_%d_radius_m", i + 1);
     compare_metric(m, key, rc_.seg[i].radius_m, rr.seg[i].radius_m);
   }
-  compare_errors_json(root, &tc, &pd, perr, herr, plen);
+  compare_errors_json(root, &tc, &pd, perr, herr, plen_win);
   if (rr.stopped) cJSON_AddStringToObject(root, "reduced_stop_message", rr.stop_msg);
   if (rc_.stopped) cJSON_AddStringToObject(root, "cosim_stop_message", rc_.stop_msg);
   if (fit3d) {
@@ -792,7 +855,9 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     cJSON_AddStringToObject(f, "method",
                             "nonlinear least squares over every sample of the 3D path, sum |p_reduced(t) - "
                             "p_cosim(t)|^2 at the compared point (GSL multifit_nlinear, trust region, "
-                            "finite-difference Jacobian; the models unbounded)");
+                            "finite-difference Jacobian), bounded: curvature in [0, 1 / robot length] "
+                            "(table scale in [0, 10]), speed between 0 and twice the start (its sign); "
+                            "at_bound: the result lies on a bound");
     cJSON_AddNumberToObject(f, "samples", tc.n);
     /* the fit the reduced run applied: the needle's also for the bicycle (its
      * curvature as phi0 = atan(kappa L); the reduced run propagates the needle) */
@@ -815,6 +880,9 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
       bw_json_num(o, "residual_max_m", g->max_m);
       bw_json_num(o, "residual_max_over_cosim_path_length",
                   plen > 0 ? g->max_m / plen : NAN);
+      bw_json_num(o, "bound_max", g->k_max);
+      bw_json_num(o, "speed_bound_m_s", g->v_max_m_s);
+      cJSON_AddBoolToObject(o, "at_bound", g->at_bound);
       cJSON_AddNumberToObject(o, "iterations", g->iterations);
       cJSON_AddBoolToObject(o, "converged", g->converged);
     }
@@ -833,7 +901,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     snprintf(title, sizeof title, "%s: distance between the two paths at equal times", name);
     bw_series se[2] = {{tc.t, emm, pd.n, "position error (mm)", 9, 0},
                        {tc.t, herr, pd.n, "heading error (deg)", 1, 2}};
-    bw_plot_def d = {title, "t (s)", "position error (mm), heading error (deg)", 0, 0, 0};
+    bw_plot_def d = {title, "t (s)", "position error (mm), heading error (deg)", 0, 0, 0, 0};
     bw_path_join(path, sizeof path, dir, "compare_error.png");
     if (emm) st = bw_plot_lines(path, &d, se, 2, err, sizeof err);
     free(emm);
@@ -949,7 +1017,7 @@ int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o) {
       bw_series sr[3] = {{ly, lz, n + 1, "co-simulation balance (forward)", 1, 0},
                          {ty, tz, n, NULL, 1, 1},
                          {cy, cz, 181, "needle model: kappa (cos psi, sin psi)", 9, 2}};
-      bw_plot_def pd = {title, "toward e2 (1/m)", "toward e3, up (1/m)", 1, 700, 700};
+      bw_plot_def pd = {title, "toward e2 (1/m)", "toward e3, up (1/m)", 1, 700, 700, 0};
       bw_path_join(path, sizeof path, dir, "steer_polar.png");
       st = bw_plot_lines(path, &pd, sr, 3, err, sizeof err);
       free(ly);

@@ -1,8 +1,8 @@
 /* app/scenario/keys.c — the one table of scenario keys.
  *
- * Defaults are the paper's Table II with the mass assignment of DESIGN.md
- * (m1 = 0.164 kg is the shell, as the paper's symbols and text say; Table II's
- * descriptions swap them). Ranges: lo > hi means unbounded. */
+ * Defaults are the paper's Table II with the mass assignment of
+ * docs/reduced-models.md (m1 = 0.164 kg is the shell, as the paper's symbols
+ * and text say; Table II's descriptions swap them). Ranges: lo > hi means unbounded. */
 #include <math.h>
 #include <stddef.h>
 
@@ -202,7 +202,7 @@ static const bw_key keys[] = {
       "the longest plan, in distance slid forward"),
     K(target, replan_m, BW_KEY_REAL, "m", "0.01", POS, NULL,
       "burrow run --target: the closed loop measures the pose and replans every this much slid"),
-    /* the co-simulation (cosim/coupling.c; defaults from the convergence study
+    /* the co-simulation (cosim/cosim.c; defaults from the convergence study
      * in docs/cosim.md) */
     K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.008", POS, NULL,
       "target edge of the robot mesh the medium sees in the 3D run (at most robot.radius_m)"),
@@ -223,6 +223,9 @@ static const bw_key keys[] = {
       "1-D check mode: the robot rides a rail along its axis against the reduced model's drag"),
     K(cosim, snapshot_every, BW_KEY_INT, "", "10", R(0.0, 1e9, 0, 0), NULL,
       "samples between robot-surface snapshots (robot.pvd; 0 = none)"),
+    K(cosim, snapshot_max, BW_KEY_INT, "", "200", R(0.0, 1e9, 0, 0), NULL,
+      "the most robot-surface snapshots a run writes (0 = no limit): a longer run spaces them "
+      "by a multiple of snapshot_every (200 snapshots of the default robot are ~16 MB)"),
     K(cosim, weight, BW_KEY_ENUM, "", "bearing", NONE, "held|bearing|balance",
       "how the weight is carried while sliding under rft: held = heave and pitch held (planar "
       "steering), bearing = the bed carries it statically, balance = it enters the steering "
