@@ -30,6 +30,7 @@ add_test(NAME app_layers COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app_layers.sh ${PRO
 # command-line tests over the burrow binary
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_reliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_reliability.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_safety.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 add_test(NAME scenarios_3d COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios_3d.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_target COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_target.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
@@ -76,7 +77,8 @@ endif()
 bw_add_test(test_compare3d SOURCES test_compare3d.c LIBS burrow_app_scenario)
 
 # fuzzing: the harnesses of tests/fuzz built with clang in their own build
-# directory and run ~20 s each (skipped when clang is not installed)
+# directory and run ~20 s each, the key combinations for a fixed number of
+# executions (skipped when clang is not installed)
 if(BURROW_FUZZ)
   add_subdirectory(fuzz)
 else()
@@ -91,6 +93,12 @@ else()
     set_tests_properties(fuzz_${h} PROPERTIES FIXTURES_REQUIRED fuzz SKIP_RETURN_CODE 77
                          TIMEOUT 300)
   endforeach()
+  # random --set combinations over every key: bounded by executions, not by
+  # time, so the same inputs run on any machine
+  set(BW_FUZZ_KEYS_RUNS 1000 CACHE STRING "executions of the key-combination harness in make test")
+  add_test(NAME fuzz_keys COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh runs keys
+           ${PROJECT_SOURCE_DIR} ${BW_FUZZ_DIR} ${BW_FUZZ_KEYS_RUNS})
+  set_tests_properties(fuzz_keys PROPERTIES FIXTURES_REQUIRED fuzz SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 # the DEM reference: the body, the deck, the readers (a checked-in LIGGGHTS

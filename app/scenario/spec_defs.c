@@ -69,15 +69,16 @@ static void rpy_quat(const double rpy_deg[3], double q[4]) {
   bw_rpy_to_quat(rpy_deg[0] * BW_DEG, rpy_deg[1] * BW_DEG, rpy_deg[2] * BW_DEG, q);
 }
 
+static bw_status spec_robot_mesh_at(const bw_spec *s, const char *sec, bw_mesh *out, char *err,
+                                    size_t errlen);
+
 static bw_status spec_rft_axial(const bw_spec *s, double *fwd, double *back, char *err,
                                 size_t errlen) {
-  bw_spec m = *s;
-  m.robot.mesh_edge_m = s->cosim.mesh_edge_m;
   bw_medium med;
   bw_status st = bw_spec_medium(s, &med, err, errlen);
   if (st != BW_OK) return st;
   bw_mesh mesh;
-  if ((st = bw_spec_robot_mesh(&m, &mesh, err, errlen)) != BW_OK) return st;
+  if ((st = spec_robot_mesh_at(s, "cosim", &mesh, err, errlen)) != BW_OK) return st;
   bw_medium_work w;
   if ((st = bw_medium_work_init(&w, &mesh, err, errlen)) != BW_OK) {
     bw_mesh_free(&mesh);
@@ -257,13 +258,18 @@ bw_status bw_spec_geometry(const bw_spec *s, bw_robot_geometry_def *g, char *err
   return BW_OK;
 }
 
-bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
+/* the robot's surface as the medium sees it, at sec.mesh_edge_m ("robot"
+ * or "cosim"), after its memory is estimated */
+static bw_status spec_robot_mesh_at(const bw_spec *s, const char *sec, bw_mesh *out, char *err,
+                                    size_t errlen) {
   char msg[1200];
   if (s->robot.tip_mesh[0] && !s->robot.mesh[0])
     return bw_spec_key_error(s, "robot", "tip_mesh", err, errlen, "needs robot.mesh for the shell");
   bw_robot_def d = bw_robot_default();
   bw_status st = bw_spec_geometry(s, &d.geometry, err, errlen);
   if (st != BW_OK) return st;
+  if ((st = bw_spec_check_mesh_budget(s, sec, err, errlen)) != BW_OK) return st;
+  if (strcmp(sec, "cosim") == 0) d.geometry.mesh_edge_m = s->cosim.mesh_edge_m;
   d.mesh_path = s->robot.mesh[0] ? s->robot.mesh : NULL;
   d.tip_mesh_path = s->robot.tip_mesh[0] ? s->robot.tip_mesh : NULL;
   d.mesh_scale_m_per_unit = s->robot.mesh_scale;
@@ -271,8 +277,15 @@ bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t e
   st = bw_robot_medium_mesh(&d, out, &bad, msg, sizeof msg);
   if (st != BW_OK && bad)
     return bw_spec_key_error(s, "robot", bad == 1 ? "mesh" : "tip_mesh", err, errlen, "%s", msg), st;
+  /* the parametric surface: its edge length is the key behind a failure */
+  if (st != BW_OK && !d.mesh_path)
+    return bw_spec_key_error(s, sec, "mesh_edge_m", err, errlen, "%s", msg);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "%s", msg);
   return BW_OK;
+}
+
+bw_status bw_spec_robot_mesh(const bw_spec *s, bw_mesh *out, char *err, size_t errlen) {
+  return spec_robot_mesh_at(s, "robot", out, err, errlen);
 }
 
 void bw_spec_container(const bw_spec *s, bw_engine_container_def *c) {
@@ -797,6 +810,7 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
   d->hold_n = s->cosim.hold_n;
   d->hold_nm = s->cosim.hold_nm;
   d->disturbed_res_m = s->cosim.disturbed_res_m;
+  d->disturbed_max_bytes = bw_spec_map_budget_bytes(s);
   d->constraint_length_m = s->robot.constraint_length_m;
   d->weight = (bw_cosim_weight)s->cosim.weight;
   d->axial_resistance = (bw_cosim_axial)s->cosim.axial_resistance;
@@ -820,6 +834,20 @@ static bw_status def_part_error(const bw_spec *s, bw_status st, bw_cosim_def_par
       return bw_spec_key_error(s, "robot", "inner_mass_kg", err, errlen, "%s", msg);
     if (st == BW_EINPUT && (strstr(msg, "body 'shell'") || strstr(msg, "body 'tip'")))
       return bw_spec_key_error(s, "robot", "shell_mass_kg", err, errlen, "%s", msg);
+    /* a collision hull from the surface: the mesh file's, else the fin's (the
+     * assembly says which part) */
+    if ((st == BW_EINPUT || st == BW_EMESH) && strstr(msg, "hull"))
+      return bw_spec_key_error(s, "robot",
+                               strstr(msg, "robot tip:") ? (s->robot.tip_mesh[0] ? "tip_mesh"
+                                                            : s->robot.fin_length_m > 0
+                                                                ? "fin_thickness_m"
+                                                                : "bevel_deg")
+                               : s->robot.mesh[0] ? "mesh"
+                                                  : "radius_m",
+                               err, errlen, "%s", msg);
+    if (st == BW_EMESH)
+      return bw_spec_key_error(s, "robot", s->robot.mesh[0] ? "mesh" : "mesh_edge_m", err,
+                               errlen, "%s", msg);
     return bw_errorf(st, err, errlen, "%s", msg);
   }
 }

@@ -93,8 +93,9 @@ bw_status bw_spec_cosim_model(const bw_spec *s, bw_cosim_model **out, char *err,
  * no snapshot warning */
 bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
 
-/* memory this process may use for a run: 3/4 of physical memory (or of
- * RLIMIT_AS when lower), bytes */
+/* memory this process may use for a run, bytes: BURROW_MEMORY_GB (a
+ * positive number, GB) when set, else 3/4 of physical memory, of RLIMIT_AS
+ * or of the cgroup's memory.max (a batch job's allocation), the lowest */
 double bw_memory_budget_bytes(void);
 /* a 3D run's needs, estimated from its keys before anything is allocated
  * (voxels of the disturbed map, robot facets, samples): BW_EINPUT naming
@@ -104,6 +105,21 @@ double bw_memory_budget_bytes(void);
  * at its start pose (no samples, no snapshots counted or warned about).
  * Called by bw_spec_cosim_create (run 1) and bw_spec_cosim_create_pose (0). */
 bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errlen);
+/* the parametric robot's mesh at sec.mesh_edge_m (sec "robot": force, dem;
+ * "cosim": the surface the medium sees), built and evaluated once: BW_EINPUT
+ * naming the key that makes most of its facets, with the estimate, when it
+ * cannot fit in memory. Called by bw_spec_robot_mesh before it builds. */
+/* the bytes the disturbed-soil map may grow to during a run of s: the
+ * memory budget less the mesh and the samples (bw_cosim_def's
+ * disturbed_max_bytes: past it the run stops with what it has) */
+double bw_spec_map_budget_bytes(const bw_spec *s);
+bw_status bw_spec_check_mesh_budget(const bw_spec *s, const char *sec, char *err,
+                                    size_t errlen);
+
+/* bytes per robot triangle: peak resident memory over triangles, measured
+ * in a Release build on runs dominated by a wide fin (560 in a 3D run with
+ * snapshots, 580 in burrow force), with a margin */
+#define BW_BYTES_PER_FACET 640.0
 
 /* The turn table of the tabulated needle model (reduced.kinematics = table,
  * docs/reduced-models.md): the co-simulation's quasi-static steering balance,
