@@ -852,10 +852,14 @@ static bw_status def_part_error(const bw_spec *s, bw_status st, bw_cosim_def_par
   }
 }
 
-static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, char *err,
-                                   size_t errlen) {
-  if (out) *out = NULL;
-  if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
+/* the scenario translated and built, after its budget (run: of a whole run,
+ * else of its start pose): a one-shot co-simulation (*oc) or a model (*om);
+ * a def part the library refuses is reported against its scenario key */
+static bw_status spec_cosim_build(const bw_spec *s, int run, bw_cosim **oc, bw_cosim_model **om,
+                                  char *err, size_t errlen) {
+  if (oc) *oc = NULL;
+  if (om) *om = NULL;
+  if (!s || (!oc && !om)) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
   bw_status st = bw_spec_check_budget(s, run, err, errlen);
   if (st != BW_OK) return st;
   bw_spec_cosim *x = malloc(sizeof *x);
@@ -865,7 +869,9 @@ static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, ch
     bw_cosim_def_part part = BW_COSIM_DEF_NONE;
     int index = 0;
     char msg[1024] = "";
-    st = bw_cosim_create(&x->def, out, &part, &index, msg, sizeof msg);
+    /* both copy what the def points to: x may go */
+    st = oc ? bw_cosim_create(&x->def, oc, &part, &index, msg, sizeof msg)
+            : bw_cosim_model_create(&x->def, om, &part, &index, msg, sizeof msg);
     if (st != BW_OK) st = def_part_error(s, st, part, index, msg, err, errlen);
   }
   free(x);
@@ -873,31 +879,18 @@ static bw_status spec_cosim_create(const bw_spec *s, int run, bw_cosim **out, ch
 }
 
 bw_status bw_spec_cosim_model(const bw_spec *s, bw_cosim_model **out, char *err, size_t errlen) {
-  if (out) *out = NULL;
-  if (!s || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
-  bw_status st = bw_spec_check_budget(s, 1, err, errlen);
-  if (st != BW_OK) return st;
-  bw_spec_cosim *x = malloc(sizeof *x);
-  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
-  st = bw_spec_cosim_def(s, x, err, errlen);
-  if (st == BW_OK) {
-    bw_cosim_def_part part = BW_COSIM_DEF_NONE;
-    int index = 0;
-    char msg[1024] = "";
-    /* the model copies what the def points to: x may go */
-    st = bw_cosim_model_create(&x->def, out, &part, &index, msg, sizeof msg);
-    if (st != BW_OK) st = def_part_error(s, st, part, index, msg, err, errlen);
-  }
-  free(x);
-  return st;
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  return spec_cosim_build(s, 1, NULL, out, err, errlen);
 }
 
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
-  return spec_cosim_create(s, 1, out, err, errlen);
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  return spec_cosim_build(s, 1, out, NULL, err, errlen);
 }
 
 bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
-  return spec_cosim_create(s, 0, out, err, errlen);
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  return spec_cosim_build(s, 0, out, NULL, err, errlen);
 }
 
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen) {
