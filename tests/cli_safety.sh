@@ -168,6 +168,21 @@ wait $p
 rc=$?
 if [ $rc -eq 130 ] && grep -qE '"status":[[:space:]]*"interrupted"' hup/summary.json; then ok
 else bad "SIGHUP: exit $rc, $(grep status hup/summary.json 2> /dev/null)"; fi
+# a run writing a snapshot every sample: the second SIGTERM lands while it
+# stops (or after it stopped); either way no temporary is left. The lock is
+# there while the run is (robot.pvd is written only at its end)
+"$burrow" run "$sc" --set cosim.snapshot_every=1 --set sim.duration_s=200 \
+  --out twice > twice.out 2> twice.err &
+p=$!
+wait_for twice/.burrow.lock
+sleep 1
+kill -TERM $p
+sleep 0.3
+kill -TERM $p 2> /dev/null
+wait $p
+rc=$?
+if [ $rc -eq 130 ] || [ $rc -eq 143 ]; then ok; else bad "two SIGTERMs: exit $rc: $(tail -2 twice.err)"; fi
+if ls twice/*.tmp.* > /dev/null 2>&1; then bad "two SIGTERMs left temporaries: $(ls twice | grep tmp)"; else ok; fi
 
 # compare interrupted keeps the part of the 3D run that ran, as run does
 "$burrow" compare "$sc" $quick --set sim.duration_s=200 --out cmpi > cmpi.out 2> cmpi.err &
