@@ -138,7 +138,7 @@ if(BURROW_SHARED)
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
-# ---- modules: dependencies point one way (DESIGN.md) ----
+# ---- modules: dependencies point one way (the README's layout table) ----
 #   core  <- reduced, media, engine  <- robot  <- cosim  <- app
 add_subdirectory(core)
 add_subdirectory(reduced)

@@ -74,6 +74,17 @@ static int hull_closed(const unsigned *polys, int npoly_words) {
   return 1;
 }
 
+/* the box of n finite points: lo, hi, and its largest side (returned) */
+static double bounds(const double *pts, int n, double lo[3], double hi[3]) {
+  for (int k = 0; k < 3; ++k) lo[k] = INFINITY, hi[k] = -INFINITY;
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = fmin(lo[k], pts[3 * i + k]);
+      hi[k] = fmax(hi[k], pts[3 * i + k]);
+    }
+  return fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
+}
+
 static bw_status hull_build(const double *pts, int n, bw_hull *h, char *err, size_t errlen);
 
 bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t errlen) {
@@ -84,16 +95,10 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
   /* points closer than 1e-6 of the hull's size are one point: slivers of
    * faces between them are what ODE's convex geom cannot take (it asserts,
    * crashes or loops on them) */
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) {
-      double x = pts[3 * i + k];
-      if (!isfinite(x))
-        return bw_errorf(BW_EINPUT, err, errlen, "convex hull point %d is not finite", i);
-      lo[k] = fmin(lo[k], x);
-      hi[k] = fmax(hi[k], x);
-    }
-  double scale = fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
+  for (int i = 0; i < 3 * n; ++i)
+    if (!isfinite(pts[i]))
+      return bw_errorf(BW_EINPUT, err, errlen, "convex hull point %d is not finite", i / 3);
+  double lo[3], hi[3], scale = bounds(pts, n, lo, hi);
   if (!(scale > 0)) return bw_errorf(BW_EINPUT, err, errlen, "convex hull points coincide");
   const double weld = 1e-6 * scale;
   double *w = malloc(sizeof(double) * 3 * (size_t)n);
@@ -115,22 +120,9 @@ bw_status bw_hull_build(const double *pts, int n, bw_hull *h, char *err, size_t 
   return st;
 }
 
+/* the hull of n >= 4 distinct, finite points (bw_hull_build checked and welded them) */
 static bw_status hull_build(const double *pts, int n, bw_hull *h, char *err, size_t errlen) {
-  memset(h, 0, sizeof *h);
-  if (!pts || n < 4 || n > BW_HULL_MAX_POINTS)
-    return bw_errorf(BW_EINPUT, err, errlen, "convex hull needs 4..%d points, got %d",
-                     BW_HULL_MAX_POINTS, n);
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) {
-      double x = pts[3 * i + k];
-      if (!isfinite(x))
-        return bw_errorf(BW_EINPUT, err, errlen, "convex hull point %d is not finite", i);
-      lo[k] = fmin(lo[k], x);
-      hi[k] = fmax(hi[k], x);
-    }
-  double scale = fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2]));
-  if (!(scale > 0)) return bw_errorf(BW_EINPUT, err, errlen, "convex hull points coincide");
+  double lo[3], hi[3], scale = bounds(pts, n, lo, hi);
   double eps = 1e-9 * scale;
 
   /* centre the points so that plane offsets are well conditioned */

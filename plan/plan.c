@@ -1,6 +1,8 @@
 /* plan/plan.c — A* over duty-cycled arcs of the tabulated needle model (plan.h) */
 #include "plan.h"
 
+#include "spatial.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,14 +30,6 @@ bw_plan_def bw_plan_default(void) {
   d.margin_m = 0.005;
   d.surface = 1;
   return d;
-}
-
-static void mat_mul3(const double *A, const double *B, double *C) {
-  double T[9];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      T[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
-  memcpy(C, T, sizeof T);
 }
 
 static void row_at(const bw_plan_def *d, double psi, bw_needle_twist *r) {
@@ -206,6 +200,30 @@ typedef struct {
   double psi, duty;
 } prim;
 
+/* room for need nodes (doubling); 0 when out of memory (*nodes kept) */
+static int grow_nodes(node **nodes, size_t *ncap, size_t need) {
+  if (need <= *ncap) return 1;
+  node *nw = realloc(*nodes, sizeof *nw * 2 * *ncap);
+  if (!nw) return 0;
+  *nodes = nw;
+  *ncap *= 2;
+  return 1;
+}
+
+/* a goal node after node parent along primitive k for part_m, at cost g,
+ * queued; 0 when out of memory */
+static int push_goal(node *nodes, size_t *nn, heap *hp, const double R0[9], const double p0[3],
+                     double g, int parent, int k, double part_m) {
+  node *gn = &nodes[*nn];
+  memcpy(gn->R, R0, sizeof gn->R);
+  memcpy(gn->p, p0, sizeof gn->p);
+  gn->g = g, gn->parent = parent, gn->prim = k, gn->part_m = part_m;
+  gn->goal = 1, gn->closed = 0;
+  if (!heap_push(hp, g, (int)*nn)) return 0;
+  ++*nn;
+  return 1;
+}
+
 static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vmax, int obstacles,
                         bw_plan_result *out, node **nodes_out, int *goal_out, char *err,
                         size_t errlen) {
@@ -274,7 +292,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
         memcpy(p, p0, sizeof p);
         for (int j = 1; j <= ns; ++j) {
           for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
-          mat_mul3(R, dR, R);
+          bw_mat3_mul(R, dR, R);
           if (bw_plan_clearance(&dd, R, p, NULL) <= 0) break;
           double q[3];
           nose_of(d, R, p, q);
@@ -284,26 +302,12 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
         }
         ++out->primitives;
         if (!(best <= d->tol_m)) continue;
-        if (nn + 2 > ncap) {
-          ncap *= 2;
-          node *nw = realloc(nodes, sizeof *nodes * ncap);
-          if (!nw) {
-            st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
-            goto done;
-          }
-          nodes = nw;
-          cur = &nodes[self];
-        }
-        node *gn = &nodes[nn];
-        memcpy(gn->R, R0, sizeof gn->R);
-        memcpy(gn->p, p0, sizeof gn->p);
-        gn->g = g0 + best_s + sw, gn->parent = self, gn->prim = k, gn->part_m = best_s;
-        gn->goal = 1, gn->closed = 0;
-        if (!heap_push(&hp, gn->g, (int)nn)) {
+        if (!grow_nodes(&nodes, &ncap, nn + 2) ||
+            !push_goal(nodes, &nn, &hp, R0, p0, g0 + best_s + sw, self, k, best_s)) {
           st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
           goto done;
         }
-        ++nn;
+        cur = &nodes[self];
       }
     }
     if (g0 + d->step_m > d->max_length_m + 1e-12) continue;
@@ -320,7 +324,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
       int ok = 1;
       for (int j = 1; j <= sub; ++j) {
         for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
-        mat_mul3(R, dR, R);
+        bw_mat3_mul(R, dR, R);
         if (bw_plan_clearance(&dd, R, p, NULL) <= 0) {
           ok = 0;
           break;
@@ -331,28 +335,16 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
         if (e < best) best = e, best_s = j * h;
       }
       if (!ok) continue;
-      if (nn + 2 > ncap) {
-        ncap *= 2;
-        node *nw = realloc(nodes, sizeof *nodes * ncap);
-        if (!nw) {
-          st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
-          goto done;
-        }
-        nodes = nw;
-        cur = &nodes[self];
+      if (!grow_nodes(&nodes, &ncap, nn + 2)) {
+        st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
+        goto done;
       }
-      if (best <= d->tol_m) {
-        /* a goal: the nose's closest approach along this primitive */
-        node *gn = &nodes[nn];
-        memcpy(gn->R, R0, sizeof gn->R);
-        memcpy(gn->p, p0, sizeof gn->p);
-        gn->g = g0 + best_s + sw, gn->parent = self, gn->prim = k, gn->part_m = best_s;
-        gn->goal = 1, gn->closed = 0;
-        if (!heap_push(&hp, gn->g, (int)nn)) {
-          st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
-          goto done;
-        }
-        ++nn;
+      cur = &nodes[self];
+      /* a goal: the nose's closest approach along this primitive */
+      if (best <= d->tol_m &&
+          !push_goal(nodes, &nn, &hp, R0, p0, g0 + best_s + sw, self, k, best_s)) {
+        st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
+        goto done;
       }
       /* the successor, merged by cell: kept when new or shorter */
       long long key = cell_key(d, R, p);
@@ -528,7 +520,7 @@ bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, si
       double dR[9], dp[3];
       bw_se3_exp(pr[gn->prim].v, pr[gn->prim].w, gn->part_m, dR, dp);
       for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
-      mat_mul3(R, dR, R);
+      bw_mat3_mul(R, dR, R);
     }
     nose_of(d, R, p, out->end_nose_m);
     out->miss_m = dist3(out->end_nose_m, d->target_m);
@@ -564,7 +556,7 @@ void bw_plan_sample(const bw_plan_def *d, const bw_plan_result *r, double ds_m, 
     bw_se3_exp(v, w, h, dR, dp);
     for (int j = 0; j < m && k < cap; ++j) {
       for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
-      mat_mul3(R, dR, R);
+      bw_mat3_mul(R, dR, R);
       s += h;
       memcpy(&pos_m[3 * k], p, sizeof p);
       memcpy(&rot[9 * k], R, sizeof R);
