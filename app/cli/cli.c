@@ -137,8 +137,8 @@ static const bw_cli_command commands[] = {
      "                       docs/reduced-models.md)\n",
      "", "markdown", 1, 0, cmd_help},
     {"run", "run SCENARIO.ini: the 3D co-simulation (or --model reduced)",
-     "usage: burrow run SCENARIO.ini [--model cosim|reduced] [--set section.key=value]...\n"
-     "                  [--out DIR] [--progress] [--profile] [--quiet]\n"
+     "usage: burrow run SCENARIO.ini [--model cosim|reduced|dem] [--set section.key=value]...\n"
+     "                  [--out DIR] [--ranks N] [--progress] [--profile] [--quiet]\n"
      "  Runs the scenario for sim.duration_s and writes to DIR (default\n"
      "  out/<scenario name>/): trajectory.csv, summary.json, path_top.png,\n"
      "  path_side.png, axial.png, inner.png; the 3D run also disturbed.bt (octovis),\n"
@@ -147,6 +147,11 @@ static const bw_cli_command commands[] = {
      "  --model cosim     the robot on ODE in the granular medium (default: sim.model)\n"
      "  --model reduced   the thrust model's mean velocity drives the kinematic model\n"
      "                    (the paper's quasi-static decoupling)\n"
+     "  --model dem       the same robot in a LIGGGHTS bed poured around it (the [dem]\n"
+     "                    keys): the beads' force and moment on shell and tip replace\n"
+     "                    the law's; also DIR/dem/ (the bed's deck, log, post/bed_*.vtk)\n"
+     "                    (docs/dem-cosim.md; scripts/install-deps --dem)\n"
+     "  --ranks N         --model dem: LIGGGHTS on N MPI ranks (mpirun; default 1)\n"
      "  --progress        progress bar even when stderr is not a terminal (it shows\n"
      "                    on a terminal for runs longer than 2 s)\n"
      "  --profile         time per step in medium, engine, after the step, disturbed\n"
@@ -160,7 +165,7 @@ static const bw_cli_command commands[] = {
      "                    it is refused (docs/target.md)\n"
      "  Ctrl-C stops the run and writes what it has (exit code 130); a second\n"
      "  Ctrl-C ends it at once, leaving no half-written file.\n",
-     "target", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
+     "target ranks", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
     {"compare", "compare SCENARIO.ini: 3D co-simulation and reduced model side by side",
      "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0] [--set section.key=value]... [--out DIR]\n"
      "  Runs the co-simulation and the reduced pipeline on the same scenario and\n"

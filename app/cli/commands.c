@@ -24,7 +24,7 @@ static int fail(bw_status st, const char *err) {
 static int preflight(const bw_spec *s, int model) {
   char err[2048];
   bw_status st = BW_OK;
-  if (model == BW_MODEL_COSIM)
+  if (model == BW_MODEL_COSIM || model == BW_MODEL_DEM)
     st = bw_spec_check_budget(s, 1, err, sizeof err);
   else if (s->reduced.kinematics == BW_KIN_TABLE)
     st = bw_spec_check_budget(s, 0, err, sizeof err); /* the turn table's poses */
@@ -439,16 +439,19 @@ static int spec_translates(const bw_spec *s, int cosim) {
 
 /* run the scenario's model (cosim or reduced); traj and sum always set */
 static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts *o, bw_traj *t,
-                           bw_run_summary *sum, char *err, size_t errlen) {
+                           bw_run_summary *sum, cJSON **extra, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
-  int cosim = s->sim.model == BW_MODEL_COSIM;
+  *extra = NULL;
+  int cosim = s->sim.model == BW_MODEL_COSIM || s->sim.model == BW_MODEL_DEM;
   /* keys without effect: printed before the run (once its defs are known to
    * be valid), counted in its summary after */
   int early = spec_translates(s, cosim);
   if (early) bw_spec_warn_unused(s, cosim, NULL, stderr);
-  bw_status st = cosim ? bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t,
-                                              sum, NULL, err, errlen)
-                       : bw_spec_reduced_run(s, &bw_cli_stop, t, sum, err, errlen);
+  bw_status st = s->sim.model == BW_MODEL_DEM
+                     ? bw_cli_dem_cosim_run(s, dir, o, t, sum, extra, err, errlen)
+                 : cosim ? bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t,
+                                                sum, NULL, err, errlen)
+                         : bw_spec_reduced_run(s, &bw_cli_stop, t, sum, err, errlen);
   int ran = st == BW_OK || st == BW_EDIVERGED || st == BW_EINTERRUPTED;
   bw_spec_warn_unused(s, cosim, sum, !early && ran ? stderr : NULL);
   /* a non-finite result is never written as a number (run and compare alike) */
@@ -469,8 +472,10 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_cli_graceful = 1; /* the first Ctrl-C stops the run and keeps what it has */
   bw_traj t, ov;
   bw_run_summary sum, osum;
-  bw_status st = run_model(&s, dir, o, &t, &sum, err, sizeof err);
+  cJSON *extra = NULL;
+  bw_status st = run_model(&s, dir, o, &t, &sum, &extra, err, sizeof err);
   if (st != BW_OK && st != BW_EDIVERGED && st != BW_EINTERRUPTED) {
+    cJSON_Delete(extra);
     bw_traj_free(&t);
     return fail(st, err);
   }
@@ -491,7 +496,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   /* a diverged or interrupted run still writes what it has; from here a
    * signal ends the process at once (temporaries removed, finished files kept) */
   bw_cli_graceful = 0;
-  bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
+  bw_status wst = bw_run_write_extra(dir, &s, &t, &sum, overlay, "dem_bed", extra, werr, sizeof werr);
   bw_run_print_warnings(NULL, &sum);
   bw_run_print_notes(NULL, &t, &sum);
   if (wst != BW_OK) {
@@ -682,7 +687,9 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_run_summary rc_, rr;
   bw_path_join(sub, sizeof sub, dir, "cosim");
   bw_status st = bw_mkdirs(sub, err, sizeof err);
-  if (st == BW_OK) st = run_model(&sc, sub, o, &tc, &rc_, err, sizeof err);
+  cJSON *extra = NULL;
+  if (st == BW_OK) st = run_model(&sc, sub, o, &tc, &rc_, &extra, err, sizeof err);
+  cJSON_Delete(extra);
   if (st != BW_OK && st != BW_EDIVERGED && st != BW_EINTERRUPTED) {
     bw_traj_free(&tc);
     return fail(st, err);
@@ -759,7 +766,9 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   bw_path_join(sub, sizeof sub, dir, "reduced");
   st = bw_mkdirs(sub, err, sizeof err);
-  if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, err, sizeof err);
+  cJSON *rextra = NULL;
+  if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, &rextra, err, sizeof err);
+  cJSON_Delete(rextra);
   if (st == BW_EINTERRUPTED || st == BW_EDIVERGED) {
     /* the reduced run's part is kept too; no comparison of a partial path */
     const bw_status rst = st;

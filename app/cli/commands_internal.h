@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "scenario.h"
+#include "run_files.h"
 
 int bw_cmd_thrust(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o);
@@ -20,5 +21,9 @@ int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o);
 int bw_cmd_plan(const bw_cli_command *cmd, const bw_cli_opts *o);
 /* burrow run --target (the spec loaded) */
 int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s);
+/* burrow run --model dem: the 3D run with the medium from a LIGGGHTS bed
+ * (app/demcouple); *extra receives summary.json's "dem_bed" (or NULL) */
+bw_status bw_cli_dem_cosim_run(const bw_spec *s, const char *dir, const bw_cli_opts *o, bw_traj *t,
+                               bw_run_summary *sum, cJSON **extra, char *err, size_t errlen);
 
 #endif

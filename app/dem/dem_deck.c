@@ -380,50 +380,43 @@ bw_status bw_dem_plan_make(const bw_dem_def *def, const bw_dem_case *c, bw_dem_p
 
 /* ---- the deck ---- */
 
-static bw_status write_stl(const char *path, const bw_dem_case *c, char *err, size_t errlen) {
+bw_status bw_dem_write_stl(const char *path, const char *solid, const bw_mesh *m,
+                           const bw_pose *pose, char *err, size_t errlen) {
   bw_outfile f;
   bw_status st = bw_outfile_open(&f, path, err, errlen);
   if (st != BW_OK) return st;
-  const bw_mesh *m = c->mesh;
-  fputs("solid body\n", f.fp);
+  fprintf(f.fp, "solid %s\n", solid);
   for (int i = 0; i < m->nfacet; ++i) {
     double nb[3] = {m->nx[i], m->ny[i], m->nz[i]}, n[3];
-    rotate(&c->pose, nb, n);
+    rotate(pose, nb, n);
     fprintf(f.fp, "facet normal %.9g %.9g %.9g\n outer loop\n", n[0], n[1], n[2]);
     for (int k = 0; k < 3; ++k) {
       double x[3];
-      to_world(&c->pose, m->vert + 3 * m->tri[3 * i + k], x);
+      to_world(pose, m->vert + 3 * m->tri[3 * i + k], x);
       fprintf(f.fp, "  vertex %.12g %.12g %.12g\n", x[0], x[1], x[2]);
     }
     fputs(" endloop\nendfacet\n", f.fp);
   }
-  fputs("endsolid body\n", f.fp);
+  fprintf(f.fp, "endsolid %s\n", solid);
+  if (ferror(f.fp)) {
+    bw_outfile_abort(&f);
+    return bw_errorf(BW_EIO, err, errlen, "%s: write error", path);
+  }
   return bw_outfile_commit(&f, err, errlen);
 }
 
-bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem_case *c,
-                            const bw_dem_plan *p, char *err, size_t errlen) {
-  char path[1200];
-  bw_path_join(path, sizeof path, dir, "body.stl");
-  bw_status st = write_stl(path, c, err, errlen);
-  if (st != BW_OK) return st;
-  bw_path_join(path, sizeof path, dir, "deck.in");
-  bw_outfile f;
-  if ((st = bw_outfile_open(&f, path, err, errlen)) != BW_OK) return st;
-  FILE *o = f.fp;
-  const bw_dem_plan *P = p;
+/* the bed's part of a deck: box, materials, walls, the bodies' meshes (one
+ * mesh/surface/stress fix per body, moments about ref), the beads, the two
+ * pours around the held bodies and the settled bed's dump */
+static void write_bed_part(FILE *o, const bw_dem_def *def, const bw_dem_plan *P, int nbody,
+                           const char *const name[], const double ref[3], const char *title,
+                           const char *prefix) {
   const double rm = P->rmax_m;
   const double E = def->youngs_pa, nu = def->poisson, e = def->restitution;
   const double *r = def->radius_m, *w = def->mass_fraction;
   double wsum = w[0] + w[1] + w[2];
   const char *model = "model hertz tangential history rolling_friction cdt";
-  fprintf(o,
-          "# burrow dem: a bed of beads poured around a body held at its pose, then the body\n"
-          "# driven at a constant twist; force and moment on it from mesh/surface/stress.\n"
-          "# Written by burrow %s; SI units; z up, free surface at z = %.9g.\n"
-          "# body origin %.9g %.9g %.9g, velocity %.9g %.9g %.9g m/s, omega %.9g %.9g %.9g rad/s\n",
-          BW_VERSION, P->surface_z_m, c->pose.pos_m[0], c->pose.pos_m[1], c->pose.pos_m[2], c->v_m_s[0],
-          c->v_m_s[1], c->v_m_s[2], c->w_rad_s[0], c->w_rad_s[1], c->w_rad_s[2]);
+  fputs(title, o);
   fprintf(o,
           "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
           "communicate single vel yes\nunits si\nprocessors * * 1\n\n"
@@ -451,11 +444,14 @@ bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem
           "fix wy0 all wall/gran %s primitive type 1 yplane %.9g\n"
           "fix wy1 all wall/gran %s primitive type 1 yplane %.9g\n\n",
           model, P->lo_m[2], model, P->lo_m[0], model, P->hi_m[0], model, P->lo_m[1], model, P->hi_m[1]);
-  fprintf(o,
-          "# the body: one closed mesh; stress gives force and moment about its origin\n"
-          "fix body all mesh/surface/stress file body.stl type 2 curvature_tolerant yes reference_point %.9g %.9g %.9g\n\n",
-          c->pose.pos_m[0], c->pose.pos_m[1], c->pose.pos_m[2]);
-  fprintf(o, "# beads: three sizes by mass fraction\n");
+  fprintf(o, "# the body: %s; stress gives force and moment about the reference point\n",
+          nbody == 1 ? "one closed mesh" : "one mesh per part");
+  for (int b = 0; b < nbody; ++b)
+    fprintf(o,
+            "fix %s all mesh/surface/stress file %s%s.stl type 2 curvature_tolerant yes "
+            "reference_point %.9g %.9g %.9g\n",
+            name[b], prefix, name[b], ref[0], ref[1], ref[2]);
+  fprintf(o, "\n# beads: three sizes by mass fraction\n");
   /* the templates' and distribution's generators (fixed primes: the radii are
    * constant); the pours use dem.seed */
   static const int seeds[4] = {15485867, 32452843, 49979687, 67867967};
@@ -477,10 +473,9 @@ bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem
   fprintf(o, "region bodyzone intersect %d", P->nplane);
   for (int j = 0; j < P->nplane; ++j) fprintf(o, "%s bp%d", j % 12 == 11 ? " &\n " : "", j);
   fprintf(o, " units box\n\n");
-  fprintf(o,
-          "compute ke all ke\nthermo_style custom step atoms c_ke f_body[1] f_body[2] f_body[3]\n"
-          "thermo %ld\nthermo_modify lost ignore norm no\n\n",
-          P->thermo_steps);
+  fprintf(o, "compute ke all ke\nthermo_style custom step atoms c_ke");
+  for (int b = 0; b < nbody; ++b) fprintf(o, " f_%s[1] f_%s[2] f_%s[3]", name[b], name[b], name[b]);
+  fprintf(o, "\nthermo %ld\nthermo_modify lost ignore norm no\n\n", P->thermo_steps);
   /* pours */
   double xi0 = P->lo_m[0] + rm, xi1 = P->hi_m[0] - rm, yi0 = P->lo_m[1] + rm, yi1 = P->hi_m[1] - rm;
   fprintf(o,
@@ -490,10 +485,11 @@ bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem
           "fix ins1 all insert/pack seed %d distributiontemplate pdd insert_every once overlapcheck yes "
           "all_in yes mass_in_region %.9g region ins1\n"
           "run 1\nunfix ins1\ndelete_atoms region bodyzone\n"
-          "fix bodywall all wall/gran %s mesh n_meshes 1 meshes body\n"
-          "run %ld\n\n",
+          "fix bodywall all wall/gran %s mesh n_meshes %d meshes",
           P->settle_steps, xi0, xi1, yi0, yi1, P->pour1_bot_m, P->pour1_top_m, def->seed, P->pour1_kg, model,
-          P->settle_steps);
+          nbody);
+  for (int b = 0; b < nbody; ++b) fprintf(o, " %s", name[b]);
+  fprintf(o, "\nrun %ld\n\n", P->settle_steps);
   fprintf(o,
           "# pour 2: around and over the body\n"
           "print \"BURROW_PHASE pour2 %ld\"\n"
@@ -503,8 +499,61 @@ bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem
           "run 1\nunfix ins2\ndelete_atoms region bodyzone\n"
           "run %ld\n\n",
           P->settle_steps, xi0, xi1, yi0, yi1, P->pour2_bot_m, P->pour2_top_m, def->seed, P->pour2_kg, P->settle_steps);
+  fprintf(o, "# the settled bed\nwrite_dump all custom %sbed.dump id radius x y z\n\n", prefix);
+}
+
+bw_status bw_dem_write_bed(const char *dir, const bw_dem_def *def, const bw_dem_plan *p, int nbody,
+                           const char *const name[], const bw_mesh *const mesh[],
+                           const bw_pose pose[], const double ref_m[3], char *err,
+                           size_t errlen) {
+  char path[1200], file[64];
+  bw_status st;
+  for (int b = 0; b < nbody; ++b) {
+    snprintf(file, sizeof file, "%s.stl", name[b]);
+    bw_path_join(path, sizeof path, dir, file);
+    if ((st = bw_dem_write_stl(path, name[b], mesh[b], &pose[b], err, errlen)) != BW_OK) return st;
+  }
+  bw_path_join(path, sizeof path, dir, "bed.in");
+  bw_outfile f;
+  if ((st = bw_outfile_open(&f, path, err, errlen)) != BW_OK) return st;
+  char title[512];
+  snprintf(title, sizeof title,
+           "# burrow: a bed of beads poured around the robot's parts held at their start poses;\n"
+           "# the co-simulation then moves the meshes with the robot's bodies.\n"
+           "# Written by burrow %s; SI units; z up, free surface at z = %.9g.\n",
+           BW_VERSION, p->surface_z_m);
+  char prefix[1100];
+  snprintf(prefix, sizeof prefix, "%s/", dir);
+  write_bed_part(f.fp, def, p, nbody, name, ref_m, title, prefix);
+  if (ferror(f.fp)) {
+    bw_outfile_abort(&f);
+    return bw_errorf(BW_EIO, err, errlen, "%s: write error", path);
+  }
+  return bw_outfile_commit(&f, err, errlen);
+}
+
+bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem_case *c,
+                            const bw_dem_plan *p, char *err, size_t errlen) {
+  char path[1200];
+  bw_path_join(path, sizeof path, dir, "body.stl");
+  bw_status st = bw_dem_write_stl(path, "body", c->mesh, &c->pose, err, errlen);
+  if (st != BW_OK) return st;
+  bw_path_join(path, sizeof path, dir, "deck.in");
+  bw_outfile f;
+  if ((st = bw_outfile_open(&f, path, err, errlen)) != BW_OK) return st;
+  FILE *o = f.fp;
+  const bw_dem_plan *P = p;
+  char title[768];
+  snprintf(title, sizeof title,
+           "# burrow dem: a bed of beads poured around a body held at its pose, then the body\n"
+           "# driven at a constant twist; force and moment on it from mesh/surface/stress.\n"
+           "# Written by burrow %s; SI units; z up, free surface at z = %.9g.\n"
+           "# body origin %.9g %.9g %.9g, velocity %.9g %.9g %.9g m/s, omega %.9g %.9g %.9g rad/s\n",
+           BW_VERSION, P->surface_z_m, c->pose.pos_m[0], c->pose.pos_m[1], c->pose.pos_m[2],
+           c->v_m_s[0], c->v_m_s[1], c->v_m_s[2], c->w_rad_s[0], c->w_rad_s[1], c->w_rad_s[2]);
+  static const char *const body_name[1] = {"body"};
+  write_bed_part(o, def, P, 1, body_name, c->pose.pos_m, title, "");
   fprintf(o,
-          "# the settled bed\nwrite_dump all custom bed.dump id radius x y z\n\n"
           "# the drag: translate, then rotate about the moving origin\n"
           "print \"BURROW_PHASE drag %ld\"\n"
           "reset_timestep 0\n"

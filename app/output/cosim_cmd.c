@@ -177,10 +177,19 @@ static bw_status write_obstacles(const char *dir, bw_engine *e, char *err, size_
 bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, int profile,
                                volatile sig_atomic_t *stop, bw_traj *traj, bw_run_summary *sum,
                                bw_cosim_profile *prof, char *err, size_t errlen) {
+  return bw_cosim_command_run_with(s, NULL, NULL, dir, progress, profile, stop, traj, sum, prof,
+                                   err, errlen);
+}
+
+bw_status bw_cosim_command_run_with(const bw_spec *s, bw_spec_cosim_edit edit, void *user,
+                                    const char *dir, int progress, int profile,
+                                    volatile sig_atomic_t *stop, bw_traj *traj,
+                                    bw_run_summary *sum, bw_cosim_profile *prof, char *err,
+                                    size_t errlen) {
   bw_cosim *c = NULL;
   memset(traj, 0, sizeof *traj);
   memset(sum, 0, sizeof *sum);
-  bw_status st = bw_spec_cosim_create(s, &c, err, errlen);
+  bw_status st = bw_spec_cosim_create_with(s, edit, user, &c, err, errlen);
   if (st != BW_OK) return st;
   if ((st = clean_snapshots(dir, err, errlen)) != BW_OK) {
     bw_cosim_free(c);

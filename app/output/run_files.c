@@ -267,11 +267,22 @@ static bw_status write_plots(const char *dir, const bw_spec *s, const bw_traj *t
 bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
                        const bw_run_summary *sum, const bw_traj *overlay, char *err,
                        size_t errlen) {
+  return bw_run_write_extra(dir, s, t, sum, overlay, NULL, NULL, err, errlen);
+}
+
+bw_status bw_run_write_extra(const char *dir, const bw_spec *s, const bw_traj *t,
+                             const bw_run_summary *sum, const bw_traj *overlay,
+                             const char *extra_key, cJSON *extra, char *err, size_t errlen) {
   char path[1200];
   bw_path_join(path, sizeof path, dir, "trajectory.csv");
   bw_status st = write_trajectory(path, t, err, errlen);
-  if (st != BW_OK) return st;
+  if (st != BW_OK) {
+    cJSON_Delete(extra);
+    return st;
+  }
   cJSON *root = summary_json(s, t, sum);
+  if (extra && root) cJSON_AddItemToObject(root, extra_key, extra);
+  else cJSON_Delete(extra);
   bw_path_join(path, sizeof path, dir, "summary.json");
   st = bw_json_write(root, path, err, errlen);
   cJSON_Delete(root);

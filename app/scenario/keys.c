@@ -22,8 +22,9 @@ static const bw_key keys[] = {
       "scenario name used for the default output folder (default: the file's base name)"),
     K(scenario, description, BW_KEY_STRING, "", "", NONE, NULL, "free text, copied to summaries"),
 
-    K(sim, model, BW_KEY_ENUM, "", "cosim", NONE, "reduced|cosim",
-      "model `burrow run` uses: cosim = the 3D co-simulation; reduced = thrust model + kinematics"),
+    K(sim, model, BW_KEY_ENUM, "", "cosim", NONE, "reduced|cosim|dem",
+      "model `burrow run` uses: cosim = the 3D co-simulation; reduced = thrust model + kinematics; "
+      "dem = the 3D co-simulation in a LIGGGHTS bed (docs/dem-cosim.md)"),
     K(sim, duration_s, BW_KEY_REAL, "s", "60", POS, NULL, "simulated time of a run"),
     K(sim, dt_s, BW_KEY_REAL, "s", "5e-4", POS, NULL,
       "fixed time step of the 3D simulation (convergence study: docs/cosim.md)"),
@@ -258,7 +259,7 @@ static const bw_key keys[] = {
       "expected settled solid fraction: sizes the poured mass so the bed reaches the surface"),
     K(dem, wall_clearance_m, BW_KEY_REAL, "m", "0.03", POS, NULL,
       "least distance of the box walls and floor from the body over its whole travel"),
-    K(dem, travel_m, BW_KEY_REAL, "m", "0.03", POS, NULL, "distance the body is driven"),
+    K(dem, travel_m, BW_KEY_REAL, "m", "0.03", POS, NULL, "distance the body is driven; --model dem: how far the bed reaches ahead of the robot's start"),
     K(dem, steady_from_m, BW_KEY_REAL, "m", "0.02", NONNEG, NULL,
       "the steady window (means and deviations) runs from this travel to the end"),
     K(dem, sample_m, BW_KEY_REAL, "m", "0.0005", POS, NULL,
@@ -267,6 +268,10 @@ static const bw_key keys[] = {
       "VTK snapshots of the per-facet stress over the drag (0 = none)"),
     K(dem, seed, BW_KEY_INT, "", "15485863", R(10001.0, 2147483647.0, 0, 0), NULL,
       "random seed of the pour (LIGGGHTS wants a prime > 10000)"),
+    K(dem, couple_steps, BW_KEY_INT, "", "1", R(1.0, 1000.0, 0, 0), NULL,
+      "--model dem: DEM steps per coupling step (the engine step is couple_steps x dt_s)"),
+    K(dem, max_beads, BW_KEY_REAL, "", "2e5", POS, NULL,
+      "--model dem: a bed needing more beads is refused with its estimate"),
 };
 
 #define OFIELD(field) offsetof(bw_obstacle_spec, field), sizeof(((bw_obstacle_spec *)0)->field)

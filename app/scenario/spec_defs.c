@@ -856,7 +856,7 @@ static bw_status def_part_error(const bw_spec *s, bw_status st, bw_cosim_def_par
  * else of its start pose): a one-shot co-simulation (*oc) or a model (*om);
  * a def part the library refuses is reported against its scenario key */
 static bw_status spec_cosim_build(const bw_spec *s, int run, bw_cosim **oc, bw_cosim_model **om,
-                                  char *err, size_t errlen) {
+                                  bw_spec_cosim_edit edit, void *user, char *err, size_t errlen) {
   if (oc) *oc = NULL;
   if (om) *om = NULL;
   if (!s || (!oc && !om)) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no scenario");
@@ -865,6 +865,7 @@ static bw_status spec_cosim_build(const bw_spec *s, int run, bw_cosim **oc, bw_c
   bw_spec_cosim *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
   st = bw_spec_cosim_def(s, x, err, errlen);
+  if (st == BW_OK && edit) st = edit(&x->def, user, err, errlen);
   if (st == BW_OK) {
     bw_cosim_def_part part = BW_COSIM_DEF_NONE;
     int index = 0;
@@ -880,17 +881,23 @@ static bw_status spec_cosim_build(const bw_spec *s, int run, bw_cosim **oc, bw_c
 
 bw_status bw_spec_cosim_model(const bw_spec *s, bw_cosim_model **out, char *err, size_t errlen) {
   if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
-  return spec_cosim_build(s, 1, NULL, out, err, errlen);
+  return spec_cosim_build(s, 1, NULL, out, NULL, NULL, err, errlen);
 }
 
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
   if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
-  return spec_cosim_build(s, 1, out, NULL, err, errlen);
+  return spec_cosim_build(s, 1, out, NULL, NULL, NULL, err, errlen);
+}
+
+bw_status bw_spec_cosim_create_with(const bw_spec *s, bw_spec_cosim_edit edit, void *user,
+                                    bw_cosim **out, char *err, size_t errlen) {
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  return spec_cosim_build(s, 1, out, NULL, edit, user, err, errlen);
 }
 
 bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err, size_t errlen) {
   if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
-  return spec_cosim_build(s, 0, out, NULL, err, errlen);
+  return spec_cosim_build(s, 0, out, NULL, NULL, NULL, err, errlen);
 }
 
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen) {

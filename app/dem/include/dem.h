@@ -116,6 +116,22 @@ bw_status bw_dem_plan_make(const bw_dem_def *d, const bw_dem_case *c, bw_dem_pla
 bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *d, const bw_dem_case *c,
                             const bw_dem_plan *p, char *err, size_t errlen);
 
+/* a mesh (body frame) at pose as an ASCII STL solid named solid (world frame), atomic */
+bw_status bw_dem_write_stl(const char *path, const char *solid, const bw_mesh *m,
+                           const bw_pose *pose, char *err, size_t errlen);
+
+/* The bed alone, for a co-simulation that moves the bodies itself: DIR/NAME.stl
+ * for each of nbody meshes at its pose, and DIR/bed.in: the box, materials and
+ * walls of bw_dem_write_deck, one fix mesh/surface/stress NAME per body
+ * (moments about ref_m, a point that moves with each mesh), the two pours
+ * around the held bodies (the plan's facet planes delete the beads inserted
+ * inside their hull), settling, and bed.dump; files named by their paths under
+ * dir (LIGGGHTS may run elsewhere). Names are LIGGGHTS ids. */
+bw_status bw_dem_write_bed(const char *dir, const bw_dem_def *d, const bw_dem_plan *p, int nbody,
+                           const char *const name[], const bw_mesh *const mesh[],
+                           const bw_pose pose[], const double ref_m[3], char *err,
+                           size_t errlen);
+
 /* ---- plates: RFT coefficients measured by Li et al.'s method ----
  * A thin rigid plate at attack angle beta (the plate's line against the
  * horizontal, in the vertical plane of the motion) moved at intrusion angle

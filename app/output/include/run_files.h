@@ -2,6 +2,8 @@
 #ifndef BW_RUN_FILES_H
 #define BW_RUN_FILES_H
 
+#include <cjson/cJSON.h>
+
 #include "cosim.h"
 #include "scenario.h"
 
@@ -37,6 +39,11 @@ double bw_run_stopped_at(const bw_traj *t);
 bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
                        const bw_run_summary *sum, const bw_traj *overlay, char *err,
                        size_t errlen);
+/* the same with extra (may be NULL; taken over, freed here) added to
+ * summary.json under extra_key */
+bw_status bw_run_write_extra(const char *dir, const bw_spec *s, const bw_traj *t,
+                             const bw_run_summary *sum, const bw_traj *overlay,
+                             const char *extra_key, cJSON *extra, char *err, size_t errlen);
 
 /* the first warning of each kind the run counted, one line each on stderr,
  * prefixed by label (may be NULL) */

@@ -21,7 +21,8 @@ extern "C" {
 /* robot.stop_side: inequality (alias rear), heaviside (alias front); the values of
  * bw_thrust_stop_side */
 typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
-typedef enum { BW_MODEL_REDUCED = 0, BW_MODEL_COSIM = 1 } bw_model_key;
+/* sim.model: dem = the co-simulation with the medium from a LIGGGHTS bed */
+typedef enum { BW_MODEL_REDUCED = 0, BW_MODEL_COSIM = 1, BW_MODEL_DEM = 2 } bw_model_key;
 typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1, BW_KIN_TABLE = 2, BW_KIN_POSE = 3 } bw_kinematics_key;
 
 #define BW_MAX_OBSTACLES 16
@@ -183,6 +184,8 @@ typedef struct {
     double sample_m;             /* travel per output sample (forces averaged over it), m */
     int snapshots;               /* VTK stress snapshots over the drag */
     int seed;                    /* random seed of the pour (prime > 10000) */
+    int couple_steps;            /* --model dem: DEM steps per coupling (engine) step */
+    double max_beads;            /* --model dem: the largest bed a run may pour */
   } dem;
   /* the co-simulation's own settings (cosim/include/cosim.h, docs/cosim.md) */
   struct {

@@ -85,6 +85,11 @@ bw_status bw_spec_cosim_def(const bw_spec *s, bw_spec_cosim *x, char *err, size_
 /* translate s and create the co-simulation; a def part the library refuses is
  * reported against the scenario key that set it */
 bw_status bw_spec_cosim_create(const bw_spec *s, bw_cosim **out, char *err, size_t errlen);
+/* the same with the translated def changed by edit before create (a medium
+ * provider, its engine step, its container: --model dem) */
+typedef bw_status (*bw_spec_cosim_edit)(bw_cosim_def *def, void *user, char *err, size_t errlen);
+bw_status bw_spec_cosim_create_with(const bw_spec *s, bw_spec_cosim_edit edit, void *user,
+                                    bw_cosim **out, char *err, size_t errlen);
 /* the same as a model for the step API (bw_cosim_model, read-only, any
  * number of bw_cosim_data on it), after the run's memory budget check */
 bw_status bw_spec_cosim_model(const bw_spec *s, bw_cosim_model **out, char *err, size_t errlen);

@@ -1,0 +1,121 @@
+/* app/cli/dem_cosim_cmd.c — `burrow run --model dem`: the co-simulation with
+ * the medium's wrench from a LIGGGHTS bed (app/demcouple) */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "commands_internal.h"
+#include "cosim_cmd.h"
+#include "dem_couple.h"
+#include "dem_internal.h"
+#include "output.h"
+
+typedef struct {
+  const bw_spec *s;
+  bw_dem_couple_def *d;
+} dem_edit_ctx;
+
+/* the translated def in a bed: the provider, the engine step the coupling
+ * needs, and the bed's box as the container */
+static bw_status dem_edit(bw_cosim_def *def, void *user, char *err, size_t errlen) {
+  dem_edit_ctx *x = user;
+  char msg[1024];
+  bw_status st = bw_dem_couple_plan(x->d, &def->robot, def->medium.surface_z_m,
+                                    &def->engine.container, msg, sizeof msg);
+  if (st != BW_OK) return bw_cli_dem_key_error(x->s, st, msg, err, errlen);
+  def->engine.dt_s = x->d->couple_steps * x->d->dem.dt_s;
+  def->provider = bw_dem_couple_provider();
+  def->provider_user = x->d;
+  return BW_OK;
+}
+
+static cJSON *vec3(cJSON *o, const char *name, const double *a) {
+  cJSON *arr = cJSON_AddArrayToObject(o, name);
+  for (int k = 0; k < 3; ++k) cJSON_AddItemToArray(arr, cJSON_CreateNumber(a[k]));
+  return arr;
+}
+
+/* summary.json's "dem_bed": the bed and what it cost */
+static cJSON *bed_json(const bw_dem_couple_def *d, const bw_dem_couple_report *r) {
+  cJSON *o = cJSON_CreateObject();
+  const bw_dem_plan *p = &r->plan;
+  vec3(o, "box_lo_m", p->lo_m);
+  vec3(o, "box_hi_m", p->hi_m);
+  bw_json_num(o, "surface_z_m", p->surface_z_m);
+  bw_json_num(o, "beads_estimated", p->beads_est);
+  cJSON_AddNumberToObject(o, "beads", (double)r->beads);
+  vec3(o, "bead_radius_m", d->dem.radius_m);
+  vec3(o, "mass_fraction", d->dem.mass_fraction);
+  bw_json_num(o, "bead_density_kg_m3", d->dem.bead_density_kg_m3);
+  bw_json_num(o, "youngs_pa", d->dem.youngs_pa);
+  bw_json_num(o, "friction", d->dem.friction);
+  bw_json_num(o, "body_friction", d->dem.body_friction);
+  bw_json_num(o, "dem_dt_s", d->dem.dt_s);
+  cJSON_AddNumberToObject(o, "couple_steps", d->couple_steps);
+  bw_json_num(o, "couple_dt_s", d->couple_steps * d->dem.dt_s);
+  bw_json_num(o, "settle_s", d->dem.settle_s);
+  bw_json_num(o, "wall_clearance_m", d->dem.wall_clearance_m);
+  bw_json_num(o, "travel_allowance_m", d->travel_m);
+  cJSON_AddNumberToObject(o, "seed", d->dem.seed);
+  cJSON *c = cJSON_AddObjectToObject(o, "cost");
+  cJSON_AddNumberToObject(c, "ranks", r->ranks);
+  bw_json_num(c, "estimated_wall_s", r->est_wall_s);
+  bw_json_num(c, "pour_wall_s", r->pour_wall_s);
+  bw_json_num(c, "coupling_wall_s", r->couple_wall_s);
+  cJSON_AddNumberToObject(c, "couplings", (double)r->couplings);
+  bw_json_num(o, "mesh_tracking_error_m", r->anchor_err_m);
+  return o;
+}
+
+bw_status bw_cli_dem_cosim_run(const bw_spec *s, const char *dir, const bw_cli_opts *o, bw_traj *t,
+                               bw_run_summary *sum, cJSON **extra, char *err, size_t errlen) {
+  bw_dem_couple_def *d = malloc(sizeof *d);
+  bw_dem_couple_report *rep = calloc(1, sizeof *rep);
+  if (!d || !rep) {
+    free(d), free(rep);
+    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  }
+  *d = bw_dem_couple_default();
+  bw_cli_dem_def(s, &d->dem);
+  d->travel_m = s->dem.travel_m;
+  d->couple_steps = s->dem.couple_steps;
+  d->snapshots = s->dem.snapshots;
+  d->duration_s = s->sim.duration_s;
+  d->max_beads = s->dem.max_beads;
+  d->progress = o->progress || isatty(STDERR_FILENO);
+  d->report = rep;
+  const char *rv = bw_cli_named(o, "ranks");
+  if (rv) {
+    char *end;
+    long n = strtol(rv, &end, 10);
+    if (*end || n < 1 || n > 4096) {
+      free(d), free(rep);
+      return bw_errorf(BW_EINPUT, err, errlen, "--ranks %s: expected an integer from 1 to 4096", rv);
+    }
+    d->ranks = (int)n;
+  }
+  bw_path_join(d->dir, sizeof d->dir, dir, "dem");
+  if (!bw_dem_couple_available(d, NULL, 0)) {
+    free(d), free(rep);
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "--model dem: burrow-dem-bed is not built: it needs LIGGGHTS' library "
+                     "(scripts/install-deps --dem, then rebuild)");
+  }
+  struct stat sb;
+  if (mkdir(d->dir, 0755) != 0 && !(stat(d->dir, &sb) == 0 && S_ISDIR(sb.st_mode))) {
+    free(d), free(rep);
+    return bw_errorf(BW_EIO, err, errlen, "%s: cannot create the bed's folder", d->dir);
+  }
+  dem_edit_ctx x = {s, d};
+  bw_status st = bw_cosim_command_run_with(s, dem_edit, &x, dir, o->progress, o->profile,
+                                           &bw_cli_stop, t, sum, NULL, err, errlen);
+  sum->model = "dem";
+  if (rep->plan.nplane > 0) *extra = bed_json(d, rep);
+  free(d);
+  free(rep);
+  return st;
+}
