@@ -12,3 +12,6 @@ add_subdirectory(dem)
 add_subdirectory(demcouple)
 add_subdirectory(paper)
 add_subdirectory(cli)
+# the DEM bed process, for the tests
+set(BW_HAVE_DEM_BED ${BW_HAVE_DEM_BED} PARENT_SCOPE)
+set(BW_DEM_BED ${BW_DEM_BED} PARENT_SCOPE)

@@ -417,6 +417,10 @@ static bw_status model_create(const bw_cosim_def *d, bw_cosim_model **out, bw_en
                           m->prov->name ? m->prov->name : "?"));
     goto fail;
   }
+  /* a state-dependent medium on the 1-D rail: the rail holds every motion
+   * but the axial one, the bed's wrench acts, the rail's stick row holds
+   * nothing (its bounds are the reduced model's drag, which the bed replaces) */
+  if (!m->rate_indep && m->check_1d) m->def.robot.check_fwd_n = m->def.robot.check_back_n = 0.0;
   if ((st = bw_engine_init(err, errlen)) != BW_OK) goto fail;
   m->engine_inited = 1;
   if ((st = build_world(d, &e, &r, part, index, err, errlen)) != BW_OK) goto fail;
@@ -1269,7 +1273,7 @@ static void sum_init(bw_cosim_data *c) {
   bw_run_summary *sum = &c->sum;
   memset(sum, 0, sizeof *sum);
   sum->model = "cosim";
-  sum->drag_source = m->check_1d      ? "1-D check mode: reduced model's drag"
+  sum->drag_source = m->check_1d && m->rate_indep ? "1-D check mode: reduced model's drag"
                      : m->rate_indep ? "medium kernel"
                      : m->prov->name ? m->prov->name
                                      : "medium provider";
@@ -1385,7 +1389,7 @@ static bw_status one_step(bw_cosim_data *c, long k, char *err, size_t errlen) {
   if (st != BW_OK) return st;
   double tm = 0.0;
   /* 2.-3. medium wrench and bounds (the 1-D check's rows were set at build) */
-  if (!m->check_1d) {
+  if (!m->check_1d || !m->rate_indep) {
     st = m->rate_indep ? apply_medium(c, &tm, err, errlen) : apply_dynamic(c, &tm, err, errlen);
     if (st != BW_OK) return st;
   }

@@ -161,3 +161,8 @@ if(BURROW_PYTHON)
   list(REMOVE_AT bw_py_env 0)  # not the build tree: the installed package
   set_tests_properties(install_python PROPERTIES FIXTURES_REQUIRED installed ENVIRONMENT "${bw_py_env}")
 endif()
+# the robot in a DEM bed on a tiny bed (skipped without burrow-dem-bed)
+bw_add_test(test_dem_couple SOURCES test_dem_couple.c LIBS burrow_app_demcouple burrow_app_dem)
+if(BW_HAVE_DEM_BED)
+  target_compile_definitions(test_dem_couple PRIVATE "BW_DEM_BED=\"${BW_DEM_BED}\"")
+endif()

@@ -167,7 +167,8 @@ static const bw_cli_command commands[] = {
      "  Ctrl-C ends it at once, leaving no half-written file.\n",
      "target ranks", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
     {"compare", "compare SCENARIO.ini: 3D co-simulation and reduced model side by side",
-     "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0] [--set section.key=value]... [--out DIR]\n"
+     "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0 | --against dem [--ranks N]]\n"
+     "                      [--set section.key=value]... [--out DIR]\n"
      "  Runs the co-simulation and the reduced pipeline on the same scenario and\n"
      "  writes compare.json (per metric: cosim, reduced, relative difference; the 3D\n"
      "  position error and heading error over time: max, final, a time table),\n"
@@ -184,8 +185,14 @@ static const bw_cli_command commands[] = {
      "               the residual before and after)\n"
      "  --fit-phi0   give the reduced model the steering angle fitted to the 3D path\n"
      "               (mean effective phi0 of its segments) instead of steering.phi0_deg;\n"
-     "               compare.json says which was used\n",
-     "", "fit-phi0 fit", 2, BW_OPT_SCENARIO, bw_cmd_compare},
+     "               compare.json says which was used\n"
+     "  --against dem   instead of the reduced model, the same robot in a LIGGGHTS bed\n"
+     "               (run --model dem) as the reference: compare.json with both runs'\n"
+     "               mean axial speed, depth change, turn per metre (yaw, pitch), the\n"
+     "               co-simulation's position and heading error against the DEM run over\n"
+     "               time; DIR (default out/<name>/compare_dem/) holds cosim/ and dem/\n"
+     "               (docs/dem-cosim.md)\n",
+     "against ranks", "fit-phi0 fit", 2, BW_OPT_SCENARIO, bw_cmd_compare},
     {"validate", "validate [--out DIR]: every paper experiment, paper vs burrow (validation.md)",
      "usage: burrow validate [--scenarios DIR] [--set section.key=value]... [--out DIR]\n"
      "  Runs the paper's experiments (scenarios/depth_*.ini: fig. 8 radius vs depth;\n"

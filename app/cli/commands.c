@@ -608,12 +608,17 @@ int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
 
 /* ---- burrow compare ---- */
 
-static void compare_metric(cJSON *root, const char *name, double a, double b) {
+static void compare_metric_as(cJSON *root, const char *name, const char *la, double a,
+                              const char *lb, double b) {
   cJSON *o = cJSON_AddObjectToObject(root, name);
-  bw_json_num(o, "cosim", a);
-  bw_json_num(o, "reduced", b);
+  bw_json_num(o, la, a);
+  bw_json_num(o, lb, b);
   double scale = fmax(fabs(a), fabs(b));
   bw_json_num(o, "relative_difference", scale > 0 ? (a - b) / scale : 0.0);
+}
+
+static void compare_metric(cJSON *root, const char *name, double a, double b) {
+  compare_metric_as(root, name, "cosim", a, "reduced", b);
 }
 
 /* compare_error.csv: both errors at every common sample */
@@ -661,10 +666,145 @@ static void compare_errors_json(cJSON *root, const bw_traj *tc, const bw_path_di
   }
 }
 
+/* the shell axis's heading change per metre of path: yaw and pitch rates
+ * (rad/m, pitch as trajectory.csv's), and the path length of the shell origin */
+static void turn_per_metre(const bw_traj *t, double *k_yaw, double *k_pitch, double *len) {
+  *k_yaw = *k_pitch = NAN;
+  *len = 0;
+  if (t->n < 2) return;
+  for (int i = 1; i < t->n; ++i) *len += bw_dist3(t->pos + 3 * (i - 1), t->pos + 3 * i);
+  double a[3], b[3];
+  bw_traj_point(t, 0, 1.0, a);
+  bw_traj_point(t, t->n - 1, 1.0, b);
+  double e0[3], e1[3];
+  for (int k = 0; k < 3; ++k) e0[k] = a[k] - t->pos[k], e1[k] = b[k] - t->pos[3 * (t->n - 1) + k];
+  double yaw0 = atan2(e0[1], e0[0]), yaw1 = atan2(e1[1], e1[0]);
+  double p0 = -asin(fmax(-1.0, fmin(1.0, e0[2]))), p1 = -asin(fmax(-1.0, fmin(1.0, e1[2])));
+  double dy = remainder(yaw1 - yaw0, 2 * BW_PI);
+  if (*len > 0) *k_yaw = dy / *len, *k_pitch = (p1 - p0) / *len;
+}
+
+/* burrow compare --against dem: the co-simulation of the scenario (its law
+ * and weight mode) beside the same robot in a LIGGGHTS bed */
+static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s) {
+  char err[2048], dir[1024], sub[1100], path[1200];
+  int rc;
+  if ((rc = preflight(s, BW_MODEL_COSIM))) return rc;
+  if ((rc = bw_cli_out_dir_sub(o, s, "compare_dem", NULL, dir, sizeof dir))) return rc;
+  bw_cli_graceful = 1;
+  bw_spec sc = *s, sd = *s;
+  sc.sim.model = BW_MODEL_COSIM;
+  sd.sim.model = BW_MODEL_DEM;
+  bw_traj tc = {0}, td = {0};
+  bw_run_summary rc_, rd;
+  cJSON *extra = NULL;
+  const bw_spec *spec[2] = {&sc, &sd};
+  bw_traj *traj[2] = {&tc, &td};
+  bw_run_summary *sum[2] = {&rc_, &rd};
+  static const char *const label[2] = {"cosim", "dem"};
+  bw_status st = BW_OK;
+  for (int k = 0; k < 2 && st == BW_OK; ++k) {
+    bw_path_join(sub, sizeof sub, dir, label[k]);
+    if ((st = bw_mkdirs(sub, err, sizeof err)) != BW_OK) break;
+    st = run_model(spec[k], sub, o, traj[k], sum[k], &extra, err, sizeof err);
+    if (st == BW_OK || st == BW_EDIVERGED || st == BW_EINTERRUPTED) {
+      /* each run's own files, as burrow run writes them (also a part that ran) */
+      char werr[1024];
+      bw_status wst = bw_run_write_extra(sub, spec[k], traj[k], sum[k], NULL, "dem_bed", extra,
+                                         werr, sizeof werr);
+      extra = NULL;
+      bw_run_print_warnings(label[k], sum[k]);
+      bw_run_print_notes(label[k], traj[k], sum[k]);
+      if (wst != BW_OK && st == BW_OK) st = bw_errorf(wst, err, sizeof err, "%s", werr);
+    }
+    cJSON_Delete(extra);
+    extra = NULL;
+  }
+  bw_cli_graceful = 0;
+  if (st != BW_OK) {
+    bw_traj_free(&tc), bw_traj_free(&td);
+    if (st == BW_EINTERRUPTED || st == BW_EDIVERGED)
+      fprintf(stderr, "burrow compare: %s; what ran is in %s; compare.json needs both runs whole\n",
+              err, dir);
+    return fail(st, err);
+  }
+  /* the DEM run is the reference: errors of the co-simulation against it */
+  const double px = s->robot.length_m;
+  double *ebuf = malloc(sizeof(double) * 2 * (size_t)(td.n > 0 ? td.n : 1));
+  bw_path_diff pd;
+  st = ebuf ? bw_path_compare(&td, &tc, px, ebuf, ebuf + td.n, &pd, err, sizeof err)
+            : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+  if (st != BW_OK) {
+    free(ebuf), bw_traj_free(&tc), bw_traj_free(&td);
+    return fail(st, err);
+  }
+  const double *perr = ebuf, *herr = ebuf + td.n;
+  double ky[2], kp[2], len[2];
+  turn_per_metre(&tc, &ky[0], &kp[0], &len[0]);
+  turn_per_metre(&td, &ky[1], &kp[1], &len[1]);
+  cJSON *root = cJSON_CreateObject();
+  char name[256];
+  bw_spec_name(s, name, sizeof name);
+  cJSON_AddStringToObject(root, "scenario", name);
+  cJSON_AddStringToObject(root, "against", "dem");
+  cJSON_AddStringToObject(root, "cosim_law", s->medium.law == BW_LAW_RFT ? "rft" : "paper");
+  char wm[32];
+  bw_spec_format_key(s, bw_key_find("cosim", "weight"), wm, sizeof wm);
+  cJSON_AddStringToObject(root, "cosim_weight", wm);
+  cJSON_AddStringToObject(root, "reference", "dem: the errors are the co-simulation's against the DEM run");
+  cJSON *m = cJSON_AddObjectToObject(root, "metrics");
+  compare_metric_as(m, "mean_axial_speed_m_s", "cosim", rc_.mean_axial_speed_m_s, "dem", rd.mean_axial_speed_m_s);
+  compare_metric_as(m, "net_displacement_m", "cosim", rc_.net_displacement_m, "dem", rd.net_displacement_m);
+  compare_metric_as(m, "path_length_m", "cosim", len[0], "dem", len[1]);
+  compare_metric_as(m, "depth_change_m", "cosim", rc_.depth_change_m, "dem", rd.depth_change_m);
+  compare_metric_as(m, "turn_yaw_per_m", "cosim", ky[0], "dem", ky[1]);
+  compare_metric_as(m, "turn_pitch_per_m", "cosim", kp[0], "dem", kp[1]);
+  compare_metric_as(m, "final_pitch_deg", "cosim", rc_.final_rpy_deg[1], "dem", rd.final_rpy_deg[1]);
+  compare_metric_as(m, "final_yaw_deg", "cosim", rc_.final_rpy_deg[2], "dem", rd.final_rpy_deg[2]);
+  cJSON_AddStringToObject(root, "turn_definition",
+                          "the shell axis's yaw and pitch change from the first to the last sample over "
+                          "the path length of the shell origin, rad/m (pitch > 0: nose up, as "
+                          "trajectory.csv's pitch_deg)");
+  compare_errors_json(root, &td, &pd, perr, herr, pd.point_length_m);
+  if (rc_.stopped) cJSON_AddStringToObject(root, "cosim_stop_message", rc_.stop_msg);
+  if (rd.stopped) cJSON_AddStringToObject(root, "dem_stop_message", rd.stop_msg);
+  bw_path_join(path, sizeof path, dir, "compare.json");
+  st = bw_json_write(root, path, err, sizeof err);
+  cJSON_Delete(root);
+  bw_path_join(path, sizeof path, dir, "compare_error.csv");
+  if (st == BW_OK) st = write_compare_errors(path, &td, pd.n, perr, herr, err, sizeof err);
+  if (st == BW_OK && s->output.plots) st = bw_run_plot_paths(dir, "compare", s, &td, &tc, 1, err, sizeof err);
+  if (st == BW_OK && !o->quiet) {
+    printf("%s: co-simulation (%s, %s) vs DEM\n", name, s->medium.law == BW_LAW_RFT ? "rft" : "paper", wm);
+    printf("  mean axial speed %.4g vs %.4g mm/s; depth change %.4g vs %.4g mm\n",
+           1e3 * rc_.mean_axial_speed_m_s, 1e3 * rd.mean_axial_speed_m_s, 1e3 * rc_.depth_change_m,
+           1e3 * rd.depth_change_m);
+    printf("  turn per metre: yaw %.4g vs %.4g, pitch %.4g vs %.4g rad/m\n", ky[0], ky[1], kp[0], kp[1]);
+    printf("  position error max %.4g mm, final %.4g mm; heading error max %.4g deg\n", 1e3 * pd.max_m,
+           1e3 * pd.final_m, pd.heading_max_deg);
+    printf("results: %s/{compare.json, compare_error.csv, compare_{top,side,front,3d}.png, cosim/, dem/}\n", dir);
+  }
+  free(ebuf);
+  bw_traj_free(&tc), bw_traj_free(&td);
+  return st == BW_OK ? 0 : fail(st, err);
+}
+
 int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_spec s;
   int rc = bw_cli_load_spec(o, &s);
   if (rc) return rc;
+  const char *against = bw_cli_named(o, "against");
+  if (against) {
+    if (strcmp(against, "dem") != 0) {
+      fprintf(stderr, "burrow compare: --against %s: expected dem (without it: the reduced model)\n", against);
+      return 2;
+    }
+    if (bw_cli_switch(cmd, o, "fit-phi0") || bw_cli_switch(cmd, o, "fit")) {
+      fprintf(stderr, "burrow compare: --against dem compares unfitted: drop --fit/--fit-phi0\n");
+      return 2;
+    }
+    return compare_against_dem(o, &s);
+  }
   int fit = bw_cli_switch(cmd, o, "fit-phi0"), fit3d = bw_cli_switch(cmd, o, "fit");
   if (fit && fit3d) {
     fprintf(stderr, "burrow compare: --fit and --fit-phi0: expected one of them (both give the reduced model's steering)\n");

@@ -75,7 +75,9 @@ BW_API bw_status bw_cosim_axial_parse(const char *name, bw_cosim_axial *out);
  * default provider; another (a DEM bed, a test medium) plugs in through
  * bw_cosim_def.provider without changing the loop. A provider's model part
  * (user) is read-only and shared by all runs; open() makes the per-run
- * instance that its other functions get. */
+ * instance that its other functions get. Under robot.check_1d a state-
+ * dependent provider's wrench acts on the robot on its rail (the rail holds
+ * every motion but the axial one and its stick row holds nothing). */
 enum {
   BW_COSIM_PART_SHELL = 0, /* the fixed shell without the face it shares with the tip */
   BW_COSIM_PART_TIP = 1,   /* the rotating tip (and fin) */
