@@ -167,7 +167,7 @@ static const bw_cli_command commands[] = {
      "  Ctrl-C ends it at once, leaving no half-written file.\n",
      "target ranks", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
     {"compare", "compare SCENARIO.ini: 3D co-simulation and reduced model side by side",
-     "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0 | --against dem [--ranks N]]\n"
+     "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0 | --against dem|DIR [--ranks N]]\n"
      "                      [--set section.key=value]... [--out DIR]\n"
      "  Runs the co-simulation and the reduced pipeline on the same scenario and\n"
      "  writes compare.json (per metric: cosim, reduced, relative difference; the 3D\n"
@@ -191,7 +191,9 @@ static const bw_cli_command commands[] = {
      "               mean axial speed, depth change, turn per metre (yaw, pitch), the\n"
      "               co-simulation's position and heading error against the DEM run over\n"
      "               time; DIR (default out/<name>/compare_dem/) holds cosim/ and dem/\n"
-     "               (docs/dem-cosim.md)\n",
+     "               (docs/dem-cosim.md)\n"
+     "  --against DIR   the same against a DEM run already made in DIR (its\n"
+     "               trajectory.csv and summary.json): only the co-simulation runs\n",
      "against ranks", "fit-phi0 fit", 2, BW_OPT_SCENARIO, bw_cmd_compare},
     {"validate", "validate [--out DIR]: every paper experiment, paper vs burrow (validation.md)",
      "usage: burrow validate [--scenarios DIR] [--set section.key=value]... [--out DIR]\n"

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "commands_internal.h"
 #include "run_files.h"
@@ -686,7 +687,7 @@ static void turn_per_metre(const bw_traj *t, double *k_yaw, double *k_pitch, dou
 
 /* burrow compare --against dem: the co-simulation of the scenario (its law
  * and weight mode) beside the same robot in a LIGGGHTS bed */
-static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s) {
+static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s, const char *dem_dir) {
   char err[2048], dir[1024], sub[1100], path[1200];
   int rc;
   if ((rc = preflight(s, BW_MODEL_COSIM))) return rc;
@@ -703,7 +704,16 @@ static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s) {
   bw_run_summary *sum[2] = {&rc_, &rd};
   static const char *const label[2] = {"cosim", "dem"};
   bw_status st = BW_OK;
-  for (int k = 0; k < 2 && st == BW_OK; ++k) {
+  if (dem_dir) {
+    /* a DEM run already made (it costs minutes to hours): read back */
+    st = bw_run_read(dem_dir, &td, &rd, err, sizeof err);
+    if (st == BW_OK && strcmp(rd.model, "dem") != 0)
+      st = bw_errorf(BW_EINPUT, err, sizeof err,
+                     "--against %s: a %s run, not a DEM run (burrow run --model dem)", dem_dir,
+                     rd.model);
+    if (st != BW_OK) return fail(st == BW_EIO ? BW_EINPUT : st, err);
+  }
+  for (int k = 0; k < (dem_dir ? 1 : 2) && st == BW_OK; ++k) {
     bw_path_join(sub, sizeof sub, dir, label[k]);
     if ((st = bw_mkdirs(sub, err, sizeof err)) != BW_OK) break;
     st = run_model(spec[k], sub, o, traj[k], sum[k], &extra, err, sizeof err);
@@ -752,6 +762,7 @@ static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s) {
   bw_spec_format_key(s, bw_key_find("cosim", "weight"), wm, sizeof wm);
   cJSON_AddStringToObject(root, "cosim_weight", wm);
   cJSON_AddStringToObject(root, "reference", "dem: the errors are the co-simulation's against the DEM run");
+  if (dem_dir) cJSON_AddStringToObject(root, "dem_run", dem_dir);
   cJSON *m = cJSON_AddObjectToObject(root, "metrics");
   compare_metric_as(m, "mean_axial_speed_m_s", "cosim", rc_.mean_axial_speed_m_s, "dem", rd.mean_axial_speed_m_s);
   compare_metric_as(m, "net_displacement_m", "cosim", rc_.net_displacement_m, "dem", rd.net_displacement_m);
@@ -763,7 +774,7 @@ static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s) {
   compare_metric_as(m, "final_yaw_deg", "cosim", rc_.final_rpy_deg[2], "dem", rd.final_rpy_deg[2]);
   cJSON_AddStringToObject(root, "turn_definition",
                           "the shell axis's yaw and pitch change from the first to the last sample over "
-                          "the path length of the shell origin, rad/m (pitch > 0: nose up, as "
+                          "the path length of the shell origin, rad/m (pitch > 0: nose down, as "
                           "trajectory.csv's pitch_deg)");
   compare_errors_json(root, &td, &pd, perr, herr, pd.point_length_m);
   if (rc_.stopped) cJSON_AddStringToObject(root, "cosim_stop_message", rc_.stop_msg);
@@ -773,7 +784,10 @@ static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s) {
   cJSON_Delete(root);
   bw_path_join(path, sizeof path, dir, "compare_error.csv");
   if (st == BW_OK) st = write_compare_errors(path, &td, pd.n, perr, herr, err, sizeof err);
-  if (st == BW_OK && s->output.plots) st = bw_run_plot_paths(dir, "compare", s, &td, &tc, 1, err, sizeof err);
+  char lab[96];
+  snprintf(lab, sizeof lab, "co-simulation (%s, %s)", s->medium.law == BW_LAW_RFT ? "rft" : "paper", wm);
+  if (st == BW_OK && s->output.plots)
+    st = bw_run_plot_paths_as(dir, "compare", s, &td, "DEM bed", &tc, lab, 1, err, sizeof err);
   if (st == BW_OK && !o->quiet) {
     printf("%s: co-simulation (%s, %s) vs DEM\n", name, s->medium.law == BW_LAW_RFT ? "rft" : "paper", wm);
     printf("  mean axial speed %.4g vs %.4g mm/s; depth change %.4g vs %.4g mm\n",
@@ -782,7 +796,8 @@ static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s) {
     printf("  turn per metre: yaw %.4g vs %.4g, pitch %.4g vs %.4g rad/m\n", ky[0], ky[1], kp[0], kp[1]);
     printf("  position error max %.4g mm, final %.4g mm; heading error max %.4g deg\n", 1e3 * pd.max_m,
            1e3 * pd.final_m, pd.heading_max_deg);
-    printf("results: %s/{compare.json, compare_error.csv, compare_{top,side,front,3d}.png, cosim/, dem/}\n", dir);
+    printf("results: %s/{compare.json, compare_error.csv, compare_{top,side,front,3d}.png, cosim/%s}\n",
+           dir, dem_dir ? "" : ", dem/");
   }
   free(ebuf);
   bw_traj_free(&tc), bw_traj_free(&td);
@@ -795,15 +810,20 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (rc) return rc;
   const char *against = bw_cli_named(o, "against");
   if (against) {
-    if (strcmp(against, "dem") != 0) {
-      fprintf(stderr, "burrow compare: --against %s: expected dem (without it: the reduced model)\n", against);
+    struct stat sb;
+    int is_dir = stat(against, &sb) == 0 && S_ISDIR(sb.st_mode);
+    if (strcmp(against, "dem") != 0 && !is_dir) {
+      fprintf(stderr,
+              "burrow compare: --against %s: expected dem or the folder of a DEM run (without it: "
+              "the reduced model)\n",
+              against);
       return 2;
     }
     if (bw_cli_switch(cmd, o, "fit-phi0") || bw_cli_switch(cmd, o, "fit")) {
       fprintf(stderr, "burrow compare: --against dem compares unfitted: drop --fit/--fit-phi0\n");
       return 2;
     }
-    return compare_against_dem(o, &s);
+    return compare_against_dem(o, &s, strcmp(against, "dem") == 0 ? NULL : against);
   }
   int fit = bw_cli_switch(cmd, o, "fit-phi0"), fit3d = bw_cli_switch(cmd, o, "fit");
   if (fit && fit3d) {

@@ -68,6 +68,7 @@ static cJSON *bed_json(const bw_dem_couple_def *d, const bw_dem_couple_report *r
   bw_json_num(c, "coupling_wall_s", r->couple_wall_s);
   cJSON_AddNumberToObject(c, "couplings", (double)r->couplings);
   bw_json_num(o, "mesh_tracking_error_m", r->anchor_err_m);
+  bw_json_num(o, "mesh_lag_max_m", r->lag_m);
   return o;
 }
 

@@ -64,6 +64,43 @@ static void mark_glued(const bw_mesh *in, char *glued) {
   }
 }
 
+/* the Delaunay triangulation of a convex polygon of c points (2D, counter-
+ * clockwise; points on a straight run of its boundary allowed): from each
+ * base edge (a, b) the apex k of the chain between them that sees it under
+ * the largest angle (no other point inside the triangle's circumcircle), then
+ * the two smaller polygons. Writes ring's ids of c - 2 triangles (fewer for
+ * straight runs) counter-clockwise, returns their count. */
+static int fan_delaunay(const double *q, const int *ring, int c, int *tri) {
+  int stack[2 * BW_DEM_MAX_PLANES + 64][2], sp = 0, k = 0;
+  if (c < 3) return 0;
+  stack[sp][0] = 0, stack[sp][1] = 1, ++sp; /* base edge 0 -> 1, chain 1 .. c-1, 0 */
+  while (sp > 0) {
+    --sp;
+    const int a = stack[sp][0], b = stack[sp][1];
+    /* the chain from b forward to a (indices mod c) */
+    int best = -1;
+    double best_cos = 2.0;
+    for (int j = (b + 1) % c; j != a; j = (j + 1) % c) {
+      const double ax = q[2 * a] - q[2 * j], ay = q[2 * a + 1] - q[2 * j + 1];
+      const double bx = q[2 * b] - q[2 * j], by = q[2 * b + 1] - q[2 * j + 1];
+      const double cr = ax * by - ay * bx; /* > 0: a, b, j counter-clockwise */
+      const double la = sqrt(ax * ax + ay * ay), lb = sqrt(bx * bx + by * by);
+      if (!(cr > 1e-12 * la * lb)) continue; /* on the base's line */
+      const double cs = (ax * bx + ay * by) / (la * lb);
+      if (cs < best_cos) best_cos = cs, best = j;
+    }
+    if (best < 0) continue;
+    tri[3 * k] = ring[a], tri[3 * k + 1] = ring[b], tri[3 * k + 2] = ring[best];
+    ++k;
+    /* the two smaller polygons b .. best and best .. a, each with its chord
+     * as the base edge, directed so that its chain lies to its left */
+    const int room = (int)(sizeof stack / sizeof stack[0]);
+    if ((b + 1) % c != best && sp < room) stack[sp][0] = best, stack[sp][1] = b, ++sp;
+    if ((best + 1) % c != a && sp < room) stack[sp][0] = a, stack[sp][1] = best, ++sp;
+  }
+  return k;
+}
+
 bw_status bw_dem_body_mesh(const bw_mesh *in, double tol_m, bw_mesh *out, char *err, size_t errlen) {
   memset(out, 0, sizeof *out);
   const int nv = in->nvert, nt = in->nfacet;
@@ -75,56 +112,93 @@ bw_status bw_dem_body_mesh(const bw_mesh *in, double tol_m, bw_mesh *out, char *
   }
   memcpy(pts, in->vert, sizeof(double) * 3 * (size_t)nv);
   mark_glued(in, glued);
-  /* the convex hull of the vertices (qhull, triangulated) */
+  /* the convex hull of the vertices (qhull, coplanar facets merged). Each
+   * hull facet is triangulated on its own: qhull's triangulation (Qt) fans a
+   * flat cap from one of its rim points, into slivers of a few hundredths of
+   * a degree that LIGGGHTS' mesh check refuses */
   qhT qh_qh, *qh = &qh_qh;
   QHULL_LIB_CHECK
   qh_zero(qh, NULL);
-  char opts[] = "qhull Qt";
+  char opts[] = "qhull";
   int qrc = qh_new_qhull(qh, 3, nv, pts, False, opts, NULL, NULL);
   bw_status st = BW_OK;
-  int nf = 0, *tri = NULL, *map = NULL;
+  int nf = 0, nfv = 0, *tri = NULL, *map = NULL;
   double *vert = NULL;
   if (qrc != 0) {
     st = bw_errorf(BW_EMESH, err, errlen, "burrow dem: the body's convex hull failed (qhull error %d)", qrc);
   } else {
     facetT *facet;
-    FORALLfacets ++nf;
-    tri = malloc(sizeof(int) * 3 * (size_t)nf);
+    vertexT *vertex, **vertexp;
+    FORALLfacets {
+      ++nf;
+      FOREACHvertex_(facet->vertices)++ nfv;
+    }
+    tri = malloc(sizeof(int) * 3 * (size_t)nfv);
     map = malloc(sizeof(int) * (size_t)nv);
     vert = malloc(sizeof(double) * 3 * (size_t)nv);
-    if (!tri || !map || !vert) st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the DEM body mesh");
+    int *ring = malloc(sizeof(int) * (size_t)(nfv > 0 ? nfv : 1));
+    double *ang = malloc(sizeof(double) * (size_t)(nfv > 0 ? nfv : 1));
+    if (!tri || !map || !vert || !ring || !ang)
+      st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the DEM body mesh");
     for (int i = 0; st == BW_OK && i < nv; ++i) map[i] = -1;
     int nu = 0, k = 0;
     FORALLfacets {
       if (st != BW_OK) break;
-      vertexT *vertex, **vertexp;
-      int id[3], c = 0;
+      const double *n = facet->normal;
+      int c = 0;
+      double cen[3] = {0, 0, 0};
       FOREACHvertex_(facet->vertices) {
-        if (c < 3) id[c] = qh_pointid(qh, vertex->point);
-        ++c;
+        int id = qh_pointid(qh, vertex->point);
+        if (map[id] < 0) {
+          memcpy(vert + 3 * nu, in->vert + 3 * id, sizeof(double) * 3);
+          map[id] = nu++;
+        }
+        ring[c++] = map[id];
+        for (int j = 0; j < 3; ++j) cen[j] += in->vert[3 * id + j];
       }
-      if (c != 3) {
-        st = bw_errorf(BW_EMESH, err, errlen, "burrow dem: the convex hull has a non-triangular facet");
+      if (c < 3) {
+        st = bw_errorf(BW_EMESH, err, errlen, "burrow dem: the convex hull has a degenerate facet");
         break;
       }
-      for (int j = 0; j < 3; ++j) {
-        if (map[id[j]] < 0) {
-          memcpy(vert + 3 * nu, in->vert + 3 * id[j], sizeof(double) * 3);
-          map[id[j]] = nu++;
+      for (int j = 0; j < 3; ++j) cen[j] /= c;
+      /* the facet's points in order around its centroid, counter-clockwise
+       * seen from outside (along the outward normal) */
+      double u[3] = {1, 0, 0};
+      if (fabs(n[0]) > 0.9) u[0] = 0, u[1] = 1;
+      double un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+      for (int j = 0; j < 3; ++j) u[j] -= un * n[j];
+      double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      for (int j = 0; j < 3; ++j) u[j] /= ul;
+      double w[3] = {n[1] * u[2] - n[2] * u[1], n[2] * u[0] - n[0] * u[2], n[0] * u[1] - n[1] * u[0]};
+      for (int i = 0; i < c; ++i) {
+        const double *x = vert + 3 * ring[i];
+        double d[3] = {x[0] - cen[0], x[1] - cen[1], x[2] - cen[2]};
+        ang[i] = atan2(d[0] * w[0] + d[1] * w[1] + d[2] * w[2], d[0] * u[0] + d[1] * u[1] + d[2] * u[2]);
+      }
+      for (int i = 1; i < c; ++i) /* insertion sort: facets are small */
+        for (int j = i; j > 0 && ang[j - 1] > ang[j]; --j) {
+          double ta = ang[j];
+          ang[j] = ang[j - 1], ang[j - 1] = ta;
+          int tr = ring[j];
+          ring[j] = ring[j - 1], ring[j - 1] = tr;
         }
-        id[j] = map[id[j]];
+      /* the facet's Delaunay triangulation (its points in its plane), so the
+       * long strips of a cylinder's side keep their points as vertices */
+      double *q2 = malloc(sizeof(double) * 2 * (size_t)c);
+      if (!q2) {
+        st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the DEM body mesh");
+        break;
       }
-      /* counter-clockwise seen from outside: along qhull's outward normal */
-      const double *a = vert + 3 * id[0], *b = vert + 3 * id[1], *cc = vert + 3 * id[2];
-      double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {cc[0] - a[0], cc[1] - a[1], cc[2] - a[2]};
-      double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-      if (n[0] * facet->normal[0] + n[1] * facet->normal[1] + n[2] * facet->normal[2] < 0) {
-        int t = id[1];
-        id[1] = id[2];
-        id[2] = t;
+      for (int i = 0; i < c; ++i) {
+        const double *x = vert + 3 * ring[i];
+        double d[3] = {x[0] - cen[0], x[1] - cen[1], x[2] - cen[2]};
+        q2[2 * i] = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+        q2[2 * i + 1] = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
       }
-      memcpy(tri + 3 * k++, id, sizeof id);
+      k += fan_delaunay(q2, ring, c, tri + 3 * k);
+      free(q2);
     }
+    free(ring), free(ang);
     if (st == BW_OK) {
       char msg[512];
       st = bw_mesh_from_triangles(vert, nu, tri, k, out, msg, sizeof msg);

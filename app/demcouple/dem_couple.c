@@ -545,7 +545,14 @@ static bw_status dem_advance(void *inst, double t_s, double dt_s, const bw_pose 
   bw_status st;
   if (!r->started && (st = start(r, pose, ref_m, err, errlen)) != BW_OK) return st;
   double v[2][3], w[2][3];
-  for (int p = 0; p < 2; ++p) command_twist(r, p, &pose[p], &tw[p], ref_m, dt_s, v[p], w[p]);
+  for (int p = 0; p < 2; ++p) {
+    /* how far the body is from its mesh before this step re-anchors it (the
+     * last step's prediction error: it does not add up) */
+    double lag = 0;
+    for (int k = 0; k < 3; ++k) lag += (pose[p].pos_m[k] - r->c[p][k]) * (pose[p].pos_m[k] - r->c[p][k]);
+    if (d->report && sqrt(lag) > d->report->lag_m) d->report->lag_m = sqrt(lag);
+    command_twist(r, p, &pose[p], &tw[p], ref_m, dt_s, v[p], w[p]);
+  }
   /* order: sv, sw, tv, tw */
   char req[1024];
   int n = snprintf(req, sizeof req, "S %d %d", d->couple_steps, d->couple_steps > 1);

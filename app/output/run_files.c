@@ -163,6 +163,13 @@ void bw_spec_path_points(const bw_spec *s, const bw_traj *t, double *x, double *
 
 bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
                            const bw_traj *ov, int all_views, char *err, size_t errlen) {
+  return bw_run_plot_paths_as(dir, stem, s, t, ov ? "3D co-simulation" : "path", ov, "reduced model",
+                              all_views, err, errlen);
+}
+
+bw_status bw_run_plot_paths_as(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
+                               const char *label, const bw_traj *ov, const char *ov_label,
+                               int all_views, char *err, size_t errlen) {
   char path[1200], file[256];
   int n = t->n, m = ov ? ov->n : 0;
   double *buf = malloc(sizeof(double) * (size_t)(3 * n + 3 * m + 8));
@@ -184,8 +191,8 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
                {"front", "seen from the front (y-z, ", "y (m)", "z (m)", y, z, oy, oz, 1, 1}};
   bw_status st = BW_OK;
   for (int k = 0; k < (all_views ? 3 : 2) && st == BW_OK; ++k) {
-    bw_series sr[2] = {{view[k].h, view[k].v, n, ov ? "3D co-simulation" : "path", 9, 0},
-                       {view[k].oh, view[k].ov, m, "reduced model", 1, 2}};
+    bw_series sr[2] = {{view[k].h, view[k].v, n, label, 9, 0},
+                       {view[k].oh, view[k].ov, m, ov_label, 1, 2}};
     if (!view[k].surface)
       snprintf(title, sizeof title, "%s: path %s", name, view[k].what);
     else
@@ -199,8 +206,8 @@ bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s,
     st = bw_plot_lines(path, &d, sr, ov ? 2 : 1, err, errlen);
   }
   if (st == BW_OK && all_views) {
-    bw_series3 s3[2] = {{x, y, z, n, ov ? "3D co-simulation" : "path", 9, 0},
-                        {ox, oy, oz, m, "reduced model", 1, 2}};
+    bw_series3 s3[2] = {{x, y, z, n, label, 9, 0},
+                        {ox, oy, oz, m, ov_label, 1, 2}};
     snprintf(title, sizeof title, "%s: both paths in 3D (equal scales)", name);
     bw_plot_def d3 = {title, "x (m)", "y (m)", 0, 900, 750, 0};
     snprintf(file, sizeof file, "%s_3d.png", stem);
@@ -318,4 +325,114 @@ void bw_run_print_notes(const char *label, const bw_traj *t, const bw_run_summar
             "burrow: note: %s%sthe robot stalled: net displacement %.3g mm in %.4g s (below %.2g "
             "mm/s on average)\n",
             l, sep, 1e3 * sum->net_displacement_m, tr, 1e3 * BW_STALL_SPEED_M_S);
+}
+
+/* ---- reading a run back ---- */
+
+static char *read_all(const char *path, char *err, size_t errlen) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    bw_errorf(BW_EIO, err, errlen, "%s: cannot open", path);
+    return NULL;
+  }
+  size_t cap = 1 << 16, n = 0;
+  char *buf = malloc(cap);
+  while (buf) {
+    size_t got = fread(buf + n, 1, cap - n - 1, f);
+    n += got;
+    if (n + 1 < cap) break;
+    char *nb = cap < ((size_t)1 << 31) ? realloc(buf, cap * 2) : NULL;
+    if (!nb) {
+      free(buf);
+      buf = NULL;
+      break;
+    }
+    buf = nb, cap *= 2;
+  }
+  fclose(f);
+  if (!buf) bw_errorf(BW_ENOMEM, err, errlen, "%s: out of memory", path);
+  else buf[n] = '\0';
+  return buf;
+}
+
+bw_status bw_run_read(const char *dir, bw_traj *t, bw_run_summary *sum, char *err, size_t errlen) {
+  static const char header[] = "t_s,x_m,y_m,z_m,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg,s_rel_m,"
+                               "v_axial_m_s,state,f_solenoid_n,psi_deg";
+  memset(t, 0, sizeof *t);
+  memset(sum, 0, sizeof *sum);
+  char path[1200];
+  bw_path_join(path, sizeof path, dir, "trajectory.csv");
+  char *text = read_all(path, err, errlen);
+  if (!text) return BW_EIO;
+  int lines = 0;
+  for (const char *c = text; *c; ++c) lines += *c == '\n';
+  bw_status st = bw_traj_alloc(t, lines > 0 ? lines : 1, err, errlen);
+  char *save = NULL, *line = st == BW_OK ? strtok_r(text, "\n", &save) : NULL;
+  if (st == BW_OK && (!line || strncmp(line, header, sizeof header - 1) != 0))
+    st = bw_errorf(BW_EINPUT, err, errlen, "%s:1: not a trajectory.csv header", path);
+  int ln = 1;
+  while (st == BW_OK && (line = strtok_r(NULL, "\n", &save)) != NULL) {
+    ++ln;
+    double v[16];
+    char *p = line, *e;
+    for (int k = 0; k < 16 && st == BW_OK; ++k) {
+      v[k] = strtod(p, &e);
+      if (e == p || (k < 15 && *e != ',')) {
+        st = bw_errorf(BW_EINPUT, err, errlen, "%s:%d: column %d: expected a number", path, ln, k + 1);
+        break;
+      }
+      p = e + (k < 15);
+    }
+    if (st != BW_OK) break;
+    int i = t->n++;
+    t->t[i] = v[0];
+    for (int k = 0; k < 3; ++k) t->pos[3 * i + k] = v[1 + k], t->rpy[3 * i + k] = v[8 + k] * BW_DEG;
+    for (int k = 0; k < 4; ++k) t->quat[4 * i + k] = v[4 + k];
+    t->s_rel[i] = v[11], t->v_axial[i] = v[12], t->state[i] = (int)v[13];
+    t->f_solenoid[i] = v[14], t->psi[i] = v[15] * BW_DEG;
+  }
+  free(text);
+  if (st != BW_OK) {
+    bw_traj_free(t);
+    return st;
+  }
+  bw_path_join(path, sizeof path, dir, "summary.json");
+  if (!(text = read_all(path, err, errlen))) {
+    bw_traj_free(t);
+    return BW_EIO;
+  }
+  cJSON *j = cJSON_Parse(text);
+  free(text);
+  const cJSON *m = j ? cJSON_GetObjectItemCaseSensitive(j, "model") : NULL;
+  if (!cJSON_IsString(m)) {
+    cJSON_Delete(j);
+    bw_traj_free(t);
+    return bw_errorf(BW_EINPUT, err, errlen, "%s: not a run's summary (no \"model\")", path);
+  }
+  sum->model = strcmp(m->valuestring, "dem") == 0       ? "dem"
+               : strcmp(m->valuestring, "reduced") == 0 ? "reduced"
+                                                        : "cosim";
+  const struct {
+    const char *key;
+    double *to;
+  } nums[] = {{"mean_axial_speed_m_s", &sum->mean_axial_speed_m_s},
+              {"net_displacement_m", &sum->net_displacement_m},
+              {"path_length_m", &sum->path_length_m},
+              {"depth_change_m", &sum->depth_change_m}};
+  for (size_t k = 0; k < sizeof nums / sizeof nums[0]; ++k) {
+    const cJSON *x = cJSON_GetObjectItemCaseSensitive(j, nums[k].key);
+    *nums[k].to = cJSON_IsNumber(x) ? x->valuedouble : NAN;
+  }
+  const cJSON *fr = cJSON_GetObjectItemCaseSensitive(j, "final_rpy_deg");
+  for (int k = 0; k < 3; ++k) {
+    const cJSON *x = cJSON_GetArrayItem(fr, k);
+    sum->final_rpy_deg[k] = cJSON_IsNumber(x) ? x->valuedouble : NAN;
+  }
+  const cJSON *sm = cJSON_GetObjectItemCaseSensitive(j, "stop_message");
+  if (cJSON_IsString(sm)) {
+    sum->stopped = 1;
+    snprintf(sum->stop_msg, sizeof sum->stop_msg, "%s", sm->valuestring);
+  }
+  cJSON_Delete(j);
+  return BW_OK;
 }

@@ -37,6 +37,9 @@ typedef struct {
   double anchor_err_m;      /* largest distance, over the run, between a mesh's reference
                                point in LIGGGHTS and the same point of its body before the
                                step re-anchored it, m */
+  double lag_m;             /* largest distance between a body's origin and its mesh's
+                               before a step re-anchored the mesh (the last step's
+                               prediction error), m */
   double est_wall_s;        /* the estimate the run was admitted with, s */
   int ranks;                /* MPI ranks LIGGGHTS ran on */
 } bw_dem_couple_report;

@@ -22,6 +22,10 @@ void bw_spec_path_points(const bw_spec *s, const bw_traj *t, double *x, double *
  * perspective (DIR/<stem>_3d.png) */
 bw_status bw_run_plot_paths(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
                            const bw_traj *overlay, int all_views, char *err, size_t errlen);
+/* the same with the legend's labels of t and of overlay */
+bw_status bw_run_plot_paths_as(const char *dir, const char *stem, const bw_spec *s, const bw_traj *t,
+                               const char *label, const bw_traj *overlay, const char *overlay_label,
+                               int all_views, char *err, size_t errlen);
 
 /* NaN or infinite results are never written as numbers: the trajectory is
  * cut before its first non-finite sample, sum (may be NULL) marked diverged,
@@ -44,6 +48,13 @@ bw_status bw_run_write(const char *dir, const bw_spec *s, const bw_traj *t,
 bw_status bw_run_write_extra(const char *dir, const bw_spec *s, const bw_traj *t,
                              const bw_run_summary *sum, const bw_traj *overlay,
                              const char *extra_key, cJSON *extra, char *err, size_t errlen);
+
+/* A run written by bw_run_write read back from dir: trajectory.csv into t
+ * (free with bw_traj_free) and from summary.json the model ("cosim", "dem",
+ * "reduced": static strings), the mean axial speed, net displacement, path
+ * length, depth change, final roll/pitch/yaw and the stop message. BW_EIO
+ * when a file is missing, BW_EINPUT naming file and line of a bad one. */
+bw_status bw_run_read(const char *dir, bw_traj *t, bw_run_summary *sum, char *err, size_t errlen);
 
 /* the first warning of each kind the run counted, one line each on stderr,
  * prefixed by label (may be NULL) */
