@@ -21,13 +21,15 @@ bench: deps
 	cmake --build build-bench -j $(JOBS)
 	./benchmarks/run build-bench
 
-# the DEM reference set (tens of minutes; not part of test): LIGGGHTS, every
-# case of docs/dem.md, the calibration, fig. 8 with the calibrated medium
+# the DEM reference set (hours; not part of test): LIGGGHTS, every case of
+# docs/dem.md, the calibration, fig. 8 with the calibrated medium, then the
+# robot in a DEM bed (docs/dem-cosim.md, docs/dem-cosim-results.md)
 dem:
 	./scripts/install-deps --dem
 	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 	cmake --build build -j $(JOBS)
 	./scripts/dem-reference build out/dem
+	./scripts/dem-cosim-reference build out/dem-cosim
 
 docs: demo
 	./build/cosim/burrow help keys --markdown > docs/scenario.md
