@@ -135,7 +135,10 @@ int main(int argc, char **argv) {
       bw_run_summary sum;
       char e2[512];
       double t0 = bw_bench_now();
-      bw_status st = bw_cosim_command_run(&s, dir, 0, 0, NULL, &t, &sum, &p, e2, sizeof e2);
+      bw_cosim *c = NULL;
+      bw_status st = bw_spec_cosim_create(&s, &c, e2, sizeof e2);
+      if (st == BW_OK) st = bw_cosim_command_run(&s, c, dir, 0, 0, NULL, &t, &sum, &p, e2, sizeof e2);
+      else memset(&t, 0, sizeof t);
       double w = bw_bench_now() - t0;
       nsnap = s.cosim.snapshot_every > 0 ? (t.n + s.cosim.snapshot_every - 1) / s.cosim.snapshot_every : 0;
       bw_traj_free(&t);

@@ -121,6 +121,27 @@ mem "sim.duration_s = 1[.0-9]*e\+300: .*samples" run "$sc" --set sim.duration_s=
 # input refused for its memory creates no output folder
 if [ -e m2 ] || [ -e m3 ] || [ -e m5 ]; then bad "a refused run created its folder: $(ls -d m2 m3 m5 2> /dev/null)"; else ok; fi
 
+# input the model refuses only when it is built (a mesh that is not closed,
+# a mass the engine cannot take) leaves no folder and no lock either, in
+# every command that writes an --out; a folder that was there stays as it was
+printf 'solid open\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 0.02 0 0\nvertex 0 0.02 0\nendloop\nendfacet\nendsolid open\n' > open.stl
+bm="robot.mesh = open.stl: open.stl: mesh is not closed"
+expect 2 "$bm" -- run "$sc" $quick --set robot.mesh=open.stl --out bc1
+expect 2 "robot.inner_mass_kg = 1e-300: body 'inner mass'" -- run "$sc" $quick --set robot.inner_mass_kg=1e-300 --out bc2
+expect 2 "$bm" -- run "$sc" $quick --model reduced --set reduced.kinematics=table --set robot.mesh=open.stl --out bc3
+expect 2 "$bm" -- compare "$sc" $quick --set robot.mesh=open.stl --out bc4
+expect 2 "$bm" -- path "$sc" --set reduced.kinematics=table --set robot.mesh=open.stl --out bc5
+expect 2 "$bm" -- steer "$sc" --set robot.mesh=open.stl --out bc6
+printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 8:12:2\n[robot]\nmesh = %s/open.stl\n' "$sc" "$PWD" > swbad.ini
+expect 2 "robot.mesh = .*open.stl: mesh is not closed.*\(sweep point 0\)" -- sweep swbad.ini --threads 1 --out bc7
+if ls -d bc1 bc2 bc3 bc4 bc5 bc6 bc7 > /dev/null 2>&1 || ls -d bc? > /dev/null 2>&1; then
+  bad "input refused by the model created a folder: $(ls -d bc? 2> /dev/null)"
+else ok; fi
+mkdir -p bckeep && echo mine > bckeep/notes.txt
+expect 2 "$bm" -- run "$sc" $quick --set robot.mesh=open.stl --out bckeep
+if [ "$(ls -A bckeep)" = notes.txt ] && [ "$(cat bckeep/notes.txt)" = mine ]; then ok
+else bad "a refused run changed the folder it found: $(ls -A bckeep)"; fi
+
 # values the key table advertises as valid are accepted or refused naming
 # the key itself
 expect 2 "actuator.duty = 1: .*in \(0, 1\)" -- run "$sc" $quick --set actuator.duty=1 --out adv

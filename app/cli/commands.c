@@ -224,7 +224,6 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   int nroll;
   bw_status st = bw_spec_roll_schedule(&s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, sizeof err);
   if (st != BW_OK) return fail(st, err);
-  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   int n = (int)floor(s.sim.duration_s * s.sim.sample_hz + 1e-9) + 1;
   bw_traj t;
   if ((st = bw_traj_alloc(&t, n, err, sizeof err)) != BW_OK) return fail(st, err);
@@ -308,6 +307,11 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return fail(st, err);
   }
   for (int i = 0; i < n; ++i) t.v_axial[i] = speed;
+  /* the folder once the model (its turn table included) took the input */
+  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) {
+    bw_traj_free(&t);
+    return rc;
+  }
   char what[128], ferr[1024];
   snprintf(what, sizeof what, "the kinematic model (speed %g m/s, %s)", speed, speed_src);
   bw_status fin = bw_traj_check_finite(&t, NULL, what, ferr, sizeof ferr);
@@ -437,18 +441,51 @@ static int spec_translates(const bw_spec *s, int cosim) {
   return ok;
 }
 
-/* run the scenario's model (cosim or reduced); traj and sum always set */
-static bw_status run_model(const bw_spec *s, const char *dir, const bw_cli_opts *o, bw_traj *t,
-                           bw_run_summary *sum, char *err, size_t errlen) {
+/* a scenario's model, built before its output folder is made: input the
+ * model refuses (a mesh, a hull, a mass, a turn table row) leaves no folder
+ * or lock behind */
+typedef struct {
+  bw_cosim *c;         /* sim.model = cosim */
+  bw_spec_reduced *x;  /* sim.model = reduced */
+} prepared;
+
+static void prepared_free(prepared *p) {
+  bw_cosim_free(p->c);
+  if (p->x) bw_spec_reduced_release(p->x);
+  free(p->x);
+  p->c = NULL;
+  p->x = NULL;
+}
+
+static bw_status prepare_model(const bw_spec *s, prepared *p, char *err, size_t errlen) {
+  memset(p, 0, sizeof *p);
+  if (s->sim.model == BW_MODEL_COSIM) return bw_spec_cosim_create(s, &p->c, err, errlen);
+  p->x = malloc(sizeof *p->x);
+  bw_status st = p->x ? bw_spec_reduced_def(s, p->x, err, errlen)
+                      : bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  if (st != BW_OK) prepared_free(p);
+  return st;
+}
+
+/* run the scenario's model (cosim or reduced) prepared in p (used up: freed
+ * here); traj and sum always set */
+static bw_status run_model(const bw_spec *s, prepared *p, const char *dir, const bw_cli_opts *o,
+                           bw_traj *t, bw_run_summary *sum, char *err, size_t errlen) {
   memset(t, 0, sizeof *t);
   int cosim = s->sim.model == BW_MODEL_COSIM;
   /* keys without effect: printed before the run (once its defs are known to
    * be valid), counted in its summary after */
   int early = spec_translates(s, cosim);
   if (early) bw_spec_warn_unused(s, cosim, NULL, stderr);
-  bw_status st = cosim ? bw_cosim_command_run(s, dir, o->progress, o->profile, &bw_cli_stop, t,
-                                              sum, NULL, err, errlen)
-                       : bw_spec_reduced_run(s, &bw_cli_stop, t, sum, err, errlen);
+  bw_status st;
+  if (cosim) {
+    st = bw_cosim_command_run(s, p->c, dir, o->progress, o->profile, &bw_cli_stop, t, sum, NULL,
+                              err, errlen);
+    p->c = NULL; /* freed by the run */
+  } else {
+    st = bw_spec_reduced_run_def(p->x, &bw_cli_stop, t, sum, err, errlen);
+  }
+  prepared_free(p);
   int ran = st == BW_OK || st == BW_EDIVERGED || st == BW_EINTERRUPTED;
   bw_spec_warn_unused(s, cosim, sum, !early && ran ? stderr : NULL);
   /* a non-finite result is never written as a number (run and compare alike) */
@@ -465,11 +502,17 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (bw_cli_named(o, "target")) return bw_cmd_run_target(o, &s);
   char err[2048], dir[1024], werr[2048];
   if ((rc = preflight(&s, s.sim.model))) return rc;
-  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
+  prepared pm;
+  bw_status st = prepare_model(&s, &pm, err, sizeof err);
+  if (st != BW_OK) return fail(st, err);
+  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) {
+    prepared_free(&pm);
+    return rc;
+  }
   bw_cli_graceful = 1; /* the first Ctrl-C stops the run and keeps what it has */
   bw_traj t, ov;
   bw_run_summary sum, osum;
-  bw_status st = run_model(&s, dir, o, &t, &sum, err, sizeof err);
+  st = run_model(&s, &pm, dir, o, &t, &sum, err, sizeof err);
   if (st != BW_OK && st != BW_EDIVERGED && st != BW_EINTERRUPTED) {
     bw_traj_free(&t);
     return fail(st, err);
@@ -672,18 +715,29 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   char err[2048], dir[1024], sub[1100], path[1200];
   if ((rc = preflight(&s, BW_MODEL_COSIM)) || (rc = preflight(&s, BW_MODEL_REDUCED))) return rc;
-  /* by default its own folder, out/NAME/compare/: never mixed with a run's files */
-  if ((rc = bw_cli_out_dir_sub(o, &s, "compare", NULL, dir, sizeof dir))) return rc;
-  bw_cli_graceful = 1;
   bw_spec sc = s, sr = s;
   sc.sim.model = BW_MODEL_COSIM;
   sr.sim.model = BW_MODEL_REDUCED;
+  /* both models before the folder (the reduced one is made again with the
+   * fitted steering when --fit or --fit-phi0 changes it) */
+  prepared pc, pr;
+  bw_status st = prepare_model(&sc, &pc, err, sizeof err);
+  if (st == BW_OK && (st = prepare_model(&sr, &pr, err, sizeof err)) != BW_OK) prepared_free(&pc);
+  if (st != BW_OK) return fail(st, err);
+  /* by default its own folder, out/NAME/compare/: never mixed with a run's files */
+  if ((rc = bw_cli_out_dir_sub(o, &s, "compare", NULL, dir, sizeof dir))) {
+    prepared_free(&pc), prepared_free(&pr);
+    return rc;
+  }
+  bw_cli_graceful = 1;
   bw_traj tc = {0}, tr = {0};
   bw_run_summary rc_, rr;
   bw_path_join(sub, sizeof sub, dir, "cosim");
-  bw_status st = bw_mkdirs(sub, err, sizeof err);
-  if (st == BW_OK) st = run_model(&sc, sub, o, &tc, &rc_, err, sizeof err);
+  st = bw_mkdirs(sub, err, sizeof err);
+  if (st == BW_OK) st = run_model(&sc, &pc, sub, o, &tc, &rc_, err, sizeof err);
+  else prepared_free(&pc);
   if (st != BW_OK && st != BW_EDIVERGED && st != BW_EINTERRUPTED) {
+    prepared_free(&pr);
     bw_traj_free(&tc);
     return fail(st, err);
   }
@@ -694,7 +748,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_run_print_warnings("3D co-simulation", &rc_);
   bw_run_print_notes("3D co-simulation", &tc, &rc_);
   if ((st = bw_run_write(sub, &sc, &tc, &rc_, NULL, err, sizeof err)) != BW_OK) {
-    bw_traj_free(&tc);
+    prepared_free(&pr), bw_traj_free(&tc);
     return fail(st, err);
   }
   if (cst != BW_OK) {
@@ -703,7 +757,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
             "burrow compare: %s at t = %g s: the 3D run's files up to there are in %s; "
             "compare.json and the reduced run need the whole 3D run and were not written\n",
             cst == BW_EINTERRUPTED ? "interrupted" : "the 3D run diverged", tend, sub);
-    bw_traj_free(&tc);
+    prepared_free(&pr), bw_traj_free(&tc);
     return bw_cli_exit_code(cst);
   }
   /* the reduced model's steering angle: the scenario's, or fitted to the 3D path */
@@ -714,7 +768,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     for (int i = 0; i < rc_.nseg; ++i)
       if (isfinite(rc_.seg[i].phi0_deg)) sum += rc_.seg[i].phi0_deg, ++n;
     if (n == 0) {
-      bw_traj_free(&tc);
+      prepared_free(&pr), bw_traj_free(&tc);
       return fail(BW_EINPUT, "compare --fit-phi0: the 3D path has no fitted segment");
     }
     phi0 = sum / n;
@@ -744,7 +798,7 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     }
     free(x);
     if (st != BW_OK) {
-      bw_traj_free(&tc);
+      prepared_free(&pr), bw_traj_free(&tc);
       return fail(st, err);
     }
     /* the reduced run (and its resolved scenario) with the fitted values */
@@ -759,7 +813,12 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   bw_path_join(sub, sizeof sub, dir, "reduced");
   st = bw_mkdirs(sub, err, sizeof err);
-  if (st == BW_OK) st = run_model(&sr, sub, o, &tr, &rr, err, sizeof err);
+  if (st == BW_OK && (fit || fit3d)) { /* the reduced model with the fitted steering */
+    prepared_free(&pr);
+    st = prepare_model(&sr, &pr, err, sizeof err);
+  }
+  if (st == BW_OK) st = run_model(&sr, &pr, sub, o, &tr, &rr, err, sizeof err);
+  else prepared_free(&pr);
   if (st == BW_EINTERRUPTED || st == BW_EDIVERGED) {
     /* the reduced run's part is kept too; no comparison of a partial path */
     const bw_status rst = st;
@@ -957,7 +1016,6 @@ int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return fail(bw_spec_key_error(&s, "medium", "law", err, sizeof err,
                                   "burrow steer needs rft (the paper law does not steer)"),
                 err);
-  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) return rc;
   int n = (int)floor(360.0 / step - 1e-9) + 1;
   double *buf = malloc(sizeof(double) * (size_t)(12 * n + 4 * 181));
   if (!buf) return fail(BW_ENOMEM, "out of memory");
@@ -984,6 +1042,11 @@ int bw_cmd_steer(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (st != BW_OK) {
     free(buf);
     return fail(st, err);
+  }
+  /* the folder once every angle's co-simulation took the input */
+  if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) {
+    free(buf);
+    return rc;
   }
   double kappa = tan(s.steering.phi0_deg * BW_DEG) / s.robot.constraint_length_m;
   bw_path_join(path, sizeof path, dir, "steer.csv");

@@ -126,6 +126,13 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
              sw->path);
     rc = 2;
   }
+  /* the first point's model is built before the folder is made: a base
+   * scenario the model refuses (a mesh, a hull, a turn table row) leaves no
+   * folder or lock; points further on that it refuses are failed points */
+  if (!rc && !nmerge && R->rank == 0 && so.shard < sw->npoints) {
+    st = bw_sweep_check_point(sw, so.shard, err, sizeof err);
+    if (st != BW_OK) rc = bw_cli_exit_code(st);
+  }
   int odrc = 0; /* bw_cli_out_dir prints its own message */
   char lock[64]; /* shards may run at once into one folder: one lock each */
   snprintf(lock, sizeof lock, ".burrow-shard-%d-of-%d.lock", so.shard, so.nshard);

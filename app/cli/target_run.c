@@ -86,16 +86,18 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
     free(x);
     return 2;
   }
-  if ((rc = bw_cli_out_dir(o, s, dir, sizeof dir))) {
-    free(x);
-    return rc;
-  }
-  bw_cli_graceful = 1;
+  /* the co-simulation before the folder: input it refuses leaves none */
   bw_cosim *c = NULL;
   if ((st = bw_spec_cosim_create(s, &c, err, sizeof err)) != BW_OK) {
     free(x);
     return fail(st, err);
   }
+  if ((rc = bw_cli_out_dir(o, s, dir, sizeof dir))) {
+    bw_cosim_free(c);
+    free(x);
+    return rc;
+  }
+  bw_cli_graceful = 1;
   const bw_cosim_model *m = bw_cosim_get_model(c);
   bw_cosim_data *dd = bw_cosim_get_data(c);
   bw_cosim_hooks hk;

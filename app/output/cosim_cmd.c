@@ -174,14 +174,14 @@ static bw_status write_obstacles(const char *dir, bw_engine *e, char *err, size_
   return st;
 }
 
-bw_status bw_cosim_command_run(const bw_spec *s, const char *dir, int progress, int profile,
-                               volatile sig_atomic_t *stop, bw_traj *traj, bw_run_summary *sum,
-                               bw_cosim_profile *prof, char *err, size_t errlen) {
-  bw_cosim *c = NULL;
+bw_status bw_cosim_command_run(const bw_spec *s, bw_cosim *c, const char *dir, int progress,
+                               int profile, volatile sig_atomic_t *stop, bw_traj *traj,
+                               bw_run_summary *sum, bw_cosim_profile *prof, char *err,
+                               size_t errlen) {
   memset(traj, 0, sizeof *traj);
   memset(sum, 0, sizeof *sum);
-  bw_status st = bw_spec_cosim_create(s, &c, err, errlen);
-  if (st != BW_OK) return st;
+  if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim run: no co-simulation");
+  bw_status st;
   if ((st = clean_snapshots(dir, err, errlen)) != BW_OK) {
     bw_cosim_free(c);
     return st;

@@ -896,14 +896,14 @@ bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err,
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen) {
   bw_reduced_def *d = &x->def;
   *d = bw_reduced_default();
+  x->grid = NULL; /* releasable whatever fails below */
+  x->cells = NULL;
   bw_status st = bw_spec_thrust_def(s, &d->thrust, &d->drag_source, err, errlen);
   if (st != BW_OK) return st;
   st = bw_spec_roll_schedule(s, x->roll, BW_ROLL_SCHEDULE_MAX, &d->nroll, err, errlen);
   if (st != BW_OK) return st;
   d->roll = x->roll;
   if ((st = bw_spec_needle_def_tab(s, 0.0, &d->needle, x->table, err, errlen)) != BW_OK) return st;
-  x->grid = NULL;
-  x->cells = NULL;
   if (s->reduced.kinematics == BW_KIN_POSE) {
     /* the start table stays for the duty cycle's phase speeds; the rows come
      * from the pose table */
@@ -946,8 +946,19 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
   bw_spec_reduced *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   bw_status st = bw_spec_reduced_def(s, x, err, errlen);
+  if (st == BW_OK) st = bw_spec_reduced_run_def(x, stop, traj, sum, err, errlen);
+  bw_spec_reduced_release(x);
+  free(x);
+  return st;
+}
+
+bw_status bw_spec_reduced_run_def(bw_spec_reduced *x, volatile sig_atomic_t *stop, bw_traj *traj,
+                                  bw_run_summary *sum, char *err, size_t errlen) {
+  memset(traj, 0, sizeof *traj);
+  memset(sum, 0, sizeof *sum);
+  sum->model = "reduced";
   x->def.stop = stop;
-  if (st == BW_OK) st = bw_reduced_run(&x->def, traj, sum, err, errlen);
+  bw_status st = bw_reduced_run(&x->def, traj, sum, err, errlen);
   if (st == BW_OK && x->grid) st = bw_pose_grid_status(x->grid, err, errlen);
   if (st == BW_OK && x->grid) {
     long cells, clamped;
@@ -957,8 +968,6 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
     sum->pose_clamped = clamped;
     sum->pose_solve_s = solve_s;
   }
-  bw_spec_reduced_release(x);
-  free(x);
   return st;
 }
 

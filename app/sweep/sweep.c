@@ -292,6 +292,16 @@ bw_status bw_sweep_point(const bw_sweep *sw, int p, bw_spec *out, char *err, siz
   return BW_OK;
 }
 
+bw_status bw_sweep_check_point(const bw_sweep *sw, int p, char *err, size_t errlen) {
+  bw_spec point;
+  bw_status st = bw_sweep_point(sw, p, &point, err, errlen);
+  if (st != BW_OK || !sw->model->check) return st;
+  char msg[1024];
+  st = sw->model->check(&point, msg, sizeof msg);
+  if (st != BW_OK) bw_errorf(st, err, errlen, "%s (sweep point %d)", msg, p);
+  return st;
+}
+
 /* ---- execution ---- */
 
 bw_status bw_sweep_eval(const bw_sweep *sw, int p, volatile sig_atomic_t *stop,

@@ -1,5 +1,6 @@
 /* app/sweep/sweep_models.c — the models a sweep can run, one row each */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cosim.h"
@@ -100,6 +101,28 @@ static bw_status eval_cosim(const bw_spec *s, volatile sig_atomic_t *stop, bw_sw
   return st;
 }
 
+/* each model's def or model built, not run */
+static bw_status check_thrust(const bw_spec *s, char *err, size_t errlen) {
+  bw_thrust_def d;
+  return bw_spec_thrust_def(s, &d, NULL, err, errlen);
+}
+
+static bw_status check_reduced(const bw_spec *s, char *err, size_t errlen) {
+  bw_spec_reduced *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  bw_status st = bw_spec_reduced_def(s, x, err, errlen);
+  bw_spec_reduced_release(x);
+  free(x);
+  return st;
+}
+
+static bw_status check_cosim(const bw_spec *s, char *err, size_t errlen) {
+  bw_cosim_model *m = NULL;
+  bw_status st = bw_spec_cosim_model(s, &m, err, errlen);
+  bw_cosim_model_free(m);
+  return st;
+}
+
 /* the metric names of run_metrics */
 #define RUN_METRICS                                                                        \
   {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m", \
@@ -111,15 +134,18 @@ static const bw_sweep_model models[] = {
      7,
      {"mean_velocity_m_s", "net_displacement_m", "stick_stick", "slip_stick", "stick_slip",
       "slip_slip", "events"},
-     eval_thrust},
+     eval_thrust,
+     check_thrust},
     {"reduced",
      13,
      RUN_METRICS,
-     eval_reduced},
+     eval_reduced,
+     check_reduced},
     {"cosim",
      13,
      RUN_METRICS,
-     eval_cosim},
+     eval_cosim,
+     check_cosim},
 };
 
 const bw_sweep_model *bw_sweep_models(int *n) {

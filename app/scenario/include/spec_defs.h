@@ -188,6 +188,11 @@ bw_status bw_spec_plan_obstacles(const bw_spec *s, bw_plan_obstacle *out, char *
  * the run with BW_EINTERRUPTED once set */
 bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_traj *traj,
                               bw_run_summary *sum, char *err, size_t errlen);
+/* the same on a def already made by bw_spec_reduced_def (the commands make
+ * it before their output folder, so that input it refuses leaves no folder);
+ * x stays the caller's (bw_spec_reduced_release) */
+bw_status bw_spec_reduced_run_def(bw_spec_reduced *x, volatile sig_atomic_t *stop, bw_traj *traj,
+                                  bw_run_summary *sum, char *err, size_t errlen);
 
 /* bw_run_fit_segments with the scenario's roll schedule, spin and
  * robot.constraint_length_m */

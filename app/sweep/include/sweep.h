@@ -61,6 +61,11 @@ typedef struct {
    * returns BW_EINTERRUPTED, which is no result; a thrust point finishes */
   bw_status (*eval)(const bw_spec *point, volatile sig_atomic_t *stop, bw_sweep_result *res,
                     char *err, size_t errlen);
+  /* build the point's model without running it (the thrust model's def, the
+   * reduced pipeline's def with its turn table, the co-simulation's model):
+   * what eval would refuse before it runs, refused before the sweep makes its
+   * output folder */
+  bw_status (*check)(const bw_spec *point, char *err, size_t errlen);
 } bw_sweep_model;
 
 typedef struct {
@@ -90,6 +95,10 @@ void bw_sweep_unravel(const bw_sweep *sw, int p, int *idx);
 
 /* the resolved scenario of point p */
 bw_status bw_sweep_point(const bw_sweep *sw, int p, bw_spec *out, char *err, size_t errlen);
+
+/* point p's model built and freed (bw_sweep_model.check), its message
+ * naming the point: BW_EINPUT and the like when the model refuses it */
+bw_status bw_sweep_check_point(const bw_sweep *sw, int p, char *err, size_t errlen);
 
 /* how a process runs its part of a sweep */
 typedef struct {
