@@ -1321,6 +1321,25 @@ static bw_status emit(bw_cosim_data *c, long k, char *err, size_t errlen) {
   return BW_OK;
 }
 
+/* the map ran out of memory before its share of the budget (the machine's
+ * memory is used by others too, or an address-space limit): the run stops
+ * as at that share, with every file complete and the map as it was marked
+ * up to there (the shim repairs a marking cut short); record: the sample
+ * of the stop is recorded here (a stop in the step; at the start pose the
+ * samples of t = 0 follow) */
+static bw_status map_out_of_memory(bw_cosim_data *c, int record_now, char *err, size_t errlen) {
+  snprintf(c->sum.stop_msg, sizeof c->sum.stop_msg,
+           "the disturbed-soil map ran out of memory at t = %.6g s with ~%.3g GB (its share of "
+           "the budget: %.3g GB): a coarser cosim.disturbed_res_m, a shorter run or more free "
+           "memory fits",
+           bw_engine_time(c->e), bw_disturbed_nodes(c->map) * BW_DISTURBED_NODE_BYTES / 1e9,
+           c->m->def.disturbed_max_bytes / 1e9);
+  c->sum.stopped = 1;
+  c->sum.stop_kind = BW_STOP_MAP_MEMORY;
+  c->run = BW_COSIM_STOPPED;
+  return record_now ? record(c, &c->traj, &c->sum, err, errlen) : BW_OK;
+}
+
 /* before the first step: the trajectory, the axial resistance at the initial
  * pose (for comparisons with the reduced model's drag), the map at the start
  * pose and the samples of t = 0 */
@@ -1338,11 +1357,13 @@ static bw_status begin(bw_cosim_data *c, char *err, size_t errlen) {
   if (!m->check_1d) {
     bw_pose p0;
     if ((st = shell_pose(c, &p0, err, errlen)) != BW_OK) return st;
-    if ((st = track(c, &p0, err, errlen)) != BW_OK) return st;
+    st = track(c, &p0, err, errlen);
+    if (st == BW_ENOMEM) st = map_out_of_memory(c, 0, err, errlen);
+    if (st != BW_OK) return st;
   }
   c->prof.disturbed_s += bw_wall_time() - t0;
   if ((st = emit(c, 0, err, errlen)) != BW_OK) return st;
-  if (m->nsteps == 0) c->run = BW_COSIM_FINISHED;
+  if (m->nsteps == 0 && c->run == BW_COSIM_RUNNING) c->run = BW_COSIM_FINISHED;
   return BW_OK;
 }
 
@@ -1425,8 +1446,10 @@ static bw_status one_step(bw_cosim_data *c, long k, char *err, size_t errlen) {
   t0 = bw_wall_time();
   c->prof.post_s += t0 - t1;
   if (!m->check_1d) {
-    if ((st = track(c, &shell, err, errlen)) != BW_OK) return st;
+    st = track(c, &shell, err, errlen);
     c->prof.disturbed_s += bw_wall_time() - t0;
+    if (st == BW_ENOMEM) return map_out_of_memory(c, 1, err, errlen);
+    if (st != BW_OK) return st;
     /* the swept volume is not known before the run: the map's memory is
      * watched, and past its share the run stops, every file complete */
     double bytes = bw_disturbed_nodes(c->map) * BW_DISTURBED_NODE_BYTES;
@@ -1436,6 +1459,7 @@ static bw_status one_step(bw_cosim_data *c, long k, char *err, size_t errlen) {
                "budget (%.3g GB): a coarser cosim.disturbed_res_m or a shorter run fits",
                bytes / 1e9, bw_engine_time(c->e), m->def.disturbed_max_bytes / 1e9);
       c->sum.stopped = 1;
+      c->sum.stop_kind = BW_STOP_MAP_MEMORY;
       c->run = BW_COSIM_STOPPED;
       return record(c, &c->traj, &c->sum, err, errlen);
     }

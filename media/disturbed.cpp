@@ -2,8 +2,10 @@
 // OctoMap OcTree. The only file in burrow that includes OctoMap; compiled
 // without -fopenmp (OctoMap's headers carry OpenMP pragmas): one map per thread.
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <memory>
@@ -171,6 +173,25 @@ bool line_interval(const bw_disturbed_body &b, const double x0[3], const double 
   return true;
 }
 
+// an output stream buffer over a C stream (no buffer of its own: stdio's)
+class FileBuf : public std::streambuf {
+public:
+  explicit FileBuf(FILE *fp) : fp_(fp) {}
+
+protected:
+  int_type overflow(int_type c) override {
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    return std::fputc(c, fp_) == EOF ? traits_type::eof() : c;
+  }
+  std::streamsize xsputn(const char *s, std::streamsize n) override {
+    return (std::streamsize)std::fwrite(s, 1, (size_t)n, fp_);
+  }
+  int sync() override { return std::fflush(fp_) == 0 ? 0 : -1; }
+
+private:
+  FILE *fp_;
+};
+
 bool pose_finite(const bw_pose *p) {
   for (double x : p->pos_m)
     if (!std::isfinite(x)) return false;
@@ -259,7 +280,6 @@ struct bw_disturbed {
   explicit bw_disturbed(double res) : tree(res), res(res) {}
   octomap::OcTree tree;
   double res;
-  bool broken = false;  // an exception interrupted a marking (see caught)
   bool dirty = false;   // inner nodes not yet updated after lazy marking
   bool tracking = false;
   bw_disturbed_method method = BW_DISTURBED_COLUMNS;
@@ -281,10 +301,32 @@ struct bw_disturbed {
 // Every extern "C" function below catches C++ exceptions (OctoMap and the
 // standard library throw std::bad_alloc, std::length_error, ...): none crosses
 // into C. The status: BW_ENOMEM for an allocation, BW_EINTERNAL otherwise. A
-// map whose marking an exception cut short is not trusted again: sweep,
-// track and write refuse it.
+// marking an exception cut short is repaired (settle_unset): the map holds
+// the voxels marked before it, and can still be measured and written (both
+// without allocating) or marked again.
 static bw_status caught(const bw_disturbed *map, const char *what, char *err, size_t errlen);
 
+// A marking cut short by an exception leaves the nodes it created on the way
+// to its voxel with their initial log-odds, 0, which reads as occupied (a
+// node of depth d stands for 8^(16-d) voxels). Every completed marking sets
+// its leaf to a positive log-odds and a map read from a file holds clamped,
+// non-zero values, so a leaf at exactly 0 is such a node: it is set free,
+// just below the occupancy threshold (-FLT_MIN: a later marking's hit makes
+// it occupied with the same log-odds as a new leaf's; the clamped free value
+// would need three hits).
+// A recursion (16 levels at most) rather than OctoMap's iterators, which
+// allocate: it runs when the memory has just run out. Returns the leaves set.
+static long settle_unset(octomap::OcTree &t, octomap::OcTreeNode *n) {
+  long k = 0;
+  if (t.nodeHasChildren(n)) {
+    for (unsigned i = 0; i < 8; ++i)
+      if (t.nodeChildExists(n, i)) k += settle_unset(t, t.getNodeChild(n, i));
+  } else if (n->getLogOdds() == 0.0f) {
+    n->setLogOdds(-FLT_MIN);
+    ++k;
+  }
+  return k;
+}
 static void settle(const bw_disturbed *m) {
   // lazy updates leave inner nodes stale; they matter for writing only
   bw_disturbed *w = const_cast<bw_disturbed *>(m);
@@ -297,9 +339,10 @@ static void settle(const bw_disturbed *m) {
 static bw_status caught(const bw_disturbed *map, const char *what, char *err, size_t errlen) {
   if (map) {
     bw_disturbed *w = const_cast<bw_disturbed *>(map);
-    // a marking cut short leaves nodes created but not set, which read as
-    // occupied: the map is not trusted again (sweep, track, write refuse)
-    if (std::strcmp(what, "sweep") == 0 || std::strcmp(what, "track") == 0) w->broken = true;
+    // a marking cut short leaves nodes created but not set: set them free
+    if ((std::strcmp(what, "sweep") == 0 || std::strcmp(what, "track") == 0) && w->tree.getRoot())
+      settle_unset(w->tree, w->tree.getRoot());
+    w->runs_kept = false; // the runs of a sweep that did not finish
     w->dirty = true;
     ++w->epoch;
   }
@@ -665,9 +708,6 @@ static long sweep(bw_disturbed *map, const bw_disturbed_body &body, const bw_pos
 bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
                              const bw_pose *a, const bw_pose *b, long *nmarked, char *err,
                              size_t errlen) try {
-  if (map && map->broken)
-    return bw_errorf(BW_ENOMEM, err, errlen,
-                     "disturbed map: incomplete since an earlier out-of-memory while marking");
   if (nmarked) *nmarked = 0;
   if (!map || !body || !a || !b)
     return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: a required argument is NULL");
@@ -686,9 +726,6 @@ bw_status bw_disturbed_sweep(bw_disturbed *map, const bw_disturbed_body *body,
 
 bw_status bw_disturbed_track(bw_disturbed *map, const bw_disturbed_body *body,
                              const bw_pose *pose, long *nmarked, char *err, size_t errlen) try {
-  if (map && map->broken)
-    return bw_errorf(BW_ENOMEM, err, errlen,
-                     "disturbed map: incomplete since an earlier out-of-memory while marking");
   if (nmarked) *nmarked = 0;
   if (!map || !body || !pose)
     return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: a required argument is NULL");
@@ -810,14 +847,24 @@ double bw_disturbed_nodes(const bw_disturbed *map) try {
   return 0.0;
 }
 
+// the volume of the occupied leaves under n (depth d), added to *v in the
+// order of OcTree's leaf iterator (depth first, children 0 to 7): the same
+// sum, without the iterator's allocations
+static void occupied_volume(const octomap::OcTree &t, const octomap::OcTreeNode *n, unsigned d,
+                            double *v) {
+  if (d < t.getTreeDepth() && t.nodeHasChildren(n)) {
+    for (unsigned i = 0; i < 8; ++i)
+      if (t.nodeChildExists(n, i)) occupied_volume(t, t.getNodeChild(n, i), d + 1, v);
+  } else if (t.isNodeOccupied(n)) {
+    const double s = t.getNodeSize(d);
+    *v += s * s * s;
+  }
+}
+
 double bw_disturbed_volume(const bw_disturbed *map) try {
   const octomap::OcTree &t = map->tree;
   double v = 0;
-  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
-    if (t.isNodeOccupied(*it)) {
-      double s = it.getSize();
-      v += s * s * s;
-    }
+  if (t.getRoot()) occupied_volume(t, t.getRoot(), 0, &v);
   return v;
 } catch (...) {
   caught(map, "volume", nullptr, 0);
@@ -826,25 +873,37 @@ double bw_disturbed_volume(const bw_disturbed *map) try {
 
 bw_status bw_disturbed_write(const bw_disturbed *map, const char *path, char *err,
                              size_t errlen) try {
-  if (map && map->broken)
-    return bw_errorf(BW_ENOMEM, err, errlen,
-                     "disturbed map: incomplete since an earlier out-of-memory while marking");
   if (!map || !path) return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: no map or path");
   settle(map);
-  std::ostringstream os;
-  // the header of AbstractOccupancyOcTree::writeBinaryConst, then the data: the
-  // library's own writer also announces itself on stderr. Const: writeBinary
-  // would prune and so change the live map.
-  os << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the "
-        "first line as it is!)\n#\n";
-  os << "id " << map->tree.getTreeType() << "\n";
-  os << "size " << map->tree.size() << "\n";
-  os << "res " << map->tree.getResolution() << "\n";
-  os << "data\n";
-  bool ok = static_cast<bool>(map->tree.writeBinaryData(os));
-  if (!ok) return bw_errorf(BW_EIO, err, errlen, "%s: OctoMap could not encode the map", path);
-  const std::string s = os.str();
-  return bw_write_file(path, s.data(), s.size(), err, errlen);
+  // straight into the output file: a string stream of the whole map would
+  // allocate its size, and this is how a run that ran out of memory keeps
+  // its map
+  bw_outfile f;
+  bw_status st = bw_outfile_open(&f, path, err, errlen);
+  if (st != BW_OK) return st;
+  bool ok;
+  try {
+    FileBuf buf(f.fp);
+    std::ostream os(&buf);
+    // the header of AbstractOccupancyOcTree::writeBinaryConst, then the data:
+    // the library's own writer also announces itself on stderr. Const:
+    // writeBinary would prune and so change the live map.
+    char head[256];
+    std::snprintf(head, sizeof head,
+                  "# Octomap OcTree binary file\n# (feel free to add / change comments, but "
+                  "leave the first line as it is!)\n#\nid %s\nsize %zu\nres %g\ndata\n",
+                  map->tree.getTreeType().c_str(), map->tree.size(), map->tree.getResolution());
+    os.write(head, (std::streamsize)std::strlen(head));
+    ok = os.good() && static_cast<bool>(map->tree.writeBinaryData(os)) && os.flush().good();
+  } catch (...) {
+    bw_outfile_abort(&f);
+    throw;
+  }
+  if (!ok) {
+    bw_outfile_abort(&f);
+    return bw_errorf(BW_EIO, err, errlen, "%s: OctoMap could not encode the map", path);
+  }
+  return bw_outfile_commit(&f, err, errlen);
 } catch (...) {
   return caught(map, "write", err, errlen);
 }

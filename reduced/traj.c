@@ -102,6 +102,7 @@ const char *bw_stop_kind_name(bw_stop_kind k) {
   switch (k) {
   case BW_STOP_BREACHED: return "breached";
   case BW_STOP_LEFT_CONTAINER: return "left_container";
+  case BW_STOP_MAP_MEMORY: return "map_memory";
   default: return "";
   }
 }

@@ -8,10 +8,13 @@
 #include "fail_new.h"
 
 static long budget = -1; // allocations left before failing; -1: never fail
+static long count = 0;   // allocations asked for
 
 extern "C" void bw_test_fail_new_after(long n) { budget = n; }
+extern "C" long bw_test_new_count(void) { return count; }
 
 void *operator new(std::size_t n) {
+  ++count;
   if (budget == 0) throw std::bad_alloc();
   if (budget > 0) --budget;
   void *p = std::malloc(n ? n : 1);

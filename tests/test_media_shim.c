@@ -2,7 +2,8 @@
  * operator new failing on purpose (fail_new.cpp) every extern "C" function
  * of media/disturbed.cpp returns BW_ENOMEM (or NaN / 0 for the value
  * functions) instead of terminating the process and leaks nothing; a map
- * whose marking was cut short refuses further marking and writing */
+ * whose marking was cut short keeps the voxels marked before, is measured
+ * and written without memory, and can be marked again */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -36,6 +37,15 @@ static void test_create_out_of_memory(void **state) {
   assert_non_null(strstr(err, "out of memory"));
 }
 
+/* the map as it stands: every occupied voxel of m is one of ref's (a node a
+ * marking left unset would stand for up to 8^16 voxels) */
+static void assert_subset(const bw_disturbed *m, const bw_disturbed *ref) {
+  char err[256];
+  long only_m = -1, only_ref = -1;
+  assert_int_equal(bw_disturbed_compare(m, ref, &only_m, &only_ref, err, sizeof err), BW_OK);
+  assert_int_equal(only_m, 0);
+}
+
 static void test_sweep_out_of_memory(void **state) {
   (void)state;
   char err[256];
@@ -46,51 +56,75 @@ static void test_sweep_out_of_memory(void **state) {
   bw_disturbed *ref;
   assert_int_equal(bw_disturbed_create(0.002, &ref, err, sizeof err), BW_OK);
   long nref;
+  long c0 = bw_test_new_count();
   assert_int_equal(bw_disturbed_sweep(ref, &body, &a, &b, &nref, err, sizeof err), BW_OK);
+  const long nalloc = bw_test_new_count() - c0; /* what the whole sweep allocates */
   assert_true(nref > 1000);
+  assert_true(nalloc > 100);
   double vref = bw_disturbed_volume(ref);
 
-  bw_disturbed *m;
-  assert_int_equal(bw_disturbed_create(0.002, &m, err, sizeof err), BW_OK);
-  long n = -1;
-  bw_test_fail_new_after(100); /* OctoMap runs out part-way through the marking */
-  bw_status st = bw_disturbed_sweep(m, &body, &a, &b, &n, err, sizeof err);
-  double vfail = bw_disturbed_volume(m); /* the leaf iterator allocates too */
-  bw_test_fail_new_after(-1);
-  assert_int_equal(st, BW_ENOMEM);
-  assert_non_null(strstr(err, "disturbed map: out of memory in sweep"));
-  assert_int_equal(n, 0);
-  assert_true(isnan(vfail));
-  /* a marking cut short leaves nodes created but not set: the map refuses
-   * further marking and writing instead of giving a wrong volume */
-  st = bw_disturbed_sweep(m, &body, &a, &b, &n, err, sizeof err);
-  assert_int_equal(st, BW_ENOMEM);
-  assert_non_null(strstr(err, "incomplete since an earlier out-of-memory"));
-  char path0[128];
-  snprintf(path0, sizeof path0, "test_media_shim_%ld_broken.bt", (long)getpid());
-  assert_int_equal(bw_disturbed_write(m, path0, err, sizeof err), BW_ENOMEM);
-  assert_int_equal(access(path0, F_OK), -1);
+  /* OctoMap runs out part-way through the marking, at several points of it
+   * (the first allocation, early, half-way, the last): the sweep returns
+   * BW_ENOMEM and the map keeps exactly voxels the full sweep marks, never a
+   * half-made node read as occupied; it is measured and written without
+   * memory, and the same sweep with memory completes it */
+  const long at[] = {0, 1, 7, 100, nalloc / 2, nalloc - 1};
+  for (size_t i = 0; i < sizeof at / sizeof at[0]; ++i) {
+    bw_disturbed *m;
+    assert_int_equal(bw_disturbed_create(0.002, &m, err, sizeof err), BW_OK);
+    long n = -1;
+    bw_test_fail_new_after(at[i]);
+    bw_status st = bw_disturbed_sweep(m, &body, &a, &b, &n, err, sizeof err);
+    double vfail = bw_disturbed_volume(m); /* still without memory */
+    char path[128];
+    snprintf(path, sizeof path, "test_media_shim_%ld_%zu.bt", (long)getpid(), i);
+    bw_status wst = bw_disturbed_write(m, path, err, sizeof err);
+    bw_test_fail_new_after(-1);
+    assert_int_equal(st, BW_ENOMEM);
+    assert_int_equal(n, 0);
+    assert_true(vfail >= 0 && vfail < vref);
+    assert_int_equal(wst, BW_OK);
+    assert_subset(m, ref);
+    /* the file holds that map */
+    bw_disturbed *back = NULL;
+    assert_int_equal(bw_disturbed_read(path, &back, err, sizeof err), BW_OK);
+    assert_true(fabs(bw_disturbed_volume(back) - vfail) <= 1e-12 * vref);
+    assert_subset(back, ref);
+    assert_subset(m, back);
+    bw_disturbed_free(back);
+    unlink(path);
+    /* the rest of the sweep with memory: the whole set, nothing more */
+    assert_int_equal(bw_disturbed_sweep(m, &body, &a, &b, &n, err, sizeof err), BW_OK);
+    long only_m, only_ref;
+    assert_int_equal(bw_disturbed_compare(m, ref, &only_m, &only_ref, err, sizeof err), BW_OK);
+    assert_int_equal(only_m, 0);
+    assert_int_equal(only_ref, 0);
+    assert_true(fabs(bw_disturbed_volume(m) - vref) <= 1e-12 * vref);
+    bw_disturbed_free(m);
+  }
 
-  /* tracking: the same */
+  /* tracking: the same status */
   bw_disturbed *t;
+  long n;
   assert_int_equal(bw_disturbed_create(0.002, &t, err, sizeof err), BW_OK);
   bw_test_fail_new_after(10);
-  st = bw_disturbed_track(t, &body, &a, &n, err, sizeof err);
+  bw_status st = bw_disturbed_track(t, &body, &a, &n, err, sizeof err);
   bw_test_fail_new_after(-1);
   assert_int_equal(st, BW_ENOMEM);
   assert_non_null(strstr(err, "out of memory in track"));
+  assert_subset(t, ref);
 
-  /* writing: no file appears, the map stays */
+  /* writing needs no memory of its own; a file that cannot be opened is an
+   * I/O error and leaves nothing */
   char path[128];
   snprintf(path, sizeof path, "test_media_shim_%ld.bt", (long)getpid());
-  bw_test_fail_new_after(3);
+  bw_test_fail_new_after(0);
   st = bw_disturbed_write(ref, path, err, sizeof err);
   bw_test_fail_new_after(-1);
-  /* (the string stream swallows bad_alloc and reports a failed write) */
-  assert_true(st == BW_ENOMEM || st == BW_EIO);
-  assert_int_equal(access(path, F_OK), -1);
+  assert_int_equal(st, BW_OK);
+  assert_int_equal(bw_disturbed_write(ref, "no-such-folder/x.bt", err, sizeof err), BW_EIO);
+  assert_int_equal(access("no-such-folder/x.bt", F_OK), -1);
   /* reading: nothing half-made is returned (and nothing leaks) */
-  assert_int_equal(bw_disturbed_write(ref, path, err, sizeof err), BW_OK);
   bw_disturbed *back = (bw_disturbed *)1;
   bw_test_fail_new_after(50);
   st = bw_disturbed_read(path, &back, err, sizeof err);
@@ -102,7 +136,6 @@ static void test_sweep_out_of_memory(void **state) {
   unlink(path);
   bw_disturbed_free(back);
   bw_disturbed_free(t);
-  bw_disturbed_free(m);
   bw_disturbed_free(ref);
 }
 

@@ -60,12 +60,16 @@ static void run_metrics(const bw_run_summary *sum, double t_run_s, bw_sweep_resu
 /* a run's status as a point: diverged runs are points too (marked), other
  * failures are the point's error */
 static bw_status point_of_run(bw_status st, const bw_traj *t, const bw_run_summary *sum,
-                              bw_sweep_result *res) {
+                              bw_sweep_result *res, char *err, size_t errlen) {
   if (st == BW_EDIVERGED) {
     res->status = BW_POINT_DIVERGED;
     return BW_OK;
   }
   if (st != BW_OK) return st;
+  /* a run its map's memory stopped has no result for the grid: a failed
+   * point, with the reason */
+  if (sum->stopped && sum->stop_kind == BW_STOP_MAP_MEMORY)
+    return bw_errorf(BW_ENOMEM, err, errlen, "%s", sum->stop_msg);
   run_metrics(sum, t->n > 0 ? t->t[t->n - 1] : 0.0, res);
   return BW_OK;
 }
@@ -78,7 +82,7 @@ static bw_status eval_reduced(const bw_spec *s, volatile sig_atomic_t *stop, bw_
   bw_run_summary sum;
   memset(&t, 0, sizeof t);
   bw_status st = bw_spec_reduced_run(s, stop, &t, &sum, err, errlen);
-  st = point_of_run(st, &t, &sum, res);
+  st = point_of_run(st, &t, &sum, res, err, errlen);
   bw_traj_free(&t);
   return st;
 }
@@ -96,7 +100,7 @@ static bw_status eval_cosim(const bw_spec *s, volatile sig_atomic_t *stop, bw_sw
   h.stop = stop;
   if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, &h, err, errlen);
   bw_cosim_free(c);
-  st = point_of_run(st, &t, &sum, res);
+  st = point_of_run(st, &t, &sum, res, err, errlen);
   bw_traj_free(&t);
   return st;
 }
