@@ -72,14 +72,20 @@ static cJSON *bed_json(const bw_dem_couple_def *d, const bw_dem_couple_report *r
   return o;
 }
 
-bw_status bw_cli_dem_cosim_run(const bw_spec *s, const char *dir, const bw_cli_opts *o, bw_traj *t,
-                               bw_run_summary *sum, cJSON **extra, char *err, size_t errlen) {
-  bw_dem_couple_def *d = malloc(sizeof *d);
-  bw_dem_couple_report *rep = calloc(1, sizeof *rep);
-  if (!d || !rep) {
-    free(d), free(rep);
-    return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
-  }
+struct bw_cli_dem {
+  bw_dem_couple_def d;
+  bw_dem_couple_report rep;
+};
+
+void bw_cli_dem_free(bw_cli_dem *x) { free(x); }
+
+bw_status bw_cli_dem_prepare(const bw_spec *s, const bw_cli_opts *o, bw_cli_dem **out, bw_cosim **c,
+                             char *err, size_t errlen) {
+  *out = NULL;
+  *c = NULL;
+  bw_cli_dem *x = calloc(1, sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  bw_dem_couple_def *d = &x->d;
   *d = bw_dem_couple_default();
   bw_cli_dem_def(s, &d->dem);
   d->travel_m = s->dem.travel_m;
@@ -88,35 +94,58 @@ bw_status bw_cli_dem_cosim_run(const bw_spec *s, const char *dir, const bw_cli_o
   d->duration_s = s->sim.duration_s;
   d->max_beads = s->dem.max_beads;
   d->progress = o->progress || isatty(STDERR_FILENO);
-  d->report = rep;
+  d->report = &x->rep;
   const char *rv = bw_cli_named(o, "ranks");
   if (rv) {
     char *end;
     long n = strtol(rv, &end, 10);
     if (*end || n < 1 || n > 4096) {
-      free(d), free(rep);
+      free(x);
       return bw_errorf(BW_EINPUT, err, errlen, "--ranks %s: expected an integer from 1 to 4096", rv);
     }
     d->ranks = (int)n;
   }
-  bw_path_join(d->dir, sizeof d->dir, dir, "dem");
   if (!bw_dem_couple_available(d, NULL, 0)) {
-    free(d), free(rep);
+    free(x);
     return bw_errorf(BW_EINPUT, err, errlen,
                      "--model dem: burrow-dem-bed is not built: it needs LIGGGHTS' library "
                      "(scripts/install-deps --dem, then rebuild)");
   }
+  dem_edit_ctx ctx = {s, d};
+  bw_status st = bw_spec_cosim_create_with(s, dem_edit, &ctx, c, err, errlen);
+  if (st != BW_OK) {
+    free(x);
+    return st;
+  }
+  *out = x;
+  return BW_OK;
+}
+
+bw_status bw_cli_dem_run(bw_cli_dem *x, const bw_spec *s, bw_cosim *c, const char *dir,
+                         const bw_cli_opts *o, bw_traj *t, bw_run_summary *sum, cJSON **extra,
+                         char *err, size_t errlen) {
+  *extra = NULL;
+  bw_dem_couple_def *d = &x->d;
+  bw_path_join(d->dir, sizeof d->dir, dir, "dem");
   struct stat sb;
+  if (strpbrk(d->dir, " \t\n\"'&#$")) {
+    bw_cosim_free(c);
+    memset(t, 0, sizeof *t);
+    memset(sum, 0, sizeof *sum);
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "%s: LIGGGHTS cannot name files under a folder whose path holds blanks, "
+                     "quotes, '&', '#' or '$': choose another --out",
+                     d->dir);
+  }
   if (mkdir(d->dir, 0755) != 0 && !(stat(d->dir, &sb) == 0 && S_ISDIR(sb.st_mode))) {
-    free(d), free(rep);
+    bw_cosim_free(c);
+    memset(t, 0, sizeof *t);
+    memset(sum, 0, sizeof *sum);
     return bw_errorf(BW_EIO, err, errlen, "%s: cannot create the bed's folder", d->dir);
   }
-  dem_edit_ctx x = {s, d};
-  bw_status st = bw_cosim_command_run_with(s, dem_edit, &x, dir, o->progress, o->profile,
-                                           &bw_cli_stop, t, sum, NULL, err, errlen);
+  bw_status st = bw_cosim_command_run(s, c, dir, o->progress, o->profile, &bw_cli_stop, t, sum,
+                                      NULL, err, errlen);
   sum->model = "dem";
-  if (rep->plan.nplane > 0) *extra = bed_json(d, rep);
-  free(d);
-  free(rep);
+  if (x->rep.plan.nplane > 0) *extra = bed_json(d, &x->rep);
   return st;
 }

@@ -153,7 +153,7 @@ bw_status bw_dem_couple_plan(bw_dem_couple_def *d, const bw_robot_def *r, double
                      "dem.couple_steps = %d: expected an integer in [1, 1000]", d->couple_steps);
   if (!(d->ranks >= 1 && d->ranks <= 4096))
     return bw_errorf(BW_EINPUT, err, errlen, "--ranks %d: expected 1 to 4096", d->ranks);
-  if (strpbrk(d->dir, " \t\n\"'&#$"))
+  if (d->dir[0] && strpbrk(d->dir, " \t\n\"'&#$"))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "%s: LIGGGHTS cannot name files under a folder whose path holds blanks, "
                      "quotes, '&', '#' or '$': choose another --out",

@@ -1,5 +1,6 @@
 /* app/sweep/sweep_models.c — the models a sweep can run, one row each */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cosim.h"
@@ -59,12 +60,16 @@ static void run_metrics(const bw_run_summary *sum, double t_run_s, bw_sweep_resu
 /* a run's status as a point: diverged runs are points too (marked), other
  * failures are the point's error */
 static bw_status point_of_run(bw_status st, const bw_traj *t, const bw_run_summary *sum,
-                              bw_sweep_result *res) {
+                              bw_sweep_result *res, char *err, size_t errlen) {
   if (st == BW_EDIVERGED) {
     res->status = BW_POINT_DIVERGED;
     return BW_OK;
   }
   if (st != BW_OK) return st;
+  /* a run its map's memory stopped has no result for the grid: a failed
+   * point, with the reason */
+  if (sum->stopped && sum->stop_kind == BW_STOP_MAP_MEMORY)
+    return bw_errorf(BW_ENOMEM, err, errlen, "%s", sum->stop_msg);
   run_metrics(sum, t->n > 0 ? t->t[t->n - 1] : 0.0, res);
   return BW_OK;
 }
@@ -77,7 +82,7 @@ static bw_status eval_reduced(const bw_spec *s, volatile sig_atomic_t *stop, bw_
   bw_run_summary sum;
   memset(&t, 0, sizeof t);
   bw_status st = bw_spec_reduced_run(s, stop, &t, &sum, err, errlen);
-  st = point_of_run(st, &t, &sum, res);
+  st = point_of_run(st, &t, &sum, res, err, errlen);
   bw_traj_free(&t);
   return st;
 }
@@ -95,8 +100,30 @@ static bw_status eval_cosim(const bw_spec *s, volatile sig_atomic_t *stop, bw_sw
   h.stop = stop;
   if (st == BW_OK) st = bw_cosim_run(c, &t, &sum, &h, err, errlen);
   bw_cosim_free(c);
-  st = point_of_run(st, &t, &sum, res);
+  st = point_of_run(st, &t, &sum, res, err, errlen);
   bw_traj_free(&t);
+  return st;
+}
+
+/* each model's def or model built, not run */
+static bw_status check_thrust(const bw_spec *s, char *err, size_t errlen) {
+  bw_thrust_def d;
+  return bw_spec_thrust_def(s, &d, NULL, err, errlen);
+}
+
+static bw_status check_reduced(const bw_spec *s, char *err, size_t errlen) {
+  bw_spec_reduced *x = malloc(sizeof *x);
+  if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  bw_status st = bw_spec_reduced_def(s, x, err, errlen);
+  bw_spec_reduced_release(x);
+  free(x);
+  return st;
+}
+
+static bw_status check_cosim(const bw_spec *s, char *err, size_t errlen) {
+  bw_cosim_model *m = NULL;
+  bw_status st = bw_spec_cosim_model(s, &m, err, errlen);
+  bw_cosim_model_free(m);
   return st;
 }
 
@@ -111,15 +138,18 @@ static const bw_sweep_model models[] = {
      7,
      {"mean_velocity_m_s", "net_displacement_m", "stick_stick", "slip_stick", "stick_slip",
       "slip_slip", "events"},
-     eval_thrust},
+     eval_thrust,
+     check_thrust},
     {"reduced",
      13,
      RUN_METRICS,
-     eval_reduced},
+     eval_reduced,
+     check_reduced},
     {"cosim",
      13,
      RUN_METRICS,
-     eval_cosim},
+     eval_cosim,
+     check_cosim},
 };
 
 const bw_sweep_model *bw_sweep_models(int *n) {
