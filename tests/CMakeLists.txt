@@ -168,3 +168,5 @@ bw_add_test(test_dem_couple SOURCES test_dem_couple.c LIBS burrow_app_demcouple 
 if(BW_HAVE_DEM_BED)
   target_compile_definitions(test_dem_couple PRIVATE "BW_DEM_BED=\"${BW_DEM_BED}\"")
 endif()
+add_test(NAME cli_dem_cosim COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_dem_cosim.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_dem_cosim PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

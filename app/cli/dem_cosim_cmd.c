@@ -93,6 +93,8 @@ bw_status bw_cli_dem_prepare(const bw_spec *s, const bw_cli_opts *o, bw_cli_dem 
   d->snapshots = s->dem.snapshots;
   d->duration_s = s->sim.duration_s;
   d->max_beads = s->dem.max_beads;
+  d->max_wall_s = s->dem.max_wall_s;
+  d->max_bytes = bw_memory_budget_bytes();
   d->progress = o->progress || isatty(STDERR_FILENO);
   d->report = &x->rep;
   const char *rv = bw_cli_named(o, "ranks");

@@ -205,6 +205,12 @@ bw_status bw_dem_couple_plan(bw_dem_couple_def *d, const bw_robot_def *r, double
                      d->travel_m, dem.wall_clearance_m, P->beads_est, P->hi_m[0] - P->lo_m[0],
                      P->hi_m[1] - P->lo_m[1], P->hi_m[2] - P->lo_m[2], d->max_beads,
                      d->est_wall_s / 3600.0, d->ranks);
+  if (d->max_bytes > 0 && P->beads_est * BW_DEM_BYTES_PER_BEAD > d->max_bytes)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "dem.travel_m = %g, dem.wall_clearance_m = %g: the bed would hold ~%.3g beads, "
+                     "~%.3g GB in LIGGGHTS, more than the memory budget %.3g GB",
+                     d->travel_m, dem.wall_clearance_m, P->beads_est,
+                     P->beads_est * BW_DEM_BYTES_PER_BEAD / 1e9, d->max_bytes / 1e9);
   if (d->max_wall_s > 0 && d->est_wall_s > d->max_wall_s)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "sim.duration_s = %g: ~%.3g beads for %.3g simulated s would take ~%.3g min on "

@@ -272,6 +272,9 @@ static const bw_key keys[] = {
       "--model dem: DEM steps per coupling step (the engine step is couple_steps x dt_s)"),
     K(dem, max_beads, BW_KEY_REAL, "", "2e5", POS, NULL,
       "--model dem: a bed needing more beads is refused with its estimate"),
+    K(dem, max_wall_s, BW_KEY_REAL, "s", "0", NONNEG, NULL,
+      "--model dem: a run estimated to take longer (wall time) is refused with the estimate; 0 = "
+      "no limit"),
 };
 
 #define OFIELD(field) offsetof(bw_obstacle_spec, field), sizeof(((bw_obstacle_spec *)0)->field)

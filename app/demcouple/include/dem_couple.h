@@ -27,6 +27,9 @@
 extern "C" {
 #endif
 
+/* LIGGGHTS' memory per bead (measured: 80 MB for a bed of 19,700 beads) */
+#define BW_DEM_BYTES_PER_BEAD 4096.0
+
 /* what a coupled run measured about its bed (filled by the run as it goes) */
 typedef struct {
   bw_dem_plan plan;         /* the box, the pours, the hull's planes */
@@ -55,6 +58,8 @@ typedef struct {
   double duration_s;        /* the run's simulated time, s (sizes the estimate) */
   double max_beads;         /* refuse a bed of more beads (default 2e5) */
   double max_wall_s;        /* refuse a run estimated to take longer, s (0 = no limit) */
+  double max_bytes;         /* refuse a bed whose LIGGGHTS process would need more memory,
+                               bytes (0 = no limit; about BW_DEM_BYTES_PER_BEAD a bead) */
   int ranks;                /* MPI ranks of LIGGGHTS (1: no mpirun) */
   char server[1024];        /* the burrow-dem-bed executable ("" = beside this program,
                                else on PATH) */

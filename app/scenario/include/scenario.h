@@ -186,6 +186,7 @@ typedef struct {
     int seed;                    /* random seed of the pour (prime > 10000) */
     int couple_steps;            /* --model dem: DEM steps per coupling (engine) step */
     double max_beads;            /* --model dem: the largest bed a run may pour */
+    double max_wall_s;           /* --model dem: the longest estimated run admitted, s (0: any) */
   } dem;
   /* the co-simulation's own settings (cosim/include/cosim.h, docs/cosim.md) */
   struct {
