@@ -1568,28 +1568,19 @@ bw_status bw_engine_save(const bw_engine *e, double *buf, size_t n, char *err, s
   return BW_OK;
 }
 
-/* dBodySetQuaternion renormalises, which can move the last bit of a
- * quaternion that ODE's own step normalised. Search the few neighbouring
- * doubles for one whose normalisation gives back q exactly, so a restored
- * world steps to the same bytes. */
+/* dBodySetQuaternion renormalises, which moves the last bits of a quaternion
+ * that ODE's own step normalised (and for about one quaternion in eight no
+ * nearby pre-image of that normalisation exists, found by trying them). So
+ * set it through ODE (which moves the body's geoms), then put the saved
+ * quaternion back bit for bit, with the rotation matrix ODE's step derives
+ * from it (dRfromQ): the body's own storage, written here only, inside the
+ * one module that wraps ODE. */
 static void set_quat_exact(dBodyID b, const double *q) {
-  static const int off[5] = {0, -1, 1, -2, 2};
-  for (int i0 = 0; i0 < 5; ++i0)
-    for (int i1 = 0; i1 < 5; ++i1)
-      for (int i2 = 0; i2 < 5; ++i2)
-        for (int i3 = 0; i3 < 5; ++i3) {
-          const int o[4] = {off[i0], off[i1], off[i2], off[i3]};
-          dQuaternion t;
-          for (int k = 0; k < 4; ++k) {
-            t[k] = q[k];
-            for (int s = 0; s < abs(o[k]); ++s) t[k] = nextafter(t[k], o[k] > 0 ? INFINITY : -INFINITY);
-          }
-          dBodySetQuaternion(b, t);
-          const dReal *g = dBodyGetQuaternion(b);
-          if (g[0] == q[0] && g[1] == q[1] && g[2] == q[2] && g[3] == q[3]) return;
-        }
-  /* no exact pre-image nearby: keep ODE's normalisation of q (differs by an ulp) */
-  dBodySetQuaternion(b, q);
+  dQuaternion t = {q[0], q[1], q[2], q[3]};
+  dBodySetQuaternion(b, t);
+  dReal *bq = (dReal *)dBodyGetQuaternion(b), *br = (dReal *)dBodyGetRotation(b);
+  for (int k = 0; k < 4; ++k) bq[k] = q[k];
+  dRfromQ(br, bq);
 }
 
 bw_status bw_engine_restore(bw_engine *e, const double *buf, size_t n, char *err, size_t errlen) {

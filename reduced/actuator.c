@@ -140,7 +140,7 @@ bw_tipmotor_def bw_tipmotor_default(void) {
   bw_tipmotor_def d;
   d.rate_limit_deg_s = 360.0;
   d.gain_per_s = 50.0;
-  d.max_torque_nm = 0.05;
+  d.max_torque_nm = 0.2;
   return d;
 }
 

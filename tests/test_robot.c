@@ -604,15 +604,23 @@ static void test_save_restore(void **state) {
   size_t n = bw_robot_state_size(r);
   double *s0 = malloc(n * sizeof(double)), *s1 = malloc(n * sizeof(double)),
          *s2 = malloc(n * sizeof(double));
-  assert_int_equal(bw_robot_advance(r, 700, err, sizeof err), BW_OK);
-  assert_int_equal(bw_robot_save(r, s0, n, err, sizeof err), BW_OK);
-  assert_int_equal(bw_robot_advance(r, 700, err, sizeof err), BW_OK);
-  assert_int_equal(bw_robot_save(r, s1, n, err, sizeof err), BW_OK);
-  assert_int_equal(bw_robot_restore(r, s0, n, err, sizeof err), BW_OK);
-  assert_int_equal(bw_robot_advance(r, 700, err, sizeof err), BW_OK);
-  assert_int_equal(bw_robot_save(r, s2, n, err, sizeof err), BW_OK);
-  assert_memory_equal(s1, s2, n * sizeof(double));
-  assert_true(memcmp(s0, s1, n * sizeof(double)) != 0);
+  /* saved at 12 points of the spinning tip's turn (the default stall torque:
+   * the motor holds the spin), each run on twice: a restore is exact even
+   * where the spinning tip's quaternion has no pre-image under ODE's
+   * normalisation (several of these points) */
+  for (int k = 0; k < 12; ++k) {
+    assert_int_equal(bw_robot_advance(r, 137, err, sizeof err), BW_OK);
+    assert_int_equal(bw_robot_save(r, s0, n, err, sizeof err), BW_OK);
+    assert_int_equal(bw_robot_advance(r, 300, err, sizeof err), BW_OK);
+    assert_int_equal(bw_robot_save(r, s1, n, err, sizeof err), BW_OK);
+    assert_int_equal(bw_robot_restore(r, s0, n, err, sizeof err), BW_OK);
+    assert_int_equal(bw_robot_save(r, s2, n, err, sizeof err), BW_OK);
+    assert_memory_equal(s0, s2, n * sizeof(double));
+    assert_int_equal(bw_robot_advance(r, 300, err, sizeof err), BW_OK);
+    assert_int_equal(bw_robot_save(r, s2, n, err, sizeof err), BW_OK);
+    assert_memory_equal(s1, s2, n * sizeof(double));
+    assert_true(memcmp(s0, s1, n * sizeof(double)) != 0);
+  }
   /* a foreign buffer is refused */
   s0[0] = 1.0;
   assert_int_equal(bw_robot_restore(r, s0, n, err, sizeof err), BW_EINPUT);

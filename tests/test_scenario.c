@@ -365,12 +365,7 @@ static void test_key_defaults_are_library_defaults(void **state) {
   SAME(robot.solenoid.saturate); SAME(robot.solenoid.softening); SAME(robot.solenoid.volts);
   SAME(robot.solenoid.newtons_per_volt); SAME(robot.solenoid.table_n);
   SAME(robot.solenoid.fmax_n);
-  SAME(robot.tip_motor.rate_limit_deg_s);
-  /* the one known difference: actuator.tip_torque_nm defaults to 0.2 N m (below
-   * ~0.055 N m the paper scenarios' tip stalls under rft), the library's tip
-   * motor to 0.05 N m; with 0.2 N m test_robot's save/restore of a spinning tip
-   * is not bit-identical, which is to be understood before the two are tied */
-  assert_true(d->robot.tip_motor.max_torque_nm == 0.2 && d0.robot.tip_motor.max_torque_nm == 0.05);
+  SAME(robot.tip_motor.rate_limit_deg_s); SAME(robot.tip_motor.max_torque_nm);
   SAME(robot.geometry.radius_m); SAME(robot.geometry.length_m);
   SAME(robot.geometry.bevel_angle_rad); SAME(robot.geometry.tip_collar_m);
   SAME(robot.geometry.fin_length_m); SAME(robot.geometry.fin_width_m);

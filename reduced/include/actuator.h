@@ -104,9 +104,9 @@ typedef struct {
   double rate_limit_deg_s; /* actuator.tip_rate_deg_s, deg/s, > 0 (default 360; the
                               paper does not give its motor's speed) */
   double gain_per_s;       /* position gain, 1/s, > 0 (default 50) */
-  double max_torque_nm;    /* stall torque, N m, > 0 (default 0.05; the key
-                              actuator.tip_torque_nm defaults to 0.2: below about
-                              0.055 N m the tip of the paper's scenarios stalls under rft) */
+  double max_torque_nm;    /* actuator.tip_torque_nm: stall torque, N m, > 0 (default 0.2;
+                              the paper gives no motor: below about 0.055 N m the tip of
+                              the paper's scenarios stalls under rft) */
 } bw_tipmotor_def;
 
 BW_API bw_tipmotor_def bw_tipmotor_default(void);

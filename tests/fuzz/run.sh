@@ -7,25 +7,30 @@
 #   run.sh runs NAME SRC DIR N    run harness NAME (keys) for N executions from a
 #                                 fixed seed: the same inputs, the same length, in
 #                                 every run
+# SRC and DIR may be relative to the current folder; every log stays inside DIR.
 # Exit 77 (ctest: skipped) when clang is not installed. A crash, sanitizer report
 # or leak fails the run; the input that caused it is kept in DIR/artifacts/.
 set -eu
-mode=$1
+mode=${1:-}
+# absolute_dir PATH: PATH made absolute (created first when it does not exist)
+absolute_dir() {
+  mkdir -p "$1" && (cd "$1" && pwd)
+}
 if ! command -v clang >/dev/null 2>&1 || ! command -v clang++ >/dev/null 2>&1; then
   echo "fuzz: clang not installed (Debian package clang): skipped"
   exit 77
 fi
 case $mode in
 build)
-  src=$2 dir=$3
+  src=$(cd "$2" && pwd) dir=$(absolute_dir "$3")
   cmake -S "$src" -B "$dir" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_FLAGS_RELEASE="-O1 -gline-tables-only" \
-    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" -DBURROW_MPI=OFF -DBURROW_FUZZ=ON >"$dir.configure.log" 2>&1 ||
-    { cat "$dir.configure.log"; exit 1; }
+    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -gline-tables-only" -DBURROW_MPI=OFF -DBURROW_FUZZ=ON >"$dir/configure.log" 2>&1 ||
+    { cat "$dir/configure.log"; exit 1; }
   cmake --build "$dir" --target fuzz_scenario fuzz_sweep fuzz_mesh fuzz_keys -j "${JOBS:-2}"
   ;;
 run | runs)
-  name=$2 src=$3 dir=$4 limit=$5
+  name=$2 src=$(cd "$3" && pwd) dir=$(absolute_dir "$4") limit=$5
   exe=$dir/tests/fuzz/fuzz_$name
   [ -x "$exe" ] || { echo "fuzz: $exe not built (run.sh build first)"; exit 1; }
   corpus=$dir/corpus-$name
