@@ -33,6 +33,11 @@ add_test(NAME cli_reliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_reliabilit
 add_test(NAME cli_safety COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_safety.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 add_test(NAME scenarios_3d COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios_3d.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 add_test(NAME cli_target COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_target.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
+# every burrow command README.md and docs/*.md show, run as written (or as
+# their docs-commands marker says: shortened, an expected exit code, skipped)
+add_test(NAME docs_commands COMMAND ${BW_PYTHON_FOR_TOOLS} ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands.py
+         $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_commands PROPERTIES TIMEOUT 600)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
 bw_add_test(test_kinematics SOURCES test_kinematics.c LIBS burrow_reduced)
 bw_add_test(test_plan SOURCES test_plan.c LIBS burrow_plan)
