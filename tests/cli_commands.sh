@@ -174,8 +174,8 @@ expect 0 "cosim model" -- run "$src/scenarios/s_curve.ini" --set cosim.snapshot_
 golden=$(grep -v '^#' "$src/tests/golden/s_curve.sha256")
 got=$(sha256sum sc/trajectory.csv | cut -d' ' -f1)
 if [ "$got" = "$golden" ]; then ok; else bad "s_curve trajectory.csv hash $got, golden $golden (tests/golden/s_curve.sha256)"; fi
-# the heading rate over 1 s windows (50 samples), the time scale of the arcs
-flips=$(awk -F, 'NR > 1 && (NR - 2) % 50 == 0 { if (NR > 2) { r = $11 - prev; s = r > 0 ? 1 : (r < 0 ? -1 : 0);
+# the heading rate over 1 s windows (500 samples), the time scale of the arcs
+flips=$(awk -F, 'NR > 1 && (NR - 2) % 500 == 0 { if (NR > 2) { r = $11 - prev; s = r > 0 ? 1 : (r < 0 ? -1 : 0);
                  if (s != 0 && last != 0 && s != last) n++; if (s != 0) last = s } prev = $11 } END { print n + 0 }' sc/trajectory.csv)
 if [ "$flips" -eq 1 ]; then ok; else bad "s_curve: heading rate changed sign $flips times, expected 1"; fi
 seg=$(tr -d ' \t\n' < sc/summary.json | grep -oE '"radius_m":[^,]*,"effective_phi0_deg":[^,]*,"fit_rms_m":[^,]*' |
