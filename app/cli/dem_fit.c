@@ -26,6 +26,7 @@
 
 typedef struct {
   char name[128], what[256], cmd[1024];
+  int flat;          /* DIR/<name>.json + DIR/<name>.ini, not a case folder */
   bw_spec spec;
   bw_mesh mesh;
   bw_dem_case c;
@@ -114,21 +115,35 @@ static void fcase_free(fcase *f) {
   free(f->dem_f);
 }
 
-/* one case folder: case.ini (the resolved scenario) and dem.json */
-static bw_status load_fcase(const char *dir, const char *name, fcase *f, char *err, size_t errlen) {
+/* a case's two files: the resolved scenario and the run's dem.json, in its
+ * folder (DIR/<name>/case.ini, DIR/<name>/dem.json: burrow dem's --out) or
+ * flat (DIR/<name>.ini, DIR/<name>.json: the copies dem-fit writes to its
+ * --out, and docs/dem/) */
+static void case_paths(const char *dir, const char *name, int flat, char *ini, char *json, size_t len) {
+  if (flat) {
+    snprintf(ini, len, "%s/%s.ini", dir, name);
+    snprintf(json, len, "%s/%s.json", dir, name);
+  } else {
+    snprintf(ini, len, "%s/%s/case.ini", dir, name);
+    snprintf(json, len, "%s/%s/dem.json", dir, name);
+  }
+}
+
+/* one case: its scenario and dem.json (case_paths) */
+static bw_status load_fcase(const char *dir, const char *name, int flat, fcase *f, char *err, size_t errlen) {
   memset(f, 0, sizeof *f);
   snprintf(f->name, sizeof f->name, "%s", name);
-  char path[1400], base[1200];
+  f->flat = flat;
+  char path[1400], base[1200], ini[1400];
   snprintf(base, sizeof base, "%s/%s", dir, name);
   snprintf(path, sizeof path, "%s.what", base);
   read_line_file(path, f->what, sizeof f->what);
   snprintf(path, sizeof path, "%s.cmd", base);
   read_line_file(path, f->cmd, sizeof f->cmd);
   bw_spec_default(&f->spec);
-  snprintf(path, sizeof path, "%s/case.ini", base);
-  bw_status st = bw_scenario_load(path, &f->spec, err, errlen);
+  case_paths(dir, name, flat, ini, path, sizeof path);
+  bw_status st = bw_scenario_load(ini, &f->spec, err, errlen);
   if (st != BW_OK) return st;
-  snprintf(path, sizeof path, "%s/dem.json", base);
   char *text = read_text(path, err, errlen);
   if (!text) return BW_EIO;
   cJSON *j = cJSON_Parse(text);
@@ -193,6 +208,7 @@ static bw_status load_fcase(const char *dir, const char *name, fcase *f, char *e
   }
   char mname[1024];
   snprintf(mname, sizeof mname, "%s", mp->valuestring);
+  const double facets = jnum(cs, "facets"), volume = jnum(cs, "body_volume_m3");
   cJSON_Delete(j);
   if (st != BW_OK) return st;
   if (f->win.n < 3) return bw_errorf(BW_EINPUT, err, errlen, "%s: fewer than 2 samples in the window", path);
@@ -207,6 +223,13 @@ static bw_status load_fcase(const char *dir, const char *name, fcase *f, char *e
   st = bw_dem_body_mesh(&raw, 0.05 * rmin, &f->mesh, err, errlen);
   bw_mesh_free(&raw);
   if (st != BW_OK) return st;
+  /* the scenario must build the body the DEM run drove (its facets and volume) */
+  if ((isfinite(facets) && facets != f->mesh.nfacet) ||
+      (isfinite(volume) && !(fabs(volume - f->mesh.volume_m3) <= 1e-9 * fabs(volume))))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "%s: the DEM run's body has %.0f facets and %.6g m^3, %s builds one of %d facets and %.6g "
+                     "m^3: not the scenario of that run",
+                     path, facets, volume, ini, f->mesh.nfacet, f->mesh.volume_m3);
   f->c.mesh = &f->mesh;
   bw_pose_from_rpy(&f->c.pose, pos, rpy[0] * BW_DEG, rpy[1] * BW_DEG, rpy[2] * BW_DEG);
   double lo = INFINITY, hi = -INFINITY;
@@ -422,25 +445,39 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
   char *names[MAX_CASES];
   int n = 0;
   struct dirent *de;
+  /* case folders (<name>/dem.json), or flat pairs <name>.json + <name>.ini */
   while ((de = readdir(dp))) {
     if (de->d_name[0] == '.') continue;
-    char p[1400];
+    char p[1400], q[1400], nm[256];
     struct stat sb;
-    snprintf(p, sizeof p, "%s/%s/dem.json", cdir, de->d_name);
-    if (stat(p, &sb) != 0) continue;
+    size_t ln = strlen(de->d_name);
+    int flat = ln > 5 && strcmp(de->d_name + ln - 5, ".json") == 0;
+    snprintf(nm, sizeof nm, "%.*s", (int)(flat ? ln - 5 : ln), de->d_name);
+    case_paths(cdir, nm, flat, q, p, sizeof p);
+    if (stat(p, &sb) != 0 || (flat && stat(q, &sb) != 0)) continue;
     if (n == MAX_CASES) break;
     names[n++] = strdup(de->d_name);
   }
   closedir(dp);
   if (n == 0) {
-    fprintf(stderr, "burrow dem-fit: --cases %s: no case folder with a dem.json\n", cdir);
+    fprintf(stderr, "burrow dem-fit: --cases %s: no case folder with a dem.json and no <case>.json with its "
+                    "<case>.ini\n", cdir);
     return 2;
   }
   qsort(names, (size_t)n, sizeof names[0], name_cmp);
   fcase *cs = calloc((size_t)n, sizeof *cs);
   fit *fits = calloc(BW_DEM_NLAW, sizeof *fits);
   bw_status st = cs && fits ? BW_OK : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
-  for (int i = 0; st == BW_OK && i < n; ++i) st = load_fcase(cdir, names[i], &cs[i], err, sizeof err);
+  for (int i = 0; st == BW_OK && i < n; ++i) {
+    size_t ln = strlen(names[i]);
+    int flat = ln > 5 && strcmp(names[i] + ln - 5, ".json") == 0;
+    if (flat) names[i][ln - 5] = '\0';
+    st = load_fcase(cdir, names[i], flat, &cs[i], err, sizeof err);
+  }
+  for (int i = 1; st == BW_OK && i < n; ++i)
+    if (strcmp(cs[i].name, cs[i - 1].name) == 0)
+      st = bw_errorf(BW_EINPUT, err, sizeof err, "--cases %s: case %s is both a folder and a %s.json", cdir,
+                     cs[i].name, cs[i].name);
   for (int l = 0; st == BW_OK && l < BW_DEM_NLAW; ++l) st = run_fit(cs, n, l, &fits[l], err, sizeof err);
   if (st == BW_OK) st = bw_mkdirs(odir, err, sizeof err);
   int best = 0;
@@ -582,7 +619,9 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
         free(miss[i]);
       }
       fprintf(fp, "\n\"surface\": the measured surface height (intended: 0); \"cover\": intended surface above the "
-                  "body's highest point.%s Commands (run from the repository's root):\n\n```\n",
+                  "body's highest point.%s Commands (run from the repository's root; each DEM run takes minutes, "
+                  "so the docs' test runs them with --deck-only):\n\n"
+                  "<!-- docs-commands: dem: append --deck-only -->\n```\n",
               nmiss ? " Cases marked \"not run\" belong to the reference set but have no result in this report." : "");
       for (int i = 0; i < n; ++i) fprintf(fp, "%s\n", cs[i].cmd[0] ? cs[i].cmd : cs[i].name);
       fprintf(fp, "```\n\n## Steady forces: DEM and the laws (law / DEM in brackets)\n\n"
@@ -690,19 +729,38 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
         for (int l = 0; l < BW_DEM_NLAW; ++l) free(lf[l]);
         free(cal);
       }
-      fprintf(fp, "\nEach case's dem.json (series, bed, cost, the laws) is in `%s`.\n", link[0] ? link : odir);
+      fprintf(fp, "\nEach case's dem.json (series, bed, cost, the laws) is in `%s` as `<case>.json`, beside the "
+                  "scenario that ran it (`<case>.ini`) and its description and command (`<case>.what`, "
+                  "`<case>.cmd`): `burrow dem-fit --cases %s` reruns this fit from them, without LIGGGHTS.\n",
+              link[0] ? link : odir, odir);
       if (st == BW_OK) st = bw_outfile_commit(&f, err, sizeof err);
       else bw_outfile_abort(&f);
     }
   }
-  /* the cases' dem.json next to the report's data */
+  /* each case's dem.json and scenario next to the report's data, as the flat
+   * pair <name>.json + <name>.ini: dem-fit --cases on that folder reruns the fit */
   for (int i = 0; st == BW_OK && i < n; ++i) {
-    char a[1400], b[1400];
-    snprintf(a, sizeof a, "%s/%s/dem.json", cdir, cs[i].name);
-    snprintf(b, sizeof b, "%s/%s.json", odir, cs[i].name);
-    char *text = read_text(a, err, sizeof err);
-    if (!text) st = BW_EIO;
-    else st = bw_write_file(b, text, strlen(text), err, sizeof err), free(text);
+    char a[2][1400], b[2][1400];
+    case_paths(cdir, cs[i].name, cs[i].flat, a[0], a[1], sizeof a[0]);
+    case_paths(odir, cs[i].name, 1, b[0], b[1], sizeof b[0]);
+    for (int k = 0; st == BW_OK && k < 2; ++k) {
+      char *text = read_text(a[k], err, sizeof err);
+      if (!text) st = BW_EIO;
+      else st = bw_write_file(b[k], text, strlen(text), err, sizeof err), free(text);
+    }
+    /* its description and command, where the cases have them */
+    static const char *ext[2] = {"what", "cmd"};
+    for (int k = 0; st == BW_OK && k < 2; ++k) {
+      char w[1400], o2[1400];
+      snprintf(w, sizeof w, "%s/%s.%s", cdir, cs[i].name, ext[k]);
+      snprintf(o2, sizeof o2, "%s/%s.%s", odir, cs[i].name, ext[k]);
+      FILE *t = fopen(w, "rb");
+      if (!t) continue;
+      fclose(t);
+      char *text = read_text(w, err, sizeof err);
+      if (!text) st = BW_EIO;
+      else st = bw_write_file(o2, text, strlen(text), err, sizeof err), free(text);
+    }
   }
   if (st == BW_OK && !o->quiet) {
     printf("dem-fit: %d cases; RMS residual paper %.3f, rft superpose %.3f, rft fitted %.3f (defaults %.3f, %.3f, %.3f)\n",

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# tests/dem_refit.sh BURROW SRC: the DEM calibration reruns from the checked-in
+# data alone (docs/dem/<case>.json with its scenario <case>.ini, no LIGGGHTS)
+# and gives the same fit, bit for bit: docs/dem/calibration.json and the
+# fragment scenarios/media/dem_5mm.ini. A case whose scenario does not build
+# the body its DEM run drove is refused.
+set -u
+burrow=$(cd "$(dirname "$1")" && pwd)/$(basename "$1") src=$(cd "$2" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+fail=0
+bad() { echo "FAIL: $*"; fail=1; }
+
+if "$burrow" dem-fit --cases "$src/docs/dem" --out refit > refit.log 2>&1; then
+  cmp -s refit/calibration.json "$src/docs/dem/calibration.json" ||
+    bad "calibration.json differs from docs/dem/calibration.json: $(diff refit/calibration.json "$src/docs/dem/calibration.json" | head -5)"
+  cmp -s refit/dem_5mm.ini "$src/scenarios/media/dem_5mm.ini" ||
+    bad "the fragment differs from scenarios/media/dem_5mm.ini: $(diff refit/dem_5mm.ini "$src/scenarios/media/dem_5mm.ini" | head -5)"
+  # the output folder holds the same pairs: a rerun from it is the same fit
+  n=$(ls refit/*.ini | grep -vc dem_5mm.ini)
+  [ "$n" -eq 10 ] || bad "refit/ holds $n case scenarios, expected 10"
+else
+  bad "dem-fit --cases docs/dem failed: $(tail -3 refit.log)"
+fi
+
+# a case with the wrong scenario (another body length) is refused, naming it
+mkdir wrong
+cp "$src/docs/dem/cyl_axial_30.json" wrong/
+sed 's/^length_m = .*/length_m = 0.08/' "$src/docs/dem/cyl_axial_30.ini" > wrong/cyl_axial_30.ini
+"$burrow" dem-fit --cases wrong --out w > wrong.log 2>&1
+rc=$?
+[ "$rc" -eq 2 ] && grep -q "cyl_axial_30.ini builds one of .*m^3: not the scenario of that run" wrong.log ||
+  bad "a case with another body: exit $rc, $(cat wrong.log)"
+# a .json without its .ini is not a case
+rm wrong/cyl_axial_30.ini
+"$burrow" dem-fit --cases wrong --out w > wrong.log 2>&1
+rc=$?
+[ "$rc" -eq 2 ] && grep -q "no case folder with a dem.json and no <case>.json with its <case>.ini" wrong.log ||
+  bad "a .json alone: exit $rc, $(cat wrong.log)"
+
+[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment"
+exit "$fail"
