@@ -220,8 +220,9 @@ else bad "compare interrupted: exit $rc, $(ls cmpi cmpi/cosim 2> /dev/null | tr 
 
 # ---- 7. plots: a write error is an error (exit 3), never a truncated PNG
 # under its final name. Writes past 20 KB fail with EFBIG (RLIMIT_FSIZE,
-# SIGXFSZ ignored): the CSV and JSON files fit, no plot does.
-(trap '' XFSZ; ulimit -f 20; exec "$burrow" run "$sc" --set cosim.snapshot_every=0 --set sim.duration_s=0.5 --out png) > png.out 2> png.err
+# SIGXFSZ ignored): the CSV (0.5 s at 50 Hz) and JSON files fit, no plot does.
+(trap '' XFSZ; ulimit -f 20; exec "$burrow" run "$sc" --set cosim.snapshot_every=0 --set sim.duration_s=0.5 \
+  --set sim.sample_hz=50 --out png) > png.out 2> png.err
 rc=$?
 if [ $rc -eq 3 ] && grep -q "png/path_top.png: plot not written completely" png.err; then ok
 else bad "plots past RLIMIT_FSIZE: exit $rc: $(cat png.err)"; fi
