@@ -29,7 +29,8 @@ static void load(bw_spec *s) {
   snprintf(path, sizeof path, "%s/scenarios/s_curve.ini", src ? src : ".");
   bw_spec_default(s);
   if (bw_scenario_load(path, s, err, sizeof err) != BW_OK) fail_msg("%s", err);
-  const char *set[] = {"sim.duration_s=0.5", "cosim.snapshot_every=0", "output.plots=false"};
+  const char *set[] = {"sim.duration_s=0.5", "sim.sample_hz=50", "cosim.snapshot_every=0",
+                       "output.plots=false"};
   for (size_t i = 0; i < sizeof set / sizeof set[0]; ++i)
     assert_int_equal(bw_scenario_set(s, set[i], err, sizeof err), BW_OK);
 }
