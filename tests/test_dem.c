@@ -527,6 +527,12 @@ static void test_dem_def(void **state) {
   assert_false(prime);
   assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
   assert_non_null(strstr(err, "dem.seed = 15485861: must be a prime"));
+  /* a prime the bead templates use: LIGGGHTS aborts on it without a word */
+  b = d, b.seed = 32452843;
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "dem.seed = 32452843: the bead templates use this prime"));
+  b = d, b.seed = 86028121; /* another prime */
+  assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_OK);
   b = d, b.snapshots = 1001;
   assert_int_equal(bw_dem_check(&b, err, sizeof err), BW_EINPUT);
   assert_non_null(strstr(err, "dem.snapshots = 1001"));

@@ -528,7 +528,7 @@ static void write_bed_part(FILE *o, const bw_dem_def *def, const bw_dem_plan *P,
   fprintf(o, "\n# beads: three sizes by mass fraction\n");
   /* the templates' and distribution's generators (fixed primes: the radii are
    * constant); the pours use dem.seed */
-  static const int seeds[4] = {15485867, 32452843, 49979687, 67867967};
+  static const int seeds[4] = {BW_DEM_TEMPLATE_SEEDS};
   for (int i = 0; i < 3; ++i)
     fprintf(o, "fix pts%d all particletemplate/sphere %d atom_type 1 density constant %.9g radius constant %.9g\n",
             i + 1, seeds[i], def->bead_density_kg_m3, r[i]);

@@ -90,6 +90,13 @@ bw_status bw_dem_check(const bw_dem_def *d, char *err, size_t errlen) {
   if (!prime)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "dem.seed = %d: must be a prime number > 10000 (LIGGGHTS' generator)", d->seed);
+  /* the bead templates' own generators (dem_deck.c): LIGGGHTS aborts, without
+   * a message, on a pour seeded like one of them */
+  static const int template_seed[4] = {BW_DEM_TEMPLATE_SEEDS};
+  for (int k = 0; k < 4; ++k)
+    if (d->seed == template_seed[k])
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "dem.seed = %d: the bead templates use this prime; choose another", d->seed);
   if (!(d->surface_z_m == d->surface_z_m) || !isfinite(d->surface_z_m))
     return bw_errorf(BW_EINPUT, err, errlen, "medium.surface_z_m = %g: must be finite", d->surface_z_m);
   if (!in_range(d->gravity_m_s2, 0, INFINITY, 1, 1))

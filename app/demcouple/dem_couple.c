@@ -280,7 +280,8 @@ static bw_status dem_open(const void *user, const bw_medium_setup *s, void **ins
 static void log_error(const char *dir, char *out, size_t len) {
   char path[1200], buf[1024];
   snprintf(path, sizeof path, "%s/log.liggghts", dir);
-  snprintf(out, len, "no error in %s", path);
+  snprintf(out, len, "it aborted without an ERROR line in %s (see bed.out and screen.liggghts there)",
+           path);
   FILE *f = fopen(path, "r");
   if (!f) return;
   while (fgets(buf, sizeof buf, f))

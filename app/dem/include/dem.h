@@ -49,6 +49,10 @@ typedef struct {
 
 bw_dem_def bw_dem_default(void);
 
+/* the generators of the bead templates and their size distribution (fixed
+ * primes); dem.seed must differ from them */
+#define BW_DEM_TEMPLATE_SEEDS 15485867, 32452843, 49979687, 67867967
+
 /* BW_EINPUT with "dem.<field> = <value>: <what is expected>" for the first
  * field out of its range (medium's fields: "medium.surface_z_m", ...) */
 bw_status bw_dem_check(const bw_dem_def *d, char *err, size_t errlen);
