@@ -721,13 +721,15 @@ static void compare_errors_json(cJSON *root, const bw_traj *tc, const bw_path_di
   }
 }
 
-/* the shell axis's heading change per metre of path: yaw and pitch rates
- * (rad/m, pitch as trajectory.csv's), and the path length of the shell origin */
+/* the shell axis's heading change per metre of net travel: yaw and pitch
+ * rates (rad/m, pitch as trajectory.csv's) over the chord of the shell
+ * origin (a vibro-impact path goes back and forth: its length is not the
+ * distance travelled) */
 static void turn_per_metre(const bw_traj *t, double *k_yaw, double *k_pitch, double *len) {
   *k_yaw = *k_pitch = NAN;
   *len = 0;
   if (t->n < 2) return;
-  for (int i = 1; i < t->n; ++i) *len += bw_dist3(t->pos + 3 * (i - 1), t->pos + 3 * i);
+  *len = bw_dist3(t->pos, t->pos + 3 * (t->n - 1));
   double a[3], b[3];
   bw_traj_point(t, 0, 1.0, a);
   bw_traj_point(t, t->n - 1, 1.0, b);
@@ -840,7 +842,7 @@ static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s, const cha
   cJSON *m = cJSON_AddObjectToObject(root, "metrics");
   compare_metric_as(m, "mean_axial_speed_m_s", "cosim", rc_.mean_axial_speed_m_s, "dem", rd.mean_axial_speed_m_s);
   compare_metric_as(m, "net_displacement_m", "cosim", rc_.net_displacement_m, "dem", rd.net_displacement_m);
-  compare_metric_as(m, "path_length_m", "cosim", len[0], "dem", len[1]);
+  compare_metric_as(m, "chord_m", "cosim", len[0], "dem", len[1]);
   compare_metric_as(m, "depth_change_m", "cosim", rc_.depth_change_m, "dem", rd.depth_change_m);
   compare_metric_as(m, "turn_yaw_per_m", "cosim", ky[0], "dem", ky[1]);
   compare_metric_as(m, "turn_pitch_per_m", "cosim", kp[0], "dem", kp[1]);
@@ -848,8 +850,8 @@ static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s, const cha
   compare_metric_as(m, "final_yaw_deg", "cosim", rc_.final_rpy_deg[2], "dem", rd.final_rpy_deg[2]);
   cJSON_AddStringToObject(root, "turn_definition",
                           "the shell axis's yaw and pitch change from the first to the last sample over "
-                          "the path length of the shell origin, rad/m (pitch > 0: nose down, as "
-                          "trajectory.csv's pitch_deg)");
+                          "the chord of the shell origin (its net travel: a vibro-impact path goes back "
+                          "and forth), rad/m (pitch > 0: nose down, as trajectory.csv's pitch_deg)");
   compare_errors_json(root, &td, &pd, perr, herr, pd.point_length_m);
   if (rc_.stopped) cJSON_AddStringToObject(root, "cosim_stop_message", rc_.stop_msg);
   if (rd.stopped) cJSON_AddStringToObject(root, "dem_stop_message", rd.stop_msg);
