@@ -255,7 +255,7 @@ bw_cosim_def bw_cosim_default(void) {
   d.disturbed_res_m = 0.002;
   d.disturbed_max_bytes = 0.0;
   d.constraint_length_m = 0.2;
-  d.weight = BW_COSIM_WEIGHT_BEARING;
+  d.weight = BW_COSIM_WEIGHT_BALANCE;
   d.axial_resistance = BW_COSIM_AXIAL_PURE;
   return d;
 }

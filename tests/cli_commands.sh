@@ -310,7 +310,7 @@ expect 0 "" -- run red.ini --set sim.model=reduced --set medium.law=rft --set si
 expect 0 "" -- run red.ini --set medium.law=rft --set sim.duration_s=0.01 --set output.plots=false --out cosrft
 a=$(sed -nE 's/.*"axial_resistance_fwd_n":[[:space:]]*([^,]*),.*/\1/p' redrft/summary.json)
 b=$(sed -nE 's/.*"axial_resistance_fwd_n":[[:space:]]*([^,]*),.*/\1/p' cosrft/summary.json)
-if [ -n "$a" ] && [ "$a" = "$b" ] && grep -q '"weight":[[:space:]]*"bearing"' cosrft/summary.json; then ok; else bad "rft drag reduced $a vs cosim $b, or no weight mode"; fi
+if [ -n "$a" ] && [ "$a" = "$b" ] && grep -q '"weight":[[:space:]]*"balance"' cosrft/summary.json; then ok; else bad "rft drag reduced $a vs cosim $b, or no weight mode"; fi
 expect 2 "cosim.weight = heavy: expected one of held\|bearing\|balance" -- run red.ini --set cosim.weight=heavy --out o
 
 # ---- limits and failed points ----

@@ -227,7 +227,7 @@ static const bw_key keys[] = {
     K(cosim, snapshot_max, BW_KEY_INT, "", "200", R(0.0, 1e9, 0, 0), NULL,
       "the most robot-surface snapshots a run writes (0 = no limit): a longer run spaces them "
       "by a multiple of snapshot_every (200 snapshots of the default robot are ~16 MB)"),
-    K(cosim, weight, BW_KEY_ENUM, "", "bearing", NONE, "held|bearing|balance",
+    K(cosim, weight, BW_KEY_ENUM, "", "balance", NONE, "held|bearing|balance",
       "how the weight is carried while sliding under rft: held = heave and pitch held (planar "
       "steering), bearing = the bed carries it statically, balance = it enters the steering "
       "balance (docs/cosim.md)"),

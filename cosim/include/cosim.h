@@ -166,7 +166,8 @@ typedef struct {
                                  with what it has ("stopped"); 0 = no limit (default) */
   double constraint_length_m; /* L of R = L / tan(phi0) in the segment fits, m, > 0
                                  (default 0.2) */
-  bw_cosim_weight weight;     /* default BW_COSIM_WEIGHT_BEARING */
+  bw_cosim_weight weight;     /* default BW_COSIM_WEIGHT_BALANCE: the mode the robot in a DEM
+                                 bed supports (docs/dem-cosim.md) */
   bw_cosim_axial axial_resistance; /* default BW_COSIM_AXIAL_PURE */
   /* the medium provider: NULL (default) = the facet kernel under medium.law;
    * else provider with its model part provider_user (must outlive the model) */
