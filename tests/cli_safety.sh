@@ -121,6 +121,27 @@ mem "sim.duration_s = 1[.0-9]*e\+300: .*samples" run "$sc" --set sim.duration_s=
 # input refused for its memory creates no output folder
 if [ -e m2 ] || [ -e m3 ] || [ -e m5 ]; then bad "a refused run created its folder: $(ls -d m2 m3 m5 2> /dev/null)"; else ok; fi
 
+# a sweep holds its threads' runs in memory at once: threads x the largest
+# point's estimate must fit, else fewer threads (a note) or, when not even one
+# run fits, exit 2 naming the point; the results do not depend on it
+printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 8:12:3\n[sim]\nduration_s = 0.05\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$sc" > swmem.ini
+BURROW_MEMORY_GB=1e-6 "$burrow" sweep swmem.ini --threads 4 --out swm0 > swm0.out 2> swm0.err
+rc=$?
+est=$(sed -n 's/.*cosim.disturbed_res_m = 0.002: the run needs ~\([0-9.e+-]*\) GB.*(sweep point [0-9]*)$/\1/p' swm0.err)
+if [ $rc -eq 2 ] && [ -n "$est" ] && [ "$(wc -l < swm0.err)" -eq 1 ] && [ ! -e swm0 ]; then ok
+else bad "a sweep no run of which fits: exit $rc: $(cat swm0.err)"; fi
+if [ -n "$est" ]; then
+  gb=$(awk -v e="$est" 'BEGIN { printf "%.6g", 2.9 * e }')
+  BURROW_MEMORY_GB=$gb "$burrow" sweep swmem.ini --threads 4 --out swm2 > swm2.out 2> swm2.err
+  rc=$?
+  if [ $rc -eq 0 ] && grep -q "note: 4 threads would hold 4 cosim runs in memory at once, up to ~.* GB each .*running on 2 threads" swm2.err &&
+    grep -qE '"threads_per_rank":[[:space:]]*2' swm2/sweep.json; then ok
+  else bad "sweep past its memory: exit $rc: $(cat swm2.err) $(grep threads swm2/sweep.json 2> /dev/null)"; fi
+  "$burrow" sweep swmem.ini --threads 1 --out swm1 > swm1.out 2> swm1.err
+  if cmp -s swm1/sweep.csv swm2/sweep.csv && ! grep -q "note:" swm1.err; then ok
+  else bad "the sweep on fewer threads for its memory changed its results"; fi
+fi
+
 # input the model refuses only when it is built (a mesh that is not closed,
 # a mass the engine cannot take) leaves no folder and no lock either, in
 # every command that writes an --out; a folder that was there stays as it was

@@ -135,6 +135,46 @@ static void test_sweep_grid(void **state) {
   free(sw);
 }
 
+/* a sweep's runs share the memory: threads x the largest point's estimate
+ * must fit, and each run's map plans with its share */
+static void test_sweep_memory(void **state) {
+  (void)state;
+  write_file("sweep_memory", "[sweep]\nmodel = cosim\naxis.1 = cosim.disturbed_res_m: 0.001:0.004:4\n");
+  bw_sweep *sw = malloc(sizeof *sw);
+  char err[1024];
+  if (bw_sweep_load(path, sw, err, sizeof err) != BW_OK) fail_msg("%s", err);
+  unlink(path);
+  /* the finest voxels need the most: the first point, 64 times the map of the last */
+  bw_spec p0, p3;
+  assert_int_equal(bw_sweep_point(sw, 3, &p0, err, sizeof err), BW_OK);
+  assert_int_equal(bw_sweep_point(sw, 0, &p3, err, sizeof err), BW_OK);
+  const double w3 = bw_spec_run_bytes(&p3, 1, 0), w0 = bw_spec_run_bytes(&p0, 1, 0);
+  const double mesh = bw_spec_run_bytes(&p3, 0, 1);
+  assert_true(w3 > w0 && mesh > 0 && mesh < w0);
+  /* the map's part (run 0: no samples) goes with 1 / res^3 */
+  const double v3 = bw_spec_run_bytes(&p3, 0, 0) - mesh, v0 = bw_spec_run_bytes(&p0, 0, 0) - mesh;
+  assert_true(fabs(v3 / v0 - 64.0) < 1e-9);
+  assert_true(w3 - v3 - mesh > 0); /* and the samples */
+  int fit, wp;
+  double worst;
+  assert_int_equal(bw_sweep_threads_in_memory(sw, 8, 2.5 * w3, &fit, &worst, &wp), 1);
+  assert_int_equal(fit, 2);
+  assert_int_equal(wp, 0);
+  assert_true(worst == w3);
+  assert_int_equal(bw_sweep_threads_in_memory(sw, 2, 2.5 * w3, &fit, &worst, &wp), 1);
+  assert_int_equal(fit, 2);
+  assert_int_equal(bw_sweep_threads_in_memory(sw, 8, 0.5 * w3, &fit, &worst, &wp), 0);
+  /* each run's map may grow to its share of the budget less its mesh and samples */
+  setenv("BURROW_MEMORY_GB", "10", 1);
+  p3.runs_at_once = 1;
+  const double m1 = bw_spec_map_budget_bytes(&p3);
+  p3.runs_at_once = 4;
+  const double m4 = bw_spec_map_budget_bytes(&p3);
+  unsetenv("BURROW_MEMORY_GB");
+  assert_true(fabs((m1 - m4) - 0.75e10) < 1.0);
+  free(sw);
+}
+
 static void test_sweep_resume(void **state) {
   (void)state;
   write_file("sweep_resume", "[sweep]\nmodel = thrust\naxis.1 = actuator.freq_hz: 3:15:9\n"
@@ -320,7 +360,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_fit_exact_arc), cmocka_unit_test(test_fit_noise_and_line),
       cmocka_unit_test(test_segment_planarity),         cmocka_unit_test(test_sweep_grid),
-      cmocka_unit_test(test_sweep_resume),  cmocka_unit_test(test_schedule),
+      cmocka_unit_test(test_sweep_memory), cmocka_unit_test(test_sweep_resume),  cmocka_unit_test(test_schedule),
       cmocka_unit_test(test_reduced_pipeline), cmocka_unit_test(test_obstacles_in_engine),
       cmocka_unit_test(test_solenoid_voltage),
   };

@@ -10,6 +10,7 @@
 
 #include "commands_internal.h"
 #include "output.h"
+#include "spec_defs.h"
 #include "sweep.h"
 
 typedef struct {
@@ -29,6 +30,15 @@ static int agree(const ranks *R, int rc, const char *msg) {
   else if (rc && msg && rc0 == 0)
     fprintf(stderr, "burrow (rank %d): %s\n", R->rank, msg);
   return all;
+}
+
+/* the MPI ranks on this node (they share its memory): Open MPI's and
+ * MPICH's environment, else 1 */
+static int local_ranks(void) {
+  const char *v = getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  if (!v) v = getenv("MPI_LOCALNRANKS");
+  long n = v ? strtol(v, NULL, 10) : 1;
+  return n >= 1 && n <= 100000 ? (int)n : 1;
 }
 
 /* "K/N" with 0 <= K < N */
@@ -125,6 +135,39 @@ static int sweep_main(const bw_cli_opts *o, const ranks *R) {
     snprintf(err, sizeof err, "%s: the ranks read different sweeps (is the file the same on every node?)",
              sw->path);
     rc = 2;
+  }
+  /* the runs of every thread are in memory at once, each with its map: the
+   * threads times the largest point's estimate must fit (MPI ranks on one
+   * node share its memory too); fewer threads when they do not, and each
+   * run plans its map with its share */
+  if (!rc && !nmerge) {
+    const int local = local_ranks();
+    const double budget = bw_memory_budget_bytes() / local;
+    const int want = bw_sweep_threads(so.threads);
+    int fit, wp;
+    double worst;
+    if (!bw_sweep_threads_in_memory(sw, want, budget, &fit, &worst, &wp)) {
+      /* no point fits alone: the first one's own budget check names the key */
+      sw->spec.runs_at_once = local;
+      st = bw_sweep_check_point(sw, 0, err, sizeof err);
+      if (st == BW_OK)
+        snprintf(err, sizeof err,
+                 "%s: no point of the sweep fits in the ~%.3g GB this process has for its "
+                 "runs%s",
+                 sw->path, budget / 1e9,
+                 local > 1 ? " (the node's memory over its MPI ranks)" : "");
+      rc = 2;
+    } else if (fit < want) {
+      if (R->rank == 0)
+        fprintf(stderr,
+                "burrow sweep: note: %d threads would hold %d %s runs in memory at once, up to "
+                "~%.3g GB each (point %d), more than the ~%.3g GB this %s has for them: running "
+                "on %d threads (the results do not depend on it)\n",
+                want, want, sw->model->name, worst / 1e9, wp, budget / 1e9,
+                local > 1 ? "rank" : "machine", fit);
+      so.threads = fit;
+    }
+    sw->spec.runs_at_once = bw_sweep_threads(so.threads) * local;
   }
   /* the first point's model is built before the folder is made: a base
    * scenario the model refuses (a mesh, a hull, a turn table row) leaves no

@@ -51,6 +51,11 @@ double bw_memory_budget_bytes(void) {
   return 0.75 * phys;
 }
 
+double bw_spec_memory_budget_bytes(const bw_spec *s) {
+  const int n = s && s->runs_at_once > 1 ? s->runs_at_once : 1;
+  return bw_memory_budget_bytes() / n;
+}
+
 /* a numeric key's default, from the key table (1 when it has none) */
 static double key_default(const char *sec, const char *name) {
   int n, k = bw_key_find(sec, name);
@@ -100,7 +105,7 @@ bw_status bw_spec_check_mesh_budget(const bw_spec *s, const char *sec, char *err
   bw_status st = robot_mesh_count(s, sec, &facets, &scratch, &key, err, errlen);
   if (st != BW_OK) return st;
   double need = facets * BW_BYTES_PER_FACET + scratch;
-  const double budget = bw_memory_budget_bytes();
+  const double budget = bw_spec_memory_budget_bytes(s);
   if (need > budget) {
     const char *ksec = strcmp(key, "mesh_edge_m") == 0 ? sec : "robot";
     double edge = strcmp(sec, "cosim") == 0 ? s->cosim.mesh_edge_m : s->robot.mesh_edge_m;
@@ -117,7 +122,7 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
   bw_status st;
   const double r = s->robot.radius_m, L = s->robot.length_m;
   const double res = s->cosim.disturbed_res_m;
-  const double budget = bw_memory_budget_bytes();
+  const double budget = bw_spec_memory_budget_bytes(s);
   /* the disturbed-soil map: voxel centres must fall inside the robot (a
    * voxel wider than the shell's radius resolves nothing), and the map's
    * +-32768 voxels around the origin must reach the robot */
@@ -196,6 +201,19 @@ bw_status bw_spec_check_budget(const bw_spec *s, int run, char *err, size_t errl
   return BW_OK;
 }
 
+double bw_spec_run_bytes(const bw_spec *s, int run, int mesh_only) {
+  double facets = 0.0, scratch = 0.0;
+  const char *key;
+  char err[512];
+  if (robot_mesh_count(s, "cosim", &facets, &scratch, &key, err, sizeof err) != BW_OK) return NAN;
+  const double mesh = facets * BW_BYTES_PER_FACET + scratch;
+  if (mesh_only) return mesh;
+  const double r = s->robot.radius_m, L = s->robot.length_m, res = s->cosim.disturbed_res_m;
+  const double voxels = BW_PI * r * r * L / (res * res * res);
+  const double samples = run ? floor(s->sim.duration_s * s->sim.sample_hz) + 1.0 : 0.0;
+  return voxels * BYTES_PER_VOXEL + mesh + samples * BYTES_PER_SAMPLE;
+}
+
 double bw_spec_map_budget_bytes(const bw_spec *s) {
   double facets = 0.0, scratch = 0.0;
   const char *key;
@@ -204,7 +222,7 @@ double bw_spec_map_budget_bytes(const bw_spec *s) {
     facets = 0.0;
   const double samples = floor(s->sim.duration_s * s->sim.sample_hz) + 1.0;
   const double rest = facets * BW_BYTES_PER_FACET + scratch + samples * BYTES_PER_SAMPLE;
-  const double budget = bw_memory_budget_bytes();
+  const double budget = bw_spec_memory_budget_bytes(s);
   /* a tenth of the budget at least: the run was admitted with its own volume */
   return fmax(budget - rest, 0.1 * budget);
 }

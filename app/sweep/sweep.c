@@ -292,6 +292,32 @@ bw_status bw_sweep_point(const bw_sweep *sw, int p, bw_spec *out, char *err, siz
   return BW_OK;
 }
 
+int bw_sweep_threads_in_memory(const bw_sweep *sw, int threads, double budget_bytes, int *fit,
+                               double *worst_bytes, int *worst_point) {
+  double worst = 0.0;
+  int wp = 0, none_fits = sw->model->need != NULL && sw->npoints > 0;
+  if (sw->model->need) {
+    char err[1024];
+    for (int p = 0; p < sw->npoints && p < 100000; ++p) {
+      bw_spec t;
+      if (bw_sweep_point(sw, p, &t, err, sizeof err) != BW_OK) continue; /* load refused it */
+      double b = sw->model->need(&t);
+      if (!(b <= budget_bytes)) continue; /* refused by its own budget: a failed point */
+      none_fits = 0;
+      if (b > worst) worst = b, wp = p;
+    }
+  }
+  *worst_bytes = worst;
+  *worst_point = wp;
+  if (threads < 1) threads = 1;
+  *fit = threads;
+  if (none_fits) return 0;
+  if (!(worst > 0)) return 1;
+  double n = floor(budget_bytes / worst);
+  if (n < threads) *fit = n < 1 ? 1 : (int)n;
+  return 1;
+}
+
 bw_status bw_sweep_check_point(const bw_sweep *sw, int p, char *err, size_t errlen) {
   bw_spec point;
   bw_status st = bw_sweep_point(sw, p, &point, err, errlen);

@@ -127,6 +127,21 @@ static bw_status check_cosim(const bw_spec *s, char *err, size_t errlen) {
   return st;
 }
 
+/* one point's memory: the drag's mesh (thrust, and the reduced pipeline
+ * under rft), the turn table's or pose table's co-simulations at the start
+ * pose with the samples (reduced), the whole 3D run (cosim) */
+static double need_thrust(const bw_spec *s) {
+  return s->medium.law == BW_LAW_RFT ? bw_spec_run_bytes(s, 0, 1) : 0.0;
+}
+
+static double need_reduced(const bw_spec *s) {
+  if (s->reduced.kinematics == BW_KIN_TABLE || s->reduced.kinematics == BW_KIN_POSE)
+    return bw_spec_run_bytes(s, 1, 0);
+  return need_thrust(s);
+}
+
+static double need_cosim(const bw_spec *s) { return bw_spec_run_bytes(s, 1, 0); }
+
 /* the metric names of run_metrics */
 #define RUN_METRICS                                                                        \
   {"mean_axial_speed_m_s", "net_displacement_m", "path_length_m", "final_x_m", "final_y_m", \
@@ -139,17 +154,20 @@ static const bw_sweep_model models[] = {
      {"mean_velocity_m_s", "net_displacement_m", "stick_stick", "slip_stick", "stick_slip",
       "slip_slip", "events"},
      eval_thrust,
-     check_thrust},
+     check_thrust,
+     need_thrust},
     {"reduced",
      13,
      RUN_METRICS,
      eval_reduced,
-     check_reduced},
+     check_reduced,
+     need_reduced},
     {"cosim",
      13,
      RUN_METRICS,
      eval_cosim,
-     check_cosim},
+     check_cosim,
+     need_cosim},
 };
 
 const bw_sweep_model *bw_sweep_models(int *n) {

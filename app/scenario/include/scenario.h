@@ -160,6 +160,10 @@ typedef struct {
   char files[4][512];       /* scenario files loaded, in order (base first) */
   int nfiles;
   char path[BW_STR_MAX];    /* the scenario file loaded last ("" = none) */
+  /* not a key: the runs that share this process's memory budget at once (a
+   * sweep's threads; 0 or 1 = the run alone): each plans with its share
+   * (bw_spec_memory_budget_bytes) */
+  int runs_at_once;
 
   /* the DEM reference bed (burrow dem; app/dem/include/dem.h, docs/dem.md) */
   struct {

@@ -97,6 +97,17 @@ bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err,
  * positive number, GB) when set, else 3/4 of physical memory, of RLIMIT_AS
  * or of the cgroup's memory.max (a batch job's allocation), the lowest */
 double bw_memory_budget_bytes(void);
+/* the share of it one run of s may use: bw_memory_budget_bytes() over
+ * s->runs_at_once (a sweep's concurrent runs) */
+double bw_spec_memory_budget_bytes(const bw_spec *s);
+/* what one run of s is estimated to need before it starts, bytes (the
+ * numbers bw_spec_check_budget compares with the budget): run 1, a 3D run
+ * (the map's voxels in the robot, the medium's mesh, the samples); run 0, a
+ * co-simulation at its start pose only (a turn-table row: no samples);
+ * mesh_only, the medium's mesh alone (the thrust model's drag under rft).
+ * NaN for a scenario whose robot cannot be counted (its error is the
+ * budget check's). */
+double bw_spec_run_bytes(const bw_spec *s, int run, int mesh_only);
 /* a 3D run's needs, estimated from its keys before anything is allocated
  * (voxels of the disturbed map, robot facets, samples): BW_EINPUT naming
  * the key when they cannot fit or cannot mean anything (a voxel wider than

@@ -66,6 +66,10 @@ typedef struct {
    * what eval would refuse before it runs, refused before the sweep makes its
    * output folder */
   bw_status (*check)(const bw_spec *point, char *err, size_t errlen);
+  /* the memory one point's run is estimated to need, bytes (the maps, meshes
+   * and samples bw_spec_check_budget counts; 0 when it needs none to speak
+   * of): what a sweep multiplies by its threads */
+  double (*need)(const bw_spec *point);
 } bw_sweep_model;
 
 typedef struct {
@@ -95,6 +99,15 @@ void bw_sweep_unravel(const bw_sweep *sw, int p, int *idx);
 
 /* the resolved scenario of point p */
 bw_status bw_sweep_point(const bw_sweep *sw, int p, bw_spec *out, char *err, size_t errlen);
+
+/* the threads a sweep may run at once within its memory: threads runs of
+ * the points' largest estimate (bw_sweep_model.need, over the first 100000
+ * points; a point that does not fit alone is left out: its own budget check
+ * makes it a failed point) must fit in budget_bytes. *fit: threads, or fewer
+ * (at least 1); *worst_bytes and *worst_point: that estimate and its point.
+ * 0 when no point fits alone. */
+int bw_sweep_threads_in_memory(const bw_sweep *sw, int threads, double budget_bytes, int *fit,
+                               double *worst_bytes, int *worst_point);
 
 /* point p's model built and freed (bw_sweep_model.check), its message
  * naming the point: BW_EINPUT and the like when the model refuses it */
