@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include "test_media_shapes.h"
@@ -188,6 +189,36 @@ static void test_import_stl(void **state) {
   shape_free(&s);
 }
 
+/* An ASCII STL that Assimp refuses after it began the solid (a facet with two
+ * vertices: tests/fuzz/corpus/mesh/leak_stl_two_vertices.stl, whose first
+ * byte is the fuzz harness's format choice) is a status naming Assimp's
+ * reason. Assimp leaks the solid's mesh and node on that path: the test runs
+ * with tests/fuzz/lsan.supp, and fails at exit (LeakSanitizer) if that
+ * suppression stops matching. */
+static void test_assimp_refused_stl(void **state) {
+  (void)state;
+  const char *src = getenv("BW_SOURCE_DIR");
+  char in[1024], path[128], err[1024];
+  snprintf(in, sizeof in, "%s/tests/fuzz/corpus/mesh/leak_stl_two_vertices.stl", src ? src : ".");
+  FILE *fp = fopen(in, "rb");
+  assert_non_null(fp);
+  char buf[4096];
+  size_t n = fread(buf, 1, sizeof buf, fp);
+  fclose(fp);
+  assert_true(n > 1 && buf[0] == 'S');
+  snprintf(path, sizeof path, "test_media_mesh_%ld_two.stl", (long)getpid());
+  fp = fopen(path, "wb");
+  assert_non_null(fp);
+  assert_int_equal(fwrite(buf + 1, 1, n - 1, fp), n - 1);
+  fclose(fp);
+  bw_mesh m;
+  memset(&m, 0, sizeof m);
+  bw_status st = bw_mesh_load(path, 1.0, &m, err, sizeof err);
+  unlink(path);
+  assert_int_not_equal(st, BW_OK);
+  assert_non_null(strstr(err, "STL: Invalid number of vertices"));
+}
+
 /* The leading test must not flip on the rounding of an STL's float32
  * vertices: a bevelled cylinder placed off-axis in its file (rotated and
  * moved, so its axial coordinates do not round alike), pushed along its axis
@@ -315,6 +346,7 @@ int main(void) {
       cmocka_unit_test(test_import_stl),
       cmocka_unit_test(test_import_obj),
       cmocka_unit_test(test_float32_leading),
+      cmocka_unit_test(test_assimp_refused_stl),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
