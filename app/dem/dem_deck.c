@@ -64,6 +64,43 @@ static void mark_glued(const bw_mesh *in, char *glued) {
   }
 }
 
+/* the Delaunay triangulation of a convex polygon of c points (2D, counter-
+ * clockwise; points on a straight run of its boundary allowed): from each
+ * base edge (a, b) the apex k of the chain between them that sees it under
+ * the largest angle (no other point inside the triangle's circumcircle), then
+ * the two smaller polygons. Writes ring's ids of c - 2 triangles (fewer for
+ * straight runs) counter-clockwise, returns their count. */
+static int fan_delaunay(const double *q, const int *ring, int c, int *tri) {
+  int stack[2 * BW_DEM_MAX_PLANES + 64][2], sp = 0, k = 0;
+  if (c < 3) return 0;
+  stack[sp][0] = 0, stack[sp][1] = 1, ++sp; /* base edge 0 -> 1, chain 1 .. c-1, 0 */
+  while (sp > 0) {
+    --sp;
+    const int a = stack[sp][0], b = stack[sp][1];
+    /* the chain from b forward to a (indices mod c) */
+    int best = -1;
+    double best_cos = 2.0;
+    for (int j = (b + 1) % c; j != a; j = (j + 1) % c) {
+      const double ax = q[2 * a] - q[2 * j], ay = q[2 * a + 1] - q[2 * j + 1];
+      const double bx = q[2 * b] - q[2 * j], by = q[2 * b + 1] - q[2 * j + 1];
+      const double cr = ax * by - ay * bx; /* > 0: a, b, j counter-clockwise */
+      const double la = sqrt(ax * ax + ay * ay), lb = sqrt(bx * bx + by * by);
+      if (!(cr > 1e-12 * la * lb)) continue; /* on the base's line */
+      const double cs = (ax * bx + ay * by) / (la * lb);
+      if (cs < best_cos) best_cos = cs, best = j;
+    }
+    if (best < 0) continue;
+    tri[3 * k] = ring[a], tri[3 * k + 1] = ring[b], tri[3 * k + 2] = ring[best];
+    ++k;
+    /* the two smaller polygons b .. best and best .. a, each with its chord
+     * as the base edge, directed so that its chain lies to its left */
+    const int room = (int)(sizeof stack / sizeof stack[0]);
+    if ((b + 1) % c != best && sp < room) stack[sp][0] = best, stack[sp][1] = b, ++sp;
+    if ((best + 1) % c != a && sp < room) stack[sp][0] = a, stack[sp][1] = best, ++sp;
+  }
+  return k;
+}
+
 bw_status bw_dem_body_mesh(const bw_mesh *in, double tol_m, bw_mesh *out, char *err, size_t errlen) {
   memset(out, 0, sizeof *out);
   const int nv = in->nvert, nt = in->nfacet;
@@ -75,56 +112,93 @@ bw_status bw_dem_body_mesh(const bw_mesh *in, double tol_m, bw_mesh *out, char *
   }
   memcpy(pts, in->vert, sizeof(double) * 3 * (size_t)nv);
   mark_glued(in, glued);
-  /* the convex hull of the vertices (qhull, triangulated) */
+  /* the convex hull of the vertices (qhull, coplanar facets merged). Each
+   * hull facet is triangulated on its own: qhull's triangulation (Qt) fans a
+   * flat cap from one of its rim points, into slivers of a few hundredths of
+   * a degree that LIGGGHTS' mesh check refuses */
   qhT qh_qh, *qh = &qh_qh;
   QHULL_LIB_CHECK
   qh_zero(qh, NULL);
-  char opts[] = "qhull Qt";
+  char opts[] = "qhull";
   int qrc = qh_new_qhull(qh, 3, nv, pts, False, opts, NULL, NULL);
   bw_status st = BW_OK;
-  int nf = 0, *tri = NULL, *map = NULL;
+  int nf = 0, nfv = 0, *tri = NULL, *map = NULL;
   double *vert = NULL;
   if (qrc != 0) {
     st = bw_errorf(BW_EMESH, err, errlen, "burrow dem: the body's convex hull failed (qhull error %d)", qrc);
   } else {
     facetT *facet;
-    FORALLfacets ++nf;
-    tri = malloc(sizeof(int) * 3 * (size_t)nf);
+    vertexT *vertex, **vertexp;
+    FORALLfacets {
+      ++nf;
+      FOREACHvertex_(facet->vertices)++ nfv;
+    }
+    tri = malloc(sizeof(int) * 3 * (size_t)nfv);
     map = malloc(sizeof(int) * (size_t)nv);
     vert = malloc(sizeof(double) * 3 * (size_t)nv);
-    if (!tri || !map || !vert) st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the DEM body mesh");
+    int *ring = malloc(sizeof(int) * (size_t)(nfv > 0 ? nfv : 1));
+    double *ang = malloc(sizeof(double) * (size_t)(nfv > 0 ? nfv : 1));
+    if (!tri || !map || !vert || !ring || !ang)
+      st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the DEM body mesh");
     for (int i = 0; st == BW_OK && i < nv; ++i) map[i] = -1;
     int nu = 0, k = 0;
     FORALLfacets {
       if (st != BW_OK) break;
-      vertexT *vertex, **vertexp;
-      int id[3], c = 0;
+      const double *n = facet->normal;
+      int c = 0;
+      double cen[3] = {0, 0, 0};
       FOREACHvertex_(facet->vertices) {
-        if (c < 3) id[c] = qh_pointid(qh, vertex->point);
-        ++c;
+        int id = qh_pointid(qh, vertex->point);
+        if (map[id] < 0) {
+          memcpy(vert + 3 * nu, in->vert + 3 * id, sizeof(double) * 3);
+          map[id] = nu++;
+        }
+        ring[c++] = map[id];
+        for (int j = 0; j < 3; ++j) cen[j] += in->vert[3 * id + j];
       }
-      if (c != 3) {
-        st = bw_errorf(BW_EMESH, err, errlen, "burrow dem: the convex hull has a non-triangular facet");
+      if (c < 3) {
+        st = bw_errorf(BW_EMESH, err, errlen, "burrow dem: the convex hull has a degenerate facet");
         break;
       }
-      for (int j = 0; j < 3; ++j) {
-        if (map[id[j]] < 0) {
-          memcpy(vert + 3 * nu, in->vert + 3 * id[j], sizeof(double) * 3);
-          map[id[j]] = nu++;
+      for (int j = 0; j < 3; ++j) cen[j] /= c;
+      /* the facet's points in order around its centroid, counter-clockwise
+       * seen from outside (along the outward normal) */
+      double u[3] = {1, 0, 0};
+      if (fabs(n[0]) > 0.9) u[0] = 0, u[1] = 1;
+      double un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+      for (int j = 0; j < 3; ++j) u[j] -= un * n[j];
+      double ul = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      for (int j = 0; j < 3; ++j) u[j] /= ul;
+      double w[3] = {n[1] * u[2] - n[2] * u[1], n[2] * u[0] - n[0] * u[2], n[0] * u[1] - n[1] * u[0]};
+      for (int i = 0; i < c; ++i) {
+        const double *x = vert + 3 * ring[i];
+        double d[3] = {x[0] - cen[0], x[1] - cen[1], x[2] - cen[2]};
+        ang[i] = atan2(d[0] * w[0] + d[1] * w[1] + d[2] * w[2], d[0] * u[0] + d[1] * u[1] + d[2] * u[2]);
+      }
+      for (int i = 1; i < c; ++i) /* insertion sort: facets are small */
+        for (int j = i; j > 0 && ang[j - 1] > ang[j]; --j) {
+          double ta = ang[j];
+          ang[j] = ang[j - 1], ang[j - 1] = ta;
+          int tr = ring[j];
+          ring[j] = ring[j - 1], ring[j - 1] = tr;
         }
-        id[j] = map[id[j]];
+      /* the facet's Delaunay triangulation (its points in its plane), so the
+       * long strips of a cylinder's side keep their points as vertices */
+      double *q2 = malloc(sizeof(double) * 2 * (size_t)c);
+      if (!q2) {
+        st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory for the DEM body mesh");
+        break;
       }
-      /* counter-clockwise seen from outside: along qhull's outward normal */
-      const double *a = vert + 3 * id[0], *b = vert + 3 * id[1], *cc = vert + 3 * id[2];
-      double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {cc[0] - a[0], cc[1] - a[1], cc[2] - a[2]};
-      double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-      if (n[0] * facet->normal[0] + n[1] * facet->normal[1] + n[2] * facet->normal[2] < 0) {
-        int t = id[1];
-        id[1] = id[2];
-        id[2] = t;
+      for (int i = 0; i < c; ++i) {
+        const double *x = vert + 3 * ring[i];
+        double d[3] = {x[0] - cen[0], x[1] - cen[1], x[2] - cen[2]};
+        q2[2 * i] = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
+        q2[2 * i + 1] = d[0] * w[0] + d[1] * w[1] + d[2] * w[2];
       }
-      memcpy(tri + 3 * k++, id, sizeof id);
+      k += fan_delaunay(q2, ring, c, tri + 3 * k);
+      free(q2);
     }
+    free(ring), free(ang);
     if (st == BW_OK) {
       char msg[512];
       st = bw_mesh_from_triangles(vert, nu, tri, k, out, msg, sizeof msg);
@@ -380,50 +454,43 @@ bw_status bw_dem_plan_make(const bw_dem_def *def, const bw_dem_case *c, bw_dem_p
 
 /* ---- the deck ---- */
 
-static bw_status write_stl(const char *path, const bw_dem_case *c, char *err, size_t errlen) {
+bw_status bw_dem_write_stl(const char *path, const char *solid, const bw_mesh *m,
+                           const bw_pose *pose, char *err, size_t errlen) {
   bw_outfile f;
   bw_status st = bw_outfile_open(&f, path, err, errlen);
   if (st != BW_OK) return st;
-  const bw_mesh *m = c->mesh;
-  fputs("solid body\n", f.fp);
+  fprintf(f.fp, "solid %s\n", solid);
   for (int i = 0; i < m->nfacet; ++i) {
     double nb[3] = {m->nx[i], m->ny[i], m->nz[i]}, n[3];
-    rotate(&c->pose, nb, n);
+    rotate(pose, nb, n);
     fprintf(f.fp, "facet normal %.9g %.9g %.9g\n outer loop\n", n[0], n[1], n[2]);
     for (int k = 0; k < 3; ++k) {
       double x[3];
-      to_world(&c->pose, m->vert + 3 * m->tri[3 * i + k], x);
+      to_world(pose, m->vert + 3 * m->tri[3 * i + k], x);
       fprintf(f.fp, "  vertex %.12g %.12g %.12g\n", x[0], x[1], x[2]);
     }
     fputs(" endloop\nendfacet\n", f.fp);
   }
-  fputs("endsolid body\n", f.fp);
+  fprintf(f.fp, "endsolid %s\n", solid);
+  if (ferror(f.fp)) {
+    bw_outfile_abort(&f);
+    return bw_errorf(BW_EIO, err, errlen, "%s: write error", path);
+  }
   return bw_outfile_commit(&f, err, errlen);
 }
 
-bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem_case *c,
-                            const bw_dem_plan *p, char *err, size_t errlen) {
-  char path[1200];
-  bw_path_join(path, sizeof path, dir, "body.stl");
-  bw_status st = write_stl(path, c, err, errlen);
-  if (st != BW_OK) return st;
-  bw_path_join(path, sizeof path, dir, "deck.in");
-  bw_outfile f;
-  if ((st = bw_outfile_open(&f, path, err, errlen)) != BW_OK) return st;
-  FILE *o = f.fp;
-  const bw_dem_plan *P = p;
+/* the bed's part of a deck: box, materials, walls, the bodies' meshes (one
+ * mesh/surface/stress fix per body, moments about ref), the beads, the two
+ * pours around the held bodies and the settled bed's dump */
+static void write_bed_part(FILE *o, const bw_dem_def *def, const bw_dem_plan *P, int nbody,
+                           const char *const name[], const double ref[3], const char *title,
+                           const char *prefix) {
   const double rm = P->rmax_m;
   const double E = def->youngs_pa, nu = def->poisson, e = def->restitution;
   const double *r = def->radius_m, *w = def->mass_fraction;
   double wsum = w[0] + w[1] + w[2];
   const char *model = "model hertz tangential history rolling_friction cdt";
-  fprintf(o,
-          "# burrow dem: a bed of beads poured around a body held at its pose, then the body\n"
-          "# driven at a constant twist; force and moment on it from mesh/surface/stress.\n"
-          "# Written by burrow %s; SI units; z up, free surface at z = %.9g.\n"
-          "# body origin %.9g %.9g %.9g, velocity %.9g %.9g %.9g m/s, omega %.9g %.9g %.9g rad/s\n",
-          BW_VERSION, P->surface_z_m, c->pose.pos_m[0], c->pose.pos_m[1], c->pose.pos_m[2], c->v_m_s[0],
-          c->v_m_s[1], c->v_m_s[2], c->w_rad_s[0], c->w_rad_s[1], c->w_rad_s[2]);
+  fputs(title, o);
   fprintf(o,
           "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
           "communicate single vel yes\nunits si\nprocessors * * 1\n\n"
@@ -451,11 +518,14 @@ bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem
           "fix wy0 all wall/gran %s primitive type 1 yplane %.9g\n"
           "fix wy1 all wall/gran %s primitive type 1 yplane %.9g\n\n",
           model, P->lo_m[2], model, P->lo_m[0], model, P->hi_m[0], model, P->lo_m[1], model, P->hi_m[1]);
-  fprintf(o,
-          "# the body: one closed mesh; stress gives force and moment about its origin\n"
-          "fix body all mesh/surface/stress file body.stl type 2 curvature_tolerant yes reference_point %.9g %.9g %.9g\n\n",
-          c->pose.pos_m[0], c->pose.pos_m[1], c->pose.pos_m[2]);
-  fprintf(o, "# beads: three sizes by mass fraction\n");
+  fprintf(o, "# the body: %s; stress gives force and moment about the reference point\n",
+          nbody == 1 ? "one closed mesh" : "one mesh per part");
+  for (int b = 0; b < nbody; ++b)
+    fprintf(o,
+            "fix %s all mesh/surface/stress file %s%s.stl type 2 curvature_tolerant yes "
+            "reference_point %.9g %.9g %.9g\n",
+            name[b], prefix, name[b], ref[0], ref[1], ref[2]);
+  fprintf(o, "\n# beads: three sizes by mass fraction\n");
   /* the templates' and distribution's generators (fixed primes: the radii are
    * constant); the pours use dem.seed */
   static const int seeds[4] = {15485867, 32452843, 49979687, 67867967};
@@ -477,10 +547,9 @@ bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem
   fprintf(o, "region bodyzone intersect %d", P->nplane);
   for (int j = 0; j < P->nplane; ++j) fprintf(o, "%s bp%d", j % 12 == 11 ? " &\n " : "", j);
   fprintf(o, " units box\n\n");
-  fprintf(o,
-          "compute ke all ke\nthermo_style custom step atoms c_ke f_body[1] f_body[2] f_body[3]\n"
-          "thermo %ld\nthermo_modify lost ignore norm no\n\n",
-          P->thermo_steps);
+  fprintf(o, "compute ke all ke\nthermo_style custom step atoms c_ke");
+  for (int b = 0; b < nbody; ++b) fprintf(o, " f_%s[1] f_%s[2] f_%s[3]", name[b], name[b], name[b]);
+  fprintf(o, "\nthermo %ld\nthermo_modify lost ignore norm no\n\n", P->thermo_steps);
   /* pours */
   double xi0 = P->lo_m[0] + rm, xi1 = P->hi_m[0] - rm, yi0 = P->lo_m[1] + rm, yi1 = P->hi_m[1] - rm;
   fprintf(o,
@@ -490,10 +559,11 @@ bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem
           "fix ins1 all insert/pack seed %d distributiontemplate pdd insert_every once overlapcheck yes "
           "all_in yes mass_in_region %.9g region ins1\n"
           "run 1\nunfix ins1\ndelete_atoms region bodyzone\n"
-          "fix bodywall all wall/gran %s mesh n_meshes 1 meshes body\n"
-          "run %ld\n\n",
+          "fix bodywall all wall/gran %s mesh n_meshes %d meshes",
           P->settle_steps, xi0, xi1, yi0, yi1, P->pour1_bot_m, P->pour1_top_m, def->seed, P->pour1_kg, model,
-          P->settle_steps);
+          nbody);
+  for (int b = 0; b < nbody; ++b) fprintf(o, " %s", name[b]);
+  fprintf(o, "\nrun %ld\n\n", P->settle_steps);
   fprintf(o,
           "# pour 2: around and over the body\n"
           "print \"BURROW_PHASE pour2 %ld\"\n"
@@ -503,8 +573,61 @@ bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem
           "run 1\nunfix ins2\ndelete_atoms region bodyzone\n"
           "run %ld\n\n",
           P->settle_steps, xi0, xi1, yi0, yi1, P->pour2_bot_m, P->pour2_top_m, def->seed, P->pour2_kg, P->settle_steps);
+  fprintf(o, "# the settled bed\nwrite_dump all custom %sbed.dump id radius x y z\n\n", prefix);
+}
+
+bw_status bw_dem_write_bed(const char *dir, const bw_dem_def *def, const bw_dem_plan *p, int nbody,
+                           const char *const name[], const bw_mesh *const mesh[],
+                           const bw_pose pose[], const double ref_m[3], char *err,
+                           size_t errlen) {
+  char path[1200], file[64];
+  bw_status st;
+  for (int b = 0; b < nbody; ++b) {
+    snprintf(file, sizeof file, "%s.stl", name[b]);
+    bw_path_join(path, sizeof path, dir, file);
+    if ((st = bw_dem_write_stl(path, name[b], mesh[b], &pose[b], err, errlen)) != BW_OK) return st;
+  }
+  bw_path_join(path, sizeof path, dir, "bed.in");
+  bw_outfile f;
+  if ((st = bw_outfile_open(&f, path, err, errlen)) != BW_OK) return st;
+  char title[512];
+  snprintf(title, sizeof title,
+           "# burrow: a bed of beads poured around the robot's parts held at their start poses;\n"
+           "# the co-simulation then moves the meshes with the robot's bodies.\n"
+           "# Written by burrow %s; SI units; z up, free surface at z = %.9g.\n",
+           BW_VERSION, p->surface_z_m);
+  char prefix[1100];
+  snprintf(prefix, sizeof prefix, "%s/", dir);
+  write_bed_part(f.fp, def, p, nbody, name, ref_m, title, prefix);
+  if (ferror(f.fp)) {
+    bw_outfile_abort(&f);
+    return bw_errorf(BW_EIO, err, errlen, "%s: write error", path);
+  }
+  return bw_outfile_commit(&f, err, errlen);
+}
+
+bw_status bw_dem_write_deck(const char *dir, const bw_dem_def *def, const bw_dem_case *c,
+                            const bw_dem_plan *p, char *err, size_t errlen) {
+  char path[1200];
+  bw_path_join(path, sizeof path, dir, "body.stl");
+  bw_status st = bw_dem_write_stl(path, "body", c->mesh, &c->pose, err, errlen);
+  if (st != BW_OK) return st;
+  bw_path_join(path, sizeof path, dir, "deck.in");
+  bw_outfile f;
+  if ((st = bw_outfile_open(&f, path, err, errlen)) != BW_OK) return st;
+  FILE *o = f.fp;
+  const bw_dem_plan *P = p;
+  char title[768];
+  snprintf(title, sizeof title,
+           "# burrow dem: a bed of beads poured around a body held at its pose, then the body\n"
+           "# driven at a constant twist; force and moment on it from mesh/surface/stress.\n"
+           "# Written by burrow %s; SI units; z up, free surface at z = %.9g.\n"
+           "# body origin %.9g %.9g %.9g, velocity %.9g %.9g %.9g m/s, omega %.9g %.9g %.9g rad/s\n",
+           BW_VERSION, P->surface_z_m, c->pose.pos_m[0], c->pose.pos_m[1], c->pose.pos_m[2],
+           c->v_m_s[0], c->v_m_s[1], c->v_m_s[2], c->w_rad_s[0], c->w_rad_s[1], c->w_rad_s[2]);
+  static const char *const body_name[1] = {"body"};
+  write_bed_part(o, def, P, 1, body_name, c->pose.pos_m, title, "");
   fprintf(o,
-          "# the settled bed\nwrite_dump all custom bed.dump id radius x y z\n\n"
           "# the drag: translate, then rotate about the moving origin\n"
           "print \"BURROW_PHASE drag %ld\"\n"
           "reset_timestep 0\n"

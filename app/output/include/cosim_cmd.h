@@ -7,6 +7,7 @@
 #include "cosim.h"
 #include "run_files.h"
 #include "scenario.h"
+#include "spec_defs.h"
 
 /* Run c, the co-simulation of s (bw_spec_cosim_create: built before the
  * output folder is made, so that input it refuses leaves no folder), with a progress line (terminal or forced), VTP
