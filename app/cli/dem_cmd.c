@@ -30,6 +30,20 @@ static void to_body(const bw_pose *p, const double a[3], double b[3]) {
   for (int i = 0; i < 3; ++i) b[i] = p->rot[i] * a[0] + p->rot[3 + i] * a[1] + p->rot[6 + i] * a[2];
 }
 
+void bw_cli_dem_contact_json(cJSON *parent, const bw_dem_def *d) {
+  cJSON *ct = cJSON_AddObjectToObject(parent, "contact");
+  bw_json_num(ct, "youngs_pa", d->youngs_pa);
+  bw_json_num(ct, "poisson", d->poisson);
+  bw_json_num(ct, "restitution", d->restitution);
+  bw_json_num(ct, "friction", d->friction);
+  bw_json_num(ct, "rolling_friction", d->rolling_friction);
+  bw_json_num(ct, "body_friction", d->body_friction);
+  bw_json_num(ct, "body_rolling_friction", d->body_rolling_friction);
+  bw_json_num(ct, "bead_density_kg_m3", d->bead_density_kg_m3);
+  bw_json_num(ct, "dt_s", d->dt_s);
+  cJSON_AddStringToObject(ct, "model", "hertz, tangential history, rolling friction cdt");
+}
+
 void bw_cli_dem_def(const bw_spec *s, bw_dem_def *d) {
   *d = bw_dem_default();
   for (int i = 0; i < 3; ++i) {
@@ -383,17 +397,9 @@ cJSON *bw_dem_result_json(const bw_spec *s, const bw_dem_case *c, const bw_dem_p
                           "(4 bead radii, less in a small bed) clear of walls, floor, top and of the body's travel; surface_z_m: floor + (bead "
                           "volume / packing + body volume) / box area; top_z_m: median over cells of 2 "
                           "radii of the highest bead top");
-  cJSON *ct = cJSON_AddObjectToObject(root, "contact");
-  bw_json_num(ct, "youngs_pa", s->dem.youngs_pa);
-  bw_json_num(ct, "poisson", s->dem.poisson);
-  bw_json_num(ct, "restitution", s->dem.restitution);
-  bw_json_num(ct, "friction", s->dem.friction);
-  bw_json_num(ct, "rolling_friction", s->dem.rolling_friction);
-  bw_json_num(ct, "body_friction", s->dem.body_friction);
-  bw_json_num(ct, "body_rolling_friction", s->dem.body_rolling_friction);
-  bw_json_num(ct, "bead_density_kg_m3", s->dem.bead_density_kg_m3);
-  bw_json_num(ct, "dt_s", s->dem.dt_s);
-  cJSON_AddStringToObject(ct, "model", "hertz, tangential history, rolling friction cdt");
+  bw_dem_def dd;
+  bw_cli_dem_def(s, &dd);
+  bw_cli_dem_contact_json(root, &dd);
   cJSON *cost = cJSON_AddObjectToObject(root, "cost");
   bw_json_num(cost, "loop_wall_s", r->cost.wall_s);
   bw_json_num(cost, "command_wall_s", r->cost.command_wall_s);

@@ -50,11 +50,7 @@ static cJSON *bed_json(const bw_dem_couple_def *d, const bw_dem_couple_report *r
   cJSON_AddNumberToObject(o, "beads", (double)r->beads);
   vec3(o, "bead_radius_m", d->dem.radius_m);
   vec3(o, "mass_fraction", d->dem.mass_fraction);
-  bw_json_num(o, "bead_density_kg_m3", d->dem.bead_density_kg_m3);
-  bw_json_num(o, "youngs_pa", d->dem.youngs_pa);
-  bw_json_num(o, "friction", d->dem.friction);
-  bw_json_num(o, "body_friction", d->dem.body_friction);
-  bw_json_num(o, "dem_dt_s", d->dem.dt_s);
+  bw_cli_dem_contact_json(o, &d->dem);
   cJSON_AddNumberToObject(o, "couple_steps", d->couple_steps);
   bw_json_num(o, "couple_dt_s", d->couple_steps * d->dem.dt_s);
   bw_json_num(o, "settle_s", d->dem.settle_s);

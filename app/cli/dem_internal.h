@@ -12,6 +12,9 @@ extern "C" {
 /* the scenario's DEM def: the dem.* keys, medium.surface_z_m and
  * medium.gravity_m_s2 */
 void bw_cli_dem_def(const bw_spec *s, bw_dem_def *d);
+/* parent's "contact": the beads' contact law and its parameters (dem.json's
+ * and a DEM run's summary.json) */
+void bw_cli_dem_contact_json(cJSON *parent, const bw_dem_def *d);
 
 /* a DEM library message that names its field ("dem.seed = 4: ...",
  * "medium.gravity_m_s2 = 0: ...") as the scenario's key error
