@@ -137,8 +137,8 @@ static const bw_cli_command commands[] = {
      "                       docs/reduced-models.md)\n",
      "", "markdown", 1, 0, cmd_help},
     {"run", "run SCENARIO.ini: the 3D co-simulation (or --model reduced)",
-     "usage: burrow run SCENARIO.ini [--model cosim|reduced] [--set section.key=value]...\n"
-     "                  [--out DIR] [--progress] [--profile] [--quiet]\n"
+     "usage: burrow run SCENARIO.ini [--model cosim|reduced|dem] [--set section.key=value]...\n"
+     "                  [--out DIR] [--ranks N] [--progress] [--profile] [--quiet]\n"
      "  Runs the scenario for sim.duration_s and writes to DIR (default\n"
      "  out/<scenario name>/): trajectory.csv, summary.json, path_top.png,\n"
      "  path_side.png, axial.png, inner.png; the 3D run also disturbed.bt (octovis),\n"
@@ -147,6 +147,11 @@ static const bw_cli_command commands[] = {
      "  --model cosim     the robot on ODE in the granular medium (default: sim.model)\n"
      "  --model reduced   the thrust model's mean velocity drives the kinematic model\n"
      "                    (the paper's quasi-static decoupling)\n"
+     "  --model dem       the same robot in a LIGGGHTS bed poured around it (the [dem]\n"
+     "                    keys): the beads' force and moment on shell and tip replace\n"
+     "                    the law's; also DIR/dem/ (the bed's deck, log, post/bed_*.vtk)\n"
+     "                    (docs/dem-cosim.md; scripts/install-deps --dem)\n"
+     "  --ranks N         --model dem: LIGGGHTS on N MPI ranks (mpirun; default 1)\n"
      "  --progress        progress bar even when stderr is not a terminal (it shows\n"
      "                    on a terminal for runs longer than 2 s)\n"
      "  --profile         time per step in medium, engine, after the step, disturbed\n"
@@ -160,9 +165,10 @@ static const bw_cli_command commands[] = {
      "                    it is refused (docs/target.md)\n"
      "  Ctrl-C stops the run and writes what it has (exit code 130); a second\n"
      "  Ctrl-C ends it at once, leaving no half-written file.\n",
-     "target", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
+     "target ranks", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},
     {"compare", "compare SCENARIO.ini: 3D co-simulation and reduced model side by side",
-     "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0] [--set section.key=value]... [--out DIR]\n"
+     "usage: burrow compare SCENARIO.ini [--fit | --fit-phi0 | --against dem|DIR [--ranks N]]\n"
+     "                      [--set section.key=value]... [--out DIR]\n"
      "  Runs the co-simulation and the reduced pipeline on the same scenario and\n"
      "  writes compare.json (per metric: cosim, reduced, relative difference; the 3D\n"
      "  position error and heading error over time: max, final, a time table),\n"
@@ -179,8 +185,16 @@ static const bw_cli_command commands[] = {
      "               the residual before and after)\n"
      "  --fit-phi0   give the reduced model the steering angle fitted to the 3D path\n"
      "               (mean effective phi0 of its segments) instead of steering.phi0_deg;\n"
-     "               compare.json says which was used\n",
-     "", "fit-phi0 fit", 2, BW_OPT_SCENARIO, bw_cmd_compare},
+     "               compare.json says which was used\n"
+     "  --against dem   instead of the reduced model, the same robot in a LIGGGHTS bed\n"
+     "               (run --model dem) as the reference: compare.json with both runs'\n"
+     "               mean axial speed, depth change, turn per metre (yaw, pitch), the\n"
+     "               co-simulation's position and heading error against the DEM run over\n"
+     "               time; DIR (default out/<name>/compare_dem/) holds cosim/ and dem/\n"
+     "               (docs/dem-cosim.md)\n"
+     "  --against DIR   the same against a DEM run already made in DIR (its\n"
+     "               trajectory.csv and summary.json): only the co-simulation runs\n",
+     "against ranks", "fit-phi0 fit", 2, BW_OPT_SCENARIO, bw_cmd_compare},
     {"validate", "validate [--out DIR]: every paper experiment, paper vs burrow (validation.md)",
      "usage: burrow validate [--scenarios DIR] [--set section.key=value]... [--out DIR]\n"
      "  Runs the paper's experiments (scenarios/depth_*.ini: fig. 8 radius vs depth;\n"

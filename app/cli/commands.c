@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "commands_internal.h"
 #include "run_files.h"
@@ -24,7 +25,7 @@ static int fail(bw_status st, const char *err) {
 static int preflight(const bw_spec *s, int model) {
   char err[2048];
   bw_status st = BW_OK;
-  if (model == BW_MODEL_COSIM)
+  if (model == BW_MODEL_COSIM || model == BW_MODEL_DEM)
     st = bw_spec_check_budget(s, 1, err, sizeof err);
   else if (s->reduced.kinematics == BW_KIN_TABLE)
     st = bw_spec_check_budget(s, 0, err, sizeof err); /* the turn table's poses */
@@ -445,21 +446,30 @@ static int spec_translates(const bw_spec *s, int cosim) {
  * model refuses (a mesh, a hull, a mass, a turn table row) leaves no folder
  * or lock behind */
 typedef struct {
-  bw_cosim *c;         /* sim.model = cosim */
+  bw_cosim *c;         /* sim.model = cosim, dem */
   bw_spec_reduced *x;  /* sim.model = reduced */
+  bw_cli_dem *dem;     /* sim.model = dem: the bed (the provider's model part) */
 } prepared;
 
 static void prepared_free(prepared *p) {
   bw_cosim_free(p->c);
   if (p->x) bw_spec_reduced_release(p->x);
   free(p->x);
+  bw_cli_dem_free(p->dem);
   p->c = NULL;
   p->x = NULL;
+  p->dem = NULL;
 }
 
-static bw_status prepare_model(const bw_spec *s, prepared *p, char *err, size_t errlen) {
+static bw_status prepare_model(const bw_spec *s, const bw_cli_opts *o, prepared *p, char *err,
+                               size_t errlen) {
   memset(p, 0, sizeof *p);
   if (s->sim.model == BW_MODEL_COSIM) return bw_spec_cosim_create(s, &p->c, err, errlen);
+  if (s->sim.model == BW_MODEL_DEM) {
+    bw_status st = bw_cli_dem_prepare(s, o, &p->dem, &p->c, err, errlen);
+    if (st != BW_OK) prepared_free(p);
+    return st;
+  }
   p->x = malloc(sizeof *p->x);
   bw_status st = p->x ? bw_spec_reduced_def(s, p->x, err, errlen)
                       : bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
@@ -470,15 +480,20 @@ static bw_status prepare_model(const bw_spec *s, prepared *p, char *err, size_t 
 /* run the scenario's model (cosim or reduced) prepared in p (used up: freed
  * here); traj and sum always set */
 static bw_status run_model(const bw_spec *s, prepared *p, const char *dir, const bw_cli_opts *o,
-                           bw_traj *t, bw_run_summary *sum, char *err, size_t errlen) {
+                           bw_traj *t, bw_run_summary *sum, cJSON **extra, char *err,
+                           size_t errlen) {
   memset(t, 0, sizeof *t);
-  int cosim = s->sim.model == BW_MODEL_COSIM;
+  *extra = NULL;
+  int cosim = s->sim.model == BW_MODEL_COSIM || s->sim.model == BW_MODEL_DEM;
   /* keys without effect: printed before the run (once its defs are known to
    * be valid), counted in its summary after */
   int early = spec_translates(s, cosim);
   if (early) bw_spec_warn_unused(s, cosim, NULL, stderr);
   bw_status st;
-  if (cosim) {
+  if (p->dem) {
+    st = bw_cli_dem_run(p->dem, s, p->c, dir, o, t, sum, extra, err, errlen);
+    p->c = NULL; /* freed by the run */
+  } else if (cosim) {
     st = bw_cosim_command_run(s, p->c, dir, o->progress, o->profile, &bw_cli_stop, t, sum, NULL,
                               err, errlen);
     p->c = NULL; /* freed by the run */
@@ -503,7 +518,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   char err[2048], dir[1024], werr[2048];
   if ((rc = preflight(&s, s.sim.model))) return rc;
   prepared pm;
-  bw_status st = prepare_model(&s, &pm, err, sizeof err);
+  bw_status st = prepare_model(&s, o, &pm, err, sizeof err);
   if (st != BW_OK) return fail(st, err);
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) {
     prepared_free(&pm);
@@ -512,8 +527,10 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_cli_graceful = 1; /* the first Ctrl-C stops the run and keeps what it has */
   bw_traj t, ov;
   bw_run_summary sum, osum;
-  st = run_model(&s, &pm, dir, o, &t, &sum, err, sizeof err);
+  cJSON *extra = NULL;
+  st = run_model(&s, &pm, dir, o, &t, &sum, &extra, err, sizeof err);
   if (st != BW_OK && st != BW_EDIVERGED && st != BW_EINTERRUPTED) {
+    cJSON_Delete(extra);
     bw_traj_free(&t);
     return fail(st, err);
   }
@@ -534,7 +551,7 @@ int bw_cmd_run(const bw_cli_command *cmd, const bw_cli_opts *o) {
   /* a diverged or interrupted run still writes what it has; from here a
    * signal ends the process at once (temporaries removed, finished files kept) */
   bw_cli_graceful = 0;
-  bw_status wst = bw_run_write(dir, &s, &t, &sum, overlay, werr, sizeof werr);
+  bw_status wst = bw_run_write_extra(dir, &s, &t, &sum, overlay, "dem_bed", extra, werr, sizeof werr);
   bw_run_print_warnings(NULL, &sum);
   bw_run_print_notes(NULL, &t, &sum);
   if (wst != BW_OK) {
@@ -646,12 +663,17 @@ int bw_cmd_force(const bw_cli_command *cmd, const bw_cli_opts *o) {
 
 /* ---- burrow compare ---- */
 
-static void compare_metric(cJSON *root, const char *name, double a, double b) {
+static void compare_metric_as(cJSON *root, const char *name, const char *la, double a,
+                              const char *lb, double b) {
   cJSON *o = cJSON_AddObjectToObject(root, name);
-  bw_json_num(o, "cosim", a);
-  bw_json_num(o, "reduced", b);
+  bw_json_num(o, la, a);
+  bw_json_num(o, lb, b);
   double scale = fmax(fabs(a), fabs(b));
   bw_json_num(o, "relative_difference", scale > 0 ? (a - b) / scale : 0.0);
+}
+
+static void compare_metric(cJSON *root, const char *name, double a, double b) {
+  compare_metric_as(root, name, "cosim", a, "reduced", b);
 }
 
 /* compare_error.csv: both errors at every common sample */
@@ -699,10 +721,184 @@ static void compare_errors_json(cJSON *root, const bw_traj *tc, const bw_path_di
   }
 }
 
+/* the shell axis's heading change per metre of path: yaw and pitch rates
+ * (rad/m, pitch as trajectory.csv's), and the path length of the shell origin */
+static void turn_per_metre(const bw_traj *t, double *k_yaw, double *k_pitch, double *len) {
+  *k_yaw = *k_pitch = NAN;
+  *len = 0;
+  if (t->n < 2) return;
+  for (int i = 1; i < t->n; ++i) *len += bw_dist3(t->pos + 3 * (i - 1), t->pos + 3 * i);
+  double a[3], b[3];
+  bw_traj_point(t, 0, 1.0, a);
+  bw_traj_point(t, t->n - 1, 1.0, b);
+  double e0[3], e1[3];
+  for (int k = 0; k < 3; ++k) e0[k] = a[k] - t->pos[k], e1[k] = b[k] - t->pos[3 * (t->n - 1) + k];
+  double yaw0 = atan2(e0[1], e0[0]), yaw1 = atan2(e1[1], e1[0]);
+  double p0 = -asin(fmax(-1.0, fmin(1.0, e0[2]))), p1 = -asin(fmax(-1.0, fmin(1.0, e1[2])));
+  double dy = remainder(yaw1 - yaw0, 2 * BW_PI);
+  if (*len > 0) *k_yaw = dy / *len, *k_pitch = (p1 - p0) / *len;
+}
+
+/* burrow compare --against dem: the co-simulation of the scenario (its law
+ * and weight mode) beside the same robot in a LIGGGHTS bed */
+static int compare_against_dem(const bw_cli_opts *o, const bw_spec *s, const char *dem_dir) {
+  char err[2048], dir[1024], sub[1100], path[1200];
+  int rc = 0;
+  if ((rc = preflight(s, BW_MODEL_COSIM))) return rc;
+  bw_spec sc = *s, sd = *s;
+  sc.sim.model = BW_MODEL_COSIM;
+  sd.sim.model = BW_MODEL_DEM;
+  bw_traj tc = {0}, td = {0};
+  bw_run_summary rc_, rd;
+  cJSON *extra = NULL;
+  const bw_spec *spec[2] = {&sc, &sd};
+  bw_traj *traj[2] = {&tc, &td};
+  bw_run_summary *sum[2] = {&rc_, &rd};
+  static const char *const label[2] = {"cosim", "dem"};
+  const int nrun = dem_dir ? 1 : 2;
+  bw_status st = BW_OK;
+  if (dem_dir) {
+    /* a DEM run already made (it costs minutes to hours): read back */
+    st = bw_run_read(dem_dir, &td, &rd, err, sizeof err);
+    if (st == BW_OK && strcmp(rd.model, "dem") != 0)
+      st = bw_errorf(BW_EINPUT, err, sizeof err,
+                     "--against %s: a %s run, not a DEM run (burrow run --model dem)", dem_dir,
+                     rd.model);
+    if (st != BW_OK) {
+      bw_traj_free(&td);
+      return fail(st == BW_EIO ? BW_EINPUT : st, err);
+    }
+  }
+  /* both models built before the folder is made (input they refuse leaves none) */
+  prepared pp[2];
+  memset(pp, 0, sizeof pp);
+  for (int k = 0; k < nrun && st == BW_OK; ++k) st = prepare_model(spec[k], o, &pp[k], err, sizeof err);
+  if (st == BW_OK && (rc = bw_cli_out_dir_sub(o, s, "compare_dem", NULL, dir, sizeof dir))) st = BW_EINPUT;
+  if (st != BW_OK) {
+    prepared_free(&pp[0]), prepared_free(&pp[1]);
+    bw_traj_free(&td);
+    return rc ? rc : fail(st, err);
+  }
+  bw_cli_graceful = 1;
+  for (int k = 0; k < nrun; ++k) {
+    if (st != BW_OK) {
+      prepared_free(&pp[k]);
+      continue;
+    }
+    bw_path_join(sub, sizeof sub, dir, label[k]);
+    if ((st = bw_mkdirs(sub, err, sizeof err)) != BW_OK) {
+      prepared_free(&pp[k]);
+      continue;
+    }
+    st = run_model(spec[k], &pp[k], sub, o, traj[k], sum[k], &extra, err, sizeof err);
+    if (st == BW_OK || st == BW_EDIVERGED || st == BW_EINTERRUPTED) {
+      /* each run's own files, as burrow run writes them (also a part that ran) */
+      char werr[1024];
+      bw_status wst = bw_run_write_extra(sub, spec[k], traj[k], sum[k], NULL, "dem_bed", extra,
+                                         werr, sizeof werr);
+      extra = NULL;
+      bw_run_print_warnings(label[k], sum[k]);
+      bw_run_print_notes(label[k], traj[k], sum[k]);
+      if (wst != BW_OK && st == BW_OK) st = bw_errorf(wst, err, sizeof err, "%s", werr);
+    }
+    cJSON_Delete(extra);
+    extra = NULL;
+  }
+  bw_cli_graceful = 0;
+  if (st != BW_OK) {
+    bw_traj_free(&tc), bw_traj_free(&td);
+    if (st == BW_EINTERRUPTED || st == BW_EDIVERGED)
+      fprintf(stderr, "burrow compare: %s; what ran is in %s; compare.json needs both runs whole\n",
+              err, dir);
+    return fail(st, err);
+  }
+  /* the DEM run is the reference: errors of the co-simulation against it */
+  const double px = s->robot.length_m;
+  double *ebuf = malloc(sizeof(double) * 2 * (size_t)(td.n > 0 ? td.n : 1));
+  bw_path_diff pd;
+  st = ebuf ? bw_path_compare(&td, &tc, px, ebuf, ebuf + td.n, &pd, err, sizeof err)
+            : bw_errorf(BW_ENOMEM, err, sizeof err, "out of memory");
+  if (st != BW_OK) {
+    free(ebuf), bw_traj_free(&tc), bw_traj_free(&td);
+    return fail(st, err);
+  }
+  const double *perr = ebuf, *herr = ebuf + td.n;
+  double ky[2], kp[2], len[2];
+  turn_per_metre(&tc, &ky[0], &kp[0], &len[0]);
+  turn_per_metre(&td, &ky[1], &kp[1], &len[1]);
+  cJSON *root = cJSON_CreateObject();
+  char name[256];
+  bw_spec_name(s, name, sizeof name);
+  cJSON_AddStringToObject(root, "scenario", name);
+  cJSON_AddStringToObject(root, "against", "dem");
+  cJSON_AddStringToObject(root, "cosim_law", s->medium.law == BW_LAW_RFT ? "rft" : "paper");
+  char wm[32];
+  bw_spec_format_key(s, bw_key_find("cosim", "weight"), wm, sizeof wm);
+  cJSON_AddStringToObject(root, "cosim_weight", wm);
+  cJSON_AddStringToObject(root, "reference", "dem: the errors are the co-simulation's against the DEM run");
+  if (dem_dir) cJSON_AddStringToObject(root, "dem_run", dem_dir);
+  cJSON *m = cJSON_AddObjectToObject(root, "metrics");
+  compare_metric_as(m, "mean_axial_speed_m_s", "cosim", rc_.mean_axial_speed_m_s, "dem", rd.mean_axial_speed_m_s);
+  compare_metric_as(m, "net_displacement_m", "cosim", rc_.net_displacement_m, "dem", rd.net_displacement_m);
+  compare_metric_as(m, "path_length_m", "cosim", len[0], "dem", len[1]);
+  compare_metric_as(m, "depth_change_m", "cosim", rc_.depth_change_m, "dem", rd.depth_change_m);
+  compare_metric_as(m, "turn_yaw_per_m", "cosim", ky[0], "dem", ky[1]);
+  compare_metric_as(m, "turn_pitch_per_m", "cosim", kp[0], "dem", kp[1]);
+  compare_metric_as(m, "final_pitch_deg", "cosim", rc_.final_rpy_deg[1], "dem", rd.final_rpy_deg[1]);
+  compare_metric_as(m, "final_yaw_deg", "cosim", rc_.final_rpy_deg[2], "dem", rd.final_rpy_deg[2]);
+  cJSON_AddStringToObject(root, "turn_definition",
+                          "the shell axis's yaw and pitch change from the first to the last sample over "
+                          "the path length of the shell origin, rad/m (pitch > 0: nose down, as "
+                          "trajectory.csv's pitch_deg)");
+  compare_errors_json(root, &td, &pd, perr, herr, pd.point_length_m);
+  if (rc_.stopped) cJSON_AddStringToObject(root, "cosim_stop_message", rc_.stop_msg);
+  if (rd.stopped) cJSON_AddStringToObject(root, "dem_stop_message", rd.stop_msg);
+  bw_path_join(path, sizeof path, dir, "compare.json");
+  st = bw_json_write(root, path, err, sizeof err);
+  cJSON_Delete(root);
+  bw_path_join(path, sizeof path, dir, "compare_error.csv");
+  if (st == BW_OK) st = write_compare_errors(path, &td, pd.n, perr, herr, err, sizeof err);
+  char lab[96];
+  snprintf(lab, sizeof lab, "co-simulation (%s, %s)", s->medium.law == BW_LAW_RFT ? "rft" : "paper", wm);
+  if (st == BW_OK && s->output.plots)
+    st = bw_run_plot_paths_as(dir, "compare", s, &td, "DEM bed", &tc, lab, 1, err, sizeof err);
+  if (st == BW_OK && !o->quiet) {
+    printf("%s: co-simulation (%s, %s) vs DEM\n", name, s->medium.law == BW_LAW_RFT ? "rft" : "paper", wm);
+    printf("  mean axial speed %.4g vs %.4g mm/s; depth change %.4g vs %.4g mm\n",
+           1e3 * rc_.mean_axial_speed_m_s, 1e3 * rd.mean_axial_speed_m_s, 1e3 * rc_.depth_change_m,
+           1e3 * rd.depth_change_m);
+    printf("  turn per metre: yaw %.4g vs %.4g, pitch %.4g vs %.4g rad/m\n", ky[0], ky[1], kp[0], kp[1]);
+    printf("  position error max %.4g mm, final %.4g mm; heading error max %.4g deg\n", 1e3 * pd.max_m,
+           1e3 * pd.final_m, pd.heading_max_deg);
+    printf("results: %s/{compare.json, compare_error.csv, compare_{top,side,front,3d}.png, cosim/%s}\n",
+           dir, dem_dir ? "" : ", dem/");
+  }
+  free(ebuf);
+  bw_traj_free(&tc), bw_traj_free(&td);
+  return st == BW_OK ? 0 : fail(st, err);
+}
+
 int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_spec s;
   int rc = bw_cli_load_spec(o, &s);
   if (rc) return rc;
+  const char *against = bw_cli_named(o, "against");
+  if (against) {
+    struct stat sb;
+    int is_dir = stat(against, &sb) == 0 && S_ISDIR(sb.st_mode);
+    if (strcmp(against, "dem") != 0 && !is_dir) {
+      fprintf(stderr,
+              "burrow compare: --against %s: expected dem or the folder of a DEM run (without it: "
+              "the reduced model)\n",
+              against);
+      return 2;
+    }
+    if (bw_cli_switch(cmd, o, "fit-phi0") || bw_cli_switch(cmd, o, "fit")) {
+      fprintf(stderr, "burrow compare: --against dem compares unfitted: drop --fit/--fit-phi0\n");
+      return 2;
+    }
+    return compare_against_dem(o, &s, strcmp(against, "dem") == 0 ? NULL : against);
+  }
   int fit = bw_cli_switch(cmd, o, "fit-phi0"), fit3d = bw_cli_switch(cmd, o, "fit");
   if (fit && fit3d) {
     fprintf(stderr, "burrow compare: --fit and --fit-phi0: expected one of them (both give the reduced model's steering)\n");
@@ -721,8 +917,8 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   /* both models before the folder (the reduced one is made again with the
    * fitted steering when --fit or --fit-phi0 changes it) */
   prepared pc, pr;
-  bw_status st = prepare_model(&sc, &pc, err, sizeof err);
-  if (st == BW_OK && (st = prepare_model(&sr, &pr, err, sizeof err)) != BW_OK) prepared_free(&pc);
+  bw_status st = prepare_model(&sc, o, &pc, err, sizeof err);
+  if (st == BW_OK && (st = prepare_model(&sr, o, &pr, err, sizeof err)) != BW_OK) prepared_free(&pc);
   if (st != BW_OK) return fail(st, err);
   /* by default its own folder, out/NAME/compare/: never mixed with a run's files */
   if ((rc = bw_cli_out_dir_sub(o, &s, "compare", NULL, dir, sizeof dir))) {
@@ -734,8 +930,10 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_run_summary rc_, rr;
   bw_path_join(sub, sizeof sub, dir, "cosim");
   st = bw_mkdirs(sub, err, sizeof err);
-  if (st == BW_OK) st = run_model(&sc, &pc, sub, o, &tc, &rc_, err, sizeof err);
+  cJSON *extra = NULL;
+  if (st == BW_OK) st = run_model(&sc, &pc, sub, o, &tc, &rc_, &extra, err, sizeof err);
   else prepared_free(&pc);
+  cJSON_Delete(extra);
   if (st != BW_OK && st != BW_EDIVERGED && st != BW_EINTERRUPTED) {
     prepared_free(&pr);
     bw_traj_free(&tc);
@@ -815,10 +1013,12 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
   st = bw_mkdirs(sub, err, sizeof err);
   if (st == BW_OK && (fit || fit3d)) { /* the reduced model with the fitted steering */
     prepared_free(&pr);
-    st = prepare_model(&sr, &pr, err, sizeof err);
+    st = prepare_model(&sr, o, &pr, err, sizeof err);
   }
-  if (st == BW_OK) st = run_model(&sr, &pr, sub, o, &tr, &rr, err, sizeof err);
+  cJSON *rextra = NULL;
+  if (st == BW_OK) st = run_model(&sr, &pr, sub, o, &tr, &rr, &rextra, err, sizeof err);
   else prepared_free(&pr);
+  cJSON_Delete(rextra);
   if (st == BW_EINTERRUPTED || st == BW_EDIVERGED) {
     /* the reduced run's part is kept too; no comparison of a partial path */
     const bw_status rst = st;
