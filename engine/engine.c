@@ -1569,8 +1569,8 @@ bw_status bw_engine_save(const bw_engine *e, double *buf, size_t n, char *err, s
 }
 
 /* dBodySetQuaternion renormalises, which moves the last bits of a quaternion
- * that ODE's own step normalised (and for about one quaternion in eight no
- * nearby pre-image of that normalisation exists, found by trying them). So
+ * that ODE's own step normalised (and for about one normalised quaternion in
+ * six no pre-image within 2 ulps per component exists). So
  * set it through ODE (which moves the body's geoms), then put the saved
  * quaternion back bit for bit, with the rotation matrix ODE's step derives
  * from it (dRfromQ): the body's own storage, written here only, inside the
