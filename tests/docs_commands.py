@@ -174,7 +174,7 @@ def extract(page_path, rel):
                 text += "\n" + lines[i]
             m = MARK_RE.search(text)
             # an inline marker follows a code span on the same line
-            if m and not re.search(r"`burrow [^`]*`\s*$", text[: m.start()]):
+            if m and not re.search(r"`\s*$", text[: m.start()]):
                 stale += [mk for mk in pending if mk[4] == 0]
                 pending = parse_marker(m["body"], rel, start + 1)
                 rest = text[m.end():].strip()
@@ -183,8 +183,18 @@ def extract(page_path, rel):
                     lines[i - 1] = rest
                     i -= 1
                 continue
-        # inline spans that are whole commands, with a marker right after them
-        for m in re.finditer(r"`(burrow [^`]*)`(\s*<!--\s*docs-commands(?P<body>.*?)-->)?", line):
+        # inline spans that are whole commands, with a marker right after them;
+        # a span may run on into the paragraph's next lines (those lines
+        # keep only the spans that start on them)
+        joined, j = line, i
+        while joined.count("`") % 2 == 1 and j + 1 < len(lines) and lines[j + 1].strip():
+            j += 1
+            joined += " " + lines[j].strip()
+        if "<!--" in joined and "-->" not in joined[joined.rindex("<!--"):] and j + 1 < len(lines):
+            joined += " " + lines[j + 1].strip()
+        for m in re.finditer(r"`(burrow [^`]*)`(\s*<!--\s*docs-commands(?P<body>.*?)-->)?", joined):
+            if m.start() >= len(line):
+                continue
             text = m.group(1)
             if not re.search(r"scenarios/|--set ", text):
                 if m["body"]:
