@@ -1412,6 +1412,16 @@ static bw_status one_step(bw_cosim_data *c, long k, char *err, size_t errlen) {
   /* 2.-3. medium wrench and bounds (the 1-D check's rows were set at build) */
   if (!m->check_1d || !m->rate_indep) {
     st = m->rate_indep ? apply_medium(c, &tm, err, errlen) : apply_dynamic(c, &tm, err, errlen);
+    if (st == BW_ESOLVER && !m->rate_indep) {
+      /* a state-dependent medium that failed (a DEM bed whose process ended)
+       * ends the run there with every file: hours of a run are not lost */
+      snprintf(c->sum.stop_msg, sizeof c->sum.stop_msg, "the medium '%s' failed at t = %.6g s: %s",
+               m->prov->name ? m->prov->name : "?", k * dt, err);
+      c->sum.stopped = 1;
+      c->sum.stop_kind = BW_STOP_MEDIUM;
+      c->run = BW_COSIM_STOPPED;
+      return record(c, &c->traj, &c->sum, err, errlen);
+    }
     if (st != BW_OK) return st;
   }
   /* 3. the engine step with stick/slip */

@@ -103,6 +103,7 @@ const char *bw_stop_kind_name(bw_stop_kind k) {
   case BW_STOP_BREACHED: return "breached";
   case BW_STOP_LEFT_CONTAINER: return "left_container";
   case BW_STOP_MAP_MEMORY: return "map_memory";
+  case BW_STOP_MEDIUM: return "medium_failed";
   default: return "";
   }
 }

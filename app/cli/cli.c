@@ -425,6 +425,13 @@ static void install_signals(void) {
   for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; ++i) sigaddset(&sa.sa_mask, sigs[i]);
   sa.sa_flags = SA_RESTART;
   for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; ++i) sigaction(sigs[i], &sa, NULL);
+  /* a reader that went away (the DEM bed's process, a closed pipe on stdout)
+   * is a failed write, reported as one, not a silent death */
+  struct sigaction ign;
+  memset(&ign, 0, sizeof ign);
+  ign.sa_handler = SIG_IGN;
+  sigemptyset(&ign.sa_mask);
+  sigaction(SIGPIPE, &ign, NULL);
 }
 
 /* what went to standard output is a result too (burrow force writes its

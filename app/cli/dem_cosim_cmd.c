@@ -93,6 +93,7 @@ bw_status bw_cli_dem_prepare(const bw_spec *s, const bw_cli_opts *o, bw_cli_dem 
   d->max_bytes = bw_memory_budget_bytes();
   d->progress = o->progress || isatty(STDERR_FILENO);
   d->report = &x->rep;
+  d->stop = &bw_cli_stop; /* a Ctrl-C during the pour ends the bed at once */
   const char *rv = bw_cli_named(o, "ranks");
   if (rv) {
     char *end;
@@ -126,13 +127,13 @@ bw_status bw_cli_dem_run(bw_cli_dem *x, const bw_spec *s, bw_cosim *c, const cha
   bw_dem_couple_def *d = &x->d;
   bw_path_join(d->dir, sizeof d->dir, dir, "dem");
   struct stat sb;
-  if (strpbrk(d->dir, " \t\n\"'&#$")) {
+  if (strpbrk(d->dir, " \t\n\"'&#$*%")) {
     bw_cosim_free(c);
     memset(t, 0, sizeof *t);
     memset(sum, 0, sizeof *sum);
     return bw_errorf(BW_EINPUT, err, errlen,
                      "%s: LIGGGHTS cannot name files under a folder whose path holds blanks, "
-                     "quotes, '&', '#' or '$': choose another --out",
+                     "quotes, '&', '#', '$', '*' or '%%': choose another --out",
                      d->dir);
   }
   if (mkdir(d->dir, 0755) != 0 && !(stat(d->dir, &sb) == 0 && S_ISDIR(sb.st_mode))) {

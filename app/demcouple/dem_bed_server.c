@@ -13,7 +13,8 @@
  *   S <k> <a> <12 values>  the coupling step: the variables sv{x,y,z},
  *                    sw{x,y,z}, tv{x,y,z}, tw{x,y,z} set to the 12 values,
  *                    then k DEM steps; a = 1 reads the fix ave/time "wrench",
- *                    a = 0 the stress fixes "shell" and "tip" directly
+ *                    a = 0 the stress fixes "shell" and "tip" directly (the
+ *                    reference points always from those, where the meshes are)
  *                    -> "OK" and 18 numbers: force, moment, reference point of
  *                    the shell, then of the tip
  *   Q                the end
@@ -73,8 +74,9 @@ static int step(void *lmp, const char *req, FILE *out, int rank, int *first) {
   double r[18];
   for (int p = 0; p < 2; ++p)
     for (int i = 0; i < 9; ++i)
-      r[9 * p + i] = avg ? fix_value(lmp, "wrench", 9 * p + i)
-                         : fix_value(lmp, p == 0 ? "shell" : "tip", i);
+      /* the reference point where the mesh is now, not its mean over the steps */
+      r[9 * p + i] = avg && i < 6 ? fix_value(lmp, "wrench", 9 * p + i)
+                                  : fix_value(lmp, p == 0 ? "shell" : "tip", i);
   if (rank == 0) {
     fputs("OK", out);
     for (int i = 0; i < 18; ++i) fprintf(out, " %.17g", r[i]);

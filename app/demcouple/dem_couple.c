@@ -7,6 +7,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <math.h>
 #include <stdarg.h>
 #include <signal.h>
@@ -153,10 +154,10 @@ bw_status bw_dem_couple_plan(bw_dem_couple_def *d, const bw_robot_def *r, double
                      "dem.couple_steps = %d: expected an integer in [1, 1000]", d->couple_steps);
   if (!(d->ranks >= 1 && d->ranks <= 4096))
     return bw_errorf(BW_EINPUT, err, errlen, "--ranks %d: expected 1 to 4096", d->ranks);
-  if (d->dir[0] && strpbrk(d->dir, " \t\n\"'&#$"))
+  if (d->dir[0] && strpbrk(d->dir, " \t\n\"'&#$*%"))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "%s: LIGGGHTS cannot name files under a folder whose path holds blanks, "
-                     "quotes, '&', '#' or '$': choose another --out",
+                     "quotes, '&', '#', '$', '*' or '%%': choose another --out",
                      d->dir);
   bw_mesh sh, tp, fs, ft, uni, hull;
   memset(&uni, 0, sizeof uni);
@@ -244,7 +245,10 @@ typedef struct {
   const bw_mesh *mesh[2];
   double dt_s;
   pid_t pid;
-  FILE *to, *from;
+  FILE *to;            /* requests */
+  int from;            /* answers (raw: read with poll, so a stop is seen) */
+  char buf[8192];      /* answers read but not yet taken */
+  size_t nbuf;
   int started;
   double c[2][3];      /* where LIGGGHTS has each mesh's body origin */
   double R[2][9];      /* and its orientation */
@@ -272,24 +276,44 @@ static bw_status dem_open(const void *user, const bw_medium_setup *s, void **ins
   r->mesh[1] = s->mesh[BW_COSIM_PART_TIP];
   r->dt_s = s->dt_s;
   r->pid = -1;
+  r->from = -1;
   *inst = r;
   return BW_OK;
 }
 
-/* the last ERROR line of LIGGGHTS' log (or a note that there is none) */
+/* the last ERROR line of LIGGGHTS' log or screen file (error->one writes
+ * only to the screen), or a note that there is none */
 static void log_error(const char *dir, char *out, size_t len) {
   char path[1200], buf[1024];
-  snprintf(path, sizeof path, "%s/log.liggghts", dir);
-  snprintf(out, len, "it aborted without an ERROR line in %s (see bed.out and screen.liggghts there)",
-           path);
-  FILE *f = fopen(path, "r");
-  if (!f) return;
-  while (fgets(buf, sizeof buf, f))
-    if (strncmp(buf, "ERROR", 5) == 0) {
-      buf[strcspn(buf, "\n")] = '\0';
-      snprintf(out, len, "%s", buf);
+  snprintf(out, len, "it stopped without an ERROR line (see bed.out, log.liggghts and "
+                     "screen.liggghts in %s)",
+           dir);
+  static const char *const files[2] = {"log.liggghts", "screen.liggghts"};
+  for (int k = 0; k < 2; ++k) {
+    bw_path_join(path, sizeof path, dir, files[k]);
+    FILE *f = fopen(path, "r");
+    if (!f) continue;
+    while (fgets(buf, sizeof buf, f))
+      if (strncmp(buf, "ERROR", 5) == 0) {
+        buf[strcspn(buf, "\n")] = '\0';
+        snprintf(out, len, "%s", buf);
+      }
+    fclose(f);
+  }
+}
+
+/* wait up to ms for the bed process; 1 when it has ended (reaped) */
+static int reap(dem_run *r, int ms) {
+  for (int i = 0; r->pid > 0 && i <= ms / 10; ++i) {
+    int status;
+    if (waitpid(r->pid, &status, WNOHANG) == r->pid) {
+      r->pid = -1;
+      return 1;
     }
-  fclose(f);
+    struct timespec ts = {0, 10000000};
+    nanosleep(&ts, NULL);
+  }
+  return r->pid <= 0;
 }
 
 static void stop_server(dem_run *r, int quit) {
@@ -298,25 +322,28 @@ static void stop_server(dem_run *r, int quit) {
     fflush(r->to);
   }
   if (r->to) fclose(r->to);
-  if (r->from) fclose(r->from);
-  r->to = r->from = NULL;
-  if (r->pid > 0) {
-    int status;
-    /* the server ends on Q or on the closed FIFO; a hung one is ended */
-    for (int i = 0; i < 200; ++i) {
-      if (waitpid(r->pid, &status, WNOHANG) == r->pid) {
-        r->pid = -1;
-        break;
-      }
-      struct timespec ts = {0, 10000000};
-      nanosleep(&ts, NULL);
-    }
-    if (r->pid > 0) {
+  if (r->from >= 0) close(r->from);
+  r->to = NULL;
+  r->from = -1;
+  /* the bed ends on Q or on its closed FIFO (LIGGGHTS' close and MPI's
+   * finalize take seconds on a busy machine); a hung one gets SIGTERM, which
+   * mpirun forwards to its ranks, then SIGKILL */
+  if (r->pid > 0 && !reap(r, 10000)) {
+    kill(r->pid, SIGTERM);
+    kill(-r->pid, SIGTERM);
+    if (!reap(r, 5000)) {
+      kill(r->pid, SIGKILL);
       kill(-r->pid, SIGKILL);
+      int status;
       waitpid(r->pid, &status, 0);
       r->pid = -1;
     }
   }
+  char path[1200];
+  bw_path_join(path, sizeof path, r->d->dir, "to_bed");
+  unlink(path);
+  bw_path_join(path, sizeof path, r->d->dir, "from_bed");
+  unlink(path);
 }
 
 static void dem_close(void *inst) {
@@ -326,11 +353,45 @@ static void dem_close(void *inst) {
   free(r);
 }
 
+/* the next answer line into r->line: 0, or -1 at the bed's end, -2 on a stop */
+static int read_answer(dem_run *r) {
+  for (;;) {
+    char *nl = memchr(r->buf, '\n', r->nbuf);
+    if (nl) {
+      size_t n = (size_t)(nl - r->buf);
+      size_t m = n < sizeof r->line - 1 ? n : sizeof r->line - 1;
+      memcpy(r->line, r->buf, m);
+      r->line[m] = '\0';
+      memmove(r->buf, nl + 1, r->nbuf - n - 1);
+      r->nbuf -= n + 1;
+      return 0;
+    }
+    if (r->nbuf == sizeof r->buf) return -1; /* no answer is this long */
+    if (r->d->stop && *r->d->stop) return -2;
+    struct pollfd p = {r->from, POLLIN, 0};
+    int k = poll(&p, 1, 200);
+    if (k < 0 && errno == EINTR) continue;
+    if (k < 0) return -1;
+    if (k == 0) continue;
+    ssize_t got = read(r->from, r->buf + r->nbuf, sizeof r->buf - r->nbuf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return -1;
+    r->nbuf += (size_t)got;
+  }
+}
+
 /* one request and its answer line ("OK ..."); BW_ESOLVER with LIGGGHTS'
- * error when the server has gone */
+ * error when the bed has gone, BW_EINTERRUPTED (the bed ended) on a stop */
 static bw_status request(dem_run *r, const char *req, char *err, size_t errlen) {
-  if (fputs(req, r->to) < 0 || fputc('\n', r->to) < 0 || fflush(r->to) != 0 ||
-      !fgets(r->line, sizeof r->line, r->from) || strncmp(r->line, "OK", 2) != 0) {
+  int rc = -1;
+  if (r->to && fputs(req, r->to) >= 0 && fputc('\n', r->to) >= 0 && fflush(r->to) == 0)
+    rc = read_answer(r);
+  if (rc == -2) {
+    stop_server(r, 0);
+    return bw_errorf(BW_EINTERRUPTED, err, errlen, "interrupted while the DEM bed worked (%.60s...)",
+                     req);
+  }
+  if (rc != 0 || strncmp(r->line, "OK", 2) != 0) {
     char why[1024];
     stop_server(r, 0);
     log_error(r->d->dir, why, sizeof why);
@@ -363,13 +424,24 @@ static bw_status start_server(dem_run *r, char *err, size_t errlen) {
   bw_path_join(to, sizeof to, d->dir, "to_bed");
   bw_path_join(from, sizeof from, d->dir, "from_bed");
   unlink(to), unlink(from);
+  /* an earlier run's logs would be quoted as this one's error */
+  char old[1200];
+  bw_path_join(old, sizeof old, d->dir, "log.liggghts");
+  unlink(old);
+  bw_path_join(old, sizeof old, d->dir, "screen.liggghts");
+  unlink(old);
   if (mkfifo(to, 0600) != 0 || mkfifo(from, 0600) != 0)
     return bw_errorf(BW_EIO, err, errlen, "%s: cannot make the bed's FIFOs: %s", d->dir,
                      strerror(errno));
-  int rfd = open(from, O_RDONLY | O_NONBLOCK);
+  int rfd = open(from, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (rfd < 0) return bw_errorf(BW_EIO, err, errlen, "%s: %s", from, strerror(errno));
   char np[16];
   snprintf(np, sizeof np, "%d", d->ranks);
+  /* Open MPI as root (set before the fork: the child only execs) */
+  if (d->ranks > 1 && geteuid() == 0) {
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  }
   pid_t pid = fork();
   if (pid < 0) {
     close(rfd);
@@ -382,27 +454,29 @@ static bw_status start_server(dem_run *r, char *err, size_t errlen) {
     bw_path_join(logp, sizeof logp, d->dir, "bed.out");
     int fd = open(logp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) dup2(fd, 1), dup2(fd, 2), close(fd);
-    if (d->ranks > 1) {
-      if (geteuid() == 0) {
-        setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-        setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-      }
+    if (d->ranks > 1)
       execlp("mpirun", "mpirun", "-np", np, "--oversubscribe", server, d->dir, (char *)NULL);
-    } else {
+    else
       execl(server, server, d->dir, (char *)NULL);
-    }
+    const char *what = d->ranks > 1 ? "mpirun" : server;
+    if (write(2, "burrow: cannot start ", 21) < 0 || write(2, what, strlen(what)) < 0 ||
+        write(2, "\n", 1) < 0)
+      _exit(127);
     _exit(127);
   }
   setpgid(pid, pid);
   r->pid = pid;
   int wfd = -1;
   for (int i = 0; i < 6000 && wfd < 0; ++i) { /* up to 60 s for mpirun to start */
-    wfd = open(to, O_WRONLY | O_NONBLOCK);
+    wfd = open(to, O_WRONLY | O_NONBLOCK | O_CLOEXEC);
     if (wfd >= 0) break;
     int status;
     if (waitpid(pid, &status, WNOHANG) == pid) {
       r->pid = -1;
       close(rfd);
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+        return bw_errorf(BW_EINPUT, err, errlen, "dem: cannot start %s (see %s/bed.out)",
+                         d->ranks > 1 ? "mpirun" : server, d->dir);
       char why[1024];
       log_error(d->dir, why, sizeof why);
       return bw_errorf(BW_ESOLVER, err, errlen, "dem: the bed process ended at its start (see %s/bed.out): %s",
@@ -417,9 +491,13 @@ static bw_status start_server(dem_run *r, char *err, size_t errlen) {
   }
   fcntl(wfd, F_SETFL, fcntl(wfd, F_GETFL) & ~O_NONBLOCK);
   fcntl(rfd, F_SETFL, fcntl(rfd, F_GETFL) & ~O_NONBLOCK);
+  r->from = rfd;
+  r->nbuf = 0;
   r->to = fdopen(wfd, "w");
-  r->from = fdopen(rfd, "r");
-  if (!r->to || !r->from) return bw_errorf(BW_ENOMEM, err, errlen, "dem: out of memory");
+  if (!r->to) {
+    close(wfd);
+    return bw_errorf(BW_ENOMEM, err, errlen, "dem: out of memory");
+  }
   return BW_OK;
 }
 

@@ -340,6 +340,12 @@ static char *read_all(const char *path, char *err, size_t errlen) {
   while (buf) {
     size_t got = fread(buf + n, 1, cap - n - 1, f);
     n += got;
+    if (ferror(f)) {
+      free(buf);
+      fclose(f);
+      bw_errorf(BW_EIO, err, errlen, "%s: read error", path);
+      return NULL;
+    }
     if (n + 1 < cap) break;
     char *nb = cap < ((size_t)1 << 31) ? realloc(buf, cap * 2) : NULL;
     if (!nb) {
@@ -384,6 +390,11 @@ bw_status bw_run_read(const char *dir, bw_traj *t, bw_run_summary *sum, char *er
       p = e + (k < 15);
     }
     if (st != BW_OK) break;
+    for (int k = 0; k < 16 && st == BW_OK; ++k)
+      if (!isfinite(v[k]) || (k == 13 && (v[k] < 0 || v[k] > 64 || v[k] != floor(v[k]))))
+        st = bw_errorf(BW_EINPUT, err, errlen, "%s:%d: column %d: %s", path, ln, k + 1,
+                       k == 13 ? "expected a state code" : "expected a finite number");
+    if (st != BW_OK) break;
     int i = t->n++;
     t->t[i] = v[0];
     for (int k = 0; k < 3; ++k) t->pos[3 * i + k] = v[1 + k], t->rpy[3 * i + k] = v[8 + k] * BW_DEG;
@@ -408,6 +419,15 @@ bw_status bw_run_read(const char *dir, bw_traj *t, bw_run_summary *sum, char *er
     cJSON_Delete(j);
     bw_traj_free(t);
     return bw_errorf(BW_EINPUT, err, errlen, "%s: not a run's summary (no \"model\")", path);
+  }
+  const cJSON *status = cJSON_GetObjectItemCaseSensitive(j, "status");
+  if (!cJSON_IsString(status) ||
+      (strcmp(status->valuestring, "completed") != 0 && strcmp(status->valuestring, "stopped") != 0)) {
+    bw_errorf(BW_EINPUT, err, errlen, "%s: a run that %s: its trajectory is partial", path,
+              cJSON_IsString(status) ? status->valuestring : "has no status");
+    cJSON_Delete(j);
+    bw_traj_free(t);
+    return BW_EINPUT;
   }
   sum->model = strcmp(m->valuestring, "dem") == 0       ? "dem"
                : strcmp(m->valuestring, "reduced") == 0 ? "reduced"

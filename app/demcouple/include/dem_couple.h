@@ -19,6 +19,8 @@
 #ifndef BW_DEM_COUPLE_H
 #define BW_DEM_COUPLE_H
 
+#include <signal.h>
+
 #include "cosim.h"
 #include "dem.h"
 #include "robot.h"
@@ -65,7 +67,10 @@ typedef struct {
                                else on PATH) */
   int progress;             /* print the pour's phases on stderr */
   char dir[1024];           /* LIGGGHTS' files: bed.in, the meshes, its log, post/ */
-  bw_dem_couple_report *report; /* may be NULL */
+  bw_dem_couple_report *report; /* may be NULL; one run at a time writes it */
+  volatile sig_atomic_t *stop;  /* may be NULL: when it becomes nonzero a request
+                                   waiting on the bed (the pour takes minutes) ends
+                                   the bed and returns BW_EINTERRUPTED */
   /* set by bw_dem_couple_plan */
   bw_dem_plan plan;         /* the box, the pours, the hull's planes */
   double est_wall_s;        /* the estimated wall time, s */
