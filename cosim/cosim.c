@@ -1339,7 +1339,7 @@ static bw_status map_out_of_memory(bw_cosim_data *c, int record_now, char *err, 
            bw_engine_time(c->e), bw_disturbed_nodes(c->map) * BW_DISTURBED_NODE_BYTES / 1e9,
            c->m->def.disturbed_max_bytes / 1e9);
   c->sum.stopped = 1;
-  c->sum.stop_kind = BW_STOP_MAP_MEMORY;
+  c->sum.stop_kind = BW_STOP_OUT_OF_MEMORY;
   c->run = BW_COSIM_STOPPED;
   return record_now ? record(c, &c->traj, &c->sum, err, errlen) : BW_OK;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <memory>
@@ -27,6 +28,9 @@ namespace {
 std::mutex cerr_mutex;
 
 const int kCacheSize = 4096; // direct-mapped query cache entries (power of two)
+// held back per map for the outputs after an out-of-memory (under ulimit -v
+// the S-curve's data files need more than 16 MB of it after the stop)
+const size_t kReserveBytes = 32u << 20;
 
 struct CacheEntry {
   uint64_t key;
@@ -281,6 +285,10 @@ struct bw_disturbed {
   octomap::OcTree tree;
   double res;
   bool dirty = false;   // inner nodes not yet updated after lazy marking
+  // memory held back for the run's outputs: freed when a marking runs out of
+  // memory (under an address-space limit every later allocation would fail
+  // too, and the files written after the stop need some)
+  void *reserve = nullptr;
   bool tracking = false;
   bw_disturbed_method method = BW_DISTURBED_COLUMNS;
   std::vector<long> runs, prev_runs; // sweep_columns' runs per column, reused
@@ -339,9 +347,13 @@ static void settle(const bw_disturbed *m) {
 static bw_status caught(const bw_disturbed *map, const char *what, char *err, size_t errlen) {
   if (map) {
     bw_disturbed *w = const_cast<bw_disturbed *>(map);
-    // a marking cut short leaves nodes created but not set: set them free
-    if ((std::strcmp(what, "sweep") == 0 || std::strcmp(what, "track") == 0) && w->tree.getRoot())
-      settle_unset(w->tree, w->tree.getRoot());
+    // a marking cut short leaves nodes created but not set: set them free;
+    // the reserve goes to what the caller writes next
+    if (std::strcmp(what, "sweep") == 0 || std::strcmp(what, "track") == 0) {
+      if (w->tree.getRoot()) settle_unset(w->tree, w->tree.getRoot());
+      std::free(w->reserve);
+      w->reserve = nullptr;
+    }
     w->runs_kept = false; // the runs of a sweep that did not finish
     w->dirty = true;
     ++w->epoch;
@@ -366,13 +378,17 @@ bw_status bw_disturbed_create(double res, bw_disturbed **out, char *err, size_t 
     return bw_errorf(BW_EINPUT, err, errlen, "disturbed map: resolution %g m must be > 0", res);
   bw_disturbed *m = new (std::nothrow) bw_disturbed(res);
   if (!m) return bw_errorf(BW_ENOMEM, err, errlen, "disturbed map: out of memory");
+  m->reserve = std::malloc(kReserveBytes); // untouched: address space, not memory
   *out = m;
   return BW_OK;
 } catch (...) {
   return caught(nullptr, "create", err, errlen);
 }
 
-void bw_disturbed_free(bw_disturbed *map) { delete map; } // destructors do not throw
+void bw_disturbed_free(bw_disturbed *map) { // destructors do not throw
+  if (map) std::free(map->reserve);
+  delete map;
+}
 
 double bw_disturbed_resolution(const bw_disturbed *map) { return map->res; }
 

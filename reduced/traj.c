@@ -103,6 +103,7 @@ const char *bw_stop_kind_name(bw_stop_kind k) {
   case BW_STOP_BREACHED: return "breached";
   case BW_STOP_LEFT_CONTAINER: return "left_container";
   case BW_STOP_MAP_MEMORY: return "map_memory";
+  case BW_STOP_OUT_OF_MEMORY: return "out_of_memory";
   default: return "";
   }
 }

@@ -99,7 +99,7 @@ static void test_map_out_of_memory_stops(void **state) {
   assert_int_equal(st, BW_OK);
   assert_int_equal(wst, BW_OK);
   assert_true(s2.stopped);
-  assert_int_equal(s2.stop_kind, BW_STOP_MAP_MEMORY);
+  assert_int_equal(s2.stop_kind, BW_STOP_OUT_OF_MEMORY);
   assert_non_null(strstr(s2.stop_msg, "the disturbed-soil map ran out of memory at t = "));
   assert_string_equal(bw_run_status_name(&s2), "stopped");
   /* stopped part-way: the samples up to there, the same as the full run's */
@@ -119,7 +119,7 @@ static void test_map_out_of_memory_stops(void **state) {
   assert_int_equal(file_lines(path), t2.n + 1);
   snprintf(path, sizeof path, "%s/summary.json", dir2);
   assert_true(file_has(path, "\"status\":\t\"stopped\"") || file_has(path, "\"status\": \"stopped\""));
-  assert_true(file_has(path, "map_memory"));
+  assert_true(file_has(path, "out_of_memory"));
   assert_true(file_has(path, "ran out of memory"));
   bw_traj_free(&t1);
   bw_traj_free(&t2);

@@ -294,6 +294,14 @@ bw_status bw_run_write_extra(const char *dir, const bw_spec *s, const bw_traj *t
   st = bw_json_write(root, path, err, errlen);
   cJSON_Delete(root);
   if (st != BW_OK) return st;
+  /* after memory ran out the plots are left out: under an address-space
+   * limit the plotting libraries end the process when an allocation or a
+   * thread fails (GLib aborts), and the data files above are what matters */
+  if (s->output.plots && t->n > 1 && sum && sum->stop_kind == BW_STOP_OUT_OF_MEMORY) {
+    fprintf(stderr, "burrow: note: %s: the plots were not drawn (memory ran out during the run)\n",
+                    dir);
+    return st;
+  }
   if (s->output.plots && t->n > 1) st = write_plots(dir, s, t, overlay, err, errlen);
   return st;
 }

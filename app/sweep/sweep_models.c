@@ -68,7 +68,8 @@ static bw_status point_of_run(bw_status st, const bw_traj *t, const bw_run_summa
   if (st != BW_OK) return st;
   /* a run its map's memory stopped has no result for the grid: a failed
    * point, with the reason */
-  if (sum->stopped && sum->stop_kind == BW_STOP_MAP_MEMORY)
+  if (sum->stopped &&
+      (sum->stop_kind == BW_STOP_MAP_MEMORY || sum->stop_kind == BW_STOP_OUT_OF_MEMORY))
     return bw_errorf(BW_ENOMEM, err, errlen, "%s", sum->stop_msg);
   run_metrics(sum, t->n > 0 ? t->t[t->n - 1] : 0.0, res);
   return BW_OK;

@@ -134,7 +134,8 @@ typedef enum {
   BW_STOP_NONE = 0,
   BW_STOP_BREACHED,
   BW_STOP_LEFT_CONTAINER,
-  BW_STOP_MAP_MEMORY /* the disturbed-soil map reached its memory share or ran out of memory */
+  BW_STOP_MAP_MEMORY,   /* the disturbed-soil map reached its share of the memory budget */
+  BW_STOP_OUT_OF_MEMORY /* memory ran out while the map grew (before its share) */
 } bw_stop_kind;
 
 /* the overall progress of a run: its net displacement along the axis over
@@ -149,7 +150,7 @@ typedef enum { BW_PROGRESS_FORWARD = 0, BW_PROGRESS_BACKWARD, BW_PROGRESS_STALLE
 BW_API bw_run_headway bw_run_progress(const bw_run_summary *sum, double t_run_s);
 /* "forward", "backward", "stalled" */
 BW_API const char *bw_progress_name(bw_run_headway p);
-/* "breached", "left_container", "map_memory" ("" for BW_STOP_NONE) */
+/* "breached", "left_container", "map_memory", "out_of_memory" ("" for BW_STOP_NONE) */
 BW_API const char *bw_stop_kind_name(bw_stop_kind k);
 
 /* count n occurrences of warning w at simulated time t_s (NaN if none); the
