@@ -388,14 +388,18 @@ static bw_status request(dem_run *r, const char *req, char *err, size_t errlen) 
     rc = read_answer(r);
   if (rc == -2) {
     stop_server(r, 0);
-    return bw_errorf(BW_EINTERRUPTED, err, errlen, "interrupted while the DEM bed worked (%.60s...)",
-                     req);
+    return bw_errorf(BW_EINTERRUPTED, err, errlen, "interrupted while the DEM bed %s",
+                     req[0] == 'F' ? "was poured" : "worked");
   }
   if (rc != 0 || strncmp(r->line, "OK", 2) != 0) {
     char why[1024];
     stop_server(r, 0);
     log_error(r->d->dir, why, sizeof why);
-    return bw_errorf(BW_ESOLVER, err, errlen, "dem: LIGGGHTS stopped (%.200s...): %s", req, why);
+    char what[128];
+    if (req[0] == 'S') snprintf(what, sizeof what, "in a coupling step");
+    else if (req[0] == 'F') snprintf(what, sizeof what, "pouring the bed");
+    else snprintf(what, sizeof what, "at '%.80s'", req + 2);
+    return bw_errorf(BW_ESOLVER, err, errlen, "dem: LIGGGHTS stopped %s: %s", what, why);
   }
   return BW_OK;
 }
