@@ -22,10 +22,12 @@
 
 #include "output.h"
 
-/* seconds per bead and DEM step measured for this bed (5 mm beads, Hertz,
- * rolling friction) on one and on two ranks of a 2-core machine */
-#define SPPS_ONE_RANK 3.0e-7
-#define SPPS_TWO_RANKS 1.0e-7
+/* seconds per bead and coupling step of this bed (5 mm beads, Hertz,
+ * rolling friction; one DEM step per LIGGGHTS run) measured by
+ * bench_dem_couple on one and on two ranks of an idle 2-core machine: about
+ * three times a long LIGGGHTS run's cost per particle-step */
+#define SPPS_ONE_RANK 8.7e-7
+#define SPPS_TWO_RANKS 4.8e-7
 
 bw_dem_couple_def bw_dem_couple_default(void) {
   bw_dem_couple_def d;
