@@ -60,30 +60,6 @@ typedef struct {
   bw_status st;
 } fit_data;
 
-static char *read_text(const char *path, char *err, size_t errlen) {
-  FILE *fp = fopen(path, "rb");
-  if (!fp) return bw_errorf(BW_EIO, err, errlen, "%s: %s", path, strerror(errno)), NULL;
-  char *buf = NULL;
-  size_t len = 0, cap = 0;
-  for (;;) {
-    if (len + 4096 + 1 > cap) {
-      cap = cap ? 2 * cap : 65536;
-      char *b = realloc(buf, cap);
-      if (!b) {
-        free(buf), fclose(fp);
-        return bw_errorf(BW_ENOMEM, err, errlen, "out of memory reading %s", path), NULL;
-      }
-      buf = b;
-    }
-    size_t k = fread(buf + len, 1, 4096, fp);
-    len += k;
-    if (k < 4096) break;
-  }
-  fclose(fp);
-  buf[len] = '\0';
-  return buf;
-}
-
 static void read_line_file(const char *path, char *buf, size_t len) {
   buf[0] = '\0';
   FILE *fp = fopen(path, "r");
@@ -144,7 +120,7 @@ static bw_status load_fcase(const char *dir, const char *name, int flat, fcase *
   case_paths(dir, name, flat, ini, path, sizeof path);
   bw_status st = bw_scenario_load(ini, &f->spec, err, errlen);
   if (st != BW_OK) return st;
-  char *text = read_text(path, err, errlen);
+  char *text = bw_read_text(path, err, errlen);
   if (!text) return BW_EIO;
   cJSON *j = cJSON_Parse(text);
   free(text);
@@ -744,7 +720,7 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
     case_paths(cdir, cs[i].name, cs[i].flat, a[0], a[1], sizeof a[0]);
     case_paths(odir, cs[i].name, 1, b[0], b[1], sizeof b[0]);
     for (int k = 0; st == BW_OK && k < 2; ++k) {
-      char *text = read_text(a[k], err, sizeof err);
+      char *text = bw_read_text(a[k], err, sizeof err);
       if (!text) st = BW_EIO;
       else st = bw_write_file(b[k], text, strlen(text), err, sizeof err), free(text);
     }
@@ -757,7 +733,7 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
       FILE *t = fopen(w, "rb");
       if (!t) continue;
       fclose(t);
-      char *text = read_text(w, err, sizeof err);
+      char *text = bw_read_text(w, err, sizeof err);
       if (!text) st = BW_EIO;
       else st = bw_write_file(o2, text, strlen(text), err, sizeof err), free(text);
     }

@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "output.h"
+#include "spatial.h"
 
 /* seconds per bead and coupling step of this bed (5 mm beads, Hertz,
  * rolling friction; one DEM step per LIGGGHTS run) measured by
@@ -83,26 +84,11 @@ int bw_dem_couple_available(const bw_dem_couple_def *d, char *path, size_t len) 
 static void mat_vec(const double *R, const double *x, double *y) {
   for (int i = 0; i < 3; ++i) y[i] = R[3 * i] * x[0] + R[3 * i + 1] * x[1] + R[3 * i + 2] * x[2];
 }
-static void mat_mul(const double *A, const double *B, double *C) {
-  double T[9];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      T[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
-  memcpy(C, T, sizeof T);
-}
-static void cross(const double *a, const double *b, double *c) {
-  double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  memcpy(c, t, sizeof t);
-}
-/* rotation by angle |phi| about phi (Rodrigues) */
+/* rotation by angle |phi| about phi: the spatial unit's exponential */
 static void rot_exp(const double *phi, double *R) {
-  double th = sqrt(phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2]);
-  double a = th > 1e-12 ? sin(th) / th : 1.0 - th * th / 6.0;
-  double b = th > 1e-6 ? (1.0 - cos(th)) / (th * th) : 0.5 - th * th / 24.0;
-  const double K[9] = {0, -phi[2], phi[1], phi[2], 0, -phi[0], -phi[1], phi[0], 0};
-  double K2[9];
-  mat_mul(K, K, K2);
-  for (int i = 0; i < 9; ++i) R[i] = (i % 4 == 0 ? 1.0 : 0.0) + a * K[i] + b * K2[i];
+  const double zero[3] = {0, 0, 0};
+  double p[3];
+  bw_se3_exp(zero, phi, 1.0, R, p);
 }
 /* the rotation vector of R (angle < pi) */
 static void rot_log(const double *R, double *phi) {
@@ -121,7 +107,7 @@ static void tip_pose(const bw_pose *shell, double psi, bw_pose *tip) {
   const double c = cos(psi), s = sin(psi);
   const double Rx[9] = {1, 0, 0, 0, c, -s, 0, s, c};
   *tip = *shell;
-  mat_mul(shell->rot, Rx, tip->rot);
+  bw_mat3_mul(shell->rot, Rx, tip->rot);
 }
 
 /* both parts at their poses as one world-frame mesh */
@@ -592,16 +578,16 @@ static void command_twist(const dem_run *r, int p, const bw_pose *pose, const bw
                           const double ref[3], double dt, double v[3], double w[3]) {
   double rel[3], wr[3], co[3], Rs[9], Rstar[9], phi[3], D[9];
   for (int k = 0; k < 3; ++k) rel[k] = pose->pos_m[k] - ref[k];
-  cross(tw->w_rad_s, rel, wr);
+  bw_cross3(tw->w_rad_s, rel, wr);
   for (int k = 0; k < 3; ++k) co[k] = pose->pos_m[k] + (tw->v_m_s[k] + wr[k]) * dt;
   for (int k = 0; k < 3; ++k) phi[k] = tw->w_rad_s[k] * dt;
   rot_exp(phi, Rs);
-  mat_mul(Rs, pose->rot, Rstar);
+  bw_mat3_mul(Rs, pose->rot, Rstar);
   /* D = Rstar R^T */
   double Rt[9];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) Rt[3 * i + j] = r->R[p][3 * j + i];
-  mat_mul(Rstar, Rt, D);
+  bw_mat3_mul(Rstar, Rt, D);
   rot_log(D, phi);
   for (int k = 0; k < 3; ++k) w[k] = phi[k] / dt;
   /* the rotations turn the mesh about its moving origin (below): the origin
@@ -623,7 +609,7 @@ static void shadow_step(dem_run *r, int p, const double v[3], const double w[3],
     for (int k = 0; k < 3; ++k) x[k] = r->rp[p][k] - r->c[p][k];
     mat_vec(Ra, x, y);
     for (int k = 0; k < 3; ++k) r->rp[p][k] = r->c[p][k] + y[k];
-    mat_mul(Ra, r->R[p], r->R[p]);
+    bw_mat3_mul(Ra, r->R[p], r->R[p]);
   }
 }
 
@@ -667,7 +653,7 @@ static bw_status dem_advance(void *inst, double t_s, double dt_s, const bw_pose 
     const double *F = val + 9 * p, *M = val + 9 * p + 3, *rp = val + 9 * p + 6;
     double arm[3], mf[3], gap = 0;
     for (int k = 0; k < 3; ++k) arm[k] = rp[k] - ref_m[k];
-    cross(arm, F, mf);
+    bw_cross3(arm, F, mf);
     for (int k = 0; k < 3; ++k) {
       force_n[p][k] = F[k];
       moment_nm[p][k] = M[k] + mf[k];

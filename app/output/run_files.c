@@ -337,7 +337,7 @@ void bw_run_print_notes(const char *label, const bw_traj *t, const bw_run_summar
 
 /* ---- reading a run back ---- */
 
-static char *read_all(const char *path, char *err, size_t errlen) {
+char *bw_read_text(const char *path, char *err, size_t errlen) {
   FILE *f = fopen(path, "rb");
   if (!f) {
     bw_errorf(BW_EIO, err, errlen, "%s: cannot open", path);
@@ -376,7 +376,7 @@ bw_status bw_run_read(const char *dir, bw_traj *t, bw_run_summary *sum, char *er
   memset(sum, 0, sizeof *sum);
   char path[1200];
   bw_path_join(path, sizeof path, dir, "trajectory.csv");
-  char *text = read_all(path, err, errlen);
+  char *text = bw_read_text(path, err, errlen);
   if (!text) return BW_EIO;
   int lines = 0;
   for (const char *c = text; *c; ++c) lines += *c == '\n';
@@ -416,7 +416,7 @@ bw_status bw_run_read(const char *dir, bw_traj *t, bw_run_summary *sum, char *er
     return st;
   }
   bw_path_join(path, sizeof path, dir, "summary.json");
-  if (!(text = read_all(path, err, errlen))) {
+  if (!(text = bw_read_text(path, err, errlen))) {
     bw_traj_free(t);
     return BW_EIO;
   }

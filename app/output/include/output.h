@@ -19,6 +19,9 @@ void bw_path_join(char *buf, size_t len, const char *dir, const char *name);
 
 /* write a cJSON tree (pretty-printed, trailing newline) atomically */
 bw_status bw_json_write(const cJSON *root, const char *path, char *err, size_t errlen);
+/* a whole file as a NUL-terminated string (free it); NULL with BW_EIO (cannot
+ * open or read) or BW_ENOMEM in err */
+char *bw_read_text(const char *path, char *err, size_t errlen);
 
 /* the full resolved scenario as a JSON object {section: {key: value}} */
 cJSON *bw_spec_to_json(const bw_spec *s);
