@@ -353,13 +353,15 @@ expect 2 "not convex" -- dem --mesh "$src/tests/data/dem/dent.stl" --set robot.m
 expect 2 "dem.seed.*prime" -- dem --set dem.seed=15485861 --velocity 0.02,0,0 --deck-only --out dem_seed
 expect 2 "no case folder with a dem.json" -- dem-fit --cases .
 # ---- burrow dem-plates: the plate decks need no LIGGGHTS; --fit refits a table ----
-PATH=/nonexistent "$burrow" dem-plates --deck-only --step-deg 90 --depths 0.05 --out plates --quiet > out.txt 2> err.txt
-if [ $? -eq 0 ] && [ "$(ls plates | wc -l)" -eq 4 ] && [ -s plates/b+90_g+00_d050mm/deck.in ] \
-  && grep -q "move/mesh mesh body linear 0.02 0 0$" plates/b+90_g+00_d050mm/deck.in
+PATH=/nonexistent "$burrow" dem-plates --deck-only --step-deg 90 --depths 0.06 --out plates --quiet > out.txt 2> err.txt
+if [ $? -eq 0 ] && [ "$(ls plates | wc -l)" -eq 4 ] && [ -s plates/b+90_g+00_d060mm/deck.in ] \
+  && grep -q "move/mesh mesh body linear 0.02 0 0$" plates/b+90_g+00_d060mm/deck.in
 then ok; else bad "dem-plates --deck-only: $(ls plates 2>&1 | head -5) $(cat err.txt)"; fi
 if PATH=/nonexistent "$burrow" dem-plates --step-deg 90 --out plates_nol > out.txt 2> err.txt; then
   bad "dem-plates without liggghts succeeded"
 elif [ $? -eq 2 ] && grep -q "scripts/install-deps --dem" err.txt; then ok; else bad "dem-plates without liggghts: $(cat err.txt)"; fi
 expect 2 "--step-deg 7: expected a divisor of 90" -- dem-plates --step-deg 7 --deck-only --out plates7
 expect 2 "--depths 0,x: expected" -- dem-plates --depths 0,x --deck-only --out platesx
+expect 2 "expected depths >= 0.0555 m" -- dem-plates --depths 0.04,0.09 --deck-only --out plates_shallow
+if [ -e plates_shallow ]; then bad "dem-plates with too shallow a depth made its folder"; else ok; fi
 expect 2 "nothere.csv: cannot read" -- dem-plates --fit nothere.csv

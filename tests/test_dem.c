@@ -577,7 +577,8 @@ static void test_plate_convention(void **state) {
       const double b = 15.0 * i * BW_DEG, g = 15.0 * j * BW_DEG, depth = 0.06;
       bw_mesh mesh;
       bw_dem_case c;
-      assert_int_equal(bw_dem_plate_case(&pd, b, g, depth, 0.0, &mesh, &c, err, sizeof err), BW_OK);
+      assert_int_equal(bw_dem_plate_case(&pd, b, g, depth, 0.0, 0.0, &mesh, &c, err, sizeof err),
+                       BW_OK);
       bw_medium_work w;
       assert_int_equal(bw_medium_work_init(&w, &mesh, err, sizeof err), BW_OK);
       bw_twist tw = {{c.v_m_s[0], c.v_m_s[1], c.v_m_s[2]}, {0, 0, 0}};
@@ -602,16 +603,58 @@ static void test_plate_convention(void **state) {
   /* angles outside the square and a plate above the surface are refused */
   bw_mesh mesh;
   bw_dem_case c;
-  assert_int_equal(bw_dem_plate_case(&pd, 1.6, 0.0, 0.05, 0.0, &mesh, &c, err, sizeof err),
+  assert_int_equal(bw_dem_plate_case(&pd, 1.6, 0.0, 0.05, 0.0, 0.0, &mesh, &c, err, sizeof err),
                    BW_EINPUT);
   assert_non_null(strstr(err, "[-90, 90]"));
-  assert_int_equal(bw_dem_plate_case(&pd, 0.0, 0.0, -0.01, 0.0, &mesh, &c, err, sizeof err),
+  assert_int_equal(bw_dem_plate_case(&pd, 0.0, 0.0, -0.01, 0.0, 0.0, &mesh, &c, err, sizeof err),
                    BW_EINPUT);
+  assert_int_equal(bw_dem_plate_case(&pd, 0.0, 0.0, 0.05, -1e-3, 0.0, &mesh, &c, err, sizeof err),
+                   BW_EINPUT);
+}
+
+/* A plate case is at its depth at the steady window's centre, so the stress is
+ * measured there whatever the intrusion angle (a plate driven 30 mm straight up
+ * from its nominal depth would end 30 mm shallower); and the least depth the
+ * grid allows is exactly where burrow dem's plan starts to refuse the plate as
+ * too close to the surface (two independent computations of the same edge). */
+static void test_plate_depth(void **state) {
+  (void)state;
+  const bw_dem_plate_def pd = bw_dem_plate_default();
+  bw_dem_def d = bw_dem_default();
+  const double at = 0.5 * (d.steady_from_m + d.travel_m);
+  const double rmax = fmax(d.radius_m[0], fmax(d.radius_m[1], d.radius_m[2]));
+  char err[1024];
+  bw_dem_plan *p = malloc(sizeof *p);
+  assert_non_null(p);
+  for (int i = -5; i <= 6; i += 1)
+    for (int j = -5; j <= 6; j += 1) {
+      const double b = 15.0 * i * BW_DEG, g = 15.0 * j * BW_DEG;
+      bw_mesh mesh;
+      bw_dem_case c;
+      assert_int_equal(bw_dem_plate_case(&pd, b, g, 0.07, at, 0.0, &mesh, &c, err, sizeof err),
+                       BW_OK);
+      bw_pose q;
+      bw_dem_pose_at(&c, at / pd.speed_m_s, &q);
+      assert_true(fabs(q.pos_m[2] + 0.07) < 1e-12);
+      assert_true(fabs(q.pos_m[0]) < 1e-12);
+      bw_mesh_free(&mesh);
+      const double dmin = bw_dem_plate_min_depth(&pd, b, g, d.travel_m, at, 2 * rmax);
+      assert_true(dmin > 2 * rmax);
+      for (int side = 0; side < 2; ++side) {
+        const double depth = dmin + (side ? 1e-5 : -1e-5);
+        assert_int_equal(bw_dem_plate_case(&pd, b, g, depth, at, 0.0, &mesh, &c, err, sizeof err),
+                         BW_OK);
+        assert_int_equal(bw_dem_plan_make(&d, &c, p, err, sizeof err), side ? BW_OK : BW_EINPUT);
+        bw_mesh_free(&mesh);
+      }
+    }
+  free(p);
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_plate_convention), cmocka_unit_test(test_hull_cylinder),  cmocka_unit_test(test_hull_robot),
+      cmocka_unit_test(test_plate_convention), cmocka_unit_test(test_plate_depth),
+      cmocka_unit_test(test_hull_cylinder),  cmocka_unit_test(test_hull_robot),
       cmocka_unit_test(test_nonconvex_rejected), cmocka_unit_test(test_deck_cylinder),
       cmocka_unit_test(test_plan_errors),    cmocka_unit_test(test_dem_def),    cmocka_unit_test(test_read_outputs),
       cmocka_unit_test(test_law_path),       cmocka_unit_test(test_rft_alpha_y),

@@ -72,7 +72,7 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_spec s;
   int rc = bw_cli_load_spec(o, &s);
   if (rc) return rc;
-  double step_deg = 15.0, depth[8] = {0.04, 0.07};
+  double step_deg = 15.0, depth[8] = {0.06, 0.09};
   int ndepth = 2;
   const char *v = bw_cli_named(o, "step-deg");
   if (v) {
@@ -108,13 +108,36 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   char dir[1024];
   snprintf(dir, sizeof dir, "%s", o->out ? o->out : "out/dem-plates");
-  bw_status st = bw_mkdirs(dir, err, sizeof err);
-  if (st != BW_OK) return fail(st, err);
   bw_dem_def dd;
   bw_cli_dem_def(&s, &dd);
   const bw_dem_plate_def pd = bw_dem_plate_default();
   const int nang = (int)lround(180.0 / step_deg); /* (-90, 90] */
   const int ncase = nang * nang * ndepth;
+  /* each plate is at its depth at the steady window's centre; the grid's
+   * shallowest depth keeps every plate a bead diameter below the surface
+   * over its travel (refused here, before any folder is made) */
+  const double at_travel = 0.5 * (dd.steady_from_m + dd.travel_m);
+  const double rmax = fmax(dd.radius_m[0], fmax(dd.radius_m[1], dd.radius_m[2]));
+  double need = 0.0, nb = 0.0, ng = 0.0;
+  for (int i = 1; i <= nang; ++i)
+    for (int j = 1; j <= nang; ++j) {
+      const double bd = -90.0 + i * step_deg, gd = -90.0 + j * step_deg;
+      const double m =
+          bw_dem_plate_min_depth(&pd, bd * BW_DEG, gd * BW_DEG, dd.travel_m, at_travel, 2 * rmax);
+      if (m > need) need = m, nb = bd, ng = gd;
+    }
+  for (int k = 0; k < ndepth; ++k)
+    if (depth[k] < need) {
+      fprintf(stderr,
+              "burrow dem-plates: --depths: %g m: the %g x %g x %g m plate at beta %g, gamma %g deg, "
+              "its centre at that depth after %g m of %g m of travel (the window's centre), comes "
+              "within a bead diameter of the surface; expected depths >= %.4g m (or a shorter "
+              "dem.travel_m)\n",
+              depth[k], pd.length_m, pd.width_m, pd.thickness_m, nb, ng, at_travel, dd.travel_m, need);
+      return 2;
+    }
+  bw_status st = bw_mkdirs(dir, err, sizeof err);
+  if (st != BW_OK) return fail(st, err);
   if (!o->quiet)
     printf("dem-plates: %d cases (beta, gamma in (-90, 90] deg every %g deg, %d depths), plate %g x %g x "
            "%g m at %g m/s\n",
@@ -132,8 +155,8 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
         bw_mesh mesh;
         bw_dem_case c;
         char msg[1024] = "", cdir[1200], path[1300];
-        st = bw_dem_plate_case(&pd, bd * BW_DEG, gd * BW_DEG, depth[k], s.medium.surface_z_m, &mesh,
-                               &c, err, sizeof err);
+        st = bw_dem_plate_case(&pd, bd * BW_DEG, gd * BW_DEG, depth[k], at_travel,
+                               s.medium.surface_z_m, &mesh, &c, err, sizeof err);
         if (st != BW_OK) break;
         st = bw_dem_plan_make(&dd, &c, plan, msg, sizeof msg);
         if (st != BW_OK) {
@@ -182,9 +205,9 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
     return fail(st, err);
   }
   if (!o->quiet)
-    printf("dem-plates: ~%.0f beads per case on average, %.3g particle-steps in all (about %.0f s on 2 "
-           "ranks at 1e-7 s per particle-step)\n",
-           beads / ncase, steps, 1e-7 * steps);
+    printf("dem-plates: ~%.0f beads per case on average, %.3g particle-steps in all (about %.1f h on "
+           "one rank at the 2.4e-7 s per particle-step measured on this bed)\n",
+           beads / ncase, steps, 2.4e-7 * steps / 3600.0);
   if (deck_only && done < ncase) {
     if (!o->quiet)
       printf("decks: %s/<case>/{deck.in, body.stl}: run each with liggghts -in deck.in in its folder, "
@@ -198,7 +221,8 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
   bw_path_join(path, sizeof path, dir, "plates.csv");
   snprintf(what, sizeof what,
            "burrow dem-plates: plate %g x %g x %g m at %g m/s, beads of radii %g/%g/%g m, window "
-           "[%g, %g] m of travel; sd: over the window's samples",
+           "[%g, %g] m of travel, depth: the plate centre's at the window's centre; sd: over the "
+           "window's samples",
            pd.length_m, pd.width_m, pd.thickness_m, pd.speed_m_s, dd.radius_m[0], dd.radius_m[1],
            dd.radius_m[2], dd.steady_from_m, dd.travel_m);
   st = bw_rft_table_write(path, &t, what, err, sizeof err);

@@ -143,7 +143,8 @@ bw_status bw_dem_write_bed(const char *dir, const bw_dem_def *d, const bw_dem_pl
  * horizontal motion along world +x: the steady force over depth and face
  * area is alpha(beta, gamma) in burrow's rft convention (media.h):
  *   alpha_x = -F_x / (1e6 d A),  alpha_z = F_z / (1e6 d A)   (N/cm^3)
- * with d the depth of the plate's centre and A the area of one face. */
+ * with d the depth of the plate's centre at the steady window's centre and A
+ * the area of one face. */
 typedef struct {
   double length_m;    /* along the motion's vertical plane (default 0.05: ten 5 mm beads) */
   double width_m;     /* across it (default 0.05) */
@@ -154,14 +155,23 @@ typedef struct {
 bw_dem_plate_def bw_dem_plate_default(void);
 
 /* the closed box mesh of the plate (body frame: centred, faces normal to
- * body z), and the case: the plate's centre depth_m below surface_z_m, the
- * body rotated by pitch = -beta (its face normal (sin beta, 0, -cos beta)),
- * moving at speed_m_s along (cos gamma, 0, -sin gamma). BW_EINPUT for angles
- * outside [-pi/2, pi/2], a non-positive size or depth. mesh: free with
+ * body z), and the case: the body rotated by pitch = -beta (its face normal
+ * (sin beta, 0, -cos beta)), moving at speed_m_s along (cos gamma, 0,
+ * -sin gamma), its centre depth_m below surface_z_m when it has travelled
+ * at_travel_m (the steady window's centre: the stress is measured at depth_m,
+ * the force being linear in depth over the window); it starts at_travel_m
+ * back along the motion. BW_EINPUT for angles outside [-pi/2, pi/2], a
+ * non-positive size or depth, a negative at_travel_m. mesh: free with
  * bw_mesh_free; c->mesh points at it. */
 bw_status bw_dem_plate_case(const bw_dem_plate_def *p, double beta_rad, double gamma_rad,
-                                   double depth_m, double surface_z_m, bw_mesh *mesh,
-                                   bw_dem_case *c, char *err, size_t errlen);
+                                   double depth_m, double at_travel_m, double surface_z_m,
+                                   bw_mesh *mesh, bw_dem_case *c, char *err, size_t errlen);
+
+/* the least depth_m (above) at which the plate at (beta, gamma), driven
+ * travel_m with its centre at depth_m at at_travel_m, stays cover_m below
+ * the surface over its whole travel (burrow dem's plan refuses less) */
+double bw_dem_plate_min_depth(const bw_dem_plate_def *p, double beta_rad, double gamma_rad,
+                              double travel_m, double at_travel_m, double cover_m);
 
 /* the stresses per unit depth of a force on the plate at depth_m (above) */
 void bw_dem_plate_alpha(const bw_dem_plate_def *p, double depth_m, const double f_n[3],
