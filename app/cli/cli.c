@@ -308,21 +308,25 @@ static const bw_cli_command commands[] = {
      "  --parse-only    read the outputs of a deck already run in DIR (the same arguments)\n",
      "mesh position rpy-deg velocity omega ranks", "deck-only parse-only", 1, BW_OPT_SCENARIO, bw_cmd_dem},
     {"dem-fit", "dem-fit --cases DIR: calibrate the medium laws against burrow dem runs",
-     "usage: burrow dem-fit --cases DIR [--out DIR] [--report FILE.md] [--fragment FILE.ini] [--quiet]\n"
+     "usage: burrow dem-fit --cases DIR [--out DIR] [--report FILE.md] [--fragment FILE.ini]\n"
+     "                      [--set section.key=value]... [--quiet]\n"
      "  Reads every DIR/<case>/{dem.json, case.ini} written by burrow dem and fits, by\n"
      "  GSL's nonlinear least squares, paper's (gamma, mu) and rft's (zeta, alpha_y)\n"
      "  with either weighting to the DEM's steady forces and yaw moments (docs/dem.md).\n"
      "  Writes into --out (default out/dem-fit/): calibration.json, the plots, each\n"
      "  case's dem.json as <case>.json, the report (dem.md, or --report) and the best\n"
-     "  law as a scenario fragment (dem_5mm.ini, or --fragment).\n",
-     "cases report fragment", "", 0, BW_OPT_OUT | BW_OPT_PROGRESS, bw_cmd_dem_fit},
+     "  law as a scenario fragment (dem_5mm.ini, or --fragment).\n"
+     "  --set            keys over every case's scenario (e.g. the laws on coefficients\n"
+     "                   measured by dem-plates: --set medium.rft_coefficients=FILE)\n",
+     "cases report fragment", "", 0, BW_OPT_OUT | BW_OPT_PROGRESS | BW_OPT_SET, bw_cmd_dem_fit},
     {"dem-plates", "dem-plates [SCENARIO.ini]: RFT coefficients measured by plates in the DEM bed",
      "usage: burrow dem-plates [SCENARIO.ini] [--step-deg D] [--depths D1,D2] [--out DIR]\n"
      "                         [--ranks N] [--deck-only] [--set section.key=value]... [--quiet]\n"
      "       burrow dem-plates --fit FILE.csv\n"
      "  Li et al.'s method in the bed of burrow dem (the [dem] keys): a 50 x 50 x 5 mm\n"
      "  plate at attack angle beta and intrusion angle gamma (both over (-90, 90] every\n"
-     "  D deg, default 15) at each depth (m, default 0.04,0.07), one LIGGGHTS case each\n"
+     "  D deg, default 15) at each depth (m, default 0.06,0.09: the plate centre's at\n"
+     "  the steady window's centre), one LIGGGHTS case each\n"
      "  in DIR/<case>/ (default out/dem-plates); the steady force over the window gives\n"
      "  alpha_x, alpha_z per unit depth (docs/medium.md). Writes DIR/plates.csv, the\n"
      "  table medium.rft_coefficients reads, and prints Li's form fitted to it. Cases\n"

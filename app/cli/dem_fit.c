@@ -106,7 +106,8 @@ static void case_paths(const char *dir, const char *name, int flat, char *ini, c
 }
 
 /* one case: its scenario and dem.json (case_paths) */
-static bw_status load_fcase(const char *dir, const char *name, int flat, fcase *f, char *err, size_t errlen) {
+static bw_status load_fcase(const char *dir, const char *name, int flat, const bw_cli_opts *o, fcase *f,
+                            char *err, size_t errlen) {
   memset(f, 0, sizeof *f);
   snprintf(f->name, sizeof f->name, "%s", name);
   f->flat = flat;
@@ -120,6 +121,9 @@ static bw_status load_fcase(const char *dir, const char *name, int flat, fcase *
   case_paths(dir, name, flat, ini, path, sizeof path);
   bw_status st = bw_scenario_load(ini, &f->spec, err, errlen);
   if (st != BW_OK) return st;
+  /* --set: the laws evaluated (and fitted) with these keys over each case's own */
+  for (int i = 0; i < o->nset; ++i)
+    if ((st = bw_scenario_set(&f->spec, o->set[i], err, errlen)) != BW_OK) return st;
   char *text = bw_read_text(path, err, errlen);
   if (!text) return BW_EIO;
   cJSON *j = cJSON_Parse(text);
@@ -448,7 +452,7 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
     size_t ln = strlen(names[i]);
     int flat = ln > 5 && strcmp(names[i] + ln - 5, ".json") == 0;
     if (flat) names[i][ln - 5] = '\0';
-    st = load_fcase(cdir, names[i], flat, &cs[i], err, sizeof err);
+    st = load_fcase(cdir, names[i], flat, o, &cs[i], err, sizeof err);
   }
   for (int i = 1; st == BW_OK && i < n; ++i)
     if (strcmp(cs[i].name, cs[i - 1].name) == 0)
@@ -562,10 +566,19 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
                   "mean over its steps). The laws run on the same closed surface at every sample's pose, "
                   "with the free surface at the bed's measured surface and the density at its measured "
                   "bulk density; `paper` with gamma = %.3g, mu = %.3g, `rft` with zeta = %.4g, alpha_y = "
-                  "%.4g (the defaults).\n\n",
+                  "%.4g (the defaults). The +- below is the spread over one bed's travel, not over "
+                  "beds: how far these numbers are converged in wall clearance, settling, travel "
+                  "window and bead size, and how much another pour of the same bed moves them, is in "
+                  "docs/dem-convergence.md.\n\n",
               1e3 * cs[0].to_m, 1e3 * cs[0].from_m, cs[0].spec.medium.gamma, cs[0].spec.medium.friction,
               isnan(cs[0].spec.medium.rft_zeta) ? BW_RFT_ZETA_PAPER : cs[0].spec.medium.rft_zeta,
               cs[0].spec.medium.rft_alpha_y);
+      if (o->nset > 0) {
+        fprintf(fp, "**Every case's medium with `--set`:**");
+        for (int i = 0; i < o->nset; ++i) fprintf(fp, "%s `%s`", i ? "," : "", o->set[i]);
+        fprintf(fp, " (over the keys of its scenario; the laws' columns \"at the defaults\" below are "
+                    "with these keys, and the calibration starts from them).\n\n");
+      }
       fprintf(fp, "## The cases\n\n| case | what | beads | bulk density | surface | cover | LIGGGHTS wall time | "
                   "s per particle-step |\n|---|---|---|---|---|---|---|---|\n");
       for (int i = 0; i < n; ++i)

@@ -21,22 +21,92 @@ static int fail(bw_status st, const char *err) {
   return st == BW_EINPUT ? 2 : st == BW_EINTERRUPTED ? 130 : 3;
 }
 
-/* the table's coefficients fitted and printed */
-static int print_fit(const bw_rft_table *t, const char *what) {
+/* per attack angle of the table: Li's alpha over gamma (line), the form fitted
+ * to the table (dashed) and the rows (points), one panel per component, into
+ * DIR/plates_alpha_x.png and plates_alpha_z.png */
+enum { PLOT_BETAS = 12, PLOT_N = 181 };
+static bw_status plot_alpha(const bw_rft_table *t, const bw_rft_coeffs *c, const char *dir, char *err,
+                            size_t errlen) {
+  double betas[PLOT_BETAS];
+  int nb = 0;
+  for (int i = 0; i < t->n; ++i) {
+    int seen = 0;
+    for (int b = 0; b < nb; ++b) seen |= fabs(betas[b] - t->beta_rad[i]) < 1e-9;
+    if (!seen && nb < PLOT_BETAS) betas[nb++] = t->beta_rad[i];
+  }
+  static const int colors[PLOT_BETAS] = {1, 9, 3, 15, 8, 10, 11, 12, 13, 14, 4, 6};
+  static double g[PLOT_N], law[2][PLOT_BETAS][2][PLOT_N];
+  double *px = malloc(sizeof(double) * 2 * (size_t)t->n), *py = px ? px + t->n : NULL;
+  if (!px) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  const bw_rft_coeffs li = bw_rft_coeffs_li2013();
+  char labels[2][PLOT_BETAS][1][64];
+  bw_status st = BW_OK;
+  for (int comp = 0; comp < 2 && st == BW_OK; ++comp) {
+    bw_series se[3 * PLOT_BETAS];
+    int ns = 0, np = 0;
+    for (int b = 0; b < nb; ++b) {
+      for (int k = 0; k < PLOT_N; ++k) {
+        g[k] = (-90.0 + k) * BW_DEG;
+        law[comp][b][0][k] = comp ? bw_rft_coeffs_alpha_z(&li, betas[b], g[k])
+                                  : bw_rft_coeffs_alpha_x(&li, betas[b], g[k]);
+        law[comp][b][1][k] = comp ? bw_rft_coeffs_alpha_z(c, betas[b], g[k])
+                                  : bw_rft_coeffs_alpha_x(c, betas[b], g[k]);
+      }
+      for (int k = 0; k < PLOT_N; ++k) g[k] /= BW_DEG;
+      snprintf(labels[comp][b][0], 64, "beta %+.0f deg", betas[b] / BW_DEG);
+      se[ns++] = (bw_series){g, law[comp][b][0], PLOT_N, labels[comp][b][0], colors[b], 0};
+      se[ns++] = (bw_series){g, law[comp][b][1], PLOT_N, NULL, colors[b], 2};
+      const int p0 = np;
+      for (int i = 0; i < t->n; ++i)
+        if (fabs(t->beta_rad[i] - betas[b]) < 1e-9)
+          px[np] = t->gamma_rad[i] / BW_DEG, py[np++] = comp ? t->alpha_z[i] : t->alpha_x[i];
+      se[ns++] = (bw_series){px + p0, py + p0, np - p0, NULL, colors[b], 3};
+    }
+    char path[1200];
+    bw_path_join(path, sizeof path, dir, comp ? "plates_alpha_z.png" : "plates_alpha_x.png");
+    bw_plot_def d = {comp ? "alpha_z: plates (circles), Li's form fitted to them (dashed), Li 2013 (solid)"
+                          : "alpha_x: plates (circles), Li's form fitted to them (dashed), Li 2013 (solid)",
+                     "intrusion angle gamma, deg (> 0 down)",
+                     comp ? "alpha_z, N/cm^3 (zeta = 1)" : "alpha_x, N/cm^3 (zeta = 1)", 0, 0, 0, 0};
+    st = bw_plot_lines(path, &d, se, ns, err, errlen);
+  }
+  free(px);
+  return st;
+}
+
+/* the table's coefficients fitted and printed, each row beside Li's and the
+ * fit, and the plots (plot_alpha) into dir (NULL: none) */
+static int print_fit(const bw_rft_table *t, const char *what, const char *dir) {
   bw_rft_coeffs c;
   double rx, rz;
   char err[512];
   bw_status st = bw_rft_coeffs_fit(t, &c, &rx, &rz, err, sizeof err);
   if (st != BW_OK) return fail(st, err);
   const bw_rft_coeffs li = bw_rft_coeffs_li2013();
-  printf("%s: %d plate rows; Li et al.'s form fitted (N/cm^3 at zeta = 1; Li 2013 beside):\n", what,
-         t->n);
+  printf("%s: %d plate rows (N/cm^3 at zeta = 1):\n", what, t->n);
+  printf("  %6s %6s %7s | %8s %8s %8s %7s | %8s %8s %8s %7s\n", "beta", "gamma", "depth", "alpha_x",
+         "Li", "fitted", "sd", "alpha_z", "Li", "fitted", "sd");
+  for (int i = 0; i < t->n; ++i) {
+    const double b = t->beta_rad[i], g = t->gamma_rad[i];
+    printf("  %6.1f %6.1f %7.4f | %8.4f %8.4f %8.4f %7.4f | %8.4f %8.4f %8.4f %7.4f\n", b / BW_DEG,
+           g / BW_DEG, t->depth_m[i], t->alpha_x[i], bw_rft_coeffs_alpha_x(&li, b, g),
+           bw_rft_coeffs_alpha_x(&c, b, g), t->alpha_x_sd[i], t->alpha_z[i],
+           bw_rft_coeffs_alpha_z(&li, b, g), bw_rft_coeffs_alpha_z(&c, b, g), t->alpha_z_sd[i]);
+  }
+  printf("Li et al.'s form fitted (Li 2013 beside):\n");
   printf("  alpha_z: a00 %8.4f (%6.3f)  a10 %8.4f (%6.3f)  b11 %8.4f (%6.3f)  b01 %8.4f (%6.3f)  "
          "bm11 %8.4f (%6.3f)   rms %.3g\n",
          c.a00, li.a00, c.a10, li.a10, c.b11, li.b11, c.b01, li.b01, c.bm11, li.bm11, rz);
   printf("  alpha_x: c11 %8.4f (%6.3f)  c01 %8.4f (%6.3f)  cm11 %8.4f (%6.3f)  d10 %8.4f (%6.3f)   "
          "rms %.3g\n",
          c.c11, li.c11, c.c01, li.c01, c.cm11, li.cm11, c.d10, li.d10, rx);
+  if (dir) {
+    char perr[512];
+    st = bw_mkdirs(dir, perr, sizeof perr);
+    if (st == BW_OK) st = plot_alpha(t, &c, dir, perr, sizeof perr);
+    if (st != BW_OK) return fail(st, perr);
+    printf("plots: %s/plates_alpha_x.png, %s/plates_alpha_z.png\n", dir, dir);
+  }
   return 0;
 }
 
@@ -65,7 +135,13 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_rft_table t;
     bw_status st = bw_rft_table_read(fit, &t, err, sizeof err);
     if (st != BW_OK) return fail(st == BW_EIO ? BW_EINPUT : st, err);
-    int rc = print_fit(&t, fit);
+    /* the plots beside the table, or into --out */
+    char tdir[1024];
+    snprintf(tdir, sizeof tdir, "%s", fit);
+    char *slash = strrchr(tdir, '/');
+    if (slash) *slash = '\0';
+    else snprintf(tdir, sizeof tdir, ".");
+    int rc = print_fit(&t, fit, o->out ? o->out : tdir);
     bw_rft_table_free(&t);
     return rc;
   }
@@ -226,7 +302,7 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
            pd.length_m, pd.width_m, pd.thickness_m, pd.speed_m_s, dd.radius_m[0], dd.radius_m[1],
            dd.radius_m[2], dd.steady_from_m, dd.travel_m);
   st = bw_rft_table_write(path, &t, what, err, sizeof err);
-  if (st == BW_OK) rc = print_fit(&t, path);
+  if (st == BW_OK) rc = print_fit(&t, path, dir);
   bw_rft_table_free(&t);
   if (st != BW_OK) return fail(st, err);
   if (!o->quiet) printf("results: %s (medium.rft_coefficients = %s)\n", path, path);

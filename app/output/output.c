@@ -265,14 +265,14 @@ static void legend(const bw_series *s, int ns) {
   int nl = 0;
   for (int i = 0; i < ns && nl < 16; ++i) {
     if (s[i].n <= 0 || !s[i].label || ns < 2) continue;
-    opt[nl] = s[i].style == 1 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
+    opt[nl] = s[i].style == 1 || s[i].style == 3 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
     lcol[nl] = s[i].color;
     lsty[nl] = s[i].style == 2 ? 2 : 1;
     lw[nl] = 1.6;
     scol[nl] = s[i].color;
-    ssc[nl] = 1.0;
-    snum[nl] = 3;
-    sym[nl] = "#(210)";
+    ssc[nl] = s[i].style == 3 ? 1.6 : 1.0;
+    snum[nl] = s[i].style == 3 ? 1 : 3;
+    sym[nl] = s[i].style == 3 ? "#(840)" : "#(210)";
     text[nl] = s[i].label;
     ++nl;
   }
@@ -333,6 +333,10 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
     plcol0(s[i].color);
     if (s[i].style == 1) {
       plstring(s[i].n, s[i].x, s[i].y, "#(210)");
+    } else if (s[i].style == 3) {
+      plschr(0, 1.6);
+      plstring(s[i].n, s[i].x, s[i].y, "#(840)");
+      plschr(0, 0.85); /* the page's (page_begin) */
     } else {
       pllsty(s[i].style == 2 ? 2 : 1);
       plwidth(1.6);

@@ -35,7 +35,7 @@ typedef struct {
   int n;
   const char *label;   /* legend text (NULL = no legend entry) */
   int color;           /* PLplot cmap0 index: 1 red, 3 green, 9 blue, 15 black ... */
-  int style;           /* 0 line, 1 points, 2 dashed line */
+  int style;           /* 0 line, 1 points, 2 dashed line, 3 markers (open circles) */
 } bw_series;
 
 typedef struct {
