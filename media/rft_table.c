@@ -69,35 +69,45 @@ static void basis_x(double b, double g, double out[4]) {
   out[3] = sin(2 * b);
 }
 
-/* one weighted least-squares fit of column y (n rows) on p basis functions;
- * sd may be NULL (equal weights) */
-static bw_status fit_one(const bw_rft_table *t, int p, const double *y, const double *sd,
-                         double *coef, double *rms, const char *what, char *err,
-                         size_t errlen) {
-  const size_t n = (size_t)t->n;
+/* a plate moving in its own plane (its normal (sin b, 0, -cos b) normal to
+ * the velocity (cos g, 0, -sin g)): its stress is its edges', not a face's */
+static int edge_on(double b, double g) { return fabs(sin(b + g)) < 1e-9; }
+
+/* the rows the fit uses (bw_rft_coeffs_fit) */
+static int fitted_rows(const bw_rft_table *t) {
+  int m = 0;
+  for (int i = 0; i < t->n; ++i) m += !edge_on(t->beta_rad[i], t->gamma_rad[i]);
+  return m;
+}
+
+/* one least-squares fit of column y on p basis functions over the rows that
+ * are not edge-on, each weighing the same (bw_rft_coeffs_fit) */
+static bw_status fit_one(const bw_rft_table *t, int p, const double *y, double *coef, double *rms,
+                         const char *what, char *err, size_t errlen) {
+  const size_t n = (size_t)fitted_rows(t);
   gsl_matrix *X = gsl_matrix_alloc(n, (size_t)p);
-  gsl_vector *Y = gsl_vector_alloc(n), *W = gsl_vector_alloc(n), *c = gsl_vector_alloc((size_t)p);
+  gsl_vector *Y = gsl_vector_alloc(n), *c = gsl_vector_alloc((size_t)p);
   gsl_matrix *cov = gsl_matrix_alloc((size_t)p, (size_t)p);
   gsl_multifit_linear_workspace *ws = gsl_multifit_linear_alloc(n, (size_t)p);
   bw_status st = BW_OK;
-  if (!X || !Y || !W || !c || !cov || !ws) {
+  if (!X || !Y || !c || !cov || !ws) {
     st = bw_errorf(BW_ENOMEM, err, errlen, "rft fit: out of memory");
     goto out;
   }
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0, r = 0; i < (size_t)t->n; ++i) {
+    if (edge_on(t->beta_rad[i], t->gamma_rad[i])) continue;
     double f[5];
     if (p == 5) basis_z(t->beta_rad[i], t->gamma_rad[i], f);
     else basis_x(t->beta_rad[i], t->gamma_rad[i], f);
-    for (int k = 0; k < p; ++k) gsl_matrix_set(X, i, (size_t)k, f[k]);
-    gsl_vector_set(Y, i, y[i]);
-    gsl_vector_set(W, i, sd ? 1.0 / (sd[i] * sd[i]) : 1.0);
+    for (int k = 0; k < p; ++k) gsl_matrix_set(X, r, (size_t)k, f[k]);
+    gsl_vector_set(Y, r++, y[i]);
   }
   /* the rank the rows give (SVD inside: a basis they do not determine shows
    * as a rank below p) */
   size_t rank = 0;
   double chisq = 0.0;
   gsl_error_handler_t *old = gsl_set_error_handler_off();
-  int rc = gsl_multifit_wlinear_tsvd(X, W, Y, 1e-12, c, cov, &chisq, &rank, ws);
+  int rc = gsl_multifit_linear_tsvd(X, Y, 1e-12, c, cov, &chisq, &rank, ws);
   gsl_set_error_handler(old);
   if (rc != GSL_SUCCESS) {
     st = bw_errorf(BW_EINPUT, err, errlen, "rft fit: %s: %s", what, gsl_strerror(rc));
@@ -111,7 +121,8 @@ static bw_status fit_one(const bw_rft_table *t, int p, const double *y, const do
     goto out;
   }
   double ss = 0.0;
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < (size_t)t->n; ++i) {
+    if (edge_on(t->beta_rad[i], t->gamma_rad[i])) continue;
     double f[5], m = 0.0;
     if (p == 5) basis_z(t->beta_rad[i], t->gamma_rad[i], f);
     else basis_x(t->beta_rad[i], t->gamma_rad[i], f);
@@ -124,7 +135,6 @@ out:
   gsl_multifit_linear_free(ws);
   gsl_matrix_free(cov);
   gsl_vector_free(c);
-  gsl_vector_free(W);
   gsl_vector_free(Y);
   gsl_matrix_free(X);
   return st;
@@ -133,18 +143,13 @@ out:
 bw_status bw_rft_coeffs_fit(const bw_rft_table *t, bw_rft_coeffs *out, double *rms_x,
                             double *rms_z, char *err, size_t errlen) {
   if (!t || !out) return bw_errorf(BW_EINPUT, err, errlen, "rft fit: NULL");
-  if (t->n < 5)
-    return bw_errorf(BW_EINPUT, err, errlen, "rft fit: %d rows, at least 5 needed", t->n);
-  int sdx = 1, sdz = 1;
-  for (int i = 0; i < t->n; ++i) {
-    sdx &= t->alpha_x_sd[i] > 0;
-    sdz &= t->alpha_z_sd[i] > 0;
-  }
+  const int m = fitted_rows(t);
+  if (m < 5)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "rft fit: %d rows not edge-on (of %d), at least 5 needed", m, t->n);
   double z[5], x[4];
-  bw_status st = fit_one(t, 5, t->alpha_z, sdz ? t->alpha_z_sd : NULL, z, rms_z, "alpha_z", err,
-                         errlen);
-  if (st == BW_OK)
-    st = fit_one(t, 4, t->alpha_x, sdx ? t->alpha_x_sd : NULL, x, rms_x, "alpha_x", err, errlen);
+  bw_status st = fit_one(t, 5, t->alpha_z, z, rms_z, "alpha_z", err, errlen);
+  if (st == BW_OK) st = fit_one(t, 4, t->alpha_x, x, rms_x, "alpha_x", err, errlen);
   if (st != BW_OK) return st;
   out->a00 = z[0];
   out->a10 = z[1];

@@ -79,20 +79,35 @@ static void test_fit_noise(void **state) {
   li_table(&t, 1.0);
   unsigned s = 7;
   double ss = 0.0;
+  int nfit = 0;
   for (int i = 0; i < t.n; ++i) {
     s = s * 1103515245u + 12345u;
     double e = 0.02 * (((s >> 8) & 0xffff) / 65535.0 - 0.5);
     t.alpha_z[i] += e;
+    if (fabs(sin(t.beta_rad[i] + t.gamma_rad[i])) < 1e-9) continue; /* edge-on: not fitted */
     ss += e * e;
+    ++nfit;
   }
   bw_rft_coeffs c, li = bw_rft_coeffs_li2013();
   double rx, rz;
   char err[256];
   assert_int_equal(bw_rft_coeffs_fit(&t, &c, &rx, &rz, err, sizeof err), BW_OK);
-  const double noise = sqrt(ss / t.n); /* ~0.0058 */
+  const double noise = sqrt(ss / nfit); /* ~0.0058 */
   assert_true(rz < noise && rz > 0.95 * noise);
   assert_true(fabs(c.a00 - li.a00) < 3e-3 && fabs(c.b01 - li.b01) < 3e-3);
   assert_true(fabs(c.c01 - li.c01) < 1e-13); /* alpha_x untouched */
+  /* a row's sd (its spread over travel) does not weight it: spreads from 0.001
+   * to 0.05 leave the fit bit for bit as it was */
+  for (int i = 0; i < t.n; ++i) t.alpha_x_sd[i] = t.alpha_z_sd[i] = 0.001 + 0.049 * (i % 5) / 4.0;
+  bw_rft_coeffs w;
+  assert_int_equal(bw_rft_coeffs_fit(&t, &w, NULL, NULL, err, sizeof err), BW_OK);
+  assert_memory_equal(&w, &c, sizeof c);
+  /* edge-on rows (the plate in its own plane: its edges' force) are not fitted:
+   * wild values there change nothing */
+  for (int i = 0; i < t.n; ++i)
+    if (fabs(sin(t.beta_rad[i] + t.gamma_rad[i])) < 1e-9) t.alpha_z[i] = t.alpha_x[i] = 5.0;
+  assert_int_equal(bw_rft_coeffs_fit(&t, &w, NULL, NULL, err, sizeof err), BW_OK);
+  assert_memory_equal(&w, &c, sizeof c);
   bw_rft_table_free(&t);
 }
 

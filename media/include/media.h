@@ -114,10 +114,15 @@ BW_API bw_status bw_rft_table_write(const char *path, const bw_rft_table *t, con
 BW_API bw_status bw_rft_table_read(const char *path, bw_rft_table *t, char *err, size_t errlen);
 
 /* The nine coefficients fitted to a table by linear least squares (GSL's
- * gsl_multifit_linear; α_x and α_z each in their own basis, rows weighted by
- * 1/sd^2 where every row has sd > 0, else equally). rms_x, rms_z (may be NULL):
- * the RMS residuals, N/cm^3. BW_EINPUT with fewer than 5 rows or a basis the
- * rows do not determine (e.g. every row at one β). */
+ * gsl_multifit_linear; α_x and α_z each in their own basis, every row weighing
+ * the same: a row's sd is its spread over one plate's travel, which grows with
+ * the stress, not the uncertainty of its mean, and weighting by 1/sd^2 let the
+ * quiet rows near zero decide the fit). Edge-on rows (sin(β + γ) = 0: the
+ * plate moves in its own plane, its force is its edges', which a face law does
+ * not model; Li's form is not zero there) stay in the table and are not fitted.
+ * rms_x, rms_z (may be NULL): the RMS residuals over the fitted rows, N/cm^3.
+ * BW_EINPUT with fewer than 5 rows fitted or a basis the rows do not
+ * determine (e.g. every row at one β). */
 BW_API bw_status bw_rft_coeffs_fit(const bw_rft_table *t, bw_rft_coeffs *out, double *rms_x,
                                    double *rms_z, char *err, size_t errlen);
 
