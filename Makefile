@@ -22,13 +22,17 @@ bench: deps
 	./benchmarks/run build-bench
 
 # the DEM reference set (hours; not part of test): LIGGGHTS, every case of
-# docs/dem.md, the calibration, fig. 8 with the calibrated medium, then the
-# robot in a DEM bed (docs/dem-cosim.md, docs/dem-cosim-results.md)
+# docs/dem.md, the calibration, fig. 8 with the calibrated medium, the
+# reference's convergence (docs/dem-convergence.md), the plates' coefficients
+# and what they predict (docs/dem-plates.md), then the robot in a DEM bed
+# (docs/dem-cosim.md, docs/dem-cosim-results.md)
 dem:
 	./scripts/install-deps --dem
 	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 	cmake --build build -j $(JOBS)
 	./scripts/dem-reference build out/dem
+	./scripts/dem-convergence build out/dem-conv
+	./scripts/dem-plates-reference build out/dem-plates
 	./scripts/dem-cosim-reference build out/dem-cosim
 
 docs: demo

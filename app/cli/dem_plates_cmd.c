@@ -302,7 +302,14 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
            pd.length_m, pd.width_m, pd.thickness_m, pd.speed_m_s, dd.radius_m[0], dd.radius_m[1],
            dd.radius_m[2], dd.steady_from_m, dd.travel_m);
   st = bw_rft_table_write(path, &t, what, err, sizeof err);
-  if (st == BW_OK) rc = print_fit(&t, path, dir);
+  /* a grid too coarse for Li's form still gives its table: say so, exit 0 */
+  bw_rft_coeffs c;
+  char ferr[512];
+  if (st == BW_OK && bw_rft_coeffs_fit(&t, &c, NULL, NULL, ferr, sizeof ferr) != BW_OK) {
+    if (!o->quiet) printf("dem-plates: no fit of Li's form to this grid (%s); the table is written\n", ferr);
+  } else if (st == BW_OK) {
+    rc = print_fit(&t, path, dir);
+  }
   bw_rft_table_free(&t);
   if (st != BW_OK) return fail(st, err);
   if (!o->quiet) printf("results: %s (medium.rft_coefficients = %s)\n", path, path);
