@@ -181,6 +181,7 @@ bw_needle_def bw_needle_default(void) {
   d.row = NULL;
   d.row_user = NULL;
   d.row_step_m = 0.002;
+  d.row_forward = NULL;
   return d;
 }
 
@@ -557,11 +558,21 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       if (walk) {
         /* the speed at the segment's psi (mid-psi of a full spinning step) */
         bw_needle_twist tw;
-        twist_at(def, base + spin_acc + (spinning ? 0.5 * BW_NEEDLE_TABLE_DPSI : 0.0), &tw);
+        const double psi_w = base + spin_acc + (spinning ? 0.5 * BW_NEEDLE_TABLE_DPSI : 0.0);
+        twist_at(def, psi_w, &tw);
         u_walk = fmax(def->speed_m_s * tw.speed, 0.0);
+        double u_step = 0.0;
+        if (def->row && def->row_forward) {
+          /* the forward sliding at the present pose, re-read every
+           * row_step_m the body moves or the clock walks */
+          u_walk = fmax(def->speed_m_s * def->row_forward(def->row_user, p, R, psi_w), 0.0);
+          def->row(def->row_user, p, R, psi_w, &tw);
+          u_step = fmax(u_walk, fabs(def->speed_m_s * tw.speed));
+        }
         double c = turn / (def->duty * P), w = spinning ? c * u_walk : 0.0;
         edge = u_walk > 0.0 ? tc + (edge_s - s_acc) / u_walk : INFINITY;
         if (w > 0.0 && tc + BW_NEEDLE_TABLE_DPSI / w < tb) tb = tc + BW_NEEDLE_TABLE_DPSI / w;
+        if (u_step > 0.0 && tc + def->row_step_m / u_step < tb) tb = tc + def->row_step_m / u_step;
       }
       if (edge < tb) tb = edge;
       if (tb < tc) tb = tc; /* an edge lost to rounding: never step back */
@@ -665,6 +676,7 @@ struct bw_pose_grid {
   int npsi, npitch, ndepth;
   int jlo, klo;           /* index of the first pitch and depth node from the reference */
   bw_needle_twist *cell;  /* npsi x npitch x ndepth, psi fastest */
+  double *fwd;            /* the cells' forward sliding (same layout) */
   unsigned char *have;    /* 1: solved */
   bw_status st;
   char err[512];
@@ -700,8 +712,9 @@ bw_status bw_pose_grid_create(const bw_pose_grid_def *d, bw_pose_grid **out, cha
   g->ndepth = g->klo + khi + 1;
   size_t n = (size_t)g->npsi * (size_t)g->npitch * (size_t)g->ndepth;
   g->cell = calloc(n, sizeof *g->cell);
+  g->fwd = calloc(n, sizeof *g->fwd);
   g->have = calloc(n, 1);
-  if (!g->cell || !g->have) {
+  if (!g->cell || !g->fwd || !g->have) {
     bw_pose_grid_free(g);
     return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for a pose table of %zu cells", n);
   }
@@ -713,6 +726,7 @@ bw_status bw_pose_grid_create(const bw_pose_grid_def *d, bw_pose_grid **out, cha
 void bw_pose_grid_free(bw_pose_grid *g) {
   if (!g) return;
   free(g->cell);
+  free(g->fwd);
   free(g->have);
   free(g);
 }
@@ -723,16 +737,18 @@ static const bw_needle_twist *grid_cell(bw_pose_grid *g, int i, int j, int k) {
     double t0 = bw_wall_time();
     bw_needle_twist r;
     memset(&r, 0, sizeof r);
-    double psi = i * g->d.psi_step_rad;
+    double psi = i * g->d.psi_step_rad, fwd = 0.0;
     double pitch = g->d.pitch0_rad + (j - g->jlo) * g->d.pitch_step_rad;
     double depth = g->d.depth0_m + (k - g->klo) * g->d.depth_step_m;
-    bw_status st = g->d.solve(g->d.user, psi, pitch, depth, &r, g->err, sizeof g->err);
+    bw_status st = g->d.solve(g->d.user, psi, pitch, depth, &r, &fwd, g->err, sizeof g->err);
     g->solve_s += bw_wall_time() - t0;
     if (st != BW_OK) {
       g->st = st;
       memset(&r, 0, sizeof r);
+      fwd = 0.0;
     }
     g->cell[at] = r;
+    g->fwd[at] = fwd;
     g->have[at] = 1;
     ++g->cells;
   }
@@ -750,10 +766,10 @@ static int grid_axis(double x, double x0, double h, int lo, int n, double *f, in
   return i;
 }
 
-void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], double psi_rad,
-                      bw_needle_twist *row) {
-  bw_pose_grid *g = grid;
-  ++g->rows;
+/* the eight cells around a pose (solved on first use), their trilinear
+ * weights and the body's roll: psi periodic, pitch and depth clamped */
+static double grid_around(bw_pose_grid *g, const double pos_m[3], const double R[9],
+                          double psi_rad, size_t at[8], double w[8]) {
   /* R = Rz(yaw) Ry(pitch) Rx(roll): the axis (R0, R3, R6) */
   double roll = atan2(R[7], R[8]);
   double pitch = asin(fmax(-1.0, fmin(1.0, -R[6])));
@@ -768,19 +784,33 @@ void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], doub
   int j0 = grid_axis(pitch, g->d.pitch0_rad, g->d.pitch_step_rad, g->jlo, g->npitch, &fj, &clamped);
   int k0 = grid_axis(depth, g->d.depth0_m, g->d.depth_step_m, g->klo, g->ndepth, &fk, &clamped);
   g->clamped += clamped;
-  double sp = 0, sl[2] = {0, 0}, tu[2] = {0, 0}, sl0[2] = {0, 0}, tu0[2] = {0, 0};
   for (int c = 0; c < 8; ++c) {
     int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
-    double w = (di ? fi : 1 - fi) * (dj ? fj : 1 - fj) * (dk ? fk : 1 - fk);
-    if (w == 0.0) continue;
-    int j = g->npitch > 1 ? j0 + dj : 0, k = g->ndepth > 1 ? k0 + dk : 0;
-    const bw_needle_twist *r = grid_cell(g, di ? i1 : i0, j, k);
-    sp += w * r->speed;
+    w[c] = (di ? fi : 1 - fi) * (dj ? fj : 1 - fj) * (dk ? fk : 1 - fk);
+    int i = di ? i1 : i0, j = g->npitch > 1 ? j0 + dj : 0, k = g->ndepth > 1 ? k0 + dk : 0;
+    at[c] = ((size_t)k * (size_t)g->npitch + (size_t)j) * (size_t)g->npsi + (size_t)i;
+    if (w[c] != 0.0) grid_cell(g, i, j, k);
+  }
+  return roll;
+}
+
+void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], double psi_rad,
+                      bw_needle_twist *row) {
+  bw_pose_grid *g = grid;
+  ++g->rows;
+  size_t at[8];
+  double w[8];
+  const double roll = grid_around(g, pos_m, R, psi_rad, at, w);
+  double sp = 0, sl[2] = {0, 0}, tu[2] = {0, 0}, sl0[2] = {0, 0}, tu0[2] = {0, 0};
+  for (int c = 0; c < 8; ++c) {
+    if (w[c] == 0.0) continue;
+    const bw_needle_twist *r = &g->cell[at[c]];
+    sp += w[c] * r->speed;
     /* the lateral twist per unit time (speed x row) is what varies smoothly
      * where a cell's net speed passes through zero */
     for (int q = 0; q < 2; ++q) {
-      sl[q] += w * r->speed * r->slip[q], tu[q] += w * r->speed * r->turn[q];
-      sl0[q] += w * r->slip[q], tu0[q] += w * r->turn[q];
+      sl[q] += w[c] * r->speed * r->slip[q], tu[q] += w[c] * r->speed * r->turn[q];
+      sl0[q] += w[c] * r->slip[q], tu0[q] += w[c] * r->turn[q];
     }
   }
   if (fabs(sp) > 1e-12) {
@@ -796,6 +826,18 @@ void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], doub
   row->slip[1] = -s * sl[0] + c * sl[1];
   row->turn[0] = c * tu[0] + s * tu[1];
   row->turn[1] = -s * tu[0] + c * tu[1];
+}
+
+double bw_pose_grid_forward(void *grid, const double pos_m[3], const double R[9], double psi_rad) {
+  bw_pose_grid *g = grid;
+  size_t at[8];
+  double w[8], f = 0.0;
+  const long clamped = g->clamped; /* counted by the rows */
+  grid_around(g, pos_m, R, psi_rad, at, w);
+  g->clamped = clamped;
+  for (int c = 0; c < 8; ++c)
+    if (w[c] != 0.0) f += w[c] * g->fwd[at[c]];
+  return f / g->d.speed_ref;
 }
 
 bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen) {

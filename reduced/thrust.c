@@ -119,6 +119,13 @@ bw_status bw_thrust_validate(const bw_thrust_def *d, char *err, size_t errlen) {
   }
   if (!(isfinite(d->duty) && d->duty > 0.0 && d->duty < 1.0))
     return bw_errorf(BW_EINPUT, err, errlen, "thrust: duty = %g: must be in (0, 1)", d->duty);
+  const double fa = (d->shell_mass_kg + d->inner_mass_kg) * d->axial_accel_m_s2;
+  if (!isfinite(d->axial_accel_m_s2) || fa > d->drag_fwd_n || -fa > d->drag_back_n)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "thrust: axial_accel_m_s2 = %g: the field on both masses (%g N) must be "
+                     "finite and within the medium's bounds (%g forward, %g backward), else "
+                     "the shell slides without the drive",
+                     d->axial_accel_m_s2, fa, d->drag_fwd_n, d->drag_back_n);
   if (d->stop_side != BW_THRUST_STOP_INEQUALITY && d->stop_side != BW_THRUST_STOP_HEAVISIDE)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "thrust: stop_side = %d: must be inequality (rear) or heaviside (front)",
@@ -152,8 +159,14 @@ bw_status bw_thrust_model_from_def(const bw_thrust_def *d, bw_thrust_model *m, c
   m->sg = d->eq7_sign == BW_THRUST_EQ7_SOFTENING ? 1.0 : -1.0;
   m->fmax = d->fmax_n;
   m->fi = d->inner_friction * d->inner_mass_kg * d->gravity_m_s2;
-  m->ffwd = d->drag_fwd_n;
-  m->fback = d->drag_back_n;
+  /* a uniform axial field a: (m1 + m2) a on the shell is a shift of its
+   * bounds (exact for a constant force on it, stuck or sliding), and the
+   * inner mass's m2 a = that on the shell plus the pair (-m2 a on the shell,
+   * +m2 a on the inner mass), a constant internal force on x */
+  const double fa = (d->shell_mass_kg + d->inner_mass_kg) * d->axial_accel_m_s2;
+  m->ffwd = d->drag_fwd_n - fa;
+  m->fback = d->drag_back_n + fa;
+  m->fpre = -d->inner_mass_kg * d->axial_accel_m_s2;
   m->xc = d->impact_gap_m;
   m->front = d->stop_side == BW_THRUST_STOP_FRONT;
   m->saturate = d->saturate;
@@ -171,6 +184,10 @@ bw_status bw_thrust_to_nondim(const bw_thrust_def *d, bw_thrust_nondim *nd,
   if (!(d->fmax_n > 0.0))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "thrust: fmax_n = %g: must be > 0 for the dimensionless form", d->fmax_n);
+  if (d->axial_accel_m_s2 != 0.0)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "thrust: axial_accel_m_s2 = %g: the dimensionless form has no axial field",
+                     d->axial_accel_m_s2);
   const double wn = sqrt(d->spring_n_m / d->shell_mass_kg);
   nd->mu = d->inner_mass_kg / d->shell_mass_kg;
   nd->kappa = d->impact_spring_n_m / d->spring_n_m;
@@ -307,7 +324,7 @@ static region region_at(const bw_thrust_model *m, int eta, double x, int d) {
   }
   /* springs: -k1 x - J k2 (x - b), b = +-x_c the contact point of the stop */
   const double K = m->k1 + (r.J ? m->k2 : 0.0);
-  const double cs = r.J ? m->k2 * (m->front ? -m->xc : m->xc) : 0.0;
+  const double cs = (r.J ? m->k2 * (m->front ? -m->xc : m->xc) : 0.0) + m->fpre;
   if (!eta) {
     r.c = cs;
     r.ke = K;
@@ -326,10 +343,10 @@ static double solenoid_force(const bw_thrust_model *m, int eta, const region *r,
   return r->sat == SAT_LIN ? m->fmax + m->sg * m->as * x : (r->sat == SAT_UPPER ? m->fmax : 0.0);
 }
 
-/* U(x) = k1 x^2 / 2 + J k2 (x - b)^2 / 2 */
+/* U(x) = k1 x^2 / 2 + J k2 (x - b)^2 / 2 - f_pre x */
 static double spring_energy(const bw_thrust_model *m, double x) {
   const double b = m->front ? -m->xc : m->xc;
-  double u = 0.5 * m->k1 * x * x;
+  double u = 0.5 * m->k1 * x * x - m->fpre * x;
   if (m->front ? (x < b) : (x > b)) u += 0.5 * m->k2 * (x - b) * (x - b);
   return u;
 }
@@ -1011,6 +1028,7 @@ bw_status bw_thrust_run_nondim(const bw_thrust_nondim *nd, const bw_thrust_run_o
   m.fi = nd->beta;
   m.ffwd = nd->alpha_fwd;
   m.fback = nd->alpha_back;
+  m.fpre = 0.0;
   m.xc = nd->gap;
   m.front = nd->stop_side == BW_THRUST_STOP_FRONT;
   m.saturate = nd->saturate;

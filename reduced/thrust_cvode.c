@@ -29,7 +29,7 @@ static int cv_sign(double v) { return (v > 0.0) - (v < 0.0); }
 /* spring + solenoid force on the shell at x in the piece's region */
 static double cv_internal(const cv_piece *p, double x) {
   const bw_thrust_model *m = p->m;
-  double f = -m->k1 * x;
+  double f = -m->k1 * x + m->fpre;
   if (p->J) f -= m->k2 * (m->front ? x + m->xc : x - m->xc);
   if (p->eta) f += p->clamp == 0 ? m->fmax + m->sg * m->as * x : (p->clamp == 1 ? m->fmax : 0.0);
   return f;

@@ -14,7 +14,9 @@ typedef struct {
   double sg;           /* eq. (7): F = F_max + sg alpha_s x; -1 as printed, +1 softening */
   double fmax;         /* F_max */
   double fi;           /* inner friction force mu1 m2 g */
-  double ffwd, fback;  /* medium bounds */
+  double ffwd, fback;  /* medium bounds (shifted by an axial field: f_fwd - M a, f_back + M a) */
+  double fpre;         /* constant internal force on x (shell +, inner -): an axial
+                          field's share on the inner mass, -m2 a */
   double xc;           /* stop gap */
   int front;           /* stop on the front side */
   int saturate;

@@ -5,7 +5,8 @@
  * and speed fitted by least squares recover a synthetic path's own; and the
  * fit to a short co-simulation under the schedule 0:0, T:90, 2T:180 at the
  * nose: within 5 % of the path length everywhere with the tabulated model
- * under held. Runs are short and meshes coarse (ASan). */
+ * under held; the pose-dependent model unfitted against the co-simulation
+ * under held and balance. Runs are short and meshes coarse (ASan). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <setjmp.h>
@@ -341,8 +342,55 @@ static void test_fit_cosim(void **state) {
   free(x);
 }
 
+/* the pose-dependent model (reduced.kinematics = pose) against the
+ * co-simulation, unfitted, on the schedule 0:0, T:90, 2T:180 scaled to T =
+ * 2 s (8 mm mesh, 50 Hz samples), at the nose: the largest position error
+ * over the nose's path length (bw_path_compare, equal times). Under held the
+ * pose stays level (3 cells, the start table's rows); under balance the
+ * robot sinks and pitches nose-up with the bevel facing up and the rows
+ * follow it. The bounds are the measured errors plus a quarter of each
+ * (docs/reduced-models.md) */
+static void pose_vs_cosim(const char *weight, double T, double bound, double *rel) {
+  bw_spec s;
+  schedule_spec(&s, T);
+  char w[64];
+  snprintf(w, sizeof w, "cosim.weight=%s", weight);
+  if (bw_scenario_set(&s, w, err, sizeof err) != BW_OK ||
+      bw_scenario_set(&s, "reduced.kinematics=pose", err, sizeof err) != BW_OK)
+    fail_msg("set: %s", err);
+  bw_cosim *c = NULL;
+  if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
+  bw_traj tc, tr;
+  bw_run_summary sc, sr;
+  assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
+  bw_cosim_free(c);
+  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
+  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
+  bw_path_diff d;
+  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  *rel = d.max_m / plen;
+  print_message("pose model vs cosim (%s): nose path %.4g mm, max error %.3g mm = %.3g %% (at %.3g s), "
+                "%.3g %% at equal distance; %ld cells, final pitch %.3g vs %.3g deg\n",
+                weight, 1e3 * plen, 1e3 * d.max_m, 100 * *rel, d.max_t_s, 100 * d.dist_max_m / plen,
+                sr.pose_cells, tc.rpy[3 * (tc.n - 1) + 1] / BW_DEG, tr.rpy[3 * (tr.n - 1) + 1] / BW_DEG);
+  assert_true(!sc.stopped && !sr.stopped && d.n == tc.n);
+  assert_true(*rel < bound);
+  bw_traj_free(&tc), bw_traj_free(&tr);
+}
+
+static void test_pose_cosim(void **state) {
+  (void)state;
+  double held, bal;
+  /* measured: held 2.50 % (its largest error in the first stroke from
+   * rest, which the stroke-averaged model does not follow), balance 2.79 %
+   * (40 cells); bounds 1.25 times these */
+  pose_vs_cosim("held", 2, 0.0313, &held);
+  pose_vs_cosim("balance", 2, 0.0349, &bal);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_pose_cosim),
       cmocka_unit_test(test_path_compare),
       cmocka_unit_test(test_fit_recovers),
       cmocka_unit_test(test_table_kinematics),

@@ -578,15 +578,16 @@ static void test_needle_twist_at(void **state) {
 /* a pose table's solver: the plain needle's row at psi (kappa 2 toward psi)
  * with the speed linear in pitch and depth */
 static bw_status plain_cell(void *user, double psi, double pitch, double depth,
-                            bw_needle_twist *row, char *err, size_t errlen) {
+                            bw_needle_twist *row, double *forward, char *err, size_t errlen) {
   (void)err, (void)errlen;
-  int *calls = user; /* calls[1]: 0 for a constant speed */
+  int *calls = user; /* calls[1]: 0 for a constant speed; calls[2]: forward sliding / speed */
   ++calls[0];
   row->psi_rad = psi;
   row->speed = calls[1] ? 1.0 + 0.5 * pitch + 3.0 * depth : 1.0;
   row->slip[0] = row->slip[1] = 0.0;
   row->turn[0] = -2.0 * sin(psi);
   row->turn[1] = 2.0 * cos(psi);
+  *forward = calls[2] * row->speed;
   return BW_OK;
 }
 
@@ -596,7 +597,7 @@ static bw_status plain_cell(void *user, double psi, double pitch, double depth,
  * solved once; a pose-independent row gives the plain needle's circle */
 static void test_pose_grid(void **state) {
   (void)state;
-  int calls[2] = {0, 1};
+  int calls[3] = {0, 1, 1};
   bw_pose_grid_def gd = bw_pose_grid_default();
   gd.depth0_m = 0.05;
   gd.solve = plain_cell;
@@ -618,6 +619,7 @@ static void test_pose_grid(void **state) {
   assert_true(fabs(r.speed - (1.0 + 0.5 * pitch + 3.0 * 0.0637)) < 1e-12);
   assert_true(fabs(r.turn[0] + 2.0 * sin(psi)) < 1e-12);
   assert_true(fabs(r.turn[1] - 2.0 * cos(psi)) < 1e-12);
+  assert_true(fabs(bw_pose_grid_forward(g, pos, R, psi) - r.speed) < 1e-12);
   long cells;
   bw_pose_grid_stats(g, &cells, NULL, NULL, NULL);
   assert_int_equal(cells, 4); /* one psi node, 2 x 2 pitch and depth nodes */
@@ -651,6 +653,31 @@ static void test_pose_grid(void **state) {
   assert_int_equal(bw_needle_sample(&b, roll_sched, 1, t, N, pb, err, sizeof err), BW_OK);
   for (int i = 0; i < N; ++i)
     for (int k = 0; k < 3; ++k) assert_true(fabs(pa[i].pos_m[k] - pb[i].pos_m[k]) < 1e-12);
+  /* a duty cycle by distance counts the forward sliding: where the strokes
+   * slide forward twice the net distance, the spin phase of P = 20 mm, d =
+   * 0.5 (10 mm forward) ends after 5 mm net, 0.5 s at 10 mm/s, and psi is
+   * half a turn on at 0.25 s */
+  calls[2] = 2;
+  bw_pose_grid *g2;
+  assert_int_equal(bw_pose_grid_create(&gd, &g2, err, sizeof err), BW_OK);
+  b.row_user = g2;
+  b.row_forward = bw_pose_grid_forward;
+  b.mode = BW_NEEDLE_ROLL_DUTY;
+  b.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+  b.duty_period_m = 0.02;
+  b.duty = 0.5;
+  const double tq[3] = {0.125, 0.25, 0.5};
+  bw_needle_pose pq[3];
+  const bw_kin_point level[1] = {{0.0, 0.0}};
+  assert_int_equal(bw_needle_sample(&b, level, 1, tq, 3, pq, err, sizeof err), BW_OK);
+  assert_true(fabs(pq[0].psi_rad - 0.5 * BW_PI) < 1e-9);
+  assert_true(fabs(pq[1].psi_rad - BW_PI) < 1e-9);
+  assert_true(fabs(pq[2].psi_rad - 2.0 * BW_PI) < 1e-9);
+  /* without it, the table's net speed: a quarter turn at 0.25 s */
+  b.row_forward = NULL;
+  assert_int_equal(bw_needle_sample(&b, level, 1, tq, 3, pq, err, sizeof err), BW_OK);
+  assert_true(fabs(pq[1].psi_rad - 0.5 * BW_PI) < 1e-9);
+  bw_pose_grid_free(g2);
   bw_pose_grid_free(g);
   /* a bad grid refused */
   gd.psi_step_rad = 0.7;

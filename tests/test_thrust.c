@@ -143,7 +143,7 @@ static void test_stick_exact(void **state) {
 static void test_energy_balance(void **state) {
   (void)state;
   double seen[4] = {0, 0, 0, 0};
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < 10; ++k) {
     bw_thrust_def d = bw_thrust_default();
     switch (k) {
       case 0: break;
@@ -154,6 +154,10 @@ static void test_energy_balance(void **state) {
       case 5: d.saturate = 0; d.freq_hz = 5.0; break;                          /* linear law */
       case 6: d.freq_hz = 1.5; d.fmax_n = 4.0; d.duty = 0.3; break;
       case 7: d.stop_side = BW_THRUST_STOP_FRONT; d.impact_gap_m = 0.001; d.freq_hz = 17.0; break;
+      /* an axial field (a pitched axis), nose up and down: its potential
+       * on x is booked with the springs */
+      case 8: d.stop_side = BW_THRUST_STOP_FRONT; d.axial_accel_m_s2 = -2.2; break;
+      case 9: d.axial_accel_m_s2 = 1.7; d.drag_back_n = 2.0; break;
     }
     bw_thrust_run_opts o = bw_thrust_run_default();
     o.cycles = 40;
@@ -170,6 +174,52 @@ static void test_energy_balance(void **state) {
     for (int i = 0; i < 4; ++i) seen[i] += s.state_fraction[i];
   }
   for (int i = 0; i < 4; ++i) assert_true(seen[i] > 1e-3); /* every state took part */
+}
+
+/* an axial field a (the weight's part along a pitched axis) on both masses:
+ * with the drive off, no inner friction and the shell held (bounds above the
+ * field), the inner mass swings about x_e = -m2 a / k1 as x_e (1 - cos w t),
+ * w = sqrt(k1 / m2), the shell still; a field beyond a bound is refused, and
+ * so is one in the dimensionless form */
+static void test_axial_field(void **state) {
+  (void)state;
+  static bw_thrust_sample smp[2001];
+  bw_thrust_def d = bw_thrust_default();
+  d.fmax_n = 0.0;
+  d.inner_friction = 0.0;
+  d.drag_fwd_n = d.drag_back_n = 5.0;
+  d.axial_accel_m_s2 = 3.0;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 10;
+  o.skip_cycles = 0;
+  o.sample_hz = 2000.0;
+  o.samples = smp;
+  o.sample_cap = 2001;
+  bw_thrust_summary a;
+  char err[256];
+  assert_int_equal(bw_thrust_run(&d, &o, &a, err, sizeof err), BW_OK);
+  const double xe = -d.inner_mass_kg * d.axial_accel_m_s2 / d.spring_n_m;
+  const double w = sqrt(d.spring_n_m / d.inner_mass_kg);
+  double worst = 0.0;
+  for (size_t i = 0; i < a.samples; ++i) {
+    assert_true(smp[i].s1 == 0.0 && smp[i].v1 == 0.0);
+    worst = fmax(worst, fabs(-smp[i].s2 - xe * (1.0 - cos(w * smp[i].t))));
+  }
+  assert_true(a.samples == 2001 && worst <= 1e-12 * fabs(xe));
+  /* its potential closes the energy balance: no work in, none dissipated */
+  assert_true(fabs(a.energy.kinetic_change_j + a.energy.spring_change_j) <= 1e-15);
+  /* refused: beyond the forward bound, beyond the backward one, not finite,
+   * in the dimensionless form */
+  bw_thrust_def b = d;
+  b.axial_accel_m_s2 = 1.01 * b.drag_fwd_n / (b.shell_mass_kg + b.inner_mass_kg);
+  assert_int_equal(bw_thrust_run(&b, &o, &a, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "axial_accel_m_s2"));
+  b.axial_accel_m_s2 = -1.01 * b.drag_back_n / (b.shell_mass_kg + b.inner_mass_kg);
+  assert_int_equal(bw_thrust_validate(&b, err, sizeof err), BW_EINPUT);
+  b.axial_accel_m_s2 = NAN;
+  assert_int_equal(bw_thrust_validate(&b, err, sizeof err), BW_EINPUT);
+  bw_thrust_nondim nd;
+  assert_int_equal(bw_thrust_to_nondim(&d, &nd, NULL, err, sizeof err), BW_EINPUT);
 }
 
 /* exact vs CVODE (rtol 1e-10): net displacement after 20 cycles */
@@ -190,6 +240,10 @@ static void test_exact_vs_cvode(void **state) {
     d.drag_back_n = uniform(&seed, 0.5, 2.0);
     d.duty = uniform(&seed, 0.3, 0.7);
     d.impact_gap_m = (k % 3 == 0) ? uniform(&seed, 0.0, 0.002) : 0.0;
+    /* every fourth set on a pitched axis (a field within the bounds) */
+    if (k % 4 == 3)
+      d.axial_accel_m_s2 = uniform(&seed, -0.6, 0.6) * fmin(d.drag_fwd_n, d.drag_back_n) /
+                           (d.shell_mass_kg + d.inner_mass_kg);
     bw_thrust_run_opts o = bw_thrust_run_default();
     o.cycles = 20;
     o.rtol = 1e-10;
@@ -668,6 +722,7 @@ int main(void) {
       cmocka_unit_test(test_stick_exact),
       cmocka_unit_test(test_energy_balance),
       cmocka_unit_test(test_exact_vs_cvode),
+      cmocka_unit_test(test_axial_field),
       cmocka_unit_test(test_nondim),
       cmocka_unit_test(test_sample_grid),
       cmocka_unit_test(test_divergence),

@@ -165,12 +165,12 @@ static const bw_key keys[] = {
     K(reduced, table_step_deg, BW_KEY_REAL, "deg", "15", R(1.0, 180.0, 0, 0), NULL,
       "kinematics = table: psi step of the turn table (rows at 0, step, ... below 360 deg, "
       "linear between them)"),
-    K(reduced, pose_pitch_step_deg, BW_KEY_REAL, "deg", "5", R(0.5, 30.0, 0, 0), NULL,
+    K(reduced, pose_pitch_step_deg, BW_KEY_REAL, "deg", "2.5", R(0.5, 30.0, 0, 0), NULL,
       "kinematics = pose: pitch step of the pose table (nodes at the start's pitch +- steps, "
       "up to 60 deg)"),
-    K(reduced, pose_depth_step_m, BW_KEY_REAL, "m", "0.01", R(0.001, 0.1, 0, 0), NULL,
+    K(reduced, pose_depth_step_m, BW_KEY_REAL, "m", "0.005", R(0.001, 0.1, 0, 0), NULL,
       "kinematics = pose: depth step of the pose table (nodes at the start's depth of the axis "
-      "centre +- steps)"),
+      "centre +- steps, from the free surface down)"),
     K(reduced, table_scale, BW_KEY_REAL, "", "1", NONNEG, NULL,
       "kinematics = table: lambda, multiplies the table's sideslip and turn rates together "
       "(burrow compare --fit fits it)"),

@@ -560,7 +560,7 @@ struct bw_spec_pose_cells {
  * the robot at pitch (roll 0, yaw 0), its axis centre at depth, the tip held
  * at psi */
 static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double depth_m,
-                           bw_needle_twist *row, char *err, size_t errlen) {
+                           bw_needle_twist *row, double *forward, char *err, size_t errlen) {
   bw_spec_pose_cells *pc = user;
   bw_spec *si = malloc(sizeof *si);
   if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
@@ -592,14 +592,15 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
   bw_thrust_def ti = pc->td;
   if (isnan(si->reduced.drag_fwd_n)) ti.drag_fwd_n = fwd;
   if (isnan(si->reduced.drag_back_n)) ti.drag_back_n = back;
-  /* the weight's part along the pitched axis, W sin(pitch) forward (pitch >
-   * 0 nose down), is a constant force on the robot: on the shell it is
-   * exactly a shift of the two bounds (stick holds F_int in [W_ax - f_back,
-   * W_ax + f_fwd], slip feels f_fwd - W_ax forward, f_back + W_ax back);
-   * the inner mass's share is put on the shell with it */
-  double wax = (ti.shell_mass_kg + ti.inner_mass_kg) * ti.gravity_m_s2 * sin(pitch_rad);
-  ti.drag_fwd_n = fmax(ti.drag_fwd_n - wax, 0.0);
-  ti.drag_back_n = fmax(ti.drag_back_n + wax, 0.0);
+  /* the weight's part along the pitched axis, g sin(pitch) forward (pitch >
+   * 0 nose down), on both masses (bw_thrust_def.axial_accel_m_s2: the
+   * shell's bounds shift by the whole weight's part, the inner mass's share
+   * acts on it); a pitch steep enough to slide the robot without the drive
+   * is held at the bound it would pass (far from the paths it steers) */
+  const double M = ti.shell_mass_kg + ti.inner_mass_kg;
+  const double in = 1.0 - 1e-9; /* inside the bounds after rounding */
+  ti.axial_accel_m_s2 = fmin(fmax(ti.gravity_m_s2 * sin(pitch_rad), -in * ti.drag_back_n / M),
+                             in * ti.drag_fwd_n / M);
   bw_thrust_summary th;
   if (st == BW_OK) st = bw_thrust_run(&ti, &pc->o, &th, err, errlen);
   if (st == BW_OK) {
@@ -608,10 +609,16 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
      * own balance; per metre of net travel the robot turns (D_f k_f + D_b
      * k_b) / net and sideslips likewise */
     double net = th.net_displacement_m, e = th.energy.shell_dissipation_j;
-    double fsum = ti.drag_fwd_n + ti.drag_back_n;
-    double df = fsum > 0 ? (e + ti.drag_back_n * net) / fsum : fmax(net, 0.0);
+    /* the dissipation is booked at the shifted bounds */
+    const double fwd_a = ti.drag_fwd_n - M * ti.axial_accel_m_s2;
+    const double back_a = ti.drag_back_n + M * ti.axial_accel_m_s2;
+    double fsum = fwd_a + back_a;
+    double df = fsum > 0 ? (e + back_a * net) / fsum : fmax(net, 0.0);
     double db = df - net;
     row->speed = th.mean_velocity_m_s;
+    /* the forward sliding per unit time over the run (a distance duty
+     * cycle's clock, as the co-simulation counts it) */
+    *forward = df >= 0 && th.t_end_s > 0 ? df / th.t_end_s : fmax(row->speed, 0.0);
     if (fabs(net) > 1e-9 && df >= 0 && db >= 0) {
       double af = df / net, ab = db / net;
       for (int i = 0; i < 2; ++i) {
@@ -673,8 +680,10 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   gd.centre_x_m = 0.5 * L;
   gd.pitch0_rad = asin(fmax(-1.0, fmin(1.0, -R[6])));
   gd.depth0_m = s->medium.surface_z_m - (pos[2] + 0.5 * L * R[6]);
-  /* the axis centre from a radius below the surface down to the container's floor */
-  gd.depth_min_m = fmin(gd.depth0_m, s->robot.radius_m);
+  /* the axis centre from the free surface (a robot rising toward it is
+   * partly out of the sand before its axis breaches) down to the container's
+   * floor */
+  gd.depth_min_m = fmin(gd.depth0_m, 0.0);
   gd.depth_max_m = fmax(gd.depth0_m, s->container.enabled ? s->container.size_m[2] : 0.5);
   gd.pitch_max_rad = fmax(60.0 * BW_DEG, fabs(gd.pitch0_rad));
   if (gd.pitch_max_rad >= 0.5 * BW_PI) gd.pitch_max_rad = 0.5 * BW_PI - 1e-6;
@@ -912,10 +921,11 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
   d->roll = x->roll;
   if ((st = bw_spec_needle_def_tab(s, 0.0, &d->needle, x->table, err, errlen)) != BW_OK) return st;
   if (s->reduced.kinematics == BW_KIN_POSE) {
-    /* the start table stays for the duty cycle's phase speeds; the rows come
-     * from the pose table */
+    /* the start table stays (the needle's checks); the rows and a distance
+     * duty cycle's clock (the forward sliding) come from the pose table */
     if ((st = bw_spec_pose_grid(s, &x->grid, &x->cells, err, errlen)) != BW_OK) return st;
     d->needle.row = bw_pose_grid_row;
+    d->needle.row_forward = bw_pose_grid_forward;
     d->needle.row_user = x->grid;
   }
   d->duration_s = s->sim.duration_s;
@@ -985,6 +995,7 @@ void bw_spec_reduced_release(bw_spec_reduced *x) {
   x->grid = NULL;
   x->cells = NULL;
   x->def.needle.row = NULL;
+  x->def.needle.row_forward = NULL;
   x->def.needle.row_user = NULL;
 }
 
@@ -1073,13 +1084,21 @@ void bw_spec_warn_unused(const bw_spec *s, int cosim, bw_run_summary *sum, FILE 
                "in-plane part cos(psi) of the bevel's turn acts (bearing or balance steer in 3D)");
     }
   } else {
-    if (key_set(s, "cosim", "weight"))
-      unused(s, sum, fp, "cosim", "weight", "the reduced model has no weight mode");
+    /* the tabulated and pose-dependent models solve the balance in the
+     * weight mode */
+    const int tabulated = s->medium.law == BW_LAW_RFT && (s->reduced.kinematics == BW_KIN_TABLE ||
+                                                          s->reduced.kinematics == BW_KIN_POSE);
+    if (key_set(s, "cosim", "weight") && !tabulated)
+      unused(s, sum, fp, "cosim", "weight",
+             "the reduced model has no weight mode (but for reduced.kinematics = table or pose)");
   }
-  if (s->reduced.kinematics != BW_KIN_TABLE && (!cosim || s->sim.model == BW_MODEL_REDUCED)) {
+  if (s->reduced.kinematics != BW_KIN_TABLE && s->reduced.kinematics != BW_KIN_POSE &&
+      (!cosim || s->sim.model == BW_MODEL_REDUCED)) {
     if (key_set(s, "reduced", "table_step_deg"))
-      unused(s, sum, fp, "reduced", "table_step_deg", "it applies under reduced.kinematics = table only");
+      unused(s, sum, fp, "reduced", "table_step_deg",
+             "it applies under reduced.kinematics = table or pose only");
     if (key_set(s, "reduced", "table_scale"))
-      unused(s, sum, fp, "reduced", "table_scale", "it applies under reduced.kinematics = table only");
+      unused(s, sum, fp, "reduced", "table_scale",
+             "it applies under reduced.kinematics = table or pose only");
   }
 }

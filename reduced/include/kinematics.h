@@ -111,6 +111,11 @@ typedef struct {
  * rows can keeps its own status (bw_pose_grid). */
 typedef void (*bw_needle_row_fn)(void *user, const double pos_m[3], const double R[9],
                                  double psi_rad, bw_needle_twist *row);
+/* the speed a distance-based duty cycle counts at a pose (same arguments):
+ * the distance slid forward per unit time, the strokes' slides back not
+ * subtracted, as a multiple of the def's speed_m_s (>= 0) */
+typedef double (*bw_needle_speed_fn)(void *user, const double pos_m[3], const double R[9],
+                                     double psi_rad);
 
 typedef struct {
   double curvature_per_m; /* kappa = tan(phi0)/L, 1/m (default tan(22 deg)/0.2 = 2.0203) */
@@ -144,7 +149,8 @@ typedef struct {
   double table_scale;     /* lambda, scales slip and turn together, so the point without
                              sideslip stays where it is (default 1) */
   /* The pose-dependent model: with row set (and a table, which then only
-   * gives the speed that times a distance-based duty cycle's phases), the
+   * gives the speed that times a distance-based duty cycle's phases unless
+   * row_forward is set), the
    * twist comes from row at the body's present pose instead of the table's
    * row at psi; each segment is split into pieces of at most row_step_m
    * slid (and BW_NEEDLE_TABLE_DPSI of psi), each moved by the row at the
@@ -152,6 +158,10 @@ typedef struct {
   bw_needle_row_fn row;   /* NULL (default) */
   void *row_user;
   double row_step_m;      /* m slid per piece, > 0 (default 0.002) */
+  /* with row set: the clock of a distance-based duty cycle, the forward
+   * sliding at the present pose (row_user's), walked in steps of at most
+   * row_step_m; NULL (default): the table's speed at psi */
+  bw_needle_speed_fn row_forward;
 } bw_needle_def;
 
 #define BW_NEEDLE_TABLE_DPSI (0.25 * BW_PI / 180.0)
@@ -250,10 +260,12 @@ BW_API bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_nee
  * trilinear interpolation in (psi, pitch, depth) of the eight cells around
  * it, psi periodic, pitch and depth clamped to the grid (counted), its
  * lateral vectors turned from the cell frame into the body's rolled one.
+ * A cell also gives its forward sliding (*forward, the row's speed units:
+ * the distance slid forward per unit time, slides back not subtracted).
  * Engine-free: the solver is the caller's (the co-simulation's balance). */
 typedef bw_status (*bw_pose_cell_fn)(void *user, double psi_rad, double pitch_rad,
-                                     double depth_m, bw_needle_twist *row, char *err,
-                                     size_t errlen);
+                                     double depth_m, bw_needle_twist *row, double *forward,
+                                     char *err, size_t errlen);
 
 typedef struct {
   double psi_step_rad;    /* > 0, 2 pi / it a whole number of rows (default 15 deg) */
@@ -281,6 +293,10 @@ BW_API void bw_pose_grid_free(bw_pose_grid *g); /* NULL ok */
  * fails gives zero rows from then on; bw_pose_grid_status says why. */
 BW_API void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], double psi_rad,
                       bw_needle_twist *row);
+/* the forward sliding at a pose (bw_needle_speed_fn; user = the grid): the
+ * cells' *forward interpolated as the rows' speed, over speed_ref */
+BW_API double bw_pose_grid_forward(void *grid, const double pos_m[3], const double R[9],
+                                   double psi_rad);
 /* BW_OK, or the first failed cell's status with its message in err */
 BW_API bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen);
 /* cells solved, rows asked for, rows clamped to the grid's pitch or depth

@@ -102,6 +102,13 @@ typedef struct {
                                  mantle and both ends at d = 0.045 m) */
   double drag_back_n;         /* f_back, same */
   double gravity_m_s2;        /* g, 9.81 */
+  double axial_accel_m_s2;    /* a uniform field along +e on both bodies, m/s^2, 0: the
+                                 weight's part along a pitched axis, g sin(pitch) (> 0
+                                 pulls forward, nose down). Exact: the shell's bounds
+                                 shift by (m1 + m2) a (f_fwd - M a, f_back + M a, both
+                                 must stay >= 0) and the inner mass's share m2 a acts
+                                 on x as a constant internal force, whose potential is
+                                 booked in spring_change_j */
   double diverge_x_m;         /* divergence bound on |x|, 0.1 (half the 0.2 m body,
                                  ~12 F_max/k1); beyond it the run is diverged */
 } bw_thrust_def;

@@ -185,9 +185,11 @@ void bw_spec_reduced_release(bw_spec_reduced *x);
  * steering balance (bw_cosim_steer_row) with the robot built at that pose
  * (no obstacles: the medium's answer alone), the tip held at psi, and the
  * thrust model's speed with the co-simulation's axial resistance there
- * (unless reduced.drag_* set it), as the turn table's rows; grid steps
+ * (unless reduced.drag_* set it) and the weight's part along the pitched
+ * axis on both masses (bw_thrust_def.axial_accel_m_s2); grid steps
  * reduced.table_step_deg, reduced.pose_pitch_step_deg,
- * reduced.pose_depth_step_m, aligned with the start pose; speeds relative
+ * reduced.pose_depth_step_m, aligned with the start pose, the depth of the
+ * axis centre from the free surface to the container's floor; speeds relative
  * to the start's. *cells is the solver's state (free with
  * bw_spec_pose_cells_free after the grid). */
 bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_cells **cells,
