@@ -694,26 +694,21 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
     free(pc);
     return st;
   }
-  /* the speeds relative to the start's (pose and first roll) */
-  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
-  int nroll = 0;
-  if ((st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen)) != BW_OK) {
-    bw_pose_grid_free(g);
-    free(pc);
-    return st;
-  }
-  bw_needle_twist r0;
-  bw_pose_grid_row(g, pos, R, nroll > 0 ? roll[0].value : 0.0, &r0);
-  if ((st = bw_pose_grid_status(g, err, errlen)) == BW_OK && !(r0.speed > 0))
+  /* the speeds relative to the thrust model's at the scenario's drag, the
+   * reduced pipeline's speed_m_s (the same run): a row's speed times it is
+   * the cell's own, whatever the start's pose and first roll */
+  bw_thrust_summary th0;
+  if ((st = bw_thrust_run(&pc->td, &pc->o, &th0, err, errlen)) == BW_OK &&
+      !(th0.mean_velocity_m_s > 0))
     st = bw_spec_key_error(s, "reduced", "kinematics", err, errlen,
                            "the thrust model does not move forward at the start pose (%g m/s)",
-                           r0.speed);
+                           th0.mean_velocity_m_s);
   if (st != BW_OK) {
     bw_pose_grid_free(g);
     free(pc);
     return st;
   }
-  bw_pose_grid_set_speed_ref(g, r0.speed);
+  bw_pose_grid_set_speed_ref(g, th0.mean_velocity_m_s);
   *grid = g;
   *cells = pc;
   return BW_OK;
