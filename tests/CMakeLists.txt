@@ -40,6 +40,8 @@ add_test(NAME docs_commands COMMAND ${BW_PYTHON_FOR_TOOLS} ${CMAKE_CURRENT_SOURC
 set_tests_properties(docs_commands PROPERTIES TIMEOUT 600)
 # the DEM calibration refitted from the checked-in docs/dem/ (no LIGGGHTS)
 add_test(NAME dem_refit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_refit.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
+# the DEM convergence page rebuilt from the checked-in docs/dem-convergence/ (no LIGGGHTS)
+add_test(NAME dem_convergence_report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_convergence_report.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
 bw_add_test(test_kinematics SOURCES test_kinematics.c LIBS burrow_reduced)
 bw_add_test(test_plan SOURCES test_plan.c LIBS burrow_plan)
