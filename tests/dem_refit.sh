@@ -2,8 +2,9 @@
 # tests/dem_refit.sh BURROW SRC: the DEM calibration reruns from the checked-in
 # data alone (docs/dem/<case>.json with its scenario <case>.ini, no LIGGGHTS)
 # and gives the same fit, bit for bit: docs/dem/calibration.json and the
-# fragment scenarios/media/dem_5mm.ini. A case whose scenario does not build
-# the body its DEM run drove is refused.
+# fragment scenarios/media/dem_5mm.ini; and the plates' table
+# docs/dem-plates/plates.csv gives the fit of docs/dem-plates/fit.txt. A case
+# whose scenario does not build the body its DEM run drove is refused.
 set -u
 burrow=$(cd "$(dirname "$1")" && pwd)/$(basename "$1") src=$(cd "$2" && pwd)
 work=$(mktemp -d)
@@ -39,5 +40,16 @@ rc=$?
 [ "$rc" -eq 2 ] && grep -q "no case folder with a dem.json and no <case>.json with its <case>.ini" wrong.log ||
   bad "a .json alone: exit $rc, $(cat wrong.log)"
 
-[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment"
+# the plates' table refits to the checked-in fit (docs/dem-plates/fit.txt,
+# every row beside Li's and the fitted form), the paths aside
+if "$burrow" dem-plates --fit "$src/docs/dem-plates/plates.csv" --out plates > plates.txt 2> plates.err; then
+  sed "s|$src/||g; s|plates/plates_alpha|docs/dem-plates/plates_alpha|g" plates.txt > plates.norm
+  cmp -s plates.norm "$src/docs/dem-plates/fit.txt" ||
+    bad "dem-plates --fit differs from docs/dem-plates/fit.txt: $(diff plates.norm "$src/docs/dem-plates/fit.txt" | head -5)"
+  [ -s plates/plates_alpha_x.png ] && [ -s plates/plates_alpha_z.png ] || bad "dem-plates --fit drew no plots"
+else
+  bad "dem-plates --fit docs/dem-plates/plates.csv failed: $(cat plates.err)"
+fi
+
+[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt"
 exit "$fail"
