@@ -10,6 +10,7 @@ bw_turn_table_def bw_turn_table_default(void) {
   bw_turn_table_def t;
   t.step_deg = 10.0;
   t.psi0_rad = 0.0;
+  t.speed_ref_m_s = 0.0;
   t.thrust = bw_thrust_default();
   t.run = bw_thrust_run_default();
   t.fixed_drag_fwd = 0;
@@ -41,6 +42,17 @@ static bw_status table_row(const bw_cosim_def *d, const bw_turn_table_def *t, do
   bw_thrust_def ti = t->thrust;
   if (!t->fixed_drag_fwd) ti.drag_fwd_n = fwd;
   if (!t->fixed_drag_back) ti.drag_back_n = back;
+  /* the weight's part along the start pose's axis (g . e, forward when the
+   * nose points down; 0 level) on both masses (bw_thrust_def.axial_accel_m_s2),
+   * as the pose model's cells: a start steep enough to slide the robot
+   * without the drive is held at the bound it would pass */
+  const double *q = d->robot.quat;
+  const double e[3] = {1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]), 2.0 * (q[1] * q[2] + q[0] * q[3]),
+                       2.0 * (q[1] * q[3] - q[0] * q[2])};
+  const double ga = d->gravity_m_s2[0] * e[0] + d->gravity_m_s2[1] * e[1] + d->gravity_m_s2[2] * e[2];
+  const double M = ti.shell_mass_kg + ti.inner_mass_kg;
+  const double in = 1.0 - 1e-9; /* inside the bounds after rounding */
+  ti.axial_accel_m_s2 = fmin(fmax(ga, -in * ti.drag_back_n / M), in * ti.drag_fwd_n / M);
   bw_thrust_summary th;
   if (st == BW_OK) st = bw_thrust_run(&ti, &t->run, &th, err, errlen);
   row->psi_rad = psi;
@@ -82,19 +94,29 @@ bw_status bw_cosim_turn_table(const bw_cosim_def *d, const bw_turn_table_def *t,
     if (fail) *fail = f;
     return st;
   }
-  /* the speeds relative to psi0's, where the reduced pipeline's own speed applies */
-  bw_needle_def nd = bw_needle_default();
-  nd.table = rows;
-  nd.ntable = m;
-  bw_needle_twist r0;
-  if ((st = bw_needle_twist_at(&nd, t->psi0_rad, &r0, err, errlen)) != BW_OK) return st;
-  if (!(r0.speed > 0)) {
+  /* the speeds relative to the reference speed, else to psi0's (where the
+   * reduced pipeline's own speed applies) */
+  double ref = t->speed_ref_m_s;
+  if (ref == 0.0) {
+    bw_needle_def nd = bw_needle_default();
+    nd.table = rows;
+    nd.ntable = m;
+    bw_needle_twist r0;
+    if ((st = bw_needle_twist_at(&nd, t->psi0_rad, &r0, err, errlen)) != BW_OK) return st;
+    ref = r0.speed;
+    if (!(ref > 0)) {
+      f.not_forward = 1;
+      if (fail) *fail = f;
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "the thrust model does not move forward at the start's roll (%g m/s)", ref);
+    }
+  } else if (!(ref > 0)) {
     f.not_forward = 1;
     if (fail) *fail = f;
     return bw_errorf(BW_EINPUT, err, errlen,
-                     "the thrust model does not move forward at the start's roll (%g m/s)", r0.speed);
+                     "turn table: speed_ref_m_s %g: must be above 0 (or 0: the row at psi0)", ref);
   }
-  for (int i = 0; i < m; ++i) rows[i].speed = fmax(rows[i].speed, 0.0) / r0.speed;
+  for (int i = 0; i < m; ++i) rows[i].speed = fmax(rows[i].speed, 0.0) / ref;
   *n = m;
   return BW_OK;
 }

@@ -378,35 +378,76 @@ static void pose_vs_cosim(const char *weight, double T, double bound, double *re
   bw_traj_free(&tc), bw_traj_free(&tr);
 }
 
-/* the pose model's speed is the cells' own, whatever the first roll: the
- * bevel facing up from the start (schedule 0:90, held, 3 s), where the fin
- * slows the robot by a quarter against the drag at psi = 0 that the
- * scenario's thrust model has; the final error against the co-simulation
- * (measured 0.412 mm) bounded by 1.25 times it. Normalised to the start
- * cell, as it was, the model slid at the speed of psi = 0, 32 % fast (4.9
- * mm off after 2 s) */
+/* the pose and table models' speeds are the cells' (rows') own, whatever the
+ * first roll: the bevel facing up from the start (schedule 0:90, held, 3 s),
+ * where the fin slows the robot by a quarter against the drag at psi = 0
+ * that the scenario's thrust model has; the final error against the
+ * co-simulation (measured 0.412 mm for both) bounded by 1.25 times it.
+ * Normalised to the start cell or the first roll's row, as they were, the
+ * models slid at the speed of psi = 0, 32 % fast (pose: 4.9 mm off after 2
+ * s; table: 10.8 mm after 3 s) */
 #define BOUND_FIRST_ROLL_M 0.515e-3
-static void test_pose_first_roll(void **state) {
-  (void)state;
-  bw_spec s;
-  schedule_spec(&s, 1);
-  if (bw_scenario_set(&s, "steering.schedule=0:90", err, sizeof err) != BW_OK ||
-      bw_scenario_set(&s, "reduced.kinematics=pose", err, sizeof err) != BW_OK)
-    fail_msg("set: %s", err);
-  bw_cosim *c = NULL;
-  if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
-  bw_traj tc, tr;
-  bw_run_summary sc, sr;
-  assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
-  bw_cosim_free(c);
+static double first_roll_error(const bw_spec *s0, const bw_traj *tc, const char *kin) {
+  bw_spec s = *s0;
+  char kv[64];
+  snprintf(kv, sizeof kv, "reduced.kinematics=%s", kin);
+  if (bw_scenario_set(&s, kv, err, sizeof err) != BW_OK) fail_msg("set: %s", err);
+  bw_traj tr;
+  bw_run_summary sr;
   assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
   const double px = bw_spec_path_point_x(&s);
   bw_path_diff d;
-  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
-  print_message("pose model from psi = 90 deg (held): final error %.3g mm over %.4g mm\n", 1e3 * d.final_m,
-                1e3 * bw_traj_point_length(&tc, px));
-  assert_true(d.n == tc.n && d.final_m < BOUND_FIRST_ROLL_M);
-  bw_traj_free(&tc), bw_traj_free(&tr);
+  assert_int_equal(bw_path_compare(tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  print_message("%s model: final error %.3g mm over %.4g mm\n", kin,
+                1e3 * d.final_m, 1e3 * bw_traj_point_length(tc, px));
+  const int n = d.n;
+  bw_traj_free(&tr);
+  assert_int_equal(n, tc->n);
+  return d.final_m;
+}
+
+static void test_first_roll(void **state) {
+  (void)state;
+  bw_spec s;
+  schedule_spec(&s, 1);
+  if (bw_scenario_set(&s, "steering.schedule=0:90", err, sizeof err) != BW_OK)
+    fail_msg("set: %s", err);
+  bw_cosim *c = NULL;
+  if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
+  bw_traj tc;
+  bw_run_summary sc;
+  assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
+  bw_cosim_free(c);
+  const double pose = first_roll_error(&s, &tc, "pose"), table = first_roll_error(&s, &tc, "table");
+  bw_traj_free(&tc);
+  assert_true(pose < BOUND_FIRST_ROLL_M);
+  assert_true(table < BOUND_FIRST_ROLL_M);
+}
+
+/* the table model on a start pitched nose-up by 5 deg with the bevel down
+ * (schedule 0:180, balance, 3 s): its rows' speeds have the weight's part
+ * along the start's axis, as the pose model's cells; final error against the
+ * co-simulation measured 0.562 mm (the pose model's 1.08), bounded by 1.25
+ * times it. Without the weight's part the rows slid at the level speed:
+ * 25.4 mm off after 3 s (the level start's speed) */
+#define BOUND_TABLE_PITCHED_M 0.703e-3
+static void test_table_pitched(void **state) {
+  (void)state;
+  bw_spec s;
+  schedule_spec(&s, 1);
+  if (bw_scenario_set(&s, "steering.schedule=0:180", err, sizeof err) != BW_OK ||
+      bw_scenario_set(&s, "robot.start_rpy_deg=0, -5, 0", err, sizeof err) != BW_OK ||
+      bw_scenario_set(&s, "cosim.weight=balance", err, sizeof err) != BW_OK)
+    fail_msg("set: %s", err);
+  bw_cosim *c = NULL;
+  if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
+  bw_traj tc;
+  bw_run_summary sc;
+  assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
+  bw_cosim_free(c);
+  const double table = first_roll_error(&s, &tc, "table");
+  bw_traj_free(&tc);
+  assert_true(table < BOUND_TABLE_PITCHED_M);
 }
 
 static void test_pose_cosim(void **state) {
@@ -422,7 +463,8 @@ static void test_pose_cosim(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_pose_cosim),
-      cmocka_unit_test(test_pose_first_roll),
+      cmocka_unit_test(test_first_roll),
+      cmocka_unit_test(test_table_pitched),
       cmocka_unit_test(test_path_compare),
       cmocka_unit_test(test_fit_recovers),
       cmocka_unit_test(test_table_kinematics),

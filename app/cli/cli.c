@@ -238,8 +238,8 @@ static const bw_cli_command commands[] = {
      "usage: burrow path [SCENARIO.ini] [--set section.key=value]... [--out DIR]\n"
      "  Propagates the kinematic model (reduced.kinematics = needle | bicycle | table)\n"
      "  under the steering inputs (steering.*) at reduced.speed_m_s (unset: the thrust\n"
-     "  model's mean velocity; for table the speed at the start's roll, scaled by the\n"
-     "  table's speed(psi)): in closed form per segment, except the table model while\n"
+     "  model's mean velocity; for table the speed with the tip at psi = 0, scaled by\n"
+     "  the table's speed(psi)): in closed form per segment, except the table model while\n"
      "  the tip turns, stepped in pieces of at most 0.25 deg of psi. Writes path.csv\n"
      "  (the rear face centre) and path_top.png, path_side.png (the nose).\n",
      "", "", 1, BW_OPT_SCENARIO, bw_cmd_path},

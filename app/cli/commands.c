@@ -365,7 +365,7 @@ int bw_cmd_path(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (st != BW_OK) return fail(st, err);
   if (!o->quiet) {
     if (isnan(radius))
-      printf("%s model: speed %.6g mm/s at the start's roll (%s), turn rates from the steering balance\n",
+      printf("%s model: speed %.6g mm/s with the tip at psi = 0 (%s), turn rates from the steering balance\n",
              kin_name(s.reduced.kinematics), 1e3 * speed, speed_src);
     else
       printf("%s model: speed %.6g mm/s (%s), R = L/tan(phi0) = %.6g m\n", kin_name(s.reduced.kinematics),

@@ -154,7 +154,8 @@ static const bw_key keys[] = {
 
     K(reduced, speed_m_s, BW_KEY_REAL, "m/s", "", NONE, NULL,
       "forward speed of the kinematic models (unset: the thrust model's mean velocity); "
-      "kinematics = table: the speed at the start's roll, scaled by the table's speed(psi)"),
+      "kinematics = table or pose: the speed at the start pose with the tip at psi = 0, "
+      "scaled by the rows' speeds relative to it"),
     K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle|table|pose",
       "kinematic model: needle = 3D on SE(3) (Webster et al.), bicycle = 2D eq. (3), binary +-phi0; "
       "table = the needle model moved by the co-simulation's quasi-static steering balance "

@@ -523,11 +523,16 @@ bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, i
                     &t.run.skip_cycles);
   t.fixed_drag_fwd = !isnan(s->reduced.drag_fwd_n);
   t.fixed_drag_back = !isnan(s->reduced.drag_back_n);
-  /* the speeds relative to the start's roll (the schedule's first) */
-  bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
-  int nroll = 0;
-  if ((st = bw_spec_roll_schedule(s, roll, BW_ROLL_SCHEDULE_MAX, &nroll, err, errlen)) != BW_OK) return st;
-  t.psi0_rad = nroll > 0 ? roll[0].value : 0.0;
+  /* the speeds relative to the thrust model's at the scenario's drag, the
+   * reduced pipeline's speed_m_s (the same run): a row's speed times it is
+   * the row's own, whatever the schedule's first roll */
+  bw_thrust_summary th0;
+  if ((st = bw_thrust_run(&t.thrust, &t.run, &th0, err, errlen)) != BW_OK) return st;
+  if (!(th0.mean_velocity_m_s > 0))
+    return bw_spec_key_error(s, "reduced", "kinematics", err, errlen,
+                             "the thrust model does not move forward at the start pose (%g m/s)",
+                             th0.mean_velocity_m_s);
+  t.speed_ref_m_s = th0.mean_velocity_m_s;
   bw_spec_cosim *x = malloc(sizeof *x);
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   if ((st = bw_spec_cosim_def(s, x, err, errlen)) == BW_OK) {

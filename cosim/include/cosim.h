@@ -426,8 +426,13 @@ typedef struct {
   double step_deg;            /* the rows' roll step, deg, in (0, 360]: rows at psi = i step
                                  below 360 deg (default 10). In degrees, as the table is
                                  given, so a row lands exactly on 90 or 180 deg */
-  double psi0_rad;            /* the roll the speeds are relative to: where the reduced
-                                 pipeline's own speed applies (default 0) */
+  double psi0_rad;            /* the roll the speeds are relative to when speed_ref_m_s
+                                 is 0: where the reduced pipeline's own speed applies
+                                 (default 0) */
+  double speed_ref_m_s;       /* > 0: the speed the rows are relative to instead (the
+                                 reduced pipeline's own, the thrust model at the start
+                                 pose's drag), so a row's speed times it is the row's
+                                 own; 0 (default): the row interpolated at psi0_rad */
   bw_thrust_def thrust;       /* the thrust model giving each row's speed (bw_thrust_default) */
   bw_thrust_run_opts run;     /* its cycles (bw_thrust_run_default) */
   int fixed_drag_fwd;         /* 1: keep thrust.drag_fwd_n instead of the co-simulation's
@@ -440,7 +445,7 @@ BW_API bw_turn_table_def bw_turn_table_default(void);
 /* what a failed bw_cosim_turn_table refused: the row (-1: none) and, when its
  * co-simulation was refused, which part of the def and obstacle (as
  * bw_cosim_create reports them); not_forward: the thrust model does not move
- * forward at psi0 (no speed to be relative to) */
+ * forward at psi0 or speed_ref_m_s is not above 0 (no speed to be relative to) */
 typedef struct {
   int row;
   bw_cosim_def_part part;
@@ -454,8 +459,10 @@ typedef struct {
  * def's roll schedule and spin replaced), its quasi-static steering balance
  * at the start pose as a row (bw_cosim_steer_row), and the row's speed: the
  * thrust model t->thrust over t->run's cycles with the co-simulation's axial
- * resistance at that roll as its drag (unless fixed), divided by the speed
- * interpolated at t->psi0_rad (negative speeds count 0). rows: cap entries;
+ * resistance at that roll as its drag (unless fixed) and the weight's part
+ * along the start pose's axis (a pitched start; none level), divided by
+ * t->speed_ref_m_s when set, else by the speed interpolated at t->psi0_rad
+ * (negative speeds count 0). rows: cap entries;
  * *n rows written (0 on failure). fail (may be NULL) says what was refused;
  * err names the row ("turn table row at psi = 30 deg: ..."). */
 BW_API bw_status bw_cosim_turn_table(const bw_cosim_def *d, const bw_turn_table_def *t,

@@ -143,8 +143,9 @@ bw_status bw_spec_check_mesh_budget(const bw_spec *s, const char *sec, char *err
  * below 360 deg (reduced.table_step_deg), one bw_cosim per row, as
  * bw_cosim_steer_row gives it, and the speed at each roll: the thrust model
  * over the run's cycles with the co-simulation's axial resistance at that roll
- * (unless reduced.drag_* set it), relative to the one at the start's roll (the
- * schedule's first). rft only (else the key error names medium.law). *n rows,
+ * (unless reduced.drag_* set it) and the weight's part along a pitched start's
+ * axis, relative to the pipeline's speed (the thrust model at the scenario's
+ * drag, the tip at psi = 0), whatever the schedule's first roll. rft only (else the key error names medium.law). *n rows,
  * at most cap. */
 #define BW_SPEC_TABLE_MAX 360
 bw_status bw_spec_turn_table(const bw_spec *s, bw_needle_twist *rows, int cap, int *n, char *err,
