@@ -46,13 +46,10 @@ static bw_status table_row(const bw_cosim_def *d, const bw_turn_table_def *t, do
    * nose points down; 0 level) on both masses (bw_thrust_def.axial_accel_m_s2),
    * as the pose model's cells: a start steep enough to slide the robot
    * without the drive is held at the bound it would pass */
-  const double *q = d->robot.quat;
-  const double e[3] = {1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]), 2.0 * (q[1] * q[2] + q[0] * q[3]),
-                       2.0 * (q[1] * q[3] - q[0] * q[2])};
-  const double ga = d->gravity_m_s2[0] * e[0] + d->gravity_m_s2[1] * e[1] + d->gravity_m_s2[2] * e[2];
-  const double M = ti.shell_mass_kg + ti.inner_mass_kg;
-  const double in = 1.0 - 1e-9; /* inside the bounds after rounding */
-  ti.axial_accel_m_s2 = fmin(fmax(ga, -in * ti.drag_back_n / M), in * ti.drag_fwd_n / M);
+  double R[9];
+  bw_quat_to_mat(d->robot.quat, R);
+  const double *g = d->gravity_m_s2;
+  bw_thrust_set_axial_pull(&ti, g[0] * R[0] + g[1] * R[3] + g[2] * R[6]);
   bw_thrust_summary th;
   if (st == BW_OK) st = bw_thrust_run(&ti, &t->run, &th, err, errlen);
   row->psi_rad = psi;

@@ -94,6 +94,12 @@ bw_thrust_def bw_thrust_default(void) {
   return d;
 }
 
+void bw_thrust_set_axial_pull(bw_thrust_def *d, double a) {
+  const double M = d->shell_mass_kg + d->inner_mass_kg;
+  const double in = 1.0 - 1e-9; /* inside the bounds after rounding */
+  d->axial_accel_m_s2 = fmin(fmax(a, -in * d->drag_back_n / M), in * d->drag_fwd_n / M);
+}
+
 static int bad_pos(double v) { return !(isfinite(v) && v > 0.0); }
 static int bad_nonneg(double v) { return !(isfinite(v) && v >= 0.0); }
 

@@ -45,6 +45,14 @@ static void schedule_spec(bw_spec *s, double T) {
             "cosim.weight=held", "cosim.mesh_edge_m=0.008", sched, dur, NULL);
 }
 
+/* the co-simulation of s, run to its end (fails the test otherwise) */
+static void cosim_traj(const bw_spec *s, bw_traj *tc, bw_run_summary *sc) {
+  bw_cosim *c = NULL;
+  if (bw_spec_cosim_create(s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
+  assert_int_equal(bw_cosim_run(c, tc, sc, NULL, err, sizeof err), BW_OK);
+  bw_cosim_free(c);
+}
+
 /* the reduced def of the schedule at T (allocated) */
 static bw_spec_reduced *schedule_reduced(double T) {
   bw_spec s;
@@ -269,12 +277,9 @@ static void test_fit_cosim(void **state) {
   (void)state;
   bw_spec s;
   schedule_spec(&s, 3);
-  bw_cosim *c = NULL;
-  if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
   bw_traj tc, tr;
   bw_run_summary sc, sr;
-  assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
-  bw_cosim_free(c);
+  cosim_traj(&s, &tc, &sc);
   const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
   /* the compared point is the nose, robot.length_m ahead of the rear face
    * centre along the axis: every sample's against the axis from the recorded
@@ -358,12 +363,9 @@ static void pose_vs_cosim(const char *weight, double T, double bound, double *re
   if (bw_scenario_set(&s, w, err, sizeof err) != BW_OK ||
       bw_scenario_set(&s, "reduced.kinematics=pose", err, sizeof err) != BW_OK)
     fail_msg("set: %s", err);
-  bw_cosim *c = NULL;
-  if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
   bw_traj tc, tr;
   bw_run_summary sc, sr;
-  assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
-  bw_cosim_free(c);
+  cosim_traj(&s, &tc, &sc);
   assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
   const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
   bw_path_diff d;
@@ -412,12 +414,9 @@ static void test_first_roll(void **state) {
   schedule_spec(&s, 1);
   if (bw_scenario_set(&s, "steering.schedule=0:90", err, sizeof err) != BW_OK)
     fail_msg("set: %s", err);
-  bw_cosim *c = NULL;
-  if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
   bw_traj tc;
   bw_run_summary sc;
-  assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
-  bw_cosim_free(c);
+  cosim_traj(&s, &tc, &sc);
   const double pose = first_roll_error(&s, &tc, "pose"), table = first_roll_error(&s, &tc, "table");
   bw_traj_free(&tc);
   assert_true(pose < BOUND_FIRST_ROLL_M);
@@ -439,12 +438,9 @@ static void test_table_pitched(void **state) {
       bw_scenario_set(&s, "robot.start_rpy_deg=0, -5, 0", err, sizeof err) != BW_OK ||
       bw_scenario_set(&s, "cosim.weight=balance", err, sizeof err) != BW_OK)
     fail_msg("set: %s", err);
-  bw_cosim *c = NULL;
-  if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
   bw_traj tc;
   bw_run_summary sc;
-  assert_int_equal(bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err), BW_OK);
-  bw_cosim_free(c);
+  cosim_traj(&s, &tc, &sc);
   const double table = first_roll_error(&s, &tc, "table");
   bw_traj_free(&tc);
   assert_true(table < BOUND_TABLE_PITCHED_M);

@@ -220,6 +220,19 @@ static void test_axial_field(void **state) {
   assert_int_equal(bw_thrust_validate(&b, err, sizeof err), BW_EINPUT);
   bw_thrust_nondim nd;
   assert_int_equal(bw_thrust_to_nondim(&d, &nd, NULL, err, sizeof err), BW_EINPUT);
+  /* bw_thrust_set_axial_pull: a pull inside the bounds is set as it is; one
+   * past either bound is held just inside it, and the run takes it */
+  b = d;
+  bw_thrust_set_axial_pull(&b, 1.5);
+  assert_true(b.axial_accel_m_s2 == 1.5);
+  const double M = b.shell_mass_kg + b.inner_mass_kg;
+  for (int side = 0; side < 2; ++side) {
+    bw_thrust_set_axial_pull(&b, side ? -1e3 : 1e3);
+    const double bound = side ? -b.drag_back_n / M : b.drag_fwd_n / M;
+    assert_true(fabs(b.axial_accel_m_s2) < fabs(bound) &&
+                fabs(b.axial_accel_m_s2 - bound) < 1e-8 * fabs(bound));
+    assert_int_equal(bw_thrust_run(&b, &o, &a, err, sizeof err), BW_OK);
+  }
 }
 
 /* exact vs CVODE (rtol 1e-10): net displacement after 20 cycles */

@@ -602,10 +602,8 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
    * shell's bounds shift by the whole weight's part, the inner mass's share
    * acts on it); a pitch steep enough to slide the robot without the drive
    * is held at the bound it would pass (far from the paths it steers) */
+  bw_thrust_set_axial_pull(&ti, ti.gravity_m_s2 * sin(pitch_rad));
   const double M = ti.shell_mass_kg + ti.inner_mass_kg;
-  const double in = 1.0 - 1e-9; /* inside the bounds after rounding */
-  ti.axial_accel_m_s2 = fmin(fmax(ti.gravity_m_s2 * sin(pitch_rad), -in * ti.drag_back_n / M),
-                             in * ti.drag_fwd_n / M);
   bw_thrust_summary th;
   if (st == BW_OK) st = bw_thrust_run(&ti, &pc->o, &th, err, errlen);
   if (st == BW_OK) {

@@ -116,6 +116,12 @@ typedef struct {
 /* Table II defaults (see the field comments) */
 BW_API bw_thrust_def bw_thrust_default(void);
 
+/* set d->axial_accel_m_s2 to the axial pull accel_m_s2 (e.g. g . e, the
+ * weight's part along the axis), held just inside the bounds the drags allow
+ * (a pull that alone would slide the robot past f_fwd or f_back is held at the
+ * bound it would pass), so that bw_thrust_run accepts it */
+BW_API void bw_thrust_set_axial_pull(bw_thrust_def *d, double accel_m_s2);
+
 /* Table II's two masses under a reading: shell and inner mass, kg */
 BW_API void bw_thrust_paper_masses(bw_thrust_masses reading, double *shell_kg, double *inner_kg);
 
