@@ -1751,6 +1751,37 @@ bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual
   return data_steer_row(c->d, row, residual_n, err, errlen);
 }
 
+bw_status bw_cosim_roll_hold(bw_cosim *c, bw_cosim_roll_props *out, char *err, size_t errlen) {
+  if (!c || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
+  bw_cosim_data *d = c->d;
+  if (!d->m->steer)
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: the roll's bounds need medium.law = rft");
+  frame f;
+  bw_status st = get_frame(d, &f);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
+  if ((st = refresh_bounds(d, &f, err, errlen)) != BW_OK) return st;
+  bw_engine *e = bw_robot_engine(d->r);
+  bw_engine_mass ms, mi, mt;
+  if (bw_engine_body_mass(e, bw_robot_engine_body(d->r, BW_ROBOT_SHELL), &ms) != BW_OK ||
+      bw_engine_body_mass(e, bw_robot_engine_body(d->r, BW_ROBOT_INNER), &mi) != BW_OK ||
+      bw_engine_body_mass(e, bw_robot_engine_body(d->r, BW_ROBOT_TIP), &mt) != BW_OK)
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: cannot read the bodies' masses");
+  /* about the axis (body x): each body's own Ixx plus its centre's offset
+   * from the axis */
+  const bw_engine_mass *b[3] = {&ms, &mi, &mt};
+  double ix[3];
+  for (int k = 0; k < 3; ++k)
+    ix[k] = b[k]->inertia[0] +
+            b[k]->mass_kg * (b[k]->com_m[1] * b[k]->com_m[1] + b[k]->com_m[2] * b[k]->com_m[2]);
+  out->shell_inertia_kg_m2 = ix[0] + ix[1];
+  out->tip_inertia_kg_m2 = ix[2];
+  out->shell_hold_nm[0] = d->ang_fwd_nm[0];
+  out->shell_hold_nm[1] = d->ang_back_nm[0];
+  out->tip_resist_nm[0] = d->tip_roll_nm[0];
+  out->tip_resist_nm[1] = d->tip_roll_nm[1];
+  return BW_OK;
+}
+
 bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_n, char *err,
                                 size_t errlen) {
   if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");

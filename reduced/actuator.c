@@ -164,3 +164,104 @@ double bw_tipmotor_rate(const bw_tipmotor_def *d, double psi_rad, double psi_tar
   double w = target_rate_rad_s + d->gain_per_s * (psi_target_rad - psi_rad);
   return fmin(lim, fmax(-lim, w));
 }
+
+/* ---- shell and tip rolling against the motor ---- */
+
+/* The bounded rows' impulses x (lo <= x <= hi) with w = A x + b: w = 0
+ * where lo < x < hi, w >= 0 at lo, w <= 0 at hi. Three rows: every active
+ * set is tried (free rows solved by elimination), the first consistent one
+ * taken; with the motor and the tip's and shell's rows dependent (three rows
+ * on two rotors) a set of three free rows is singular and skipped, and the
+ * rates, not the impulses, are unique. Returns 0 when no set is consistent. */
+static int box_lcp3(const double A[9], const double b[3], const double lo[3], const double hi[3],
+                    int *last, double x[3]) {
+  /* the last step's active set first: it nearly always holds again */
+  for (int trial = 0; trial < 28; ++trial) {
+    const int code = trial == 0 ? *last : trial - 1;
+    if (trial > 0 && code == *last) continue;
+    int set[3], c = code, nfree = 0, fr[3];
+    for (int i = 0; i < 3; ++i, c /= 3) {
+      set[i] = c % 3; /* 0 free, 1 at lo, 2 at hi */
+      if (set[i] == 0) fr[nfree++] = i;
+      x[i] = set[i] == 1 ? lo[i] : set[i] == 2 ? hi[i] : 0.0;
+    }
+    if (nfree == 3) continue;
+    /* the free rows: A_ff x_f = -(b_f + A_fb x_b) */
+    double M[2][2], r[2];
+    for (int p = 0; p < nfree; ++p) {
+      int i = fr[p];
+      r[p] = -b[i];
+      for (int j = 0; j < 3; ++j)
+        if (set[j] != 0) r[p] -= A[3 * i + j] * x[j];
+      for (int q = 0; q < nfree; ++q) M[p][q] = A[3 * i + fr[q]];
+    }
+    if (nfree == 1) {
+      if (!(fabs(M[0][0]) > 0)) continue;
+      x[fr[0]] = r[0] / M[0][0];
+    } else if (nfree == 2) {
+      double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+      if (!(fabs(det) > 1e-12 * fabs(M[0][0] * M[1][1]))) continue;
+      x[fr[0]] = (r[0] * M[1][1] - M[0][1] * r[1]) / det;
+      x[fr[1]] = (M[0][0] * r[1] - M[1][0] * r[0]) / det;
+    }
+    int ok = 1;
+    for (int i = 0; i < 3 && ok; ++i) {
+      double w = b[i], scale = fabs(b[i]);
+      for (int j = 0; j < 3; ++j) w += A[3 * i + j] * x[j], scale += fabs(A[3 * i + j] * x[j]);
+      const double tol = 1e-9 * (scale + 1e-12), xtol = 1e-12 * (fabs(lo[i]) + fabs(hi[i]) + 1e-30);
+      if (set[i] == 0) ok = x[i] >= lo[i] - xtol && x[i] <= hi[i] + xtol;
+      else if (set[i] == 1) ok = w >= -tol;
+      else ok = w <= tol;
+    }
+    if (ok) {
+      *last = code;
+      return 1;
+    }
+  }
+  return 0;
+}
+
+bw_status bw_roll_rotor_run(const bw_roll_rotor_def *d, const bw_roll_def *roll,
+                            const double *u_m_s, int n, double *shell_roll_rad, double *slid_m,
+                            double *psi_rad, char *err, size_t errlen) {
+  if (!d || !roll || (n > 0 && !u_m_s)) return bw_errorf(BW_EINPUT, err, errlen, "roll rotor: NULL");
+  bw_status st = bw_tipmotor_check(&d->motor, err, errlen);
+  if (st == BW_OK) st = bw_roll_check(roll, err, errlen);
+  if (st != BW_OK) return st;
+  const double Is = d->shell_inertia_kg_m2, It = d->tip_inertia_kg_m2, dt = d->dt_s;
+  if (!(Is > 0 && It > 0 && dt > 0 && isfinite(Is) && isfinite(It) && isfinite(dt)) ||
+      !(d->shell_hold_nm[0] >= 0 && d->shell_hold_nm[1] >= 0 && d->tip_resist_nm[0] >= 0 &&
+        d->tip_resist_nm[1] >= 0))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "roll rotor: inertias %g, %g kg m^2 and dt %g s must be > 0, the bounds >= 0",
+                     Is, It, dt);
+  const int dist = roll->mode == BW_NEEDLE_ROLL_DUTY && roll->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
+  /* rows: the motor (hinge rate psidot = wt - ws), the shell's roll (ws),
+   * the tip's (wt); A = J M^-1 J^T */
+  const double A[9] = {1 / Is + 1 / It, -1 / Is, 1 / It, -1 / Is, 1 / Is, 0.0, 1 / It, 0.0, 1 / It};
+  const double tm = d->motor.max_torque_nm * dt;
+  const double lo[3] = {-tm, -d->shell_hold_nm[0] * dt, -d->tip_resist_nm[0] * dt};
+  const double hi[3] = {tm, d->shell_hold_nm[1] * dt, d->tip_resist_nm[1] * dt};
+  double ws = 0.0, wt = 0.0, phi = 0.0, slid = 0.0, t = 0.0;
+  double psi = bw_roll_at(roll, 0.0, 0.0);
+  int set = 0;
+  for (int k = 0; k < n; ++k) {
+    const double ds = dist ? fmax(u_m_s[k], 0.0) * dt : 0.0;
+    const double tgt = bw_roll_at(roll, t, slid), tgt1 = bw_roll_at(roll, t + dt, slid + ds);
+    const double w = bw_tipmotor_rate(&d->motor, psi, tgt, (tgt1 - tgt) / dt);
+    const double b[3] = {wt - ws - w, ws, wt};
+    double x[3];
+    if (!box_lcp3(A, b, lo, hi, &set, x))
+      return bw_errorf(BW_ESOLVER, err, errlen, "roll rotor: no consistent rows at t = %g s", t);
+    ws += (x[1] - x[0]) / Is;
+    wt += (x[2] + x[0]) / It;
+    phi += ws * dt;
+    psi += (wt - ws) * dt;
+    slid += fmax(u_m_s[k], 0.0) * dt;
+    t = (k + 1) * dt;
+  }
+  if (shell_roll_rad) *shell_roll_rad = phi;
+  if (slid_m) *slid_m = slid;
+  if (psi_rad) *psi_rad = psi;
+  return BW_OK;
+}

@@ -182,6 +182,9 @@ bw_needle_def bw_needle_default(void) {
   d.row_user = NULL;
   d.row_step_m = 0.002;
   d.row_forward = NULL;
+  d.row_roll = NULL;
+  d.tip_rate_rad_s = 0.0;
+  d.tip_gain_per_s = 50.0;
   return d;
 }
 
@@ -302,8 +305,42 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
     return bw_errorf(BW_EINPUT, err, errlen,
                      "needle: a pose-dependent row needs a table and row_step_m > 0 (%g m)",
                      d->row_step_m);
+  if (!(isfinite(d->tip_rate_rad_s) && d->tip_rate_rad_s >= 0) ||
+      (d->tip_rate_rad_s > 0 && !(isfinite(d->tip_gain_per_s) && d->tip_gain_per_s > 0)))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "needle: tip_rate_rad_s = %g must be >= 0, tip_gain_per_s = %g > 0",
+                     d->tip_rate_rad_s, d->tip_gain_per_s);
   if (d->table) return check_table(d, err, errlen);
   return BW_OK;
+}
+
+/* the lagging tip (bw_needle_def.tip_rate_rad_s) from psi toward target
+ * over at most h: the piece's rate and length (at the rate limit until the
+ * error is lim / gain, then the position loop's exponential in pieces of at
+ * most BW_NEEDLE_TABLE_DPSI or 1 / gain); *psi_end the exact roll at its
+ * end */
+static double lag_piece(const bw_needle_def *d, double psi, double target, double h,
+                        double *rate, double *psi_end) {
+  const double lim = d->tip_rate_rad_s, g = d->tip_gain_per_s, e = target - psi;
+  const double ae = fabs(e), sg = e > 0 ? 1.0 : -1.0;
+  if (ae <= 1e-12) {
+    *rate = 0.0;
+    *psi_end = target;
+    return h;
+  }
+  if (ae > (1.0 + 1e-9) * lim / g) {
+    const double tl = (ae - lim / g) / lim;
+    if (tl < h) h = tl, *psi_end = target - sg * lim / g;
+    else *psi_end = psi + sg * lim * h;
+    *rate = sg * lim;
+    return h;
+  }
+  double hx = 1.0 / g;
+  if (ae > BW_NEEDLE_TABLE_DPSI) hx = fmin(hx, -log(1.0 - BW_NEEDLE_TABLE_DPSI / ae) / g);
+  if (hx < h) h = hx;
+  *psi_end = target - e * exp(-g * h);
+  *rate = (*psi_end - psi) / h;
+  return h;
 }
 
 /* the spin part of psi for the SPIN and DUTY modes at time t after slid
@@ -374,16 +411,26 @@ static void fill_pose(const double R[9], const double p[3], double t, double psi
 
 /* the tabulated model's segment: the body twist of the table in the body
  * frame, psi stepped by at most BW_NEEDLE_TABLE_DPSI per piece */
-static void move_by(const bw_needle_def *d, const bw_needle_twist *r, double h, double R[9],
-                    double p[3]) {
+static void move_by(const bw_needle_def *d, const bw_needle_twist *r, double wx, double h,
+                    double R[9], double p[3]) {
   double lam = d->table_scale, u = d->speed_m_s * r->speed;
   double v[3] = {u, lam * u * r->slip[0], lam * u * r->slip[1]};
-  double w[3] = {0.0, lam * u * r->turn[0], lam * u * r->turn[1]};
+  double w[3] = {wx, lam * u * r->turn[0], lam * u * r->turn[1]};
   double dR[9], dp[3];
   bw_se3_exp(v, w, h, dR, dp);
   for (int k = 0; k < 3; ++k) p[k] += R[3 * k] * dp[0] + R[3 * k + 1] * dp[1] + R[3 * k + 2] * dp[2];
   bw_mat3_mul(R, dR, R);
   orthonormalise(R);
+}
+
+/* the shell's roll rate about body +x at a pose, rad/s: its roll per metre
+ * slid forward times the forward sliding there */
+static double shell_roll_rate(const bw_needle_def *d, const double p[3], const double R[9],
+                              double psi) {
+  if (!d->row_roll || !d->row_forward) return 0.0;
+  const double rho = d->row_roll(d->row_user, p, R, psi);
+  if (rho == 0.0) return 0.0;
+  return rho * fmax(d->speed_m_s * d->row_forward(d->row_user, p, R, psi), 0.0);
 }
 
 /* the pose-dependent model's segment: pieces of at most row_step_m slid and
@@ -402,9 +449,9 @@ static void row_segment(const bw_needle_def *d, double psi0, double psidot, doub
     d->row(d->row_user, p, R, psi, &r);
     memcpy(Rm, R, sizeof Rm);
     memcpy(pm, p, sizeof pm);
-    move_by(d, &r, 0.5 * h, Rm, pm);
+    move_by(d, &r, shell_roll_rate(d, p, R, psi), 0.5 * h, Rm, pm);
     d->row(d->row_user, pm, Rm, psi, &r);
-    move_by(d, &r, h, R, p);
+    move_by(d, &r, shell_roll_rate(d, pm, Rm, psi), h, R, p);
   }
 }
 
@@ -546,6 +593,9 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
 
   double tc = 0.0;
   int j = nroll > 0 ? sched_index(roll, nroll, 0.0) : 0;
+  /* the lagging tip: its roll, from the first target */
+  const int lag = def->mode == BW_NEEDLE_ROLL_HOLD && def->tip_rate_rad_s > 0;
+  double psi_lag = nroll > 0 ? roll[j].value : 0.0, lag_end = 0.0;
   for (int i = 0; i < nt; ++i) {
     if (stopped) {
       fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
@@ -585,6 +635,9 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       } else if (duty) {
         psi0 = base + spin_acc;
         rate = spinning ? spin_fast : 0.0;
+      } else if (lag) {
+        psi0 = psi_lag;
+        tb = tc + lag_piece(def, psi_lag, base, tb - tc, &rate, &lag_end);
       } else {
         psi0 = base;
         rate = 0.0;
@@ -618,7 +671,8 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
         stopped = 1;
         break;
       }
-      spin_acc += rate * (tb - tc);
+      if (lag) psi_lag = lag_end;
+      else spin_acc += rate * (tb - tc);
       s_acc += u_walk * (tb - tc);
       tc = tb;
       while (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s <= tc) ++j;
@@ -647,8 +701,9 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       continue;
     }
     fill_pose(R, p, t_s[i],
-              walk ? (nroll > 0 ? roll[j].value : 0.0) + spin_acc
-                   : bw_needle_roll_at(def, roll, nroll, t_s[i]),
+              walk  ? (nroll > 0 ? roll[j].value : 0.0) + spin_acc
+              : lag ? psi_lag
+                    : bw_needle_roll_at(def, roll, nroll, t_s[i]),
               &out[i]);
   }
   if (stop) *stop = sp;
@@ -677,6 +732,7 @@ struct bw_pose_grid {
   int jlo, klo;           /* index of the first pitch and depth node from the reference */
   bw_needle_twist *cell;  /* npsi x npitch x ndepth, psi fastest */
   double *fwd;            /* the cells' forward sliding (same layout) */
+  double *roll;           /* the cells' shell roll per metre slid forward (same layout) */
   unsigned char *have;    /* 1: solved */
   bw_status st;
   char err[512];
@@ -691,7 +747,8 @@ bw_status bw_pose_grid_create(const bw_pose_grid_def *d, bw_pose_grid **out, cha
   if (!(m >= 1.0 && fabs(m - floor(m + 0.5)) < 1e-9) || !(d->pitch_step_rad > 0) ||
       !(d->pitch_max_rad >= 0 && d->pitch_max_rad < 0.5 * BW_PI) || !(d->depth_step_m > 0) ||
       !(d->depth_min_m <= d->depth0_m && d->depth0_m <= d->depth_max_m) ||
-      !(fabs(d->pitch0_rad) <= d->pitch_max_rad) || !d->solve || !(d->speed_ref > 0) ||
+      !(fabs(d->pitch0_rad) <= d->pitch_max_rad) || !(d->solve || d->solve_roll) ||
+      !(d->speed_ref > 0) ||
       !isfinite(d->surface_z_m) || !isfinite(d->centre_x_m))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "pose table: psi step %g deg (360 / it whole), pitch step %g deg up to %g, "
@@ -713,8 +770,9 @@ bw_status bw_pose_grid_create(const bw_pose_grid_def *d, bw_pose_grid **out, cha
   size_t n = (size_t)g->npsi * (size_t)g->npitch * (size_t)g->ndepth;
   g->cell = calloc(n, sizeof *g->cell);
   g->fwd = calloc(n, sizeof *g->fwd);
+  g->roll = calloc(n, sizeof *g->roll);
   g->have = calloc(n, 1);
-  if (!g->cell || !g->fwd || !g->have) {
+  if (!g->cell || !g->fwd || !g->roll || !g->have) {
     bw_pose_grid_free(g);
     return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for a pose table of %zu cells", n);
   }
@@ -727,6 +785,7 @@ void bw_pose_grid_free(bw_pose_grid *g) {
   if (!g) return;
   free(g->cell);
   free(g->fwd);
+  free(g->roll);
   free(g->have);
   free(g);
 }
@@ -737,18 +796,22 @@ static const bw_needle_twist *grid_cell(bw_pose_grid *g, int i, int j, int k) {
     double t0 = bw_wall_time();
     bw_needle_twist r;
     memset(&r, 0, sizeof r);
-    double psi = i * g->d.psi_step_rad, fwd = 0.0;
+    double psi = i * g->d.psi_step_rad, fwd = 0.0, roll = 0.0;
     double pitch = g->d.pitch0_rad + (j - g->jlo) * g->d.pitch_step_rad;
     double depth = g->d.depth0_m + (k - g->klo) * g->d.depth_step_m;
-    bw_status st = g->d.solve(g->d.user, psi, pitch, depth, &r, &fwd, g->err, sizeof g->err);
+    bw_status st = g->d.solve_roll ? g->d.solve_roll(g->d.user, psi, pitch, depth, &r, &fwd, &roll,
+                                                     g->err, sizeof g->err)
+                                   : g->d.solve(g->d.user, psi, pitch, depth, &r, &fwd, g->err,
+                                                sizeof g->err);
     g->solve_s += bw_wall_time() - t0;
     if (st != BW_OK) {
       g->st = st;
       memset(&r, 0, sizeof r);
-      fwd = 0.0;
+      fwd = roll = 0.0;
     }
     g->cell[at] = r;
     g->fwd[at] = fwd;
+    g->roll[at] = roll;
     g->have[at] = 1;
     ++g->cells;
   }
@@ -838,6 +901,18 @@ double bw_pose_grid_forward(void *grid, const double pos_m[3], const double R[9]
   for (int c = 0; c < 8; ++c)
     if (w[c] != 0.0) f += w[c] * g->fwd[at[c]];
   return f / g->d.speed_ref;
+}
+
+double bw_pose_grid_roll(void *grid, const double pos_m[3], const double R[9], double psi_rad) {
+  bw_pose_grid *g = grid;
+  size_t at[8];
+  double w[8], f = 0.0;
+  const long clamped = g->clamped; /* counted by the rows */
+  grid_around(g, pos_m, R, psi_rad, at, w);
+  g->clamped = clamped;
+  for (int c = 0; c < 8; ++c)
+    if (w[c] != 0.0) f += w[c] * g->roll[at[c]];
+  return f;
 }
 
 bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen) {

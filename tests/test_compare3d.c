@@ -450,14 +450,181 @@ static void test_pose_cosim(void **state) {
   (void)state;
   double held, bal;
   /* measured: held 2.50 % (its largest error in the first stroke from
-   * rest, which the stroke-averaged model does not follow), balance 2.79 %
-   * (40 cells); bounds 1.25 times these */
+   * rest, which the stroke-averaged model does not follow), balance 2.69 %
+   * (68 cells; 2.79 % before the tip's lag); bounds 1.25 times these */
   pose_vs_cosim("held", 2, 0.0313, &held);
-  pose_vs_cosim("balance", 2, 0.0349, &bal);
+  pose_vs_cosim("balance", 2, 0.0337, &bal);
+}
+
+/* the spin of the duty-cycled runs (docs/reduced-models.md): P = 20 mm, d =
+ * 0.5, a 20000 deg/s motor of 0.07 N m */
+static void spin_spec(bw_spec *s, const char *weight, double depth_m, double T) {
+  schedule_spec(s, T);
+  char w[64], dep[64], dur[64];
+  snprintf(w, sizeof w, "cosim.weight=%s", weight);
+  snprintf(dep, sizeof dep, "robot.depth_m=%.17g", depth_m);
+  snprintf(dur, sizeof dur, "sim.duration_s=%.17g", T);
+  const char *kv[] = {"steering.schedule=0:0", "steering.spin_period_m=0.02", "steering.spin_duty=0.5",
+                      "actuator.tip_rate_deg_s=20000", "actuator.tip_torque_nm=0.07", w, dep, dur};
+  for (size_t i = 0; i < sizeof kv / sizeof kv[0]; ++i)
+    if (bw_scenario_set(s, kv[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kv[i], err);
+}
+
+/* What rolls the shell: the tip motor's reaction past the shell's hold while
+ * it accelerates and brakes the tip in every stroke of a spin phase. The two
+ * rotors of bw_roll_rotor_run (shell with the inner mass, tip; the motor's
+ * row and the medium's two roll rows), driven by the co-simulation's own
+ * axial velocity and its roll bounds at the start, give the co-simulation's
+ * shell roll: held at 30 mm (hold 0.059 N m below the motor's 0.07), 2 s,
+ * measured -18.79 deg against -23.45 (19.9 %: the shell rolls in bursts, a
+ * few degrees in one stroke, and the two runs' bursts fall on different
+ * strokes; over 4 s -37.20 against -37.64, 1.2 %), bounded by 1.25 times
+ * the 2 s difference;
+ * at 45 mm the hold (0.073 N m) is above the motor's torque and neither
+ * rolls at all (the rotor exactly 0) */
+static void test_roll_rotor(void **state) {
+  (void)state;
+  for (int deep = 0; deep < 2; ++deep) {
+    bw_spec s;
+    spin_spec(&s, "held", deep ? 0.045 : 0.03, 2);
+    bw_cosim *c = NULL;
+    if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
+    bw_cosim_roll_props rp;
+    assert_int_equal(bw_cosim_roll_hold(c, &rp, err, sizeof err), BW_OK);
+    const bw_cosim_model *m = bw_cosim_get_model(c);
+    bw_cosim_data *d = bw_cosim_get_data(c);
+    const int n = (int)floor(s.sim.duration_s / s.sim.dt_s + 0.5);
+    double *u = calloc((size_t)n + 1, sizeof *u), phi = 0.0;
+    int k = 0;
+    while (bw_cosim_done(d) == BW_COSIM_RUNNING && k < n) {
+      bw_cosim_state cs;
+      assert_int_equal(bw_cosim_get_state(m, d, &cs, err, sizeof err), BW_OK);
+      u[k++] = cs.v_axial_m_s; /* the step's from its start, as the motor reads it */
+      assert_int_equal(bw_cosim_step(m, d, 1, err, sizeof err), BW_OK);
+      assert_int_equal(bw_cosim_get_state(m, d, &cs, err, sizeof err), BW_OK);
+      const double *R = cs.pose[BW_ROBOT_SHELL].rot;
+      double w = 0.0;
+      for (int q = 0; q < 3; ++q) w += cs.twist[BW_ROBOT_SHELL].w_rad_s[q] * R[3 * q];
+      phi += w * s.sim.dt_s;
+    }
+    bw_cosim_free(c);
+    bw_roll_rotor_def rd;
+    rd.shell_inertia_kg_m2 = rp.shell_inertia_kg_m2;
+    rd.tip_inertia_kg_m2 = rp.tip_inertia_kg_m2;
+    for (int q = 0; q < 2; ++q) rd.shell_hold_nm[q] = rp.shell_hold_nm[q], rd.tip_resist_nm[q] = rp.tip_resist_nm[q];
+    rd.motor = bw_tipmotor_default();
+    rd.motor.rate_limit_deg_s = s.actuator.tip_rate_deg_s;
+    rd.motor.max_torque_nm = s.actuator.tip_torque_nm;
+    rd.dt_s = s.sim.dt_s;
+    bw_roll_def ro = bw_roll_default();
+    ro.mode = BW_NEEDLE_ROLL_DUTY;
+    ro.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+    ro.duty_period_m = s.steering.spin_period_m;
+    ro.duty = s.steering.spin_duty;
+    double rot, slid, psi;
+    assert_int_equal(bw_roll_rotor_run(&rd, &ro, u, k, &rot, &slid, &psi, err, sizeof err), BW_OK);
+    free(u);
+    print_message("roll rotor at %g mm (hold %.4g N m, I %.3g / %.3g kg m^2): shell %.4g deg after %.4g mm slid "
+                  "(psi %.5g deg); the co-simulation's %.4g deg\n", 1e3 * s.robot.depth_m, rp.shell_hold_nm[0],
+                  rp.shell_inertia_kg_m2, rp.tip_inertia_kg_m2, rot / BW_DEG, 1e3 * slid, psi / BW_DEG, phi / BW_DEG);
+    assert_true(slid > 0.03 && psi > 1.5 * BW_PI);
+    if (deep) {
+      assert_true(rp.shell_hold_nm[0] > s.actuator.tip_torque_nm);
+      assert_true(rot == 0.0 && fabs(phi) < 1e-9);
+    } else {
+      assert_true(rp.shell_hold_nm[0] < s.actuator.tip_torque_nm && phi < -10 * BW_DEG);
+      assert_true(fabs(rot - phi) < 1.25 * 0.199 * fabs(phi));
+    }
+  }
+}
+
+/* The pose model's shell roll (its cells' roll per metre slid forward,
+ * measured in the co-simulation with the robot held at each pitch and
+ * depth) against the co-simulation's own on a climbing spin run: bearing
+ * from 35 mm, 2 s, where the hold is below the motor's torque and falls as
+ * the robot rises. Measured: -7.54 deg (co-simulation) and -11.67 (model)
+ * at the end, the largest difference over the run 4.13 deg (rpy roll, both
+ * models), bounded by 1.25 times it; without the shell's roll the model's
+ * stays at 0. (The nose's error on this short run is 15.8 % of its 47 mm:
+ * printed, not asserted; docs/reduced-models.md) */
+#define SHELL_ROLL_DIFF_DEG 4.13
+static void test_shell_roll(void **state) {
+  (void)state;
+  bw_spec s;
+  spin_spec(&s, "bearing", 0.035, 2);
+  if (bw_scenario_set(&s, "reduced.kinematics=pose", err, sizeof err) != BW_OK) fail_msg("set: %s", err);
+  bw_traj tc, tr;
+  bw_run_summary sc, sr;
+  cosim_traj(&s, &tc, &sc);
+  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
+  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
+  bw_path_diff d;
+  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  double diff = 0.0;
+  int j = 0;
+  for (int i = 0; i < tc.n && tc.t[i] <= d.t_end_s + 1e-12; ++i) {
+    while (j + 1 < tr.n && tr.t[j + 1] <= tc.t[i] + 1e-12) ++j;
+    diff = fmax(diff, fabs(tc.rpy[3 * i] - tr.rpy[3 * j]));
+  }
+  const double rc = tc.rpy[3 * (tc.n - 1)], rr = tr.rpy[3 * (tr.n - 1)];
+  print_message("shell roll, bearing spin from 35 mm: co-simulation %.4g deg, pose model %.4g deg at the end, "
+                "largest difference %.4g deg; nose error %.3g %% of %.4g mm (%ld cells)\n", rc / BW_DEG, rr / BW_DEG,
+                diff / BW_DEG, 100 * d.max_m / plen, 1e3 * plen, sr.pose_cells);
+  assert_true(rc < -5 * BW_DEG && rr < -5 * BW_DEG);
+  assert_true(diff < 1.25 * SHELL_ROLL_DIFF_DEG * BW_DEG);
+  bw_traj_free(&tc), bw_traj_free(&tr);
+}
+
+/* The tip's lag at a schedule step (bw_needle_def.tip_rate_rad_s): psi
+ * moves at the rate limit until the error is lim / gain, then the position
+ * loop's exponential, psi = target - (lim / gain) exp(-gain (t - t1)): the
+ * needle's samples against the closed form to 1e-12 rad. The pose model's
+ * tip then follows the co-simulation's motor on the schedule 0:0, 1:90,
+ * 2:180 (held, 3 s): the largest difference of the two psi, measured
+ * 0.0303 deg, bounded by 1.25 times it; at once (the lag off) it
+ * is the step itself, 90 deg */
+#define TIP_LAG_DEG 0.0303
+static void test_tip_lag(void **state) {
+  (void)state;
+  enum { N = 601 };
+  bw_needle_def d = bw_needle_default();
+  d.speed_m_s = 0.01;
+  d.tip_rate_rad_s = 360.0 * BW_DEG;
+  d.tip_gain_per_s = 50.0;
+  const bw_kin_point sched[2] = {{0, 0}, {1, 0.5 * BW_PI}};
+  double t[N];
+  static bw_needle_pose out[N];
+  for (int i = 0; i < N; ++i) t[i] = 2.0 * i / (N - 1);
+  sample(&d, sched, 2, t, N, out);
+  const double lim = d.tip_rate_rad_s, g = d.tip_gain_per_s, t1 = 1.0 + (0.5 * BW_PI - lim / g) / lim;
+  double worst = 0.0;
+  for (int i = 0; i < N; ++i) {
+    const double x = t[i] < 1.0 ? 0.0 : t[i] < t1 ? lim * (t[i] - 1.0) : 0.5 * BW_PI - lim / g * exp(-g * (t[i] - t1));
+    worst = fmax(worst, fabs(out[i].psi_rad - x));
+  }
+  print_message("tip lag: psi against the closed form, worst %.3g rad (the ramp ends at %.6g s)\n", worst, t1);
+  assert_true(worst < 1e-12);
+  bw_spec s;
+  schedule_spec(&s, 1);
+  if (bw_scenario_set(&s, "reduced.kinematics=pose", err, sizeof err) != BW_OK) fail_msg("set: %s", err);
+  bw_traj tc, tr;
+  bw_run_summary sc, sr;
+  cosim_traj(&s, &tc, &sc);
+  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
+  assert_int_equal(tc.n, tr.n);
+  double dpsi = 0.0;
+  for (int i = 0; i < tc.n; ++i) dpsi = fmax(dpsi, fabs(tc.psi[i] - tr.psi[i]));
+  print_message("tip lag: pose model's psi against the co-simulation's, largest difference %.4g deg\n",
+                dpsi / BW_DEG);
+  assert_true(dpsi < 1.25 * TIP_LAG_DEG * BW_DEG);
+  bw_traj_free(&tc), bw_traj_free(&tr);
 }
 
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_tip_lag),
+      cmocka_unit_test(test_roll_rotor),
+      cmocka_unit_test(test_shell_roll),
       cmocka_unit_test(test_pose_cosim),
       cmocka_unit_test(test_first_roll),
       cmocka_unit_test(test_table_pitched),

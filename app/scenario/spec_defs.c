@@ -559,16 +559,19 @@ struct bw_spec_pose_cells {
   bw_spec spec;            /* the scenario, without obstacles, schedule or spin */
   bw_thrust_def td;
   bw_thrust_run_opts o;
+  int spin;                /* the scenario's tip spins: the cells give the shell's roll */
+  double dt_s;             /* the engine's step */
+  double spin_deg_s, spin_period_s, spin_period_m; /* the scenario's spin keys */
+  /* the shell's roll per metre slid forward at each (pitch, depth) solved */
+  int nnode, capnode;
+  double (*node)[3];       /* pitch, depth, roll (rad/m) */
 };
 
-/* one cell of the pose table: the balance and the thrust model's speed with
- * the robot at pitch (roll 0, yaw 0), its axis centre at depth, the tip held
- * at psi */
-static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double depth_m,
-                           bw_needle_twist *row, double *forward, char *err, size_t errlen) {
-  bw_spec_pose_cells *pc = user;
-  bw_spec *si = malloc(sizeof *si);
-  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+
+/* the robot at pitch (roll 0, yaw 0) with its axis centre at depth and the
+ * tip at psi, as a spec */
+static void pose_cell_spec(const bw_spec_pose_cells *pc, double psi_rad, double pitch_rad,
+                           double depth_m, bw_spec *si) {
   *si = pc->spec;
   si->steering.roll_deg = psi_rad / BW_DEG;
   si->robot.start_rpy_deg[0] = 0.0;
@@ -577,6 +580,85 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
   /* the axis centre (L/2 along (cos p, 0, -sin p)) at depth */
   si->robot.start_position_m[2] =
       si->medium.surface_z_m - depth_m + 0.5 * si->robot.length_m * sin(pitch_rad);
+}
+
+/* The shell's roll per metre slid forward at (pitch, depth), rad/m,
+ * measured in the co-simulation itself: the robot placed there (the tip at
+ * the spin's first angle, no obstacles) with heave and pitch held (cosim.weight
+ * = held, so the pose stays where it is measured), spinning as the scenario
+ * says, the shell's roll about its own axis integrated step by step over two
+ * whole duty periods after the first (the first starts from rest). */
+static bw_status pose_node_roll(bw_spec_pose_cells *pc, double pitch_rad, double depth_m,
+                                double *rho, char *err, size_t errlen) {
+  *rho = 0.0;
+  for (int i = 0; i < pc->nnode; ++i)
+    if (pc->node[i][0] == pitch_rad && pc->node[i][1] == depth_m) {
+      *rho = pc->node[i][2];
+      return BW_OK;
+    }
+  bw_spec *si = malloc(sizeof *si);
+  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  pose_cell_spec(pc, 0.0, pitch_rad, depth_m, si);
+  si->steering.spin_deg_s = pc->spin_deg_s;
+  si->steering.spin_period_s = pc->spin_period_s;
+  si->steering.spin_period_m = pc->spin_period_m;
+  si->cosim.weight = (int)BW_COSIM_WEIGHT_HELD;
+  const int dist = pc->spin_period_m > 0;
+  const double per = dist ? pc->spin_period_m
+                     : pc->spin_period_s > 0 ? pc->spin_period_s
+                                             : 360.0 / fabs(pc->spin_deg_s);
+  si->sim.duration_s = 30.0;
+  bw_cosim *c = NULL;
+  bw_status st = bw_spec_cosim_create_pose(si, &c, err, errlen);
+  free(si);
+  if (st != BW_OK) return st;
+  const bw_cosim_model *m = bw_cosim_get_model(c);
+  bw_cosim_data *d = bw_cosim_get_data(c);
+  const double dt = pc->dt_s;
+  double phi = 0.0, phi0 = 0.0, s0 = 0.0, s1 = 0.0;
+  int begun = 0;
+  while (st == BW_OK && bw_cosim_done(d) == BW_COSIM_RUNNING) {
+    if ((st = bw_cosim_step(m, d, 1, err, errlen)) != BW_OK) break;
+    bw_cosim_state cs;
+    if ((st = bw_cosim_get_state(m, d, &cs, err, errlen)) != BW_OK) break;
+    const double *R = cs.pose[BW_ROBOT_SHELL].rot;
+    double w = 0.0;
+    for (int k = 0; k < 3; ++k) w += cs.twist[BW_ROBOT_SHELL].w_rad_s[k] * R[3 * k];
+    phi += w * dt;
+    const double x = dist ? cs.slid_m : cs.t_s;
+    if (!begun && x >= per) begun = 1, phi0 = phi, s0 = cs.slid_m;
+    if (x >= 3.0 * per) {
+      s1 = cs.slid_m;
+      break;
+    }
+  }
+  bw_cosim_free(c);
+  if (st != BW_OK) return st;
+  *rho = s1 > s0 ? (phi - phi0) / (s1 - s0) : 0.0;
+  if (pc->nnode == pc->capnode) {
+    int cap = pc->capnode ? 2 * pc->capnode : 64;
+    double(*nn)[3] = realloc(pc->node, (size_t)cap * sizeof *nn);
+    if (!nn) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+    pc->node = nn;
+    pc->capnode = cap;
+  }
+  pc->node[pc->nnode][0] = pitch_rad;
+  pc->node[pc->nnode][1] = depth_m;
+  pc->node[pc->nnode][2] = *rho;
+  ++pc->nnode;
+  return BW_OK;
+}
+
+/* one cell of the pose table: the balance and the thrust model's speed with
+ * the robot at pitch (roll 0, yaw 0), its axis centre at depth, the tip held
+ * at psi */
+static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double depth_m,
+                           bw_needle_twist *row, double *forward, double *roll, char *err,
+                           size_t errlen) {
+  bw_spec_pose_cells *pc = user;
+  bw_spec *si = malloc(sizeof *si);
+  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  pose_cell_spec(pc, psi_rad, pitch_rad, depth_m, si);
   bw_cosim *c = NULL;
   bw_status st = bw_spec_cosim_create_pose(si, &c, err, errlen);
   if (st == BW_OK) st = bw_cosim_steer_row(c, row, NULL, err, errlen);
@@ -606,6 +688,8 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
   const double M = ti.shell_mass_kg + ti.inner_mass_kg;
   bw_thrust_summary th;
   if (st == BW_OK) st = bw_thrust_run(&ti, &pc->o, &th, err, errlen);
+  *roll = 0.0;
+  if (st == BW_OK && pc->spin) st = pose_node_roll(pc, pitch_rad, depth_m, roll, err, errlen);
   if (st == BW_OK) {
     /* the strokes: the run slid D_f forward and D_b back (net = D_f - D_b,
      * the medium's dissipation f_fwd D_f + f_back D_b), each turning by its
@@ -641,7 +725,11 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
   return st;
 }
 
-void bw_spec_pose_cells_free(bw_spec_pose_cells *c) { free(c); }
+void bw_spec_pose_cells_free(bw_spec_pose_cells *c) {
+  if (!c) return;
+  free(c->node);
+  free(c);
+}
 
 bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_cells **cells,
                             char *err, size_t errlen) {
@@ -654,6 +742,20 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   if (!pc) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   pc->spec = *s;
   bw_spec *si = &pc->spec;
+  /* a spinning tip: the shell's roll is measured at each (pitch, depth) */
+  bw_roll_def roll = bw_roll_default();
+  bw_status st = spec_roll_mode(s, &roll, err, errlen);
+  if (st != BW_OK) {
+    free(pc);
+    return st;
+  }
+  pc->spin = roll.mode != BW_NEEDLE_ROLL_HOLD;
+  pc->spin_deg_s = s->steering.spin_deg_s;
+  pc->spin_period_s = s->steering.spin_period_s;
+  pc->spin_period_m = s->steering.spin_period_m;
+  pc->nnode = pc->capnode = 0;
+  pc->node = NULL;
+  pc->dt_s = s->sim.dt_s;
   si->steering.schedule[0] = '\0';
   si->steering.spin_deg_s = 0;
   si->steering.spin_period_s = 0;
@@ -664,7 +766,7 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   /* every cell names its start position (x, y of the scenario's start) */
   si->set[bw_key_find("robot", "start_position_m")] = 1;
   for (int i = 0; i < 3; ++i) si->robot.start_position_m[i] = pos[i];
-  bw_status st = bw_spec_thrust_def(s, &pc->td, NULL, err, errlen);
+  st = bw_spec_thrust_def(s, &pc->td, NULL, err, errlen);
   if (st != BW_OK) {
     free(pc);
     return st;
@@ -690,7 +792,7 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   gd.depth_max_m = fmax(gd.depth0_m, s->container.enabled ? s->container.size_m[2] : 0.5);
   gd.pitch_max_rad = fmax(60.0 * BW_DEG, fabs(gd.pitch0_rad));
   if (gd.pitch_max_rad >= 0.5 * BW_PI) gd.pitch_max_rad = 0.5 * BW_PI - 1e-6;
-  gd.solve = pose_cell;
+  gd.solve_roll = pose_cell;
   gd.user = pc;
   bw_pose_grid *g = NULL;
   if ((st = bw_pose_grid_create(&gd, &g, err, errlen)) != BW_OK) {
@@ -726,6 +828,12 @@ bw_status bw_spec_needle_def_tab(const bw_spec *s, double speed_m_s, bw_needle_d
   if ((st = bw_spec_turn_table(s, rows, BW_SPEC_TABLE_MAX, &d->ntable, err, errlen)) != BW_OK) return st;
   d->table = rows;
   d->table_scale = s->reduced.table_scale;
+  /* the pose model's tip turns to each scheduled roll as the co-simulation's
+   * motor does (actuator.tip_rate_deg_s and its position loop) */
+  if (s->reduced.kinematics == BW_KIN_POSE) {
+    d->tip_rate_rad_s = s->actuator.tip_rate_deg_s * BW_DEG;
+    d->tip_gain_per_s = bw_tipmotor_default().gain_per_s;
+  }
   return BW_OK;
 }
 
@@ -924,6 +1032,7 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
     if ((st = bw_spec_pose_grid(s, &x->grid, &x->cells, err, errlen)) != BW_OK) return st;
     d->needle.row = bw_pose_grid_row;
     d->needle.row_forward = bw_pose_grid_forward;
+    d->needle.row_roll = bw_pose_grid_roll;
     d->needle.row_user = x->grid;
   }
   d->duration_s = s->sim.duration_s;
@@ -994,6 +1103,7 @@ void bw_spec_reduced_release(bw_spec_reduced *x) {
   x->cells = NULL;
   x->def.needle.row = NULL;
   x->def.needle.row_forward = NULL;
+  x->def.needle.row_roll = NULL;
   x->def.needle.row_user = NULL;
 }
 

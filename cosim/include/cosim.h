@@ -418,6 +418,22 @@ BW_API bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], doub
 BW_API bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,
                                     size_t errlen);
 
+/* What holds the robot's roll about its axis at the current state (before
+ * a run: the start pose; rft only, BW_EINPUT otherwise): the moments of
+ * inertia about the axis of the shell with the inner mass (which cannot turn
+ * on its slider) and of the tip, kg m^2; the bounds of the shell's roll row
+ * rolling +e, -e, N m (its static friction at lever arm R plus the law's own,
+ * docs/cosim.md §The roll of shell and tip); the tip's roll resistance
+ * rolling +e, -e, N m. */
+typedef struct {
+  double shell_inertia_kg_m2;
+  double tip_inertia_kg_m2;
+  double shell_hold_nm[2];
+  double tip_resist_nm[2];
+} bw_cosim_roll_props;
+BW_API bw_status bw_cosim_roll_hold(bw_cosim *c, bw_cosim_roll_props *out, char *err,
+                                    size_t errlen);
+
 /* facets of the meshes the medium sees (shell + tip) */
 BW_API int bw_cosim_facet_count(const bw_cosim *c);
 

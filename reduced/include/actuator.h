@@ -118,6 +118,38 @@ BW_API bw_status bw_tipmotor_check(const bw_tipmotor_def *d, char *err, size_t e
 BW_API double bw_tipmotor_rate(const bw_tipmotor_def *d, double psi_rad, double psi_target_rad,
                                double target_rate_rad_s);
 
+/* ---- the roll about the axis: shell and tip against the motor ----
+ * Two rotors about the robot's axis: the shell with the inner mass (which
+ * cannot turn on its slider) and the tip on its hinge. The motor drives the
+ * hinge rate psidot toward the commanded rate (bw_tipmotor_rate of the roll
+ * target) with at most max_torque_nm, its reaction on the shell; the medium
+ * holds the shell's roll with at most shell_hold_nm (its static friction)
+ * and resists the tip's (absolute) roll with at most tip_resist_nm. Each
+ * step of dt is the engine's velocity-level problem of these three bounded
+ * rows (each either meets its target rate or pushes at a bound), solved
+ * exactly over its active sets, then positions by the new rates. A motor
+ * whose torque exceeds the shell's hold turns the shell while it
+ * accelerates or brakes the tip; a hold above the motor's torque keeps the
+ * shell exactly still. */
+typedef struct {
+  double shell_inertia_kg_m2; /* > 0 */
+  double tip_inertia_kg_m2;   /* > 0 */
+  double shell_hold_nm[2];    /* the shell's roll held rolling +e, -e, N m, >= 0 */
+  double tip_resist_nm[2];    /* the tip's roll resisted rolling +e, -e, N m, >= 0 */
+  bw_tipmotor_def motor;
+  double dt_s;                /* step, s, > 0 (the engine's) */
+} bw_roll_rotor_def;
+
+/* The rotors from rest (shell roll 0, psi at the target's start) under the
+ * roll target *roll (a distance-based duty cycle counts the forward sliding
+ * of the shell's axial velocity u_m_s[k] over step k, k < n): the shell's
+ * roll at the end (rad, +e right-handed), the distance slid forward (m) and
+ * the tip's roll on the shell (rad, unwrapped); any output may be NULL.
+ * BW_EINPUT for a bad def. */
+BW_API bw_status bw_roll_rotor_run(const bw_roll_rotor_def *d, const bw_roll_def *roll,
+                                   const double *u_m_s, int n, double *shell_roll_rad,
+                                   double *slid_m, double *psi_rad, char *err, size_t errlen);
+
 #ifdef __cplusplus
 }
 #endif

@@ -162,6 +162,19 @@ typedef struct {
    * sliding at the present pose (row_user's), walked in steps of at most
    * row_step_m; NULL (default): the table's speed at psi */
   bw_needle_speed_fn row_forward;
+  /* with row and row_forward set: the shell's roll about its own axis per
+   * metre slid forward at the present pose, rad/m (the tip motor's reaction
+   * past the shell's hold while it turns the tip, bw_roll_rotor_run), so
+   * the body turns about +x at row_roll x the forward sliding and the bevel's
+   * roll in the world is the shell's plus psi; NULL (default): no roll */
+  bw_needle_speed_fn row_roll;
+  /* the tip motor's lag (BW_NEEDLE_ROLL_HOLD only): > 0, psi follows each
+   * step of the schedule as the co-simulation's motor loop does, psidot =
+   * clamp(tip_gain_per_s (target - psi), +-tip_rate_rad_s) (the rate
+   * limit, then the position loop's exponential approach; torque assumed
+   * sufficient), from psi(0) = the first target; 0 (default): at once */
+  double tip_rate_rad_s;
+  double tip_gain_per_s;  /* > 0 when tip_rate_rad_s > 0 (default 50, the motor's) */
 } bw_needle_def;
 
 #define BW_NEEDLE_TABLE_DPSI (0.25 * BW_PI / 180.0)
@@ -261,11 +274,17 @@ BW_API bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_nee
  * it, psi periodic, pitch and depth clamped to the grid (counted), its
  * lateral vectors turned from the cell frame into the body's rolled one.
  * A cell also gives its forward sliding (*forward, the row's speed units:
- * the distance slid forward per unit time, slides back not subtracted).
+ * the distance slid forward per unit time, slides back not subtracted) and,
+ * with solve_roll, the shell's roll per metre slid forward (*roll, rad/m).
  * Engine-free: the solver is the caller's (the co-simulation's balance). */
 typedef bw_status (*bw_pose_cell_fn)(void *user, double psi_rad, double pitch_rad,
                                      double depth_m, bw_needle_twist *row, double *forward,
                                      char *err, size_t errlen);
+/* the same with the shell's roll about its axis per metre slid forward
+ * there (*roll, rad/m: bw_needle_def.row_roll) */
+typedef bw_status (*bw_pose_cell_roll_fn)(void *user, double psi_rad, double pitch_rad,
+                                          double depth_m, bw_needle_twist *row, double *forward,
+                                          double *roll, char *err, size_t errlen);
 
 typedef struct {
   double psi_step_rad;    /* > 0, 2 pi / it a whole number of rows (default 15 deg) */
@@ -278,6 +297,7 @@ typedef struct {
   double centre_x_m;      /* the axis point whose depth counts, body x, m (default 0.1) */
   double speed_ref;       /* the cells' speeds are divided by this (default 1) */
   bw_pose_cell_fn solve;
+  bw_pose_cell_roll_fn solve_roll; /* NULL (default), else used instead of solve */
   void *user;
 } bw_pose_grid_def;
 
@@ -297,6 +317,11 @@ BW_API void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9
  * cells' *forward interpolated as the rows' speed, over speed_ref */
 BW_API double bw_pose_grid_forward(void *grid, const double pos_m[3], const double R[9],
                                    double psi_rad);
+/* the shell's roll per metre slid forward at a pose (bw_needle_speed_fn;
+ * user = the grid): the cells' *roll interpolated as the rows' speed (0
+ * without solve_roll) */
+BW_API double bw_pose_grid_roll(void *grid, const double pos_m[3], const double R[9],
+                                double psi_rad);
 /* BW_OK, or the first failed cell's status with its message in err */
 BW_API bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen);
 /* cells solved, rows asked for, rows clamped to the grid's pitch or depth
