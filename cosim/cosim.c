@@ -937,7 +937,10 @@ static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, char *err, si
   /* warm: Newton steps until |G| < 1e-4 N (usually one), at most 8 */
   p.tol_n2 = 1e-6;
   p.restart_n2 = 1e-4; /* |G| = 10 mN: a trapped iteration */
+  const long evals0 = c->qs[d].evals;
   st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? 8 : 40, err, errlen);
+  c->prof.balance_solves++;
+  c->prof.balance_evals += c->qs[d].evals - evals0;
   if (st != BW_OK) return st;
   c->ax_twist_n[d] = fmax(-p.sg * c->qs[d].axial_n, 0.0);
   return BW_OK;
@@ -1086,9 +1089,12 @@ static bw_status apply_medium(bw_cosim_data *c, double *t_medium, char *err, siz
    * tip, whenever its roll moved by medium_every_deg since the last refresh
    * (the roll is part of the pose: a spinning tip turns degrees per step) */
   const double psi = bw_robot_tip_roll(c->r);
-  const int refresh = c->step % c->m->def.medium_every == 0 ||
-                      fabs(psi - c->psi_refresh_rad) >= c->m->def.medium_every_deg * BW_DEG;
+  const int by_step = c->step % c->m->def.medium_every == 0;
+  const int refresh =
+      by_step || fabs(psi - c->psi_refresh_rad) >= c->m->def.medium_every_deg * BW_DEG;
   if (refresh) {
+    c->prof.refreshes++;
+    if (!by_step) c->prof.roll_refreshes++;
     if ((st = refresh_medium(c, &f, err, errlen)) != BW_OK) return st;
     c->psi_refresh_rad = psi;
   }

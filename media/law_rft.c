@@ -45,6 +45,15 @@ double bw_rft_alpha_x(double beta, double gamma) {
   return bw_rft_coeffs_alpha_x(&c, beta, gamma);
 }
 
+/* the per-facet rule is inlined into every loop that calls it: out of line
+ * (GCC's size limits, with the three fused loops of rft_fast) a call per
+ * facet stops the loop vectorising */
+#if defined(__GNUC__)
+#define BW_KINLINE __attribute__((always_inline))
+#else
+#define BW_KINLINE
+#endif
+
 static double rft_gradient(double rho, double gamma, double zeta, double g) {
   (void)rho;
   (void)gamma;
@@ -72,9 +81,10 @@ static inline double f23_fit(double x) {
  * β = atan2(n_z, n·e2) + π/2 gives cos 2β = n_z² - (n·e2)², sin 2β = -2 n_z (n·e2).
  * The result depends on the line of h only (h -> -h mirrors e1 and e2 back).
  * c: the facet's stress scale times its leading weight, N. */
-static inline void rft_plane(const bw_kframe *fr, const bw_kgeo *o, double hx, double hy,
-                             double hz, double h2, double s, double z, double nzw, double c,
-                             double f[3], double F1(double), double F23(double)) {
+BW_KINLINE static inline void rft_plane(const bw_kframe *fr, const bw_kgeo *o, double hx,
+                                        double hy, double hz, double h2, double s, double z,
+                                        double nzw, double c, double f[3], double F1(double),
+                                        double F23(double)) {
   const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2];
   const double vx = o->vx, vy = o->vy, vz = o->vz;
   double Xx = hy * g2 - hz * g1, Xy = hz * g0 - hx * g2, Xz = hx * g1 - hy * g0;
@@ -121,8 +131,8 @@ static inline void rft_plane(const bw_kframe *fr, const bw_kgeo *o, double hx, d
  * facet moving vertically both planes give the same force, so F is
  * continuous everywhere. A degenerate h or u (a weight of 0 up to rounding)
  * takes the frame's world x. */
-static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], double F1(double),
-                            double F23(double)) {
+BW_KINLINE static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3],
+                                       double F1(double), double F23(double)) {
   const double sinv = fr->sinv;
   const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2];
   const double nx = o->nx, ny = o->ny, nz = o->nz;
@@ -158,15 +168,15 @@ static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3], 
 
 static inline double lin(double x) { return x; }
 
-static inline void rft_facet_lin(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
-                                 double *bound) {
+BW_KINLINE static inline void rft_facet_lin(const bw_kframe *fr, const bw_kgeo *o, double f[3],
+                                            double q[3], double *bound) {
   (void)q;
   (void)bound;
   rft_rule(fr, o, f, lin, lin);
 }
 
-static inline void rft_facet_fit(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q[3],
-                                 double *bound) {
+BW_KINLINE static inline void rft_facet_fit(const bw_kframe *fr, const bw_kgeo *o, double f[3],
+                                            double q[3], double *bound) {
   (void)q;
   (void)bound;
   rft_rule(fr, o, f, f1_fit, f23_fit);

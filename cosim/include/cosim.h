@@ -232,6 +232,10 @@ typedef struct {
   double disturbed_s; /* disturbed-soil map (bw_disturbed_track alone) */
   double output_s;    /* samples, hooks */
   double total_s;
+  /* counts (machine-independent): medium refreshes, those the tip's roll
+   * triggered (cosim.medium_every_deg), steering-balance solves and the
+   * medium evaluations the solves made */
+  long refreshes, roll_refreshes, balance_solves, balance_evals;
 } bw_cosim_profile;
 
 /* ---- model and data ---- */
