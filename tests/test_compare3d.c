@@ -6,7 +6,9 @@
  * fit to a short co-simulation under the schedule 0:0, T:90, 2T:180 at the
  * nose: within 5 % of the path length everywhere with the tabulated model
  * under held; the pose-dependent model unfitted against the co-simulation
- * under held and balance. Runs are short and meshes coarse (ASan). */
+ * under held and balance, its tip's lag against the co-simulation's; the
+ * rotors of shell and tip against the co-simulation's shell roll. Runs are
+ * short and meshes coarse (ASan); the long comparisons are bench_pose's. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <setjmp.h>
@@ -538,43 +540,6 @@ static void test_roll_rotor(void **state) {
   }
 }
 
-/* The pose model's shell roll (its cells' roll per metre slid forward,
- * measured in the co-simulation with the robot held at each pitch and
- * depth) against the co-simulation's own on a climbing spin run: bearing
- * from 35 mm, 2 s, where the hold is below the motor's torque and falls as
- * the robot rises. Measured: -7.54 deg (co-simulation) and -11.67 (model)
- * at the end, the largest difference over the run 4.13 deg (rpy roll, both
- * models), bounded by 1.25 times it; without the shell's roll the model's
- * stays at 0. (The nose's error on this short run is 15.8 % of its 47 mm:
- * printed, not asserted; docs/reduced-models.md) */
-#define SHELL_ROLL_DIFF_DEG 4.13
-static void test_shell_roll(void **state) {
-  (void)state;
-  bw_spec s;
-  spin_spec(&s, "bearing", 0.035, 2);
-  if (bw_scenario_set(&s, "reduced.kinematics=pose", err, sizeof err) != BW_OK) fail_msg("set: %s", err);
-  bw_traj tc, tr;
-  bw_run_summary sc, sr;
-  cosim_traj(&s, &tc, &sc);
-  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
-  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
-  bw_path_diff d;
-  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
-  double diff = 0.0;
-  int j = 0;
-  for (int i = 0; i < tc.n && tc.t[i] <= d.t_end_s + 1e-12; ++i) {
-    while (j + 1 < tr.n && tr.t[j + 1] <= tc.t[i] + 1e-12) ++j;
-    diff = fmax(diff, fabs(tc.rpy[3 * i] - tr.rpy[3 * j]));
-  }
-  const double rc = tc.rpy[3 * (tc.n - 1)], rr = tr.rpy[3 * (tr.n - 1)];
-  print_message("shell roll, bearing spin from 35 mm: co-simulation %.4g deg, pose model %.4g deg at the end, "
-                "largest difference %.4g deg; nose error %.3g %% of %.4g mm (%ld cells)\n", rc / BW_DEG, rr / BW_DEG,
-                diff / BW_DEG, 100 * d.max_m / plen, 1e3 * plen, sr.pose_cells);
-  assert_true(rc < -5 * BW_DEG && rr < -5 * BW_DEG);
-  assert_true(diff < 1.25 * SHELL_ROLL_DIFF_DEG * BW_DEG);
-  bw_traj_free(&tc), bw_traj_free(&tr);
-}
-
 /* The tip's lag at a schedule step (bw_needle_def.tip_rate_rad_s): psi
  * moves at the rate limit until the error is lim / gain, then the position
  * loop's exponential, psi = target - (lim / gain) exp(-gain (t - t1)): the
@@ -624,7 +589,6 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_tip_lag),
       cmocka_unit_test(test_roll_rotor),
-      cmocka_unit_test(test_shell_roll),
       cmocka_unit_test(test_pose_cosim),
       cmocka_unit_test(test_first_roll),
       cmocka_unit_test(test_table_pitched),

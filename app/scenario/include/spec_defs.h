@@ -191,7 +191,10 @@ void bw_spec_reduced_release(bw_spec_reduced *x);
  * reduced.table_step_deg, reduced.pose_pitch_step_deg,
  * reduced.pose_depth_step_m, aligned with the start pose, the depth of the
  * axis centre from the free surface to the container's floor; speeds relative
- * to the start's. *cells is the solver's state (free with
+ * to the start's. With a spinning tip (steering.spin_*) a cell also gives
+ * the shell's roll per metre slid forward, measured once per (pitch, depth)
+ * in a co-simulation there with heave and pitch held, spinning as the
+ * scenario says. *cells is the solver's state (free with
  * bw_spec_pose_cells_free after the grid). */
 bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_cells **cells,
                             char *err, size_t errlen);
