@@ -33,7 +33,7 @@ if(BURROW_MPI AND BW_MPIEXEC)
                              BW_BURROW="$<TARGET_FILE:burrow>" BW_MPIEXEC="${BW_MPIEXEC}")
   add_dependencies(bench_sweep_mpi burrow)
 endif()
-bw_add_bench(bench_target SOURCES bench_target.c LIBS burrow_app_scenario)
+bw_add_bench(bench_target SOURCES bench_target.c LIBS burrow_app_target)
 target_compile_definitions(bench_target PRIVATE BW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Python's step(n) against C (a Python program; its wrapper runs it on the
 # build tree's package)

@@ -1,19 +1,23 @@
 /* benchmarks/bench_target.c — steering to a target (docs/target.md): the
  * planning time of each example scenario, the cost of the start-pose turn
  * table and of the pose table's cells (reduced.kinematics = pose), and the
- * closed loop's realtime factor (the co-simulation stepped a stroke at a time
- * with a replan from the measured pose every stroke, its first arc's roll
- * commanded). One core; the minimum of the repeats. */
+ * closed loop's realtime factor (burrow run --target's loop, bw_target_run:
+ * simulated seconds per CPU second of the loop) on each example scenario,
+ * with and without the hysteresis (target.keep_m), with the scenario's model
+ * and with its curvature scaled by 0.8. One core; the minimum of the
+ * repeats. */
 #include "bench.h"
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "cosim.h"
 #include "plan.h"
 #include "scenario.h"
 #include "spec_defs.h"
+#include "target.h"
 
 static const char *const names[3] = {"target_side", "target_above", "target_behind"};
 
@@ -111,53 +115,66 @@ int main(int argc, char **argv) {
     snprintf(note, sizeof note, "%ld cells in %.3g s", cells, t);
     bw_bench_record(&b, "pose_table", "cost per cell", solve / (double)cells, "s", 1, note);
   }
-  /* the closed loop on the side scenario: 10 s, a replan every stroke */
-  {
-    static bw_spec s;
-    if (load("target_side", &s)) return 1;
-    s.sim.duration_s = quick ? 4.0 : 10.0;
-    int n = 0;
-    if (bw_spec_turn_table(&s, rows, BW_SPEC_TABLE_MAX, &n, err, sizeof err) != BW_OK) return 1;
-    bw_plan_def d;
-    plan_def(&s, rows, n, obs, &d);
-    bw_cosim *c;
-    if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) {
-      fprintf(stderr, "%s\n", err);
-      return 1;
-    }
-    const bw_cosim_model *m = bw_cosim_get_model(c);
-    bw_cosim_data *dd = bw_cosim_get_data(c);
-    long chunk = (long)floor(1.0 / (s.actuator.freq_hz * s.sim.dt_s) + 0.5);
-    double t0 = bw_bench_now(), tplan = 0.0;
-    const clock_t c0 = clock(); /* CPU time too: the machine may be shared */
-    int nplan = 0;
-    bw_cosim_step(m, dd, 0, err, sizeof err);
-    while (bw_cosim_done(dd) == BW_COSIM_RUNNING) {
-      bw_cosim_state st;
-      bw_cosim_get_state(m, dd, &st, err, sizeof err);
-      for (int i = 0; i < 3; ++i) d.pos0_m[i] = st.pose[BW_ROBOT_SHELL].pos_m[i];
-      for (int i = 0; i < 4; ++i) d.quat0[i] = st.quat[BW_ROBOT_SHELL][i];
-      bw_plan_result r;
-      double tp = bw_bench_now();
-      bw_status ps = bw_plan_solve(&d, &r, err, sizeof err);
-      tplan += bw_bench_now() - tp;
-      ++nplan;
-      if (ps == BW_OK && r.outcome == BW_PLAN_REACHED && r.narc > 0) {
-        double cur = st.tip_roll_target_rad, psi = r.arc[0].psi_rad;
-        psi += 2.0 * BW_PI * floor((cur - psi) / (2.0 * BW_PI) + 0.5);
-        bw_cosim_set_roll(m, dd, psi, NAN, err, sizeof err);
+  /* the closed loop (burrow run --target) on each example scenario, with the
+   * scenario's model and with its curvature scaled by 0.8, the hysteresis off
+   * (target.keep_m = 0, the default: every replan commands the best plan's
+   * first arc) and on (5 mm), side by side; CPU time of the loop (steps and
+   * replans, not the turn table), the minimum of the repeats */
+  for (int k = 0; k < 3; ++k) {
+    for (int lam = 0; lam < 2; ++lam) {
+      for (int hyst = 0; hyst < 2; ++hyst) {
+        static bw_spec s;
+        if (load(names[k], &s)) return 1;
+        if (lam) s.reduced.table_scale = 0.8;
+        s.target.keep_m = hyst ? 0.005 : 0.0;
+        static bw_target_setup x;
+        bw_plan_result first;
+        if (bw_target_setup_make(&s, &x, err, sizeof err) != BW_OK ||
+            bw_plan_solve(&x.def, &first, err, sizeof err) != BW_OK) {
+          fprintf(stderr, "%s\n", err);
+          return 1;
+        }
+        double cpu = INFINITY;
+        bw_target_loop lp;
+        memset(&lp, 0, sizeof lp);
+        bw_cosim_profile pf;
+        double final_e = NAN;
+        for (int rep = 0; rep < reps; ++rep) {
+          bw_cosim *c;
+          if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) {
+            fprintf(stderr, "%s\n", err);
+            return 1;
+          }
+          bw_target_loop_free(&lp);
+          if (bw_target_run(&s, &x, &first, bw_cosim_get_model(c), bw_cosim_get_data(c), &lp, err,
+                            sizeof err) != BW_OK || lp.status != BW_OK) {
+            fprintf(stderr, "%s: %s\n", names[k], err);
+            return 1;
+          }
+          cpu = fmin(cpu, lp.cpu_s);
+          bw_cosim_data_profile(bw_cosim_get_data(c), &pf);
+          const bw_traj *t = bw_cosim_traj(bw_cosim_get_data(c));
+          double q[3];
+          bw_traj_point(t, t->n - 1, x.def.point_x_m, q);
+          final_e = sqrt((q[0] - x.def.target_m[0]) * (q[0] - x.def.target_m[0]) +
+                         (q[1] - x.def.target_m[1]) * (q[1] - x.def.target_m[1]) +
+                         (q[2] - x.def.target_m[2]) * (q[2] - x.def.target_m[2]));
+          bw_cosim_free(c);
+        }
+        char name[64], note[400];
+        snprintf(name, sizeof name, "loop_%s%s%s", names[k] + 7, lam ? "_0.8" : "",
+                 hyst ? "_keep5mm" : "");
+        snprintf(note, sizeof note,
+                 "lambda %.1f, keep_m %g: %s; final error %.2f mm at t = %.2f s, %d replans "
+                 "(%d kept the arc), %d arcs, %.0f deg of held roll turned; %ld refreshes "
+                 "(%ld for the roll), %ld balance evaluations; replans %.3g CPU s",
+                 s.reduced.table_scale, s.target.keep_m, lp.reached ? "reached" : "NOT reached",
+                 1e3 * final_e, lp.t_end_s, lp.nrec, lp.kept, lp.changes, lp.turned_rad / BW_DEG,
+                 pf.refreshes, pf.roll_refreshes, pf.balance_evals, lp.plan_cpu_s);
+        bw_bench_record(&b, name, "realtime factor (CPU time)", lp.t_end_s / cpu, "x", reps, note);
+        bw_target_loop_free(&lp);
       }
-      if (bw_cosim_step(m, dd, chunk, err, sizeof err) != BW_OK) break;
     }
-    double wall = bw_bench_now() - t0, cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
-    bw_cosim_state st;
-    bw_cosim_get_state(m, dd, &st, err, sizeof err);
-    char note[128];
-    snprintf(note, sizeof note, "%d replans, %.3g s of them", nplan, tplan);
-    bw_bench_record(&b, "closed_loop_side", "realtime factor", st.t_s / wall, "x", 1, note);
-    bw_bench_record(&b, "closed_loop_side", "realtime factor (CPU time)", st.t_s / cpu, "x", 1,
-                    "simulated s per CPU s of this process");
-    bw_cosim_free(c);
   }
   bw_bench_close(&b);
   return 0;

@@ -347,6 +347,12 @@ double bw_wall_time(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+double bw_cpu_time(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 const char *bw_version(void) { return BW_VERSION; }
 
 /* ---- Ctrl-C for library callers: one catch at a time ---- */

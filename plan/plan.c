@@ -224,6 +224,12 @@ static int push_goal(node *nodes, size_t *nn, heap *hp, const double R0[9], cons
   return 1;
 }
 
+/* the cost of primitive k after primitive from (-1: none), m */
+static double switch_cost(const bw_plan_def *d, int from, int k, int at_start) {
+  if (from < 0 || from == k) return 0.0;
+  return at_start ? d->switch_cost_m + d->keep_cost_m : d->switch_cost_m;
+}
+
 static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vmax, int obstacles,
                         bw_plan_result *out, node **nodes_out, int *goal_out, char *err,
                         size_t errlen) {
@@ -261,6 +267,13 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
       goto done;
     }
   }
+  /* the primitive the robot executes at the start (a replan), if on the lattice */
+  int start_prim = -1;
+  if (d->has_current)
+    for (int k = 0; k < npr && start_prim < 0; ++k) {
+      double dpsi = remainder(pr[k].psi - d->current_psi_rad, 2.0 * BW_PI);
+      if (pr[k].duty == d->current_duty && (pr[k].duty >= 1.0 || fabs(dpsi) < 1e-9)) start_prim = k;
+    }
   long expanded = 0;
   while (hp.n > 0) {
     heap_item it = heap_pop(&hp);
@@ -285,7 +298,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
     if ((self == 0 || e0 <= d->shot_m) && horizon > 0) {
       const int ns = (int)ceil(horizon / h - 1e-9);
       for (int k = 0; k < npr; ++k) {
-        const double sw = cur->prim >= 0 && cur->prim != k ? d->switch_cost_m : 0.0;
+        const double sw = switch_cost(d, self == 0 ? start_prim : cur->prim, k, self == 0);
         double dR[9], dp[3], R[9], p[3], best = INFINITY, best_s = 0;
         bw_se3_exp(pr[k].v, pr[k].w, h, dR, dp);
         memcpy(R, R0, sizeof R);
@@ -315,7 +328,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
       ++out->primitives;
       /* a change of roll or duty costs switch_cost_m: of equal lengths, the
        * plan with fewer changes */
-      const double sw = cur->prim >= 0 && cur->prim != k ? d->switch_cost_m : 0.0;
+      const double sw = switch_cost(d, self == 0 ? start_prim : cur->prim, k, self == 0);
       double dR[9], dp[3];
       bw_se3_exp(pr[k].v, pr[k].w, h, dR, dp);
       double R[9], p[3], best = INFINITY, best_s = 0;
@@ -403,10 +416,11 @@ bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, si
   memset(out, 0, sizeof *out);
   if (!d->table || d->ntable < 1 || !(d->step_m > 0) || d->npsi < 1 || d->nduty < 1 ||
       !(d->cell_m > 0) || !(d->cell_rad > 0) || !(d->tol_m > 0) || !(d->max_length_m > 0) ||
-      d->max_nodes < 1 || !(d->table_scale >= 0) || !(d->speed_m_s > 0))
+      d->max_nodes < 1 || !(d->table_scale >= 0) || !(d->speed_m_s > 0) ||
+      !(d->switch_cost_m >= 0) || !(d->keep_cost_m >= 0) || !isfinite(d->keep_cost_m))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "plan: needs a turn table, step_m, npsi, nduty, cell sizes, tol_m, "
-                     "max_length_m, max_nodes and speed_m_s > 0");
+                     "max_length_m, max_nodes and speed_m_s > 0, switch and keep costs >= 0");
   for (int i = 0; i < 3; ++i)
     if (!isfinite(d->target_m[i]))
       return bw_errorf(BW_EINPUT, err, errlen, "plan: the target must be finite");

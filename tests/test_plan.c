@@ -1,7 +1,9 @@
 /* tests/test_plan.c — the planner (plan/plan.h) on analytic cases: a target
  * on a known circle is reached by that one constant arc; a target below the
  * start is outside the reachable set of a model that only climbs; a wall is
- * blocking; an obstacle on the straight line is passed with its margin */
+ * blocking; an obstacle on the straight line is passed with its margin; a
+ * replan keeps the arc being executed while a plan starting with it reaches
+ * (the hysteresis), and changes it when none does */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -134,11 +136,62 @@ static void test_obstacles(void **state) {
   assert_non_null(strstr(err, "inside obstacle wall"));
 }
 
+/* the hysteresis (keep_cost_m, the arc being executed): a target on the
+ * psi = 0 circle, the robot executing psi = 30 deg. Without the current arc
+ * (or with it and no keep cost) the plan is the one psi = 0 arc; with a keep
+ * cost of 50 mm it keeps 30 deg (a plan starting with it reaches, a little
+ * longer); the robot executing psi = 180 deg (turning away) with a target
+ * 60 mm ahead, keeping it would not reach within 1 mm at less than the keep
+ * cost more: the plan changes the arc */
+static void test_keep_current(void **state) {
+  (void)state;
+  const double kappa = 2.0;
+  plain_table(kappa, 0.0);
+  char err[256];
+  bw_plan_result r;
+  bw_plan_def d = deep_def();
+  nose_on_circle(&d, kappa, 0.0, 0.15, d.target_m);
+  d.tol_m = 0.005;
+  d.has_current = 1;
+  d.current_psi_rad = BW_PI / 6.0;
+  d.current_duty = 0.0;
+  d.keep_cost_m = 0.0;
+  assert_int_equal(bw_plan_solve(&d, &r, err, sizeof err), BW_OK);
+  assert_int_equal(r.outcome, BW_PLAN_REACHED);
+  assert_true(fabs(r.arc[0].psi_rad) < 1e-12); /* the best: psi = 0 */
+  const double best = r.length_m;
+  d.keep_cost_m = 0.05;
+  assert_int_equal(bw_plan_solve(&d, &r, err, sizeof err), BW_OK);
+  assert_int_equal(r.outcome, BW_PLAN_REACHED);
+  assert_true(fabs(r.arc[0].psi_rad - BW_PI / 6.0) < 1e-12); /* kept */
+  assert_true(r.arc[0].duty == 0.0);
+  assert_true(r.miss_m <= d.tol_m);
+  assert_true(r.length_m <= best + d.keep_cost_m);
+  /* the same arc given by another turn of psi is the same arc */
+  d.current_psi_rad = BW_PI / 6.0 - 4.0 * BW_PI;
+  bw_plan_result r2;
+  assert_int_equal(bw_plan_solve(&d, &r2, err, sizeof err), BW_OK);
+  assert_true(fabs(r2.arc[0].psi_rad - BW_PI / 6.0) < 1e-12);
+  assert_true(r2.length_m == r.length_m);
+  /* turning away from a near target: no plan keeps it, the arc changes */
+  nose_on_circle(&d, kappa, 0.0, 0.06, d.target_m);
+  d.tol_m = 0.001;
+  d.current_psi_rad = BW_PI;
+  assert_int_equal(bw_plan_solve(&d, &r, err, sizeof err), BW_OK);
+  assert_int_equal(r.outcome, BW_PLAN_REACHED);
+  assert_true(fabs(remainder(r.arc[0].psi_rad - BW_PI, 2.0 * BW_PI)) > 1e-6);
+  assert_true(r.miss_m <= d.tol_m);
+  /* a negative keep cost is refused */
+  d.keep_cost_m = -0.01;
+  assert_int_equal(bw_plan_solve(&d, &r, err, sizeof err), BW_EINPUT);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_one_arc),
       cmocka_unit_test(test_outside_set),
       cmocka_unit_test(test_obstacles),
+      cmocka_unit_test(test_keep_current),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -14,7 +14,7 @@ add_library(burrow_app_cli STATIC
   dem_cosim_cmd.c)
 target_include_directories(burrow_app_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(burrow_app_cli
-                      PUBLIC burrow_app_scenario burrow_app_output burrow_app_sweep burrow_app_dem
+                      PUBLIC burrow_app_scenario burrow_app_output burrow_app_target burrow_app_sweep burrow_app_dem
                              burrow_app_paper burrow_app_demcouple
                       PRIVATE PkgConfig::GSL OpenMP::OpenMP_C burrow_flags m)
 

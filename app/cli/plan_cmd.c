@@ -45,67 +45,6 @@ int bw_cli_target(const bw_cli_opts *o, bw_spec *s, const char *cmd) {
   return 0;
 }
 
-bw_status bw_plan_setup_make(const bw_spec *s, bw_plan_setup *x, char *err, size_t errlen) {
-  memset(x, 0, sizeof *x);
-  if (s->medium.law != BW_LAW_RFT)
-    return bw_spec_key_error(s, "medium", "law", err, errlen,
-                             "steering to a target needs rft (the paper law does not steer)");
-  bw_spec st_spec = *s;
-  st_spec.reduced.kinematics = BW_KIN_TABLE;
-  bw_spec_reduced *r = malloc(sizeof *r);
-  if (!r) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
-  double t0 = bw_wall_time();
-  bw_status st = bw_spec_reduced_def(&st_spec, r, err, errlen);
-  if (st == BW_OK) {
-    x->ntable = r->def.needle.ntable;
-    memcpy(x->table, r->def.needle.table, sizeof x->table[0] * (size_t)x->ntable);
-    x->speed_m_s = s->reduced.speed_m_s;
-    if (isnan(x->speed_m_s)) {
-      /* the thrust model's mean speed at the start (as the reduced run's) */
-      bw_thrust_run_opts o = bw_thrust_run_default();
-      bw_reduced_cycles(s->sim.duration_s, r->def.thrust.freq_hz, s->sim.skip_cycles, &o.cycles,
-                        &o.skip_cycles);
-      bw_thrust_summary th;
-      st = bw_thrust_run(&r->def.thrust, &o, &th, err, errlen);
-      x->speed_m_s = th.mean_velocity_m_s;
-    }
-  }
-  free(r);
-  x->table_s = bw_wall_time() - t0;
-  if (st != BW_OK) return st;
-  if (!(x->speed_m_s > 0))
-    return bw_errorf(BW_EINPUT, err, errlen,
-                     "the robot does not move forward at the start (%g m/s): nothing to steer",
-                     x->speed_m_s);
-  if ((st = bw_spec_plan_obstacles(s, x->obstacle, err, errlen)) != BW_OK) return st;
-  bw_plan_def *d = &x->def;
-  *d = bw_plan_default();
-  d->table = x->table;
-  d->ntable = x->ntable;
-  d->table_scale = s->reduced.table_scale;
-  d->speed_m_s = x->speed_m_s;
-  bw_spec_start_pose(s, d->pos0_m, d->quat0);
-  d->point_x_m = bw_spec_path_point_x(s);
-  memcpy(d->target_m, s->target.position_m, sizeof d->target_m);
-  d->tol_m = s->target.tol_m;
-  d->margin_m = s->target.margin_m;
-  d->max_length_m = s->target.max_length_m;
-  d->robot_radius_m = s->robot.radius_m;
-  d->robot_length_m = s->robot.length_m;
-  d->surface = 1;
-  d->surface_z_m = s->medium.surface_z_m;
-  d->container = s->container.enabled;
-  for (int i = 0; i < 2; ++i) {
-    d->box_min_m[i] = -0.5 * s->container.size_m[i];
-    d->box_max_m[i] = 0.5 * s->container.size_m[i];
-  }
-  d->box_min_m[2] = s->medium.surface_z_m - s->container.size_m[2];
-  d->box_max_m[2] = s->medium.surface_z_m + s->container.size_m[2];
-  d->nobstacle = s->nobstacle;
-  d->obstacle = x->obstacle;
-  return BW_OK;
-}
-
 /* the plan's nose path every 2 mm (n points into x, y, z; cap) */
 static int plan_points(const bw_plan_def *d, const bw_plan_result *r, int cap, double *x,
                        double *y, double *z, double *s) {
@@ -295,9 +234,9 @@ int bw_cmd_plan(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (rc) return rc;
   if ((rc = bw_cli_target(o, &s, "plan"))) return rc;
   char err[2048], dir[1024], path[1200];
-  bw_plan_setup *x = malloc(sizeof *x);
+  bw_target_setup *x = malloc(sizeof *x);
   if (!x) return fail(BW_ENOMEM, "out of memory");
-  bw_status st = bw_plan_setup_make(&s, x, err, sizeof err);
+  bw_status st = bw_target_setup_make(&s, x, err, sizeof err);
   bw_plan_result r;
   if (st == BW_OK) st = bw_plan_solve(&x->def, &r, err, sizeof err);
   if (st != BW_OK) {

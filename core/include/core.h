@@ -142,6 +142,8 @@ BW_API void bw_outfile_cleanup_all(void);
 
 /* wall clock, s (monotonic): for timings, never for results */
 BW_API double bw_wall_time(void);
+/* CPU time of the calling thread, s: for timings on a shared machine */
+BW_API double bw_cpu_time(void);
 
 /* ---- Ctrl-C for library callers ----
  * Long calls check a stop flag (bw_cosim_hooks.stop, bw_reduced_def.stop,

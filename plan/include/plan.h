@@ -13,7 +13,9 @@
  * The method: A* search over a lattice of such motion primitives (each
  * step_m slid at one of npsi rolls and nduty duty cycles), states merged by
  * the nose's cell (cell_m) and the axis's heading and elevation (cell_rad),
- * cost the distance slid plus switch_cost_m per change of roll or duty, heuristic the straight distance to the target over
+ * cost the distance slid plus switch_cost_m per change of roll or duty (and
+ * keep_cost_m more for changing the arc being executed, when a replan says
+ * which: the hysteresis), heuristic the straight distance to the target over
  * the fastest the nose moves per metre slid (admissible). The nose's closest
  * approach along every primitive is a goal when within tol_m, and so is
  * one primitive held on to the target from the start or from a state near
@@ -83,6 +85,13 @@ typedef struct {
                                    to max_length_m): one arc to the target (default 0.1) */
   double switch_cost_m;         /* a change of roll or duty costs as much as this slid, m
                                    (default 0.002: of equal lengths, fewer changes) */
+  /* a replan: the arc the robot executes at the start (has_current 1); a
+   * plan whose first arc is another pays keep_cost_m for that change (the
+   * hysteresis: the current arc is kept while a plan that starts with it
+   * reaches the target and is at most keep_cost_m longer than the best) */
+  int has_current;
+  double current_psi_rad, current_duty;
+  double keep_cost_m;           /* m (default 0) */
   /* the limits: the robot's axis from the origin to robot_length_m ahead,
    * inflated by robot_radius_m + margin_m */
   double robot_radius_m, robot_length_m, margin_m; /* defaults 0.016, 0.2, 0.005 */

@@ -147,6 +147,8 @@ typedef struct {
     double margin_m;      /* clearance kept from obstacles and the container, m */
     double max_length_m;  /* longest plan, m slid */
     double replan_m;      /* closed loop: replan every this much slid, m */
+    double keep_m;        /* closed loop: keep the executed arc while a plan starting
+                             with it is at most this much longer than the best, m */
   } target;
   int nobstacle;
   bw_obstacle_spec obstacle[BW_MAX_OBSTACLES];
