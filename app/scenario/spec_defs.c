@@ -587,7 +587,9 @@ static void pose_cell_spec(const bw_spec_pose_cells *pc, double psi_rad, double 
  * the spin's first angle, no obstacles) with heave and pitch held (cosim.weight
  * = held, so the pose stays where it is measured), spinning as the scenario
  * says, the shell's roll about its own axis integrated step by step over two
- * whole duty periods after the first (the first starts from rest). */
+ * whole duty periods after the first (the first starts from rest). A robot
+ * that does not get through three periods in 30 s (stalled, or out of the
+ * sand) gives no roll there. */
 static bw_status pose_node_roll(bw_spec_pose_cells *pc, double pitch_rad, double depth_m,
                                 double *rho, char *err, size_t errlen) {
   *rho = 0.0;
