@@ -48,12 +48,23 @@ if python3 "$report" cases made.md > log.txt 2>&1; then
   grep -q "^| 50 mm | 3 | 6.00, 6.50, 7.00 | 6.50 | 0.50 | 0.28 |" made.md || bad "50 mm row: $(grep '^| 50 mm' made.md)"
   grep -q "^| 30 mm → 50 mm | +0.50 N | +8.3 % | 0.79 N | 0.65 N | yes |$" made.md ||
     bad "the step: $(grep '^| 30 mm →' made.md)"
-  grep -q "limit is 6.83 N; 30 mm is -12 % from it, 50 mm -5 %, 70 mm -2 %." made.md ||
+  grep -q "limit is 6.83 N; from it, 30 mm -12 %, 50 mm -5 %, 70 mm -2 %." made.md ||
     bad "the limit: $(grep 'limit is' made.md)"
   grep -q "^| 0.30 s | 0 (not run) |" made.md || bad "settling 0.30 s not marked as not run"
   grep -q "burrow dem --out out/walls_c50_s2" made.md || bad "the commands are not listed"
 else
   bad "dem-convergence-report on made-up cases failed: $(tail -3 log.txt)"
+fi
+# a fourth wall step, 90 mm at 6.68, 6.78, 6.88: the limit is taken from the last
+# three settings, 50/70/90 mm (changes 0.2 then 0.08 N, r = 0.4): 6.78 + 0.08 *
+# 0.4 / 0.6 = 6.83 N, and every setting's distance from it is given
+mk walls_c90_s0 6.68; mk walls_c90_s1 6.78; mk walls_c90_s2 6.88
+if python3 "$report" cases made4.md > log.txt 2>&1; then
+  grep -q "limit is 6.83 N; from it, 30 mm -12 %, 50 mm -5 %, 70 mm -2 %, 90 mm -1 %." made4.md ||
+    bad "the limit over four steps: $(grep 'limit is' made4.md)"
+  grep -q "^| 70 mm → 90 mm | +0.08 N | +1.2 % |" made4.md || bad "the 90 mm step: $(grep '^| 70 mm →' made4.md)"
+else
+  bad "dem-convergence-report on four wall steps failed: $(tail -3 log.txt)"
 fi
 python3 "$report" nothere x.md > log.txt 2>&1
 [ $? -eq 2 ] && grep -q "nothere: not a folder of cases" log.txt || bad "a missing folder: $(cat log.txt)"
