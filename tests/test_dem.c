@@ -202,6 +202,14 @@ static void test_deck_cylinder(void **state) {
   static bw_dem_plan p;
   char err[1024], dir[64];
   assert_int_equal(bw_dem_plan_make(dem_def(&s), &c, &p, err, sizeof err), BW_OK);
+  /* the default box: walls 70 mm from the body (30 mm behind it, 30 mm of
+   * travel ahead), the floor 70 mm below it (axis 45 mm deep, R 16 mm) */
+  assert_true(fabs(p.lo_m[0] - (-0.10)) < 1e-12 && fabs(p.hi_m[0] - 0.13) < 1e-12);
+  assert_true(fabs(p.lo_m[1] - (-0.086)) < 1e-12 && fabs(p.hi_m[1] - 0.086) < 1e-12);
+  assert_true(fabs(p.lo_m[2] - (-0.131)) < 1e-12);
+  /* the reference set's deck, at 30 mm */
+  set(&s, "dem.wall_clearance_m=0.03");
+  assert_int_equal(bw_dem_plan_make(dem_def(&s), &c, &p, err, sizeof err), BW_OK);
   /* the box: walls 30 mm from the body over its 30 mm travel, the floor 30 mm below */
   assert_true(fabs(p.lo_m[0] - (-0.06)) < 1e-12 && fabs(p.hi_m[0] - 0.09) < 1e-12);
   assert_true(fabs(p.lo_m[1] - (-0.046)) < 1e-12 && fabs(p.hi_m[1] - 0.046) < 1e-12);

@@ -475,12 +475,12 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
       FILE *fp = f.fp;
       const fit *b = &fits[best];
       fprintf(fp, "; The medium calibrated against the DEM reference set (burrow dem-fit, docs/dem.md):\n"
-                  "; a bed of 5 mm glass beads (radii 2.25 / 2.5 / 2.75 mm, [dem] defaults), %d cases.\n"
+                  "; a bed of 5 mm glass beads (radii 2.25 / 2.5 / 2.75 mm), walls %.0f mm from the body, %d cases.\n"
                   "; Best of the three laws by RMS residual: %s. Load it over a scenario\n"
                   "; (burrow validate does: depth_*.ini, then this file) or copy its keys.\n"
                   ";\n; Residuals: law minus DEM, body-frame force / |DEM force| and yaw moment /\n"
                   "; (|DEM force| x body length), steady means; RMS over all cases and components:\n",
-              n, law_title[best]);
+              1e3 * cs[0].spec.dem.wall_clearance_m, n, law_title[best]);
       for (int l = 0; l < BW_DEM_NLAW; ++l)
         fprintf(fp, ";   %-26s fitted %s = %.4g +- %.2g, %s = %.4g +- %.2g%s: RMS %.3f (defaults: %.3f)\n",
                 law_title[l], l == 0 ? "gamma" : "zeta", fits[l].p[0], fits[l].sd[0], l == 0 ? "mu" : "alpha_y",
@@ -553,15 +553,23 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
     bw_outfile f;
     if ((st = bw_outfile_open(&f, rpath, err, sizeof err)) == BW_OK) {
       FILE *fp = f.fp;
+      /* walls nearer than the default's: the bias docs/dem-convergence.md measures */
+      char walls_note[160] = "";
+      const double cl_default = bw_dem_default().wall_clearance_m;
+      if (cs[0].spec.dem.wall_clearance_m < cl_default)
+        snprintf(walls_note, sizeof walls_note,
+                 " (`dem.wall_clearance_m`, nearer than the default %.0f mm: docs/dem-convergence.md "
+                 "measures what that does to the forces)",
+                 1e3 * cl_default);
       fprintf(fp, "# DEM reference: burrow's medium laws against a bed of beads\n\n"
                   "Made by `scripts/dem-reference` (`make dem`): each case below is one `burrow dem` run "
                   "(LIGGGHTS 3.8), then `burrow dem-fit --cases DIR` fitted the medium keys and wrote this "
-                  "report. The bed: the `[dem]` defaults (docs/scenario.md), beads of radii 2.25 / 2.5 / "
+                  "report. The bed: the `[dem]` keys of each case's case.ini, beads of radii 2.25 / 2.5 / "
                   "2.75 mm (mass fractions 0.24 / 0.33 / 0.43, 2500 kg/m^3), Hertz contact with tangential "
                   "history and rolling friction (E = 5 MPa, nu = 0.3, e = 0.5, bead-bead mu 0.5 and rolling "
                   "0.1, bead-body mu 0.2 and rolling 0.05), dt = 5e-5 s; poured in two stages around the "
-                  "body held at its pose and settled 0.15 s each; the box walls and floor 30 mm from the body "
-                  "over its whole travel. The body is driven %.0f mm; the steady window is the travel from "
+                  "body held at its pose and settled %.2g s each; the box walls and floor %.0f mm from the body "
+                  "over its whole travel%s. The body is driven %.0f mm; the steady window is the travel from "
                   "%.0f mm to the end (means and standard deviations over its samples of 0.5 mm, each the "
                   "mean over its steps). The laws run on the same closed surface at every sample's pose, "
                   "with the free surface at the bed's measured surface and the density at its measured "
@@ -570,7 +578,8 @@ int bw_cmd_dem_fit(const bw_cli_command *cmd, const bw_cli_opts *o) {
                   "beds: how far these numbers are converged in wall clearance, settling, travel "
                   "window and bead size, and how much another pour of the same bed moves them, is in "
                   "docs/dem-convergence.md.\n\n",
-              1e3 * cs[0].to_m, 1e3 * cs[0].from_m, cs[0].spec.medium.gamma, cs[0].spec.medium.friction,
+              cs[0].spec.dem.settle_s, 1e3 * cs[0].spec.dem.wall_clearance_m, walls_note, 1e3 * cs[0].to_m,
+              1e3 * cs[0].from_m, cs[0].spec.medium.gamma, cs[0].spec.medium.friction,
               isnan(cs[0].spec.medium.rft_zeta) ? BW_RFT_ZETA_PAPER : cs[0].spec.medium.rft_zeta,
               cs[0].spec.medium.rft_alpha_y);
       if (o->nset > 0) {

@@ -21,7 +21,7 @@ bw_dem_def bw_dem_default(void) {
   d.settle_s = 0.15;
   d.insert_fraction = 0.3;
   d.packing = 0.59;
-  d.wall_clearance_m = 0.03;
+  d.wall_clearance_m = 0.07;
   d.travel_m = 0.03;
   d.steady_from_m = 0.02;
   d.sample_m = 0.0005;

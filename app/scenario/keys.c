@@ -258,7 +258,7 @@ static const bw_key keys[] = {
       "solid fraction at which the beads are inserted before they fall"),
     K(dem, packing, BW_KEY_REAL, "", "0.59", R(0.0, 0.74, 1, 0), NULL,
       "expected settled solid fraction: sizes the poured mass so the bed reaches the surface"),
-    K(dem, wall_clearance_m, BW_KEY_REAL, "m", "0.03", POS, NULL,
+    K(dem, wall_clearance_m, BW_KEY_REAL, "m", "0.07", POS, NULL,
       "least distance of the box walls and floor from the body over its whole travel"),
     K(dem, travel_m, BW_KEY_REAL, "m", "0.03", POS, NULL, "distance the body is driven; --model dem: how far the bed reaches ahead of the robot's start"),
     K(dem, steady_from_m, BW_KEY_REAL, "m", "0.02", NONNEG, NULL,
