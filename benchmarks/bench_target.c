@@ -117,8 +117,8 @@ int main(int argc, char **argv) {
   }
   /* the closed loop (burrow run --target) on each example scenario, with the
    * scenario's model and with its curvature scaled by 0.8, the hysteresis off
-   * (target.keep_m = 0, the default: every replan commands the best plan's
-   * first arc) and on (5 mm), side by side; CPU time of the loop (steps and
+   * (target.keep_m = 0: every replan commands the best plan's first arc) and
+   * on (5 mm, the default), side by side; CPU time of the loop (steps and
    * replans, not the turn table), the minimum of the repeats */
   for (int k = 0; k < 3; ++k) {
     for (int lam = 0; lam < 2; ++lam) {
@@ -163,7 +163,7 @@ int main(int argc, char **argv) {
         }
         char name[64], note[400];
         snprintf(name, sizeof name, "loop_%s%s%s", names[k] + 7, lam ? "_0.8" : "",
-                 hyst ? "_keep5mm" : "");
+                 hyst ? "" : "_keep0");
         snprintf(note, sizeof note,
                  "lambda %.1f, keep_m %g: %s; final error %.2f mm at t = %.2f s, %d replans "
                  "(%d kept the arc), %d arcs, %.0f deg of held roll turned; %ld refreshes "

@@ -2,7 +2,8 @@
 # Steering to a target from the command line: burrow plan refuses a target
 # outside the reachable set (exit 2, the reason), plans one beside the start,
 # and burrow run --target reaches it closed-loop within 10 mm although the
-# planner's model turns 20 % less than the co-simulation (reduced.table_scale = 0.8).
+# planner's model turns 20 % less than the co-simulation (reduced.table_scale = 0.8),
+# commanding fewer arcs with its hysteresis than without.
 # usage: tests/cli_target.sh BURROW SOURCE_DIR
 set -u
 burrow=$1
@@ -28,6 +29,13 @@ expect 0 "reached target within" -- run "$sc" --target 0.35,0.03,-0.045 --set re
 e=$(grep -o '"final_error_m":[[:space:]]*[0-9.e+-]*' loop/target.json | grep -o '[0-9.e+-]*$')
 if awk -v e="$e" 'BEGIN { exit !(e < 0.010) }'; then ok; else bad "closed loop final error $e m, expected < 0.010"; fi
 if [ -s loop/trajectory.csv ] && [ -s loop/target.csv ]; then ok; else bad "closed-loop files"; fi
+# the hysteresis (target.keep_m, on by default) keeps held rolls: the same
+# loop without it commands more arcs
+expect 0 "reached target within" -- run "$sc" --target 0.35,0.03,-0.045 --set reduced.table_scale=0.8 --set sim.duration_s=16 \
+  --set target.keep_m=0 --set output.plots=false --out loop0
+a1=$(grep -o '"arcs_commanded":[[:space:]]*[0-9]*' loop/target.json | grep -o '[0-9]*$')
+a0=$(grep -o '"arcs_commanded":[[:space:]]*[0-9]*' loop0/target.json | grep -o '[0-9]*$')
+if [ -n "$a1" ] && [ -n "$a0" ] && [ "$a1" -lt "$a0" ]; then ok; else bad "arcs commanded with the hysteresis $a1, without $a0"; fi
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

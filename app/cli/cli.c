@@ -160,9 +160,10 @@ static const bw_cli_command commands[] = {
      "  --target X,Y,Z    steer the nose to X,Y,Z (world, m) closed-loop: plan on the\n"
      "                    tabulated model (burrow plan), measure the pose every stroke,\n"
      "                    replan every target.replan_m slid and command the plan's first\n"
-     "                    arc; writes target.json, target.csv and target_*.png besides\n"
-     "                    the run's files; exit 1 when the target is not reached, 2 when\n"
-     "                    it is refused (docs/target.md)\n"
+     "                    arc (a held roll is kept while a plan starting with it reaches:\n"
+     "                    target.keep_m); writes target.json, target.csv and target_*.png\n"
+     "                    besides the run's files; exit 1 when the target is not reached,\n"
+     "                    2 when it is refused (docs/target.md)\n"
      "  Ctrl-C stops the run and writes what it has (exit code 130); a second\n"
      "  Ctrl-C ends it at once, leaving no half-written file.\n",
      "target ranks", "", 2, BW_OPT_SCENARIO | BW_OPT_MODEL | BW_OPT_PROFILE, bw_cmd_run},

@@ -204,10 +204,10 @@ static const bw_key keys[] = {
       "the longest plan, in distance slid forward"),
     K(target, replan_m, BW_KEY_REAL, "m", "0.01", POS, NULL,
       "burrow run --target: the closed loop measures the pose and replans every this much slid"),
-    K(target, keep_m, BW_KEY_REAL, "m", "0", NONNEG, NULL,
-      "burrow run --target: > 0 turns on the hysteresis: a replan keeps the roll and duty being "
-      "executed while a plan that starts with them brings the nose within 0.6 target.tol_m and "
-      "is at most this much longer than the best plan (0: every replan commands the best plan)"),
+    K(target, keep_m, BW_KEY_REAL, "m", "0.005", NONNEG, NULL,
+      "burrow run --target: the hysteresis: a replan keeps the held roll being executed while a "
+      "plan that starts with it brings the nose within 0.6 target.tol_m and is at most this much "
+      "longer than the best plan (0: off, every replan commands the best plan)"),
     /* the co-simulation (cosim/cosim.c; defaults from the convergence study
      * in docs/cosim.md) */
     K(cosim, mesh_edge_m, BW_KEY_REAL, "m", "0.008", POS, NULL,

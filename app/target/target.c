@@ -175,10 +175,11 @@ bw_status bw_target_run(const bw_spec *s, const bw_target_setup *x, const bw_pla
       memcpy(pd.pos0_m, p->pos_m, sizeof pd.pos0_m);
       memcpy(pd.quat0, cs.quat[BW_ROBOT_SHELL], sizeof pd.quat0);
       /* target.keep_m = 0: the best plan whatever the arc being executed;
-       * > 0: the arc is kept while a plan starting with it reaches, and the
-       * replans aim within BW_TARGET_AIM of the tolerance, so that a kept
-       * arc's model error has the rest to spend (docs/target.md) */
-      pd.has_current = have_arc && s->target.keep_m > 0;
+       * > 0: a held roll is kept while a plan starting with it reaches (a
+       * duty-cycled arc turns the tip anyway: not kept), and the replans aim
+       * within BW_TARGET_AIM of the tolerance, so that a kept arc's model
+       * error has the rest to spend (docs/target.md) */
+      pd.has_current = have_arc && s->target.keep_m > 0 && cur_arc.duty <= 0.0;
       pd.tol_m = s->target.keep_m > 0 ? BW_TARGET_AIM * tol : tol;
       pd.current_psi_rad = cur_arc.psi_rad;
       pd.current_duty = cur_arc.duty;

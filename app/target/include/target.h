@@ -66,9 +66,9 @@ typedef struct {
  * from the plan first (reached) of x: step one stroke at a time, replan from
  * the measured pose every target.replan_m moved (every stroke within ten
  * tolerances of the target), and command the plan's first arc; with
- * target.keep_m > 0 keep the arc being executed while a plan starting with
- * it reaches within BW_TARGET_AIM tolerances and is at most target.keep_m
- * longer than the best (the planner's keep_cost_m); stop when the nose is within target.tol_m, when the co-simulation
+ * target.keep_m > 0 keep the held roll being executed while a plan starting
+ * with it reaches within BW_TARGET_AIM tolerances and is at most
+ * target.keep_m longer than the best (the planner's keep_cost_m); stop when the nose is within target.tol_m, when the co-simulation
  * ends, or when no plan is left (d's hooks apply: their stop flag
  * interrupts it). Returns BW_OK when the loop ran (out->reached and
  * out->why say how it ended, out->status how the steps did, err their
