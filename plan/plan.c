@@ -39,29 +39,40 @@ static void row_at(const bw_plan_def *d, double psi, bw_needle_twist *r) {
   bw_needle_twist_at(&nd, psi, r, NULL, 0);
 }
 
-void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3], double w[3],
-                   double *speed) {
-  bw_needle_twist r, m = {0, 0, {0, 0}, {0, 0}};
-  row_at(d, psi_rad, &r);
-  if (duty > 0) {
-    /* the mean over a turn: the table's rows are linear between points, so
-     * the mean of the piecewise-linear row is the trapezoid over its rows */
-    const int n = 360;
-    for (int i = 0; i < n; ++i) {
-      bw_needle_twist q;
-      row_at(d, 2.0 * BW_PI * i / n, &q);
-      m.speed += q.speed / n;
-      for (int k = 0; k < 2; ++k) m.slip[k] += q.slip[k] / n, m.turn[k] += q.turn[k] / n;
-    }
+/* the table's mean row over a turn: the rows are linear between points, so
+ * the mean of the piecewise-linear row is the trapezoid over its rows */
+static void mean_row(const bw_plan_def *d, bw_needle_twist *m) {
+  const bw_needle_twist z = {0, 0, {0, 0}, {0, 0}};
+  *m = z;
+  const int n = 360;
+  for (int i = 0; i < n; ++i) {
+    bw_needle_twist q;
+    row_at(d, 2.0 * BW_PI * i / n, &q);
+    m->speed += q.speed / n;
+    for (int k = 0; k < 2; ++k) m->slip[k] += q.slip[k] / n, m->turn[k] += q.turn[k] / n;
   }
+}
+
+/* bw_plan_twist with the mean row m given (needed when duty > 0) */
+static void twist_with_mean(const bw_plan_def *d, const bw_needle_twist *m, double psi_rad,
+                            double duty, double v[3], double w[3], double *speed) {
+  bw_needle_twist r;
+  row_at(d, psi_rad, &r);
   const double a = 1.0 - duty, lam = d->table_scale;
   v[0] = 1.0;
   w[0] = 0.0;
   for (int k = 0; k < 2; ++k) {
-    v[1 + k] = lam * (a * r.slip[k] + duty * m.slip[k]);
-    w[1 + k] = lam * (a * r.turn[k] + duty * m.turn[k]);
+    v[1 + k] = lam * (a * r.slip[k] + duty * m->slip[k]);
+    w[1 + k] = lam * (a * r.turn[k] + duty * m->turn[k]);
   }
-  if (speed) *speed = a * r.speed + duty * m.speed;
+  if (speed) *speed = a * r.speed + duty * m->speed;
+}
+
+void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3], double w[3],
+                   double *speed) {
+  bw_needle_twist m = {0, 0, {0, 0}, {0, 0}};
+  if (duty > 0) mean_row(d, &m);
+  twist_with_mean(d, &m, psi_rad, duty, v, w, speed);
 }
 
 /* distance from point q to an obstacle's surface (< 0 inside) */
@@ -442,6 +453,10 @@ bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, si
   prim *pr = malloc(sizeof *pr * (size_t)(d->npsi * d->nduty));
   if (!pr) return bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
   double vmax = 1.0, kmin_up = INFINITY;
+  /* the mean row once: every duty-cycled primitive mixes it in */
+  const bw_needle_twist zero = {0, 0, {0, 0}, {0, 0}};
+  bw_needle_twist mean = zero;
+  if (d->nduty > 1) mean_row(d, &mean);
   for (int j = 0; j < d->nduty; ++j) {
     double duty = d->nduty > 1 ? (double)j / (d->nduty - 1) : 0.0;
     for (int i = 0; i < d->npsi; ++i) {
@@ -449,7 +464,7 @@ bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, si
       prim *q = &pr[npr++];
       q->psi = 2.0 * BW_PI * i / d->npsi;
       q->duty = duty;
-      bw_plan_twist(d, q->psi, duty, q->v, q->w, &q->speed);
+      twist_with_mean(d, duty > 0 ? &mean : &zero, q->psi, duty, q->v, q->w, &q->speed);
       /* nose velocity per metre slid: v + w x (x e1) = (1, v1 + x w2, v2 - x w1) */
       double a = q->v[1] + d->point_x_m * q->w[2], b = q->v[2] - d->point_x_m * q->w[1];
       double vn = sqrt(1.0 + a * a + b * b);
