@@ -51,5 +51,28 @@ else
   bad "dem-plates --fit docs/dem-plates/plates.csv failed: $(cat plates.err)"
 fi
 
-[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt"
+# the plates' spread over beds rebuilds from the checked-in tables; on two
+# made-up beds of one row (alpha_x 0.1 and 0.3: mean 0.2, sd 0.141; sd over
+# travel 0.01 and 0.03: mean 0.02) the arithmetic is the hand's
+if python3 "$src/scripts/dem-plates-beds" beds.md "$src/docs/dem-plates/plates.csv" \
+    "$src"/docs/dem-plates/beds/plates_seed*.csv > beds.log 2>&1; then
+  cmp -s beds.md "$src/docs/dem-plates/beds.md" ||
+    bad "the spread over beds differs from docs/dem-plates/beds.md: $(diff beds.md "$src/docs/dem-plates/beds.md" | head -5)"
+else
+  bad "dem-plates-beds on the checked-in tables failed: $(cat beds.log)"
+fi
+hdr="beta_deg,gamma_deg,depth_m,alpha_x_n_cm3,alpha_z_n_cm3,alpha_x_sd_n_cm3,alpha_z_sd_n_cm3"
+printf '# a\n%s\n0,90,0.06,0.1,0.5,0.01,0.02\n45,0,0.06,1,1,1,1\n' "$hdr" > b1.csv
+printf '%s\n0,90,0.06,0.3,0.5,0.03,0.04\n' "$hdr" > b2.csv
+if python3 "$src/scripts/dem-plates-beds" made.md b1.csv b2.csv > made.log 2>&1; then
+  grep -q "^| 0° | 90° | 60 mm | 0.100, 0.300 | 0.200 | 0.141 | 0.020 | 0.500, 0.500 | 0.500 | 0.000 | 0.030 |$" made.md ||
+    bad "the spread over two made-up beds: $(cat made.md)"
+  [ "$(grep -c '^| 45°' made.md)" -eq 0 ] || bad "a row not in every table was compared"
+else
+  bad "dem-plates-beds on made-up beds failed: $(cat made.log)"
+fi
+python3 "$src/scripts/dem-plates-beds" x.md b1.csv nothere.csv > none.log 2>&1
+[ $? -eq 2 ] && grep -q "nothere.csv: not a plates table" none.log || bad "a missing table: $(cat none.log)"
+
+[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt and their spread over beds docs/dem-plates/beds.md"
 exit "$fail"
