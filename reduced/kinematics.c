@@ -891,28 +891,28 @@ void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], doub
   row->turn[1] = -s * tu[0] + c * tu[1];
 }
 
-double bw_pose_grid_forward(void *grid, const double pos_m[3], const double R[9], double psi_rad) {
-  bw_pose_grid *g = grid;
+/* one per-cell field of the grid interpolated at the pose (the clamping is
+ * counted by the rows, not here) */
+static double grid_field(bw_pose_grid *g, const double *field, const double pos_m[3],
+                         const double R[9], double psi_rad) {
   size_t at[8];
   double w[8], f = 0.0;
-  const long clamped = g->clamped; /* counted by the rows */
+  const long clamped = g->clamped;
   grid_around(g, pos_m, R, psi_rad, at, w);
   g->clamped = clamped;
   for (int c = 0; c < 8; ++c)
-    if (w[c] != 0.0) f += w[c] * g->fwd[at[c]];
-  return f / g->d.speed_ref;
+    if (w[c] != 0.0) f += w[c] * field[at[c]];
+  return f;
+}
+
+double bw_pose_grid_forward(void *grid, const double pos_m[3], const double R[9], double psi_rad) {
+  bw_pose_grid *g = grid;
+  return grid_field(g, g->fwd, pos_m, R, psi_rad) / g->d.speed_ref;
 }
 
 double bw_pose_grid_roll(void *grid, const double pos_m[3], const double R[9], double psi_rad) {
   bw_pose_grid *g = grid;
-  size_t at[8];
-  double w[8], f = 0.0;
-  const long clamped = g->clamped; /* counted by the rows */
-  grid_around(g, pos_m, R, psi_rad, at, w);
-  g->clamped = clamped;
-  for (int c = 0; c < 8; ++c)
-    if (w[c] != 0.0) f += w[c] * g->roll[at[c]];
-  return f;
+  return grid_field(g, g->roll, pos_m, R, psi_rad);
 }
 
 bw_status bw_pose_grid_status(const bw_pose_grid *g, char *err, size_t errlen) {

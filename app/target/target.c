@@ -55,15 +55,14 @@ bw_status bw_target_setup_make(const bw_spec *s, bw_target_setup *x, char *err, 
   d->keep_cost_m = s->target.keep_m;
   d->robot_radius_m = s->robot.radius_m;
   d->robot_length_m = s->robot.length_m;
+  /* the free surface and the container: the limits of the needle's paths */
+  bw_needle_bounds lim;
+  bw_spec_needle_bounds(s, &lim);
   d->surface = 1;
-  d->surface_z_m = s->medium.surface_z_m;
-  d->container = s->container.enabled;
-  for (int i = 0; i < 2; ++i) {
-    d->box_min_m[i] = -0.5 * s->container.size_m[i];
-    d->box_max_m[i] = 0.5 * s->container.size_m[i];
-  }
-  d->box_min_m[2] = s->medium.surface_z_m - s->container.size_m[2];
-  d->box_max_m[2] = s->medium.surface_z_m + s->container.size_m[2];
+  d->surface_z_m = lim.surface_z_m;
+  d->container = lim.container;
+  memcpy(d->box_min_m, lim.box_min_m, sizeof d->box_min_m);
+  memcpy(d->box_max_m, lim.box_max_m, sizeof d->box_max_m);
   d->nobstacle = s->nobstacle;
   d->obstacle = x->obstacle;
   return BW_OK;
