@@ -1704,15 +1704,22 @@ bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *c, int o
   return bw_robot_set_solenoid(c->r, &s, on != 0, err, errlen);
 }
 
+/* the pose and the stick bounds at it, now, for a reader of the steering
+ * balance's rows ("<what> medium.law = rft" when the law has none) */
+static bw_status steer_bounds_now(bw_cosim_data *c, frame *f, const char *what, char *err,
+                                  size_t errlen) {
+  if (!c->m->steer) return bw_errorf(BW_EINPUT, err, errlen, "cosim: %s medium.law = rft", what);
+  bw_status st = get_frame(c, f);
+  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
+  return refresh_bounds(c, f, err, errlen);
+}
+
 static bw_status data_steer_now(bw_cosim_data *c, int backward, double r[4], double *residual_n,
                              char *err, size_t errlen) {
   if (!c || !r) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
-  if (!c->m->steer)
-    return bw_errorf(BW_EINPUT, err, errlen, "cosim: the steering balance needs medium.law = rft");
   frame f;
-  bw_status st = get_frame(c, &f);
-  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
-  if ((st = refresh_bounds(c, &f, err, errlen)) != BW_OK) return st;
+  bw_status st = steer_bounds_now(c, &f, "the steering balance needs", err, errlen);
+  if (st != BW_OK) return st;
   int d = backward ? 1 : 0;
   bw_steer_state keep = c->qs[d];
   memset(&c->qs[d], 0, sizeof c->qs[d]);
@@ -1760,12 +1767,9 @@ bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual
 bw_status bw_cosim_roll_hold(bw_cosim *c, bw_cosim_roll_props *out, char *err, size_t errlen) {
   if (!c || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
   bw_cosim_data *d = c->d;
-  if (!d->m->steer)
-    return bw_errorf(BW_EINPUT, err, errlen, "cosim: the roll's bounds need medium.law = rft");
   frame f;
-  bw_status st = get_frame(d, &f);
-  if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's pose");
-  if ((st = refresh_bounds(d, &f, err, errlen)) != BW_OK) return st;
+  bw_status st = steer_bounds_now(d, &f, "the roll's bounds need", err, errlen);
+  if (st != BW_OK) return st;
   bw_engine *e = bw_robot_engine(d->r);
   bw_engine_mass ms, mi, mt;
   if (bw_engine_body_mass(e, bw_robot_engine_body(d->r, BW_ROBOT_SHELL), &ms) != BW_OK ||
