@@ -122,6 +122,47 @@ double bw_plan_clearance(const bw_plan_def *d, const double R[9], const double p
   return best;
 }
 
+/* bw_plan_clearance(d, R, p, NULL) > 0, cheaper and with the same answer: a
+ * plane's clearance is monotone along the axis (in floating point too: q is
+ * p + x e with x increasing), so of the sampled points only the ends can be
+ * the nearest to the surface and to each container wall; an obstacle is
+ * sampled only when the whole axis segment (a sphere: its exact distance; a
+ * box: its circumscribed sphere's) comes within the inflated radius, with a
+ * margin far above rounding */
+static int is_clear(const bw_plan_def *d, const double R[9], const double p[3]) {
+  const double infl = d->robot_radius_m + d->margin_m, L = d->robot_length_m;
+  const double e[3] = {R[0], R[3], R[6]};
+  int n = (int)ceil(L / 0.01); /* bw_plan_clearance's points, of which the ends */
+  if (n < 1) n = 1;
+  const double x1 = L * n / n;
+  double q[2][3];
+  for (int i = 0; i < 3; ++i) q[0][i] = p[i] + 0.0 * e[i], q[1][i] = p[i] + x1 * e[i];
+  for (int j = 0; j < 2; ++j) {
+    if (d->surface && d->surface_z_m - q[j][2] <= 0) return 0;
+    if (d->container)
+      for (int i = 0; i < 3; ++i) {
+        double c = fmin(q[j][i] - d->box_min_m[i], d->box_max_m[i] - q[j][i]) - infl;
+        if (i == 2) c = q[j][2] - d->box_min_m[2] - infl; /* open top */
+        if (c <= 0) return 0;
+      }
+  }
+  if (d->nobstacle == 0) return 1;
+  for (int k = 0; k < d->nobstacle; ++k) {
+    const bw_plan_obstacle *o = &d->obstacle[k];
+    double r[3], a = 0.0;
+    for (int i = 0; i < 3; ++i) r[i] = o->pos_m[i] - p[i], a += r[i] * e[i];
+    a = fmax(0.0, fmin(L, a)); /* the axis point nearest the centre */
+    double d2 = 0.0;
+    for (int i = 0; i < 3; ++i) d2 += (r[i] - a * e[i]) * (r[i] - a * e[i]);
+    double reach = o->shape == BW_PLAN_SPHERE
+                       ? o->radius_m
+                       : sqrt(o->half_m[0] * o->half_m[0] + o->half_m[1] * o->half_m[1] +
+                              o->half_m[2] * o->half_m[2]);
+    if (sqrt(d2) - reach - infl <= 1e-9) return bw_plan_clearance(d, R, p, NULL) > 0;
+  }
+  return 1;
+}
+
 static void nose_of(const bw_plan_def *d, const double R[9], const double p[3], double q[3]) {
   for (int i = 0; i < 3; ++i) q[i] = p[i] + d->point_x_m * R[3 * i];
 }
@@ -255,7 +296,13 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
   heap hp = {NULL, 0, 0};
   bw_status st = BW_OK;
   *goal_out = -1;
-  if (!nodes || !tab) {
+  /* each primitive's motion over one sub-step h, once */
+  struct {
+    double R[9], p[3];
+  } *step = malloc(sizeof *step * (size_t)npr);
+  if (step)
+    for (int k = 0; k < npr; ++k) bw_se3_exp(pr[k].v, pr[k].w, h, step[k].R, step[k].p);
+  if (!nodes || !tab || !step) {
     st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
     goto done;
   }
@@ -310,14 +357,14 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
       const int ns = (int)ceil(horizon / h - 1e-9);
       for (int k = 0; k < npr; ++k) {
         const double sw = switch_cost(d, self == 0 ? start_prim : cur->prim, k, self == 0);
-        double dR[9], dp[3], R[9], p[3], best = INFINITY, best_s = 0;
-        bw_se3_exp(pr[k].v, pr[k].w, h, dR, dp);
+        const double *dR = step[k].R, *dp = step[k].p;
+        double R[9], p[3], best = INFINITY, best_s = 0;
         memcpy(R, R0, sizeof R);
         memcpy(p, p0, sizeof p);
         for (int j = 1; j <= ns; ++j) {
           for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
           bw_mat3_mul(R, dR, R);
-          if (bw_plan_clearance(&dd, R, p, NULL) <= 0) break;
+          if (!is_clear(&dd, R, p)) break;
           double q[3];
           nose_of(d, R, p, q);
           double e = dist3(q, d->target_m);
@@ -340,8 +387,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
       /* a change of roll or duty costs switch_cost_m: of equal lengths, the
        * plan with fewer changes */
       const double sw = switch_cost(d, self == 0 ? start_prim : cur->prim, k, self == 0);
-      double dR[9], dp[3];
-      bw_se3_exp(pr[k].v, pr[k].w, h, dR, dp);
+      const double *dR = step[k].R, *dp = step[k].p;
       double R[9], p[3], best = INFINITY, best_s = 0;
       memcpy(R, R0, sizeof R);
       memcpy(p, p0, sizeof p);
@@ -349,7 +395,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
       for (int j = 1; j <= sub; ++j) {
         for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
         bw_mat3_mul(R, dR, R);
-        if (bw_plan_clearance(&dd, R, p, NULL) <= 0) {
+        if (!is_clear(&dd, R, p)) {
           ok = 0;
           break;
         }
@@ -412,6 +458,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
   }
   out->nodes += expanded;
 done:
+  free(step);
   free(tab);
   free(hp.a);
   if (st != BW_OK) {
