@@ -161,16 +161,22 @@ int main(int argc, char **argv) {
                          (q[2] - x.def.target_m[2]) * (q[2] - x.def.target_m[2]));
           bw_cosim_free(c);
         }
-        char name[64], note[400];
+        char name[64], note[600];
         snprintf(name, sizeof name, "loop_%s%s%s", names[k] + 7, lam ? "_0.8" : "",
                  hyst ? "" : "_keep0");
         snprintf(note, sizeof note,
                  "lambda %.1f, keep_m %g: %s; final error %.2f mm at t = %.2f s, %d replans "
                  "(%d kept the arc), %d arcs, %.0f deg of held roll turned; %ld refreshes "
-                 "(%ld for the roll), %ld balance evaluations; replans %.3g CPU s",
+                 "(%ld for the roll); %ld balance solves, %ld evaluations (%.2f a solve), %.0f %% "
+                 "converged below 1 mN, %.1f %% above 10 mN, %ld redone from the cold starts; "
+                 "replans %.3g CPU s",
                  s.reduced.table_scale, s.target.keep_m, lp.reached ? "reached" : "NOT reached",
                  1e3 * final_e, lp.t_end_s, lp.nrec, lp.kept, lp.changes, lp.turned_rad / BW_DEG,
-                 pf.refreshes, pf.roll_refreshes, pf.balance_evals, lp.plan_cpu_s);
+                 pf.refreshes, pf.roll_refreshes, pf.balance_solves, pf.balance_evals,
+                 (double)pf.balance_evals / (double)(pf.balance_solves > 0 ? pf.balance_solves : 1),
+                 100.0 * (double)pf.balance_converged / (double)(pf.balance_solves > 0 ? pf.balance_solves : 1),
+                 100.0 * (double)pf.balance_above_floor / (double)(pf.balance_solves > 0 ? pf.balance_solves : 1),
+                 pf.balance_restarts, lp.plan_cpu_s);
         bw_bench_record(&b, name, "realtime factor (CPU time)", lp.t_end_s / cpu, "x", reps, note);
         bw_target_loop_free(&lp);
       }

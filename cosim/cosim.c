@@ -937,10 +937,13 @@ static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, char *err, si
   /* warm: Newton steps until |G| < 1e-4 N (usually one), at most 8 */
   p.tol_n2 = 1e-6;
   p.restart_n2 = 1e-4; /* |G| = 10 mN: a trapped iteration */
-  const long evals0 = c->qs[d].evals;
+  const long evals0 = c->qs[d].evals, restarts0 = c->qs[d].restarts;
   st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? 8 : 40, err, errlen);
   c->prof.balance_solves++;
   c->prof.balance_evals += c->qs[d].evals - evals0;
+  c->prof.balance_restarts += c->qs[d].restarts - restarts0;
+  c->prof.balance_converged += c->qs[d].merit <= p.tol_n2;
+  c->prof.balance_above_floor += c->qs[d].merit > p.restart_n2;
   if (st != BW_OK) return st;
   c->ax_twist_n[d] = fmax(-p.sg * c->qs[d].axial_n, 0.0);
   return BW_OK;

@@ -10,7 +10,12 @@
  * steps; sideslip is dimensionless, turn rates in rad/m */
 static const double R_MAX[4] = {0.5, 0.5, 50.0, 50.0}; /* 50 1/m: a 2 cm radius */
 static const double STEP_MAX[4] = {0.02, 0.02, 0.5, 0.5};
-static const double H_DIFF[4] = {1e-3, 1e-3, 1e-2, 1e-2};
+/* the cold search's difference steps (its starts sit 1e-3 and 0.1 1/m beside
+ * the corner at r = 0, which longer steps would reach across), and the warm
+ * solves', over which the law's jumps (a facet switching to leading, a few mN
+ * each) spoil the difference quotients less (docs/cosim.md, The solve) */
+static const double H_COLD[4] = {1e-3, 1e-3, 1e-2, 1e-2};
+static const double H_WARM[4] = {3e-3, 3e-3, 3e-2, 3e-2};
 #define BACKTRACK 3
 static const double COLD_START[4] = {1e-3, 1e-3, 0.1, 0.1};
 /* the one-sided limits at the corner: far above the leading test's rounding
@@ -19,7 +24,7 @@ static const double COLD_START[4] = {1e-3, 1e-3, 0.1, 0.1};
 static const double COLD_SIGN[4][4] = {{1, 1, 1, 1}, {-1, -1, -1, -1}, {1, -1, 1, -1}, {-1, 1, -1, 1}};
 
 static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
-                        bw_steer_state *s, int iters, char *err, size_t errlen);
+                        bw_steer_state *s, int iters, int warm, char *err, size_t errlen);
 
 /* unknown j of the solve -> index into r (planar: s2, k3) */
 static int slot(const bw_steer_problem *p, int j) { return p->n == 2 ? (j == 0 ? 0 : 3) : j; }
@@ -115,19 +120,42 @@ static int lm_direction(int n, const double *J, const double *G, double lam, dou
 }
 
 static bw_status jacobian(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
-                          bw_steer_state *s, const double *G, char *err, size_t errlen) {
+                          bw_steer_state *s, const double *G, const double *H, char *err,
+                          size_t errlen) {
   const int n = p->n;
   for (int j = 0; j < n; ++j) {
     double rp[4] = {s->r[0], s->r[1], s->r[2], s->r[3]}, Gp[4];
     int q = slot(p, j);
-    rp[q] += H_DIFF[q];
+    rp[q] += H[q];
     bw_status st = bw_steer_residual(p, probe, user, rp, Gp, err, errlen);
     if (st != BW_OK) return st;
     s->evals++;
-    for (int i = 0; i < n; ++i) s->J[n * i + j] = (Gp[i] - G[i]) / H_DIFF[q];
+    for (int i = 0; i < n; ++i) s->J[n * i + j] = (Gp[i] - G[i]) / H[q];
   }
   s->age = 0;
   return BW_OK;
+}
+
+/* Broyden's rank-one update of s->J after the step from r0 (residual G0) to
+ * s->r (G): the least change, in the unknowns scaled by their difference
+ * steps, that makes J map the step onto the residual's change, so that the
+ * Jacobian kept between difference Jacobians follows the problem */
+static void broyden(const bw_steer_problem *p, bw_steer_state *s, const double r0[4],
+                    const double G0[4], const double G[4]) {
+  const int n = p->n;
+  double dx[4], w[4], den = 0.0;
+  for (int j = 0; j < n; ++j) {
+    int q = slot(p, j);
+    dx[j] = s->r[q] - r0[q];
+    w[j] = dx[j] / (H_WARM[q] * H_WARM[q]);
+    den += dx[j] * w[j];
+  }
+  if (!(den > 0)) return;
+  for (int i = 0; i < n; ++i) {
+    double y = G[i] - G0[i];
+    for (int j = 0; j < n; ++j) y -= s->J[n * i + j] * dx[j];
+    for (int j = 0; j < n; ++j) s->J[n * i + j] += y * w[j] / den;
+  }
 }
 
 /* the cold search: iters Newton steps from each start beside the corner,
@@ -142,7 +170,7 @@ static bw_status cold(const bw_steer_problem *p, bw_steer_probe_fn probe, void *
     for (int j = 0; j < 4; ++j) t.r[j] = scale * COLD_SIGN[q % 4][j] * COLD_START[j];
     if (p->n == 2) t.r[1] = t.r[2] = 0.0;
     t.age = 0;
-    bw_status st = newton(p, probe, user, &t, iters, err, errlen);
+    bw_status st = newton(p, probe, user, &t, iters, 0, err, errlen);
     if (st != BW_OK) return st;
     s->evals = t.evals;
     if (t.merit < best.merit) best = t;
@@ -209,9 +237,10 @@ bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, voi
     if (at0 || !s->solved) return cold(p, probe, user, s, iters, err, errlen);
   }
   bw_steer_state warm = *s;
-  if ((st = newton(p, probe, user, &warm, iters, err, errlen)) != BW_OK) return st;
+  if ((st = newton(p, probe, user, &warm, iters, 1, err, errlen)) != BW_OK) return st;
   if (p->restart_n2 > 0 && warm.merit > p->restart_n2 && warm.trapped) {
     s->evals = warm.evals;
+    s->restarts = ++warm.restarts;
     if ((st = cold(p, probe, user, s, 40, err, errlen)) != BW_OK) return st;
     if (s->merit <= warm.merit) return BW_OK;
     warm.evals = s->evals;
@@ -220,8 +249,10 @@ bw_status bw_steer_solve(const bw_steer_problem *p, bw_steer_probe_fn probe, voi
   return BW_OK;
 }
 
+/* the iteration; warm: the warm solve's difference steps, Broyden updates and
+ * fresh Jacobians when a kept one crawls (the cold search: none of these) */
 static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void *user,
-                        bw_steer_state *s, int iters, char *err, size_t errlen) {
+                        bw_steer_state *s, int iters, int warm, char *err, size_t errlen) {
   const int n = p->n;
   const double tol = p->tol_n2 > 0 ? p->tol_n2 : 1e-20;
   double G[4];
@@ -232,12 +263,14 @@ static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void
   for (int it = 0; it < iters && merit(n, G) > tol; ++it) {
     int fresh = 0;
     if (s->age % BW_STEER_JAC_EVERY == 0) {
-      if ((st = jacobian(p, probe, user, s, G, err, errlen)) != BW_OK) return st;
+      if ((st = jacobian(p, probe, user, s, G, warm ? H_WARM : H_COLD, err, errlen)) != BW_OK)
+        return st;
       fresh = 1;
     }
     s->age++;
     double m0 = merit(n, G);
     int kept = 0;
+    const double r0[4] = {s->r[0], s->r[1], s->r[2], s->r[3]}, G0[4] = {G[0], G[1], G[2], G[3]};
     /* the Newton step first, then more and more damped ones */
     for (int tr = 0; tr <= BACKTRACK && !kept; ++tr) {
       double dr[4], lam = tr == 0 ? 0.0 : pow(10.0, 2 * tr - 3);
@@ -262,10 +295,14 @@ static bw_status newton(const bw_steer_problem *p, bw_steer_probe_fn probe, void
         kept = 1;
       }
     }
+    if (kept && warm) broyden(p, s, r0, G0, G);
     /* good enough (below restart_n2) and no longer improving much: the law's
      * kinks leave a floor that more steps do not lower */
     const double ok = p->restart_n2;
     if (ok > 0 && merit(n, G) < ok && (!kept || merit(n, G) > 0.5 * m0)) break;
+    /* a kept Jacobian that lowers |G| by less than 10 % a step is not worth
+     * keeping: a fresh one next (a stale one would crawl to the step limit) */
+    if (warm && kept && !fresh && merit(n, G) > 0.81 * m0) s->age = 0;
     if (!kept) {
       /* no descent: with a stale Jacobian take a fresh one, else stop here */
       s->age = 0;

@@ -193,12 +193,151 @@ static void test_roll_continuous(void **state) {
     }
 }
 
+/* Warm solves as the co-simulation makes them at its medium refreshes: the
+ * bevel rolled from 0 to 30 deg in 2 deg steps (the refresh of a turning
+ * tip, cosim.medium_every_deg) with the weight in the balance, each solve
+ * warm-started from the last root with the Jacobian kept between solves, at
+ * most 8 Newton steps, stopping below |G| = 1 mN or at the law's kink floor
+ * below 10 mN (cosim.c's settings). Every warm solve ends below 10 mN, most
+ * below 1 mN, and its turn vector agrees with the independent root (GSL's
+ * hybrid from several starts) within 1 % and 0.5 deg, its sideslips within
+ * 1e-3. */
+static void test_warm_follows(void **state) {
+  (void)state;
+  bw_steer_state s;
+  memset(&s, 0, sizeof s);
+  int nwarm = 0, converged = 0;
+  long warm_evals = 0;
+  for (int q = 0; q <= 15; ++q) {
+    const double psi = 2.0 * q;
+    sb_problem b;
+    setup_problem(&b, psi, 0.045, BW_RFT_ZETA_PAPER);
+    b.ext_f[2] = -0.464 * 9.81;
+    bw_steer_problem p;
+    memset(&p, 0, sizeof p);
+    p.n = 4;
+    p.sg = 1.0;
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i) p.e[k][i] = b.pose.rot[3 * i + k];
+    p.length_m = b.length_m;
+    memcpy(p.ext_f_n, b.ext_f, sizeof p.ext_f_n);
+    memcpy(p.ext_m_nm, b.ext_m, sizeof p.ext_m_nm);
+    p.tol_n2 = 1e-6;
+    p.restart_n2 = 1e-4;
+    const long e0 = s.evals;
+    const int warm = s.solved;
+    assert_int_equal(bw_steer_solve(&p, probe, &b, &s, warm ? 8 : 40, err, sizeof err), BW_OK);
+    double rg[4] = {0}, mg = 1e9;
+    const double starts[3][4] = {{1e-3, 1e-3, 0.1, 0.1}, {-1e-3, -1e-3, -0.1, -0.1}, {0.01, 0.01, 1, 1}};
+    for (int k = 0; k < 3; ++k) {
+      double r[4];
+      memcpy(r, starts[k], sizeof r);
+      double m = sb_solve(&b, r);
+      if (m < mg) mg = m, memcpy(rg, r, sizeof r);
+    }
+    print_message("psi %4.0f: %s solve, %2ld evaluations, |G| %.1e N, turn (%.5f, %.5f) 1/m; "
+                  "independent (%.5f, %.5f), |G| %.1e N\n",
+                  psi, warm ? "warm" : "cold", s.evals - e0, sqrt(s.merit), s.r[2], s.r[3], rg[2],
+                  rg[3], mg);
+    assert_true(mg < 0.01);
+    const double kn[2] = {s.r[2], s.r[3]}, kg[2] = {rg[2], rg[3]};
+    assert_true(fabs(hypot(kn[0], kn[1]) / hypot(kg[0], kg[1]) - 1.0) < 0.01);
+    assert_true(angle_deg(kn, kg) < 0.5);
+    assert_true(fabs(s.r[0] - rg[0]) < 1e-3 && fabs(s.r[1] - rg[1]) < 1e-3);
+    if (warm) {
+      assert_true(s.merit <= p.restart_n2);
+      nwarm++;
+      converged += s.merit <= p.tol_n2;
+      warm_evals += s.evals - e0;
+    }
+    free_problem(&b);
+  }
+  print_message("%d warm solves: %d below 1 mN, %.2f evaluations each, %ld restarts\n", nwarm,
+                converged, (double)warm_evals / nwarm, s.restarts);
+  assert_true(2 * converged > nwarm);
+}
+
+/* A smooth balance with a known root: each residual component a saturating
+ * law of its own unknown, G_i = ext_i - c_i phi(r_i / h_i) with phi(x) =
+ * x / sqrt(1 + x^2), whose slope falls to 7 % of its start as the load
+ * ext_i = u c_i grows from u = 0.1 to 0.9 in 16 solves (a Jacobian kept
+ * from the first solve would be 14 times too steep by the end). Root:
+ * r_i = h_i u / sqrt(1 - u^2). */
+typedef struct {
+  double u;
+  long calls;
+} smooth_problem;
+static const double SM_C[4] = {2.0, 1.5, 0.8, 0.5}, SM_H[4] = {0.01, 0.02, 0.5, 1.0};
+static double sm_phi(double x) { return x / sqrt(1.0 + x * x); }
+static bw_status smooth_probe(void *user, const double v[3], const double w[3], double F[3],
+                              double M[3], char *e, size_t elen) {
+  (void)e, (void)elen;
+  smooth_problem *q = user;
+  q->calls++;
+  const double r[4] = {v[1], v[2], w[1], w[2]};
+  double G[4];
+  for (int i = 0; i < 4; ++i) G[i] = SM_C[i] * (q->u - sm_phi(r[i] / SM_H[i]));
+  F[0] = 0.0, F[1] = G[0], F[2] = G[1];
+  M[0] = 0.0, M[1] = G[2], M[2] = G[3];
+  return BW_OK;
+}
+
+/* Warm solves on it, as the co-simulation's refreshes make them (at most 8
+ * steps, |G| below 1 mN, or below 10 mN once a step no longer halves |G|^2):
+ * every one ends below 10 mN, most below 1 mN, and each unknown is at the
+ * analytic root within what its residual allows, |r_i - root_i| <= 2 |G_i| /
+ * slope_i (the law's slope at the root; twice, for its curvature). */
+static void test_warm_smooth(void **state) {
+  (void)state;
+  bw_steer_problem p;
+  memset(&p, 0, sizeof p);
+  p.n = 4;
+  p.sg = 1.0;
+  for (int k = 0; k < 3; ++k) p.e[k][k] = 1.0;
+  p.length_m = 1.0;
+  p.tol_n2 = 1e-6;
+  p.restart_n2 = 1e-4;
+  bw_steer_state s;
+  memset(&s, 0, sizeof s);
+  smooth_problem q = {0.1, 0};
+  long warm_evals = 0;
+  int converged = 0;
+  for (int k = 0; k <= 16; ++k) {
+    q.u = 0.1 + 0.05 * k;
+    const long e0 = s.evals;
+    const int warm = s.solved;
+    assert_int_equal(bw_steer_solve(&p, smooth_probe, &q, &s, warm ? 8 : 40, err, sizeof err), BW_OK);
+    double worst = 0.0, G[4];
+    assert_int_equal(bw_steer_residual(&p, smooth_probe, &q, s.r, G, err, sizeof err), BW_OK);
+    q.calls--;
+    for (int i = 0; i < 4; ++i) {
+      const double root = SM_H[i] * q.u / sqrt(1.0 - q.u * q.u), x = root / SM_H[i];
+      const double slope = SM_C[i] / SM_H[i] * pow(1.0 + x * x, -1.5);
+      assert_true(fabs(s.r[i] - root) <= 2.0 * fabs(G[i]) / slope + 1e-12);
+      worst = fmax(worst, fabs(s.r[i] - root) / SM_H[i]);
+    }
+    print_message("u %.2f: %s, %2ld evaluations, |G| %.1e N, worst |r - root| / h %.1e\n", q.u,
+                  warm ? "warm" : "cold", s.evals - e0, sqrt(s.merit), worst);
+    if (warm) {
+      warm_evals += s.evals - e0;
+      converged += s.merit <= p.tol_n2;
+    }
+    assert_true(s.merit <= p.restart_n2);
+  }
+  print_message("16 warm solves: %d below 1 mN, %.2f evaluations each\n", converged,
+                warm_evals / 16.0);
+  assert_true(converged >= 12);
+  assert_int_equal(q.calls, s.evals);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_roll_continuous),
       cmocka_unit_test(test_bearing),
       cmocka_unit_test(test_balance),
       cmocka_unit_test(test_planar),
+      cmocka_unit_test(test_warm_follows),
+      cmocka_unit_test(test_warm_smooth),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -231,10 +231,12 @@ bw_status bw_cosim_command_run(const bw_spec *s, bw_cosim *c, const char *dir, i
     fprintf(stderr,
             "profile: %ld steps, %.3g s: per step medium %.3g us, engine %.3g us, after the step "
             "%.3g us, disturbed map %.3g us, output %.3g us (%d facets); %ld medium refreshes "
-            "(%ld for the tip's roll), %ld steering-balance solves with %ld evaluations\n",
+            "(%ld for the tip's roll), %ld steering-balance solves with %ld evaluations (%ld "
+            "converged below 1 mN, %ld above 10 mN, %ld redone from the cold starts)\n",
             p.steps, p.total_s, 1e6 * p.medium_s / n, 1e6 * p.engine_s / n, 1e6 * p.post_s / n,
             1e6 * p.disturbed_s / n, 1e6 * p.output_s / n, bw_cosim_facet_count(c), p.refreshes,
-            p.roll_refreshes, p.balance_solves, p.balance_evals);
+            p.roll_refreshes, p.balance_solves, p.balance_evals, p.balance_converged,
+            p.balance_above_floor, p.balance_restarts);
   }
   free(x.snap_t);
   free(x.snap_file);

@@ -234,8 +234,12 @@ typedef struct {
   double total_s;
   /* counts (machine-independent): medium refreshes, those the tip's roll
    * triggered (cosim.medium_every_deg), steering-balance solves and the
-   * medium evaluations the solves made */
+   * medium evaluations the solves made; of the solves, those that ended
+   * converged (|G| below 1 mN), those that ended above the kink floor
+   * (|G| above 10 mN: not converged), and the warm solves that were trapped
+   * there and redone from the cold starts (docs/cosim.md, The solve) */
   long refreshes, roll_refreshes, balance_solves, balance_evals;
+  long balance_converged, balance_above_floor, balance_restarts;
 } bw_cosim_profile;
 
 /* ---- model and data ---- */

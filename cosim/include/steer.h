@@ -15,8 +15,10 @@
  * The law is only piecewise smooth in r (the leading-facet rule), so the
  * solve is a damped Newton iteration on a finite-difference Jacobian over
  * finite steps, warm-started from the last solution, a step kept only if it
- * lowers |G| (halved up to a few times). The 4x4 (2x2) linear solves are
- * GSL's LU with partial pivoting. */
+ * lowers |G| (more and more damped up to a few times); a warm solve keeps the
+ * Jacobian between solves and updates it by Broyden's rank-one rule after
+ * every step kept. The 4x4 (2x2) linear solves are GSL's LU with partial
+ * pivoting. */
 #ifndef BW_COSIM_STEER_H
 #define BW_COSIM_STEER_H
 
@@ -59,6 +61,7 @@ typedef struct {
   int trapped;               /* the last iteration stopped: no descent on a fresh Jacobian */
   double axial_n;            /* the medium's force along e1 at r (without ext), N */
   long evals;                /* probe calls so far */
+  long restarts;             /* warm solves redone from the cold starts so far */
 } bw_steer_state;
 
 /* the residual G (n entries, above) at r (4 entries; the planar mode reads
@@ -67,8 +70,10 @@ BW_API bw_status bw_steer_residual(const bw_steer_problem *p, bw_steer_probe_fn 
                                    const double r[BW_STEER_MAXN], double G[BW_STEER_MAXN], char *err,
                                    size_t errlen);
 
-/* up to iters damped Newton steps from s->r (a fresh Jacobian every
- * BW_STEER_JAC_EVERY steps or when a step fails to descend); on return s->r
+/* up to iters damped Newton steps from s->r (a fresh difference Jacobian
+ * every BW_STEER_JAC_EVERY steps or when a step fails to descend; in a warm
+ * solve also when a step lowers |G| by less than 10 %, and a Broyden update
+ * after every step kept); on return s->r
  * holds the best point found and s->merit its |G|^2. A cold start (s->solved
  * 0) first tests the corner r = 0 (steer.c), then runs iters steps from each
  * of eight starts beside it (one per quadrant pair, at two distances, until
