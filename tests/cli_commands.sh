@@ -357,6 +357,30 @@ PATH=/nonexistent "$burrow" dem-plates --deck-only --step-deg 90 --depths 0.06 -
 if [ $? -eq 0 ] && [ "$(ls plates | wc -l)" -eq 4 ] && [ -s plates/b+90_g+00_d060mm/deck.in ] \
   && grep -q "move/mesh mesh body linear 0.02 0 0$" plates/b+90_g+00_d060mm/deck.in
 then ok; else bad "dem-plates --deck-only: $(ls plates 2>&1 | head -5) $(cat err.txt)"; fi
+# a case with forces to the end of the drag is read, not rerun; one an
+# interrupted run left (forces half way) is rerun: a stand-in liggghts on PATH
+# writes a whole drag of constant forces (F_x 1, F_z 2 N) and counts its runs
+mkdir -p fakebin
+cat > fakebin/liggghts <<'FAKE'
+#!/bin/sh
+n=$(awk '/^run /{n=$2} END{print n}' deck.in)
+echo run >> ../fake_runs.txt
+: > log.liggghts
+{ echo "# TimeStep f_body[1] ..."; s=500; while [ "$s" -le "$n" ]; do echo "$s 1 0 2 0 0 0 0 0 -0.06"; s=$((s + 500)); done; } > forces.txt
+FAKE
+chmod +x fakebin/liggghts
+cp -r plates plates_resume
+for c in b+00_g+00 b+00_g+90 b+90_g+90; do
+  (cd "plates_resume/${c}_d060mm" && PATH=../../fakebin:$PATH liggghts > /dev/null && sed -i 's/ 1 0 2 / 3 0 4 /' forces.txt)
+done
+sed -i '/^15500 /,$d' plates_resume/b+00_g+90_d060mm/forces.txt
+rm -f plates_resume/fake_runs.txt
+PATH="$PWD/fakebin:$PATH" "$burrow" dem-plates --step-deg 90 --depths 0.06 --out plates_resume > out.txt 2> err.txt
+if [ $? -eq 0 ] && [ "$(wc -l < plates_resume/fake_runs.txt)" -eq 2 ] \
+  && grep -q "beta   +0 gamma  +90 depth 0.06 m: rerun (its forces.txt ends at 0.015 of 0.03 m" out.txt \
+  && grep -q " 1 0 2 " plates_resume/b+00_g+90_d060mm/forces.txt \
+  && grep -q " 3 0 4 " plates_resume/b+90_g+90_d060mm/forces.txt
+then ok; else bad "dem-plates resume: runs $(cat plates_resume/fake_runs.txt 2>&1 | wc -l) $(cat out.txt err.txt)"; fi
 if PATH=/nonexistent "$burrow" dem-plates --step-deg 90 --out plates_nol > out.txt 2> err.txt; then
   bad "dem-plates without liggghts succeeded"
 elif [ $? -eq 2 ] && grep -q "scripts/install-deps --dem" err.txt; then ok; else bad "dem-plates without liggghts: $(cat err.txt)"; fi

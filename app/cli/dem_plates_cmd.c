@@ -126,6 +126,21 @@ static int parse_depths(const char *v, double *d, int cap, int *n) {
   return *n > 0;
 }
 
+/* 1 when the case's forces.txt reaches the end of the drag, 0 when there is
+ * none, -1 when it stops short or does not read (an interrupted run); *reached
+ * is how far its last sample got */
+static int drag_reached(const char *path, const bw_dem_def *dd, const bw_dem_plan *plan, double *reached) {
+  struct stat sb;
+  *reached = 0.0;
+  if (stat(path, &sb) != 0 || sb.st_size == 0) return 0;
+  bw_dem_series se;
+  char err[256];
+  if (bw_dem_read_forces(path, dd->dt_s, plan->speed_m_s, &se, err, sizeof err) != BW_OK) return -1;
+  *reached = se.travel_m[se.n - 1];
+  bw_dem_series_free(&se);
+  return *reached >= dd->travel_m - 1e-9 ? 1 : -1;
+}
+
 int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
   (void)cmd;
   char err[2048];
@@ -245,10 +260,16 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
         snprintf(cdir, sizeof cdir, "%s/b%+03.0f_g%+03.0f_d%03.0fmm", dir, bd, gd, 1e3 * depth[k]);
         st = bw_mkdirs(cdir, err, sizeof err);
         if (st == BW_OK) st = bw_dem_write_deck(cdir, &dd, &c, plan, err, sizeof err);
-        /* a case folder with its forces is taken as run (delete it to rerun) */
+        /* a case folder whose forces reach the end of the drag is taken as
+         * run (delete it to rerun); one an interrupted run left is rerun */
         bw_path_join(path, sizeof path, cdir, "forces.txt");
-        struct stat sb;
-        const int have = stat(path, &sb) == 0 && sb.st_size > 0;
+        double reached = 0.0;
+        const int got = st == BW_OK ? drag_reached(path, &dd, plan, &reached) : 0;
+        const int have = got == 1;
+        if (got < 0 && !deck_only && !o->quiet)
+          printf("  beta %+4.0f gamma %+4.0f depth %.3g m: rerun (its forces.txt ends at %.4g of "
+                 "%.4g m of travel or does not read: an interrupted run)\n",
+                 bd, gd, depth[k], reached, dd.travel_m);
         if (st == BW_OK && !deck_only && !have) {
           double wall = 0.0;
           st = bw_dem_run(cdir, plan, ranks, o->progress, &bw_cli_stop, &wall, err, sizeof err);
@@ -258,6 +279,12 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
         if (st == BW_OK && (!deck_only || have)) {
           bw_dem_series se;
           st = bw_dem_read_forces(path, dd.dt_s, plan->speed_m_s, &se, err, sizeof err);
+          if (st == BW_OK && se.travel_m[se.n - 1] < dd.travel_m - 1e-9) {
+            st = bw_errorf(BW_EINPUT, err, sizeof err,
+                           "%s: the drag ends at %.4g m of the %.4g m of dem.travel_m", path,
+                           se.travel_m[se.n - 1], dd.travel_m);
+            bw_dem_series_free(&se);
+          }
           if (st == BW_OK) {
             double fx, fz, sx, sz;
             int nx, nz;
