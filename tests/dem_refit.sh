@@ -74,5 +74,26 @@ fi
 python3 "$src/scripts/dem-plates-beds" x.md b1.csv nothere.csv > none.log 2>&1
 [ $? -eq 2 ] && grep -q "nothere.csv: not a plates table" none.log || bad "a missing table: $(cat none.log)"
 
-[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt and their spread over beds docs/dem-plates/beds.md"
+# the linearity in depth rebuilds from the checked-in table; on a made-up
+# table (alpha_z 0.5 +- 0.03 at 60 mm, 0.4 +- 0.04 at 90 mm: ratio 0.80, the
+# difference -0.1 over sd 0.05 is -2.0; alpha_x 0.01 -> 0.02, sd 0.01 each:
+# no ratio, +0.7) the arithmetic is the hand's
+if python3 "$src/scripts/dem-plates-depths" depths.md "$src/docs/dem-plates/plates.csv" > depths.log 2>&1; then
+  cmp -s depths.md "$src/docs/dem-plates/depths.md" ||
+    bad "the linearity in depth differs from docs/dem-plates/depths.md: $(diff depths.md "$src/docs/dem-plates/depths.md" | head -5)"
+else
+  bad "dem-plates-depths on the checked-in table failed: $(cat depths.log)"
+fi
+printf '%s\n0,90,0.06,0.01,0.5,0.01,0.03\n0,90,0.09,0.02,0.4,0.01,0.04\n45,0,0.06,1,1,1,1\n' "$hdr" > d1.csv
+if python3 "$src/scripts/dem-plates-depths" dmade.md d1.csv > dmade.log 2>&1; then
+  grep -q "^| 0° | 90° | 60 → 90 mm | 0.010 → 0.020 | – | +0.7 | 0.500 → 0.400 | 0.80 | -2.0 |$" dmade.md ||
+    bad "the linearity in depth of a made-up table: $(cat dmade.md)"
+  [ "$(grep -c '^| 45°' dmade.md)" -eq 0 ] || bad "a row at one depth was compared"
+else
+  bad "dem-plates-depths on a made-up table failed: $(cat dmade.log)"
+fi
+python3 "$src/scripts/dem-plates-depths" x.md b2.csv > none.log 2>&1
+[ $? -eq 2 ] && grep -q "no (beta, gamma) at two depths" none.log || bad "a table at one depth: $(cat none.log)"
+
+[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt their spread over beds docs/dem-plates/beds.md and their linearity in depth docs/dem-plates/depths.md"
 exit "$fail"
