@@ -95,5 +95,48 @@ fi
 python3 "$src/scripts/dem-plates-depths" x.md b2.csv > none.log 2>&1
 [ $? -eq 2 ] && grep -q "no (beta, gamma) at two depths" none.log || bad "a table at one depth: $(cat none.log)"
 
+# the force by face of a case (scripts/dem-faces) on a made-up one: a 20 mm
+# cube, centre 50 mm deep in a bed of 1000 kg/m^3, every facet at a stress of
+# (0, 0, -100) Pa: each face -0.04 N; at rest the top -0.16 N (1000 g 0.04 m
+# over 4 cm^2), the bottom +0.24 N, all +0.08 N (Archimedes: 1000 g 8 cm^3);
+# two snapshots in the window; wound the other way, the same
+cat > mkcube.py <<'PY'
+import json, os, sys
+d = sys.argv[1]
+os.makedirs(d + "/post", exist_ok=True)
+h, z0 = 0.01, -0.05
+P = [(x, y, z0 + z) for x in (-h, h) for y in (-h, h) for z in (-h, h)]
+idx = lambda x, y, z: 4 * (x > 0) + 2 * (y > 0) + (z > 0)
+quads = [  # outward, counter-clockwise seen from outside
+    [(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)], [(0, 0, 0), (0, 0, 1), (0, 1, 1), (0, 1, 0)],
+    [(0, 1, 0), (0, 1, 1), (1, 1, 1), (1, 1, 0)], [(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)],
+    [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)], [(0, 0, 0), (0, 1, 0), (1, 1, 0), (1, 0, 0)]]
+tris = []
+for q in quads:
+    a, b, c, e = (idx(*v) for v in q)
+    tris += [(a, b, c), (a, c, e)] if sys.argv[2] == "out" else [(a, c, b), (a, e, c)]
+L = ["# vtk DataFile Version 5.1", "made up", "ASCII", "DATASET POLYDATA", f"POINTS {len(P)} float"]
+L += [" ".join(f"{c:g}" for c in p) for p in P]
+L += [f"POLYGONS {len(tris) + 1} {3 * len(tris)}", "OFFSETS vtktypeint64", " ".join(str(3 * k) for k in range(len(tris) + 1)),
+      "CONNECTIVITY vtktypeint64", " ".join(" ".join(map(str, t)) for t in tris), "", f"CELL_DATA {len(tris)}",
+      "FIELD FieldData 1", f"stress 3 {len(tris)} double", " ".join("0 0 -100" for _ in tris)]
+for s in (0, 5000, 10000):
+    open(f"{d}/post/stress_{s}.vtk", "w").write("\n".join(L) + "\n")
+json.dump({"window": {"from_m": 0.004, "to_m": 0.01}, "cost": {"drag_steps": 10000}, "series": {"travel_m": [0.0, 0.01]},
+           "case": {"rpy_deg": [0, 0, 0]}, "bed": {"bulk_density_kg_m3": 1000.0, "surface_z_m": 0.0}}, open(d + "/dem.json", "w"))
+PY
+python3 mkcube.py cube out && python3 mkcube.py cube_in in
+if python3 "$src/scripts/dem-faces" faces.md "cube=cube" > faces.log 2>&1 &&
+    python3 "$src/scripts/dem-faces" faces_in.md "cube=cube_in" >> faces.log 2>&1; then
+  grep -q "^| cube | 1 (2) | top | +0.00 | +0.00 | -0.04 | -0.16 |$" faces.md &&
+    grep -q "^| cube | 1 (2) | bottom | +0.00 | +0.00 | -0.04 | +0.24 |$" faces.md &&
+    grep -q "^| cube | 1 (2) | all | +0.00 | +0.00 | -0.24 | +0.08 |$" faces.md || bad "the faces of a made-up cube: $(cat faces.md)"
+  cmp -s faces.md faces_in.md || bad "the faces of a cube wound inward differ: $(diff faces.md faces_in.md | head -4)"
+else
+  bad "dem-faces on a made-up cube failed: $(cat faces.log)"
+fi
+python3 "$src/scripts/dem-faces" x.md "none=nothere" > none.log 2>&1
+[ $? -eq 2 ] && grep -q "nothere: not a burrow dem case" none.log || bad "a missing case: $(cat none.log)"
+
 [ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt their spread over beds docs/dem-plates/beds.md and their linearity in depth docs/dem-plates/depths.md"
 exit "$fail"
