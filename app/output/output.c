@@ -37,8 +37,18 @@ bw_status bw_json_write(const cJSON *root, const char *path, char *err, size_t e
   return st;
 }
 
+/* cJSON prints a number with 15 significant digits when they read back
+ * within a relative DBL_EPSILON, which can be the neighbouring double: the
+ * shortest of 15, 16 or 17 digits that reads back exactly is written instead,
+ * so a file's numbers are the program's bit for bit */
 cJSON *bw_json_num(cJSON *obj, const char *name, double v) {
-  return isfinite(v) ? cJSON_AddNumberToObject(obj, name, v) : cJSON_AddNullToObject(obj, name);
+  if (!isfinite(v)) return cJSON_AddNullToObject(obj, name);
+  char buf[40];
+  for (int digits = 15; digits <= 17; ++digits) {
+    snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (strtod(buf, NULL) == v) break;
+  }
+  return cJSON_AddRawToObject(obj, name, buf);
 }
 
 cJSON *bw_spec_to_json(const bw_spec *s) {
