@@ -12,8 +12,9 @@ static const double R_MAX[4] = {0.5, 0.5, 50.0, 50.0}; /* 50 1/m: a 2 cm radius 
 static const double STEP_MAX[4] = {0.02, 0.02, 0.5, 0.5};
 /* the cold search's difference steps (its starts sit 1e-3 and 0.1 1/m beside
  * the corner at r = 0, which longer steps would reach across), and the warm
- * solves', over which the law's jumps (a facet switching to leading, a few mN
- * each) spoil the difference quotients less (docs/cosim.md, The solve) */
+ * solves', over which the law's jumps (a facet switching to leading, an
+ * estimated few mN each) spoil the difference quotients less (docs/cosim.md,
+ * The solve) */
 static const double H_COLD[4] = {1e-3, 1e-3, 1e-2, 1e-2};
 static const double H_WARM[4] = {3e-3, 3e-3, 3e-2, 3e-2};
 #define BACKTRACK 3
