@@ -185,6 +185,9 @@ bw_needle_def bw_needle_default(void) {
   d.row_roll = NULL;
   d.tip_rate_rad_s = 0.0;
   d.tip_gain_per_s = 50.0;
+  d.start_gain = NULL;
+  d.nstart = 0;
+  d.start_dt_s = 0.0;
   return d;
 }
 
@@ -310,6 +313,15 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
     return bw_errorf(BW_EINPUT, err, errlen,
                      "needle: tip_rate_rad_s = %g must be >= 0, tip_gain_per_s = %g > 0",
                      d->tip_rate_rad_s, d->tip_gain_per_s);
+  if (d->start_gain) {
+    int ok = d->nstart >= 1 && isfinite(d->start_dt_s) && d->start_dt_s > 0;
+    for (int k = 0; ok && k < d->nstart; ++k) ok = isfinite(d->start_gain[k]);
+    if (!ok)
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "needle: a start profile needs nstart >= 1 (%d) finite gains over "
+                       "start_dt_s > 0 (%g s)",
+                       d->nstart, d->start_dt_s);
+  }
   if (d->table) return check_table(d, err, errlen);
   return BW_OK;
 }
@@ -591,6 +603,13 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
   double s_acc = 0.0, edge_s = def->duty < 1.0 ? def->duty * P : INFINITY;
   if (walk) edge = INFINITY;
 
+  /* the first stroke from rest: the same def at start_gain[ks] x the speed
+   * over the profile's interval ks, which ends at start_edge */
+  bw_needle_def start_def = *def;
+  const bw_needle_def *const steady_def = def;
+  int ks = 0;
+  double start_edge = def->start_gain ? def->start_dt_s : INFINITY;
+
   double tc = 0.0;
   int j = nroll > 0 ? sched_index(roll, nroll, 0.0) : 0;
   /* the lagging tip: its roll, from the first target */
@@ -603,6 +622,13 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
     }
     while (tc < t_s[i]) {
       double tb = t_s[i], u_walk = 0.0;
+      const int in_start = steady_def->start_gain && ks < steady_def->nstart;
+      if (in_start) {
+        start_def.speed_m_s = steady_def->speed_m_s * steady_def->start_gain[ks];
+        if (start_edge < tb) tb = start_edge;
+      }
+      /* (the def of this segment: the start profile's or the steady one) */
+      const bw_needle_def *def = in_start ? &start_def : steady_def;
       if (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s < tb) tb = roll[j + 1].t_s;
       double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate;
       if (walk) {
@@ -675,6 +701,8 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       else spin_acc += rate * (tb - tc);
       s_acc += u_walk * (tb - tc);
       tc = tb;
+      while (steady_def->start_gain && ks < steady_def->nstart && tc >= start_edge)
+        start_edge = (double)(++ks + 1) * steady_def->start_dt_s;
       while (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s <= tc) ++j;
       if (tc >= edge) {
         /* snap the spin part to whole turns at each phase edge (and a walk's

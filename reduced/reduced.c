@@ -130,7 +130,12 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   }
   traj->n = n;
   free(ts), free(times), free(np);
-  sum->net_displacement_m = v * (n > 0 ? traj->t[n - 1] : 0);
+  const double t_end = n > 0 ? traj->t[n - 1] : 0;
+  sum->net_displacement_m = v * t_end;
+  /* the first stroke's profile: its intervals' excess over the mean speed */
+  for (int k = 0; nd.start_gain && k < nd.nstart && k * nd.start_dt_s < t_end; ++k)
+    sum->net_displacement_m +=
+        (nd.start_gain[k] - 1.0) * v * fmin(nd.start_dt_s, t_end - k * nd.start_dt_s);
   sum->mean_axial_speed_m_s = v;
   bw_run_finish_summary(traj, sum);
   /* the reduced model's swept soil: the shell's cross-section along the path */

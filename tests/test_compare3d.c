@@ -386,11 +386,14 @@ static void pose_vs_cosim(const char *weight, double T, double bound, double *re
  * first roll: the bevel facing up from the start (schedule 0:90, held, 3 s),
  * where the fin slows the robot by a quarter against the drag at psi = 0
  * that the scenario's thrust model has; the final error against the
- * co-simulation (measured 0.412 mm for both) bounded by 1.25 times it.
+ * co-simulation (measured 0.412 mm for the table model, 0.0484 mm for the
+ * pose model, whose first stroke from rest slides as the start cell's
+ * thrust model's first cycle: 0.412 mm without) bounded by 1.25 times it.
  * Normalised to the start cell or the first roll's row, as they were, the
  * models slid at the speed of psi = 0, 32 % fast (pose: 4.9 mm off after 2
  * s; table: 10.8 mm after 3 s) */
 #define BOUND_FIRST_ROLL_M 0.515e-3
+#define BOUND_FIRST_ROLL_POSE_M 0.0605e-3
 static double first_roll_error(const bw_spec *s0, const bw_traj *tc, const char *kin) {
   bw_spec s = *s0;
   char kv[64];
@@ -421,7 +424,7 @@ static void test_first_roll(void **state) {
   cosim_traj(&s, &tc, &sc);
   const double pose = first_roll_error(&s, &tc, "pose"), table = first_roll_error(&s, &tc, "table");
   bw_traj_free(&tc);
-  assert_true(pose < BOUND_FIRST_ROLL_M);
+  assert_true(pose < BOUND_FIRST_ROLL_POSE_M);
   assert_true(table < BOUND_FIRST_ROLL_M);
 }
 
@@ -451,11 +454,13 @@ static void test_table_pitched(void **state) {
 static void test_pose_cosim(void **state) {
   (void)state;
   double held, bal;
-  /* measured: held 2.50 % (its largest error in the first stroke from
-   * rest, which the stroke-averaged model does not follow), balance 2.69 %
-   * (68 cells; 2.79 % before the tip's lag); bounds 1.25 times these */
+  /* measured: held 2.62 % (at 0.54 s, inside a stroke: the model slides
+   * at its mean speed through the stroke; 2.50 % in the first stroke before
+   * the model's first stroke from rest, the bound kept from then), balance
+   * 2.66 % (74 cells; 2.69 % before the first stroke, 2.79 % before the
+   * tip's lag); bounds 1.25 times the measured (held: 1.19) */
   pose_vs_cosim("held", 2, 0.0313, &held);
-  pose_vs_cosim("balance", 2, 0.0337, &bal);
+  pose_vs_cosim("balance", 2, 0.0333, &bal);
 }
 
 /* the spin of the duty-cycled runs (docs/reduced-models.md): P = 20 mm, d =

@@ -595,6 +595,38 @@ static bw_status plain_cell(void *user, double psi, double pitch, double depth,
  * exactly between nodes), the shell's roll taken out (a rolled body at tip
  * roll psi turns as the level one at psi + roll, in its own axes), cells
  * solved once; a pose-independent row gives the plain needle's circle */
+/* the first stroke's profile (bw_needle_def.start_gain): over interval k of
+ * start_dt_s the needle slides at start_gain[k] x its speed, back for a
+ * negative gain, then at its speed; on a circle of curvature kappa the arc
+ * slid is exactly that, at samples inside and past the intervals */
+static void test_needle_start_profile(void **state) {
+  (void)state;
+  const double gain[3] = {2.0, -1.0, 0.5}, u = 0.01, k = 2.0, dt = 0.1;
+  bw_needle_def d = bw_needle_default();
+  d.speed_m_s = u;
+  d.curvature_per_m = k;
+  d.start_gain = gain;
+  d.nstart = 3;
+  d.start_dt_s = dt;
+  const double t[6] = {0.0, 0.05, 0.15, 0.2, 0.3, 1.3};
+  /* arc slid: 2 u dt, then - u dt, then 0.5 u dt, then u per second */
+  const double arc[6] = {0.0, 0.001, 0.0015, 0.001, 0.0015, 0.0115};
+  bw_needle_pose out[6];
+  char err[256];
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 6, out, err, sizeof err), BW_OK);
+  for (int i = 0; i < 6; ++i) {
+    /* psi = 0 turns toward body +y: x = sin(k s) / k, y = (1 - cos(k s)) / k */
+    assert_true(fabs(out[i].pos_m[0] - sin(k * arc[i]) / k) < 1e-12);
+    assert_true(fabs(out[i].pos_m[1] - (1.0 - cos(k * arc[i])) / k) < 1e-12);
+    assert_true(fabs(out[i].yaw_rad - k * arc[i]) < 1e-12);
+  }
+  d.nstart = 0;
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 6, out, err, sizeof err), BW_EINPUT);
+  d.nstart = 3;
+  d.start_dt_s = 0.0;
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 6, out, err, sizeof err), BW_EINPUT);
+}
+
 static void test_pose_grid(void **state) {
   (void)state;
   int calls[3] = {0, 1, 1};
@@ -687,6 +719,7 @@ static void test_pose_grid(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_needle_bounds), cmocka_unit_test(test_pose_grid),
+      cmocka_unit_test(test_needle_start_profile),
       cmocka_unit_test(test_bicycle_arc_radius),   cmocka_unit_test(test_bicycle_vs_rk4),
       cmocka_unit_test(test_bicycle_distance_schedule), cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_se3_subgroup),         cmocka_unit_test(test_needle_circle_closes),

@@ -651,6 +651,63 @@ static bw_status pose_node_roll(bw_spec_pose_cells *pc, double pitch_rad, double
   return BW_OK;
 }
 
+/* the thrust model of a cell: the co-simulation's axial resistance there
+ * (c, built at the cell's pose from si) and the weight's part along the
+ * pitched axis, g sin(pitch) forward (pitch > 0 nose down), on both masses
+ * (bw_thrust_def.axial_accel_m_s2: the shell's bounds shift by the whole
+ * weight's part, the inner mass's share acts on it); a pitch steep enough to
+ * slide the robot without the drive is held at the bound it would pass (far
+ * from the paths it steers) */
+static bw_status cell_thrust_def(const bw_spec_pose_cells *pc, bw_cosim *c, const bw_spec *si,
+                                 double pitch_rad, bw_thrust_def *ti, char *err, size_t errlen) {
+  double fwd = pc->td.drag_fwd_n, back = pc->td.drag_back_n;
+  bw_status st = bw_cosim_axial_bounds(c, &fwd, &back, err, errlen);
+  if (st != BW_OK) return st;
+  *ti = pc->td;
+  if (isnan(si->reduced.drag_fwd_n)) ti->drag_fwd_n = fwd;
+  if (isnan(si->reduced.drag_back_n)) ti->drag_back_n = back;
+  bw_thrust_set_axial_pull(ti, ti->gravity_m_s2 * sin(pitch_rad));
+  return BW_OK;
+}
+
+/* The first stroke from rest at the start pose (the tip at psi_rad, the
+ * shell's roll included): the thrust model of the start's cell over its
+ * first cycle, as gains on the cell's mean speed over BW_SPEC_START_N equal
+ * intervals (gain[k] v dt = the shell's displacement over interval k). The
+ * co-simulation starts from rest, its spring unloaded, and its first stroke
+ * slides further than a steady one, as the thrust model's does (4.01 mm
+ * against 3.03 steady in the co-simulation, 3.88 against 2.97 in the thrust
+ * model, at 45 mm, psi = 0). *n = 0 when the cell does not move forward. */
+static bw_status pose_start_profile(bw_spec_pose_cells *pc, double psi_rad, double pitch_rad,
+                                    double depth_m, double *gain, int *n, char *err,
+                                    size_t errlen) {
+  *n = 0;
+  bw_spec *si = malloc(sizeof *si);
+  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  pose_cell_spec(pc, psi_rad, pitch_rad, depth_m, si);
+  bw_cosim *c = NULL;
+  bw_thrust_def ti = pc->td;
+  bw_status st = bw_spec_cosim_create_pose(si, &c, err, errlen);
+  if (st == BW_OK) st = cell_thrust_def(pc, c, si, pitch_rad, &ti, err, errlen);
+  bw_cosim_free(c);
+  free(si);
+  bw_thrust_summary th, t1;
+  if (st == BW_OK) st = bw_thrust_run(&ti, &pc->o, &th, err, errlen);
+  if (st != BW_OK || !(th.mean_velocity_m_s > 0)) return st;
+  bw_thrust_sample smp[BW_SPEC_START_N + 1];
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 1;
+  o.sample_hz = BW_SPEC_START_N * ti.freq_hz;
+  o.samples = smp;
+  o.sample_cap = BW_SPEC_START_N + 1;
+  if ((st = bw_thrust_run(&ti, &o, &t1, err, errlen)) != BW_OK) return st;
+  if (t1.samples < (size_t)BW_SPEC_START_N + 1) return BW_OK;
+  const double vdt = th.mean_velocity_m_s / o.sample_hz;
+  for (int k = 0; k < BW_SPEC_START_N; ++k) gain[k] = (smp[k + 1].s1 - smp[k].s1) / vdt;
+  *n = BW_SPEC_START_N;
+  return BW_OK;
+}
+
 /* one cell of the pose table: the balance and the thrust model's speed with
  * the robot at pitch (roll 0, yaw 0), its axis centre at depth, the tip held
  * at psi */
@@ -675,18 +732,9 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
   }
   const double back_slip[2] = {rb[0] - x_ref * rb[3], rb[1] + x_ref * rb[2]};
   const double back_turn[2] = {rb[2], rb[3]};
-  double fwd = pc->td.drag_fwd_n, back = pc->td.drag_back_n;
-  if (st == BW_OK) st = bw_cosim_axial_bounds(c, &fwd, &back, err, errlen);
-  bw_cosim_free(c);
   bw_thrust_def ti = pc->td;
-  if (isnan(si->reduced.drag_fwd_n)) ti.drag_fwd_n = fwd;
-  if (isnan(si->reduced.drag_back_n)) ti.drag_back_n = back;
-  /* the weight's part along the pitched axis, g sin(pitch) forward (pitch >
-   * 0 nose down), on both masses (bw_thrust_def.axial_accel_m_s2: the
-   * shell's bounds shift by the whole weight's part, the inner mass's share
-   * acts on it); a pitch steep enough to slide the robot without the drive
-   * is held at the bound it would pass (far from the paths it steers) */
-  bw_thrust_set_axial_pull(&ti, ti.gravity_m_s2 * sin(pitch_rad));
+  if (st == BW_OK) st = cell_thrust_def(pc, c, si, pitch_rad, &ti, err, errlen);
+  bw_cosim_free(c);
   const double M = ti.shell_mass_kg + ti.inner_mass_kg;
   bw_thrust_summary th;
   if (st == BW_OK) st = bw_thrust_run(&ti, &pc->o, &th, err, errlen);
@@ -1036,6 +1084,21 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
     d->needle.row_forward = bw_pose_grid_forward;
     d->needle.row_roll = bw_pose_grid_roll;
     d->needle.row_user = x->grid;
+    /* the first stroke from rest, at the start's pose and roll */
+    double pos[3], q[4], R[9];
+    bw_spec_start_pose(s, pos, q);
+    bw_needle_quat_to_mat(q, R);
+    const double L = s->robot.length_m;
+    const double pitch = asin(fmax(-1.0, fmin(1.0, -R[6])));
+    const double depth = s->medium.surface_z_m - (pos[2] + 0.5 * L * R[6]);
+    const double psi = atan2(R[7], R[8]) + bw_needle_roll_at(&d->needle, d->roll, d->nroll, 0.0);
+    int n = 0;
+    if ((st = pose_start_profile(x->cells, psi, pitch, depth, x->start_gain, &n, err, errlen)) !=
+        BW_OK)
+      return st;
+    d->needle.start_gain = n > 0 ? x->start_gain : NULL;
+    d->needle.nstart = n;
+    d->needle.start_dt_s = 1.0 / (BW_SPEC_START_N * d->thrust.freq_hz);
   }
   d->duration_s = s->sim.duration_s;
   d->sample_hz = s->sim.sample_hz;
@@ -1106,6 +1169,7 @@ void bw_spec_reduced_release(bw_spec_reduced *x) {
   x->def.needle.row = NULL;
   x->def.needle.row_forward = NULL;
   x->def.needle.row_roll = NULL;
+  x->def.needle.start_gain = NULL;
   x->def.needle.row_user = NULL;
 }
 

@@ -175,6 +175,13 @@ typedef struct {
    * sufficient), from psi(0) = the first target; 0 (default): at once */
   double tip_rate_rad_s;
   double tip_gain_per_s;  /* > 0 when tip_rate_rad_s > 0 (default 50, the motor's) */
+  /* the first stroke from rest (the thrust model's first cycle, the spring
+   * starting unloaded, slides further than its steady ones): over
+   * [k start_dt_s, (k + 1) start_dt_s), k < nstart, the speed is speed_m_s x
+   * start_gain[k] (< 0: sliding back), then speed_m_s; NULL (default): none */
+  const double *start_gain;
+  int nstart;             /* >= 1 with start_gain */
+  double start_dt_s;      /* > 0 with start_gain */
 } bw_needle_def;
 
 #define BW_NEEDLE_TABLE_DPSI (0.25 * BW_PI / 180.0)

@@ -167,10 +167,13 @@ double bw_spec_path_point_x(const bw_spec *s);
  * turn table (not to be copied: def.roll, def.needle.table point into the
  * struct) */
 typedef struct bw_spec_pose_cells bw_spec_pose_cells;
+#define BW_SPEC_START_N 100 /* intervals of the first stroke's profile */
 typedef struct {
   bw_reduced_def def;
   bw_kin_point roll[BW_ROLL_SCHEDULE_MAX];
   bw_needle_twist table[BW_SPEC_TABLE_MAX];
+  /* reduced.kinematics = pose: the first stroke from rest (def.needle.start_gain) */
+  double start_gain[BW_SPEC_START_N];
   /* reduced.kinematics = pose: the pose table def.needle.row reads (NULL otherwise) */
   bw_pose_grid *grid;
   bw_spec_pose_cells *cells;
