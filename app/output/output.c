@@ -267,8 +267,45 @@ static void pad(double *lo, double *hi) {
   *hi += 0.04 * span;
 }
 
-/* the legend of a panel's labelled series (top right, inside), if more than one */
-static void legend(const bw_series *s, int ns) {
+/* the inside corner of the window for a legend of nl entries whose longest
+ * label has maxlen characters: the one over the fewest of the series' points
+ * (points and markers first: a corner over fewer of them wins, then the one
+ * over fewer points of the lines), top right when tied.
+ * win: the window xlo, xhi, ylo, yhi; NULL: top right */
+static PLINT legend_corner(const bw_series *s, int ns, const double *win, int nl, size_t maxlen) {
+  static const PLINT corner[4] = {PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
+                                  PL_POSITION_BOTTOM | PL_POSITION_RIGHT,
+                                  PL_POSITION_BOTTOM | PL_POSITION_LEFT};
+  if (!win || !(win[1] > win[0]) || !(win[3] > win[2])) return corner[0];
+  /* the box's size as a fraction of the page (measured on the pages drawn:
+   * an entry about 0.035 high, a character about 0.011 wide, the line's
+   * sample 0.1), then of the viewport */
+  PLFLT vx0, vx1, vy0, vy1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  if (!(vx1 > vx0) || !(vy1 > vy0)) return corner[0];
+  const double w = (0.10 + 0.011 * (double)maxlen) / (vx1 - vx0), h = (0.025 + 0.035 * nl) / (vy1 - vy0);
+  double cover[4] = {0, 0, 0, 0};
+  for (int i = 0; i < ns; ++i) {
+    const double weight = s[i].style == 1 || s[i].style == 3 ? 1e9 : 1.0;
+    for (int k = 0; k < s[i].n; ++k) {
+      const double u = (s[i].x[k] - win[0]) / (win[1] - win[0]), v = (s[i].y[k] - win[2]) / (win[3] - win[2]);
+      if (!(u >= 0 && u <= 1 && v >= 0 && v <= 1)) continue;
+      const int right = u >= 0.98 - w, left = u <= 0.02 + w, top = v >= 0.98 - h, bottom = v <= 0.02 + h;
+      cover[0] += (right && top) * weight;
+      cover[1] += (left && top) * weight;
+      cover[2] += (right && bottom) * weight;
+      cover[3] += (left && bottom) * weight;
+    }
+  }
+  int best = 0;
+  for (int c = 1; c < 4; ++c)
+    if (cover[c] < cover[best]) best = c;
+  return corner[best];
+}
+
+/* the legend of a panel's labelled series (inside, at the corner over the
+ * fewest points: legend_corner), if more than one */
+static void legend(const bw_series *s, int ns, const double *win) {
   PLINT opt[16], lcol[16], lsty[16], scol[16], snum[16];
   PLFLT lw[16], ssc[16];
   const char *text[16], *sym[16];
@@ -287,11 +324,14 @@ static void legend(const bw_series *s, int ns) {
     ++nl;
   }
   if (nl == 0) return;
+  size_t maxlen = 0;
+  for (int i = 0; i < nl; ++i) maxlen = strlen(text[i]) > maxlen ? strlen(text[i]) : maxlen;
+  const PLINT where = legend_corner(s, ns, win, nl, maxlen);
   PLFLT lwid, lhei;
   PLINT tcol[16];
   for (int i = 0; i < nl; ++i) tcol[i] = 15;
   plcol0(15);
-  pllegend(&lwid, &lhei, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.9, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ssc, snum, sym);
+  pllegend(&lwid, &lhei, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, where | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.9, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ssc, snum, sym);
 }
 
 bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series *s, int ns,
@@ -355,7 +395,8 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
       plwidth(1.0);
     }
   }
-  legend(s, ns);
+  const double win[4] = {xlo, xhi, ylo, yhi};
+  legend(s, ns, win);
   return page_end(&pg, path, err, errlen);
 }
 
@@ -404,7 +445,7 @@ bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zl
     if (nl < 16) leg[nl++] = (bw_series){s[i].x, s[i].y, s[i].n, s[i].label, s[i].color, s[i].style};
   }
   plvpor(0.1, 0.95, 0.12, 0.9);
-  legend(leg, nl);
+  legend(leg, nl, NULL);
   plcol0(15);
   plmtex("t", 1.0, 0.5, 0.5, d->title);
   return page_end(&pg, path, err, errlen);
