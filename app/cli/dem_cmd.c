@@ -327,9 +327,10 @@ bw_status bw_dem_collect(const char *dir, const bw_spec *s, const bw_dem_case *c
     bw_path_join(path, sizeof path, dir, "log.liggghts");
     st = bw_dem_read_log(path, &r->bed, &r->cost, err, errlen);
   }
-  if (st == BW_OK && r->series.travel_m[r->series.n - 1] < s->dem.travel_m - 1e-9)
-    st = bw_errorf(BW_EINPUT, err, errlen, "%s/forces.txt: the drag ends at %.4g m of the %.4g m of dem.travel_m",
-                   dir, r->series.travel_m[r->series.n - 1], s->dem.travel_m);
+  if (st == BW_OK) {
+    bw_path_join(path, sizeof path, dir, "forces.txt");
+    st = bw_dem_series_reaches(&r->series, s->dem.travel_m, path, err, errlen);
+  }
   if (st == BW_OK)
     st = bw_dem_steady(c, &r->series, r->series.f, r->series.m, s->dem.steady_from_m, s->dem.travel_m, &r->dem);
   if (st == BW_OK && r->dem.n < 2)

@@ -126,19 +126,21 @@ static int parse_depths(const char *v, double *d, int cap, int *n) {
   return *n > 0;
 }
 
-/* 1 when the case's forces.txt reaches the end of the drag, 0 when there is
- * none, -1 when it stops short or does not read (an interrupted run); *reached
- * is how far its last sample got */
-static int drag_reached(const char *path, const bw_dem_def *dd, const bw_dem_plan *plan, double *reached) {
+/* the case's forces.txt into *se when it reaches the end of the drag: 1; 0
+ * when there is none; -1 when it stops short or does not read (an
+ * interrupted run: *se empty, *reached how far its last sample got) */
+static int forces_whole(const char *path, const bw_dem_def *dd, const bw_dem_plan *plan,
+                        bw_dem_series *se, double *reached) {
   struct stat sb;
-  *reached = 0.0;
-  if (stat(path, &sb) != 0 || sb.st_size == 0) return 0;
-  bw_dem_series se;
   char err[256];
-  if (bw_dem_read_forces(path, dd->dt_s, plan->speed_m_s, &se, err, sizeof err) != BW_OK) return -1;
-  *reached = se.travel_m[se.n - 1];
-  bw_dem_series_free(&se);
-  return *reached >= dd->travel_m - 1e-9 ? 1 : -1;
+  *reached = 0.0;
+  memset(se, 0, sizeof *se);
+  if (stat(path, &sb) != 0 || sb.st_size == 0) return 0;
+  if (bw_dem_read_forces(path, dd->dt_s, plan->speed_m_s, se, err, sizeof err) != BW_OK) return -1;
+  if (bw_dem_series_reaches(se, dd->travel_m, path, err, sizeof err) == BW_OK) return 1;
+  *reached = se->travel_m[se->n - 1];
+  bw_dem_series_free(se);
+  return -1;
 }
 
 int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
@@ -264,41 +266,34 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
          * run (delete it to rerun); one an interrupted run left is rerun */
         bw_path_join(path, sizeof path, cdir, "forces.txt");
         double reached = 0.0;
-        const int got = st == BW_OK ? drag_reached(path, &dd, plan, &reached) : 0;
-        const int have = got == 1;
+        bw_dem_series se = {0};
+        const int got = st == BW_OK ? forces_whole(path, &dd, plan, &se, &reached) : 0;
         if (got < 0 && !deck_only && !o->quiet)
           printf("  beta %+4.0f gamma %+4.0f depth %.3g m: rerun (its forces.txt ends at %.4g of "
                  "%.4g m of travel or does not read: an interrupted run)\n",
                  bd, gd, depth[k], reached, dd.travel_m);
-        if (st == BW_OK && !deck_only && !have) {
+        if (st == BW_OK && !deck_only && got != 1) {
           double wall = 0.0;
           st = bw_dem_run(cdir, plan, ranks, o->progress, &bw_cli_stop, &wall, err, sizeof err);
           if (st == BW_OK && !o->quiet)
             printf("  beta %+4.0f gamma %+4.0f depth %.3g m: %.0f s\n", bd, gd, depth[k], wall);
+          if (st == BW_OK) st = bw_dem_read_forces(path, dd.dt_s, plan->speed_m_s, &se, err, sizeof err);
+          if (st == BW_OK && (st = bw_dem_series_reaches(&se, dd.travel_m, path, err, sizeof err)) != BW_OK)
+            bw_dem_series_free(&se);
         }
-        if (st == BW_OK && (!deck_only || have)) {
-          bw_dem_series se;
-          st = bw_dem_read_forces(path, dd.dt_s, plan->speed_m_s, &se, err, sizeof err);
-          if (st == BW_OK && se.travel_m[se.n - 1] < dd.travel_m - 1e-9) {
-            st = bw_errorf(BW_EINPUT, err, sizeof err,
-                           "%s: the drag ends at %.4g m of the %.4g m of dem.travel_m", path,
-                           se.travel_m[se.n - 1], dd.travel_m);
-            bw_dem_series_free(&se);
-          }
-          if (st == BW_OK) {
-            double fx, fz, sx, sz;
-            int nx, nz;
-            bw_dem_window_stats(&se, se.f, 0, dd.steady_from_m, dd.travel_m, &fx, &sx, &nx);
-            bw_dem_window_stats(&se, se.f, 2, dd.steady_from_m, dd.travel_m, &fz, &sz, &nz);
-            const double f[3] = {fx, 0.0, fz}, fsd[3] = {sx, 0.0, sz};
-            double ax, az, axs, azs;
-            bw_dem_plate_alpha(&pd, depth[k], f, &ax, &az);
-            bw_dem_plate_alpha(&pd, depth[k], fsd, &axs, &azs);
-            st = bw_rft_table_add(&t, bd * BW_DEG, gd * BW_DEG, depth[k], ax, az, fabs(axs),
-                                  fabs(azs), err, sizeof err);
-            ++done;
-            bw_dem_series_free(&se);
-          }
+        if (st == BW_OK && (!deck_only || got == 1)) {
+          double fx, fz, sx, sz;
+          int nx, nz;
+          bw_dem_window_stats(&se, se.f, 0, dd.steady_from_m, dd.travel_m, &fx, &sx, &nx);
+          bw_dem_window_stats(&se, se.f, 2, dd.steady_from_m, dd.travel_m, &fz, &sz, &nz);
+          const double f[3] = {fx, 0.0, fz}, fsd[3] = {sx, 0.0, sz};
+          double ax, az, axs, azs;
+          bw_dem_plate_alpha(&pd, depth[k], f, &ax, &az);
+          bw_dem_plate_alpha(&pd, depth[k], fsd, &axs, &azs);
+          st = bw_rft_table_add(&t, bd * BW_DEG, gd * BW_DEG, depth[k], ax, az, fabs(axs),
+                                fabs(azs), err, sizeof err);
+          ++done;
+          bw_dem_series_free(&se);
         }
         bw_mesh_free(&mesh);
       }

@@ -73,6 +73,14 @@ bw_status bw_dem_read_forces(const char *path, double dt_s, double speed_m_s, bw
   return st;
 }
 
+bw_status bw_dem_series_reaches(const bw_dem_series *s, double travel_m, const char *path,
+                                char *err, size_t errlen) {
+  const double end = s->n > 0 ? s->travel_m[s->n - 1] : 0.0;
+  if (end >= travel_m - 1e-9) return BW_OK;
+  return bw_errorf(BW_EINPUT, err, errlen, "%s: the drag ends at %.4g m of the %.4g m of dem.travel_m",
+                   path, end, travel_m);
+}
+
 static int cmp_double(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   return x < y ? -1 : x > y;

@@ -218,6 +218,10 @@ typedef struct {
 bw_status bw_dem_read_forces(const char *path, double dt_s, double speed_m_s, bw_dem_series *out,
                              char *err, size_t errlen);
 void bw_dem_series_free(bw_dem_series *s);
+/* BW_OK when the series' last sample reaches travel_m (to 1e-9 m); else
+ * BW_EINPUT naming path (the forces.txt it was read from): a drag cut short */
+bw_status bw_dem_series_reaches(const bw_dem_series *s, double travel_m, const char *path,
+                                char *err, size_t errlen);
 
 /* parse bed.dump (LIGGGHTS custom dump: id radius x y z) and measure the bed
  * against the plan: counts, sizes, packing, surface */
