@@ -186,6 +186,7 @@ bw_needle_def bw_needle_default(void) {
   d.tip_rate_rad_s = 0.0;
   d.tip_gain_per_s = 50.0;
   d.start_gain = NULL;
+  d.start_forward_gain = NULL;
   d.nstart = 0;
   d.start_dt_s = 0.0;
   return d;
@@ -315,10 +316,14 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
                      d->tip_rate_rad_s, d->tip_gain_per_s);
   if (d->start_gain) {
     int ok = d->nstart >= 1 && isfinite(d->start_dt_s) && d->start_dt_s > 0;
-    for (int k = 0; ok && k < d->nstart; ++k) ok = isfinite(d->start_gain[k]);
+    for (int k = 0; ok && k < d->nstart; ++k)
+      ok = isfinite(d->start_gain[k]) &&
+           (!d->start_forward_gain ||
+            (isfinite(d->start_forward_gain[k]) && d->start_forward_gain[k] >= 0));
     if (!ok)
       return bw_errorf(BW_EINPUT, err, errlen,
-                       "needle: a start profile needs nstart >= 1 (%d) finite gains over "
+                       "needle: a start profile needs nstart >= 1 (%d) finite gains (forward "
+                       "gains >= 0) over "
                        "start_dt_s > 0 (%g s)",
                        d->nstart, d->start_dt_s);
   }
@@ -641,7 +646,10 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
         if (def->row && def->row_forward) {
           /* the forward sliding at the present pose, re-read every
            * row_step_m the body moves or the clock walks */
-          u_walk = fmax(def->speed_m_s * def->row_forward(def->row_user, p, R, psi_w), 0.0);
+          const double gf = in_start && steady_def->start_forward_gain
+                                ? steady_def->speed_m_s * steady_def->start_forward_gain[ks]
+                                : def->speed_m_s;
+          u_walk = fmax(gf * def->row_forward(def->row_user, p, R, psi_w), 0.0);
           def->row(def->row_user, p, R, psi_w, &tw);
           u_step = fmax(u_walk, fabs(def->speed_m_s * tw.speed));
         }

@@ -477,6 +477,47 @@ static void spin_spec(bw_spec *s, const char *weight, double depth_m, double T) 
     if (bw_scenario_set(s, kv[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kv[i], err);
 }
 
+/* The pose model's first stroke from rest on a duty cycle by distance
+ * counts the forward sliding of the start cell's first cycle, as the
+ * co-simulation's tip does, not its net displacement times the steady
+ * strokes' forward-to-net ratio. Held, pitched nose-up by 5 deg with the
+ * axis centre 27 mm deep, where the steady strokes slide 3.1 mm forward and
+ * 2.2 back, 1 s: the tip's roll on the shell at the first stroke's end,
+ * measured 97.19 deg against the co-simulation's 98.35, and the nose at 1 s,
+ * 0.560 mm apart, bounded by 1.25 times the differences (counting the net
+ * displacement the model's tip spun a whole turn in the first stroke, 360
+ * deg, and the nose ended 5.70 mm off) */
+#define PSI_START_DEG 1.16
+#define NOSE_START_M 0.560e-3
+static void test_pose_start_clock(void **state) {
+  (void)state;
+  bw_spec s;
+  spin_spec(&s, "held", 0.03, 1);
+  const char *kv[] = {"robot.start_position_m=0, 0, -0.03572", "robot.start_rpy_deg=0, -5, 0",
+                      "reduced.kinematics=pose"};
+  for (size_t i = 0; i < sizeof kv / sizeof kv[0]; ++i)
+    if (bw_scenario_set(&s, kv[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kv[i], err);
+  bw_traj tc, tr;
+  bw_run_summary sc, sr;
+  cosim_traj(&s, &tc, &sc);
+  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
+  assert_int_equal(tc.n, tr.n);
+  int i1 = 0; /* the first stroke's end */
+  while (i1 + 1 < tc.n && tc.t[i1] < 1.0 / s.actuator.freq_hz - 1e-9) ++i1;
+  const double dpsi = fabs(tc.psi[i1] - tr.psi[i1]);
+  const double px = bw_spec_path_point_x(&s);
+  double pc[3], pr[3];
+  bw_traj_point(&tc, tc.n - 1, px, pc);
+  bw_traj_point(&tr, tr.n - 1, px, pr);
+  const double dn = bw_dist3(pc, pr);
+  print_message("start clock: psi at %.3g s %.5g deg (the co-simulation's %.5g), nose at %.3g s "
+                "%.4g mm apart\n", tc.t[i1], tr.psi[i1] / BW_DEG, tc.psi[i1] / BW_DEG, tc.t[tc.n - 1],
+                1e3 * dn);
+  assert_true(dpsi < 1.25 * PSI_START_DEG * BW_DEG);
+  assert_true(dn < 1.25 * NOSE_START_M);
+  bw_traj_free(&tc), bw_traj_free(&tr);
+}
+
 /* What rolls the shell: the tip motor's reaction past the shell's hold while
  * it accelerates and brakes the tip in every stroke of a spin phase. The two
  * rotors of bw_roll_rotor_run (shell with the inner mass, tip; the motor's
@@ -594,6 +635,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_tip_lag),
       cmocka_unit_test(test_roll_rotor),
+      cmocka_unit_test(test_pose_start_clock),
       cmocka_unit_test(test_pose_cosim),
       cmocka_unit_test(test_first_roll),
       cmocka_unit_test(test_table_pitched),

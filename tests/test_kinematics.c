@@ -705,6 +705,27 @@ static void test_pose_grid(void **state) {
   assert_true(fabs(pq[0].psi_rad - 0.5 * BW_PI) < 1e-9);
   assert_true(fabs(pq[1].psi_rad - BW_PI) < 1e-9);
   assert_true(fabs(pq[2].psi_rad - 2.0 * BW_PI) < 1e-9);
+  /* the first stroke from rest counts its own forward sliding: over 50 ms
+   * it slides 3 u dt = 1.5 mm forward (start_forward_gain 1.5 of the
+   * forward rate 2 u), over the next 50 ms u dt back (none forward), so psi
+   * is 0.3 pi at 0.05 and 0.1 s and 0.4 pi 25 ms later (0.5 mm at 2 u); by
+   * the net gain times the forward rate the clock would count 3 mm, 0.6 pi */
+  const double sg[2] = {3.0, -1.0}, sf[2] = {1.5, 0.0};
+  b.start_gain = sg;
+  b.start_forward_gain = sf;
+  b.nstart = 2;
+  b.start_dt_s = 0.05;
+  const double ts[3] = {0.05, 0.1, 0.125};
+  assert_int_equal(bw_needle_sample(&b, level, 1, ts, 3, pq, err, sizeof err), BW_OK);
+  assert_true(fabs(pq[0].psi_rad - 0.3 * BW_PI) < 1e-9);
+  assert_true(fabs(pq[1].psi_rad - 0.3 * BW_PI) < 1e-9);
+  assert_true(fabs(pq[2].psi_rad - 0.4 * BW_PI) < 1e-9);
+  b.start_forward_gain = NULL;
+  assert_int_equal(bw_needle_sample(&b, level, 1, ts, 3, pq, err, sizeof err), BW_OK);
+  assert_true(fabs(pq[1].psi_rad - 0.6 * BW_PI) < 1e-9);
+  b.start_forward_gain = sf;
+  b.start_gain = NULL;
+  b.nstart = 0;
   /* without it, the table's net speed: a quarter turn at 0.25 s */
   b.row_forward = NULL;
   assert_int_equal(bw_needle_sample(&b, level, 1, tq, 3, pq, err, sizeof err), BW_OK);

@@ -670,6 +670,19 @@ static bw_status cell_thrust_def(const bw_spec_pose_cells *pc, bw_cosim *c, cons
   return BW_OK;
 }
 
+/* the distance a cell's thrust run (ti, th) slid forward, the strokes'
+ * slides back not subtracted: from its net displacement D_f - D_b and the
+ * medium's dissipation f_fwd D_f + f_back D_b, booked at the bounds the
+ * axial pull shifted */
+static double cell_forward_slid(const bw_thrust_def *ti, const bw_thrust_summary *th) {
+  const double M = ti->shell_mass_kg + ti->inner_mass_kg;
+  const double net = th->net_displacement_m, e = th->energy.shell_dissipation_j;
+  const double fwd_a = ti->drag_fwd_n - M * ti->axial_accel_m_s2;
+  const double back_a = ti->drag_back_n + M * ti->axial_accel_m_s2;
+  const double fsum = fwd_a + back_a;
+  return fsum > 0 ? (e + back_a * net) / fsum : fmax(net, 0.0);
+}
+
 /* The first stroke from rest at the start pose (the tip at psi_rad, the
  * shell's roll included): the thrust model of the start's cell over its
  * first cycle, as gains on the cell's mean speed over BW_SPEC_START_N equal
@@ -679,8 +692,8 @@ static bw_status cell_thrust_def(const bw_spec_pose_cells *pc, bw_cosim *c, cons
  * against 3.03 steady in the co-simulation, 3.88 against 2.97 in the thrust
  * model, at 45 mm, psi = 0). *n = 0 when the cell does not move forward. */
 static bw_status pose_start_profile(bw_spec_pose_cells *pc, double psi_rad, double pitch_rad,
-                                    double depth_m, double *gain, int *n, char *err,
-                                    size_t errlen) {
+                                    double depth_m, double *gain, double *fgain, int *n,
+                                    char *err, size_t errlen) {
   *n = 0;
   bw_spec *si = malloc(sizeof *si);
   if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
@@ -703,7 +716,14 @@ static bw_status pose_start_profile(bw_spec_pose_cells *pc, double psi_rad, doub
   if ((st = bw_thrust_run(&ti, &o, &t1, err, errlen)) != BW_OK) return st;
   if (t1.samples < (size_t)BW_SPEC_START_N + 1) return BW_OK;
   const double vdt = th.mean_velocity_m_s / o.sample_hz;
-  for (int k = 0; k < BW_SPEC_START_N; ++k) gain[k] = (smp[k + 1].s1 - smp[k].s1) / vdt;
+  /* the duty clock's: the forward sliding over each interval on the cell's
+   * forward rate (its mean speed when no stroke slides back) */
+  const double df = cell_forward_slid(&ti, &th);
+  const double fdt = df > 0 && th.t_end_s > 0 ? df / th.t_end_s / o.sample_hz : vdt;
+  for (int k = 0; k < BW_SPEC_START_N; ++k) {
+    gain[k] = (smp[k + 1].s1 - smp[k].s1) / vdt;
+    fgain[k] = fmax(smp[k + 1].s1 - smp[k].s1, 0.0) / fdt;
+  }
   *n = BW_SPEC_START_N;
   return BW_OK;
 }
@@ -735,7 +755,6 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
   bw_thrust_def ti = pc->td;
   if (st == BW_OK) st = cell_thrust_def(pc, c, si, pitch_rad, &ti, err, errlen);
   bw_cosim_free(c);
-  const double M = ti.shell_mass_kg + ti.inner_mass_kg;
   bw_thrust_summary th;
   if (st == BW_OK) st = bw_thrust_run(&ti, &pc->o, &th, err, errlen);
   *roll = 0.0;
@@ -745,13 +764,8 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
      * the medium's dissipation f_fwd D_f + f_back D_b), each turning by its
      * own balance; per metre of net travel the robot turns (D_f k_f + D_b
      * k_b) / net and sideslips likewise */
-    double net = th.net_displacement_m, e = th.energy.shell_dissipation_j;
-    /* the dissipation is booked at the shifted bounds */
-    const double fwd_a = ti.drag_fwd_n - M * ti.axial_accel_m_s2;
-    const double back_a = ti.drag_back_n + M * ti.axial_accel_m_s2;
-    double fsum = fwd_a + back_a;
-    double df = fsum > 0 ? (e + back_a * net) / fsum : fmax(net, 0.0);
-    double db = df - net;
+    const double net = th.net_displacement_m, df = cell_forward_slid(&ti, &th);
+    const double db = df - net;
     row->speed = th.mean_velocity_m_s;
     /* the forward sliding per unit time over the run (a distance duty
      * cycle's clock, as the co-simulation counts it) */
@@ -1093,10 +1107,11 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
     const double depth = s->medium.surface_z_m - (pos[2] + 0.5 * L * R[6]);
     const double psi = atan2(R[7], R[8]) + bw_needle_roll_at(&d->needle, d->roll, d->nroll, 0.0);
     int n = 0;
-    if ((st = pose_start_profile(x->cells, psi, pitch, depth, x->start_gain, &n, err, errlen)) !=
-        BW_OK)
+    if ((st = pose_start_profile(x->cells, psi, pitch, depth, x->start_gain, x->start_fgain, &n,
+                                 err, errlen)) != BW_OK)
       return st;
     d->needle.start_gain = n > 0 ? x->start_gain : NULL;
+    d->needle.start_forward_gain = n > 0 ? x->start_fgain : NULL;
     d->needle.nstart = n;
     d->needle.start_dt_s = 1.0 / (BW_SPEC_START_N * d->thrust.freq_hz);
   }

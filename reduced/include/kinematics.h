@@ -180,6 +180,12 @@ typedef struct {
    * [k start_dt_s, (k + 1) start_dt_s), k < nstart, the speed is speed_m_s x
    * start_gain[k] (< 0: sliding back), then speed_m_s; NULL (default): none */
   const double *start_gain;
+  /* with start_gain, row and row_forward set: the distance-based duty
+   * cycle's clock over the same intervals, the forward sliding over
+   * interval k as start_forward_gain[k] (>= 0) x speed_m_s x row_forward
+   * (a first stroke that slides back as well as forward is not counted by
+   * its net); NULL (default): start_gain[k] */
+  const double *start_forward_gain;
   int nstart;             /* >= 1 with start_gain */
   double start_dt_s;      /* > 0 with start_gain */
 } bw_needle_def;
