@@ -274,6 +274,9 @@ bw_status bw_thrust_check_opts(const bw_thrust_run_opts *o, char *err, size_t er
   if (!(isfinite(o->rtol) && o->rtol > 0.0 && o->rtol < 1e-2))
     return bw_errorf(BW_EINPUT, err, errlen, "thrust: rtol = %g: must be in (0, 1e-2)",
                      o->rtol);
+  if (o->bounds && !(isfinite(o->bounds_dt_s) && o->bounds_dt_s > 0.0))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "thrust: bounds_dt_s = %g: must be > 0 with moving bounds", o->bounds_dt_s);
   return BW_OK;
 }
 
@@ -295,6 +298,7 @@ const char *bw_thrust_event_name(bw_thrust_event_kind k) {
     case BW_THRUST_EV_SHELL_ZERO: return "shell_zero";
     case BW_THRUST_EV_REL_ZERO: return "rel_zero";
     case BW_THRUST_EV_BOUND: return "bound";
+    case BW_THRUST_EV_PIECE: return "piece";
   }
   return "unknown";
 }
@@ -724,11 +728,39 @@ static bw_status table_stuck(double t, char *err, size_t errlen) {
                    t);
 }
 
-bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts *o,
+/* moving bounds read into mv: the medium's bounds shifted by the axial
+ * field's force on both masses, the inner mass's share on x */
+static bw_status read_bounds(const bw_thrust_run_opts *o, double t, double s1, double forward,
+                             bw_thrust_model *mv, char *err, size_t errlen) {
+  double f = NAN, b = NAN, a = 0.0;
+  bw_status st = o->bounds(o->bounds_user, t, s1, forward, &f, &b, &a, err, errlen);
+  if (st != BW_OK) return st;
+  if (!(isfinite(f) && f >= 0.0 && isfinite(b) && b >= 0.0 && isfinite(a)))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "thrust: moving bounds at t = %.9g s: f_fwd = %g, f_back = %g N (>= 0), "
+                     "field %g m/s^2 (finite)",
+                     t, f, b, a);
+  const double M = mv->m1 + mv->m2;
+  /* a field that alone would slide the shell is held just inside the bound
+   * it would pass (bw_thrust_set_axial_pull) */
+  const double in = 1.0 - 1e-9;
+  const double fa = fmin(fmax(M * a, -in * b), in * f);
+  mv->ffwd = f - fa;
+  mv->fback = b + fa;
+  mv->fpre = -mv->m2 * fa / M;
+  return BW_OK;
+}
+
+bw_status bw_thrust_run_model(const bw_thrust_model *m_in, const bw_thrust_run_opts *o,
                               bw_thrust_summary *out, char *err, size_t errlen) {
   summary_clear(out);
   bw_status st = bw_thrust_check_opts(o, err, errlen);
   if (st != BW_OK) return st;
+  /* the model the segments read: its bounds move with moving bounds */
+  bw_thrust_model mv = *m_in;
+  const bw_thrust_model *m = &mv;
+  double forward = 0.0; /* slid forward so far */
+  if (o->bounds && (st = read_bounds(o, 0.0, 0.0, 0.0, &mv, err, errlen)) != BW_OK) return st;
   const double T = m->period;
   const double t_end = (double)o->cycles * T;
   const double t_skip = (double)o->skip_cycles * T;
@@ -768,7 +800,9 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
     segment_init(m, &g, md, eta, &r, s1, s2, xr, v1, v2);
 
     const double t_edge = (double)(edge / 2) * T + ((edge & 1) ? m->ton : 0.0);
-    const double t_stop = t_edge < t_end ? t_edge : t_end;
+    double t_stop = t_edge < t_end ? t_edge : t_end;
+    int piece = 0; /* the segment ends at its piece's end, not at an edge */
+    if (o->bounds && t + o->bounds_dt_s < t_stop) t_stop = t + o->bounds_dt_s, piece = 1;
     double Tseg = t_stop - t;
     int kind = -1;
     double level = 0.0;
@@ -886,6 +920,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
 
     bw_thrust_state before = mode_state(md);
     t = t1;
+    if (n1 > s1) forward += n1 - s1;
     s1 = n1;
     s2 = n2;
     xr = nx;
@@ -900,7 +935,9 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
                      fabs(xr), m->xdiv);
       break;
     }
-    if (kind < 0) {
+    if (kind < 0 && piece) {
+      kind = BW_THRUST_EV_PIECE;
+    } else if (kind < 0) {
       if (t_edge >= t_end) break; /* reached the end */
       eta = !eta;
       ++edge;
@@ -933,6 +970,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
       same_t = 0;
       t_last_ev = t;
     }
+    if (o->bounds && (st = read_bounds(o, t, s1, forward, &mv, err, errlen)) != BW_OK) break;
     {
       const double xn = xr, yn = v1 - v2;
       region rs = region_at(m, eta, xn, sgn(yn));
@@ -983,6 +1021,7 @@ bw_status bw_thrust_run_model(const bw_thrust_model *m, const bw_thrust_run_opts
   out->v2 = v2;
   out->state = mode_state(md);
   out->net_displacement_m = s1;
+  out->forward_m = forward;
   const double span = t_end - t_skip;
   out->mean_velocity_m_s = st == BW_OK ? (s1 - s1_skip) / span : NAN;
   for (int i = 0; i < 4; ++i) out->state_fraction[i] = frac[i] / span;

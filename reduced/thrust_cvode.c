@@ -205,6 +205,8 @@ bw_status bw_thrust_run_model_cvode(const bw_thrust_model *m, const bw_thrust_ru
   memset(out, 0, sizeof *out);
   out->diverge_time_s = NAN;
   bw_status st = bw_thrust_check_opts(o, err, errlen);
+  if (st == BW_OK && o->bounds)
+    st = bw_errorf(BW_EINPUT, err, errlen, "thrust: moving bounds are the exact integrator's only");
   if (st != BW_OK) return st;
 
   SUNContext ctx = NULL;

@@ -235,6 +235,106 @@ static void test_axial_field(void **state) {
   }
 }
 
+/* moving bounds (bw_thrust_run_opts.bounds): the def's own bounds and field
+ * returned by the callback give the run without it (segments cut into
+ * pieces, each closed form: to round-off); bounds varying with the forward
+ * sliding converge at first order in the piece length and keep the energy
+ * balance exact; the forward sliding of a run is the medium's dissipation
+ * identity f_fwd D_f + f_back D_b with D_f - D_b the net displacement */
+typedef struct {
+  const bw_thrust_def *d;
+  double wave_m; /* 0: the def's bounds; else varying with the forward sliding */
+  int calls;
+  double last_s1, last_fwd;
+} moving;
+
+static bw_status moving_bounds(void *user, double t, double s1, double fwd, double *f, double *b,
+                               double *a, char *err, size_t errlen) {
+  (void)t, (void)err, (void)errlen;
+  moving *m = user;
+  ++m->calls;
+  m->last_s1 = s1;
+  m->last_fwd = fwd;
+  const double g = m->wave_m > 0 ? 1.0 + 0.5 * sin(2.0 * BW_PI * fwd / m->wave_m) : 1.0;
+  *f = g * m->d->drag_fwd_n;
+  *b = (2.0 - g) * m->d->drag_back_n;
+  *a = m->d->axial_accel_m_s2;
+  if (m->wave_m < 0) *f = -1.0; /* refused */
+  return BW_OK;
+}
+
+static double energy_gap(const bw_thrust_summary *s) {
+  const bw_thrust_energy e = s->energy;
+  const double rhs = e.shell_dissipation_j + e.inner_dissipation_j + e.kinetic_change_j + e.spring_change_j;
+  const double scale = fabs(e.solenoid_work_j) + e.shell_dissipation_j + e.inner_dissipation_j;
+  return fabs(e.solenoid_work_j - rhs) / scale;
+}
+
+static void test_moving_bounds(void **state) {
+  (void)state;
+  char err[256];
+  for (int k = 0; k < 3; ++k) {
+    bw_thrust_def d = bw_thrust_default();
+    if (k == 1) d.drag_fwd_n = 0.6, d.drag_back_n = 0.9, d.axial_accel_m_s2 = -0.5;
+    if (k == 2) d.drag_fwd_n = 0.9, d.drag_back_n = 0.7;
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = 20;
+    bw_thrust_summary a, b;
+    assert_int_equal(bw_thrust_run(&d, &o, &a, err, sizeof err), BW_OK);
+    /* the forward sliding against the dissipation identity (bounds shifted
+     * by the field) */
+    const double M = d.shell_mass_kg + d.inner_mass_kg;
+    const double ff = d.drag_fwd_n - M * d.axial_accel_m_s2, fb = d.drag_back_n + M * d.axial_accel_m_s2;
+    const double df = (a.energy.shell_dissipation_j + fb * a.net_displacement_m) / (ff + fb);
+    print_message("moving bounds, set %d: net %.6g mm, forward %.6g mm (identity %.6g)\n", k,
+                  1e3 * a.net_displacement_m, 1e3 * a.forward_m, 1e3 * df);
+    assert_true(a.forward_m >= a.net_displacement_m && a.forward_m > 0);
+    assert_true(fabs(a.forward_m - df) <= 1e-9 * a.forward_m);
+    moving m = {&d, 0.0, 0, 0.0, 0.0};
+    o.bounds = moving_bounds;
+    o.bounds_user = &m;
+    o.bounds_dt_s = 1e-3;
+    assert_int_equal(bw_thrust_run(&d, &o, &b, err, sizeof err), BW_OK);
+    assert_true(m.calls > o.cycles * 200 / d.freq_hz / 10); /* at least every piece */
+    assert_true(fabs(b.net_displacement_m - a.net_displacement_m) <= 1e-9 * fabs(a.net_displacement_m));
+    assert_true(fabs(b.forward_m - a.forward_m) <= 1e-9 * a.forward_m);
+    assert_true(fabs(b.energy.shell_dissipation_j - a.energy.shell_dissipation_j) <=
+                1e-9 * a.energy.shell_dissipation_j);
+    assert_true(m.last_s1 == b.s1 || fabs(m.last_s1 - b.s1) <= 1e-9 * fabs(b.s1) + 1e-6);
+  }
+  /* bounds that vary with the forward sliding (period 3 mm): first order in
+   * the piece length, the energy balance exact at each */
+  bw_thrust_def d = bw_thrust_default();
+  d.drag_fwd_n = 0.8, d.drag_back_n = 1.2;
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 10;
+  moving m = {&d, 0.003, 0, 0.0, 0.0};
+  o.bounds = moving_bounds;
+  o.bounds_user = &m;
+  double net[4];
+  for (int j = 0; j < 4; ++j) {
+    o.bounds_dt_s = 8e-4 / (double)(1 << j);
+    bw_thrust_summary s;
+    assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_OK);
+    net[j] = s.net_displacement_m;
+    assert_true(energy_gap(&s) <= 1e-9);
+  }
+  const double r1 = (net[0] - net[1]) / (net[1] - net[2]), r2 = (net[1] - net[2]) / (net[2] - net[3]);
+  print_message("moving bounds: net %.9g %.9g %.9g %.9g mm, ratios %.3g %.3g\n", 1e3 * net[0], 1e3 * net[1],
+                1e3 * net[2], 1e3 * net[3], r1, r2);
+  assert_true(r1 > 1.5 && r1 < 2.7 && r2 > 1.5 && r2 < 2.7);
+  /* refused: no piece length, a negative bound, the CVODE cross-check */
+  bw_thrust_summary s;
+  o.bounds_dt_s = 0.0;
+  assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_EINPUT);
+  o.bounds_dt_s = 1e-3;
+  m.wave_m = -1.0;
+  assert_int_equal(bw_thrust_run(&d, &o, &s, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "moving bounds"));
+  m.wave_m = 0.0;
+  assert_int_equal(bw_thrust_run_cvode(&d, &o, &s, err, sizeof err), BW_EINPUT);
+}
+
 /* exact vs CVODE (rtol 1e-10): net displacement after 20 cycles */
 static void test_exact_vs_cvode(void **state) {
   (void)state;
@@ -736,6 +836,7 @@ int main(void) {
       cmocka_unit_test(test_energy_balance),
       cmocka_unit_test(test_exact_vs_cvode),
       cmocka_unit_test(test_axial_field),
+      cmocka_unit_test(test_moving_bounds),
       cmocka_unit_test(test_nondim),
       cmocka_unit_test(test_sample_grid),
       cmocka_unit_test(test_divergence),

@@ -78,7 +78,9 @@ typedef enum {
   BW_THRUST_EV_SATURATION,  /* F enters or leaves its clamp (x = 0 or F_max/alpha_s) */
   BW_THRUST_EV_SHELL_ZERO,  /* shell velocity reaches zero */
   BW_THRUST_EV_REL_ZERO,    /* relative velocity v1 - v2 reaches zero */
-  BW_THRUST_EV_BOUND        /* force holding the stuck shell reaches -f_fwd or +f_back */
+  BW_THRUST_EV_BOUND,       /* force holding the stuck shell reaches -f_fwd or +f_back */
+  BW_THRUST_EV_PIECE        /* moving bounds (bw_thrust_run_opts.bounds): a piece ended and
+                               the bounds were read again */
 } bw_thrust_event_kind;
 
 /* model parameters; defaults (bw_thrust_default) are Table II of the paper with
@@ -162,6 +164,18 @@ typedef struct {
   bw_thrust_state before, after;
 } bw_thrust_event;
 
+/* moving bounds: the medium's resistance to the shell sliding forward
+ * (*fwd_n) and back (*back_n), N, >= 0, and the axial field (*accel_m_s2,
+ * as bw_thrust_def.axial_accel_m_s2, held at the bounds as
+ * bw_thrust_set_axial_pull holds it) at time t_s with the shell at s1_m,
+ * having slid forward_m forward so far (its slides back not subtracted):
+ * e.g. a robot
+ * whose pose changes along its path and whose tip's roll follows the
+ * forward sliding; BW_OK or a status with a message in err */
+typedef bw_status (*bw_thrust_bounds_fn)(void *user, double t_s, double s1_m, double forward_m,
+                                         double *fwd_n, double *back_n, double *accel_m_s2,
+                                         char *err, size_t errlen);
+
 /* what to run and where to put the results; bw_thrust_run_default() gives
  * 20 cycles, no skip, no samples, no events stored, rtol 1e-10 */
 typedef struct {
@@ -176,6 +190,14 @@ typedef struct {
   volatile sig_atomic_t *stop; /* NULL (default) or a flag (e.g. set by SIGINT): once it is
                                   set the run returns BW_EINTERRUPTED at the next segment
                                   (segments are microseconds of work) */
+  /* moving bounds (the exact integrator only): NULL (default), else read at
+   * the start and at every event, and segments are cut into pieces of at
+   * most bounds_dt_s (> 0), each closed form at the bounds read at its
+   * start; they replace the def's drag_fwd_n, drag_back_n and
+   * axial_accel_m_s2 */
+  bw_thrust_bounds_fn bounds;
+  void *bounds_user;
+  double bounds_dt_s;
 } bw_thrust_run_opts;
 
 BW_API bw_thrust_run_opts bw_thrust_run_default(void);
@@ -201,6 +223,8 @@ typedef struct {
   int diverged;                /* 1 when the run stopped on divergence */
   double diverge_time_s;       /* when it stopped (or NaN) */
   double t_end_s;              /* time reached */
+  double forward_m;            /* distance the shell slid forward over the run, slides back
+                                  not subtracted (>= net_displacement_m) */
   double s1, s2, v1, v2;       /* final state, m, m/s */
   bw_thrust_state state;       /* final state */
   bw_thrust_energy energy;     /* exact integrator only; zero from CVODE */
