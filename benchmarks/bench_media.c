@@ -235,6 +235,24 @@ int main(int argc, char **argv) {
              mesh.nfacet, tli * 1e9 / mesh.nfacet);
     bw_bench_record(&b, "kernel_rft_table_coefficients", "time ratio to Li's", ttab / tli, "x",
                     3 * repeats, note);
+    /* the overburden on the faces not led (medium.rft_overburden, the
+     * values measured in the DEM bed), timed interleaved with the plain law */
+    d = bw_medium_default();
+    d.law = BW_LAW_RFT;
+    d.rft_overburden = 0.0115;
+    d.rft_overburden_nz = 0.0101;
+    bw_medium mob;
+    if (bw_medium_init(&mob, &d, err, sizeof err)) return fprintf(stderr, "%s\n", err), 1;
+    double tplain = HUGE_VAL, tob = HUGE_VAL;
+    for (int rep = 0; rep < 3; ++rep) {
+      tplain = fmin(tplain, time_eval(&mli, &mesh, &w, &p, &tw, 0, repeats, batch, NULL));
+      tob = fmin(tob, time_eval(&mob, &mesh, &w, &p, &tw, 0, repeats, batch, NULL));
+    }
+    if (tplain < 0 || tob < 0) return 1;
+    snprintf(note, sizeof note, "%d facets buried; plain rft %.3g ns", mesh.nfacet,
+             tplain * 1e9 / mesh.nfacet);
+    bw_bench_record(&b, "kernel_rft_overburden", "time ratio to plain rft", tob / tplain, "x",
+                    3 * repeats, note);
     bw_medium_work_free(&w);
     bw_mesh_free(&mesh);
   }

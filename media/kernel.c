@@ -263,6 +263,8 @@ static void make_frame(const eval_ctx *c, const bw_pose *pose, bw_kframe *fr) {
   fr->ieps = 1.0 / c->m->def.slip_eps_m_s;
   fr->sinv = c->m->smooth_inv;
   fr->ay = c->m->def.rft_alpha_y;
+  fr->ob0 = c->m->def.rft_overburden;
+  fr->ob1 = c->m->def.rft_overburden_nz;
   fr->cf = c->m->def.rft_coeffs;
   fr->nb = c->m->nbound;
 }

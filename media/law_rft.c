@@ -4,7 +4,8 @@
  *   α_z = A00 + A10 cos 2β + B11 sin(2β+γ) + B01 sin γ + B-11 sin(-2β+γ)
  *   α_x = C11 cos(2β+γ) + C01 cos γ + C-11 cos(-2β+γ) + D10 sin 2β
  * (the C-11 term is a cosine), γ > 0 meaning downward motion; only leading
- * facets (n·v > 0) are loaded.
+ * facets (n·v > 0) are loaded, unless the overburden on the others is set
+ * (medium.rft_overburden: media.h, docs/medium.md).
  * 3D: Treers, Cao & Stuart, RA-L 2021 — per facet e2 = normalised horizontal
  * part of n (of v̂ if n is vertical), e1 = e2 × z; v̂ = v1 e1 + v23 with v23 in
  * the vertical plane containing the normal;
@@ -132,7 +133,7 @@ BW_KINLINE static inline void rft_plane(const bw_kframe *fr, const bw_kgeo *o, d
  * continuous everywhere. A degenerate h or u (a weight of 0 up to rounding)
  * takes the frame's world x. */
 BW_KINLINE static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, double f[3],
-                                       double F1(double), double F23(double)) {
+                                       double F1(double), double F23(double), int OB) {
   const double sinv = fr->sinv;
   const double g0 = fr->g[0], g1 = fr->g[1], g2 = fr->g[2];
   const double nx = o->nx, ny = o->ny, nz = o->nz;
@@ -164,28 +165,56 @@ BW_KINLINE static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, do
   f[0] = fh[0] + fu[0];
   f[1] = fh[1] + fu[1];
   f[2] = fh[2] + fu[2];
+  if (OB) {
+    /* the overburden on a face the motion does not lead (media.h): the
+     * share 1 - lead of σ = ζ (A0 + A1 n_z) (1 + n·v̂) d along -n, none at
+     * rest (the law is rate-independent and has no force there), and
+     * Coulomb friction μ σ against the slip v - (n·v) n, ramped in over
+     * slip_eps_m_s as the paper law's */
+    double vn0 = nx * vx + ny * vy + nz * vz, cv = vn0 / bw_maxd(s, 1e-150);
+    double open = bw_mind(bw_maxd(1.0 + cv, 0.0), 1.0) * (s > 0.0 ? 1.0 : 0.0);
+    double sig = o->p * (1.0 - lead) * open * bw_maxd(fr->ob0 + fr->ob1 * nzw, 0.0);
+    double tx = vx - vn0 * nx, ty = vy - vn0 * ny, tz = vz - vn0 * nz;
+    double t = sqrt(tx * tx + ty * ty + tz * tz);
+    double ramp = bw_mind(bw_maxd((t - 1e-12 * (fabs(vn0) + t)) * fr->ieps, 0.0), 1.0);
+    double kf = -o->mu * sig * ramp / bw_maxd(t, 1e-300);
+    f[0] += -sig * nx + kf * tx;
+    f[1] += -sig * ny + kf * ty;
+    f[2] += -sig * nz + kf * tz;
+  }
 }
 
 static inline double lin(double x) { return x; }
 
-BW_KINLINE static inline void rft_facet_lin(const bw_kframe *fr, const bw_kgeo *o, double f[3],
-                                            double q[3], double *bound) {
-  (void)q;
-  (void)bound;
-  rft_rule(fr, o, f, lin, lin);
-}
+/* the rule's four instances: the weights, with or without the overburden */
+#define RFT_FACET(NAME, F1, F23, OB)                                                        \
+  BW_KINLINE static inline void NAME(const bw_kframe *fr, const bw_kgeo *o, double f[3],    \
+                                     double q[3], double *bound) {                          \
+    (void)q;                                                                                \
+    (void)bound;                                                                            \
+    rft_rule(fr, o, f, F1, F23, OB);                                                        \
+  }
+RFT_FACET(rft_facet_lin, lin, lin, 0)
+RFT_FACET(rft_facet_fit, f1_fit, f23_fit, 0)
+RFT_FACET(rft_facet_lin_ob, lin, lin, 1)
+RFT_FACET(rft_facet_fit_ob, f1_fit, f23_fit, 1)
+#undef RFT_FACET
 
-BW_KINLINE static inline void rft_facet_fit(const bw_kframe *fr, const bw_kgeo *o, double f[3],
-                                            double q[3], double *bound) {
-  (void)q;
-  (void)bound;
-  rft_rule(fr, o, f, f1_fit, f23_fit);
-}
+static inline int has_overburden(const bw_kframe *fr) { return fr->ob0 > 0.0; }
 
 BW_KERNEL_CLONES static void rft_fast(const bw_kframe *fr, const bw_mesh *mesh, const double *fac, int i0, int n,
                      bw_kterms *restrict T) {
   /* the fitted weights call tanh / atanh and stay scalar */
-  if (fr->m->def.rft_weights == BW_RFT_FITTED) {
+  const int fit = fr->m->def.rft_weights == BW_RFT_FITTED;
+  if (has_overburden(fr)) {
+    if (fit) {
+      BW_KERNEL_LOOP(rft_facet_fit_ob, 0, fr->nb)
+    } else if (fr->nb == 0) {
+      BW_KERNEL_LOOP(rft_facet_lin_ob, 0, 0)
+    } else {
+      BW_KERNEL_LOOP(rft_facet_lin_ob, 0, fr->nb)
+    }
+  } else if (fit) {
     BW_KERNEL_LOOP(rft_facet_fit, 0, fr->nb)
   } else if (fr->nb == 0) {
     BW_KERNEL_LOOP(rft_facet_lin, 0, 0)
@@ -196,7 +225,14 @@ BW_KERNEL_CLONES static void rft_fast(const bw_kframe *fr, const bw_mesh *mesh, 
 
 BW_KERNEL_CLONES static void rft_block(const bw_kframe *fr, const bw_kgeo_block *G, int n,
                                         bw_kterms *restrict T) {
-  if (fr->m->def.rft_weights == BW_RFT_FITTED) {
+  const int fit = fr->m->def.rft_weights == BW_RFT_FITTED;
+  if (has_overburden(fr)) {
+    if (fit) {
+      BW_KERNEL_BLOCK(rft_facet_fit_ob, 0)
+    } else {
+      BW_KERNEL_BLOCK(rft_facet_lin_ob, 0)
+    }
+  } else if (fit) {
     BW_KERNEL_BLOCK(rft_facet_fit, 0)
   } else {
     BW_KERNEL_BLOCK(rft_facet_lin, 0)
@@ -207,9 +243,10 @@ static void rft_one(const bw_kframe *fr, const bw_kgeo *o, double f[3], double q
                     double *bound) {
   q[0] = q[1] = q[2] = 0.0;
   *bound = 0.0;
-  if (fr->m->def.rft_weights == BW_RFT_FITTED) rft_rule(fr, o, f, f1_fit, f23_fit);
+  const int fit = fr->m->def.rft_weights == BW_RFT_FITTED, ob = has_overburden(fr);
+  if (fit) rft_rule(fr, o, f, f1_fit, f23_fit, ob);
   else
-    rft_rule(fr, o, f, lin, lin);
+    rft_rule(fr, o, f, lin, lin, ob);
 }
 
 const bw_law bw_law_rft = {"rft", rft_gradient, 0, rft_fast, rft_block, rft_one};

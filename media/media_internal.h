@@ -61,6 +61,7 @@ typedef struct {
   double ieps;   /* paper: 1 / slip_eps_m_s, s/m                             */
   double sinv;   /* rft: 1 / sin(rft_smooth_rad) (bw_medium.smooth_inv)       */
   double ay;     /* rft: tangential coefficient α_y, N/cm^3 (def.rft_alpha_y)  */
+  double ob0, ob1; /* rft: overburden A0, A1, N/cm^3 (def.rft_overburden, _nz) */
   bw_rft_coeffs cf; /* rft: α_z, α_x coefficients, N/cm^3 (def.rft_coeffs)   */
   int nb;        /* layer tops (m->nbound)                                    */
 } bw_kframe;

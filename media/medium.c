@@ -24,6 +24,8 @@ bw_medium_def bw_medium_default(void) {
   d.rft_weights = BW_RFT_SUPERPOSE;
   d.rft_coeffs = bw_rft_coeffs_li2013();
   d.rft_alpha_y = BW_RFT_ALPHA_Y_LI;
+  d.rft_overburden = 0.0;
+  d.rft_overburden_nz = 0.0;
   d.rft_smooth_rad = 0.0;
   d.slip_eps_m_s = 1e-9;
   d.disturbed_factor = 1.0;
@@ -75,6 +77,12 @@ bw_status bw_medium_def_check(const bw_medium_def *d, char *err, size_t errlen) 
   if ((st = check_nonneg("medium.friction", d->friction, err, errlen))) return st;
   if ((st = check_positive("medium.rft_zeta", d->rft_zeta, err, errlen))) return st;
   if ((st = check_nonneg("medium.rft_alpha_y", d->rft_alpha_y, err, errlen))) return st;
+  if ((st = check_nonneg("medium.rft_overburden", d->rft_overburden, err, errlen))) return st;
+  if (!(isfinite(d->rft_overburden_nz) && fabs(d->rft_overburden_nz) <= d->rft_overburden))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "medium.rft_overburden_nz = %g: must be within +-medium.rft_overburden "
+                     "(%g; the stress may not pull)",
+                     d->rft_overburden_nz, d->rft_overburden);
   {
     const bw_rft_coeffs *c = &d->rft_coeffs;
     const double cf[9] = {c->a00, c->a10, c->b11, c->b01, c->bm11, c->c11, c->c01, c->cm11, c->d10};

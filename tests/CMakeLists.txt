@@ -40,6 +40,7 @@ add_test(NAME docs_commands COMMAND ${BW_PYTHON_FOR_TOOLS} ${CMAKE_CURRENT_SOURC
 set_tests_properties(docs_commands PROPERTIES TIMEOUT 600)
 # the DEM calibration refitted from the checked-in docs/dem/ (no LIGGGHTS)
 add_test(NAME dem_refit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_refit.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
+set_tests_properties(dem_refit PROPERTIES ENVIRONMENT "BW_PYTHON=${BW_PYTHON_FOR_TOOLS}")
 # the DEM convergence page rebuilt from the checked-in docs/dem-convergence/ (no LIGGGHTS)
 add_test(NAME dem_convergence_report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_convergence_report.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

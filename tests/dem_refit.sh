@@ -138,5 +138,60 @@ fi
 python3 "$src/scripts/dem-faces" x.md "none=nothere" > none.log 2>&1
 [ $? -eq 2 ] && grep -q "nothere: not a burrow dem case" none.log || bad "a missing case: $(cat none.log)"
 
-[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt their spread over beds docs/dem-plates/beds.md and their linearity in depth docs/dem-plates/depths.md"
+# the overburden on the faces not led (scripts/dem-overburden, numpy): the
+# checked-in page rebuilds from the checked-in snapshots; on a made-up prism
+# along x (dragged along x, 16 sides, centre 50 mm deep) whose every facet
+# carries sigma = (A0 + A1 n_z) d inward and 0.2 sigma against the motion,
+# the fit gives A0 = 0.0120, A1 = 0.0050 and shear / normal 0.200 exactly
+py=${BW_PYTHON:-python3}
+ob="$src/docs/dem-plates/overburden"
+if (cd "$src" && "$py" scripts/dem-overburden "$OLDPWD/overburden.md" \
+      "$ob/cyl_axial_45_w70_s0,$ob/cyl_axial_45_w70_s1,$ob/cyl_axial_45_w70_s2" \
+      "$ob/robot_fwd_45_w70" "$ob/robot_slip2_45_w70" "$ob/robot_slip5_45_w70" \
+      "$ob/cyl_lateral_45_w70") > ob.log 2>&1; then
+  cmp -s overburden.md "$src/docs/dem-plates/overburden.md" ||
+    bad "the overburden differs from docs/dem-plates/overburden.md: $(diff overburden.md "$src/docs/dem-plates/overburden.md" | head -5)"
+else
+  bad "dem-overburden on the checked-in snapshots failed: $(cat ob.log)"
+fi
+cat > mkprism.py <<'PY'
+import json, math, os, sys
+d = sys.argv[1]
+os.makedirs(d + "/post", exist_ok=True)
+N, R, L, z0 = 16, 0.016, 0.06, -0.05
+P = [(x, R * math.cos(2 * math.pi * k / N), z0 + R * math.sin(2 * math.pi * k / N)) for x in (-L / 2, L / 2) for k in range(N)]
+P += [(-L / 2, 0.0, z0), (L / 2, 0.0, z0)]
+tris = []
+for k in range(N):
+    a, b = k, (k + 1) % N
+    tris += [(a, b, N + b), (a, N + b, N + a), (2 * N, b, a), (2 * N + 1, N + a, N + b)]
+stress = []
+for t in tris:
+    A, B, C = (P[i] for i in t)
+    u = [B[j] - A[j] for j in range(3)]; v = [C[j] - A[j] for j in range(3)]
+    n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
+    m = math.sqrt(sum(x * x for x in n)); n = [x / m for x in n]
+    depth = -(A[2] + B[2] + C[2]) / 3
+    sig = (0.012 + 0.005 * n[2]) * 1e6 * depth
+    tau = 0.2 * sig if abs(n[0]) < 0.5 else 0.0
+    stress.append([-sig * n[0] - tau, -sig * n[1], -sig * n[2]])
+L_ = ["# vtk DataFile Version 5.1", "made up", "ASCII", "DATASET POLYDATA", f"POINTS {len(P)} float"]
+L_ += [" ".join(f"{c:.9g}" for c in p) for p in P]
+L_ += [f"POLYGONS {len(tris) + 1} {3 * len(tris)}", "OFFSETS vtktypeint64", " ".join(str(3 * k) for k in range(len(tris) + 1)),
+       "CONNECTIVITY vtktypeint64", " ".join(" ".join(map(str, t)) for t in tris), "", f"CELL_DATA {len(tris)}",
+       "FIELD FieldData 1", f"stress 3 {len(tris)} double", " ".join(" ".join(f"{x:.12g}" for x in s) for s in stress)]
+open(f"{d}/post/stress_10000.vtk", "w").write("\n".join(L_) + "\n")
+json.dump({"window": {"from_m": 0.004, "to_m": 0.01}, "cost": {"drag_steps": 10000}, "series": {"travel_m": [0.0, 0.01]},
+           "case": {"velocity_m_s": [0.02, 0, 0]}, "bed": {"bulk_density_kg_m3": 1000.0, "surface_z_m": 0.0}}, open(d + "/dem.json", "w"))
+PY
+if "$py" mkprism.py prism && "$py" "$src/scripts/dem-overburden" prism.md prism > prism.log 2>&1; then
+  grep -q "^| prism | fit | 0.0120 | 0.0050 | [0-9.]* | 0.200 |$" prism.md || bad "the overburden of a made-up prism: $(grep '^| prism' prism.md)"
+  grep -q "^--set medium.rft_overburden=0.0120 --set medium.rft_overburden_nz=0.0050 " prism.log || bad "the prism's keys: $(cat prism.log)"
+else
+  bad "dem-overburden on a made-up prism failed: $(cat prism.log)"
+fi
+"$py" "$src/scripts/dem-overburden" x.md nothere > none.log 2>&1
+[ $? -eq 2 ] && grep -q "nothere: not a burrow dem case" none.log || bad "a missing case for dem-overburden: $(cat none.log)"
+
+[ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt their spread over beds docs/dem-plates/beds.md and their linearity in depth docs/dem-plates/depths.md; the overburden docs/dem-plates/overburden.md"
 exit "$fail"

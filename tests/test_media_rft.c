@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include <stdio.h>
+#include <string.h>
 
 #include "test_media_shapes.h"
 
@@ -310,6 +311,100 @@ static void test_smoothing_converges(void **state) {
   bw_mesh_free(&mesh);
 }
 
+static bw_medium ob_medium(double a0, double a1, double smooth) {
+  bw_medium_def d = bw_medium_default();
+  d.law = BW_LAW_RFT;
+  d.rft_zeta = 1.0;
+  d.rft_smooth_rad = smooth;
+  d.rft_overburden = a0;
+  d.rft_overburden_nz = a1;
+  bw_medium m;
+  char err[256];
+  assert_int_equal(bw_medium_init(&m, &d, err, sizeof err), BW_OK);
+  return m;
+}
+
+/* The overburden on a box dragged along +x, worked by hand: the front face
+ * leads (plain RFT, no overburden), the back trails fully (1 + n·v̂ = 0), the
+ * top, bottom and sides are tangent and carry ζ (A0 + A1 n_z) d, pressing
+ * inward, with friction μ times it against the motion. The difference of the
+ * force with and without the term is exactly that (the stress is linear in
+ * depth, which the centroid rule integrates exactly). At rest: no force. */
+static void test_overburden_box(void **state) {
+  (void)state;
+  const double hx = 0.05, hy = 0.02, hz = 0.01, D = 0.1, A0 = 0.01, A1 = 0.004, mu = 0.2;
+  shape s = shape_box(hx, hy, hz);
+  bw_mesh mesh = shape_mesh(&s);
+  shape_free(&s);
+  double pos[3] = {0, 0, -D};
+  bw_pose p;
+  bw_pose_from_rpy(&p, pos, 0, 0, 0);
+  bw_twist tw = {{0.02, 0, 0}, {0, 0, 0}};
+  bw_medium m0 = ob_medium(0, 0, 0), m1 = ob_medium(A0, A1, 0);
+  bw_medium_result r0 = eval(&m0, &mesh, &p, &tw, pos, 0, NULL);
+  bw_medium_result r1 = eval(&m1, &mesh, &p, &tw, pos, 0, NULL);
+  const double k = 1e6, top = 4 * hx * hy, side = 4 * hx * hz;
+  const double ntop = k * (A0 + A1) * (D - hz) * top, nbot = k * (A0 - A1) * (D + hz) * top,
+               nside = k * A0 * D * side;
+  const double want[3] = {-mu * (ntop + nbot + 2 * nside), 0, nbot - ntop};
+  printf("  box: term %.6f %.6f %.6f N, by hand %.6f %.6f %.6f N\n",
+         r1.force_n[0] - r0.force_n[0], r1.force_n[1] - r0.force_n[1],
+         r1.force_n[2] - r0.force_n[2], want[0], want[1], want[2]);
+  for (int i = 0; i < 3; ++i)
+    assert_true(fabs(r1.force_n[i] - r0.force_n[i] - want[i]) < 1e-12 * (ntop + nbot));
+  /* the sides' pressure cancels, but it is there: a box rolled 90° about x
+   * puts the sides on top and bottom */
+  assert_true(nside > 0.1 * ntop);
+  bw_medium_result rr = eval(&m1, &mesh, &p, NULL, pos, 0, NULL);
+  assert_true(norm3(rr.force_n) == 0);
+  bw_mesh_free(&mesh);
+}
+
+/* where a face turns from trailing to leading the share 1 - lead hands the
+ * overburden to RFT: with the smoothed switch the force is continuous in the
+ * direction of motion across n·v̂ = 0 (here the box's top as the motion tilts
+ * through the horizontal), the jump shrinking with the tilt */
+static void test_overburden_continuous(void **state) {
+  (void)state;
+  shape s = shape_box(0.05, 0.02, 0.01);
+  bw_mesh mesh = shape_mesh(&s);
+  shape_free(&s);
+  double pos[3] = {0, 0, -0.1};
+  bw_pose p;
+  bw_pose_from_rpy(&p, pos, 0, 0, 0);
+  bw_medium m = ob_medium(0.0115, 0.0101, 0.05);
+  double prev = HUGE_VAL;
+  for (double e = 1e-2; e > 1e-6; e /= 10) {
+    bw_twist up = {{cos(e), 0, sin(e)}, {0, 0, 0}}, dn = {{cos(e), 0, -sin(e)}, {0, 0, 0}};
+    bw_medium_result a = eval(&m, &mesh, &p, &up, pos, 0, NULL);
+    bw_medium_result b = eval(&m, &mesh, &p, &dn, pos, 0, NULL);
+    double d[3] = {a.force_n[0] - b.force_n[0], a.force_n[1] - b.force_n[1],
+                   a.force_n[2] - b.force_n[2]};
+    double jump = norm3(d) / norm3(a.force_n);
+    printf("  tilt %.0e rad: |F(up) - F(down)| / |F| = %.3e\n", e, jump);
+    assert_true(jump < prev / 5);
+    prev = jump;
+  }
+  assert_true(prev < 1e-3);
+  bw_mesh_free(&mesh);
+}
+
+/* a stress that would pull is refused, naming the key */
+static void test_overburden_input(void **state) {
+  (void)state;
+  bw_medium_def d = bw_medium_default();
+  d.law = BW_LAW_RFT;
+  d.rft_overburden = 0.01;
+  d.rft_overburden_nz = -0.02;
+  char err[256];
+  assert_int_equal(bw_medium_def_check(&d, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "medium.rft_overburden_nz = -0.02"));
+  d.rft_overburden_nz = 0.0;
+  d.rft_overburden = -1;
+  assert_int_equal(bw_medium_def_check(&d, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "medium.rft_overburden"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_coefficients_by_hand),
@@ -320,6 +415,9 @@ int main(void) {
       cmocka_unit_test(test_reversal_asymmetry),
       cmocka_unit_test(test_zeta_calibration),
       cmocka_unit_test(test_smoothing_converges),
+      cmocka_unit_test(test_overburden_box),
+      cmocka_unit_test(test_overburden_continuous),
+      cmocka_unit_test(test_overburden_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -127,6 +127,12 @@ static const bw_key keys[] = {
       "docs/medium.md)"),
     K(medium, rft_alpha_y, BW_KEY_REAL, "N/cm^3", "0.136", NONNEG, NULL,
       "3D RFT tangential coefficient alpha_y (0.136 = alpha_x(0,0) of Li's fit; Treers' code: 0.2035)"),
+    K(medium, rft_overburden, BW_KEY_REAL, "N/cm^3", "0", NONNEG, NULL,
+      "RFT: normal stress per unit depth on the faces the motion does not lead, "
+      "zeta (A0 + A1 n_z)(1 + n.v) d, with Coulomb friction (medium.friction); A0 here, 0 = none "
+      "(plain RFT); docs/medium.md"),
+    K(medium, rft_overburden_nz, BW_KEY_REAL, "N/cm^3", "0", NONE, NULL,
+      "RFT overburden's slope A1 in the normal's vertical part n_z (within +-rft_overburden)"),
     K(medium, rft_smooth_deg, BW_KEY_REAL, "deg", "0", R(0.0, 0.5 / BW_DEG, 0, 0), NULL,
       "RFT leading-facet switch ramped over this angle (0 = the published sharp rule)"),
     K(medium, disturbed_factor, BW_KEY_REAL, "", "1", NONNEG, NULL,

@@ -162,6 +162,8 @@ bw_status bw_spec_medium(const bw_spec *s, bw_medium *m, char *err, size_t errle
   d.rft_weights = s->medium.rft_weights ? BW_RFT_FITTED : BW_RFT_SUPERPOSE;
   d.rft_smooth_rad = s->medium.rft_smooth_deg * BW_DEG;
   d.rft_alpha_y = s->medium.rft_alpha_y;
+  d.rft_overburden = s->medium.rft_overburden;
+  d.rft_overburden_nz = s->medium.rft_overburden_nz;
   /* alpha_x, alpha_z: Li's, or fitted to a plate table */
   if (strcmp(s->medium.rft_coefficients, "li2013") != 0) {
     if (!s->medium.rft_coefficients[0])

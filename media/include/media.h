@@ -138,6 +138,15 @@ typedef struct {
   bw_rft_coeffs rft_coeffs; /* α_z, α_x; default bw_rft_coeffs_li2013()           */
   double rft_alpha_y;     /* tangential (out-of-plane) coefficient α_y, N/cm^3 at
                              ζ = 1; default BW_RFT_ALPHA_Y_LI                     */
+  /* the overburden on the faces the motion does not lead (resistive-force
+   * theory loads only leading faces): normal stress
+   *   σ = ζ (A0 + A1 n_z) (1 + n·v̂) d,  n·v̂ in [-1, 0],
+   * A0 = rft_overburden, A1 = rft_overburden_nz (N/cm^3 at ζ = 1, like α;
+   * n_z the normal's vertical part), pressing along -n, with Coulomb friction
+   * μ σ (medium.friction) against the face's slip; a leading face takes the
+   * share (1 - its leading weight) of it at n·v̂ = 0. Default 0, 0: none */
+  double rft_overburden;
+  double rft_overburden_nz;
   double rft_smooth_rad;  /* leading-facet switch ramps over n·v̂ in [0, sin θ];
                              0 = the published sharp rule (default), rad         */
   double slip_eps_m_s;    /* paper law: friction ramps in linearly over this much

@@ -108,6 +108,8 @@ typedef struct {
     int rft_weights;      /* 0 superpose, 1 fitted */
     char rft_coefficients[BW_STR_MAX]; /* "li2013" or a plate table file */
     double rft_alpha_y;   /* RFT tangential coefficient alpha_y, N/cm^3 */
+    double rft_overburden;    /* RFT overburden on faces not led, A0, N/cm^3 */
+    double rft_overburden_nz; /* its slope in the normal's vertical part, A1, N/cm^3 */
     double rft_smooth_deg; /* leading-rule smoothing, deg */
     double disturbed_factor; /* stress scale in disturbed soil */
     char layers[BW_STR_MAX]; /* "top:rho:gamma:mu:zeta, ..." */
