@@ -1,1 +1,1 @@
-burrow dem --set dem.wall_clearance_m=0.03 --set robot.length_m=0.12 --position -0.06,0,-0.045 --velocity 0.02,0,0 --out out/dem/robot_fwd_45
+burrow dem --set dem.wall_clearance_m=0.07 --set robot.length_m=0.12 --position -0.06,0,-0.045 --velocity 0.02,0,0 --out out/dem/robot_fwd_45
