@@ -142,10 +142,13 @@ python3 "$src/scripts/dem-faces" x.md "none=nothere" > none.log 2>&1
 # checked-in page rebuilds from the checked-in snapshots; on a made-up prism
 # along x (dragged along x, 16 sides, centre 50 mm deep) whose every facet
 # carries sigma = (A0 + A1 n_z) d inward and 0.2 sigma against the motion,
-# the fit gives A0 = 0.0120, A1 = 0.0050 and shear / normal 0.200 exactly
+# the fit gives A0 = 0.0120, A1 = 0.0050, shear / normal 0.200 and the shear
+# per unit depth the generator computes, exactly; wound inward, the same
 py=${BW_PYTHON:-python3}
 ob="$src/docs/dem-plates/overburden"
-if (cd "$src" && "$py" scripts/dem-overburden "$OLDPWD/overburden.md" \
+if ! "$py" -c "import numpy" 2> /dev/null; then
+  echo "dem_refit: $py has no numpy (python3-numpy, scripts/install-deps): dem-overburden not checked"
+elif (cd "$src" && "$py" scripts/dem-overburden "$OLDPWD/overburden.md" \
       "$ob/cyl_axial_45_w70_s0,$ob/cyl_axial_45_w70_s1,$ob/cyl_axial_45_w70_s2" \
       "$ob/robot_fwd_45_w70" "$ob/robot_slip2_45_w70" "$ob/robot_slip5_45_w70" \
       "$ob/cyl_lateral_45_w70") > ob.log 2>&1; then
@@ -165,16 +168,21 @@ tris = []
 for k in range(N):
     a, b = k, (k + 1) % N
     tris += [(a, b, N + b), (a, N + b, N + a), (2 * N, b, a), (2 * N + 1, N + a, N + b)]
-stress = []
+inward = sys.argv[2] == "in"
+if inward:
+    tris = [(t[0], t[2], t[1]) for t in tris]
+stress, num, den = [], 0.0, 0.0
 for t in tris:
     A, B, C = (P[i] for i in t)
     u = [B[j] - A[j] for j in range(3)]; v = [C[j] - A[j] for j in range(3)]
     n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]]
-    m = math.sqrt(sum(x * x for x in n)); n = [x / m for x in n]
+    m = math.sqrt(sum(x * x for x in n)); n = [(-x if inward else x) / m for x in n]
     depth = -(A[2] + B[2] + C[2]) / 3
     sig = (0.012 + 0.005 * n[2]) * 1e6 * depth
     tau = 0.2 * sig if abs(n[0]) < 0.5 else 0.0
     stress.append([-sig * n[0] - tau, -sig * n[1], -sig * n[2]])
+    if abs(n[0]) < 0.05 and depth > 0.003:  # the facets the script fits: sum tau A / sum d A
+        num += tau * m / 2; den += depth * m / 2
 L_ = ["# vtk DataFile Version 5.1", "made up", "ASCII", "DATASET POLYDATA", f"POINTS {len(P)} float"]
 L_ += [" ".join(f"{c:.9g}" for c in p) for p in P]
 L_ += [f"POLYGONS {len(tris) + 1} {3 * len(tris)}", "OFFSETS vtktypeint64", " ".join(str(3 * k) for k in range(len(tris) + 1)),
@@ -183,15 +191,22 @@ L_ += [f"POLYGONS {len(tris) + 1} {3 * len(tris)}", "OFFSETS vtktypeint64", " ".
 open(f"{d}/post/stress_10000.vtk", "w").write("\n".join(L_) + "\n")
 json.dump({"window": {"from_m": 0.004, "to_m": 0.01}, "cost": {"drag_steps": 10000}, "series": {"travel_m": [0.0, 0.01]},
            "case": {"velocity_m_s": [0.02, 0, 0]}, "bed": {"bulk_density_kg_m3": 1000.0, "surface_z_m": 0.0}}, open(d + "/dem.json", "w"))
+print(f"{num / den * 1e-6:.5f}")
 PY
-if "$py" mkprism.py prism && "$py" "$src/scripts/dem-overburden" prism.md prism > prism.log 2>&1; then
-  grep -q "^| prism | fit | 0.0120 | 0.0050 | [0-9.]* | 0.200 |$" prism.md || bad "the overburden of a made-up prism: $(grep '^| prism' prism.md)"
-  grep -q "^--set medium.rft_overburden=0.0120 --set medium.rft_overburden_nz=0.0050 " prism.log || bad "the prism's keys: $(cat prism.log)"
-else
-  bad "dem-overburden on a made-up prism failed: $(cat prism.log)"
+if "$py" -c "import numpy" 2> /dev/null; then
+  if ay=$("$py" mkprism.py prism out) && "$py" mkprism.py prism_in in > /dev/null &&
+      "$py" "$src/scripts/dem-overburden" prism.md prism > prism.log 2>&1 &&
+      "$py" "$src/scripts/dem-overburden" prism_in.md prism_in > prism_in.log 2>&1; then
+    grep -q "^| prism | fit | 0.0120 | 0.0050 | $ay | 0.200 |$" prism.md ||
+      bad "the overburden of a made-up prism (alpha_y $ay): $(grep '^| prism' prism.md)"
+    grep -q "^--set medium.rft_overburden=0.0120 --set medium.rft_overburden_nz=0.0050 " prism.log || bad "the prism's keys: $(cat prism.log)"
+    [ "$(sed 's/prism_in/prism/g' prism_in.md)" = "$(cat prism.md)" ] || bad "the prism wound inward differs: $(diff prism.md prism_in.md | head -4)"
+  else
+    bad "dem-overburden on a made-up prism failed: $(cat prism.log prism_in.log 2> /dev/null)"
+  fi
+  "$py" "$src/scripts/dem-overburden" x.md nothere > none.log 2>&1
+  [ $? -eq 2 ] && grep -q "nothere: not a burrow dem case" none.log || bad "a missing case for dem-overburden: $(cat none.log)"
 fi
-"$py" "$src/scripts/dem-overburden" x.md nothere > none.log 2>&1
-[ $? -eq 2 ] && grep -q "nothere: not a burrow dem case" none.log || bad "a missing case for dem-overburden: $(cat none.log)"
 
 [ "$fail" -eq 0 ] && echo "dem_refit: the fit from docs/dem reproduces calibration.json and the fragment; the plates' fit reproduces docs/dem-plates/fit.txt their spread over beds docs/dem-plates/beds.md and their linearity in depth docs/dem-plates/depths.md; the overburden docs/dem-plates/overburden.md"
 exit "$fail"

@@ -337,9 +337,10 @@ static void test_layers_exact(void **state) {
 /* two independent integrations agree: a layer top with the same properties
  * as the layer above changes nothing physically, but sends every facet it
  * cuts through exact slab clipping instead of the vectorised centroid path */
-static void check_split_agrees(bw_medium_law law) {
+static void check_split_agrees(bw_medium_law law, int overburden) {
   bw_medium_def d = bw_medium_default();
   d.law = law;
+  if (overburden) d.rft_overburden = 0.0115, d.rft_overburden_nz = 0.0101;
   bw_medium m0 = medium_of(d);
   d.nlayer = 1;
   d.layer[0] = (bw_medium_layer){0.1, d.density_kg_m3, d.gamma, d.friction, d.rft_zeta};
@@ -366,8 +367,9 @@ static void check_split_agrees(bw_medium_law law) {
 
 static void test_clipped_and_fast_paths_agree(void **state) {
   (void)state;
-  check_split_agrees(BW_LAW_PAPER);
-  check_split_agrees(BW_LAW_RFT);
+  check_split_agrees(BW_LAW_PAPER, 0);
+  check_split_agrees(BW_LAW_RFT, 0);
+  check_split_agrees(BW_LAW_RFT, 1); /* the overburden on the faces not led */
 }
 
 /* same inputs, same bytes: two threads with their own workspaces reproduce a
@@ -520,10 +522,12 @@ static void test_twists_match_single(void **state) {
   mq.pos_m[2] = -0.1;
   assert_int_equal(bw_disturbed_sweep(map, &cyl, &mp, &mq, NULL, err, sizeof err), BW_OK);
   for (int law = 0; law < 2; ++law)
-    for (int cfg = 0; cfg < 3; ++cfg) {
+    for (int cfg = 0; cfg < 5; ++cfg) {
       bw_medium_def d = bw_medium_default();
       d.law = law ? BW_LAW_RFT : BW_LAW_PAPER;
-      if (cfg == 1) {
+      /* 3, 4: the overburden on the faces not led, without and with a layer */
+      if (cfg >= 3) d.rft_overburden = 0.0115, d.rft_overburden_nz = 0.0101, d.rft_smooth_rad = 0.05;
+      if (cfg == 1 || cfg == 4) {
         d.nlayer = 1;
         d.layer[0] = (bw_medium_layer){0.095, 1800, 0.8, 0.35, 0.7};
       }

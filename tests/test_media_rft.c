@@ -352,11 +352,55 @@ static void test_overburden_box(void **state) {
          r1.force_n[2] - r0.force_n[2], want[0], want[1], want[2]);
   for (int i = 0; i < 3; ++i)
     assert_true(fabs(r1.force_n[i] - r0.force_n[i] - want[i]) < 1e-12 * (ntop + nbot));
-  /* the sides' pressure cancels, but it is there: a box rolled 90° about x
-   * puts the sides on top and bottom */
-  assert_true(nside > 0.1 * ntop);
   bw_medium_result rr = eval(&m1, &mesh, &p, NULL, pos, 0, NULL);
   assert_true(norm3(rr.force_n) == 0);
+  bw_mesh_free(&mesh);
+}
+
+/* The term on a box at general poses, face by face: a face with n·v̂ <= 0
+ * carries σ = ζ (A0 + A1 n_z)(1 + n·v̂) d (world n_z, depth at its centroid:
+ * exact, the stress being linear over a planar face) along -n, and μ σ A
+ * against its slip v - (v·n) n; a leading face none. Yawed (faces that trail
+ * partly, slip not along v), rolled 90° (the sides on top), and tilted every
+ * way with a velocity off the axes. */
+static void test_overburden_box_poses(void **state) {
+  (void)state;
+  const double h[3] = {0.05, 0.02, 0.01}, D = 0.1, A0 = 0.01, A1 = 0.004, mu = 0.2;
+  shape s = shape_box(h[0], h[1], h[2]);
+  bw_mesh mesh = shape_mesh(&s);
+  shape_free(&s);
+  bw_medium m0 = ob_medium(0, 0, 0), m1 = ob_medium(A0, A1, 0);
+  const double rpy[3][3] = {{0, 0, 0.5236}, {1.5708, 0, 0}, {0.35, -0.2, 0.6}};
+  const double vel[3][3] = {{0.02, 0, 0}, {0.02, 0, 0}, {0.02, 0.005, -0.003}};
+  for (int c = 0; c < 3; ++c) {
+    double pos[3] = {0, 0, -D};
+    bw_pose p;
+    bw_pose_from_rpy(&p, pos, rpy[c][0], rpy[c][1], rpy[c][2]);
+    bw_twist tw = {{vel[c][0], vel[c][1], vel[c][2]}, {0, 0, 0}};
+    bw_medium_result r0 = eval(&m0, &mesh, &p, &tw, pos, 0, NULL);
+    bw_medium_result r1 = eval(&m1, &mesh, &p, &tw, pos, 0, NULL);
+    const double sp = norm3(tw.v_m_s);
+    double want[3] = {0, 0, 0}, scale = 0;
+    for (int f = 0; f < 6; ++f) {
+      int k = f / 2;
+      double sg = f % 2 ? -1.0 : 1.0, n[3], cz;
+      for (int i = 0; i < 3; ++i) n[i] = sg * p.rot[3 * i + k];
+      cz = pos[2] + sg * h[k] * p.rot[6 + k];
+      double cv = (n[0] * tw.v_m_s[0] + n[1] * tw.v_m_s[1] + n[2] * tw.v_m_s[2]) / sp;
+      if (cv > 1e-9) continue; /* leading */
+      double area = 4 * h[(k + 1) % 3] * h[(k + 2) % 3];
+      double sig = 1e6 * (A0 + A1 * n[2]) * (1 + cv) * (-cz) * area, t[3], tn;
+      for (int i = 0; i < 3; ++i) t[i] = tw.v_m_s[i] - cv * sp * n[i];
+      tn = norm3(t);
+      for (int i = 0; i < 3; ++i) want[i] += -sig * n[i] - (tn > 0 ? mu * sig * t[i] / tn : 0);
+      scale += sig;
+    }
+    printf("  pose %d: term %+.6f %+.6f %+.6f N, by faces %+.6f %+.6f %+.6f N\n", c,
+           r1.force_n[0] - r0.force_n[0], r1.force_n[1] - r0.force_n[1],
+           r1.force_n[2] - r0.force_n[2], want[0], want[1], want[2]);
+    for (int i = 0; i < 3; ++i)
+      assert_true(fabs(r1.force_n[i] - r0.force_n[i] - want[i]) < 1e-12 * scale);
+  }
   bw_mesh_free(&mesh);
 }
 
@@ -416,6 +460,7 @@ int main(void) {
       cmocka_unit_test(test_zeta_calibration),
       cmocka_unit_test(test_smoothing_converges),
       cmocka_unit_test(test_overburden_box),
+      cmocka_unit_test(test_overburden_box_poses),
       cmocka_unit_test(test_overburden_continuous),
       cmocka_unit_test(test_overburden_input),
   };

@@ -149,7 +149,7 @@ typedef struct {
   double rft_overburden_nz;
   double rft_smooth_rad;  /* leading-facet switch ramps over n·v̂ in [0, sin θ];
                              0 = the published sharp rule (default), rad         */
-  double slip_eps_m_s;    /* paper law: friction ramps in linearly over this much
+  double slip_eps_m_s;    /* paper law (and rft's overburden): friction ramps in linearly over this much
                              slip speed (0 at rest), m/s; default 1e-9            */
   double disturbed_factor; /* stress scale inside disturbed soil, 1; default 1
                               (no effect, no map queries)                         */
@@ -384,11 +384,13 @@ typedef struct {
   double force_n[3];          /* total force on the body, world, N                 */
   double moment_nm[3];        /* total moment about ref_m, world, N m              */
   double pressure_force_n[3]; /* force without kinetic friction (paper: the
-                                 pressure resultant; rft: equals force_n), N      */
+                                 pressure resultant; rft: equals force_n, the
+                                 overburden's friction included), N              */
   double pressure_moment_nm[3]; /* its moment about ref_m, N m                     */
   double buried_area_m2;      /* surface area below the free surface, m^2          */
   double buried_volume_m3;    /* volume below the free surface (closed mesh), m^3  */
-  double friction_bound_n;    /* Σ μ σ A over buried facets (paper; 0 for rft), N  */
+  double friction_bound_n;    /* Σ μ σ A over buried facets (paper; 0 for rft,
+                                 whose overburden friction is kinetic only), N    */
   /* resistance to axial motion along e (the body's +x axis in the world):
    * paper: both equal friction_bound_n (the pressure resultant is reported
    * separately); rft (only with BW_EVAL_AXIAL, else 0): -F·e for unit velocity +e
@@ -409,7 +411,8 @@ typedef struct {
  * layer tops (a linear law over a planar polygon: stress at its centroid times
  * area). Paper law: pressure σ(d) on every buried facet plus kinetic friction
  * μσA opposing the facet's slip; at zero slip no friction is added (set-valued)
- * and friction_bound_n reports the bound. RFT: leading facets only.
+ * and friction_bound_n reports the bound. RFT: leading facets only, plus the
+ * overburden on the others when def.rft_overburden > 0 (kinetic friction only).
  * work: from bw_medium_work_init for this mesh. disturbed may be NULL (ignored
  * when def.disturbed_factor == 1). facet_force_n may be NULL, else nfacet x 3
  * world forces, N. twist NULL means at rest. Deterministic summation order; no
