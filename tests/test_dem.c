@@ -659,8 +659,48 @@ static void test_plate_depth(void **state) {
   free(p);
 }
 
+/* Both pours' insertion regions lie inside the box (LIGGGHTS refuses a deck
+ * whose region leaves it): every plate of the 15 deg grid at 60 and 90 mm,
+ * at the default walls and at 30 mm. With the default walls the plate moving
+ * straight down has 70 mm of floor below its travel, and the first pour's
+ * loose column over that floor is taller than the bed above it. */
+static void test_pours_inside_box(void **state) {
+  (void)state;
+  const bw_dem_plate_def pd = bw_dem_plate_default();
+  bw_dem_def d = bw_dem_default();
+  const double at = 0.5 * (d.steady_from_m + d.travel_m);
+  char err[1024];
+  bw_dem_plan *p = malloc(sizeof *p);
+  assert_non_null(p);
+  int n = 0;
+  for (int wall = 0; wall < 2; ++wall) {
+    d.wall_clearance_m = wall ? 0.03 : bw_dem_default().wall_clearance_m;
+    for (int k = 0; k < 2; ++k)
+      for (int i = -5; i <= 6; ++i)
+        for (int j = -5; j <= 6; ++j) {
+          bw_mesh mesh;
+          bw_dem_case c;
+          assert_int_equal(bw_dem_plate_case(&pd, 15.0 * i * BW_DEG, 15.0 * j * BW_DEG,
+                                             k ? 0.09 : 0.06, at, 0.0, &mesh, &c, err, sizeof err),
+                           BW_OK);
+          assert_int_equal(bw_dem_plan_make(&d, &c, p, err, sizeof err), BW_OK);
+          if (!(p->pour1_bot_m >= p->lo_m[2] && p->pour1_top_m <= p->hi_m[2] &&
+                p->pour2_bot_m >= p->lo_m[2] && p->pour2_top_m <= p->hi_m[2]))
+            fail_msg("walls %g m, beta %d, gamma %d, depth %g: pours [%g, %g] and [%g, %g] m, "
+                     "box [%g, %g] m",
+                     d.wall_clearance_m, 15 * i, 15 * j, k ? 0.09 : 0.06, p->pour1_bot_m,
+                     p->pour1_top_m, p->pour2_bot_m, p->pour2_top_m, p->lo_m[2], p->hi_m[2]);
+          bw_mesh_free(&mesh);
+          ++n;
+        }
+  }
+  assert_int_equal(n, 576);
+  free(p);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_pours_inside_box),
       cmocka_unit_test(test_plate_convention), cmocka_unit_test(test_plate_depth),
       cmocka_unit_test(test_hull_cylinder),  cmocka_unit_test(test_hull_robot),
       cmocka_unit_test(test_nonconvex_rejected), cmocka_unit_test(test_deck_cylinder),

@@ -438,7 +438,10 @@ bw_status bw_dem_plan_make(const bw_dem_def *def, const bw_dem_case *c, bw_dem_p
   p->pour1_top_m = p->pour1_bot_m + p->pour1_kg / (rho * phin * Ain);
   p->pour2_top_m = p->pour2_bot_m + p->pour2_kg / (rho * phin * Ain);
   p->keep_kg = keep1 + keep2;
-  p->hi_m[2] = p->pour2_top_m + 2 * p->rmax_m;
+  /* the box holds both insertion regions: over a deep floor (70 mm below a
+   * plate driven down) the first pour's loose column can rise above the
+   * second's */
+  p->hi_m[2] = fmax(p->pour1_top_m, p->pour2_top_m) + 2 * p->rmax_m;
   p->beads_est = p->keep_kg * beads_per_kg(def);
   /* a bed no DEM run can hold (or whose size overflowed: dem.wall_clearance_m
    * = 1e300 made a deck of NaN) is refused before any file is written */
