@@ -13,15 +13,19 @@
 
 #include "test_media_shapes.h"
 
+static bw_medium medium_from(const bw_medium_def *d) {
+  bw_medium m;
+  char err[256];
+  assert_int_equal(bw_medium_init(&m, d, err, sizeof err), BW_OK);
+  return m;
+}
+
 static bw_medium rft_medium(double smooth, bw_rft_weights wts) {
   bw_medium_def d = bw_medium_default();
   d.law = BW_LAW_RFT;
   d.rft_smooth_rad = smooth;
   d.rft_weights = wts;
-  bw_medium m;
-  char err[256];
-  assert_int_equal(bw_medium_init(&m, &d, err, sizeof err), BW_OK);
-  return m;
+  return medium_from(&d);
 }
 
 static bw_medium_result eval(const bw_medium *m, const bw_mesh *mesh, const bw_pose *p,
@@ -318,10 +322,7 @@ static bw_medium ob_medium(double a0, double a1, double smooth) {
   d.rft_smooth_rad = smooth;
   d.rft_overburden = a0;
   d.rft_overburden_nz = a1;
-  bw_medium m;
-  char err[256];
-  assert_int_equal(bw_medium_init(&m, &d, err, sizeof err), BW_OK);
-  return m;
+  return medium_from(&d);
 }
 
 /* The overburden on a box dragged along +x, worked by hand: the front face
