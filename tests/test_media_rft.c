@@ -20,6 +20,12 @@ static bw_medium medium_from(const bw_medium_def *d) {
   return m;
 }
 
+/* |a - b| / |b| */
+static double rel_diff(const double a[3], const double b[3]) {
+  const double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  return norm3(d) / norm3(b);
+}
+
 static bw_medium rft_medium(double smooth, bw_rft_weights wts) {
   bw_medium_def d = bw_medium_default();
   d.law = BW_LAW_RFT;
@@ -304,9 +310,7 @@ static void test_smoothing_converges(void **state) {
   for (double th = 0.2; th > 0.01; th /= 2) {
     bw_medium ms = rft_medium(th, BW_RFT_SUPERPOSE);
     bw_medium_result r = eval(&ms, &mesh, &p, &tw, pos, 0, NULL);
-    double dd[3] = {r.force_n[0] - r0.force_n[0], r.force_n[1] - r0.force_n[1],
-                    r.force_n[2] - r0.force_n[2]};
-    double e = norm3(dd) / norm3(r0.force_n);
+    double e = rel_diff(r.force_n, r0.force_n);
     printf("  smoothing %.4f rad: |F - F_sharp| / |F_sharp| = %.3e\n", th, e);
     assert_true(e < prev / 1.5);
     prev = e;
@@ -423,9 +427,7 @@ static void test_overburden_continuous(void **state) {
     bw_twist up = {{cos(e), 0, sin(e)}, {0, 0, 0}}, dn = {{cos(e), 0, -sin(e)}, {0, 0, 0}};
     bw_medium_result a = eval(&m, &mesh, &p, &up, pos, 0, NULL);
     bw_medium_result b = eval(&m, &mesh, &p, &dn, pos, 0, NULL);
-    double d[3] = {a.force_n[0] - b.force_n[0], a.force_n[1] - b.force_n[1],
-                   a.force_n[2] - b.force_n[2]};
-    double jump = norm3(d) / norm3(a.force_n);
+    double jump = rel_diff(b.force_n, a.force_n);
     printf("  tilt %.0e rad: |F(up) - F(down)| / |F| = %.3e\n", e, jump);
     assert_true(jump < prev / 5);
     prev = jump;
