@@ -157,7 +157,8 @@ BW_KINLINE static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, do
   /* leading weight: 0 for n·v̂ <= BW_LEAD_TOL_MIN plus the rounding bound
    * of n·v̂ (tangent facets are not leading, whatever the rounding of their
    * normal: bw_mesh.t0x ...), ramps to 1 over the smoothing angle */
-  double vn = (nx * vx + ny * vy + nz * vz - o->tol) / bw_maxd(s, 1e-150);
+  const double nv = nx * vx + ny * vy + nz * vz;
+  double vn = (nv - o->tol) / bw_maxd(s, 1e-150);
   double lead = bw_mind(bw_maxd((vn - BW_LEAD_TOL_MIN) * sinv, 0.0), 1.0);
   double c = o->p * lead, fh[3], fu[3];
   rft_plane(fr, o, hx, hy, hz, h2, s, z, nzw, c * w, fh, F1, F23);
@@ -171,12 +172,12 @@ BW_KINLINE static inline void rft_rule(const bw_kframe *fr, const bw_kgeo *o, do
      * rest (the law is rate-independent and has no force there), and
      * Coulomb friction μ σ against the slip v - (n·v) n, ramped in over
      * slip_eps_m_s as the paper law's */
-    double vn0 = nx * vx + ny * vy + nz * vz, cv = vn0 / bw_maxd(s, 1e-150);
+    double cv = nv / bw_maxd(s, 1e-150);
     double open = bw_mind(bw_maxd(1.0 + cv, 0.0), 1.0) * (s > 0.0 ? 1.0 : 0.0);
     double sig = o->p * (1.0 - lead) * open * bw_maxd(fr->ob0 + fr->ob1 * nzw, 0.0);
-    double tx = vx - vn0 * nx, ty = vy - vn0 * ny, tz = vz - vn0 * nz;
+    double tx = vx - nv * nx, ty = vy - nv * ny, tz = vz - nv * nz;
     double t = sqrt(tx * tx + ty * ty + tz * tz);
-    double ramp = bw_mind(bw_maxd((t - 1e-12 * (fabs(vn0) + t)) * fr->ieps, 0.0), 1.0);
+    double ramp = bw_mind(bw_maxd((t - 1e-12 * (fabs(nv) + t)) * fr->ieps, 0.0), 1.0);
     double kf = -o->mu * sig * ramp / bw_maxd(t, 1e-300);
     f[0] += -sig * nx + kf * tx;
     f[1] += -sig * ny + kf * ty;

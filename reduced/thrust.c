@@ -94,10 +94,27 @@ bw_thrust_def bw_thrust_default(void) {
   return d;
 }
 
-void bw_thrust_set_axial_pull(bw_thrust_def *d, double a) {
-  const double M = d->shell_mass_kg + d->inner_mass_kg;
+/* an axial field a held just inside the bounds f_fwd, f_back it would pass
+ * alone (on the total mass M) */
+static double axial_pull_held(double a, double fwd, double back, double M) {
   const double in = 1.0 - 1e-9; /* inside the bounds after rounding */
-  d->axial_accel_m_s2 = fmin(fmax(a, -in * d->drag_back_n / M), in * d->drag_fwd_n / M);
+  return fmin(fmax(a, -in * back / M), in * fwd / M);
+}
+
+void bw_thrust_set_axial_pull(bw_thrust_def *d, double a) {
+  d->axial_accel_m_s2 =
+      axial_pull_held(a, d->drag_fwd_n, d->drag_back_n, d->shell_mass_kg + d->inner_mass_kg);
+}
+
+/* A uniform axial field a: (m1 + m2) a on the shell is a shift of its
+ * bounds (exact for a constant force on it, stuck or sliding), and the inner
+ * mass's m2 a = that on the shell plus the pair (-m2 a on the shell, +m2 a
+ * on the inner mass), a constant internal force on x */
+static void model_set_bounds(bw_thrust_model *m, double fwd, double back, double a) {
+  const double fa = (m->m1 + m->m2) * a;
+  m->ffwd = fwd - fa;
+  m->fback = back + fa;
+  m->fpre = -m->m2 * a;
 }
 
 static int bad_pos(double v) { return !(isfinite(v) && v > 0.0); }
@@ -165,14 +182,7 @@ bw_status bw_thrust_model_from_def(const bw_thrust_def *d, bw_thrust_model *m, c
   m->sg = d->eq7_sign == BW_THRUST_EQ7_SOFTENING ? 1.0 : -1.0;
   m->fmax = d->fmax_n;
   m->fi = d->inner_friction * d->inner_mass_kg * d->gravity_m_s2;
-  /* a uniform axial field a: (m1 + m2) a on the shell is a shift of its
-   * bounds (exact for a constant force on it, stuck or sliding), and the
-   * inner mass's m2 a = that on the shell plus the pair (-m2 a on the shell,
-   * +m2 a on the inner mass), a constant internal force on x */
-  const double fa = (d->shell_mass_kg + d->inner_mass_kg) * d->axial_accel_m_s2;
-  m->ffwd = d->drag_fwd_n - fa;
-  m->fback = d->drag_back_n + fa;
-  m->fpre = -d->inner_mass_kg * d->axial_accel_m_s2;
+  model_set_bounds(m, d->drag_fwd_n, d->drag_back_n, d->axial_accel_m_s2);
   m->xc = d->impact_gap_m;
   m->front = d->stop_side == BW_THRUST_STOP_FRONT;
   m->saturate = d->saturate;
@@ -740,14 +750,9 @@ static bw_status read_bounds(const bw_thrust_run_opts *o, double t, double s1, d
                      "thrust: moving bounds at t = %.9g s: f_fwd = %g, f_back = %g N (>= 0), "
                      "field %g m/s^2 (finite)",
                      t, f, b, a);
-  const double M = mv->m1 + mv->m2;
   /* a field that alone would slide the shell is held just inside the bound
-   * it would pass (bw_thrust_set_axial_pull) */
-  const double in = 1.0 - 1e-9;
-  const double fa = fmin(fmax(M * a, -in * b), in * f);
-  mv->ffwd = f - fa;
-  mv->fback = b + fa;
-  mv->fpre = -mv->m2 * fa / M;
+   * it would pass, as bw_thrust_set_axial_pull holds it */
+  model_set_bounds(mv, f, b, axial_pull_held(a, f, b, mv->m1 + mv->m2));
   return BW_OK;
 }
 

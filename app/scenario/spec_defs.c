@@ -1187,6 +1187,7 @@ void bw_spec_reduced_release(bw_spec_reduced *x) {
   x->def.needle.row_forward = NULL;
   x->def.needle.row_roll = NULL;
   x->def.needle.start_gain = NULL;
+  x->def.needle.start_forward_gain = NULL;
   x->def.needle.row_user = NULL;
 }
 
