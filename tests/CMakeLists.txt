@@ -18,6 +18,7 @@ bw_add_test(test_spatial SOURCES test_spatial.c LIBS burrow_core)
 # or module internals name the private headers they need explicitly
 bw_add_test(test_scenario SOURCES test_scenario.c LIBS burrow_app_scenario)
 bw_add_test(test_vtk SOURCES test_vtk.c LIBS burrow_app_output)
+bw_add_test(test_plot_legend SOURCES test_plot_legend.c LIBS burrow_app_output)
 bw_add_test(test_cosim SOURCES test_cosim.c LIBS burrow_app_sweep burrow_app_output)
 target_include_directories(test_cosim PRIVATE ${PROJECT_SOURCE_DIR}/app/sweep ${PROJECT_SOURCE_DIR}/reduced)
 # the loop from a def built in C: the library alone, no scenario file

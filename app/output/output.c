@@ -267,45 +267,106 @@ static void pad(double *lo, double *hi) {
   *hi += 0.04 * span;
 }
 
-/* the inside corner of the window for a legend of nl entries whose longest
- * label has maxlen characters: the one over the fewest of the series' points
- * (points and markers first: a corner over fewer of them wins, then the one
- * over fewer points of the lines), top right when tied.
- * win: the window xlo, xhi, ylo, yhi; NULL: top right */
-static PLINT legend_corner(const bw_series *s, int ns, const double *win, int nl, size_t maxlen) {
-  static const PLINT corner[4] = {PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
-                                  PL_POSITION_BOTTOM | PL_POSITION_RIGHT,
-                                  PL_POSITION_BOTTOM | PL_POSITION_LEFT};
-  if (!win || !(win[1] > win[0]) || !(win[3] > win[2])) return corner[0];
-  /* the box's size as a fraction of the page (measured on the pages drawn:
-   * an entry about 0.035 high, a character about 0.011 wide, the line's
-   * sample 0.1), then of the viewport */
-  PLFLT vx0, vx1, vy0, vy1;
-  plgvpd(&vx0, &vx1, &vy0, &vy1);
-  if (!(vx1 > vx0) || !(vy1 > vy0)) return corner[0];
-  const double w = (0.10 + 0.011 * (double)maxlen) / (vx1 - vx0), h = (0.025 + 0.035 * nl) / (vy1 - vy0);
-  double cover[4] = {0, 0, 0, 0};
+/* the legend's entries: the labelled series, if more than one (at most 16);
+ * *maxlen: the longest label's characters */
+static int legend_entries(const bw_series *s, int ns, size_t *maxlen) {
+  int nl = 0;
+  *maxlen = 0;
+  for (int i = 0; i < ns && nl < 16; ++i) {
+    if (s[i].n <= 0 || !s[i].label || ns < 2) continue;
+    *maxlen = strlen(s[i].label) > *maxlen ? strlen(s[i].label) : *maxlen;
+    ++nl;
+  }
+  return nl;
+}
+
+/* whether the segment (u0, v0)-(u1, v1) meets the box [ulo, uhi] x [vlo, vhi]
+ * (the segment clipped to the box's slabs, Liang-Barsky) */
+static int segment_meets(double u0, double v0, double u1, double v1, const double box[4]) {
+  const double d[2] = {u1 - u0, v1 - v0}, p0[2] = {u0, v0};
+  double t0 = 0, t1 = 1;
+  for (int k = 0; k < 2; ++k) {
+    const double lo = box[2 * k], hi = box[2 * k + 1];
+    if (d[k] == 0) {
+      if (p0[k] < lo || p0[k] > hi) return 0;
+      continue;
+    }
+    double ta = (lo - p0[k]) / d[k], tb = (hi - p0[k]) / d[k];
+    if (ta > tb) {
+      const double t = ta;
+      ta = tb;
+      tb = t;
+    }
+    t0 = fmax(t0, ta);
+    t1 = fmin(t1, tb);
+    if (t0 > t1) return 0;
+  }
+  return 1;
+}
+
+/* the cover of each inside corner of the window under a legend box w x h:
+ * points and markers weigh 1e9 each, a line one per segment crossing the
+ * corner (a steep line sampled sparsely crosses a corner between its points) */
+static void corner_cover(const bw_series *s, int ns, const double *win, double w, double h,
+                         double cover[4]) {
+  const double box[4][4] = {{0.98 - w, 1, 0.98 - h, 1},
+                            {0, 0.02 + w, 0.98 - h, 1},
+                            {0.98 - w, 1, 0, 0.02 + h},
+                            {0, 0.02 + w, 0, 0.02 + h}};
+  const double sx = win[1] - win[0], sy = win[3] - win[2];
+  for (int c = 0; c < 4; ++c) cover[c] = 0;
   for (int i = 0; i < ns; ++i) {
-    const double weight = s[i].style == 1 || s[i].style == 3 ? 1e9 : 1.0;
+    const int points = s[i].style == 1 || s[i].style == 3;
     for (int k = 0; k < s[i].n; ++k) {
-      const double u = (s[i].x[k] - win[0]) / (win[1] - win[0]), v = (s[i].y[k] - win[2]) / (win[3] - win[2]);
-      if (!(u >= 0 && u <= 1 && v >= 0 && v <= 1)) continue;
-      const int right = u >= 0.98 - w, left = u <= 0.02 + w, top = v >= 0.98 - h, bottom = v <= 0.02 + h;
-      cover[0] += (right && top) * weight;
-      cover[1] += (left && top) * weight;
-      cover[2] += (right && bottom) * weight;
-      cover[3] += (left && bottom) * weight;
+      const double u = (s[i].x[k] - win[0]) / sx, v = (s[i].y[k] - win[2]) / sy;
+      if (!isfinite(u) || !isfinite(v)) continue;
+      const int single = points || s[i].n == 1;
+      const double u0 = single || k == 0 ? u : (s[i].x[k - 1] - win[0]) / sx;
+      const double v0 = single || k == 0 ? v : (s[i].y[k - 1] - win[2]) / sy;
+      if (!single && (k == 0 || !isfinite(u0) || !isfinite(v0))) continue;
+      for (int c = 0; c < 4; ++c)
+        if (segment_meets(u0, v0, u, v, box[c])) cover[c] += points ? 1e9 : 1;
     }
   }
+}
+
+int bw_plot_legend_place(const bw_series *s, int ns, const double win[4], double w, double h,
+                         int grow, double *yhi) {
+  *yhi = win[3];
+  if (!(win[1] > win[0]) || !(win[3] > win[2])) return 0;
+  double cover[4];
+  corner_cover(s, ns, win, w, h, cover);
   int best = 0;
   for (int c = 1; c < 4; ++c)
     if (cover[c] < cover[best]) best = c;
-  return corner[best];
+  if (cover[best] > 0 && grow && h < 0.5) {
+    /* the data's top (the old window's) at 0.96 - h of the new one: below the
+     * box's bottom edge at 0.98 - h */
+    *yhi = win[2] + (win[3] - win[2]) / (0.96 - h);
+    return 0;
+  }
+  return best;
 }
 
-/* the legend of a panel's labelled series (inside, at the corner over the
- * fewest points: legend_corner), if more than one */
-static void legend(const bw_series *s, int ns, const double *win) {
+/* the legend box's size as fractions of the current viewport for nl entries
+ * whose longest label has maxlen characters (measured on the pages drawn: an
+ * entry about 0.035 of the page high, a character about 0.011 wide, the line's
+ * sample 0.1); 0 when the viewport is degenerate */
+static int legend_size(int nl, size_t maxlen, double *w, double *h) {
+  PLFLT vx0, vx1, vy0, vy1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  if (!(vx1 > vx0) || !(vy1 > vy0)) return 0;
+  *w = (0.10 + 0.011 * (double)maxlen) / (vx1 - vx0);
+  *h = (0.025 + 0.035 * nl) / (vy1 - vy0);
+  return 1;
+}
+
+/* the legend of a panel's labelled series (legend_entries) at the inside
+ * corner where (0 top right, 1 top left, 2 bottom right, 3 bottom left) */
+static void legend(const bw_series *s, int ns, int where) {
+  static const PLINT corner[4] = {PL_POSITION_TOP | PL_POSITION_RIGHT, PL_POSITION_TOP | PL_POSITION_LEFT,
+                                  PL_POSITION_BOTTOM | PL_POSITION_RIGHT,
+                                  PL_POSITION_BOTTOM | PL_POSITION_LEFT};
   PLINT opt[16], lcol[16], lsty[16], scol[16], snum[16];
   PLFLT lw[16], ssc[16];
   const char *text[16], *sym[16];
@@ -324,14 +385,11 @@ static void legend(const bw_series *s, int ns, const double *win) {
     ++nl;
   }
   if (nl == 0) return;
-  size_t maxlen = 0;
-  for (int i = 0; i < nl; ++i) maxlen = strlen(text[i]) > maxlen ? strlen(text[i]) : maxlen;
-  const PLINT where = legend_corner(s, ns, win, nl, maxlen);
   PLFLT lwid, lhei;
   PLINT tcol[16];
   for (int i = 0; i < nl; ++i) tcol[i] = 15;
   plcol0(15);
-  pllegend(&lwid, &lhei, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, where | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.9, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ssc, snum, sym);
+  pllegend(&lwid, &lhei, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, corner[where] | PL_POSITION_INSIDE, 0.02, 0.02, 0.08, 0, 15, 1, 0, 0, nl, opt, 0.8, 0.9, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ssc, snum, sym);
 }
 
 bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series *s, int ns,
@@ -372,6 +430,18 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
   } else {
     plvpor(0.1, 0.95, 0.12, 0.9);
   }
+  /* the legend at the corner hiding the least of the series; when every corner
+   * hides some (a curve through all four), the window grows upward until the
+   * legend's height above the data is free, so the legend hides nothing (not
+   * for equal-aspect pages, whose window is the path's own) */
+  size_t maxlen;
+  const int nl = legend_entries(s, ns, &maxlen);
+  int where = 0;
+  double lw, lh;
+  if (nl > 0 && legend_size(nl, maxlen, &lw, &lh)) {
+    const double win0[4] = {xlo, xhi, ylo, yhi};
+    where = bw_plot_legend_place(s, ns, win0, lw, lh, !d->equal_aspect, &yhi);
+  }
   plwind(xlo, xhi, ylo, yhi);
   plcol0(7);
   plbox("g", 0, 0, "g", 0, 0);
@@ -395,8 +465,7 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
       plwidth(1.0);
     }
   }
-  const double win[4] = {xlo, xhi, ylo, yhi};
-  legend(s, ns, win);
+  legend(s, ns, where);
   return page_end(&pg, path, err, errlen);
 }
 
@@ -445,7 +514,7 @@ bw_status bw_plot_lines3d(const char *path, const bw_plot_def *d, const char *zl
     if (nl < 16) leg[nl++] = (bw_series){s[i].x, s[i].y, s[i].n, s[i].label, s[i].color, s[i].style};
   }
   plvpor(0.1, 0.95, 0.12, 0.9);
-  legend(leg, nl, NULL);
+  legend(leg, nl, 0);
   plcol0(15);
   plmtex("t", 1.0, 0.5, 0.5, d->title);
   return page_end(&pg, path, err, errlen);

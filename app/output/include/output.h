@@ -47,9 +47,21 @@ typedef struct {
                           depth noise of microns is not drawn across the whole panel */
 } bw_plot_def;
 
-/* one panel of line series */
+/* one panel of line series; a legend of the labelled series (if more than one)
+ * where bw_plot_legend_place puts it */
 bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series *s, int ns,
                         char *err, size_t errlen);
+
+/* where bw_plot_lines puts a legend box w x h (fractions of the window's
+ * width and height) among the series s in the window win (xlo, xhi, ylo, yhi):
+ * the inside corner (0 top right, 1 top left, 2 bottom right, 3 bottom left)
+ * that hides the least of them, points and markers before lines, a line
+ * counting each segment that crosses the corner, top right first when tied.
+ * When every corner hides some and grow is set, the window's top is raised
+ * (*yhi) until the box above the data hides nothing, and the corner is 0;
+ * otherwise *yhi = win[3]. */
+int bw_plot_legend_place(const bw_series *s, int ns, const double win[4], double w, double h,
+                         int grow, double *yhi);
 
 /* a line series in 3D (x, y, z: n points each) */
 typedef struct {
