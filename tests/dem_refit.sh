@@ -51,6 +51,63 @@ else
   bad "dem-plates --fit docs/dem-plates/plates.csv failed: $(cat plates.err)"
 fi
 
+# the same for the table at the default walls (docs/dem-plates/plates_w70.csv)
+if "$burrow" dem-plates --fit "$src/docs/dem-plates/plates_w70.csv" --out w70 > w70.txt 2> w70.err; then
+  sed "s|$src/||g; s|w70/plates_alpha|docs/dem-plates/w70/plates_alpha|g" w70.txt > w70.norm
+  cmp -s w70.norm "$src/docs/dem-plates/fit_w70.txt" ||
+    bad "dem-plates --fit differs from docs/dem-plates/fit_w70.txt: $(diff w70.norm "$src/docs/dem-plates/fit_w70.txt" | head -5)"
+else
+  bad "dem-plates --fit docs/dem-plates/plates_w70.csv failed: $(cat w70.err)"
+fi
+
+# the predictions side by side (scripts/dem-plates-compare) rebuild from the
+# checked-in reports; on two made-up reports of one case (DEM -2 +- 0.1 N
+# along x, laws -3 and -1 N: ratios 1.50 and 0.50; F_z 0.05 +- 0.1: no
+# ratio) the arithmetic is the hand's; a report of other cases is refused
+pd="$src/docs/dem-plates"
+if (cd "$src" && python3 scripts/dem-plates-compare "$OLDPWD/compare.md" \
+      "30 mm walls, 30 deg grid=docs/dem-plates/predict.md" "30 mm walls, 45 deg grid=docs/dem-plates/predict_w30_g45.md" \
+      "70 mm walls, 45 deg grid=docs/dem-plates/predict_w70.md" \
+      "30 mm walls, 30 deg grid, overburden=docs/dem-plates/predict_overburden.md" \
+      "30 mm walls, 45 deg grid, overburden=docs/dem-plates/predict_w30_g45_overburden.md" \
+      "70 mm walls, 45 deg grid, overburden=docs/dem-plates/predict_w70_overburden.md") > cmp.log 2>&1; then
+  cmp -s compare.md "$pd/predict_compare.md" ||
+    bad "the predictions side by side differ from docs/dem-plates/predict_compare.md: $(diff compare.md "$pd/predict_compare.md" | head -5)"
+else
+  bad "dem-plates-compare on the checked-in reports failed: $(cat cmp.log)"
+fi
+mkrep() { # NAME LAW_X LAW_Z RMS0 RMS: a dem-fit report of one case
+  printf '## Steady forces: DEM and the laws
+
+| case | component | DEM mean +- sd | paper | rft superpose | rft fitted |
+|---|---|---|---|---|---|
+'
+  printf '| robot_fwd_45 | force x, N | -2 +- 0.1 | 0 | %s (x) | 0 |
+|  | force z, N | 0.05 +- 0.1 | 0 | %s (x) | 0 |
+' "$2" "$3"
+  printf '
+## Calibration
+
+| law | fitted parameters | RMS residual | RMS with the defaults |
+|---|---|---|---|
+'
+  printf '| rft, superposed weights | zeta = 1 | %s | %s |
+' "$5" "$4"
+} 
+mkrep a -3 -0.2 0.5 0.1 > ra.md
+mkrep b -1 0.3 0.4 0.2 > rb.md
+if python3 "$src/scripts/dem-plates-compare" made_cmp.md "A=ra.md" "B=rb.md" > mc.log 2>&1; then
+  grep -q "^| robot_fwd_45 | force x, N | -2 +- 0.1 | -3 (1.50) | -1 (0.50) |$" made_cmp.md &&
+    grep -q "^|  | force z, N | 0.05 +- 0.1 | -0.2 | 0.3 |$" made_cmp.md &&
+    grep -q "^| axial motion: vertical force downward (the DEM's: 0 of 1) | 1 of 1 | 0 of 1 |$" made_cmp.md &&
+    grep -q "^| RMS residual, nothing tuned | 0.500 | 0.400 |$" made_cmp.md || bad "the side by side of made-up reports: $(cat made_cmp.md)"
+else
+  bad "dem-plates-compare on made-up reports failed: $(cat mc.log)"
+fi
+sed 's/robot_fwd_45/robot_slip2_45/' rb.md > rc.md
+python3 "$src/scripts/dem-plates-compare" x.md "A=ra.md" "C=rc.md" > none.log 2>&1
+[ $? -eq 2 ] && grep -q "rc.md: not the cases and components of ra.md" none.log || bad "reports of other cases: $(cat none.log)"
+
 # the plates' spread over beds rebuilds from the checked-in tables; on two
 # made-up beds of one row (alpha_x 0.1 and 0.3: mean 0.2, sd 0.141; sd over
 # travel 0.01 and 0.03: mean 0.02) the arithmetic is the hand's
@@ -73,6 +130,27 @@ else
 fi
 python3 "$src/scripts/dem-plates-beds" x.md b1.csv nothere.csv > none.log 2>&1
 [ $? -eq 2 ] && grep -q "nothere.csv: not a plates table" none.log || bad "a missing table: $(cat none.log)"
+
+# the walls' bias rebuilds from the checked-in tables; on made-up ones
+# (alpha_x 0.1 -> 0.01: ratio 0.10; alpha_z 0.5 -> 0.25: 0.50; the row at 45° in
+# one table only is left out)
+if python3 "$src/scripts/dem-plates-walls" walls.md "$src/docs/dem-plates/plates.csv" \
+    "$src/docs/dem-plates/plates_w70.csv" "30 mm" "70 mm" > walls.log 2>&1; then
+  cmp -s walls.md "$src/docs/dem-plates/walls.md" ||
+    bad "the walls' bias differs from docs/dem-plates/walls.md: $(diff walls.md "$src/docs/dem-plates/walls.md" | head -5)"
+else
+  bad "dem-plates-walls on the checked-in tables failed: $(cat walls.log)"
+fi
+printf '%s\n0,90,0.06,0.01,0.25,0.01,0.02\n' "$hdr" > b3.csv
+if python3 "$src/scripts/dem-plates-walls" wmade.md b1.csv b3.csv > wmade.log 2>&1; then
+  grep -q "^| 0° | 90° | 60 mm | 0.1000 +- 0.0100 -> 0.0100 +- 0.0100 | 0.10 | 0.5000 +- 0.0200 -> 0.2500 +- 0.0200 | 0.50 |$" wmade.md &&
+    grep -q "^- alpha_z: median ratio 0.50 over 1 rows (0.50 to 0.50)$" wmade.md &&
+    [ "$(grep -c '^| 45°' wmade.md)" -eq 0 ] || bad "the walls' bias of made-up tables: $(cat wmade.md)"
+else
+  bad "dem-plates-walls on made-up tables failed: $(cat wmade.log)"
+fi
+python3 "$src/scripts/dem-plates-walls" x.md b1.csv nothere.csv > none.log 2>&1
+[ $? -eq 2 ] && grep -q "nothere.csv: not a plates table" none.log || bad "walls, a missing table: $(cat none.log)"
 
 # the linearity in depth rebuilds from the checked-in table; on a made-up
 # table (alpha_z 0.5 +- 0.03 at 60 mm, 0.4 +- 0.04 at 90 mm: ratio 0.80, the

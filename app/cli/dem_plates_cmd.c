@@ -318,11 +318,11 @@ int bw_cmd_dem_plates(const bw_cli_command *cmd, const bw_cli_opts *o) {
   char path[1200], what[512];
   bw_path_join(path, sizeof path, dir, "plates.csv");
   snprintf(what, sizeof what,
-           "burrow dem-plates: plate %g x %g x %g m at %g m/s, beads of radii %g/%g/%g m, window "
-           "[%g, %g] m of travel, depth: the plate centre's at the window's centre; sd: over the "
-           "window's samples",
+           "burrow dem-plates: plate %g x %g x %g m at %g m/s, beads of radii %g/%g/%g m, walls and "
+           "floor %g m from the plate, seed %d, window [%g, %g] m of travel, depth: the plate "
+           "centre's at the window's centre; sd: over the window's samples",
            pd.length_m, pd.width_m, pd.thickness_m, pd.speed_m_s, dd.radius_m[0], dd.radius_m[1],
-           dd.radius_m[2], dd.steady_from_m, dd.travel_m);
+           dd.radius_m[2], dd.wall_clearance_m, dd.seed, dd.steady_from_m, dd.travel_m);
   st = bw_rft_table_write(path, &t, what, err, sizeof err);
   /* a grid too coarse for Li's form still gives its table: say so, exit 0 */
   bw_rft_coeffs c;
