@@ -37,6 +37,8 @@ bw_add_bench(bench_target SOURCES bench_target.c LIBS burrow_app_target)
 target_compile_definitions(bench_target PRIVATE BW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 bw_add_bench(bench_pose SOURCES bench_pose.c LIBS burrow_app_scenario)
 target_compile_definitions(bench_pose PRIVATE BW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+bw_add_bench(bench_pose_spread SOURCES bench_pose_spread.c LIBS burrow_app_scenario)
+target_compile_definitions(bench_pose_spread PRIVATE BW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Python's step(n) against C (a Python program; its wrapper runs it on the
 # build tree's package)
 if(BURROW_PYTHON)

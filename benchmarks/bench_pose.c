@@ -18,64 +18,12 @@
  * under bearing only, shortened to 4 s. */
 #include "bench.h"
 
-#include <math.h>
 #include <stdlib.h>
 
 #include "cosim.h"
-#include "scenario.h"
-#include "spec_defs.h"
+#include "pose_runs.h"
 
-typedef struct {
-  const char *name;
-  const char *sets[6];
-} run_def;
-
-static const run_def runs[] = {
-    {"scurve30", {"steering.schedule=0:0, 10:90, 20:180", "sim.duration_s=30", NULL}},
-    {"scurve9", {"steering.schedule=0:0, 3:90, 6:180", "sim.duration_s=9", NULL}},
-    {"spin9",
-     {"steering.schedule=0:0", "steering.spin_period_m=0.02", "steering.spin_duty=0.5",
-      "actuator.tip_rate_deg_s=20000", "actuator.tip_torque_nm=0.07", "sim.duration_s=9"}},
-};
-static const char *const weights[] = {"held", "balance", "bearing"};
-enum { NRUN = 3, NW = 3, MAXSET = 32 };
-
-static int set(bw_spec *s, const char *kv) {
-  char err[1024];
-  if (bw_scenario_set(s, kv, err, sizeof err) != BW_OK) {
-    fprintf(stderr, "%s: %s\n", kv, err);
-    return 1;
-  }
-  return 0;
-}
-
-/* the largest nose error at whole strokes (a's samples at t = k / f, b
- * interpolated linearly in time) and the length of a's nose path through
- * those samples */
-static void stroke_error(const bw_traj *a, const bw_traj *b, double px, double f, double *emax,
-                         double *len) {
-  *emax = 0.0;
-  *len = 0.0;
-  double last[3];
-  int have = 0, j = 0;
-  const double tend = fmin(a->t[a->n - 1], b->t[b->n - 1]);
-  for (int i = 0; i < a->n && a->t[i] <= tend + 1e-12; ++i) {
-    double k = a->t[i] * f;
-    if (fabs(k - floor(k + 0.5)) > 1e-6) continue;
-    double pa[3], p0[3], p1[3], q[3];
-    bw_traj_point(a, i, px, pa);
-    while (j + 1 < b->n - 1 && b->t[j + 1] <= a->t[i]) ++j;
-    double u = b->n > 1 && b->t[j + 1] > b->t[j] ? (a->t[i] - b->t[j]) / (b->t[j + 1] - b->t[j]) : 0.0;
-    u = u < 0 ? 0 : u > 1 ? 1 : u;
-    bw_traj_point(b, j, px, p0);
-    bw_traj_point(b, b->n > 1 ? j + 1 : j, px, p1);
-    for (int c = 0; c < 3; ++c) q[c] = (1 - u) * p0[c] + u * p1[c];
-    *emax = fmax(*emax, bw_dist3(pa, q));
-    if (have) *len += bw_dist3(pa, last);
-    for (int c = 0; c < 3; ++c) last[c] = pa[c];
-    have = 1;
-  }
-}
+enum { MAXSET = 32 };
 
 /* the shell's roll of b at a's sample i (b's nearest earlier sample) */
 static double roll_at(const bw_traj *b, double t) {
@@ -114,15 +62,15 @@ int main(int argc, char **argv) {
   bw_bench b;
   bw_bench_open(&b, argc, argv);
   const int quick = bw_bench_quick(argc, argv);
-  int want_run[NRUN] = {0}, want_w[NW] = {0}, any_run = 0, any_w = 0, nset = 0;
+  int want_run[POSE_NRUN] = {0}, want_w[POSE_NW] = {0}, any_run = 0, any_w = 0, nset = 0;
   const char *extra[MAXSET], *csv = NULL;
   for (int i = 1; i + 1 < argc; ++i) {
     if (strcmp(argv[i], "--run") == 0) {
-      for (int r = 0; r < NRUN; ++r)
-        if (strcmp(argv[i + 1], runs[r].name) == 0) want_run[r] = any_run = 1;
+      for (int r = 0; r < POSE_NRUN; ++r)
+        if (strcmp(argv[i + 1], pose_runs[r].name) == 0) want_run[r] = any_run = 1;
     } else if (strcmp(argv[i], "--weight") == 0) {
-      for (int w = 0; w < NW; ++w)
-        if (strcmp(argv[i + 1], weights[w]) == 0) want_w[w] = any_w = 1;
+      for (int w = 0; w < POSE_NW; ++w)
+        if (strcmp(argv[i + 1], pose_weights[w]) == 0) want_w[w] = any_w = 1;
     } else if (strcmp(argv[i], "--set") == 0 && nset < MAXSET) {
       extra[nset++] = argv[i + 1];
     } else if (strcmp(argv[i], "--csv") == 0) {
@@ -133,28 +81,18 @@ int main(int argc, char **argv) {
   printf("%-9s %-8s %9s %9s %10s %10s %9s %9s %9s %6s %8s %8s %s\n", "run", "weight", "nose_mm",
          "err_%", "stroke_%", "stroke_mm", "roll_c", "roll_r", "droll", "cells", "cosim_s",
          "pose_s", "stopped");
-  char path[512], err[2048];
-  snprintf(path, sizeof path, "%s/scenarios/s_curve.ini", BW_SOURCE_DIR);
-  for (int r = 0; r < NRUN; ++r) {
+  char err[2048];
+  for (int r = 0; r < POSE_NRUN; ++r) {
     if (any_run && !want_run[r]) continue;
-    for (int w = 0; w < NW; ++w) {
+    for (int w = 0; w < POSE_NW; ++w) {
       if (any_w && !want_w[w]) continue;
       static bw_spec s;
-      bw_spec_default(&s);
-      if (bw_scenario_load(path, &s, err, sizeof err) != BW_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 1;
-      }
-      char kv[64];
-      snprintf(kv, sizeof kv, "cosim.weight=%s", weights[w]);
-      int bad = set(&s, kv) || set(&s, "reduced.kinematics=pose");
-      for (int k = 0; k < 6 && runs[r].sets[k]; ++k) bad |= set(&s, runs[r].sets[k]);
-      if (quick) bad |= set(&s, "sim.duration_s=4");
-      for (int k = 0; k < nset; ++k) bad |= set(&s, extra[k]);
-      if (bad || bw_spec_validate(&s, err, sizeof err) != BW_OK) {
-        if (!bad) fprintf(stderr, "%s\n", err);
-        return 2;
-      }
+      const char *sets[MAXSET + 1];
+      int n = 0;
+      if (quick) sets[n++] = "sim.duration_s=4";
+      for (int k = 0; k < nset; ++k) sets[n++] = extra[k];
+      const int bad = pose_spec(&s, r, w, sets, n);
+      if (bad) return bad;
       bw_traj tc, tr;
       bw_run_summary sc, sr;
       bw_cosim *c = NULL;
@@ -164,14 +102,14 @@ int main(int argc, char **argv) {
       bw_cosim_free(c);
       const double tcos = bw_bench_now() - t0;
       if (st != BW_OK) {
-        fprintf(stderr, "%s %s: cosim: %s\n", runs[r].name, weights[w], err);
+        fprintf(stderr, "%s %s: cosim: %s\n", pose_runs[r].name, pose_weights[w], err);
         return 1;
       }
       t0 = bw_bench_now();
       st = bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err);
       const double tpose = bw_bench_now() - t0;
       if (st != BW_OK) {
-        fprintf(stderr, "%s %s: reduced: %s\n", runs[r].name, weights[w], err);
+        fprintf(stderr, "%s %s: reduced: %s\n", pose_runs[r].name, pose_weights[w], err);
         return 1;
       }
       const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
@@ -181,7 +119,7 @@ int main(int argc, char **argv) {
         return 1;
       }
       double es, ls;
-      stroke_error(&tc, &tr, px, s.actuator.freq_hz, &es, &ls);
+      pose_stroke_error(&tc, &tr, px, s.actuator.freq_hz, &es, &ls);
       double droll = 0.0;
       for (int i = 0; i < tc.n && tc.t[i] <= d.t_end_s + 1e-12; ++i) {
         double a = tc.rpy[3 * i] - roll_at(&tr, tc.t[i]);
@@ -191,12 +129,12 @@ int main(int argc, char **argv) {
       const double rc = tc.rpy[3 * (tc.n - 1)] / BW_DEG, rr = tr.rpy[3 * (tr.n - 1)] / BW_DEG;
       char stopped[32];
       snprintf(stopped, sizeof stopped, "%s%s", sc.stopped ? "cosim " : "", sr.stopped ? "reduced" : "");
-      printf("%-9s %-8s %9.2f %9.2f %10.2f %10.2f %9.2f %9.2f %9.2f %6ld %8.1f %8.1f %s\n", runs[r].name,
-             weights[w], 1e3 * plen, 100 * d.max_m / plen, 100 * es / ls, 1e3 * ls, rc, rr, droll / BW_DEG,
+      printf("%-9s %-8s %9.2f %9.2f %10.2f %10.2f %9.2f %9.2f %9.2f %6ld %8.1f %8.1f %s\n", pose_runs[r].name,
+             pose_weights[w], 1e3 * plen, 100 * d.max_m / plen, 100 * es / ls, 1e3 * ls, rc, rr, droll / BW_DEG,
              sr.pose_cells, tcos, tpose, stopped);
       fflush(stdout);
       char name[64];
-      snprintf(name, sizeof name, "pose_%s_%s", runs[r].name, weights[w]);
+      snprintf(name, sizeof name, "pose_%s_%s", pose_runs[r].name, pose_weights[w]);
       bw_bench_record(&b, name, "nose_error_of_path", 100 * d.max_m / plen, "%", 1, "equal times, every sample");
       bw_bench_record(&b, name, "nose_error_of_path_strokes", 100 * es / ls, "%", 1, "at whole strokes");
       bw_bench_record(&b, name, "roll_error_max", droll / BW_DEG, "deg", 1, "the shell's roll");

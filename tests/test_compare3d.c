@@ -7,8 +7,10 @@
  * nose: within 5 % of the path length everywhere with the tabulated model
  * under held; the pose-dependent model unfitted against the co-simulation
  * under held and balance, its tip's lag against the co-simulation's; the
- * rotors of shell and tip against the co-simulation's shell roll. Runs are
- * short and meshes coarse (ASan); the long comparisons are bench_pose's. */
+ * rotors of shell and tip against the co-simulation's shell roll; the
+ * thrust model with moving bounds fed the co-simulation's own against its
+ * axial motion. Runs are short and meshes coarse (ASan); the long
+ * comparisons are bench_pose's. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <setjmp.h>
@@ -631,9 +633,112 @@ static void test_tip_lag(void **state) {
   bw_traj_free(&tc), bw_traj_free(&tr);
 }
 
+/* The co-simulation's axial motion is the thrust model's with bounds that
+ * move: the 1D thrust model (bw_thrust_run_opts.bounds) fed, step by step,
+ * the co-simulation's own axial stick bounds (shell + tip, as the medium
+ * gives them at the pose and the tip's and shell's rolls the run is at) and
+ * the weight's part along its axis reproduces the co-simulation's strokes.
+ * On the duty-cycled spin, (a) held at 30 mm, 2 s, the pitch held and the
+ * shell rolling by -23 deg (the depth changing by 1 mm): what changes the
+ * bounds is the bevel the strokes sweep; (b) bench_pose's spin run under bearing from 45 mm, 7 s, the robot
+ * climbing to 12.5 mm (the axis centre) and the shell rolling by -32 deg
+ * (it breaches at 7.2 s). Measured (the largest difference of one stroke's net displacement,
+ * of the net and of the forward sliding at the end), bounded by 1.25 times
+ * that; the same thrust model with the bounds held at the start's misses
+ * the net by more than five times the replay's measured difference */
+typedef struct {
+  int n;
+  double dt_s;
+  double *f, *b, *a; /* bounds, N, and axial field, m/s^2, at the start of each step (n) */
+} axial_record;
+static bw_status axial_replay(void *user, double t_s, double s1_m, double forward_m, double *fwd_n,
+                              double *back_n, double *accel_m_s2, char *errbuf, size_t errlen) {
+  (void)s1_m, (void)forward_m, (void)errbuf, (void)errlen;
+  const axial_record *r = user;
+  int i = (int)floor(t_s / r->dt_s + 1e-9);
+  i = i < 0 ? 0 : i >= r->n ? r->n - 1 : i;
+  *fwd_n = r->f[i], *back_n = r->b[i], *accel_m_s2 = r->a[i];
+  return BW_OK;
+}
+static void test_axial_replay(void **state) {
+  (void)state;
+  static const struct {
+    const char *weight;
+    double depth_m, T_s;
+    double stroke_m, net_m, fwd_m; /* measured differences */
+  } cases[] = {{"held", 0.03, 2, 0.144e-3, 0.196e-3, 0.183e-3}, {"bearing", 0.045, 7, 0.586e-3, 3.227e-3, 1.90e-3}};
+  for (size_t ci = 0; ci < sizeof cases / sizeof cases[0]; ++ci) {
+    bw_spec s;
+    spin_spec(&s, cases[ci].weight, cases[ci].depth_m, cases[ci].T_s);
+    bw_cosim *c = NULL;
+    if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
+    const bw_cosim_model *m = bw_cosim_get_model(c);
+    bw_cosim_data *d = bw_cosim_get_data(c);
+    const int n = (int)floor(s.sim.duration_s / s.sim.dt_s + 0.5);
+    axial_record r = {0, s.sim.dt_s, calloc((size_t)n, sizeof(double)), calloc((size_t)n, sizeof(double)),
+                      calloc((size_t)n, sizeof(double))};
+    double *net = calloc((size_t)n + 1, sizeof(double)), slid = 0.0, roll = 0.0, depth = 0.0;
+    assert_non_null(r.f), assert_non_null(r.b), assert_non_null(r.a), assert_non_null(net);
+    while (bw_cosim_done(d) == BW_COSIM_RUNNING && r.n < n) {
+      bw_cosim_state cs;
+      assert_int_equal(bw_cosim_get_state(m, d, &cs, err, sizeof err), BW_OK);
+      assert_int_equal(bw_cosim_axial_bounds(c, &r.f[r.n], &r.b[r.n], err, sizeof err), BW_OK);
+      r.a[r.n] = -s.medium.gravity_m_s2 * cs.pose[BW_ROBOT_SHELL].rot[6]; /* g . e, e the axis */
+      net[r.n++] = cs.net_m;
+      assert_int_equal(bw_cosim_step(m, d, 1, err, sizeof err), BW_OK);
+      assert_int_equal(bw_cosim_get_state(m, d, &cs, err, sizeof err), BW_OK);
+      net[r.n] = cs.net_m, slid = cs.slid_m, roll = cs.rpy_rad[0];
+      depth = s.medium.surface_z_m - (cs.pose[BW_ROBOT_SHELL].pos_m[2] +
+                                      0.5 * s.robot.length_m * cs.pose[BW_ROBOT_SHELL].rot[6]);
+    }
+    bw_cosim_free(c);
+    assert_int_equal(r.n, n);
+    bw_thrust_def td;
+    assert_int_equal(bw_spec_thrust_def(&s, &td, NULL, err, sizeof err), BW_OK);
+    enum { NS = 64 };
+    bw_thrust_sample smp[NS];
+    bw_thrust_run_opts o = bw_thrust_run_default();
+    o.cycles = (int)floor(s.sim.duration_s * td.freq_hz + 0.5);
+    assert_true(o.cycles + 1 <= NS);
+    o.sample_hz = td.freq_hz;
+    o.samples = smp;
+    o.sample_cap = NS;
+    o.bounds = axial_replay;
+    o.bounds_user = &r;
+    o.bounds_dt_s = s.sim.dt_s;
+    bw_thrust_summary q;
+    assert_int_equal(bw_thrust_run(&td, &o, &q, err, sizeof err), BW_OK);
+    const int per = (int)floor(1.0 / (td.freq_hz * s.sim.dt_s) + 0.5); /* steps a stroke */
+    double worst = 0.0;
+    for (int k = 0; k < o.cycles; ++k) {
+      const double dc = net[(k + 1) * per] - net[k * per], dm = smp[k + 1].s1 - smp[k].s1;
+      worst = fmax(worst, fabs(dm - dc));
+    }
+    /* the bounds held at the start's */
+    td.drag_fwd_n = r.f[0], td.drag_back_n = r.b[0];
+    bw_thrust_set_axial_pull(&td, r.a[0]);
+    bw_thrust_run_opts o0 = bw_thrust_run_default();
+    o0.cycles = o.cycles;
+    bw_thrust_summary q0;
+    assert_int_equal(bw_thrust_run(&td, &o0, &q0, err, sizeof err), BW_OK);
+    print_message("axial replay (%s spin from %g mm, %g s, to %.3g mm deep, shell roll %.3g deg): co-simulation "
+                  "net %.5g mm, forward %.5g mm; thrust model on its bounds net %.5g mm, forward %.5g mm, one "
+                  "stroke at worst %.4g mm off; on the start's bounds net %.5g mm\n",
+                  cases[ci].weight, 1e3 * cases[ci].depth_m, s.sim.duration_s, 1e3 * depth, roll / BW_DEG,
+                  1e3 * net[n], 1e3 * slid, 1e3 * q.net_displacement_m, 1e3 * q.forward_m, 1e3 * worst,
+                  1e3 * q0.net_displacement_m);
+    assert_true(worst < 1.25 * cases[ci].stroke_m);
+    assert_true(fabs(q.net_displacement_m - net[n]) < 1.25 * cases[ci].net_m);
+    assert_true(fabs(q.forward_m - slid) < 1.25 * cases[ci].fwd_m);
+    assert_true(fabs(q0.net_displacement_m - net[n]) > 5 * cases[ci].net_m);
+    free(r.f), free(r.b), free(r.a), free(net);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_tip_lag),
+      cmocka_unit_test(test_axial_replay),
       cmocka_unit_test(test_roll_rotor),
       cmocka_unit_test(test_pose_start_clock),
       cmocka_unit_test(test_pose_cosim),
