@@ -76,6 +76,25 @@ if (cd "$src" && python3 scripts/dem-plates-compare "$OLDPWD/compare.md" \
 else
   bad "dem-plates-compare on the checked-in reports failed: $(cat cmp.log)"
 fi
+# the measured law's prediction reruns without LIGGGHTS: dem-fit under the 70 mm
+# table with the term gives predict_w70_overburden.md's steady forces and
+# calibration; and scenarios/media/dem_measured.ini holds that law's keys (the
+# table, zeta = 1, overburden.md's keys) with the smoothing the steering uses
+obkeys=$(sed -n '/^```$/,/^```$/p' "$pd/overburden.md" | grep '^medium\.' | sed -E 's/ *= */=/; s/^/--set /' | tr '\n' ' ')
+# shellcheck disable=SC2086
+if (cd "$src" && "$burrow" dem-fit --cases docs/dem --set medium.rft_coefficients=docs/dem-plates/plates_w70.csv \
+      --set medium.rft_zeta=1 $obkeys --out "$OLDPWD/pw70" --report "$OLDPWD/pw70.md" --quiet) > pw70.log 2>&1; then
+  steady() { sed -n '/^## Steady forces/,/^## Sideslip/p' "$1"; grep '^| rft, superposed weights' "$1"; }
+  [ -n "$(steady pw70.md)" ] && [ "$(steady pw70.md)" = "$(steady "$pd/predict_w70_overburden.md")" ] ||
+    bad "dem-fit under the 70 mm table with the term differs from predict_w70_overburden.md: $(diff <(steady pw70.md) <(steady "$pd/predict_w70_overburden.md") | head -4)"
+else
+  bad "dem-fit under the 70 mm table failed: $(tail -3 pw70.log)"
+fi
+frag=$(grep -E '^[a-z_]+ *=' "$src/scenarios/media/dem_measured.ini" | sed -E 's/ *= */=/' | sort | tr '\n' ' ')
+want=$(printf '%s\n' law=rft rft_coefficients=docs/dem-plates/plates_w70.csv rft_zeta=1 rft_smooth_deg=2 \
+  $(echo "$obkeys" | tr ' ' '\n' | grep '^medium\.' | sed 's/^medium\.//') | sort | tr '\n' ' ')
+[ -n "$obkeys" ] && [ "$frag" = "$want" ] || bad "dem_measured.ini's keys: $frag, expected $want"
+
 mkrep() { # NAME LAW_X LAW_Z RMS0 RMS: a dem-fit report of one case
   printf '## Steady forces: DEM and the laws
 
@@ -99,7 +118,7 @@ mkrep b -1 0.3 0.4 0.2 > rb.md
 if python3 "$src/scripts/dem-plates-compare" made_cmp.md "A=ra.md" "B=rb.md" > mc.log 2>&1; then
   grep -q "^| robot_fwd_45 | force x, N | -2 +- 0.1 | -3 (1.50) | -1 (0.50) |$" made_cmp.md &&
     grep -q "^|  | force z, N | 0.05 +- 0.1 | -0.2 | 0.3 |$" made_cmp.md &&
-    grep -q "^| axial motion: vertical force downward (the DEM's: 0 of 1) | 1 of 1 | 0 of 1 |$" made_cmp.md &&
+    grep -q "^| axial motion: vertical force downward (the DEM's: 0 of 1, 0 beyond one sd) | 1 of 1 | 0 of 1 |$" made_cmp.md &&
     grep -q "^| RMS residual, nothing tuned | 0.500 | 0.400 |$" made_cmp.md || bad "the side by side of made-up reports: $(cat made_cmp.md)"
 else
   bad "dem-plates-compare on made-up reports failed: $(cat mc.log)"

@@ -9,6 +9,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <math.h>
+
 #include "output.h"
 
 static const double WIN[4] = {0, 10, 0, 10};
@@ -76,9 +78,31 @@ static void test_grow_when_every_corner_is_crossed(void **state) {
   assert_true(yhi2 == yhi);
   /* the data's top sits below the box's bottom edge in the grown window */
   assert_true((9.9 - WIN[2]) / (yhi - WIN[2]) < 0.98 - H);
-  /* without growing (equal-aspect pages) the least crossed corner is kept */
-  assert_true(bw_plot_legend_place(s, 2, WIN, W, H, 0, &yhi2) >= 0);
+  /* without growing (equal-aspect pages) the least crossed corner is kept:
+   * the flat line crosses the top right once, the curve the bottom right once
+   * and each left corner twice; tied, the top right */
+  assert_int_equal(bw_plot_legend_place(s, 2, WIN, W, H, 0, &yhi2), 0);
   assert_true(yhi2 == WIN[3]);
+  /* a box half the window high or more does not grow it */
+  assert_int_equal(bw_plot_legend_place(s, 2, WIN, W, 0.5, 1, &yhi2), 0);
+  assert_true(yhi2 == WIN[3]);
+}
+
+/* a degenerate window or box places at the top right and grows nothing */
+static void test_degenerate_input(void **state) {
+  (void)state;
+  const double x[2] = {0, 10}, y[2] = {0, 10};
+  const bw_series s = {x, y, 2, "a", 1, 0};
+  const double flat[4] = {0, 10, 5, 5}, bad[4] = {0, 10, 0, NAN};
+  double yhi;
+  assert_int_equal(bw_plot_legend_place(&s, 1, flat, W, H, 1, &yhi), 0);
+  assert_true(yhi == 5);
+  assert_int_equal(bw_plot_legend_place(&s, 1, bad, W, H, 1, &yhi), 0);
+  assert_true(isnan(yhi));
+  assert_int_equal(bw_plot_legend_place(&s, 1, WIN, W, -0.1, 1, &yhi), 0);
+  assert_true(yhi == WIN[3]);
+  assert_int_equal(bw_plot_legend_place(&s, 1, WIN, 0, H, 1, &yhi), 0);
+  assert_true(yhi == WIN[3]);
 }
 
 int main(void) {
@@ -87,6 +111,7 @@ int main(void) {
       cmocka_unit_test(test_segment_counts_between_points),
       cmocka_unit_test(test_markers_before_lines),
       cmocka_unit_test(test_grow_when_every_corner_is_crossed),
+      cmocka_unit_test(test_degenerate_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

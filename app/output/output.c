@@ -333,7 +333,7 @@ static void corner_cover(const bw_series *s, int ns, const double *win, double w
 int bw_plot_legend_place(const bw_series *s, int ns, const double win[4], double w, double h,
                          int grow, double *yhi) {
   *yhi = win[3];
-  if (!(win[1] > win[0]) || !(win[3] > win[2])) return 0;
+  if (!(win[1] > win[0]) || !(win[3] > win[2]) || !(w > 0) || !(h > 0)) return 0;
   double cover[4];
   corner_cover(s, ns, win, w, h, cover);
   int best = 0;

@@ -58,8 +58,10 @@ bw_status bw_plot_lines(const char *path, const bw_plot_def *d, const bw_series 
  * that hides the least of them, points and markers before lines, a line
  * counting each segment that crosses the corner, top right first when tied.
  * When every corner hides some and grow is set, the window's top is raised
- * (*yhi) until the box above the data hides nothing, and the corner is 0;
- * otherwise *yhi = win[3]. */
+ * (*yhi) until the box above the data hides nothing, and the corner is 0
+ * (not for a box half the window's height or more: the data would be
+ * squeezed below it); otherwise *yhi = win[3]. A degenerate window or box
+ * (not finite, not positive) gives corner 0 and *yhi = win[3]. */
 int bw_plot_legend_place(const bw_series *s, int ns, const double win[4], double w, double h,
                          int grow, double *yhi);
 
