@@ -267,13 +267,17 @@ static void pad(double *lo, double *hi) {
   *hi += 0.04 * span;
 }
 
-/* the legend's entries: the labelled series, if more than one (at most 16);
- * *maxlen: the longest label's characters */
+/* whether series i of ns has a legend entry: labelled, not empty, and not the
+ * panel's only series (at most 16 entries: the caller counts) */
+static int legend_has(const bw_series *s, int ns, int i) { return ns >= 2 && s[i].n > 0 && s[i].label; }
+
+/* the legend's entries (legend_has, at most 16); *maxlen: the longest label's
+ * characters */
 static int legend_entries(const bw_series *s, int ns, size_t *maxlen) {
   int nl = 0;
   *maxlen = 0;
   for (int i = 0; i < ns && nl < 16; ++i) {
-    if (s[i].n <= 0 || !s[i].label || ns < 2) continue;
+    if (!legend_has(s, ns, i)) continue;
     *maxlen = strlen(s[i].label) > *maxlen ? strlen(s[i].label) : *maxlen;
     ++nl;
   }
@@ -316,14 +320,14 @@ static void corner_cover(const bw_series *s, int ns, const double *win, double w
   const double sx = win[1] - win[0], sy = win[3] - win[2];
   for (int c = 0; c < 4; ++c) cover[c] = 0;
   for (int i = 0; i < ns; ++i) {
-    const int points = s[i].style == 1 || s[i].style == 3;
-    for (int k = 0; k < s[i].n; ++k) {
+    /* points, markers and a one-point line count where they are; a line
+     * counts its segments (from point k - 1 to k) */
+    const int points = s[i].style == 1 || s[i].style == 3, segments = !points && s[i].n > 1;
+    for (int k = segments; k < s[i].n; ++k) {
       const double u = (s[i].x[k] - win[0]) / sx, v = (s[i].y[k] - win[2]) / sy;
-      if (!isfinite(u) || !isfinite(v)) continue;
-      const int single = points || s[i].n == 1;
-      const double u0 = single || k == 0 ? u : (s[i].x[k - 1] - win[0]) / sx;
-      const double v0 = single || k == 0 ? v : (s[i].y[k - 1] - win[2]) / sy;
-      if (!single && (k == 0 || !isfinite(u0) || !isfinite(v0))) continue;
+      const double u0 = segments ? (s[i].x[k - 1] - win[0]) / sx : u;
+      const double v0 = segments ? (s[i].y[k - 1] - win[2]) / sy : v;
+      if (!isfinite(u) || !isfinite(v) || !isfinite(u0) || !isfinite(v0)) continue;
       for (int c = 0; c < 4; ++c)
         if (segment_meets(u0, v0, u, v, box[c])) cover[c] += points ? 1e9 : 1;
     }
@@ -372,7 +376,7 @@ static void legend(const bw_series *s, int ns, int where) {
   const char *text[16], *sym[16];
   int nl = 0;
   for (int i = 0; i < ns && nl < 16; ++i) {
-    if (s[i].n <= 0 || !s[i].label || ns < 2) continue;
+    if (!legend_has(s, ns, i)) continue;
     opt[nl] = s[i].style == 1 || s[i].style == 3 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
     lcol[nl] = s[i].color;
     lsty[nl] = s[i].style == 2 ? 2 : 1;
