@@ -4,8 +4,9 @@
  * closed loop's realtime factor (burrow run --target's loop, bw_target_run:
  * simulated seconds per CPU second of the loop) on each example scenario,
  * with and without the hysteresis (target.keep_m), with the scenario's model
- * and with its curvature scaled by 0.8. One core; the minimum of the
- * repeats. */
+ * and with its curvature scaled by 0.8; then the same planned and executed on
+ * the pose model (reduced.kinematics = pose), its cells' cost apart. One
+ * core; the minimum of the repeats. */
 #include "bench.h"
 
 #include <math.h>
@@ -130,7 +131,7 @@ int main(int argc, char **argv) {
         static bw_target_setup x;
         bw_plan_result first;
         if (bw_target_setup_make(&s, &x, err, sizeof err) != BW_OK ||
-            bw_plan_solve(&x.def, &first, err, sizeof err) != BW_OK) {
+            bw_target_plan(&x, &x.def, &first, err, sizeof err) != BW_OK) {
           fprintf(stderr, "%s\n", err);
           return 1;
         }
@@ -179,8 +180,56 @@ int main(int argc, char **argv) {
                  pf.balance_restarts, lp.plan_cpu_s);
         bw_bench_record(&b, name, "realtime factor (CPU time)", lp.t_end_s / cpu, "x", reps, note);
         bw_target_loop_free(&lp);
+        bw_target_setup_release(&x);
       }
     }
+  }
+  /* the planner and the closed loop on the pose model (reduced.kinematics =
+   * pose), the scenario's own model: the first plan with the cells it
+   * solves, then the loop twice on the same setup, the second reusing the
+   * cells the first solved (the table tabulated once per scenario) */
+  for (int k = 0; k < 3; ++k) {
+    static bw_spec s;
+    if (load(names[k], &s)) return 1;
+    s.reduced.kinematics = BW_KIN_POSE;
+    static bw_target_setup x;
+    bw_plan_result first;
+    if (bw_target_setup_make(&s, &x, err, sizeof err) != BW_OK ||
+        bw_target_plan(&x, &x.def, &first, err, sizeof err) != BW_OK) {
+      fprintf(stderr, "%s: %s\n", names[k], err);
+      return 1;
+    }
+    long cells;
+    double cell_s;
+    bw_target_setup_cells(&x, &cells, &cell_s);
+    char name[64], note[400];
+    snprintf(name, sizeof name, "pose_%s", names[k] + 7);
+    snprintf(note, sizeof note, "%s; the search alone, without the %ld cells it solved (%.3g s)",
+             first.why, cells, cell_s);
+    bw_bench_record(&b, name, "planning time on the pose model", first.wall_s - cell_s, "s", 1, note);
+    bw_bench_record(&b, name, "pose table cells for the first plan", cell_s, "s", 1, note);
+    for (int rep = 0; rep < 2; ++rep) {
+      bw_cosim *c;
+      if (bw_spec_cosim_create(&s, &c, err, sizeof err) != BW_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 1;
+      }
+      bw_target_loop lp;
+      if (bw_target_run(&s, &x, &first, bw_cosim_get_model(c), bw_cosim_get_data(c), &lp, err,
+                        sizeof err) != BW_OK || lp.status != BW_OK) {
+        fprintf(stderr, "%s: %s\n", names[k], err);
+        return 1;
+      }
+      snprintf(note, sizeof note,
+               "%s; %s: %ld new cells (%.3g s wall), %d replans (%.3g CPU s), %d arcs",
+               lp.why, rep ? "the cells reused" : "the cells solved as the replans reach them",
+               lp.pose_cells, lp.pose_cell_s, lp.nrec, lp.plan_cpu_s, lp.changes);
+      bw_bench_record(&b, name, rep ? "loop realtime factor, cells reused" : "loop realtime factor",
+                      lp.t_end_s / lp.cpu_s, "x", 1, note);
+      bw_target_loop_free(&lp);
+      bw_cosim_free(c);
+    }
+    bw_target_setup_release(&x);
   }
   bw_bench_close(&b);
   return 0;

@@ -29,6 +29,7 @@ bw_plan_def bw_plan_default(void) {
   d.robot_length_m = 0.2;
   d.margin_m = 0.005;
   d.surface = 1;
+  d.min_speed = 0.25;
   return d;
 }
 
@@ -73,6 +74,68 @@ void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3
   bw_needle_twist m = {0, 0, {0, 0}, {0, 0}};
   if (duty > 0) mean_row(d, &m);
   twist_with_mean(d, &m, psi_rad, duty, v, w, speed);
+}
+
+/* the pose-dependent model's twist of (psi, duty) at the pose (R, p), as
+ * twist_with_mean's: the row there, and the mean of the rows there over
+ * ntable equally spaced rolls (exact for rows linear between rolls so
+ * spaced, whatever their offset) */
+static void pose_twist(const bw_plan_def *d, const double R[9], const double p[3], double psi,
+                       double duty, double v[3], double w[3], double *speed, double *slowest) {
+  bw_needle_twist r = {0, 0, {0, 0}, {0, 0}}, m = r;
+  *slowest = INFINITY;
+  if (duty < 1.0) d->row(d->row_user, p, R, psi, &r), *slowest = r.speed;
+  if (duty > 0.0)
+    for (int i = 0; i < d->ntable; ++i) {
+      bw_needle_twist q;
+      d->row(d->row_user, p, R, 2.0 * BW_PI * i / d->ntable, &q);
+      if (!(q.speed >= *slowest)) *slowest = q.speed; /* NaN too */
+      m.speed += q.speed / d->ntable;
+      for (int k = 0; k < 2; ++k) m.slip[k] += q.slip[k] / d->ntable, m.turn[k] += q.turn[k] / d->ntable;
+    }
+  const double a = 1.0 - duty, lam = d->table_scale;
+  v[0] = 1.0;
+  w[0] = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    v[1 + k] = lam * (a * r.slip[k] + duty * m.slip[k]);
+    w[1 + k] = lam * (a * r.turn[k] + duty * m.turn[k]);
+  }
+  *speed = a * r.speed + duty * m.speed;
+}
+
+/* the body moved by the body-frame displacement (dR, dp) */
+static void compose(double R[9], double p[3], const double dR[9], const double dp[3]) {
+  for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
+  bw_mat3_mul(R, dR, R);
+}
+
+static int twist_finite(const double v[3], const double w[3], double speed) {
+  return isfinite(v[1]) && isfinite(v[2]) && isfinite(w[1]) && isfinite(w[2]) && isfinite(speed);
+}
+
+/* The pose-dependent model over one primitive's length step_m from the
+ * pose (R, p) along (psi, duty): the twist by the explicit midpoint rule
+ * over that piece (the row at its start, then at the pose halfway along
+ * it), held for the piece and given as its motion over one sub-step h (dR,
+ * dp, body frame); *speed (may be NULL) the midpoint's. 0 where the model
+ * has no finite row (a pose it does not know) or a roll the piece passes
+ * (the held one, every roll of a duty cycle) is slower than min_speed (a
+ * stall: per metre slid its rates grow without bound as the speed goes to
+ * zero): a piece a plan does not enter. */
+static int pose_piece(const bw_plan_def *d, double psi, double duty, double h, const double R[9],
+                      const double p[3], double dR[9], double dp[3], double *speed) {
+  double v[3], w[3], sp, slow, Rm[9], pm[3];
+  pose_twist(d, R, p, psi, duty, v, w, &sp, &slow);
+  if (!twist_finite(v, w, sp) || !(slow >= d->min_speed)) return 0;
+  bw_se3_exp(v, w, 0.5 * d->step_m, dR, dp);
+  memcpy(Rm, R, sizeof Rm);
+  memcpy(pm, p, sizeof pm);
+  compose(Rm, pm, dR, dp);
+  pose_twist(d, Rm, pm, psi, duty, v, w, &sp, &slow);
+  if (!twist_finite(v, w, sp) || !(slow >= d->min_speed)) return 0;
+  bw_se3_exp(v, w, h, dR, dp);
+  if (speed) *speed = sp;
+  return 1;
 }
 
 /* distance from point q to an obstacle's surface (< 0 inside) */
@@ -130,6 +193,7 @@ double bw_plan_clearance(const bw_plan_def *d, const double R[9], const double p
  * box: its circumscribed sphere's) comes within the inflated radius, with a
  * margin far above rounding */
 static int is_clear(const bw_plan_def *d, const double R[9], const double p[3]) {
+  if (d->max_pitch_rad > 0 && fabs(R[6]) > sin(d->max_pitch_rad)) return 0;
   const double infl = d->robot_radius_m + d->margin_m, L = d->robot_length_m;
   const double e[3] = {R[0], R[3], R[6]};
   int n = (int)ceil(L / 0.01); /* bw_plan_clearance's points, of which the ends */
@@ -300,7 +364,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
   struct {
     double R[9], p[3];
   } *step = malloc(sizeof *step * (size_t)npr);
-  if (step)
+  if (step && !d->row)
     for (int k = 0; k < npr; ++k) bw_se3_exp(pr[k].v, pr[k].w, h, step[k].R, step[k].p);
   if (!nodes || !tab || !step) {
     st = bw_errorf(BW_ENOMEM, err, errlen, "plan: out of memory");
@@ -358,12 +422,16 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
       for (int k = 0; k < npr; ++k) {
         const double sw = switch_cost(d, self == 0 ? start_prim : cur->prim, k, self == 0);
         const double *dR = step[k].R, *dp = step[k].p;
-        double R[9], p[3], best = INFINITY, best_s = 0;
+        double R[9], p[3], best = INFINITY, best_s = 0, pR[9], pp[3];
         memcpy(R, R0, sizeof R);
         memcpy(p, p0, sizeof p);
         for (int j = 1; j <= ns; ++j) {
-          for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
-          bw_mat3_mul(R, dR, R);
+          if (d->row && (j - 1) % sub == 0) {
+            /* a pose-dependent model: a new piece every step_m */
+            if (!pose_piece(d, pr[k].psi, pr[k].duty, h, R, p, pR, pp, NULL)) break;
+            dR = pR, dp = pp;
+          }
+          compose(R, p, dR, dp);
           if (!is_clear(&dd, R, p)) break;
           double q[3];
           nose_of(d, R, p, q);
@@ -388,13 +456,16 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
        * plan with fewer changes */
       const double sw = switch_cost(d, self == 0 ? start_prim : cur->prim, k, self == 0);
       const double *dR = step[k].R, *dp = step[k].p;
-      double R[9], p[3], best = INFINITY, best_s = 0;
+      double R[9], p[3], best = INFINITY, best_s = 0, pR[9], pp[3];
       memcpy(R, R0, sizeof R);
       memcpy(p, p0, sizeof p);
+      if (d->row) {
+        if (!pose_piece(d, pr[k].psi, pr[k].duty, h, R, p, pR, pp, NULL)) continue;
+        dR = pR, dp = pp;
+      }
       int ok = 1;
       for (int j = 1; j <= sub; ++j) {
-        for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
-        bw_mat3_mul(R, dR, R);
+        compose(R, p, dR, dp);
         if (!is_clear(&dd, R, p)) {
           ok = 0;
           break;
@@ -469,21 +540,68 @@ done:
   return st;
 }
 
+/* the search's sub-step along a primitive, m */
+static double sub_step(const bw_plan_def *d) { return d->step_m / ceil(d->step_m / 0.002); }
+
+/* the pose-dependent model walked along the plan r from the start in the
+ * search's sub-steps, as the search walked it; at most cap poses every
+ * `every` sub-steps and at each arc's end into pos, rot, s_m (cap 0: none);
+ * the end pose into R, p and the time it takes into *time_s (may be NULL) */
+static int pose_walk(const bw_plan_def *d, const bw_plan_result *r, int every, int cap,
+                     double *pos, double *rot, double *s_m, double R[9], double p[3],
+                     double *time_s) {
+  const double h = sub_step(d);
+  bw_needle_quat_to_mat(d->quat0, R);
+  memcpy(p, d->pos0_m, sizeof(double) * 3);
+  double s = 0.0;
+  int n = 0, cnt = 0;
+  if (time_s) *time_s = 0.0;
+  const int sub = (int)floor(d->step_m / h + 0.5);
+  double dR[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, dp[3] = {h, 0, 0}, sp = 1.0;
+  for (int a = 0; a < r->narc; ++a) {
+    const int m = (int)floor(r->arc[a].length_m / h + 0.5);
+    for (int j = 0; j < m; ++j) {
+      /* the pieces of step_m from the arc's start, as the search's (a plan
+       * passes no piece the model refuses) */
+      if (j % sub == 0) pose_piece(d, r->arc[a].psi_rad, r->arc[a].duty, h, R, p, dR, dp, &sp);
+      compose(R, p, dR, dp);
+      if (time_s) *time_s += h / (d->speed_m_s * fmax(sp, 1e-9));
+      s += h;
+      if ((++cnt % every == 0 || j == m - 1) && n < cap) {
+        memcpy(&pos[3 * n], p, sizeof(double) * 3);
+        memcpy(&rot[9 * n], R, sizeof(double) * 9);
+        if (s_m) s_m[n] = s;
+        ++n;
+      }
+    }
+  }
+  return n;
+}
+
 bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, size_t errlen) {
   double t0 = bw_wall_time();
   memset(out, 0, sizeof *out);
   if (!d->table || d->ntable < 1 || !(d->step_m > 0) || d->npsi < 1 || d->nduty < 1 ||
       !(d->cell_m > 0) || !(d->cell_rad > 0) || !(d->tol_m > 0) || !(d->max_length_m > 0) ||
       d->max_nodes < 1 || !(d->table_scale >= 0) || !(d->speed_m_s > 0) ||
-      !(d->switch_cost_m >= 0) || !(d->keep_cost_m >= 0) || !isfinite(d->keep_cost_m))
+      !(d->switch_cost_m >= 0) || !(d->keep_cost_m >= 0) || !isfinite(d->keep_cost_m) ||
+      !(d->max_pitch_rad >= 0 && d->max_pitch_rad < 0.5 * BW_PI) || !(d->min_speed >= 0))
     return bw_errorf(BW_EINPUT, err, errlen,
                      "plan: needs a turn table, step_m, npsi, nduty, cell sizes, tol_m, "
-                     "max_length_m, max_nodes and speed_m_s > 0, switch and keep costs >= 0");
+                     "max_length_m, max_nodes and speed_m_s > 0, switch and keep costs, "
+                     "min_speed and max_pitch_rad (below pi / 2) >= 0");
   for (int i = 0; i < 3; ++i)
     if (!isfinite(d->target_m[i]))
       return bw_errorf(BW_EINPUT, err, errlen, "plan: the target must be finite");
   double R0[9];
   bw_needle_quat_to_mat(d->quat0, R0);
+  bw_plan_def dp = *d;
+  if (d->max_pitch_rad > 0) {
+    /* a start pitched beyond the limit may keep its pitch, not exceed it */
+    const double el0 = asin(fmin(1.0, fabs(R0[6])));
+    if (el0 >= d->max_pitch_rad) dp.max_pitch_rad = fmin(el0 + 1e-9, 0.5 * BW_PI);
+    d = &dp;
+  }
   const char *which;
   if (bw_plan_clearance(d, R0, d->pos0_m, &which) <= 0)
     return bw_errorf(BW_EINPUT, err, errlen, "plan: the start is not clear of %s (margin %g m)",
@@ -592,7 +710,10 @@ bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, si
     double R[9], p[3];
     memcpy(R, gn->R, sizeof R);
     memcpy(p, gn->p, sizeof p);
-    if (gn->prim >= 0) {
+    if (d->row) {
+      /* the model's own times along the path, and its end (the search's) */
+      pose_walk(d, out, 1, 0, NULL, NULL, NULL, R, p, &out->duration_s);
+    } else if (gn->prim >= 0) {
       double dR[9], dp[3];
       bw_se3_exp(pr[gn->prim].v, pr[gn->prim].w, gn->part_m, dR, dp);
       for (int i = 0; i < 3; ++i) p[i] += R[3 * i] * dp[0] + R[3 * i + 1] * dp[1] + R[3 * i + 2] * dp[2];
@@ -623,6 +744,11 @@ void bw_plan_sample(const bw_plan_def *d, const bw_plan_result *r, double ds_m, 
   memcpy(&rot[0], R, sizeof R);
   if (s_m) s_m[0] = 0;
   k = 1;
+  if (d->row) {
+    const int every = (int)fmax(1.0, floor(ds_m / sub_step(d) + 1e-9));
+    *n = 1 + pose_walk(d, r, every, cap - 1, pos_m + 3, rot + 9, s_m ? s_m + 1 : NULL, R, p, NULL);
+    return;
+  }
   for (int a = 0; a < r->narc && k < cap; ++a) {
     double v[3], w[3];
     bw_plan_twist(d, r->arc[a].psi_rad, r->arc[a].duty, v, w, NULL);

@@ -840,7 +840,7 @@ static const bw_needle_twist *grid_cell(bw_pose_grid *g, int i, int j, int k) {
                                    : g->d.solve(g->d.user, psi, pitch, depth, &r, &fwd, g->err,
                                                 sizeof g->err);
     g->solve_s += bw_wall_time() - t0;
-    if (st != BW_OK) {
+      if (st != BW_OK) {
       g->st = st;
       memset(&r, 0, sizeof r);
       fwd = roll = 0.0;
@@ -897,6 +897,13 @@ void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], doub
                       bw_needle_twist *row) {
   bw_pose_grid *g = grid;
   ++g->rows;
+  if (!(isfinite(pos_m[2]) && isfinite(R[6]) && isfinite(R[7]) && isfinite(R[8]) &&
+        isfinite(psi_rad))) {
+    /* no pose: no row (and no cell solved) */
+    const bw_needle_twist bad = {psi_rad, NAN, {NAN, NAN}, {NAN, NAN}};
+    *row = bad;
+    return;
+  }
   size_t at[8];
   double w[8];
   const double roll = grid_around(g, pos_m, R, psi_rad, at, w);
@@ -933,6 +940,9 @@ static double grid_field(bw_pose_grid *g, const double *field, const double pos_
                          const double R[9], double psi_rad) {
   size_t at[8];
   double w[8], f = 0.0;
+  if (!(isfinite(pos_m[2]) && isfinite(R[6]) && isfinite(R[7]) && isfinite(R[8]) &&
+        isfinite(psi_rad)))
+    return NAN;
   const long clamped = g->clamped;
   grid_around(g, pos_m, R, psi_rad, at, w);
   g->clamped = clamped;

@@ -201,8 +201,12 @@ cJSON *bw_plan_json(const bw_plan_def *d, const bw_plan_result *r) {
   for (int i = 0; i < 3; ++i) cJSON_AddItemToArray(t, cJSON_CreateNumber(d->target_m[i]));
   bw_json_num(p, "tol_m", d->tol_m);
   cJSON_AddStringToObject(p, "method",
-                          "A* over a lattice of duty-cycled arcs of the tabulated needle model "
-                          "(start-pose turn table), cost = distance slid");
+                          d->row ? "A* over a lattice of duty-cycled arcs of the pose-dependent "
+                                   "needle model (the pose table: the balance at the pose the path "
+                                   "is at), cost = distance slid"
+                                 : "A* over a lattice of duty-cycled arcs of the tabulated needle "
+                                   "model (start-pose turn table), cost = distance slid");
+  cJSON_AddStringToObject(p, "model", d->row ? "pose" : "table");
   cJSON_AddStringToObject(p, "minimises", "distance slid forward (the path length along the axis)");
   bw_json_num(p, "length_m", r->length_m);
   bw_json_num(p, "duration_s", r->duration_s);
@@ -238,18 +242,24 @@ int bw_cmd_plan(const bw_cli_command *cmd, const bw_cli_opts *o) {
   if (!x) return fail(BW_ENOMEM, "out of memory");
   bw_status st = bw_target_setup_make(&s, x, err, sizeof err);
   bw_plan_result r;
-  if (st == BW_OK) st = bw_plan_solve(&x->def, &r, err, sizeof err);
+  if (st == BW_OK) st = bw_target_plan(x, &x->def, &r, err, sizeof err);
   if (st != BW_OK) {
+    bw_target_setup_release(x);
     free(x);
     return fail(st, err);
   }
+  long cells;
+  double cell_s;
+  bw_target_setup_cells(x, &cells, &cell_s);
   if (r.outcome != BW_PLAN_REACHED) {
     fprintf(stderr, "burrow plan: target (%g, %g, %g) m refused: %s\n", s.target.position_m[0],
             s.target.position_m[1], s.target.position_m[2], r.why);
+    bw_target_setup_release(x);
     free(x);
     return 2;
   }
   if ((rc = bw_cli_out_dir(o, &s, dir, sizeof dir))) {
+    bw_target_setup_release(x);
     free(x);
     return rc;
   }
@@ -263,6 +273,13 @@ int bw_cmd_plan(const bw_cli_command *cmd, const bw_cli_opts *o) {
   cJSON_AddStringToObject(root, "scenario", name);
   cJSON_AddItemToObject(root, "plan", bw_plan_json(&x->def, &r));
   bw_json_num(root, "turn_table_wall_time_s", x->table_s);
+  if (x->grid) {
+    /* the pose table's cells the search solved (inside the plan's wall time) */
+    cJSON *pt = cJSON_AddObjectToObject(root, "pose_table");
+    cJSON_AddNumberToObject(pt, "cells_solved", (double)cells);
+    bw_json_num(pt, "wall_time_s", cell_s);
+    bw_json_num(pt, "search_wall_time_s", r.wall_s - cell_s);
+  }
   cJSON_AddItemToObject(root, "resolved_scenario", bw_spec_to_json(&s));
   bw_path_join(path, sizeof path, dir, "plan.json");
   if (st == BW_OK) st = bw_json_write(root, path, err, sizeof err);
@@ -286,6 +303,7 @@ int bw_cmd_plan(const bw_cli_command *cmd, const bw_cli_opts *o) {
   }
   free(pts);
   if (st != BW_OK) {
+    bw_target_setup_release(x);
     free(x);
     return fail(st, err);
   }
@@ -296,8 +314,12 @@ int bw_cmd_plan(const bw_cli_command *cmd, const bw_cli_opts *o) {
              r.arc[i].duty, 1e3 * r.arc[i].length_m);
     printf("  %.1f mm slid in about %.1f s; planned in %.3f s (%ld expansions), turn table %.3f s\n",
            1e3 * r.length_m, r.duration_s, r.wall_s, r.nodes, x->table_s);
+    if (x->grid)
+      printf("  on the pose table: %ld cells solved in %.2f s of the plan's, the search %.3f s\n",
+             cells, cell_s, r.wall_s - cell_s);
     printf("results: %s/{plan.json, plan.csv, plan_{top,side,front,3d}.png}\n", dir);
   }
+  bw_target_setup_release(x);
   free(x);
   return 0;
 }

@@ -36,25 +36,32 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
   if (!x) return fail(BW_ENOMEM, "out of memory");
   bw_status st = bw_target_setup_make(s, x, err, sizeof err);
   bw_plan_result first;
-  if (st == BW_OK) st = bw_plan_solve(&x->def, &first, err, sizeof err);
+  if (st == BW_OK) st = bw_target_plan(x, &x->def, &first, err, sizeof err);
   if (st != BW_OK) {
+    bw_target_setup_release(x);
     free(x);
     return fail(st, err);
   }
+  long first_cells;
+  double first_cell_s;
+  bw_target_setup_cells(x, &first_cells, &first_cell_s);
   if (first.outcome != BW_PLAN_REACHED) {
     fprintf(stderr, "burrow run: target (%g, %g, %g) m refused: %s\n", s->target.position_m[0],
             s->target.position_m[1], s->target.position_m[2], first.why);
+    bw_target_setup_release(x);
     free(x);
     return 2;
   }
   /* the co-simulation before the folder: input it refuses leaves none */
   bw_cosim *c = NULL;
   if ((st = bw_spec_cosim_create(s, &c, err, sizeof err)) != BW_OK) {
+    bw_target_setup_release(x);
     free(x);
     return fail(st, err);
   }
   if ((rc = bw_cli_out_dir(o, s, dir, sizeof dir))) {
     bw_cosim_free(c);
+    bw_target_setup_release(x);
     free(x);
     return rc;
   }
@@ -70,6 +77,7 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
   if (lst != BW_OK) {
     bw_target_loop_free(&lp);
     bw_cosim_free(c);
+    bw_target_setup_release(x);
     free(x);
     return fail(lst, err);
   }
@@ -138,6 +146,15 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
     bw_json_num(root, "roll_turned_deg", lp.turned_rad / BW_DEG);
     cJSON_AddNumberToObject(root, "replans_without_a_plan_following_the_last", lp.followed);
     cJSON_AddNumberToObject(root, "replans_inside_the_margin", lp.inside_margin);
+    if (x->grid) {
+      /* the pose table's cells: those the first plan solved, those the
+       * replans added (inside the loop's times) */
+      cJSON *pt = cJSON_AddObjectToObject(root, "pose_table");
+      cJSON_AddNumberToObject(pt, "cells_first_plan", (double)first_cells);
+      bw_json_num(pt, "first_plan_cells_wall_time_s", first_cell_s);
+      cJSON_AddNumberToObject(pt, "cells_replans", (double)lp.pose_cells);
+      bw_json_num(pt, "replans_cells_wall_time_s", lp.pose_cell_s);
+    }
     cJSON_AddItemToObject(root, "first_plan", bw_plan_json(&x->def, &first));
     bw_path_join(path, sizeof path, dir, "target.json");
     wst = bw_json_write(root, path, werr, sizeof werr);
@@ -185,6 +202,7 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
   free(pp), free(ep);
   bw_run_print_warnings(NULL, &sum);
   bw_cosim_free(c);
+  bw_target_setup_release(x);
   free(x);
   int code = 0;
   if (wst != BW_OK) {

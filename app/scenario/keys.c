@@ -208,6 +208,9 @@ static const bw_key keys[] = {
       "and the container's walls"),
     K(target, max_length_m, BW_KEY_REAL, "m", "1", POS, NULL,
       "the longest plan, in distance slid forward"),
+    K(target, max_pitch_deg, BW_KEY_REAL, "deg", "30", R(1.0, 89.0, 0, 0), NULL,
+      "the plans keep the robot's pitch within this (a start pitched further keeps its own): "
+      "with reduced.kinematics = pose every pose a search reaches costs cells of the pose table"),
     K(target, replan_m, BW_KEY_REAL, "m", "0.01", POS, NULL,
       "burrow run --target: the closed loop measures the pose and replans every this much slid"),
     K(target, keep_m, BW_KEY_REAL, "m", "0.005", NONNEG, NULL,

@@ -53,6 +53,7 @@ bw_status bw_target_setup_make(const bw_spec *s, bw_target_setup *x, char *err, 
   d->margin_m = s->target.margin_m;
   d->max_length_m = s->target.max_length_m;
   d->keep_cost_m = s->target.keep_m;
+  d->max_pitch_rad = s->target.max_pitch_deg * BW_DEG;
   d->robot_radius_m = s->robot.radius_m;
   d->robot_length_m = s->robot.length_m;
   /* the free surface and the container: the limits of the needle's paths */
@@ -65,7 +66,37 @@ bw_status bw_target_setup_make(const bw_spec *s, bw_target_setup *x, char *err, 
   memcpy(d->box_max_m, lim.box_max_m, sizeof d->box_max_m);
   d->nobstacle = s->nobstacle;
   d->obstacle = x->obstacle;
+  if (s->reduced.kinematics == BW_KIN_POSE) {
+    /* the pose table, aligned with the start pose: its cells there are the
+     * start's balance, those elsewhere solved as a search reaches them */
+    if ((st = bw_spec_pose_grid(s, &x->grid, &x->cells, err, errlen)) != BW_OK) return st;
+    d->row = bw_pose_grid_row;
+    d->row_user = x->grid;
+  }
   return BW_OK;
+}
+
+void bw_target_setup_release(bw_target_setup *x) {
+  if (!x) return;
+  bw_pose_grid_free(x->grid);
+  bw_spec_pose_cells_free(x->cells);
+  x->grid = NULL;
+  x->cells = NULL;
+  x->def.row = NULL;
+  x->def.row_user = NULL;
+}
+
+void bw_target_setup_cells(const bw_target_setup *x, long *cells, double *solve_s) {
+  *cells = 0;
+  *solve_s = 0.0;
+  if (x->grid) bw_pose_grid_stats(x->grid, cells, NULL, NULL, solve_s);
+}
+
+bw_status bw_target_plan(const bw_target_setup *x, const bw_plan_def *d, bw_plan_result *r,
+                         char *err, size_t errlen) {
+  bw_status st = bw_plan_solve(d, r, err, errlen);
+  if (st == BW_OK && x->grid) st = bw_pose_grid_status(x->grid, err, errlen);
+  return st;
 }
 
 void bw_target_loop_free(bw_target_loop *l) {
@@ -138,6 +169,9 @@ bw_status bw_target_run(const bw_spec *s, const bw_target_setup *x, const bw_pla
   char coast_why[512] = "";
   bw_cosim_state cs;
   memset(&cs, 0, sizeof cs);
+  long cells0;
+  double cell_s0;
+  bw_target_setup_cells(x, &cells0, &cell_s0);
   bw_plan_arc cur_arc = first->arc[0];
   int have_arc = 0;
   const double wall0 = bw_wall_time(), cpu0 = bw_cpu_time();
@@ -183,13 +217,13 @@ bw_status bw_target_run(const bw_spec *s, const bw_target_setup *x, const bw_pla
       pd.current_psi_rad = cur_arc.psi_rad;
       pd.current_duty = cur_arc.duty;
       bw_plan_result r;
-      bw_status pst = bw_plan_solve(&pd, &r, err, errlen);
+      bw_status pst = bw_target_plan(x, &pd, &r, err, errlen);
       if (pst == BW_EINPUT && pd.margin_m > 0) {
         /* the robot came inside the margin (the model erred): plan on
          * without it rather than stop */
         bw_plan_def p0 = pd;
         p0.margin_m = 0.0;
-        pst = bw_plan_solve(&p0, &r, err, errlen);
+        pst = bw_target_plan(x, &p0, &r, err, errlen);
         if (pst == BW_OK) ++out->inside_margin;
       }
       out->plan_cpu_s += bw_cpu_time() - pc0;
@@ -270,6 +304,9 @@ bw_status bw_target_run(const bw_spec *s, const bw_target_setup *x, const bw_pla
   }
   out->wall_s = bw_wall_time() - wall0;
   out->cpu_s = bw_cpu_time() - cpu0;
+  bw_target_setup_cells(x, &out->pose_cells, &out->pose_cell_s);
+  out->pose_cells -= cells0;
+  out->pose_cell_s -= cell_s0;
   const bw_traj *t = bw_cosim_traj(dd);
   out->t_end_s = t && t->n > 0 ? t->t[t->n - 1] : cs.t_s;
   out->status = st;

@@ -23,7 +23,10 @@
  * resolution-complete and optimal on the lattice (the shortest slid
  * distance among primitive sequences the merging keeps), not in the
  * continuum; cost bounded by max_nodes expansions of npsi * nduty
- * primitives each. Engine-free. */
+ * primitives each. With a pose-dependent model (row) the heuristic's speed
+ * is the start pose's: a pose where the nose moves faster per metre slid
+ * makes it inadmissible by at most that ratio (weighted A*: the plan within
+ * it of the shortest). Engine-free. */
 #ifndef BW_PLAN_H
 #define BW_PLAN_H
 
@@ -64,6 +67,17 @@ typedef struct {
   double table_scale;           /* lambda on its lateral twist (default 1) */
   double speed_m_s;             /* the axial speed at the table's speed 1, m/s (the plan's
                                    times; default 0.01) */
+  /* the pose-dependent model (optional): with row set, a primitive's twist
+   * is read from row at the body's present pose instead of the table's row
+   * at psi (the table then gives the start pose's rows only: the reachable
+   * set's test and the heuristic's speed), every 2 mm slid by the explicit
+   * midpoint rule as bw_needle_sample walks it, a duty cycle's mean the
+   * mean of row over the table's ntable rolls (equally spaced: exact for
+   * rows linear between them) at that pose, lambda applied as to the table */
+  bw_needle_row_fn row;         /* NULL (default): the table at every pose */
+  void *row_user;
+  double min_speed;             /* with row: a pose whose speed (the rows' units) is below
+                                   this is a stall the plans do not enter (default 0.25) */
   /* the start and the target */
   double pos0_m[3];             /* shell origin (rear face centre), world, m */
   double quat0[4];              /* body -> world (w, x, y, z) */
@@ -82,7 +96,7 @@ typedef struct {
   double shot_m;                /* from the start, and from states whose nose is this near
                                    the target, each primitive is also held on to its
                                    closest approach (up to this far; from the start up
-                                   to max_length_m): one arc to the target (default 0.1) */
+                                   to max_length_m): one arc to the target (default 0.25) */
   double switch_cost_m;         /* a change of roll or duty costs as much as this slid, m
                                    (default 0.002: of equal lengths, fewer changes) */
   /* a replan: the arc the robot executes at the start (has_current 1); a
@@ -95,6 +109,8 @@ typedef struct {
   /* the limits: the robot's axis from the origin to robot_length_m ahead,
    * inflated by robot_radius_m + margin_m */
   double robot_radius_m, robot_length_m, margin_m; /* defaults 0.016, 0.2, 0.005 */
+  double max_pitch_rad;         /* > 0: the axis's elevation within +-this (a start pitched
+                                   further: within its own); 0 (default): none */
   int surface;                  /* 1: stay below the free surface (default 1) */
   double surface_z_m;
   int container;                /* 1: stay inside the box (default 0) */
@@ -132,13 +148,15 @@ typedef struct {
 BW_API bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, size_t errlen);
 
 /* the body twist per metre slid of (psi, duty) on d's table (lambda
- * applied): v = (1, .., ..), w = (0, .., ..), and the speed multiple */
+ * applied): v = (1, .., ..), w = (0, .., ..), and the speed multiple; the
+ * start pose's (its table) when d->row is set */
 BW_API void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3], double w[3],
                    double *speed);
 
 /* the shell poses along a plan every ds_m slid (n at most cap, from the
  * start; *n set): positions (n x 3) and rotations (n x 9, row-major); the
- * slid distance of each in s_m (may be NULL) */
+ * slid distance of each in s_m (may be NULL); with d->row the model walked
+ * as the search walks it (so the plan's end is the search's) */
 BW_API void bw_plan_sample(const bw_plan_def *d, const bw_plan_result *r, double ds_m, int cap,
                     double *pos_m, double *rot, double *s_m, int *n);
 

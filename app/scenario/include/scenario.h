@@ -148,6 +148,7 @@ typedef struct {
     double tol_m;         /* reached within, m */
     double margin_m;      /* clearance kept from obstacles and the container, m */
     double max_length_m;  /* longest plan, m slid */
+    double max_pitch_deg; /* the plans' pitch within +-this, deg */
     double replan_m;      /* closed loop: replan every this much slid, m */
     double keep_m;        /* closed loop: keep the executed arc while a plan starting
                              with it is at most this much longer than the best, m */

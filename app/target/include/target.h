@@ -13,7 +13,8 @@
 #include "plan.h"
 #include "spec_defs.h"
 
-/* a scenario's plan def and its storage (not to be copied: def points into it) */
+/* a scenario's plan def and its storage (not to be copied: def points into
+ * it; release with bw_target_setup_release) */
 typedef struct {
   bw_plan_def def;
   bw_needle_twist table[BW_SPEC_TABLE_MAX];
@@ -21,12 +22,27 @@ typedef struct {
   double speed_m_s;
   bw_plan_obstacle obstacle[BW_MAX_OBSTACLES];
   double table_s; /* wall time building the turn table, s */
+  /* reduced.kinematics = pose: the pose table the plans read (def.row),
+   * its cells solved as the searches reach them and kept for every replan
+   * made with this setup; NULL otherwise */
+  bw_pose_grid *grid;
+  bw_spec_pose_cells *cells;
 } bw_target_setup;
 
 /* the start-pose turn table, the speed, the obstacles and the target keys of
- * s (target.position_m as set) into x; BW_EINPUT (the key named) when the law
+ * s (target.position_m as set) into x, and with reduced.kinematics = pose
+ * the pose table (docs/target.md); BW_EINPUT (the key named) when the law
  * does not steer or the robot does not move forward */
 bw_status bw_target_setup_make(const bw_spec *s, bw_target_setup *x, char *err, size_t errlen);
+/* the pose table's storage (x itself is the caller's); NULL ok */
+void bw_target_setup_release(bw_target_setup *x);
+/* the pose table's cells solved so far and their wall time (0 without one) */
+void bw_target_setup_cells(const bw_target_setup *x, long *cells, double *solve_s);
+/* bw_plan_solve on d (x's def, or a copy of it for a replan), then the pose
+ * table's status: a cell the search needed that failed to solve fails the
+ * plan (its message in err) */
+bw_status bw_target_plan(const bw_target_setup *x, const bw_plan_def *d, bw_plan_result *r,
+                         char *err, size_t errlen);
 
 /* with the hysteresis on (target.keep_m > 0) the closed loop's replans aim
  * within this fraction of target.tol_m (docs/target.md) */
@@ -55,6 +71,8 @@ typedef struct {
   int inside_margin;       /* replans made without the margin */
   int kept;                /* replans whose plan kept the arc being executed */
   int changes;             /* arcs commanded (the first included) */
+  long pose_cells;         /* reduced.kinematics = pose: cells the replans solved */
+  double pose_cell_s;      /* and their wall time, s */
   double turned_rad;       /* the tip's roll commanded in all (held arcs: the turns
                               between them), rad */
   double wall_s, cpu_s;    /* the loop's wall time and CPU time (this thread), s */
