@@ -1,16 +1,17 @@
 /* benchmarks/bench_pose.c — the pose-dependent reduced model
  * (reduced.kinematics = pose) against the co-simulation, unfitted, on the
  * S-curve robot (docs/reduced-models.md): the schedule 0:0, 10:90, 20:180
- * (30 s) and scaled to 0:0, 3:90, 6:180 (9 s), and a duty cycle by distance
- * (psi0 = 0, P = 20 mm, d = 0.5, a 20000 deg/s motor of 0.07 N m, 9 s), each
- * under the three weight modes. Per run: the largest nose error at equal
+ * (30 s) and scaled to 0:0, 3:90, 6:180 (9 s), a duty cycle by distance
+ * (psi0 = 0, P = 20 mm, d = 0.5, a 20000 deg/s motor of 0.07 N m, 9 s), and
+ * the same in the bulk (from 95 mm, 16.5 V, a 0.13 N m motor), each under
+ * the three weight modes. Per run: the largest nose error at equal
  * times over the nose's path length (what `burrow compare` reports), the same
  * at whole strokes only (t = k / actuator.freq_hz: the matched phase of a
  * stroke-averaged model) over the path of those samples, the shell's roll at
  * the end and its largest difference, the cells the model solved and the
  * wall times. One core.
  *
- *   bench_pose [--run scurve30|scurve9|spin9]... [--weight held|balance|bearing]...
+ *   bench_pose [--run scurve30|scurve9|spin9|spin9deep]... [--weight held|balance|bearing]...
  *              [--set section.key=value]... [--csv FILE] [--json FILE]
  *
  * --csv writes both models' samples of the last run selected (time, nose,
@@ -77,7 +78,7 @@ int main(int argc, char **argv) {
       csv = argv[i + 1];
     }
   }
-  if (quick && !any_run && !any_w) want_run[2] = want_w[2] = any_run = any_w = 1;
+  if (quick && !any_run && !any_w) want_run[POSE_SPIN9] = want_w[2] = any_run = any_w = 1;
   printf("%-9s %-8s %9s %9s %10s %10s %9s %9s %9s %6s %8s %8s %s\n", "run", "weight", "nose_mm",
          "err_%", "stroke_%", "stroke_mm", "roll_c", "roll_r", "droll", "cells", "cosim_s",
          "pose_s", "stopped");

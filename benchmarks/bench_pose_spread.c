@@ -1,8 +1,10 @@
 /* benchmarks/bench_pose_spread.c — how far the co-simulation's duty-cycled
  * spin run (bench_pose's spin9: psi0 = 0, P = 20 mm, d = 0.5, a 20000 deg/s
- * motor of 0.07 N m, 9 s) moves under a small change of its input, and the
- * pose-dependent reduced model against that spread (docs/reduced-models.md,
- * the pose-dependent needle, *The spin run's own spread*).
+ * motor of 0.07 N m, 9 s; or with --run spin9deep the same in the bulk, at
+ * 95 mm, 16.5 V and a 0.13 N m motor) moves under a small change of its
+ * input, and the pose-dependent reduced model against that spread
+ * (docs/reduced-models.md, the pose-dependent needle, *The spin run's own
+ * spread*).
  *
  * Per weight mode, the run at nine spin periods P = 19.6, 19.7, ... 20.4 mm:
  * each co-simulation and each reduced run, and the nine co-simulations' mean
@@ -17,13 +19,13 @@
  *   reduced_vs_mean the reduced model at P against the nine-run mean
  *   reduced_vs_P20  the reduced model at P against the reduced model at P = 20
  *
- * and the co-simulation's end (it breaches under bearing). Cost: nine
+ * and the co-simulation's end (spin9 breaches under bearing). Cost: nine
  * co-simulations and nine reduced runs with their pose cells per weight mode,
- * about 4 minutes for all three on a shared 2-core machine (held 6 s,
+ * about 4 minutes for all three of spin9 on a shared 2-core machine (held 6 s,
  * balance 83 s, bearing 145 s, most of it the pose cells). One core.
  *
- *   bench_pose_spread [--weight held|balance|bearing]... [--set section.key=value]...
- *                     [--json FILE]
+ *   bench_pose_spread [--run spin9|spin9deep] [--weight held|balance|bearing]...
+ *                     [--set section.key=value]... [--json FILE]
  *
  * --quick: bearing only, P = 19.9, 20, 20.1 mm, 4 s. */
 #include "bench.h"
@@ -100,7 +102,7 @@ static int mean_path(const bw_traj *p, int n, bw_traj *m) {
   return 0;
 }
 
-static void range(const spread *v, int n, int skip, const char *what, const char *wname, bw_bench *b) {
+static void range(const spread *v, int n, int skip, const char *what, const char *tag, bw_bench *b) {
   double lo = INFINITY, hi = -INFINITY, los = INFINITY, his = -INFINITY, sum = 0.0;
   int cnt = 0;
   for (int k = 0; k < n; ++k) {
@@ -112,7 +114,7 @@ static void range(const spread *v, int n, int skip, const char *what, const char
   }
   printf("  %-16s %5.2f-%5.2f (%5.2f-%5.2f) %%, mean %5.2f %%\n", what, lo, hi, los, his, sum / cnt);
   char name[64], metric[64];
-  snprintf(name, sizeof name, "pose_spread_%s", wname);
+  snprintf(name, sizeof name, "pose_spread_%s", tag);
   snprintf(metric, sizeof metric, "%s_max", what);
   bw_bench_record(b, name, metric, hi, "%", cnt, "largest over the periods, equal times");
   snprintf(metric, sizeof metric, "%s_mean", what);
@@ -123,10 +125,17 @@ int main(int argc, char **argv) {
   bw_bench b;
   bw_bench_open(&b, argc, argv);
   const int quick = bw_bench_quick(argc, argv);
-  int want_w[POSE_NW] = {0}, any_w = 0, nset = 0;
+  int want_w[POSE_NW] = {0}, any_w = 0, nset = 0, run = POSE_SPIN9;
   const char *extra[MAXSET];
   for (int i = 1; i + 1 < argc; ++i) {
-    if (strcmp(argv[i], "--weight") == 0) {
+    if (strcmp(argv[i], "--run") == 0) {
+      if (strcmp(argv[i + 1], pose_runs[POSE_SPIN9].name) == 0) run = POSE_SPIN9;
+      else if (strcmp(argv[i + 1], pose_runs[POSE_SPIN9DEEP].name) == 0) run = POSE_SPIN9DEEP;
+      else {
+        fprintf(stderr, "--run %s: expected spin9 or spin9deep (the duty-cycled spin runs)\n", argv[i + 1]);
+        return 2;
+      }
+    } else if (strcmp(argv[i], "--weight") == 0) {
       for (int w = 0; w < POSE_NW; ++w)
         if (strcmp(argv[i + 1], pose_weights[w]) == 0) want_w[w] = any_w = 1;
     } else if (strcmp(argv[i], "--set") == 0 && nset < MAXSET) {
@@ -150,7 +159,7 @@ int main(int argc, char **argv) {
       sets[n++] = kv;
       if (quick) sets[n++] = "sim.duration_s=4";
       for (int j = 0; j < nset; ++j) sets[n++] = extra[j];
-      const int bad = pose_spec(&s, POSE_SPIN9, w, sets, n);
+      const int bad = pose_spec(&s, run, w, sets, n);
       if (bad) return bad;
       bw_traj tc, tr;
       bw_run_summary sc, sr;
@@ -160,12 +169,14 @@ int main(int argc, char **argv) {
       if (st == BW_OK) st = bw_cosim_run(c, &tc, &sc, NULL, err, sizeof err);
       bw_cosim_free(c);
       if (st != BW_OK) {
-        fprintf(stderr, "spin9 %s P = %.1f mm: cosim: %s\n", pose_weights[w], period_mm[k], err);
+        fprintf(stderr, "%s %s P = %.1f mm: cosim: %s\n", pose_runs[run].name, pose_weights[w], period_mm[k],
+                err);
         return 1;
       }
       st = bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err);
       if (st != BW_OK) {
-        fprintf(stderr, "spin9 %s P = %.1f mm: reduced: %s\n", pose_weights[w], period_mm[k], err);
+        fprintf(stderr, "%s %s P = %.1f mm: reduced: %s\n", pose_runs[run].name, pose_weights[w], period_mm[k],
+                err);
         return 1;
       }
       wall += bw_bench_now() - t0;
@@ -193,21 +204,25 @@ int main(int argc, char **argv) {
     }
     if (bad) return 1;
     rmean = vrm[mid];
-    printf("spin9 under %s: %d spin periods, the mean path to %.2f s, %.1f s of wall time\n", pose_weights[w], np,
-           mean.t[mean.n - 1], wall);
+    printf("%s under %s: %d spin periods, the mean path to %.2f s, %.1f s of wall time\n", pose_runs[run].name,
+           pose_weights[w], np, mean.t[mean.n - 1], wall);
     printf("%6s %8s %16s %16s %16s %16s %16s\n", "P_mm", "cosim_s", "cosim_vs_P20_%", "mean_vs_run_%",
            "reduced_vs_run_%", "reduced_vs_mean", "reduced_vs_P20_%");
     for (int k = 0; k < np; ++k)
       printf("%6.1f %8.2f %7.2f (%6.2f) %7.2f (%6.2f) %7.2f (%6.2f) %7.2f (%6.2f) %7.2f (%6.2f)\n", period_mm[k],
              tend[k], vc[k].e, vc[k].es, vm[k].e, vm[k].es, vr[k].e, vr[k].es, vrm[k].e, vrm[k].es, vrr[k].e,
              vrr[k].es);
-    range(vc, np, mid, "cosim_vs_P20", pose_weights[w], &b);
-    range(vm, np, -1, "mean_vs_run", pose_weights[w], &b);
-    range(vr, np, -1, "reduced_vs_run", pose_weights[w], &b);
-    range(vrr, np, mid, "reduced_vs_P20", pose_weights[w], &b);
+    /* the records of spin9 keep their names (pose_spread_WEIGHT) */
+    char tag[64];
+    snprintf(tag, sizeof tag, "%s%s%s", run == POSE_SPIN9 ? "" : pose_runs[run].name, run == POSE_SPIN9 ? "" : "_",
+             pose_weights[w]);
+    range(vc, np, mid, "cosim_vs_P20", tag, &b);
+    range(vm, np, -1, "mean_vs_run", tag, &b);
+    range(vr, np, -1, "reduced_vs_run", tag, &b);
+    range(vrr, np, mid, "reduced_vs_P20", tag, &b);
     printf("  reduced (P = 20 mm) against the mean path: %.2f (%.2f) %%\n", rmean.e, rmean.es);
     char name[64];
-    snprintf(name, sizeof name, "pose_spread_%s", pose_weights[w]);
+    snprintf(name, sizeof name, "pose_spread_%s", tag);
     bw_bench_record(&b, name, "reduced_P20_vs_mean", rmean.e, "%", 1, "equal times");
     bw_bench_record(&b, name, "reduced_P20_vs_mean_strokes", rmean.es, "%", 1, "at whole strokes");
     bw_bench_record(&b, name, "wall", wall, "s", 1, "the co-simulations and reduced runs");

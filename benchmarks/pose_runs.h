@@ -1,7 +1,14 @@
 /* benchmarks/pose_runs.h — what bench_pose and bench_pose_spread share: the
- * three runs on the S-curve robot (docs/reduced-models.md, the pose-dependent
+ * four runs on the S-curve robot (docs/reduced-models.md, the pose-dependent
  * needle), the three weight modes, the scenario set up for one of them, and
- * the nose error at whole strokes. */
+ * the nose error at whole strokes.
+ *
+ * spin9deep is spin9 in the bulk: started at 95 mm, where the climb under
+ * bearing (every roll climbs) leaves the axis at 50 mm after 9 s; 16.5 V,
+ * since at 11.5 V the robot stalls at some rolls from about 63 mm down; and a
+ * 0.13 N m motor, since 0.07 N m cannot turn the tip from about 55 mm down
+ * under held, and 0.13 N m stays below the shell's hold down to 50 mm (the
+ * shell rolls 4.4 degrees in the run's last half second under bearing). */
 #ifndef BW_POSE_RUNS_H
 #define BW_POSE_RUNS_H
 
@@ -11,9 +18,11 @@
 #include "scenario.h"
 #include "spec_defs.h"
 
+enum { POSE_MAXRUNSET = 8 };
+
 typedef struct {
   const char *name;
-  const char *sets[6];
+  const char *sets[POSE_MAXRUNSET];
 } pose_run_def;
 
 static const pose_run_def pose_runs[] = {
@@ -22,9 +31,13 @@ static const pose_run_def pose_runs[] = {
     {"spin9",
      {"steering.schedule=0:0", "steering.spin_period_m=0.02", "steering.spin_duty=0.5",
       "actuator.tip_rate_deg_s=20000", "actuator.tip_torque_nm=0.07", "sim.duration_s=9"}},
+    {"spin9deep",
+     {"steering.schedule=0:0", "steering.spin_period_m=0.02", "steering.spin_duty=0.5",
+      "actuator.tip_rate_deg_s=20000", "actuator.tip_torque_nm=0.13", "sim.duration_s=9", "robot.depth_m=0.095",
+      "actuator.volts=16.5"}},
 };
 static const char *const pose_weights[] = {"held", "balance", "bearing"};
-enum { POSE_NRUN = 3, POSE_NW = 3, POSE_SPIN9 = 2 };
+enum { POSE_NRUN = 4, POSE_NW = 3, POSE_SPIN9 = 2, POSE_SPIN9DEEP = 3 };
 
 static inline int pose_set(bw_spec *s, const char *kv) {
   char err[1024];
@@ -49,7 +62,7 @@ static inline int pose_spec(bw_spec *s, int r, int w, const char *const *sets, i
   }
   snprintf(kv, sizeof kv, "cosim.weight=%s", pose_weights[w]);
   int bad = pose_set(s, kv) || pose_set(s, "reduced.kinematics=pose");
-  for (int k = 0; k < 6 && pose_runs[r].sets[k]; ++k) bad |= pose_set(s, pose_runs[r].sets[k]);
+  for (int k = 0; k < POSE_MAXRUNSET && pose_runs[r].sets[k]; ++k) bad |= pose_set(s, pose_runs[r].sets[k]);
   for (int k = 0; k < n; ++k) bad |= pose_set(s, sets[k]);
   if (bad) return 2;
   if (bw_spec_validate(s, err, sizeof err) != BW_OK) {
