@@ -975,3 +975,38 @@ void bw_pose_grid_stats(const bw_pose_grid *g, long *cells, long *rows, long *cl
 }
 
 void bw_pose_grid_set_speed_ref(bw_pose_grid *g, double speed_ref) { g->d.speed_ref = speed_ref; }
+
+size_t bw_pose_grid_size(const bw_pose_grid *g, int dims[3]) {
+  if (dims) dims[0] = g->npsi, dims[1] = g->npitch, dims[2] = g->ndepth;
+  return (size_t)g->npsi * (size_t)g->npitch * (size_t)g->ndepth;
+}
+
+void bw_pose_grid_node(const bw_pose_grid *g, size_t i, double *psi_rad, double *pitch_rad,
+                       double *depth_m) {
+  const size_t np = (size_t)g->npsi, nj = (size_t)g->npitch;
+  *psi_rad = (double)(i % np) * g->d.psi_step_rad;
+  *pitch_rad = g->d.pitch0_rad + ((double)(i / np % nj) - g->jlo) * g->d.pitch_step_rad;
+  *depth_m = g->d.depth0_m + ((double)(i / np / nj) - g->klo) * g->d.depth_step_m;
+}
+
+int bw_pose_grid_get(const bw_pose_grid *g, size_t i, bw_needle_twist *row, double *forward,
+                     double *roll) {
+  if (i >= bw_pose_grid_size(g, NULL) || !g->have[i]) return 0;
+  *row = g->cell[i];
+  *forward = g->fwd[i];
+  *roll = g->roll[i];
+  return 1;
+}
+
+void bw_pose_grid_put(bw_pose_grid *g, size_t i, const bw_needle_twist *row, double forward,
+                      double roll) {
+  if (i >= bw_pose_grid_size(g, NULL)) return;
+  g->cell[i] = *row;
+  g->fwd[i] = forward;
+  g->roll[i] = roll;
+  g->have[i] = 1;
+}
+
+void bw_pose_grid_forget(bw_pose_grid *g, size_t i) {
+  if (i < bw_pose_grid_size(g, NULL)) g->have[i] = 0;
+}

@@ -3,7 +3,8 @@
 # outside the reachable set (exit 2, the reason), plans one beside the start,
 # and burrow run --target reaches it closed-loop within 10 mm although the
 # planner's model turns 20 % less than the co-simulation (reduced.table_scale = 0.8),
-# commanding fewer arcs with its hysteresis than without.
+# commanding fewer arcs with its hysteresis than without; the pose model's
+# cells are cached between commands.
 # usage: tests/cli_target.sh BURROW SOURCE_DIR
 set -u
 burrow=$1
@@ -36,6 +37,27 @@ expect 0 "reached target within" -- run "$sc" --target 0.35,0.03,-0.045 --set re
 a1=$(grep -o '"arcs_commanded":[[:space:]]*[0-9]*' loop/target.json | grep -o '[0-9]*$')
 a0=$(grep -o '"arcs_commanded":[[:space:]]*[0-9]*' loop0/target.json | grep -o '[0-9]*$')
 if [ -n "$a1" ] && [ -n "$a0" ] && [ "$a1" -lt "$a0" ]; then ok; else bad "arcs commanded with the hysteresis $a1, without $a0"; fi
+
+# on the pose model with its cells cached (reduced.pose_table_file): the
+# second plan reads the 24 cells the first solved and plans the same; a
+# cache whose cell the code does not solve to the same bits, or another
+# scenario's, is solved again; a cache that does not parse is refused
+pose="--set reduced.kinematics=pose --set reduced.pose_table_file=cells.txt --set output.plots=false"
+cells_of() { grep -o '"cells_solved":[[:space:]]*[0-9]*' "$1/plan.json" | grep -o '[0-9]*$'; }
+arcs_of() { tr -d ' \n\t' < "$1/plan.json" | grep -o '"arcs":\[[^]]*\]'; }
+expect 0 "reached: " -- plan "$sc" $pose --out pose1
+expect 0 "reached: " -- plan "$sc" $pose --out pose2
+if [ "$(cells_of pose1)" = 24 ] && [ "$(cells_of pose2)" = 0 ] && [ -n "$(arcs_of pose1)" ] &&
+   [ "$(arcs_of pose1)" = "$(arcs_of pose2)" ] && cmp -s pose1/plan.csv pose2/plan.csv; then ok
+else bad "pose table cache: cells $(cells_of pose1) then $(cells_of pose2)"; fi
+# the first cell altered: not this code's, every cell solved again
+awk 'NR == 3 { $2 = "0x1p-3" } { print }' cells.txt > cells.alt && mv cells.alt cells.txt
+expect 0 "reached: " -- plan "$sc" $pose --out pose3
+if [ "$(cells_of pose3)" = 24 ] && cmp -s pose1/plan.csv pose3/plan.csv; then ok; else bad "stale cache: $(cells_of pose3) cells"; fi
+expect 0 "reached: " -- plan "$sc" $pose --set actuator.volts=11.4 --out pose4
+if [ "$(cells_of pose4)" = 24 ]; then ok; else bad "another scenario's cache: $(cells_of pose4) cells"; fi
+printf 'not a cell\n' >> cells.txt
+expect 2 "cells.txt:27: reduced.pose_table_file" -- plan "$sc" $pose --set actuator.volts=11.4 --out pose5
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

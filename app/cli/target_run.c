@@ -200,6 +200,8 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
     }
   }
   free(pp), free(ep);
+  /* the pose table's cells, kept for the next command (reduced.pose_table_file) */
+  if (wst == BW_OK) wst = bw_target_setup_save(s, x, werr, sizeof werr);
   bw_run_print_warnings(NULL, &sum);
   bw_cosim_free(c);
   bw_target_setup_release(x);

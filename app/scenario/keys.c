@@ -178,6 +178,11 @@ static const bw_key keys[] = {
     K(reduced, pose_depth_step_m, BW_KEY_REAL, "m", "0.005", R(0.001, 0.1, 0, 0), NULL,
       "kinematics = pose: depth step of the pose table (nodes at the start's depth of the axis "
       "centre +- steps, from the free surface down)"),
+    K(reduced, pose_table_file, BW_KEY_STRING, "", "", NONE, NULL,
+      "kinematics = pose: a cache of the pose table's cells: read when it holds this "
+      "scenario's (its keys but [scenario], [output], [target], steering.schedule and "
+      "roll_deg, and one cell solved again to match), written back with the cells solved "
+      "(burrow plan, run --target, run --model reduced; \"\" = none)"),
     K(reduced, table_scale, BW_KEY_REAL, "", "1", NONNEG, NULL,
       "kinematics = table: lambda, multiplies the table's sideslip and turn rates together "
       "(burrow compare --fit fits it)"),

@@ -791,6 +791,146 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
   return st;
 }
 
+/* ---- the pose table's cache (reduced.pose_table_file) ---- */
+
+#define POSE_CACHE_MAGIC "# burrow pose table cache 1"
+
+static unsigned long long fnv(unsigned long long h, const void *p, size_t n) {
+  const unsigned char *c = p;
+  for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ULL;
+  return h;
+}
+
+/* the cache's key: every key of s the cells can depend on, by value (the
+ * run's own [scenario], [output] and [target], the roll schedule and the
+ * start roll, and the cache's own name left out) */
+static unsigned long long pose_cache_key(const bw_spec *s) {
+  unsigned long long h = 14695981039346656037ULL;
+  int n;
+  const bw_key *k = bw_keys(&n);
+  for (int i = 0; i < n; ++i) {
+    if (!strcmp(k[i].section, "scenario") || !strcmp(k[i].section, "output") ||
+        !strcmp(k[i].section, "target"))
+      continue;
+    if (!strcmp(k[i].section, "steering") &&
+        (!strcmp(k[i].name, "schedule") || !strcmp(k[i].name, "roll_deg")))
+      continue;
+    if (!strcmp(k[i].section, "reduced") && !strcmp(k[i].name, "pose_table_file")) continue;
+    h = fnv(h, k[i].section, strlen(k[i].section) + 1);
+    h = fnv(h, k[i].name, strlen(k[i].name) + 1);
+    const void *v = (const char *)s + k[i].offset;
+    switch (k[i].type) {
+    case BW_KEY_REAL: h = fnv(h, v, sizeof(double)); break;
+    case BW_KEY_VEC3: h = fnv(h, v, 3 * sizeof(double)); break;
+    case BW_KEY_INT:
+    case BW_KEY_BOOL: h = fnv(h, v, sizeof(int)); break;
+    case BW_KEY_ENUM:
+    case BW_KEY_STRING: {
+      char buf[BW_STR_MAX];
+      bw_spec_format_key(s, i, buf, sizeof buf);
+      h = fnv(h, buf, strlen(buf) + 1);
+      break;
+    }
+    }
+  }
+  return h;
+}
+
+/* the cells of the cache file into g when it holds s's, checked by solving
+ * its first cell again (the same bits, or the cache is not used: the code or
+ * a file a key names changed); *loaded the cells taken (0: none, no file, or
+ * another scenario's) */
+static bw_status pose_cache_load(const bw_spec *s, bw_pose_grid *g, bw_spec_pose_cells *pc,
+                                 long *loaded, char *err, size_t errlen) {
+  *loaded = 0;
+  const char *path = s->reduced.pose_table_file;
+  FILE *f = fopen(path, "r");
+  if (!f) return BW_OK; /* none yet */
+  char line[1024];
+  unsigned long long key = 0;
+  int dims[3], fd[3] = {0, 0, 0};
+  bw_pose_grid_size(g, dims);
+  int ok = fgets(line, sizeof line, f) && !strncmp(line, POSE_CACHE_MAGIC, strlen(POSE_CACHE_MAGIC)) &&
+           fgets(line, sizeof line, f) && sscanf(line, "key %llx grid %d %d %d", &key, &fd[0], &fd[1], &fd[2]) == 4;
+  if (!ok || key != pose_cache_key(s) || fd[0] != dims[0] || fd[1] != dims[1] || fd[2] != dims[2]) {
+    fclose(f);
+    return BW_OK; /* another scenario's: solved afresh and written over */
+  }
+  const size_t n = bw_pose_grid_size(g, NULL);
+  size_t first = n;
+  long count = 0, lineno = 2;
+  while (fgets(line, sizeof line, f)) {
+    ++lineno;
+    unsigned long long i;
+    bw_needle_twist r;
+    double fwd, roll;
+    if (sscanf(line, "%llu %la %la %la %la %la %la %la", &i, &r.speed, &r.slip[0], &r.slip[1],
+               &r.turn[0], &r.turn[1], &fwd, &roll) != 8 || i >= n) {
+      fclose(f);
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "%s:%ld: reduced.pose_table_file: a cell of the pose table's cache is not "
+                       "\"index speed slip_y slip_z turn_y turn_z forward roll\" (delete the file "
+                       "to solve the cells again)",
+                       path, lineno);
+    }
+    double psi, pitch, depth;
+    bw_pose_grid_node(g, (size_t)i, &psi, &pitch, &depth);
+    r.psi_rad = psi;
+    bw_pose_grid_put(g, (size_t)i, &r, fwd, roll);
+    if (first == n) first = (size_t)i;
+    ++count;
+  }
+  fclose(f);
+  if (count == 0) return BW_OK;
+  /* the first cell solved again: the same bits, or nothing is used */
+  bw_needle_twist c, r;
+  double cf, cr, psi, pitch, depth, fwd = 0.0, roll = 0.0;
+  bw_pose_grid_get(g, first, &c, &cf, &cr);
+  bw_pose_grid_node(g, first, &psi, &pitch, &depth);
+  bw_status st = pose_cell(pc, psi, pitch, depth, &r, &fwd, &roll, err, errlen);
+  if (st != BW_OK) return st;
+  if (memcmp(&r, &c, sizeof r) != 0 || fwd != cf || roll != cr) {
+    for (size_t i = 0; i < n; ++i) {
+      /* forget every cell: not this code's or not these files' */
+      bw_needle_twist z;
+      double a, b;
+      if (bw_pose_grid_get(g, i, &z, &a, &b)) bw_pose_grid_forget(g, i);
+    }
+    return BW_OK;
+  }
+  *loaded = count;
+  return BW_OK;
+}
+
+bw_status bw_spec_pose_grid_save(const bw_spec *s, const bw_pose_grid *g, char *err, size_t errlen) {
+  const char *path = s->reduced.pose_table_file;
+  long cells;
+  bw_pose_grid_stats(g, &cells, NULL, NULL, NULL);
+  if (!path[0] || cells == 0) return BW_OK; /* nothing new */
+  char tmp[BW_STR_MAX + 16];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f)
+    return bw_errorf(BW_EIO, err, errlen, "reduced.pose_table_file: cannot write %s", tmp);
+  int dims[3];
+  const size_t n = bw_pose_grid_size(g, dims);
+  fprintf(f, "%s\nkey %016llx grid %d %d %d\n", POSE_CACHE_MAGIC, pose_cache_key(s), dims[0], dims[1],
+          dims[2]);
+  for (size_t i = 0; i < n; ++i) {
+    bw_needle_twist r;
+    double fwd, roll;
+    if (bw_pose_grid_get(g, i, &r, &fwd, &roll))
+      fprintf(f, "%zu %a %a %a %a %a %a %a\n", i, r.speed, r.slip[0], r.slip[1], r.turn[0], r.turn[1],
+              fwd, roll);
+  }
+  const int bad = ferror(f);
+  if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+    remove(tmp);
+    return bw_errorf(BW_EIO, err, errlen, "reduced.pose_table_file: cannot write %s", path);
+  }
+  return BW_OK;
+}
+
 void bw_spec_pose_cells_free(bw_spec_pose_cells *c) {
   if (!c) return;
   free(c->node);
@@ -880,6 +1020,14 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
     return st;
   }
   bw_pose_grid_set_speed_ref(g, th0.mean_velocity_m_s);
+  if (s->reduced.pose_table_file[0]) {
+    long loaded;
+    if ((st = pose_cache_load(s, g, pc, &loaded, err, errlen)) != BW_OK) {
+      bw_pose_grid_free(g);
+      free(pc);
+      return st;
+    }
+  }
   *grid = g;
   *cells = pc;
   return BW_OK;
@@ -1153,6 +1301,7 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   bw_status st = bw_spec_reduced_def(s, x, err, errlen);
   if (st == BW_OK) st = bw_spec_reduced_run_def(x, stop, traj, sum, err, errlen);
+  if (st == BW_OK && x->grid) st = bw_spec_pose_grid_save(s, x->grid, err, errlen);
   bw_spec_reduced_release(x);
   free(x);
   return st;

@@ -344,6 +344,23 @@ BW_API void bw_pose_grid_stats(const bw_pose_grid *g, long *cells, long *rows, l
 /* the speed reference (bw_pose_grid_def.speed_ref) changed */
 BW_API void bw_pose_grid_set_speed_ref(bw_pose_grid *g, double speed_ref);
 
+/* A cache of solved cells (what a caller keeps between runs): the grid's
+ * cells are indexed i = (depth node * npitch + pitch node) * npsi + psi
+ * node, n of them (dims: npsi, npitch, ndepth; may be NULL). */
+BW_API size_t bw_pose_grid_size(const bw_pose_grid *g, int dims[3]);
+/* cell i's pose (psi, pitch, depth) */
+BW_API void bw_pose_grid_node(const bw_pose_grid *g, size_t i, double *psi_rad, double *pitch_rad,
+                              double *depth_m);
+/* cell i as solved (its fields in the solver's units, before speed_ref): 1,
+ * or 0 when not solved (fields untouched) */
+BW_API int bw_pose_grid_get(const bw_pose_grid *g, size_t i, bw_needle_twist *row, double *forward,
+                            double *roll);
+/* cell i unsolved again */
+BW_API void bw_pose_grid_forget(bw_pose_grid *g, size_t i);
+/* cell i given (solved elsewhere: not counted as solved here) */
+BW_API void bw_pose_grid_put(bw_pose_grid *g, size_t i, const bw_needle_twist *row, double forward,
+                             double roll);
+
 /* the rotation (body -> world, row-major) of a unit quaternion (w, x, y, z) */
 BW_API void bw_needle_quat_to_mat(const double q[4], double R[9]);
 

@@ -134,6 +134,7 @@ typedef struct {
     double table_scale;    /* kinematics = table: lambda on the table's lateral twist */
     double pose_pitch_step_deg; /* kinematics = pose: the pose table's pitch step, deg */
     double pose_depth_step_m;   /* kinematics = pose: its depth step, m */
+    char pose_table_file[BW_STR_MAX]; /* kinematics = pose: the cells' cache ("" = none) */
   } reduced;
   struct {
     int plots; /* write PNG plots */

@@ -203,6 +203,11 @@ void bw_spec_reduced_release(bw_spec_reduced *x);
 bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_cells **cells,
                             char *err, size_t errlen);
 void bw_spec_pose_cells_free(bw_spec_pose_cells *c);
+/* reduced.pose_table_file set and cells solved since the grid was made (or
+ * read): every solved cell written to it (under a temporary name, renamed);
+ * bw_spec_pose_grid reads it back when it holds the same scenario's
+ * (docs/reduced-models.md). BW_EIO when it cannot be written. */
+bw_status bw_spec_pose_grid_save(const bw_spec *s, const bw_pose_grid *g, char *err, size_t errlen);
 
 /* the scenario's obstacles for the planner (out: s->nobstacle entries; a
  * hull as its bounding box in its own frame); names point into s */
