@@ -207,6 +207,7 @@ int main(int argc, char **argv) {
     snprintf(note, sizeof note, "%s; the search alone, without the %ld cells it solved (%.3g s)",
              first.why, cells, cell_s);
     bw_bench_record(&b, name, "planning time on the pose model", first.wall_s - cell_s, "s", 1, note);
+    snprintf(note, sizeof note, "%s; %ld cells solved for it", first.why, cells);
     bw_bench_record(&b, name, "pose table cells for the first plan", cell_s, "s", 1, note);
     for (int rep = 0; rep < 2; ++rep) {
       bw_cosim *c;

@@ -78,20 +78,25 @@ void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3
 
 /* the pose-dependent model's twist of (psi, duty) at the pose (R, p), as
  * twist_with_mean's: the row there, and the mean of the rows there over
- * ntable equally spaced rolls (exact for rows linear between rolls so
- * spaced, whatever their offset) */
+ * mean_rolls (or ntable) equally spaced rolls (exact for rows linear
+ * between rolls so spaced, whatever their offset); *slowest the slowest
+ * roll read (NaN if any is) */
 static void pose_twist(const bw_plan_def *d, const double R[9], const double p[3], double psi,
                        double duty, double v[3], double w[3], double *speed, double *slowest) {
   bw_needle_twist r = {0, 0, {0, 0}, {0, 0}}, m = r;
   *slowest = INFINITY;
-  if (duty < 1.0) d->row(d->row_user, p, R, psi, &r), *slowest = r.speed;
+  if (duty < 1.0) {
+    d->row(d->row_user, p, R, psi, &r);
+    *slowest = r.speed;
+  }
+  const int nm = d->mean_rolls > 0 ? d->mean_rolls : d->ntable;
   if (duty > 0.0)
-    for (int i = 0; i < d->ntable; ++i) {
+    for (int i = 0; i < nm; ++i) {
       bw_needle_twist q;
-      d->row(d->row_user, p, R, 2.0 * BW_PI * i / d->ntable, &q);
-      if (!(q.speed >= *slowest)) *slowest = q.speed; /* NaN too */
-      m.speed += q.speed / d->ntable;
-      for (int k = 0; k < 2; ++k) m.slip[k] += q.slip[k] / d->ntable, m.turn[k] += q.turn[k] / d->ntable;
+      d->row(d->row_user, p, R, 2.0 * BW_PI * i / nm, &q);
+      if (!(q.speed >= *slowest)) *slowest = q.speed; /* a NaN speed wins */
+      m.speed += q.speed / nm;
+      for (int k = 0; k < 2; ++k) m.slip[k] += q.slip[k] / nm, m.turn[k] += q.turn[k] / nm;
     }
   const double a = 1.0 - duty, lam = d->table_scale;
   v[0] = 1.0;
@@ -652,9 +657,10 @@ bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, si
     snprintf(out->why, sizeof out->why,
              "outside the reachable set: with this medium and weight mode no roll of the bevel "
              "turns the nose down (the largest dive rate over the rolls is %.3g 1/m; the turn "
-             "table at the start pose), so the nose cannot get below its start height z = %.4g m; "
+             "table at the start pose%s), so the nose cannot get below its start height z = %.4g m; "
              "the target is %.4g m below it",
-             -kmin_up + 0.0, nose0[2], nose0[2] - d->target_m[2]);
+             -kmin_up + 0.0, d->row ? ", which the pose model is not searched beyond" : "",
+             nose0[2], nose0[2] - d->target_m[2]);
     out->wall_s = bw_wall_time() - t0;
     free(pr);
     return BW_OK;
@@ -689,10 +695,16 @@ bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, si
   }
   if (st == BW_OK && goal >= 0) {
     /* the chain back to the start, merged into arcs */
-    int chain[4096], nc = 0;
-    for (int i = goal; i > 0 && nc < 4096; i = nodes[i].parent) chain[nc++] = i;
+    int chain[4096], nc = 0, fits = 1;
+    for (int i = goal; i > 0; i = nodes[i].parent) {
+      if (nc == 4096) {
+        fits = 0;
+        break;
+      }
+      chain[nc++] = i;
+    }
     out->outcome = BW_PLAN_REACHED;
-    for (int c = nc - 1; c >= 0; --c) {
+    for (int c = nc - 1; c >= 0 && fits; --c) {
       const node *n = &nodes[chain[c]];
       const prim *q = &pr[n->prim];
       bw_plan_arc *a = out->narc > 0 ? &out->arc[out->narc - 1] : NULL;
@@ -701,9 +713,24 @@ bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, si
       } else if (out->narc < BW_PLAN_MAX_ARCS) {
         a = &out->arc[out->narc++];
         a->psi_rad = q->psi, a->duty = q->duty, a->length_m = n->part_m;
+      } else {
+        fits = 0;
       }
       out->length_m += n->part_m;
       out->duration_s += n->part_m / (d->speed_m_s * fmax(q->speed, 1e-9));
+    }
+    if (!fits) {
+      /* a plan the result cannot hold is not given in part */
+      out->outcome = BW_PLAN_NOT_FOUND;
+      out->narc = 0;
+      out->length_m = out->duration_s = 0.0;
+      snprintf(out->why, sizeof out->why,
+               "not reached: the plan found needs more than %d arcs (or 4096 primitives)",
+               BW_PLAN_MAX_ARCS);
+      free(nodes);
+      free(pr);
+      out->wall_s = bw_wall_time() - t0;
+      return st;
     }
     /* where the nose ends */
     const node *gn = &nodes[goal];

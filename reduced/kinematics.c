@@ -840,7 +840,7 @@ static const bw_needle_twist *grid_cell(bw_pose_grid *g, int i, int j, int k) {
                                    : g->d.solve(g->d.user, psi, pitch, depth, &r, &fwd, g->err,
                                                 sizeof g->err);
     g->solve_s += bw_wall_time() - t0;
-      if (st != BW_OK) {
+    if (st != BW_OK) {
       g->st = st;
       memset(&r, 0, sizeof r);
       fwd = roll = 0.0;
@@ -848,7 +848,7 @@ static const bw_needle_twist *grid_cell(bw_pose_grid *g, int i, int j, int k) {
     g->cell[at] = r;
     g->fwd[at] = fwd;
     g->roll[at] = roll;
-    g->have[at] = 1;
+    g->have[at] = st == BW_OK ? 1 : 2; /* 2: failed, zero rows (never cached) */
     ++g->cells;
   }
   return &g->cell[at];
@@ -991,7 +991,7 @@ void bw_pose_grid_node(const bw_pose_grid *g, size_t i, double *psi_rad, double 
 
 int bw_pose_grid_get(const bw_pose_grid *g, size_t i, bw_needle_twist *row, double *forward,
                      double *roll) {
-  if (i >= bw_pose_grid_size(g, NULL) || !g->have[i]) return 0;
+  if (i >= bw_pose_grid_size(g, NULL) || g->have[i] != 1) return 0;
   *row = g->cell[i];
   *forward = g->fwd[i];
   *roll = g->roll[i];

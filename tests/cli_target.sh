@@ -56,6 +56,10 @@ expect 0 "reached: " -- plan "$sc" $pose --out pose3
 if [ "$(cells_of pose3)" = 24 ] && cmp -s pose1/plan.csv pose3/plan.csv; then ok; else bad "stale cache: $(cells_of pose3) cells"; fi
 expect 0 "reached: " -- plan "$sc" $pose --set actuator.volts=11.4 --out pose4
 if [ "$(cells_of pose4)" = 24 ]; then ok; else bad "another scenario's cache: $(cells_of pose4) cells"; fi
+# the key altered: another scenario's, solved again
+sed '2s/key [0-9a-f]*/key 0000000000000000/' cells.txt > cells.alt && mv cells.alt cells.txt
+expect 0 "reached: " -- plan "$sc" $pose --set actuator.volts=11.4 --out pose6
+if [ "$(cells_of pose6)" = 24 ]; then ok; else bad "a cache with another key: $(cells_of pose6) cells"; fi
 printf 'not a cell\n' >> cells.txt
 expect 2 "cells.txt:27: reduced.pose_table_file" -- plan "$sc" $pose --set actuator.volts=11.4 --out pose5
 

@@ -737,9 +737,86 @@ static void test_pose_grid(void **state) {
   assert_int_equal(bw_pose_grid_create(&gd, &g, err, sizeof err), BW_EINPUT);
 }
 
+/* a cell that fails beyond 0.1 m of depth */
+static bw_status failing_cell(void *user, double psi, double pitch, double depth,
+                              bw_needle_twist *row, double *forward, char *err, size_t errlen) {
+  if (depth > 0.1) return bw_errorf(BW_EINPUT, err, errlen, "no cell at %g m", depth);
+  return plain_cell(user, psi, pitch, depth, row, forward, err, errlen);
+}
+
+/* the pose table's cache accessors: the cells a row solved, given to a fresh
+ * grid, answer the same row bit for bit without a solve; a cell's node is
+ * the pose it was solved at; a forgotten cell is solved again; a failed cell
+ * is not given out; a pose that is not finite gives a non-finite row and
+ * solves nothing */
+static void test_pose_grid_cache(void **state) {
+  (void)state;
+  int calls[3] = {0, 1, 1};
+  bw_pose_grid_def gd = bw_pose_grid_default();
+  gd.depth0_m = 0.05;
+  gd.solve = plain_cell;
+  gd.user = calls;
+  bw_pose_grid *g, *h;
+  char err[256];
+  assert_int_equal(bw_pose_grid_create(&gd, &g, err, sizeof err), BW_OK);
+  assert_int_equal(bw_pose_grid_create(&gd, &h, err, sizeof err), BW_OK);
+  const double pitch = 7.3 * BW_PI / 180, cp = cos(pitch), sp = sin(pitch);
+  const double R[9] = {cp, 0, sp, 0, 1, 0, -sp, 0, cp};
+  const double pos[3] = {0.0, 0.0, -0.0637 - 0.1 * R[6]}, psi = 0.3;
+  bw_needle_twist a, b;
+  bw_pose_grid_row(g, pos, R, psi, &a);
+  assert_int_equal(calls[0], 8); /* two psi, pitch and depth nodes */
+  int dims[3];
+  const size_t n = bw_pose_grid_size(g, dims);
+  assert_true(n == (size_t)dims[0] * (size_t)dims[1] * (size_t)dims[2]);
+  int got = 0;
+  for (size_t i = 0; i < n; ++i) {
+    bw_needle_twist c;
+    double f, r, cpsi, cpitch, cdepth;
+    if (!bw_pose_grid_get(g, i, &c, &f, &r)) continue;
+    ++got;
+    bw_pose_grid_node(g, i, &cpsi, &cpitch, &cdepth);
+    assert_true(c.psi_rad == cpsi);
+    assert_true(c.speed == 1.0 + 0.5 * cpitch + 3.0 * cdepth);
+    bw_pose_grid_put(h, i, &c, f, r);
+  }
+  assert_int_equal(got, 8);
+  bw_pose_grid_row(h, pos, R, psi, &b);
+  assert_int_equal(calls[0], 8);
+  assert_memory_equal(&a, &b, sizeof a);
+  long cells;
+  bw_pose_grid_stats(h, &cells, NULL, NULL, NULL);
+  assert_int_equal(cells, 0); /* given, not solved */
+  for (size_t i = 0; i < n; ++i) bw_pose_grid_forget(h, i);
+  bw_pose_grid_row(h, pos, R, psi, &b);
+  assert_int_equal(calls[0], 16);
+  /* no pose, no row */
+  const double bad[3] = {0.0, 0.0, NAN};
+  bw_pose_grid_row(h, bad, R, psi, &b);
+  assert_true(isnan(b.speed) && isnan(b.turn[0]));
+  assert_true(isnan(bw_pose_grid_forward(h, bad, R, psi)));
+  assert_int_equal(calls[0], 16);
+  bw_pose_grid_free(h);
+  bw_pose_grid_free(g);
+  /* a failed cell: the status says so and the cell is not given out */
+  gd.solve = failing_cell;
+  assert_int_equal(bw_pose_grid_create(&gd, &g, err, sizeof err), BW_OK);
+  const double deep[3] = {0.0, 0.0, -0.2};
+  const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  bw_pose_grid_row(g, deep, I, 0.0, &a);
+  assert_int_equal(bw_pose_grid_status(g, err, sizeof err), BW_EINPUT);
+  for (size_t i = 0; i < bw_pose_grid_size(g, NULL); ++i) {
+    bw_needle_twist c;
+    double f, r;
+    assert_false(bw_pose_grid_get(g, i, &c, &f, &r));
+  }
+  bw_pose_grid_free(g);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_needle_bounds), cmocka_unit_test(test_pose_grid),
+      cmocka_unit_test(test_pose_grid_cache),
       cmocka_unit_test(test_needle_start_profile),
       cmocka_unit_test(test_bicycle_arc_radius),   cmocka_unit_test(test_bicycle_vs_rk4),
       cmocka_unit_test(test_bicycle_distance_schedule), cmocka_unit_test(test_bad_input),

@@ -304,11 +304,14 @@ static void test_pose_depth(void **state) {
   }
   assert_true(err_m[0] < 1e-4);
   assert_true(err_m[1] < err_m[0] / 3.0);
-  /* the search's end is its walk's */
+  /* the plan's walk ends where the search found the target */
   int n = 0;
   bw_plan_sample(&d, &r, 0.002, CAP, pos, rot, sl, &n);
+  double m2 = 0.0;
   for (int i = 0; i < 3; ++i)
-    assert_true(fabs(r.end_nose_m[i] - (pos[3 * (n - 1) + i] + d.point_x_m * rot[9 * (n - 1) + 3 * i])) < 1e-12);
+    m2 += pow(pos[3 * (n - 1) + i] + d.point_x_m * rot[9 * (n - 1) + 3 * i] - d.target_m[i], 2);
+  assert_true(sqrt(m2) <= d.tol_m);
+  assert_true(r.miss_m <= d.tol_m);
 }
 
 static void test_pose_stall_pitch(void **state) {

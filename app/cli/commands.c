@@ -499,6 +499,11 @@ static bw_status run_model(const bw_spec *s, prepared *p, const char *dir, const
     p->c = NULL; /* freed by the run */
   } else {
     st = bw_spec_reduced_run_def(p->x, &bw_cli_stop, t, sum, err, errlen);
+    /* the pose table's cells, kept for the next command (a cache: not
+     * written is a warning) */
+    char cerr[1024];
+    if (p->x->grid && bw_spec_pose_grid_save(s, p->x->grid, cerr, sizeof cerr) != BW_OK)
+      fprintf(stderr, "burrow: warning: %s\n", cerr);
   }
   prepared_free(p);
   int ran = st == BW_OK || st == BW_EDIVERGED || st == BW_EINTERRUPTED;

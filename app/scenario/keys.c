@@ -179,10 +179,11 @@ static const bw_key keys[] = {
       "kinematics = pose: depth step of the pose table (nodes at the start's depth of the axis "
       "centre +- steps, from the free surface down)"),
     K(reduced, pose_table_file, BW_KEY_STRING, "", "", NONE, NULL,
-      "kinematics = pose: a cache of the pose table's cells: read when it holds this "
-      "scenario's (its keys but [scenario], [output], [target], steering.schedule and "
-      "roll_deg, and one cell solved again to match), written back with the cells solved "
-      "(burrow plan, run --target, run --model reduced; \"\" = none)"),
+      "kinematics = pose: a cache of the pose table's cells (relative to the working folder): "
+      "read when it holds this scenario's (its keys but [scenario], [output], [target], "
+      "steering.schedule and roll_deg, and one cell solved again to match), written back "
+      "with the cells solved by burrow plan, run --target and run --model reduced (not by "
+      "sweeps; \"\" = none)"),
     K(reduced, table_scale, BW_KEY_REAL, "", "1", NONNEG, NULL,
       "kinematics = table: lambda, multiplies the table's sideslip and turn rates together "
       "(burrow compare --fit fits it)"),

@@ -1,6 +1,7 @@
 /* app/scenario/spec_defs.c — the one scenario -> defs translation (spec_defs.h) */
 #define _POSIX_C_SOURCE 200809L
 #include "spec_defs.h"
+#include "version.h"
 
 #include <ctype.h>
 #include <limits.h>
@@ -8,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 
 
@@ -806,6 +808,7 @@ static unsigned long long fnv(unsigned long long h, const void *p, size_t n) {
  * start roll, and the cache's own name left out) */
 static unsigned long long pose_cache_key(const bw_spec *s) {
   unsigned long long h = 14695981039346656037ULL;
+  h = fnv(h, BW_VERSION, sizeof BW_VERSION);
   int n;
   const bw_key *k = bw_keys(&n);
   for (int i = 0; i < n; ++i) {
@@ -850,9 +853,11 @@ static bw_status pose_cache_load(const bw_spec *s, bw_pose_grid *g, bw_spec_pose
   unsigned long long key = 0;
   int dims[3], fd[3] = {0, 0, 0};
   bw_pose_grid_size(g, dims);
-  int ok = fgets(line, sizeof line, f) && !strncmp(line, POSE_CACHE_MAGIC, strlen(POSE_CACHE_MAGIC)) &&
-           fgets(line, sizeof line, f) && sscanf(line, "key %llx grid %d %d %d", &key, &fd[0], &fd[1], &fd[2]) == 4;
-  if (!ok || key != pose_cache_key(s) || fd[0] != dims[0] || fd[1] != dims[1] || fd[2] != dims[2]) {
+  int ok = fgets(line, sizeof line, f) &&
+           !strncmp(line, POSE_CACHE_MAGIC, strlen(POSE_CACHE_MAGIC)) && fgets(line, sizeof line, f) &&
+           sscanf(line, "key %llx grid %d %d %d", &key, &fd[0], &fd[1], &fd[2]) == 4;
+  if (!ok || key != pose_cache_key(s) || fd[0] != dims[0] || fd[1] != dims[1] ||
+      fd[2] != dims[2]) {
     fclose(f);
     return BW_OK; /* another scenario's: solved afresh and written over */
   }
@@ -906,22 +911,30 @@ bw_status bw_spec_pose_grid_save(const bw_spec *s, const bw_pose_grid *g, char *
   const char *path = s->reduced.pose_table_file;
   long cells;
   bw_pose_grid_stats(g, &cells, NULL, NULL, NULL);
-  if (!path[0] || cells == 0) return BW_OK; /* nothing new */
+  /* nothing new, or a table with a failed cell: nothing written */
+  if (!path[0] || cells == 0 || bw_pose_grid_status(g, NULL, 0) != BW_OK) return BW_OK;
   char tmp[BW_STR_MAX + 16];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  if (!f)
-    return bw_errorf(BW_EIO, err, errlen, "reduced.pose_table_file: cannot write %s", tmp);
+  snprintf(tmp, sizeof tmp, "%s.XXXXXX", path);
+  const int fdesc = mkstemp(tmp);
+  FILE *f = fdesc >= 0 ? fdopen(fdesc, "w") : NULL;
+  if (!f) {
+    if (fdesc >= 0) {
+      close(fdesc);
+      remove(tmp);
+    }
+    return bw_errorf(BW_EIO, err, errlen, "reduced.pose_table_file: cannot write next to %s",
+                     path);
+  }
   int dims[3];
   const size_t n = bw_pose_grid_size(g, dims);
-  fprintf(f, "%s\nkey %016llx grid %d %d %d\n", POSE_CACHE_MAGIC, pose_cache_key(s), dims[0], dims[1],
-          dims[2]);
+  fprintf(f, "%s\nkey %016llx grid %d %d %d\n", POSE_CACHE_MAGIC, pose_cache_key(s), dims[0],
+          dims[1], dims[2]);
   for (size_t i = 0; i < n; ++i) {
     bw_needle_twist r;
     double fwd, roll;
     if (bw_pose_grid_get(g, i, &r, &fwd, &roll))
-      fprintf(f, "%zu %a %a %a %a %a %a %a\n", i, r.speed, r.slip[0], r.slip[1], r.turn[0], r.turn[1],
-              fwd, roll);
+      fprintf(f, "%zu %a %a %a %a %a %a %a\n", i, r.speed, r.slip[0], r.slip[1], r.turn[0],
+              r.turn[1], fwd, roll);
   }
   const int bad = ferror(f);
   if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
@@ -1024,7 +1037,7 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
     long loaded;
     if ((st = pose_cache_load(s, g, pc, &loaded, err, errlen)) != BW_OK) {
       bw_pose_grid_free(g);
-      free(pc);
+      bw_spec_pose_cells_free(pc);
       return st;
     }
   }
@@ -1301,7 +1314,6 @@ bw_status bw_spec_reduced_run(const bw_spec *s, volatile sig_atomic_t *stop, bw_
   if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   bw_status st = bw_spec_reduced_def(s, x, err, errlen);
   if (st == BW_OK) st = bw_spec_reduced_run_def(x, stop, traj, sum, err, errlen);
-  if (st == BW_OK && x->grid) st = bw_spec_pose_grid_save(s, x->grid, err, errlen);
   bw_spec_reduced_release(x);
   free(x);
   return st;

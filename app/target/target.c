@@ -72,6 +72,9 @@ bw_status bw_target_setup_make(const bw_spec *s, bw_target_setup *x, char *err, 
     if ((st = bw_spec_pose_grid(s, &x->grid, &x->cells, err, errlen)) != BW_OK) return st;
     d->row = bw_pose_grid_row;
     d->row_user = x->grid;
+    int dims[3];
+    bw_pose_grid_size(x->grid, dims);
+    d->mean_rolls = dims[0]; /* the grid's rolls: a duty cycle's mean exact on them */
   }
   return BW_OK;
 }

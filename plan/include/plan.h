@@ -1,7 +1,8 @@
 /* plan/plan.h — steering to a target: a path of bevel rolls and duty
  * cycles (by distance) that brings the robot's nose to a point, planned on
- * the tabulated needle model (robot/kinematics.h), around obstacles, below
- * the free surface and inside the container (docs/target.md).
+ * the tabulated needle model (reduced/kinematics.h) or on a pose-dependent
+ * one (row, below), around obstacles, below the free surface and inside the
+ * container (docs/target.md).
  *
  * The model: holding the tip at roll psi the body moves, per metre slid
  * forward, with the twist of the turn table's row at psi, v = (1, lambda
@@ -70,12 +71,15 @@ typedef struct {
   /* the pose-dependent model (optional): with row set, a primitive's twist
    * is read from row at the body's present pose instead of the table's row
    * at psi (the table then gives the start pose's rows only: the reachable
-   * set's test and the heuristic's speed), every 2 mm slid by the explicit
-   * midpoint rule as bw_needle_sample walks it, a duty cycle's mean the
-   * mean of row over the table's ntable rolls (equally spaced: exact for
-   * rows linear between them) at that pose, lambda applied as to the table */
+   * set's test and the heuristic's speed), once per piece of step_m by the
+   * explicit midpoint rule (the row at the piece's start, then halfway
+   * along it) and held for the piece; a duty cycle's mean is the mean of
+   * row over mean_rolls equally spaced rolls at that pose (exact for rows
+   * linear between them), lambda applied as to the table. The tip is not
+   * spun nor the shell rolled as bw_needle_sample does: the duty mix above. */
   bw_needle_row_fn row;         /* NULL (default): the table at every pose */
   void *row_user;
+  int mean_rolls;               /* with row: rolls of a duty cycle's mean (default 0: ntable) */
   double min_speed;             /* with row: a pose whose speed (the rows' units) is below
                                    this is a stall the plans do not enter (default 0.25) */
   /* the start and the target */
@@ -96,7 +100,7 @@ typedef struct {
   double shot_m;                /* from the start, and from states whose nose is this near
                                    the target, each primitive is also held on to its
                                    closest approach (up to this far; from the start up
-                                   to max_length_m): one arc to the target (default 0.25) */
+                                   to max_length_m): one arc to the target (default 0.1) */
   double switch_cost_m;         /* a change of roll or duty costs as much as this slid, m
                                    (default 0.002: of equal lengths, fewer changes) */
   /* a replan: the arc the robot executes at the start (has_current 1); a
@@ -134,7 +138,7 @@ typedef struct {
   int narc;
   bw_plan_arc arc[BW_PLAN_MAX_ARCS];
   double length_m;          /* slid, m */
-  double duration_s;        /* at the table's speeds, s */
+  double duration_s;        /* at the model's speeds along the plan, s */
   double miss_m;            /* nose to target at the plan's end, m */
   double end_nose_m[3];
   long nodes;               /* expansions */

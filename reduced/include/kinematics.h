@@ -352,7 +352,7 @@ BW_API size_t bw_pose_grid_size(const bw_pose_grid *g, int dims[3]);
 BW_API void bw_pose_grid_node(const bw_pose_grid *g, size_t i, double *psi_rad, double *pitch_rad,
                               double *depth_m);
 /* cell i as solved (its fields in the solver's units, before speed_ref): 1,
- * or 0 when not solved (fields untouched) */
+ * or 0 when not solved or its solve failed (fields untouched) */
 BW_API int bw_pose_grid_get(const bw_pose_grid *g, size_t i, bw_needle_twist *row, double *forward,
                             double *roll);
 /* cell i unsolved again */
