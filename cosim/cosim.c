@@ -1707,8 +1707,42 @@ bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *c, int o
   return bw_robot_set_solenoid(c->r, &s, on != 0, err, errlen);
 }
 
+/* What a query's own evaluation of the medium changes and the run must not
+ * see: the stick bounds the steps use until their next refresh, the
+ * balance's axial resistance, and the profile's counts. A query saves them
+ * before and puts them back after, so reading the balance or the bounds
+ * between steps leaves the run as it is. */
+typedef struct {
+  double lat_fwd_n[2], lat_back_n[2];
+  double ang_fwd_nm[3], ang_back_nm[3];
+  double tip_roll_nm[2];
+  double ax_twist_n[2];
+  bw_cosim_profile prof;
+} query_keep;
+
+static void query_save(const bw_cosim_data *c, query_keep *k) {
+  memcpy(k->lat_fwd_n, c->lat_fwd_n, sizeof k->lat_fwd_n);
+  memcpy(k->lat_back_n, c->lat_back_n, sizeof k->lat_back_n);
+  memcpy(k->ang_fwd_nm, c->ang_fwd_nm, sizeof k->ang_fwd_nm);
+  memcpy(k->ang_back_nm, c->ang_back_nm, sizeof k->ang_back_nm);
+  memcpy(k->tip_roll_nm, c->tip_roll_nm, sizeof k->tip_roll_nm);
+  memcpy(k->ax_twist_n, c->ax_twist_n, sizeof k->ax_twist_n);
+  k->prof = c->prof;
+}
+
+static void query_restore(bw_cosim_data *c, const query_keep *k) {
+  memcpy(c->lat_fwd_n, k->lat_fwd_n, sizeof k->lat_fwd_n);
+  memcpy(c->lat_back_n, k->lat_back_n, sizeof k->lat_back_n);
+  memcpy(c->ang_fwd_nm, k->ang_fwd_nm, sizeof k->ang_fwd_nm);
+  memcpy(c->ang_back_nm, k->ang_back_nm, sizeof k->ang_back_nm);
+  memcpy(c->tip_roll_nm, k->tip_roll_nm, sizeof k->tip_roll_nm);
+  memcpy(c->ax_twist_n, k->ax_twist_n, sizeof k->ax_twist_n);
+  c->prof = k->prof;
+}
+
 /* the pose and the stick bounds at it, now, for a reader of the steering
- * balance's rows ("<what> medium.law = rft" when the law has none) */
+ * balance's rows ("<what> medium.law = rft" when the law has none); the
+ * caller restores what it changes (query_keep) */
 static bw_status steer_bounds_now(bw_cosim_data *c, frame *f, const char *what, char *err,
                                   size_t errlen) {
   if (!c->m->steer) return bw_errorf(BW_EINPUT, err, errlen, "cosim: %s medium.law = rft", what);
@@ -1721,17 +1755,21 @@ static bw_status data_steer_now(bw_cosim_data *c, int backward, double r[4], dou
                              char *err, size_t errlen) {
   if (!c || !r) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
   frame f;
-  bw_status st = steer_bounds_now(c, &f, "the steering balance needs", err, errlen);
-  if (st != BW_OK) return st;
+  query_keep kb;
+  query_save(c, &kb);
   int d = backward ? 1 : 0;
   bw_steer_state keep = c->qs[d];
-  memset(&c->qs[d], 0, sizeof c->qs[d]);
-  st = qs_solve(c, &f, d, err, errlen);
+  bw_status st = steer_bounds_now(c, &f, "the steering balance needs", err, errlen);
+  if (st == BW_OK) {
+    memset(&c->qs[d], 0, sizeof c->qs[d]);
+    st = qs_solve(c, &f, d, err, errlen);
+  }
   if (st == BW_OK) {
     memcpy(r, c->qs[d].r, 4 * sizeof *r);
     if (residual_n) *residual_n = sqrt(c->qs[d].merit);
   }
   c->qs[d] = keep;
+  query_restore(c, &kb);
   return st;
 }
 
@@ -1771,7 +1809,17 @@ bw_status bw_cosim_roll_hold(bw_cosim *c, bw_cosim_roll_props *out, char *err, s
   if (!c || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
   bw_cosim_data *d = c->d;
   frame f;
+  query_keep kb;
+  query_save(d, &kb);
   bw_status st = steer_bounds_now(d, &f, "the roll's bounds need", err, errlen);
+  bw_cosim_roll_props now;
+  if (st == BW_OK) {
+    now.shell_hold_nm[0] = d->ang_fwd_nm[0];
+    now.shell_hold_nm[1] = d->ang_back_nm[0];
+    now.tip_resist_nm[0] = d->tip_roll_nm[0];
+    now.tip_resist_nm[1] = d->tip_roll_nm[1];
+  }
+  query_restore(d, &kb);
   if (st != BW_OK) return st;
   bw_engine *e = bw_robot_engine(d->r);
   bw_engine_mass ms, mi, mt;
@@ -1788,10 +1836,8 @@ bw_status bw_cosim_roll_hold(bw_cosim *c, bw_cosim_roll_props *out, char *err, s
             b[k]->mass_kg * (b[k]->com_m[1] * b[k]->com_m[1] + b[k]->com_m[2] * b[k]->com_m[2]);
   out->shell_inertia_kg_m2 = ix[0] + ix[1];
   out->tip_inertia_kg_m2 = ix[2];
-  out->shell_hold_nm[0] = d->ang_fwd_nm[0];
-  out->shell_hold_nm[1] = d->ang_back_nm[0];
-  out->tip_resist_nm[0] = d->tip_roll_nm[0];
-  out->tip_resist_nm[1] = d->tip_roll_nm[1];
+  memcpy(out->shell_hold_nm, now.shell_hold_nm, sizeof out->shell_hold_nm);
+  memcpy(out->tip_resist_nm, now.tip_resist_nm, sizeof out->tip_resist_nm);
   return BW_OK;
 }
 

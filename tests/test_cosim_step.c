@@ -3,7 +3,8 @@
  * one model on two threads equal two serial runs, controls set between steps
  * equal the def's schedule, reset gives the start again, and the medium as
  * an interface: a provider plugged in from outside (a copy of the paper law,
- * and a state-dependent viscous bed) drives the same loop. */
+ * and a state-dependent viscous bed) drives the same loop; reading the
+ * balance or the bounds between steps leaves the run as it is. */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -483,12 +484,51 @@ static void test_provider_refused(void **state) {
   assert_non_null(strstr(err, "'bad'"));
 }
 
+/* ---- queries do not change the run ---- */
+/* the steering balance, its row, the roll's hold and the axial bounds read
+ * between steps (each re-evaluates the medium at the present pose) leave the
+ * run as it is, byte for byte, under each weight mode */
+static void test_queries_do_not_change_the_run(void **state) {
+  (void)state;
+  const bw_cosim_weight modes[3] = {BW_COSIM_WEIGHT_HELD, BW_COSIM_WEIGHT_BALANCE,
+                                    BW_COSIM_WEIGHT_BEARING};
+  for (int w = 0; w < 3; ++w) {
+    bw_cosim_def d = s_curve_def(0.6, 0.3);
+    d.weight = modes[w];
+    bw_traj a;
+    bw_run_summary sa, sb;
+    run_once(&d, &a, &sa);
+    char err[512] = "";
+    bw_cosim *c = NULL;
+    assert_int_equal(bw_cosim_create(&d, &c, NULL, NULL, err, sizeof err), BW_OK);
+    const bw_cosim_model *m = bw_cosim_get_model(c);
+    bw_cosim_data *data = bw_cosim_get_data(c);
+    while (bw_cosim_done(data) == BW_COSIM_RUNNING) {
+      bw_status st = bw_cosim_step(m, data, 3, err, sizeof err);
+      if (st != BW_OK) fail_msg("%s", err);
+      double r[4], res, fwd, back;
+      bw_cosim_roll_props rp;
+      bw_needle_twist row;
+      assert_int_equal(bw_cosim_steer_now(c, 0, r, &res, err, sizeof err), BW_OK);
+      assert_int_equal(bw_cosim_steer_now(c, 1, r, &res, err, sizeof err), BW_OK);
+      assert_int_equal(bw_cosim_steer_row(c, &row, &res, err, sizeof err), BW_OK);
+      assert_int_equal(bw_cosim_roll_hold(c, &rp, err, sizeof err), BW_OK);
+      assert_int_equal(bw_cosim_axial_bounds(c, &fwd, &back, err, sizeof err), BW_OK);
+    }
+    assert_int_equal(bw_cosim_summary(m, data, &sb, err, sizeof err), BW_OK);
+    assert_traj_equal(&a, bw_cosim_traj(data));
+    bw_cosim_free(c);
+    bw_traj_free(&a);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_step_equals_run),       cmocka_unit_test(test_two_threads),
       cmocka_unit_test(test_roll_control),          cmocka_unit_test(test_actuator_off),
       cmocka_unit_test(test_provider_plugged_in),   cmocka_unit_test(test_state_dependent_provider),
       cmocka_unit_test(test_provider_refused),
+      cmocka_unit_test(test_queries_do_not_change_the_run),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
