@@ -187,6 +187,8 @@ bw_needle_def bw_needle_default(void) {
   d.tip_gain_per_s = 50.0;
   d.start_gain = NULL;
   d.start_forward_gain = NULL;
+  d.start_own = 0;
+  d.start_lateral = NULL;
   d.nstart = 0;
   d.start_dt_s = 0.0;
   return d;
@@ -427,12 +429,20 @@ static void fill_pose(const double R[9], const double p[3], double t, double psi
 }
 
 /* the tabulated model's segment: the body twist of the table in the body
- * frame, psi stepped by at most BW_NEEDLE_TABLE_DPSI per piece */
-static void move_by(const bw_needle_def *d, const bw_needle_twist *r, double wx, double h,
-                    double R[9], double p[3]) {
+ * frame, psi stepped by at most BW_NEEDLE_TABLE_DPSI per piece; own: NULL,
+ * or the axial speed and the forward sliding per unit time, m/s, and the
+ * lateral twist per unit time (slip y, z, turn y, z; NaN: the row's) that
+ * replace the row's (bw_needle_def.start_own: a row's per metre is the net
+ * travel's of steady strokes, which a first stroke's own slide is not) */
+static void move_by(const bw_needle_def *d, const bw_needle_twist *r, const double *own, double wx,
+                    double h, double R[9], double p[3]) {
   double lam = d->table_scale, u = d->speed_m_s * r->speed;
-  double v[3] = {u, lam * u * r->slip[0], lam * u * r->slip[1]};
+  double v[3] = {own ? own[0] : u, lam * u * r->slip[0], lam * u * r->slip[1]};
   double w[3] = {wx, lam * u * r->turn[0], lam * u * r->turn[1]};
+  if (own && !isnan(own[2])) {
+    v[1] = lam * own[2], v[2] = lam * own[3];
+    w[1] = lam * own[4], w[2] = lam * own[5];
+  }
   double dR[9], dp[3];
   bw_se3_exp(v, w, h, dR, dp);
   for (int k = 0; k < 3; ++k) p[k] += R[3 * k] * dp[0] + R[3 * k + 1] * dp[1] + R[3 * k + 2] * dp[2];
@@ -441,23 +451,23 @@ static void move_by(const bw_needle_def *d, const bw_needle_twist *r, double wx,
 }
 
 /* the shell's roll rate about body +x at a pose, rad/s: its roll per metre
- * slid forward times the forward sliding there */
+ * slid forward times the forward sliding there (own's, when given) */
 static double shell_roll_rate(const bw_needle_def *d, const double p[3], const double R[9],
-                              double psi) {
+                              double psi, const double *own) {
   if (!d->row_roll || !d->row_forward) return 0.0;
   const double rho = d->row_roll(d->row_user, p, R, psi);
   if (rho == 0.0) return 0.0;
-  return rho * fmax(d->speed_m_s * d->row_forward(d->row_user, p, R, psi), 0.0);
+  return rho * fmax(own ? own[1] : d->speed_m_s * d->row_forward(d->row_user, p, R, psi), 0.0);
 }
 
 /* the pose-dependent model's segment: pieces of at most row_step_m slid and
  * BW_NEEDLE_TABLE_DPSI of psi, each by the row at its midpoint pose */
 static void row_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
-                        double R[9], double p[3]) {
+                        const double *own, double R[9], double p[3]) {
   int n = (int)ceil(fabs(psidot * dt) / BW_NEEDLE_TABLE_DPSI - 1e-12);
   bw_needle_twist r;
   d->row(d->row_user, p, R, psi0, &r);
-  int ns = (int)ceil(fabs(d->speed_m_s * r.speed * dt) / d->row_step_m - 1e-12);
+  int ns = (int)ceil(fabs((own ? own[0] : d->speed_m_s * r.speed) * dt) / d->row_step_m - 1e-12);
   if (ns > n) n = ns;
   if (n < 1) n = 1;
   const double h = dt / n;
@@ -466,16 +476,16 @@ static void row_segment(const bw_needle_def *d, double psi0, double psidot, doub
     d->row(d->row_user, p, R, psi, &r);
     memcpy(Rm, R, sizeof Rm);
     memcpy(pm, p, sizeof pm);
-    move_by(d, &r, shell_roll_rate(d, p, R, psi), 0.5 * h, Rm, pm);
+    move_by(d, &r, own, shell_roll_rate(d, p, R, psi, own), 0.5 * h, Rm, pm);
     d->row(d->row_user, pm, Rm, psi, &r);
-    move_by(d, &r, shell_roll_rate(d, pm, Rm, psi), h, R, p);
+    move_by(d, &r, own, shell_roll_rate(d, pm, Rm, psi, own), h, R, p);
   }
 }
 
 static void table_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
-                          double R[9], double p[3]) {
+                          const double *own, double R[9], double p[3]) {
   if (d->row) {
-    row_segment(d, psi0, psidot, dt, R, p);
+    row_segment(d, psi0, psidot, dt, own, R, p);
     return;
   }
   int n = (int)ceil(fabs(psidot * dt) / BW_NEEDLE_TABLE_DPSI - 1e-12);
@@ -496,11 +506,12 @@ static void table_segment(const bw_needle_def *d, double psi0, double psidot, do
 }
 
 /* one constant-input segment: body pose (R, p) with roll psi0 and roll rate
- * psidot over dt; returns the new body pose (R, p) */
+ * psidot over dt (own: move_by's, the pose-dependent rows only); returns the
+ * new body pose (R, p) */
 static void needle_segment(const bw_needle_def *d, double psi0, double psidot, double dt,
-                           double R[9], double p[3]) {
+                           const double *own, double R[9], double p[3]) {
   if (d->table) {
-    table_segment(d, psi0, psidot, dt, R, p);
+    table_segment(d, psi0, psidot, dt, own, R, p);
     return;
   }
   double u = d->speed_m_s;
@@ -635,7 +646,8 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       /* (the def of this segment: the start profile's or the steady one) */
       const bw_needle_def *def = in_start ? &start_def : steady_def;
       if (nroll > 0 && j + 1 < nroll && roll[j + 1].t_s < tb) tb = roll[j + 1].t_s;
-      double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate;
+      double base = nroll > 0 ? roll[j].value : 0.0, psi0, rate, own_v[6];
+      const double *own = NULL;
       if (walk) {
         /* the speed at the segment's psi (mid-psi of a full spinning step) */
         bw_needle_twist tw;
@@ -652,6 +664,17 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
           u_walk = fmax(gf * def->row_forward(def->row_user, p, R, psi_w), 0.0);
           def->row(def->row_user, p, R, psi_w, &tw);
           u_step = fmax(u_walk, fabs(def->speed_m_s * tw.speed));
+          if (in_start && steady_def->start_own && steady_def->start_forward_gain) {
+            /* the first stroke's own motion, whatever the roll's row says */
+            own_v[0] = steady_def->speed_m_s * steady_def->start_gain[ks];
+            own_v[1] = steady_def->speed_m_s * steady_def->start_forward_gain[ks];
+            for (int q = 0; q < 4; ++q)
+              own_v[2 + q] = steady_def->start_lateral ? steady_def->speed_m_s * steady_def->start_lateral[ks][q]
+                                                       : NAN;
+            own = own_v;
+            u_walk = own_v[1];
+            u_step = fmax(u_walk, fabs(own_v[0]));
+          }
         }
         double c = turn / (def->duty * P), w = spinning ? c * u_walk : 0.0;
         edge = u_walk > 0.0 ? tc + (edge_s - s_acc) / u_walk : INFINITY;
@@ -679,7 +702,7 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       double R0[9], p0[3];
       memcpy(R0, R, sizeof R0);
       memcpy(p0, p, sizeof p0);
-      needle_segment(def, psi0, rate, tb - tc, R, p);
+      needle_segment(def, psi0, rate, tb - tc, own, R, p);
       double q[3];
       bw_needle_exit x = outside(bounds, R, p, q);
       if (x != BW_NEEDLE_INSIDE) {
@@ -689,13 +712,13 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
           double mid = 0.5 * (lo + hi), Rm[9], pm[3], qm[3];
           memcpy(Rm, R0, sizeof Rm);
           memcpy(pm, p0, sizeof pm);
-          needle_segment(def, psi0, rate, mid, Rm, pm);
+          needle_segment(def, psi0, rate, mid, own, Rm, pm);
           if (outside(bounds, Rm, pm, qm) != BW_NEEDLE_INSIDE) hi = mid;
           else lo = mid;
         }
         memcpy(stop_R, R0, sizeof stop_R);
         memcpy(stop_p, p0, sizeof stop_p);
-        needle_segment(def, psi0, rate, hi, stop_R, stop_p);
+        needle_segment(def, psi0, rate, hi, own, stop_R, stop_p);
         x = outside(bounds, stop_R, stop_p, q);
         stop_psi = psi0 + rate * hi;
         sp.exit = x;

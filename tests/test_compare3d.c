@@ -485,12 +485,18 @@ static void spin_spec(bw_spec *s, const char *weight, double depth_m, double T) 
  * strokes' forward-to-net ratio. Held, pitched nose-up by 5 deg with the
  * axis centre 27 mm deep, where the steady strokes slide 3.1 mm forward and
  * 2.2 back, 1 s: the tip's roll on the shell at the first stroke's end,
- * measured 97.19 deg against the co-simulation's 98.35, and the nose at 1 s,
- * 0.560 mm apart, bounded by 1.25 times the differences (counting the net
+ * measured 95.28 deg against the co-simulation's 98.35, and the nose at 1 s,
+ * 1.063 mm apart, bounded by 1.25 times the differences (counting the net
  * displacement the model's tip spun a whole turn in the first stroke, 360
- * deg, and the nose ended 5.70 mm off) */
-#define PSI_START_DEG 1.16
-#define NOSE_START_M 0.560e-3
+ * deg, and the nose ended 5.70 mm off). The first stroke is the thrust
+ * model's with the bounds of the rolls it sweeps (test_pose_bulk_start); its
+ * 2.65 mm of forward sliding is 3 % short of the co-simulation's 2.73, as
+ * the thrust model's first stroke is at a held roll (3.88 mm against 4.01
+ * at 45 mm). As gains on the present roll's steady speed, the start cell's
+ * first cycle gave 97.19 deg and 0.560 mm here, and 10.26 mm of error in
+ * the bulk */
+#define PSI_START_DEG 3.07
+#define NOSE_START_M 1.063e-3
 static void test_pose_start_clock(void **state) {
   (void)state;
   bw_spec s;
@@ -517,6 +523,43 @@ static void test_pose_start_clock(void **state) {
                 1e3 * dn);
   assert_true(dpsi < 1.25 * PSI_START_DEG * BW_DEG);
   assert_true(dn < 1.25 * NOSE_START_M);
+  bw_traj_free(&tc), bw_traj_free(&tr);
+}
+
+/* The duty-cycled spin in the bulk (bench_pose's spin9deep: from 95 mm,
+ * 16.5 V, a 0.13 N m motor), held, 2 s: the first spin phase and the hold
+ * after it. At this depth a robot held at one roll barely moves near psi =
+ * 90 deg, and the co-simulation's first stroke from rest slides 4 mm and
+ * turns its tip past those rolls; the pose model's first stroke is the start
+ * cell's thrust model with the bounds of the rolls the tip sweeps as it
+ * follows the stroke's forward sliding. The largest nose error over the
+ * nose's path length (equal times, 8 mm mesh, 50 Hz samples), measured
+ * 3.27 mm of 22.92 (at 1.98 s, the hold after the first spin phase), bounded
+ * by 1.25 times it; with the first stroke as gains on the present roll's
+ * steady speed it was 10.26 mm (at 0.98 s): the model's first stroke slid
+ * 1.9 mm, to psi = 70 deg, and crept on through the slow rolls */
+#define BULK_START_REL 0.1427
+static void test_pose_bulk_start(void **state) {
+  (void)state;
+  bw_spec s;
+  spin_spec(&s, "held", 0.095, 2);
+  const char *kv[] = {"actuator.volts=16.5", "actuator.tip_torque_nm=0.13", "reduced.kinematics=pose"};
+  for (size_t i = 0; i < sizeof kv / sizeof kv[0]; ++i)
+    if (bw_scenario_set(&s, kv[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kv[i], err);
+  bw_traj tc, tr;
+  bw_run_summary sc, sr;
+  cosim_traj(&s, &tc, &sc);
+  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
+  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
+  bw_path_diff d;
+  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  const double rel = d.max_m / plen;
+  print_message("bulk spin start: nose path %.4g mm, max error %.3g mm = %.4g %% (at %.3g s); psi at the end "
+                "%.4g deg (the co-simulation's %.4g); %ld cells\n",
+                1e3 * plen, 1e3 * d.max_m, 100 * rel, d.max_t_s, tr.psi[tr.n - 1] / BW_DEG,
+                tc.psi[tc.n - 1] / BW_DEG, sr.pose_cells);
+  assert_true(!sc.stopped && !sr.stopped && d.n == tc.n);
+  assert_true(rel < 1.25 * BULK_START_REL);
   bw_traj_free(&tc), bw_traj_free(&tr);
 }
 
@@ -741,6 +784,7 @@ int main(void) {
       cmocka_unit_test(test_axial_replay),
       cmocka_unit_test(test_roll_rotor),
       cmocka_unit_test(test_pose_start_clock),
+      cmocka_unit_test(test_pose_bulk_start),
       cmocka_unit_test(test_pose_cosim),
       cmocka_unit_test(test_first_roll),
       cmocka_unit_test(test_table_pitched),

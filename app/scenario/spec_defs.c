@@ -567,6 +567,9 @@ struct bw_spec_pose_cells {
   /* the shell's roll per metre slid forward at each (pitch, depth) solved */
   int nnode, capnode;
   double (*node)[3];       /* pitch, depth, roll (rad/m) */
+  bw_roll_def roll;        /* the scenario's spin, its schedule left out */
+  double psi_step_rad;     /* the table's rows */
+  double speed_ref_m_s;    /* the grid's speed_ref: the thrust model at the scenario's drag */
 };
 
 
@@ -685,6 +688,157 @@ static double cell_forward_slid(const bw_thrust_def *ti, const bw_thrust_summary
   return fsum > 0 ? (e + back_a * net) / fsum : fmax(net, 0.0);
 }
 
+/* The first stroke of a duty cycle by distance sweeps the bevel: the tip
+ * turns with the forward sliding from the first millimetre on, so the
+ * stroke's forward slide meets the axial resistance of the rolls it passes.
+ * Its bounds: the start's cells' (the co-simulation built at the start's
+ * pitch and depth with the tip at a row's roll, on first use), linear in the
+ * roll between the rows, at the roll the scenario's duty cycle gives for the
+ * run's own forward sliding so far (its target: the model's tip does not
+ * lag on a duty cycle) */
+typedef struct {
+  bw_spec_pose_cells *pc;
+  bw_spec *si;              /* scratch for the cells' specs */
+  double psi0_rad;          /* the tip's roll in the world at the start */
+  double pitch_rad, depth_m, accel_m_s2;
+  int n;                    /* rows a turn */
+  double *fwd, *back;       /* each row's bounds, N */
+  double (*lat)[8];         /* each row's balances per metre slid forward and back: slip y, z,
+                               turn y, z (the cell's frame, at the rear face centre) */
+  unsigned char *have;
+} start_sweep;
+
+static bw_status start_sweep_row(start_sweep *u, int i, char *err, size_t errlen) {
+  if (u->have[i]) return BW_OK;
+  pose_cell_spec(u->pc, i * u->pc->psi_step_rad, u->pitch_rad, u->depth_m, u->si);
+  bw_cosim *c = NULL;
+  bw_thrust_def ti = u->pc->td;
+  bw_needle_twist row;
+  double rb[4] = {0, 0, 0, 0}, x_ref = 0.0;
+  bw_status st = bw_spec_cosim_create_pose(u->si, &c, err, errlen);
+  if (st == BW_OK) st = bw_cosim_steer_row(c, &row, NULL, err, errlen);
+  if (st == BW_OK) st = bw_cosim_steer_now(c, 1, rb, NULL, err, errlen);
+  if (st == BW_OK) {
+    bw_cosim_state cs;
+    st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, err, errlen);
+    const bw_pose *ps = &cs.pose[BW_ROBOT_SHELL];
+    for (int k = 0; k < 3; ++k) x_ref += (cs.ref_m[k] - ps->pos_m[k]) * ps->rot[3 * k];
+  }
+  if (st == BW_OK) st = cell_thrust_def(u->pc, c, u->si, u->pitch_rad, &ti, err, errlen);
+  bw_cosim_free(c);
+  if (st != BW_OK) return st;
+  u->fwd[i] = ti.drag_fwd_n, u->back[i] = ti.drag_back_n;
+  /* as pose_cell's: the backward balance moved to the rear face centre */
+  const double l[8] = {row.slip[0], row.slip[1], row.turn[0], row.turn[1],
+                       rb[0] - x_ref * rb[3], rb[1] + x_ref * rb[2], rb[2], rb[3]};
+  memcpy(u->lat[i], l, sizeof l);
+  u->have[i] = 1;
+  return BW_OK;
+}
+
+/* the rows around the roll psi (rad, world): *i, *j and the weight of *j */
+static void start_sweep_at(const start_sweep *u, double psi, int *i, int *j, double *w) {
+  double a = psi / u->pc->psi_step_rad;
+  a -= u->n * floor(a / u->n);
+  *i = (int)floor(a);
+  *w = a - *i;
+  *i %= u->n;
+  *j = (*i + 1) % u->n;
+}
+
+static bw_status start_sweep_bounds(void *user, double t_s, double s1_m, double forward_m,
+                                    double *fwd_n, double *back_n, double *accel_m_s2, char *err,
+                                    size_t errlen) {
+  (void)s1_m;
+  start_sweep *u = user;
+  int i, j;
+  double w;
+  start_sweep_at(u, u->psi0_rad + bw_roll_at(&u->pc->roll, t_s, forward_m), &i, &j, &w);
+  bw_status st = start_sweep_row(u, i, err, errlen);
+  if (st == BW_OK && w > 0) st = start_sweep_row(u, j, err, errlen);
+  if (st != BW_OK) return st;
+  *fwd_n = w > 0 ? (1 - w) * u->fwd[i] + w * u->fwd[j] : u->fwd[i];
+  *back_n = w > 0 ? (1 - w) * u->back[i] + w * u->back[j] : u->back[i];
+  *accel_m_s2 = u->accel_m_s2;
+  return BW_OK;
+}
+
+/* the swept first stroke's axial speed and forward sliding per unit time
+ * over each of BW_SPEC_START_N equal intervals of the first cycle, and its
+ * lateral twist per unit time there (each interval's forward sliding by the
+ * forward strokes' balance at its roll, its sliding back by the backward
+ * one's, in the body frame of a shell rolled by shell_roll_rad), as
+ * multiples of the grid's speed_ref (bw_needle_def.start_own) */
+static bw_status pose_start_sweep(bw_spec_pose_cells *pc, double psi_rad, double shell_roll_rad,
+                                  double pitch_rad, double depth_m, double *gain, double *fgain,
+                                  double (*lat)[4], int *n, char *err, size_t errlen) {
+  *n = 0;
+  start_sweep u;
+  memset(&u, 0, sizeof u);
+  u.pc = pc;
+  u.psi0_rad = psi_rad;
+  u.pitch_rad = pitch_rad;
+  u.depth_m = depth_m;
+  u.accel_m_s2 = pc->td.gravity_m_s2 * sin(pitch_rad);
+  u.n = (int)floor(2.0 * BW_PI / pc->psi_step_rad + 0.5);
+  u.si = malloc(sizeof *u.si);
+  u.fwd = calloc((size_t)u.n, sizeof *u.fwd);
+  u.back = calloc((size_t)u.n, sizeof *u.back);
+  u.lat = calloc((size_t)u.n, sizeof *u.lat);
+  u.have = calloc((size_t)u.n, 1);
+  bw_status st = BW_OK;
+  if (!u.si || !u.fwd || !u.back || !u.lat || !u.have)
+    st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  bw_thrust_sample smp[BW_SPEC_START_N + 1];
+  bw_thrust_run_opts o = bw_thrust_run_default();
+  o.cycles = 1;
+  o.sample_hz = BW_SPEC_START_N * pc->td.freq_hz;
+  o.samples = smp;
+  o.sample_cap = BW_SPEC_START_N + 1;
+  o.bounds = start_sweep_bounds;
+  o.bounds_user = &u;
+  o.bounds_dt_s = pc->dt_s;
+  bw_thrust_summary t1;
+  if (st == BW_OK) st = bw_thrust_run(&pc->td, &o, &t1, err, errlen);
+  if (st == BW_OK && t1.samples >= (size_t)BW_SPEC_START_N + 1 && pc->speed_ref_m_s > 0) {
+    const double vdt = pc->speed_ref_m_s / o.sample_hz, c = cos(shell_roll_rad),
+                 sn = sin(shell_roll_rad);
+    double slid = 0.0;
+    for (int k = 0; k < BW_SPEC_START_N && st == BW_OK; ++k) {
+      const double ds = smp[k + 1].s1 - smp[k].s1, df = fmax(ds, 0.0), db = fmax(-ds, 0.0);
+      gain[k] = ds / vdt;
+      fgain[k] = df / vdt;
+      /* the balances at the interval's mid roll */
+      int i, j;
+      double w;
+      start_sweep_at(&u, psi_rad + bw_roll_at(&pc->roll, 0.5 * (smp[k].t + smp[k + 1].t), slid + 0.5 * df),
+                     &i, &j, &w);
+      slid += df;
+      st = start_sweep_row(&u, i, err, errlen);
+      if (st == BW_OK) st = start_sweep_row(&u, j, err, errlen);
+      if (st != BW_OK) break;
+      double l[4];
+      for (int q = 0; q < 4; ++q) {
+        const double kf = (1 - w) * u.lat[i][q] + w * u.lat[j][q];
+        const double kb = (1 - w) * u.lat[i][4 + q] + w * u.lat[j][4 + q];
+        l[q] = (kf * df + kb * db) / vdt;
+      }
+      /* from the cell's frame (level in roll) into the body's, as the rows */
+      lat[k][0] = c * l[0] + sn * l[1];
+      lat[k][1] = -sn * l[0] + c * l[1];
+      lat[k][2] = c * l[2] + sn * l[3];
+      lat[k][3] = -sn * l[2] + c * l[3];
+    }
+    if (st == BW_OK) *n = BW_SPEC_START_N;
+  }
+  free(u.si);
+  free(u.fwd);
+  free(u.back);
+  free(u.lat);
+  free(u.have);
+  return st;
+}
+
 /* The first stroke from rest at the start pose (the tip at psi_rad, the
  * shell's roll included): the thrust model of the start's cell over its
  * first cycle, as gains on the cell's mean speed over BW_SPEC_START_N equal
@@ -692,11 +846,18 @@ static double cell_forward_slid(const bw_thrust_def *ti, const bw_thrust_summary
  * co-simulation starts from rest, its spring unloaded, and its first stroke
  * slides further than a steady one, as the thrust model's does (4.01 mm
  * against 3.03 steady in the co-simulation, 3.88 against 2.97 in the thrust
- * model, at 45 mm, psi = 0). *n = 0 when the cell does not move forward. */
-static bw_status pose_start_profile(bw_spec_pose_cells *pc, double psi_rad, double pitch_rad,
-                                    double depth_m, double *gain, double *fgain, int *n,
-                                    char *err, size_t errlen) {
+ * model, at 45 mm, psi = 0). *n = 0 when the cell does not move forward. A
+ * duty cycle by distance sweeps the bevel from the first stroke on: its
+ * profile is pose_start_sweep's (*own = 1) */
+static bw_status pose_start_profile(bw_spec_pose_cells *pc, double psi_rad, double shell_roll_rad,
+                                    double pitch_rad, double depth_m, double *gain, double *fgain,
+                                    double (*lat)[4], int *n, int *own, char *err, size_t errlen) {
   *n = 0;
+  *own = pc->roll.mode == BW_NEEDLE_ROLL_DUTY && pc->roll.duty_basis == BW_NEEDLE_DUTY_DISTANCE &&
+         pc->roll.duty > 0;
+  if (*own)
+    return pose_start_sweep(pc, psi_rad, shell_roll_rad, pitch_rad, depth_m, gain, fgain, lat, n, err,
+                            errlen);
   bw_spec *si = malloc(sizeof *si);
   if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   pose_cell_spec(pc, psi_rad, pitch_rad, depth_m, si);
@@ -816,6 +977,9 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
     return st;
   }
   pc->spin = roll.mode != BW_NEEDLE_ROLL_HOLD;
+  pc->roll = roll;
+  pc->roll.nsched = 0;
+  pc->speed_ref_m_s = 0.0;
   pc->spin_deg_s = s->steering.spin_deg_s;
   pc->spin_period_s = s->steering.spin_period_s;
   pc->spin_period_m = s->steering.spin_period_m;
@@ -845,6 +1009,7 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   const double L = s->robot.length_m;
   bw_pose_grid_def gd = bw_pose_grid_default();
   gd.psi_step_rad = 360.0 / floor(360.0 / s->reduced.table_step_deg + 0.5) * BW_DEG;
+  pc->psi_step_rad = gd.psi_step_rad;
   gd.pitch_step_rad = s->reduced.pose_pitch_step_deg * BW_DEG;
   gd.depth_step_m = s->reduced.pose_depth_step_m;
   gd.surface_z_m = s->medium.surface_z_m;
@@ -880,6 +1045,7 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
     return st;
   }
   bw_pose_grid_set_speed_ref(g, th0.mean_velocity_m_s);
+  pc->speed_ref_m_s = th0.mean_velocity_m_s;
   *grid = g;
   *cells = pc;
   return BW_OK;
@@ -1107,13 +1273,16 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
     const double L = s->robot.length_m;
     const double pitch = asin(fmax(-1.0, fmin(1.0, -R[6])));
     const double depth = s->medium.surface_z_m - (pos[2] + 0.5 * L * R[6]);
-    const double psi = atan2(R[7], R[8]) + bw_needle_roll_at(&d->needle, d->roll, d->nroll, 0.0);
-    int n = 0;
-    if ((st = pose_start_profile(x->cells, psi, pitch, depth, x->start_gain, x->start_fgain, &n,
-                                 err, errlen)) != BW_OK)
+    const double shell_roll = atan2(R[7], R[8]);
+    const double psi = shell_roll + bw_needle_roll_at(&d->needle, d->roll, d->nroll, 0.0);
+    int n = 0, own = 0;
+    if ((st = pose_start_profile(x->cells, psi, shell_roll, pitch, depth, x->start_gain, x->start_fgain,
+                                 x->start_lateral, &n, &own, err, errlen)) != BW_OK)
       return st;
     d->needle.start_gain = n > 0 ? x->start_gain : NULL;
     d->needle.start_forward_gain = n > 0 ? x->start_fgain : NULL;
+    d->needle.start_own = n > 0 && own;
+    d->needle.start_lateral = n > 0 && own ? (const double(*)[4])x->start_lateral : NULL;
     d->needle.nstart = n;
     d->needle.start_dt_s = 1.0 / (BW_SPEC_START_N * d->thrust.freq_hz);
   }
@@ -1188,6 +1357,8 @@ void bw_spec_reduced_release(bw_spec_reduced *x) {
   x->def.needle.row_roll = NULL;
   x->def.needle.start_gain = NULL;
   x->def.needle.start_forward_gain = NULL;
+  x->def.needle.start_own = 0;
+  x->def.needle.start_lateral = NULL;
   x->def.needle.row_user = NULL;
 }
 

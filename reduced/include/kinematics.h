@@ -186,6 +186,18 @@ typedef struct {
    * (a first stroke that slides back as well as forward is not counted by
    * its net); NULL (default): start_gain[k] */
   const double *start_forward_gain;
+  /* with start_gain, start_forward_gain, row and row_forward set, on a
+   * distance-based duty cycle: 1 when the two are the first cycle's own axial
+   * speed and forward sliding per unit time over interval k (multiples of
+   * speed_m_s), not gains on the row's at the present pose: a first stroke whose tip turns while it slides sweeps
+   * the rolls, and its motion is not that of any one roll's row (the shell's
+   * roll stays its per metre slid forward); 0 (default): gains */
+  int start_own;
+  /* with start_own: NULL (default), the lateral twist the row's per unit
+   * time, or the first cycle's own over interval k, start_lateral[k] = (slip
+   * y, slip z, turn y, turn z) per unit time in the body frame, multiples of
+   * speed_m_s (m/s, rad/s per m/s; times table_scale as the rows') */
+  const double (*start_lateral)[4];
   int nstart;             /* >= 1 with start_gain */
   double start_dt_s;      /* > 0 with start_gain */
 } bw_needle_def;

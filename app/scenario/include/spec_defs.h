@@ -175,6 +175,7 @@ typedef struct {
   /* reduced.kinematics = pose: the first stroke from rest (def.needle.start_gain) */
   double start_gain[BW_SPEC_START_N];
   double start_fgain[BW_SPEC_START_N]; /* its duty clock (def.needle.start_forward_gain) */
+  double start_lateral[BW_SPEC_START_N][4]; /* a swept first stroke's (def.needle.start_lateral) */
   /* reduced.kinematics = pose: the pose table def.needle.row reads (NULL otherwise) */
   bw_pose_grid *grid;
   bw_spec_pose_cells *cells;
