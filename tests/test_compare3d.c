@@ -6,7 +6,8 @@
  * fit to a short co-simulation under the schedule 0:0, T:90, 2T:180 at the
  * nose: within 5 % of the path length everywhere with the tabulated model
  * under held; the pose-dependent model unfitted against the co-simulation
- * under held and balance, its tip's lag against the co-simulation's; the
+ * under held and balance, its tip's lag against the co-simulation's, its
+ * first stroke on a duty cycle by distance in the bulk; the
  * rotors of shell and tip against the co-simulation's shell roll; the
  * thrust model with moving bounds fed the co-simulation's own against its
  * axial motion. Runs are short and meshes coarse (ASan); the long
