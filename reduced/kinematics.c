@@ -871,7 +871,7 @@ static const bw_needle_twist *grid_cell(bw_pose_grid *g, int i, int j, int k) {
     g->cell[at] = r;
     g->fwd[at] = fwd;
     g->roll[at] = roll;
-    g->have[at] = 1;
+    g->have[at] = st == BW_OK ? 1 : 2; /* 2: failed, zero rows (never cached) */
     ++g->cells;
   }
   return &g->cell[at];
@@ -920,6 +920,13 @@ void bw_pose_grid_row(void *grid, const double pos_m[3], const double R[9], doub
                       bw_needle_twist *row) {
   bw_pose_grid *g = grid;
   ++g->rows;
+  if (!(isfinite(pos_m[2]) && isfinite(R[6]) && isfinite(R[7]) && isfinite(R[8]) &&
+        isfinite(psi_rad))) {
+    /* no pose: no row (and no cell solved) */
+    const bw_needle_twist bad = {psi_rad, NAN, {NAN, NAN}, {NAN, NAN}};
+    *row = bad;
+    return;
+  }
   size_t at[8];
   double w[8];
   const double roll = grid_around(g, pos_m, R, psi_rad, at, w);
@@ -956,6 +963,9 @@ static double grid_field(bw_pose_grid *g, const double *field, const double pos_
                          const double R[9], double psi_rad) {
   size_t at[8];
   double w[8], f = 0.0;
+  if (!(isfinite(pos_m[2]) && isfinite(R[6]) && isfinite(R[7]) && isfinite(R[8]) &&
+        isfinite(psi_rad)))
+    return NAN;
   const long clamped = g->clamped;
   grid_around(g, pos_m, R, psi_rad, at, w);
   g->clamped = clamped;
@@ -988,3 +998,38 @@ void bw_pose_grid_stats(const bw_pose_grid *g, long *cells, long *rows, long *cl
 }
 
 void bw_pose_grid_set_speed_ref(bw_pose_grid *g, double speed_ref) { g->d.speed_ref = speed_ref; }
+
+size_t bw_pose_grid_size(const bw_pose_grid *g, int dims[3]) {
+  if (dims) dims[0] = g->npsi, dims[1] = g->npitch, dims[2] = g->ndepth;
+  return (size_t)g->npsi * (size_t)g->npitch * (size_t)g->ndepth;
+}
+
+void bw_pose_grid_node(const bw_pose_grid *g, size_t i, double *psi_rad, double *pitch_rad,
+                       double *depth_m) {
+  const size_t np = (size_t)g->npsi, nj = (size_t)g->npitch;
+  *psi_rad = (double)(i % np) * g->d.psi_step_rad;
+  *pitch_rad = g->d.pitch0_rad + ((double)(i / np % nj) - g->jlo) * g->d.pitch_step_rad;
+  *depth_m = g->d.depth0_m + ((double)(i / np / nj) - g->klo) * g->d.depth_step_m;
+}
+
+int bw_pose_grid_get(const bw_pose_grid *g, size_t i, bw_needle_twist *row, double *forward,
+                     double *roll) {
+  if (i >= bw_pose_grid_size(g, NULL) || g->have[i] != 1) return 0;
+  *row = g->cell[i];
+  *forward = g->fwd[i];
+  *roll = g->roll[i];
+  return 1;
+}
+
+void bw_pose_grid_put(bw_pose_grid *g, size_t i, const bw_needle_twist *row, double forward,
+                      double roll) {
+  if (i >= bw_pose_grid_size(g, NULL)) return;
+  g->cell[i] = *row;
+  g->fwd[i] = forward;
+  g->roll[i] = roll;
+  g->have[i] = 1;
+}
+
+void bw_pose_grid_forget(bw_pose_grid *g, size_t i) {
+  if (i < bw_pose_grid_size(g, NULL)) g->have[i] = 0;
+}

@@ -178,6 +178,12 @@ static const bw_key keys[] = {
     K(reduced, pose_depth_step_m, BW_KEY_REAL, "m", "0.005", R(0.001, 0.1, 0, 0), NULL,
       "kinematics = pose: depth step of the pose table (nodes at the start's depth of the axis "
       "centre +- steps, from the free surface down)"),
+    K(reduced, pose_table_file, BW_KEY_STRING, "", "", NONE, NULL,
+      "kinematics = pose: a cache of the pose table's cells (relative to the working folder): "
+      "read when it holds this scenario's (its keys but [scenario], [output], [target], "
+      "steering.schedule and roll_deg, and one cell solved again to match), written back "
+      "with the cells solved by burrow plan, run --target and run --model reduced (not by "
+      "sweeps; \"\" = none)"),
     K(reduced, table_scale, BW_KEY_REAL, "", "1", NONNEG, NULL,
       "kinematics = table: lambda, multiplies the table's sideslip and turn rates together "
       "(burrow compare --fit fits it)"),
@@ -208,6 +214,9 @@ static const bw_key keys[] = {
       "and the container's walls"),
     K(target, max_length_m, BW_KEY_REAL, "m", "1", POS, NULL,
       "the longest plan, in distance slid forward"),
+    K(target, max_pitch_deg, BW_KEY_REAL, "deg", "30", R(1.0, 89.0, 0, 0), NULL,
+      "the plans keep the robot's pitch within this (a start pitched further keeps its own): "
+      "with reduced.kinematics = pose every pose a search reaches costs cells of the pose table"),
     K(target, replan_m, BW_KEY_REAL, "m", "0.01", POS, NULL,
       "burrow run --target: the closed loop measures the pose and replans every this much slid"),
     K(target, keep_m, BW_KEY_REAL, "m", "0.005", NONNEG, NULL,

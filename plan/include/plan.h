@@ -1,7 +1,8 @@
 /* plan/plan.h — steering to a target: a path of bevel rolls and duty
  * cycles (by distance) that brings the robot's nose to a point, planned on
- * the tabulated needle model (robot/kinematics.h), around obstacles, below
- * the free surface and inside the container (docs/target.md).
+ * the tabulated needle model (reduced/kinematics.h) or on a pose-dependent
+ * one (row, below), around obstacles, below the free surface and inside the
+ * container (docs/target.md).
  *
  * The model: holding the tip at roll psi the body moves, per metre slid
  * forward, with the twist of the turn table's row at psi, v = (1, lambda
@@ -23,7 +24,10 @@
  * resolution-complete and optimal on the lattice (the shortest slid
  * distance among primitive sequences the merging keeps), not in the
  * continuum; cost bounded by max_nodes expansions of npsi * nduty
- * primitives each. Engine-free. */
+ * primitives each. With a pose-dependent model (row) the heuristic's speed
+ * is the start pose's: a pose where the nose moves faster per metre slid
+ * makes it inadmissible by at most that ratio (weighted A*: the plan within
+ * it of the shortest). Engine-free. */
 #ifndef BW_PLAN_H
 #define BW_PLAN_H
 
@@ -64,6 +68,20 @@ typedef struct {
   double table_scale;           /* lambda on its lateral twist (default 1) */
   double speed_m_s;             /* the axial speed at the table's speed 1, m/s (the plan's
                                    times; default 0.01) */
+  /* the pose-dependent model (optional): with row set, a primitive's twist
+   * is read from row at the body's present pose instead of the table's row
+   * at psi (the table then gives the start pose's rows only: the reachable
+   * set's test and the heuristic's speed), once per piece of step_m by the
+   * explicit midpoint rule (the row at the piece's start, then halfway
+   * along it) and held for the piece; a duty cycle's mean is the mean of
+   * row over mean_rolls equally spaced rolls at that pose (exact for rows
+   * linear between them), lambda applied as to the table. The tip is not
+   * spun nor the shell rolled as bw_needle_sample does: the duty mix above. */
+  bw_needle_row_fn row;         /* NULL (default): the table at every pose */
+  void *row_user;
+  int mean_rolls;               /* with row: rolls of a duty cycle's mean (default 0: ntable) */
+  double min_speed;             /* with row: a pose whose speed (the rows' units) is below
+                                   this is a stall the plans do not enter (default 0.25) */
   /* the start and the target */
   double pos0_m[3];             /* shell origin (rear face centre), world, m */
   double quat0[4];              /* body -> world (w, x, y, z) */
@@ -95,6 +113,8 @@ typedef struct {
   /* the limits: the robot's axis from the origin to robot_length_m ahead,
    * inflated by robot_radius_m + margin_m */
   double robot_radius_m, robot_length_m, margin_m; /* defaults 0.016, 0.2, 0.005 */
+  double max_pitch_rad;         /* > 0: the axis's elevation within +-this (a start pitched
+                                   further: within its own); 0 (default): none */
   int surface;                  /* 1: stay below the free surface (default 1) */
   double surface_z_m;
   int container;                /* 1: stay inside the box (default 0) */
@@ -118,7 +138,7 @@ typedef struct {
   int narc;
   bw_plan_arc arc[BW_PLAN_MAX_ARCS];
   double length_m;          /* slid, m */
-  double duration_s;        /* at the table's speeds, s */
+  double duration_s;        /* at the model's speeds along the plan, s */
   double miss_m;            /* nose to target at the plan's end, m */
   double end_nose_m[3];
   long nodes;               /* expansions */
@@ -132,13 +152,15 @@ typedef struct {
 BW_API bw_status bw_plan_solve(const bw_plan_def *d, bw_plan_result *out, char *err, size_t errlen);
 
 /* the body twist per metre slid of (psi, duty) on d's table (lambda
- * applied): v = (1, .., ..), w = (0, .., ..), and the speed multiple */
+ * applied): v = (1, .., ..), w = (0, .., ..), and the speed multiple; the
+ * start pose's (its table) when d->row is set */
 BW_API void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3], double w[3],
                    double *speed);
 
 /* the shell poses along a plan every ds_m slid (n at most cap, from the
  * start; *n set): positions (n x 3) and rotations (n x 9, row-major); the
- * slid distance of each in s_m (may be NULL) */
+ * slid distance of each in s_m (may be NULL); with d->row the model walked
+ * as the search walks it (so the plan's end is the search's) */
 BW_API void bw_plan_sample(const bw_plan_def *d, const bw_plan_result *r, double ds_m, int cap,
                     double *pos_m, double *rot, double *s_m, int *n);
 

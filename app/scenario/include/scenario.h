@@ -134,6 +134,7 @@ typedef struct {
     double table_scale;    /* kinematics = table: lambda on the table's lateral twist */
     double pose_pitch_step_deg; /* kinematics = pose: the pose table's pitch step, deg */
     double pose_depth_step_m;   /* kinematics = pose: its depth step, m */
+    char pose_table_file[BW_STR_MAX]; /* kinematics = pose: the cells' cache ("" = none) */
   } reduced;
   struct {
     int plots; /* write PNG plots */
@@ -148,6 +149,7 @@ typedef struct {
     double tol_m;         /* reached within, m */
     double margin_m;      /* clearance kept from obstacles and the container, m */
     double max_length_m;  /* longest plan, m slid */
+    double max_pitch_deg; /* the plans' pitch within +-this, deg */
     double replan_m;      /* closed loop: replan every this much slid, m */
     double keep_m;        /* closed loop: keep the executed arc while a plan starting
                              with it is at most this much longer than the best, m */
