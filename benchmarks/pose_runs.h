@@ -5,7 +5,7 @@
  *
  * spin9deep is spin9 in the bulk: started at 95 mm, where the climb under
  * bearing (every roll climbs) leaves the axis at 50 mm after 9 s; 16.5 V,
- * since at 11.5 V the robot stalls at some rolls from about 63 mm down; and a
+ * since at 11.5 V the robot stops from about 70 mm down; and a
  * 0.13 N m motor, since 0.07 N m cannot turn the tip from about 55 mm down
  * under held, and 0.13 N m stays below the shell's hold down to 50 mm (the
  * shell rolls 4.4 degrees in the run's last half second under bearing). */

@@ -329,6 +329,17 @@ static bw_status check_needle(const bw_needle_def *d, char *err, size_t errlen) 
                        "start_dt_s > 0 (%g s)",
                        d->nstart, d->start_dt_s);
   }
+  if (d->start_own) {
+    /* the first cycle's own motion: its axial speed, forward sliding and
+     * lateral twist, all finite */
+    int ok = d->start_gain && d->start_forward_gain && d->start_lateral;
+    for (int k = 0; ok && k < d->nstart; ++k)
+      for (int q = 0; q < 4; ++q) ok = ok && isfinite(d->start_lateral[k][q]);
+    if (!ok)
+      return bw_errorf(BW_EINPUT, err, errlen,
+                       "needle: start_own needs start_gain, start_forward_gain and a finite "
+                       "start_lateral");
+  }
   if (d->table) return check_table(d, err, errlen);
   return BW_OK;
 }

@@ -625,6 +625,20 @@ static void test_needle_start_profile(void **state) {
   d.nstart = 3;
   d.start_dt_s = 0.0;
   assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 6, out, err, sizeof err), BW_EINPUT);
+  /* the first cycle's own motion needs its forward sliding and a finite
+   * lateral twist */
+  d.start_dt_s = dt;
+  const double fg[3] = {2.0, 0.0, 0.5};
+  double lat[3][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}};
+  d.start_own = 1;
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 6, out, err, sizeof err), BW_EINPUT);
+  d.start_forward_gain = fg;
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 6, out, err, sizeof err), BW_EINPUT);
+  d.start_lateral = (const double(*)[4])lat;
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 6, out, err, sizeof err), BW_OK);
+  lat[1][2] = NAN;
+  assert_int_equal(bw_needle_sample(&d, NULL, 0, t, 6, out, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "start_own"));
 }
 
 static void test_pose_grid(void **state) {

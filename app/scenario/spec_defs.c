@@ -724,11 +724,17 @@ static bw_status start_sweep_row(start_sweep *u, int i, char *err, size_t errlen
     bw_cosim_state cs;
     st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, err, errlen);
     const bw_pose *ps = &cs.pose[BW_ROBOT_SHELL];
-    for (int k = 0; k < 3; ++k) x_ref += (cs.ref_m[k] - ps->pos_m[k]) * ps->rot[3 * k];
+    if (st == BW_OK)
+      for (int k = 0; k < 3; ++k) x_ref += (cs.ref_m[k] - ps->pos_m[k]) * ps->rot[3 * k];
   }
   if (st == BW_OK) st = cell_thrust_def(u->pc, c, u->si, u->pitch_rad, &ti, err, errlen);
   bw_cosim_free(c);
-  if (st != BW_OK) return st;
+  if (st != BW_OK) {
+    char msg[1024];
+    snprintf(msg, sizeof msg, "%s", err ? err : "");
+    return bw_errorf(st, err, errlen, "the first stroke's cell at psi = %g deg: %s",
+                     i * u->pc->psi_step_rad / BW_DEG, msg);
+  }
   u->fwd[i] = ti.drag_fwd_n, u->back[i] = ti.drag_back_n;
   /* as pose_cell's: the backward balance moved to the rear face centre */
   const double l[8] = {row.slip[0], row.slip[1], row.turn[0], row.turn[1],
@@ -738,14 +744,19 @@ static bw_status start_sweep_row(start_sweep *u, int i, char *err, size_t errlen
   return BW_OK;
 }
 
-/* the rows around the roll psi (rad, world): *i, *j and the weight of *j */
-static void start_sweep_at(const start_sweep *u, double psi, int *i, int *j, double *w) {
+/* the rows around the roll psi (rad, world): *i, *j and the weight of *j;
+ * BW_EDIVERGED for a roll that is not finite (a thrust step that diverged) */
+static bw_status start_sweep_at(const start_sweep *u, double psi, int *i, int *j, double *w,
+                                char *err, size_t errlen) {
+  if (!isfinite(psi))
+    return bw_errorf(BW_EDIVERGED, err, errlen, "the first stroke's roll is not finite");
   double a = psi / u->pc->psi_step_rad;
   a -= u->n * floor(a / u->n);
   *i = (int)floor(a);
   *w = a - *i;
   *i %= u->n;
   *j = (*i + 1) % u->n;
+  return BW_OK;
 }
 
 static bw_status start_sweep_bounds(void *user, double t_s, double s1_m, double forward_m,
@@ -753,10 +764,11 @@ static bw_status start_sweep_bounds(void *user, double t_s, double s1_m, double 
                                     size_t errlen) {
   (void)s1_m;
   start_sweep *u = user;
-  int i, j;
-  double w;
-  start_sweep_at(u, u->psi0_rad + bw_roll_at(&u->pc->roll, t_s, forward_m), &i, &j, &w);
-  bw_status st = start_sweep_row(u, i, err, errlen);
+  int i = 0, j = 0;
+  double w = 0.0;
+  bw_status st = start_sweep_at(u, u->psi0_rad + bw_roll_at(&u->pc->roll, t_s, forward_m), &i,
+                                &j, &w, err, errlen);
+  if (st == BW_OK) st = start_sweep_row(u, i, err, errlen);
   if (st == BW_OK && w > 0) st = start_sweep_row(u, j, err, errlen);
   if (st != BW_OK) return st;
   *fwd_n = w > 0 ? (1 - w) * u->fwd[i] + w * u->fwd[j] : u->fwd[i];
@@ -811,18 +823,19 @@ static bw_status pose_start_sweep(bw_spec_pose_cells *pc, double psi_rad, double
       gain[k] = ds / vdt;
       fgain[k] = df / vdt;
       /* the balances at the interval's mid roll */
-      int i, j;
-      double w;
-      start_sweep_at(&u, psi_rad + bw_roll_at(&pc->roll, 0.5 * (smp[k].t + smp[k + 1].t), slid + 0.5 * df),
-                     &i, &j, &w);
+      int i = 0, j = 0;
+      double w = 0.0;
+      st = start_sweep_at(&u, psi_rad + bw_roll_at(&pc->roll, 0.5 * (smp[k].t + smp[k + 1].t),
+                                                   slid + 0.5 * df),
+                          &i, &j, &w, err, errlen);
       slid += df;
-      st = start_sweep_row(&u, i, err, errlen);
-      if (st == BW_OK) st = start_sweep_row(&u, j, err, errlen);
+      if (st == BW_OK) st = start_sweep_row(&u, i, err, errlen);
+      if (st == BW_OK && w > 0) st = start_sweep_row(&u, j, err, errlen);
       if (st != BW_OK) break;
       double l[4];
       for (int q = 0; q < 4; ++q) {
-        const double kf = (1 - w) * u.lat[i][q] + w * u.lat[j][q];
-        const double kb = (1 - w) * u.lat[i][4 + q] + w * u.lat[j][4 + q];
+        const double kf = w > 0 ? (1 - w) * u.lat[i][q] + w * u.lat[j][q] : u.lat[i][q];
+        const double kb = w > 0 ? (1 - w) * u.lat[i][4 + q] + w * u.lat[j][4 + q] : u.lat[i][4 + q];
         l[q] = (kf * df + kb * db) / vdt;
       }
       /* from the cell's frame (level in roll) into the body's, as the rows */

@@ -193,10 +193,10 @@ typedef struct {
    * the rolls, and its motion is not that of any one roll's row (the shell's
    * roll stays its per metre slid forward); 0 (default): gains */
   int start_own;
-  /* with start_own: NULL (default), the lateral twist the row's per unit
-   * time, or the first cycle's own over interval k, start_lateral[k] = (slip
-   * y, slip z, turn y, turn z) per unit time in the body frame, multiples of
-   * speed_m_s (m/s, rad/s per m/s; times table_scale as the rows') */
+  /* with start_own (required, finite): the first cycle's own lateral twist
+   * over interval k, start_lateral[k] = (slip y, slip z, turn y, turn z) per
+   * unit time in the body frame, multiples of speed_m_s (m/s, rad/s per m/s;
+   * times table_scale as the rows'); NULL (default) without start_own */
   const double (*start_lateral)[4];
   int nstart;             /* >= 1 with start_gain */
   double start_dt_s;      /* > 0 with start_gain */
