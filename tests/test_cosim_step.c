@@ -486,7 +486,7 @@ static void test_provider_refused(void **state) {
 
 /* ---- queries do not change the run ---- */
 /* the steering balance, its row, the roll's hold and the axial bounds read
- * between steps (each re-evaluates the medium at the present pose) leave the
+ * every 37 steps (each re-evaluates the medium at the present pose) leave the
  * run as it is, byte for byte, under each weight mode */
 static void test_queries_do_not_change_the_run(void **state) {
   (void)state;
@@ -504,7 +504,8 @@ static void test_queries_do_not_change_the_run(void **state) {
     const bw_cosim_model *m = bw_cosim_get_model(c);
     bw_cosim_data *data = bw_cosim_get_data(c);
     while (bw_cosim_done(data) == BW_COSIM_RUNNING) {
-      bw_status st = bw_cosim_step(m, data, 3, err, sizeof err);
+      /* 37 steps: the queries fall at every phase of the medium's refresh */
+      bw_status st = bw_cosim_step(m, data, 37, err, sizeof err);
       if (st != BW_OK) fail_msg("%s", err);
       double r[4], res, fwd, back;
       bw_cosim_roll_props rp;
