@@ -47,6 +47,19 @@ struct bw_cosim_model {
   int engine_inited;
 };
 
+/* the bounds of the stick rows the steps use until their next refresh */
+typedef struct {
+  /* lateral (e2, e3) and angular (e, e2, e3) stick bounds, refreshed every
+   * cosim.bounds_every steps */
+  double lat_fwd_n[2], lat_back_n[2];
+  double ang_fwd_nm[3], ang_back_nm[3];
+  /* the tip's roll against the medium: its own stick row about the axis with
+   * the tip's roll resistance (+e / -e, N m); the shell's roll bound is its
+   * own plus its static friction (refresh_bounds) */
+  double tip_roll_nm[2];
+  double ax_twist_n[2]; /* the law's axial resistance at the solved twist, N */
+} stick_bounds;
+
 struct bw_cosim_data {
   const bw_cosim_model *m;
   bw_engine *e;
@@ -56,10 +69,9 @@ struct bw_cosim_data {
   double *facet_force[NPART];    /* snapshot scratch, N (nfacet x 3) */
   int engine_inited;
   bw_cosim_hooks hooks;
-  /* lateral (e2, e3) and angular (e, e2, e3) stick bounds, refreshed every
-   * cosim.bounds_every steps */
-  double lat_fwd_n[2], lat_back_n[2];
-  double ang_fwd_nm[3], ang_back_nm[3];
+  /* the stick bounds (refresh_bounds, qs_solve): what a query between steps
+   * also evaluates and puts back (query_keep) */
+  stick_bounds sb;
   /* axial bounds and drive wrenches, refreshed every cosim.medium_every steps:
    * drive_*[part][d], d = 0 moving forward, 1 backward, 2 at rest; full_* the
    * law's whole wrench (the drive plus its axial part) */
@@ -75,12 +87,7 @@ struct bw_cosim_data {
    * wrench and the weight mode's part of gravity balance, for forward [0] and
    * backward [1] motion (steer.h) */
   bw_steer_state qs[2];
-  double ax_twist_n[2];       /* the law's axial resistance at the solved twist, N */
   double psi_refresh_rad;     /* the tip's roll at the last medium refresh, rad */
-  /* the tip's roll against the medium: its own stick row about the axis with
-   * the tip's roll resistance; the shell's roll bound is its own plus its
-   * static friction (refresh_bounds) */
-  double tip_roll_nm[2];      /* tip's resistance to rolling +e / -e, N m */
   /* time means of the axial resistance while the shell slides (summary) */
   double ax_pure_sum, ax_twist_sum;
   long ax_count;
@@ -783,17 +790,17 @@ static bw_status roll_bounds(bw_cosim_data *c, const frame *f, const bw_medium_r
   for (int sg = 0; sg < 2; ++sg) {
     double s = sg == 0 ? 1.0 : -1.0;
     double shell = fmax(-s * dot3(rs[sg].moment_nm, e), 0.0);
-    if (sg == 0) c->ang_fwd_nm[0] = shell;
-    else c->ang_back_nm[0] = shell;
-    c->tip_roll_nm[sg] = fmax(-s * dot3(rt[sg].moment_nm, e), 0.0);
+    if (sg == 0) c->sb.ang_fwd_nm[0] = shell;
+    else c->sb.ang_back_nm[0] = shell;
+    c->sb.tip_roll_nm[sg] = fmax(-s * dot3(rt[sg].moment_nm, e), 0.0);
   }
   double bound;
   bw_status st =
       c->m->prov->holding(c->prov, PART_SHELL, &f->pose[PART_SHELL], f->ref, &bound, err, errlen);
   if (st != BW_OK) return st;
   double fric = bound * c->m->def.robot.geometry.radius_m;
-  c->ang_fwd_nm[0] += fric;
-  c->ang_back_nm[0] += fric;
+  c->sb.ang_fwd_nm[0] += fric;
+  c->sb.ang_back_nm[0] += fric;
   return BW_OK;
 }
 
@@ -804,8 +811,8 @@ static bw_status roll_bounds(bw_cosim_data *c, const frame *f, const bw_medium_r
  * one pass per body. */
 static bw_status refresh_bounds(bw_cosim_data *c, const frame *f, char *err, size_t errlen) {
   if (!c->m->rft) {
-    for (int k = 0; k < 2; ++k) c->lat_fwd_n[k] = c->lat_back_n[k] = c->m->def.hold_n;
-    for (int k = 0; k < 3; ++k) c->ang_fwd_nm[k] = c->ang_back_nm[k] = c->m->def.hold_nm;
+    for (int k = 0; k < 2; ++k) c->sb.lat_fwd_n[k] = c->sb.lat_back_n[k] = c->m->def.hold_n;
+    for (int k = 0; k < 3; ++k) c->sb.ang_fwd_nm[k] = c->sb.ang_back_nm[k] = c->m->def.hold_nm;
     return BW_OK;
   }
   bw_twist tw[10];
@@ -835,14 +842,14 @@ static bw_status refresh_bounds(bw_cosim_data *c, const frame *f, char *err, siz
       if (k > 0) {
         parts_sum(r, lat[k][sg], 0, F);
         double b = fmax(-s * dot3(F, a), 0.0);
-        if (sg == 0) c->lat_fwd_n[k - 1] = b;
-        else c->lat_back_n[k - 1] = b;
+        if (sg == 0) c->sb.lat_fwd_n[k - 1] = b;
+        else c->sb.lat_back_n[k - 1] = b;
       }
       if (k == 0 && c->m->steer) continue; /* the roll: below */
       parts_sum(r, ang[k][sg], 1, M);
       double b = fmax(-s * dot3(M, a), 0.0);
-      if (sg == 0) c->ang_fwd_nm[k] = b;
-      else c->ang_back_nm[k] = b;
+      if (sg == 0) c->sb.ang_fwd_nm[k] = b;
+      else c->sb.ang_back_nm[k] = b;
     }
   }
   if (c->m->steer) {
@@ -911,10 +918,10 @@ static bw_status qs_problem(bw_cosim_data *c, const frame *f, int d, bw_steer_pr
   if (c->m->def.weight == BW_COSIM_WEIGHT_BEARING) {
     /* components along e2, e3 (force) and about e2, e3 (moment) */
     double W[4] = {dot3(F, f->e[1]), dot3(F, f->e[2]), dot3(M, f->e[1]), dot3(M, f->e[2])};
-    double X[4] = {uncarried(W[0], c->lat_fwd_n[0], c->lat_back_n[0]),
-                   uncarried(W[1], c->lat_fwd_n[1], c->lat_back_n[1]),
-                   uncarried(W[2], c->ang_fwd_nm[1], c->ang_back_nm[1]),
-                   uncarried(W[3], c->ang_fwd_nm[2], c->ang_back_nm[2])};
+    double X[4] = {uncarried(W[0], c->sb.lat_fwd_n[0], c->sb.lat_back_n[0]),
+                   uncarried(W[1], c->sb.lat_fwd_n[1], c->sb.lat_back_n[1]),
+                   uncarried(W[2], c->sb.ang_fwd_nm[1], c->sb.ang_back_nm[1]),
+                   uncarried(W[3], c->sb.ang_fwd_nm[2], c->sb.ang_back_nm[2])};
     for (int i = 0; i < 3; ++i) {
       p->ext_f_n[i] = X[0] * f->e[1][i] + X[1] * f->e[2][i];
       p->ext_m_nm[i] = X[2] * f->e[1][i] + X[3] * f->e[2][i];
@@ -945,7 +952,7 @@ static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, char *err, si
   c->prof.balance_converged += c->qs[d].merit <= p.tol_n2;
   c->prof.balance_above_floor += c->qs[d].merit > p.restart_n2;
   if (st != BW_OK) return st;
-  c->ax_twist_n[d] = fmax(-p.sg * c->qs[d].axial_n, 0.0);
+  c->sb.ax_twist_n[d] = fmax(-p.sg * c->qs[d].axial_n, 0.0);
   return BW_OK;
 }
 
@@ -1128,21 +1135,21 @@ static bw_status apply_medium(bw_cosim_data *c, double *t_medium, char *err, siz
       bd.lin_axis[j][i] = f.e[kl][i];
       bd.ang_axis[j][i] = f.e[ka][i];
     }
-    bd.lin_fwd_n[j] = kl == 0 ? c->ax_fwd_n : c->lat_fwd_n[kl - 1];
-    bd.lin_back_n[j] = kl == 0 ? c->ax_back_n : c->lat_back_n[kl - 1];
-    bd.ang_fwd_nm[j] = c->ang_fwd_nm[ka];
-    bd.ang_back_nm[j] = c->ang_back_nm[ka];
+    bd.lin_fwd_n[j] = kl == 0 ? c->ax_fwd_n : c->sb.lat_fwd_n[kl - 1];
+    bd.lin_back_n[j] = kl == 0 ? c->ax_back_n : c->sb.lat_back_n[kl - 1];
+    bd.ang_fwd_nm[j] = c->sb.ang_fwd_nm[ka];
+    bd.ang_back_nm[j] = c->sb.ang_back_nm[ka];
   }
   if (steer) {
     /* the axial resistance while sliding: pure axial, or the law's at the
      * solved twist (cosim.axial_resistance); both go into the summary */
     double pure = d == 0 ? c->ax_fwd_n : c->ax_back_n;
     c->ax_pure_sum += pure;
-    c->ax_twist_sum += c->ax_twist_n[d];
+    c->ax_twist_sum += c->sb.ax_twist_n[d];
     c->ax_count++;
     if (c->m->def.axial_resistance == BW_COSIM_AXIAL_TWIST) {
-      if (d == 0) bd.lin_fwd_n[0] = c->ax_twist_n[0];
-      else bd.lin_back_n[0] = c->ax_twist_n[1];
+      if (d == 0) bd.lin_fwd_n[0] = c->sb.ax_twist_n[0];
+      else bd.lin_back_n[0] = c->sb.ax_twist_n[1];
     }
   }
   if ((st = bw_robot_set_stick(c->r, &bd, err, errlen)) != BW_OK) return st;
@@ -1152,8 +1159,8 @@ static bw_status apply_medium(bw_cosim_data *c, double *t_medium, char *err, siz
     memset(&tb, 0, sizeof tb);
     tb.nang = 1;
     for (int i = 0; i < 3; ++i) tb.ang_axis[0][i] = f.e[0][i];
-    tb.ang_fwd_nm[0] = c->tip_roll_nm[0];
-    tb.ang_back_nm[0] = c->tip_roll_nm[1];
+    tb.ang_fwd_nm[0] = c->sb.tip_roll_nm[0];
+    tb.ang_back_nm[0] = c->sb.tip_roll_nm[1];
     if ((st = bw_robot_set_tip_stick(c->r, &tb, err, errlen)) != BW_OK) return st;
   }
   if (steer) {
@@ -1708,41 +1715,18 @@ bw_status bw_cosim_set_actuator(const bw_cosim_model *m, bw_cosim_data *c, int o
 }
 
 /* What a query's own evaluation of the medium changes and the run must not
- * see: the stick bounds the steps use until their next refresh, the
- * balance's axial resistance, and the profile's counts. A query saves them
- * before and puts them back after, so reading the balance or the bounds
- * between steps leaves the run as it is. */
+ * see: the stick bounds the steps use until their next refresh (with the
+ * balance's axial resistance) and the profile's counts. A query keeps them
+ * and puts them back, so reading the balance or the bounds between steps
+ * leaves the run as it is. */
 typedef struct {
-  double lat_fwd_n[2], lat_back_n[2];
-  double ang_fwd_nm[3], ang_back_nm[3];
-  double tip_roll_nm[2];
-  double ax_twist_n[2];
+  stick_bounds sb;
   bw_cosim_profile prof;
 } query_keep;
 
-static void query_save(const bw_cosim_data *c, query_keep *k) {
-  memcpy(k->lat_fwd_n, c->lat_fwd_n, sizeof k->lat_fwd_n);
-  memcpy(k->lat_back_n, c->lat_back_n, sizeof k->lat_back_n);
-  memcpy(k->ang_fwd_nm, c->ang_fwd_nm, sizeof k->ang_fwd_nm);
-  memcpy(k->ang_back_nm, c->ang_back_nm, sizeof k->ang_back_nm);
-  memcpy(k->tip_roll_nm, c->tip_roll_nm, sizeof k->tip_roll_nm);
-  memcpy(k->ax_twist_n, c->ax_twist_n, sizeof k->ax_twist_n);
-  k->prof = c->prof;
-}
-
-static void query_restore(bw_cosim_data *c, const query_keep *k) {
-  memcpy(c->lat_fwd_n, k->lat_fwd_n, sizeof k->lat_fwd_n);
-  memcpy(c->lat_back_n, k->lat_back_n, sizeof k->lat_back_n);
-  memcpy(c->ang_fwd_nm, k->ang_fwd_nm, sizeof k->ang_fwd_nm);
-  memcpy(c->ang_back_nm, k->ang_back_nm, sizeof k->ang_back_nm);
-  memcpy(c->tip_roll_nm, k->tip_roll_nm, sizeof k->tip_roll_nm);
-  memcpy(c->ax_twist_n, k->ax_twist_n, sizeof k->ax_twist_n);
-  c->prof = k->prof;
-}
-
 /* the pose and the stick bounds at it, now, for a reader of the steering
  * balance's rows ("<what> medium.law = rft" when the law has none); the
- * caller restores what it changes (query_keep) */
+ * caller puts back what it changes (query_keep) */
 static bw_status steer_bounds_now(bw_cosim_data *c, frame *f, const char *what, char *err,
                                   size_t errlen) {
   if (!c->m->steer) return bw_errorf(BW_EINPUT, err, errlen, "cosim: %s medium.law = rft", what);
@@ -1755,8 +1739,7 @@ static bw_status data_steer_now(bw_cosim_data *c, int backward, double r[4], dou
                              char *err, size_t errlen) {
   if (!c || !r) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
   frame f;
-  query_keep kb;
-  query_save(c, &kb);
+  const query_keep kb = {c->sb, c->prof};
   int d = backward ? 1 : 0;
   bw_steer_state keep = c->qs[d];
   bw_status st = steer_bounds_now(c, &f, "the steering balance needs", err, errlen);
@@ -1769,7 +1752,8 @@ static bw_status data_steer_now(bw_cosim_data *c, int backward, double r[4], dou
     if (residual_n) *residual_n = sqrt(c->qs[d].merit);
   }
   c->qs[d] = keep;
-  query_restore(c, &kb);
+  c->sb = kb.sb;
+  c->prof = kb.prof;
   return st;
 }
 
@@ -1809,17 +1793,16 @@ bw_status bw_cosim_roll_hold(bw_cosim *c, bw_cosim_roll_props *out, char *err, s
   if (!c || !out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
   bw_cosim_data *d = c->d;
   frame f;
-  query_keep kb;
-  query_save(d, &kb);
+  const query_keep kb = {d->sb, d->prof};
   bw_status st = steer_bounds_now(d, &f, "the roll's bounds need", err, errlen);
-  bw_cosim_roll_props now;
   if (st == BW_OK) {
-    now.shell_hold_nm[0] = d->ang_fwd_nm[0];
-    now.shell_hold_nm[1] = d->ang_back_nm[0];
-    now.tip_resist_nm[0] = d->tip_roll_nm[0];
-    now.tip_resist_nm[1] = d->tip_roll_nm[1];
+    out->shell_hold_nm[0] = d->sb.ang_fwd_nm[0];
+    out->shell_hold_nm[1] = d->sb.ang_back_nm[0];
+    out->tip_resist_nm[0] = d->sb.tip_roll_nm[0];
+    out->tip_resist_nm[1] = d->sb.tip_roll_nm[1];
   }
-  query_restore(d, &kb);
+  d->sb = kb.sb;
+  d->prof = kb.prof;
   if (st != BW_OK) return st;
   bw_engine *e = bw_robot_engine(d->r);
   bw_engine_mass ms, mi, mt;
@@ -1836,8 +1819,6 @@ bw_status bw_cosim_roll_hold(bw_cosim *c, bw_cosim_roll_props *out, char *err, s
             b[k]->mass_kg * (b[k]->com_m[1] * b[k]->com_m[1] + b[k]->com_m[2] * b[k]->com_m[2]);
   out->shell_inertia_kg_m2 = ix[0] + ix[1];
   out->tip_inertia_kg_m2 = ix[2];
-  memcpy(out->shell_hold_nm, now.shell_hold_nm, sizeof out->shell_hold_nm);
-  memcpy(out->tip_resist_nm, now.tip_resist_nm, sizeof out->tip_resist_nm);
   return BW_OK;
 }
 

@@ -54,19 +54,26 @@ static void mean_row(const bw_plan_def *d, bw_needle_twist *m) {
   }
 }
 
+/* the twist per metre slid of the row r held for 1 - duty and the mean row
+ * m for duty, lambda applied, and its speed (may be NULL) */
+static void twist_mix(const bw_plan_def *d, const bw_needle_twist *r, const bw_needle_twist *m,
+                      double duty, double v[3], double w[3], double *speed) {
+  const double a = 1.0 - duty, lam = d->table_scale;
+  v[0] = 1.0;
+  w[0] = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    v[1 + k] = lam * (a * r->slip[k] + duty * m->slip[k]);
+    w[1 + k] = lam * (a * r->turn[k] + duty * m->turn[k]);
+  }
+  if (speed) *speed = a * r->speed + duty * m->speed;
+}
+
 /* bw_plan_twist with the mean row m given (needed when duty > 0) */
 static void twist_with_mean(const bw_plan_def *d, const bw_needle_twist *m, double psi_rad,
                             double duty, double v[3], double w[3], double *speed) {
   bw_needle_twist r;
   row_at(d, psi_rad, &r);
-  const double a = 1.0 - duty, lam = d->table_scale;
-  v[0] = 1.0;
-  w[0] = 0.0;
-  for (int k = 0; k < 2; ++k) {
-    v[1 + k] = lam * (a * r.slip[k] + duty * m->slip[k]);
-    w[1 + k] = lam * (a * r.turn[k] + duty * m->turn[k]);
-  }
-  if (speed) *speed = a * r.speed + duty * m->speed;
+  twist_mix(d, &r, m, duty, v, w, speed);
 }
 
 void bw_plan_twist(const bw_plan_def *d, double psi_rad, double duty, double v[3], double w[3],
@@ -98,15 +105,11 @@ static void pose_twist(const bw_plan_def *d, const double R[9], const double p[3
       m.speed += q.speed / nm;
       for (int k = 0; k < 2; ++k) m.slip[k] += q.slip[k] / nm, m.turn[k] += q.turn[k] / nm;
     }
-  const double a = 1.0 - duty, lam = d->table_scale;
-  v[0] = 1.0;
-  w[0] = 0.0;
-  for (int k = 0; k < 2; ++k) {
-    v[1 + k] = lam * (a * r.slip[k] + duty * m.slip[k]);
-    w[1 + k] = lam * (a * r.turn[k] + duty * m.turn[k]);
-  }
-  *speed = a * r.speed + duty * m.speed;
+  twist_mix(d, &r, &m, duty, v, w, speed);
 }
+
+/* the sub-steps of a primitive (every 2 mm or less) */
+static int sub_steps(const bw_plan_def *d) { return (int)ceil(d->step_m / 0.002); }
 
 /* the body moved by the body-frame displacement (dR, dp) */
 static void compose(double R[9], double p[3], const double dR[9], const double dp[3]) {
@@ -356,7 +359,7 @@ static bw_status search(const bw_plan_def *d, const prim *pr, int npr, double vm
                         size_t errlen) {
   bw_plan_def dd = *d;
   if (!obstacles) dd.nobstacle = 0;
-  const int sub = (int)ceil(d->step_m / 0.002);
+  const int sub = sub_steps(d);
   const double h = d->step_m / sub;
   size_t ncap = 4096, nn = 0;
   node *nodes = malloc(sizeof *nodes * ncap);
@@ -545,8 +548,6 @@ done:
   return st;
 }
 
-/* the search's sub-step along a primitive, m */
-static double sub_step(const bw_plan_def *d) { return d->step_m / ceil(d->step_m / 0.002); }
 
 /* the pose-dependent model walked along the plan r from the start in the
  * search's sub-steps, as the search walked it; at most cap poses every
@@ -555,13 +556,13 @@ static double sub_step(const bw_plan_def *d) { return d->step_m / ceil(d->step_m
 static int pose_walk(const bw_plan_def *d, const bw_plan_result *r, int every, int cap,
                      double *pos, double *rot, double *s_m, double R[9], double p[3],
                      double *time_s) {
-  const double h = sub_step(d);
+  const int sub = sub_steps(d);
+  const double h = d->step_m / sub;
   bw_needle_quat_to_mat(d->quat0, R);
   memcpy(p, d->pos0_m, sizeof(double) * 3);
   double s = 0.0;
   int n = 0, cnt = 0;
   if (time_s) *time_s = 0.0;
-  const int sub = (int)floor(d->step_m / h + 0.5);
   double dR[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, dp[3] = {h, 0, 0}, sp = 1.0;
   for (int a = 0; a < r->narc; ++a) {
     const int m = (int)floor(r->arc[a].length_m / h + 0.5);
@@ -772,7 +773,7 @@ void bw_plan_sample(const bw_plan_def *d, const bw_plan_result *r, double ds_m, 
   if (s_m) s_m[0] = 0;
   k = 1;
   if (d->row) {
-    const int every = (int)fmax(1.0, floor(ds_m / sub_step(d) + 1e-9));
+    const int every = (int)fmax(1.0, floor(ds_m * sub_steps(d) / d->step_m + 1e-9));
     *n = 1 + pose_walk(d, r, every, cap - 1, pos_m + 3, rot + 9, s_m ? s_m + 1 : NULL, R, p, NULL);
     return;
   }

@@ -477,6 +477,12 @@ static bw_status prepare_model(const bw_spec *s, const bw_cli_opts *o, prepared 
   return st;
 }
 
+void bw_cli_save_cells(const bw_spec *s, const bw_pose_grid *g) {
+  char err[1024];
+  if (g && bw_spec_pose_grid_save(s, g, err, sizeof err) != BW_OK)
+    fprintf(stderr, "burrow: warning: %s\n", err);
+}
+
 /* run the scenario's model (cosim or reduced) prepared in p (used up: freed
  * here); traj and sum always set */
 static bw_status run_model(const bw_spec *s, prepared *p, const char *dir, const bw_cli_opts *o,
@@ -499,11 +505,7 @@ static bw_status run_model(const bw_spec *s, prepared *p, const char *dir, const
     p->c = NULL; /* freed by the run */
   } else {
     st = bw_spec_reduced_run_def(p->x, &bw_cli_stop, t, sum, err, errlen);
-    /* the pose table's cells, kept for the next command (a cache: not
-     * written is a warning) */
-    char cerr[1024];
-    if (p->x->grid && bw_spec_pose_grid_save(s, p->x->grid, cerr, sizeof cerr) != BW_OK)
-      fprintf(stderr, "burrow: warning: %s\n", cerr);
+    bw_cli_save_cells(s, p->x->grid);
   }
   prepared_free(p);
   int ran = st == BW_OK || st == BW_EDIVERGED || st == BW_EINTERRUPTED;

@@ -34,4 +34,9 @@ bw_status bw_cli_dem_run(bw_cli_dem *x, const bw_spec *s, bw_cosim *c, const cha
                          char *err, size_t errlen);
 void bw_cli_dem_free(bw_cli_dem *x); /* NULL-safe */
 
+/* the pose table's cells written to reduced.pose_table_file for the next
+ * command (bw_spec_pose_grid_save; a cache: not written is a warning on
+ * stderr); g NULL: nothing */
+void bw_cli_save_cells(const bw_spec *s, const bw_pose_grid *g);
+
 #endif

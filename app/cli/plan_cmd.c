@@ -251,11 +251,7 @@ int bw_cmd_plan(const bw_cli_command *cmd, const bw_cli_opts *o) {
   long cells;
   double cell_s;
   bw_target_setup_cells(x, &cells, &cell_s);
-  /* the cells solved, kept for the next command (reduced.pose_table_file;
-   * a cache: not written is a warning) */
-  char cerr[1024];
-  if (bw_target_setup_save(&s, x, cerr, sizeof cerr) != BW_OK)
-    fprintf(stderr, "burrow: warning: %s\n", cerr);
+  bw_cli_save_cells(&s, x->grid); /* the cells solved, for the next command */
   if (r.outcome != BW_PLAN_REACHED) {
     fprintf(stderr, "burrow plan: target (%g, %g, %g) m refused: %s\n", s.target.position_m[0],
             s.target.position_m[1], s.target.position_m[2], r.why);

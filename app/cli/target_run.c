@@ -46,9 +46,7 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
   double first_cell_s;
   bw_target_setup_cells(x, &first_cells, &first_cell_s);
   if (first.outcome != BW_PLAN_REACHED) {
-    char cerr[1024];
-    if (bw_target_setup_save(s, x, cerr, sizeof cerr) != BW_OK)
-      fprintf(stderr, "burrow: warning: %s\n", cerr);
+    bw_cli_save_cells(s, x->grid); /* the cells solved, for the next command */
     fprintf(stderr, "burrow run: target (%g, %g, %g) m refused: %s\n", s->target.position_m[0],
             s->target.position_m[1], s->target.position_m[2], first.why);
     bw_target_setup_release(x);
@@ -203,11 +201,7 @@ int bw_cmd_run_target(const bw_cli_opts *o, bw_spec *s) {
     }
   }
   free(pp), free(ep);
-  /* the pose table's cells, kept for the next command (reduced.pose_table_file;
-   * a cache: not written is a warning) */
-  char cerr[1024];
-  if (bw_target_setup_save(s, x, cerr, sizeof cerr) != BW_OK)
-    fprintf(stderr, "burrow: warning: %s\n", cerr);
+  bw_cli_save_cells(s, x->grid); /* the cells solved, for the next command */
   bw_run_print_warnings(NULL, &sum);
   bw_cosim_free(c);
   bw_target_setup_release(x);

@@ -1069,12 +1069,8 @@ static bw_status pose_cache_load(const bw_spec *s, bw_pose_grid *g, bw_spec_pose
   bw_status st = pose_cell(pc, psi, pitch, depth, &r, &fwd, &roll, err, errlen);
   if (st != BW_OK) return st;
   if (memcmp(&r, &c, sizeof r) != 0 || fwd != cf || roll != cr) {
-    for (size_t i = 0; i < n; ++i) {
-      /* forget every cell: not this code's or not these files' */
-      bw_needle_twist z;
-      double a, b;
-      if (bw_pose_grid_get(g, i, &z, &a, &b)) bw_pose_grid_forget(g, i);
-    }
+    /* not this code's or not these files' cells: every one forgotten */
+    for (size_t i = 0; i < n; ++i) bw_pose_grid_forget(g, i);
     return BW_OK;
   }
   *loaded = count;

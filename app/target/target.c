@@ -89,11 +89,6 @@ void bw_target_setup_release(bw_target_setup *x) {
   x->def.row_user = NULL;
 }
 
-bw_status bw_target_setup_save(const bw_spec *s, const bw_target_setup *x, char *err,
-                               size_t errlen) {
-  return x->grid ? bw_spec_pose_grid_save(s, x->grid, err, errlen) : BW_OK;
-}
-
 void bw_target_setup_cells(const bw_target_setup *x, long *cells, double *solve_s) {
   *cells = 0;
   *solve_s = 0.0;

@@ -36,10 +36,6 @@ typedef struct {
 bw_status bw_target_setup_make(const bw_spec *s, bw_target_setup *x, char *err, size_t errlen);
 /* the pose table's storage (x itself is the caller's); NULL ok */
 void bw_target_setup_release(bw_target_setup *x);
-/* reduced.pose_table_file: the pose table's cells written to it (nothing
- * without a pose table or new cells; bw_spec_pose_grid_save) */
-bw_status bw_target_setup_save(const bw_spec *s, const bw_target_setup *x, char *err,
-                               size_t errlen);
 /* the pose table's cells solved so far and their wall time (0 without one) */
 void bw_target_setup_cells(const bw_target_setup *x, long *cells, double *solve_s);
 /* bw_plan_solve on d (x's def, or a copy of it for a replan), then the pose
