@@ -2,6 +2,7 @@
 #include "actuator.h"
 
 #include <math.h>
+#include <string.h>
 
 
 bw_solenoid_def bw_solenoid_default(void) {
@@ -221,6 +222,37 @@ static int box_lcp3(const double A[9], const double b[3], const double lo[3], co
   return 0;
 }
 
+void bw_roll_rotor_start(const bw_roll_def *roll, bw_roll_rotor_state *s) {
+  memset(s, 0, sizeof *s);
+  s->psi_rad = bw_roll_at(roll, 0.0, 0.0);
+}
+
+bw_status bw_roll_rotor_step(const bw_roll_rotor_def *d, const bw_roll_def *roll,
+                             bw_roll_rotor_state *s, double dt, double dslid_m, char *err,
+                             size_t errlen) {
+  /* rows: the motor (hinge rate psidot = wt - ws), the shell's roll (ws),
+   * the tip's (wt); A = J M^-1 J^T */
+  const double Is = d->shell_inertia_kg_m2, It = d->tip_inertia_kg_m2;
+  const double A[9] = {1 / Is + 1 / It, -1 / Is, 1 / It, -1 / Is, 1 / Is, 0.0, 1 / It, 0.0, 1 / It};
+  const double tm = d->motor.max_torque_nm * dt;
+  const double lo[3] = {-tm, -d->shell_hold_nm[0] * dt, -d->tip_resist_nm[0] * dt};
+  const double hi[3] = {tm, d->shell_hold_nm[1] * dt, d->tip_resist_nm[1] * dt};
+  const double tgt = bw_roll_at(roll, s->t_s, s->slid_m);
+  const double tgt1 = bw_roll_at(roll, s->t_s + dt, s->slid_m + dslid_m);
+  const double w = bw_tipmotor_rate(&d->motor, s->psi_rad, tgt, (tgt1 - tgt) / dt);
+  const double b[3] = {s->tip_rad_s - s->shell_rad_s - w, s->shell_rad_s, s->tip_rad_s};
+  double x[3];
+  if (!box_lcp3(A, b, lo, hi, &s->set, x))
+    return bw_errorf(BW_ESOLVER, err, errlen, "roll rotor: no consistent rows at t = %g s", s->t_s);
+  s->shell_rad_s += (x[1] - x[0]) / Is;
+  s->tip_rad_s += (x[2] + x[0]) / It;
+  s->shell_roll_rad += s->shell_rad_s * dt;
+  s->psi_rad += (s->tip_rad_s - s->shell_rad_s) * dt;
+  s->slid_m += dslid_m;
+  s->t_s += dt;
+  return BW_OK;
+}
+
 bw_status bw_roll_rotor_run(const bw_roll_rotor_def *d, const bw_roll_def *roll,
                             const double *u_m_s, int n, double *shell_roll_rad, double *slid_m,
                             double *psi_rad, char *err, size_t errlen) {
@@ -235,33 +267,15 @@ bw_status bw_roll_rotor_run(const bw_roll_rotor_def *d, const bw_roll_def *roll,
     return bw_errorf(BW_EINPUT, err, errlen,
                      "roll rotor: inertias %g, %g kg m^2 and dt %g s must be > 0, the bounds >= 0",
                      Is, It, dt);
-  const int dist = roll->mode == BW_NEEDLE_ROLL_DUTY && roll->duty_basis == BW_NEEDLE_DUTY_DISTANCE;
-  /* rows: the motor (hinge rate psidot = wt - ws), the shell's roll (ws),
-   * the tip's (wt); A = J M^-1 J^T */
-  const double A[9] = {1 / Is + 1 / It, -1 / Is, 1 / It, -1 / Is, 1 / Is, 0.0, 1 / It, 0.0, 1 / It};
-  const double tm = d->motor.max_torque_nm * dt;
-  const double lo[3] = {-tm, -d->shell_hold_nm[0] * dt, -d->tip_resist_nm[0] * dt};
-  const double hi[3] = {tm, d->shell_hold_nm[1] * dt, d->tip_resist_nm[1] * dt};
-  double ws = 0.0, wt = 0.0, phi = 0.0, slid = 0.0, t = 0.0;
-  double psi = bw_roll_at(roll, 0.0, 0.0);
-  int set = 0;
-  for (int k = 0; k < n; ++k) {
-    const double ds = dist ? fmax(u_m_s[k], 0.0) * dt : 0.0;
-    const double tgt = bw_roll_at(roll, t, slid), tgt1 = bw_roll_at(roll, t + dt, slid + ds);
-    const double w = bw_tipmotor_rate(&d->motor, psi, tgt, (tgt1 - tgt) / dt);
-    const double b[3] = {wt - ws - w, ws, wt};
-    double x[3];
-    if (!box_lcp3(A, b, lo, hi, &set, x))
-      return bw_errorf(BW_ESOLVER, err, errlen, "roll rotor: no consistent rows at t = %g s", t);
-    ws += (x[1] - x[0]) / Is;
-    wt += (x[2] + x[0]) / It;
-    phi += ws * dt;
-    psi += (wt - ws) * dt;
-    slid += fmax(u_m_s[k], 0.0) * dt;
-    t = (k + 1) * dt;
+  bw_roll_rotor_state s;
+  bw_roll_rotor_start(roll, &s);
+  for (int k = 0; k < n && st == BW_OK; ++k) {
+    st = bw_roll_rotor_step(d, roll, &s, dt, fmax(u_m_s[k], 0.0) * dt, err, errlen);
+    s.t_s = (k + 1) * dt; /* no sum of dt's rounding */
   }
-  if (shell_roll_rad) *shell_roll_rad = phi;
-  if (slid_m) *slid_m = slid;
-  if (psi_rad) *psi_rad = psi;
+  if (st != BW_OK) return st;
+  if (shell_roll_rad) *shell_roll_rad = s.shell_roll_rad;
+  if (slid_m) *slid_m = s.slid_m;
+  if (psi_rad) *psi_rad = s.psi_rad;
   return BW_OK;
 }

@@ -1,6 +1,7 @@
 /* reduced/kinematics.c — closed-form propagation of the bicycle (eq. 3) and the
  * needle model (Webster et al. 2006) under piecewise-constant inputs. */
 #include "kinematics.h"
+#include "kinematics_internal.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -403,7 +404,7 @@ static void mul_rx(const double *A, double ang, double *C) {
 }
 
 /* Gram-Schmidt on the columns: many composed segments must stay a rotation */
-static void orthonormalise(double *R) {
+void bw_kin_orthonormalise(double *R) {
   double x[3] = {R[0], R[3], R[6]}, y[3] = {R[1], R[4], R[7]};
   double n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
   for (int i = 0; i < 3; ++i) x[i] /= n;
@@ -426,7 +427,7 @@ void bw_needle_quat_to_mat(const double q[4], double R[9]) {
   bw_quat_to_mat(u, R);
 }
 
-static void fill_pose(const double R[9], const double p[3], double t, double psi,
+void bw_kin_fill_pose(const double R[9], const double p[3], double t, double psi,
                       bw_needle_pose *o) {
   o->t_s = t;
   for (int i = 0; i < 3; ++i) o->pos_m[i] = p[i];
@@ -458,7 +459,7 @@ static void move_by(const bw_needle_def *d, const bw_needle_twist *r, const doub
   bw_se3_exp(v, w, h, dR, dp);
   for (int k = 0; k < 3; ++k) p[k] += R[3 * k] * dp[0] + R[3 * k + 1] * dp[1] + R[3 * k + 2] * dp[2];
   bw_mat3_mul(R, dR, R);
-  orthonormalise(R);
+  bw_kin_orthonormalise(R);
 }
 
 /* the shell's roll rate about body +x at a pose, rad/s: its roll per metre
@@ -512,7 +513,7 @@ static void table_segment(const bw_needle_def *d, double psi0, double psidot, do
     bw_se3_exp(v, w, h, dR, dp);
     for (int k = 0; k < 3; ++k) p[k] += R[3 * k] * dp[0] + R[3 * k + 1] * dp[1] + R[3 * k + 2] * dp[2];
     bw_mat3_mul(R, dR, R);
-    orthonormalise(R);
+    bw_kin_orthonormalise(R);
   }
 }
 
@@ -534,7 +535,7 @@ static void needle_segment(const bw_needle_def *d, double psi0, double psidot, d
     p[r] += Rt[3 * r] * dp[0] + Rt[3 * r + 1] * dp[1] + Rt[3 * r + 2] * dp[2];
   bw_mat3_mul(Rt, dR, Rt);
   mul_rx(Rt, -(psi0 + psidot * dt), R);
-  orthonormalise(R);
+  bw_kin_orthonormalise(R);
 }
 
 bw_needle_bounds bw_needle_bounds_default(void) {
@@ -549,7 +550,7 @@ bw_needle_bounds bw_needle_bounds_default(void) {
 
 /* the first end of the axis (rear, front) outside the bounds: 0 inside, else
  * the exit reason with the point in p */
-static bw_needle_exit outside(const bw_needle_bounds *b, const double R[9], const double pos[3],
+bw_needle_exit bw_kin_outside(const bw_needle_bounds *b, const double R[9], const double pos[3],
                               double p[3]) {
   if (!b) return BW_NEEDLE_INSIDE;
   for (int e = 0; e < 2; ++e) {
@@ -597,7 +598,7 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
   sp.exit = BW_NEEDLE_INSIDE;
   sp.nvalid = nt;
   sp.t_s = nt > 0 ? t_s[nt - 1] : 0.0;
-  if (outside(bounds, R, p, sp.pos_m) != BW_NEEDLE_INSIDE)
+  if (bw_kin_outside(bounds, R, p, sp.pos_m) != BW_NEEDLE_INSIDE)
     return bw_errorf(BW_EINPUT, err, errlen,
                      "needle: the start pose is outside (point (%g, %g, %g) m above the surface "
                      "or out of the container)",
@@ -644,7 +645,7 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
   double psi_lag = nroll > 0 ? roll[j].value : 0.0, lag_end = 0.0;
   for (int i = 0; i < nt; ++i) {
     if (stopped) {
-      fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
+      bw_kin_fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
       continue;
     }
     while (tc < t_s[i]) {
@@ -715,7 +716,7 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       memcpy(p0, p, sizeof p0);
       needle_segment(def, psi0, rate, tb - tc, own, R, p);
       double q[3];
-      bw_needle_exit x = outside(bounds, R, p, q);
+      bw_needle_exit x = bw_kin_outside(bounds, R, p, q);
       if (x != BW_NEEDLE_INSIDE) {
         /* cut the segment at the crossing: bisection on its duration */
         double lo = 0.0, hi = tb - tc;
@@ -724,13 +725,13 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
           memcpy(Rm, R0, sizeof Rm);
           memcpy(pm, p0, sizeof pm);
           needle_segment(def, psi0, rate, mid, own, Rm, pm);
-          if (outside(bounds, Rm, pm, qm) != BW_NEEDLE_INSIDE) hi = mid;
+          if (bw_kin_outside(bounds, Rm, pm, qm) != BW_NEEDLE_INSIDE) hi = mid;
           else lo = mid;
         }
         memcpy(stop_R, R0, sizeof stop_R);
         memcpy(stop_p, p0, sizeof stop_p);
         needle_segment(def, psi0, rate, hi, own, stop_R, stop_p);
-        x = outside(bounds, stop_R, stop_p, q);
+        x = bw_kin_outside(bounds, stop_R, stop_p, q);
         stop_psi = psi0 + rate * hi;
         sp.exit = x;
         sp.t_s = tc + hi;
@@ -767,10 +768,10 @@ bw_status bw_needle_sample_bounded(const bw_needle_def *def, const bw_needle_bou
       }
     }
     if (stopped) {
-      fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
+      bw_kin_fill_pose(stop_R, stop_p, t_s[i], stop_psi, &out[i]);
       continue;
     }
-    fill_pose(R, p, t_s[i],
+    bw_kin_fill_pose(R, p, t_s[i],
               walk  ? (nroll > 0 ? roll[j].value : 0.0) + spin_acc
               : lag ? psi_lag
                     : bw_needle_roll_at(def, roll, nroll, t_s[i]),

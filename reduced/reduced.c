@@ -2,6 +2,8 @@
  * mean axial speed, the needle model turns it into a path (reduced.h) */
 #include "reduced.h"
 
+#include "kinematics_internal.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -31,6 +33,173 @@ void bw_reduced_cycles(double duration_s, double freq_hz, int skip_cycles, int *
   if (n < 1) n = 1;
   *cycles = n;
   *skip = skip_cycles < n ? skip_cycles : n - 1;
+}
+
+
+/* ---- the stroke-resolved pose model: the thrust model carries the body ---- */
+
+typedef struct {
+  const bw_reduced_def *d;
+  bw_roll_def roll;           /* the tip's target */
+  bw_roll_rotor_def rotor;    /* the tip on its hinge, the shell held */
+  bw_roll_rotor_state rs;
+  double R[9], p[3];          /* the body at the last read of the bounds */
+  double t, s1, fwd;          /* the thrust model's time, position and forward sliding there */
+  bw_stroke_row row;          /* the medium there */
+  const double *times;        /* the samples */
+  bw_needle_pose *np;
+  int n, next;
+  int stopped;                /* the axis left the bounds */
+  bw_needle_stop stop;
+} stroke_run;
+
+/* the body moved by the piece's twist (v, w) scaled by h in [0, 1] */
+static void stroke_move(const double R0[9], const double p0[3], const double v[3], const double w[3],
+                        double h, double R[9], double p[3]) {
+  double dR[9], dp[3];
+  bw_se3_exp(v, w, h, dR, dp);
+  for (int k = 0; k < 3; ++k)
+    p[k] = p0[k] + R0[3 * k] * dp[0] + R0[3 * k + 1] * dp[1] + R0[3 * k + 2] * dp[2];
+  bw_mat3_mul(R0, dR, R);
+  bw_kin_orthonormalise(R);
+}
+
+/* the medium at the present pose and roll (u->row) */
+static bw_status stroke_read(stroke_run *u, char *err, size_t errlen) {
+  bw_status st = u->d->stroke_row(u->d->stroke_user, u->p, u->R, u->rs.psi_rad, &u->row, err, errlen);
+  if (st != BW_OK) return st;
+  u->rotor.tip_resist_nm[0] = u->row.tip_resist_nm[0];
+  u->rotor.tip_resist_nm[1] = u->row.tip_resist_nm[1];
+  return BW_OK;
+}
+
+/* The piece from the last read to t, in which the thrust model went from
+ * (u->s1, u->fwd) to (s1, fwd): one screw motion of the body at the last
+ * read's rows (a piece is at most stroke_dt_s long), the tip's rotor
+ * stepped, the samples inside the piece placed along the screw, the
+ * crossing of the bounds found by bisection on it */
+static bw_status stroke_advance(stroke_run *u, double t, double s1, double fwd, char *err,
+                                size_t errlen) {
+  if (!(t > u->t)) return BW_OK;
+  const bw_reduced_def *d = u->d;
+  const double lam = d->needle.table_scale;
+  const double ds = s1 - u->s1, df = fmax(fwd - u->fwd, 0.0), db = fmax(df - ds, 0.0);
+  const bw_stroke_row *r = &u->row;
+  const double rho = r->roll_per_m;
+  const double v[3] = {ds, lam * (r->fwd[0] * df + r->back[0] * db), lam * (r->fwd[1] * df + r->back[1] * db)};
+  const double w[3] = {rho * df, lam * (r->fwd[2] * df + r->back[2] * db),
+                       lam * (r->fwd[3] * df + r->back[3] * db)};
+  const double psi0 = u->rs.psi_rad;
+  bw_status st = bw_roll_rotor_step(&u->rotor, &u->roll, &u->rs, t - u->t, df, err, errlen);
+  if (st != BW_OK) return st;
+  const double psi1 = u->rs.psi_rad;
+  double R[9], p[3], q[3], h = 1.0;
+  stroke_move(u->R, u->p, v, w, 1.0, R, p);
+  bw_needle_exit x = d->bounded ? bw_kin_outside(&d->bounds, R, p, q) : BW_NEEDLE_INSIDE;
+  if (x != BW_NEEDLE_INSIDE) {
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      stroke_move(u->R, u->p, v, w, mid, R, p);
+      if (bw_kin_outside(&d->bounds, R, p, q) != BW_NEEDLE_INSIDE) hi = mid;
+      else lo = mid;
+    }
+    h = hi;
+    stroke_move(u->R, u->p, v, w, h, R, p);
+    u->stop.exit = bw_kin_outside(&d->bounds, R, p, q);
+    if (u->stop.exit == BW_NEEDLE_INSIDE) u->stop.exit = x;
+    u->stop.t_s = u->t + h * (t - u->t);
+    memcpy(u->stop.pos_m, q, sizeof q);
+  }
+  const double t_hi = u->t + h * (t - u->t);
+  for (; u->next < u->n && u->times[u->next] <= t_hi; ++u->next) {
+    const double a = (u->times[u->next] - u->t) / (t - u->t);
+    double Rs[9], ps[3];
+    stroke_move(u->R, u->p, v, w, a, Rs, ps);
+    bw_kin_fill_pose(Rs, ps, u->times[u->next], psi0 + a * (psi1 - psi0), &u->np[u->next]);
+  }
+  memcpy(u->R, R, sizeof R);
+  memcpy(u->p, p, sizeof p);
+  u->t = t, u->s1 = s1, u->fwd = fwd;
+  if (x != BW_NEEDLE_INSIDE) {
+    u->stopped = 1;
+    u->stop.nvalid = u->next;
+    const double psi_stop = psi0 + h * (psi1 - psi0);
+    for (int i = u->next; i < u->n; ++i) bw_kin_fill_pose(R, p, u->times[i], psi_stop, &u->np[i]);
+    u->next = u->n;
+  }
+  return BW_OK;
+}
+
+/* bw_thrust_bounds_fn: the piece to t moves the body, then the medium is
+ * read at the new pose */
+static bw_status stroke_bounds(void *user, double t_s, double s1_m, double forward_m, double *fwd_n,
+                               double *back_n, double *accel_m_s2, char *err, size_t errlen) {
+  stroke_run *u = user;
+  if (u->stopped) return BW_EINTERRUPTED; /* the thrust run ends at the crossing */
+  bw_status st = stroke_advance(u, t_s, s1_m, forward_m, err, errlen);
+  if (st == BW_OK && u->stopped) return BW_EINTERRUPTED;
+  if (st == BW_OK) st = stroke_read(u, err, errlen);
+  if (st != BW_OK) return st;
+  *fwd_n = u->row.fwd_n;
+  *back_n = u->row.back_n;
+  *accel_m_s2 = -u->d->thrust.gravity_m_s2 * u->R[6]; /* g . e, e the axis */
+  return BW_OK;
+}
+
+/* the roll target of the def's needle model and schedule */
+static void stroke_roll(const bw_reduced_def *d, const bw_kin_point *roll, int nroll, bw_roll_def *r) {
+  *r = bw_roll_default();
+  r->nsched = nroll < BW_ROLL_SCHEDULE_MAX ? nroll : BW_ROLL_SCHEDULE_MAX;
+  memcpy(r->sched, roll, sizeof *roll * (size_t)r->nsched);
+  r->mode = d->needle.mode;
+  r->spin_rate_rad_s = d->needle.spin_rate_rad_s;
+  r->duty_period_s = d->needle.duty_period_s;
+  r->duty = d->needle.duty;
+  r->duty_turns = d->needle.duty_turns;
+  r->duty_basis = d->needle.duty_basis;
+  r->duty_period_m = d->needle.duty_period_m;
+}
+
+static bw_status stroke_start(const bw_reduced_def *d, const bw_kin_point *roll, int nroll,
+                              const double *times, bw_needle_pose *np, int n, stroke_run *u,
+                              char *err, size_t errlen) {
+  memset(u, 0, sizeof *u);
+  u->d = d;
+  if (!(d->stroke_dt_s > 0 && isfinite(d->stroke_dt_s)))
+    return bw_errorf(BW_EINPUT, err, errlen, "reduced run: stroke_dt_s = %g: must be > 0", d->stroke_dt_s);
+  if (nroll > BW_ROLL_SCHEDULE_MAX)
+    return bw_errorf(BW_EINPUT, err, errlen, "reduced run: %d roll points (at most %d)", nroll,
+                     BW_ROLL_SCHEDULE_MAX);
+  stroke_roll(d, roll, nroll, &u->roll);
+  bw_status st = bw_roll_check(&u->roll, err, errlen);
+  if (st == BW_OK) st = bw_tipmotor_check(&d->rotor.motor, err, errlen);
+  if (st != BW_OK) return st;
+  u->rotor = d->rotor;
+  if (!(u->rotor.tip_inertia_kg_m2 > 0 && isfinite(u->rotor.tip_inertia_kg_m2)))
+    return bw_errorf(BW_EINPUT, err, errlen, "reduced run: the tip's inertia %g kg m^2: must be > 0",
+                     u->rotor.tip_inertia_kg_m2);
+  /* the shell held: its roll is row_roll's */
+  u->rotor.shell_inertia_kg_m2 = 1.0;
+  u->rotor.shell_hold_nm[0] = u->rotor.shell_hold_nm[1] = INFINITY;
+  bw_roll_rotor_start(&u->roll, &u->rs);
+  double q0[4];
+  bw_quat_normalize(d->needle.quat0, q0);
+  bw_quat_to_mat(q0, u->R);
+  memcpy(u->p, d->needle.pos0_m, sizeof u->p);
+  u->times = times, u->np = np, u->n = n;
+  u->stop.exit = BW_NEEDLE_INSIDE;
+  u->stop.nvalid = n;
+  u->stop.t_s = n > 0 ? times[n - 1] : 0.0;
+  double q[3];
+  if (d->bounded && bw_kin_outside(&d->bounds, u->R, u->p, q) != BW_NEEDLE_INSIDE)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "reduced run: the start pose is outside (point (%g, %g, %g) m above the surface "
+                     "or out of the container)",
+                     q[0], q[1], q[2]);
+  for (; u->next < n && times[u->next] <= 0.0; ++u->next)
+    bw_kin_fill_pose(u->R, u->p, times[u->next], u->rs.psi_rad, &np[u->next]);
+  return BW_OK;
 }
 
 bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary *sum, char *err,
@@ -66,6 +235,14 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
     free(ts), free(times), free(np);
     return bw_errorf(BW_ENOMEM, err, errlen, "out of memory for %d samples", n);
   }
+  for (int i = 0; i < n; ++i) times[i] = i / d->sample_hz;
+  const int strokes = d->stroke_row != NULL;
+  stroke_run *u = strokes ? malloc(sizeof *u) : NULL;
+  if (strokes && (!u || (st = stroke_start(d, roll, nroll, times, np, n, u, err, errlen)) != BW_OK)) {
+    if (!u) st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+    free(u), free(ts), free(times), free(np);
+    return st;
+  }
   bw_thrust_run_opts o = bw_thrust_run_default();
   o.cycles = ncyc;
   o.skip_cycles = nskip;
@@ -73,20 +250,33 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   o.samples = ts;
   o.sample_cap = (size_t)n;
   o.stop = d->stop;
+  if (strokes) {
+    o.bounds = stroke_bounds;
+    o.bounds_user = u;
+    o.bounds_dt_s = d->stroke_dt_s;
+  }
   bw_thrust_summary th;
   st = bw_thrust_run(&td, &o, &th, err, errlen);
+  if (strokes && st == BW_EINTERRUPTED && u->stopped) st = BW_OK; /* the crossing */
+  if (strokes && st == BW_OK && !u->stopped) {
+    /* the last piece, to the run's end */
+    st = stroke_advance(u, th.t_end_s, th.s1, th.forward_m, err, errlen);
+    for (; st == BW_OK && u->next < n; ++u->next)
+      bw_kin_fill_pose(u->R, u->p, times[u->next], u->rs.psi_rad, &np[u->next]);
+  }
   sum->steps = (long)th.events;
   if (st == BW_EDIVERGED) {
     sum->diverged = 1;
     snprintf(sum->diverged_msg, sizeof sum->diverged_msg, "%s", err);
   } else if (st != BW_OK) {
     sum->interrupted = st == BW_EINTERRUPTED;
-    free(ts), free(times), free(np);
+    free(u), free(ts), free(times), free(np);
     return st;
   }
   double v = sum->diverged ? 0.0 : isnan(d->speed_m_s) ? th.mean_velocity_m_s : d->speed_m_s;
   sum->thrust_mean_velocity_m_s = sum->diverged ? NAN : th.mean_velocity_m_s;
   int nvalid = (int)(th.samples < (size_t)n ? th.samples : (size_t)n);
+  if (strokes && u->stopped) nvalid = n; /* the samples stop at the crossing (below) */
   if (!sum->diverged && nvalid < n)
     bw_run_warn(sum, BW_WARN_SAMPLES, n - nvalid, nvalid / d->sample_hz,
                 "the thrust model gave %d of the %d samples of the duration", nvalid, n);
@@ -94,12 +284,16 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
 
   bw_needle_def nd = d->needle;
   nd.speed_m_s = v;
-  for (int i = 0; i < n; ++i) times[i] = i / d->sample_hz;
   bw_needle_stop stop;
-  st = bw_needle_sample_bounded(&nd, d->bounded ? &d->bounds : NULL, roll, nroll, times, n, np,
-                                &stop, err, errlen);
+  if (strokes) {
+    stop = u->stop;
+    if (sum->diverged) stop.nvalid = n;
+  } else {
+    st = bw_needle_sample_bounded(&nd, d->bounded ? &d->bounds : NULL, roll, nroll, times, n, np,
+                                  &stop, err, errlen);
+  }
   if (st != BW_OK) {
-    free(ts), free(times), free(np);
+    free(u), free(ts), free(times), free(np);
     return st;
   }
   if (d->bounded && stop.exit != BW_NEEDLE_INSIDE) {
@@ -115,6 +309,10 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
       n = stop.nvalid + 1;
     }
   }
+  /* the thrust model's samples: a stroke-resolved run ends at the crossing,
+   * its last sample the thrust model's last */
+  const int nts = (int)(th.samples < (size_t)n ? th.samples : (size_t)n);
+  for (int i = nts; i < n && nts > 0; ++i) ts[i] = ts[nts - 1];
   for (int i = 0; i < n; ++i) {
     traj->t[i] = times[i];
     memcpy(&traj->pos[3 * i], np[i].pos_m, sizeof np[i].pos_m);
@@ -132,6 +330,13 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   free(ts), free(times), free(np);
   const double t_end = n > 0 ? traj->t[n - 1] : 0;
   sum->net_displacement_m = v * t_end;
+  if (strokes) {
+    /* the thrust model's own sliding to the end or the crossing */
+    sum->net_displacement_m = u->s1;
+    v = t_end > 0 ? u->s1 / t_end : 0.0;
+    nd.start_gain = NULL;
+  }
+  free(u);
   /* the first stroke's profile: its intervals' excess over the mean speed */
   for (int k = 0; nd.start_gain && k < nd.nstart && k * nd.start_dt_s < t_end; ++k)
     sum->net_displacement_m +=

@@ -572,6 +572,15 @@ struct bw_spec_pose_cells {
   bw_roll_def roll;        /* the scenario's spin, its schedule left out */
   double psi_step_rad;     /* the table's rows */
   double speed_ref_m_s;    /* the grid's speed_ref: the thrust model at the scenario's drag */
+  /* the stroke cells (the first stroke's sweep, reduced.pose_strokes =
+   * resolved): the grid's nodes, the same alignment and limits */
+  double pitch0_rad, pitch_step_rad, pitch_max_rad;
+  double depth0_m, depth_step_m, depth_min_m, depth_max_m;
+  int nplane, capplane;
+  struct stroke_plane *plane;
+  bw_spec *si;             /* scratch for the stroke cells' specs */
+  long stroke_cells;       /* stroke cells solved */
+  double stroke_solve_s;   /* their wall time, s */
 };
 
 
@@ -690,73 +699,158 @@ static double cell_forward_slid(const bw_thrust_def *ti, const bw_thrust_summary
   return fsum > 0 ? (e + back_a * net) / fsum : fmax(net, 0.0);
 }
 
-/* The first stroke of a duty cycle by distance sweeps the bevel: the tip
- * turns with the forward sliding from the first millimetre on, so the
- * stroke's forward slide meets the axial resistance of the rolls it passes.
- * Its bounds: the start's cells' (the co-simulation built at the start's
- * pitch and depth with the tip at a row's roll, on first use), linear in the
- * roll between the rows, at the roll the scenario's duty cycle gives for the
- * run's own forward sliding so far (its target: the model's tip does not
- * lag on a duty cycle) */
+/* A stroke cell: what a robot at (psi, pitch, depth) meets in one stroke,
+ * the co-simulation built there (no obstacles, the tip held at psi): the
+ * axial stick bounds (unless reduced.drag_* set them), the balances for
+ * forward and for backward sliding (slip y, z, turn y, z per metre slid, at
+ * the rear face centre, the cell's frame), the medium's hold on the tip's
+ * roll. Cells are solved on first use, per (pitch, depth) node a plane of
+ * the table's rows. */
 typedef struct {
-  bw_spec_pose_cells *pc;
-  bw_spec *si;              /* scratch for the cells' specs */
-  double psi0_rad;          /* the tip's roll in the world at the start */
-  double pitch_rad, depth_m, accel_m_s2;
-  int n;                    /* rows a turn */
-  double *fwd, *back;       /* each row's bounds, N */
-  double (*lat)[8];         /* each row's balances per metre slid forward and back: slip y, z,
-                               turn y, z (the cell's frame, at the rear face centre) */
-  unsigned char *have;
-} start_sweep;
+  double fwd_n, back_n;
+  double lat[8];      /* forward: slip y, z, turn y, z; backward: the same */
+  double resist[2];   /* the tip's roll resisted rolling +e, -e, N m */
+} stroke_cell;
 
-static bw_status start_sweep_row(start_sweep *u, int i, char *err, size_t errlen) {
-  if (u->have[i]) return BW_OK;
-  pose_cell_spec(u->pc, i * u->pc->psi_step_rad, u->pitch_rad, u->depth_m, u->si);
+struct stroke_plane {
+  int j, k;           /* the node: pitch0 + j pitch_step, depth0 + k depth_step */
+  stroke_cell *cell;  /* one per row */
+  unsigned char *have;
+};
+
+static bw_status stroke_cell_solve(bw_spec_pose_cells *pc, int i, double pitch_rad, double depth_m,
+                                   stroke_cell *out, char *err, size_t errlen) {
+  const double w0 = bw_wall_time();
+  pose_cell_spec(pc, i * pc->psi_step_rad, pitch_rad, depth_m, pc->si);
   bw_cosim *c = NULL;
-  bw_thrust_def ti = u->pc->td;
+  bw_thrust_def ti = pc->td;
   bw_needle_twist row;
+  bw_cosim_roll_props rp;
   double rb[4] = {0, 0, 0, 0}, x_ref = 0.0;
-  bw_status st = bw_spec_cosim_create_pose(u->si, &c, err, errlen);
+  bw_status st = bw_spec_cosim_create_pose(pc->si, &c, err, errlen);
   if (st == BW_OK) st = bw_cosim_steer_row(c, &row, NULL, err, errlen);
   if (st == BW_OK) st = bw_cosim_steer_now(c, 1, rb, NULL, err, errlen);
   if (st == BW_OK) {
     bw_cosim_state cs;
     st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, err, errlen);
     const bw_pose *ps = &cs.pose[BW_ROBOT_SHELL];
-    if (st == BW_OK)
-      for (int k = 0; k < 3; ++k) x_ref += (cs.ref_m[k] - ps->pos_m[k]) * ps->rot[3 * k];
+    for (int k = 0; k < 3; ++k) x_ref += (cs.ref_m[k] - ps->pos_m[k]) * ps->rot[3 * k];
   }
-  if (st == BW_OK) st = cell_thrust_def(u->pc, c, u->si, u->pitch_rad, &ti, err, errlen);
+  if (st == BW_OK) st = cell_thrust_def(pc, c, pc->si, pitch_rad, &ti, err, errlen);
+  if (st == BW_OK) st = bw_cosim_roll_hold(c, &rp, err, errlen);
   bw_cosim_free(c);
-  if (st != BW_OK) {
-    char msg[1024];
-    snprintf(msg, sizeof msg, "%s", err ? err : "");
-    return bw_errorf(st, err, errlen, "the first stroke's cell at psi = %g deg: %s",
-                     i * u->pc->psi_step_rad / BW_DEG, msg);
-  }
-  u->fwd[i] = ti.drag_fwd_n, u->back[i] = ti.drag_back_n;
+  if (st != BW_OK) return st;
+  out->fwd_n = ti.drag_fwd_n, out->back_n = ti.drag_back_n;
   /* as pose_cell's: the backward balance moved to the rear face centre */
   const double l[8] = {row.slip[0], row.slip[1], row.turn[0], row.turn[1],
                        rb[0] - x_ref * rb[3], rb[1] + x_ref * rb[2], rb[2], rb[3]};
-  memcpy(u->lat[i], l, sizeof l);
-  u->have[i] = 1;
+  memcpy(out->lat, l, sizeof l);
+  out->resist[0] = rp.tip_resist_nm[0], out->resist[1] = rp.tip_resist_nm[1];
+  ++pc->stroke_cells;
+  pc->stroke_solve_s += bw_wall_time() - w0;
   return BW_OK;
 }
 
-/* the rows around the roll psi (rad, world): *i, *j and the weight of *j;
- * BW_EDIVERGED for a roll that is not finite (a thrust step that diverged) */
-static bw_status start_sweep_at(const start_sweep *u, double psi, int *i, int *j, double *w,
+/* the cell of row i (any integer, periodic) at node (j, k), solved on first use */
+static bw_status stroke_cell_at(bw_spec_pose_cells *pc, int i, int j, int k, const stroke_cell **out,
                                 char *err, size_t errlen) {
-  if (!isfinite(psi))
-    return bw_errorf(BW_EDIVERGED, err, errlen, "the first stroke's roll is not finite");
-  double a = psi / u->pc->psi_step_rad;
-  a -= u->n * floor(a / u->n);
-  *i = (int)floor(a);
-  *w = a - *i;
-  *i %= u->n;
-  *j = (*i + 1) % u->n;
+  const int n = (int)floor(2.0 * BW_PI / pc->psi_step_rad + 0.5);
+  i %= n;
+  if (i < 0) i += n;
+  struct stroke_plane *pl = NULL;
+  for (int q = 0; q < pc->nplane && !pl; ++q)
+    if (pc->plane[q].j == j && pc->plane[q].k == k) pl = &pc->plane[q];
+  if (!pl) {
+    if (!pc->si && !(pc->si = malloc(sizeof *pc->si)))
+      return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+    if (pc->nplane == pc->capplane) {
+      const int cap = pc->capplane ? 2 * pc->capplane : 8;
+      struct stroke_plane *np = realloc(pc->plane, sizeof *np * (size_t)cap);
+      if (!np) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+      pc->plane = np, pc->capplane = cap;
+    }
+    pl = &pc->plane[pc->nplane];
+    pl->j = j, pl->k = k;
+    pl->cell = calloc((size_t)n, sizeof *pl->cell);
+    pl->have = calloc((size_t)n, 1);
+    if (!pl->cell || !pl->have) {
+      free(pl->cell), free(pl->have);
+      return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+    }
+    ++pc->nplane;
+  }
+  if (!pl->have[i]) {
+    bw_status st = stroke_cell_solve(pc, i, pc->pitch0_rad + j * pc->pitch_step_rad,
+                                     pc->depth0_m + k * pc->depth_step_m, &pl->cell[i], err, errlen);
+    if (st != BW_OK) return st;
+    pl->have[i] = 1;
+  }
+  *out = &pl->cell[i];
   return BW_OK;
+}
+
+/* a grid axis: the node below x (clamped to [lo, hi]) and the weight of the next */
+static int stroke_axis(double x, double x0, double step, double lo, double hi, double *f) {
+  x = fmin(hi, fmax(lo, x));
+  const double a = (x - x0) / step;
+  const int j = (int)floor(a);
+  *f = a - j;
+  return j;
+}
+
+/* the stroke cells interpolated at the world roll psi (rad), pitch and
+ * depth: linear in each, psi periodic, pitch and depth clamped to the
+ * grid's range; the lateral twists in the cell frame */
+static bw_status stroke_cells_at(bw_spec_pose_cells *pc, double psi, double pitch, double depth,
+                                 stroke_cell *out, char *err, size_t errlen) {
+  double a = psi / pc->psi_step_rad, fj, fk;
+  if (!isfinite(a) || !isfinite(pitch) || !isfinite(depth))
+    return bw_errorf(BW_EDIVERGED, err, errlen, "stroke cells: a pose that is not finite (psi %g, pitch %g, depth %g)",
+                     psi, pitch, depth);
+  const int i0 = (int)floor(a);
+  const double fi = a - i0;
+  const int j0 = stroke_axis(pitch, pc->pitch0_rad, pc->pitch_step_rad, -pc->pitch_max_rad, pc->pitch_max_rad, &fj);
+  const int k0 = stroke_axis(depth, pc->depth0_m, pc->depth_step_m, pc->depth_min_m, pc->depth_max_m, &fk);
+  memset(out, 0, sizeof *out);
+  for (int c = 0; c < 8; ++c) {
+    const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+    const double w = (di ? fi : 1 - fi) * (dj ? fj : 1 - fj) * (dk ? fk : 1 - fk);
+    if (w == 0.0) continue;
+    const stroke_cell *sc = NULL;
+    bw_status st = stroke_cell_at(pc, i0 + di, j0 + dj, k0 + dk, &sc, err, errlen);
+    if (st != BW_OK) return st;
+    out->fwd_n += w * sc->fwd_n, out->back_n += w * sc->back_n;
+    for (int q = 0; q < 8; ++q) out->lat[q] += w * sc->lat[q];
+    for (int q = 0; q < 2; ++q) out->resist[q] += w * sc->resist[q];
+  }
+  return BW_OK;
+}
+
+/* from the cell's frame (level in roll) into the body's of a shell rolled by roll */
+static void stroke_to_body(const double l[4], double roll, double b[4]) {
+  const double c = cos(roll), sn = sin(roll);
+  b[0] = c * l[0] + sn * l[1];
+  b[1] = -sn * l[0] + c * l[1];
+  b[2] = c * l[2] + sn * l[3];
+  b[3] = -sn * l[2] + c * l[3];
+}
+
+/* The first stroke of a duty cycle by distance sweeps the bevel: the tip
+ * turns with the forward sliding from the first millimetre on, so the
+ * stroke's forward slide meets the axial resistance of the rolls it passes.
+ * Its bounds: the start's stroke cells, linear in the roll between the rows,
+ * at the roll the scenario's duty cycle gives for the run's own forward
+ * sliding so far (its target: the model's tip does not lag on a duty cycle) */
+typedef struct {
+  bw_spec_pose_cells *pc;
+  double psi0_rad;          /* the tip's roll in the world at the start */
+  double accel_m_s2;
+} start_sweep;
+
+/* the start's cells at the world roll psi */
+static bw_status start_sweep_at(const start_sweep *u, double psi, stroke_cell *out, char *err,
+                                size_t errlen) {
+  return stroke_cells_at(u->pc, psi, u->pc->pitch0_rad, u->pc->depth0_m, out, err, errlen);
 }
 
 static bw_status start_sweep_bounds(void *user, double t_s, double s1_m, double forward_m,
@@ -764,15 +858,11 @@ static bw_status start_sweep_bounds(void *user, double t_s, double s1_m, double 
                                     size_t errlen) {
   (void)s1_m;
   start_sweep *u = user;
-  int i = 0, j = 0;
-  double w = 0.0;
-  bw_status st = start_sweep_at(u, u->psi0_rad + bw_roll_at(&u->pc->roll, t_s, forward_m), &i,
-                                &j, &w, err, errlen);
-  if (st == BW_OK) st = start_sweep_row(u, i, err, errlen);
-  if (st == BW_OK && w > 0) st = start_sweep_row(u, j, err, errlen);
+  stroke_cell sc;
+  bw_status st = start_sweep_at(u, u->psi0_rad + bw_roll_at(&u->pc->roll, t_s, forward_m), &sc, err, errlen);
   if (st != BW_OK) return st;
-  *fwd_n = w > 0 ? (1 - w) * u->fwd[i] + w * u->fwd[j] : u->fwd[i];
-  *back_n = w > 0 ? (1 - w) * u->back[i] + w * u->back[j] : u->back[i];
+  *fwd_n = sc.fwd_n;
+  *back_n = sc.back_n;
   *accel_m_s2 = u->accel_m_s2;
   return BW_OK;
 }
@@ -784,25 +874,10 @@ static bw_status start_sweep_bounds(void *user, double t_s, double s1_m, double 
  * one's, in the body frame of a shell rolled by shell_roll_rad), as
  * multiples of the grid's speed_ref (bw_needle_def.start_own) */
 static bw_status pose_start_sweep(bw_spec_pose_cells *pc, double psi_rad, double shell_roll_rad,
-                                  double pitch_rad, double depth_m, double *gain, double *fgain,
-                                  double (*lat)[4], int *n, char *err, size_t errlen) {
+                                  double pitch_rad, double *gain, double *fgain, double (*lat)[4],
+                                  int *n, char *err, size_t errlen) {
   *n = 0;
-  start_sweep u;
-  memset(&u, 0, sizeof u);
-  u.pc = pc;
-  u.psi0_rad = psi_rad;
-  u.pitch_rad = pitch_rad;
-  u.depth_m = depth_m;
-  u.accel_m_s2 = pc->td.gravity_m_s2 * sin(pitch_rad);
-  u.n = (int)floor(2.0 * BW_PI / pc->psi_step_rad + 0.5);
-  u.si = malloc(sizeof *u.si);
-  u.fwd = calloc((size_t)u.n, sizeof *u.fwd);
-  u.back = calloc((size_t)u.n, sizeof *u.back);
-  u.lat = calloc((size_t)u.n, sizeof *u.lat);
-  u.have = calloc((size_t)u.n, 1);
-  bw_status st = BW_OK;
-  if (!u.si || !u.fwd || !u.back || !u.lat || !u.have)
-    st = bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+  start_sweep u = {pc, psi_rad, pc->td.gravity_m_s2 * sin(pitch_rad)};
   bw_thrust_sample smp[BW_SPEC_START_N + 1];
   bw_thrust_run_opts o = bw_thrust_run_default();
   o.cycles = 1;
@@ -813,44 +888,27 @@ static bw_status pose_start_sweep(bw_spec_pose_cells *pc, double psi_rad, double
   o.bounds_user = &u;
   o.bounds_dt_s = pc->dt_s;
   bw_thrust_summary t1;
-  if (st == BW_OK) st = bw_thrust_run(&pc->td, &o, &t1, err, errlen);
+  bw_status st = bw_thrust_run(&pc->td, &o, &t1, err, errlen);
   if (st == BW_OK && t1.samples >= (size_t)BW_SPEC_START_N + 1 && pc->speed_ref_m_s > 0) {
-    const double vdt = pc->speed_ref_m_s / o.sample_hz, c = cos(shell_roll_rad),
-                 sn = sin(shell_roll_rad);
+    const double vdt = pc->speed_ref_m_s / o.sample_hz;
     double slid = 0.0;
     for (int k = 0; k < BW_SPEC_START_N && st == BW_OK; ++k) {
       const double ds = smp[k + 1].s1 - smp[k].s1, df = fmax(ds, 0.0), db = fmax(-ds, 0.0);
       gain[k] = ds / vdt;
       fgain[k] = df / vdt;
       /* the balances at the interval's mid roll */
-      int i = 0, j = 0;
-      double w = 0.0;
+      stroke_cell sc;
       st = start_sweep_at(&u, psi_rad + bw_roll_at(&pc->roll, 0.5 * (smp[k].t + smp[k + 1].t),
                                                    slid + 0.5 * df),
-                          &i, &j, &w, err, errlen);
+                          &sc, err, errlen);
       slid += df;
-      if (st == BW_OK) st = start_sweep_row(&u, i, err, errlen);
-      if (st == BW_OK && w > 0) st = start_sweep_row(&u, j, err, errlen);
       if (st != BW_OK) break;
       double l[4];
-      for (int q = 0; q < 4; ++q) {
-        const double kf = w > 0 ? (1 - w) * u.lat[i][q] + w * u.lat[j][q] : u.lat[i][q];
-        const double kb = w > 0 ? (1 - w) * u.lat[i][4 + q] + w * u.lat[j][4 + q] : u.lat[i][4 + q];
-        l[q] = (kf * df + kb * db) / vdt;
-      }
-      /* from the cell's frame (level in roll) into the body's, as the rows */
-      lat[k][0] = c * l[0] + sn * l[1];
-      lat[k][1] = -sn * l[0] + c * l[1];
-      lat[k][2] = c * l[2] + sn * l[3];
-      lat[k][3] = -sn * l[2] + c * l[3];
+      for (int q = 0; q < 4; ++q) l[q] = (sc.lat[q] * df + sc.lat[4 + q] * db) / vdt;
+      stroke_to_body(l, shell_roll_rad, lat[k]);
     }
     if (st == BW_OK) *n = BW_SPEC_START_N;
   }
-  free(u.si);
-  free(u.fwd);
-  free(u.back);
-  free(u.lat);
-  free(u.have);
   return st;
 }
 
@@ -871,8 +929,7 @@ static bw_status pose_start_profile(bw_spec_pose_cells *pc, double psi_rad, doub
   *own = pc->roll.mode == BW_NEEDLE_ROLL_DUTY && pc->roll.duty_basis == BW_NEEDLE_DUTY_DISTANCE &&
          pc->roll.duty > 0;
   if (*own)
-    return pose_start_sweep(pc, psi_rad, shell_roll_rad, pitch_rad, depth_m, gain, fgain, lat, n, err,
-                            errlen);
+    return pose_start_sweep(pc, psi_rad, shell_roll_rad, pitch_rad, gain, fgain, lat, n, err, errlen);
   bw_spec *si = malloc(sizeof *si);
   if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   pose_cell_spec(pc, psi_rad, pitch_rad, depth_m, si);
@@ -992,7 +1049,10 @@ static unsigned long long pose_cache_key(const bw_spec *s) {
     if (!strcmp(k[i].section, "steering") &&
         (!strcmp(k[i].name, "schedule") || !strcmp(k[i].name, "roll_deg")))
       continue;
-    if (!strcmp(k[i].section, "reduced") && !strcmp(k[i].name, "pose_table_file")) continue;
+    /* the cache's name, and the strokes' model, which the cells do not depend on */
+    if (!strcmp(k[i].section, "reduced") &&
+        (!strcmp(k[i].name, "pose_table_file") || !strcmp(k[i].name, "pose_strokes")))
+      continue;
     h = fnv(h, k[i].section, strlen(k[i].section) + 1);
     h = fnv(h, k[i].name, strlen(k[i].name) + 1);
     const void *v = (const char *)s + k[i].offset;
@@ -1117,6 +1177,9 @@ bw_status bw_spec_pose_grid_save(const bw_spec *s, const bw_pose_grid *g, char *
 void bw_spec_pose_cells_free(bw_spec_pose_cells *c) {
   if (!c) return;
   free(c->node);
+  for (int q = 0; q < c->nplane; ++q) free(c->plane[q].cell), free(c->plane[q].have);
+  free(c->plane);
+  free(c->si);
   free(c);
 }
 
@@ -1147,6 +1210,11 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   pc->spin_period_m = s->steering.spin_period_m;
   pc->nnode = pc->capnode = 0;
   pc->node = NULL;
+  pc->nplane = pc->capplane = 0;
+  pc->plane = NULL;
+  pc->si = NULL;
+  pc->stroke_cells = 0;
+  pc->stroke_solve_s = 0.0;
   pc->dt_s = s->sim.dt_s;
   si->steering.schedule[0] = '\0';
   si->steering.spin_deg_s = 0;
@@ -1187,6 +1255,9 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   if (gd.pitch_max_rad >= 0.5 * BW_PI) gd.pitch_max_rad = 0.5 * BW_PI - 1e-6;
   gd.solve_roll = pose_cell;
   gd.user = pc;
+  pc->pitch0_rad = gd.pitch0_rad, pc->pitch_step_rad = gd.pitch_step_rad, pc->pitch_max_rad = gd.pitch_max_rad;
+  pc->depth0_m = gd.depth0_m, pc->depth_step_m = gd.depth_step_m;
+  pc->depth_min_m = gd.depth_min_m, pc->depth_max_m = gd.depth_max_m;
   bw_pose_grid *g = NULL;
   if ((st = bw_pose_grid_create(&gd, &g, err, errlen)) != BW_OK) {
     free(pc);
@@ -1417,6 +1488,43 @@ bw_status bw_spec_cosim_create_pose(const bw_spec *s, bw_cosim **out, char *err,
   return spec_cosim_build(s, 0, out, NULL, NULL, NULL, err, errlen);
 }
 
+/* bw_stroke_row_fn of reduced.pose_strokes = resolved: the stroke cells
+ * at the body's pose (the world roll the shell's plus psi), the lateral
+ * twists turned into the rolled body frame, and the shell's roll per metre
+ * slid forward (the scenario spins: the co-simulation's at the pose's
+ * (pitch, depth) nodes, bilinear, as the pose table's) */
+static bw_status pose_stroke_row(void *user, const double pos_m[3], const double R[9], double psi_rad,
+                                 bw_stroke_row *row, char *err, size_t errlen) {
+  bw_spec_pose_cells *pc = user;
+  const double roll = atan2(R[7], R[8]);
+  const double pitch = asin(fmax(-1.0, fmin(1.0, -R[6])));
+  const double depth = pc->spec.medium.surface_z_m - (pos_m[2] + 0.5 * pc->spec.robot.length_m * R[6]);
+  stroke_cell sc;
+  bw_status st = stroke_cells_at(pc, psi_rad + roll, pitch, depth, &sc, err, errlen);
+  if (st != BW_OK) return st;
+  row->fwd_n = sc.fwd_n, row->back_n = sc.back_n;
+  stroke_to_body(sc.lat, roll, row->fwd);
+  stroke_to_body(sc.lat + 4, roll, row->back);
+  row->tip_resist_nm[0] = sc.resist[0], row->tip_resist_nm[1] = sc.resist[1];
+  row->roll_per_m = 0.0;
+  if (pc->spin) {
+    double fj, fk;
+    const int j0 = stroke_axis(pitch, pc->pitch0_rad, pc->pitch_step_rad, -pc->pitch_max_rad,
+                               pc->pitch_max_rad, &fj);
+    const int k0 = stroke_axis(depth, pc->depth0_m, pc->depth_step_m, pc->depth_min_m, pc->depth_max_m, &fk);
+    for (int c = 0; c < 4 && st == BW_OK; ++c) {
+      const int dj = c & 1, dk = (c >> 1) & 1;
+      const double w = (dj ? fj : 1 - fj) * (dk ? fk : 1 - fk);
+      if (w == 0.0) continue;
+      double rho = 0.0;
+      st = pose_node_roll(pc, pc->pitch0_rad + (j0 + dj) * pc->pitch_step_rad,
+                          pc->depth0_m + (k0 + dk) * pc->depth_step_m, &rho, err, errlen);
+      row->roll_per_m += w * rho;
+    }
+  }
+  return st;
+}
+
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen) {
   bw_reduced_def *d = &x->def;
   *d = bw_reduced_default();
@@ -1455,6 +1563,26 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
     d->needle.start_lateral = n > 0 && own ? (const double(*)[4])x->start_lateral : NULL;
     d->needle.nstart = n;
     d->needle.start_dt_s = 1.0 / (BW_SPEC_START_N * d->thrust.freq_hz);
+    if (s->reduced.pose_strokes == BW_STROKES_RESOLVED) {
+      /* the thrust model stroke by stroke along the path (reduced.h):
+       * the tip's rotor has the co-simulation's inertia at the start and
+       * the motor of the actuator keys */
+      bw_cosim *c = NULL;
+      bw_cosim_roll_props rp;
+      st = bw_spec_cosim_create_pose(&x->cells->spec, &c, err, errlen);
+      if (st == BW_OK) st = bw_cosim_roll_hold(c, &rp, err, errlen);
+      bw_cosim_free(c);
+      if (st != BW_OK) return st;
+      d->stroke_row = pose_stroke_row;
+      d->stroke_user = x->cells;
+      d->stroke_dt_s = s->sim.dt_s;
+      d->rotor.tip_inertia_kg_m2 = rp.tip_inertia_kg_m2;
+      d->rotor.shell_inertia_kg_m2 = rp.shell_inertia_kg_m2;
+      d->rotor.motor = bw_tipmotor_default();
+      d->rotor.motor.rate_limit_deg_s = s->actuator.tip_rate_deg_s;
+      d->rotor.motor.max_torque_nm = s->actuator.tip_torque_nm;
+      d->rotor.dt_s = s->sim.dt_s;
+    }
   }
   d->duration_s = s->sim.duration_s;
   d->sample_hz = s->sim.sample_hz;
@@ -1512,6 +1640,11 @@ bw_status bw_spec_reduced_run_def(bw_spec_reduced *x, volatile sig_atomic_t *sto
     sum->pose_cells = cells;
     sum->pose_clamped = clamped;
     sum->pose_solve_s = solve_s;
+    if (x->def.stroke_row) {
+      /* the stroke-resolved model's cells are its stroke cells */
+      sum->pose_cells += x->cells->stroke_cells;
+      sum->pose_solve_s += x->cells->stroke_solve_s;
+    }
   }
   return st;
 }

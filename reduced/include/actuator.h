@@ -140,6 +140,28 @@ typedef struct {
   double dt_s;                /* step, s, > 0 (the engine's) */
 } bw_roll_rotor_def;
 
+/* the rotors' state between steps */
+typedef struct {
+  double shell_rad_s, tip_rad_s; /* the shell's and the tip's roll rates, +e, rad/s */
+  double shell_roll_rad;         /* the shell's roll from the start, rad */
+  double psi_rad;                /* the tip's roll on the shell, rad, unwrapped */
+  double slid_m;                 /* the distance slid forward so far, m */
+  double t_s;                    /* s */
+  int set;                       /* the last step's active set (a hint) */
+} bw_roll_rotor_state;
+
+/* at rest at t = 0: shell roll 0, psi at the roll target's start */
+BW_API void bw_roll_rotor_start(const bw_roll_def *roll, bw_roll_rotor_state *s);
+
+/* one step of dt_s (> 0; d->dt_s is not used) in which the shell slides
+ * dslid_m (>= 0) forward (a distance-based duty cycle's target moves with
+ * it); d's holds and resistances may change from step to step. d and roll
+ * are not checked here (bw_roll_rotor_run checks them): BW_ESOLVER when no
+ * active set is consistent */
+BW_API bw_status bw_roll_rotor_step(const bw_roll_rotor_def *d, const bw_roll_def *roll,
+                                    bw_roll_rotor_state *s, double dt_s, double dslid_m, char *err,
+                                    size_t errlen);
+
 /* The rotors from rest (shell roll 0, psi at the target's start) under the
  * roll target *roll (a distance-based duty cycle counts the forward sliding
  * of the shell's axial velocity u_m_s[k] over step k, k < n): the shell's

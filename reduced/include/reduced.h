@@ -26,6 +26,26 @@ extern "C" {
 #endif
 
 /* ---- the reduced pipeline ---- */
+
+/* The stroke-resolved pose model's medium at a pose: what a robot there,
+ * its tip at roll psi on the shell, meets in one stroke (the co-simulation's
+ * quasi-static answers, engine-free here) */
+typedef struct {
+  double fwd_n, back_n;    /* the axial stick bounds: resistance to sliding forward, back, N */
+  double fwd[4], back[4];  /* the lateral twist per metre slid forward, per metre slid back:
+                              slip along body +y, +z of the rear face centre (1) and turn
+                              rates about body +y, +z (rad/m), the body frame rolled with
+                              the shell (as a turn table row's) */
+  double tip_resist_nm[2]; /* the medium's hold on the tip's roll, rolling +e, -e, N m */
+  double roll_per_m;       /* the shell's roll about body +x per metre slid forward, rad/m */
+} bw_stroke_row;
+
+/* the stroke row with the body at pos_m (world, m) and rotation R (body ->
+ * world, row-major) and the tip at psi_rad on the shell: BW_OK or a status
+ * with a message in err */
+typedef bw_status (*bw_stroke_row_fn)(void *user, const double pos_m[3], const double R[9],
+                                      double psi_rad, bw_stroke_row *row, char *err, size_t errlen);
+
 typedef struct {
   bw_thrust_def thrust;       /* the hybrid thrust model (bw_thrust_default()) */
   bw_needle_def needle;       /* the needle model (bw_needle_default()); its speed_m_s is
@@ -45,6 +65,24 @@ typedef struct {
   bw_needle_bounds bounds;    /* the free surface and the container (bw_needle_bounds_default) */
   volatile sig_atomic_t *stop; /* NULL (default) or a flag: once set, the thrust model stops
                                   and bw_reduced_run returns BW_EINTERRUPTED */
+  /* The stroke-resolved pose model (reduced.pose_strokes = resolved): with
+   * stroke_row set, the thrust model runs over the whole duration with
+   * moving bounds (bw_thrust_run_opts.bounds, pieces of at most
+   * stroke_dt_s), read at the body's present pose and the tip's present
+   * roll, and carries the body: each piece's net axial sliding along body
+   * +x, its forward sliding by the row's forward twist and its sliding back
+   * by the backward one (table_scale applied), the shell rolled by
+   * needle.row_roll (when set, with row_user) times the forward sliding.
+   * The tip's roll on the shell is the motor's (the rotor, its shell held):
+   * it lags a target that moves with the forward sliding. The weight's part
+   * along the pitched axis is the thrust model's axial field. Without
+   * stroke_row (default) the thrust model gives one mean speed and the
+   * needle model the path. */
+  bw_stroke_row_fn stroke_row;
+  void *stroke_user;
+  double stroke_dt_s;          /* > 0 with stroke_row (the engine's step) */
+  bw_roll_rotor_def rotor;     /* with stroke_row: the tip's rotor (inertias, the motor;
+                                  the tip's resistance comes from the rows) */
 } bw_reduced_def;
 
 BW_API bw_reduced_def bw_reduced_default(void);
