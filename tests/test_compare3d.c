@@ -47,7 +47,7 @@ static void schedule_spec(bw_spec *s, double T) {
   snprintf(dur, sizeof dur, "sim.duration_s=%.17g", 3 * T);
   spec_with(s, "robot.stop_side=front", "robot.fin_length_m=0.02", "medium.law=rft",
             "actuator.freq_hz=5", "actuator.volts=11.5", "sim.sample_hz=50",
-            "cosim.weight=held", "cosim.mesh_edge_m=0.008", sched, dur, NULL);
+            "cosim.weight=held", "cosim.mesh_edge_m=0.008", sched, dur, "reduced.pose_strokes=mean", NULL);
 }
 
 /* the co-simulation of s, run to its end (fails the test otherwise) */
@@ -779,6 +779,58 @@ static void test_axial_replay(void **state) {
   }
 }
 
+/* The stroke-resolved pose model (reduced.pose_strokes = resolved) on the
+ * duty-cycled spin in the bulk (95 mm, 16.5 V, a 0.13 N m motor; held and
+ * balance, 3 s): a robot held near psi = 90 deg barely moves there, and a
+ * spin phase crawls where its strokes end among the slow rolls, so what
+ * each stroke slides depends on the rolls it sweeps and on where the
+ * lagging tip is. Measured, the largest nose error over the nose's path:
+ * resolved held 0.905 %, balance 1.15 %; the mean model 12.2 and 11.6 %
+ * (each cell's mean speed of steady strokes with the tip held). Bounded by
+ * 1.25 times the resolved model's, and the mean model's at least three
+ * times the resolved one's (the two models differ in the one thing the
+ * test is about) */
+static double pose_spin_error(const char *weight, const char *strokes, long *cells) {
+  bw_spec s;
+  spin_spec(&s, weight, 0.095, 3);
+  char kv[64];
+  snprintf(kv, sizeof kv, "reduced.pose_strokes=%s", strokes);
+  const char *kvs[] = {"actuator.volts=16.5", "actuator.tip_torque_nm=0.13", "reduced.kinematics=pose", kv};
+  for (size_t i = 0; i < sizeof kvs / sizeof kvs[0]; ++i)
+    if (bw_scenario_set(&s, kvs[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kvs[i], err);
+  bw_traj tc, tr;
+  bw_run_summary sc, sr;
+  cosim_traj(&s, &tc, &sc);
+  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
+  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
+  bw_path_diff d;
+  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  assert_true(!sc.stopped && !sr.stopped && d.n == tc.n);
+  print_message("pose model (%s strokes) on the bulk spin (%s, 3 s): nose path %.4g mm, max error %.3g mm = "
+                "%.3g %% at %.3g s; %ld cells; psi at the end %.5g deg (co-simulation %.5g)\n",
+                strokes, weight, 1e3 * plen, 1e3 * d.max_m, 100 * d.max_m / plen, d.max_t_s, sr.pose_cells,
+                tr.psi[tr.n - 1] / BW_DEG, tc.psi[tc.n - 1] / BW_DEG);
+  *cells = sr.pose_cells;
+  bw_traj_free(&tc), bw_traj_free(&tr);
+  return d.max_m / plen;
+}
+static void test_pose_resolved(void **state) {
+  (void)state;
+  static const struct {
+    const char *weight;
+    double resolved, mean; /* measured */
+  } cases[] = {{"held", 0.00905, 0.122}, {"balance", 0.0115, 0.116}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+    long cr, cm;
+    const double r = pose_spin_error(cases[i].weight, "resolved", &cr);
+    const double m = pose_spin_error(cases[i].weight, "mean", &cm);
+    assert_true(r < 1.25 * cases[i].resolved);
+    assert_true(m > 3 * r);
+    assert_true(fabs(m - cases[i].mean) < 0.25 * cases[i].mean);
+    assert_true(cr > 0);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_tip_lag),
@@ -786,6 +838,7 @@ int main(void) {
       cmocka_unit_test(test_roll_rotor),
       cmocka_unit_test(test_pose_start_clock),
       cmocka_unit_test(test_pose_bulk_start),
+      cmocka_unit_test(test_pose_resolved),
       cmocka_unit_test(test_pose_cosim),
       cmocka_unit_test(test_first_roll),
       cmocka_unit_test(test_table_pitched),

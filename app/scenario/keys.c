@@ -178,11 +178,12 @@ static const bw_key keys[] = {
     K(reduced, pose_depth_step_m, BW_KEY_REAL, "m", "0.005", R(0.001, 0.1, 0, 0), NULL,
       "kinematics = pose: depth step of the pose table (nodes at the start's depth of the axis "
       "centre +- steps, from the free surface down)"),
-    K(reduced, pose_strokes, BW_KEY_ENUM, "", "mean", NONE, "mean|resolved",
-      "kinematics = pose: mean = each cell's mean speed of steady strokes with the tip held at "
-      "its roll (the first stroke from rest resolved); resolved = the thrust model stroke by "
-      "stroke over the whole run, its bounds, balances and tip resistance read at the pose and "
-      "the tip's roll at each step, the tip lagging as the motor does (docs/reduced-models.md)"),
+    K(reduced, pose_strokes, BW_KEY_ENUM, "", "resolved", NONE, "resolved|mean",
+      "kinematics = pose: resolved = the thrust model stroke by stroke over the whole run, its "
+      "bounds, the balances for forward and backward sliding and the tip's resistance read at "
+      "the pose and the tip's roll at each step, the tip lagging as the motor does; mean = each "
+      "cell's mean speed of steady strokes with the tip held at its roll, the first stroke from "
+      "rest resolved (docs/reduced-models.md)"),
     K(reduced, pose_table_file, BW_KEY_STRING, "", "", NONE, NULL,
       "kinematics = pose: a cache of the pose table's cells (relative to the working folder): "
       "read when it holds this scenario's (its keys but [scenario], [output], [target], "

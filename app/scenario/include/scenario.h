@@ -25,7 +25,7 @@ typedef enum { BW_STOP_REAR = 0, BW_STOP_FRONT = 1 } bw_stop_side_key;
 typedef enum { BW_MODEL_REDUCED = 0, BW_MODEL_COSIM = 1, BW_MODEL_DEM = 2 } bw_model_key;
 typedef enum { BW_KIN_NEEDLE = 0, BW_KIN_BICYCLE = 1, BW_KIN_TABLE = 2, BW_KIN_POSE = 3 } bw_kinematics_key;
 /* reduced.pose_strokes: how the pose model moves along the robot's axis */
-typedef enum { BW_STROKES_MEAN = 0, BW_STROKES_RESOLVED = 1 } bw_pose_strokes_key;
+typedef enum { BW_STROKES_RESOLVED = 0, BW_STROKES_MEAN = 1 } bw_pose_strokes_key;
 
 #define BW_MAX_OBSTACLES 16
 
