@@ -68,6 +68,19 @@ static void stroke_move(const double R0[9], const double p0[3], const double v[3
 static bw_status stroke_read(stroke_run *u, char *err, size_t errlen) {
   bw_status st = u->d->stroke_row(u->d->stroke_user, u->p, u->R, u->rs.psi_rad, &u->row, err, errlen);
   if (st != BW_OK) return st;
+  const bw_stroke_row *r = &u->row;
+  int ok = r->fwd_n >= 0 && r->back_n >= 0 && isfinite(r->fwd_n) && isfinite(r->back_n) &&
+           r->tip_resist_nm[0] >= 0 && r->tip_resist_nm[1] >= 0 && isfinite(r->tip_resist_nm[0]) &&
+           isfinite(r->tip_resist_nm[1]) && isfinite(r->roll_per_m);
+  for (int q = 0; q < 4 && ok; ++q) ok = isfinite(r->fwd[q]) && isfinite(r->back[q]);
+  if (!ok)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "reduced run: the stroke row at t = %.9g s is not valid (bounds %g, %g N and the "
+                     "tip's hold %g, %g N m must be finite and >= 0; the twists and the roll per metre "
+                     "finite: fwd %g %g %g %g, back %g %g %g %g, roll %g rad/m)",
+                     u->t, r->fwd_n, r->back_n, r->tip_resist_nm[0], r->tip_resist_nm[1], r->fwd[0],
+                     r->fwd[1], r->fwd[2], r->fwd[3], r->back[0], r->back[1], r->back[2], r->back[3],
+                     r->roll_per_m);
   u->rotor.tip_resist_nm[0] = u->row.tip_resist_nm[0];
   u->rotor.tip_resist_nm[1] = u->row.tip_resist_nm[1];
   return BW_OK;
@@ -258,10 +271,12 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   bw_thrust_summary th;
   st = bw_thrust_run(&td, &o, &th, err, errlen);
   if (strokes && st == BW_EINTERRUPTED && u->stopped) st = BW_OK; /* the crossing */
-  if (strokes && st == BW_OK && !u->stopped) {
-    /* the last piece, to the run's end */
-    st = stroke_advance(u, th.t_end_s, th.s1, th.forward_m, err, errlen);
-    for (; st == BW_OK && u->next < n; ++u->next)
+  if (strokes && !u->stopped && (st == BW_OK || st == BW_EDIVERGED)) {
+    /* the last piece, to the run's end (diverged: the samples after the
+     * last good piece hold its pose, and the run keeps them up to the
+     * divergence) */
+    if (st == BW_OK) st = stroke_advance(u, th.t_end_s, th.s1, th.forward_m, err, errlen);
+    for (; u->next < n; ++u->next)
       bw_kin_fill_pose(u->R, u->p, times[u->next], u->rs.psi_rad, &np[u->next]);
   }
   sum->steps = (long)th.events;
@@ -287,7 +302,10 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   bw_needle_stop stop;
   if (strokes) {
     stop = u->stop;
-    if (sum->diverged) stop.nvalid = n;
+    if (sum->diverged) {
+      stop.nvalid = n; /* the samples up to the divergence (above) */
+      st = BW_OK;      /* the summary says it diverged, and the run returns BW_EDIVERGED */
+    }
   } else {
     st = bw_needle_sample_bounded(&nd, d->bounded ? &d->bounds : NULL, roll, nroll, times, n, np,
                                   &stop, err, errlen);

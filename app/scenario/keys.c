@@ -160,8 +160,9 @@ static const bw_key keys[] = {
 
     K(reduced, speed_m_s, BW_KEY_REAL, "m/s", "", NONE, NULL,
       "forward speed of the kinematic models (unset: the thrust model's mean velocity); "
-      "kinematics = table or pose: the speed at the start pose with the tip at psi = 0, "
-      "scaled by the rows' speeds relative to it"),
+      "kinematics = table or pose with pose_strokes = mean: the speed at the start pose with "
+      "the tip at psi = 0, scaled by the rows' speeds relative to it (pose_strokes = resolved "
+      "moves by the thrust model's own strokes)"),
     K(reduced, kinematics, BW_KEY_ENUM, "", "needle", NONE, "needle|bicycle|table|pose",
       "kinematic model: needle = 3D on SE(3) (Webster et al.), bicycle = 2D eq. (3), binary +-phi0; "
       "table = the needle model moved by the co-simulation's quasi-static steering balance "

@@ -71,8 +71,11 @@ typedef struct {
    * stroke_dt_s), read at the body's present pose and the tip's present
    * roll, and carries the body: each piece's net axial sliding along body
    * +x, its forward sliding by the row's forward twist and its sliding back
-   * by the backward one (table_scale applied), the shell rolled by
-   * needle.row_roll (when set, with row_user) times the forward sliding.
+   * by the backward one (table_scale applied), the shell rolled by the
+   * row's roll_per_m times the forward sliding (a row that is not finite,
+   * or negative bounds or hold, is BW_EINPUT). A run that leaves the
+   * bounds stops at the crossing, its net displacement the thrust model's
+   * there; reduced.speed_m_s (d->speed_m_s) is not used.
    * The tip's roll on the shell is the motor's (the rotor, its shell held):
    * it lags a target that moves with the forward sliding. The weight's part
    * along the pitched axis is the thrust model's axial field. Without
