@@ -120,7 +120,7 @@ static bw_status stroke_advance(stroke_run *u, double t, double s1, double fwd, 
   }
   memcpy(u->R, R, sizeof R);
   memcpy(u->p, p, sizeof p);
-  u->t = t, u->s1 = s1, u->fwd = fwd;
+  u->t = t, u->s1 = x != BW_NEEDLE_INSIDE ? u->s1 + h * ds : s1, u->fwd = fwd;
   if (x != BW_NEEDLE_INSIDE) {
     u->stopped = 1;
     u->stop.nvalid = u->next;
