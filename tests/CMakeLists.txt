@@ -46,6 +46,7 @@ set_tests_properties(dem_refit PROPERTIES ENVIRONMENT "BW_PYTHON=${BW_PYTHON_FOR
 add_test(NAME dem_convergence_report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_convergence_report.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")
 bw_add_test(test_kinematics SOURCES test_kinematics.c LIBS burrow_reduced)
+bw_add_test(test_strokes SOURCES test_strokes.c LIBS burrow_reduced)
 bw_add_test(test_plan SOURCES test_plan.c LIBS burrow_plan)
 bw_add_test(test_geometry SOURCES test_geometry.c LIBS burrow_robot)
 bw_add_test(test_media SOURCES test_media.c LIBS burrow_media)
