@@ -534,6 +534,15 @@ static void test_bad_input(void **state) {
     bw_run_summary s;
     assert_int_equal(bw_reduced_run(&d, &tr, &s, err, sizeof err), BW_EDIVERGED);
     assert_true(s.diverged && strstr(err, "thrust: diverged at t = "));
+    /* the trajectory up to the divergence, as the header says: samples
+     * that are poses (the ones after the last good piece hold its pose) */
+    assert_true(tr.n > 1);
+    for (int i = 0; i < tr.n; ++i) {
+      const double *q = &tr.quat[4 * i];
+      assert_true(fabs(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] - 1.0) < 1e-12);
+      for (int k = 0; k < 3; ++k) assert_true(isfinite(tr.pos[3 * i + k]));
+      if (i > 0) assert_true(tr.t[i] > tr.t[i - 1]);
+    }
     bw_traj_free(&tr);
   }
   {
@@ -544,7 +553,22 @@ static void test_bad_input(void **state) {
     bw_traj tr;
     bw_run_summary s;
     assert_int_equal(bw_reduced_run(&d, &tr, &s, err, sizeof err), BW_EINPUT);
-    assert_non_null(strstr(err, "f_fwd = -1"));
+    assert_non_null(strstr(err, "stroke row"));
+    assert_non_null(strstr(err, "bounds -1"));
+    bw_traj_free(&tr);
+  }
+  /* a row that is not finite (a NaN sideslip) is refused by name, not
+   * carried into the path */
+  {
+    row_user u;
+    memset(&u, 0, sizeof u);
+    u.row.fwd_n = FWD_N, u.row.back_n = BACK_N;
+    u.row.fwd[0] = NAN;
+    bw_reduced_def d = base_def(0.5, &u);
+    bw_traj tr;
+    bw_run_summary s;
+    assert_int_equal(bw_reduced_run(&d, &tr, &s, err, sizeof err), BW_EINPUT);
+    assert_non_null(strstr(err, "stroke row"));
     bw_traj_free(&tr);
   }
 }
