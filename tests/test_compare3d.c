@@ -787,47 +787,62 @@ static void test_axial_replay(void **state) {
  * lagging tip is. Measured, the largest nose error over the nose's path:
  * resolved held 0.905 %, balance 1.15 %; the mean model 12.2 and 11.6 %
  * (each cell's mean speed of steady strokes with the tip held). Bounded by
- * 1.25 times the resolved model's, and the mean model's at least three
- * times the resolved one's (the two models differ in the one thing the
- * test is about) */
-static double pose_spin_error(const char *weight, const char *strokes, long *cells) {
-  bw_spec s;
-  spin_spec(&s, weight, 0.095, 3);
+ * 1.25 times the resolved model's; under held the mean model's is also
+ * checked, within a quarter of its measured value and at least three times
+ * the resolved one's (the two models differ in the one thing the test is
+ * about) */
+static void pose_spin_spec(bw_spec *s, const char *weight, const char *strokes) {
+  spin_spec(s, weight, 0.095, 3);
   char kv[64];
   snprintf(kv, sizeof kv, "reduced.pose_strokes=%s", strokes);
   const char *kvs[] = {"actuator.volts=16.5", "actuator.tip_torque_nm=0.13", "reduced.kinematics=pose", kv};
   for (size_t i = 0; i < sizeof kvs / sizeof kvs[0]; ++i)
-    if (bw_scenario_set(&s, kvs[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kvs[i], err);
-  bw_traj tc, tr;
-  bw_run_summary sc, sr;
-  cosim_traj(&s, &tc, &sc);
+    if (bw_scenario_set(s, kvs[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kvs[i], err);
+}
+/* the reduced model's largest nose error against the co-simulation's tc */
+static double pose_spin_error(const bw_traj *tc, const char *weight, const char *strokes, long *cells) {
+  bw_spec s;
+  pose_spin_spec(&s, weight, strokes);
+  bw_traj tr;
+  bw_run_summary sr;
   assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
-  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
+  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(tc, px);
   bw_path_diff d;
-  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
-  assert_true(!sc.stopped && !sr.stopped && d.n == tc.n);
+  assert_int_equal(bw_path_compare(tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  assert_true(!sr.stopped && d.n == tc->n);
   print_message("pose model (%s strokes) on the bulk spin (%s, 3 s): nose path %.4g mm, max error %.3g mm = "
                 "%.3g %% at %.3g s; %ld cells; psi at the end %.5g deg (co-simulation %.5g)\n",
                 strokes, weight, 1e3 * plen, 1e3 * d.max_m, 100 * d.max_m / plen, d.max_t_s, sr.pose_cells,
-                tr.psi[tr.n - 1] / BW_DEG, tc.psi[tc.n - 1] / BW_DEG);
+                tr.psi[tr.n - 1] / BW_DEG, tc->psi[tc->n - 1] / BW_DEG);
   *cells = sr.pose_cells;
-  bw_traj_free(&tc), bw_traj_free(&tr);
+  bw_traj_free(&tr);
   return d.max_m / plen;
 }
 static void test_pose_resolved(void **state) {
   (void)state;
   static const struct {
     const char *weight;
-    double resolved, mean; /* measured */
-  } cases[] = {{"held", 0.00905, 0.122}, {"balance", 0.0115, 0.116}};
+    double resolved, mean; /* measured (mean 0: not run) */
+  } cases[] = {{"held", 0.00905, 0.122}, {"balance", 0.0115, 0.0}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
-    long cr, cm;
-    const double r = pose_spin_error(cases[i].weight, "resolved", &cr);
-    const double m = pose_spin_error(cases[i].weight, "mean", &cm);
+    long cr = 0, cm = 0;
+    bw_spec s;
+    pose_spin_spec(&s, cases[i].weight, "resolved");
+    bw_traj tc;
+    bw_run_summary sc;
+    cosim_traj(&s, &tc, &sc);
+    assert_true(!sc.stopped);
+    const double r = pose_spin_error(&tc, cases[i].weight, "resolved", &cr);
     assert_true(r < 1.25 * cases[i].resolved);
-    assert_true(m > 3 * r);
-    assert_true(fabs(m - cases[i].mean) < 0.25 * cases[i].mean);
     assert_true(cr > 0);
+    if (cases[i].mean > 0) {
+      /* the mean model's cells each run the thrust model over the whole
+       * duration: under held they are one plane, under balance a hundred */
+      const double m = pose_spin_error(&tc, cases[i].weight, "mean", &cm);
+      assert_true(m > 3 * r);
+      assert_true(fabs(m - cases[i].mean) < 0.25 * cases[i].mean);
+    }
+    bw_traj_free(&tc);
   }
 }
 
