@@ -50,6 +50,8 @@ typedef struct {
   bw_needle_pose *np;
   int n, next;
   int stopped;                /* the axis left the bounds */
+  int done;                   /* the run's duration reached */
+  double t_end;               /* the run's duration, s */
   bw_needle_stop stop;
 } stroke_run;
 
@@ -90,10 +92,11 @@ static bw_status stroke_read(stroke_run *u, char *err, size_t errlen) {
  * (u->s1, u->fwd) to (s1, fwd): one screw motion of the body at the last
  * read's rows (a piece is at most stroke_dt_s long), the tip's rotor
  * stepped, the samples inside the piece placed along the screw, the
- * crossing of the bounds found by bisection on it */
+ * crossing of the bounds found by bisection on it. A piece past the run's
+ * duration is cut there and the run is done (u->done) */
 static bw_status stroke_advance(stroke_run *u, double t, double s1, double fwd, char *err,
                                 size_t errlen) {
-  if (!(t > u->t)) return BW_OK;
+  if (!(t > u->t) || u->done || u->stopped) return BW_OK;
   const bw_reduced_def *d = u->d;
   const double lam = d->needle.table_scale;
   const double ds = s1 - u->s1, df = fmax(fwd - u->fwd, 0.0), db = fmax(df - ds, 0.0);
@@ -102,15 +105,17 @@ static bw_status stroke_advance(stroke_run *u, double t, double s1, double fwd, 
   const double v[3] = {ds, lam * (r->fwd[0] * df + r->back[0] * db), lam * (r->fwd[1] * df + r->back[1] * db)};
   const double w[3] = {rho * df, lam * (r->fwd[2] * df + r->back[2] * db),
                        lam * (r->fwd[3] * df + r->back[3] * db)};
+  /* the share of the piece inside the duration */
+  const double h_end = t > u->t_end ? fmax(0.0, (u->t_end - u->t) / (t - u->t)) : 1.0;
   const double psi0 = u->rs.psi_rad;
-  bw_status st = bw_roll_rotor_step(&u->rotor, &u->roll, &u->rs, t - u->t, df, err, errlen);
+  bw_status st = bw_roll_rotor_step(&u->rotor, &u->roll, &u->rs, h_end * (t - u->t), h_end * df, err, errlen);
   if (st != BW_OK) return st;
   const double psi1 = u->rs.psi_rad;
-  double R[9], p[3], q[3], h = 1.0;
-  stroke_move(u->R, u->p, v, w, 1.0, R, p);
+  double R[9], p[3], q[3], h = h_end;
+  stroke_move(u->R, u->p, v, w, h_end, R, p);
   bw_needle_exit x = d->bounded ? bw_kin_outside(&d->bounds, R, p, q) : BW_NEEDLE_INSIDE;
   if (x != BW_NEEDLE_INSIDE) {
-    double lo = 0.0, hi = 1.0;
+    double lo = 0.0, hi = h_end;
     for (int it = 0; it < 60; ++it) {
       const double mid = 0.5 * (lo + hi);
       stroke_move(u->R, u->p, v, w, mid, R, p);
@@ -125,21 +130,24 @@ static bw_status stroke_advance(stroke_run *u, double t, double s1, double fwd, 
     memcpy(u->stop.pos_m, q, sizeof q);
   }
   const double t_hi = u->t + h * (t - u->t);
+  const double psi_hi = h_end > 0 ? psi0 + h / h_end * (psi1 - psi0) : psi0;
   for (; u->next < u->n && u->times[u->next] <= t_hi; ++u->next) {
     const double a = (u->times[u->next] - u->t) / (t - u->t);
     double Rs[9], ps[3];
     stroke_move(u->R, u->p, v, w, a, Rs, ps);
-    bw_kin_fill_pose(Rs, ps, u->times[u->next], psi0 + a * (psi1 - psi0), &u->np[u->next]);
+    bw_kin_fill_pose(Rs, ps, u->times[u->next], h > 0 ? psi0 + a / h * (psi_hi - psi0) : psi0, &u->np[u->next]);
   }
   memcpy(u->R, R, sizeof R);
   memcpy(u->p, p, sizeof p);
-  u->t = t, u->s1 = x != BW_NEEDLE_INSIDE ? u->s1 + h * ds : s1, u->fwd = fwd;
+  u->s1 += h * ds, u->fwd += h * df, u->t = t_hi;
+  if (h == 1.0) u->s1 = s1, u->fwd = fwd, u->t = t; /* no rounding on a whole piece */
   if (x != BW_NEEDLE_INSIDE) {
     u->stopped = 1;
     u->stop.nvalid = u->next;
-    const double psi_stop = psi0 + h * (psi1 - psi0);
-    for (int i = u->next; i < u->n; ++i) bw_kin_fill_pose(R, p, u->times[i], psi_stop, &u->np[i]);
+    for (int i = u->next; i < u->n; ++i) bw_kin_fill_pose(R, p, u->times[i], psi_hi, &u->np[i]);
     u->next = u->n;
+  } else if (h_end < 1.0) {
+    u->done = 1;
   }
   return BW_OK;
 }
@@ -149,9 +157,10 @@ static bw_status stroke_advance(stroke_run *u, double t, double s1, double fwd, 
 static bw_status stroke_bounds(void *user, double t_s, double s1_m, double forward_m, double *fwd_n,
                                double *back_n, double *accel_m_s2, char *err, size_t errlen) {
   stroke_run *u = user;
-  if (u->stopped) return BW_EINTERRUPTED; /* the thrust run ends at the crossing */
+  /* the thrust run ends at the crossing or the duration */
+  if (u->stopped || u->done) return BW_EINTERRUPTED;
   bw_status st = stroke_advance(u, t_s, s1_m, forward_m, err, errlen);
-  if (st == BW_OK && u->stopped) return BW_EINTERRUPTED;
+  if (st == BW_OK && (u->stopped || u->done)) return BW_EINTERRUPTED;
   if (st == BW_OK) st = stroke_read(u, err, errlen);
   if (st != BW_OK) return st;
   *fwd_n = u->row.fwd_n;
@@ -201,6 +210,7 @@ static bw_status stroke_start(const bw_reduced_def *d, const bw_kin_point *roll,
   bw_quat_to_mat(q0, u->R);
   memcpy(u->p, d->needle.pos0_m, sizeof u->p);
   u->times = times, u->np = np, u->n = n;
+  u->t_end = d->duration_s;
   u->stop.exit = BW_NEEDLE_INSIDE;
   u->stop.nvalid = n;
   u->stop.t_s = n > 0 ? times[n - 1] : 0.0;
@@ -270,12 +280,12 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   }
   bw_thrust_summary th;
   st = bw_thrust_run(&td, &o, &th, err, errlen);
-  if (strokes && st == BW_EINTERRUPTED && u->stopped) st = BW_OK; /* the crossing */
+  if (strokes && st == BW_EINTERRUPTED && (u->stopped || u->done)) st = BW_OK; /* its own end */
   if (strokes && !u->stopped && (st == BW_OK || st == BW_EDIVERGED)) {
-    /* the last piece, to the run's end (diverged: the samples after the
+    /* the last piece, to the duration (diverged: the samples after the
      * last good piece hold its pose, and the run keeps them up to the
      * divergence) */
-    if (st == BW_OK) st = stroke_advance(u, th.t_end_s, th.s1, th.forward_m, err, errlen);
+    if (st == BW_OK && !u->done) st = stroke_advance(u, th.t_end_s, th.s1, th.forward_m, err, errlen);
     for (; u->next < n; ++u->next)
       bw_kin_fill_pose(u->R, u->p, times[u->next], u->rs.psi_rad, &np[u->next]);
   }
@@ -291,7 +301,9 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   double v = sum->diverged ? 0.0 : isnan(d->speed_m_s) ? th.mean_velocity_m_s : d->speed_m_s;
   sum->thrust_mean_velocity_m_s = sum->diverged ? NAN : th.mean_velocity_m_s;
   int nvalid = (int)(th.samples < (size_t)n ? th.samples : (size_t)n);
-  if (strokes && u->stopped) nvalid = n; /* the samples stop at the crossing (below) */
+  /* a stroke-resolved run ends its thrust run at the crossing (the samples
+   * stop there, below) or at the duration, its own samples all placed */
+  if (strokes && (u->stopped || u->done)) nvalid = n;
   if (!sum->diverged && nvalid < n)
     bw_run_warn(sum, BW_WARN_SAMPLES, n - nvalid, nvalid / d->sample_hz,
                 "the thrust model gave %d of the %d samples of the duration", nvalid, n);
@@ -327,10 +339,14 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
       n = stop.nvalid + 1;
     }
   }
-  /* the thrust model's samples: a stroke-resolved run ends at the crossing,
-   * its last sample the thrust model's last */
+  /* the thrust model's samples: a stroke-resolved run ends at the crossing
+   * or the duration, and a sample after the thrust model's last (at most a
+   * piece later) holds its last */
   const int nts = (int)(th.samples < (size_t)n ? th.samples : (size_t)n);
-  for (int i = nts; i < n && nts > 0; ++i) ts[i] = ts[nts - 1];
+  for (int i = nts; i < n; ++i) {
+    if (nts > 0) ts[i] = ts[nts - 1];
+    else memset(&ts[i], 0, sizeof ts[i]);
+  }
   for (int i = 0; i < n; ++i) {
     traj->t[i] = times[i];
     memcpy(&traj->pos[3 * i], np[i].pos_m, sizeof np[i].pos_m);
@@ -351,7 +367,8 @@ bw_status bw_reduced_run(const bw_reduced_def *d, bw_traj *traj, bw_run_summary 
   if (strokes) {
     /* the thrust model's own sliding to the end or the crossing */
     sum->net_displacement_m = u->s1;
-    v = t_end > 0 ? u->s1 / t_end : 0.0;
+    v = u->t > 0 ? u->s1 / u->t : 0.0;
+    if (!sum->diverged) sum->thrust_mean_velocity_m_s = v;
     nd.start_gain = NULL;
   }
   free(u);

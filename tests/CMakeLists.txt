@@ -38,7 +38,7 @@ add_test(NAME cli_target COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_target.sh $<TAR
 # their docs-commands marker says: shortened, an expected exit code, skipped)
 add_test(NAME docs_commands COMMAND ${BW_PYTHON_FOR_TOOLS} ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands.py
          $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs_commands PROPERTIES TIMEOUT 600)
+set_tests_properties(docs_commands PROPERTIES TIMEOUT 600 COST 500)
 # the DEM calibration refitted from the checked-in docs/dem/ (no LIGGGHTS)
 add_test(NAME dem_refit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_refit.sh $<TARGET_FILE:burrow> ${PROJECT_SOURCE_DIR})
 set_tests_properties(dem_refit PROPERTIES ENVIRONMENT "BW_PYTHON=${BW_PYTHON_FOR_TOOLS}")
@@ -92,6 +92,10 @@ if(BURROW_MPI)
 endif()
 # burrow compare in 3D: path errors, the needle fit, a short co-simulation
 bw_add_test(test_compare3d SOURCES test_compare3d.c LIBS burrow_app_scenario)
+# the two longest programs (about 400 and 150 s under the sanitizers) start
+# first, so that on a fresh build (no timings recorded yet) they run beside
+# the others instead of after them
+set_tests_properties(test_compare3d PROPERTIES COST 1000)
 
 # fuzzing: the harnesses of tests/fuzz built with clang in their own build
 # directory and run ~20 s each, the key combinations for a fixed number of

@@ -390,6 +390,47 @@ static void test_breach(void **state) {
   bw_traj_free(&tr);
 }
 
+/* The run ends at its duration, not at the thrust model's last whole cycle:
+ * with a duration of 1.02 s (not a whole number of the default def's
+ * cycles) and constant rows along the axis, the summary's net displacement is the last sample's axial travel
+ * (the sample at t = 1.02 s) to rounding, the thrust mean velocity that net
+ * over the duration; and a crossing the axis would reach only after the
+ * duration (the breach case above crosses at 0.52 s) is not reported in a
+ * run of 0.505 s */
+static void test_duration_end(void **state) {
+  (void)state;
+  row_user u;
+  memset(&u, 0, sizeof u);
+  u.row.fwd_n = FWD_N, u.row.back_n = BACK_N;
+  bw_reduced_def d = base_def(1.02, &u);
+  d.sample_hz = 100.0;
+  bw_traj tr;
+  bw_run_summary s;
+  run_ok(&d, &tr, &s);
+  const double *p = last_pos(&tr);
+  print_message("duration end: last sample at %.9g s, x %.12g mm, net %.12g mm, thrust mean %.9g mm/s\n",
+                tr.t[tr.n - 1], 1e3 * p[0], 1e3 * s.net_displacement_m, 1e3 * s.thrust_mean_velocity_m_s);
+  assert_true(fabs(tr.t[tr.n - 1] - 1.02) < 1e-12);
+  assert_true(fabs(p[0] - s.net_displacement_m) < 1e-15);
+  assert_true(fabs(s.thrust_mean_velocity_m_s * 1.02 - s.net_displacement_m) < 1e-15);
+  assert_true(!s.stopped);
+  bw_traj_free(&tr);
+  /* the breach case's rows, cut before the crossing */
+  row_user b;
+  memset(&b, 0, sizeof b);
+  b.row.fwd_n = FWD_N, b.row.back_n = BACK_N;
+  b.row.fwd[2] = -4.0, b.row.back[2] = 4.0;
+  bw_reduced_def e = base_def(0.505, &b);
+  e.bounded = 1;
+  e.bounds = bw_needle_bounds_default();
+  e.bounds.length_m = e.length_m;
+  e.needle.pos0_m[2] = -0.002;
+  run_ok(&e, &tr, &s);
+  assert_true(!s.stopped);
+  assert_true(isfinite(s.thrust_mean_velocity_m_s));
+  bw_traj_free(&tr);
+}
+
 /* 4. The tip's lag. A duty cycle by distance (a turn per 4 mm slid, spinning
  * for the first half) with a motor of 10 N m against the row's 0.01 N m on
  * the tip and no rate limit to speak of (1e6 deg/s): the motor's commanded
@@ -577,6 +618,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_rotor_step_is_run), cmocka_unit_test(test_constant_rows_net),
       cmocka_unit_test(test_turn_rows),         cmocka_unit_test(test_breach),
+      cmocka_unit_test(test_duration_end),
       cmocka_unit_test(test_tip_lag),           cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

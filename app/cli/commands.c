@@ -999,10 +999,12 @@ int bw_cmd_compare(const bw_cli_command *cmd, const bw_cli_opts *o) {
     if (st == BW_OK && s.medium.law == BW_LAW_RFT) {
       sn.reduced.kinematics = BW_KIN_TABLE;
       sn.reduced.table_scale = 1.0;
+      bw_spec_reduced_release(x); /* the pose model's cells, when the scenario has them */
       st = bw_spec_reduced_def(&sn, x, err, sizeof err);
       if (st == BW_OK) st = bw_needle_fit_path(&x->def, &tc, px, 1.0, v0, &tf, err, sizeof err);
       have_tab = st == BW_OK;
     }
+    if (x) bw_spec_reduced_release(x);
     free(x);
     if (st != BW_OK) {
       prepared_free(&pr), bw_traj_free(&tc);

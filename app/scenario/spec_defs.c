@@ -574,8 +574,9 @@ struct bw_spec_pose_cells {
   double speed_ref_m_s;    /* the grid's speed_ref: the thrust model at the scenario's drag */
   /* the stroke cells (the first stroke's sweep, reduced.pose_strokes =
    * resolved): the grid's nodes, the same alignment and limits */
-  double pitch0_rad, pitch_step_rad, pitch_max_rad;
-  double depth0_m, depth_step_m, depth_min_m, depth_max_m;
+  double pitch0_rad, pitch_step_rad, depth0_m, depth_step_m;
+  int jlo, jhi, klo, khi;  /* nodes at pitch0 + j step, j = -jlo .. jhi; depth likewise */
+  long stroke_clamped;     /* stroke rows read at a pose clamped to the nodes */
   int nplane, capplane;
   struct stroke_plane *plane;
   bw_spec *si;             /* scratch for the stroke cells' specs */
@@ -727,19 +728,24 @@ static bw_status stroke_cell_solve(bw_spec_pose_cells *pc, int i, double pitch_r
   bw_needle_twist row;
   bw_cosim_roll_props rp;
   double rb[4] = {0, 0, 0, 0}, x_ref = 0.0;
-  bw_status st = bw_spec_cosim_create_pose(pc->si, &c, err, errlen);
-  if (st == BW_OK) st = bw_cosim_steer_row(c, &row, NULL, err, errlen);
-  if (st == BW_OK) st = bw_cosim_steer_now(c, 1, rb, NULL, err, errlen);
+  char e2[1024] = "";
+  bw_status st = bw_spec_cosim_create_pose(pc->si, &c, e2, sizeof e2);
+  if (st == BW_OK) st = bw_cosim_steer_row(c, &row, NULL, e2, sizeof e2);
+  if (st == BW_OK) st = bw_cosim_steer_now(c, 1, rb, NULL, e2, sizeof e2);
   if (st == BW_OK) {
     bw_cosim_state cs;
-    st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, err, errlen);
-    const bw_pose *ps = &cs.pose[BW_ROBOT_SHELL];
-    for (int k = 0; k < 3; ++k) x_ref += (cs.ref_m[k] - ps->pos_m[k]) * ps->rot[3 * k];
+    st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, e2, sizeof e2);
+    if (st == BW_OK) {
+      const bw_pose *ps = &cs.pose[BW_ROBOT_SHELL];
+      for (int k = 0; k < 3; ++k) x_ref += (cs.ref_m[k] - ps->pos_m[k]) * ps->rot[3 * k];
+    }
   }
-  if (st == BW_OK) st = cell_thrust_def(pc, c, pc->si, pitch_rad, &ti, err, errlen);
-  if (st == BW_OK) st = bw_cosim_roll_hold(c, &rp, err, errlen);
+  if (st == BW_OK) st = cell_thrust_def(pc, c, pc->si, pitch_rad, &ti, e2, sizeof e2);
+  if (st == BW_OK) st = bw_cosim_roll_hold(c, &rp, e2, sizeof e2);
   bw_cosim_free(c);
-  if (st != BW_OK) return st;
+  if (st != BW_OK)
+    return bw_errorf(st, err, errlen, "the stroke cell at psi = %g deg, pitch = %g deg, depth = %g m: %s",
+                     i * pc->psi_step_rad / BW_DEG, pitch_rad / BW_DEG, depth_m, e2);
   out->fwd_n = ti.drag_fwd_n, out->back_n = ti.drag_back_n;
   /* as pose_cell's: the backward balance moved to the rear face centre */
   const double l[8] = {row.slip[0], row.slip[1], row.turn[0], row.turn[1],
@@ -789,35 +795,42 @@ static bw_status stroke_cell_at(bw_spec_pose_cells *pc, int i, int j, int k, con
   return BW_OK;
 }
 
-/* a grid axis: the node below x (clamped to [lo, hi]) and the weight of the next */
-static int stroke_axis(double x, double x0, double step, double lo, double hi, double *f) {
-  x = fmin(hi, fmax(lo, x));
-  const double a = (x - x0) / step;
-  const int j = (int)floor(a);
-  *f = a - j;
+/* a grid axis with nodes x0 + j step, j = -nlo .. nhi (the pose table's,
+ * bw_pose_grid_create): the node below x and the weight of the next, x
+ * clamped to the nodes' range in index space (counted in *clamped) */
+static int stroke_axis(double x, double x0, double step, int nlo, int nhi, double *f, long *clamped) {
+  double a = (x - x0) / step;
+  if (a < -nlo) a = -nlo, ++*clamped;
+  if (a > nhi) a = nhi, ++*clamped;
+  int j = (int)floor(a);
+  if (j >= nhi) j = nhi > -nlo ? nhi - 1 : nhi;
+  *f = nhi > -nlo ? a - j : 0.0;
   return j;
 }
 
 /* the stroke cells interpolated at the world roll psi (rad), pitch and
  * depth: linear in each, psi periodic, pitch and depth clamped to the
- * grid's range; the lateral twists in the cell frame */
+ * grid's nodes; the lateral twists in the cell frame */
 static bw_status stroke_cells_at(bw_spec_pose_cells *pc, double psi, double pitch, double depth,
                                  stroke_cell *out, char *err, size_t errlen) {
+  const int n = (int)floor(2.0 * BW_PI / pc->psi_step_rad + 0.5);
   double a = psi / pc->psi_step_rad, fj, fk;
   if (!isfinite(a) || !isfinite(pitch) || !isfinite(depth))
     return bw_errorf(BW_EDIVERGED, err, errlen, "stroke cells: a pose that is not finite (psi %g, pitch %g, depth %g)",
                      psi, pitch, depth);
-  const int i0 = (int)floor(a);
+  a -= n * floor(a / n); /* [0, n): the rows' own period */
+  int i0 = (int)floor(a);
   const double fi = a - i0;
-  const int j0 = stroke_axis(pitch, pc->pitch0_rad, pc->pitch_step_rad, -pc->pitch_max_rad, pc->pitch_max_rad, &fj);
-  const int k0 = stroke_axis(depth, pc->depth0_m, pc->depth_step_m, pc->depth_min_m, pc->depth_max_m, &fk);
+  i0 %= n;
+  const int j0 = stroke_axis(pitch, pc->pitch0_rad, pc->pitch_step_rad, pc->jlo, pc->jhi, &fj, &pc->stroke_clamped);
+  const int k0 = stroke_axis(depth, pc->depth0_m, pc->depth_step_m, pc->klo, pc->khi, &fk, &pc->stroke_clamped);
   memset(out, 0, sizeof *out);
   for (int c = 0; c < 8; ++c) {
     const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
     const double w = (di ? fi : 1 - fi) * (dj ? fj : 1 - fj) * (dk ? fk : 1 - fk);
     if (w == 0.0) continue;
     const stroke_cell *sc = NULL;
-    bw_status st = stroke_cell_at(pc, i0 + di, j0 + dj, k0 + dk, &sc, err, errlen);
+    bw_status st = stroke_cell_at(pc, (i0 + di) % n, j0 + dj, k0 + dk, &sc, err, errlen);
     if (st != BW_OK) return st;
     out->fwd_n += w * sc->fwd_n, out->back_n += w * sc->back_n;
     for (int q = 0; q < 8; ++q) out->lat[q] += w * sc->lat[q];
@@ -1215,6 +1228,7 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   pc->si = NULL;
   pc->stroke_cells = 0;
   pc->stroke_solve_s = 0.0;
+  pc->stroke_clamped = 0;
   pc->dt_s = s->sim.dt_s;
   si->steering.schedule[0] = '\0';
   si->steering.spin_deg_s = 0;
@@ -1255,9 +1269,13 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   if (gd.pitch_max_rad >= 0.5 * BW_PI) gd.pitch_max_rad = 0.5 * BW_PI - 1e-6;
   gd.solve_roll = pose_cell;
   gd.user = pc;
-  pc->pitch0_rad = gd.pitch0_rad, pc->pitch_step_rad = gd.pitch_step_rad, pc->pitch_max_rad = gd.pitch_max_rad;
+  /* the stroke cells' nodes: the pose table's (bw_pose_grid_create) */
+  pc->pitch0_rad = gd.pitch0_rad, pc->pitch_step_rad = gd.pitch_step_rad;
   pc->depth0_m = gd.depth0_m, pc->depth_step_m = gd.depth_step_m;
-  pc->depth_min_m = gd.depth_min_m, pc->depth_max_m = gd.depth_max_m;
+  pc->jlo = (int)floor((gd.pitch0_rad + gd.pitch_max_rad) / gd.pitch_step_rad + 1e-9);
+  pc->jhi = (int)floor((gd.pitch_max_rad - gd.pitch0_rad) / gd.pitch_step_rad + 1e-9);
+  pc->klo = (int)floor((gd.depth0_m - gd.depth_min_m) / gd.depth_step_m + 1e-9);
+  pc->khi = (int)floor((gd.depth_max_m - gd.depth0_m) / gd.depth_step_m + 1e-9);
   bw_pose_grid *g = NULL;
   if ((st = bw_pose_grid_create(&gd, &g, err, errlen)) != BW_OK) {
     free(pc);
@@ -1508,19 +1526,23 @@ static bw_status pose_stroke_row(void *user, const double pos_m[3], const double
   row->tip_resist_nm[0] = sc.resist[0], row->tip_resist_nm[1] = sc.resist[1];
   row->roll_per_m = 0.0;
   if (pc->spin) {
+    const double w0 = bw_wall_time();
     double fj, fk;
-    const int j0 = stroke_axis(pitch, pc->pitch0_rad, pc->pitch_step_rad, -pc->pitch_max_rad,
-                               pc->pitch_max_rad, &fj);
-    const int k0 = stroke_axis(depth, pc->depth0_m, pc->depth_step_m, pc->depth_min_m, pc->depth_max_m, &fk);
+    const int j0 = stroke_axis(pitch, pc->pitch0_rad, pc->pitch_step_rad, pc->jlo, pc->jhi, &fj, &pc->stroke_clamped);
+    const int k0 = stroke_axis(depth, pc->depth0_m, pc->depth_step_m, pc->klo, pc->khi, &fk, &pc->stroke_clamped);
     for (int c = 0; c < 4 && st == BW_OK; ++c) {
       const int dj = c & 1, dk = (c >> 1) & 1;
       const double w = (dj ? fj : 1 - fj) * (dk ? fk : 1 - fk);
       if (w == 0.0) continue;
       double rho = 0.0;
-      st = pose_node_roll(pc, pc->pitch0_rad + (j0 + dj) * pc->pitch_step_rad,
-                          pc->depth0_m + (k0 + dk) * pc->depth_step_m, &rho, err, errlen);
+      const double pj = pc->pitch0_rad + (j0 + dj) * pc->pitch_step_rad, dk_m = pc->depth0_m + (k0 + dk) * pc->depth_step_m;
+      char e2[1024];
+      st = pose_node_roll(pc, pj, dk_m, &rho, e2, sizeof e2);
+      if (st != BW_OK)
+        bw_errorf(st, err, errlen, "the shell's roll at pitch %g deg, depth %g m: %s", pj / BW_DEG, dk_m, e2);
       row->roll_per_m += w * rho;
     }
+    pc->stroke_solve_s += bw_wall_time() - w0;
   }
   return st;
 }
@@ -1554,9 +1576,13 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
     const double shell_roll = atan2(R[7], R[8]);
     const double psi = shell_roll + bw_needle_roll_at(&d->needle, d->roll, d->nroll, 0.0);
     int n = 0, own = 0;
-    if ((st = pose_start_profile(x->cells, psi, shell_roll, pitch, depth, x->start_gain, x->start_fgain,
-                                 x->start_lateral, &n, &own, err, errlen)) != BW_OK)
+    /* (the resolved strokes start from rest themselves) */
+    if (s->reduced.pose_strokes == BW_STROKES_MEAN &&
+        (st = pose_start_profile(x->cells, psi, shell_roll, pitch, depth, x->start_gain, x->start_fgain,
+                                 x->start_lateral, &n, &own, err, errlen)) != BW_OK) {
+      bw_spec_reduced_release(x);
       return st;
+    }
     d->needle.start_gain = n > 0 ? x->start_gain : NULL;
     d->needle.start_forward_gain = n > 0 ? x->start_fgain : NULL;
     d->needle.start_own = n > 0 && own;
@@ -1572,7 +1598,10 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
       st = bw_spec_cosim_create_pose(&x->cells->spec, &c, err, errlen);
       if (st == BW_OK) st = bw_cosim_roll_hold(c, &rp, err, errlen);
       bw_cosim_free(c);
-      if (st != BW_OK) return st;
+      if (st != BW_OK) {
+        bw_spec_reduced_release(x);
+        return st;
+      }
       d->stroke_row = pose_stroke_row;
       d->stroke_user = x->cells;
       d->stroke_dt_s = s->sim.dt_s;
@@ -1644,6 +1673,7 @@ bw_status bw_spec_reduced_run_def(bw_spec_reduced *x, volatile sig_atomic_t *sto
       /* the stroke-resolved model's cells are its stroke cells */
       sum->pose_cells += x->cells->stroke_cells;
       sum->pose_solve_s += x->cells->stroke_solve_s;
+      sum->pose_clamped += x->cells->stroke_clamped;
     }
   }
   return st;
@@ -1657,6 +1687,8 @@ void bw_spec_reduced_release(bw_spec_reduced *x) {
   x->cells = NULL;
   x->def.needle.row = NULL;
   x->def.needle.row_forward = NULL;
+  x->def.stroke_row = NULL;
+  x->def.stroke_user = NULL;
   x->def.needle.row_roll = NULL;
   x->def.needle.start_gain = NULL;
   x->def.needle.start_forward_gain = NULL;

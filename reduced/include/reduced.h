@@ -75,7 +75,10 @@ typedef struct {
    * row's roll_per_m times the forward sliding (a row that is not finite,
    * or negative bounds or hold, is BW_EINPUT). A run that leaves the
    * bounds stops at the crossing, its net displacement the thrust model's
-   * there; reduced.speed_m_s (d->speed_m_s) is not used.
+   * there; the run ends at duration_s (the thrust run's last cycle is cut
+   * there), and its net displacement, mean axial speed and thrust mean
+   * velocity are the thrust model's own sliding to the end or the
+   * crossing (over that time); d->speed_m_s is not used.
    * The tip's roll on the shell is the motor's (the rotor, its shell held):
    * it lags a target that moves with the forward sliding. The weight's part
    * along the pitched axis is the thrust model's axial field. Without
@@ -84,8 +87,10 @@ typedef struct {
   bw_stroke_row_fn stroke_row;
   void *stroke_user;
   double stroke_dt_s;          /* > 0 with stroke_row (the engine's step) */
-  bw_roll_rotor_def rotor;     /* with stroke_row: the tip's rotor (inertias, the motor;
-                                  the tip's resistance comes from the rows) */
+  bw_roll_rotor_def rotor;     /* with stroke_row: the tip's rotor, its inertia and motor
+                                  (the shell's inertia and hold and dt_s are not used: the
+                                  shell is held, the steps are the pieces; the tip's
+                                  resistance comes from the rows) */
 } bw_reduced_def;
 
 BW_API bw_reduced_def bw_reduced_default(void);
