@@ -97,6 +97,10 @@ static bw_status stroke_read(stroke_run *u, char *err, size_t errlen) {
 static bw_status stroke_advance(stroke_run *u, double t, double s1, double fwd, char *err,
                                 size_t errlen) {
   if (!(t > u->t) || u->done || u->stopped) return BW_OK;
+  if (u->t >= u->t_end) {
+    u->done = 1; /* the last piece ended on the duration */
+    return BW_OK;
+  }
   const bw_reduced_def *d = u->d;
   const double lam = d->needle.table_scale;
   const double ds = s1 - u->s1, df = fmax(fwd - u->fwd, 0.0), db = fmax(df - ds, 0.0);

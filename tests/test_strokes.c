@@ -415,6 +415,22 @@ static void test_duration_end(void **state) {
   assert_true(fabs(s.thrust_mean_velocity_m_s * 1.02 - s.net_displacement_m) < 1e-15);
   assert_true(!s.stopped);
   bw_traj_free(&tr);
+  /* a duration on an event of the thrust run (0.55 s: the solenoid's edge
+   * in the sixth cycle, a piece's end) ends there, the next piece not
+   * stepped at zero length */
+  bw_reduced_def h = base_def(0.55, &u);
+  run_ok(&h, &tr, &s);
+  assert_true(fabs(tr.t[tr.n - 1] - 0.55) < 1e-12 && !s.stopped);
+  bw_traj_free(&tr);
+  /* the same with a duty cycle by distance, whose rotor target moves */
+  h.needle.mode = BW_NEEDLE_ROLL_DUTY;
+  h.needle.duty_basis = BW_NEEDLE_DUTY_DISTANCE;
+  h.needle.duty_period_m = 0.004;
+  h.needle.duty = 0.5;
+  h.duration_s = 0.35;
+  run_ok(&h, &tr, &s);
+  assert_true(fabs(tr.t[tr.n - 1] - 0.35) < 1e-12 && !s.stopped);
+  bw_traj_free(&tr);
   /* the breach case's rows, cut before the crossing */
   row_user b;
   memset(&b, 0, sizeof b);
