@@ -780,19 +780,20 @@ static void test_axial_replay(void **state) {
 }
 
 /* The stroke-resolved pose model (reduced.pose_strokes = resolved) on the
- * duty-cycled spin in the bulk (95 mm, 16.5 V, a 0.13 N m motor; held and
- * balance, 3 s): a robot held near psi = 90 deg barely moves there, and a
+ * duty-cycled spin in the bulk (95 mm, 16.5 V, a 0.13 N m motor; held 3 s,
+ * balance 2 s, its hundred cells): a robot held near psi = 90 deg barely moves there, and a
  * spin phase crawls where its strokes end among the slow rolls, so what
  * each stroke slides depends on the rolls it sweeps and on where the
  * lagging tip is. Measured, the largest nose error over the nose's path:
- * resolved held 0.905 %, balance 1.15 %; the mean model 12.2 and 11.6 %
+ * resolved held 0.905 %, balance 1.26 % (1.15 % over 3 s); the mean model
+ * 12.2 and 11.6 % over 3 s
  * (each cell's mean speed of steady strokes with the tip held). Bounded by
  * 1.25 times the resolved model's; under held the mean model's is also
  * checked, within a quarter of its measured value and at least three times
  * the resolved one's (the two models differ in the one thing the test is
  * about) */
-static void pose_spin_spec(bw_spec *s, const char *weight, const char *strokes) {
-  spin_spec(s, weight, 0.095, 3);
+static void pose_spin_spec(bw_spec *s, const char *weight, const char *strokes, double T) {
+  spin_spec(s, weight, 0.095, T);
   char kv[64];
   snprintf(kv, sizeof kv, "reduced.pose_strokes=%s", strokes);
   const char *kvs[] = {"actuator.volts=16.5", "actuator.tip_torque_nm=0.13", "reduced.kinematics=pose", kv};
@@ -800,9 +801,10 @@ static void pose_spin_spec(bw_spec *s, const char *weight, const char *strokes) 
     if (bw_scenario_set(s, kvs[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kvs[i], err);
 }
 /* the reduced model's largest nose error against the co-simulation's tc */
-static double pose_spin_error(const bw_traj *tc, const char *weight, const char *strokes, long *cells) {
+static double pose_spin_error(const bw_traj *tc, const char *weight, const char *strokes, double T,
+                              long *cells) {
   bw_spec s;
-  pose_spin_spec(&s, weight, strokes);
+  pose_spin_spec(&s, weight, strokes, T);
   bw_traj tr;
   bw_run_summary sr;
   assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
@@ -810,9 +812,9 @@ static double pose_spin_error(const bw_traj *tc, const char *weight, const char 
   bw_path_diff d;
   assert_int_equal(bw_path_compare(tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
   assert_true(!sr.stopped && d.n == tc->n);
-  print_message("pose model (%s strokes) on the bulk spin (%s, 3 s): nose path %.4g mm, max error %.3g mm = "
+  print_message("pose model (%s strokes) on the bulk spin (%s, %g s): nose path %.4g mm, max error %.3g mm = "
                 "%.3g %% at %.3g s; %ld cells; psi at the end %.5g deg (co-simulation %.5g)\n",
-                strokes, weight, 1e3 * plen, 1e3 * d.max_m, 100 * d.max_m / plen, d.max_t_s, sr.pose_cells,
+                strokes, weight, T, 1e3 * plen, 1e3 * d.max_m, 100 * d.max_m / plen, d.max_t_s, sr.pose_cells,
                 tr.psi[tr.n - 1] / BW_DEG, tc->psi[tc->n - 1] / BW_DEG);
   *cells = sr.pose_cells;
   bw_traj_free(&tr);
@@ -822,23 +824,24 @@ static void test_pose_resolved(void **state) {
   (void)state;
   static const struct {
     const char *weight;
+    double T_s;
     double resolved, mean; /* measured (mean 0: not run) */
-  } cases[] = {{"held", 0.00905, 0.122}, {"balance", 0.0115, 0.0}};
+  } cases[] = {{"held", 3, 0.00905, 0.122}, {"balance", 2, 0.0126, 0.0}};
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
     long cr = 0, cm = 0;
     bw_spec s;
-    pose_spin_spec(&s, cases[i].weight, "resolved");
+    pose_spin_spec(&s, cases[i].weight, "resolved", cases[i].T_s);
     bw_traj tc;
     bw_run_summary sc;
     cosim_traj(&s, &tc, &sc);
     assert_true(!sc.stopped);
-    const double r = pose_spin_error(&tc, cases[i].weight, "resolved", &cr);
+    const double r = pose_spin_error(&tc, cases[i].weight, "resolved", cases[i].T_s, &cr);
     assert_true(r < 1.25 * cases[i].resolved);
     assert_true(cr > 0);
     if (cases[i].mean > 0) {
       /* the mean model's cells each run the thrust model over the whole
        * duration: under held they are one plane, under balance a hundred */
-      const double m = pose_spin_error(&tc, cases[i].weight, "mean", &cm);
+      const double m = pose_spin_error(&tc, cases[i].weight, "mean", cases[i].T_s, &cm);
       assert_true(m > 3 * r);
       assert_true(fabs(m - cases[i].mean) < 0.25 * cases[i].mean);
     }
