@@ -983,26 +983,27 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
                            bw_needle_twist *row, double *forward, double *roll, char *err,
                            size_t errlen) {
   bw_spec_pose_cells *pc = user;
-  bw_spec *si = malloc(sizeof *si);
-  if (!si) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
-  pose_cell_spec(pc, psi_rad, pitch_rad, depth_m, si);
-  bw_cosim *c = NULL;
-  bw_status st = bw_spec_cosim_create_pose(si, &c, err, errlen);
-  if (st == BW_OK) st = bw_cosim_steer_row(c, row, NULL, err, errlen);
-  /* the balance for backward strokes, as a row at the rear face centre too */
-  double rb[4] = {0, 0, 0, 0}, x_ref = 0.0;
-  if (st == BW_OK) st = bw_cosim_steer_now(c, 1, rb, NULL, err, errlen);
-  if (st == BW_OK) {
-    bw_cosim_state cs;
-    st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, err, errlen);
-    const bw_pose *ps = &cs.pose[BW_ROBOT_SHELL];
-    for (int i = 0; i < 3; ++i) x_ref += (cs.ref_m[i] - ps->pos_m[i]) * ps->rot[3 * i];
-  }
-  const double back_slip[2] = {rb[0] - x_ref * rb[3], rb[1] + x_ref * rb[2]};
-  const double back_turn[2] = {rb[2], rb[3]};
+  /* the co-simulation's answers there: the stroke cell of that node (the
+   * grid's nodes are the stroke cells', computed alike), solved once for
+   * both */
+  const long i = lround(psi_rad / pc->psi_step_rad), j = lround((pitch_rad - pc->pitch0_rad) / pc->pitch_step_rad),
+             k = lround((depth_m - pc->depth0_m) / pc->depth_step_m);
+  stroke_cell own;
+  const stroke_cell *sc = &own;
+  bw_status st;
+  if (i * pc->psi_step_rad == psi_rad && pc->pitch0_rad + j * pc->pitch_step_rad == pitch_rad &&
+      pc->depth0_m + k * pc->depth_step_m == depth_m)
+    st = stroke_cell_at(pc, (int)i, (int)j, (int)k, &sc, err, errlen);
+  else
+    st = stroke_cell_solve(pc, (int)i, pitch_rad, depth_m, &own, err, errlen);
+  if (st != BW_OK) return st; /* its message names the cell */
+  *row = (bw_needle_twist){psi_rad, 1.0, {sc->lat[0], sc->lat[1]}, {sc->lat[2], sc->lat[3]}};
+  /* the balance for backward strokes, at the rear face centre too */
+  const double back_slip[2] = {sc->lat[4], sc->lat[5]};
+  const double back_turn[2] = {sc->lat[6], sc->lat[7]};
   bw_thrust_def ti = pc->td;
-  if (st == BW_OK) st = cell_thrust_def(pc, c, si, pitch_rad, &ti, err, errlen);
-  bw_cosim_free(c);
+  ti.drag_fwd_n = sc->fwd_n, ti.drag_back_n = sc->back_n;
+  bw_thrust_set_axial_pull(&ti, ti.gravity_m_s2 * sin(pitch_rad));
   bw_thrust_summary th;
   if (st == BW_OK) st = bw_thrust_run(&ti, &pc->o, &th, err, errlen);
   *roll = 0.0;
@@ -1027,7 +1028,6 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
     }
   }
   row->psi_rad = psi_rad;
-  free(si);
   if (st != BW_OK && err && errlen > 0) {
     char msg[1024];
     snprintf(msg, sizeof msg, "%s", err);
