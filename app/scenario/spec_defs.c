@@ -629,14 +629,30 @@ static bw_status pose_node_roll(bw_spec_pose_cells *pc, double pitch_rad, double
   si->sim.duration_s = 30.0;
   bw_cosim *c = NULL;
   bw_status st = bw_spec_cosim_create_pose(si, &c, err, errlen);
+  /* a shell held well above the motor's torque in both senses does not
+   * roll (the motor's reaction is bounded by its torque and the shell's row
+   * holds up to its bound: bw_roll_rotor_run gives exactly 0). The bound
+   * read here is the node's at rest, and in the run it varies with the
+   * strokes: on the bulk spin run's nodes a hold 3-5 % above the torque
+   * still rolled at 1.6-1.8 rad/m, from 10 % above under 5e-4 rad/m, from
+   * 18 % above under 1e-14. So the run is skipped (the roll 0) only from 25 %
+   * above */
+  bw_cosim_roll_props rp;
+  int still = 0;
+  if (st == BW_OK) st = bw_cosim_roll_hold(c, &rp, err, errlen);
+  if (st == BW_OK)
+    still = 1.25 * si->actuator.tip_torque_nm < fmin(rp.shell_hold_nm[0], rp.shell_hold_nm[1]);
   free(si);
-  if (st != BW_OK) return st;
+  if (st != BW_OK) {
+    bw_cosim_free(c);
+    return st;
+  }
   const bw_cosim_model *m = bw_cosim_get_model(c);
   bw_cosim_data *d = bw_cosim_get_data(c);
   const double dt = pc->dt_s;
   double phi = 0.0, phi0 = 0.0, s0 = 0.0, s1 = 0.0;
   int begun = 0;
-  while (st == BW_OK && bw_cosim_done(d) == BW_COSIM_RUNNING) {
+  while (!still && st == BW_OK && bw_cosim_done(d) == BW_COSIM_RUNNING) {
     if ((st = bw_cosim_step(m, d, 1, err, errlen)) != BW_OK) break;
     bw_cosim_state cs;
     if ((st = bw_cosim_get_state(m, d, &cs, err, errlen)) != BW_OK) break;
