@@ -58,6 +58,18 @@ static void cosim_traj(const bw_spec *s, bw_traj *tc, bw_run_summary *sc) {
   bw_cosim_free(c);
 }
 
+/* s's reduced run (tr, sr) against the co-simulation's path tc at the nose:
+ * d, and the nose's path length of tc (*plen); neither run stopped, the
+ * samples matched one to one */
+static void reduced_vs(const bw_spec *s, const bw_traj *tc, bw_traj *tr, bw_run_summary *sr,
+                       bw_path_diff *d, double *plen) {
+  assert_int_equal(bw_spec_reduced_run(s, NULL, tr, sr, err, sizeof err), BW_OK);
+  const double px = bw_spec_path_point_x(s);
+  *plen = bw_traj_point_length(tc, px);
+  assert_int_equal(bw_path_compare(tc, tr, px, NULL, NULL, d, err, sizeof err), BW_OK);
+  assert_true(!sr->stopped && d->n == tc->n);
+}
+
 /* the reduced def of the schedule at T (allocated) */
 static bw_spec_reduced *schedule_reduced(double T) {
   bw_spec s;
@@ -371,16 +383,15 @@ static void pose_vs_cosim(const char *weight, double T, double bound, double *re
   bw_traj tc, tr;
   bw_run_summary sc, sr;
   cosim_traj(&s, &tc, &sc);
-  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
-  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
+  assert_true(!sc.stopped);
   bw_path_diff d;
-  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  double plen;
+  reduced_vs(&s, &tc, &tr, &sr, &d, &plen);
   *rel = d.max_m / plen;
   print_message("pose model vs cosim (%s): nose path %.4g mm, max error %.3g mm = %.3g %% (at %.3g s), "
                 "%.3g %% at equal distance; %ld cells, final pitch %.3g vs %.3g deg\n",
                 weight, 1e3 * plen, 1e3 * d.max_m, 100 * *rel, d.max_t_s, 100 * d.dist_max_m / plen,
                 sr.pose_cells, tc.rpy[3 * (tc.n - 1) + 1] / BW_DEG, tr.rpy[3 * (tr.n - 1) + 1] / BW_DEG);
-  assert_true(!sc.stopped && !sr.stopped && d.n == tc.n);
   assert_true(*rel < bound);
   bw_traj_free(&tc), bw_traj_free(&tr);
 }
@@ -539,27 +550,33 @@ static void test_pose_start_clock(void **state) {
  * by 1.25 times it; with the first stroke as gains on the present roll's
  * steady speed it was 10.26 mm (at 0.98 s): the model's first stroke slid
  * 1.9 mm, to psi = 70 deg, and crept on through the slow rolls */
+/* the duty-cycled spin in the bulk: 95 mm, 16.5 V, a 0.13 N m motor, the
+ * pose model with the given strokes, T s */
+static void pose_spin_spec(bw_spec *s, const char *weight, const char *strokes, double T) {
+  spin_spec(s, weight, 0.095, T);
+  char kv[64];
+  snprintf(kv, sizeof kv, "reduced.pose_strokes=%s", strokes);
+  const char *kvs[] = {"actuator.volts=16.5", "actuator.tip_torque_nm=0.13", "reduced.kinematics=pose", kv};
+  for (size_t i = 0; i < sizeof kvs / sizeof kvs[0]; ++i)
+    if (bw_scenario_set(s, kvs[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kvs[i], err);
+}
 #define BULK_START_REL 0.1427
 static void test_pose_bulk_start(void **state) {
   (void)state;
   bw_spec s;
-  spin_spec(&s, "held", 0.095, 2);
-  const char *kv[] = {"actuator.volts=16.5", "actuator.tip_torque_nm=0.13", "reduced.kinematics=pose"};
-  for (size_t i = 0; i < sizeof kv / sizeof kv[0]; ++i)
-    if (bw_scenario_set(&s, kv[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kv[i], err);
+  pose_spin_spec(&s, "held", "mean", 2);
   bw_traj tc, tr;
   bw_run_summary sc, sr;
   cosim_traj(&s, &tc, &sc);
-  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
-  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(&tc, px);
+  assert_true(!sc.stopped);
   bw_path_diff d;
-  assert_int_equal(bw_path_compare(&tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
+  double plen;
+  reduced_vs(&s, &tc, &tr, &sr, &d, &plen);
   const double rel = d.max_m / plen;
   print_message("bulk spin start: nose path %.4g mm, max error %.3g mm = %.4g %% (at %.3g s); psi at the end "
                 "%.4g deg (the co-simulation's %.4g); %ld cells\n",
                 1e3 * plen, 1e3 * d.max_m, 100 * rel, d.max_t_s, tr.psi[tr.n - 1] / BW_DEG,
                 tc.psi[tc.n - 1] / BW_DEG, sr.pose_cells);
-  assert_true(!sc.stopped && !sr.stopped && d.n == tc.n);
   assert_true(rel < 1.25 * BULK_START_REL);
   bw_traj_free(&tc), bw_traj_free(&tr);
 }
@@ -792,14 +809,6 @@ static void test_axial_replay(void **state) {
  * checked, within a quarter of its measured value and at least three times
  * the resolved one's (the two models differ in the one thing the test is
  * about) */
-static void pose_spin_spec(bw_spec *s, const char *weight, const char *strokes, double T) {
-  spin_spec(s, weight, 0.095, T);
-  char kv[64];
-  snprintf(kv, sizeof kv, "reduced.pose_strokes=%s", strokes);
-  const char *kvs[] = {"actuator.volts=16.5", "actuator.tip_torque_nm=0.13", "reduced.kinematics=pose", kv};
-  for (size_t i = 0; i < sizeof kvs / sizeof kvs[0]; ++i)
-    if (bw_scenario_set(s, kvs[i], err, sizeof err) != BW_OK) fail_msg("%s: %s", kvs[i], err);
-}
 /* the reduced model's largest nose error against the co-simulation's tc */
 static double pose_spin_error(const bw_traj *tc, const char *weight, const char *strokes, double T,
                               long *cells) {
@@ -807,11 +816,9 @@ static double pose_spin_error(const bw_traj *tc, const char *weight, const char 
   pose_spin_spec(&s, weight, strokes, T);
   bw_traj tr;
   bw_run_summary sr;
-  assert_int_equal(bw_spec_reduced_run(&s, NULL, &tr, &sr, err, sizeof err), BW_OK);
-  const double px = bw_spec_path_point_x(&s), plen = bw_traj_point_length(tc, px);
   bw_path_diff d;
-  assert_int_equal(bw_path_compare(tc, &tr, px, NULL, NULL, &d, err, sizeof err), BW_OK);
-  assert_true(!sr.stopped && d.n == tc->n);
+  double plen;
+  reduced_vs(&s, tc, &tr, &sr, &d, &plen);
   print_message("pose model (%s strokes) on the bulk spin (%s, %g s): nose path %.4g mm, max error %.3g mm = "
                 "%.3g %% at %.3g s; %ld cells; psi at the end %.5g deg (co-simulation %.5g)\n",
                 strokes, weight, T, 1e3 * plen, 1e3 * d.max_m, 100 * d.max_m / plen, d.max_t_s, sr.pose_cells,
