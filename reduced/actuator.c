@@ -131,6 +131,20 @@ void bw_roll_to_needle(const bw_roll_def *d, bw_needle_def *needle) {
   needle->duty_period_m = d->duty_period_m;
 }
 
+void bw_roll_from_needle(const bw_needle_def *needle, const bw_kin_point *roll, int nroll,
+                         bw_roll_def *out) {
+  *out = bw_roll_default();
+  out->nsched = roll && nroll > 0 ? (nroll < BW_ROLL_SCHEDULE_MAX ? nroll : BW_ROLL_SCHEDULE_MAX) : 0;
+  if (out->nsched > 0) memcpy(out->sched, roll, sizeof *roll * (size_t)out->nsched);
+  out->mode = needle->mode;
+  out->spin_rate_rad_s = needle->spin_rate_rad_s;
+  out->duty_period_s = needle->duty_period_s;
+  out->duty = needle->duty;
+  out->duty_turns = needle->duty_turns;
+  out->duty_basis = needle->duty_basis;
+  out->duty_period_m = needle->duty_period_m;
+}
+
 double bw_roll_at(const bw_roll_def *d, double t_s, double slid_m) {
   bw_needle_def n = bw_needle_default();
   bw_roll_to_needle(d, &n);

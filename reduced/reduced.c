@@ -173,20 +173,6 @@ static bw_status stroke_bounds(void *user, double t_s, double s1_m, double forwa
   return BW_OK;
 }
 
-/* the roll target of the def's needle model and schedule */
-static void stroke_roll(const bw_reduced_def *d, const bw_kin_point *roll, int nroll, bw_roll_def *r) {
-  *r = bw_roll_default();
-  r->nsched = nroll < BW_ROLL_SCHEDULE_MAX ? nroll : BW_ROLL_SCHEDULE_MAX;
-  memcpy(r->sched, roll, sizeof *roll * (size_t)r->nsched);
-  r->mode = d->needle.mode;
-  r->spin_rate_rad_s = d->needle.spin_rate_rad_s;
-  r->duty_period_s = d->needle.duty_period_s;
-  r->duty = d->needle.duty;
-  r->duty_turns = d->needle.duty_turns;
-  r->duty_basis = d->needle.duty_basis;
-  r->duty_period_m = d->needle.duty_period_m;
-}
-
 static bw_status stroke_start(const bw_reduced_def *d, const bw_kin_point *roll, int nroll,
                               const double *times, bw_needle_pose *np, int n, stroke_run *u,
                               char *err, size_t errlen) {
@@ -197,7 +183,7 @@ static bw_status stroke_start(const bw_reduced_def *d, const bw_kin_point *roll,
   if (nroll > BW_ROLL_SCHEDULE_MAX)
     return bw_errorf(BW_EINPUT, err, errlen, "reduced run: %d roll points (at most %d)", nroll,
                      BW_ROLL_SCHEDULE_MAX);
-  stroke_roll(d, roll, nroll, &u->roll);
+  bw_roll_from_needle(&d->needle, roll, nroll, &u->roll);
   bw_status st = bw_roll_check(&u->roll, err, errlen);
   if (st == BW_OK) st = bw_tipmotor_check(&d->rotor.motor, err, errlen);
   if (st != BW_OK) return st;

@@ -112,19 +112,12 @@ static void run_ok(const bw_reduced_def *d, bw_traj *tr, bw_run_summary *s) {
 
 static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
-/* the roll target the reduced run builds from d (stroke_roll in reduced.c:
+/* the roll target the reduced run builds from d (bw_roll_from_needle:
  * the needle def's roll fields, the schedule psi = 0 from t = 0) */
 static bw_roll_def roll_of(const bw_reduced_def *d) {
-  bw_roll_def r = bw_roll_default();
-  r.nsched = 1;
-  r.sched[0].t_s = 0.0, r.sched[0].value = 0.0;
-  r.mode = d->needle.mode;
-  r.spin_rate_rad_s = d->needle.spin_rate_rad_s;
-  r.duty_period_s = d->needle.duty_period_s;
-  r.duty = d->needle.duty;
-  r.duty_turns = d->needle.duty_turns;
-  r.duty_basis = d->needle.duty_basis;
-  r.duty_period_m = d->needle.duty_period_m;
+  static const bw_kin_point zero = {0.0, 0.0};
+  bw_roll_def r;
+  bw_roll_from_needle(&d->needle, &zero, 1, &r);
   return r;
 }
 

@@ -94,6 +94,12 @@ BW_API double bw_roll_at(const bw_roll_def *d, double t_s, double slid_m);
  * fields into *needle (its other fields are left as they are) */
 BW_API void bw_roll_to_needle(const bw_roll_def *d, bw_needle_def *needle);
 
+/* the inverse: the roll of a needle model's mode, spin and duty fields
+ * under the schedule roll[0..nroll-1] (at most BW_ROLL_SCHEDULE_MAX points
+ * are kept; NULL with nroll = 0: psi = 0) */
+BW_API void bw_roll_from_needle(const bw_needle_def *needle, const bw_kin_point *roll, int nroll,
+                                bw_roll_def *out);
+
 /* ---- tip motor: DC-motor position control of psi ----
  * The commanded roll rate is w = clamp(dpsi_target/dt + gain (psi_target - psi),
  * +-rate_limit): a proportional position loop with the target's rate fed
