@@ -933,10 +933,15 @@ static bw_status qs_problem(bw_cosim_data *c, const frame *f, int d, bw_steer_pr
   return BW_OK;
 }
 
+/* a warm solve from a guess (bw_cosim_steer_from) may start further from
+ * its root than a step's: as many Newton steps as a cold one */
+#define STEER_FROM_ITERS 40
+
 /* the steering solve for direction d (warm-started; a cold first solve takes
- * up to 40 Newton steps), and the law's axial resistance at the solution
- * (from the solve's own last evaluation) */
-static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, char *err, size_t errlen) {
+ * up to 40 Newton steps, a warm one 8 unless iters says more), and the law's
+ * axial resistance at the solution (from the solve's own last evaluation) */
+static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, int iters, char *err,
+                          size_t errlen) {
   bw_steer_problem p;
   bw_status st = qs_problem(c, f, d, &p);
   if (st != BW_OK) return bw_errorf(st, err, errlen, "cosim: cannot read the robot's bodies");
@@ -945,7 +950,8 @@ static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, char *err, si
   p.tol_n2 = 1e-6;
   p.restart_n2 = 1e-4; /* |G| = 10 mN: a trapped iteration */
   const long evals0 = c->qs[d].evals, restarts0 = c->qs[d].restarts;
-  st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? 8 : 40, err, errlen);
+  st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? (iters > 8 ? iters : 8) : 40,
+                      err, errlen);
   c->prof.balance_solves++;
   c->prof.balance_evals += c->qs[d].evals - evals0;
   c->prof.balance_restarts += c->qs[d].restarts - restarts0;
@@ -1118,7 +1124,7 @@ static bw_status apply_medium(bw_cosim_data *c, double *t_medium, char *err, siz
    * held mode, heave and pitch */
   int steer = c->m->steer && d < 2;
   if (steer && (refresh || !c->qs[d].solved))
-    if ((st = qs_solve(c, &f, d, err, errlen)) != BW_OK) return st;
+    if ((st = qs_solve(c, &f, d, 0, err, errlen)) != BW_OK) return st;
   double t1 = bw_wall_time();
   *t_medium += t1 - t0;
   bw_engine_stick_bounds bd;
@@ -1735,8 +1741,10 @@ static bw_status steer_bounds_now(bw_cosim_data *c, frame *f, const char *what, 
   return refresh_bounds(c, f, err, errlen);
 }
 
-static bw_status data_steer_now(bw_cosim_data *c, int backward, double r[4], double *residual_n,
-                             char *err, size_t errlen) {
+/* the balance now, solved cold (guess NULL) or warm from guess, with the
+ * run's own solver state and profile left as they were */
+static bw_status data_steer_now(bw_cosim_data *c, int backward, const double *guess, double r[4],
+                                double *residual_n, char *err, size_t errlen) {
   if (!c || !r) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
   frame f;
   const query_keep kb = {c->sb, c->prof};
@@ -1745,7 +1753,20 @@ static bw_status data_steer_now(bw_cosim_data *c, int backward, double r[4], dou
   bw_status st = steer_bounds_now(c, &f, "the steering balance needs", err, errlen);
   if (st == BW_OK) {
     memset(&c->qs[d], 0, sizeof c->qs[d]);
-    st = qs_solve(c, &f, d, err, errlen);
+    if (guess) {
+      for (int k = 0; k < 4; ++k) {
+        if (!isfinite(guess[k])) {
+          c->qs[d] = keep;
+          c->sb = kb.sb;
+          c->prof = kb.prof;
+          return bw_errorf(BW_EINPUT, err, errlen, "cosim: the balance's guess r[%d] = %g is not finite",
+                           k, guess[k]);
+        }
+        c->qs[d].r[k] = guess[k];
+      }
+      c->qs[d].solved = 1; /* a root at zero is the corner: tested, then cold */
+    }
+    st = qs_solve(c, &f, d, guess ? STEER_FROM_ITERS : 0, err, errlen);
   }
   if (st == BW_OK) {
     memcpy(r, c->qs[d].r, 4 * sizeof *r);
@@ -1761,7 +1782,7 @@ static bw_status data_steer_row(bw_cosim_data *c, bw_needle_twist *row, double *
                              size_t errlen) {
   if (!row) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
   double r[4];
-  bw_status st = data_steer_now(c, 0, r, residual_n, err, errlen);
+  bw_status st = data_steer_now(c, 0, NULL, r, residual_n, err, errlen);
   if (st != BW_OK) return st;
   bw_robot_snapshot rs;
   if ((st = bw_robot_get_snapshot(c->r, &rs)) != BW_OK)
@@ -1780,7 +1801,13 @@ static bw_status data_steer_row(bw_cosim_data *c, bw_needle_twist *row, double *
 bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
                              char *err, size_t errlen) {
   if (!c) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
-  return data_steer_now(c->d, backward, r, residual_n, err, errlen);
+  return data_steer_now(c->d, backward, NULL, r, residual_n, err, errlen);
+}
+
+bw_status bw_cosim_steer_from(bw_cosim *c, int backward, const double guess[4], double r[4],
+                              double *residual_n, char *err, size_t errlen) {
+  if (!c || !guess) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
+  return data_steer_now(c->d, backward, guess, r, residual_n, err, errlen);
 }
 
 bw_status bw_cosim_steer_row(bw_cosim *c, bw_needle_twist *row, double *residual_n, char *err,

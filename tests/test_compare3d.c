@@ -10,7 +10,9 @@
  * first stroke on a duty cycle by distance in the bulk; the
  * rotors of shell and tip against the co-simulation's shell roll; the
  * thrust model with moving bounds fed the co-simulation's own against its
- * axial motion. Runs are short and meshes coarse (ASan); the long
+ * axial motion; the balance continued from a neighbouring pose onto the
+ * branch a moving robot keeps, and the pose table's cells the same in any
+ * order they are asked for. Runs are short and meshes coarse (ASan); the long
  * comparisons are bench_pose's. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -856,8 +858,118 @@ static void test_pose_resolved(void **state) {
   }
 }
 
+/* the S-curve robot (schedule_spec's) under balance placed at (psi, pitch)
+ * level in roll, its axis centre at depth (as the pose table's cells place
+ * it), as a co-simulation */
+static bw_cosim *placed(double psi_deg, double pitch_deg, double depth_m) {
+  bw_spec s;
+  schedule_spec(&s, 1.0);
+  set(&s, "cosim.weight=balance");
+  s.steering.roll_deg = psi_deg;
+  s.robot.start_rpy_deg[0] = 0.0, s.robot.start_rpy_deg[1] = pitch_deg, s.robot.start_rpy_deg[2] = 0.0;
+  s.robot.start_position_m[2] =
+      s.medium.surface_z_m - depth_m + 0.5 * s.robot.length_m * sin(pitch_deg * BW_DEG);
+  bw_cosim *c = NULL;
+  if (bw_spec_cosim_create_pose(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
+  return c;
+}
+
+/* The balance continued from a neighbouring pose (bw_cosim_steer_from),
+ * as the pose table's cells are solved (docs/reduced-models.md): at psi =
+ * 90 deg, 45 mm, pitched nose up by 12.5 deg, the backward balance solved
+ * cold sits at the law's corner (pure axial motion, accepted as a
+ * generalized solution with |G| of newtons), while the one continued from
+ * level in 2.5 deg steps stays on the sliding root the robot pitching up
+ * carries (|G| in mN, k3 of tenths of 1/m; measured 8 mN, -0.30 1/m). A root
+ * is its own continuation; a guess of zeros is the cold solve, bit for bit;
+ * a guess that is not finite is refused. */
+static void test_steer_continued(void **state) {
+  (void)state;
+  double g[2][4] = {{0}}, r[4], res;
+  for (int j = 0; j <= 5; ++j) {
+    bw_cosim *c = placed(90.0, -2.5 * j, 0.045);
+    for (int d = 0; d < 2; ++d) {
+      if (j == 0) assert_int_equal(bw_cosim_steer_now(c, d, r, &res, err, sizeof err), BW_OK);
+      else assert_int_equal(bw_cosim_steer_from(c, d, g[d], r, &res, err, sizeof err), BW_OK);
+      assert_true(res < 0.03); /* on a root all the way (the law's floor: docs/cosim.md) */
+      memcpy(g[d], r, sizeof r);
+    }
+    if (j == 5) {
+      double rc[4], resc;
+      assert_int_equal(bw_cosim_steer_now(c, 1, rc, &resc, err, sizeof err), BW_OK);
+      print_message("backward balance at psi 90, pitch -12.5 deg, 45 mm: cold k2 %.4g k3 %.4g |G| %.3g N; "
+                    "continued k2 %.4g k3 %.4g |G| %.3g N\n", rc[2], rc[3], resc, g[1][2], g[1][3], res);
+      assert_true(rc[0] == 0.0 && rc[1] == 0.0 && rc[2] == 0.0 && rc[3] == 0.0 && resc > 1.0);
+      assert_true(fabs(g[1][3]) > 0.1);
+      /* a root continued from itself stays (within the solve's floor) */
+      assert_int_equal(bw_cosim_steer_from(c, 1, g[1], r, &res, err, sizeof err), BW_OK);
+      for (int k = 0; k < 4; ++k) assert_true(fabs(r[k] - g[1][k]) < 0.02);
+      /* zeros: the corner tested, as cold */
+      const double zero[4] = {0, 0, 0, 0};
+      double rz[4], resz;
+      for (int d = 0; d < 2; ++d) {
+        assert_int_equal(bw_cosim_steer_from(c, d, zero, rz, &resz, err, sizeof err), BW_OK);
+        assert_int_equal(bw_cosim_steer_now(c, d, rc, &resc, err, sizeof err), BW_OK);
+        assert_memory_equal(rz, rc, sizeof rz);
+      }
+      const double bad[4] = {0, NAN, 0, 0};
+      assert_int_equal(bw_cosim_steer_from(c, 0, bad, rz, &resz, err, sizeof err), BW_EINPUT);
+      assert_non_null(strstr(err, "not finite"));
+    }
+    bw_cosim_free(c);
+  }
+}
+
+/* the pose table's row at a node (psi, pitch, depth) of the grid g */
+static void grid_row(bw_pose_grid *g, const bw_spec *s, double psi_deg, double pitch_deg, double depth_m,
+                     bw_needle_twist *row) {
+  /* the shell's origin (its rear face centre) and axes, pitched by p (nose
+   * down positive) with the axis centre at depth */
+  const double p = pitch_deg * BW_DEG, L = s->robot.length_m;
+  const double R[9] = {cos(p), 0, sin(p), 0, 1, 0, -sin(p), 0, cos(p)};
+  const double pos[3] = {0.2, 0.0, s->medium.surface_z_m - depth_m + 0.5 * L * sin(p)};
+  bw_pose_grid_row(g, pos, R, psi_deg * BW_DEG, row);
+  assert_int_equal(bw_pose_grid_status(g, err, sizeof err), BW_OK);
+}
+
+/* The pose table's cells do not depend on the order they are asked for in:
+ * each is continued from the start's node along a fixed chain, so a grid
+ * asked for a pitched cell first and one asked for its neighbours first in
+ * another order hold the same bits */
+static void test_pose_cells_order(void **state) {
+  (void)state;
+  bw_spec s;
+  schedule_spec(&s, 1.0);
+  set(&s, "cosim.weight=balance");
+  set(&s, "reduced.kinematics=pose");
+  double pos[3], q[4];
+  bw_spec_start_pose(&s, pos, q); /* level: the axis centre at the origin's depth */
+  const double d0 = s.medium.surface_z_m - pos[2];
+  bw_needle_twist a, b, t;
+  bw_pose_grid *g;
+  bw_spec_pose_cells *pc;
+  assert_int_equal(bw_spec_pose_grid(&s, &g, &pc, err, sizeof err), BW_OK);
+  grid_row(g, &s, 90.0, -12.5, d0, &a);
+  long na;
+  bw_pose_grid_stats(g, &na, NULL, NULL, NULL);
+  bw_pose_grid_free(g);
+  bw_spec_pose_cells_free(pc);
+  assert_int_equal(bw_spec_pose_grid(&s, &g, &pc, err, sizeof err), BW_OK);
+  grid_row(g, &s, 90.0, -7.5, d0 + 0.005, &t);
+  grid_row(g, &s, 90.0, -10.0, d0, &t);
+  grid_row(g, &s, 105.0, -12.5, d0, &t);
+  grid_row(g, &s, 90.0, -12.5, d0, &b);
+  bw_pose_grid_free(g);
+  bw_spec_pose_cells_free(pc);
+  print_message("pose cell at psi 90, pitch -12.5 deg: turn %.6g %.6g 1/m, speed %.6g (%ld cells asked first)\n",
+                a.turn[0], a.turn[1], a.speed, na);
+  assert_memory_equal(&a, &b, sizeof a);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_steer_continued),
+      cmocka_unit_test(test_pose_cells_order),
       cmocka_unit_test(test_tip_lag),
       cmocka_unit_test(test_axial_replay),
       cmocka_unit_test(test_roll_rotor),

@@ -727,6 +727,7 @@ typedef struct {
   double fwd_n, back_n;
   double lat[8];      /* forward: slip y, z, turn y, z; backward: the same */
   double resist[2];   /* the tip's roll resisted rolling +e, -e, N m */
+  double root[8];     /* the balances' roots (s2, s3, k2, k3), forward then backward */
 } stroke_cell;
 
 struct stroke_plane {
@@ -735,19 +736,25 @@ struct stroke_plane {
   unsigned char *have;
 };
 
+/* the stroke cell of row i at (pitch, depth), its balances solved cold
+ * (guess NULL) or warm from guess (a neighbouring cell's roots) */
 static bw_status stroke_cell_solve(bw_spec_pose_cells *pc, int i, double pitch_rad, double depth_m,
-                                   stroke_cell *out, char *err, size_t errlen) {
+                                   const double *guess, stroke_cell *out, char *err,
+                                   size_t errlen) {
   const double w0 = bw_wall_time();
   pose_cell_spec(pc, i * pc->psi_step_rad, pitch_rad, depth_m, pc->si);
   bw_cosim *c = NULL;
   bw_thrust_def ti = pc->td;
-  bw_needle_twist row;
   bw_cosim_roll_props rp;
-  double rb[4] = {0, 0, 0, 0}, x_ref = 0.0;
+  double rf[4] = {0, 0, 0, 0}, rb[4] = {0, 0, 0, 0}, x_ref = 0.0;
   char e2[1024] = "";
   bw_status st = bw_spec_cosim_create_pose(pc->si, &c, e2, sizeof e2);
-  if (st == BW_OK) st = bw_cosim_steer_row(c, &row, NULL, e2, sizeof e2);
-  if (st == BW_OK) st = bw_cosim_steer_now(c, 1, rb, NULL, e2, sizeof e2);
+  if (st == BW_OK)
+    st = guess ? bw_cosim_steer_from(c, 0, guess, rf, NULL, e2, sizeof e2)
+               : bw_cosim_steer_now(c, 0, rf, NULL, e2, sizeof e2);
+  if (st == BW_OK)
+    st = guess ? bw_cosim_steer_from(c, 1, guess + 4, rb, NULL, e2, sizeof e2)
+               : bw_cosim_steer_now(c, 1, rb, NULL, e2, sizeof e2);
   if (st == BW_OK) {
     bw_cosim_state cs;
     st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, e2, sizeof e2);
@@ -763,23 +770,50 @@ static bw_status stroke_cell_solve(bw_spec_pose_cells *pc, int i, double pitch_r
     return bw_errorf(st, err, errlen, "the stroke cell at psi = %g deg, pitch = %g deg, depth = %g m: %s",
                      i * pc->psi_step_rad / BW_DEG, pitch_rad / BW_DEG, depth_m, e2);
   out->fwd_n = ti.drag_fwd_n, out->back_n = ti.drag_back_n;
-  /* as pose_cell's: the backward balance moved to the rear face centre */
-  const double l[8] = {row.slip[0], row.slip[1], row.turn[0], row.turn[1],
+  /* both balances moved to the rear face centre (as bw_cosim_steer_row
+   * moves the forward one) */
+  const double l[8] = {rf[0] - x_ref * rf[3], rf[1] + x_ref * rf[2], rf[2], rf[3],
                        rb[0] - x_ref * rb[3], rb[1] + x_ref * rb[2], rb[2], rb[3]};
   memcpy(out->lat, l, sizeof l);
+  memcpy(out->root, rf, sizeof rf);
+  memcpy(out->root + 4, rb, sizeof rb);
   out->resist[0] = rp.tip_resist_nm[0], out->resist[1] = rp.tip_resist_nm[1];
   ++pc->stroke_cells;
   pc->stroke_solve_s += bw_wall_time() - w0;
   return BW_OK;
 }
 
-/* the cell of row i (any integer, periodic) at node (j, k), solved on first use */
+/* The cell of row i (any integer, periodic) at node (j, k), solved on first
+ * use. Its balances are continued from the start's node (0, 0) as a robot
+ * that pitches and changes depth carries its own: the cell at (j, k) is
+ * solved warm from the roots of its neighbour one node nearer the start in
+ * pitch (j != 0), else in depth, the start's node cold. So a cell stays on
+ * the branch the continuation reaches where the balance has several (the
+ * law's corner, pure axial motion, solves it as a generalized equation
+ * beside a sliding root: docs/reduced-models.md), and it is the same cell
+ * whichever order the cells are asked for in. */
 static bw_status stroke_cell_at(bw_spec_pose_cells *pc, int i, int j, int k, const stroke_cell **out,
                                 char *err, size_t errlen) {
   const int n = (int)floor(2.0 * BW_PI / pc->psi_step_rad + 0.5);
   i %= n;
   if (i < 0) i += n;
   struct stroke_plane *pl = NULL;
+  for (int q = 0; q < pc->nplane && !pl; ++q)
+    if (pc->plane[q].j == j && pc->plane[q].k == k && pc->plane[q].have[i]) pl = &pc->plane[q];
+  if (pl) {
+    *out = &pl->cell[i];
+    return BW_OK;
+  }
+  /* the neighbour first (it may add planes: pl is looked up after) */
+  double guess[8];
+  const int chain = j != 0 || k != 0;
+  if (chain) {
+    const stroke_cell *prev = NULL;
+    const int jp = j > 0 ? j - 1 : j < 0 ? j + 1 : j, kp = j != 0 ? k : k > 0 ? k - 1 : k + 1;
+    bw_status st = stroke_cell_at(pc, i, jp, kp, &prev, err, errlen);
+    if (st != BW_OK) return st;
+    memcpy(guess, prev->root, sizeof guess);
+  }
   for (int q = 0; q < pc->nplane && !pl; ++q)
     if (pc->plane[q].j == j && pc->plane[q].k == k) pl = &pc->plane[q];
   if (!pl) {
@@ -803,7 +837,8 @@ static bw_status stroke_cell_at(bw_spec_pose_cells *pc, int i, int j, int k, con
   }
   if (!pl->have[i]) {
     bw_status st = stroke_cell_solve(pc, i, pc->pitch0_rad + j * pc->pitch_step_rad,
-                                     pc->depth0_m + k * pc->depth_step_m, &pl->cell[i], err, errlen);
+                                     pc->depth0_m + k * pc->depth_step_m, chain ? guess : NULL,
+                                     &pl->cell[i], err, errlen);
     if (st != BW_OK) return st;
     pl->have[i] = 1;
   }
@@ -1011,7 +1046,7 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
       pc->depth0_m + k * pc->depth_step_m == depth_m)
     st = stroke_cell_at(pc, (int)i, (int)j, (int)k, &sc, err, errlen);
   else
-    st = stroke_cell_solve(pc, (int)i, pitch_rad, depth_m, &own, err, errlen);
+    st = stroke_cell_solve(pc, (int)i, pitch_rad, depth_m, NULL, &own, err, errlen);
   if (st != BW_OK) return st; /* its message names the cell */
   *row = (bw_needle_twist){psi_rad, 1.0, {sc->lat[0], sc->lat[1]}, {sc->lat[2], sc->lat[3]}};
   /* the balance for backward strokes, at the rear face centre too */
@@ -1055,7 +1090,7 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
 
 /* ---- the pose table's cache (reduced.pose_table_file) ---- */
 
-#define POSE_CACHE_MAGIC "# burrow pose table cache 1"
+#define POSE_CACHE_MAGIC "# burrow pose table cache 2"
 
 static unsigned long long fnv(unsigned long long h, const void *p, size_t n) {
   const unsigned char *c = p;

@@ -417,6 +417,15 @@ BW_API bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_
 BW_API bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
                                     char *err, size_t errlen);
 
+/* The same balance solved warm from guess (a root of it at a neighbouring
+ * state, as a moving robot's solve starts from its last step's): the root
+ * the continuation reaches, which may be another branch than the cold
+ * solve's where the balance has several (docs/cosim.md, The solve). A guess
+ * of zeros is the law's corner, tested as the cold solve tests it; a solve
+ * that is trapped far above the floor restarts cold. */
+BW_API bw_status bw_cosim_steer_from(bw_cosim *c, int backward, const double guess[4], double r[4],
+                                     double *residual_n, char *err, size_t errlen);
+
 /* The same balance (forward motion) as a row of the tabulated needle model
  * (kinematics.h): the lateral velocity of the shell origin (the rear face
  * centre) per unit axial speed along the shell's body y and z, s2 - x_ref k3 and
