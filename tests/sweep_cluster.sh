@@ -208,8 +208,23 @@ if [ "$mode" = mpi ]; then
   done
   # ---- SIGINT to mpirun: it sends SIGTERM to the ranks (about a second later,
   # SIGKILL a second after that); they stop, rank 0 says so, the record resumes ----
-  printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:24\n[sim]\nduration_s = 2\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$src/scenarios/s_curve.ini" > swm.ini
-  "$burrow" sweep swm.ini --threads 2 --out mref --quiet || bad "cosim sweep of 24 points in one process"
+  # The sweep must outlast that second after its first point is recorded. An
+  # optimised build runs its 24 points of 2 s in well under a second, so then
+  # the points are lengthened to make the sweep take about 4 s (a sanitized
+  # build takes longer than that at 2 s and keeps them).
+  swm() {
+    printf '[sweep]\nmodel = cosim\nbase = %s\naxis.1 = actuator.volts: 9:11:24\n[sim]\nduration_s = %s\n[cosim]\nsnapshot_every = 0\n[output]\nplots = false\n' "$src/scenarios/s_curve.ini" "$1" > swm.ini
+    "$burrow" sweep swm.ini --threads 2 --out mref --quiet || bad "cosim sweep of 24 points of $1 s in one process"
+  }
+  t0=$(date +%s%N)
+  swm 2
+  ms=$((($(date +%s%N) - t0) / 1000000))
+  if [ "$ms" -lt 4000 ]; then
+    dur=$(((8000 + ms - 1) / (ms > 0 ? ms : 1)))
+    [ "$dur" -le 64 ] || dur=64
+    rm -rf mref
+    swm "$dur"
+  fi
   "${mpi[@]}" -np 2 "$burrow" sweep swm.ini --threads 1 --out mi > mi.out 2> mi.err &
   pid=$!
   wait_lines mi 1 $pid || bad "the sweep under mpirun to interrupt recorded nothing"
