@@ -140,6 +140,8 @@ int main(int argc, char **argv) {
       bw_bench_record(&b, name, "nose_error_of_path_strokes", 100 * es / ls, "%", 1, "at whole strokes");
       bw_bench_record(&b, name, "roll_error_max", droll / BW_DEG, "deg", 1, "the shell's roll");
       bw_bench_record(&b, name, "pose_cells", (double)sr.pose_cells, "cells", 1, "");
+      bw_bench_record(&b, name, "pose_above_floor", (double)sr.pose_above_floor, "cells", 1,
+                      "a balance above |G| = 10 mN");
       bw_bench_record(&b, name, "pose_wall", tpose, "s", 1, "reduced run with its cells");
       if (csv) write_csv(csv, &s, &tc, &tr);
       bw_traj_free(&tc);

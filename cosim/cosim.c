@@ -1754,17 +1754,10 @@ static bw_status data_steer_now(bw_cosim_data *c, int backward, const double *gu
   if (st == BW_OK) {
     memset(&c->qs[d], 0, sizeof c->qs[d]);
     if (guess) {
-      for (int k = 0; k < 4; ++k) {
-        if (!isfinite(guess[k])) {
-          c->qs[d] = keep;
-          c->sb = kb.sb;
-          c->prof = kb.prof;
-          return bw_errorf(BW_EINPUT, err, errlen, "cosim: the balance's guess r[%d] = %g is not finite",
-                           k, guess[k]);
-        }
-        c->qs[d].r[k] = guess[k];
-      }
-      c->qs[d].solved = 1; /* a root at zero is the corner: tested, then cold */
+      /* warm from the guess; a guess of zeros is tested at the corner first,
+       * as a cold solve is (bw_steer_solve) */
+      memcpy(c->qs[d].r, guess, sizeof c->qs[d].r);
+      c->qs[d].solved = 1;
     }
     st = qs_solve(c, &f, d, guess ? STEER_FROM_ITERS : 0, err, errlen);
   }
@@ -1807,6 +1800,10 @@ bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *res
 bw_status bw_cosim_steer_from(bw_cosim *c, int backward, const double guess[4], double r[4],
                               double *residual_n, char *err, size_t errlen) {
   if (!c || !guess) return bw_errorf(BW_EINPUT, err, errlen, "cosim: NULL");
+  for (int k = 0; k < 4; ++k)
+    if (!isfinite(guess[k]))
+      return bw_errorf(BW_EINPUT, err, errlen, "cosim: the balance's guess r[%d] = %g is not finite", k,
+                       guess[k]);
   return data_steer_now(c->d, backward, guess, r, residual_n, err, errlen);
 }
 

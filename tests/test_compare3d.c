@@ -858,66 +858,92 @@ static void test_pose_resolved(void **state) {
   }
 }
 
-/* the S-curve robot (schedule_spec's) under balance placed at (psi, pitch)
- * level in roll, its axis centre at depth (as the pose table's cells place
- * it), as a co-simulation */
+/* the S-curve robot (schedule_spec's) under balance placed as the pose
+ * table's cells place it: level in roll, pitched by pitch_deg (nose down
+ * positive), its axis centre at depth, the tip held at psi (no schedule) */
 static bw_cosim *placed(double psi_deg, double pitch_deg, double depth_m) {
   bw_spec s;
   schedule_spec(&s, 1.0);
   set(&s, "cosim.weight=balance");
+  s.steering.schedule[0] = '\0';
   s.steering.roll_deg = psi_deg;
   s.robot.start_rpy_deg[0] = 0.0, s.robot.start_rpy_deg[1] = pitch_deg, s.robot.start_rpy_deg[2] = 0.0;
-  s.robot.start_position_m[2] =
-      s.medium.surface_z_m - depth_m + 0.5 * s.robot.length_m * sin(pitch_deg * BW_DEG);
+  double pos[3], q[4];
+  bw_spec_start_pose(&s, pos, q);
+  set(&s, "robot.start_position_m=%.17g, %.17g, %.17g", pos[0], pos[1],
+      s.medium.surface_z_m - depth_m + 0.5 * s.robot.length_m * sin(pitch_deg * BW_DEG));
   bw_cosim *c = NULL;
   if (bw_spec_cosim_create_pose(&s, &c, err, sizeof err) != BW_OK) fail_msg("create: %s", err);
   return c;
 }
 
-/* The balance continued from a neighbouring pose (bw_cosim_steer_from),
- * as the pose table's cells are solved (docs/reduced-models.md): at psi =
- * 90 deg, 45 mm, pitched nose up by 12.5 deg, the backward balance solved
- * cold sits at the law's corner (pure axial motion, accepted as a
- * generalized solution with |G| of newtons), while the one continued from
- * level in 2.5 deg steps stays on the sliding root the robot pitching up
- * carries (|G| in mN, k3 of tenths of 1/m; measured 8 mN, -0.30 1/m). A root
- * is its own continuation; a guess of zeros is the cold solve, bit for bit;
- * a guess that is not finite is refused. */
-static void test_steer_continued(void **state) {
-  (void)state;
-  double g[2][4] = {{0}}, r[4], res;
-  for (int j = 0; j <= 5; ++j) {
-    bw_cosim *c = placed(90.0, -2.5 * j, 0.045);
+/* both balances (forward, backward) at psi, 45 mm, continued from level in
+ * steps of step_deg down to pitch_deg: r[d], residuals res[d] */
+static void continued(double psi_deg, double pitch_deg, double step_deg, double r[2][4], double res[2]) {
+  const int n = (int)lround(fabs(pitch_deg) / step_deg);
+  for (int j = 0; j <= n; ++j) {
+    bw_cosim *c = placed(psi_deg, -step_deg * j, 0.045);
     for (int d = 0; d < 2; ++d) {
-      if (j == 0) assert_int_equal(bw_cosim_steer_now(c, d, r, &res, err, sizeof err), BW_OK);
-      else assert_int_equal(bw_cosim_steer_from(c, d, g[d], r, &res, err, sizeof err), BW_OK);
-      assert_true(res < 0.03); /* on a root all the way (the law's floor: docs/cosim.md) */
-      memcpy(g[d], r, sizeof r);
-    }
-    if (j == 5) {
-      double rc[4], resc;
-      assert_int_equal(bw_cosim_steer_now(c, 1, rc, &resc, err, sizeof err), BW_OK);
-      print_message("backward balance at psi 90, pitch -12.5 deg, 45 mm: cold k2 %.4g k3 %.4g |G| %.3g N; "
-                    "continued k2 %.4g k3 %.4g |G| %.3g N\n", rc[2], rc[3], resc, g[1][2], g[1][3], res);
-      assert_true(rc[0] == 0.0 && rc[1] == 0.0 && rc[2] == 0.0 && rc[3] == 0.0 && resc > 1.0);
-      assert_true(fabs(g[1][3]) > 0.1);
-      /* a root continued from itself stays (within the solve's floor) */
-      assert_int_equal(bw_cosim_steer_from(c, 1, g[1], r, &res, err, sizeof err), BW_OK);
-      for (int k = 0; k < 4; ++k) assert_true(fabs(r[k] - g[1][k]) < 0.02);
-      /* zeros: the corner tested, as cold */
-      const double zero[4] = {0, 0, 0, 0};
-      double rz[4], resz;
-      for (int d = 0; d < 2; ++d) {
-        assert_int_equal(bw_cosim_steer_from(c, d, zero, rz, &resz, err, sizeof err), BW_OK);
-        assert_int_equal(bw_cosim_steer_now(c, d, rc, &resc, err, sizeof err), BW_OK);
-        assert_memory_equal(rz, rc, sizeof rz);
-      }
-      const double bad[4] = {0, NAN, 0, 0};
-      assert_int_equal(bw_cosim_steer_from(c, 0, bad, rz, &resz, err, sizeof err), BW_EINPUT);
-      assert_non_null(strstr(err, "not finite"));
+      double g[4];
+      memcpy(g, r[d], sizeof g);
+      bw_status st = j == 0 ? bw_cosim_steer_now(c, d, r[d], &res[d], err, sizeof err)
+                            : bw_cosim_steer_from(c, d, g, r[d], &res[d], err, sizeof err);
+      if (st != BW_OK) fail_msg("%s", err);
     }
     bw_cosim_free(c);
   }
+}
+
+/* The balance continued from a neighbouring pose (bw_cosim_steer_from), as
+ * the pose table's cells are solved (docs/reduced-models.md). At psi = 90
+ * deg, 45 mm, pitched 12.5 deg nose up, both balances solved cold are the
+ * law's corner (pure axial motion, accepted as a generalized solution with
+ * |G| of newtons: measured 2.8 N forward, 4.1 N backward); continued from
+ * level they are sliding roots below the solve's 10 mN floor (measured
+ * forward k2 = -2.36 1/m, 0.3 mN: the running co-simulation pitches up at
+ * -2.58 to -2.37 1/m between 16 and 20 s of the 30 s S-curve, at pitches of
+ * -12.2 to -13.4 deg; backward k2 = 0.96 1/m, 0.4 mN), the same root in
+ * steps of 2.5 and 0.5 deg (k2 within 0.011 and 0.005 1/m measured; 0.05
+ * asserted). A root continued from itself stays (|G| not above its own,
+ * r within 1e-3); a guess of zeros is the cold solve, bit for bit; a guess
+ * that is not finite is refused, the state left as it was. */
+static void test_steer_continued(void **state) {
+  (void)state;
+  double r[2][4] = {{0}}, res[2], f[2][4] = {{0}}, fres[2];
+  continued(90.0, -12.5, 2.5, r, res);
+  continued(90.0, -12.5, 0.5, f, fres);
+  bw_cosim *c = placed(90.0, -12.5, 0.045);
+  double rc[2][4], resc[2];
+  for (int d = 0; d < 2; ++d)
+    assert_int_equal(bw_cosim_steer_now(c, d, rc[d], &resc[d], err, sizeof err), BW_OK);
+  print_message("psi 90, pitch -12.5 deg, 45 mm: cold forward k2 %.4g |G| %.3g N, backward k2 %.4g |G| %.3g N; "
+                "continued forward k2 %.4g (%.4g in 0.5 deg steps) |G| %.3g N, backward k2 %.4g (%.4g) |G| %.3g N\n",
+                rc[0][2], resc[0], rc[1][2], resc[1], r[0][2], f[0][2], res[0], r[1][2], f[1][2], res[1]);
+  for (int d = 0; d < 2; ++d) {
+    assert_true(rc[d][0] == 0.0 && rc[d][1] == 0.0 && rc[d][2] == 0.0 && rc[d][3] == 0.0);
+    assert_true(resc[d] > 1.0);
+    assert_true(res[d] < 0.01 && fres[d] < 0.01);
+    assert_true(fabs(r[d][2] - f[d][2]) < 0.05 && fabs(r[d][3] - f[d][3]) < 0.05);
+  }
+  assert_true(r[0][2] < -1.0); /* forward: pitching up */
+  assert_true(r[1][2] > 0.5);  /* backward: the other way */
+  for (int d = 0; d < 2; ++d) {
+    double again[4], resa;
+    assert_int_equal(bw_cosim_steer_from(c, d, r[d], again, &resa, err, sizeof err), BW_OK);
+    assert_true(resa <= res[d]);
+    for (int k = 0; k < 4; ++k) assert_true(fabs(again[k] - r[d][k]) < 1e-3);
+    const double zero[4] = {0, 0, 0, 0};
+    double rz[4], resz;
+    assert_int_equal(bw_cosim_steer_from(c, d, zero, rz, &resz, err, sizeof err), BW_OK);
+    assert_memory_equal(rz, rc[d], sizeof rz);
+  }
+  const double bad[4] = {0, NAN, 0, 0};
+  double rz[4], resz, r2[4], res2;
+  assert_int_equal(bw_cosim_steer_from(c, 0, bad, rz, &resz, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "not finite"));
+  assert_int_equal(bw_cosim_steer_now(c, 0, r2, &res2, err, sizeof err), BW_OK);
+  assert_memory_equal(r2, rc[0], sizeof r2);
+  bw_cosim_free(c);
 }
 
 /* the pose table's row at a node (psi, pitch, depth) of the grid g */
@@ -935,7 +961,8 @@ static void grid_row(bw_pose_grid *g, const bw_spec *s, double psi_deg, double p
 /* The pose table's cells do not depend on the order they are asked for in:
  * each is continued from the start's node along a fixed chain, so a grid
  * asked for a pitched cell first and one asked for its neighbours first in
- * another order hold the same bits */
+ * another order hold the same bits; and the cell is the continued one (it
+ * turns, where the cold solves' corner does not) */
 static void test_pose_cells_order(void **state) {
   (void)state;
   bw_spec s;
@@ -961,9 +988,14 @@ static void test_pose_cells_order(void **state) {
   grid_row(g, &s, 90.0, -12.5, d0, &b);
   bw_pose_grid_free(g);
   bw_spec_pose_cells_free(pc);
-  print_message("pose cell at psi 90, pitch -12.5 deg: turn %.6g %.6g 1/m, speed %.6g (%ld cells asked first)\n",
+  print_message("pose cell at psi 90, pitch -12.5 deg: turn %.6g %.6g 1/m, speed %.6g (%ld cell solved for it)\n",
                 a.turn[0], a.turn[1], a.speed, na);
   assert_memory_equal(&a, &b, sizeof a);
+  /* and continued: both balances solved cold there are the corner, whose
+   * row would not turn at all. Continued, the strokes' forward turn (-2.36
+   * 1/m) and backward one (0.96 1/m) weighted by what the strokes slide each
+   * way nearly cancel in this cell, which slides back: measured -0.089 1/m */
+  assert_true(fabs(a.turn[0]) > 0.01);
 }
 
 int main(void) {

@@ -113,6 +113,7 @@ static cJSON *summary_json(const bw_spec *s, const bw_traj *t, const bw_run_summ
     cJSON *pt = cJSON_AddObjectToObject(root, "pose_table");
     cJSON_AddNumberToObject(pt, "cells_solved", (double)sum->pose_cells);
     cJSON_AddNumberToObject(pt, "rows_clamped", (double)sum->pose_clamped);
+    cJSON_AddNumberToObject(pt, "balances_above_floor", (double)sum->pose_above_floor);
     bw_json_num(pt, "solve_wall_time_s", sum->pose_solve_s);
   }
   cJSON_AddNumberToObject(root, "steps", (double)sum->steps);

@@ -581,6 +581,7 @@ struct bw_spec_pose_cells {
   struct stroke_plane *plane;
   bw_spec *si;             /* scratch for the stroke cells' specs */
   long stroke_cells;       /* stroke cells solved */
+  long stroke_above_floor; /* of them, a balance ended above STROKE_FLOOR_N */
   double stroke_solve_s;   /* their wall time, s */
 };
 
@@ -728,7 +729,12 @@ typedef struct {
   double lat[8];      /* forward: slip y, z, turn y, z; backward: the same */
   double resist[2];   /* the tip's roll resisted rolling +e, -e, N m */
   double root[8];     /* the balances' roots (s2, s3, k2, k3), forward then backward */
+  double resid[2];    /* their residuals |G|, N */
 } stroke_cell;
+
+/* a balance's residual above this is not converged (the co-simulation's
+ * own floor for a warm solve, docs/cosim.md The solve: 10 mN) */
+#define STROKE_FLOOR_N 0.01
 
 struct stroke_plane {
   int j, k;           /* the node: pitch0 + j pitch_step, depth0 + k depth_step */
@@ -746,15 +752,15 @@ static bw_status stroke_cell_solve(bw_spec_pose_cells *pc, int i, double pitch_r
   bw_cosim *c = NULL;
   bw_thrust_def ti = pc->td;
   bw_cosim_roll_props rp;
-  double rf[4] = {0, 0, 0, 0}, rb[4] = {0, 0, 0, 0}, x_ref = 0.0;
+  double rf[4] = {0, 0, 0, 0}, rb[4] = {0, 0, 0, 0}, x_ref = 0.0, res[2] = {0, 0};
   char e2[1024] = "";
   bw_status st = bw_spec_cosim_create_pose(pc->si, &c, e2, sizeof e2);
   if (st == BW_OK)
-    st = guess ? bw_cosim_steer_from(c, 0, guess, rf, NULL, e2, sizeof e2)
-               : bw_cosim_steer_now(c, 0, rf, NULL, e2, sizeof e2);
+    st = guess ? bw_cosim_steer_from(c, 0, guess, rf, &res[0], e2, sizeof e2)
+               : bw_cosim_steer_now(c, 0, rf, &res[0], e2, sizeof e2);
   if (st == BW_OK)
-    st = guess ? bw_cosim_steer_from(c, 1, guess + 4, rb, NULL, e2, sizeof e2)
-               : bw_cosim_steer_now(c, 1, rb, NULL, e2, sizeof e2);
+    st = guess ? bw_cosim_steer_from(c, 1, guess + 4, rb, &res[1], e2, sizeof e2)
+               : bw_cosim_steer_now(c, 1, rb, &res[1], e2, sizeof e2);
   if (st == BW_OK) {
     bw_cosim_state cs;
     st = bw_cosim_get_state(bw_cosim_get_model(c), bw_cosim_get_data(c), &cs, e2, sizeof e2);
@@ -770,13 +776,20 @@ static bw_status stroke_cell_solve(bw_spec_pose_cells *pc, int i, double pitch_r
     return bw_errorf(st, err, errlen, "the stroke cell at psi = %g deg, pitch = %g deg, depth = %g m: %s",
                      i * pc->psi_step_rad / BW_DEG, pitch_rad / BW_DEG, depth_m, e2);
   out->fwd_n = ti.drag_fwd_n, out->back_n = ti.drag_back_n;
-  /* both balances moved to the rear face centre (as bw_cosim_steer_row
-   * moves the forward one) */
+  /* both balances moved to the rear face centre, as bw_cosim_steer_row
+   * moves the forward one (x_ref from the state: the same point, to the
+   * last bits) */
   const double l[8] = {rf[0] - x_ref * rf[3], rf[1] + x_ref * rf[2], rf[2], rf[3],
                        rb[0] - x_ref * rb[3], rb[1] + x_ref * rb[2], rb[2], rb[3]};
   memcpy(out->lat, l, sizeof l);
   memcpy(out->root, rf, sizeof rf);
   memcpy(out->root + 4, rb, sizeof rb);
+  out->resid[0] = res[0], out->resid[1] = res[1];
+  /* the corner is a solution with |G| of newtons (a generalized one): not
+   * counted */
+  const int corner_f = rf[0] == 0 && rf[1] == 0 && rf[2] == 0 && rf[3] == 0;
+  const int corner_b = rb[0] == 0 && rb[1] == 0 && rb[2] == 0 && rb[3] == 0;
+  pc->stroke_above_floor += (!corner_f && res[0] > STROKE_FLOOR_N) || (!corner_b && res[1] > STROKE_FLOOR_N);
   out->resist[0] = rp.tip_resist_nm[0], out->resist[1] = rp.tip_resist_nm[1];
   ++pc->stroke_cells;
   pc->stroke_solve_s += bw_wall_time() - w0;
@@ -1040,13 +1053,17 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
   const long i = lround(psi_rad / pc->psi_step_rad), j = lround((pitch_rad - pc->pitch0_rad) / pc->pitch_step_rad),
              k = lround((depth_m - pc->depth0_m) / pc->depth_step_m);
   stroke_cell own;
-  const stroke_cell *sc = &own;
-  bw_status st;
-  if (i * pc->psi_step_rad == psi_rad && pc->pitch0_rad + j * pc->pitch_step_rad == pitch_rad &&
-      pc->depth0_m + k * pc->depth_step_m == depth_m)
-    st = stroke_cell_at(pc, (int)i, (int)j, (int)k, &sc, err, errlen);
-  else
-    st = stroke_cell_solve(pc, (int)i, pitch_rad, depth_m, NULL, &own, err, errlen);
+  const stroke_cell *sc = NULL;
+  bw_status st = stroke_cell_at(pc, (int)i, (int)j, (int)k, &sc, err, errlen);
+  if (st == BW_OK && !(i * pc->psi_step_rad == psi_rad && pc->pitch0_rad + j * pc->pitch_step_rad == pitch_rad &&
+                       pc->depth0_m + k * pc->depth_step_m == depth_m)) {
+    /* off the nodes (the grid computes its nodes as above, so not reached):
+     * continued from the nearest node's */
+    double guess[8];
+    memcpy(guess, sc->root, sizeof guess);
+    st = stroke_cell_solve(pc, (int)i, pitch_rad, depth_m, guess, &own, err, errlen);
+    sc = &own;
+  }
   if (st != BW_OK) return st; /* its message names the cell */
   *row = (bw_needle_twist){psi_rad, 1.0, {sc->lat[0], sc->lat[1]}, {sc->lat[2], sc->lat[3]}};
   /* the balance for backward strokes, at the rear face centre too */
@@ -1278,6 +1295,7 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   pc->plane = NULL;
   pc->si = NULL;
   pc->stroke_cells = 0;
+  pc->stroke_above_floor = 0;
   pc->stroke_solve_s = 0.0;
   pc->stroke_clamped = 0;
   pc->dt_s = s->sim.dt_s;
@@ -1726,6 +1744,8 @@ bw_status bw_spec_reduced_run_def(bw_spec_reduced *x, volatile sig_atomic_t *sto
       sum->pose_solve_s += x->cells->stroke_solve_s;
       sum->pose_clamped += x->cells->stroke_clamped;
     }
+    /* both models' cells are built on the stroke cells */
+    if (x->cells) sum->pose_above_floor = x->cells->stroke_above_floor;
   }
   return st;
 }

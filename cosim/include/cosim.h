@@ -417,12 +417,15 @@ BW_API bw_status bw_cosim_axial_bounds(bw_cosim *c, double *fwd_n, double *back_
 BW_API bw_status bw_cosim_steer_now(bw_cosim *c, int backward, double r[4], double *residual_n,
                                     char *err, size_t errlen);
 
-/* The same balance solved warm from guess (a root of it at a neighbouring
- * state, as a moving robot's solve starts from its last step's): the root
- * the continuation reaches, which may be another branch than the cold
- * solve's where the balance has several (docs/cosim.md, The solve). A guess
- * of zeros is the law's corner, tested as the cold solve tests it; a solve
- * that is trapped far above the floor restarts cold. */
+/* The same balance solved warm from guess = (s2, s3, k2, k3) (a root of it
+ * at a neighbouring state, as a moving robot's solve starts from its last
+ * step's; held: s3 and k2 are ignored): the root the continuation reaches,
+ * which may be another branch than the cold solve's where the balance has
+ * several (docs/cosim.md, The solve), in up to 40 Newton steps. A guess of
+ * zeros is the law's corner, tested first as the cold solve tests it; a
+ * solve that is trapped above |G| = 10 mN is redone from the cold starts
+ * and the better kept. residual_n (may be NULL) gets |G| there. A guess
+ * that is not finite is BW_EINPUT. */
 BW_API bw_status bw_cosim_steer_from(bw_cosim *c, int backward, const double guess[4], double r[4],
                                      double *residual_n, char *err, size_t errlen);
 

@@ -105,6 +105,7 @@ typedef struct {
   long pose_cells;              /* the pose-dependent reduced model: pose table cells solved */
   long pose_clamped;            /* rows asked for outside its pitch or depth range */
   double pose_solve_s;          /* wall time in the cells' solves, s */
+  long pose_above_floor;        /* cells whose balance ended above |G| = 10 mN */
   long steps;                   /* time steps (cosim) or exact segments (reduced) */
   int diverged;                 /* the run stopped on a divergence (message below) */
   char diverged_msg[512];

@@ -186,10 +186,13 @@ typedef struct {
 bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, size_t errlen);
 void bw_spec_reduced_release(bw_spec_reduced *x);
 
-/* The pose table of reduced.kinematics = pose (robot/kinematics.h
+/* The pose table of reduced.kinematics = pose (reduced/kinematics.h
  * bw_pose_grid): a cell at (psi, pitch, depth) is the co-simulation's
- * steering balance (bw_cosim_steer_row) with the robot built at that pose
- * (no obstacles: the medium's answer alone), the tip held at psi, and the
+ * steering balances for forward and backward strokes with the robot built at
+ * that pose (no obstacles: the medium's answer alone), the tip held at psi,
+ * continued from the start's node (bw_cosim_steer_from, the start's node
+ * solved cold; docs/reduced-models.md), each weighted by what the strokes
+ * slide that way, and the
  * thrust model's speed with the co-simulation's axial resistance there
  * (unless reduced.drag_* set it) and the weight's part along the pitched
  * axis on both masses (bw_thrust_def.axial_accel_m_s2); grid steps
