@@ -69,6 +69,11 @@ struct bw_cosim_data {
   double *facet_force[NPART];    /* snapshot scratch, N (nfacet x 3) */
   int engine_inited;
   bw_cosim_hooks hooks;
+  /* bw_cosim_data_create_at: the robot's start pose and roll (kept across
+   * resets, as the hooks are) instead of the model's */
+  int own_start;
+  double start_pos_m[3], start_quat[4];
+  bw_roll_def start_roll;
   /* the stick bounds (refresh_bounds, qs_solve): what a query between steps
    * also evaluates and puts back (query_keep) */
   stick_bounds sb;
@@ -114,6 +119,7 @@ struct bw_cosim {
   bw_cosim_model *m;
   bw_cosim_data *d;
   int ran;
+  int borrowed;  /* bw_cosim_create_at: m is the caller's */
 };
 
 /* core.h's dot product (the steering solve spells it dot3) */
@@ -541,16 +547,34 @@ static void sum_init(bw_cosim_data *c);
 static bw_status data_init(const bw_cosim_model *m, bw_cosim_data *c, bw_engine *e, bw_robot *r,
                            char *err, size_t errlen) {
   bw_cosim_hooks hooks = c->hooks;
-  int inited = c->engine_inited;
+  int inited = c->engine_inited, own = c->own_start;
+  double pos[3], quat[4];
+  memcpy(pos, c->start_pos_m, sizeof pos);
+  memcpy(quat, c->start_quat, sizeof quat);
+  bw_roll_def roll = c->start_roll;
   memset(c, 0, sizeof *c);
   c->m = m;
   c->hooks = hooks;
   c->engine_inited = inited;
+  c->own_start = own;
+  memcpy(c->start_pos_m, pos, sizeof pos);
+  memcpy(c->start_quat, quat, sizeof quat);
+  c->start_roll = roll;
   c->e = e;
   c->r = r;
   bw_status st = BW_OK;
-  if (!c->e && (st = build_world(&m->def, &c->e, &c->r, NULL, NULL, err, errlen)) != BW_OK)
-    return st;
+  if (!c->e) {
+    if (own) {
+      bw_cosim_def d = m->def; /* the model's, the robot placed and rolled as asked */
+      memcpy(d.robot.pos_m, pos, sizeof pos);
+      memcpy(d.robot.quat, quat, sizeof quat);
+      d.robot.roll = roll;
+      st = build_world(&d, &c->e, &c->r, NULL, NULL, err, errlen);
+    } else {
+      st = build_world(&m->def, &c->e, &c->r, NULL, NULL, err, errlen);
+    }
+    if (st != BW_OK) return st;
+  }
   for (int p = 0; p < NPART; ++p) {
     c->facet_force[p] = calloc(3 * (size_t)m->mesh[p].nfacet_pad, sizeof(double));
     if (!c->facet_force[p]) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
@@ -584,6 +608,41 @@ bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, cha
     return st;
   }
   c->engine_inited = 1;
+  if ((st = data_init(m, c, NULL, NULL, err, errlen)) != BW_OK) {
+    bw_cosim_data_free(c);
+    return st;
+  }
+  *out = c;
+  return BW_OK;
+}
+
+bw_status bw_cosim_data_create_at(const bw_cosim_model *m, const double pos_m[3], const double quat[4],
+                                  const bw_roll_def *roll, bw_cosim_data **out, char *err,
+                                  size_t errlen) {
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  *out = NULL;
+  if (!m || !pos_m || !quat) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no model or pose");
+  double n2 = 0.0;
+  for (int i = 0; i < 4; ++i) n2 += quat[i] * quat[i];
+  for (int i = 0; i < 3; ++i)
+    if (!isfinite(pos_m[i]))
+      return bw_errorf(BW_EINPUT, err, errlen, "cosim: start position %g, %g, %g m is not finite", pos_m[0],
+                       pos_m[1], pos_m[2]);
+  if (!(fabs(n2 - 1.0) < 1e-9))
+    return bw_errorf(BW_EINPUT, err, errlen, "cosim: start orientation (%g, %g, %g, %g) is not a unit quaternion",
+                     quat[0], quat[1], quat[2], quat[3]);
+  bw_cosim_data *c = calloc(1, sizeof *c);
+  if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  bw_status st = bw_engine_init(err, errlen);
+  if (st != BW_OK) {
+    free(c);
+    return st;
+  }
+  c->engine_inited = 1;
+  c->own_start = 1;
+  memcpy(c->start_pos_m, pos_m, sizeof c->start_pos_m);
+  memcpy(c->start_quat, quat, sizeof c->start_quat);
+  c->start_roll = roll ? *roll : m->def.robot.roll;
   if ((st = data_init(m, c, NULL, NULL, err, errlen)) != BW_OK) {
     bw_cosim_data_free(c);
     return st;
@@ -632,8 +691,25 @@ void bw_cosim_data_profile(const bw_cosim_data *c, bw_cosim_profile *out) {
 void bw_cosim_free(bw_cosim *c) {
   if (!c) return;
   bw_cosim_data_free(c->d);
-  bw_cosim_model_free(c->m);
+  if (!c->borrowed) bw_cosim_model_free(c->m);
   free(c);
+}
+
+bw_status bw_cosim_create_at(const bw_cosim_model *m, const double pos_m[3], const double quat[4],
+                             const bw_roll_def *roll, bw_cosim **out, char *err, size_t errlen) {
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  *out = NULL;
+  bw_cosim *c = calloc(1, sizeof *c);
+  if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
+  c->borrowed = 1;
+  c->m = (bw_cosim_model *)m; /* never freed or changed through c */
+  bw_status st = bw_cosim_data_create_at(m, pos_m, quat, roll, &c->d, err, errlen);
+  if (st != BW_OK) {
+    free(c);
+    return st;
+  }
+  *out = c;
+  return BW_OK;
 }
 
 bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_part *part,

@@ -4,7 +4,8 @@
  * equal the def's schedule, reset gives the start again, and the medium as
  * an interface: a provider plugged in from outside (a copy of the paper law,
  * and a state-dependent viscous bed) drives the same loop; reading the
- * balance or the bounds between steps leaves the run as it is. */
+ * balance or the bounds between steps leaves the run as it is; a run placed
+ * on a model built at another pose is that pose's run. */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -523,8 +524,62 @@ static void test_queries_do_not_change_the_run(void **state) {
   }
 }
 
+/* A run placed on a model built at another pose (bw_cosim_data_create_at,
+ * bw_cosim_create_at) is the run of a def with that pose and roll, byte for
+ * byte, under balance (the pose enters the weight's balance) with the tip's
+ * schedule replaced; a reset returns to the placed start; the model is left
+ * to its owner; a pose that is not finite or not a unit quaternion is
+ * refused */
+static void test_placed_run(void **state) {
+  (void)state;
+  bw_cosim_def a = s_curve_def(0.6, 0.3);
+  a.weight = BW_COSIM_WEIGHT_BALANCE;
+  bw_cosim_def b = a;
+  const double p = -8.0 * BW_DEG; /* nose up */
+  b.robot.pos_m[0] = 0.01, b.robot.pos_m[2] = -0.05;
+  b.robot.quat[0] = cos(0.5 * p), b.robot.quat[1] = 0.0, b.robot.quat[2] = sin(0.5 * p), b.robot.quat[3] = 0.0;
+  b.robot.roll.nsched = 1;
+  b.robot.roll.sched[0].t_s = 0.0;
+  b.robot.roll.sched[0].value = 1.2;
+  bw_traj ref;
+  bw_run_summary sr, sp;
+  run_once(&b, &ref, &sr);
+  char err[512] = "";
+  bw_cosim_model *m = NULL;
+  bw_cosim_data *data = NULL;
+  assert_int_equal(bw_cosim_model_create(&a, &m, NULL, NULL, err, sizeof err), BW_OK);
+  assert_int_equal(bw_cosim_data_create_at(m, b.robot.pos_m, b.robot.quat, &b.robot.roll, &data, err, sizeof err),
+                   BW_OK);
+  for (int pass = 0; pass < 2; ++pass) {
+    step_to_end(m, data, 7);
+    assert_int_equal(bw_cosim_summary(m, data, &sp, err, sizeof err), BW_OK);
+    assert_traj_equal(&ref, bw_cosim_traj(data));
+    assert_summary_equal(&sr, &sp);
+    assert_int_equal(bw_cosim_reset(m, data, err, sizeof err), BW_OK);
+  }
+  bw_cosim_data_free(data);
+  /* the one-shot wrapper on it, twice: the model stays the caller's */
+  for (int k = 0; k < 2; ++k) {
+    bw_cosim *c = NULL;
+    assert_int_equal(bw_cosim_create_at(m, b.robot.pos_m, b.robot.quat, &b.robot.roll, &c, err, sizeof err), BW_OK);
+    bw_traj t;
+    assert_int_equal(bw_cosim_run(c, &t, &sp, NULL, err, sizeof err), BW_OK);
+    assert_traj_equal(&ref, &t);
+    bw_traj_free(&t);
+    bw_cosim_free(c);
+  }
+  const double nan3[3] = {0.0, NAN, 0.0}, q2[4] = {1.0, 0.1, 0.0, 0.0};
+  assert_int_equal(bw_cosim_data_create_at(m, nan3, b.robot.quat, NULL, &data, err, sizeof err), BW_EINPUT);
+  assert_null(data);
+  assert_int_equal(bw_cosim_data_create_at(m, b.robot.pos_m, q2, NULL, &data, err, sizeof err), BW_EINPUT);
+  assert_non_null(strstr(err, "unit quaternion"));
+  bw_cosim_model_free(m);
+  bw_traj_free(&ref);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_placed_run),
       cmocka_unit_test(test_step_equals_run),       cmocka_unit_test(test_two_threads),
       cmocka_unit_test(test_roll_control),          cmocka_unit_test(test_actuator_off),
       cmocka_unit_test(test_provider_plugged_in),   cmocka_unit_test(test_state_dependent_provider),

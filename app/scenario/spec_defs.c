@@ -580,6 +580,8 @@ struct bw_spec_pose_cells {
   int nplane, capplane;
   struct stroke_plane *plane;
   bw_spec *si;             /* scratch for the stroke cells' specs */
+  bw_spec_cosim *x0;       /* the cells' co-simulation def, translated once */
+  bw_cosim_model *model;   /* and its model, built once: each cell's run placed on it */
   long stroke_cells;       /* stroke cells solved */
   long stroke_above_floor; /* of them, a balance ended above STROKE_FLOOR_N */
   double stroke_solve_s;   /* their wall time, s */
@@ -742,19 +744,53 @@ struct stroke_plane {
   unsigned char *have;
 };
 
+/* The co-simulation a stroke cell is built in: the robot at (psi, pitch,
+ * depth) as pose_cell_spec places it (in pc->si). The scenario is translated
+ * into a def and its model built once (the robot's meshes, the medium's
+ * facets), and each cell's run is placed on that model at the cell's start
+ * pose with the tip held at the cell's roll (bw_cosim_create_at), what
+ * pose_cell_spec changes: the same co-simulation as
+ * bw_spec_cosim_create_pose of pc->si, bit for bit */
+static bw_status cell_cosim(bw_spec_pose_cells *pc, double psi_rad, double pitch_rad, double depth_m,
+                            bw_cosim **c, char *err, size_t errlen) {
+  *c = NULL;
+  pose_cell_spec(pc, psi_rad, pitch_rad, depth_m, pc->si);
+  /* the 1-D check's drag is the translation's at the pose: translated per cell */
+  if (pc->si->cosim.check_1d) return bw_spec_cosim_create_pose(pc->si, c, err, errlen);
+  bw_status st = bw_spec_check_budget(pc->si, 0, err, errlen);
+  if (st != BW_OK) return st;
+  if (!pc->model) {
+    if (!pc->x0 && !(pc->x0 = malloc(sizeof *pc->x0)))
+      return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+    if ((st = bw_spec_cosim_def(pc->si, pc->x0, err, errlen)) != BW_OK) return st;
+    bw_cosim_def_part part = BW_COSIM_DEF_NONE;
+    int index = 0;
+    char msg[1024] = "";
+    if ((st = bw_cosim_model_create(&pc->x0->def, &pc->model, &part, &index, msg, sizeof msg)) != BW_OK)
+      return def_part_error(pc->si, st, part, index, msg, err, errlen);
+  }
+  double pos[3], q[4];
+  bw_spec_start_pose(pc->si, pos, q);
+  bw_roll_def roll = pc->x0->def.robot.roll;
+  int n = 0;
+  if ((st = bw_spec_roll_schedule(pc->si, roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen)) != BW_OK)
+    return st;
+  roll.nsched = n;
+  return bw_cosim_create_at(pc->model, pos, q, &roll, c, err, errlen);
+}
+
 /* the stroke cell of row i at (pitch, depth), its balances solved cold
  * (guess NULL) or warm from guess (a neighbouring cell's roots) */
 static bw_status stroke_cell_solve(bw_spec_pose_cells *pc, int i, double pitch_rad, double depth_m,
                                    const double *guess, stroke_cell *out, char *err,
                                    size_t errlen) {
   const double w0 = bw_wall_time();
-  pose_cell_spec(pc, i * pc->psi_step_rad, pitch_rad, depth_m, pc->si);
   bw_cosim *c = NULL;
   bw_thrust_def ti = pc->td;
   bw_cosim_roll_props rp;
   double rf[4] = {0, 0, 0, 0}, rb[4] = {0, 0, 0, 0}, x_ref = 0.0, res[2] = {0, 0};
   char e2[1024] = "";
-  bw_status st = bw_spec_cosim_create_pose(pc->si, &c, e2, sizeof e2);
+  bw_status st = cell_cosim(pc, i * pc->psi_step_rad, pitch_rad, depth_m, &c, e2, sizeof e2);
   if (st == BW_OK)
     st = guess ? bw_cosim_steer_from(c, 0, guess, rf, &res[0], e2, sizeof e2)
                : bw_cosim_steer_now(c, 0, rf, &res[0], e2, sizeof e2);
@@ -1260,7 +1296,9 @@ void bw_spec_pose_cells_free(bw_spec_pose_cells *c) {
   free(c->node);
   for (int q = 0; q < c->nplane; ++q) free(c->plane[q].cell), free(c->plane[q].have);
   free(c->plane);
+  bw_cosim_model_free(c->model);
   free(c->si);
+  free(c->x0);
   free(c);
 }
 
@@ -1294,6 +1332,8 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   pc->nplane = pc->capplane = 0;
   pc->plane = NULL;
   pc->si = NULL;
+  pc->x0 = NULL;
+  pc->model = NULL;
   pc->stroke_cells = 0;
   pc->stroke_above_floor = 0;
   pc->stroke_solve_s = 0.0;
