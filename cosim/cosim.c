@@ -60,6 +60,18 @@ typedef struct {
   double ax_twist_n[2]; /* the law's axial resistance at the solved twist, N */
 } stick_bounds;
 
+/* what a data keeps across a reset (data_init puts it back after clearing
+ * the rest) */
+typedef struct {
+  int engine_inited;
+  bw_cosim_hooks hooks;
+  /* bw_cosim_data_create_at: the robot's start pose and roll instead of the
+   * model's */
+  int own_start;
+  double pos_m[3], quat[4];
+  bw_roll_def roll;
+} data_keep;
+
 struct bw_cosim_data {
   const bw_cosim_model *m;
   bw_engine *e;
@@ -67,13 +79,7 @@ struct bw_cosim_data {
   bw_disturbed *map;
   void *prov;                    /* the provider's run instance */
   double *facet_force[NPART];    /* snapshot scratch, N (nfacet x 3) */
-  int engine_inited;
-  bw_cosim_hooks hooks;
-  /* bw_cosim_data_create_at: the robot's start pose and roll (kept across
-   * resets, as the hooks are) instead of the model's */
-  int own_start;
-  double start_pos_m[3], start_quat[4];
-  bw_roll_def start_roll;
+  data_keep keep;                /* what a reset keeps */
   /* the stick bounds (refresh_bounds, qs_solve): what a query between steps
    * also evaluates and puts back (query_keep) */
   stick_bounds sb;
@@ -116,10 +122,10 @@ struct bw_cosim_data {
 
 /* the one-shot wrapper */
 struct bw_cosim {
-  bw_cosim_model *m;
+  const bw_cosim_model *m;
+  bw_cosim_model *owned; /* m when c built it (NULL: bw_cosim_create_at's, the caller's) */
   bw_cosim_data *d;
   int ran;
-  int borrowed;  /* bw_cosim_create_at: m is the caller's */
 };
 
 /* core.h's dot product (the steering solve spells it dot3) */
@@ -537,38 +543,29 @@ static void data_release(bw_cosim_data *c) {
 void bw_cosim_data_free(bw_cosim_data *c) {
   if (!c) return;
   data_release(c);
-  if (c->engine_inited) bw_engine_shutdown();
+  if (c->keep.engine_inited) bw_engine_shutdown();
   free(c);
 }
 
 static void sum_init(bw_cosim_data *c);
 
-/* a data at the start on world e with robot r (made here when NULL) */
+/* a data at the start on world e with robot r (made here when NULL; a world
+ * handed in is the model's own scratch world, never a placed data's) */
 static bw_status data_init(const bw_cosim_model *m, bw_cosim_data *c, bw_engine *e, bw_robot *r,
                            char *err, size_t errlen) {
-  bw_cosim_hooks hooks = c->hooks;
-  int inited = c->engine_inited, own = c->own_start;
-  double pos[3], quat[4];
-  memcpy(pos, c->start_pos_m, sizeof pos);
-  memcpy(quat, c->start_quat, sizeof quat);
-  bw_roll_def roll = c->start_roll;
+  const data_keep keep = c->keep;
   memset(c, 0, sizeof *c);
+  c->keep = keep;
   c->m = m;
-  c->hooks = hooks;
-  c->engine_inited = inited;
-  c->own_start = own;
-  memcpy(c->start_pos_m, pos, sizeof pos);
-  memcpy(c->start_quat, quat, sizeof quat);
-  c->start_roll = roll;
   c->e = e;
   c->r = r;
   bw_status st = BW_OK;
   if (!c->e) {
-    if (own) {
+    if (keep.own_start) {
       bw_cosim_def d = m->def; /* the model's, the robot placed and rolled as asked */
-      memcpy(d.robot.pos_m, pos, sizeof pos);
-      memcpy(d.robot.quat, quat, sizeof quat);
-      d.robot.roll = roll;
+      memcpy(d.robot.pos_m, keep.pos_m, sizeof keep.pos_m);
+      memcpy(d.robot.quat, keep.quat, sizeof keep.quat);
+      d.robot.roll = keep.roll;
       st = build_world(&d, &c->e, &c->r, NULL, NULL, err, errlen);
     } else {
       st = build_world(&m->def, &c->e, &c->r, NULL, NULL, err, errlen);
@@ -607,7 +604,7 @@ bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, cha
     free(c);
     return st;
   }
-  c->engine_inited = 1;
+  c->keep.engine_inited = 1;
   if ((st = data_init(m, c, NULL, NULL, err, errlen)) != BW_OK) {
     bw_cosim_data_free(c);
     return st;
@@ -631,6 +628,13 @@ bw_status bw_cosim_data_create_at(const bw_cosim_model *m, const double pos_m[3]
   if (!(fabs(n2 - 1.0) < 1e-9))
     return bw_errorf(BW_EINPUT, err, errlen, "cosim: start orientation (%g, %g, %g, %g) is not a unit quaternion",
                      quat[0], quat[1], quat[2], quat[3]);
+  /* a def can carry what its caller derived from the start pose: the 1-D
+   * check's rail drag, a state-dependent bed laid out around the start
+   * (the DEM coupling's); those models are not placed elsewhere */
+  if (m->check_1d || !m->rate_indep)
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "cosim: a run placed off its model's start needs a rate-independent medium and no "
+                     "1-D check (the def's drag or bed belong to its own start)");
   bw_cosim_data *c = calloc(1, sizeof *c);
   if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
   bw_status st = bw_engine_init(err, errlen);
@@ -638,11 +642,11 @@ bw_status bw_cosim_data_create_at(const bw_cosim_model *m, const double pos_m[3]
     free(c);
     return st;
   }
-  c->engine_inited = 1;
-  c->own_start = 1;
-  memcpy(c->start_pos_m, pos_m, sizeof c->start_pos_m);
-  memcpy(c->start_quat, quat, sizeof c->start_quat);
-  c->start_roll = roll ? *roll : m->def.robot.roll;
+  c->keep.engine_inited = 1;
+  c->keep.own_start = 1;
+  memcpy(c->keep.pos_m, pos_m, sizeof c->keep.pos_m);
+  memcpy(c->keep.quat, quat, sizeof c->keep.quat);
+  c->keep.roll = roll ? *roll : m->def.robot.roll;
   if ((st = data_init(m, c, NULL, NULL, err, errlen)) != BW_OK) {
     bw_cosim_data_free(c);
     return st;
@@ -668,8 +672,8 @@ bw_status bw_cosim_reset(const bw_cosim_model *m, bw_cosim_data *c, char *err, s
 
 void bw_cosim_set_hooks(bw_cosim_data *c, const bw_cosim_hooks *h) {
   if (!c) return;
-  if (h) c->hooks = *h;
-  else memset(&c->hooks, 0, sizeof c->hooks);
+  if (h) c->keep.hooks = *h;
+  else memset(&c->keep.hooks, 0, sizeof c->keep.hooks);
 }
 
 bw_robot *bw_cosim_data_robot(bw_cosim_data *c) { return c ? c->r : NULL; }
@@ -691,7 +695,7 @@ void bw_cosim_data_profile(const bw_cosim_data *c, bw_cosim_profile *out) {
 void bw_cosim_free(bw_cosim *c) {
   if (!c) return;
   bw_cosim_data_free(c->d);
-  if (!c->borrowed) bw_cosim_model_free(c->m);
+  bw_cosim_model_free(c->owned);
   free(c);
 }
 
@@ -701,8 +705,7 @@ bw_status bw_cosim_create_at(const bw_cosim_model *m, const double pos_m[3], con
   *out = NULL;
   bw_cosim *c = calloc(1, sizeof *c);
   if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
-  c->borrowed = 1;
-  c->m = (bw_cosim_model *)m; /* never freed or changed through c */
+  c->m = m;
   bw_status st = bw_cosim_data_create_at(m, pos_m, quat, roll, &c->d, err, errlen);
   if (st != BW_OK) {
     free(c);
@@ -722,7 +725,8 @@ bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_pa
   if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
   bw_engine *e = NULL;
   bw_robot *r = NULL;
-  bw_status st = model_create(d, &c->m, &e, &r, part, index, err, errlen);
+  bw_status st = model_create(d, &c->owned, &e, &r, part, index, err, errlen);
+  c->m = c->owned;
   if (st != BW_OK) {
     free(c);
     return st;
@@ -740,7 +744,7 @@ bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim_def_pa
     bw_cosim_free(c);
     return st;
   }
-  c->d->engine_inited = 1;
+  c->d->keep.engine_inited = 1;
   if ((st = data_init(c->m, c->d, e, r, err, errlen)) != BW_OK) {
     bw_cosim_free(c);
     return st;
@@ -1406,7 +1410,7 @@ static bw_status data_axial_bounds(bw_cosim_data *c, double *fwd_n, double *back
  * snapshots among them, and the progress callback */
 static bw_status emit(bw_cosim_data *c, long k, char *err, size_t errlen) {
   const bw_cosim_model *m = c->m;
-  const bw_cosim_hooks *h = &c->hooks;
+  const bw_cosim_hooks *h = &c->keep.hooks;
   const double dt = m->def.engine.dt_s, hz = m->def.sample_hz;
   double t0 = bw_wall_time();
   bw_status st = BW_OK;
@@ -1500,7 +1504,7 @@ static void engine_warnings(bw_cosim_data *c, long k) {
 static bw_status one_step(bw_cosim_data *c, long k, char *err, size_t errlen) {
   const bw_cosim_model *m = c->m;
   const double dt = m->def.engine.dt_s;
-  if (c->hooks.stop && *c->hooks.stop)
+  if (c->keep.hooks.stop && *c->keep.hooks.stop)
     return bw_errorf(BW_EINTERRUPTED, err, errlen, "interrupted at t = %.6g s", k * dt);
   /* 1. actuators */
   double t0 = bw_wall_time();

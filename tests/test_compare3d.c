@@ -982,9 +982,10 @@ static void test_pose_cells_order(void **state) {
   bw_pose_grid_free(g);
   bw_spec_pose_cells_free(pc);
   assert_int_equal(bw_spec_pose_grid(&s, &g, &pc, err, sizeof err), BW_OK);
+  /* another row first: the cells' shared model is built from its start cell */
+  grid_row(g, &s, 105.0, -12.5, d0, &t);
   grid_row(g, &s, 90.0, -7.5, d0 + 0.005, &t);
   grid_row(g, &s, 90.0, -10.0, d0, &t);
-  grid_row(g, &s, 105.0, -12.5, d0, &t);
   grid_row(g, &s, 90.0, -12.5, d0, &b);
   bw_pose_grid_free(g);
   bw_spec_pose_cells_free(pc);

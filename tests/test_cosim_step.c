@@ -524,12 +524,28 @@ static void test_queries_do_not_change_the_run(void **state) {
   }
 }
 
+/* what a co-simulation answers before its first step: both balances, the
+ * axial bounds, the roll's hold (the stroke cells' queries) */
+typedef struct {
+  double r[2][4], res[2], fwd, back;
+  bw_cosim_roll_props rp;
+} start_answers;
+static void answers(bw_cosim *c, start_answers *a) {
+  char err[512] = "";
+  memset(a, 0, sizeof *a);
+  for (int d = 0; d < 2; ++d) assert_int_equal(bw_cosim_steer_now(c, d, a->r[d], &a->res[d], err, sizeof err), BW_OK);
+  assert_int_equal(bw_cosim_axial_bounds(c, &a->fwd, &a->back, err, sizeof err), BW_OK);
+  assert_int_equal(bw_cosim_roll_hold(c, &a->rp, err, sizeof err), BW_OK);
+}
+
 /* A run placed on a model built at another pose (bw_cosim_data_create_at,
  * bw_cosim_create_at) is the run of a def with that pose and roll, byte for
  * byte, under balance (the pose enters the weight's balance) with the tip's
- * schedule replaced; a reset returns to the placed start; the model is left
- * to its owner; a pose that is not finite or not a unit quaternion is
- * refused */
+ * schedule replaced: its trajectory, its summary and what it answers before
+ * its first step; a reset returns to the placed start; with no roll given
+ * the model's is kept; the model is left as it was and to its owner; a pose
+ * that is not finite or not a unit quaternion, and a model of the 1-D
+ * check, are refused */
 static void test_placed_run(void **state) {
   (void)state;
   bw_cosim_def a = s_curve_def(0.6, 0.3);
@@ -541,10 +557,16 @@ static void test_placed_run(void **state) {
   b.robot.roll.nsched = 1;
   b.robot.roll.sched[0].t_s = 0.0;
   b.robot.roll.sched[0].value = 1.2;
-  bw_traj ref;
-  bw_run_summary sr, sp;
+  bw_traj ref, ta;
+  bw_run_summary sr, sa, sp;
   run_once(&b, &ref, &sr);
+  run_once(&a, &ta, &sa);
   char err[512] = "";
+  start_answers want, got;
+  bw_cosim *cb = NULL;
+  assert_int_equal(bw_cosim_create(&b, &cb, NULL, NULL, err, sizeof err), BW_OK);
+  answers(cb, &want);
+  bw_cosim_free(cb);
   bw_cosim_model *m = NULL;
   bw_cosim_data *data = NULL;
   assert_int_equal(bw_cosim_model_create(&a, &m, NULL, NULL, err, sizeof err), BW_OK);
@@ -562,19 +584,50 @@ static void test_placed_run(void **state) {
   for (int k = 0; k < 2; ++k) {
     bw_cosim *c = NULL;
     assert_int_equal(bw_cosim_create_at(m, b.robot.pos_m, b.robot.quat, &b.robot.roll, &c, err, sizeof err), BW_OK);
+    answers(c, &got);
+    assert_memory_equal(&want, &got, sizeof want);
     bw_traj t;
     assert_int_equal(bw_cosim_run(c, &t, &sp, NULL, err, sizeof err), BW_OK);
     assert_traj_equal(&ref, &t);
+    assert_summary_equal(&sr, &sp);
     bw_traj_free(&t);
     bw_cosim_free(c);
   }
+  /* the model's own start is still a's */
+  assert_int_equal(bw_cosim_data_create(m, &data, err, sizeof err), BW_OK);
+  step_to_end(m, data, 7);
+  assert_int_equal(bw_cosim_summary(m, data, &sp, err, sizeof err), BW_OK);
+  assert_traj_equal(&ta, bw_cosim_traj(data));
+  assert_summary_equal(&sa, &sp);
+  bw_cosim_data_free(data);
+  data = NULL;
   const double nan3[3] = {0.0, NAN, 0.0}, q2[4] = {1.0, 0.1, 0.0, 0.0};
   assert_int_equal(bw_cosim_data_create_at(m, nan3, b.robot.quat, NULL, &data, err, sizeof err), BW_EINPUT);
   assert_null(data);
   assert_int_equal(bw_cosim_data_create_at(m, b.robot.pos_m, q2, NULL, &data, err, sizeof err), BW_EINPUT);
   assert_non_null(strstr(err, "unit quaternion"));
   bw_cosim_model_free(m);
+  /* no roll given: the model's (b's roll on a model at a's pose) */
+  bw_cosim_def c = b;
+  memcpy(c.robot.pos_m, a.robot.pos_m, sizeof c.robot.pos_m);
+  memcpy(c.robot.quat, a.robot.quat, sizeof c.robot.quat);
+  assert_int_equal(bw_cosim_model_create(&c, &m, NULL, NULL, err, sizeof err), BW_OK);
+  assert_int_equal(bw_cosim_data_create_at(m, b.robot.pos_m, b.robot.quat, NULL, &data, err, sizeof err), BW_OK);
+  step_to_end(m, data, 7);
+  assert_traj_equal(&ref, bw_cosim_traj(data));
+  bw_cosim_data_free(data);
+  bw_cosim_model_free(m);
+  /* the 1-D check's drag belongs to its def's start */
+  bw_cosim_def k = a;
+  k.robot.check_1d = 1;
+  assert_int_equal(bw_cosim_model_create(&k, &m, NULL, NULL, err, sizeof err), BW_OK);
+  data = NULL;
+  assert_int_equal(bw_cosim_data_create_at(m, b.robot.pos_m, b.robot.quat, NULL, &data, err, sizeof err), BW_EINPUT);
+  assert_null(data);
+  assert_non_null(strstr(err, "1-D check"));
+  bw_cosim_model_free(m);
   bw_traj_free(&ref);
+  bw_traj_free(&ta);
 }
 
 int main(void) {

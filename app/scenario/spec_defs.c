@@ -580,8 +580,9 @@ struct bw_spec_pose_cells {
   int nplane, capplane;
   struct stroke_plane *plane;
   bw_spec *si;             /* scratch for the stroke cells' specs */
-  bw_spec_cosim *x0;       /* the cells' co-simulation def, translated once */
-  bw_cosim_model *model;   /* and its model, built once: each cell's run placed on it */
+  bw_cosim_model *model;   /* the cells' co-simulation model, built once: each cell's run
+                              placed on it */
+  bw_roll_def roll0;       /* its def's roll, each cell's schedule put in */
   long stroke_cells;       /* stroke cells solved */
   long stroke_above_floor; /* of them, a balance ended above STROKE_FLOOR_N */
   double stroke_solve_s;   /* their wall time, s */
@@ -755,23 +756,26 @@ static bw_status cell_cosim(bw_spec_pose_cells *pc, double psi_rad, double pitch
                             bw_cosim **c, char *err, size_t errlen) {
   *c = NULL;
   pose_cell_spec(pc, psi_rad, pitch_rad, depth_m, pc->si);
-  /* the 1-D check's drag is the translation's at the pose: translated per cell */
-  if (pc->si->cosim.check_1d) return bw_spec_cosim_create_pose(pc->si, c, err, errlen);
   bw_status st = bw_spec_check_budget(pc->si, 0, err, errlen);
   if (st != BW_OK) return st;
   if (!pc->model) {
-    if (!pc->x0 && !(pc->x0 = malloc(sizeof *pc->x0)))
-      return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
-    if ((st = bw_spec_cosim_def(pc->si, pc->x0, err, errlen)) != BW_OK) return st;
-    bw_cosim_def_part part = BW_COSIM_DEF_NONE;
-    int index = 0;
-    char msg[1024] = "";
-    if ((st = bw_cosim_model_create(&pc->x0->def, &pc->model, &part, &index, msg, sizeof msg)) != BW_OK)
-      return def_part_error(pc->si, st, part, index, msg, err, errlen);
+    bw_spec_cosim *x = malloc(sizeof *x);
+    if (!x) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
+    st = bw_spec_cosim_def(pc->si, x, err, errlen);
+    if (st == BW_OK) {
+      bw_cosim_def_part part = BW_COSIM_DEF_NONE;
+      int index = 0;
+      char msg[1024] = "";
+      st = bw_cosim_model_create(&x->def, &pc->model, &part, &index, msg, sizeof msg);
+      if (st != BW_OK) st = def_part_error(pc->si, st, part, index, msg, err, errlen);
+      pc->roll0 = x->def.robot.roll;
+    }
+    free(x); /* the model copied what it needs */
+    if (st != BW_OK) return st;
   }
   double pos[3], q[4];
   bw_spec_start_pose(pc->si, pos, q);
-  bw_roll_def roll = pc->x0->def.robot.roll;
+  bw_roll_def roll = pc->roll0;
   int n = 0;
   if ((st = bw_spec_roll_schedule(pc->si, roll.sched, BW_ROLL_SCHEDULE_MAX, &n, err, errlen)) != BW_OK)
     return st;
@@ -1298,7 +1302,6 @@ void bw_spec_pose_cells_free(bw_spec_pose_cells *c) {
   free(c->plane);
   bw_cosim_model_free(c->model);
   free(c->si);
-  free(c->x0);
   free(c);
 }
 
@@ -1309,6 +1312,9 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   if (s->medium.law != BW_LAW_RFT)
     return bw_spec_key_error(s, "medium", "law", err, errlen,
                              "reduced.kinematics = pose needs rft (the paper law does not steer)");
+  if (s->cosim.check_1d)
+    return bw_spec_key_error(s, "cosim", "check_1d", err, errlen,
+                             "reduced.kinematics = pose needs the 3D balance (the 1-D check does not steer)");
   bw_spec_pose_cells *pc = malloc(sizeof *pc);
   if (!pc) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   pc->spec = *s;
@@ -1332,7 +1338,6 @@ bw_status bw_spec_pose_grid(const bw_spec *s, bw_pose_grid **grid, bw_spec_pose_
   pc->nplane = pc->capplane = 0;
   pc->plane = NULL;
   pc->si = NULL;
-  pc->x0 = NULL;
   pc->model = NULL;
   pc->stroke_cells = 0;
   pc->stroke_above_floor = 0;

@@ -264,18 +264,22 @@ BW_API const bw_cosim_def *bw_cosim_model_def(const bw_cosim_model *m);
 BW_API bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, char *err,
                                       size_t errlen);
 /* the same with the robot starting elsewhere: its shell's origin at pos_m,
- * its orientation quat (w, x, y, z; unit), the tip's roll def roll (NULL: the
- * model's), at rest; what bw_cosim_data_create gives on the model of a def
- * with those in its robot, bit for bit, without building the model again
- * (meshes, the medium's facets). bw_cosim_reset returns it to this start.
- * A pose that is not finite, or not a unit quaternion, is BW_EINPUT. */
+ * its orientation quat (w, x, y, z; unit to 1e-9, where a def accepts any
+ * non-zero one), the tip's roll def roll (NULL: the model's), at rest: what
+ * bw_cosim_data_create gives on the model of a def with those in its robot,
+ * bit for bit, without building the model again (meshes, the medium's
+ * facets). Only what cosim derives itself follows the pose: a model of the
+ * 1-D check (its rail's drag was the def's at its start) or of a
+ * state-dependent medium (a bed laid out around the def's start) is refused
+ * (BW_EINPUT), as is a pose that is not finite or not a unit quaternion.
+ * bw_cosim_reset returns the data to this start. *out NULL on failure. */
 BW_API bw_status bw_cosim_data_create_at(const bw_cosim_model *m, const double pos_m[3],
                                          const double quat[4], const bw_roll_def *roll,
                                          bw_cosim_data **out, char *err, size_t errlen);
 BW_API void bw_cosim_data_free(bw_cosim_data *d); /* NULL ok */
-/* back to the start (t = 0, the def's controls, an empty trajectory and map):
- * what bw_cosim_data_create (or bw_cosim_data_create_at) gave; the hooks
- * are kept */
+/* back to the start (t = 0, the def's controls, an empty trajectory and map;
+ * a placed data to its own start pose and roll): what bw_cosim_data_create
+ * (or bw_cosim_data_create_at) gave; the hooks are kept */
 BW_API bw_status bw_cosim_reset(const bw_cosim_model *m, bw_cosim_data *d, char *err, size_t errlen);
 /* the run's callbacks and stop flag (copied; NULL: none), for the steps to come */
 BW_API void bw_cosim_set_hooks(bw_cosim_data *d, const bw_cosim_hooks *hooks);
@@ -386,13 +390,16 @@ BW_API bw_status bw_cosim_create(const bw_cosim_def *d, bw_cosim **out, bw_cosim
 BW_API void bw_cosim_free(bw_cosim *c);
 /* the one-shot wrapper on a model of the caller's (borrowed: it must outlive
  * *out, and bw_cosim_free leaves it), its run started as
- * bw_cosim_data_create_at starts it: many co-simulations of one robot at
- * different poses without building its meshes each time */
+ * bw_cosim_data_create_at starts it (refused as it refuses): many
+ * co-simulations of one robot at different poses without building its
+ * meshes each time. Calls bw_engine_init (undone by bw_cosim_free); *out is
+ * NULL on failure. */
 BW_API bw_status bw_cosim_create_at(const bw_cosim_model *m, const double pos_m[3],
                                     const double quat[4], const bw_roll_def *roll, bw_cosim **out,
                                     char *err, size_t errlen);
 
-/* its model and data (owned by c), for the step API */
+/* its model and data, for the step API (the data owned by c, the model too
+ * unless bw_cosim_create_at borrowed it) */
 BW_API const bw_cosim_model *bw_cosim_get_model(const bw_cosim *c);
 BW_API bw_cosim_data *bw_cosim_get_data(bw_cosim *c);
 
