@@ -592,11 +592,9 @@ static bw_status data_init(const bw_cosim_model *m, bw_cosim_data *c, bw_engine 
   return BW_OK;
 }
 
-bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, char *err,
-                               size_t errlen) {
-  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
-  *out = NULL;
-  if (!m) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no model");
+/* a new data of m started as keep says (its own_start, pose and roll) */
+static bw_status data_new(const bw_cosim_model *m, const data_keep *keep, bw_cosim_data **out,
+                          char *err, size_t errlen) {
   bw_cosim_data *c = calloc(1, sizeof *c);
   if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
   bw_status st = bw_engine_init(err, errlen);
@@ -604,6 +602,7 @@ bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, cha
     free(c);
     return st;
   }
+  c->keep = *keep;
   c->keep.engine_inited = 1;
   if ((st = data_init(m, c, NULL, NULL, err, errlen)) != BW_OK) {
     bw_cosim_data_free(c);
@@ -611,6 +610,15 @@ bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, cha
   }
   *out = c;
   return BW_OK;
+}
+
+bw_status bw_cosim_data_create(const bw_cosim_model *m, bw_cosim_data **out, char *err,
+                               size_t errlen) {
+  if (!out) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no output");
+  *out = NULL;
+  if (!m) return bw_errorf(BW_EINPUT, err, errlen, "cosim: no model");
+  const data_keep keep = {0};
+  return data_new(m, &keep, out, err, errlen);
 }
 
 bw_status bw_cosim_data_create_at(const bw_cosim_model *m, const double pos_m[3], const double quat[4],
@@ -635,24 +643,12 @@ bw_status bw_cosim_data_create_at(const bw_cosim_model *m, const double pos_m[3]
     return bw_errorf(BW_EINPUT, err, errlen,
                      "cosim: a run placed off its model's start needs a rate-independent medium and no "
                      "1-D check (the def's drag or bed belong to its own start)");
-  bw_cosim_data *c = calloc(1, sizeof *c);
-  if (!c) return bw_errorf(BW_ENOMEM, err, errlen, "cosim: out of memory");
-  bw_status st = bw_engine_init(err, errlen);
-  if (st != BW_OK) {
-    free(c);
-    return st;
-  }
-  c->keep.engine_inited = 1;
-  c->keep.own_start = 1;
-  memcpy(c->keep.pos_m, pos_m, sizeof c->keep.pos_m);
-  memcpy(c->keep.quat, quat, sizeof c->keep.quat);
-  c->keep.roll = roll ? *roll : m->def.robot.roll;
-  if ((st = data_init(m, c, NULL, NULL, err, errlen)) != BW_OK) {
-    bw_cosim_data_free(c);
-    return st;
-  }
-  *out = c;
-  return BW_OK;
+  data_keep keep = {0};
+  keep.own_start = 1;
+  memcpy(keep.pos_m, pos_m, sizeof keep.pos_m);
+  memcpy(keep.quat, quat, sizeof keep.quat);
+  keep.roll = roll ? *roll : m->def.robot.roll;
+  return data_new(m, &keep, out, err, errlen);
 }
 
 static bw_status check_pair(const bw_cosim_model *m, const bw_cosim_data *c, char *err,
