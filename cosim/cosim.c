@@ -561,16 +561,13 @@ static bw_status data_init(const bw_cosim_model *m, bw_cosim_data *c, bw_engine 
   c->r = r;
   bw_status st = BW_OK;
   if (!c->e) {
+    bw_cosim_def d = m->def; /* placed: the robot started and rolled as asked */
     if (keep.own_start) {
-      bw_cosim_def d = m->def; /* the model's, the robot placed and rolled as asked */
       memcpy(d.robot.pos_m, keep.pos_m, sizeof keep.pos_m);
       memcpy(d.robot.quat, keep.quat, sizeof keep.quat);
       d.robot.roll = keep.roll;
-      st = build_world(&d, &c->e, &c->r, NULL, NULL, err, errlen);
-    } else {
-      st = build_world(&m->def, &c->e, &c->r, NULL, NULL, err, errlen);
     }
-    if (st != BW_OK) return st;
+    if ((st = build_world(&d, &c->e, &c->r, NULL, NULL, err, errlen)) != BW_OK) return st;
   }
   for (int p = 0; p < NPART; ++p) {
     c->facet_force[p] = calloc(3 * (size_t)m->mesh[p].nfacet_pad, sizeof(double));
@@ -1009,14 +1006,17 @@ static bw_status qs_problem(bw_cosim_data *c, const frame *f, int d, bw_steer_pr
   return BW_OK;
 }
 
-/* a warm solve from a guess (bw_cosim_steer_from) may start further from
- * its root than a step's: as many Newton steps as a cold one */
-#define STEER_FROM_ITERS 40
+/* Newton steps: a cold solve's and a warm one from a guess
+ * (bw_cosim_steer_from, which may start further from its root than a
+ * step's), and a step's warm solve */
+#define STEER_COLD_ITERS 40
+#define STEER_WARM_ITERS 8
 
-/* the steering solve for direction d (warm-started; a cold first solve takes
- * up to 40 Newton steps, a warm one 8 unless iters says more), and the law's
- * axial resistance at the solution (from the solve's own last evaluation) */
-static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, int iters, char *err,
+/* the steering solve for direction d (warm-started in up to warm_iters
+ * Newton steps; a cold first solve takes up to STEER_COLD_ITERS), and the
+ * law's axial resistance at the solution (from the solve's own last
+ * evaluation) */
+static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, int warm_iters, char *err,
                           size_t errlen) {
   bw_steer_problem p;
   bw_status st = qs_problem(c, f, d, &p);
@@ -1026,7 +1026,7 @@ static bw_status qs_solve(bw_cosim_data *c, const frame *f, int d, int iters, ch
   p.tol_n2 = 1e-6;
   p.restart_n2 = 1e-4; /* |G| = 10 mN: a trapped iteration */
   const long evals0 = c->qs[d].evals, restarts0 = c->qs[d].restarts;
-  st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? (iters > 8 ? iters : 8) : 40,
+  st = bw_steer_solve(&p, qs_probe, &u, &c->qs[d], c->qs[d].solved ? warm_iters : STEER_COLD_ITERS,
                       err, errlen);
   c->prof.balance_solves++;
   c->prof.balance_evals += c->qs[d].evals - evals0;
@@ -1200,7 +1200,7 @@ static bw_status apply_medium(bw_cosim_data *c, double *t_medium, char *err, siz
    * held mode, heave and pitch */
   int steer = c->m->steer && d < 2;
   if (steer && (refresh || !c->qs[d].solved))
-    if ((st = qs_solve(c, &f, d, 0, err, errlen)) != BW_OK) return st;
+    if ((st = qs_solve(c, &f, d, STEER_WARM_ITERS, err, errlen)) != BW_OK) return st;
   double t1 = bw_wall_time();
   *t_medium += t1 - t0;
   bw_engine_stick_bounds bd;
@@ -1835,7 +1835,7 @@ static bw_status data_steer_now(bw_cosim_data *c, int backward, const double *gu
       memcpy(c->qs[d].r, guess, sizeof c->qs[d].r);
       c->qs[d].solved = 1;
     }
-    st = qs_solve(c, &f, d, guess ? STEER_FROM_ITERS : 0, err, errlen);
+    st = qs_solve(c, &f, d, guess ? STEER_COLD_ITERS : STEER_WARM_ITERS, err, errlen);
   }
   if (st == BW_OK) {
     memcpy(r, c->qs[d].r, 4 * sizeof *r);

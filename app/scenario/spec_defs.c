@@ -732,12 +732,14 @@ typedef struct {
   double lat[8];      /* forward: slip y, z, turn y, z; backward: the same */
   double resist[2];   /* the tip's roll resisted rolling +e, -e, N m */
   double root[8];     /* the balances' roots (s2, s3, k2, k3), forward then backward */
-  double resid[2];    /* their residuals |G|, N */
 } stroke_cell;
 
 /* a balance's residual above this is not converged (the co-simulation's
  * own floor for a warm solve, docs/cosim.md The solve: 10 mN) */
 #define STROKE_FLOOR_N 0.01
+
+/* a root at the law's corner, pure axial motion */
+static int at_corner(const double r[4]) { return r[0] == 0 && r[1] == 0 && r[2] == 0 && r[3] == 0; }
 
 struct stroke_plane {
   int j, k;           /* the node: pitch0 + j pitch_step, depth0 + k depth_step */
@@ -755,6 +757,7 @@ struct stroke_plane {
 static bw_status cell_cosim(bw_spec_pose_cells *pc, double psi_rad, double pitch_rad, double depth_m,
                             bw_cosim **c, char *err, size_t errlen) {
   *c = NULL;
+  if (!pc->si && !(pc->si = malloc(sizeof *pc->si))) return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
   pose_cell_spec(pc, psi_rad, pitch_rad, depth_m, pc->si);
   bw_status st = bw_spec_check_budget(pc->si, 0, err, errlen);
   if (st != BW_OK) return st;
@@ -824,16 +827,20 @@ static bw_status stroke_cell_solve(bw_spec_pose_cells *pc, int i, double pitch_r
   memcpy(out->lat, l, sizeof l);
   memcpy(out->root, rf, sizeof rf);
   memcpy(out->root + 4, rb, sizeof rb);
-  out->resid[0] = res[0], out->resid[1] = res[1];
   /* the corner is a solution with |G| of newtons (a generalized one): not
    * counted */
-  const int corner_f = rf[0] == 0 && rf[1] == 0 && rf[2] == 0 && rf[3] == 0;
-  const int corner_b = rb[0] == 0 && rb[1] == 0 && rb[2] == 0 && rb[3] == 0;
-  pc->stroke_above_floor += (!corner_f && res[0] > STROKE_FLOOR_N) || (!corner_b && res[1] > STROKE_FLOOR_N);
+  pc->stroke_above_floor += (!at_corner(rf) && res[0] > STROKE_FLOOR_N) || (!at_corner(rb) && res[1] > STROKE_FLOOR_N);
   out->resist[0] = rp.tip_resist_nm[0], out->resist[1] = rp.tip_resist_nm[1];
   ++pc->stroke_cells;
   pc->stroke_solve_s += bw_wall_time() - w0;
   return BW_OK;
+}
+
+/* the plane of node (j, k), NULL when none is made yet */
+static struct stroke_plane *stroke_plane_of(bw_spec_pose_cells *pc, int j, int k) {
+  for (int q = 0; q < pc->nplane; ++q)
+    if (pc->plane[q].j == j && pc->plane[q].k == k) return &pc->plane[q];
+  return NULL;
 }
 
 /* The cell of row i (any integer, periodic) at node (j, k), solved on first
@@ -850,14 +857,12 @@ static bw_status stroke_cell_at(bw_spec_pose_cells *pc, int i, int j, int k, con
   const int n = (int)floor(2.0 * BW_PI / pc->psi_step_rad + 0.5);
   i %= n;
   if (i < 0) i += n;
-  struct stroke_plane *pl = NULL;
-  for (int q = 0; q < pc->nplane && !pl; ++q)
-    if (pc->plane[q].j == j && pc->plane[q].k == k && pc->plane[q].have[i]) pl = &pc->plane[q];
-  if (pl) {
+  struct stroke_plane *pl = stroke_plane_of(pc, j, k);
+  if (pl && pl->have[i]) {
     *out = &pl->cell[i];
     return BW_OK;
   }
-  /* the neighbour first (it may add planes: pl is looked up after) */
+  /* the neighbour first (it may add planes: pl is looked up again after) */
   double guess[8];
   const int chain = j != 0 || k != 0;
   if (chain) {
@@ -867,11 +872,8 @@ static bw_status stroke_cell_at(bw_spec_pose_cells *pc, int i, int j, int k, con
     if (st != BW_OK) return st;
     memcpy(guess, prev->root, sizeof guess);
   }
-  for (int q = 0; q < pc->nplane && !pl; ++q)
-    if (pc->plane[q].j == j && pc->plane[q].k == k) pl = &pc->plane[q];
+  pl = stroke_plane_of(pc, j, k);
   if (!pl) {
-    if (!pc->si && !(pc->si = malloc(sizeof *pc->si)))
-      return bw_errorf(BW_ENOMEM, err, errlen, "out of memory");
     if (pc->nplane == pc->capplane) {
       const int cap = pc->capplane ? 2 * pc->capplane : 8;
       struct stroke_plane *np = realloc(pc->plane, sizeof *np * (size_t)cap);
@@ -1092,18 +1094,13 @@ static bw_status pose_cell(void *user, double psi_rad, double pitch_rad, double 
    * both */
   const long i = lround(psi_rad / pc->psi_step_rad), j = lround((pitch_rad - pc->pitch0_rad) / pc->pitch_step_rad),
              k = lround((depth_m - pc->depth0_m) / pc->depth_step_m);
-  stroke_cell own;
+  if (!(i * pc->psi_step_rad == psi_rad && pc->pitch0_rad + j * pc->pitch_step_rad == pitch_rad &&
+        pc->depth0_m + k * pc->depth_step_m == depth_m))
+    return bw_errorf(BW_EINPUT, err, errlen,
+                     "pose table cell at psi = %g deg, pitch = %g deg, depth = %g m: not a node of the "
+                     "stroke cells' grid", psi_rad / BW_DEG, pitch_rad / BW_DEG, depth_m);
   const stroke_cell *sc = NULL;
   bw_status st = stroke_cell_at(pc, (int)i, (int)j, (int)k, &sc, err, errlen);
-  if (st == BW_OK && !(i * pc->psi_step_rad == psi_rad && pc->pitch0_rad + j * pc->pitch_step_rad == pitch_rad &&
-                       pc->depth0_m + k * pc->depth_step_m == depth_m)) {
-    /* off the nodes (the grid computes its nodes as above, so not reached):
-     * continued from the nearest node's */
-    double guess[8];
-    memcpy(guess, sc->root, sizeof guess);
-    st = stroke_cell_solve(pc, (int)i, pitch_rad, depth_m, guess, &own, err, errlen);
-    sc = &own;
-  }
   if (st != BW_OK) return st; /* its message names the cell */
   *row = (bw_needle_twist){psi_rad, 1.0, {sc->lat[0], sc->lat[1]}, {sc->lat[2], sc->lat[3]}};
   /* the balance for backward strokes, at the rear face centre too */
@@ -1709,7 +1706,7 @@ bw_status bw_spec_reduced_def(const bw_spec *s, bw_spec_reduced *x, char *err, s
        * the motor of the actuator keys */
       bw_cosim *c = NULL;
       bw_cosim_roll_props rp;
-      st = bw_spec_cosim_create_pose(&x->cells->spec, &c, err, errlen);
+      st = cell_cosim(x->cells, 0.0, x->cells->pitch0_rad, x->cells->depth0_m, &c, err, errlen);
       if (st == BW_OK) st = bw_cosim_roll_hold(c, &rp, err, errlen);
       bw_cosim_free(c);
       if (st != BW_OK) {
